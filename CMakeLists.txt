@@ -1,0 +1,52 @@
+cmake_minimum_required(VERSION 3.25)
+# C is enabled because Debian's VTK config needs find_package(MPI COMPONENTS C).
+project(AdaptiveMeshStudio VERSION 0.1.0 LANGUAGES C CXX
+        DESCRIPTION "Adaptive mesh generation: image meshing, quality, hull, remeshing")
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(AMESH_BUILD_TESTS "Build the QtTest suite" ON)
+option(AMESH_BUILD_BENCH "Build the Google Benchmark programs" ON)
+option(AMESH_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
+
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+include(AmeshWarnings)
+
+if(AMESH_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(Threads REQUIRED)
+find_package(MPI COMPONENTS C REQUIRED)
+find_package(VTK REQUIRED COMPONENTS CommonCore CommonDataModel IOXML FiltersVerdict)
+find_package(CGAL REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(OIIO IMPORTED_TARGET OpenImageIO)
+find_package(Qt6 REQUIRED COMPONENTS Core Test)
+
+# The shared third-party data (tests and benchmarks read it from ../shared/data).
+set(AMESH_SHARED_DATA "${CMAKE_CURRENT_SOURCE_DIR}/../shared/data" CACHE PATH
+    "Folder with the shared third-party test data")
+
+add_subdirectory(core)
+add_subdirectory(cli)
+add_subdirectory(views)
+add_subdirectory(app)
+add_subdirectory(resources)
+
+if(AMESH_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(AMESH_BUILD_BENCH)
+  find_package(benchmark QUIET)
+  if(benchmark_FOUND)
+    add_subdirectory(bench)
+  else()
+    message(STATUS "Google Benchmark not found: bench/ is not built")
+  endif()
+endif()

@@ -1,0 +1,52 @@
+// Typed errors of the core and I/O libraries. Every message names what a user can act on:
+// the file and line (or byte offset) for input errors, the offending cell for mesh errors.
+#pragma once
+
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+
+namespace amesh {
+
+// Base of every error the libraries throw on purpose.
+class Error : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// A file could not be read or parsed. line is 1-based (0: unknown); byte_offset is used for
+// binary formats (-1: unknown).
+class ParseError : public Error {
+ public:
+  ParseError(std::string file, std::int64_t line, std::int64_t byte_offset, const std::string& problem);
+  const std::string& file() const { return file_; }
+  std::int64_t line() const { return line_; }
+  std::int64_t byte_offset() const { return byte_offset_; }
+  const std::string& problem() const { return problem_; }
+
+ private:
+  std::string file_;
+  std::int64_t line_;
+  std::int64_t byte_offset_;
+  std::string problem_;
+};
+
+// A file could not be opened or written.
+class FileError : public Error {
+ public:
+  using Error::Error;
+};
+
+// A mesh violates an invariant an algorithm needs (index out of range, wrong cell dimension, ...).
+class InvalidMeshError : public Error {
+ public:
+  using Error::Error;
+};
+
+// A caller asked for something that is not offered (unknown measure, unknown format, ...).
+class InvalidArgumentError : public Error {
+ public:
+  using Error::Error;
+};
+
+}  // namespace amesh

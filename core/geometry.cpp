@@ -1,0 +1,161 @@
+#include "core/geometry.h"
+
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+
+#include <cmath>
+
+#include "core/dispatch.h"
+#include "core/parallel.h"
+#include "core/simplex.h"
+
+namespace amesh {
+namespace {
+
+using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
+
+int sign_of(CGAL::Orientation o) { return o == CGAL::POSITIVE ? 1 : (o == CGAL::NEGATIVE ? -1 : 0); }
+
+int orient(const double* a, const double* b, const double* c, const double* d, int dim) {
+  if (dim == 2) {
+    return sign_of(CGAL::orientation(Kernel::Point_2(a[0], a[1]), Kernel::Point_2(b[0], b[1]),
+                                     Kernel::Point_2(c[0], c[1])));
+  }
+  return sign_of(CGAL::orientation(Kernel::Point_3(a[0], a[1], a[2]), Kernel::Point_3(b[0], b[1], b[2]),
+                                   Kernel::Point_3(c[0], c[1], c[2]), Kernel::Point_3(d[0], d[1], d[2])));
+}
+
+const Index* cell_ids(const Mesh& mesh, std::size_t cell) {
+  if (cell >= mesh.cell_count()) {
+    throw InvalidArgumentError("cell " + std::to_string(cell) + " does not exist (the mesh has " +
+                               std::to_string(mesh.cell_count()) + " cells)");
+  }
+  return mesh.cells.data() + cell * static_cast<std::size_t>(mesh.vertices_per_cell());
+}
+
+void require_full_dimension(const Mesh& mesh, const char* what) {
+  if (mesh.cell_dimension != mesh.dimension || mesh.dimension < 2) {
+    throw InvalidMeshError(std::string(what) + " needs cells of full dimension (triangles in R^2 or "
+                           "tetrahedra in R^3)");
+  }
+}
+
+}  // namespace
+
+double cell_measure(const Mesh& mesh, std::size_t cell) {
+  const Index* ids = cell_ids(mesh, cell);
+  return dispatch_simplex(mesh.cell_dimension, mesh.dimension, [&](auto p, auto d) {
+    return simplex::signed_measure<p, d>(simplex::load<p, d>(mesh.points.data(), ids));
+  });
+}
+
+std::vector<double> cell_measures(const Mesh& mesh) {
+  std::vector<double> out(mesh.cell_count());
+  dispatch_simplex(mesh.cell_dimension, mesh.dimension, [&](auto p, auto d) {
+    parallel_for_chunks(out.size(), [&](std::size_t b, std::size_t e) {
+      for (std::size_t c = b; c < e; ++c) {
+        out[c] = simplex::signed_measure<p, d>(simplex::load<p, d>(mesh.points.data(), mesh.cells.data() + c * (p + 1)));
+      }
+    });
+  });
+  return out;
+}
+
+double total_measure(const Mesh& mesh) {
+  double sum = 0.0;
+  for (double v : cell_measures(mesh)) sum += v;
+  return sum;
+}
+
+int orientation(const double* points, int d) {
+  if (d != 2 && d != 3) throw InvalidArgumentError("orientation is defined in R^2 and R^3 only");
+  return orient(points, points + d, points + 2 * d, d == 3 ? points + 3 * d : nullptr, d);
+}
+
+int cell_orientation(const Mesh& mesh, std::size_t cell) {
+  require_full_dimension(mesh, "cell orientation");
+  const Index* ids = cell_ids(mesh, cell);
+  const int d = mesh.dimension;
+  double buffer[12];
+  for (int i = 0; i <= d; ++i)
+    for (int c = 0; c < d; ++c) buffer[i * d + c] = mesh.points[static_cast<std::size_t>(ids[i]) * static_cast<std::size_t>(d) + static_cast<std::size_t>(c)];
+  return orientation(buffer, d);
+}
+
+Containment point_in_simplex(const double* point, const double* vertices, int p) {
+  if (p != 2 && p != 3) throw InvalidArgumentError("point in simplex is defined for triangles and tetrahedra");
+  const int cell_sign = orientation(vertices, p);
+  if (cell_sign == 0) {
+    // A degenerate cell has no interior; the point can at most touch it, which the exact
+    // predicates cannot decide without a lower-dimensional test: report Outside.
+    return Containment::Outside;
+  }
+  bool on_boundary = false;
+  double buffer[12];
+  for (int i = 0; i <= p; ++i) {
+    // Replace vertex i by the point: the sign tells on which side of face i the point lies.
+    for (int j = 0; j <= p; ++j) {
+      const double* src = (j == i) ? point : vertices + j * p;
+      for (int c = 0; c < p; ++c) buffer[j * p + c] = src[c];
+    }
+    const int s = orientation(buffer, p);
+    if (s == 0) {
+      on_boundary = true;
+    } else if (s != cell_sign) {
+      return Containment::Outside;
+    }
+  }
+  return on_boundary ? Containment::Boundary : Containment::Inside;
+}
+
+Containment point_in_cell(const Mesh& mesh, std::size_t cell, const double* point) {
+  require_full_dimension(mesh, "point in cell");
+  const Index* ids = cell_ids(mesh, cell);
+  const int d = mesh.dimension;
+  double buffer[12];
+  for (int i = 0; i <= d; ++i)
+    for (int c = 0; c < d; ++c) buffer[i * d + c] = mesh.points[static_cast<std::size_t>(ids[i]) * static_cast<std::size_t>(d) + static_cast<std::size_t>(c)];
+  return point_in_simplex(point, buffer, d);
+}
+
+std::array<double, 3> cell_barycentre(const Mesh& mesh, std::size_t cell) {
+  const Index* ids = cell_ids(mesh, cell);
+  std::array<double, 3> c{0.0, 0.0, 0.0};
+  const int k = mesh.vertices_per_cell();
+  const auto d = static_cast<std::size_t>(mesh.dimension);
+  for (int i = 0; i < k; ++i)
+    for (std::size_t x = 0; x < d; ++x) c[x] += mesh.points[static_cast<std::size_t>(ids[i]) * d + x];
+  for (double& x : c) x /= k;
+  return c;
+}
+
+std::array<double, 3> cell_circumcentre(const Mesh& mesh, std::size_t cell) {
+  const Index* ids = cell_ids(mesh, cell);
+  return dispatch_simplex(mesh.cell_dimension, mesh.dimension, [&](auto p, auto d) {
+    constexpr int P = p;
+    constexpr int D = d;
+    const auto v = simplex::load<P, D>(mesh.points.data(), ids);
+    std::array<simplex::Vec<D>, P> e{};
+    for (int i = 0; i < P; ++i) e[i] = simplex::sub<D>(v[i + 1], v[0]);
+    simplex::Matrix<P> g{};
+    for (int i = 0; i < P; ++i)
+      for (int j = 0; j < P; ++j) g[i][j] = simplex::dot<D>(e[i], e[j]);
+    const double det = simplex::determinant<P>(g);
+    std::array<double, 3> c{0.0, 0.0, 0.0};
+    if (!(std::abs(det) > 0.0)) {
+      c.fill(HUGE_VAL);
+      return c;
+    }
+    // Solve G lambda = b / 2 (b_i = |e_i|^2); the centre is v0 + E lambda.
+    const auto adj = simplex::adjugate_symmetric<P>(g);
+    for (int x = 0; x < D; ++x) c[x] = v[0][x];
+    for (int i = 0; i < P; ++i) {
+      double lambda = 0.0;
+      for (int j = 0; j < P; ++j) lambda += adj[i][j] * g[j][j];
+      lambda /= 2.0 * det;
+      for (int x = 0; x < D; ++x) c[x] += lambda * e[i][x];
+    }
+    return c;
+  });
+}
+
+}  // namespace amesh

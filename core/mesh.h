@@ -1,0 +1,54 @@
+// The mesh model: a simplicial complex stored as plain arrays.
+//
+// Vertices live in R^d (d = 2 or 3); all cells share one topological dimension p (0..3):
+// p = 3 tetrahedra, p = 2 triangles (also in R^3: surfaces), p = 1 segments (hulls of triangle
+// meshes), p = 0 points. Cell c uses vertices cells[c*(p+1) .. c*(p+1)+p]. A positively oriented
+// cell (p = d) has positive signed measure; see core/geometry.h.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace amesh {
+
+using Index = std::int32_t;
+
+// A named per-vertex or per-cell array with `components` values per item (colour RGBA: 4).
+struct Attribute {
+  std::string name;
+  int components = 1;
+  std::vector<double> values;  // items * components
+};
+
+struct Mesh {
+  int dimension = 3;           // embedding dimension d: 2 or 3
+  int cell_dimension = 3;      // topological dimension p of every cell: 0..3
+  std::vector<double> points;  // vertex_count * dimension coordinates
+  std::vector<Index> cells;    // cell_count * (cell_dimension + 1) vertex ids, 0-based
+  std::vector<Index> regions;  // empty, or one region (material) id per cell
+  std::vector<Attribute> vertex_attributes;
+  std::vector<Attribute> cell_attributes;
+
+  int vertices_per_cell() const { return cell_dimension + 1; }
+  std::size_t vertex_count() const { return dimension > 0 ? points.size() / static_cast<std::size_t>(dimension) : 0; }
+  std::size_t cell_count() const { return cells.size() / static_cast<std::size_t>(vertices_per_cell()); }
+  bool has_regions() const { return !regions.empty(); }
+
+  const Attribute* find_vertex_attribute(std::string_view name) const;
+  const Attribute* find_cell_attribute(std::string_view name) const;
+  // Adds or replaces a cell / vertex attribute.
+  void set_cell_attribute(Attribute attribute);
+  void set_vertex_attribute(Attribute attribute);
+};
+
+// Throws InvalidMeshError when array sizes disagree, a vertex id is out of range, a coordinate
+// is not finite or the dimensions are unsupported. `what` names the mesh in the message.
+void validate(const Mesh& mesh, const std::string& what = "mesh");
+
+// Human-readable name of a cell kind: "tetrahedron", "triangle", "segment", "point".
+std::string_view cell_kind_name(int cell_dimension);
+
+}  // namespace amesh

@@ -1,0 +1,86 @@
+// Cell quality (DOMAIN.md section 3): per-cell measures, summaries with the worst cell, and
+// angle / dihedral-angle histograms.
+//
+// shape: q = (4/sqrt 3) A / l_rms^2 for triangles, 6 sqrt(2) V / l_rms^3 for tetrahedra; 1 for the
+// regular simplex, 0 for a degenerate one, negative for an inverted one (signed where p = d).
+// Verdict's triangle "shape" equals q; its tetrahedron "shape" equals q^(2/3).
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "core/mesh.h"
+
+namespace amesh {
+
+enum class QualityMeasure {
+  Shape,            // area/l_rms^2 or volume/l_rms^3, normalised; higher is better, 1 at best
+  RadiusRatio,      // p * r_in / r_circ; higher is better, 1 at best (signed like shape)
+  MinAngle,         // smallest angle (triangles) or dihedral angle (tetrahedra), degrees
+  MaxAngle,         // largest angle or dihedral angle, degrees; lower is better
+  RadiusEdgeRatio,  // circumradius / shortest edge; lower is better (+inf when degenerate)
+};
+
+// All measures, in the order the CLI lists them.
+const std::vector<QualityMeasure>& all_quality_measures();
+// "shape", "radius-ratio", "min-angle", "max-angle", "radius-edge".
+std::string_view measure_name(QualityMeasure measure);
+// Accepts the names above and "min-dihedral", "max-dihedral", "area-length", "volume-length";
+// throws InvalidArgumentError listing the valid names otherwise.
+QualityMeasure parse_measure(std::string_view name);
+// What the measure means for cells of dimension p ("volume / l_rms^3 (normalised)").
+std::string measure_description(QualityMeasure measure, int cell_dimension);
+// True when small values are bad (the worst cell is the minimum).
+bool lower_is_worse(QualityMeasure measure);
+
+// One value per cell. Needs triangles (in R^2 or R^3) or tetrahedra; uses all cores.
+std::vector<double> cell_quality(const Mesh& mesh, QualityMeasure measure = QualityMeasure::Shape);
+
+struct Histogram {
+  double lower = 0.0;                 // left edge of the first bin
+  double upper = 1.0;                 // right edge of the last bin
+  std::vector<std::int64_t> counts;   // one count per bin; bins are [lo, hi) except the last
+  std::int64_t below = 0;             // values < lower (not in any bin)
+  std::int64_t above = 0;             // values > upper, including +inf
+  double bin_width() const { return counts.empty() ? 0.0 : (upper - lower) / static_cast<double>(counts.size()); }
+  // Bin of a value in [lower, upper]; -1 below, counts.size() above or for NaN.
+  std::ptrdiff_t bin_of(double value) const;
+};
+
+// Histogram of `values` over [lower, upper] with `bins` equal bins (bins >= 1, lower < upper).
+Histogram make_histogram(const std::vector<double>& values, double lower, double upper, int bins);
+
+struct HistogramOptions {
+  int bins = 10;                 // number of equal bins, 1..10000
+  std::optional<double> lower;   // default: the measure's natural range (see quality_summary)
+  std::optional<double> upper;
+};
+
+struct QualitySummary {
+  QualityMeasure measure = QualityMeasure::Shape;
+  std::size_t count = 0;
+  double min = 0.0;
+  std::size_t min_cell = 0;
+  double max = 0.0;
+  std::size_t max_cell = 0;
+  double mean = 0.0;             // over finite values
+  std::size_t worst_cell = 0;    // min_cell or max_cell, whichever is worse for this measure
+  double worst = 0.0;
+  std::size_t non_finite = 0;    // cells whose value is +-inf or NaN (degenerate)
+  Histogram histogram;
+};
+
+// Summary of per-cell values of `measure`. Default ranges: shape and radius ratio [min(0, min), 1],
+// angles [0, 180], radius-edge ratio [min, max of the finite values].
+QualitySummary quality_summary(const std::vector<double>& values, QualityMeasure measure,
+                               const HistogramOptions& options = {});
+
+// All angles of all triangles (3 per cell) or all dihedral angles of all tetrahedra (6 per cell),
+// in degrees, in bins of `bin_width_degrees` over [0, 180].
+Histogram angle_histogram(const Mesh& mesh, double bin_width_degrees = 5.0);
+
+}  // namespace amesh
