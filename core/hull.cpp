@@ -75,7 +75,7 @@ Mesh hull(const Mesh& mesh, const HullOptions& options) {
   }
   out.cell_attributes.push_back(std::move(source));
   out.cell_attributes.push_back(std::move(neighbour));
-  return compact_vertices(out);
+  return options.compact ? compact_vertices(out) : out;
 }
 
 }  // namespace amesh

@@ -1,0 +1,184 @@
+#include "core/io/mesh_io.h"
+
+#include <charconv>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include "core/errors.h"
+#include "core/io/formats.h"
+
+namespace amesh::io {
+
+const std::vector<FormatInfo>& mesh_formats() {
+  static const std::vector<FormatInfo> formats{
+      {MeshFormat::Vtu, "vtu", ".vtu", "VTK XML unstructured grid", "all cells, regions, every attribute"},
+      {MeshFormat::VtkLegacy, "vtk", ".vtk", "legacy VTK", "all cells, regions, every attribute"},
+      {MeshFormat::Msh41, "msh4", ".msh", "Gmsh 4.1 ASCII", "all cells, regions (physical tags)"},
+      {MeshFormat::Msh22, "msh2", ".msh", "Gmsh 2.2 ASCII", "all cells, regions (physical tags)"},
+      {MeshFormat::TetGen, "node", ".node", "TetGen/Triangle .node/.ele/.face",
+       "tetrahedra, 2D triangles (.ele), surfaces (.face); regions"},
+      {MeshFormat::Poly, "poly", ".poly", "TetGen/Triangle .poly", "surfaces (facets), 2D segments (PSLG); regions"},
+      {MeshFormat::Medit, "mesh", ".mesh", "Medit", "tetrahedra, triangles, edges; regions (refs)"},
+      {MeshFormat::Off, "off", ".off", "Object File Format", "surfaces"},
+      {MeshFormat::Obj, "obj", ".obj", "Wavefront OBJ", "surfaces; regions (groups)"},
+      {MeshFormat::StlBinary, "stl", ".stl", "STL binary", "surfaces"},
+      {MeshFormat::StlAscii, "stl-ascii", ".stl", "STL ASCII", "surfaces; regions (solids)"},
+      {MeshFormat::PlyBinary, "ply", ".ply", "PLY binary little endian", "surfaces; regions, vertex colours, cell attributes"},
+      {MeshFormat::PlyAscii, "ply-ascii", ".ply", "PLY ASCII", "surfaces; regions, vertex colours, cell attributes"},
+  };
+  return formats;
+}
+
+const FormatInfo& format_info(MeshFormat format) {
+  for (const FormatInfo& f : mesh_formats()) {
+    if (f.format == format) return f;
+  }
+  throw InvalidArgumentError("unknown mesh format");
+}
+
+MeshFormat format_for_path(const std::string& path) {
+  const std::string ext = lower(std::filesystem::path(path).extension().string());
+  if (ext == ".vtu") return MeshFormat::Vtu;
+  if (ext == ".vtk") return MeshFormat::VtkLegacy;
+  if (ext == ".msh") return MeshFormat::Msh41;
+  if (ext == ".node" || ext == ".ele" || ext == ".face") return MeshFormat::TetGen;
+  if (ext == ".poly") return MeshFormat::Poly;
+  if (ext == ".mesh") return MeshFormat::Medit;
+  if (ext == ".off") return MeshFormat::Off;
+  if (ext == ".obj") return MeshFormat::Obj;
+  if (ext == ".stl") return MeshFormat::StlBinary;
+  if (ext == ".ply") return MeshFormat::PlyBinary;
+  throw InvalidArgumentError(path + ": unknown mesh file extension '" + ext +
+                             "' (known: .vtu .vtk .msh .node .ele .face .poly .mesh .off .obj .stl .ply)");
+}
+
+MeshFormat parse_format_name(std::string_view name) {
+  for (const FormatInfo& f : mesh_formats()) {
+    if (f.name == name) return f.format;
+  }
+  if (name == "msh") return MeshFormat::Msh41;
+  if (name == "ele" || name == "face" || name == "tetgen") return MeshFormat::TetGen;
+  if (name == "medit") return MeshFormat::Medit;
+  std::string valid;
+  for (const FormatInfo& f : mesh_formats()) valid += (valid.empty() ? "" : ", ") + std::string(f.name);
+  throw InvalidArgumentError("unknown format '" + std::string(name) + "' (valid: " + valid + ")");
+}
+
+Mesh read_mesh(const std::string& path, std::optional<MeshFormat> format) {
+  const MeshFormat f = format.value_or(format_for_path(path));
+  if (!std::filesystem::exists(path)) throw FileError(path + ": no such file");
+  if (std::filesystem::is_directory(path)) throw FileError(path + ": is a directory, not a mesh file");
+  Mesh mesh;
+  switch (f) {
+    case MeshFormat::Vtu: mesh = read_vtu(path); break;
+    case MeshFormat::VtkLegacy: mesh = read_vtk_legacy(path); break;
+    case MeshFormat::Msh22:
+    case MeshFormat::Msh41: mesh = read_msh(path); break;
+    case MeshFormat::TetGen: mesh = read_tetgen(path); break;
+    case MeshFormat::Poly: mesh = read_poly_mesh(path); break;
+    case MeshFormat::Medit: mesh = read_medit(path); break;
+    case MeshFormat::Off: mesh = read_off(path); break;
+    case MeshFormat::Obj: mesh = read_obj(path); break;
+    case MeshFormat::StlAscii:
+    case MeshFormat::StlBinary: mesh = read_stl(path); break;
+    case MeshFormat::PlyAscii:
+    case MeshFormat::PlyBinary: mesh = read_ply(path); break;
+  }
+  validate(mesh, path);
+  return mesh;
+}
+
+void write_mesh(const Mesh& mesh, const std::string& path, std::optional<MeshFormat> format) {
+  validate(mesh);
+  const MeshFormat f = format.value_or(format_for_path(path));
+  switch (f) {
+    case MeshFormat::Vtu: write_vtu(mesh, path); break;
+    case MeshFormat::VtkLegacy: write_vtk_legacy(mesh, path); break;
+    case MeshFormat::Msh22: write_msh22(mesh, path); break;
+    case MeshFormat::Msh41: write_msh41(mesh, path); break;
+    case MeshFormat::TetGen: write_tetgen(mesh, path); break;
+    case MeshFormat::Poly: write_poly_mesh(mesh, path); break;
+    case MeshFormat::Medit: write_medit(mesh, path); break;
+    case MeshFormat::Off: write_off(mesh, path); break;
+    case MeshFormat::Obj: write_obj(mesh, path); break;
+    case MeshFormat::StlAscii: write_stl(mesh, path, false); break;
+    case MeshFormat::StlBinary: write_stl(mesh, path, true); break;
+    case MeshFormat::PlyAscii: write_ply(mesh, path, false); break;
+    case MeshFormat::PlyBinary: write_ply(mesh, path, true); break;
+  }
+}
+
+// ---- helpers shared by the formats ----
+
+Mesh finish_soup(CellSoup&& soup, const std::string& path, bool planar_to_2d, int dimension) {
+  int p = -1;
+  for (int d = 3; d >= 1; --d) {
+    if (!soup.cells[static_cast<std::size_t>(d)].empty()) {
+      p = d;
+      break;
+    }
+  }
+  if (p < 0) throw ParseError(path, 0, -1, "the file contains no segments, triangles or tetrahedra");
+  const std::size_t nv = soup.points.size() / 3;
+  for (Index v : soup.cells[static_cast<std::size_t>(p)]) {
+    if (v < 0 || static_cast<std::size_t>(v) >= nv) {
+      throw ParseError(path, 0, -1, "a cell refers to vertex " + std::to_string(v) + ", but there are " +
+                                        std::to_string(nv) + " vertices");
+    }
+  }
+  Mesh m;
+  bool flat = planar_to_2d && p <= 2;
+  if (flat) {
+    for (std::size_t i = 2; i < soup.points.size(); i += 3) {
+      if (soup.points[i] != 0.0) {
+        flat = false;
+        break;
+      }
+    }
+  }
+  m.dimension = dimension != 0 ? dimension : (flat ? 2 : 3);
+  if (m.dimension == 2 && p == 3) throw ParseError(path, 0, -1, "tetrahedra in a 2D file");
+  m.cell_dimension = p;
+  if (m.dimension == 3) {
+    m.points = std::move(soup.points);
+  } else {
+    m.points.reserve(nv * 2);
+    for (std::size_t i = 0; i < nv; ++i) {
+      m.points.push_back(soup.points[i * 3]);
+      m.points.push_back(soup.points[i * 3 + 1]);
+    }
+  }
+  m.cells = std::move(soup.cells[static_cast<std::size_t>(p)]);
+  if (soup.has_regions[static_cast<std::size_t>(p)]) m.regions = std::move(soup.regions[static_cast<std::size_t>(p)]);
+  return m;
+}
+
+void write_text_file(const std::string& path, const std::string& text) {
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  if (!out) throw FileError(path + ": cannot open file for writing");
+  out.write(text.data(), static_cast<std::streamsize>(text.size()));
+  if (!out) throw FileError(path + ": write failed (disk full?)");
+}
+
+void write_binary_file(const std::string& path, const std::string& bytes) { write_text_file(path, bytes); }
+
+std::string format_double(double x) {
+  char buffer[64];
+  const auto [end, ec] = std::to_chars(buffer, buffer + sizeof buffer, x);
+  return ec == std::errc() ? std::string(buffer, end) : std::string("0");
+}
+
+void require_kind(const Mesh& mesh, const char* format, std::initializer_list<std::array<int, 2>> allowed) {
+  for (const auto& a : allowed) {
+    if (mesh.cell_dimension == a[0] && mesh.dimension == a[1]) return;
+  }
+  std::string kinds;
+  for (const auto& a : allowed) {
+    kinds += (kinds.empty() ? "" : ", ") + std::string(cell_kind_name(a[0])) + "s in R^" + std::to_string(a[1]);
+  }
+  throw InvalidArgumentError(std::string(format) + " cannot hold " + std::string(cell_kind_name(mesh.cell_dimension)) +
+                             "s in R^" + std::to_string(mesh.dimension) + " (it holds " + kinds + ")");
+}
+
+}  // namespace amesh::io
