@@ -1,1 +1,8 @@
+# cli: the amesh command (thin: parse, call core/io, print).
+add_library(amesh_cli_commands STATIC args.cpp commands.cpp)
+target_link_libraries(amesh_cli_commands PUBLIC amesh_io)
+amesh_warnings(amesh_cli_commands)
 
+add_executable(amesh main.cpp)
+target_link_libraries(amesh PRIVATE amesh_cli_commands)
+amesh_warnings(amesh)

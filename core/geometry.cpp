@@ -66,6 +66,24 @@ double total_measure(const Mesh& mesh) {
   return sum;
 }
 
+double enclosed_volume(const Mesh& hull) {
+  if (hull.cell_dimension != hull.dimension - 1) {
+    throw InvalidMeshError("enclosed volume needs a hull: triangles in R^3 or segments in R^2");
+  }
+  auto cones = [&](auto d) {
+    constexpr int D = d;
+    double sum = 0.0;
+    for (std::size_t c = 0; c < hull.cell_count(); ++c) {
+      simplex::Vertices<D, D> v{};  // v[0] is the origin
+      for (int i = 0; i < D; ++i)
+        for (int x = 0; x < D; ++x) v[i + 1][x] = hull.points[static_cast<std::size_t>(hull.cells[c * D + static_cast<std::size_t>(i)]) * D + static_cast<std::size_t>(x)];
+      sum += simplex::signed_measure<D, D>(v);
+    }
+    return sum;
+  };
+  return hull.dimension == 3 ? cones(Dim<3>{}) : cones(Dim<2>{});
+}
+
 int orientation(const double* points, int d) {
   if (d != 2 && d != 3) throw InvalidArgumentError("orientation is defined in R^2 and R^3 only");
   return orient(points, points + d, points + 2 * d, d == 3 ? points + 3 * d : nullptr, d);

@@ -20,6 +20,10 @@ std::vector<double> cell_measures(const Mesh& mesh);
 // Sum of the signed cell measures.
 double total_measure(const Mesh& mesh);
 
+// Volume (area in 2D) enclosed by a closed, outward-oriented hull: p = d-1 cells (triangles in
+// R^3, segments in R^2), summing the signed cones from the origin over the faces.
+double enclosed_volume(const Mesh& hull);
+
 // Exact sign (+1, 0, -1) of the orientation of d+1 points in R^d (d = 2 or 3), `points` holding
 // (d+1)*d coordinates: orient2d / orient3d, positive for counter-clockwise / right-handed.
 int orientation(const double* points, int d);

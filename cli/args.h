@@ -1,0 +1,40 @@
+// A small command-line parser: positional arguments and --options with values or flags.
+#pragma once
+
+#include <map>
+#include <optional>
+#include <set>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace amesh::cli {
+
+// Wrong usage: the CLI prints the message and the command's help and exits with 1.
+class UsageError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+class Args {
+ public:
+  // `flags`: options without a value; `valued`: options that take one value (may repeat).
+  // Short aliases such as "-o" are given as keys too.
+  Args(const std::vector<std::string>& argv, const std::set<std::string>& flags, const std::set<std::string>& valued);
+
+  const std::vector<std::string>& positional() const { return positional_; }
+  bool flag(const std::string& name) const { return flags_.count(name) > 0; }
+  std::optional<std::string> value(const std::string& name) const;
+  std::vector<std::string> values(const std::string& name) const;
+  int integer(const std::string& name, int fallback, int min, int max) const;
+  double real(const std::string& name, double fallback, double min, double max) const;
+  // Exactly `n` positional arguments, named in the message when missing.
+  void require_positional(std::size_t n, const std::string& names) const;
+
+ private:
+  std::vector<std::string> positional_;
+  std::set<std::string> flags_;
+  std::map<std::string, std::vector<std::string>> values_;
+};
+
+}  // namespace amesh::cli

@@ -1,0 +1,541 @@
+#include "cli/commands.h"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <map>
+#include <sstream>
+
+#include "cli/args.h"
+#include "cli/json.h"
+#include "core/classify.h"
+#include "core/errors.h"
+#include "core/evaluation.h"
+#include "core/geometry.h"
+#include "core/hull.h"
+#include "core/io/mesh_io.h"
+#include "core/io/poly_io.h"
+#include "core/quality.h"
+#include "core/sample.h"
+#include "core/topology.h"
+
+namespace amesh::cli {
+namespace {
+
+std::string fixed(double x, int digits = 4) {
+  if (!std::isfinite(x)) return x > 0 ? "inf" : (x < 0 ? "-inf" : "nan");
+  std::ostringstream s;
+  s << std::fixed << std::setprecision(digits) << x;
+  return s.str();
+}
+
+std::string plural_cells(const Mesh& m) {
+  const std::string kind(cell_kind_name(m.cell_dimension));
+  if (m.cell_dimension == 3) return "tetrahedra";
+  return kind + "s";
+}
+
+std::optional<io::MeshFormat> format_option(const Args& args, const char* name) {
+  const auto v = args.value(name);
+  if (!v) return std::nullopt;
+  try {
+    return io::parse_format_name(*v);
+  } catch (const InvalidArgumentError& e) {
+    throw UsageError(e.what());
+  }
+}
+
+QualityMeasure measure_option(const Args& args) {
+  const auto v = args.value("--measure");
+  if (!v) return QualityMeasure::Shape;
+  try {
+    return parse_measure(*v);
+  } catch (const InvalidArgumentError& e) {
+    throw UsageError(e.what());
+  }
+}
+
+void print_bar_row(std::ostream& out, const std::string& label, std::int64_t count, std::int64_t total, std::int64_t peak) {
+  const int width = peak > 0 ? static_cast<int>(std::lround(40.0 * static_cast<double>(count) / static_cast<double>(peak))) : 0;
+  const double percent = total > 0 ? 100.0 * static_cast<double>(count) / static_cast<double>(total) : 0.0;
+  out << "  " << std::left << std::setw(20) << label << std::right << std::setw(10) << count << std::setw(8)
+      << fixed(percent, 1) << " %  " << std::string(static_cast<std::size_t>(width), '#') << '\n';
+}
+
+void print_histogram(std::ostream& out, const Histogram& h, int digits) {
+  std::int64_t total = h.below + h.above;
+  std::int64_t peak = 0;
+  for (auto c : h.counts) {
+    total += c;
+    peak = std::max(peak, c);
+  }
+  if (h.below > 0) print_bar_row(out, "< " + fixed(h.lower, digits), h.below, total, peak);
+  for (std::size_t i = 0; i < h.counts.size(); ++i) {
+    const double lo = h.lower + static_cast<double>(i) * h.bin_width();
+    const double hi = lo + h.bin_width();
+    const bool last = i + 1 == h.counts.size();
+    print_bar_row(out, "[" + fixed(lo, digits) + ", " + fixed(hi, digits) + (last ? "]" : ")"), h.counts[i], total, peak);
+  }
+  if (h.above > 0) print_bar_row(out, "> " + fixed(h.upper, digits), h.above, total, peak);
+}
+
+void histogram_json(Json& j, const Histogram& h) {
+  j.begin_object();
+  j.key("lower").value(h.lower);
+  j.key("upper").value(h.upper);
+  j.key("bin_width").value(h.bin_width());
+  j.key("counts").begin_array();
+  for (auto c : h.counts) j.value(static_cast<long long>(c));
+  j.end_array();
+  j.key("below").value(static_cast<long long>(h.below));
+  j.key("above").value(static_cast<long long>(h.above));
+  j.end_object();
+}
+
+void classes_json(Json& j, const Classification& c) {
+  j.key("classes").begin_array();
+  for (const ClassCount& k : class_counts(c)) {
+    j.begin_object();
+    j.key("class").value(std::string(class_name(k.cell_class)));
+    j.key("count").value(static_cast<unsigned long long>(k.count));
+    j.key("percent").value(k.percent);
+    j.end_object();
+  }
+  j.end_array();
+  j.key("degenerate").value(static_cast<unsigned long long>(degenerate_count(c)));
+}
+
+void print_classes(std::ostream& out, const Classification& c) {
+  const auto counts = class_counts(c);
+  std::int64_t peak = 0;
+  for (const auto& k : counts) peak = std::max<std::int64_t>(peak, static_cast<std::int64_t>(k.count));
+  // Mean degree per class tells how pronounced the class is.
+  std::map<CellClass, std::pair<double, std::size_t>> degree;
+  for (std::size_t i = 0; i < c.classes.size(); ++i) {
+    auto& d = degree[c.classes[i]];
+    d.first += c.degrees[i];
+    ++d.second;
+  }
+  out << "  " << std::left << std::setw(20) << "class" << std::right << std::setw(10) << "cells" << std::setw(10)
+      << "share" << "  mean degree\n";
+  for (const auto& k : counts) {
+    const auto& d = degree[k.cell_class];
+    out << "  " << std::left << std::setw(20) << class_name(k.cell_class) << std::right << std::setw(10) << k.count
+        << std::setw(8) << fixed(k.percent, 1) << " %  "
+        << (d.second ? fixed(d.first / static_cast<double>(d.second), 1) + " %" : std::string("-")) << '\n';
+  }
+  out << "  degenerate (zero measure): " << degenerate_count(c) << '\n';
+}
+
+std::string mesh_headline(const std::string& path, const Mesh& m) {
+  std::ostringstream s;
+  s << path << ": " << m.cell_count() << ' ' << plural_cells(m) << ", " << m.vertex_count() << " vertices in R^" << m.dimension;
+  return s.str();
+}
+
+void describe_cell(std::ostream& out, const Mesh& m, std::size_t cell, const CellEvaluation& e) {
+  const auto k = static_cast<std::size_t>(m.vertices_per_cell());
+  const auto d = static_cast<std::size_t>(m.dimension);
+  out << "  worst cell " << cell;
+  if (m.has_regions()) out << " (region " << m.regions[cell] << ")";
+  out << ": class " << class_name(e.classification.classes[cell]) << " " << fixed(e.classification.degrees[cell], 1) << " %"
+      << (e.classification.degenerate[cell] ? ", degenerate" : "") << "; " << (m.cell_dimension == 3 ? "dihedral" : "angles")
+      << ' ' << fixed(e.min_angle[cell], 2) << " .. " << fixed(e.max_angle[cell], 2) << " deg\n";
+  for (std::size_t i = 0; i < k; ++i) {
+    const auto v = static_cast<std::size_t>(m.cells[cell * k + i]);
+    out << "    vertex " << v << " (";
+    for (std::size_t x = 0; x < d; ++x) out << (x ? ", " : "") << m.points[v * d + x];
+    out << ")\n";
+  }
+}
+
+// ---------------------------------------------------------------- info
+
+int run_info(const std::vector<std::string>& argv, std::ostream& out) {
+  const Args args(argv, {"--json"}, {"--format"});
+  args.require_positional(1, "FILE");
+  const std::string& path = args.positional()[0];
+  const auto format = format_option(args, "--format");
+  Json j;
+  if (format.value_or(io::format_for_path(path)) == io::MeshFormat::Poly) {
+    const Plc plc = io::read_poly(path);
+    if (args.flag("--json")) {
+      j.begin_object().key("file").value(path).key("kind").value(plc.dimension == 2 ? "pslg" : "plc");
+      j.key("points").value(static_cast<unsigned long long>(plc.point_count()));
+      j.key("segments").value(static_cast<unsigned long long>(plc.segments.size() / 2));
+      j.key("facets").value(static_cast<unsigned long long>(plc.facets.size()));
+      j.key("holes").value(static_cast<unsigned long long>(plc.holes.size() / static_cast<std::size_t>(plc.dimension)));
+      j.key("regions").value(static_cast<unsigned long long>(plc.regions.size())).end_object();
+      out << j.str() << '\n';
+      return 0;
+    }
+    out << path << ": " << (plc.dimension == 2 ? "2D PSLG" : "3D PLC") << '\n';
+    out << "  points    " << plc.point_count() << '\n';
+    if (plc.dimension == 2) out << "  segments  " << plc.segments.size() / 2 << '\n';
+    else out << "  facets    " << plc.facets.size() << '\n';
+    out << "  holes     " << plc.holes.size() / static_cast<std::size_t>(plc.dimension) << '\n';
+    out << "  regions   " << plc.regions.size() << '\n';
+    for (const PlcRegion& r : plc.regions) {
+      out << "    attribute " << r.attribute << " at (" << r.point[0] << ", " << r.point[1];
+      if (plc.dimension == 3) out << ", " << r.point[2];
+      out << ")" << (r.max_size > 0 ? ", max size " + fixed(r.max_size, 6) : std::string()) << '\n';
+    }
+    return 0;
+  }
+  const Mesh m = io::read_mesh(path, format);
+  const auto d = static_cast<std::size_t>(m.dimension);
+  std::array<double, 3> lo{0, 0, 0}, hi{0, 0, 0};
+  for (std::size_t v = 0; v < m.vertex_count(); ++v)
+    for (std::size_t x = 0; x < d; ++x) {
+      const double c = m.points[v * d + x];
+      lo[x] = v == 0 ? c : std::min(lo[x], c);
+      hi[x] = v == 0 ? c : std::max(hi[x], c);
+    }
+  std::map<Index, std::size_t> regions;
+  for (Index r : m.regions) ++regions[r];
+  const bool measurable = m.cell_dimension >= 2;
+  const double measure = measurable ? total_measure(m) : 0.0;
+  std::size_t inverted = 0;
+  if (measurable && m.cell_dimension == m.dimension) {
+    for (double v : cell_measures(m)) inverted += v < 0 ? 1 : 0;
+  }
+  if (args.flag("--json")) {
+    j.begin_object().key("file").value(path);
+    j.key("format").value(std::string(io::format_info(format.value_or(io::format_for_path(path))).name));
+    j.key("dimension").value(m.dimension).key("cell_dimension").value(m.cell_dimension);
+    j.key("cell_kind").value(std::string(cell_kind_name(m.cell_dimension)));
+    j.key("vertices").value(static_cast<unsigned long long>(m.vertex_count()));
+    j.key("cells").value(static_cast<unsigned long long>(m.cell_count()));
+    j.key("bounds").begin_array();
+    for (std::size_t x = 0; x < d; ++x) j.begin_array().value(lo[x]).value(hi[x]).end_array();
+    j.end_array();
+    if (measurable) j.key("total_measure").value(measure).key("inverted_cells").value(static_cast<unsigned long long>(inverted));
+    j.key("regions").begin_object();
+    for (const auto& [r, n] : regions) j.key(std::to_string(r)).value(static_cast<unsigned long long>(n));
+    j.end_object();
+    j.key("vertex_attributes").begin_array();
+    for (const auto& a : m.vertex_attributes) j.value(a.name);
+    j.end_array().key("cell_attributes").begin_array();
+    for (const auto& a : m.cell_attributes) j.value(a.name);
+    j.end_array().end_object();
+    out << j.str() << '\n';
+    return 0;
+  }
+  out << mesh_headline(path, m) << '\n';
+  out << "  bounds   ";
+  for (std::size_t x = 0; x < d; ++x) out << " [" << lo[x] << ", " << hi[x] << "]";
+  out << '\n';
+  if (measurable) {
+    out << "  " << (m.cell_dimension == 3 ? "volume" : "area") << "    " << measure << '\n';
+    if (m.cell_dimension == m.dimension) out << "  inverted  " << inverted << " cells\n";
+  }
+  if (regions.empty()) {
+    out << "  regions   none\n";
+  } else {
+    out << "  regions   " << regions.size() << ":";
+    int shown = 0;
+    for (const auto& [r, n] : regions) {
+      if (shown++ == 12) {
+        out << " ...";
+        break;
+      }
+      out << ' ' << r << " (" << n << ")";
+    }
+    out << '\n';
+  }
+  auto list = [&out](const char* label, const std::vector<Attribute>& attributes) {
+    out << "  " << label;
+    if (attributes.empty()) out << " none";
+    for (const auto& a : attributes) out << ' ' << a.name << (a.components > 1 ? "[" + std::to_string(a.components) + "]" : "");
+    out << '\n';
+  };
+  list("vertex attributes:", m.vertex_attributes);
+  list("cell attributes:  ", m.cell_attributes);
+  return 0;
+}
+
+// ---------------------------------------------------------------- quality
+
+int run_quality(const std::vector<std::string>& argv, std::ostream& out) {
+  const Args args(argv, {"--json"}, {"--measure", "--bins", "--cells", "--format", "--angle-bin"});
+  args.require_positional(1, "FILE");
+  const std::string& path = args.positional()[0];
+  const QualityMeasure measure = measure_option(args);
+  HistogramOptions options;
+  options.bins = args.integer("--bins", 10, 1, 10000);
+  const double angle_bin = args.real("--angle-bin", 5.0, 0.01, 180.0);
+  const Mesh m = io::read_mesh(path, format_option(args, "--format"));
+  if (m.cell_dimension < 2) throw InvalidMeshError(path + ": quality needs triangles or tetrahedra, the file holds " + plural_cells(m));
+  const CellEvaluation e = evaluate_cells(m);
+  const std::vector<double> values = measure == QualityMeasure::Shape ? e.shape : cell_quality(m, measure);
+  const QualitySummary s = quality_summary(values, measure, options);
+  const Histogram angles = angle_histogram(m, angle_bin);
+
+  if (const auto csv = args.value("--cells")) {
+    std::ofstream f(*csv);
+    if (!f) throw FileError(*csv + ": cannot open file for writing");
+    f << "cell,region," << measure_name(measure) << ",shape,min_angle,max_angle,class,degree,degenerate\n";
+    f << std::setprecision(17);
+    for (std::size_t c = 0; c < m.cell_count(); ++c) {
+      f << c << ',' << (m.has_regions() ? std::to_string(m.regions[c]) : std::string()) << ',' << values[c] << ','
+        << e.shape[c] << ',' << e.min_angle[c] << ',' << e.max_angle[c] << ',' << class_name(e.classification.classes[c])
+        << ',' << e.classification.degrees[c] << ',' << int{e.classification.degenerate[c]} << '\n';
+    }
+    if (!f) throw FileError(*csv + ": write failed");
+  }
+
+  if (args.flag("--json")) {
+    Json j;
+    j.begin_object().key("file").value(path);
+    j.key("cell_kind").value(std::string(cell_kind_name(m.cell_dimension)));
+    j.key("cells").value(static_cast<unsigned long long>(m.cell_count()));
+    j.key("vertices").value(static_cast<unsigned long long>(m.vertex_count()));
+    j.key("measure").value(std::string(measure_name(measure)));
+    j.key("description").value(measure_description(measure, m.cell_dimension));
+    j.key("count").value(static_cast<unsigned long long>(s.count));
+    j.key("min").value(s.min).key("min_cell").value(static_cast<unsigned long long>(s.min_cell));
+    j.key("max").value(s.max).key("max_cell").value(static_cast<unsigned long long>(s.max_cell));
+    j.key("mean").value(s.mean);
+    j.key("worst").value(s.worst).key("worst_cell").value(static_cast<unsigned long long>(s.worst_cell));
+    j.key("non_finite").value(static_cast<unsigned long long>(s.non_finite));
+    j.key("histogram");
+    histogram_json(j, s.histogram);
+    j.key(m.cell_dimension == 3 ? "dihedral_angles" : "angles");
+    histogram_json(j, angles);
+    classes_json(j, e.classification);
+    j.end_object();
+    out << j.str() << '\n';
+    return 0;
+  }
+  out << mesh_headline(path, m) << '\n';
+  out << "measure: " << measure_name(measure) << " = " << measure_description(measure, m.cell_dimension) << "\n\n";
+  out << "  count  " << s.count << '\n';
+  out << "  min    " << fixed(s.min, 6) << "   (cell " << s.min_cell << ")\n";
+  out << "  max    " << fixed(s.max, 6) << "   (cell " << s.max_cell << ")\n";
+  out << "  mean   " << fixed(s.mean, 6) << '\n';
+  if (s.non_finite) out << "  non-finite values (degenerate cells): " << s.non_finite << '\n';
+  describe_cell(out, m, s.worst_cell, e);
+  out << "\ndistribution of " << measure_name(measure) << " (" << s.histogram.counts.size() << " bins)\n";
+  print_histogram(out, s.histogram, measure == QualityMeasure::Shape || measure == QualityMeasure::RadiusRatio ? 2 : 1);
+  out << '\n' << (m.cell_dimension == 3 ? "dihedral angles" : "angles") << " (degrees, " << fixed(angle_bin, 1) << " per bin)\n";
+  print_histogram(out, angles, 0);
+  out << "\nclassification\n";
+  print_classes(out, e.classification);
+  return 0;
+}
+
+// ---------------------------------------------------------------- classify
+
+int run_classify(const std::vector<std::string>& argv, std::ostream& out) {
+  const Args args(argv, {"--json"}, {"--class", "--min-degree", "--format", "--list"});
+  args.require_positional(1, "FILE");
+  const std::string& path = args.positional()[0];
+  std::vector<CellClass> wanted;
+  for (const std::string& name : args.values("--class")) {
+    try {
+      wanted.push_back(parse_cell_class(name));
+    } catch (const InvalidArgumentError& e) {
+      throw UsageError(e.what());
+    }
+  }
+  const double min_degree = args.real("--min-degree", 0.0, 0.0, 100.0);
+  const int list = args.integer("--list", 20, 0, 1 << 30);
+  const Mesh m = io::read_mesh(path, format_option(args, "--format"));
+  if (m.cell_dimension < 2) throw InvalidMeshError(path + ": classification needs triangles or tetrahedra");
+  const Classification c = classify_cells(m);
+  std::vector<Index> selected;
+  if (!wanted.empty()) selected = filter_cells(c, wanted, min_degree);
+  if (args.flag("--json")) {
+    Json j;
+    j.begin_object().key("file").value(path).key("cells").value(static_cast<unsigned long long>(m.cell_count()));
+    classes_json(j, c);
+    if (!wanted.empty()) {
+      j.key("selected").begin_array();
+      for (Index i : selected) j.value(i);
+      j.end_array();
+    }
+    j.end_object();
+    out << j.str() << '\n';
+    return 0;
+  }
+  out << mesh_headline(path, m) << "\n\n";
+  print_classes(out, c);
+  if (!wanted.empty()) {
+    out << "\nselected (";
+    for (std::size_t i = 0; i < wanted.size(); ++i) out << (i ? ", " : "") << class_name(wanted[i]);
+    out << " of " << fixed(min_degree, 1) << " % and above): " << selected.size() << " cells\n";
+    for (std::size_t i = 0; i < selected.size() && i < static_cast<std::size_t>(list); ++i) {
+      const auto id = static_cast<std::size_t>(selected[i]);
+      out << "  cell " << id << "  " << class_name(c.classes[id]) << ' ' << fixed(c.degrees[id], 1) << " %\n";
+    }
+    if (selected.size() > static_cast<std::size_t>(list)) out << "  ... (" << selected.size() - static_cast<std::size_t>(list) << " more; --list N shows more)\n";
+  }
+  return 0;
+}
+
+// ---------------------------------------------------------------- hull
+
+int run_hull(const std::vector<std::string>& argv, std::ostream& out) {
+  const Args args(argv, {"--interfaces", "--no-boundary", "--json"}, {"-o", "--output", "--format", "--to"});
+  args.require_positional(1, "IN");
+  const std::string& path = args.positional()[0];
+  auto output = args.value("-o");
+  if (!output) output = args.value("--output");
+  if (!output) throw UsageError("missing -o OUT");
+  HullOptions options;
+  options.interfaces = args.flag("--interfaces");
+  options.boundary = !args.flag("--no-boundary");
+  if (!options.boundary && !options.interfaces) throw UsageError("--no-boundary without --interfaces selects nothing");
+  const Mesh m = io::read_mesh(path, format_option(args, "--format"));
+  if (m.cell_dimension < 1) throw InvalidMeshError(path + ": a mesh of points has no hull");
+  const Mesh h = hull(m, options);
+  io::write_mesh(h, *output, format_option(args, "--to"));
+  std::size_t interface_faces = 0;
+  if (const Attribute* nr = h.find_cell_attribute("neighbour_region")) {
+    for (double v : nr->values) interface_faces += v >= 0 ? 1 : 0;
+  }
+  const bool closed = h.cell_dimension >= 1 && hull(h).cell_count() == 0;
+  const bool volume_check = options.boundary && !options.interfaces && m.cell_dimension == m.dimension;
+  const double inside = volume_check ? total_measure(m) : 0.0;
+  const double enclosed = volume_check ? enclosed_volume(h) : 0.0;
+  const std::int64_t chi = h.cell_count() > 0 ? euler_characteristic(h) : 0;
+  if (args.flag("--json")) {
+    Json j;
+    j.begin_object().key("input").value(path).key("output").value(*output);
+    j.key("faces").value(static_cast<unsigned long long>(h.cell_count()));
+    j.key("interface_faces").value(static_cast<unsigned long long>(interface_faces));
+    j.key("vertices").value(static_cast<unsigned long long>(h.vertex_count()));
+    j.key("closed").value(closed).key("euler_characteristic").value(static_cast<long long>(chi));
+    if (volume_check) j.key("mesh_measure").value(inside).key("enclosed_measure").value(enclosed);
+    j.end_object();
+    out << j.str() << '\n';
+    return 0;
+  }
+  out << path << " -> " << *output << '\n';
+  out << "  faces       " << h.cell_count() << " " << plural_cells(h);
+  if (options.interfaces) out << " (" << interface_faces << " on region interfaces)";
+  out << "\n  vertices    " << h.vertex_count() << '\n';
+  out << "  closed      " << (closed ? "yes" : "no") << '\n';
+  out << "  Euler characteristic " << chi << '\n';
+  if (volume_check) {
+    out << "  " << (m.cell_dimension == 3 ? "volume" : "area") << " of the cells " << inside << ", enclosed by the hull " << enclosed << '\n';
+  }
+  return 0;
+}
+
+// ---------------------------------------------------------------- convert
+
+int run_convert(const std::vector<std::string>& argv, std::ostream& out) {
+  const Args args(argv, {}, {"--from", "--to"});
+  args.require_positional(2, "IN and OUT");
+  const std::string& in_path = args.positional()[0];
+  const std::string& out_path = args.positional()[1];
+  const auto to = format_option(args, "--to");
+  const Mesh m = io::read_mesh(in_path, format_option(args, "--from"));
+  io::write_mesh(m, out_path, to);
+  out << in_path << " -> " << out_path << " (" << io::format_info(to.value_or(io::format_for_path(out_path))).description
+      << "): " << m.cell_count() << ' ' << plural_cells(m) << ", " << m.vertex_count() << " vertices\n";
+  return 0;
+}
+
+// ---------------------------------------------------------------- generate
+
+int run_generate(const std::vector<std::string>& argv, std::ostream& out) {
+  const Args args(argv, {"--one-region"}, {"-o", "--output", "--n", "--jitter", "--bad-fraction", "--seed", "--to"});
+  args.require_positional(1, "KIND (box or square)");
+  auto output = args.value("-o");
+  if (!output) output = args.value("--output");
+  if (!output) throw UsageError("missing -o OUT");
+  const std::string& kind = args.positional()[0];
+  const int n = args.integer("--n", 6, 1, kind == "box" ? 1000 : 5000);
+  const double jitter = args.real("--jitter", 0.15, 0.0, 0.3);
+  const double bad = args.real("--bad-fraction", kind == "box" ? 0.02 : 0.05, 0.0, 1.0);
+  const int seed = args.integer("--seed", 1, 0, 1 << 30);
+  Mesh m;
+  if (kind == "box") {
+    BoxSampleParams p;
+    p.nx = p.ny = p.nz = n;
+    p.jitter = jitter;
+    p.bad_fraction = bad;
+    p.seed = static_cast<std::uint64_t>(seed);
+    p.two_regions = !args.flag("--one-region");
+    m = box_tetrahedra(p);
+  } else if (kind == "square") {
+    SquareSampleParams p;
+    p.nx = p.ny = n;
+    p.jitter = jitter;
+    p.bad_fraction = bad;
+    p.seed = static_cast<std::uint64_t>(seed);
+    m = square_triangles(p);
+  } else {
+    throw UsageError("unknown sample kind '" + kind + "' (box or square)");
+  }
+  io::write_mesh(m, *output, format_option(args, "--to"));
+  out << "generated " << kind << ": " << m.cell_count() << ' ' << plural_cells(m) << ", " << m.vertex_count()
+      << " vertices -> " << *output << '\n';
+  return 0;
+}
+
+// ---------------------------------------------------------------- formats
+
+int run_formats(const std::vector<std::string>& argv, std::ostream& out) {
+  const Args args(argv, {}, {});
+  args.require_positional(0, "");
+  out << "  " << std::left << std::setw(11) << "name" << std::setw(7) << "ext" << std::setw(36) << "format" << "holds\n";
+  for (const io::FormatInfo& f : io::mesh_formats()) {
+    out << "  " << std::left << std::setw(11) << f.name << std::setw(7) << f.extension << std::setw(36) << f.description
+        << f.holds << '\n';
+  }
+  return 0;
+}
+
+}  // namespace
+
+const std::vector<Command>& commands() {
+  static const std::vector<Command> list{
+      {"info", "counts, bounds, regions and attributes of a mesh (or a .poly PLC)",
+       "usage: amesh info FILE [--format F] [--json]\n"
+       "  Prints the cell kind, vertex and cell counts, bounding box, total area/volume,\n"
+       "  inverted cells, regions and attributes. For a .poly file: its points, segments or\n"
+       "  facets, holes and regions.\n",
+       run_info},
+      {"quality", "quality distribution, worst cell, angle histogram and class counts",
+       "usage: amesh quality FILE [--measure M] [--bins N] [--angle-bin DEG] [--json] [--cells out.csv]\n"
+       "  --measure M     shape (default: area/l_rms^2, volume/l_rms^3), radius-ratio,\n"
+       "                  min-angle (min-dihedral), max-angle (max-dihedral), radius-edge\n"
+       "  --bins N        histogram bins (default 10)\n"
+       "  --angle-bin D   width of the angle / dihedral-angle bins in degrees (default 5)\n"
+       "  --cells F.csv   writes one row per cell: measure, shape, angles, class, degree\n"
+       "  --json          machine-readable output\n",
+       run_quality},
+      {"classify", "class (round, dagger, blade; ... sliver) and degree of every cell",
+       "usage: amesh classify FILE [--json] [--class C]... [--min-degree PCT] [--list N]\n"
+       "  Counts the cells per class. With --class (repeatable) and --min-degree, selects the\n"
+       "  cells of those classes with at least that degree, e.g. --class sliver --min-degree 90.\n"
+       "  Classes: round, dagger, blade (triangles); round, wedge, slat, needle, spindle, spade,\n"
+       "  cap, sliver (tetrahedra).\n",
+       run_classify},
+      {"hull", "boundary faces (and region interfaces), outward oriented",
+       "usage: amesh hull IN -o OUT [--interfaces] [--no-boundary] [--to F] [--json]\n"
+       "  Writes the faces that belong to exactly one cell; --interfaces adds the faces between\n"
+       "  cells of different regions (cell attribute neighbour_region tells the other side).\n",
+       run_hull},
+      {"convert", "converts between mesh formats",
+       "usage: amesh convert IN OUT [--from F] [--to F]\n"
+       "  The formats follow from the extensions; --from/--to override them (amesh formats lists\n"
+       "  the names, e.g. msh2, stl-ascii, ply-ascii).\n",
+       run_convert},
+      {"generate", "writes a generated sample mesh with deliberately bad cells",
+       "usage: amesh generate box|square -o OUT [--n N] [--jitter J] [--bad-fraction F] [--seed S] [--one-region]\n"
+       "  box: N^3 cubes of 6 tetrahedra each in [0,1]^3, two regions; square: N^2 squares of 2\n"
+       "  triangles. Interior vertices are jittered by J (fraction of a cell, default 0.15) and a\n"
+       "  fraction F of them pushed hard, making slivers, caps, needles and daggers.\n",
+       run_generate},
+      {"formats", "lists the mesh formats", "usage: amesh formats\n", run_formats},
+  };
+  return list;
+}
+
+}  // namespace amesh::cli
