@@ -1,0 +1,189 @@
+// Quality measures: invariants, summaries and agreement with VTK's Verdict "shape".
+#include <vtkCellData.h>
+#include <vtkDataArray.h>
+#include <vtkMeshQuality.h>
+#include <vtkSmartPointer.h>
+
+#include <cmath>
+#include <numeric>
+
+#include "core/evaluation.h"
+#include "core/io/mesh_io.h"
+#include "core/io/vtk_grid.h"
+#include "core/quality.h"
+#include "core/sample.h"
+#include "core/errors.h"
+#include "test_support.h"
+
+using namespace amesh;
+
+namespace {
+
+double only(const Mesh& m, QualityMeasure q) { return cell_quality(m, q).at(0); }
+
+std::vector<double> verdict_shape(const Mesh& m) {
+  auto grid = io::mesh_to_grid(m);
+  auto quality = vtkSmartPointer<vtkMeshQuality>::New();
+  quality->SetInputData(grid);
+  quality->SetTriangleQualityMeasureToShape();
+  quality->SetTetQualityMeasureToShape();
+  quality->Update();
+  vtkDataArray* q = vtkDataSet::SafeDownCast(quality->GetOutput())->GetCellData()->GetArray("Quality");
+  std::vector<double> out(static_cast<std::size_t>(q->GetNumberOfTuples()));
+  for (vtkIdType i = 0; i < q->GetNumberOfTuples(); ++i) out[static_cast<std::size_t>(i)] = q->GetComponent(i, 0);
+  return out;
+}
+
+}  // namespace
+
+class TestQuality : public QObject {
+  Q_OBJECT
+ private slots:
+  void regular_cells_score_one() {
+    for (double scale : {1e-6, 1.0, 1e6}) {
+      const Mesh tet = test::regular_tetrahedron(scale);
+      QVERIFY(std::abs(only(tet, QualityMeasure::Shape) - 1.0) < 1e-12);
+      QVERIFY(std::abs(only(tet, QualityMeasure::RadiusRatio) - 1.0) < 1e-12);
+      QVERIFY(std::abs(only(tet, QualityMeasure::MinAngle) - std::acos(1.0 / 3.0) * 180 / M_PI) < 1e-9);
+      QVERIFY(std::abs(only(tet, QualityMeasure::MaxAngle) - std::acos(1.0 / 3.0) * 180 / M_PI) < 1e-9);
+      QVERIFY(std::abs(only(tet, QualityMeasure::RadiusEdgeRatio) - std::sqrt(6.0) / 4.0) < 1e-12);
+      const Mesh tri = test::equilateral_triangle(scale);
+      QVERIFY(std::abs(only(tri, QualityMeasure::Shape) - 1.0) < 1e-12);
+      QVERIFY(std::abs(only(tri, QualityMeasure::RadiusRatio) - 1.0) < 1e-12);
+      QVERIFY(std::abs(only(tri, QualityMeasure::MinAngle) - 60.0) < 1e-9);
+      QVERIFY(std::abs(only(tri, QualityMeasure::MaxAngle) - 60.0) < 1e-9);
+      QVERIFY(std::abs(only(tri, QualityMeasure::RadiusEdgeRatio) - 1.0 / std::sqrt(3.0)) < 1e-12);
+    }
+  }
+
+  void degenerate_cells_score_zero() {
+    const Mesh flat_tet = test::single_cell(3, {0, 0, 0, 1, 0, 0, 0, 1, 0, 1, 1, 0});
+    QCOMPARE(only(flat_tet, QualityMeasure::Shape), 0.0);
+    QCOMPARE(only(flat_tet, QualityMeasure::RadiusRatio), 0.0);
+    QVERIFY(std::isinf(only(flat_tet, QualityMeasure::RadiusEdgeRatio)));
+    const Mesh line_tri = test::single_cell(2, {0, 0, 1, 0, 2, 0});
+    QCOMPARE(only(line_tri, QualityMeasure::Shape), 0.0);
+    QVERIFY(std::abs(only(line_tri, QualityMeasure::MinAngle)) < 1e-9);
+    QVERIFY(std::abs(only(line_tri, QualityMeasure::MaxAngle) - 180.0) < 1e-9);
+    const Mesh point_tri = test::single_cell(2, {1, 1, 1, 1, 1, 1});
+    QCOMPARE(only(point_tri, QualityMeasure::Shape), 0.0);
+  }
+
+  void inverted_cells_score_negative() {
+    Mesh tet = test::regular_tetrahedron();
+    std::swap(tet.cells[0], tet.cells[1]);
+    QVERIFY(std::abs(only(tet, QualityMeasure::Shape) + 1.0) < 1e-12);
+    QVERIFY(only(tet, QualityMeasure::RadiusRatio) < 0);
+    Mesh tri = test::equilateral_triangle();
+    std::swap(tri.cells[0], tri.cells[1]);
+    QVERIFY(std::abs(only(tri, QualityMeasure::Shape) + 1.0) < 1e-12);
+  }
+
+  void right_triangle_has_known_values() {
+    const Mesh tri = test::single_cell(2, {0, 0, 1, 0, 0, 1});
+    // A = 1/2, l^2 = 1 + 1 + 2, l_rms^2 = 4/3: q = 4/sqrt(3) * 0.5 / (4/3) = sqrt(3)/2.
+    QVERIFY(std::abs(only(tri, QualityMeasure::Shape) - std::sqrt(3.0) / 2.0) < 1e-14);
+    QVERIFY(std::abs(only(tri, QualityMeasure::MinAngle) - 45.0) < 1e-12);
+    QVERIFY(std::abs(only(tri, QualityMeasure::MaxAngle) - 90.0) < 1e-12);
+    // r_in = (a+b-c)/2 = (2 - sqrt 2)/2, R = sqrt(2)/2: rho = 2 r / R = 2 (sqrt 2 - 1).
+    QVERIFY(std::abs(only(tri, QualityMeasure::RadiusRatio) - 2 * (std::sqrt(2.0) - 1)) < 1e-14);
+    QVERIFY(std::abs(only(tri, QualityMeasure::RadiusEdgeRatio) - std::sqrt(2.0) / 2.0) < 1e-14);
+  }
+
+  void summary_reports_worst_cell_and_counts() {
+    const Mesh m = box_tetrahedra({});
+    const auto q = cell_quality(m);
+    HistogramOptions seven;
+    seven.bins = 7;
+    const QualitySummary s = quality_summary(q, QualityMeasure::Shape, seven);
+    QCOMPARE(s.count, m.cell_count());
+    QCOMPARE(s.min, *std::min_element(q.begin(), q.end()));
+    QCOMPARE(q[s.worst_cell], s.min);
+    QCOMPARE(q[s.max_cell], s.max);
+    QCOMPARE(s.histogram.counts.size(), std::size_t{7});
+    const auto total = std::accumulate(s.histogram.counts.begin(), s.histogram.counts.end(), std::int64_t{0});
+    QCOMPARE(total + s.histogram.below + s.histogram.above, static_cast<std::int64_t>(m.cell_count()));
+    // Each value lies in its bin's range.
+    for (double v : q) {
+      const auto b = s.histogram.bin_of(v);
+      QVERIFY(b >= 0 && b < 7);
+      QVERIFY(v >= s.histogram.lower + static_cast<double>(b) * s.histogram.bin_width() - 1e-12);
+    }
+    const QualitySummary r = quality_summary(cell_quality(m, QualityMeasure::RadiusEdgeRatio), QualityMeasure::RadiusEdgeRatio);
+    QCOMPARE(r.worst_cell, r.max_cell);
+  }
+
+  void angle_histogram_counts_every_angle() {
+    const Mesh m = box_tetrahedra({});
+    const Histogram h = angle_histogram(m, 5.0);
+    QCOMPARE(h.counts.size(), std::size_t{36});
+    QCOMPARE(std::accumulate(h.counts.begin(), h.counts.end(), std::int64_t{0}), static_cast<std::int64_t>(6 * m.cell_count()));
+    const Mesh t = square_triangles({});
+    const Histogram a = angle_histogram(t, 10.0);
+    QCOMPARE(std::accumulate(a.counts.begin(), a.counts.end(), std::int64_t{0}), static_cast<std::int64_t>(3 * t.cell_count()));
+    // Triangle angles sum to 180: the mean angle is exactly 60.
+    double weighted = 0;
+    for (std::size_t i = 0; i < a.counts.size(); ++i) weighted += static_cast<double>(a.counts[i]) * (10.0 * static_cast<double>(i) + 5.0);
+    QVERIFY(std::abs(weighted / (3.0 * static_cast<double>(t.cell_count())) - 60.0) < 5.0);
+  }
+
+  void evaluation_agrees_with_single_measures() {
+    const Mesh m = box_tetrahedra({});
+    const CellEvaluation e = evaluate_cells(m);
+    const auto shape = cell_quality(m, QualityMeasure::Shape);
+    const auto lo = cell_quality(m, QualityMeasure::MinAngle);
+    const auto hi = cell_quality(m, QualityMeasure::MaxAngle);
+    for (std::size_t c = 0; c < m.cell_count(); ++c) {
+      QVERIFY(std::abs(e.shape[c] - shape[c]) < 1e-12);
+      QCOMPARE(e.min_angle[c], lo[c]);
+      QCOMPARE(e.max_angle[c], hi[c]);
+    }
+  }
+
+  void shape_agrees_with_verdict_data() {
+    QTest::addColumn<QString>("file");
+    QTest::addColumn<bool>("shared");
+    QTest::newRow("generated box") << "" << false;
+    QTest::newRow("elephant.1.ele") << "meshes/tet/elephant.1.ele" << true;
+    QTest::newRow("sphere.1.ele") << "meshes/tet/sphere.1.ele" << true;
+    QTest::newRow("sphere_cgal.mesh") << "meshes/tet/sphere_cgal.mesh" << true;
+    QTest::newRow("elephant.off") << "meshes/surface/elephant.off" << true;
+    QTest::newRow("cow.off") << "meshes/surface/cow.off" << true;
+    QTest::newRow("part1_netgen.stl") << "meshes/surface/part1_netgen.stl" << true;
+  }
+  void shape_agrees_with_verdict() {
+    QFETCH(QString, file);
+    QFETCH(bool, shared);
+    if (shared) AMESH_REQUIRE_SHARED_DATA();
+    const Mesh m = shared ? io::read_mesh(test::shared_file(file.toStdString())) : box_tetrahedra({});
+    const auto ours = cell_quality(m, QualityMeasure::Shape);
+    const auto verdict = verdict_shape(m);
+    QCOMPARE(verdict.size(), ours.size());
+    const double exponent = m.cell_dimension == 3 ? 2.0 / 3.0 : 1.0;
+    std::size_t compared = 0;
+    for (std::size_t c = 0; c < ours.size(); ++c) {
+      if (ours[c] <= 0) continue;  // Verdict reports 0 for inverted cells
+      const double expected = std::pow(ours[c], exponent);
+      if (std::abs(expected - verdict[c]) > 1e-9) {
+        QFAIL(qPrintable(QString("cell %1: ours^(%2) = %3, Verdict %4").arg(c).arg(exponent).arg(expected, 0, 'g', 17).arg(verdict[c], 0, 'g', 17)));
+      }
+      ++compared;
+    }
+    QCOMPARE(compared, ours.size());  // every shared mesh is positively oriented
+  }
+
+  void bad_arguments_are_errors() {
+    QVERIFY_THROWS_EXCEPTION(InvalidArgumentError, parse_measure("beauty"));
+    QCOMPARE(parse_measure("min-dihedral"), QualityMeasure::MinAngle);
+    QVERIFY_THROWS_EXCEPTION(InvalidArgumentError, make_histogram({1.0}, 0, 1, 0));
+    Mesh segments;
+    segments.dimension = 2;
+    segments.cell_dimension = 1;
+    segments.points = {0, 0, 1, 0};
+    segments.cells = {0, 1};
+    QVERIFY_THROWS_EXCEPTION(InvalidMeshError, cell_quality(segments));
+  }
+};
+
+QTEST_APPLESS_MAIN(TestQuality)
+#include "test_quality.moc"
