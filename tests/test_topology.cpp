@@ -60,13 +60,13 @@ class TestTopology : public QObject {
     const double* c = tet.points.data();
     const double centre[3] = {(c[0] + c[3] + c[6] + c[9]) / 4, (c[1] + c[4] + c[7] + c[10]) / 4, (c[2] + c[5] + c[8] + c[11]) / 4};
     for (std::size_t f = 0; f < 4; ++f) {
-      // The centre is on the inner side of every outward face: orient3d(face, centre) > 0 means
-      // the centre lies below the face's counter-clockwise side.
+      // The normal (b-a)x(c-a) of an outward face points away from the centre, so the centre
+      // lies on its negative side: orient3d(a, b, c, centre) < 0.
       double pts[12];
       for (int i = 0; i < 3; ++i)
         for (int x = 0; x < 3; ++x) pts[i * 3 + x] = h.points[static_cast<std::size_t>(h.cells[f * 3 + static_cast<std::size_t>(i)]) * 3 + static_cast<std::size_t>(x)];
       for (int x = 0; x < 3; ++x) pts[9 + x] = centre[x];
-      QCOMPARE(orientation(pts, 3), 1);
+      QCOMPARE(orientation(pts, 3), -1);
     }
   }
 
