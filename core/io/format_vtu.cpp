@@ -37,6 +37,19 @@ struct Messages {
   }
 };
 
+// VTK's pipeline also prints errors to its global output window; the messages we need arrive
+// through the observers, so the global display is off while VTK reads or writes for us.
+class QuietVtk {
+ public:
+  QuietVtk() : previous_(vtkObject::GetGlobalWarningDisplay()) { vtkObject::GlobalWarningDisplayOff(); }
+  ~QuietVtk() { vtkObject::SetGlobalWarningDisplay(previous_); }
+  QuietVtk(const QuietVtk&) = delete;
+  QuietVtk& operator=(const QuietVtk&) = delete;
+
+ private:
+  int previous_;
+};
+
 vtkSmartPointer<vtkCallbackCommand> observer(Messages& messages) {
   auto cb = vtkSmartPointer<vtkCallbackCommand>::New();
   cb->SetCallback(&Messages::on_event);
@@ -82,6 +95,7 @@ Mesh read_vtu(const std::string& path) {
   if (head.find("UnstructuredGrid") == std::string::npos) throw ParseError(path, 1, -1, "not an UnstructuredGrid VTK XML file");
   check_declared_counts(path, head, size);
 
+  const QuietVtk quiet;
   Messages messages;
   auto reader = vtkSmartPointer<vtkXMLUnstructuredGridReader>::New();
   const auto cb = observer(messages);
@@ -104,6 +118,7 @@ Mesh read_vtu(const std::string& path) {
 }
 
 void write_vtu(const Mesh& mesh, const std::string& path) {
+  const QuietVtk quiet;
   Messages messages;
   auto writer = vtkSmartPointer<vtkXMLUnstructuredGridWriter>::New();
   const auto cb = observer(messages);

@@ -1,0 +1,261 @@
+// Round trips through every format: vertices, cells and regions come back (attributes where the
+// format holds them); shared meshes read with the expected counts.
+#include <vtkNew.h>
+#include <vtkUnstructuredGrid.h>
+#include <vtkXMLUnstructuredGridReader.h>
+
+#include <cmath>
+
+#include "core/errors.h"
+#include "core/hull.h"
+#include "core/io/mesh_io.h"
+#include "core/io/poly_io.h"
+#include "core/quality.h"
+#include "core/sample.h"
+#include "test_support.h"
+
+using namespace amesh;
+using io::MeshFormat;
+
+Q_DECLARE_METATYPE(amesh::io::MeshFormat)
+
+namespace {
+
+Mesh tet_mesh() {
+  BoxSampleParams p;
+  p.nx = p.ny = p.nz = 3;
+  Mesh m = box_tetrahedra(p);
+  m.set_cell_attribute({"quality", 1, cell_quality(m)});
+  Attribute colour{"colour", 4, {}};
+  for (std::size_t v = 0; v < m.vertex_count(); ++v) colour.values.insert(colour.values.end(), {double(v % 256), 10, 20, 255});
+  m.set_vertex_attribute(colour);
+  return m;
+}
+
+Mesh triangle_mesh_2d() {
+  SquareSampleParams p;
+  p.nx = p.ny = 5;
+  Mesh m = square_triangles(p);
+  for (std::size_t c = 0; c < m.cell_count(); ++c) m.regions.push_back(static_cast<Index>(c % 3 + 1));
+  return m;
+}
+
+Mesh surface_mesh() {
+  BoxSampleParams p;
+  p.nx = p.ny = p.nz = 2;
+  Mesh m = hull(box_tetrahedra(p));
+  m.cell_attributes.clear();
+  Attribute colour{"colour", 4, {}};
+  for (std::size_t v = 0; v < m.vertex_count(); ++v) colour.values.insert(colour.values.end(), {double(v % 200), 0, 255, 128});
+  m.set_vertex_attribute(colour);
+  return m;
+}
+
+Mesh segment_mesh() {
+  SquareSampleParams p;
+  p.nx = p.ny = 3;
+  Mesh m = hull(square_triangles(p));
+  m.cell_attributes.clear();
+  m.regions.resize(m.cell_count());
+  for (std::size_t c = 0; c < m.cell_count(); ++c) m.regions[c] = static_cast<Index>(c % 2 + 5);
+  return m;
+}
+
+Mesh by_name(const QString& name) {
+  if (name == "tets") return tet_mesh();
+  if (name == "triangles2d") {
+    return triangle_mesh_2d();
+  }
+  if (name == "surface") return surface_mesh();
+  return segment_mesh();
+}
+
+std::array<double, 3> vertex(const Mesh& m, Index v) {
+  std::array<double, 3> x{0, 0, 0};
+  for (int c = 0; c < m.dimension; ++c) x[static_cast<std::size_t>(c)] = m.points[static_cast<std::size_t>(v) * static_cast<std::size_t>(m.dimension) + static_cast<std::size_t>(c)];
+  return x;
+}
+
+}  // namespace
+
+class TestIoRoundTrip : public QObject {
+  Q_OBJECT
+ private slots:
+  void round_trip_data() {
+    QTest::addColumn<QString>("mesh");
+    QTest::addColumn<MeshFormat>("format");
+    QTest::addColumn<QString>("extension");
+    QTest::addColumn<bool>("regions");
+    QTest::addColumn<bool>("attributes");
+    QTest::addColumn<bool>("renumbers");  // vertices merged by coordinates (STL)
+    QTest::addColumn<double>("tolerance");
+    struct Row {
+      const char* mesh;
+      MeshFormat format;
+      const char* ext;
+      bool regions, attributes, renumbers;
+      double tolerance;
+    };
+    const Row rows[] = {
+        {"tets", MeshFormat::Vtu, ".vtu", true, true, false, 0},
+        {"tets", MeshFormat::VtkLegacy, ".vtk", true, true, false, 0},
+        {"tets", MeshFormat::Msh22, ".msh", true, false, false, 0},
+        {"tets", MeshFormat::Msh41, ".msh", true, false, false, 0},
+        {"tets", MeshFormat::TetGen, ".ele", true, false, false, 0},
+        {"tets", MeshFormat::Medit, ".mesh", true, false, false, 0},
+        {"triangles2d", MeshFormat::Vtu, ".vtu", true, false, false, 0},
+        {"triangles2d", MeshFormat::VtkLegacy, ".vtk", true, false, false, 0},
+        {"triangles2d", MeshFormat::Msh22, ".msh", true, false, false, 0},
+        {"triangles2d", MeshFormat::Msh41, ".msh", true, false, false, 0},
+        {"triangles2d", MeshFormat::TetGen, ".node", true, false, false, 0},
+        {"triangles2d", MeshFormat::Medit, ".mesh", true, false, false, 0},
+        {"surface", MeshFormat::Vtu, ".vtu", true, true, false, 0},
+        {"surface", MeshFormat::VtkLegacy, ".vtk", true, true, false, 0},
+        {"surface", MeshFormat::Msh41, ".msh", true, false, false, 0},
+        {"surface", MeshFormat::TetGen, ".face", true, false, false, 0},
+        {"surface", MeshFormat::Poly, ".poly", true, false, false, 0},
+        {"surface", MeshFormat::Medit, ".mesh", true, false, false, 0},
+        {"surface", MeshFormat::Off, ".off", false, false, false, 0},
+        {"surface", MeshFormat::Obj, ".obj", true, false, false, 0},
+        {"surface", MeshFormat::StlAscii, ".stl", true, false, true, 0},
+        {"surface", MeshFormat::StlBinary, ".stl", false, false, true, 1e-6},
+        {"surface", MeshFormat::PlyAscii, ".ply", true, true, false, 0},
+        {"surface", MeshFormat::PlyBinary, ".ply", true, true, false, 0},
+        {"segments", MeshFormat::Vtu, ".vtu", true, false, false, 0},
+        {"segments", MeshFormat::VtkLegacy, ".vtk", true, false, false, 0},
+        {"segments", MeshFormat::Msh22, ".msh", true, false, false, 0},
+        {"segments", MeshFormat::Poly, ".poly", true, false, false, 0},
+        {"segments", MeshFormat::Medit, ".mesh", true, false, false, 0},
+    };
+    for (const Row& r : rows) {
+      const QString name = QString("%1 as %2").arg(r.mesh, QString::fromStdString(std::string(io::format_info(r.format).name)));
+      QTest::newRow(qPrintable(name)) << r.mesh << r.format << r.ext << r.regions << r.attributes << r.renumbers << r.tolerance;
+    }
+  }
+
+  void round_trip() {
+    QFETCH(QString, mesh);
+    QFETCH(MeshFormat, format);
+    QFETCH(QString, extension);
+    QFETCH(bool, regions);
+    QFETCH(bool, attributes);
+    QFETCH(bool, renumbers);
+    QFETCH(double, tolerance);
+    const Mesh in = by_name(mesh);
+    test::TempDir dir;
+    const std::string path = dir.file("mesh" + extension.toStdString());
+    io::write_mesh(in, path, format);
+    const Mesh out = io::read_mesh(path, format);
+    QCOMPARE(out.dimension, in.dimension);
+    QCOMPARE(out.cell_dimension, in.cell_dimension);
+    QCOMPARE(out.cell_count(), in.cell_count());
+    const auto k = static_cast<std::size_t>(in.vertices_per_cell());
+    if (!renumbers) {
+      QCOMPARE(out.vertex_count(), in.vertex_count());
+      QCOMPARE(out.cells, in.cells);
+      for (std::size_t i = 0; i < in.points.size(); ++i) QVERIFY(std::abs(out.points[i] - in.points[i]) <= tolerance);
+    } else {
+      for (std::size_t i = 0; i < in.cells.size(); ++i) {
+        const auto a = vertex(in, in.cells[i]);
+        const auto b = vertex(out, out.cells[i]);
+        for (std::size_t c = 0; c < 3; ++c) QVERIFY(std::abs(a[c] - b[c]) <= tolerance * std::max(1.0, std::abs(a[c])));
+      }
+      (void)k;
+    }
+    if (regions) QCOMPARE(out.regions, in.regions);
+    if (attributes) {
+      for (const Attribute& a : in.vertex_attributes) {
+        const Attribute* b = out.find_vertex_attribute(a.name);
+        QVERIFY2(b, qPrintable(QString::fromStdString("vertex attribute " + a.name + " lost")));
+        QCOMPARE(b->components, a.components);
+        QCOMPARE(b->values, a.values);
+      }
+      for (const Attribute& a : in.cell_attributes) {
+        const Attribute* b = out.find_cell_attribute(a.name);
+        QVERIFY2(b, qPrintable(QString::fromStdString("cell attribute " + a.name + " lost")));
+        QCOMPARE(b->values, a.values);
+      }
+    }
+  }
+
+  void vtu_is_readable_by_vtk_itself() {
+    const Mesh in = tet_mesh();
+    test::TempDir dir;
+    io::write_mesh(in, dir.file("m.vtu"));
+    vtkNew<vtkXMLUnstructuredGridReader> reader;
+    reader->SetFileName(dir.file("m.vtu").c_str());
+    reader->Update();
+    QCOMPARE(reader->GetOutput()->GetNumberOfCells(), static_cast<vtkIdType>(in.cell_count()));
+    QCOMPARE(reader->GetOutput()->GetCellType(0), VTK_TETRA);
+  }
+
+  void formats_refuse_meshes_they_cannot_hold() {
+    test::TempDir dir;
+    QVERIFY_THROWS_EXCEPTION(InvalidArgumentError, io::write_mesh(tet_mesh(), dir.file("m.off")));
+    QVERIFY_THROWS_EXCEPTION(InvalidArgumentError, io::write_mesh(tet_mesh(), dir.file("m.stl")));
+    QVERIFY_THROWS_EXCEPTION(InvalidArgumentError, io::write_mesh(segment_mesh(), dir.file("m.ele")));
+    QVERIFY_THROWS_EXCEPTION(InvalidArgumentError, io::format_for_path("m.xyz"));
+    QVERIFY_THROWS_EXCEPTION(FileError, io::write_mesh(tet_mesh(), "/nonexistent-dir/m.vtu"));
+    QVERIFY_THROWS_EXCEPTION(FileError, io::read_mesh(dir.file("missing.vtk")));
+  }
+
+  void plc_round_trip() {
+    AMESH_REQUIRE_SHARED_DATA();
+    test::TempDir dir;
+    for (const char* file : {"meshes/tet/example.poly", "meshes/pslg2d/A.poly", "meshes/pslg2d/face.poly", "meshes/pslg2d/fish_cgal.poly"}) {
+      const Plc a = io::read_poly(test::shared_file(file));
+      io::write_poly(a, dir.file("p.poly"));
+      const Plc b = io::read_poly(dir.file("p.poly"));
+      QCOMPARE(b.dimension, a.dimension);
+      QCOMPARE(b.points, a.points);
+      QCOMPARE(b.segments, a.segments);
+      QCOMPARE(b.holes, a.holes);
+      QCOMPARE(b.facets.size(), a.facets.size());
+      for (std::size_t f = 0; f < a.facets.size(); ++f) {
+        QCOMPARE(b.facets[f].polygons, a.facets[f].polygons);
+        QCOMPARE(b.facets[f].holes, a.facets[f].holes);
+      }
+      QCOMPARE(b.regions.size(), a.regions.size());
+      for (std::size_t r = 0; r < a.regions.size(); ++r) {
+        QCOMPARE(b.regions[r].attribute, a.regions[r].attribute);
+        QCOMPARE(b.regions[r].max_size, a.regions[r].max_size);
+      }
+    }
+  }
+
+  void shared_files_read_data() {
+    QTest::addColumn<QString>("file");
+    QTest::addColumn<int>("vertices");
+    QTest::addColumn<int>("cells");
+    QTest::newRow("elephant.1.ele (0-based)") << "meshes/tet/elephant.1.ele" << 2775 << 8284;
+    QTest::newRow("sphere.1.ele (1-based)") << "meshes/tet/sphere.1.ele" << 415 << 2036;
+    QTest::newRow("sphere_cgal.mesh") << "meshes/tet/sphere_cgal.mesh" << 757 << 3586;
+    QTest::newRow("cow.off") << "meshes/surface/cow.off" << 2904 << 5804;
+    QTest::newRow("elephant.off") << "meshes/surface/elephant.off" << 2775 << 5558;
+    QTest::newRow("part1_netgen.stl") << "meshes/surface/part1_netgen.stl" << 190 << 380;
+  }
+  void shared_files_read() {
+    AMESH_REQUIRE_SHARED_DATA();
+    QFETCH(QString, file);
+    QFETCH(int, vertices);
+    QFETCH(int, cells);
+    const Mesh m = io::read_mesh(test::shared_file(file.toStdString()));
+    QCOMPARE(static_cast<int>(m.vertex_count()), vertices);
+    QCOMPARE(static_cast<int>(m.cell_count()), cells);
+  }
+
+  void shared_plcs_read() {
+    AMESH_REQUIRE_SHARED_DATA();
+    const Plc example = io::read_poly(test::shared_file("meshes/tet/example.poly"));
+    QCOMPARE(example.point_count(), std::size_t{28});
+    QCOMPARE(example.facets.size(), std::size_t{23});
+    QCOMPARE(example.holes.size() / 3, std::size_t{2});
+    QCOMPARE(example.regions.size(), std::size_t{2});
+    const Plc a = io::read_poly(test::shared_file("meshes/pslg2d/A.poly"));
+    QCOMPARE(a.point_count(), std::size_t{29});
+    QCOMPARE(a.holes.size() / 2, std::size_t{1});
+  }
+};
+
+QTEST_APPLESS_MAIN(TestIoRoundTrip)
+#include "test_io_roundtrip.moc"
