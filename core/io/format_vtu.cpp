@@ -1,9 +1,10 @@
 // VTK XML unstructured grids (.vtu) through VTK's own reader and writer. VTK reports problems
-// through its error events, which are collected here and turned into a ParseError; before VTK
+// through its output window, whose messages are collected here and turned into a ParseError; before VTK
 // sees the file, the declared point and cell counts are checked against the file size so that an
 // absurd header never reaches VTK's allocator.
-#include <vtkCallbackCommand.h>
-#include <vtkCommand.h>
+#include <vtkLogger.h>
+#include <vtkObjectFactory.h>
+#include <vtkOutputWindow.h>
 #include <vtkXMLUnstructuredGridReader.h>
 #include <vtkXMLUnstructuredGridWriter.h>
 
@@ -19,43 +20,60 @@
 namespace amesh::io {
 namespace {
 
-// Collects the messages of VTK error and warning events.
-struct Messages {
-  std::string text;
-  static void on_event(vtkObject*, unsigned long, void* client, void* call) {
-    auto* self = static_cast<Messages*>(client);
-    const char* message = static_cast<const char*>(call);
-    if (message && self->text.size() < 2000) {
-      std::string m(message);
-      // VTK prefixes messages with the source location of its own code: keep the last line.
-      while (!m.empty() && (m.back() == '\n' || m.back() == ' ')) m.pop_back();
-      const auto cut = m.rfind('\n');
-      if (cut != std::string::npos) m = m.substr(cut + 1);
-      if (!self->text.empty()) self->text += "; ";
-      self->text += m;
+// While VTK reads or writes for us, its global output window is replaced by one that collects
+// the messages (errors of the reader and of the pipeline alike), so that they become the text of
+// our exception instead of being printed.
+class CollectingWindow : public vtkOutputWindow {
+ public:
+  static CollectingWindow* New();
+  vtkTypeMacro(CollectingWindow, vtkOutputWindow)
+  void DisplayText(const char* text) override {
+    if (!text || messages.size() > 2000) return;
+    // VTK formats "ERROR: In file.cxx, line N\nvtkClass (0x...): message\n\n": keep the messages.
+    std::string t(text);
+    std::size_t start = 0;
+    while (start < t.size()) {
+      std::size_t end = t.find('\n', start);
+      if (end == std::string::npos) end = t.size();
+      const std::string line = t.substr(start, end - start);
+      const auto colon = line.find("): ");
+      const bool pipeline_echo = line.find("returned failure for request") != std::string::npos;
+      if (colon != std::string::npos && !pipeline_echo && line.rfind("ERROR", 0) != 0 && line.rfind("Warning", 0) != 0) {
+        if (!messages.empty()) messages += "; ";
+        messages += line.substr(colon + 3);
+      }
+      start = end + 1;
     }
   }
+  std::string messages;
 };
+vtkStandardNewMacro(CollectingWindow);
 
-// VTK's pipeline also prints errors to its global output window; the messages we need arrive
-// through the observers, so the global display is off while VTK reads or writes for us.
-class QuietVtk {
+class CollectVtkMessages {
  public:
-  QuietVtk() : previous_(vtkObject::GetGlobalWarningDisplay()) { vtkObject::GlobalWarningDisplayOff(); }
-  ~QuietVtk() { vtkObject::SetGlobalWarningDisplay(previous_); }
-  QuietVtk(const QuietVtk&) = delete;
-  QuietVtk& operator=(const QuietVtk&) = delete;
+  CollectVtkMessages() : previous_(vtkOutputWindow::GetInstance()), display_(vtkObject::GetGlobalWarningDisplay()) {
+    previous_->Register(nullptr);
+    window_ = vtkSmartPointer<CollectingWindow>::New();
+    vtkOutputWindow::SetInstance(window_);
+    vtkObject::GlobalWarningDisplayOn();
+    // VTK 9 also logs errors to stderr through vtkLogger.
+    vtkLogger::SetStderrVerbosity(vtkLogger::VERBOSITY_OFF);
+  }
+  ~CollectVtkMessages() {
+    vtkOutputWindow::SetInstance(previous_);
+    previous_->UnRegister(nullptr);
+    vtkObject::SetGlobalWarningDisplay(display_);
+    vtkLogger::SetStderrVerbosity(vtkLogger::VERBOSITY_WARNING);
+  }
+  CollectVtkMessages(const CollectVtkMessages&) = delete;
+  CollectVtkMessages& operator=(const CollectVtkMessages&) = delete;
+  const std::string& messages() const { return window_->messages; }
 
  private:
-  int previous_;
+  vtkOutputWindow* previous_;
+  int display_;
+  vtkSmartPointer<CollectingWindow> window_;
 };
-
-vtkSmartPointer<vtkCallbackCommand> observer(Messages& messages) {
-  auto cb = vtkSmartPointer<vtkCallbackCommand>::New();
-  cb->SetCallback(&Messages::on_event);
-  cb->SetClientData(&messages);
-  return cb;
-}
 
 void check_declared_counts(const std::string& path, const std::string& head, std::size_t file_size) {
   // Compressed data can expand ~1000x; anything beyond that cannot be in the file.
@@ -95,12 +113,8 @@ Mesh read_vtu(const std::string& path) {
   if (head.find("UnstructuredGrid") == std::string::npos) throw ParseError(path, 1, -1, "not an UnstructuredGrid VTK XML file");
   check_declared_counts(path, head, size);
 
-  const QuietVtk quiet;
-  Messages messages;
+  const CollectVtkMessages vtk_messages;
   auto reader = vtkSmartPointer<vtkXMLUnstructuredGridReader>::New();
-  const auto cb = observer(messages);
-  reader->AddObserver(vtkCommand::ErrorEvent, cb);
-  reader->AddObserver(vtkCommand::WarningEvent, cb);
   reader->SetFileName(path.c_str());
   try {
     reader->Update();
@@ -108,8 +122,14 @@ Mesh read_vtu(const std::string& path) {
     throw ParseError(path, 0, -1, "the file declares more data than can be allocated");
   }
   vtkUnstructuredGrid* grid = reader->GetOutput();
-  if (!messages.text.empty() || reader->GetErrorCode() != 0) {
-    throw ParseError(path, 0, -1, messages.text.empty() ? "VTK could not read the file" : "VTK: " + messages.text);
+  if (!vtk_messages.messages().empty() || reader->GetErrorCode() != 0) {
+    const std::string& text = vtk_messages.messages();
+    // The XML parser names the line ("... at line 5, column 81 ..."): keep it as the error's line.
+    std::int64_t line = 0;
+    static const std::regex at_line(R"(at line (\d+))");
+    std::smatch match;
+    if (std::regex_search(text, match, at_line)) line = std::stoll(match[1]);
+    throw ParseError(path, line, -1, text.empty() ? "VTK could not read the file" : "VTK: " + text);
   }
   if (!grid || (grid->GetNumberOfPoints() == 0 && grid->GetNumberOfCells() == 0)) {
     throw ParseError(path, 0, -1, "the grid is empty (or the file is truncated)");
@@ -118,18 +138,15 @@ Mesh read_vtu(const std::string& path) {
 }
 
 void write_vtu(const Mesh& mesh, const std::string& path) {
-  const QuietVtk quiet;
-  Messages messages;
+  const CollectVtkMessages vtk_messages;
   auto writer = vtkSmartPointer<vtkXMLUnstructuredGridWriter>::New();
-  const auto cb = observer(messages);
-  writer->AddObserver(vtkCommand::ErrorEvent, cb);
   writer->SetFileName(path.c_str());
   auto grid = mesh_to_grid(mesh);
   writer->SetInputData(grid);
   writer->SetDataModeToAppended();
   writer->SetCompressorTypeToZLib();
-  if (writer->Write() != 1 || !messages.text.empty()) {
-    throw FileError(path + ": cannot write the file" + (messages.text.empty() ? "" : " (" + messages.text + ")"));
+  if (writer->Write() != 1 || writer->GetErrorCode() != 0 || !vtk_messages.messages().empty()) {
+    throw FileError(path + ": cannot write the file" + (vtk_messages.messages().empty() ? "" : " (" + vtk_messages.messages() + ")"));
   }
 }
 
