@@ -258,7 +258,10 @@ Plc read_poly(const std::string& path) {
     if (in.more_on_line()) region.max_size = in.real("region size bound");
     plc.regions.push_back(region);
   }
-  if (!in.at_end()) in.fail("unexpected data after the region list");
+  if (!in.at_end()) {
+    in.token("trailing data");
+    in.fail("unexpected data after the region list");
+  }
   return plc;
 }
 

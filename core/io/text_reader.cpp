@@ -97,8 +97,9 @@ std::string_view TextReader::peek() {
 
 std::string_view TextReader::token(const char* what) {
   skip_blanks();
-  token_line_ = line_;
+  // At the end of the file the error names the line of the last token read.
   if (pos_ >= data_.size()) fail(std::string("unexpected end of file, expected ") + what);
+  token_line_ = line_;
   const std::size_t start = pos_;
   while (pos_ < data_.size() && !is_blank(data_[pos_])) ++pos_;
   return std::string_view(data_).substr(start, pos_ - start);
