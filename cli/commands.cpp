@@ -31,11 +31,7 @@ std::string fixed(double x, int digits = 4) {
   return s.str();
 }
 
-std::string plural_cells(const Mesh& m) {
-  const std::string kind(cell_kind_name(m.cell_dimension));
-  if (m.cell_dimension == 3) return "tetrahedra";
-  return kind + "s";
-}
+std::string plural_cells(const Mesh& m) { return std::string(cell_kind_plural(m.cell_dimension)); }
 
 std::optional<io::MeshFormat> format_option(const Args& args, const char* name) {
   const auto v = args.value(name);

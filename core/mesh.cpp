@@ -94,4 +94,14 @@ std::string_view cell_kind_name(int cell_dimension) {
   }
 }
 
+std::string_view cell_kind_plural(int cell_dimension) {
+  switch (cell_dimension) {
+    case 0: return "points";
+    case 1: return "segments";
+    case 2: return "triangles";
+    case 3: return "tetrahedra";
+    default: return "cells";
+  }
+}
+
 }  // namespace amesh

@@ -50,5 +50,7 @@ void validate(const Mesh& mesh, const std::string& what = "mesh");
 
 // Human-readable name of a cell kind: "tetrahedron", "triangle", "segment", "point".
 std::string_view cell_kind_name(int cell_dimension);
+// Plural: "tetrahedra", "triangles", "segments", "points".
+std::string_view cell_kind_plural(int cell_dimension);
 
 }  // namespace amesh

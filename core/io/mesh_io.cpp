@@ -175,10 +175,10 @@ void require_kind(const Mesh& mesh, const char* format, std::initializer_list<st
   }
   std::string kinds;
   for (const auto& a : allowed) {
-    kinds += (kinds.empty() ? "" : ", ") + std::string(cell_kind_name(a[0])) + "s in R^" + std::to_string(a[1]);
+    kinds += (kinds.empty() ? "" : ", ") + std::string(cell_kind_plural(a[0])) + " in R^" + std::to_string(a[1]);
   }
-  throw InvalidArgumentError(std::string(format) + " cannot hold " + std::string(cell_kind_name(mesh.cell_dimension)) +
-                             "s in R^" + std::to_string(mesh.dimension) + " (it holds " + kinds + ")");
+  throw InvalidArgumentError(std::string(format) + " cannot hold " + std::string(cell_kind_plural(mesh.cell_dimension)) +
+                             " in R^" + std::to_string(mesh.dimension) + " (it holds " + kinds + ")");
 }
 
 }  // namespace amesh::io

@@ -1,0 +1,191 @@
+// The amesh command, run as a user runs it: exit codes, help, tables, JSON that agrees with the
+// core library, and clear errors for bad input.
+#include <QJsonArray>
+#include <QJsonDocument>
+#include <QJsonObject>
+#include <QProcess>
+
+#include <fstream>
+
+#include "core/classify.h"
+#include "core/errors.h"
+#include "core/io/mesh_io.h"
+#include "core/quality.h"
+#include "core/sample.h"
+#include "test_support.h"
+
+using namespace amesh;
+
+namespace {
+
+struct Run {
+  int code = -1;
+  QString out;
+  QString err;
+};
+
+Run amesh_cli(const QStringList& args) {
+  QProcess p;
+  p.start(AMESH_BINARY, args);
+  p.waitForFinished(60000);
+  return {p.exitStatus() == QProcess::NormalExit ? p.exitCode() : -1, QString::fromUtf8(p.readAllStandardOutput()),
+          QString::fromUtf8(p.readAllStandardError())};
+}
+
+QJsonObject json_of(const Run& r) {
+  QJsonParseError error;
+  const QJsonDocument d = QJsonDocument::fromJson(r.out.toUtf8(), &error);
+  if (error.error != QJsonParseError::NoError) qWarning() << "bad JSON:" << error.errorString() << r.out.left(300);
+  return d.object();
+}
+
+}  // namespace
+
+class TestCli : public QObject {
+  Q_OBJECT
+ private slots:
+  void help_and_usage_errors() {
+    QCOMPARE(amesh_cli({"--help"}).code, 0);
+    for (const char* c : {"info", "quality", "classify", "hull", "convert", "generate", "formats"}) {
+      const Run r = amesh_cli({c, "--help"});
+      QCOMPARE(r.code, 0);
+      QVERIFY2(r.out.contains("usage: amesh"), qPrintable(r.out));
+    }
+    QCOMPARE(amesh_cli({}).code, 1);
+    QCOMPARE(amesh_cli({"frobnicate"}).code, 1);
+    const Run missing = amesh_cli({"quality"});
+    QCOMPARE(missing.code, 1);
+    QVERIFY(missing.err.contains("missing FILE"));
+    QCOMPARE(amesh_cli({"quality", "x.vtu", "--measure", "beauty"}).code, 1);
+    QCOMPARE(amesh_cli({"quality", "x.vtu", "--bins", "zero"}).code, 1);
+    QCOMPARE(amesh_cli({"quality", "x.vtu", "--colour"}).code, 1);
+    QCOMPARE(amesh_cli({"hull", "x.vtu"}).code, 1);  // no -o
+  }
+
+  void input_errors_exit_with_2() {
+    test::TempDir dir;
+    const Run missing = amesh_cli({"info", dir.file("missing.vtu").c_str()});
+    QCOMPARE(missing.code, 2);
+    QVERIFY(missing.err.contains("no such file"));
+    {
+      std::ofstream f(dir.file("bad.off"));
+      f << "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 9\n";
+    }
+    const Run bad = amesh_cli({"quality", dir.file("bad.off").c_str()});
+    QCOMPARE(bad.code, 2);
+    QVERIFY2(bad.err.contains("bad.off:6: vertex id 9 is out of range"), qPrintable(bad.err));
+    const Run ext = amesh_cli({"info", dir.file("mesh.xyz").c_str()});
+    QCOMPARE(ext.code, 2);
+    QVERIFY(ext.err.contains("unknown mesh file extension"));
+  }
+
+  void generate_quality_json_agrees_with_core() {
+    test::TempDir dir;
+    const std::string path = dir.file("box.vtu");
+    QCOMPARE(amesh_cli({"generate", "box", "--n", "5", "-o", path.c_str()}).code, 0);
+    const Mesh m = io::read_mesh(path);
+    BoxSampleParams p;
+    p.nx = p.ny = p.nz = 5;
+    const Mesh direct = box_tetrahedra(p);
+    QCOMPARE(m.cells, direct.cells);
+    QCOMPARE(m.points, direct.points);
+
+    const Run r = amesh_cli({"quality", path.c_str(), "--json", "--bins", "8"});
+    QCOMPARE(r.code, 0);
+    const QJsonObject j = json_of(r);
+    const auto values = cell_quality(m);
+    HistogramOptions eight;
+    eight.bins = 8;
+    const QualitySummary s = quality_summary(values, QualityMeasure::Shape, eight);
+    QCOMPARE(j["count"].toInt(), static_cast<int>(s.count));
+    QCOMPARE(j["min"].toDouble(), s.min);
+    QCOMPARE(j["worst_cell"].toInt(), static_cast<int>(s.worst_cell));
+    const QJsonArray counts = j["histogram"].toObject()["counts"].toArray();
+    QCOMPARE(counts.size(), 8);
+    for (int i = 0; i < 8; ++i) QCOMPARE(counts[i].toInteger(), s.histogram.counts[static_cast<std::size_t>(i)]);
+    const Classification c = classify_cells(m);
+    const QJsonArray classes = j["classes"].toArray();
+    const auto expected = class_counts(c);
+    QCOMPARE(classes.size(), static_cast<int>(expected.size()));
+    for (int i = 0; i < classes.size(); ++i) {
+      QCOMPARE(classes[i].toObject()["class"].toString().toStdString(), std::string(class_name(expected[static_cast<std::size_t>(i)].cell_class)));
+      QCOMPARE(classes[i].toObject()["count"].toInteger(), static_cast<qint64>(expected[static_cast<std::size_t>(i)].count));
+    }
+    const QJsonArray dihedral = j["dihedral_angles"].toObject()["counts"].toArray();
+    qint64 angles = 0;
+    for (const auto& v : dihedral) angles += v.toInteger();
+    QCOMPARE(angles, static_cast<qint64>(6 * m.cell_count()));
+  }
+
+  void quality_table_and_cells_csv() {
+    test::TempDir dir;
+    const std::string path = dir.file("square.msh");
+    QCOMPARE(amesh_cli({"generate", "square", "--n", "6", "-o", path.c_str()}).code, 0);
+    const std::string csv = dir.file("cells.csv");
+    const Run r = amesh_cli({"quality", path.c_str(), "--measure", "min-angle", "--cells", csv.c_str()});
+    QCOMPARE(r.code, 0);
+    QVERIFY(r.out.contains("worst cell"));
+    QVERIFY(r.out.contains("classification"));
+    QVERIFY(r.out.contains("dagger"));
+    std::ifstream f(csv);
+    std::string line;
+    int rows = 0;
+    std::getline(f, line);
+    QVERIFY(line.rfind("cell,region,min-angle,shape", 0) == 0);
+    while (std::getline(f, line)) ++rows;
+    QCOMPARE(rows, 72);
+  }
+
+  void classify_filters() {
+    test::TempDir dir;
+    const std::string path = dir.file("box.mesh");
+    QCOMPARE(amesh_cli({"generate", "box", "--n", "6", "--bad-fraction", "0.3", "-o", path.c_str()}).code, 0);
+    const Run r = amesh_cli({"classify", path.c_str(), "--class", "sliver", "--min-degree", "50", "--json"});
+    QCOMPARE(r.code, 0);
+    const QJsonObject j = json_of(r);
+    const Classification c = classify_cells(io::read_mesh(path));
+    QCOMPARE(j["selected"].toArray().size(), static_cast<int>(filter_cells(c, {CellClass::Sliver}, 50.0).size()));
+    QCOMPARE(amesh_cli({"classify", path.c_str(), "--class", "teapot"}).code, 1);
+  }
+
+  void hull_and_convert() {
+    test::TempDir dir;
+    const std::string box = dir.file("box.vtk");
+    QCOMPARE(amesh_cli({"generate", "box", "--n", "3", "-o", box.c_str()}).code, 0);
+    const std::string surface = dir.file("hull.stl");
+    const Run h = amesh_cli({"hull", box.c_str(), "-o", surface.c_str(), "--json"});
+    QCOMPARE(h.code, 0);
+    const QJsonObject j = json_of(h);
+    QCOMPARE(j["faces"].toInt(), 6 * 9 * 2);
+    QCOMPARE(j["euler_characteristic"].toInt(), 2);
+    QVERIFY(j["closed"].toBool());
+    QVERIFY(std::abs(j["mesh_measure"].toDouble() - j["enclosed_measure"].toDouble()) < 1e-12);
+    const std::string ply = dir.file("hull.ply");
+    QCOMPARE(amesh_cli({"convert", surface.c_str(), ply.c_str(), "--to", "ply-ascii"}).code, 0);
+    QCOMPARE(io::read_mesh(ply).cell_count(), std::size_t{108});
+    const Run wrong = amesh_cli({"convert", box.c_str(), dir.file("box.off").c_str()});
+    QCOMPARE(wrong.code, 2);
+    QVERIFY(wrong.err.contains("OFF cannot hold tetrahedra in R^3"));
+    const Run interfaces = amesh_cli({"hull", box.c_str(), "-o", dir.file("i.vtu").c_str(), "--interfaces", "--no-boundary", "--json"});
+    QCOMPARE(json_of(interfaces)["interface_faces"].toInt(), 18);
+  }
+
+  void elephant_quality_report() {
+    AMESH_REQUIRE_SHARED_DATA();
+    const std::string path = test::shared_file("meshes/tet/elephant.1.ele");
+    const Run r = amesh_cli({"quality", path.c_str()});
+    QCOMPARE(r.code, 0);
+    QVERIFY(r.out.contains("8284 tetrahedra"));
+    QVERIFY(r.out.contains("distribution of shape"));
+    QVERIFY(r.out.contains("worst cell"));
+    QVERIFY(r.out.contains("sliver"));
+    const Mesh m = io::read_mesh(path);
+    const QualitySummary s = quality_summary(cell_quality(m), QualityMeasure::Shape);
+    QVERIFY(r.out.contains(QString("(cell %1)").arg(s.worst_cell)));
+    const Run info = amesh_cli({"info", test::shared_file("meshes/tet/example.poly").c_str(), "--json"});
+    QCOMPARE(json_of(info)["regions"].toInt(), 2);
+  }
+};
+
+QTEST_GUILESS_MAIN(TestCli)
+#include "test_cli.moc"
