@@ -3,6 +3,15 @@ add_library(amesh_core STATIC
   errors.cpp mesh.cpp geometry.cpp quality.cpp classify.cpp evaluation.cpp topology.cpp hull.cpp sample.cpp)
 target_include_directories(amesh_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(amesh_core PUBLIC Threads::Threads PRIVATE CGAL::CGAL)
+# glibc's vector math library (acos pairs in core/fast_math.h), where it exists.
+find_library(AMESH_LIBMVEC NAMES mvec libmvec.so.1)
+if(AMESH_LIBMVEC)
+  target_link_libraries(amesh_core PRIVATE ${AMESH_LIBMVEC})
+  target_compile_definitions(amesh_core PRIVATE AMESH_HAVE_LIBMVEC)
+endif()
 amesh_warnings(amesh_core)
+# The kernels never read errno or floating-point exception flags: without them, sqrt is one
+# instruction and the branch-free selects of the batch kernels vectorise.
+target_compile_options(amesh_core PRIVATE -fno-math-errno -fno-trapping-math)
 
 add_subdirectory(io)

@@ -18,7 +18,7 @@ struct CellShapeClass {
   bool degenerate = false;
 };
 
-inline CellShapeClass classify_tetrahedron(const simplex::Analysis<3>& a) {
+[[gnu::always_inline]] inline CellShapeClass classify_tetrahedron(const simplex::Analysis<3>& a) {
   CellShapeClass out;
   out.degenerate = a.measure == 0.0;
   const double rho = simplex::radius_ratio<3>(a);

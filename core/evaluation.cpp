@@ -5,7 +5,9 @@
 
 #include "core/classify_kernel.h"
 #include "core/dispatch.h"
+#include "core/fast_math.h"
 #include "core/parallel.h"
+#include "core/tet_batch_kernel.h"
 
 namespace amesh {
 
@@ -24,17 +26,41 @@ CellEvaluation evaluate_cells(const Mesh& mesh) {
     constexpr int P = p;
     constexpr int D = d;
     parallel_for_chunks(n, [&](std::size_t b, std::size_t e) {
-      for (std::size_t c = b; c < e; ++c) {
+      std::size_t c = b;
+      if constexpr (P == 3 && D == 3) {
+        // Batches of tetrahedra through the SIMD-friendly kernel; cells that are not round
+        // (a few percent in practice) are classified by the scalar kernel.
+        detail::TetBatchResult r;
+        for (; c + detail::kTetBatch <= e; c += detail::kTetBatch) {
+          detail::evaluate_tet_batch(mesh.points.data(), mesh.cells.data(), c, r);
+          for (int l = 0; l < detail::kTetBatch; ++l) {
+            const std::size_t cell = c + static_cast<std::size_t>(l);
+            out.shape[cell] = r.shape[l];
+            const auto [smallest, largest] = detail::acos_pair(r.min_cos[l], r.max_cos[l]);
+            out.min_angle[cell] = smallest * kDegrees;
+            out.max_angle[cell] = largest * kDegrees;
+            if (r.radius_ratio[l] >= 0.5) {
+              out.classification.classes[cell] = CellClass::Round;
+              out.classification.degrees[cell] = static_cast<float>(100.0 * r.radius_ratio[l]);
+              out.classification.degenerate[cell] = 0;
+            } else {
+              const auto v = simplex::load<P, D>(mesh.points.data(), mesh.cells.data() + cell * (P + 1));
+              const auto k = detail::classify_simplex<P, D>(v, simplex::analyse<P, D>(v));
+              out.classification.classes[cell] = k.cell_class;
+              out.classification.degrees[cell] = k.degree;
+              out.classification.degenerate[cell] = k.degenerate ? 1 : 0;
+            }
+          }
+        }
+      }
+      for (; c < e; ++c) {
         const auto v = simplex::load<P, D>(mesh.points.data(), mesh.cells.data() + c * (P + 1));
         const auto a = simplex::analyse<P, D>(v);
-        double sum = 0.0;
-        for (double x : a.edge_sq) sum += x;
-        const double rms2 = sum / simplex::edge_count(P);
-        const double denom = P == 3 ? rms2 * std::sqrt(rms2) : rms2;
-        out.shape[c] = rms2 > 0.0 ? simplex::shape_normalisation<P>() * a.measure / denom : 0.0;
+        out.shape[c] = simplex::shape_quality<P>(a);
         const auto [lo, hi] = std::minmax_element(a.angle_cos.begin(), a.angle_cos.end());
-        out.min_angle[c] = std::acos(*hi) * kDegrees;
-        out.max_angle[c] = std::acos(*lo) * kDegrees;
+        const auto [smallest, largest] = detail::acos_pair(*hi, *lo);  // the smallest angle has the largest cosine
+        out.min_angle[c] = smallest * kDegrees;
+        out.max_angle[c] = largest * kDegrees;
         const auto r = detail::classify_simplex<P, D>(v, a);
         out.classification.classes[c] = r.cell_class;
         out.classification.degrees[c] = r.degree;

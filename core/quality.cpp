@@ -32,8 +32,9 @@ double measure_value(QualityMeasure measure, const simplex::Vertices<P, D>& v) {
     }
     case QualityMeasure::RadiusEdgeRatio: {
       const double shortest = *std::min_element(a.edge_sq.begin(), a.edge_sq.end());
-      if (!(shortest > 0.0) || !(a.circumradius < HUGE_VAL)) return HUGE_VAL;
-      return a.circumradius / std::sqrt(shortest);
+      const double r = simplex::circumradius<P>(a);
+      if (!(shortest > 0.0) || !(r < HUGE_VAL)) return HUGE_VAL;
+      return r / std::sqrt(shortest);
     }
     case QualityMeasure::Shape: break;
   }

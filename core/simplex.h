@@ -156,30 +156,47 @@ inline double shape_quality(const Vertices<P, D>& v) {
 // Everything the quality measures and the classification need, from one pass over a simplex.
 template <int P>
 struct Analysis {
-  double measure = 0.0;                             // signed where p = d
-  std::array<double, edge_count(P)> edge_sq{};      // squared edge lengths, vertex_pairs order
-  std::array<double, edge_count(P)> angle_cos{};    // cos of the interior angle between faces i, j
-  double inradius = 0.0;
-  double circumradius = 0.0;                        // +inf for degenerate simplices
+  double measure = 0.0;                           // signed where p = d
+  std::array<double, edge_count(P)> edge_sq{};    // squared edge lengths, vertex_pairs order
+  std::array<double, edge_count(P)> angle_cos{};  // cos of the interior angle between faces i, j
+  double radius_ratio = 0.0;                      // p r_in / r_circ, unsigned; 0 when degenerate
+  double det_g = 0.0;                             // det G = (p! measure)^2
+  double bab = 0.0;                               // b^T adj(G) b: R^2 = bab / (4 det G)
+  double norm_sum = 0.0;                          // sum_i sqrt(M_ii): r_in = sqrt(det G) / norm_sum
 };
 
 template <int P, int D>
-inline Analysis<P> analyse(const Vertices<P, D>& v) {
+[[gnu::always_inline]] inline Analysis<P> analyse(const Vertices<P, D>& v) {
   static_assert(P >= 2 && P <= D);
   Analysis<P> a;
-  a.measure = signed_measure<P, D>(v);
-  a.edge_sq = squared_edge_lengths<P, D>(v);
-
   std::array<Vec<D>, P> e{};
   for (int i = 0; i < P; ++i) e[i] = sub<D>(v[i + 1], v[0]);
   Matrix<P> g{};
   for (int i = 0; i < P; ++i)
-    for (int j = i; j < P; ++j)
-      g[i][j] = g[j][i] = dot<D>(e[i], e[j]);
+    for (int j = i; j < P; ++j) g[i][j] = g[j][i] = dot<D>(e[i], e[j]);
+  if constexpr (P == D) {
+    Matrix<P> em{};
+    for (int i = 0; i < P; ++i) em[i] = e[i];
+    a.measure = determinant<P>(em) / factorial(P);
+  } else {
+    a.measure = std::sqrt(std::max(0.0, determinant<P>(g))) / factorial(P);
+  }
+  // Edges: (0, j) is e_{j-1}; (i, j) with i >= 1 is e_{j-1} - e_{i-1}, computed directly (not
+  // from G) so that short edges keep their relative precision.
+  constexpr auto pairs = vertex_pairs<P>();
+  for (std::size_t n = 0; n < pairs.size(); ++n) {
+    const int i = pairs[n][0];
+    const int j = pairs[n][1];
+    if (i == 0) {
+      a.edge_sq[n] = g[j - 1][j - 1];
+    } else {
+      const auto d = sub<D>(e[j - 1], e[i - 1]);
+      a.edge_sq[n] = dot<D>(d, d);
+    }
+  }
   const Matrix<P> adj = adjugate_symmetric<P>(g);
-  // det G = (p! measure)^2, computed from the measure for accuracy when p = d.
   const double pm = a.measure * factorial(P);
-  const double det_g = pm * pm;
+  a.det_g = pm * pm;
 
   // Extended adjugate M (k x k): M_ij = adj_{i-1,j-1} for i,j >= 1; rows sum to zero.
   Matrix<P + 1> m{};
@@ -187,44 +204,64 @@ inline Analysis<P> analyse(const Vertices<P, D>& v) {
   for (int i = 1; i <= P; ++i) {
     double row = 0.0;
     for (int j = 1; j <= P; ++j) {
-      const double x = adj[i - 1][j - 1];
-      m[i][j] = x;
-      row += x;
+      m[i][j] = adj[i - 1][j - 1];
+      row += m[i][j];
     }
     m[i][0] = m[0][i] = -row;
     total += row;
   }
   m[0][0] = total;
 
-  std::array<double, P + 1> norm{};
-  double norm_sum = 0.0;
+  std::array<double, P + 1> inverse_norm{};
   for (int i = 0; i <= P; ++i) {
-    norm[i] = std::sqrt(std::max(0.0, m[i][i]));
-    norm_sum += norm[i];
+    const double n = std::sqrt(std::max(0.0, m[i][i]));
+    a.norm_sum += n;
+    inverse_norm[i] = n > 0.0 ? 1.0 / n : 0.0;
   }
-  constexpr auto pairs = vertex_pairs<P>();
   for (std::size_t n = 0; n < pairs.size(); ++n) {
-    const auto i = pairs[n][0];
-    const auto j = pairs[n][1];
-    const double nn = norm[i] * norm[j];
-    a.angle_cos[n] = nn > 0.0 ? std::clamp(-m[i][j] / nn, -1.0, 1.0) : 1.0;
+    const int i = pairs[n][0];
+    const int j = pairs[n][1];
+    const double s = inverse_norm[i] * inverse_norm[j];
+    a.angle_cos[n] = s > 0.0 ? std::clamp(-m[i][j] * s, -1.0, 1.0) : 1.0;
   }
-  a.inradius = norm_sum > 0.0 ? std::sqrt(det_g) / norm_sum : 0.0;
-
-  double bab = 0.0;
-  std::array<double, P> b{};
-  for (int i = 0; i < P; ++i) b[i] = g[i][i];
-  for (int i = 0; i < P; ++i)
-    for (int j = 0; j < P; ++j) bab += b[i] * adj[i][j] * b[j];
-  a.circumradius = det_g > 0.0 ? std::sqrt(std::max(0.0, bab) / (4.0 * det_g)) : HUGE_VAL;
+  for (int i = 0; i < P; ++i) {
+    double row = 0.0;
+    for (int j = 0; j < P; ++j) row += adj[i][j] * g[j][j];
+    a.bab += g[i][i] * row;
+  }
+  // rho = p r_in / R = 2 p det G / (norm_sum sqrt(bab)).
+  const double denominator = a.norm_sum * std::sqrt(std::max(0.0, a.bab));
+  a.radius_ratio = a.det_g > 0.0 && denominator > 0.0 ? std::min(1.0, 2.0 * P * a.det_g / denominator) : 0.0;
   return a;
+}
+
+// Circumradius (+inf for a degenerate simplex).
+template <int P>
+inline double circumradius(const Analysis<P>& a) {
+  return a.det_g > 0.0 ? std::sqrt(std::max(0.0, a.bab) / (4.0 * a.det_g)) : HUGE_VAL;
+}
+
+// Inradius.
+template <int P>
+inline double inradius(const Analysis<P>& a) {
+  return a.norm_sum > 0.0 ? std::sqrt(a.det_g) / a.norm_sum : 0.0;
 }
 
 // Radius ratio p * r_in / r_circ: 1 for the regular simplex, 0 for a degenerate one.
 template <int P>
 inline double radius_ratio(const Analysis<P>& a) {
-  if (!(a.circumradius < HUGE_VAL) || a.circumradius <= 0.0) return 0.0;
-  return P * a.inradius / a.circumradius;
+  return a.radius_ratio;
+}
+
+// Shape quality from an analysis (the same value as shape_quality).
+template <int P>
+inline double shape_quality(const Analysis<P>& a) {
+  double sum = 0.0;
+  for (double x : a.edge_sq) sum += x;
+  const double rms2 = sum / static_cast<double>(edge_count(P));
+  if (!(rms2 > 0.0)) return 0.0;
+  const double denom = P == 3 ? rms2 * std::sqrt(rms2) : rms2;
+  return shape_normalisation<P>() * a.measure / denom;
 }
 
 }  // namespace amesh::simplex

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <numeric>
 
+#include "core/classify.h"
 #include "core/evaluation.h"
 #include "core/io/mesh_io.h"
 #include "core/io/vtk_grid.h"
@@ -128,15 +129,21 @@ class TestQuality : public QObject {
   }
 
   void evaluation_agrees_with_single_measures() {
-    const Mesh m = box_tetrahedra({});
+    BoxSampleParams p;
+    p.bad_fraction = 0.3;  // many non-round cells: the batch kernel's fallback path is used too
+    const Mesh m = box_tetrahedra(p);
+    const Classification reference = classify_cells(m);
     const CellEvaluation e = evaluate_cells(m);
     const auto shape = cell_quality(m, QualityMeasure::Shape);
     const auto lo = cell_quality(m, QualityMeasure::MinAngle);
     const auto hi = cell_quality(m, QualityMeasure::MaxAngle);
     for (std::size_t c = 0; c < m.cell_count(); ++c) {
       QVERIFY(std::abs(e.shape[c] - shape[c]) < 1e-12);
-      QCOMPARE(e.min_angle[c], lo[c]);
-      QCOMPARE(e.max_angle[c], hi[c]);
+      // The evaluation takes its arc cosines from the vector math library (< 4 ulp).
+      QVERIFY(std::abs(e.min_angle[c] - lo[c]) < 1e-9);
+      QVERIFY(std::abs(e.max_angle[c] - hi[c]) < 1e-9);
+      QCOMPARE(e.classification.classes[c], reference.classes[c]);
+      QVERIFY(std::abs(e.classification.degrees[c] - reference.degrees[c]) < 1e-3f);
     }
   }
 

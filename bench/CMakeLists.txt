@@ -1,0 +1,4 @@
+# Benchmarks (Google Benchmark), each compared side by side with a peer in the same run.
+add_executable(bench_quality bench_quality.cpp)
+target_link_libraries(bench_quality PRIVATE amesh_io benchmark::benchmark VTK::FiltersVerdict)
+amesh_warnings(bench_quality)
