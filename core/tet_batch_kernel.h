@@ -105,8 +105,8 @@ inline void evaluate_tet_batch(const double* points, const Index* cells, std::si
       inverse_norm[i][l] = (n > 0.0 ? 1.0 : 0.0) * (1.0 / std::max(n, 1e-300));
     }
   for (int l = 0; l < W; ++l) {
-    r.min_cos[l] = 1.0;
-    r.max_cos[l] = -1.0;
+    r.min_cos[l] = -1.0;  // running maximum of the cosines
+    r.max_cos[l] = 1.0;   // running minimum
   }
   for (int i = 0; i < 4; ++i)
     for (int j = i + 1; j < 4; ++j)

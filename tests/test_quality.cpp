@@ -140,8 +140,11 @@ class TestQuality : public QObject {
     for (std::size_t c = 0; c < m.cell_count(); ++c) {
       QVERIFY(std::abs(e.shape[c] - shape[c]) < 1e-12);
       // The evaluation takes its arc cosines from the vector math library (< 4 ulp).
-      QVERIFY(std::abs(e.min_angle[c] - lo[c]) < 1e-9);
-      QVERIFY(std::abs(e.max_angle[c] - hi[c]) < 1e-9);
+      // Angles come from arc cosines, which amplify round-off near 0 and 180 degrees: compare
+      // the cosines.
+      const double to_rad = M_PI / 180.0;
+      QVERIFY2(std::abs(std::cos(e.min_angle[c] * to_rad) - std::cos(lo[c] * to_rad)) < 1e-12, qPrintable(QString("cell %1: %2 vs %3").arg(c).arg(e.min_angle[c], 0, 'g', 17).arg(lo[c], 0, 'g', 17)));
+      QVERIFY(std::abs(std::cos(e.max_angle[c] * to_rad) - std::cos(hi[c] * to_rad)) < 1e-12);
       QCOMPARE(e.classification.classes[c], reference.classes[c]);
       QVERIFY(std::abs(e.classification.degrees[c] - reference.degrees[c]) < 1e-3f);
     }
