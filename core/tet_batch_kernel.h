@@ -26,102 +26,91 @@ struct TetBatchResult {
 __attribute__((target_clones("avx2", "default")))
 #endif
 inline void evaluate_tet_batch(const double* points, const Index* cells, std::size_t first, TetBatchResult& r) {
-  constexpr int W = kTetBatch;
-  double x[4][3][W];
-  for (int l = 0; l < W; ++l) {
-    const Index* v = cells + (first + static_cast<std::size_t>(l)) * 4;
-    for (int i = 0; i < 4; ++i)
-      for (int c = 0; c < 3; ++c) x[i][c][l] = points[static_cast<std::ptrdiff_t>(v[i]) * 3 + c];
-  }
-  double e[3][3][W];  // edge vectors from vertex 0
-  for (int i = 0; i < 3; ++i)
-    for (int c = 0; c < 3; ++c)
-      for (int l = 0; l < W; ++l) e[i][c][l] = x[i + 1][c][l] - x[0][c][l];
-  double g[3][3][W];  // Gram matrix (symmetric; upper part used)
-  for (int i = 0; i < 3; ++i)
-    for (int j = i; j < 3; ++j)
-      for (int l = 0; l < W; ++l) g[i][j][l] = e[i][0][l] * e[j][0][l] + e[i][1][l] * e[j][1][l] + e[i][2][l] * e[j][2][l];
-  double det[W];
-  for (int l = 0; l < W; ++l) {
-    det[l] = e[0][0][l] * (e[1][1][l] * e[2][2][l] - e[1][2][l] * e[2][1][l]) -
-             e[0][1][l] * (e[1][0][l] * e[2][2][l] - e[1][2][l] * e[2][0][l]) +
-             e[0][2][l] * (e[1][0][l] * e[2][1][l] - e[1][1][l] * e[2][0][l]);
-  }
-  // Squared edge lengths: 01 02 03 are diag(G); 12 13 23 directly from the differences.
-  double edge_sum[W];
-  for (int l = 0; l < W; ++l) {
-    double s = g[0][0][l] + g[1][1][l] + g[2][2][l];
-    const int pairs[3][2] = {{0, 1}, {0, 2}, {1, 2}};
-    for (const auto& p : pairs) {
-      const double dx = e[p[1]][0][l] - e[p[0]][0][l];
-      const double dy = e[p[1]][1][l] - e[p[0]][1][l];
-      const double dz = e[p[1]][2][l] - e[p[0]][2][l];
-      s += dx * dx + dy * dy + dz * dz;
+  const Index* ids = cells + first * 4;
+  // Gather the coordinates into structure-of-arrays form first (scalar loads); the computation
+  // below is then one straight-line body per lane over contiguous arrays, which the compiler
+  // vectorises as a whole (packed sqrt/div, selects instead of branches).
+  double xs[4][3][kTetBatch];
+  for (int l = 0; l < kTetBatch; ++l)
+    for (int v = 0; v < 4; ++v) {
+      const double* p = points + std::ptrdiff_t{ids[4 * l + v]} * 3;
+      xs[v][0][l] = p[0];
+      xs[v][1][l] = p[1];
+      xs[v][2][l] = p[2];
     }
-    edge_sum[l] = s;
-  }
-  for (int l = 0; l < W; ++l) {
-    const double rms2 = edge_sum[l] / 6.0;
-    const double volume = det[l] / 6.0;
-    // Branch-free (divisions by a safe denominator, masked) so that the loops vectorise.
-    const double safe = std::max(rms2, 1e-300);
-    r.shape[l] = (rms2 > 0.0 ? 1.0 : 0.0) * (8.4852813742385702928 * volume / (safe * std::sqrt(safe)));
-  }
-  // Extended adjugate M of G (4 x 4, rows sum to zero) -> interior angle cosines and radii.
-  double m[4][4][W];
-  for (int l = 0; l < W; ++l) {
-    const double a00 = g[1][1][l] * g[2][2][l] - g[1][2][l] * g[1][2][l];
-    const double a11 = g[0][0][l] * g[2][2][l] - g[0][2][l] * g[0][2][l];
-    const double a22 = g[0][0][l] * g[1][1][l] - g[0][1][l] * g[0][1][l];
-    const double a01 = g[0][2][l] * g[1][2][l] - g[0][1][l] * g[2][2][l];
-    const double a02 = g[0][1][l] * g[1][2][l] - g[0][2][l] * g[1][1][l];
-    const double a12 = g[0][1][l] * g[0][2][l] - g[0][0][l] * g[1][2][l];
-    m[1][1][l] = a00;
-    m[2][2][l] = a11;
-    m[3][3][l] = a22;
-    m[1][2][l] = a01;
-    m[1][3][l] = a02;
-    m[2][3][l] = a12;
+  for (int l = 0; l < kTetBatch; ++l) {
+    const double x0 = xs[0][0][l], y0 = xs[0][1][l], z0 = xs[0][2][l];
+    // Edge vectors from vertex 0.
+    const double e0x = xs[1][0][l] - x0, e0y = xs[1][1][l] - y0, e0z = xs[1][2][l] - z0;
+    const double e1x = xs[2][0][l] - x0, e1y = xs[2][1][l] - y0, e1z = xs[2][2][l] - z0;
+    const double e2x = xs[3][0][l] - x0, e2y = xs[3][1][l] - y0, e2z = xs[3][2][l] - z0;
+    // Gram matrix.
+    const double g00 = e0x * e0x + e0y * e0y + e0z * e0z;
+    const double g11 = e1x * e1x + e1y * e1y + e1z * e1z;
+    const double g22 = e2x * e2x + e2y * e2y + e2z * e2z;
+    const double g01 = e0x * e1x + e0y * e1y + e0z * e1z;
+    const double g02 = e0x * e2x + e0y * e2y + e0z * e2z;
+    const double g12 = e1x * e2x + e1y * e2y + e1z * e2z;
+    const double det = e0x * (e1y * e2z - e1z * e2y) - e0y * (e1x * e2z - e1z * e2x) + e0z * (e1x * e2y - e1y * e2x);
+    // Squared edge lengths: 01 02 03 are diag(G); 12 13 23 from the differences.
+    const double d12x = e1x - e0x, d12y = e1y - e0y, d12z = e1z - e0z;
+    const double d13x = e2x - e0x, d13y = e2y - e0y, d13z = e2z - e0z;
+    const double d23x = e2x - e1x, d23y = e2y - e1y, d23z = e2z - e1z;
+    const double edge_sum = g00 + g11 + g22 + (d12x * d12x + d12y * d12y + d12z * d12z) +
+                            (d13x * d13x + d13y * d13y + d13z * d13z) + (d23x * d23x + d23y * d23y + d23z * d23z);
+    // Branch-free (divisions by a safe denominator, masked by a select) so that it vectorises.
+    const double rms2 = edge_sum / 6.0;
+    const double safe_rms2 = std::max(rms2, 1e-300);
+    r.shape[l] = (rms2 > 0.0 ? 1.0 : 0.0) * (8.4852813742385702928 * (det / 6.0) / (safe_rms2 * std::sqrt(safe_rms2)));
+    // Adjugate of G and its extension M (rows sum to zero): interior angle cosines and radii.
+    const double a00 = g11 * g22 - g12 * g12;
+    const double a11 = g00 * g22 - g02 * g02;
+    const double a22 = g00 * g11 - g01 * g01;
+    const double a01 = g02 * g12 - g01 * g22;
+    const double a02 = g01 * g12 - g02 * g11;
+    const double a12 = g01 * g02 - g00 * g12;
     const double row1 = a00 + a01 + a02;
     const double row2 = a01 + a11 + a12;
     const double row3 = a02 + a12 + a22;
-    m[0][1][l] = -row1;
-    m[0][2][l] = -row2;
-    m[0][3][l] = -row3;
-    m[0][0][l] = row1 + row2 + row3;
-    // b^T adj(G) b with b = diag(G).
-    const double b0 = g[0][0][l], b1 = g[1][1][l], b2 = g[2][2][l];
-    const double bab = b0 * (a00 * b0 + a01 * b1 + a02 * b2) + b1 * (a01 * b0 + a11 * b1 + a12 * b2) +
-                       b2 * (a02 * b0 + a12 * b1 + a22 * b2);
-    m[1][0][l] = bab;  // parked here: the lower triangle is not needed otherwise
-  }
-  double inverse_norm[4][W];
-  double norm_sum[W];
-  for (int l = 0; l < W; ++l) norm_sum[l] = 0.0;
-  for (int i = 0; i < 4; ++i)
-    for (int l = 0; l < W; ++l) {
-      const double n = std::sqrt(std::max(0.0, m[i][i][l]));
-      norm_sum[l] += n;
-      inverse_norm[i][l] = (n > 0.0 ? 1.0 : 0.0) * (1.0 / std::max(n, 1e-300));
-    }
-  for (int l = 0; l < W; ++l) {
-    r.min_cos[l] = -1.0;  // running maximum of the cosines
-    r.max_cos[l] = 1.0;   // running minimum
-  }
-  for (int i = 0; i < 4; ++i)
-    for (int j = i + 1; j < 4; ++j)
-      for (int l = 0; l < W; ++l) {
-        // Written as selects (no std::clamp/min references) so that the loop vectorises.
-        const double s = inverse_norm[i][l] * inverse_norm[j][l];
-        double c = s > 0.0 ? -m[i][j][l] * s : 1.0;
-        c = c < -1.0 ? -1.0 : c;
-        c = c > 1.0 ? 1.0 : c;
-        r.max_cos[l] = c < r.max_cos[l] ? c : r.max_cos[l];
-        r.min_cos[l] = c > r.min_cos[l] ? c : r.min_cos[l];
-      }
-  for (int l = 0; l < W; ++l) {
-    const double det_g = det[l] * det[l];
-    const double denominator = norm_sum[l] * std::sqrt(std::max(0.0, m[1][0][l]));
+    const double m00 = row1 + row2 + row3;
+    const double bab = g00 * (a00 * g00 + a01 * g11 + a02 * g22) + g11 * (a01 * g00 + a11 * g11 + a12 * g22) +
+                       g22 * (a02 * g00 + a12 * g11 + a22 * g22);
+    const double n0 = std::sqrt(std::max(0.0, m00));
+    const double n1 = std::sqrt(std::max(0.0, a00));
+    const double n2 = std::sqrt(std::max(0.0, a11));
+    const double n3 = std::sqrt(std::max(0.0, a22));
+    const double i0 = (n0 > 0.0 ? 1.0 : 0.0) * (1.0 / std::max(n0, 1e-300));
+    const double i1 = (n1 > 0.0 ? 1.0 : 0.0) * (1.0 / std::max(n1, 1e-300));
+    const double i2 = (n2 > 0.0 ? 1.0 : 0.0) * (1.0 / std::max(n2, 1e-300));
+    const double i3 = (n3 > 0.0 ? 1.0 : 0.0) * (1.0 / std::max(n3, 1e-300));
+    // cos(i, j) = -M_ij / (|M_ii| |M_jj|)^(1/2), 1 where a face has no normal (degenerate).
+    auto cosine = [](double mij, double ii, double ij) {
+      const double s = ii * ij;
+      double c = s > 0.0 ? -mij * s : 1.0;
+      c = c < -1.0 ? -1.0 : c;
+      return c > 1.0 ? 1.0 : c;
+    };
+    const double c01 = cosine(-row1, i0, i1);
+    const double c02 = cosine(-row2, i0, i2);
+    const double c03 = cosine(-row3, i0, i3);
+    const double c12 = cosine(a01, i1, i2);
+    const double c13 = cosine(a02, i1, i3);
+    const double c23 = cosine(a12, i2, i3);
+    double hi = c01 > c02 ? c01 : c02;
+    hi = c03 > hi ? c03 : hi;
+    hi = c12 > hi ? c12 : hi;
+    hi = c13 > hi ? c13 : hi;
+    hi = c23 > hi ? c23 : hi;
+    double lo = c01 < c02 ? c01 : c02;
+    lo = c03 < lo ? c03 : lo;
+    lo = c12 < lo ? c12 : lo;
+    lo = c13 < lo ? c13 : lo;
+    lo = c23 < lo ? c23 : lo;
+    r.min_cos[l] = hi;  // the smallest angle has the largest cosine
+    r.max_cos[l] = lo;
+    // rho = 3 r_in / R = 6 det G / (norm_sum sqrt(bab)).
+    const double det_g = det * det;
+    const double denominator = (n0 + n1 + n2 + n3) * std::sqrt(std::max(0.0, bab));
     const double ok = (det_g > 0.0) & (denominator > 0.0) ? 1.0 : 0.0;
     r.radius_ratio[l] = ok * std::min(1.0, 6.0 * det_g / std::max(denominator, 1e-300));
   }

@@ -1,0 +1,14 @@
+#!/usr/bin/env bash
+# Fresh Debian 12 machine -> the whole test suite: installs the missing packages, then builds and
+# runs every test twice, in the dev preset and under AddressSanitizer + UBSan (asan preset).
+set -euo pipefail
+cd "$(dirname "${BASH_SOURCE[0]}")/.."
+packaging/install-deps.sh
+jobs=$(nproc)
+for preset in dev asan; do
+  echo "== preset $preset"
+  cmake --preset "$preset"
+  cmake --build --preset "$preset" -j "$jobs"
+  # GUI tests (when present) need a display: run everything under a virtual X server.
+  xvfb-run -a -s "-screen 0 1920x1080x24" ctest --preset "$preset" -j "$jobs"
+done
