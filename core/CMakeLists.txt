@@ -1,8 +1,16 @@
 # core: the mesh model and its algorithms. No Qt or VTK; CGAL only inside geometry.cpp.
+# CGAL's exact predicates need -frounding-math, which CGAL's target adds to every file that links
+# it and which stops the vectoriser: geometry.cpp is therefore compiled on its own.
+add_library(amesh_predicates OBJECT geometry.cpp)
+target_include_directories(amesh_predicates PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(amesh_predicates PRIVATE CGAL::CGAL)
+amesh_warnings(amesh_predicates)
+
 add_library(amesh_core STATIC
-  errors.cpp mesh.cpp geometry.cpp quality.cpp classify.cpp evaluation.cpp topology.cpp hull.cpp sample.cpp)
+  errors.cpp fast_math.cpp mesh.cpp quality.cpp classify.cpp evaluation.cpp topology.cpp hull.cpp sample.cpp
+  $<TARGET_OBJECTS:amesh_predicates>)
 target_include_directories(amesh_core PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(amesh_core PUBLIC Threads::Threads PRIVATE CGAL::CGAL)
+target_link_libraries(amesh_core PUBLIC Threads::Threads $<LINK_ONLY:CGAL::CGAL>)
 # glibc's vector math library (acos pairs in core/fast_math.h), where it exists.
 find_library(AMESH_LIBMVEC NAMES mvec libmvec.so.1)
 if(AMESH_LIBMVEC)

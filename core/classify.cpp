@@ -51,13 +51,17 @@ ClassAndDegree classify_triangle(double a, double b, double c) {
       : 0.0;
   if (rho >= 0.5) return {CellClass::Round, static_cast<float>(100.0 * std::min(rho, 1.0))};
   // Angles opposite the sorted sides are sorted the same way: a1 is opposite l1, a2 opposite l2.
-  auto angle_opposite = [](double opposite, double s1, double s2) {
+  // Law of cosines; a side opposite two zero-length sides has the angle 180 degrees (or 0 when all
+  // three vanish).
+  auto cosine_opposite = [](double opposite, double s1, double s2) {
     const double denom = 2.0 * s1 * s2;
-    if (!(denom > 0.0)) return opposite > 0.0 ? M_PI : 0.0;
-    return std::acos(std::clamp((s1 * s1 + s2 * s2 - opposite * opposite) / denom, -1.0, 1.0));
+    if (!(denom > 0.0)) return opposite > 0.0 ? -1.0 : 1.0;
+    return std::clamp((s1 * s1 + s2 * s2 - opposite * opposite) / denom, -1.0, 1.0);
   };
-  const double a1 = angle_opposite(l[1], l[0], l[2]);
-  const double a2 = angle_opposite(l[2], l[0], l[1]);
+  double angles[2] = {cosine_opposite(l[1], l[0], l[2]), cosine_opposite(l[2], l[0], l[1])};
+  detail::acos_many(angles, angles, 2);
+  const double a1 = angles[0];
+  const double a2 = angles[1];
   const double dagger = detail::one_minus_ratio(l[0], l[1]);
   const double blade = detail::one_minus_ratio(a1, a2);
   if (dagger >= blade) return {CellClass::Dagger, static_cast<float>(100.0 * std::clamp(dagger, 0.0, 1.0))};

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "core/classify.h"
+#include "core/fast_math.h"
 #include "core/simplex.h"
 
 namespace amesh::detail {
@@ -57,7 +58,7 @@ struct CellShapeClass {
           {CellClass::Needle, one_minus_ratio(l[2], l[3])}});
   } else {
     std::array<double, 6> d{};
-    for (int i = 0; i < 6; ++i) d[i] = std::acos(a.angle_cos[i]);
+    acos_many(a.angle_cos.data(), d.data(), 6);
     std::sort(d.begin(), d.end());
     pick({{CellClass::Spindle, one_minus_ratio(d[0], d[1])},
           {CellClass::Spade, one_minus_ratio(d[1], d[2])},

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
 
 #include "core/classify_kernel.h"
 #include "core/dispatch.h"
@@ -33,12 +34,14 @@ CellEvaluation evaluate_cells(const Mesh& mesh) {
         detail::TetBatchResult r;
         for (; c + detail::kTetBatch <= e; c += detail::kTetBatch) {
           detail::evaluate_tet_batch(mesh.points.data(), mesh.cells.data(), c, r);
+          // min_cos and max_cos are adjacent in the result: one call for both.
+          static_assert(offsetof(detail::TetBatchResult, max_cos) == offsetof(detail::TetBatchResult, min_cos) + sizeof(r.min_cos));
+          detail::acos_many(r.min_cos, r.min_cos, 2 * detail::kTetBatch);
           for (int l = 0; l < detail::kTetBatch; ++l) {
             const std::size_t cell = c + static_cast<std::size_t>(l);
             out.shape[cell] = r.shape[l];
-            const auto [smallest, largest] = detail::acos_pair(r.min_cos[l], r.max_cos[l]);
-            out.min_angle[cell] = smallest * kDegrees;
-            out.max_angle[cell] = largest * kDegrees;
+            out.min_angle[cell] = r.min_cos[l] * kDegrees;
+            out.max_angle[cell] = r.max_cos[l] * kDegrees;
             if (r.radius_ratio[l] >= 0.5) {
               out.classification.classes[cell] = CellClass::Round;
               out.classification.degrees[cell] = static_cast<float>(100.0 * r.radius_ratio[l]);
@@ -58,9 +61,10 @@ CellEvaluation evaluate_cells(const Mesh& mesh) {
         const auto a = simplex::analyse<P, D>(v);
         out.shape[c] = simplex::shape_quality<P>(a);
         const auto [lo, hi] = std::minmax_element(a.angle_cos.begin(), a.angle_cos.end());
-        const auto [smallest, largest] = detail::acos_pair(*hi, *lo);  // the smallest angle has the largest cosine
-        out.min_angle[c] = smallest * kDegrees;
-        out.max_angle[c] = largest * kDegrees;
+        double angles[2] = {*hi, *lo};  // the smallest angle has the largest cosine
+        detail::acos_many(angles, angles, 2);
+        out.min_angle[c] = angles[0] * kDegrees;
+        out.max_angle[c] = angles[1] * kDegrees;
         const auto r = detail::classify_simplex<P, D>(v, a);
         out.classification.classes[c] = r.cell_class;
         out.classification.degrees[c] = r.degree;

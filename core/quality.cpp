@@ -9,6 +9,7 @@
 #include "core/errors.h"
 #include "core/parallel.h"
 #include "core/simplex.h"
+#include "core/tet_batch_kernel.h"
 
 namespace amesh {
 namespace {
@@ -100,7 +101,11 @@ std::vector<double> cell_quality(const Mesh& mesh, QualityMeasure measure) {
     const Index* cells = mesh.cells.data();
     parallel_for_chunks(out.size(), [&](std::size_t b, std::size_t e) {
       if (measure == QualityMeasure::Shape) {  // the hot path: no analysis beyond the measure
-        for (std::size_t c = b; c < e; ++c)
+        std::size_t c = b;
+        if constexpr (P == 3 && D == 3) {
+          for (; c + detail::kTetBatch <= e; c += detail::kTetBatch) detail::shape_tet_batch(pts, cells, c, out.data() + c);
+        }
+        for (; c < e; ++c)
           out[c] = simplex::shape_quality<P, D>(simplex::load<P, D>(pts, cells + c * (P + 1)));
       } else {
         for (std::size_t c = b; c < e; ++c)

@@ -16,7 +16,7 @@ constexpr int kTetBatch = 8;
 struct TetBatchResult {
   double shape[kTetBatch];
   double min_cos[kTetBatch];   // cosine of the smallest dihedral angle (the largest cosine)
-  double max_cos[kTetBatch];   // cosine of the largest dihedral angle
+  double max_cos[kTetBatch];   // cosine of the largest dihedral angle (must follow min_cos)
   double radius_ratio[kTetBatch];
 };
 
@@ -113,6 +113,39 @@ inline void evaluate_tet_batch(const double* points, const Index* cells, std::si
     const double denominator = (n0 + n1 + n2 + n3) * std::sqrt(std::max(0.0, bab));
     const double ok = (det_g > 0.0) & (denominator > 0.0) ? 1.0 : 0.0;
     r.radius_ratio[l] = ok * std::min(1.0, 6.0 * det_g / std::max(denominator, 1e-300));
+  }
+}
+
+// Shape quality only (6 sqrt(2) V / l_rms^3) of cells first .. first+kTetBatch-1, same arithmetic
+// as simplex::shape_quality.
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__SANITIZE_ADDRESS__)
+__attribute__((target_clones("avx2", "default")))
+#endif
+inline void shape_tet_batch(const double* points, const Index* cells, std::size_t first, double* shape) {
+  const Index* ids = cells + first * 4;
+  double xs[4][3][kTetBatch];
+  for (int l = 0; l < kTetBatch; ++l)
+    for (int v = 0; v < 4; ++v) {
+      const double* p = points + std::ptrdiff_t{ids[4 * l + v]} * 3;
+      xs[v][0][l] = p[0];
+      xs[v][1][l] = p[1];
+      xs[v][2][l] = p[2];
+    }
+  for (int l = 0; l < kTetBatch; ++l) {
+    const double x0 = xs[0][0][l], y0 = xs[0][1][l], z0 = xs[0][2][l];
+    const double e0x = xs[1][0][l] - x0, e0y = xs[1][1][l] - y0, e0z = xs[1][2][l] - z0;
+    const double e1x = xs[2][0][l] - x0, e1y = xs[2][1][l] - y0, e1z = xs[2][2][l] - z0;
+    const double e2x = xs[3][0][l] - x0, e2y = xs[3][1][l] - y0, e2z = xs[3][2][l] - z0;
+    const double d12x = e1x - e0x, d12y = e1y - e0y, d12z = e1z - e0z;
+    const double d13x = e2x - e0x, d13y = e2y - e0y, d13z = e2z - e0z;
+    const double d23x = e2x - e1x, d23y = e2y - e1y, d23z = e2z - e1z;
+    const double edge_sum = (e0x * e0x + e0y * e0y + e0z * e0z) + (e1x * e1x + e1y * e1y + e1z * e1z) +
+                            (e2x * e2x + e2y * e2y + e2z * e2z) + (d12x * d12x + d12y * d12y + d12z * d12z) +
+                            (d13x * d13x + d13y * d13y + d13z * d13z) + (d23x * d23x + d23y * d23y + d23z * d23z);
+    const double det = e0x * (e1y * e2z - e1z * e2y) - e0y * (e1x * e2z - e1z * e2x) + e0z * (e1x * e2y - e1y * e2x);
+    const double rms2 = edge_sum / 6.0;
+    const double safe = std::max(rms2, 1e-300);
+    shape[l] = (rms2 > 0.0 ? 1.0 : 0.0) * (8.4852813742385702928 * (det / 6.0) / (safe * std::sqrt(safe)));
   }
 }
 
