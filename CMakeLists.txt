@@ -32,6 +32,10 @@ find_package(Qt6 REQUIRED COMPONENTS Core Test)
 set(AMESH_SHARED_DATA "${CMAKE_CURRENT_SOURCE_DIR}/../shared/data" CACHE PATH
     "Folder with the shared third-party test data")
 
+if(AMESH_BUILD_TESTS)
+  enable_testing()
+endif()
+
 add_subdirectory(core)
 add_subdirectory(cli)
 add_subdirectory(views)
@@ -39,7 +43,6 @@ add_subdirectory(app)
 add_subdirectory(resources)
 
 if(AMESH_BUILD_TESTS)
-  enable_testing()
   add_subdirectory(tests)
 endif()
 if(AMESH_BUILD_BENCH)
