@@ -32,6 +32,14 @@ const Index* cell_ids(const Mesh& mesh, std::size_t cell) {
   return mesh.cells.data() + cell * static_cast<std::size_t>(mesh.vertices_per_cell());
 }
 
+// The (d+1) * d coordinates of a full-dimensional cell, vertex after vertex.
+void cell_coordinates(const Mesh& mesh, std::size_t cell, double* buffer) {
+  const Index* ids = cell_ids(mesh, cell);
+  const auto d = static_cast<std::size_t>(mesh.dimension);
+  for (std::size_t i = 0; i <= d; ++i)
+    for (std::size_t c = 0; c < d; ++c) buffer[i * d + c] = mesh.points[static_cast<std::size_t>(ids[i]) * d + c];
+}
+
 void require_full_dimension(const Mesh& mesh, const char* what) {
   if (mesh.cell_dimension != mesh.dimension || mesh.dimension < 2) {
     throw InvalidMeshError(std::string(what) + " needs cells of full dimension (triangles in R^2 or "
@@ -91,12 +99,9 @@ int orientation(const double* points, int d) {
 
 int cell_orientation(const Mesh& mesh, std::size_t cell) {
   require_full_dimension(mesh, "cell orientation");
-  const Index* ids = cell_ids(mesh, cell);
-  const int d = mesh.dimension;
   double buffer[12];
-  for (int i = 0; i <= d; ++i)
-    for (int c = 0; c < d; ++c) buffer[i * d + c] = mesh.points[static_cast<std::size_t>(ids[i]) * static_cast<std::size_t>(d) + static_cast<std::size_t>(c)];
-  return orientation(buffer, d);
+  cell_coordinates(mesh, cell, buffer);
+  return orientation(buffer, mesh.dimension);
 }
 
 Containment point_in_simplex(const double* point, const double* vertices, int p) {
@@ -127,12 +132,9 @@ Containment point_in_simplex(const double* point, const double* vertices, int p)
 
 Containment point_in_cell(const Mesh& mesh, std::size_t cell, const double* point) {
   require_full_dimension(mesh, "point in cell");
-  const Index* ids = cell_ids(mesh, cell);
-  const int d = mesh.dimension;
   double buffer[12];
-  for (int i = 0; i <= d; ++i)
-    for (int c = 0; c < d; ++c) buffer[i * d + c] = mesh.points[static_cast<std::size_t>(ids[i]) * static_cast<std::size_t>(d) + static_cast<std::size_t>(c)];
-  return point_in_simplex(point, buffer, d);
+  cell_coordinates(mesh, cell, buffer);
+  return point_in_simplex(point, buffer, mesh.dimension);
 }
 
 std::array<double, 3> cell_barycentre(const Mesh& mesh, std::size_t cell) {

@@ -20,17 +20,11 @@ struct TetBatchResult {
   double radius_ratio[kTetBatch];
 };
 
-// Evaluates cells first .. first+kTetBatch-1 (all must exist). On x86-64 a second copy is
-// compiled for AVX2 (4 doubles per operation) and picked at load time where the CPU has it.
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__SANITIZE_ADDRESS__)
-__attribute__((target_clones("avx2", "default")))
-#endif
-inline void evaluate_tet_batch(const double* points, const Index* cells, std::size_t first, TetBatchResult& r) {
+// Copies the vertex coordinates of cells first .. first+kTetBatch-1 into structure-of-arrays
+// form xs[vertex][axis][lane] (scalar loads: the gather).
+[[gnu::always_inline]] inline void gather_tet_batch(const double* points, const Index* cells, std::size_t first,
+                                                    double (&xs)[4][3][kTetBatch]) {
   const Index* ids = cells + first * 4;
-  // Gather the coordinates into structure-of-arrays form first (scalar loads); the computation
-  // below is then one straight-line body per lane over contiguous arrays, which the compiler
-  // vectorises as a whole (packed sqrt/div, selects instead of branches).
-  double xs[4][3][kTetBatch];
   for (int l = 0; l < kTetBatch; ++l)
     for (int v = 0; v < 4; ++v) {
       const double* p = points + std::ptrdiff_t{ids[4 * l + v]} * 3;
@@ -38,6 +32,18 @@ inline void evaluate_tet_batch(const double* points, const Index* cells, std::si
       xs[v][1][l] = p[1];
       xs[v][2][l] = p[2];
     }
+}
+
+// Evaluates cells first .. first+kTetBatch-1 (all must exist). On x86-64 a second copy is
+// compiled for AVX2 (4 doubles per operation) and picked at load time where the CPU has it.
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__SANITIZE_ADDRESS__)
+__attribute__((target_clones("avx2", "default")))
+#endif
+inline void evaluate_tet_batch(const double* points, const Index* cells, std::size_t first, TetBatchResult& r) {
+  // The computation is one straight-line body per lane over the gathered arrays, which the
+  // compiler vectorises as a whole (packed sqrt/div, selects instead of branches).
+  double xs[4][3][kTetBatch];
+  gather_tet_batch(points, cells, first, xs);
   for (int l = 0; l < kTetBatch; ++l) {
     const double x0 = xs[0][0][l], y0 = xs[0][1][l], z0 = xs[0][2][l];
     // Edge vectors from vertex 0.
@@ -122,15 +128,8 @@ inline void evaluate_tet_batch(const double* points, const Index* cells, std::si
 __attribute__((target_clones("avx2", "default")))
 #endif
 inline void shape_tet_batch(const double* points, const Index* cells, std::size_t first, double* shape) {
-  const Index* ids = cells + first * 4;
   double xs[4][3][kTetBatch];
-  for (int l = 0; l < kTetBatch; ++l)
-    for (int v = 0; v < 4; ++v) {
-      const double* p = points + std::ptrdiff_t{ids[4 * l + v]} * 3;
-      xs[v][0][l] = p[0];
-      xs[v][1][l] = p[1];
-      xs[v][2][l] = p[2];
-    }
+  gather_tet_batch(points, cells, first, xs);
   for (int l = 0; l < kTetBatch; ++l) {
     const double x0 = xs[0][0][l], y0 = xs[0][1][l], z0 = xs[0][2][l];
     const double e0x = xs[1][0][l] - x0, e0y = xs[1][1][l] - y0, e0z = xs[1][2][l] - z0;
