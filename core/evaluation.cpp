@@ -31,20 +31,25 @@ CellEvaluation evaluate_cells(const Mesh& mesh) {
       if constexpr (P == 3 && D == 3) {
         // Batches of tetrahedra through the SIMD-friendly kernel; cells that are not round
         // (a few percent in practice) are classified by the scalar kernel.
-        detail::TetBatchResult r;
+        // The kernel writes shape and the two extreme cosines straight into the output, where
+        // they become angles while still in cache.
+        double radius_ratio[detail::kTetBatch];
         for (; c + detail::kTetBatch <= e; c += detail::kTetBatch) {
-          detail::evaluate_tet_batch(mesh.points.data(), mesh.cells.data(), c, r);
-          // min_cos and max_cos are adjacent in the result: one call for both.
-          static_assert(offsetof(detail::TetBatchResult, max_cos) == offsetof(detail::TetBatchResult, min_cos) + sizeof(r.min_cos));
-          detail::acos_many(r.min_cos, r.min_cos, 2 * detail::kTetBatch);
+          detail::evaluate_tet_batch(mesh.points.data(), mesh.cells.data(), c,
+                                     {out.shape.data() + c, out.min_angle.data() + c, out.max_angle.data() + c, radius_ratio});
+          double* lo = out.min_angle.data() + c;
+          double* hi = out.max_angle.data() + c;
+          detail::acos_many(lo, lo, detail::kTetBatch);
+          detail::acos_many(hi, hi, detail::kTetBatch);
+          for (int l = 0; l < detail::kTetBatch; ++l) {
+            lo[l] *= kDegrees;
+            hi[l] *= kDegrees;
+          }
           for (int l = 0; l < detail::kTetBatch; ++l) {
             const std::size_t cell = c + static_cast<std::size_t>(l);
-            out.shape[cell] = r.shape[l];
-            out.min_angle[cell] = r.min_cos[l] * kDegrees;
-            out.max_angle[cell] = r.max_cos[l] * kDegrees;
-            if (r.radius_ratio[l] >= 0.5) {
+            if (radius_ratio[l] >= 0.5) {
               out.classification.classes[cell] = CellClass::Round;
-              out.classification.degrees[cell] = static_cast<float>(100.0 * r.radius_ratio[l]);
+              out.classification.degrees[cell] = static_cast<float>(100.0 * radius_ratio[l]);
               out.classification.degenerate[cell] = 0;
             } else {
               const auto v = simplex::load<P, D>(mesh.points.data(), mesh.cells.data() + cell * (P + 1));

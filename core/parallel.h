@@ -1,32 +1,40 @@
-// A minimal parallel-for over index ranges on std::thread (the machine has few cores; the
-// chunks are large and contiguous so that results stay deterministic).
+// A minimal parallel-for over index ranges on std::thread. Work is handed out in blocks from an
+// atomic counter, so that a thread that runs slower (a busy core, a descheduled virtual CPU)
+// simply takes fewer blocks. Every item is computed independently, so results do not depend on
+// the schedule.
 #pragma once
 
 #include <algorithm>
+#include <atomic>
 #include <cstddef>
 #include <thread>
 #include <vector>
 
 namespace amesh {
 
-// Calls body(begin, end) on disjoint chunks covering [0, n); serial below `grain` items.
+// Calls body(begin, end) on disjoint blocks covering [0, n); serial below 2 * `grain` items.
+// `grain` is also the block size, a multiple of 8 keeps the batch kernels' blocks full.
 template <class Body>
-void parallel_for_chunks(std::size_t n, Body&& body, std::size_t grain = 65536) {
+void parallel_for_chunks(std::size_t n, Body&& body, std::size_t grain = 16384) {
   const std::size_t hw = std::max(1u, std::thread::hardware_concurrency());
-  const std::size_t chunks = std::min<std::size_t>(hw, (n + grain - 1) / std::max<std::size_t>(grain, 1));
-  if (chunks <= 1) {
+  grain = std::max<std::size_t>(grain, 1);
+  const std::size_t blocks = (n + grain - 1) / grain;
+  const std::size_t workers = std::min(hw, blocks / 2);
+  if (workers <= 1) {
     body(std::size_t{0}, n);
     return;
   }
+  std::atomic<std::size_t> next{0};
+  auto run = [&] {
+    for (std::size_t block = next.fetch_add(1); block < blocks; block = next.fetch_add(1)) {
+      const std::size_t begin = block * grain;
+      body(begin, std::min(n, begin + grain));
+    }
+  };
   std::vector<std::thread> threads;
-  threads.reserve(chunks - 1);
-  const std::size_t step = (n + chunks - 1) / chunks;
-  for (std::size_t c = 1; c < chunks; ++c) {
-    const std::size_t b = c * step;
-    const std::size_t e = std::min(n, b + step);
-    if (b < e) threads.emplace_back([&body, b, e] { body(b, e); });
-  }
-  body(std::size_t{0}, std::min(n, step));
+  threads.reserve(workers - 1);
+  for (std::size_t t = 1; t < workers; ++t) threads.emplace_back(run);
+  run();
   for (auto& t : threads) t.join();
 }
 

@@ -13,11 +13,12 @@ namespace amesh::detail {
 
 constexpr int kTetBatch = 8;
 
-struct TetBatchResult {
-  double shape[kTetBatch];
-  double min_cos[kTetBatch];   // cosine of the smallest dihedral angle (the largest cosine)
-  double max_cos[kTetBatch];   // cosine of the largest dihedral angle (must follow min_cos)
-  double radius_ratio[kTetBatch];
+// Where evaluate_tet_batch writes: kTetBatch consecutive values each.
+struct TetBatchOutput {
+  double* shape;
+  double* min_cos;  // cosine of the smallest dihedral angle (the largest cosine)
+  double* max_cos;  // cosine of the largest dihedral angle
+  double* radius_ratio;
 };
 
 // Copies the vertex coordinates of cells first .. first+kTetBatch-1 into structure-of-arrays
@@ -39,7 +40,7 @@ struct TetBatchResult {
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__SANITIZE_ADDRESS__)
 __attribute__((target_clones("avx2", "default")))
 #endif
-inline void evaluate_tet_batch(const double* points, const Index* cells, std::size_t first, TetBatchResult& r) {
+inline void evaluate_tet_batch(const double* points, const Index* cells, std::size_t first, const TetBatchOutput& r) {
   // The computation is one straight-line body per lane over the gathered arrays, which the
   // compiler vectorises as a whole (packed sqrt/div, selects instead of branches).
   double xs[4][3][kTetBatch];
