@@ -34,4 +34,8 @@ struct Plc {
   std::size_t point_count() const { return points.size() / static_cast<std::size_t>(dimension); }
 };
 
+// A PLC whose facets are the triangles of a closed surface (p = 2 in R^3) and whose points are its
+// vertices; facet markers are the triangles' regions (0 without).
+Plc plc_from_surface(const Mesh& surface);
+
 }  // namespace amesh

@@ -1,0 +1,175 @@
+#include "cli/mesh_commands.h"
+
+#include <map>
+#include <set>
+
+#include "cli/args.h"
+#include "cli/json.h"
+#include "cli/report.h"
+#include "core/engines/mesher.h"
+#include "core/evaluation.h"
+#include "core/geometry.h"
+#include "core/hull.h"
+#include "core/io/mesh_io.h"
+#include "core/io/poly_io.h"
+#include "core/quality.h"
+
+namespace amesh::cli {
+
+const char* const kMeshHelp =
+    "usage: amesh mesh IN.poly -o OUT [--engine E] [--min-angle DEG] [--max-area A] [--radius-edge R]\n"
+    "                  [--max-volume V] [--min-dihedral DEG] [--conforming | --delaunay] [--no-boundary-split] [--json]\n"
+    "  Meshes a 2D PSLG or a 3D PLC (.poly). Engines: cgal2d (2D, default), tetgen (3D, default).\n"
+    "  --min-angle     2D minimum angle in degrees (guaranteed up to 20.7)\n"
+    "  --max-area      2D maximum triangle area;   --max-volume  3D maximum tetrahedron volume\n"
+    "  --radius-edge   3D maximum circumradius / shortest edge (>= 1.0);  --min-dihedral  3D, degrees\n"
+    "  --conforming    conforming Delaunay;  --delaunay  plain Delaunay of the points\n"
+    "  --no-boundary-split  no Steiner points on input segments / facets (tetgen)\n"
+    "  Prints the engine report and the quality summary of the result.\n";
+
+const char* const kRemeshHelp =
+    "usage: amesh remesh IN -o OUT [--engine tetgen] [--radius-edge R] [--max-volume V] [--min-dihedral DEG]\n"
+    "                    [--no-boundary-split] [--json]\n"
+    "  Builds a new tetrahedral mesh from the hull of a volume mesh (keeping its regions: the region\n"
+    "  interfaces become internal facets and every region gets a seed) or from a closed surface.\n";
+
+namespace {
+
+struct EngineOptions {
+  engines::MeshRequest request;
+  std::string engine;
+};
+
+EngineOptions parse_engine_options(const Args& args, int dimension) {
+  EngineOptions o;
+  o.engine = args.value("--engine").value_or(engines::default_engine(dimension));
+  engines::MeshRequest& r = o.request;
+  r.min_angle = args.real("--min-angle", 0.0, 0.0, 60.0);
+  r.radius_edge = args.real("--radius-edge", 0.0, 0.0, 1e9);
+  r.min_dihedral = args.real("--min-dihedral", 0.0, 0.0, 70.0);
+  const double area = args.real("--max-area", 0.0, 0.0, 1e300);
+  const double volume = args.real("--max-volume", 0.0, 0.0, 1e300);
+  if (area > 0 && dimension == 3) throw UsageError("--max-area is for 2D input (use --max-volume)");
+  if (volume > 0 && dimension == 2) throw UsageError("--max-volume is for 3D input (use --max-area)");
+  r.max_size = dimension == 2 ? area : volume;
+  if (args.flag("--conforming") && args.flag("--delaunay")) throw UsageError("--conforming and --delaunay exclude each other");
+  if (args.flag("--conforming")) r.triangulation = engines::Triangulation::Conforming;
+  if (args.flag("--delaunay")) r.triangulation = engines::Triangulation::Delaunay;
+  r.split_boundary = !args.flag("--no-boundary-split");
+  return o;
+}
+
+int run_engine(const Args& args, EngineOptions options, const std::string& input, std::ostream& out) {
+  const auto output = args.value("-o");
+  if (!output) throw UsageError("missing -o OUT");
+  std::unique_ptr<engines::Mesher> engine;
+  try {
+    engine = engines::make_engine(options.engine);
+  } catch (const InvalidArgumentError& e) {
+    throw UsageError(e.what());
+  }
+  const engines::MeshResult result = engine->mesh(options.request);
+  io::write_mesh(result.mesh, *output, format_option(args, "--to"));
+  const engines::MeshReport& rep = result.report;
+  const CellEvaluation e = evaluate_cells(result.mesh);
+  const QualitySummary q = quality_summary(e.shape, QualityMeasure::Shape);
+  const QualitySummary lo = quality_summary(e.min_angle, QualityMeasure::MinAngle);
+  std::map<Index, std::size_t> regions;
+  for (Index r : result.mesh.regions) ++regions[r];
+  if (args.flag("--json")) {
+    Json j;
+    j.begin_object().key("input").value(input).key("output").value(*output);
+    j.key("engine").value(rep.engine).key("options").value(rep.options);
+    j.key("input_points").value(static_cast<unsigned long long>(rep.input_points));
+    j.key("vertices").value(static_cast<unsigned long long>(rep.vertices));
+    j.key("cells").value(static_cast<unsigned long long>(rep.cells));
+    j.key("steiner_points").value(static_cast<unsigned long long>(rep.steiner_points));
+    j.key("seconds").value(rep.seconds);
+    j.key("warnings").begin_array();
+    for (const auto& w : rep.warnings) j.value(w);
+    j.end_array();
+    j.key("measure").value(total_measure(result.mesh));
+    j.key("shape_min").value(q.min).key("shape_mean").value(q.mean).key("worst_cell").value(static_cast<unsigned long long>(q.worst_cell));
+    j.key("min_angle").value(lo.min);
+    j.key("regions").begin_object();
+    for (const auto& [r, n] : regions) j.key(std::to_string(r)).value(static_cast<unsigned long long>(n));
+    j.end_object();
+    classes_json(j, e.classification);
+    j.end_object();
+    out << j.str() << '\n';
+    return 0;
+  }
+  out << input << " -> " << *output << '\n';
+  out << "  engine     " << rep.engine << ": " << rep.options << '\n';
+  out << "  result     " << rep.cells << ' ' << plural_cells(result.mesh) << ", " << rep.vertices << " vertices ("
+      << rep.input_points << " input points, " << rep.steiner_points << " Steiner points), " << fixed(rep.seconds, 3) << " s\n";
+  out << "  " << (result.mesh.cell_dimension == 3 ? "volume" : "area") << "     " << total_measure(result.mesh) << '\n';
+  if (!regions.empty()) {
+    out << "  regions   ";
+    for (const auto& [r, n] : regions) out << ' ' << r << " (" << n << ")";
+    out << '\n';
+  }
+  for (const auto& w : rep.warnings) out << "  warning: " << w << '\n';
+  out << "  quality    shape min " << fixed(q.min, 4) << " (cell " << q.min_cell << "), mean " << fixed(q.mean, 4) << "; "
+      << (result.mesh.cell_dimension == 3 ? "min dihedral " : "min angle ") << fixed(lo.min, 2) << " deg\n";
+  out << "\nclassification\n";
+  print_classes(out, e.classification);
+  return 0;
+}
+
+const std::set<std::string> kFlags{"--conforming", "--delaunay", "--no-boundary-split", "--json"};
+const std::set<std::string> kValued{"-o", "--engine", "--min-angle", "--max-area", "--radius-edge", "--max-volume",
+                                    "--min-dihedral", "--to"};
+
+}  // namespace
+
+int run_mesh(const std::vector<std::string>& argv, std::ostream& out) {
+  const Args args(argv, kFlags, kValued);
+  args.require_positional(1, "IN.poly");
+  const std::string& path = args.positional()[0];
+  Plc plc = io::read_poly(path);
+  EngineOptions options = parse_engine_options(args, plc.dimension);
+  options.request.input = std::move(plc);
+  return run_engine(args, std::move(options), path, out);
+}
+
+int run_remesh(const std::vector<std::string>& argv, std::ostream& out) {
+  const Args args(argv, kFlags, kValued);
+  args.require_positional(1, "IN");
+  const std::string& path = args.positional()[0];
+  const Mesh input = io::read_mesh(path, format_option(args, "--format"));
+  EngineOptions options = parse_engine_options(args, 3);
+  if (options.request.triangulation == engines::Triangulation::Delaunay) throw UsageError("remesh builds a constrained mesh; --delaunay does not apply");
+  Plc plc;
+  if (input.cell_dimension == 3) {
+    // Boundary plus region interfaces as facets, one seed per region (the barycentre of the
+    // region's best-shaped cell, which lies strictly inside it).
+    HullOptions h;
+    h.interfaces = input.has_regions();
+    const Mesh faces = hull(input, h);
+    plc = plc_from_surface(faces);
+    if (input.has_regions()) {
+      const std::vector<double> shape = cell_quality(input, QualityMeasure::Shape);
+      std::map<Index, std::size_t> best;
+      for (std::size_t c = 0; c < input.cell_count(); ++c) {
+        auto it = best.find(input.regions[c]);
+        if (it == best.end() || shape[c] > shape[it->second]) best[input.regions[c]] = c;
+      }
+      for (const auto& [region, cell] : best) {
+        PlcRegion r;
+        r.point = cell_barycentre(input, cell);
+        r.attribute = region;
+        plc.regions.push_back(r);
+      }
+    }
+  } else if (input.cell_dimension == 2 && input.dimension == 3) {
+    if (hull(input).cell_count() != 0) throw InvalidMeshError(path + ": the surface is not closed (it has boundary edges)");
+    plc = plc_from_surface(input);
+  } else {
+    throw InvalidMeshError(path + ": remesh needs a tetrahedral mesh or a closed triangle surface in R^3");
+  }
+  options.request.input = std::move(plc);
+  return run_engine(args, std::move(options), path, out);
+}
+
+}  // namespace amesh::cli

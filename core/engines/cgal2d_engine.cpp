@@ -1,0 +1,221 @@
+// Engine cgal2d: CGAL's constrained Delaunay triangulation (Constrained_Delaunay_triangulation_2)
+// with Delaunay refinement (Delaunay_mesher_2), run step by step so that it can be cancelled.
+// Domain: faces reachable from the unbounded face or from a hole seed without crossing an input
+// segment are outside (the semantics of Triangle's .poly files); regions are flood-filled from
+// their seed points the same way.
+#include <CGAL/Constrained_Delaunay_triangulation_2.h>
+#include <CGAL/Delaunay_mesh_face_base_2.h>
+#include <CGAL/Delaunay_mesh_size_criteria_2.h>
+#include <CGAL/Delaunay_mesh_vertex_base_2.h>
+#include <CGAL/Delaunay_mesher_2.h>
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Triangulation_conformer_2.h>
+
+#include <chrono>
+#include <cmath>
+#include <sstream>
+#include <unordered_map>
+
+#include "core/engines/engine_factories.h"
+
+namespace amesh::engines {
+namespace {
+
+using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
+using VertexBase = CGAL::Delaunay_mesh_vertex_base_2<Kernel>;
+using FaceBase = CGAL::Delaunay_mesh_face_base_2<Kernel>;
+using Tds = CGAL::Triangulation_data_structure_2<VertexBase, FaceBase>;
+using Cdt = CGAL::Constrained_Delaunay_triangulation_2<Kernel, Tds, CGAL::Exact_predicates_tag>;
+using Criteria = CGAL::Delaunay_mesh_size_criteria_2<Cdt>;
+using Refiner = CGAL::Delaunay_mesher_2<Cdt, Criteria>;
+using Point = Kernel::Point_2;
+using Face = Cdt::Face_handle;
+
+constexpr double kGuaranteedAngle = 20.7;  // Delaunay refinement terminates up to about this bound
+constexpr double kMaxAngle = 33.0;
+
+void check_cancel(const CancelFlag* cancel) {
+  if (cancel && cancel->load(std::memory_order_relaxed)) throw Cancelled();
+}
+
+// Marks faces reachable from `start` without crossing a constrained edge with `value`, for faces
+// whose current mark is `from`.
+struct FaceHash {
+  std::size_t operator()(const Face& f) const { return std::hash<const void*>()(&*f); }
+};
+using Marks = std::unordered_map<Face, int, FaceHash>;
+
+void flood(const Cdt& cdt, Face start, Marks& marks, int from, int value) {
+  if (marks[start] != from) return;
+  std::vector<Face> stack{start};
+  marks[start] = value;
+  while (!stack.empty()) {
+    const Face f = stack.back();
+    stack.pop_back();
+    for (int i = 0; i < 3; ++i) {
+      if (cdt.is_constrained(std::make_pair(f, i))) continue;
+      const Face n = f->neighbor(i);
+      auto it = marks.find(n);
+      if (it != marks.end() && it->second == from) {
+        it->second = value;
+        stack.push_back(n);
+      }
+    }
+  }
+}
+
+class Cgal2dEngine : public Mesher {
+ public:
+  std::string name() const override { return "cgal2d"; }
+  std::string description() const override {
+    return "CGAL 2D constrained Delaunay triangulation with Delaunay refinement (Delaunay_mesher_2)";
+  }
+  Capabilities capabilities() const override {
+    Capabilities c;
+    c.dimension = 2;
+    c.min_angle = true;
+    c.keep_boundary = false;  // Delaunay_mesher_2 splits encroached segments
+    return c;
+  }
+
+  MeshResult mesh(const MeshRequest& request, const CancelFlag* cancel) const override {
+    check_request(*this, request);
+    const auto start_time = std::chrono::steady_clock::now();
+    const Plc& plc = request.input;
+    MeshResult result;
+    MeshReport& report = result.report;
+    report.engine = name();
+    report.input_points = plc.point_count();
+    if (request.min_angle > kMaxAngle) {
+      throw InvalidArgumentError("cgal2d: a minimum angle of " + std::to_string(request.min_angle) +
+                                 " degrees is beyond what Delaunay refinement reaches (at most " +
+                                 std::to_string(kMaxAngle) + ", guaranteed " + std::to_string(kGuaranteedAngle) + ")");
+    }
+    if (request.min_angle > kGuaranteedAngle) {
+      report.warnings.push_back("minimum angle above 20.7 degrees: termination is not guaranteed");
+    }
+
+    Cdt cdt;
+    std::vector<Cdt::Vertex_handle> handles;
+    handles.reserve(plc.point_count());
+    for (std::size_t i = 0; i < plc.point_count(); ++i) handles.push_back(cdt.insert(Point(plc.points[2 * i], plc.points[2 * i + 1])));
+    const bool plain = request.triangulation == Triangulation::Delaunay;
+    if (!plain) {
+      for (std::size_t s = 0; s + 1 < plc.segments.size(); s += 2) {
+        const auto a = handles.at(static_cast<std::size_t>(plc.segments[s]));
+        const auto b = handles.at(static_cast<std::size_t>(plc.segments[s + 1]));
+        if (a != b) cdt.insert_constraint(a, b);
+      }
+    } else if (!plc.segments.empty() || !plc.holes.empty()) {
+      report.warnings.push_back("plain Delaunay triangulation: segments, holes and regions are ignored");
+    }
+    for (std::size_t i = 0; i + 1 < request.extra_points.size(); i += 2) {
+      cdt.insert(Point(request.extra_points[i], request.extra_points[i + 1]));
+    }
+    check_cancel(cancel);
+
+    std::ostringstream options;
+    if (request.triangulation == Triangulation::Conforming) {
+      CGAL::make_conforming_Delaunay_2(cdt);
+      options << "make_conforming_Delaunay_2; ";
+    }
+    const bool refine = request.min_angle > 0 || request.max_size > 0;
+    std::vector<Point> hole_seeds;
+    for (std::size_t h = 0; h + 1 < plc.holes.size(); h += 2) hole_seeds.emplace_back(plc.holes[h], plc.holes[h + 1]);
+    if (refine) {
+      // Delaunay_mesh_size_criteria_2(B, S): B bounds sin^2 of the smallest angle from below,
+      // S the longest edge. An area bound A becomes S = sqrt(4 A / sqrt 3): a triangle with no
+      // edge longer than S has an area of at most A (the equilateral one is the largest).
+      const double b = request.min_angle > 0 ? std::pow(std::sin(request.min_angle * M_PI / 180.0), 2) : 0.0;
+      const double s = request.max_size > 0 ? std::sqrt(4.0 * request.max_size / std::sqrt(3.0)) : 0.0;
+      options << "Delaunay_mesh_size_criteria_2(B = " << b << ", S = " << s << "), " << hole_seeds.size() << " hole seeds";
+      Refiner refiner(cdt, Criteria(b, s));
+      refiner.set_seeds(hole_seeds.begin(), hole_seeds.end(), false);
+      refiner.init();
+      std::size_t steps = 0;
+      while (!refiner.is_refinement_done()) {
+        refiner.step_by_step_refine_mesh();
+        if (++steps % 256 == 0) check_cancel(cancel);
+        if (steps > 50'000'000) throw EngineError("cgal2d: refinement did not finish after 50 million steps");
+      }
+    } else {
+      options << (plain ? "Delaunay triangulation of the points" : "constrained Delaunay triangulation, no refinement");
+    }
+    report.options = options.str();
+    check_cancel(cancel);
+
+    // Domain and regions: 0 outside, 1 inside; regions get 2 + their index.
+    Marks marks;
+    marks.reserve(static_cast<std::size_t>(cdt.number_of_faces()) * 2 + 16);
+    for (auto f = cdt.all_faces_begin(); f != cdt.all_faces_end(); ++f) marks[f] = 1;
+    if (!plain) {
+      flood(cdt, cdt.infinite_face(), marks, 1, 0);
+      for (const Point& p : hole_seeds) {
+        const Face f = cdt.locate(p);
+        if (!cdt.is_infinite(f)) flood(cdt, f, marks, 1, 0);
+      }
+    } else {
+      for (auto f = cdt.all_faces_begin(); f != cdt.all_faces_end(); ++f)
+        if (cdt.is_infinite(f)) marks[f] = 0;
+    }
+    const bool regions = !plain && !plc.regions.empty();
+    if (regions) {
+      for (std::size_t r = 0; r < plc.regions.size(); ++r) {
+        const Face f = cdt.locate(Point(plc.regions[r].point[0], plc.regions[r].point[1]));
+        if (cdt.is_infinite(f) || marks[f] == 0) {
+          report.warnings.push_back("region " + std::to_string(r + 1) + " seed lies outside the domain");
+          continue;
+        }
+        flood(cdt, f, marks, 1, 2 + static_cast<int>(r));
+      }
+    }
+
+    Mesh& m = result.mesh;
+    m.dimension = 2;
+    m.cell_dimension = 2;
+    std::unordered_map<Cdt::Vertex_handle, Index> ids;
+    auto id_of = [&](Cdt::Vertex_handle v) {
+      const auto [it, inserted] = ids.emplace(v, static_cast<Index>(ids.size()));
+      if (inserted) {
+        m.points.push_back(v->point().x());
+        m.points.push_back(v->point().y());
+      }
+      return it->second;
+    };
+    // The input points that the mesh uses come first, in input order; Steiner points follow.
+    for (const auto& h : handles) {
+      bool used = false;
+      auto fc = cdt.incident_faces(h), done = fc;
+      if (fc != nullptr) {
+        do {
+          if (!cdt.is_infinite(fc) && marks[fc] != 0) used = true;
+        } while (!used && ++fc != done);
+      }
+      if (used) id_of(h);
+    }
+    std::size_t unassigned = 0;
+    for (auto f = cdt.finite_faces_begin(); f != cdt.finite_faces_end(); ++f) {
+      const int mark = marks[f];
+      if (mark == 0) continue;
+      for (int i = 0; i < 3; ++i) m.cells.push_back(id_of(f->vertex(i)));
+      if (regions) {
+        if (mark == 1) ++unassigned;
+        m.regions.push_back(mark >= 2 ? static_cast<Index>(std::lround(plc.regions[static_cast<std::size_t>(mark - 2)].attribute)) : 0);
+      }
+    }
+    if (unassigned > 0) report.warnings.push_back(std::to_string(unassigned) + " triangles lie in no region (region 0)");
+    if (m.cells.empty()) throw EngineError("cgal2d: the domain is empty (are the holes or the outer boundary wrong?)");
+    report.vertices = m.vertex_count();
+    report.cells = m.cell_count();
+    const std::size_t given = plc.point_count() + request.extra_points.size() / 2;
+    report.steiner_points = report.vertices > given ? report.vertices - given : 0;
+    report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_time).count();
+    return result;
+  }
+};
+
+}  // namespace
+
+std::unique_ptr<Mesher> make_cgal2d_engine() { return std::make_unique<Cgal2dEngine>(); }
+
+}  // namespace amesh::engines

@@ -1,0 +1,95 @@
+#include "core/engines/isolated.h"
+
+#include <poll.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+
+namespace amesh::engines {
+namespace {
+
+void write_all(int fd, const char* data, std::size_t n) {
+  while (n > 0) {
+    const ssize_t w = ::write(fd, data, n);
+    if (w < 0) {
+      if (errno == EINTR) continue;
+      return;
+    }
+    data += w;
+    n -= static_cast<std::size_t>(w);
+  }
+}
+
+}  // namespace
+
+std::string run_isolated(const std::function<std::string()>& work, const CancelFlag* cancel, const std::string& what) {
+  int fds[2];
+  if (::pipe(fds) != 0) throw EngineError(what + ": cannot create a pipe: " + std::strerror(errno));
+  const pid_t pid = ::fork();
+  if (pid < 0) {
+    ::close(fds[0]);
+    ::close(fds[1]);
+    throw EngineError(what + ": cannot start a worker process: " + std::strerror(errno));
+  }
+  if (pid == 0) {
+    // Child: compute, send 'R' + result or 'E' + message, and leave without running the
+    // parent's exit handlers.
+    ::close(fds[0]);
+    std::string message;
+    char status = 'R';
+    try {
+      message = work();
+    } catch (const std::exception& e) {
+      status = 'E';
+      message = e.what();
+    } catch (...) {
+      status = 'E';
+      message = what + ": unknown failure";
+    }
+    write_all(fds[1], &status, 1);
+    write_all(fds[1], message.data(), message.size());
+    ::close(fds[1]);
+    ::_exit(0);
+  }
+  ::close(fds[1]);
+  std::string received;
+  char buffer[1 << 16];
+  bool cancelled = false;
+  while (true) {
+    pollfd p{fds[0], POLLIN, 0};
+    const int ready = ::poll(&p, 1, 50);
+    if (cancel && cancel->load()) {
+      cancelled = true;
+      ::kill(pid, SIGKILL);
+      break;
+    }
+    if (ready < 0) {
+      if (errno == EINTR) continue;
+      break;
+    }
+    if (ready == 0) continue;
+    const ssize_t r = ::read(fds[0], buffer, sizeof buffer);
+    if (r < 0 && errno == EINTR) continue;
+    if (r <= 0) break;  // end of data: the child closed the pipe or died
+    received.append(buffer, static_cast<std::size_t>(r));
+  }
+  ::close(fds[0]);
+  int status = 0;
+  while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  }
+  if (cancelled) throw Cancelled();
+  if (WIFSIGNALED(status)) {
+    throw EngineError(what + " crashed (signal " + std::to_string(WTERMSIG(status)) + ": " + strsignal(WTERMSIG(status)) +
+                      "); this happens on invalid input such as self-intersecting facets");
+  }
+  if (received.empty()) {
+    throw EngineError(what + " ended without a result (exit status " + std::to_string(WIFEXITED(status) ? WEXITSTATUS(status) : -1) + ")");
+  }
+  if (received[0] == 'E') throw EngineError(received.substr(1));
+  return received.substr(1);
+}
+
+}  // namespace amesh::engines

@@ -1,0 +1,18 @@
+// Runs a computation in a forked child process, for engines that can neither be interrupted nor
+// trusted not to crash or exit on bad input (TetGen). The child sends its result through a pipe;
+// the parent polls the cancel flag every 50 ms and kills the child when it is set. A crash of
+// the child becomes an EngineError, never the end of the caller's process. (POSIX only.)
+#pragma once
+
+#include <functional>
+#include <string>
+
+#include "core/engines/mesher.h"
+
+namespace amesh::engines {
+
+// `work` runs in the child and returns the bytes to send back; an EngineError it throws is sent
+// back and rethrown here. `what` names the engine in messages.
+std::string run_isolated(const std::function<std::string()>& work, const CancelFlag* cancel, const std::string& what);
+
+}  // namespace amesh::engines

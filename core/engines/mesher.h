@@ -1,0 +1,100 @@
+// One interface for all mesher engines (DOMAIN.md section 6). Callers describe the input (a PSLG
+// or PLC with holes and regions) and the properties they want; an engine from the registry turns
+// it into a core Mesh with region ids and a report. No engine type appears here.
+#pragma once
+
+#include <atomic>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/errors.h"
+#include "core/mesh.h"
+#include "core/plc.h"
+
+namespace amesh::engines {
+
+enum class Triangulation {
+  Delaunay,     // plain Delaunay triangulation of the points (segments/facets ignored)
+  Constrained,  // constrained Delaunay: input segments/facets are edges/faces of the result
+  Conforming,   // conforming Delaunay: constraints are split until every element is Delaunay
+};
+
+struct MeshRequest {
+  Plc input;                                      // 2D PSLG or 3D PLC
+  Triangulation triangulation = Triangulation::Constrained;
+  double min_angle = 0.0;        // 2D: smallest angle in degrees (0: no bound; engines guarantee ~20.7)
+  double radius_edge = 0.0;      // 3D: largest circumradius / shortest edge (0: no bound; TetGen >= 1.0)
+  double min_dihedral = 0.0;     // 3D: smallest dihedral angle in degrees (0: no bound), where supported
+  double max_size = 0.0;         // largest cell area (2D) or volume (3D) (0: no bound); regions may set their own
+  bool split_boundary = true;    // whether Steiner points may be added on input segments / facets
+  std::vector<double> extra_points;  // more points to insert (dimension coordinates each)
+};
+
+struct MeshReport {
+  std::string engine;
+  std::string options;           // the request in the engine's own terms (TetGen switches, CGAL criteria)
+  std::size_t input_points = 0;
+  std::size_t vertices = 0;
+  std::size_t cells = 0;
+  std::size_t steiner_points = 0;  // vertices - input points - extra points
+  double seconds = 0.0;
+  std::vector<std::string> warnings;
+};
+
+struct MeshResult {
+  Mesh mesh;
+  MeshReport report;
+};
+
+// Cancellation: engines poll it between steps and throw Cancelled.
+using CancelFlag = std::atomic<bool>;
+
+class Cancelled : public Error {
+ public:
+  Cancelled() : Error("cancelled") {}
+};
+
+// The engine could not mesh the input (its message says why).
+class EngineError : public Error {
+ public:
+  using Error::Error;
+};
+
+// What an engine offers; asking for anything else is an InvalidArgumentError.
+struct Capabilities {
+  int dimension = 2;
+  bool delaunay = true;
+  bool constrained = true;
+  bool conforming = true;
+  bool min_angle = false;
+  bool radius_edge = false;
+  bool min_dihedral = false;
+  bool max_size = true;
+  bool keep_boundary = false;  // can refuse Steiner points on the boundary
+  bool extra_points = true;
+  bool regions = true;
+  bool holes = true;
+};
+
+class Mesher {
+ public:
+  virtual ~Mesher() = default;
+  virtual std::string name() const = 0;
+  virtual std::string description() const = 0;
+  virtual Capabilities capabilities() const = 0;
+  // Meshes the request; throws InvalidArgumentError (unsupported request), EngineError, Cancelled.
+  virtual MeshResult mesh(const MeshRequest& request, const CancelFlag* cancel = nullptr) const = 0;
+};
+
+// The registry: every engine built into this program.
+std::vector<std::string> engine_names();
+std::unique_ptr<Mesher> make_engine(const std::string& name);
+// The default engine for a dimension: cgal2d in 2D, tetgen in 3D.
+std::string default_engine(int dimension);
+
+// Throws InvalidArgumentError naming the first property of `request` that `engine` lacks.
+void check_request(const Mesher& engine, const MeshRequest& request);
+
+}  // namespace amesh::engines

@@ -1,0 +1,50 @@
+#include <cmath>
+
+#include "core/engines/engine_factories.h"
+#include "core/engines/mesher.h"
+
+namespace amesh::engines {
+
+std::vector<std::string> engine_names() { return {"cgal2d", "tetgen"}; }
+
+std::unique_ptr<Mesher> make_engine(const std::string& name) {
+  if (name == "cgal2d") return make_cgal2d_engine();
+  if (name == "tetgen") return make_tetgen_engine();
+  std::string known;
+  for (const auto& n : engine_names()) known += (known.empty() ? "" : ", ") + n;
+  throw InvalidArgumentError("unknown engine '" + name + "' (available: " + known + ")");
+}
+
+std::string default_engine(int dimension) { return dimension == 2 ? "cgal2d" : "tetgen"; }
+
+void check_request(const Mesher& engine, const MeshRequest& request) {
+  const Capabilities c = engine.capabilities();
+  const std::string who = "engine " + engine.name();
+  auto refuse = [&who](const std::string& what) { throw InvalidArgumentError(who + " cannot " + what); };
+  if (request.input.dimension != c.dimension) {
+    refuse("mesh a " + std::to_string(request.input.dimension) + "D input (it meshes " + std::to_string(c.dimension) + "D input)");
+  }
+  if (request.input.point_count() == 0) throw InvalidArgumentError("the input has no points");
+  if (request.triangulation == Triangulation::Delaunay && !c.delaunay) refuse("build a plain Delaunay triangulation");
+  if (request.triangulation == Triangulation::Conforming && !c.conforming) refuse("build a conforming Delaunay mesh");
+  if (request.triangulation == Triangulation::Constrained && !c.constrained) refuse("build a constrained Delaunay mesh");
+  auto bad_number = [](double x) { return !std::isfinite(x) || x < 0.0; };
+  if (bad_number(request.min_angle) || bad_number(request.radius_edge) || bad_number(request.min_dihedral) ||
+      bad_number(request.max_size)) {
+    throw InvalidArgumentError("quality and size bounds must be finite and not negative");
+  }
+  if (request.min_angle > 0 && !c.min_angle) refuse("bound the minimum angle (it is a " + std::to_string(c.dimension) + "D engine)");
+  if (request.radius_edge > 0 && !c.radius_edge) refuse("bound the radius-edge ratio");
+  if (request.min_dihedral > 0 && !c.min_dihedral) refuse("bound the minimum dihedral angle");
+  if (request.max_size > 0 && !c.max_size) refuse("bound the cell size");
+  if (!request.split_boundary && !c.keep_boundary) refuse("keep the boundary free of Steiner points");
+  if (!request.extra_points.empty() && !c.extra_points) refuse("insert extra points");
+  if (request.extra_points.size() % static_cast<std::size_t>(request.input.dimension) != 0) {
+    throw InvalidArgumentError("extra points must have " + std::to_string(request.input.dimension) + " coordinates each");
+  }
+  if (request.triangulation == Triangulation::Delaunay && (request.min_angle > 0 || request.radius_edge > 0 || request.max_size > 0)) {
+    throw InvalidArgumentError("a plain Delaunay triangulation takes no quality or size bounds (ask for a constrained mesh)");
+  }
+}
+
+}  // namespace amesh::engines
