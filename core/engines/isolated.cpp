@@ -36,7 +36,9 @@ std::string run_isolated(const std::function<std::string()>& work, const CancelF
   }
   if (pid == 0) {
     // Child: compute, send 'R' + result or 'E' + message, and leave without running the
-    // parent's exit handlers.
+    // parent's exit handlers. Crash handlers the parent installed (a test framework's, the
+    // application's) must not run here: a crash is reported by the parent.
+    for (int s : {SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGABRT}) ::signal(s, SIG_DFL);
     ::close(fds[0]);
     std::string message;
     char status = 'R';

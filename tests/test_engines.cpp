@@ -1,0 +1,239 @@
+// Mesher engines through the common interface: guarantees on shared PSLGs/PLCs, regions, holes,
+// determinism, failures as typed errors, cancellation.
+#include <chrono>
+#include <cmath>
+#include <map>
+#include <set>
+#include <thread>
+
+#include "core/engines/mesher.h"
+#include "core/errors.h"
+#include "core/geometry.h"
+#include "core/hull.h"
+#include "core/io/mesh_io.h"
+#include "core/io/poly_io.h"
+#include "core/quality.h"
+#include "core/topology.h"
+#include "test_support.h"
+
+using namespace amesh;
+using namespace amesh::engines;
+
+namespace {
+
+MeshResult run(const std::string& engine, const MeshRequest& r, const CancelFlag* cancel = nullptr) {
+  return make_engine(engine)->mesh(r, cancel);
+}
+
+bool is_mesh_edge(const std::set<std::pair<Index, Index>>& edges, Index a, Index b) {
+  return edges.count({std::min(a, b), std::max(a, b)}) > 0;
+}
+
+}  // namespace
+
+class TestEngines : public QObject {
+  Q_OBJECT
+ private slots:
+  void registry_lists_engines() {
+    QCOMPARE(engine_names().size(), std::size_t{2});
+    QCOMPARE(make_engine("cgal2d")->capabilities().dimension, 2);
+    QCOMPARE(make_engine("tetgen")->capabilities().dimension, 3);
+    QVERIFY_THROWS_EXCEPTION(InvalidArgumentError, make_engine("gmsh"));
+  }
+
+  void cgal2d_meets_the_angle_bound_data() {
+    QTest::addColumn<QString>("file");
+    QTest::newRow("A.poly") << "meshes/pslg2d/A.poly";
+    QTest::newRow("face.poly") << "meshes/pslg2d/face.poly";
+    QTest::newRow("fish_cgal.poly") << "meshes/pslg2d/fish_cgal.poly";
+  }
+  void cgal2d_meets_the_angle_bound() {
+    AMESH_REQUIRE_SHARED_DATA();
+    QFETCH(QString, file);
+    MeshRequest r;
+    r.input = io::read_poly(test::shared_file(file.toStdString()));
+    r.min_angle = 20.7;
+    const MeshResult result = run("cgal2d", r);
+    const Mesh& m = result.mesh;
+    QVERIFY(m.cell_count() > 0);
+    // Every angle at least the bound, every triangle positively oriented.
+    for (double a : cell_quality(m, QualityMeasure::MinAngle)) QVERIFY2(a >= 20.7 - 1e-9, qPrintable(QString::number(a)));
+    for (std::size_t c = 0; c < m.cell_count(); ++c) QCOMPARE(cell_orientation(m, c), 1);
+    // The area is the PSLG's: that of its constrained triangulation without refinement (the
+    // domain the segments and hole seeds define), and every boundary edge of the refined mesh
+    // lies on an input segment.
+    MeshRequest plain = r;
+    plain.min_angle = 0;
+    const double area = total_measure(run("cgal2d", plain).mesh);
+    QVERIFY2(std::abs(total_measure(m) - area) < 1e-9 * area, qPrintable(QString("%1 vs %2").arg(total_measure(m)).arg(area)));
+    const Mesh boundary = hull(m, HullOptions{true, false, false});
+    for (std::size_t b = 0; b < boundary.cell_count(); ++b) {
+      bool on_segment = false;
+      for (std::size_t s = 0; s + 1 < r.input.segments.size() && !on_segment; s += 2) {
+        const double* pa = &r.input.points[2 * static_cast<std::size_t>(r.input.segments[s])];
+        const double* pb = &r.input.points[2 * static_cast<std::size_t>(r.input.segments[s + 1])];
+        bool both = true;
+        for (int k = 0; k < 2; ++k) {
+          const double* q = &m.points[2 * static_cast<std::size_t>(boundary.cells[2 * b + static_cast<std::size_t>(k)])];
+          const double pts[6] = {pa[0], pa[1], pb[0], pb[1], q[0], q[1]};
+          const bool inside_box = q[0] >= std::min(pa[0], pb[0]) - 1e-12 && q[0] <= std::max(pa[0], pb[0]) + 1e-12 &&
+                                  q[1] >= std::min(pa[1], pb[1]) - 1e-12 && q[1] <= std::max(pa[1], pb[1]) + 1e-12;
+          const double cross = (pb[0] - pa[0]) * (q[1] - pa[1]) - (pb[1] - pa[1]) * (q[0] - pa[0]);
+          both = both && inside_box && (orientation(pts, 2) == 0 || std::abs(cross) < 1e-9 * (std::abs(pb[0] - pa[0]) + std::abs(pb[1] - pa[1])));
+        }
+        on_segment = both;
+      }
+      QVERIFY2(on_segment, qPrintable(QString("boundary edge %1 is on no input segment").arg(b)));
+    }
+    for (std::size_t h = 0; h + 1 < r.input.holes.size(); h += 2) {
+      const double p[2] = {r.input.holes[h], r.input.holes[h + 1]};
+      for (std::size_t c = 0; c < m.cell_count(); ++c) QVERIFY(point_in_cell(m, c, p) == Containment::Outside);
+    }
+    // Every input segment is covered by mesh edges: the mesh vertices on it, in order, are
+    // joined by edges. Input point i is mesh vertex i here (input points come first).
+    std::set<std::pair<Index, Index>> edges;
+    const SubCells e = unique_sub_cells(m, 1);
+    for (std::size_t i = 0; i < e.count(); ++i) edges.insert({e.vertices[2 * i], e.vertices[2 * i + 1]});
+    for (std::size_t s = 0; s + 1 < r.input.segments.size(); s += 2) {
+      const Index a = r.input.segments[s], b = r.input.segments[s + 1];
+      const double* pa = &m.points[2 * static_cast<std::size_t>(a)];
+      const double* pb = &m.points[2 * static_cast<std::size_t>(b)];
+      QCOMPARE(pa[0], r.input.points[2 * static_cast<std::size_t>(a)]);
+      std::vector<std::pair<double, Index>> on;
+      for (std::size_t v = 0; v < m.vertex_count(); ++v) {
+        const double* q = &m.points[2 * v];
+        const double pts[6] = {pa[0], pa[1], pb[0], pb[1], q[0], q[1]};
+        const double t = ((q[0] - pa[0]) * (pb[0] - pa[0]) + (q[1] - pa[1]) * (pb[1] - pa[1])) /
+                         ((pb[0] - pa[0]) * (pb[0] - pa[0]) + (pb[1] - pa[1]) * (pb[1] - pa[1]));
+        const bool collinear = std::abs((pb[0] - pa[0]) * (q[1] - pa[1]) - (pb[1] - pa[1]) * (q[0] - pa[0])) <=
+                               1e-12 * ((pb[0] - pa[0]) * (pb[0] - pa[0]) + (pb[1] - pa[1]) * (pb[1] - pa[1]));
+        (void)pts;
+        if (collinear && t >= -1e-12 && t <= 1 + 1e-12) on.push_back({t, static_cast<Index>(v)});
+      }
+      std::sort(on.begin(), on.end());
+      for (std::size_t i = 0; i + 1 < on.size(); ++i) QVERIFY(is_mesh_edge(edges, on[i].second, on[i + 1].second));
+    }
+  }
+
+  void tetgen_keeps_regions_holes_and_bounds() {
+    AMESH_REQUIRE_SHARED_DATA();
+    MeshRequest r;
+    r.input = io::read_poly(test::shared_file("meshes/tet/example.poly"));
+    const MeshResult result = run("tetgen", r);
+    const Mesh& m = result.mesh;
+    std::map<Index, double> bound;
+    for (const PlcRegion& region : r.input.regions) bound[static_cast<Index>(region.attribute)] = region.max_size;
+    QCOMPARE(bound.size(), std::size_t{2});
+    std::set<Index> seen(m.regions.begin(), m.regions.end());
+    QCOMPARE(seen.size(), std::size_t{2});
+    const std::vector<double> volumes = cell_measures(m);
+    std::size_t over = 0;
+    for (std::size_t c = 0; c < m.cell_count(); ++c) {
+      QVERIFY(volumes[c] > 0);
+      QVERIFY(bound.count(m.regions[c]));
+      // TetGen 1.5 leaves a few cells above a region's volume bound (seen: 0.1 % of the cells, up
+      // to 22 % over, next to the boundary where a split would encroach on it): counted below.
+      if (bound[m.regions[c]] > 0) over += volumes[c] > bound[m.regions[c]] ? 1 : 0;
+    }
+    for (std::size_t h = 0; h + 2 < r.input.holes.size() + 2; h += 3) {
+      const double* p = &r.input.holes[h];
+      for (std::size_t c = 0; c < m.cell_count(); ++c) QVERIFY(point_in_cell(m, c, p) == Containment::Outside);
+    }
+    QVERIFY2(over * 100 < m.cell_count(), qPrintable(QString("%1 of %2 cells above their bound").arg(over).arg(m.cell_count())));
+    std::map<Index, std::pair<double, std::size_t>> per_region;
+    for (std::size_t c = 0; c < m.cell_count(); ++c) {
+      per_region[m.regions[c]].first += volumes[c];
+      ++per_region[m.regions[c]].second;
+    }
+    for (const auto& [region, sum] : per_region) QVERIFY(sum.first / static_cast<double>(sum.second) <= bound[region]);
+    QVERIFY(result.report.options.find("pzQAa") != std::string::npos);
+  }
+
+  void tetgen_remesh_without_boundary_split_keeps_the_volume() {
+    AMESH_REQUIRE_SHARED_DATA();
+    const Mesh surface = io::read_mesh(test::shared_file("meshes/surface/elephant.off"));
+    MeshRequest r;
+    r.input = plc_from_surface(surface);
+    r.split_boundary = false;
+    const MeshResult result = run("tetgen", r);
+    const double inside = enclosed_volume(surface);
+    QVERIFY(std::abs(total_measure(result.mesh) - inside) < 1e-12 * inside);
+    QVERIFY(std::abs(enclosed_volume(hull(result.mesh)) - inside) < 1e-12 * inside);
+    QCOMPARE(hull(result.mesh).cell_count(), surface.cell_count());
+  }
+
+  void same_input_gives_the_same_mesh() {
+    AMESH_REQUIRE_SHARED_DATA();
+    MeshRequest a;
+    a.input = io::read_poly(test::shared_file("meshes/pslg2d/face.poly"));
+    a.min_angle = 20;
+    a.max_size = 50;
+    const Mesh m1 = run("cgal2d", a).mesh, m2 = run("cgal2d", a).mesh;
+    QCOMPARE(m1.points, m2.points);
+    QCOMPARE(m1.cells, m2.cells);
+    MeshRequest b;
+    b.input = io::read_poly(test::shared_file("meshes/tet/example.poly"));
+    b.radius_edge = 1.5;
+    const Mesh t1 = run("tetgen", b).mesh, t2 = run("tetgen", b).mesh;
+    QCOMPARE(t1.points, t2.points);
+    QCOMPARE(t1.cells, t2.cells);
+    QCOMPARE(t1.regions, t2.regions);
+  }
+
+  void failures_are_typed_errors() {
+    MeshRequest empty;
+    empty.input.dimension = 3;
+    QVERIFY_THROWS_EXCEPTION(InvalidArgumentError, run("tetgen", empty));
+    MeshRequest square;
+    square.input.dimension = 2;
+    square.input.points = {0, 0, 1, 0, 1, 1, 0, 1};
+    square.input.segments = {0, 1, 1, 2, 2, 3, 3, 0};
+    QVERIFY_THROWS_EXCEPTION(InvalidArgumentError, run("tetgen", square));  // 2D input to a 3D engine
+    square.split_boundary = false;
+    QVERIFY_THROWS_EXCEPTION(InvalidArgumentError, run("cgal2d", square));  // cgal2d cannot keep segments whole
+    square.split_boundary = true;
+    square.triangulation = Triangulation::Delaunay;
+    square.min_angle = 20;
+    QVERIFY_THROWS_EXCEPTION(InvalidArgumentError, run("cgal2d", square));  // contradictory options
+    square.triangulation = Triangulation::Constrained;
+    square.min_angle = 45;
+    QVERIFY_THROWS_EXCEPTION(InvalidArgumentError, run("cgal2d", square));  // beyond reach
+    square.min_angle = 20;
+    QCOMPARE(total_measure(run("cgal2d", square).mesh), 1.0);  // and the process goes on
+  }
+
+  void self_intersecting_surface_is_an_engine_error() {
+    AMESH_REQUIRE_SHARED_DATA();
+    MeshRequest r;
+    r.input = plc_from_surface(io::read_mesh(test::shared_file("meshes/surface/cow.off")));
+    try {
+      run("tetgen", r);
+      QFAIL("cow.off (205 intersecting face pairs) was meshed");
+    } catch (const EngineError& e) {
+      QVERIFY2(QString(e.what()).contains("tetgen"), e.what());
+    }
+    MeshRequest cube;
+    cube.input = plc_from_surface(io::read_mesh(test::shared_file("meshes/collision/cube.off")));
+    QCOMPARE(total_measure(run("tetgen", cube).mesh), 8.0);  // still running
+  }
+
+  void tetgen_is_cancelled_within_a_second() {
+    AMESH_REQUIRE_SHARED_DATA();
+    MeshRequest r;
+    r.input = io::read_poly(test::shared_file("meshes/tet/example.poly"));
+    r.max_size = 1e-5;  // millions of tetrahedra: many seconds of work
+    CancelFlag cancel{false};
+    std::thread stopper([&] {
+      std::this_thread::sleep_for(std::chrono::milliseconds(300));
+      cancel = true;
+    });
+    const auto t0 = std::chrono::steady_clock::now();
+    QVERIFY_THROWS_EXCEPTION(Cancelled, run("tetgen", r, &cancel));
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    stopper.join();
+    QVERIFY2(seconds < 1.3, qPrintable(QString("took %1 s").arg(seconds)));
+  }
+};
+
+QTEST_APPLESS_MAIN(TestEngines)
+#include "test_engines.moc"
