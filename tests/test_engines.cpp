@@ -35,7 +35,8 @@ class TestEngines : public QObject {
   Q_OBJECT
  private slots:
   void registry_lists_engines() {
-    QCOMPARE(engine_names().size(), std::size_t{2});
+    QCOMPARE(engine_names().size(), std::size_t{3});
+    QCOMPARE(make_engine("cgal3d")->capabilities().dimension, 3);
     QCOMPARE(make_engine("cgal2d")->capabilities().dimension, 2);
     QCOMPARE(make_engine("tetgen")->capabilities().dimension, 3);
     QVERIFY_THROWS_EXCEPTION(InvalidArgumentError, make_engine("gmsh"));
@@ -160,6 +161,52 @@ class TestEngines : public QObject {
     QVERIFY(std::abs(total_measure(result.mesh) - inside) < 1e-12 * inside);
     QVERIFY(std::abs(enclosed_volume(hull(result.mesh)) - inside) < 1e-12 * inside);
     QCOMPARE(hull(result.mesh).cell_count(), surface.cell_count());
+  }
+
+  void cgal3d_encloses_the_surface_volume() {
+    AMESH_REQUIRE_SHARED_DATA();
+    const Mesh surface = io::read_mesh(test::shared_file("meshes/surface/elephant.off"));
+    MeshRequest r;
+    r.input = plc_from_surface(surface);
+    r.radius_edge = 2.5;
+    r.engine_options["facet_distance"] = 0.002;
+    const MeshResult result = run("cgal3d", r);
+    const Mesh& m = result.mesh;
+    for (double v : cell_measures(m)) QVERIFY(v > 0);
+    // The resampled surface lies within facet_distance of the input (Mesh_3's criterion), so the
+    // volumes differ by at most facet_distance times the surface area.
+    double area = 0;
+    for (std::size_t c = 0; c < surface.cell_count(); ++c) area += cell_measure(surface, c);
+    const double inside = enclosed_volume(surface);
+    QVERIFY2(std::abs(total_measure(m) - inside) <= 0.002 * area, qPrintable(QString("%1 vs %2").arg(total_measure(m)).arg(inside)));
+    QCOMPARE(hull(hull(m)).cell_count(), std::size_t{0});
+    QVERIFY(result.report.options.find("facet_distance = 0.002") != std::string::npos);
+    // Same input, same mesh.
+    const Mesh again = run("cgal3d", r).mesh;
+    QCOMPARE(again.points, m.points);
+    QCOMPARE(again.cells, m.cells);
+    // Unknown options and unsupported requests are refused.
+    r.engine_options["teapot"] = 1;
+    QVERIFY_THROWS_EXCEPTION(InvalidArgumentError, run("cgal3d", r));
+    r.engine_options.erase("teapot");
+    r.split_boundary = false;
+    QVERIFY_THROWS_EXCEPTION(InvalidArgumentError, run("cgal3d", r));
+  }
+
+  void cgal3d_is_cancelled_within_a_second() {
+    AMESH_REQUIRE_SHARED_DATA();
+    MeshRequest r;
+    r.input = plc_from_surface(io::read_mesh(test::shared_file("meshes/surface/elephant.off")));
+    r.max_size = 1e-8;  // millions of cells
+    CancelFlag cancel{false};
+    std::thread stopper([&] {
+      std::this_thread::sleep_for(std::chrono::milliseconds(300));
+      cancel = true;
+    });
+    const auto t0 = std::chrono::steady_clock::now();
+    QVERIFY_THROWS_EXCEPTION(Cancelled, run("cgal3d", r, &cancel));
+    stopper.join();
+    QVERIFY(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() < 1.3);
   }
 
   void same_input_gives_the_same_mesh() {

@@ -9,5 +9,6 @@ namespace amesh::engines {
 
 std::unique_ptr<Mesher> make_cgal2d_engine();
 std::unique_ptr<Mesher> make_tetgen_engine();
+std::unique_ptr<Mesher> make_cgal3d_engine();
 
 }  // namespace amesh::engines

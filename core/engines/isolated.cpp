@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <cstdint>
 #include <cstring>
 
 namespace amesh::engines {
@@ -92,6 +93,51 @@ std::string run_isolated(const std::function<std::string()>& work, const CancelF
   }
   if (received[0] == 'E') throw EngineError(received.substr(1));
   return received.substr(1);
+}
+
+std::string pack_mesh(const Mesh& mesh) {
+  std::string bytes;
+  auto put = [&bytes](const void* p, std::size_t n) { bytes.append(static_cast<const char*>(p), n); };
+  const std::int64_t header[4] = {mesh.dimension, mesh.cell_dimension, static_cast<std::int64_t>(mesh.vertex_count()),
+                                  static_cast<std::int64_t>(mesh.cell_count())};
+  put(header, sizeof header);
+  const char has_regions = mesh.has_regions() ? 1 : 0;
+  put(&has_regions, 1);
+  put(mesh.points.data(), mesh.points.size() * sizeof(double));
+  put(mesh.cells.data(), mesh.cells.size() * sizeof(Index));
+  if (has_regions) put(mesh.regions.data(), mesh.regions.size() * sizeof(Index));
+  return bytes;
+}
+
+Mesh unpack_mesh(const std::string& bytes, const std::string& what) {
+  std::int64_t header[4];
+  if (bytes.size() < sizeof header + 1) throw EngineError(what + ": truncated result from the worker process");
+  std::memcpy(header, bytes.data(), sizeof header);
+  const bool has_regions = bytes[sizeof header] != 0;
+  Mesh m;
+  m.dimension = static_cast<int>(header[0]);
+  m.cell_dimension = static_cast<int>(header[1]);
+  const auto nv = static_cast<std::size_t>(header[2]);
+  const auto nc = static_cast<std::size_t>(header[3]);
+  const auto k = static_cast<std::size_t>(m.cell_dimension + 1);
+  const std::size_t expected = sizeof header + 1 + nv * static_cast<std::size_t>(m.dimension) * sizeof(double) +
+                               nc * k * sizeof(Index) + (has_regions ? nc * sizeof(Index) : 0);
+  if (m.dimension < 2 || m.dimension > 3 || k < 1 || k > 4 || bytes.size() != expected) {
+    throw EngineError(what + ": malformed result from the worker process");
+  }
+  const char* cursor = bytes.data() + sizeof header + 1;
+  m.points.resize(nv * static_cast<std::size_t>(m.dimension));
+  std::memcpy(m.points.data(), cursor, m.points.size() * sizeof(double));
+  cursor += m.points.size() * sizeof(double);
+  m.cells.resize(nc * k);
+  std::memcpy(m.cells.data(), cursor, m.cells.size() * sizeof(Index));
+  cursor += m.cells.size() * sizeof(Index);
+  if (has_regions) {
+    m.regions.resize(nc);
+    std::memcpy(m.regions.data(), cursor, nc * sizeof(Index));
+  }
+  validate(m, what + " result");
+  return m;
 }
 
 }  // namespace amesh::engines

@@ -15,4 +15,9 @@ namespace amesh::engines {
 // back and rethrown here. `what` names the engine in messages.
 std::string run_isolated(const std::function<std::string()>& work, const CancelFlag* cancel, const std::string& what);
 
+// A tetrahedral mesh (points, cells, regions) as bytes for the trip from the child, and back;
+// unpack_mesh validates what it rebuilds.
+std::string pack_mesh(const Mesh& mesh);
+Mesh unpack_mesh(const std::string& bytes, const std::string& what);
+
 }  // namespace amesh::engines

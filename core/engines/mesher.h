@@ -5,6 +5,7 @@
 
 #include <atomic>
 #include <functional>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -30,6 +31,9 @@ struct MeshRequest {
   double max_size = 0.0;         // largest cell area (2D) or volume (3D) (0: no bound); regions may set their own
   bool split_boundary = true;    // whether Steiner points may be added on input segments / facets
   std::vector<double> extra_points;  // more points to insert (dimension coordinates each)
+  // Engine-specific settings by name (Capabilities::options lists what an engine takes), e.g.
+  // cgal3d's facet_distance or lloyd. An unknown name is an error.
+  std::map<std::string, double> engine_options;
 };
 
 struct MeshReport {
@@ -76,6 +80,7 @@ struct Capabilities {
   bool extra_points = true;
   bool regions = true;
   bool holes = true;
+  std::vector<std::string> options;  // names accepted in MeshRequest::engine_options
 };
 
 class Mesher {

@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <cmath>
 
 #include "core/engines/engine_factories.h"
@@ -5,11 +6,12 @@
 
 namespace amesh::engines {
 
-std::vector<std::string> engine_names() { return {"cgal2d", "tetgen"}; }
+std::vector<std::string> engine_names() { return {"cgal2d", "tetgen", "cgal3d"}; }
 
 std::unique_ptr<Mesher> make_engine(const std::string& name) {
   if (name == "cgal2d") return make_cgal2d_engine();
   if (name == "tetgen") return make_tetgen_engine();
+  if (name == "cgal3d") return make_cgal3d_engine();
   std::string known;
   for (const auto& n : engine_names()) known += (known.empty() ? "" : ", ") + n;
   throw InvalidArgumentError("unknown engine '" + name + "' (available: " + known + ")");
@@ -41,6 +43,14 @@ void check_request(const Mesher& engine, const MeshRequest& request) {
   if (!request.extra_points.empty() && !c.extra_points) refuse("insert extra points");
   if (request.extra_points.size() % static_cast<std::size_t>(request.input.dimension) != 0) {
     throw InvalidArgumentError("extra points must have " + std::to_string(request.input.dimension) + " coordinates each");
+  }
+  for (const auto& [option, value] : request.engine_options) {
+    if (std::find(c.options.begin(), c.options.end(), option) == c.options.end()) {
+      std::string known;
+      for (const auto& o : c.options) known += (known.empty() ? "" : ", ") + o;
+      refuse("take the option '" + option + "' (it takes: " + (known.empty() ? std::string("none") : known) + ")");
+    }
+    if (!std::isfinite(value)) throw InvalidArgumentError("option " + option + " must be finite");
   }
   if (request.triangulation == Triangulation::Delaunay && (request.min_angle > 0 || request.radius_edge > 0 || request.max_size > 0)) {
     throw InvalidArgumentError("a plain Delaunay triangulation takes no quality or size bounds (ask for a constrained mesh)");

@@ -149,49 +149,27 @@ class TetgenEngine : public Mesher {
         throw EngineError("tetgen: out of memory");
       }
       if (out.numberoftetrahedra <= 0) throw EngineError("tetgen: the result has no tetrahedra (is the PLC closed?)");
-      std::string bytes;
-      auto put = [&bytes](const void* p, std::size_t n) { bytes.append(static_cast<const char*>(p), n); };
-      const std::int64_t header[3] = {out.numberofpoints, out.numberoftetrahedra, out.numberoftetrahedronattributes};
-      put(header, sizeof header);
-      put(out.pointlist, sizeof(REAL) * 3 * static_cast<std::size_t>(out.numberofpoints));
+      Mesh m;
+      m.dimension = 3;
+      m.cell_dimension = 3;
+      m.points.assign(out.pointlist, out.pointlist + 3 * static_cast<std::size_t>(out.numberofpoints));
+      // TetGen's corner order is positively oriented in this library's convention (its .ele
+      // files read with positive volumes; the tests check every result).
       const auto corners = static_cast<std::size_t>(out.numberofcorners);
-      for (int t = 0; t < out.numberoftetrahedra; ++t) put(out.tetrahedronlist + static_cast<std::size_t>(t) * corners, 4 * sizeof(int));
-      for (int t = 0; t < out.numberoftetrahedra && out.numberoftetrahedronattributes > 0; ++t) {
-        put(out.tetrahedronattributelist + static_cast<std::size_t>(t) * static_cast<std::size_t>(out.numberoftetrahedronattributes), sizeof(REAL));
+      m.cells.reserve(4 * static_cast<std::size_t>(out.numberoftetrahedra));
+      for (int t = 0; t < out.numberoftetrahedra; ++t) {
+        const int* v = out.tetrahedronlist + static_cast<std::size_t>(t) * corners;
+        m.cells.insert(m.cells.end(), v, v + 4);
       }
-      return bytes;
+      const auto attributes = static_cast<std::size_t>(out.numberoftetrahedronattributes);
+      for (int t = 0; t < out.numberoftetrahedra && attributes > 0; ++t) {
+        m.regions.push_back(static_cast<Index>(std::lround(out.tetrahedronattributelist[static_cast<std::size_t>(t) * attributes])));
+      }
+      return pack_mesh(m);
     };
-    const std::string bytes = run_isolated(work, cancel, "tetgen");
-    std::int64_t header[3];
-    if (bytes.size() < sizeof header) throw EngineError("tetgen: truncated result from the worker process");
-    std::memcpy(header, bytes.data(), sizeof header);
-    const auto np = static_cast<std::size_t>(header[0]);
-    const auto nt = static_cast<std::size_t>(header[1]);
-    const bool attributes = header[2] > 0;
-    const std::size_t expected = sizeof header + np * 3 * sizeof(double) + nt * 4 * sizeof(int) + (attributes ? nt * sizeof(double) : 0);
-    if (bytes.size() != expected) throw EngineError("tetgen: malformed result from the worker process");
+    result.mesh = unpack_mesh(run_isolated(work, cancel, "tetgen"), "tetgen");
+    const Mesh& m = result.mesh;
 
-    Mesh& m = result.mesh;
-    m.dimension = 3;
-    m.cell_dimension = 3;
-    const char* cursor = bytes.data() + sizeof header;
-    m.points.resize(np * 3);
-    std::memcpy(m.points.data(), cursor, np * 3 * sizeof(double));
-    cursor += np * 3 * sizeof(double);
-    // TetGen's corner order is positively oriented in this library's convention (its .ele files
-    // read with positive volumes; the tests check every result).
-    m.cells.resize(nt * 4);
-    std::memcpy(m.cells.data(), cursor, nt * 4 * sizeof(int));
-    cursor += nt * 4 * sizeof(int);
-    if (attributes) {
-      m.regions.resize(nt);
-      for (std::size_t t = 0; t < nt; ++t) {
-        double a;
-        std::memcpy(&a, cursor + t * sizeof(double), sizeof a);
-        m.regions[t] = static_cast<Index>(std::lround(a));
-      }
-    }
-    validate(m, "tetgen result");
     report.vertices = m.vertex_count();
     report.cells = m.cell_count();
     const std::size_t given = plc.point_count() + request.extra_points.size() / 3;

@@ -1,0 +1,163 @@
+// Engine cgal3d: CGAL Mesh_3 from a closed triangle surface (Polyhedral_mesh_domain_3 over a
+// Surface_mesh), with facet and cell criteria and the optional Lloyd / ODT / perturb / exude
+// optimisers. Mesh_3 offers no way to stop it between steps, so like tetgen it runs in a child
+// process that the cancel flag can kill.
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Mesh_complex_3_in_triangulation_3.h>
+#include <CGAL/Mesh_criteria_3.h>
+#include <CGAL/Mesh_triangulation_3.h>
+#include <CGAL/Polygon_mesh_processing/orientation.h>
+#include <CGAL/Polygon_mesh_processing/polygon_soup_to_polygon_mesh.h>
+#include <CGAL/Polyhedral_mesh_domain_3.h>
+#include <CGAL/Surface_mesh.h>
+#include <CGAL/make_mesh_3.h>
+
+#include <chrono>
+#include <cmath>
+#include <sstream>
+#include <array>
+#include <set>
+#include <unordered_map>
+
+#include "core/engines/engine_factories.h"
+#include "core/engines/isolated.h"
+
+namespace amesh::engines {
+namespace {
+
+using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
+using Point = Kernel::Point_3;
+using Surface = CGAL::Surface_mesh<Point>;
+using Domain = CGAL::Polyhedral_mesh_domain_3<Surface, Kernel>;
+using Triangulation3 = CGAL::Mesh_triangulation_3<Domain, CGAL::Default, CGAL::Sequential_tag>::type;
+using Complex = CGAL::Mesh_complex_3_in_triangulation_3<Triangulation3>;
+using Criteria = CGAL::Mesh_criteria_3<Triangulation3>;
+namespace params = CGAL::parameters;
+
+double option(const MeshRequest& r, const char* name, double fallback) {
+  const auto it = r.engine_options.find(name);
+  return it == r.engine_options.end() ? fallback : it->second;
+}
+
+class Cgal3dEngine : public Mesher {
+ public:
+  std::string name() const override { return "cgal3d"; }
+  std::string description() const override { return "CGAL Mesh_3 from a closed triangle surface (Polyhedral_mesh_domain_3)"; }
+  Capabilities capabilities() const override {
+    Capabilities c;
+    c.dimension = 3;
+    c.delaunay = false;
+    c.conforming = false;
+    c.radius_edge = true;
+    c.keep_boundary = false;
+    c.extra_points = false;
+    c.regions = false;
+    c.holes = false;
+    c.options = {"facet_angle", "facet_size", "facet_distance", "lloyd", "odt", "perturb", "exude"};
+    return c;
+  }
+
+  MeshResult mesh(const MeshRequest& request, const CancelFlag* cancel) const override {
+    check_request(*this, request);
+    const Plc& plc = request.input;
+    if (!plc.holes.empty() || !plc.regions.empty()) {
+      throw InvalidArgumentError("cgal3d meshes the inside of one closed surface: holes and regions are not supported (use tetgen)");
+    }
+    std::vector<Point> points;
+    points.reserve(plc.point_count());
+    double lo[3] = {HUGE_VAL, HUGE_VAL, HUGE_VAL}, hi[3] = {-HUGE_VAL, -HUGE_VAL, -HUGE_VAL};
+    for (std::size_t i = 0; i < plc.point_count(); ++i) {
+      points.emplace_back(plc.points[3 * i], plc.points[3 * i + 1], plc.points[3 * i + 2]);
+      for (int c = 0; c < 3; ++c) {
+        lo[c] = std::min(lo[c], plc.points[3 * i + static_cast<std::size_t>(c)]);
+        hi[c] = std::max(hi[c], plc.points[3 * i + static_cast<std::size_t>(c)]);
+      }
+    }
+    std::vector<std::vector<std::size_t>> triangles;
+    for (std::size_t f = 0; f < plc.facets.size(); ++f) {
+      const PlcFacet& facet = plc.facets[f];
+      if (facet.polygons.size() != 1 || facet.polygons[0].size() != 3 || !facet.holes.empty()) {
+        throw InvalidArgumentError("cgal3d needs a triangle surface; facet " + std::to_string(f + 1) + " is not a triangle");
+      }
+      triangles.push_back({static_cast<std::size_t>(facet.polygons[0][0]), static_cast<std::size_t>(facet.polygons[0][1]),
+                           static_cast<std::size_t>(facet.polygons[0][2])});
+    }
+    if (triangles.empty()) throw InvalidArgumentError("cgal3d: the input has no facets");
+    if (!CGAL::Polygon_mesh_processing::is_polygon_soup_a_polygon_mesh(triangles)) {
+      throw InvalidArgumentError("cgal3d: the surface is not a valid closed manifold mesh (non-manifold edges or vertices)");
+    }
+    const double diagonal = std::sqrt((hi[0] - lo[0]) * (hi[0] - lo[0]) + (hi[1] - lo[1]) * (hi[1] - lo[1]) + (hi[2] - lo[2]) * (hi[2] - lo[2]));
+    const double facet_angle = option(request, "facet_angle", 25.0);
+    const double facet_size = option(request, "facet_size", diagonal / 20.0);
+    const double facet_distance = option(request, "facet_distance", diagonal / 500.0);
+    const double radius_edge = request.radius_edge > 0 ? request.radius_edge : 3.0;
+    // Among tetrahedra inscribed in a sphere of radius R the regular one is the largest, with volume
+    // 8 R^3 / (9 sqrt 3): bounding the circumradius by R = (9 sqrt 3 V / 8)^(1/3) bounds the volume by V.
+    const double cell_size = request.max_size > 0 ? std::cbrt(request.max_size * 9.0 * std::sqrt(3.0) / 8.0) : 0.0;
+    const bool lloyd = option(request, "lloyd", 0) != 0, odt = option(request, "odt", 0) != 0;
+    const bool perturb = option(request, "perturb", 1) != 0, exude = option(request, "exude", 1) != 0;
+    std::ostringstream o;
+    o << "Mesh_criteria_3(facet_angle = " << facet_angle << ", facet_size = " << facet_size << ", facet_distance = "
+      << facet_distance << ", cell_radius_edge_ratio = " << radius_edge << ", cell_size = " << cell_size << ")"
+      << (lloyd ? " lloyd" : "") << (odt ? " odt" : "") << (perturb ? " perturb" : "") << (exude ? " exude" : "");
+
+    const auto start_time = std::chrono::steady_clock::now();
+    auto work = [&]() -> std::string {
+      Surface surface;
+      CGAL::Polygon_mesh_processing::polygon_soup_to_polygon_mesh(points, triangles, surface);
+      if (!CGAL::is_closed(surface)) throw EngineError("cgal3d: the surface is not closed");
+      if (!CGAL::Polygon_mesh_processing::is_outward_oriented(surface)) CGAL::Polygon_mesh_processing::reverse_face_orientations(surface);
+      Domain domain(surface);
+      Criteria criteria(params::facet_angle = facet_angle, params::facet_size = facet_size,
+                        params::facet_distance = facet_distance, params::cell_radius_edge_ratio = radius_edge,
+                        params::cell_size = cell_size);
+      Complex c3t3 = CGAL::make_mesh_3<Complex>(domain, criteria, params::no_perturb(), params::no_exude());
+      // The optimisers, each when asked for, in CGAL's recommended order.
+      if (lloyd) CGAL::lloyd_optimize_mesh_3(c3t3, domain, params::time_limit = 60);
+      if (odt) CGAL::odt_optimize_mesh_3(c3t3, domain, params::time_limit = 60);
+      if (perturb) CGAL::perturb_mesh_3(c3t3, domain, params::time_limit = 30);
+      if (exude) CGAL::exude_mesh_3(c3t3, params::time_limit = 30);
+      Mesh m;
+      m.dimension = 3;
+      m.cell_dimension = 3;
+      std::unordered_map<const void*, Index> ids;
+      for (auto c = c3t3.cells_in_complex_begin(); c != c3t3.cells_in_complex_end(); ++c) {
+        for (int i = 0; i < 4; ++i) {
+          const auto v = c->vertex(i);
+          const auto [it, inserted] = ids.emplace(&*v, static_cast<Index>(ids.size()));
+          if (inserted) {
+            const auto& p = v->point();
+            m.points.insert(m.points.end(), {CGAL::to_double(p.x()), CGAL::to_double(p.y()), CGAL::to_double(p.z())});
+          }
+          m.cells.push_back(it->second);
+        }
+      }
+      if (m.cells.empty()) throw EngineError("cgal3d: Mesh_3 produced no tetrahedra (is the surface closed and large enough for the criteria?)");
+      return pack_mesh(m);
+    };
+    MeshResult result;
+    result.mesh = unpack_mesh(run_isolated(work, cancel, "cgal3d"), "cgal3d");
+    MeshReport& report = result.report;
+    report.engine = name();
+    report.options = o.str();
+    report.input_points = plc.point_count();
+    report.vertices = result.mesh.vertex_count();
+    report.cells = result.mesh.cell_count();
+    // Mesh_3 resamples the surface: count the vertices that are not input points.
+    std::set<std::array<double, 3>> input;
+    for (std::size_t i = 0; i < plc.point_count(); ++i) input.insert({plc.points[3 * i], plc.points[3 * i + 1], plc.points[3 * i + 2]});
+    for (std::size_t v = 0; v < result.mesh.vertex_count(); ++v) {
+      const double* p = &result.mesh.points[3 * v];
+      report.steiner_points += input.count({p[0], p[1], p[2]}) == 0 ? 1 : 0;
+    }
+    report.warnings.push_back("cgal3d resamples the surface: its vertices are not the input points");
+    report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_time).count();
+    return result;
+  }
+};
+
+}  // namespace
+
+std::unique_ptr<Mesher> make_cgal3d_engine() { return std::make_unique<Cgal3dEngine>(); }
+
+}  // namespace amesh::engines
