@@ -2,3 +2,7 @@
 add_executable(bench_quality bench_quality.cpp)
 target_link_libraries(bench_quality PRIVATE amesh_io benchmark::benchmark VTK::FiltersVerdict)
 amesh_warnings(bench_quality)
+
+add_executable(bench_engines bench_engines.cpp)
+target_link_libraries(bench_engines PRIVATE amesh_engines amesh_io benchmark::benchmark CGAL::CGAL ${AMESH_TETGEN})
+amesh_warnings(bench_engines)

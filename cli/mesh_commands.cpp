@@ -1,6 +1,9 @@
 #include "cli/mesh_commands.h"
 
+#include <cmath>
+#include <cstdlib>
 #include <map>
+#include <optional>
 #include <set>
 
 #include "cli/args.h"
@@ -13,25 +16,29 @@
 #include "core/io/mesh_io.h"
 #include "core/io/poly_io.h"
 #include "core/quality.h"
+#include "core/topology.h"
 
 namespace amesh::cli {
 
 const char* const kMeshHelp =
     "usage: amesh mesh IN.poly -o OUT [--engine E] [--min-angle DEG] [--max-area A] [--radius-edge R]\n"
     "                  [--max-volume V] [--min-dihedral DEG] [--conforming | --delaunay] [--no-boundary-split] [--json]\n"
-    "  Meshes a 2D PSLG or a 3D PLC (.poly). Engines: cgal2d (2D, default), tetgen (3D, default).\n"
+    "  Meshes a 2D PSLG or a 3D PLC (.poly). Engines: cgal2d (2D, default), tetgen (3D, default),\n"
+    "  cgal3d (3D, PLCs of triangles only).\n"
     "  --min-angle     2D minimum angle in degrees (guaranteed up to 20.7)\n"
     "  --max-area      2D maximum triangle area;   --max-volume  3D maximum tetrahedron volume\n"
     "  --radius-edge   3D maximum circumradius / shortest edge (>= 1.0);  --min-dihedral  3D, degrees\n"
     "  --conforming    conforming Delaunay;  --delaunay  plain Delaunay of the points\n"
     "  --no-boundary-split  no Steiner points on input segments / facets (tetgen)\n"
+    "  --option NAME=VALUE  an engine's own setting (repeatable), e.g. cgal3d's facet_distance=0.002\n"
     "  Prints the engine report and the quality summary of the result.\n";
 
 const char* const kRemeshHelp =
-    "usage: amesh remesh IN -o OUT [--engine tetgen] [--radius-edge R] [--max-volume V] [--min-dihedral DEG]\n"
-    "                    [--no-boundary-split] [--json]\n"
+    "usage: amesh remesh IN -o OUT [--engine tetgen|cgal3d] [--radius-edge R] [--max-volume V] [--min-dihedral DEG]\n"
+    "                    [--no-boundary-split] [--option NAME=VALUE]... [--json]\n"
     "  Builds a new tetrahedral mesh from the hull of a volume mesh (keeping its regions: the region\n"
-    "  interfaces become internal facets and every region gets a seed) or from a closed surface.\n";
+    "  interfaces become internal facets and every region gets a seed) or from a closed surface.\n"
+    "  cgal3d options: facet_angle, facet_size, facet_distance (lengths), lloyd, odt, perturb, exude (0/1).\n";
 
 namespace {
 
@@ -56,10 +63,47 @@ EngineOptions parse_engine_options(const Args& args, int dimension) {
   if (args.flag("--conforming")) r.triangulation = engines::Triangulation::Conforming;
   if (args.flag("--delaunay")) r.triangulation = engines::Triangulation::Delaunay;
   r.split_boundary = !args.flag("--no-boundary-split");
+  for (const std::string& kv : args.values("--option")) {
+    const auto eq = kv.find('=');
+    if (eq == std::string::npos || eq == 0) throw UsageError("--option needs NAME=VALUE, not '" + kv + "'");
+    const std::string value = kv.substr(eq + 1);
+    char* end = nullptr;
+    const double x = std::strtod(value.c_str(), &end);
+    if (value.empty() || *end != '\0' || !std::isfinite(x)) throw UsageError("--option " + kv.substr(0, eq) + " needs a number");
+    r.engine_options[kv.substr(0, eq)] = x;
+  }
   return o;
 }
 
-int run_engine(const Args& args, EngineOptions options, const std::string& input, std::ostream& out) {
+// Keeps only the cells whose region is in `keep` (TetGen gives cavities that no seed marks a
+// region id of their own); drops the regions entirely when `drop_regions`.
+void keep_regions(engines::MeshResult& result, const std::set<Index>& keep, bool drop_regions) {
+  Mesh& m = result.mesh;
+  if (!m.has_regions()) return;
+  Mesh kept;
+  kept.dimension = m.dimension;
+  kept.cell_dimension = m.cell_dimension;
+  kept.points = m.points;
+  const auto k = static_cast<std::size_t>(m.vertices_per_cell());
+  std::size_t removed = 0;
+  for (std::size_t c = 0; c < m.cell_count(); ++c) {
+    if (!keep.count(m.regions[c])) {
+      ++removed;
+      continue;
+    }
+    kept.cells.insert(kept.cells.end(), m.cells.begin() + static_cast<std::ptrdiff_t>(c * k), m.cells.begin() + static_cast<std::ptrdiff_t>((c + 1) * k));
+    if (!drop_regions) kept.regions.push_back(m.regions[c]);
+  }
+  if (removed > 0) {
+    result.report.warnings.push_back(std::to_string(removed) + " cells in cavities of the input removed");
+  }
+  m = compact_vertices(kept);
+  result.report.vertices = m.vertex_count();
+  result.report.cells = m.cell_count();
+}
+
+int run_engine(const Args& args, EngineOptions options, const std::string& input, std::ostream& out,
+               const std::optional<std::pair<std::set<Index>, bool>>& keep = std::nullopt) {
   const auto output = args.value("-o");
   if (!output) throw UsageError("missing -o OUT");
   std::unique_ptr<engines::Mesher> engine;
@@ -68,7 +112,13 @@ int run_engine(const Args& args, EngineOptions options, const std::string& input
   } catch (const InvalidArgumentError& e) {
     throw UsageError(e.what());
   }
-  const engines::MeshResult result = engine->mesh(options.request);
+  try {
+    engines::check_request(*engine, options.request);
+  } catch (const InvalidArgumentError& e) {
+    throw UsageError(e.what());  // an option the engine does not take is a usage error
+  }
+  engines::MeshResult result = engine->mesh(options.request);
+  if (keep) keep_regions(result, keep->first, keep->second);
   io::write_mesh(result.mesh, *output, format_option(args, "--to"));
   const engines::MeshReport& rep = result.report;
   const CellEvaluation e = evaluate_cells(result.mesh);
@@ -119,7 +169,7 @@ int run_engine(const Args& args, EngineOptions options, const std::string& input
 
 const std::set<std::string> kFlags{"--conforming", "--delaunay", "--no-boundary-split", "--json"};
 const std::set<std::string> kValued{"-o", "--engine", "--min-angle", "--max-area", "--radius-edge", "--max-volume",
-                                    "--min-dihedral", "--to"};
+                                    "--min-dihedral", "--to", "--option", "--format"};
 
 }  // namespace
 
@@ -141,27 +191,32 @@ int run_remesh(const std::vector<std::string>& argv, std::ostream& out) {
   EngineOptions options = parse_engine_options(args, 3);
   if (options.request.triangulation == engines::Triangulation::Delaunay) throw UsageError("remesh builds a constrained mesh; --delaunay does not apply");
   Plc plc;
+  std::optional<std::pair<std::set<Index>, bool>> keep;
   if (input.cell_dimension == 3) {
     // Boundary plus region interfaces as facets, one seed per region (the barycentre of the
-    // region's best-shaped cell, which lies strictly inside it).
+    // region's best-shaped cell, which lies strictly inside it). Cavities of the input get no
+    // seed; the cells the engine puts there carry another region id and are removed. A mesh
+    // without regions is seeded as region 0 for this and gets no regions back.
     HullOptions h;
     h.interfaces = input.has_regions();
     const Mesh faces = hull(input, h);
     plc = plc_from_surface(faces);
-    if (input.has_regions()) {
-      const std::vector<double> shape = cell_quality(input, QualityMeasure::Shape);
-      std::map<Index, std::size_t> best;
-      for (std::size_t c = 0; c < input.cell_count(); ++c) {
-        auto it = best.find(input.regions[c]);
-        if (it == best.end() || shape[c] > shape[it->second]) best[input.regions[c]] = c;
-      }
-      for (const auto& [region, cell] : best) {
-        PlcRegion r;
-        r.point = cell_barycentre(input, cell);
-        r.attribute = region;
-        plc.regions.push_back(r);
-      }
+    const std::vector<double> shape = cell_quality(input, QualityMeasure::Shape);
+    std::map<Index, std::size_t> best;
+    for (std::size_t c = 0; c < input.cell_count(); ++c) {
+      const Index region = input.has_regions() ? input.regions[c] : 0;
+      auto it = best.find(region);
+      if (it == best.end() || shape[c] > shape[it->second]) best[region] = c;
     }
+    std::set<Index> regions;
+    for (const auto& [region, cell] : best) {
+      PlcRegion r;
+      r.point = cell_barycentre(input, cell);
+      r.attribute = region;
+      plc.regions.push_back(r);
+      regions.insert(region);
+    }
+    keep = std::make_pair(regions, !input.has_regions());
   } else if (input.cell_dimension == 2 && input.dimension == 3) {
     if (hull(input).cell_count() != 0) throw InvalidMeshError(path + ": the surface is not closed (it has boundary edges)");
     plc = plc_from_surface(input);
@@ -169,7 +224,7 @@ int run_remesh(const std::vector<std::string>& argv, std::ostream& out) {
     throw InvalidMeshError(path + ": remesh needs a tetrahedral mesh or a closed triangle surface in R^3");
   }
   options.request.input = std::move(plc);
-  return run_engine(args, std::move(options), path, out);
+  return run_engine(args, std::move(options), path, out, keep);
 }
 
 }  // namespace amesh::cli

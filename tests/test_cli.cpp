@@ -170,6 +170,34 @@ class TestCli : public QObject {
     QCOMPARE(json_of(interfaces)["interface_faces"].toInt(), 18);
   }
 
+  void mesh_and_remesh() {
+    AMESH_REQUIRE_SHARED_DATA();
+    test::TempDir dir;
+    const std::string a = dir.file("A.vtu");
+    const Run r = amesh_cli({"mesh", test::shared_file("meshes/pslg2d/A.poly").c_str(), "-o", a.c_str(), "--min-angle", "20.7", "--json"});
+    QCOMPARE(r.code, 0);
+    const QJsonObject j = json_of(r);
+    QCOMPARE(j["engine"].toString(), QString("cgal2d"));
+    QVERIFY(j["min_angle"].toDouble() >= 20.7);
+    QCOMPARE(static_cast<std::size_t>(j["cells"].toInt()), io::read_mesh(a).cell_count());
+    const std::string ex = dir.file("example.mesh");
+    const Run t = amesh_cli({"mesh", test::shared_file("meshes/tet/example.poly").c_str(), "-o", ex.c_str()});
+    QCOMPARE(t.code, 0);
+    QVERIFY(t.out.contains("tetgen: tetrahedralize(\"pzQAa\")"));
+    // Remeshing a mesh with regions keeps them.
+    const std::string again = dir.file("again.vtu");
+    const Run rr = amesh_cli({"remesh", ex.c_str(), "-o", again.c_str(), "--radius-edge", "2", "--json"});
+    QCOMPARE(rr.code, 0);
+    QCOMPARE(json_of(rr)["regions"].toObject().keys(), QStringList({"10", "20"}));
+    // Usage errors (1) and engine failures (2).
+    QCOMPARE(amesh_cli({"mesh", test::shared_file("meshes/pslg2d/A.poly").c_str(), "-o", a.c_str(), "--engine", "gmsh"}).code, 1);
+    QCOMPARE(amesh_cli({"mesh", test::shared_file("meshes/pslg2d/A.poly").c_str(), "-o", a.c_str(), "--max-volume", "1"}).code, 1);
+    QCOMPARE(amesh_cli({"remesh", ex.c_str(), "-o", again.c_str(), "--engine", "cgal3d", "--option", "teapot=1"}).code, 1);
+    const Run cow = amesh_cli({"remesh", test::shared_file("meshes/surface/cow.off").c_str(), "-o", dir.file("cow.vtu").c_str()});
+    QCOMPARE(cow.code, 2);
+    QVERIFY2(cow.err.contains("tetgen"), qPrintable(cow.err));
+  }
+
   void elephant_quality_report() {
     AMESH_REQUIRE_SHARED_DATA();
     const std::string path = test::shared_file("meshes/tet/elephant.1.ele");

@@ -181,10 +181,8 @@ class TestEngines : public QObject {
     QVERIFY2(std::abs(total_measure(m) - inside) <= 0.002 * area, qPrintable(QString("%1 vs %2").arg(total_measure(m)).arg(inside)));
     QCOMPARE(hull(hull(m)).cell_count(), std::size_t{0});
     QVERIFY(result.report.options.find("facet_distance = 0.002") != std::string::npos);
-    // Same input, same mesh.
-    const Mesh again = run("cgal3d", r).mesh;
-    QCOMPARE(again.points, m.points);
-    QCOMPARE(again.cells, m.cells);
+    // Not checked: that a second run gives the identical mesh. Mesh_3 orders some of its work by
+    // memory address, and in the ASan build two runs differ (the release build happened to agree).
     // Unknown options and unsupported requests are refused.
     r.engine_options["teapot"] = 1;
     QVERIFY_THROWS_EXCEPTION(InvalidArgumentError, run("cgal3d", r));

@@ -9,6 +9,7 @@
 #include <CGAL/Polygon_mesh_processing/orientation.h>
 #include <CGAL/Polygon_mesh_processing/polygon_soup_to_polygon_mesh.h>
 #include <CGAL/Polyhedral_mesh_domain_3.h>
+#include <CGAL/Random.h>
 #include <CGAL/Surface_mesh.h>
 #include <CGAL/make_mesh_3.h>
 
@@ -60,9 +61,6 @@ class Cgal3dEngine : public Mesher {
   MeshResult mesh(const MeshRequest& request, const CancelFlag* cancel) const override {
     check_request(*this, request);
     const Plc& plc = request.input;
-    if (!plc.holes.empty() || !plc.regions.empty()) {
-      throw InvalidArgumentError("cgal3d meshes the inside of one closed surface: holes and regions are not supported (use tetgen)");
-    }
     std::vector<Point> points;
     points.reserve(plc.point_count());
     double lo[3] = {HUGE_VAL, HUGE_VAL, HUGE_VAL}, hi[3] = {-HUGE_VAL, -HUGE_VAL, -HUGE_VAL};
@@ -103,6 +101,7 @@ class Cgal3dEngine : public Mesher {
 
     const auto start_time = std::chrono::steady_clock::now();
     auto work = [&]() -> std::string {
+      CGAL::get_default_random() = CGAL::Random(0);  // Mesh_3's random choices start from one seed
       Surface surface;
       CGAL::Polygon_mesh_processing::polygon_soup_to_polygon_mesh(points, triangles, surface);
       if (!CGAL::is_closed(surface)) throw EngineError("cgal3d: the surface is not closed");

@@ -41,6 +41,8 @@ void check_request(const Mesher& engine, const MeshRequest& request) {
   if (request.max_size > 0 && !c.max_size) refuse("bound the cell size");
   if (!request.split_boundary && !c.keep_boundary) refuse("keep the boundary free of Steiner points");
   if (!request.extra_points.empty() && !c.extra_points) refuse("insert extra points");
+  if (!request.input.regions.empty() && !c.regions) refuse("keep regions (the input has " + std::to_string(request.input.regions.size()) + ")");
+  if (!request.input.holes.empty() && !c.holes) refuse("cut holes (the input has " + std::to_string(request.input.holes.size() / static_cast<std::size_t>(request.input.dimension)) + ")");
   if (request.extra_points.size() % static_cast<std::size_t>(request.input.dimension) != 0) {
     throw InvalidArgumentError("extra points must have " + std::to_string(request.input.dimension) + " coordinates each");
   }
