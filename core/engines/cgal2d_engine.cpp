@@ -34,10 +34,6 @@ using Face = Cdt::Face_handle;
 constexpr double kGuaranteedAngle = 20.7;  // Delaunay refinement terminates up to about this bound
 constexpr double kMaxAngle = 33.0;
 
-void check_cancel(const CancelFlag* cancel) {
-  if (cancel && cancel->load(std::memory_order_relaxed)) throw Cancelled();
-}
-
 // Marks faces reachable from `start` without crossing a constrained edge with `value`, for faces
 // whose current mark is `from`.
 struct FaceHash {
@@ -205,11 +201,7 @@ class Cgal2dEngine : public Mesher {
     }
     if (unassigned > 0) report.warnings.push_back(std::to_string(unassigned) + " triangles lie in no region (region 0)");
     if (m.cells.empty()) throw EngineError("cgal2d: the domain is empty (are the holes or the outer boundary wrong?)");
-    report.vertices = m.vertex_count();
-    report.cells = m.cell_count();
-    const std::size_t given = plc.point_count() + request.extra_points.size() / 2;
-    report.steiner_points = report.vertices > given ? report.vertices - given : 0;
-    report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_time).count();
+    finish_report(result, request, start_time);
     return result;
   }
 };

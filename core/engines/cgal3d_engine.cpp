@@ -140,17 +140,17 @@ class Cgal3dEngine : public Mesher {
     report.engine = name();
     report.options = o.str();
     report.input_points = plc.point_count();
-    report.vertices = result.mesh.vertex_count();
-    report.cells = result.mesh.cell_count();
+    finish_report(result, request, start_time);
     // Mesh_3 resamples the surface: count the vertices that are not input points.
     std::set<std::array<double, 3>> input;
+    std::size_t steiner = 0;
     for (std::size_t i = 0; i < plc.point_count(); ++i) input.insert({plc.points[3 * i], plc.points[3 * i + 1], plc.points[3 * i + 2]});
     for (std::size_t v = 0; v < result.mesh.vertex_count(); ++v) {
       const double* p = &result.mesh.points[3 * v];
-      report.steiner_points += input.count({p[0], p[1], p[2]}) == 0 ? 1 : 0;
+      steiner += input.count({p[0], p[1], p[2]}) == 0 ? 1 : 0;
     }
+    report.steiner_points = steiner;
     report.warnings.push_back("cgal3d resamples the surface: its vertices are not the input points");
-    report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_time).count();
     return result;
   }
 };

@@ -17,6 +17,15 @@ std::unique_ptr<Mesher> make_engine(const std::string& name) {
   throw InvalidArgumentError("unknown engine '" + name + "' (available: " + known + ")");
 }
 
+void finish_report(MeshResult& result, const MeshRequest& request, std::chrono::steady_clock::time_point start) {
+  MeshReport& report = result.report;
+  report.vertices = result.mesh.vertex_count();
+  report.cells = result.mesh.cell_count();
+  const std::size_t given = request.input.point_count() + request.extra_points.size() / static_cast<std::size_t>(request.input.dimension);
+  report.steiner_points = report.vertices > given ? report.vertices - given : 0;
+  report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
 std::string default_engine(int dimension) { return dimension == 2 ? "cgal2d" : "tetgen"; }
 
 void check_request(const Mesher& engine, const MeshRequest& request) {

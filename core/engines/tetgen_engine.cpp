@@ -28,10 +28,6 @@ std::string tetgen_error(int code) {
   }
 }
 
-void check_cancel(const CancelFlag* cancel) {
-  if (cancel && cancel->load(std::memory_order_relaxed)) throw Cancelled();
-}
-
 class TetgenEngine : public Mesher {
  public:
   std::string name() const override { return "tetgen"; }
@@ -168,13 +164,7 @@ class TetgenEngine : public Mesher {
       return pack_mesh(m);
     };
     result.mesh = unpack_mesh(run_isolated(work, cancel, "tetgen"), "tetgen");
-    const Mesh& m = result.mesh;
-
-    report.vertices = m.vertex_count();
-    report.cells = m.cell_count();
-    const std::size_t given = plc.point_count() + request.extra_points.size() / 3;
-    report.steiner_points = report.vertices > given ? report.vertices - given : 0;
-    report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_time).count();
+    finish_report(result, request, start_time);
     return result;
   }
 };
