@@ -35,6 +35,39 @@ struct TetBatchOutput {
     }
 }
 
+// What both kernels need of lane l: the edge vectors from vertex 0, the determinant (6 V) and the
+// sum of the six squared edge lengths.
+struct TetLane {
+  double e0x, e0y, e0z, e1x, e1y, e1z, e2x, e2y, e2z;
+  double det;
+  double edge_sum;
+};
+
+[[gnu::always_inline]] inline TetLane tet_lane(const double (&xs)[4][3][kTetBatch], int l) {
+  TetLane t;
+  const double x0 = xs[0][0][l], y0 = xs[0][1][l], z0 = xs[0][2][l];
+  t.e0x = xs[1][0][l] - x0, t.e0y = xs[1][1][l] - y0, t.e0z = xs[1][2][l] - z0;
+  t.e1x = xs[2][0][l] - x0, t.e1y = xs[2][1][l] - y0, t.e1z = xs[2][2][l] - z0;
+  t.e2x = xs[3][0][l] - x0, t.e2y = xs[3][1][l] - y0, t.e2z = xs[3][2][l] - z0;
+  t.det = t.e0x * (t.e1y * t.e2z - t.e1z * t.e2y) - t.e0y * (t.e1x * t.e2z - t.e1z * t.e2x) +
+          t.e0z * (t.e1x * t.e2y - t.e1y * t.e2x);
+  // Squared edge lengths: 01 02 03 from the edge vectors, 12 13 23 from their differences.
+  const double d12x = t.e1x - t.e0x, d12y = t.e1y - t.e0y, d12z = t.e1z - t.e0z;
+  const double d13x = t.e2x - t.e0x, d13y = t.e2y - t.e0y, d13z = t.e2z - t.e0z;
+  const double d23x = t.e2x - t.e1x, d23y = t.e2y - t.e1y, d23z = t.e2z - t.e1z;
+  t.edge_sum = (t.e0x * t.e0x + t.e0y * t.e0y + t.e0z * t.e0z) + (t.e1x * t.e1x + t.e1y * t.e1y + t.e1z * t.e1z) +
+               (t.e2x * t.e2x + t.e2y * t.e2y + t.e2z * t.e2z) + (d12x * d12x + d12y * d12y + d12z * d12z) +
+               (d13x * d13x + d13y * d13y + d13z * d13z) + (d23x * d23x + d23y * d23y + d23z * d23z);
+  return t;
+}
+
+// 6 sqrt(2) V / l_rms^3 from a lane, branch-free (a safe denominator, masked) so that it vectorises.
+[[gnu::always_inline]] inline double tet_lane_shape(const TetLane& t) {
+  const double rms2 = t.edge_sum / 6.0;
+  const double safe = std::max(rms2, 1e-300);
+  return (rms2 > 0.0 ? 1.0 : 0.0) * (8.4852813742385702928 * (t.det / 6.0) / (safe * std::sqrt(safe)));
+}
+
 // Evaluates cells first .. first+kTetBatch-1 (all must exist). On x86-64 a second copy is
 // compiled for AVX2 (4 doubles per operation) and picked at load time where the CPU has it.
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__SANITIZE_ADDRESS__)
@@ -46,11 +79,9 @@ inline void evaluate_tet_batch(const double* points, const Index* cells, std::si
   double xs[4][3][kTetBatch];
   gather_tet_batch(points, cells, first, xs);
   for (int l = 0; l < kTetBatch; ++l) {
-    const double x0 = xs[0][0][l], y0 = xs[0][1][l], z0 = xs[0][2][l];
-    // Edge vectors from vertex 0.
-    const double e0x = xs[1][0][l] - x0, e0y = xs[1][1][l] - y0, e0z = xs[1][2][l] - z0;
-    const double e1x = xs[2][0][l] - x0, e1y = xs[2][1][l] - y0, e1z = xs[2][2][l] - z0;
-    const double e2x = xs[3][0][l] - x0, e2y = xs[3][1][l] - y0, e2z = xs[3][2][l] - z0;
+    const TetLane t = tet_lane(xs, l);
+    const double e0x = t.e0x, e0y = t.e0y, e0z = t.e0z, e1x = t.e1x, e1y = t.e1y, e1z = t.e1z;
+    const double e2x = t.e2x, e2y = t.e2y, e2z = t.e2z, det = t.det;
     // Gram matrix.
     const double g00 = e0x * e0x + e0y * e0y + e0z * e0z;
     const double g11 = e1x * e1x + e1y * e1y + e1z * e1z;
@@ -58,17 +89,7 @@ inline void evaluate_tet_batch(const double* points, const Index* cells, std::si
     const double g01 = e0x * e1x + e0y * e1y + e0z * e1z;
     const double g02 = e0x * e2x + e0y * e2y + e0z * e2z;
     const double g12 = e1x * e2x + e1y * e2y + e1z * e2z;
-    const double det = e0x * (e1y * e2z - e1z * e2y) - e0y * (e1x * e2z - e1z * e2x) + e0z * (e1x * e2y - e1y * e2x);
-    // Squared edge lengths: 01 02 03 are diag(G); 12 13 23 from the differences.
-    const double d12x = e1x - e0x, d12y = e1y - e0y, d12z = e1z - e0z;
-    const double d13x = e2x - e0x, d13y = e2y - e0y, d13z = e2z - e0z;
-    const double d23x = e2x - e1x, d23y = e2y - e1y, d23z = e2z - e1z;
-    const double edge_sum = g00 + g11 + g22 + (d12x * d12x + d12y * d12y + d12z * d12z) +
-                            (d13x * d13x + d13y * d13y + d13z * d13z) + (d23x * d23x + d23y * d23y + d23z * d23z);
-    // Branch-free (divisions by a safe denominator, masked by a select) so that it vectorises.
-    const double rms2 = edge_sum / 6.0;
-    const double safe_rms2 = std::max(rms2, 1e-300);
-    r.shape[l] = (rms2 > 0.0 ? 1.0 : 0.0) * (8.4852813742385702928 * (det / 6.0) / (safe_rms2 * std::sqrt(safe_rms2)));
+    r.shape[l] = tet_lane_shape(t);
     // Adjugate of G and its extension M (rows sum to zero): interior angle cosines and radii.
     const double a00 = g11 * g22 - g12 * g12;
     const double a11 = g00 * g22 - g02 * g02;
@@ -131,22 +152,7 @@ __attribute__((target_clones("avx2", "default")))
 inline void shape_tet_batch(const double* points, const Index* cells, std::size_t first, double* shape) {
   double xs[4][3][kTetBatch];
   gather_tet_batch(points, cells, first, xs);
-  for (int l = 0; l < kTetBatch; ++l) {
-    const double x0 = xs[0][0][l], y0 = xs[0][1][l], z0 = xs[0][2][l];
-    const double e0x = xs[1][0][l] - x0, e0y = xs[1][1][l] - y0, e0z = xs[1][2][l] - z0;
-    const double e1x = xs[2][0][l] - x0, e1y = xs[2][1][l] - y0, e1z = xs[2][2][l] - z0;
-    const double e2x = xs[3][0][l] - x0, e2y = xs[3][1][l] - y0, e2z = xs[3][2][l] - z0;
-    const double d12x = e1x - e0x, d12y = e1y - e0y, d12z = e1z - e0z;
-    const double d13x = e2x - e0x, d13y = e2y - e0y, d13z = e2z - e0z;
-    const double d23x = e2x - e1x, d23y = e2y - e1y, d23z = e2z - e1z;
-    const double edge_sum = (e0x * e0x + e0y * e0y + e0z * e0z) + (e1x * e1x + e1y * e1y + e1z * e1z) +
-                            (e2x * e2x + e2y * e2y + e2z * e2z) + (d12x * d12x + d12y * d12y + d12z * d12z) +
-                            (d13x * d13x + d13y * d13y + d13z * d13z) + (d23x * d23x + d23y * d23y + d23z * d23z);
-    const double det = e0x * (e1y * e2z - e1z * e2y) - e0y * (e1x * e2z - e1z * e2x) + e0z * (e1x * e2y - e1y * e2x);
-    const double rms2 = edge_sum / 6.0;
-    const double safe = std::max(rms2, 1e-300);
-    shape[l] = (rms2 > 0.0 ? 1.0 : 0.0) * (8.4852813742385702928 * (det / 6.0) / (safe * std::sqrt(safe)));
-  }
+  for (int l = 0; l < kTetBatch; ++l) shape[l] = tet_lane_shape(tet_lane(xs, l));
 }
 
 }  // namespace amesh::detail

@@ -78,10 +78,8 @@ class Cgal2dEngine : public Mesher {
     check_request(*this, request);
     const auto start_time = std::chrono::steady_clock::now();
     const Plc& plc = request.input;
-    MeshResult result;
+    MeshResult result = begin_result(*this, request);
     MeshReport& report = result.report;
-    report.engine = name();
-    report.input_points = plc.point_count();
     if (request.min_angle > kMaxAngle) {
       throw InvalidArgumentError("cgal2d: a minimum angle of " + std::to_string(request.min_angle) +
                                  " degrees is beyond what Delaunay refinement reaches (at most " +

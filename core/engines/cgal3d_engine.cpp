@@ -134,12 +134,10 @@ class Cgal3dEngine : public Mesher {
       if (m.cells.empty()) throw EngineError("cgal3d: Mesh_3 produced no tetrahedra (is the surface closed and large enough for the criteria?)");
       return pack_mesh(m);
     };
-    MeshResult result;
+    MeshResult result = begin_result(*this, request);
     result.mesh = unpack_mesh(run_isolated(work, cancel, "cgal3d"), "cgal3d");
     MeshReport& report = result.report;
-    report.engine = name();
     report.options = o.str();
-    report.input_points = plc.point_count();
     finish_report(result, request, start_time);
     // Mesh_3 resamples the surface: count the vertices that are not input points.
     std::set<std::array<double, 3>> input;

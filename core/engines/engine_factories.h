@@ -13,6 +13,9 @@ inline void check_cancel(const CancelFlag* cancel) {
   if (cancel && cancel->load(std::memory_order_relaxed)) throw Cancelled();
 }
 
+// A result whose report names the engine and counts the input points.
+MeshResult begin_result(const Mesher& engine, const MeshRequest& request);
+
 // Fills the report's counts from the result mesh: vertices, cells, Steiner points (vertices
 // beyond the input and extra points) and the time since `start`.
 void finish_report(MeshResult& result, const MeshRequest& request, std::chrono::steady_clock::time_point start);

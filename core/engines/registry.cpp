@@ -17,6 +17,13 @@ std::unique_ptr<Mesher> make_engine(const std::string& name) {
   throw InvalidArgumentError("unknown engine '" + name + "' (available: " + known + ")");
 }
 
+MeshResult begin_result(const Mesher& engine, const MeshRequest& request) {
+  MeshResult result;
+  result.report.engine = engine.name();
+  result.report.input_points = request.input.point_count();
+  return result;
+}
+
 void finish_report(MeshResult& result, const MeshRequest& request, std::chrono::steady_clock::time_point start) {
   MeshReport& report = result.report;
   report.vertices = result.mesh.vertex_count();

@@ -49,10 +49,8 @@ class TetgenEngine : public Mesher {
     check_cancel(cancel);
     const auto start_time = std::chrono::steady_clock::now();
     const Plc& plc = request.input;
-    MeshResult result;
+    MeshResult result = begin_result(*this, request);
     MeshReport& report = result.report;
-    report.engine = name();
-    report.input_points = plc.point_count();
 
     tetgenio in;
     tetgenio out;
