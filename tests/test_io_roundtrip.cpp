@@ -4,6 +4,7 @@
 #include <vtkUnstructuredGrid.h>
 #include <vtkXMLUnstructuredGridReader.h>
 
+#include <array>
 #include <cmath>
 
 #include "core/errors.h"
@@ -21,14 +22,21 @@ Q_DECLARE_METATYPE(amesh::io::MeshFormat)
 
 namespace {
 
+// A vertex colour attribute (RGBA bytes) whose red channel varies with the vertex id.
+void add_colour(Mesh& m, int modulus, std::array<double, 3> gba) {
+  Attribute colour{"colour", 4, {}};
+  for (std::size_t v = 0; v < m.vertex_count(); ++v) {
+    colour.values.insert(colour.values.end(), {double(v % static_cast<std::size_t>(modulus)), gba[0], gba[1], gba[2]});
+  }
+  m.set_vertex_attribute(colour);
+}
+
 Mesh tet_mesh() {
   BoxSampleParams p;
   p.nx = p.ny = p.nz = 3;
   Mesh m = box_tetrahedra(p);
   m.set_cell_attribute({"quality", 1, cell_quality(m)});
-  Attribute colour{"colour", 4, {}};
-  for (std::size_t v = 0; v < m.vertex_count(); ++v) colour.values.insert(colour.values.end(), {double(v % 256), 10, 20, 255});
-  m.set_vertex_attribute(colour);
+  add_colour(m, 256, {10, 20, 255});
   return m;
 }
 
@@ -45,9 +53,7 @@ Mesh surface_mesh() {
   p.nx = p.ny = p.nz = 2;
   Mesh m = hull(box_tetrahedra(p));
   m.cell_attributes.clear();
-  Attribute colour{"colour", 4, {}};
-  for (std::size_t v = 0; v < m.vertex_count(); ++v) colour.values.insert(colour.values.end(), {double(v % 200), 0, 255, 128});
-  m.set_vertex_attribute(colour);
+  add_colour(m, 200, {0, 255, 128});
   return m;
 }
 
@@ -63,9 +69,7 @@ Mesh segment_mesh() {
 
 Mesh by_name(const QString& name) {
   if (name == "tets") return tet_mesh();
-  if (name == "triangles2d") {
-    return triangle_mesh_2d();
-  }
+  if (name == "triangles2d") return triangle_mesh_2d();
   if (name == "surface") return surface_mesh();
   return segment_mesh();
 }

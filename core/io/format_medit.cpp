@@ -26,7 +26,6 @@ Mesh read_medit(const std::string& path) {
   CellSoup soup;
   int dimension = 0;
   bool saw_vertices = false;
-  bool saw_end = false;
   std::size_t nv = 0;
   while (!in.at_end()) {
     const std::string_view keyword = in.token("keyword");
@@ -66,8 +65,7 @@ Mesh read_medit(const std::string& path) {
       }
       soup.has_regions[static_cast<std::size_t>(p)] = true;
     } else if (iequals(keyword, "End")) {
-      saw_end = true;
-      break;
+      break;  // customary but optional
     } else if (iequals(keyword, "Hexahedra") || iequals(keyword, "Prisms") || iequals(keyword, "Pyramids")) {
       in.fail("'" + std::string(keyword) + "' are not supported (only edges, triangles and tetrahedra)");
     } else {
@@ -86,7 +84,6 @@ Mesh read_medit(const std::string& path) {
     }
   }
   if (!saw_vertices) throw ParseError(path, 0, -1, "no 'Vertices' section");
-  (void)saw_end;  // End is customary but optional
   return finish_soup(std::move(soup), path, false, dimension);
 }
 
