@@ -25,7 +25,7 @@ find_package(MPI COMPONENTS C REQUIRED)
 find_package(VTK REQUIRED COMPONENTS CommonCore CommonDataModel IOXML FiltersVerdict)
 find_package(CGAL REQUIRED)
 find_package(PkgConfig REQUIRED)
-pkg_check_modules(OIIO IMPORTED_TARGET OpenImageIO)
+pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
 find_package(Qt6 REQUIRED COMPONENTS Core Test)
 
 # The shared third-party data (tests and benchmarks read it from ../shared/data).

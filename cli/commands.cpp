@@ -10,6 +10,7 @@
 
 #include "cli/args.h"
 #include "cli/json.h"
+#include "cli/image_commands.h"
 #include "cli/mesh_commands.h"
 #include "cli/report.h"
 #include "core/classify.h"
@@ -420,6 +421,8 @@ const std::vector<Command>& commands() {
        run_generate},
       {"mesh", "meshes a 2D PSLG or 3D PLC (.poly) with a mesher engine", kMeshHelp, run_mesh},
       {"remesh", "a new tetrahedral mesh from the hull of a mesh or a closed surface", kRemeshHelp, run_remesh},
+      {"image", "meshes an image: vertices where the colour changes, thinned, remeshed", kImageHelp, run_image},
+      {"render", "draws a 2D triangle mesh into a PNG", kRenderHelp, run_render},
       {"formats", "lists the mesh formats", "usage: amesh formats\n", run_formats},
   };
   return list;

@@ -9,12 +9,17 @@
 #include <CGAL/Delaunay_mesh_vertex_base_2.h>
 #include <CGAL/Delaunay_mesher_2.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Spatial_sort_traits_adapter_2.h>
 #include <CGAL/Triangulation_conformer_2.h>
+#include <CGAL/Triangulation_face_base_with_info_2.h>
+#include <CGAL/Triangulation_vertex_base_with_info_2.h>
+#include <CGAL/property_map.h>
+#include <CGAL/spatial_sort.h>
 
 #include <chrono>
 #include <cmath>
 #include <sstream>
-#include <unordered_map>
+#include <utility>
 
 #include "core/engines/engine_factories.h"
 
@@ -22,42 +27,67 @@ namespace amesh::engines {
 namespace {
 
 using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
-using VertexBase = CGAL::Delaunay_mesh_vertex_base_2<Kernel>;
-using FaceBase = CGAL::Delaunay_mesh_face_base_2<Kernel>;
+// Per-vertex: the output id (-1 until assigned); per-face: the domain mark (0 outside, 1 inside,
+// 2 + r in region r). Kept in the triangulation itself: no hash maps on the hot path.
+struct VertexInfo {
+  Index id = -1;
+};
+struct FaceInfo {
+  int mark = 1;
+};
+using VertexBase = CGAL::Delaunay_mesh_vertex_base_2<Kernel, CGAL::Triangulation_vertex_base_with_info_2<VertexInfo, Kernel>>;
+using FaceBase = CGAL::Delaunay_mesh_face_base_2<
+    Kernel, CGAL::Triangulation_face_base_with_info_2<FaceInfo, Kernel, CGAL::Constrained_Delaunay_triangulation_face_base_2<Kernel>>>;
 using Tds = CGAL::Triangulation_data_structure_2<VertexBase, FaceBase>;
 using Cdt = CGAL::Constrained_Delaunay_triangulation_2<Kernel, Tds, CGAL::Exact_predicates_tag>;
 using Criteria = CGAL::Delaunay_mesh_size_criteria_2<Cdt>;
 using Refiner = CGAL::Delaunay_mesher_2<Cdt, Criteria>;
 using Point = Kernel::Point_2;
 using Face = Cdt::Face_handle;
+using Vertex = Cdt::Vertex_handle;
 
 constexpr double kGuaranteedAngle = 20.7;  // Delaunay refinement terminates up to about this bound
 constexpr double kMaxAngle = 33.0;
 
 // Marks faces reachable from `start` without crossing a constrained edge with `value`, for faces
 // whose current mark is `from`.
-struct FaceHash {
-  std::size_t operator()(const Face& f) const { return std::hash<const void*>()(&*f); }
-};
-using Marks = std::unordered_map<Face, int, FaceHash>;
-
-void flood(const Cdt& cdt, Face start, Marks& marks, int from, int value) {
-  if (marks[start] != from) return;
+void flood(const Cdt& cdt, Face start, int from, int value) {
+  if (start->info().mark != from) return;
   std::vector<Face> stack{start};
-  marks[start] = value;
+  start->info().mark = value;
   while (!stack.empty()) {
     const Face f = stack.back();
     stack.pop_back();
     for (int i = 0; i < 3; ++i) {
       if (cdt.is_constrained(std::make_pair(f, i))) continue;
       const Face n = f->neighbor(i);
-      auto it = marks.find(n);
-      if (it != marks.end() && it->second == from) {
-        it->second = value;
+      if (n->info().mark == from) {
+        n->info().mark = value;
         stack.push_back(n);
       }
     }
   }
+}
+
+// Inserts points in spatially sorted order, each located from the previous one (what CGAL's
+// range insertion does), and returns the vertex of every input point (duplicates share one).
+std::vector<Vertex> insert_points(Cdt& cdt, const std::vector<double>& coordinates) {
+  const std::size_t n = coordinates.size() / 2;
+  std::vector<Point> points;
+  points.reserve(n);
+  for (std::size_t i = 0; i < n; ++i) points.emplace_back(coordinates[2 * i], coordinates[2 * i + 1]);
+  std::vector<std::size_t> order(n);
+  for (std::size_t i = 0; i < n; ++i) order[i] = i;
+  using Map = CGAL::Pointer_property_map<Point>::const_type;
+  CGAL::spatial_sort(order.begin(), order.end(),
+                     CGAL::Spatial_sort_traits_adapter_2<Kernel, Map>(CGAL::make_property_map(std::as_const(points))));
+  std::vector<Vertex> handles(n);
+  Face hint;
+  for (const std::size_t i : order) {
+    handles[i] = cdt.insert(points[i], hint);
+    hint = handles[i]->face();
+  }
+  return handles;
 }
 
 class Cgal2dEngine : public Mesher {
@@ -90,9 +120,7 @@ class Cgal2dEngine : public Mesher {
     }
 
     Cdt cdt;
-    std::vector<Cdt::Vertex_handle> handles;
-    handles.reserve(plc.point_count());
-    for (std::size_t i = 0; i < plc.point_count(); ++i) handles.push_back(cdt.insert(Point(plc.points[2 * i], plc.points[2 * i + 1])));
+    const std::vector<Vertex> handles = insert_points(cdt, plc.points);
     const bool plain = request.triangulation == Triangulation::Delaunay;
     if (!plain) {
       for (std::size_t s = 0; s + 1 < plc.segments.size(); s += 2) {
@@ -103,9 +131,7 @@ class Cgal2dEngine : public Mesher {
     } else if (!plc.segments.empty() || !plc.holes.empty()) {
       report.warnings.push_back("plain Delaunay triangulation: segments, holes and regions are ignored");
     }
-    for (std::size_t i = 0; i + 1 < request.extra_points.size(); i += 2) {
-      cdt.insert(Point(request.extra_points[i], request.extra_points[i + 1]));
-    }
+    insert_points(cdt, request.extra_points);
     check_cancel(cancel);
 
     std::ostringstream options;
@@ -139,42 +165,41 @@ class Cgal2dEngine : public Mesher {
     check_cancel(cancel);
 
     // Domain and regions: 0 outside, 1 inside; regions get 2 + their index.
-    Marks marks;
-    marks.reserve(static_cast<std::size_t>(cdt.number_of_faces()) * 2 + 16);
-    for (auto f = cdt.all_faces_begin(); f != cdt.all_faces_end(); ++f) marks[f] = 1;
+    for (auto f = cdt.all_faces_begin(); f != cdt.all_faces_end(); ++f) f->info().mark = plain && cdt.is_infinite(f) ? 0 : 1;
     if (!plain) {
-      flood(cdt, cdt.infinite_face(), marks, 1, 0);
+      flood(cdt, cdt.infinite_face(), 1, 0);
+      Face hint;
       for (const Point& p : hole_seeds) {
-        const Face f = cdt.locate(p);
-        if (!cdt.is_infinite(f)) flood(cdt, f, marks, 1, 0);
+        const Face f = cdt.locate(p, hint);
+        hint = f;
+        if (!cdt.is_infinite(f)) flood(cdt, f, 1, 0);
       }
-    } else {
-      for (auto f = cdt.all_faces_begin(); f != cdt.all_faces_end(); ++f)
-        if (cdt.is_infinite(f)) marks[f] = 0;
     }
     const bool regions = !plain && !plc.regions.empty();
     if (regions) {
       for (std::size_t r = 0; r < plc.regions.size(); ++r) {
         const Face f = cdt.locate(Point(plc.regions[r].point[0], plc.regions[r].point[1]));
-        if (cdt.is_infinite(f) || marks[f] == 0) {
+        if (cdt.is_infinite(f) || f->info().mark == 0) {
           report.warnings.push_back("region " + std::to_string(r + 1) + " seed lies outside the domain");
           continue;
         }
-        flood(cdt, f, marks, 1, 2 + static_cast<int>(r));
+        flood(cdt, f, 1, 2 + static_cast<int>(r));
       }
     }
 
     Mesh& m = result.mesh;
     m.dimension = 2;
     m.cell_dimension = 2;
-    std::unordered_map<Cdt::Vertex_handle, Index> ids;
-    auto id_of = [&](Cdt::Vertex_handle v) {
-      const auto [it, inserted] = ids.emplace(v, static_cast<Index>(ids.size()));
-      if (inserted) {
+    Index next_id = 0;
+    m.points.reserve(2 * static_cast<std::size_t>(cdt.number_of_vertices()));
+    m.cells.reserve(3 * static_cast<std::size_t>(cdt.number_of_faces()));
+    auto id_of = [&](Vertex v) {
+      if (v->info().id < 0) {
+        v->info().id = next_id++;
         m.points.push_back(v->point().x());
         m.points.push_back(v->point().y());
       }
-      return it->second;
+      return v->info().id;
     };
     // The input points that the mesh uses come first, in input order; Steiner points follow.
     for (const auto& h : handles) {
@@ -182,14 +207,14 @@ class Cgal2dEngine : public Mesher {
       auto fc = cdt.incident_faces(h), done = fc;
       if (fc != nullptr) {
         do {
-          if (!cdt.is_infinite(fc) && marks[fc] != 0) used = true;
+          if (!cdt.is_infinite(fc) && fc->info().mark != 0) used = true;
         } while (!used && ++fc != done);
       }
       if (used) id_of(h);
     }
     std::size_t unassigned = 0;
     for (auto f = cdt.finite_faces_begin(); f != cdt.finite_faces_end(); ++f) {
-      const int mark = marks[f];
+      const int mark = f->info().mark;
       if (mark == 0) continue;
       for (int i = 0; i < 3; ++i) m.cells.push_back(id_of(f->vertex(i)));
       if (regions) {

@@ -1,0 +1,652 @@
+#include "core/image/image_mesher.h"
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <sstream>
+
+#include "core/errors.h"
+#include "core/image/raster.h"
+
+namespace amesh::image {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point start) { return std::chrono::duration<double>(Clock::now() - start).count(); }
+
+// Tolerance in channel units: percent of 256.
+double channel_tolerance(double percent) { return percent * 256.0 / 100.0; }
+
+bool matches(const float* p, const IgnoreLayer& layer) {
+  const double tol = channel_tolerance(layer.tolerance_percent);
+  const int channels = layer.has_alpha ? 4 : 3;
+  for (int c = 0; c < channels; ++c) {
+    if (std::fabs(static_cast<double>(p[c]) - layer.colour[static_cast<std::size_t>(c)]) > tol) return false;
+  }
+  return true;
+}
+
+int hex_digit(char c) {
+  if (c >= '0' && c <= '9') return c - '0';
+  if (c >= 'a' && c <= 'f') return c - 'a' + 10;
+  if (c >= 'A' && c <= 'F') return c - 'A' + 10;
+  return -1;
+}
+
+// The uniform colour of the image border, if every border pixel lies within `percent` of the
+// top-left one.
+std::optional<Rgba> uniform_border(const Image& image, double percent) {
+  if (image.width <= 0 || image.height <= 0) return std::nullopt;
+  IgnoreLayer probe{image.at(0, 0), true, percent};
+  auto check = [&](int x, int row) { return matches(image.pixel(x, row), probe); };
+  for (int x = 0; x < image.width; ++x)
+    if (!check(x, 0) || !check(x, image.height - 1)) return std::nullopt;
+  for (int row = 0; row < image.height; ++row)
+    if (!check(0, row) || !check(image.width - 1, row)) return std::nullopt;
+  return probe.colour;
+}
+
+// Zhang-Suen deletability of a pixel by its 8-neighbour code (bit k set: neighbour P(k+2) is
+// foreground, P2 = north, clockwise). Bit 0: first sub-iteration, bit 1: second.
+struct ThinningTable {
+  std::array<std::uint8_t, 256> deletable{};
+  ThinningTable() {
+    for (int code = 0; code < 256; ++code) {
+      int p[8];
+      int count = 0;
+      for (int k = 0; k < 8; ++k) {
+        p[k] = (code >> k) & 1;
+        count += p[k];
+      }
+      int transitions = 0;
+      for (int k = 0; k < 8; ++k)
+        if (p[k] == 0 && p[(k + 1) % 8] == 1) ++transitions;
+      if (count < 2 || count > 6 || transitions != 1) continue;
+      const int n = p[0], e = p[2], s = p[4], w = p[6];
+      std::uint8_t flags = 0;
+      if (n * e * s == 0 && e * s * w == 0) flags |= 1;
+      if (n * e * w == 0 && n * s * w == 0) flags |= 2;
+      deletable[static_cast<std::size_t>(code)] = flags;
+    }
+  }
+};
+
+const ThinningTable& thinning_table() {
+  static const ThinningTable table;
+  return table;
+}
+
+inline int neighbour_code(const std::uint8_t* m, std::ptrdiff_t i, std::ptrdiff_t w) {
+  // P2..P9: N, NE, E, SE, S, SW, W, NW.
+  return (m[i - w] != 0) | (m[i - w + 1] != 0) << 1 | (m[i + 1] != 0) << 2 | (m[i + w + 1] != 0) << 3 |
+         (m[i + w] != 0) << 4 | (m[i + w - 1] != 0) << 5 | (m[i - 1] != 0) << 6 | (m[i - w - 1] != 0) << 7;
+}
+
+// Deterministic k-means of colours (weighted), initialised by farthest-point selection from the
+// weighted mean. Returns one class per item, classes numbered 1..k by increasing luminance.
+std::vector<Index> colour_classes(const std::vector<std::array<double, 3>>& colours, const std::vector<double>& weights, int k) {
+  const std::size_t n = colours.size();
+  std::vector<Index> label(n, 1);
+  if (n == 0 || k <= 1) return label;
+  auto dist2 = [](const std::array<double, 3>& a, const std::array<double, 3>& b) {
+    return (a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) + (a[2] - b[2]) * (a[2] - b[2]);
+  };
+  std::array<double, 3> mean{};
+  double total = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    for (int c = 0; c < 3; ++c) mean[static_cast<std::size_t>(c)] += weights[i] * colours[i][static_cast<std::size_t>(c)];
+    total += weights[i];
+  }
+  if (total > 0)
+    for (auto& v : mean) v /= total;
+  std::vector<std::array<double, 3>> centres;
+  std::vector<double> nearest(n, std::numeric_limits<double>::infinity());
+  std::array<double, 3> next = mean;
+  for (int c = 0; c < k; ++c) {
+    centres.push_back(next);
+    double best = -1;
+    for (std::size_t i = 0; i < n; ++i) {
+      nearest[i] = std::min(nearest[i], dist2(colours[i], centres.back()));
+      if (nearest[i] > best) {
+        best = nearest[i];
+        next = colours[i];
+      }
+    }
+    if (best <= 0) break;  // fewer distinct colours than classes
+  }
+  const std::size_t kk = centres.size();
+  std::vector<std::size_t> assign(n, 0);
+  for (int iteration = 0; iteration < 50; ++iteration) {
+    bool changed = false;
+    for (std::size_t i = 0; i < n; ++i) {
+      std::size_t best = 0;
+      double bd = dist2(colours[i], centres[0]);
+      for (std::size_t c = 1; c < kk; ++c) {
+        const double d = dist2(colours[i], centres[c]);
+        if (d < bd) {
+          bd = d;
+          best = c;
+        }
+      }
+      if (best != assign[i] || iteration == 0) changed = changed || best != assign[i];
+      assign[i] = best;
+    }
+    std::vector<std::array<double, 3>> sum(kk, {0, 0, 0});
+    std::vector<double> weight(kk, 0.0);
+    for (std::size_t i = 0; i < n; ++i) {
+      for (int c = 0; c < 3; ++c) sum[assign[i]][static_cast<std::size_t>(c)] += weights[i] * colours[i][static_cast<std::size_t>(c)];
+      weight[assign[i]] += weights[i];
+    }
+    for (std::size_t c = 0; c < kk; ++c)
+      if (weight[c] > 0)
+        for (int j = 0; j < 3; ++j) centres[c][static_cast<std::size_t>(j)] = sum[c][static_cast<std::size_t>(j)] / weight[c];
+    if (!changed && iteration > 0) break;
+  }
+  std::vector<std::size_t> order(kk);
+  for (std::size_t c = 0; c < kk; ++c) order[c] = c;
+  auto luminance = [](const std::array<double, 3>& c) { return 0.2126 * c[0] + 0.7152 * c[1] + 0.0722 * c[2]; };
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return luminance(centres[a]) < luminance(centres[b]); });
+  std::vector<Index> rank(kk);
+  for (std::size_t r = 0; r < kk; ++r) rank[order[r]] = static_cast<Index>(r + 1);
+  for (std::size_t i = 0; i < n; ++i) label[i] = rank[assign[i]];
+  return label;
+}
+
+RasterPoint to_raster(const Mesh& mesh, Index v, int height) {
+  const double* p = mesh.points.data() + 2 * static_cast<std::size_t>(v);
+  return {p[0], height - p[1]};
+}
+
+}  // namespace
+
+IgnoreLayer parse_ignore_layer(std::string_view text) {
+  const std::string original(text);
+  auto fail = [&](const std::string& why) {
+    throw InvalidArgumentError("ignore layer '" + original + "': " + why + " (expected #RRGGBB or #RRGGBBAA, optionally ~TOL%)");
+  };
+  IgnoreLayer layer;
+  const auto tilde = text.find('~');
+  std::string_view colour = text.substr(0, tilde);
+  if (colour.empty() || colour[0] != '#') fail("a colour starts with '#'");
+  colour.remove_prefix(1);
+  if (colour.size() != 6 && colour.size() != 8) fail("the colour has " + std::to_string(colour.size()) + " hex digits, not 6 or 8");
+  for (std::size_t c = 0; c < colour.size() / 2; ++c) {
+    const int hi = hex_digit(colour[2 * c]);
+    const int lo = hex_digit(colour[2 * c + 1]);
+    if (hi < 0 || lo < 0) fail("'" + std::string(colour.substr(2 * c, 2)) + "' is not a hex number");
+    layer.colour[c] = static_cast<float>(hi * 16 + lo);
+  }
+  layer.has_alpha = colour.size() == 8;
+  if (tilde != std::string_view::npos) {
+    std::string tol(text.substr(tilde + 1));
+    if (!tol.empty() && tol.back() == '%') tol.pop_back();
+    if (tol.empty()) fail("the tolerance after '~' is missing");
+    std::size_t used = 0;
+    double value = 0;
+    try {
+      value = std::stod(tol, &used);
+    } catch (const std::exception&) {
+      fail("the tolerance '" + tol + "' is not a number");
+    }
+    if (used != tol.size()) fail("the tolerance '" + tol + "' is not a number");
+    if (!(value >= 0 && value <= 100)) fail("the tolerance must lie in 0..100 %");
+    layer.tolerance_percent = value;
+  }
+  return layer;
+}
+
+std::string format_ignore_layer(const IgnoreLayer& layer) {
+  char buffer[64];
+  auto byte = [](float v) { return static_cast<int>(std::lround(std::clamp(v, 0.0f, 255.0f))); };
+  if (layer.has_alpha) {
+    std::snprintf(buffer, sizeof buffer, "#%02X%02X%02X%02X~%g%%", byte(layer.colour[0]), byte(layer.colour[1]), byte(layer.colour[2]),
+                  byte(layer.colour[3]), layer.tolerance_percent);
+  } else {
+    std::snprintf(buffer, sizeof buffer, "#%02X%02X%02X~%g%%", byte(layer.colour[0]), byte(layer.colour[1]), byte(layer.colour[2]),
+                  layer.tolerance_percent);
+  }
+  return buffer;
+}
+
+PixelDomain classify_pixels(const Image& image, const LayerOptions& options) {
+  if (image.width <= 0 || image.height <= 0) throw InvalidArgumentError(image.source + ": the image has no pixels");
+  if (image.rgba.size() != image.pixel_count() * 4) throw InvalidArgumentError(image.source + ": pixel data does not match the size");
+  for (const IgnoreLayer& layer : options.ignore) {
+    if (!(layer.tolerance_percent >= 0 && layer.tolerance_percent <= 100))
+      throw InvalidArgumentError("ignore layer tolerance must lie in 0..100 %");
+  }
+  PixelDomain d;
+  const int w = image.width, h = image.height;
+  d.width = w;
+  d.height = h;
+  const std::size_t n = image.pixel_count();
+  d.kept.assign(n, 1);
+  d.boundary.assign(n, 0);
+  d.contrast.assign(n, 0.0f);
+  std::vector<IgnoreLayer> layers = options.ignore;
+  if (options.auto_background) {
+    d.background = uniform_border(image, options.auto_background_tolerance);
+    if (d.background) layers.push_back({*d.background, true, options.auto_background_tolerance});
+  }
+  const float* px = image.rgba.data();
+  for (std::size_t i = 0; i < n; ++i) {
+    const float* p = px + 4 * i;
+    bool ignored = options.ignore_transparent && p[3] <= 0.0f;
+    for (std::size_t l = 0; !ignored && l < layers.size(); ++l) ignored = matches(p, layers[l]);
+    d.kept[i] = ignored ? 0 : 1;
+  }
+  // Blocks and boundary.
+  const std::size_t bw = w > 1 ? static_cast<std::size_t>(w - 1) : 0;
+  const std::size_t bh = h > 1 ? static_cast<std::size_t>(h - 1) : 0;
+  d.blocks.assign(bw * bh, 0);
+  std::size_t blocks = 0;
+  for (std::size_t r = 0; r < bh; ++r) {
+    const std::uint8_t* k0 = d.kept.data() + r * static_cast<std::size_t>(w);
+    const std::uint8_t* k1 = k0 + w;
+    std::uint8_t* out = d.blocks.data() + r * bw;
+    for (std::size_t x = 0; x < bw; ++x) {
+      out[x] = k0[x] & k0[x + 1] & k1[x] & k1[x + 1];
+      blocks += out[x];
+    }
+  }
+  d.raw_triangles = 2 * blocks;
+  for (int r = 0; r < h; ++r) {
+    for (int x = 0; x < w; ++x) {
+      const std::size_t i = static_cast<std::size_t>(r) * static_cast<std::size_t>(w) + static_cast<std::size_t>(x);
+      if (!d.kept[i]) continue;
+      ++d.kept_count;
+      bool edge = x == 0 || r == 0 || x == w - 1 || r == h - 1;
+      for (int dy = -1; !edge && dy <= 1; ++dy)
+        for (int dx = -1; !edge && dx <= 1; ++dx) edge = !d.kept[i + static_cast<std::size_t>(dy * w + dx)];
+      d.boundary[i] = edge ? 1 : 0;
+      d.boundary_count += edge ? 1 : 0;
+    }
+  }
+  // Contrast over the raw mesh's edges: right, down, and the down-right diagonal.
+  auto update = [&](std::size_t a, std::size_t b) {
+    if (!d.kept[a] || !d.kept[b]) return;
+    const float* p = px + 4 * a;
+    const float* q = px + 4 * b;
+    const float diff = std::max(std::max(std::fabs(p[0] - q[0]), std::fabs(p[1] - q[1])), std::max(std::fabs(p[2] - q[2]), std::fabs(p[3] - q[3])));
+    d.contrast[a] = std::max(d.contrast[a], diff);
+    d.contrast[b] = std::max(d.contrast[b], diff);
+  };
+  for (int r = 0; r < h; ++r) {
+    const std::size_t row = static_cast<std::size_t>(r) * static_cast<std::size_t>(w);
+    for (int x = 0; x < w; ++x) {
+      const std::size_t i = row + static_cast<std::size_t>(x);
+      if (x + 1 < w) update(i, i + 1);
+      if (r + 1 < h) {
+        update(i, i + static_cast<std::size_t>(w));
+        if (x + 1 < w) update(i, i + static_cast<std::size_t>(w) + 1);
+      }
+    }
+  }
+  return d;
+}
+
+std::vector<std::uint8_t> important_vertices(const PixelDomain& domain, double threshold_percent) {
+  if (!(threshold_percent >= 0 && threshold_percent <= 100)) {
+    throw InvalidArgumentError("threshold " + std::to_string(threshold_percent) + " % is outside 0..100 %");
+  }
+  const float t = static_cast<float>(channel_tolerance(threshold_percent));
+  const std::size_t n = domain.kept.size();
+  std::vector<std::uint8_t> out(n);
+  const std::uint8_t* b = domain.boundary.data();
+  const float* c = domain.contrast.data();
+  for (std::size_t i = 0; i < n; ++i) out[i] = b[i] ? 2 : (c[i] > t ? 1 : 0);
+  return out;
+}
+
+std::size_t count_important(const std::vector<std::uint8_t>& important) {
+  std::size_t count = 0;
+  for (const std::uint8_t v : important) count += v != 0;
+  return count;
+}
+
+int thin(std::vector<std::uint8_t>& m, int width, int height, int iterations) {
+  if (iterations < 0) throw InvalidArgumentError("thinning iterations must be >= 0");
+  if (m.size() != static_cast<std::size_t>(width) * static_cast<std::size_t>(height)) throw InvalidArgumentError("thinning: mask size does not match the image");
+  const auto& table = thinning_table().deletable;
+  const std::ptrdiff_t w = width;
+  // Candidates: important vertices that are not boundary vertices. Boundary vertices include the
+  // image border, so every candidate has all eight neighbours inside the image.
+  std::vector<std::ptrdiff_t> candidates;
+  for (std::size_t i = 0; i < m.size(); ++i)
+    if (m[i] == 1) candidates.push_back(static_cast<std::ptrdiff_t>(i));
+  std::vector<std::ptrdiff_t> marked;
+  int effective = 0;
+  for (int iteration = 0; iteration < iterations && !candidates.empty(); ++iteration) {
+    bool removed = false;
+    for (int sub = 0; sub < 2; ++sub) {
+      const std::uint8_t bit = static_cast<std::uint8_t>(1 << sub);
+      marked.clear();
+      // Parallel test against the state at the start of the sub-iteration ...
+      for (const std::ptrdiff_t i : candidates)
+        if (table[static_cast<std::size_t>(neighbour_code(m.data(), i, w))] & bit) marked.push_back(i);
+      // ... and each deletion re-checked against the deletions already made (this keeps 2x2
+      // squares and 2-wide diagonal bands, which plain Zhang-Suen erases completely).
+      for (const std::ptrdiff_t i : marked) {
+        if (table[static_cast<std::size_t>(neighbour_code(m.data(), i, w))] & bit) {
+          m[static_cast<std::size_t>(i)] = 0;
+          removed = true;
+        }
+      }
+      std::erase_if(candidates, [&](std::ptrdiff_t i) { return m[static_cast<std::size_t>(i)] == 0; });
+    }
+    if (!removed) break;
+    ++effective;
+  }
+  return effective;
+}
+
+std::string_view fill_mode_name(FillMode mode) { return mode == FillMode::Fill ? "fill" : "holes"; }
+
+FillMode parse_fill_mode(std::string_view name) {
+  if (name == "fill") return FillMode::Fill;
+  if (name == "holes") return FillMode::Holes;
+  throw InvalidArgumentError("unknown mode '" + std::string(name) + "' (expected fill or holes)");
+}
+
+Fidelity measure_fidelity(const Image& image, const PixelDomain& domain, const Mesh& mesh) {
+  Fidelity f;
+  const Attribute* colour = mesh.find_vertex_attribute("color");
+  if (!colour || colour->components != 4 || mesh.cell_dimension != 2 || mesh.dimension != 2)
+    throw InvalidArgumentError("fidelity needs a 2D triangle mesh with a 4-component vertex attribute 'color'");
+  const int w = image.width, h = image.height;
+  std::vector<std::uint8_t> done(image.pixel_count(), 0);
+  double sum = 0;
+  std::size_t compared = 0;
+  const double* vc = colour->values.data();
+  for (std::size_t t = 0; t < mesh.cell_count(); ++t) {
+    const Index* v = mesh.cells.data() + 3 * t;
+    const double* c0 = vc + 4 * static_cast<std::size_t>(v[0]);
+    const double* c1 = vc + 4 * static_cast<std::size_t>(v[1]);
+    const double* c2 = vc + 4 * static_cast<std::size_t>(v[2]);
+    rasterize_triangle(to_raster(mesh, v[0], h), to_raster(mesh, v[1], h), to_raster(mesh, v[2], h), w, h,
+                       [&](int x, int row, double l0, double l1, double l2) {
+                         const std::size_t i = static_cast<std::size_t>(row) * static_cast<std::size_t>(w) + static_cast<std::size_t>(x);
+                         if (done[i] || !domain.kept[i]) return;
+                         done[i] = 1;
+                         const float* p = image.rgba.data() + 4 * i;
+                         for (int c = 0; c < 3; ++c) {
+                           const double e = l0 * c0[c] + l1 * c1[c] + l2 * c2[c] - p[c];
+                           sum += e * e;
+                         }
+                         ++compared;
+                       });
+  }
+  f.compared_pixels = compared;
+  f.uncovered_pixels = domain.kept_count - compared;
+  f.mse = compared ? sum / (3.0 * static_cast<double>(compared)) : 0.0;
+  f.psnr_db = f.mse > 0 ? 10.0 * std::log10(255.0 * 255.0 / f.mse) : std::numeric_limits<double>::infinity();
+  return f;
+}
+
+ImageMeshResult remesh_image(const Image& image, const PixelDomain& d, const std::vector<std::uint8_t>& important,
+                             const ImageMeshParams& params, const engines::CancelFlag* cancel) {
+  const RemeshOptions& opt = params.remesh;
+  if (!(opt.min_angle >= 0) || !(opt.max_area >= 0)) throw InvalidArgumentError("minimum angle and maximum area must be >= 0");
+  if (opt.classes < 0 || opt.classes > 256) throw InvalidArgumentError("colour classes must lie in 0..256");
+  if (important.size() != d.kept.size()) throw InvalidArgumentError("importance mask does not match the image");
+  if (d.width != image.width || d.height != image.height) throw InvalidArgumentError("pixel domain does not match the image");
+  ImageMeshResult result;
+  ImageMeshReport& rep = result.report;
+  rep.width = image.width;
+  rep.height = image.height;
+  rep.pixels = image.pixel_count();
+  rep.kept_pixels = d.kept_count;
+  rep.raw_triangles = d.raw_triangles;
+  rep.boundary_vertices = d.boundary_count;
+  rep.important_after = count_important(important);
+  rep.background = d.background;
+  if (d.kept_count == 0) throw InvalidArgumentError(image.source + ": every pixel is ignored: there is nothing to mesh");
+  const bool holes = opt.mode == FillMode::Holes;
+  if (holes && d.raw_triangles == 0) throw InvalidArgumentError(image.source + ": no 2x2 block of kept pixels: the non-ignored area is empty (try mode fill)");
+
+  auto start = Clock::now();
+  const int w = d.width, h = d.height;
+  const float t = static_cast<float>(channel_tolerance(params.threshold_percent));
+  auto block = [&](int x, int row) { return x >= 0 && row >= 0 && x < w - 1 && row < h - 1 && d.blocks[d.block_index(x, row)]; };
+  // Boundary edges at vertex (x, row): right, left, up, down.
+  auto edges = [&](int x, int row) {
+    const bool right = block(x, row - 1) != block(x, row);
+    const bool left = block(x - 1, row - 1) != block(x - 1, row);
+    const bool up = block(x - 1, row - 1) != block(x, row - 1);
+    const bool down = block(x - 1, row) != block(x, row);
+    return std::array<bool, 4>{right, left, up, down};
+  };
+  auto breaking = [&](int x, int row) {
+    const std::size_t i = static_cast<std::size_t>(row) * static_cast<std::size_t>(w) + static_cast<std::size_t>(x);
+    if (d.contrast[i] > t) return true;
+    const auto e = edges(x, row);
+    const bool straight_h = e[0] && e[1] && !e[2] && !e[3];
+    const bool straight_v = !e[0] && !e[1] && e[2] && e[3];
+    return !straight_h && !straight_v;
+  };
+
+  engines::MeshRequest request;
+  Plc& plc = request.input;
+  plc.dimension = 2;
+  std::vector<Index> point_of(image.pixel_count(), -1);
+  auto add_point = [&](int x, int row) {
+    const std::size_t i = static_cast<std::size_t>(row) * static_cast<std::size_t>(w) + static_cast<std::size_t>(x);
+    if (point_of[i] >= 0) return point_of[i];
+    const auto c = pixel_center(image, x, row);
+    point_of[i] = static_cast<Index>(plc.points.size() / 2);
+    plc.points.push_back(c[0]);
+    plc.points.push_back(c[1]);
+    return point_of[i];
+  };
+  for (int row = 0; row < h; ++row) {
+    for (int x = 0; x < w; ++x) {
+      const std::size_t i = static_cast<std::size_t>(row) * static_cast<std::size_t>(w) + static_cast<std::size_t>(x);
+      if (important[i] == 1) {
+        add_point(x, row);
+      } else if (important[i] == 2) {
+        const auto e = edges(x, row);
+        const bool on_blocks = e[0] || e[1] || e[2] || e[3] || block(x, row) || block(x - 1, row) || block(x, row - 1) || block(x - 1, row - 1);
+        if (!on_blocks) {
+          if (!holes) add_point(x, row);  // a kept pixel in no 2x2 block: a point of its own
+        } else if (breaking(x, row)) {
+          add_point(x, row);
+        }
+      }
+    }
+  }
+  if (!holes) {
+    // The image rectangle as constraints: the engine's domain is everything inside it (the CDT
+    // splits these segments at the border points already inserted).
+    const Index corners[4] = {add_point(0, 0), add_point(w - 1, 0), add_point(w - 1, h - 1), add_point(0, h - 1)};
+    for (int k = 0; k < 4; ++k) {
+      if (corners[k] == corners[(k + 1) % 4]) continue;
+      plc.segments.push_back(corners[k]);
+      plc.segments.push_back(corners[(k + 1) % 4]);
+    }
+  }
+  // Boundary runs, split at the points kept on them.
+  auto segment = [&](int x0, int r0, int x1, int r1) {
+    plc.segments.push_back(add_point(x0, r0));
+    plc.segments.push_back(add_point(x1, r1));
+  };
+  for (int row = 0; row < h; ++row) {
+    int run = -1;
+    for (int x = 0; x + 1 < w; ++x) {
+      const bool edge = block(x, row - 1) != block(x, row);
+      if (!edge) continue;
+      if (run < 0) run = x;
+      const bool continues = x + 2 < w && block(x + 1, row - 1) != block(x + 1, row);
+      if (!continues || breaking(x + 1, row)) {
+        segment(run, row, x + 1, row);
+        run = continues ? x + 1 : -1;
+      }
+    }
+  }
+  for (int x = 0; x < w; ++x) {
+    int run = -1;
+    for (int row = 0; row + 1 < h; ++row) {
+      const bool edge = block(x - 1, row) != block(x, row);
+      if (!edge) continue;
+      if (run < 0) run = row;
+      const bool continues = row + 2 < h && block(x - 1, row + 1) != block(x, row + 1);
+      if (!continues || breaking(x, row + 1)) {
+        segment(x, run, x, row + 1);
+        run = continues ? row + 1 : -1;
+      }
+    }
+  }
+  // Hole seeds: one point inside each 4-connected component of missing blocks.
+  if (holes && w > 1 && h > 1) {
+    std::vector<std::uint8_t> seen(d.blocks.size(), 0);
+    std::vector<std::size_t> stack;
+    const std::size_t bw = static_cast<std::size_t>(w - 1);
+    for (std::size_t b = 0; b < d.blocks.size(); ++b) {
+      if (d.blocks[b] || seen[b]) continue;
+      const int bx = static_cast<int>(b % bw), br = static_cast<int>(b / bw);
+      plc.holes.push_back(bx + 1.0);
+      plc.holes.push_back(h - br - 1.0);
+      seen[b] = 1;
+      stack.push_back(b);
+      while (!stack.empty()) {
+        const std::size_t c = stack.back();
+        stack.pop_back();
+        const std::size_t cx = c % bw, cy = c / bw;
+        auto visit = [&](std::size_t nb) {
+          if (!d.blocks[nb] && !seen[nb]) {
+            seen[nb] = 1;
+            stack.push_back(nb);
+          }
+        };
+        if (cx > 0) visit(c - 1);
+        if (cx + 1 < bw) visit(c + 1);
+        if (cy > 0) visit(c - bw);
+        if (c + bw < d.blocks.size()) visit(c + bw);
+      }
+    }
+  }
+  rep.input_points = plc.point_count();
+  rep.constraints = plc.segments.size() / 2;
+  request.triangulation = engines::Triangulation::Constrained;
+  request.min_angle = opt.min_angle;
+  request.max_size = opt.max_area;
+  const double prepare = seconds_since(start);
+
+  auto engine = engines::make_engine(opt.engine);
+  if (engine->capabilities().dimension != 2) throw InvalidArgumentError("engine '" + opt.engine + "' does not mesh 2D input");
+  engines::MeshResult meshed = engine->mesh(request, cancel);
+  rep.engine = meshed.report;
+  rep.warnings = meshed.report.warnings;
+  result.mesh = std::move(meshed.mesh);
+  Mesh& mesh = result.mesh;
+  rep.times.remesh = prepare + meshed.report.seconds;
+
+  // Colours: vertices sample the image (exact at pixel centres); triangles average the pixels
+  // whose centres they cover (the colour at their centroid when they cover none).
+  start = Clock::now();
+  const std::size_t nv = mesh.vertex_count(), nt = mesh.cell_count();
+  Attribute vcol{"color", 4, std::vector<double>(4 * nv)};
+  for (std::size_t v = 0; v < nv; ++v) {
+    const Rgba c = sample(image, mesh.points[2 * v], mesh.points[2 * v + 1]);
+    for (int k = 0; k < 4; ++k) vcol.values[4 * v + static_cast<std::size_t>(k)] = c[static_cast<std::size_t>(k)];
+  }
+  Attribute ccol{"color", 4, std::vector<double>(4 * nt)};
+  std::vector<double> covered(nt, 0.0);
+  for (std::size_t c = 0; c < nt; ++c) {
+    const Index* v = mesh.cells.data() + 3 * c;
+    std::array<double, 4> sum{};
+    std::size_t count = 0;
+    rasterize_triangle(to_raster(mesh, v[0], h), to_raster(mesh, v[1], h), to_raster(mesh, v[2], h), w, h,
+                       [&](int x, int row, double, double, double) {
+                         const float* p = image.pixel(x, row);
+                         for (int k = 0; k < 4; ++k) sum[static_cast<std::size_t>(k)] += p[k];
+                         ++count;
+                       });
+    if (count == 0) {
+      const double cx = (mesh.points[2 * static_cast<std::size_t>(v[0])] + mesh.points[2 * static_cast<std::size_t>(v[1])] + mesh.points[2 * static_cast<std::size_t>(v[2])]) / 3;
+      const double cy = (mesh.points[2 * static_cast<std::size_t>(v[0]) + 1] + mesh.points[2 * static_cast<std::size_t>(v[1]) + 1] + mesh.points[2 * static_cast<std::size_t>(v[2]) + 1]) / 3;
+      const Rgba s = sample(image, cx, cy);
+      for (int k = 0; k < 4; ++k) ccol.values[4 * c + static_cast<std::size_t>(k)] = s[static_cast<std::size_t>(k)];
+    } else {
+      for (int k = 0; k < 4; ++k) ccol.values[4 * c + static_cast<std::size_t>(k)] = sum[static_cast<std::size_t>(k)] / static_cast<double>(count);
+    }
+    covered[c] = static_cast<double>(std::max<std::size_t>(count, 1));
+  }
+  if (opt.classes > 0) {
+    std::vector<std::array<double, 3>> colours(nt);
+    for (std::size_t c = 0; c < nt; ++c) colours[c] = {ccol.values[4 * c], ccol.values[4 * c + 1], ccol.values[4 * c + 2]};
+    mesh.regions = colour_classes(colours, covered, opt.classes);
+  } else {
+    mesh.regions.clear();
+  }
+  mesh.set_vertex_attribute(std::move(vcol));
+  mesh.set_cell_attribute(std::move(ccol));
+  rep.times.colour = seconds_since(start);
+
+  start = Clock::now();
+  rep.fidelity = measure_fidelity(image, d, mesh);
+  rep.times.fidelity = seconds_since(start);
+
+  rep.vertices = nv;
+  rep.triangles = nt;
+  rep.steiner_points = rep.engine.steiner_points;
+  rep.compression = nv ? static_cast<double>(rep.pixels) / static_cast<double>(nv) : 0.0;
+  const std::vector<double> angles = cell_quality(mesh, QualityMeasure::MinAngle);
+  rep.min_angle = angles.empty() ? 0.0 : *std::min_element(angles.begin(), angles.end());
+  rep.quality = quality_summary(cell_quality(mesh, QualityMeasure::Shape), QualityMeasure::Shape);
+  return result;
+}
+
+ImageMeshResult mesh_image(const Image& image, const ImageMeshParams& params, const engines::CancelFlag* cancel) {
+  ImagePipeline pipeline(image);
+  return pipeline.run(params, cancel);
+}
+
+ImagePipeline::ImagePipeline(Image image) : image_(std::move(image)) {}
+
+const PixelDomain& ImagePipeline::domain(const LayerOptions& layers) {
+  if (!layers_ || !(*layers_ == layers)) {
+    const auto start = Clock::now();
+    domain_ = classify_pixels(image_, layers);
+    layers_ = layers;
+    mask_key_.reset();
+    times_.classify = seconds_since(start);
+  }
+  return domain_;
+}
+
+const std::vector<std::uint8_t>& ImagePipeline::important(const ImageMeshParams& params) {
+  domain(params.layers);
+  const std::pair<double, int> key{params.threshold_percent, params.thinning_iterations};
+  if (!mask_key_ || *mask_key_ != key) {
+    if (params.thinning_iterations < 0) throw InvalidArgumentError("thinning iterations must be >= 0");
+    auto start = Clock::now();
+    mask_ = important_vertices(domain_, params.threshold_percent);
+    before_ = count_important(mask_);
+    times_.importance = seconds_since(start);
+    start = Clock::now();
+    thin(mask_, domain_.width, domain_.height, params.thinning_iterations);
+    after_ = count_important(mask_);
+    times_.thinning = seconds_since(start);
+    mask_key_ = key;
+  }
+  return mask_;
+}
+
+ImageMeshResult ImagePipeline::run(const ImageMeshParams& params, const engines::CancelFlag* cancel) {
+  times_ = {};
+  important(params);
+  ImageMeshResult result = remesh_image(image_, domain_, mask_, params, cancel);
+  result.report.important_before = before_;
+  result.report.important_after = after_;
+  result.report.times.classify = times_.classify;
+  result.report.times.importance = times_.importance;
+  result.report.times.thinning = times_.thinning;
+  times_ = result.report.times;
+  return result;
+}
+
+}  // namespace amesh::image

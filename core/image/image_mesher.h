@@ -1,0 +1,178 @@
+// Image meshing (DOMAIN.md section 7, the thesis' section 5.1): an image becomes a triangle mesh
+// whose vertices are the pixels where the colour changes, thinned to lines, remeshed by a
+// constrained Delaunay engine.
+//
+// The stages are separate functions on plain data so that callers can cache them; ImagePipeline
+// does that: moving the threshold recomputes the importance mask and thinning only, not the pixel
+// classification (which depends on the ignored layers) nor the decoding.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "core/engines/mesher.h"
+#include "core/image/image.h"
+#include "core/mesh.h"
+#include "core/quality.h"
+
+namespace amesh::image {
+
+// A colour layer to ignore: a pixel is ignored when every compared channel lies within
+// tolerance_percent * 256 / 100 of the colour. Without alpha (has_alpha false) only RGB is compared.
+struct IgnoreLayer {
+  Rgba colour{0, 0, 0, 255};
+  bool has_alpha = false;
+  double tolerance_percent = 0.0;
+  bool operator==(const IgnoreLayer&) const = default;
+};
+
+// Parses "#RRGGBB", "#RRGGBBAA", optionally followed by "~TOL" or "~TOL%" (default tolerance 0).
+// Throws InvalidArgumentError saying what is wrong.
+IgnoreLayer parse_ignore_layer(std::string_view text);
+// The inverse: "#RRGGBB[AA]~TOL%".
+std::string format_ignore_layer(const IgnoreLayer& layer);
+
+struct LayerOptions {
+  std::vector<IgnoreLayer> ignore;
+  bool ignore_transparent = true;       // pixels with alpha 0 are ignored
+  bool auto_background = false;         // ignore the border colour when the border is uniform
+  double auto_background_tolerance = 2.0;  // percent, both for "uniform" and for the ignored layer
+  bool operator==(const LayerOptions&) const = default;
+};
+
+// Stage 2: which pixels are kept, which kept pixels lie on the raw mesh's boundary, and each kept
+// pixel's contrast (the largest channel difference to an adjacent kept pixel of the raw mesh:
+// left, right, up, down and the two neighbours along the split diagonal, top-left to bottom-right).
+// The raw mesh (one vertex per kept pixel, two triangles per 2x2 block of kept pixels) is implicit
+// in these arrays: it is never built as a Mesh.
+struct PixelDomain {
+  int width = 0;
+  int height = 0;
+  std::vector<std::uint8_t> kept;      // 1 per pixel: not ignored
+  std::vector<std::uint8_t> boundary;  // kept and on the image border or next to an ignored pixel
+  std::vector<std::uint8_t> blocks;    // (width-1) * (height-1): 2x2 block (x..x+1, row..row+1) all kept
+  std::vector<float> contrast;         // per pixel; 0 for ignored pixels
+  std::size_t kept_count = 0;
+  std::size_t boundary_count = 0;
+  std::size_t raw_triangles = 0;       // 2 * complete blocks
+  std::optional<Rgba> background;      // the colour auto_background ignored, if it did
+  std::size_t block_index(int x, int row) const { return static_cast<std::size_t>(row) * static_cast<std::size_t>(width - 1) + static_cast<std::size_t>(x); }
+};
+
+PixelDomain classify_pixels(const Image& image, const LayerOptions& options);
+
+// Stage 3: the important vertices: boundary pixels and pixels whose contrast exceeds
+// t = threshold_percent * 256 / 100. Values: 0 no, 1 important, 2 boundary (always important).
+// Throws InvalidArgumentError unless 0 <= threshold_percent <= 100.
+std::vector<std::uint8_t> important_vertices(const PixelDomain& domain, double threshold_percent);
+
+// Stage 4: `iterations` rounds of symmetric topology-preserving thinning (Zhang-Suen's two
+// sub-iterations, each deletion re-checked against the deletions already made so that no band
+// is broken and no 2x2 square vanishes) of the important vertices that are not boundary vertices.
+// Returns the number of iterations that removed something.
+int thin(std::vector<std::uint8_t>& important, int width, int height, int iterations);
+
+std::size_t count_important(const std::vector<std::uint8_t>& important);
+
+enum class FillMode {
+  Fill,   // also triangulate the ignored areas: one mesh over the whole image rectangle
+  Holes,  // leave the ignored areas out
+};
+std::string_view fill_mode_name(FillMode mode);
+FillMode parse_fill_mode(std::string_view name);
+
+struct RemeshOptions {
+  FillMode mode = FillMode::Fill;
+  double min_angle = 0.0;  // degrees; 0: no bound (plain constrained Delaunay)
+  double max_area = 0.0;   // square pixels; 0: no bound
+  std::string engine = "cgal2d";
+  int classes = 0;         // > 0: k-means colour classes of the triangles become region ids 1..classes
+};
+
+struct ImageMeshParams {
+  LayerOptions layers;
+  double threshold_percent = 4.0;
+  int thinning_iterations = 3;
+  RemeshOptions remesh;
+};
+
+struct StageTimes {
+  double classify = 0, importance = 0, thinning = 0, remesh = 0, colour = 0, fidelity = 0;  // seconds
+  double after_decoding() const { return classify + importance + thinning + remesh + colour + fidelity; }
+};
+
+struct Fidelity {
+  double psnr_db = 0.0;          // over compared pixels, RGB, 8-bit peak; +inf when identical
+  double mse = 0.0;
+  std::size_t compared_pixels = 0;  // kept pixels whose centre the mesh covers
+  std::size_t uncovered_pixels = 0; // kept pixels outside the mesh (holes mode: pixels in no 2x2 block)
+};
+
+struct ImageMeshReport {
+  int width = 0, height = 0;
+  std::size_t pixels = 0;
+  std::size_t kept_pixels = 0;          // = raw vertices
+  std::size_t raw_triangles = 0;
+  std::size_t boundary_vertices = 0;
+  std::size_t important_before = 0;     // after stage 3 (boundary included)
+  std::size_t important_after = 0;      // after thinning
+  std::size_t input_points = 0;         // points given to the engine (collinear boundary runs dropped)
+  std::size_t constraints = 0;          // boundary segments given to the engine
+  std::size_t vertices = 0, triangles = 0, steiner_points = 0;
+  double min_angle = 0.0;               // smallest angle of the output, degrees
+  QualitySummary quality;               // shape quality of the output triangles
+  Fidelity fidelity;
+  double compression = 0.0;             // pixels / output vertices
+  std::optional<Rgba> background;
+  engines::MeshReport engine;
+  StageTimes times;
+  std::vector<std::string> warnings;
+};
+
+struct ImageMeshResult {
+  Mesh mesh;                            // 2D triangles; vertex and cell attribute "color" (RGBA 0..255)
+  ImageMeshReport report;
+};
+
+// Stages 5-8 for a given importance mask: remesh, colours, classes, fidelity.
+ImageMeshResult remesh_image(const Image& image, const PixelDomain& domain, const std::vector<std::uint8_t>& important,
+                             const ImageMeshParams& params, const engines::CancelFlag* cancel = nullptr);
+
+// The whole pipeline in one call.
+ImageMeshResult mesh_image(const Image& image, const ImageMeshParams& params, const engines::CancelFlag* cancel = nullptr);
+
+// The mesh's colours rasterised back onto the image grid (linear interpolation of the vertex
+// attribute "color") compared with the image over the kept pixels of `domain`.
+Fidelity measure_fidelity(const Image& image, const PixelDomain& domain, const Mesh& mesh);
+
+// Caches the stages by their inputs. Not thread-safe; one per image and caller.
+class ImagePipeline {
+ public:
+  explicit ImagePipeline(Image image);
+  const Image& image() const { return image_; }
+  // Stage 2 for these layers (recomputed only when they change).
+  const PixelDomain& domain(const LayerOptions& layers);
+  // Stages 3 and 4 (recomputed when the layers, threshold or iterations change).
+  const std::vector<std::uint8_t>& important(const ImageMeshParams& params);
+  // Counts before and after thinning for the cached mask.
+  std::size_t important_before() const { return before_; }
+  std::size_t important_after() const { return after_; }
+  // Everything; stage times of cached stages are 0.
+  ImageMeshResult run(const ImageMeshParams& params, const engines::CancelFlag* cancel = nullptr);
+  StageTimes last_times() const { return times_; }
+
+ private:
+  Image image_;
+  std::optional<LayerOptions> layers_;
+  PixelDomain domain_;
+  std::optional<std::pair<double, int>> mask_key_;
+  std::vector<std::uint8_t> mask_;
+  std::size_t before_ = 0, after_ = 0;
+  StageTimes times_;
+};
+
+}  // namespace amesh::image

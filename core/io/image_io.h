@@ -1,0 +1,31 @@
+// Reading and writing raster images through OpenImageIO: every format it reads (PNG with palette
+// and alpha, JPEG, TIFF including 16-bit, BMP, GIF, ...). Colours are kept unassociated (PNG's
+// alpha is not premultiplied into the colour channels).
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "core/image/image.h"
+
+namespace amesh::io {
+
+// Reads the first subimage as RGBA on the 0..255 scale (grey replicated to RGB, missing alpha
+// 255). Throws FileError when the file cannot be opened, ParseError when it is not a readable
+// image (the decoder's message, e.g. a corrupt PNG) or has no pixels.
+image::Image read_image(const std::string& path);
+
+// Writes 8-bit pixels (channels 1..4, row 0 on top) in the format of the extension (.png, .tif,
+// .jpg, ...). Throws FileError.
+void write_image(const std::string& path, int width, int height, int channels, const std::vector<std::uint8_t>& pixels);
+
+// Writes an Image (values rounded and clamped to 0..255).
+void write_image(const std::string& path, const image::Image& image);
+
+// File extensions OpenImageIO reads here, lower case with the dot (".png", ".gif", ...).
+std::vector<std::string> image_extensions();
+// OpenImageIO's version string.
+std::string image_library_version();
+
+}  // namespace amesh::io
