@@ -21,7 +21,7 @@ const char* const kImageHelp =
     "                  [--classes N] [--engine E] [--mask MASK.png] [--json]\n"
     "       amesh image IN --sweep FROM:TO:STEP [--csv] [same options]\n"
     "  Meshes an image (any format OpenImageIO reads): vertices where the colour changes by more than\n"
-    "  PCT % of 256 in any RGBA channel (default 4), thinned K times (default 3), remeshed by a\n"
+    "  PCT % of 256 in any RGBA channel (default 4), thinned K times (default 0; the thesis used 3), remeshed by a\n"
     "  constrained Delaunay engine (default cgal2d). Coordinates are pixels, y up.\n"
     "  --ignore           a colour layer to ignore (repeatable); without AA only RGB is compared\n"
     "  --auto-background  ignore the border colour when the whole border has one colour\n"
@@ -58,7 +58,7 @@ image::ImageMeshParams parse_params(const Args& args) {
   }
   p.layers.auto_background = args.flag("--auto-background");
   p.layers.ignore_transparent = !args.flag("--keep-transparent");
-  p.thinning_iterations = args.integer("--thin", 3, 0, 1000);
+  p.thinning_iterations = args.integer("--thin", 0, 0, 1000);
   if (auto m = args.value("--mode")) {
     try {
       p.remesh.mode = image::parse_fill_mode(*m);

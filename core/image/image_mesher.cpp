@@ -319,15 +319,31 @@ int thin(std::vector<std::uint8_t>& m, int width, int height, int iterations) {
   for (std::size_t i = 0; i < m.size(); ++i)
     if (m[i] == 1) candidates.push_back(static_cast<std::ptrdiff_t>(i));
   std::vector<std::ptrdiff_t> marked;
+  std::vector<std::uint8_t> start;
+  const std::ptrdiff_t size = static_cast<std::ptrdiff_t>(m.size());
+  // A band that is two vertices wide at the start of an iteration is a sharp edge between two
+  // colours, not a thick transition: both sides carry a colour and neither is peeled. (Odd widths
+  // end as the middle line, even widths as the middle two.) Directions: N, E, S, W.
+  const std::ptrdiff_t step[4] = {-w, 1, w, -1};
+  auto sharp_edge = [&](std::ptrdiff_t i) {
+    for (int k = 0; k < 4; ++k) {
+      if (start[static_cast<std::size_t>(i + step[k])]) continue;  // not open towards k
+      const std::ptrdiff_t inner = i - step[k], beyond = i - 2 * step[k];
+      const bool wrapped = (k == 1 || k == 3) && (beyond / w != i / w);
+      if (start[static_cast<std::size_t>(inner)] && (beyond < 0 || beyond >= size || wrapped || !start[static_cast<std::size_t>(beyond)])) return true;
+    }
+    return false;
+  };
   int effective = 0;
   for (int iteration = 0; iteration < iterations && !candidates.empty(); ++iteration) {
     bool removed = false;
+    start = m;
     for (int sub = 0; sub < 2; ++sub) {
       const std::uint8_t bit = static_cast<std::uint8_t>(1 << sub);
       marked.clear();
       // Parallel test against the state at the start of the sub-iteration ...
       for (const std::ptrdiff_t i : candidates)
-        if (table[static_cast<std::size_t>(neighbour_code(m.data(), i, w))] & bit) marked.push_back(i);
+        if ((table[static_cast<std::size_t>(neighbour_code(m.data(), i, w))] & bit) && !sharp_edge(i)) marked.push_back(i);
       // ... and each deletion re-checked against the deletions already made (this keeps 2x2
       // squares and 2-wide diagonal bands, which plain Zhang-Suen erases completely).
       for (const std::ptrdiff_t i : marked) {

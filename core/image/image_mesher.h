@@ -73,6 +73,8 @@ std::vector<std::uint8_t> important_vertices(const PixelDomain& domain, double t
 // Stage 4: `iterations` rounds of symmetric topology-preserving thinning (Zhang-Suen's two
 // sub-iterations, each deletion re-checked against the deletions already made so that no band
 // is broken and no 2x2 square vanishes) of the important vertices that are not boundary vertices.
+// A band two vertices wide (a sharp edge: each side carries one of the two colours) is not peeled,
+// so thick bands end as their middle line (odd widths) or middle two lines (even widths).
 // Returns the number of iterations that removed something.
 int thin(std::vector<std::uint8_t>& important, int width, int height, int iterations);
 
@@ -96,7 +98,7 @@ struct RemeshOptions {
 struct ImageMeshParams {
   LayerOptions layers;
   double threshold_percent = 4.0;
-  int thinning_iterations = 3;
+  int thinning_iterations = 0;  // the thesis used 3; each iteration costs fidelity (see README)
   RemeshOptions remesh;
 };
 

@@ -112,8 +112,8 @@ Image render_mesh(const Mesh& mesh, const RenderOptions& options) {
   const double extent = std::max(xmax - xmin, ymax - ymin);
   if (!(extent > 0)) throw InvalidArgumentError("render: the mesh has no extent");
   const double scale = options.size / extent;
-  const int width = std::max(1, static_cast<int>(std::ceil((xmax - xmin) * scale)));
-  const int height = std::max(1, static_cast<int>(std::ceil((ymax - ymin) * scale)));
+  const int width = std::max(1, static_cast<int>(std::ceil((xmax - xmin) * scale - 1e-9)));
+  const int height = std::max(1, static_cast<int>(std::ceil((ymax - ymin) * scale - 1e-9)));
   Image img = make_image(width, height, options.background);
   img.source = "rendering";
   auto raster = [&](Index v) {

@@ -66,18 +66,30 @@ image::Image read_image(const std::string& path) {
   return img;
 }
 
-void write_image(const std::string& path, int width, int height, int channels, const std::vector<std::uint8_t>& pixels) {
+namespace {
+
+void write_pixels(const std::string& path, int width, int height, int channels, OIIO::TypeDesc type, const void* data, std::size_t size) {
   if (width <= 0 || height <= 0 || channels < 1 || channels > 4 ||
-      pixels.size() != static_cast<std::size_t>(width) * static_cast<std::size_t>(height) * static_cast<std::size_t>(channels)) {
+      size != static_cast<std::size_t>(width) * static_cast<std::size_t>(height) * static_cast<std::size_t>(channels)) {
     throw InvalidArgumentError(path + ": image size and pixel data disagree");
   }
   auto output = OIIO::ImageOutput::create(path);
   if (!output) throw FileError(path + ": no image writer for this extension: " + last_oiio_error());
-  OIIO::ImageSpec spec(width, height, channels, OIIO::TypeDesc::UINT8);
+  OIIO::ImageSpec spec(width, height, channels, type);
   if (channels == 4) spec.alpha_channel = 3;
   if (!output->open(path, spec)) throw FileError(path + ": cannot write: " + output->geterror());
-  if (!output->write_image(OIIO::TypeDesc::UINT8, pixels.data())) throw FileError(path + ": cannot write: " + output->geterror());
+  if (!output->write_image(type, data)) throw FileError(path + ": cannot write: " + output->geterror());
   if (!output->close()) throw FileError(path + ": cannot write: " + output->geterror());
+}
+
+}  // namespace
+
+void write_image(const std::string& path, int width, int height, int channels, const std::vector<std::uint8_t>& pixels) {
+  write_pixels(path, width, height, channels, OIIO::TypeDesc::UINT8, pixels.data(), pixels.size());
+}
+
+void write_image(const std::string& path, int width, int height, int channels, const std::vector<std::uint16_t>& pixels) {
+  write_pixels(path, width, height, channels, OIIO::TypeDesc::UINT16, pixels.data(), pixels.size());
 }
 
 void write_image(const std::string& path, const image::Image& image) {
