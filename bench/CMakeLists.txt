@@ -6,3 +6,8 @@ amesh_warnings(bench_quality)
 add_executable(bench_engines bench_engines.cpp)
 target_link_libraries(bench_engines PRIVATE amesh_engines amesh_io benchmark::benchmark CGAL::CGAL ${AMESH_TETGEN})
 amesh_warnings(bench_engines)
+
+add_executable(bench_image bench_image.cpp)
+target_link_libraries(bench_image PRIVATE amesh_image amesh_io benchmark::benchmark CGAL::CGAL)
+target_compile_definitions(bench_image PRIVATE AMESH_SHARED_DATA="${AMESH_SHARED_DATA}")
+amesh_warnings(bench_image)

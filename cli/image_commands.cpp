@@ -99,7 +99,7 @@ void report_json(Json& j, const image::ImageMeshReport& r) {
   j.key("engine").value(r.engine.engine).key("engine_options").value(r.engine.options);
   j.key("seconds").begin_object();
   j.key("classify").value(r.times.classify).key("importance").value(r.times.importance).key("thinning").value(r.times.thinning);
-  j.key("remesh").value(r.times.remesh).key("colour").value(r.times.colour).key("fidelity").value(r.times.fidelity);
+  j.key("remesh").value(r.times.remesh).key("engine").value(r.engine.seconds).key("colour_and_fidelity").value(r.times.colour);
   j.end_object();
   j.key("warnings").begin_array();
   for (const auto& w : r.warnings) j.value(w);
@@ -124,8 +124,8 @@ void print_report(std::ostream& out, const image::ImageMeshReport& r, double dec
   if (r.fidelity.uncovered_pixels) out << " (" << r.fidelity.uncovered_pixels << " kept pixels lie in no triangle)";
   out << '\n';
   out << "  time       decode " << ms(decode_seconds) << ", classify " << ms(r.times.classify) << ", importance " << ms(r.times.importance)
-      << ", thinning " << ms(r.times.thinning) << ", remesh " << ms(r.times.remesh) << ", colour " << ms(r.times.colour) << ", fidelity "
-      << ms(r.times.fidelity) << '\n';
+      << ", thinning " << ms(r.times.thinning) << ", remesh " << ms(r.times.remesh) << " (engine " << ms(r.engine.seconds)
+      << "), colour and fidelity " << ms(r.times.colour) << '\n';
   for (const auto& w : r.warnings) out << "  warning: " << w << '\n';
 }
 

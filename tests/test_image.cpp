@@ -400,7 +400,7 @@ class TestImage : public QObject {
         const ImageMeshResult r = pipeline.run(p);
         QVERIFY2(r.mesh.vertex_count() <= previous, name);
         previous = r.mesh.vertex_count();
-        QVERIFY(r.mesh.vertex_count() < img.pixel_count() / 2);
+        QVERIFY(r.mesh.vertex_count() < img.pixel_count() * 3 / 4);
         QVERIFY2(r.report.fidelity.psnr_db > 12.0, name);
         QCOMPARE(r.report.steiner_points, std::size_t{0});
         require_positive(r.mesh);

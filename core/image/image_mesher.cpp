@@ -403,28 +403,10 @@ Fidelity measure_fidelity(const Image& image, const PixelDomain& domain, const M
   return f;
 }
 
-ImageMeshResult remesh_image(const Image& image, const PixelDomain& d, const std::vector<std::uint8_t>& important,
-                             const ImageMeshParams& params, const engines::CancelFlag* cancel) {
-  const RemeshOptions& opt = params.remesh;
-  if (!(opt.min_angle >= 0) || !(opt.max_area >= 0)) throw InvalidArgumentError("minimum angle and maximum area must be >= 0");
-  if (opt.classes < 0 || opt.classes > 256) throw InvalidArgumentError("colour classes must lie in 0..256");
+engines::MeshRequest remesh_request(const Image& image, const PixelDomain& d, const std::vector<std::uint8_t>& important,
+                                    const ImageMeshParams& params) {
   if (important.size() != d.kept.size()) throw InvalidArgumentError("importance mask does not match the image");
-  if (d.width != image.width || d.height != image.height) throw InvalidArgumentError("pixel domain does not match the image");
-  ImageMeshResult result;
-  ImageMeshReport& rep = result.report;
-  rep.width = image.width;
-  rep.height = image.height;
-  rep.pixels = image.pixel_count();
-  rep.kept_pixels = d.kept_count;
-  rep.raw_triangles = d.raw_triangles;
-  rep.boundary_vertices = d.boundary_count;
-  rep.important_after = count_important(important);
-  rep.background = d.background;
-  if (d.kept_count == 0) throw InvalidArgumentError(image.source + ": every pixel is ignored: there is nothing to mesh");
-  const bool holes = opt.mode == FillMode::Holes;
-  if (holes && d.raw_triangles == 0) throw InvalidArgumentError(image.source + ": no 2x2 block of kept pixels: the non-ignored area is empty (try mode fill)");
-
-  auto start = Clock::now();
+  const bool holes = params.remesh.mode == FillMode::Holes;
   const int w = d.width, h = d.height;
   const float t = static_cast<float>(channel_tolerance(params.threshold_percent));
   auto block = [&](int x, int row) { return x >= 0 && row >= 0 && x < w - 1 && row < h - 1 && d.blocks[d.block_index(x, row)]; };
@@ -446,6 +428,9 @@ ImageMeshResult remesh_image(const Image& image, const PixelDomain& d, const std
   };
 
   engines::MeshRequest request;
+  request.triangulation = engines::Triangulation::Constrained;
+  request.min_angle = params.remesh.min_angle;
+  request.max_size = params.remesh.max_area;
   Plc& plc = request.input;
   plc.dimension = 2;
   std::vector<Index> point_of(image.pixel_count(), -1);
@@ -491,7 +476,12 @@ ImageMeshResult remesh_image(const Image& image, const PixelDomain& d, const std
   };
   for (int row = 0; row < h; ++row) {
     int run = -1;
+    const std::uint8_t* on_boundary = d.boundary.data() + static_cast<std::size_t>(row) * static_cast<std::size_t>(w);
     for (int x = 0; x + 1 < w; ++x) {
+      if (!(on_boundary[x] & on_boundary[x + 1])) {  // a boundary edge joins two boundary vertices
+        run = -1;
+        continue;
+      }
       const bool edge = block(x, row - 1) != block(x, row);
       if (!edge) continue;
       if (run < 0) run = x;
@@ -502,9 +492,17 @@ ImageMeshResult remesh_image(const Image& image, const PixelDomain& d, const std
       }
     }
   }
-  for (int x = 0; x < w; ++x) {
-    int run = -1;
-    for (int row = 0; row + 1 < h; ++row) {
+  // Vertical runs, row by row (one open run per column) so that memory is read in order.
+  std::vector<int> column_run(static_cast<std::size_t>(w), -1);
+  for (int row = 0; row + 1 < h; ++row) {
+    const std::uint8_t* here = d.boundary.data() + static_cast<std::size_t>(row) * static_cast<std::size_t>(w);
+    const std::uint8_t* below = here + w;
+    for (int x = 0; x < w; ++x) {
+      int& run = column_run[static_cast<std::size_t>(x)];
+      if (!(here[x] & below[x])) {
+        run = -1;
+        continue;
+      }
       const bool edge = block(x - 1, row) != block(x, row);
       if (!edge) continue;
       if (run < 0) run = row;
@@ -544,11 +542,35 @@ ImageMeshResult remesh_image(const Image& image, const PixelDomain& d, const std
       }
     }
   }
-  rep.input_points = plc.point_count();
-  rep.constraints = plc.segments.size() / 2;
-  request.triangulation = engines::Triangulation::Constrained;
-  request.min_angle = opt.min_angle;
-  request.max_size = opt.max_area;
+  return request;
+}
+
+ImageMeshResult remesh_image(const Image& image, const PixelDomain& d, const std::vector<std::uint8_t>& important,
+                             const ImageMeshParams& params, const engines::CancelFlag* cancel) {
+  const RemeshOptions& opt = params.remesh;
+  if (!(opt.min_angle >= 0) || !(opt.max_area >= 0)) throw InvalidArgumentError("minimum angle and maximum area must be >= 0");
+  if (opt.classes < 0 || opt.classes > 256) throw InvalidArgumentError("colour classes must lie in 0..256");
+  if (important.size() != d.kept.size()) throw InvalidArgumentError("importance mask does not match the image");
+  if (d.width != image.width || d.height != image.height) throw InvalidArgumentError("pixel domain does not match the image");
+  ImageMeshResult result;
+  ImageMeshReport& rep = result.report;
+  rep.width = image.width;
+  rep.height = image.height;
+  rep.pixels = image.pixel_count();
+  rep.kept_pixels = d.kept_count;
+  rep.raw_triangles = d.raw_triangles;
+  rep.boundary_vertices = d.boundary_count;
+  rep.important_after = count_important(important);
+  rep.background = d.background;
+  if (d.kept_count == 0) throw InvalidArgumentError(image.source + ": every pixel is ignored: there is nothing to mesh");
+  const bool holes = opt.mode == FillMode::Holes;
+  if (holes && d.raw_triangles == 0) throw InvalidArgumentError(image.source + ": no 2x2 block of kept pixels: the non-ignored area is empty (try mode fill)");
+
+  const int w = d.width, h = d.height;
+  auto start = Clock::now();
+  engines::MeshRequest request = remesh_request(image, d, important, params);
+  rep.input_points = request.input.point_count();
+  rep.constraints = request.input.segments.size() / 2;
   const double prepare = seconds_since(start);
 
   auto engine = engines::make_engine(opt.engine);
@@ -569,17 +591,36 @@ ImageMeshResult remesh_image(const Image& image, const PixelDomain& d, const std
     const Rgba c = sample(image, mesh.points[2 * v], mesh.points[2 * v + 1]);
     for (int k = 0; k < 4; ++k) vcol.values[4 * v + static_cast<std::size_t>(k)] = c[static_cast<std::size_t>(k)];
   }
+  // One pass over the covered pixels gives the triangles' mean colours and the fidelity (the
+  // interpolated vertex colours against the image; each kept pixel counted once).
   Attribute ccol{"color", 4, std::vector<double>(4 * nt)};
   std::vector<double> covered(nt, 0.0);
+  std::vector<std::uint8_t> todo = d.kept;  // kept pixels not compared yet
+  double error = 0;
+  std::size_t compared = 0;
   for (std::size_t c = 0; c < nt; ++c) {
     const Index* v = mesh.cells.data() + 3 * c;
-    std::array<double, 4> sum{};
+    double c0[3], c1[3], c2[3];
+    for (int k = 0; k < 3; ++k) {
+      c0[k] = vcol.values[4 * static_cast<std::size_t>(v[0]) + static_cast<std::size_t>(k)];
+      c1[k] = vcol.values[4 * static_cast<std::size_t>(v[1]) + static_cast<std::size_t>(k)];
+      c2[k] = vcol.values[4 * static_cast<std::size_t>(v[2]) + static_cast<std::size_t>(k)];
+    }
+    double sum[4] = {0, 0, 0, 0};
     std::size_t count = 0;
     rasterize_triangle(to_raster(mesh, v[0], h), to_raster(mesh, v[1], h), to_raster(mesh, v[2], h), w, h,
-                       [&](int x, int row, double, double, double) {
-                         const float* p = image.pixel(x, row);
-                         for (int k = 0; k < 4; ++k) sum[static_cast<std::size_t>(k)] += p[k];
+                       [&](int x, int row, double l0, double l1, double l2) {
+                         const std::size_t i = static_cast<std::size_t>(row) * static_cast<std::size_t>(w) + static_cast<std::size_t>(x);
+                         const float* p = image.rgba.data() + 4 * i;
+                         for (int k = 0; k < 4; ++k) sum[k] += p[k];
                          ++count;
+                         if (!todo[i]) return;
+                         todo[i] = 0;
+                         for (int k = 0; k < 3; ++k) {
+                           const double e = l0 * c0[k] + l1 * c1[k] + l2 * c2[k] - p[k];
+                           error += e * e;
+                         }
+                         ++compared;
                        });
     if (count == 0) {
       const double cx = (mesh.points[2 * static_cast<std::size_t>(v[0])] + mesh.points[2 * static_cast<std::size_t>(v[1])] + mesh.points[2 * static_cast<std::size_t>(v[2])]) / 3;
@@ -587,10 +628,14 @@ ImageMeshResult remesh_image(const Image& image, const PixelDomain& d, const std
       const Rgba s = sample(image, cx, cy);
       for (int k = 0; k < 4; ++k) ccol.values[4 * c + static_cast<std::size_t>(k)] = s[static_cast<std::size_t>(k)];
     } else {
-      for (int k = 0; k < 4; ++k) ccol.values[4 * c + static_cast<std::size_t>(k)] = sum[static_cast<std::size_t>(k)] / static_cast<double>(count);
+      for (int k = 0; k < 4; ++k) ccol.values[4 * c + static_cast<std::size_t>(k)] = sum[k] / static_cast<double>(count);
     }
     covered[c] = static_cast<double>(std::max<std::size_t>(count, 1));
   }
+  rep.fidelity.compared_pixels = compared;
+  rep.fidelity.uncovered_pixels = d.kept_count - compared;
+  rep.fidelity.mse = compared ? error / (3.0 * static_cast<double>(compared)) : 0.0;
+  rep.fidelity.psnr_db = rep.fidelity.mse > 0 ? 10.0 * std::log10(255.0 * 255.0 / rep.fidelity.mse) : std::numeric_limits<double>::infinity();
   if (opt.classes > 0) {
     std::vector<std::array<double, 3>> colours(nt);
     for (std::size_t c = 0; c < nt; ++c) colours[c] = {ccol.values[4 * c], ccol.values[4 * c + 1], ccol.values[4 * c + 2]};
@@ -601,10 +646,6 @@ ImageMeshResult remesh_image(const Image& image, const PixelDomain& d, const std
   mesh.set_vertex_attribute(std::move(vcol));
   mesh.set_cell_attribute(std::move(ccol));
   rep.times.colour = seconds_since(start);
-
-  start = Clock::now();
-  rep.fidelity = measure_fidelity(image, d, mesh);
-  rep.times.fidelity = seconds_since(start);
 
   rep.vertices = nv;
   rep.triangles = nt;

@@ -103,8 +103,10 @@ struct ImageMeshParams {
 };
 
 struct StageTimes {
-  double classify = 0, importance = 0, thinning = 0, remesh = 0, colour = 0, fidelity = 0;  // seconds
-  double after_decoding() const { return classify + importance + thinning + remesh + colour + fidelity; }
+  // Seconds. remesh: building the engine's input and the engine; colour: vertex and triangle
+  // colours, classes and the fidelity (one pass over the pixels).
+  double classify = 0, importance = 0, thinning = 0, remesh = 0, colour = 0;
+  double after_decoding() const { return classify + importance + thinning + remesh + colour; }
 };
 
 struct Fidelity {
@@ -139,6 +141,12 @@ struct ImageMeshResult {
   Mesh mesh;                            // 2D triangles; vertex and cell attribute "color" (RGBA 0..255)
   ImageMeshReport report;
 };
+
+// What stage 6 gives the engine: the kept points (important vertices, minus boundary vertices
+// inside straight boundary runs), the raw mesh's boundary as segments, hole seeds (holes mode), the
+// image rectangle (fill mode) and the quality bounds.
+engines::MeshRequest remesh_request(const Image& image, const PixelDomain& domain, const std::vector<std::uint8_t>& important,
+                                    const ImageMeshParams& params);
 
 // Stages 5-8 for a given importance mask: remesh, colours, classes, fidelity.
 ImageMeshResult remesh_image(const Image& image, const PixelDomain& domain, const std::vector<std::uint8_t>& important,

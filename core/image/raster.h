@@ -29,7 +29,7 @@ void rasterize_triangle(RasterPoint a, RasterPoint b, RasterPoint c, int width, 
   const int y1 = std::min(height - 1, static_cast<int>(std::floor(std::max({a.y, b.y, c.y}) - 0.5)));
   const RasterPoint v[3] = {a, b, c};
   // Relative tolerance so that centres on a shared edge count for both triangles despite rounding.
-  constexpr double eps = -1e-12;
+  constexpr double eps = -1e-9;
   for (int row = y0; row <= y1; ++row) {
     const double py = row + 0.5;
     // The row's span: where the line y = py crosses the triangle's edges (so that long thin
@@ -52,10 +52,12 @@ void rasterize_triangle(RasterPoint a, RasterPoint b, RasterPoint c, int width, 
     // One pixel of slack on each side; the barycentric test decides.
     const int x0 = std::max(0, static_cast<int>(std::ceil(lo - 0.5)) - 1);
     const int x1 = std::min(width - 1, static_cast<int>(std::floor(hi - 0.5)) + 1);
-    for (int x = x0; x <= x1; ++x) {
-      const double px = x + 0.5;
-      const double l0 = ((b.x - px) * (c.y - py) - (b.y - py) * (c.x - px)) * inv;
-      const double l1 = ((c.x - px) * (a.y - py) - (c.y - py) * (a.x - px)) * inv;
+    // Barycentric coordinates are linear along the row: step them.
+    const double px0 = x0 + 0.5;
+    double l0 = ((b.x - px0) * (c.y - py) - (b.y - py) * (c.x - px0)) * inv;
+    double l1 = ((c.x - px0) * (a.y - py) - (c.y - py) * (a.x - px0)) * inv;
+    const double d0 = (b.y - c.y) * inv, d1 = (c.y - a.y) * inv;
+    for (int x = x0; x <= x1; ++x, l0 += d0, l1 += d1) {
       const double l2 = 1.0 - l0 - l1;
       if (l0 >= eps && l1 >= eps && l2 >= eps) visit(x, row, l0, l1, l2);
     }
