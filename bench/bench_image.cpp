@@ -52,11 +52,21 @@ void BM_SliderMove(benchmark::State& state) {
 
 void BM_AfterDecoding(benchmark::State& state) {
   std::size_t vertices = 0;
+  amesh::image::StageTimes times;
+  double engine = 0;
   for (auto _ : state) {
     const auto r = amesh::image::mesh_image(tux(), {});
     vertices = r.mesh.vertex_count();
+    times = r.report.times;
+    engine = r.report.engine.seconds;
   }
   state.counters["vertices"] = static_cast<double>(vertices);
+  // The stages of the last run, in milliseconds.
+  state.counters["classify_ms"] = 1e3 * times.classify;
+  state.counters["mask_ms"] = 1e3 * (times.importance + times.thinning);
+  state.counters["request_ms"] = 1e3 * (times.remesh - engine);
+  state.counters["engine_ms"] = 1e3 * engine;
+  state.counters["colour_ms"] = 1e3 * times.colour;
 }
 
 void BM_Pipeline(benchmark::State& state) {

@@ -7,9 +7,11 @@
 #include <cstdio>
 #include <limits>
 #include <sstream>
+#include <unordered_map>
 
 #include "core/errors.h"
 #include "core/image/raster.h"
+#include "core/parallel.h"
 
 namespace amesh::image {
 namespace {
@@ -233,59 +235,86 @@ PixelDomain classify_pixels(const Image& image, const LayerOptions& options) {
     if (d.background) layers.push_back({*d.background, true, options.auto_background_tolerance});
   }
   const float* px = image.rgba.data();
-  for (std::size_t i = 0; i < n; ++i) {
-    const float* p = px + 4 * i;
-    bool ignored = options.ignore_transparent && p[3] <= 0.0f;
-    for (std::size_t l = 0; !ignored && l < layers.size(); ++l) ignored = matches(p, layers[l]);
-    d.kept[i] = ignored ? 0 : 1;
-  }
-  // Blocks and boundary.
+  const std::size_t rows = static_cast<std::size_t>(h), width = static_cast<std::size_t>(w);
+  // Rows are independent in every pass below (each pixel writes only its own entries), so they
+  // run in parallel; the results do not depend on the schedule.
+  parallel_for_chunks(rows, [&](std::size_t r0, std::size_t r1) {
+    for (std::size_t i = r0 * width; i < r1 * width; ++i) {
+      const float* p = px + 4 * i;
+      bool ignored = options.ignore_transparent && p[3] <= 0.0f;
+      for (std::size_t l = 0; !ignored && l < layers.size(); ++l) ignored = matches(p, layers[l]);
+      d.kept[i] = ignored ? 0 : 1;
+    }
+  }, 64);
   const std::size_t bw = w > 1 ? static_cast<std::size_t>(w - 1) : 0;
   const std::size_t bh = h > 1 ? static_cast<std::size_t>(h - 1) : 0;
   d.blocks.assign(bw * bh, 0);
-  std::size_t blocks = 0;
-  for (std::size_t r = 0; r < bh; ++r) {
-    const std::uint8_t* k0 = d.kept.data() + r * static_cast<std::size_t>(w);
-    const std::uint8_t* k1 = k0 + w;
-    std::uint8_t* out = d.blocks.data() + r * bw;
-    for (std::size_t x = 0; x < bw; ++x) {
-      out[x] = k0[x] & k0[x + 1] & k1[x] & k1[x + 1];
-      blocks += out[x];
-    }
-  }
-  d.raw_triangles = 2 * blocks;
-  for (int r = 0; r < h; ++r) {
-    for (int x = 0; x < w; ++x) {
-      const std::size_t i = static_cast<std::size_t>(r) * static_cast<std::size_t>(w) + static_cast<std::size_t>(x);
-      if (!d.kept[i]) continue;
-      ++d.kept_count;
-      bool edge = x == 0 || r == 0 || x == w - 1 || r == h - 1;
-      for (int dy = -1; !edge && dy <= 1; ++dy)
-        for (int dx = -1; !edge && dx <= 1; ++dx) edge = !d.kept[i + static_cast<std::size_t>(dy * w + dx)];
-      d.boundary[i] = edge ? 1 : 0;
-      d.boundary_count += edge ? 1 : 0;
-    }
-  }
-  // Contrast over the raw mesh's edges: right, down, and the down-right diagonal.
-  auto update = [&](std::size_t a, std::size_t b) {
-    if (!d.kept[a] || !d.kept[b]) return;
-    const float* p = px + 4 * a;
-    const float* q = px + 4 * b;
-    const float diff = std::max(std::max(std::fabs(p[0] - q[0]), std::fabs(p[1] - q[1])), std::max(std::fabs(p[2] - q[2]), std::fabs(p[3] - q[3])));
-    d.contrast[a] = std::max(d.contrast[a], diff);
-    d.contrast[b] = std::max(d.contrast[b], diff);
-  };
-  for (int r = 0; r < h; ++r) {
-    const std::size_t row = static_cast<std::size_t>(r) * static_cast<std::size_t>(w);
-    for (int x = 0; x < w; ++x) {
-      const std::size_t i = row + static_cast<std::size_t>(x);
-      if (x + 1 < w) update(i, i + 1);
-      if (r + 1 < h) {
-        update(i, i + static_cast<std::size_t>(w));
-        if (x + 1 < w) update(i, i + static_cast<std::size_t>(w) + 1);
+  std::vector<std::size_t> row_blocks(rows, 0), row_kept(rows, 0), row_boundary(rows, 0);
+  parallel_for_chunks(rows, [&](std::size_t r0, std::size_t r1) {
+    for (std::size_t r = r0; r < r1; ++r) {
+      const std::uint8_t* k0 = d.kept.data() + r * width;
+      // Complete 2x2 blocks.
+      if (r < bh) {
+        const std::uint8_t* k1 = k0 + width;
+        std::uint8_t* out = d.blocks.data() + r * bw;
+        std::size_t count = 0;
+        for (std::size_t x = 0; x < bw; ++x) {
+          out[x] = k0[x] & k0[x + 1] & k1[x] & k1[x + 1];
+          count += out[x];
+        }
+        row_blocks[r] = count;
+      }
+      // Boundary: kept, and on the image border or with an ignored pixel among the 8 neighbours.
+      const bool border_row = r == 0 || r + 1 == rows;
+      const std::uint8_t* up = border_row ? k0 : k0 - width;
+      const std::uint8_t* down = border_row ? k0 : k0 + width;
+      std::uint8_t* bnd = d.boundary.data() + r * width;
+      std::size_t kept = 0, boundary = 0;
+      for (std::size_t x = 0; x < width; ++x) {
+        if (!k0[x]) continue;
+        ++kept;
+        bool edge = border_row || x == 0 || x + 1 == width;
+        if (!edge) edge = !(up[x - 1] & up[x] & up[x + 1] & k0[x - 1] & k0[x + 1] & down[x - 1] & down[x] & down[x + 1]);
+        bnd[x] = edge ? 1 : 0;
+        boundary += edge;
+      }
+      row_kept[r] = kept;
+      row_boundary[r] = boundary;
+      // Contrast: the largest channel difference to a kept raw-mesh neighbour (left, right, up,
+      // down, up-left, down-right).
+      const float* p = px + 4 * r * width;
+      float* con = d.contrast.data() + r * width;
+      auto diff = [](const float* a, const float* b) {
+        return std::max(std::max(std::fabs(a[0] - b[0]), std::fabs(a[1] - b[1])), std::max(std::fabs(a[2] - b[2]), std::fabs(a[3] - b[3])));
+      };
+      const std::ptrdiff_t stride = 4 * static_cast<std::ptrdiff_t>(width);
+      for (std::size_t x = 0; x < width; ++x) {
+        if (!k0[x]) continue;
+        const float* q = p + 4 * x;
+        float c = 0.0f;
+        if (x > 0 && k0[x - 1]) c = std::max(c, diff(q, q - 4));
+        if (x + 1 < width && k0[x + 1]) c = std::max(c, diff(q, q + 4));
+        if (r > 0) {
+          const std::uint8_t* ku = k0 - width;
+          if (ku[x]) c = std::max(c, diff(q, q - stride));
+          if (x > 0 && ku[x - 1]) c = std::max(c, diff(q, q - stride - 4));
+        }
+        if (r + 1 < rows) {
+          const std::uint8_t* kd = k0 + width;
+          if (kd[x]) c = std::max(c, diff(q, q + stride));
+          if (x + 1 < width && kd[x + 1]) c = std::max(c, diff(q, q + stride + 4));
+        }
+        con[x] = c;
       }
     }
+  }, 32);
+  std::size_t blocks = 0;
+  for (std::size_t r = 0; r < rows; ++r) {
+    blocks += row_blocks[r];
+    d.kept_count += row_kept[r];
+    d.boundary_count += row_boundary[r];
   }
+  d.raw_triangles = 2 * blocks;
   return d;
 }
 
@@ -433,21 +462,28 @@ engines::MeshRequest remesh_request(const Image& image, const PixelDomain& d, co
   request.max_size = params.remesh.max_area;
   Plc& plc = request.input;
   plc.dimension = 2;
-  std::vector<Index> point_of(image.pixel_count(), -1);
-  auto add_point = [&](int x, int row) {
-    const std::size_t i = static_cast<std::size_t>(row) * static_cast<std::size_t>(w) + static_cast<std::size_t>(x);
-    if (point_of[i] >= 0) return point_of[i];
+  // Point ids of the pixels that segments refer to (boundary vertices and corners); interior
+  // points are never looked up, so a small map does instead of an image-sized array.
+  std::unordered_map<std::size_t, Index> point_of;
+  point_of.reserve(d.boundary_count + 8);
+  auto new_point = [&](int x, int row) {
     const auto c = pixel_center(image, x, row);
-    point_of[i] = static_cast<Index>(plc.points.size() / 2);
+    const auto id = static_cast<Index>(plc.points.size() / 2);
     plc.points.push_back(c[0]);
     plc.points.push_back(c[1]);
-    return point_of[i];
+    return id;
+  };
+  auto add_point = [&](int x, int row) {
+    const std::size_t i = static_cast<std::size_t>(row) * static_cast<std::size_t>(w) + static_cast<std::size_t>(x);
+    const auto [it, inserted] = point_of.try_emplace(i, 0);
+    if (inserted) it->second = new_point(x, row);
+    return it->second;
   };
   for (int row = 0; row < h; ++row) {
     for (int x = 0; x < w; ++x) {
       const std::size_t i = static_cast<std::size_t>(row) * static_cast<std::size_t>(w) + static_cast<std::size_t>(x);
       if (important[i] == 1) {
-        add_point(x, row);
+        new_point(x, row);  // interior: never on a segment
       } else if (important[i] == 2) {
         const auto e = edges(x, row);
         const bool on_blocks = e[0] || e[1] || e[2] || e[3] || block(x, row) || block(x - 1, row) || block(x, row - 1) || block(x - 1, row - 1);
@@ -592,45 +628,122 @@ ImageMeshResult remesh_image(const Image& image, const PixelDomain& d, const std
     for (int k = 0; k < 4; ++k) vcol.values[4 * v + static_cast<std::size_t>(k)] = c[static_cast<std::size_t>(k)];
   }
   // One pass over the covered pixels gives the triangles' mean colours and the fidelity (the
-  // interpolated vertex colours against the image; each kept pixel counted once).
+  // interpolated vertex colours against the image; each kept pixel counted once, by the first
+  // triangle that covers it). The image is cut into bands of rows processed in parallel; within a
+  // band triangles go in order and the bands' sums are added in order, so the result does not
+  // depend on the schedule.
   Attribute ccol{"color", 4, std::vector<double>(4 * nt)};
   std::vector<double> covered(nt, 0.0);
-  std::vector<std::uint8_t> todo = d.kept;  // kept pixels not compared yet
-  double error = 0;
-  std::size_t compared = 0;
+  // Kept pixels not compared yet. Not a char type: stores through unsigned char may alias every
+  // other object, which would force the pass's running sums out of registers on each pixel.
+  enum class Pending : std::uint8_t { no, yes };
+  std::vector<Pending> todo(d.kept.size());
+  for (std::size_t i = 0; i < todo.size(); ++i) todo[i] = d.kept[i] ? Pending::yes : Pending::no;
+  struct Partial {
+    std::size_t triangle;
+    double sum[4];
+    std::size_t count;
+  };
+  const int band_count = std::min(h, 8);
+  const int band_rows = (h + band_count - 1) / band_count;
+  std::vector<std::vector<Partial>> partials(static_cast<std::size_t>(band_count));
+  std::vector<double> band_error(static_cast<std::size_t>(band_count), 0.0);
+  std::vector<std::size_t> band_compared(static_cast<std::size_t>(band_count), 0);
+  std::vector<std::pair<int, int>> extent(nt);  // the rows whose centres a triangle may cover
   for (std::size_t c = 0; c < nt; ++c) {
     const Index* v = mesh.cells.data() + 3 * c;
-    double c0[3], c1[3], c2[3];
-    for (int k = 0; k < 3; ++k) {
-      c0[k] = vcol.values[4 * static_cast<std::size_t>(v[0]) + static_cast<std::size_t>(k)];
-      c1[k] = vcol.values[4 * static_cast<std::size_t>(v[1]) + static_cast<std::size_t>(k)];
-      c2[k] = vcol.values[4 * static_cast<std::size_t>(v[2]) + static_cast<std::size_t>(k)];
+    const double y0 = to_raster(mesh, v[0], h).y, y1 = to_raster(mesh, v[1], h).y, y2 = to_raster(mesh, v[2], h).y;
+    extent[c] = {static_cast<int>(std::ceil(std::min({y0, y1, y2}) - 0.5)) - 1, static_cast<int>(std::floor(std::max({y0, y1, y2}) - 0.5)) + 1};
+  }
+  // Triangles in order of their top row (a stable counting sort): the pass then sweeps down the
+  // image instead of jumping around it, which keeps the pixels it reads in cache.
+  std::vector<std::size_t> order(nt), first_at(static_cast<std::size_t>(h) + 2, 0);
+  auto top_row = [&](std::size_t c) { return static_cast<std::size_t>(std::clamp(extent[c].first, 0, h)); };
+  for (std::size_t c = 0; c < nt; ++c) ++first_at[top_row(c) + 1];
+  for (std::size_t r = 1; r < first_at.size(); ++r) first_at[r] += first_at[r - 1];
+  for (std::size_t c = 0; c < nt; ++c) order[first_at[top_row(c)]++] = c;
+  parallel_for_chunks(
+      static_cast<std::size_t>(band_count),
+      [&](std::size_t first, std::size_t last) {
+        for (std::size_t band = first; band < last; ++band) {
+          const int r0 = static_cast<int>(band) * band_rows, r1 = std::min(h, r0 + band_rows);
+          double error = 0;
+          std::size_t compared = 0;
+          for (const std::size_t c : order) {
+            if (extent[c].first >= r1) break;  // every later triangle starts below the band
+            if (extent[c].second < r0) continue;
+            const Index* v = mesh.cells.data() + 3 * c;
+            double c0[3], c1[3], c2[3];
+            for (int k = 0; k < 3; ++k) {
+              c0[k] = vcol.values[4 * static_cast<std::size_t>(v[0]) + static_cast<std::size_t>(k)];
+              c1[k] = vcol.values[4 * static_cast<std::size_t>(v[1]) + static_cast<std::size_t>(k)];
+              c2[k] = vcol.values[4 * static_cast<std::size_t>(v[2]) + static_cast<std::size_t>(k)];
+            }
+            // Running sums in locals, so that they stay in registers along a span.
+            double s0 = 0, s1 = 0, s2 = 0, s3 = 0, err = 0;
+            std::size_t n_cov = 0, n_cmp = 0;
+            rasterize_spans(
+                to_raster(mesh, v[0], h), to_raster(mesh, v[1], h), to_raster(mesh, v[2], h), w, h,
+                [&](int row, int x0, int x1, double l0, double l1, double d0, double d1) {
+                  const std::size_t base = static_cast<std::size_t>(row) * static_cast<std::size_t>(w);
+                  const float* pix = image.rgba.data() + 4 * base;
+                  Pending* pending = todo.data() + base;
+                  for (int x = x0; x <= x1; ++x, l0 += d0, l1 += d1) {
+                    const double l2 = 1.0 - l0 - l1;
+                    if (!(l0 >= kRasterEps && l1 >= kRasterEps && l2 >= kRasterEps)) continue;
+                    const float* p = pix + 4 * x;
+                    s0 += p[0];
+                    s1 += p[1];
+                    s2 += p[2];
+                    s3 += p[3];
+                    ++n_cov;
+                    if (pending[x] == Pending::no) continue;
+                    pending[x] = Pending::no;
+                    const double e0 = l0 * c0[0] + l1 * c1[0] + l2 * c2[0] - p[0];
+                    const double e1 = l0 * c0[1] + l1 * c1[1] + l2 * c2[1] - p[1];
+                    const double e2 = l0 * c0[2] + l1 * c1[2] + l2 * c2[2] - p[2];
+                    err += e0 * e0 + e1 * e1 + e2 * e2;
+                    ++n_cmp;
+                  }
+                },
+                r0, r1);
+            error += err;
+            compared += n_cmp;
+            if (extent[c].first >= r0 && extent[c].second < r1) {
+              // Entirely in this band: no other band touches this triangle.
+              double* out = ccol.values.data() + 4 * c;
+              out[0] = s0, out[1] = s1, out[2] = s2, out[3] = s3;
+              covered[c] = static_cast<double>(n_cov);
+            } else if (n_cov) {
+              partials[band].push_back({c, {s0, s1, s2, s3}, n_cov});
+            }
+          }
+          band_error[band] = error;
+          band_compared[band] = compared;
+        }
+      },
+      1);
+  double error = 0;
+  std::size_t compared = 0;
+  for (int band = 0; band < band_count; ++band) {
+    for (const Partial& part : partials[static_cast<std::size_t>(band)]) {
+      for (int k = 0; k < 4; ++k) ccol.values[4 * part.triangle + static_cast<std::size_t>(k)] += part.sum[k];
+      covered[part.triangle] += static_cast<double>(part.count);
     }
-    double sum[4] = {0, 0, 0, 0};
-    std::size_t count = 0;
-    rasterize_triangle(to_raster(mesh, v[0], h), to_raster(mesh, v[1], h), to_raster(mesh, v[2], h), w, h,
-                       [&](int x, int row, double l0, double l1, double l2) {
-                         const std::size_t i = static_cast<std::size_t>(row) * static_cast<std::size_t>(w) + static_cast<std::size_t>(x);
-                         const float* p = image.rgba.data() + 4 * i;
-                         for (int k = 0; k < 4; ++k) sum[k] += p[k];
-                         ++count;
-                         if (!todo[i]) return;
-                         todo[i] = 0;
-                         for (int k = 0; k < 3; ++k) {
-                           const double e = l0 * c0[k] + l1 * c1[k] + l2 * c2[k] - p[k];
-                           error += e * e;
-                         }
-                         ++compared;
-                       });
-    if (count == 0) {
+    error += band_error[static_cast<std::size_t>(band)];
+    compared += band_compared[static_cast<std::size_t>(band)];
+  }
+  for (std::size_t c = 0; c < nt; ++c) {
+    if (covered[c] == 0) {
+      const Index* v = mesh.cells.data() + 3 * c;
       const double cx = (mesh.points[2 * static_cast<std::size_t>(v[0])] + mesh.points[2 * static_cast<std::size_t>(v[1])] + mesh.points[2 * static_cast<std::size_t>(v[2])]) / 3;
       const double cy = (mesh.points[2 * static_cast<std::size_t>(v[0]) + 1] + mesh.points[2 * static_cast<std::size_t>(v[1]) + 1] + mesh.points[2 * static_cast<std::size_t>(v[2]) + 1]) / 3;
       const Rgba s = sample(image, cx, cy);
       for (int k = 0; k < 4; ++k) ccol.values[4 * c + static_cast<std::size_t>(k)] = s[static_cast<std::size_t>(k)];
     } else {
-      for (int k = 0; k < 4; ++k) ccol.values[4 * c + static_cast<std::size_t>(k)] = sum[k] / static_cast<double>(count);
+      for (int k = 0; k < 4; ++k) ccol.values[4 * c + static_cast<std::size_t>(k)] /= covered[c];
     }
-    covered[c] = static_cast<double>(std::max<std::size_t>(count, 1));
+    covered[c] = std::max(covered[c], 1.0);
   }
   rep.fidelity.compared_pixels = compared;
   rep.fidelity.uncovered_pixels = d.kept_count - compared;
@@ -658,8 +771,23 @@ ImageMeshResult remesh_image(const Image& image, const PixelDomain& d, const std
 }
 
 ImageMeshResult mesh_image(const Image& image, const ImageMeshParams& params, const engines::CancelFlag* cancel) {
-  ImagePipeline pipeline(image);
-  return pipeline.run(params, cancel);
+  if (params.thinning_iterations < 0) throw InvalidArgumentError("thinning iterations must be >= 0");
+  auto start = Clock::now();
+  const PixelDomain domain = classify_pixels(image, params.layers);
+  const double classify = seconds_since(start);
+  start = Clock::now();
+  std::vector<std::uint8_t> mask = important_vertices(domain, params.threshold_percent);
+  const std::size_t before = count_important(mask);
+  const double importance = seconds_since(start);
+  start = Clock::now();
+  thin(mask, domain.width, domain.height, params.thinning_iterations);
+  const double thinning = seconds_since(start);
+  ImageMeshResult result = remesh_image(image, domain, mask, params, cancel);
+  result.report.important_before = before;
+  result.report.times.classify = classify;
+  result.report.times.importance = importance;
+  result.report.times.thinning = thinning;
+  return result;
 }
 
 ImagePipeline::ImagePipeline(Image image) : image_(std::move(image)) {}
