@@ -10,6 +10,7 @@
 #include "cli/json.h"
 #include "cli/report.h"
 #include "core/engines/mesher.h"
+#include "core/engines/remesh.h"
 #include "core/evaluation.h"
 #include "core/geometry.h"
 #include "core/hull.h"
@@ -75,35 +76,8 @@ EngineOptions parse_engine_options(const Args& args, int dimension) {
   return o;
 }
 
-// Keeps only the cells whose region is in `keep` (TetGen gives cavities that no seed marks a
-// region id of their own); drops the regions entirely when `drop_regions`.
-void keep_regions(engines::MeshResult& result, const std::set<Index>& keep, bool drop_regions) {
-  Mesh& m = result.mesh;
-  if (!m.has_regions()) return;
-  Mesh kept;
-  kept.dimension = m.dimension;
-  kept.cell_dimension = m.cell_dimension;
-  kept.points = m.points;
-  const auto k = static_cast<std::size_t>(m.vertices_per_cell());
-  std::size_t removed = 0;
-  for (std::size_t c = 0; c < m.cell_count(); ++c) {
-    if (!keep.count(m.regions[c])) {
-      ++removed;
-      continue;
-    }
-    kept.cells.insert(kept.cells.end(), m.cells.begin() + static_cast<std::ptrdiff_t>(c * k), m.cells.begin() + static_cast<std::ptrdiff_t>((c + 1) * k));
-    if (!drop_regions) kept.regions.push_back(m.regions[c]);
-  }
-  if (removed > 0) {
-    result.report.warnings.push_back(std::to_string(removed) + " cells in cavities of the input removed");
-  }
-  m = compact_vertices(kept);
-  result.report.vertices = m.vertex_count();
-  result.report.cells = m.cell_count();
-}
-
 int run_engine(const Args& args, EngineOptions options, const std::string& input, std::ostream& out,
-               const std::optional<std::pair<std::set<Index>, bool>>& keep = std::nullopt) {
+               const std::optional<engines::RemeshPlan>& plan = std::nullopt) {
   const auto output = args.value("-o");
   if (!output) throw UsageError("missing -o OUT");
   std::unique_ptr<engines::Mesher> engine;
@@ -118,7 +92,7 @@ int run_engine(const Args& args, EngineOptions options, const std::string& input
     throw UsageError(e.what());  // an option the engine does not take is a usage error
   }
   engines::MeshResult result = engine->mesh(options.request);
-  if (keep) keep_regions(result, keep->first, keep->second);
+  if (plan) engines::finish_remesh(result, *plan);
   io::write_mesh(result.mesh, *output, format_option(args, "--to"));
   const engines::MeshReport& rep = result.report;
   const CellEvaluation e = evaluate_cells(result.mesh);
@@ -190,41 +164,9 @@ int run_remesh(const std::vector<std::string>& argv, std::ostream& out) {
   const Mesh input = io::read_mesh(path, format_option(args, "--format"));
   EngineOptions options = parse_engine_options(args, 3);
   if (options.request.triangulation == engines::Triangulation::Delaunay) throw UsageError("remesh builds a constrained mesh; --delaunay does not apply");
-  Plc plc;
-  std::optional<std::pair<std::set<Index>, bool>> keep;
-  if (input.cell_dimension == 3) {
-    // Boundary plus region interfaces as facets, one seed per region (the barycentre of the
-    // region's best-shaped cell, which lies strictly inside it). Cavities of the input get no
-    // seed; the cells the engine puts there carry another region id and are removed. A mesh
-    // without regions is seeded as region 0 for this and gets no regions back.
-    HullOptions h;
-    h.interfaces = input.has_regions();
-    const Mesh faces = hull(input, h);
-    plc = plc_from_surface(faces);
-    const std::vector<double> shape = cell_quality(input, QualityMeasure::Shape);
-    std::map<Index, std::size_t> best;
-    for (std::size_t c = 0; c < input.cell_count(); ++c) {
-      const Index region = input.has_regions() ? input.regions[c] : 0;
-      auto it = best.find(region);
-      if (it == best.end() || shape[c] > shape[it->second]) best[region] = c;
-    }
-    std::set<Index> regions;
-    for (const auto& [region, cell] : best) {
-      PlcRegion r;
-      r.point = cell_barycentre(input, cell);
-      r.attribute = region;
-      plc.regions.push_back(r);
-      regions.insert(region);
-    }
-    keep = std::make_pair(regions, !input.has_regions());
-  } else if (input.cell_dimension == 2 && input.dimension == 3) {
-    if (hull(input).cell_count() != 0) throw InvalidMeshError(path + ": the surface is not closed (it has boundary edges)");
-    plc = plc_from_surface(input);
-  } else {
-    throw InvalidMeshError(path + ": remesh needs a tetrahedral mesh or a closed triangle surface in R^3");
-  }
-  options.request.input = std::move(plc);
-  return run_engine(args, std::move(options), path, out, keep);
+  engines::RemeshPlan plan = engines::plan_remesh(input, options.request, path);
+  options.request = plan.request;
+  return run_engine(args, std::move(options), path, out, plan);
 }
 
 }  // namespace amesh::cli

@@ -1,0 +1,82 @@
+#include "core/engines/remesh.h"
+
+#include <map>
+
+#include "core/geometry.h"
+#include "core/hull.h"
+#include "core/quality.h"
+#include "core/topology.h"
+
+namespace amesh::engines {
+
+RemeshPlan plan_remesh(const Mesh& input, const MeshRequest& options, const std::string& name) {
+  RemeshPlan plan;
+  plan.request = options;
+  Plc plc;
+  if (input.cell_dimension == 3) {
+    // Boundary plus region interfaces as facets, one seed per region (the barycentre of the
+    // region's best-shaped cell, which lies strictly inside it). Cavities of the input get no
+    // seed; the cells the engine puts there carry another region id and are removed. A mesh
+    // without regions is seeded as region 0 for this and gets no regions back.
+    HullOptions h;
+    h.interfaces = input.has_regions();
+    const Mesh faces = hull(input, h);
+    plc = plc_from_surface(faces);
+    const std::vector<double> shape = cell_quality(input, QualityMeasure::Shape);
+    std::map<Index, std::size_t> best;
+    for (std::size_t c = 0; c < input.cell_count(); ++c) {
+      const Index region = input.has_regions() ? input.regions[c] : 0;
+      auto it = best.find(region);
+      if (it == best.end() || shape[c] > shape[it->second]) best[region] = c;
+    }
+    for (const auto& [region, cell] : best) {
+      PlcRegion r;
+      r.point = cell_barycentre(input, cell);
+      r.attribute = region;
+      plc.regions.push_back(r);
+      plan.keep.insert(region);
+    }
+    plan.volume_input = true;
+    plan.drop_regions = !input.has_regions();
+  } else if (input.cell_dimension == 2 && input.dimension == 3) {
+    if (hull(input).cell_count() != 0) throw InvalidMeshError(name + ": the surface is not closed (it has boundary edges)");
+    plc = plc_from_surface(input);
+  } else {
+    throw InvalidMeshError(name + ": remesh needs a tetrahedral mesh or a closed triangle surface in R^3");
+  }
+  plan.request.input = std::move(plc);
+  return plan;
+}
+
+void finish_remesh(MeshResult& result, const RemeshPlan& plan) {
+  Mesh& m = result.mesh;
+  if (!plan.volume_input || !m.has_regions()) return;
+  Mesh kept;
+  kept.dimension = m.dimension;
+  kept.cell_dimension = m.cell_dimension;
+  kept.points = m.points;
+  const auto k = static_cast<std::size_t>(m.vertices_per_cell());
+  std::size_t removed = 0;
+  for (std::size_t c = 0; c < m.cell_count(); ++c) {
+    if (!plan.keep.count(m.regions[c])) {
+      ++removed;
+      continue;
+    }
+    kept.cells.insert(kept.cells.end(), m.cells.begin() + static_cast<std::ptrdiff_t>(c * k), m.cells.begin() + static_cast<std::ptrdiff_t>((c + 1) * k));
+    if (!plan.drop_regions) kept.regions.push_back(m.regions[c]);
+  }
+  if (removed > 0) result.report.warnings.push_back(std::to_string(removed) + " cells in cavities of the input removed");
+  m = compact_vertices(kept);
+  result.report.vertices = m.vertex_count();
+  result.report.cells = m.cell_count();
+}
+
+MeshResult remesh(const Mesh& input, const MeshRequest& options, const std::string& engine, const std::string& name, const CancelFlag* cancel) {
+  const RemeshPlan plan = plan_remesh(input, options, name);
+  auto mesher = make_engine(engine);
+  MeshResult result = mesher->mesh(plan.request, cancel);
+  finish_remesh(result, plan);
+  return result;
+}
+
+}  // namespace amesh::engines

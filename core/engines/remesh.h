@@ -1,0 +1,32 @@
+// Hull -> volume remeshing (amesh remesh and the studio's Mesh > Remesh): the engine request for a
+// new tetrahedral mesh of a volume mesh (its hull plus region interfaces as facets, one seed per
+// region) or of a closed triangle surface, and the clean-up of the engine's result.
+#pragma once
+
+#include <set>
+#include <string>
+
+#include "core/engines/mesher.h"
+
+namespace amesh::engines {
+
+struct RemeshPlan {
+  MeshRequest request;          // input filled in; quality options copied from the caller's request
+  bool volume_input = false;    // the input was a tetrahedral mesh
+  std::set<Index> keep;         // regions to keep (volume input): cells elsewhere lie in cavities
+  bool drop_regions = false;    // the input had no regions: the result gets none either
+};
+
+// Throws InvalidMeshError (named after `name`) for anything but a tetrahedral mesh or a closed
+// triangle surface in R^3.
+RemeshPlan plan_remesh(const Mesh& input, const MeshRequest& options, const std::string& name);
+
+// Removes the cells outside the kept regions (TetGen fills cavities with a region of its own)
+// and, for input without regions, the region ids; updates the report's counts.
+void finish_remesh(MeshResult& result, const RemeshPlan& plan);
+
+// plan_remesh, the engine, finish_remesh.
+MeshResult remesh(const Mesh& input, const MeshRequest& options, const std::string& engine, const std::string& name,
+                  const CancelFlag* cancel = nullptr);
+
+}  // namespace amesh::engines
