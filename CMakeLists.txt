@@ -22,11 +22,15 @@ endif()
 
 find_package(Threads REQUIRED)
 find_package(MPI COMPONENTS C REQUIRED)
-find_package(VTK REQUIRED COMPONENTS CommonCore CommonDataModel IOXML FiltersVerdict)
+# Every VTK module the project uses, in one call: VTK resolves the modules' own dependencies
+# (X11, GLEW, ...) only for the components requested here.
+find_package(VTK REQUIRED COMPONENTS CommonCore CommonDataModel IOXML FiltersVerdict RenderingOpenGL2 RenderingUI
+             InteractionStyle RenderingAnnotation RenderingFreeType FiltersGeometry FiltersExtraction FiltersSources
+             ImagingCore IOImage)
 find_package(CGAL REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
-find_package(Qt6 REQUIRED COMPONENTS Core Test)
+find_package(Qt6 REQUIRED COMPONENTS Core Test Widgets OpenGLWidgets Charts Svg Concurrent)
 
 # The shared third-party data (tests and benchmarks read it from ../shared/data).
 set(AMESH_SHARED_DATA "${CMAKE_CURRENT_SOURCE_DIR}/../shared/data" CACHE PATH

@@ -1,3 +1,11 @@
-# app/: the Qt6 desktop application amesh-studio (main window, Document with its QUndoStack,
-# panels, jobs, settings, menus). It is built here once the GUI issue lands; until then the
-# folder holds no code, so that no placeholder window pretends to be the product.
+# app/: the Qt6 desktop application amesh-studio. The window and its parts live in a library so
+# that the GUI tests drive the same widgets the program shows.
+set(CMAKE_AUTOMOC ON)
+add_library(amesh_app STATIC document.cpp jobs.cpp scene.cpp image_panel.cpp quality_panel.cpp main_window.cpp)
+target_link_libraries(amesh_app PUBLIC amesh_views amesh_engines amesh_image Qt6::Widgets Qt6::Concurrent)
+amesh_warnings(amesh_app)
+
+add_executable(amesh-studio main.cpp)
+target_link_libraries(amesh-studio PRIVATE amesh_app)
+amesh_warnings(amesh-studio)
+install(TARGETS amesh-studio RUNTIME DESTINATION bin)

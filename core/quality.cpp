@@ -248,4 +248,16 @@ Histogram angle_histogram(const Mesh& mesh, double bin_width_degrees) {
   return h;
 }
 
+std::vector<double> cell_angles(const Mesh& mesh, std::size_t cell) {
+  if (cell >= mesh.cell_count()) throw InvalidArgumentError("cell " + std::to_string(cell) + " does not exist");
+  std::vector<double> out;
+  dispatch_simplex(mesh.cell_dimension, mesh.dimension, [&](auto p, auto d) {
+    constexpr int P = p;
+    constexpr int D = d;
+    const auto a = simplex::analyse<P, D>(simplex::load<P, D>(mesh.points.data(), mesh.cells.data() + cell * (P + 1)));
+    for (double cs : a.angle_cos) out.push_back(std::acos(std::clamp(cs, -1.0, 1.0)) * kDegreesPerRadian);
+  });
+  return out;
+}
+
 }  // namespace amesh

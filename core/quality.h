@@ -83,4 +83,8 @@ QualitySummary quality_summary(const std::vector<double>& values, QualityMeasure
 // in degrees, in bins of `bin_width_degrees` over [0, 180].
 Histogram angle_histogram(const Mesh& mesh, double bin_width_degrees = 5.0);
 
+// The angles of one cell in degrees: the 3 angles of a triangle or the 6 dihedral angles of a
+// tetrahedron (the values angle_histogram counts for it).
+std::vector<double> cell_angles(const Mesh& mesh, std::size_t cell);
+
 }  // namespace amesh

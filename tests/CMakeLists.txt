@@ -1,6 +1,4 @@
 # QtTest suite, run by ctest. Tests that read ../shared/data skip when it is absent.
-find_package(Qt6 REQUIRED COMPONENTS Test)
-find_package(VTK REQUIRED COMPONENTS FiltersVerdict)
 set(CMAKE_AUTOMOC ON)
 
 function(amesh_test name)

@@ -1,3 +1,10 @@
-# views/: VTK viewports (the Qt6 QOpenGLWidget bridge), Qt Charts and the mapping from a Mesh to
-# its rendered form. The Mesh <-> vtkUnstructuredGrid conversion it will use already lives in the
-# I/O layer (core/io/vtk_grid.h). Built here once the GUI issue lands.
+# views/: what the studio shows. The Qt6 <-> VTK viewport bridge (vtk_viewport.h), the layers that
+# turn a Mesh or an image into VTK actors (layers.h: colouring, highlights, clipping, picking;
+# no Qt) and the linked bar charts (bar_chart.h, Qt Charts).
+set(CMAKE_AUTOMOC ON)
+add_library(amesh_views STATIC vtk_viewport.cpp layers.cpp bar_chart.cpp)
+target_link_libraries(amesh_views PUBLIC amesh_io amesh_image Qt6::Widgets Qt6::OpenGLWidgets Qt6::Charts Qt6::Svg
+  VTK::RenderingOpenGL2 VTK::RenderingUI VTK::InteractionStyle VTK::RenderingAnnotation VTK::RenderingFreeType
+  VTK::FiltersGeometry VTK::FiltersExtraction VTK::FiltersSources VTK::ImagingCore VTK::IOImage)
+vtk_module_autoinit(TARGETS amesh_views MODULES VTK::RenderingOpenGL2 VTK::InteractionStyle VTK::RenderingFreeType)
+amesh_warnings(amesh_views)

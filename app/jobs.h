@@ -1,0 +1,57 @@
+// Long work on a worker thread (QtConcurrent) with Cancel. The work runs on a snapshot (it
+// captures shared pointers to immutable items) and returns a closure that the GUI thread applies
+// to the document, so a cancelled or failed job changes nothing.
+#pragma once
+
+#include <QFutureWatcher>
+#include <QObject>
+#include <QString>
+
+#include <atomic>
+#include <functional>
+#include <memory>
+
+#include "core/engines/mesher.h"
+
+namespace amesh::app {
+
+class JobRunner : public QObject {
+  Q_OBJECT
+ public:
+  using Apply = std::function<void()>;
+  using Work = std::function<Apply(const engines::CancelFlag& cancel)>;
+
+  explicit JobRunner(QObject* parent = nullptr);
+  ~JobRunner() override;
+
+  // Starts `work` unless a job is running (returns false then).
+  bool start(const QString& title, Work work);
+  bool busy() const { return running_; }
+  QString title() const { return title_; }
+  // Asks the running job to stop; its result is discarded even if it finishes anyway.
+  void cancel();
+  // Blocks until the running job has ended (used on shutdown and by tests).
+  void wait();
+
+ signals:
+  void started(const QString& title);
+  void succeeded(const QString& title, double seconds);
+  void failed(const QString& title, const QString& message);
+  void cancelled(const QString& title);
+  void idle();
+
+ private:
+  struct Outcome {
+    Apply apply;
+    QString error;
+    bool cancelled = false;
+    double seconds = 0;
+  };
+  void on_finished();
+  QFutureWatcher<Outcome>* watcher_;
+  std::shared_ptr<engines::CancelFlag> flag_;
+  bool running_ = false;
+  QString title_;
+};
+
+}  // namespace amesh::app

@@ -1,0 +1,397 @@
+#include "app/quality_panel.h"
+
+#include <QCheckBox>
+#include <QComboBox>
+#include <QDoubleSpinBox>
+#include <QFormLayout>
+#include <QGridLayout>
+#include <QGroupBox>
+#include <QHBoxLayout>
+#include <QLabel>
+#include <QLocale>
+#include <QPushButton>
+#include <QSpinBox>
+#include <QVBoxLayout>
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/classify.h"
+
+namespace amesh::app {
+namespace {
+
+QString count(std::size_t v) { return QLocale(QLocale::English).toString(static_cast<qulonglong>(v)); }
+QString number(double v, int digits = 4) {
+  if (!std::isfinite(v)) return v > 0 ? QStringLiteral("inf") : QStringLiteral("nan");
+  return QLocale(QLocale::English).toString(v, 'f', digits);
+}
+
+}  // namespace
+
+QualityPanel::QualityPanel(Document* document, Scene* scene, views::BarChart* histogram, views::BarChart* angles, views::BarChart* classes,
+                           QWidget* parent)
+    : QWidget(parent), doc_(document), scene_(scene), histogram_(histogram), angles_(angles), classes_(classes) {
+  auto* layout = new QVBoxLayout(this);
+  title_ = new QLabel(this);
+  title_->setWordWrap(true);
+  layout->addWidget(title_);
+
+  auto* measure_box = new QGroupBox("Measure", this);
+  auto* mf = new QFormLayout(measure_box);
+  measure_ = new QComboBox(this);
+  for (const QualityMeasure m : all_quality_measures()) measure_->addItem(QString::fromUtf8(std::string(measure_name(m)).c_str()), static_cast<int>(m));
+  mf->addRow("Measure", measure_);
+  bins_spin_ = new QSpinBox(this);
+  bins_spin_->setRange(2, 200);
+  bins_spin_->setValue(bins_);
+  mf->addRow("Histogram bins", bins_spin_);
+  count_ = new QLabel(this);
+  min_ = new QLabel(this);
+  mean_ = new QLabel(this);
+  max_ = new QLabel(this);
+  for (QLabel* l : {count_, min_, mean_, max_}) l->setTextInteractionFlags(Qt::TextSelectableByMouse);
+  mf->addRow("Cells", count_);
+  mf->addRow("Min", min_);
+  mf->addRow("Mean", mean_);
+  mf->addRow("Max", max_);
+  worst_ = new QPushButton("Go to worst cell", this);
+  mf->addRow(worst_);
+  layout->addWidget(measure_box);
+
+  auto* highlight_box = new QGroupBox("Highlight", this);
+  auto* hv = new QVBoxLayout(highlight_box);
+  auto* threshold_row = new QHBoxLayout;
+  use_threshold_ = new QCheckBox("cells with quality <=", this);
+  threshold_ = new QDoubleSpinBox(this);
+  threshold_->setDecimals(3);
+  threshold_->setRange(-1e9, 1e9);
+  threshold_->setSingleStep(0.05);
+  threshold_->setValue(0.3);
+  threshold_row->addWidget(use_threshold_);
+  threshold_row->addWidget(threshold_);
+  hv->addLayout(threshold_row);
+  class_box_ = new QWidget(this);
+  new QGridLayout(class_box_);
+  hv->addWidget(class_box_);
+  auto* degree_row = new QHBoxLayout;
+  degree_row->addWidget(new QLabel("of degree >=", this));
+  min_degree_ = new QDoubleSpinBox(this);
+  min_degree_->setRange(0, 100);
+  min_degree_->setSuffix(" %");
+  min_degree_->setValue(60);
+  degree_row->addWidget(min_degree_);
+  apply_classes_ = new QPushButton("Highlight classes", this);
+  degree_row->addWidget(apply_classes_);
+  hv->addLayout(degree_row);
+  highlight_label_ = new QLabel(this);
+  highlight_label_->setWordWrap(true);
+  hv->addWidget(highlight_label_);
+  clear_ = new QPushButton("Clear highlight", this);
+  hv->addWidget(clear_);
+  layout->addWidget(highlight_box);
+  layout->addStretch(1);
+
+  connect(measure_, qOverload<int>(&QComboBox::currentIndexChanged), this, [this] { recompute(); });
+  connect(bins_spin_, qOverload<int>(&QSpinBox::valueChanged), this, [this](int b) {
+    bins_ = b;
+    recompute();
+  });
+  connect(use_threshold_, &QCheckBox::toggled, this, [this](bool on) {
+    if (on) {
+      highlight_from_threshold();
+    } else {
+      clear_highlight();
+    }
+  });
+  connect(threshold_, qOverload<double>(&QDoubleSpinBox::valueChanged), this, [this] {
+    if (use_threshold_->isChecked()) highlight_from_threshold();
+  });
+  connect(apply_classes_, &QPushButton::clicked, this, &QualityPanel::highlight_from_classes);
+  connect(min_degree_, qOverload<double>(&QDoubleSpinBox::valueChanged), this, [this] {});
+  connect(worst_, &QPushButton::clicked, this, &QualityPanel::go_to_worst);
+  connect(clear_, &QPushButton::clicked, this, &QualityPanel::clear_highlight);
+  connect(histogram_, &views::BarChart::bar_clicked, this, [this](int bin) {
+    Evaluation* e = evaluation(item_);
+    if (!e) return;
+    std::vector<Index> cells;
+    for (std::size_t c = 0; c < e->values.size(); ++c)
+      if (e->summary.histogram.bin_of(e->values[c]) == bin) cells.push_back(static_cast<Index>(c));
+    set_highlight(cells, QStringLiteral("histogram bin %1").arg(histogram_->categories().value(bin)));
+    histogram_->set_selected({bin});
+  });
+  connect(histogram_, &views::BarChart::range_selected, this, [this](int first, int last) {
+    Evaluation* e = evaluation(item_);
+    if (!e) return;
+    std::vector<Index> cells;
+    for (std::size_t c = 0; c < e->values.size(); ++c) {
+      const auto b = e->summary.histogram.bin_of(e->values[c]);
+      if (b >= first && b <= last) cells.push_back(static_cast<Index>(c));
+    }
+    std::set<int> bars;
+    for (int b = first; b <= last; ++b) bars.insert(b);
+    set_highlight(cells, QStringLiteral("histogram bins %1 .. %2").arg(histogram_->categories().value(first), histogram_->categories().value(last)));
+    histogram_->set_selected(bars);
+  });
+  auto angle_cells = [this](int first, int last) {
+    Evaluation* e = evaluation(item_);
+    const Item* item = doc_->find(item_);
+    if (!e || !item) return;
+    const double width = e->angles.bin_width();
+    std::vector<Index> cells;
+    for (std::size_t c = 0; c < item->mesh->cell_count(); ++c) {
+      for (const double a : cell_angles(*item->mesh, c)) {
+        const int b = std::min(static_cast<int>(a / width), static_cast<int>(e->angles.counts.size()) - 1);
+        if (b >= first && b <= last) {
+          cells.push_back(static_cast<Index>(c));
+          break;
+        }
+      }
+    }
+    std::set<int> bars;
+    for (int b = first; b <= last; ++b) bars.insert(b);
+    angles_->set_selected(bars);
+    set_highlight(cells, QStringLiteral("cells with an angle in %1 .. %2 deg").arg(first * width).arg((last + 1) * width));
+  };
+  connect(angles_, &views::BarChart::bar_clicked, this, [angle_cells](int bin) { angle_cells(bin, bin); });
+  connect(angles_, &views::BarChart::range_selected, this, angle_cells);
+  connect(classes_, &views::BarChart::bar_clicked, this, [this](int k) {
+    Evaluation* e = evaluation(item_);
+    if (!e || k < 0 || k >= static_cast<int>(class_order_.size())) return;
+    const CellClass c = class_order_[static_cast<std::size_t>(k)];
+    set_highlight(filter_cells(e->cells.classification, {c}, min_degree_->value()),
+                  QStringLiteral("%1 cells of degree >= %2 %").arg(QString::fromUtf8(std::string(class_name(c)).c_str())).arg(min_degree_->value()));
+    classes_->set_selected({k});
+  });
+  connect(doc_, &Document::item_removed, this, [this](ItemId id) {
+    cache_.erase(id);
+    if (id == item_) set_item(0);
+    if (id == compare_) set_compare(0);
+  });
+  set_item(0);
+}
+
+QualityPanel::Evaluation* QualityPanel::evaluation(ItemId id) {
+  const Item* item = doc_->find(id);
+  if (!item || item->kind != ItemKind::Mesh || !item->mesh) return nullptr;
+  const Mesh& mesh = *item->mesh;
+  if (!(mesh.cell_dimension == 2 || mesh.cell_dimension == 3) || (mesh.cell_dimension == 3 && mesh.dimension != 3)) return nullptr;
+  const auto measure = static_cast<QualityMeasure>(measure_->currentData().toInt());
+  auto& slot = cache_[id];
+  if (!slot) {
+    slot = std::make_unique<Evaluation>();
+    slot->cells = evaluate_cells(mesh);
+    slot->angles = angle_histogram(mesh, 5.0);
+    slot->measure = measure;
+    slot->values = cell_quality(mesh, measure);
+    slot->summary = quality_summary(slot->values, measure, {bins_, std::nullopt, std::nullopt});
+  } else if (slot->measure != measure || static_cast<int>(slot->summary.histogram.counts.size()) != bins_) {
+    slot->measure = measure;
+    slot->values = cell_quality(mesh, measure);
+    slot->summary = quality_summary(slot->values, measure, {bins_, std::nullopt, std::nullopt});
+  }
+  return slot.get();
+}
+
+const QualitySummary* QualityPanel::summary() const {
+  auto it = cache_.find(item_);
+  return it == cache_.end() || !it->second ? nullptr : &it->second->summary;
+}
+
+void QualityPanel::rebuild_class_checks() {
+  auto* grid = static_cast<QGridLayout*>(class_box_->layout());
+  for (QCheckBox* c : class_checks_) {
+    grid->removeWidget(c);
+    delete c;
+  }
+  class_checks_.clear();
+  const Item* item = doc_->find(item_);
+  class_order_ = item && item->mesh ? classes_for_dimension(item->mesh->cell_dimension) : std::vector<CellClass>{};
+  int k = 0;
+  for (const CellClass c : class_order_) {
+    auto* check = new QCheckBox(QString::fromUtf8(std::string(class_name(c)).c_str()), class_box_);
+    check->setChecked(c == CellClass::Sliver || c == CellClass::Dagger);
+    grid->addWidget(check, k / 4, k % 4);
+    class_checks_.push_back(check);
+    ++k;
+  }
+}
+
+void QualityPanel::set_item(ItemId id) {
+  const Item* item = doc_->find(id);
+  item_ = item && item->kind == ItemKind::Mesh && evaluation(id) ? id : 0;
+  highlight_.clear();
+  rebuild_class_checks();
+  setEnabled(item_ != 0);
+  if (!item_) {
+    title_->setText(item && item->kind == ItemKind::Mesh ? "Quality needs triangles or tetrahedra." : "Select a mesh in the document.");
+    for (QLabel* l : {count_, min_, mean_, max_, highlight_label_}) l->clear();
+    histogram_->set_data("Quality", {}, {});
+    angles_->set_data("Angles", {}, {});
+    classes_->set_data("Classes", {}, {});
+    return;
+  }
+  title_->setText(QStringLiteral("<b>%1</b>: %2").arg(item->name.toHtmlEscaped(), Document::counts_text(*item)));
+  recompute();
+}
+
+void QualityPanel::set_compare(ItemId other) {
+  compare_ = other;
+  update_charts();
+}
+
+void QualityPanel::recompute() {
+  Evaluation* e = evaluation(item_);
+  if (!e) return;
+  const QualitySummary& s = e->summary;
+  const QString unit = (s.measure == QualityMeasure::MinAngle || s.measure == QualityMeasure::MaxAngle) ? " deg" : "";
+  count_->setText(count(s.count) + (s.non_finite ? QStringLiteral(" (%1 degenerate)").arg(count(s.non_finite)) : QString()));
+  min_->setText(QStringLiteral("%1%2 (cell %3)").arg(number(s.min), unit).arg(s.min_cell));
+  mean_->setText(number(s.mean) + unit);
+  max_->setText(QStringLiteral("%1%2 (cell %3)").arg(number(s.max), unit).arg(s.max_cell));
+  use_threshold_->setText(lower_is_worse(s.measure) ? "cells with quality <=" : "cells with quality >=");
+  if (views::MeshLayer* layer = scene_->mesh_layer(item_)) {
+    layer->set_quality(e->values, s.histogram.lower, s.histogram.upper, std::string(measure_name(s.measure)), lower_is_worse(s.measure));
+    layer->set_classes(e->cells.classification);
+    layer->set_highlight(highlight_);
+  }
+  update_charts();
+  if (use_threshold_->isChecked()) highlight_from_threshold();
+  scene_->render();
+}
+
+void QualityPanel::update_charts() {
+  Evaluation* e = evaluation(item_);
+  if (!e) return;
+  const Item* item = doc_->find(item_);
+  const Histogram& h = e->summary.histogram;
+  QStringList bins;
+  std::vector<double> edges;
+  for (std::size_t k = 0; k <= h.counts.size(); ++k) edges.push_back(h.lower + static_cast<double>(k) * h.bin_width());
+  for (std::size_t k = 0; k < h.counts.size(); ++k) bins << QString::number(edges[k], 'g', 3);
+  std::vector<views::BarSeriesData> series{{item->name, {}, QColor(70, 120, 190)}};
+  for (const auto c : h.counts) series[0].values.push_back(static_cast<double>(c));
+  std::vector<views::BarSeriesData> angle_series{{item->name, {}, QColor(70, 120, 190)}};
+  for (const auto c : e->angles.counts) angle_series[0].values.push_back(static_cast<double>(c));
+  if (const Item* other = doc_->find(compare_); other && compare_ != item_) {
+    if (Evaluation* o = evaluation(compare_)) {
+      const Histogram oh = make_histogram(o->values, h.lower, h.upper, static_cast<int>(h.counts.size()));
+      views::BarSeriesData s{other->name, {}, QColor(235, 130, 40)};
+      for (const auto c : oh.counts) s.values.push_back(static_cast<double>(c));
+      series.push_back(s);
+      views::BarSeriesData a{other->name, {}, QColor(235, 130, 40)};
+      for (const auto c : o->angles.counts) a.values.push_back(static_cast<double>(c));
+      angle_series.push_back(a);
+    }
+  }
+  const QString measure = QString::fromUtf8(std::string(measure_name(e->summary.measure)).c_str());
+  histogram_->set_data(QStringLiteral("%1 histogram").arg(measure), bins, series);
+  histogram_->set_bin_edges(edges);
+  QStringList angle_bins;
+  std::vector<double> angle_edges;
+  for (std::size_t k = 0; k <= e->angles.counts.size(); ++k) angle_edges.push_back(static_cast<double>(k) * e->angles.bin_width());
+  for (std::size_t k = 0; k < e->angles.counts.size(); ++k) angle_bins << QString::number(angle_edges[k], 'g', 3);
+  angles_->set_data(item->mesh->cell_dimension == 3 ? "Dihedral angles (deg)" : "Angles (deg)", angle_bins, angle_series);
+  angles_->set_bin_edges(angle_edges);
+  QStringList names;
+  std::vector<QColor> colours;
+  views::BarSeriesData class_series{item->name, {}, QColor(70, 120, 190)};
+  for (const ClassCount& c : class_counts(e->cells.classification)) {
+    names << QString::fromUtf8(std::string(class_name(c.cell_class)).c_str());
+    const auto rgb = views::class_colour(c.cell_class);
+    colours.push_back(QColor::fromRgbF(static_cast<float>(rgb[0]), static_cast<float>(rgb[1]), static_cast<float>(rgb[2])));
+    class_series.values.push_back(static_cast<double>(c.count));
+  }
+  classes_->set_data("Classes", names, {class_series}, colours);
+}
+
+void QualityPanel::set_highlight(std::vector<Index> cells, const QString& why) {
+  highlight_ = std::move(cells);
+  if (views::MeshLayer* layer = scene_->mesh_layer(item_)) layer->set_highlight(highlight_);
+  const Item* item = doc_->find(item_);
+  const std::size_t total = item && item->mesh ? item->mesh->cell_count() : 0;
+  highlight_label_->setText(highlight_.empty() && why.isEmpty()
+                                ? QString()
+                                : QStringLiteral("%1 of %2 cells highlighted: %3").arg(count(highlight_.size()), count(total), why));
+  scene_->render();
+}
+
+void QualityPanel::clear_highlight() {
+  histogram_->set_selected({});
+  angles_->set_selected({});
+  classes_->set_selected({});
+  set_highlight({}, {});
+}
+
+void QualityPanel::highlight_from_threshold() {
+  Evaluation* e = evaluation(item_);
+  if (!e) return;
+  const double t = threshold_->value();
+  const bool low_bad = lower_is_worse(e->measure);
+  std::vector<Index> cells;
+  for (std::size_t c = 0; c < e->values.size(); ++c) {
+    const double v = e->values[c];
+    if (!std::isfinite(v) || (low_bad ? v <= t : v >= t)) cells.push_back(static_cast<Index>(c));
+  }
+  set_highlight(cells, QStringLiteral("%1 %2 %3").arg(QString::fromUtf8(std::string(measure_name(e->measure)).c_str()), low_bad ? "<=" : ">=", QString::number(t)));
+}
+
+void QualityPanel::highlight_from_classes() {
+  Evaluation* e = evaluation(item_);
+  if (!e) return;
+  std::vector<CellClass> chosen;
+  QStringList names;
+  std::set<int> bars;
+  for (std::size_t k = 0; k < class_checks_.size(); ++k) {
+    if (!class_checks_[k]->isChecked()) continue;
+    chosen.push_back(class_order_[k]);
+    names << class_checks_[k]->text();
+    bars.insert(static_cast<int>(k));
+  }
+  classes_->set_selected(bars);
+  set_highlight(filter_cells(e->cells.classification, chosen, min_degree_->value()),
+                QStringLiteral("%1 of degree >= %2 %").arg(names.join(", ")).arg(min_degree_->value()));
+}
+
+void QualityPanel::go_to_worst() {
+  Evaluation* e = evaluation(item_);
+  if (!e || e->values.empty()) return;
+  const auto cell = static_cast<Index>(e->summary.worst_cell);
+  scene_->fly_to(item_, cell);
+  cell_picked(item_, cell);
+  emit message(QStringLiteral("Worst cell: ") + describe(item_, cell));
+}
+
+void QualityPanel::cell_picked(ItemId item, Index cell) {
+  if (item != item_) set_item(item);
+  Evaluation* e = evaluation(item_);
+  const Item* it = doc_->find(item_);
+  if (!e || !it || cell < 0 || static_cast<std::size_t>(cell) >= e->values.size()) return;
+  set_highlight({cell}, QStringLiteral("picked cell %1").arg(cell));
+  const auto bin = e->summary.histogram.bin_of(e->values[static_cast<std::size_t>(cell)]);
+  histogram_->set_selected(bin >= 0 && bin < static_cast<std::ptrdiff_t>(e->summary.histogram.counts.size()) ? std::set<int>{static_cast<int>(bin)} : std::set<int>{});
+  std::set<int> angle_bins;
+  for (const double a : cell_angles(*it->mesh, static_cast<std::size_t>(cell)))
+    angle_bins.insert(std::min(static_cast<int>(a / e->angles.bin_width()), static_cast<int>(e->angles.counts.size()) - 1));
+  angles_->set_selected(angle_bins);
+  const CellClass c = e->cells.classification.classes[static_cast<std::size_t>(cell)];
+  const auto pos = std::find(class_order_.begin(), class_order_.end(), c);
+  classes_->set_selected(pos == class_order_.end() ? std::set<int>{} : std::set<int>{static_cast<int>(pos - class_order_.begin())});
+}
+
+QString QualityPanel::describe(ItemId item, Index cell) {
+  Evaluation* e = evaluation(item);
+  const Item* it = doc_->find(item);
+  if (!e || !it || cell < 0 || static_cast<std::size_t>(cell) >= e->values.size()) return {};
+  const auto c = static_cast<std::size_t>(cell);
+  QStringList angles;
+  for (const double a : cell_angles(*it->mesh, c)) angles << QString::number(a, 'f', 1);
+  return QStringLiteral("%1 cell %2: %3 %4, %5 %6 %, angles %7 deg")
+      .arg(it->name)
+      .arg(cell)
+      .arg(QString::fromUtf8(std::string(measure_name(e->measure)).c_str()), number(e->values[c]),
+           QString::fromUtf8(std::string(class_name(e->cells.classification.classes[c])).c_str()),
+           QString::number(static_cast<double>(e->cells.classification.degrees[c]), 'f', 0), angles.join(' '));
+}
+
+}  // namespace amesh::app

@@ -1,0 +1,477 @@
+#include "views/layers.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <set>
+
+#include <vtkActor.h>
+#include <vtkCellArray.h>
+#include <vtkCellData.h>
+#include <vtkCellPicker.h>
+#include <vtkDataSetSurfaceFilter.h>
+#include <vtkDoubleArray.h>
+#include <vtkExtractCells.h>
+#include <vtkExtractGeometry.h>
+#include <vtkIdList.h>
+#include <vtkIdTypeArray.h>
+#include <vtkImageActor.h>
+#include <vtkImageData.h>
+#include <vtkImageMapper3D.h>
+#include <vtkIntArray.h>
+#include <vtkLookupTable.h>
+#include <vtkPlane.h>
+#include <vtkPointData.h>
+#include <vtkPoints.h>
+#include <vtkPolyData.h>
+#include <vtkPolyDataMapper.h>
+#include <vtkProperty.h>
+#include <vtkRenderer.h>
+#include <vtkScalarBarActor.h>
+#include <vtkTextProperty.h>
+#include <vtkUnsignedCharArray.h>
+#include <vtkUnstructuredGrid.h>
+
+#include "core/geometry.h"
+#include "core/io/vtk_grid.h"
+
+namespace amesh::views {
+namespace {
+
+vtkSmartPointer<vtkUnsignedCharArray> rgba_array(const Attribute& a, const char* name) {
+  auto out = vtkSmartPointer<vtkUnsignedCharArray>::New();
+  out->SetName(name);
+  out->SetNumberOfComponents(4);
+  const std::size_t n = a.values.size() / static_cast<std::size_t>(a.components);
+  out->SetNumberOfTuples(static_cast<vtkIdType>(n));
+  for (std::size_t i = 0; i < n; ++i) {
+    for (int k = 0; k < 4; ++k) {
+      const double v = k < a.components ? a.values[i * static_cast<std::size_t>(a.components) + static_cast<std::size_t>(k)] : 255.0;
+      out->SetTypedComponent(static_cast<vtkIdType>(i), k, static_cast<unsigned char>(std::lround(std::clamp(v, 0.0, 255.0))));
+    }
+  }
+  return out;
+}
+
+void style_legend(vtkScalarBarActor* legend) {
+  legend->SetNumberOfLabels(5);
+  legend->SetMaximumWidthInPixels(90);
+  legend->SetMaximumHeightInPixels(320);
+  legend->GetPositionCoordinate()->SetValue(0.88, 0.1);
+  legend->SetWidth(0.1);
+  legend->SetHeight(0.7);
+  for (vtkTextProperty* t : {legend->GetTitleTextProperty(), legend->GetLabelTextProperty(), legend->GetAnnotationTextProperty()}) {
+    t->SetColor(0.1, 0.1, 0.12);
+    t->ShadowOff();
+    t->ItalicOff();
+    t->BoldOff();
+    t->SetFontSize(12);
+  }
+  legend->UnconstrainedFontSizeOn();
+}
+
+}  // namespace
+
+const char* colouring_label(Colouring c) {
+  switch (c) {
+    case Colouring::Solid: return "solid";
+    case Colouring::Quality: return "quality";
+    case Colouring::Class: return "class";
+    case Colouring::ImageColour: return "image colour";
+    case Colouring::Region: return "region";
+  }
+  return "solid";
+}
+
+std::array<double, 3> class_colour(CellClass c) {
+  switch (c) {
+    case CellClass::Round: return {0.55, 0.75, 0.55};
+    case CellClass::Dagger: return {0.90, 0.33, 0.20};
+    case CellClass::Blade: return {0.58, 0.40, 0.74};
+    case CellClass::Wedge: return {0.95, 0.65, 0.15};
+    case CellClass::Slat: return {0.55, 0.35, 0.25};
+    case CellClass::Needle: return {0.85, 0.20, 0.45};
+    case CellClass::Spindle: return {0.25, 0.60, 0.80};
+    case CellClass::Spade: return {0.15, 0.45, 0.45};
+    case CellClass::Cap: return {0.95, 0.85, 0.25};
+    case CellClass::Sliver: return {0.80, 0.10, 0.10};
+  }
+  return {0.5, 0.5, 0.5};
+}
+
+MeshLayer::MeshLayer(std::shared_ptr<const Mesh> mesh) : mesh_(std::move(mesh)) {
+  grid_ = io::mesh_to_grid(*mesh_);
+  const auto cells = static_cast<vtkIdType>(mesh_->cell_count());
+  vtkNew<vtkIdTypeArray> ids;
+  ids->SetName("mesh_cell");
+  ids->SetNumberOfTuples(cells);
+  for (vtkIdType c = 0; c < cells; ++c) ids->SetValue(c, c);
+  grid_->GetCellData()->AddArray(ids);
+  if (const Attribute* a = mesh_->find_vertex_attribute("color"); a && a->components >= 3) {
+    grid_->GetPointData()->AddArray(rgba_array(*a, "color_rgba"));
+    has_colours_ = true;
+  } else if (const Attribute* c = mesh_->find_cell_attribute("color"); c && c->components >= 3) {
+    grid_->GetCellData()->AddArray(rgba_array(*c, "color_rgba"));
+    has_colours_ = true;
+  }
+  plane_ = vtkSmartPointer<vtkPlane>::New();
+  clip_ = vtkSmartPointer<vtkExtractGeometry>::New();
+  clip_->SetInputData(grid_);
+  clip_->SetImplicitFunction(plane_);
+  clip_->ExtractInsideOn();
+  clip_->ExtractBoundaryCellsOn();
+  surface_ = vtkSmartPointer<vtkDataSetSurfaceFilter>::New();
+  surface_->SetInputData(grid_);
+  mapper_ = vtkSmartPointer<vtkPolyDataMapper>::New();
+  mapper_->SetInputConnection(surface_->GetOutputPort());
+  mapper_->SetResolveCoincidentTopologyToPolygonOffset();
+  actor_ = vtkSmartPointer<vtkActor>::New();
+  actor_->SetMapper(mapper_);
+  actor_->GetProperty()->SetColor(0.62, 0.72, 0.84);
+  actor_->GetProperty()->SetEdgeColor(0.15, 0.17, 0.2);
+  actor_->GetProperty()->SetLineWidth(1.0f);
+  actor_->GetProperty()->EdgeVisibilityOn();
+  if (mesh_->dimension == 2) actor_->GetProperty()->LightingOff();
+
+  highlight_cells_ = vtkSmartPointer<vtkExtractCells>::New();
+  highlight_cells_->SetInputData(grid_);
+  highlight_surface_ = vtkSmartPointer<vtkDataSetSurfaceFilter>::New();
+  highlight_surface_->SetInputConnection(highlight_cells_->GetOutputPort());
+  vtkNew<vtkPolyDataMapper> hmapper;
+  hmapper->SetInputConnection(highlight_surface_->GetOutputPort());
+  hmapper->ScalarVisibilityOff();
+  hmapper->SetResolveCoincidentTopologyToPolygonOffset();
+  highlight_actor_ = vtkSmartPointer<vtkActor>::New();
+  highlight_actor_->SetMapper(hmapper);
+  highlight_actor_->GetProperty()->SetColor(1.0, 0.35, 0.05);
+  highlight_actor_->GetProperty()->EdgeVisibilityOn();
+  highlight_actor_->GetProperty()->SetEdgeColor(0.35, 0.05, 0.0);
+  highlight_actor_->GetProperty()->SetLineWidth(2.0f);
+  if (mesh_->dimension == 2) {
+    highlight_actor_->GetProperty()->LightingOff();
+    highlight_actor_->SetPosition(0, 0, 1e-3 * std::max(1.0, bounds()[1] - bounds()[0]));
+  }
+  highlight_actor_->VisibilityOff();
+
+  quality_lut_ = vtkSmartPointer<vtkLookupTable>::New();
+  quality_lut_->SetNanColor(0.5, 0.5, 0.5, 1.0);
+  class_lut_ = vtkSmartPointer<vtkLookupTable>::New();
+  region_lut_ = vtkSmartPointer<vtkLookupTable>::New();
+  legend_ = vtkSmartPointer<vtkScalarBarActor>::New();
+  style_legend(legend_);
+  legend_->VisibilityOff();
+  picker_ = vtkSmartPointer<vtkCellPicker>::New();
+  picker_->SetTolerance(0.0005);
+  picker_->PickFromListOn();
+  picker_->AddPickList(actor_);
+  picker_->AddPickList(highlight_actor_);
+
+  // Regions: an indexed table over the ids present.
+  if (mesh_->has_regions()) {
+    const std::set<Index> ids_present(mesh_->regions.begin(), mesh_->regions.end());
+    region_lut_->IndexedLookupOn();
+    region_lut_->SetNumberOfTableValues(static_cast<vtkIdType>(ids_present.size()));
+    static const double palette[][3] = {{0.12, 0.47, 0.71}, {1.0, 0.5, 0.05}, {0.17, 0.63, 0.17}, {0.84, 0.15, 0.16}, {0.58, 0.4, 0.74},
+                                        {0.55, 0.34, 0.29}, {0.89, 0.47, 0.76}, {0.5, 0.5, 0.5},  {0.74, 0.74, 0.13}, {0.09, 0.75, 0.81}};
+    vtkIdType k = 0;
+    for (const Index r : ids_present) {
+      const double* c = palette[k % 10];
+      region_lut_->SetTableValue(k, c[0], c[1], c[2], 1.0);
+      region_lut_->SetAnnotation(vtkVariant(r), std::to_string(r));
+      ++k;
+    }
+  }
+  rebuild_colouring();
+}
+
+MeshLayer::~MeshLayer() = default;
+
+void MeshLayer::add_to(vtkRenderer* renderer) {
+  renderer->AddActor(actor_);
+  renderer->AddActor(highlight_actor_);
+  renderer->AddViewProp(legend_);
+}
+
+void MeshLayer::remove_from(vtkRenderer* renderer) {
+  renderer->RemoveActor(actor_);
+  renderer->RemoveActor(highlight_actor_);
+  renderer->RemoveViewProp(legend_);
+}
+
+void MeshLayer::set_visible(bool visible) {
+  visible_ = visible;
+  actor_->SetVisibility(visible);
+  highlight_actor_->SetVisibility(visible && !highlight_.empty());
+  rebuild_colouring();
+}
+
+void MeshLayer::set_quality(const std::vector<double>& values, double lower, double upper, const std::string& title, bool low_is_bad) {
+  vtkNew<vtkDoubleArray> q;
+  q->SetName("quality");
+  q->SetNumberOfTuples(static_cast<vtkIdType>(values.size()));
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    const double v = values[i];
+    q->SetValue(static_cast<vtkIdType>(i), std::isfinite(v) ? v : std::numeric_limits<double>::quiet_NaN());
+  }
+  grid_->GetCellData()->RemoveArray("quality");
+  grid_->GetCellData()->AddArray(q);
+  grid_->Modified();
+  if (!(upper > lower)) upper = lower + 1.0;
+  quality_lut_->SetTableRange(lower, upper);
+  // Red where the quality is bad, green where it is good.
+  if (low_is_bad) {
+    quality_lut_->SetHueRange(0.0, 0.33);
+  } else {
+    quality_lut_->SetHueRange(0.33, 0.0);
+  }
+  quality_lut_->SetSaturationRange(0.85, 0.85);
+  quality_lut_->SetValueRange(0.92, 0.92);
+  quality_lut_->Build();
+  quality_title_ = title;
+  has_quality_ = true;
+  rebuild_colouring();
+}
+
+void MeshLayer::set_classes(const Classification& classification) {
+  vtkNew<vtkIntArray> c;
+  c->SetName("class");
+  c->SetNumberOfTuples(static_cast<vtkIdType>(classification.classes.size()));
+  for (std::size_t i = 0; i < classification.classes.size(); ++i) c->SetValue(static_cast<vtkIdType>(i), static_cast<int>(classification.classes[i]));
+  grid_->GetCellData()->RemoveArray("class");
+  grid_->GetCellData()->AddArray(c);
+  grid_->Modified();
+  const auto classes = classes_for_dimension(classification.cell_dimension);
+  class_lut_->IndexedLookupOn();
+  class_lut_->SetNumberOfTableValues(static_cast<vtkIdType>(classes.size()));
+  class_lut_->ResetAnnotations();
+  for (std::size_t k = 0; k < classes.size(); ++k) {
+    const auto rgb = class_colour(classes[k]);
+    class_lut_->SetTableValue(static_cast<vtkIdType>(k), rgb[0], rgb[1], rgb[2], 1.0);
+    class_lut_->SetAnnotation(vtkVariant(static_cast<int>(classes[k])), std::string(class_name(classes[k])));
+  }
+  has_classes_ = true;
+  rebuild_colouring();
+}
+
+void MeshLayer::set_colouring(Colouring colouring) {
+  colouring_ = colouring;
+  rebuild_colouring();
+}
+
+void MeshLayer::rebuild_colouring() {
+  Colouring c = colouring_;
+  if (c == Colouring::Quality && !has_quality_) c = Colouring::Solid;
+  if (c == Colouring::Class && !has_classes_) c = Colouring::Solid;
+  if (c == Colouring::ImageColour && !has_colours_) c = Colouring::Solid;
+  if (c == Colouring::Region && !mesh_->has_regions()) c = Colouring::Solid;
+  mapper_->SetColorModeToMapScalars();
+  legend_->VisibilityOff();
+  switch (c) {
+    case Colouring::Solid:
+      mapper_->ScalarVisibilityOff();
+      break;
+    case Colouring::Quality:
+      mapper_->ScalarVisibilityOn();
+      mapper_->SetScalarModeToUseCellFieldData();
+      mapper_->SelectColorArray("quality");
+      mapper_->SetLookupTable(quality_lut_);
+      mapper_->UseLookupTableScalarRangeOn();
+      legend_->SetLookupTable(quality_lut_);
+      legend_->SetTitle(quality_title_.c_str());
+      legend_->SetDrawAnnotations(false);
+      legend_->SetVisibility(visible_);
+      break;
+    case Colouring::Class:
+      mapper_->ScalarVisibilityOn();
+      mapper_->SetScalarModeToUseCellFieldData();
+      mapper_->SelectColorArray("class");
+      mapper_->SetLookupTable(class_lut_);
+      mapper_->UseLookupTableScalarRangeOn();
+      legend_->SetLookupTable(class_lut_);
+      legend_->SetTitle("class");
+      legend_->SetDrawAnnotations(true);
+      legend_->SetVisibility(visible_);
+      break;
+    case Colouring::ImageColour:
+      mapper_->ScalarVisibilityOn();
+      mapper_->SetScalarMode(grid_->GetPointData()->HasArray("color_rgba") ? VTK_SCALAR_MODE_USE_POINT_FIELD_DATA : VTK_SCALAR_MODE_USE_CELL_FIELD_DATA);
+      mapper_->SelectColorArray("color_rgba");
+      mapper_->SetColorModeToDirectScalars();
+      break;
+    case Colouring::Region:
+      mapper_->ScalarVisibilityOn();
+      mapper_->SetScalarModeToUseCellFieldData();
+      mapper_->SelectColorArray("region");
+      mapper_->SetLookupTable(region_lut_);
+      mapper_->UseLookupTableScalarRangeOn();
+      legend_->SetLookupTable(region_lut_);
+      legend_->SetTitle("region");
+      legend_->SetDrawAnnotations(true);
+      legend_->SetVisibility(visible_);
+      break;
+  }
+  mapper_->Modified();
+}
+
+void MeshLayer::set_edges(bool on) { actor_->GetProperty()->SetEdgeVisibility(on); }
+
+void MeshLayer::set_wireframe(bool on) {
+  if (on) {
+    actor_->GetProperty()->SetRepresentationToWireframe();
+  } else {
+    actor_->GetProperty()->SetRepresentationToSurface();
+  }
+}
+
+void MeshLayer::set_opacity(double opacity) {
+  opacity_ = opacity;
+  actor_->GetProperty()->SetOpacity(highlight_.empty() ? opacity_ : std::min(opacity_, 0.18));
+}
+
+void MeshLayer::set_solid_colour(double r, double g, double b) { actor_->GetProperty()->SetColor(r, g, b); }
+
+void MeshLayer::set_highlight(const std::vector<Index>& cells) {
+  highlight_ = cells;
+  vtkNew<vtkIdList> ids;
+  ids->SetNumberOfIds(static_cast<vtkIdType>(cells.size()));
+  for (std::size_t i = 0; i < cells.size(); ++i) ids->SetId(static_cast<vtkIdType>(i), cells[i]);
+  highlight_cells_->SetCellList(ids);
+  highlight_cells_->Modified();
+  highlight_actor_->SetVisibility(visible_ && !cells.empty());
+  set_opacity(opacity_);
+}
+
+void MeshLayer::set_clip(bool on, int axis, double fraction) {
+  clip_on_ = on;
+  const auto b = bounds();
+  double origin[3] = {(b[0] + b[1]) / 2, (b[2] + b[3]) / 2, (b[4] + b[5]) / 2};
+  double normal[3] = {0, 0, 0};
+  axis = std::clamp(axis, 0, 2);
+  origin[axis] = b[2 * axis] + std::clamp(fraction, 0.0, 1.0) * (b[2 * axis + 1] - b[2 * axis]);
+  normal[axis] = 1.0;
+  plane_->SetOrigin(origin);
+  plane_->SetNormal(normal);
+  if (on) {
+    surface_->SetInputConnection(clip_->GetOutputPort());
+  } else {
+    surface_->SetInputData(grid_);
+  }
+  surface_->Modified();
+}
+
+std::optional<Index> MeshLayer::pick(vtkRenderer* renderer, int x, int y, std::array<double, 3>* position) const {
+  if (!visible_) return std::nullopt;
+  if (!picker_->Pick(x, y, 0.0, renderer)) return std::nullopt;
+  vtkDataSet* data = picker_->GetDataSet();
+  const vtkIdType cell = picker_->GetCellId();
+  if (!data || cell < 0) return std::nullopt;
+  auto* ids = vtkIdTypeArray::SafeDownCast(data->GetCellData()->GetArray("mesh_cell"));
+  if (!ids || cell >= ids->GetNumberOfTuples()) return std::nullopt;
+  if (position) picker_->GetPickPosition(position->data());
+  return static_cast<Index>(ids->GetValue(cell));
+}
+
+std::array<double, 6> MeshLayer::bounds() const {
+  std::array<double, 6> b{};
+  grid_->GetBounds(b.data());
+  return b;
+}
+
+std::array<double, 3> MeshLayer::cell_centre(Index cell) const {
+  const auto c = cell_barycentre(*mesh_, static_cast<std::size_t>(cell));
+  return {c[0], c[1], mesh_->dimension == 3 ? c[2] : 0.0};
+}
+
+double MeshLayer::cell_size(Index cell) const {
+  const int k = mesh_->vertices_per_cell(), d = mesh_->dimension;
+  double longest = 0;
+  for (int i = 0; i < k; ++i) {
+    for (int j = i + 1; j < k; ++j) {
+      double s = 0;
+      for (int a = 0; a < d; ++a) {
+        const double diff = mesh_->points[static_cast<std::size_t>(mesh_->cells[static_cast<std::size_t>(cell * k + i)] * d + a)] -
+                            mesh_->points[static_cast<std::size_t>(mesh_->cells[static_cast<std::size_t>(cell * k + j)] * d + a)];
+        s += diff * diff;
+      }
+      longest = std::max(longest, std::sqrt(s));
+    }
+  }
+  return longest;
+}
+
+vtkScalarBarActor* MeshLayer::legend() const { return legend_; }
+
+ImageLayer::ImageLayer(const image::Image& image) {
+  vtkNew<vtkImageData> data;
+  data->SetDimensions(image.width, image.height, 1);
+  data->SetOrigin(0.5, 0.5, 0.0);
+  data->SetSpacing(1.0, 1.0, 1.0);
+  data->AllocateScalars(VTK_UNSIGNED_CHAR, 4);
+  auto* out = static_cast<unsigned char*>(data->GetScalarPointer());
+  for (int j = 0; j < image.height; ++j) {
+    const int row = image.height - 1 - j;  // VTK's rows go up
+    for (int x = 0; x < image.width; ++x) {
+      const float* p = image.pixel(x, row);
+      unsigned char* q = out + 4 * (static_cast<std::size_t>(j) * static_cast<std::size_t>(image.width) + static_cast<std::size_t>(x));
+      for (int k = 0; k < 4; ++k) q[k] = static_cast<unsigned char>(std::lround(std::clamp(p[k], 0.0f, 255.0f)));
+    }
+  }
+  actor_ = vtkSmartPointer<vtkImageActor>::New();
+  actor_->GetMapper()->SetInputData(data);
+  actor_->SetPosition(0, 0, -0.02);
+  actor_->InterpolateOff();
+}
+
+ImageLayer::~ImageLayer() = default;
+void ImageLayer::add_to(vtkRenderer* renderer) { renderer->AddActor(actor_); }
+void ImageLayer::remove_from(vtkRenderer* renderer) { renderer->RemoveActor(actor_); }
+void ImageLayer::set_visible(bool visible) { actor_->SetVisibility(visible); }
+void ImageLayer::set_opacity(double opacity) { actor_->SetOpacity(opacity); }
+
+PointsLayer::PointsLayer() {
+  data_ = vtkSmartPointer<vtkPolyData>::New();
+  vtkNew<vtkPolyDataMapper> mapper;
+  mapper->SetInputData(data_);
+  mapper->ScalarVisibilityOff();
+  actor_ = vtkSmartPointer<vtkActor>::New();
+  actor_->SetMapper(mapper);
+  actor_->GetProperty()->SetColor(0.9, 0.05, 0.1);
+  actor_->GetProperty()->SetPointSize(3.0f);
+  actor_->GetProperty()->LightingOff();
+  actor_->SetPosition(0, 0, 0.05);
+}
+
+PointsLayer::~PointsLayer() = default;
+void PointsLayer::add_to(vtkRenderer* renderer) { renderer->AddActor(actor_); }
+void PointsLayer::remove_from(vtkRenderer* renderer) { renderer->RemoveActor(actor_); }
+void PointsLayer::set_visible(bool visible) { actor_->SetVisibility(visible); }
+
+void PointsLayer::set_style(double r, double g, double b, float size) {
+  actor_->GetProperty()->SetColor(r, g, b);
+  actor_->GetProperty()->SetPointSize(size);
+}
+
+void PointsLayer::set_points(const std::vector<double>& xy) {
+  const auto n = static_cast<vtkIdType>(xy.size() / 2);
+  vtkNew<vtkPoints> points;
+  points->SetDataTypeToFloat();
+  points->SetNumberOfPoints(n);
+  vtkNew<vtkCellArray> verts;
+  vtkNew<vtkIdTypeArray> connectivity;
+  connectivity->SetNumberOfTuples(n);
+  vtkNew<vtkIdTypeArray> offsets;
+  offsets->SetNumberOfTuples(n + 1);
+  for (vtkIdType i = 0; i < n; ++i) {
+    points->SetPoint(i, xy[2 * static_cast<std::size_t>(i)], xy[2 * static_cast<std::size_t>(i) + 1], 0.0);
+    connectivity->SetValue(i, i);
+    offsets->SetValue(i, i);
+  }
+  offsets->SetValue(n, n);
+  verts->SetData(offsets, connectivity);
+  data_->SetPoints(points);
+  data_->SetVerts(verts);
+  data_->Modified();
+  count_ = static_cast<std::size_t>(n);
+}
+
+}  // namespace amesh::views

@@ -1,0 +1,139 @@
+// What the viewports show: a mesh (built into a vtkUnstructuredGrid once, re-coloured cheaply),
+// an image under it, and a point overlay (the important vertices of the image-meshing preview).
+// No Qt here: the same layers render in the studio's viewport and in offscreen rendering tests.
+#pragma once
+
+#include <array>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <vtkSmartPointer.h>
+
+#include "core/classify.h"
+#include "core/image/image.h"
+#include "core/mesh.h"
+
+class vtkActor;
+class vtkCellPicker;
+class vtkDataSetSurfaceFilter;
+class vtkExtractCells;
+class vtkExtractGeometry;
+class vtkImageActor;
+class vtkLookupTable;
+class vtkPlane;
+class vtkPolyData;
+class vtkPolyDataMapper;
+class vtkRenderer;
+class vtkScalarBarActor;
+class vtkUnstructuredGrid;
+
+namespace amesh::views {
+
+enum class Colouring { Solid, Quality, Class, ImageColour, Region };
+const char* colouring_label(Colouring c);
+
+class MeshLayer {
+ public:
+  explicit MeshLayer(std::shared_ptr<const Mesh> mesh);
+  ~MeshLayer();
+  MeshLayer(const MeshLayer&) = delete;
+  MeshLayer& operator=(const MeshLayer&) = delete;
+
+  const Mesh& mesh() const { return *mesh_; }
+  void add_to(vtkRenderer* renderer);
+  void remove_from(vtkRenderer* renderer);
+  void set_visible(bool visible);
+
+  // Per-cell values for Colouring::Quality (NaN/inf drawn grey), their range and legend title.
+  void set_quality(const std::vector<double>& values, double lower, double upper, const std::string& title, bool low_is_bad);
+  void set_classes(const Classification& classification);
+  void set_colouring(Colouring colouring);
+  Colouring colouring() const { return colouring_; }
+  bool has_image_colours() const { return has_colours_; }
+  void set_edges(bool on);
+  void set_wireframe(bool on);
+  void set_opacity(double opacity);
+  void set_solid_colour(double r, double g, double b);
+  // Highlighted cells are drawn on top, whole (for tetrahedra inside the mesh too), while the
+  // rest of the mesh fades. Empty: no highlight.
+  void set_highlight(const std::vector<Index>& cells);
+  const std::vector<Index>& highlight() const { return highlight_; }
+  // Clipping keeps the cells on the negative side of the plane through the given fraction of the
+  // bounding box along `axis` (0 x, 1 y, 2 z), whole cells included (no cut faces).
+  void set_clip(bool on, int axis = 0, double fraction = 0.5);
+  bool clipped() const { return clip_on_; }
+
+  // The mesh cell under display position (x, y) of `renderer`, if any, and the picked point.
+  std::optional<Index> pick(vtkRenderer* renderer, int x, int y, std::array<double, 3>* position = nullptr) const;
+  std::array<double, 6> bounds() const;
+  std::array<double, 3> cell_centre(Index cell) const;
+  double cell_size(Index cell) const;
+  // The legend for the active colouring (hidden for solid and image colours).
+  vtkScalarBarActor* legend() const;
+
+ private:
+  void rebuild_colouring();
+  std::shared_ptr<const Mesh> mesh_;
+  vtkSmartPointer<vtkUnstructuredGrid> grid_;
+  vtkSmartPointer<vtkExtractGeometry> clip_;
+  vtkSmartPointer<vtkPlane> plane_;
+  vtkSmartPointer<vtkDataSetSurfaceFilter> surface_;
+  vtkSmartPointer<vtkPolyDataMapper> mapper_;
+  vtkSmartPointer<vtkActor> actor_;
+  vtkSmartPointer<vtkExtractCells> highlight_cells_;
+  vtkSmartPointer<vtkDataSetSurfaceFilter> highlight_surface_;
+  vtkSmartPointer<vtkActor> highlight_actor_;
+  vtkSmartPointer<vtkLookupTable> quality_lut_, class_lut_, region_lut_;
+  vtkSmartPointer<vtkScalarBarActor> legend_;
+  vtkSmartPointer<vtkCellPicker> picker_;
+  Colouring colouring_ = Colouring::Solid;
+  std::vector<Index> highlight_;
+  bool has_colours_ = false;
+  bool has_quality_ = false;
+  bool has_classes_ = false;
+  bool clip_on_ = false;
+  bool visible_ = true;
+  double opacity_ = 1.0;
+  std::string quality_title_ = "quality";
+};
+
+// An image shown in the plane z = 0 below the mesh, pixel (x, row) centred at
+// (x + 0.5, height - row - 0.5) like the image mesher's coordinates.
+class ImageLayer {
+ public:
+  explicit ImageLayer(const image::Image& image);
+  ~ImageLayer();
+  void add_to(vtkRenderer* renderer);
+  void remove_from(vtkRenderer* renderer);
+  void set_visible(bool visible);
+  void set_opacity(double opacity);
+
+ private:
+  vtkSmartPointer<vtkImageActor> actor_;
+};
+
+// Points drawn on top (e.g. the important vertices), as screen-sized dots.
+class PointsLayer {
+ public:
+  PointsLayer();
+  ~PointsLayer();
+  void add_to(vtkRenderer* renderer);
+  void remove_from(vtkRenderer* renderer);
+  // xy coordinates, z = 0.
+  void set_points(const std::vector<double>& xy);
+  void set_visible(bool visible);
+  void set_style(double r, double g, double b, float size);
+  std::size_t count() const { return count_; }
+
+ private:
+  vtkSmartPointer<vtkPolyData> data_;
+  vtkSmartPointer<vtkActor> actor_;
+  std::size_t count_ = 0;
+};
+
+// RGB (0..1) of class c, the same in the 3D view and the charts.
+std::array<double, 3> class_colour(CellClass c);
+
+}  // namespace amesh::views
