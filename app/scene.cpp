@@ -139,12 +139,17 @@ void Scene::set_parallel(bool on) {
 
 void Scene::reset_camera() {
   vtkRenderer* r = view_->renderer();
-  bool flat = parallel_;
-  if (flat) {
+  if (parallel_) {
     vtkCamera* cam = r->GetActiveCamera();
     cam->SetPosition(0, 0, 1);
     cam->SetFocalPoint(0, 0, 0);
     cam->SetViewUp(0, 1, 0);
+  } else {
+    // 3D: an oblique view, z up.
+    vtkCamera* cam = r->GetActiveCamera();
+    cam->SetFocalPoint(0, 0, 0);
+    cam->SetPosition(1.0, -1.6, 1.1);
+    cam->SetViewUp(0, 0, 1);
   }
   r->ResetCamera();
   r->ResetCameraClippingRange();
@@ -204,7 +209,8 @@ void Scene::set_preview(std::shared_ptr<const Mesh> mesh) {
   if (mesh) {
     preview_ = std::make_unique<views::MeshLayer>(std::move(mesh));
     preview_->set_wireframe(true);
-    preview_->set_solid_colour(0.1, 0.25, 0.75);
+    preview_->set_solid_colour(0.1, 0.3, 0.85);
+    preview_->set_opacity(0.55);
     preview_->set_colouring(views::Colouring::Solid);
     preview_->add_to(view_->renderer());
   }

@@ -11,6 +11,8 @@
 #include "cli/args.h"
 #include "cli/json.h"
 #include "cli/image_commands.h"
+#include "core/image/image.h"
+#include "core/io/image_io.h"
 #include "cli/mesh_commands.h"
 #include "cli/report.h"
 #include "core/classify.h"
@@ -329,12 +331,18 @@ int run_convert(const std::vector<std::string>& argv, std::ostream& out) {
 // ---------------------------------------------------------------- generate
 
 int run_generate(const std::vector<std::string>& argv, std::ostream& out) {
-  const Args args(argv, {"--one-region"}, {"-o", "--output", "--n", "--jitter", "--bad-fraction", "--seed", "--to"});
-  args.require_positional(1, "KIND (box or square)");
+  const Args args(argv, {"--one-region"}, {"-o", "--output", "--n", "--jitter", "--bad-fraction", "--seed", "--to", "--width", "--height"});
+  args.require_positional(1, "KIND (box, square or picture)");
   auto output = args.value("-o");
   if (!output) output = args.value("--output");
   if (!output) throw UsageError("missing -o OUT");
   const std::string& kind = args.positional()[0];
+  if (kind == "picture") {
+    const image::Image picture = image::sample_picture(args.integer("--width", 320, 16, 8192), args.integer("--height", 240, 16, 8192));
+    io::write_image(*output, picture);
+    out << "generated picture: " << picture.width << " x " << picture.height << " pixels -> " << *output << '\n';
+    return 0;
+  }
   const int n = args.integer("--n", 6, 1, kind == "box" ? 1000 : 5000);
   const double jitter = args.real("--jitter", 0.15, 0.0, 0.3);
   const double bad = args.real("--bad-fraction", kind == "box" ? 0.02 : 0.05, 0.0, 1.0);
@@ -356,7 +364,7 @@ int run_generate(const std::vector<std::string>& argv, std::ostream& out) {
     p.seed = static_cast<std::uint64_t>(seed);
     m = square_triangles(p);
   } else {
-    throw UsageError("unknown sample kind '" + kind + "' (box or square)");
+    throw UsageError("unknown sample kind '" + kind + "' (box, square or picture)");
   }
   io::write_mesh(m, *output, format_option(args, "--to"));
   out << "generated " << kind << ": " << m.cell_count() << ' ' << plural_cells(m) << ", " << m.vertex_count()
@@ -413,8 +421,11 @@ const std::vector<Command>& commands() {
        "  The formats follow from the extensions; --from/--to override them (amesh formats lists\n"
        "  the names, e.g. msh2, stl-ascii, ply-ascii).\n",
        run_convert},
-      {"generate", "writes a generated sample mesh with deliberately bad cells",
+      {"generate", "writes a generated sample mesh with deliberately bad cells, or a sample picture",
        "usage: amesh generate box|square -o OUT [--n N] [--jitter J] [--bad-fraction F] [--seed S] [--one-region]\n"
+       "       amesh generate picture -o OUT.png [--width W] [--height H]\n"
+       "  picture: shapes on a transparent background (a disc with a thick outline, a gradient square,\n"
+       "  a triangle, a thin line), antialiased: a sample for image meshing.\n"
        "  box: N^3 cubes of 6 tetrahedra each in [0,1]^3, two regions; square: N^2 squares of 2\n"
        "  triangles. Interior vertices are jittered by J (fraction of a cell, default 0.15) and a\n"
        "  fraction F of them pushed hard, making slivers, caps, needles and daggers.\n",

@@ -14,3 +14,4 @@ endfunction()
 
 check_sample(box-bad-cells.mesh generate box --n 6 --bad-fraction 0.15)
 check_sample(square-bad-cells.msh generate square --n 12)
+check_sample(shapes.png generate picture)

@@ -436,7 +436,7 @@ PointsLayer::PointsLayer() {
   actor_ = vtkSmartPointer<vtkActor>::New();
   actor_->SetMapper(mapper);
   actor_->GetProperty()->SetColor(0.9, 0.05, 0.1);
-  actor_->GetProperty()->SetPointSize(3.0f);
+  actor_->GetProperty()->SetPointSize(2.0f);
   actor_->GetProperty()->LightingOff();
   actor_->SetPosition(0, 0, 0.05);
 }

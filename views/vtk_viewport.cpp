@@ -52,6 +52,10 @@ VtkViewport::VtkViewport(QWidget* parent) : QOpenGLWidget(parent) {
   renderer_->SetBackground(0.96, 0.96, 0.97);
   renderer_->SetBackground2(0.78, 0.81, 0.86);
   renderer_->GradientBackgroundOn();
+  // Faded meshes behind highlighted cells are translucent: sort their fragments properly.
+  renderer_->SetUseDepthPeeling(true);
+  renderer_->SetMaximumNumberOfPeels(8);
+  renderer_->SetOcclusionRatio(0.0);
 }
 
 VtkViewport::~VtkViewport() {

@@ -44,4 +44,55 @@ Rgba sample(const Image& image, double px, double py) {
   return out;
 }
 
+Image sample_picture(int width, int height) {
+  Image img = make_image(width, height, {255, 255, 255, 0});
+  img.source = "sample picture";
+  const double s = std::min(width, height) / 240.0;
+  // Coverage of a shape by 4 x 4 subsamples per pixel (antialiasing), then "over" compositing.
+  auto paint = [&](auto inside, auto colour) {
+    for (int row = 0; row < height; ++row) {
+      for (int x = 0; x < width; ++x) {
+        int hits = 0;
+        for (int sy = 0; sy < 4; ++sy)
+          for (int sx = 0; sx < 4; ++sx) hits += inside(x + (sx + 0.5) / 4.0, row + (sy + 0.5) / 4.0) ? 1 : 0;
+        if (hits == 0) continue;
+        const double a = hits / 16.0;
+        const Rgba c = colour(x + 0.5, row + 0.5);
+        float* p = img.rgba.data() + (static_cast<std::size_t>(row) * static_cast<std::size_t>(width) + static_cast<std::size_t>(x)) * 4;
+        const double ca = a * c[3] / 255.0, da = p[3] / 255.0;
+        const double out_a = ca + da * (1 - ca);
+        for (int k = 0; k < 3; ++k) {
+          const double v = out_a > 0 ? (c[static_cast<std::size_t>(k)] * ca + p[k] * da * (1 - ca)) / out_a : 0.0;
+          p[k] = static_cast<float>(std::round(v));
+        }
+        p[3] = static_cast<float>(std::round(255.0 * out_a));
+      }
+    }
+  };
+  auto flat = [](Rgba c) { return [c](double, double) { return c; }; };
+  // Square with a horizontal gradient from orange to yellow.
+  const double x0 = 150 * s, x1 = 290 * s, y0 = 30 * s, y1 = 150 * s;
+  paint([&](double x, double y) { return x >= x0 && x <= x1 && y >= y0 && y <= y1; },
+        [&](double x, double) {
+          const double t = (x - x0) / (x1 - x0);
+          return Rgba{250.0f, static_cast<float>(std::round(120 + 120 * t)), 30.0f, 255.0f};
+        });
+  // Disc with a thick dark outline.
+  const double cx = 95 * s, cy = 110 * s, r = 70 * s;
+  paint([&](double x, double y) { return std::hypot(x - cx, y - cy) <= r; }, flat({20, 30, 60, 255}));
+  paint([&](double x, double y) { return std::hypot(x - cx, y - cy) <= r - 7 * s; }, flat({60, 120, 210, 255}));
+  // Triangle.
+  const double ax = 170 * s, ay = 220 * s, bx = 300 * s, by = 215 * s, qx = 230 * s, qy = 120 * s;
+  auto edge = [](double px, double py, double ux, double uy, double vx, double vy) { return (vx - ux) * (py - uy) - (vy - uy) * (px - ux); };
+  paint([&](double x, double y) {
+          const double e0 = edge(x, y, ax, ay, bx, by), e1 = edge(x, y, bx, by, qx, qy), e2 = edge(x, y, qx, qy, ax, ay);
+          return (e0 >= 0 && e1 >= 0 && e2 >= 0) || (e0 <= 0 && e1 <= 0 && e2 <= 0);
+        },
+        flat({200, 40, 50, 255}));
+  // A thin grey line across the picture.
+  paint([&](double x, double y) { return std::fabs((y - 200 * s) - 0.25 * (x - 20 * s)) <= 1.0 * s && x >= 20 * s && x <= 140 * s; },
+        flat({90, 90, 90, 255}));
+  return img;
+}
+
 }  // namespace amesh::image

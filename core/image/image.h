@@ -41,6 +41,11 @@ Image make_image(int width, int height, Rgba fill = {0, 0, 0, 255});
 // Sets pixel (x, row).
 void set_pixel(Image& image, int x, int row, Rgba colour);
 
+// A generated test picture (the shipped sample resources/samples/shapes.png): on a transparent
+// background a disc with a thick dark outline, a square with a colour gradient, a triangle and a
+// thin line, antialiased. Deterministic.
+Image sample_picture(int width = 320, int height = 240);
+
 // The colour at mesh position (px, py), bilinearly interpolated between pixel centres and clamped
 // to the image.
 Rgba sample(const Image& image, double px, double py);
