@@ -1,0 +1,368 @@
+// The studio driven through its real widgets under Xvfb: File actions with their dialogs, the
+// threshold slider, Create mesh, undo/redo, Export Mesh As, the linked charts, picking, errors and
+// cancellation.
+#include <QAction>
+#include <QCheckBox>
+#include <fstream>
+#include <QApplication>
+#include <QDialog>
+#include <QDialogButtonBox>
+#include <QDoubleSpinBox>
+#include <QFileDialog>
+#include <QJsonDocument>
+#include <QJsonObject>
+#include <QLabel>
+#include <QLineEdit>
+#include <QMessageBox>
+#include <QProcess>
+#include <QPushButton>
+#include <QSlider>
+#include <QStandardPaths>
+#include <QTimer>
+#include <QTreeView>
+
+#include <functional>
+#include <numeric>
+
+#include <QChart>
+
+#include "app/main_window.h"
+#include "core/classify.h"
+#include "core/evaluation.h"
+#include "core/image/image.h"
+#include "core/io/image_io.h"
+#include "core/io/mesh_io.h"
+#include "core/quality.h"
+#include "test_support.h"
+
+using namespace amesh;
+using amesh::app::ItemKind;
+using amesh::app::MainWindow;
+
+namespace {
+
+// Calls `act` on the first modal dialog of type T that appears (polling), within a few seconds.
+template <class T>
+void when_dialog(std::function<void(T*)> act) {
+  auto tries = std::make_shared<int>(0);
+  auto poll = std::make_shared<std::function<void()>>();
+  *poll = [act, tries, poll] {
+    if (auto* dialog = qobject_cast<T*>(QApplication::activeModalWidget())) {
+      act(dialog);
+      return;
+    }
+    if (++*tries < 100) QTimer::singleShot(50, *poll);
+  };
+  QTimer::singleShot(50, *poll);
+}
+
+void answer_file_dialog(const QString& path, const QString& filter = {}) {
+  when_dialog<QFileDialog>([path, filter](QFileDialog* d) {
+    if (!filter.isEmpty()) d->selectNameFilter(filter);
+    // Type the path into the dialog's file name field and press Enter, as a user would.
+    auto* edit = d->findChild<QLineEdit*>("fileNameEdit");
+    if (!edit) {
+      d->selectFile(path);
+      QMetaObject::invokeMethod(d, "accept", Qt::QueuedConnection);
+      return;
+    }
+    edit->setText(path);
+    QTest::keyClick(edit, Qt::Key_Return);
+  });
+}
+
+bool wait_idle(MainWindow& w, int ms = 60000) {
+  QTest::qWait(100);
+  QElapsedTimer t;
+  t.start();
+  while (w.jobs()->busy() && t.elapsed() < ms) QTest::qWait(20);
+  QTest::qWait(50);
+  return !w.jobs()->busy();
+}
+
+QString sample_picture(const test::TempDir& dir) {
+  const std::string path = dir.file("shapes.png");
+  io::write_image(path, image::sample_picture());
+  return QString::fromStdString(path);
+}
+
+void open_through_menu(MainWindow& w, const QString& action, const QString& path) {
+  answer_file_dialog(path);
+  w.action(action)->trigger();
+  QVERIFY(wait_idle(w));
+}
+
+QMessageBox* visible_message_box() {
+  for (QWidget* widget : QApplication::topLevelWidgets())
+    if (auto* box = qobject_cast<QMessageBox*>(widget); box && box->isVisible()) return box;
+  return nullptr;
+}
+
+// A left-button drag across a chart from one category to another, as mouse events.
+void drag_chart(views::BarChart* chart, int from, int to) {
+  const QRectF area = chart->chart()->plotArea();
+  const double step = area.width() / chart->categories().size();
+  auto point = [&](int k) { return chart->mapFromScene(chart->chart()->mapToScene(QPointF(area.left() + (k + 0.5) * step, area.center().y()))); };
+  // Mouse events of a QGraphicsView arrive at its viewport, in viewport coordinates.
+  QWidget* target = chart->viewport();
+  const QPoint a = point(from), b = point(to);
+  QMouseEvent press(QEvent::MouseButtonPress, a, target->mapToGlobal(a), Qt::LeftButton, Qt::LeftButton, Qt::NoModifier);
+  QApplication::sendEvent(target, &press);
+  for (int i = 1; i <= 5; ++i) {
+    const QPoint p = a + (b - a) * i / 5;
+    QMouseEvent move(QEvent::MouseMove, p, target->mapToGlobal(p), Qt::NoButton, Qt::LeftButton, Qt::NoModifier);
+    QApplication::sendEvent(target, &move);
+  }
+  QMouseEvent release(QEvent::MouseButtonRelease, b, target->mapToGlobal(b), Qt::LeftButton, Qt::NoButton, Qt::NoModifier);
+  QApplication::sendEvent(target, &release);
+}
+
+void click_chart(views::BarChart* chart, int k) {
+  const QRectF area = chart->chart()->plotArea();
+  const double step = area.width() / chart->categories().size();
+  const QPoint p = chart->mapFromScene(chart->chart()->mapToScene(QPointF(area.left() + (k + 0.5) * step, area.center().y())));
+  QWidget* target = chart->viewport();
+  QMouseEvent press(QEvent::MouseButtonPress, p, target->mapToGlobal(p), Qt::LeftButton, Qt::LeftButton, Qt::NoModifier);
+  QApplication::sendEvent(target, &press);
+  QMouseEvent release(QEvent::MouseButtonRelease, p, target->mapToGlobal(p), Qt::LeftButton, Qt::NoButton, Qt::NoModifier);
+  QApplication::sendEvent(target, &release);
+}
+
+std::unique_ptr<MainWindow> make_window() {
+  auto w = std::make_unique<MainWindow>();
+  w->resize(1400, 900);
+  w->show();
+  if (!QTest::qWaitForWindowExposed(w.get())) qWarning("window not exposed");
+  return w;
+}
+
+}  // namespace
+
+class TestStudio : public QObject {
+  Q_OBJECT
+ private slots:
+  void initTestCase() { QStandardPaths::setTestModeEnabled(true); }
+
+  void threshold_slider_matches_the_cli() {
+    test::TempDir dir;
+    const QString picture = sample_picture(dir);
+    auto w = make_window();
+    open_through_menu(*w, "open_image", picture);
+    QCOMPARE(w->document()->size(), std::size_t{1});
+    QCOMPARE(w->document()->items()[0].kind, ItemKind::Image);
+    app::ImagePanel* panel = w->image_panel();
+    QCOMPARE(panel->threshold_spin()->value(), 4.0);
+    // Eight steps of 0.5 % to the right: 8 %.
+    panel->threshold_slider()->setFocus();
+    for (int i = 0; i < 8; ++i) QTest::keyClick(panel->threshold_slider(), Qt::Key_Right);
+    QCOMPARE(panel->threshold_spin()->value(), 8.0);
+    QCOMPARE(w->document()->items()[0].params.threshold_percent, 8.0);
+    QProcess cli;
+    cli.start(AMESH_BINARY, {"image", picture, "-o", QString::fromStdString(dir.file("cli.vtu")), "--threshold", "8", "--json"});
+    QVERIFY(cli.waitForFinished(60000));
+    QCOMPARE(cli.exitCode(), 0);
+    const QJsonObject report = QJsonDocument::fromJson(cli.readAllStandardOutput()).object();
+    const auto expected = static_cast<std::size_t>(report["important_before_thinning"].toInteger());
+    QVERIFY(expected > 0);
+    QCOMPARE(panel->important_count(), expected);
+    QVERIFY(panel->important_label()->text().contains(QLocale(QLocale::English).toString(static_cast<qulonglong>(expected))));
+    QCOMPARE(w->scene()->overlay_count(), expected);
+    // The slider drag is one undo step.
+    w->action("undo")->trigger();
+    QCOMPARE(panel->threshold_spin()->value(), 4.0);
+    QCOMPARE(w->document()->items()[0].params.threshold_percent, 4.0);
+    w->action("redo")->trigger();
+    QCOMPARE(panel->threshold_spin()->value(), 8.0);
+  }
+
+  void create_mesh_undo_redo_and_export() {
+    test::TempDir dir;
+    const QString picture = sample_picture(dir);
+    auto w = make_window();
+    open_through_menu(*w, "open_image", picture);
+    QTest::mouseClick(w->image_panel()->create_button(), Qt::LeftButton);
+    QVERIFY(wait_idle(*w));
+    QCOMPARE(w->document()->size(), std::size_t{2});
+    const app::Item mesh_item = w->document()->items()[1];
+    QCOMPARE(mesh_item.kind, ItemKind::Mesh);
+    QCOMPARE(mesh_item.parent, w->document()->items()[0].id);
+    QVERIFY(mesh_item.mesh->cell_count() > 100);
+    QVERIFY(mesh_item.mesh->find_vertex_attribute("color"));
+    w->action("undo")->trigger();
+    QCOMPARE(w->document()->size(), std::size_t{1});
+    w->action("redo")->trigger();
+    QCOMPARE(w->document()->size(), std::size_t{2});
+    // Export through the menu and read it back.
+    w->select_item(w->document()->items()[1].id);
+    const QString out = QString::fromStdString(dir.file("exported.vtu"));
+    QString filter;
+    for (const auto& f : io::mesh_formats())
+      if (f.format == io::MeshFormat::Vtu) filter = QStringLiteral("%1 (*%2)").arg(QString::fromUtf8(f.description.data(), static_cast<int>(f.description.size())), QString(f.extension.data()));
+    answer_file_dialog(out, filter);
+    w->action("export_mesh")->trigger();
+    QTest::qWait(200);
+    QVERIFY2(QFileInfo::exists(out), qPrintable(w->last_error()));
+    const Mesh back = io::read_mesh(out.toStdString());
+    const Mesh& original = *w->document()->items()[1].mesh;
+    QCOMPARE(back.cells, original.cells);
+    QCOMPARE(back.points.size(), original.points.size());
+    for (std::size_t i = 0; i < back.points.size(); ++i) QCOMPARE(back.points[i], original.points[i]);
+    QVERIFY(back.find_vertex_attribute("color"));
+    QCOMPARE(back.find_vertex_attribute("color")->values, original.find_vertex_attribute("color")->values);
+  }
+
+  void histogram_counts_range_selection_classes_and_picking() {
+    auto w = make_window();
+    const QString sample = QString(AMESH_SOURCE_DIR) + "/resources/samples/box-bad-cells.mesh";
+    open_through_menu(*w, "open_mesh", sample);
+    QCOMPARE(w->document()->size(), std::size_t{1});
+    const Mesh& mesh = *w->document()->items()[0].mesh;
+    const std::vector<double> shape = cell_quality(mesh, QualityMeasure::Shape);
+    const QualitySummary core = quality_summary(shape, QualityMeasure::Shape, {20, std::nullopt, std::nullopt});
+    views::BarChart* hist = w->histogram_chart();
+    QCOMPARE(hist->categories().size(), 20);
+    for (std::size_t k = 0; k < core.histogram.counts.size(); ++k)
+      QCOMPARE(hist->series_data()[0].values[k], static_cast<double>(core.histogram.counts[k]));
+    QCOMPARE(w->quality_panel()->summary()->worst_cell, core.worst_cell);
+    // Drag across bins 8..12: exactly the cells in those bins light up.
+    drag_chart(hist, 8, 12);
+    std::int64_t expected = 0;
+    for (int k = 8; k <= 12; ++k) expected += core.histogram.counts[static_cast<std::size_t>(k)];
+    QCOMPARE(static_cast<std::int64_t>(w->quality_panel()->highlighted().size()), expected);
+    for (Index c : w->quality_panel()->highlighted()) {
+      const auto bin = core.histogram.bin_of(shape[static_cast<std::size_t>(c)]);
+      QVERIFY(bin >= 8 && bin <= 12);
+    }
+    QCOMPARE(hist->selected(), (std::set<int>{8, 9, 10, 11, 12}));
+    QCOMPARE(w->scene()->mesh_layer(w->document()->items()[0].id)->highlight().size(), static_cast<std::size_t>(expected));
+    // A class bar: that class, at the panel's minimum degree.
+    const Classification classes = classify_cells(mesh);
+    const auto order = classes_for_dimension(3);
+    const int sliver = static_cast<int>(std::find(order.begin(), order.end(), CellClass::Sliver) - order.begin());
+    click_chart(w->class_chart(), sliver);
+    QCOMPARE(w->quality_panel()->highlighted(), filter_cells(classes, {CellClass::Sliver}, w->quality_panel()->min_degree_spin()->value()));
+    const auto counts = class_counts(classes);
+    for (std::size_t k = 0; k < counts.size(); ++k) QCOMPARE(w->class_chart()->series_data()[0].values[k], static_cast<double>(counts[k].count));
+    // Picking a cell in the middle of the view selects it and its histogram bar.
+    w->scene()->reset_camera();
+    QTest::qWait(100);
+    views::VtkViewport* view = w->viewport();
+    const QPoint centre(view->width() / 2, view->height() / 2);
+    QTest::mouseClick(view, Qt::LeftButton, Qt::NoModifier, centre);
+    QTest::qWait(100);
+    QCOMPARE(w->quality_panel()->highlighted().size(), std::size_t{1});
+    const Index picked = w->quality_panel()->highlighted()[0];
+    QCOMPARE(hist->selected(), (std::set<int>{static_cast<int>(core.histogram.bin_of(shape[static_cast<std::size_t>(picked)]))}));
+    QVERIFY(w->quality_panel()->describe(w->document()->items()[0].id, picked).contains(QString("cell %1").arg(picked)));
+    // Go to worst cell selects the worst cell.
+    QTest::mouseClick(w->quality_panel()->worst_button(), Qt::LeftButton);
+    QCOMPARE(w->quality_panel()->highlighted(), std::vector<Index>{static_cast<Index>(core.worst_cell)});
+    // The threshold highlight.
+    w->quality_panel()->threshold_spin()->setValue(0.3);
+    w->quality_panel()->threshold_check()->setChecked(true);
+    std::size_t below = 0;
+    for (double v : shape) below += v <= 0.3;
+    QCOMPARE(w->quality_panel()->highlighted().size(), below);
+  }
+
+  void corrupt_file_shows_an_error_and_keeps_the_document() {
+    test::TempDir dir;
+    auto w = make_window();
+    open_through_menu(*w, "open_image", sample_picture(dir));
+    QCOMPARE(w->document()->size(), std::size_t{1});
+    const std::string corrupt = dir.file("corrupt.png");
+    {
+      std::ofstream f(corrupt, std::ios::binary);
+      f << "\x89PNG\r\n\x1a\n" << std::string(64, 'x');
+    }
+    open_through_menu(*w, "open_image", QString::fromStdString(corrupt));
+    QCOMPARE(w->document()->size(), std::size_t{1});
+    QMessageBox* box = visible_message_box();
+    QVERIFY(box);
+    QVERIFY2(box->text().contains("corrupt.png"), qPrintable(box->text()));
+    box->close();
+    // A mesh file with a bad line: the message names the file and line.
+    const std::string bad = dir.file("bad.off");
+    {
+      std::ofstream f(bad);
+      f << "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 zero\n3 0 1 2\n";
+    }
+    open_through_menu(*w, "open_mesh", QString::fromStdString(bad));
+    QCOMPARE(w->document()->size(), std::size_t{1});
+    box = visible_message_box();
+    QVERIFY(box);
+    QVERIFY2(box->text().contains("bad.off") && box->text().contains("5"), qPrintable(box->text()));
+    box->close();
+  }
+
+  void cancelling_a_long_job_keeps_the_document() {
+    auto w = make_window();
+    open_through_menu(*w, "open_mesh", QString(AMESH_SOURCE_DIR) + "/resources/samples/box-bad-cells.mesh");
+    QCOMPARE(w->document()->size(), std::size_t{1});
+    w->select_item(w->document()->items()[0].id);
+    // Remesh with a volume bound that would give tens of millions of tetrahedra.
+    when_dialog<QDialog>([](QDialog* d) {
+      const auto spins = d->findChildren<QDoubleSpinBox*>();
+      for (QDoubleSpinBox* s : spins)
+        if (s->decimals() == 6) s->setValue(1e-6);
+      d->accept();
+    });
+    w->action("remesh")->trigger();
+    QTRY_VERIFY_WITH_TIMEOUT(w->jobs()->busy(), 5000);
+    QTest::qWait(300);
+    QVERIFY(w->cancel_button()->isVisible());
+    QElapsedTimer t;
+    t.start();
+    QTest::mouseClick(w->cancel_button(), Qt::LeftButton);
+    QVERIFY(wait_idle(*w, 10000));
+    QVERIFY(t.elapsed() < 3000);
+    QCOMPARE(w->document()->size(), std::size_t{1});
+    QCOMPARE(w->document()->undo_stack()->count(), 1);  // only the open
+  }
+
+  void view_and_mesh_menus() {
+    auto w = make_window();
+    open_through_menu(*w, "open_mesh", QString(AMESH_SOURCE_DIR) + "/resources/samples/box-bad-cells.mesh");
+    const auto id = w->document()->items()[0].id;
+    w->select_item(id);
+    for (const char* a : {"colour_quality", "colour_class", "colour_region", "colour_solid"}) {
+      w->action(a)->trigger();
+      QTest::qWait(30);
+    }
+    w->action("clip")->setChecked(true);
+    QVERIFY(w->scene()->mesh_layer(id)->clipped());
+    w->action("clip")->setChecked(false);
+    w->action("hull")->trigger();
+    QVERIFY(wait_idle(*w));
+    QCOMPARE(w->document()->size(), std::size_t{2});
+    QCOMPARE(w->document()->items()[1].mesh->cell_dimension, 2);
+    // Rename through the model, duplicate, delete, all undoable.
+    w->document()->setData(w->document()->index_of(id), "box", Qt::EditRole);
+    QCOMPARE(w->document()->find(id)->name, QString("box"));
+    w->select_item(id);
+    w->action("duplicate")->trigger();
+    QCOMPARE(w->document()->size(), std::size_t{3});
+    w->action("undo")->trigger();
+    w->action("undo")->trigger();
+    QCOMPARE(w->document()->find(id)->name, QString("box-bad-cells.mesh"));
+    w->select_item(id);
+    w->action("delete")->trigger();
+    QCOMPARE(w->document()->size(), std::size_t{0});  // the hull goes with its parent
+    w->action("undo")->trigger();
+    QCOMPARE(w->document()->size(), std::size_t{2});
+    // A screenshot is written.
+    test::TempDir dir;
+    QVERIFY(w->save_screenshot(QString::fromStdString(dir.file("shot.png"))));
+    QVERIFY(QImage(QString::fromStdString(dir.file("shot.png"))).width() > 100);
+  }
+};
+
+int main(int argc, char** argv) {
+  views::VtkViewport::install_default_format();
+  QApplication app(argc, argv);
+  QApplication::setOrganizationName("AdaptiveMeshStudioTests");
+  TestStudio test;
+  return QTest::qExec(&test, argc, argv);
+}
+
+#include "test_studio.moc"
