@@ -176,7 +176,7 @@ void MainWindow::build_docks() {
   chart_dock->setObjectName("ChartDock");
   chart_dock->setWidget(charts_);
   addDockWidget(Qt::BottomDockWidgetArea, chart_dock);
-  resizeDocks({chart_dock}, {260}, Qt::Vertical);
+  resizeDocks({chart_dock}, {300}, Qt::Vertical);
 }
 
 void MainWindow::build_menus() {
@@ -288,6 +288,7 @@ void MainWindow::build_menus() {
   clip_slider_->setRange(0, 100);
   clip_slider_->setValue(50);
   clip_slider_->setMinimumWidth(200);
+  clip_slider_->setMaximumWidth(360);
   clip_bar_->addWidget(clip_slider_);
   clip_bar_->hide();
   auto apply_clip = [this, clip] { scene_->set_clip(clip->isChecked(), clip_axis_->currentIndex(), clip_slider_->value() / 100.0); };
@@ -346,6 +347,7 @@ void MainWindow::restore_settings() {
   image_panel_->eyedropper_tolerance = s.value("eyedropper_tolerance", 2.0).toDouble();
   if (s.contains("geometry")) restoreGeometry(s.value("geometry").toByteArray());
   if (s.contains("state")) restoreState(s.value("state").toByteArray());
+  clip_bar_->setVisible(false);  // shown with View > Clipping Plane only
   update_recent_menu();
 }
 

@@ -117,8 +117,7 @@ QualityPanel::QualityPanel(Document* document, Scene* scene, views::BarChart* hi
     std::vector<Index> cells;
     for (std::size_t c = 0; c < e->values.size(); ++c)
       if (e->summary.histogram.bin_of(e->values[c]) == bin) cells.push_back(static_cast<Index>(c));
-    set_highlight(cells, QStringLiteral("histogram bin %1").arg(histogram_->categories().value(bin)));
-    histogram_->set_selected({bin});
+    set_highlight(cells, QStringLiteral("histogram bin %1").arg(histogram_->categories().value(bin)), std::set<int>{bin});
   });
   connect(histogram_, &views::BarChart::range_selected, this, [this](int first, int last) {
     Evaluation* e = evaluation(item_);
@@ -130,8 +129,7 @@ QualityPanel::QualityPanel(Document* document, Scene* scene, views::BarChart* hi
     }
     std::set<int> bars;
     for (int b = first; b <= last; ++b) bars.insert(b);
-    set_highlight(cells, QStringLiteral("histogram bins %1 .. %2").arg(histogram_->categories().value(first), histogram_->categories().value(last)));
-    histogram_->set_selected(bars);
+    set_highlight(cells, QStringLiteral("histogram bins %1 .. %2").arg(histogram_->categories().value(first), histogram_->categories().value(last)), bars);
   });
   auto angle_cells = [this](int first, int last) {
     Evaluation* e = evaluation(item_);
@@ -260,7 +258,7 @@ void QualityPanel::recompute() {
   scene_->render();
 }
 
-void QualityPanel::update_charts() {
+void QualityPanel::update_charts(bool histogram_only) {
   Evaluation* e = evaluation(item_);
   if (!e) return;
   const Item* item = doc_->find(item_);
@@ -271,6 +269,15 @@ void QualityPanel::update_charts() {
   for (std::size_t k = 0; k < h.counts.size(); ++k) bins << QString::number(edges[k], 'g', 3);
   std::vector<views::BarSeriesData> series{{item->name, {}, QColor(70, 120, 190)}};
   for (const auto c : h.counts) series[0].values.push_back(static_cast<double>(c));
+  if (!highlight_.empty()) {
+    // The highlighted cells per bin, next to all cells: brushing in the viewport shows in the chart.
+    views::BarSeriesData marked{"highlighted", std::vector<double>(h.counts.size(), 0.0), QColor(255, 110, 20)};
+    for (const Index c : highlight_) {
+      const auto bin = h.bin_of(e->values[static_cast<std::size_t>(c)]);
+      if (bin >= 0 && bin < static_cast<std::ptrdiff_t>(h.counts.size())) marked.values[static_cast<std::size_t>(bin)] += 1.0;
+    }
+    series.push_back(marked);
+  }
   std::vector<views::BarSeriesData> angle_series{{item->name, {}, QColor(70, 120, 190)}};
   for (const auto c : e->angles.counts) angle_series[0].values.push_back(static_cast<double>(c));
   if (const Item* other = doc_->find(compare_); other && compare_ != item_) {
@@ -287,6 +294,7 @@ void QualityPanel::update_charts() {
   const QString measure = QString::fromUtf8(std::string(measure_name(e->summary.measure)).c_str());
   histogram_->set_data(QStringLiteral("%1 histogram").arg(measure), bins, series);
   histogram_->set_bin_edges(edges);
+  if (!histogram_only) {
   QStringList angle_bins;
   std::vector<double> angle_edges;
   for (std::size_t k = 0; k <= e->angles.counts.size(); ++k) angle_edges.push_back(static_cast<double>(k) * e->angles.bin_width());
@@ -303,10 +311,23 @@ void QualityPanel::update_charts() {
     class_series.values.push_back(static_cast<double>(c.count));
   }
   classes_->set_data("Classes", names, {class_series}, colours);
+  }
 }
 
-void QualityPanel::set_highlight(std::vector<Index> cells, const QString& why) {
+void QualityPanel::set_highlight(std::vector<Index> cells, const QString& why, std::optional<std::set<int>> histogram_bins) {
   highlight_ = std::move(cells);
+  // The histogram shows the highlighted cells per bin next to all cells; its selected bars are the
+  // ones the user dragged over, or else the bins of the highlighted cells.
+  update_charts(true);
+  Evaluation* e = evaluation(item_);
+  std::set<int> bins = histogram_bins.value_or(std::set<int>{});
+  if (e && !histogram_bins) {
+    for (const Index c : highlight_) {
+      const auto bin = e->summary.histogram.bin_of(e->values[static_cast<std::size_t>(c)]);
+      if (bin >= 0 && bin < static_cast<std::ptrdiff_t>(e->summary.histogram.counts.size())) bins.insert(static_cast<int>(bin));
+    }
+  }
+  histogram_->set_selected(bins);
   if (views::MeshLayer* layer = scene_->mesh_layer(item_)) layer->set_highlight(highlight_);
   const Item* item = doc_->find(item_);
   const std::size_t total = item && item->mesh ? item->mesh->cell_count() : 0;
@@ -317,10 +338,9 @@ void QualityPanel::set_highlight(std::vector<Index> cells, const QString& why) {
 }
 
 void QualityPanel::clear_highlight() {
-  histogram_->set_selected({});
   angles_->set_selected({});
   classes_->set_selected({});
-  set_highlight({}, {});
+  set_highlight({}, {}, std::set<int>{});
 }
 
 void QualityPanel::highlight_from_threshold() {
@@ -368,8 +388,6 @@ void QualityPanel::cell_picked(ItemId item, Index cell) {
   const Item* it = doc_->find(item_);
   if (!e || !it || cell < 0 || static_cast<std::size_t>(cell) >= e->values.size()) return;
   set_highlight({cell}, QStringLiteral("picked cell %1").arg(cell));
-  const auto bin = e->summary.histogram.bin_of(e->values[static_cast<std::size_t>(cell)]);
-  histogram_->set_selected(bin >= 0 && bin < static_cast<std::ptrdiff_t>(e->summary.histogram.counts.size()) ? std::set<int>{static_cast<int>(bin)} : std::set<int>{});
   std::set<int> angle_bins;
   for (const double a : cell_angles(*it->mesh, static_cast<std::size_t>(cell)))
     angle_bins.insert(std::min(static_cast<int>(a / e->angles.bin_width()), static_cast<int>(e->angles.counts.size()) - 1));

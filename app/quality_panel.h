@@ -9,6 +9,7 @@
 #include <map>
 #include <memory>
 #include <optional>
+#include <set>
 #include <vector>
 
 #include "app/document.h"
@@ -65,8 +66,8 @@ class QualityPanel : public QWidget {
   };
   Evaluation* evaluation(ItemId id);
   void recompute();
-  void update_charts();
-  void set_highlight(std::vector<Index> cells, const QString& why);
+  void update_charts(bool histogram_only = false);
+  void set_highlight(std::vector<Index> cells, const QString& why, std::optional<std::set<int>> histogram_bins = std::nullopt);
   void highlight_from_threshold();
   void highlight_from_classes();
   void rebuild_class_checks();

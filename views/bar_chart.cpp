@@ -75,6 +75,7 @@ void BarChart::set_data(const QString& title, const QStringList& categories, con
     grouped->setBarWidth(series.size() > 1 ? 0.9 : 0.95);
     bars = grouped;
     c->legend()->setVisible(series.size() > 1);
+    c->legend()->setAlignment(Qt::AlignRight);
   }
   c->addSeries(bars);
   auto* x = new QBarCategoryAxis;
