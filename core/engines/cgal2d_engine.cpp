@@ -73,6 +73,7 @@ void flood(const Cdt& cdt, Face start, int from, int value) {
 // range insertion does), and returns the vertex of every input point (duplicates share one).
 std::vector<Vertex> insert_points(Cdt& cdt, const std::vector<double>& coordinates) {
   const std::size_t n = coordinates.size() / 2;
+  if (n == 0) return {};  // (CGAL's property map of an empty vector indexes element 0)
   std::vector<Point> points;
   points.reserve(n);
   for (std::size_t i = 0; i < n; ++i) points.emplace_back(coordinates[2 * i], coordinates[2 * i + 1]);

@@ -50,6 +50,7 @@ image::Image read_image(const std::string& path) {
   // Channel layout: grey, grey + alpha, RGB, RGBA (further channels ignored). The alpha channel
   // is the one the file names alpha, else the 2nd (of 2) or the 4th.
   int alpha = spec.alpha_channel;
+  if (alpha >= channels) alpha = -1;
   if (alpha < 0 && (channels == 2 || channels >= 4)) alpha = channels == 2 ? 1 : 3;
   const int colour_channels = channels >= 3 ? 3 : 1;
   img.rgba.resize(n * 4);
