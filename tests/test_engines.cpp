@@ -7,6 +7,7 @@
 #include <thread>
 
 #include "core/engines/mesher.h"
+#include "core/engines/self_intersections.h"
 #include "core/errors.h"
 #include "core/geometry.h"
 #include "core/hull.h"
@@ -256,7 +257,19 @@ class TestEngines : public QObject {
       QFAIL("cow.off (205 intersecting face pairs) was meshed");
     } catch (const EngineError& e) {
       QVERIFY2(QString(e.what()).contains("tetgen"), e.what());
+      // The message names the intersecting facets. The shared data's manifest says 205 pairs;
+      // CGAL 5.5's Polygon_mesh_processing::self_intersections finds 101 on this file (95 disjoint
+      // pairs, 6 sharing a vertex), and so do we.
+      QVERIFY2(QString(e.what()).contains("101 pairs of facets intersect"), e.what());
     }
+    try {
+      run("cgal3d", r);
+      QFAIL("cgal3d meshed cow.off");
+    } catch (const EngineError& e) {
+      QVERIFY2(QString(e.what()).contains("101 pairs of facets intersect"), e.what());
+    }
+    QCOMPARE(intersecting_facets(plc_from_surface(io::read_mesh(test::shared_file("meshes/surface/elephant.off")))).pairs, std::size_t{0});
+    QVERIFY(intersecting_facets(plc_from_surface(io::read_mesh(test::shared_file("meshes/collision/tetra_intersected_by_triangle.off")))).pairs > 0);
     MeshRequest cube;
     cube.input = plc_from_surface(io::read_mesh(test::shared_file("meshes/collision/cube.off")));
     QCOMPARE(total_measure(run("tetgen", cube).mesh), 8.0);  // still running

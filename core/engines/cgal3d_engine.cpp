@@ -21,6 +21,7 @@
 #include <unordered_map>
 
 #include "core/engines/engine_factories.h"
+#include "core/engines/self_intersections.h"
 #include "core/engines/isolated.h"
 
 namespace amesh::engines {
@@ -61,6 +62,11 @@ class Cgal3dEngine : public Mesher {
   MeshResult mesh(const MeshRequest& request, const CancelFlag* cancel) const override {
     check_request(*this, request);
     const Plc& plc = request.input;
+    // Mesh_3's polyhedral domain needs a surface without self-intersections (it would mesh
+    // garbage): check first and name the facets.
+    if (const FacetIntersections found = intersecting_facets(plc); found.pairs > 0) {
+      throw EngineError("cgal3d: the input surface intersects itself: " + describe(found));
+    }
     std::vector<Point> points;
     points.reserve(plc.point_count());
     double lo[3] = {HUGE_VAL, HUGE_VAL, HUGE_VAL}, hi[3] = {-HUGE_VAL, -HUGE_VAL, -HUGE_VAL};

@@ -12,6 +12,7 @@
 
 #include "core/engines/engine_factories.h"
 #include "core/engines/isolated.h"
+#include "core/engines/self_intersections.h"
 
 namespace amesh::engines {
 namespace {
@@ -161,7 +162,14 @@ class TetgenEngine : public Mesher {
       }
       return pack_mesh(m);
     };
-    result.mesh = unpack_mesh(run_isolated(work, cancel, "tetgen"), "tetgen");
+    try {
+      result.mesh = unpack_mesh(run_isolated(work, cancel, "tetgen"), "tetgen");
+    } catch (const EngineError& e) {
+      // Self-intersecting facets make TetGen fail or crash: name them.
+      const FacetIntersections found = intersecting_facets(plc);
+      if (found.pairs > 0) throw EngineError("tetgen: the input intersects itself: " + describe(found) + "; " + e.what());
+      throw;
+    }
     finish_report(result, request, start_time);
     return result;
   }
