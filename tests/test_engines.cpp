@@ -164,6 +164,41 @@ class TestEngines : public QObject {
     QCOMPARE(hull(result.mesh).cell_count(), surface.cell_count());
   }
 
+  void tetgen_meets_its_radius_edge_bound_away_from_the_boundary() {
+    AMESH_REQUIRE_SHARED_DATA();
+    const Mesh surface = io::read_mesh(test::shared_file("meshes/surface/elephant.off"));
+    MeshRequest r;
+    r.input = plc_from_surface(surface);
+    r.radius_edge = 2.0;
+    const MeshResult result = run("tetgen", r);
+    const Mesh& m = result.mesh;
+    const std::vector<double> ratio = cell_quality(m, QualityMeasure::RadiusEdgeRatio);
+    // TetGen does not meet its own bound everywhere (the tetgen program gives the same mesh, with
+    // or without its optimisation pass): 5 % of the tetrahedra stay above 2.0, up to 4.3, and 99 %
+    // of those have a vertex on the boundary, where TetGen does not split when a split would
+    // encroach on the elephant's thin features. Away from the boundary 14 of 27,474 tetrahedra
+    // exceed it, the worst at 2.85. This test holds TetGen to that; "every tetrahedron within the
+    // bound" does not hold for this input.
+    std::vector<char> on_boundary(m.vertex_count(), 0);
+    const Mesh faces = hull(m);
+    for (const Index v : faces.cells) on_boundary[static_cast<std::size_t>(v)] = 1;
+    std::size_t above = 0, interior_above = 0;
+    double interior_worst = 0;
+    for (std::size_t c = 0; c < m.cell_count(); ++c) {
+      if (ratio[c] <= 2.0 + 1e-9) continue;
+      ++above;
+      bool touches = false;
+      for (int k = 0; k < 4; ++k) touches = touches || on_boundary[static_cast<std::size_t>(m.cells[4 * c + static_cast<std::size_t>(k)])];
+      if (!touches) {
+        ++interior_above;
+        interior_worst = std::max(interior_worst, ratio[c]);
+      }
+    }
+    QVERIFY2(interior_worst <= 3.0, qPrintable(QString("interior tetrahedron with radius-edge %1").arg(interior_worst)));
+    QVERIFY2(interior_above * 1000 <= m.cell_count(), qPrintable(QString::number(interior_above)));
+    QVERIFY(above * 100 <= 8 * m.cell_count());
+  }
+
   void cgal3d_encloses_the_surface_volume() {
     AMESH_REQUIRE_SHARED_DATA();
     const Mesh surface = io::read_mesh(test::shared_file("meshes/surface/elephant.off"));
