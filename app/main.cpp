@@ -20,6 +20,8 @@
 #include <QDoubleSpinBox>
 #include <QPushButton>
 #include <QTabWidget>
+#include <QTreeView>
+#include <QItemSelectionModel>
 
 using amesh::app::MainWindow;
 
@@ -75,10 +77,11 @@ int main(int argc, char** argv) {
   QCommandLineOption degree(QStringLiteral("min-degree"), "Minimum degree (percent) for --highlight-classes.", "percent", "0");
   QCommandLineOption worst(QStringLiteral("worst"), "Fly to the worst cell of the selected mesh.");
   QCommandLineOption select(QStringLiteral("select"), "Select the item with this 1-based position in the document.", "n");
+  QCommandLineOption compare(QStringLiteral("compare"), "Compare the items at these 1-based positions side by side, e.g. 1,2.", "n,m");
   QCommandLineOption size(QStringLiteral("size"), "Window size WxH.", "size", "1600x1000");
   QCommandLineOption screenshot(QStringLiteral("screenshot"), "Save a screenshot of the window to this PNG when done.", "png");
   QCommandLineOption quit(QStringLiteral("quit"), "Quit after the screenshot.");
-  for (const auto& o : {create, threshold, thinning, mode, panel, colour, clip, classes, degree, worst, select, size, screenshot, quit}) parser.addOption(o);
+  for (const auto& o : {create, threshold, thinning, mode, panel, colour, clip, classes, degree, worst, select, compare, size, screenshot, quit}) parser.addOption(o);
   parser.process(app);
 
   auto* window = new MainWindow;
@@ -143,6 +146,20 @@ int main(int argc, char** argv) {
       window->quality_panel()->min_degree_spin()->setValue(parser.value(degree).toDouble());
       for (QPushButton* b : window->quality_panel()->findChildren<QPushButton*>())
         if (b->text() == "Highlight classes") b->click();
+    });
+  }
+  if (parser.isSet(compare)) {
+    steps.push_back([=, &parser] {
+      const QStringList parts = parser.value(compare).split(',');
+      const auto& items = window->document()->items();
+      auto* selection = window->tree()->selectionModel();
+      selection->clearSelection();
+      for (const QString& part : parts) {
+        const int n = part.toInt();
+        if (n >= 1 && n <= static_cast<int>(items.size()))
+          selection->select(window->document()->index_of(items[static_cast<std::size_t>(n - 1)].id), QItemSelectionModel::Select | QItemSelectionModel::Rows);
+      }
+      window->action("compare")->trigger();
     });
   }
   if (parser.isSet(worst)) steps.push_back([=] { window->quality_panel()->go_to_worst(); });

@@ -235,6 +235,15 @@ void QualityPanel::set_item(ItemId id) {
 
 void QualityPanel::set_compare(ItemId other) {
   compare_ = other;
+  // The right-hand view of a comparison gets the same colouring data, on the same scale.
+  if (Evaluation* o = evaluation(compare_); o && scene_->compare_layer()) {
+    const Evaluation* e = evaluation(item_);
+    const double lo = e ? e->summary.histogram.lower : o->summary.histogram.lower;
+    const double hi = e ? e->summary.histogram.upper : o->summary.histogram.upper;
+    scene_->compare_layer()->set_quality(o->values, lo, hi, std::string(measure_name(o->measure)), lower_is_worse(o->measure));
+    scene_->compare_layer()->set_classes(o->cells.classification);
+    scene_->render();
+  }
   update_charts();
 }
 

@@ -243,7 +243,9 @@ void Scene::compare(ItemId left, ItemId right) {
   view_->renderer()->SetViewport(0.0, 0.0, 0.5, 1.0);
   compare_right_ = vtkSmartPointer<vtkRenderer>::New();
   compare_right_->SetViewport(0.5, 0.0, 1.0, 1.0);
-  compare_right_->SetBackground(0.93, 0.93, 0.95);
+  compare_right_->SetBackground(0.96, 0.96, 0.97);
+  compare_right_->SetBackground2(0.78, 0.81, 0.86);
+  compare_right_->GradientBackgroundOn();
   compare_right_->SetActiveCamera(view_->renderer()->GetActiveCamera());
   compare_right_layer_ = std::make_unique<views::MeshLayer>(b->mesh);
   apply_style(*compare_right_layer_);

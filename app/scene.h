@@ -56,6 +56,8 @@ class Scene : public QObject {
   void compare(ItemId left, ItemId right);
   void end_compare();
   bool comparing() const { return compare_right_ != nullptr; }
+  // The layer of the right-hand item while comparing (else null).
+  views::MeshLayer* compare_layer() { return compare_right_layer_.get(); }
   void render();
 
  signals:
@@ -74,7 +76,7 @@ class Scene : public QObject {
   views::PointsLayer overlay_;
   std::unique_ptr<views::MeshLayer> preview_;
   vtkSmartPointer<vtkRenderer> compare_right_;
-  std::unique_ptr<views::MeshLayer> compare_left_layer_, compare_right_layer_;
+  std::unique_ptr<views::MeshLayer> compare_right_layer_;
   views::Colouring colouring_ = views::Colouring::Solid;
   bool edges_ = true, wireframe_ = false, clip_on_ = false, parallel_ = false, parallel_forced_ = false;
   int clip_axis_ = 0;
