@@ -78,10 +78,11 @@ int main(int argc, char** argv) {
   QCommandLineOption worst(QStringLiteral("worst"), "Fly to the worst cell of the selected mesh.");
   QCommandLineOption select(QStringLiteral("select"), "Select the item with this 1-based position in the document.", "n");
   QCommandLineOption compare(QStringLiteral("compare"), "Compare the items at these 1-based positions side by side, e.g. 1,2.", "n,m");
+  QCommandLineOption view(QStringLiteral("view"), "Look from +x, -x, +y, -y, +z or -z.", "axis");
   QCommandLineOption size(QStringLiteral("size"), "Window size WxH.", "size", "1600x1000");
   QCommandLineOption screenshot(QStringLiteral("screenshot"), "Save a screenshot of the window to this PNG when done.", "png");
   QCommandLineOption quit(QStringLiteral("quit"), "Quit after the screenshot.");
-  for (const auto& o : {create, threshold, thinning, mode, panel, colour, clip, classes, degree, worst, select, compare, size, screenshot, quit}) parser.addOption(o);
+  for (const auto& o : {create, threshold, thinning, mode, panel, colour, clip, classes, degree, worst, select, compare, view, size, screenshot, quit}) parser.addOption(o);
   parser.process(app);
 
   auto* window = new MainWindow;
@@ -160,6 +161,14 @@ int main(int argc, char** argv) {
           selection->select(window->document()->index_of(items[static_cast<std::size_t>(n - 1)].id), QItemSelectionModel::Select | QItemSelectionModel::Rows);
       }
       window->action("compare")->trigger();
+    });
+  }
+  if (parser.isSet(view)) {
+    steps.push_back([=, &parser] {
+      const QString v = parser.value(view);
+      const int sign = v.startsWith('-') ? -1 : 1;
+      const QChar axis = v.back();
+      window->scene()->view_along(axis == 'y' ? 1 : axis == 'z' ? 2 : 0, sign);
     });
   }
   if (parser.isSet(worst)) steps.push_back([=] { window->quality_panel()->go_to_worst(); });

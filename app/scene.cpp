@@ -152,6 +152,7 @@ void Scene::reset_camera() {
     cam->SetViewUp(0, 0, 1);
   }
   r->ResetCamera();
+  r->GetActiveCamera()->Zoom(1.2);
   r->ResetCameraClippingRange();
   if (compare_right_) compare_right_->ResetCameraClippingRange();
   render();
@@ -163,8 +164,9 @@ void Scene::view_along(int axis, int sign) {
   pos[axis] = sign > 0 ? 1.0 : -1.0;
   cam->SetFocalPoint(0, 0, 0);
   cam->SetPosition(pos);
-  cam->SetViewUp(axis == 2 ? 0 : 0, axis == 2 ? 1 : 0, axis == 2 ? 0 : 1);
+  cam->SetViewUp(0, axis == 2 ? 1 : 0, axis == 2 ? 0 : 1);
   view_->renderer()->ResetCamera();
+  cam->Zoom(1.3);
   render();
 }
 

@@ -14,7 +14,7 @@ run() { xvfb-run -a -s "-screen 0 1920x1080x24" "$studio" --size 1600x1000 "$@" 
 run "$data/images/tux_lewing_logo.png" --threshold 6 --panel image --screenshot docs/studio-image-meshing.png
 run resources/samples/box-bad-cells.mesh --colour-by quality --highlight-classes sliver,needle,cap --min-degree 60 \
   --panel quality --screenshot docs/studio-quality.png
-run "$data/meshes/tet/elephant.1.node" --colour-by class --clip x:0.45 --panel quality --screenshot docs/studio-clipping.png
+run "$data/meshes/tet/elephant.1.node" --colour-by class --clip x:0.45 --view +x --panel quality --screenshot docs/studio-clipping.png
 tmp=$(mktemp -d)
 "$amesh" remesh resources/samples/box-bad-cells.mesh -o "$tmp/box-remeshed.vtu" --radius-edge 1.5 >/dev/null
 run resources/samples/box-bad-cells.mesh "$tmp/box-remeshed.vtu" --colour-by quality --compare 1,2 --panel quality \
