@@ -53,6 +53,15 @@ namespace {
 QString q(const std::string& s) { return QString::fromStdString(s); }
 QString q(std::string_view s) { return QString::fromUtf8(s.data(), static_cast<int>(s.size())); }
 
+// Adds OK and Cancel to a form dialog and runs it; true when accepted.
+bool run_dialog(QDialog& dialog, QFormLayout* form) {
+  auto* buttons = new QDialogButtonBox(QDialogButtonBox::Ok | QDialogButtonBox::Cancel, &dialog);
+  form->addRow(buttons);
+  QObject::connect(buttons, &QDialogButtonBox::accepted, &dialog, &QDialog::accept);
+  QObject::connect(buttons, &QDialogButtonBox::rejected, &dialog, &QDialog::reject);
+  return dialog.exec() == QDialog::Accepted;
+}
+
 bool is_mesh_path(const QString& path) {
   try {
     io::format_for_path(path.toStdString());
@@ -621,11 +630,7 @@ void MainWindow::remesh_dialog() {
   auto* split = new QCheckBox("Steiner points on the boundary allowed", &dialog);
   split->setChecked(true);
   form->addRow(split);
-  auto* buttons = new QDialogButtonBox(QDialogButtonBox::Ok | QDialogButtonBox::Cancel, &dialog);
-  form->addRow(buttons);
-  connect(buttons, &QDialogButtonBox::accepted, &dialog, &QDialog::accept);
-  connect(buttons, &QDialogButtonBox::rejected, &dialog, &QDialog::reject);
-  if (dialog.exec() != QDialog::Accepted) return;
+  if (!run_dialog(dialog, form)) return;
   engines::MeshRequest request;
   request.radius_edge = radius_edge->value();
   request.max_size = max_volume->value();
@@ -675,11 +680,7 @@ void MainWindow::preferences() {
   auto* hover = new QCheckBox("Describe the cell under the cursor", &dialog);
   hover->setChecked(hover_pick_);
   form->addRow(hover);
-  auto* buttons = new QDialogButtonBox(QDialogButtonBox::Ok | QDialogButtonBox::Cancel, &dialog);
-  form->addRow(buttons);
-  connect(buttons, &QDialogButtonBox::accepted, &dialog, &QDialog::accept);
-  connect(buttons, &QDialogButtonBox::rejected, &dialog, &QDialog::reject);
-  if (dialog.exec() != QDialog::Accepted) return;
+  if (!run_dialog(dialog, form)) return;
   image_panel_->eyedropper_tolerance = tolerance->value();
   hover_pick_ = hover->isChecked();
   QSettings s;
