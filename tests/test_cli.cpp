@@ -12,6 +12,8 @@
 #include "core/io/mesh_io.h"
 #include "core/quality.h"
 #include "core/sample.h"
+#include <QFileInfo>
+
 #include "test_support.h"
 
 using namespace amesh;
@@ -46,7 +48,7 @@ class TestCli : public QObject {
  private slots:
   void help_and_usage_errors() {
     QCOMPARE(amesh_cli({"--help"}).code, 0);
-    for (const char* c : {"info", "quality", "classify", "hull", "convert", "generate", "formats"}) {
+    for (const char* c : {"info", "quality", "classify", "hull", "convert", "generate", "formats", "image", "render", "mesh", "remesh"}) {
       const Run r = amesh_cli({c, "--help"});
       QCOMPARE(r.code, 0);
       QVERIFY2(r.out.contains("usage: amesh"), qPrintable(r.out));
@@ -77,6 +79,47 @@ class TestCli : public QObject {
     const Run ext = amesh_cli({"info", dir.file("mesh.xyz").c_str()});
     QCOMPARE(ext.code, 2);
     QVERIFY(ext.err.contains("unknown mesh file extension"));
+  }
+
+  void image_command() {
+    test::TempDir dir;
+    const QString picture = QString::fromStdString(dir.file("shapes.png"));
+    QCOMPARE(amesh_cli({"generate", "picture", "-o", picture}).code, 0);
+    const QString out = QString::fromStdString(dir.file("shapes.vtu"));
+    const QString mask = QString::fromStdString(dir.file("mask.png"));
+    const Run r = amesh_cli({"image", picture, "-o", out, "--mode", "holes", "--mask", mask, "--json"});
+    QCOMPARE(r.code, 0);
+    const QJsonObject j = json_of(r);
+    QCOMPARE(j["width"].toInt(), 320);
+    QVERIFY(j["vertices"].toInteger() > 100);
+    QVERIFY(j["psnr_db"].toDouble() > 30);
+    const Mesh m = io::read_mesh(out.toStdString());
+    QCOMPARE(static_cast<qint64>(m.vertex_count()), j["vertices"].toInteger());
+    QVERIFY(m.find_vertex_attribute("color") && m.find_cell_attribute("color"));
+    QVERIFY(QFileInfo::exists(mask));
+    const Run sweep = amesh_cli({"image", picture, "--sweep", "4:10:2", "--csv"});
+    QCOMPARE(sweep.code, 0);
+    QCOMPARE(sweep.out.trimmed().split('\n').size(), 5);  // header + 4 thresholds
+    const Run render = amesh_cli({"render", out, "-o", QString::fromStdString(dir.file("r.png")), "--size", "200"});
+    QCOMPARE(render.code, 0);
+    // Bad input: exit 1 for bad options, 2 for bad files, with a message saying what is wrong.
+    const Run threshold = amesh_cli({"image", picture, "-o", out, "--threshold", "150"});
+    QCOMPARE(threshold.code, 1);
+    QVERIFY2(threshold.err.contains("--threshold"), qPrintable(threshold.err));
+    QCOMPARE(amesh_cli({"image", picture, "-o", out, "--threshold", "-1"}).code, 1);
+    const Run colour = amesh_cli({"image", picture, "-o", out, "--ignore", "red"});
+    QCOMPARE(colour.code, 1);
+    QVERIFY2(colour.err.contains("ignore layer 'red'"), qPrintable(colour.err));
+    {
+      std::ofstream f(dir.file("corrupt.png"), std::ios::binary);
+      f << "\x89PNG\r\n\x1a\n" << std::string(32, 'x');
+    }
+    const Run corrupt = amesh_cli({"image", QString::fromStdString(dir.file("corrupt.png")), "-o", out});
+    QCOMPARE(corrupt.code, 2);
+    QVERIFY2(corrupt.err.contains("corrupt.png"), qPrintable(corrupt.err));
+    const Run none = amesh_cli({"image", picture, "-o", out, "--ignore", "#000000~100%"});
+    QCOMPARE(none.code, 2);
+    QVERIFY2(none.err.contains("every pixel is ignored"), qPrintable(none.err));
   }
 
   void generate_quality_json_agrees_with_core() {
