@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# Opens Adaptive Mesh Studio on the bundled generated samples: the sample picture (meshed at start
-# with the default parameters) and the sample tetrahedral mesh with deliberately bad cells.
+# Opens Adaptive Mesh Studio on the bundled generated sample picture, meshed at start with the
+# default parameters (the tetrahedral sample is resources/samples/box-bad-cells.mesh: File > Open).
 # Without a display it runs under a virtual X server, saves a screenshot and says where.
 # Builds amesh-studio first (release preset) when no build exists.
 set -euo pipefail
@@ -14,7 +14,7 @@ if [[ -z "$studio" ]]; then
   cmake --build --preset release --target amesh-studio -j "$(nproc)"
   studio=build/release/app/amesh-studio
 fi
-args=(resources/samples/box-bad-cells.mesh resources/samples/shapes.png --create-mesh --select 3 "$@")
+args=(resources/samples/shapes.png --create-mesh --select 2 --colour-by image "$@")
 if [[ -n "${DISPLAY:-}" ]]; then
   exec "$studio" "${args[@]}"
 fi
