@@ -62,11 +62,6 @@ class Cgal3dEngine : public Mesher {
   MeshResult mesh(const MeshRequest& request, const CancelFlag* cancel) const override {
     check_request(*this, request);
     const Plc& plc = request.input;
-    // Mesh_3's polyhedral domain needs a surface without self-intersections (it would mesh
-    // garbage): check first and name the facets.
-    if (const FacetIntersections found = intersecting_facets(plc); found.pairs > 0) {
-      throw EngineError("cgal3d: the input surface intersects itself: " + describe(found));
-    }
     std::vector<Point> points;
     points.reserve(plc.point_count());
     double lo[3] = {HUGE_VAL, HUGE_VAL, HUGE_VAL}, hi[3] = {-HUGE_VAL, -HUGE_VAL, -HUGE_VAL};
@@ -107,6 +102,12 @@ class Cgal3dEngine : public Mesher {
 
     const auto start_time = std::chrono::steady_clock::now();
     auto work = [&]() -> std::string {
+      // Mesh_3's polyhedral domain needs a surface without self-intersections (it would mesh
+      // garbage): check first, in the child process so that Cancel stops this too, and name the
+      // facets.
+      if (const FacetIntersections found = intersecting_facets(plc); found.pairs > 0) {
+        throw EngineError("cgal3d: the input surface intersects itself: " + describe(found));
+      }
       CGAL::get_default_random() = CGAL::Random(0);  // Mesh_3's random choices start from one seed
       Surface surface;
       CGAL::Polygon_mesh_processing::polygon_soup_to_polygon_mesh(points, triangles, surface);
