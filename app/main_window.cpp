@@ -462,12 +462,9 @@ void MainWindow::export_mesh(ItemId id, const QString& path, const QString& filt
 }
 
 void MainWindow::export_dialog() {
-  const ItemId id = selected_item();
-  const Item* item = doc_.find(id);
-  if (!item || !item->mesh) {
-    show_error("Export mesh", "Select a mesh item in the document first.");
-    return;
-  }
+  const Item* item = selected_mesh("Export mesh", "Select a mesh item in the document first.");
+  if (!item) return;
+  const ItemId id = item->id;
   QStringList filters;
   for (const auto& f : io::mesh_formats()) filters << QStringLiteral("%1 (*%2)").arg(q(f.description), q(f.extension));
   QString selected = filters.front();
@@ -511,6 +508,15 @@ bool MainWindow::save_screenshot(const QString& path) {
   painter.drawImage(QRect(viewport_->mapTo(this, QPoint(0, 0)), viewport_->size()), gl);
   painter.end();
   return shot.save(path, "PNG");
+}
+
+const Item* MainWindow::selected_mesh(const QString& action, const QString& hint) {
+  const Item* item = doc_.find(selected_item());
+  if (!item || !item->mesh) {
+    show_error(action, hint);
+    return nullptr;
+  }
+  return item;
 }
 
 ItemId MainWindow::selected_item() const {
@@ -577,12 +583,9 @@ void MainWindow::on_hovered(int x, int y) {
 }
 
 void MainWindow::extract_hull() {
-  const ItemId id = selected_item();
-  const Item* item = doc_.find(id);
-  if (!item || !item->mesh) {
-    show_error("Extract hull", "Select a mesh item first.");
-    return;
-  }
+  const Item* item = selected_mesh("Extract hull", "Select a mesh item first.");
+  if (!item) return;
+  const ItemId id = item->id;
   auto mesh = item->mesh;
   const QString name = item->name;
   jobs_->start("Extracting the hull of " + name, [this, mesh, id, name](const engines::CancelFlag&) -> JobRunner::Apply {
@@ -600,12 +603,9 @@ void MainWindow::extract_hull() {
 }
 
 void MainWindow::remesh_dialog() {
-  const ItemId id = selected_item();
-  const Item* item = doc_.find(id);
-  if (!item || !item->mesh) {
-    show_error("Remesh", "Select a tetrahedral mesh or a closed surface first.");
-    return;
-  }
+  const Item* item = selected_mesh("Remesh", "Select a tetrahedral mesh or a closed surface first.");
+  if (!item) return;
+  const ItemId id = item->id;
   QDialog dialog(this);
   dialog.setWindowTitle("Remesh " + item->name);
   auto* form = new QFormLayout(&dialog);

@@ -70,6 +70,8 @@ class MainWindow : public QMainWindow {
   void add_recent(const QString& path);
   void update_recent_menu();
   void show_error(const QString& title, const QString& message);
+  // The selected item if it is a mesh; otherwise shows `hint` under `action` and returns null.
+  const Item* selected_mesh(const QString& action, const QString& hint);
   void on_selection_changed();
   void on_clicked(int x, int y, Qt::KeyboardModifiers modifiers);
   void on_hovered(int x, int y);
