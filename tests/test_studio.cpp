@@ -350,6 +350,14 @@ class TestStudio : public QObject {
     QCOMPARE(w->document()->size(), std::size_t{0});  // the hull goes with its parent
     w->action("undo")->trigger();
     QCOMPARE(w->document()->size(), std::size_t{2});
+    // Help > About names the versions of the libraries.
+    QString about;
+    when_dialog<QMessageBox>([&about](QMessageBox* box) {
+      about = box->text();
+      box->accept();
+    });
+    w->action("about")->trigger();
+    for (const char* name : {"Qt 6", "VTK 9", "CGAL 5", "TetGen 1.5", "OpenImageIO 2"}) QVERIFY2(about.contains(name), qPrintable(about));
     // A screenshot is written.
     test::TempDir dir;
     QVERIFY(w->save_screenshot(QString::fromStdString(dir.file("shot.png"))));
