@@ -22,6 +22,21 @@ namespace amesh::app {
 namespace {
 
 QString count(std::size_t v) { return QLocale(QLocale::English).toString(static_cast<qulonglong>(v)); }
+// The bin of `value` in `h`, or -1 when it falls in none (below, above, NaN).
+int bin_index(const Histogram& h, double value) {
+  const auto bin = h.bin_of(value);
+  return bin >= 0 && bin < static_cast<std::ptrdiff_t>(h.counts.size()) ? static_cast<int>(bin) : -1;
+}
+
+// Category labels (the lower edge of each bin) and the bin edges of a histogram.
+QStringList bin_labels(const Histogram& h, std::vector<double>& edges) {
+  QStringList labels;
+  edges.clear();
+  for (std::size_t k = 0; k <= h.counts.size(); ++k) edges.push_back(h.lower + static_cast<double>(k) * h.bin_width());
+  for (std::size_t k = 0; k < h.counts.size(); ++k) labels << QString::number(edges[k], 'g', 3);
+  return labels;
+}
+
 QString number(double v, int digits = 4) {
   if (!std::isfinite(v)) return v > 0 ? QStringLiteral("inf") : QStringLiteral("nan");
   return QLocale(QLocale::English).toString(v, 'f', digits);
@@ -108,7 +123,6 @@ QualityPanel::QualityPanel(Document* document, Scene* scene, views::BarChart* hi
     if (use_threshold_->isChecked()) highlight_from_threshold();
   });
   connect(apply_classes_, &QPushButton::clicked, this, &QualityPanel::highlight_from_classes);
-  connect(min_degree_, qOverload<double>(&QDoubleSpinBox::valueChanged), this, [this] {});
   connect(worst_, &QPushButton::clicked, this, &QualityPanel::go_to_worst);
   connect(clear_, &QPushButton::clicked, this, &QualityPanel::clear_highlight);
   connect(histogram_, &views::BarChart::bar_clicked, this, [this](int bin) {
@@ -139,7 +153,7 @@ QualityPanel::QualityPanel(Document* document, Scene* scene, views::BarChart* hi
     std::vector<Index> cells;
     for (std::size_t c = 0; c < item->mesh->cell_count(); ++c) {
       for (const double a : cell_angles(*item->mesh, c)) {
-        const int b = std::min(static_cast<int>(a / width), static_cast<int>(e->angles.counts.size()) - 1);
+        const int b = bin_index(e->angles, a);
         if (b >= first && b <= last) {
           cells.push_back(static_cast<Index>(c));
           break;
@@ -272,42 +286,38 @@ void QualityPanel::update_charts(bool histogram_only) {
   if (!e) return;
   const Item* item = doc_->find(item_);
   const Histogram& h = e->summary.histogram;
-  QStringList bins;
   std::vector<double> edges;
-  for (std::size_t k = 0; k <= h.counts.size(); ++k) edges.push_back(h.lower + static_cast<double>(k) * h.bin_width());
-  for (std::size_t k = 0; k < h.counts.size(); ++k) bins << QString::number(edges[k], 'g', 3);
+  const QStringList bins = bin_labels(h, edges);
   std::vector<views::BarSeriesData> series{{item->name, {}, QColor(70, 120, 190)}};
   for (const auto c : h.counts) series[0].values.push_back(static_cast<double>(c));
   if (!highlight_.empty()) {
     // The highlighted cells per bin, next to all cells: brushing in the viewport shows in the chart.
     views::BarSeriesData marked{"highlighted", std::vector<double>(h.counts.size(), 0.0), QColor(255, 110, 20)};
-    for (const Index c : highlight_) {
-      const auto bin = h.bin_of(e->values[static_cast<std::size_t>(c)]);
-      if (bin >= 0 && bin < static_cast<std::ptrdiff_t>(h.counts.size())) marked.values[static_cast<std::size_t>(bin)] += 1.0;
-    }
+    for (const Index c : highlight_)
+      if (const int bin = bin_index(h, e->values[static_cast<std::size_t>(c)]); bin >= 0) marked.values[static_cast<std::size_t>(bin)] += 1.0;
     series.push_back(marked);
   }
-  std::vector<views::BarSeriesData> angle_series{{item->name, {}, QColor(70, 120, 190)}};
-  for (const auto c : e->angles.counts) angle_series[0].values.push_back(static_cast<double>(c));
-  if (const Item* other = doc_->find(compare_); other && compare_ != item_) {
-    if (Evaluation* o = evaluation(compare_)) {
-      const Histogram oh = make_histogram(o->values, h.lower, h.upper, static_cast<int>(h.counts.size()));
-      views::BarSeriesData s{other->name, {}, QColor(235, 130, 40)};
-      for (const auto c : oh.counts) s.values.push_back(static_cast<double>(c));
-      series.push_back(s);
-      views::BarSeriesData a{other->name, {}, QColor(235, 130, 40)};
-      for (const auto c : o->angles.counts) a.values.push_back(static_cast<double>(c));
-      angle_series.push_back(a);
-    }
+  const Item* other = compare_ != item_ ? doc_->find(compare_) : nullptr;
+  Evaluation* o = other ? evaluation(compare_) : nullptr;
+  if (o) {
+    const Histogram oh = make_histogram(o->values, h.lower, h.upper, static_cast<int>(h.counts.size()));
+    views::BarSeriesData s{other->name, {}, QColor(235, 130, 40)};
+    for (const auto c : oh.counts) s.values.push_back(static_cast<double>(c));
+    series.push_back(s);
   }
   const QString measure = QString::fromUtf8(std::string(measure_name(e->summary.measure)).c_str());
   histogram_->set_data(QStringLiteral("%1 histogram").arg(measure), bins, series);
   histogram_->set_bin_edges(edges);
-  if (!histogram_only) {
-  QStringList angle_bins;
+  if (histogram_only) return;
+  std::vector<views::BarSeriesData> angle_series{{item->name, {}, QColor(70, 120, 190)}};
+  for (const auto c : e->angles.counts) angle_series[0].values.push_back(static_cast<double>(c));
+  if (o) {
+    views::BarSeriesData a{other->name, {}, QColor(235, 130, 40)};
+    for (const auto c : o->angles.counts) a.values.push_back(static_cast<double>(c));
+    angle_series.push_back(a);
+  }
   std::vector<double> angle_edges;
-  for (std::size_t k = 0; k <= e->angles.counts.size(); ++k) angle_edges.push_back(static_cast<double>(k) * e->angles.bin_width());
-  for (std::size_t k = 0; k < e->angles.counts.size(); ++k) angle_bins << QString::number(angle_edges[k], 'g', 3);
+  const QStringList angle_bins = bin_labels(e->angles, angle_edges);
   angles_->set_data(item->mesh->cell_dimension == 3 ? "Dihedral angles (deg)" : "Angles (deg)", angle_bins, angle_series);
   angles_->set_bin_edges(angle_edges);
   QStringList names;
@@ -320,7 +330,6 @@ void QualityPanel::update_charts(bool histogram_only) {
     class_series.values.push_back(static_cast<double>(c.count));
   }
   classes_->set_data("Classes", names, {class_series}, colours);
-  }
 }
 
 void QualityPanel::set_highlight(std::vector<Index> cells, const QString& why, std::optional<std::set<int>> histogram_bins) {
@@ -331,10 +340,8 @@ void QualityPanel::set_highlight(std::vector<Index> cells, const QString& why, s
   Evaluation* e = evaluation(item_);
   std::set<int> bins = histogram_bins.value_or(std::set<int>{});
   if (e && !histogram_bins) {
-    for (const Index c : highlight_) {
-      const auto bin = e->summary.histogram.bin_of(e->values[static_cast<std::size_t>(c)]);
-      if (bin >= 0 && bin < static_cast<std::ptrdiff_t>(e->summary.histogram.counts.size())) bins.insert(static_cast<int>(bin));
-    }
+    for (const Index c : highlight_)
+      if (const int bin = bin_index(e->summary.histogram, e->values[static_cast<std::size_t>(c)]); bin >= 0) bins.insert(bin);
   }
   histogram_->set_selected(bins);
   if (views::MeshLayer* layer = scene_->mesh_layer(item_)) layer->set_highlight(highlight_);
@@ -399,7 +406,7 @@ void QualityPanel::cell_picked(ItemId item, Index cell) {
   set_highlight({cell}, QStringLiteral("picked cell %1").arg(cell));
   std::set<int> angle_bins;
   for (const double a : cell_angles(*it->mesh, static_cast<std::size_t>(cell)))
-    angle_bins.insert(std::min(static_cast<int>(a / e->angles.bin_width()), static_cast<int>(e->angles.counts.size()) - 1));
+    if (const int bin = bin_index(e->angles, a); bin >= 0) angle_bins.insert(bin);
   angles_->set_selected(angle_bins);
   const CellClass c = e->cells.classification.classes[static_cast<std::size_t>(cell)];
   const auto pos = std::find(class_order_.begin(), class_order_.end(), c);
