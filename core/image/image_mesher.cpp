@@ -397,41 +397,6 @@ FillMode parse_fill_mode(std::string_view name) {
   throw InvalidArgumentError("unknown mode '" + std::string(name) + "' (expected fill or holes)");
 }
 
-Fidelity measure_fidelity(const Image& image, const PixelDomain& domain, const Mesh& mesh) {
-  Fidelity f;
-  const Attribute* colour = mesh.find_vertex_attribute("color");
-  if (!colour || colour->components != 4 || mesh.cell_dimension != 2 || mesh.dimension != 2)
-    throw InvalidArgumentError("fidelity needs a 2D triangle mesh with a 4-component vertex attribute 'color'");
-  const int w = image.width, h = image.height;
-  std::vector<std::uint8_t> done(image.pixel_count(), 0);
-  double sum = 0;
-  std::size_t compared = 0;
-  const double* vc = colour->values.data();
-  for (std::size_t t = 0; t < mesh.cell_count(); ++t) {
-    const Index* v = mesh.cells.data() + 3 * t;
-    const double* c0 = vc + 4 * static_cast<std::size_t>(v[0]);
-    const double* c1 = vc + 4 * static_cast<std::size_t>(v[1]);
-    const double* c2 = vc + 4 * static_cast<std::size_t>(v[2]);
-    rasterize_triangle(to_raster(mesh, v[0], h), to_raster(mesh, v[1], h), to_raster(mesh, v[2], h), w, h,
-                       [&](int x, int row, double l0, double l1, double l2) {
-                         const std::size_t i = static_cast<std::size_t>(row) * static_cast<std::size_t>(w) + static_cast<std::size_t>(x);
-                         if (done[i] || !domain.kept[i]) return;
-                         done[i] = 1;
-                         const float* p = image.rgba.data() + 4 * i;
-                         for (int c = 0; c < 3; ++c) {
-                           const double e = l0 * c0[c] + l1 * c1[c] + l2 * c2[c] - p[c];
-                           sum += e * e;
-                         }
-                         ++compared;
-                       });
-  }
-  f.compared_pixels = compared;
-  f.uncovered_pixels = domain.kept_count - compared;
-  f.mse = compared ? sum / (3.0 * static_cast<double>(compared)) : 0.0;
-  f.psnr_db = f.mse > 0 ? 10.0 * std::log10(255.0 * 255.0 / f.mse) : std::numeric_limits<double>::infinity();
-  return f;
-}
-
 engines::MeshRequest remesh_request(const Image& image, const PixelDomain& d, const std::vector<std::uint8_t>& important,
                                     const ImageMeshParams& params) {
   if (important.size() != d.kept.size()) throw InvalidArgumentError("importance mask does not match the image");
@@ -770,24 +735,41 @@ ImageMeshResult remesh_image(const Image& image, const PixelDomain& d, const std
   return result;
 }
 
-ImageMeshResult mesh_image(const Image& image, const ImageMeshParams& params, const engines::CancelFlag* cancel) {
+namespace {
+
+// Stages 3 and 4 with their times, shared by mesh_image and ImagePipeline.
+MaskStage mask_stage(const PixelDomain& domain, const ImageMeshParams& params) {
   if (params.thinning_iterations < 0) throw InvalidArgumentError("thinning iterations must be >= 0");
+  MaskStage m;
   auto start = Clock::now();
+  m.mask = important_vertices(domain, params.threshold_percent);
+  m.before = count_important(m.mask);
+  m.importance = seconds_since(start);
+  start = Clock::now();
+  thin(m.mask, domain.width, domain.height, params.thinning_iterations);
+  m.after = count_important(m.mask);
+  m.thinning = seconds_since(start);
+  return m;
+}
+
+// Stages 5-8 on the results of the earlier stages, with their counts and times in the report.
+ImageMeshResult finish(const Image& image, const PixelDomain& domain, const MaskStage& m, double classify, const ImageMeshParams& params,
+                       const engines::CancelFlag* cancel) {
+  ImageMeshResult result = remesh_image(image, domain, m.mask, params, cancel);
+  result.report.important_before = m.before;
+  result.report.times.classify = classify;
+  result.report.times.importance = m.importance;
+  result.report.times.thinning = m.thinning;
+  return result;
+}
+
+}  // namespace
+
+ImageMeshResult mesh_image(const Image& image, const ImageMeshParams& params, const engines::CancelFlag* cancel) {
+  const auto start = Clock::now();
   const PixelDomain domain = classify_pixels(image, params.layers);
   const double classify = seconds_since(start);
-  start = Clock::now();
-  std::vector<std::uint8_t> mask = important_vertices(domain, params.threshold_percent);
-  const std::size_t before = count_important(mask);
-  const double importance = seconds_since(start);
-  start = Clock::now();
-  thin(mask, domain.width, domain.height, params.thinning_iterations);
-  const double thinning = seconds_since(start);
-  ImageMeshResult result = remesh_image(image, domain, mask, params, cancel);
-  result.report.important_before = before;
-  result.report.times.classify = classify;
-  result.report.times.importance = importance;
-  result.report.times.thinning = thinning;
-  return result;
+  return finish(image, domain, mask_stage(domain, params), classify, params, cancel);
 }
 
 ImagePipeline::ImagePipeline(Image image) : image_(std::move(image)) {}
@@ -798,7 +780,7 @@ const PixelDomain& ImagePipeline::domain(const LayerOptions& layers) {
     domain_ = classify_pixels(image_, layers);
     layers_ = layers;
     mask_key_.reset();
-    times_.classify = seconds_since(start);
+    classify_seconds_ = seconds_since(start);
   }
   return domain_;
 }
@@ -807,29 +789,28 @@ const std::vector<std::uint8_t>& ImagePipeline::important(const ImageMeshParams&
   domain(params.layers);
   const std::pair<double, int> key{params.threshold_percent, params.thinning_iterations};
   if (!mask_key_ || *mask_key_ != key) {
-    if (params.thinning_iterations < 0) throw InvalidArgumentError("thinning iterations must be >= 0");
-    auto start = Clock::now();
-    mask_ = important_vertices(domain_, params.threshold_percent);
-    before_ = count_important(mask_);
-    times_.importance = seconds_since(start);
-    start = Clock::now();
-    thin(mask_, domain_.width, domain_.height, params.thinning_iterations);
-    after_ = count_important(mask_);
-    times_.thinning = seconds_since(start);
+    mask_ = mask_stage(domain_, params);
     mask_key_ = key;
   }
-  return mask_;
+  return mask_.mask;
 }
 
+StageTimes ImagePipeline::last_times() const {
+  StageTimes t = times_;
+  t.classify = classify_seconds_;
+  t.importance = mask_.importance;
+  t.thinning = mask_.thinning;
+  return t;
+}
+
+
 ImageMeshResult ImagePipeline::run(const ImageMeshParams& params, const engines::CancelFlag* cancel) {
-  times_ = {};
+  // Stages served from the cache report no time.
+  const bool classified = !layers_ || !(*layers_ == params.layers);
+  const bool masked = classified || !mask_key_ || *mask_key_ != std::pair<double, int>{params.threshold_percent, params.thinning_iterations};
   important(params);
-  ImageMeshResult result = remesh_image(image_, domain_, mask_, params, cancel);
-  result.report.important_before = before_;
-  result.report.important_after = after_;
-  result.report.times.classify = times_.classify;
-  result.report.times.importance = times_.importance;
-  result.report.times.thinning = times_.thinning;
+  ImageMeshResult result = finish(image_, domain_, mask_, classified ? classify_seconds_ : 0.0, params, cancel);
+  if (!masked) result.report.times.importance = result.report.times.thinning = 0.0;
   times_ = result.report.times;
   return result;
 }

@@ -109,6 +109,8 @@ struct StageTimes {
   double after_decoding() const { return classify + importance + thinning + remesh + colour; }
 };
 
+// The mesh's colours (vertex colours interpolated linearly) rasterised back onto the pixel grid and
+// compared with the image over the kept pixels; computed by remesh_image.
 struct Fidelity {
   double psnr_db = 0.0;          // over compared pixels, RGB, 8-bit peak; +inf when identical
   double mse = 0.0;
@@ -155,9 +157,13 @@ ImageMeshResult remesh_image(const Image& image, const PixelDomain& domain, cons
 // The whole pipeline in one call.
 ImageMeshResult mesh_image(const Image& image, const ImageMeshParams& params, const engines::CancelFlag* cancel = nullptr);
 
-// The mesh's colours rasterised back onto the image grid (linear interpolation of the vertex
-// attribute "color") compared with the image over the kept pixels of `domain`.
-Fidelity measure_fidelity(const Image& image, const PixelDomain& domain, const Mesh& mesh);
+
+// The result of stages 3 and 4: the mask after thinning, the counts before and after, the times.
+struct MaskStage {
+  std::vector<std::uint8_t> mask;
+  std::size_t before = 0, after = 0;
+  double importance = 0.0, thinning = 0.0;  // seconds
+};
 
 // Caches the stages by their inputs. Not thread-safe; one per image and caller.
 class ImagePipeline {
@@ -169,19 +175,20 @@ class ImagePipeline {
   // Stages 3 and 4 (recomputed when the layers, threshold or iterations change).
   const std::vector<std::uint8_t>& important(const ImageMeshParams& params);
   // Counts before and after thinning for the cached mask.
-  std::size_t important_before() const { return before_; }
-  std::size_t important_after() const { return after_; }
+  std::size_t important_before() const { return mask_.before; }
+  std::size_t important_after() const { return mask_.after; }
   // Everything; stage times of cached stages are 0.
   ImageMeshResult run(const ImageMeshParams& params, const engines::CancelFlag* cancel = nullptr);
-  StageTimes last_times() const { return times_; }
+  // The times of the cached stages when they were computed, and of the last run's later stages.
+  StageTimes last_times() const;
 
  private:
   Image image_;
   std::optional<LayerOptions> layers_;
   PixelDomain domain_;
+  double classify_seconds_ = 0.0;
   std::optional<std::pair<double, int>> mask_key_;
-  std::vector<std::uint8_t> mask_;
-  std::size_t before_ = 0, after_ = 0;
+  MaskStage mask_;
   StageTimes times_;
 };
 
