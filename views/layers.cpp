@@ -33,6 +33,7 @@
 #include <vtkUnstructuredGrid.h>
 
 #include "core/geometry.h"
+#include "core/image/render.h"
 #include "core/io/vtk_grid.h"
 
 namespace amesh::views {
@@ -171,12 +172,10 @@ MeshLayer::MeshLayer(std::shared_ptr<const Mesh> mesh) : mesh_(std::move(mesh)) 
     const std::set<Index> ids_present(mesh_->regions.begin(), mesh_->regions.end());
     region_lut_->IndexedLookupOn();
     region_lut_->SetNumberOfTableValues(static_cast<vtkIdType>(ids_present.size()));
-    static const double palette[][3] = {{0.12, 0.47, 0.71}, {1.0, 0.5, 0.05}, {0.17, 0.63, 0.17}, {0.84, 0.15, 0.16}, {0.58, 0.4, 0.74},
-                                        {0.55, 0.34, 0.29}, {0.89, 0.47, 0.76}, {0.5, 0.5, 0.5},  {0.74, 0.74, 0.13}, {0.09, 0.75, 0.81}};
     vtkIdType k = 0;
     for (const Index r : ids_present) {
-      const double* c = palette[k % 10];
-      region_lut_->SetTableValue(k, c[0], c[1], c[2], 1.0);
+      const image::Rgba c = image::region_palette(static_cast<std::size_t>(k));
+      region_lut_->SetTableValue(k, c[0] / 255.0, c[1] / 255.0, c[2] / 255.0, 1.0);
       region_lut_->SetAnnotation(vtkVariant(r), std::to_string(r));
       ++k;
     }

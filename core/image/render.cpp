@@ -9,15 +9,19 @@
 #include "core/quality.h"
 
 namespace amesh::image {
+
+Rgba region_palette(std::size_t k) {
+  static const Rgba palette[kRegionPaletteSize] = {{31, 119, 180, 255}, {255, 127, 14, 255}, {44, 160, 44, 255},  {214, 39, 40, 255},
+                                                   {148, 103, 189, 255}, {140, 86, 75, 255}, {227, 119, 194, 255}, {127, 127, 127, 255},
+                                                   {188, 189, 34, 255},  {23, 190, 207, 255}};
+  return palette[k % kRegionPaletteSize];
+}
+
 namespace {
 
 Rgba region_colour(Index region) {
-  // A fixed qualitative palette, repeated.
-  static const Rgba palette[] = {{31, 119, 180, 255}, {255, 127, 14, 255}, {44, 160, 44, 255},  {214, 39, 40, 255},
-                                 {148, 103, 189, 255}, {140, 86, 75, 255}, {227, 119, 194, 255}, {127, 127, 127, 255},
-                                 {188, 189, 34, 255},  {23, 190, 207, 255}};
-  const auto n = static_cast<Index>(std::size(palette));
-  return palette[static_cast<std::size_t>(((region % n) + n) % n)];
+  const auto n = static_cast<Index>(kRegionPaletteSize);
+  return region_palette(static_cast<std::size_t>(((region % n) + n) % n));
 }
 
 Rgba quality_colour(double q) {

@@ -2,6 +2,7 @@
 // triangles filled by a colouring, optionally with their edges drawn. No OpenGL needed.
 #pragma once
 
+#include <cstddef>
 #include <string_view>
 
 #include "core/image/image.h"
@@ -26,6 +27,11 @@ struct RenderOptions {
   Rgba background{255, 255, 255, 255};
   Rgba edge_colour{20, 20, 20, 150};
 };
+
+// The qualitative palette for regions (the studio's region colouring uses it too): colour k,
+// repeating after kRegionPaletteSize.
+constexpr std::size_t kRegionPaletteSize = 10;
+Rgba region_palette(std::size_t k);
 
 // Renders triangles in R^2 (throws InvalidArgumentError for other meshes or a missing attribute).
 Image render_mesh(const Mesh& mesh, const RenderOptions& options = {});
