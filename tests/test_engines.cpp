@@ -26,6 +26,27 @@ MeshResult run(const std::string& engine, const MeshRequest& r, const CancelFlag
   return make_engine(engine)->mesh(r, cancel);
 }
 
+// Runs `engine` on `r`, sets the cancel flag after 300 ms and returns the seconds until the
+// engine gave up; the engine must throw Cancelled.
+double seconds_until_cancelled(const std::string& engine, const MeshRequest& r) {
+  CancelFlag cancel{false};
+  std::thread stopper([&] {
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));
+    cancel = true;
+  });
+  const auto t0 = std::chrono::steady_clock::now();
+  bool cancelled = false;
+  try {
+    run(engine, r, &cancel);
+  } catch (const Cancelled&) {
+    cancelled = true;
+  }
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  stopper.join();
+  if (!cancelled) qWarning("%s finished instead of being cancelled", engine.c_str());
+  return cancelled ? seconds : 1e9;
+}
+
 bool is_mesh_edge(const std::set<std::pair<Index, Index>>& edges, Index a, Index b) {
   return edges.count({std::min(a, b), std::max(a, b)}) > 0;
 }
@@ -232,15 +253,8 @@ class TestEngines : public QObject {
     MeshRequest r;
     r.input = plc_from_surface(io::read_mesh(test::shared_file("meshes/surface/elephant.off")));
     r.max_size = 1e-8;  // millions of cells
-    CancelFlag cancel{false};
-    std::thread stopper([&] {
-      std::this_thread::sleep_for(std::chrono::milliseconds(300));
-      cancel = true;
-    });
-    const auto t0 = std::chrono::steady_clock::now();
-    QVERIFY_THROWS_EXCEPTION(Cancelled, run("cgal3d", r, &cancel));
-    stopper.join();
-    QVERIFY(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() < 1.3);
+    const double seconds = seconds_until_cancelled("cgal3d", r);
+    QVERIFY2(seconds < 1.3, qPrintable(QString("took %1 s").arg(seconds)));
   }
 
   void same_input_gives_the_same_mesh() {
@@ -315,15 +329,7 @@ class TestEngines : public QObject {
     MeshRequest r;
     r.input = io::read_poly(test::shared_file("meshes/tet/example.poly"));
     r.max_size = 1e-5;  // millions of tetrahedra: many seconds of work
-    CancelFlag cancel{false};
-    std::thread stopper([&] {
-      std::this_thread::sleep_for(std::chrono::milliseconds(300));
-      cancel = true;
-    });
-    const auto t0 = std::chrono::steady_clock::now();
-    QVERIFY_THROWS_EXCEPTION(Cancelled, run("tetgen", r, &cancel));
-    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    stopper.join();
+    const double seconds = seconds_until_cancelled("tetgen", r);
     QVERIFY2(seconds < 1.3, qPrintable(QString("took %1 s").arg(seconds)));
   }
 };
