@@ -231,8 +231,11 @@ void QualityPanel::rebuild_class_checks() {
 
 void QualityPanel::set_item(ItemId id) {
   const Item* item = doc_->find(id);
+  // The highlight belongs to the item it was made on: clear it there and in the label.
+  if (views::MeshLayer* previous = scene_->mesh_layer(item_); previous && !highlight_.empty()) previous->set_highlight({});
   item_ = item && item->kind == ItemKind::Mesh && evaluation(id) ? id : 0;
   highlight_.clear();
+  highlight_label_->clear();
   rebuild_class_checks();
   setEnabled(item_ != 0);
   if (!item_) {
