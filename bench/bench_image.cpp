@@ -7,6 +7,7 @@
 //   BM_Pipeline           decode to output mesh
 //   BM_PlainCdt           CGAL's constrained Delaunay triangulation of the same output points and
 //                         boundary segments, nothing else (spatially sorted insertion)
+//   BM_Engine             the cgal2d engine on the same request (CDT + domain marking + conversion)
 // Target: BM_SliderMove <= 30 ms, BM_Pipeline <= 300 ms, BM_AfterDecoding <= 2 x BM_PlainCdt.
 #include <benchmark/benchmark.h>
 
@@ -16,6 +17,7 @@
 #include <filesystem>
 #include <string>
 
+#include "core/engines/mesher.h"
 #include "core/image/image_mesher.h"
 #include "core/io/image_io.h"
 
@@ -76,13 +78,27 @@ void BM_Pipeline(benchmark::State& state) {
   }
 }
 
-void BM_PlainCdt(benchmark::State& state) {
-  using K = CGAL::Exact_predicates_inexact_constructions_kernel;
-  using Cdt = CGAL::Constrained_Delaunay_triangulation_2<K, CGAL::Default, CGAL::Exact_predicates_tag>;
+amesh::engines::MeshRequest tux_request() {
   const amesh::image::ImageMeshParams params;
   const auto domain = amesh::image::classify_pixels(tux(), params.layers);
   const auto mask = amesh::image::important_vertices(domain, params.threshold_percent);
-  const amesh::Plc plc = amesh::image::remesh_request(tux(), domain, mask, params).input;
+  return amesh::image::remesh_request(tux(), domain, mask, params);
+}
+
+// The cgal2d engine alone on the request the image mesher builds: the plain CDT plus the domain
+// marking and the conversion to a Mesh.
+void BM_Engine(benchmark::State& state) {
+  const amesh::engines::MeshRequest request = tux_request();
+  const auto engine = amesh::engines::make_engine("cgal2d");
+  std::size_t cells = 0;
+  for (auto _ : state) cells = engine->mesh(request, nullptr).mesh.cell_count();
+  state.counters["cells"] = static_cast<double>(cells);
+}
+
+void BM_PlainCdt(benchmark::State& state) {
+  using K = CGAL::Exact_predicates_inexact_constructions_kernel;
+  using Cdt = CGAL::Constrained_Delaunay_triangulation_2<K, CGAL::Default, CGAL::Exact_predicates_tag>;
+  const amesh::Plc plc = tux_request().input;
   std::vector<K::Point_2> points;
   for (std::size_t i = 0; i < plc.point_count(); ++i) points.emplace_back(plc.points[2 * i], plc.points[2 * i + 1]);
   std::vector<std::pair<std::size_t, std::size_t>> segments;
@@ -104,6 +120,7 @@ BENCHMARK(BM_Decode)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Classify)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_SliderMove)->Arg(0)->Arg(3)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_PlainCdt)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Engine)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_AfterDecoding)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Pipeline)->Unit(benchmark::kMillisecond);
 

@@ -4,6 +4,7 @@
 // segment are outside (the semantics of Triangle's .poly files); regions are flood-filled from
 // their seed points the same way.
 #include <CGAL/Constrained_Delaunay_triangulation_2.h>
+#include <CGAL/Constrained_triangulation_face_base_2.h>
 #include <CGAL/Delaunay_mesh_face_base_2.h>
 #include <CGAL/Delaunay_mesh_size_criteria_2.h>
 #include <CGAL/Delaunay_mesh_vertex_base_2.h>
@@ -19,6 +20,7 @@
 #include <chrono>
 #include <cmath>
 #include <sstream>
+#include <type_traits>
 #include <utility>
 
 #include "core/engines/engine_factories.h"
@@ -35,22 +37,29 @@ struct VertexInfo {
 struct FaceInfo {
   int mark = 1;
 };
-using VertexBase = CGAL::Delaunay_mesh_vertex_base_2<Kernel, CGAL::Triangulation_vertex_base_with_info_2<VertexInfo, Kernel>>;
-using FaceBase = CGAL::Delaunay_mesh_face_base_2<
-    Kernel, CGAL::Triangulation_face_base_with_info_2<FaceInfo, Kernel, CGAL::Constrained_Delaunay_triangulation_face_base_2<Kernel>>>;
-using Tds = CGAL::Triangulation_data_structure_2<VertexBase, FaceBase>;
-using Cdt = CGAL::Constrained_Delaunay_triangulation_2<Kernel, Tds, CGAL::Exact_predicates_tag>;
-using Criteria = CGAL::Delaunay_mesh_size_criteria_2<Cdt>;
-using Refiner = CGAL::Delaunay_mesher_2<Cdt, Criteria>;
+// Two triangulation types: with Delaunay_mesher_2's vertex and face bases (needed for refinement)
+// and without them (lighter, hence faster when no refinement is asked for, as in image meshing).
+template <bool Refinable>
+struct Types {
+  using VertexWithInfo = CGAL::Triangulation_vertex_base_with_info_2<VertexInfo, Kernel>;
+  // The "blind" face data of Constrained_Delaunay_triangulation_face_base_2 serves Mesh_2's
+  // optimisers only; without refinement the plain constrained face base does.
+  using ConstrainedFace = std::conditional_t<Refinable, CGAL::Constrained_Delaunay_triangulation_face_base_2<Kernel>,
+                                             CGAL::Constrained_triangulation_face_base_2<Kernel>>;
+  using FaceWithInfo = CGAL::Triangulation_face_base_with_info_2<FaceInfo, Kernel, ConstrainedFace>;
+  using VertexBase = std::conditional_t<Refinable, CGAL::Delaunay_mesh_vertex_base_2<Kernel, VertexWithInfo>, VertexWithInfo>;
+  using FaceBase = std::conditional_t<Refinable, CGAL::Delaunay_mesh_face_base_2<Kernel, FaceWithInfo>, FaceWithInfo>;
+  using Tds = CGAL::Triangulation_data_structure_2<VertexBase, FaceBase>;
+  using Cdt = CGAL::Constrained_Delaunay_triangulation_2<Kernel, Tds, CGAL::Exact_predicates_tag>;
+};
 using Point = Kernel::Point_2;
-using Face = Cdt::Face_handle;
-using Vertex = Cdt::Vertex_handle;
 
 constexpr double kGuaranteedAngle = 20.7;  // Delaunay refinement terminates up to about this bound
 constexpr double kMaxAngle = 33.0;
 
 // Marks faces reachable from `start` without crossing a constrained edge with `value`, for faces
 // whose current mark is `from`.
+template <class Cdt, class Face = typename Cdt::Face_handle>
 void flood(const Cdt& cdt, Face start, int from, int value) {
   if (start->info().mark != from) return;
   std::vector<Face> stack{start};
@@ -71,6 +80,7 @@ void flood(const Cdt& cdt, Face start, int from, int value) {
 
 // Inserts points in spatially sorted order, each located from the previous one (what CGAL's
 // range insertion does), and returns the vertex of every input point (duplicates share one).
+template <class Cdt, class Vertex = typename Cdt::Vertex_handle>
 std::vector<Vertex> insert_points(Cdt& cdt, const std::vector<double>& coordinates) {
   const std::size_t n = coordinates.size() / 2;
   if (n == 0) return {};  // (CGAL's property map of an empty vector indexes element 0)
@@ -83,7 +93,7 @@ std::vector<Vertex> insert_points(Cdt& cdt, const std::vector<double>& coordinat
   CGAL::spatial_sort(order.begin(), order.end(),
                      CGAL::Spatial_sort_traits_adapter_2<Kernel, Map>(CGAL::make_property_map(std::as_const(points))));
   std::vector<Vertex> handles(n);
-  Face hint;
+  typename Cdt::Face_handle hint;
   for (const std::size_t i : order) {
     handles[i] = cdt.insert(points[i], hint);
     hint = handles[i]->face();
@@ -108,7 +118,6 @@ class Cgal2dEngine : public Mesher {
   MeshResult mesh(const MeshRequest& request, const CancelFlag* cancel) const override {
     check_request(*this, request);
     const auto start_time = std::chrono::steady_clock::now();
-    const Plc& plc = request.input;
     MeshResult result = begin_result(*this, request);
     MeshReport& report = result.report;
     if (request.min_angle > kMaxAngle) {
@@ -120,6 +129,26 @@ class Cgal2dEngine : public Mesher {
       report.warnings.push_back("minimum angle above 20.7 degrees: termination is not guaranteed");
     }
 
+    const bool refine = request.min_angle > 0 || request.max_size > 0;
+    if (refine) {
+      triangulate<true>(request, cancel, result);
+    } else {
+      triangulate<false>(request, cancel, result);
+    }
+    finish_report(result, request, start_time);
+    return result;
+  }
+
+ private:
+  // The triangulation, refinement and conversion, on the lighter triangulation type unless the
+  // request asks for refinement.
+  template <bool Refinable>
+  static void triangulate(const MeshRequest& request, const CancelFlag* cancel, MeshResult& result) {
+    using Cdt = typename Types<Refinable>::Cdt;
+    using Face = typename Cdt::Face_handle;
+    using Vertex = typename Cdt::Vertex_handle;
+    const Plc& plc = request.input;
+    MeshReport& report = result.report;
     Cdt cdt;
     const std::vector<Vertex> handles = insert_points(cdt, plc.points);
     const bool plain = request.triangulation == Triangulation::Delaunay;
@@ -140,10 +169,11 @@ class Cgal2dEngine : public Mesher {
       CGAL::make_conforming_Delaunay_2(cdt);
       options << "make_conforming_Delaunay_2; ";
     }
-    const bool refine = request.min_angle > 0 || request.max_size > 0;
     std::vector<Point> hole_seeds;
     for (std::size_t h = 0; h + 1 < plc.holes.size(); h += 2) hole_seeds.emplace_back(plc.holes[h], plc.holes[h + 1]);
-    if (refine) {
+    if constexpr (Refinable) {
+      using Criteria = CGAL::Delaunay_mesh_size_criteria_2<Cdt>;
+      using Refiner = CGAL::Delaunay_mesher_2<Cdt, Criteria>;
       // Delaunay_mesh_size_criteria_2(B, S): B bounds sin^2 of the smallest angle from below,
       // S the longest edge. An area bound A becomes S = sqrt(4 A / sqrt 3): a triangle with no
       // edge longer than S has an area of at most A (the equilateral one is the largest).
@@ -195,23 +225,24 @@ class Cgal2dEngine : public Mesher {
     m.points.reserve(2 * static_cast<std::size_t>(cdt.number_of_vertices()));
     m.cells.reserve(3 * static_cast<std::size_t>(cdt.number_of_faces()));
     auto id_of = [&](Vertex v) {
-      if (v->info().id < 0) {
+      if (v->info().id < 0) {  // -1 or -2: no id yet
         v->info().id = next_id++;
         m.points.push_back(v->point().x());
         m.points.push_back(v->point().y());
       }
       return v->info().id;
     };
-    // The input points that the mesh uses come first, in input order; Steiner points follow.
+    // The input points that the mesh uses come first, in input order; Steiner points follow. A
+    // vertex is used when a face of the domain has it (marked with id -2 first).
+    for (auto f = cdt.finite_faces_begin(); f != cdt.finite_faces_end(); ++f) {
+      if (f->info().mark == 0) continue;
+      for (int i = 0; i < 3; ++i) f->vertex(i)->info().id = -2;
+    }
     for (const auto& h : handles) {
-      bool used = false;
-      auto fc = cdt.incident_faces(h), done = fc;
-      if (fc != nullptr) {
-        do {
-          if (!cdt.is_infinite(fc) && fc->info().mark != 0) used = true;
-        } while (!used && ++fc != done);
+      if (h->info().id == -2) {
+        h->info().id = -1;
+        id_of(h);
       }
-      if (used) id_of(h);
     }
     std::size_t unassigned = 0;
     for (auto f = cdt.finite_faces_begin(); f != cdt.finite_faces_end(); ++f) {
@@ -225,8 +256,6 @@ class Cgal2dEngine : public Mesher {
     }
     if (unassigned > 0) report.warnings.push_back(std::to_string(unassigned) + " triangles lie in no region (region 0)");
     if (m.cells.empty()) throw EngineError("cgal2d: the domain is empty (are the holes or the outer boundary wrong?)");
-    finish_report(result, request, start_time);
-    return result;
   }
 };
 

@@ -5,8 +5,11 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <limits>
+#include <mutex>
 #include <sstream>
+#include <thread>
 #include <unordered_map>
 
 #include "core/errors.h"
@@ -19,6 +22,16 @@ namespace {
 using Clock = std::chrono::steady_clock;
 
 double seconds_since(Clock::time_point start) { return std::chrono::duration<double>(Clock::now() - start).count(); }
+
+// Four float channels as one vector (GCC/Clang vector extension: SSE on x86-64).
+using Lanes = float __attribute__((vector_size(16)));
+Lanes load_lanes(const float* p) {
+  Lanes v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
+Lanes absolute(Lanes v) { return v < 0 ? -v : v; }
+Lanes maximum(Lanes a, Lanes b) { return a > b ? a : b; }
 
 // Tolerance in channel units: percent of 256.
 double channel_tolerance(double percent) { return percent * 256.0 / 100.0; }
@@ -158,6 +171,24 @@ std::vector<Index> colour_classes(const std::vector<std::array<double, 3>>& colo
   return label;
 }
 
+// The first x in [x, end) with row[x] != 0 (or with a[x] & b[x] != 0), or end; zero bytes are
+// skipped eight at a time, since the masks scanned here are mostly zero.
+std::uint64_t load8(const std::uint8_t* p) {
+  std::uint64_t v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
+int next_set(const std::uint8_t* a, int x, int end) {
+  while (x + 8 <= end && load8(a + x) == 0) x += 8;
+  while (x < end && a[x] == 0) ++x;
+  return x;
+}
+int next_set_both(const std::uint8_t* a, const std::uint8_t* b, int x, int end) {
+  while (x + 8 <= end && (load8(a + x) & load8(b + x)) == 0) x += 8;
+  while (x < end && (a[x] & b[x]) == 0) ++x;
+  return x;
+}
+
 RasterPoint to_raster(const Mesh& mesh, Index v, int height) {
   const double* p = mesh.points.data() + 2 * static_cast<std::size_t>(v);
   return {p[0], height - p[1]};
@@ -288,8 +319,8 @@ PixelDomain classify_pixels(const Image& image, const LayerOptions& options) {
         return std::max(std::max(std::fabs(a[0] - b[0]), std::fabs(a[1] - b[1])), std::max(std::fabs(a[2] - b[2]), std::fabs(a[3] - b[3])));
       };
       const std::ptrdiff_t stride = 4 * static_cast<std::ptrdiff_t>(width);
-      for (std::size_t x = 0; x < width; ++x) {
-        if (!k0[x]) continue;
+      auto contrast_at = [&](std::size_t x) {
+        if (!k0[x]) return 0.0f;
         const float* q = p + 4 * x;
         float c = 0.0f;
         if (x > 0 && k0[x - 1]) c = std::max(c, diff(q, q - 4));
@@ -304,7 +335,32 @@ PixelDomain classify_pixels(const Image& image, const LayerOptions& options) {
           if (kd[x]) c = std::max(c, diff(q, q + stride));
           if (x + 1 < width && kd[x + 1]) c = std::max(c, diff(q, q + stride + 4));
         }
-        con[x] = c;
+        return c;
+      };
+      if (r > 0 && r + 1 < rows && width > 2) {
+        // Away from the border every neighbour exists: four channels at a time, and an ignored
+        // neighbour's difference multiplied by zero instead of a branch.
+        const std::uint8_t* ku = k0 - width;
+        const std::uint8_t* kd = k0 + width;
+        con[0] = contrast_at(0);
+        for (std::size_t x = 1; x + 1 < width; ++x) {
+          if (!k0[x]) {
+            con[x] = 0.0f;
+            continue;
+          }
+          const float* q = p + 4 * x;
+          const Lanes centre = load_lanes(q);
+          Lanes m = absolute(centre - load_lanes(q - 4)) * static_cast<float>(k0[x - 1]);
+          m = maximum(m, absolute(centre - load_lanes(q + 4)) * static_cast<float>(k0[x + 1]));
+          m = maximum(m, absolute(centre - load_lanes(q - stride)) * static_cast<float>(ku[x]));
+          m = maximum(m, absolute(centre - load_lanes(q - stride - 4)) * static_cast<float>(ku[x - 1]));
+          m = maximum(m, absolute(centre - load_lanes(q + stride)) * static_cast<float>(kd[x]));
+          m = maximum(m, absolute(centre - load_lanes(q + stride + 4)) * static_cast<float>(kd[x + 1]));
+          con[x] = std::max(std::max(m[0], m[1]), std::max(m[2], m[3]));
+        }
+        con[width - 1] = contrast_at(width - 1);
+      } else {
+        for (std::size_t x = 0; x < width; ++x) con[x] = contrast_at(x);
       }
     }
   }, 32);
@@ -340,6 +396,7 @@ std::size_t count_important(const std::vector<std::uint8_t>& important) {
 int thin(std::vector<std::uint8_t>& m, int width, int height, int iterations) {
   if (iterations < 0) throw InvalidArgumentError("thinning iterations must be >= 0");
   if (m.size() != static_cast<std::size_t>(width) * static_cast<std::size_t>(height)) throw InvalidArgumentError("thinning: mask size does not match the image");
+  if (iterations == 0) return 0;
   const auto& table = thinning_table().deletable;
   const std::ptrdiff_t w = width;
   // Candidates: important vertices that are not boundary vertices. Boundary vertices include the
@@ -445,7 +502,8 @@ engines::MeshRequest remesh_request(const Image& image, const PixelDomain& d, co
     return it->second;
   };
   for (int row = 0; row < h; ++row) {
-    for (int x = 0; x < w; ++x) {
+    const std::uint8_t* marks = important.data() + static_cast<std::size_t>(row) * static_cast<std::size_t>(w);
+    for (int x = next_set(marks, 0, w); x < w; x = next_set(marks, x + 1, w)) {
       const std::size_t i = static_cast<std::size_t>(row) * static_cast<std::size_t>(w) + static_cast<std::size_t>(x);
       if (important[i] == 1) {
         new_point(x, row);  // interior: never on a segment
@@ -481,6 +539,7 @@ engines::MeshRequest remesh_request(const Image& image, const PixelDomain& d, co
     for (int x = 0; x + 1 < w; ++x) {
       if (!(on_boundary[x] & on_boundary[x + 1])) {  // a boundary edge joins two boundary vertices
         run = -1;
+        x = next_set_both(on_boundary, on_boundary + 1, x + 1, w - 1) - 1;
         continue;
       }
       const bool edge = block(x, row - 1) != block(x, row);
@@ -499,11 +558,13 @@ engines::MeshRequest remesh_request(const Image& image, const PixelDomain& d, co
     const std::uint8_t* here = d.boundary.data() + static_cast<std::size_t>(row) * static_cast<std::size_t>(w);
     const std::uint8_t* below = here + w;
     for (int x = 0; x < w; ++x) {
-      int& run = column_run[static_cast<std::size_t>(x)];
       if (!(here[x] & below[x])) {
-        run = -1;
+        const int next = next_set_both(here, below, x + 1, w);
+        std::fill(column_run.begin() + x, column_run.begin() + next, -1);
+        x = next - 1;
         continue;
       }
+      int& run = column_run[static_cast<std::size_t>(x)];
       const bool edge = block(x - 1, row) != block(x, row);
       if (!edge) continue;
       if (run < 0) run = row;
@@ -546,6 +607,7 @@ engines::MeshRequest remesh_request(const Image& image, const PixelDomain& d, co
   return request;
 }
 
+static std::atomic<long> g_spans{0}, g_cand{0};
 ImageMeshResult remesh_image(const Image& image, const PixelDomain& d, const std::vector<std::uint8_t>& important,
                              const ImageMeshParams& params, const engines::CancelFlag* cancel) {
   const RemeshOptions& opt = params.remesh;
@@ -576,21 +638,53 @@ ImageMeshResult remesh_image(const Image& image, const PixelDomain& d, const std
 
   auto engine = engines::make_engine(opt.engine);
   if (engine->capabilities().dimension != 2) throw InvalidArgumentError("engine '" + opt.engine + "' does not mesh 2D input");
-  engines::MeshResult meshed = engine->mesh(request, cancel);
-  rep.engine = meshed.report;
-  rep.warnings = meshed.report.warnings;
-  result.mesh = std::move(meshed.mesh);
+  // While the engine runs (on this thread), a second thread samples the colours of the input
+  // points and marks the kept pixels still to compare; neither depends on the triangles.
+  enum class Pending : std::uint8_t { no, yes };  // (not a char type: see the pass below)
+  const std::vector<double>& input = request.input.points;
+  std::vector<double> input_colour(2 * input.size());
+  std::vector<Pending> todo(d.kept.size());
+  {
+    std::thread helper([&] {
+      for (std::size_t v = 0; 2 * v < input.size(); ++v) {
+        const Rgba c = sample(image, input[2 * v], input[2 * v + 1]);
+        std::copy(c.begin(), c.end(), input_colour.begin() + static_cast<std::ptrdiff_t>(4 * v));
+      }
+      for (std::size_t i = 0; i < todo.size(); ++i) todo[i] = d.kept[i] ? Pending::yes : Pending::no;
+    });
+    struct Join {
+      std::thread& t;
+      ~Join() { t.join(); }
+    } join{helper};
+    engines::MeshResult meshed = engine->mesh(request, cancel);
+    rep.engine = meshed.report;
+    rep.warnings = meshed.report.warnings;
+    result.mesh = std::move(meshed.mesh);
+  }
   Mesh& mesh = result.mesh;
-  rep.times.remesh = prepare + meshed.report.seconds;
+  rep.times.remesh = prepare + rep.engine.seconds;
 
   // Colours: vertices sample the image (exact at pixel centres); triangles average the pixels
   // whose centres they cover (the colour at their centroid when they cover none).
   start = Clock::now();
   const std::size_t nv = mesh.vertex_count(), nt = mesh.cell_count();
   Attribute vcol{"color", 4, std::vector<double>(4 * nv)};
-  for (std::size_t v = 0; v < nv; ++v) {
-    const Rgba c = sample(image, mesh.points[2 * v], mesh.points[2 * v + 1]);
-    for (int k = 0; k < 4; ++k) vcol.values[4 * v + static_cast<std::size_t>(k)] = c[static_cast<std::size_t>(k)];
+  {
+    // The engine puts the input points it uses first, in input order: match them by position
+    // (a colour depends on the position only) and sample the rest.
+    std::size_t next = 0;
+    for (std::size_t v = 0; v < nv; ++v) {
+      const double x = mesh.points[2 * v], y = mesh.points[2 * v + 1];
+      while (2 * next < input.size() && !(input[2 * next] == x && input[2 * next + 1] == y)) ++next;
+      double* out = vcol.values.data() + 4 * v;
+      if (2 * next < input.size()) {
+        std::copy_n(input_colour.begin() + static_cast<std::ptrdiff_t>(4 * next), 4, out);
+        ++next;
+      } else {
+        const Rgba c = sample(image, x, y);
+        std::copy(c.begin(), c.end(), out);
+      }
+    }
   }
   // One pass over the covered pixels gives the triangles' mean colours and the fidelity (the
   // interpolated vertex colours against the image; each kept pixel counted once, by the first
@@ -599,34 +693,60 @@ ImageMeshResult remesh_image(const Image& image, const PixelDomain& d, const std
   // depend on the schedule.
   Attribute ccol{"color", 4, std::vector<double>(4 * nt)};
   std::vector<double> covered(nt, 0.0);
-  // Kept pixels not compared yet. Not a char type: stores through unsigned char may alias every
-  // other object, which would force the pass's running sums out of registers on each pixel.
-  enum class Pending : std::uint8_t { no, yes };
-  std::vector<Pending> todo(d.kept.size());
-  for (std::size_t i = 0; i < todo.size(); ++i) todo[i] = d.kept[i] ? Pending::yes : Pending::no;
   struct Partial {
     std::size_t triangle;
     double sum[4];
     std::size_t count;
   };
-  const int band_count = std::min(h, 8);
-  const int band_rows = (h + band_count - 1) / band_count;
+  // Bands of rows small enough that a band's pixels stay in cache while its triangles are drawn.
+  const int band_rows = 32;
+  const int band_count = (h + band_rows - 1) / band_rows;
   std::vector<std::vector<Partial>> partials(static_cast<std::size_t>(band_count));
   std::vector<double> band_error(static_cast<std::size_t>(band_count), 0.0);
   std::vector<std::size_t> band_compared(static_cast<std::size_t>(band_count), 0);
-  std::vector<std::pair<int, int>> extent(nt);  // the rows whose centres a triangle may cover
-  for (std::size_t c = 0; c < nt; ++c) {
-    const Index* v = mesh.cells.data() + 3 * c;
-    const double y0 = to_raster(mesh, v[0], h).y, y1 = to_raster(mesh, v[1], h).y, y2 = to_raster(mesh, v[2], h).y;
-    extent[c] = {static_cast<int>(std::ceil(std::min({y0, y1, y2}) - 0.5)) - 1, static_cast<int>(std::floor(std::max({y0, y1, y2}) - 0.5)) + 1};
-  }
-  // Triangles in order of their top row (a stable counting sort): the pass then sweeps down the
-  // image instead of jumping around it, which keeps the pixels it reads in cache.
-  std::vector<std::size_t> order(nt), first_at(static_cast<std::size_t>(h) + 2, 0);
-  auto top_row = [&](std::size_t c) { return static_cast<std::size_t>(std::clamp(extent[c].first, 0, h)); };
-  for (std::size_t c = 0; c < nt; ++c) ++first_at[top_row(c) + 1];
+  // Per triangle: the rows whose centres it may cover (clamped to the image), and the cosine of its
+  // smallest angle (the one opposite its shortest edge), for the report's minimum angle.
+  std::vector<std::pair<int, int>> extent(nt);
+  std::mutex chunk_mutex;
+  double largest_cos = -1.0;
+  parallel_for_chunks(nt, [&](std::size_t first, std::size_t last) {
+    double most = -1.0;
+    for (std::size_t c = first; c < last; ++c) {
+      const Index* v = mesh.cells.data() + 3 * c;
+      const double* p[3] = {mesh.points.data() + 2 * static_cast<std::size_t>(v[0]), mesh.points.data() + 2 * static_cast<std::size_t>(v[1]),
+                            mesh.points.data() + 2 * static_cast<std::size_t>(v[2])};
+      // Raster rows run downwards: y_raster = h - y.
+      const double ylo = h - std::max({p[0][1], p[1][1], p[2][1]}), yhi = h - std::min({p[0][1], p[1][1], p[2][1]});
+      extent[c] = {std::clamp(static_cast<int>(std::ceil(ylo - 0.5)) - 1, 0, h - 1), std::clamp(static_cast<int>(std::floor(yhi - 0.5)) + 1, 0, h - 1)};
+      double e[3];  // squared length of the edge opposite corner k
+      for (int k = 0; k < 3; ++k) {
+        const double* a = p[(k + 1) % 3];
+        const double* b = p[(k + 2) % 3];
+        e[k] = (a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]);
+      }
+      const int k = e[0] <= e[1] ? (e[0] <= e[2] ? 0 : 2) : (e[1] <= e[2] ? 1 : 2);
+      const double u = e[(k + 1) % 3], w2 = e[(k + 2) % 3];
+      most = std::max(most, u > 0 && w2 > 0 ? std::clamp((u + w2 - e[k]) / (2.0 * std::sqrt(u * w2)), -1.0, 1.0) : 1.0);
+    }
+    const std::lock_guard lock(chunk_mutex);
+    largest_cos = std::max(largest_cos, most);
+  }, 4096);
+  // Each band's triangles, in order of their top row (a stable counting sort into a CSR list).
+  std::vector<std::size_t> order(nt), first_at(static_cast<std::size_t>(h) + 1, 0);
+  for (std::size_t c = 0; c < nt; ++c) ++first_at[static_cast<std::size_t>(extent[c].first) + 1];
   for (std::size_t r = 1; r < first_at.size(); ++r) first_at[r] += first_at[r - 1];
-  for (std::size_t c = 0; c < nt; ++c) order[first_at[top_row(c)]++] = c;
+  for (std::size_t c = 0; c < nt; ++c) order[first_at[static_cast<std::size_t>(extent[c].first)]++] = c;
+  std::vector<std::size_t> band_start(static_cast<std::size_t>(band_count) + 1, 0);
+  for (std::size_t c = 0; c < nt; ++c)
+    for (int b = extent[c].first / band_rows; b <= extent[c].second / band_rows; ++b) ++band_start[static_cast<std::size_t>(b) + 1];
+  for (std::size_t b = 1; b < band_start.size(); ++b) band_start[b] += band_start[b - 1];
+  std::vector<std::uint32_t> band_triangles(band_start.back());
+  {
+    std::vector<std::size_t> fill(band_start.begin(), band_start.end() - 1);
+    for (const std::size_t c : order)
+      for (int b = extent[c].first / band_rows; b <= extent[c].second / band_rows; ++b)
+        band_triangles[fill[static_cast<std::size_t>(b)]++] = static_cast<std::uint32_t>(c);
+  }
   parallel_for_chunks(
       static_cast<std::size_t>(band_count),
       [&](std::size_t first, std::size_t last) {
@@ -634,9 +754,14 @@ ImageMeshResult remesh_image(const Image& image, const PixelDomain& d, const std
           const int r0 = static_cast<int>(band) * band_rows, r1 = std::min(h, r0 + band_rows);
           double error = 0;
           std::size_t compared = 0;
-          for (const std::size_t c : order) {
-            if (extent[c].first >= r1) break;  // every later triangle starts below the band
-            if (extent[c].second < r0) continue;
+          {
+            // Stream the band's pixels into cache first: the triangles visit them out of order.
+            const char* p = reinterpret_cast<const char*>(image.rgba.data() + 4 * static_cast<std::size_t>(r0) * static_cast<std::size_t>(w));
+            const char* end = reinterpret_cast<const char*>(image.rgba.data() + 4 * static_cast<std::size_t>(r1) * static_cast<std::size_t>(w));
+            for (; p < end; p += 64) __builtin_prefetch(p);
+          }
+          for (std::size_t e = band_start[band]; e < band_start[band + 1]; ++e) {
+            const std::size_t c = band_triangles[e];
             const Index* v = mesh.cells.data() + 3 * c;
             double c0[3], c1[3], c2[3];
             for (int k = 0; k < 3; ++k) {
@@ -653,20 +778,24 @@ ImageMeshResult remesh_image(const Image& image, const PixelDomain& d, const std
                   const std::size_t base = static_cast<std::size_t>(row) * static_cast<std::size_t>(w);
                   const float* pix = image.rgba.data() + 4 * base;
                   Pending* pending = todo.data() + base;
-                  for (int x = x0; x <= x1; ++x, l0 += d0, l1 += d1) {
-                    const double l2 = 1.0 - l0 - l1;
-                    if (!(l0 >= kRasterEps && l1 >= kRasterEps && l2 >= kRasterEps)) continue;
+                  // The interpolated colour is linear along the span: its value at x0 and its step.
+                  const double l2 = 1.0 - l0 - l1;
+                  double i0 = l0 * c0[0] + l1 * c1[0] + l2 * c2[0];
+                  double i1 = l0 * c0[1] + l1 * c1[1] + l2 * c2[1];
+                  double i2 = l0 * c0[2] + l1 * c1[2] + l2 * c2[2];
+                  const double g0 = d0 * (c0[0] - c2[0]) + d1 * (c1[0] - c2[0]);
+                  const double g1 = d0 * (c0[1] - c2[1]) + d1 * (c1[1] - c2[1]);
+                  const double g2 = d0 * (c0[2] - c2[2]) + d1 * (c1[2] - c2[2]);
+                  n_cov += static_cast<std::size_t>(x1 - x0 + 1);
+                  for (int x = x0; x <= x1; ++x, i0 += g0, i1 += g1, i2 += g2) {
                     const float* p = pix + 4 * x;
                     s0 += p[0];
                     s1 += p[1];
                     s2 += p[2];
                     s3 += p[3];
-                    ++n_cov;
                     if (pending[x] == Pending::no) continue;
                     pending[x] = Pending::no;
-                    const double e0 = l0 * c0[0] + l1 * c1[0] + l2 * c2[0] - p[0];
-                    const double e1 = l0 * c0[1] + l1 * c1[1] + l2 * c2[1] - p[1];
-                    const double e2 = l0 * c0[2] + l1 * c1[2] + l2 * c2[2] - p[2];
+                    const double e0 = i0 - p[0], e1 = i1 - p[1], e2 = i2 - p[2];
                     err += e0 * e0 + e1 * e1 + e2 * e2;
                     ++n_cmp;
                   }
@@ -729,8 +858,7 @@ ImageMeshResult remesh_image(const Image& image, const PixelDomain& d, const std
   rep.triangles = nt;
   rep.steiner_points = rep.engine.steiner_points;
   rep.compression = nv ? static_cast<double>(rep.pixels) / static_cast<double>(nv) : 0.0;
-  const std::vector<double> angles = cell_quality(mesh, QualityMeasure::MinAngle);
-  rep.min_angle = angles.empty() ? 0.0 : *std::min_element(angles.begin(), angles.end());
+  rep.min_angle = nt ? std::acos(largest_cos) * 180.0 / M_PI : 0.0;
   rep.quality = quality_summary(cell_quality(mesh, QualityMeasure::Shape), QualityMeasure::Shape);
   return result;
 }
@@ -746,8 +874,8 @@ MaskStage mask_stage(const PixelDomain& domain, const ImageMeshParams& params) {
   m.before = count_important(m.mask);
   m.importance = seconds_since(start);
   start = Clock::now();
-  thin(m.mask, domain.width, domain.height, params.thinning_iterations);
-  m.after = count_important(m.mask);
+  const int effective = thin(m.mask, domain.width, domain.height, params.thinning_iterations);
+  m.after = effective > 0 ? count_important(m.mask) : m.before;
   m.thinning = seconds_since(start);
   return m;
 }

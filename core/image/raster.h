@@ -17,12 +17,14 @@ struct RasterPoint {
   double y = 0.0;
 };
 
-// Calls span(row, x0, x1, l0, l1, d0, d1) for every row of the width x height grid whose pixel
-// centres the triangle (a, b, c) may cover, rows in [row_begin, row_end) only: centres x0..x1 are
-// candidates, l0/l1 are the barycentric coordinates of a and b at centre x0 and d0/d1 their steps
-// per pixel (l2 = 1 - l0 - l1). A centre is inside when all three are >= kRasterEps. Degenerate
-// triangles give no spans.
-constexpr double kRasterEps = -1e-9;  // centres on a shared edge count for both triangles
+// Calls span(row, x0, x1, l0, l1, d0, d1) for every row of the width x height grid in which the
+// closed triangle (a, b, c) covers pixel centres, rows in [row_begin, row_end) only: the centres
+// x0..x1 of that row are exactly the covered ones, l0/l1 are the barycentric coordinates of a and b
+// at centre x0 and d0/d1 their steps per pixel (l2 = 1 - l0 - l1). Corners are snapped to 1/256 of
+// a pixel and the inside test is done in integers, so a centre on an edge shared by two triangles
+// counts for both, and none is lost between them. Degenerate triangles, and corners that are not
+// finite or lie more than 2^20 pixels out, give no spans.
+constexpr int kSubpixelBits = 8;
 
 // floor and ceil without a libm call (x86-64's baseline has no rounding instruction).
 inline int fast_floor(double x) {
@@ -37,49 +39,69 @@ inline int fast_ceil(double x) {
 template <class Span>
 void rasterize_spans(RasterPoint a, RasterPoint b, RasterPoint c, int width, int height, Span&& span, int row_begin = 0,
                      int row_end = std::numeric_limits<int>::max()) {
-  const double area = (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x);
-  if (!(std::fabs(area) > 0.0)) return;
-  const double inv = 1.0 / area;
-  // Corners by height: top, middle, bottom. A row's span lies between the long edge (top to
-  // bottom) and one of the two short edges.
-  RasterPoint v[3] = {a, b, c};
-  if (v[1].y < v[0].y) std::swap(v[0], v[1]);
-  if (v[2].y < v[1].y) std::swap(v[1], v[2]);
-  if (v[1].y < v[0].y) std::swap(v[0], v[1]);
-  if (!(v[0].y <= v[2].y)) return;  // NaN coordinates
-  const int y0 = std::max(std::max(0, row_begin), fast_ceil(v[0].y - 0.5));
-  const int y1 = std::min(std::min(height, row_end) - 1, fast_floor(v[2].y - 0.5));
-  auto slope = [](const RasterPoint& p, const RasterPoint& q) { return q.y != p.y ? (q.x - p.x) / (q.y - p.y) : 0.0; };
-  const double s_long = slope(v[0], v[2]), s_top = slope(v[0], v[1]), s_bottom = slope(v[1], v[2]);
-  const double d0 = (b.y - c.y) * inv, d1 = (c.y - a.y) * inv;  // steps of l0, l1 per pixel
+  constexpr double kScale = 1 << kSubpixelBits;
+  constexpr double kLimit = 1048576.0;  // 2^20 pixels: keeps every product and sum below 2^62
+  constexpr std::int64_t kHalf = std::int64_t{1} << (kSubpixelBits - 1);
+  const RasterPoint in[3] = {a, b, c};
+  std::int64_t X[3], Y[3];
+  for (int k = 0; k < 3; ++k) {
+    if (!(std::fabs(in[k].x) <= kLimit && std::fabs(in[k].y) <= kLimit)) return;
+    const double sx = in[k].x * kScale, sy = in[k].y * kScale;
+    X[k] = static_cast<std::int64_t>(sx + (sx >= 0 ? 0.5 : -0.5));
+    Y[k] = static_cast<std::int64_t>(sy + (sy >= 0 ? 0.5 : -0.5));
+  }
+  std::int64_t area = (X[1] - X[0]) * (Y[2] - Y[0]) - (Y[1] - Y[0]) * (X[2] - X[0]);
+  if (area == 0) return;
+  const std::int64_t sign = area > 0 ? 1 : -1;
+  area *= sign;
+  // Edge k lies opposite corner k: E_k(X, Y) = A_k X + B_k Y + C_k, positive inside, E_k / area the
+  // barycentric coordinate of corner k. At the centre of pixel (x, row): E_k = ax_k x + e_k(row).
+  std::int64_t ax[3], ay[3], e0[3];
+  for (int k = 0; k < 3; ++k) {
+    const int p = (k + 1) % 3, q = (k + 2) % 3;
+    const std::int64_t A = -(Y[q] - Y[p]) * sign, B = (X[q] - X[p]) * sign;
+    ax[k] = A << kSubpixelBits;  // per pixel along a row
+    ay[k] = B << kSubpixelBits;  // per row
+    e0[k] = A * (kHalf - X[p]) + B * (kHalf - Y[p]);  // at the centre of pixel (0, 0)
+  }
+  // Rows whose centres lie within the triangle's vertical extent.
+  // (Arithmetic right shifts: floor division by the subpixel unit, also for negative values.)
+  const std::int64_t ymin = std::min({Y[0], Y[1], Y[2]}), ymax = std::max({Y[0], Y[1], Y[2]});
+  const std::int64_t first = -((kHalf - ymin) >> kSubpixelBits);  // ceil((ymin - half) / unit)
+  const std::int64_t last = (ymax - kHalf) >> kSubpixelBits;
+  const int y0 = static_cast<int>(std::max<std::int64_t>({first, 0, row_begin}));
+  const int y1 = static_cast<int>(std::min<std::int64_t>({last, static_cast<std::int64_t>(height) - 1, static_cast<std::int64_t>(row_end) - 1}));
+  if (y0 > y1 || width <= 0) return;
+  double inv_ax[3];
+  for (int k = 0; k < 3; ++k) inv_ax[k] = ax[k] != 0 ? 1.0 / static_cast<double>(ax[k]) : 0.0;
+  const double inv_area = 1.0 / static_cast<double>(area);
+  const double d0 = static_cast<double>(ax[0]) * inv_area, d1 = static_cast<double>(ax[1]) * inv_area;
   for (int row = y0; row <= y1; ++row) {
-    const double py = row + 0.5;
-    const double x_long = v[0].x + (py - v[0].y) * s_long;
-    double x_short;
-    if (py < v[1].y) {
-      x_short = v[0].y == v[1].y ? std::min(v[0].x, v[1].x) : v[0].x + (py - v[0].y) * s_top;
-    } else {
-      x_short = v[1].y == v[2].y ? std::max(v[1].x, v[2].x) : v[1].x + (py - v[1].y) * s_bottom;
+    std::int64_t lo = 0, hi = width - 1;
+    std::int64_t e[3];
+    bool empty = false;
+    for (int k = 0; k < 3; ++k) {
+      e[k] = e0[k] + ay[k] * row;
+      // E_k(x) = ax x + e >= 0: a lower bound on x when ax > 0, an upper one when ax < 0. The
+      // floating-point estimate is corrected with exact integer tests.
+      if (ax[k] > 0) {
+        std::int64_t x = fast_ceil(std::clamp(-static_cast<double>(e[k]) * inv_ax[k], -1.0, static_cast<double>(width)));
+        while (x <= width && ax[k] * x + e[k] < 0) ++x;
+        while (x > 0 && ax[k] * (x - 1) + e[k] >= 0) --x;
+        lo = std::max(lo, x);
+      } else if (ax[k] < 0) {
+        std::int64_t x = fast_floor(std::clamp(-static_cast<double>(e[k]) * inv_ax[k], -1.0, static_cast<double>(width)));
+        while (x >= 0 && ax[k] * x + e[k] < 0) --x;
+        while (x < width - 1 && ax[k] * (x + 1) + e[k] >= 0) ++x;
+        hi = std::min(hi, x);
+      } else if (e[k] < 0) {
+        empty = true;
+      }
     }
-    double lo = std::min(x_long, x_short), hi = std::max(x_long, x_short);
-    if (v[0].y == v[1].y && py <= v[1].y) {  // flat top row
-      lo = std::min({lo, v[0].x, v[1].x});
-      hi = std::max({hi, v[0].x, v[1].x});
-    }
-    if (v[1].y == v[2].y && py >= v[1].y) {  // flat bottom row
-      lo = std::min({lo, v[1].x, v[2].x});
-      hi = std::max({hi, v[1].x, v[2].x});
-    }
-    // Centres within a hair of the span's ends are candidates too; the barycentric test decides.
-    const double slack = 1e-7 * (1.0 + std::fabs(lo) + std::fabs(hi));
-    const int x0 = std::max(0, fast_ceil(lo - 0.5 - slack));
-    const int x1 = std::min(width - 1, fast_floor(hi - 0.5 + slack));
-    if (x0 > x1) continue;
-    const double px0 = x0 + 0.5;
-    // From differences to the corners, which keeps them accurate far from the origin.
-    const double l0 = ((b.x - px0) * (c.y - py) - (b.y - py) * (c.x - px0)) * inv;
-    const double l1 = ((c.x - px0) * (a.y - py) - (c.y - py) * (a.x - px0)) * inv;
-    span(row, x0, x1, l0, l1, d0, d1);
+    if (empty || lo > hi) continue;
+    const double l0 = static_cast<double>(ax[0] * lo + e[0]) * inv_area;
+    const double l1 = static_cast<double>(ax[1] * lo + e[1]) * inv_area;
+    span(row, static_cast<int>(lo), static_cast<int>(hi), l0, l1, d0, d1);
   }
 }
 
@@ -91,10 +113,7 @@ void rasterize_triangle(RasterPoint a, RasterPoint b, RasterPoint c, int width, 
   rasterize_spans(
       a, b, c, width, height,
       [&](int row, int x0, int x1, double l0, double l1, double d0, double d1) {
-        for (int x = x0; x <= x1; ++x, l0 += d0, l1 += d1) {
-          const double l2 = 1.0 - l0 - l1;
-          if (l0 >= kRasterEps && l1 >= kRasterEps && l2 >= kRasterEps) visit(x, row, l0, l1, l2);
-        }
+        for (int x = x0; x <= x1; ++x, l0 += d0, l1 += d1) visit(x, row, l0, l1, 1.0 - l0 - l1);
       },
       row_begin, row_end);
 }
