@@ -10,6 +10,7 @@
 #include "core/errors.h"
 #include "core/geometry.h"
 #include "core/image/image_mesher.h"
+#include "core/image/raster.h"
 #include "core/image/render.h"
 #include "core/io/image_io.h"
 #include "test_support.h"
@@ -108,6 +109,39 @@ void require_positive(const Mesh& m) {
 class TestImage : public QObject {
   Q_OBJECT
  private slots:
+  void scan_conversion_is_exact() {
+    // Corners on the 1/256 pixel lattice (which the rasteriser snaps to): the spans must hold
+    // exactly the pixel centres inside the closed triangle, decided here in integers.
+    std::mt19937 rng(7);
+    std::uniform_int_distribution<int> coord(-3 * 256, 23 * 256);
+    std::uniform_int_distribution<int> pick(0, 3);
+    const int w = 20, h = 17;
+    for (int t = 0; t < 400; ++t) {
+      std::array<long long, 6> c{};
+      for (long long& v : c) v = coord(rng);
+      if (pick(rng) == 0) c[3] = c[1];            // a horizontal edge
+      if (pick(rng) == 0) c[4] = c[0];            // a vertical edge
+      if (t % 7 == 0) c[0] = 256 * 5 + 128, c[1] = 256 * 4 + 128;  // a corner on a pixel centre
+      std::vector<int> covered(static_cast<std::size_t>(w * h), 0);
+      amesh::image::rasterize_triangle({c[0] / 256.0, c[1] / 256.0}, {c[2] / 256.0, c[3] / 256.0}, {c[4] / 256.0, c[5] / 256.0}, w, h,
+                                       [&](int x, int row, double l0, double l1, double l2) {
+                                         QVERIFY(l0 > -1e-9 && l1 > -1e-9 && l2 > -1e-9);
+                                         ++covered[static_cast<std::size_t>(row * w + x)];
+                                       });
+      const long long area = (c[2] - c[0]) * (c[5] - c[1]) - (c[3] - c[1]) * (c[4] - c[0]);
+      for (int row = 0; row < h; ++row) {
+        for (int x = 0; x < w; ++x) {
+          const long long px = 256LL * x + 128, py = 256LL * row + 128;
+          auto edge = [&](int i, int j) { return (c[2 * j] - c[2 * i]) * (py - c[2 * i + 1]) - (c[2 * j + 1] - c[2 * i + 1]) * (px - c[2 * i]); };
+          const long long e0 = edge(0, 1), e1 = edge(1, 2), e2 = edge(2, 0);
+          const bool inside = area != 0 && (area > 0 ? (e0 >= 0 && e1 >= 0 && e2 >= 0) : (e0 <= 0 && e1 <= 0 && e2 <= 0));
+          QVERIFY2(covered[static_cast<std::size_t>(row * w + x)] == (inside ? 1 : 0),
+                   qPrintable(QString("triangle %1, pixel (%2, %3): covered %4, inside %5").arg(t).arg(x).arg(row).arg(covered[static_cast<std::size_t>(row * w + x)]).arg(inside)));
+        }
+      }
+    }
+  }
+
   void two_colour_split_marks_the_two_columns() {
     const Image img = two_colours(20, 10, 10);
     const PixelDomain d = classify_pixels(img, {});

@@ -30,6 +30,7 @@ Lanes load_lanes(const float* p) {
   std::memcpy(&v, p, sizeof v);
   return v;
 }
+using Quad = double __attribute__((vector_size(32)));  // four channels in double precision
 Lanes absolute(Lanes v) { return v < 0 ? -v : v; }
 Lanes maximum(Lanes a, Lanes b) { return a > b ? a : b; }
 
@@ -699,7 +700,7 @@ ImageMeshResult remesh_image(const Image& image, const PixelDomain& d, const std
     std::size_t count;
   };
   // Bands of rows small enough that a band's pixels stay in cache while its triangles are drawn.
-  const int band_rows = 32;
+  const int band_rows = 64;
   const int band_count = (h + band_rows - 1) / band_rows;
   std::vector<std::vector<Partial>> partials(static_cast<std::size_t>(band_count));
   std::vector<double> band_error(static_cast<std::size_t>(band_count), 0.0);
@@ -769,6 +770,7 @@ ImageMeshResult remesh_image(const Image& image, const PixelDomain& d, const std
               c1[k] = vcol.values[4 * static_cast<std::size_t>(v[1]) + static_cast<std::size_t>(k)];
               c2[k] = vcol.values[4 * static_cast<std::size_t>(v[2]) + static_cast<std::size_t>(k)];
             }
+            // Running sums in locals, so that they stay in registers along a span.
             // Running sums in locals, so that they stay in registers along a span.
             double s0 = 0, s1 = 0, s2 = 0, s3 = 0, err = 0;
             std::size_t n_cov = 0, n_cmp = 0;

@@ -83,16 +83,19 @@ void rasterize_spans(RasterPoint a, RasterPoint b, RasterPoint c, int width, int
     for (int k = 0; k < 3; ++k) {
       e[k] = e0[k] + ay[k] * row;
       // E_k(x) = ax x + e >= 0: a lower bound on x when ax > 0, an upper one when ax < 0. The
-      // floating-point estimate is corrected with exact integer tests.
+      // floating-point estimate is within a hair of the exact bound (every value is far below
+      // 2^53), so one exact integer test on each side corrects it, without branches. An estimate
+      // clamped to the row (-1 or width) may be off by more, but then the bound lies beyond the
+      // row and the clamped value decides the same.
       if (ax[k] > 0) {
         std::int64_t x = fast_ceil(std::clamp(-static_cast<double>(e[k]) * inv_ax[k], -1.0, static_cast<double>(width)));
-        while (x <= width && ax[k] * x + e[k] < 0) ++x;
-        while (x > 0 && ax[k] * (x - 1) + e[k] >= 0) --x;
+        x += ax[k] * x + e[k] < 0;
+        x -= ax[k] * (x - 1) + e[k] >= 0;
         lo = std::max(lo, x);
       } else if (ax[k] < 0) {
         std::int64_t x = fast_floor(std::clamp(-static_cast<double>(e[k]) * inv_ax[k], -1.0, static_cast<double>(width)));
-        while (x >= 0 && ax[k] * x + e[k] < 0) --x;
-        while (x < width - 1 && ax[k] * (x + 1) + e[k] >= 0) ++x;
+        x -= ax[k] * x + e[k] < 0;
+        x += ax[k] * (x + 1) + e[k] >= 0;
         hi = std::min(hi, x);
       } else if (e[k] < 0) {
         empty = true;
