@@ -1,7 +1,10 @@
 // Mesher engine wrappers against the engines themselves, on generated inputs, in the same run:
 //   BM_TetgenCli          the tetgen program (output files suppressed: -NEF) on the cube PLC
 //   BM_TetgenLibrary      tetrahedralize() called directly (the engine's own time)
-//   BM_AmeshTetgen        our tetgen engine: conversion in, child process, conversion out
+//   BM_AmeshTetgen        our tetgen engine doing what the program does (refinement_passes=0):
+//                         conversion in, child process, conversion out
+//   BM_AmeshTetgenBounds  our tetgen engine as it runs by default: plus the refinement pass that
+//                         splits the tetrahedra TetGen's optimisation left above the volume bound
 //   BM_CgalDirect         CGAL CDT + Delaunay_mesher_2 on the square PSLG, nothing else
 //   BM_AmeshCgal2d        our cgal2d engine on the same request (domain marking, conversion out)
 // The cube gets a volume bound giving about 1M tetrahedra, the square an area bound giving about
@@ -99,15 +102,24 @@ void BM_TetgenLibrary(benchmark::State& state) {
   state.counters["tetrahedra"] = static_cast<double>(tets);
 }
 
-void BM_AmeshTetgen(benchmark::State& state) {
+void run_amesh_tetgen(benchmark::State& state, bool default_passes) {
   amesh::engines::MeshRequest r;
   r.input = cube_plc();
   r.max_size = kCubeVolumeBound;
+  if (!default_passes) r.engine_options["refinement_passes"] = 0;
   const auto engine = amesh::engines::make_engine("tetgen");
-  std::size_t tets = 0;
-  for (auto _ : state) tets = engine->mesh(r).mesh.cell_count();
+  std::size_t tets = 0, warnings = 0;
+  for (auto _ : state) {
+    const auto result = engine->mesh(r);
+    tets = result.mesh.cell_count();
+    warnings = result.report.warnings.size();
+  }
   state.counters["tetrahedra"] = static_cast<double>(tets);
+  state.counters["warnings"] = static_cast<double>(warnings);
 }
+
+void BM_AmeshTetgen(benchmark::State& state) { run_amesh_tetgen(state, false); }
+void BM_AmeshTetgenBounds(benchmark::State& state) { run_amesh_tetgen(state, true); }
 
 void BM_CgalDirect(benchmark::State& state) {
   using K = CGAL::Exact_predicates_inexact_constructions_kernel;
@@ -144,6 +156,7 @@ void BM_AmeshCgal2d(benchmark::State& state) {
 BENCHMARK(BM_TetgenCli)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
 BENCHMARK(BM_TetgenLibrary)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
 BENCHMARK(BM_AmeshTetgen)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
+BENCHMARK(BM_AmeshTetgenBounds)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
 BENCHMARK(BM_CgalDirect)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
 BENCHMARK(BM_AmeshCgal2d)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
 

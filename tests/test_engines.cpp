@@ -150,25 +150,17 @@ class TestEngines : public QObject {
     std::set<Index> seen(m.regions.begin(), m.regions.end());
     QCOMPARE(seen.size(), std::size_t{2});
     const std::vector<double> volumes = cell_measures(m);
-    std::size_t over = 0;
     for (std::size_t c = 0; c < m.cell_count(); ++c) {
       QVERIFY(volumes[c] > 0);
       QVERIFY(bound.count(m.regions[c]));
-      // TetGen 1.5 leaves a few cells above a region's volume bound (seen: 0.1 % of the cells, up
-      // to 22 % over, next to the boundary where a split would encroach on it): counted below.
-      if (bound[m.regions[c]] > 0) over += volumes[c] > bound[m.regions[c]] ? 1 : 0;
+      const double b = bound[m.regions[c]];
+      QVERIFY2(!(b > 0) || volumes[c] <= b * (1 + 1e-9), qPrintable(QString("cell %1 of region %2: volume %3 above %4").arg(c).arg(m.regions[c]).arg(volumes[c]).arg(b)));
     }
     for (std::size_t h = 0; h + 2 < r.input.holes.size() + 2; h += 3) {
       const double* p = &r.input.holes[h];
       for (std::size_t c = 0; c < m.cell_count(); ++c) QVERIFY(point_in_cell(m, c, p) == Containment::Outside);
     }
-    QVERIFY2(over * 100 < m.cell_count(), qPrintable(QString("%1 of %2 cells above their bound").arg(over).arg(m.cell_count())));
-    std::map<Index, std::pair<double, std::size_t>> per_region;
-    for (std::size_t c = 0; c < m.cell_count(); ++c) {
-      per_region[m.regions[c]].first += volumes[c];
-      ++per_region[m.regions[c]].second;
-    }
-    for (const auto& [region, sum] : per_region) QVERIFY(sum.first / static_cast<double>(sum.second) <= bound[region]);
+    QVERIFY(result.report.warnings.empty());
     QVERIFY(result.report.options.find("pzQAa") != std::string::npos);
   }
 
@@ -185,39 +177,32 @@ class TestEngines : public QObject {
     QCOMPARE(hull(result.mesh).cell_count(), surface.cell_count());
   }
 
-  void tetgen_meets_its_radius_edge_bound_away_from_the_boundary() {
+  void tetgen_meets_its_radius_edge_bound() {
+    // Every tetrahedron within the bound, also next to the elephant's thin features where TetGen's
+    // first run leaves 5 % above it (up to 4.3): the engine's refinement passes (-r) split them.
     AMESH_REQUIRE_SHARED_DATA();
     const Mesh surface = io::read_mesh(test::shared_file("meshes/surface/elephant.off"));
     MeshRequest r;
     r.input = plc_from_surface(surface);
     r.radius_edge = 2.0;
     const MeshResult result = run("tetgen", r);
-    const Mesh& m = result.mesh;
-    const std::vector<double> ratio = cell_quality(m, QualityMeasure::RadiusEdgeRatio);
-    // TetGen does not meet its own bound everywhere (the tetgen program gives the same mesh, with
-    // or without its optimisation pass): 5 % of the tetrahedra stay above 2.0, up to 4.3, and 99 %
-    // of those have a vertex on the boundary, where TetGen does not split when a split would
-    // encroach on the elephant's thin features. Away from the boundary 14 of 27,474 tetrahedra
-    // exceed it, the worst at 2.85. This test holds TetGen to that; "every tetrahedron within the
-    // bound" does not hold for this input.
-    std::vector<char> on_boundary(m.vertex_count(), 0);
-    const Mesh faces = hull(m);
-    for (const Index v : faces.cells) on_boundary[static_cast<std::size_t>(v)] = 1;
-    std::size_t above = 0, interior_above = 0;
-    double interior_worst = 0;
-    for (std::size_t c = 0; c < m.cell_count(); ++c) {
-      if (ratio[c] <= 2.0 + 1e-9) continue;
-      ++above;
-      bool touches = false;
-      for (int k = 0; k < 4; ++k) touches = touches || on_boundary[static_cast<std::size_t>(m.cells[4 * c + static_cast<std::size_t>(k)])];
-      if (!touches) {
-        ++interior_above;
-        interior_worst = std::max(interior_worst, ratio[c]);
-      }
-    }
-    QVERIFY2(interior_worst <= 3.0, qPrintable(QString("interior tetrahedron with radius-edge %1").arg(interior_worst)));
-    QVERIFY2(interior_above * 1000 <= m.cell_count(), qPrintable(QString::number(interior_above)));
-    QVERIFY(above * 100 <= 8 * m.cell_count());
+    // The boundary is the surface's, split but not moved: the same enclosed volume up to where
+    // TetGen puts its Steiner points on the facets (2e-8 relative after its first run, 7e-8 after
+    // the refinement passes).
+    const double inside = enclosed_volume(surface), enclosed = enclosed_volume(hull(result.mesh));
+    QVERIFY2(std::abs(enclosed - inside) < 1e-7 * inside, qPrintable(QString("relative difference %1").arg((enclosed - inside) / inside)));
+    const std::vector<double> ratio = cell_quality(result.mesh, QualityMeasure::RadiusEdgeRatio);
+    for (std::size_t c = 0; c < ratio.size(); ++c) QVERIFY2(ratio[c] <= 2.0 * (1 + 1e-9), qPrintable(QString("cell %1: %2").arg(c).arg(ratio[c], 0, 'g', 17)));
+    QVERIFY(result.report.warnings.empty());
+    QVERIFY(result.report.options.find("refinement pass") != std::string::npos);
+    // A tighter bound on example.poly keeps its regions and volume bounds as well.
+    MeshRequest e;
+    e.input = io::read_poly(test::shared_file("meshes/tet/example.poly"));
+    e.radius_edge = 1.2;
+    const MeshResult tight = run("tetgen", e);
+    const std::vector<double> tr = cell_quality(tight.mesh, QualityMeasure::RadiusEdgeRatio);
+    QVERIFY(*std::max_element(tr.begin(), tr.end()) <= 1.2 * (1 + 1e-9));
+    QCOMPARE(std::set<Index>(tight.mesh.regions.begin(), tight.mesh.regions.end()).size(), std::size_t{2});
   }
 
   void cgal3d_encloses_the_surface_volume() {

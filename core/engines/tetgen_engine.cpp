@@ -8,7 +8,9 @@
 #include <chrono>
 #include <cmath>
 #include <cstring>
+#include <memory>
 #include <sstream>
+#include <vector>
 
 #include "core/engines/engine_factories.h"
 #include "core/engines/isolated.h"
@@ -29,6 +31,137 @@ std::string tetgen_error(int code) {
   }
 }
 
+
+// The refinement that follows TetGen's first run. TetGen does not always meet its own bounds in
+// one run: it refuses circumcentres that fall in the protecting balls of sharp input features
+// (5 % of the elephant's tetrahedra stay above -q2, up to 4.3), and its mesh optimisation after
+// refinement can push a few tetrahedra over their volume bound (0.02 % of example.poly's). Running
+// it again on its own output (-r, the mesh as input, without optimisation) splits them: the bounds
+// hold after a few passes where they can be met at all. Passes stop when every tetrahedron is
+// within its bounds, when a pass changes nothing, or after the engine option refinement_passes
+// (default kRepairPasses; 0 gives TetGen's first run as it is).
+constexpr int kRepairPasses = 8;
+
+struct Violations {
+  std::size_t ratio = 0;   // tetrahedra above the radius-edge bound
+  double worst_ratio = 0;
+  std::size_t volume = 0;  // tetrahedra above their volume bound
+  double worst_volume = 0; // largest volume / bound
+  std::size_t count() const { return ratio + volume; }
+};
+
+// Circumradius / shortest edge of the tetrahedron (a, b, c, d), as TetGen measures it.
+double radius_edge(const REAL* a, const REAL* b, const REAL* c, const REAL* d) {
+  double m[3][3], rhs[3];
+  for (int i = 0; i < 3; ++i) {
+    m[0][i] = a[i] - d[i];
+    m[1][i] = b[i] - d[i];
+    m[2][i] = c[i] - d[i];
+  }
+  for (int r = 0; r < 3; ++r) rhs[r] = 0.5 * (m[r][0] * m[r][0] + m[r][1] * m[r][1] + m[r][2] * m[r][2]);
+  const double det = m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1]) - m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0]) +
+                     m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0]);
+  if (det == 0) return HUGE_VAL;
+  // Cramer's rule for the circumcentre relative to d.
+  double x[3];
+  for (int k = 0; k < 3; ++k) {
+    double t[3][3];
+    for (int r = 0; r < 3; ++r)
+      for (int col = 0; col < 3; ++col) t[r][col] = col == k ? rhs[r] : m[r][col];
+    x[k] = (t[0][0] * (t[1][1] * t[2][2] - t[1][2] * t[2][1]) - t[0][1] * (t[1][0] * t[2][2] - t[1][2] * t[2][0]) +
+            t[0][2] * (t[1][0] * t[2][1] - t[1][1] * t[2][0])) / det;
+  }
+  const REAL* p[4] = {a, b, c, d};
+  double shortest = HUGE_VAL;
+  for (int i = 0; i < 4; ++i)
+    for (int j = i + 1; j < 4; ++j) {
+      double e = 0;
+      for (int k = 0; k < 3; ++k) e += (p[i][k] - p[j][k]) * (p[i][k] - p[j][k]);
+      shortest = std::min(shortest, e);
+    }
+  return std::sqrt(x[0] * x[0] + x[1] * x[1] + x[2] * x[2]) / std::sqrt(shortest);
+}
+
+double tet_volume(const REAL* a, const REAL* b, const REAL* c, const REAL* d) {
+  const double u[3] = {a[0] - d[0], a[1] - d[1], a[2] - d[2]}, v[3] = {b[0] - d[0], b[1] - d[1], b[2] - d[2]},
+               w[3] = {c[0] - d[0], c[1] - d[1], c[2] - d[2]};
+  return std::fabs(u[0] * (v[1] * w[2] - v[2] * w[1]) - u[1] * (v[0] * w[2] - v[2] * w[0]) + u[2] * (v[0] * w[1] - v[1] * w[0])) / 6.0;
+}
+
+// The volume bound of each tetrahedron of `out` (<= 0: none): the global bound and its region's.
+std::vector<double> volume_bounds(const tetgenio& out, const MeshRequest& request) {
+  std::vector<double> bound(static_cast<std::size_t>(out.numberoftetrahedra), request.max_size > 0 ? request.max_size : -1.0);
+  if (out.numberoftetrahedronattributes > 0) {
+    for (int t = 0; t < out.numberoftetrahedra; ++t) {
+      const double attribute = out.tetrahedronattributelist[static_cast<std::size_t>(t) * static_cast<std::size_t>(out.numberoftetrahedronattributes)];
+      for (const PlcRegion& r : request.input.regions) {
+        if (r.attribute != attribute || !(r.max_size > 0)) continue;
+        double& b = bound[static_cast<std::size_t>(t)];
+        b = b > 0 ? std::min(b, r.max_size) : r.max_size;
+      }
+    }
+  }
+  return bound;
+}
+
+Violations find_violations(const tetgenio& out, const MeshRequest& request, const std::vector<double>& bound) {
+  Violations v;
+  const double ratio_bound = request.radius_edge > 0 ? request.radius_edge : (request.min_dihedral > 0 ? 2.0 : 0.0);
+  for (int t = 0; t < out.numberoftetrahedra; ++t) {
+    const int* c = out.tetrahedronlist + static_cast<std::size_t>(t) * static_cast<std::size_t>(out.numberofcorners);
+    const REAL* p[4];
+    for (int k = 0; k < 4; ++k) p[k] = out.pointlist + 3 * static_cast<std::size_t>(c[k]);
+    if (ratio_bound > 0) {
+      const double r = radius_edge(p[0], p[1], p[2], p[3]);
+      if (r > ratio_bound * (1 + 1e-12)) {
+        ++v.ratio;
+        v.worst_ratio = std::max(v.worst_ratio, r);
+      }
+    }
+    const double b = bound[static_cast<std::size_t>(t)];
+    if (b > 0) {
+      const double vol = tet_volume(p[0], p[1], p[2], p[3]);
+      if (vol > b * (1 + 1e-12)) {
+        ++v.volume;
+        v.worst_volume = std::max(v.worst_volume, vol / b);
+      }
+    }
+  }
+  return v;
+}
+
+template <class T>
+T* copy_array(const T* src, std::size_t n) {
+  if (src == nullptr || n == 0) return nullptr;
+  T* dst = new T[n];
+  std::copy(src, src + n, dst);
+  return dst;
+}
+
+// TetGen's output as the input of a refinement run (-r): points, tetrahedra with their attributes
+// and volume bounds, boundary faces and edges with their markers.
+void refinement_input(const tetgenio& out, const std::vector<double>& bound, tetgenio& next) {
+  next.firstnumber = out.firstnumber;
+  next.mesh_dim = 3;
+  next.numberofpoints = out.numberofpoints;
+  next.pointlist = copy_array(out.pointlist, 3 * static_cast<std::size_t>(out.numberofpoints));
+  next.pointmarkerlist = copy_array(out.pointmarkerlist, static_cast<std::size_t>(out.numberofpoints));
+  next.numberofpointattributes = out.numberofpointattributes;
+  next.pointattributelist = copy_array(out.pointattributelist, static_cast<std::size_t>(out.numberofpoints) * static_cast<std::size_t>(out.numberofpointattributes));
+  next.numberoftetrahedra = out.numberoftetrahedra;
+  next.numberofcorners = out.numberofcorners;
+  next.tetrahedronlist = copy_array(out.tetrahedronlist, static_cast<std::size_t>(out.numberoftetrahedra) * static_cast<std::size_t>(out.numberofcorners));
+  next.numberoftetrahedronattributes = out.numberoftetrahedronattributes;
+  next.tetrahedronattributelist = copy_array(out.tetrahedronattributelist, static_cast<std::size_t>(out.numberoftetrahedra) * static_cast<std::size_t>(out.numberoftetrahedronattributes));
+  next.tetrahedronvolumelist = copy_array(bound.data(), bound.size());
+  next.numberoftrifaces = out.numberoftrifaces;
+  next.trifacelist = copy_array(out.trifacelist, 3 * static_cast<std::size_t>(out.numberoftrifaces));
+  next.trifacemarkerlist = copy_array(out.trifacemarkerlist, static_cast<std::size_t>(out.numberoftrifaces));
+  next.numberofedges = out.numberofedges;
+  next.edgelist = copy_array(out.edgelist, 2 * static_cast<std::size_t>(out.numberofedges));
+  next.edgemarkerlist = copy_array(out.edgemarkerlist, static_cast<std::size_t>(out.numberofedges));
+}
+
 class TetgenEngine : public Mesher {
  public:
   std::string name() const override { return "tetgen"; }
@@ -39,6 +172,7 @@ class TetgenEngine : public Mesher {
     c.radius_edge = true;
     c.min_dihedral = true;
     c.keep_boundary = true;
+    c.options = {"refinement_passes"};
     return c;
   }
 
@@ -46,6 +180,12 @@ class TetgenEngine : public Mesher {
     check_request(*this, request);
     if (request.radius_edge > 0 && request.radius_edge < 1.0) {
       throw InvalidArgumentError("tetgen: a radius-edge ratio below 1.0 is not reachable (TetGen's refinement needs >= 1.0; 2.0 is its default)");
+    }
+    int pass_limit = kRepairPasses;
+    if (const auto it = request.engine_options.find("refinement_passes"); it != request.engine_options.end()) {
+      if (!(it->second >= 0 && it->second <= 100 && it->second == std::floor(it->second)))
+        throw InvalidArgumentError("tetgen: refinement_passes must be a whole number in 0..100");
+      pass_limit = static_cast<int>(it->second);
     }
     check_cancel(cancel);
     const auto start_time = std::chrono::steady_clock::now();
@@ -131,39 +271,103 @@ class TetgenEngine : public Mesher {
     if (request.triangulation == Triangulation::Conforming) sw << 'D';
     if (!request.extra_points.empty()) sw << 'i';
     std::string switches = sw.str();
+    // The refinement passes: the mesh as input (r), the same bounds (per-tetrahedron volumes a),
+    // no optimisation afterwards (O0).
+    const bool bounded = request.radius_edge > 0 || request.min_dihedral > 0 || request.max_size > 0 || region_sizes;
+    std::ostringstream rsw;
+    rsw.precision(17);
+    rsw << "rzQ";
+    if (!plain && !plc.regions.empty()) rsw << 'A';
+    if (request.max_size > 0 || region_sizes) rsw << 'a';
+    if (request.radius_edge > 0 || request.min_dihedral > 0) {
+      rsw << 'q' << (request.radius_edge > 0 ? request.radius_edge : 2.0);
+      if (request.min_dihedral > 0) rsw << '/' << request.min_dihedral;
+    }
+    if (!request.split_boundary) rsw << 'Y';
+    rsw << "O0";
+    std::string repair_switches = rsw.str();
     report.options = "tetrahedralize(\"" + switches + "\")";
 
     // TetGen crashes on some invalid input (self-intersecting facets) and cannot be interrupted:
     // it runs in a child process, which sends the mesh back as raw arrays.
     auto work = [&]() -> std::string {
-      try {
-        tetrahedralize(switches.data(), &in, &out, request.extra_points.empty() ? nullptr : &extra, nullptr);
-      } catch (int code) {
-        throw EngineError("tetgen: " + tetgen_error(code));
-      } catch (const std::bad_alloc&) {
-        throw EngineError("tetgen: out of memory");
-      }
+      auto run = [](char* which, tetgenio* from, tetgenio* to, tetgenio* add) {
+        try {
+          tetrahedralize(which, from, to, add, nullptr);
+        } catch (int code) {
+          throw EngineError("tetgen: " + tetgen_error(code));
+        } catch (const std::bad_alloc&) {
+          throw EngineError("tetgen: out of memory");
+        }
+      };
+      run(switches.data(), &in, &out, request.extra_points.empty() ? nullptr : &extra);
       if (out.numberoftetrahedra <= 0) throw EngineError("tetgen: the result has no tetrahedra (is the PLC closed?)");
+      // Refinement passes while tetrahedra exceed their bounds (see kRepairPasses).
+      tetgenio* current = &out;
+      std::unique_ptr<tetgenio> owned;
+      int passes = 0;
+      Violations v;
+      if (bounded) {
+        std::vector<double> bound = volume_bounds(*current, request);
+        v = find_violations(*current, request, bound);
+        while (v.count() > 0 && passes < pass_limit) {
+          tetgenio next;
+          refinement_input(*current, bound, next);
+          auto refined = std::make_unique<tetgenio>();
+          run(repair_switches.data(), &next, refined.get(), nullptr);
+          if (refined->numberoftetrahedra <= 0) throw EngineError("tetgen: a refinement pass returned no tetrahedra");
+          ++passes;
+          const bool changed = refined->numberofpoints != current->numberofpoints || refined->numberoftetrahedra != current->numberoftetrahedra;
+          owned = std::move(refined);
+          current = owned.get();
+          bound = volume_bounds(*current, request);
+          v = find_violations(*current, request, bound);
+          if (!changed) break;
+        }
+      }
+      const tetgenio& res = *current;
       Mesh m;
       m.dimension = 3;
       m.cell_dimension = 3;
-      m.points.assign(out.pointlist, out.pointlist + 3 * static_cast<std::size_t>(out.numberofpoints));
+      m.points.assign(res.pointlist, res.pointlist + 3 * static_cast<std::size_t>(res.numberofpoints));
       // TetGen's corner order is positively oriented in this library's convention (its .ele
       // files read with positive volumes; the tests check every result).
-      const auto corners = static_cast<std::size_t>(out.numberofcorners);
-      m.cells.reserve(4 * static_cast<std::size_t>(out.numberoftetrahedra));
-      for (int t = 0; t < out.numberoftetrahedra; ++t) {
-        const int* v = out.tetrahedronlist + static_cast<std::size_t>(t) * corners;
-        m.cells.insert(m.cells.end(), v, v + 4);
+      const auto corners = static_cast<std::size_t>(res.numberofcorners);
+      m.cells.reserve(4 * static_cast<std::size_t>(res.numberoftetrahedra));
+      for (int t = 0; t < res.numberoftetrahedra; ++t) {
+        const int* c = res.tetrahedronlist + static_cast<std::size_t>(t) * corners;
+        m.cells.insert(m.cells.end(), c, c + 4);
       }
-      const auto attributes = static_cast<std::size_t>(out.numberoftetrahedronattributes);
-      for (int t = 0; t < out.numberoftetrahedra && attributes > 0; ++t) {
-        m.regions.push_back(static_cast<Index>(std::lround(out.tetrahedronattributelist[static_cast<std::size_t>(t) * attributes])));
+      const auto attributes = static_cast<std::size_t>(res.numberoftetrahedronattributes);
+      for (int t = 0; t < res.numberoftetrahedra && attributes > 0; ++t) {
+        m.regions.push_back(static_cast<Index>(std::lround(res.tetrahedronattributelist[static_cast<std::size_t>(t) * attributes])));
       }
-      return pack_mesh(m);
+      // One line with the passes and what is left over, then the mesh.
+      std::ostringstream head;
+      head.precision(17);
+      head << passes << ' ' << v.ratio << ' ' << v.worst_ratio << ' ' << v.volume << ' ' << v.worst_volume << '\n';
+      return head.str() + pack_mesh(m);
     };
     try {
-      result.mesh = unpack_mesh(run_isolated(work, cancel, "tetgen"), "tetgen");
+      const std::string bytes = run_isolated(work, cancel, "tetgen");
+      const std::size_t eol = bytes.find('\n');
+      if (eol == std::string::npos) throw EngineError("tetgen: the worker's reply has no summary line");
+      std::istringstream head(bytes.substr(0, eol));
+      int passes = 0;
+      Violations left;
+      if (!(head >> passes >> left.ratio >> left.worst_ratio >> left.volume >> left.worst_volume)) throw EngineError("tetgen: the worker's summary line is unreadable");
+      result.mesh = unpack_mesh(bytes.substr(eol + 1), "tetgen");
+      if (passes > 0) report.options += " + " + std::to_string(passes) + " refinement pass" + (passes > 1 ? "es" : "") + " tetrahedralize(\"" + repair_switches + "\")";
+      if (left.ratio > 0) {
+        std::ostringstream w;
+        w << left.ratio << " tetrahedra above the radius-edge bound (worst " << left.worst_ratio << ") after " << passes << " refinement passes";
+        report.warnings.push_back(w.str());
+      }
+      if (left.volume > 0) {
+        std::ostringstream w;
+        w << left.volume << " tetrahedra above their volume bound (worst " << left.worst_volume << " times it) after " << passes << " refinement passes";
+        report.warnings.push_back(w.str());
+      }
     } catch (const EngineError& e) {
       // Self-intersecting facets make TetGen fail or crash: name them.
       const FacetIntersections found = intersecting_facets(plc);
