@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cmath>
 #include <map>
+#include <numeric>
 #include <set>
 #include <thread>
 
@@ -138,6 +139,36 @@ class TestEngines : public QObject {
     }
   }
 
+  void cgal2d_lloyd_keeps_the_domain_and_evens_the_mesh() {
+    AMESH_REQUIRE_SHARED_DATA();
+    MeshRequest r;
+    r.input = io::read_poly(test::shared_file("meshes/pslg2d/face.poly"));
+    r.min_angle = 20;
+    const MeshResult refined = run("cgal2d", r);
+    MeshRequest smooth = r;
+    smooth.engine_options["lloyd"] = 20;
+    const MeshResult lloyd = run("cgal2d", smooth);
+    QVERIFY(lloyd.report.options.find("lloyd_optimize_mesh_2") != std::string::npos);
+    const Mesh& m = lloyd.mesh;
+    for (std::size_t c = 0; c < m.cell_count(); ++c) QCOMPARE(cell_orientation(m, c), 1);
+    // Lloyd can undo the angle bound; the engine refines again afterwards, so it holds.
+    for (double a : cell_quality(m, QualityMeasure::MinAngle)) QVERIFY2(a >= 20.0 - 1e-9, qPrintable(QString::number(a)));
+    // Vertices on the segments stay: the same domain, the same area, the holes still empty.
+    const double area = total_measure(refined.mesh);
+    QVERIFY(std::abs(total_measure(m) - area) < 1e-9 * area);
+    for (std::size_t h = 0; h + 1 < r.input.holes.size(); h += 2) {
+      const double p[2] = {r.input.holes[h], r.input.holes[h + 1]};
+      for (std::size_t c = 0; c < m.cell_count(); ++c) QVERIFY(point_in_cell(m, c, p) == Containment::Outside);
+    }
+    // What Lloyd is for: more even triangles (a higher mean shape quality).
+    const auto mean = [](const std::vector<double>& v) { return std::accumulate(v.begin(), v.end(), 0.0) / static_cast<double>(v.size()); };
+    const double before = mean(cell_quality(refined.mesh, QualityMeasure::Shape)), after = mean(cell_quality(m, QualityMeasure::Shape));
+    QVERIFY2(after > before, qPrintable(QString("mean shape %1 before, %2 after").arg(before).arg(after)));
+    // Bad values are refused.
+    smooth.engine_options["lloyd"] = 2.5;
+    QVERIFY_THROWS_EXCEPTION(InvalidArgumentError, make_engine("cgal2d")->mesh(smooth));
+  }
+
   void tetgen_keeps_regions_holes_and_bounds() {
     AMESH_REQUIRE_SHARED_DATA();
     MeshRequest r;
@@ -223,8 +254,27 @@ class TestEngines : public QObject {
     QVERIFY2(std::abs(total_measure(m) - inside) <= 0.002 * area, qPrintable(QString("%1 vs %2").arg(total_measure(m)).arg(inside)));
     QCOMPARE(hull(hull(m)).cell_count(), std::size_t{0});
     QVERIFY(result.report.options.find("facet_distance = 0.002") != std::string::npos);
-    // Not checked: that a second run gives the identical mesh. Mesh_3 orders some of its work by
-    // memory address, and in the ASan build two runs differ (the release build happened to agree).
+    // The same input twice gives the identical mesh: Lloyd and ODT are bounded by iteration counts,
+    // perturb and exude run to the end without a time limit (perturb off keeps this quick; it
+    // takes seconds on this surface).
+    MeshRequest coarse;
+    coarse.input = r.input;
+    coarse.engine_options["facet_distance"] = 0.01;
+    coarse.engine_options["time_limit"] = 0;
+    coarse.engine_options["perturb"] = 0;
+    coarse.engine_options["odt"] = 1;
+    const MeshResult first = run("cgal3d", coarse), second = run("cgal3d", coarse);
+    QCOMPARE(second.mesh.points, first.mesh.points);
+    QCOMPARE(second.mesh.cells, first.mesh.cells);
+    // With a time limit that stops an optimiser, the report says so (a second run may differ).
+    coarse.engine_options["perturb"] = 1;
+    coarse.engine_options["odt"] = 0;
+    coarse.engine_options["time_limit"] = 0.001;
+    const MeshResult limited = run("cgal3d", coarse);
+    bool warned = false;
+    for (const std::string& w : limited.report.warnings)
+      warned = warned || (w.find("perturb_mesh_3") != std::string::npos && w.find("time limit") != std::string::npos);
+    QVERIFY(warned);
     // Unknown options and unsupported requests are refused.
     r.engine_options["teapot"] = 1;
     QVERIFY_THROWS_EXCEPTION(InvalidArgumentError, run("cgal3d", r));

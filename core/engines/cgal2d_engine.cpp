@@ -14,6 +14,7 @@
 #include <CGAL/Triangulation_conformer_2.h>
 #include <CGAL/Triangulation_face_base_with_info_2.h>
 #include <CGAL/Triangulation_vertex_base_with_info_2.h>
+#include <CGAL/lloyd_optimize_mesh_2.h>
 #include <CGAL/property_map.h>
 #include <CGAL/spatial_sort.h>
 
@@ -112,6 +113,7 @@ class Cgal2dEngine : public Mesher {
     c.dimension = 2;
     c.min_angle = true;
     c.keep_boundary = false;  // Delaunay_mesher_2 splits encroached segments
+    c.options = {"lloyd"};    // iterations of Lloyd optimisation after refinement (moves the vertices off the segments)
     return c;
   }
 
@@ -129,7 +131,10 @@ class Cgal2dEngine : public Mesher {
       report.warnings.push_back("minimum angle above 20.7 degrees: termination is not guaranteed");
     }
 
-    const bool refine = request.min_angle > 0 || request.max_size > 0;
+    const double lloyd = request.engine_options.count("lloyd") ? request.engine_options.at("lloyd") : 0.0;
+    if (!(lloyd >= 0 && lloyd <= 1000 && lloyd == std::floor(lloyd))) throw InvalidArgumentError("cgal2d: lloyd (iterations) must be a whole number in 0..1000");
+    if (lloyd > 0 && request.triangulation == Triangulation::Delaunay) throw InvalidArgumentError("cgal2d: Lloyd optimisation needs a constrained mesh, not a plain Delaunay triangulation");
+    const bool refine = request.min_angle > 0 || request.max_size > 0 || lloyd > 0;
     if (refine) {
       triangulate<true>(request, cancel, result);
     } else {
@@ -180,15 +185,29 @@ class Cgal2dEngine : public Mesher {
       const double b = request.min_angle > 0 ? std::pow(std::sin(request.min_angle * M_PI / 180.0), 2) : 0.0;
       const double s = request.max_size > 0 ? std::sqrt(4.0 * request.max_size / std::sqrt(3.0)) : 0.0;
       options << "Delaunay_mesh_size_criteria_2(B = " << b << ", S = " << s << "), " << hole_seeds.size() << " hole seeds";
-      Refiner refiner(cdt, Criteria(b, s));
-      refiner.set_seeds(hole_seeds.begin(), hole_seeds.end(), false);
-      refiner.init();
-      std::size_t steps = 0;
-      while (!refiner.is_refinement_done()) {
-        refiner.step_by_step_refine_mesh();
-        if (++steps % 256 == 0) check_cancel(cancel);
-        if (steps > 50'000'000) throw EngineError("cgal2d: refinement did not finish after 50 million steps");
+      auto refine_step_by_step = [&] {
+        Refiner refiner(cdt, Criteria(b, s));
+        refiner.set_seeds(hole_seeds.begin(), hole_seeds.end(), false);
+        refiner.init();
+        std::size_t steps = 0;
+        while (!refiner.is_refinement_done()) {
+          refiner.step_by_step_refine_mesh();
+          if (++steps % 256 == 0) check_cancel(cancel);
+          if (steps > 50'000'000) throw EngineError("cgal2d: refinement did not finish after 50 million steps");
+        }
+      };
+      refine_step_by_step();
+      // Lloyd optimisation, one iteration per call so that it can be cancelled in between. It
+      // moves every vertex that is not on a segment towards the centroid of its Voronoi cell,
+      // which evens the mesh but can undo the angle bound: a second refinement restores it.
+      const int lloyd_iterations = request.engine_options.count("lloyd") ? static_cast<int>(request.engine_options.at("lloyd")) : 0;
+      for (int i = 0; i < lloyd_iterations; ++i) {
+        check_cancel(cancel);
+        const CGAL::Mesh_optimization_return_code code = CGAL::lloyd_optimize_mesh_2(cdt, CGAL::parameters::max_iteration_number = 1);
+        if (code == CGAL::CONVERGENCE_REACHED || code == CGAL::ALL_VERTICES_FROZEN) break;
       }
+      if (lloyd_iterations > 0 && (b > 0 || s > 0)) refine_step_by_step();
+      if (lloyd_iterations > 0) options << ", lloyd_optimize_mesh_2 (" << lloyd_iterations << " iterations at most)" << (b > 0 || s > 0 ? " and refinement again" : "");
     } else {
       options << (plain ? "Delaunay triangulation of the points" : "constrained Delaunay triangulation, no refinement");
     }

@@ -36,6 +36,8 @@ using Complex = CGAL::Mesh_complex_3_in_triangulation_3<Triangulation3>;
 using Criteria = CGAL::Mesh_criteria_3<Triangulation3>;
 namespace params = CGAL::parameters;
 
+constexpr int kOptimiserIterations = 100;
+
 double option(const MeshRequest& r, const char* name, double fallback) {
   const auto it = r.engine_options.find(name);
   return it == r.engine_options.end() ? fallback : it->second;
@@ -55,7 +57,7 @@ class Cgal3dEngine : public Mesher {
     c.extra_points = false;
     c.regions = false;
     c.holes = false;
-    c.options = {"facet_angle", "facet_size", "facet_distance", "lloyd", "odt", "perturb", "exude"};
+    c.options = {"facet_angle", "facet_size", "facet_distance", "lloyd", "odt", "perturb", "exude", "time_limit"};
     return c;
   }
 
@@ -95,10 +97,13 @@ class Cgal3dEngine : public Mesher {
     const double cell_size = request.max_size > 0 ? std::cbrt(request.max_size * 9.0 * std::sqrt(3.0) / 8.0) : 0.0;
     const bool lloyd = option(request, "lloyd", 0) != 0, odt = option(request, "odt", 0) != 0;
     const bool perturb = option(request, "perturb", 1) != 0, exude = option(request, "exude", 1) != 0;
+    const double time_limit = option(request, "time_limit", 30.0);
+    if (!(time_limit >= 0)) throw InvalidArgumentError("cgal3d: time_limit must be >= 0 seconds");
     std::ostringstream o;
     o << "Mesh_criteria_3(facet_angle = " << facet_angle << ", facet_size = " << facet_size << ", facet_distance = "
       << facet_distance << ", cell_radius_edge_ratio = " << radius_edge << ", cell_size = " << cell_size << ")"
       << (lloyd ? " lloyd" : "") << (odt ? " odt" : "") << (perturb ? " perturb" : "") << (exude ? " exude" : "");
+    if (perturb || exude) o << " (time_limit = " << time_limit << " s)";
 
     const auto start_time = std::chrono::steady_clock::now();
     auto work = [&]() -> std::string {
@@ -118,11 +123,19 @@ class Cgal3dEngine : public Mesher {
                         params::facet_distance = facet_distance, params::cell_radius_edge_ratio = radius_edge,
                         params::cell_size = cell_size);
       Complex c3t3 = CGAL::make_mesh_3<Complex>(domain, criteria, params::no_perturb(), params::no_exude());
-      // The optimisers, each when asked for, in CGAL's recommended order.
-      if (lloyd) CGAL::lloyd_optimize_mesh_3(c3t3, domain, params::time_limit = 60);
-      if (odt) CGAL::odt_optimize_mesh_3(c3t3, domain, params::time_limit = 60);
-      if (perturb) CGAL::perturb_mesh_3(c3t3, domain, params::time_limit = 30);
-      if (exude) CGAL::exude_mesh_3(c3t3, params::time_limit = 30);
+      // The optimisers, each when asked for, in CGAL's recommended order. Lloyd and ODT stop at
+      // convergence or after kOptimiserIterations (a count, so that the result does not depend on
+      // the machine); perturb and exude stop when they improve nothing more or at time_limit
+      // seconds each (default 30, 0 for none), and the report says when a limit stopped them: a
+      // second run may then differ.
+      std::string stopped;
+      auto note = [&](CGAL::Mesh_optimization_return_code code, const char* what) {
+        if (code == CGAL::TIME_LIMIT_REACHED) stopped += std::string(stopped.empty() ? "" : " and ") + what;
+      };
+      if (lloyd) CGAL::lloyd_optimize_mesh_3(c3t3, domain, params::time_limit = 0, params::max_iteration_number = kOptimiserIterations);
+      if (odt) CGAL::odt_optimize_mesh_3(c3t3, domain, params::time_limit = 0, params::max_iteration_number = kOptimiserIterations);
+      if (perturb) note(CGAL::perturb_mesh_3(c3t3, domain, params::time_limit = time_limit), "perturb_mesh_3");
+      if (exude) note(CGAL::exude_mesh_3(c3t3, params::time_limit = time_limit), "exude_mesh_3");
       Mesh m;
       m.dimension = 3;
       m.cell_dimension = 3;
@@ -139,12 +152,22 @@ class Cgal3dEngine : public Mesher {
         }
       }
       if (m.cells.empty()) throw EngineError("cgal3d: Mesh_3 produced no tetrahedra (is the surface closed and large enough for the criteria?)");
-      return pack_mesh(m);
+      return stopped + "\n" + pack_mesh(m);
     };
     MeshResult result = begin_result(*this, request);
-    result.mesh = unpack_mesh(run_isolated(work, cancel, "cgal3d"), "cgal3d");
+    const std::string bytes = run_isolated(work, cancel, "cgal3d");
+    const std::size_t eol = bytes.find('\n');
+    if (eol == std::string::npos) throw EngineError("cgal3d: the worker's reply has no summary line");
+    result.mesh = unpack_mesh(bytes.substr(eol + 1), "cgal3d");
     MeshReport& report = result.report;
     report.options = o.str();
+    if (eol > 0) {
+      std::ostringstream w;
+      const std::string which = bytes.substr(0, eol);
+      w << which << (which.find(" and ") != std::string::npos ? " stopped at their time limit of " : " stopped at its time limit of ") << time_limit
+        << " s: a second run may give a different mesh (engine option time_limit=0 runs to the end)";
+      report.warnings.push_back(w.str());
+    }
     finish_report(result, request, start_time);
     // Mesh_3 resamples the surface: count the vertices that are not input points.
     std::set<std::array<double, 3>> input;
