@@ -119,7 +119,11 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
     job_label_->clear();
   });
   connect(jobs_, &JobRunner::succeeded, this, [this](const QString& title, double seconds) {
-    statusBar()->showMessage(QStringLiteral("%1: done in %2 s").arg(title).arg(seconds, 0, 'f', 2), 8000);
+    QString text = QStringLiteral("%1: done in %2 s").arg(title).arg(seconds, 0, 'f', 2);
+    const bool warned = !job_warnings_.isEmpty();
+    if (warned) text += " (warning: " + job_warnings_ + ")";
+    job_warnings_.clear();
+    statusBar()->showMessage(text, warned ? 20000 : 8000);
   });
   connect(jobs_, &JobRunner::cancelled, this, [this](const QString& title) {
     statusBar()->showMessage(title + ": cancelled; the document is unchanged", 8000);
@@ -648,6 +652,10 @@ void MainWindow::remesh_dialog() {
                    r.parent = doc_.find(id) ? id : 0;
                    r.name = QStringLiteral("%1 remeshed (%2)").arg(name, q(engine_name));
                    r.source = q(result->report.engine + ": " + result->report.options);
+                   QStringList warnings;
+                   for (const std::string& w : result->report.warnings) warnings << q(w);
+                   if (!warnings.isEmpty()) r.source += "\nwarnings: " + warnings.join("; ");
+                   job_warnings_ = warnings.join("; ");
                    r.mesh = std::make_shared<const Mesh>(std::move(result->mesh));
                    doc_.add_item(r, "Remesh " + name);
                  };

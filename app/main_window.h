@@ -90,6 +90,7 @@ class MainWindow : public QMainWindow {
   views::VtkViewport* viewport_;
   Scene* scene_;
   JobRunner* jobs_;
+  QString job_warnings_;  // what the last finished job's engine warned about, shown with its "done"
   QTreeView* tree_;
   QTabWidget* panels_;
   QTabWidget* charts_;
