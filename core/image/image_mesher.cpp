@@ -258,9 +258,9 @@ PixelDomain classify_pixels(const Image& image, const LayerOptions& options) {
   d.width = w;
   d.height = h;
   const std::size_t n = image.pixel_count();
-  d.kept.assign(n, 1);
-  d.boundary.assign(n, 0);
-  d.contrast.assign(n, 0.0f);
+  d.kept.resize(n);  // every entry of the three is written below
+  d.boundary.resize(n);
+  d.contrast.resize(n);
   std::vector<IgnoreLayer> layers = options.ignore;
   if (options.auto_background) {
     d.background = uniform_border(image, options.auto_background_tolerance);
@@ -280,7 +280,7 @@ PixelDomain classify_pixels(const Image& image, const LayerOptions& options) {
   }, 64);
   const std::size_t bw = w > 1 ? static_cast<std::size_t>(w - 1) : 0;
   const std::size_t bh = h > 1 ? static_cast<std::size_t>(h - 1) : 0;
-  d.blocks.assign(bw * bh, 0);
+  d.blocks.resize(bw * bh);  // written in full below
   std::vector<std::size_t> row_blocks(rows, 0), row_kept(rows, 0), row_boundary(rows, 0);
   parallel_for_chunks(rows, [&](std::size_t r0, std::size_t r1) {
     for (std::size_t r = r0; r < r1; ++r) {
@@ -303,7 +303,10 @@ PixelDomain classify_pixels(const Image& image, const LayerOptions& options) {
       std::uint8_t* bnd = d.boundary.data() + r * width;
       std::size_t kept = 0, boundary = 0;
       for (std::size_t x = 0; x < width; ++x) {
-        if (!k0[x]) continue;
+        if (!k0[x]) {
+          bnd[x] = 0;
+          continue;
+        }
         ++kept;
         bool edge = border_row || x == 0 || x + 1 == width;
         if (!edge) edge = !(up[x - 1] & up[x] & up[x + 1] & k0[x - 1] & k0[x + 1] & down[x - 1] & down[x] & down[x + 1]);

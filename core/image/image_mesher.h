@@ -9,7 +9,10 @@
 
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <optional>
+#include <type_traits>
+#include <utility>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -49,13 +52,36 @@ struct LayerOptions {
 // left, right, up, down and the two neighbours along the split diagonal, top-left to bottom-right).
 // The raw mesh (one vertex per kept pixel, two triangles per 2x2 block of kept pixels) is implicit
 // in these arrays: it is never built as a Mesh.
+// An allocator that leaves new elements of trivial types uninitialised: the per-pixel arrays are
+// written in full by parallel passes, so zero-filling them first (single-threaded) is wasted time.
+template <class T>
+struct UninitialisedAllocator : std::allocator<T> {
+  template <class U>
+  struct rebind {
+    using other = UninitialisedAllocator<U>;
+  };
+  UninitialisedAllocator() = default;
+  template <class U>
+  UninitialisedAllocator(const UninitialisedAllocator<U>&) noexcept {}
+  template <class U>
+  void construct(U* p) noexcept(std::is_nothrow_default_constructible_v<U>) {
+    ::new (static_cast<void*>(p)) U;
+  }
+  template <class U, class... Args>
+  void construct(U* p, Args&&... args) {
+    ::new (static_cast<void*>(p)) U(std::forward<Args>(args)...);
+  }
+};
+template <class T>
+using PixelArray = std::vector<T, UninitialisedAllocator<T>>;
+
 struct PixelDomain {
   int width = 0;
   int height = 0;
-  std::vector<std::uint8_t> kept;      // 1 per pixel: not ignored
-  std::vector<std::uint8_t> boundary;  // kept and on the image border or next to an ignored pixel
-  std::vector<std::uint8_t> blocks;    // (width-1) * (height-1): 2x2 block (x..x+1, row..row+1) all kept
-  std::vector<float> contrast;         // per pixel; 0 for ignored pixels
+  PixelArray<std::uint8_t> kept;      // 1 per pixel: not ignored
+  PixelArray<std::uint8_t> boundary;  // kept and on the image border or next to an ignored pixel
+  PixelArray<std::uint8_t> blocks;    // (width-1) * (height-1): 2x2 block (x..x+1, row..row+1) all kept
+  PixelArray<float> contrast;         // per pixel; 0 for ignored pixels
   std::size_t kept_count = 0;
   std::size_t boundary_count = 0;
   std::size_t raw_triangles = 0;       // 2 * complete blocks
