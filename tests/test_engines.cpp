@@ -283,6 +283,23 @@ class TestEngines : public QObject {
     QVERIFY_THROWS_EXCEPTION(InvalidArgumentError, run("cgal3d", r));
   }
 
+  void cgal2d_is_cancelled_within_a_second() {
+    // Refinement polls the flag; with Lloyd (whose iterations cannot be interrupted) the engine
+    // runs in a child process that Cancel kills.
+    MeshRequest r;
+    r.input.dimension = 2;
+    r.input.points = {0, 0, 1, 0, 1, 1, 0, 1};
+    r.input.segments = {0, 1, 1, 2, 2, 3, 3, 0};
+    r.min_angle = 20;
+    r.max_size = 1e-8;  // tens of millions of triangles: far more than 300 ms of work
+    const double refining = seconds_until_cancelled("cgal2d", r);
+    QVERIFY2(refining < 1.3, qPrintable(QString("refinement cancelled after %1 s").arg(refining)));
+    r.max_size = 2e-5;  // about 100,000 triangles, then many Lloyd iterations
+    r.engine_options["lloyd"] = 1000;
+    const double smoothing = seconds_until_cancelled("cgal2d", r);
+    QVERIFY2(smoothing < 1.3, qPrintable(QString("Lloyd cancelled after %1 s").arg(smoothing)));
+  }
+
   void cgal3d_is_cancelled_within_a_second() {
     AMESH_REQUIRE_SHARED_DATA();
     MeshRequest r;

@@ -20,11 +20,13 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <sstream>
 #include <type_traits>
 #include <utility>
 
 #include "core/engines/engine_factories.h"
+#include "core/engines/isolated.h"
 
 namespace amesh::engines {
 namespace {
@@ -135,7 +137,34 @@ class Cgal2dEngine : public Mesher {
     if (!(lloyd >= 0 && lloyd <= 1000 && lloyd == std::floor(lloyd))) throw InvalidArgumentError("cgal2d: lloyd (iterations) must be a whole number in 0..1000");
     if (lloyd > 0 && request.triangulation == Triangulation::Delaunay) throw InvalidArgumentError("cgal2d: Lloyd optimisation needs a constrained mesh, not a plain Delaunay triangulation");
     const bool refine = request.min_angle > 0 || request.max_size > 0 || lloyd > 0;
-    if (refine) {
+    if (lloyd > 0) {
+      // One Lloyd iteration cannot be interrupted and takes seconds on a large mesh: with Lloyd
+      // the engine runs in a child process that Cancel kills (core/engines/isolated.h). The child
+      // sends the options, the warnings (one per line) and the mesh.
+      auto work = [&]() -> std::string {
+        MeshResult r = result;
+        triangulate<true>(request, nullptr, r);
+        std::string head = r.report.options + '\n' + std::to_string(r.report.warnings.size()) + '\n';
+        for (const std::string& w : r.report.warnings) head += w + '\n';
+        return head + pack_mesh(r.mesh);
+      };
+      const std::string bytes = run_isolated(work, cancel, "cgal2d");
+      std::size_t at = 0;
+      auto line = [&]() {
+        const std::size_t eol = bytes.find('\n', at);
+        if (eol == std::string::npos) throw EngineError("cgal2d: the worker's reply is truncated");
+        std::string text = bytes.substr(at, eol - at);
+        at = eol + 1;
+        return text;
+      };
+      report.options = line();
+      const std::string count = line();
+      char* end = nullptr;
+      const unsigned long n = std::strtoul(count.c_str(), &end, 10);
+      if (count.empty() || *end != '\0') throw EngineError("cgal2d: the worker's reply is malformed");
+      for (unsigned long i = 0; i < n; ++i) report.warnings.push_back(line());
+      result.mesh = unpack_mesh(bytes.substr(at), "cgal2d");
+    } else if (refine) {
       triangulate<true>(request, cancel, result);
     } else {
       triangulate<false>(request, cancel, result);
