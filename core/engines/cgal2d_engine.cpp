@@ -162,6 +162,7 @@ class Cgal2dEngine : public Mesher {
       char* end = nullptr;
       const unsigned long n = std::strtoul(count.c_str(), &end, 10);
       if (count.empty() || *end != '\0') throw EngineError("cgal2d: the worker's reply is malformed");
+      report.warnings.clear();  // the child's list includes the ones made before it started
       for (unsigned long i = 0; i < n; ++i) report.warnings.push_back(line());
       result.mesh = unpack_mesh(bytes.substr(at), "cgal2d");
     } else if (refine) {
