@@ -23,6 +23,17 @@ using namespace amesh::engines;
 
 namespace {
 
+// The shared elephant surface and a request to mesh its inside.
+const Mesh& elephant() {
+  static const Mesh surface = io::read_mesh(test::shared_file("meshes/surface/elephant.off"));
+  return surface;
+}
+MeshRequest elephant_request() {
+  MeshRequest r;
+  r.input = plc_from_surface(elephant());
+  return r;
+}
+
 MeshResult run(const std::string& engine, const MeshRequest& r, const CancelFlag* cancel = nullptr) {
   return make_engine(engine)->mesh(r, cancel);
 }
@@ -197,9 +208,8 @@ class TestEngines : public QObject {
 
   void tetgen_remesh_without_boundary_split_keeps_the_volume() {
     AMESH_REQUIRE_SHARED_DATA();
-    const Mesh surface = io::read_mesh(test::shared_file("meshes/surface/elephant.off"));
-    MeshRequest r;
-    r.input = plc_from_surface(surface);
+    const Mesh& surface = elephant();
+    MeshRequest r = elephant_request();
     r.split_boundary = false;
     const MeshResult result = run("tetgen", r);
     const double inside = enclosed_volume(surface);
@@ -212,9 +222,8 @@ class TestEngines : public QObject {
     // Every tetrahedron within the bound, also next to the elephant's thin features where TetGen's
     // first run leaves 5 % above it (up to 4.3): the engine's refinement passes (-r) split them.
     AMESH_REQUIRE_SHARED_DATA();
-    const Mesh surface = io::read_mesh(test::shared_file("meshes/surface/elephant.off"));
-    MeshRequest r;
-    r.input = plc_from_surface(surface);
+    const Mesh& surface = elephant();
+    MeshRequest r = elephant_request();
     r.radius_edge = 2.0;
     const MeshResult result = run("tetgen", r);
     // The boundary is the surface's, split but not moved: the same enclosed volume up to where
@@ -238,9 +247,8 @@ class TestEngines : public QObject {
 
   void cgal3d_encloses_the_surface_volume() {
     AMESH_REQUIRE_SHARED_DATA();
-    const Mesh surface = io::read_mesh(test::shared_file("meshes/surface/elephant.off"));
-    MeshRequest r;
-    r.input = plc_from_surface(surface);
+    const Mesh& surface = elephant();
+    MeshRequest r = elephant_request();
     r.radius_edge = 2.5;
     r.engine_options["facet_distance"] = 0.002;
     const MeshResult result = run("cgal3d", r);
@@ -302,8 +310,7 @@ class TestEngines : public QObject {
 
   void cgal3d_is_cancelled_within_a_second() {
     AMESH_REQUIRE_SHARED_DATA();
-    MeshRequest r;
-    r.input = plc_from_surface(io::read_mesh(test::shared_file("meshes/surface/elephant.off")));
+    MeshRequest r = elephant_request();
     r.max_size = 1e-8;  // millions of cells
     const double seconds = seconds_until_cancelled("cgal3d", r);
     QVERIFY2(seconds < 1.3, qPrintable(QString("took %1 s").arg(seconds)));
@@ -369,7 +376,7 @@ class TestEngines : public QObject {
     } catch (const EngineError& e) {
       QVERIFY2(QString(e.what()).contains("101 pairs of facets intersect"), e.what());
     }
-    QCOMPARE(intersecting_facets(plc_from_surface(io::read_mesh(test::shared_file("meshes/surface/elephant.off")))).pairs, std::size_t{0});
+    QCOMPARE(intersecting_facets(elephant_request().input).pairs, std::size_t{0});
     QVERIFY(intersecting_facets(plc_from_surface(io::read_mesh(test::shared_file("meshes/collision/tetra_intersected_by_triangle.off")))).pairs > 0);
     MeshRequest cube;
     cube.input = plc_from_surface(io::read_mesh(test::shared_file("meshes/collision/cube.off")));
