@@ -20,7 +20,6 @@
 
 #include <chrono>
 #include <cmath>
-#include <cstdlib>
 #include <sstream>
 #include <type_traits>
 #include <utility>
@@ -140,35 +139,24 @@ class Cgal2dEngine : public Mesher {
     if (lloyd > 0) {
       // One Lloyd iteration cannot be interrupted and takes seconds on a large mesh: with Lloyd
       // the engine runs in a child process that Cancel kills (core/engines/isolated.h). The child
-      // sends the options, the warnings (one per line) and the mesh.
+      // sends the options and the warnings with the mesh.
       auto work = [&]() -> std::string {
         MeshResult r = result;
-        triangulate<true>(request, nullptr, r);
-        std::string head = r.report.options + '\n' + std::to_string(r.report.warnings.size()) + '\n';
-        for (const std::string& w : r.report.warnings) head += w + '\n';
-        return head + pack_mesh(r.mesh);
+        triangulate<true>(request, static_cast<int>(lloyd), nullptr, r);
+        std::vector<std::string> lines{r.report.options};
+        lines.insert(lines.end(), r.report.warnings.begin(), r.report.warnings.end());
+        return pack_reply(lines, r.mesh);
       };
-      const std::string bytes = run_isolated(work, cancel, "cgal2d");
-      std::size_t at = 0;
-      auto line = [&]() {
-        const std::size_t eol = bytes.find('\n', at);
-        if (eol == std::string::npos) throw EngineError("cgal2d: the worker's reply is truncated");
-        std::string text = bytes.substr(at, eol - at);
-        at = eol + 1;
-        return text;
-      };
-      report.options = line();
-      const std::string count = line();
-      char* end = nullptr;
-      const unsigned long n = std::strtoul(count.c_str(), &end, 10);
-      if (count.empty() || *end != '\0') throw EngineError("cgal2d: the worker's reply is malformed");
-      report.warnings.clear();  // the child's list includes the ones made before it started
-      for (unsigned long i = 0; i < n; ++i) report.warnings.push_back(line());
-      result.mesh = unpack_mesh(bytes.substr(at), "cgal2d");
+      WorkerReply reply = unpack_reply(run_isolated(work, cancel, "cgal2d"), "cgal2d");
+      if (reply.lines.empty()) throw EngineError("cgal2d: the worker's reply has no options line");
+      report.options = reply.lines.front();
+      // (The child's warnings include the ones made before it started.)
+      report.warnings.assign(reply.lines.begin() + 1, reply.lines.end());
+      result.mesh = std::move(reply.mesh);
     } else if (refine) {
-      triangulate<true>(request, cancel, result);
+      triangulate<true>(request, static_cast<int>(lloyd), cancel, result);
     } else {
-      triangulate<false>(request, cancel, result);
+      triangulate<false>(request, 0, cancel, result);
     }
     finish_report(result, request, start_time);
     return result;
@@ -178,7 +166,7 @@ class Cgal2dEngine : public Mesher {
   // The triangulation, refinement and conversion, on the lighter triangulation type unless the
   // request asks for refinement.
   template <bool Refinable>
-  static void triangulate(const MeshRequest& request, const CancelFlag* cancel, MeshResult& result) {
+  static void triangulate(const MeshRequest& request, int lloyd_iterations, const CancelFlag* cancel, MeshResult& result) {
     using Cdt = typename Types<Refinable>::Cdt;
     using Face = typename Cdt::Face_handle;
     using Vertex = typename Cdt::Vertex_handle;
@@ -230,7 +218,6 @@ class Cgal2dEngine : public Mesher {
       // Lloyd optimisation, one iteration per call so that it can be cancelled in between. It
       // moves every vertex that is not on a segment towards the centroid of its Voronoi cell,
       // which evens the mesh but can undo the angle bound: a second refinement restores it.
-      const int lloyd_iterations = request.engine_options.count("lloyd") ? static_cast<int>(request.engine_options.at("lloyd")) : 0;
       for (int i = 0; i < lloyd_iterations; ++i) {
         check_cancel(cancel);
         const CGAL::Mesh_optimization_return_code code = CGAL::lloyd_optimize_mesh_2(cdt, CGAL::parameters::max_iteration_number = 1);

@@ -152,18 +152,17 @@ class Cgal3dEngine : public Mesher {
         }
       }
       if (m.cells.empty()) throw EngineError("cgal3d: Mesh_3 produced no tetrahedra (is the surface closed and large enough for the criteria?)");
-      return stopped + "\n" + pack_mesh(m);
+      return pack_reply({stopped}, m);
     };
     MeshResult result = begin_result(*this, request);
-    const std::string bytes = run_isolated(work, cancel, "cgal3d");
-    const std::size_t eol = bytes.find('\n');
-    if (eol == std::string::npos) throw EngineError("cgal3d: the worker's reply has no summary line");
-    result.mesh = unpack_mesh(bytes.substr(eol + 1), "cgal3d");
+    WorkerReply reply = unpack_reply(run_isolated(work, cancel, "cgal3d"), "cgal3d");
+    if (reply.lines.size() != 1) throw EngineError("cgal3d: malformed reply from the worker process");
+    const std::string& which = reply.lines.front();  // the optimisers a time limit stopped, if any
+    result.mesh = std::move(reply.mesh);
     MeshReport& report = result.report;
     report.options = o.str();
-    if (eol > 0) {
+    if (!which.empty()) {
       std::ostringstream w;
-      const std::string which = bytes.substr(0, eol);
       w << which << (which.find(" and ") != std::string::npos ? " stopped at their time limit of " : " stopped at its time limit of ") << time_limit
         << " s: a second run may give a different mesh (engine option time_limit=0 runs to the end)";
       report.warnings.push_back(w.str());

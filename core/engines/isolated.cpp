@@ -7,6 +7,7 @@
 
 #include <cerrno>
 #include <cstdint>
+#include <cstdlib>
 #include <cstring>
 
 namespace amesh::engines {
@@ -138,6 +139,31 @@ Mesh unpack_mesh(const std::string& bytes, const std::string& what) {
   }
   validate(m, what + " result");
   return m;
+}
+
+std::string pack_reply(const std::vector<std::string>& lines, const Mesh& mesh) {
+  std::string bytes = std::to_string(lines.size()) + '\n';
+  for (const std::string& line : lines) bytes += line.substr(0, line.find('\n')) + '\n';
+  return bytes + pack_mesh(mesh);
+}
+
+WorkerReply unpack_reply(const std::string& bytes, const std::string& what) {
+  std::size_t at = 0;
+  auto line = [&] {
+    const std::size_t eol = bytes.find('\n', at);
+    if (eol == std::string::npos) throw EngineError(what + ": truncated reply from the worker process");
+    std::string text = bytes.substr(at, eol - at);
+    at = eol + 1;
+    return text;
+  };
+  const std::string count = line();
+  char* end = nullptr;
+  const unsigned long n = std::strtoul(count.c_str(), &end, 10);
+  if (count.empty() || *end != '\0') throw EngineError(what + ": malformed reply from the worker process");
+  WorkerReply reply;
+  for (unsigned long i = 0; i < n; ++i) reply.lines.push_back(line());
+  reply.mesh = unpack_mesh(bytes.substr(at), what);
+  return reply;
 }
 
 }  // namespace amesh::engines

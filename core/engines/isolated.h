@@ -6,6 +6,7 @@
 
 #include <functional>
 #include <string>
+#include <vector>
 
 #include "core/engines/mesher.h"
 
@@ -19,5 +20,14 @@ std::string run_isolated(const std::function<std::string()>& work, const CancelF
 // unpack_mesh validates what it rebuilds.
 std::string pack_mesh(const Mesh& mesh);
 Mesh unpack_mesh(const std::string& bytes, const std::string& what);
+
+// A worker's reply: lines of text (the engine's options, warnings, counts; no line holds a
+// newline) followed by the mesh.
+struct WorkerReply {
+  std::vector<std::string> lines;
+  Mesh mesh;
+};
+std::string pack_reply(const std::vector<std::string>& lines, const Mesh& mesh);
+WorkerReply unpack_reply(const std::string& bytes, const std::string& what);
 
 }  // namespace amesh::engines

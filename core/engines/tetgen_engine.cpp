@@ -15,6 +15,8 @@
 #include "core/engines/engine_factories.h"
 #include "core/engines/isolated.h"
 #include "core/engines/self_intersections.h"
+#include "core/quality.h"
+#include "core/geometry.h"
 
 namespace amesh::engines {
 namespace {
@@ -50,42 +52,24 @@ struct Violations {
   std::size_t count() const { return ratio + volume; }
 };
 
-// Circumradius / shortest edge of the tetrahedron (a, b, c, d), as TetGen measures it.
-double radius_edge(const REAL* a, const REAL* b, const REAL* c, const REAL* d) {
-  double m[3][3], rhs[3];
-  for (int i = 0; i < 3; ++i) {
-    m[0][i] = a[i] - d[i];
-    m[1][i] = b[i] - d[i];
-    m[2][i] = c[i] - d[i];
+// TetGen's output as a Mesh. TetGen's corner order is positively oriented in this library's
+// convention (its .ele files read with positive volumes; the tests check every result).
+Mesh to_mesh(const tetgenio& out) {
+  Mesh m;
+  m.dimension = 3;
+  m.cell_dimension = 3;
+  m.points.assign(out.pointlist, out.pointlist + 3 * static_cast<std::size_t>(out.numberofpoints));
+  const auto corners = static_cast<std::size_t>(out.numberofcorners);
+  m.cells.reserve(4 * static_cast<std::size_t>(out.numberoftetrahedra));
+  for (int t = 0; t < out.numberoftetrahedra; ++t) {
+    const int* c = out.tetrahedronlist + static_cast<std::size_t>(t) * corners;
+    m.cells.insert(m.cells.end(), c, c + 4);
   }
-  for (int r = 0; r < 3; ++r) rhs[r] = 0.5 * (m[r][0] * m[r][0] + m[r][1] * m[r][1] + m[r][2] * m[r][2]);
-  const double det = m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1]) - m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0]) +
-                     m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0]);
-  if (det == 0) return HUGE_VAL;
-  // Cramer's rule for the circumcentre relative to d.
-  double x[3];
-  for (int k = 0; k < 3; ++k) {
-    double t[3][3];
-    for (int r = 0; r < 3; ++r)
-      for (int col = 0; col < 3; ++col) t[r][col] = col == k ? rhs[r] : m[r][col];
-    x[k] = (t[0][0] * (t[1][1] * t[2][2] - t[1][2] * t[2][1]) - t[0][1] * (t[1][0] * t[2][2] - t[1][2] * t[2][0]) +
-            t[0][2] * (t[1][0] * t[2][1] - t[1][1] * t[2][0])) / det;
+  const auto attributes = static_cast<std::size_t>(out.numberoftetrahedronattributes);
+  for (int t = 0; t < out.numberoftetrahedra && attributes > 0; ++t) {
+    m.regions.push_back(static_cast<Index>(std::lround(out.tetrahedronattributelist[static_cast<std::size_t>(t) * attributes])));
   }
-  const REAL* p[4] = {a, b, c, d};
-  double shortest = HUGE_VAL;
-  for (int i = 0; i < 4; ++i)
-    for (int j = i + 1; j < 4; ++j) {
-      double e = 0;
-      for (int k = 0; k < 3; ++k) e += (p[i][k] - p[j][k]) * (p[i][k] - p[j][k]);
-      shortest = std::min(shortest, e);
-    }
-  return std::sqrt(x[0] * x[0] + x[1] * x[1] + x[2] * x[2]) / std::sqrt(shortest);
-}
-
-double tet_volume(const REAL* a, const REAL* b, const REAL* c, const REAL* d) {
-  const double u[3] = {a[0] - d[0], a[1] - d[1], a[2] - d[2]}, v[3] = {b[0] - d[0], b[1] - d[1], b[2] - d[2]},
-               w[3] = {c[0] - d[0], c[1] - d[1], c[2] - d[2]};
-  return std::fabs(u[0] * (v[1] * w[2] - v[2] * w[1]) - u[1] * (v[0] * w[2] - v[2] * w[0]) + u[2] * (v[0] * w[1] - v[1] * w[0])) / 6.0;
+  return m;
 }
 
 // The volume bound of each tetrahedron of `out` (<= 0: none): the global bound and its region's.
@@ -104,27 +88,25 @@ std::vector<double> volume_bounds(const tetgenio& out, const MeshRequest& reques
   return bound;
 }
 
-Violations find_violations(const tetgenio& out, const MeshRequest& request, const std::vector<double>& bound) {
+// The tetrahedra of `m` above the radius-edge bound or their volume bound, measured as the tests
+// and `amesh quality` measure them.
+Violations find_violations(const Mesh& m, const MeshRequest& request, const std::vector<double>& bound) {
   Violations v;
   const double ratio_bound = request.radius_edge > 0 ? request.radius_edge : (request.min_dihedral > 0 ? 2.0 : 0.0);
-  for (int t = 0; t < out.numberoftetrahedra; ++t) {
-    const int* c = out.tetrahedronlist + static_cast<std::size_t>(t) * static_cast<std::size_t>(out.numberofcorners);
-    const REAL* p[4];
-    for (int k = 0; k < 4; ++k) p[k] = out.pointlist + 3 * static_cast<std::size_t>(c[k]);
-    if (ratio_bound > 0) {
-      const double r = radius_edge(p[0], p[1], p[2], p[3]);
+  if (ratio_bound > 0) {
+    for (const double r : cell_quality(m, QualityMeasure::RadiusEdgeRatio)) {
       if (r > ratio_bound * (1 + 1e-12)) {
         ++v.ratio;
         v.worst_ratio = std::max(v.worst_ratio, r);
       }
     }
-    const double b = bound[static_cast<std::size_t>(t)];
-    if (b > 0) {
-      const double vol = tet_volume(p[0], p[1], p[2], p[3]);
-      if (vol > b * (1 + 1e-12)) {
-        ++v.volume;
-        v.worst_volume = std::max(v.worst_volume, vol / b);
-      }
+  }
+  const std::vector<double> volumes = cell_measures(m);
+  for (std::size_t t = 0; t < volumes.size(); ++t) {
+    const double b = bound[t], vol = std::fabs(volumes[t]);
+    if (b > 0 && vol > b * (1 + 1e-12)) {
+      ++v.volume;
+      v.worst_volume = std::max(v.worst_volume, vol / b);
     }
   }
   return v;
@@ -254,6 +236,14 @@ class TetgenEngine : public Mesher {
 
     // Switches: p PLC, z zero-based, Q quiet, A region attributes, a volume bounds, q quality,
     // Y keep boundary, D conforming, i insert extra points.
+    // The quality and boundary switches, the same in the first run and the refinement passes.
+    auto quality_switches = [&](std::ostream& o) {
+      if (request.radius_edge > 0 || request.min_dihedral > 0) {
+        o << 'q' << (request.radius_edge > 0 ? request.radius_edge : 2.0);
+        if (request.min_dihedral > 0) o << '/' << request.min_dihedral;
+      }
+      if (!request.split_boundary) o << 'Y';
+    };
     std::ostringstream sw;
     sw.precision(17);
     if (!plain) sw << 'p';
@@ -263,11 +253,7 @@ class TetgenEngine : public Mesher {
     for (const PlcRegion& r : plc.regions) region_sizes = region_sizes || r.max_size > 0;
     if (!plain && region_sizes) sw << 'a';
     if (request.max_size > 0) sw << 'a' << request.max_size;
-    if (request.radius_edge > 0 || request.min_dihedral > 0) {
-      sw << 'q' << (request.radius_edge > 0 ? request.radius_edge : 2.0);
-      if (request.min_dihedral > 0) sw << '/' << request.min_dihedral;
-    }
-    if (!request.split_boundary) sw << 'Y';
+    quality_switches(sw);
     if (request.triangulation == Triangulation::Conforming) sw << 'D';
     if (!request.extra_points.empty()) sw << 'i';
     std::string switches = sw.str();
@@ -279,11 +265,7 @@ class TetgenEngine : public Mesher {
     rsw << "rzQ";
     if (!plain && !plc.regions.empty()) rsw << 'A';
     if (request.max_size > 0 || region_sizes) rsw << 'a';
-    if (request.radius_edge > 0 || request.min_dihedral > 0) {
-      rsw << 'q' << (request.radius_edge > 0 ? request.radius_edge : 2.0);
-      if (request.min_dihedral > 0) rsw << '/' << request.min_dihedral;
-    }
-    if (!request.split_boundary) rsw << 'Y';
+    quality_switches(rsw);
     rsw << "O0";
     std::string repair_switches = rsw.str();
     report.options = "tetrahedralize(\"" + switches + "\")";
@@ -305,11 +287,12 @@ class TetgenEngine : public Mesher {
       // Refinement passes while tetrahedra exceed their bounds (see kRepairPasses).
       tetgenio* current = &out;
       std::unique_ptr<tetgenio> owned;
+      Mesh m = to_mesh(out);
       int passes = 0;
       Violations v;
       if (bounded) {
         std::vector<double> bound = volume_bounds(*current, request);
-        v = find_violations(*current, request, bound);
+        v = find_violations(m, request, bound);
         while (v.count() > 0 && passes < pass_limit) {
           tetgenio next;
           refinement_input(*current, bound, next);
@@ -320,43 +303,26 @@ class TetgenEngine : public Mesher {
           const bool changed = refined->numberofpoints != current->numberofpoints || refined->numberoftetrahedra != current->numberoftetrahedra;
           owned = std::move(refined);
           current = owned.get();
+          m = to_mesh(*current);
           bound = volume_bounds(*current, request);
-          v = find_violations(*current, request, bound);
+          v = find_violations(m, request, bound);
           if (!changed) break;
         }
       }
-      const tetgenio& res = *current;
-      Mesh m;
-      m.dimension = 3;
-      m.cell_dimension = 3;
-      m.points.assign(res.pointlist, res.pointlist + 3 * static_cast<std::size_t>(res.numberofpoints));
-      // TetGen's corner order is positively oriented in this library's convention (its .ele
-      // files read with positive volumes; the tests check every result).
-      const auto corners = static_cast<std::size_t>(res.numberofcorners);
-      m.cells.reserve(4 * static_cast<std::size_t>(res.numberoftetrahedra));
-      for (int t = 0; t < res.numberoftetrahedra; ++t) {
-        const int* c = res.tetrahedronlist + static_cast<std::size_t>(t) * corners;
-        m.cells.insert(m.cells.end(), c, c + 4);
-      }
-      const auto attributes = static_cast<std::size_t>(res.numberoftetrahedronattributes);
-      for (int t = 0; t < res.numberoftetrahedra && attributes > 0; ++t) {
-        m.regions.push_back(static_cast<Index>(std::lround(res.tetrahedronattributelist[static_cast<std::size_t>(t) * attributes])));
-      }
-      // One line with the passes and what is left over, then the mesh.
+      // The passes and what is left over, with the mesh.
       std::ostringstream head;
       head.precision(17);
-      head << passes << ' ' << v.ratio << ' ' << v.worst_ratio << ' ' << v.volume << ' ' << v.worst_volume << '\n';
-      return head.str() + pack_mesh(m);
+      head << passes << ' ' << v.ratio << ' ' << v.worst_ratio << ' ' << v.volume << ' ' << v.worst_volume;
+      return pack_reply({head.str()}, m);
     };
     try {
-      const std::string bytes = run_isolated(work, cancel, "tetgen");
-      const std::size_t eol = bytes.find('\n');
-      if (eol == std::string::npos) throw EngineError("tetgen: the worker's reply has no summary line");
-      std::istringstream head(bytes.substr(0, eol));
+      WorkerReply reply = unpack_reply(run_isolated(work, cancel, "tetgen"), "tetgen");
+      if (reply.lines.size() != 1) throw EngineError("tetgen: the worker's reply has no summary line");
+      std::istringstream head(reply.lines.front());
       int passes = 0;
       Violations left;
       if (!(head >> passes >> left.ratio >> left.worst_ratio >> left.volume >> left.worst_volume)) throw EngineError("tetgen: the worker's summary line is unreadable");
-      result.mesh = unpack_mesh(bytes.substr(eol + 1), "tetgen");
+      result.mesh = std::move(reply.mesh);
       if (passes > 0) report.options += " + " + std::to_string(passes) + " refinement pass" + (passes > 1 ? "es" : "") + " tetrahedralize(\"" + repair_switches + "\")";
       if (left.ratio > 0) {
         std::ostringstream w;
