@@ -1,6 +1,6 @@
 // amesh-studio [FILES...]: the desktop application. Options for scripted use (the README's run
 // command, the screenshots in docs/): --create-mesh meshes the first image with its parameters,
-// --threshold, --panel, --colour-by, --clip, --highlight-classes, --worst, --size, --screenshot.
+// --threshold, --panel, --colour-by, --clip, --highlight-classes, --worst, --remesh, --size, --screenshot.
 #include <QApplication>
 #include <QCommandLineParser>
 #include <QDir>
@@ -80,9 +80,10 @@ int main(int argc, char** argv) {
   QCommandLineOption compare(QStringLiteral("compare"), "Compare the items at these 1-based positions side by side, e.g. 1,2.", "n,m");
   QCommandLineOption view(QStringLiteral("view"), "Look from +x, -x, +y, -y, +z or -z.", "axis");
   QCommandLineOption size(QStringLiteral("size"), "Window size WxH.", "size", "1600x1000");
+  QCommandLineOption remesh(QStringLiteral("remesh"), "Remesh the selected mesh with this engine (radius-edge 2).", "engine");
   QCommandLineOption screenshot(QStringLiteral("screenshot"), "Save a screenshot of the window to this PNG when done.", "png");
   QCommandLineOption quit(QStringLiteral("quit"), "Quit after the screenshot.");
-  for (const auto& o : {create, threshold, thinning, mode, panel, colour, clip, classes, degree, worst, select, compare, view, size, screenshot, quit}) parser.addOption(o);
+  for (const auto& o : {create, threshold, thinning, mode, panel, colour, clip, classes, degree, worst, select, compare, view, size, remesh, screenshot, quit}) parser.addOption(o);
   parser.process(app);
 
   auto* window = new MainWindow;
@@ -122,6 +123,15 @@ int main(int argc, char** argv) {
       const int n = parser.value(select).toInt();
       const auto& items = window->document()->items();
       if (n >= 1 && n <= static_cast<int>(items.size())) window->select_item(items[static_cast<std::size_t>(n - 1)].id);
+    });
+  }
+  if (parser.isSet(remesh)) {
+    steps.push_back([=, &parser] {
+      const QModelIndexList rows = window->tree()->selectionModel()->selectedRows();
+      if (rows.isEmpty()) return;
+      amesh::engines::MeshRequest request;
+      request.radius_edge = 2.0;
+      window->remesh(window->document()->id_of(rows.front()), parser.value(remesh).toStdString(), request);
     });
   }
   if (parser.isSet(colour)) {

@@ -640,7 +640,12 @@ void MainWindow::remesh_dialog() {
   request.max_size = max_volume->value();
   request.min_dihedral = min_dihedral->value();
   request.split_boundary = split->isChecked();
-  const std::string engine_name = engine->currentText().toStdString();
+  remesh(id, engine->currentText().toStdString(), request);
+}
+
+void MainWindow::remesh(ItemId id, const std::string& engine_name, const engines::MeshRequest& request) {
+  const Item* item = doc_.find(id);
+  if (!item || !item->mesh) return;
   auto mesh = item->mesh;
   const QString name = item->name;
   jobs_->start(QStringLiteral("Remeshing %1 with %2").arg(name, q(engine_name)),

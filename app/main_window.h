@@ -42,6 +42,8 @@ class MainWindow : public QMainWindow {
   bool save_screenshot(const QString& path);
   ItemId selected_item() const;
   void select_item(ItemId id);
+  // Remeshes the mesh item `id` with `engine_name` as a job (what Mesh > Remesh with Engine runs).
+  void remesh(ItemId id, const std::string& engine_name, const amesh::engines::MeshRequest& request);
 
   Document* document() { return &doc_; }
   Scene* scene() { return scene_; }
