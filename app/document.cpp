@@ -1,72 +1,21 @@
 #include "app/document.h"
 
 #include <QLocale>
-#include <QUndoCommand>
+#include "app/commands.h"
 
 #include <algorithm>
 
 namespace amesh::app {
-namespace {
 
-class AddCommand : public QUndoCommand {
- public:
-  AddCommand(Document* doc, Item item, const QString& text) : doc_(doc), item_(std::move(item)) { setText(text); }
-  void redo() override { doc_->insert_raw(item_, doc_->size()); }
-  void undo() override {
-    std::size_t position = 0;
-    doc_->take_raw(item_.id, &position);
-  }
-
- private:
-  Document* doc_;
-  Item item_;
-};
-
-class RemoveCommand : public QUndoCommand {
- public:
-  RemoveCommand(Document* doc, std::vector<ItemId> ids, const QString& text) : doc_(doc), ids_(std::move(ids)) { setText(text); }
-  void redo() override {
-    removed_.clear();
-    // Children first, so that every parent still exists while its children go.
-    for (auto it = ids_.rbegin(); it != ids_.rend(); ++it) {
-      std::size_t position = 0;
-      Item item = doc_->take_raw(*it, &position);
-      removed_.emplace_back(std::move(item), position);
-    }
-  }
-  void undo() override {
-    for (auto it = removed_.rbegin(); it != removed_.rend(); ++it) doc_->insert_raw(it->first, it->second);
-  }
-
- private:
-  Document* doc_;
-  std::vector<ItemId> ids_;  // parent before children
-  std::vector<std::pair<Item, std::size_t>> removed_;
-};
-
-class ChangeCommand : public QUndoCommand {
- public:
-  ChangeCommand(Document* doc, Item before, Item after, const QString& text, int merge_key)
-      : doc_(doc), before_(std::move(before)), after_(std::move(after)), merge_key_(merge_key) {
-    setText(text);
-  }
-  void redo() override { doc_->update_raw(after_); }
-  void undo() override { doc_->update_raw(before_); }
-  int id() const override { return merge_key_; }
-  bool mergeWith(const QUndoCommand* other) override {
-    const auto* o = dynamic_cast<const ChangeCommand*>(other);
-    if (!o || o->after_.id != after_.id || merge_key_ < 0) return false;
-    after_ = o->after_;
-    return true;
-  }
-
- private:
-  Document* doc_;
-  Item before_, after_;
-  int merge_key_;
-};
-
-}  // namespace
+std::shared_ptr<const MeshEvaluation> evaluate_mesh(const Mesh& mesh, Progress* progress) {
+  if (!(mesh.cell_dimension == 2 || mesh.cell_dimension == 3) || (mesh.cell_dimension == 3 && mesh.dimension != 3)) return nullptr;
+  auto e = std::make_shared<MeshEvaluation>();
+  e->cells = evaluate_cells(mesh, progress);
+  progress_check(progress);
+  progress_stage(progress, "angle histogram");
+  e->angles = angle_histogram(mesh, 5.0);
+  return e;
+}
 
 Document::Document(QObject* parent) : QAbstractItemModel(parent) {}
 
@@ -77,36 +26,26 @@ const Item* Document::find(ItemId id) const {
 }
 
 ItemId Document::add_item(Item item, const QString& action) {
-  item.id = next_id_++;
-  const QString text = action.isEmpty() ? QStringLiteral("Add %1").arg(item.name) : action;
-  const ItemId id = item.id;
-  undo_.push(new AddCommand(this, std::move(item), text));
+  item.id = 0;
+  auto* command = new AddItemCommand(this, std::move(item), action);
+  const ItemId id = command->item_id();
+  undo_.push(command);
   return id;
 }
 
 void Document::remove_item(ItemId id) {
-  const Item* item = find(id);
-  if (!item) return;
-  std::vector<ItemId> ids{id};
-  for (std::size_t k = 0; k < ids.size(); ++k)
-    for (ItemId child : children(ids[k])) ids.push_back(child);
-  undo_.push(new RemoveCommand(this, ids, QStringLiteral("Delete %1").arg(item->name)));
+  if (find(id)) undo_.push(new RemoveItemsCommand(this, id));
 }
 
 void Document::rename_item(ItemId id, const QString& name) {
   const Item* item = find(id);
-  if (!item || name.trimmed().isEmpty() || name == item->name) return;
-  Item after = *item;
-  after.name = name.trimmed();
-  undo_.push(new ChangeCommand(this, *item, after, QStringLiteral("Rename %1 to %2").arg(item->name, after.name), -1));
+  if (!item || name.trimmed().isEmpty() || name.trimmed() == item->name) return;
+  undo_.push(new RenameItemCommand(this, *item, name.trimmed()));
 }
 
 void Document::set_visible(ItemId id, bool visible) {
   const Item* item = find(id);
-  if (!item || item->visible == visible) return;
-  Item after = *item;
-  after.visible = visible;
-  undo_.push(new ChangeCommand(this, *item, after, QStringLiteral("%1 %2").arg(visible ? "Show" : "Hide", item->name), -1));
+  if (item && item->visible != visible) undo_.push(new SetVisibilityCommand(this, *item, visible));
 }
 
 ItemId Document::duplicate_item(ItemId id) {
@@ -114,16 +53,26 @@ ItemId Document::duplicate_item(ItemId id) {
   if (!item) return 0;
   Item copy = *item;
   copy.name = item->name + " (copy)";
+  copy.derived = true;
   return add_item(copy, QStringLiteral("Duplicate %1").arg(item->name));
 }
 
-void Document::set_params(ItemId id, const image::ImageMeshParams& params, int merge_key) {
+void Document::set_params(ItemId id, const image::ImageMeshParams& params, int gesture) {
   const Item* item = find(id);
   if (!item || item->kind != ItemKind::Image) return;
-  Item after = *item;
-  after.params = params;
-  undo_.push(new ChangeCommand(this, *item, after, QStringLiteral("Change image-meshing parameters of %1").arg(item->name),
-                               merge_key >= 0 ? 1000 + merge_key : -1));
+  undo_.push(new SetImageParamsCommand(this, *item, params, gesture));
+}
+
+void Document::set_transform(ItemId id, const Transform& transform, int gesture) {
+  const Item* item = find(id);
+  if (!item || item->transform == transform) return;
+  undo_.push(new SetTransformCommand(this, *item, transform, gesture));
+}
+
+bool Document::shown(ItemId id) const {
+  for (const Item* item = find(id); item; item = item->parent ? find(item->parent) : nullptr)
+    if (!item->visible) return false;
+  return find(id) != nullptr;
 }
 
 void Document::insert_raw(const Item& item, std::size_t position) {

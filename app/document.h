@@ -1,6 +1,7 @@
 // The studio's document: a tree of immutable items (images, meshes, derived results) with an undo
-// stack. Every change (adding, removing, renaming, showing, the image-meshing parameters of an
-// image item) goes through an undo command, so Edit > Undo reverts it.
+// stack. Every change (adding, removing, renaming, showing, placing, the image-meshing parameters
+// of an image item) is one undo command of app/commands.h, so Edit > Undo reverts it; the raw
+// mutators are reachable from those commands only.
 #pragma once
 
 #include <QAbstractItemModel>
@@ -12,15 +13,27 @@
 #include <optional>
 #include <vector>
 
+#include "core/evaluation.h"
+#include "core/quality.h"
 #include "core/image/image.h"
 #include "core/image/image_mesher.h"
 #include "core/mesh.h"
+#include "core/transform.h"
 
 namespace amesh::app {
 
 using ItemId = std::uint64_t;
 
 enum class ItemKind { Image, Mesh };
+
+// The per-cell evaluation of a mesh item (shape, angles, classes) and its angle histogram:
+// computed with the job that made the mesh (off the GUI thread), immutable like the mesh.
+struct MeshEvaluation {
+  CellEvaluation cells;
+  Histogram angles;
+};
+// Null for meshes the quality view does not cover (points, segments, tetrahedra in 2D).
+std::shared_ptr<const MeshEvaluation> evaluate_mesh(const Mesh& mesh, Progress* progress = nullptr);
 
 struct Item {
   ItemId id = 0;
@@ -30,8 +43,11 @@ struct Item {
   QString source;     // file it came from, or how it was made
   bool visible = true;
   std::shared_ptr<const Mesh> mesh;            // mesh items
+  std::shared_ptr<const MeshEvaluation> evaluation;  // mesh items: may be null (computed on demand)
   std::shared_ptr<const image::Image> image;   // image items
   image::ImageMeshParams params;               // image items: the image-meshing parameters
+  Transform transform;                         // where the layer is drawn (the mesh's points are untouched)
+  bool derived = false;                        // made in the studio (not read from a file): lost unless exported
 };
 
 class Document : public QAbstractItemModel {
@@ -44,19 +60,20 @@ class Document : public QAbstractItemModel {
   const Item* find(ItemId id) const;
   std::size_t size() const { return items_.size(); }
 
-  // Undoable edits. Each returns at once; the change is applied by the pushed command.
+  // The item is visible and so are all its ancestors (what the view shows).
+  bool shown(ItemId id) const;
+  std::vector<ItemId> children(ItemId parent) const;
+
+  // Undoable edits: each pushes one command of app/commands.h and returns at once.
   ItemId add_item(Item item, const QString& action = {});
   void remove_item(ItemId id);  // with its children
   void rename_item(ItemId id, const QString& name);
   void set_visible(ItemId id, bool visible);
   ItemId duplicate_item(ItemId id);
-  // Consecutive changes with the same `merge_key` (a slider drag) merge into one undo step.
-  void set_params(ItemId id, const image::ImageMeshParams& params, int merge_key = -1);
-
-  // For commands only: raw, not undoable changes.
-  void insert_raw(const Item& item, std::size_t position);
-  Item take_raw(ItemId id, std::size_t* position);
-  void update_raw(const Item& item);
+  // Changes with the same `gesture` > 0 (one continuous slider drag) merge into one undo step;
+  // gesture 0 is a step of its own.
+  void set_params(ItemId id, const image::ImageMeshParams& params, int gesture = 0);
+  void set_transform(ItemId id, const Transform& transform, int gesture = 0);
 
   // Model.
   QModelIndex index_of(ItemId id, int column = 0) const;
@@ -80,7 +97,12 @@ class Document : public QAbstractItemModel {
   void item_changed(amesh::app::ItemId id);
 
  private:
-  std::vector<ItemId> children(ItemId parent) const;
+  friend class DocumentCommand;
+  // Raw, not undoable changes (DocumentCommand passes them on to the commands).
+  ItemId next_id() { return next_id_++; }
+  void insert_raw(const Item& item, std::size_t position);
+  Item take_raw(ItemId id, std::size_t* position);
+  void update_raw(const Item& item);
   int row_of(ItemId id) const;
   std::vector<Item> items_;  // in insertion order
   ItemId next_id_ = 1;

@@ -4,6 +4,7 @@
 #include <QColorDialog>
 #include <QComboBox>
 #include <QDoubleSpinBox>
+#include <QElapsedTimer>
 #include <QFormLayout>
 #include <QGroupBox>
 #include <QHBoxLayout>
@@ -41,9 +42,15 @@ QString count(std::size_t v) { return QLocale(QLocale::English).toString(static_
 
 }  // namespace
 
-ImagePanel::ImagePanel(Document* document, Scene* scene, JobRunner* jobs, QWidget* parent)
-    : QWidget(parent), doc_(document), scene_(scene), jobs_(jobs), preview_jobs_(new JobRunner(this)) {
+ImagePanel::ImagePanel(Document* document, Operations* operations, Scene* scene, QWidget* parent)
+    : QWidget(parent), doc_(document), ops_(operations), scene_(scene), preview_jobs_(new JobRunner(this)) {
   build();
+  connect(ops_, &Operations::image_meshed, this, [this](ItemId image, const image::ImageMeshReport& report) {
+    if (image != item_) return;
+    show_report(report);
+    emit message(QStringLiteral("Image mesh: %1 vertices, %2 triangles, PSNR %3 dB")
+                     .arg(count(report.vertices), count(report.triangles), number(report.fidelity.psnr_db, 2)));
+  });
   connect(doc_, &Document::item_changed, this, [this](ItemId id) {
     if (id == item_ && !loading_) load_from_item();
   });
@@ -111,14 +118,17 @@ void ImagePanel::build() {
   buttons->addWidget(eyedropper_);
   buttons->addWidget(remove_layer_);
   ig->addLayout(buttons);
-  auto* tol_row = new QHBoxLayout;
+  tolerance_row_ = new QWidget(this);
+  auto* tol_row = new QHBoxLayout(tolerance_row_);
+  tol_row->setContentsMargins(0, 0, 0, 0);
   tol_row->addWidget(new QLabel("Tolerance of the selected layer", this));
   layer_tolerance_ = new QDoubleSpinBox(this);
   layer_tolerance_->setRange(0, 100);
   layer_tolerance_->setSingleStep(0.5);
   layer_tolerance_->setSuffix(" %");
   tol_row->addWidget(layer_tolerance_);
-  ig->addLayout(tol_row);
+  ig->addWidget(tolerance_row_);
+  tolerance_row_->setVisible(false);  // shown while an ignored layer is selected
   transparent_ = new QCheckBox("Ignore fully transparent pixels", this);
   auto_background_ = new QCheckBox("Ignore a uniform border colour (auto background)", this);
   ig->addWidget(transparent_);
@@ -173,32 +183,33 @@ void ImagePanel::build() {
   debounce_->setInterval(250);
   connect(debounce_, &QTimer::timeout, this, &ImagePanel::run_preview);
 
+  // One slider drag (press .. release) is one undo step; every other change is a step of its own.
+  connect(threshold_slider_, &QSlider::sliderPressed, this, [this] { gesture_ = ++gestures_; });
+  connect(threshold_slider_, &QSlider::sliderReleased, this, [this] { gesture_ = 0; });
   connect(threshold_slider_, &QSlider::valueChanged, this, [this](int v) {
     if (loading_) return;
     loading_ = true;
     threshold_spin_->setValue(v / 2.0);
     loading_ = false;
-    push_params(1);
+    push_params(threshold_slider_->isSliderDown());
   });
   connect(threshold_spin_, qOverload<double>(&QDoubleSpinBox::valueChanged), this, [this](double v) {
     if (loading_) return;
     loading_ = true;
     threshold_slider_->setValue(static_cast<int>(std::lround(v * 2)));
     loading_ = false;
-    push_params(1);
+    push_params();
   });
-  connect(thinning_, qOverload<int>(&QSpinBox::valueChanged), this, [this] { push_params(2); });
-  connect(transparent_, &QCheckBox::toggled, this, [this] { push_params(-1); });
-  connect(auto_background_, &QCheckBox::toggled, this, [this] { push_params(-1); });
-  connect(mode_, qOverload<int>(&QComboBox::currentIndexChanged), this, [this] { push_params(-1); });
-  connect(min_angle_, qOverload<double>(&QDoubleSpinBox::valueChanged), this, [this] { push_params(3); });
-  connect(max_area_, qOverload<double>(&QDoubleSpinBox::valueChanged), this, [this] { push_params(4); });
-  connect(classes_, qOverload<int>(&QSpinBox::valueChanged), this, [this] { push_params(5); });
-  connect(engine_, qOverload<int>(&QComboBox::currentIndexChanged), this, [this] { push_params(-1); });
-  connect(layer_tolerance_, qOverload<double>(&QDoubleSpinBox::valueChanged), this, [this] { push_params(6); });
+  for (QSpinBox* spin : {thinning_, classes_}) connect(spin, qOverload<int>(&QSpinBox::valueChanged), this, [this] { push_params(); });
+  for (QDoubleSpinBox* spin : {min_angle_, max_area_, layer_tolerance_})
+    connect(spin, qOverload<double>(&QDoubleSpinBox::valueChanged), this, [this] { push_params(); });
+  for (QCheckBox* check : {transparent_, auto_background_}) connect(check, &QCheckBox::toggled, this, [this] { push_params(); });
+  for (QComboBox* combo : {mode_, engine_}) connect(combo, qOverload<int>(&QComboBox::currentIndexChanged), this, [this] { push_params(); });
   connect(layers_, &QListWidget::currentRowChanged, this, [this](int row) {
     const Item* item = doc_->find(item_);
-    if (!item || row < 0 || row >= static_cast<int>(item->params.layers.ignore.size())) return;
+    const bool valid = item && row >= 0 && row < static_cast<int>(item->params.layers.ignore.size());
+    tolerance_row_->setVisible(valid);
+    if (!valid) return;
     loading_ = true;
     layer_tolerance_->setValue(item->params.layers.ignore[static_cast<std::size_t>(row)].tolerance_percent);
     loading_ = false;
@@ -209,21 +220,21 @@ void ImagePanel::build() {
     image::ImageMeshParams p = params_from_widgets();
     p.layers.ignore.push_back({{static_cast<float>(c.red()), static_cast<float>(c.green()), static_cast<float>(c.blue()), static_cast<float>(c.alpha())},
                                c.alpha() != 255, eyedropper_tolerance});
-    doc_->set_params(item_, p);
+    ops_->set_image_params(item_, p);
   });
   connect(remove_layer_, &QPushButton::clicked, this, [this] {
     const int row = layers_->currentRow();
     image::ImageMeshParams p = params_from_widgets();
     if (row < 0 || row >= static_cast<int>(p.layers.ignore.size())) return;
     p.layers.ignore.erase(p.layers.ignore.begin() + row);
-    doc_->set_params(item_, p);
+    ops_->set_image_params(item_, p);
   });
   connect(show_overlay_, &QCheckBox::toggled, this, [this] { refresh_overlay(); });
   connect(live_, &QCheckBox::toggled, this, [this](bool on) {
     if (on) {
       schedule_preview();
     } else {
-      scene_->set_preview(nullptr);
+      scene_->set_preview(0, nullptr);
     }
   });
   connect(create_, &QPushButton::clicked, this, &ImagePanel::create_mesh);
@@ -240,7 +251,7 @@ void ImagePanel::set_item(ItemId id) {
   if (new_id == item_ && new_id != 0) return;
   item_ = new_id;
   has_preview_ = false;
-  scene_->set_preview(nullptr);
+  scene_->set_preview(0, nullptr);
   setEnabled(item_ != 0);
   if (!item_) {
     title_->setText("Select an image in the document (File > Open Image...).");
@@ -304,44 +315,53 @@ void ImagePanel::update_layers_list(const image::ImageMeshParams& p) {
   layers_->clear();
   for (const image::IgnoreLayer& layer : p.layers.ignore) layers_->addItem(new QListWidgetItem(swatch(layer), QString::fromStdString(image::format_ignore_layer(layer))));
   if (row >= 0 && row < layers_->count()) layers_->setCurrentRow(row);
-  if (layers_->currentRow() >= 0) layer_tolerance_->setValue(p.layers.ignore[static_cast<std::size_t>(layers_->currentRow())].tolerance_percent);
+  const bool selected = layers_->currentRow() >= 0 && layers_->currentRow() < static_cast<int>(p.layers.ignore.size());
+  if (selected) {
+    const bool was = loading_;
+    loading_ = true;
+    layer_tolerance_->setValue(p.layers.ignore[static_cast<std::size_t>(layers_->currentRow())].tolerance_percent);
+    loading_ = was;
+  }
+  tolerance_row_->setVisible(selected);
 }
 
-void ImagePanel::push_params(int merge_key) {
+void ImagePanel::push_params(bool dragging) {
   if (loading_ || !doc_->find(item_)) return;
   loading_ = true;  // the document change comes back as item_changed: do not reload the widgets
-  doc_->set_params(item_, params_from_widgets(), merge_key);
+  ops_->set_image_params(item_, params_from_widgets(), dragging ? gesture_ : 0);
   loading_ = false;
   const Item* item = doc_->find(item_);
   if (item) update_layers_list(item->params);
-  refresh_overlay();
+  schedule_overlay();
   schedule_preview();
+}
+
+void ImagePanel::schedule_overlay() {
+  if (overlay_pending_) return;
+  overlay_pending_ = true;
+  // After the events already queued (the rest of a drag): only the latest value is computed.
+  QTimer::singleShot(0, this, [this] {
+    overlay_pending_ = false;
+    refresh_overlay();
+  });
 }
 
 void ImagePanel::refresh_overlay() {
   const Item* item = doc_->find(item_);
   if (!item || !pipeline_) return;
+  QElapsedTimer timer;
+  timer.start();
   try {
     const auto& mask = pipeline_->important(item->params);
     important_ = pipeline_->important_before();
     thinned_ = pipeline_->important_after();
-    const image::StageTimes t = pipeline_->last_times();
-    important_label_->setText(QStringLiteral("%1 important, %2 after thinning (%3 ms)")
-                                  .arg(count(important_), count(thinned_), number(1000.0 * (t.importance + t.thinning + t.classify), 1)));
     if (show_overlay_->isChecked()) {
-      std::vector<double> xy;
-      xy.reserve(2 * thinned_);
-      const int w = item->image->width, h = item->image->height;
-      for (int row = 0; row < h; ++row)
-        for (int x = 0; x < w; ++x)
-          if (mask[static_cast<std::size_t>(row) * static_cast<std::size_t>(w) + static_cast<std::size_t>(x)]) {
-            xy.push_back(x + 0.5);
-            xy.push_back(h - row - 0.5);
-          }
-      scene_->set_overlay(xy);
+      scene_->set_overlay(item_, mask, item->image->width, item->image->height);
     } else {
       scene_->clear_overlay();
     }
+    overlay_ms_ = static_cast<double>(timer.nsecsElapsed()) * 1e-6;
+    important_label_->setText(QStringLiteral("%1 important, %2 after thinning (%3 ms)").arg(count(important_), count(thinned_), number(overlay_ms_, 1)));
   } catch (const std::exception& e) {
     important_label_->setText(QString::fromUtf8(e.what()));
     scene_->clear_overlay();
@@ -373,47 +393,21 @@ void ImagePanel::run_preview() {
   const std::size_t before = pipeline_->important_before();
   auto picture = item->image;
   const ItemId id = item_;
-  preview_jobs_->start("preview", [this, picture, domain, mask, params, id, before](const engines::CancelFlag& cancel) -> JobRunner::Apply {
-    auto result = std::make_shared<image::ImageMeshResult>(image::remesh_image(*picture, *domain, *mask, params, &cancel));
+  preview_jobs_->start("preview", [this, picture, domain, mask, params, id, before](Progress& progress) -> JobRunner::Apply {
+    auto result = std::make_shared<image::ImageMeshResult>(image::remesh_image(*picture, *domain, *mask, params, nullptr, &progress));
     result->report.important_before = before;
     return [this, result, id] {
       if (id != item_) return;
       preview_ = result->report;
       has_preview_ = true;
       show_report(preview_);
-      if (live_->isChecked()) scene_->set_preview(std::make_shared<const Mesh>(std::move(result->mesh)));
+      if (live_->isChecked()) scene_->set_preview(id, std::make_shared<const Mesh>(std::move(result->mesh)));
     };
   });
 }
 
 void ImagePanel::create_mesh() {
-  const Item* item = doc_->find(item_);
-  if (!item) return;
-  const image::ImageMeshParams params = item->params;
-  auto picture = item->image;
-  const ItemId parent = item_;
-  const QString name = item->name;
-  const bool started = jobs_->start("Image meshing " + name, [this, picture, params, parent, name](const engines::CancelFlag& cancel) -> JobRunner::Apply {
-    auto result = std::make_shared<image::ImageMeshResult>(image::mesh_image(*picture, params, &cancel));
-    return [this, result, parent, name, params] {
-      if (!doc_->find(parent)) return;
-      Item mesh;
-      mesh.kind = ItemKind::Mesh;
-      mesh.parent = parent;
-      mesh.name = QStringLiteral("%1 mesh (%2 %)").arg(name).arg(params.threshold_percent);
-      mesh.source = QStringLiteral("image meshing of %1: threshold %2 %, thinning %3, %4")
-                        .arg(name)
-                        .arg(params.threshold_percent)
-                        .arg(params.thinning_iterations)
-                        .arg(QString::fromUtf8(std::string(image::fill_mode_name(params.remesh.mode)).c_str()));
-      mesh.mesh = std::make_shared<const Mesh>(std::move(result->mesh));
-      show_report(result->report);
-      doc_->add_item(std::move(mesh), "Create image mesh");
-      emit message(QStringLiteral("Image mesh: %1 vertices, %2 triangles, PSNR %3 dB")
-                       .arg(count(result->report.vertices), count(result->report.triangles), number(result->report.fidelity.psnr_db, 2)));
-    };
-  });
-  if (!started) emit message("A job is running; wait for it or cancel it first.");
+  if (item_) ops_->create_image_mesh(item_);
 }
 
 void ImagePanel::show_report(const image::ImageMeshReport& r) {
@@ -454,7 +448,7 @@ void ImagePanel::pick_colour_at(double x, double y) {
   image::ImageMeshParams p = params_from_widgets();
   const image::Rgba c = item->image->at(px, row);
   p.layers.ignore.push_back({c, true, eyedropper_tolerance});
-  doc_->set_params(item_, p);
+  ops_->set_image_params(item_, p);
   emit message(QStringLiteral("Ignoring %1 (pixel %2, %3)").arg(QString::fromStdString(image::format_ignore_layer(p.layers.ignore.back()))).arg(px).arg(row));
 }
 

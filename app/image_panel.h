@@ -10,6 +10,7 @@
 
 #include "app/document.h"
 #include "app/jobs.h"
+#include "app/operations.h"
 #include "app/scene.h"
 #include "core/image/image_mesher.h"
 
@@ -29,7 +30,8 @@ namespace amesh::app {
 class ImagePanel : public QWidget {
   Q_OBJECT
  public:
-  ImagePanel(Document* document, Scene* scene, JobRunner* jobs, QWidget* parent = nullptr);
+  // Changes go through `operations` (undoable); the live preview runs on a runner of its own.
+  ImagePanel(Document* document, Operations* operations, Scene* scene, QWidget* parent = nullptr);
   ~ImagePanel() override;
 
   // The image item the panel edits (0: none). Mesh items made from an image select their image.
@@ -53,6 +55,11 @@ class ImagePanel : public QWidget {
   QLabel* important_label() const { return important_label_; }
   QCheckBox* live_preview() const { return live_; }
   QComboBox* mode_combo() const { return mode_; }
+  QDoubleSpinBox* layer_tolerance_spin() const { return layer_tolerance_; }
+  // The preview runner (tests wait for it).
+  JobRunner* preview_jobs() const { return preview_jobs_; }
+  // Milliseconds the last overlay update took (mask and texture), for the status line.
+  double last_overlay_ms() const { return overlay_ms_; }
 
  signals:
   void message(const QString& text);
@@ -62,8 +69,13 @@ class ImagePanel : public QWidget {
   void load_from_item();
   image::ImageMeshParams params_from_widgets() const;
   void widgets_from_params(const image::ImageMeshParams& p);
-  void push_params(int merge_key);
+  // Writes the widgets' parameters to the document: one undo step, or part of the running slider
+  // drag's step.
+  void push_params(bool dragging = false);
   void refresh_overlay();
+  // Coalesces overlay updates: events queued behind a drag are skipped, only the latest value is
+  // computed.
+  void schedule_overlay();
   void schedule_preview();
   void run_preview();
   void create_mesh();
@@ -71,14 +83,18 @@ class ImagePanel : public QWidget {
   void update_layers_list(const image::ImageMeshParams& p);
 
   Document* doc_;
+  Operations* ops_;
   Scene* scene_;
-  JobRunner* jobs_;
   JobRunner* preview_jobs_;
   ItemId item_ = 0;
   std::unique_ptr<image::ImagePipeline> pipeline_;
   ItemId pipeline_item_ = 0;
   bool loading_ = false;
   bool preview_pending_ = false;
+  bool overlay_pending_ = false;
+  double overlay_ms_ = 0;
+  int gesture_ = 0, gestures_ = 0;  // the running slider drag (0: none) and the drags so far
+  QWidget* tolerance_row_ = nullptr;
   std::size_t important_ = 0, thinned_ = 0;
   image::ImageMeshReport preview_;
   bool has_preview_ = false;

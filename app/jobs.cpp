@@ -1,5 +1,6 @@
 #include "app/jobs.h"
 
+#include <QPointer>
 #include <QtConcurrent/QtConcurrentRun>
 
 #include <chrono>
@@ -8,6 +9,7 @@
 namespace amesh::app {
 
 JobRunner::JobRunner(QObject* parent) : QObject(parent), watcher_(new QFutureWatcher<Outcome>(this)) {
+  qRegisterMetaType<std::shared_ptr<const amesh::Mesh>>("std::shared_ptr<const amesh::Mesh>");
   connect(watcher_, &QFutureWatcher<Outcome>::finished, this, &JobRunner::on_finished);
 }
 
@@ -20,15 +22,42 @@ bool JobRunner::start(const QString& title, Work work) {
   if (running_) return false;
   running_ = true;
   title_ = title;
-  flag_ = std::make_shared<engines::CancelFlag>(false);
+  stage_.clear();
+  fraction_ = 0;
+  const std::uint64_t serial = ++serial_;
+  flag_ = std::make_shared<CancelFlag>(false);
   auto flag = flag_;
   emit started(title);
-  watcher_->setFuture(QtConcurrent::run([work = std::move(work), flag]() -> Outcome {
+  // Reports come from the worker: they are queued to this object's (the GUI) thread, and those of
+  // an earlier job are dropped.
+  QPointer<JobRunner> self(this);
+  Progress::Listener listener = [self, serial](const std::string& stage, double fraction) {
+    QMetaObject::invokeMethod(
+        self.data(),
+        [self, serial, stage = QString::fromStdString(stage), fraction] {
+          if (!self || self->serial_ != serial || !self->running_) return;
+          self->stage_ = stage;
+          self->fraction_ = fraction;
+          emit self->progressed(stage, fraction);
+        },
+        Qt::QueuedConnection);
+  };
+  Progress::Publisher publisher = [self, serial](const std::string& label, std::shared_ptr<const Mesh> mesh) {
+    QMetaObject::invokeMethod(
+        self.data(),
+        [self, serial, label = QString::fromStdString(label), mesh] {
+          if (!self || self->serial_ != serial || !self->running_) return;
+          emit self->intermediate(label, mesh);
+        },
+        Qt::QueuedConnection);
+  };
+  watcher_->setFuture(QtConcurrent::run([work = std::move(work), flag, listener, publisher]() -> Outcome {
     Outcome o;
     const auto start = std::chrono::steady_clock::now();
     try {
-      o.apply = work(*flag);
-    } catch (const engines::Cancelled&) {
+      Progress progress(listener, flag.get(), publisher);
+      o.apply = work(progress);
+    } catch (const Cancelled&) {
       o.cancelled = true;
     } catch (const std::bad_alloc&) {
       o.error = QStringLiteral("out of memory");

@@ -1,6 +1,9 @@
-// Long work on a worker thread (QtConcurrent) with Cancel. The work runs on a snapshot (it
-// captures shared pointers to immutable items) and returns a closure that the GUI thread applies
-// to the document, so a cancelled or failed job changes nothing.
+// Long work on a worker thread (QtConcurrent) with progress and Cancel. The work runs on a
+// snapshot (it captures shared pointers to immutable items) and returns a closure that the GUI
+// thread applies to the document, so a cancelled or failed job changes nothing. While it runs,
+// the work reports stages and fractions through its Progress (core/progress.h), which also
+// carries the cancel flag and may hand out intermediate results; they arrive here as signals on
+// the GUI thread.
 #pragma once
 
 #include <QFutureWatcher>
@@ -11,7 +14,8 @@
 #include <functional>
 #include <memory>
 
-#include "core/engines/mesher.h"
+#include "core/mesh.h"
+#include "core/progress.h"
 
 namespace amesh::app {
 
@@ -19,7 +23,7 @@ class JobRunner : public QObject {
   Q_OBJECT
  public:
   using Apply = std::function<void()>;
-  using Work = std::function<Apply(const engines::CancelFlag& cancel)>;
+  using Work = std::function<Apply(Progress& progress)>;
 
   explicit JobRunner(QObject* parent = nullptr);
   ~JobRunner() override;
@@ -28,6 +32,9 @@ class JobRunner : public QObject {
   bool start(const QString& title, Work work);
   bool busy() const { return running_; }
   QString title() const { return title_; }
+  // The last stage and fraction the running job reported.
+  QString stage() const { return stage_; }
+  double fraction() const { return fraction_; }
   // Asks the running job to stop; its result is discarded even if it finishes anyway.
   void cancel();
   // Blocks until the running job has ended (used on shutdown and by tests).
@@ -35,6 +42,8 @@ class JobRunner : public QObject {
 
  signals:
   void started(const QString& title);
+  void progressed(const QString& stage, double fraction);
+  void intermediate(const QString& label, std::shared_ptr<const amesh::Mesh> mesh);
   void succeeded(const QString& title, double seconds);
   void failed(const QString& title, const QString& message);
   void cancelled(const QString& title);
@@ -49,9 +58,11 @@ class JobRunner : public QObject {
   };
   void on_finished();
   QFutureWatcher<Outcome>* watcher_;
-  std::shared_ptr<engines::CancelFlag> flag_;
+  std::shared_ptr<CancelFlag> flag_;
   bool running_ = false;
-  QString title_;
+  QString title_, stage_;
+  double fraction_ = 0;
+  std::uint64_t serial_ = 0;
 };
 
 }  // namespace amesh::app

@@ -1,7 +1,9 @@
 // amesh-studio [FILES...]: the desktop application. Options for scripted use (the README's run
 // command, the screenshots in docs/): --create-mesh meshes the first image with its parameters,
-// --threshold, --panel, --colour-by, --clip, --highlight-classes, --worst, --remesh, --size, --screenshot.
+// --threshold, --panel, --colour-by, --clip, --highlight-classes, --worst, --remesh, --hull, --size,
+// --screenshot. Every step calls an operation or a QAction, as the menus do.
 #include <QApplication>
+#include <QCoreApplication>
 #include <QCommandLineParser>
 #include <QDir>
 #include <QFileInfo>
@@ -15,13 +17,10 @@
 #include "core/engines/versions.h"
 
 #include <QAction>
-#include <QCheckBox>
-#include <QComboBox>
-#include <QDoubleSpinBox>
-#include <QPushButton>
-#include <QTabWidget>
-#include <QTreeView>
 #include <QItemSelectionModel>
+#include <QTreeView>
+
+#include "core/classify.h"
 
 using amesh::app::MainWindow;
 
@@ -52,9 +51,53 @@ class Script : public QObject {
   std::size_t next_ = 0;
 };
 
+void describe_options(QCommandLineParser& parser) {
+  parser.setApplicationDescription("Adaptive Mesh Studio: image meshing, mesh quality, hull extraction and remeshing");
+  parser.addHelpOption();
+  parser.addVersionOption();
+  parser.addPositionalArgument("files", "Meshes and images to open");
+  parser.addOptions({
+      {"create-mesh", "Mesh the first image with its parameters once it is open."},
+      {"threshold", "Threshold (percent) for the first image.", "percent"},
+      {"thin", "Thinning iterations for the first image.", "k"},
+      {"mode", "fill or holes for the first image.", "mode"},
+      {"panel", "Panel to show: image, quality or hull.", "panel"},
+      {"colour-by", "solid, quality, class, image or region.", "colouring"},
+      {"clip", "Clipping plane AXIS:FRACTION, e.g. x:0.5.", "plane"},
+      {"highlight-classes", "Highlight these classes (comma separated) in the selected mesh.", "classes"},
+      {"min-degree", "Minimum degree (percent) for --highlight-classes.", "percent", "0"},
+      {"worst", "Fly to the worst cell of the selected mesh."},
+      {"select", "Select the item with this 1-based position in the document.", "n"},
+      {"compare", "Compare the items at these 1-based positions side by side, e.g. 1,2.", "n,m"},
+      {"view", "Look from +x, -x, +y, -y, +z or -z.", "axis"},
+      {"size", "Window size WxH.", "size", "1600x1000"},
+      {"remesh", "Remesh the selected mesh with this engine (radius-edge 2).", "engine"},
+      {"hull", "Extract boundary, interfaces or both of the selected mesh.", "what"},
+      {"screenshot", "Save a screenshot of the window to this PNG when done.", "png"},
+      {"quit", "Quit after the screenshot."},
+  });
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
+  // --help and --version need no display: answer them before the GUI application exists.
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--") break;
+    if (a == "--version" || a == "-v") {
+      std::printf("amesh-studio %s\n", amesh::engines::amesh_version().c_str());
+      return 0;
+    }
+    if (a == "--help" || a == "-h" || a == "--help-all") {
+      QCoreApplication core(argc, argv);
+      QCoreApplication::setApplicationName("amesh-studio");
+      QCommandLineParser help;
+      describe_options(help);
+      std::printf("%s", help.helpText().toLocal8Bit().constData());
+      return 0;
+    }
+  }
   amesh::views::VtkViewport::install_default_format();
   QApplication app(argc, argv);
   QApplication::setOrganizationName("AdaptiveMeshStudio");
@@ -62,106 +105,94 @@ int main(int argc, char** argv) {
   QApplication::setApplicationVersion(QString::fromStdString(amesh::engines::amesh_version()));
 
   QCommandLineParser parser;
-  parser.setApplicationDescription("Adaptive Mesh Studio: image meshing, mesh quality, hull extraction and remeshing");
-  parser.addHelpOption();
-  parser.addVersionOption();
-  parser.addPositionalArgument("files", "Meshes and images to open");
-  QCommandLineOption create(QStringLiteral("create-mesh"), "Mesh the first image with its parameters once it is open.");
-  QCommandLineOption threshold(QStringLiteral("threshold"), "Threshold (percent) for the first image.", "percent");
-  QCommandLineOption thinning(QStringLiteral("thin"), "Thinning iterations for the first image.", "k");
-  QCommandLineOption mode(QStringLiteral("mode"), "fill or holes for the first image.", "mode");
-  QCommandLineOption panel(QStringLiteral("panel"), "Panel to show: image or quality.", "panel");
-  QCommandLineOption colour(QStringLiteral("colour-by"), "solid, quality, class, image or region.", "colouring");
-  QCommandLineOption clip(QStringLiteral("clip"), "Clipping plane AXIS:FRACTION, e.g. x:0.5.", "plane");
-  QCommandLineOption classes(QStringLiteral("highlight-classes"), "Highlight these classes (comma separated) in the last mesh.", "classes");
-  QCommandLineOption degree(QStringLiteral("min-degree"), "Minimum degree (percent) for --highlight-classes.", "percent", "0");
-  QCommandLineOption worst(QStringLiteral("worst"), "Fly to the worst cell of the selected mesh.");
-  QCommandLineOption select(QStringLiteral("select"), "Select the item with this 1-based position in the document.", "n");
-  QCommandLineOption compare(QStringLiteral("compare"), "Compare the items at these 1-based positions side by side, e.g. 1,2.", "n,m");
-  QCommandLineOption view(QStringLiteral("view"), "Look from +x, -x, +y, -y, +z or -z.", "axis");
-  QCommandLineOption size(QStringLiteral("size"), "Window size WxH.", "size", "1600x1000");
-  QCommandLineOption remesh(QStringLiteral("remesh"), "Remesh the selected mesh with this engine (radius-edge 2).", "engine");
-  QCommandLineOption screenshot(QStringLiteral("screenshot"), "Save a screenshot of the window to this PNG when done.", "png");
-  QCommandLineOption quit(QStringLiteral("quit"), "Quit after the screenshot.");
-  for (const auto& o : {create, threshold, thinning, mode, panel, colour, clip, classes, degree, worst, select, compare, view, size, remesh, screenshot, quit}) parser.addOption(o);
+  describe_options(parser);
   parser.process(app);
+  auto option = [&parser](const char* name) { return parser.isSet(QString::fromLatin1(name)); };
+  auto value = [&parser](const char* name) { return parser.value(QString::fromLatin1(name)); };
 
   auto* window = new MainWindow;
   window->setAttribute(Qt::WA_DeleteOnClose);
-  const QStringList wh = parser.value(size).split('x');
+  // Scripted runs do not stop to ask about unsaved results.
+  if (option("quit")) window->set_confirm_quit(false);
+  const QStringList wh = value("size").split('x');
   if (wh.size() == 2) window->resize(wh[0].toInt(), wh[1].toInt());
   window->show();
 
   std::vector<std::function<void()>> steps;
-  for (const QString& file : parser.positionalArguments()) steps.push_back([window, file] { window->open_file(file); });
+  for (const QString& file : parser.positionalArguments()) steps.push_back([window, file] { window->operations()->open_file(file); });
   auto first_image = [window]() -> amesh::app::ItemId {
     for (const auto& item : window->document()->items())
       if (item.kind == amesh::app::ItemKind::Image) return item.id;
     return 0;
   };
-  if (parser.isSet(threshold) || parser.isSet(thinning) || parser.isSet(mode)) {
-    steps.push_back([=, &parser] {
+  if (option("threshold") || option("thin") || option("mode")) {
+    steps.push_back([=] {
       const auto id = first_image();
       const auto* item = window->document()->find(id);
       if (!item) return;
       auto p = item->params;
-      if (parser.isSet(threshold)) p.threshold_percent = parser.value(threshold).toDouble();
-      if (parser.isSet(thinning)) p.thinning_iterations = parser.value(thinning).toInt();
-      if (parser.isSet(mode)) p.remesh.mode = amesh::image::parse_fill_mode(parser.value(mode).toStdString());
+      if (option("threshold")) p.threshold_percent = value("threshold").toDouble();
+      if (option("thin")) p.thinning_iterations = value("thin").toInt();
+      if (option("mode")) p.remesh.mode = amesh::image::parse_fill_mode(value("mode").toStdString());
       window->select_item(id);
-      window->document()->set_params(id, p);
+      window->operations()->set_image_params(id, p);
     });
   }
-  if (parser.isSet(create)) {
+  if (option("create-mesh")) steps.push_back([=] { window->operations()->create_image_mesh(first_image()); });
+  if (option("select")) {
     steps.push_back([=] {
-      window->select_item(first_image());
-      window->image_panel()->create_button()->click();
-    });
-  }
-  if (parser.isSet(select)) {
-    steps.push_back([=, &parser] {
-      const int n = parser.value(select).toInt();
+      const int n = value("select").toInt();
       const auto& items = window->document()->items();
       if (n >= 1 && n <= static_cast<int>(items.size())) window->select_item(items[static_cast<std::size_t>(n - 1)].id);
     });
   }
-  if (parser.isSet(remesh)) {
-    steps.push_back([=, &parser] {
-      const QModelIndexList rows = window->tree()->selectionModel()->selectedRows();
-      if (rows.isEmpty()) return;
+  if (option("remesh")) {
+    steps.push_back([=] {
       amesh::engines::MeshRequest request;
       request.radius_edge = 2.0;
-      window->remesh(window->document()->id_of(rows.front()), parser.value(remesh).toStdString(), request);
+      window->operations()->remesh(window->selected_item(), value("remesh").toStdString(), request);
     });
   }
-  if (parser.isSet(colour)) {
-    steps.push_back([=, &parser] {
-      const QString c = parser.value(colour);
-      const QString name = c == "image" ? "colour_image" : "colour_" + c;
-      if (QAction* a = window->action(name)) a->trigger();
+  if (option("hull")) {
+    steps.push_back([=] {
+      const QString v = value("hull");
+      const auto s = v == "interfaces" ? amesh::app::HullSelection::Interfaces : v == "both" ? amesh::app::HullSelection::Both : amesh::app::HullSelection::Boundary;
+      window->show_panel(amesh::app::Panel::Hull);
+      window->hull_panel()->set_selection(s);
+      window->operations()->extract_hull(window->selected_item(), s);
     });
   }
-  if (parser.isSet(clip)) {
-    steps.push_back([=, &parser] {
-      const QStringList parts = parser.value(clip).split(':');
+  if (option("colour-by")) {
+    steps.push_back([=] {
+      const QString c = value("colour-by");
+      if (QAction* a = window->action(c == "image" ? "colour_image" : "colour_" + c)) a->trigger();
+    });
+  }
+  if (option("clip")) {
+    steps.push_back([=] {
+      const QStringList parts = value("clip").split(':');
       const int axis = parts.value(0) == "y" ? 1 : parts.value(0) == "z" ? 2 : 0;
       const double fraction = parts.size() > 1 ? parts[1].toDouble() : 0.5;
       window->action("clip")->setChecked(true);
       window->scene()->set_clip(true, axis, fraction);
     });
   }
-  if (parser.isSet(classes)) {
-    steps.push_back([=, &parser] {
-      const QStringList wanted = parser.value(classes).split(',');
-      for (QCheckBox* check : window->quality_panel()->class_checks()) check->setChecked(wanted.contains(check->text()));
-      window->quality_panel()->min_degree_spin()->setValue(parser.value(degree).toDouble());
-      for (QPushButton* b : window->quality_panel()->findChildren<QPushButton*>())
-        if (b->text() == "Highlight classes") b->click();
+  if (option("highlight-classes")) {
+    steps.push_back([=] {
+      std::vector<amesh::CellClass> wanted;
+      for (const QString& name : value("highlight-classes").split(',')) {
+        try {
+          wanted.push_back(amesh::parse_cell_class(name.trimmed().toStdString()));
+        } catch (const std::exception& e) {
+          std::fprintf(stderr, "amesh-studio: %s\n", e.what());
+        }
+      }
+      window->quality_panel()->highlight_classes(wanted, value("min-degree").toDouble());
     });
   }
-  if (parser.isSet(compare)) {
-    steps.push_back([=, &parser] {
-      const QStringList parts = parser.value(compare).split(',');
+  if (option("compare")) {
+    steps.push_back([=] {
+      const QStringList parts = value("compare").split(',');
       const auto& items = window->document()->items();
       auto* selection = window->tree()->selectionModel();
       selection->clearSelection();
@@ -173,24 +204,23 @@ int main(int argc, char** argv) {
       window->action("compare")->trigger();
     });
   }
-  if (parser.isSet(view)) {
-    steps.push_back([=, &parser] {
-      const QString v = parser.value(view);
-      const int sign = v.startsWith('-') ? -1 : 1;
+  if (option("view")) {
+    steps.push_back([=] {
+      const QString v = value("view");
       const QChar axis = v.back();
-      window->scene()->view_along(axis == 'y' ? 1 : axis == 'z' ? 2 : 0, sign);
+      window->scene()->view_along(axis == 'y' ? 1 : axis == 'z' ? 2 : 0, v.startsWith('-') ? -1 : 1);
     });
   }
-  if (parser.isSet(worst)) steps.push_back([=] { window->quality_panel()->go_to_worst(); });
-  if (parser.isSet(panel)) {
-    steps.push_back([=, &parser] {
-      auto* tabs = window->findChild<QTabWidget*>();
-      if (tabs) tabs->setCurrentIndex(parser.value(panel) == "quality" ? 1 : 0);
+  if (option("worst")) steps.push_back([=] { window->action("worst")->trigger(); });
+  if (option("panel")) {
+    steps.push_back([=] {
+      const QString p = value("panel");
+      window->show_panel(p == "quality" ? amesh::app::Panel::Quality : p == "hull" ? amesh::app::Panel::Hull : amesh::app::Panel::Image);
     });
   }
-  if (parser.isSet(screenshot)) {
-    const QString path = QFileInfo(parser.value(screenshot)).absoluteFilePath();
-    const bool and_quit = parser.isSet(quit);
+  if (option("screenshot")) {
+    const QString path = QFileInfo(value("screenshot")).absoluteFilePath();
+    const bool and_quit = option("quit");
     steps.push_back([=] {
       QTimer::singleShot(400, window, [=] {
         if (window->save_screenshot(path)) {

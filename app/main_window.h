@@ -1,27 +1,32 @@
-// The studio's main window: the viewport in the centre, the Document, Panels and Charts docks,
-// menus, the status bar (cursor position, the cell under the cursor, the running job with
-// Cancel), drag and drop, settings.
+// The studio's main window: builds and wires the widgets (the viewport, the Document, Panels and
+// Charts docks, menus, the status bar with the running job's stage, progress and Cancel), drag and
+// drop, settings. What the user does is in Operations (app/operations.h); what is drawn follows
+// the document through Scene.
 #pragma once
 
 #include <QMainWindow>
+#include <QPointer>
 #include <QStringList>
 
+#include "app/dialogs.h"
 #include "app/document.h"
+#include "app/hull_panel.h"
 #include "app/image_panel.h"
 #include "app/jobs.h"
+#include "app/operations.h"
 #include "app/quality_panel.h"
 #include "app/scene.h"
 #include "views/bar_chart.h"
 #include "views/vtk_viewport.h"
 
 class QAction;
-class QActionGroup;
+class QComboBox;
+class QDockWidget;
 class QLabel;
 class QMenu;
 class QProgressBar;
 class QPushButton;
 class QSlider;
-class QComboBox;
 class QTabWidget;
 class QTimer;
 class QToolBar;
@@ -29,27 +34,30 @@ class QTreeView;
 
 namespace amesh::app {
 
+enum class Panel { Image = 0, Quality = 1, Hull = 2 };
+
 class MainWindow : public QMainWindow {
   Q_OBJECT
  public:
   explicit MainWindow(QWidget* parent = nullptr);
   ~MainWindow() override;
 
-  // Opens a mesh or an image (by extension) on the worker thread; errors go to a message box.
-  void open_file(const QString& path);
-  // Writes the selected mesh item; throws amesh::Error.
-  void export_mesh(ItemId id, const QString& path, const QString& filter);
   bool save_screenshot(const QString& path);
   ItemId selected_item() const;
+  std::vector<ItemId> selected_items() const;
   void select_item(ItemId id);
-  // Remeshes the mesh item `id` with `engine_name` as a job (what Mesh > Remesh with Engine runs).
-  void remesh(ItemId id, const std::string& engine_name, const amesh::engines::MeshRequest& request);
+  void show_panel(Panel panel);
+  Panel current_panel() const;
+  // Whether closing asks about results that were not exported (off for scripted runs).
+  void set_confirm_quit(bool on) { preferences_.confirm_quit = on; }
 
   Document* document() { return &doc_; }
+  Operations* operations() { return ops_; }
   Scene* scene() { return scene_; }
   JobRunner* jobs() { return jobs_; }
   ImagePanel* image_panel() { return image_panel_; }
   QualityPanel* quality_panel() { return quality_panel_; }
+  HullPanel* hull_panel() { return hull_panel_; }
   views::VtkViewport* viewport() { return viewport_; }
   views::BarChart* histogram_chart() { return histogram_; }
   views::BarChart* angle_chart() { return angles_; }
@@ -57,7 +65,10 @@ class MainWindow : public QMainWindow {
   QTreeView* tree() { return tree_; }
   QAction* action(const QString& name) const;
   QPushButton* cancel_button() { return cancel_; }
+  QProgressBar* progress_bar() { return progress_; }
+  QLabel* job_label() { return job_label_; }
   QString last_error() const { return last_error_; }
+  QDialog* usage_window() const { return usage_; }
 
  protected:
   void closeEvent(QCloseEvent* event) override;
@@ -65,53 +76,55 @@ class MainWindow : public QMainWindow {
   void dropEvent(QDropEvent* event) override;
 
  private:
+  QDockWidget* add_dock(const QString& title, const char* name, QWidget* widget, Qt::DockWidgetArea area);
   void build_menus();
-  void build_docks();
+  void build_view_menu(QMenu* view);
   void build_status_bar();
+  void wire_jobs();
   void restore_settings();
   void add_recent(const QString& path);
   void update_recent_menu();
+  void update_actions();
   void show_error(const QString& title, const QString& message);
-  // The selected item if it is a mesh; otherwise shows `hint` under `action` and returns null.
-  const Item* selected_mesh(const QString& action, const QString& hint);
   void on_selection_changed();
-  void on_clicked(int x, int y, Qt::KeyboardModifiers modifiers);
+  void on_clicked(int x, int y);
   void on_hovered(int x, int y);
   void open_dialog(bool images);
   void export_dialog();
   void export_chart(const QString& kind);
-  void extract_hull();
   void remesh_dialog();
+  void place_dialog();
   void compare_selected();
-  void preferences();
-  void about();
-  void usage();
   QAction* add_action(QMenu* menu, const QString& name, const QString& text, const QKeySequence& shortcut = {});
 
   Document doc_;
   views::VtkViewport* viewport_;
   Scene* scene_;
   JobRunner* jobs_;
-  QString job_warnings_;  // what the last finished job's engine warned about, shown with its "done"
+  Operations* ops_;
+  QString job_warnings_;
   QTreeView* tree_;
   QTabWidget* panels_;
   QTabWidget* charts_;
   ImagePanel* image_panel_;
   QualityPanel* quality_panel_;
+  HullPanel* hull_panel_;
   views::BarChart *histogram_, *angles_, *classes_;
   QLabel *position_label_, *cell_label_, *job_label_;
   QProgressBar* progress_;
   QPushButton* cancel_;
   QMenu* recent_menu_;
+  QMenu* docks_menu_;
   QToolBar* clip_bar_;
   QComboBox* clip_axis_;
   QSlider* clip_slider_;
   QTimer* hover_timer_;
+  QPointer<QDialog> usage_;
   int hover_x_ = 0, hover_y_ = 0;
   QStringList recent_;
   QString last_dir_, last_error_;
   std::map<QString, QAction*> actions_;
-  bool hover_pick_ = true;
+  Preferences preferences_;
 };
 
 }  // namespace amesh::app

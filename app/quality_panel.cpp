@@ -72,6 +72,9 @@ QualityPanel::QualityPanel(Document* document, Scene* scene, views::BarChart* hi
   mf->addRow("Max", max_);
   worst_ = new QPushButton("Go to worst cell", this);
   mf->addRow(worst_);
+  shares_ = new QCheckBox("Histograms as shares of the cells (%)", this);
+  shares_->setToolTip("Compare meshes of different sizes: each histogram counts percent of its own mesh's cells");
+  mf->addRow(shares_);
   layout->addWidget(measure_box);
 
   auto* highlight_box = new QGroupBox("Highlight", this);
@@ -123,6 +126,7 @@ QualityPanel::QualityPanel(Document* document, Scene* scene, views::BarChart* hi
     if (use_threshold_->isChecked()) highlight_from_threshold();
   });
   connect(apply_classes_, &QPushButton::clicked, this, &QualityPanel::highlight_from_classes);
+  connect(shares_, &QCheckBox::toggled, this, [this] { update_charts(); });
   connect(worst_, &QPushButton::clicked, this, &QualityPanel::go_to_worst);
   connect(clear_, &QPushButton::clicked, this, &QualityPanel::clear_highlight);
   connect(histogram_, &views::BarChart::bar_clicked, this, [this](int bin) {
@@ -149,11 +153,11 @@ QualityPanel::QualityPanel(Document* document, Scene* scene, views::BarChart* hi
     Evaluation* e = evaluation(item_);
     const Item* item = doc_->find(item_);
     if (!e || !item) return;
-    const double width = e->angles.bin_width();
+    const double width = e->base->angles.bin_width();
     std::vector<Index> cells;
     for (std::size_t c = 0; c < item->mesh->cell_count(); ++c) {
       for (const double a : cell_angles(*item->mesh, c)) {
-        const int b = bin_index(e->angles, a);
+        const int b = bin_index(e->base->angles, a);
         if (b >= first && b <= last) {
           cells.push_back(static_cast<Index>(c));
           break;
@@ -171,7 +175,12 @@ QualityPanel::QualityPanel(Document* document, Scene* scene, views::BarChart* hi
     Evaluation* e = evaluation(item_);
     if (!e || k < 0 || k >= static_cast<int>(class_order_.size())) return;
     const CellClass c = class_order_[static_cast<std::size_t>(k)];
-    set_highlight(filter_cells(e->cells.classification, {c}, min_degree_->value()),
+    // The check boxes follow the bar: that class alone.
+    for (std::size_t j = 0; j < class_checks_.size(); ++j) {
+      const QSignalBlocker block(class_checks_[j]);
+      class_checks_[j]->setChecked(static_cast<int>(j) == k);
+    }
+    set_highlight(filter_cells(e->base->cells.classification, {c}, min_degree_->value()),
                   QStringLiteral("%1 cells of degree >= %2 %").arg(QString::fromUtf8(std::string(class_name(c)).c_str())).arg(min_degree_->value()));
     classes_->set_selected({k});
   });
@@ -190,16 +199,23 @@ QualityPanel::Evaluation* QualityPanel::evaluation(ItemId id) {
   if (!(mesh.cell_dimension == 2 || mesh.cell_dimension == 3) || (mesh.cell_dimension == 3 && mesh.dimension != 3)) return nullptr;
   const auto measure = static_cast<QualityMeasure>(measure_->currentData().toInt());
   auto& slot = cache_[id];
+  auto values_of = [&mesh](const MeshEvaluation& base, QualityMeasure m) {
+    return m == QualityMeasure::Shape ? base.cells.shape : cell_quality(mesh, m);
+  };
   if (!slot) {
     slot = std::make_unique<Evaluation>();
-    slot->cells = evaluate_cells(mesh);
-    slot->angles = angle_histogram(mesh, 5.0);
+    // Items made by a job carry their evaluation; others (a duplicate of an old item) get one here.
+    slot->base = item->evaluation ? item->evaluation : evaluate_mesh(mesh);
+    if (!slot->base) {
+      cache_.erase(id);
+      return nullptr;
+    }
     slot->measure = measure;
-    slot->values = cell_quality(mesh, measure);
+    slot->values = values_of(*slot->base, measure);
     slot->summary = quality_summary(slot->values, measure, {bins_, std::nullopt, std::nullopt});
   } else if (slot->measure != measure || static_cast<int>(slot->summary.histogram.counts.size()) != bins_) {
     slot->measure = measure;
-    slot->values = cell_quality(mesh, measure);
+    slot->values = values_of(*slot->base, measure);
     slot->summary = quality_summary(slot->values, measure, {bins_, std::nullopt, std::nullopt});
   }
   return slot.get();
@@ -258,7 +274,7 @@ void QualityPanel::set_compare(ItemId other) {
     const double lo = e ? e->summary.histogram.lower : o->summary.histogram.lower;
     const double hi = e ? e->summary.histogram.upper : o->summary.histogram.upper;
     scene_->compare_layer()->set_quality(o->values, lo, hi, std::string(measure_name(o->measure)), lower_is_worse(o->measure));
-    scene_->compare_layer()->set_classes(o->cells.classification);
+    scene_->compare_layer()->set_classes(o->base->cells.classification);
     scene_->render();
   }
   update_charts();
@@ -276,7 +292,7 @@ void QualityPanel::recompute() {
   use_threshold_->setText(lower_is_worse(s.measure) ? "cells with quality <=" : "cells with quality >=");
   if (views::MeshLayer* layer = scene_->mesh_layer(item_)) {
     layer->set_quality(e->values, s.histogram.lower, s.histogram.upper, std::string(measure_name(s.measure)), lower_is_worse(s.measure));
-    layer->set_classes(e->cells.classification);
+    layer->set_classes(e->base->cells.classification);
     layer->set_highlight(highlight_);
   }
   update_charts();
@@ -309,24 +325,45 @@ void QualityPanel::update_charts(bool histogram_only) {
     series.push_back(s);
   }
   const QString measure = QString::fromUtf8(std::string(measure_name(e->summary.measure)).c_str());
-  histogram_->set_data(QStringLiteral("%1 histogram").arg(measure), bins, series);
+  // Shares: each series in percent of its own mesh's cells.
+  const bool shares = shares_->isChecked();
+  auto as_shares = [shares](std::vector<views::BarSeriesData>& all, const std::vector<double>& totals) {
+    if (!shares) return;
+    for (std::size_t k = 0; k < all.size() && k < totals.size(); ++k)
+      for (double& v : all[k].values) v = totals[k] > 0 ? 100.0 * v / totals[k] : 0.0;
+  };
+  {
+    std::vector<double> totals{static_cast<double>(e->values.size())};
+    if (!highlight_.empty()) totals.push_back(static_cast<double>(e->values.size()));
+    if (o) totals.push_back(static_cast<double>(o->values.size()));
+    as_shares(series, totals);
+  }
+  histogram_->set_data(QStringLiteral("%1 histogram%2").arg(measure, shares ? " (% of cells)" : ""), bins, series);
   histogram_->set_bin_edges(edges);
   if (histogram_only) return;
   std::vector<views::BarSeriesData> angle_series{{item->name, {}, QColor(70, 120, 190)}};
-  for (const auto c : e->angles.counts) angle_series[0].values.push_back(static_cast<double>(c));
+  for (const auto c : e->base->angles.counts) angle_series[0].values.push_back(static_cast<double>(c));
   if (o) {
     views::BarSeriesData a{other->name, {}, QColor(235, 130, 40)};
-    for (const auto c : o->angles.counts) a.values.push_back(static_cast<double>(c));
+    for (const auto c : o->base->angles.counts) a.values.push_back(static_cast<double>(c));
     angle_series.push_back(a);
   }
+  if (shares) {
+    // Each angle series in percent of its own angles.
+    for (auto& a : angle_series) {
+      double total = 0;
+      for (double v : a.values) total += v;
+      for (double& v : a.values) v = total > 0 ? 100.0 * v / total : 0.0;
+    }
+  }
   std::vector<double> angle_edges;
-  const QStringList angle_bins = bin_labels(e->angles, angle_edges);
+  const QStringList angle_bins = bin_labels(e->base->angles, angle_edges);
   angles_->set_data(item->mesh->cell_dimension == 3 ? "Dihedral angles (deg)" : "Angles (deg)", angle_bins, angle_series);
   angles_->set_bin_edges(angle_edges);
   QStringList names;
   std::vector<QColor> colours;
   views::BarSeriesData class_series{item->name, {}, QColor(70, 120, 190)};
-  for (const ClassCount& c : class_counts(e->cells.classification)) {
+  for (const ClassCount& c : class_counts(e->base->cells.classification)) {
     names << QString::fromUtf8(std::string(class_name(c.cell_class)).c_str());
     const auto rgb = views::class_colour(c.cell_class);
     colours.push_back(QColor::fromRgbF(static_cast<float>(rgb[0]), static_cast<float>(rgb[1]), static_cast<float>(rgb[2])));
@@ -388,9 +425,20 @@ void QualityPanel::highlight_from_classes() {
     bars.insert(static_cast<int>(k));
   }
   classes_->set_selected(bars);
-  set_highlight(filter_cells(e->cells.classification, chosen, min_degree_->value()),
+  set_highlight(filter_cells(e->base->cells.classification, chosen, min_degree_->value()),
                 QStringLiteral("%1 of degree >= %2 %").arg(names.join(", ")).arg(min_degree_->value()));
 }
+
+void QualityPanel::highlight_classes(const std::vector<CellClass>& classes, double min_degree) {
+  min_degree_->setValue(min_degree);
+  for (std::size_t k = 0; k < class_checks_.size(); ++k) {
+    const QSignalBlocker block(class_checks_[k]);
+    class_checks_[k]->setChecked(std::find(classes.begin(), classes.end(), class_order_[k]) != classes.end());
+  }
+  highlight_from_classes();
+}
+
+void QualityPanel::set_shares(bool on) { shares_->setChecked(on); }
 
 void QualityPanel::go_to_worst() {
   Evaluation* e = evaluation(item_);
@@ -409,9 +457,9 @@ void QualityPanel::cell_picked(ItemId item, Index cell) {
   set_highlight({cell}, QStringLiteral("picked cell %1").arg(cell));
   std::set<int> angle_bins;
   for (const double a : cell_angles(*it->mesh, static_cast<std::size_t>(cell)))
-    if (const int bin = bin_index(e->angles, a); bin >= 0) angle_bins.insert(bin);
+    if (const int bin = bin_index(e->base->angles, a); bin >= 0) angle_bins.insert(bin);
   angles_->set_selected(angle_bins);
-  const CellClass c = e->cells.classification.classes[static_cast<std::size_t>(cell)];
+  const CellClass c = e->base->cells.classification.classes[static_cast<std::size_t>(cell)];
   const auto pos = std::find(class_order_.begin(), class_order_.end(), c);
   classes_->set_selected(pos == class_order_.end() ? std::set<int>{} : std::set<int>{static_cast<int>(pos - class_order_.begin())});
 }
@@ -427,8 +475,8 @@ QString QualityPanel::describe(ItemId item, Index cell) {
       .arg(it->name)
       .arg(cell)
       .arg(QString::fromUtf8(std::string(measure_name(e->measure)).c_str()), number(e->values[c]),
-           QString::fromUtf8(std::string(class_name(e->cells.classification.classes[c])).c_str()),
-           QString::number(static_cast<double>(e->cells.classification.degrees[c]), 'f', 0), angles.join(' '));
+           QString::fromUtf8(std::string(class_name(e->base->cells.classification.classes[c])).c_str()),
+           QString::number(static_cast<double>(e->base->cells.classification.degrees[c]), 'f', 0), angles.join(' '));
 }
 
 }  // namespace amesh::app

@@ -43,6 +43,12 @@ class QualityPanel : public QWidget {
   QString describe(ItemId item, Index cell);
   void go_to_worst();
   void clear_highlight();
+  // Highlights the cells of these classes with at least `min_degree` percent (what the class
+  // check boxes and "Highlight classes" do).
+  void highlight_classes(const std::vector<CellClass>& classes, double min_degree);
+  // Histograms as shares of each mesh's cells (percent) instead of counts (for comparisons).
+  void set_shares(bool on);
+  QCheckBox* shares_check() const { return shares_; }
 
   const std::vector<Index>& highlighted() const { return highlight_; }
   const QualitySummary* summary() const;
@@ -58,11 +64,10 @@ class QualityPanel : public QWidget {
 
  private:
   struct Evaluation {
-    CellEvaluation cells;
+    std::shared_ptr<const MeshEvaluation> base;  // the item's (computed by the job that made it)
     std::vector<double> values;  // the selected measure
     QualityMeasure measure = QualityMeasure::Shape;
     QualitySummary summary;
-    Histogram angles;
   };
   Evaluation* evaluation(ItemId id);
   void recompute();
@@ -87,6 +92,7 @@ class QualityPanel : public QWidget {
   QSpinBox* bins_spin_;
   QLabel *count_, *min_, *mean_, *max_, *highlight_label_;
   QCheckBox* use_threshold_;
+  QCheckBox* shares_;
   QDoubleSpinBox* threshold_;
   QWidget* class_box_;
   std::vector<QCheckBox*> class_checks_;

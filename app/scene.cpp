@@ -2,16 +2,57 @@
 
 #include <vtkCamera.h>
 #include <vtkGenericOpenGLRenderWindow.h>
+#include <vtkProperty.h>
 #include <vtkRenderer.h>
+#include <vtkTextActor.h>
+#include <vtkTextProperty.h>
 
 #include <algorithm>
 #include <cmath>
 
 namespace amesh::app {
+namespace {
+
+vtkSmartPointer<vtkTextActor> make_label() {
+  auto t = vtkSmartPointer<vtkTextActor>::New();
+  t->GetTextProperty()->SetFontSize(15);
+  t->GetTextProperty()->SetColor(0.1, 0.1, 0.15);
+  t->GetTextProperty()->BoldOn();
+  t->GetTextProperty()->ShadowOff();
+  t->SetPosition(12, 12);
+  return t;
+}
+
+std::array<double, 6> transformed_box(const std::array<double, 6>& b, const Transform& t) {
+  std::array<double, 6> out{1e300, -1e300, 1e300, -1e300, 1e300, -1e300};
+  for (int corner = 0; corner < 8; ++corner) {
+    const auto p = t.apply({b[(corner & 1) ? 1 : 0], b[(corner & 2) ? 3 : 2], b[(corner & 4) ? 5 : 4]});
+    for (std::size_t a = 0; a < 3; ++a) {
+      out[2 * a] = std::min(out[2 * a], p[a]);
+      out[2 * a + 1] = std::max(out[2 * a + 1], p[a]);
+    }
+  }
+  return out;
+}
+
+void merge_box(std::optional<std::array<double, 6>>& into, const std::array<double, 6>& b) {
+  if (!into) {
+    into = b;
+    return;
+  }
+  for (std::size_t a = 0; a < 3; ++a) {
+    (*into)[2 * a] = std::min((*into)[2 * a], b[2 * a]);
+    (*into)[2 * a + 1] = std::max((*into)[2 * a + 1], b[2 * a + 1]);
+  }
+}
+
+}  // namespace
 
 Scene::Scene(Document* document, views::VtkViewport* viewport, QObject* parent) : QObject(parent), doc_(document), view_(viewport) {
   overlay_.add_to(view_->renderer());
-  overlay_.set_visible(false);
+  marker_.add_to(view_->renderer());
+  marker_.set_style(1.0, 0.0, 0.85, 16.0f);
+  marker_.set_visible(false);
   connect(doc_, &Document::item_added, this, [this] { sync(); });
   connect(doc_, &Document::item_removed, this, [this] { sync(); });
   connect(doc_, &Document::item_changed, this, [this] { sync(); });
@@ -22,6 +63,12 @@ Scene::~Scene() = default;
 views::MeshLayer* Scene::mesh_layer(ItemId id) {
   auto it = meshes_.find(id);
   return it == meshes_.end() ? nullptr : it->second.get();
+}
+
+bool Scene::drawn(ItemId id) const {
+  if (!doc_->shown(id)) return false;
+  if (comparing()) return id == compare_left_ || id == compare_right_id_;
+  return meshes_.count(id) || images_.count(id);
 }
 
 void Scene::apply_style(views::MeshLayer& layer) {
@@ -36,12 +83,10 @@ void Scene::add_layer(const Item& item) {
     auto layer = std::make_unique<views::MeshLayer>(item.mesh);
     apply_style(*layer);
     layer->add_to(view_->renderer());
-    layer->set_visible(item.visible);
     meshes_[item.id] = std::move(layer);
   } else if (item.kind == ItemKind::Image && item.image) {
     auto layer = std::make_unique<views::ImageLayer>(*item.image);
     layer->add_to(view_->renderer());
-    layer->set_visible(item.visible);
     images_[item.id] = std::move(layer);
   }
 }
@@ -57,67 +102,125 @@ void Scene::remove_layer(ItemId id) {
   }
 }
 
+// The one update path: everything drawn follows from the document and the view state here.
 void Scene::sync() {
-  // Layers of items that are gone.
+  // A comparison ends when either of its items leaves the document.
+  if (comparing() && (!doc_->find(compare_left_) || !doc_->find(compare_right_id_))) {
+    end_compare();
+    emit compare_ended();
+  }
   std::vector<ItemId> stale;
   for (const auto& [id, layer] : meshes_)
     if (!doc_->find(id)) stale.push_back(id);
   for (const auto& [id, layer] : images_)
     if (!doc_->find(id)) stale.push_back(id);
   for (ItemId id : stale) remove_layer(id);
-  bool added = false;
+  std::vector<ItemId> opened;
   for (const Item& item : doc_->items()) {
-    const bool known = meshes_.count(item.id) || images_.count(item.id);
-    if (!known) {
+    if (!meshes_.count(item.id) && !images_.count(item.id)) {
       add_layer(item);
-      added = true;
-    } else if (auto* m = mesh_layer(item.id)) {
-      m->set_visible(item.visible);
+      if (seen_.insert(item.id).second && item.parent == 0 && !item.derived) opened.push_back(item.id);
+    }
+    const bool shown = doc_->shown(item.id) && (!comparing() || item.id == compare_left_);
+    if (auto* m = mesh_layer(item.id)) {
+      m->set_transform(item.transform);
+      m->set_visible(shown);
     } else if (auto it = images_.find(item.id); it != images_.end()) {
-      it->second->set_visible(item.visible);
+      it->second->set_transform(item.transform);
+      it->second->set_visible(shown);
     }
   }
-  update_projection();
-  if (added && first_layer_) {
-    first_layer_ = false;
-    reset_camera();
+  if (comparing()) {
+    if (const Item* right = doc_->find(compare_right_id_)) {
+      compare_right_layer_->set_transform(right->transform);
+      compare_right_layer_->set_visible(doc_->shown(compare_right_id_));
+    }
   }
-  if (doc_->items().empty()) first_layer_ = true;
+  // The overlay, the preview and the marker belong to an item: drawn with it, placed with it.
+  if (overlay_owner_ && !doc_->find(overlay_owner_)) clear_overlay();
+  const Item* owner = doc_->find(overlay_owner_);
+  overlay_.set_visible(owner && doc_->shown(owner->id) && !comparing());
+  if (owner) overlay_.set_transform(owner->transform);
+  if (preview_ && !doc_->find(preview_owner_)) {
+    preview_->remove_from(view_->renderer());
+    preview_.reset();
+    preview_owner_ = 0;
+  }
+  if (preview_) {
+    const Item* p = doc_->find(preview_owner_);
+    preview_->set_transform(p->transform);
+    preview_->set_visible(doc_->shown(preview_owner_) && !comparing());
+  }
+  if (marker_item_ && !doc_->find(marker_item_)) clear_marker();
+  if (marker_item_) {
+    views::MeshLayer* layer = mesh_layer(marker_item_);
+    const bool ok = layer && marker_cell_ >= 0 && static_cast<std::size_t>(marker_cell_) < layer->mesh().cell_count();
+    if (ok) {
+      const auto c = layer->cell_centre(marker_cell_);
+      marker_.set_points_3d({c[0], c[1], c[2]});
+    }
+    marker_.set_visible(ok && drawn(marker_item_));
+  }
+  // One legend: the active item's when it is drawn, else the last drawn mesh's.
+  legend_item_ = 0;
+  if (mesh_layer(active_) && drawn(active_) && (!comparing() || active_ == compare_left_)) legend_item_ = active_;
+  for (auto it = doc_->items().rbegin(); !legend_item_ && it != doc_->items().rend(); ++it)
+    if (mesh_layer(it->id) && drawn(it->id) && (!comparing() || it->id == compare_left_)) legend_item_ = it->id;
+  for (auto& [id, layer] : meshes_) layer->set_legend_allowed(id == legend_item_);
+  update_projection();
+  if (!opened.empty()) frame(opened);
   emit layers_changed();
   render();
 }
 
+bool Scene::all_2d() const {
+  bool any = false;
+  for (const Item& item : doc_->items()) {
+    if (!doc_->shown(item.id)) continue;
+    any = true;
+    if (item.kind == ItemKind::Mesh && item.mesh && item.mesh->dimension == 3) return false;
+    // A 2D item moved out of its plane is 3D content.
+    const auto& m = item.transform.m;
+    if (m[8] != 0 || m[9] != 0 || m[11] != 0 || m[2] != 0 || m[6] != 0) return false;
+  }
+  return any;
+}
+
 void Scene::update_projection() {
   // 2D content (images and meshes in the plane) is looked at from above, in parallel projection.
-  bool all_2d = !doc_->items().empty();
-  for (const Item& item : doc_->items())
-    if (item.kind == ItemKind::Mesh && item.mesh && item.mesh->dimension == 3) all_2d = false;
-  if (all_2d && !parallel_forced_) {
-    if (!parallel_) {
-      parallel_ = true;
-      view_->renderer()->GetActiveCamera()->ParallelProjectionOn();
-    }
-  } else if (!all_2d && !parallel_forced_ && parallel_) {
-    parallel_ = false;
-    view_->renderer()->GetActiveCamera()->ParallelProjectionOff();
+  if (parallel_forced_) return;
+  const bool flat = all_2d();
+  if (flat != parallel_) {
+    parallel_ = flat;
+    view_->renderer()->GetActiveCamera()->SetParallelProjection(flat);
+    if (compare_right_) compare_right_->GetActiveCamera()->SetParallelProjection(flat);
   }
+}
+
+void Scene::set_active(ItemId id) {
+  if (active_ == id) return;
+  active_ = id;
+  sync();
 }
 
 void Scene::set_colouring(views::Colouring colouring) {
   colouring_ = colouring;
   for (auto& [id, layer] : meshes_) layer->set_colouring(colouring);
+  if (compare_right_layer_) compare_right_layer_->set_colouring(colouring);
   render();
 }
 
 void Scene::set_edges(bool on) {
   edges_ = on;
   for (auto& [id, layer] : meshes_) layer->set_edges(on);
+  if (compare_right_layer_) compare_right_layer_->set_edges(on);
   render();
 }
 
 void Scene::set_wireframe(bool on) {
   wireframe_ = on;
   for (auto& [id, layer] : meshes_) layer->set_wireframe(on);
+  if (compare_right_layer_) compare_right_layer_->set_wireframe(on);
   render();
 }
 
@@ -126,6 +229,7 @@ void Scene::set_clip(bool on, int axis, double fraction) {
   clip_axis_ = axis;
   clip_fraction_ = fraction;
   for (auto& [id, layer] : meshes_) layer->set_clip(on, axis, fraction);
+  if (compare_right_layer_) compare_right_layer_->set_clip(on, axis, fraction);
   render();
 }
 
@@ -137,22 +241,81 @@ void Scene::set_parallel(bool on) {
   render();
 }
 
+std::optional<std::array<double, 6>> Scene::item_bounds(ItemId id) const {
+  const Item* item = doc_->find(id);
+  if (!item) return std::nullopt;
+  if (auto it = meshes_.find(id); it != meshes_.end()) return it->second->world_bounds();
+  if (item->image) return transformed_box({0, double(item->image->width), 0, double(item->image->height), 0, 0}, item->transform);
+  return std::nullopt;
+}
+
 void Scene::reset_camera() {
-  vtkRenderer* r = view_->renderer();
-  if (parallel_) {
-    vtkCamera* cam = r->GetActiveCamera();
-    cam->SetPosition(0, 0, 1);
-    cam->SetFocalPoint(0, 0, 0);
-    cam->SetViewUp(0, 1, 0);
-  } else {
-    // 3D: an oblique view, z up.
-    vtkCamera* cam = r->GetActiveCamera();
-    cam->SetFocalPoint(0, 0, 0);
-    cam->SetPosition(1.0, -1.6, 1.1);
-    cam->SetViewUp(0, 0, 1);
+  std::vector<ItemId> shown;
+  for (const Item& item : doc_->items())
+    if (doc_->shown(item.id) && (!comparing() || item.id == compare_left_ || item.id == compare_right_id_)) shown.push_back(item.id);
+  frame(shown, true);
+}
+
+void Scene::frame(const std::vector<ItemId>& items, bool reorient) {
+  std::optional<std::array<double, 6>> box;
+  for (ItemId id : items)
+    if (auto b = item_bounds(id)) merge_box(box, *b);
+  if (!box) {
+    view_->renderer()->ResetCamera();
+    render();
+    return;
   }
-  r->ResetCamera();
-  r->GetActiveCamera()->Zoom(1.2);
+  fit(*box, reorient);
+}
+
+void Scene::fit(const std::array<double, 6>& b, bool reorient) {
+  vtkRenderer* r = view_->renderer();
+  vtkCamera* cam = r->GetActiveCamera();
+  const double centre[3] = {(b[0] + b[1]) / 2, (b[2] + b[3]) / 2, (b[4] + b[5]) / 2};
+  double dir[3];  // from the focal point towards the camera
+  if (reorient) {
+    if (all_2d()) {
+      dir[0] = 0, dir[1] = 0, dir[2] = 1;
+      cam->SetViewUp(0, 1, 0);
+    } else {
+      dir[0] = 1.0, dir[1] = -1.6, dir[2] = 1.1;
+      cam->SetViewUp(0, 0, 1);
+    }
+  } else {
+    double pos[3], fp[3];
+    cam->GetPosition(pos);
+    cam->GetFocalPoint(fp);
+    for (int k = 0; k < 3; ++k) dir[k] = pos[k] - fp[k];
+  }
+  const double len = std::sqrt(dir[0] * dir[0] + dir[1] * dir[1] + dir[2] * dir[2]);
+  for (double& d : dir) d /= len > 0 ? len : 1;
+  cam->SetFocalPoint(centre);
+  cam->SetPosition(centre[0] + dir[0], centre[1] + dir[1], centre[2] + dir[2]);
+  cam->OrthogonalizeViewUp();
+  // The corners of the box in the camera's frame: right, up, towards the camera.
+  double up[3];
+  cam->GetViewUp(up);
+  const double right[3] = {up[1] * dir[2] - up[2] * dir[1], up[2] * dir[0] - up[0] * dir[2], up[0] * dir[1] - up[1] * dir[0]};
+  const int* size = r->GetSize();
+  const double aspect = size && size[0] > 0 && size[1] > 0 ? double(size[0]) / double(size[1]) : 4.0 / 3.0;
+  const double margin = 1.06;
+  const double half = 0.5 * cam->GetViewAngle() * 3.14159265358979323846 / 180.0;
+  const double t = std::tan(half);
+  double scale = 0, distance = 0, depth = 0;
+  for (int corner = 0; corner < 8; ++corner) {
+    const double p[3] = {b[(corner & 1) ? 1 : 0] - centre[0], b[(corner & 2) ? 3 : 2] - centre[1], b[(corner & 4) ? 5 : 4] - centre[2]};
+    const double x = p[0] * right[0] + p[1] * right[1] + p[2] * right[2];
+    const double y = p[0] * up[0] + p[1] * up[1] + p[2] * up[2];
+    const double z = p[0] * dir[0] + p[1] * dir[1] + p[2] * dir[2];
+    const double need = std::max(std::abs(y), std::abs(x) / aspect) * margin;
+    scale = std::max(scale, need);
+    distance = std::max(distance, need / t + z);
+    depth = std::max(depth, std::abs(z));
+  }
+  if (!(scale > 0)) scale = 1;
+  distance = std::max(distance, scale / t);
+  cam->SetParallelScale(scale);
+  cam->SetPosition(centre[0] + dir[0] * distance, centre[1] + dir[1] * distance, centre[2] + dir[2] * distance);
   r->ResetCameraClippingRange();
   if (compare_right_) compare_right_->ResetCameraClippingRange();
   render();
@@ -160,71 +323,101 @@ void Scene::reset_camera() {
 
 void Scene::view_along(int axis, int sign) {
   vtkCamera* cam = view_->renderer()->GetActiveCamera();
-  double pos[3] = {0, 0, 0};
+  double pos[3] = {0, 0, 0}, fp[3];
+  cam->GetFocalPoint(fp);
   pos[axis] = sign > 0 ? 1.0 : -1.0;
-  cam->SetFocalPoint(0, 0, 0);
-  cam->SetPosition(pos);
+  cam->SetPosition(fp[0] + pos[0], fp[1] + pos[1], fp[2] + pos[2]);
   cam->SetViewUp(0, axis == 2 ? 1 : 0, axis == 2 ? 0 : 1);
-  view_->renderer()->ResetCamera();
-  cam->Zoom(1.3);
-  render();
+  std::vector<ItemId> shown;
+  for (const Item& item : doc_->items())
+    if (doc_->shown(item.id)) shown.push_back(item.id);
+  frame(shown, false);
 }
 
 void Scene::fly_to(ItemId item, Index cell) {
   views::MeshLayer* layer = mesh_layer(item);
   if (!layer || cell < 0 || static_cast<std::size_t>(cell) >= layer->mesh().cell_count()) return;
   const auto c = layer->cell_centre(cell);
-  const double size = std::max(layer->cell_size(cell), 1e-9);
+  const double size = std::max(layer->cell_size(cell), 1e-12);
   vtkCamera* cam = view_->renderer()->GetActiveCamera();
   double fp[3], pos[3];
   cam->GetFocalPoint(fp);
   cam->GetPosition(pos);
   double dir[3] = {pos[0] - fp[0], pos[1] - fp[1], pos[2] - fp[2]};
   const double len = std::sqrt(dir[0] * dir[0] + dir[1] * dir[1] + dir[2] * dir[2]);
-  const double distance = 12.0 * size;
   for (double& d : dir) d = len > 0 ? d / len : 0;
   if (len <= 0) dir[2] = 1;
+  // The cell takes about a quarter of the view's height; a closer view stays as close (never
+  // zooming out), as long as the whole cell fits.
+  const double t = std::tan(0.5 * cam->GetViewAngle() * 3.14159265358979323846 / 180.0);
+  const double target = 2.0 * size / t, closest = 0.6 * size / t;
+  const double distance = std::max(closest, std::min(len > 0 ? len : target, target));
   cam->SetFocalPoint(c[0], c[1], c[2]);
   cam->SetPosition(c[0] + dir[0] * distance, c[1] + dir[1] * distance, c[2] + dir[2] * distance);
-  if (cam->GetParallelProjection()) cam->SetParallelScale(4.0 * size);
+  if (cam->GetParallelProjection()) cam->SetParallelScale(std::max(0.6 * size, std::min(cam->GetParallelScale(), 2.0 * size)));
   view_->renderer()->ResetCameraClippingRange();
+  marker_item_ = item;
+  marker_cell_ = cell;
+  marker_.set_points_3d({c[0], c[1], c[2]});
+  marker_.set_visible(drawn(item));
   render();
 }
 
-void Scene::set_overlay(const std::vector<double>& xy) {
-  overlay_.set_points(xy);
-  overlay_.set_visible(true);
+void Scene::clear_marker() {
+  marker_item_ = 0;
+  marker_cell_ = -1;
+  marker_.set_visible(false);
+  render();
+}
+
+bool Scene::marker_shown() const { return marker_item_ != 0 && drawn(marker_item_); }
+
+void Scene::set_overlay(ItemId owner, const std::vector<std::uint8_t>& mask, int width, int height) {
+  overlay_owner_ = owner;
+  overlay_.set_mask(mask, width, height);
+  const Item* item = doc_->find(owner);
+  if (item) overlay_.set_transform(item->transform);
+  overlay_.set_visible(item && doc_->shown(owner) && !comparing());
   render();
 }
 
 void Scene::clear_overlay() {
-  overlay_.set_points({});
-  overlay_.set_visible(false);
+  overlay_owner_ = 0;
+  overlay_.clear();
   render();
 }
 
-std::size_t Scene::overlay_count() const { return overlay_.count(); }
+std::size_t Scene::overlay_count() const { return overlay_owner_ ? overlay_.count() : 0; }
+bool Scene::overlay_drawn() const { return overlay_owner_ && overlay_.count() > 0 && doc_->shown(overlay_owner_) && !comparing(); }
 
-void Scene::set_preview(std::shared_ptr<const Mesh> mesh) {
+void Scene::set_preview(ItemId owner, std::shared_ptr<const Mesh> mesh) {
   if (preview_) preview_->remove_from(view_->renderer());
   preview_.reset();
-  if (mesh) {
+  preview_owner_ = 0;
+  const Item* item = doc_->find(owner);
+  if (mesh && item) {
+    preview_owner_ = owner;
     preview_ = std::make_unique<views::MeshLayer>(std::move(mesh));
     preview_->set_wireframe(true);
     preview_->set_solid_colour(0.1, 0.3, 0.85);
     preview_->set_opacity(0.55);
     preview_->set_colouring(views::Colouring::Solid);
+    preview_->set_legend_allowed(false);
+    preview_->set_transform(item->transform);
     preview_->add_to(view_->renderer());
+    preview_->set_visible(doc_->shown(owner) && !comparing());
   }
   render();
 }
+
+bool Scene::preview_drawn() const { return preview_ && doc_->shown(preview_owner_) && !comparing(); }
 
 std::optional<Pick> Scene::pick(int x, int y) {
   // The topmost item under the cursor: later items are drawn over earlier ones.
   std::optional<Pick> best;
   for (auto it = doc_->items().rbegin(); it != doc_->items().rend(); ++it) {
     views::MeshLayer* layer = mesh_layer(it->id);
-    if (!layer || !it->visible) continue;
+    if (!layer || !drawn(it->id)) continue;
     std::array<double, 3> position{};
     if (auto cell = layer->pick(view_->renderer(), x, y, &position)) {
       best = Pick{it->id, *cell, position};
@@ -239,9 +432,8 @@ void Scene::compare(ItemId left, ItemId right) {
   const Item* a = doc_->find(left);
   const Item* b = doc_->find(right);
   if (!a || !b || !a->mesh || !b->mesh) return;
-  // The main renderer shows the left item only; a second renderer with the same camera the right.
-  for (auto& [id, layer] : meshes_) layer->set_visible(id == left);
-  for (auto& [id, layer] : images_) layer->set_visible(false);
+  compare_left_ = left;
+  compare_right_id_ = right;
   view_->renderer()->SetViewport(0.0, 0.0, 0.5, 1.0);
   compare_right_ = vtkSmartPointer<vtkRenderer>::New();
   compare_right_->SetViewport(0.5, 0.0, 1.0, 1.0);
@@ -252,21 +444,28 @@ void Scene::compare(ItemId left, ItemId right) {
   compare_right_layer_ = std::make_unique<views::MeshLayer>(b->mesh);
   apply_style(*compare_right_layer_);
   compare_right_layer_->add_to(compare_right_);
+  left_label_ = make_label();
+  left_label_->SetInput(a->name.toUtf8().constData());
+  view_->renderer()->AddViewProp(left_label_);
+  right_label_ = make_label();
+  right_label_->SetInput(b->name.toUtf8().constData());
+  compare_right_->AddViewProp(right_label_);
   view_->render_window()->AddRenderer(compare_right_);
+  sync();
   reset_camera();
 }
 
 void Scene::end_compare() {
   if (!compare_right_) return;
   view_->render_window()->RemoveRenderer(compare_right_);
+  view_->renderer()->RemoveViewProp(left_label_);
+  left_label_ = nullptr;
+  right_label_ = nullptr;
   compare_right_layer_.reset();
   compare_right_ = nullptr;
+  compare_left_ = compare_right_id_ = 0;
   view_->renderer()->SetViewport(0.0, 0.0, 1.0, 1.0);
-  for (const Item& item : doc_->items()) {
-    if (auto* m = mesh_layer(item.id)) m->set_visible(item.visible);
-    if (auto it = images_.find(item.id); it != images_.end()) it->second->set_visible(item.visible);
-  }
-  render();
+  sync();
 }
 
 void Scene::render() { view_->request_render(); }

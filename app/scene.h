@@ -1,6 +1,9 @@
-// Keeps the viewport in step with the document: one layer per visible item (meshes, images),
-// the active colouring, edges, wireframe, clipping, the image-meshing overlay and preview, picking,
-// and the side-by-side comparison of two items with one shared camera.
+// The viewport derived from (document, view state) by one update path, sync(): one layer per item,
+// drawn where the item's transform puts it and shown when the item and all its ancestors are
+// visible; the colouring, edges, wireframe and clipping; the image-meshing overlay and preview,
+// which belong to their image (hidden with it); the worst-cell marker; one legend at a time (the
+// active item's); the side-by-side comparison of two items with one shared camera, labelled, which
+// ends when either item leaves the document. Newly opened items are framed.
 #pragma once
 
 #include <QObject>
@@ -9,6 +12,7 @@
 #include <map>
 #include <memory>
 #include <optional>
+#include <set>
 
 #include <vtkSmartPointer.h>
 
@@ -17,6 +21,7 @@
 #include "views/vtk_viewport.h"
 
 class vtkRenderer;
+class vtkTextActor;
 
 namespace amesh::app {
 
@@ -33,6 +38,8 @@ class Scene : public QObject {
   ~Scene() override;
 
   views::MeshLayer* mesh_layer(ItemId id);
+  // Whether the item's layer is drawn now (in either viewport while comparing).
+  bool drawn(ItemId id) const;
   void set_colouring(views::Colouring colouring);
   views::Colouring colouring() const { return colouring_; }
   void set_edges(bool on);
@@ -41,27 +48,43 @@ class Scene : public QObject {
   bool clip_on() const { return clip_on_; }
   void set_parallel(bool on);
   bool parallel() const { return parallel_; }
+  // The item whose legend shows (the selection).
+  void set_active(ItemId id);
+  ItemId legend_item() const { return legend_item_; }
+
+  // Frames everything shown: from above for 2D content, obliquely for 3D.
   void reset_camera();
+  // Frames these items (their transforms applied) without changing the direction of view unless
+  // `reorient`.
+  void frame(const std::vector<ItemId>& items, bool reorient = true);
   // Looks along -axis (sign > 0: from the positive side).
   void view_along(int axis, int sign);
+  // Centres the cell, close enough to see it (never zooming out from a closer view), and marks it.
   void fly_to(ItemId item, Index cell);
+  void clear_marker();
+  bool marker_shown() const;
 
-  void set_overlay(const std::vector<double>& xy);
+  // The important-vertex mask of image `owner` (width * height bytes, rows from the top).
+  void set_overlay(ItemId owner, const std::vector<std::uint8_t>& mask, int width, int height);
   void clear_overlay();
   std::size_t overlay_count() const;
-  void set_preview(std::shared_ptr<const Mesh> mesh);
+  bool overlay_drawn() const;
+  void set_preview(ItemId owner, std::shared_ptr<const Mesh> mesh);
+  bool preview_drawn() const;
 
   std::optional<Pick> pick(int x, int y);
   // Side by side: `left` in the left half, `right` in the right half, one camera.
   void compare(ItemId left, ItemId right);
   void end_compare();
   bool comparing() const { return compare_right_ != nullptr; }
+  std::pair<ItemId, ItemId> compared() const { return {compare_left_, compare_right_id_}; }
   // The layer of the right-hand item while comparing (else null).
   views::MeshLayer* compare_layer() { return compare_right_layer_.get(); }
   void render();
 
  signals:
   void layers_changed();
+  void compare_ended();
 
  private:
   void sync();
@@ -69,19 +92,30 @@ class Scene : public QObject {
   void remove_layer(ItemId id);
   void apply_style(views::MeshLayer& layer);
   void update_projection();
+  bool all_2d() const;
+  std::optional<std::array<double, 6>> item_bounds(ItemId id) const;
+  void fit(const std::array<double, 6>& bounds, bool reorient);
   Document* doc_;
   views::VtkViewport* view_;
   std::map<ItemId, std::unique_ptr<views::MeshLayer>> meshes_;
   std::map<ItemId, std::unique_ptr<views::ImageLayer>> images_;
-  views::PointsLayer overlay_;
+  std::set<ItemId> seen_;  // items that had a layer once (re-added by Redo: not framed again)
+  views::MaskLayer overlay_;
+  ItemId overlay_owner_ = 0;
   std::unique_ptr<views::MeshLayer> preview_;
+  ItemId preview_owner_ = 0;
+  views::PointsLayer marker_;
+  ItemId marker_item_ = 0;
+  Index marker_cell_ = -1;
   vtkSmartPointer<vtkRenderer> compare_right_;
   std::unique_ptr<views::MeshLayer> compare_right_layer_;
+  vtkSmartPointer<vtkTextActor> left_label_, right_label_;
+  ItemId compare_left_ = 0, compare_right_id_ = 0;
+  ItemId active_ = 0, legend_item_ = 0;
   views::Colouring colouring_ = views::Colouring::Solid;
   bool edges_ = true, wireframe_ = false, clip_on_ = false, parallel_ = false, parallel_forced_ = false;
   int clip_axis_ = 0;
   double clip_fraction_ = 0.5;
-  bool first_layer_ = true;
 };
 
 }  // namespace amesh::app

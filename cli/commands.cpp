@@ -164,11 +164,16 @@ int run_quality(const std::vector<std::string>& argv, std::ostream& out) {
   if (const auto csv = args.value("--cells")) {
     std::ofstream f(*csv);
     if (!f) throw FileError(*csv + ": cannot open file for writing");
-    f << "cell,region," << measure_name(measure) << ",shape,min_angle,max_angle,class,degree,degenerate\n";
+    // One column per quantity: the measure's own column only when it is not shape.
+    const bool extra = measure != QualityMeasure::Shape;
+    f << "cell,region,";
+    if (extra) f << measure_name(measure) << ',';
+    f << "shape,min_angle,max_angle,class,degree,degenerate\n";
     f << std::setprecision(17);
     for (std::size_t c = 0; c < m.cell_count(); ++c) {
-      f << c << ',' << (m.has_regions() ? std::to_string(m.regions[c]) : std::string()) << ',' << values[c] << ','
-        << e.shape[c] << ',' << e.min_angle[c] << ',' << e.max_angle[c] << ',' << class_name(e.classification.classes[c])
+      f << c << ',' << (m.has_regions() ? std::to_string(m.regions[c]) : std::string()) << ',';
+      if (extra) f << values[c] << ',';
+      f << e.shape[c] << ',' << e.min_angle[c] << ',' << e.max_angle[c] << ',' << class_name(e.classification.classes[c])
         << ',' << e.classification.degrees[c] << ',' << int{e.classification.degenerate[c]} << '\n';
     }
     if (!f) throw FileError(*csv + ": write failed");
@@ -280,35 +285,34 @@ int run_hull(const std::vector<std::string>& argv, std::ostream& out) {
   if (m.cell_dimension < 1) throw InvalidMeshError(path + ": a mesh of points has no hull");
   const Mesh h = hull(m, options);
   io::write_mesh(h, *output, format_option(args, "--to"));
-  std::size_t interface_faces = 0;
-  if (const Attribute* nr = h.find_cell_attribute("neighbour_region")) {
-    for (double v : nr->values) interface_faces += v >= 0 ? 1 : 0;
-  }
-  const bool closed = h.cell_dimension >= 1 && hull(h).cell_count() == 0;
-  const bool volume_check = options.boundary && !options.interfaces && m.cell_dimension == m.dimension;
-  const double inside = volume_check ? total_measure(m) : 0.0;
-  const double enclosed = volume_check ? enclosed_volume(h) : 0.0;
-  const std::int64_t chi = h.cell_count() > 0 ? euler_characteristic(h) : 0;
+  const HullReport r = hull_report(m, h, options);
   if (args.flag("--json")) {
     Json j;
     j.begin_object().key("input").value(path).key("output").value(*output);
-    j.key("faces").value(static_cast<unsigned long long>(h.cell_count()));
-    j.key("interface_faces").value(static_cast<unsigned long long>(interface_faces));
-    j.key("vertices").value(static_cast<unsigned long long>(h.vertex_count()));
-    j.key("closed").value(closed).key("euler_characteristic").value(static_cast<long long>(chi));
-    if (volume_check) j.key("mesh_measure").value(inside).key("enclosed_measure").value(enclosed);
+    j.key("faces").value(static_cast<unsigned long long>(r.faces));
+    j.key("interface_faces").value(static_cast<unsigned long long>(r.interface_faces));
+    j.key("vertices").value(static_cast<unsigned long long>(r.vertices));
+    j.key("components").value(static_cast<unsigned long long>(r.components));
+    j.key("closed").value(r.closed).key("manifold").value(r.manifold).key("euler_characteristic").value(static_cast<long long>(r.euler_characteristic));
+    if (r.genus) j.key("genus").value(static_cast<long long>(*r.genus));
+    j.key(h.cell_dimension == 1 ? "length" : "area").value(r.area);
+    if (r.volume_check) j.key("mesh_measure").value(r.mesh_measure).key("enclosed_measure").value(r.enclosed_measure);
     j.end_object();
     out << j.str() << '\n';
     return 0;
   }
   out << path << " -> " << *output << '\n';
-  out << "  faces       " << h.cell_count() << " " << plural_cells(h);
-  if (options.interfaces) out << " (" << interface_faces << " on region interfaces)";
-  out << "\n  vertices    " << h.vertex_count() << '\n';
-  out << "  closed      " << (closed ? "yes" : "no") << '\n';
-  out << "  Euler characteristic " << chi << '\n';
-  if (volume_check) {
-    out << "  " << (m.cell_dimension == 3 ? "volume" : "area") << " of the cells " << inside << ", enclosed by the hull " << enclosed << '\n';
+  out << "  faces       " << r.faces << " " << plural_cells(h);
+  if (options.interfaces) out << " (" << r.interface_faces << " on region interfaces)";
+  out << "\n  vertices    " << r.vertices << '\n';
+  out << "  components  " << r.components << '\n';
+  out << "  closed      " << (r.closed ? "yes" : "no") << ", manifold " << (r.manifold ? "yes" : "no") << '\n';
+  out << "  Euler characteristic " << r.euler_characteristic;
+  if (r.genus) out << ", genus " << *r.genus;
+  out << '\n';
+  out << "  " << (h.cell_dimension == 1 ? "length" : "area") << "        " << r.area << '\n';
+  if (r.volume_check) {
+    out << "  " << (m.cell_dimension == 3 ? "volume" : "area") << " of the cells " << r.mesh_measure << ", enclosed by the hull " << r.enclosed_measure << '\n';
   }
   return 0;
 }

@@ -86,6 +86,7 @@ int run_engine(const Args& args, EngineOptions options, const std::string& input
   } catch (const InvalidArgumentError& e) {
     throw UsageError(e.what());
   }
+  engines::check_input(*engine, options.request);  // an input the engine cannot take: exit 2
   try {
     engines::check_request(*engine, options.request);
   } catch (const InvalidArgumentError& e) {
@@ -165,6 +166,11 @@ int run_remesh(const std::vector<std::string>& argv, std::ostream& out) {
   EngineOptions options = parse_engine_options(args, 3);
   if (options.request.triangulation == engines::Triangulation::Delaunay) throw UsageError("remesh builds a constrained mesh; --delaunay does not apply");
   engines::RemeshPlan plan = engines::plan_remesh(input, options.request, path);
+  try {
+    engines::fit_plan(plan, *engines::make_engine(options.engine));
+  } catch (const InvalidArgumentError& e) {
+    throw UsageError(e.what());  // unknown engine
+  }
   options.request = plan.request;
   return run_engine(args, std::move(options), path, out, plan);
 }

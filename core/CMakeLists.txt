@@ -7,7 +7,7 @@ target_link_libraries(amesh_predicates PRIVATE CGAL::CGAL)
 amesh_warnings(amesh_predicates)
 
 add_library(amesh_core STATIC
-  errors.cpp fast_math.cpp mesh.cpp plc.cpp quality.cpp classify.cpp evaluation.cpp topology.cpp hull.cpp sample.cpp image/image.cpp
+  errors.cpp progress.cpp fast_math.cpp mesh.cpp plc.cpp quality.cpp classify.cpp evaluation.cpp topology.cpp hull.cpp sample.cpp image/image.cpp
   $<TARGET_OBJECTS:amesh_predicates>)
 target_include_directories(amesh_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(amesh_core PUBLIC Threads::Threads $<LINK_ONLY:CGAL::CGAL>)

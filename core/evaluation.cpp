@@ -12,7 +12,7 @@
 
 namespace amesh {
 
-CellEvaluation evaluate_cells(const Mesh& mesh) {
+CellEvaluation evaluate_cells(const Mesh& mesh, Progress* progress) {
   CellEvaluation out;
   const std::size_t n = mesh.cell_count();
   out.shape.resize(n);
@@ -26,7 +26,7 @@ CellEvaluation evaluate_cells(const Mesh& mesh) {
   dispatch_simplex(mesh.cell_dimension, mesh.dimension, [&](auto p, auto d) {
     constexpr int P = p;
     constexpr int D = d;
-    parallel_for_chunks(n, [&](std::size_t b, std::size_t e) {
+    auto body = [&](std::size_t b, std::size_t e) {
       std::size_t c = b;
       if constexpr (P == 3 && D == 3) {
         // Batches of tetrahedra through the SIMD-friendly kernel; cells that are not round
@@ -75,7 +75,21 @@ CellEvaluation evaluate_cells(const Mesh& mesh) {
         out.classification.degrees[c] = r.degree;
         out.classification.degenerate[c] = r.degenerate ? 1 : 0;
       }
-    });
+    };
+    if (!progress) {
+      parallel_for_chunks(n, body);
+      return;
+    }
+    // With a listener: slices of about 2 % (at least 256k cells), each in parallel, reporting and
+    // checking for cancellation between them.
+    progress->stage("evaluating " + std::to_string(n) + " cells");
+    const std::size_t slice = std::max<std::size_t>(n / 50, std::size_t{1} << 18);
+    for (std::size_t off = 0; off < n; off += slice) {
+      progress->check();
+      const std::size_t len = std::min(slice, n - off);
+      parallel_for_chunks(len, [&](std::size_t b, std::size_t e) { body(off + b, off + e); });
+      progress->set(off + len, n);
+    }
   });
   return out;
 }

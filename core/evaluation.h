@@ -7,6 +7,7 @@
 
 #include "core/classify.h"
 #include "core/mesh.h"
+#include "core/progress.h"
 
 namespace amesh {
 
@@ -18,6 +19,7 @@ struct CellEvaluation {
 };
 
 // Triangles (R^2 or R^3) or tetrahedra; uses all cores.
-CellEvaluation evaluate_cells(const Mesh& mesh);
+// `progress` (optional): fractions as blocks of cells finish; cancellable between blocks.
+CellEvaluation evaluate_cells(const Mesh& mesh, Progress* progress = nullptr);
 
 }  // namespace amesh

@@ -3,7 +3,10 @@
 #include <algorithm>
 #include <utility>
 
+#include <cmath>
+
 #include "core/errors.h"
+#include "core/geometry.h"
 #include "core/topology.h"
 
 namespace amesh {
@@ -76,6 +79,84 @@ Mesh hull(const Mesh& mesh, const HullOptions& options) {
   out.cell_attributes.push_back(std::move(source));
   out.cell_attributes.push_back(std::move(neighbour));
   return options.compact ? compact_vertices(out) : out;
+}
+
+}  // namespace amesh
+
+namespace amesh {
+
+HullReport hull_report(const Mesh& input, const Mesh& h, const HullOptions& options) {
+  HullReport r;
+  r.faces = h.cell_count();
+  r.vertices = h.vertex_count();
+  if (const Attribute* nr = h.find_cell_attribute("neighbour_region"))
+    for (double v : nr->values) r.interface_faces += v >= 0 ? 1 : 0;
+  const int k = h.vertices_per_cell();
+  // (p-2)-faces of the hull and how many hull faces share each: closed when none is shared by an
+  // odd number, manifold when none by more than two.
+  if (h.cell_dimension >= 1 && r.faces > 0) {
+    std::vector<std::vector<Index>> ridges;
+    ridges.reserve(r.faces * static_cast<std::size_t>(k));
+    for (std::size_t c = 0; c < r.faces; ++c) {
+      const Index* v = h.cells.data() + c * static_cast<std::size_t>(k);
+      for (int skip = 0; skip < k; ++skip) {
+        std::vector<Index> ridge;
+        for (int i = 0; i < k; ++i)
+          if (i != skip) ridge.push_back(v[i]);
+        std::sort(ridge.begin(), ridge.end());
+        ridges.push_back(std::move(ridge));
+      }
+    }
+    std::sort(ridges.begin(), ridges.end());
+    r.closed = true;
+    r.manifold = true;
+    for (std::size_t i = 0; i < ridges.size();) {
+      std::size_t j = i;
+      while (j < ridges.size() && ridges[j] == ridges[i]) ++j;
+      const std::size_t n = j - i;
+      if (n % 2 != 0) r.closed = false;
+      if (n > 2) r.manifold = false;
+      i = j;
+    }
+  }
+  // Connected components: faces sharing a vertex.
+  std::vector<Index> parent(h.vertex_count());
+  for (std::size_t v = 0; v < parent.size(); ++v) parent[v] = static_cast<Index>(v);
+  auto root = [&](Index v) {
+    while (parent[static_cast<std::size_t>(v)] != v) {
+      parent[static_cast<std::size_t>(v)] = parent[static_cast<std::size_t>(parent[static_cast<std::size_t>(v)])];
+      v = parent[static_cast<std::size_t>(v)];
+    }
+    return v;
+  };
+  std::vector<char> used(h.vertex_count(), 0);
+  for (std::size_t c = 0; c < r.faces; ++c) {
+    const Index* v = h.cells.data() + c * static_cast<std::size_t>(k);
+    used[static_cast<std::size_t>(v[0])] = 1;
+    for (int i = 1; i < k; ++i) {
+      used[static_cast<std::size_t>(v[i])] = 1;
+      const Index a = root(v[0]), b = root(v[i]);
+      if (a != b) parent[static_cast<std::size_t>(b)] = a;
+    }
+  }
+  for (std::size_t v = 0; v < parent.size(); ++v)
+    if (used[v] && root(static_cast<Index>(v)) == static_cast<Index>(v)) ++r.components;
+  r.euler_characteristic = r.faces > 0 ? euler_characteristic(h) : 0;
+  if (h.cell_dimension == 2 && r.closed && r.manifold && r.faces > 0) {
+    const std::int64_t twice = 2 * static_cast<std::int64_t>(r.components) - r.euler_characteristic;
+    if (twice >= 0 && twice % 2 == 0) r.genus = twice / 2;
+  }
+  if (r.faces > 0) {
+    double area = 0;
+    for (std::size_t c = 0; c < r.faces; ++c) area += std::abs(cell_measure(h, c));
+    r.area = area;
+  }
+  r.volume_check = options.boundary && !options.interfaces && input.cell_dimension == input.dimension && r.faces > 0;
+  if (r.volume_check) {
+    r.mesh_measure = total_measure(input);
+    r.enclosed_measure = enclosed_volume(h);
+  }
+  return r;
 }
 
 }  // namespace amesh

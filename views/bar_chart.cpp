@@ -41,6 +41,9 @@ void BarChart::set_data(const QString& title, const QStringList& categories, con
     delete axis;
   }
   c->setTitle(title);
+  c->legend()->setVisible(false);
+  // Nothing to show: no axes (an empty category axis would show made-up labels).
+  if (categories.isEmpty() || series.empty()) return;
   per_category_ = series.size() == 1 && static_cast<int>(category_colours.size()) == categories.size();
   QAbstractBarSeries* bars = nullptr;
   double peak = 0;
@@ -88,7 +91,10 @@ void BarChart::set_data(const QString& title, const QStringList& categories, con
   bars->attachAxis(x);
   auto* y = new QValueAxis;
   y->setRange(0, peak > 0 ? peak * 1.08 : 1.0);
-  y->setLabelFormat("%.0f");
+  bool whole = true;
+  for (const BarSeriesData& s : series)
+    for (const double v : s.values) whole = whole && v == std::floor(v);
+  y->setLabelFormat(whole ? "%.0f" : "%.1f");
   y->setLabelsFont(small);
   c->addAxis(y, Qt::AlignLeft);
   bars->attachAxis(y);

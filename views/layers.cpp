@@ -20,6 +20,7 @@
 #include <vtkImageMapper3D.h>
 #include <vtkIntArray.h>
 #include <vtkLookupTable.h>
+#include <vtkMatrix4x4.h>
 #include <vtkPlane.h>
 #include <vtkPointData.h>
 #include <vtkPoints.h>
@@ -56,10 +57,10 @@ vtkSmartPointer<vtkUnsignedCharArray> rgba_array(const Attribute& a, const char*
 
 void style_legend(vtkScalarBarActor* legend) {
   legend->SetNumberOfLabels(5);
-  legend->SetMaximumWidthInPixels(90);
+  legend->SetMaximumWidthInPixels(150);
   legend->SetMaximumHeightInPixels(320);
-  legend->GetPositionCoordinate()->SetValue(0.88, 0.1);
-  legend->SetWidth(0.1);
+  legend->GetPositionCoordinate()->SetValue(0.86, 0.1);
+  legend->SetWidth(0.13);
   legend->SetHeight(0.7);
   for (vtkTextProperty* t : {legend->GetTitleTextProperty(), legend->GetLabelTextProperty(), legend->GetAnnotationTextProperty()}) {
     t->SetColor(0.1, 0.1, 0.12);
@@ -69,6 +70,13 @@ void style_legend(vtkScalarBarActor* legend) {
     t->SetFontSize(12);
   }
   legend->UnconstrainedFontSizeOn();
+}
+
+vtkSmartPointer<vtkMatrix4x4> to_matrix(const Transform& t) {
+  auto m = vtkSmartPointer<vtkMatrix4x4>::New();
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 4; ++c) m->SetElement(r, c, t.m[static_cast<std::size_t>(4 * r + c)]);
+  return m;
 }
 
 }  // namespace
@@ -200,7 +208,7 @@ void MeshLayer::remove_from(vtkRenderer* renderer) {
 void MeshLayer::set_visible(bool visible) {
   visible_ = visible;
   actor_->SetVisibility(visible);
-  highlight_actor_->SetVisibility(visible && !highlight_.empty());
+  highlight_actor_->SetVisibility(visible && drawn_highlight_ > 0);
   rebuild_colouring();
 }
 
@@ -278,7 +286,7 @@ void MeshLayer::rebuild_colouring() {
       legend_->SetLookupTable(quality_lut_);
       legend_->SetTitle(quality_title_.c_str());
       legend_->SetDrawAnnotations(false);
-      legend_->SetVisibility(visible_);
+      legend_->SetVisibility(visible_ && legend_allowed_);
       break;
     case Colouring::Class:
       mapper_->ScalarVisibilityOn();
@@ -289,7 +297,7 @@ void MeshLayer::rebuild_colouring() {
       legend_->SetLookupTable(class_lut_);
       legend_->SetTitle("class");
       legend_->SetDrawAnnotations(true);
-      legend_->SetVisibility(visible_);
+      legend_->SetVisibility(visible_ && legend_allowed_);
       break;
     case Colouring::ImageColour:
       mapper_->ScalarVisibilityOn();
@@ -306,7 +314,7 @@ void MeshLayer::rebuild_colouring() {
       legend_->SetLookupTable(region_lut_);
       legend_->SetTitle("region");
       legend_->SetDrawAnnotations(true);
-      legend_->SetVisibility(visible_);
+      legend_->SetVisibility(visible_ && legend_allowed_);
       break;
   }
   mapper_->Modified();
@@ -331,13 +339,43 @@ void MeshLayer::set_solid_colour(double r, double g, double b) { actor_->GetProp
 
 void MeshLayer::set_highlight(const std::vector<Index>& cells) {
   highlight_ = cells;
+  update_highlight_cells();
+  set_opacity(opacity_);
+}
+
+void MeshLayer::update_highlight_cells() {
+  // The clip keeps whole cells with a vertex on the negative side of the plane (vtkExtractGeometry
+  // with boundary cells): the highlight keeps the same ones.
   vtkNew<vtkIdList> ids;
-  ids->SetNumberOfIds(static_cast<vtkIdType>(cells.size()));
-  for (std::size_t i = 0; i < cells.size(); ++i) ids->SetId(static_cast<vtkIdType>(i), cells[i]);
+  ids->Allocate(static_cast<vtkIdType>(highlight_.size()));
+  const int k = mesh_->vertices_per_cell(), d = mesh_->dimension;
+  for (Index c : highlight_) {
+    if (c < 0 || static_cast<std::size_t>(c) >= mesh_->cell_count()) continue;
+    bool kept = !clip_on_;
+    for (int i = 0; i < k && !kept; ++i) {
+      const Index v = mesh_->cells[static_cast<std::size_t>(c) * static_cast<std::size_t>(k) + static_cast<std::size_t>(i)];
+      const double x = clip_axis_ < d ? mesh_->points[static_cast<std::size_t>(v) * static_cast<std::size_t>(d) + static_cast<std::size_t>(clip_axis_)] : 0.0;
+      kept = x <= clip_at_;
+    }
+    if (kept) ids->InsertNextId(c);
+  }
+  drawn_highlight_ = static_cast<std::size_t>(ids->GetNumberOfIds());
   highlight_cells_->SetCellList(ids);
   highlight_cells_->Modified();
-  highlight_actor_->SetVisibility(visible_ && !cells.empty());
-  set_opacity(opacity_);
+  highlight_actor_->SetVisibility(visible_ && drawn_highlight_ > 0);
+}
+
+void MeshLayer::set_transform(const Transform& t) {
+  transform_ = t;
+  auto m = to_matrix(t);
+  actor_->SetUserMatrix(m);
+  highlight_actor_->SetUserMatrix(m);
+}
+
+void MeshLayer::set_legend_allowed(bool allowed) {
+  if (legend_allowed_ == allowed) return;
+  legend_allowed_ = allowed;
+  rebuild_colouring();
 }
 
 void MeshLayer::set_clip(bool on, int axis, double fraction) {
@@ -350,6 +388,9 @@ void MeshLayer::set_clip(bool on, int axis, double fraction) {
   normal[axis] = 1.0;
   plane_->SetOrigin(origin);
   plane_->SetNormal(normal);
+  clip_axis_ = axis;
+  clip_at_ = origin[axis];
+  update_highlight_cells();
   if (on) {
     surface_->SetInputConnection(clip_->GetOutputPort());
   } else {
@@ -376,9 +417,22 @@ std::array<double, 6> MeshLayer::bounds() const {
   return b;
 }
 
+std::array<double, 6> MeshLayer::world_bounds() const {
+  const auto b = bounds();
+  std::array<double, 6> out{1e300, -1e300, 1e300, -1e300, 1e300, -1e300};
+  for (int corner = 0; corner < 8; ++corner) {
+    const auto p = transform_.apply({b[(corner & 1) ? 1 : 0], b[(corner & 2) ? 3 : 2], b[(corner & 4) ? 5 : 4]});
+    for (std::size_t a = 0; a < 3; ++a) {
+      out[2 * a] = std::min(out[2 * a], p[a]);
+      out[2 * a + 1] = std::max(out[2 * a + 1], p[a]);
+    }
+  }
+  return out;
+}
+
 std::array<double, 3> MeshLayer::cell_centre(Index cell) const {
   const auto c = cell_barycentre(*mesh_, static_cast<std::size_t>(cell));
-  return {c[0], c[1], mesh_->dimension == 3 ? c[2] : 0.0};
+  return transform_.apply({c[0], c[1], mesh_->dimension == 3 ? c[2] : 0.0});
 }
 
 double MeshLayer::cell_size(Index cell) const {
@@ -426,6 +480,62 @@ void ImageLayer::add_to(vtkRenderer* renderer) { renderer->AddActor(actor_); }
 void ImageLayer::remove_from(vtkRenderer* renderer) { renderer->RemoveActor(actor_); }
 void ImageLayer::set_visible(bool visible) { actor_->SetVisibility(visible); }
 void ImageLayer::set_opacity(double opacity) { actor_->SetOpacity(opacity); }
+void ImageLayer::set_transform(const Transform& t) { actor_->SetUserMatrix(to_matrix(t)); }
+
+MaskLayer::MaskLayer() {
+  data_ = vtkSmartPointer<vtkImageData>::New();
+  actor_ = vtkSmartPointer<vtkImageActor>::New();
+  actor_->GetMapper()->SetInputData(data_);
+  actor_->SetPosition(0, 0, 0.05);
+  actor_->InterpolateOff();
+  actor_->VisibilityOff();
+}
+
+MaskLayer::~MaskLayer() = default;
+void MaskLayer::add_to(vtkRenderer* renderer) { renderer->AddActor(actor_); }
+void MaskLayer::remove_from(vtkRenderer* renderer) { renderer->RemoveActor(actor_); }
+void MaskLayer::set_visible(bool visible) {
+  shown_ = visible;
+  actor_->SetVisibility(shown_ && count_ > 0);
+}
+void MaskLayer::set_transform(const Transform& t) { actor_->SetUserMatrix(to_matrix(t)); }
+
+void MaskLayer::set_mask(const std::vector<std::uint8_t>& mask, int width, int height) {
+  if (width <= 0 || height <= 0 || mask.size() != static_cast<std::size_t>(width) * static_cast<std::size_t>(height)) {
+    clear();
+    return;
+  }
+  if (width != width_ || height != height_) {
+    data_->SetDimensions(width, height, 1);
+    data_->SetOrigin(0.5, 0.5, 0.0);
+    data_->SetSpacing(1.0, 1.0, 1.0);
+    data_->AllocateScalars(VTK_UNSIGNED_CHAR, 4);
+    width_ = width;
+    height_ = height;
+  }
+  // One 32-bit word per pixel: opaque red where the mask is set, transparent elsewhere.
+  auto* out = static_cast<std::uint32_t*>(data_->GetScalarPointer());
+  constexpr std::uint32_t red = 0xff1a0de6u;  // bytes R G B A = e6 0d 1a ff (little endian)
+  std::size_t n = 0;
+  const auto w = static_cast<std::size_t>(width);
+  for (int j = 0; j < height; ++j) {
+    const std::uint8_t* src = mask.data() + static_cast<std::size_t>(height - 1 - j) * w;  // VTK's rows go up
+    std::uint32_t* dst = out + static_cast<std::size_t>(j) * w;
+    for (std::size_t x = 0; x < w; ++x) {
+      const std::uint32_t on = src[x] ? 1u : 0u;
+      dst[x] = red & (0u - on);
+      n += on;
+    }
+  }
+  data_->Modified();
+  count_ = n;
+  actor_->SetVisibility(shown_ && n > 0);
+}
+
+void MaskLayer::clear() {
+  count_ = 0;
+  actor_->VisibilityOff();
+}
 
 PointsLayer::PointsLayer() {
   data_ = vtkSmartPointer<vtkPolyData>::New();
@@ -448,6 +558,21 @@ void PointsLayer::set_visible(bool visible) { actor_->SetVisibility(visible); }
 void PointsLayer::set_style(double r, double g, double b, float size) {
   actor_->GetProperty()->SetColor(r, g, b);
   actor_->GetProperty()->SetPointSize(size);
+}
+
+void PointsLayer::set_points_3d(const std::vector<double>& xyz) {
+  const auto n = static_cast<vtkIdType>(xyz.size() / 3);
+  vtkNew<vtkPoints> points;
+  points->SetNumberOfPoints(n);
+  vtkNew<vtkCellArray> verts;
+  for (vtkIdType i = 0; i < n; ++i) {
+    points->SetPoint(i, xyz.data() + 3 * i);
+    verts->InsertNextCell(1, &i);
+  }
+  data_->SetPoints(points);
+  data_->SetVerts(verts);
+  data_->Modified();
+  count_ = static_cast<std::size_t>(n);
 }
 
 void PointsLayer::set_points(const std::vector<double>& xy) {

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <array>
+#include <cstdint>
 #include <memory>
 #include <optional>
 #include <string>
@@ -14,6 +15,7 @@
 #include "core/classify.h"
 #include "core/image/image.h"
 #include "core/mesh.h"
+#include "core/transform.h"
 
 class vtkActor;
 class vtkCellPicker;
@@ -21,6 +23,7 @@ class vtkDataSetSurfaceFilter;
 class vtkExtractCells;
 class vtkExtractGeometry;
 class vtkImageActor;
+class vtkImageData;
 class vtkLookupTable;
 class vtkPlane;
 class vtkPolyData;
@@ -57,9 +60,17 @@ class MeshLayer {
   void set_opacity(double opacity);
   void set_solid_colour(double r, double g, double b);
   // Highlighted cells are drawn on top, whole (for tetrahedra inside the mesh too), while the
-  // rest of the mesh fades. Empty: no highlight.
+  // rest of the mesh fades. Empty: no highlight. The clipping plane applies to them too: only
+  // those the clip keeps are drawn.
   void set_highlight(const std::vector<Index>& cells);
   const std::vector<Index>& highlight() const { return highlight_; }
+  // The highlighted cells that are drawn (those the clipping plane keeps).
+  std::size_t drawn_highlight_count() const { return drawn_highlight_; }
+  // Where the layer is drawn (the mesh is not changed). Picking and cell_centre follow it.
+  void set_transform(const Transform& t);
+  const Transform& transform() const { return transform_; }
+  // Whether the legend may show (Scene shows one legend at a time).
+  void set_legend_allowed(bool allowed);
   // Clipping keeps the cells on the negative side of the plane through the given fraction of the
   // bounding box along `axis` (0 x, 1 y, 2 z), whole cells included (no cut faces).
   void set_clip(bool on, int axis = 0, double fraction = 0.5);
@@ -67,14 +78,16 @@ class MeshLayer {
 
   // The mesh cell under display position (x, y) of `renderer`, if any, and the picked point.
   std::optional<Index> pick(vtkRenderer* renderer, int x, int y, std::array<double, 3>* position = nullptr) const;
-  std::array<double, 6> bounds() const;
-  std::array<double, 3> cell_centre(Index cell) const;
+  std::array<double, 6> bounds() const;        // of the mesh's own points
+  std::array<double, 6> world_bounds() const;  // with the transform applied
+  std::array<double, 3> cell_centre(Index cell) const;  // with the transform applied
   double cell_size(Index cell) const;
   // The legend for the active colouring (hidden for solid and image colours).
   vtkScalarBarActor* legend() const;
 
  private:
   void rebuild_colouring();
+  void update_highlight_cells();
   std::shared_ptr<const Mesh> mesh_;
   vtkSmartPointer<vtkUnstructuredGrid> grid_;
   vtkSmartPointer<vtkExtractGeometry> clip_;
@@ -90,6 +103,11 @@ class MeshLayer {
   vtkSmartPointer<vtkCellPicker> picker_;
   Colouring colouring_ = Colouring::Solid;
   std::vector<Index> highlight_;
+  std::size_t drawn_highlight_ = 0;
+  Transform transform_;
+  int clip_axis_ = 0;
+  double clip_at_ = 0.0;
+  bool legend_allowed_ = true;
   bool has_colours_ = false;
   bool has_quality_ = false;
   bool has_classes_ = false;
@@ -109,9 +127,34 @@ class ImageLayer {
   void remove_from(vtkRenderer* renderer);
   void set_visible(bool visible);
   void set_opacity(double opacity);
+  void set_transform(const Transform& t);
 
  private:
   vtkSmartPointer<vtkImageActor> actor_;
+};
+
+// A per-pixel mask drawn over an image (e.g. the important vertices): one RGBA texture the size
+// of the image, transparent where the mask is 0. Updating it rewrites the texture only, so it
+// keeps up with a slider drag on a megapixel image.
+class MaskLayer {
+ public:
+  MaskLayer();
+  ~MaskLayer();
+  void add_to(vtkRenderer* renderer);
+  void remove_from(vtkRenderer* renderer);
+  // `mask` holds width * height bytes, rows from the top (the image mesher's layout).
+  void set_mask(const std::vector<std::uint8_t>& mask, int width, int height);
+  void clear();
+  void set_visible(bool visible);
+  void set_transform(const Transform& t);
+  std::size_t count() const { return count_; }
+
+ private:
+  vtkSmartPointer<vtkImageActor> actor_;
+  vtkSmartPointer<vtkImageData> data_;
+  int width_ = 0, height_ = 0;
+  std::size_t count_ = 0;
+  bool shown_ = true;
 };
 
 // Points drawn on top (e.g. the important vertices), as screen-sized dots.
@@ -123,6 +166,8 @@ class PointsLayer {
   void remove_from(vtkRenderer* renderer);
   // xy coordinates, z = 0.
   void set_points(const std::vector<double>& xy);
+  // xyz coordinates.
+  void set_points_3d(const std::vector<double>& xyz);
   void set_visible(bool visible);
   void set_style(double r, double g, double b, float size);
   std::size_t count() const { return count_; }

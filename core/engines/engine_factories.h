@@ -8,10 +8,6 @@
 
 namespace amesh::engines {
 
-// Throws Cancelled when the flag is set.
-inline void check_cancel(const CancelFlag* cancel) {
-  if (cancel && cancel->load(std::memory_order_relaxed)) throw Cancelled();
-}
 
 // A result whose report names the engine and counts the input points.
 MeshResult begin_result(const Mesher& engine, const MeshRequest& request);

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "core/errors.h"
+#include "core/progress.h"
 #include "core/mesh.h"
 #include "core/plc.h"
 
@@ -53,12 +54,9 @@ struct MeshResult {
 };
 
 // Cancellation: engines poll it between steps and throw Cancelled.
-using CancelFlag = std::atomic<bool>;
-
-class Cancelled : public Error {
- public:
-  Cancelled() : Error("cancelled") {}
-};
+using amesh::CancelFlag;
+using amesh::Cancelled;
+using amesh::check_cancel;
 
 // The engine could not mesh the input (its message says why).
 class EngineError : public Error {
@@ -101,5 +99,8 @@ std::string default_engine(int dimension);
 
 // Throws InvalidArgumentError naming the first property of `request` that `engine` lacks.
 void check_request(const Mesher& engine, const MeshRequest& request);
+// The part of check_request about the input itself (its dimension, points, regions, holes):
+// throws InvalidMeshError, an input error rather than a wrong option.
+void check_input(const Mesher& engine, const MeshRequest& request);
 
 }  // namespace amesh::engines

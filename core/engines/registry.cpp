@@ -35,8 +35,21 @@ void finish_report(MeshResult& result, const MeshRequest& request, std::chrono::
 
 std::string default_engine(int dimension) { return dimension == 2 ? "cgal2d" : "tetgen"; }
 
+void check_input(const Mesher& engine, const MeshRequest& request) {
+  const Capabilities c = engine.capabilities();
+  const std::string who = "engine " + engine.name();
+  auto refuse = [&who](const std::string& what) { throw InvalidMeshError(who + " cannot " + what); };
+  if (request.input.dimension != c.dimension) {
+    refuse("mesh a " + std::to_string(request.input.dimension) + "D input (it meshes " + std::to_string(c.dimension) + "D input)");
+  }
+  if (request.input.point_count() == 0) throw InvalidMeshError("the input has no points");
+  if (!request.input.regions.empty() && !c.regions) refuse("keep regions (the input has " + std::to_string(request.input.regions.size()) + ")");
+  if (!request.input.holes.empty() && !c.holes) refuse("cut holes (the input has " + std::to_string(request.input.holes.size() / static_cast<std::size_t>(request.input.dimension)) + ")");
+}
+
 void check_request(const Mesher& engine, const MeshRequest& request) {
   const Capabilities c = engine.capabilities();
+  check_input(engine, request);
   const std::string who = "engine " + engine.name();
   auto refuse = [&who](const std::string& what) { throw InvalidArgumentError(who + " cannot " + what); };
   if (request.input.dimension != c.dimension) {

@@ -48,8 +48,15 @@ RemeshPlan plan_remesh(const Mesh& input, const MeshRequest& options, const std:
   return plan;
 }
 
+void fit_plan(RemeshPlan& plan, const Mesher& engine) {
+  if (!plan.volume_input || engine.capabilities().regions || plan.keep.size() > 1) return;
+  plan.request.input.regions.clear();
+  if (!plan.drop_regions && plan.keep.size() == 1) plan.single_region = *plan.keep.begin();
+}
+
 void finish_remesh(MeshResult& result, const RemeshPlan& plan) {
   Mesh& m = result.mesh;
+  if (plan.volume_input && !m.has_regions() && plan.single_region) m.regions.assign(m.cell_count(), *plan.single_region);
   if (!plan.volume_input || !m.has_regions()) return;
   Mesh kept;
   kept.dimension = m.dimension;
@@ -71,11 +78,21 @@ void finish_remesh(MeshResult& result, const RemeshPlan& plan) {
   result.report.cells = m.cell_count();
 }
 
-MeshResult remesh(const Mesh& input, const MeshRequest& options, const std::string& engine, const std::string& name, const CancelFlag* cancel) {
-  const RemeshPlan plan = plan_remesh(input, options, name);
+MeshResult remesh(const Mesh& input, const MeshRequest& options, const std::string& engine, const std::string& name, const CancelFlag* cancel,
+                  Progress* progress) {
+  if (!cancel && progress) cancel = progress->cancel_flag();
+  progress_stage(progress, "extracting the hull and region interfaces");
+  RemeshPlan plan = plan_remesh(input, options, name);
   auto mesher = make_engine(engine);
+  fit_plan(plan, *mesher);
+  check_cancel(cancel);
+  progress_set(progress, 0.05);
+  progress_stage(progress, "meshing with " + engine);
   MeshResult result = mesher->mesh(plan.request, cancel);
+  progress_set(progress, 0.95);
+  progress_stage(progress, "removing cavities");
   finish_remesh(result, plan);
+  progress_set(progress, 1.0);
   return result;
 }
 

@@ -3,6 +3,7 @@
 // region) or of a closed triangle surface, and the clean-up of the engine's result.
 #pragma once
 
+#include <optional>
 #include <set>
 #include <string>
 
@@ -15,7 +16,13 @@ struct RemeshPlan {
   bool volume_input = false;    // the input was a tetrahedral mesh
   std::set<Index> keep;         // regions to keep (volume input): cells elsewhere lie in cavities
   bool drop_regions = false;    // the input had no regions: the result gets none either
+  std::optional<Index> single_region;  // the input's one region, restored after an engine without regions
 };
+
+// Fits the plan to what the engine can do: one region (or none) is no region to keep, so its
+// seed is dropped for an engine that does not take regions and the region id is given back by
+// finish_remesh.
+void fit_plan(RemeshPlan& plan, const Mesher& engine);
 
 // Throws InvalidMeshError (named after `name`) for anything but a tetrahedral mesh or a closed
 // triangle surface in R^3.
@@ -27,6 +34,6 @@ void finish_remesh(MeshResult& result, const RemeshPlan& plan);
 
 // plan_remesh, the engine, finish_remesh.
 MeshResult remesh(const Mesh& input, const MeshRequest& options, const std::string& engine, const std::string& name,
-                  const CancelFlag* cancel = nullptr);
+                  const CancelFlag* cancel = nullptr, Progress* progress = nullptr);
 
 }  // namespace amesh::engines

@@ -613,7 +613,8 @@ engines::MeshRequest remesh_request(const Image& image, const PixelDomain& d, co
 
 static std::atomic<long> g_spans{0}, g_cand{0};
 ImageMeshResult remesh_image(const Image& image, const PixelDomain& d, const std::vector<std::uint8_t>& important,
-                             const ImageMeshParams& params, const engines::CancelFlag* cancel) {
+                             const ImageMeshParams& params, const engines::CancelFlag* cancel, Progress* progress) {
+  if (!cancel && progress) cancel = progress->cancel_flag();
   const RemeshOptions& opt = params.remesh;
   if (!(opt.min_angle >= 0) || !(opt.max_area >= 0)) throw InvalidArgumentError("minimum angle and maximum area must be >= 0");
   if (opt.classes < 0 || opt.classes > 256) throw InvalidArgumentError("colour classes must lie in 0..256");
@@ -634,6 +635,7 @@ ImageMeshResult remesh_image(const Image& image, const PixelDomain& d, const std
   if (holes && d.raw_triangles == 0) throw InvalidArgumentError(image.source + ": no 2x2 block of kept pixels: the non-ignored area is empty (try mode fill)");
 
   const int w = d.width, h = d.height;
+  progress_stage(progress, "building the engine input");
   auto start = Clock::now();
   engines::MeshRequest request = remesh_request(image, d, important, params);
   rep.input_points = request.input.point_count();
@@ -660,6 +662,8 @@ ImageMeshResult remesh_image(const Image& image, const PixelDomain& d, const std
       std::thread& t;
       ~Join() { t.join(); }
     } join{helper};
+    progress_set(progress, 0.05);
+    progress_stage(progress, "triangulating with " + opt.engine);
     engines::MeshResult meshed = engine->mesh(request, cancel);
     rep.engine = meshed.report;
     rep.warnings = meshed.report.warnings;
@@ -670,6 +674,9 @@ ImageMeshResult remesh_image(const Image& image, const PixelDomain& d, const std
 
   // Colours: vertices sample the image (exact at pixel centres); triangles average the pixels
   // whose centres they cover (the colour at their centroid when they cover none).
+  engines::check_cancel(cancel);
+  progress_set(progress, 0.7);
+  progress_stage(progress, "colours and fidelity");
   start = Clock::now();
   const std::size_t nv = mesh.vertex_count(), nt = mesh.cell_count();
   Attribute vcol{"color", 4, std::vector<double>(4 * nv)};
@@ -848,7 +855,9 @@ ImageMeshResult remesh_image(const Image& image, const PixelDomain& d, const std
   rep.fidelity.uncovered_pixels = d.kept_count - compared;
   rep.fidelity.mse = compared ? error / (3.0 * static_cast<double>(compared)) : 0.0;
   rep.fidelity.psnr_db = rep.fidelity.mse > 0 ? 10.0 * std::log10(255.0 * 255.0 / rep.fidelity.mse) : std::numeric_limits<double>::infinity();
+  progress_set(progress, 0.9);
   if (opt.classes > 0) {
+    progress_stage(progress, "colour classes");
     std::vector<std::array<double, 3>> colours(nt);
     for (std::size_t c = 0; c < nt; ++c) colours[c] = {ccol.values[4 * c], ccol.values[4 * c + 1], ccol.values[4 * c + 2]};
     mesh.regions = colour_classes(colours, covered, opt.classes);
@@ -887,8 +896,9 @@ MaskStage mask_stage(const PixelDomain& domain, const ImageMeshParams& params) {
 
 // Stages 5-8 on the results of the earlier stages, with their counts and times in the report.
 ImageMeshResult finish(const Image& image, const PixelDomain& domain, const MaskStage& m, double classify, const ImageMeshParams& params,
-                       const engines::CancelFlag* cancel) {
-  ImageMeshResult result = remesh_image(image, domain, m.mask, params, cancel);
+                       const engines::CancelFlag* cancel, Progress* progress) {
+  Progress rest = progress_part(progress, 0.25, 1.0);
+  ImageMeshResult result = remesh_image(image, domain, m.mask, params, cancel, progress ? &rest : nullptr);
   result.report.important_before = m.before;
   result.report.times.classify = classify;
   result.report.times.importance = m.importance;
@@ -898,11 +908,19 @@ ImageMeshResult finish(const Image& image, const PixelDomain& domain, const Mask
 
 }  // namespace
 
-ImageMeshResult mesh_image(const Image& image, const ImageMeshParams& params, const engines::CancelFlag* cancel) {
+ImageMeshResult mesh_image(const Image& image, const ImageMeshParams& params, const engines::CancelFlag* cancel, Progress* progress) {
+  if (!cancel && progress) cancel = progress->cancel_flag();
   const auto start = Clock::now();
+  progress_stage(progress, "classifying pixels");
   const PixelDomain domain = classify_pixels(image, params.layers);
   const double classify = seconds_since(start);
-  return finish(image, domain, mask_stage(domain, params), classify, params, cancel);
+  engines::check_cancel(cancel);
+  progress_set(progress, 0.15);
+  progress_stage(progress, "important vertices and thinning");
+  const MaskStage mask = mask_stage(domain, params);
+  engines::check_cancel(cancel);
+  progress_set(progress, 0.25);
+  return finish(image, domain, mask, classify, params, cancel, progress);
 }
 
 ImagePipeline::ImagePipeline(Image image) : image_(std::move(image)) {}
@@ -937,12 +955,13 @@ StageTimes ImagePipeline::last_times() const {
 }
 
 
-ImageMeshResult ImagePipeline::run(const ImageMeshParams& params, const engines::CancelFlag* cancel) {
+ImageMeshResult ImagePipeline::run(const ImageMeshParams& params, const engines::CancelFlag* cancel, Progress* progress) {
   // Stages served from the cache report no time.
   const bool classified = !layers_ || !(*layers_ == params.layers);
   const bool masked = classified || !mask_key_ || *mask_key_ != std::pair<double, int>{params.threshold_percent, params.thinning_iterations};
+  progress_stage(progress, "classifying pixels and important vertices");
   important(params);
-  ImageMeshResult result = finish(image_, domain_, mask_, classified ? classify_seconds_ : 0.0, params, cancel);
+  ImageMeshResult result = finish(image_, domain_, mask_, classified ? classify_seconds_ : 0.0, params, cancel, progress);
   if (!masked) result.report.times.importance = result.report.times.thinning = 0.0;
   times_ = result.report.times;
   return result;

@@ -178,10 +178,12 @@ engines::MeshRequest remesh_request(const Image& image, const PixelDomain& domai
 
 // Stages 5-8 for a given importance mask: remesh, colours, classes, fidelity.
 ImageMeshResult remesh_image(const Image& image, const PixelDomain& domain, const std::vector<std::uint8_t>& important,
-                             const ImageMeshParams& params, const engines::CancelFlag* cancel = nullptr);
+                             const ImageMeshParams& params, const engines::CancelFlag* cancel = nullptr, Progress* progress = nullptr);
 
 // The whole pipeline in one call.
-ImageMeshResult mesh_image(const Image& image, const ImageMeshParams& params, const engines::CancelFlag* cancel = nullptr);
+// `progress` (optional) gets the stage names and fractions; its cancel flag counts like `cancel`.
+ImageMeshResult mesh_image(const Image& image, const ImageMeshParams& params, const engines::CancelFlag* cancel = nullptr,
+                           Progress* progress = nullptr);
 
 
 // The result of stages 3 and 4: the mask after thinning, the counts before and after, the times.
@@ -204,7 +206,7 @@ class ImagePipeline {
   std::size_t important_before() const { return mask_.before; }
   std::size_t important_after() const { return mask_.after; }
   // Everything; stage times of cached stages are 0.
-  ImageMeshResult run(const ImageMeshParams& params, const engines::CancelFlag* cancel = nullptr);
+  ImageMeshResult run(const ImageMeshParams& params, const engines::CancelFlag* cancel = nullptr, Progress* progress = nullptr);
   // The times of the cached stages when they were computed, and of the last run's later stages.
   StageTimes last_times() const;
 

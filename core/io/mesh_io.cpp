@@ -65,10 +65,12 @@ MeshFormat parse_format_name(std::string_view name) {
   throw InvalidArgumentError("unknown format '" + std::string(name) + "' (valid: " + valid + ")");
 }
 
-Mesh read_mesh(const std::string& path, std::optional<MeshFormat> format) {
+Mesh read_mesh(const std::string& path, std::optional<MeshFormat> format, Progress* progress) {
   const MeshFormat f = format.value_or(format_for_path(path));
   if (!std::filesystem::exists(path)) throw FileError(path + ": no such file");
   if (std::filesystem::is_directory(path)) throw FileError(path + ": is a directory, not a mesh file");
+  progress_check(progress);
+  progress_stage(progress, "reading " + std::filesystem::path(path).filename().string());
   Mesh mesh;
   switch (f) {
     case MeshFormat::Vtu: mesh = read_vtu(path); break;
@@ -85,12 +87,20 @@ Mesh read_mesh(const std::string& path, std::optional<MeshFormat> format) {
     case MeshFormat::PlyAscii:
     case MeshFormat::PlyBinary: mesh = read_ply(path); break;
   }
+  progress_check(progress);
+  progress_set(progress, 0.85);
+  progress_stage(progress, "checking the mesh");
   validate(mesh, path);
+  progress_set(progress, 1.0);
   return mesh;
 }
 
-void write_mesh(const Mesh& mesh, const std::string& path, std::optional<MeshFormat> format) {
+void write_mesh(const Mesh& mesh, const std::string& path, std::optional<MeshFormat> format, Progress* progress) {
+  progress_stage(progress, "checking the mesh");
   validate(mesh);
+  progress_check(progress);
+  progress_set(progress, 0.1);
+  progress_stage(progress, "writing " + std::filesystem::path(path).filename().string());
   const MeshFormat f = format.value_or(format_for_path(path));
   switch (f) {
     case MeshFormat::Vtu: write_vtu(mesh, path); break;
@@ -107,6 +117,7 @@ void write_mesh(const Mesh& mesh, const std::string& path, std::optional<MeshFor
     case MeshFormat::PlyAscii: write_ply(mesh, path, false); break;
     case MeshFormat::PlyBinary: write_ply(mesh, path, true); break;
   }
+  progress_set(progress, 1.0);
 }
 
 // ---- helpers shared by the formats ----

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "core/mesh.h"
+#include "core/progress.h"
 
 namespace amesh::io {
 
@@ -44,9 +45,10 @@ MeshFormat format_for_path(const std::string& path);
 MeshFormat parse_format_name(std::string_view name);
 
 // Reads a mesh. Throws FileError (cannot open), ParseError (malformed) or InvalidMeshError.
-Mesh read_mesh(const std::string& path, std::optional<MeshFormat> format = std::nullopt);
+// `progress` (optional): "reading" and "checking" stages; cancellable between them.
+Mesh read_mesh(const std::string& path, std::optional<MeshFormat> format = std::nullopt, Progress* progress = nullptr);
 // Writes a mesh. Throws FileError, or InvalidArgumentError when the format cannot hold the mesh
 // (a tetrahedral mesh as .off, say).
-void write_mesh(const Mesh& mesh, const std::string& path, std::optional<MeshFormat> format = std::nullopt);
+void write_mesh(const Mesh& mesh, const std::string& path, std::optional<MeshFormat> format = std::nullopt, Progress* progress = nullptr);
 
 }  // namespace amesh::io

@@ -1,0 +1,275 @@
+#include "app/operations.h"
+
+#include <QFileInfo>
+#include <QRegularExpression>
+#include <QStringList>
+
+#include <algorithm>
+
+#include "app/commands.h"
+#include "core/engines/remesh.h"
+#include "core/errors.h"
+#include "core/io/image_io.h"
+
+namespace amesh::app {
+namespace {
+
+QString q(std::string_view s) { return QString::fromUtf8(s.data(), static_cast<int>(s.size())); }
+
+bool is_mesh_path(const QString& path) {
+  try {
+    io::format_for_path(path.toStdString());
+    return true;
+  } catch (const Error&) {
+    return false;
+  }
+}
+
+}  // namespace
+
+ExportTarget export_target(const QString& typed, std::optional<io::MeshFormat> selected) {
+  ExportTarget t{typed, selected.value_or(io::MeshFormat::Vtu)};
+  const QString suffix = QFileInfo(typed).suffix().toLower();
+  if (suffix.isEmpty()) {
+    t.path += q(io::format_info(t.format).extension);
+    return t;
+  }
+  io::MeshFormat by_extension;
+  try {
+    by_extension = io::format_for_path(typed.toStdString());
+  } catch (const Error&) {
+    QStringList known;
+    for (const auto& f : io::mesh_formats()) known << q(f.extension);
+    known.removeDuplicates();
+    throw InvalidArgumentError(QStringLiteral("%1: the extension .%2 is not a mesh format this program writes (%3)")
+                                   .arg(typed, suffix, known.join(' '))
+                                   .toStdString());
+  }
+  // The selected filter decides between the variants that share an extension.
+  const bool same_extension = selected && QString(q(io::format_info(*selected).extension)).toLower() == "." + suffix;
+  t.format = same_extension ? *selected : by_extension;
+  return t;
+}
+
+QString file_name_for(const QString& item_name) {
+  QString s = item_name;
+  // File extensions inside the name ("tux.png mesh") go; every run of other characters becomes _.
+  s.replace(QRegularExpression(QStringLiteral("\\.[A-Za-z][A-Za-z0-9]{0,4}(?=\\s|$|\\))")), QString());
+  s.replace(QRegularExpression(QStringLiteral("[^A-Za-z0-9_-]+")), QStringLiteral("_"));
+  s.replace(QRegularExpression(QStringLiteral("_+")), QStringLiteral("_"));
+  while (s.startsWith('_')) s.remove(0, 1);
+  while (s.endsWith('_')) s.chop(1);
+  return s.isEmpty() ? QStringLiteral("mesh") : s.left(120);
+}
+
+HullOptions hull_options(HullSelection selection) {
+  HullOptions o;
+  o.boundary = selection != HullSelection::Interfaces;
+  o.interfaces = selection != HullSelection::Boundary;
+  return o;
+}
+
+HullPairs hull_pairs(const Mesh& h) {
+  HullPairs out;
+  const Attribute* across = h.find_cell_attribute("neighbour_region");
+  std::vector<std::pair<Index, Index>> key(h.cell_count());
+  for (std::size_t c = 0; c < h.cell_count(); ++c) {
+    const Index a = h.has_regions() ? h.regions[c] : 0;
+    const Index b = across ? static_cast<Index>(across->values[c]) : -1;
+    key[c] = b < 0 ? std::pair<Index, Index>{a, -1} : std::pair<Index, Index>{std::min(a, b), std::max(a, b)};
+  }
+  out.pairs = key;
+  std::sort(out.pairs.begin(), out.pairs.end());
+  out.pairs.erase(std::unique(out.pairs.begin(), out.pairs.end()), out.pairs.end());
+  out.counts.assign(out.pairs.size(), 0);
+  for (const auto& k : key) ++out.counts[static_cast<std::size_t>(std::lower_bound(out.pairs.begin(), out.pairs.end(), k) - out.pairs.begin())];
+  return out;
+}
+
+void relabel_by_pair(Mesh& h, const HullPairs& pairs) {
+  const Attribute* across = h.find_cell_attribute("neighbour_region");
+  std::vector<Index> labels(h.cell_count());
+  for (std::size_t c = 0; c < h.cell_count(); ++c) {
+    const Index a = h.has_regions() ? h.regions[c] : 0;
+    const Index b = across ? static_cast<Index>(across->values[c]) : -1;
+    const auto k = b < 0 ? std::pair<Index, Index>{a, -1} : std::pair<Index, Index>{std::min(a, b), std::max(a, b)};
+    labels[c] = static_cast<Index>(std::lower_bound(pairs.pairs.begin(), pairs.pairs.end(), k) - pairs.pairs.begin());
+  }
+  h.regions = std::move(labels);
+}
+
+Operations::Operations(Document* document, JobRunner* jobs, QObject* parent) : QObject(parent), doc_(document), jobs_(jobs) {}
+
+bool Operations::start(const QString& title, JobRunner::Work work) {
+  if (jobs_->start(title, std::move(work))) return true;
+  emit error(title, QStringLiteral("Another job is running (%1); cancel it or wait.").arg(jobs_->title()));
+  return false;
+}
+
+bool Operations::open_file(const QString& path) {
+  const bool mesh = is_mesh_path(path);
+  const std::string file = path.toStdString();
+  const image::ImageMeshParams defaults = image_defaults;
+  return start("Opening " + QFileInfo(path).fileName(), [this, mesh, file, path, defaults](Progress& progress) -> JobRunner::Apply {
+    Item item;
+    item.name = QFileInfo(path).fileName();
+    item.source = QFileInfo(path).absoluteFilePath();
+    if (mesh) {
+      item.kind = ItemKind::Mesh;
+      Progress read = progress.part(0.0, 0.6);
+      auto m = std::make_shared<const Mesh>(io::read_mesh(file, std::nullopt, &read));
+      Progress evaluate = progress.part(0.6, 1.0);
+      item.evaluation = evaluate_mesh(*m, &evaluate);
+      item.mesh = std::move(m);
+    } else {
+      item.kind = ItemKind::Image;
+      progress.stage("reading " + item.name.toStdString());
+      item.image = std::make_shared<const image::Image>(io::read_image(file));
+      item.params = defaults;
+    }
+    return [this, item, path] {
+      const ItemId id = doc_->add_item(item, "Open " + item.name);
+      emit opened(path, id);
+    };
+  });
+}
+
+bool Operations::extract_hull(ItemId id, HullSelection selection) {
+  const Item* item = doc_->find(id);
+  if (!item || !item->mesh) {
+    emit error("Extract hull", "Select a mesh item first.");
+    return false;
+  }
+  if (item->mesh->cell_dimension < 1) {
+    emit error("Extract hull", item->name + ": a mesh of points has no hull.");
+    return false;
+  }
+  auto mesh = item->mesh;
+  const QString name = item->name;
+  const HullOptions options = hull_options(selection);
+  const QString what = selection == HullSelection::Boundary ? "hull" : selection == HullSelection::Interfaces ? "region interfaces" : "hull and interfaces";
+  return start("Extracting the " + what + " of " + name, [this, mesh, id, name, options, what](Progress& progress) -> JobRunner::Apply {
+    progress.stage("finding the faces");
+    Mesh found = hull(*mesh, options);
+    progress.check();
+    progress.set(0.7);
+    progress.stage("measuring the hull");
+    const HullReport report = hull_report(*mesh, found, options);
+    const HullPairs pairs = hull_pairs(found);
+    if (options.interfaces) relabel_by_pair(found, pairs);
+    auto faces = std::make_shared<const Mesh>(std::move(found));
+    Progress evaluate = progress.part(0.8, 1.0);
+    auto evaluation = evaluate_mesh(*faces, &evaluate);
+    return [this, faces, evaluation, id, name, what, report, pairs] {
+      Item h;
+      h.kind = ItemKind::Mesh;
+      h.parent = doc_->find(id) ? id : 0;
+      h.name = what + " of " + name;
+      h.source = "faces of " + name;
+      h.mesh = faces;
+      h.evaluation = evaluation;
+      h.derived = true;
+      const ItemId hull_id = doc_->add_item(h, "Extract " + what + " of " + name);
+      emit hull_extracted(id, hull_id, report, pairs);
+    };
+  });
+}
+
+bool Operations::remesh(ItemId id, const std::string& engine_name, const engines::MeshRequest& request) {
+  const Item* item = doc_->find(id);
+  if (!item || !item->mesh) {
+    emit error("Remesh", "Select a tetrahedral mesh or a closed surface first.");
+    return false;
+  }
+  auto mesh = item->mesh;
+  const QString name = item->name;
+  return start(QStringLiteral("Remeshing %1 with %2").arg(name, q(engine_name)),
+               [this, mesh, request, engine_name, id, name](Progress& progress) -> JobRunner::Apply {
+                 Progress engine = progress.part(0.0, 0.9);
+                 auto result = std::make_shared<engines::MeshResult>(engines::remesh(*mesh, request, engine_name, name.toStdString(), nullptr, &engine));
+                 Progress evaluate = progress.part(0.9, 1.0);
+                 auto evaluation = evaluate_mesh(result->mesh, &evaluate);
+                 return [this, result, evaluation, id, name, engine_name] {
+                   Item r;
+                   r.kind = ItemKind::Mesh;
+                   r.parent = doc_->find(id) ? id : 0;
+                   r.name = QStringLiteral("%1 remeshed (%2)").arg(name, q(engine_name));
+                   r.source = QString::fromStdString(result->report.engine + ": " + result->report.options);
+                   QStringList warnings;
+                   for (const std::string& w : result->report.warnings) warnings << QString::fromStdString(w);
+                   if (!warnings.isEmpty()) r.source += "\nwarnings: " + warnings.join("; ");
+                   r.mesh = std::make_shared<const Mesh>(std::move(result->mesh));
+                   r.evaluation = evaluation;
+                   r.derived = true;
+                   doc_->add_item(r, "Remesh " + name);
+                   emit engine_warnings(warnings.join("; "));
+                 };
+               });
+}
+
+bool Operations::create_image_mesh(ItemId image_id) {
+  const Item* item = doc_->find(image_id);
+  if (!item || item->kind != ItemKind::Image || !item->image) {
+    emit error("Create mesh", "Select an image first (File > Open Image...).");
+    return false;
+  }
+  const image::ImageMeshParams params = item->params;
+  auto picture = item->image;
+  const QString name = item->name;
+  return start("Image meshing " + name, [this, picture, params, image_id, name](Progress& progress) -> JobRunner::Apply {
+    Progress meshing = progress.part(0.0, 0.95);
+    auto result = std::make_shared<image::ImageMeshResult>(image::mesh_image(*picture, params, nullptr, &meshing));
+    Progress evaluate = progress.part(0.95, 1.0);
+    auto evaluation = evaluate_mesh(result->mesh, &evaluate);
+    return [this, result, evaluation, image_id, name, params] {
+      if (!doc_->find(image_id)) return;
+      Item mesh;
+      mesh.kind = ItemKind::Mesh;
+      mesh.parent = image_id;
+      mesh.name = QStringLiteral("%1 mesh (%2 %)").arg(name).arg(params.threshold_percent);
+      mesh.source = QStringLiteral("image meshing of %1: threshold %2 %, thinning %3, %4")
+                        .arg(name)
+                        .arg(params.threshold_percent)
+                        .arg(params.thinning_iterations)
+                        .arg(q(image::fill_mode_name(params.remesh.mode)));
+      mesh.mesh = std::make_shared<const Mesh>(std::move(result->mesh));
+      mesh.evaluation = evaluation;
+      mesh.derived = true;
+      doc_->add_item(std::move(mesh), "Create image mesh");
+      emit image_meshed(image_id, result->report);
+      QStringList warnings;
+      for (const std::string& w : result->report.warnings) warnings << QString::fromStdString(w);
+      emit engine_warnings(warnings.join("; "));
+    };
+  });
+}
+
+void Operations::export_mesh(ItemId id, const ExportTarget& target, const std::vector<Attribute>& extra) {
+  const Item* item = doc_->find(id);
+  if (!item || !item->mesh) throw InvalidArgumentError("select a mesh item to export");
+  const Mesh* out = item->mesh.get();
+  Mesh copy;
+  if (!extra.empty()) {
+    copy = *item->mesh;
+    for (const Attribute& a : extra) copy.set_cell_attribute(a);
+    out = &copy;
+  }
+  io::write_mesh(*out, target.path.toStdString(), target.format);
+  if (std::find(saved_.begin(), saved_.end(), id) == saved_.end()) saved_.push_back(id);
+}
+
+std::vector<ItemId> Operations::unsaved_items() const {
+  std::vector<ItemId> out;
+  for (const Item& item : doc_->items())
+    if (item.derived && std::find(saved_.begin(), saved_.end(), item.id) == saved_.end()) out.push_back(item.id);
+  return out;
+}
+
+void Operations::set_image_params(ItemId id, const image::ImageMeshParams& params, int gesture) { doc_->set_params(id, params, gesture); }
+void Operations::set_transform(ItemId id, const Transform& transform, int gesture) { doc_->set_transform(id, transform, gesture); }
+void Operations::rename(ItemId id, const QString& name) { doc_->rename_item(id, name); }
+ItemId Operations::duplicate(ItemId id) { return doc_->duplicate_item(id); }
+void Operations::remove(ItemId id) { doc_->remove_item(id); }
+void Operations::set_visible(ItemId id, bool visible) { doc_->set_visible(id, visible); }
+
+}  // namespace amesh::app

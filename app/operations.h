@@ -1,0 +1,96 @@
+// The studio's user actions as functions: each builds its job (run by JobRunner with progress and
+// Cancel) and the undo command that applies its result, or changes the document at once. Menus,
+// panels, the scripted command-line options of amesh-studio and the GUI tests all call these,
+// never a widget.
+#pragma once
+
+#include <QObject>
+#include <QString>
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "app/document.h"
+#include "app/jobs.h"
+#include "core/engines/mesher.h"
+#include "core/hull.h"
+#include "core/image/image_mesher.h"
+#include "core/io/mesh_io.h"
+
+namespace amesh::app {
+
+// Where Export Mesh As writes and in which format: the extension typed chooses the format; a
+// name without an extension gets the selected filter's; an unknown extension is an error
+// (InvalidArgumentError naming the known ones). `selected` is the format of the dialog's filter,
+// used when the typed extension is its own (.msh: 2.2 or 4.1, .vtk, .stl, .ply: ASCII or binary).
+struct ExportTarget {
+  QString path;
+  io::MeshFormat format;
+};
+ExportTarget export_target(const QString& typed, std::optional<io::MeshFormat> selected);
+
+// A file name for an item: "tux.png mesh (21 %)" -> "tux_mesh_21".
+QString file_name_for(const QString& item_name);
+
+// The hull panel's choice.
+enum class HullSelection { Boundary, Interfaces, Both };
+HullOptions hull_options(HullSelection selection);
+
+// The region pairs of a hull's faces: pair k = (region, region across; -1 on the boundary),
+// sorted, with its face count. relabel_by_pair sets every face's region to its pair's index, so
+// that colouring by region colours the faces by pair (palette colour k = pair k).
+struct HullPairs {
+  std::vector<std::pair<Index, Index>> pairs;
+  std::vector<std::size_t> counts;
+};
+HullPairs hull_pairs(const Mesh& hull);
+void relabel_by_pair(Mesh& hull, const HullPairs& pairs);
+
+class Operations : public QObject {
+  Q_OBJECT
+ public:
+  Operations(Document* document, JobRunner* jobs, QObject* parent = nullptr);
+
+  // Jobs. Each returns false when it cannot start (another job runs, nothing to work on); the
+  // reason goes to `error`. Failures of the job go to JobRunner::failed and change nothing.
+  bool open_file(const QString& path);
+  bool extract_hull(ItemId id, HullSelection selection = HullSelection::Boundary);
+  bool remesh(ItemId id, const std::string& engine, const engines::MeshRequest& request);
+  bool create_image_mesh(ItemId image);
+  // Writes the mesh of `id` (with `extra` cell attributes, e.g. the quality) in `format`; throws
+  // amesh::Error. Marks the item as saved.
+  void export_mesh(ItemId id, const ExportTarget& target, const std::vector<Attribute>& extra = {});
+
+  // Immediate, undoable changes.
+  void set_image_params(ItemId id, const image::ImageMeshParams& params, int gesture = 0);
+  void set_transform(ItemId id, const Transform& transform, int gesture = 0);
+  void rename(ItemId id, const QString& name);
+  ItemId duplicate(ItemId id);
+  void remove(ItemId id);
+  void set_visible(ItemId id, bool visible);
+
+  // Items made in the studio that were not exported since (what closing would lose).
+  std::vector<ItemId> unsaved_items() const;
+
+  // The image-meshing parameters a newly opened image starts with (the studio keeps them in its
+  // settings).
+  image::ImageMeshParams image_defaults;
+
+ signals:
+  void error(const QString& title, const QString& message);
+  void message(const QString& text);
+  void opened(const QString& path, amesh::app::ItemId id);
+  void image_meshed(amesh::app::ItemId image, const amesh::image::ImageMeshReport& report);
+  void hull_extracted(amesh::app::ItemId source, amesh::app::ItemId hull, const amesh::HullReport& report, const amesh::app::HullPairs& pairs);
+  // What the last finished engine job warned about (empty: nothing).
+  void engine_warnings(const QString& warnings);
+
+ private:
+  bool start(const QString& title, JobRunner::Work work);
+  Document* doc_;
+  JobRunner* jobs_;
+  std::vector<ItemId> saved_;
+};
+
+}  // namespace amesh::app
