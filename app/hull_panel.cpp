@@ -73,7 +73,10 @@ HullPanel::HullPanel(Document* document, Operations* operations, QWidget* parent
   });
   connect(preview_, &JobRunner::failed, this, [this](const QString&, const QString& why) { caption_->setText("Cannot extract: " + why); });
   connect(ops_, &Operations::hull_extracted, this, [this](ItemId source, ItemId, const HullReport& r, const HullPairs& pairs) {
-    if (source == item_) show_report(r, pairs, "Created:");
+    // The panel stays on the mesh the hull was made from (the new hull item is selected).
+    if (source != item_) return;
+    preview_->cancel();
+    show_report(r, pairs, "Created:");
   });
   connect(doc_, &Document::item_removed, this, [this](ItemId id) {
     if (id == item_) set_item(0);
@@ -92,6 +95,8 @@ void HullPanel::set_selection(HullSelection s) { choice_->setCurrentIndex(choice
 
 void HullPanel::set_item(ItemId id) {
   const Item* item = doc_->find(id);
+  // A hull just made from the panel's mesh keeps the panel on that mesh and its report.
+  if (item && item->parent == item_ && item_ && item->derived && item->source.startsWith("faces of")) return;
   const ItemId new_id = item && item->mesh && item->mesh->cell_dimension >= 1 ? id : 0;
   if (new_id == item_ && new_id) return;
   item_ = new_id;

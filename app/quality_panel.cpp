@@ -249,6 +249,7 @@ void QualityPanel::set_item(ItemId id) {
   const Item* item = doc_->find(id);
   // The highlight belongs to the item it was made on: clear it there and in the label.
   if (views::MeshLayer* previous = scene_->mesh_layer(item_); previous && !highlight_.empty()) previous->set_highlight({});
+  if (id != item_) scene_->clear_marker();
   item_ = item && item->kind == ItemKind::Mesh && evaluation(id) ? id : 0;
   highlight_.clear();
   highlight_label_->clear();
@@ -394,6 +395,7 @@ void QualityPanel::set_highlight(std::vector<Index> cells, const QString& why, s
 }
 
 void QualityPanel::clear_highlight() {
+  scene_->clear_marker();
   angles_->set_selected({});
   classes_->set_selected({});
   set_highlight({}, {}, std::set<int>{});

@@ -51,8 +51,6 @@ void merge_box(std::optional<std::array<double, 6>>& into, const std::array<doub
 Scene::Scene(Document* document, views::VtkViewport* viewport, QObject* parent) : QObject(parent), doc_(document), view_(viewport) {
   overlay_.add_to(view_->renderer());
   marker_.add_to(view_->renderer());
-  marker_.set_style(1.0, 0.0, 0.85, 16.0f);
-  marker_.set_visible(false);
   connect(doc_, &Document::item_added, this, [this] { sync(); });
   connect(doc_, &Document::item_removed, this, [this] { sync(); });
   connect(doc_, &Document::item_changed, this, [this] { sync(); });
@@ -157,7 +155,7 @@ void Scene::sync() {
     const bool ok = layer && marker_cell_ >= 0 && static_cast<std::size_t>(marker_cell_) < layer->mesh().cell_count();
     if (ok) {
       const auto c = layer->cell_centre(marker_cell_);
-      marker_.set_points_3d({c[0], c[1], c[2]});
+      marker_.set_position(c);
     }
     marker_.set_visible(ok && drawn(marker_item_));
   }
@@ -358,7 +356,7 @@ void Scene::fly_to(ItemId item, Index cell) {
   view_->renderer()->ResetCameraClippingRange();
   marker_item_ = item;
   marker_cell_ = cell;
-  marker_.set_points_3d({c[0], c[1], c[2]});
+  marker_.set_position(c);
   marker_.set_visible(drawn(item));
   render();
 }

@@ -104,7 +104,7 @@ class Scene : public QObject {
   ItemId overlay_owner_ = 0;
   std::unique_ptr<views::MeshLayer> preview_;
   ItemId preview_owner_ = 0;
-  views::PointsLayer marker_;
+  views::MarkerLayer marker_;
   ItemId marker_item_ = 0;
   Index marker_cell_ = -1;
   vtkSmartPointer<vtkRenderer> compare_right_;

@@ -50,7 +50,10 @@ void Progress::emit_report(double global, bool force) {
   const auto now = std::chrono::steady_clock::now();
   if (!force && now - s.last < std::chrono::milliseconds(50) && global < 1.0) return;
   // Never backwards within a stage (parallel parts may report out of order).
-  if (!force && global < s.last_fraction) return;
+  if (global < s.last_fraction) {
+    if (!force) return;
+    global = s.last_fraction;  // a new stage does not move the bar back
+  }
   s.last = now;
   s.last_fraction = global;
   s.listener(s.stage, global);

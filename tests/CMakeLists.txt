@@ -27,11 +27,16 @@ amesh_test(test_studio)
 target_link_libraries(test_studio PRIVATE amesh_app)
 add_dependencies(test_studio amesh)
 set_tests_properties(test_studio PROPERTIES TIMEOUT 600)
+amesh_test(test_studio_flow)
+target_link_libraries(test_studio_flow PRIVATE amesh_app)
+target_compile_definitions(test_studio_flow PRIVATE AMESH_STUDIO_BINARY="$<TARGET_FILE:amesh-studio>")
+add_dependencies(test_studio_flow amesh amesh-studio)
+set_tests_properties(test_studio_flow PROPERTIES TIMEOUT 600)
 amesh_test(test_rendering)
 target_link_libraries(test_rendering PRIVATE amesh_views)
 # The OpenGL driver (Mesa) and the X libraries loaded by Qt and VTK leak at exit in frames that
 # LeakSanitizer cannot attribute (unloaded modules); the GUI and rendering tests therefore run
 # without leak detection under the asan preset. Every other sanitizer check stays on.
 if(AMESH_SANITIZE)
-  set_tests_properties(test_studio test_rendering PROPERTIES ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
+  set_tests_properties(test_studio test_studio_flow test_rendering PROPERTIES ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
 endif()

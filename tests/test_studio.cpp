@@ -17,6 +17,8 @@
 #include <QProcess>
 #include <QPushButton>
 #include <QSlider>
+#include <QStyle>
+#include <QStyleOptionSlider>
 #include <QStandardPaths>
 #include <QTimer>
 #include <QTreeView>
@@ -33,110 +35,13 @@
 #include "core/io/image_io.h"
 #include "core/io/mesh_io.h"
 #include "core/quality.h"
-#include "test_support.h"
+#include "studio_support.h"
 
 using namespace amesh;
 using amesh::app::ItemKind;
 using amesh::app::MainWindow;
+using namespace amesh::test;
 
-namespace {
-
-// Calls `act` on the first modal dialog of type T that appears (polling), within a few seconds.
-template <class T>
-void when_dialog(std::function<void(T*)> act) {
-  auto tries = std::make_shared<int>(0);
-  auto poll = std::make_shared<std::function<void()>>();
-  *poll = [act, tries, poll] {
-    if (auto* dialog = qobject_cast<T*>(QApplication::activeModalWidget())) {
-      act(dialog);
-      return;
-    }
-    if (++*tries < 100) QTimer::singleShot(50, *poll);
-  };
-  QTimer::singleShot(50, *poll);
-}
-
-void answer_file_dialog(const QString& path, const QString& filter = {}) {
-  when_dialog<QFileDialog>([path, filter](QFileDialog* d) {
-    if (!filter.isEmpty()) d->selectNameFilter(filter);
-    // Type the path into the dialog's file name field and press Enter, as a user would.
-    auto* edit = d->findChild<QLineEdit*>("fileNameEdit");
-    if (!edit) {
-      d->selectFile(path);
-      QMetaObject::invokeMethod(d, "accept", Qt::QueuedConnection);
-      return;
-    }
-    edit->setText(path);
-    QTest::keyClick(edit, Qt::Key_Return);
-  });
-}
-
-bool wait_idle(MainWindow& w, int ms = 60000) {
-  QTest::qWait(100);
-  QElapsedTimer t;
-  t.start();
-  while (w.jobs()->busy() && t.elapsed() < ms) QTest::qWait(20);
-  QTest::qWait(50);
-  return !w.jobs()->busy();
-}
-
-QString sample_picture(const test::TempDir& dir) {
-  const std::string path = dir.file("shapes.png");
-  io::write_image(path, image::sample_picture());
-  return QString::fromStdString(path);
-}
-
-void open_through_menu(MainWindow& w, const QString& action, const QString& path) {
-  answer_file_dialog(path);
-  w.action(action)->trigger();
-  QVERIFY(wait_idle(w));
-}
-
-QMessageBox* visible_message_box() {
-  for (QWidget* widget : QApplication::topLevelWidgets())
-    if (auto* box = qobject_cast<QMessageBox*>(widget); box && box->isVisible()) return box;
-  return nullptr;
-}
-
-// A left-button drag across a chart from one category to another, as mouse events.
-void drag_chart(views::BarChart* chart, int from, int to) {
-  const QRectF area = chart->chart()->plotArea();
-  const double step = area.width() / chart->categories().size();
-  auto point = [&](int k) { return chart->mapFromScene(chart->chart()->mapToScene(QPointF(area.left() + (k + 0.5) * step, area.center().y()))); };
-  // Mouse events of a QGraphicsView arrive at its viewport, in viewport coordinates.
-  QWidget* target = chart->viewport();
-  const QPoint a = point(from), b = point(to);
-  QMouseEvent press(QEvent::MouseButtonPress, a, target->mapToGlobal(a), Qt::LeftButton, Qt::LeftButton, Qt::NoModifier);
-  QApplication::sendEvent(target, &press);
-  for (int i = 1; i <= 5; ++i) {
-    const QPoint p = a + (b - a) * i / 5;
-    QMouseEvent move(QEvent::MouseMove, p, target->mapToGlobal(p), Qt::NoButton, Qt::LeftButton, Qt::NoModifier);
-    QApplication::sendEvent(target, &move);
-  }
-  QMouseEvent release(QEvent::MouseButtonRelease, b, target->mapToGlobal(b), Qt::LeftButton, Qt::NoButton, Qt::NoModifier);
-  QApplication::sendEvent(target, &release);
-}
-
-void click_chart(views::BarChart* chart, int k) {
-  const QRectF area = chart->chart()->plotArea();
-  const double step = area.width() / chart->categories().size();
-  const QPoint p = chart->mapFromScene(chart->chart()->mapToScene(QPointF(area.left() + (k + 0.5) * step, area.center().y())));
-  QWidget* target = chart->viewport();
-  QMouseEvent press(QEvent::MouseButtonPress, p, target->mapToGlobal(p), Qt::LeftButton, Qt::LeftButton, Qt::NoModifier);
-  QApplication::sendEvent(target, &press);
-  QMouseEvent release(QEvent::MouseButtonRelease, p, target->mapToGlobal(p), Qt::LeftButton, Qt::NoButton, Qt::NoModifier);
-  QApplication::sendEvent(target, &release);
-}
-
-std::unique_ptr<MainWindow> make_window() {
-  auto w = std::make_unique<MainWindow>();
-  w->resize(1400, 900);
-  w->show();
-  if (!QTest::qWaitForWindowExposed(w.get())) qWarning("window not exposed");
-  return w;
-}
-
-}  // namespace
 
 class TestStudio : public QObject {
   Q_OBJECT
@@ -152,9 +57,8 @@ class TestStudio : public QObject {
     QCOMPARE(w->document()->items()[0].kind, ItemKind::Image);
     app::ImagePanel* panel = w->image_panel();
     QCOMPARE(panel->threshold_spin()->value(), 4.0);
-    // Eight steps of 0.5 % to the right: 8 %.
-    panel->threshold_slider()->setFocus();
-    for (int i = 0; i < 8; ++i) QTest::keyClick(panel->threshold_slider(), Qt::Key_Right);
+    // One drag of the slider's handle with the mouse, from 4 % to 8 %.
+    drag_slider(panel->threshold_slider(), 16);  // 0.5 % per step
     QCOMPARE(panel->threshold_spin()->value(), 8.0);
     QCOMPARE(w->document()->items()[0].params.threshold_percent, 8.0);
     QProcess cli;
@@ -164,9 +68,11 @@ class TestStudio : public QObject {
     const QJsonObject report = QJsonDocument::fromJson(cli.readAllStandardOutput()).object();
     const auto expected = static_cast<std::size_t>(report["important_before_thinning"].toInteger());
     QVERIFY(expected > 0);
-    QCOMPARE(panel->important_count(), expected);
+    // The overlay follows after the queued events (only the latest value is computed).
+    QTRY_COMPARE(panel->important_count(), expected);
     QVERIFY(panel->important_label()->text().contains(QLocale(QLocale::English).toString(static_cast<qulonglong>(expected))));
-    QCOMPARE(w->scene()->overlay_count(), expected);
+    QTRY_COMPARE(w->scene()->overlay_count(), panel->thinned_count());
+    QVERIFY(w->scene()->overlay_drawn());
     // The slider drag is one undo step.
     w->action("undo")->trigger();
     QCOMPARE(panel->threshold_spin()->value(), 4.0);
@@ -302,9 +208,7 @@ class TestStudio : public QObject {
     w->select_item(w->document()->items()[0].id);
     // Remesh with a volume bound that would give tens of millions of tetrahedra.
     when_dialog<QDialog>([](QDialog* d) {
-      const auto spins = d->findChildren<QDoubleSpinBox*>();
-      for (QDoubleSpinBox* s : spins)
-        if (s->decimals() == 6) s->setValue(1e-6);
+      d->findChild<QDoubleSpinBox*>("max_volume")->setValue(1e-6);
       d->accept();
     });
     w->action("remesh")->trigger();

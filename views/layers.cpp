@@ -6,6 +6,10 @@
 #include <set>
 
 #include <vtkActor.h>
+#include <vtkActor2D.h>
+#include <vtkCoordinate.h>
+#include <vtkPolyDataMapper2D.h>
+#include <vtkProperty2D.h>
 #include <vtkCellArray.h>
 #include <vtkCellData.h>
 #include <vtkCellPicker.h>
@@ -597,5 +601,48 @@ void PointsLayer::set_points(const std::vector<double>& xy) {
   data_->Modified();
   count_ = static_cast<std::size_t>(n);
 }
+
+MarkerLayer::MarkerLayer() {
+  // A ring of radius 14 px and a cross through it, in pixels around the marked point.
+  vtkNew<vtkPoints> points;
+  vtkNew<vtkCellArray> lines;
+  const int n = 32;
+  for (int i = 0; i < n; ++i) {
+    const double a = 2 * 3.14159265358979323846 * i / n;
+    points->InsertNextPoint(14 * std::cos(a), 14 * std::sin(a), 0);
+  }
+  std::vector<vtkIdType> ring(n + 1);
+  for (int i = 0; i <= n; ++i) ring[static_cast<std::size_t>(i)] = i % n;
+  lines->InsertNextCell(n + 1, ring.data());
+  const double arms[4][2] = {{-22, 0}, {-7, 0}, {7, 0}, {22, 0}};
+  for (int axis = 0; axis < 2; ++axis) {
+    for (int seg = 0; seg < 2; ++seg) {
+      vtkIdType ids[2];
+      for (int e = 0; e < 2; ++e) {
+        const double* a = arms[2 * seg + e];
+        ids[e] = points->InsertNextPoint(axis == 0 ? a[0] : 0, axis == 0 ? 0 : a[0], 0);
+      }
+      lines->InsertNextCell(2, ids);
+    }
+  }
+  vtkNew<vtkPolyData> shape;
+  shape->SetPoints(points);
+  shape->SetLines(lines);
+  vtkNew<vtkPolyDataMapper2D> mapper;
+  mapper->SetInputData(shape);
+  actor_ = vtkSmartPointer<vtkActor2D>::New();
+  actor_->SetMapper(mapper);
+  actor_->GetPositionCoordinate()->SetCoordinateSystemToWorld();
+  actor_->GetProperty()->SetColor(1.0, 0.0, 0.85);
+  actor_->GetProperty()->SetLineWidth(2.5f);
+  actor_->VisibilityOff();
+}
+
+MarkerLayer::~MarkerLayer() = default;
+void MarkerLayer::add_to(vtkRenderer* renderer) { renderer->AddViewProp(actor_); }
+void MarkerLayer::remove_from(vtkRenderer* renderer) { renderer->RemoveViewProp(actor_); }
+void MarkerLayer::set_position(const std::array<double, 3>& p) { actor_->GetPositionCoordinate()->SetValue(p[0], p[1], p[2]); }
+void MarkerLayer::set_visible(bool visible) { actor_->SetVisibility(visible); }
+bool MarkerLayer::visible() const { return actor_->GetVisibility() != 0; }
 
 }  // namespace amesh::views

@@ -24,6 +24,7 @@ class vtkExtractCells;
 class vtkExtractGeometry;
 class vtkImageActor;
 class vtkImageData;
+class vtkActor2D;
 class vtkLookupTable;
 class vtkPlane;
 class vtkPolyData;
@@ -176,6 +177,22 @@ class PointsLayer {
   vtkSmartPointer<vtkPolyData> data_;
   vtkSmartPointer<vtkActor> actor_;
   std::size_t count_ = 0;
+};
+
+// A screen-sized ring with a cross at a point in space, drawn over everything (the worst cell's
+// marker: visible even when the cell is a near-zero-area dagger or lies inside the mesh).
+class MarkerLayer {
+ public:
+  MarkerLayer();
+  ~MarkerLayer();
+  void add_to(vtkRenderer* renderer);
+  void remove_from(vtkRenderer* renderer);
+  void set_position(const std::array<double, 3>& p);
+  void set_visible(bool visible);
+  bool visible() const;
+
+ private:
+  vtkSmartPointer<vtkActor2D> actor_;
 };
 
 // RGB (0..1) of class c, the same in the 3D view and the charts.

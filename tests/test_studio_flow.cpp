@@ -1,0 +1,451 @@
+// The studio's one way from action to document to view: actions as operations and QActions
+// (no widget found by its text), one undo step per separate edit, the view derived from the
+// document (compare and undo, hidden parents and overlays, clipping of highlights, framing, the
+// worst-cell marker, one legend, the panel in front), progress of long jobs, per-layer transforms,
+// the Hull panel, exports that follow the typed extension, and the smaller defects of the
+// studio-flow issue. Each test failed on the studio before that work.
+#include <QAction>
+#include <QCheckBox>
+#include <QComboBox>
+#include <QDockWidget>
+#include <QJsonDocument>
+#include <QJsonObject>
+#include <QMenu>
+#include <QMenuBar>
+#include <QProcess>
+#include <QProgressBar>
+#include <QPushButton>
+#include <QSpinBox>
+#include <QStandardPaths>
+#include <QTableWidget>
+#include <QThread>
+#include <QTreeView>
+
+#include <vtkCamera.h>
+#include <vtkGenericOpenGLRenderWindow.h>
+#include <vtkRendererCollection.h>
+#include <vtkScalarBarActor.h>
+#include <vtkRenderer.h>
+
+#include <fstream>
+#include <numeric>
+
+#include "core/classify.h"
+#include "core/geometry.h"
+#include "core/hull.h"
+#include "core/io/mesh_io.h"
+#include "core/quality.h"
+#include "studio_support.h"
+
+using namespace amesh;
+using namespace amesh::test;
+using amesh::app::ItemId;
+using amesh::app::MainWindow;
+using amesh::app::Panel;
+
+namespace {
+
+const QString kBox = QString(AMESH_SOURCE_DIR) + "/resources/samples/box-bad-cells.mesh";
+const QString kSquare = QString(AMESH_SOURCE_DIR) + "/resources/samples/square-bad-cells.msh";
+
+ItemId open_and_wait(MainWindow& w, const QString& path) {
+  const std::size_t before = w.document()->size();
+  w.operations()->open_file(path);
+  if (!wait_idle(w) || w.document()->size() != before + 1) return 0;
+  return w.document()->items().back().id;
+}
+
+// Whether all eight corners of `b` project inside the viewport.
+bool inside_view(MainWindow& w, const std::array<double, 6>& b) {
+  vtkRenderer* r = w.viewport()->renderer();
+  const int* size = r->GetSize();
+  for (int corner = 0; corner < 8; ++corner) {
+    r->SetWorldPoint(b[(corner & 1) ? 1 : 0], b[(corner & 2) ? 3 : 2], b[(corner & 4) ? 5 : 4], 1.0);
+    r->WorldToDisplay();
+    double d[3];
+    r->GetDisplayPoint(d);
+    if (d[0] < -0.5 || d[1] < -0.5 || d[0] > size[0] + 0.5 || d[1] > size[1] + 0.5) return false;
+  }
+  return true;
+}
+
+double camera_distance(MainWindow& w) { return w.viewport()->renderer()->GetActiveCamera()->GetDistance(); }
+
+}  // namespace
+
+class TestStudioFlow : public QObject {
+  Q_OBJECT
+ private slots:
+  void initTestCase() { QStandardPaths::setTestModeEnabled(true); }
+
+  void separate_edits_are_separate_undo_steps() {
+    test::TempDir dir;
+    auto w = make_window();
+    const ItemId image = open_and_wait(*w, sample_picture(dir));
+    QVERIFY(image);
+    app::ImagePanel* panel = w->image_panel();
+    const int base = w->document()->undo_stack()->count();
+    // Three separate drags: 4 -> 11 -> 3.5 -> 21.5 %.
+    drag_slider(panel->threshold_slider(), 22);
+    drag_slider(panel->threshold_slider(), 7);
+    drag_slider(panel->threshold_slider(), 43);
+    QCOMPARE(w->document()->find(image)->params.threshold_percent, 21.5);
+    QCOMPARE(w->document()->undo_stack()->count(), base + 3);
+    // Three separate thinning clicks.
+    for (int i = 0; i < 3; ++i) QTest::keyClick(panel->thinning_spin(), Qt::Key_Up);
+    QCOMPARE(w->document()->undo_stack()->count(), base + 6);
+    w->action("undo")->trigger();
+    QCOMPARE(w->document()->find(image)->params.thinning_iterations, panel->thinning_spin()->value());
+    for (int i = 0; i < 3; ++i) w->action("undo")->trigger();
+    QCOMPARE(w->document()->find(image)->params.threshold_percent, 3.5);
+    w->action("undo")->trigger();
+    QCOMPARE(w->document()->find(image)->params.threshold_percent, 11.0);
+    QCOMPARE(panel->threshold_spin()->value(), 11.0);
+  }
+
+  void compare_ends_when_its_item_is_undone() {
+    auto w = make_window();
+    const ItemId a = open_and_wait(*w, kBox);
+    const ItemId b = open_and_wait(*w, kBox);
+    QVERIFY(a && b);
+    auto* selection = w->tree()->selectionModel();
+    selection->clearSelection();
+    for (ItemId id : {a, b}) selection->select(w->document()->index_of(id), QItemSelectionModel::Select | QItemSelectionModel::Rows);
+    QVERIFY(w->action("compare")->isEnabled());
+    w->action("compare")->trigger();
+    QVERIFY(w->scene()->comparing());
+    QVERIFY(w->scene()->drawn(a) && w->scene()->drawn(b));
+    // Undo the second open: the comparison ends, nothing of b is drawn anywhere.
+    w->action("undo")->trigger();
+    QVERIFY(!w->scene()->comparing());
+    QVERIFY(!w->scene()->drawn(b));
+    QVERIFY(w->scene()->drawn(a));
+    QCOMPARE(w->viewport()->render_window()->GetRenderers()->GetNumberOfItems(), 1);
+    // Redo: b comes back in the one viewport, both drawn there.
+    w->action("redo")->trigger();
+    QVERIFY(!w->scene()->comparing());
+    QVERIFY(w->scene()->drawn(a) && w->scene()->drawn(b));
+    QCOMPARE(w->viewport()->renderer()->GetViewport()[2], 1.0);
+  }
+
+  void hidden_parents_hide_children_and_overlays() {
+    test::TempDir dir;
+    auto w = make_window();
+    const ItemId image = open_and_wait(*w, sample_picture(dir));
+    QTRY_VERIFY(w->scene()->overlay_drawn());
+    w->operations()->create_image_mesh(image);
+    QVERIFY(wait_idle(*w));
+    const ItemId mesh = w->document()->items().back().id;
+    QCOMPARE(w->document()->find(mesh)->parent, image);
+    QVERIFY(w->scene()->drawn(mesh));
+    // Unchecking the image in the tree hides its overlay and its mesh.
+    w->document()->setData(w->document()->index_of(image), Qt::Unchecked, Qt::CheckStateRole);
+    QVERIFY(!w->scene()->overlay_drawn());
+    QVERIFY(!w->scene()->drawn(mesh));
+    QVERIFY(!w->scene()->mesh_layer(mesh)->pick(w->viewport()->renderer(), w->viewport()->width() / 2, w->viewport()->height() / 2));
+    w->action("undo")->trigger();
+    QVERIFY(w->scene()->overlay_drawn());
+    QVERIFY(w->scene()->drawn(mesh));
+  }
+
+  void highlight_follows_the_clipping_plane() {
+    auto w = make_window();
+    const ItemId box = open_and_wait(*w, kBox);
+    w->select_item(box);
+    app::QualityPanel* q = w->quality_panel();
+    q->threshold_spin()->setValue(1.0);
+    q->threshold_check()->setChecked(true);  // every cell
+    views::MeshLayer* layer = w->scene()->mesh_layer(box);
+    const std::size_t all = layer->highlight().size();
+    QCOMPARE(all, w->document()->find(box)->mesh->cell_count());
+    QCOMPARE(layer->drawn_highlight_count(), all);
+    w->action("clip")->setChecked(true);
+    const std::size_t clipped = layer->drawn_highlight_count();
+    QVERIFY2(clipped > 0 && clipped < all, qPrintable(QString("%1 of %2").arg(clipped).arg(all)));
+    // Exactly the cells with a vertex on the kept side of the plane.
+    const Mesh& m = *w->document()->find(box)->mesh;
+    const auto b = layer->bounds();
+    const double plane = b[0] + 0.5 * (b[1] - b[0]);
+    std::size_t expected = 0;
+    for (std::size_t c = 0; c < m.cell_count(); ++c) {
+      bool kept = false;
+      for (int i = 0; i < 4; ++i) kept = kept || m.points[3 * static_cast<std::size_t>(m.cells[4 * c + static_cast<std::size_t>(i)])] <= plane;
+      expected += kept;
+    }
+    QCOMPARE(clipped, expected);
+    w->action("clip")->setChecked(false);
+    QCOMPARE(layer->drawn_highlight_count(), all);
+  }
+
+  void charts_and_panels_follow_the_selection() {
+    test::TempDir dir;
+    auto w = make_window();
+    const ItemId box = open_and_wait(*w, kBox);
+    const ItemId image = open_and_wait(*w, sample_picture(dir));
+    w->select_item(box);
+    QCOMPARE(w->current_panel(), Panel::Quality);
+    QVERIFY(!w->histogram_chart()->categories().isEmpty());
+    // An image: no mesh histogram stays behind, and an empty chart has no axes to label.
+    w->select_item(image);
+    QCOMPARE(w->current_panel(), Panel::Image);
+    QVERIFY(w->histogram_chart()->categories().isEmpty());
+    QVERIFY(w->histogram_chart()->chart()->axes().isEmpty());
+    QVERIFY(!w->action("export_mesh")->isEnabled());
+    QVERIFY(!w->action("remesh")->isEnabled());
+    // No ignored layer: no tolerance field.
+    QVERIFY(!w->image_panel()->layer_tolerance_spin()->isVisibleTo(w->image_panel()));
+    // A tetrahedral mesh selected brings the Quality panel to the front.
+    w->select_item(box);
+    QCOMPARE(w->current_panel(), Panel::Quality);
+    QVERIFY(w->action("export_mesh")->isEnabled());
+    // Clicking a class bar checks that class's box alone.
+    const auto order = classes_for_dimension(3);
+    const int sliver = static_cast<int>(std::find(order.begin(), order.end(), CellClass::Sliver) - order.begin());
+    click_chart(w->class_chart(), sliver);
+    for (QCheckBox* check : w->quality_panel()->class_checks()) QCOMPARE(check->isChecked(), check->text() == "sliver");
+  }
+
+  void one_legend_at_a_time() {
+    auto w = make_window();
+    const ItemId box = open_and_wait(*w, kBox);
+    const ItemId square = open_and_wait(*w, kSquare);
+    w->action("colour_class")->trigger();
+    w->select_item(box);
+    QCOMPARE(w->scene()->legend_item(), box);
+    int shown = 0;
+    for (ItemId id : {box, square}) shown += w->scene()->mesh_layer(id)->legend()->GetVisibility();
+    QCOMPARE(shown, 1);
+    w->select_item(square);
+    QCOMPARE(w->scene()->legend_item(), square);
+    QVERIFY(!w->scene()->mesh_layer(box)->legend()->GetVisibility());
+  }
+
+  void opened_items_are_framed_and_home_looks_at_2d_from_above() {
+    test::TempDir dir;
+    auto w = make_window();
+    const ItemId image = open_and_wait(*w, sample_picture(dir));
+    const ItemId box = open_and_wait(*w, kBox);
+    // The box (a unit cube next to a 320 x 240 image) is framed when it opens, all of it.
+    QTest::qWait(50);
+    QVERIFY(inside_view(*w, w->scene()->mesh_layer(box)->world_bounds()));
+    const auto b = w->scene()->mesh_layer(box)->world_bounds();
+    QVERIFY(camera_distance(*w) < 20 * (b[1] - b[0]));
+    // Hide the box: Home looks at the image from above.
+    w->document()->setData(w->document()->index_of(box), Qt::Unchecked, Qt::CheckStateRole);
+    w->action("reset_camera")->trigger();
+    double d[3];
+    w->viewport()->renderer()->GetActiveCamera()->GetDirectionOfProjection(d);
+    QVERIFY2(std::abs(d[2] + 1) < 1e-9, qPrintable(QString("%1 %2 %3").arg(d[0]).arg(d[1]).arg(d[2])));
+    QVERIFY(w->scene()->parallel());
+    QVERIFY(inside_view(*w, {0, 320, 0, 240, 0, 0}));
+    Q_UNUSED(image);
+  }
+
+  void worst_cell_is_marked_without_zooming_out() {
+    auto w = make_window();
+    const ItemId box = open_and_wait(*w, kBox);
+    w->select_item(box);
+    const double before = camera_distance(*w);
+    w->action("worst")->trigger();
+    QVERIFY(w->scene()->marker_shown());
+    QVERIFY(camera_distance(*w) <= before + 1e-9);
+    const auto worst = static_cast<Index>(w->quality_panel()->summary()->worst_cell);
+    QCOMPARE(w->quality_panel()->highlighted(), std::vector<Index>{worst});
+    // Closer still, then again: the view does not move away.
+    w->viewport()->renderer()->GetActiveCamera()->Dolly(3.0);
+    const double close = camera_distance(*w);
+    w->action("worst")->trigger();
+    QVERIFY(camera_distance(*w) <= close + 1e-9);
+    w->quality_panel()->clear_highlight();
+    QVERIFY(!w->scene()->marker_shown());
+  }
+
+  void jobs_report_progress_and_cancel() {
+    auto w = make_window();
+    std::vector<double> fractions;
+    QStringList stages;
+    connect(w->jobs(), &app::JobRunner::progressed, w.get(), [&](const QString& stage, double f) {
+      fractions.push_back(f);
+      if (!stages.contains(stage)) stages << stage;
+      QVERIFY(w->progress_bar()->isVisible());
+    });
+    QVERIFY(open_and_wait(*w, kBox));
+    QVERIFY(!fractions.empty());
+    QVERIFY(std::is_sorted(fractions.begin(), fractions.end()));
+    QVERIFY2(stages.join('|').contains("reading") && stages.join('|').contains("evaluating"), qPrintable(stages.join('|')));
+    QVERIFY(fractions.back() > 0.9);
+    QVERIFY(!w->progress_bar()->isVisible());
+    // A job that polls its progress object stops at Cancel, and its result is not applied.
+    bool applied = false;
+    w->jobs()->start("spin", [&applied](Progress& p) -> app::JobRunner::Apply {
+      for (int i = 0; i < 5000; ++i) {
+        p.check();
+        p.set(i, 5000);
+        QThread::msleep(2);
+      }
+      return [&applied] { applied = true; };
+    });
+    QTRY_VERIFY(w->progress_bar()->value() > 0);
+    w->cancel_button()->click();
+    QVERIFY(wait_idle(*w, 3000));
+    QVERIFY(!applied);
+  }
+
+  void layers_move_without_a_new_mesh() {
+    auto w = make_window();
+    const ItemId box = open_and_wait(*w, kBox);
+    const auto before = w->scene()->mesh_layer(box)->world_bounds();
+    const auto mesh = w->document()->find(box)->mesh;
+    w->operations()->set_transform(box, Transform::translation(2, 0, 0));
+    const auto after = w->scene()->mesh_layer(box)->world_bounds();
+    QCOMPARE(after[0], before[0] + 2);
+    QCOMPARE(w->document()->find(box)->mesh, mesh);  // the same mesh
+    QCOMPARE(w->scene()->mesh_layer(box)->cell_centre(0)[0], cell_barycentre(*mesh, 0)[0] + 2);
+    // Rotation about the centre keeps the centre.
+    w->operations()->set_transform(box, Transform::rotation(90, {0, 0, 1}, {0.5 + 2, 0.5, 0.5}) * Transform::translation(2, 0, 0));
+    const auto turned = w->scene()->mesh_layer(box)->world_bounds();
+    QVERIFY(std::abs((turned[0] + turned[1]) / 2 - (after[0] + after[1]) / 2) < 1e-9);
+    w->action("undo")->trigger();
+    w->action("undo")->trigger();
+    QCOMPARE(w->scene()->mesh_layer(box)->world_bounds(), before);
+  }
+
+  void hull_panel_reports_what_the_cli_reports() {
+    test::TempDir dir;
+    auto w = make_window();
+    const ItemId box = open_and_wait(*w, kBox);
+    w->select_item(box);
+    w->show_panel(Panel::Hull);
+    app::HullPanel* hull = w->hull_panel();
+    QCOMPARE(hull->item(), box);
+    QTRY_VERIFY(hull->report().has_value());
+    QProcess cli;
+    cli.start(AMESH_BINARY, {"hull", kBox, "-o", QString::fromStdString(dir.file("h.vtu")), "--json"});
+    QVERIFY(cli.waitForFinished(30000));
+    QCOMPARE(cli.exitCode(), 0);
+    const QJsonObject j = QJsonDocument::fromJson(cli.readAllStandardOutput()).object();
+    const HullReport r = *hull->report();
+    QCOMPARE(static_cast<qint64>(r.faces), j["faces"].toInteger());
+    QCOMPARE(static_cast<qint64>(r.vertices), j["vertices"].toInteger());
+    QCOMPARE(r.closed, j["closed"].toBool());
+    QCOMPARE(r.euler_characteristic, j["euler_characteristic"].toInteger());
+    QVERIFY(r.genus && *r.genus == 0 && j["genus"].toInteger() == 0);
+    QVERIFY(std::abs(r.enclosed_measure - r.mesh_measure) < 1e-12);
+    // Create hull: one undoable item under the box.
+    QTest::mouseClick(hull->create_button(), Qt::LeftButton);
+    QVERIFY(wait_idle(*w));
+    QCOMPARE(w->document()->size(), std::size_t{2});
+    QCOMPARE(w->document()->items()[1].parent, box);
+    QCOMPARE(w->document()->items()[1].mesh->cell_count(), r.faces);
+    QCOMPARE(hull->item(), box);  // the panel stays on the box, with the report of what was made
+    QCOMPARE(hull->report()->faces, r.faces);
+    w->action("undo")->trigger();
+    QCOMPARE(w->document()->size(), std::size_t{1});
+  }
+
+  void export_follows_the_typed_extension() {
+    test::TempDir dir;
+    auto w = make_window();
+    const ItemId square = open_and_wait(*w, kSquare);
+    w->operations()->rename(square, "tux-large_garrett_cc0.png mesh (21 %)");
+    QCOMPARE(app::file_name_for(w->document()->find(square)->name), QString("tux-large_garrett_cc0_mesh_21"));
+    w->select_item(square);
+    QString vtu_filter;
+    for (const auto& f : io::mesh_formats())
+      if (f.format == io::MeshFormat::Vtu) vtu_filter = QStringLiteral("%1 (*%2)").arg(QString::fromUtf8(f.description.data(), int(f.description.size())), QString(f.extension.data()));
+    const QString out = QString::fromStdString(dir.file("out.msh"));
+    answer_file_dialog(out, vtu_filter);
+    w->action("export_mesh")->trigger();
+    QTest::qWait(200);
+    std::ifstream f(out.toStdString());
+    std::string first;
+    std::getline(f, first);
+    QCOMPARE(QString::fromStdString(first), QString("$MeshFormat"));
+    QCOMPARE(io::read_mesh(out.toStdString()).cell_count(), w->document()->find(square)->mesh->cell_count());
+    // An unknown extension is refused with a reason.
+    QVERIFY_THROWS_EXCEPTION(InvalidArgumentError, app::export_target("x.xyz", io::MeshFormat::Vtu));
+    QCOMPARE(app::export_target("x", io::MeshFormat::Off).path, QString("x.off"));
+    QCOMPARE(app::export_target("x.msh", io::MeshFormat::Msh22).format, io::MeshFormat::Msh22);
+    QCOMPARE(app::export_target("x.msh", io::MeshFormat::Vtu).format, io::format_for_path("x.msh"));
+  }
+
+  void window_details() {
+    auto w = make_window();
+    // The docks are listed in the View menu.
+    for (QDockWidget* dock : w->findChildren<QDockWidget*>()) {
+      bool listed = false;
+      for (QMenu* menu : w->menuBar()->findChildren<QMenu*>())
+        for (QAction* a : menu->actions()) listed = listed || a == dock->toggleViewAction();
+      QVERIFY2(listed, qPrintable(dock->windowTitle()));
+    }
+    // Quitting with Help > Usage open closes the usage window too.
+    w->action("usage")->trigger();
+    QVERIFY(w->usage_window() && w->usage_window()->isVisible());
+    QPointer<QDialog> usage = w->usage_window();
+    w->close();
+    QVERIFY(!usage || !usage->isVisible());
+  }
+
+  void quitting_asks_about_results_not_exported() {
+    test::TempDir dir;
+    auto w = make_window();
+    const ItemId box = open_and_wait(*w, kBox);
+    w->operations()->extract_hull(box);
+    QVERIFY(wait_idle(*w));
+    QCOMPARE(w->operations()->unsaved_items().size(), std::size_t{1});
+    bool asked = false;
+    when_dialog<QMessageBox>([&asked](QMessageBox* question) {
+      asked = true;
+      question->button(QMessageBox::Cancel)->click();
+    });
+    QVERIFY(!w->close());
+    QVERIFY(asked);
+    QVERIFY(w->isVisible());
+    // Once exported, nothing is lost.
+    w->operations()->export_mesh(w->document()->items()[1].id, {QString::fromStdString(dir.file("hull.off")), io::MeshFormat::Off});
+    QVERIFY(w->operations()->unsaved_items().empty());
+    QVERIFY(w->close());
+  }
+
+  void comparison_labels_and_shares() {
+    auto w = make_window();
+    const ItemId a = open_and_wait(*w, kBox);
+    const ItemId b = open_and_wait(*w, kSquare);
+    auto* selection = w->tree()->selectionModel();
+    selection->clearSelection();
+    for (ItemId id : {a, b}) selection->select(w->document()->index_of(id), QItemSelectionModel::Select | QItemSelectionModel::Rows);
+    w->action("compare")->trigger();
+    QVERIFY(w->scene()->comparing());
+    w->quality_panel()->set_shares(true);
+    const auto& series = w->histogram_chart()->series_data();
+    QCOMPARE(series.size(), std::size_t{2});
+    for (const auto& s : series) QVERIFY(std::abs(std::accumulate(s.values.begin(), s.values.end(), 0.0) - 100.0) < 1e-6);
+  }
+
+  void studio_help_and_version_need_no_display() {
+    QProcess p;
+    QProcessEnvironment env = QProcessEnvironment::systemEnvironment();
+    env.remove("DISPLAY");
+    env.remove("WAYLAND_DISPLAY");
+    env.remove("QT_QPA_PLATFORM");
+    p.setProcessEnvironment(env);
+    const QString studio = AMESH_STUDIO_BINARY;
+    for (const char* flag : {"--help", "--version"}) {
+      p.start(studio, {flag});
+      QVERIFY(p.waitForFinished(20000));
+      QCOMPARE(p.exitCode(), 0);
+      const QString out = p.readAllStandardOutput();
+      QVERIFY2(out.contains("amesh-studio") || out.contains("--create-mesh"), qPrintable(out));
+    }
+  }
+};
+
+int main(int argc, char** argv) {
+  views::VtkViewport::install_default_format();
+  QApplication app(argc, argv);
+  QApplication::setOrganizationName("AdaptiveMeshStudioTests");
+  TestStudioFlow test;
+  return QTest::qExec(&test, argc, argv);
+}
+
+#include "test_studio_flow.moc"
