@@ -14,6 +14,7 @@
 #include "core/image/image.h"
 #include "core/io/image_io.h"
 #include "cli/mesh_commands.h"
+#include "cli/progress_line.h"
 #include "cli/report.h"
 #include "core/classify.h"
 #include "core/errors.h"
@@ -72,7 +73,7 @@ int run_info(const std::vector<std::string>& argv, std::ostream& out) {
     }
     return 0;
   }
-  const Mesh m = io::read_mesh(path, format);
+  const Mesh m = io::read_mesh(path, format, progress_line());
   const auto d = static_cast<std::size_t>(m.dimension);
   std::array<double, 3> lo{0, 0, 0}, hi{0, 0, 0};
   for (std::size_t v = 0; v < m.vertex_count(); ++v)
@@ -154,9 +155,9 @@ int run_quality(const std::vector<std::string>& argv, std::ostream& out) {
   HistogramOptions options;
   options.bins = args.integer("--bins", 10, 1, 10000);
   const double angle_bin = args.real("--angle-bin", 5.0, 0.01, 180.0);
-  const Mesh m = io::read_mesh(path, format_option(args, "--format"));
+  const Mesh m = io::read_mesh(path, format_option(args, "--format"), progress_line());
   if (m.cell_dimension < 2) throw InvalidMeshError(path + ": quality needs triangles or tetrahedra, the file holds " + plural_cells(m));
-  const CellEvaluation e = evaluate_cells(m);
+  const CellEvaluation e = evaluate_cells(m, progress_line());
   const std::vector<double> values = measure == QualityMeasure::Shape ? e.shape : cell_quality(m, measure);
   const QualitySummary s = quality_summary(values, measure, options);
   const Histogram angles = angle_histogram(m, angle_bin);
@@ -235,7 +236,7 @@ int run_classify(const std::vector<std::string>& argv, std::ostream& out) {
   }
   const double min_degree = args.real("--min-degree", 0.0, 0.0, 100.0);
   const int list = args.integer("--list", 20, 0, 1 << 30);
-  const Mesh m = io::read_mesh(path, format_option(args, "--format"));
+  const Mesh m = io::read_mesh(path, format_option(args, "--format"), progress_line());
   if (m.cell_dimension < 2) throw InvalidMeshError(path + ": classification needs triangles or tetrahedra");
   const Classification c = classify_cells(m);
   std::vector<Index> selected;
@@ -281,7 +282,7 @@ int run_hull(const std::vector<std::string>& argv, std::ostream& out) {
   options.interfaces = args.flag("--interfaces");
   options.boundary = !args.flag("--no-boundary");
   if (!options.boundary && !options.interfaces) throw UsageError("--no-boundary without --interfaces selects nothing");
-  const Mesh m = io::read_mesh(path, format_option(args, "--format"));
+  const Mesh m = io::read_mesh(path, format_option(args, "--format"), progress_line());
   if (m.cell_dimension < 1) throw InvalidMeshError(path + ": a mesh of points has no hull");
   const Mesh h = hull(m, options);
   io::write_mesh(h, *output, format_option(args, "--to"));
@@ -325,7 +326,7 @@ int run_convert(const std::vector<std::string>& argv, std::ostream& out) {
   const std::string& in_path = args.positional()[0];
   const std::string& out_path = args.positional()[1];
   const auto to = format_option(args, "--to");
-  const Mesh m = io::read_mesh(in_path, format_option(args, "--from"));
+  const Mesh m = io::read_mesh(in_path, format_option(args, "--from"), progress_line());
   io::write_mesh(m, out_path, to);
   out << in_path << " -> " << out_path << " (" << io::format_info(to.value_or(io::format_for_path(out_path))).description
       << "): " << m.cell_count() << ' ' << plural_cells(m) << ", " << m.vertex_count() << " vertices\n";

@@ -7,6 +7,7 @@
 
 #include "cli/args.h"
 #include "cli/json.h"
+#include "cli/progress_line.h"
 #include "cli/report.h"
 #include "core/image/image_mesher.h"
 #include "core/image/render.h"
@@ -160,7 +161,7 @@ int run_image(const std::vector<std::string>& argv, std::ostream& out) {
       const double t = from + k * step;
       if (t > to + 1e-9) break;
       params.threshold_percent = t;
-      const image::ImageMeshResult r = pipeline.run(params);
+      const image::ImageMeshResult r = pipeline.run(params, nullptr, progress_line());
       const auto& rep = r.report;
       char line[256];
       if (csv) {
@@ -176,7 +177,7 @@ int run_image(const std::vector<std::string>& argv, std::ostream& out) {
     return 0;
   }
 
-  const image::ImageMeshResult result = pipeline.run(params);
+  const image::ImageMeshResult result = pipeline.run(params, nullptr, progress_line());
   io::write_mesh(result.mesh, *output, format_option(args, "--to"));
   if (auto mask = args.value("--mask")) {
     const auto& m = pipeline.important(params);
@@ -216,7 +217,7 @@ int run_render(const std::vector<std::string>& argv, std::ostream& out) {
       throw UsageError(e.what());
     }
   }
-  const Mesh mesh = io::read_mesh(args.positional()[0], format_option(args, "--format"));
+  const Mesh mesh = io::read_mesh(args.positional()[0], format_option(args, "--format"), progress_line());
   const image::Image picture = image::render_mesh(mesh, options);
   io::write_image(*output, picture);
   out << args.positional()[0] << " -> " << *output << " (" << picture.width << " x " << picture.height << " pixels)\n";

@@ -8,6 +8,7 @@
 
 #include "cli/args.h"
 #include "cli/json.h"
+#include "cli/progress_line.h"
 #include "cli/report.h"
 #include "core/engines/mesher.h"
 #include "core/engines/remesh.h"
@@ -86,17 +87,18 @@ int run_engine(const Args& args, EngineOptions options, const std::string& input
   } catch (const InvalidArgumentError& e) {
     throw UsageError(e.what());
   }
-  engines::check_input(*engine, options.request);  // an input the engine cannot take: exit 2
   try {
-    engines::check_request(*engine, options.request);
+    engines::check_options(*engine, options.request);
   } catch (const InvalidArgumentError& e) {
     throw UsageError(e.what());  // an option the engine does not take is a usage error
   }
+  engines::check_input(*engine, options.request);  // an input the engine cannot take: an input error (exit 2)
+  progress_stage(progress_line(), "meshing with " + options.engine);
   engines::MeshResult result = engine->mesh(options.request);
   if (plan) engines::finish_remesh(result, *plan);
   io::write_mesh(result.mesh, *output, format_option(args, "--to"));
   const engines::MeshReport& rep = result.report;
-  const CellEvaluation e = evaluate_cells(result.mesh);
+  const CellEvaluation e = evaluate_cells(result.mesh, progress_line());
   const QualitySummary q = quality_summary(e.shape, QualityMeasure::Shape);
   const QualitySummary lo = quality_summary(e.min_angle, QualityMeasure::MinAngle);
   std::map<Index, std::size_t> regions;
@@ -162,7 +164,7 @@ int run_remesh(const std::vector<std::string>& argv, std::ostream& out) {
   const Args args(argv, kFlags, kValued);
   args.require_positional(1, "IN");
   const std::string& path = args.positional()[0];
-  const Mesh input = io::read_mesh(path, format_option(args, "--format"));
+  const Mesh input = io::read_mesh(path, format_option(args, "--format"), progress_line());
   EngineOptions options = parse_engine_options(args, 3);
   if (options.request.triangulation == engines::Triangulation::Delaunay) throw UsageError("remesh builds a constrained mesh; --delaunay does not apply");
   engines::RemeshPlan plan = engines::plan_remesh(input, options.request, path);

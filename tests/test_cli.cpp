@@ -5,6 +5,7 @@
 #include <QJsonObject>
 #include <QProcess>
 
+#include <algorithm>
 #include <fstream>
 
 #include "core/classify.h"
@@ -14,6 +15,7 @@
 #include "core/sample.h"
 #include <QFileInfo>
 
+#include "core/geometry.h"
 #include "test_support.h"
 
 using namespace amesh;
@@ -255,6 +257,87 @@ class TestCli : public QObject {
     QVERIFY(r.out.contains(QString("(cell %1)").arg(s.worst_cell)));
     const Run info = amesh_cli({"info", test::shared_file("meshes/tet/example.poly").c_str(), "--json"});
     QCOMPARE(json_of(info)["regions"].toInt(), 2);
+  }
+
+  // The studio-flow issue's CLI defects: one column per quantity, one region is no region to keep,
+  // an input the engine cannot take is an input error, the hull report, the progress line.
+  void cells_csv_has_one_column_per_quantity() {
+    test::TempDir dir;
+    const std::string path = dir.file("square.vtu");
+    QCOMPARE(amesh_cli({"generate", "square", "--n", "4", "-o", path.c_str()}).code, 0);
+    const std::string csv = dir.file("cells.csv");
+    QCOMPARE(amesh_cli({"quality", path.c_str(), "--cells", csv.c_str()}).code, 0);
+    std::ifstream f(csv);
+    std::string header;
+    std::getline(f, header);
+    QCOMPARE(QString::fromStdString(header), QString("cell,region,shape,min_angle,max_angle,class,degree,degenerate"));
+    std::string row;
+    std::getline(f, row);
+    QCOMPARE(QString::fromStdString(row).split(',').size(), 8);
+  }
+
+  void remesh_takes_one_region_and_refuses_inputs_with_a_reason() {
+    test::TempDir dir;
+    const std::string box = dir.file("box.vtu");
+    QCOMPARE(amesh_cli({"generate", "box", "--n", "3", "-o", box.c_str()}).code, 0);
+    // No regions (one region): cgal3d takes it.
+    Mesh m = io::read_mesh(box);
+    m.regions.clear();
+    const std::string none = dir.file("none.vtu");
+    io::write_mesh(m, none);
+    const QStringList fast{"--engine", "cgal3d", "--option", "perturb=0", "--option", "exude=0", "--option", "lloyd=0", "--option", "odt=0"};
+    const Run one = amesh_cli(QStringList{"remesh", QString::fromStdString(none), "-o", QString::fromStdString(dir.file("one.vtu")), "--json"} + fast);
+    QVERIFY2(one.code == 0, qPrintable(one.err));
+    const Mesh result = io::read_mesh(dir.file("one.vtu"));
+    QCOMPARE(result.cell_dimension, 3);
+    QVERIFY(!result.has_regions());
+    // Two regions: an input error with the reason, exit 2, no usage text.
+    const std::string two = dir.file("two.vtu");
+    m.regions.assign(m.cell_count(), 0);
+    for (std::size_t c = 0; c < m.cell_count(); ++c) m.regions[c] = cell_barycentre(m, c)[0] < 0.5 ? 1 : 2;
+    io::write_mesh(m, two);
+    const Run refused = amesh_cli({"remesh", two.c_str(), "-o", dir.file("x.vtu").c_str(), "--engine", "cgal3d"});
+    QCOMPARE(refused.code, 2);
+    QVERIFY2(refused.err.contains("cannot keep regions") && !refused.err.contains("usage:"), qPrintable(refused.err));
+    // One region id other than 0 comes back on every cell.
+    m.regions.assign(m.cell_count(), 7);
+    io::write_mesh(m, two);
+    QCOMPARE(amesh_cli(QStringList{"remesh", QString::fromStdString(two), "-o", QString::fromStdString(dir.file("seven.vtu"))} + fast).code, 0);
+    const Mesh seven = io::read_mesh(dir.file("seven.vtu"));
+    QVERIFY(seven.has_regions());
+    QVERIFY(std::all_of(seven.regions.begin(), seven.regions.end(), [](Index r) { return r == 7; }));
+  }
+
+  void hull_reports_genus_and_manifoldness() {
+    test::TempDir dir;
+    const std::string box = dir.file("box.vtu");
+    QCOMPARE(amesh_cli({"generate", "box", "--n", "3", "-o", box.c_str()}).code, 0);
+    const QJsonObject j = json_of(amesh_cli({"hull", box.c_str(), "-o", dir.file("h.off").c_str(), "--json"}));
+    QVERIFY(j["closed"].toBool() && j["manifold"].toBool());
+    QCOMPARE(j["components"].toInt(), 1);
+    QCOMPARE(j["genus"].toInt(), 0);
+    QVERIFY(std::abs(j["area"].toDouble() - 6.0) < 1e-9);
+  }
+
+  void progress_line_on_a_terminal_only() {
+    test::TempDir dir;
+    const std::string box = dir.file("box.vtu");
+    QCOMPARE(amesh_cli({"generate", "box", "--n", "4", "-o", box.c_str()}).code, 0);
+    // Through a pseudo-terminal (script(1)): the line shows and is cleared before the output.
+    auto through_tty = [&](const QString& extra) {
+      QProcess p;
+      p.start("script", {"-qec", QStringLiteral("%1 quality %2 %3").arg(AMESH_BINARY, QString::fromStdString(box), extra), "/dev/null"});
+      p.waitForFinished(60000);
+      return QString::fromUtf8(p.readAllStandardOutput());
+    };
+    const QString shown = through_tty("");
+    QVERIFY2(shown.contains("amesh: reading box.vtu") && shown.contains("\033[K") && shown.contains("cells"), qPrintable(shown));
+    const QString quiet = through_tty("--quiet");
+    QVERIFY2(!quiet.contains("amesh: reading") && quiet.contains("cells"), qPrintable(quiet));
+    // Not a terminal: nothing on stderr.
+    const Run piped = amesh_cli({"quality", box.c_str()});
+    QCOMPARE(piped.code, 0);
+    QVERIFY2(piped.err.isEmpty(), qPrintable(piped.err));
   }
 };
 

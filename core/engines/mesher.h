@@ -99,8 +99,9 @@ std::string default_engine(int dimension);
 
 // Throws InvalidArgumentError naming the first property of `request` that `engine` lacks.
 void check_request(const Mesher& engine, const MeshRequest& request);
-// The part of check_request about the input itself (its dimension, points, regions, holes):
-// throws InvalidMeshError, an input error rather than a wrong option.
+// The two halves of check_request: the input itself (its dimension, points, regions, holes),
+// thrown as InvalidMeshError (an input error), and the options (InvalidArgumentError).
 void check_input(const Mesher& engine, const MeshRequest& request);
+void check_options(const Mesher& engine, const MeshRequest& request);
 
 }  // namespace amesh::engines

@@ -1,4 +1,5 @@
 #include <algorithm>
+#include <optional>
 #include <cmath>
 
 #include "core/engines/engine_factories.h"
@@ -35,27 +36,34 @@ void finish_report(MeshResult& result, const MeshRequest& request, std::chrono::
 
 std::string default_engine(int dimension) { return dimension == 2 ? "cgal2d" : "tetgen"; }
 
-void check_input(const Mesher& engine, const MeshRequest& request) {
+namespace {
+
+// What the input itself asks of the engine and it cannot do (its dimension, points, regions,
+// holes), or nothing.
+std::optional<std::string> input_problem(const Mesher& engine, const MeshRequest& request) {
   const Capabilities c = engine.capabilities();
-  const std::string who = "engine " + engine.name();
-  auto refuse = [&who](const std::string& what) { throw InvalidMeshError(who + " cannot " + what); };
+  const std::string who = "engine " + engine.name() + " cannot ";
   if (request.input.dimension != c.dimension) {
-    refuse("mesh a " + std::to_string(request.input.dimension) + "D input (it meshes " + std::to_string(c.dimension) + "D input)");
+    return who + "mesh a " + std::to_string(request.input.dimension) + "D input (it meshes " + std::to_string(c.dimension) + "D input)";
   }
-  if (request.input.point_count() == 0) throw InvalidMeshError("the input has no points");
-  if (!request.input.regions.empty() && !c.regions) refuse("keep regions (the input has " + std::to_string(request.input.regions.size()) + ")");
-  if (!request.input.holes.empty() && !c.holes) refuse("cut holes (the input has " + std::to_string(request.input.holes.size() / static_cast<std::size_t>(request.input.dimension)) + ")");
+  if (request.input.point_count() == 0) return std::string("the input has no points");
+  if (!request.input.regions.empty() && !c.regions) return who + "keep regions (the input has " + std::to_string(request.input.regions.size()) + ")";
+  if (!request.input.holes.empty() && !c.holes) {
+    return who + "cut holes (the input has " + std::to_string(request.input.holes.size() / static_cast<std::size_t>(request.input.dimension)) + ")";
+  }
+  return std::nullopt;
 }
 
-void check_request(const Mesher& engine, const MeshRequest& request) {
+}  // namespace
+
+void check_input(const Mesher& engine, const MeshRequest& request) {
+  if (auto problem = input_problem(engine, request)) throw InvalidMeshError(*problem);
+}
+
+void check_options(const Mesher& engine, const MeshRequest& request) {
   const Capabilities c = engine.capabilities();
-  check_input(engine, request);
   const std::string who = "engine " + engine.name();
   auto refuse = [&who](const std::string& what) { throw InvalidArgumentError(who + " cannot " + what); };
-  if (request.input.dimension != c.dimension) {
-    refuse("mesh a " + std::to_string(request.input.dimension) + "D input (it meshes " + std::to_string(c.dimension) + "D input)");
-  }
-  if (request.input.point_count() == 0) throw InvalidArgumentError("the input has no points");
   if (request.triangulation == Triangulation::Delaunay && !c.delaunay) refuse("build a plain Delaunay triangulation");
   if (request.triangulation == Triangulation::Conforming && !c.conforming) refuse("build a conforming Delaunay mesh");
   if (request.triangulation == Triangulation::Constrained && !c.constrained) refuse("build a constrained Delaunay mesh");
@@ -70,9 +78,7 @@ void check_request(const Mesher& engine, const MeshRequest& request) {
   if (request.max_size > 0 && !c.max_size) refuse("bound the cell size");
   if (!request.split_boundary && !c.keep_boundary) refuse("keep the boundary free of Steiner points");
   if (!request.extra_points.empty() && !c.extra_points) refuse("insert extra points");
-  if (!request.input.regions.empty() && !c.regions) refuse("keep regions (the input has " + std::to_string(request.input.regions.size()) + ")");
-  if (!request.input.holes.empty() && !c.holes) refuse("cut holes (the input has " + std::to_string(request.input.holes.size() / static_cast<std::size_t>(request.input.dimension)) + ")");
-  if (request.extra_points.size() % static_cast<std::size_t>(request.input.dimension) != 0) {
+  if (request.input.dimension > 0 && request.extra_points.size() % static_cast<std::size_t>(request.input.dimension) != 0) {
     throw InvalidArgumentError("extra points must have " + std::to_string(request.input.dimension) + " coordinates each");
   }
   for (const auto& [option, value] : request.engine_options) {
@@ -86,6 +92,11 @@ void check_request(const Mesher& engine, const MeshRequest& request) {
   if (request.triangulation == Triangulation::Delaunay && (request.min_angle > 0 || request.radius_edge > 0 || request.max_size > 0)) {
     throw InvalidArgumentError("a plain Delaunay triangulation takes no quality or size bounds (ask for a constrained mesh)");
   }
+}
+
+void check_request(const Mesher& engine, const MeshRequest& request) {
+  if (auto problem = input_problem(engine, request)) throw InvalidArgumentError(*problem);
+  check_options(engine, request);
 }
 
 }  // namespace amesh::engines
