@@ -361,6 +361,7 @@ void ImagePanel::refresh_overlay() {
       scene_->clear_overlay();
     }
     overlay_ms_ = static_cast<double>(timer.nsecsElapsed()) * 1e-6;
+    overlay_threshold_ = item->params.threshold_percent;
     important_label_->setText(QStringLiteral("%1 important, %2 after thinning (%3 ms)").arg(count(important_), count(thinned_), number(overlay_ms_, 1)));
   } catch (const std::exception& e) {
     important_label_->setText(QString::fromUtf8(e.what()));

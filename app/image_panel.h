@@ -6,6 +6,7 @@
 
 #include <QWidget>
 
+#include <limits>
 #include <memory>
 
 #include "app/document.h"
@@ -60,6 +61,9 @@ class ImagePanel : public QWidget {
   JobRunner* preview_jobs() const { return preview_jobs_; }
   // Milliseconds the last overlay update took (mask and texture), for the status line.
   double last_overlay_ms() const { return overlay_ms_; }
+  // The threshold the overlay shows (NaN before the first), and whether an update is queued.
+  double overlay_threshold() const { return overlay_threshold_; }
+  bool overlay_pending() const { return overlay_pending_; }
 
  signals:
   void message(const QString& text);
@@ -93,6 +97,7 @@ class ImagePanel : public QWidget {
   bool preview_pending_ = false;
   bool overlay_pending_ = false;
   double overlay_ms_ = 0;
+  double overlay_threshold_ = std::numeric_limits<double>::quiet_NaN();
   int gesture_ = 0, gestures_ = 0;  // the running slider drag (0: none) and the drags so far
   QWidget* tolerance_row_ = nullptr;
   std::size_t important_ = 0, thinned_ = 0;

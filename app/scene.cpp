@@ -466,6 +466,16 @@ void Scene::end_compare() {
   sync();
 }
 
-void Scene::render() { view_->request_render(); }
+void Scene::render() {
+  // Depth peeling sorts the fragments of faded meshes; it costs several passes over the whole
+  // viewport (65 ms a frame in software on a megapixel image), so it is on only while a drawn
+  // mesh is faded. Images, the overlay and the wireframe preview are flat and drawn in order.
+  bool faded = false;
+  for (const auto& [id, layer] : meshes_) faded = faded || (layer->translucent() && drawn(id));
+  if (compare_right_layer_) faded = faded || compare_right_layer_->translucent();
+  view_->renderer()->SetUseDepthPeeling(faded);
+  if (compare_right_) compare_right_->SetUseDepthPeeling(faded);
+  view_->request_render();
+}
 
 }  // namespace amesh::app

@@ -11,3 +11,9 @@ add_executable(bench_image bench_image.cpp)
 target_link_libraries(bench_image PRIVATE amesh_image amesh_io benchmark::benchmark CGAL::CGAL)
 target_compile_definitions(bench_image PRIVATE AMESH_SHARED_DATA="${AMESH_SHARED_DATA}")
 amesh_warnings(bench_image)
+
+# The studio driven under Xvfb (no Google Benchmark: it runs the Qt event loop).
+add_executable(bench_studio bench_studio.cpp)
+target_link_libraries(bench_studio PRIVATE amesh_app)
+set_target_properties(bench_studio PROPERTIES AUTOMOC ON)
+amesh_warnings(bench_studio)

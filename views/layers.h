@@ -65,6 +65,8 @@ class MeshLayer {
   // those the clip keeps are drawn.
   void set_highlight(const std::vector<Index>& cells);
   const std::vector<Index>& highlight() const { return highlight_; }
+  // Drawn translucent (faded behind a highlight, or with an opacity below 1).
+  bool translucent() const { return visible_ && (!highlight_.empty() || opacity_ < 1.0); }
   // The highlighted cells that are drawn (those the clipping plane keeps).
   std::size_t drawn_highlight_count() const { return drawn_highlight_; }
   // Where the layer is drawn (the mesh is not changed). Picking and cell_centre follow it.

@@ -111,6 +111,7 @@ void VtkViewport::paintGL() {
   // this widget's, which Qt composes into the window.
   window_->SetFrameBlitModeToBlitToCurrent();
   window_->Render();
+  emit rendered();
 }
 
 void VtkViewport::forward_position(const QPointF& position, Qt::KeyboardModifiers modifiers, bool repeat) {

@@ -37,6 +37,8 @@ class VtkViewport : public QOpenGLWidget {
   QImage snapshot();
 
  signals:
+  // A frame was drawn (after paintGL's render): benchmarks time what reaches the screen by it.
+  void rendered();
   // A left click without a drag (for picking), in VTK display coordinates (y up).
   void clicked(int x, int y, Qt::KeyboardModifiers modifiers);
   // The mouse moved over the viewport (display coordinates, y up).

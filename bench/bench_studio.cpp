@@ -1,0 +1,380 @@
+// Studio benchmarks under Xvfb, driving the real window:
+//
+//   bench_studio slider IMAGE   the threshold slider of the Image Meshing panel, moved with mouse
+//                               events on the slider: value change -> redrawn overlay (single
+//                               moves), and a fast 20-step drag -> settled after release; side by
+//                               side, the overlay update as a mask texture (now) against the VTK
+//                               point set it was before, on the same masks.
+//   bench_studio open MESH [PVPYTHON]
+//                               start to first picture of a mesh (read, evaluate, actors,
+//                               histogram), then a histogram-bar click to its highlighted cells on
+//                               screen; side by side with ParaView (pvpython: read the same file,
+//                               MeshQuality shape, render, 20-bin histogram), each a fresh process
+//                               timed from its launch by this program.
+//   bench_studio open-child MESH   (internal) the studio's half of `open`.
+#include <QApplication>
+#include <QCheckBox>
+#include <QFile>
+#include <QChart>
+#include <QElapsedTimer>
+#include <QFileInfo>
+#include <QMouseEvent>
+#include <QProcess>
+#include <QSlider>
+#include <QStyle>
+#include <QStyleOptionSlider>
+#include <QTemporaryDir>
+#include <QTimer>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <functional>
+#include <map>
+#include <numeric>
+#include <vector>
+
+#include "app/main_window.h"
+#include "views/layers.h"
+
+using amesh::app::MainWindow;
+
+namespace {
+
+double now_ms(const QElapsedTimer& t) { return static_cast<double>(t.nsecsElapsed()) * 1e-6; }
+
+// Runs the event loop until `done()` holds (checked after every frame and every 5 ms).
+bool wait_for(const std::function<bool()>& done, int timeout_ms = 30000) {
+  QElapsedTimer t;
+  t.start();
+  while (!done()) {
+    if (t.elapsed() > timeout_ms) return false;
+    QApplication::processEvents(QEventLoop::AllEvents, 5);
+  }
+  return true;
+}
+
+QPoint handle_centre(QSlider* s) {
+  QStyleOptionSlider o;
+  o.initFrom(s);
+  o.orientation = s->orientation();
+  o.minimum = s->minimum();
+  o.maximum = s->maximum();
+  o.sliderPosition = s->value();
+  o.sliderValue = s->value();
+  return s->style()->subControlRect(QStyle::CC_Slider, &o, QStyle::SC_SliderHandle, s).center();
+}
+
+// Pixels per slider step.
+double pixels_per_step(QSlider* s) {
+  QStyleOptionSlider o;
+  o.initFrom(s);
+  o.orientation = s->orientation();
+  const QRect groove = s->style()->subControlRect(QStyle::CC_Slider, &o, QStyle::SC_SliderGroove, s);
+  const QRect handle = s->style()->subControlRect(QStyle::CC_Slider, &o, QStyle::SC_SliderHandle, s);
+  return double(groove.width() - handle.width()) / double(s->maximum() - s->minimum());
+}
+
+void mouse(QWidget* w, QEvent::Type type, const QPoint& p, bool post) {
+  const Qt::MouseButton button = type == QEvent::MouseMove ? Qt::NoButton : Qt::LeftButton;
+  const Qt::MouseButtons buttons = type == QEvent::MouseButtonRelease ? Qt::NoButton : Qt::LeftButton;
+  auto* e = new QMouseEvent(type, p, w->mapToGlobal(p), button, buttons, Qt::NoModifier);
+  if (post) {
+    QCoreApplication::postEvent(w, e);
+  } else {
+    QApplication::sendEvent(w, e);
+    delete e;
+  }
+}
+
+struct Stats {
+  double median, p90, max;
+};
+Stats stats(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return {v[v.size() / 2], v[std::min(v.size() - 1, v.size() * 9 / 10)], v.back()};
+}
+
+int slider_bench(const QString& image) {
+  MainWindow w;
+  w.set_confirm_quit(false);
+  w.resize(1600, 1000);
+  w.show();
+  int frames = 0;
+  QObject::connect(w.viewport(), &amesh::views::VtkViewport::rendered, [&frames] { ++frames; });
+  auto frame_alone = [&] {
+    std::vector<double> v;
+    for (int k = 0; k < 10; ++k) {
+      const int before = frames;
+      QElapsedTimer f;
+      f.start();
+      w.viewport()->update();
+      wait_for([&] { return frames > before; });
+      v.push_back(now_ms(f));
+    }
+    return stats(v).median;
+  };
+  wait_for([&] { return frames > 0; });
+  const double empty_frame = frame_alone();
+  w.operations()->open_file(image);
+  if (!wait_for([&] { return !w.jobs()->busy() && w.document()->size() == 1; })) return 1;
+  auto* panel = w.image_panel();
+  panel->live_preview()->setChecked(false);  // the overlay alone (the preview runs on its own thread anyway)
+  QSlider* slider = panel->threshold_slider();
+  slider->setValue(8);  // 4 %
+  auto overlay_shows = [&](double threshold) { return !panel->overlay_pending() && panel->overlay_threshold() == threshold; };
+  wait_for([&] { return overlay_shows(4.0); });
+  QApplication::processEvents();
+  const double step_px = pixels_per_step(slider);
+
+  // Single moves: press the handle, move one step, release; time to the frame with that overlay.
+  std::vector<double> single, counts;
+  QElapsedTimer t;
+  for (int k = 0; k < 30; ++k) {
+    const int target = slider->value() + (k % 2 == 0 ? 3 : -2);
+    const QPoint a = handle_centre(slider);
+    const QPoint b = a + QPoint(static_cast<int>(std::lround((target - slider->value()) * step_px)), 0);
+    mouse(slider, QEvent::MouseButtonPress, a, false);
+    t.start();
+    mouse(slider, QEvent::MouseMove, b, false);
+    const double threshold = slider->value() / 2.0;
+    const int before = frames;
+    wait_for([&] { return overlay_shows(threshold) && frames > before; });
+    single.push_back(now_ms(t));
+    counts.push_back(static_cast<double>(panel->thinned_count()));
+    mouse(slider, QEvent::MouseButtonRelease, b, false);
+    wait_for([&] { return !panel->overlay_pending(); });
+  }
+  // What a frame costs alone (nothing changed), empty and with the image, and the overlay
+  // computation of the last move.
+  std::printf("a frame alone: %.1f ms empty, %.1f ms with the image and overlay; overlay computation (mask + texture) of the last move %.1f ms\n",
+              empty_frame, frame_alone(), panel->last_overlay_ms());
+  // Fast drags: 20 moves queued at once (as a fast mouse delivers them), then the release; time
+  // from the release being handled to the frame showing the final value, nothing left queued.
+  std::vector<double> settle, drag_frames;
+  for (int k = 0; k < 10; ++k) {
+    slider->setValue(8);
+    wait_for([&] { return overlay_shows(4.0); });
+    QApplication::processEvents();
+    const QPoint a = handle_centre(slider);
+    mouse(slider, QEvent::MouseButtonPress, a, false);
+    QPoint p = a;
+    for (int i = 1; i <= 20; ++i) {
+      p = a + QPoint(static_cast<int>(std::lround(i * 2 * step_px)), 0);
+      mouse(slider, QEvent::MouseMove, p, true);
+    }
+    mouse(slider, QEvent::MouseButtonRelease, p, true);
+    QElapsedTimer released;
+    bool seen_release = false;
+    struct Filter : QObject {
+      std::function<void()> on_release;
+      bool eventFilter(QObject*, QEvent* e) override {
+        if (e->type() == QEvent::MouseButtonRelease) on_release();
+        return false;
+      }
+    } filter;
+    filter.on_release = [&] {
+      released.start();
+      seen_release = true;
+    };
+    slider->installEventFilter(&filter);
+    const int start_frames = frames;
+    wait_for([&] { return seen_release; });
+    const double final_threshold = slider->value() / 2.0;
+    const int before = frames;
+    wait_for([&] { return overlay_shows(final_threshold) && frames > before; });
+    settle.push_back(now_ms(released));
+    drag_frames.push_back(frames - start_frames);
+    slider->removeEventFilter(&filter);
+  }
+  // The same single moves with the overlay drawn as VTK points, as it was before (the points
+  // rebuilt from the mask on every move, the texture hidden).
+  std::vector<double> single_points;
+  {
+    amesh::views::PointsLayer old_overlay;
+    old_overlay.add_to(w.viewport()->renderer());
+    w.scene()->clear_overlay();
+    const amesh::app::Item& it = w.document()->items()[0];
+    amesh::image::ImagePipeline old_pipeline(*it.image);
+    auto params = it.params;
+    for (int k = 0; k < 30; ++k) {
+      params.threshold_percent += k % 2 == 0 ? 1.5 : -1.0;
+      t.start();
+      const auto& mask = old_pipeline.important(params);
+      std::vector<double> xy;
+      const int wd = it.image->width, h = it.image->height;
+      for (int row = 0; row < h; ++row)
+        for (int x = 0; x < wd; ++x)
+          if (mask[static_cast<std::size_t>(row) * static_cast<std::size_t>(wd) + static_cast<std::size_t>(x)]) {
+            xy.push_back(x + 0.5);
+            xy.push_back(h - row - 0.5);
+          }
+      old_overlay.set_points(xy);
+      const int before = frames;
+      w.viewport()->update();
+      wait_for([&] { return frames > before; });
+      single_points.push_back(now_ms(t));
+    }
+    old_overlay.remove_from(w.viewport()->renderer());
+  }
+  // Side by side on the same masks: the overlay as a mask texture (now) and as VTK points (before).
+  const amesh::app::Item* item = &w.document()->items()[0];
+  amesh::image::ImagePipeline pipeline(*item->image);
+  std::vector<double> texture, points;
+  amesh::views::MaskLayer mask_layer;
+  amesh::views::PointsLayer point_layer;
+  for (int k = 0; k < 10; ++k) {
+    auto params = item->params;
+    params.threshold_percent = 3.0 + k;
+    const auto& mask = pipeline.important(params);
+    QElapsedTimer m;
+    m.start();
+    mask_layer.set_mask(mask, item->image->width, item->image->height);
+    texture.push_back(now_ms(m));
+    m.start();
+    std::vector<double> xy;
+    const int wd = item->image->width, h = item->image->height;
+    for (int row = 0; row < h; ++row)
+      for (int x = 0; x < wd; ++x)
+        if (mask[static_cast<std::size_t>(row) * static_cast<std::size_t>(wd) + static_cast<std::size_t>(x)]) {
+          xy.push_back(x + 0.5);
+          xy.push_back(h - row - 0.5);
+        }
+    point_layer.set_points(xy);
+    points.push_back(now_ms(m));
+  }
+  const Stats s = stats(single), d = stats(settle), tx = stats(texture), pt = stats(points);
+  std::printf("slider on %s (%d x %d), %.0f important vertices per move (median)\n", QFileInfo(image).fileName().toLocal8Bit().constData(),
+              item->image->width, item->image->height, stats(counts).median);
+  std::printf("| measure | median | p90 | max | target |\n|---|---|---|---|---|\n");
+  std::printf("| value change -> overlay on screen (30 single moves) | %.1f ms | %.1f ms | %.1f ms | <= 50 ms |\n", s.median, s.p90, s.max);
+  std::printf("| 20-step drag: release -> settled (10 drags, %.0f frames each) | %.1f ms | %.1f ms | %.1f ms | <= 100 ms |\n", stats(drag_frames).median,
+              d.median, d.p90, d.max);
+  const Stats sp = stats(single_points);
+  std::printf("| the same moves with the overlay as VTK points (before) | %.1f ms | %.1f ms | %.1f ms | |\n", sp.median, sp.p90, sp.max);
+  std::printf("| overlay update as mask texture (now) | %.2f ms | %.2f ms | %.2f ms | |\n", tx.median, tx.p90, tx.max);
+  std::printf("| overlay update as VTK points (before) | %.2f ms | %.2f ms | %.2f ms | |\n", pt.median, pt.p90, pt.max);
+  return 0;
+}
+
+// The studio's half of `open`: prints the milliseconds since launch (as the parent measures them,
+// the parent adds the process start) at the first picture and at the highlighted bar.
+int open_child(const QString& mesh) {
+  QElapsedTimer since_main;
+  since_main.start();
+  MainWindow w;
+  w.set_confirm_quit(false);
+  w.resize(1600, 1000);
+  w.show();
+  int frames = 0;
+  QObject::connect(w.viewport(), &amesh::views::VtkViewport::rendered, [&frames] { ++frames; });
+  const double window_ready = now_ms(since_main);
+  w.operations()->open_file(mesh);
+  if (!wait_for([&] { return !w.jobs()->busy() && w.document()->size() == 1; }, 120000)) return 1;
+  const double opened = now_ms(since_main);
+  const int after_open = frames;
+  if (!wait_for([&] { return frames > after_open && !w.histogram_chart()->categories().isEmpty(); })) return 1;
+  std::printf("FIRST_PICTURE %.1f (window %.0f, job and layers %.0f, frame %.0f ms)\n", now_ms(since_main), window_ready, opened - window_ready,
+              now_ms(since_main) - opened);
+  std::fflush(stdout);
+  // A bar click: the largest bin, through mouse events on the chart.
+  auto* chart = w.histogram_chart();
+  const auto& values = chart->series_data()[0].values;
+  const int bin = static_cast<int>(std::max_element(values.begin(), values.end()) - values.begin());
+  const QRectF area = chart->chart()->plotArea();
+  const double step = area.width() / chart->categories().size();
+  const QPoint p = chart->mapFromScene(chart->chart()->mapToScene(QPointF(area.left() + (bin + 0.5) * step, area.center().y())));
+  std::vector<double> clicks;
+  for (int k = 0; k < 5; ++k) {
+    w.quality_panel()->clear_highlight();
+    QApplication::processEvents();
+    QElapsedTimer t;
+    t.start();
+    mouse(chart->viewport(), QEvent::MouseButtonPress, p, false);
+    mouse(chart->viewport(), QEvent::MouseButtonRelease, p, false);
+    const int before = frames;
+    wait_for([&] { return !w.quality_panel()->highlighted().empty() && frames > before; });
+    clicks.push_back(now_ms(t));
+  }
+  std::printf("BAR_CLICK %.1f %zu\n", stats(clicks).median, w.quality_panel()->highlighted().size());
+  return 0;
+}
+
+// Runs `program args` and returns the milliseconds from its launch to each "KEY value" line.
+std::map<QString, double> timed_run(const QString& program, const QStringList& args, QString* output) {
+  QProcess p;
+  p.setProcessChannelMode(QProcess::MergedChannels);
+  QElapsedTimer t;
+  std::map<QString, double> at;
+  QObject::connect(&p, &QProcess::readyRead, [&] {
+    while (p.canReadLine()) {
+      const QString line = QString::fromUtf8(p.readLine()).trimmed();
+      *output += line + "\n";
+      const QString key = line.section(' ', 0, 0);
+      if (key == "FIRST_PICTURE" || key == "BAR_CLICK" || key == "HISTOGRAM") at[key] = now_ms(t);
+    }
+  });
+  t.start();
+  p.start(program, args);
+  p.waitForStarted();
+  while (p.state() != QProcess::NotRunning) {
+    QApplication::processEvents(QEventLoop::AllEvents, 5);
+    p.waitForFinished(5);
+  }
+  QApplication::processEvents();
+  return at;
+}
+
+int open_bench(const QString& mesh, const QString& pvpython, const QString& self) {
+  QString studio_out, pv_out;
+  const auto studio = timed_run(self, {"open-child", mesh}, &studio_out);
+  QTemporaryDir dir;
+  const QString script = dir.filePath("paraview_open.py");
+  {
+    QFile f(script);
+    f.open(QIODevice::WriteOnly);
+    f.write(
+        "import sys\n"
+        "from paraview.simple import *\n"
+        "r = OpenDataFile(sys.argv[1])\n"
+        "q = MeshQuality(Input=r)\n"
+        "q.TetQualityMeasure = 'Shape'\n"
+        "q.TriangleQualityMeasure = 'Shape'\n"
+        "view = CreateView('RenderView')\n"
+        "view.ViewSize = [1600, 1000]\n"
+        "d = Show(q, view)\n"
+        "ColorBy(d, ('CELLS', 'Quality'))\n"
+        "ResetCamera(view)\n"
+        "Render(view)\n"
+        "print('FIRST_PICTURE', flush=True)\n"
+        "h = Histogram(Input=q)\n"
+        "h.SelectInputArray = ['CELLS', 'Quality']\n"
+        "h.BinCount = 20\n"
+        "h.UpdatePipeline()\n"
+        "print('HISTOGRAM', flush=True)\n");
+  }
+  const auto pv = pvpython.isEmpty() ? std::map<QString, double>{} : timed_run(pvpython, {"--force-offscreen-rendering", script, mesh}, &pv_out);
+  std::printf("open %s (each a fresh process, timed from its launch)\n", QFileInfo(mesh).fileName().toLocal8Bit().constData());
+  std::printf("| | start -> first picture | start -> histogram | bar click -> highlighted cells on screen |\n|---|---|---|---|\n");
+  const double bar = studio.count("BAR_CLICK") ? studio_out.section("BAR_CLICK ", 1).section(' ', 0, 0).toDouble() : NAN;
+  auto get = [](const std::map<QString, double>& m, const char* k) { return m.count(k) ? m.at(k) : NAN; };
+  std::printf("| amesh-studio | %.0f ms | (with the picture) | %.1f ms |\n", get(studio, "FIRST_PICTURE"), bar);
+  if (!pvpython.isEmpty()) std::printf("| ParaView (pvpython) | %.0f ms | %.0f ms | |\n", get(pv, "FIRST_PICTURE"), get(pv, "HISTOGRAM"));
+  if (!studio.count("FIRST_PICTURE")) std::printf("studio output:\n%s\n", studio_out.toLocal8Bit().constData());
+  if (!pvpython.isEmpty() && !pv.count("FIRST_PICTURE")) std::printf("pvpython output:\n%s\n", pv_out.toLocal8Bit().constData());
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  amesh::views::VtkViewport::install_default_format();
+  QApplication app(argc, argv);
+  QApplication::setOrganizationName("AdaptiveMeshStudioBench");
+  const QStringList args = QApplication::arguments();
+  if (args.size() >= 3 && args[1] == "slider") return slider_bench(args[2]);
+  if (args.size() >= 3 && args[1] == "open-child") return open_child(args[2]);
+  if (args.size() >= 3 && args[1] == "open") return open_bench(args[2], args.value(3), args[0]);
+  std::fprintf(stderr, "usage: bench_studio slider IMAGE | open MESH [PVPYTHON]\n");
+  return 1;
+}
