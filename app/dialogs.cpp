@@ -7,6 +7,7 @@
 #include <QFormLayout>
 #include <QLabel>
 #include <QMessageBox>
+#include <QSettings>
 #include <QTextBrowser>
 #include <QVBoxLayout>
 
@@ -60,7 +61,19 @@ std::optional<RemeshChoice> ask_remesh(QWidget* parent, const QString& item_name
   split->setObjectName("split_boundary");
   split->setChecked(true);
   form->addRow(split);
+  // The last choice is the starting point.
+  QSettings settings;
+  engine->setCurrentText(settings.value("remesh/engine", engine->currentText()).toString());
+  radius_edge->setValue(settings.value("remesh/radius_edge", radius_edge->value()).toDouble());
+  max_volume->setValue(settings.value("remesh/max_volume", 0.0).toDouble());
+  min_dihedral->setValue(settings.value("remesh/min_dihedral", 0.0).toDouble());
+  split->setChecked(settings.value("remesh/split_boundary", true).toBool());
   if (!run_dialog(dialog, form)) return std::nullopt;
+  settings.setValue("remesh/engine", engine->currentText());
+  settings.setValue("remesh/radius_edge", radius_edge->value());
+  settings.setValue("remesh/max_volume", max_volume->value());
+  settings.setValue("remesh/min_dihedral", min_dihedral->value());
+  settings.setValue("remesh/split_boundary", split->isChecked());
   RemeshChoice c;
   c.engine = engine->currentText().toStdString();
   c.request.radius_edge = radius_edge->value();
@@ -74,7 +87,7 @@ std::optional<Transform> ask_placement(QWidget* parent, const QString& item_name
   QDialog dialog(parent);
   dialog.setWindowTitle("Place " + item_name);
   auto* form = new QFormLayout(&dialog);
-  form->addRow(new QLabel("Moves and turns the layer; the mesh itself is not changed.", &dialog));
+  form->addRow(new QLabel(QStringLiteral("<b>%1</b>: moves and turns the layer; the mesh itself is not changed.").arg(item_name.toHtmlEscaped()), &dialog));
   const char* names[] = {"dx", "dy", "dz"};
   QDoubleSpinBox* shift[3];
   for (int k = 0; k < 3; ++k) {

@@ -5,6 +5,8 @@
 
 #include <algorithm>
 
+#include "core/topology.h"
+
 namespace amesh::app {
 
 std::shared_ptr<const MeshEvaluation> evaluate_mesh(const Mesh& mesh, Progress* progress) {
@@ -14,6 +16,11 @@ std::shared_ptr<const MeshEvaluation> evaluate_mesh(const Mesh& mesh, Progress* 
   progress_check(progress);
   progress_stage(progress, "angle histogram");
   e->angles = angle_histogram(mesh, 5.0);
+  if (mesh.cell_dimension == 3) {
+    progress_check(progress);
+    progress_stage(progress, "cell neighbours");
+    e->neighbours = std::make_shared<const std::vector<Index>>(cell_neighbours(mesh));
+  }
   return e;
 }
 
@@ -98,7 +105,7 @@ Item Document::take_raw(ItemId id, std::size_t* position) {
   Item item = *it;
   items_.erase(it);
   endRemoveRows();
-  emit item_removed(id);
+  emit item_removed(id, item.parent);
   return item;
 }
 

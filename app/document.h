@@ -31,6 +31,7 @@ enum class ItemKind { Image, Mesh };
 struct MeshEvaluation {
   CellEvaluation cells;
   Histogram angles;
+  std::shared_ptr<const std::vector<Index>> neighbours;  // tetrahedra: cell_neighbours, for the view's faces
 };
 // Null for meshes the quality view does not cover (points, segments, tetrahedra in 2D).
 std::shared_ptr<const MeshEvaluation> evaluate_mesh(const Mesh& mesh, Progress* progress = nullptr);
@@ -93,7 +94,7 @@ class Document : public QAbstractItemModel {
 
  signals:
   void item_added(amesh::app::ItemId id);
-  void item_removed(amesh::app::ItemId id);
+  void item_removed(amesh::app::ItemId id, amesh::app::ItemId parent);
   void item_changed(amesh::app::ItemId id);
 
  private:

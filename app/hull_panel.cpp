@@ -143,7 +143,9 @@ void HullPanel::create() {
 
 void HullPanel::show_report(const HullReport& r, const HullPairs& pairs, const QString& caption) {
   report_data_ = r;
-  caption_->setText(caption);
+  caption_->setText(r.faces == 0 ? QStringLiteral("Nothing to extract: %1").arg(selection() == HullSelection::Interfaces ? "no faces lie between two regions." : "the mesh is closed, it has no boundary faces.")
+                                 : caption);
+  create_->setEnabled(r.faces > 0);
   const Item* item = doc_->find(item_);
   const bool volume = item && item->mesh && item->mesh->cell_dimension == 3;
   std::vector<std::pair<QString, QString>> rows = {

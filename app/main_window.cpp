@@ -19,7 +19,9 @@
 #include <QPainter>
 #include <QProgressBar>
 #include <QPushButton>
+#include <QAbstractSpinBox>
 #include <QScrollArea>
+#include <QScrollBar>
 #include <QSettings>
 #include <QSlider>
 #include <QStatusBar>
@@ -38,11 +40,34 @@ namespace {
 
 QString q(std::string_view s) { return QString::fromUtf8(s.data(), static_cast<int>(s.size())); }
 
+// The wheel over a panel scrolls the panel: a combo box, spin box or slider that passes under the
+// cursor takes the wheel only once the user has clicked it (it has focus).
+class WheelGuard : public QObject {
+ public:
+  WheelGuard(QScrollArea* scroll) : QObject(scroll), scroll_(scroll) {}
+  bool eventFilter(QObject* watched, QEvent* event) override {
+    auto* w = qobject_cast<QWidget*>(watched);
+    if (event->type() != QEvent::Wheel || !w || w->hasFocus()) return false;
+    QApplication::sendEvent(scroll_->verticalScrollBar(), event);
+    return true;
+  }
+
+ private:
+  QScrollArea* scroll_;
+};
+
 QWidget* scrolled(QWidget* w, QWidget* parent) {
   auto* scroll = new QScrollArea(parent);
   scroll->setWidget(w);
   scroll->setWidgetResizable(true);
   scroll->setFrameShape(QFrame::NoFrame);
+  auto* guard = new WheelGuard(scroll);
+  for (QWidget* child : w->findChildren<QWidget*>()) {
+    if (qobject_cast<QComboBox*>(child) || qobject_cast<QAbstractSpinBox*>(child) || qobject_cast<QSlider*>(child)) {
+      child->setFocusPolicy(Qt::StrongFocus);
+      child->installEventFilter(guard);
+    }
+  }
   return scroll;
 }
 
@@ -106,11 +131,21 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   connect(ops_, &Operations::error, this, &MainWindow::show_error);
   connect(ops_, &Operations::engine_warnings, this, [this](const QString& w) { job_warnings_ = w; });
   connect(ops_, &Operations::opened, this, [this](const QString& path) { add_recent(path); });
+  // A hull with interfaces is coloured by its region pairs (the Hull panel lists them).
+  connect(ops_, &Operations::hull_extracted, this, [this](ItemId, ItemId, const HullReport&, const HullPairs& pairs) {
+    if (pairs.pairs.size() > 1) action("colour_region")->setChecked(true);
+  });
   connect(&doc_, &Document::item_added, this, [this](ItemId id) {
     select_item(id);
     tree_->expandAll();
   });
-  connect(&doc_, &Document::item_removed, this, [this] { on_selection_changed(); });
+  // An item removed (deleted, or an undone open or result): its parent is selected when nothing
+  // else is, so that its panel and overlay come back; the cell description under the cursor goes.
+  connect(&doc_, &Document::item_removed, this, [this](ItemId, ItemId removed_parent) {
+    cell_label_->clear();
+    if (!selected_item() && doc_.find(removed_parent)) select_item(removed_parent);
+    on_selection_changed();
+  });
   connect(&doc_, &Document::item_changed, this, [this] { update_actions(); });
   connect(scene_, &Scene::compare_ended, this, [this] { quality_panel_->set_compare(0); });
   on_selection_changed();
@@ -319,13 +354,19 @@ void MainWindow::build_status_bar() {
 void MainWindow::wire_jobs() {
   connect(jobs_, &JobRunner::started, this, [this](const QString& title) {
     job_label_->setText(title + "...");
+    progress_->setRange(0, 1000);
     progress_->setValue(0);
     progress_->show();
     cancel_->show();
   });
   connect(jobs_, &JobRunner::progressed, this, [this](const QString& stage, double fraction) {
     job_label_->setText(jobs_->title() + (stage.isEmpty() ? QString() : ": " + stage));
-    progress_->setValue(static_cast<int>(std::lround(1000 * fraction)));
+    if (fraction < 0) {
+      progress_->setRange(0, 0);  // busy: a stage of unknown length
+    } else {
+      progress_->setRange(0, 1000);
+      progress_->setValue(static_cast<int>(std::lround(1000 * fraction)));
+    }
   });
   connect(jobs_, &JobRunner::idle, this, [this] {
     progress_->hide();

@@ -151,6 +151,10 @@ bool Operations::extract_hull(ItemId id, HullSelection selection) {
   return start("Extracting the " + what + " of " + name, [this, mesh, id, name, options, what](Progress& progress) -> JobRunner::Apply {
     progress.stage("finding the faces");
     Mesh found = hull(*mesh, options);
+    if (found.cell_count() == 0) {
+      throw InvalidMeshError(name.toStdString() + (options.interfaces && !options.boundary ? ": no faces lie between two regions (it has " + std::string(mesh->has_regions() ? "one region" : "no regions") + ")"
+                                                                                          : ": the mesh is closed, it has no boundary faces"));
+    }
     progress.check();
     progress.set(0.7);
     progress.stage("measuring the hull");

@@ -310,8 +310,10 @@ void QualityPanel::update_charts(bool histogram_only) {
   const QStringList bins = bin_labels(h, edges);
   std::vector<views::BarSeriesData> series{{item->name, {}, QColor(70, 120, 190)}};
   for (const auto c : h.counts) series[0].values.push_back(static_cast<double>(c));
-  if (!highlight_.empty()) {
+  {
     // The highlighted cells per bin, next to all cells: brushing in the viewport shows in the chart.
+    // Always present (empty without a highlight), so the bars do not move under the mouse when a
+    // click highlights.
     views::BarSeriesData marked{"highlighted", std::vector<double>(h.counts.size(), 0.0), QColor(255, 110, 20)};
     for (const Index c : highlight_)
       if (const int bin = bin_index(h, e->values[static_cast<std::size_t>(c)]); bin >= 0) marked.values[static_cast<std::size_t>(bin)] += 1.0;
@@ -334,8 +336,7 @@ void QualityPanel::update_charts(bool histogram_only) {
       for (double& v : all[k].values) v = totals[k] > 0 ? 100.0 * v / totals[k] : 0.0;
   };
   {
-    std::vector<double> totals{static_cast<double>(e->values.size())};
-    if (!highlight_.empty()) totals.push_back(static_cast<double>(e->values.size()));
+    std::vector<double> totals{static_cast<double>(e->values.size()), static_cast<double>(e->values.size())};
     if (o) totals.push_back(static_cast<double>(o->values.size()));
     as_shares(series, totals);
   }
@@ -457,6 +458,11 @@ void QualityPanel::cell_picked(ItemId item, Index cell) {
   const Item* it = doc_->find(item_);
   if (!e || !it || cell < 0 || static_cast<std::size_t>(cell) >= e->values.size()) return;
   set_highlight({cell}, QStringLiteral("picked cell %1").arg(cell));
+  // A picked cell is no class filter: the class boxes clear (the class chart marks its class).
+  for (QCheckBox* check : class_checks_) {
+    const QSignalBlocker block(check);
+    check->setChecked(false);
+  }
   std::set<int> angle_bins;
   for (const double a : cell_angles(*it->mesh, static_cast<std::size_t>(cell)))
     if (const int bin = bin_index(e->base->angles, a); bin >= 0) angle_bins.insert(bin);

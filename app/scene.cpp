@@ -78,7 +78,7 @@ void Scene::apply_style(views::MeshLayer& layer) {
 
 void Scene::add_layer(const Item& item) {
   if (item.kind == ItemKind::Mesh && item.mesh) {
-    auto layer = std::make_unique<views::MeshLayer>(item.mesh);
+    auto layer = std::make_unique<views::MeshLayer>(item.mesh, item.evaluation ? item.evaluation->neighbours : nullptr);
     apply_style(*layer);
     layer->add_to(view_->renderer());
     meshes_[item.id] = std::move(layer);
@@ -157,7 +157,7 @@ void Scene::sync() {
       const auto c = layer->cell_centre(marker_cell_);
       marker_.set_position(c);
     }
-    marker_.set_visible(ok && drawn(marker_item_));
+    marker_.set_visible(ok && drawn(marker_item_) && layer->kept_by_clip(marker_cell_));
   }
   // One legend: the active item's when it is drawn, else the last drawn mesh's.
   legend_item_ = 0;
@@ -228,6 +228,7 @@ void Scene::set_clip(bool on, int axis, double fraction) {
   clip_fraction_ = fraction;
   for (auto& [id, layer] : meshes_) layer->set_clip(on, axis, fraction);
   if (compare_right_layer_) compare_right_layer_->set_clip(on, axis, fraction);
+  if (views::MeshLayer* m = mesh_layer(marker_item_)) marker_.set_visible(drawn(marker_item_) && m->kept_by_clip(marker_cell_));
   render();
 }
 
@@ -357,7 +358,7 @@ void Scene::fly_to(ItemId item, Index cell) {
   marker_item_ = item;
   marker_cell_ = cell;
   marker_.set_position(c);
-  marker_.set_visible(drawn(item));
+  marker_.set_visible(drawn(item) && layer->kept_by_clip(cell));
   render();
 }
 
@@ -368,7 +369,7 @@ void Scene::clear_marker() {
   render();
 }
 
-bool Scene::marker_shown() const { return marker_item_ != 0 && drawn(marker_item_); }
+bool Scene::marker_shown() const { return marker_.visible(); }
 
 void Scene::set_overlay(ItemId owner, const std::vector<std::uint8_t>& mask, int width, int height) {
   overlay_owner_ = owner;

@@ -18,7 +18,11 @@ void enable_progress_line(bool on) {
     return;
   }
   g_progress = std::make_unique<Progress>([](const std::string& stage, double fraction) {
-    std::fprintf(stderr, "\r\033[Kamesh: %s  %3d %%", stage.c_str(), static_cast<int>(fraction * 100.0 + 0.5));
+    if (fraction < 0) {
+      std::fprintf(stderr, "\r\033[Kamesh: %s ...", stage.c_str());
+    } else {
+      std::fprintf(stderr, "\r\033[Kamesh: %s  %3d %%", stage.c_str(), static_cast<int>(fraction * 100.0 + 0.5));
+    }
     std::fflush(stderr);
     g_drawn = true;
   });

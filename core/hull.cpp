@@ -114,7 +114,7 @@ HullReport hull_report(const Mesh& input, const Mesh& h, const HullOptions& opti
       std::size_t j = i;
       while (j < ridges.size() && ridges[j] == ridges[i]) ++j;
       const std::size_t n = j - i;
-      if (n % 2 != 0) r.closed = false;
+      if (n == 1) r.closed = false;
       if (n > 2) r.manifold = false;
       i = j;
     }

@@ -34,7 +34,7 @@ struct HullReport {
   std::size_t interface_faces = 0;   // faces with a region on both sides
   std::size_t vertices = 0;
   std::size_t components = 0;        // connected pieces (faces sharing a vertex)
-  bool closed = false;               // every (p-2)-face of the hull is shared by an even number of faces (no boundary)
+  bool closed = false;               // no (p-2)-face of the hull belongs to one face only (it has no boundary)
   bool manifold = false;             // every (p-2)-face is shared by at most two faces
   std::int64_t euler_characteristic = 0;
   std::optional<std::int64_t> genus; // closed manifold triangle surfaces: sum over components of (2 - chi_k) / 2

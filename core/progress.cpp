@@ -27,6 +27,14 @@ void Progress::stage(std::string_view name) {
   emit_report(from_, true);
 }
 
+void Progress::stage_of_unknown_length(std::string_view name) {
+  if (!shared_ || !shared_->listener) return;
+  const std::lock_guard lock(shared_->mutex);
+  shared_->stage.assign(name);
+  shared_->last = std::chrono::steady_clock::now();
+  shared_->listener(shared_->stage, -1.0);
+}
+
 Progress Progress::stage(std::string_view name, double from, double to) {
   Progress child = part(from, to);
   child.stage(name);

@@ -38,7 +38,7 @@ inline void check_cancel(const CancelFlag* cancel) {
 
 class Progress {
  public:
-  // stage, fraction of the whole job in [0, 1]
+  // stage, fraction of the whole job in [0, 1] (negative: unknown, the stage is running)
   using Listener = std::function<void(const std::string& stage, double fraction)>;
   // an intermediate result of an iterative algorithm (e.g. a refinement pass): label and mesh
   using Publisher = std::function<void(const std::string& label, std::shared_ptr<const Mesh> mesh)>;
@@ -52,6 +52,9 @@ class Progress {
   void stage(std::string_view name);
   // Starts a stage and returns the child covering [from, to] of this range for it.
   Progress stage(std::string_view name, double from, double to);
+  // Starts a stage whose length nobody knows (an engine in a child process): the listener gets a
+  // negative fraction and shows a busy bar until the next report.
+  void stage_of_unknown_length(std::string_view name);
   // Reports `fraction` (0..1) of this range in the current stage (throttled).
   void set(double fraction);
   // Reports done / total.

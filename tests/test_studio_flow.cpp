@@ -289,6 +289,20 @@ class TestStudioFlow : public QObject {
     w->cancel_button()->click();
     QVERIFY(wait_idle(*w, 3000));
     QVERIFY(!applied);
+    // Intermediate results reach the GUI thread while the job runs.
+    QStringList labels;
+    connect(w->jobs(), &app::JobRunner::intermediate, w.get(), [&labels](const QString& label, std::shared_ptr<const Mesh> mesh) {
+      if (mesh && mesh->cell_count() == 1) labels << label;
+    });
+    w->jobs()->start("passes", [](Progress& p) -> app::JobRunner::Apply {
+      for (int pass = 1; pass <= 3; ++pass) {
+        p.publish("pass " + std::to_string(pass), std::make_shared<const Mesh>(test::regular_tetrahedron()));
+        QThread::msleep(20);
+      }
+      return {};
+    });
+    QVERIFY(wait_idle(*w));
+    QCOMPARE(labels, (QStringList{"pass 1", "pass 2", "pass 3"}));
   }
 
   void layers_move_without_a_new_mesh() {
@@ -418,8 +432,10 @@ class TestStudioFlow : public QObject {
     QVERIFY(w->scene()->comparing());
     w->quality_panel()->set_shares(true);
     const auto& series = w->histogram_chart()->series_data();
-    QCOMPARE(series.size(), std::size_t{2});
-    for (const auto& s : series) QVERIFY(std::abs(std::accumulate(s.values.begin(), s.values.end(), 0.0) - 100.0) < 1e-6);
+    QCOMPARE(series.size(), std::size_t{3});  // a, its highlighted cells (none), b
+    for (std::size_t k : {std::size_t{0}, std::size_t{2}})
+      QVERIFY(std::abs(std::accumulate(series[k].values.begin(), series[k].values.end(), 0.0) - 100.0) < 1e-6);
+    QCOMPARE(std::accumulate(series[1].values.begin(), series[1].values.end(), 0.0), 0.0);
   }
 
   void studio_help_and_version_need_no_display() {

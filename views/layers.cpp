@@ -15,7 +15,6 @@
 #include <vtkCellPicker.h>
 #include <vtkDataSetSurfaceFilter.h>
 #include <vtkDoubleArray.h>
-#include <vtkExtractCells.h>
 #include <vtkExtractGeometry.h>
 #include <vtkIdList.h>
 #include <vtkIdTypeArray.h>
@@ -40,6 +39,7 @@
 #include "core/geometry.h"
 #include "core/image/render.h"
 #include "core/io/vtk_grid.h"
+#include "core/topology.h"
 
 namespace amesh::views {
 namespace {
@@ -112,7 +112,10 @@ std::array<double, 3> class_colour(CellClass c) {
   return {0.5, 0.5, 0.5};
 }
 
-MeshLayer::MeshLayer(std::shared_ptr<const Mesh> mesh) : mesh_(std::move(mesh)) {
+MeshLayer::MeshLayer(std::shared_ptr<const Mesh> mesh, std::shared_ptr<const std::vector<Index>> neighbours)
+    : mesh_(std::move(mesh)), neighbours_(std::move(neighbours)) {
+  if (mesh_->cell_dimension == 3 && (!neighbours_ || neighbours_->size() != 4 * mesh_->cell_count()))
+    neighbours_ = std::make_shared<const std::vector<Index>>(cell_neighbours(*mesh_));
   grid_ = io::mesh_to_grid(*mesh_);
   const auto cells = static_cast<vtkIdType>(mesh_->cell_count());
   vtkNew<vtkIdTypeArray> ids;
@@ -133,10 +136,24 @@ MeshLayer::MeshLayer(std::shared_ptr<const Mesh> mesh) : mesh_(std::move(mesh)) 
   clip_->SetImplicitFunction(plane_);
   clip_->ExtractInsideOn();
   clip_->ExtractBoundaryCellsOn();
+  // Clipped, VTK extracts the surface of the kept cells; unclipped, the boundary faces come from
+  // the neighbours (a sweep over the cells instead of VTK's surface filter).
   surface_ = vtkSmartPointer<vtkDataSetSurfaceFilter>::New();
-  surface_->SetInputData(grid_);
+  surface_->SetInputConnection(clip_->GetOutputPort());
+  boundary_ = outline(nullptr);
+  boundary_source_ = vtkSmartPointer<vtkIdList>::New();
+  {
+    auto* ids_of_faces = vtkIdTypeArray::SafeDownCast(boundary_->GetCellData()->GetArray("mesh_cell"));
+    boundary_source_->SetNumberOfIds(ids_of_faces->GetNumberOfTuples());
+    for (vtkIdType f = 0; f < ids_of_faces->GetNumberOfTuples(); ++f) boundary_source_->SetId(f, ids_of_faces->GetValue(f));
+  }
+  boundary_->GetPointData()->ShallowCopy(grid_->GetPointData());
+  for (int a = 0; a < grid_->GetCellData()->GetNumberOfArrays(); ++a) {
+    const char* name = grid_->GetCellData()->GetArrayName(a);
+    if (name && std::string(name) != "mesh_cell") gather_to_boundary(name);
+  }
   mapper_ = vtkSmartPointer<vtkPolyDataMapper>::New();
-  mapper_->SetInputConnection(surface_->GetOutputPort());
+  mapper_->SetInputData(boundary_);
   mapper_->SetResolveCoincidentTopologyToPolygonOffset();
   actor_ = vtkSmartPointer<vtkActor>::New();
   actor_->SetMapper(mapper_);
@@ -146,12 +163,9 @@ MeshLayer::MeshLayer(std::shared_ptr<const Mesh> mesh) : mesh_(std::move(mesh)) 
   actor_->GetProperty()->EdgeVisibilityOn();
   if (mesh_->dimension == 2) actor_->GetProperty()->LightingOff();
 
-  highlight_cells_ = vtkSmartPointer<vtkExtractCells>::New();
-  highlight_cells_->SetInputData(grid_);
-  highlight_surface_ = vtkSmartPointer<vtkDataSetSurfaceFilter>::New();
-  highlight_surface_->SetInputConnection(highlight_cells_->GetOutputPort());
+  highlight_poly_ = vtkSmartPointer<vtkPolyData>::New();
   vtkNew<vtkPolyDataMapper> hmapper;
-  hmapper->SetInputConnection(highlight_surface_->GetOutputPort());
+  hmapper->SetInputData(highlight_poly_);
   hmapper->ScalarVisibilityOff();
   hmapper->SetResolveCoincidentTopologyToPolygonOffset();
   highlight_actor_ = vtkSmartPointer<vtkActor>::New();
@@ -210,6 +224,7 @@ void MeshLayer::remove_from(vtkRenderer* renderer) {
 }
 
 void MeshLayer::set_visible(bool visible) {
+  if (visible == visible_ && actor_->GetVisibility() == (visible ? 1 : 0)) return;  // Scene::sync calls this on every change
   visible_ = visible;
   actor_->SetVisibility(visible);
   highlight_actor_->SetVisibility(visible && drawn_highlight_ > 0);
@@ -227,6 +242,7 @@ void MeshLayer::set_quality(const std::vector<double>& values, double lower, dou
   grid_->GetCellData()->RemoveArray("quality");
   grid_->GetCellData()->AddArray(q);
   grid_->Modified();
+  gather_to_boundary("quality");
   if (!(upper > lower)) upper = lower + 1.0;
   quality_lut_->SetTableRange(lower, upper);
   // Red where the quality is bad, green where it is good.
@@ -251,6 +267,7 @@ void MeshLayer::set_classes(const Classification& classification) {
   grid_->GetCellData()->RemoveArray("class");
   grid_->GetCellData()->AddArray(c);
   grid_->Modified();
+  gather_to_boundary("class");
   const auto classes = classes_for_dimension(classification.cell_dimension);
   class_lut_->IndexedLookupOn();
   class_lut_->SetNumberOfTableValues(static_cast<vtkIdType>(classes.size()));
@@ -347,29 +364,103 @@ void MeshLayer::set_highlight(const std::vector<Index>& cells) {
   set_opacity(opacity_);
 }
 
+bool MeshLayer::kept_by_clip(Index c) const {
+  if (!clip_on_) return true;
+  if (c < 0 || static_cast<std::size_t>(c) >= mesh_->cell_count()) return false;
+  const int k = mesh_->vertices_per_cell(), d = mesh_->dimension;
+  for (int i = 0; i < k; ++i) {
+    const Index v = mesh_->cells[static_cast<std::size_t>(c) * static_cast<std::size_t>(k) + static_cast<std::size_t>(i)];
+    const double x = clip_axis_ < d ? mesh_->points[static_cast<std::size_t>(v) * static_cast<std::size_t>(d) + static_cast<std::size_t>(clip_axis_)] : 0.0;
+    if (x <= clip_at_) return true;
+  }
+  return false;
+}
+
 void MeshLayer::update_highlight_cells() {
   // The clip keeps whole cells with a vertex on the negative side of the plane (vtkExtractGeometry
   // with boundary cells): the highlight keeps the same ones.
-  vtkNew<vtkIdList> ids;
-  ids->Allocate(static_cast<vtkIdType>(highlight_.size()));
-  const int k = mesh_->vertices_per_cell(), d = mesh_->dimension;
-  for (Index c : highlight_) {
-    if (c < 0 || static_cast<std::size_t>(c) >= mesh_->cell_count()) continue;
-    bool kept = !clip_on_;
-    for (int i = 0; i < k && !kept; ++i) {
-      const Index v = mesh_->cells[static_cast<std::size_t>(c) * static_cast<std::size_t>(k) + static_cast<std::size_t>(i)];
-      const double x = clip_axis_ < d ? mesh_->points[static_cast<std::size_t>(v) * static_cast<std::size_t>(d) + static_cast<std::size_t>(clip_axis_)] : 0.0;
-      kept = x <= clip_at_;
-    }
-    if (kept) ids->InsertNextId(c);
-  }
-  drawn_highlight_ = static_cast<std::size_t>(ids->GetNumberOfIds());
-  highlight_cells_->SetCellList(ids);
-  highlight_cells_->Modified();
+  std::vector<Index> kept;
+  kept.reserve(highlight_.size());
+  for (Index c : highlight_)
+    if (c >= 0 && static_cast<std::size_t>(c) < mesh_->cell_count() && kept_by_clip(c)) kept.push_back(c);
+  drawn_highlight_ = kept.size();
+  vtkSmartPointer<vtkPolyData> faces = outline(&kept);
+  highlight_poly_->ShallowCopy(faces);
+  highlight_poly_->Modified();
   highlight_actor_->SetVisibility(visible_ && drawn_highlight_ > 0);
 }
 
+vtkSmartPointer<vtkPolyData> MeshLayer::outline(const std::vector<Index>* cells) {
+  const int p = mesh_->cell_dimension, k = mesh_->vertices_per_cell();
+  const std::size_t n = mesh_->cell_count();
+  const Index* cv = mesh_->cells.data();
+  vtkNew<vtkIdTypeArray> connectivity, offsets, source;
+  source->SetName("mesh_cell");
+  offsets->InsertNextValue(0);
+  auto add = [&](const Index* ids, int count, std::size_t cell) {
+    for (int i = 0; i < count; ++i) connectivity->InsertNextValue(ids[i]);
+    offsets->InsertNextValue(connectivity->GetNumberOfTuples());
+    source->InsertNextValue(static_cast<vtkIdType>(cell));
+  };
+  if (p == 3) {
+    // Faces (opposite vertex i) whose neighbour is outside the set; the set's membership marks
+    // live in in_set_ (all cells when `cells` is null).
+    const std::vector<Index>& nb = *neighbours_;
+    if (cells) {
+      in_set_.assign(n, 0);
+      for (Index c : *cells) in_set_[static_cast<std::size_t>(c)] = 1;
+    }
+    auto visit = [&](std::size_t c) {
+      const Index* v = cv + 4 * c;
+      for (int i = 0; i < 4; ++i) {
+        const Index other = nb[4 * c + static_cast<std::size_t>(i)];
+        if (other >= 0 && (!cells || in_set_[static_cast<std::size_t>(other)])) continue;
+        // The face opposite vertex i, oriented outwards.
+        static constexpr int face[4][3] = {{1, 2, 3}, {0, 3, 2}, {0, 1, 3}, {0, 2, 1}};
+        const Index f[3] = {v[face[i][0]], v[face[i][1]], v[face[i][2]]};
+        add(f, 3, c);
+      }
+    };
+    if (cells) {
+      for (Index c : *cells) visit(static_cast<std::size_t>(c));
+    } else {
+      for (std::size_t c = 0; c < n; ++c) visit(c);
+    }
+  } else if (cells) {
+    for (Index c : *cells) add(cv + static_cast<std::size_t>(c) * static_cast<std::size_t>(k), k, static_cast<std::size_t>(c));
+  } else {
+    for (std::size_t c = 0; c < n; ++c) add(cv + c * static_cast<std::size_t>(k), k, c);
+  }
+  vtkNew<vtkCellArray> array;
+  array->SetData(offsets, connectivity);
+  auto poly = vtkSmartPointer<vtkPolyData>::New();
+  poly->SetPoints(grid_->GetPoints());
+  if (p >= 2) {
+    poly->SetPolys(array);
+  } else if (p == 1) {
+    poly->SetLines(array);
+  } else {
+    poly->SetVerts(array);
+  }
+  poly->GetCellData()->AddArray(source);
+  return poly;
+}
+
+void MeshLayer::gather_to_boundary(const char* name) {
+  vtkDataArray* from = grid_->GetCellData()->GetArray(name);
+  if (!from || !boundary_ || !boundary_source_) return;
+  vtkSmartPointer<vtkDataArray> to = vtkSmartPointer<vtkDataArray>::Take(from->NewInstance());
+  to->SetName(name);
+  to->SetNumberOfComponents(from->GetNumberOfComponents());
+  to->SetNumberOfTuples(boundary_source_->GetNumberOfIds());  // GetTuples writes into allocated tuples
+  from->GetTuples(boundary_source_, to);
+  boundary_->GetCellData()->RemoveArray(name);
+  boundary_->GetCellData()->AddArray(to);
+  boundary_->Modified();
+}
+
 void MeshLayer::set_transform(const Transform& t) {
+  if (t == transform_ && actor_->GetUserMatrix()) return;
   transform_ = t;
   auto m = to_matrix(t);
   actor_->SetUserMatrix(m);
@@ -396,11 +487,11 @@ void MeshLayer::set_clip(bool on, int axis, double fraction) {
   clip_at_ = origin[axis];
   update_highlight_cells();
   if (on) {
-    surface_->SetInputConnection(clip_->GetOutputPort());
+    mapper_->SetInputConnection(surface_->GetOutputPort());
+    surface_->Modified();
   } else {
-    surface_->SetInputData(grid_);
+    mapper_->SetInputData(boundary_);
   }
-  surface_->Modified();
 }
 
 std::optional<Index> MeshLayer::pick(vtkRenderer* renderer, int x, int y, std::array<double, 3>* position) const {
@@ -484,7 +575,11 @@ void ImageLayer::add_to(vtkRenderer* renderer) { renderer->AddActor(actor_); }
 void ImageLayer::remove_from(vtkRenderer* renderer) { renderer->RemoveActor(actor_); }
 void ImageLayer::set_visible(bool visible) { actor_->SetVisibility(visible); }
 void ImageLayer::set_opacity(double opacity) { actor_->SetOpacity(opacity); }
-void ImageLayer::set_transform(const Transform& t) { actor_->SetUserMatrix(to_matrix(t)); }
+void ImageLayer::set_transform(const Transform& t) {
+  if (t == transform_ && actor_->GetUserMatrix()) return;
+  transform_ = t;
+  actor_->SetUserMatrix(to_matrix(t));
+}
 
 MaskLayer::MaskLayer() {
   data_ = vtkSmartPointer<vtkImageData>::New();
@@ -502,7 +597,11 @@ void MaskLayer::set_visible(bool visible) {
   shown_ = visible;
   actor_->SetVisibility(shown_ && count_ > 0);
 }
-void MaskLayer::set_transform(const Transform& t) { actor_->SetUserMatrix(to_matrix(t)); }
+void MaskLayer::set_transform(const Transform& t) {
+  if (t == transform_ && actor_->GetUserMatrix()) return;
+  transform_ = t;
+  actor_->SetUserMatrix(to_matrix(t));
+}
 
 void MaskLayer::set_mask(const std::vector<std::uint8_t>& mask, int width, int height) {
   if (width <= 0 || height <= 0 || mask.size() != static_cast<std::size_t>(width) * static_cast<std::size_t>(height)) {

@@ -20,8 +20,8 @@
 class vtkActor;
 class vtkCellPicker;
 class vtkDataSetSurfaceFilter;
-class vtkExtractCells;
 class vtkExtractGeometry;
+class vtkIdList;
 class vtkImageActor;
 class vtkImageData;
 class vtkActor2D;
@@ -40,7 +40,10 @@ const char* colouring_label(Colouring c);
 
 class MeshLayer {
  public:
-  explicit MeshLayer(std::shared_ptr<const Mesh> mesh);
+  // `neighbours` (core/topology.h cell_neighbours, optional): for tetrahedra the layer draws the
+  // boundary faces and the outline of highlighted cells from it directly (no VTK surface filter);
+  // computed here when not given.
+  explicit MeshLayer(std::shared_ptr<const Mesh> mesh, std::shared_ptr<const std::vector<Index>> neighbours = nullptr);
   ~MeshLayer();
   MeshLayer(const MeshLayer&) = delete;
   MeshLayer& operator=(const MeshLayer&) = delete;
@@ -69,6 +72,8 @@ class MeshLayer {
   bool translucent() const { return visible_ && (!highlight_.empty() || opacity_ < 1.0); }
   // The highlighted cells that are drawn (those the clipping plane keeps).
   std::size_t drawn_highlight_count() const { return drawn_highlight_; }
+  // Whether the clipping plane keeps the cell (always when clipping is off).
+  bool kept_by_clip(Index cell) const;
   // Where the layer is drawn (the mesh is not changed). Picking and cell_centre follow it.
   void set_transform(const Transform& t);
   const Transform& transform() const { return transform_; }
@@ -91,15 +96,23 @@ class MeshLayer {
  private:
   void rebuild_colouring();
   void update_highlight_cells();
+  // The faces of `cells` (all cells when null) that face away from the set: polygons over the
+  // grid's points with the source cell of every face in "mesh_cell".
+  vtkSmartPointer<vtkPolyData> outline(const std::vector<Index>* cells);
+  // Copies the grid's cell array `name` onto the boundary faces (by their source cells).
+  void gather_to_boundary(const char* name);
   std::shared_ptr<const Mesh> mesh_;
+  std::shared_ptr<const std::vector<Index>> neighbours_;
   vtkSmartPointer<vtkUnstructuredGrid> grid_;
+  vtkSmartPointer<vtkPolyData> boundary_;     // the faces drawn without clipping
+  vtkSmartPointer<vtkIdList> boundary_source_;  // their cells
+  vtkSmartPointer<vtkPolyData> highlight_poly_;
+  std::vector<char> in_set_;
   vtkSmartPointer<vtkExtractGeometry> clip_;
   vtkSmartPointer<vtkPlane> plane_;
   vtkSmartPointer<vtkDataSetSurfaceFilter> surface_;
   vtkSmartPointer<vtkPolyDataMapper> mapper_;
   vtkSmartPointer<vtkActor> actor_;
-  vtkSmartPointer<vtkExtractCells> highlight_cells_;
-  vtkSmartPointer<vtkDataSetSurfaceFilter> highlight_surface_;
   vtkSmartPointer<vtkActor> highlight_actor_;
   vtkSmartPointer<vtkLookupTable> quality_lut_, class_lut_, region_lut_;
   vtkSmartPointer<vtkScalarBarActor> legend_;
@@ -134,6 +147,7 @@ class ImageLayer {
 
  private:
   vtkSmartPointer<vtkImageActor> actor_;
+  Transform transform_;
 };
 
 // A per-pixel mask drawn over an image (e.g. the important vertices): one RGBA texture the size
@@ -158,6 +172,7 @@ class MaskLayer {
   int width_ = 0, height_ = 0;
   std::size_t count_ = 0;
   bool shown_ = true;
+  Transform transform_;
 };
 
 // Points drawn on top (e.g. the important vertices), as screen-sized dots.

@@ -87,7 +87,7 @@ MeshResult remesh(const Mesh& input, const MeshRequest& options, const std::stri
   fit_plan(plan, *mesher);
   check_cancel(cancel);
   progress_set(progress, 0.05);
-  progress_stage(progress, "meshing with " + engine);
+  if (progress) progress->stage_of_unknown_length("meshing with " + engine);
   MeshResult result = mesher->mesh(plan.request, cancel);
   progress_set(progress, 0.95);
   progress_stage(progress, "removing cavities");

@@ -663,7 +663,7 @@ ImageMeshResult remesh_image(const Image& image, const PixelDomain& d, const std
       ~Join() { t.join(); }
     } join{helper};
     progress_set(progress, 0.05);
-    progress_stage(progress, "triangulating with " + opt.engine);
+    if (progress) progress->stage_of_unknown_length("triangulating with " + opt.engine);
     engines::MeshResult meshed = engine->mesh(request, cancel);
     rep.engine = meshed.report;
     rep.warnings = meshed.report.warnings;
