@@ -389,9 +389,13 @@ void QualityPanel::set_highlight(std::vector<Index> cells, const QString& why, s
   if (views::MeshLayer* layer = scene_->mesh_layer(item_)) layer->set_highlight(highlight_);
   const Item* item = doc_->find(item_);
   const std::size_t total = item && item->mesh ? item->mesh->cell_count() : 0;
+  const views::MeshLayer* shown = scene_->mesh_layer(item_);
+  const QString dots = shown && shown->highlight_as_dots()
+                           ? QStringLiteral(" (drawn as dots at their centres: more than %1; narrow the selection to see whole cells)").arg(count(views::MeshLayer::kDotsAbove))
+                           : QString();
   highlight_label_->setText(highlight_.empty() && why.isEmpty()
                                 ? QString()
-                                : QStringLiteral("%1 of %2 cells highlighted: %3").arg(count(highlight_.size()), count(total), why));
+                                : QStringLiteral("%1 of %2 cells highlighted: %3%4").arg(count(highlight_.size()), count(total), why, dots));
   scene_->render();
 }
 

@@ -205,6 +205,7 @@ void Scene::set_colouring(views::Colouring colouring) {
   colouring_ = colouring;
   for (auto& [id, layer] : meshes_) layer->set_colouring(colouring);
   if (compare_right_layer_) compare_right_layer_->set_colouring(colouring);
+  if (preview_) preview_->set_colouring(views::Colouring::Solid);
   render();
 }
 
@@ -470,12 +471,14 @@ void Scene::end_compare() {
 void Scene::render() {
   // Depth peeling sorts the fragments of faded meshes; it costs several passes over the whole
   // viewport (65 ms a frame in software on a megapixel image), so it is on only while a drawn
-  // mesh is faded. Images, the overlay and the wireframe preview are flat and drawn in order.
+  // mesh is faded and coloured per cell: faces of one colour and one opacity blend to the same
+  // result in any order. Images, the overlay and the wireframe preview are flat and drawn in order.
   bool faded = false;
   for (const auto& [id, layer] : meshes_) faded = faded || (layer->translucent() && drawn(id));
   if (compare_right_layer_) faded = faded || compare_right_layer_->translucent();
-  view_->renderer()->SetUseDepthPeeling(faded);
-  if (compare_right_) compare_right_->SetUseDepthPeeling(faded);
+  const bool peel = faded && colouring_ != views::Colouring::Solid;
+  view_->renderer()->SetUseDepthPeeling(peel);
+  if (compare_right_) compare_right_->SetUseDepthPeeling(peel);
   view_->request_render();
 }
 

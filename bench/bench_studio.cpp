@@ -284,7 +284,7 @@ int open_child(const QString& mesh) {
   const QRectF area = chart->chart()->plotArea();
   const double step = area.width() / chart->categories().size();
   const QPoint p = chart->mapFromScene(chart->chart()->mapToScene(QPointF(area.left() + (bin + 0.5) * step, area.center().y())));
-  std::vector<double> clicks;
+  std::vector<double> clicks, handled_ms;
   for (int k = 0; k < 5; ++k) {
     w.quality_panel()->clear_highlight();
     QApplication::processEvents();
@@ -292,11 +292,24 @@ int open_child(const QString& mesh) {
     t.start();
     mouse(chart->viewport(), QEvent::MouseButtonPress, p, false);
     mouse(chart->viewport(), QEvent::MouseButtonRelease, p, false);
+    const double handled = now_ms(t);  // the click's handler has run (events are sent, not posted)
     const int before = frames;
     wait_for([&] { return !w.quality_panel()->highlighted().empty() && frames > before; });
     clicks.push_back(now_ms(t));
+    handled_ms.push_back(handled);
   }
-  std::printf("BAR_CLICK %.1f %zu\n", stats(clicks).median, w.quality_panel()->highlighted().size());
+  // What a frame of this view costs with nothing changed.
+  std::vector<double> alone;
+  for (int k = 0; k < 5; ++k) {
+    QElapsedTimer t;
+    t.start();
+    const int before = frames;
+    w.viewport()->update();
+    wait_for([&] { return frames > before; });
+    alone.push_back(now_ms(t));
+  }
+  std::printf("FRAME_ALONE %.1f\n", stats(alone).median);
+  std::printf("BAR_CLICK %.1f %zu (handled %.1f ms, then the frame)\n", stats(clicks).median, w.quality_panel()->highlighted().size(), stats(handled_ms).median);
   return 0;
 }
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cstdint>
 #include <numeric>
 
 #include "core/errors.h"
@@ -114,9 +115,67 @@ VertexCells vertex_cells(const Mesh& mesh) {
   return out;
 }
 
+namespace {
+
+// Tetrahedra with fewer than 2^21 vertices: every face becomes one 64-bit key (its three vertex
+// ids, sorted, 21 bits each) with its slot 4 c + i (the face opposite vertex i of cell c); a
+// least-significant-digit radix sort (11-bit digits) brings equal faces together. 3-4x faster
+// than sorting the general sub-cell tuples, which matters for the studio opening a 1M-cell mesh.
+std::vector<Index> tet_neighbours(const Mesh& mesh) {
+  const std::size_t n = mesh.cell_count(), faces = 4 * n;
+  struct Entry {
+    std::uint64_t key;
+    std::uint64_t slot;
+  };
+  std::vector<Entry> a(faces), b(faces);
+  const Index* cv = mesh.cells.data();
+  for (std::size_t c = 0; c < n; ++c) {
+    const Index* v = cv + 4 * c;
+    for (int i = 0; i < 4; ++i) {
+      std::uint64_t f[3];
+      int m = 0;
+      for (int j = 0; j < 4; ++j)
+        if (j != i) f[m++] = static_cast<std::uint64_t>(v[j]);
+      if (f[0] > f[1]) std::swap(f[0], f[1]);
+      if (f[1] > f[2]) std::swap(f[1], f[2]);
+      if (f[0] > f[1]) std::swap(f[0], f[1]);
+      a[4 * c + static_cast<std::size_t>(i)] = {(f[0] << 42) | (f[1] << 21) | f[2], 4 * c + static_cast<std::size_t>(i)};
+    }
+  }
+  constexpr int kBits = 11;
+  constexpr std::size_t kBuckets = std::size_t{1} << kBits;
+  std::vector<std::size_t> count(kBuckets);
+  for (int shift = 0; shift < 63; shift += kBits) {
+    std::fill(count.begin(), count.end(), 0);
+    for (const Entry& e : a) ++count[(e.key >> shift) & (kBuckets - 1)];
+    std::size_t sum = 0;
+    for (std::size_t& c : count) {
+      const std::size_t here = c;
+      c = sum;
+      sum += here;
+    }
+    for (const Entry& e : a) b[count[(e.key >> shift) & (kBuckets - 1)]++] = e;
+    a.swap(b);
+  }
+  std::vector<Index> out(faces, -1);
+  for (std::size_t i = 0; i < faces;) {
+    std::size_t j = i + 1;
+    while (j < faces && a[j].key == a[i].key) ++j;
+    if (j - i == 2) {  // a manifold interior face; more than two cells: non-manifold, -1
+      out[a[i].slot] = static_cast<Index>(a[i + 1].slot / 4);
+      out[a[i + 1].slot] = static_cast<Index>(a[i].slot / 4);
+    }
+    i = j;
+  }
+  return out;
+}
+
+}  // namespace
+
 std::vector<Index> cell_neighbours(const Mesh& mesh) {
   const int p = mesh.cell_dimension;
   if (p < 1) throw InvalidMeshError("points have no neighbours across faces");
+  if (p == 3 && mesh.vertex_count() < (std::size_t{1} << 21)) return tet_neighbours(mesh);
   const SubCells faces = unique_sub_cells(mesh, p - 1);
   const int k = p + 1;
   const std::size_t n = mesh.cell_count();

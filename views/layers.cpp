@@ -384,7 +384,35 @@ void MeshLayer::update_highlight_cells() {
   for (Index c : highlight_)
     if (c >= 0 && static_cast<std::size_t>(c) < mesh_->cell_count() && kept_by_clip(c)) kept.push_back(c);
   drawn_highlight_ = kept.size();
-  vtkSmartPointer<vtkPolyData> faces = outline(&kept);
+  dots_ = kept.size() > kDotsAbove;
+  vtkSmartPointer<vtkPolyData> faces;
+  if (dots_) {
+    faces = vtkSmartPointer<vtkPolyData>::New();
+    vtkNew<vtkPoints> centres;
+    centres->SetNumberOfPoints(static_cast<vtkIdType>(kept.size()));
+    vtkNew<vtkIdTypeArray> connectivity, offsets, source;
+    source->SetName("mesh_cell");
+    connectivity->SetNumberOfTuples(static_cast<vtkIdType>(kept.size()));
+    offsets->SetNumberOfTuples(static_cast<vtkIdType>(kept.size()) + 1);
+    source->SetNumberOfTuples(static_cast<vtkIdType>(kept.size()));
+    for (std::size_t i = 0; i < kept.size(); ++i) {
+      const auto c = cell_barycentre(*mesh_, static_cast<std::size_t>(kept[i]));
+      centres->SetPoint(static_cast<vtkIdType>(i), c[0], c[1], mesh_->dimension == 3 ? c[2] : 0.0);
+      connectivity->SetValue(static_cast<vtkIdType>(i), static_cast<vtkIdType>(i));
+      offsets->SetValue(static_cast<vtkIdType>(i), static_cast<vtkIdType>(i));
+      source->SetValue(static_cast<vtkIdType>(i), kept[i]);
+    }
+    offsets->SetValue(static_cast<vtkIdType>(kept.size()), static_cast<vtkIdType>(kept.size()));
+    vtkNew<vtkCellArray> verts;
+    verts->SetData(offsets, connectivity);
+    faces->SetPoints(centres);
+    faces->SetVerts(verts);
+    faces->GetCellData()->AddArray(source);
+  } else {
+    faces = outline(&kept);
+  }
+  highlight_actor_->GetProperty()->SetEdgeVisibility(!dots_);
+  highlight_actor_->GetProperty()->SetPointSize(dots_ ? 3.0f : 1.0f);
   highlight_poly_->ShallowCopy(faces);
   highlight_poly_->Modified();
   highlight_actor_->SetVisibility(visible_ && drawn_highlight_ > 0);

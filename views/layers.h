@@ -72,6 +72,11 @@ class MeshLayer {
   bool translucent() const { return visible_ && (!highlight_.empty() || opacity_ < 1.0); }
   // The highlighted cells that are drawn (those the clipping plane keeps).
   std::size_t drawn_highlight_count() const { return drawn_highlight_; }
+  // Above this many highlighted cells they are drawn as dots at their centres, not whole: their
+  // outline would be hundreds of thousands of faces (650,000 for a bin of the 1M-cell box), which
+  // a software renderer draws in a third of a second.
+  static constexpr std::size_t kDotsAbove = 100000;
+  bool highlight_as_dots() const { return dots_; }
   // Whether the clipping plane keeps the cell (always when clipping is off).
   bool kept_by_clip(Index cell) const;
   // Where the layer is drawn (the mesh is not changed). Picking and cell_centre follow it.
@@ -120,6 +125,7 @@ class MeshLayer {
   Colouring colouring_ = Colouring::Solid;
   std::vector<Index> highlight_;
   std::size_t drawn_highlight_ = 0;
+  bool dots_ = false;
   Transform transform_;
   int clip_axis_ = 0;
   double clip_at_ = 0.0;

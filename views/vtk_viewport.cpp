@@ -54,7 +54,9 @@ VtkViewport::VtkViewport(QWidget* parent) : QOpenGLWidget(parent) {
   renderer_->GradientBackgroundOn();
   // Faded meshes behind highlighted cells are translucent: sort their fragments properly.
   renderer_->SetUseDepthPeeling(true);
-  renderer_->SetMaximumNumberOfPeels(8);
+  // Three peels: the faded surface is one colour per cell at 18 % opacity, so the layers behind the
+  // third add nothing visible; each peel is a pass over the viewport (in software, tens of ms).
+  renderer_->SetMaximumNumberOfPeels(3);
   renderer_->SetOcclusionRatio(0.0);
 }
 
