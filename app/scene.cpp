@@ -23,18 +23,6 @@ vtkSmartPointer<vtkTextActor> make_label() {
   return t;
 }
 
-std::array<double, 6> transformed_box(const std::array<double, 6>& b, const Transform& t) {
-  std::array<double, 6> out{1e300, -1e300, 1e300, -1e300, 1e300, -1e300};
-  for (int corner = 0; corner < 8; ++corner) {
-    const auto p = t.apply({b[(corner & 1) ? 1 : 0], b[(corner & 2) ? 3 : 2], b[(corner & 4) ? 5 : 4]});
-    for (std::size_t a = 0; a < 3; ++a) {
-      out[2 * a] = std::min(out[2 * a], p[a]);
-      out[2 * a + 1] = std::max(out[2 * a + 1], p[a]);
-    }
-  }
-  return out;
-}
-
 void merge_box(std::optional<std::array<double, 6>>& into, const std::array<double, 6>& b) {
   if (!into) {
     into = b;
@@ -245,7 +233,7 @@ std::optional<std::array<double, 6>> Scene::item_bounds(ItemId id) const {
   const Item* item = doc_->find(id);
   if (!item) return std::nullopt;
   if (auto it = meshes_.find(id); it != meshes_.end()) return it->second->world_bounds();
-  if (item->image) return transformed_box({0, double(item->image->width), 0, double(item->image->height), 0, 0}, item->transform);
+  if (item->image) return item->transform.apply_to_box({0, double(item->image->width), 0, double(item->image->height), 0, 0});
   return std::nullopt;
 }
 

@@ -87,12 +87,38 @@ void mouse(QWidget* w, QEvent::Type type, const QPoint& p, bool post) {
   }
 }
 
+// The centres of the mask's set pixels in mesh coordinates: what the overlay was before, a point each.
+std::vector<double> pixel_centres(const std::vector<std::uint8_t>& mask, int width, int height) {
+  std::vector<double> xy;
+  for (int row = 0; row < height; ++row)
+    for (int x = 0; x < width; ++x)
+      if (mask[static_cast<std::size_t>(row) * static_cast<std::size_t>(width) + static_cast<std::size_t>(x)]) {
+        xy.push_back(x + 0.5);
+        xy.push_back(height - row - 0.5);
+      }
+  return xy;
+}
+
 struct Stats {
   double median, p90, max;
 };
 Stats stats(std::vector<double> v) {
   std::sort(v.begin(), v.end());
   return {v[v.size() / 2], v[std::min(v.size() - 1, v.size() * 9 / 10)], v.back()};
+}
+
+// The median time of `n` frames of the viewport with nothing changed (`frames` counts them).
+double median_frame(MainWindow& w, const int& frames, int n) {
+  std::vector<double> v;
+  for (int k = 0; k < n; ++k) {
+    const int before = frames;
+    QElapsedTimer f;
+    f.start();
+    w.viewport()->update();
+    wait_for([&] { return frames > before; });
+    v.push_back(now_ms(f));
+  }
+  return stats(v).median;
 }
 
 int slider_bench(const QString& image) {
@@ -102,18 +128,7 @@ int slider_bench(const QString& image) {
   w.show();
   int frames = 0;
   QObject::connect(w.viewport(), &amesh::views::VtkViewport::rendered, [&frames] { ++frames; });
-  auto frame_alone = [&] {
-    std::vector<double> v;
-    for (int k = 0; k < 10; ++k) {
-      const int before = frames;
-      QElapsedTimer f;
-      f.start();
-      w.viewport()->update();
-      wait_for([&] { return frames > before; });
-      v.push_back(now_ms(f));
-    }
-    return stats(v).median;
-  };
+  auto frame_alone = [&] { return median_frame(w, frames, 10); };
   wait_for([&] { return frames > 0; });
   const double empty_frame = frame_alone();
   w.operations()->open_file(image);
@@ -201,15 +216,7 @@ int slider_bench(const QString& image) {
       params.threshold_percent += k % 2 == 0 ? 1.5 : -1.0;
       t.start();
       const auto& mask = old_pipeline.important(params);
-      std::vector<double> xy;
-      const int wd = it.image->width, h = it.image->height;
-      for (int row = 0; row < h; ++row)
-        for (int x = 0; x < wd; ++x)
-          if (mask[static_cast<std::size_t>(row) * static_cast<std::size_t>(wd) + static_cast<std::size_t>(x)]) {
-            xy.push_back(x + 0.5);
-            xy.push_back(h - row - 0.5);
-          }
-      old_overlay.set_points(xy);
+      old_overlay.set_points(pixel_centres(mask, it.image->width, it.image->height));
       const int before = frames;
       w.viewport()->update();
       wait_for([&] { return frames > before; });
@@ -232,15 +239,7 @@ int slider_bench(const QString& image) {
     mask_layer.set_mask(mask, item->image->width, item->image->height);
     texture.push_back(now_ms(m));
     m.start();
-    std::vector<double> xy;
-    const int wd = item->image->width, h = item->image->height;
-    for (int row = 0; row < h; ++row)
-      for (int x = 0; x < wd; ++x)
-        if (mask[static_cast<std::size_t>(row) * static_cast<std::size_t>(wd) + static_cast<std::size_t>(x)]) {
-          xy.push_back(x + 0.5);
-          xy.push_back(h - row - 0.5);
-        }
-    point_layer.set_points(xy);
+    point_layer.set_points(pixel_centres(mask, item->image->width, item->image->height));
     points.push_back(now_ms(m));
   }
   const Stats s = stats(single), d = stats(settle), tx = stats(texture), pt = stats(points);
@@ -299,16 +298,7 @@ int open_child(const QString& mesh) {
     handled_ms.push_back(handled);
   }
   // What a frame of this view costs with nothing changed.
-  std::vector<double> alone;
-  for (int k = 0; k < 5; ++k) {
-    QElapsedTimer t;
-    t.start();
-    const int before = frames;
-    w.viewport()->update();
-    wait_for([&] { return frames > before; });
-    alone.push_back(now_ms(t));
-  }
-  std::printf("FRAME_ALONE %.1f\n", stats(alone).median);
+  std::printf("FRAME_ALONE %.1f\n", median_frame(w, frames, 5));
   std::printf("BAR_CLICK %.1f %zu (handled %.1f ms, then the frame)\n", stats(clicks).median, w.quality_panel()->highlighted().size(), stats(handled_ms).median);
   return 0;
 }

@@ -3,6 +3,7 @@
 // matrix [R | t]; a point p maps to R p + t. 2D meshes use the x-y part (z = 0).
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 
@@ -53,6 +54,19 @@ struct Transform {
   std::array<double, 3> apply(const std::array<double, 3>& p) const {
     return {m[0] * p[0] + m[1] * p[1] + m[2] * p[2] + m[3], m[4] * p[0] + m[5] * p[1] + m[6] * p[2] + m[7],
             m[8] * p[0] + m[9] * p[1] + m[10] * p[2] + m[11]};
+  }
+
+  // The axis-aligned box {xmin, xmax, ymin, ymax, zmin, zmax} around the transformed corners of `b`.
+  std::array<double, 6> apply_to_box(const std::array<double, 6>& b) const {
+    std::array<double, 6> out{1e300, -1e300, 1e300, -1e300, 1e300, -1e300};
+    for (int corner = 0; corner < 8; ++corner) {
+      const auto p = apply({b[(corner & 1) ? 1 : 0], b[(corner & 2) ? 3 : 2], b[(corner & 4) ? 5 : 4]});
+      for (std::size_t a = 0; a < 3; ++a) {
+        out[2 * a] = std::min(out[2 * a], p[a]);
+        out[2 * a + 1] = std::max(out[2 * a + 1], p[a]);
+      }
+    }
+    return out;
   }
 
   bool is_identity() const { return *this == Transform{}; }

@@ -540,18 +540,7 @@ std::array<double, 6> MeshLayer::bounds() const {
   return b;
 }
 
-std::array<double, 6> MeshLayer::world_bounds() const {
-  const auto b = bounds();
-  std::array<double, 6> out{1e300, -1e300, 1e300, -1e300, 1e300, -1e300};
-  for (int corner = 0; corner < 8; ++corner) {
-    const auto p = transform_.apply({b[(corner & 1) ? 1 : 0], b[(corner & 2) ? 3 : 2], b[(corner & 4) ? 5 : 4]});
-    for (std::size_t a = 0; a < 3; ++a) {
-      out[2 * a] = std::min(out[2 * a], p[a]);
-      out[2 * a + 1] = std::max(out[2 * a + 1], p[a]);
-    }
-  }
-  return out;
-}
+std::array<double, 6> MeshLayer::world_bounds() const { return transform_.apply_to_box(bounds()); }
 
 std::array<double, 3> MeshLayer::cell_centre(Index cell) const {
   const auto c = cell_barycentre(*mesh_, static_cast<std::size_t>(cell));
