@@ -59,7 +59,7 @@ class ImagePanel : public QWidget {
   QDoubleSpinBox* layer_tolerance_spin() const { return layer_tolerance_; }
   // The preview runner (tests wait for it).
   JobRunner* preview_jobs() const { return preview_jobs_; }
-  // Milliseconds the last overlay update took (mask and texture), for the status line.
+  // Milliseconds the last overlay update took (mask and dots), for the status line.
   double last_overlay_ms() const { return overlay_ms_; }
   // The threshold the overlay shows (NaN before the first), and whether an update is queued.
   double overlay_threshold() const { return overlay_threshold_; }

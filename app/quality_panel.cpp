@@ -323,7 +323,7 @@ void QualityPanel::update_charts(bool histogram_only) {
   Evaluation* o = other ? evaluation(compare_) : nullptr;
   if (o) {
     const Histogram oh = make_histogram(o->values, h.lower, h.upper, static_cast<int>(h.counts.size()));
-    views::BarSeriesData s{other->name, {}, QColor(235, 130, 40)};
+    views::BarSeriesData s{other->name, {}, QColor(40, 160, 120)};
     for (const auto c : oh.counts) s.values.push_back(static_cast<double>(c));
     series.push_back(s);
   }
@@ -346,7 +346,7 @@ void QualityPanel::update_charts(bool histogram_only) {
   std::vector<views::BarSeriesData> angle_series{{item->name, {}, QColor(70, 120, 190)}};
   for (const auto c : e->base->angles.counts) angle_series[0].values.push_back(static_cast<double>(c));
   if (o) {
-    views::BarSeriesData a{other->name, {}, QColor(235, 130, 40)};
+    views::BarSeriesData a{other->name, {}, QColor(40, 160, 120)};
     for (const auto c : o->base->angles.counts) a.values.push_back(static_cast<double>(c));
     angle_series.push_back(a);
   }

@@ -102,9 +102,11 @@ void Scene::sync() {
     if (!doc_->find(id)) stale.push_back(id);
   for (ItemId id : stale) remove_layer(id);
   std::vector<ItemId> opened;
+  bool added_any = false;
   for (const Item& item : doc_->items()) {
     if (!meshes_.count(item.id) && !images_.count(item.id)) {
       add_layer(item);
+      added_any = true;
       if (seen_.insert(item.id).second && item.parent == 0 && !item.derived) opened.push_back(item.id);
     }
     const bool shown = doc_->shown(item.id) && (!comparing() || item.id == compare_left_);
@@ -153,6 +155,7 @@ void Scene::sync() {
   for (auto it = doc_->items().rbegin(); !legend_item_ && it != doc_->items().rend(); ++it)
     if (mesh_layer(it->id) && drawn(it->id) && (!comparing() || it->id == compare_left_)) legend_item_ = it->id;
   for (auto& [id, layer] : meshes_) layer->set_legend_allowed(id == legend_item_);
+  if (added_any) raise_overlays();
   update_projection();
   if (!opened.empty()) frame(opened);
   emit layers_changed();
@@ -388,12 +391,13 @@ void Scene::set_preview(ItemId owner, std::shared_ptr<const Mesh> mesh) {
     preview_ = std::make_unique<views::MeshLayer>(std::move(mesh));
     preview_->set_wireframe(true);
     preview_->set_solid_colour(0.1, 0.3, 0.85);
-    preview_->set_opacity(0.55);
+    preview_->set_opacity(1.0);  // opaque thin lines: no translucent pass
     preview_->set_colouring(views::Colouring::Solid);
     preview_->set_legend_allowed(false);
     preview_->set_transform(item->transform);
     preview_->add_to(view_->renderer());
     preview_->set_visible(doc_->shown(owner) && !comparing());
+    raise_overlays();
   }
   render();
 }
@@ -456,14 +460,22 @@ void Scene::end_compare() {
   sync();
 }
 
+// Without depth peeling translucent props are drawn in the order they were added, writing depth:
+// the image-meshing overlay (every pixel of the image's rectangle, most of them transparent) must
+// come last, over the image and the preview, or it hides them.
+void Scene::raise_overlays() {
+  overlay_.remove_from(view_->renderer());
+  overlay_.add_to(view_->renderer());
+}
+
 void Scene::render() {
-  // Depth peeling sorts the fragments of faded meshes; it costs several passes over the whole
-  // viewport (65 ms a frame in software on a megapixel image), so it is on only while a drawn
-  // mesh is faded and coloured per cell: faces of one colour and one opacity blend to the same
-  // result in any order. Images, the overlay and the wireframe preview are flat and drawn in order.
+  // Depth peeling sorts translucent fragments; it costs several passes over the whole viewport
+  // (65 ms a frame in software on a megapixel image), so it is on only while something drawn
+  // needs it: a mesh faded behind a highlight and coloured per cell (faces of one colour and one
+  // opacity blend to the same result in any order). Images, the overlay and the preview are opaque.
   bool faded = false;
   for (const auto& [id, layer] : meshes_) faded = faded || (layer->translucent() && drawn(id));
-  if (compare_right_layer_) faded = faded || compare_right_layer_->translucent();
+  if (compare_right_layer_ && compare_right_layer_->translucent()) faded = true;
   const bool peel = faded && colouring_ != views::Colouring::Solid;
   view_->renderer()->SetUseDepthPeeling(peel);
   if (compare_right_) compare_right_->SetUseDepthPeeling(peel);

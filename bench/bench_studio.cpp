@@ -2,9 +2,8 @@
 //
 //   bench_studio slider IMAGE   the threshold slider of the Image Meshing panel, moved with mouse
 //                               events on the slider: value change -> redrawn overlay (single
-//                               moves), and a fast 20-step drag -> settled after release; side by
-//                               side, the overlay update as a mask texture (now) against the VTK
-//                               point set it was before, on the same masks.
+//                               moves), and a fast 20-step drag -> settled after release, with
+//                               what a frame costs when nothing changes.
 //   bench_studio open MESH [PVPYTHON]
 //                               start to first picture of a mesh (read, evaluate, actors,
 //                               histogram), then a histogram-bar click to its highlighted cells on
@@ -87,18 +86,6 @@ void mouse(QWidget* w, QEvent::Type type, const QPoint& p, bool post) {
   }
 }
 
-// The centres of the mask's set pixels in mesh coordinates: what the overlay was before, a point each.
-std::vector<double> pixel_centres(const std::vector<std::uint8_t>& mask, int width, int height) {
-  std::vector<double> xy;
-  for (int row = 0; row < height; ++row)
-    for (int x = 0; x < width; ++x)
-      if (mask[static_cast<std::size_t>(row) * static_cast<std::size_t>(width) + static_cast<std::size_t>(x)]) {
-        xy.push_back(x + 0.5);
-        xy.push_back(height - row - 0.5);
-      }
-  return xy;
-}
-
 struct Stats {
   double median, p90, max;
 };
@@ -162,7 +149,7 @@ int slider_bench(const QString& image) {
   }
   // What a frame costs alone (nothing changed), empty and with the image, and the overlay
   // computation of the last move.
-  std::printf("a frame alone: %.1f ms empty, %.1f ms with the image and overlay; overlay computation (mask + texture) of the last move %.1f ms\n",
+  std::printf("a frame alone: %.1f ms empty, %.1f ms with the image and overlay; overlay computation (mask and dots) of the last move %.1f ms\n",
               empty_frame, frame_alone(), panel->last_overlay_ms());
   // Fast drags: 20 moves queued at once (as a fast mouse delivers them), then the release; time
   // from the release being handled to the frame showing the final value, nothing left queued.
@@ -202,57 +189,14 @@ int slider_bench(const QString& image) {
     drag_frames.push_back(frames - start_frames);
     slider->removeEventFilter(&filter);
   }
-  // The same single moves with the overlay drawn as VTK points, as it was before (the points
-  // rebuilt from the mask on every move, the texture hidden).
-  std::vector<double> single_points;
-  {
-    amesh::views::PointsLayer old_overlay;
-    old_overlay.add_to(w.viewport()->renderer());
-    w.scene()->clear_overlay();
-    const amesh::app::Item& it = w.document()->items()[0];
-    amesh::image::ImagePipeline old_pipeline(*it.image);
-    auto params = it.params;
-    for (int k = 0; k < 30; ++k) {
-      params.threshold_percent += k % 2 == 0 ? 1.5 : -1.0;
-      t.start();
-      const auto& mask = old_pipeline.important(params);
-      old_overlay.set_points(pixel_centres(mask, it.image->width, it.image->height));
-      const int before = frames;
-      w.viewport()->update();
-      wait_for([&] { return frames > before; });
-      single_points.push_back(now_ms(t));
-    }
-    old_overlay.remove_from(w.viewport()->renderer());
-  }
-  // Side by side on the same masks: the overlay as a mask texture (now) and as VTK points (before).
+  const Stats s = stats(single), d = stats(settle);
   const amesh::app::Item* item = &w.document()->items()[0];
-  amesh::image::ImagePipeline pipeline(*item->image);
-  std::vector<double> texture, points;
-  amesh::views::MaskLayer mask_layer;
-  amesh::views::PointsLayer point_layer;
-  for (int k = 0; k < 10; ++k) {
-    auto params = item->params;
-    params.threshold_percent = 3.0 + k;
-    const auto& mask = pipeline.important(params);
-    QElapsedTimer m;
-    m.start();
-    mask_layer.set_mask(mask, item->image->width, item->image->height);
-    texture.push_back(now_ms(m));
-    m.start();
-    point_layer.set_points(pixel_centres(mask, item->image->width, item->image->height));
-    points.push_back(now_ms(m));
-  }
-  const Stats s = stats(single), d = stats(settle), tx = stats(texture), pt = stats(points);
   std::printf("slider on %s (%d x %d), %.0f important vertices per move (median)\n", QFileInfo(image).fileName().toLocal8Bit().constData(),
               item->image->width, item->image->height, stats(counts).median);
   std::printf("| measure | median | p90 | max | target |\n|---|---|---|---|---|\n");
   std::printf("| value change -> overlay on screen (30 single moves) | %.1f ms | %.1f ms | %.1f ms | <= 50 ms |\n", s.median, s.p90, s.max);
   std::printf("| 20-step drag: release -> settled (10 drags, %.0f frames each) | %.1f ms | %.1f ms | %.1f ms | <= 100 ms |\n", stats(drag_frames).median,
               d.median, d.p90, d.max);
-  const Stats sp = stats(single_points);
-  std::printf("| the same moves with the overlay as VTK points (before) | %.1f ms | %.1f ms | %.1f ms | |\n", sp.median, sp.p90, sp.max);
-  std::printf("| overlay update as mask texture (now) | %.2f ms | %.2f ms | %.2f ms | |\n", tx.median, tx.p90, tx.max);
-  std::printf("| overlay update as VTK points (before) | %.2f ms | %.2f ms | %.2f ms | |\n", pt.median, pt.p90, pt.max);
   return 0;
 }
 

@@ -15,6 +15,7 @@
 #include <vtkCellPicker.h>
 #include <vtkDataSetSurfaceFilter.h>
 #include <vtkDoubleArray.h>
+#include <vtkFloatArray.h>
 #include <vtkExtractGeometry.h>
 #include <vtkIdList.h>
 #include <vtkIdTypeArray.h>
@@ -155,6 +156,9 @@ MeshLayer::MeshLayer(std::shared_ptr<const Mesh> mesh, std::shared_ptr<const std
   mapper_ = vtkSmartPointer<vtkPolyDataMapper>::New();
   mapper_->SetInputData(boundary_);
   mapper_->SetResolveCoincidentTopologyToPolygonOffset();
+  // A surface of a volume mesh (its hull, its interfaces) coincides with the volume's boundary
+  // faces: drawn a little nearer, it wins the depth test instead of flickering against them.
+  if (mesh_->cell_dimension == mesh_->dimension - 1 && mesh_->cell_dimension >= 2) mapper_->SetRelativeCoincidentTopologyPolygonOffsetParameters(-1.0, -2.0);
   actor_ = vtkSmartPointer<vtkActor>::New();
   actor_->SetMapper(mapper_);
   actor_->GetProperty()->SetColor(0.62, 0.72, 0.84);
@@ -567,18 +571,27 @@ double MeshLayer::cell_size(Index cell) const {
 vtkScalarBarActor* MeshLayer::legend() const { return legend_; }
 
 ImageLayer::ImageLayer(const image::Image& image) {
+  // Drawn opaque (RGB), transparent pixels composited over a light checkerboard as image editors
+  // show them: a translucent image needs depth peeling (several passes per frame), and VTK 9.1
+  // blends an RGBA image without peeling with wrong colours.
+  const int channels = 3;
   vtkNew<vtkImageData> data;
   data->SetDimensions(image.width, image.height, 1);
   data->SetOrigin(0.5, 0.5, 0.0);
   data->SetSpacing(1.0, 1.0, 1.0);
-  data->AllocateScalars(VTK_UNSIGNED_CHAR, 4);
+  data->AllocateScalars(VTK_UNSIGNED_CHAR, channels);
   auto* out = static_cast<unsigned char*>(data->GetScalarPointer());
   for (int j = 0; j < image.height; ++j) {
     const int row = image.height - 1 - j;  // VTK's rows go up
     for (int x = 0; x < image.width; ++x) {
       const float* p = image.pixel(x, row);
-      unsigned char* q = out + 4 * (static_cast<std::size_t>(j) * static_cast<std::size_t>(image.width) + static_cast<std::size_t>(x));
-      for (int k = 0; k < 4; ++k) q[k] = static_cast<unsigned char>(std::lround(std::clamp(p[k], 0.0f, 255.0f)));
+      unsigned char* q = out + static_cast<std::size_t>(channels) * (static_cast<std::size_t>(j) * static_cast<std::size_t>(image.width) + static_cast<std::size_t>(x));
+      const float alpha = std::clamp(p[3], 0.0f, 255.0f) / 255.0f;
+      const float board = ((x / 8 + j / 8) % 2 == 0) ? 238.0f : 212.0f;
+      for (int k = 0; k < channels; ++k) {
+        const float v = alpha * std::clamp(p[k], 0.0f, 255.0f) + (1.0f - alpha) * board;
+        q[k] = static_cast<unsigned char>(std::lround(v));
+      }
     }
   }
   actor_ = vtkSmartPointer<vtkImageActor>::New();
@@ -591,7 +604,6 @@ ImageLayer::~ImageLayer() = default;
 void ImageLayer::add_to(vtkRenderer* renderer) { renderer->AddActor(actor_); }
 void ImageLayer::remove_from(vtkRenderer* renderer) { renderer->RemoveActor(actor_); }
 void ImageLayer::set_visible(bool visible) { actor_->SetVisibility(visible); }
-void ImageLayer::set_opacity(double opacity) { actor_->SetOpacity(opacity); }
 void ImageLayer::set_transform(const Transform& t) {
   if (t == transform_ && actor_->GetUserMatrix()) return;
   transform_ = t;
@@ -599,11 +611,16 @@ void ImageLayer::set_transform(const Transform& t) {
 }
 
 MaskLayer::MaskLayer() {
-  data_ = vtkSmartPointer<vtkImageData>::New();
-  actor_ = vtkSmartPointer<vtkImageActor>::New();
-  actor_->GetMapper()->SetInputData(data_);
+  data_ = vtkSmartPointer<vtkPolyData>::New();
+  vtkNew<vtkPolyDataMapper> mapper;
+  mapper->SetInputData(data_);
+  mapper->ScalarVisibilityOff();
+  actor_ = vtkSmartPointer<vtkActor>::New();
+  actor_->SetMapper(mapper);
+  actor_->GetProperty()->SetColor(0.9, 0.05, 0.1);
+  actor_->GetProperty()->SetPointSize(2.0f);
+  actor_->GetProperty()->LightingOff();
   actor_->SetPosition(0, 0, 0.05);
-  actor_->InterpolateOff();
   actor_->VisibilityOff();
 }
 
@@ -625,28 +642,36 @@ void MaskLayer::set_mask(const std::vector<std::uint8_t>& mask, int width, int h
     clear();
     return;
   }
-  if (width != width_ || height != height_) {
-    data_->SetDimensions(width, height, 1);
-    data_->SetOrigin(0.5, 0.5, 0.0);
-    data_->SetSpacing(1.0, 1.0, 1.0);
-    data_->AllocateScalars(VTK_UNSIGNED_CHAR, 4);
-    width_ = width;
-    height_ = height;
-  }
-  // One 32-bit word per pixel: opaque red where the mask is set, transparent elsewhere.
-  auto* out = static_cast<std::uint32_t*>(data_->GetScalarPointer());
-  constexpr std::uint32_t red = 0xff1a0de6u;  // bytes R G B A = e6 0d 1a ff (little endian)
   std::size_t n = 0;
+  for (const std::uint8_t m : mask) n += m != 0;
+  vtkNew<vtkFloatArray> xyz;
+  xyz->SetNumberOfComponents(3);
+  xyz->SetNumberOfTuples(static_cast<vtkIdType>(n));
+  float* out = xyz->GetPointer(0);
   const auto w = static_cast<std::size_t>(width);
-  for (int j = 0; j < height; ++j) {
-    const std::uint8_t* src = mask.data() + static_cast<std::size_t>(height - 1 - j) * w;  // VTK's rows go up
-    std::uint32_t* dst = out + static_cast<std::size_t>(j) * w;
+  for (int row = 0; row < height; ++row) {
+    const std::uint8_t* src = mask.data() + static_cast<std::size_t>(row) * w;
+    const float y = static_cast<float>(height - row) - 0.5f;
     for (std::size_t x = 0; x < w; ++x) {
-      const std::uint32_t on = src[x] ? 1u : 0u;
-      dst[x] = red & (0u - on);
-      n += on;
+      if (!src[x]) continue;
+      *out++ = static_cast<float>(x) + 0.5f;
+      *out++ = y;
+      *out++ = 0.0f;
     }
   }
+  vtkNew<vtkPoints> points;
+  points->SetData(xyz);
+  vtkNew<vtkIdTypeArray> connectivity, offsets;
+  connectivity->SetNumberOfTuples(static_cast<vtkIdType>(n));
+  offsets->SetNumberOfTuples(static_cast<vtkIdType>(n) + 1);
+  for (vtkIdType i = 0; i <= static_cast<vtkIdType>(n); ++i) {
+    if (i < static_cast<vtkIdType>(n)) connectivity->SetValue(i, i);
+    offsets->SetValue(i, i);
+  }
+  vtkNew<vtkCellArray> verts;
+  verts->SetData(offsets, connectivity);
+  data_->SetPoints(points);
+  data_->SetVerts(verts);
   data_->Modified();
   count_ = n;
   actor_->SetVisibility(shown_ && n > 0);

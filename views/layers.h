@@ -148,7 +148,6 @@ class ImageLayer {
   void add_to(vtkRenderer* renderer);
   void remove_from(vtkRenderer* renderer);
   void set_visible(bool visible);
-  void set_opacity(double opacity);
   void set_transform(const Transform& t);
 
  private:
@@ -156,9 +155,10 @@ class ImageLayer {
   Transform transform_;
 };
 
-// A per-pixel mask drawn over an image (e.g. the important vertices): one RGBA texture the size
-// of the image, transparent where the mask is 0. Updating it rewrites the texture only, so it
-// keeps up with a slider drag on a megapixel image.
+// A per-pixel mask drawn over an image (e.g. the important vertices): an opaque screen-sized dot
+// at the centre of every set pixel, built straight from the mask bytes (no intermediate
+// coordinate list). Opaque, so it needs no depth peeling: a translucent texture would make every
+// frame of the image view several passes.
 class MaskLayer {
  public:
   MaskLayer();
@@ -173,9 +173,8 @@ class MaskLayer {
   std::size_t count() const { return count_; }
 
  private:
-  vtkSmartPointer<vtkImageActor> actor_;
-  vtkSmartPointer<vtkImageData> data_;
-  int width_ = 0, height_ = 0;
+  vtkSmartPointer<vtkActor> actor_;
+  vtkSmartPointer<vtkPolyData> data_;
   std::size_t count_ = 0;
   bool shown_ = true;
   Transform transform_;
