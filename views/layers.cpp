@@ -682,67 +682,6 @@ void MaskLayer::clear() {
   actor_->VisibilityOff();
 }
 
-PointsLayer::PointsLayer() {
-  data_ = vtkSmartPointer<vtkPolyData>::New();
-  vtkNew<vtkPolyDataMapper> mapper;
-  mapper->SetInputData(data_);
-  mapper->ScalarVisibilityOff();
-  actor_ = vtkSmartPointer<vtkActor>::New();
-  actor_->SetMapper(mapper);
-  actor_->GetProperty()->SetColor(0.9, 0.05, 0.1);
-  actor_->GetProperty()->SetPointSize(2.0f);
-  actor_->GetProperty()->LightingOff();
-  actor_->SetPosition(0, 0, 0.05);
-}
-
-PointsLayer::~PointsLayer() = default;
-void PointsLayer::add_to(vtkRenderer* renderer) { renderer->AddActor(actor_); }
-void PointsLayer::remove_from(vtkRenderer* renderer) { renderer->RemoveActor(actor_); }
-void PointsLayer::set_visible(bool visible) { actor_->SetVisibility(visible); }
-
-void PointsLayer::set_style(double r, double g, double b, float size) {
-  actor_->GetProperty()->SetColor(r, g, b);
-  actor_->GetProperty()->SetPointSize(size);
-}
-
-void PointsLayer::set_points_3d(const std::vector<double>& xyz) {
-  const auto n = static_cast<vtkIdType>(xyz.size() / 3);
-  vtkNew<vtkPoints> points;
-  points->SetNumberOfPoints(n);
-  vtkNew<vtkCellArray> verts;
-  for (vtkIdType i = 0; i < n; ++i) {
-    points->SetPoint(i, xyz.data() + 3 * i);
-    verts->InsertNextCell(1, &i);
-  }
-  data_->SetPoints(points);
-  data_->SetVerts(verts);
-  data_->Modified();
-  count_ = static_cast<std::size_t>(n);
-}
-
-void PointsLayer::set_points(const std::vector<double>& xy) {
-  const auto n = static_cast<vtkIdType>(xy.size() / 2);
-  vtkNew<vtkPoints> points;
-  points->SetDataTypeToFloat();
-  points->SetNumberOfPoints(n);
-  vtkNew<vtkCellArray> verts;
-  vtkNew<vtkIdTypeArray> connectivity;
-  connectivity->SetNumberOfTuples(n);
-  vtkNew<vtkIdTypeArray> offsets;
-  offsets->SetNumberOfTuples(n + 1);
-  for (vtkIdType i = 0; i < n; ++i) {
-    points->SetPoint(i, xy[2 * static_cast<std::size_t>(i)], xy[2 * static_cast<std::size_t>(i) + 1], 0.0);
-    connectivity->SetValue(i, i);
-    offsets->SetValue(i, i);
-  }
-  offsets->SetValue(n, n);
-  verts->SetData(offsets, connectivity);
-  data_->SetPoints(points);
-  data_->SetVerts(verts);
-  data_->Modified();
-  count_ = static_cast<std::size_t>(n);
-}
-
 MarkerLayer::MarkerLayer() {
   // A ring of radius 14 px and a cross through it, in pixels around the marked point.
   vtkNew<vtkPoints> points;

@@ -1,5 +1,5 @@
 // What the viewports show: a mesh (built into a vtkUnstructuredGrid once, re-coloured cheaply),
-// an image under it, and a point overlay (the important vertices of the image-meshing preview).
+// an image under it, the important-pixel overlay of image meshing, and the worst-cell marker.
 // No Qt here: the same layers render in the studio's viewport and in offscreen rendering tests.
 #pragma once
 
@@ -178,27 +178,6 @@ class MaskLayer {
   std::size_t count_ = 0;
   bool shown_ = true;
   Transform transform_;
-};
-
-// Points drawn on top (e.g. the important vertices), as screen-sized dots.
-class PointsLayer {
- public:
-  PointsLayer();
-  ~PointsLayer();
-  void add_to(vtkRenderer* renderer);
-  void remove_from(vtkRenderer* renderer);
-  // xy coordinates, z = 0.
-  void set_points(const std::vector<double>& xy);
-  // xyz coordinates.
-  void set_points_3d(const std::vector<double>& xyz);
-  void set_visible(bool visible);
-  void set_style(double r, double g, double b, float size);
-  std::size_t count() const { return count_; }
-
- private:
-  vtkSmartPointer<vtkPolyData> data_;
-  vtkSmartPointer<vtkActor> actor_;
-  std::size_t count_ = 0;
 };
 
 // A screen-sized ring with a cross at a point in space, drawn over everything (the worst cell's
