@@ -12,6 +12,7 @@
 #include <QFileInfo>
 #include <QHeaderView>
 #include <QInputDialog>
+#include <QKeyEvent>
 #include <QLabel>
 #include <QMenuBar>
 #include <QMessageBox>
@@ -54,6 +55,27 @@ class WheelGuard : public QObject {
 
  private:
   QScrollArea* scroll_;
+};
+
+// The window's view shortcuts (Home, Ctrl+Alt+1..6, ...) work while the document tree has the
+// focus: the tree would take Home for navigation and digits for its keyboard search.
+class ShortcutsFirst : public QObject {
+ public:
+  ShortcutsFirst(QObject* parent, std::vector<QAction*> actions) : QObject(parent), actions_(std::move(actions)) {}
+  bool eventFilter(QObject*, QEvent* event) override {
+    if (event->type() != QEvent::ShortcutOverride) return false;
+    const auto* key = static_cast<QKeyEvent*>(event);
+    const QKeySequence pressed(key->keyCombination());
+    for (QAction* a : actions_)
+      if (a->isEnabled() && a->shortcut() == pressed) {
+        event->ignore();  // not overridden: the window's shortcut runs
+        return true;
+      }
+    return false;
+  }
+
+ private:
+  std::vector<QAction*> actions_;
 };
 
 QWidget* scrolled(QWidget* w, QWidget* parent) {
@@ -119,6 +141,9 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   restore_settings();
 
   connect(tree_->selectionModel(), &QItemSelectionModel::selectionChanged, this, [this] { on_selection_changed(); });
+  std::vector<QAction*> view_keys;
+  for (const char* name : {"reset_camera", "view_pX", "view_mX", "view_pY", "view_mY", "view_pZ", "view_mZ", "worst"}) view_keys.push_back(action(name));
+  tree_->installEventFilter(new ShortcutsFirst(this, view_keys));
   connect(viewport_, &views::VtkViewport::clicked, this, [this](int x, int y) { on_clicked(x, y); });
   connect(viewport_, &views::VtkViewport::hovered, this, [this](int x, int y) {
     hover_x_ = x;
