@@ -108,13 +108,19 @@ double median_frame(MainWindow& w, const int& frames, int n) {
   return stats(v).median;
 }
 
-int slider_bench(const QString& image) {
-  MainWindow w;
+// The window as the benchmarks use it: 1600 x 1000, no question on closing, `frames` counting
+// the frames drawn.
+void show_counting_frames(MainWindow& w, int& frames) {
   w.set_confirm_quit(false);
   w.resize(1600, 1000);
   w.show();
-  int frames = 0;
   QObject::connect(w.viewport(), &amesh::views::VtkViewport::rendered, [&frames] { ++frames; });
+}
+
+int slider_bench(const QString& image) {
+  MainWindow w;
+  int frames = 0;
+  show_counting_frames(w, frames);
   auto frame_alone = [&] { return median_frame(w, frames, 10); };
   wait_for([&] { return frames > 0; });
   const double empty_frame = frame_alone();
@@ -206,11 +212,8 @@ int open_child(const QString& mesh) {
   QElapsedTimer since_main;
   since_main.start();
   MainWindow w;
-  w.set_confirm_quit(false);
-  w.resize(1600, 1000);
-  w.show();
   int frames = 0;
-  QObject::connect(w.viewport(), &amesh::views::VtkViewport::rendered, [&frames] { ++frames; });
+  show_counting_frames(w, frames);
   const double window_ready = now_ms(since_main);
   w.operations()->open_file(mesh);
   if (!wait_for([&] { return !w.jobs()->busy() && w.document()->size() == 1; }, 120000)) return 1;
