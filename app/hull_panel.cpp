@@ -73,9 +73,11 @@ HullPanel::HullPanel(Document* document, Operations* operations, QWidget* parent
   });
   connect(preview_, &JobRunner::failed, this, [this](const QString&, const QString& why) { caption_->setText("Cannot extract: " + why); });
   connect(ops_, &Operations::hull_extracted, this, [this](ItemId source, ItemId, const HullReport& r, const HullPairs& pairs) {
-    // The panel stays on the mesh the hull was made from (the new hull item is selected).
-    if (source != item_) return;
+    // The new hull item is selected by now, which moved the panel to it: it goes back to the mesh
+    // the hull was made from and shows what was made.
+    if (!doc_->find(source)) return;
     preview_->cancel();
+    show_item(source);
     show_report(r, pairs, "Created:");
   });
   connect(doc_, &Document::item_removed, this, [this](ItemId id) {
@@ -94,11 +96,13 @@ HullSelection HullPanel::selection() const { return static_cast<HullSelection>(c
 void HullPanel::set_selection(HullSelection s) { choice_->setCurrentIndex(choice_->findData(static_cast<int>(s))); }
 
 void HullPanel::set_item(ItemId id) {
+  if (show_item(id)) refresh();
+}
+
+bool HullPanel::show_item(ItemId id) {
   const Item* item = doc_->find(id);
-  // A hull just made from the panel's mesh keeps the panel on that mesh and its report.
-  if (item && item->parent == item_ && item_ && item->derived && item->source.startsWith("faces of")) return;
   const ItemId new_id = item && item->mesh && item->mesh->cell_dimension >= 1 ? id : 0;
-  if (new_id == item_ && new_id) return;
+  if (new_id == item_ && new_id) return false;
   item_ = new_id;
   setEnabled(item_ != 0);
   report_->setRowCount(0);
@@ -107,10 +111,10 @@ void HullPanel::set_item(ItemId id) {
   caption_->clear();
   if (!item_) {
     title_->setText(item && item->mesh ? "A mesh of points has no hull." : "Select a mesh in the document.");
-    return;
+    return false;
   }
   title_->setText(QStringLiteral("<b>%1</b>: %2").arg(item->name.toHtmlEscaped(), Document::counts_text(*item)));
-  refresh();
+  return true;
 }
 
 void HullPanel::refresh() {

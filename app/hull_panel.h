@@ -40,6 +40,8 @@ class HullPanel : public QWidget {
   const std::optional<HullReport>& report() const { return report_data_; }
 
  private:
+  // Shows item `id` (title, cleared report); true when it is a new mesh with a hull to measure.
+  bool show_item(ItemId id);
   void refresh();
   void show_report(const HullReport& r, const HullPairs& pairs, const QString& caption);
   Document* doc_;

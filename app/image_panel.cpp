@@ -191,7 +191,7 @@ void ImagePanel::build() {
     loading_ = true;
     threshold_spin_->setValue(v / 2.0);
     loading_ = false;
-    push_params(threshold_slider_->isSliderDown());
+    push_params();
   });
   connect(threshold_spin_, qOverload<double>(&QDoubleSpinBox::valueChanged), this, [this](double v) {
     if (loading_) return;
@@ -325,10 +325,10 @@ void ImagePanel::update_layers_list(const image::ImageMeshParams& p) {
   tolerance_row_->setVisible(selected);
 }
 
-void ImagePanel::push_params(bool dragging) {
+void ImagePanel::push_params() {
   if (loading_ || !doc_->find(item_)) return;
   loading_ = true;  // the document change comes back as item_changed: do not reload the widgets
-  ops_->set_image_params(item_, params_from_widgets(), dragging ? gesture_ : 0);
+  ops_->set_image_params(item_, params_from_widgets(), gesture_);  // 0 outside a slider drag
   loading_ = false;
   const Item* item = doc_->find(item_);
   if (item) update_layers_list(item->params);

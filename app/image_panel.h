@@ -75,7 +75,7 @@ class ImagePanel : public QWidget {
   void widgets_from_params(const image::ImageMeshParams& p);
   // Writes the widgets' parameters to the document: one undo step, or part of the running slider
   // drag's step.
-  void push_params(bool dragging = false);
+  void push_params();
   void refresh_overlay();
   // Coalesces overlay updates: events queued behind a drag are skipped, only the latest value is
   // computed.

@@ -196,7 +196,6 @@ QualityPanel::Evaluation* QualityPanel::evaluation(ItemId id) {
   const Item* item = doc_->find(id);
   if (!item || item->kind != ItemKind::Mesh || !item->mesh) return nullptr;
   const Mesh& mesh = *item->mesh;
-  if (!(mesh.cell_dimension == 2 || mesh.cell_dimension == 3) || (mesh.cell_dimension == 3 && mesh.dimension != 3)) return nullptr;
   const auto measure = static_cast<QualityMeasure>(measure_->currentData().toInt());
   auto& slot = cache_[id];
   auto values_of = [&mesh](const MeshEvaluation& base, QualityMeasure m) {
@@ -204,7 +203,8 @@ QualityPanel::Evaluation* QualityPanel::evaluation(ItemId id) {
   };
   if (!slot) {
     slot = std::make_unique<Evaluation>();
-    // Items made by a job carry their evaluation; others (a duplicate of an old item) get one here.
+    // Items made by a job carry their evaluation; others get one here. evaluate_mesh decides what
+    // the quality view covers (null: points, segments, tetrahedra in the plane).
     slot->base = item->evaluation ? item->evaluation : evaluate_mesh(mesh);
     if (!slot->base) {
       cache_.erase(id);

@@ -102,11 +102,9 @@ void Scene::sync() {
     if (!doc_->find(id)) stale.push_back(id);
   for (ItemId id : stale) remove_layer(id);
   std::vector<ItemId> opened;
-  bool added_any = false;
   for (const Item& item : doc_->items()) {
     if (!meshes_.count(item.id) && !images_.count(item.id)) {
       add_layer(item);
-      added_any = true;
       if (seen_.insert(item.id).second && item.parent == 0 && !item.derived) opened.push_back(item.id);
     }
     const bool shown = doc_->shown(item.id) && (!comparing() || item.id == compare_left_);
@@ -155,7 +153,6 @@ void Scene::sync() {
   for (auto it = doc_->items().rbegin(); !legend_item_ && it != doc_->items().rend(); ++it)
     if (mesh_layer(it->id) && drawn(it->id) && (!comparing() || it->id == compare_left_)) legend_item_ = it->id;
   for (auto& [id, layer] : meshes_) layer->set_legend_allowed(id == legend_item_);
-  if (added_any) raise_overlays();
   update_projection();
   if (!opened.empty()) frame(opened);
   emit layers_changed();
@@ -196,7 +193,6 @@ void Scene::set_colouring(views::Colouring colouring) {
   colouring_ = colouring;
   for (auto& [id, layer] : meshes_) layer->set_colouring(colouring);
   if (compare_right_layer_) compare_right_layer_->set_colouring(colouring);
-  if (preview_) preview_->set_colouring(views::Colouring::Solid);
   render();
 }
 
@@ -292,7 +288,7 @@ void Scene::fit(const std::array<double, 6>& b, bool reorient) {
   const double margin = 1.06;
   const double half = 0.5 * cam->GetViewAngle() * 3.14159265358979323846 / 180.0;
   const double t = std::tan(half);
-  double scale = 0, distance = 0, depth = 0;
+  double scale = 0, distance = 0;
   for (int corner = 0; corner < 8; ++corner) {
     const double p[3] = {b[(corner & 1) ? 1 : 0] - centre[0], b[(corner & 2) ? 3 : 2] - centre[1], b[(corner & 4) ? 5 : 4] - centre[2]};
     const double x = p[0] * right[0] + p[1] * right[1] + p[2] * right[2];
@@ -301,7 +297,6 @@ void Scene::fit(const std::array<double, 6>& b, bool reorient) {
     const double need = std::max(std::abs(y), std::abs(x) / aspect) * margin;
     scale = std::max(scale, need);
     distance = std::max(distance, need / t + z);
-    depth = std::max(depth, std::abs(z));
   }
   if (!(scale > 0)) scale = 1;
   distance = std::max(distance, scale / t);
@@ -397,7 +392,6 @@ void Scene::set_preview(ItemId owner, std::shared_ptr<const Mesh> mesh) {
     preview_->set_transform(item->transform);
     preview_->add_to(view_->renderer());
     preview_->set_visible(doc_->shown(owner) && !comparing());
-    raise_overlays();
   }
   render();
 }
@@ -458,14 +452,6 @@ void Scene::end_compare() {
   compare_left_ = compare_right_id_ = 0;
   view_->renderer()->SetViewport(0.0, 0.0, 1.0, 1.0);
   sync();
-}
-
-// Without depth peeling translucent props are drawn in the order they were added, writing depth:
-// the image-meshing overlay (every pixel of the image's rectangle, most of them transparent) must
-// come last, over the image and the preview, or it hides them.
-void Scene::raise_overlays() {
-  overlay_.remove_from(view_->renderer());
-  overlay_.add_to(view_->renderer());
 }
 
 void Scene::render() {

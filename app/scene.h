@@ -92,7 +92,6 @@ class Scene : public QObject {
   void remove_layer(ItemId id);
   void apply_style(views::MeshLayer& layer);
   void update_projection();
-  void raise_overlays();
   bool all_2d() const;
   std::optional<std::array<double, 6>> item_bounds(ItemId id) const;
   void fit(const std::array<double, 6>& bounds, bool reorient);

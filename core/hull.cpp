@@ -92,32 +92,12 @@ HullReport hull_report(const Mesh& input, const Mesh& h, const HullOptions& opti
   if (const Attribute* nr = h.find_cell_attribute("neighbour_region"))
     for (double v : nr->values) r.interface_faces += v >= 0 ? 1 : 0;
   const int k = h.vertices_per_cell();
-  // (p-2)-faces of the hull and how many hull faces share each: closed when none is shared by an
-  // odd number, manifold when none by more than two.
+  // The hull's own faces (its (q-1)-sub-cells) and how many hull cells share each: closed when
+  // none belongs to one cell only, manifold when none to more than two.
   if (h.cell_dimension >= 1 && r.faces > 0) {
-    std::vector<std::vector<Index>> ridges;
-    ridges.reserve(r.faces * static_cast<std::size_t>(k));
-    for (std::size_t c = 0; c < r.faces; ++c) {
-      const Index* v = h.cells.data() + c * static_cast<std::size_t>(k);
-      for (int skip = 0; skip < k; ++skip) {
-        std::vector<Index> ridge;
-        for (int i = 0; i < k; ++i)
-          if (i != skip) ridge.push_back(v[i]);
-        std::sort(ridge.begin(), ridge.end());
-        ridges.push_back(std::move(ridge));
-      }
-    }
-    std::sort(ridges.begin(), ridges.end());
-    r.closed = true;
-    r.manifold = true;
-    for (std::size_t i = 0; i < ridges.size();) {
-      std::size_t j = i;
-      while (j < ridges.size() && ridges[j] == ridges[i]) ++j;
-      const std::size_t n = j - i;
-      if (n == 1) r.closed = false;
-      if (n > 2) r.manifold = false;
-      i = j;
-    }
+    const SubCells ridges = unique_sub_cells(h, h.cell_dimension - 1);
+    r.closed = std::none_of(ridges.incidence.begin(), ridges.incidence.end(), [](std::int32_t n) { return n == 1; });
+    r.manifold = std::none_of(ridges.incidence.begin(), ridges.incidence.end(), [](std::int32_t n) { return n > 2; });
   }
   // Connected components: faces sharing a vertex.
   std::vector<Index> parent(h.vertex_count());

@@ -20,6 +20,7 @@
 #include <vtkIdList.h>
 #include <vtkIdTypeArray.h>
 #include <vtkImageActor.h>
+#include <vtkProp3D.h>
 #include <vtkImageData.h>
 #include <vtkImageMapper3D.h>
 #include <vtkIntArray.h>
@@ -82,6 +83,30 @@ vtkSmartPointer<vtkMatrix4x4> to_matrix(const Transform& t) {
   for (int r = 0; r < 3; ++r)
     for (int c = 0; c < 4; ++c) m->SetElement(r, c, t.m[static_cast<std::size_t>(4 * r + c)]);
   return m;
+}
+
+// Places `prop` by `t` unless it is there already (Scene::sync calls this on every change);
+// `current` is the layer's record of its placement. True when the placement changed.
+bool place(vtkProp3D* prop, Transform& current, const Transform& t) {
+  if (t == current && prop->GetUserMatrix()) return false;
+  current = t;
+  prop->SetUserMatrix(to_matrix(t));
+  return true;
+}
+
+// Vertex cells 0, 1, ..., n-1: one per point (dots).
+vtkSmartPointer<vtkCellArray> one_vertex_per_point(vtkIdType n) {
+  vtkNew<vtkIdTypeArray> connectivity, offsets;
+  connectivity->SetNumberOfTuples(n);
+  offsets->SetNumberOfTuples(n + 1);
+  for (vtkIdType i = 0; i < n; ++i) {
+    connectivity->SetValue(i, i);
+    offsets->SetValue(i, i);
+  }
+  offsets->SetValue(n, n);
+  auto verts = vtkSmartPointer<vtkCellArray>::New();
+  verts->SetData(offsets, connectivity);
+  return verts;
 }
 
 }  // namespace
@@ -394,23 +419,16 @@ void MeshLayer::update_highlight_cells() {
     faces = vtkSmartPointer<vtkPolyData>::New();
     vtkNew<vtkPoints> centres;
     centres->SetNumberOfPoints(static_cast<vtkIdType>(kept.size()));
-    vtkNew<vtkIdTypeArray> connectivity, offsets, source;
+    vtkNew<vtkIdTypeArray> source;
     source->SetName("mesh_cell");
-    connectivity->SetNumberOfTuples(static_cast<vtkIdType>(kept.size()));
-    offsets->SetNumberOfTuples(static_cast<vtkIdType>(kept.size()) + 1);
     source->SetNumberOfTuples(static_cast<vtkIdType>(kept.size()));
     for (std::size_t i = 0; i < kept.size(); ++i) {
       const auto c = cell_barycentre(*mesh_, static_cast<std::size_t>(kept[i]));
       centres->SetPoint(static_cast<vtkIdType>(i), c[0], c[1], mesh_->dimension == 3 ? c[2] : 0.0);
-      connectivity->SetValue(static_cast<vtkIdType>(i), static_cast<vtkIdType>(i));
-      offsets->SetValue(static_cast<vtkIdType>(i), static_cast<vtkIdType>(i));
       source->SetValue(static_cast<vtkIdType>(i), kept[i]);
     }
-    offsets->SetValue(static_cast<vtkIdType>(kept.size()), static_cast<vtkIdType>(kept.size()));
-    vtkNew<vtkCellArray> verts;
-    verts->SetData(offsets, connectivity);
     faces->SetPoints(centres);
-    faces->SetVerts(verts);
+    faces->SetVerts(one_vertex_per_point(static_cast<vtkIdType>(kept.size())));
     faces->GetCellData()->AddArray(source);
   } else {
     faces = outline(&kept);
@@ -492,11 +510,7 @@ void MeshLayer::gather_to_boundary(const char* name) {
 }
 
 void MeshLayer::set_transform(const Transform& t) {
-  if (t == transform_ && actor_->GetUserMatrix()) return;
-  transform_ = t;
-  auto m = to_matrix(t);
-  actor_->SetUserMatrix(m);
-  highlight_actor_->SetUserMatrix(m);
+  if (place(actor_, transform_, t)) highlight_actor_->SetUserMatrix(actor_->GetUserMatrix());
 }
 
 void MeshLayer::set_legend_allowed(bool allowed) {
@@ -604,11 +618,7 @@ ImageLayer::~ImageLayer() = default;
 void ImageLayer::add_to(vtkRenderer* renderer) { renderer->AddActor(actor_); }
 void ImageLayer::remove_from(vtkRenderer* renderer) { renderer->RemoveActor(actor_); }
 void ImageLayer::set_visible(bool visible) { actor_->SetVisibility(visible); }
-void ImageLayer::set_transform(const Transform& t) {
-  if (t == transform_ && actor_->GetUserMatrix()) return;
-  transform_ = t;
-  actor_->SetUserMatrix(to_matrix(t));
-}
+void ImageLayer::set_transform(const Transform& t) { place(actor_, transform_, t); }
 
 MaskLayer::MaskLayer() {
   data_ = vtkSmartPointer<vtkPolyData>::New();
@@ -631,11 +641,7 @@ void MaskLayer::set_visible(bool visible) {
   shown_ = visible;
   actor_->SetVisibility(shown_ && count_ > 0);
 }
-void MaskLayer::set_transform(const Transform& t) {
-  if (t == transform_ && actor_->GetUserMatrix()) return;
-  transform_ = t;
-  actor_->SetUserMatrix(to_matrix(t));
-}
+void MaskLayer::set_transform(const Transform& t) { place(actor_, transform_, t); }
 
 void MaskLayer::set_mask(const std::vector<std::uint8_t>& mask, int width, int height) {
   if (width <= 0 || height <= 0 || mask.size() != static_cast<std::size_t>(width) * static_cast<std::size_t>(height)) {
@@ -661,17 +667,8 @@ void MaskLayer::set_mask(const std::vector<std::uint8_t>& mask, int width, int h
   }
   vtkNew<vtkPoints> points;
   points->SetData(xyz);
-  vtkNew<vtkIdTypeArray> connectivity, offsets;
-  connectivity->SetNumberOfTuples(static_cast<vtkIdType>(n));
-  offsets->SetNumberOfTuples(static_cast<vtkIdType>(n) + 1);
-  for (vtkIdType i = 0; i <= static_cast<vtkIdType>(n); ++i) {
-    if (i < static_cast<vtkIdType>(n)) connectivity->SetValue(i, i);
-    offsets->SetValue(i, i);
-  }
-  vtkNew<vtkCellArray> verts;
-  verts->SetData(offsets, connectivity);
   data_->SetPoints(points);
-  data_->SetVerts(verts);
+  data_->SetVerts(one_vertex_per_point(static_cast<vtkIdType>(n)));
   data_->Modified();
   count_ = n;
   actor_->SetVisibility(shown_ && n > 0);
