@@ -69,6 +69,22 @@ struct Transform {
     return out;
   }
 
+  // The inverse map (the identity when the matrix is singular, which placements never are).
+  Transform inverse() const {
+    const double a = m[0], b = m[1], c = m[2], d = m[4], e = m[5], f = m[6], g = m[8], h = m[9], i = m[10];
+    const double A = e * i - f * h, B = -(d * i - f * g), C = d * h - e * g;
+    const double det = a * A + b * B + c * C;
+    if (!(std::fabs(det) > 0)) return {};
+    const double r = 1.0 / det;
+    Transform t;
+    t.m = {A * r, -(b * i - c * h) * r, (b * f - c * e) * r, 0,  //
+           B * r, (a * i - c * g) * r,  -(a * f - c * d) * r, 0,  //
+           C * r, -(a * h - b * g) * r, (a * e - b * d) * r, 0};
+    for (std::size_t row = 0; row < 3; ++row)
+      t.m[4 * row + 3] = -(t.m[4 * row] * m[3] + t.m[4 * row + 1] * m[7] + t.m[4 * row + 2] * m[11]);
+    return t;
+  }
+
   bool is_identity() const { return *this == Transform{}; }
   bool operator==(const Transform& o) const { return m == o.m; }
 };

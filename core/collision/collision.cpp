@@ -1,0 +1,618 @@
+#include "core/collision/collision.h"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <limits>
+
+#include "core/collision/predicates.h"
+#include "core/errors.h"
+#include "core/parallel.h"
+#include "core/topology.h"
+
+namespace amesh::collision {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+std::string mesh_kind(const Mesh& m) {
+  return std::string(cell_kind_plural(m.cell_dimension)) + " in R^" + std::to_string(m.dimension);
+}
+
+// The working dimension of a pair and the checks of what the tests support.
+int pair_dimension(const Mesh& a, const Mesh& b, const Options& options) {
+  for (const Mesh* m : {&a, &b}) {
+    const char* name = m == &a ? "A" : "B";
+    if (m->dimension != 2 && m->dimension != 3) throw InvalidMeshError(std::string("collision: mesh ") + name + " is not in R^2 or R^3");
+    if (m->cell_dimension != 2 && m->cell_dimension != 3)
+      throw InvalidMeshError(std::string("collision: mesh ") + name + " has " + mesh_kind(*m) +
+                             "; the tests need triangles or tetrahedra");
+  }
+  const int d = std::max(a.dimension, b.dimension);
+  if (options.mode == Mode::Vertex && b.cell_dimension != d) {
+    throw InvalidMeshError("collision: vertex mode needs a mesh B that fills its space (tetrahedra in R^3, triangles in R^2); B has " +
+                           mesh_kind(b) + ": a vertex of A can only lie on such cells, never strictly inside. Tetrahedralise B first "
+                           "(amesh remesh B -o B.vtu) or use the overlap mode");
+  }
+  return d;
+}
+
+// Mesh points as x, y, z triples (z = 0 in 2D).
+std::vector<double> points3(const Mesh& m) {
+  const std::size_t n = m.vertex_count();
+  std::vector<double> out(3 * n, 0.0);
+  const auto d = static_cast<std::size_t>(m.dimension);
+  for (std::size_t v = 0; v < n; ++v)
+    for (std::size_t k = 0; k < d; ++k) out[3 * v + k] = m.points[d * v + k];
+  return out;
+}
+
+// A's vertices mapped by `rel` into B's frame, as triples; z forced to 0 in a 2D pair.
+void map_points(const Mesh& a, const Transform& rel, int d, std::vector<double>& out) {
+  const std::size_t n = a.vertex_count();
+  out.resize(3 * n);
+  const auto da = static_cast<std::size_t>(a.dimension);
+  const bool identity = rel.is_identity();
+  parallel_for_chunks(n, [&](std::size_t begin, std::size_t end) {
+    for (std::size_t v = begin; v < end; ++v) {
+      std::array<double, 3> p{a.points[da * v], a.points[da * v + 1], da == 3 ? a.points[da * v + 2] : 0.0};
+      if (!identity) p = rel.apply(p);
+      out[3 * v] = p[0];
+      out[3 * v + 1] = p[1];
+      out[3 * v + 2] = d == 2 ? 0.0 : p[2];
+    }
+  }, 65536);
+}
+
+// 0: outside, 1: on the boundary (closed cell holds it), 2: strictly inside. `sign`: the cell's
+// orientation (non-zero).
+int point_in_tet(const double* p, const double* v0, const double* v1, const double* v2, const double* v3, int sign) {
+  int boundary = 0;
+  int s = orient3d(p, v1, v2, v3) * sign;
+  if (s < 0) return 0;
+  boundary |= s == 0;
+  s = orient3d(v0, p, v2, v3) * sign;
+  if (s < 0) return 0;
+  boundary |= s == 0;
+  s = orient3d(v0, v1, p, v3) * sign;
+  if (s < 0) return 0;
+  boundary |= s == 0;
+  s = orient3d(v0, v1, v2, p) * sign;
+  if (s < 0) return 0;
+  boundary |= s == 0;
+  return boundary ? 1 : 2;
+}
+
+int point_in_triangle(const double* p, const double* v0, const double* v1, const double* v2, int sign) {
+  int boundary = 0;
+  int s = orient2d(p, v1, v2) * sign;
+  if (s < 0) return 0;
+  boundary |= s == 0;
+  s = orient2d(v0, p, v2) * sign;
+  if (s < 0) return 0;
+  boundary |= s == 0;
+  s = orient2d(v0, v1, p) * sign;
+  if (s < 0) return 0;
+  boundary |= s == 0;
+  return boundary ? 1 : 2;
+}
+
+// Separation of two point sets along one candidate axis, given the signs of all their points
+// relative to a plane: -1 separated, 0 not separated by this axis, 1 all points on the plane.
+struct AxisSigns {
+  int min_a = 1, max_a = -1, min_b = 1, max_b = -1;
+  void add_a(int s) {
+    min_a = std::min(min_a, s);
+    max_a = std::max(max_a, s);
+  }
+  void add_b(int s) {
+    min_b = std::min(min_b, s);
+    max_b = std::max(max_b, s);
+  }
+  bool all_zero() const { return min_a == 0 && max_a == 0 && min_b == 0 && max_b == 0; }
+  // Interiors apart: weakly on opposite sides.
+  bool weakly_apart() const { return (max_a <= 0 && min_b >= 0) || (min_a >= 0 && max_b <= 0); }
+  // Closed sets apart: on opposite sides with a gap on one of them.
+  bool strictly_apart() const {
+    return (max_a <= 0 && min_b >= 0 && !(max_a == 0 && min_b == 0)) || (min_a >= 0 && max_b <= 0 && !(min_a == 0 && max_b == 0));
+  }
+};
+
+constexpr int kTriangleEdges[3][2] = {{0, 1}, {1, 2}, {2, 0}};
+constexpr int kTetEdges[6][2] = {{0, 1}, {0, 2}, {0, 3}, {1, 2}, {1, 3}, {2, 3}};
+constexpr int kTetFaces[4][3] = {{1, 2, 3}, {0, 2, 3}, {0, 1, 3}, {0, 1, 2}};
+
+// Triangles in the plane (first two coordinates of each point, `stride` doubles apart).
+bool triangles_overlap_2d(const double* a, const double* b, int stride, bool contact) {
+  for (int side = 0; side < 2; ++side) {
+    const double* t = side == 0 ? a : b;
+    for (const auto& e : kTriangleEdges) {
+      const double* e0 = t + stride * e[0];
+      const double* e1 = t + stride * e[1];
+      AxisSigns s;
+      for (int i = 0; i < 3; ++i) s.add_a(det2_sign(e0, e1, e0, a + stride * i));
+      for (int i = 0; i < 3; ++i) s.add_b(det2_sign(e0, e1, e0, b + stride * i));
+      if (s.all_zero()) {
+        if (!contact) return false;  // all six points on one line: no area in common
+        continue;
+      }
+      if (contact ? s.strictly_apart() : s.weakly_apart()) return false;
+    }
+  }
+  return true;
+}
+
+// Two triangles of R^3 in one plane, under contact: the 2D test in the coordinate plane that the
+// plane's normal is most nearly perpendicular to (the projection keeps incidences exactly).
+bool coplanar_triangles_touch(const double* a, const double* b) {
+  const double ux = a[3] - a[0], uy = a[4] - a[1], uz = a[5] - a[2];
+  const double vx = a[6] - a[0], vy = a[7] - a[1], vz = a[8] - a[2];
+  const double n[3] = {std::fabs(uy * vz - uz * vy), std::fabs(uz * vx - ux * vz), std::fabs(ux * vy - uy * vx)};
+  const int drop = n[0] >= n[1] && n[0] >= n[2] ? 0 : (n[1] >= n[2] ? 1 : 2);
+  double pa[6], pb[6];
+  for (int i = 0; i < 3; ++i) {
+    int j = 0;
+    for (int k = 0; k < 3; ++k) {
+      if (k == drop) continue;
+      pa[2 * i + j] = a[3 * i + k];
+      pb[2 * i + j] = b[3 * i + k];
+      ++j;
+    }
+  }
+  return triangles_overlap_2d(pa, pb, 2, true);
+}
+
+}  // namespace
+
+Mode parse_mode(std::string_view name) {
+  if (name == "vertex") return Mode::Vertex;
+  if (name == "overlap") return Mode::Overlap;
+  throw InvalidArgumentError("unknown collision mode '" + std::string(name) + "' (expected vertex or overlap)");
+}
+
+std::string_view mode_name(Mode mode) { return mode == Mode::Vertex ? "vertex" : "overlap"; }
+
+bool simplices_overlap(const double* a, int pa, const double* b, int pb, int d, bool contact) {
+  if (d == 2) return triangles_overlap_2d(a, b, 3, contact);
+  const int na = pa + 1, nb = pb + 1;
+  // One candidate axis: the plane through o spanned by (u1 - u0) and (v1 - v0).
+  // Returns -1 when it separates, 1 when everything lies in that plane (and the axis is a real
+  // one), 0 otherwise.
+  auto test = [&](const double* u0, const double* u1, const double* v0, const double* v1, const double* o) {
+    AxisSigns s;
+    for (int i = 0; i < na; ++i) s.add_a(det3_sign(u0, u1, v0, v1, o, a + 3 * i));
+    for (int i = 0; i < nb; ++i) s.add_b(det3_sign(u0, u1, v0, v1, o, b + 3 * i));
+    if (s.all_zero()) return cross_is_zero(u0, u1, v0, v1) ? 0 : 1;
+    return (contact ? s.strictly_apart() : s.weakly_apart()) ? -1 : 0;
+  };
+  auto coplanar = [&]() {
+    // Everything lies in one plane: no open set of R^3 in common. Under contact, only two
+    // triangles can be coplanar and non-degenerate: decide in the plane.
+    if (!contact) return false;
+    if (pa == 2 && pb == 2) return coplanar_triangles_touch(a, b);
+    return true;  // a flat tetrahedron in the plane of the other cell: closed sets meet or not, undecided here
+  };
+  // Face planes of both cells.
+  for (int side = 0; side < 2; ++side) {
+    const double* t = side == 0 ? a : b;
+    const int p = side == 0 ? pa : pb;
+    const int faces = p == 3 ? 4 : 1;
+    for (int f = 0; f < faces; ++f) {
+      const int* ids = p == 3 ? kTetFaces[f] : kTetFaces[3];
+      const double* f0 = t + 3 * ids[0];
+      const int r = test(f0, t + 3 * ids[1], f0, t + 3 * ids[2], f0);
+      if (r < 0) return false;
+      if (r > 0) return coplanar();
+    }
+  }
+  // Planes through an edge of A parallel to an edge of B.
+  const int ea = pa == 3 ? 6 : 3, eb = pb == 3 ? 6 : 3;
+  for (int i = 0; i < ea; ++i) {
+    const int* e = pa == 3 ? kTetEdges[i] : kTriangleEdges[i];
+    const double* a0 = a + 3 * e[0];
+    const double* a1 = a + 3 * e[1];
+    for (int j = 0; j < eb; ++j) {
+      const int* f = pb == 3 ? kTetEdges[j] : kTriangleEdges[j];
+      const int r = test(a0, a1, b + 3 * f[0], b + 3 * f[1], a0);
+      if (r < 0) return false;
+      if (r > 0) return coplanar();
+    }
+  }
+  return true;
+}
+
+// ---------------------------------------------------------------------------------------------
+
+struct Collider::Impl {
+  int d = 3;
+  std::vector<double> b_points;      // B's vertices as triples
+  std::vector<std::int8_t> b_sign;   // orientation of each cell of B (p = d), 0 when degenerate
+  std::vector<Index> b_neighbours;   // across face i (opposite vertex i), -1 on the boundary
+  std::vector<double> a_points;      // A's vertices in B's frame, per run
+  std::vector<Index> hints;          // per vertex of A: where the last search ended
+  std::array<double, 6> b_box{};
+
+  const double* bp(Index v) const { return b_points.data() + 3 * static_cast<std::size_t>(v); }
+};
+
+Collider::Collider(const Mesh& a, const Mesh& b, Options options, Progress* progress)
+    : a_(a), b_(b), options_(options), impl_(std::make_unique<Impl>()) {
+  const auto t0 = Clock::now();
+  validate(a, "mesh A");
+  validate(b, "mesh B");
+  impl_->d = pair_dimension(a, b, options);
+  progress_stage(progress, "building the tree over B");
+  impl_->b_points = points3(b);
+  tree_ = CellTree(b);
+  impl_->b_box = tree_.bounds();
+  if (b.cell_dimension == impl_->d) {
+    progress_stage(progress, "orienting B's cells");
+    const std::size_t n = b.cell_count();
+    impl_->b_sign.resize(n);
+    const auto k = static_cast<std::size_t>(b.vertices_per_cell());
+    parallel_for_chunks(n, [&](std::size_t begin, std::size_t end) {
+      for (std::size_t c = begin; c < end; ++c) {
+        const Index* v = b.cells.data() + c * k;
+        impl_->b_sign[c] = static_cast<std::int8_t>(impl_->d == 3 ? orient3d(impl_->bp(v[0]), impl_->bp(v[1]), impl_->bp(v[2]), impl_->bp(v[3]))
+                                                                  : orient2d(impl_->bp(v[0]), impl_->bp(v[1]), impl_->bp(v[2])));
+      }
+    });
+    progress_stage(progress, "finding B's cell neighbours");
+    impl_->b_neighbours = cell_neighbours(b);
+  }
+  impl_->hints.assign(a.vertex_count(), -1);
+  build_seconds_ = seconds_since(t0);
+}
+
+Collider::~Collider() = default;
+
+Index Collider::locate(const double* p, Index hint) const {
+  const Impl& m = *impl_;
+  if (m.b_sign.empty()) return -1;  // B does not fill its space
+  const bool contact = options_.contact;
+  const auto k = static_cast<std::size_t>(b_.vertices_per_cell());
+  auto inside = [&](Index c) {
+    const Index* v = b_.cells.data() + static_cast<std::size_t>(c) * k;
+    const int sign = m.b_sign[static_cast<std::size_t>(c)];
+    if (sign == 0) return 0;
+    return m.d == 3 ? point_in_tet(p, m.bp(v[0]), m.bp(v[1]), m.bp(v[2]), m.bp(v[3]), sign)
+                    : point_in_triangle(p, m.bp(v[0]), m.bp(v[1]), m.bp(v[2]), sign);
+  };
+  const auto& box = m.b_box;
+  if (p[0] < box[0] || p[0] > box[3] || p[1] < box[1] || p[1] > box[4] || p[2] < box[2] || p[2] > box[5]) return -1;
+  if (hint >= 0) {
+    // Visibility walk: leave the cell through a face that has the point on its far side.
+    Index c = hint;
+    for (int step = 0; step < 48; ++step) {
+      const Index* v = b_.cells.data() + static_cast<std::size_t>(c) * k;
+      const int sign = m.b_sign[static_cast<std::size_t>(c)];
+      if (sign == 0) break;
+      int exit_face = -1;
+      bool on_boundary = false;
+      const int faces = m.d + 1;
+      for (int f0 = 0; f0 < faces; ++f0) {
+        const int f = (f0 + step) % faces;  // rotate the start so that a walk cannot cycle
+        const double* q[4];
+        for (int i = 0; i < faces; ++i) q[i] = i == f ? p : m.bp(v[i]);
+        const int s = (m.d == 3 ? orient3d(q[0], q[1], q[2], q[3]) : orient2d(q[0], q[1], q[2])) * sign;
+        if (s < 0) {
+          exit_face = f;
+          break;
+        }
+        on_boundary |= s == 0;
+      }
+      if (exit_face < 0) {
+        // The closed cell holds the point. Strictly inside, or on its boundary: then no cell of a
+        // valid B holds it strictly.
+        if (!on_boundary || contact) return c;
+        return -1;
+      }
+      const Index next = m.b_neighbours[static_cast<std::size_t>(c) * k + static_cast<std::size_t>(exit_face)];
+      if (next < 0) break;  // left B here; B may be non-convex: ask the tree
+      c = next;
+    }
+  }
+  Index found = -1;
+  tree_.visit_point(p, [&](Index c) {
+    const int r = inside(c);
+    if (r == 2 || (r == 1 && contact)) {
+      found = c;
+      return false;
+    }
+    return true;
+  });
+  return found;
+}
+
+StepResult Collider::run(const Transform& b_placement, const Transform& a_placement, Progress* progress) {
+  const auto t0 = Clock::now();
+  Impl& m = *impl_;
+  const int d = m.d;
+  const Transform rel = b_placement.inverse() * a_placement;
+  map_points(a_, rel, d, m.a_points);
+  const std::size_t na = a_.vertex_count(), ca = a_.cell_count(), cb = b_.cell_count();
+  const auto ka = static_cast<std::size_t>(a_.vertices_per_cell());
+  const auto kb = static_cast<std::size_t>(b_.vertices_per_cell());
+  StepResult out;
+  out.tagged.assign(ca, 0);
+  out.involved.assign(cb, 0);
+  out.holder.assign(na, -1);
+  std::atomic<bool> stop{false};
+  auto cancelled = [&] {
+    if (progress && progress->cancelled()) stop = true;
+    return stop.load(std::memory_order_relaxed);
+  };
+
+  // 1. Where each vertex of A lies in B.
+  if (!m.b_sign.empty()) {
+    Progress part = progress_part(progress, 0.0, 0.5);
+    progress_stage(&part, "locating A's vertices in B");
+    std::atomic<std::size_t> done{0};
+    parallel_for_chunks(na, [&](std::size_t begin, std::size_t end) {
+      if (cancelled()) return;
+      for (std::size_t v = begin; v < end; ++v) {
+        const Index h = locate(m.a_points.data() + 3 * v, m.hints[v]);
+        out.holder[v] = h;
+        if (h >= 0) m.hints[v] = h;
+      }
+      if (progress) part.set(done.fetch_add(end - begin) + (end - begin), na);
+    }, 4096);
+    if (stop) throw Cancelled();
+  }
+
+  // 2. Cells of A: the vertex rule, then (overlap mode) the exact test against the cells of B
+  // near the cells that no vertex tags.
+  const bool overlap = options_.mode == Mode::Overlap;
+  const int pa = a_.cell_dimension, pb = b_.cell_dimension;
+  const auto& box = m.b_box;
+  Progress part = progress_part(progress, 0.5, 1.0);
+  progress_stage(&part, overlap ? "testing A's cells against B" : "tagging A's cells");
+  std::atomic<std::size_t> done{0};
+  parallel_for_chunks(ca, [&](std::size_t begin, std::size_t end) {
+    if (cancelled()) return;
+    double ac[12], bc[12];
+    for (std::size_t c = begin; c < end; ++c) {
+      const Index* v = a_.cells.data() + c * ka;
+      bool hit = false;
+      for (std::size_t i = 0; i < ka; ++i) {
+        const Index h = out.holder[static_cast<std::size_t>(v[i])];
+        if (h >= 0) {
+          hit = true;
+          std::atomic_ref<std::uint8_t>(out.involved[static_cast<std::size_t>(h)]).store(1, std::memory_order_relaxed);
+        }
+      }
+      if (hit) {
+        out.tagged[c] = 2;  // 2: tagged by the vertex rule
+        continue;
+      }
+      if (!overlap) continue;
+      double lo[3] = {std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()};
+      double hi[3] = {-lo[0], -lo[0], -lo[0]};
+      for (std::size_t i = 0; i < ka; ++i) {
+        const double* p = m.a_points.data() + 3 * static_cast<std::size_t>(v[i]);
+        for (int k = 0; k < 3; ++k) {
+          ac[3 * i + static_cast<std::size_t>(k)] = p[k];
+          lo[k] = std::min(lo[k], p[k]);
+          hi[k] = std::max(hi[k], p[k]);
+        }
+      }
+      if (lo[0] > box[3] || hi[0] < box[0] || lo[1] > box[4] || hi[1] < box[1] || lo[2] > box[5] || hi[2] < box[2]) continue;
+      tree_.visit_box(lo, hi, [&](Index bcell) {
+        const Index* w = b_.cells.data() + static_cast<std::size_t>(bcell) * kb;
+        for (std::size_t i = 0; i < kb; ++i) std::copy_n(m.bp(w[i]), 3, bc + 3 * i);
+        if (simplices_overlap(ac, pa, bc, pb, d, options_.contact)) {
+          out.tagged[c] = 1;
+          std::atomic_ref<std::uint8_t>(out.involved[static_cast<std::size_t>(bcell)]).store(1, std::memory_order_relaxed);
+        }
+        return true;
+      });
+    }
+    if (progress) part.set(done.fetch_add(end - begin) + (end - begin), ca);
+  }, 2048);
+  if (stop) throw Cancelled();
+  for (std::size_t c = 0; c < ca; ++c) {
+    if (out.tagged[c] == 2) ++out.vertex_rule_count;
+    if (out.tagged[c]) {
+      out.tagged[c] = 1;
+      ++out.tagged_count;
+    }
+  }
+  for (std::size_t c = 0; c < cb; ++c) out.involved_count += out.involved[c];
+  for (std::size_t v = 0; v < na; ++v) out.vertices_inside += out.holder[v] >= 0;
+  out.seconds = seconds_since(t0);
+  return out;
+}
+
+StepResult brute_force(const Mesh& a, const Mesh& b, const Options& options, const Transform& b_placement, const Transform& a_placement,
+                       const CancelFlag* cancel) {
+  validate(a, "mesh A");
+  validate(b, "mesh B");
+  const int d = pair_dimension(a, b, options);
+  std::vector<double> ap, bp = points3(b);
+  map_points(a, b_placement.inverse() * a_placement, d, ap);
+  const std::size_t na = a.vertex_count(), ca = a.cell_count(), cb = b.cell_count();
+  const auto ka = static_cast<std::size_t>(a.vertices_per_cell());
+  const auto kb = static_cast<std::size_t>(b.vertices_per_cell());
+  StepResult out;
+  out.tagged.assign(ca, 0);
+  out.involved.assign(cb, 0);
+  out.holder.assign(na, -1);
+  auto bvert = [&](std::size_t c, std::size_t i) { return bp.data() + 3 * static_cast<std::size_t>(b.cells[c * kb + i]); };
+  std::atomic<bool> stop{false};
+  if (b.cell_dimension == d) {
+    std::vector<std::int8_t> sign(cb);
+    for (std::size_t c = 0; c < cb; ++c)
+      sign[c] = static_cast<std::int8_t>(d == 3 ? orient3d(bvert(c, 0), bvert(c, 1), bvert(c, 2), bvert(c, 3)) : orient2d(bvert(c, 0), bvert(c, 1), bvert(c, 2)));
+    parallel_for_chunks(na, [&](std::size_t begin, std::size_t end) {
+      for (std::size_t v = begin; v < end; ++v) {
+        if (cancel && cancel->load(std::memory_order_relaxed)) {
+          stop = true;
+          return;
+        }
+        const double* p = ap.data() + 3 * v;
+        for (std::size_t c = 0; c < cb; ++c) {
+          if (sign[c] == 0) continue;
+          const int r = d == 3 ? point_in_tet(p, bvert(c, 0), bvert(c, 1), bvert(c, 2), bvert(c, 3), sign[c])
+                               : point_in_triangle(p, bvert(c, 0), bvert(c, 1), bvert(c, 2), sign[c]);
+          if (r == 2 || (r == 1 && options.contact)) {
+            out.holder[v] = static_cast<Index>(c);
+            break;
+          }
+        }
+      }
+    }, 64);
+  }
+  if (stop) throw Cancelled();
+  parallel_for_chunks(ca, [&](std::size_t begin, std::size_t end) {
+    double ac[12], bc[12];
+    for (std::size_t c = begin; c < end; ++c) {
+      if (cancel && cancel->load(std::memory_order_relaxed)) {
+        stop = true;
+        return;
+      }
+      for (std::size_t i = 0; i < ka; ++i) {
+        const Index h = out.holder[static_cast<std::size_t>(a.cells[c * ka + i])];
+        if (h >= 0) {
+          out.tagged[c] = 2;
+          std::atomic_ref<std::uint8_t>(out.involved[static_cast<std::size_t>(h)]).store(1, std::memory_order_relaxed);
+        }
+      }
+      if (options.mode != Mode::Overlap) continue;
+      for (std::size_t i = 0; i < ka; ++i) std::copy_n(ap.data() + 3 * static_cast<std::size_t>(a.cells[c * ka + i]), 3, ac + 3 * i);
+      for (std::size_t bcell = 0; bcell < cb; ++bcell) {
+        for (std::size_t i = 0; i < kb; ++i) std::copy_n(bvert(bcell, i), 3, bc + 3 * i);
+        if (simplices_overlap(ac, a.cell_dimension, bc, b.cell_dimension, d, options.contact)) {
+          if (!out.tagged[c]) out.tagged[c] = 1;
+          std::atomic_ref<std::uint8_t>(out.involved[bcell]).store(1, std::memory_order_relaxed);
+        }
+      }
+    }
+  }, 64);
+  if (stop) throw Cancelled();
+  for (std::size_t c = 0; c < ca; ++c) {
+    if (out.tagged[c] == 2) ++out.vertex_rule_count;
+    if (out.tagged[c]) {
+      out.tagged[c] = 1;
+      ++out.tagged_count;
+    }
+  }
+  for (std::size_t c = 0; c < cb; ++c) out.involved_count += out.involved[c];
+  for (std::size_t v = 0; v < na; ++v) out.vertices_inside += out.holder[v] >= 0;
+  return out;
+}
+
+Transform Path::at(double t, const Transform& start) const {
+  t = std::clamp(std::isfinite(t) ? t : 0.0, 0.0, 1.0);
+  std::array<double, 3> mv{};
+  double deg = 0;
+  if (!keyframes.empty()) {
+    if (keyframes.size() == 1) {
+      mv = keyframes[0].move;
+      deg = keyframes[0].degrees;
+    } else {
+      const double s = t * static_cast<double>(keyframes.size() - 1);
+      const std::size_t i = std::min(static_cast<std::size_t>(s), keyframes.size() - 2);
+      const double f = s - static_cast<double>(i);
+      for (std::size_t k = 0; k < 3; ++k) mv[k] = keyframes[i].move[k] * (1 - f) + keyframes[i + 1].move[k] * f;
+      deg = keyframes[i].degrees * (1 - f) + keyframes[i + 1].degrees * f;
+    }
+  } else {
+    for (std::size_t k = 0; k < 3; ++k) mv[k] = move[k] * t;
+    deg = degrees * t;
+  }
+  Transform motion = Transform::translation(mv[0], mv[1], mv[2]);
+  if (deg != 0) motion = motion * Transform::rotation(deg, axis, pivot);
+  return motion * start;
+}
+
+Mesh collision_free(const Mesh& a, const StepResult& result) {
+  if (result.tagged.size() != a.cell_count()) throw InvalidArgumentError("collision_free: the result belongs to another mesh");
+  Mesh kept;
+  kept.dimension = a.dimension;
+  kept.cell_dimension = a.cell_dimension;
+  kept.points = a.points;
+  kept.vertex_attributes = a.vertex_attributes;
+  const auto k = static_cast<std::size_t>(a.vertices_per_cell());
+  for (const Attribute& at : a.cell_attributes) kept.cell_attributes.push_back({at.name, at.components, {}});
+  for (std::size_t c = 0; c < a.cell_count(); ++c) {
+    if (result.tagged[c]) continue;
+    kept.cells.insert(kept.cells.end(), a.cells.begin() + static_cast<std::ptrdiff_t>(c * k), a.cells.begin() + static_cast<std::ptrdiff_t>((c + 1) * k));
+    if (a.has_regions()) kept.regions.push_back(a.regions[c]);
+    for (std::size_t i = 0; i < a.cell_attributes.size(); ++i) {
+      const Attribute& at = a.cell_attributes[i];
+      const auto n = static_cast<std::size_t>(at.components);
+      kept.cell_attributes[i].values.insert(kept.cell_attributes[i].values.end(), at.values.begin() + static_cast<std::ptrdiff_t>(c * n),
+                                            at.values.begin() + static_cast<std::ptrdiff_t>((c + 1) * n));
+    }
+  }
+  return compact_vertices(kept);
+}
+
+Mesh merge_with(const Mesh& a_free, const Mesh& b, const Transform& b_in_a) {
+  if (a_free.cell_dimension != b.cell_dimension)
+    throw InvalidMeshError("collision: only meshes of the same cell kind can be merged (A has " + mesh_kind(a_free) + ", B " + mesh_kind(b) + ")");
+  Mesh out;
+  out.dimension = std::max(a_free.dimension, b.dimension);
+  out.cell_dimension = a_free.cell_dimension;
+  const auto d = static_cast<std::size_t>(out.dimension);
+  auto append_points = [&](const Mesh& m, const Transform* t) {
+    const auto dm = static_cast<std::size_t>(m.dimension);
+    for (std::size_t v = 0; v < m.vertex_count(); ++v) {
+      std::array<double, 3> p{m.points[dm * v], m.points[dm * v + 1], dm == 3 ? m.points[dm * v + 2] : 0.0};
+      if (t) p = t->apply(p);
+      for (std::size_t k = 0; k < d; ++k) out.points.push_back(p[k]);
+    }
+  };
+  append_points(a_free, nullptr);
+  append_points(b, &b_in_a);
+  out.cells = a_free.cells;
+  const auto offset = static_cast<Index>(a_free.vertex_count());
+  for (Index v : b.cells) out.cells.push_back(v + offset);
+  Index max_a = 0;
+  for (Index r : a_free.regions) max_a = std::max(max_a, r);
+  out.regions.reserve(a_free.cell_count() + b.cell_count());
+  for (std::size_t c = 0; c < a_free.cell_count(); ++c) out.regions.push_back(a_free.has_regions() ? a_free.regions[c] : 0);
+  for (std::size_t c = 0; c < b.cell_count(); ++c) out.regions.push_back(max_a + 1 + (b.has_regions() ? b.regions[c] : 0));
+  for (const Attribute& at : a_free.cell_attributes) {
+    const Attribute* other = b.find_cell_attribute(at.name);
+    if (!other || other->components != at.components) continue;
+    Attribute merged = at;
+    merged.values.insert(merged.values.end(), other->values.begin(), other->values.end());
+    out.set_cell_attribute(std::move(merged));
+  }
+  for (const Attribute& at : a_free.vertex_attributes) {
+    const Attribute* other = b.find_vertex_attribute(at.name);
+    if (!other || other->components != at.components) continue;
+    Attribute merged = at;
+    merged.values.insert(merged.values.end(), other->values.begin(), other->values.end());
+    out.set_vertex_attribute(std::move(merged));
+  }
+  Attribute part{"part", 1, {}};
+  part.values.assign(a_free.cell_count(), 0.0);
+  part.values.resize(a_free.cell_count() + b.cell_count(), 1.0);
+  out.set_cell_attribute(std::move(part));
+  return out;
+}
+
+std::array<double, 6> mesh_box(const Mesh& mesh) {
+  std::array<double, 6> box{0, 0, 0, 0, 0, 0};
+  const auto d = static_cast<std::size_t>(mesh.dimension);
+  const std::size_t n = mesh.vertex_count();
+  if (n == 0 || d == 0) return box;
+  for (std::size_t k = 0; k < d && k < 3; ++k) {
+    box[k] = std::numeric_limits<double>::infinity();
+    box[3 + k] = -box[k];
+  }
+  for (std::size_t v = 0; v < n; ++v)
+    for (std::size_t k = 0; k < d && k < 3; ++k) {
+      box[k] = std::min(box[k], mesh.points[d * v + k]);
+      box[3 + k] = std::max(box[3 + k], mesh.points[d * v + k]);
+    }
+  return box;
+}
+
+}  // namespace amesh::collision
