@@ -10,6 +10,7 @@
 
 #include "cli/args.h"
 #include "cli/json.h"
+#include "cli/collide_command.h"
 #include "cli/image_commands.h"
 #include "core/image/image.h"
 #include "core/io/image_io.h"
@@ -438,7 +439,8 @@ const std::vector<Command>& commands() {
       {"mesh", "meshes a 2D PSLG or 3D PLC (.poly) with a mesher engine", kMeshHelp, run_mesh},
       {"remesh", "a new tetrahedral mesh from the hull of a mesh or a closed surface", kRemeshHelp, run_remesh},
       {"image", "meshes an image: vertices where the colour changes, thinned, remeshed", kImageHelp, run_image},
-      {"render", "draws a 2D triangle mesh into a PNG", kRenderHelp, run_render},
+      {"collide", "cells of A that collide with B moving along a path; the collision-free mesh", kCollideHelp, run_collide},
+      {"render", "draws a mesh into a PNG (2D from above, 3D as its shaded boundary)", kRenderHelp, run_render},
       {"formats", "lists the mesh formats", "usage: amesh formats\n", run_formats},
   };
   return list;

@@ -36,7 +36,9 @@ const char* const kImageHelp =
 
 const char* const kRenderHelp =
     "usage: amesh render MESH -o OUT.png [--size N] [--edges] [--color-by auto|color|region|quality|solid]\n"
-    "  Draws a 2D triangle mesh into an image, N pixels along its longer side (default 1024).\n";
+    "  Draws a 2D triangle mesh into an image, N pixels along its longer side (default 1024).\n"
+    "  A 3D mesh (tetrahedra, or a surface) is drawn as its boundary, flat shaded, seen from an\n"
+    "  oblique direction (--edges and --color-by apply to 2D meshes only).\n";
 
 namespace {
 
@@ -218,7 +220,17 @@ int run_render(const std::vector<std::string>& argv, std::ostream& out) {
     }
   }
   const Mesh mesh = io::read_mesh(args.positional()[0], format_option(args, "--format"), progress_line());
-  const image::Image picture = image::render_mesh(mesh, options);
+  image::Image picture;
+  if (mesh.dimension == 3 && (mesh.cell_dimension == 2 || mesh.cell_dimension == 3)) {
+    if (options.edges || args.value("--color-by")) throw UsageError("--edges and --color-by apply to 2D meshes; this one is 3D");
+    image::SceneLayer layer;
+    layer.mesh = &mesh;
+    image::SceneOptions scene;
+    scene.size = options.size;
+    picture = image::render_scene({layer}, scene);
+  } else {
+    picture = image::render_mesh(mesh, options);
+  }
   io::write_image(*output, picture);
   out << args.positional()[0] << " -> " << *output << " (" << picture.width << " x " << picture.height << " pixels)\n";
   return 0;
