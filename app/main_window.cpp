@@ -109,6 +109,7 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   image_panel_ = new ImagePanel(&doc_, ops_, scene_, this);
   quality_panel_ = new QualityPanel(&doc_, scene_, histogram_, angles_, classes_, this);
   hull_panel_ = new HullPanel(&doc_, ops_, this);
+  collision_panel_ = new CollisionPanel(&doc_, ops_, scene_, viewport_, this);
   hover_timer_ = new QTimer(this);
   hover_timer_->setSingleShot(true);
   hover_timer_->setInterval(60);
@@ -124,12 +125,14 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   panels_->addTab(scrolled(image_panel_, this), "Image Meshing");
   panels_->addTab(scrolled(quality_panel_, this), "Quality");
   panels_->addTab(scrolled(hull_panel_, this), "Hull");
+  panels_->addTab(scrolled(collision_panel_, this), "Collision");
   charts_ = new QTabWidget(this);
   charts_->addTab(histogram_, "Quality");
   charts_->addTab(angles_, "Angles");
   charts_->addTab(classes_, "Classes");
   QDockWidget* doc_dock = add_dock("Document", "DocumentDock", tree_, Qt::LeftDockWidgetArea);
   QDockWidget* panel_dock = add_dock("Panels", "PanelDock", panels_, Qt::LeftDockWidgetArea);
+  panels_->setMinimumWidth(380);  // the Collision panel's three move fields side by side
   QDockWidget* chart_dock = add_dock("Charts", "ChartDock", charts_, Qt::BottomDockWidgetArea);
   splitDockWidget(doc_dock, panel_dock, Qt::Vertical);
   resizeDocks({doc_dock, panel_dock}, {200, 600}, Qt::Vertical);
@@ -142,7 +145,7 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
 
   connect(tree_->selectionModel(), &QItemSelectionModel::selectionChanged, this, [this] { on_selection_changed(); });
   std::vector<QAction*> view_keys;
-  for (const char* name : {"reset_camera", "view_pX", "view_mX", "view_pY", "view_mY", "view_pZ", "view_mZ", "worst"}) view_keys.push_back(action(name));
+  for (const char* name : {"reset_camera", "view_pX", "view_mX", "view_pY", "view_mY", "view_pZ", "view_mZ", "worst", "collide"}) view_keys.push_back(action(name));
   tree_->installEventFilter(new ShortcutsFirst(this, view_keys));
   connect(viewport_, &views::VtkViewport::clicked, this, [this](int x, int y) { on_clicked(x, y); });
   connect(viewport_, &views::VtkViewport::hovered, this, [this](int x, int y) {
@@ -269,6 +272,13 @@ void MainWindow::build_menus() {
     hull_panel_->create();
   });
   connect(add_action(mesh, "remesh", "&Remesh with Engine...", QKeySequence("Ctrl+M")), &QAction::triggered, this, &MainWindow::remesh_dialog);
+  connect(add_action(mesh, "collide", "Collision &Preview of Two Selected Meshes", QKeySequence("Ctrl+Shift+C")), &QAction::triggered, this, [this] {
+    std::vector<ItemId> meshes;
+    for (ItemId id : selected_items())
+      if (const Item* i = doc_.find(id); i && i->mesh) meshes.push_back(id);
+    show_panel(Panel::Collision);
+    if (meshes.size() == 2) collision_panel_->set_pair(meshes[0], meshes[1]);
+  });
 
   QMenu* help = menuBar()->addMenu("&Help");
   connect(add_action(help, "usage", "&Usage", QKeySequence::HelpContents), &QAction::triggered, this, [this] {
@@ -539,6 +549,7 @@ void MainWindow::update_actions() {
   for (ItemId id : selected_items())
     if (const Item* i = doc_.find(id); i && i->mesh) ++meshes;
   action("compare")->setEnabled(meshes == 2);
+  action("collide")->setEnabled(meshes == 2);
   action("end_compare")->setEnabled(scene_->comparing());
 }
 

@@ -10,6 +10,7 @@
 
 #include "app/dialogs.h"
 #include "app/document.h"
+#include "app/collision_panel.h"
 #include "app/hull_panel.h"
 #include "app/image_panel.h"
 #include "app/jobs.h"
@@ -34,7 +35,7 @@ class QTreeView;
 
 namespace amesh::app {
 
-enum class Panel { Image = 0, Quality = 1, Hull = 2 };
+enum class Panel { Image = 0, Quality = 1, Hull = 2, Collision = 3 };
 
 class MainWindow : public QMainWindow {
   Q_OBJECT
@@ -58,6 +59,7 @@ class MainWindow : public QMainWindow {
   ImagePanel* image_panel() { return image_panel_; }
   QualityPanel* quality_panel() { return quality_panel_; }
   HullPanel* hull_panel() { return hull_panel_; }
+  CollisionPanel* collision_panel() { return collision_panel_; }
   views::VtkViewport* viewport() { return viewport_; }
   views::BarChart* histogram_chart() { return histogram_; }
   views::BarChart* angle_chart() { return angles_; }
@@ -109,6 +111,7 @@ class MainWindow : public QMainWindow {
   ImagePanel* image_panel_;
   QualityPanel* quality_panel_;
   HullPanel* hull_panel_;
+  CollisionPanel* collision_panel_;
   views::BarChart *histogram_, *angles_, *classes_;
   QLabel *position_label_, *cell_label_, *job_label_;
   QProgressBar* progress_;

@@ -273,6 +273,20 @@ void Operations::set_image_params(ItemId id, const image::ImageMeshParams& param
 void Operations::set_transform(ItemId id, const Transform& transform, int gesture) { doc_->set_transform(id, transform, gesture); }
 void Operations::rename(ItemId id, const QString& name) { doc_->rename_item(id, name); }
 ItemId Operations::duplicate(ItemId id) { return doc_->duplicate_item(id); }
+
+ItemId Operations::add_derived_mesh(ItemId parent, std::shared_ptr<const Mesh> mesh, const QString& name, const QString& source) {
+  const Item* p = doc_->find(parent);
+  if (!p || !mesh) return 0;
+  Item item;
+  item.kind = ItemKind::Mesh;
+  item.parent = parent;
+  item.name = name;
+  item.source = source;
+  item.mesh = std::move(mesh);
+  item.transform = p->transform;
+  item.derived = true;
+  return doc_->add_item(item, "Add " + name);
+}
 void Operations::remove(ItemId id) { doc_->remove_item(id); }
 void Operations::set_visible(ItemId id, bool visible) { doc_->set_visible(id, visible); }
 

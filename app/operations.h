@@ -67,6 +67,8 @@ class Operations : public QObject {
   void set_transform(ItemId id, const Transform& transform, int gesture = 0);
   void rename(ItemId id, const QString& name);
   ItemId duplicate(ItemId id);
+  // Adds a mesh made from `parent` (e.g. the collision-free mesh) under it, placed like it.
+  ItemId add_derived_mesh(ItemId parent, std::shared_ptr<const Mesh> mesh, const QString& name, const QString& source);
   void remove(ItemId id);
   void set_visible(ItemId id, bool visible);
 

@@ -153,10 +153,80 @@ void Scene::sync() {
   for (auto it = doc_->items().rbegin(); !legend_item_ && it != doc_->items().rend(); ++it)
     if (mesh_layer(it->id) && drawn(it->id) && (!comparing() || it->id == compare_left_)) legend_item_ = it->id;
   for (auto& [id, layer] : meshes_) layer->set_legend_allowed(id == legend_item_);
+  apply_collision_view();
   update_projection();
   if (!opened.empty()) frame(opened);
   emit layers_changed();
   render();
+}
+
+void Scene::set_collision_view(CollisionView view) {
+  const bool same_pair = collision_ && collision_->a == view.a && collision_->b == view.b;
+  if (!same_pair) clear_collision_view();
+  collision_ = std::move(view);
+  sync();
+}
+
+void Scene::clear_collision_view() {
+  if (!collision_) return;
+  const CollisionView old = *collision_;
+  collision_.reset();
+  if (auto* a = mesh_layer(old.a)) {
+    a->set_highlight({});
+    a->set_highlight_colour(views::MeshLayer::kHighlightColour, views::MeshLayer::kHighlightEdges);
+  }
+  if (auto* b = mesh_layer(old.b)) {
+    b->set_highlight({});
+    b->set_highlight_colour(views::MeshLayer::kHighlightColour, views::MeshLayer::kHighlightEdges);
+    b->set_solid_colour(views::MeshLayer::kSolidColour[0], views::MeshLayer::kSolidColour[1], views::MeshLayer::kSolidColour[2]);
+    b->set_opacity(1.0);
+  }
+  if (collision_free_) {
+    collision_free_->remove_from(view_->renderer());
+    collision_free_.reset();
+  }
+  sync();
+}
+
+// Part of sync(): the preview's placement of B and its highlights, after the document's.
+void Scene::apply_collision_view() {
+  if (!collision_) return;
+  views::MeshLayer* a = mesh_layer(collision_->a);
+  views::MeshLayer* b = mesh_layer(collision_->b);
+  if (!a || !b || comparing()) {
+    collision_.reset();  // A or B left the document: the preview ends (layers are gone or reset by the compare)
+    if (collision_free_) {
+      collision_free_->remove_from(view_->renderer());
+      collision_free_.reset();
+    }
+    return;
+  }
+  const Item* item_a = doc_->find(collision_->a);
+  b->set_transform(collision_->b_placement);
+  b->set_solid_colour(0.25, 0.45, 0.85);
+  b->set_highlight_colour({1.0, 0.8, 0.1}, {0.45, 0.3, 0.0});
+  b->set_highlight(collision_->involved);
+  if (collision_->involved.empty()) b->set_opacity(0.35);
+  a->set_highlight_colour({0.9, 0.08, 0.08}, {0.4, 0.0, 0.0});
+  if (collision_->a_free) {
+    // Removed cells hidden: A's layer gives way to the collision-free mesh.
+    if (!collision_free_ || &collision_free_->mesh() != collision_->a_free.get()) {
+      if (collision_free_) collision_free_->remove_from(view_->renderer());
+      collision_free_ = std::make_unique<views::MeshLayer>(collision_->a_free);
+      apply_style(*collision_free_);
+      collision_free_->add_to(view_->renderer());
+    }
+    collision_free_->set_transform(item_a->transform);
+    collision_free_->set_visible(doc_->shown(collision_->a));
+    a->set_highlight({});
+    a->set_visible(false);
+  } else {
+    if (collision_free_) {
+      collision_free_->remove_from(view_->renderer());
+      collision_free_.reset();
+    }
+    a->set_highlight(collision_->tagged);
+  }
 }
 
 bool Scene::all_2d() const {

@@ -31,6 +31,17 @@ struct Pick {
   std::array<double, 3> position{};
 };
 
+// The collision preview drawn over the document (app/collision_panel.h): B placed by the
+// animation (not by a document edit), the colliding cells of A in red, the cells of B that hold
+// them outlined, removed cells as ghosts (faded A) or hidden (A drawn without them).
+struct CollisionView {
+  ItemId a = 0, b = 0;
+  Transform b_placement;               // world placement of B at the shown step
+  std::vector<Index> tagged;           // cells of A
+  std::vector<Index> involved;         // cells of B
+  std::shared_ptr<const Mesh> a_free;  // set: removed cells hidden (A drawn as this mesh)
+};
+
 class Scene : public QObject {
   Q_OBJECT
  public:
@@ -74,6 +85,13 @@ class Scene : public QObject {
 
   std::optional<Pick> pick(int x, int y);
   // Side by side: `left` in the left half, `right` in the right half, one camera.
+  // Shows / ends the collision preview (no document change; follows the document: it ends when
+  // A or B leaves it).
+  void set_collision_view(CollisionView view);
+  void clear_collision_view();
+  const std::optional<CollisionView>& collision_view() const { return collision_; }
+  views::MeshLayer* collision_free_layer() { return collision_free_.get(); }
+
   void compare(ItemId left, ItemId right);
   void end_compare();
   bool comparing() const { return compare_right_ != nullptr; }
@@ -112,6 +130,9 @@ class Scene : public QObject {
   vtkSmartPointer<vtkTextActor> left_label_, right_label_;
   ItemId compare_left_ = 0, compare_right_id_ = 0;
   ItemId active_ = 0, legend_item_ = 0;
+  std::optional<CollisionView> collision_;
+  std::unique_ptr<views::MeshLayer> collision_free_;
+  void apply_collision_view();
   views::Colouring colouring_ = views::Colouring::Solid;
   bool edges_ = true, wireframe_ = false, clip_on_ = false, parallel_ = false, parallel_forced_ = false;
   int clip_axis_ = 0;

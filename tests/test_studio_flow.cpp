@@ -8,6 +8,7 @@
 #include <QCheckBox>
 #include <QComboBox>
 #include <QDockWidget>
+#include <QFileInfo>
 #include <QJsonDocument>
 #include <QJsonObject>
 #include <QMenu>
@@ -31,6 +32,7 @@
 #include <numeric>
 
 #include "core/classify.h"
+#include "core/collision/collision.h"
 #include "core/geometry.h"
 #include "core/hull.h"
 #include "core/io/mesh_io.h"
@@ -453,6 +455,82 @@ class TestStudioFlow : public QObject {
       const QString out = p.readAllStandardOutput();
       QVERIFY2(out.contains("amesh-studio") || out.contains("--create-mesh"), qPrintable(out));
     }
+  }
+
+  // The Collision panel as a user drives it: two meshes selected, Mesh > Collision Preview, a
+  // path typed in, the timeline dragged, Play, a chart bar clicked, the collision-free mesh
+  // created and undone; the animation never edits the document; the preview ends when B leaves.
+  void collision_preview_animates_and_creates_the_collision_free_mesh() {
+    test::TempDir dir;
+    auto w = make_window();
+    const ItemId a = open_and_wait(*w, kBox);
+    const ItemId b = open_and_wait(*w, kBox);
+    QVERIFY(a && b);
+    auto* selection = w->tree()->selectionModel();
+    selection->clearSelection();
+    for (ItemId id : {a, b}) selection->select(w->document()->index_of(id), QItemSelectionModel::Select | QItemSelectionModel::Rows);
+    QVERIFY(w->action("collide")->isEnabled());
+    w->action("collide")->trigger();
+    QCOMPARE(w->current_panel(), Panel::Collision);
+    app::CollisionPanel* panel = w->collision_panel();
+    QCOMPARE(panel->a(), a);
+    QCOMPARE(panel->b(), b);
+    QTRY_VERIFY_WITH_TIMEOUT(panel->ready(), 30000);
+    // Step 0: B lies on A (a copy): the vertex test tags nothing; overlap tags every cell.
+    QVERIFY(panel->result());
+    QCOMPARE(panel->result()->tagged_count, std::size_t{0});
+    const int undo_base = w->document()->undo_stack()->count();
+    panel->set_path({0.5, 0.3, 0.2}, 30, 2, 10);
+    QTRY_VERIFY_WITH_TIMEOUT(panel->ready() && panel->counts().size() == 11, 30000);
+    QCOMPARE(panel->counts()[0], std::size_t{0});
+    QVERIFY(panel->counts()[5] > 0);
+    // Drag the timeline to step 5 with the mouse: the view shows B moved and the tagged cells.
+    drag_slider(panel->timeline(), 5);
+    QCOMPARE(panel->step(), 5);
+    QCOMPARE(panel->result()->tagged_count, panel->counts()[5]);
+    QVERIFY(w->scene()->collision_view());
+    QCOMPARE(w->scene()->collision_view()->tagged.size(), panel->counts()[5]);
+    QVERIFY(!w->scene()->mesh_layer(a)->highlight().empty());
+    QVERIFY(w->scene()->mesh_layer(b)->transform() == panel->path().at_step(5, Transform{}));
+    // The same counts as the core on the same placement.
+    {
+      const Mesh box = io::read_mesh(kBox.toStdString());
+      collision::Collider c(box, box, {collision::Mode::Vertex, false});
+      QCOMPARE(c.run(panel->path().at_step(5)).tagged_count, panel->counts()[5]);
+    }
+    // Play a while, then pause: steps advance, the document is not edited.
+    QTest::mouseClick(panel->play_button(), Qt::LeftButton);
+    QVERIFY(panel->playing());
+    QTRY_VERIFY_WITH_TIMEOUT(panel->step() != 5, 5000);
+    QTest::mouseClick(panel->play_button(), Qt::LeftButton);
+    QVERIFY(!panel->playing());
+    QCOMPARE(w->document()->undo_stack()->count(), undo_base);
+    QVERIFY(w->document()->find(b)->transform.is_identity());
+    // A click on a chart bar shows that step.
+    click_chart(panel->chart(), 7);
+    QCOMPARE(panel->step(), 7);
+    // Hidden removed cells: A is drawn as the collision-free mesh.
+    panel->set_hide_removed(true);
+    QVERIFY(w->scene()->collision_free_layer());
+    QCOMPARE(w->scene()->collision_free_layer()->mesh().cell_count(), w->document()->find(a)->mesh->cell_count() - panel->counts()[7]);
+    panel->set_hide_removed(false);
+    // Create the collision-free mesh: one undo step, a child of A, without the tagged cells.
+    QTest::mouseClick(panel->create_button(), Qt::LeftButton);
+    QCOMPARE(w->document()->undo_stack()->count(), undo_base + 1);
+    const app::Item& made = w->document()->items().back();
+    QCOMPARE(made.parent, a);
+    QCOMPARE(made.mesh->cell_count(), w->document()->find(a)->mesh->cell_count() - panel->counts()[7]);
+    w->action("undo")->trigger();
+    QCOMPARE(w->document()->size(), std::size_t{2});
+    // Frames and CSV.
+    panel->export_frames(QString::fromStdString(dir.file("frames")));
+    QVERIFY(QFileInfo::exists(QString::fromStdString(dir.file("frames/frame_010.png"))));
+    QVERIFY(QFileInfo(QString::fromStdString(dir.file("frames/animation.gif"))).size() > 1000);
+    QVERIFY(panel->csv().startsWith("step,t,tagged\n0,0,0\n"));
+    // B leaves the document: the preview ends.
+    w->operations()->remove(b);
+    QVERIFY(!w->scene()->collision_view());
+    QCOMPARE(panel->b(), ItemId{0});
   }
 };
 

@@ -186,7 +186,7 @@ MeshLayer::MeshLayer(std::shared_ptr<const Mesh> mesh, std::shared_ptr<const std
   if (mesh_->cell_dimension == mesh_->dimension - 1 && mesh_->cell_dimension >= 2) mapper_->SetRelativeCoincidentTopologyPolygonOffsetParameters(-1.0, -2.0);
   actor_ = vtkSmartPointer<vtkActor>::New();
   actor_->SetMapper(mapper_);
-  actor_->GetProperty()->SetColor(0.62, 0.72, 0.84);
+  actor_->GetProperty()->SetColor(kSolidColour[0], kSolidColour[1], kSolidColour[2]);
   actor_->GetProperty()->SetEdgeColor(0.15, 0.17, 0.2);
   actor_->GetProperty()->SetLineWidth(1.0f);
   actor_->GetProperty()->EdgeVisibilityOn();
@@ -199,9 +199,8 @@ MeshLayer::MeshLayer(std::shared_ptr<const Mesh> mesh, std::shared_ptr<const std
   hmapper->SetResolveCoincidentTopologyToPolygonOffset();
   highlight_actor_ = vtkSmartPointer<vtkActor>::New();
   highlight_actor_->SetMapper(hmapper);
-  highlight_actor_->GetProperty()->SetColor(1.0, 0.35, 0.05);
+  set_highlight_colour(kHighlightColour, kHighlightEdges);
   highlight_actor_->GetProperty()->EdgeVisibilityOn();
-  highlight_actor_->GetProperty()->SetEdgeColor(0.35, 0.05, 0.0);
   highlight_actor_->GetProperty()->SetLineWidth(2.0f);
   if (mesh_->dimension == 2) {
     highlight_actor_->GetProperty()->LightingOff();
@@ -386,6 +385,11 @@ void MeshLayer::set_opacity(double opacity) {
 }
 
 void MeshLayer::set_solid_colour(double r, double g, double b) { actor_->GetProperty()->SetColor(r, g, b); }
+
+void MeshLayer::set_highlight_colour(const std::array<double, 3>& fill, const std::array<double, 3>& edges) {
+  highlight_actor_->GetProperty()->SetColor(fill[0], fill[1], fill[2]);
+  highlight_actor_->GetProperty()->SetEdgeColor(edges[0], edges[1], edges[2]);
+}
 
 void MeshLayer::set_highlight(const std::vector<Index>& cells) {
   highlight_ = cells;

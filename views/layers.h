@@ -63,6 +63,10 @@ class MeshLayer {
   void set_wireframe(bool on);
   void set_opacity(double opacity);
   void set_solid_colour(double r, double g, double b);
+  static constexpr std::array<double, 3> kSolidColour{0.62, 0.72, 0.84};
+  // The colour of highlighted cells (default orange) and of their edges.
+  void set_highlight_colour(const std::array<double, 3>& fill, const std::array<double, 3>& edges);
+  static constexpr std::array<double, 3> kHighlightColour{1.0, 0.35, 0.05}, kHighlightEdges{0.35, 0.05, 0.0};
   // Highlighted cells are drawn on top, whole (for tetrahedra inside the mesh too), while the
   // rest of the mesh fades. Empty: no highlight. The clipping plane applies to them too: only
   // those the clip keeps are drawn.
