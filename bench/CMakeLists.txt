@@ -12,6 +12,10 @@ target_link_libraries(bench_image PRIVATE amesh_image amesh_io benchmark::benchm
 target_compile_definitions(bench_image PRIVATE AMESH_SHARED_DATA="${AMESH_SHARED_DATA}")
 amesh_warnings(bench_image)
 
+add_executable(bench_collision bench_collision.cpp)
+target_link_libraries(bench_collision PRIVATE amesh_io benchmark::benchmark)
+amesh_warnings(bench_collision)
+
 # The studio driven under Xvfb (no Google Benchmark: it runs the Qt event loop).
 add_executable(bench_studio bench_studio.cpp)
 target_link_libraries(bench_studio PRIVATE amesh_app)

@@ -10,6 +10,7 @@
 
 #include "core/classify.h"
 #include "core/errors.h"
+#include "core/collision/collision.h"
 #include "core/io/mesh_io.h"
 #include "core/quality.h"
 #include "core/sample.h"
@@ -191,6 +192,50 @@ class TestCli : public QObject {
     const Classification c = classify_cells(io::read_mesh(path));
     QCOMPARE(j["selected"].toArray().size(), static_cast<int>(filter_cells(c, {CellClass::Sliver}, 50.0).size()));
     QCOMPARE(amesh_cli({"classify", path.c_str(), "--class", "teapot"}).code, 1);
+  }
+
+  void collide_command() {
+    test::TempDir dir;
+    const std::string a = dir.file("a.vtu"), b = dir.file("b.vtu");
+    QCOMPARE(amesh_cli({"generate", "box", "--n", "8", "-o", a.c_str()}).code, 0);
+    QCOMPARE(amesh_cli({"generate", "box", "--n", "4", "--seed", "3", "-o", b.c_str()}).code, 0);
+    const std::string out = dir.file("free.vtu");
+    const Run r = amesh_cli({"collide", a.c_str(), b.c_str(), "-o", out.c_str(), "--move", "0.6,0.5,0.4", "--rotate", "30", "--steps", "4",
+                             "--step", "2", "--json", "--frames", dir.file("f/frame_%02d.png").c_str(), "--size", "120"});
+    QCOMPARE(r.code, 0);
+    const QJsonObject j = json_of(r);
+    QCOMPARE(j["steps"].toArray().size(), 5);
+    // The CLI's count at step 2 is the core's on the same placement.
+    const Mesh ma = io::read_mesh(a), mb = io::read_mesh(b);
+    collision::Path path;
+    path.move = {0.6, 0.5, 0.4};
+    path.degrees = 30;
+    path.pivot = {0.5, 0.5, 0.5};
+    path.steps = 4;
+    const auto expected = collision::brute_force(ma, mb, {collision::Mode::Vertex, false}, path.at_step(2));
+    QCOMPARE(j["steps"].toArray()[2].toObject()["tagged"].toInt(), static_cast<int>(expected.tagged_count));
+    QCOMPARE(io::read_mesh(out).cell_count(), ma.cell_count() - expected.tagged_count);
+    QCOMPARE(j["output_cells"].toInt(), static_cast<int>(ma.cell_count() - expected.tagged_count));
+    QVERIFY(QFileInfo::exists(QString::fromStdString(dir.file("f/frame_04.png"))));
+    // Overlap mode reports what the vertex test misses; CSV has one row per step.
+    const Run o = amesh_cli({"collide", a.c_str(), b.c_str(), "--mode", "overlap", "--move", "0.6,0.5,0.4", "--steps", "2"});
+    QCOMPARE(o.code, 0);
+    QVERIFY(o.out.contains("found only by the overlap test"));
+    const Run csv = amesh_cli({"collide", a.c_str(), b.c_str(), "--move", "0.6,0,0", "--steps", "3", "--csv"});
+    QCOMPARE(csv.out.count('\n'), 5);
+    QVERIFY(csv.out.startsWith("step,t,tagged,involved,vertices_inside,vertex_rule,seconds\n"));
+    // Usage errors (exit 1) and a surface B in vertex mode (exit 2, with the reason).
+    QCOMPARE(amesh_cli({"collide", a.c_str(), b.c_str(), "--move", "1,x"}).code, 1);
+    QCOMPARE(amesh_cli({"collide", a.c_str(), b.c_str(), "--frames", "frame.png", "--move", "1,0"}).code, 1);
+    QCOMPARE(amesh_cli({"collide", a.c_str(), b.c_str(), "--steps", "3"}).code, 1);
+    const std::string hull = dir.file("b.stl");
+    QCOMPARE(amesh_cli({"hull", b.c_str(), "-o", hull.c_str()}).code, 0);
+    const Run surface = amesh_cli({"collide", a.c_str(), hull.c_str()});
+    QCOMPARE(surface.code, 2);
+    QVERIFY(surface.err.contains("vertex mode needs a mesh B that fills its space"));
+    QCOMPARE(amesh_cli({"collide", a.c_str(), hull.c_str(), "--mode", "overlap"}).code, 0);
+    // amesh render draws a 3D mesh.
+    QCOMPARE(amesh_cli({"render", a.c_str(), "-o", dir.file("a.png").c_str(), "--size", "100"}).code, 0);
   }
 
   void hull_and_convert() {

@@ -328,6 +328,60 @@ Index Collider::locate(const double* p, Index hint) const {
   return found;
 }
 
+namespace {
+
+// Spreads the low 21 bits of v to every third bit.
+std::uint64_t spread_bits(std::uint64_t v) {
+  v &= 0x1fffff;
+  v = (v | v << 32) & 0x1f00000000ffffULL;
+  v = (v | v << 16) & 0x1f0000ff0000ffULL;
+  v = (v | v << 8) & 0x100f00f00f00f00fULL;
+  v = (v | v << 4) & 0x10c30c30c30c30c3ULL;
+  v = (v | v << 2) & 0x1249249249249249ULL;
+  return v;
+}
+
+}  // namespace
+
+std::vector<Index> Collider::locate_all(const double* points, std::size_t count) const {
+  const auto& box = impl_->b_box;
+  double scale[3];
+  for (int k = 0; k < 3; ++k) {
+    const double extent = box[static_cast<std::size_t>(3 + k)] - box[static_cast<std::size_t>(k)];
+    scale[k] = extent > 0 ? 2097151.0 / extent : 0.0;
+  }
+  // Counting sort by the leading 21 bits of the Morton code (a 128^3 grid over B's box): points
+  // of one grid cell are next to each other, which is all the walks need.
+  constexpr int kBits = 21;
+  std::vector<std::uint32_t> key(count);
+  parallel_for_chunks(count, [&](std::size_t begin, std::size_t end) {
+    for (std::size_t i = begin; i < end; ++i) {
+      std::uint64_t code = 0;
+      for (int k = 0; k < 3; ++k) {
+        const double t = std::clamp((points[3 * i + static_cast<std::size_t>(k)] - box[static_cast<std::size_t>(k)]) * scale[k], 0.0, 2097151.0);
+        code |= spread_bits(static_cast<std::uint64_t>(t)) << k;
+      }
+      key[i] = static_cast<std::uint32_t>(code >> (63 - kBits));
+    }
+  }, 65536);
+  std::vector<std::uint32_t> start((std::size_t{1} << kBits) + 1, 0);
+  for (std::uint32_t k : key) ++start[k + 1];
+  for (std::size_t b = 1; b < start.size(); ++b) start[b] += start[b - 1];
+  std::vector<std::uint32_t> order(count);
+  for (std::size_t i = 0; i < count; ++i) order[start[key[i]]++] = static_cast<std::uint32_t>(i);
+  std::vector<Index> out(count, -1);
+  parallel_for_chunks(count, [&](std::size_t begin, std::size_t end) {
+    Index hint = -1;
+    for (std::size_t j = begin; j < end; ++j) {
+      const std::size_t i = order[j];
+      const Index c = locate(points + 3 * i, hint);
+      out[i] = c;
+      if (c >= 0) hint = c;
+    }
+  }, 16384);
+  return out;
+}
+
 StepResult Collider::run(const Transform& b_placement, const Transform& a_placement, Progress* progress) {
   const auto t0 = Clock::now();
   Impl& m = *impl_;

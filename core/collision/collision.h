@@ -85,6 +85,9 @@ class Collider {
   // Locates one point given in B's own coordinates: the cell of B holding it (strictly, or
   // closed under contact), -1 outside. `hint`: a cell to start walking from, or -1.
   Index locate(const double* point, Index hint = -1) const;
+  // locate() for many points (xyz triples in B's coordinates) at once: the points are visited in
+  // Morton order, each search walking from the previous point's cell, on both cores.
+  std::vector<Index> locate_all(const double* points, std::size_t count) const;
 
  private:
   struct Impl;

@@ -99,6 +99,33 @@ void write_image(const std::string& path, const image::Image& image) {
   write_image(path, image.width, image.height, 4, bytes);
 }
 
+void write_animation(const std::string& path, const std::vector<image::Image>& frames, double fps) {
+  if (frames.empty()) throw FileError(path + ": an animation needs at least one frame");
+  const int w = frames[0].width, h = frames[0].height;
+  for (const auto& f : frames)
+    if (f.width != w || f.height != h) throw FileError(path + ": the frames of an animation must have one size");
+  auto output = OIIO::ImageOutput::create(path);
+  if (!output) throw FileError(path + ": no image writer for this extension: " + last_oiio_error());
+  if (frames.size() > 1 && !output->supports("multiimage")) throw FileError(path + ": this format cannot hold an animation (use .gif)");
+  std::vector<OIIO::ImageSpec> specs(frames.size(), OIIO::ImageSpec(w, h, 3, OIIO::TypeDesc::UINT8));
+  const int rate = std::max(1, static_cast<int>(std::lround(fps)));
+  for (auto& spec : specs) {
+    spec.attribute("FramesPerSecond", OIIO::TypeRational, std::vector<int>{rate, 1}.data());
+    spec.attribute("oiio:LoopCount", 0);
+    spec.attribute("gif:LoopCount", 0);
+  }
+  if (!output->open(path, static_cast<int>(specs.size()), specs.data())) throw FileError(path + ": cannot write: " + output->geterror());
+  std::vector<std::uint8_t> rgb(static_cast<std::size_t>(w) * static_cast<std::size_t>(h) * 3);
+  for (std::size_t i = 0; i < frames.size(); ++i) {
+    if (i > 0 && !output->open(path, specs[i], OIIO::ImageOutput::AppendSubimage)) throw FileError(path + ": cannot write: " + output->geterror());
+    const auto& f = frames[i];
+    for (std::size_t p = 0; p < rgb.size() / 3; ++p)
+      for (std::size_t k = 0; k < 3; ++k) rgb[3 * p + k] = static_cast<std::uint8_t>(std::lround(std::clamp(f.rgba[4 * p + k], 0.0f, 255.0f)));
+    if (!output->write_image(OIIO::TypeDesc::UINT8, rgb.data())) throw FileError(path + ": cannot write: " + output->geterror());
+  }
+  if (!output->close()) throw FileError(path + ": cannot write: " + output->geterror());
+}
+
 std::vector<std::string> image_extensions() {
   std::vector<std::string> out;
   std::string list;

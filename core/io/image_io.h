@@ -26,6 +26,10 @@ void write_image(const std::string& path, int width, int height, int channels, c
 // Writes an Image (values rounded and clamped to 0..255).
 void write_image(const std::string& path, const image::Image& image);
 
+// An animated GIF of equally sized frames (OpenImageIO's GIF writer, one subimage per frame)
+// played at `fps` frames per second and looping. Throws FileError.
+void write_animation(const std::string& path, const std::vector<image::Image>& frames, double fps);
+
 // File extensions OpenImageIO reads here, lower case with the dot (".png", ".gif", ...).
 std::vector<std::string> image_extensions();
 // OpenImageIO's version string.
