@@ -172,10 +172,13 @@ void Scene::clear_collision_view() {
   const CollisionView old = *collision_;
   collision_.reset();
   if (auto* a = mesh_layer(old.a)) {
+    a->set_edges(edges_);
     a->set_highlight({});
     a->set_highlight_colour(views::MeshLayer::kHighlightColour, views::MeshLayer::kHighlightEdges);
   }
   if (auto* b = mesh_layer(old.b)) {
+    b->set_edges(edges_);
+    b->set_highlight_edges(true);
     b->set_highlight({});
     b->set_highlight_colour(views::MeshLayer::kHighlightColour, views::MeshLayer::kHighlightEdges);
     b->set_solid_colour(views::MeshLayer::kSolidColour[0], views::MeshLayer::kSolidColour[1], views::MeshLayer::kSolidColour[2]);
@@ -202,6 +205,11 @@ void Scene::apply_collision_view() {
     return;
   }
   const Item* item_a = doc_->find(collision_->a);
+  // Lighter drawing while the preview runs (a software renderer draws edges and translucent
+  // faces slowly): no edges on the faded meshes nor on B's holding cells.
+  a->set_edges(false);
+  b->set_edges(false);
+  b->set_highlight_edges(false);
   b->set_transform(collision_->b_placement);
   b->set_solid_colour(0.25, 0.45, 0.85);
   b->set_highlight_colour({1.0, 0.8, 0.1}, {0.45, 0.3, 0.0});

@@ -11,6 +11,8 @@
 //                               MeshQuality shape, render, 20-bin histogram), each a fresh process
 //                               timed from its launch by this program.
 //   bench_studio open-child MESH   (internal) the studio's half of `open`.
+//   bench_studio collide A B    the Collision panel: a 60-step path, each step from show_step()
+//                               to its frame on screen (ghosts, then removed cells hidden).
 #include <QApplication>
 #include <QCheckBox>
 #include <QFile>
@@ -315,6 +317,46 @@ int open_bench(const QString& mesh, const QString& pvpython, const QString& self
   return 0;
 }
 
+// The Collision panel's animation: A and B opened, the pair set, a path of 60 steps; each step from
+// show_step() (B moved, A's tagged cells recomputed from last step's answers, the highlights
+// rebuilt) to its frame on screen.
+int collide_bench(const QString& a, const QString& b) {
+  MainWindow w;
+  int frames = 0;
+  show_counting_frames(w, frames);
+  for (const QString& f : {a, b}) {
+    const std::size_t before = w.document()->size();
+    w.operations()->open_file(f);
+    if (!wait_for([&] { return !w.jobs()->busy() && w.document()->size() == before + 1; }, 120000)) return 1;
+  }
+  wait_for([&] { return false; }, 300);
+  std::printf("collide: a frame of A and B before the preview %.1f ms\n", median_frame(w, frames, 10));
+  w.show_panel(amesh::app::Panel::Collision);
+  auto* panel = w.collision_panel();
+  panel->set_pair(w.document()->items()[0].id, w.document()->items()[1].id);
+  panel->set_path({0.8, 0.5, 0.4}, 60, 2, 60);
+  if (!wait_for([&] { return panel->ready() && panel->counts().size() == 61; }, 120000)) return 1;
+  wait_for([&] { return false; }, 500);
+  for (const bool hidden : {false, true}) {
+    panel->set_hide_removed(hidden);
+    std::vector<double> steps;
+    for (int k = 0; k <= 60; ++k) {
+      const int before = frames;
+      QElapsedTimer t;
+      t.start();
+      panel->show_step(k);
+      wait_for([&] { return frames > before; });
+      steps.push_back(now_ms(t));
+    }
+    const Stats st = stats(steps);
+    const double frame = median_frame(w, frames, 10);
+    std::printf("collide %s: step to frame median %.1f ms, p90 %.1f ms; the frame alone %.1f ms (A %zu cells, B %zu cells)\n",
+                hidden ? "hidden" : "ghosts", st.median, st.p90, frame, w.document()->items()[0].mesh->cell_count(),
+                w.document()->items()[1].mesh->cell_count());
+  }
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -324,6 +366,7 @@ int main(int argc, char** argv) {
   const QStringList args = QApplication::arguments();
   if (args.size() >= 3 && args[1] == "slider") return slider_bench(args[2]);
   if (args.size() >= 3 && args[1] == "open-child") return open_child(args[2]);
+  if (args.size() >= 4 && args[1] == "collide") return collide_bench(args[2], args[3]);
   if (args.size() >= 3 && args[1] == "open") return open_bench(args[2], args.value(3), args[0]);
   std::fprintf(stderr, "usage: bench_studio slider IMAGE | open MESH [PVPYTHON]\n");
   return 1;

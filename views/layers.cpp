@@ -386,6 +386,11 @@ void MeshLayer::set_opacity(double opacity) {
 
 void MeshLayer::set_solid_colour(double r, double g, double b) { actor_->GetProperty()->SetColor(r, g, b); }
 
+void MeshLayer::set_highlight_edges(bool on) {
+  highlight_edges_ = on;
+  highlight_actor_->GetProperty()->SetEdgeVisibility(!dots_ && highlight_edges_);
+}
+
 void MeshLayer::set_highlight_colour(const std::array<double, 3>& fill, const std::array<double, 3>& edges) {
   highlight_actor_->GetProperty()->SetColor(fill[0], fill[1], fill[2]);
   highlight_actor_->GetProperty()->SetEdgeColor(edges[0], edges[1], edges[2]);
@@ -437,7 +442,7 @@ void MeshLayer::update_highlight_cells() {
   } else {
     faces = outline(&kept);
   }
-  highlight_actor_->GetProperty()->SetEdgeVisibility(!dots_);
+  highlight_actor_->GetProperty()->SetEdgeVisibility(!dots_ && highlight_edges_);
   highlight_actor_->GetProperty()->SetPointSize(dots_ ? 3.0f : 1.0f);
   highlight_poly_->ShallowCopy(faces);
   highlight_poly_->Modified();

@@ -66,6 +66,8 @@ class MeshLayer {
   static constexpr std::array<double, 3> kSolidColour{0.62, 0.72, 0.84};
   // The colour of highlighted cells (default orange) and of their edges.
   void set_highlight_colour(const std::array<double, 3>& fill, const std::array<double, 3>& edges);
+  // Whether highlighted cells show their edges (default on).
+  void set_highlight_edges(bool on);
   static constexpr std::array<double, 3> kHighlightColour{1.0, 0.35, 0.05}, kHighlightEdges{0.35, 0.05, 0.0};
   // Highlighted cells are drawn on top, whole (for tetrahedra inside the mesh too), while the
   // rest of the mesh fades. Empty: no highlight. The clipping plane applies to them too: only
@@ -111,6 +113,7 @@ class MeshLayer {
   // Copies the grid's cell array `name` onto the boundary faces (by their source cells).
   void gather_to_boundary(const char* name);
   std::shared_ptr<const Mesh> mesh_;
+  bool highlight_edges_ = true;
   std::shared_ptr<const std::vector<Index>> neighbours_;
   vtkSmartPointer<vtkUnstructuredGrid> grid_;
   vtkSmartPointer<vtkPolyData> boundary_;     // the faces drawn without clipping
