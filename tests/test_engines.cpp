@@ -68,6 +68,27 @@ bool is_mesh_edge(const std::set<std::pair<Index, Index>>& edges, Index a, Index
 class TestEngines : public QObject {
   Q_OBJECT
  private slots:
+  // Issue 12: one point, two points, collinear points crashed cgal2d (SIGSEGV in the flood of
+  // the faces, which do not exist below dimension 2); now an input error with the reason.
+  void cgal2d_refuses_input_that_spans_no_area() {
+    const std::vector<std::vector<double>> inputs = {{0, 0}, {0, 0, 1, 1}, {0, 0, 1, 1, 2, 2}, {0, 0, 1, 1, 2, 2, 1, 1}};
+    for (const auto& points : inputs) {
+      for (double min_angle : {0.0, 20.0}) {
+        MeshRequest r;
+        r.input.dimension = 2;
+        r.input.points = points;
+        if (points.size() >= 4) r.input.segments = {0, 1};
+        r.min_angle = min_angle;
+        try {
+          run("cgal2d", r);
+          QFAIL("cgal2d accepted input without area");
+        } catch (const InvalidMeshError& e) {
+          QVERIFY2(std::string(e.what()).find("spans no area") != std::string::npos, e.what());
+        }
+      }
+    }
+  }
+
   void registry_lists_engines() {
     QCOMPARE(engine_names().size(), std::size_t{3});
     QCOMPARE(make_engine("cgal3d")->capabilities().dimension, 3);

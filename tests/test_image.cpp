@@ -248,6 +248,26 @@ class TestImage : public QObject {
     }
   }
 
+  // Issue 12: images one pixel wide or high crashed the cgal2d engine; now a clear error.
+  void one_pixel_images_are_refused_with_the_reason() {
+    for (const auto& [w, h] : std::vector<std::pair<int, int>>{{1, 1}, {2, 1}, {1, 2}, {1, 40}}) {
+      for (const Rgba colour : {Rgba{128, 128, 128, 255}, Rgba{10, 20, 30, 128}}) {
+        Image img = make_image(w, h, colour);
+        img.source = "thin.png";
+        for (FillMode mode : {FillMode::Fill, FillMode::Holes}) {
+          ImageMeshParams p = plain();
+          p.remesh.mode = mode;
+          try {
+            mesh_image(img, p);
+            QFAIL("a one-pixel image was meshed");
+          } catch (const InvalidArgumentError& e) {
+            QVERIFY2(std::string(e.what()).find("thin.png") != std::string::npos, e.what());
+          }
+        }
+      }
+    }
+  }
+
   void entirely_ignored_image_is_an_error() {
     const Image img = make_image(10, 10, kClear);
     QVERIFY_THROWS_EXCEPTION(InvalidArgumentError, mesh_image(img, plain()));

@@ -186,6 +186,12 @@ class Cgal2dEngine : public Mesher {
     }
     insert_points(cdt, request.extra_points);
     check_cancel(cancel);
+    if (cdt.dimension() < 2) {
+      // No face exists to refine or flood: one point, two, or all on one line.
+      const std::size_t n = cdt.number_of_vertices();
+      throw InvalidMeshError("cgal2d: the input spans no area (" + std::to_string(n) + (n == 1 ? " distinct point" : " distinct points") +
+                             (n > 2 ? ", all on one line" : "") + "): a triangulation needs three points that are not collinear");
+    }
 
     std::ostringstream options;
     if (request.triangulation == Triangulation::Conforming) {

@@ -614,6 +614,10 @@ engines::MeshRequest remesh_request(const Image& image, const PixelDomain& d, co
 static std::atomic<long> g_spans{0}, g_cand{0};
 ImageMeshResult remesh_image(const Image& image, const PixelDomain& d, const std::vector<std::uint8_t>& important,
                              const ImageMeshParams& params, const engines::CancelFlag* cancel, Progress* progress) {
+  if (image.width < 2 || image.height < 2) {
+    throw InvalidArgumentError(image.source + ": the image is " + std::to_string(image.width) + " x " + std::to_string(image.height) +
+                               " pixels; a mesh over its pixel centres needs at least 2 x 2 pixels");
+  }
   if (!cancel && progress) cancel = progress->cancel_flag();
   const RemeshOptions& opt = params.remesh;
   if (!(opt.min_angle >= 0) || !(opt.max_area >= 0)) throw InvalidArgumentError("minimum angle and maximum area must be >= 0");
