@@ -26,7 +26,7 @@ find_package(MPI COMPONENTS C REQUIRED)
 # (X11, GLEW, ...) only for the components requested here.
 find_package(VTK REQUIRED COMPONENTS CommonCore CommonDataModel IOXML FiltersVerdict RenderingOpenGL2 RenderingUI
              InteractionStyle RenderingAnnotation RenderingFreeType FiltersGeometry FiltersExtraction FiltersSources
-             ImagingCore IOImage)
+             ImagingCore IOImage IOLegacy)
 find_package(CGAL REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)

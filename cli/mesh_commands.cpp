@@ -94,7 +94,14 @@ int run_engine(const Args& args, EngineOptions options, const std::string& input
   }
   engines::check_input(*engine, options.request);  // an input the engine cannot take: an input error (exit 2)
   progress_stage(progress_line(), "meshing with " + options.engine);
-  engines::MeshResult result = engine->mesh(options.request);
+  engines::MeshResult result;
+  try {
+    result = engine->mesh(options.request);
+  } catch (const InvalidMeshError& e) {
+    // The engine does not know the file: name it.
+    if (std::string(e.what()).find(input) == std::string::npos) throw InvalidMeshError(input + ": " + e.what());
+    throw;
+  }
   if (plan) engines::finish_remesh(result, *plan);
   io::write_mesh(result.mesh, *output, format_option(args, "--to"));
   const engines::MeshReport& rep = result.report;

@@ -63,6 +63,13 @@ class TestIoMalformed : public QObject {
         << "a.vtk" << (QByteArray(kVtkHead) + "POINTS 3 double\n0 0 0 1 0 0 0 1 0\nCELLS 1 4\n3 0 1 2\nCELL_TYPES 1\n12\n") << "VTK cell type 12" << 0;
     QTest::newRow("vtk wrong type count")
         << "a.vtk" << (QByteArray(kVtkHead) + "POINTS 3 double\n0 0 0 1 0 0 0 1 0\nCELLS 1 4\n3 0 1 2\nCELL_TYPES 2\n5 5\n") << "CELL_TYPES lists 2 types for 1 cells" << 9;
+    // Issue 12.5: the cell list's size was not checked before allocating ("out of memory", no file).
+    QTest::newRow("vtk huge cell list")
+        << "a.vtk" << (QByteArray(kVtkHead) + "POINTS 4 double\n0 0 0 1 0 0 0 1 0 0 0 1\nCELLS 1 2147483647\n4 0 1 2 3\nCELL_TYPES 1\n10\n")
+        << "the header claims 2147483647 cell connectivity" << 7;
+    QTest::newRow("vtk huge binary cell list")
+        << "a.vtk" << QByteArray("# vtk DataFile Version 4.2\nt\nBINARY\nDATASET UNSTRUCTURED_GRID\nPOINTS 0 double\nCELLS 1 2147483647\n")
+        << "the header claims 2147483647 cell connectivity" << -1;
     QTest::newRow("vtk wrong cell count")
         << "a.vtk" << (QByteArray(kVtkHead) + "POINTS 3 double\n0 0 0 1 0 0 0 1 0\nCELLS 2 4\n3 0 1 2\n") << "ends after 1 of 2 cells" << 0;
 

@@ -2,14 +2,17 @@
 // format holds them); shared meshes read with the expected counts.
 #include <vtkNew.h>
 #include <vtkUnstructuredGrid.h>
+#include <vtkUnstructuredGridWriter.h>
 #include <vtkXMLUnstructuredGridReader.h>
 
 #include <array>
+#include <fstream>
 #include <cmath>
 
 #include "core/errors.h"
 #include "core/hull.h"
 #include "core/io/mesh_io.h"
+#include "core/io/vtk_grid.h"
 #include "core/io/poly_io.h"
 #include "core/quality.h"
 #include "core/sample.h"
@@ -85,6 +88,53 @@ std::array<double, 3> vertex(const Mesh& m, Index v) {
 class TestIoRoundTrip : public QObject {
   Q_OBJECT
  private slots:
+  // Issue 12.6: legacy VTK BINARY files in the classic layout (CELLS n size), as VTK 9.1's own
+  // writer makes them for version 4.2 (and 3.0, the same layout), were rejected; the 5.1 layout
+  // and ASCII worked. Written here by VTK's vtkUnstructuredGridWriter, read back by ours.
+  void reads_what_vtks_legacy_writer_writes() {
+    test::TempDir dir;
+    for (const Mesh& m : {box_tetrahedra({}), square_triangles({})}) {
+      vtkSmartPointer<vtkUnstructuredGrid> grid = io::mesh_to_grid(m);
+      for (int version : {42, 51, 30}) {
+        for (bool binary : {true, false}) {
+          const std::string path = dir.file("v" + std::to_string(version) + (binary ? "b" : "a") + ".vtk");
+          vtkNew<vtkUnstructuredGridWriter> w;
+          w->SetInputData(grid);
+          w->SetFileName(path.c_str());
+          if (binary) w->SetFileTypeToBinary();
+          else w->SetFileTypeToASCII();
+          w->SetFileVersion(version == 51 ? 51 : 42);
+          QVERIFY(w->Write());
+          if (version == 30) {
+            // VTK 9.1 writes no 3.0 header; 3.0 files have the 4.2 layout: change the header.
+            std::string bytes;
+            {
+              std::ifstream in(path, std::ios::binary);
+              bytes.assign(std::istreambuf_iterator<char>(in), {});
+            }
+            const auto at = bytes.find("Version 4.2");
+            QVERIFY(at != std::string::npos);
+            bytes.replace(at, 11, "Version 3.0");
+            std::ofstream(path, std::ios::binary) << bytes;
+          }
+          Mesh back;
+          try {
+            back = io::read_mesh(path);
+          } catch (const Error& e) {
+            QFAIL((std::to_string(version) + (binary ? " binary: " : " ascii: ") + e.what()).c_str());
+          }
+          QCOMPARE(back.cell_count(), m.cell_count());
+          QCOMPARE(back.cells, m.cells);
+          QCOMPARE(back.vertex_count(), m.vertex_count());
+          // Binary files carry the doubles exactly; VTK's ASCII writer prints about 9 digits.
+          for (std::size_t i = 0; i < m.points.size(); ++i)
+            QVERIFY(binary ? back.points[i] == m.points[i] : std::fabs(back.points[i] - m.points[i]) <= 1e-7 * std::max(1.0, std::fabs(m.points[i])));
+          QCOMPARE(back.regions, m.regions);
+        }
+      }
+    }
+  }
+
   void round_trip_data() {
     QTest::addColumn<QString>("mesh");
     QTest::addColumn<MeshFormat>("format");

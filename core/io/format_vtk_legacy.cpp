@@ -90,9 +90,11 @@ class Reader {
   }
 
   std::vector<std::int64_t> integers(std::int64_t count, Scalar s, const char* what) {
+    // numbers() checks the claimed count against the bytes that follow before it allocates.
+    const std::vector<double> values = numbers(count, s, what);
     std::vector<std::int64_t> out;
-    out.reserve(static_cast<std::size_t>(std::max<std::int64_t>(0, count)));
-    for (double v : numbers(count, s, what)) {
+    out.reserve(values.size());
+    for (double v : values) {
       if (v != std::floor(v)) in_.fail(std::string(what) + " must be integers");
       out.push_back(static_cast<std::int64_t>(v));
     }
@@ -259,9 +261,14 @@ Mesh Reader::read() {
       const int fixed = polydata ? (iequals(keyword, "POLYGONS") ? 5 : (iequals(keyword, "LINES") ? 3 : 1)) : 0;
       const auto a = in_.integer("number of cells", 0, INT32_MAX);
       const auto b = in_.integer("size of the cell list", 0, INT32_MAX);
+      // Looking ahead for the 5.1 layout's OFFSETS must not move past the end of this line: in a
+      // BINARY file of the classic layout the cell list starts right after it.
+      const std::size_t at = in_.position();
+      const std::int64_t at_line = in_.line();
       if (iequals(in_.peek(), "OFFSETS")) {
         read_offsets_cells(a, b, fixed);
       } else {
+        in_.set_position(at, at_line);
         read_classic_cells(a, b, fixed);
       }
     } else if (iequals(keyword, "TRIANGLE_STRIPS")) {
