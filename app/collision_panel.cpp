@@ -490,7 +490,8 @@ void CollisionPanel::export_frames(const QString& directory) {
     scene_->render();
     const QImage picture = viewport_->grabFramebuffer();
     const QString file = QDir(directory).filePath(QString("frame_%1.png").arg(k, 3, 10, QChar('0')));
-    if (!picture.save(file)) throw FileError(file.toStdString() + ": cannot write");
+    QSaveFile out(file);
+    if (!out.open(QIODevice::WriteOnly) || !picture.save(&out, "PNG") || !out.commit()) throw FileError(file.toStdString() + ": cannot write");
     frames.push_back(to_image(picture.scaledToWidth(std::min(picture.width(), 640), Qt::SmoothTransformation)));
   }
   io::write_animation(QDir(directory).filePath("animation.gif").toStdString(), frames, speed_->value());

@@ -8,6 +8,7 @@
 #include <QFileInfo>
 #include <QMimeData>
 #include <QPainter>
+#include <QSaveFile>
 #include <QStatusBar>
 #include <QTabWidget>
 #include <QTimer>
@@ -88,7 +89,9 @@ bool MainWindow::save_screenshot(const QString& path) {
   QPainter painter(&shot);
   painter.drawImage(QRect(viewport_->mapTo(this, QPoint(0, 0)), viewport_->size()), gl);
   painter.end();
-  return shot.save(path, "PNG");
+  QSaveFile file(path);  // renamed into place only when complete
+  if (!file.open(QIODevice::WriteOnly) || !shot.save(&file, "PNG")) return false;
+  return file.commit();
 }
 
 void MainWindow::remesh_dialog() {

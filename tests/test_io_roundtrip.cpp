@@ -6,6 +6,7 @@
 #include <vtkXMLUnstructuredGridReader.h>
 
 #include <array>
+#include <filesystem>
 #include <fstream>
 #include <cmath>
 
@@ -88,6 +89,46 @@ std::array<double, 3> vertex(const Mesh& m, Index v) {
 class TestIoRoundTrip : public QObject {
   Q_OBJECT
  private slots:
+  // Issue 12.7: a failed write destroyed the old file at the target (it was truncated first).
+  void a_failed_write_leaves_the_old_file_intact() {
+    test::TempDir dir;
+    const std::string target = dir.file("out.off");
+    const Mesh surface = hull(box_tetrahedra({}));
+    io::write_mesh(surface, target);
+    std::string before;
+    {
+      std::ifstream in(target, std::ios::binary);
+      before.assign(std::istreambuf_iterator<char>(in), {});
+    }
+    QVERIFY(!before.empty());
+    // OFF cannot hold tetrahedra: the writer fails after the write began.
+    QVERIFY_THROWS_EXCEPTION(Error, io::write_mesh(box_tetrahedra({}), target));
+    std::string after;
+    {
+      std::ifstream in(target, std::ios::binary);
+      after.assign(std::istreambuf_iterator<char>(in), {});
+    }
+    QVERIFY(after == before);
+    // No hidden folder is left behind, and the message names the target's folder.
+    for (const auto& entry : std::filesystem::directory_iterator(dir.file("")))
+      QVERIFY2(entry.path().filename() == "out.off", entry.path().c_str());
+    try {
+      io::write_mesh(box_tetrahedra({}), target);
+    } catch (const Error& e) {
+      QVERIFY2(std::string(e.what()).find(".amesh-write") == std::string::npos, e.what());
+    }
+    // A missing folder is named.
+    try {
+      io::write_mesh(surface, dir.file("no/such/folder/x.off"));
+      QFAIL("wrote into a missing folder");
+    } catch (const FileError& e) {
+      QVERIFY2(std::string(e.what()).find("does not exist") != std::string::npos, e.what());
+    }
+    // TetGen's two files arrive together.
+    io::write_mesh(box_tetrahedra({}), dir.file("t.node"), io::MeshFormat::TetGen);
+    QCOMPARE(io::read_mesh(dir.file("t.ele")).cell_count(), box_tetrahedra({}).cell_count());
+  }
+
   // Issue 12.6: legacy VTK BINARY files in the classic layout (CELLS n size), as VTK 9.1's own
   // writer makes them for version 4.2 (and 3.0, the same layout), were rejected; the 5.1 layout
   // and ASCII worked. Written here by VTK's vtkUnstructuredGridWriter, read back by ours.

@@ -1,5 +1,7 @@
 #include "views/bar_chart.h"
 
+#include <QSaveFile>
+
 #include <QBarCategoryAxis>
 #include <QBarSeries>
 #include <QBarSet>
@@ -178,25 +180,48 @@ QString BarChart::csv() const {
   return out;
 }
 
-bool BarChart::save_png(const QString& path) { return grab().save(path, "PNG"); }
+// Every export goes through QSaveFile: written beside the target and renamed into place on
+// commit, so a failed or interrupted export leaves an existing file intact.
+bool BarChart::save_png(const QString& path) {
+  QSaveFile f(path);
+  if (!f.open(QIODevice::WriteOnly)) return false;
+  if (!grab().save(&f, "PNG")) {
+    f.cancelWriting();
+    return false;
+  }
+  return f.commit();
+}
 
 bool BarChart::save_svg(const QString& path) {
+  QSaveFile f(path);
+  if (!f.open(QIODevice::WriteOnly)) return false;
   QSvgGenerator svg;
-  svg.setFileName(path);
+  svg.setOutputDevice(&f);
   svg.setSize(size());
   svg.setViewBox(QRect(QPoint(0, 0), size()));
   svg.setTitle(title_);
   QPainter painter;
-  if (!painter.begin(&svg)) return false;
+  if (!painter.begin(&svg)) {
+    f.cancelWriting();
+    return false;
+  }
   render(&painter);
-  return painter.end();
+  if (!painter.end()) {
+    f.cancelWriting();
+    return false;
+  }
+  return f.commit();
 }
 
 bool BarChart::save_csv(const QString& path) const {
-  QFile f(path);
-  if (!f.open(QIODevice::WriteOnly | QIODevice::Truncate | QIODevice::Text)) return false;
+  QSaveFile f(path);
+  if (!f.open(QIODevice::WriteOnly | QIODevice::Text)) return false;
   const QByteArray bytes = csv().toUtf8();
-  return f.write(bytes) == bytes.size();
+  if (f.write(bytes) != bytes.size()) {
+    f.cancelWriting();
+    return false;
+  }
+  return f.commit();
 }
 
 }  // namespace amesh::views

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "core/errors.h"
+#include "core/io/mesh_io.h"
 
 namespace amesh::io {
 namespace {
@@ -69,11 +70,18 @@ image::Image read_image(const std::string& path) {
 
 namespace {
 
+void write_pixels_now(const std::string& path, int width, int height, int channels, OIIO::TypeDesc type, const void* data, std::size_t size);
+
 void write_pixels(const std::string& path, int width, int height, int channels, OIIO::TypeDesc type, const void* data, std::size_t size) {
   if (width <= 0 || height <= 0 || channels < 1 || channels > 4 ||
       size != static_cast<std::size_t>(width) * static_cast<std::size_t>(height) * static_cast<std::size_t>(channels)) {
     throw InvalidArgumentError(path + ": image size and pixel data disagree");
   }
+  write_atomically(path, [&](const std::string& temporary) { write_pixels_now(temporary, width, height, channels, type, data, size); });
+}
+
+void write_pixels_now(const std::string& path, int width, int height, int channels, OIIO::TypeDesc type, const void* data, std::size_t size) {
+  (void)size;
   auto output = OIIO::ImageOutput::create(path);
   if (!output) throw FileError(path + ": no image writer for this extension: " + last_oiio_error());
   OIIO::ImageSpec spec(width, height, channels, type);
@@ -99,7 +107,13 @@ void write_image(const std::string& path, const image::Image& image) {
   write_image(path, image.width, image.height, 4, bytes);
 }
 
+static void write_animation_now(const std::string& path, const std::vector<image::Image>& frames, double fps);
+
 void write_animation(const std::string& path, const std::vector<image::Image>& frames, double fps) {
+  write_atomically(path, [&](const std::string& temporary) { write_animation_now(temporary, frames, fps); });
+}
+
+static void write_animation_now(const std::string& path, const std::vector<image::Image>& frames, double fps) {
   if (frames.empty()) throw FileError(path + ": an animation needs at least one frame");
   const int w = frames[0].width, h = frames[0].height;
   for (const auto& f : frames)

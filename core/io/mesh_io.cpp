@@ -2,6 +2,9 @@
 
 #include <charconv>
 #include <cmath>
+#include <cerrno>
+#include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 
@@ -95,6 +98,8 @@ Mesh read_mesh(const std::string& path, std::optional<MeshFormat> format, Progre
   return mesh;
 }
 
+void write_format(const Mesh& mesh, const std::string& path, MeshFormat f);
+
 void write_mesh(const Mesh& mesh, const std::string& path, std::optional<MeshFormat> format, Progress* progress) {
   progress_stage(progress, "checking the mesh");
   validate(mesh);
@@ -102,6 +107,11 @@ void write_mesh(const Mesh& mesh, const std::string& path, std::optional<MeshFor
   progress_set(progress, 0.1);
   progress_stage(progress, "writing " + std::filesystem::path(path).filename().string());
   const MeshFormat f = format.value_or(format_for_path(path));
+  write_atomically(path, [&](const std::string& target) { write_format(mesh, target, f); });
+  progress_set(progress, 1.0);
+}
+
+void write_format(const Mesh& mesh, const std::string& path, MeshFormat f) {
   switch (f) {
     case MeshFormat::Vtu: write_vtu(mesh, path); break;
     case MeshFormat::VtkLegacy: write_vtk_legacy(mesh, path); break;
@@ -117,7 +127,44 @@ void write_mesh(const Mesh& mesh, const std::string& path, std::optional<MeshFor
     case MeshFormat::PlyAscii: write_ply(mesh, path, false); break;
     case MeshFormat::PlyBinary: write_ply(mesh, path, true); break;
   }
-  progress_set(progress, 1.0);
+}
+
+void write_atomically(const std::string& path, const std::function<void(const std::string&)>& write) {
+  namespace fs = std::filesystem;
+  const fs::path target(path);
+  fs::path dir = target.parent_path();
+  if (dir.empty()) dir = ".";
+  std::error_code ec;
+  if (target.filename().empty()) throw FileError(path + ": cannot write: the path names no file");
+  if (fs::is_directory(target, ec)) throw FileError(path + ": cannot write: it is a directory");
+  if (!fs::is_directory(dir, ec)) throw FileError(path + ": cannot write: the folder " + dir.string() + " does not exist");
+  std::string pattern = (dir / ".amesh-write-XXXXXX").string();
+  if (!::mkdtemp(pattern.data())) throw FileError(path + ": cannot write into " + dir.string() + ": " + std::strerror(errno));
+  const fs::path temp(pattern);
+  auto cleanup = [&] { fs::remove_all(temp, ec); };
+  try {
+    write((temp / target.filename()).string());
+  } catch (const FileError& e) {
+    cleanup();
+    // Name the real target, not the hidden folder (other errors keep their type and text).
+    std::string message = e.what();
+    for (std::size_t at; (at = message.find(temp.string())) != std::string::npos;) message.replace(at, temp.string().size(), dir.string());
+    throw FileError(message);
+  } catch (...) {
+    cleanup();
+    throw;
+  }
+  std::vector<fs::path> made;
+  for (const auto& entry : fs::directory_iterator(temp, ec)) made.push_back(entry.path());
+  for (const fs::path& file : made) {
+    fs::rename(file, dir / file.filename(), ec);
+    if (ec) {
+      const std::string why = ec.message();
+      cleanup();
+      throw FileError((dir / file.filename()).string() + ": cannot write: " + why);
+    }
+  }
+  cleanup();
 }
 
 // ---- helpers shared by the formats ----

@@ -3,6 +3,7 @@
 // the line (or byte offset) and the problem, and never allocate more than the file can hold.
 #pragma once
 
+#include <functional>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -50,5 +51,12 @@ Mesh read_mesh(const std::string& path, std::optional<MeshFormat> format = std::
 // Writes a mesh. Throws FileError, or InvalidArgumentError when the format cannot hold the mesh
 // (a tetrahedral mesh as .off, say).
 void write_mesh(const Mesh& mesh, const std::string& path, std::optional<MeshFormat> format = std::nullopt, Progress* progress = nullptr);
+
+// Writes atomically: `write` gets a path with the same file name in a fresh hidden folder beside
+// `path`; only when it returns are the files it made there renamed into place (each rename
+// replaces the old file at once), so a failure or a kill during the write leaves any old file
+// intact and no half-written file at the target. Throws FileError naming `path`. Every mesh and
+// image writer goes through it.
+void write_atomically(const std::string& path, const std::function<void(const std::string& temporary)>& write);
 
 }  // namespace amesh::io
