@@ -15,6 +15,7 @@
 #include "core/io/mesh_io.h"
 #include "core/io/poly_io.h"
 #include "core/quality.h"
+#include "core/sample.h"
 #include "core/topology.h"
 #include "test_support.h"
 
@@ -70,6 +71,28 @@ class TestEngines : public QObject {
  private slots:
   // Issue 12: one point, two points, collinear points crashed cgal2d (SIGSEGV in the flood of
   // the faces, which do not exist below dimension 2); now an input error with the reason.
+  // Issue 12.8: a hole seed outside the domain was accepted silently.
+  void hole_seeds_outside_the_domain_are_reported() {
+    MeshRequest r;
+    r.input.dimension = 2;
+    r.input.points = {0, 0, 1, 0, 1, 1, 0, 1};
+    r.input.segments = {0, 1, 1, 2, 2, 3, 3, 0};
+    r.input.holes = {5, 5};
+    r.min_angle = 20;
+    const MeshResult two = run("cgal2d", r);
+    QVERIFY(two.mesh.cell_count() > 0);
+    QCOMPARE(two.report.warnings.size(), std::size_t{1});
+    QVERIFY2(two.report.warnings[0].find("hole 1 at (5, 5) lies outside the domain") != std::string::npos, two.report.warnings[0].c_str());
+    MeshRequest t;
+    t.input = plc_from_surface(hull(box_tetrahedra({})));
+    t.input.holes = {7, 7, 7};
+    const MeshResult three = run("tetgen", t);
+    QVERIFY(three.mesh.cell_count() > 0);
+    bool warned = false;
+    for (const auto& w : three.report.warnings) warned |= w.find("hole 1 at (7.0") != std::string::npos && w.find("outside") != std::string::npos;
+    QVERIFY(warned);
+  }
+
   void cgal2d_refuses_input_that_spans_no_area() {
     const std::vector<std::vector<double>> inputs = {{0, 0}, {0, 0, 1, 1}, {0, 0, 1, 1, 2, 2}, {0, 0, 1, 1, 2, 2, 1, 1}};
     for (const auto& points : inputs) {

@@ -73,6 +73,12 @@ class TestIoMalformed : public QObject {
     QTest::newRow("vtk wrong cell count")
         << "a.vtk" << (QByteArray(kVtkHead) + "POINTS 3 double\n0 0 0 1 0 0 0 1 0\nCELLS 2 4\n3 0 1 2\n") << "ends after 1 of 2 cells" << 0;
 
+    // Issue 12.8: Gmsh requires node tags > 0.
+    QTest::newRow("msh node tag -1") << "a.msh" << (QByteArray(kMsh22Head) + "$Nodes\n1\n-1 0 0 0\n$EndNodes\n") << "node tag -1 is not positive" << 6;
+    QTest::newRow("msh node tag 0") << "a.msh" << (QByteArray(kMsh22Head) + "$Nodes\n1\n0 0 0 0\n$EndNodes\n") << "node tag 0 is not positive" << 6;
+    QTest::newRow("msh41 node tag 0")
+        << "a.msh" << QByteArray("$MeshFormat\n4.1 0 8\n$EndMeshFormat\n$Nodes\n1 1 0 0\n3 1 0 1\n0\n0 0 0\n$EndNodes\n") << "node tag 0 is not positive" << 0;
+
     // VTK XML
     QTest::newRow("vtu empty") << "a.vtu" << QByteArray() << "empty" << 0;
     QTest::newRow("vtu not xml") << "a.vtu" << QByteArray("solid x\n") << "not a VTK XML file" << 1;

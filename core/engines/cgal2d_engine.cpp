@@ -242,11 +242,21 @@ class Cgal2dEngine : public Mesher {
     if (!plain) {
       flood(cdt, cdt.infinite_face(), 1, 0);
       Face hint;
-      for (const Point& p : hole_seeds) {
+      // Where each seed lies before any hole is removed: outside the domain, it removes nothing.
+      std::vector<Face> seed_faces;
+      for (std::size_t h = 0; h < hole_seeds.size(); ++h) {
+        const Point& p = hole_seeds[h];
         const Face f = cdt.locate(p, hint);
         hint = f;
-        if (!cdt.is_infinite(f)) flood(cdt, f, 1, 0);
+        if (cdt.is_infinite(f) || f->info().mark == 0) {
+          std::ostringstream w;
+          w << "hole " << h + 1 << " at (" << p.x() << ", " << p.y() << ") lies outside the domain: it removes nothing";
+          report.warnings.push_back(w.str());
+          continue;
+        }
+        seed_faces.push_back(f);
       }
+      for (const Face& f : seed_faces) flood(cdt, f, 1, 0);
     }
     const bool regions = !plain && !plc.regions.empty();
     if (regions) {

@@ -32,6 +32,29 @@ void finish_report(MeshResult& result, const MeshRequest& request, std::chrono::
   const std::size_t given = request.input.point_count() + request.extra_points.size() / static_cast<std::size_t>(request.input.dimension);
   report.steiner_points = report.vertices > given ? report.vertices - given : 0;
   report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  // A hole seed beyond the input's bounding box removes nothing: say so (in 2D cgal2d tells
+  // exactly whether a seed lies outside the domain).
+  const Plc& plc = request.input;
+  const auto d = static_cast<std::size_t>(plc.dimension);
+  if (d == 3 && plc.point_count() > 0) {
+    double lo[3], hi[3];
+    for (std::size_t k = 0; k < 3; ++k) {
+      lo[k] = hi[k] = plc.points[k];
+      for (std::size_t v = 1; v < plc.point_count(); ++v) {
+        lo[k] = std::min(lo[k], plc.points[3 * v + k]);
+        hi[k] = std::max(hi[k], plc.points[3 * v + k]);
+      }
+    }
+    for (std::size_t h = 0; h + 3 <= plc.holes.size(); h += 3) {
+      const double* p = plc.holes.data() + h;
+      bool outside = false;
+      for (std::size_t k = 0; k < 3; ++k) outside |= p[k] < lo[k] || p[k] > hi[k];
+      if (outside) {
+        report.warnings.push_back("hole " + std::to_string(h / 3 + 1) + " at (" + std::to_string(p[0]) + ", " + std::to_string(p[1]) + ", " +
+                                  std::to_string(p[2]) + ") lies outside the input's bounding box: it removes nothing");
+      }
+    }
+  }
 }
 
 std::string default_engine(int dimension) { return dimension == 2 ? "cgal2d" : "tetgen"; }

@@ -37,6 +37,8 @@ ElementType element_type(std::int64_t type) {
 class NodeTags {
  public:
   void add(TextReader& in, std::int64_t tag, Index index) {
+    // Gmsh numbers nodes from 1: a tag of 0 or below is not a node of a valid file.
+    if (tag <= 0) in.fail("node tag " + std::to_string(tag) + " is not positive (Gmsh node tags start at 1)");
     if (!map_.emplace(tag, index).second) in.fail("node tag " + std::to_string(tag) + " appears twice");
   }
   Index find(TextReader& in, std::int64_t tag) const {
