@@ -33,11 +33,13 @@ const char* const kMeshHelp =
     "  --conforming    conforming Delaunay;  --delaunay  plain Delaunay of the points\n"
     "  --no-boundary-split  no Steiner points on input segments / facets (tetgen)\n"
     "  --option NAME=VALUE  an engine's own setting (repeatable), e.g. cgal3d's facet_distance=0.002\n"
+    "  --max-cells N   the cell budget (default 50000000, 0: none): a size bound asking for more\n"
+    "                  cells is refused at once, an engine passing it stops with an error\n"
     "  Prints the engine report and the quality summary of the result.\n";
 
 const char* const kRemeshHelp =
     "usage: amesh remesh IN -o OUT [--engine tetgen|cgal3d] [--radius-edge R] [--max-volume V] [--min-dihedral DEG]\n"
-    "                    [--no-boundary-split] [--option NAME=VALUE]... [--json]\n"
+    "                    [--no-boundary-split] [--option NAME=VALUE]... [--max-cells N] [--json]\n"
     "  Builds a new tetrahedral mesh from the hull of a volume mesh (keeping its regions: the region\n"
     "  interfaces become internal facets and every region gets a seed) or from a closed surface.\n"
     "  cgal3d options: facet_angle, facet_size, facet_distance (lengths), lloyd, odt, perturb, exude (0/1).\n";
@@ -56,6 +58,7 @@ EngineOptions parse_engine_options(const Args& args, int dimension) {
   r.min_angle = args.real("--min-angle", 0.0, 0.0, 60.0);
   r.radius_edge = args.real("--radius-edge", 0.0, 0.0, 1e9);
   r.min_dihedral = args.real("--min-dihedral", 0.0, 0.0, 70.0);
+  r.max_cells = static_cast<std::size_t>(args.real("--max-cells", static_cast<double>(engines::MeshRequest::kDefaultMaxCells), 0.0, 1e12));
   const double area = args.real("--max-area", 0.0, 0.0, 1e300);
   const double volume = args.real("--max-volume", 0.0, 0.0, 1e300);
   if (area > 0 && dimension == 3) throw UsageError("--max-area is for 2D input (use --max-volume)");
@@ -152,7 +155,7 @@ int run_engine(const Args& args, EngineOptions options, const std::string& input
 }
 
 const std::set<std::string> kFlags{"--conforming", "--delaunay", "--no-boundary-split", "--json"};
-const std::set<std::string> kValued{"-o", "--engine", "--min-angle", "--max-area", "--radius-edge", "--max-volume",
+const std::set<std::string> kValued{"-o", "--engine", "--min-angle", "--max-area", "--radius-edge", "--max-volume", "--max-cells",
                                     "--min-dihedral", "--to", "--option", "--format"};
 
 }  // namespace

@@ -3,6 +3,7 @@
 #include <QJsonArray>
 #include <QJsonDocument>
 #include <QJsonObject>
+#include <QElapsedTimer>
 #include <QProcess>
 #include <QThread>
 
@@ -215,6 +216,26 @@ class TestCli : public QObject {
       const std::size_t cells = io::read_mesh(target).cell_count();  // throws on a truncated file
       QVERIFY(cells == small_cells || cells == big_cells);
     }
+  }
+
+  // Issue 12.3: absurd size bounds grew in memory until killed; now refused at once with the
+  // estimate, and a mesh passing the budget anyway stops with an error.
+  void absurd_size_bounds_are_refused() {
+    AMESH_REQUIRE_SHARED_DATA();
+    const std::string a = test::shared_file("meshes/pslg2d/A.poly"), example = test::shared_file("meshes/tet/example.poly");
+    QElapsedTimer t;
+    t.start();
+    const Run two = amesh_cli({"mesh", a.c_str(), "-o", "/tmp/never.vtu", "--max-area", "1e-12"});
+    QCOMPARE(two.code, 1);
+    QVERIFY2(two.err.contains("more than the cell budget of 50000000"), qPrintable(two.err));
+    const Run three = amesh_cli({"mesh", example.c_str(), "-o", "/tmp/never.vtu", "--engine", "tetgen", "--max-volume", "1e-12"});
+    QCOMPARE(three.code, 1);
+    QVERIFY(three.err.contains("--max-cells"));
+    QVERIFY(t.elapsed() < 20000);
+    const Run over = amesh_cli({"mesh", a.c_str(), "-o", "/tmp/never.vtu", "--min-angle", "33", "--max-cells", "50"});
+    QCOMPARE(over.code, 2);
+    QVERIFY2(over.err.contains("more than the cell budget of 50"), qPrintable(over.err));
+    QVERIFY(!QFileInfo::exists("/tmp/never.vtu"));
   }
 
   void collide_command() {

@@ -344,6 +344,7 @@ class TestEngines : public QObject {
     r.input.segments = {0, 1, 1, 2, 2, 3, 3, 0};
     r.min_angle = 20;
     r.max_size = 1e-8;  // tens of millions of triangles: far more than 300 ms of work
+    r.max_cells = 0;    // beyond the default cell budget, which would refuse it at once
     const double refining = seconds_until_cancelled("cgal2d", r);
     QVERIFY2(refining < 1.3, qPrintable(QString("refinement cancelled after %1 s").arg(refining)));
     r.max_size = 2e-5;  // about 100,000 triangles, then many Lloyd iterations

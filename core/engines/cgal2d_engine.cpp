@@ -147,7 +147,7 @@ class Cgal2dEngine : public Mesher {
         lines.insert(lines.end(), r.report.warnings.begin(), r.report.warnings.end());
         return pack_reply(lines, r.mesh);
       };
-      WorkerReply reply = unpack_reply(run_isolated(work, cancel, "cgal2d"), "cgal2d");
+      WorkerReply reply = unpack_reply(run_isolated(work, cancel, "cgal2d", memory_budget_for(request)), "cgal2d");
       if (reply.lines.empty()) throw EngineError("cgal2d: the worker's reply has no options line");
       report.options = reply.lines.front();
       // (The child's warnings include the ones made before it started.)
@@ -216,7 +216,12 @@ class Cgal2dEngine : public Mesher {
         std::size_t steps = 0;
         while (!refiner.is_refinement_done()) {
           refiner.step_by_step_refine_mesh();
-          if (++steps % 256 == 0) check_cancel(cancel);
+          if (++steps % 256 == 0) {
+            check_cancel(cancel);
+            if (request.max_cells > 0 && cdt.number_of_faces() > request.max_cells)
+              throw EngineError("cgal2d: the mesh passed the cell budget of " + std::to_string(request.max_cells) +
+                                " triangles; loosen the bounds or raise the budget (--max-cells)");
+          }
           if (steps > 50'000'000) throw EngineError("cgal2d: refinement did not finish after 50 million steps");
         }
       };

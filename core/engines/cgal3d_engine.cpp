@@ -155,7 +155,7 @@ class Cgal3dEngine : public Mesher {
       return pack_reply({stopped}, m);
     };
     MeshResult result = begin_result(*this, request);
-    WorkerReply reply = unpack_reply(run_isolated(work, cancel, "cgal3d"), "cgal3d");
+    WorkerReply reply = unpack_reply(run_isolated(work, cancel, "cgal3d", memory_budget_for(request)), "cgal3d");
     if (reply.lines.size() != 1) throw EngineError("cgal3d: malformed reply from the worker process");
     const std::string& which = reply.lines.front();  // the optimisers a time limit stopped, if any
     result.mesh = std::move(reply.mesh);

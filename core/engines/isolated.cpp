@@ -2,6 +2,9 @@
 
 #include <poll.h>
 #include <signal.h>
+#include <algorithm>
+#include <cstdio>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -27,7 +30,37 @@ void write_all(int fd, const char* data, std::size_t n) {
 
 }  // namespace
 
-std::string run_isolated(const std::function<std::string()>& work, const CancelFlag* cancel, const std::string& what) {
+std::size_t memory_budget_for(const MeshRequest& request) {
+  if (request.max_cells == 0) return 0;
+  return std::max<std::size_t>(std::size_t{1} << 30, request.max_cells * 1024);
+}
+
+namespace {
+
+// Caps the address space of this (child) process at its current size plus `budget`, and at
+// three quarters of the machine's memory on top of what it has.
+void limit_memory(std::size_t budget) {
+#if defined(__SANITIZE_ADDRESS__)
+  budget = 0;  // AddressSanitizer maps its shadow memory lazily: an address-space limit breaks it
+#endif
+  if (budget == 0) return;
+  std::size_t current = 0;
+  if (FILE* f = std::fopen("/proc/self/statm", "r")) {
+    unsigned long pages = 0;
+    if (std::fscanf(f, "%lu", &pages) == 1) current = static_cast<std::size_t>(pages) * static_cast<std::size_t>(::sysconf(_SC_PAGESIZE));
+    std::fclose(f);
+  }
+  const long phys = ::sysconf(_SC_PHYS_PAGES), page = ::sysconf(_SC_PAGESIZE);
+  if (phys > 0 && page > 0) budget = std::min(budget, static_cast<std::size_t>(phys) * static_cast<std::size_t>(page) / 4 * 3);
+  rlimit r{};
+  r.rlim_cur = r.rlim_max = static_cast<rlim_t>(current + budget);
+  ::setrlimit(RLIMIT_AS, &r);
+}
+
+}  // namespace
+
+std::string run_isolated(const std::function<std::string()>& work, const CancelFlag* cancel, const std::string& what,
+                         std::size_t memory_budget) {
   int fds[2];
   if (::pipe(fds) != 0) throw EngineError(what + ": cannot create a pipe: " + std::strerror(errno));
   const pid_t pid = ::fork();
@@ -42,16 +75,25 @@ std::string run_isolated(const std::function<std::string()>& work, const CancelF
     // application's) must not run here: a crash is reported by the parent.
     for (int s : {SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGABRT}) ::signal(s, SIG_DFL);
     ::close(fds[0]);
+    limit_memory(memory_budget);
     std::string message;
     char status = 'R';
+    const std::string over_budget = what + ": the mesh passed its memory budget (" + std::to_string(memory_budget >> 20) +
+                                    " MiB for the cell budget); loosen the bounds or raise the budget (--max-cells)";
     try {
       message = work();
+    } catch (const std::bad_alloc&) {
+      status = 'E';
+      message = memory_budget ? over_budget : what + ": out of memory";
     } catch (const std::exception& e) {
       status = 'E';
       message = e.what();
     } catch (...) {
+      // TetGen reports running out of memory (and other failures) by throwing an int.
       status = 'E';
-      message = what + ": unknown failure";
+      message = memory_budget ? what + ": the engine failed; it may have passed its memory budget (" + std::to_string(memory_budget >> 20) +
+                                    " MiB for the cell budget): loosen the bounds or raise the budget (--max-cells)"
+                              : what + ": unknown failure";
     }
     write_all(fds[1], &status, 1);
     write_all(fds[1], message.data(), message.size());

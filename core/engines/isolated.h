@@ -14,7 +14,13 @@ namespace amesh::engines {
 
 // `work` runs in the child and returns the bytes to send back; an EngineError it throws is sent
 // back and rethrown here. `what` names the engine in messages.
-std::string run_isolated(const std::function<std::string()>& work, const CancelFlag* cancel, const std::string& what);
+// `memory_budget` (bytes, 0: none): the child's address space may grow by at most this much (and
+// never beyond three quarters of the machine's memory); running out there is reported as the
+// budget being exceeded, not as a crash.
+std::string run_isolated(const std::function<std::string()>& work, const CancelFlag* cancel, const std::string& what,
+                         std::size_t memory_budget = 0);
+// The memory budget for a request's cell budget (about 1 KiB per cell, at least 1 GiB).
+std::size_t memory_budget_for(const MeshRequest& request);
 
 // A tetrahedral mesh (points, cells, regions) as bytes for the trip from the child, and back;
 // unpack_mesh validates what it rebuilds.

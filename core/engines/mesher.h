@@ -30,6 +30,12 @@ struct MeshRequest {
   double radius_edge = 0.0;      // 3D: largest circumradius / shortest edge (0: no bound; TetGen >= 1.0)
   double min_dihedral = 0.0;     // 3D: smallest dihedral angle in degrees (0: no bound), where supported
   double max_size = 0.0;         // largest cell area (2D) or volume (3D) (0: no bound); regions may set their own
+  // The cell budget: a request whose size bound asks for more cells (estimated as the input's
+  // bounding-box area or volume over max_size) is refused before any work, and an engine that
+  // passes it anyway stops with an error (cgal2d counts its triangles, the engines in worker
+  // processes get a memory limit in proportion). 0: no budget.
+  std::size_t max_cells = kDefaultMaxCells;
+  static constexpr std::size_t kDefaultMaxCells = 50'000'000;
   bool split_boundary = true;    // whether Steiner points may be added on input segments / facets
   std::vector<double> extra_points;  // more points to insert (dimension coordinates each)
   // Engine-specific settings by name (Capabilities::options lists what an engine takes), e.g.
@@ -99,6 +105,9 @@ std::string default_engine(int dimension);
 
 // Throws InvalidArgumentError naming the first property of `request` that `engine` lacks.
 void check_request(const Mesher& engine, const MeshRequest& request);
+// The number of cells a size bound asks for: the input's bounding-box area (volume) over
+// max_size; 0 without a bound.
+double estimated_cells(const MeshRequest& request);
 // The two halves of check_request: the input itself (its dimension, points, regions, holes),
 // thrown as InvalidMeshError (an input error), and the options (InvalidArgumentError).
 void check_input(const Mesher& engine, const MeshRequest& request);

@@ -1,4 +1,6 @@
 #include <algorithm>
+#include <sstream>
+#include <iomanip>
 #include <optional>
 #include <cmath>
 
@@ -32,6 +34,10 @@ void finish_report(MeshResult& result, const MeshRequest& request, std::chrono::
   const std::size_t given = request.input.point_count() + request.extra_points.size() / static_cast<std::size_t>(request.input.dimension);
   report.steiner_points = report.vertices > given ? report.vertices - given : 0;
   report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (request.max_cells > 0 && report.cells > request.max_cells) {
+    throw EngineError(report.engine + ": the mesh has " + std::to_string(report.cells) + " cells, more than the cell budget of " +
+                      std::to_string(request.max_cells) + "; loosen the bounds or raise the budget (--max-cells)");
+  }
   // A hole seed beyond the input's bounding box removes nothing: say so (in 2D cgal2d tells
   // exactly whether a seed lies outside the domain).
   const Plc& plc = request.input;
@@ -115,6 +121,32 @@ void check_options(const Mesher& engine, const MeshRequest& request) {
   if (request.triangulation == Triangulation::Delaunay && (request.min_angle > 0 || request.radius_edge > 0 || request.max_size > 0)) {
     throw InvalidArgumentError("a plain Delaunay triangulation takes no quality or size bounds (ask for a constrained mesh)");
   }
+  if (request.max_cells > 0 && request.max_size > 0) {
+    const double estimate = estimated_cells(request);
+    if (estimate > static_cast<double>(request.max_cells)) {
+      std::ostringstream why;
+      why << "the size bound " << request.max_size << " asks for about " << std::setprecision(3) << estimate
+          << " cells (the input's bounding box over the bound), more than the cell budget of " << request.max_cells
+          << " (raise it with --max-cells N if you mean it)";
+      throw InvalidArgumentError(why.str());
+    }
+  }
+}
+
+double estimated_cells(const MeshRequest& request) {
+  const Plc& plc = request.input;
+  const auto d = static_cast<std::size_t>(plc.dimension);
+  if (!(request.max_size > 0) || plc.point_count() == 0 || d < 2) return 0.0;
+  double measure = 1.0;
+  for (std::size_t k = 0; k < d; ++k) {
+    double lo = plc.points[k], hi = plc.points[k];
+    for (std::size_t v = 1; v < plc.point_count(); ++v) {
+      lo = std::min(lo, plc.points[d * v + k]);
+      hi = std::max(hi, plc.points[d * v + k]);
+    }
+    measure *= hi - lo;
+  }
+  return measure / request.max_size;
 }
 
 void check_request(const Mesher& engine, const MeshRequest& request) {

@@ -316,7 +316,7 @@ class TetgenEngine : public Mesher {
       return pack_reply({head.str()}, m);
     };
     try {
-      WorkerReply reply = unpack_reply(run_isolated(work, cancel, "tetgen"), "tetgen");
+      WorkerReply reply = unpack_reply(run_isolated(work, cancel, "tetgen", memory_budget_for(request)), "tetgen");
       if (reply.lines.size() != 1) throw EngineError("tetgen: the worker's reply has no summary line");
       std::istringstream head(reply.lines.front());
       int passes = 0;

@@ -486,6 +486,9 @@ engines::MeshRequest remesh_request(const Image& image, const PixelDomain& d, co
   request.triangulation = engines::Triangulation::Constrained;
   request.min_angle = params.remesh.min_angle;
   request.max_size = params.remesh.max_area;
+  // The points are pixel centres: fewer than two triangles per pixel, so the budget is at least
+  // that (a 100-megapixel image is not refused).
+  request.max_cells = std::max(request.max_cells, 2 * image.pixel_count() + 1024);
   Plc& plc = request.input;
   plc.dimension = 2;
   // Point ids of the pixels that segments refer to (boundary vertices and corners); interior
