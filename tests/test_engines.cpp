@@ -93,6 +93,30 @@ class TestEngines : public QObject {
     QVERIFY(warned);
   }
 
+  // Issue 12.4: a point 1e-300 from a segment made refinement run 30 s before failing; now it is
+  // refused at once, naming the point and the segment.
+  void cgal2d_refuses_tiny_features_before_refining() {
+    MeshRequest r;
+    r.input.dimension = 2;
+    r.input.points = {0, 0, 1, 0, 1, 1, 0, 1, 0.5, 1e-300};
+    r.input.segments = {0, 1, 1, 2, 2, 3, 3, 0};
+    r.min_angle = 20;
+    const auto t0 = std::chrono::steady_clock::now();
+    try {
+      run("cgal2d", r);
+      QFAIL("refined a PSLG with a point 1e-300 from a segment");
+    } catch (const InvalidMeshError& e) {
+      QVERIFY2(std::string(e.what()).find("point 5 (0.5, 1e-300) and the segment from point 1 (0, 0) to point 2 (1, 0)") != std::string::npos, e.what());
+    }
+    QVERIFY(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() < 2.0);
+    // Two points 1e-14 apart.
+    r.input.points = {0, 0, 1, 0, 1, 1, 0, 1, 0.5, 0.5, 0.5, 0.5 + 1e-14};
+    QVERIFY_THROWS_EXCEPTION(InvalidMeshError, run("cgal2d", r));
+    // Without refinement the triangulation is made.
+    r.min_angle = 0;
+    QVERIFY(run("cgal2d", r).mesh.cell_count() > 0);
+  }
+
   void cgal2d_refuses_input_that_spans_no_area() {
     const std::vector<std::vector<double>> inputs = {{0, 0}, {0, 0, 1, 1}, {0, 0, 1, 1, 2, 2}, {0, 0, 1, 1, 2, 2, 1, 1}};
     for (const auto& points : inputs) {

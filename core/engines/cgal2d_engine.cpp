@@ -103,6 +103,63 @@ std::vector<Vertex> insert_points(Cdt& cdt, const std::vector<double>& coordinat
   return handles;
 }
 
+// Refinement splits triangles down to the local feature size: a point (nearly) on a segment or
+// two (nearly) coincident points make it run until it gives up. Features smaller than this
+// fraction of the input's size are refused before refining, naming the points.
+constexpr double kTinyFeature = 1e-12;
+
+std::string point_name(const Plc& plc, const Point& p) {
+  std::ostringstream out;
+  out.precision(17);
+  for (std::size_t i = 0; i < plc.point_count(); ++i) {
+    if (plc.points[2 * i] == p.x() && plc.points[2 * i + 1] == p.y()) {
+      out << "point " << i + 1 << " ";
+      break;
+    }
+  }
+  out << "(" << p.x() << ", " << p.y() << ")";
+  return out.str();
+}
+
+template <class Cdt>
+void refuse_tiny_features(const Cdt& cdt, const Plc& plc) {
+  double lo[2] = {cdt.finite_vertices_begin()->point().x(), cdt.finite_vertices_begin()->point().y()}, hi[2] = {lo[0], lo[1]};
+  for (auto v = cdt.finite_vertices_begin(); v != cdt.finite_vertices_end(); ++v) {
+    lo[0] = std::min(lo[0], v->point().x());
+    hi[0] = std::max(hi[0], v->point().x());
+    lo[1] = std::min(lo[1], v->point().y());
+    hi[1] = std::max(hi[1], v->point().y());
+  }
+  const double size = std::hypot(hi[0] - lo[0], hi[1] - lo[1]);
+  const double limit = kTinyFeature * size;
+  auto refuse = [&](const std::string& what, double distance) {
+    std::ostringstream out;
+    out.precision(3);
+    out << "cgal2d: " << what << " " << distance << " apart, " << distance / size
+        << " of the input's size: refinement to a minimum angle or a size bound would not end; move or merge them, or mesh without bounds";
+    throw InvalidMeshError(out.str());
+  };
+  for (auto e = cdt.finite_edges_begin(); e != cdt.finite_edges_end(); ++e) {
+    const auto f = e->first;
+    const int i = e->second;
+    const Point& a = f->vertex(cdt.cw(i))->point();
+    const Point& b = f->vertex(cdt.ccw(i))->point();
+    const double dx = b.x() - a.x(), dy = b.y() - a.y();
+    const double length = std::hypot(dx, dy);
+    if (length < limit) refuse(point_name(plc, a) + " and " + point_name(plc, b) + " lie", length);
+    if (!cdt.is_constrained(*e)) continue;
+    // The apexes of the two triangles beside a segment are the points nearest to it.
+    for (const auto& side : {*e, cdt.mirror_edge(*e)}) {
+      if (cdt.is_infinite(side.first)) continue;
+      const Point& c = side.first->vertex(side.second)->point();
+      const double t = ((c.x() - a.x()) * dx + (c.y() - a.y()) * dy) / (length * length);
+      if (t <= 0 || t >= 1) continue;
+      const double distance = std::fabs(dx * (c.y() - a.y()) - dy * (c.x() - a.x())) / length;
+      if (distance < limit) refuse(point_name(plc, c) + " and the segment from " + point_name(plc, a) + " to " + point_name(plc, b) + " lie", distance);
+    }
+  }
+}
+
 class Cgal2dEngine : public Mesher {
  public:
   std::string name() const override { return "cgal2d"; }
@@ -201,6 +258,7 @@ class Cgal2dEngine : public Mesher {
     std::vector<Point> hole_seeds;
     for (std::size_t h = 0; h + 1 < plc.holes.size(); h += 2) hole_seeds.emplace_back(plc.holes[h], plc.holes[h + 1]);
     if constexpr (Refinable) {
+      refuse_tiny_features(cdt, plc);
       using Criteria = CGAL::Delaunay_mesh_size_criteria_2<Cdt>;
       using Refiner = CGAL::Delaunay_mesher_2<Cdt, Criteria>;
       // Delaunay_mesh_size_criteria_2(B, S): B bounds sin^2 of the smallest angle from below,
