@@ -72,19 +72,31 @@ CollisionPanel::CollisionPanel(Document* document, Operations* operations, Scene
   b_box_ = new QComboBox(this);
   a_box_->setToolTip("The mesh whose colliding cells are tagged (and removed in the collision-free mesh)");
   b_box_->setToolTip("The mesh that moves along the path");
+  for (QComboBox* box : {a_box_, b_box_}) {
+    // Long item names must not widen the panel beyond its dock.
+    box->setSizeAdjustPolicy(QComboBox::AdjustToMinimumContentsLengthWithIcon);
+    box->setMinimumContentsLength(14);
+  }
   form->addRow("A (tested)", a_box_);
   form->addRow("B (moving)", b_box_);
   mode_ = new QComboBox(this);
-  mode_->addItem("vertex of A inside a cell of B (thesis)", static_cast<int>(collision::Mode::Vertex));
+  mode_->addItem("vertex of A in a cell of B (thesis)", static_cast<int>(collision::Mode::Vertex));
   mode_->addItem("cells overlap (exact)", static_cast<int>(collision::Mode::Overlap));
+  mode_->setToolTip("Vertex: a cell of A collides when one of its vertices lies strictly inside a cell of B (B must be a volume mesh).\n"
+                    "Overlap: when its interior meets the interior of a cell of B, also with no vertex inside.");
   form->addRow("Test", mode_);
   contact_ = new QCheckBox("touching counts as collision", this);
   form->addRow("", contact_);
   auto* move_row = new QHBoxLayout;
-  dx_ = number_box(this, -1e6, 1e6, 0.05, 4);
-  dy_ = number_box(this, -1e6, 1e6, 0.05, 4);
-  dz_ = number_box(this, -1e6, 1e6, 0.05, 4);
-  for (auto* box : {dx_, dy_, dz_}) move_row->addWidget(box);
+  dx_ = number_box(this, -1e5, 1e5, 0.05, 3);
+  dy_ = number_box(this, -1e5, 1e5, 0.05, 3);
+  dz_ = number_box(this, -1e5, 1e5, 0.05, 3);
+  for (auto* box : {dx_, dy_, dz_}) {
+    // Three side by side: they share the row instead of asking for their widest text.
+    box->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Fixed);
+    box->setMinimumWidth(64);
+    move_row->addWidget(box);
+  }
   form->addRow("Move by", move_row);
   auto* rotate_row = new QHBoxLayout;
   degrees_ = number_box(this, -3600, 3600, 5, 2);
@@ -102,8 +114,9 @@ CollisionPanel::CollisionPanel(Document* document, Operations* operations, Scene
   steps_->setKeyboardTracking(false);
   form->addRow("Steps", steps_);
   removed_ = new QComboBox(this);
-  removed_->addItem("shown as ghosts (A faded, colliding cells red)");
-  removed_->addItem("hidden (A without them)");
+  removed_->addItem("ghosts (red)");
+  removed_->addItem("hidden");
+  removed_->setToolTip("Ghosts: A faded with its colliding cells in red. Hidden: A drawn without them (the collision-free mesh).");
   form->addRow("Removed cells", removed_);
   layout->addLayout(form);
   drag_ = new QPushButton("Drag B in the view", this);
