@@ -11,10 +11,15 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 option(AMESH_BUILD_TESTS "Build the QtTest suite" ON)
 option(AMESH_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(AMESH_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
+option(AMESH_FUZZ "Build only the libFuzzer targets of fuzz/ (clang; ASan + UBSan)" OFF)
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(AmeshWarnings)
 
+if(AMESH_FUZZ)
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 if(AMESH_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
@@ -30,6 +35,12 @@ find_package(VTK REQUIRED COMPONENTS CommonCore CommonDataModel IOXML FiltersVer
 find_package(CGAL REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
+if(AMESH_FUZZ)
+  # The readers and their fuzz targets only: no Qt, no programs, no tests.
+  add_subdirectory(core)
+  add_subdirectory(fuzz)
+  return()
+endif()
 find_package(Qt6 REQUIRED COMPONENTS Core Test Widgets OpenGLWidgets Charts Svg Concurrent)
 
 # The shared third-party data (tests and benchmarks read it from ../shared/data).

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Fresh Debian 12 machine -> the whole test suite: installs the missing packages, then builds and
-# runs every test twice, in the dev preset and under AddressSanitizer + UBSan (asan preset).
+# runs every test twice, in the dev preset and under AddressSanitizer + UBSan (asan preset), then
+# every reader's fuzz target for a fixed number of runs (fuzz preset).
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 packaging/install-deps.sh
@@ -12,3 +13,6 @@ for preset in dev asan; do
   # GUI tests (when present) need a display: run everything under a virtual X server.
   xvfb-run -a -s "-screen 0 1920x1080x24" ctest --preset "$preset" -j "$jobs"
 done
+# The readers under libFuzzer (clang, ASan + UBSan): a fixed seed and number of runs per target.
+echo "== fuzz"
+packaging/fuzz.sh --ci

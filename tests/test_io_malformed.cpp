@@ -70,6 +70,9 @@ class TestIoMalformed : public QObject {
     QTest::newRow("vtk huge binary cell list")
         << "a.vtk" << QByteArray("# vtk DataFile Version 4.2\nt\nBINARY\nDATASET UNSTRUCTURED_GRID\nPOINTS 0 double\nCELLS 1 2147483647\n")
         << "the header claims 2147483647 cell connectivity" << -1;
+    // Found by fuzz_vtk: an integer beyond int64 was converted (undefined behaviour).
+    QTest::newRow("vtk integer out of range")
+        << "a.vtk" << (QByteArray(kVtkHead) + "POINTS 3 double\n0 0 0 1 0 0 0 1 0\nCELLS 1 4\n3 0 1 5.33333e+113\nCELL_TYPES 1\n5\n") << "is out of range" << 0;
     QTest::newRow("vtk wrong cell count")
         << "a.vtk" << (QByteArray(kVtkHead) + "POINTS 3 double\n0 0 0 1 0 0 0 1 0\nCELLS 2 4\n3 0 1 2\n") << "ends after 1 of 2 cells" << 0;
 

@@ -89,6 +89,30 @@ std::array<double, 3> vertex(const Mesh& m, Index v) {
 class TestIoRoundTrip : public QObject {
   Q_OBJECT
  private slots:
+  // Found by fuzz_vtu: a compressed array whose header claims two billion blocks made VTK's reader
+  // allocate 8.6 GB for a 3 KB file; now refused before VTK reads.
+  void vtu_with_an_absurd_compression_header_is_refused() {
+    test::TempDir dir;
+    const std::string path = dir.file("box.vtu");
+    io::write_mesh(box_tetrahedra({}), path);
+    std::string bytes;
+    {
+      std::ifstream in(path, std::ios::binary);
+      bytes.assign(std::istreambuf_iterator<char>(in), {});
+    }
+    const std::size_t appended = bytes.find("<AppendedData");
+    QVERIFY(appended != std::string::npos);
+    const std::size_t start = bytes.find('_', appended) + 1;
+    bytes.replace(start, 8, "////////");  // the first header word: 0xffffffff blocks
+    std::ofstream(path, std::ios::binary | std::ios::trunc) << bytes;
+    try {
+      io::read_mesh(path);
+      QFAIL("read a file claiming four billion compressed blocks");
+    } catch (const ParseError& e) {
+      QVERIFY2(std::string(e.what()).find("blocks") != std::string::npos, e.what());
+    }
+  }
+
   // Issue 12.7: a failed write destroyed the old file at the target (it was truncated first).
   void a_failed_write_leaves_the_old_file_intact() {
     test::TempDir dir;

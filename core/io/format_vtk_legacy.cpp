@@ -96,6 +96,7 @@ class Reader {
     out.reserve(values.size());
     for (double v : values) {
       if (v != std::floor(v)) in_.fail(std::string(what) + " must be integers");
+      if (!(std::fabs(v) <= 9.0e15)) in_.fail(std::string(what) + ": " + std::to_string(v) + " is out of range");
       out.push_back(static_cast<std::int64_t>(v));
     }
     return out;

@@ -1,0 +1,72 @@
+#!/usr/bin/env bash
+# Runs every libFuzzer target of the fuzz preset for SECONDS each (default 30) on seed corpora
+# made from the project's samples, the shared data and (when build/dev exists) small meshes the
+# amesh CLI writes in every format. Prints one line per target: executions per second, coverage
+# (libFuzzer's cov/ft counters) and the corpus size; fails on the first finding, leaving the
+# crashing input in build/fuzz/findings/.
+#   packaging/fuzz.sh [SECONDS]   explore: each target for SECONDS (default 30), every reader
+#   packaging/fuzz.sh --ci         the CI run: fixed seed and a fixed number of runs per target
+#                                  (deterministic), the VTK XML target left out (see README)
+set -euo pipefail
+cd "$(dirname "${BASH_SOURCE[0]}")/.."
+ci=0
+seconds=30
+if [ "${1:-}" = "--ci" ]; then ci=1; else seconds=${1:-30}; fi
+cmake --preset fuzz >/dev/null
+cmake --build --preset fuzz -j "$(nproc)"
+work=build/fuzz/run
+rm -rf "$work"
+mkdir -p "$work/seeds" build/fuzz/findings
+# Seeds: small meshes in every format from the CLI of the dev build, if it is there.
+if [ -x build/dev/cli/amesh ]; then
+  build/dev/cli/amesh generate box --n 2 -o "$work/seeds/box.vtu" >/dev/null
+  build/dev/cli/amesh generate square --n 3 -o "$work/seeds/square.vtu" >/dev/null
+  build/dev/cli/amesh hull "$work/seeds/box.vtu" -o "$work/seeds/hull.vtu" >/dev/null
+  for f in box square hull; do
+    for to in vtk msh2 msh mesh node ply-ascii ply stl-ascii stl; do
+      ext=${to%%-*}; ext=${ext/msh2/msh}
+      build/dev/cli/amesh convert "$work/seeds/$f.vtu" "$work/seeds/$f-$to.$ext" --to "$to" >/dev/null 2>&1 || true
+    done
+    build/dev/cli/amesh convert "$work/seeds/$f.vtu" "$work/seeds/$f.off" >/dev/null 2>&1 || true
+    build/dev/cli/amesh convert "$work/seeds/$f.vtu" "$work/seeds/$f.obj" >/dev/null 2>&1 || true
+  done
+fi
+shared=../shared/data
+status=0
+# Third-party leaks on error paths (OpenImageIO's error strings, VTK's XML reader) are known.
+export LSAN_OPTIONS="suppressions=$PWD/tests/lsan.supp:print_suppressions=0"
+for target in build/fuzz/fuzz/fuzz_*; do
+  name=$(basename "$target")
+  ext=${name#fuzz_}
+  budget=(-max_total_time="$seconds")
+  if [ $ci = 1 ]; then
+    [ "$ext" = vtu ] && continue
+    runs=60000
+    [ "$ext" = png ] && runs=300
+    budget=(-seed=1 -runs=$runs)
+  fi
+  corpus="$work/corpus_$ext"
+  mkdir -p "$corpus"
+  # Every seed file with this extension (small ones: the fuzzer mutates them), and the samples.
+  find "$work/seeds" resources/samples "$shared" -type f -name "*.$ext" -size -200k 2>/dev/null | head -n 40 |
+    while read -r f; do cp "$f" "$corpus/"; done
+  log="$work/$name.log"
+  # VTK's XML reader allocates what a (compressed) header claims before it reads the data; that
+  # is VTK's code, not ours: its target gets room for it (see README, Robustness).
+  # VTK's XML reader also leaks its arrays when it gives up on a corrupt file (frames in
+  # libvtkCommonCore only, which no suppression can tell from ours): no leak checks there.
+  limit=1024
+  leaks=1
+  [ "$ext" = vtu ] && limit=4096 && leaks=0
+  if ! "$target" "$corpus" "${budget[@]}" -detect_leaks=$leaks -rss_limit_mb=$((limit + 2048)) -malloc_limit_mb=$limit -max_len=65536 -timeout=10 \
+       -artifact_prefix=build/fuzz/findings/"$name"- -print_final_stats=1 >"$log" 2>&1; then
+    echo "$name: FINDING (see $log and build/fuzz/findings/)"
+    tail -n 30 "$log"
+    status=1
+    continue
+  fi
+  execs=$(grep -o 'stat::average_exec_per_sec: *[0-9]*' "$log" | grep -o '[0-9]*$' || echo "?")
+  cov=$(grep -o 'cov: [0-9]* ft: [0-9]*' "$log" | tail -n 1 || echo "cov: ?")
+  echo "$name: ${budget[*]}, $execs exec/s, $cov, corpus $(ls "$corpus" | wc -l) files"
+done
+exit $status
