@@ -48,8 +48,9 @@ for target in build/fuzz/fuzz/fuzz_*; do
   corpus="$work/corpus_$ext"
   mkdir -p "$corpus"
   # Every seed file with this extension (small ones: the fuzzer mutates them), and the samples.
-  find "$work/seeds" resources/samples "$shared" -type f -name "*.$ext" -size -200k 2>/dev/null | head -n 40 |
-    while read -r f; do cp "$f" "$corpus/"; done
+  # (head closes the pipe early: the pipeline's status is not the script's business)
+  { find "$work/seeds" resources/samples "$shared" -type f -name "*.$ext" -size -200k 2>/dev/null | head -n 40 |
+    while read -r f; do cp "$f" "$corpus/"; done; } || true
   log="$work/$name.log"
   # VTK's XML reader allocates what a (compressed) header claims before it reads the data; that
   # is VTK's code, not ours: its target gets room for it (see README, Robustness).
