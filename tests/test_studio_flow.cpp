@@ -50,6 +50,13 @@ namespace {
 const QString kBox = QString(AMESH_SOURCE_DIR) + "/resources/samples/box-bad-cells.mesh";
 const QString kSquare = QString(AMESH_SOURCE_DIR) + "/resources/samples/square-bad-cells.msh";
 
+// Selects exactly these items in the document tree, as a Ctrl+click on each would.
+void select_items(MainWindow& w, std::initializer_list<ItemId> ids) {
+  auto* selection = w.tree()->selectionModel();
+  selection->clearSelection();
+  for (ItemId id : ids) selection->select(w.document()->index_of(id), QItemSelectionModel::Select | QItemSelectionModel::Rows);
+}
+
 ItemId open_and_wait(MainWindow& w, const QString& path) {
   const std::size_t before = w.document()->size();
   w.operations()->open_file(path);
@@ -110,9 +117,7 @@ class TestStudioFlow : public QObject {
     const ItemId a = open_and_wait(*w, kBox);
     const ItemId b = open_and_wait(*w, kBox);
     QVERIFY(a && b);
-    auto* selection = w->tree()->selectionModel();
-    selection->clearSelection();
-    for (ItemId id : {a, b}) selection->select(w->document()->index_of(id), QItemSelectionModel::Select | QItemSelectionModel::Rows);
+    select_items(*w, {a, b});
     QVERIFY(w->action("compare")->isEnabled());
     w->action("compare")->trigger();
     QVERIFY(w->scene()->comparing());
@@ -427,9 +432,7 @@ class TestStudioFlow : public QObject {
     auto w = make_window();
     const ItemId a = open_and_wait(*w, kBox);
     const ItemId b = open_and_wait(*w, kSquare);
-    auto* selection = w->tree()->selectionModel();
-    selection->clearSelection();
-    for (ItemId id : {a, b}) selection->select(w->document()->index_of(id), QItemSelectionModel::Select | QItemSelectionModel::Rows);
+    select_items(*w, {a, b});
     w->action("compare")->trigger();
     QVERIFY(w->scene()->comparing());
     w->quality_panel()->set_shares(true);
@@ -466,9 +469,7 @@ class TestStudioFlow : public QObject {
     const ItemId a = open_and_wait(*w, kBox);
     const ItemId b = open_and_wait(*w, kBox);
     QVERIFY(a && b);
-    auto* selection = w->tree()->selectionModel();
-    selection->clearSelection();
-    for (ItemId id : {a, b}) selection->select(w->document()->index_of(id), QItemSelectionModel::Select | QItemSelectionModel::Rows);
+    select_items(*w, {a, b});
     QVERIFY(w->action("collide")->isEnabled());
     w->action("collide")->trigger();
     QCOMPARE(w->current_panel(), Panel::Collision);

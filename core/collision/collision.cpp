@@ -101,6 +101,44 @@ int point_in_triangle(const double* p, const double* v0, const double* v1, const
   return boundary ? 1 : 2;
 }
 
+// Where `p` lies in cell `c` of a space-filling mesh (points as triples `pts`, cell orientation
+// `sign`, non-zero): point_in_tet or point_in_triangle.
+int point_in_cell(const Mesh& m, const std::vector<double>& pts, std::size_t c, int sign, const double* p) {
+  const auto k = static_cast<std::size_t>(m.vertices_per_cell());
+  const Index* v = m.cells.data() + c * k;
+  auto at = [&](int i) { return pts.data() + 3 * static_cast<std::size_t>(v[i]); };
+  return k == 4 ? point_in_tet(p, at(0), at(1), at(2), at(3), sign) : point_in_triangle(p, at(0), at(1), at(2), sign);
+}
+
+// The exact orientation of every cell of a space-filling mesh (0: degenerate).
+std::vector<std::int8_t> cell_signs(const Mesh& m, const std::vector<double>& pts) {
+  const std::size_t n = m.cell_count();
+  const auto k = static_cast<std::size_t>(m.vertices_per_cell());
+  std::vector<std::int8_t> sign(n);
+  parallel_for_chunks(n, [&](std::size_t begin, std::size_t end) {
+    for (std::size_t c = begin; c < end; ++c) {
+      const Index* v = m.cells.data() + c * k;
+      auto at = [&](int i) { return pts.data() + 3 * static_cast<std::size_t>(v[i]); };
+      sign[c] = static_cast<std::int8_t>(k == 4 ? orient3d(at(0), at(1), at(2), at(3)) : orient2d(at(0), at(1), at(2)));
+    }
+  });
+  return sign;
+}
+
+// The counts of a result whose `tagged` holds 2 for cells the vertex rule tagged, 1 for the
+// others tagged; afterwards every tagged cell holds 1.
+void finish_counts(StepResult& out) {
+  for (std::uint8_t& t : out.tagged) {
+    if (t == 2) ++out.vertex_rule_count;
+    if (t) {
+      t = 1;
+      ++out.tagged_count;
+    }
+  }
+  for (std::uint8_t i : out.involved) out.involved_count += i;
+  for (Index h : out.holder) out.vertices_inside += h >= 0;
+}
+
 // Separation of two point sets along one candidate axis, given the signs of all their points
 // relative to a plane: -1 separated, 0 not separated by this axis, 1 all points on the plane.
 struct AxisSigns {
@@ -251,16 +289,7 @@ Collider::Collider(const Mesh& a, const Mesh& b, Options options, Progress* prog
   impl_->b_box = tree_.bounds();
   if (b.cell_dimension == impl_->d) {
     progress_stage(progress, "orienting B's cells");
-    const std::size_t n = b.cell_count();
-    impl_->b_sign.resize(n);
-    const auto k = static_cast<std::size_t>(b.vertices_per_cell());
-    parallel_for_chunks(n, [&](std::size_t begin, std::size_t end) {
-      for (std::size_t c = begin; c < end; ++c) {
-        const Index* v = b.cells.data() + c * k;
-        impl_->b_sign[c] = static_cast<std::int8_t>(impl_->d == 3 ? orient3d(impl_->bp(v[0]), impl_->bp(v[1]), impl_->bp(v[2]), impl_->bp(v[3]))
-                                                                  : orient2d(impl_->bp(v[0]), impl_->bp(v[1]), impl_->bp(v[2])));
-      }
-    });
+    impl_->b_sign = cell_signs(b, impl_->b_points);
     progress_stage(progress, "finding B's cell neighbours");
     impl_->b_neighbours = cell_neighbours(b);
   }
@@ -276,11 +305,8 @@ Index Collider::locate(const double* p, Index hint) const {
   const bool contact = options_.contact;
   const auto k = static_cast<std::size_t>(b_.vertices_per_cell());
   auto inside = [&](Index c) {
-    const Index* v = b_.cells.data() + static_cast<std::size_t>(c) * k;
     const int sign = m.b_sign[static_cast<std::size_t>(c)];
-    if (sign == 0) return 0;
-    return m.d == 3 ? point_in_tet(p, m.bp(v[0]), m.bp(v[1]), m.bp(v[2]), m.bp(v[3]), sign)
-                    : point_in_triangle(p, m.bp(v[0]), m.bp(v[1]), m.bp(v[2]), sign);
+    return sign == 0 ? 0 : point_in_cell(b_, m.b_points, static_cast<std::size_t>(c), sign, p);
   };
   const auto& box = m.b_box;
   if (p[0] < box[0] || p[0] > box[3] || p[1] < box[1] || p[1] > box[4] || p[2] < box[2] || p[2] > box[5]) return -1;
@@ -468,15 +494,7 @@ StepResult Collider::run(const Transform& b_placement, const Transform& a_placem
     if (progress) part.set(done.fetch_add(end - begin) + (end - begin), ca);
   }, 2048);
   if (stop) throw Cancelled();
-  for (std::size_t c = 0; c < ca; ++c) {
-    if (out.tagged[c] == 2) ++out.vertex_rule_count;
-    if (out.tagged[c]) {
-      out.tagged[c] = 1;
-      ++out.tagged_count;
-    }
-  }
-  for (std::size_t c = 0; c < cb; ++c) out.involved_count += out.involved[c];
-  for (std::size_t v = 0; v < na; ++v) out.vertices_inside += out.holder[v] >= 0;
+  finish_counts(out);
   out.seconds = seconds_since(t0);
   return out;
 }
@@ -498,9 +516,7 @@ StepResult brute_force(const Mesh& a, const Mesh& b, const Options& options, con
   auto bvert = [&](std::size_t c, std::size_t i) { return bp.data() + 3 * static_cast<std::size_t>(b.cells[c * kb + i]); };
   std::atomic<bool> stop{false};
   if (b.cell_dimension == d) {
-    std::vector<std::int8_t> sign(cb);
-    for (std::size_t c = 0; c < cb; ++c)
-      sign[c] = static_cast<std::int8_t>(d == 3 ? orient3d(bvert(c, 0), bvert(c, 1), bvert(c, 2), bvert(c, 3)) : orient2d(bvert(c, 0), bvert(c, 1), bvert(c, 2)));
+    const std::vector<std::int8_t> sign = cell_signs(b, bp);
     parallel_for_chunks(na, [&](std::size_t begin, std::size_t end) {
       for (std::size_t v = begin; v < end; ++v) {
         if (cancel && cancel->load(std::memory_order_relaxed)) {
@@ -510,8 +526,7 @@ StepResult brute_force(const Mesh& a, const Mesh& b, const Options& options, con
         const double* p = ap.data() + 3 * v;
         for (std::size_t c = 0; c < cb; ++c) {
           if (sign[c] == 0) continue;
-          const int r = d == 3 ? point_in_tet(p, bvert(c, 0), bvert(c, 1), bvert(c, 2), bvert(c, 3), sign[c])
-                               : point_in_triangle(p, bvert(c, 0), bvert(c, 1), bvert(c, 2), sign[c]);
+          const int r = point_in_cell(b, bp, c, sign[c], p);
           if (r == 2 || (r == 1 && options.contact)) {
             out.holder[v] = static_cast<Index>(c);
             break;
@@ -547,15 +562,7 @@ StepResult brute_force(const Mesh& a, const Mesh& b, const Options& options, con
     }
   }, 64);
   if (stop) throw Cancelled();
-  for (std::size_t c = 0; c < ca; ++c) {
-    if (out.tagged[c] == 2) ++out.vertex_rule_count;
-    if (out.tagged[c]) {
-      out.tagged[c] = 1;
-      ++out.tagged_count;
-    }
-  }
-  for (std::size_t c = 0; c < cb; ++c) out.involved_count += out.involved[c];
-  for (std::size_t v = 0; v < na; ++v) out.vertices_inside += out.holder[v] >= 0;
+  finish_counts(out);
   return out;
 }
 

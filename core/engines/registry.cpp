@@ -27,6 +27,22 @@ MeshResult begin_result(const Mesher& engine, const MeshRequest& request) {
   return result;
 }
 
+namespace {
+
+// The bounding box of a PLC's points: lo[k], hi[k] for k < dimension (the PLC has points).
+void plc_box(const Plc& plc, double* lo, double* hi) {
+  const auto d = static_cast<std::size_t>(plc.dimension);
+  for (std::size_t k = 0; k < d; ++k) {
+    lo[k] = hi[k] = plc.points[k];
+    for (std::size_t v = 1; v < plc.point_count(); ++v) {
+      lo[k] = std::min(lo[k], plc.points[d * v + k]);
+      hi[k] = std::max(hi[k], plc.points[d * v + k]);
+    }
+  }
+}
+
+}  // namespace
+
 void finish_report(MeshResult& result, const MeshRequest& request, std::chrono::steady_clock::time_point start) {
   MeshReport& report = result.report;
   report.vertices = result.mesh.vertex_count();
@@ -44,13 +60,7 @@ void finish_report(MeshResult& result, const MeshRequest& request, std::chrono::
   const auto d = static_cast<std::size_t>(plc.dimension);
   if (d == 3 && plc.point_count() > 0) {
     double lo[3], hi[3];
-    for (std::size_t k = 0; k < 3; ++k) {
-      lo[k] = hi[k] = plc.points[k];
-      for (std::size_t v = 1; v < plc.point_count(); ++v) {
-        lo[k] = std::min(lo[k], plc.points[3 * v + k]);
-        hi[k] = std::max(hi[k], plc.points[3 * v + k]);
-      }
-    }
+    plc_box(plc, lo, hi);
     for (std::size_t h = 0; h + 3 <= plc.holes.size(); h += 3) {
       const double* p = plc.holes.data() + h;
       bool outside = false;
@@ -137,15 +147,10 @@ double estimated_cells(const MeshRequest& request) {
   const Plc& plc = request.input;
   const auto d = static_cast<std::size_t>(plc.dimension);
   if (!(request.max_size > 0) || plc.point_count() == 0 || d < 2) return 0.0;
+  double lo[3], hi[3];
+  plc_box(plc, lo, hi);
   double measure = 1.0;
-  for (std::size_t k = 0; k < d; ++k) {
-    double lo = plc.points[k], hi = plc.points[k];
-    for (std::size_t v = 1; v < plc.point_count(); ++v) {
-      lo = std::min(lo, plc.points[d * v + k]);
-      hi = std::max(hi, plc.points[d * v + k]);
-    }
-    measure *= hi - lo;
-  }
+  for (std::size_t k = 0; k < d; ++k) measure *= hi[k] - lo[k];
   return measure / request.max_size;
 }
 

@@ -10,7 +10,6 @@
 
 #include <charconv>
 #include <fstream>
-#include <iterator>
 #include <cstdlib>
 #include <algorithm>
 #include <regex>
@@ -100,22 +99,31 @@ void check_declared_counts(const std::string& path, const std::string& head, std
 // entries as the first header word claims before it reads anything (a 3 KB file claiming two
 // billion blocks took 8.6 GB; found by fuzz_vtu). Each claimed table must fit in the bytes that
 // follow.
-void check_compressed_headers(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  const std::string data((std::istreambuf_iterator<char>(in)), {});
-  const std::size_t head_end = data.find("<AppendedData");
-  if (data.find("compressor=\"") == std::string::npos || head_end == std::string::npos) return;
-  const std::size_t tag_end = data.find('>', head_end);
+void check_compressed_headers(const std::string& path, const std::string& head, std::size_t file_size) {
+  // The XML part (attributes and offsets) lies in `head`, the file's first bytes; the block
+  // headers are read where the offsets point, a few bytes each.
+  const std::size_t head_end = head.find("<AppendedData");
+  if (head.find("compressor=\"") == std::string::npos || head_end == std::string::npos) return;
+  const std::size_t tag_end = head.find('>', head_end);
   if (tag_end == std::string::npos) return;
-  const std::string tag = data.substr(head_end, tag_end - head_end);
+  const std::string tag = head.substr(head_end, tag_end - head_end);
   const bool raw = tag.find("encoding=\"raw\"") != std::string::npos;
   const bool base64 = tag.find("encoding=\"base64\"") != std::string::npos;
   if (!raw && !base64) return;
-  const std::size_t base = data.find('_', tag_end);
+  const std::size_t base = head.find('_', tag_end);
   if (base == std::string::npos) return;
-  const bool wide = data.find("header_type=\"UInt64\"") < head_end;
-  const bool big = data.find("byte_order=\"BigEndian\"") < head_end;
+  const bool wide = head.find("header_type=\"UInt64\"") < head_end;
+  const bool big = head.find("byte_order=\"BigEndian\"") < head_end;
   const std::size_t word = wide ? 8 : 4;
+  std::ifstream in(path, std::ios::binary);
+  auto bytes_at = [&](std::size_t start, std::size_t n) {
+    std::string out(n, '\0');
+    in.seekg(static_cast<std::streamoff>(start));
+    in.read(out.data(), static_cast<std::streamsize>(n));
+    if (!in) out.clear();
+    in.clear();
+    return out;
+  };
   auto decode64 = [](const char* text, std::size_t chars, std::string& out) {
     static const std::string alphabet = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
     std::uint32_t acc = 0;
@@ -135,15 +143,16 @@ void check_compressed_headers(const std::string& path) {
   // zlib expands at most about 1032:1, LZ4 255:1; LZMA more: a generous bound on what a block
   // of compressed bytes can hold.
   constexpr std::uint64_t kMaxRatio = 20000;
-  for (std::size_t at = data.find("offset=\""); at < head_end; at = data.find("offset=\"", at + 1)) {
-    const std::size_t offset = std::strtoull(data.c_str() + at + 8, nullptr, 10);
+  for (std::size_t at = head.find("offset=\""); at < head_end; at = head.find("offset=\"", at + 1)) {
+    const std::size_t offset = std::strtoull(head.c_str() + at + 8, nullptr, 10);
     const std::size_t start = base + 1 + offset;
     std::string header;
     if (raw) {
-      if (start + 3 * word <= data.size()) header = data.substr(start, 3 * word);
+      if (start + 3 * word <= file_size) header = bytes_at(start, 3 * word);
     } else {
       const std::size_t chars = (3 * word + 2) / 3 * 4;
-      if (start + chars <= data.size() && !decode64(data.data() + start, chars, header)) header.clear();
+      const std::string text = start + chars <= file_size ? bytes_at(start, chars) : std::string();
+      if (text.size() != chars || !decode64(text.data(), chars, header)) header.clear();
     }
     if (header.size() < 3 * word) throw ParseError(path, 0, -1, "the compressed array at appended offset " + std::to_string(offset) + " has no complete header");
     auto read_word = [&](std::size_t i) {
@@ -152,9 +161,9 @@ void check_compressed_headers(const std::string& path) {
       return v;
     };
     const std::uint64_t blocks = read_word(0), block_size = read_word(1), last = read_word(2);
-    const std::uint64_t remaining = data.size() - start;
+    const std::uint64_t remaining = file_size - start;
     const bool table_fits = blocks <= remaining && (3 + blocks) * word <= remaining * (raw ? 1 : 2);
-    const bool sizes_fit = blocks == 0 || (block_size <= remaining * kMaxRatio && last <= block_size + 0 * last && (blocks - 1) * block_size <= remaining * kMaxRatio);
+    const bool sizes_fit = blocks == 0 || (block_size <= remaining * kMaxRatio && last <= block_size && (blocks - 1) * block_size <= remaining * kMaxRatio);
     if (!table_fits || !sizes_fit) {
       throw ParseError(path, 0, -1, "the compressed array at appended offset " + std::to_string(offset) + " claims " + std::to_string(blocks) +
                                         " blocks of " + std::to_string(block_size) + " bytes, more than the " + std::to_string(remaining) +
@@ -181,7 +190,7 @@ Mesh read_vtu(const std::string& path) {
   if (head.find("<VTKFile") == std::string::npos) throw ParseError(path, 1, -1, "not a VTK XML file (no <VTKFile> element)");
   if (head.find("UnstructuredGrid") == std::string::npos) throw ParseError(path, 1, -1, "not an UnstructuredGrid VTK XML file");
   check_declared_counts(path, head, size);
-  check_compressed_headers(path);
+  check_compressed_headers(path, head, size);
 
   const CollectVtkMessages vtk_messages;
   auto reader = vtkSmartPointer<vtkXMLUnstructuredGridReader>::New();
