@@ -16,6 +16,7 @@
 #include "core/io/image_io.h"
 #include "cli/mesh_commands.h"
 #include "cli/progress_line.h"
+#include "cli/refine_command.h"
 #include "cli/report.h"
 #include "core/classify.h"
 #include "core/errors.h"
@@ -438,6 +439,7 @@ const std::vector<Command>& commands() {
        run_generate},
       {"mesh", "meshes a 2D PSLG or 3D PLC (.poly) with a mesher engine", kMeshHelp, run_mesh},
       {"remesh", "a new tetrahedral mesh from the hull of a mesh or a closed surface", kRemeshHelp, run_remesh},
+      {"refine", "improves the cells that miss a quality target; never worsens the worst cell", kRefineHelp, run_refine},
       {"image", "meshes an image: vertices where the colour changes, thinned, remeshed", kImageHelp, run_image},
       {"collide", "cells of A that collide with B moving along a path; the collision-free mesh", kCollideHelp, run_collide},
       {"render", "draws a mesh into a PNG (2D from above, 3D as its shaded boundary)", kRenderHelp, run_render},

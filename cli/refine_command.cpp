@@ -1,0 +1,231 @@
+// amesh refine: quality refinement that never makes the worst cell worse (core/refine).
+#include "cli/refine_command.h"
+
+#include <fstream>
+#include <iomanip>
+#include <sstream>
+
+#include "cli/args.h"
+#include "cli/json.h"
+#include "cli/progress_line.h"
+#include "cli/report.h"
+#include "core/errors.h"
+#include "core/evaluation.h"
+#include "core/io/mesh_io.h"
+#include "core/refine/refine.h"
+
+namespace amesh::cli {
+
+const char* const kRefineHelp =
+    "usage: amesh refine IN -o OUT [--measure M] [--below Q | --class C[,C...] [--min-degree P]]\n"
+    "                   [--boundary keep|shape|free] [--strategy improve|thesis] [--engine E]\n"
+    "                   [--max-iterations N] [--time-limit S] [--max-growth F] [--no-insertion]\n"
+    "                   [--history H.csv] [--json]\n"
+    "  Improves the cells that miss a target, worst first, and writes the best mesh seen: its worst\n"
+    "  cell is never worse than the input's (when nothing helps, the input is written unchanged\n"
+    "  and the reason is printed). Triangles in the plane or tetrahedra.\n"
+    "  --measure M      shape (default), radius-ratio, min-angle (min-dihedral), max-angle,\n"
+    "                   radius-edge: the target's measure and the objective of the operations\n"
+    "  --below Q        cells worse than Q miss the target (default: shape 0.3, radius-ratio 0.3,\n"
+    "                   min-angle 30, max-angle 140, radius-edge 2)\n"
+    "  --class C        instead: cells of these classes (e.g. sliver,cap) at --min-degree P %\n"
+    "                   and above miss the target; the objective is then shape\n"
+    "  --boundary keep  (default) boundary vertices and faces, region interfaces, every region's\n"
+    "                   volume exactly as given; shape: boundary vertices may slide within flat\n"
+    "                   facets and along straight edges; free: they may move anywhere\n"
+    "  --strategy improve (default) smoothing, flips, edge removal and vertex insertion;\n"
+    "             thesis  the thesis' method: barycentres of the tagged cells inserted and the\n"
+    "                     domain remeshed by --engine (cgal2d / tetgen) with the boundary kept\n"
+    "  --max-iterations N (default 30), --time-limit S (0: none), --max-growth F (at most F x the\n"
+    "                   input's cells, default 3), --no-insertion (improve: no new vertices)\n"
+    "  --history H.csv  one row per iteration: worst, cells missing the target, class counts,\n"
+    "                   cells, vertices, seconds\n"
+    "  --json           the before/after report and the history as JSON\n";
+
+namespace {
+
+struct Summary {
+  double worst = 0, mean = 0, min_angle = 0, max_angle = 0, min_shape = 0;
+  std::size_t below = 0, cells = 0, vertices = 0;
+  Classification classes;
+};
+
+Summary summarise(const Mesh& m, const refine::Target& target) {
+  Summary s;
+  const QualityMeasure measure = target.classes.empty() ? target.measure : QualityMeasure::Shape;
+  const auto values = cell_quality(m, measure);
+  const auto q = quality_summary(values, measure);
+  s.worst = q.worst;
+  s.mean = q.mean;
+  const CellEvaluation e = evaluate_cells(m);
+  s.min_angle = *std::min_element(e.min_angle.begin(), e.min_angle.end());
+  s.max_angle = *std::max_element(e.max_angle.begin(), e.max_angle.end());
+  s.min_shape = *std::min_element(e.shape.begin(), e.shape.end());
+  const auto missing = refine::cells_missing(m, target);
+  s.below = static_cast<std::size_t>(std::count(missing.begin(), missing.end(), std::uint8_t{1}));
+  s.cells = m.cell_count();
+  s.vertices = m.vertex_count();
+  s.classes = e.classification;
+  return s;
+}
+
+std::vector<CellClass> parse_classes(const std::string& text) {
+  std::vector<CellClass> out;
+  std::stringstream in(text);
+  std::string item;
+  while (std::getline(in, item, ',')) {
+    if (item.empty()) continue;
+    try {
+      out.push_back(parse_cell_class(item));
+    } catch (const InvalidArgumentError& e) {
+      throw UsageError(std::string("--class: ") + e.what());
+    }
+  }
+  if (out.empty()) throw UsageError("--class needs at least one class name, e.g. --class sliver");
+  return out;
+}
+
+void write_history(const std::string& path, const refine::RefineResult& r, int cell_dimension) {
+  io::write_atomically(path, [&](const std::string& temporary) {
+    std::ofstream f(temporary);
+    if (!f) throw FileError(path + ": cannot open for writing");
+    f << "iteration,worst,below,cells,vertices,seconds,operations";
+    for (CellClass c : classes_for_dimension(cell_dimension)) f << ',' << class_name(c);
+    f << ",note\n" << std::setprecision(10);
+    for (const auto& row : r.history) {
+      f << row.iteration << ',' << row.worst << ',' << row.below << ',' << row.cells << ',' << row.vertices << ',' << row.seconds << ','
+        << row.operations;
+      for (const auto& c : row.classes) f << ',' << c.count;
+      f << ",\"" << row.note << "\"\n";
+    }
+    if (!f) throw FileError(path + ": write failed");
+  });
+}
+
+}  // namespace
+
+int run_refine(const std::vector<std::string>& argv, std::ostream& out) {
+  const Args args(argv, {"--json", "--no-insertion"},
+                  {"-o", "--measure", "--below", "--class", "--min-degree", "--boundary", "--strategy", "--engine", "--max-iterations",
+                   "--time-limit", "--max-growth", "--history", "--format", "--to"});
+  args.require_positional(1, "IN");
+  const std::string& path = args.positional()[0];
+  const auto output = args.value("-o");
+  if (!output) throw UsageError("missing -o OUT");
+  refine::RefineParams params;
+  try {
+    if (auto m = args.value("--measure")) params.target.measure = parse_measure(*m);
+    if (auto b = args.value("--boundary")) params.boundary = refine::parse_boundary_policy(*b);
+    if (auto s = args.value("--strategy")) params.strategy = refine::parse_strategy(*s);
+  } catch (const InvalidArgumentError& e) {
+    throw UsageError(e.what());
+  }
+  if (params.strategy == refine::Strategy::Engine)
+    throw UsageError("--strategy engine (TetGen's -r mode) is not available yet; use improve or thesis");
+  if (args.value("--class")) {
+    if (args.value("--below")) throw UsageError("--below and --class exclude each other");
+    if (args.value("--measure")) throw UsageError("--class targets use shape as the objective; --measure does not apply");
+    params.target.classes = parse_classes(*args.value("--class"));
+    params.target.min_degree = args.real("--min-degree", 0.0, 0.0, 100.0);
+  } else if (args.value("--min-degree")) {
+    throw UsageError("--min-degree needs --class");
+  }
+  if (args.value("--below")) params.target.threshold = args.real("--below", 0.0, -1e300, 1e300);
+  if (params.target.classes.empty() && params.target.threshold < 0 && args.value("--below"))
+    throw UsageError("--below must not be negative");
+  params.max_iterations = args.integer("--max-iterations", params.max_iterations, 0, 100000);
+  params.time_limit = args.real("--time-limit", 0.0, 0.0, 1e9);
+  params.max_growth = args.real("--max-growth", params.max_growth, 1.0, 1000.0);
+  params.insertion = !args.flag("--no-insertion");
+  if (auto e = args.value("--engine")) {
+    if (params.strategy != refine::Strategy::Thesis) throw UsageError("--engine applies to --strategy thesis");
+    params.engine = *e;
+  }
+
+  const Mesh input = io::read_mesh(path, format_option(args, "--format"), progress_line());
+  refine::RefineResult result;
+  try {
+    result = refine::refine(input, params, progress_line(), path);
+  } catch (const InvalidArgumentError& e) {
+    throw UsageError(e.what());
+  }
+  end_progress_line();
+  io::write_mesh(result.mesh, *output, format_option(args, "--to"));
+  if (auto h = args.value("--history")) write_history(*h, result, input.cell_dimension);
+
+  const Summary before = summarise(input, params.target);
+  const Summary after = summarise(result.mesh, params.target);
+  const QualityMeasure measure = params.target.classes.empty() ? params.target.measure : QualityMeasure::Shape;
+  const bool tets = input.cell_dimension == 3;
+  if (args.flag("--json")) {
+    Json j;
+    j.begin_object().key("input").value(path).key("output").value(*output);
+    j.key("strategy").value(std::string(refine::strategy_name(params.strategy)));
+    j.key("boundary").value(std::string(refine::boundary_policy_name(params.boundary)));
+    j.key("measure").value(std::string(measure_name(measure)));
+    if (params.target.classes.empty()) {
+      j.key("threshold").value(params.target.threshold >= 0 ? params.target.threshold : refine::default_threshold(measure));
+    } else {
+      j.key("classes").begin_array();
+      for (CellClass c : params.target.classes) j.value(std::string(class_name(c)));
+      j.end_array().key("min_degree").value(params.target.min_degree);
+    }
+    j.key("changed").value(result.changed).key("target_met").value(result.target_met).key("reason").value(result.reason);
+    j.key("flipped_input").value(result.flipped_input).key("seconds").value(result.seconds);
+    for (const auto* s : {&before, &after}) {
+      j.key(s == &before ? "before" : "after").begin_object();
+      j.key("worst").value(s->worst).key("mean").value(s->mean).key("below").value(static_cast<unsigned long long>(s->below));
+      j.key("min_shape").value(s->min_shape).key("min_angle").value(s->min_angle).key("max_angle").value(s->max_angle);
+      j.key("cells").value(static_cast<unsigned long long>(s->cells)).key("vertices").value(static_cast<unsigned long long>(s->vertices));
+      j.key("classes");
+      classes_json(j, s->classes);
+      j.end_object();
+    }
+    j.key("history").begin_array();
+    for (const auto& row : result.history) {
+      j.begin_object().key("iteration").value(row.iteration).key("worst").value(row.worst);
+      j.key("below").value(static_cast<unsigned long long>(row.below)).key("cells").value(static_cast<unsigned long long>(row.cells));
+      j.key("vertices").value(static_cast<unsigned long long>(row.vertices)).key("seconds").value(row.seconds);
+      j.key("operations").value(static_cast<unsigned long long>(row.operations)).key("note").value(row.note);
+      j.end_object();
+    }
+    j.end_array();
+    j.key("warnings").begin_array();
+    for (const auto& w : result.warnings) j.value(w);
+    j.end_array().end_object();
+    out << j.str() << '\n';
+    return 0;
+  }
+  std::ostringstream target;
+  if (params.target.classes.empty()) {
+    target << measure_name(measure) << (lower_is_worse(measure) ? " below " : " above ")
+           << (params.target.threshold >= 0 ? params.target.threshold : refine::default_threshold(measure));
+  } else {
+    for (std::size_t k = 0; k < params.target.classes.size(); ++k) target << (k ? "," : "") << class_name(params.target.classes[k]);
+    target << " of " << params.target.min_degree << " % and above";
+  }
+  out << mesh_headline(path, input) << '\n';
+  out << "refine: strategy " << refine::strategy_name(params.strategy) << ", boundary " << refine::boundary_policy_name(params.boundary)
+      << ", cells missing the target: " << target.str() << '\n';
+  for (const auto& w : result.warnings) out << "  warning: " << w << '\n';
+  out << "\n                        before        after\n";
+  auto row = [&](const std::string& label, const std::string& a, const std::string& b) {
+    out << "  " << std::left << std::setw(20) << label << std::right << std::setw(10) << a << "  " << std::setw(11) << b << '\n';
+  };
+  row("worst " + std::string(measure_name(measure)), fixed(before.worst), fixed(after.worst));
+  row("mean " + std::string(measure_name(measure)), fixed(before.mean), fixed(after.mean));
+  row("missing the target", std::to_string(before.below), std::to_string(after.below));
+  row("min shape", fixed(before.min_shape), fixed(after.min_shape));
+  row(tets ? "min dihedral (deg)" : "min angle (deg)", fixed(before.min_angle, 2), fixed(after.min_angle, 2));
+  row(tets ? "max dihedral (deg)" : "max angle (deg)", fixed(before.max_angle, 2), fixed(after.max_angle, 2));
+  row("cells", std::to_string(before.cells), std::to_string(after.cells));
+  row("vertices", std::to_string(before.vertices), std::to_string(after.vertices));
+  const auto cb = class_counts(before.classes), ca = class_counts(after.classes);
+  for (std::size_t k = 0; k < cb.size(); ++k) row(std::string(class_name(cb[k].cell_class)), std::to_string(cb[k].count), std::to_string(ca[k].count));
+  out << "\n  iterations: " << result.history.size() - 1 << " (best: " << result.best_iteration << "), " << fixed(result.seconds, 2)
+      << " s; " << result.reason << '\n';
+  out << "  -> " << *output << (result.changed ? "" : " (the input, unchanged)") << '\n';
+  return 0;
+}
+
+}  // namespace amesh::cli

@@ -1,0 +1,870 @@
+// Local mesh improvement: smoothing, flips, edge removal and vertex insertion, each accepted only
+// when the worst cell it replaces gets strictly better (so the mesh's worst cell never gets worse).
+// Written once for triangles in R^2 and tetrahedra in R^3: a "face" is the (D-1)-simplex opposite
+// a vertex of a cell, a face flip replaces the two cells of a face by D cells around the segment
+// joining their apexes (the 2D edge flip, the 3D 2-3 flip).
+#include "core/refine/improve.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <queue>
+#include <sstream>
+
+#include "core/collision/predicates.h"
+#include "core/simplex.h"
+
+namespace amesh::refine::detail {
+namespace {
+
+constexpr double kInvalid = -1e300;
+constexpr double kDegrees = 57.295779513082320877;
+constexpr std::size_t kMaxCavity = 48;
+constexpr std::size_t kMaxRing = 9;
+
+double improvement_margin(double old_value) { return 1e-10 * (1.0 + std::abs(old_value)); }
+
+template <int D>
+using Pt = std::array<double, D>;
+
+template <int D>
+double objective_of(QualityMeasure measure, const simplex::Vertices<D, D>& v) {
+  // Validity by the exact orientation predicate: a cell is usable only when strictly positive.
+  int sign = 0;
+  if constexpr (D == 3) {
+    sign = collision::orient3d(v[0].data(), v[1].data(), v[2].data(), v[3].data());
+  } else {
+    sign = collision::orient2d(v[0].data(), v[1].data(), v[2].data());
+  }
+  if (sign <= 0) return kInvalid;
+  if (measure == QualityMeasure::Shape) {
+    const double q = simplex::shape_quality<D, D>(v);
+    return q > 0.0 ? q : std::numeric_limits<double>::min();
+  }
+  const auto a = simplex::analyse<D, D>(v);
+  switch (measure) {
+    case QualityMeasure::RadiusRatio: return simplex::radius_ratio<D>(a);
+    case QualityMeasure::MinAngle:
+      return std::acos(*std::max_element(a.angle_cos.begin(), a.angle_cos.end())) * kDegrees;
+    case QualityMeasure::MaxAngle:
+      return -std::acos(*std::min_element(a.angle_cos.begin(), a.angle_cos.end())) * kDegrees;
+    case QualityMeasure::RadiusEdgeRatio: {
+      const double shortest = *std::min_element(a.edge_sq.begin(), a.edge_sq.end());
+      const double r = simplex::circumradius<D>(a);
+      if (!(shortest > 0.0) || !(r < HUGE_VAL)) return kInvalid;
+      return -r / std::sqrt(shortest);
+    }
+    case QualityMeasure::Shape: break;
+  }
+  return kInvalid;
+}
+
+template <int D>
+class ImproverD final : public Improver {
+ public:
+  using Cell = std::array<Index, D + 1>;
+  enum Kind : std::uint8_t { kInterior, kFixed, kPlane, kLine, kFree };
+
+  ImproverD(const Mesh& mesh, QualityMeasure measure, BoundaryPolicy policy, bool insertion, std::size_t max_cells)
+      : measure_(measure), policy_(policy), insertion_(insertion), max_cells_(max_cells) {
+    meta_.dimension = mesh.dimension;
+    meta_.cell_dimension = mesh.cell_dimension;
+    meta_.vertex_attributes = mesh.vertex_attributes;
+    meta_.cell_attributes = mesh.cell_attributes;
+    has_regions_ = mesh.has_regions();
+    const std::size_t nv = mesh.vertex_count();
+    const std::size_t nc = mesh.cell_count();
+    p_.resize(nv);
+    for (std::size_t v = 0; v < nv; ++v)
+      for (int k = 0; k < D; ++k) p_[v][k] = mesh.points[v * D + k];
+    input_vertices_ = nv;
+    star_.resize(nv);
+    c_.reserve(nc);
+    for (std::size_t c = 0; c < nc; ++c) {
+      Cell cell;
+      for (int k = 0; k <= D; ++k) cell[k] = mesh.cells[c * (D + 1) + k];
+      add(cell, has_regions_ ? mesh.regions[c] : 0, static_cast<Index>(c));
+    }
+    added_.clear();
+    classify_vertices();
+  }
+
+  PassStats pass(const std::vector<std::uint8_t>& missing, double requeue_below,
+                 const std::function<bool()>& stop) override {
+    PassStats stats;
+    using Entry = std::pair<double, Index>;
+    std::priority_queue<Entry, std::vector<Entry>, std::greater<>> queue;
+    std::size_t k = 0;
+    for (std::size_t id = 0; id < c_.size(); ++id) {
+      if (!alive_[id]) continue;
+      if (k < missing.size() && missing[k]) queue.emplace(q_[id], static_cast<Index>(id));
+      ++k;
+    }
+    std::size_t budget = 4 * queue.size() + 1000;
+    std::vector<std::uint8_t> tries(c_.size(), 0);
+    while (!queue.empty() && budget-- > 0) {
+      const auto [value, id] = queue.top();
+      queue.pop();
+      if (!alive_[id] || q_[id] != value) continue;
+      if ((stats.attempts & 63) == 0 && stop && stop()) break;
+      ++stats.attempts;
+      if (tries.size() < c_.size()) tries.resize(c_.size(), 0);
+      if (tries[id] >= 3) continue;
+      ++tries[id];
+      added_.clear();
+      const bool done = improve_cell(id, stats);
+      if (!done) continue;
+      for (Index n : added_)
+        if (alive_[n] && q_[n] < requeue_below) queue.emplace(q_[n], n);
+      if (alive_[id] && q_[id] < requeue_below && q_[id] > value) queue.emplace(q_[id], id);
+    }
+    return stats;
+  }
+
+  Mesh mesh() const override {
+    Mesh m;
+    m.dimension = meta_.dimension;
+    m.cell_dimension = meta_.cell_dimension;
+    m.points.resize(p_.size() * D);
+    for (std::size_t v = 0; v < p_.size(); ++v)
+      for (int k = 0; k < D; ++k) m.points[v * D + k] = p_[v][k];
+    std::vector<Index> parents;
+    for (std::size_t id = 0; id < c_.size(); ++id) {
+      if (!alive_[id]) continue;
+      for (Index v : c_[id]) m.cells.push_back(v);
+      if (has_regions_) m.regions.push_back(reg_[id]);
+      parents.push_back(parent_[id]);
+    }
+    for (const Attribute& a : meta_.cell_attributes) {
+      Attribute out{a.name, a.components, {}};
+      out.values.reserve(parents.size() * static_cast<std::size_t>(a.components));
+      for (Index parent : parents)
+        for (int k = 0; k < a.components; ++k)
+          out.values.push_back(a.values[static_cast<std::size_t>(parent) * a.components + k]);
+      m.cell_attributes.push_back(std::move(out));
+    }
+    for (const Attribute& a : meta_.vertex_attributes) {
+      Attribute out = a;
+      const auto comps = static_cast<std::size_t>(a.components);
+      out.values.resize(p_.size() * comps, 0.0);
+      for (std::size_t v = input_vertices_; v < p_.size(); ++v) {
+        const auto& src = sources_[v - input_vertices_];
+        for (std::size_t k = 0; k < comps; ++k) {
+          double sum = 0.0;
+          for (Index s : src) sum += out.values[static_cast<std::size_t>(s) * comps + k];
+          out.values[v * comps + k] = sum / static_cast<double>(src.size());
+        }
+      }
+      m.vertex_attributes.push_back(std::move(out));
+    }
+    return m;
+  }
+
+ private:
+  // ------------------------------------------------------------------ the mesh
+
+  double evaluate(const Cell& cell) const {
+    simplex::Vertices<D, D> v;
+    for (int k = 0; k <= D; ++k) v[k] = p_[cell[k]];
+    return objective_of<D>(measure_, v);
+  }
+  double evaluate_moved(const Cell& cell, Index moved, const Pt<D>& position) const {
+    simplex::Vertices<D, D> v;
+    for (int k = 0; k <= D; ++k) v[k] = cell[k] == moved ? position : p_[cell[k]];
+    return objective_of<D>(measure_, v);
+  }
+  double volume(const Cell& cell) const {
+    simplex::Vertices<D, D> v;
+    for (int k = 0; k <= D; ++k) v[k] = p_[cell[k]];
+    return simplex::signed_measure<D, D>(v);
+  }
+
+  Index add(const Cell& cell, Index region, Index parent) {
+    const auto id = static_cast<Index>(c_.size());
+    c_.push_back(cell);
+    reg_.push_back(region);
+    parent_.push_back(parent);
+    alive_.push_back(1);
+    q_.push_back(evaluate(cell));
+    for (Index v : cell) star_[v].push_back(id);
+    added_.push_back(id);
+    ++live_;
+    return id;
+  }
+
+  void kill(Index id) {
+    alive_[id] = 0;
+    for (Index v : c_[id]) {
+      auto& s = star_[v];
+      const auto it = std::find(s.begin(), s.end(), id);
+      if (it != s.end()) {
+        *it = s.back();
+        s.pop_back();
+      }
+    }
+    --live_;
+  }
+
+  static bool has(const Cell& cell, Index v) { return std::find(cell.begin(), cell.end(), v) != cell.end(); }
+
+  bool edge_exists(Index a, Index b) const {
+    for (Index s : star_[a])
+      if (has(c_[s], b)) return true;
+    return false;
+  }
+
+  // The cell across the face of `id` opposite its vertex i, or -1 on the hull.
+  Index neighbour(Index id, int i) const {
+    const Cell& cell = c_[id];
+    const Index first = cell[i == 0 ? 1 : 0];
+    for (Index s : star_[first]) {
+      if (s == id) continue;
+      bool all = true;
+      for (int k = 0; k <= D && all; ++k)
+        if (k != i && !has(c_[s], cell[k])) all = false;
+      if (all) return s;
+    }
+    return -1;
+  }
+
+  bool constrained(Index id, int i) const {
+    const Index n = neighbour(id, i);
+    return n < 0 || reg_[n] != reg_[id];
+  }
+
+  // ------------------------------------------------------------------ boundary vertices
+
+  void classify_vertices() {
+    kind_.assign(p_.size(), kInterior);
+    dir_.assign(p_.size(), Pt<D>{});
+    // The directions of the constrained faces at each boundary vertex: normals (3D) or edge
+    // directions (2D), up to sign.
+    std::vector<std::vector<Pt<D>>> directions(p_.size());
+    std::vector<std::uint8_t> boundary(p_.size(), 0);
+    for (std::size_t id = 0; id < c_.size(); ++id) {
+      for (int i = 0; i <= D; ++i) {
+        if (!constrained(static_cast<Index>(id), i)) continue;
+        std::array<Index, D> f{};
+        int n = 0;
+        for (int k = 0; k <= D; ++k)
+          if (k != i) f[n++] = c_[id][k];
+        const Pt<D> d = face_direction(f);
+        for (Index v : f) {
+          boundary[v] = 1;
+          if (policy_ == BoundaryPolicy::Shape) add_direction(directions[v], d);
+        }
+      }
+    }
+    for (std::size_t v = 0; v < p_.size(); ++v) {
+      if (!boundary[v]) continue;
+      switch (policy_) {
+        case BoundaryPolicy::Keep: kind_[v] = kFixed; break;
+        case BoundaryPolicy::Free: kind_[v] = kFree; break;
+        case BoundaryPolicy::Shape: {
+          const auto& ds = directions[v];
+          if constexpr (D == 3) {
+            if (ds.size() == 1) {
+              kind_[v] = kPlane;
+              dir_[v] = ds[0];
+            } else if (ds.size() == 2) {
+              kind_[v] = kLine;
+              dir_[v] = normalised(cross(ds[0], ds[1]));
+            } else {
+              kind_[v] = kFixed;
+            }
+          } else {
+            if (ds.size() == 1) {
+              kind_[v] = kLine;
+              dir_[v] = ds[0];
+            } else {
+              kind_[v] = kFixed;
+            }
+          }
+          break;
+        }
+      }
+    }
+  }
+
+  static Pt<D> normalised(Pt<D> a) {
+    double n = 0.0;
+    for (double x : a) n += x * x;
+    n = std::sqrt(n);
+    if (n > 0.0)
+      for (double& x : a) x /= n;
+    return a;
+  }
+  static Pt<D> cross(const Pt<D>& a, const Pt<D>& b) {
+    if constexpr (D == 3) {
+      return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
+    } else {
+      return a;
+    }
+  }
+  // Unnormalised normal of a face (3D) or direction of an edge (2D).
+  Pt<D> face_vector(const std::array<Index, D>& f) const {
+    if constexpr (D == 3) {
+      const Pt<3> u = simplex::sub<3>(p_[f[1]], p_[f[0]]);
+      const Pt<3> w = simplex::sub<3>(p_[f[2]], p_[f[0]]);
+      return cross(u, w);
+    } else {
+      return simplex::sub<2>(p_[f[1]], p_[f[0]]);
+    }
+  }
+  Pt<D> face_direction(const std::array<Index, D>& f) const { return normalised(face_vector(f)); }
+  static void add_direction(std::vector<Pt<D>>& list, const Pt<D>& d) {
+    for (const auto& e : list) {
+      // Parallel (up to sign) within round-off: the same plane (line) through the shared vertex.
+      double c = 0.0;
+      if constexpr (D == 3) {
+        const auto x = cross(e, d);
+        c = std::sqrt(simplex::dot<3>(x, x));
+      } else {
+        c = std::abs(e[0] * d[1] - e[1] * d[0]);
+      }
+      if (c < 1e-9) return;
+    }
+    list.push_back(d);
+  }
+
+  // The constrained faces at a vertex, each with its vector before a move (for the no-fold check
+  // of a sliding vertex).
+  std::vector<std::pair<std::array<Index, D>, Pt<D>>> constrained_faces_at(Index v) const {
+    std::vector<std::pair<std::array<Index, D>, Pt<D>>> faces;
+    for (Index s : star_[v]) {
+      for (int i = 0; i <= D; ++i) {
+        if (c_[s][i] == v || !constrained(s, i)) continue;
+        std::array<Index, D> f{};
+        int n = 0;
+        for (int k = 0; k <= D; ++k)
+          if (k != i) f[n++] = c_[s][k];
+        faces.emplace_back(f, face_vector(f));
+      }
+    }
+    return faces;
+  }
+
+  // ------------------------------------------------------------------ smoothing
+
+  // Maximises the worst objective of `cells` over the position of `v` (Freitag & Ollivier-Gooch:
+  // steepest ascent of the active set's minimum-norm gradient, a step to the next crossing).
+  // Returns the best worst value found; `position` holds the best position.
+  double optimise(Index v, const std::vector<Cell>& cells, Pt<D>& position, Kind kind, const Pt<D>& dir,
+                  const std::vector<std::pair<std::array<Index, D>, Pt<D>>>& faces) const {
+    const std::size_t n = cells.size();
+    std::vector<double> f(n);
+    double current = HUGE_VAL;
+    for (std::size_t s = 0; s < n; ++s) {
+      f[s] = evaluate_moved(cells[s], v, position);
+      current = std::min(current, f[s]);
+    }
+    // Length scale: the mean distance to the star's vertices.
+    double length = 0.0;
+    std::size_t count = 0;
+    for (const Cell& cell : cells)
+      for (Index w : cell)
+        if (w != v) {
+          const auto d = simplex::sub<D>(p_[w], position);
+          length += std::sqrt(simplex::dot<D>(d, d));
+          ++count;
+        }
+    if (count == 0 || !(length > 0.0)) return current;
+    length /= static_cast<double>(count);
+    const double h = 1e-6 * length;
+    std::vector<Pt<D>> g(n);
+    auto folds = [&](const Pt<D>& candidate) {
+      for (const auto& [face, before] : faces) {
+        Pt<D> after;
+        if constexpr (D == 3) {
+          auto at = [&](Index w) { return w == v ? candidate : p_[w]; };
+          after = cross(simplex::sub<3>(at(face[1]), at(face[0])), simplex::sub<3>(at(face[2]), at(face[0])));
+        } else {
+          const Pt<2> a = face[0] == v ? candidate : p_[face[0]];
+          const Pt<2> b = face[1] == v ? candidate : p_[face[1]];
+          after = simplex::sub<2>(b, a);
+        }
+        if (!(simplex::dot<D>(after, before) > 0.0)) return true;
+        if constexpr (D == 3) {
+          // Stay in the face's plane: no more than round-off out of it.
+          const double nb = std::sqrt(simplex::dot<3>(before, before));
+          const double na = std::sqrt(simplex::dot<3>(after, after));
+          if (simplex::dot<3>(after, before) < (1.0 - 1e-9) * na * nb) return true;
+        }
+      }
+      return false;
+    };
+    for (int iteration = 0; iteration < 16; ++iteration) {
+      if (current <= kInvalid) return current;
+      // Gradients by central differences.
+      for (std::size_t s = 0; s < n; ++s) {
+        for (int k = 0; k < D; ++k) {
+          Pt<D> a = position, b = position;
+          a[k] += h;
+          b[k] -= h;
+          const double fa = evaluate_moved(cells[s], v, a);
+          const double fb = evaluate_moved(cells[s], v, b);
+          if (fa > kInvalid && fb > kInvalid) {
+            g[s][k] = (fa - fb) / (2 * h);
+          } else if (fa > kInvalid) {
+            g[s][k] = (fa - f[s]) / h;
+          } else if (fb > kInvalid) {
+            g[s][k] = (f[s] - fb) / h;
+          } else {
+            g[s][k] = 0.0;
+          }
+        }
+      }
+      // The active set and the minimum-norm point of its gradients' convex hull (Frank-Wolfe).
+      const double tolerance = 1e-7 * (1.0 + std::abs(current));
+      std::vector<std::size_t> active;
+      for (std::size_t s = 0; s < n; ++s)
+        if (f[s] <= current + tolerance) active.push_back(s);
+      Pt<D> d = project(g[active[0]], kind, dir);
+      for (int round = 0; round < 30 && active.size() > 1; ++round) {
+        std::size_t best = active[0];
+        double lowest = HUGE_VAL;
+        for (std::size_t s : active) {
+          const double x = simplex::dot<D>(project(g[s], kind, dir), d);
+          if (x < lowest) {
+            lowest = x;
+            best = s;
+          }
+        }
+        const Pt<D> e = project(g[best], kind, dir);
+        const Pt<D> diff = simplex::sub<D>(e, d);
+        const double dd = simplex::dot<D>(diff, diff);
+        if (!(dd > 0.0)) break;
+        const double t = std::clamp(-simplex::dot<D>(d, diff) / dd, 0.0, 1.0);
+        if (t <= 0.0) break;
+        for (int k = 0; k < D; ++k) d[k] += t * diff[k];
+      }
+      const double dnorm2 = simplex::dot<D>(d, d);
+      if (!(dnorm2 > 1e-30)) break;
+      const double dnorm = std::sqrt(dnorm2);
+      // Step to where the first inactive cell's linear model meets the active minimum.
+      double alpha = 0.25 * length / dnorm;
+      for (std::size_t s = 0; s < n; ++s) {
+        if (f[s] <= current + tolerance) continue;
+        const double slope = simplex::dot<D>(g[s], d);
+        if (slope < dnorm2) {
+          const double a = (f[s] - current) / (dnorm2 - slope);
+          if (a > 0.0 && a < alpha) alpha = a;
+        }
+      }
+      bool moved = false;
+      for (int halving = 0; halving < 12; ++halving, alpha *= 0.5) {
+        Pt<D> candidate = position;
+        for (int k = 0; k < D; ++k) candidate[k] += alpha * d[k];
+        if (!faces.empty() && folds(candidate)) continue;
+        double worst = HUGE_VAL;
+        std::vector<double> fc(n);
+        for (std::size_t s = 0; s < n && worst > current; ++s) {
+          fc[s] = evaluate_moved(cells[s], v, candidate);
+          worst = std::min(worst, fc[s]);
+        }
+        if (worst > current + improvement_margin(current) * 1e-2) {
+          const bool small = worst - current < 1e-6 * (1.0 + std::abs(current));
+          position = candidate;
+          f = std::move(fc);
+          current = worst;
+          moved = !small;
+          break;
+        }
+      }
+      if (!moved) break;
+    }
+    return current;
+  }
+
+  static Pt<D> project(const Pt<D>& g, Kind kind, const Pt<D>& dir) {
+    if (kind == kPlane) {
+      const double x = simplex::dot<D>(g, dir);
+      Pt<D> r = g;
+      for (int k = 0; k < D; ++k) r[k] -= x * dir[k];
+      return r;
+    }
+    if (kind == kLine) {
+      const double x = simplex::dot<D>(g, dir);
+      Pt<D> r;
+      for (int k = 0; k < D; ++k) r[k] = x * dir[k];
+      return r;
+    }
+    return g;
+  }
+
+  bool smooth(Index v) {
+    const Kind kind = static_cast<Kind>(kind_[v]);
+    if (kind == kFixed || star_[v].empty()) return false;
+    std::vector<Cell> cells;
+    double before = HUGE_VAL;
+    for (Index s : star_[v]) {
+      cells.push_back(c_[s]);
+      before = std::min(before, q_[s]);
+    }
+    const auto faces = kind == kPlane || kind == kLine ? constrained_faces_at(v) : decltype(constrained_faces_at(v)){};
+    const Pt<D> old = p_[v];
+    Pt<D> position = old;
+    const double after = optimise(v, cells, position, kind, dir_[v], faces);
+    if (!(after > before + improvement_margin(before))) return false;
+    if (kind == kPlane || kind == kLine) snap_to_constraint(v, position);
+    p_[v] = position;
+    for (Index s : star_[v]) q_[s] = evaluate(c_[s]);
+    // The snap may cost round-off: undo the move if anything got worse than before.
+    double check = HUGE_VAL;
+    for (Index s : star_[v]) check = std::min(check, q_[s]);
+    if (!(check > before)) {
+      p_[v] = old;
+      for (Index s : star_[v]) q_[s] = evaluate(c_[s]);
+      return false;
+    }
+    return true;
+  }
+
+  // A sliding vertex keeps the exact plane (line) of its constraint: its offset from the
+  // original position is projected once more (guarding against drift over many moves).
+  void snap_to_constraint(Index v, Pt<D>& position) const {
+    const Pt<D>& origin = p_[v];
+    Pt<D> offset = simplex::sub<D>(position, origin);
+    offset = project(offset, static_cast<Kind>(kind_[v]), dir_[v]);
+    for (int k = 0; k < D; ++k) position[k] = origin[k] + offset[k];
+  }
+
+  // ------------------------------------------------------------------ flips
+
+  // Replaces the two cells of the face opposite vertex i of `id` by D cells around the segment
+  // joining the two apexes (2D: edge flip; 3D: 2-3 flip), if that improves their worst.
+  bool flip_face(Index id, int i) {
+    const Index n = neighbour(id, i);
+    if (n < 0 || reg_[n] != reg_[id]) return false;
+    const Cell t = c_[id];
+    Index apex = -1;
+    for (Index w : c_[n])
+      if (!has(t, w)) apex = w;
+    if (apex < 0 || edge_exists(t[i], apex)) return false;
+    const double before = std::min(q_[id], q_[n]);
+    std::array<Cell, D> created{};
+    double after = HUGE_VAL;
+    int m = 0;
+    for (int j = 0; j <= D; ++j) {
+      if (j == i) continue;
+      Cell c = t;
+      c[j] = apex;
+      after = std::min(after, evaluate(c));
+      if (!(after > before)) return false;
+      created[m++] = c;
+    }
+    if (!(after > before + improvement_margin(before))) return false;
+    const Index region = reg_[id], parent = parent_[id];
+    kill(id);
+    kill(n);
+    for (const Cell& c : created) add(c, region, parent);
+    return true;
+  }
+
+  // Edge removal (3D): the ring of cells around the interior edge (a, b) is retriangulated by the
+  // triangulation of its ring polygon that maximises the worst new cell (3-2, 4-4, ... flips).
+  bool remove_edge(Index a, Index b) {
+    static_assert(D == 3 || D == 2);
+    if constexpr (D == 2) {
+      return false;
+    } else {
+      std::vector<Index> ring_cells;
+      for (Index s : star_[a])
+        if (has(c_[s], b)) ring_cells.push_back(s);
+      const std::size_t n = ring_cells.size();
+      if (n < 3 || n > kMaxRing) return false;
+      const Index region = reg_[ring_cells[0]];
+      std::vector<std::array<Index, 2>> others;
+      for (Index s : ring_cells) {
+        if (reg_[s] != region) return false;
+        std::array<Index, 2> o{};
+        int k = 0;
+        for (Index w : c_[s])
+          if (w != a && w != b) o[k++] = w;
+        others.push_back(o);
+      }
+      // Order the ring: a closed cycle in which every vertex appears twice.
+      std::vector<Index> u{others[0][0], others[0][1]};
+      std::vector<std::uint8_t> used(n, 0);
+      used[0] = 1;
+      while (u.size() < n + 1) {
+        const Index last = u.back();
+        bool found = false;
+        for (std::size_t s = 0; s < n; ++s) {
+          if (used[s]) continue;
+          if (others[s][0] == last || others[s][1] == last) {
+            used[s] = 1;
+            u.push_back(others[s][0] == last ? others[s][1] : others[s][0]);
+            found = true;
+            break;
+          }
+        }
+        if (!found) return false;  // an open ring: (a, b) is on the boundary
+      }
+      if (u.back() != u.front()) return false;
+      u.pop_back();
+      if (collision::orient3d(p_[a].data(), p_[b].data(), p_[u[0]].data(), p_[u[1]].data()) < 0)
+        std::reverse(u.begin(), u.end());
+      double before = HUGE_VAL;
+      for (Index s : ring_cells) before = std::min(before, q_[s]);
+      // Triangle (i, k, j), i < k < j, of the ring polygon gives the cells (a, ui, uk, uj) and
+      // (b, uj, uk, ui).
+      const auto N = static_cast<int>(n);
+      auto diagonal_ok = [&](int i, int j) { return j == i + 1 || (i == 0 && j == N - 1) || !edge_exists(u[i], u[j]); };
+      std::vector<double> best(n * n, HUGE_VAL);
+      std::vector<int> choice(n * n, -1);
+      for (int length = 2; length < N; ++length) {
+        for (int i = 0; i + length < N; ++i) {
+          const int j = i + length;
+          double value = kInvalid;
+          if (diagonal_ok(i, j)) {
+            for (int k = i + 1; k < j; ++k) {
+              const double sub = std::min(best[i * n + k], best[k * n + j]);
+              if (!(sub > value) || !(sub > before)) continue;
+              const double t = std::min(evaluate(Cell{a, u[i], u[k], u[j]}), evaluate(Cell{b, u[j], u[k], u[i]}));
+              const double m = std::min(sub, t);
+              if (m > value) {
+                value = m;
+                choice[i * n + j] = k;
+              }
+            }
+          }
+          best[i * n + j] = value;
+        }
+      }
+      const double after = best[n - 1];
+      if (!(after > before + improvement_margin(before))) return false;
+      std::vector<std::array<int, 2>> stack{{0, N - 1}};
+      std::vector<Cell> created;
+      while (!stack.empty()) {
+        const auto [i, j] = stack.back();
+        stack.pop_back();
+        if (j - i < 2) continue;
+        const int k = choice[i * n + j];
+        if (k < 0) return false;
+        created.push_back(Cell{a, u[i], u[k], u[j]});
+        created.push_back(Cell{b, u[j], u[k], u[i]});
+        stack.push_back({i, k});
+        stack.push_back({k, j});
+      }
+      const Index parent = parent_[ring_cells[0]];
+      for (Index s : ring_cells) kill(s);
+      for (const Cell& c : created) add(c, region, parent);
+      return true;
+    }
+  }
+
+  // ------------------------------------------------------------------ insertion
+
+  bool in_circumsphere(Index id, const Pt<D>& x) const {
+    simplex::Vertices<D, D> v;
+    for (int k = 0; k <= D; ++k) v[k] = p_[c_[id][k]];
+    const auto a = simplex::analyse<D, D>(v);
+    if (!(a.det_g > 0.0)) return false;
+    // Circumcentre from the barycentric form: solve via the edge vectors.
+    simplex::Matrix<D> m{};
+    Pt<D> rhs{};
+    for (int i = 0; i < D; ++i) {
+      const auto e = simplex::sub<D>(v[i + 1], v[0]);
+      for (int k = 0; k < D; ++k) m[i][k] = 2 * e[k];
+      rhs[i] = simplex::dot<D>(e, e);
+    }
+    const double det = simplex::determinant<D>(m);
+    if (!(std::abs(det) > 0.0)) return false;
+    Pt<D> centre{};
+    for (int k = 0; k < D; ++k) {
+      simplex::Matrix<D> mk = m;
+      for (int i = 0; i < D; ++i) mk[i][k] = rhs[i];
+      centre[k] = simplex::determinant<D>(mk) / det;
+    }
+    const double r2 = simplex::dot<D>(centre, centre);
+    const auto d = simplex::sub<D>(simplex::sub<D>(x, v[0]), centre);
+    return simplex::dot<D>(d, d) < r2;
+  }
+
+  // Shrinks `cavity` (which holds `id`) until the vertex v sees every cavity face from inside,
+  // keeping it connected to `id`; fills `created` with the new cells (empty: impossible).
+  void star_cavity(Index id, Index v, std::vector<Index>& cavity, std::vector<Cell>& created) const {
+    for (int round = 0; round < 64; ++round) {
+      created.clear();
+      Index offender = -1;
+      for (Index s : cavity) {
+        for (int i = 0; i <= D && offender < 0; ++i) {
+          const Index nb = neighbour(s, i);
+          if (nb >= 0 && std::find(cavity.begin(), cavity.end(), nb) != cavity.end()) continue;
+          Cell c = c_[s];
+          c[i] = v;
+          if (evaluate(c) <= kInvalid) offender = s;
+          created.push_back(c);
+        }
+        if (offender >= 0) break;
+      }
+      if (offender < 0) return;
+      if (offender == id) break;
+      cavity.erase(std::find(cavity.begin(), cavity.end(), offender));
+      std::vector<Index> connected{id};
+      for (std::size_t front = 0; front < connected.size(); ++front) {
+        const Index s = connected[front];
+        for (int i = 0; i <= D; ++i) {
+          const Index nb = neighbour(s, i);
+          if (nb < 0 || std::find(cavity.begin(), cavity.end(), nb) == cavity.end()) continue;
+          if (std::find(connected.begin(), connected.end(), nb) == connected.end()) connected.push_back(nb);
+        }
+      }
+      cavity = std::move(connected);
+    }
+    created.clear();
+  }
+
+  // Inserts a vertex inside `id`: several cavities are tried (the cell alone, the cell and its
+  // neighbours, the cells whose circumsphere holds the barycentre), each shrunk until the new
+  // vertex sees all of its faces and never grown across a constrained face; the new vertex is
+  // smoothed within each, and the best is kept if it improves the worst cell it replaces.
+  bool insert(Index id) {
+    if (live_ + 2 * D + 2 > max_cells_) return false;
+    Pt<D> x{};
+    for (Index w : c_[id])
+      for (int k = 0; k < D; ++k) x[k] += p_[w][k] / (D + 1);
+    std::vector<std::vector<Index>> candidates;
+    candidates.push_back({id});
+    std::vector<Index> near{id};
+    for (int i = 0; i <= D; ++i) {
+      const Index nb = neighbour(id, i);
+      if (nb >= 0 && reg_[nb] == reg_[id]) near.push_back(nb);
+    }
+    if (near.size() > 1) candidates.push_back(near);
+    std::vector<Index> delaunay{id};
+    for (std::size_t front = 0; front < delaunay.size() && delaunay.size() < kMaxCavity; ++front) {
+      const Index s = delaunay[front];
+      for (int i = 0; i <= D; ++i) {
+        const Index nb = neighbour(s, i);
+        if (nb < 0 || reg_[nb] != reg_[id]) continue;
+        if (std::find(delaunay.begin(), delaunay.end(), nb) != delaunay.end()) continue;
+        if (in_circumsphere(nb, x)) delaunay.push_back(nb);
+      }
+    }
+    if (delaunay.size() > near.size()) candidates.push_back(delaunay);
+
+    const auto v = static_cast<Index>(p_.size());
+    p_.push_back(x);
+    star_.emplace_back();
+    double best_gain = 0.0;
+    std::vector<Index> best_cavity;
+    std::vector<Cell> best_cells;
+    Pt<D> best_position{};
+    for (auto& cavity : candidates) {
+      p_[v] = x;
+      std::vector<Cell> created;
+      star_cavity(id, v, cavity, created);
+      if (created.empty()) continue;
+      double before = HUGE_VAL, old_volume = 0.0, new_volume = 0.0;
+      for (Index s : cavity) {
+        before = std::min(before, q_[s]);
+        old_volume += volume(c_[s]);
+      }
+      for (const Cell& c : created) new_volume += volume(c);
+      if (!(std::abs(new_volume - old_volume) <= 1e-9 * std::abs(old_volume))) continue;
+      Pt<D> position = x;
+      const double after = optimise(v, created, position, kInterior, Pt<D>{}, {});
+      if (!(after > before + improvement_margin(before))) continue;
+      // Compare cavities by how far the new worst lies above the old one.
+      const double gain = after - before;
+      if (gain > best_gain) {
+        best_gain = gain;
+        best_cavity = cavity;
+        best_cells = std::move(created);
+        best_position = position;
+      }
+    }
+    if (best_cells.empty()) {
+      p_.pop_back();
+      star_.pop_back();
+      return false;
+    }
+    p_[v] = best_position;
+    const Index region = reg_[id], parent = parent_[id];
+    const std::array<Index, D + 1> source = c_[id];
+    for (Index s : best_cavity) kill(s);
+    for (const Cell& c : best_cells) add(c, region, parent);
+    sources_.push_back(source);
+    return true;
+  }
+
+  // ------------------------------------------------------------------ one cell
+
+  bool improve_cell(Index id, PassStats& stats) {
+    // Topological changes first: they are cheap and keep the vertex count.
+    const Cell cell = c_[id];
+    if constexpr (D == 3) {
+      for (int i = 0; i < 4; ++i)
+        for (int j = i + 1; j < 4; ++j)
+          if (remove_edge(cell[i], cell[j])) {
+            ++stats.removals;
+            return true;
+          }
+    }
+    for (int i = 0; i <= D; ++i)
+      if (flip_face(id, i)) {
+        ++stats.flips;
+        return true;
+      }
+    const double before = q_[id];
+    bool smoothed = false;
+    for (Index v : cell) {
+      if (smooth(v)) {
+        ++stats.smoothed;
+        smoothed = true;
+      }
+    }
+    // Smoothing that lifted this cell is enough for now; otherwise a new vertex may help.
+    if (smoothed && q_[id] > before + improvement_margin(before)) return true;
+    if (insertion_ && insert(id)) {
+      ++stats.insertions;
+      return true;
+    }
+    return smoothed;
+  }
+
+  QualityMeasure measure_;
+  BoundaryPolicy policy_;
+  bool insertion_;
+  std::size_t max_cells_;
+  Mesh meta_;
+  bool has_regions_ = false;
+  std::size_t input_vertices_ = 0;
+  std::size_t live_ = 0;
+  std::vector<Pt<D>> p_;
+  std::vector<Cell> c_;
+  std::vector<Index> reg_, parent_;
+  std::vector<std::uint8_t> alive_;
+  std::vector<double> q_;
+  std::vector<std::vector<Index>> star_;
+  std::vector<std::uint8_t> kind_;
+  std::vector<Pt<D>> dir_;
+  std::vector<std::array<Index, D + 1>> sources_;
+  std::vector<Index> added_;
+};
+
+}  // namespace
+
+std::string PassStats::note() const {
+  std::ostringstream s;
+  s << "smoothed " << smoothed << ", flips " << flips;
+  if (removals) s << ", edge removals " << removals;
+  s << ", inserted " << insertions;
+  return s.str();
+}
+
+double Improver::to_objective(QualityMeasure measure, double value) {
+  return lower_is_worse(measure) ? value : -value;
+}
+
+std::unique_ptr<Improver> Improver::make(const Mesh& mesh, QualityMeasure objective, BoundaryPolicy policy,
+                                         bool insertion, std::size_t max_cells) {
+  if (mesh.dimension == 3 && mesh.cell_dimension == 3)
+    return std::make_unique<ImproverD<3>>(mesh, objective, policy, insertion, max_cells);
+  return std::make_unique<ImproverD<2>>(mesh, objective, policy, insertion, max_cells);
+}
+
+}  // namespace amesh::refine::detail

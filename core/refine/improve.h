@@ -1,0 +1,43 @@
+// The local improver behind refine()'s "improve" strategy (internal to core/refine).
+#pragma once
+
+#include <chrono>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/mesh.h"
+#include "core/quality.h"
+#include "core/refine/refine.h"
+
+namespace amesh::refine::detail {
+
+// What one pass did.
+struct PassStats {
+  std::size_t smoothed = 0, flips = 0, removals = 0, insertions = 0, attempts = 0;
+  std::size_t operations() const { return smoothed + flips + removals + insertions; }
+  std::string note() const;
+};
+
+class Improver {
+ public:
+  virtual ~Improver() = default;
+  // `mesh`: positively oriented triangles in R^2 or tetrahedra in R^3.
+  static std::unique_ptr<Improver> make(const Mesh& mesh, QualityMeasure objective, BoundaryPolicy policy,
+                                        bool insertion, std::size_t max_cells);
+  // One pass over the cells flagged by `missing` (indices of the current mesh()), worst first.
+  // New cells whose objective is below `requeue_below` (the target in objective units; -inf for a
+  // class target) are worked on in the same pass. `stop` is polled between cells: true ends the
+  // pass early.
+  virtual PassStats pass(const std::vector<std::uint8_t>& missing, double requeue_below,
+                         const std::function<bool()>& stop) = 0;
+  // The objective (higher is better) of a value of the measure: lower-is-worse measures as they
+  // are, the others negated.
+  static double to_objective(QualityMeasure measure, double value);
+  // The current mesh (live cells, in order; new vertices appended; attributes carried over).
+  virtual Mesh mesh() const = 0;
+};
+
+}  // namespace amesh::refine::detail

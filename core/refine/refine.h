@@ -1,0 +1,115 @@
+// Quality refinement (DOMAIN.md section 8): improve the cells that miss a target, guided by the
+// worst element, and never return a mesh whose worst element is worse than the input's.
+//
+// The loop: evaluate, choose the cells missing the target (worst first), apply an operation,
+// evaluate again, keep the best mesh seen; stop when the target is met, when a pass improves
+// nothing or at a limit. Strategies:
+//   improve  local improvement (Freitag & Ollivier-Gooch 1997; Klingner & Shewchuk 2007): vertex
+//            smoothing that maximises the worst quality of a vertex's star, edge removal (3-2, 4-4
+//            and larger rings, best retriangulation by dynamic programming), 2-3 flips, edge flips
+//            in 2D, and vertex insertion (a star-shaped cavity around a new interior vertex, which
+//            is then smoothed). Every operation is accepted only when the worst cell it replaces
+//            gets strictly better, so the mesh's worst cell can never get worse.
+//   thesis   the thesis' method: insert the barycentre of every tagged cell and remesh through an
+//            engine (cgal2d, tetgen) with the boundary kept; reproduced for comparison, its result
+//            is returned only when it is better than the input.
+//   engine   an engine refining the existing mesh: TetGen's -r mode (-q, -o/, -Y, -O), 3D only.
+// Works on triangle meshes in R^2 and tetrahedral meshes in R^3 (p = d).
+#pragma once
+
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include "core/classify.h"
+#include "core/mesh.h"
+#include "core/progress.h"
+#include "core/quality.h"
+
+namespace amesh::refine {
+
+enum class BoundaryPolicy {
+  Keep,   // boundary vertices and faces exactly as given; region interfaces count as boundary
+  Shape,  // boundary vertices may slide within flat facets and along straight edges (the domain's
+          // geometry, every region's volume and the interfaces stay where they are)
+  Free,   // boundary vertices may move anywhere that keeps every cell positive
+};
+
+enum class Strategy { Improve, Thesis, Engine };
+
+// What a cell must reach. With classes set, a cell misses the target when its class is one of
+// them at min_degree percent or above; otherwise when its `measure` is worse than `threshold`.
+// The measure is also the objective the operations maximise (for a class target: shape).
+struct Target {
+  QualityMeasure measure = QualityMeasure::Shape;
+  double threshold = -1.0;               // < 0: the measure's default (default_threshold)
+  std::vector<CellClass> classes;        // empty: a measure target
+  double min_degree = 0.0;               // percent
+};
+
+// Shape 0.3, radius ratio 0.3, min angle 30 degrees, max angle 140 degrees, radius-edge 2.
+double default_threshold(QualityMeasure measure);
+
+struct RefineParams {
+  Target target;
+  BoundaryPolicy boundary = BoundaryPolicy::Keep;
+  Strategy strategy = Strategy::Improve;
+  int max_iterations = 30;               // passes over the cells missing the target
+  double time_limit = 0.0;               // seconds; 0: none
+  double max_growth = 3.0;               // the result has at most max_growth x the input's cells
+  bool insertion = true;                 // improve: may insert vertices
+  std::string engine;                    // thesis: the engine ("" = cgal2d in 2D, tetgen in 3D)
+};
+
+// One row of the history (iteration 0 is the input).
+struct Iteration {
+  int iteration = 0;
+  double worst = 0.0;                    // worst value of the target's measure
+  std::size_t below = 0;                 // cells missing the target
+  std::size_t cells = 0;
+  std::size_t vertices = 0;
+  std::vector<ClassCount> classes;
+  double seconds = 0.0;                  // time of this iteration
+  std::size_t operations = 0;            // operations applied in this iteration
+  std::string note;                      // e.g. "smoothed 120, flips 40, inserted 12"
+};
+
+struct RefineResult {
+  Mesh mesh;                             // the best mesh seen (the input when nothing helped)
+  std::vector<Iteration> history;
+  std::size_t best_iteration = 0;
+  bool changed = false;                  // false: the input came back unchanged
+  bool target_met = false;
+  bool flipped_input = false;            // every input cell was negatively oriented (handled as its mirror)
+  std::string reason;                    // why the loop stopped (or why the input came back)
+  double seconds = 0.0;
+  std::vector<std::string> warnings;
+};
+
+// The cells' orientation: all positive, all negative (consistently flipped: handled as the mirror),
+// or mixed (some cells are inverted). Zero-volume cells count as neither.
+struct OrientationCount {
+  std::size_t positive = 0, negative = 0, degenerate = 0;
+  bool consistently_flipped() const { return negative > 0 && positive == 0; }
+  bool mixed() const { return negative > 0 && positive > 0; }
+};
+OrientationCount count_orientations(const Mesh& mesh);
+// Reverses every cell (swaps its last two vertices): the mirror of a consistently flipped mesh.
+void flip_cells(Mesh& mesh);
+
+// The "worse than" rule of a target: per-cell flags (1 = misses the target).
+std::vector<std::uint8_t> cells_missing(const Mesh& mesh, const Target& target);
+
+// Refines `input`. Throws InvalidMeshError (wrong kind of mesh, inverted cells; named `name`),
+// InvalidArgumentError (bad parameters), Cancelled. Iterations are reported through `progress`
+// (stage "iteration k/N: worst ...") and, when it wants results, each iteration's mesh is
+// published with the label "iteration k".
+RefineResult refine(const Mesh& input, const RefineParams& params, Progress* progress = nullptr,
+                    const std::string& name = "mesh");
+
+std::string_view boundary_policy_name(BoundaryPolicy policy);
+BoundaryPolicy parse_boundary_policy(std::string_view name);
+std::string_view strategy_name(Strategy strategy);
+Strategy parse_strategy(std::string_view name);
+
+}  // namespace amesh::refine
