@@ -1,6 +1,7 @@
 // amesh refine: quality refinement that never makes the worst cell worse (core/refine).
 #include "cli/refine_command.h"
 
+#include <cmath>
 #include <fstream>
 #include <iomanip>
 #include <sstream>
@@ -171,6 +172,7 @@ int run_refine(const std::vector<std::string>& argv, std::ostream& out) {
       j.end_array().key("min_degree").value(params.target.min_degree);
     }
     j.key("changed").value(result.changed).key("target_met").value(result.target_met).key("reason").value(result.reason);
+    j.key("boundary_bound").value(result.boundary_bound).key("angle_bound").value(result.angle_bound);
     j.key("flipped_input").value(result.flipped_input).key("seconds").value(result.seconds);
     for (const auto* s : {&before, &after}) {
       j.key(s == &before ? "before" : "after").begin_object();
@@ -224,6 +226,17 @@ int run_refine(const std::vector<std::string>& argv, std::ostream& out) {
   for (std::size_t k = 0; k < cb.size(); ++k) row(std::string(class_name(cb[k].cell_class)), std::to_string(cb[k].count), std::to_string(ca[k].count));
   out << "\n  iterations: " << result.history.size() - 1 << " (best: " << result.best_iteration << "), " << fixed(result.seconds, 2)
       << " s; " << result.reason << '\n';
+  if (!std::isnan(result.boundary_bound)) {
+    out << "  the boundary allows at best " << measure_name(measure) << ' ' << fixed(result.boundary_bound) << " (face";
+    for (Index v : result.bound_face) out << ' ' << v;
+    out << ": no apex gives a better cell on it)\n";
+  }
+  if (!std::isnan(result.angle_bound)) {
+    out << "  the boundary allows a minimum " << (tets ? "dihedral " : "") << "angle of at most " << fixed(result.angle_bound, 2)
+        << " deg (the domain's angle at " << (tets ? "edge" : "vertex");
+    for (Index v : result.angle_bound_at) out << ' ' << v;
+    out << ")\n";
+  }
   out << "  -> " << *output << (result.changed ? "" : " (the input, unchanged)") << '\n';
   return 0;
 }

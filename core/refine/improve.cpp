@@ -9,8 +9,11 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <queue>
 #include <sstream>
+#include <cstdio>
+#include <cstdlib>
 
 #include "core/collision/predicates.h"
 #include "core/simplex.h"
@@ -120,6 +123,89 @@ class ImproverD final : public Improver {
       if (alive_[id] && q_[id] < requeue_below && q_[id] > value) queue.emplace(q_[id], id);
     }
     return stats;
+  }
+
+  double face_bound(std::vector<Index>* face) const override {
+    double lowest = HUGE_VAL;
+    auto* self = const_cast<ImproverD*>(this);
+    const auto v = static_cast<Index>(p_.size());
+    self->p_.push_back(Pt<D>{});
+    for (std::size_t id = 0; id < c_.size(); ++id) {
+      if (!alive_[id]) continue;
+      for (int i = 0; i <= D; ++i) {
+        if (!constrained(static_cast<Index>(id), i)) continue;
+        Cell c = c_[id];
+        const Index apex = c[i];
+        c[i] = v;
+        Pt<D> position = p_[apex];
+        self->p_[v] = position;
+        double best = kInvalid;
+        for (int round = 0; round < 20; ++round) {
+          const double next = optimise(v, {c}, position, kInterior, Pt<D>{}, {});
+          if (!(next > best + 1e-9)) {
+            best = std::max(best, next);
+            break;
+          }
+          best = next;
+        }
+        if (best < lowest) {
+          lowest = best;
+          if (face) {
+            face->clear();
+            for (int k = 0; k <= D; ++k)
+              if (k != i) face->push_back(c_[id][k]);
+          }
+        }
+      }
+    }
+    self->p_.pop_back();
+    return lowest;
+  }
+
+  double angle_bound(std::vector<Index>* where) const override {
+    // Constrained sub-faces: edges of constrained faces (3D) or their vertices (2D).
+    std::map<std::vector<Index>, double> angle;
+    auto key_of = [](std::vector<Index> k, Index region) {
+      std::sort(k.begin(), k.end());
+      k.push_back(region);
+      return k;
+    };
+    for (std::size_t id = 0; id < c_.size(); ++id) {
+      if (!alive_[id]) continue;
+      for (int i = 0; i <= D; ++i) {
+        if (!constrained(static_cast<Index>(id), i)) continue;
+        for (int j = 0; j <= D; ++j) {
+          if (j == i) continue;
+          // The sub-face of face i without vertex j: an edge (3D) or a vertex (2D).
+          std::vector<Index> k;
+          for (int m = 0; m <= D; ++m)
+            if (m != i && m != j) k.push_back(c_[id][m]);
+          angle.emplace(key_of(k, reg_[id]), 0.0);
+        }
+      }
+    }
+    for (std::size_t id = 0; id < c_.size(); ++id) {
+      if (!alive_[id]) continue;
+      simplex::Vertices<D, D> v;
+      for (int k = 0; k <= D; ++k) v[k] = p_[c_[id][k]];
+      const auto a = simplex::analyse<D, D>(v);
+      constexpr auto pairs = simplex::vertex_pairs<D>();
+      for (std::size_t n = 0; n < pairs.size(); ++n) {
+        // Faces pairs[n] meet at the sub-face made of the other vertices.
+        std::vector<Index> k;
+        for (int m = 0; m <= D; ++m)
+          if (m != pairs[n][0] && m != pairs[n][1]) k.push_back(c_[id][m]);
+        const auto it = angle.find(key_of(k, reg_[id]));
+        if (it != angle.end()) it->second += std::acos(a.angle_cos[n]) * kDegrees;
+      }
+    }
+    double lowest = HUGE_VAL;
+    for (const auto& [k, value] : angle)
+      if (value < lowest) {
+        lowest = value;
+        if (where) where->assign(k.begin(), k.end() - 1);
+      }
+    return lowest;
   }
 
   Mesh mesh() const override {
@@ -683,6 +769,21 @@ class ImproverD final : public Improver {
     return simplex::dot<D>(d, d) < r2;
   }
 
+  // The cell outside `cavity` across the face of `c` that does not hold v, or -1.
+  Index cell_behind(const Cell& c, Index v, const std::vector<Index>& cavity) const {
+    std::array<Index, D> face{};
+    int n = 0;
+    for (Index w : c)
+      if (w != v) face[n++] = w;
+    for (Index s : star_[face[0]]) {
+      if (std::find(cavity.begin(), cavity.end(), s) != cavity.end()) continue;
+      bool all = true;
+      for (int k = 1; k < D && all; ++k) all = has(c_[s], face[k]);
+      if (all) return s;
+    }
+    return -1;
+  }
+
   // Shrinks `cavity` (which holds `id`) until the vertex v sees every cavity face from inside,
   // keeping it connected to `id`; fills `created` with the new cells (empty: impossible).
   void star_cavity(Index id, Index v, std::vector<Index>& cavity, std::vector<Cell>& created) const {
@@ -782,6 +883,47 @@ class ImproverD final : public Improver {
       star_.pop_back();
       return false;
     }
+    // Grow the best cavity across the faces of its worst new cells (Klingner & Shewchuk's
+    // cavity improvement, greedily): a face that limits the new vertex disappears when the cell
+    // behind it joins the cavity.
+    double best_after = best_gain + [&] {
+      double b = HUGE_VAL;
+      for (Index s : best_cavity) b = std::min(b, q_[s]);
+      return b;
+    }();
+    for (int growth = 0; growth < 16; ++growth) {
+      p_[v] = best_position;
+      std::vector<std::pair<double, std::size_t>> worst;
+      for (std::size_t k = 0; k < best_cells.size(); ++k) worst.emplace_back(evaluate(best_cells[k]), k);
+      std::sort(worst.begin(), worst.end());
+      bool grown = false;
+      for (std::size_t w = 0; w < std::min<std::size_t>(3, worst.size()) && !grown; ++w) {
+        const Cell& c = best_cells[worst[w].second];
+        const Index behind = cell_behind(c, v, best_cavity);
+        if (behind < 0 || reg_[behind] != reg_[id]) continue;
+        std::vector<Index> cavity = best_cavity;
+        cavity.push_back(behind);
+        std::vector<Cell> created;
+        star_cavity(id, v, cavity, created);
+        if (created.empty() || std::find(cavity.begin(), cavity.end(), behind) == cavity.end()) continue;
+        double before = HUGE_VAL, old_volume = 0.0, new_volume = 0.0;
+        for (Index s : cavity) {
+          before = std::min(before, q_[s]);
+          old_volume += volume(c_[s]);
+        }
+        for (const Cell& n : created) new_volume += volume(n);
+        if (!(std::abs(new_volume - old_volume) <= 1e-9 * std::abs(old_volume))) continue;
+        Pt<D> position = best_position;
+        const double after = optimise(v, created, position, kInterior, Pt<D>{}, {});
+        if (!(after > before + improvement_margin(before)) || !(after > best_after + improvement_margin(best_after))) continue;
+        best_after = after;
+        best_cavity = std::move(cavity);
+        best_cells = std::move(created);
+        best_position = position;
+        grown = true;
+      }
+      if (!grown) break;
+    }
     p_[v] = best_position;
     const Index region = reg_[id], parent = parent_[id];
     const std::array<Index, D + 1> source = c_[id];
@@ -794,6 +936,12 @@ class ImproverD final : public Improver {
   // ------------------------------------------------------------------ one cell
 
   bool improve_cell(Index id, PassStats& stats) {
+    if (std::getenv("AMESH_REFINE_DEBUG") && q_[id] < std::atof(std::getenv("AMESH_REFINE_DEBUG"))) {
+      std::fprintf(stderr, "cell %d q %.4f:", id, q_[id]);
+      for (int i = 0; i <= D; ++i) std::fprintf(stderr, " v%d%s", c_[id][i], kind_[c_[id][i]] == kFixed ? "F" : "");
+      for (int i = 0; i <= D; ++i) std::fprintf(stderr, " face%d:%s", i, constrained(id, i) ? "C" : "-");
+      std::fprintf(stderr, "\n");
+    }
     // Topological changes first: they are cheap and keep the vertex count.
     const Cell cell = c_[id];
     if constexpr (D == 3) {

@@ -36,6 +36,15 @@ class Improver {
   // The objective (higher is better) of a value of the measure: lower-is-worse measures as they
   // are, the others negated.
   static double to_objective(QualityMeasure measure, double value);
+  // Under a boundary that must stay (keep), a cell on a constrained face can be no better than
+  // the best cell that face can have with any apex: the lowest such bound over the constrained
+  // faces (objective units; +inf without constrained faces), and the face's vertices.
+  virtual double face_bound(std::vector<Index>* face) const = 0;
+  // Also under keep: the smallest angle of the domain at a constrained edge (3D: the sum of the
+  // dihedral angles of the cells of one region around a boundary or interface edge) or vertex
+  // (2D), in degrees; every cell at it has its angle there no larger,
+  // so the mesh's minimum angle cannot exceed it. `where`: the edge's (vertex's) ids.
+  virtual double angle_bound(std::vector<Index>* where) const = 0;
   // The current mesh (live cells, in order; new vertices appended; attributes carried over).
   virtual Mesh mesh() const = 0;
 };

@@ -351,6 +351,12 @@ RefineResult refine(const Mesh& input, const RefineParams& params, Progress* pro
   }
   if (current.row.below == 0 && best_row.below == 0) result.reason = "the target is met";
 
+  if (improver && params.boundary == BoundaryPolicy::Keep) {
+    const double bound = improver->face_bound(&result.bound_face);
+    if (bound < HUGE_VAL) result.boundary_bound = lower_is_worse(measure) ? bound : -bound;
+    const double angle = improver->angle_bound(&result.angle_bound_at);
+    if (angle < HUGE_VAL) result.angle_bound = angle;
+  }
   result.changed = result.best_iteration > 0;
   result.target_met = best_row.below == 0;
   if (result.changed) {

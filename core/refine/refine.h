@@ -18,6 +18,7 @@
 #pragma once
 
 #include <cstddef>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -84,6 +85,15 @@ struct RefineResult {
   std::string reason;                    // why the loop stopped (or why the input came back)
   double seconds = 0.0;
   std::vector<std::string> warnings;
+  // Boundary keep: the best value of the measure that some constrained face (hull or interface)
+  // allows any cell on it, found by optimising an apex over it (NaN when not computed); no
+  // refinement that keeps the boundary can bring the worst cell above it.
+  double boundary_bound = std::numeric_limits<double>::quiet_NaN();
+  std::vector<Index> bound_face;         // that face's vertices
+  // Boundary keep: the smallest angle of the domain at a boundary (interface) edge in 3D or
+  // vertex in 2D, degrees: no mesh with this boundary has a larger minimum (dihedral) angle.
+  double angle_bound = std::numeric_limits<double>::quiet_NaN();
+  std::vector<Index> angle_bound_at;
 };
 
 // The cells' orientation: all positive, all negative (consistently flipped: handled as the mirror),
