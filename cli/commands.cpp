@@ -205,7 +205,7 @@ int run_quality(const std::vector<std::string>& argv, std::ostream& out) {
     out << j.str() << '\n';
     return 0;
   }
-  out << mesh_headline(path, m) << '\n';
+  out << mesh_headline(path, m) << '\n' << orientation_note(m);
   out << "measure: " << measure_name(measure) << " = " << measure_description(measure, m.cell_dimension) << "\n\n";
   out << "  count  " << s.count << '\n';
   out << "  min    " << fixed(s.min, 6) << "   (cell " << s.min_cell << ")\n";
@@ -304,7 +304,7 @@ int run_hull(const std::vector<std::string>& argv, std::ostream& out) {
     out << j.str() << '\n';
     return 0;
   }
-  out << path << " -> " << *output << '\n';
+  out << path << " -> " << *output << '\n' << orientation_note(m);
   out << "  faces       " << r.faces << " " << plural_cells(h);
   if (options.interfaces) out << " (" << r.interface_faces << " on region interfaces)";
   out << "\n  vertices    " << r.vertices << '\n';

@@ -1,5 +1,7 @@
 #include "cli/report.h"
 
+#include "core/geometry.h"
+
 #include <algorithm>
 #include <cmath>
 #include <iomanip>
@@ -122,6 +124,20 @@ std::optional<io::MeshFormat> format_option(const Args& args, const char* name) 
   } catch (const InvalidArgumentError& e) {
     throw UsageError(e.what());
   }
+}
+
+}  // namespace amesh::cli
+
+namespace amesh::cli {
+
+std::string orientation_note(const Mesh& m) {
+  const OrientationCount o = count_orientations(m);
+  if (o.consistently_flipped())
+    return "  note: every cell is negatively oriented (consistently flipped): evaluated as its mirror, hull facing outward\n";
+  if (o.mixed())
+    return "  warning: " + std::to_string(std::min(o.negative, o.positive)) + " of " + std::to_string(m.cell_count()) +
+           " cells are inverted (oriented against the others)\n";
+  return {};
 }
 
 }  // namespace amesh::cli

@@ -24,6 +24,9 @@ void histogram_json(Json& j, const Histogram& h);
 void classes_json(Json& j, const Classification& c);
 void print_classes(std::ostream& out, const Classification& c);
 std::string mesh_headline(const std::string& path, const Mesh& m);
+// A line about the cells' orientation when it is not all positive (p = d), else empty: a
+// consistently flipped mesh is scored as its mirror; a mixed one has inverted cells.
+std::string orientation_note(const Mesh& m);
 void describe_cell(std::ostream& out, const Mesh& m, std::size_t cell, const CellEvaluation& e);
 // The format named by option `name` (UsageError for an unknown name), or none.
 std::optional<io::MeshFormat> format_option(const Args& args, const char* name);

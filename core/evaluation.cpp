@@ -8,6 +8,7 @@
 #include "core/dispatch.h"
 #include "core/fast_math.h"
 #include "core/parallel.h"
+#include "core/quality.h"
 #include "core/tet_batch_kernel.h"
 
 namespace amesh {
@@ -91,6 +92,7 @@ CellEvaluation evaluate_cells(const Mesh& mesh, Progress* progress) {
       progress->set(off + len, n);
     }
   });
+  if (mesh.cell_dimension == mesh.dimension) mirror_if_flipped(out.shape);
   return out;
 }
 

@@ -104,6 +104,28 @@ int cell_orientation(const Mesh& mesh, std::size_t cell) {
   return orientation(buffer, mesh.dimension);
 }
 
+OrientationCount count_orientations(const Mesh& mesh) {
+  OrientationCount count;
+  if (mesh.cell_dimension != mesh.dimension || (mesh.dimension != 2 && mesh.dimension != 3)) return count;
+  for (std::size_t c = 0; c < mesh.cell_count(); ++c) {
+    const int o = cell_orientation(mesh, c);
+    if (o > 0) {
+      ++count.positive;
+    } else if (o < 0) {
+      ++count.negative;
+    } else {
+      ++count.degenerate;
+    }
+  }
+  return count;
+}
+
+void flip_cells(Mesh& mesh) {
+  const auto k = static_cast<std::size_t>(mesh.vertices_per_cell());
+  if (k < 2) return;
+  for (std::size_t c = 0; c < mesh.cell_count(); ++c) std::swap(mesh.cells[c * k + k - 2], mesh.cells[c * k + k - 1]);
+}
+
 Containment point_in_simplex(const double* point, const double* vertices, int p) {
   if (p != 2 && p != 3) throw InvalidArgumentError("point in simplex is defined for triangles and tetrahedra");
   const int cell_sign = orientation(vertices, p);

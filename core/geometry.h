@@ -30,6 +30,18 @@ int orientation(const double* points, int d);
 // Exact orientation of a cell of a mesh with p = d.
 int cell_orientation(const Mesh& mesh, std::size_t cell);
 
+// The cells' orientations (p = d; exact): all positive, all negative (consistently flipped: some
+// tools store cells so; treated as the mirror, never as inverted) or mixed (some cells are
+// inverted). Zero-volume cells count as degenerate.
+struct OrientationCount {
+  std::size_t positive = 0, negative = 0, degenerate = 0;
+  bool consistently_flipped() const { return negative > 0 && positive == 0; }
+  bool mixed() const { return negative > 0 && positive > 0; }
+};
+OrientationCount count_orientations(const Mesh& mesh);
+// Reverses every cell (swaps its last two vertices): the mirror of a consistently flipped mesh.
+void flip_cells(Mesh& mesh);
+
 enum class Containment { Outside, Boundary, Inside };
 
 // Where `point` lies relative to a p-simplex in R^p (`vertices`: (p+1)*p coordinates), exactly.

@@ -78,6 +78,12 @@ Mesh hull(const Mesh& mesh, const HullOptions& options) {
   }
   out.cell_attributes.push_back(std::move(source));
   out.cell_attributes.push_back(std::move(neighbour));
+  // A consistently flipped mesh (every cell negatively oriented) is its own mirror: its hull
+  // still faces outwards.
+  if (p == mesh.dimension && p >= 2 && count_orientations(mesh).consistently_flipped()) {
+    const auto fk = static_cast<std::size_t>(p);
+    for (std::size_t f = 0; f < out.cell_count(); ++f) std::swap(out.cells[f * fk], out.cells[f * fk + 1]);
+  }
   return options.compact ? compact_vertices(out) : out;
 }
 
@@ -134,6 +140,7 @@ HullReport hull_report(const Mesh& input, const Mesh& h, const HullOptions& opti
   r.volume_check = options.boundary && !options.interfaces && input.cell_dimension == input.dimension && r.faces > 0;
   if (r.volume_check) {
     r.mesh_measure = total_measure(input);
+    if (r.mesh_measure < 0 && count_orientations(input).consistently_flipped()) r.mesh_measure = -r.mesh_measure;  // the mirror
     r.enclosed_measure = enclosed_volume(h);
   }
   return r;

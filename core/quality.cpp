@@ -113,7 +113,20 @@ std::vector<double> cell_quality(const Mesh& mesh, QualityMeasure measure) {
       }
     });
   });
+  if (mesh.cell_dimension == mesh.dimension && (measure == QualityMeasure::Shape || measure == QualityMeasure::RadiusRatio))
+    mirror_if_flipped(out);
   return out;
+}
+
+bool mirror_if_flipped(std::vector<double>& values) {
+  bool negative = false;
+  for (double v : values) {
+    if (v > 0.0) return false;
+    negative = negative || v < 0.0;
+  }
+  if (!negative) return false;
+  for (double& v : values) v = -v;
+  return true;
 }
 
 std::ptrdiff_t Histogram::bin_of(double value) const {

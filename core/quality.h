@@ -38,7 +38,12 @@ std::string measure_description(QualityMeasure measure, int cell_dimension);
 bool lower_is_worse(QualityMeasure measure);
 
 // One value per cell. Needs triangles (in R^2 or R^3) or tetrahedra; uses all cores.
+// A consistently flipped mesh (every cell negatively oriented, as some tools store them) is
+// scored as its mirror: the signed measures come out positive, not as all inverted.
 std::vector<double> cell_quality(const Mesh& mesh, QualityMeasure measure = QualityMeasure::Shape);
+// Negates signed per-cell values (shape, radius ratio) when none is positive and some are
+// negative: the scores of the mirror of a consistently flipped mesh. Returns whether it did.
+bool mirror_if_flipped(std::vector<double>& signed_values);
 
 struct Histogram {
   double lower = 0.0;                 // left edge of the first bin

@@ -215,24 +215,6 @@ Strategy parse_strategy(std::string_view name) {
   throw InvalidArgumentError("unknown refinement strategy '" + std::string(name) + "' (improve, thesis or engine)");
 }
 
-OrientationCount count_orientations(const Mesh& mesh) {
-  OrientationCount count;
-  if (mesh.cell_dimension != mesh.dimension) return count;
-  for (std::size_t c = 0; c < mesh.cell_count(); ++c) {
-    const int o = cell_orientation(mesh, c);
-    if (o > 0) ++count.positive;
-    else if (o < 0) ++count.negative;
-    else ++count.degenerate;
-  }
-  return count;
-}
-
-void flip_cells(Mesh& mesh) {
-  const auto k = static_cast<std::size_t>(mesh.vertices_per_cell());
-  if (k < 2) return;
-  for (std::size_t c = 0; c < mesh.cell_count(); ++c) std::swap(mesh.cells[c * k + k - 2], mesh.cells[c * k + k - 1]);
-}
-
 std::vector<std::uint8_t> cells_missing(const Mesh& mesh, const Target& target) { return evaluate(mesh, target).missing; }
 
 RefineResult refine(const Mesh& input, const RefineParams& params, Progress* progress, const std::string& name) {

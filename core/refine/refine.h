@@ -23,6 +23,7 @@
 #include <vector>
 
 #include "core/classify.h"
+#include "core/geometry.h"
 #include "core/mesh.h"
 #include "core/progress.h"
 #include "core/quality.h"
@@ -96,16 +97,7 @@ struct RefineResult {
   std::vector<Index> angle_bound_at;
 };
 
-// The cells' orientation: all positive, all negative (consistently flipped: handled as the mirror),
-// or mixed (some cells are inverted). Zero-volume cells count as neither.
-struct OrientationCount {
-  std::size_t positive = 0, negative = 0, degenerate = 0;
-  bool consistently_flipped() const { return negative > 0 && positive == 0; }
-  bool mixed() const { return negative > 0 && positive > 0; }
-};
-OrientationCount count_orientations(const Mesh& mesh);
-// Reverses every cell (swaps its last two vertices): the mirror of a consistently flipped mesh.
-void flip_cells(Mesh& mesh);
+// Orientation: see count_orientations and flip_cells in core/geometry.h.
 
 // The "worse than" rule of a target: per-cell flags (1 = misses the target).
 std::vector<std::uint8_t> cells_missing(const Mesh& mesh, const Target& target);
