@@ -433,6 +433,30 @@ class ImproverD final : public Improver {
 
   // ------------------------------------------------------------------ smoothing
 
+  // Whether moving v to `candidate` folds one of its constrained faces or takes it out of its
+  // plane (3D).
+  bool folds_at(Index v, const Pt<D>& candidate, const std::vector<std::pair<std::array<Index, D>, Pt<D>>>& faces) const {
+    for (const auto& [face, before] : faces) {
+      Pt<D> after;
+      if constexpr (D == 3) {
+        auto at = [&](Index w) { return w == v ? candidate : p_[w]; };
+        after = cross(simplex::sub<3>(at(face[1]), at(face[0])), simplex::sub<3>(at(face[2]), at(face[0])));
+      } else {
+        const Pt<2> a = face[0] == v ? candidate : p_[face[0]];
+        const Pt<2> b = face[1] == v ? candidate : p_[face[1]];
+        after = simplex::sub<2>(b, a);
+      }
+      if (!(simplex::dot<D>(after, before) > 0.0)) return true;
+      if constexpr (D == 3) {
+        // Stay in the face's plane: no more than round-off out of it.
+        const double nb = std::sqrt(simplex::dot<3>(before, before));
+        const double na = std::sqrt(simplex::dot<3>(after, after));
+        if (simplex::dot<3>(after, before) < (1.0 - 1e-9) * na * nb) return true;
+      }
+    }
+    return false;
+  }
+
   // Maximises the worst objective of `cells` over the position of `v` (Freitag & Ollivier-Gooch:
   // steepest ascent of the active set's minimum-norm gradient, a step to the next crossing).
   // Returns the best worst value found; `position` holds the best position.
@@ -459,27 +483,31 @@ class ImproverD final : public Improver {
     length /= static_cast<double>(count);
     const double h = 1e-6 * length;
     std::vector<Pt<D>> g(n);
-    auto folds = [&](const Pt<D>& candidate) {
-      for (const auto& [face, before] : faces) {
-        Pt<D> after;
-        if constexpr (D == 3) {
-          auto at = [&](Index w) { return w == v ? candidate : p_[w]; };
-          after = cross(simplex::sub<3>(at(face[1]), at(face[0])), simplex::sub<3>(at(face[2]), at(face[0])));
-        } else {
-          const Pt<2> a = face[0] == v ? candidate : p_[face[0]];
-          const Pt<2> b = face[1] == v ? candidate : p_[face[1]];
-          after = simplex::sub<2>(b, a);
+    // Smart Laplacian first: the centroid of the star's other vertices, where that is better.
+    if (kind != kFixed) {
+      Pt<D> centroid{};
+      for (const Cell& cell : cells)
+        for (Index w : cell)
+          if (w != v)
+            for (int k = 0; k < D; ++k) centroid[k] += p_[w][k] / static_cast<double>(count);
+      Pt<D> candidate = position;
+      const Pt<D> offset = project(simplex::sub<D>(centroid, position), kind, dir);
+      for (int k = 0; k < D; ++k) candidate[k] += offset[k];
+      if (faces.empty() || !folds_at(v, candidate, faces)) {
+        double w = HUGE_VAL;
+        std::vector<double> fc(n);
+        for (std::size_t s = 0; s < n && w > current; ++s) {
+          fc[s] = evaluate_moved(cells[s], v, candidate);
+          w = std::min(w, fc[s]);
         }
-        if (!(simplex::dot<D>(after, before) > 0.0)) return true;
-        if constexpr (D == 3) {
-          // Stay in the face's plane: no more than round-off out of it.
-          const double nb = std::sqrt(simplex::dot<3>(before, before));
-          const double na = std::sqrt(simplex::dot<3>(after, after));
-          if (simplex::dot<3>(after, before) < (1.0 - 1e-9) * na * nb) return true;
+        if (w > current) {
+          position = candidate;
+          f = std::move(fc);
+          current = w;
         }
       }
-      return false;
-    };
+    }
+    auto folds = [&](const Pt<D>& candidate) { return folds_at(v, candidate, faces); };
     for (int iteration = 0; iteration < 16; ++iteration) {
       if (current <= kInvalid) return current;
       // Gradients by central differences.
@@ -502,7 +530,7 @@ class ImproverD final : public Improver {
         }
       }
       // The active set and the minimum-norm point of its gradients' convex hull (Frank-Wolfe).
-      const double tolerance = 1e-7 * (1.0 + std::abs(current));
+      const double tolerance = 1e-5 * (1.0 + std::abs(current));
       std::vector<std::size_t> active;
       for (std::size_t s = 0; s < n; ++s)
         if (f[s] <= current + tolerance) active.push_back(s);
@@ -550,11 +578,10 @@ class ImproverD final : public Improver {
           worst = std::min(worst, fc[s]);
         }
         if (worst > current + improvement_margin(current) * 1e-2) {
-          const bool small = worst - current < 1e-6 * (1.0 + std::abs(current));
           position = candidate;
           f = std::move(fc);
           current = worst;
-          moved = !small;
+          moved = true;
           break;
         }
       }
@@ -592,6 +619,11 @@ class ImproverD final : public Improver {
     const Pt<D> old = p_[v];
     Pt<D> position = old;
     const double after = optimise(v, cells, position, kind, dir_[v], faces);
+    if (std::getenv("AMESH_REFINE_VERTEX") && v == std::atoi(std::getenv("AMESH_REFINE_VERTEX"))) {
+      std::fprintf(stderr, "smooth %d kind %d star %zu before %.5f after %.5f at (%g %g %g) -> (%g %g %g)\n", v, int(kind), cells.size(), before, after,
+                   old[0], old[1], D == 3 ? old[D - 1] : 0.0, position[0], position[1], D == 3 ? position[D - 1] : 0.0);
+      for (const Cell& c : cells) std::fprintf(stderr, "   cell %d %d %d %d q %.5f\n", c[0], c[1], c[2], D == 3 ? c[D] : -1, evaluate(c));
+    }
     if (!(after > before + improvement_margin(before))) return false;
     if (kind == kPlane || kind == kLine) snap_to_constraint(v, position);
     p_[v] = position;
@@ -628,6 +660,7 @@ class ImproverD final : public Improver {
     for (Index w : c_[n])
       if (!has(t, w)) apex = w;
     if (apex < 0 || edge_exists(t[i], apex)) return false;
+    if (live_ + D - 2 > max_cells_) return false;
     const double before = std::min(q_[id], q_[n]);
     std::array<Cell, D> created{};
     double after = HUGE_VAL;
@@ -719,6 +752,7 @@ class ImproverD final : public Improver {
           best[i * n + j] = value;
         }
       }
+      if (live_ + 2 * (n - 2) - n > max_cells_) return false;
       const double after = best[n - 1];
       if (!(after > before + improvement_margin(before))) return false;
       std::vector<std::array<int, 2>> stack{{0, N - 1}};
@@ -971,7 +1005,24 @@ class ImproverD final : public Improver {
       ++stats.insertions;
       return true;
     }
-    return smoothed;
+    if (smoothed) return true;
+    // Stuck: the cell's vertices may be held by their other cells. Smooth the vertices around
+    // it, then its own again.
+    std::vector<Index> ring;
+    for (Index v : cell)
+      for (Index s : star_[v])
+        for (Index w : c_[s])
+          if (!has(cell, w) && std::find(ring.begin(), ring.end(), w) == ring.end()) ring.push_back(w);
+    bool any = false;
+    for (Index w : ring)
+      if (smooth(w)) {
+        ++stats.smoothed;
+        any = true;
+      }
+    if (!any) return false;
+    for (Index v : cell)
+      if (smooth(v)) ++stats.smoothed;
+    return true;
   }
 
   QualityMeasure measure_;

@@ -153,6 +153,7 @@ Mesh thesis_step(const Mesh& mesh, const std::vector<std::uint8_t>& missing, con
     seed_region.push_back(region);
   }
   request.input = std::move(plc);
+  request.split_boundary = true;  // no size or angle bound: a constrained triangulation adds no point
   const auto engine = engines::make_engine(engine_name.empty() ? "cgal2d" : engine_name);
   engines::check_request(*engine, request);
   const Mesh out = engine->mesh(request, cancel).mesh;

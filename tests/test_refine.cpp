@@ -1,0 +1,422 @@
+// Quality refinement (core/refine): the invariants on every shared tetrahedral and triangle mesh
+// and on generated bad meshes (the worst cell never gets worse, no inverted cell, the boundary,
+// the volume of the whole and of every region and the regions kept), perturbed good meshes
+// brought back, the thesis' method, orientation, unchanged input with its reason, cancel,
+// class targets, attributes, the boundary's bounds and errors.
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <map>
+#include <random>
+#include <set>
+#include <thread>
+
+#include "core/engines/mesher.h"
+#include "core/errors.h"
+#include "core/geometry.h"
+#include "core/hull.h"
+#include "core/io/mesh_io.h"
+#include "core/io/poly_io.h"
+#include "core/quality.h"
+#include "core/refine/refine.h"
+#include "core/sample.h"
+#include "test_support.h"
+
+using namespace amesh;
+using namespace amesh::refine;
+
+namespace {
+
+double worst(const Mesh& m, QualityMeasure measure = QualityMeasure::Shape) {
+  return quality_summary(cell_quality(m, measure), measure).worst;
+}
+
+// The boundary and interface faces as sets of coordinates (independent of vertex numbering).
+std::multiset<std::vector<double>> boundary_key(const Mesh& m) {
+  HullOptions h;
+  h.interfaces = m.has_regions();
+  const Mesh faces = hull(m, h);
+  std::multiset<std::vector<double>> key;
+  const auto k = static_cast<std::size_t>(faces.vertices_per_cell());
+  for (std::size_t f = 0; f < faces.cell_count(); ++f) {
+    std::vector<std::vector<double>> corners;
+    for (std::size_t i = 0; i < k; ++i) {
+      const auto v = static_cast<std::size_t>(faces.cells[f * k + i]);
+      corners.emplace_back(faces.points.begin() + static_cast<std::ptrdiff_t>(v * faces.dimension),
+                           faces.points.begin() + static_cast<std::ptrdiff_t>((v + 1) * faces.dimension));
+    }
+    std::sort(corners.begin(), corners.end());
+    std::vector<double> flat;
+    for (const auto& c : corners) flat.insert(flat.end(), c.begin(), c.end());
+    key.insert(flat);
+  }
+  return key;
+}
+
+std::map<Index, double> region_volumes(const Mesh& m) {
+  std::map<Index, double> out;
+  for (std::size_t c = 0; c < m.cell_count(); ++c) out[m.has_regions() ? m.regions[c] : 0] += cell_measure(m, c);
+  return out;
+}
+
+double hull_measure(const Mesh& m) {
+  const Mesh faces = hull(m);
+  double sum = 0;
+  const int d = faces.dimension;
+  auto at = [&](std::size_t f, int i, int k) { return faces.points[static_cast<std::size_t>(faces.cells[f * (faces.cell_dimension + 1) + i]) * d + k]; };
+  for (std::size_t f = 0; f < faces.cell_count(); ++f) {
+    if (faces.cell_dimension == 1) {
+      sum += std::hypot(at(f, 1, 0) - at(f, 0, 0), at(f, 1, 1) - at(f, 0, 1));
+    } else {
+      double u[3], w[3];
+      for (int k = 0; k < 3; ++k) {
+        u[k] = at(f, 1, k) - at(f, 0, k);
+        w[k] = at(f, 2, k) - at(f, 0, k);
+      }
+      sum += 0.5 * std::sqrt(std::pow(u[1] * w[2] - u[2] * w[1], 2) + std::pow(u[2] * w[0] - u[0] * w[2], 2) + std::pow(u[0] * w[1] - u[1] * w[0], 2));
+    }
+  }
+  return sum;
+}
+
+// Checks every invariant of refine() for one input, policy and target.
+RefineResult check_invariants(const Mesh& input, BoundaryPolicy policy, const std::string& what, int iterations = 30,
+                              QualityMeasure measure = QualityMeasure::Shape) {
+  RefineParams params;
+  params.boundary = policy;
+  params.max_iterations = iterations;
+  params.target.measure = measure;
+  const RefineResult r = refine::refine(input, params, nullptr, what);
+  const std::string label = what + " (" + std::string(boundary_policy_name(policy)) + ", " + std::string(measure_name(measure)) + ")";
+  const double before = worst(input, measure), after = worst(r.mesh, measure);
+  if (lower_is_worse(measure)) {
+    if (!(after >= before)) qFatal("%s: the worst cell got worse: %g -> %g", label.c_str(), before, after);
+  } else if (!(after <= before)) {
+    qFatal("%s: the worst cell got worse: %g -> %g", label.c_str(), before, after);
+  }
+  const OrientationCount o = count_orientations(r.mesh);
+  if (o.negative != 0 || o.degenerate > count_orientations(input).degenerate)
+    qFatal("%s: %zu inverted and %zu degenerate cells", label.c_str(), o.negative, o.degenerate);
+  validate(r.mesh, label);
+  if (policy != BoundaryPolicy::Free) {
+    const auto vb = region_volumes(input), va = region_volumes(r.mesh);
+    if (vb.size() != va.size()) qFatal("%s: regions changed", label.c_str());
+    for (const auto& [region, volume] : vb) {
+      const double tolerance = (policy == BoundaryPolicy::Keep ? 1e-11 : 1e-9) * std::abs(volume);
+      if (!(std::abs(va.at(region) - volume) <= tolerance))
+        qFatal("%s: region %d volume %.17g -> %.17g", label.c_str(), region, volume, va.at(region));
+    }
+  }
+  if (policy == BoundaryPolicy::Keep && boundary_key(input) != boundary_key(r.mesh))
+    qFatal("%s: the boundary or an interface changed", label.c_str());
+  if (policy == BoundaryPolicy::Shape) {
+    const double hb = hull_measure(input), ha = hull_measure(r.mesh);
+    if (!(std::abs(hb - ha) <= 1e-9 * hb)) qFatal("%s: the boundary's measure changed %g -> %g", label.c_str(), hb, ha);
+  }
+  if (!r.changed && r.mesh.points != input.points) qFatal("%s: unchanged, yet the mesh differs", label.c_str());
+  if (r.history.empty() || r.history.front().iteration != 0) qFatal("%s: no history", label.c_str());
+  return r;
+}
+
+Mesh box(int n, double bad, std::uint64_t seed = 3, double jitter = 0.15) {
+  BoxSampleParams p;
+  p.nx = p.ny = p.nz = n;
+  p.bad_fraction = bad;
+  p.seed = seed;
+  p.jitter = jitter;
+  return box_tetrahedra(p);
+}
+
+Mesh square(int n, double bad, std::uint64_t seed = 3) {
+  SquareSampleParams p;
+  p.nx = p.ny = n;
+  p.bad_fraction = bad;
+  p.seed = seed;
+  return square_triangles(p);
+}
+
+Mesh mesh_poly(const std::string& file) {
+  engines::MeshRequest request;
+  request.input = io::read_poly(file);
+  return engines::make_engine("cgal2d")->mesh(request).mesh;
+}
+
+}  // namespace
+
+class TestRefine : public QObject {
+  Q_OBJECT
+
+ private slots:
+  void generated_meshes_keep_every_invariant() {
+    for (const Mesh& m : {box(6, 0.1), box(5, 0.3, 7)}) {
+      for (BoundaryPolicy policy : {BoundaryPolicy::Keep, BoundaryPolicy::Shape, BoundaryPolicy::Free}) {
+        const RefineResult r = check_invariants(m, policy, "box");
+        QVERIFY(r.changed);
+        QVERIFY2(worst(r.mesh) > 0.25, qPrintable(QString::number(worst(r.mesh))));
+      }
+    }
+    for (const Mesh& m : {square(12, 0.1), square(20, 0.3, 9)}) {
+      for (BoundaryPolicy policy : {BoundaryPolicy::Keep, BoundaryPolicy::Shape, BoundaryPolicy::Free}) {
+        const RefineResult r = check_invariants(m, policy, "square", 30, QualityMeasure::MinAngle);
+        QVERIFY(r.changed);
+        QVERIFY2(worst(r.mesh, QualityMeasure::MinAngle) > 25.0, qPrintable(QString::number(worst(r.mesh, QualityMeasure::MinAngle))));
+        check_invariants(m, policy, "square", 10, QualityMeasure::Shape);
+      }
+    }
+  }
+
+  void every_measure_is_an_objective() {
+    const Mesh m = box(4, 0.2, 11);
+    for (QualityMeasure measure : all_quality_measures()) {
+      const RefineResult r = check_invariants(m, BoundaryPolicy::Keep, "box", 10, measure);
+      QVERIFY2(r.changed, qPrintable(QString::fromStdString(std::string(measure_name(measure)))));
+    }
+  }
+
+  void shared_meshes_keep_every_invariant() {
+    AMESH_REQUIRE_SHARED_DATA();
+    for (const char* file : {"meshes/tet/elephant.1.node", "meshes/tet/sphere.1.node", "meshes/tet/sphere_cgal.mesh"}) {
+      const Mesh m = io::read_mesh(test::shared_file(file));
+      for (BoundaryPolicy policy : {BoundaryPolicy::Keep, BoundaryPolicy::Shape, BoundaryPolicy::Free}) {
+        const RefineResult r = check_invariants(m, policy, file, 15);
+        QVERIFY2(worst(r.mesh) > worst(m), file);
+      }
+    }
+    for (const char* file : {"meshes/pslg2d/A.poly", "meshes/pslg2d/face.poly", "meshes/pslg2d/fish_cgal.poly"}) {
+      const Mesh m = mesh_poly(test::shared_file(file));
+      for (BoundaryPolicy policy : {BoundaryPolicy::Keep, BoundaryPolicy::Shape, BoundaryPolicy::Free})
+        check_invariants(m, policy, file, 15, QualityMeasure::MinAngle);
+    }
+  }
+
+  void elephant_beats_tetgen_on_the_worst_cell() {
+    AMESH_REQUIRE_SHARED_DATA();
+    // TetGen -rYq1.4/15O9/7o/135 reaches min shape 0.182 on this mesh (issue 10's table).
+    const Mesh m = io::read_mesh(test::shared_file("meshes/tet/elephant.1.node"));
+    RefineParams params;
+    const RefineResult r = refine::refine(m, params);
+    QVERIFY2(worst(r.mesh) > 0.2, qPrintable(QString::number(worst(r.mesh))));
+    QVERIFY(!std::isnan(r.boundary_bound));
+    QVERIFY(r.boundary_bound >= worst(r.mesh));
+    QCOMPARE(r.bound_face.size(), std::size_t{3});
+  }
+
+  void perturbed_good_meshes_come_back() {
+    // One region: under keep an interface is boundary too, and perturbing it would bound the result.
+    BoxSampleParams bp;
+    bp.nx = bp.ny = bp.nz = 6;
+    bp.jitter = 0.0;
+    bp.bad_fraction = 0.0;
+    bp.two_regions = false;
+    Mesh good = box_tetrahedra(bp);
+    const double reference = worst(good);
+    // Push interior vertices at random, keeping every cell positive.
+    std::mt19937_64 rng(5);
+    std::uniform_real_distribution<double> u(-0.45 / 6, 0.45 / 6);
+    Mesh bad = good;
+    const std::size_t nv = bad.vertex_count();
+    for (std::size_t v = 0; v < nv; ++v) {
+      bool interior = true;
+      for (int k = 0; k < 3; ++k) {
+        const double x = bad.points[v * 3 + static_cast<std::size_t>(k)];
+        interior = interior && x > 1e-9 && x < 1 - 1e-9;
+      }
+      if (!interior) continue;
+      const std::vector<double> saved = bad.points;
+      for (int k = 0; k < 3; ++k) bad.points[v * 3 + static_cast<std::size_t>(k)] += u(rng);
+      if (count_orientations(bad).negative > 0) bad.points = saved;
+    }
+    QVERIFY(worst(bad) < 0.1);
+    const RefineResult r = check_invariants(bad, BoundaryPolicy::Keep, "perturbed box", 40);
+    qInfo("perturbed box: worst %.4f -> %.4f (unperturbed %.4f), %s", worst(bad), worst(r.mesh), reference, r.reason.c_str());
+    QVERIFY(r.target_met);
+    QVERIFY2(worst(r.mesh) >= 0.3, qPrintable(QString::number(worst(r.mesh)) + " vs the unperturbed " + QString::number(reference)));
+  }
+
+  void thesis_method_is_reproduced_and_never_returned_worse() {
+    const Mesh m = box(4, 0.3, 5);
+    RefineParams params;
+    params.strategy = Strategy::Thesis;
+    params.max_iterations = 2;
+    const RefineResult r = refine::refine(m, params);
+    QCOMPARE(r.history.size(), std::size_t{3});
+    // Each row is the evaluation of the remeshed mesh: more cells, the barycentres inserted.
+    QVERIFY(r.history[1].cells != r.history[0].cells);
+    QVERIFY(r.history[1].vertices >= r.history[0].vertices + r.history[0].below);
+    QVERIFY(worst(r.mesh) >= worst(m));
+    if (!r.changed) QCOMPARE(r.mesh.points, m.points);
+    // 2D through cgal2d: the square's domain and its area stay.
+    const Mesh s = square(10, 0.2, 4);
+    const RefineResult r2 = refine::refine(s, params);
+    QCOMPARE(r2.history.size(), std::size_t{3});
+    QVERIFY(std::abs(total_measure(s) - total_measure(r2.mesh)) < 1e-12);
+    QVERIFY(worst(r2.mesh) >= worst(s));
+  }
+
+  void flipped_meshes_are_refined_as_their_mirror() {
+    const Mesh m = box(4, 0.2, 8);
+    Mesh flipped = m;
+    flip_cells(flipped);
+    QVERIFY(count_orientations(flipped).consistently_flipped());
+    QCOMPARE(worst(flipped), worst(m));  // scored as the mirror, not as all inverted
+    RefineParams params;
+    const RefineResult a = refine::refine(m, params);
+    const RefineResult b = refine::refine(flipped, params);
+    QVERIFY(b.flipped_input);
+    QVERIFY(count_orientations(b.mesh).consistently_flipped());
+    QCOMPARE(worst(b.mesh), worst(a.mesh));
+    // The hull of a flipped mesh still faces outward.
+    const Mesh h = hull(flipped);
+    QVERIFY(enclosed_volume(h) > 0);
+    // Mixed orientation: refused with the cell named.
+    Mesh mixed = m;
+    std::swap(mixed.cells[2], mixed.cells[3]);
+    try {
+      refine::refine(mixed, params, nullptr, "mixed.vtu");
+      QFAIL("a mesh with an inverted cell was accepted");
+    } catch (const InvalidMeshError& e) {
+      QVERIFY2(std::string(e.what()).find("mixed.vtu: 1 of") == 0, e.what());
+      QVERIFY(std::string(e.what()).find("inverted (cell 0") != std::string::npos);
+    }
+  }
+
+  void input_comes_back_unchanged_with_the_reason() {
+    // Already good.
+    const Mesh good = test::regular_tetrahedron();
+    RefineParams params;
+    RefineResult r = refine::refine(good, params);
+    QVERIFY(!r.changed);
+    QVERIFY(r.target_met);
+    QCOMPARE(r.reason, std::string("the input already meets the target"));
+    // A single flat tetrahedron: every vertex and face on the boundary, nothing may change.
+    const Mesh flat = test::single_cell(3, {0, 0, 0, 1, 0, 0, 0, 1, 0, 0.3, 0.3, 0.01});
+    r = refine::refine(flat, params);
+    QVERIFY(!r.changed);
+    QVERIFY(!r.target_met);
+    QCOMPARE(r.mesh.points, flat.points);
+    QCOMPARE(r.mesh.cells, flat.cells);
+    QVERIFY2(r.reason.find("the input is returned unchanged") != std::string::npos, r.reason.c_str());
+    // The boundary decides: the face's best apex is far below the target.
+    QVERIFY(r.boundary_bound > worst(flat));
+  }
+
+  void class_targets_and_history() {
+    const Mesh m = box(6, 0.2, 12);
+    RefineParams params;
+    params.target.classes = {CellClass::Sliver, CellClass::Cap};
+    params.target.min_degree = 60;
+    std::vector<std::string> labels;
+    Progress progress([](const std::string&, double) {}, nullptr,
+                      [&](const std::string& label, std::shared_ptr<const Mesh> mesh) {
+                        QVERIFY(mesh && mesh->cell_count() > 0);
+                        labels.push_back(label);
+                      });
+    const RefineResult r = refine::refine(m, params, &progress);
+    QVERIFY(r.history.front().below > 0);
+    QVERIFY(r.history.back().below < r.history.front().below / 4);
+    QCOMPARE(labels.size(), r.history.size() - 1);
+    QCOMPARE(labels.front(), std::string("iteration 1"));
+    QCOMPARE(cells_missing(r.mesh, params.target).size(), r.mesh.cell_count());
+    const auto missing = cells_missing(r.mesh, params.target);
+    QCOMPARE(static_cast<std::size_t>(std::count(missing.begin(), missing.end(), 1)), r.history[r.best_iteration].below);
+  }
+
+  void attributes_follow_and_runs_repeat() {
+    Mesh m = box(4, 0.3, 2);
+    Attribute cell_ids{"id", 1, {}};
+    for (std::size_t c = 0; c < m.cell_count(); ++c) cell_ids.values.push_back(static_cast<double>(c));
+    m.set_cell_attribute(cell_ids);
+    Attribute temperature{"temperature", 1, {}};
+    for (std::size_t v = 0; v < m.vertex_count(); ++v) temperature.values.push_back(m.points[v * 3]);
+    m.set_vertex_attribute(temperature);
+    RefineParams params;
+    const RefineResult a = refine::refine(m, params);
+    const RefineResult b = refine::refine(m, params);
+    QCOMPARE(a.mesh.points, b.mesh.points);
+    QCOMPARE(a.mesh.cells, b.mesh.cells);
+    const Attribute* ids = a.mesh.find_cell_attribute("id");
+    QVERIFY(ids && ids->values.size() == a.mesh.cell_count());
+    for (double id : ids->values) QVERIFY(id >= 0 && id < static_cast<double>(m.cell_count()));
+    const Attribute* t = a.mesh.find_vertex_attribute("temperature");
+    QVERIFY(t && t->values.size() == a.mesh.vertex_count());
+    // Input vertices keep their values; new ones get those of the cell they were put in.
+    for (std::size_t v = 0; v < m.vertex_count(); ++v) QCOMPARE(t->values[v], temperature.values[v]);
+    for (std::size_t v = m.vertex_count(); v < a.mesh.vertex_count(); ++v) QVERIFY(t->values[v] >= 0 && t->values[v] <= 1);
+  }
+
+  void cancel_stops_within_a_second() {
+    const Mesh m = box(26, 0.1, 4);
+    CancelFlag cancel{false};
+    Progress progress([](const std::string&, double) {}, &cancel);
+    RefineParams params;
+    params.max_iterations = 1000;
+    std::thread stopper([&] {
+      std::this_thread::sleep_for(std::chrono::milliseconds(300));
+      cancel = true;
+    });
+    const auto t0 = std::chrono::steady_clock::now();
+    bool cancelled = false;
+    try {
+      refine::refine(m, params, &progress);
+    } catch (const Cancelled&) {
+      cancelled = true;
+    }
+    stopper.join();
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    QVERIFY(cancelled);
+    QVERIFY2(seconds < 1.3 + 1.0, qPrintable(QString::number(seconds)));
+  }
+
+  void limits_stop_the_loop() {
+    const Mesh m = box(8, 0.2, 6);
+    RefineParams params;
+    params.max_iterations = 1;
+    RefineResult r = refine::refine(m, params);
+    QCOMPARE(r.history.size(), std::size_t{2});
+    QVERIFY(!r.target_met);
+    QCOMPARE(r.reason, std::string("the iteration limit was reached"));
+    params.max_iterations = 1000;
+    params.max_growth = 1.0;
+    r = refine::refine(m, params);
+    QVERIFY(r.mesh.cell_count() <= m.cell_count());
+    params.max_growth = 3.0;
+    params.insertion = false;
+    r = refine::refine(m, params);
+    QCOMPARE(r.mesh.vertex_count(), m.vertex_count());
+  }
+
+  void boundary_bounds() {
+    // The domain's smallest angle at a boundary edge of a box is 90 degrees.
+    const Mesh m = box(3, 0.0, 1, 0.0);
+    RefineParams params;
+    params.target.threshold = 0.99;
+    params.max_iterations = 1;
+    const RefineResult r = refine::refine(m, params);
+    QVERIFY2(std::abs(r.angle_bound - 90.0) < 1e-9, qPrintable(QString::number(r.angle_bound)));
+    QCOMPARE(r.angle_bound_at.size(), std::size_t{2});
+    // In 2D: the square's corners.
+    const RefineResult r2 = refine::refine(square(4, 0.0), params);
+    QVERIFY2(std::abs(r2.angle_bound - 90.0) < 1e-6, qPrintable(QString::number(r2.angle_bound)));
+  }
+
+  void errors() {
+    RefineParams params;
+    const Mesh surface = hull(box(2, 0.0));
+    QVERIFY_THROWS_EXCEPTION(InvalidMeshError, refine::refine(surface, params));
+    Mesh empty;
+    QVERIFY_THROWS_EXCEPTION(InvalidMeshError, refine::refine(empty, params));
+    params.max_growth = 0.5;
+    QVERIFY_THROWS_EXCEPTION(InvalidArgumentError, refine::refine(box(2, 0.0), params));
+    params = {};
+    params.max_iterations = -1;
+    QVERIFY_THROWS_EXCEPTION(InvalidArgumentError, refine::refine(box(2, 0.0), params));
+    params = {};
+    params.strategy = Strategy::Engine;
+    QVERIFY_THROWS_EXCEPTION(InvalidArgumentError, refine::refine(square(2, 0.0), params));
+    QVERIFY_THROWS_EXCEPTION(InvalidArgumentError, parse_boundary_policy("loose"));
+    QVERIFY_THROWS_EXCEPTION(InvalidArgumentError, parse_strategy("magic"));
+  }
+};
+
+QTEST_APPLESS_MAIN(TestRefine)
+#include "test_refine.moc"
