@@ -110,6 +110,7 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   quality_panel_ = new QualityPanel(&doc_, scene_, histogram_, angles_, classes_, this);
   hull_panel_ = new HullPanel(&doc_, ops_, this);
   collision_panel_ = new CollisionPanel(&doc_, ops_, scene_, viewport_, this);
+  refine_panel_ = new RefinePanel(&doc_, ops_, jobs_, scene_, this);
   hover_timer_ = new QTimer(this);
   hover_timer_->setSingleShot(true);
   hover_timer_->setInterval(60);
@@ -125,11 +126,13 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   panels_->addTab(scrolled(image_panel_, this), "Image Meshing");
   panels_->addTab(scrolled(quality_panel_, this), "Quality");
   panels_->addTab(scrolled(hull_panel_, this), "Hull");
+  panels_->addTab(scrolled(refine_panel_, this), "Refinement");
   panels_->addTab(scrolled(collision_panel_, this), "Collision");
   charts_ = new QTabWidget(this);
   charts_->addTab(histogram_, "Quality");
   charts_->addTab(angles_, "Angles");
   charts_->addTab(classes_, "Classes");
+  charts_->addTab(refine_panel_->charts(), "Refinement");
   QDockWidget* doc_dock = add_dock("Document", "DocumentDock", tree_, Qt::LeftDockWidgetArea);
   QDockWidget* panel_dock = add_dock("Panels", "PanelDock", panels_, Qt::LeftDockWidgetArea);
   panels_->setMinimumWidth(380);  // the Collision panel's three move fields side by side
@@ -154,9 +157,10 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
     hover_timer_->start();
   });
   connect(hover_timer_, &QTimer::timeout, this, [this] { on_hovered(hover_x_, hover_y_); });
-  for (auto* source : {static_cast<QObject*>(image_panel_), static_cast<QObject*>(quality_panel_), static_cast<QObject*>(ops_)})
+  for (auto* source : {static_cast<QObject*>(image_panel_), static_cast<QObject*>(quality_panel_), static_cast<QObject*>(ops_), static_cast<QObject*>(refine_panel_)})
     connect(source, SIGNAL(message(QString)), statusBar(), SLOT(showMessage(QString)));
   connect(ops_, &Operations::error, this, &MainWindow::show_error);
+  connect(refine_panel_, &RefinePanel::charts_wanted, this, [this] { charts_->setCurrentWidget(refine_panel_->charts()); });
   connect(ops_, &Operations::engine_warnings, this, [this](const QString& w) { job_warnings_ = w; });
   connect(ops_, &Operations::opened, this, [this](const QString& path) { add_recent(path); });
   // A hull with interfaces is coloured by its region pairs (the Hull panel lists them).
@@ -272,6 +276,7 @@ void MainWindow::build_menus() {
     hull_panel_->create();
   });
   connect(add_action(mesh, "remesh", "&Remesh with Engine...", QKeySequence("Ctrl+M")), &QAction::triggered, this, &MainWindow::remesh_dialog);
+  connect(add_action(mesh, "refine", "Re&fine Quality...", QKeySequence("Ctrl+Shift+R")), &QAction::triggered, this, [this] { show_panel(Panel::Refine); });
   connect(add_action(mesh, "collide", "Collision &Preview of Two Selected Meshes", QKeySequence("Ctrl+Shift+C")), &QAction::triggered, this, [this] {
     std::vector<ItemId> meshes;
     for (ItemId id : selected_items())
@@ -520,13 +525,15 @@ void MainWindow::on_selection_changed() {
   image_panel_->set_item(id);
   quality_panel_->set_item(item && item->kind == ItemKind::Mesh ? id : 0);
   hull_panel_->set_item(id);
+  refine_panel_->set_item(id);
   scene_->set_active(id);
   if (item) {
     const bool image_applies = image_panel_->item() != 0;
     const bool quality_applies = quality_panel_->item() != 0;
     const bool hull_applies = hull_panel_->item() != 0;
     const Panel now = current_panel();
-    const bool current_applies = (now == Panel::Image && image_applies) || (now == Panel::Quality && quality_applies) || (now == Panel::Hull && hull_applies);
+    const bool current_applies = (now == Panel::Image && image_applies) || (now == Panel::Quality && quality_applies) || (now == Panel::Hull && hull_applies) ||
+                                 (now == Panel::Refine && refine_panel_->item() != 0);
     if (!current_applies) {
       if (item->kind == ItemKind::Image) show_panel(Panel::Image);
       else if (quality_applies) show_panel(Panel::Quality);
@@ -543,6 +550,7 @@ void MainWindow::update_actions() {
   for (const char* name : {"export_mesh", "quality", "classify", "place"}) action(name)->setEnabled(name[0] == 'p' ? item != nullptr : mesh);
   action("worst")->setEnabled(quality_panel_->item() != 0);
   action("hull")->setEnabled(hull_panel_->item() != 0);
+  action("refine")->setEnabled(refine_panel_->item() != 0);
   action("remesh")->setEnabled(mesh && item->mesh->dimension == 3 && item->mesh->cell_dimension >= 2);
   for (const char* name : {"rename", "duplicate", "delete"}) action(name)->setEnabled(item != nullptr);
   int meshes = 0;

@@ -11,6 +11,7 @@
 #include "app/dialogs.h"
 #include "app/document.h"
 #include "app/collision_panel.h"
+#include "app/refine_panel.h"
 #include "app/hull_panel.h"
 #include "app/image_panel.h"
 #include "app/jobs.h"
@@ -35,7 +36,7 @@ class QTreeView;
 
 namespace amesh::app {
 
-enum class Panel { Image = 0, Quality = 1, Hull = 2, Collision = 3 };
+enum class Panel { Image = 0, Quality = 1, Hull = 2, Refine = 3, Collision = 4 };
 
 class MainWindow : public QMainWindow {
   Q_OBJECT
@@ -60,6 +61,7 @@ class MainWindow : public QMainWindow {
   QualityPanel* quality_panel() { return quality_panel_; }
   HullPanel* hull_panel() { return hull_panel_; }
   CollisionPanel* collision_panel() { return collision_panel_; }
+  RefinePanel* refine_panel() { return refine_panel_; }
   views::VtkViewport* viewport() { return viewport_; }
   views::BarChart* histogram_chart() { return histogram_; }
   views::BarChart* angle_chart() { return angles_; }
@@ -112,6 +114,7 @@ class MainWindow : public QMainWindow {
   QualityPanel* quality_panel_;
   HullPanel* hull_panel_;
   CollisionPanel* collision_panel_;
+  RefinePanel* refine_panel_;
   views::BarChart *histogram_, *angles_, *classes_;
   QLabel *position_label_, *cell_label_, *job_label_;
   QProgressBar* progress_;

@@ -1,6 +1,7 @@
 #include "app/operations.h"
 
 #include <QFileInfo>
+#include <QPointer>
 #include <QRegularExpression>
 #include <QStringList>
 
@@ -244,6 +245,61 @@ bool Operations::create_image_mesh(ItemId image_id) {
       QStringList warnings;
       for (const std::string& w : result->report.warnings) warnings << QString::fromStdString(w);
       emit engine_warnings(warnings.join("; "));
+    };
+  });
+}
+
+bool Operations::refine_mesh(ItemId id, const refine::RefineParams& params, std::shared_ptr<const Mesh> from, bool add_result) {
+  const Item* item = doc_->find(id);
+  if (!item || !item->mesh) {
+    emit error("Refine", "Select a triangle or tetrahedral mesh first.");
+    return false;
+  }
+  const Mesh& m = from ? *from : *item->mesh;
+  if (!((m.dimension == 2 && m.cell_dimension == 2) || (m.dimension == 3 && m.cell_dimension == 3))) {
+    emit error("Refine", item->name + QStringLiteral(": refinement needs triangles in the plane or tetrahedra (this mesh has %1 in R^%2).")
+                                          .arg(q(std::string(cell_kind_plural(m.cell_dimension))))
+                                          .arg(m.dimension));
+    return false;
+  }
+  auto mesh = from ? from : item->mesh;
+  const QString name = item->name;
+  refine::RefineParams p = params;
+  return start(QStringLiteral("Refining %1").arg(name), [this, mesh, p, id, name, add_result](Progress& progress) mutable -> JobRunner::Apply {
+    // Iterations go to the GUI thread as they finish (queued: this runs on the worker).
+    QPointer<Operations> self(this);
+    p.on_iteration = [self, id](const refine::Iteration& row, std::shared_ptr<const Mesh> snapshot) {
+      if (!self) return;
+      QMetaObject::invokeMethod(self, [self, id, row, snapshot] {
+        if (self) emit self->refine_iteration(id, row, snapshot);
+      }, Qt::QueuedConnection);
+    };
+    Progress work = progress.part(0.0, 0.95);
+    auto result = std::make_shared<refine::RefineResult>(refine::refine(*mesh, p, &work, name.toStdString()));
+    std::shared_ptr<const MeshEvaluation> evaluation;
+    if (result->changed && add_result) {
+      Progress evaluate = progress.part(0.95, 1.0);
+      evaluation = evaluate_mesh(result->mesh, &evaluate);
+    }
+    return [this, result, evaluation, id, name, add_result, p] {
+      ItemId added = 0;
+      if (result->changed && add_result && doc_->find(id)) {
+        Item r;
+        r.kind = ItemKind::Mesh;
+        r.parent = id;
+        r.name = QStringLiteral("%1 refined").arg(name);
+        r.source = QStringLiteral("refine (%1, boundary %2): %3 iterations, %4")
+                       .arg(q(std::string(refine::strategy_name(p.strategy))), q(std::string(refine::boundary_policy_name(p.boundary))))
+                       .arg(result->history.size() - 1)
+                       .arg(q(result->reason));
+        r.mesh = std::make_shared<const Mesh>(result->mesh);
+        r.evaluation = evaluation;
+        r.transform = doc_->find(id)->transform;
+        r.derived = true;
+        added = doc_->add_item(r, "Refine " + name);
+      }
+      if (!result->changed) emit message(name + ": " + q(result->reason));
+      emit refined(id, result, added);
     };
   });
 }

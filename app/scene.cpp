@@ -122,6 +122,18 @@ void Scene::sync() {
       compare_right_layer_->set_visible(doc_->shown(compare_right_id_));
     }
   }
+  // A stand-in replaces its item's layer while it lasts.
+  if (stand_in_ && !doc_->find(stand_in_owner_)) {
+    stand_in_->remove_from(view_->renderer());
+    stand_in_.reset();
+    stand_in_owner_ = 0;
+  }
+  if (stand_in_) {
+    const Item* owner = doc_->find(stand_in_owner_);
+    if (auto* m = mesh_layer(stand_in_owner_)) m->set_visible(false);
+    stand_in_->set_transform(owner->transform);
+    stand_in_->set_visible(doc_->shown(stand_in_owner_) && !comparing());
+  }
   // The overlay, the preview and the marker belong to an item: drawn with it, placed with it.
   if (overlay_owner_ && !doc_->find(overlay_owner_)) clear_overlay();
   const Item* owner = doc_->find(overlay_owner_);
@@ -271,6 +283,7 @@ void Scene::set_colouring(views::Colouring colouring) {
   colouring_ = colouring;
   for (auto& [id, layer] : meshes_) layer->set_colouring(colouring);
   if (compare_right_layer_) compare_right_layer_->set_colouring(colouring);
+  if (stand_in_) stand_in_->set_colouring(colouring);
   render();
 }
 
@@ -278,6 +291,7 @@ void Scene::set_edges(bool on) {
   edges_ = on;
   for (auto& [id, layer] : meshes_) layer->set_edges(on);
   if (compare_right_layer_) compare_right_layer_->set_edges(on);
+  if (stand_in_) stand_in_->set_edges(on);
   render();
 }
 
@@ -285,6 +299,7 @@ void Scene::set_wireframe(bool on) {
   wireframe_ = on;
   for (auto& [id, layer] : meshes_) layer->set_wireframe(on);
   if (compare_right_layer_) compare_right_layer_->set_wireframe(on);
+  if (stand_in_) stand_in_->set_wireframe(on);
   render();
 }
 
@@ -294,6 +309,7 @@ void Scene::set_clip(bool on, int axis, double fraction) {
   clip_fraction_ = fraction;
   for (auto& [id, layer] : meshes_) layer->set_clip(on, axis, fraction);
   if (compare_right_layer_) compare_right_layer_->set_clip(on, axis, fraction);
+  if (stand_in_) stand_in_->set_clip(on, axis, fraction);
   if (views::MeshLayer* m = mesh_layer(marker_item_)) marker_.set_visible(drawn(marker_item_) && m->kept_by_clip(marker_cell_));
   render();
 }
@@ -472,6 +488,30 @@ void Scene::set_preview(ItemId owner, std::shared_ptr<const Mesh> mesh) {
     preview_->set_visible(doc_->shown(owner) && !comparing());
   }
   render();
+}
+
+void Scene::set_stand_in(ItemId owner, std::shared_ptr<const Mesh> mesh, std::shared_ptr<const MeshEvaluation> evaluation,
+                         const std::vector<Index>& marked) {
+  if (stand_in_) stand_in_->remove_from(view_->renderer());
+  stand_in_.reset();
+  stand_in_owner_ = 0;
+  if (mesh && doc_->find(owner)) {
+    stand_in_owner_ = owner;
+    stand_in_ = std::make_unique<views::MeshLayer>(mesh, evaluation ? evaluation->neighbours : nullptr);
+    if (evaluation) {
+      stand_in_->set_quality(evaluation->cells.shape, 0.0, 1.0, "shape", true);
+      stand_in_->set_classes(evaluation->cells.classification);
+    }
+    apply_style(*stand_in_);
+    stand_in_->set_highlight(marked);
+    stand_in_->add_to(view_->renderer());
+  }
+  sync();
+}
+
+void Scene::clear_stand_in() {
+  if (!stand_in_) return;
+  set_stand_in(0, nullptr, nullptr);
 }
 
 bool Scene::preview_drawn() const { return preview_ && doc_->shown(preview_owner_) && !comparing(); }

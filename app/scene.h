@@ -92,6 +92,16 @@ class Scene : public QObject {
   const std::optional<CollisionView>& collision_view() const { return collision_; }
   views::MeshLayer* collision_free_layer() { return collision_free_.get(); }
 
+  // A mesh drawn in place of item `owner` (a refinement iteration, app/refine_panel.h): the item's
+  // layer is hidden and `mesh` drawn where the item is, in the scene's colouring, its quality and
+  // classes from `evaluation`, `marked` cells highlighted. It follows the item (hidden with it,
+  // ends when it leaves the document) and is no document edit.
+  void set_stand_in(ItemId owner, std::shared_ptr<const Mesh> mesh, std::shared_ptr<const MeshEvaluation> evaluation,
+                    const std::vector<Index>& marked = {});
+  void clear_stand_in();
+  ItemId stand_in_owner() const { return stand_in_owner_; }
+  views::MeshLayer* stand_in_layer() { return stand_in_.get(); }
+
   void compare(ItemId left, ItemId right);
   void end_compare();
   bool comparing() const { return compare_right_ != nullptr; }
@@ -131,6 +141,8 @@ class Scene : public QObject {
   ItemId compare_left_ = 0, compare_right_id_ = 0;
   ItemId active_ = 0, legend_item_ = 0;
   std::optional<CollisionView> collision_;
+  std::unique_ptr<views::MeshLayer> stand_in_;
+  ItemId stand_in_owner_ = 0;
   std::unique_ptr<views::MeshLayer> collision_free_;
   void apply_collision_view();
   views::Colouring colouring_ = views::Colouring::Solid;

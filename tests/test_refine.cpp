@@ -201,6 +201,20 @@ class TestRefine : public QObject {
     QCOMPARE(r.bound_face.size(), std::size_t{3});
   }
 
+  void same_result_on_a_worker_thread() {
+    AMESH_REQUIRE_SHARED_DATA();
+    const Mesh m = io::read_mesh(test::shared_file("meshes/tet/elephant.1.node"));
+    RefineParams params;
+    const RefineResult a = refine::refine(m, params);
+    const RefineResult a2 = refine::refine(m, params);
+    RefineResult b;
+    std::thread t([&] { b = refine::refine(m, params); });
+    t.join();
+    qInfo("main %.6f main again %.6f thread %.6f", worst(a.mesh), worst(a2.mesh), worst(b.mesh));
+    QCOMPARE(a.mesh.points, b.mesh.points);
+    QCOMPARE(a.mesh.cells, b.mesh.cells);
+  }
+
   void perturbed_good_meshes_come_back() {
     // One region: under keep an interface is boundary too, and perturbing it would bound the result.
     BoxSampleParams bp;

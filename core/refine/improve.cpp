@@ -964,6 +964,8 @@ class ImproverD final : public Improver {
     for (Index s : best_cavity) kill(s);
     for (const Cell& c : best_cells) add(c, region, parent);
     sources_.push_back(source);
+    kind_.push_back(kInterior);  // a new vertex is interior: cavities never cross a constrained face
+    dir_.push_back(Pt<D>{});
     return true;
   }
 

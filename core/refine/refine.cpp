@@ -264,6 +264,7 @@ RefineResult refine(const Mesh& input, const RefineParams& params, Progress* pro
   current.row.note = "input";
   current.row.seconds = seconds_since(start);
   result.history.push_back(current.row);
+  if (params.on_iteration) params.on_iteration(current.row, nullptr);
   Iteration best_row = current.row;
   Mesh best = work;
   const int total = std::max(1, params.max_iterations);
@@ -308,9 +309,11 @@ RefineResult refine(const Mesh& input, const RefineParams& params, Progress* pro
     e.row.operations = operations;
     e.row.note = note;
     result.history.push_back(e.row);
-    if (progress) {
-      progress->set(static_cast<double>(it) / total);
-      if (progress->wants_results()) progress->publish("iteration " + std::to_string(it), std::make_shared<const Mesh>(next));
+    if (progress) progress->set(static_cast<double>(it) / total);
+    if ((progress && progress->wants_results()) || params.on_iteration) {
+      auto shared = std::make_shared<const Mesh>(next);
+      if (progress && progress->wants_results()) progress->publish("iteration " + std::to_string(it), shared);
+      if (params.on_iteration) params.on_iteration(e.row, shared);
     }
     const bool improved = better(e.row, best_row, measure);
     if (improved) {

@@ -18,7 +18,9 @@
 #pragma once
 
 #include <cstddef>
+#include <functional>
 #include <limits>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -52,17 +54,6 @@ struct Target {
 // Shape 0.3, radius ratio 0.3, min angle 30 degrees, max angle 140 degrees, radius-edge 2.
 double default_threshold(QualityMeasure measure);
 
-struct RefineParams {
-  Target target;
-  BoundaryPolicy boundary = BoundaryPolicy::Keep;
-  Strategy strategy = Strategy::Improve;
-  int max_iterations = 30;               // passes over the cells missing the target
-  double time_limit = 0.0;               // seconds; 0: none
-  double max_growth = 3.0;               // the result has at most max_growth x the input's cells
-  bool insertion = true;                 // improve: may insert vertices
-  std::string engine;                    // thesis: the engine ("" = cgal2d in 2D, tetgen in 3D)
-};
-
 // One row of the history (iteration 0 is the input).
 struct Iteration {
   int iteration = 0;
@@ -74,6 +65,20 @@ struct Iteration {
   double seconds = 0.0;                  // time of this iteration
   std::size_t operations = 0;            // operations applied in this iteration
   std::string note;                      // e.g. "smoothed 120, flips 40, inserted 12"
+};
+
+struct RefineParams {
+  Target target;
+  BoundaryPolicy boundary = BoundaryPolicy::Keep;
+  Strategy strategy = Strategy::Improve;
+  int max_iterations = 30;               // passes over the cells missing the target
+  double time_limit = 0.0;               // seconds; 0: none
+  double max_growth = 3.0;               // the result has at most max_growth x the input's cells
+  bool insertion = true;                 // improve: may insert vertices
+  std::string engine;                    // thesis: the engine ("" = cgal2d in 2D, tetgen in 3D)
+  // Called on the refining thread after every iteration (iteration 0: the input, mesh null) with
+  // its row of the history and its mesh; may be empty.
+  std::function<void(const Iteration&, std::shared_ptr<const Mesh>)> on_iteration;
 };
 
 struct RefineResult {

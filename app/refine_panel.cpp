@@ -1,0 +1,617 @@
+#include "app/refine_panel.h"
+
+#include <QCheckBox>
+#include <QComboBox>
+#include <QDoubleSpinBox>
+#include <QFileDialog>
+#include <QFormLayout>
+#include <QHBoxLayout>
+#include <QLabel>
+#include <QListWidget>
+#include <QLocale>
+#include <QMessageBox>
+#include <QProgressBar>
+#include <QPushButton>
+#include <QSaveFile>
+#include <QSpinBox>
+#include <QVBoxLayout>
+
+#include <algorithm>
+#include <cmath>
+
+#include "app/jobs.h"
+#include "app/scene.h"
+#include "views/bar_chart.h"
+#include "views/history_chart.h"
+
+namespace amesh::app {
+namespace {
+
+QString q(std::string_view s) { return QString::fromUtf8(s.data(), static_cast<int>(s.size())); }
+QString count(std::size_t v) { return QLocale(QLocale::English).toString(static_cast<qulonglong>(v)); }
+QString number(double v, int digits = 4) { return std::isfinite(v) ? QString::number(v, 'f', digits) : QString("-"); }
+
+// Meshes kept per session for clicking through the history: beyond this many cells in all, only
+// the input and the best are kept.
+constexpr std::size_t kKeptCells = 40'000'000;
+
+}  // namespace
+
+RefinePanel::RefinePanel(Document* document, Operations* operations, JobRunner* jobs, Scene* scene, QWidget* parent)
+    : QWidget(parent), doc_(document), ops_(operations), jobs_(jobs), scene_(scene) {
+  auto* layout = new QVBoxLayout(this);
+  auto* intro = new QLabel("Improves the cells that miss a target, worst first. The worst cell never gets worse.", this);
+  intro->setWordWrap(true);
+  layout->addWidget(intro);
+  auto* form = form_ = new QFormLayout;
+  item_label_ = new QLabel("(select a triangle or tetrahedral mesh)", this);
+  item_label_->setWordWrap(true);
+  form->addRow("Mesh", item_label_);
+  target_kind_ = new QComboBox(this);
+  target_kind_->addItem("a measure below a threshold");
+  target_kind_->addItem("cells of chosen classes");
+  form->addRow("Target", target_kind_);
+  measure_ = new QComboBox(this);
+  for (QualityMeasure m : all_quality_measures()) measure_->addItem(q(measure_name(m)), static_cast<int>(m));
+  measure_->setToolTip("The target's measure, and what the operations maximise (for the worst cell first)");
+  form->addRow("Measure", measure_);
+  threshold_ = new QDoubleSpinBox(this);
+  threshold_->setRange(0, 1000);
+  threshold_->setDecimals(3);
+  threshold_->setSingleStep(0.05);
+  threshold_->setValue(refine::default_threshold(QualityMeasure::Shape));
+  threshold_->setKeyboardTracking(false);
+  threshold_->setToolTip("Cells worse than this miss the target");
+  form->addRow("Threshold", threshold_);
+  classes_ = new QListWidget(this);
+  classes_->setMaximumHeight(120);
+  classes_->setToolTip("Cells of the checked classes at the minimum degree and above miss the target (the objective is then shape)");
+  form->addRow("Classes", classes_);
+  min_degree_ = new QDoubleSpinBox(this);
+  min_degree_->setRange(0, 100);
+  min_degree_->setSuffix(" %");
+  min_degree_->setValue(60);
+  form->addRow("Minimum degree", min_degree_);
+  boundary_ = new QComboBox(this);
+  boundary_->addItem("keep", static_cast<int>(refine::BoundaryPolicy::Keep));
+  boundary_->addItem("shape", static_cast<int>(refine::BoundaryPolicy::Shape));
+  boundary_->addItem("free", static_cast<int>(refine::BoundaryPolicy::Free));
+  boundary_->setToolTip("keep: boundary vertices, faces and region interfaces exactly as given\n"
+                        "shape: boundary vertices may slide within flat facets and along straight edges (the domain stays)\n"
+                        "free: boundary vertices may move anywhere that keeps every cell positive");
+  form->addRow("Boundary", boundary_);
+  strategy_ = new QComboBox(this);
+  strategy_->addItem("improve (smooth, flip, insert)", static_cast<int>(refine::Strategy::Improve));
+  strategy_->addItem("thesis (barycentres, remesh)", static_cast<int>(refine::Strategy::Thesis));
+  strategy_->setToolTip("improve: smoothing, flips, edge removal and vertex insertion, each kept only when it lifts the worst cell it replaces\n"
+                        "thesis: the barycentre of every cell missing the target inserted and the domain remeshed (kept only if better)");
+  form->addRow("Strategy", strategy_);
+  iterations_ = new QSpinBox(this);
+  iterations_->setRange(1, 10000);
+  iterations_->setValue(30);
+  iterations_->setToolTip("Iterations of a run at most");
+  form->addRow("Iterations", iterations_);
+  time_limit_ = new QDoubleSpinBox(this);
+  time_limit_->setRange(0, 86400);
+  time_limit_->setDecimals(0);
+  time_limit_->setSuffix(" s");
+  time_limit_->setSpecialValueText("none");
+  time_limit_->setToolTip("A run stops after this long (0: no limit)");
+  form->addRow("Time limit", time_limit_);
+  growth_ = new QDoubleSpinBox(this);
+  growth_->setRange(1, 100);
+  growth_->setDecimals(1);
+  growth_->setValue(3);
+  growth_->setSuffix(" x the input's cells");
+  growth_->setToolTip("The result has at most this many times the input's cells");
+  form->addRow("At most", growth_);
+  insertion_ = new QCheckBox("may insert vertices", this);
+  insertion_->setChecked(true);
+  form->addRow("", insertion_);
+  layout->addLayout(form);
+
+  auto* buttons = new QHBoxLayout;
+  step_ = new QPushButton("Step", this);
+  step_->setToolTip("One iteration from the best mesh so far");
+  run_ = new QPushButton("Run", this);
+  run_->setToolTip("Iterate until the target is met, nothing improves or a limit is reached; the best mesh is added under the input");
+  stop_ = new QPushButton("Stop", this);
+  stop_->setToolTip("Cancel: the document stays as it was; the iterations done so far stay in the history");
+  for (QPushButton* b : {step_, run_, stop_}) buttons->addWidget(b);
+  layout->addLayout(buttons);
+  progress_ = new QProgressBar(this);
+  progress_->setRange(0, 1000);
+  progress_->setTextVisible(true);
+  layout->addWidget(progress_);
+  status_ = new QLabel(this);
+  status_->setWordWrap(true);
+  layout->addWidget(status_);
+  summary_ = new QLabel(this);
+  summary_->setTextFormat(Qt::RichText);
+  summary_->setWordWrap(true);
+  layout->addWidget(summary_);
+  // The charts go where the window puts them (its chart dock); until then they live here, hidden.
+  charts_ = new QWidget(this);
+  charts_->hide();
+  auto* chart_row = new QHBoxLayout(charts_);
+  chart_row->setContentsMargins(0, 0, 0, 0);
+  history_ = new views::HistoryChart(charts_);
+  chart_row->addWidget(history_, 1);
+  auto* compare_column = new QVBoxLayout;
+  auto* compare_row = new QHBoxLayout;
+  compare_row->addWidget(new QLabel("Before / after", charts_));
+  compare_kind_ = new QComboBox(charts_);
+  compare_kind_->addItems({"quality", "angles", "classes"});
+  compare_row->addWidget(compare_kind_, 1);
+  compare_column->addLayout(compare_row);
+  compare_ = new views::BarChart(charts_);
+  compare_column->addWidget(compare_, 1);
+  chart_row->addLayout(compare_column, 1);
+  auto* worst_row = new QHBoxLayout;
+  worst_before_ = new QPushButton("Worst cell before", this);
+  worst_after_ = new QPushButton("Worst cell after", this);
+  worst_row->addWidget(worst_before_);
+  worst_row->addWidget(worst_after_);
+  layout->addLayout(worst_row);
+  auto* end_row = new QHBoxLayout;
+  add_ = new QPushButton("Add best to document", this);
+  add_->setToolTip("Adds the best mesh of the history under the input (undoable)");
+  csv_ = new QPushButton("Save history...", this);
+  end_row->addWidget(add_);
+  end_row->addWidget(csv_);
+  layout->addLayout(end_row);
+  layout->addStretch(1);
+
+  connect(target_kind_, &QComboBox::currentIndexChanged, this, [this] { update_target_widgets(); });
+  connect(measure_, &QComboBox::currentIndexChanged, this,
+          [this] { threshold_->setValue(refine::default_threshold(static_cast<QualityMeasure>(measure_->currentData().toInt()))); });
+  connect(step_, &QPushButton::clicked, this, [this] { step(); });
+  connect(run_, &QPushButton::clicked, this, [this] { run(); });
+  connect(stop_, &QPushButton::clicked, this, [this] { stop(); });
+  connect(add_, &QPushButton::clicked, this, [this] { add_best(); });
+  connect(history_, &views::HistoryChart::iteration_clicked, this, [this](int k) { show_iteration(k); });
+  connect(compare_kind_, &QComboBox::currentIndexChanged, this, [this] { update_compare(); });
+  connect(worst_before_, &QPushButton::clicked, this, [this] {
+    show_iteration(0);
+    if (const Index c = worst_cell(0); c >= 0) scene_->fly_to(item_, c);
+  });
+  connect(worst_after_, &QPushButton::clicked, this, [this] {
+    show_iteration(best_);
+    // The stand-in is drawn in place of the item: its worst cell is marked in it.
+    if (best_ > 0) {
+      if (auto e = evaluation(best_); e && scene_->stand_in_layer()) scene_->stand_in_layer()->set_highlight({worst_cell(best_)});
+      scene_->render();
+    } else if (const Index c = worst_cell(0); c >= 0) {
+      scene_->fly_to(item_, c);
+    }
+  });
+  connect(csv_, &QPushButton::clicked, this, [this] {
+    const QString path = QFileDialog::getSaveFileName(this, "Save the refinement history", "refinement_history.csv", "CSV (*.csv)");
+    if (path.isEmpty()) return;
+    QSaveFile f(path);
+    const QByteArray bytes = history_csv().toUtf8();
+    if (!f.open(QIODevice::WriteOnly) || f.write(bytes) != bytes.size() || !f.commit())
+      QMessageBox::warning(this, "Save history", path + ": " + f.errorString());
+  });
+  connect(ops_, &Operations::refine_iteration, this, &RefinePanel::on_iteration);
+  connect(ops_, &Operations::refined, this, &RefinePanel::on_refined);
+  connect(jobs_, &JobRunner::progressed, this, [this](const QString& stage, double fraction) {
+    if (!running_) return;
+    if (fraction >= 0) progress_->setValue(static_cast<int>(std::lround(1000 * fraction)));
+    progress_->setFormat(stage.left(60));
+  });
+  auto ended = [this] {
+    if (!running_) return;
+    running_ = false;
+    update_buttons();
+  };
+  connect(jobs_, &JobRunner::failed, this, [this, ended](const QString&, const QString& message) {
+    if (running_) status_->setText("Failed: " + message);
+    ended();
+  });
+  connect(jobs_, &JobRunner::cancelled, this, [this, ended] {
+    if (running_) status_->setText(QStringLiteral("Stopped: the document is unchanged; %1 iterations in the history.").arg(rows_.size() - 1));
+    ended();
+  });
+  connect(jobs_, &JobRunner::idle, this, ended);
+  connect(doc_, &Document::item_removed, this, [this](ItemId id) {
+    if (id == item_ || !doc_->find(item_)) set_item(0);
+  });
+  update_target_widgets();
+  set_item(0);
+}
+
+void RefinePanel::update_target_widgets() {
+  const bool classes = target_kind_->currentIndex() == 1;
+  form_->setRowVisible(measure_, !classes);
+  form_->setRowVisible(threshold_, !classes);
+  form_->setRowVisible(classes_, classes);
+  form_->setRowVisible(min_degree_, classes);
+}
+
+void RefinePanel::set_item(ItemId id) {
+  const Item* item = doc_->find(id);
+  const bool usable = item && item->mesh &&
+                      ((item->mesh->dimension == 2 && item->mesh->cell_dimension == 2) || (item->mesh->dimension == 3 && item->mesh->cell_dimension == 3));
+  const ItemId next = usable ? id : 0;
+  if (next == item_ && !rows_.empty()) return;
+  if (adding_ || (next != 0 && next == added_item_ && doc_->find(item_))) return;  // the session's own result
+  if (running_ && next != item_) return;  // the running job's session stays until it ends
+  if (scene_->stand_in_owner()) scene_->clear_stand_in();
+  item_ = next;
+  rows_.clear();
+  meshes_.clear();
+  evaluations_.clear();
+  best_ = shown_ = 0;
+  added_best_ = false;
+  added_item_ = 0;
+  status_->clear();
+  progress_->setValue(0);
+  progress_->setFormat("");
+  if (item_) {
+    item_label_->setText(item->name + " (" + Document::counts_text(*item) + ")");
+    const int p = item->mesh->cell_dimension;
+    const QString checked_before = classes_->count() ? QString() : QString("sliver");
+    std::vector<QString> previously;
+    for (int i = 0; i < classes_->count(); ++i)
+      if (classes_->item(i)->checkState() == Qt::Checked) previously.push_back(classes_->item(i)->text());
+    classes_->clear();
+    for (CellClass c : classes_for_dimension(p)) {
+      if (c == CellClass::Round) continue;
+      auto* w = new QListWidgetItem(q(class_name(c)), classes_);
+      const bool on = std::find(previously.begin(), previously.end(), w->text()) != previously.end() ||
+                      (previously.empty() && (w->text() == (p == 3 ? "sliver" : "dagger")));
+      w->setCheckState(on ? Qt::Checked : Qt::Unchecked);
+    }
+    // Iteration 0: the input (its figures for the target arrive with the first job).
+    meshes_.push_back(item->mesh);
+    evaluations_.push_back(item->evaluation);
+    refine::Iteration row;
+    row.cells = item->mesh->cell_count();
+    row.vertices = item->mesh->vertex_count();
+    row.worst = std::nan("");
+    row.note = "input";
+    // Shape and the angles are known from the item's evaluation; the job reports the rest.
+    const refine::RefineParams p0 = params();
+    if (item->evaluation && p0.target.classes.empty()) {
+      const CellEvaluation& e = item->evaluation->cells;
+      const std::vector<double>* values = p0.target.measure == QualityMeasure::Shape      ? &e.shape
+                                          : p0.target.measure == QualityMeasure::MinAngle ? &e.min_angle
+                                          : p0.target.measure == QualityMeasure::MaxAngle ? &e.max_angle
+                                                                                          : nullptr;
+      if (values && !values->empty()) {
+        const bool low_bad = lower_is_worse(p0.target.measure);
+        row.worst = low_bad ? *std::min_element(values->begin(), values->end()) : *std::max_element(values->begin(), values->end());
+        row.below = static_cast<std::size_t>(std::count_if(values->begin(), values->end(), [&](double v) {
+          return low_bad ? v < p0.target.threshold : v > p0.target.threshold;
+        }));
+      }
+    }
+    rows_.push_back(row);
+  } else {
+    item_label_->setText("(select a triangle or tetrahedral mesh)");
+  }
+  update_history();
+  update_summary();
+  update_compare();
+  update_buttons();
+}
+
+refine::RefineParams RefinePanel::params() const {
+  refine::RefineParams p;
+  if (target_kind_->currentIndex() == 1) {
+    for (int i = 0; i < classes_->count(); ++i)
+      if (classes_->item(i)->checkState() == Qt::Checked) p.target.classes.push_back(parse_cell_class(classes_->item(i)->text().toStdString()));
+    p.target.min_degree = min_degree_->value();
+  } else {
+    p.target.measure = static_cast<QualityMeasure>(measure_->currentData().toInt());
+    p.target.threshold = threshold_->value();
+  }
+  p.boundary = static_cast<refine::BoundaryPolicy>(boundary_->currentData().toInt());
+  p.strategy = static_cast<refine::Strategy>(strategy_->currentData().toInt());
+  p.max_iterations = iterations_->value();
+  p.time_limit = time_limit_->value();
+  p.max_growth = growth_->value();
+  p.insertion = insertion_->isChecked();
+  return p;
+}
+
+void RefinePanel::set_params(const refine::RefineParams& p) {
+  target_kind_->setCurrentIndex(p.target.classes.empty() ? 0 : 1);
+  measure_->setCurrentIndex(measure_->findData(static_cast<int>(p.target.measure)));
+  threshold_->setValue(p.target.threshold >= 0 ? p.target.threshold : refine::default_threshold(p.target.measure));
+  for (int i = 0; i < classes_->count(); ++i) {
+    const CellClass c = parse_cell_class(classes_->item(i)->text().toStdString());
+    const bool on = std::find(p.target.classes.begin(), p.target.classes.end(), c) != p.target.classes.end();
+    classes_->item(i)->setCheckState(on ? Qt::Checked : Qt::Unchecked);
+  }
+  min_degree_->setValue(p.target.min_degree);
+  boundary_->setCurrentIndex(boundary_->findData(static_cast<int>(p.boundary)));
+  strategy_->setCurrentIndex(strategy_->findData(static_cast<int>(p.strategy)));
+  iterations_->setValue(p.max_iterations);
+  time_limit_->setValue(p.time_limit);
+  growth_->setValue(p.max_growth);
+  insertion_->setChecked(p.insertion);
+}
+
+bool RefinePanel::step() { return start(false); }
+bool RefinePanel::run() { return start(true); }
+
+bool RefinePanel::start(bool whole_run) {
+  if (!item_ || running_) return false;
+  refine::RefineParams p = params();
+  if (target_kind_->currentIndex() == 1 && p.target.classes.empty()) {
+    status_->setText("Check at least one class.");
+    return false;
+  }
+  if (!whole_run) p.max_iterations = 1;
+  // A new target starts a new session.
+  const refine::RefineParams before = running_params_;
+  const bool same_target = rows_.size() > 1 && before.target.measure == p.target.measure && before.target.threshold == p.target.threshold &&
+                           before.target.classes == p.target.classes && before.target.min_degree == p.target.min_degree;
+  if (!same_target && rows_.size() > 1) {
+    const ItemId id = item_;
+    item_ = 0;
+    set_item(id);
+  }
+  running_params_ = p;
+  base_ = best_;
+  std::shared_ptr<const Mesh> from = best_ > 0 ? iteration_mesh(best_) : nullptr;
+  if (best_ > 0 && !from) {
+    status_->setText("The best mesh of this session was not kept (too large); start again from the input.");
+    return false;
+  }
+  // Rows after the best are superseded by the new ones.
+  rows_.resize(static_cast<std::size_t>(best_) + 1);
+  meshes_.resize(rows_.size());
+  evaluations_.resize(rows_.size());
+  whole_run_ = whole_run;
+  running_ = true;
+  progress_->setValue(0);
+  status_->setText(whole_run ? "Running..." : "One iteration...");
+  emit charts_wanted();
+  if (!ops_->refine_mesh(item_, p, from, false)) {
+    running_ = false;
+    status_->setText("Could not start: another job is running.");
+    update_buttons();
+    return false;
+  }
+  update_buttons();
+  return true;
+}
+
+void RefinePanel::stop() {
+  if (running_) jobs_->cancel();
+}
+
+void RefinePanel::on_iteration(ItemId id, const refine::Iteration& row, std::shared_ptr<const Mesh> mesh) {
+  if (!running_ || id != item_) return;
+  if (row.iteration == 0) {
+    if (base_ == 0) rows_.front() = row;
+    update_history();
+    update_summary();
+    return;
+  }
+  refine::Iteration r = row;
+  r.iteration = base_ + row.iteration;
+  rows_.push_back(r);
+  // Keep the meshes while they fit; beyond that only the input and the best stay.
+  std::size_t kept = 0;
+  for (const auto& m : meshes_)
+    if (m) kept += m->cell_count();
+  meshes_.push_back(kept + (mesh ? mesh->cell_count() : 0) <= kKeptCells ? mesh : nullptr);
+  evaluations_.push_back(nullptr);
+  // The best so far: a better worst value, or the same with fewer cells missing the target.
+  const QualityMeasure measure = running_params_.target.classes.empty() ? running_params_.target.measure : QualityMeasure::Shape;
+  auto better = [&](const refine::Iteration& a, const refine::Iteration& b) {
+    const double sa = lower_is_worse(measure) ? a.worst : -a.worst, sb = lower_is_worse(measure) ? b.worst : -b.worst;
+    return sa > sb || (sa == sb && a.below < b.below);
+  };
+  if (better(rows_.back(), rows_[static_cast<std::size_t>(best_)])) {
+    best_ = static_cast<int>(rows_.size()) - 1;
+    meshes_.back() = mesh;
+    added_best_ = false;
+  }
+  status_->setText(QStringLiteral("Iteration %1: worst %2 %3, %4 cells missing the target, %5 cells (%6)")
+                       .arg(r.iteration)
+                       .arg(measure_label())
+                       .arg(number(r.worst))
+                       .arg(count(r.below))
+                       .arg(count(r.cells))
+                       .arg(q(r.note)));
+  update_history();
+  update_summary();
+}
+
+void RefinePanel::on_refined(ItemId id, std::shared_ptr<const refine::RefineResult> result, ItemId) {
+  if (id != item_ || !running_) return;
+  running_ = false;
+  QString text = QStringLiteral("%1 (%2 s).").arg(q(result->reason)).arg(result->seconds, 0, 'f', 2);
+  if (!std::isnan(result->angle_bound))
+    text += QStringLiteral(" The boundary allows a minimum %1angle of %2° at most.").arg(doc_->find(item_)->mesh->cell_dimension == 3 ? "dihedral " : "").arg(result->angle_bound, 0, 'f', 1);
+  status_->setText(text);
+  progress_->setValue(1000);
+  progress_->setFormat(result->target_met ? "target met" : "done");
+  if (whole_run_ && best_ > 0) add_best();
+  update_history();
+  update_summary();
+  update_compare();
+  update_buttons();
+  if (best_ > 0) show_iteration(best_);
+}
+
+ItemId RefinePanel::add_best() {
+  const Item* item = doc_->find(item_);
+  auto mesh = iteration_mesh(best_);
+  if (!item || best_ == 0 || !mesh || added_best_) return 0;
+  const refine::Iteration& row = rows_[static_cast<std::size_t>(best_)];
+  const QString name = item->name;
+  scene_->clear_stand_in();
+  const ItemId input = item_;
+  adding_ = true;
+  doc_->undo_stack()->beginMacro("Refine " + name);
+  const ItemId added = ops_->add_derived_mesh(input, mesh,
+                                              QStringLiteral("%1 refined (worst %2 %3)").arg(name, measure_label(), number(row.worst, 3)),
+                                              QStringLiteral("refine (%1, boundary %2), iteration %3: worst %4 %5, %6 cells missing the target")
+                                                  .arg(q(refine::strategy_name(running_params_.strategy)), q(refine::boundary_policy_name(running_params_.boundary)))
+                                                  .arg(best_)
+                                                  .arg(measure_label(), number(row.worst))
+                                                  .arg(count(row.below)));
+  // The result replaces its input in the view (both are the same domain).
+  ops_->set_visible(input, false);
+  doc_->undo_stack()->endMacro();
+  adding_ = false;
+  added_best_ = true;
+  added_item_ = added;
+  update_buttons();
+  emit message("Added " + doc_->find(added)->name);
+  return added;
+}
+
+std::shared_ptr<const Mesh> RefinePanel::iteration_mesh(int k) const {
+  return k >= 0 && k < static_cast<int>(meshes_.size()) ? meshes_[static_cast<std::size_t>(k)] : nullptr;
+}
+
+std::shared_ptr<const MeshEvaluation> RefinePanel::evaluation(int k) {
+  if (k < 0 || k >= static_cast<int>(meshes_.size()) || !meshes_[static_cast<std::size_t>(k)]) return nullptr;
+  auto& e = evaluations_[static_cast<std::size_t>(k)];
+  if (!e) e = evaluate_mesh(*meshes_[static_cast<std::size_t>(k)]);
+  return e;
+}
+
+Index RefinePanel::worst_cell(int k) {
+  const auto e = evaluation(k);
+  if (!e || e->cells.shape.empty()) return -1;
+  return static_cast<Index>(std::min_element(e->cells.shape.begin(), e->cells.shape.end()) - e->cells.shape.begin());
+}
+
+void RefinePanel::show_iteration(int k) {
+  if (!item_ || k < 0 || k >= static_cast<int>(rows_.size())) return;
+  shown_ = k;
+  history_->set_marked(k);
+  if (k == 0) {
+    scene_->clear_stand_in();
+    return;
+  }
+  auto mesh = iteration_mesh(k);
+  if (!mesh) {
+    status_->setText(QStringLiteral("Iteration %1 was not kept (the session's meshes are large); the best and the input are.").arg(k));
+    return;
+  }
+  const Item* item = doc_->find(item_);
+  if (item && !doc_->shown(item_)) ops_->set_visible(item_, true);
+  scene_->set_stand_in(item_, mesh, evaluation(k), {worst_cell(k)});
+}
+
+QString RefinePanel::measure_label() const {
+  const refine::RefineParams p = rows_.size() > 1 ? running_params_ : params();
+  return q(measure_name(p.target.classes.empty() ? p.target.measure : QualityMeasure::Shape));
+}
+
+void RefinePanel::update_history() {
+  std::vector<double> worst, missing;
+  for (const auto& r : rows_) {
+    worst.push_back(r.worst);
+    missing.push_back(static_cast<double>(r.below));
+  }
+  history_->set_history(measure_label(), worst, missing);
+  history_->set_marked(shown_ < static_cast<int>(rows_.size()) ? shown_ : -1);
+}
+
+void RefinePanel::update_summary() {
+  if (rows_.empty()) {
+    summary_->clear();
+    return;
+  }
+  const auto& a = rows_.front();
+  const auto& b = rows_[static_cast<std::size_t>(best_)];
+  QString html = "<table cellspacing=0 cellpadding=2><tr><td></td><td align=right><b>input</b></td><td align=right><b>best</b> (iteration " +
+                 QString::number(best_) + ")</td></tr>";
+  auto row = [&](const QString& label, const QString& x, const QString& y) {
+    html += "<tr><td>" + label + "</td><td align=right>" + x + "</td><td align=right>" + y + "</td></tr>";
+  };
+  const bool known = !std::isnan(a.worst);
+  row("worst " + measure_label(), number(a.worst), best_ > 0 ? number(b.worst) : QString("-"));
+  row("missing the target", known ? count(a.below) : QString("-"), best_ > 0 ? count(b.below) : QString("-"));
+  row("cells", count(a.cells), best_ > 0 ? count(b.cells) : QString("-"));
+  row("vertices", count(a.vertices), best_ > 0 ? count(b.vertices) : QString("-"));
+  html += "</table>";
+  summary_->setText(html);
+}
+
+void RefinePanel::update_compare() {
+  const auto before = evaluation(0);
+  const auto after = best_ > 0 ? evaluation(best_) : nullptr;
+  if (!before) {
+    compare_->set_data("Before / after", {}, {});
+    return;
+  }
+  const QColor before_colour(150, 150, 150), after_colour(40, 120, 200);
+  std::vector<views::BarSeriesData> series;
+  QStringList categories;
+  const int kind = compare_kind_->currentIndex();
+  auto add = [&](const QString& name, const std::vector<double>& values, const QColor& colour) { series.push_back({name, values, colour}); };
+  if (kind == 0) {
+    constexpr int bins = 10;
+    for (int i = 0; i < bins; ++i) categories << QString::number(i / 10.0, 'f', 1);
+    for (const auto* e : {before.get(), after.get()}) {
+      if (!e) continue;
+      const Histogram h = make_histogram(e->cells.shape, 0.0, 1.0, bins);
+      std::vector<double> v(h.counts.begin(), h.counts.end());
+      v.front() += static_cast<double>(h.below);
+      add(e == before.get() ? "input" : "best", v, e == before.get() ? before_colour : after_colour);
+    }
+    compare_->set_data("Shape quality, input and best", categories, series);
+  } else if (kind == 1) {
+    for (const auto* e : {before.get(), after.get()}) {
+      if (!e) continue;
+      std::vector<double> v(e->angles.counts.begin(), e->angles.counts.end());
+      add(e == before.get() ? "input" : "best", v, e == before.get() ? before_colour : after_colour);
+    }
+    for (std::size_t i = 0; i < before->angles.counts.size(); ++i)
+      categories << QString::number(before->angles.lower + static_cast<double>(i) * before->angles.bin_width(), 'f', 0);
+    compare_->set_data(QStringLiteral("%1 angles (degrees), input and best").arg(meshes_.front()->cell_dimension == 3 ? "Dihedral" : "Triangle"), categories,
+                       series);
+  } else {
+    for (const auto& c : class_counts(before->cells.classification)) categories << q(class_name(c.cell_class));
+    for (const auto* e : {before.get(), after.get()}) {
+      if (!e) continue;
+      std::vector<double> v;
+      for (const auto& c : class_counts(e->cells.classification)) v.push_back(static_cast<double>(c.count));
+      add(e == before.get() ? "input" : "best", v, e == before.get() ? before_colour : after_colour);
+    }
+    compare_->set_data("Classes, input and best", categories, series);
+  }
+}
+
+void RefinePanel::update_buttons() {
+  const bool ready = item_ != 0 && !running_;
+  step_->setEnabled(ready);
+  run_->setEnabled(ready);
+  stop_->setEnabled(running_);
+  add_->setEnabled(ready && best_ > 0 && !added_best_ && iteration_mesh(best_));
+  worst_before_->setEnabled(item_ != 0);
+  worst_after_->setEnabled(item_ != 0 && best_ > 0);
+  csv_->setEnabled(rows_.size() > 1);
+  for (QWidget* w : std::initializer_list<QWidget*>{target_kind_, measure_, threshold_, classes_, min_degree_, boundary_, strategy_, iterations_,
+                                                     time_limit_, growth_, insertion_})
+    w->setEnabled(!running_);
+  if (!running_) update_target_widgets();
+}
+
+QString RefinePanel::history_csv() const {
+  QString out = "iteration,worst,below,cells,vertices,seconds,operations,note\n";
+  for (const auto& r : rows_)
+    out += QStringLiteral("%1,%2,%3,%4,%5,%6,%7,\"%8\"\n")
+               .arg(r.iteration)
+               .arg(r.worst, 0, 'g', 10)
+               .arg(r.below)
+               .arg(r.cells)
+               .arg(r.vertices)
+               .arg(r.seconds, 0, 'g', 6)
+               .arg(r.operations)
+               .arg(q(r.note));
+  return out;
+}
+
+}  // namespace amesh::app
