@@ -449,7 +449,6 @@ ItemId RefinePanel::add_best() {
   scene_->clear_stand_in();
   const ItemId input = item_;
   adding_ = true;
-  doc_->undo_stack()->beginMacro("Refine " + name);
   const ItemId added = ops_->add_derived_mesh(input, mesh,
                                               QStringLiteral("%1 refined (worst %2 %3)").arg(name, measure_label(), number(row.worst, 3)),
                                               QStringLiteral("refine (%1, boundary %2), iteration %3: worst %4 %5, %6 cells missing the target")
@@ -457,9 +456,6 @@ ItemId RefinePanel::add_best() {
                                                   .arg(best_)
                                                   .arg(measure_label(), number(row.worst))
                                                   .arg(count(row.below)));
-  // The result replaces its input in the view (both are the same domain).
-  ops_->set_visible(input, false);
-  doc_->undo_stack()->endMacro();
   adding_ = false;
   added_best_ = true;
   added_item_ = added;
@@ -498,9 +494,12 @@ void RefinePanel::show_iteration(int k) {
     status_->setText(QStringLiteral("Iteration %1 was not kept (the session's meshes are large); the best and the input are.").arg(k));
     return;
   }
-  const Item* item = doc_->find(item_);
-  if (item && !doc_->shown(item_)) ops_->set_visible(item_, true);
   scene_->set_stand_in(item_, mesh, evaluation(k), {worst_cell(k)});
+  const refine::Iteration& r = rows_[static_cast<std::size_t>(k)];
+  status_->setText(QStringLiteral("Showing iteration %1 in place of the input: worst %2 %3 (marked), %4 cells missing the target. Click iteration 0 for the input.")
+                       .arg(k)
+                       .arg(measure_label(), number(r.worst))
+                       .arg(count(r.below)));
 }
 
 QString RefinePanel::measure_label() const {

@@ -131,6 +131,8 @@ void Scene::sync() {
   if (stand_in_) {
     const Item* owner = doc_->find(stand_in_owner_);
     if (auto* m = mesh_layer(stand_in_owner_)) m->set_visible(false);
+    for (ItemId child : doc_->children(stand_in_owner_))  // e.g. the refinement's result, drawn over it
+      if (auto* m = mesh_layer(child)) m->set_visible(false);
     stand_in_->set_transform(owner->transform);
     stand_in_->set_visible(doc_->shown(stand_in_owner_) && !comparing());
   }

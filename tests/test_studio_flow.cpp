@@ -8,6 +8,7 @@
 #include <QCheckBox>
 #include <QComboBox>
 #include <QDockWidget>
+#include <QElapsedTimer>
 #include <QFileInfo>
 #include <QJsonDocument>
 #include <QJsonObject>
@@ -37,6 +38,8 @@
 #include "core/hull.h"
 #include "core/io/mesh_io.h"
 #include "core/quality.h"
+#include "core/refine/refine.h"
+#include "views/history_chart.h"
 #include "studio_support.h"
 
 using namespace amesh;
@@ -532,6 +535,107 @@ class TestStudioFlow : public QObject {
     w->operations()->remove(b);
     QVERIFY(!w->scene()->collision_view());
     QCOMPARE(panel->b(), ItemId{0});
+  }
+
+  void refinement_panel_runs_steps_stops_and_adds_the_result() {
+    auto w = make_window();
+    const ItemId box = open_and_wait(*w, kBox);
+    QVERIFY(box);
+    w->select_item(box);
+    QVERIFY(w->action("refine")->isEnabled());
+    w->action("refine")->trigger();
+    QCOMPARE(w->current_panel(), Panel::Refine);
+    app::RefinePanel* panel = w->refine_panel();
+    QCOMPARE(panel->item(), box);
+    const Mesh input = *w->document()->find(box)->mesh;
+    const double input_worst = quality_summary(cell_quality(input), QualityMeasure::Shape).worst;
+    // Step: one iteration, the session's history grows, the document does not change.
+    const int undo_base = w->document()->undo_stack()->count();
+    QTest::mouseClick(panel->step_button(), Qt::LeftButton);
+    QVERIFY(wait_idle(*w));
+    QCOMPARE(panel->history().size(), std::size_t{2});
+    QCOMPARE(panel->history()[0].worst, input_worst);
+    QVERIFY(panel->history()[1].worst > input_worst);
+    QCOMPARE(w->document()->undo_stack()->count(), undo_base);
+    QCOMPARE(panel->history_chart()->iterations(), 2);
+    // Run from there: the best mesh is added under the input in one undo step.
+    QTest::mouseClick(panel->run_button(), Qt::LeftButton);
+    QVERIFY(wait_idle(*w));
+    QVERIFY(panel->history().size() > 2);
+    QCOMPARE(w->document()->undo_stack()->count(), undo_base + 1);
+    const app::Item& made = w->document()->items().back();
+    QCOMPARE(made.parent, box);
+    QCOMPARE(panel->item(), box);  // selecting the result keeps the session
+    const double made_worst = quality_summary(cell_quality(*made.mesh), QualityMeasure::Shape).worst;
+    QCOMPARE(made_worst, panel->history()[static_cast<std::size_t>(panel->best_iteration())].worst);
+    QVERIFY(made_worst > input_worst);
+    // The CLI gives the same mesh from the same start: a run of the core from the step's result.
+    {
+      refine::RefineParams params = panel->params();
+      params.max_iterations = 1;
+      const refine::RefineResult first = refine::refine(input, params);
+      params = panel->params();
+      const refine::RefineResult second = refine::refine(first.mesh, params);
+      QCOMPARE(second.mesh.points, made.mesh->points);
+      QCOMPARE(second.mesh.cells, made.mesh->cells);
+    }
+    // Before/after charts: two series, as many counts before as input cells.
+    for (int kind = 0; kind < 3; ++kind) {
+      panel->compare_kind()->setCurrentIndex(kind);
+      QCOMPARE(panel->compare_chart()->series_data().size(), std::size_t{2});
+    }
+    panel->compare_kind()->setCurrentIndex(2);
+    double total = 0;
+    for (double v : panel->compare_chart()->series_data()[0].values) total += v;
+    QCOMPARE(total, static_cast<double>(input.cell_count()));
+    // A click on iteration 1 of the history shows that mesh in place of the result, drawn.
+    const QRectF plot = panel->history_chart()->chart()->plotArea();
+    const int k = 1;
+    const double x = plot.left() + plot.width() * k / (panel->history().size() - 1);
+    QTest::mouseClick(panel->history_chart()->viewport(), Qt::LeftButton, {}, panel->history_chart()->mapFromScene(QPointF(x, plot.center().y())));
+    QCOMPARE(panel->shown_iteration(), 1);
+    QVERIFY(w->scene()->stand_in_layer());
+    QCOMPARE(&w->scene()->stand_in_layer()->mesh(), panel->iteration_mesh(1).get());
+    QVERIFY(w->scene()->stand_in_layer()->visible());
+    QVERIFY(!w->scene()->mesh_layer(made.id)->visible());
+    QVERIFY(!w->scene()->mesh_layer(box)->visible());
+    // Iteration 0 is the input itself.
+    panel->show_iteration(0);
+    QVERIFY(!w->scene()->stand_in_layer());
+    QVERIFY(w->scene()->drawn(box));
+    // Undo: the result goes.
+    w->action("undo")->trigger();
+    QCOMPARE(w->document()->size(), std::size_t{1});
+    // Stop: a long run cancelled within a second leaves the document as it was.
+    const std::size_t before_stop = w->document()->size();
+    refine::RefineParams long_run = panel->params();
+    long_run.target.threshold = 0.99;
+    long_run.max_iterations = 100000;
+    panel->set_params(long_run);
+    QTest::mouseClick(panel->run_button(), Qt::LeftButton);
+    QTRY_VERIFY_WITH_TIMEOUT(panel->history().size() > 3, 20000);
+    QElapsedTimer timer;
+    timer.start();
+    QTest::mouseClick(panel->stop_button(), Qt::LeftButton);
+    QVERIFY(wait_idle(*w));
+    QVERIFY2(timer.elapsed() < 1500, qPrintable(QString::number(timer.elapsed())));
+    QCOMPARE(w->document()->size(), before_stop);
+    QVERIFY(panel->history().size() > 3);
+    QVERIFY(panel->add_button()->isEnabled());
+    QVERIFY(panel->history_csv().startsWith("iteration,worst,below"));
+  }
+
+  void refinement_refuses_what_it_cannot_refine() {
+    auto w = make_window();
+    const ItemId box = open_and_wait(*w, kBox);
+    w->select_item(box);
+    w->action("hull")->trigger();
+    QVERIFY(wait_idle(*w));
+    const ItemId hull = w->document()->items().back().id;
+    w->select_item(hull);
+    QCOMPARE(w->refine_panel()->item(), ItemId{0});
+    QVERIFY(!w->action("refine")->isEnabled());
+    QVERIFY(!w->refine_panel()->run_button()->isEnabled());
   }
 };
 

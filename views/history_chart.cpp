@@ -61,7 +61,7 @@ HistoryChart::HistoryChart(QWidget* parent) : QChartView(parent) {
 void HistoryChart::set_history(const QString& measure, const std::vector<double>& worst, const std::vector<double>& missing) {
   worst_ = worst;
   missing_ = missing;
-  y_worst_->setTitleText("worst " + measure);
+  y_worst_->setTitleText(measure);
   QList<QPointF> w, m;
   double lo = HUGE_VAL, hi = -HUGE_VAL, top = 0;
   for (std::size_t k = 0; k < worst.size(); ++k) {

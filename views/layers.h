@@ -52,6 +52,7 @@ class MeshLayer {
   void add_to(vtkRenderer* renderer);
   void remove_from(vtkRenderer* renderer);
   void set_visible(bool visible);
+  bool visible() const { return visible_; }
 
   // Per-cell values for Colouring::Quality (NaN/inf drawn grey), their range and legend title.
   void set_quality(const std::vector<double>& values, double lower, double upper, const std::string& title, bool low_is_bad);
