@@ -314,6 +314,25 @@ class TestRefine : public QObject {
     QVERIFY(r.boundary_bound > worst(flat));
   }
 
+  void shape_policy_splits_straight_boundaries() {
+    // One flat triangle (a blade): under keep nothing may change; under shape its long edge is
+    // split (the new vertex stays on it) and the domain stays exactly. (Its smallest angle is the
+    // domain's own: shape and the largest angle improve.)
+    const Mesh thin = test::single_cell(2, {0, 0, 10, 0, 5, 0.5});
+    RefineParams params;
+    params.target.measure = QualityMeasure::MaxAngle;
+    QVERIFY(!refine::refine(thin, params).changed);
+    const RefineResult r = check_invariants(thin, BoundaryPolicy::Shape, "thin triangle", 30, QualityMeasure::MaxAngle);
+    QVERIFY(r.changed);
+    QVERIFY(r.mesh.vertex_count() > 3);
+    QVERIFY2(worst(r.mesh, QualityMeasure::MaxAngle) <= 90.0 + 1e-9, qPrintable(QString::number(worst(r.mesh, QualityMeasure::MaxAngle))));
+    QVERIFY(worst(check_invariants(thin, BoundaryPolicy::Shape, "thin triangle", 30).mesh) > worst(thin));
+    for (std::size_t v = 3; v < r.mesh.vertex_count(); ++v) QVERIFY2(r.mesh.points[v * 2 + 1] >= 0, "a new vertex left the domain");
+    // 3D: a flat tetrahedron's faces may be split too; its volume stays.
+    const Mesh flat = test::single_cell(3, {0, 0, 0, 1, 0, 0, 0, 1, 0, 0.3, 0.3, 0.05});
+    check_invariants(flat, BoundaryPolicy::Shape, "flat tetrahedron", 30);
+  }
+
   void class_targets_and_history() {
     const Mesh m = box(6, 0.2, 12);
     RefineParams params;

@@ -10,10 +10,9 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <optional>
 #include <queue>
 #include <sstream>
-#include <cstdio>
-#include <cstdlib>
 
 #include "core/collision/predicates.h"
 #include "core/simplex.h"
@@ -619,11 +618,6 @@ class ImproverD final : public Improver {
     const Pt<D> old = p_[v];
     Pt<D> position = old;
     const double after = optimise(v, cells, position, kind, dir_[v], faces);
-    if (std::getenv("AMESH_REFINE_VERTEX") && v == std::atoi(std::getenv("AMESH_REFINE_VERTEX"))) {
-      std::fprintf(stderr, "smooth %d kind %d star %zu before %.5f after %.5f at (%g %g %g) -> (%g %g %g)\n", v, int(kind), cells.size(), before, after,
-                   old[0], old[1], D == 3 ? old[D - 1] : 0.0, position[0], position[1], D == 3 ? position[D - 1] : 0.0);
-      for (const Cell& c : cells) std::fprintf(stderr, "   cell %d %d %d %d q %.5f\n", c[0], c[1], c[2], D == 3 ? c[D] : -1, evaluate(c));
-    }
     if (!(after > before + improvement_margin(before))) return false;
     if (kind == kPlane || kind == kLine) snap_to_constraint(v, position);
     p_[v] = position;
@@ -777,6 +771,28 @@ class ImproverD final : public Improver {
 
   // ------------------------------------------------------------------ insertion
 
+  std::optional<Pt<D>> circumcentre(Index id) const {
+    simplex::Matrix<D> m{};
+    Pt<D> rhs{};
+    const Pt<D>& o = p_[c_[id][0]];
+    for (int i = 0; i < D; ++i) {
+      const auto e = simplex::sub<D>(p_[c_[id][i + 1]], o);
+      for (int k = 0; k < D; ++k) m[i][k] = 2 * e[k];
+      rhs[i] = simplex::dot<D>(e, e);
+    }
+    const double det = simplex::determinant<D>(m);
+    if (!(std::abs(det) > 0.0)) return std::nullopt;
+    Pt<D> centre{};
+    for (int k = 0; k < D; ++k) {
+      simplex::Matrix<D> mk = m;
+      for (int i = 0; i < D; ++i) mk[i][k] = rhs[i];
+      centre[k] = o[k] + simplex::determinant<D>(mk) / det;
+    }
+    for (double c : centre)
+      if (!std::isfinite(c)) return std::nullopt;
+    return centre;
+  }
+
   bool in_circumsphere(Index id, const Pt<D>& x) const {
     simplex::Vertices<D, D> v;
     for (int k = 0; k <= D; ++k) v[k] = p_[c_[id][k]];
@@ -856,30 +872,75 @@ class ImproverD final : public Improver {
   // neighbours, the cells whose circumsphere holds the barycentre), each shrunk until the new
   // vertex sees all of its faces and never grown across a constrained face; the new vertex is
   // smoothed within each, and the best is kept if it improves the worst cell it replaces.
+  // The cell holding x, walking from `start` towards it (-1: x lies outside the domain or beyond
+  // a constrained face, or the walk failed).
+  Index locate(Index start, const Pt<D>& x) const {
+    Index s = start;
+    for (int step = 0; step < 200; ++step) {
+      int exit = -1;
+      for (int i = 0; i <= D && exit < 0; ++i) {
+        Cell c = c_[s];
+        simplex::Vertices<D, D> vs;
+        for (int k = 0; k <= D; ++k) vs[k] = k == i ? x : p_[c[k]];
+        int sign = 0;
+        if constexpr (D == 3) {
+          sign = collision::orient3d(vs[0].data(), vs[1].data(), vs[2].data(), vs[3].data());
+        } else {
+          sign = collision::orient2d(vs[0].data(), vs[1].data(), vs[2].data());
+        }
+        if (sign < 0) exit = i;
+      }
+      if (exit < 0) return s;
+      const Index next = neighbour(s, exit);
+      if (next < 0 || reg_[next] != reg_[start]) return -1;
+      s = next;
+    }
+    return -1;
+  }
+
+  std::vector<Index> delaunay_cavity(Index seed, const Pt<D>& x) const {
+    std::vector<Index> cavity{seed};
+    for (std::size_t front = 0; front < cavity.size() && cavity.size() < kMaxCavity; ++front) {
+      const Index s = cavity[front];
+      for (int i = 0; i <= D; ++i) {
+        const Index nb = neighbour(s, i);
+        if (nb < 0 || reg_[nb] != reg_[seed]) continue;
+        if (std::find(cavity.begin(), cavity.end(), nb) != cavity.end()) continue;
+        if (in_circumsphere(nb, x)) cavity.push_back(nb);
+      }
+    }
+    return cavity;
+  }
+
+  // Inserts a vertex for `id`: several candidates are tried (at the barycentre: the cell alone,
+  // the cell and its neighbours, the cells whose circumsphere holds it; at the circumcentre, as in
+  // Delaunay refinement: its Delaunay cavity), each shrunk until the new vertex sees all of its
+  // faces and never grown across a constrained face; the new vertex is smoothed within each, and
+  // the best is kept if it improves the worst cell it replaces (which must include `id`).
   bool insert(Index id) {
-    if (live_ + 2 * D + 2 > max_cells_) return false;
+    if (live_ + D > max_cells_) return false;  // a cell alone becomes D + 1
     Pt<D> x{};
     for (Index w : c_[id])
       for (int k = 0; k < D; ++k) x[k] += p_[w][k] / (D + 1);
-    std::vector<std::vector<Index>> candidates;
-    candidates.push_back({id});
+    struct Candidate {
+      Pt<D> point;
+      Index seed;
+      std::vector<Index> cavity;
+    };
+    std::vector<Candidate> candidates;
+    candidates.push_back({x, id, {id}});
     std::vector<Index> near{id};
     for (int i = 0; i <= D; ++i) {
       const Index nb = neighbour(id, i);
       if (nb >= 0 && reg_[nb] == reg_[id]) near.push_back(nb);
     }
-    if (near.size() > 1) candidates.push_back(near);
-    std::vector<Index> delaunay{id};
-    for (std::size_t front = 0; front < delaunay.size() && delaunay.size() < kMaxCavity; ++front) {
-      const Index s = delaunay[front];
-      for (int i = 0; i <= D; ++i) {
-        const Index nb = neighbour(s, i);
-        if (nb < 0 || reg_[nb] != reg_[id]) continue;
-        if (std::find(delaunay.begin(), delaunay.end(), nb) != delaunay.end()) continue;
-        if (in_circumsphere(nb, x)) delaunay.push_back(nb);
-      }
+    if (near.size() > 1) candidates.push_back({x, id, near});
+    std::vector<Index> delaunay = delaunay_cavity(id, x);
+    if (delaunay.size() > near.size()) candidates.push_back({x, id, std::move(delaunay)});
+    if (const auto centre = circumcentre(id)) {
+      const Index holder = locate(id, *centre);
+      if (holder >= 0) candidates.push_back({*centre, holder, delaunay_cavity(holder, *centre)});
     }
-    if (delaunay.size() > near.size()) candidates.push_back(delaunay);
 
     const auto v = static_cast<Index>(p_.size());
     p_.push_back(x);
@@ -888,11 +949,14 @@ class ImproverD final : public Improver {
     std::vector<Index> best_cavity;
     std::vector<Cell> best_cells;
     Pt<D> best_position{};
-    for (auto& cavity : candidates) {
-      p_[v] = x;
+    Index best_seed = id;
+    for (auto& candidate : candidates) {
+      p_[v] = candidate.point;
       std::vector<Cell> created;
-      star_cavity(id, v, cavity, created);
-      if (created.empty()) continue;
+      std::vector<Index>& cavity = candidate.cavity;
+      star_cavity(candidate.seed, v, cavity, created);
+      if (created.empty() || std::find(cavity.begin(), cavity.end(), id) == cavity.end()) continue;
+      if (live_ + created.size() - cavity.size() > max_cells_) continue;
       double before = HUGE_VAL, old_volume = 0.0, new_volume = 0.0;
       for (Index s : cavity) {
         before = std::min(before, q_[s]);
@@ -900,7 +964,7 @@ class ImproverD final : public Improver {
       }
       for (const Cell& c : created) new_volume += volume(c);
       if (!(std::abs(new_volume - old_volume) <= 1e-9 * std::abs(old_volume))) continue;
-      Pt<D> position = x;
+      Pt<D> position = candidate.point;
       const double after = optimise(v, created, position, kInterior, Pt<D>{}, {});
       if (!(after > before + improvement_margin(before))) continue;
       // Compare cavities by how far the new worst lies above the old one.
@@ -910,6 +974,7 @@ class ImproverD final : public Improver {
         best_cavity = cavity;
         best_cells = std::move(created);
         best_position = position;
+        best_seed = candidate.seed;
       }
     }
     if (best_cells.empty()) {
@@ -938,8 +1003,9 @@ class ImproverD final : public Improver {
         std::vector<Index> cavity = best_cavity;
         cavity.push_back(behind);
         std::vector<Cell> created;
-        star_cavity(id, v, cavity, created);
+        star_cavity(best_seed, v, cavity, created);
         if (created.empty() || std::find(cavity.begin(), cavity.end(), behind) == cavity.end()) continue;
+        if (live_ + created.size() - cavity.size() > max_cells_) continue;
         double before = HUGE_VAL, old_volume = 0.0, new_volume = 0.0;
         for (Index s : cavity) {
           before = std::min(before, q_[s]);
@@ -969,15 +1035,77 @@ class ImproverD final : public Improver {
     return true;
   }
 
+  // Boundary shape policy: a new vertex at the barycentre of the constrained face opposite vertex
+  // i of `id` (a boundary edge in 2D, a boundary or interface triangle in 3D), splitting the cells
+  // on both sides of it; the vertex then slides within the face's line (plane). The domain's
+  // geometry is unchanged: the face is straight (flat) and its pieces stay in it.
+  bool split_face(Index id, int i) {
+    const Index other = neighbour(id, i);
+    if (live_ + (other >= 0 ? 2 : 1) * (D - 1) > max_cells_) return false;
+    std::array<Index, D> face{};
+    int n = 0;
+    for (int k = 0; k <= D; ++k)
+      if (k != i) face[n++] = c_[id][k];
+    Pt<D> x{};
+    for (Index w : face)
+      for (int k = 0; k < D; ++k) x[k] += p_[w][k] / D;
+    const Pt<D> direction = face_direction(face);  // the plane's normal (3D), the line's direction (2D)
+    std::vector<Index> split{id};
+    if (other >= 0) split.push_back(other);
+    const auto v = static_cast<Index>(p_.size());
+    p_.push_back(x);
+    star_.emplace_back();
+    std::vector<Cell> created;
+    double before = HUGE_VAL;
+    for (Index s : split) {
+      before = std::min(before, q_[s]);
+      for (int j = 0; j <= D; ++j) {
+        if (std::find(face.begin(), face.end(), c_[s][j]) == face.end()) continue;
+        Cell c = c_[s];
+        c[j] = v;
+        created.push_back(c);
+      }
+    }
+    // The pieces of the face, for the no-fold check of the sliding vertex.
+    std::vector<std::pair<std::array<Index, D>, Pt<D>>> pieces;
+    for (int j = 0; j < D; ++j) {
+      std::array<Index, D> piece = face;
+      piece[j] = v;
+      pieces.emplace_back(piece, face_vector(piece));
+    }
+    const Kind kind = D == 3 ? kPlane : kLine;
+    Pt<D> position = x;
+    const double after = optimise(v, created, position, kind, direction, pieces);
+    if (!(after > before + improvement_margin(before))) {
+      p_.pop_back();
+      star_.pop_back();
+      return false;
+    }
+    p_[v] = position;
+    std::vector<std::pair<Index, Index>> keep;  // (region, parent) per split cell
+    for (Index s : split) keep.emplace_back(reg_[s], parent_[s]);
+    const std::array<Index, D + 1> source = c_[id];
+    for (Index s : split) kill(s);
+    for (const Cell& c : created) {
+      // Each created cell came from one split cell: the one holding its other vertices.
+      std::size_t from = 0;
+      for (std::size_t k = 0; k < split.size(); ++k) {
+        bool all = true;
+        for (Index w : c)
+          if (w != v && !has(c_[split[k]], w)) all = false;
+        if (all) from = k;
+      }
+      add(c, keep[from].first, keep[from].second);
+    }
+    sources_.push_back(source);
+    kind_.push_back(kind);
+    dir_.push_back(direction);
+    return true;
+  }
+
   // ------------------------------------------------------------------ one cell
 
   bool improve_cell(Index id, PassStats& stats) {
-    if (std::getenv("AMESH_REFINE_DEBUG") && q_[id] < std::atof(std::getenv("AMESH_REFINE_DEBUG"))) {
-      std::fprintf(stderr, "cell %d q %.4f:", id, q_[id]);
-      for (int i = 0; i <= D; ++i) std::fprintf(stderr, " v%d%s", c_[id][i], kind_[c_[id][i]] == kFixed ? "F" : "");
-      for (int i = 0; i <= D; ++i) std::fprintf(stderr, " face%d:%s", i, constrained(id, i) ? "C" : "-");
-      std::fprintf(stderr, "\n");
-    }
     // Topological changes first: they are cheap and keep the vertex count.
     const Cell cell = c_[id];
     if constexpr (D == 3) {
@@ -1006,6 +1134,13 @@ class ImproverD final : public Improver {
     if (insertion_ && insert(id)) {
       ++stats.insertions;
       return true;
+    }
+    if (insertion_ && policy_ == BoundaryPolicy::Shape) {
+      for (int i = 0; i <= D; ++i)
+        if (constrained(id, i) && split_face(id, i)) {
+          ++stats.insertions;
+          return true;
+        }
     }
     if (smoothed) return true;
     // Stuck: the cell's vertices may be held by their other cells. Smooth the vertices around
