@@ -81,9 +81,14 @@ RefinePanel::RefinePanel(Document* document, Operations* operations, JobRunner* 
                         "free: boundary vertices may move anywhere that keeps every cell positive");
   form->addRow("Boundary", boundary_);
   strategy_ = new QComboBox(this);
+  strategy_->addItem("auto (combined in 3D, improve in 2D)", static_cast<int>(refine::Strategy::Auto));
   strategy_->addItem("improve (smooth, flip, insert)", static_cast<int>(refine::Strategy::Improve));
+  strategy_->addItem("combined (TetGen, then improve)", static_cast<int>(refine::Strategy::Combined));
+  strategy_->addItem("engine (TetGen -r)", static_cast<int>(refine::Strategy::Engine));
   strategy_->addItem("thesis (barycentres, remesh)", static_cast<int>(refine::Strategy::Thesis));
   strategy_->setToolTip("improve: smoothing, flips, edge removal and vertex insertion, each kept only when it lifts the worst cell it replaces\n"
+                        "combined: TetGen refines the mesh (-r -q1.4/15 -O9/7 -o/135), then improve goes on from its result (tetrahedra)\n"
+                        "engine: TetGen's refinement of the existing mesh only\n"
                         "thesis: the barycentre of every cell missing the target inserted and the domain remeshed (kept only if better)");
   form->addRow("Strategy", strategy_);
   iterations_ = new QSpinBox(this);
@@ -426,7 +431,26 @@ void RefinePanel::on_iteration(ItemId id, const refine::Iteration& row, std::sha
 void RefinePanel::on_refined(ItemId id, std::shared_ptr<const refine::RefineResult> result, ItemId) {
   if (id != item_ || !running_) return;
   running_ = false;
+  // Auto on tetrahedra streams local improvement; when TetGen-first won, its history replaces it.
+  const refine::Strategy streamed = running_params_.strategy == refine::Strategy::Auto ? refine::Strategy::Improve : running_params_.strategy;
+  if (result->strategy_used != streamed) {
+    rows_.resize(static_cast<std::size_t>(base_) + 1);
+    meshes_.resize(rows_.size());
+    evaluations_.resize(rows_.size());
+    best_ = base_;
+    for (std::size_t k = 1; k < result->history.size(); ++k) {
+      refine::Iteration r = result->history[k];
+      r.iteration = base_ + static_cast<int>(k);
+      rows_.push_back(r);
+      const bool is_best = result->changed && k == result->best_iteration;
+      meshes_.push_back(is_best ? std::make_shared<const Mesh>(result->mesh) : nullptr);
+      evaluations_.push_back(nullptr);
+      if (is_best) best_ = r.iteration;
+    }
+    added_best_ = false;
+  }
   QString text = QStringLiteral("%1 (%2 s).").arg(q(result->reason)).arg(result->seconds, 0, 'f', 2);
+  for (const std::string& w : result->warnings) text += " " + q(w) + ".";
   if (!std::isnan(result->angle_bound))
     text += QStringLiteral(" The boundary allows a minimum %1angle of %2° at most.").arg(doc_->find(item_)->mesh->cell_dimension == 3 ? "dihedral " : "").arg(result->angle_bound, 0, 'f', 1);
   status_->setText(text);

@@ -19,7 +19,7 @@ namespace amesh::cli {
 
 const char* const kRefineHelp =
     "usage: amesh refine IN -o OUT [--measure M] [--below Q | --class C[,C...] [--min-degree P]]\n"
-    "                   [--boundary keep|shape|free] [--strategy improve|thesis] [--engine E]\n"
+    "                   [--boundary keep|shape|free] [--strategy S] [--engine E]\n"
     "                   [--max-iterations N] [--time-limit S] [--max-growth F] [--no-insertion]\n"
     "                   [--history H.csv] [--json]\n"
     "  Improves the cells that miss a target, worst first, and writes the best mesh seen: its worst\n"
@@ -34,9 +34,14 @@ const char* const kRefineHelp =
     "  --boundary keep  (default) boundary vertices and faces, region interfaces, every region's\n"
     "                   volume exactly as given; shape: boundary vertices may slide within flat\n"
     "                   facets and along straight edges; free: they may move anywhere\n"
-    "  --strategy improve (default) smoothing, flips, edge removal and vertex insertion;\n"
-    "             thesis  the thesis' method: barycentres of the tagged cells inserted and the\n"
-    "                     domain remeshed by --engine (cgal2d / tetgen) with the boundary kept\n"
+    "  --strategy auto     (default) combined for tetrahedra, improve for triangles\n"
+    "             improve  smoothing, flips, edge removal and vertex insertion (boundary edges\n"
+    "                      and faces split under --boundary shape)\n"
+    "             combined TetGen refines the mesh first (engine), then improve from its result\n"
+    "             engine   TetGen refines the mesh itself: -r with -q1.4/15 -O9/7 -o/135 (-Y under\n"
+    "                      keep; the target's angle or radius-edge bound where it has one)\n"
+    "             thesis   the thesis' method: barycentres of the tagged cells inserted and the\n"
+    "                      domain remeshed by --engine (cgal2d / tetgen) with the boundary kept\n"
     "  --max-iterations N (default 30), --time-limit S (0: none), --max-growth F (at most F x the\n"
     "                   input's cells, default 3), --no-insertion (improve: no new vertices)\n"
     "  --history H.csv  one row per iteration: worst, cells missing the target, class counts,\n"
@@ -121,8 +126,6 @@ int run_refine(const std::vector<std::string>& argv, std::ostream& out) {
   } catch (const InvalidArgumentError& e) {
     throw UsageError(e.what());
   }
-  if (params.strategy == refine::Strategy::Engine)
-    throw UsageError("--strategy engine (TetGen's -r mode) is not available yet; use improve or thesis");
   if (args.value("--class")) {
     if (args.value("--below")) throw UsageError("--below and --class exclude each other");
     if (args.value("--measure")) throw UsageError("--class targets use shape as the objective; --measure does not apply");
@@ -139,7 +142,7 @@ int run_refine(const std::vector<std::string>& argv, std::ostream& out) {
   params.max_growth = args.real("--max-growth", params.max_growth, 1.0, 1000.0);
   params.insertion = !args.flag("--no-insertion");
   if (auto e = args.value("--engine")) {
-    if (params.strategy != refine::Strategy::Thesis) throw UsageError("--engine applies to --strategy thesis");
+    if (params.strategy == refine::Strategy::Improve) throw UsageError("--engine does not apply to --strategy improve");
     params.engine = *e;
   }
 

@@ -81,8 +81,9 @@ double hull_measure(const Mesh& m) {
 
 // Checks every invariant of refine() for one input, policy and target.
 RefineResult check_invariants(const Mesh& input, BoundaryPolicy policy, const std::string& what, int iterations = 30,
-                              QualityMeasure measure = QualityMeasure::Shape) {
+                              QualityMeasure measure = QualityMeasure::Shape, Strategy strategy = Strategy::Auto) {
   RefineParams params;
+  params.strategy = strategy;
   params.boundary = policy;
   params.max_iterations = iterations;
   params.target.measure = measure;
@@ -189,13 +190,49 @@ class TestRefine : public QObject {
     }
   }
 
+  void engine_and_combined_strategies_keep_every_invariant() {
+    AMESH_REQUIRE_SHARED_DATA();
+    const Mesh elephant = io::read_mesh(test::shared_file("meshes/tet/elephant.1.node"));
+    const Mesh sphere = io::read_mesh(test::shared_file("meshes/tet/sphere_cgal.mesh"));
+    for (const Mesh* m : {&elephant, &sphere}) {
+      for (Strategy strategy : {Strategy::Engine, Strategy::Combined}) {
+        for (BoundaryPolicy policy : {BoundaryPolicy::Keep, BoundaryPolicy::Shape}) {
+          const RefineResult r = check_invariants(*m, policy, "shared mesh", 30, QualityMeasure::Shape, strategy);
+          QVERIFY(r.changed);
+        }
+      }
+    }
+    // TetGen -rYq1.4/15O9/7o/135 alone reaches 0.182 on the elephant; after it, local improvement
+    // lifts the worst cell above the issue's goal of 0.3.
+    RefineParams params;
+    params.strategy = Strategy::Engine;
+    const double tetgen = worst(refine::refine(elephant, params).mesh);
+    QVERIFY2(std::abs(tetgen - 0.182) < 0.002, qPrintable(QString::number(tetgen)));
+    params.strategy = Strategy::Combined;
+    const double combined = worst(refine::refine(elephant, params).mesh);
+    QVERIFY2(combined >= 0.3, qPrintable(QString::number(combined)));
+    // A flat-faceted box under keep: TetGen flips faces within facets, so its pass is refused
+    // (and said so); the combined strategy goes on with local improvement alone.
+    const Mesh b = box(5, 0.3, 7);
+    params.boundary = BoundaryPolicy::Keep;
+    const RefineResult r = refine::refine(b, params);
+    QVERIFY(!r.warnings.empty());
+    QVERIFY2(r.warnings.front().find("keep forbids") != std::string::npos, r.warnings.front().c_str());
+    QVERIFY(worst(r.mesh) > worst(b));
+  }
+
   void elephant_beats_tetgen_on_the_worst_cell() {
     AMESH_REQUIRE_SHARED_DATA();
-    // TetGen -rYq1.4/15O9/7o/135 reaches min shape 0.182 on this mesh (issue 10's table).
+    // TetGen -rYq1.4/15O9/7o/135 reaches min shape 0.182 on this mesh (issue 10's table); local
+    // improvement alone does better, the default (auto) better still.
     const Mesh m = io::read_mesh(test::shared_file("meshes/tet/elephant.1.node"));
     RefineParams params;
+    params.strategy = Strategy::Improve;
+    QVERIFY2(worst(refine::refine(m, params).mesh) > 0.2, "improve");
+    params.strategy = Strategy::Auto;
     const RefineResult r = refine::refine(m, params);
-    QVERIFY2(worst(r.mesh) > 0.2, qPrintable(QString::number(worst(r.mesh))));
+    QVERIFY2(worst(r.mesh) >= 0.3, qPrintable(QString::number(worst(r.mesh))));
+    QVERIFY(r.strategy_used == Strategy::Combined);
     QVERIFY(!std::isnan(r.boundary_bound));
     QVERIFY(r.boundary_bound >= worst(r.mesh));
     QCOMPARE(r.bound_face.size(), std::size_t{3});

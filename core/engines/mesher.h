@@ -85,6 +85,8 @@ struct Capabilities {
   bool regions = true;
   bool holes = true;
   std::vector<std::string> options;  // names accepted in MeshRequest::engine_options
+  bool refines_meshes = false;       // Mesher::refine_mesh takes an existing mesh
+  std::vector<std::string> refine_options;  // names accepted by refine_mesh in engine_options
 };
 
 class Mesher {
@@ -95,6 +97,11 @@ class Mesher {
   virtual Capabilities capabilities() const = 0;
   // Meshes the request; throws InvalidArgumentError (unsupported request), EngineError, Cancelled.
   virtual MeshResult mesh(const MeshRequest& request, const CancelFlag* cancel = nullptr) const = 0;
+  // Refines an existing mesh of this engine's dimension (its boundary and region interfaces as
+  // constraints) with the request's quality bounds, split_boundary and engine_options (the input
+  // PLC of the request is not used). Engines without Capabilities::refines_meshes throw
+  // InvalidArgumentError.
+  virtual MeshResult refine_mesh(const Mesh& mesh, const MeshRequest& request, const CancelFlag* cancel = nullptr) const;
 };
 
 // The registry: every engine built into this program.

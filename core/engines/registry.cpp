@@ -20,6 +20,10 @@ std::unique_ptr<Mesher> make_engine(const std::string& name) {
   throw InvalidArgumentError("unknown engine '" + name + "' (available: " + known + ")");
 }
 
+MeshResult Mesher::refine_mesh(const Mesh&, const MeshRequest&, const CancelFlag*) const {
+  throw InvalidArgumentError("engine " + name() + " cannot refine an existing mesh");
+}
+
 MeshResult begin_result(const Mesher& engine, const MeshRequest& request) {
   MeshResult result;
   result.report.engine = engine.name();

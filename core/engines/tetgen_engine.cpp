@@ -14,6 +14,7 @@
 
 #include "core/engines/engine_factories.h"
 #include "core/engines/isolated.h"
+#include "core/hull.h"
 #include "core/engines/self_intersections.h"
 #include "core/quality.h"
 #include "core/geometry.h"
@@ -155,7 +156,81 @@ class TetgenEngine : public Mesher {
     c.min_dihedral = true;
     c.keep_boundary = true;
     c.options = {"refinement_passes"};
+    c.refines_meshes = true;
+    c.refine_options = {"optimisation_level", "optimisation_kinds", "max_dihedral"};
     return c;
+  }
+
+  // TetGen's -r: the tetrahedra, their regions (A) and the boundary and interface faces as the
+  // input; q radius-edge/min-dihedral, Y to keep the boundary, O level/kinds (mesh optimisation),
+  // o/ the largest dihedral angle the optimisation aims at.
+  MeshResult refine_mesh(const Mesh& mesh, const MeshRequest& request, const CancelFlag* cancel) const override {
+    if (mesh.dimension != 3 || mesh.cell_dimension != 3) throw InvalidMeshError("tetgen: refinement needs a tetrahedral mesh");
+    if (request.radius_edge > 0 && request.radius_edge < 1.0)
+      throw InvalidArgumentError("tetgen: a radius-edge ratio below 1.0 is not reachable (TetGen's refinement needs >= 1.0)");
+    double level = 2, kinds = 7, max_dihedral = 0;
+    for (const auto& [key, value] : request.engine_options) {
+      if (key == "optimisation_level" && value >= 0 && value <= 10 && value == std::floor(value)) level = value;
+      else if (key == "optimisation_kinds" && value >= 0 && value <= 7 && value == std::floor(value)) kinds = value;
+      else if (key == "max_dihedral" && value > 90 && value < 180) max_dihedral = value;
+      else throw InvalidArgumentError("tetgen: refine option " + key + " = " + std::to_string(value) + " is unknown or out of range (optimisation_level 0..10, optimisation_kinds 0..7, max_dihedral 90..180)");
+    }
+    check_cancel(cancel);
+    const auto start_time = std::chrono::steady_clock::now();
+    MeshResult result;
+    result.report.engine = name();
+    result.report.input_points = mesh.vertex_count();
+    std::ostringstream sw;
+    sw.precision(17);
+    sw << "rzQ";
+    if (mesh.has_regions()) sw << 'A';
+    sw << 'q' << (request.radius_edge > 0 ? request.radius_edge : 2.0);
+    if (request.min_dihedral > 0) sw << '/' << request.min_dihedral;
+    if (!request.split_boundary) sw << 'Y';
+    sw << 'O' << level << '/' << kinds;
+    if (max_dihedral > 0) sw << "o/" << max_dihedral;
+    std::string switches = sw.str();
+    result.report.options = "tetrahedralize(\"" + switches + "\") on the existing mesh";
+    HullOptions h;
+    h.interfaces = mesh.has_regions();
+    h.compact = false;
+    const Mesh faces = hull(mesh, h);
+    auto work = [&]() -> std::string {
+      tetgenio in, out;
+      in.firstnumber = 0;
+      in.mesh_dim = 3;
+      in.numberofpoints = static_cast<int>(mesh.vertex_count());
+      in.pointlist = copy_array(mesh.points.data(), mesh.points.size());
+      in.numberoftetrahedra = static_cast<int>(mesh.cell_count());
+      in.numberofcorners = 4;
+      in.tetrahedronlist = copy_array(mesh.cells.data(), mesh.cells.size());
+      if (mesh.has_regions()) {
+        in.numberoftetrahedronattributes = 1;
+        in.tetrahedronattributelist = new REAL[mesh.cell_count()];
+        for (std::size_t c = 0; c < mesh.cell_count(); ++c) in.tetrahedronattributelist[c] = mesh.regions[c];
+      }
+      in.numberoftrifaces = static_cast<int>(faces.cell_count());
+      in.trifacelist = copy_array(faces.cells.data(), faces.cells.size());
+      in.trifacemarkerlist = new int[faces.cell_count()];
+      for (std::size_t f = 0; f < faces.cell_count(); ++f) in.trifacemarkerlist[f] = 1;
+      try {
+        tetrahedralize(switches.data(), &in, &out, nullptr, nullptr);
+      } catch (int code) {
+        throw EngineError("tetgen: " + tetgen_error(code));
+      } catch (const std::bad_alloc&) {
+        throw EngineError("tetgen: out of memory");
+      }
+      if (out.numberoftetrahedra <= 0) throw EngineError("tetgen: the refined mesh has no tetrahedra");
+      return pack_reply({}, to_mesh(out));
+    };
+    WorkerReply reply = unpack_reply(run_isolated(work, cancel, "tetgen", memory_budget_for(request)), "tetgen");
+    result.mesh = std::move(reply.mesh);
+    if (!mesh.has_regions()) result.mesh.regions.clear();
+    result.report.vertices = result.mesh.vertex_count();
+    result.report.cells = result.mesh.cell_count();
+    result.report.steiner_points = result.report.vertices > mesh.vertex_count() ? result.report.vertices - mesh.vertex_count() : 0;
+    result.report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_time).count();
+    return result;
   }
 
   MeshResult mesh(const MeshRequest& request, const CancelFlag* cancel) const override {

@@ -1,6 +1,7 @@
 #include "core/refine/refine.h"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <iomanip>
@@ -171,6 +172,66 @@ Mesh thesis_step(const Mesh& mesh, const std::vector<std::uint8_t>& missing, con
   return compact_vertices(kept);
 }
 
+// The boundary and interface faces by their corners' coordinates (vertex numbering aside).
+std::vector<std::array<double, 9>> boundary_faces_key(const Mesh& m) {
+  HullOptions h;
+  h.interfaces = m.has_regions();
+  h.compact = false;
+  const Mesh faces = hull(m, h);
+  std::vector<std::array<double, 9>> key;
+  key.reserve(faces.cell_count());
+  for (std::size_t f = 0; f < faces.cell_count(); ++f) {
+    std::array<std::array<double, 3>, 3> corners{};
+    for (std::size_t i = 0; i < 3; ++i)
+      for (std::size_t k = 0; k < 3; ++k) corners[i][k] = faces.points[static_cast<std::size_t>(faces.cells[f * 3 + i]) * 3 + k];
+    std::sort(corners.begin(), corners.end());
+    std::array<double, 9> flat{};
+    for (std::size_t i = 0; i < 9; ++i) flat[i] = corners[i / 3][i % 3];
+    key.push_back(flat);
+  }
+  std::sort(key.begin(), key.end());
+  return key;
+}
+
+// The engine strategy's pass: the engine refines the mesh itself (TetGen's -r with -q, -O, -o/;
+// -Y under keep), aiming at the target where the engine knows the measure.
+Mesh engine_step(const Mesh& mesh, const RefineParams& params, const CancelFlag* cancel) {
+  const auto engine = engines::make_engine(params.engine.empty() ? "tetgen" : params.engine);
+  if (!engine->capabilities().refines_meshes)
+    throw InvalidArgumentError("refine: engine " + engine->name() + " cannot refine an existing mesh (tetgen can)");
+  engines::MeshRequest request;
+  request.input.dimension = 3;
+  request.radius_edge = 1.4;
+  request.min_dihedral = 15.0;
+  request.split_boundary = params.boundary == BoundaryPolicy::Free;  // -Y under keep and shape
+  request.engine_options["optimisation_level"] = 9;
+  request.engine_options["optimisation_kinds"] = 7;
+  request.engine_options["max_dihedral"] = 135;
+  const Target& t = params.target;
+  if (t.classes.empty() && t.measure == QualityMeasure::MinAngle) request.min_dihedral = std::min(threshold_of(t), 70.0);
+  if (t.classes.empty() && t.measure == QualityMeasure::MaxAngle) request.engine_options["max_dihedral"] = std::clamp(threshold_of(t), 91.0, 179.0);
+  if (t.classes.empty() && t.measure == QualityMeasure::RadiusEdgeRatio) request.radius_edge = std::max(1.0, threshold_of(t));
+  request.max_cells = static_cast<std::size_t>(std::ceil(params.max_growth * static_cast<double>(mesh.cell_count())));
+  Mesh out = engine->refine_mesh(mesh, request, cancel).mesh;
+  // TetGen's -Y keeps the boundary's geometry, yet its optimisation may flip faces within flat
+  // facets: under keep the faces themselves must stay.
+  if (params.boundary == BoundaryPolicy::Keep && boundary_faces_key(out) != boundary_faces_key(mesh))
+    throw engines::EngineError(engine->name() + " changed boundary or interface faces (flips within flat facets), which keep forbids; "
+                               "--boundary shape allows it");
+  if (params.boundary == BoundaryPolicy::Shape) {
+    // Flips within facets it judged flat must leave every region's volume where it was.
+    std::map<Index, double> before, after;
+    for (std::size_t c = 0; c < mesh.cell_count(); ++c) before[mesh.has_regions() ? mesh.regions[c] : 0] += cell_measure(mesh, c);
+    for (std::size_t c = 0; c < out.cell_count(); ++c) after[out.has_regions() ? out.regions[c] : 0] += cell_measure(out, c);
+    for (const auto& [region, volume] : before) {
+      const auto it = after.find(region);
+      if (before.size() != after.size() || it == after.end() || !(std::abs(it->second - volume) <= 1e-12 * std::abs(volume)))
+        throw engines::EngineError(engine->name() + " changed the volume of region " + std::to_string(region) + ", which shape forbids");
+    }
+  }
+  return out;
+}
+
 }  // namespace
 
 double default_threshold(QualityMeasure measure) {
@@ -205,6 +266,8 @@ std::string_view strategy_name(Strategy strategy) {
     case Strategy::Improve: return "improve";
     case Strategy::Thesis: return "thesis";
     case Strategy::Engine: return "engine";
+    case Strategy::Combined: return "combined";
+    case Strategy::Auto: return "auto";
   }
   return "improve";
 }
@@ -213,12 +276,14 @@ Strategy parse_strategy(std::string_view name) {
   if (name == "improve") return Strategy::Improve;
   if (name == "thesis") return Strategy::Thesis;
   if (name == "engine") return Strategy::Engine;
-  throw InvalidArgumentError("unknown refinement strategy '" + std::string(name) + "' (improve, thesis or engine)");
+  if (name == "combined") return Strategy::Combined;
+  if (name == "auto") return Strategy::Auto;
+  throw InvalidArgumentError("unknown refinement strategy '" + std::string(name) + "' (auto, improve, combined, engine or thesis)");
 }
 
 std::vector<std::uint8_t> cells_missing(const Mesh& mesh, const Target& target) { return evaluate(mesh, target).missing; }
 
-RefineResult refine(const Mesh& input, const RefineParams& params, Progress* progress, const std::string& name) {
+RefineResult refine_one(const Mesh& input, const RefineParams& params, Progress* progress, const std::string& name) {
   const auto start = Clock::now();
   validate(input, name);
   check_params(params);
@@ -226,10 +291,12 @@ RefineResult refine(const Mesh& input, const RefineParams& params, Progress* pro
     throw InvalidMeshError(name + ": refinement needs triangles in the plane or tetrahedra (this mesh has " +
                            std::string(cell_kind_plural(input.cell_dimension)) + " in R^" + std::to_string(input.dimension) + ")");
   if (input.cell_count() == 0) throw InvalidMeshError(name + ": the mesh has no cells");
-  if (params.strategy == Strategy::Engine && input.dimension != 3)
-    throw InvalidArgumentError("refine: the engine strategy (TetGen's -r) needs a tetrahedral mesh");
+  const bool uses_engine = params.strategy == Strategy::Engine || params.strategy == Strategy::Combined;
+  if (uses_engine && input.dimension != 3)
+    throw InvalidArgumentError("refine: the " + std::string(strategy_name(params.strategy)) + " strategy (TetGen's -r) needs a tetrahedral mesh");
 
   RefineResult result;
+  result.strategy_used = params.strategy;
   const OrientationCount orientation = count_orientations(input);
   if (orientation.mixed()) {
     std::size_t first = 0;
@@ -269,8 +336,9 @@ RefineResult refine(const Mesh& input, const RefineParams& params, Progress* pro
   Mesh best = work;
   const int total = std::max(1, params.max_iterations);
 
+  const Strategy strategy = params.strategy;
   std::unique_ptr<detail::Improver> improver;
-  if (params.strategy == Strategy::Improve)
+  if (strategy == Strategy::Improve)
     improver = detail::Improver::make(work, measure, params.boundary, params.insertion, max_cells);
   const double requeue = target.classes.empty() ? detail::Improver::to_objective(measure, threshold_of(target)) : -HUGE_VAL;
 
@@ -290,18 +358,33 @@ RefineResult refine(const Mesh& input, const RefineParams& params, Progress* pro
     Mesh next;
     std::size_t operations = 0;
     std::string note;
-    if (params.strategy == Strategy::Improve) {
+    // Combined: the engine's pass first, local improvement from the better of its result and the input.
+    const bool engine_pass = strategy == Strategy::Engine || (strategy == Strategy::Combined && !improver);
+    if (engine_pass) {
+      try {
+        next = engine_step(work, params, cancel);
+        operations = next.cell_count() != work.cell_count() || next.points != work.points ? 1 : 0;
+        note = "engine pass (TetGen -r)";
+      } catch (const engines::EngineError& e) {
+        if (strategy == Strategy::Engine) {
+          result.reason = std::string("the engine's pass is not usable: ") + e.what();
+          break;
+        }
+        result.warnings.push_back(std::string("the engine's pass is not usable, local improvement only: ") + e.what());
+        next = work;
+        operations = 1;  // not an end: the improvement follows
+        note = "engine pass failed";
+      }
+    } else if (strategy == Strategy::Thesis) {
+      next = thesis_step(work, current.missing, params.engine, cancel);
+      operations = current.row.below;
+      note = "inserted " + std::to_string(current.row.below) + " barycentres, remeshed";
+    } else {
       const auto stats = improver->pass(current.missing, requeue, [&] { return (cancel && cancel->load()) || time_up(); });
       progress_check(progress);
       operations = stats.operations();
       note = stats.note();
       next = improver->mesh();
-    } else if (params.strategy == Strategy::Thesis) {
-      next = thesis_step(work, current.missing, params.engine, cancel);
-      operations = current.row.below;
-      note = "inserted " + std::to_string(current.row.below) + " barycentres, remeshed";
-    } else {
-      throw InvalidArgumentError("refine: the engine strategy is not available in this build");
     }
     Evaluated e = evaluate(next, target);
     e.row.iteration = it;
@@ -310,9 +393,10 @@ RefineResult refine(const Mesh& input, const RefineParams& params, Progress* pro
     e.row.note = note;
     result.history.push_back(e.row);
     if (progress) progress->set(static_cast<double>(it) / total);
-    if ((progress && progress->wants_results()) || params.on_iteration) {
+    const bool publish = params.publish && progress && progress->wants_results();
+    if (publish || params.on_iteration) {
       auto shared = std::make_shared<const Mesh>(next);
-      if (progress && progress->wants_results()) progress->publish("iteration " + std::to_string(it), shared);
+      if (publish) progress->publish("iteration " + std::to_string(it), shared);
       if (params.on_iteration) params.on_iteration(e.row, shared);
     }
     const bool improved = better(e.row, best_row, measure);
@@ -321,9 +405,22 @@ RefineResult refine(const Mesh& input, const RefineParams& params, Progress* pro
       best = next;
       result.best_iteration = static_cast<std::size_t>(it);
     }
-    if (params.strategy == Strategy::Thesis) {
+    if (strategy == Strategy::Thesis) {
       // The thesis' method goes on from its own result, better or not.
       work = std::move(next);
+    } else if (engine_pass) {
+      if (improved) work = std::move(next);
+      if (strategy == Strategy::Engine && !improved) {
+        result.reason = "another engine pass does not improve the mesh";
+        current = std::move(e);
+        break;
+      }
+      if (strategy == Strategy::Combined) {
+        // Go on from the better of the two, whichever it is.
+        improver = detail::Improver::make(work, measure, params.boundary, params.insertion, max_cells);
+        current = improved ? std::move(e) : evaluate(work, target);
+        continue;
+      }
     }
     current = std::move(e);
     if (operations == 0) {
@@ -358,6 +455,36 @@ RefineResult refine(const Mesh& input, const RefineParams& params, Progress* pro
   }
   result.seconds = seconds_since(start);
   return result;
+}
+
+RefineResult refine(const Mesh& input, const RefineParams& params, Progress* progress, const std::string& name) {
+  if (params.strategy != Strategy::Auto) return refine_one(input, params, progress, name);
+  RefineParams p = params;
+  p.strategy = Strategy::Improve;
+  if (input.dimension != 3 || input.cell_dimension != 3) return refine_one(input, p, progress, name);
+  // Tetrahedra: local improvement alone and after TetGen's pass; the better result is returned
+  // (neither wins everywhere). Only the first streams its iterations.
+  Progress first = progress_part(progress, 0.0, 0.5);
+  RefineResult a = refine_one(input, p, progress ? &first : nullptr, name);
+  p.strategy = Strategy::Combined;
+  p.on_iteration = nullptr;
+  p.publish = false;
+  if (p.time_limit > 0) p.time_limit = std::max(0.0, p.time_limit - a.seconds);
+  if (params.time_limit > 0 && p.time_limit <= 0) return a;
+  Progress second = progress_part(progress, 0.5, 1.0);
+  if (progress) second.stage("trying TetGen's refinement first");
+  RefineResult b = refine_one(input, p, progress ? &second : nullptr, name);
+  const QualityMeasure measure = objective_measure(params.target);
+  const Iteration& ra = a.history[a.best_iteration];
+  const Iteration& rb = b.history[b.best_iteration];
+  std::ostringstream note;
+  note << std::setprecision(4) << "improve alone reached " << measure_name(measure) << ' ' << ra.worst << " (" << ra.below
+       << " missing), TetGen first then improve " << rb.worst << " (" << rb.below << " missing)";
+  RefineResult& winner = better(rb, ra, measure) ? b : a;
+  winner.strategy_used = &winner == &b ? Strategy::Combined : Strategy::Improve;
+  winner.warnings.push_back(note.str() + ": the " + std::string(strategy_name(winner.strategy_used)) + " result is returned");
+  winner.seconds = a.seconds + b.seconds;
+  return winner;
 }
 
 }  // namespace amesh::refine

@@ -14,6 +14,9 @@
 //            engine (cgal2d, tetgen) with the boundary kept; reproduced for comparison, its result
 //            is returned only when it is better than the input.
 //   engine   an engine refining the existing mesh: TetGen's -r mode (-q, -o/, -Y, -O), 3D only.
+//   combined the engine's pass, then local improvement from its result (3D).
+//   auto     (the default) for tetrahedra both improve and combined, returning the better (each
+//            wins on some meshes: combined on the shared elephant, improve on generated boxes).
 // Works on triangle meshes in R^2 and tetrahedral meshes in R^3 (p = d).
 #pragma once
 
@@ -39,7 +42,13 @@ enum class BoundaryPolicy {
   Free,   // boundary vertices may move anywhere that keeps every cell positive
 };
 
-enum class Strategy { Improve, Thesis, Engine };
+enum class Strategy {
+  Auto,      // tetrahedra: improve and combined, the better result; triangles: improve
+  Improve,   // local improvement only
+  Combined,  // the engine's pass (TetGen -r), then local improvement from its result
+  Engine,    // the engine's passes only
+  Thesis,    // the thesis' barycentres and remeshing
+};
 
 // What a cell must reach. With classes set, a cell misses the target when its class is one of
 // them at min_degree percent or above; otherwise when its `measure` is worse than `threshold`.
@@ -70,7 +79,7 @@ struct Iteration {
 struct RefineParams {
   Target target;
   BoundaryPolicy boundary = BoundaryPolicy::Keep;
-  Strategy strategy = Strategy::Improve;
+  Strategy strategy = Strategy::Auto;
   int max_iterations = 30;               // passes over the cells missing the target
   double time_limit = 0.0;               // seconds; 0: none
   double max_growth = 3.0;               // the result has at most max_growth x the input's cells
@@ -79,6 +88,7 @@ struct RefineParams {
   // Called on the refining thread after every iteration (iteration 0: the input, mesh null) with
   // its row of the history and its mesh; may be empty.
   std::function<void(const Iteration&, std::shared_ptr<const Mesh>)> on_iteration;
+  bool publish = true;  // hand each iteration's mesh to the progress' listener for results too
 };
 
 struct RefineResult {
@@ -87,7 +97,8 @@ struct RefineResult {
   std::size_t best_iteration = 0;
   bool changed = false;                  // false: the input came back unchanged
   bool target_met = false;
-  bool flipped_input = false;            // every input cell was negatively oriented (handled as its mirror)
+  bool flipped_input = false;
+  Strategy strategy_used = Strategy::Improve;  // what produced the mesh (auto: the winner)            // every input cell was negatively oriented (handled as its mirror)
   std::string reason;                    // why the loop stopped (or why the input came back)
   double seconds = 0.0;
   std::vector<std::string> warnings;
