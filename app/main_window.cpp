@@ -277,7 +277,7 @@ void MainWindow::build_menus() {
   });
   connect(add_action(mesh, "remesh", "&Remesh with Engine...", QKeySequence("Ctrl+M")), &QAction::triggered, this, &MainWindow::remesh_dialog);
   connect(add_action(mesh, "refine", "Re&fine Quality...", QKeySequence("Ctrl+Shift+R")), &QAction::triggered, this, [this] { show_panel(Panel::Refine); });
-  connect(add_action(mesh, "collide", "Collision &Preview of Two Selected Meshes", QKeySequence("Ctrl+Shift+C")), &QAction::triggered, this, [this] {
+  connect(add_action(mesh, "collide", "Collision &Preview of Two Selected Meshes", QKeySequence("Ctrl+Shift+L")), &QAction::triggered, this, [this] {
     std::vector<ItemId> meshes;
     for (ItemId id : selected_items())
       if (const Item* i = doc_.find(id); i && i->mesh) meshes.push_back(id);

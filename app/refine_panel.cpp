@@ -250,6 +250,7 @@ void RefinePanel::set_item(ItemId id) {
   best_ = shown_ = 0;
   added_best_ = false;
   added_item_ = 0;
+  replaced_ = false;
   status_->clear();
   progress_->setValue(0);
   progress_->setFormat("");
@@ -448,12 +449,12 @@ void RefinePanel::on_refined(ItemId id, std::shared_ptr<const refine::RefineResu
       if (is_best) best_ = r.iteration;
     }
     added_best_ = false;
+    replaced_ = true;
   }
   QString text = QStringLiteral("%1 (%2 s).").arg(q(result->reason)).arg(result->seconds, 0, 'f', 2);
   for (const std::string& w : result->warnings) text += " " + q(w) + ".";
   if (!std::isnan(result->angle_bound))
     text += QStringLiteral(" The boundary allows a minimum %1angle of %2° at most.").arg(doc_->find(item_)->mesh->cell_dimension == 3 ? "dihedral " : "").arg(result->angle_bound, 0, 'f', 1);
-  status_->setText(text);
   progress_->setValue(1000);
   progress_->setFormat(result->target_met ? "target met" : "done");
   if (whole_run_ && best_ > 0) add_best();
@@ -462,6 +463,7 @@ void RefinePanel::on_refined(ItemId id, std::shared_ptr<const refine::RefineResu
   update_compare();
   update_buttons();
   if (best_ > 0) show_iteration(best_);
+  status_->setText(text);
 }
 
 ItemId RefinePanel::add_best() {
@@ -515,7 +517,10 @@ void RefinePanel::show_iteration(int k) {
   }
   auto mesh = iteration_mesh(k);
   if (!mesh) {
-    status_->setText(QStringLiteral("Iteration %1 was not kept (the session's meshes are large); the best and the input are.").arg(k));
+    status_->setText(replaced_ ? QStringLiteral("Iteration %1's mesh is not kept: auto found TetGen first then improve better and ran it "
+                                                "without streaming; its best mesh and the input are kept (choose the combined strategy to see every iteration).")
+                                    .arg(k)
+                               : QStringLiteral("Iteration %1's mesh is not kept (the session's meshes are large); the best and the input are.").arg(k));
     return;
   }
   scene_->set_stand_in(item_, mesh, evaluation(k), {worst_cell(k)});
@@ -586,13 +591,18 @@ void RefinePanel::update_compare() {
     }
     compare_->set_data("Shape quality, input and best", categories, series);
   } else if (kind == 1) {
+    // 10-degree bins (pairs of the evaluation's 5-degree bins), labelled by their lower edge.
+    auto merged = [](const Histogram& h) {
+      std::vector<double> v((h.counts.size() + 1) / 2, 0.0);
+      for (std::size_t i = 0; i < h.counts.size(); ++i) v[i / 2] += static_cast<double>(h.counts[i]);
+      return v;
+    };
     for (const auto* e : {before.get(), after.get()}) {
       if (!e) continue;
-      std::vector<double> v(e->angles.counts.begin(), e->angles.counts.end());
-      add(e == before.get() ? "input" : "best", v, e == before.get() ? before_colour : after_colour);
+      add(e == before.get() ? "input" : "best", merged(e->angles), e == before.get() ? before_colour : after_colour);
     }
-    for (std::size_t i = 0; i < before->angles.counts.size(); ++i)
-      categories << QString::number(before->angles.lower + static_cast<double>(i) * before->angles.bin_width(), 'f', 0);
+    for (std::size_t i = 0; i < (before->angles.counts.size() + 1) / 2; ++i)
+      categories << QString::number(before->angles.lower + static_cast<double>(2 * i) * before->angles.bin_width(), 'f', 0);
     compare_->set_data(QStringLiteral("%1 angles (degrees), input and best").arg(meshes_.front()->cell_dimension == 3 ? "Dihedral" : "Triangle"), categories,
                        series);
   } else {

@@ -110,6 +110,7 @@ class RefinePanel : public QWidget {
   int shown_ = 0;
   bool running_ = false, whole_run_ = false, added_best_ = false;
   bool adding_ = false;
+  bool replaced_ = false;  // the history came from a run that did not stream (auto's winner)
   ItemId added_item_ = 0;  // the result this session added (selecting it keeps the session)
   refine::RefineParams running_params_;
 

@@ -21,3 +21,8 @@ add_executable(bench_studio bench_studio.cpp)
 target_link_libraries(bench_studio PRIVATE amesh_app)
 set_target_properties(bench_studio PROPERTIES AUTOMOC ON)
 amesh_warnings(bench_studio)
+
+# Quality refinement against the tetgen program (plain program: it prints the README's table).
+add_executable(bench_refine bench_refine.cpp)
+target_link_libraries(bench_refine PRIVATE amesh_refine amesh_image amesh_io)
+amesh_warnings(bench_refine)

@@ -30,6 +30,7 @@
 #include <vtkRenderer.h>
 
 #include <fstream>
+#include <map>
 #include <numeric>
 
 #include "core/classify.h"
@@ -623,6 +624,19 @@ class TestStudioFlow : public QObject {
     QVERIFY(panel->history().size() > 3);
     QVERIFY(panel->add_button()->isEnabled());
     QVERIFY(panel->history_csv().startsWith("iteration,worst,below"));
+  }
+
+  void no_two_actions_share_a_shortcut() {
+    auto w = make_window();
+    std::map<QString, QString> seen;
+    for (QAction* a : w->findChildren<QAction*>()) {
+      for (const QKeySequence& k : a->shortcuts()) {
+        const QString key = k.toString();
+        QVERIFY2(!seen.count(key) || seen[key] == a->text(), qPrintable(key + ": " + seen[key] + " and " + a->text()));
+        seen[key] = a->text();
+      }
+    }
+    QVERIFY(seen.size() > 20);
   }
 
   void refinement_refuses_what_it_cannot_refine() {

@@ -1,0 +1,156 @@
+// Quality refinement side by side with its peer in the same run (issue 10's table):
+//   tetgen -rYq1.4/15O9/7o/135 (the Debian tetgen program, on the same .node/.ele files)
+//   amesh refine (core/refine) with the boundary kept: the default target (shape 0.3) and a
+//   stricter one (shape 0.5), each the default strategy (auto: the better of local improvement
+//   alone and after TetGen's pass)
+// on the shared elephant.1, sphere.1 and sphere_cgal meshes and the 1M-tet generated box; in 2D the
+// mesh of the Tux logo (amesh image, fill, 4 %) against CGAL's Delaunay refinement at its 20.7
+// degree bound. Prints a Markdown table: dihedral (angle) range, min shape, cells, seconds.
+// Usage: bench_refine [SHARED_DATA_DIR] [--no-box]
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <iostream>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/evaluation.h"
+#include "core/image/image_mesher.h"
+#include "core/io/image_io.h"
+#include "core/io/mesh_io.h"
+#include "core/refine/refine.h"
+#include "core/sample.h"
+
+namespace {
+
+using namespace amesh;
+using Clock = std::chrono::steady_clock;
+
+struct Row {
+  std::string mesh, tool;
+  double lo = 0, hi = 0, shape = 0, seconds = 0;
+  std::size_t cells = 0;
+};
+
+Row measure(const std::string& mesh, const std::string& tool, const Mesh& m, double seconds) {
+  const CellEvaluation e = evaluate_cells(m);
+  Row r{mesh, tool};
+  r.lo = *std::min_element(e.min_angle.begin(), e.min_angle.end());
+  r.hi = *std::max_element(e.max_angle.begin(), e.max_angle.end());
+  r.shape = *std::min_element(e.shape.begin(), e.shape.end());
+  r.cells = m.cell_count();
+  r.seconds = seconds;
+  return r;
+}
+
+double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+// The tetgen program on a copy of the mesh; nullopt when it is not installed or fails.
+std::optional<Row> run_tetgen(const std::string& name, const Mesh& m, const std::filesystem::path& dir) {
+  if (std::system("command -v tetgen > /dev/null 2>&1") != 0) return std::nullopt;
+  const std::filesystem::path base = dir / "in.1";
+  io::write_mesh(m, base.string() + ".node", io::MeshFormat::TetGen);
+  const std::string command = "cd '" + dir.string() + "' && tetgen -rYq1.4/15O9/7o/135 -Q in.1 > tetgen.log 2>&1";
+  const auto t0 = Clock::now();
+  if (std::system(command.c_str()) != 0) return std::nullopt;
+  const double seconds = since(t0);
+  const Mesh out = io::read_mesh((dir / "in.2.node").string());
+  return measure(name, "TetGen `-rYq1.4/15O9/7o/135`", out, seconds);
+}
+
+Row run_ours(const std::string& name, const Mesh& m, double threshold, bool dimension2 = false) {
+  refine::RefineParams p;
+  p.max_iterations = 100;
+  if (dimension2) p.target.measure = QualityMeasure::MinAngle;
+  p.target.threshold = threshold;
+  const auto t0 = Clock::now();
+  const refine::RefineResult r = refine::refine(m, p);
+  const double seconds = since(t0);
+  std::string tool = "amesh refine, keep, ";
+  tool += dimension2 ? "min angle " : "shape ";
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%g", threshold);
+  tool += buffer;
+  tool += " (" + std::string(refine::strategy_name(r.strategy_used)) + ")";
+  return measure(name, tool, r.mesh, seconds);
+}
+
+void print(const Row& r, bool angles) {
+  std::printf("| %s | %s | %.2f..%.2f | %.3f | %zu | %.2f s |\n", r.mesh.c_str(), r.tool.c_str(), r.lo, r.hi, r.shape, r.cells, r.seconds);
+  (void)angles;
+  std::fflush(stdout);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string data = "../shared/data";
+  bool with_box = true;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--no-box") with_box = false;
+    else data = a;
+  }
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / ("amesh-bench-refine-" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  std::printf("| mesh | tool, boundary kept | dihedral (deg) | min shape | cells | time |\n|---|---|---|---|---|---|\n");
+  struct Input {
+    std::string name;
+    Mesh mesh;
+  };
+  std::vector<Input> inputs;
+  for (const char* f : {"meshes/tet/elephant.1.node", "meshes/tet/sphere.1.node", "meshes/tet/sphere_cgal.mesh"}) {
+    const std::string path = data + "/" + f;
+    if (std::filesystem::exists(path)) inputs.push_back({std::filesystem::path(f).filename().string(), io::read_mesh(path)});
+  }
+  if (with_box) {
+    BoxSampleParams b;
+    b.nx = b.ny = b.nz = 55;
+    b.bad_fraction = 0.05;
+    b.two_regions = false;
+    inputs.push_back({"box 998k tets (generate box --n 55 --bad-fraction 0.05 --one-region)", box_tetrahedra(b)});
+  }
+  try {
+    for (const Input& in : inputs) {
+      print(measure(in.name, "input", in.mesh, 0.0), true);
+      if (auto t = run_tetgen(in.name, in.mesh, dir)) print(*t, true);
+      print(run_ours(in.name, in.mesh, 0.3), true);
+      print(run_ours(in.name, in.mesh, 0.5), true);
+    }
+    // 2D: the Tux logo's image mesh.
+    const std::string tux = data + "/images/tux_lewing_logo.png";
+    if (std::filesystem::exists(tux)) {
+      std::printf("\n| mesh | tool | angles (deg) | min shape | triangles | time |\n|---|---|---|---|---|---|\n");
+      const image::Image picture = io::read_image(tux);
+      image::ImageMeshParams params;
+      params.threshold_percent = 4;
+      const Mesh m = image::mesh_image(picture, params).mesh;
+      print(measure("tux_lewing_logo.png, fill, 4 %", "input (amesh image)", m, 0.0), true);
+      image::ImageMeshParams cgal = params;
+      cgal.remesh.min_angle = 20.7;
+      auto t0 = Clock::now();
+      const Mesh refined = image::mesh_image(picture, cgal).mesh;
+      print(measure("tux_lewing_logo.png, fill, 4 %", "CGAL Delaunay refinement, 20.7 deg (adds boundary points)", refined, since(t0)), true);
+      print(run_ours("tux_lewing_logo.png, fill, 4 %", m, 30.0, true), true);
+      refine::RefineParams shape;
+      shape.target.measure = QualityMeasure::MinAngle;
+      shape.target.threshold = 30;
+      shape.boundary = refine::BoundaryPolicy::Shape;
+      shape.max_iterations = 100;
+      t0 = Clock::now();
+      const refine::RefineResult r = refine::refine(m, shape);
+      print(measure("tux_lewing_logo.png, fill, 4 %", "amesh refine, shape, min angle 30", r.mesh, since(t0)), true);
+    }
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "bench_refine: %s\n", e.what());
+    std::filesystem::remove_all(dir);
+    return 1;
+  }
+  std::filesystem::remove_all(dir);
+  return 0;
+}
