@@ -182,8 +182,7 @@ int run_refine(const std::vector<std::string>& argv, std::ostream& out) {
       j.key("worst").value(s->worst).key("mean").value(s->mean).key("below").value(static_cast<unsigned long long>(s->below));
       j.key("min_shape").value(s->min_shape).key("min_angle").value(s->min_angle).key("max_angle").value(s->max_angle);
       j.key("cells").value(static_cast<unsigned long long>(s->cells)).key("vertices").value(static_cast<unsigned long long>(s->vertices));
-      j.key("classes");
-      classes_json(j, s->classes);
+      classes_json(j, s->classes);  // "classes": [...]
       j.end_object();
     }
     j.key("history").begin_array();

@@ -15,6 +15,7 @@
 #include "core/collision/collision.h"
 #include "core/io/mesh_io.h"
 #include "core/quality.h"
+#include "core/refine/refine.h"
 #include "core/sample.h"
 #include <QFileInfo>
 
@@ -236,6 +237,63 @@ class TestCli : public QObject {
     QCOMPARE(over.code, 2);
     QVERIFY2(over.err.contains("more than the cell budget of 50"), qPrintable(over.err));
     QVERIFY(!QFileInfo::exists("/tmp/never.vtu"));
+  }
+
+  void refine_command() {
+    test::TempDir dir;
+    const std::string in = dir.file("box.vtu"), out = dir.file("refined.vtu"), history = dir.file("h.csv");
+    QCOMPARE(amesh_cli({"generate", "box", "--n", "6", "--bad-fraction", "0.2", "-o", in.c_str()}).code, 0);
+    const Run r = amesh_cli({"refine", in.c_str(), "-o", out.c_str(), "--json", "--history", history.c_str(), "--strategy", "improve"});
+    QCOMPARE(r.code, 0);
+    const QJsonObject j = json_of(r);
+    QVERIFY(j["changed"].toBool());
+    const Mesh input = io::read_mesh(in), refined = io::read_mesh(out);
+    const double before = quality_summary(cell_quality(input), QualityMeasure::Shape).worst;
+    const double after = quality_summary(cell_quality(refined), QualityMeasure::Shape).worst;
+    QCOMPARE(j["before"].toObject()["worst"].toDouble(), before);
+    QCOMPARE(j["after"].toObject()["worst"].toDouble(), after);
+    QVERIFY(after > before);
+    QCOMPARE(j["after"].toObject()["cells"].toInt(), static_cast<int>(refined.cell_count()));
+    // The same mesh as the core with the same parameters.
+    refine::RefineParams params;
+    params.strategy = refine::Strategy::Improve;
+    const refine::RefineResult core = refine::refine(input, params);
+    QCOMPARE(refined.cell_count(), core.mesh.cell_count());
+    QCOMPARE(j["history"].toArray().size(), static_cast<int>(core.history.size()));
+    // The history file: a header and one row per iteration.
+    std::ifstream h(history);
+    std::string header;
+    std::getline(h, header);
+    QVERIFY2(header.rfind("iteration,worst,below,cells,vertices,seconds,operations,round,wedge", 0) == 0, header.c_str());
+    int rows = 0;
+    for (std::string line; std::getline(h, line);) ++rows;
+    QCOMPARE(rows, static_cast<int>(core.history.size()));
+    // The table and its reason.
+    const Run table = amesh_cli({"refine", in.c_str(), "-o", out.c_str(), "--class", "sliver,cap", "--min-degree", "60", "--boundary", "shape"});
+    QCOMPARE(table.code, 0);
+    QVERIFY(table.out.contains("missing the target"));
+    QVERIFY(table.out.contains("sliver"));
+    // Usage errors exit 1, input errors 2 with the file named.
+    QCOMPARE(amesh_cli({"refine", in.c_str()}).code, 1);
+    QCOMPARE(amesh_cli({"refine", in.c_str(), "-o", out.c_str(), "--boundary", "loose"}).code, 1);
+    QCOMPARE(amesh_cli({"refine", in.c_str(), "-o", out.c_str(), "--below", "0.3", "--class", "sliver"}).code, 1);
+    QCOMPARE(amesh_cli({"refine", in.c_str(), "-o", out.c_str(), "--class", "blob"}).code, 1);
+    QCOMPARE(amesh_cli({"refine", in.c_str(), "-o", out.c_str(), "--min-degree", "50"}).code, 1);
+    const std::string surface = dir.file("hull.stl");
+    QCOMPARE(amesh_cli({"hull", in.c_str(), "-o", surface.c_str()}).code, 0);
+    const Run s = amesh_cli({"refine", surface.c_str(), "-o", out.c_str()});
+    QCOMPARE(s.code, 2);
+    QVERIFY2(s.err.contains("hull.stl: refinement needs triangles in the plane or tetrahedra"), qPrintable(s.err));
+    // A flipped mesh: noted by quality, refined as its mirror.
+    Mesh flipped = input;
+    flip_cells(flipped);
+    const std::string f = dir.file("flipped.vtu");
+    io::write_mesh(flipped, f);
+    const Run q = amesh_cli({"quality", f.c_str()});
+    QVERIFY(q.out.contains("consistently flipped"));
+    QVERIFY(!q.out.contains("min    -"));
+    QCOMPARE(amesh_cli({"refine", f.c_str(), "-o", out.c_str()}).code, 0);
+    QVERIFY(count_orientations(io::read_mesh(out)).consistently_flipped());
   }
 
   void collide_command() {
