@@ -87,10 +87,15 @@ int run_info(const std::vector<std::string>& argv, std::ostream& out) {
   std::map<Index, std::size_t> regions;
   for (Index r : m.regions) ++regions[r];
   const bool measurable = m.cell_dimension >= 2;
-  const double measure = measurable ? total_measure(m) : 0.0;
+  double measure = measurable ? total_measure(m) : 0.0;
   std::size_t inverted = 0;
+  bool flipped = false;
   if (measurable && m.cell_dimension == m.dimension) {
-    for (double v : cell_measures(m)) inverted += v < 0 ? 1 : 0;
+    // Inverted: oriented against the others; a mesh of negative cells only is its mirror.
+    const OrientationCount o = count_orientations(m);
+    flipped = o.consistently_flipped();
+    inverted = o.mixed() ? std::min(o.negative, o.positive) : 0;
+    if (flipped) measure = -measure;
   }
   if (args.flag("--json")) {
     j.begin_object().key("file").value(path);
@@ -103,6 +108,7 @@ int run_info(const std::vector<std::string>& argv, std::ostream& out) {
     for (std::size_t x = 0; x < d; ++x) j.begin_array().value(lo[x]).value(hi[x]).end_array();
     j.end_array();
     if (measurable) j.key("total_measure").value(measure).key("inverted_cells").value(static_cast<unsigned long long>(inverted));
+    if (measurable && m.cell_dimension == m.dimension) j.key("consistently_flipped").value(flipped);
     j.key("regions").begin_object();
     for (const auto& [r, n] : regions) j.key(std::to_string(r)).value(static_cast<unsigned long long>(n));
     j.end_object();
@@ -120,7 +126,8 @@ int run_info(const std::vector<std::string>& argv, std::ostream& out) {
   out << '\n';
   if (measurable) {
     out << "  " << (m.cell_dimension == 3 ? "volume" : "area") << "    " << measure << '\n';
-    if (m.cell_dimension == m.dimension) out << "  inverted  " << inverted << " cells\n";
+    if (m.cell_dimension == m.dimension)
+      out << "  inverted  " << inverted << " cells" << (flipped ? " (every cell is negatively oriented: consistently flipped, measured as its mirror)" : "") << '\n';
   }
   if (regions.empty()) {
     out << "  regions   none\n";
@@ -399,7 +406,7 @@ const std::vector<Command>& commands() {
       {"info", "counts, bounds, regions and attributes of a mesh (or a .poly PLC)",
        "usage: amesh info FILE [--format F] [--json]\n"
        "  Prints the cell kind, vertex and cell counts, bounding box, total area/volume,\n"
-       "  inverted cells, regions and attributes. For a .poly file: its points, segments or\n"
+       "  inverted cells (against the others' orientation), regions and attributes. For a .poly file: its points, segments or\n"
        "  facets, holes and regions.\n",
        run_info},
       {"quality", "quality distribution, worst cell, angle histogram and class counts",

@@ -71,13 +71,29 @@ class TestQuality : public QObject {
   }
 
   void inverted_cells_score_negative() {
-    Mesh tet = test::regular_tetrahedron();
-    std::swap(tet.cells[0], tet.cells[1]);
-    QVERIFY(std::abs(only(tet, QualityMeasure::Shape) + 1.0) < 1e-12);
-    QVERIFY(only(tet, QualityMeasure::RadiusRatio) < 0);
-    Mesh tri = test::equilateral_triangle();
-    std::swap(tri.cells[0], tri.cells[1]);
-    QVERIFY(std::abs(only(tri, QualityMeasure::Shape) + 1.0) < 1e-12);
+    // An inverted cell among positive ones scores negative; a mesh of negative cells only is
+    // consistently flipped and scores as its mirror.
+    for (int d : {3, 2}) {
+      Mesh m = d == 3 ? test::regular_tetrahedron() : test::equilateral_triangle();
+      const auto k = static_cast<std::size_t>(d + 1);
+      std::vector<Index> flipped(m.cells.begin(), m.cells.end());
+      std::swap(flipped[0], flipped[1]);
+      Mesh mixed = m;
+      mixed.cells.insert(mixed.cells.end(), flipped.begin(), flipped.end());
+      for (QualityMeasure measure : {QualityMeasure::Shape, QualityMeasure::RadiusRatio}) {
+        const auto q = cell_quality(mixed, measure);
+        QCOMPARE(q.size(), std::size_t{2});
+        QVERIFY(q[0] > 0);
+        QVERIFY(std::abs(q[1] + q[0]) < 1e-12);
+      }
+      QVERIFY(std::abs(cell_quality(mixed)[1] + 1.0) < 1e-12);
+      Mesh mirror = m;
+      mirror.cells.assign(flipped.begin(), flipped.begin() + static_cast<std::ptrdiff_t>(k));
+      QVERIFY(std::abs(only(mirror, QualityMeasure::Shape) - 1.0) < 1e-12);
+      QVERIFY(only(mirror, QualityMeasure::RadiusRatio) > 0);
+      QVERIFY(std::abs(evaluate_cells(mirror).shape[0] - 1.0) < 1e-12);
+      QVERIFY(evaluate_cells(mixed).shape[1] < 0);
+    }
   }
 
   void right_triangle_has_known_values() {
