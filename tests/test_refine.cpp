@@ -169,7 +169,7 @@ class TestRefine : public QObject {
   void every_measure_is_an_objective() {
     const Mesh m = box(4, 0.2, 11);
     for (QualityMeasure measure : all_quality_measures()) {
-      const RefineResult r = check_invariants(m, BoundaryPolicy::Keep, "box", 10, measure);
+      const RefineResult r = check_invariants(m, BoundaryPolicy::Keep, "box", 10, measure, Strategy::Improve);
       QVERIFY2(r.changed, qPrintable(QString::fromStdString(std::string(measure_name(measure)))));
     }
   }
@@ -179,7 +179,7 @@ class TestRefine : public QObject {
     for (const char* file : {"meshes/tet/elephant.1.node", "meshes/tet/sphere.1.node", "meshes/tet/sphere_cgal.mesh"}) {
       const Mesh m = io::read_mesh(test::shared_file(file));
       for (BoundaryPolicy policy : {BoundaryPolicy::Keep, BoundaryPolicy::Shape, BoundaryPolicy::Free}) {
-        const RefineResult r = check_invariants(m, policy, file, 15);
+        const RefineResult r = check_invariants(m, policy, file, 15, QualityMeasure::Shape, Strategy::Improve);
         QVERIFY2(worst(r.mesh) > worst(m), file);
       }
     }
@@ -242,6 +242,7 @@ class TestRefine : public QObject {
     AMESH_REQUIRE_SHARED_DATA();
     const Mesh m = io::read_mesh(test::shared_file("meshes/tet/elephant.1.node"));
     RefineParams params;
+    params.strategy = Strategy::Improve;
     const RefineResult a = refine::refine(m, params);
     const RefineResult a2 = refine::refine(m, params);
     RefineResult b;
@@ -373,6 +374,7 @@ class TestRefine : public QObject {
   void class_targets_and_history() {
     const Mesh m = box(6, 0.2, 12);
     RefineParams params;
+    params.strategy = Strategy::Improve;
     params.target.classes = {CellClass::Sliver, CellClass::Cap};
     params.target.min_degree = 60;
     std::vector<std::string> labels;
@@ -400,6 +402,7 @@ class TestRefine : public QObject {
     for (std::size_t v = 0; v < m.vertex_count(); ++v) temperature.values.push_back(m.points[v * 3]);
     m.set_vertex_attribute(temperature);
     RefineParams params;
+    params.strategy = Strategy::Improve;
     const RefineResult a = refine::refine(m, params);
     const RefineResult b = refine::refine(m, params);
     QCOMPARE(a.mesh.points, b.mesh.points);
@@ -441,10 +444,12 @@ class TestRefine : public QObject {
     const Mesh m = box(8, 0.2, 6);
     RefineParams params;
     params.max_iterations = 1;
+    params.target.threshold = 0.7;
     RefineResult r = refine::refine(m, params);
     QCOMPARE(r.history.size(), std::size_t{2});
     QVERIFY(!r.target_met);
     QCOMPARE(r.reason, std::string("the iteration limit was reached"));
+    params.target.threshold = -1;
     params.max_iterations = 1000;
     params.max_growth = 1.0;
     r = refine::refine(m, params);

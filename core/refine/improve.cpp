@@ -630,6 +630,8 @@ class ImproverD final : public Improver {
       for (Index s : star_[v]) q_[s] = evaluate(c_[s]);
       return false;
     }
+    // Their values changed: the pass looks at them again where they still miss the target.
+    added_.insert(added_.end(), star_[v].begin(), star_[v].end());
     return true;
   }
 
