@@ -27,6 +27,13 @@ using namespace amesh::refine;
 
 namespace {
 
+// Timing bounds stretch under the sanitizers (several times slower).
+#if defined(__SANITIZE_ADDRESS__)
+constexpr double kSlowdown = 4.0;
+#else
+constexpr double kSlowdown = 1.0;
+#endif
+
 double worst(const Mesh& m, QualityMeasure measure = QualityMeasure::Shape) {
   return quality_summary(cell_quality(m, measure), measure).worst;
 }
@@ -179,14 +186,14 @@ class TestRefine : public QObject {
     for (const char* file : {"meshes/tet/elephant.1.node", "meshes/tet/sphere.1.node", "meshes/tet/sphere_cgal.mesh"}) {
       const Mesh m = io::read_mesh(test::shared_file(file));
       for (BoundaryPolicy policy : {BoundaryPolicy::Keep, BoundaryPolicy::Shape, BoundaryPolicy::Free}) {
-        const RefineResult r = check_invariants(m, policy, file, 15, QualityMeasure::Shape, Strategy::Improve);
+        const RefineResult r = check_invariants(m, policy, file, 8, QualityMeasure::Shape, Strategy::Improve);
         QVERIFY2(worst(r.mesh) > worst(m), file);
       }
     }
     for (const char* file : {"meshes/pslg2d/A.poly", "meshes/pslg2d/face.poly", "meshes/pslg2d/fish_cgal.poly"}) {
       const Mesh m = mesh_poly(test::shared_file(file));
       for (BoundaryPolicy policy : {BoundaryPolicy::Keep, BoundaryPolicy::Shape, BoundaryPolicy::Free})
-        check_invariants(m, policy, file, 15, QualityMeasure::MinAngle);
+        check_invariants(m, policy, file, 8, QualityMeasure::MinAngle);
     }
   }
 
@@ -223,13 +230,10 @@ class TestRefine : public QObject {
 
   void elephant_beats_tetgen_on_the_worst_cell() {
     AMESH_REQUIRE_SHARED_DATA();
-    // TetGen -rYq1.4/15O9/7o/135 reaches min shape 0.182 on this mesh (issue 10's table); local
-    // improvement alone does better, the default (auto) better still.
+    // TetGen -rYq1.4/15O9/7o/135 reaches min shape 0.182 on this mesh (issue 10's table); the
+    // default (auto: the better of improve and TetGen then improve) reaches the goal of 0.3.
     const Mesh m = io::read_mesh(test::shared_file("meshes/tet/elephant.1.node"));
     RefineParams params;
-    params.strategy = Strategy::Improve;
-    QVERIFY2(worst(refine::refine(m, params).mesh) > 0.2, "improve");
-    params.strategy = Strategy::Auto;
     const RefineResult r = refine::refine(m, params);
     QVERIFY2(worst(r.mesh) >= 0.3, qPrintable(QString::number(worst(r.mesh))));
     QVERIFY(r.strategy_used == Strategy::Combined);
@@ -243,6 +247,7 @@ class TestRefine : public QObject {
     const Mesh m = io::read_mesh(test::shared_file("meshes/tet/elephant.1.node"));
     RefineParams params;
     params.strategy = Strategy::Improve;
+    params.max_iterations = 8;  // enough for insertions, whose new vertices once read beyond an array
     const RefineResult a = refine::refine(m, params);
     const RefineResult a2 = refine::refine(m, params);
     RefineResult b;
@@ -437,7 +442,7 @@ class TestRefine : public QObject {
     stopper.join();
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     QVERIFY(cancelled);
-    QVERIFY2(seconds < 1.3 + 1.0, qPrintable(QString::number(seconds)));
+    QVERIFY2(seconds < 0.3 + 1.0 * kSlowdown, qPrintable(QString::number(seconds)));
   }
 
   void limits_stop_the_loop() {

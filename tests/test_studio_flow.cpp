@@ -619,7 +619,11 @@ class TestStudioFlow : public QObject {
     timer.start();
     QTest::mouseClick(panel->stop_button(), Qt::LeftButton);
     QVERIFY(wait_idle(*w));
+#if defined(__SANITIZE_ADDRESS__)
+    QVERIFY2(timer.elapsed() < 4000, qPrintable(QString::number(timer.elapsed())));  // the sanitizers are several times slower
+#else
     QVERIFY2(timer.elapsed() < 1500, qPrintable(QString::number(timer.elapsed())));
+#endif
     QCOMPARE(w->document()->size(), before_stop);
     QVERIFY(panel->history().size() > 3);
     QVERIFY(panel->add_button()->isEnabled());
