@@ -550,6 +550,10 @@ class TestStudioFlow : public QObject {
     QCOMPARE(panel->item(), box);
     const Mesh input = *w->document()->find(box)->mesh;
     const double input_worst = quality_summary(cell_quality(input), QualityMeasure::Shape).worst;
+    // A target one iteration does not reach.
+    refine::RefineParams target = panel->params();
+    target.target.threshold = 0.5;
+    panel->set_params(target);
     // Step: one iteration, the session's history grows, the document does not change.
     const int undo_base = w->document()->undo_stack()->count();
     QTest::mouseClick(panel->step_button(), Qt::LeftButton);
