@@ -160,6 +160,14 @@ QDialog* make_usage_window(QWidget* parent) {
       "<li>Go to worst cell (Ctrl+G) flies to it and marks it with a magenta dot.</li></ul>"
       "<h3>Hull extraction</h3><ul><li>The Hull panel extracts the boundary, the region interfaces or both, reports faces, "
       "vertices, components, Euler characteristic and genus, closedness and the enclosed volume, and adds the hull to the document.</li></ul>"
+      "<h3>Quality refinement</h3><ul><li>Mesh &gt; Refine Quality (Ctrl+Shift+R) opens the Refinement panel: choose the target "
+      "(a measure below a threshold, or classes of a minimum degree), the boundary policy (keep, shape, free) and the strategy.</li>"
+      "<li>Step runs one iteration, Run iterates and adds the best mesh under the input, Stop cancels and leaves the document as "
+      "it was. The worst cell never gets worse.</li><li>The Refinement tab of the charts shows the history (click an iteration to "
+      "see its mesh in place of the input) and the input and the best mesh overlaid.</li></ul>"
+      "<h3>Collision previews</h3><ul><li>Select two meshes, Mesh &gt; Collision Preview (Ctrl+Shift+L): A is tested, B moves "
+      "along the path set in the Collision panel or by dragging B in the view; the timeline and Play show every step.</li>"
+      "<li>Create collision-free mesh adds A without its colliding cells; frames and CSV can be exported.</li></ul>"
       "<h3>Meshes</h3><ul><li>Mesh &gt; Remesh with Engine (TetGen or CGAL) adds its result under its input.</li>"
       "<li>Edit &gt; Place Item moves and turns a layer without changing its mesh.</li>"
       "<li>Long jobs run in the background with a progress bar; Cancel in the status bar stops them and leaves the document as it was.</li>"
@@ -173,7 +181,7 @@ QDialog* make_usage_window(QWidget* parent) {
 
 void show_about(QWidget* parent) {
   const QString text = QStringLiteral(
-                           "<h3>Adaptive Mesh Studio %1</h3><p>Image meshing, mesh quality, hull extraction and remeshing.</p>"
+                           "<h3>Adaptive Mesh Studio %1</h3><p>Image meshing, mesh quality, hull extraction, quality refinement, collision previews and remeshing.</p>"
                            "<p>Qt %2<br>VTK %3<br>CGAL %4<br>TetGen %5<br>OpenImageIO %6</p><p>AGPL-3.0-or-later.</p>")
                            .arg(q(engines::amesh_version()), qVersion(), vtkVersion::GetVTKVersion(), q(engines::cgal_version()), q(engines::tetgen_version()),
                                 q(io::image_library_version()));

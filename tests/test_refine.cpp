@@ -308,6 +308,15 @@ class TestRefine : public QObject {
     QCOMPARE(r2.history.size(), std::size_t{3});
     QVERIFY(std::abs(total_measure(s) - total_measure(r2.mesh)) < 1e-12);
     QVERIFY(worst(r2.mesh) >= worst(s));
+    // On the elephant TetGen crashes on the inserted barycentres (some lie close to its facets):
+    // contained, the input comes back with the reason.
+    if (test::have_shared_data()) {
+      const Mesh e = io::read_mesh(test::shared_file("meshes/tet/elephant.1.node"));
+      params.max_iterations = 1;
+      const RefineResult r3 = refine::refine(e, params);
+      QVERIFY(worst(r3.mesh) >= worst(e));
+      if (!r3.changed) QVERIFY2(r3.reason.find("engine failed in iteration 1") != std::string::npos, r3.reason.c_str());
+    }
   }
 
   void flipped_meshes_are_refined_as_their_mirror() {

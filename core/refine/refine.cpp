@@ -376,7 +376,14 @@ RefineResult refine_one(const Mesh& input, const RefineParams& params, Progress*
         note = "engine pass failed";
       }
     } else if (strategy == Strategy::Thesis) {
-      next = thesis_step(work, current.missing, params.engine, cancel);
+      try {
+        next = thesis_step(work, current.missing, params.engine, cancel);
+      } catch (const engines::EngineError& e) {
+        // The engine may fail on the inserted points (TetGen with points close to the facets):
+        // the best mesh so far stands.
+        result.reason = "the engine failed in iteration " + std::to_string(it) + ": " + e.what();
+        break;
+      }
       operations = current.row.below;
       note = "inserted " + std::to_string(current.row.below) + " barycentres, remeshed";
     } else {
