@@ -1,6 +1,7 @@
 // The studio's main window: builds and wires the widgets (the viewport, the Document, Panels and
-// Charts docks, menus, the status bar with the running job's stage, progress and Cancel), drag and
-// drop, settings. What the user does is in Operations (app/operations.h); what is drawn follows
+// Charts docks, menus, the status bar with the pointer readout and the running job), the panel
+// that follows the selection, drag and drop, settings. The menus are built in window_menus.cpp,
+// the dialogs behind them in window_actions.cpp. What the user does is in Operations (app/operations.h); what is drawn follows
 // the document through Scene.
 #pragma once
 
@@ -10,7 +11,11 @@
 
 #include "app/dialogs.h"
 #include "app/document.h"
+#include "app/clip_bar.h"
 #include "app/collision_panel.h"
+#include "app/job_status.h"
+#include "app/pointer_readout.h"
+#include "app/recent_files.h"
 #include "app/refine_panel.h"
 #include "app/hull_panel.h"
 #include "app/image_panel.h"
@@ -68,9 +73,9 @@ class MainWindow : public QMainWindow {
   views::BarChart* class_chart() { return classes_; }
   QTreeView* tree() { return tree_; }
   QAction* action(const QString& name) const;
-  QPushButton* cancel_button() { return cancel_; }
-  QProgressBar* progress_bar() { return progress_; }
-  QLabel* job_label() { return job_label_; }
+  QPushButton* cancel_button() { return job_status_->cancel(); }
+  QProgressBar* progress_bar() { return job_status_->progress(); }
+  QLabel* job_label() { return job_status_->label(); }
   QString last_error() const { return last_error_; }
   QDialog* usage_window() const { return usage_; }
 
@@ -84,15 +89,10 @@ class MainWindow : public QMainWindow {
   void build_menus();
   void build_view_menu(QMenu* view);
   void build_status_bar();
-  void wire_jobs();
   void restore_settings();
-  void add_recent(const QString& path);
-  void update_recent_menu();
   void update_actions();
   void show_error(const QString& title, const QString& message);
   void on_selection_changed();
-  void on_clicked(int x, int y);
-  void on_hovered(int x, int y);
   void open_dialog(bool images);
   void export_dialog();
   void export_chart(const QString& kind);
@@ -106,7 +106,6 @@ class MainWindow : public QMainWindow {
   Scene* scene_;
   JobRunner* jobs_;
   Operations* ops_;
-  QString job_warnings_;
   QTreeView* tree_;
   QTabWidget* panels_;
   QTabWidget* charts_;
@@ -116,19 +115,13 @@ class MainWindow : public QMainWindow {
   CollisionPanel* collision_panel_;
   RefinePanel* refine_panel_;
   views::BarChart *histogram_, *angles_, *classes_;
-  QLabel *position_label_, *cell_label_, *job_label_;
-  QProgressBar* progress_;
-  QPushButton* cancel_;
-  QMenu* recent_menu_;
+  JobStatus* job_status_;
+  PointerReadout* pointer_;
+  RecentFiles* recent_;
   QMenu* docks_menu_;
-  QToolBar* clip_bar_;
-  QComboBox* clip_axis_;
-  QSlider* clip_slider_;
-  QTimer* hover_timer_;
+  ClipBar* clip_bar_;
   QPointer<QDialog> usage_;
-  int hover_x_ = 0, hover_y_ = 0;
-  QStringList recent_;
-  QString last_dir_, last_error_;
+  QString last_error_;
   std::map<QString, QAction*> actions_;
   Preferences preferences_;
 };

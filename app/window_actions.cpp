@@ -36,7 +36,7 @@ void MainWindow::open_dialog(bool images) {
     patterns.removeDuplicates();
   }
   const QString filter = (images ? "Images (" : "Meshes (") + patterns.join(' ') + ");;All files (*)";
-  const QString path = QFileDialog::getOpenFileName(this, images ? "Open image" : "Open mesh", last_dir_, filter);
+  const QString path = QFileDialog::getOpenFileName(this, images ? "Open image" : "Open mesh", recent_->last_dir(), filter);
   if (!path.isEmpty()) ops_->open_file(path);
 }
 
@@ -47,7 +47,7 @@ void MainWindow::export_dialog() {
   QStringList filters;
   for (const auto& f : io::mesh_formats()) filters << filter_of(f);
   QString selected = filters.front();
-  const QString path = QFileDialog::getSaveFileName(this, "Export mesh", last_dir_ + "/" + file_name_for(item->name) + ".vtu", filters.join(";;"), &selected);
+  const QString path = QFileDialog::getSaveFileName(this, "Export mesh", recent_->last_dir() + "/" + file_name_for(item->name) + ".vtu", filters.join(";;"), &selected);
   if (path.isEmpty()) return;
   std::optional<io::MeshFormat> format;
   for (const auto& f : io::mesh_formats())
@@ -59,7 +59,7 @@ void MainWindow::export_dialog() {
     if (const QualitySummary* s = quality_panel_->item() == id ? quality_panel_->summary() : nullptr)
       extra.push_back({std::string("quality_") + std::string(measure_name(s->measure)), 1, cell_quality(*item->mesh, s->measure)});
     ops_->export_mesh(id, target, extra);
-    add_recent(target.path);
+    recent_->add(target.path);
     statusBar()->showMessage(QStringLiteral("Exported %1 as %2").arg(target.path, q(io::format_info(target.format).description)), 8000);
   } catch (const std::exception& e) {
     show_error("Export mesh", QString::fromUtf8(e.what()));
@@ -73,7 +73,7 @@ void MainWindow::export_chart(const QString& kind) {
     return;
   }
   const QString filter = kind == "png" ? "PNG image (*.png)" : kind == "svg" ? "SVG drawing (*.svg)" : "CSV table (*.csv)";
-  QString path = QFileDialog::getSaveFileName(this, "Export chart", last_dir_ + "/chart." + kind, filter);
+  QString path = QFileDialog::getSaveFileName(this, "Export chart", recent_->last_dir() + "/chart." + kind, filter);
   if (path.isEmpty()) return;
   if (QFileInfo(path).suffix().isEmpty()) path += "." + kind;
   const bool ok = kind == "png" ? chart->save_png(path) : kind == "svg" ? chart->save_svg(path) : chart->save_csv(path);
