@@ -10,5 +10,6 @@ amesh_warnings(amesh_app)
 
 add_executable(amesh-studio main.cpp)
 target_link_libraries(amesh-studio PRIVATE amesh_app)
+amesh_use_huge_pages(amesh-studio)
 amesh_warnings(amesh-studio)
 install(TARGETS amesh-studio RUNTIME DESTINATION bin)

@@ -120,6 +120,13 @@ bool HullPanel::show_item(ItemId id) {
 void HullPanel::refresh() {
   const Item* item = doc_->find(item_);
   if (!item || !item->mesh) return;
+  // Measured when the panel is in front: a hull of a million cells costs a second of both cores,
+  // which opening a mesh (its first picture) should not share.
+  if (!isVisible()) {
+    stale_ = true;
+    return;
+  }
+  stale_ = false;
   if (preview_->busy()) {
     preview_->cancel();
     pending_ = true;
@@ -139,6 +146,11 @@ void HullPanel::refresh() {
       if (id == item_ && chosen == selection()) show_report(report, pairs, "If created now:");
     };
   });
+}
+
+void HullPanel::showEvent(QShowEvent* event) {
+  QWidget::showEvent(event);
+  if (stale_) refresh();
 }
 
 void HullPanel::create() {

@@ -1,7 +1,7 @@
 // The Hull Extraction panel: for the selected mesh, the boundary, the region interfaces or both;
 // the report of `amesh hull --json` (faces, vertices, components, Euler characteristic and genus,
 // closed and manifold, area, enclosed volume against the cells' volume), computed in the
-// background as the choice changes; the region pairs with their colours (the view colours the
+// background as the choice changes (while the panel is shown); the region pairs with their colours (the view colours the
 // created hull by pair); Create hull adds the hull to the document (undoable).
 #pragma once
 
@@ -44,11 +44,13 @@ class HullPanel : public QWidget {
   bool show_item(ItemId id);
   void refresh();
   void show_report(const HullReport& r, const HullPairs& pairs, const QString& caption);
+  void showEvent(QShowEvent* event) override;
   Document* doc_;
   Operations* ops_;
   JobRunner* preview_;
   ItemId item_ = 0;
   bool pending_ = false;
+  bool stale_ = false;  // the report waits for the panel to be shown
   std::optional<HullReport> report_data_;
   QLabel *title_, *caption_;
   QComboBox* choice_;

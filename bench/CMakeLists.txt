@@ -19,6 +19,7 @@ amesh_warnings(bench_collision)
 # The studio driven under Xvfb (no Google Benchmark: it runs the Qt event loop).
 add_executable(bench_studio bench_studio.cpp)
 target_link_libraries(bench_studio PRIVATE amesh_app)
+amesh_use_huge_pages(bench_studio)
 set_target_properties(bench_studio PROPERTIES AUTOMOC ON)
 amesh_warnings(bench_studio)
 

@@ -5,4 +5,5 @@ amesh_warnings(amesh_cli_commands)
 
 add_executable(amesh main.cpp)
 target_link_libraries(amesh PRIVATE amesh_cli_commands)
+amesh_use_huge_pages(amesh)
 amesh_warnings(amesh)

@@ -24,6 +24,15 @@ amesh_warnings(amesh_core)
 # instruction and the branch-free selects of the batch kernels vectorise.
 target_compile_options(amesh_core PRIVATE -fno-math-errno -fno-trapping-math)
 
+# Linked into the executables only (see the file); the sanitizers interpose malloc themselves.
+add_library(amesh_huge_pages OBJECT huge_pages.cpp)
+amesh_warnings(amesh_huge_pages)
+function(amesh_use_huge_pages target)
+  if(NOT AMESH_SANITIZE AND NOT AMESH_FUZZ AND CMAKE_SYSTEM_NAME STREQUAL "Linux")
+    target_sources(${target} PRIVATE $<TARGET_OBJECTS:amesh_huge_pages>)
+  endif()
+endfunction()
+
 add_subdirectory(io)
 add_subdirectory(engines)
 add_subdirectory(image)

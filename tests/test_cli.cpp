@@ -32,8 +32,9 @@ struct Run {
   QString err;
 };
 
-Run amesh_cli(const QStringList& args) {
+Run amesh_cli(const QStringList& args, const QProcessEnvironment& env = QProcessEnvironment::systemEnvironment()) {
   QProcess p;
+  p.setProcessEnvironment(env);
   p.start(AMESH_BINARY, args);
   p.waitForFinished(60000);
   return {p.exitStatus() == QProcess::NormalExit ? p.exitCode() : -1, QString::fromUtf8(p.readAllStandardOutput()),
@@ -85,6 +86,29 @@ class TestCli : public QObject {
     const Run ext = amesh_cli({"info", dir.file("mesh.xyz").c_str()});
     QCOMPARE(ext.code, 2);
     QVERIFY(ext.err.contains("unknown mesh file extension"));
+  }
+
+  // OpenImageIO (about 260 shared libraries) is a plugin opened on the first image call: the CLI
+  // does not link it, mesh commands never load it, and without it an image command fails with a
+  // message naming the plugin and where it was looked for.
+  void image_support_is_a_plugin() {
+    QProcess ldd;
+    ldd.start("ldd", {AMESH_BINARY});
+    QVERIFY(ldd.waitForFinished(30000));
+    const QString libs = QString::fromUtf8(ldd.readAllStandardOutput());
+    QVERIFY2(libs.contains("libc.so") && !libs.contains("OpenImageIO"), qPrintable(libs));
+    test::TempDir dir;
+    const QString picture = QString::fromStdString(dir.file("shapes.png"));
+    QCOMPARE(amesh_cli({"generate", "picture", "-o", picture}).code, 0);
+    QProcessEnvironment env = QProcessEnvironment::systemEnvironment();
+    env.insert("AMESH_PLUGIN_DIR", QString::fromStdString(dir.file("no-plugins-here")));
+    const Run r = amesh_cli({"image", picture, "-o", QString::fromStdString(dir.file("x.vtu"))}, env);
+    QCOMPARE(r.code, 2);
+    QVERIFY2(r.err.contains("shapes.png") && r.err.contains("libamesh_oiio.so") && r.err.contains("no-plugins-here"), qPrintable(r.err));
+    QVERIFY(!QFileInfo::exists(QString::fromStdString(dir.file("x.vtu"))));
+    const QString box = QString::fromStdString(dir.file("box.vtu"));
+    QCOMPARE(amesh_cli({"generate", "box", "--n", "3", "-o", box}, env).code, 0);
+    QCOMPARE(amesh_cli({"info", box}, env).code, 0);
   }
 
   void image_command() {

@@ -1,6 +1,8 @@
 // Reading and writing raster images through OpenImageIO: every format it reads (PNG with palette
 // and alpha, JPEG, TIFF including 16-bit, BMP, GIF, ...). Colours are kept unassociated (PNG's
-// alpha is not premultiplied into the colour channels).
+// alpha is not premultiplied into the colour channels). OpenImageIO lives in a plugin
+// (libamesh_oiio.so, see image_plugin.h) opened on the first call; when it cannot be opened, these
+// functions throw FileError saying where it was looked for.
 #pragma once
 
 #include <cstdint>
@@ -30,9 +32,10 @@ void write_image(const std::string& path, const image::Image& image);
 // played at `fps` frames per second and looping. Throws FileError.
 void write_animation(const std::string& path, const std::vector<image::Image>& frames, double fps);
 
-// File extensions OpenImageIO reads here, lower case with the dot (".png", ".gif", ...).
+// File extensions OpenImageIO reads here, lower case with the dot (".png", ".gif", ...); empty
+// when the plugin cannot be loaded.
 std::vector<std::string> image_extensions();
-// OpenImageIO's version string.
+// OpenImageIO's version string ("(not loaded)" without the plugin).
 std::string image_library_version();
 
 }  // namespace amesh::io

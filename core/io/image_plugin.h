@@ -1,0 +1,39 @@
+// The interface between core/io/image_io.cpp and the OpenImageIO plugin (libamesh_oiio.so).
+//
+// OpenImageIO pulls in about 260 shared libraries (OpenCV, GDAL, DCMTK, FFmpeg, ...), which cost
+// the CLI and the studio a few hundred milliseconds at every start although most commands never
+// read an image. The plugin is therefore opened with dlopen on the first image call. Both sides
+// are built from this tree with one compiler, so the functions take C++ types; no exception
+// crosses the boundary: a failure is a status and a message that image_io.cpp turns into the
+// documented error.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "core/image/image.h"
+
+namespace amesh::io::plugin {
+
+enum class Status : int { Ok = 0, FileError = 1, ParseError = 2 };
+
+struct ImagePluginApi {
+  int version;  // kImagePluginVersion
+  // Decodes the first subimage into `out` (RGBA 0..255, source, width, height, channels, bits).
+  Status (*read)(const std::string& path, image::Image& out, std::string& error);
+  // Writes `bits` (8 or 16) bit pixels, `channels` 1..4, row 0 on top, in the extension's format.
+  Status (*write)(const std::string& path, int width, int height, int channels, int bits, const void* pixels, std::string& error);
+  // An animated GIF (or another multi-image format) of equally sized frames.
+  Status (*write_animation)(const std::string& path, const std::vector<image::Image>& frames, double fps, std::string& error);
+  // The extensions the library reads, lower case with the dot, sorted.
+  std::vector<std::string> (*extensions)();
+  const char* (*library_version)();
+};
+
+inline constexpr int kImagePluginVersion = 1;
+
+}  // namespace amesh::io::plugin
+
+// The plugin's one exported symbol.
+extern "C" const amesh::io::plugin::ImagePluginApi* amesh_image_plugin();
