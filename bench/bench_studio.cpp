@@ -217,13 +217,21 @@ int open_child(const QString& mesh) {
   int frames = 0;
   show_counting_frames(w, frames);
   const double window_ready = now_ms(since_main);
+  // When each stage of the open job was reported (signals from the job's thread, queued).
+  QString stages;
+  QString last_stage;
+  QObject::connect(w.jobs(), &amesh::app::JobRunner::progressed, &w, [&](const QString& stage, double) {
+    if (stage == last_stage) return;
+    last_stage = stage;
+    stages += QStringLiteral(" %1 at %2;").arg(stage).arg(now_ms(since_main), 0, 'f', 0);
+  });
   w.operations()->open_file(mesh);
   if (!wait_for([&] { return !w.jobs()->busy() && w.document()->size() == 1; }, 120000)) return 1;
   const double opened = now_ms(since_main);
   const int after_open = frames;
   if (!wait_for([&] { return frames > after_open && !w.histogram_chart()->categories().isEmpty(); })) return 1;
-  std::printf("FIRST_PICTURE %.1f (window %.0f, job and layers %.0f, frame %.0f ms)\n", now_ms(since_main), window_ready, opened - window_ready,
-              now_ms(since_main) - opened);
+  std::printf("FIRST_PICTURE %.1f (window %.0f, job and layers %.0f, frame %.0f ms; stages:%s item at %.0f)\n", now_ms(since_main), window_ready,
+              opened - window_ready, now_ms(since_main) - opened, stages.toLocal8Bit().constData(), opened);
   std::fflush(stdout);
   // A bar click: the largest bin, through mouse events on the chart.
   auto* chart = w.histogram_chart();

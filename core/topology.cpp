@@ -3,9 +3,12 @@
 #include <algorithm>
 #include <array>
 #include <cstdint>
+#include <limits>
+#include <memory>
 #include <numeric>
 
 #include "core/errors.h"
+#include "core/parallel.h"
 
 namespace amesh {
 namespace {
@@ -117,56 +120,67 @@ VertexCells vertex_cells(const Mesh& mesh) {
 
 namespace {
 
-// Tetrahedra with fewer than 2^21 vertices: every face becomes one 64-bit key (its three vertex
-// ids, sorted, 21 bits each) with its slot 4 c + i (the face opposite vertex i of cell c); a
-// least-significant-digit radix sort (11-bit digits) brings equal faces together. 3-4x faster
-// than sorting the general sub-cell tuples, which matters for the studio opening a 1M-cell mesh.
+// Tetrahedra: every face (the one opposite vertex i of cell c, slot 4 c + i) is filed under its
+// smallest vertex by a counting sort; each vertex's few faces (about 24 in a tetrahedral mesh)
+// are then sorted by their other two vertices, in parallel over the vertices, and equal
+// neighbours are paired. 12 bytes per face and one scattering pass: opening a mesh of a million
+// cells spends most of this function in first touches of fresh memory, so it touches little.
 std::vector<Index> tet_neighbours(const Mesh& mesh) {
-  const std::size_t n = mesh.cell_count(), faces = 4 * n;
-  struct Entry {
-    std::uint64_t key;
-    std::uint64_t slot;
-  };
-  std::vector<Entry> a(faces), b(faces);
+  const std::size_t n = mesh.cell_count(), nv = mesh.vertex_count();
   const Index* cv = mesh.cells.data();
+  auto face_of = [cv](std::size_t c, int i, std::uint32_t f[3]) {
+    int m = 0;
+    for (int j = 0; j < 4; ++j)
+      if (j != i) f[m++] = static_cast<std::uint32_t>(cv[4 * c + static_cast<std::size_t>(j)]);
+    if (f[0] > f[1]) std::swap(f[0], f[1]);
+    if (f[1] > f[2]) std::swap(f[1], f[2]);
+    if (f[0] > f[1]) std::swap(f[0], f[1]);
+  };
+  std::vector<std::uint32_t> start(nv + 1, 0);
   for (std::size_t c = 0; c < n; ++c) {
+    // The smallest vertex of the face opposite i is the cell's smallest unless i is that one.
     const Index* v = cv + 4 * c;
-    for (int i = 0; i < 4; ++i) {
-      std::uint64_t f[3];
-      int m = 0;
-      for (int j = 0; j < 4; ++j)
-        if (j != i) f[m++] = static_cast<std::uint64_t>(v[j]);
-      if (f[0] > f[1]) std::swap(f[0], f[1]);
-      if (f[1] > f[2]) std::swap(f[1], f[2]);
-      if (f[0] > f[1]) std::swap(f[0], f[1]);
-      a[4 * c + static_cast<std::size_t>(i)] = {(f[0] << 42) | (f[1] << 21) | f[2], 4 * c + static_cast<std::size_t>(i)};
-    }
+    const auto lowest = static_cast<int>(std::min_element(v, v + 4) - v);
+    std::uint32_t second = std::numeric_limits<std::uint32_t>::max();
+    for (int j = 0; j < 4; ++j)
+      if (j != lowest) second = std::min(second, static_cast<std::uint32_t>(v[j]));
+    start[static_cast<std::size_t>(v[lowest]) + 1] += 3;
+    start[static_cast<std::size_t>(second) + 1] += 1;
   }
-  constexpr int kBits = 11;
-  constexpr std::size_t kBuckets = std::size_t{1} << kBits;
-  std::vector<std::size_t> count(kBuckets);
-  for (int shift = 0; shift < 63; shift += kBits) {
-    std::fill(count.begin(), count.end(), 0);
-    for (const Entry& e : a) ++count[(e.key >> shift) & (kBuckets - 1)];
-    std::size_t sum = 0;
-    for (std::size_t& c : count) {
-      const std::size_t here = c;
-      c = sum;
-      sum += here;
-    }
-    for (const Entry& e : a) b[count[(e.key >> shift) & (kBuckets - 1)]++] = e;
-    a.swap(b);
+  for (std::size_t i = 0; i < nv; ++i) start[i + 1] += start[i];
+  struct Entry {
+    std::uint32_t f1, f2, slot;
+  };
+  std::unique_ptr<Entry[]> entries(new Entry[4 * n]);
+  {
+    std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
+    for (std::size_t c = 0; c < n; ++c)
+      for (int i = 0; i < 4; ++i) {
+        std::uint32_t f[3];
+        face_of(c, i, f);
+        entries[fill[f[0]]++] = {f[1], f[2], static_cast<std::uint32_t>(4 * c + static_cast<std::size_t>(i))};
+      }
   }
-  std::vector<Index> out(faces, -1);
-  for (std::size_t i = 0; i < faces;) {
-    std::size_t j = i + 1;
-    while (j < faces && a[j].key == a[i].key) ++j;
-    if (j - i == 2) {  // a manifold interior face; more than two cells: non-manifold, -1
-      out[a[i].slot] = static_cast<Index>(a[i + 1].slot / 4);
-      out[a[i + 1].slot] = static_cast<Index>(a[i].slot / 4);
-    }
-    i = j;
-  }
+  std::vector<Index> out(4 * n, -1);
+  parallel_for_chunks(
+      nv,
+      [&](std::size_t begin, std::size_t end) {
+        for (std::size_t v = begin; v < end; ++v) {
+          Entry* first = entries.get() + start[v];
+          Entry* last = entries.get() + start[v + 1];
+          std::sort(first, last, [](const Entry& x, const Entry& y) { return x.f1 != y.f1 ? x.f1 < y.f1 : x.f2 < y.f2; });
+          for (Entry* i = first; i < last;) {
+            Entry* j = i + 1;
+            while (j < last && j->f1 == i->f1 && j->f2 == i->f2) ++j;
+            if (j - i == 2) {  // a manifold interior face; more than two cells: non-manifold, -1
+              out[i->slot] = static_cast<Index>(i[1].slot / 4);
+              out[i[1].slot] = static_cast<Index>(i->slot / 4);
+            }
+            i = j;
+          }
+        }
+      },
+      4096);
   return out;
 }
 
@@ -175,7 +189,7 @@ std::vector<Index> tet_neighbours(const Mesh& mesh) {
 std::vector<Index> cell_neighbours(const Mesh& mesh) {
   const int p = mesh.cell_dimension;
   if (p < 1) throw InvalidMeshError("points have no neighbours across faces");
-  if (p == 3 && mesh.vertex_count() < (std::size_t{1} << 21)) return tet_neighbours(mesh);
+  if (p == 3 && 4 * mesh.cell_count() < (std::size_t{1} << 32)) return tet_neighbours(mesh);
   const SubCells faces = unique_sub_cells(mesh, p - 1);
   const int k = p + 1;
   const std::size_t n = mesh.cell_count();

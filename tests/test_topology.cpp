@@ -1,5 +1,7 @@
 // Topology and hull invariants: boundary of a boundary is empty, Euler characteristics,
 // neighbours, hull volumes on the shared meshes, interfaces.
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <map>
 
@@ -140,6 +142,40 @@ class TestTopology : public QObject {
       }
     }
     QCOMPARE(boundary, hull(m).cell_count());
+  }
+
+  // Against a plain map from sorted face to slots, on a real mesh and on a face shared by three
+  // tetrahedra (non-manifold: no neighbour across it for any of the three).
+  void neighbours_match_a_face_map() {
+    auto check = [](const Mesh& m) {
+      std::map<std::array<Index, 3>, std::vector<std::size_t>> faces;
+      for (std::size_t c = 0; c < m.cell_count(); ++c)
+        for (int i = 0; i < 4; ++i) {
+          std::array<Index, 3> f{};
+          int k = 0;
+          for (int j = 0; j < 4; ++j)
+            if (j != i) f[static_cast<std::size_t>(k++)] = m.cells[4 * c + static_cast<std::size_t>(j)];
+          std::sort(f.begin(), f.end());
+          faces[f].push_back(4 * c + static_cast<std::size_t>(i));
+        }
+      std::vector<Index> expected(4 * m.cell_count(), -1);
+      for (const auto& [face, list] : faces)
+        if (list.size() == 2) {
+          expected[list[0]] = static_cast<Index>(list[1] / 4);
+          expected[list[1]] = static_cast<Index>(list[0] / 4);
+        }
+      return cell_neighbours(m) == expected;
+    };
+    QVERIFY(check(io::read_mesh(test::shared_file("meshes/tet/elephant.1.ele"))));
+    Mesh fan;
+    fan.dimension = fan.cell_dimension = 3;
+    fan.points = {0, 0, 0, 1, 0, 0, 0, 1, 0, 0.2, 0.2, 1, 0.2, 0.2, -1, 0.3, 0.3, 2};
+    fan.cells = {0, 1, 2, 3, 0, 1, 2, 4, 1, 0, 2, 5};
+    QVERIFY(check(fan));
+    const auto n = cell_neighbours(fan);
+    QCOMPARE(n[3], Index{-1});
+    QCOMPARE(n[7], Index{-1});
+    QCOMPARE(n[11], Index{-1});
   }
 
   void vertex_cells_lists_every_incidence() {

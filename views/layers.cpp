@@ -142,23 +142,17 @@ MeshLayer::MeshLayer(std::shared_ptr<const Mesh> mesh, std::shared_ptr<const std
     : mesh_(std::move(mesh)), neighbours_(std::move(neighbours)) {
   if (mesh_->cell_dimension == 3 && (!neighbours_ || neighbours_->size() != 4 * mesh_->cell_count()))
     neighbours_ = std::make_shared<const std::vector<Index>>(cell_neighbours(*mesh_));
-  grid_ = io::mesh_to_grid(*mesh_);
-  const auto cells = static_cast<vtkIdType>(mesh_->cell_count());
-  vtkNew<vtkIdTypeArray> ids;
-  ids->SetName("mesh_cell");
-  ids->SetNumberOfTuples(cells);
-  for (vtkIdType c = 0; c < cells; ++c) ids->SetValue(c, c);
-  grid_->GetCellData()->AddArray(ids);
+  holder_ = io::mesh_to_grid(*mesh_, false);
+  holder_->GetPoints()->GetBounds(bounds_.data());
   if (const Attribute* a = mesh_->find_vertex_attribute("color"); a && a->components >= 3) {
-    grid_->GetPointData()->AddArray(rgba_array(*a, "color_rgba"));
+    holder_->GetPointData()->AddArray(rgba_array(*a, "color_rgba"));
     has_colours_ = true;
   } else if (const Attribute* c = mesh_->find_cell_attribute("color"); c && c->components >= 3) {
-    grid_->GetCellData()->AddArray(rgba_array(*c, "color_rgba"));
+    holder_->GetCellData()->AddArray(rgba_array(*c, "color_rgba"));
     has_colours_ = true;
   }
   plane_ = vtkSmartPointer<vtkPlane>::New();
   clip_ = vtkSmartPointer<vtkExtractGeometry>::New();
-  clip_->SetInputData(grid_);
   clip_->SetImplicitFunction(plane_);
   clip_->ExtractInsideOn();
   clip_->ExtractBoundaryCellsOn();
@@ -173,10 +167,10 @@ MeshLayer::MeshLayer(std::shared_ptr<const Mesh> mesh, std::shared_ptr<const std
     boundary_source_->SetNumberOfIds(ids_of_faces->GetNumberOfTuples());
     for (vtkIdType f = 0; f < ids_of_faces->GetNumberOfTuples(); ++f) boundary_source_->SetId(f, ids_of_faces->GetValue(f));
   }
-  boundary_->GetPointData()->ShallowCopy(grid_->GetPointData());
-  for (int a = 0; a < grid_->GetCellData()->GetNumberOfArrays(); ++a) {
-    const char* name = grid_->GetCellData()->GetArrayName(a);
-    if (name && std::string(name) != "mesh_cell") gather_to_boundary(name);
+  boundary_->GetPointData()->ShallowCopy(holder_->GetPointData());
+  for (int a = 0; a < holder_->GetCellData()->GetNumberOfArrays(); ++a) {
+    const char* name = holder_->GetCellData()->GetArrayName(a);
+    if (name) gather_to_boundary(name);
   }
   mapper_ = vtkSmartPointer<vtkPolyDataMapper>::New();
   mapper_->SetInputData(boundary_);
@@ -267,9 +261,13 @@ void MeshLayer::set_quality(const std::vector<double>& values, double lower, dou
     const double v = values[i];
     q->SetValue(static_cast<vtkIdType>(i), std::isfinite(v) ? v : std::numeric_limits<double>::quiet_NaN());
   }
-  grid_->GetCellData()->RemoveArray("quality");
-  grid_->GetCellData()->AddArray(q);
-  grid_->Modified();
+  holder_->GetCellData()->RemoveArray("quality");
+  holder_->GetCellData()->AddArray(q);
+  if (grid_) {
+    grid_->GetCellData()->RemoveArray("quality");
+    grid_->GetCellData()->AddArray(q);
+    grid_->Modified();
+  }
   gather_to_boundary("quality");
   if (!(upper > lower)) upper = lower + 1.0;
   quality_lut_->SetTableRange(lower, upper);
@@ -292,9 +290,13 @@ void MeshLayer::set_classes(const Classification& classification) {
   c->SetName("class");
   c->SetNumberOfTuples(static_cast<vtkIdType>(classification.classes.size()));
   for (std::size_t i = 0; i < classification.classes.size(); ++i) c->SetValue(static_cast<vtkIdType>(i), static_cast<int>(classification.classes[i]));
-  grid_->GetCellData()->RemoveArray("class");
-  grid_->GetCellData()->AddArray(c);
-  grid_->Modified();
+  holder_->GetCellData()->RemoveArray("class");
+  holder_->GetCellData()->AddArray(c);
+  if (grid_) {
+    grid_->GetCellData()->RemoveArray("class");
+    grid_->GetCellData()->AddArray(c);
+    grid_->Modified();
+  }
   gather_to_boundary("class");
   const auto classes = classes_for_dimension(classification.cell_dimension);
   class_lut_->IndexedLookupOn();
@@ -350,7 +352,7 @@ void MeshLayer::rebuild_colouring() {
       break;
     case Colouring::ImageColour:
       mapper_->ScalarVisibilityOn();
-      mapper_->SetScalarMode(grid_->GetPointData()->HasArray("color_rgba") ? VTK_SCALAR_MODE_USE_POINT_FIELD_DATA : VTK_SCALAR_MODE_USE_CELL_FIELD_DATA);
+      mapper_->SetScalarMode(holder_->GetPointData()->HasArray("color_rgba") ? VTK_SCALAR_MODE_USE_POINT_FIELD_DATA : VTK_SCALAR_MODE_USE_CELL_FIELD_DATA);
       mapper_->SelectColorArray("color_rgba");
       mapper_->SetColorModeToDirectScalars();
       break;
@@ -493,7 +495,7 @@ vtkSmartPointer<vtkPolyData> MeshLayer::outline(const std::vector<Index>* cells)
   vtkNew<vtkCellArray> array;
   array->SetData(offsets, connectivity);
   auto poly = vtkSmartPointer<vtkPolyData>::New();
-  poly->SetPoints(grid_->GetPoints());
+  poly->SetPoints(holder_->GetPoints());
   if (p >= 2) {
     poly->SetPolys(array);
   } else if (p == 1) {
@@ -505,8 +507,25 @@ vtkSmartPointer<vtkPolyData> MeshLayer::outline(const std::vector<Index>* cells)
   return poly;
 }
 
+vtkUnstructuredGrid* MeshLayer::grid() {
+  if (!grid_) {
+    grid_ = vtkSmartPointer<vtkUnstructuredGrid>::New();
+    grid_->SetPoints(holder_->GetPoints());
+    io::add_cells(grid_, *mesh_);
+    grid_->GetPointData()->ShallowCopy(holder_->GetPointData());
+    grid_->GetCellData()->ShallowCopy(holder_->GetCellData());
+    const auto cells = static_cast<vtkIdType>(mesh_->cell_count());
+    vtkNew<vtkIdTypeArray> ids;  // which cell of the mesh a clipped face came from
+    ids->SetName("mesh_cell");
+    ids->SetNumberOfTuples(cells);
+    for (vtkIdType c = 0; c < cells; ++c) ids->SetValue(c, c);
+    grid_->GetCellData()->AddArray(ids);
+  }
+  return grid_;
+}
+
 void MeshLayer::gather_to_boundary(const char* name) {
-  vtkDataArray* from = grid_->GetCellData()->GetArray(name);
+  vtkDataArray* from = holder_->GetCellData()->GetArray(name);
   if (!from || !boundary_ || !boundary_source_) return;
   vtkSmartPointer<vtkDataArray> to = vtkSmartPointer<vtkDataArray>::Take(from->NewInstance());
   to->SetName(name);
@@ -542,6 +561,7 @@ void MeshLayer::set_clip(bool on, int axis, double fraction) {
   clip_at_ = origin[axis];
   update_highlight_cells();
   if (on) {
+    clip_->SetInputData(grid());
     mapper_->SetInputConnection(surface_->GetOutputPort());
     surface_->Modified();
   } else {
@@ -562,9 +582,7 @@ std::optional<Index> MeshLayer::pick(vtkRenderer* renderer, int x, int y, std::a
 }
 
 std::array<double, 6> MeshLayer::bounds() const {
-  std::array<double, 6> b{};
-  grid_->GetBounds(b.data());
-  return b;
+  return bounds_;
 }
 
 std::array<double, 6> MeshLayer::world_bounds() const { return transform_.apply_to_box(bounds()); }

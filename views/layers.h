@@ -116,7 +116,13 @@ class MeshLayer {
   std::shared_ptr<const Mesh> mesh_;
   bool highlight_edges_ = true;
   std::shared_ptr<const std::vector<Index>> neighbours_;
+  // The volume grid with every cell, built when clipping first needs it (a million tetrahedra
+  // cost 40 MB and a tenth of a second that opening a mesh does not spend). holder_ has the
+  // points and the per-cell and per-vertex arrays, which the grid shares.
+  vtkUnstructuredGrid* grid();
+  vtkSmartPointer<vtkUnstructuredGrid> holder_;
   vtkSmartPointer<vtkUnstructuredGrid> grid_;
+  std::array<double, 6> bounds_{};
   vtkSmartPointer<vtkPolyData> boundary_;     // the faces drawn without clipping
   vtkSmartPointer<vtkIdList> boundary_source_;  // their cells
   vtkSmartPointer<vtkPolyData> highlight_poly_;

@@ -6,7 +6,9 @@
 #include <vtkDataArray.h>
 #include <vtkDoubleArray.h>
 #include <vtkIdList.h>
+#include <vtkIdTypeArray.h>
 #include <vtkIntArray.h>
+#include <vtkNew.h>
 #include <vtkPointData.h>
 #include <vtkPoints.h>
 
@@ -44,25 +46,39 @@ Attribute from_array(vtkDataArray* array, const std::vector<vtkIdType>* subset) 
 
 }  // namespace
 
-vtkSmartPointer<vtkUnstructuredGrid> mesh_to_grid(const Mesh& mesh) {
+void add_cells(vtkUnstructuredGrid* grid, const Mesh& mesh) {
+  // One cell type: the offsets and the connectivity are written straight into VTK's arrays
+  // (InsertNextCell per cell took a quarter of a second for a million tetrahedra).
+  const auto k = static_cast<std::size_t>(mesh.vertices_per_cell());
+  const std::size_t n = mesh.cell_count();
+  vtkNew<vtkIdTypeArray> offsets, connectivity;
+  offsets->SetNumberOfValues(static_cast<vtkIdType>(n + 1));
+  connectivity->SetNumberOfValues(static_cast<vtkIdType>(n * k));
+  vtkIdType* o = offsets->GetPointer(0);
+  vtkIdType* c = connectivity->GetPointer(0);
+  for (std::size_t i = 0; i <= n; ++i) o[i] = static_cast<vtkIdType>(i * k);
+  for (std::size_t i = 0; i < n * k; ++i) c[i] = mesh.cells[i];
+  vtkNew<vtkCellArray> cells;
+  cells->SetData(offsets, connectivity);
+  grid->SetCells(kVtkType[mesh.cell_dimension], cells);
+}
+
+vtkSmartPointer<vtkUnstructuredGrid> mesh_to_grid(const Mesh& mesh, bool with_cells) {
   auto grid = vtkSmartPointer<vtkUnstructuredGrid>::New();
   auto points = vtkSmartPointer<vtkPoints>::New();
   points->SetDataTypeToDouble();
   const std::size_t nv = mesh.vertex_count();
   points->SetNumberOfPoints(static_cast<vtkIdType>(nv));
   const auto d = static_cast<std::size_t>(mesh.dimension);
+  auto* xyz = static_cast<double*>(points->GetVoidPointer(0));
   for (std::size_t v = 0; v < nv; ++v) {
-    points->SetPoint(static_cast<vtkIdType>(v), mesh.points[v * d], mesh.points[v * d + 1], d == 3 ? mesh.points[v * d + 2] : 0.0);
+    xyz[3 * v] = mesh.points[v * d];
+    xyz[3 * v + 1] = mesh.points[v * d + 1];
+    xyz[3 * v + 2] = d == 3 ? mesh.points[v * d + 2] : 0.0;
   }
   grid->SetPoints(points);
-  const auto k = static_cast<std::size_t>(mesh.vertices_per_cell());
+  if (with_cells) add_cells(grid, mesh);
   const std::size_t n = mesh.cell_count();
-  grid->Allocate(static_cast<vtkIdType>(n));
-  vtkIdType ids[4];
-  for (std::size_t c = 0; c < n; ++c) {
-    for (std::size_t i = 0; i < k; ++i) ids[i] = mesh.cells[c * k + i];
-    grid->InsertNextCell(kVtkType[mesh.cell_dimension], static_cast<vtkIdType>(k), ids);
-  }
   if (mesh.has_regions()) {
     auto regions = vtkSmartPointer<vtkIntArray>::New();
     regions->SetName("region");

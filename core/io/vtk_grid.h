@@ -13,8 +13,12 @@
 namespace amesh::io {
 
 // Points (z = 0 in 2D), one VTK cell per mesh cell, the regions as the Int32 cell array
-// "region", every attribute as a double array of the same name.
-vtkSmartPointer<vtkUnstructuredGrid> mesh_to_grid(const Mesh& mesh);
+// "region", every attribute as a double array of the same name. Without cells: the points and
+// the arrays only (a view that needs the cells later adds them with add_cells).
+vtkSmartPointer<vtkUnstructuredGrid> mesh_to_grid(const Mesh& mesh, bool with_cells = true);
+
+// Sets the grid's cells to the mesh's (one VTK cell per mesh cell, ids as in the mesh).
+void add_cells(vtkUnstructuredGrid* grid, const Mesh& mesh);
 
 // The inverse. Keeps the cells of the highest dimension (vertex, line, triangle, tetrahedron);
 // any other cell type is an error naming `source` and the cell. 2D when every z is 0 and there
