@@ -98,6 +98,11 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
 }
 
 MainWindow::~MainWindow() {
+  // Hidden while the document still exists: QWidget's destructor, which runs after the members
+  // are gone, would otherwise send hide events to visible panels (the Collision panel ends its
+  // preview on hide, which redraws the scene from the destroyed document).
+  for (QDockWidget* dock : findChildren<QDockWidget*>()) dock->hide();
+  hide();
   jobs_->cancel();
   jobs_->wait();
 }

@@ -1,12 +1,15 @@
 // A minimal parallel-for over index ranges on std::thread. Work is handed out in blocks from an
 // atomic counter, so that a thread that runs slower (a busy core, a descheduled virtual CPU)
 // simply takes fewer blocks. Every item is computed independently, so results do not depend on
-// the schedule.
+// the schedule. A body that throws stops the hand-out of further blocks; the first exception
+// reaches the caller (typed, as thrown) once every thread has finished its current block.
 #pragma once
 
 #include <algorithm>
 #include <atomic>
 #include <cstddef>
+#include <exception>
+#include <mutex>
 #include <thread>
 #include <vector>
 
@@ -25,17 +28,30 @@ void parallel_for_chunks(std::size_t n, Body&& body, std::size_t grain = 16384) 
     return;
   }
   std::atomic<std::size_t> next{0};
-  auto run = [&] {
+  std::exception_ptr failure;
+  std::mutex failure_guard;
+  auto run = [&]() noexcept {
     for (std::size_t block = next.fetch_add(1); block < blocks; block = next.fetch_add(1)) {
       const std::size_t begin = block * grain;
-      body(begin, std::min(n, begin + grain));
+      try {
+        body(begin, std::min(n, begin + grain));
+      } catch (...) {
+        std::lock_guard<std::mutex> lock(failure_guard);
+        if (!failure) failure = std::current_exception();
+        next.store(blocks);  // no further blocks
+        return;
+      }
     }
   };
   std::vector<std::thread> threads;
   threads.reserve(workers - 1);
-  for (std::size_t t = 1; t < workers; ++t) threads.emplace_back(run);
+  try {
+    for (std::size_t t = 1; t < workers; ++t) threads.emplace_back(run);
+  } catch (...) {  // no thread could be started: the calling thread does all the blocks
+  }
   run();
   for (auto& t : threads) t.join();
+  if (failure) std::rethrow_exception(failure);
 }
 
 }  // namespace amesh

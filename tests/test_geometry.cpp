@@ -1,9 +1,12 @@
 // Geometry: measures, exact orientation, point in cell, centres, enclosed volume.
+#include <atomic>
 #include <cmath>
+#include <string>
 
 #include "core/errors.h"
 #include "core/geometry.h"
 #include "core/hull.h"
+#include "core/parallel.h"
 #include "core/sample.h"
 #include "core/errors.h"
 #include "test_support.h"
@@ -15,6 +18,30 @@ __extension__ typedef __int128 int128;  // exact reference arithmetic for the or
 class TestGeometry : public QObject {
   Q_OBJECT
  private slots:
+  // A body that throws in a worker thread used to terminate the program (std::terminate from the
+  // thread); the typed error now reaches the caller, and blocks after it are not started.
+  void parallel_for_passes_the_first_exception_on() {
+    std::atomic<std::size_t> done{0};
+    bool caught = false;
+    try {
+      parallel_for_chunks(
+          std::size_t{1} << 20,
+          [&](std::size_t begin, std::size_t) {
+            if (begin == std::size_t{5} * 1024) throw InvalidArgumentError("block at 5120 is bad");
+            done.fetch_add(1);
+          },
+          1024);
+    } catch (const InvalidArgumentError& e) {
+      caught = std::string(e.what()).find("5120") != std::string::npos;
+    }
+    QVERIFY(caught);
+    QVERIFY(done.load() < 1024);  // the hand-out stopped
+    // Serial (below two blocks) and parallel runs after a failure work as before.
+    std::atomic<std::size_t> sum{0};
+    parallel_for_chunks(std::size_t{100000}, [&](std::size_t b, std::size_t e) { sum.fetch_add(e - b); }, 1000);
+    QCOMPARE(sum.load(), std::size_t{100000});
+  }
+
   void measures_are_signed_where_p_equals_d() {
     Mesh tri = test::single_cell(2, {0, 0, 1, 0, 0, 1});
     QCOMPARE(cell_measure(tri, 0), 0.5);

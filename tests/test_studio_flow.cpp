@@ -467,6 +467,25 @@ class TestStudioFlow : public QObject {
   // The Collision panel as a user drives it: two meshes selected, Mesh > Collision Preview, a
   // path typed in, the timeline dragged, Play, a chart bar clicked, the collision-free mesh
   // created and undone; the animation never edits the document; the preview ends when B leaves.
+  // A window destroyed while the Collision panel shows a preview (as a test or a script does): the
+  // panel's hide event used to redraw the scene from the already destroyed document.
+  void closing_with_a_collision_preview_shown() {
+    for (int round = 0; round < 3; ++round) {
+      auto w = make_window();
+      const ItemId a = open_and_wait(*w, kBox);
+      const ItemId b = open_and_wait(*w, kBox);
+      select_items(*w, {a, b});
+      w->action("collide")->trigger();
+      QTRY_VERIFY_WITH_TIMEOUT(w->collision_panel()->ready(), 30000);
+      w->collision_panel()->set_path({0.5, 0.3, 0.2}, 30, 2, 4);
+      QTRY_VERIFY_WITH_TIMEOUT(w->collision_panel()->ready() && w->collision_panel()->counts().size() == 5, 30000);
+      w->collision_panel()->show_step(2);
+      QVERIFY(w->collision_panel()->isVisible());
+      QVERIFY(w->scene()->collision_view());
+      w.reset();  // destroyed while shown
+    }
+  }
+
   void collision_preview_animates_and_creates_the_collision_free_mesh() {
     test::TempDir dir;
     auto w = make_window();
