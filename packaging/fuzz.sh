@@ -43,6 +43,7 @@ for target in build/fuzz/fuzz/fuzz_*; do
     [ "$ext" = vtu ] && continue
     runs=60000
     [ "$ext" = png ] && runs=300
+    [ "$ext" = image_mesh ] && runs=3000
     budget=(-seed=1 -runs=$runs)
   fi
   corpus="$work/corpus_$ext"
@@ -51,6 +52,11 @@ for target in build/fuzz/fuzz/fuzz_*; do
   # (head closes the pipe early: the pipeline's status is not the script's business)
   { find "$work/seeds" resources/samples "$shared" -type f -name "*.$ext" -size -200k 2>/dev/null | head -n 40 |
     while read -r f; do cp "$f" "$corpus/"; done; } || true
+  if [ "$ext" = image_mesh ]; then
+    # Seeds: a 4 x 4 two-colour image (fill) and a 6 x 3 one with transparency (holes, classes).
+    printf '\x03\x03\x04\x00\x00\x00\x00\x00\xff\x00\x00\xff\x00\x00\xff\xff' >"$corpus/two_colours"
+    printf '\x05\x02\x08\x01\x0d\x02\x00\x00\x10\x20\x30\x00\xf0\xe0\xd0\xff\x80\x80\x80\x80' >"$corpus/transparent"
+  fi
   log="$work/$name.log"
   # VTK's XML reader allocates what a (compressed) header claims before it reads the data; that
   # is VTK's code, not ours: its target gets room for it (see README, Robustness).

@@ -4,8 +4,10 @@
 #include <vtkUnstructuredGrid.h>
 #include <vtkUnstructuredGridWriter.h>
 #include <vtkXMLUnstructuredGridReader.h>
+#include <vtkXMLUnstructuredGridWriter.h>
 
 #include <array>
+#include <cctype>
 #include <filesystem>
 #include <fstream>
 #include <cmath>
@@ -110,6 +112,40 @@ class TestIoRoundTrip : public QObject {
       QFAIL("read a file claiming four billion compressed blocks");
     } catch (const ParseError& e) {
       QVERIFY2(std::string(e.what()).find("blocks") != std::string::npos, e.what());
+    }
+  }
+
+  // fuzz_vtu: the same claim in an array written inline (format="binary", base64 text with its
+  // own header) made VTK's reader spend seconds and gigabytes; VTK's own inline compressed files
+  // still read.
+  void vtu_inline_compressed_arrays_are_checked_too() {
+    test::TempDir dir;
+    const std::string path = dir.file("inline.vtu");
+    const Mesh box = box_tetrahedra({});
+    {
+      vtkNew<vtkXMLUnstructuredGridWriter> writer;
+      writer->SetFileName(path.c_str());
+      writer->SetInputData(io::mesh_to_grid(box));
+      writer->SetDataModeToBinary();
+      writer->SetCompressorTypeToZLib();
+      QVERIFY(writer->Write() == 1);
+    }
+    std::string bytes;
+    {
+      std::ifstream in(path, std::ios::binary);
+      bytes.assign(std::istreambuf_iterator<char>(in), {});
+    }
+    QVERIFY(bytes.find("<AppendedData") == std::string::npos && bytes.find("format=\"binary\"") != std::string::npos);
+    QCOMPARE(io::read_mesh(path).cell_count(), box.cell_count());
+    std::size_t start = bytes.find('>', bytes.find("format=\"binary\"")) + 1;
+    while (std::isspace(static_cast<unsigned char>(bytes[start]))) ++start;
+    bytes.replace(start, 8, "////////");  // the first header word: 0xffffffff blocks
+    std::ofstream(path, std::ios::binary | std::ios::trunc) << bytes;
+    try {
+      io::read_mesh(path);
+      QFAIL("read an inline array claiming four billion compressed blocks");
+    } catch (const ParseError& e) {
+      QVERIFY2(std::string(e.what()).find("blocks") != std::string::npos && std::string(e.what()).find("inline") != std::string::npos, e.what());
     }
   }
 

@@ -9,6 +9,7 @@
 #include <vtkXMLUnstructuredGridWriter.h>
 
 #include <charconv>
+#include <cctype>
 #include <fstream>
 #include <cstdlib>
 #include <algorithm>
@@ -95,6 +96,77 @@ void check_declared_counts(const std::string& path, const std::string& head, std
   }
 }
 
+// zlib expands at most about 1032:1, LZ4 255:1; LZMA more: a generous bound on what a block of
+// compressed bytes can hold.
+constexpr std::uint64_t kMaxCompressionRatio = 20000;
+
+bool decode_base64(const char* text, std::size_t chars, std::string& out) {
+  static const std::string alphabet = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::uint32_t acc = 0;
+  int bits = 0;
+  for (std::size_t i = 0; i < chars; ++i) {
+    const std::size_t v = alphabet.find(text[i]);
+    if (v == std::string::npos) return false;
+    acc = (acc << 6) | static_cast<std::uint32_t>(v);
+    bits += 6;
+    if (bits >= 8) {
+      bits -= 8;
+      out.push_back(static_cast<char>((acc >> bits) & 0xff));
+    }
+  }
+  return true;
+}
+
+// The same for compressed arrays written inline (format="binary": base64 text inside each
+// DataArray element, the block header encoded on its own first): VTK reserves what the header
+// claims before it decodes anything (fuzz_vtu: seconds and gigabytes for a few kilobytes).
+void check_inline_compressed_headers(const std::string& path, const std::string& head, std::size_t file_size) {
+  if (head.find("format=\"binary\"") == std::string::npos) return;
+  std::string text;
+  if (file_size <= head.size()) {
+    text = head;
+  } else {
+    std::ifstream in(path, std::ios::binary);
+    text.resize(file_size);
+    in.read(text.data(), static_cast<std::streamsize>(file_size));
+    text.resize(static_cast<std::size_t>(std::max<std::streamsize>(in.gcount(), 0)));
+  }
+  const bool wide = text.find("header_type=\"UInt64\"") != std::string::npos;
+  const bool big = text.find("byte_order=\"BigEndian\"") != std::string::npos;
+  const std::size_t word = wide ? 8 : 4;
+  int index = 0;
+  for (std::size_t at = text.find("<DataArray"); at != std::string::npos; at = text.find("<DataArray", at + 1), ++index) {
+    const std::size_t tag_end = text.find('>', at);
+    if (tag_end == std::string::npos) return;
+    const std::string tag = text.substr(at, tag_end - at);
+    if (tag.find("format=\"binary\"") == std::string::npos || tag.back() == '/') continue;
+    const std::size_t close = text.find("</DataArray", tag_end);
+    const std::size_t end = close == std::string::npos ? text.size() : close;
+    std::size_t start = tag_end + 1;
+    while (start < end && std::isspace(static_cast<unsigned char>(text[start]))) ++start;
+    const std::size_t chars = (3 * word + 2) / 3 * 4;
+    std::string header;
+    if (start + chars > end || !decode_base64(text.data() + start, chars, header) || header.size() < 3 * word) {
+      throw ParseError(path, 0, -1, "the compressed inline array " + std::to_string(index) + " has no complete header");
+    }
+    auto read_word = [&](std::size_t i) {
+      std::uint64_t v = 0;
+      for (std::size_t k = 0; k < word; ++k) v = (v << 8) | static_cast<unsigned char>(header[i * word + (big ? k : word - 1 - k)]);
+      return v;
+    };
+    const std::uint64_t blocks = read_word(0), block_size = read_word(1), last = read_word(2);
+    const std::uint64_t remaining = end - start;  // base64 characters: 4 for every 3 bytes
+    const bool table_fits = blocks <= remaining && (3 + blocks) * word * 4 <= remaining * 3 + 12;
+    const bool sizes_fit = blocks == 0 || (block_size <= remaining * kMaxCompressionRatio && last <= block_size &&
+                                           (blocks - 1) * block_size <= remaining * kMaxCompressionRatio);
+    if (!table_fits || !sizes_fit) {
+      throw ParseError(path, 0, -1, "the compressed inline array " + std::to_string(index) + " claims " + std::to_string(blocks) + " blocks of " +
+                                        std::to_string(block_size) + " bytes, more than its " + std::to_string(remaining) +
+                                        " characters of data can hold");
+    }
+  }
+}
+
 // The block headers of compressed arrays in raw appended data: VTK allocates a table of as many
 // entries as the first header word claims before it reads anything (a 3 KB file claiming two
 // billion blocks took 8.6 GB; found by fuzz_vtu). Each claimed table must fit in the bytes that
@@ -103,7 +175,11 @@ void check_compressed_headers(const std::string& path, const std::string& head, 
   // The XML part (attributes and offsets) lies in `head`, the file's first bytes; the block
   // headers are read where the offsets point, a few bytes each.
   const std::size_t head_end = head.find("<AppendedData");
-  if (head.find("compressor=\"") == std::string::npos || head_end == std::string::npos) return;
+  if (head.find("compressor=\"") == std::string::npos) return;
+  if (head_end == std::string::npos) {
+    check_inline_compressed_headers(path, head, file_size);
+    return;
+  }
   const std::size_t tag_end = head.find('>', head_end);
   if (tag_end == std::string::npos) return;
   const std::string tag = head.substr(head_end, tag_end - head_end);
@@ -124,25 +200,7 @@ void check_compressed_headers(const std::string& path, const std::string& head, 
     in.clear();
     return out;
   };
-  auto decode64 = [](const char* text, std::size_t chars, std::string& out) {
-    static const std::string alphabet = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-    std::uint32_t acc = 0;
-    int bits = 0;
-    for (std::size_t i = 0; i < chars; ++i) {
-      const std::size_t v = alphabet.find(text[i]);
-      if (v == std::string::npos) return false;
-      acc = (acc << 6) | static_cast<std::uint32_t>(v);
-      bits += 6;
-      if (bits >= 8) {
-        bits -= 8;
-        out.push_back(static_cast<char>((acc >> bits) & 0xff));
-      }
-    }
-    return true;
-  };
-  // zlib expands at most about 1032:1, LZ4 255:1; LZMA more: a generous bound on what a block
-  // of compressed bytes can hold.
-  constexpr std::uint64_t kMaxRatio = 20000;
+  constexpr std::uint64_t kMaxRatio = kMaxCompressionRatio;
   for (std::size_t at = head.find("offset=\""); at < head_end; at = head.find("offset=\"", at + 1)) {
     const std::size_t offset = std::strtoull(head.c_str() + at + 8, nullptr, 10);
     const std::size_t start = base + 1 + offset;
@@ -152,7 +210,7 @@ void check_compressed_headers(const std::string& path, const std::string& head, 
     } else {
       const std::size_t chars = (3 * word + 2) / 3 * 4;
       const std::string text = start + chars <= file_size ? bytes_at(start, chars) : std::string();
-      if (text.size() != chars || !decode64(text.data(), chars, header)) header.clear();
+      if (text.size() != chars || !decode_base64(text.data(), chars, header)) header.clear();
     }
     if (header.size() < 3 * word) throw ParseError(path, 0, -1, "the compressed array at appended offset " + std::to_string(offset) + " has no complete header");
     auto read_word = [&](std::size_t i) {
