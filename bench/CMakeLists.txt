@@ -1,23 +1,28 @@
 # Benchmarks (Google Benchmark), each compared side by side with a peer in the same run.
 add_executable(bench_quality bench_quality.cpp)
+amesh_needs_worker(bench_quality)
 target_link_libraries(bench_quality PRIVATE amesh_io benchmark::benchmark VTK::FiltersVerdict)
 amesh_warnings(bench_quality)
 
 add_executable(bench_engines bench_engines.cpp)
+amesh_needs_worker(bench_engines)
 target_link_libraries(bench_engines PRIVATE amesh_engines amesh_io benchmark::benchmark CGAL::CGAL ${AMESH_TETGEN})
 amesh_warnings(bench_engines)
 
 add_executable(bench_image bench_image.cpp)
+amesh_needs_worker(bench_image)
 target_link_libraries(bench_image PRIVATE amesh_image amesh_io benchmark::benchmark CGAL::CGAL)
 target_compile_definitions(bench_image PRIVATE AMESH_SHARED_DATA="${AMESH_SHARED_DATA}")
 amesh_warnings(bench_image)
 
 add_executable(bench_collision bench_collision.cpp)
+amesh_needs_worker(bench_collision)
 target_link_libraries(bench_collision PRIVATE amesh_io benchmark::benchmark)
 amesh_warnings(bench_collision)
 
 # The studio driven under Xvfb (no Google Benchmark: it runs the Qt event loop).
 add_executable(bench_studio bench_studio.cpp)
+amesh_needs_worker(bench_studio)
 target_link_libraries(bench_studio PRIVATE amesh_app)
 amesh_use_huge_pages(bench_studio)
 set_target_properties(bench_studio PROPERTIES AUTOMOC ON)
@@ -25,5 +30,6 @@ amesh_warnings(bench_studio)
 
 # Quality refinement against the tetgen program (plain program: it prints the README's table).
 add_executable(bench_refine bench_refine.cpp)
+amesh_needs_worker(bench_refine)
 target_link_libraries(bench_refine PRIVATE amesh_refine amesh_image amesh_io)
 amesh_warnings(bench_refine)

@@ -7,6 +7,7 @@ function(amesh_test name)
   target_compile_definitions(${name} PRIVATE AMESH_SHARED_DATA="${AMESH_SHARED_DATA}"
                              AMESH_BINARY="$<TARGET_FILE:amesh>" AMESH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   amesh_warnings(${name})
+  amesh_needs_worker(${name})
   add_test(NAME ${name} COMMAND ${name})
 endfunction()
 

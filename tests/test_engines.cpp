@@ -425,6 +425,31 @@ class TestEngines : public QObject {
     QCOMPARE(total_measure(run("cgal2d", square).mesh), 1.0);  // and the process goes on
   }
 
+  // Issue 12: the engines ran in a fork of the caller (in the studio a multi-threaded Qt process,
+  // whose other threads' locks a forked child can wait on for ever); they run in the freshly
+  // started program amesh-worker, and without it they say so. Errors keep their kind across.
+  void engines_run_in_a_fresh_worker_program() {
+    AMESH_REQUIRE_SHARED_DATA();
+    MeshRequest r;
+    r.input = io::read_poly(test::shared_file("meshes/tet/example.poly"));
+    r.max_size = 0.5;
+    const MeshResult ok = run("tetgen", r);
+    QVERIFY(ok.mesh.cell_count() > 0);
+    QVERIFY(!ok.report.options.empty());
+    qputenv("AMESH_WORKER", "/nonexistent/amesh-worker");
+    try {
+      run("tetgen", r);
+      QFAIL("tetgen ran without its worker program");
+    } catch (const EngineError& e) {
+      QVERIFY2(QString(e.what()).contains("/nonexistent/amesh-worker"), e.what());
+    }
+    qunsetenv("AMESH_WORKER");
+    MeshRequest bad = r;
+    bad.max_size = 1e-12;  // the cell budget refuses it up front, in the worker: still the input's fault
+    QVERIFY_THROWS_EXCEPTION(InvalidArgumentError, run("tetgen", bad));
+    QCOMPARE(run("tetgen", r).mesh.cell_count(), ok.mesh.cell_count());  // deterministic across workers
+  }
+
   void self_intersecting_surface_is_an_engine_error() {
     AMESH_REQUIRE_SHARED_DATA();
     MeshRequest r;

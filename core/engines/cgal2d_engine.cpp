@@ -193,10 +193,11 @@ class Cgal2dEngine : public Mesher {
     if (!(lloyd >= 0 && lloyd <= 1000 && lloyd == std::floor(lloyd))) throw InvalidArgumentError("cgal2d: lloyd (iterations) must be a whole number in 0..1000");
     if (lloyd > 0 && request.triangulation == Triangulation::Delaunay) throw InvalidArgumentError("cgal2d: Lloyd optimisation needs a constrained mesh, not a plain Delaunay triangulation");
     const bool refine = request.min_angle > 0 || request.max_size > 0 || lloyd > 0;
+    // One Lloyd iteration cannot be interrupted and takes seconds on a large mesh: with Lloyd the
+    // whole call runs in a worker process that Cancel kills (core/engines/isolated.h).
+    if (lloyd > 0 && !in_worker()) return mesh_in_worker(name(), request, cancel);
     if (lloyd > 0) {
-      // One Lloyd iteration cannot be interrupted and takes seconds on a large mesh: with Lloyd
-      // the engine runs in a child process that Cancel kills (core/engines/isolated.h). The child
-      // sends the options and the warnings with the mesh.
+      // (In the worker.) The options and the warnings travel with the mesh.
       auto work = [&]() -> std::string {
         MeshResult r = result;
         triangulate<true>(request, static_cast<int>(lloyd), nullptr, r);

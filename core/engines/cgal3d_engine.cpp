@@ -63,6 +63,7 @@ class Cgal3dEngine : public Mesher {
 
   MeshResult mesh(const MeshRequest& request, const CancelFlag* cancel) const override {
     check_request(*this, request);
+    if (!in_worker()) return mesh_in_worker(name(), request, cancel);  // Mesh_3 runs in a worker process
     const Plc& plc = request.input;
     std::vector<Point> points;
     points.reserve(plc.point_count());

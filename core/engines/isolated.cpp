@@ -1,7 +1,10 @@
 #include "core/engines/isolated.h"
 
+#include <fcntl.h>
 #include <poll.h>
 #include <signal.h>
+#include <spawn.h>
+#include <sys/mman.h>
 #include <algorithm>
 #include <cstdio>
 #include <sys/resource.h>
@@ -12,6 +15,12 @@
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
+#include <memory>
+
+#include "core/progress.h"
+
+extern char** environ;
 
 namespace amesh::engines {
 namespace {
@@ -59,48 +68,271 @@ void limit_memory(std::size_t budget) {
 
 }  // namespace
 
-std::string run_isolated(const std::function<std::string()>& work, const CancelFlag* cancel, const std::string& what,
-                         std::size_t memory_budget) {
-  int fds[2];
-  if (::pipe(fds) != 0) throw EngineError(what + ": cannot create a pipe: " + std::strerror(errno));
-  const pid_t pid = ::fork();
-  if (pid < 0) {
-    ::close(fds[0]);
-    ::close(fds[1]);
-    throw EngineError(what + ": cannot start a worker process: " + std::strerror(errno));
+namespace {
+
+bool g_in_worker = false;
+
+std::string over_budget_message(const std::string& what, std::size_t memory_budget) {
+  return what + ": the mesh passed its memory budget (" + std::to_string(memory_budget >> 20) +
+         " MiB for the cell budget); loosen the bounds or raise the budget (--max-cells)";
+}
+
+// --- the job and the reply as bytes --------------------------------------------------------
+
+class Writer {
+ public:
+  void u64(std::uint64_t v) { raw(&v, sizeof v); }
+  void f64(double v) { raw(&v, sizeof v); }
+  void str(const std::string& v) {
+    u64(v.size());
+    bytes_ += v;
   }
-  if (pid == 0) {
-    // Child: compute, send 'R' + result or 'E' + message, and leave without running the
-    // parent's exit handlers. Crash handlers the parent installed (a test framework's, the
-    // application's) must not run here: a crash is reported by the parent.
-    for (int s : {SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGABRT}) ::signal(s, SIG_DFL);
-    ::close(fds[0]);
-    limit_memory(memory_budget);
-    std::string message;
-    char status = 'R';
-    const std::string over_budget = what + ": the mesh passed its memory budget (" + std::to_string(memory_budget >> 20) +
-                                    " MiB for the cell budget); loosen the bounds or raise the budget (--max-cells)";
-    try {
-      message = work();
-    } catch (const std::bad_alloc&) {
-      status = 'E';
-      message = memory_budget ? over_budget : what + ": out of memory";
-    } catch (const std::exception& e) {
-      status = 'E';
-      message = e.what();
-    } catch (...) {
-      // TetGen reports running out of memory (and other failures) by throwing an int.
-      status = 'E';
-      message = memory_budget ? what + ": the engine failed; it may have passed its memory budget (" + std::to_string(memory_budget >> 20) +
-                                    " MiB for the cell budget): loosen the bounds or raise the budget (--max-cells)"
-                              : what + ": unknown failure";
+  template <class T>
+  void vec(const std::vector<T>& v) {
+    u64(v.size());
+    raw(v.data(), v.size() * sizeof(T));
+  }
+  void raw(const void* p, std::size_t n) { bytes_.append(static_cast<const char*>(p), n); }
+  std::string take() { return std::move(bytes_); }
+
+ private:
+  std::string bytes_;
+};
+
+class Reader {
+ public:
+  explicit Reader(const std::string& bytes) : bytes_(bytes) {}
+  std::uint64_t u64() {
+    std::uint64_t v = 0;
+    raw(&v, sizeof v);
+    return v;
+  }
+  double f64() {
+    double v = 0;
+    raw(&v, sizeof v);
+    return v;
+  }
+  std::string str() {
+    const std::uint64_t n = count(1);
+    std::string v = bytes_.substr(at_, n);
+    at_ += n;
+    return v;
+  }
+  template <class T>
+  std::vector<T> vec() {
+    const std::uint64_t n = count(sizeof(T));
+    std::vector<T> v(n);
+    raw(v.data(), n * sizeof(T));
+    return v;
+  }
+  void raw(void* p, std::size_t n) {
+    if (n > bytes_.size() - at_) throw EngineError("worker: truncated message");
+    std::memcpy(p, bytes_.data() + at_, n);
+    at_ += n;
+  }
+
+ private:
+  std::uint64_t count(std::size_t element) {
+    const std::uint64_t n = u64();
+    if (n > (bytes_.size() - at_) / element) throw EngineError("worker: malformed message");
+    return n;
+  }
+  const std::string& bytes_;
+  std::size_t at_ = 0;
+};
+
+void put_attributes(Writer& w, const std::vector<Attribute>& list) {
+  w.u64(list.size());
+  for (const Attribute& a : list) {
+    w.str(a.name);
+    w.u64(static_cast<std::uint64_t>(a.components));
+    w.vec(a.values);
+  }
+}
+
+void put_mesh(Writer& w, const Mesh& m) {
+  w.u64(static_cast<std::uint64_t>(m.dimension));
+  w.u64(static_cast<std::uint64_t>(m.cell_dimension));
+  w.vec(m.points);
+  w.vec(m.cells);
+  w.vec(m.regions);
+  put_attributes(w, m.cell_attributes);
+  put_attributes(w, m.vertex_attributes);
+}
+
+Mesh get_mesh(Reader& r) {
+  Mesh m;
+  m.dimension = static_cast<int>(r.u64());
+  m.cell_dimension = static_cast<int>(r.u64());
+  m.points = r.vec<double>();
+  m.cells = r.vec<Index>();
+  m.regions = r.vec<Index>();
+  for (auto* list : {&m.cell_attributes, &m.vertex_attributes}) {
+    const std::uint64_t n = r.u64();
+    if (n > 1000) throw EngineError("worker: malformed message");
+    for (std::uint64_t i = 0; i < n; ++i) {
+      Attribute a;
+      a.name = r.str();
+      a.components = static_cast<int>(r.u64());
+      a.values = r.vec<double>();
+      list->push_back(std::move(a));
     }
-    write_all(fds[1], &status, 1);
-    write_all(fds[1], message.data(), message.size());
-    ::close(fds[1]);
-    ::_exit(0);
   }
+  return m;
+}
+
+void put_request(Writer& w, const MeshRequest& q) {
+  const Plc& p = q.input;
+  w.u64(static_cast<std::uint64_t>(p.dimension));
+  w.vec(p.points);
+  w.vec(p.point_markers);
+  w.vec(p.segments);
+  w.vec(p.segment_markers);
+  w.u64(p.facets.size());
+  for (const PlcFacet& f : p.facets) {
+    w.u64(f.polygons.size());
+    for (const auto& polygon : f.polygons) w.vec(polygon);
+    w.vec(f.holes);
+    w.u64(static_cast<std::uint64_t>(static_cast<std::int64_t>(f.marker)));
+  }
+  w.vec(p.holes);
+  w.vec(p.regions);  // trivially copyable: a point, an attribute, a size bound
+  w.u64(static_cast<std::uint64_t>(q.triangulation));
+  w.f64(q.min_angle);
+  w.f64(q.radius_edge);
+  w.f64(q.min_dihedral);
+  w.f64(q.max_size);
+  w.u64(q.max_cells);
+  w.u64(q.split_boundary ? 1 : 0);
+  w.vec(q.extra_points);
+  w.u64(q.engine_options.size());
+  for (const auto& [name, value] : q.engine_options) {
+    w.str(name);
+    w.f64(value);
+  }
+}
+
+MeshRequest get_request(Reader& r) {
+  MeshRequest q;
+  Plc& p = q.input;
+  p.dimension = static_cast<int>(r.u64());
+  p.points = r.vec<double>();
+  p.point_markers = r.vec<int>();
+  p.segments = r.vec<Index>();
+  p.segment_markers = r.vec<int>();
+  const std::uint64_t facets = r.u64();
+  for (std::uint64_t i = 0; i < facets; ++i) {
+    PlcFacet f;
+    const std::uint64_t polygons = r.u64();
+    for (std::uint64_t k = 0; k < polygons; ++k) f.polygons.push_back(r.vec<Index>());
+    f.holes = r.vec<double>();
+    f.marker = static_cast<int>(static_cast<std::int64_t>(r.u64()));
+    p.facets.push_back(std::move(f));
+  }
+  p.holes = r.vec<double>();
+  p.regions = r.vec<PlcRegion>();
+  q.triangulation = static_cast<Triangulation>(r.u64());
+  q.min_angle = r.f64();
+  q.radius_edge = r.f64();
+  q.min_dihedral = r.f64();
+  q.max_size = r.f64();
+  q.max_cells = r.u64();
+  q.split_boundary = r.u64() != 0;
+  q.extra_points = r.vec<double>();
+  const std::uint64_t options = r.u64();
+  for (std::uint64_t i = 0; i < options; ++i) {
+    std::string name = r.str();
+    q.engine_options[name] = r.f64();
+  }
+  return q;
+}
+
+void put_result(Writer& w, const MeshResult& result) {
+  const MeshReport& t = result.report;
+  w.str(t.engine);
+  w.str(t.options);
+  w.u64(t.input_points);
+  w.u64(t.vertices);
+  w.u64(t.cells);
+  w.u64(t.steiner_points);
+  w.f64(t.seconds);
+  w.u64(t.warnings.size());
+  for (const std::string& warning : t.warnings) w.str(warning);
+  put_mesh(w, result.mesh);
+}
+
+MeshResult get_result(Reader& r) {
+  MeshResult result;
+  MeshReport& t = result.report;
+  t.engine = r.str();
+  t.options = r.str();
+  t.input_points = r.u64();
+  t.vertices = r.u64();
+  t.cells = r.u64();
+  t.steiner_points = r.u64();
+  t.seconds = r.f64();
+  const std::uint64_t warnings = r.u64();
+  for (std::uint64_t i = 0; i < warnings; ++i) t.warnings.push_back(r.str());
+  result.mesh = get_mesh(r);
+  return result;
+}
+
+constexpr char kJobMagic[] = "amesh-worker-job-1";
+enum class Operation : std::uint64_t { Mesh = 1, Refine = 2 };
+
+// --- the caller's side ---------------------------------------------------------------------
+
+namespace fs = std::filesystem;
+
+// The worker program: $AMESH_WORKER when set; else ../lib/amesh/amesh-worker next to the running
+// program (the build tree and an installation), the build tree and the installation prefix this
+// was configured with.
+std::string worker_program() {
+  if (const char* env = std::getenv("AMESH_WORKER"); env && *env) return env;
+  std::vector<fs::path> candidates;
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  if (!ec) candidates.push_back(exe.parent_path().parent_path() / "lib" / "amesh" / "amesh-worker");
+#ifdef AMESH_WORKER_BUILD_PATH
+  candidates.emplace_back(AMESH_WORKER_BUILD_PATH);
+#endif
+#ifdef AMESH_WORKER_INSTALL_PATH
+  candidates.emplace_back(AMESH_WORKER_INSTALL_PATH);
+#endif
+  for (const fs::path& c : candidates)
+    if (::access(c.c_str(), X_OK) == 0) return c.string();
+  std::string tried;
+  for (const fs::path& c : candidates) tried += " " + c.string();
+  throw EngineError("the engine worker program amesh-worker was not found (looked for:" + tried + ")");
+}
+
+MeshResult run_job(const std::string& engine, const std::string& job, const CancelFlag* cancel) {
+  check_cancel(cancel);
+  const std::string program = worker_program();
+  // The job in a memory file: the worker's standard input (no pipe to fill, nothing to block on).
+  const int input = ::memfd_create("amesh-worker-job", MFD_CLOEXEC);
+  if (input < 0) throw EngineError(engine + ": cannot create the worker's input: " + std::strerror(errno));
+  write_all(input, job.data(), job.size());
+  ::lseek(input, 0, SEEK_SET);
+  int fds[2];
+  if (::pipe2(fds, O_CLOEXEC) != 0) {
+    ::close(input);
+    throw EngineError(engine + ": cannot create a pipe: " + std::strerror(errno));
+  }
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_adddup2(&actions, input, 0);
+  posix_spawn_file_actions_adddup2(&actions, fds[1], 1);
+  char* argv[] = {const_cast<char*>(program.c_str()), const_cast<char*>(engine.c_str()), nullptr};  // (the engine for ps)
+  pid_t pid = 0;
+  const int spawned = ::posix_spawn(&pid, program.c_str(), &actions, nullptr, argv, environ);
+  posix_spawn_file_actions_destroy(&actions);
+  ::close(input);
   ::close(fds[1]);
+  if (spawned != 0) {
+    ::close(fds[0]);
+    throw EngineError(engine + ": cannot start the worker " + program + ": " + std::strerror(spawned));
+  }
   std::string received;
   char buffer[1 << 16];
   bool cancelled = false;
@@ -119,7 +351,7 @@ std::string run_isolated(const std::function<std::string()>& work, const CancelF
     if (ready == 0) continue;
     const ssize_t r = ::read(fds[0], buffer, sizeof buffer);
     if (r < 0 && errno == EINTR) continue;
-    if (r <= 0) break;  // end of data: the child closed the pipe or died
+    if (r <= 0) break;  // end of data: the worker closed its output or died
     received.append(buffer, static_cast<std::size_t>(r));
   }
   ::close(fds[0]);
@@ -128,14 +360,132 @@ std::string run_isolated(const std::function<std::string()>& work, const CancelF
   }
   if (cancelled) throw Cancelled();
   if (WIFSIGNALED(status)) {
-    throw EngineError(what + " crashed (signal " + std::to_string(WTERMSIG(status)) + ": " + strsignal(WTERMSIG(status)) +
+    throw EngineError(engine + " crashed (signal " + std::to_string(WTERMSIG(status)) + ": " + strsignal(WTERMSIG(status)) +
                       "); this happens on invalid input such as self-intersecting facets");
   }
   if (received.empty()) {
-    throw EngineError(what + " ended without a result (exit status " + std::to_string(WIFEXITED(status) ? WEXITSTATUS(status) : -1) + ")");
+    throw EngineError(engine + " ended without a result (exit status " + std::to_string(WIFEXITED(status) ? WEXITSTATUS(status) : -1) + ")");
   }
-  if (received[0] == 'E') throw EngineError(received.substr(1));
-  return received.substr(1);
+  const std::string payload = received.substr(1);
+  switch (received[0]) {
+    case 'R': {
+      Reader r(payload);
+      return get_result(r);
+    }
+    case 'I': throw InvalidArgumentError(payload);
+    case 'M': throw InvalidMeshError(payload);
+    case 'F': throw FileError(payload);
+    default: throw EngineError(payload);
+  }
+}
+
+}  // namespace
+
+bool in_worker() { return g_in_worker; }
+void set_in_worker() { g_in_worker = true; }
+
+MeshResult mesh_in_worker(const std::string& engine, const MeshRequest& request, const CancelFlag* cancel) {
+  Writer w;
+  w.str(kJobMagic);
+  w.str(engine);
+  w.u64(static_cast<std::uint64_t>(Operation::Mesh));
+  w.u64(memory_budget_for(request));
+  put_request(w, request);
+  return run_job(engine, w.take(), cancel);
+}
+
+MeshResult refine_in_worker(const std::string& engine, const Mesh& mesh, const MeshRequest& request, const CancelFlag* cancel) {
+  Writer w;
+  w.str(kJobMagic);
+  w.str(engine);
+  w.u64(static_cast<std::uint64_t>(Operation::Refine));
+  w.u64(memory_budget_for(request));
+  put_request(w, request);
+  put_mesh(w, mesh);
+  return run_job(engine, w.take(), cancel);
+}
+
+int worker_main(int in, int out) {
+  // A crash is the caller's to report: no handler of a library may turn it into something else.
+  for (int s : {SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGABRT}) ::signal(s, SIG_DFL);
+  set_in_worker();
+  std::string job;
+  {
+    char buffer[1 << 16];
+    while (true) {
+      const ssize_t r = ::read(in, buffer, sizeof buffer);
+      if (r < 0 && errno == EINTR) continue;
+      if (r <= 0) break;
+      job.append(buffer, static_cast<std::size_t>(r));
+    }
+  }
+  char status = 'R';
+  std::string message;
+  std::size_t budget = 0;
+  std::string engine_name = "engine";
+  try {
+    Reader r(job);
+    if (r.str() != kJobMagic) throw EngineError("worker: not a job of this version of amesh");
+    engine_name = r.str();
+    const auto operation = static_cast<Operation>(r.u64());
+    budget = r.u64();
+    const MeshRequest request = get_request(r);
+    limit_memory(budget);
+    const std::unique_ptr<Mesher> engine = make_engine(engine_name);
+    MeshResult result;
+    if (operation == Operation::Refine) {
+      const Mesh mesh = get_mesh(r);
+      result = engine->refine_mesh(mesh, request, nullptr);
+    } else {
+      result = engine->mesh(request, nullptr);
+    }
+    Writer w;
+    put_result(w, result);
+    message = w.take();
+  } catch (const std::bad_alloc&) {
+    status = 'E';
+    message = budget ? over_budget_message(engine_name, budget) : engine_name + ": out of memory";
+  } catch (const InvalidArgumentError& e) {
+    status = 'I';
+    message = e.what();
+  } catch (const InvalidMeshError& e) {
+    status = 'M';
+    message = e.what();
+  } catch (const FileError& e) {
+    status = 'F';
+    message = e.what();
+  } catch (const std::exception& e) {
+    status = 'E';
+    message = e.what();
+  } catch (...) {
+    status = 'E';
+    message = budget ? engine_name + ": the engine failed; it may have passed its memory budget (" + std::to_string(budget >> 20) +
+                           " MiB for the cell budget): loosen the bounds or raise the budget (--max-cells)"
+                     : engine_name + ": unknown failure";
+  }
+  write_all(out, &status, 1);
+  write_all(out, message.data(), message.size());
+  ::close(out);
+  return 0;
+}
+
+std::string run_isolated(const std::function<std::string()>& work, const CancelFlag* cancel, const std::string& what,
+                         std::size_t memory_budget) {
+  check_cancel(cancel);
+  try {
+    return work();
+  } catch (const std::bad_alloc&) {
+    throw EngineError(memory_budget ? over_budget_message(what, memory_budget) : what + ": out of memory");
+  } catch (const Error&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw EngineError(e.what());
+  } catch (...) {
+    // TetGen reports running out of memory (and other failures) by throwing an int.
+    throw EngineError(memory_budget ? what + ": the engine failed; it may have passed its memory budget (" + std::to_string(memory_budget >> 20) +
+                                          " MiB for the cell budget): loosen the bounds or raise the budget (--max-cells)"
+                                    : what + ": unknown failure");
+  }
 }
 
 std::string pack_mesh(const Mesh& mesh) {

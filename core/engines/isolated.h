@@ -1,7 +1,11 @@
-// Runs a computation in a forked child process, for engines that can neither be interrupted nor
-// trusted not to crash or exit on bad input (TetGen). The child sends its result through a pipe;
-// the parent polls the cancel flag every 50 ms and kills the child when it is set. A crash of
-// the child becomes an EngineError, never the end of the caller's process. (POSIX only.)
+// Engines that can neither be interrupted nor trusted not to crash or exit on bad input (TetGen,
+// CGAL's Mesh_3, cgal2d's Lloyd steps) run in a worker process: a freshly started `amesh-worker`
+// program (lib/amesh/amesh-worker next to the programs' folder), never a fork of the caller,
+// whose other threads (Qt's, a thread pool's) may hold locks a forked child would wait on for ever.
+// The whole engine call goes to the worker: the request is written to a memory file that becomes
+// the worker's standard input, the result comes back through a pipe; the caller polls the cancel
+// flag every 50 ms and kills the worker when it is set. A crash of the worker becomes an
+// EngineError, never the end of the caller's process; errors keep their kind. (POSIX only.)
 #pragma once
 
 #include <functional>
@@ -12,11 +16,23 @@
 
 namespace amesh::engines {
 
-// `work` runs in the child and returns the bytes to send back; an EngineError it throws is sent
-// back and rethrown here. `what` names the engine in messages.
-// `memory_budget` (bytes, 0: none): the child's address space may grow by at most this much (and
-// never beyond three quarters of the machine's memory); running out there is reported as the
-// budget being exceeded, not as a crash.
+// Whether this process is the worker (the engines then compute in place).
+bool in_worker();
+void set_in_worker();
+
+// `engine`'s mesh(request) in a worker process; the result as engine->mesh would return it.
+MeshResult mesh_in_worker(const std::string& engine, const MeshRequest& request, const CancelFlag* cancel);
+// `engine`'s refine_mesh(mesh, request) in a worker process.
+MeshResult refine_in_worker(const std::string& engine, const Mesh& mesh, const MeshRequest& request, const CancelFlag* cancel);
+
+// The worker's side: reads a job (as mesh_in_worker writes it) from `in`, runs it and writes the
+// reply to `out`. The program amesh-worker is this call.
+int worker_main(int in, int out);
+
+// Inside the worker, the part of an engine call that may crash or run out of memory: runs `work`
+// and returns its bytes; failures become EngineErrors with the engine's name (`what`), running
+// out of memory under `memory_budget` says so. (Outside the worker, an engine delegates the whole
+// call with mesh_in_worker first; this is then only reached by a direct call, and runs in place.)
 std::string run_isolated(const std::function<std::string()>& work, const CancelFlag* cancel, const std::string& what,
                          std::size_t memory_budget = 0);
 // The memory budget for a request's cell budget (about 1 KiB per cell, at least 1 GiB).

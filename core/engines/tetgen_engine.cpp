@@ -168,6 +168,7 @@ class TetgenEngine : public Mesher {
     if (mesh.dimension != 3 || mesh.cell_dimension != 3) throw InvalidMeshError("tetgen: refinement needs a tetrahedral mesh");
     if (request.radius_edge > 0 && request.radius_edge < 1.0)
       throw InvalidArgumentError("tetgen: a radius-edge ratio below 1.0 is not reachable (TetGen's refinement needs >= 1.0)");
+    if (!in_worker()) return refine_in_worker(name(), mesh, request, cancel);  // TetGen runs in a worker process
     double level = 2, kinds = 7, max_dihedral = 0;
     for (const auto& [key, value] : request.engine_options) {
       if (key == "optimisation_level" && value >= 0 && value <= 10 && value == std::floor(value)) level = value;
@@ -235,6 +236,17 @@ class TetgenEngine : public Mesher {
 
   MeshResult mesh(const MeshRequest& request, const CancelFlag* cancel) const override {
     check_request(*this, request);
+    if (!in_worker()) {  // TetGen runs in a worker process
+      try {
+        return mesh_in_worker(name(), request, cancel);
+      } catch (const EngineError& e) {
+        // Self-intersecting facets make TetGen fail or crash (the worker with it): name them.
+        if (std::string(e.what()).find("intersects itself") != std::string::npos) throw;
+        const FacetIntersections found = intersecting_facets(request.input);
+        if (found.pairs > 0) throw EngineError("tetgen: the input intersects itself: " + describe(found) + "; " + e.what());
+        throw;
+      }
+    }
     if (request.radius_edge > 0 && request.radius_edge < 1.0) {
       throw InvalidArgumentError("tetgen: a radius-edge ratio below 1.0 is not reachable (TetGen's refinement needs >= 1.0; 2.0 is its default)");
     }
