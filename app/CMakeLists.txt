@@ -14,3 +14,8 @@ amesh_use_huge_pages(amesh-studio)
 amesh_needs_worker(amesh-studio)
 amesh_warnings(amesh-studio)
 install(TARGETS amesh-studio RUNTIME DESTINATION bin)
+# Desktop integration: the launcher entry, the AppStream metadata, the mesh MIME types, the icon.
+install(FILES ${PROJECT_SOURCE_DIR}/packaging/desktop/io.github.amesh.Studio.desktop DESTINATION share/applications)
+install(FILES ${PROJECT_SOURCE_DIR}/packaging/desktop/io.github.amesh.Studio.metainfo.xml DESTINATION share/metainfo)
+install(FILES ${PROJECT_SOURCE_DIR}/packaging/desktop/amesh-mime.xml DESTINATION share/mime/packages RENAME amesh.xml)
+install(FILES ${PROJECT_SOURCE_DIR}/icons/amesh-studio.svg DESTINATION share/icons/hicolor/scalable/apps)

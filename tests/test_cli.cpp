@@ -5,6 +5,9 @@
 #include <QJsonObject>
 #include <QElapsedTimer>
 #include <QProcess>
+#include <QFile>
+#include <QDir>
+#include <QRegularExpression>
 #include <QThread>
 
 #include <algorithm>
@@ -109,6 +112,67 @@ class TestCli : public QObject {
     const QString box = QString::fromStdString(dir.file("box.vtu"));
     QCOMPARE(amesh_cli({"generate", "box", "--n", "3", "-o", box}, env).code, 0);
     QCOMPARE(amesh_cli({"info", box}, env).code, 0);
+  }
+
+  // Issue 14: the manual page says every command and option --help says (it is made from the same
+  // texts; groff renders it without warnings); bash completion offers the commands and a
+  // command's options; the desktop entry, the AppStream metadata and the MIME types validate.
+  void man_page_completion_and_desktop_files() {
+    const Run man = amesh_cli({"--manpage"});
+    QCOMPARE(man.code, 0);
+    const Run overview = amesh_cli({"--help"});
+    QStringList names;
+    for (const QString& line : overview.out.split('\n'))
+      if (line.startsWith("  ") && line.size() > 2 && line[2].isLower()) names << line.trimmed().section(' ', 0, 0);
+    QVERIFY(names.size() >= 12);
+    const QRegularExpression option("--[a-z][a-z0-9-]*");
+    for (const QString& name : names) {
+      QVERIFY2(man.out.contains(".SS " + name + "\n"), qPrintable(name));
+      const Run help = amesh_cli({name, "--help"});
+      for (auto it = option.globalMatch(help.out); it.hasNext();) {
+        const QString o = it.next().captured(0);
+        QVERIFY2(man.out.contains(QString(o).replace("-", "\\-")), qPrintable(name + " " + o));
+      }
+    }
+    test::TempDir dir;
+    const QString page = QString::fromStdString(dir.file("amesh.1"));
+    QCOMPARE(amesh_cli({"--manpage", page}).code, 0);
+    QProcess groff;
+    groff.start("groff", {"-man", "-ww", "-z", page});
+    QVERIFY(groff.waitForFinished(30000));
+    QCOMPARE(groff.exitCode(), 0);
+    QVERIFY2(groff.readAllStandardError().isEmpty(), "groff warns about the manual page");
+    // Completion: bash with the script sourced, as the shell calls it.
+    const QString completion = QStringLiteral(AMESH_SOURCE_DIR) + "/packaging/desktop/amesh.bash-completion";
+    auto complete = [&](const QString& words, int cword) {
+      QProcess bash;
+      bash.start("bash", {"-c", QStringLiteral("source '%1'; COMP_WORDS=(%2); COMP_CWORD=%3; _amesh; echo \"${COMPREPLY[*]}\"")
+                                    .arg(completion, words).arg(cword)});
+      bash.waitForFinished(30000);
+      return QString::fromUtf8(bash.readAllStandardOutput()).trimmed().split(' ');
+    };
+    QVERIFY(complete(QStringLiteral("'%1' qu").arg(AMESH_BINARY), 1).contains("quality"));
+    QVERIFY(complete(QStringLiteral("'%1' quality --me").arg(AMESH_BINARY), 2).contains("--measure"));
+    QVERIFY(complete(QStringLiteral("'%1' convert a.vtu --to ms").arg(AMESH_BINARY), 4).contains("msh2"));
+    // The desktop files.
+    const QString desktop = QStringLiteral(AMESH_SOURCE_DIR) + "/packaging/desktop/";
+    auto passes = [](const QString& program, const QStringList& args) {
+      QProcess p;
+      p.start(program, args);
+      if (!p.waitForFinished(60000)) return false;
+      if (p.exitCode() != 0) qWarning() << program << p.readAllStandardOutput() << p.readAllStandardError();
+      return p.exitStatus() == QProcess::NormalExit && p.exitCode() == 0;
+    };
+    QVERIFY(passes("desktop-file-validate", {desktop + "io.github.amesh.Studio.desktop"}));
+    QVERIFY(passes("appstreamcli", {"validate", "--no-net", desktop + "io.github.amesh.Studio.metainfo.xml"}));
+    const QString mime = QString::fromStdString(dir.file("mime"));
+    QVERIFY(QDir().mkpath(mime + "/packages"));
+    QVERIFY(QFile::copy(desktop + "amesh-mime.xml", mime + "/packages/amesh.xml"));
+    QVERIFY(passes("update-mime-database", {mime}));
+    QFile globs(mime + "/globs2");
+    QVERIFY(globs.open(QIODevice::ReadOnly));
+    const QString known = QString::fromUtf8(globs.readAll());
+    for (const char* glob : {"*.vtu", "*.msh", "*.mesh", "*.off", "*.ply", "*.node", "*.vtk"}) QVERIFY2(known.contains(glob), glob);
   }
 
   void image_command() {
