@@ -1,5 +1,7 @@
 // Round trips through every format: vertices, cells and regions come back (attributes where the
 // format holds them); shared meshes read with the expected counts.
+#include <QElapsedTimer>
+
 #include <vtkNew.h>
 #include <vtkUnstructuredGrid.h>
 #include <vtkUnstructuredGridWriter.h>
@@ -113,6 +115,33 @@ class TestIoRoundTrip : public QObject {
     } catch (const ParseError& e) {
       QVERIFY2(std::string(e.what()).find("blocks") != std::string::npos, e.what());
     }
+  }
+
+  // fuzz_vtu (10-minute run): encoding="base80" made VTK read the base64 text as raw headers and
+  // spend 36 s and gigabytes on a 2 KB file; an encoding other than raw or base64 is refused.
+  void vtu_with_an_unknown_encoding_is_refused() {
+    test::TempDir dir;
+    const std::string path = dir.file("box.vtu");
+    io::write_mesh(box_tetrahedra({}), path);
+    std::string bytes;
+    {
+      std::ifstream in(path, std::ios::binary);
+      bytes.assign(std::istreambuf_iterator<char>(in), {});
+    }
+    const std::size_t at = bytes.find("encoding=\"");
+    QVERIFY(at != std::string::npos);
+    const std::size_t end = bytes.find('"', at + 10);
+    bytes.replace(at + 10, end - at - 10, "base80");
+    std::ofstream(path, std::ios::binary | std::ios::trunc) << bytes;
+    QElapsedTimer t;
+    t.start();
+    try {
+      io::read_mesh(path);
+      QFAIL("read a file with encoding base80");
+    } catch (const ParseError& e) {
+      QVERIFY2(std::string(e.what()).find("base80") != std::string::npos, e.what());
+    }
+    QVERIFY(t.elapsed() < 5000);
   }
 
   // fuzz_vtu: the same claim in an array written inline (format="binary", base64 text with its

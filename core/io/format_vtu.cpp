@@ -175,17 +175,23 @@ void check_compressed_headers(const std::string& path, const std::string& head, 
   // The XML part (attributes and offsets) lies in `head`, the file's first bytes; the block
   // headers are read where the offsets point, a few bytes each.
   const std::size_t head_end = head.find("<AppendedData");
+  const std::size_t tag_end = head_end == std::string::npos ? std::string::npos : head.find('>', head_end);
+  const std::string tag = tag_end == std::string::npos ? std::string() : head.substr(head_end, tag_end - head_end);
+  const bool raw = tag.find("encoding=\"raw\"") != std::string::npos;
+  const bool base64 = tag.find("encoding=\"base64\"") != std::string::npos;
+  // VTK reads any other encoding as raw bytes, and base64 text read as raw headers claims absurd
+  // sizes (fuzz_vtu: 36 s and gigabytes for a 2 KB file with encoding="base80").
+  if (!tag.empty() && !raw && !base64) {
+    const std::size_t e = tag.find("encoding=\"");
+    const std::string named = e == std::string::npos ? std::string("none") : tag.substr(e + 10, tag.find('"', e + 10) - (e + 10));
+    throw ParseError(path, 0, -1, "the AppendedData encoding is '" + named + "'; VTK XML files use raw or base64");
+  }
   if (head.find("compressor=\"") == std::string::npos) return;
   if (head_end == std::string::npos) {
     check_inline_compressed_headers(path, head, file_size);
     return;
   }
-  const std::size_t tag_end = head.find('>', head_end);
   if (tag_end == std::string::npos) return;
-  const std::string tag = head.substr(head_end, tag_end - head_end);
-  const bool raw = tag.find("encoding=\"raw\"") != std::string::npos;
-  const bool base64 = tag.find("encoding=\"base64\"") != std::string::npos;
-  if (!raw && !base64) return;
   const std::size_t base = head.find('_', tag_end);
   if (base == std::string::npos) return;
   const bool wide = head.find("header_type=\"UInt64\"") < head_end;
