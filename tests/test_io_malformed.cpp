@@ -73,6 +73,11 @@ class TestIoMalformed : public QObject {
     // Found by fuzz_vtk: an integer beyond int64 was converted (undefined behaviour).
     QTest::newRow("vtk integer out of range")
         << "a.vtk" << (QByteArray(kVtkHead) + "POINTS 3 double\n0 0 0 1 0 0 0 1 0\nCELLS 1 4\n3 0 1 5.33333e+113\nCELL_TYPES 1\n5\n") << "is out of range" << 0;
+    // Found by fuzz_vtk (10-minute run): a region of 2e68 was converted to int (undefined).
+    QTest::newRow("vtk region out of range")
+        << "a.vtk"
+        << (QByteArray(kVtkHead) + "POINTS 3 double\n0 0 0 1 0 0 0 1 0\nCELLS 1 4\n3 0 1 2\nCELL_TYPES 1\n5\nCELL_DATA 1\nSCALARS region double 1\nLOOKUP_TABLE default\n2.11111e+68\n")
+        << "the region of cell 0 is 2.11111e+68" << 0;
     QTest::newRow("vtk wrong cell count")
         << "a.vtk" << (QByteArray(kVtkHead) + "POINTS 3 double\n0 0 0 1 0 0 0 1 0\nCELLS 2 4\n3 0 1 2\n") << "ends after 1 of 2 cells" << 0;
 

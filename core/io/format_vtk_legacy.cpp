@@ -5,6 +5,7 @@
 // Writes ASCII UNSTRUCTURED_GRID version 4.2.
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 #include "core/errors.h"
@@ -327,7 +328,18 @@ Mesh Reader::read() {
     for (std::size_t c : ids)
       for (std::size_t k = 0; k < nc; ++k) b.values.push_back(a.values[c * nc + k]);
     if (b.name == "region" && b.components == 1) {
-      for (double v : b.values) m.regions.push_back(static_cast<Index>(v));
+      for (std::size_t i = 0; i < b.values.size(); ++i) {
+        // (fuzz_vtk: a region of 2e68 was converted to int, which is undefined.)
+        const double v = b.values[i];
+        if (!(v == std::floor(v) && v >= std::numeric_limits<Index>::min() && v <= std::numeric_limits<Index>::max())) {
+          throw ParseError(in_.path(), 0, -1, "the region of cell " + std::to_string(ids[i]) + " is " + [v] {
+            std::ostringstream text;
+            text << v;
+            return text.str();
+          }() + ", not a whole number in the range of region ids");
+        }
+        m.regions.push_back(static_cast<Index>(v));
+      }
     } else {
       m.set_cell_attribute(std::move(b));
     }
