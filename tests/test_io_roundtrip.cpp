@@ -3,6 +3,8 @@
 #include <QElapsedTimer>
 
 #include <vtkNew.h>
+#include <vtkCellData.h>
+#include <vtkDoubleArray.h>
 #include <vtkUnstructuredGrid.h>
 #include <vtkUnstructuredGridWriter.h>
 #include <vtkXMLUnstructuredGridReader.h>
@@ -114,6 +116,30 @@ class TestIoRoundTrip : public QObject {
       QFAIL("read a file claiming four billion compressed blocks");
     } catch (const ParseError& e) {
       QVERIFY2(std::string(e.what()).find("blocks") != std::string::npos, e.what());
+    }
+  }
+
+  // As in legacy VTK (fuzz_vtk): a region array of doubles with 1e68 in it was converted to int.
+  void vtu_region_out_of_range_is_refused() {
+    test::TempDir dir;
+    const std::string path = dir.file("regions.vtu");
+    auto grid = io::mesh_to_grid(box_tetrahedra({}));
+    vtkNew<vtkDoubleArray> regions;
+    regions->SetName("region");
+    regions->SetNumberOfTuples(grid->GetNumberOfCells());
+    regions->Fill(1.0);
+    regions->SetValue(3, 1e68);
+    grid->GetCellData()->RemoveArray("region");
+    grid->GetCellData()->AddArray(regions);
+    vtkNew<vtkXMLUnstructuredGridWriter> writer;
+    writer->SetFileName(path.c_str());
+    writer->SetInputData(grid);
+    QVERIFY(writer->Write() == 1);
+    try {
+      io::read_mesh(path);
+      QFAIL("read a region id of 1e68");
+    } catch (const ParseError& e) {
+      QVERIFY2(std::string(e.what()).find("region of cell 3") != std::string::npos, e.what());
     }
   }
 

@@ -328,18 +328,8 @@ Mesh Reader::read() {
     for (std::size_t c : ids)
       for (std::size_t k = 0; k < nc; ++k) b.values.push_back(a.values[c * nc + k]);
     if (b.name == "region" && b.components == 1) {
-      for (std::size_t i = 0; i < b.values.size(); ++i) {
-        // (fuzz_vtk: a region of 2e68 was converted to int, which is undefined.)
-        const double v = b.values[i];
-        if (!(v == std::floor(v) && v >= std::numeric_limits<Index>::min() && v <= std::numeric_limits<Index>::max())) {
-          throw ParseError(in_.path(), 0, -1, "the region of cell " + std::to_string(ids[i]) + " is " + [v] {
-            std::ostringstream text;
-            text << v;
-            return text.str();
-          }() + ", not a whole number in the range of region ids");
-        }
-        m.regions.push_back(static_cast<Index>(v));
-      }
+      // (fuzz_vtk: a region of 2e68 was converted to int, which is undefined.)
+      for (std::size_t i = 0; i < b.values.size(); ++i) m.regions.push_back(region_id(b.values[i], in_.path(), ids[i]));
     } else {
       m.set_cell_attribute(std::move(b));
     }

@@ -27,6 +27,9 @@ void write_text_file(const std::string& path, const std::string& text);
 void write_binary_file(const std::string& path, const std::string& bytes);
 // Shortest text that reads back to the same double.
 std::string format_double(double x);
+// A region id read as a number (a "region" array of doubles): a whole number in Index's range, or
+// a ParseError naming the file and the cell.
+Index region_id(double value, const std::string& path, std::size_t cell);
 
 // Throws InvalidArgumentError unless mesh has cells of one of the allowed (p, d) kinds.
 void require_kind(const Mesh& mesh, const char* format, std::initializer_list<std::array<int, 2>> allowed);

@@ -1,6 +1,7 @@
 #include "core/io/mesh_io.h"
 
 #include <charconv>
+#include <limits>
 #include <cmath>
 #include <cerrno>
 #include <cstdlib>
@@ -225,6 +226,13 @@ std::string format_double(double x) {
   char buffer[64];
   const auto [end, ec] = std::to_chars(buffer, buffer + sizeof buffer, x);
   return ec == std::errc() ? std::string(buffer, end) : std::string("0");
+}
+
+Index region_id(double value, const std::string& path, std::size_t cell) {
+  if (!(value == std::floor(value) && value >= std::numeric_limits<Index>::min() && value <= std::numeric_limits<Index>::max())) {
+    throw ParseError(path, 0, -1, "the region of cell " + std::to_string(cell) + " is " + format_double(value) + ", not a whole number in the range of region ids");
+  }
+  return static_cast<Index>(value);
 }
 
 void require_kind(const Mesh& mesh, const char* format, std::initializer_list<std::array<int, 2>> allowed) {

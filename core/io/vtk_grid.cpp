@@ -135,7 +135,7 @@ Mesh grid_to_mesh(vtkUnstructuredGrid* grid, const std::string& source) {
     Attribute a = from_array(array, &subset);
     if (a.name == "region" && a.components == 1) {
       m.regions.reserve(a.values.size());
-      for (double v : a.values) m.regions.push_back(static_cast<Index>(v));
+      for (std::size_t c = 0; c < a.values.size(); ++c) m.regions.push_back(region_id(a.values[c], source, static_cast<std::size_t>(subset[c])));
     } else {
       m.set_cell_attribute(std::move(a));
     }
