@@ -14,6 +14,7 @@
 // Not built with the sanitizers, which interpose malloc themselves.
 #include <sys/mman.h>
 
+#include <cerrno>
 #include <cstddef>
 #include <cstdint>
 
@@ -32,7 +33,11 @@ void* advise(void* block, std::size_t size) {
   if (block && size >= kThreshold) {
     const auto begin = (reinterpret_cast<std::uintptr_t>(block) + kHugePage - 1) & ~(kHugePage - 1);
     const auto end = (reinterpret_cast<std::uintptr_t>(block) + size) & ~(kHugePage - 1);
-    if (end > begin) madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
+    if (end > begin) {
+      const int saved = errno;  // a refused request (no THP) must not show through malloc's errno
+      madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
+      errno = saved;
+    }
   }
   return block;
 }

@@ -6,7 +6,7 @@
 # crashing input in build/fuzz/findings/.
 #   packaging/fuzz.sh [SECONDS]   explore: each target for SECONDS (default 30), every reader
 #   packaging/fuzz.sh --ci         the CI run: fixed seed and a fixed number of runs per target
-#                                  (deterministic), the VTK XML target left out (see README)
+#                                  (deterministic)
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 ci=0
@@ -40,7 +40,6 @@ for target in build/fuzz/fuzz/fuzz_*; do
   ext=${name#fuzz_}
   budget=(-max_total_time="$seconds")
   if [ $ci = 1 ]; then
-    [ "$ext" = vtu ] && continue
     runs=60000
     [ "$ext" = png ] && runs=300
     [ "$ext" = image_mesh ] && runs=3000

@@ -168,6 +168,10 @@ class TestIoRoundTrip : public QObject {
       QVERIFY2(std::string(e.what()).find("base80") != std::string::npos, e.what());
     }
     QVERIFY(t.elapsed() < 5000);
+    // XML allows either quote and spaces around '=': such a file is read, not refused.
+    bytes.replace(bytes.find("encoding=\"base80\""), 17, "encoding = 'base64'");
+    std::ofstream(path, std::ios::binary | std::ios::trunc) << bytes;
+    QCOMPARE(io::read_mesh(path).cell_count(), box_tetrahedra({}).cell_count());
   }
 
   // fuzz_vtu: the same claim in an array written inline (format="binary", base64 text with its
@@ -202,6 +206,10 @@ class TestIoRoundTrip : public QObject {
     } catch (const ParseError& e) {
       QVERIFY2(std::string(e.what()).find("blocks") != std::string::npos && std::string(e.what()).find("inline") != std::string::npos, e.what());
     }
+    // An empty appended section beside the inline arrays does not switch the check off.
+    bytes.insert(bytes.rfind("</VTKFile>"), "  <AppendedData encoding=\"raw\">_</AppendedData>\n");
+    std::ofstream(path, std::ios::binary | std::ios::trunc) << bytes;
+    QVERIFY_THROWS_EXCEPTION(ParseError, io::read_mesh(path));
   }
 
   // Issue 12.7: a failed write destroyed the old file at the target (it was truncated first).

@@ -92,7 +92,9 @@ class Writer {
     u64(v.size());
     raw(v.data(), v.size() * sizeof(T));
   }
-  void raw(const void* p, std::size_t n) { bytes_.append(static_cast<const char*>(p), n); }
+  void raw(const void* p, std::size_t n) {
+    if (n > 0) bytes_.append(static_cast<const char*>(p), n);
+  }
   std::string take() { return std::move(bytes_); }
 
  private:
@@ -101,7 +103,8 @@ class Writer {
 
 class Reader {
  public:
-  explicit Reader(const std::string& bytes) : bytes_(bytes) {}
+  explicit Reader(const std::string& bytes, std::size_t start = 0) : bytes_(bytes), at_(start) {}
+  bool at_end() const { return at_ == bytes_.size(); }
   std::uint64_t u64() {
     std::uint64_t v = 0;
     raw(&v, sizeof v);
@@ -127,6 +130,7 @@ class Reader {
   }
   void raw(void* p, std::size_t n) {
     if (n > bytes_.size() - at_) throw EngineError("worker: truncated message");
+    if (n == 0) return;  // (v.data() of an empty vector may be null)
     std::memcpy(p, bytes_.data() + at_, n);
     at_ += n;
   }
@@ -138,7 +142,7 @@ class Reader {
     return n;
   }
   const std::string& bytes_;
-  std::size_t at_ = 0;
+  std::size_t at_;
 };
 
 void put_attributes(Writer& w, const std::vector<Attribute>& list) {
@@ -303,7 +307,7 @@ std::string worker_program() {
     if (::access(c.c_str(), X_OK) == 0) return c.string();
   std::string tried;
   for (const fs::path& c : candidates) tried += " " + c.string();
-  throw EngineError("the engine worker program amesh-worker was not found (looked for:" + tried + ")");
+  throw WorkerError("the engine worker program amesh-worker was not found (looked for:" + tried + ")");
 }
 
 MeshResult run_job(const std::string& engine, const std::string& job, const CancelFlag* cancel) {
@@ -311,13 +315,13 @@ MeshResult run_job(const std::string& engine, const std::string& job, const Canc
   const std::string program = worker_program();
   // The job in a memory file: the worker's standard input (no pipe to fill, nothing to block on).
   const int input = ::memfd_create("amesh-worker-job", MFD_CLOEXEC);
-  if (input < 0) throw EngineError(engine + ": cannot create the worker's input: " + std::strerror(errno));
+  if (input < 0) throw WorkerError(engine + ": cannot create the worker's input: " + std::strerror(errno));
   write_all(input, job.data(), job.size());
   ::lseek(input, 0, SEEK_SET);
   int fds[2];
   if (::pipe2(fds, O_CLOEXEC) != 0) {
     ::close(input);
-    throw EngineError(engine + ": cannot create a pipe: " + std::strerror(errno));
+    throw WorkerError(engine + ": cannot create a pipe: " + std::strerror(errno));
   }
   posix_spawn_file_actions_t actions;
   posix_spawn_file_actions_init(&actions);
@@ -331,34 +335,57 @@ MeshResult run_job(const std::string& engine, const std::string& job, const Canc
   ::close(fds[1]);
   if (spawned != 0) {
     ::close(fds[0]);
-    throw EngineError(engine + ": cannot start the worker " + program + ": " + std::strerror(spawned));
+    throw WorkerError(engine + ": cannot start the worker " + program + ": " + std::strerror(spawned));
   }
+  // On every way out (also an exception, e.g. no memory for the reply): the worker is killed
+  // unless it has ended, the pipe closed and the worker waited for.
+  struct Reaper {
+    pid_t pid;
+    int fd;
+    bool done = false;
+    int status = 0;
+    void finish(bool kill_first) {
+      if (done) return;
+      done = true;
+      if (kill_first) ::kill(pid, SIGKILL);
+      ::close(fd);
+      while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+      }
+    }
+    ~Reaper() { finish(true); }
+  } reaper{pid, fds[0]};
   std::string received;
   char buffer[1 << 16];
   bool cancelled = false;
+  bool broken = false;
+  int broken_errno = 0;
   while (true) {
     pollfd p{fds[0], POLLIN, 0};
     const int ready = ::poll(&p, 1, 50);
     if (cancel && cancel->load()) {
       cancelled = true;
-      ::kill(pid, SIGKILL);
       break;
     }
     if (ready < 0) {
       if (errno == EINTR) continue;
+      broken = true;
+      broken_errno = errno;
       break;
     }
     if (ready == 0) continue;
     const ssize_t r = ::read(fds[0], buffer, sizeof buffer);
     if (r < 0 && errno == EINTR) continue;
+    if (r < 0) {
+      broken = true;
+      broken_errno = errno;
+    }
     if (r <= 0) break;  // end of data: the worker closed its output or died
     received.append(buffer, static_cast<std::size_t>(r));
   }
-  ::close(fds[0]);
-  int status = 0;
-  while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
-  }
+  reaper.finish(cancelled || broken);
+  const int status = reaper.status;
   if (cancelled) throw Cancelled();
+  if (broken) throw WorkerError(engine + ": the worker's reply could not be read: " + std::strerror(broken_errno));
   if (WIFSIGNALED(status)) {
     throw EngineError(engine + " crashed (signal " + std::to_string(WTERMSIG(status)) + ": " + strsignal(WTERMSIG(status)) +
                       "); this happens on invalid input such as self-intersecting facets");
@@ -366,12 +393,15 @@ MeshResult run_job(const std::string& engine, const std::string& job, const Canc
   if (received.empty()) {
     throw EngineError(engine + " ended without a result (exit status " + std::to_string(WIFEXITED(status) ? WEXITSTATUS(status) : -1) + ")");
   }
+  if (received[0] == 'R') {
+    Reader r(received, 1);
+    MeshResult result = get_result(r);
+    if (!r.at_end()) throw EngineError(engine + ": malformed reply from the worker (trailing bytes)");
+    validate(result.mesh, engine + " result");
+    return result;
+  }
   const std::string payload = received.substr(1);
   switch (received[0]) {
-    case 'R': {
-      Reader r(payload);
-      return get_result(r);
-    }
     case 'I': throw InvalidArgumentError(payload);
     case 'M': throw InvalidMeshError(payload);
     case 'F': throw FileError(payload);
@@ -408,6 +438,12 @@ MeshResult refine_in_worker(const std::string& engine, const Mesh& mesh, const M
 int worker_main(int in, int out) {
   // A crash is the caller's to report: no handler of a library may turn it into something else.
   for (int s : {SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGABRT}) ::signal(s, SIG_DFL);
+  // The reply keeps the channel to itself: TetGen prints to standard output even when quiet
+  // ("Found two facets intersect each other."), which goes to standard error instead.
+  if (out == STDOUT_FILENO) {
+    const int reply = ::fcntl(STDOUT_FILENO, F_DUPFD_CLOEXEC, 3);
+    if (reply >= 0 && ::dup2(STDERR_FILENO, STDOUT_FILENO) >= 0) out = reply;
+  }
   set_in_worker();
   std::string job;
   {

@@ -16,6 +16,12 @@
 
 namespace amesh::engines {
 
+// The worker could not be started or its reply not be read (not the engine's failure).
+class WorkerError : public EngineError {
+ public:
+  using EngineError::EngineError;
+};
+
 // Whether this process is the worker (the engines then compute in place).
 bool in_worker();
 void set_in_worker();

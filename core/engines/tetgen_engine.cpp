@@ -239,6 +239,8 @@ class TetgenEngine : public Mesher {
     if (!in_worker()) {  // TetGen runs in a worker process
       try {
         return mesh_in_worker(name(), request, cancel);
+      } catch (const WorkerError&) {
+        throw;  // the machinery, not the input
       } catch (const EngineError& e) {
         // Self-intersecting facets make TetGen fail or crash (the worker with it): name them.
         if (std::string(e.what()).find("intersects itself") != std::string::npos) throw;

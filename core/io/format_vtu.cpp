@@ -126,6 +126,9 @@ void check_inline_compressed_headers(const std::string& path, const std::string&
   if (file_size <= head.size()) {
     text = head;
   } else {
+    // (Inline compressed arrays are base64 text in the XML: beyond 256 MB the check is left to VTK
+    // rather than holding a second copy of the file.)
+    if (file_size > (std::size_t{256} << 20)) return;
     std::ifstream in(path, std::ios::binary);
     text.resize(file_size);
     in.read(text.data(), static_cast<std::streamsize>(file_size));
@@ -157,8 +160,8 @@ void check_inline_compressed_headers(const std::string& path, const std::string&
     const std::uint64_t blocks = read_word(0), block_size = read_word(1), last = read_word(2);
     const std::uint64_t remaining = end - start;  // base64 characters: 4 for every 3 bytes
     const bool table_fits = blocks <= remaining && (3 + blocks) * word * 4 <= remaining * 3 + 12;
-    const bool sizes_fit = blocks == 0 || (block_size <= remaining * kMaxCompressionRatio && last <= block_size &&
-                                           (blocks - 1) * block_size <= remaining * kMaxCompressionRatio);
+    const std::uint64_t can_hold = remaining * kMaxCompressionRatio;
+    const bool sizes_fit = blocks == 0 || (block_size <= can_hold && last <= block_size && (block_size == 0 || blocks - 1 <= can_hold / block_size));
     if (!table_fits || !sizes_fit) {
       throw ParseError(path, 0, -1, "the compressed inline array " + std::to_string(index) + " claims " + std::to_string(blocks) + " blocks of " +
                                         std::to_string(block_size) + " bytes, more than its " + std::to_string(remaining) +
@@ -177,20 +180,21 @@ void check_compressed_headers(const std::string& path, const std::string& head, 
   const std::size_t head_end = head.find("<AppendedData");
   const std::size_t tag_end = head_end == std::string::npos ? std::string::npos : head.find('>', head_end);
   const std::string tag = tag_end == std::string::npos ? std::string() : head.substr(head_end, tag_end - head_end);
-  const bool raw = tag.find("encoding=\"raw\"") != std::string::npos;
-  const bool base64 = tag.find("encoding=\"base64\"") != std::string::npos;
+  // The encoding attribute, in either quotes, spaces allowed around '='; none means raw (VTK).
+  std::string encoding = "raw";
+  {
+    static const std::regex attribute(R"(\sencoding\s*=\s*(["'])([^"']*)\1)");
+    std::smatch m;
+    if (std::regex_search(tag, m, attribute)) encoding = m[2].str();
+  }
+  const bool raw = encoding == "raw";
+  const bool base64 = encoding == "base64";
   // VTK reads any other encoding as raw bytes, and base64 text read as raw headers claims absurd
   // sizes (fuzz_vtu: 36 s and gigabytes for a 2 KB file with encoding="base80").
-  if (!tag.empty() && !raw && !base64) {
-    const std::size_t e = tag.find("encoding=\"");
-    const std::string named = e == std::string::npos ? std::string("none") : tag.substr(e + 10, tag.find('"', e + 10) - (e + 10));
-    throw ParseError(path, 0, -1, "the AppendedData encoding is '" + named + "'; VTK XML files use raw or base64");
-  }
-  if (head.find("compressor=\"") == std::string::npos) return;
-  if (head_end == std::string::npos) {
-    check_inline_compressed_headers(path, head, file_size);
-    return;
-  }
+  if (!tag.empty() && !raw && !base64) throw ParseError(path, 0, -1, "the AppendedData encoding is '" + encoding + "'; VTK XML files use raw or base64");
+  if (head.find("compressor=") == std::string::npos) return;
+  // Arrays written inline (format="binary") are checked wherever they are, appended data or not.
+  if (head.find("format=\"binary\"") != std::string::npos) check_inline_compressed_headers(path, head, file_size);
   if (tag_end == std::string::npos) return;
   const std::size_t base = head.find('_', tag_end);
   if (base == std::string::npos) return;
@@ -227,7 +231,8 @@ void check_compressed_headers(const std::string& path, const std::string& head, 
     const std::uint64_t blocks = read_word(0), block_size = read_word(1), last = read_word(2);
     const std::uint64_t remaining = file_size - start;
     const bool table_fits = blocks <= remaining && (3 + blocks) * word <= remaining * (raw ? 1 : 2);
-    const bool sizes_fit = blocks == 0 || (block_size <= remaining * kMaxRatio && last <= block_size && (blocks - 1) * block_size <= remaining * kMaxRatio);
+    const std::uint64_t can_hold = remaining * kMaxRatio;
+    const bool sizes_fit = blocks == 0 || (block_size <= can_hold && last <= block_size && (block_size == 0 || blocks - 1 <= can_hold / block_size));
     if (!table_fits || !sizes_fit) {
       throw ParseError(path, 0, -1, "the compressed array at appended offset " + std::to_string(offset) + " claims " + std::to_string(blocks) +
                                         " blocks of " + std::to_string(block_size) + " bytes, more than the " + std::to_string(remaining) +
