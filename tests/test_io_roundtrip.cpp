@@ -168,6 +168,23 @@ class TestIoRoundTrip : public QObject {
       QVERIFY2(std::string(e.what()).find("base80") != std::string::npos, e.what());
     }
     QVERIFY(t.elapsed() < 5000);
+    // fuzz_vtu (10-minute run on the fixed code): appended data without its leading '_' took 25 s.
+    {
+      std::string unmarked = bytes;
+      unmarked.replace(unmarked.find("encoding=\"base80\""), 17, "encoding=\"base64\"");
+      const std::size_t mark = unmarked.find('_', unmarked.find("<AppendedData"));
+      unmarked.erase(mark, 1);
+      std::ofstream(path, std::ios::binary | std::ios::trunc) << unmarked;
+      QElapsedTimer u;
+      u.start();
+      try {
+        io::read_mesh(path);
+        QFAIL("read appended data without its '_'");
+      } catch (const ParseError& e) {
+        QVERIFY2(std::string(e.what()).find("does not begin with '_'") != std::string::npos, e.what());
+      }
+      QVERIFY(u.elapsed() < 5000);
+    }
     // XML allows either quote and spaces around '=': such a file is read, not refused.
     bytes.replace(bytes.find("encoding=\"base80\""), 17, "encoding = 'base64'");
     std::ofstream(path, std::ios::binary | std::ios::trunc) << bytes;

@@ -192,6 +192,13 @@ void check_compressed_headers(const std::string& path, const std::string& head, 
   // VTK reads any other encoding as raw bytes, and base64 text read as raw headers claims absurd
   // sizes (fuzz_vtu: 36 s and gigabytes for a 2 KB file with encoding="base80").
   if (!tag.empty() && !raw && !base64) throw ParseError(path, 0, -1, "the AppendedData encoding is '" + encoding + "'; VTK XML files use raw or base64");
+  if (!tag.empty()) {
+    // The data begins after an underscore; without it VTK reads from wherever it stops looking
+    // (fuzz_vtu: 25 s and gigabytes of allocations for a 2 KB file).
+    std::size_t first = tag_end + 1;
+    while (first < head.size() && std::isspace(static_cast<unsigned char>(head[first]))) ++first;
+    if (first < head.size() && head[first] != '_') throw ParseError(path, 0, -1, "the AppendedData section does not begin with '_', the mark before its data");
+  }
   if (head.find("compressor=") == std::string::npos) return;
   // Arrays written inline (format="binary") are checked wherever they are, appended data or not.
   if (head.find("format=\"binary\"") != std::string::npos) check_inline_compressed_headers(path, head, file_size);
