@@ -42,6 +42,12 @@ if(AMESH_FUZZ)
   return()
 endif()
 find_package(Qt6 REQUIRED COMPONENTS Core Test Widgets OpenGLWidgets Charts Svg Concurrent)
+# Debian's Python, the one its python3-numpy, -meshio, -gmsh and -distributed belong to, even when
+# another python3 comes first on PATH (pyenv): the Python module and the Python tests use it.
+if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python_EXECUTABLE /usr/bin/python3)
+endif()
+find_package(Python 3 REQUIRED COMPONENTS Interpreter)
 
 # The shared third-party data (tests and benchmarks read it from ../shared/data).
 set(AMESH_SHARED_DATA "${CMAKE_CURRENT_SOURCE_DIR}/../shared/data" CACHE PATH

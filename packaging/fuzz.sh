@@ -23,8 +23,8 @@ if [ -x build/dev/cli/amesh ]; then
   build/dev/cli/amesh generate square --n 3 -o "$work/seeds/square.vtu" >/dev/null
   build/dev/cli/amesh hull "$work/seeds/box.vtu" -o "$work/seeds/hull.vtu" >/dev/null
   for f in box square hull; do
-    for to in vtk msh2 msh mesh node ply-ascii ply stl-ascii stl; do
-      ext=${to%%-*}; ext=${ext/msh2/msh}
+    for to in vtk msh2 msh msh2-binary msh4-binary mesh node ply-ascii ply stl-ascii stl; do
+      ext=${to%%-*}; ext=${ext/msh[24]/msh}
       build/dev/cli/amesh convert "$work/seeds/$f.vtu" "$work/seeds/$f-$to.$ext" --to "$to" >/dev/null 2>&1 || true
     done
     build/dev/cli/amesh convert "$work/seeds/$f.vtu" "$work/seeds/$f.off" >/dev/null 2>&1 || true

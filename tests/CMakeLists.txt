@@ -41,6 +41,9 @@ add_dependencies(test_studio_flow amesh amesh-studio)
 set_tests_properties(test_studio_flow PROPERTIES TIMEOUT 600)
 amesh_test(test_rendering)
 target_link_libraries(test_rendering PRIVATE amesh_views)
+# Interoperability with real third-party readers and writers: meshio and Gmsh (Python unittest).
+add_test(NAME test_interop COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/interop/test_interop.py)
+set_tests_properties(test_interop PROPERTIES ENVIRONMENT "AMESH=$<TARGET_FILE:amesh>")
 # The OpenGL driver (Mesa) and the X libraries loaded by Qt and VTK leak at exit in frames that
 # LeakSanitizer cannot attribute (unloaded modules); the GUI and rendering tests therefore run
 # without leak detection under the asan preset. Every other sanitizer check stays on.

@@ -2,6 +2,8 @@
 // the line (or byte offset) and the problem, without crashing or allocating what a header claims.
 #include <QByteArray>
 
+#include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <fstream>
 
@@ -32,6 +34,19 @@ QByteArray binary_ply(std::uint32_t vertices, int vertex_bytes) {
                  "property list uchar int vertex_indices\nend_header\n";
   b.append(QByteArray(vertex_bytes, '\0'));
   return b;
+}
+
+template <class T>
+QByteArray raw(T value) {
+  return QByteArray(reinterpret_cast<const char*>(&value), sizeof(T));
+}
+// A binary .msh header (native order, 8-byte size_t).
+QByteArray msh_binary_head(const char* version) {
+  return QByteArray("$MeshFormat\n") + version + " 1 8\n" + raw<std::int32_t>(1) + "\n$EndMeshFormat\n";
+}
+// A binary 2.2 node section of one node (tag 1) at (0, y, 0).
+QByteArray msh22_binary_node(double y) {
+  return QByteArray("$Nodes\n1\n") + raw<std::int32_t>(1) + raw(0.0) + raw(y) + raw(0.0) + "\n$EndNodes\n";
 }
 
 const char* const kMsh22Head = "$MeshFormat\n2.2 0 8\n$EndMeshFormat\n";
@@ -101,7 +116,30 @@ class TestIoMalformed : public QObject {
     QTest::newRow("msh empty") << "a.msh" << QByteArray() << "empty" << 0;
     QTest::newRow("msh no header") << "a.msh" << QByteArray("$Nodes\n") << "expected '$MeshFormat'" << 1;
     QTest::newRow("msh version") << "a.msh" << QByteArray("$MeshFormat\n3.0 0 8\n$EndMeshFormat\n") << "version 3 is not supported" << 2;
-    QTest::newRow("msh binary") << "a.msh" << QByteArray("$MeshFormat\n4.1 1 8\n") << "binary .msh" << 2;
+    QTest::newRow("msh binary no mark") << "a.msh" << QByteArray("$MeshFormat\n4.1 1 8\n") << "expected the byte-order mark" << -1;
+    QTest::newRow("msh binary bad mark")
+        << "a.msh" << (QByteArray("$MeshFormat\n4.1 1 8\n") + raw<std::int32_t>(2) + "\n$EndMeshFormat\n") << "byte-order mark is 2" << -1;
+    QTest::newRow("msh binary data size") << "a.msh" << QByteArray("$MeshFormat\n2.2 1 2\n") << "data size 2" << 2;
+    QTest::newRow("msh binary nan") << "a.msh" << (msh_binary_head("2.2") + msh22_binary_node(std::nan(""))) << "not finite" << -1;
+    QTest::newRow("msh binary truncated nodes")
+        << "a.msh" << (msh_binary_head("2.2") + "$Nodes\n2\n" + raw<std::int32_t>(1) + raw(0.0)) << "the header claims 2 nodes" << 0;
+    QTest::newRow("msh binary undefined node")
+        << "a.msh"
+        << (msh_binary_head("2.2") + msh22_binary_node(0) + "$Elements\n1\n" + raw<std::int32_t>(15) + raw<std::int32_t>(1) +
+            raw<std::int32_t>(0) + raw<std::int32_t>(1) + raw<std::int32_t>(9) + "\n$EndElements\n")
+        << "node 9, which is not defined" << -1;
+    QTest::newRow("msh binary group overflow")
+        << "a.msh"
+        << (msh_binary_head("2.2") + msh22_binary_node(0) + "$Elements\n1\n" + raw<std::int32_t>(15) + raw<std::int32_t>(5) +
+            raw<std::int32_t>(0) + raw<std::int32_t>(1) + raw<std::int32_t>(1) + "\n$EndElements\n")
+        << "an element group of 5 elements, but 1 remain" << -1;
+    QTest::newRow("msh4 binary absurd nodes")
+        << "a.msh"
+        << (msh_binary_head("4.1") + "$Nodes\n" + raw<std::uint64_t>(1) + raw<std::uint64_t>(1000000000) + raw<std::uint64_t>(1) +
+            raw<std::uint64_t>(1000000000) + "\n$EndNodes\n")
+        << "the header claims 1000000000 nodes" << -1;
+    QTest::newRow("msh4 binary count beyond int")
+        << "a.msh" << (msh_binary_head("4.1") + "$Nodes\n" + raw<std::uint64_t>(1ull << 40)) << "outside [0, 2147483647]" << -1;
     QTest::newRow("msh truncated nodes") << "a.msh" << (QByteArray(kMsh22Head) + "$Nodes\n3\n1 0 0 0\n2 1 0") << "truncated" << 5;
     QTest::newRow("msh cut in a node") << "a.msh" << (QByteArray(kMsh22Head) + "$Nodes\n2\n1 0 0 0\n2 1 0                        ") << "unexpected end of file" << 7;
     QTest::newRow("msh absurd nodes") << "a.msh" << (QByteArray(kMsh22Head) + "$Nodes\n900000000\n1 0 0 0\n") << "the header claims 900000000 nodes" << 5;

@@ -12,6 +12,7 @@
 
 #include <array>
 #include <cctype>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <cmath>
@@ -229,6 +230,52 @@ class TestIoRoundTrip : public QObject {
     QVERIFY_THROWS_EXCEPTION(ParseError, io::read_mesh(path));
   }
 
+  // Gmsh writes binary files in its machine's byte order and with its size_t: a big-endian 4.1
+  // file with 4-byte size_t (made here byte by byte) reads as the same triangle with its region.
+  void msh41_binary_big_endian_with_4_byte_sizes() {
+    std::string b = "$MeshFormat\n4.1 1 4\n";
+    auto be = [&](auto value) {
+      unsigned char bytes[sizeof value];
+      std::memcpy(bytes, &value, sizeof value);
+      for (std::size_t i = sizeof value; i-- > 0;) b += static_cast<char>(bytes[i]);
+    };
+    using i32 = std::int32_t;
+    using u32 = std::uint32_t;
+    be(i32{1});
+    b += "\n$EndMeshFormat\n$Entities\n";
+    for (u32 count : {0u, 0u, 1u, 0u}) be(count);
+    be(i32{7});                                     // surface 7
+    for (double x : {0.0, 0.0, 0.0, 1.0, 1.0, 0.0}) be(x);
+    be(u32{1});
+    be(i32{42});                                    // physical 42
+    be(u32{0});
+    b += "\n$EndEntities\n$Nodes\n";
+    for (u32 v : {1u, 3u, 10u, 12u}) be(v);
+    be(i32{2});
+    be(i32{7});
+    be(i32{0});
+    be(u32{3});
+    for (u32 tag : {10u, 11u, 12u}) be(tag);
+    for (double x : {0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0}) be(x);
+    b += "\n$EndNodes\n$Elements\n";
+    for (u32 v : {1u, 1u, 5u, 5u}) be(v);
+    be(i32{2});
+    be(i32{7});
+    be(i32{2});                                     // triangle
+    be(u32{1});
+    for (u32 v : {5u, 12u, 10u, 11u}) be(v);
+    b += "\n$EndElements\n";
+    test::TempDir dir;
+    const std::string path = dir.file("be.msh");
+    std::ofstream(path, std::ios::binary) << b;
+    const Mesh m = io::read_mesh(path);
+    QCOMPARE(m.dimension, 2);
+    QCOMPARE(m.cell_count(), std::size_t{1});
+    QCOMPARE(m.cells, (std::vector<Index>{2, 0, 1}));
+    QCOMPARE(m.regions, (std::vector<Index>{42}));
+    QCOMPARE(m.points[2], 1.0);
+  }
+
   // Issue 12.7: a failed write destroyed the old file at the target (it was truncated first).
   void a_failed_write_leaves_the_old_file_intact() {
     test::TempDir dir;
@@ -336,17 +383,22 @@ class TestIoRoundTrip : public QObject {
         {"tets", MeshFormat::VtkLegacy, ".vtk", true, true, false, 0},
         {"tets", MeshFormat::Msh22, ".msh", true, false, false, 0},
         {"tets", MeshFormat::Msh41, ".msh", true, false, false, 0},
+        {"tets", MeshFormat::Msh22Binary, ".msh", true, false, false, 0},
+        {"tets", MeshFormat::Msh41Binary, ".msh", true, false, false, 0},
         {"tets", MeshFormat::TetGen, ".ele", true, false, false, 0},
         {"tets", MeshFormat::Medit, ".mesh", true, false, false, 0},
         {"triangles2d", MeshFormat::Vtu, ".vtu", true, false, false, 0},
         {"triangles2d", MeshFormat::VtkLegacy, ".vtk", true, false, false, 0},
         {"triangles2d", MeshFormat::Msh22, ".msh", true, false, false, 0},
         {"triangles2d", MeshFormat::Msh41, ".msh", true, false, false, 0},
+        {"triangles2d", MeshFormat::Msh22Binary, ".msh", true, false, false, 0},
+        {"triangles2d", MeshFormat::Msh41Binary, ".msh", true, false, false, 0},
         {"triangles2d", MeshFormat::TetGen, ".node", true, false, false, 0},
         {"triangles2d", MeshFormat::Medit, ".mesh", true, false, false, 0},
         {"surface", MeshFormat::Vtu, ".vtu", true, true, false, 0},
         {"surface", MeshFormat::VtkLegacy, ".vtk", true, true, false, 0},
         {"surface", MeshFormat::Msh41, ".msh", true, false, false, 0},
+        {"surface", MeshFormat::Msh41Binary, ".msh", true, false, false, 0},
         {"surface", MeshFormat::TetGen, ".face", true, false, false, 0},
         {"surface", MeshFormat::Poly, ".poly", true, false, false, 0},
         {"surface", MeshFormat::Medit, ".mesh", true, false, false, 0},
@@ -359,6 +411,8 @@ class TestIoRoundTrip : public QObject {
         {"segments", MeshFormat::Vtu, ".vtu", true, false, false, 0},
         {"segments", MeshFormat::VtkLegacy, ".vtk", true, false, false, 0},
         {"segments", MeshFormat::Msh22, ".msh", true, false, false, 0},
+        {"segments", MeshFormat::Msh22Binary, ".msh", true, false, false, 0},
+        {"segments", MeshFormat::Msh41Binary, ".msh", true, false, false, 0},
         {"segments", MeshFormat::Poly, ".poly", true, false, false, 0},
         {"segments", MeshFormat::Medit, ".mesh", true, false, false, 0},
     };
@@ -380,6 +434,7 @@ class TestIoRoundTrip : public QObject {
     test::TempDir dir;
     const std::string path = dir.file("mesh" + extension.toStdString());
     io::write_mesh(in, path, format);
+    QCOMPARE(io::detect_format(path), format);  // what `amesh info` reports
     const Mesh out = io::read_mesh(path, format);
     QCOMPARE(out.dimension, in.dimension);
     QCOMPARE(out.cell_dimension, in.cell_dimension);

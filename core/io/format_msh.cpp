@@ -1,10 +1,15 @@
-// Gmsh .msh, ASCII versions 2.2 and 4.1. Regions are physical tags (4.1: the entity's first
-// physical tag, else the entity tag); higher-order elements keep their corner nodes.
+// Gmsh .msh, versions 2.2 and 4.1, ASCII and binary (either byte order, 4- or 8-byte size_t).
+// Regions are physical tags (4.1: the entity's first physical tag, else the entity tag);
+// higher-order elements keep their corner nodes.
+#include <bit>
+#include <cmath>
+#include <cstring>
 #include <map>
 #include <sstream>
 #include <unordered_map>
 
 #include "core/errors.h"
+#include "core/io/byte_reader.h"
 #include "core/io/formats.h"
 
 namespace amesh::io {
@@ -33,19 +38,57 @@ ElementType element_type(std::int64_t type) {
   }
 }
 
+// The binary sections: values in the file's byte order, Gmsh's size_t of 4 or 8 bytes. Every read
+// is bounds-checked and every failure names the byte offset.
+class BinaryIn {
+ public:
+  BinaryIn(const TextReader& text, bool big_endian, int size_bytes)
+      : bytes_(text.path(), text.contents(), text.position()), big_(big_endian), size_bytes_(size_bytes) {}
+
+  std::size_t position() const { return bytes_.position(); }
+  std::int64_t i32(const char* what) { return bytes_.read<std::int32_t>(big_, what); }
+  // A size_t value that must lie in [min, max].
+  std::int64_t size(const char* what, std::int64_t min = 0, std::int64_t max = INT32_MAX) {
+    const std::uint64_t v = size_bytes_ == 8 ? bytes_.read<std::uint64_t>(big_, what) : bytes_.read<std::uint32_t>(big_, what);
+    if (v > static_cast<std::uint64_t>(max) || static_cast<std::int64_t>(v) < min) {
+      fail(std::string(what) + " is " + std::to_string(v) + ", outside [" + std::to_string(min) + ", " + std::to_string(max) + "]");
+    }
+    return static_cast<std::int64_t>(v);
+  }
+  std::int64_t tag(const char* what) { return size(what, INT64_MIN, INT64_MAX); }
+  double real(const char* what) {
+    const double x = bytes_.read<double>(big_, what);
+    if (!std::isfinite(x)) fail(std::string(what) + " is not finite");
+    return x;
+  }
+  void check_count(std::int64_t count, std::int64_t item_bytes, const char* what) const {
+    bytes_.check_count(static_cast<std::uint64_t>(count), static_cast<std::uint64_t>(item_bytes), what);
+  }
+  int size_bytes() const { return size_bytes_; }
+  [[noreturn]] void fail(const std::string& problem) const { bytes_.fail(problem); }
+
+ private:
+  ByteReader bytes_;
+  bool big_;
+  int size_bytes_;
+};
+
 // Node tags can be sparse: map tag -> index.
 class NodeTags {
  public:
-  void add(TextReader& in, std::int64_t tag, Index index) {
+  template <class Reader>
+  void add(const Reader& in, std::int64_t tag, Index index) {
     // Gmsh numbers nodes from 1: a tag of 0 or below is not a node of a valid file.
     if (tag <= 0) in.fail("node tag " + std::to_string(tag) + " is not positive (Gmsh node tags start at 1)");
     if (!map_.emplace(tag, index).second) in.fail("node tag " + std::to_string(tag) + " appears twice");
   }
-  Index find(TextReader& in, std::int64_t tag) const {
+  template <class Reader>
+  Index find(const Reader& in, std::int64_t tag) const {
     const auto it = map_.find(tag);
     if (it == map_.end()) in.fail("element refers to node " + std::to_string(tag) + ", which is not defined");
     return it->second;
   }
+  void reserve(std::size_t n) { map_.reserve(n); }
 
  private:
   std::unordered_map<std::int64_t, Index> map_;
@@ -60,19 +103,24 @@ void skip_section(TextReader& in, std::string_view name) {
   in.fail_at_line(start_line, "section " + std::string(name) + " is not closed by " + end);
 }
 
-void expect_end(TextReader& in, const char* end) { in.expect(end); }
-
-void add_element(TextReader& in, CellSoup& soup, const NodeTags& tags, std::int64_t type, std::int64_t region,
-                 bool has_region, std::int64_t element_tag) {
+template <class Reader>
+ElementType checked_type(const Reader& in, std::int64_t type, std::int64_t element_tag) {
   const ElementType t = element_type(type);
   if (t.nodes == 0) in.fail("element " + std::to_string(element_tag) + " has unknown type " + std::to_string(type));
   if (t.dimension < 0) {
     in.fail("element " + std::to_string(element_tag) + " is a " + t.name +
             ", which is not supported (only points, lines, triangles and tetrahedra)");
   }
+  return t;
+}
+
+// One element of type `t` whose node tags come from `next_node()`.
+template <class Reader, class NextNode>
+void add_element(const Reader& in, CellSoup& soup, const NodeTags& tags, const ElementType& t, std::int64_t region,
+                 bool has_region, NextNode&& next_node) {
   const auto p = static_cast<std::size_t>(t.dimension);
   for (int k = 0; k < t.nodes; ++k) {
-    const Index v = tags.find(in, in.integer("node tag"));
+    const Index v = tags.find(in, next_node());
     if (k <= t.dimension && t.dimension > 0) soup.cells[p].push_back(v);
   }
   if (t.dimension > 0) {
@@ -81,200 +129,350 @@ void add_element(TextReader& in, CellSoup& soup, const NodeTags& tags, std::int6
   }
 }
 
-void read_nodes_22(TextReader& in, CellSoup& soup, NodeTags& tags) {
-  const auto count = in.integer("number of nodes", 0, INT32_MAX);
-  in.check_count(count, 8, "nodes");
-  soup.points.reserve(static_cast<std::size_t>(count) * 3);
-  for (std::int64_t i = 0; i < count; ++i) {
-    tags.add(in, in.integer("node tag"), static_cast<Index>(i));
-    for (int c = 0; c < 3; ++c) soup.points.push_back(in.real("node coordinate"));
-  }
-  expect_end(in, "$EndNodes");
+// Where the binary data of a section begins: after the end of the line of its last ASCII token.
+BinaryIn binary_after_line(TextReader& in, bool big_endian, int size_bytes) {
+  in.skip_line();
+  return BinaryIn(in, big_endian, size_bytes);
 }
 
-void read_elements_22(TextReader& in, CellSoup& soup, const NodeTags& tags) {
-  const auto count = in.integer("number of elements", 0, INT32_MAX);
-  in.check_count(count, 10, "elements");
-  for (std::int64_t i = 0; i < count; ++i) {
-    const auto tag = in.integer("element tag");
-    const auto type = in.integer("element type");
-    const auto ntags = in.integer("number of element tags", 0, 100);
-    std::int64_t physical = 0;
-    for (std::int64_t k = 0; k < ntags; ++k) {
-      const auto value = in.integer("element tag value", INT32_MIN, INT32_MAX);
-      if (k == 0) physical = value;
+void resume_text(TextReader& in, const BinaryIn& b) { in.set_position(b.position(), in.line()); }
+
+struct Format {
+  bool v4 = false;
+  bool binary = false;
+  bool big_endian = false;
+  int size_bytes = 8;
+};
+
+// ---- version 2.2 ----
+
+void read_nodes_22(TextReader& in, const Format& f, CellSoup& soup, NodeTags& tags) {
+  const auto count = in.integer("number of nodes", 0, INT32_MAX);
+  in.check_count(count, f.binary ? 28 : 8, "nodes");
+  soup.points.reserve(static_cast<std::size_t>(count) * 3);
+  tags.reserve(static_cast<std::size_t>(count));
+  if (f.binary) {
+    BinaryIn b = binary_after_line(in, f.big_endian, f.size_bytes);
+    for (std::int64_t i = 0; i < count; ++i) {
+      tags.add(b, b.i32("node tag"), static_cast<Index>(i));
+      for (int c = 0; c < 3; ++c) soup.points.push_back(b.real("node coordinate"));
     }
-    add_element(in, soup, tags, type, physical, ntags > 0, tag);
+    resume_text(in, b);
+  } else {
+    for (std::int64_t i = 0; i < count; ++i) {
+      tags.add(in, in.integer("node tag"), static_cast<Index>(i));
+      for (int c = 0; c < 3; ++c) soup.points.push_back(in.real("node coordinate"));
+    }
   }
-  expect_end(in, "$EndElements");
+  in.expect("$EndNodes");
+}
+
+void read_elements_22_binary(TextReader& in, const Format& f, std::int64_t count, CellSoup& soup, const NodeTags& tags) {
+  BinaryIn b = binary_after_line(in, f.big_endian, f.size_bytes);
+  std::int64_t seen = 0;
+  while (seen < count) {
+    // A group header: type, number of elements that follow, number of tags of each.
+    const auto type = b.i32("element type");
+    const auto n = b.i32("elements in group");
+    const auto ntags = b.i32("number of element tags");
+    if (n < 1 || n > count - seen) {
+      b.fail("an element group of " + std::to_string(n) + " elements, but " + std::to_string(count - seen) + " remain of the header's " + std::to_string(count));
+    }
+    if (ntags < 0 || ntags > 100) b.fail("an element group with " + std::to_string(ntags) + " tags per element");
+    const ElementType t = checked_type(b, type, seen + 1);
+    b.check_count(n, 4 * (1 + ntags + t.nodes), "elements");
+    for (std::int64_t i = 0; i < n; ++i) {
+      b.i32("element tag");
+      std::int64_t physical = 0;
+      for (std::int64_t k = 0; k < ntags; ++k) {
+        const auto value = b.i32("element tag value");
+        if (k == 0) physical = value;
+      }
+      add_element(b, soup, tags, t, physical, ntags > 0, [&] { return b.i32("node tag"); });
+    }
+    seen += n;
+  }
+  resume_text(in, b);
+}
+
+void read_elements_22(TextReader& in, const Format& f, CellSoup& soup, const NodeTags& tags) {
+  const auto count = in.integer("number of elements", 0, INT32_MAX);
+  in.check_count(count, f.binary ? 12 : 10, "elements");
+  if (f.binary) {
+    read_elements_22_binary(in, f, count, soup, tags);
+  } else {
+    for (std::int64_t i = 0; i < count; ++i) {
+      const auto tag = in.integer("element tag");
+      const auto type = in.integer("element type");
+      const auto ntags = in.integer("number of element tags", 0, 100);
+      std::int64_t physical = 0;
+      for (std::int64_t k = 0; k < ntags; ++k) {
+        const auto value = in.integer("element tag value", INT32_MIN, INT32_MAX);
+        if (k == 0) physical = value;
+      }
+      const ElementType t = checked_type(in, type, tag);
+      add_element(in, soup, tags, t, physical, ntags > 0, [&] { return in.integer("node tag"); });
+    }
+  }
+  in.expect("$EndElements");
+}
+
+// ---- version 4.1 ----
+// The text and binary layouts hold the same values; these adapters read them from either, with
+// Gmsh's types (int, size_t, double) in binary.
+
+struct TextValues {
+  TextReader& in;
+  std::int64_t i32(const char* what, std::int64_t min = INT32_MIN, std::int64_t max = INT32_MAX) { return in.integer(what, min, max); }
+  std::int64_t size(const char* what, std::int64_t min = 0, std::int64_t max = INT32_MAX) { return in.integer(what, min, max); }
+  std::int64_t tag(const char* what) { return in.integer(what); }
+  double real(const char* what) { return in.real(what); }
+  void check_count(std::int64_t count, std::int64_t, std::int64_t text_bytes, const char* what) { in.check_count(count, text_bytes, what); }
+  [[noreturn]] void fail(const std::string& problem) const { in.fail(problem); }
+};
+
+struct BinaryValues {
+  BinaryIn& b;
+  std::int64_t i32(const char* what, std::int64_t min = INT32_MIN, std::int64_t max = INT32_MAX) {
+    const auto v = b.i32(what);
+    if (v < min || v > max) b.fail(std::string(what) + " is " + std::to_string(v) + ", outside [" + std::to_string(min) + ", " + std::to_string(max) + "]");
+    return v;
+  }
+  std::int64_t size(const char* what, std::int64_t min = 0, std::int64_t max = INT32_MAX) { return b.size(what, min, max); }
+  std::int64_t tag(const char* what) { return b.tag(what); }
+  double real(const char* what) { return b.real(what); }
+  void check_count(std::int64_t count, std::int64_t binary_bytes, std::int64_t, const char* what) { b.check_count(count, binary_bytes, what); }
+  [[noreturn]] void fail(const std::string& problem) const { b.fail(problem); }
+};
+
+// Runs `read(values)` on the section's values, text or binary, and then expects `end`.
+template <class Read>
+void read_section(TextReader& in, const Format& f, const char* end, Read&& read) {
+  if (f.binary) {
+    BinaryIn b = binary_after_line(in, f.big_endian, f.size_bytes);
+    BinaryValues values{b};
+    read(values);
+    resume_text(in, b);
+  } else {
+    TextValues values{in};
+    read(values);
+  }
+  in.expect(end);
 }
 
 // (dimension, entity tag) -> first physical tag.
 using EntityPhysicals = std::map<std::pair<int, std::int64_t>, std::int64_t>;
 
-EntityPhysicals read_entities_41(TextReader& in) {
+template <class Values>
+EntityPhysicals read_entities_41(Values& in, int size_bytes) {
   EntityPhysicals out;
   std::int64_t counts[4];
-  for (auto& c : counts) c = in.integer("number of entities", 0, INT32_MAX);
+  for (auto& c : counts) c = in.size("number of entities");
   for (int dim = 0; dim < 4; ++dim) {
-    in.check_count(counts[dim], 8, "entities");
+    in.check_count(counts[dim], dim == 0 ? 4 + 24 + size_bytes : 4 + 48 + 2 * size_bytes, 8, "entities");
     for (std::int64_t e = 0; e < counts[dim]; ++e) {
-      const auto tag = in.integer("entity tag");
+      const auto tag = in.i32("entity tag");
       for (int c = 0; c < (dim == 0 ? 3 : 6); ++c) in.real("entity bounding box");
-      const auto physicals = in.integer("number of physical tags", 0, 100000);
+      const auto physicals = in.size("number of physical tags", 0, 100000);
       for (std::int64_t k = 0; k < physicals; ++k) {
-        const auto value = in.integer("physical tag", INT32_MIN, INT32_MAX);
+        const auto value = in.i32("physical tag");
         if (k == 0) out[{dim, tag}] = value;
       }
       if (dim > 0) {
-        const auto bounding = in.integer("number of bounding entities", 0, INT32_MAX);
-        in.check_count(bounding, 2, "bounding entities");
-        for (std::int64_t k = 0; k < bounding; ++k) in.integer("bounding entity tag");
+        const auto bounding = in.size("number of bounding entities");
+        in.check_count(bounding, 4, 2, "bounding entities");
+        for (std::int64_t k = 0; k < bounding; ++k) in.i32("bounding entity tag");
       }
     }
   }
-  expect_end(in, "$EndEntities");
   return out;
 }
 
-void read_nodes_41(TextReader& in, CellSoup& soup, NodeTags& tags) {
-  const auto blocks = in.integer("number of node blocks", 0, INT32_MAX);
-  const auto count = in.integer("number of nodes", 0, INT32_MAX);
-  in.integer("minimum node tag");
-  in.integer("maximum node tag");
-  in.check_count(count, 8, "nodes");
-  in.check_count(blocks, 8, "node blocks");
+template <class Values>
+void read_nodes_41(Values& in, int size_bytes, CellSoup& soup, NodeTags& tags) {
+  const auto blocks = in.size("number of node blocks");
+  const auto count = in.size("number of nodes");
+  in.tag("minimum node tag");
+  in.tag("maximum node tag");
+  in.check_count(count, size_bytes + 24, 8, "nodes");
+  in.check_count(blocks, 12 + size_bytes, 8, "node blocks");
   soup.points.reserve(static_cast<std::size_t>(count) * 3);
+  tags.reserve(static_cast<std::size_t>(count));
   std::int64_t seen = 0;
   for (std::int64_t b = 0; b < blocks; ++b) {
-    in.integer("entity dimension", 0, 3);
-    in.integer("entity tag");
-    const auto parametric = in.integer("parametric flag", 0, 1);
-    const auto n = in.integer("nodes in block", 0, INT32_MAX);
+    in.i32("entity dimension", 0, 3);
+    in.i32("entity tag");
+    const auto parametric = in.i32("parametric flag", 0, 1);
+    const auto n = in.size("nodes in block");
     if (seen + n > count) in.fail("node blocks hold more nodes than the header's " + std::to_string(count));
-    in.check_count(n, 8, "nodes");
-    for (std::int64_t i = 0; i < n; ++i) tags.add(in, in.integer("node tag"), static_cast<Index>(seen + i));
+    if (parametric) in.fail("parametric node coordinates are not supported");
+    in.check_count(n, size_bytes + 24, 8, "nodes");
+    for (std::int64_t i = 0; i < n; ++i) tags.add(in, in.tag("node tag"), static_cast<Index>(seen + i));
     for (std::int64_t i = 0; i < n; ++i) {
       for (int c = 0; c < 3; ++c) soup.points.push_back(in.real("node coordinate"));
-      if (parametric) in.fail("parametric node coordinates are not supported");
     }
     seen += n;
   }
   if (seen != count) in.fail("node blocks hold " + std::to_string(seen) + " nodes, the header says " + std::to_string(count));
-  expect_end(in, "$EndNodes");
 }
 
-void read_elements_41(TextReader& in, CellSoup& soup, const NodeTags& tags, const EntityPhysicals& physicals) {
-  const auto blocks = in.integer("number of element blocks", 0, INT32_MAX);
-  const auto count = in.integer("number of elements", 0, INT32_MAX);
-  in.integer("minimum element tag");
-  in.integer("maximum element tag");
-  in.check_count(count, 4, "elements");
-  in.check_count(blocks, 8, "element blocks");
+template <class Values>
+void read_elements_41(Values& in, int size_bytes, CellSoup& soup, const NodeTags& tags, const EntityPhysicals& physicals) {
+  const auto blocks = in.size("number of element blocks");
+  const auto count = in.size("number of elements");
+  in.tag("minimum element tag");
+  in.tag("maximum element tag");
+  in.check_count(count, 2 * size_bytes, 4, "elements");
+  in.check_count(blocks, 12 + size_bytes, 8, "element blocks");
   std::int64_t seen = 0;
   for (std::int64_t b = 0; b < blocks; ++b) {
-    const auto dim = in.integer("entity dimension", 0, 3);
-    const auto entity = in.integer("entity tag");
-    const auto type = in.integer("element type");
-    const auto n = in.integer("elements in block", 0, INT32_MAX);
+    const auto dim = in.i32("entity dimension", 0, 3);
+    const auto entity = in.i32("entity tag");
+    const auto type = in.i32("element type");
+    const auto n = in.size("elements in block");
     if (seen + n > count) in.fail("element blocks hold more elements than the header's " + std::to_string(count));
+    const ElementType t = checked_type(in, type, seen + 1);
+    in.check_count(n, size_bytes * (1 + t.nodes), 2 * (1 + t.nodes), "elements");
     const auto it = physicals.find({static_cast<int>(dim), entity});
     const std::int64_t region = it != physicals.end() ? it->second : entity;
     // Without any physical group the file carries no regions.
     const bool has_region = !physicals.empty();
     for (std::int64_t i = 0; i < n; ++i) {
-      const auto tag = in.integer("element tag");
-      add_element(in, soup, tags, type, region, has_region, tag);
+      in.tag("element tag");
+      add_element(in, soup, tags, t, region, has_region, [&] { return in.tag("node tag"); });
     }
     seen += n;
   }
   if (seen != count) in.fail("element blocks hold " + std::to_string(seen) + " elements, the header says " + std::to_string(count));
-  expect_end(in, "$EndElements");
 }
 
-constexpr int kGmshType[] = {15, 1, 2, 4};
-
-void write_nodes_header(std::ostringstream& out, const char* version) {
-  out << "$MeshFormat\n" << version << " 0 8\n$EndMeshFormat\n";
-}
-
-void write_coordinates(std::ostringstream& out, const Mesh& mesh, std::size_t v) {
-  const auto d = static_cast<std::size_t>(mesh.dimension);
-  out << format_double(mesh.points[v * d]) << ' ' << format_double(mesh.points[v * d + 1]) << ' '
-      << (d == 3 ? format_double(mesh.points[v * d + 2]) : std::string("0"));
-}
-
-}  // namespace
-
-Mesh read_msh(const std::string& path) {
-  TextReader in(path);
+Format read_header(TextReader& in) {
   in.expect("$MeshFormat");
   const double version = in.real("format version");
-  const auto file_type = in.integer("file type", 0, 1);
-  in.integer("data size");
-  if (file_type != 0) in.fail("binary .msh files are not supported (only ASCII)");
-  const bool v4 = version >= 4.0;
+  Format f;
+  f.binary = in.integer("file type", 0, 1) == 1;
+  f.v4 = version >= 4.0;
   if (!(version == 2.2 || version == 2.0 || version == 2.1 || version == 4.1)) {
     in.fail("format version " + format_double(version) + " is not supported (2.2 or 4.1)");
   }
-  in.expect("$EndMeshFormat");
-  CellSoup soup;
-  NodeTags tags;
-  EntityPhysicals physicals;
-  bool nodes = false;
-  bool elements = false;
-  while (!in.at_end()) {
-    const std::string_view section = in.token("section");
-    if (section.empty() || section[0] != '$') in.fail("expected a section such as $Nodes, found '" + std::string(section.substr(0, 40)) + "'");
-    if (iequals(section, "$Nodes")) {
-      if (nodes) in.fail("a second $Nodes section");
-      v4 ? read_nodes_41(in, soup, tags) : read_nodes_22(in, soup, tags);
-      nodes = true;
-    } else if (iequals(section, "$Elements")) {
-      if (!nodes) in.fail("$Elements before $Nodes");
-      v4 ? read_elements_41(in, soup, tags, physicals) : read_elements_22(in, soup, tags);
-      elements = true;
-    } else if (v4 && iequals(section, "$Entities")) {
-      physicals = read_entities_41(in);
-    } else {
-      skip_section(in, section);
+  const auto data_size = in.integer("data size");
+  if (f.binary) {
+    if (data_size != 4 && data_size != 8) in.fail("data size " + std::to_string(data_size) + " (the size of size_t) must be 4 or 8");
+    f.size_bytes = static_cast<int>(data_size);
+    // The integer 1 in the writer's byte order.
+    BinaryIn b = binary_after_line(in, false, f.size_bytes);
+    const std::int64_t one = b.i32("the byte-order mark (the integer 1)");
+    if (one == 0x01000000) {
+      f.big_endian = true;
+    } else if (one != 1) {
+      b.fail("the byte-order mark is " + std::to_string(one) + ", not the integer 1 in either byte order");
     }
+    resume_text(in, b);
   }
-  if (!nodes) throw ParseError(path, 0, -1, "no $Nodes section");
-  if (!elements) throw ParseError(path, 0, -1, "no $Elements section");
-  return finish_soup(std::move(soup), path, true);
+  in.expect("$EndMeshFormat");
+  return f;
 }
 
-void write_msh22(const Mesh& mesh, const std::string& path) {
-  std::ostringstream out;
-  write_nodes_header(out, "2.2");
-  out << "$Nodes\n" << mesh.vertex_count() << '\n';
-  for (std::size_t v = 0; v < mesh.vertex_count(); ++v) {
-    out << v + 1 << ' ';
-    write_coordinates(out, mesh, v);
-    out << '\n';
+// ---- writing ----
+
+// The byte string of a value in native order (Gmsh reads either order by the mark).
+template <class T>
+void put(std::string& out, T value) {
+  char bytes[sizeof(T)];
+  std::memcpy(bytes, &value, sizeof(T));
+  out.append(bytes, sizeof(T));
+}
+
+// Writes ASCII text or binary values in Gmsh's types.
+class MshOut {
+ public:
+  explicit MshOut(bool binary) : binary_(binary) {}
+  void text(std::string_view s) { out_.append(s); }
+  void i32(std::int64_t v) { binary_ ? put(out_, static_cast<std::int32_t>(v)) : word(std::to_string(v)); }
+  void size(std::uint64_t v) { binary_ ? put(out_, v) : word(std::to_string(v)); }
+  void real(double v) { binary_ ? put(out_, v) : word(format_double(v)); }
+  // The end of a record: a newline in text, nothing in binary.
+  void end_record() {
+    if (!binary_) out_ += '\n';
+    first_ = true;
   }
-  out << "$EndNodes\n$Elements\n" << mesh.cell_count() << '\n';
+  // The end of the binary data of a section (a newline before its $End line).
+  void end_data() {
+    if (binary_) out_ += '\n';
+    first_ = true;
+  }
+  bool binary() const { return binary_; }
+  const std::string& str() const { return out_; }
+
+ private:
+  void word(const std::string& s) {
+    if (!first_) out_ += ' ';
+    out_ += s;
+    first_ = false;
+  }
+  bool binary_;
+  bool first_ = true;
+  std::string out_;
+};
+
+constexpr int kGmshType[] = {15, 1, 2, 4};
+
+void write_header(MshOut& out, const char* version) {
+  out.text("$MeshFormat\n");
+  out.text(version);
+  out.text(out.binary() ? " 1 8\n" : " 0 8\n");
+  if (out.binary()) {
+    out.i32(1);
+    out.end_data();
+  }
+  out.text("$EndMeshFormat\n");
+}
+
+void write_point(MshOut& out, const Mesh& mesh, std::size_t v) {
+  const auto d = static_cast<std::size_t>(mesh.dimension);
+  out.real(mesh.points[v * d]);
+  out.real(mesh.points[v * d + 1]);
+  out.real(d == 3 ? mesh.points[v * d + 2] : 0.0);
+}
+
+void emit_msh22(const Mesh& mesh, MshOut& out) {
+  write_header(out, "2.2");
+  out.text("$Nodes\n" + std::to_string(mesh.vertex_count()) + "\n");
+  for (std::size_t v = 0; v < mesh.vertex_count(); ++v) {
+    out.i32(static_cast<std::int64_t>(v + 1));
+    write_point(out, mesh, v);
+    out.end_record();
+  }
+  out.end_data();
+  out.text("$EndNodes\n$Elements\n" + std::to_string(mesh.cell_count()) + "\n");
   const auto k = static_cast<std::size_t>(mesh.vertices_per_cell());
   const int type = kGmshType[mesh.cell_dimension];
-  for (std::size_t c = 0; c < mesh.cell_count(); ++c) {
-    const Index region = mesh.has_regions() ? mesh.regions[c] : 0;
-    out << c + 1 << ' ' << type;
-    if (mesh.has_regions()) {
-      out << " 2 " << region << ' ' << region;
-    } else {
-      out << " 0";
-    }
-    for (std::size_t i = 0; i < k; ++i) out << ' ' << mesh.cells[c * k + i] + 1;
-    out << '\n';
+  const int ntags = mesh.has_regions() ? 2 : 0;
+  if (out.binary() && mesh.cell_count() > 0) {
+    // One group: every cell has the same type and number of tags.
+    out.i32(type);
+    out.i32(static_cast<std::int64_t>(mesh.cell_count()));
+    out.i32(ntags);
   }
-  out << "$EndElements\n";
-  write_text_file(path, out.str());
+  for (std::size_t c = 0; c < mesh.cell_count(); ++c) {
+    out.i32(static_cast<std::int64_t>(c + 1));
+    if (!out.binary()) {
+      out.i32(type);
+      out.i32(ntags);
+    }
+    if (ntags > 0) {
+      out.i32(mesh.regions[c]);  // physical
+      out.i32(mesh.regions[c]);  // elementary entity
+    }
+    for (std::size_t i = 0; i < k; ++i) out.i32(mesh.cells[c * k + i] + 1);
+    out.end_record();
+  }
+  out.end_data();
+  out.text("$EndElements\n");
 }
 
-void write_msh41(const Mesh& mesh, const std::string& path) {
-  std::ostringstream out;
-  write_nodes_header(out, "4.1");
+void emit_msh41(const Mesh& mesh, MshOut& out) {
+  write_header(out, "4.1");
   // One entity of the cell dimension per region (entity tags 1..k, physical tag = region); the
   // elements go in blocks of consecutive cells with the same region, so their order is kept.
   const int p = mesh.cell_dimension;
@@ -300,37 +498,111 @@ void write_msh41(const Mesh& mesh, const std::string& path) {
       if (v == 0 || x < lo[c]) lo[c] = x;
       if (v == 0 || x > hi[c]) hi[c] = x;
     }
-  out << "$Entities\n";
-  for (int dim = 0; dim < 4; ++dim) out << (dim == p ? entity_of.size() : 0) << (dim == 3 ? '\n' : ' ');
+  out.text("$Entities\n");
+  for (int dim = 0; dim < 4; ++dim) out.size(dim == p ? entity_of.size() : 0);
+  out.end_record();
   for (const auto& [region, entity] : entity_of) {
-    out << entity;
+    out.i32(entity);
     const int box = p == 0 ? 3 : 6;
-    for (int c = 0; c < box; ++c) out << ' ' << format_double(c < 3 ? lo[c] : hi[c - 3]);
-    out << (mesh.has_regions() ? " 1 " + std::to_string(region) : std::string(" 0"));
-    if (p > 0) out << " 0";
-    out << '\n';
+    for (int c = 0; c < box; ++c) out.real(c < 3 ? lo[c] : hi[c - 3]);
+    if (mesh.has_regions()) {
+      out.size(1);
+      out.i32(region);
+    } else {
+      out.size(0);
+    }
+    if (p > 0) out.size(0);  // no bounding entities
+    out.end_record();
   }
-  out << "$EndEntities\n";
+  out.end_data();
+  out.text("$EndEntities\n$Nodes\n");
   const std::size_t nv = mesh.vertex_count();
-  out << "$Nodes\n1 " << nv << " 1 " << nv << '\n' << p << " 1 0 " << nv << '\n';
-  for (std::size_t v = 0; v < nv; ++v) out << v + 1 << '\n';
+  for (std::uint64_t v : {std::uint64_t{1}, std::uint64_t{nv}, std::uint64_t{1}, std::uint64_t{nv}}) out.size(v);
+  out.end_record();
+  out.i32(p);
+  out.i32(1);
+  out.i32(0);
+  out.size(nv);
+  out.end_record();
   for (std::size_t v = 0; v < nv; ++v) {
-    write_coordinates(out, mesh, v);
-    out << '\n';
+    out.size(v + 1);
+    out.end_record();
   }
-  out << "$EndNodes\n";
-  out << "$Elements\n" << runs.size() << ' ' << n << " 1 " << n << '\n';
+  for (std::size_t v = 0; v < nv; ++v) {
+    write_point(out, mesh, v);
+    out.end_record();
+  }
+  out.end_data();
+  out.text("$EndNodes\n$Elements\n");
+  for (std::uint64_t v : {std::uint64_t{runs.size()}, std::uint64_t{n}, std::uint64_t{1}, std::uint64_t{n}}) out.size(v);
+  out.end_record();
   const auto k = static_cast<std::size_t>(mesh.vertices_per_cell());
   for (const auto& [begin, end] : runs) {
-    out << p << ' ' << entity_of.at(region_of(begin)) << ' ' << kGmshType[p] << ' ' << end - begin << '\n';
+    out.i32(p);
+    out.i32(entity_of.at(region_of(begin)));
+    out.i32(kGmshType[p]);
+    out.size(end - begin);
+    out.end_record();
     for (std::size_t c = begin; c < end; ++c) {
-      out << c + 1;
-      for (std::size_t i = 0; i < k; ++i) out << ' ' << mesh.cells[c * k + i] + 1;
-      out << '\n';
+      out.size(c + 1);
+      for (std::size_t i = 0; i < k; ++i) out.size(static_cast<std::uint64_t>(mesh.cells[c * k + i]) + 1);
+      out.end_record();
     }
   }
-  out << "$EndElements\n";
-  write_text_file(path, out.str());
+  out.end_data();
+  out.text("$EndElements\n");
+}
+
+}  // namespace
+
+Mesh read_msh(const std::string& path) {
+  TextReader in(path);
+  const Format f = read_header(in);
+  CellSoup soup;
+  NodeTags tags;
+  EntityPhysicals physicals;
+  bool nodes = false;
+  bool elements = false;
+  while (!in.at_end()) {
+    const std::string_view section = in.token("section");
+    if (section.empty() || section[0] != '$') in.fail("expected a section such as $Nodes, found '" + std::string(section.substr(0, 40)) + "'");
+    if (iequals(section, "$Nodes")) {
+      if (nodes) in.fail("a second $Nodes section");
+      if (f.v4) {
+        read_section(in, f, "$EndNodes", [&](auto& values) { read_nodes_41(values, f.size_bytes, soup, tags); });
+      } else {
+        read_nodes_22(in, f, soup, tags);
+      }
+      nodes = true;
+    } else if (iequals(section, "$Elements")) {
+      if (!nodes) in.fail("$Elements before $Nodes");
+      if (f.v4) {
+        read_section(in, f, "$EndElements", [&](auto& values) { read_elements_41(values, f.size_bytes, soup, tags, physicals); });
+      } else {
+        read_elements_22(in, f, soup, tags);
+      }
+      elements = true;
+    } else if (f.v4 && iequals(section, "$Entities")) {
+      read_section(in, f, "$EndEntities", [&](auto& values) { physicals = read_entities_41(values, f.size_bytes); });
+    } else {
+      skip_section(in, section);
+    }
+  }
+  if (!nodes) throw ParseError(path, 0, -1, "no $Nodes section");
+  if (!elements) throw ParseError(path, 0, -1, "no $Elements section");
+  return finish_soup(std::move(soup), path, true);
+}
+
+void write_msh22(const Mesh& mesh, const std::string& path, bool binary) {
+  MshOut out(binary);
+  emit_msh22(mesh, out);
+  write_binary_file(path, out.str());
+}
+
+void write_msh41(const Mesh& mesh, const std::string& path, bool binary) {
+  MshOut out(binary);
+  emit_msh41(mesh, out);
+  write_binary_file(path, out.str());
 }
 
 }  // namespace amesh::io

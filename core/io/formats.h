@@ -38,9 +38,9 @@ Mesh read_vtu(const std::string& path);
 void write_vtu(const Mesh& mesh, const std::string& path);
 Mesh read_vtk_legacy(const std::string& path);
 void write_vtk_legacy(const Mesh& mesh, const std::string& path);
-Mesh read_msh(const std::string& path);  // 2.2 or 4.1, ASCII
-void write_msh22(const Mesh& mesh, const std::string& path);
-void write_msh41(const Mesh& mesh, const std::string& path);
+Mesh read_msh(const std::string& path);  // 2.2 or 4.1, ASCII or binary
+void write_msh22(const Mesh& mesh, const std::string& path, bool binary);
+void write_msh41(const Mesh& mesh, const std::string& path, bool binary);
 Mesh read_tetgen(const std::string& path);  // .node, .ele or .face (finds the siblings)
 void write_tetgen(const Mesh& mesh, const std::string& path);
 Mesh read_poly_mesh(const std::string& path);

@@ -4,6 +4,7 @@
 #include <limits>
 #include <cmath>
 #include <cerrno>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
@@ -20,6 +21,8 @@ const std::vector<FormatInfo>& mesh_formats() {
       {MeshFormat::VtkLegacy, "vtk", ".vtk", "legacy VTK", "all cells, regions, every attribute"},
       {MeshFormat::Msh41, "msh4", ".msh", "Gmsh 4.1 ASCII", "all cells, regions (physical tags)"},
       {MeshFormat::Msh22, "msh2", ".msh", "Gmsh 2.2 ASCII", "all cells, regions (physical tags)"},
+      {MeshFormat::Msh41Binary, "msh4-binary", ".msh", "Gmsh 4.1 binary", "all cells, regions (physical tags)"},
+      {MeshFormat::Msh22Binary, "msh2-binary", ".msh", "Gmsh 2.2 binary", "all cells, regions (physical tags)"},
       {MeshFormat::TetGen, "node", ".node", "TetGen/Triangle .node/.ele/.face",
        "tetrahedra, 2D triangles (.ele), surfaces (.face); regions"},
       {MeshFormat::Poly, "poly", ".poly", "TetGen/Triangle .poly", "surfaces (facets), 2D segments (PSLG); regions"},
@@ -57,6 +60,41 @@ MeshFormat format_for_path(const std::string& path) {
                              "' (known: .vtu .vtk .msh .node .ele .face .poly .mesh .off .obj .stl .ply)");
 }
 
+MeshFormat detect_format(const std::string& path) {
+  const MeshFormat by_extension = format_for_path(path);
+  std::ifstream in(path, std::ios::binary);
+  char buffer[512] = {};
+  in.read(buffer, sizeof buffer);
+  const std::string_view head(buffer, static_cast<std::size_t>(std::max<std::streamsize>(in.gcount(), 0)));
+  switch (by_extension) {
+    case MeshFormat::Msh41: {
+      // "$MeshFormat\n<version> <file type> <data size>"
+      const auto at = head.find("$MeshFormat");
+      if (at == std::string_view::npos) return by_extension;
+      double version = 0;
+      int binary = 0;
+      if (std::sscanf(std::string(head.substr(at + 11, 64)).c_str(), "%lf %d", &version, &binary) != 2) return by_extension;
+      if (version < 4.0) return binary ? MeshFormat::Msh22Binary : MeshFormat::Msh22;
+      return binary ? MeshFormat::Msh41Binary : MeshFormat::Msh41;
+    }
+    case MeshFormat::PlyBinary:
+      return head.find("format ascii") != std::string_view::npos ? MeshFormat::PlyAscii : MeshFormat::PlyBinary;
+    case MeshFormat::StlBinary: {
+      // Binary: 80-byte header, a count, 50 bytes per triangle; some binary files begin with
+      // "solid" too, so the size decides first.
+      std::error_code ec;
+      const auto size = std::filesystem::file_size(path, ec);
+      if (!ec && head.size() >= 84) {
+        std::uint32_t count = 0;
+        std::memcpy(&count, buffer + 80, 4);
+        if (size == 84 + 50ull * count) return MeshFormat::StlBinary;
+      }
+      return head.substr(0, 5) == "solid" ? MeshFormat::StlAscii : MeshFormat::StlBinary;
+    }
+    default: return by_extension;
+  }
+}
+
 MeshFormat parse_format_name(std::string_view name) {
   for (const FormatInfo& f : mesh_formats()) {
     if (f.name == name) return f.format;
@@ -80,7 +118,9 @@ Mesh read_mesh(const std::string& path, std::optional<MeshFormat> format, Progre
     case MeshFormat::Vtu: mesh = read_vtu(path); break;
     case MeshFormat::VtkLegacy: mesh = read_vtk_legacy(path); break;
     case MeshFormat::Msh22:
-    case MeshFormat::Msh41: mesh = read_msh(path); break;
+    case MeshFormat::Msh41:
+    case MeshFormat::Msh22Binary:
+    case MeshFormat::Msh41Binary: mesh = read_msh(path); break;
     case MeshFormat::TetGen: mesh = read_tetgen(path); break;
     case MeshFormat::Poly: mesh = read_poly_mesh(path); break;
     case MeshFormat::Medit: mesh = read_medit(path); break;
@@ -116,8 +156,10 @@ void write_format(const Mesh& mesh, const std::string& path, MeshFormat f) {
   switch (f) {
     case MeshFormat::Vtu: write_vtu(mesh, path); break;
     case MeshFormat::VtkLegacy: write_vtk_legacy(mesh, path); break;
-    case MeshFormat::Msh22: write_msh22(mesh, path); break;
-    case MeshFormat::Msh41: write_msh41(mesh, path); break;
+    case MeshFormat::Msh22: write_msh22(mesh, path, false); break;
+    case MeshFormat::Msh41: write_msh41(mesh, path, false); break;
+    case MeshFormat::Msh22Binary: write_msh22(mesh, path, true); break;
+    case MeshFormat::Msh41Binary: write_msh41(mesh, path, true); break;
     case MeshFormat::TetGen: write_tetgen(mesh, path); break;
     case MeshFormat::Poly: write_poly_mesh(mesh, path); break;
     case MeshFormat::Medit: write_medit(mesh, path); break;

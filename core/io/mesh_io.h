@@ -19,6 +19,8 @@ enum class MeshFormat {
   VtkLegacy,  // legacy VTK (.vtk), UNSTRUCTURED_GRID (and POLYDATA when reading), ASCII or BINARY
   Msh22,      // Gmsh 2.2 ASCII (.msh)
   Msh41,      // Gmsh 4.1 ASCII (.msh; the default when writing .msh)
+  Msh22Binary,  // Gmsh 2.2 binary (.msh)
+  Msh41Binary,  // Gmsh 4.1 binary (.msh)
   TetGen,     // TetGen / Triangle .node + .ele (tetrahedra, 2D triangles) or .node + .face (surfaces)
   Poly,       // TetGen / Triangle .poly (surfaces as PLC facets, 2D segments as a PSLG)
   Medit,      // Medit / INRIA .mesh
@@ -32,7 +34,7 @@ enum class MeshFormat {
 
 struct FormatInfo {
   MeshFormat format;
-  std::string_view name;         // what --format takes: vtu, vtk, msh2, msh4, node, poly, mesh, off, obj, stl-ascii, stl, ply-ascii, ply
+  std::string_view name;         // what --format takes: vtu, vtk, msh2, msh4, msh2-binary, msh4-binary, node, poly, mesh, off, obj, stl-ascii, stl, ply-ascii, ply
   std::string_view extension;    // with the dot
   std::string_view description;
   std::string_view holds;        // which cells and attributes survive
@@ -44,6 +46,10 @@ const FormatInfo& format_info(MeshFormat format);
 // InvalidArgumentError for an unknown one. Reading detects ASCII/binary and the Gmsh version itself.
 MeshFormat format_for_path(const std::string& path);
 MeshFormat parse_format_name(std::string_view name);
+// The format of an existing file: format_for_path refined by the file's first bytes (Gmsh version
+// and ASCII/binary, STL and PLY ASCII/binary). Falls back to format_for_path when the header is
+// not recognised (reading then names the problem).
+MeshFormat detect_format(const std::string& path);
 
 // Reads a mesh. Throws FileError (cannot open), ParseError (malformed) or InvalidMeshError.
 // `progress` (optional): "reading" and "checking" stages; cancellable between them.
