@@ -7,6 +7,8 @@ set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+# The static libraries also go into the Python module and the image plugin (shared objects).
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 
 option(AMESH_BUILD_TESTS "Build the QtTest suite" ON)
 option(AMESH_BUILD_BENCH "Build the Google Benchmark programs" ON)
@@ -62,6 +64,10 @@ add_subdirectory(cli)
 add_subdirectory(views)
 add_subdirectory(app)
 add_subdirectory(resources)
+# The Python module; not under the sanitizers (Python itself is not instrumented).
+if(NOT AMESH_SANITIZE)
+  add_subdirectory(python)
+endif()
 
 if(AMESH_BUILD_TESTS)
   add_subdirectory(tests)

@@ -44,6 +44,16 @@ target_link_libraries(test_rendering PRIVATE amesh_views)
 # Interoperability with real third-party readers and writers: meshio and Gmsh (Python unittest).
 add_test(NAME test_interop COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/interop/test_interop.py)
 set_tests_properties(test_interop PROPERTIES ENVIRONMENT "AMESH=$<TARGET_FILE:amesh>")
+# The Python module (not built under the sanitizers).
+if(TARGET amesh_python)
+  add_test(NAME test_python COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/python/test_python.py)
+  set_tests_properties(test_python PROPERTIES ENVIRONMENT
+    "AMESH=$<TARGET_FILE:amesh>;PYTHONPATH=${CMAKE_BINARY_DIR}/python;AMESH_SHARED_DATA=${AMESH_SHARED_DATA}")
+  # The Dask batch example on a LocalCluster (python3-distributed).
+  add_test(NAME test_dask COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/python/test_dask.py)
+  set_tests_properties(test_dask PROPERTIES TIMEOUT 900 ENVIRONMENT
+    "PYTHONPATH=${CMAKE_BINARY_DIR}/python;AMESH_SHARED_DATA=${AMESH_SHARED_DATA};AMESH_BATCH_EXAMPLE=${PROJECT_SOURCE_DIR}/python/examples/batch.py")
+endif()
 # The OpenGL driver (Mesa) and the X libraries loaded by Qt and VTK leak at exit in frames that
 # LeakSanitizer cannot attribute (unloaded modules); the GUI and rendering tests therefore run
 # without leak detection under the asan preset. Every other sanitizer check stays on.

@@ -1,0 +1,335 @@
+"""The Python module amesh (issue 14.4), run by ctest with Debian's Python.
+
+PYTHONPATH holds the build tree's python/ folder; AMESH names the CLI, whose answers the module
+must agree with; AMESH_SHARED_DATA the shared images (the tests that need them skip without).
+"""
+import json
+import os
+import subprocess
+import tempfile
+import threading
+import unittest
+
+import numpy as np
+
+import amesh
+
+AMESH = os.environ["AMESH"]
+SHARED = os.environ.get("AMESH_SHARED_DATA", "")
+
+
+def cli(*args):
+    done = subprocess.run([AMESH, *args, "--quiet"], capture_output=True, text=True)
+    if done.returncode != 0:
+        raise AssertionError(f"amesh {' '.join(args)}: {done.stderr}")
+    return done.stdout
+
+
+def square_mesh():
+    """Two triangles of the unit square, regions 1 and 2."""
+    points = np.array([[0, 0], [1, 0], [1, 1], [0, 1]], dtype=float)
+    cells = np.array([[0, 1, 2], [0, 2, 3]])
+    return amesh.Mesh(points, cells, regions=[1, 2], cell_data={"weight": [0.5, 2.0]})
+
+
+class Files(unittest.TestCase):
+    def setUp(self):
+        self.dir = tempfile.TemporaryDirectory()
+        self.box = os.path.join(self.dir.name, "box.vtu")
+        cli("generate", "box", "-o", self.box, "--n", "3")
+
+    def tearDown(self):
+        self.dir.cleanup()
+
+    def test_views_share_the_mesh_arrays_and_are_read_only(self):
+        m = amesh.read(self.box)
+        self.assertEqual(m.points.shape, (64, 3))
+        self.assertEqual(m.cells.shape, (162, 4))
+        self.assertEqual(m.cells.dtype, np.int32)
+        # The same memory every time (a view, not a copy), and it keeps the mesh alive.
+        self.assertTrue(np.shares_memory(m.points, m.points))
+        points = m.points
+        del m
+        self.assertEqual(points.shape, (64, 3))
+        self.assertFalse(points.flags.writeable)
+        with self.assertRaises(ValueError):
+            points[0, 0] = 5
+
+    def test_every_format_round_trips(self):
+        m = amesh.read(self.box)
+        for f in amesh.formats():
+            with self.subTest(format=f["name"]):
+                if f["name"] in ("off", "obj", "stl", "stl-ascii", "ply", "ply-ascii", "poly"):
+                    continue  # surfaces only
+                path = os.path.join(self.dir.name, "out" + f["extension"])
+                amesh.write(m, path, f["name"])
+                self.assertEqual(amesh.detect_format(path), f["name"])
+                back = amesh.read(path)
+                np.testing.assert_array_equal(back.points, m.points)
+                np.testing.assert_array_equal(back.cells, m.cells)
+                np.testing.assert_array_equal(back.regions, m.regions)
+
+    def test_a_malformed_file_names_file_and_line(self):
+        path = os.path.join(self.dir.name, "bad.msh")
+        with open(path, "w") as f:
+            f.write("$MeshFormat\n2.2 0 8\n$EndMeshFormat\n$Nodes\n1\n1 0 nan 0\n$EndNodes\n")
+        with self.assertRaises(amesh.ParseError) as caught:
+            amesh.read(path)
+        self.assertIn(path, str(caught.exception))
+        self.assertIn(path + ":6:", str(caught.exception))
+        self.assertIsInstance(caught.exception, ValueError)
+        with self.assertRaises(amesh.FileError):
+            amesh.read(os.path.join(self.dir.name, "missing.vtu"))
+        with self.assertRaises(OSError):
+            amesh.write(amesh.read(self.box), os.path.join(self.dir.name, "no", "such", "dir", "x.vtu"))
+
+    def test_a_failed_write_keeps_the_old_file(self):
+        path = os.path.join(self.dir.name, "keep.off")
+        with open(path, "w") as f:
+            f.write("old")
+        with self.assertRaises(ValueError):  # a tetrahedral mesh cannot be an .off surface
+            amesh.write(amesh.read(self.box), path)
+        with open(path) as f:
+            self.assertEqual(f.read(), "old")
+
+
+class Construction(unittest.TestCase):
+    def test_arrays_in(self):
+        m = square_mesh()
+        self.assertEqual((m.dimension, m.cell_dimension, m.cell_kind), (2, 2, "triangle"))
+        np.testing.assert_array_equal(m.regions, [1, 2])
+        np.testing.assert_array_equal(m.cell_data["weight"], [0.5, 2.0])
+        self.assertAlmostEqual(amesh.total_measure(m), 1.0)
+
+    def test_bad_arrays_are_refused_with_the_reason(self):
+        points = np.zeros((3, 2))
+        with self.assertRaisesRegex(amesh.InvalidMeshError, "vertex"):
+            amesh.Mesh(points, [[0, 1, 7]])
+        with self.assertRaisesRegex(ValueError, "2 or 3 columns"):
+            amesh.Mesh(np.zeros((3, 4)), [[0, 1, 2]])
+        with self.assertRaisesRegex(ValueError, "regions: 1 values for 2 cells"):
+            amesh.Mesh(np.zeros((4, 2)), [[0, 1, 2], [0, 2, 3]], regions=[1])
+        with self.assertRaisesRegex(ValueError, "non-finite"):
+            amesh.Mesh(np.array([[0, 0], [1, 0], [np.inf, 1]]), [[0, 1, 2]])
+
+
+class Evaluation(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        cls.dir = tempfile.TemporaryDirectory()
+        cls.path = os.path.join(cls.dir.name, "box.vtu")
+        cli("generate", "box", "-o", cls.path, "--n", "5", "--bad-fraction", "0.2")
+        cls.mesh = amesh.read(cls.path)
+
+    @classmethod
+    def tearDownClass(cls):
+        cls.dir.cleanup()
+
+    def test_agrees_with_the_cli(self):
+        report = json.loads(cli("quality", self.path, "--json"))
+        e = amesh.evaluate(self.mesh)
+        self.assertEqual(len(e["shape"]), self.mesh.cell_count)
+        self.assertAlmostEqual(float(np.min(e["shape"])), report["min"], places=12)
+        names = amesh.class_names()
+        counts = {names[c]: int(n) for c, n in zip(*np.unique(e["classes"], return_counts=True))}
+        self.assertEqual({k: v for k, v in e["counts"].items() if v}, counts)
+        self.assertEqual(sum(e["counts"].values()), self.mesh.cell_count)
+        classified = json.loads(cli("classify", self.path, "--json"))
+        self.assertEqual({c["class"]: c["count"] for c in classified["classes"] if c["count"]}, counts)
+
+    def test_measures_and_angles(self):
+        for name in amesh.measures():
+            q = amesh.quality(self.mesh, name)
+            self.assertEqual(q.shape, (self.mesh.cell_count,))
+            s = amesh.quality_summary(self.mesh, name)
+            self.assertAlmostEqual(s["min"], float(np.min(q)))
+        e = amesh.evaluate(self.mesh)
+        worst = int(np.argmin(e["min_angle"]))
+        angles = amesh.cell_angles(self.mesh, worst)
+        self.assertEqual(len(angles), 6)  # dihedral angles of a tetrahedron
+        self.assertAlmostEqual(min(angles), e["min_angle"][worst], places=9)
+        h = amesh.angle_histogram(self.mesh, 10)
+        self.assertEqual(int(np.sum(h["counts"])), 6 * self.mesh.cell_count)
+        with self.assertRaisesRegex(ValueError, "unknown"):
+            amesh.quality(self.mesh, "beauty")
+
+    def test_the_gil_is_released(self):
+        # Two threads evaluating at once give the same answers as one.
+        results = [None, None]
+
+        def work(k):
+            results[k] = amesh.evaluate(self.mesh)["shape"]
+
+        threads = [threading.Thread(target=work, args=(k,)) for k in range(2)]
+        for t in threads:
+            t.start()
+        for t in threads:
+            t.join()
+        np.testing.assert_array_equal(results[0], results[1])
+
+    def test_hull(self):
+        h = amesh.hull(self.mesh)
+        report = amesh.hull_report(self.mesh, h)
+        self.assertTrue(report["closed"])
+        self.assertEqual(report["genus"], 0)
+        self.assertAlmostEqual(report["area"], 6.0, places=9)
+        self.assertAlmostEqual(report["enclosed_measure"], report["mesh_measure"], places=9)
+        self.assertIn("source_cell", h.cell_data)
+        hi = amesh.hull(self.mesh, boundary=False, interfaces=True)
+        self.assertGreater(hi.cell_count, 0)
+        self.assertTrue(np.all(hi.cell_data["neighbour_region"] >= 0))
+
+
+class Engines(unittest.TestCase):
+    def test_mesh_a_pslg(self):
+        square = amesh.Plc([[0, 0], [2, 0], [2, 1], [0, 1]], segments=[[0, 1], [1, 2], [2, 3], [3, 0]],
+                           regions=[(0.5, 0.5, 7)])
+        m, report = amesh.mesh(square, min_angle=28, max_size=0.01)
+        self.assertEqual(report["engine"], "cgal2d")
+        self.assertEqual(m.dimension, 2)
+        self.assertAlmostEqual(amesh.total_measure(m), 2.0, places=12)
+        self.assertGreaterEqual(float(np.min(amesh.quality(m, "min-angle"))), 28 - 1e-9)
+        self.assertLessEqual(float(np.max(amesh.quality(m, "shape"))), 1.0 + 1e-12)
+        np.testing.assert_array_equal(np.unique(m.regions), [7])
+
+    def test_engine_errors_keep_their_kind(self):
+        square = amesh.Plc([[0, 0], [1, 0], [1, 1]], segments=[[0, 1], [1, 2], [2, 0]])
+        with self.assertRaisesRegex(ValueError, "engine"):
+            amesh.mesh(square, engine="nonesuch")
+        with self.assertRaisesRegex(ValueError, "segments: point id 9"):
+            amesh.Plc([[0, 0], [1, 0]], segments=[[0, 9]])
+        with self.assertRaises(ValueError):  # beyond the cell budget
+            amesh.mesh(square, max_size=1e-12)
+
+    def test_remesh_keeps_the_volume_and_regions(self):
+        with tempfile.TemporaryDirectory() as d:
+            path = os.path.join(d, "box.vtu")
+            cli("generate", "box", "-o", path, "--n", "3")
+            box = amesh.read(path)
+        m, report = amesh.remesh(box, radius_edge=1.5)
+        self.assertEqual(report["engine"], "tetgen")
+        self.assertAlmostEqual(amesh.total_measure(m), 1.0, places=9)
+        self.assertEqual(sorted(set(m.regions.tolist())), sorted(set(box.regions.tolist())))
+
+
+class Images(unittest.TestCase):
+    def test_a_two_colour_split_needs_only_its_edge(self):
+        img = np.zeros((30, 40, 3), np.uint8)
+        img[:, 20:] = (255, 128, 0)
+        m, report = amesh.mesh_image(img, threshold=4)
+        self.assertEqual(m.dimension, 2)
+        self.assertEqual((report["width"], report["height"]), (40, 30))
+        self.assertAlmostEqual(amesh.total_measure(m), 39 * 29, places=9)  # pixel centres' rectangle
+        colours = m.point_data["color"]
+        self.assertEqual(colours.shape, (m.vertex_count, 4))
+        self.assertGreater(report["psnr_db"], 20)
+
+    def test_array_and_file_give_the_same_mesh(self):
+        with tempfile.TemporaryDirectory() as d:
+            path = os.path.join(d, "p.png")
+            cli("generate", "picture", "-o", path, "--width", "120", "--height", "90")
+            from_file, file_report = amesh.mesh_image(path, threshold=6)
+            mesh_path = os.path.join(d, "p.vtu")
+            cli("image", path, "-o", mesh_path, "--threshold", "6")
+            from_cli = amesh.read(mesh_path)
+        np.testing.assert_array_equal(from_file.cells, from_cli.cells)
+        np.testing.assert_allclose(from_file.points, from_cli.points)
+        self.assertEqual(file_report["vertices"], from_cli.vertex_count)
+
+    def test_grey_uint16_and_float_arrays(self):
+        ramp = np.tile(np.linspace(0, 1, 50), (20, 1))
+        a, ra = amesh.mesh_image(ramp.astype(np.float32), threshold=2)
+        b, rb = amesh.mesh_image((ramp * 65535).astype(np.uint16), threshold=2)
+        self.assertEqual(a.vertex_count, b.vertex_count)
+        self.assertAlmostEqual(ra["psnr_db"], rb["psnr_db"], places=3)
+        with self.assertRaisesRegex(ValueError, "channels"):
+            amesh.mesh_image(np.zeros((4, 4, 5), np.uint8))
+
+    @unittest.skipUnless(os.path.isdir(os.path.join(SHARED, "images")), "no shared images")
+    def test_a_shared_image_with_its_report(self):
+        m, report = amesh.mesh_image(os.path.join(SHARED, "images", "BrainT1Slice.png"), threshold=8)
+        self.assertEqual(report["vertices"], m.vertex_count)
+        self.assertGreater(report["psnr_db"], 25)
+        self.assertEqual(set(report["seconds"]), {"classify", "importance", "thinning", "remesh", "colour_and_fidelity"})
+
+
+class RefineAndCollide(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        cls.dir = tempfile.TemporaryDirectory()
+        path = os.path.join(cls.dir.name, "box.vtu")
+        cli("generate", "box", "-o", path, "--n", "4", "--bad-fraction", "0.3", "--seed", "3")
+        cls.box = amesh.read(path)
+
+    @classmethod
+    def tearDownClass(cls):
+        cls.dir.cleanup()
+
+    def test_refine_never_makes_the_worst_cell_worse(self):
+        before = float(np.min(amesh.quality(self.box)))
+        m, report = amesh.refine(self.box, below=0.4, max_iterations=5)
+        after = float(np.min(amesh.quality(m)))
+        self.assertGreaterEqual(after, before)
+        self.assertEqual(report["history"][0]["iteration"], 0)
+        self.assertAlmostEqual(report["history"][0]["worst"], before, places=12)
+        self.assertAlmostEqual(amesh.total_measure(m), amesh.total_measure(self.box), places=9)  # boundary kept
+        self.assertTrue(report["reason"])
+
+    def test_collide_along_a_path(self):
+        steps = amesh.collide(self.box, self.box, mode="overlap", move=(2, 0, 0), steps=4)
+        self.assertEqual(len(steps), 5)
+        self.assertEqual(steps[0]["tagged_count"], self.box.cell_count)  # overlap: a copy in place
+        self.assertEqual(steps[-1]["tagged_count"], 0)  # moved clear
+        self.assertTrue(all(a["tagged_count"] >= b["tagged_count"] for a, b in zip(steps, steps[1:])))
+        half = amesh.collide(self.box, self.box, mode="vertex", move=(0.5, 0, 0), steps=1)[-1]
+        self.assertEqual(int(np.sum(half["tagged"])), half["tagged_count"])
+        free = amesh.collision_free(self.box, half["tagged"])
+        self.assertEqual(free.cell_count, self.box.cell_count - half["tagged_count"])
+
+
+class Meshio(unittest.TestCase):
+    def test_round_trip(self):
+        import meshio
+
+        m = square_mesh()
+        mm = amesh.to_meshio(m)
+        self.assertIsInstance(mm, meshio.Mesh)
+        back = amesh.from_meshio(mm)
+        np.testing.assert_array_equal(back.points, m.points)
+        np.testing.assert_array_equal(back.cells, m.cells)
+        np.testing.assert_array_equal(back.regions, m.regions)
+        np.testing.assert_array_equal(back.cell_data["weight"], m.cell_data["weight"])
+
+    def test_meshio_files_through_meshio(self):
+        import meshio
+
+        with tempfile.TemporaryDirectory() as d:
+            path = os.path.join(d, "box.vtu")
+            cli("generate", "box", "-o", path, "--n", "3")
+            box = amesh.read(path)
+            # meshio's Gmsh 4.1 writer drops physical tags (see tests/interop): Gmsh 2.2 here.
+            for name, fmt in [("a.msh", "gmsh22"), ("b.mesh", "medit"), ("c.vtk", "vtk"), ("d.vtu", "vtu")]:
+                with self.subTest(file=name):
+                    out = os.path.join(d, name)
+                    meshio.write(out, amesh.to_meshio(box), file_format=fmt)
+                    back = amesh.from_meshio(meshio.read(out))
+                    np.testing.assert_array_equal(back.cells, box.cells)
+                    np.testing.assert_array_equal(back.regions, box.regions)
+                    direct = amesh.read(out)  # and our own reader agrees
+                    np.testing.assert_array_equal(direct.cells, box.cells)
+
+    def test_mixed_cells_keep_the_highest_dimension(self):
+        import meshio
+
+        points = np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0], [0, 0, 1]], dtype=float)
+        mm = meshio.Mesh(points, [("triangle", [[0, 1, 2]]), ("tetra", [[0, 1, 2, 3]]), ("quad", [[0, 1, 2, 3]])],
+                         cell_data={"medit:ref": [[5], [9], [1]]})
+        m = amesh.from_meshio(mm)
+        self.assertEqual(m.cell_kind, "tetrahedron")
+        np.testing.assert_array_equal(m.regions, [9])
+        with self.assertRaisesRegex(amesh.InvalidMeshError, "quad"):
+            amesh.from_meshio(meshio.Mesh(points, [("quad", [[0, 1, 2, 3]])]))
+
+
+if __name__ == "__main__":
+    unittest.main()
