@@ -69,6 +69,7 @@ if(NOT AMESH_SANITIZE)
   add_subdirectory(python)
 endif()
 
+include(AmeshPackaging)
 if(AMESH_BUILD_TESTS)
   add_subdirectory(tests)
 endif()

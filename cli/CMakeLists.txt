@@ -14,5 +14,5 @@ add_custom_command(TARGET amesh POST_BUILD
                    COMMAND ${CMAKE_COMMAND} -E make_directory ${CMAKE_BINARY_DIR}/share/man/man1
                    COMMAND ${CMAKE_COMMAND} -E env ASAN_OPTIONS=detect_leaks=0 $<TARGET_FILE:amesh> --manpage ${CMAKE_BINARY_DIR}/share/man/man1/amesh.1
                    VERBATIM)
-install(FILES ${CMAKE_BINARY_DIR}/share/man/man1/amesh.1 DESTINATION share/man/man1)
+install(TARGETS amesh RUNTIME DESTINATION bin)
 install(FILES ${PROJECT_SOURCE_DIR}/packaging/desktop/amesh.bash-completion DESTINATION share/bash-completion/completions RENAME amesh)

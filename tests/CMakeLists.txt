@@ -54,6 +54,12 @@ if(TARGET amesh_python)
   set_tests_properties(test_dask PROPERTIES TIMEOUT 900 ENVIRONMENT
     "PYTHONPATH=${CMAKE_BINARY_DIR}/python;AMESH_SHARED_DATA=${AMESH_SHARED_DATA};AMESH_BATCH_EXAMPLE=${PROJECT_SOURCE_DIR}/python/examples/batch.py")
 endif()
+# The Debian package: built, checked by lintian, installed, used and removed (root only; not
+# under the sanitizers). RUN_SERIAL: it changes the machine's /usr.
+if(NOT AMESH_SANITIZE)
+  add_test(NAME test_package COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/package/test_package.sh ${CMAKE_BINARY_DIR})
+  set_tests_properties(test_package PROPERTIES RUN_SERIAL TRUE TIMEOUT 900)
+endif()
 # The OpenGL driver (Mesa) and the X libraries loaded by Qt and VTK leak at exit in frames that
 # LeakSanitizer cannot attribute (unloaded modules); the GUI and rendering tests therefore run
 # without leak detection under the asan preset. Every other sanitizer check stays on.
