@@ -1,7 +1,7 @@
 # Benchmarks (Google Benchmark), each compared side by side with a peer in the same run.
 add_executable(bench_quality bench_quality.cpp)
 amesh_needs_worker(bench_quality)
-target_link_libraries(bench_quality PRIVATE amesh_io benchmark::benchmark VTK::FiltersVerdict)
+target_link_libraries(bench_quality PRIVATE amesh_vtk benchmark::benchmark VTK::FiltersVerdict)
 amesh_warnings(bench_quality)
 
 add_executable(bench_engines bench_engines.cpp)
@@ -17,7 +17,7 @@ amesh_warnings(bench_image)
 
 add_executable(bench_collision bench_collision.cpp)
 amesh_needs_worker(bench_collision)
-target_link_libraries(bench_collision PRIVATE amesh_io benchmark::benchmark)
+target_link_libraries(bench_collision PRIVATE amesh_vtk benchmark::benchmark)
 amesh_warnings(bench_collision)
 
 # The studio driven under Xvfb (no Google Benchmark: it runs the Qt event loop).

@@ -99,7 +99,7 @@ class TestCli : public QObject {
     ldd.start("ldd", {AMESH_BINARY});
     QVERIFY(ldd.waitForFinished(30000));
     const QString libs = QString::fromUtf8(ldd.readAllStandardOutput());
-    QVERIFY2(libs.contains("libc.so") && !libs.contains("OpenImageIO"), qPrintable(libs));
+    QVERIFY2(libs.contains("libc.so") && !libs.contains("OpenImageIO") && !libs.contains("libvtk"), qPrintable(libs));
     test::TempDir dir;
     const QString picture = QString::fromStdString(dir.file("shapes.png"));
     QCOMPARE(amesh_cli({"generate", "picture", "-o", picture}).code, 0);
@@ -109,9 +109,17 @@ class TestCli : public QObject {
     QCOMPARE(r.code, 2);
     QVERIFY2(r.err.contains("shapes.png") && r.err.contains("libamesh_oiio.so") && r.err.contains("no-plugins-here"), qPrintable(r.err));
     QVERIFY(!QFileInfo::exists(QString::fromStdString(dir.file("x.vtu"))));
-    const QString box = QString::fromStdString(dir.file("box.vtu"));
+    // Mesh files other than .vtu need no plugin; .vtu (VTK's XML I/O) is a plugin too.
+    const QString box = QString::fromStdString(dir.file("box.msh"));
     QCOMPARE(amesh_cli({"generate", "box", "--n", "3", "-o", box}, env).code, 0);
     QCOMPARE(amesh_cli({"info", box}, env).code, 0);
+    const QString vtu = QString::fromStdString(dir.file("box.vtu"));
+    const Run v = amesh_cli({"convert", box, vtu}, env);
+    QCOMPARE(v.code, 2);
+    QVERIFY2(v.err.contains("box.vtu") && v.err.contains("libamesh_vtu.so") && v.err.contains("no-plugins-here"), qPrintable(v.err));
+    QVERIFY(!QFileInfo::exists(vtu));
+    QCOMPARE(amesh_cli({"convert", box, vtu}).code, 0);
+    QCOMPARE(amesh_cli({"info", vtu}).code, 0);
   }
 
   // Issue 14: the manual page says every command and option --help says (it is made from the same

@@ -4,7 +4,7 @@
 set(CMAKE_AUTOMOC ON)
 add_library(amesh_views STATIC vtk_viewport.cpp layers.cpp bar_chart.cpp history_chart.cpp)
 target_link_libraries(amesh_views PUBLIC amesh_io amesh_image Qt6::Widgets Qt6::OpenGLWidgets Qt6::Charts Qt6::Svg
-  VTK::RenderingOpenGL2 VTK::RenderingUI VTK::InteractionStyle VTK::RenderingAnnotation VTK::RenderingFreeType
+  amesh_vtk VTK::RenderingOpenGL2 VTK::RenderingUI VTK::InteractionStyle VTK::RenderingAnnotation VTK::RenderingFreeType
   VTK::FiltersGeometry VTK::FiltersExtraction VTK::FiltersSources VTK::ImagingCore VTK::IOImage)
 vtk_module_autoinit(TARGETS amesh_views MODULES VTK::RenderingOpenGL2 VTK::InteractionStyle VTK::RenderingFreeType)
 amesh_warnings(amesh_views)

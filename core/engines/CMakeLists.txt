@@ -19,4 +19,5 @@ target_compile_definitions(amesh_engines PRIVATE AMESH_WORKER_BUILD_PATH="${CMAK
 # the engines itself).
 function(amesh_needs_worker target)
   add_dependencies(${target} amesh-worker)
+  amesh_needs_plugins(${target})
 endfunction()

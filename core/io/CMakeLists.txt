@@ -1,10 +1,29 @@
 # core/io: readers and writers. VTK is used for .vtu (and the Mesh <-> vtkUnstructuredGrid
 # conversion); every other format has its own reader here. Images go through OpenImageIO, in a plugin.
 add_library(amesh_io STATIC
-  text_reader.cpp mesh_io.cpp vtk_grid.cpp format_vtu.cpp format_vtk_legacy.cpp format_msh.cpp
-  format_tetgen.cpp format_medit.cpp format_surface.cpp format_ply.cpp image_io.cpp)
-target_link_libraries(amesh_io PUBLIC amesh_core VTK::CommonCore VTK::CommonDataModel PRIVATE VTK::IOXML ${CMAKE_DL_LIBS})
+  text_reader.cpp mesh_io.cpp format_vtk_legacy.cpp format_msh.cpp format_tetgen.cpp format_medit.cpp
+  format_surface.cpp format_ply.cpp image_io.cpp vtu_client.cpp plugin_loader.cpp)
+target_link_libraries(amesh_io PUBLIC amesh_core PRIVATE ${CMAKE_DL_LIBS})
 amesh_warnings(amesh_io)
+
+# VTK: the Mesh <-> vtkUnstructuredGrid conversion (views, tests, benchmarks) and VTK's XML I/O,
+# which the programs reach through the plugin libamesh_vtu.so (vtu_plugin.h), opened on the first
+# .vtu file: build/<preset>/lib/amesh/libamesh_vtu.so, installed as <prefix>/lib/amesh/.
+add_library(amesh_vtk STATIC vtk_grid.cpp format_vtu.cpp)
+target_link_libraries(amesh_vtk PUBLIC amesh_io VTK::CommonCore VTK::CommonDataModel PRIVATE VTK::IOXML)
+amesh_warnings(amesh_vtk)
+add_library(amesh_vtu MODULE vtu_plugin.cpp)
+target_link_libraries(amesh_vtu PRIVATE amesh_vtk)
+set_target_properties(amesh_vtu PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib/amesh CXX_VISIBILITY_PRESET hidden
+                                           VISIBILITY_INLINES_HIDDEN ON)
+target_link_options(amesh_vtu PRIVATE -Wl,--exclude-libs,ALL)
+amesh_warnings(amesh_vtu)
+install(TARGETS amesh_vtu LIBRARY DESTINATION lib/amesh)
+# What reads or writes .vtu files needs the plugin built (a dependency of the programs, not of
+# amesh_io: the plugin links amesh_io itself).
+function(amesh_needs_plugins target)
+  add_dependencies(${target} amesh_vtu amesh_oiio)
+endfunction()
 
 # OpenImageIO in a plugin opened on first use (core/io/image_plugin.h): built next to the programs
 # as build/<preset>/lib/amesh/libamesh_oiio.so, installed as <prefix>/lib/amesh/libamesh_oiio.so.

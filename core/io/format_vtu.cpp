@@ -250,7 +250,7 @@ void check_compressed_headers(const std::string& path, const std::string& head, 
 
 }  // namespace
 
-Mesh read_vtu(const std::string& path) {
+Mesh read_vtu_with_vtk(const std::string& path) {
   std::string head;
   std::size_t size = 0;
   {
@@ -292,7 +292,7 @@ Mesh read_vtu(const std::string& path) {
   return grid_to_mesh(grid, path);
 }
 
-void write_vtu(const Mesh& mesh, const std::string& path) {
+void write_vtu_with_vtk(const Mesh& mesh, const std::string& path) {
   const CollectVtkMessages vtk_messages;
   auto writer = vtkSmartPointer<vtkXMLUnstructuredGridWriter>::New();
   writer->SetFileName(path.c_str());

@@ -34,8 +34,12 @@ Index region_id(double value, const std::string& path, std::size_t cell);
 // Throws InvalidArgumentError unless mesh has cells of one of the allowed (p, d) kinds.
 void require_kind(const Mesh& mesh, const char* format, std::initializer_list<std::array<int, 2>> allowed);
 
+// .vtu through the plugin libamesh_vtu.so (vtu_client.cpp), which calls the *_with_vtk pair
+// (format_vtu.cpp, in the static library amesh_vtk).
 Mesh read_vtu(const std::string& path);
 void write_vtu(const Mesh& mesh, const std::string& path);
+Mesh read_vtu_with_vtk(const std::string& path);
+void write_vtu_with_vtk(const Mesh& mesh, const std::string& path);
 Mesh read_vtk_legacy(const std::string& path);
 void write_vtk_legacy(const Mesh& mesh, const std::string& path);
 Mesh read_msh(const std::string& path);  // 2.2 or 4.1, ASCII or binary

@@ -1,8 +1,5 @@
 #include "core/io/image_io.h"
 
-#include <dlfcn.h>
-#include <unistd.h>
-
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -10,33 +7,11 @@
 
 #include "core/errors.h"
 #include "core/io/image_plugin.h"
+#include "core/io/plugin_loader.h"
 #include "core/io/mesh_io.h"
 
 namespace amesh::io {
 namespace {
-
-namespace fs = std::filesystem;
-
-// Where libamesh_oiio.so is looked for: in $AMESH_PLUGIN_DIR only, when it is set; else ../lib/amesh next to
-// the running program (the build tree: build/<preset>/{cli,app,tests,...}/ and build/<preset>/lib/amesh;
-// an installation: bin/ and lib/amesh/); the build tree and the installation prefix this was
-// configured with.
-std::vector<fs::path> plugin_candidates() {
-  std::vector<fs::path> dirs;
-  if (const char* env = std::getenv("AMESH_PLUGIN_DIR"); env && *env) return {fs::path(env) / "libamesh_oiio.so"};
-  std::error_code ec;
-  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
-  if (!ec) dirs.push_back(exe.parent_path().parent_path() / "lib" / "amesh");
-#ifdef AMESH_PLUGIN_BUILD_DIR
-  dirs.emplace_back(AMESH_PLUGIN_BUILD_DIR);
-#endif
-#ifdef AMESH_PLUGIN_INSTALL_DIR
-  dirs.emplace_back(AMESH_PLUGIN_INSTALL_DIR);
-#endif
-  std::vector<fs::path> out;
-  for (const auto& d : dirs) out.push_back(d / "libamesh_oiio.so");
-  return out;
-}
 
 struct Loaded {
   const plugin::ImagePluginApi* api = nullptr;
@@ -46,28 +21,12 @@ struct Loaded {
 const Loaded& loaded() {
   static const Loaded result = [] {
     Loaded r;
-    for (const fs::path& candidate : plugin_candidates()) {
-      std::error_code ec;
-      if (!fs::exists(candidate, ec)) {
-        r.why += "\n  " + candidate.string() + ": not there";
-        continue;
-      }
-      void* handle = dlopen(candidate.c_str(), RTLD_NOW | RTLD_LOCAL);
-      if (!handle) {
-        const char* e = dlerror();
-        r.why += "\n  " + candidate.string() + ": " + (e ? e : "cannot be opened");
-        continue;
-      }
-      auto* entry = reinterpret_cast<const plugin::ImagePluginApi* (*)()>(dlsym(handle, "amesh_image_plugin"));
-      const plugin::ImagePluginApi* api = entry ? entry() : nullptr;
-      if (!api || api->version != plugin::kImagePluginVersion) {
-        r.why += "\n  " + candidate.string() + ": not a matching image plugin (another build?)";
-        dlclose(handle);
-        continue;
-      }
-      r.api = api;  // stays loaded for the life of the process
-      r.why.clear();
-      break;
+    auto* entry = reinterpret_cast<const plugin::ImagePluginApi* (*)()>(open_plugin("libamesh_oiio.so", "amesh_image_plugin", r.why));
+    const plugin::ImagePluginApi* api = entry ? entry() : nullptr;
+    if (entry && (!api || api->version != plugin::kImagePluginVersion)) {
+      r.why = "\n  libamesh_oiio.so: not a matching image plugin (another build?)";
+    } else if (api) {
+      r.api = api;
     }
     return r;
   }();

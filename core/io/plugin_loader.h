@@ -1,0 +1,16 @@
+// Opening the project's plugins (lib/amesh/libamesh_*.so): OpenImageIO and VTK's XML I/O stay out
+// of the programs until a file needs them (see image_plugin.h, vtu_plugin.h).
+#pragma once
+
+#include <string>
+
+namespace amesh::io {
+
+// dlopen's the first of: $AMESH_PLUGIN_DIR/<file> (only there, when the variable is set);
+// ../lib/amesh/<file> next to the running program (the build tree's build/<preset>/lib/amesh, an
+// installation's lib/amesh); the build tree's and the configured installation's lib/amesh.
+// Returns the address of `symbol` (the plugin stays loaded for the life of the process), or null
+// with `why` listing what was tried.
+void* open_plugin(const std::string& file, const char* symbol, std::string& why);
+
+}  // namespace amesh::io
