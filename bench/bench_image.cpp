@@ -31,7 +31,7 @@ const amesh::image::Image& tux() {
 }
 
 void BM_Decode(benchmark::State& state) {
-  for (auto _ : state) benchmark::DoNotOptimize(amesh::io::read_image(kImage).rgba.data());
+  for (auto _ : state) benchmark::DoNotOptimize(amesh::io::read_image(kImage).pixel_count());
 }
 
 void BM_Classify(benchmark::State& state) {

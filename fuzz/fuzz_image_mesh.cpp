@@ -29,8 +29,14 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   params.layers.auto_background = (data[4] & 16) != 0;
   const std::uint8_t* pixels = data + 8;
   const std::size_t available = size - 8;
-  image.rgba.resize(image.pixel_count() * 4);
-  for (std::size_t i = 0; i < image.rgba.size(); ++i) image.rgba[i] = available ? pixels[i % available] : 0.0f;
+  // Either store: bytes (as 8-bit files decode) or floats.
+  if (data[4] & 32) {
+    image.rgba8.resize(image.pixel_count() * 4);
+    for (std::size_t i = 0; i < image.rgba8.size(); ++i) image.rgba8[i] = available ? pixels[i % available] : 0;
+  } else {
+    image.rgba.resize(image.pixel_count() * 4);
+    for (std::size_t i = 0; i < image.rgba.size(); ++i) image.rgba[i] = available ? pixels[i % available] : 0.0f;
+  }
   try {
     const amesh::image::ImageMeshResult r = amesh::image::mesh_image(image, params);
     amesh::validate(r.mesh);  // a returned mesh is a valid one

@@ -16,6 +16,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "core/classify.h"
@@ -324,17 +325,27 @@ image::Image image_from_array(const py::array& array) {
   img.source = "array";
   img.source_channels = channels;
   img.source_bits = bits;
-  img.rgba.resize(img.pixel_count() * 4);
-  const double* v = values.data();
-  for (std::size_t p = 0; p < img.pixel_count(); ++p) {
-    const double* px = v + p * static_cast<std::size_t>(channels);
-    float* out = img.rgba.data() + p * 4;
-    for (int c = 0; c < channels; ++c) {
-      if (!std::isfinite(px[c])) throw InvalidArgumentError("image: pixel " + std::to_string(p) + " is not finite");
+  // uint8 arrays go into the byte store (as 8-bit files do), the others into floats.
+  auto fill = [&](auto* out_store) {
+    using T = std::remove_reference_t<decltype(*out_store)>;
+    const double* v = values.data();
+    for (std::size_t p = 0; p < img.pixel_count(); ++p) {
+      const double* px = v + p * static_cast<std::size_t>(channels);
+      T* out = out_store + p * 4;
+      for (int c = 0; c < channels; ++c) {
+        if (!std::isfinite(px[c])) throw InvalidArgumentError("image: pixel " + std::to_string(p) + " is not finite");
+      }
+      const bool grey = channels <= 2;
+      for (int c = 0; c < 3; ++c) out[c] = static_cast<T>((grey ? px[0] : px[c]) * scale);
+      out[3] = channels == 2 || channels == 4 ? static_cast<T>(px[channels - 1] * scale) : static_cast<T>(255);
     }
-    const bool grey = channels <= 2;
-    for (int c = 0; c < 3; ++c) out[c] = static_cast<float>((grey ? px[0] : px[c]) * scale);
-    out[3] = channels == 2 || channels == 4 ? static_cast<float>(px[channels - 1] * scale) : 255.0f;
+  };
+  if (bits == 8) {
+    img.rgba8.resize(img.pixel_count() * 4);
+    fill(img.rgba8.data());
+  } else {
+    img.rgba.resize(img.pixel_count() * 4);
+    fill(img.rgba.data());
   }
   return img;
 }

@@ -461,6 +461,39 @@ class TestImage : public QObject {
       }
     }
   }
+
+  // Issue 12.9: 8-bit files are decoded into the byte store (4 bytes per pixel, not 16), and every
+  // stage gives on it exactly what it gives on the same pixels as floats: the same important
+  // vertices, mesh, colours and fidelity, in fill and holes mode, with ignored layers and the
+  // automatic background.
+  void byte_store_equals_float_store() {
+    AMESH_REQUIRE_SHARED_DATA();
+    for (const char* name : {"tux_lewing_logo.png", "BrainT1Slice.png", "logo_debian_nuskool_openclipart.png"}) {
+      const Image bytes = io::read_image(test::shared_file(std::string("images/") + name));
+      QVERIFY2(bytes.eight_bit() && bytes.rgba.empty() && bytes.rgba8.size() == 4 * bytes.pixel_count(), name);
+      const Image floats = as_float(bytes);
+      QVERIFY(!floats.eight_bit() && floats.consistent());
+      for (const FillMode mode : {FillMode::Fill, FillMode::Holes}) {
+        ImageMeshParams p;
+        p.threshold_percent = 5.0;
+        p.remesh.mode = mode;
+        p.layers.auto_background = true;
+        p.layers.ignore.push_back(parse_ignore_layer("#000000~3%"));
+        const PixelDomain da = classify_pixels(bytes, p.layers), db = classify_pixels(floats, p.layers);
+        QVERIFY2(da.contrast8.size() == da.kept.size() && da.contrast.empty(), name);  // one byte per pixel
+        for (std::size_t i = 0; i < da.kept.size(); ++i) {
+          if (da.contrast_at(i) != db.contrast_at(i)) QFAIL(qPrintable(QString("%1: contrast of pixel %2 differs").arg(name).arg(i)));
+        }
+        QVERIFY(std::equal(da.kept.begin(), da.kept.end(), db.kept.begin(), db.kept.end()));
+        const ImageMeshResult a = mesh_image(bytes, p), b = mesh_image(floats, p);
+        QCOMPARE(a.mesh.points, b.mesh.points);
+        QCOMPARE(a.mesh.cells, b.mesh.cells);
+        QCOMPARE(a.mesh.find_vertex_attribute("color")->values, b.mesh.find_vertex_attribute("color")->values);
+        QCOMPARE(a.mesh.find_cell_attribute("color")->values, b.mesh.find_cell_attribute("color")->values);
+        QCOMPARE(a.report.fidelity.psnr_db, b.report.fidelity.psnr_db);
+      }
+    }
+  }
 };
 
 QTEST_APPLESS_MAIN(TestImage)

@@ -625,7 +625,7 @@ ImageLayer::ImageLayer(const image::Image& image) {
   for (int j = 0; j < image.height; ++j) {
     const int row = image.height - 1 - j;  // VTK's rows go up
     for (int x = 0; x < image.width; ++x) {
-      const float* p = image.pixel(x, row);
+      const image::Rgba p = image.at(x, row);
       unsigned char* q = out + static_cast<std::size_t>(channels) * (static_cast<std::size_t>(j) * static_cast<std::size_t>(image.width) + static_cast<std::size_t>(x));
       const float alpha = std::clamp(p[3], 0.0f, 255.0f) / 255.0f;
       const float board = ((x / 8 + j / 8) % 2 == 0) ? 238.0f : 212.0f;

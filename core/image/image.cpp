@@ -16,8 +16,21 @@ Image make_image(int width, int height, Rgba fill) {
 }
 
 void set_pixel(Image& image, int x, int row, Rgba colour) {
-  float* p = image.rgba.data() + (static_cast<std::size_t>(row) * static_cast<std::size_t>(image.width) + static_cast<std::size_t>(x)) * 4;
-  std::copy(colour.begin(), colour.end(), p);
+  const std::size_t i = image.index(x, row);
+  if (image.eight_bit()) {
+    for (std::size_t c = 0; c < 4; ++c) image.rgba8[i + c] = static_cast<std::uint8_t>(std::lround(std::clamp(colour[c], 0.0f, 255.0f)));
+  } else {
+    std::copy(colour.begin(), colour.end(), image.rgba.begin() + static_cast<std::ptrdiff_t>(i));
+  }
+}
+
+Image as_float(const Image& image) {
+  Image out = image;
+  if (image.eight_bit()) {
+    out.rgba.assign(image.rgba8.begin(), image.rgba8.end());
+    out.rgba8 = {};
+  }
+  return out;
 }
 
 Rgba sample(const Image& image, double px, double py) {
@@ -32,14 +45,11 @@ Rgba sample(const Image& image, double px, double py) {
   const double fu = u - x0;
   const double fv = v - y0;
   Rgba out{};
-  const float* p00 = image.pixel(x0, y0);
-  const float* p10 = image.pixel(x1, y0);
-  const float* p01 = image.pixel(x0, y1);
-  const float* p11 = image.pixel(x1, y1);
-  for (int c = 0; c < 4; ++c) {
+  const Rgba p00 = image.at(x0, y0), p10 = image.at(x1, y0), p01 = image.at(x0, y1), p11 = image.at(x1, y1);
+  for (std::size_t c = 0; c < 4; ++c) {
     const double top = p00[c] + (p10[c] - p00[c]) * fu;
     const double bottom = p01[c] + (p11[c] - p01[c]) * fu;
-    out[static_cast<std::size_t>(c)] = static_cast<float>(top + (bottom - top) * fv);
+    out[c] = static_cast<float>(top + (bottom - top) * fv);
   }
   return out;
 }

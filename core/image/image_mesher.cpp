@@ -30,6 +30,7 @@ Lanes load_lanes(const float* p) {
   std::memcpy(&v, p, sizeof v);
   return v;
 }
+Lanes load_lanes(const std::uint8_t* p) { return Lanes{float(p[0]), float(p[1]), float(p[2]), float(p[3])}; }
 using Quad = double __attribute__((vector_size(32)));  // four channels in double precision
 Lanes absolute(Lanes v) { return v < 0 ? -v : v; }
 Lanes maximum(Lanes a, Lanes b) { return a > b ? a : b; }
@@ -37,7 +38,8 @@ Lanes maximum(Lanes a, Lanes b) { return a > b ? a : b; }
 // Tolerance in channel units: percent of 256.
 double channel_tolerance(double percent) { return percent * 256.0 / 100.0; }
 
-bool matches(const float* p, const IgnoreLayer& layer) {
+template <class T>
+bool matches(const T* p, const IgnoreLayer& layer) {
   const double tol = channel_tolerance(layer.tolerance_percent);
   const int channels = layer.has_alpha ? 4 : 3;
   for (int c = 0; c < channels; ++c) {
@@ -58,7 +60,7 @@ int hex_digit(char c) {
 std::optional<Rgba> uniform_border(const Image& image, double percent) {
   if (image.width <= 0 || image.height <= 0) return std::nullopt;
   IgnoreLayer probe{image.at(0, 0), true, percent};
-  auto check = [&](int x, int row) { return matches(image.pixel(x, row), probe); };
+  auto check = [&](int x, int row) { return matches(image.at(x, row).data(), probe); };
   for (int x = 0; x < image.width; ++x)
     if (!check(x, 0) || !check(x, image.height - 1)) return std::nullopt;
   for (int row = 0; row < image.height; ++row)
@@ -248,7 +250,7 @@ std::string format_ignore_layer(const IgnoreLayer& layer) {
 
 PixelDomain classify_pixels(const Image& image, const LayerOptions& options) {
   if (image.width <= 0 || image.height <= 0) throw InvalidArgumentError(image.source + ": the image has no pixels");
-  if (image.rgba.size() != image.pixel_count() * 4) throw InvalidArgumentError(image.source + ": pixel data does not match the size");
+  if (!image.consistent()) throw InvalidArgumentError(image.source + ": pixel data does not match the size");
   for (const IgnoreLayer& layer : options.ignore) {
     if (!(layer.tolerance_percent >= 0 && layer.tolerance_percent <= 100))
       throw InvalidArgumentError("ignore layer tolerance must lie in 0..100 %");
@@ -260,28 +262,34 @@ PixelDomain classify_pixels(const Image& image, const LayerOptions& options) {
   const std::size_t n = image.pixel_count();
   d.kept.resize(n);  // every entry of the three is written below
   d.boundary.resize(n);
-  d.contrast.resize(n);
+  // The contrast of 8-bit pixels is a whole number 0..255: one byte per pixel, not a float.
+  if (image.eight_bit()) {
+    d.contrast8.resize(n);
+  } else {
+    d.contrast.resize(n);
+  }
   std::vector<IgnoreLayer> layers = options.ignore;
   if (options.auto_background) {
     d.background = uniform_border(image, options.auto_background_tolerance);
     if (d.background) layers.push_back({*d.background, true, options.auto_background_tolerance});
   }
-  const float* px = image.rgba.data();
   const std::size_t rows = static_cast<std::size_t>(h), width = static_cast<std::size_t>(w);
+  const std::size_t bw = w > 1 ? static_cast<std::size_t>(w - 1) : 0;
+  const std::size_t bh = h > 1 ? static_cast<std::size_t>(h - 1) : 0;
+  std::vector<std::size_t> row_blocks(rows, 0), row_kept(rows, 0), row_boundary(rows, 0);
+  // The passes read the image's own store (bytes or floats): one instance of them for each.
+  image.for_pixels([&](const auto* px) {
   // Rows are independent in every pass below (each pixel writes only its own entries), so they
   // run in parallel; the results do not depend on the schedule.
   parallel_for_chunks(rows, [&](std::size_t r0, std::size_t r1) {
     for (std::size_t i = r0 * width; i < r1 * width; ++i) {
-      const float* p = px + 4 * i;
+      const auto* p = px + 4 * i;
       bool ignored = options.ignore_transparent && p[3] <= 0.0f;
       for (std::size_t l = 0; !ignored && l < layers.size(); ++l) ignored = matches(p, layers[l]);
       d.kept[i] = ignored ? 0 : 1;
     }
   }, 64);
-  const std::size_t bw = w > 1 ? static_cast<std::size_t>(w - 1) : 0;
-  const std::size_t bh = h > 1 ? static_cast<std::size_t>(h - 1) : 0;
   d.blocks.resize(bw * bh);  // written in full below
-  std::vector<std::size_t> row_blocks(rows, 0), row_kept(rows, 0), row_boundary(rows, 0);
   parallel_for_chunks(rows, [&](std::size_t r0, std::size_t r1) {
     for (std::size_t r = r0; r < r1; ++r) {
       const std::uint8_t* k0 = d.kept.data() + r * width;
@@ -317,15 +325,23 @@ PixelDomain classify_pixels(const Image& image, const LayerOptions& options) {
       row_boundary[r] = boundary;
       // Contrast: the largest channel difference to a kept raw-mesh neighbour (left, right, up,
       // down, up-left, down-right).
-      const float* p = px + 4 * r * width;
-      float* con = d.contrast.data() + r * width;
-      auto diff = [](const float* a, const float* b) {
-        return std::max(std::max(std::fabs(a[0] - b[0]), std::fabs(a[1] - b[1])), std::max(std::fabs(a[2] - b[2]), std::fabs(a[3] - b[3])));
+      const auto* p = px + 4 * r * width;
+      using Value = std::remove_const_t<std::remove_pointer_t<decltype(px)>>;
+      using Contrast = std::conditional_t<std::is_same_v<Value, std::uint8_t>, std::uint8_t, float>;
+      Contrast* con;
+      if constexpr (std::is_same_v<Contrast, std::uint8_t>) {
+        con = d.contrast8.data() + r * width;
+      } else {
+        con = d.contrast.data() + r * width;
+      }
+      auto diff = [](const auto* a, const auto* b) {
+        auto dist = [](float u, float v) { return std::fabs(u - v); };
+        return std::max(std::max(dist(a[0], b[0]), dist(a[1], b[1])), std::max(dist(a[2], b[2]), dist(a[3], b[3])));
       };
       const std::ptrdiff_t stride = 4 * static_cast<std::ptrdiff_t>(width);
       auto contrast_at = [&](std::size_t x) {
         if (!k0[x]) return 0.0f;
-        const float* q = p + 4 * x;
+        const auto* q = p + 4 * x;
         float c = 0.0f;
         if (x > 0 && k0[x - 1]) c = std::max(c, diff(q, q - 4));
         if (x + 1 < width && k0[x + 1]) c = std::max(c, diff(q, q + 4));
@@ -346,13 +362,13 @@ PixelDomain classify_pixels(const Image& image, const LayerOptions& options) {
         // neighbour's difference multiplied by zero instead of a branch.
         const std::uint8_t* ku = k0 - width;
         const std::uint8_t* kd = k0 + width;
-        con[0] = contrast_at(0);
+        con[0] = static_cast<Contrast>(contrast_at(0));
         for (std::size_t x = 1; x + 1 < width; ++x) {
           if (!k0[x]) {
-            con[x] = 0.0f;
+            con[x] = 0;
             continue;
           }
-          const float* q = p + 4 * x;
+          const auto* q = p + 4 * x;
           const Lanes centre = load_lanes(q);
           Lanes m = absolute(centre - load_lanes(q - 4)) * static_cast<float>(k0[x - 1]);
           m = maximum(m, absolute(centre - load_lanes(q + 4)) * static_cast<float>(k0[x + 1]));
@@ -360,14 +376,15 @@ PixelDomain classify_pixels(const Image& image, const LayerOptions& options) {
           m = maximum(m, absolute(centre - load_lanes(q - stride - 4)) * static_cast<float>(ku[x - 1]));
           m = maximum(m, absolute(centre - load_lanes(q + stride)) * static_cast<float>(kd[x]));
           m = maximum(m, absolute(centre - load_lanes(q + stride + 4)) * static_cast<float>(kd[x + 1]));
-          con[x] = std::max(std::max(m[0], m[1]), std::max(m[2], m[3]));
+          con[x] = static_cast<Contrast>(std::max(std::max(m[0], m[1]), std::max(m[2], m[3])));
         }
-        con[width - 1] = contrast_at(width - 1);
+        con[width - 1] = static_cast<Contrast>(contrast_at(width - 1));
       } else {
-        for (std::size_t x = 0; x < width; ++x) con[x] = contrast_at(x);
+        for (std::size_t x = 0; x < width; ++x) con[x] = static_cast<Contrast>(contrast_at(x));
       }
     }
   }, 32);
+  });
   std::size_t blocks = 0;
   for (std::size_t r = 0; r < rows; ++r) {
     blocks += row_blocks[r];
@@ -386,8 +403,13 @@ std::vector<std::uint8_t> important_vertices(const PixelDomain& domain, double t
   const std::size_t n = domain.kept.size();
   std::vector<std::uint8_t> out(n);
   const std::uint8_t* b = domain.boundary.data();
-  const float* c = domain.contrast.data();
-  for (std::size_t i = 0; i < n; ++i) out[i] = b[i] ? 2 : (c[i] > t ? 1 : 0);
+  if (domain.contrast8.size() == n) {
+    const std::uint8_t* c = domain.contrast8.data();
+    for (std::size_t i = 0; i < n; ++i) out[i] = b[i] ? 2 : (c[i] > t ? 1 : 0);
+  } else {
+    const float* c = domain.contrast.data();
+    for (std::size_t i = 0; i < n; ++i) out[i] = b[i] ? 2 : (c[i] > t ? 1 : 0);
+  }
   return out;
 }
 
@@ -475,7 +497,7 @@ engines::MeshRequest remesh_request(const Image& image, const PixelDomain& d, co
   };
   auto breaking = [&](int x, int row) {
     const std::size_t i = static_cast<std::size_t>(row) * static_cast<std::size_t>(w) + static_cast<std::size_t>(x);
-    if (d.contrast[i] > t) return true;
+    if (d.contrast_at(i) > t) return true;
     const auto e = edges(x, row);
     const bool straight_h = e[0] && e[1] && !e[2] && !e[3];
     const bool straight_v = !e[0] && !e[1] && e[2] && e[3];
@@ -765,6 +787,7 @@ ImageMeshResult remesh_image(const Image& image, const PixelDomain& d, const std
       for (int b = extent[c].first / band_rows; b <= extent[c].second / band_rows; ++b)
         band_triangles[fill[static_cast<std::size_t>(b)]++] = static_cast<std::uint32_t>(c);
   }
+  image.for_pixels([&](const auto* px) {  // the image's own store, bytes or floats
   parallel_for_chunks(
       static_cast<std::size_t>(band_count),
       [&](std::size_t first, std::size_t last) {
@@ -774,8 +797,8 @@ ImageMeshResult remesh_image(const Image& image, const PixelDomain& d, const std
           std::size_t compared = 0;
           {
             // Stream the band's pixels into cache first: the triangles visit them out of order.
-            const char* p = reinterpret_cast<const char*>(image.rgba.data() + 4 * static_cast<std::size_t>(r0) * static_cast<std::size_t>(w));
-            const char* end = reinterpret_cast<const char*>(image.rgba.data() + 4 * static_cast<std::size_t>(r1) * static_cast<std::size_t>(w));
+            const char* p = reinterpret_cast<const char*>(px + 4 * static_cast<std::size_t>(r0) * static_cast<std::size_t>(w));
+            const char* end = reinterpret_cast<const char*>(px + 4 * static_cast<std::size_t>(r1) * static_cast<std::size_t>(w));
             for (; p < end; p += 64) __builtin_prefetch(p);
           }
           for (std::size_t e = band_start[band]; e < band_start[band + 1]; ++e) {
@@ -795,7 +818,7 @@ ImageMeshResult remesh_image(const Image& image, const PixelDomain& d, const std
                 to_raster(mesh, v[0], h), to_raster(mesh, v[1], h), to_raster(mesh, v[2], h), w, h,
                 [&](int row, int x0, int x1, double l0, double l1, double d0, double d1) {
                   const std::size_t base = static_cast<std::size_t>(row) * static_cast<std::size_t>(w);
-                  const float* pix = image.rgba.data() + 4 * base;
+                  const auto* pix = px + 4 * base;
                   Pending* pending = todo.data() + base;
                   // The interpolated colour is linear along the span: its value at x0 and its step.
                   const double l2 = 1.0 - l0 - l1;
@@ -807,7 +830,7 @@ ImageMeshResult remesh_image(const Image& image, const PixelDomain& d, const std
                   const double g2 = d0 * (c0[2] - c2[2]) + d1 * (c1[2] - c2[2]);
                   n_cov += static_cast<std::size_t>(x1 - x0 + 1);
                   for (int x = x0; x <= x1; ++x, i0 += g0, i1 += g1, i2 += g2) {
-                    const float* p = pix + 4 * x;
+                    const auto* p = pix + 4 * x;
                     s0 += p[0];
                     s1 += p[1];
                     s2 += p[2];
@@ -836,6 +859,7 @@ ImageMeshResult remesh_image(const Image& image, const PixelDomain& d, const std
         }
       },
       1);
+  });
   double error = 0;
   std::size_t compared = 0;
   for (int band = 0; band < band_count; ++band) {

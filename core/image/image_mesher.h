@@ -81,11 +81,13 @@ struct PixelDomain {
   PixelArray<std::uint8_t> kept;      // 1 per pixel: not ignored
   PixelArray<std::uint8_t> boundary;  // kept and on the image border or next to an ignored pixel
   PixelArray<std::uint8_t> blocks;    // (width-1) * (height-1): 2x2 block (x..x+1, row..row+1) all kept
-  PixelArray<float> contrast;         // per pixel; 0 for ignored pixels
+  PixelArray<float> contrast;         // per pixel; 0 for ignored pixels (images in the float store)
+  PixelArray<std::uint8_t> contrast8; // the same for images in the byte store (whole numbers 0..255)
   std::size_t kept_count = 0;
   std::size_t boundary_count = 0;
   std::size_t raw_triangles = 0;       // 2 * complete blocks
   std::optional<Rgba> background;      // the colour auto_background ignored, if it did
+  float contrast_at(std::size_t i) const { return contrast8.empty() ? contrast[i] : static_cast<float>(contrast8[i]); }
   std::size_t block_index(int x, int row) const { return static_cast<std::size_t>(row) * static_cast<std::size_t>(width - 1) + static_cast<std::size_t>(x); }
 };
 

@@ -83,6 +83,7 @@ void write_image(const std::string& path, int width, int height, int channels, c
 }
 
 void write_image(const std::string& path, const image::Image& image) {
+  if (image.eight_bit()) return write_image(path, image.width, image.height, 4, image.rgba8);
   std::vector<std::uint8_t> bytes(image.rgba.size());
   for (std::size_t i = 0; i < bytes.size(); ++i) bytes[i] = static_cast<std::uint8_t>(std::lround(std::clamp(image.rgba[i], 0.0f, 255.0f)));
   write_image(path, image.width, image.height, 4, bytes);

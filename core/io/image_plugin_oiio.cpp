@@ -46,23 +46,42 @@ Status read(const std::string& path, amesh::image::Image& img, std::string& erro
   img.source_channels = channels;
   img.source_bits = static_cast<int>(spec.format.size() * 8);
   const std::size_t n = img.pixel_count();
-  std::vector<float> raw(n * static_cast<std::size_t>(channels));
-  if (!input->read_image(0, 0, 0, channels, OIIO::TypeDesc::FLOAT, raw.data())) {
-    error = input->geterror();
-    if (error.empty()) error = last_oiio_error();
-    error = "cannot decode the pixels: " + error;
-    return Status::ParseError;
-  }
-  input->close();
   // Channel layout: grey, grey + alpha, RGB, RGBA (further channels ignored). The alpha channel
   // is the one the file names alpha, else the 2nd (of 2) or the 4th.
   int alpha = spec.alpha_channel;
   if (alpha >= channels) alpha = -1;
   if (alpha < 0 && (channels == 2 || channels >= 4)) alpha = channels == 2 ? 1 : 3;
   const int colour_channels = channels >= 3 ? 3 : 1;
+  // 8-bit files are decoded as bytes into the byte store (no float copy: 4 bytes per pixel
+  // instead of 16, and the file's channels as bytes on the way); the others as floats.
+  const bool bytes = spec.format == OIIO::TypeDesc::UINT8;
+  auto decode = [&](auto* raw, OIIO::TypeDesc type) {
+    if (input->read_image(0, 0, 0, channels, type, raw)) return true;
+    error = input->geterror();
+    if (error.empty()) error = last_oiio_error();
+    error = "cannot decode the pixels: " + error;
+    return false;
+  };
+  const auto stride = static_cast<std::size_t>(channels);
+  if (bytes) {
+    std::vector<std::uint8_t> raw(n * stride);
+    if (!decode(raw.data(), OIIO::TypeDesc::UINT8)) return Status::ParseError;
+    input->close();
+    img.rgba8.resize(n * 4);
+    for (std::size_t i = 0; i < n; ++i) {
+      const std::uint8_t* p = raw.data() + i * stride;
+      std::uint8_t* q = img.rgba8.data() + 4 * i;
+      for (int c = 0; c < 3; ++c) q[c] = p[colour_channels == 3 ? c : 0];
+      q[3] = alpha >= 0 ? p[alpha] : 255;
+    }
+    return Status::Ok;
+  }
+  std::vector<float> raw(n * stride);
+  if (!decode(raw.data(), OIIO::TypeDesc::FLOAT)) return Status::ParseError;
+  input->close();
   img.rgba.resize(n * 4);
   for (std::size_t i = 0; i < n; ++i) {
-    const float* p = raw.data() + i * static_cast<std::size_t>(channels);
+    const float* p = raw.data() + i * stride;
     float* q = img.rgba.data() + 4 * i;
     for (int c = 0; c < 3; ++c) q[c] = 255.0f * p[colour_channels == 3 ? c : 0];
     q[3] = alpha >= 0 ? 255.0f * p[alpha] : 255.0f;
@@ -124,7 +143,10 @@ Status write_animation(const std::string& path, const std::vector<amesh::image::
     if (i > 0 && !output->open(path, specs[i], OIIO::ImageOutput::AppendSubimage)) return fail();
     const auto& f = frames[i];
     for (std::size_t p = 0; p < rgb.size() / 3; ++p)
-      for (std::size_t k = 0; k < 3; ++k) rgb[3 * p + k] = static_cast<std::uint8_t>(std::lround(std::clamp(f.rgba[4 * p + k], 0.0f, 255.0f)));
+      for (std::size_t k = 0; k < 3; ++k) {
+        const float v = f.eight_bit() ? f.rgba8[4 * p + k] : f.rgba[4 * p + k];
+        rgb[3 * p + k] = static_cast<std::uint8_t>(std::lround(std::clamp(v, 0.0f, 255.0f)));
+      }
     if (!output->write_image(OIIO::TypeDesc::UINT8, rgb.data())) return fail();
   }
   if (!output->close()) return fail();
