@@ -99,7 +99,7 @@ int run_info(const std::vector<std::string>& argv, std::ostream& out) {
   }
   if (args.flag("--json")) {
     j.begin_object().key("file").value(path);
-    j.key("format").value(std::string(io::format_info(format.value_or(io::detect_format(path))).name));
+    j.key("format").value(std::string(io::format_info(format ? *format : io::detect_format(path)).name));
     j.key("dimension").value(m.dimension).key("cell_dimension").value(m.cell_dimension);
     j.key("cell_kind").value(std::string(cell_kind_name(m.cell_dimension)));
     j.key("vertices").value(static_cast<unsigned long long>(m.vertex_count()));
@@ -121,7 +121,7 @@ int run_info(const std::vector<std::string>& argv, std::ostream& out) {
     return 0;
   }
   out << mesh_headline(path, m) << '\n';
-  out << "  format    " << io::format_info(format.value_or(io::detect_format(path))).description << '\n';
+  out << "  format    " << io::format_info(format ? *format : io::detect_format(path)).description << '\n';
   out << "  bounds   ";
   for (std::size_t x = 0; x < d; ++x) out << " [" << lo[x] << ", " << hi[x] << "]";
   out << '\n';

@@ -64,10 +64,11 @@ for target in build/fuzz/fuzz/fuzz_*; do
   # is VTK's code, not ours: its target gets room for it (see README, Robustness).
   # VTK's XML reader also leaks its arrays when it gives up on a corrupt file (frames in
   # libvtkCommonCore only, which no suppression can tell from ours): no leak checks there.
+  # (LeakSanitizer's check at exit too: libFuzzer's -detect_leaks=0 covers only the runs.)
   limit=1024
   leaks=1
   [ "$ext" = vtu ] && limit=4096 && leaks=0
-  if ! "$target" "$corpus" "${budget[@]}" -detect_leaks=$leaks -rss_limit_mb=$((limit + 2048)) -malloc_limit_mb=$limit -max_len=65536 -timeout=10 \
+  if ! ASAN_OPTIONS="${ASAN_OPTIONS:+$ASAN_OPTIONS:}detect_leaks=$leaks" "$target" "$corpus" "${budget[@]}" -detect_leaks=$leaks -rss_limit_mb=$((limit + 2048)) -malloc_limit_mb=$limit -max_len=65536 -timeout=10 \
        -artifact_prefix=build/fuzz/findings/"$name"- -print_final_stats=1 >"$log" 2>&1; then
     echo "$name: FINDING (see $log and build/fuzz/findings/)"
     tail -n 30 "$log"

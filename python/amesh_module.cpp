@@ -16,6 +16,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <limits>
 #include <type_traits>
 #include <vector>
 
@@ -69,9 +70,22 @@ py::array attribute_view(const Attribute& a, std::size_t items, py::handle base)
 }
 
 // A C-contiguous copy of `obj` as T with `columns` columns (0: any; 1-D arrays allowed then).
+// Integer targets take integer arrays only (a float id is refused, not truncated), each value in
+// T's range (an int64 id of 2^32 is refused, not wrapped).
 template <class T>
 std::vector<T> from_numpy(const py::handle& obj, const char* what, int columns, std::size_t* rows_out = nullptr,
                           int* columns_out = nullptr) {
+  if constexpr (std::is_integral_v<T>) {
+    // Without forcecast numpy converts only what it can convert safely: no floats.
+    auto wide = py::array_t<std::int64_t, py::array::c_style>::ensure(obj);
+    if (!wide) throw InvalidArgumentError(std::string(what) + ": expected an array of integers (within int64)");
+    for (py::ssize_t i = 0; i < wide.size(); ++i) {
+      const std::int64_t v = wide.data()[i];
+      if (v < std::numeric_limits<T>::min() || v > std::numeric_limits<T>::max()) {
+        throw InvalidArgumentError(std::string(what) + ": value " + std::to_string(v) + " is out of range");
+      }
+    }
+  }
   auto a = py::array_t<T, py::array::c_style | py::array::forcecast>::ensure(obj);
   if (!a) throw InvalidArgumentError(std::string(what) + ": not an array of numbers");
   if (a.ndim() != 1 && a.ndim() != 2) throw InvalidArgumentError(std::string(what) + ": expected a 1-D or 2-D array, got " + std::to_string(a.ndim()) + " dimensions");
@@ -610,7 +624,7 @@ from read_plc (.poly) or plc_from_surface.)")
                          bool auto_background, const std::string& engine) {
     image::Image img;
     if (py::isinstance<py::str>(source) || py::hasattr(source, "__fspath__")) {
-      const std::string path = py::str(py::module_::import("os").attr("fspath")(source));
+      const std::string path = py::str(py::module_::import("os").attr("fsdecode")(source));
       py::gil_scoped_release release;
       img = io::read_image(path);
     } else {

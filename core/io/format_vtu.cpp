@@ -13,6 +13,7 @@
 #include <fstream>
 #include <cstdlib>
 #include <algorithm>
+#include <mutex>
 #include <regex>
 
 #include "core/errors.h"
@@ -51,9 +52,17 @@ class CollectingWindow : public vtkOutputWindow {
 };
 vtkStandardNewMacro(CollectingWindow);
 
+// The output window and the logger's verbosity are global: one .vtu read or write at a time in the
+// process (the Python module lets threads read files at once).
+std::mutex& vtk_io_mutex() {
+  static std::mutex m;
+  return m;
+}
+
 class CollectVtkMessages {
  public:
-  CollectVtkMessages() : previous_(vtkOutputWindow::GetInstance()), display_(vtkObject::GetGlobalWarningDisplay()) {
+  CollectVtkMessages()
+      : lock_(vtk_io_mutex()), previous_(vtkOutputWindow::GetInstance()), display_(vtkObject::GetGlobalWarningDisplay()) {
     previous_->Register(nullptr);
     window_ = vtkSmartPointer<CollectingWindow>::New();
     vtkOutputWindow::SetInstance(window_);
@@ -72,6 +81,7 @@ class CollectVtkMessages {
   const std::string& messages() const { return window_->messages; }
 
  private:
+  std::lock_guard<std::mutex> lock_;
   vtkOutputWindow* previous_;
   int display_;
   vtkSmartPointer<CollectingWindow> window_;

@@ -21,13 +21,12 @@ struct Loaded {
 const Loaded& loaded() {
   static const Loaded result = [] {
     Loaded r;
-    auto* entry = reinterpret_cast<const plugin::ImagePluginApi* (*)()>(open_plugin("libamesh_oiio.so", "amesh_image_plugin", r.why));
-    const plugin::ImagePluginApi* api = entry ? entry() : nullptr;
-    if (entry && (!api || api->version != plugin::kImagePluginVersion)) {
-      r.why = "\n  libamesh_oiio.so: not a matching image plugin (another build?)";
-    } else if (api) {
-      r.api = api;
-    }
+    using Entry = const plugin::ImagePluginApi* (*)();
+    auto matching = [](void* entry) {
+      const plugin::ImagePluginApi* api = reinterpret_cast<Entry>(entry)();
+      return api && api->version == plugin::kImagePluginVersion && api->image_size == sizeof(image::Image);
+    };
+    if (void* entry = open_plugin("libamesh_oiio.so", "amesh_image_plugin", matching, r.why)) r.api = reinterpret_cast<Entry>(entry)();
     return r;
   }();
   return result;

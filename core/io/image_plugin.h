@@ -19,7 +19,9 @@ namespace amesh::io::plugin {
 enum class Status : int { Ok = 0, FileError = 1, ParseError = 2 };
 
 struct ImagePluginApi {
-  int version;  // kImagePluginVersion
+  int version;             // kImagePluginVersion
+  std::size_t image_size;  // sizeof(image::Image) in the plugin's build: a layout check
+
   // Decodes the first subimage into `out` (RGBA 0..255, source, width, height, channels, bits).
   Status (*read)(const std::string& path, image::Image& out, std::string& error);
   // Writes `bits` (8 or 16) bit pixels, `channels` 1..4, row 0 on top, in the extension's format.
@@ -31,7 +33,7 @@ struct ImagePluginApi {
   const char* (*library_version)();
 };
 
-inline constexpr int kImagePluginVersion = 1;
+inline constexpr int kImagePluginVersion = 2;  // 2: Image has the byte store
 
 }  // namespace amesh::io::plugin
 

@@ -177,7 +177,7 @@ std::vector<std::string> extensions() {
 
 const char* library_version() { return OIIO_VERSION_STRING; }
 
-const amesh::io::plugin::ImagePluginApi kApi{amesh::io::plugin::kImagePluginVersion, read, write, write_animation, extensions, library_version};
+const amesh::io::plugin::ImagePluginApi kApi{amesh::io::plugin::kImagePluginVersion, sizeof(amesh::image::Image), read, write, write_animation, extensions, library_version};
 
 }  // namespace
 

@@ -28,7 +28,7 @@ std::vector<fs::path> plugin_dirs() {
 
 }  // namespace
 
-void* open_plugin(const std::string& file, const char* symbol, std::string& why) {
+void* open_plugin(const std::string& file, const char* symbol, const std::function<bool(void*)>& accept, std::string& why) {
   why.clear();
   for (const fs::path& dir : plugin_dirs()) {
     const fs::path candidate = dir / file;
@@ -43,11 +43,12 @@ void* open_plugin(const std::string& file, const char* symbol, std::string& why)
       why += "\n  " + candidate.string() + ": " + (e ? e : "cannot be opened");
       continue;
     }
-    if (void* entry = dlsym(handle, symbol)) {
+    void* entry = dlsym(handle, symbol);
+    if (entry && accept(entry)) {
       why.clear();
       return entry;
     }
-    why += "\n  " + candidate.string() + ": has no " + symbol + " (another build?)";
+    why += "\n  " + candidate.string() + (entry ? ": another version or build of the plugin" : std::string(": has no ") + symbol);
     dlclose(handle);
   }
   return nullptr;

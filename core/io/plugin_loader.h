@@ -2,6 +2,7 @@
 // of the programs until a file needs them (see image_plugin.h, vtu_plugin.h).
 #pragma once
 
+#include <functional>
 #include <string>
 
 namespace amesh::io {
@@ -9,8 +10,10 @@ namespace amesh::io {
 // dlopen's the first of: $AMESH_PLUGIN_DIR/<file> (only there, when the variable is set);
 // ../lib/amesh/<file> next to the running program (the build tree's build/<preset>/lib/amesh, an
 // installation's lib/amesh); the build tree's and the configured installation's lib/amesh.
-// Returns the address of `symbol` (the plugin stays loaded for the life of the process), or null
-// with `why` listing what was tried.
-void* open_plugin(const std::string& file, const char* symbol, std::string& why);
+// Returns the address of `symbol` in the first candidate that `accept` (given that address)
+// accepts, e.g. by the plugin's version and layout; a rejected one is closed and the search goes
+// on. The plugin stays loaded for the life of the process. Null, with `why` listing what was
+// tried, when none is accepted.
+void* open_plugin(const std::string& file, const char* symbol, const std::function<bool(void*)>& accept, std::string& why);
 
 }  // namespace amesh::io

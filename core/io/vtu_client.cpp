@@ -12,13 +12,13 @@ namespace {
 const plugin::VtuPluginApi& api(const std::string& path) {
   static std::string why;
   static const plugin::VtuPluginApi* loaded = [] {
-    auto* entry = reinterpret_cast<const plugin::VtuPluginApi* (*)()>(open_plugin("libamesh_vtu.so", "amesh_vtu_plugin", why));
-    const plugin::VtuPluginApi* a = entry ? entry() : nullptr;
-    if (entry && (!a || a->version != plugin::kVtuPluginVersion)) {
-      why = "\n  libamesh_vtu.so: not a matching .vtu plugin (another build?)";
-      a = nullptr;
-    }
-    return a;
+    using Entry = const plugin::VtuPluginApi* (*)();
+    auto matching = [](void* entry) {
+      const plugin::VtuPluginApi* a = reinterpret_cast<Entry>(entry)();
+      return a && a->version == plugin::kVtuPluginVersion && a->mesh_size == sizeof(Mesh);
+    };
+    void* entry = open_plugin("libamesh_vtu.so", "amesh_vtu_plugin", matching, why);
+    return entry ? reinterpret_cast<Entry>(entry)() : nullptr;
   }();
   if (!loaded) throw FileError(path + ": .vtu support is not available: the VTK plugin libamesh_vtu.so was not found or not loaded:" + why);
   return *loaded;
@@ -35,6 +35,7 @@ void rethrow(const plugin::VtuError& e) {
     case ErrorKind::OutOfMemory: throw std::bad_alloc();
     case ErrorKind::Other: throw Error(e.message);
   }
+  throw Error("the .vtu plugin returned an unknown error kind " + std::to_string(static_cast<int>(e.kind)));
 }
 
 }  // namespace

@@ -23,7 +23,8 @@ struct VtuError {
 };
 
 struct VtuPluginApi {
-  int version;  // kVtuPluginVersion
+  int version;            // kVtuPluginVersion
+  std::size_t mesh_size;  // sizeof(Mesh) in the plugin's build: a layout check
   void (*read)(const std::string& path, Mesh& out, VtuError& error);
   void (*write)(const Mesh& mesh, const std::string& path, VtuError& error);
 };

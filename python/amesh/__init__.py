@@ -13,8 +13,9 @@ read-only views of the mesh's own arrays. The functions:
   collide, collision_free                  collision of two meshes along a path
   from_meshio, to_meshio                   meshio.Mesh in and out
 
-Errors are amesh.Error and its subclasses (ParseError and InvalidMeshError are ValueErrors,
-FileError an OSError); the message names the file, the line and the problem.
+Errors: ParseError, InvalidMeshError and InvalidArgumentError are ValueErrors, FileError is an
+OSError, EngineError and Cancelled are amesh.Error (a RuntimeError); the message names the file,
+the line and the problem.
 """
 from ._amesh import *  # noqa: F401,F403
 from ._amesh import Mesh, __version__  # noqa: F401

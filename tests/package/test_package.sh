@@ -33,6 +33,11 @@ echo "== install"
 DEBIAN_FRONTEND=noninteractive apt-get install -y -q "$deb" >"$work/apt.log" 2>&1 || { cat "$work/apt.log"; fail "apt could not install $deb"; }
 installed=1
 cd "$work"
+# The programs find their worker and plugins next to themselves (the build tree's copies would
+# hide a package that lacks them): the package must hold all three.
+for f in /usr/lib/amesh/amesh-worker /usr/lib/amesh/libamesh_vtu.so /usr/lib/amesh/libamesh_oiio.so /usr/bin/amesh /usr/bin/amesh-studio; do
+  dpkg -L amesh-studio | grep -qx "$f" || fail "the package lacks $f"
+done
 env -u PYTHONPATH /usr/bin/amesh --version | grep -q "amesh" || fail "amesh --version"
 sample=/usr/share/amesh-studio/samples/box-bad-cells.mesh
 /usr/bin/amesh quality "$sample" --json >quality.json || fail "amesh quality on the installed sample"

@@ -109,6 +109,10 @@ class Construction(unittest.TestCase):
             amesh.Mesh(np.zeros((3, 4)), [[0, 1, 2]])
         with self.assertRaisesRegex(ValueError, "regions: 1 values for 2 cells"):
             amesh.Mesh(np.zeros((4, 2)), [[0, 1, 2], [0, 2, 3]], regions=[1])
+        with self.assertRaisesRegex(ValueError, "integers"):  # float ids are refused, not truncated
+            amesh.Mesh(np.zeros((3, 2)), np.array([[0, 1, 2.5]]))
+        with self.assertRaisesRegex(ValueError, "out of range"):  # int64 ids are not wrapped
+            amesh.Mesh(np.zeros((3, 2)), np.array([[0, 1, 2**32 + 2]], dtype=np.int64))
         with self.assertRaisesRegex(ValueError, "non-finite"):
             amesh.Mesh(np.array([[0, 0], [1, 0], [np.inf, 1]]), [[0, 1, 2]])
 
