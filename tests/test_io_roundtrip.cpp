@@ -120,6 +120,30 @@ class TestIoRoundTrip : public QObject {
     }
   }
 
+  // fuzz_vtu's 10-minute run on the plugin: a compressed array whose header claims no blocks but a
+  // last block of 648 bytes made VTK's parser read a null block table (a segfault in
+  // vtkXMLDataParser::ReadBlock, the CLI exited 139); now refused before VTK reads.
+  void vtu_with_no_blocks_but_a_last_block_is_refused() {
+    test::TempDir dir;
+    const std::string path = dir.file("box.vtu");
+    io::write_mesh(box_tetrahedra({}), path);
+    std::string bytes;
+    {
+      std::ifstream in(path, std::ios::binary);
+      bytes.assign(std::istreambuf_iterator<char>(in), {});
+    }
+    const std::size_t start = bytes.find('_', bytes.find("<AppendedData")) + 1;
+    QCOMPARE(bytes.substr(start, 4), std::string("AQAA"));  // base64 of the header (1 block, ...)
+    bytes.replace(start, 16, "AAAAAACAAACIAgAA");               // base64 of (0, 32768, 648)
+    std::ofstream(path, std::ios::binary | std::ios::trunc) << bytes;
+    try {
+      io::read_mesh(path);
+      QFAIL("read a file whose array has no blocks but a last block");
+    } catch (const ParseError& e) {
+      QVERIFY2(std::string(e.what()).find("claims no blocks but a last block of 648 bytes") != std::string::npos, e.what());
+    }
+  }
+
   // As in legacy VTK (fuzz_vtk): a region array of doubles with 1e68 in it was converted to int.
   void vtu_region_out_of_range_is_refused() {
     test::TempDir dir;

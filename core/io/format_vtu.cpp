@@ -171,7 +171,13 @@ void check_inline_compressed_headers(const std::string& path, const std::string&
     const std::uint64_t remaining = end - start;  // base64 characters: 4 for every 3 bytes
     const bool table_fits = blocks <= remaining && (3 + blocks) * word * 4 <= remaining * 3 + 12;
     const std::uint64_t can_hold = remaining * kMaxCompressionRatio;
-    const bool sizes_fit = blocks == 0 || (block_size <= can_hold && last <= block_size && (block_size == 0 || blocks - 1 <= can_hold / block_size));
+    // No blocks means no data: a last block of some size then is a contradiction VTK does not
+    // survive (fuzz_vtu: a segfault in vtkXMLDataParser::ReadBlock).
+    const bool sizes_fit = blocks == 0 ? last == 0
+                                       : block_size <= can_hold && last <= block_size && (block_size == 0 || blocks - 1 <= can_hold / block_size);
+    if (blocks == 0 && last != 0) {
+      throw ParseError(path, 0, -1, "the compressed inline array " + std::to_string(index) + " claims no blocks but a last block of " + std::to_string(last) + " bytes");
+    }
     if (!table_fits || !sizes_fit) {
       throw ParseError(path, 0, -1, "the compressed inline array " + std::to_string(index) + " claims " + std::to_string(blocks) + " blocks of " +
                                         std::to_string(block_size) + " bytes, more than its " + std::to_string(remaining) +
@@ -249,7 +255,13 @@ void check_compressed_headers(const std::string& path, const std::string& head, 
     const std::uint64_t remaining = file_size - start;
     const bool table_fits = blocks <= remaining && (3 + blocks) * word <= remaining * (raw ? 1 : 2);
     const std::uint64_t can_hold = remaining * kMaxRatio;
-    const bool sizes_fit = blocks == 0 || (block_size <= can_hold && last <= block_size && (block_size == 0 || blocks - 1 <= can_hold / block_size));
+    // No blocks means no data: a last block of some size then is a contradiction VTK does not
+    // survive (fuzz_vtu: a segfault in vtkXMLDataParser::ReadBlock).
+    const bool sizes_fit = blocks == 0 ? last == 0
+                                       : block_size <= can_hold && last <= block_size && (block_size == 0 || blocks - 1 <= can_hold / block_size);
+    if (blocks == 0 && last != 0) {
+      throw ParseError(path, 0, -1, "the compressed array at appended offset " + std::to_string(offset) + " claims no blocks but a last block of " + std::to_string(last) + " bytes");
+    }
     if (!table_fits || !sizes_fit) {
       throw ParseError(path, 0, -1, "the compressed array at appended offset " + std::to_string(offset) + " claims " + std::to_string(blocks) +
                                         " blocks of " + std::to_string(block_size) + " bytes, more than the " + std::to_string(remaining) +
