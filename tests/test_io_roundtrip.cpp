@@ -144,6 +144,34 @@ class TestIoRoundTrip : public QObject {
     }
   }
 
+  // fuzz_vtu: `offset =" 625"` (spaces around '=' and in the value, which VTK accepts) escaped the
+  // header check, so VTK built the table of blocks that array's header claimed (12 s).
+  void vtu_offsets_are_checked_however_they_are_written() {
+    test::TempDir dir;
+    const std::string path = dir.file("box.vtu");
+    io::write_mesh(box_tetrahedra({}), path);
+    std::string bytes;
+    {
+      std::ifstream in(path, std::ios::binary);
+      bytes.assign(std::istreambuf_iterator<char>(in), {});
+    }
+    const std::size_t start = bytes.find('_', bytes.find("<AppendedData")) + 1;
+    bytes.replace(start, 8, "////////");  // the first array's header: 0xffffffff blocks
+    const std::size_t first = bytes.find("offset=\"0\"");
+    QVERIFY(first != std::string::npos);
+    bytes.replace(first, 10, "offset =\" 0\"");
+    std::ofstream(path, std::ios::binary | std::ios::trunc) << bytes;
+    try {
+      io::read_mesh(path);
+      QFAIL("read a file claiming four billion compressed blocks behind a spaced offset");
+    } catch (const ParseError& e) {
+      QVERIFY2(std::string(e.what()).find("blocks") != std::string::npos, e.what());
+    }
+    bytes.replace(bytes.find("offset =\" 0\""), 12, "offset=\"-1\" ");
+    std::ofstream(path, std::ios::binary | std::ios::trunc) << bytes;
+    QVERIFY_THROWS_EXCEPTION(ParseError, io::read_mesh(path));
+  }
+
   // As in legacy VTK (fuzz_vtk): a region array of doubles with 1e68 in it was converted to int.
   void vtu_region_out_of_range_is_refused() {
     test::TempDir dir;

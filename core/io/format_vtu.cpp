@@ -15,6 +15,7 @@
 #include <algorithm>
 #include <mutex>
 #include <regex>
+#include <sstream>
 
 #include "core/errors.h"
 #include "core/io/formats.h"
@@ -234,8 +235,18 @@ void check_compressed_headers(const std::string& path, const std::string& head, 
     return out;
   };
   constexpr std::uint64_t kMaxRatio = kMaxCompressionRatio;
-  for (std::size_t at = head.find("offset=\""); at < head_end; at = head.find("offset=\"", at + 1)) {
-    const std::size_t offset = std::strtoull(head.c_str() + at + 8, nullptr, 10);
+  // Every offset attribute as VTK's XML parser sees it: spaces around '=' and inside the value are
+  // allowed, the number is read as a stream reads it (fuzz_vtu: `offset =" 625"` escaped a plain
+  // search, and VTK then spent seconds on the block table that array claimed).
+  static const std::regex offset_attribute(R"(\soffset\s*=\s*(["'])([^"']*)\1)");
+  const auto head_stop = head.begin() + static_cast<std::ptrdiff_t>(head_end);
+  for (auto it = std::sregex_iterator(head.begin(), head_stop, offset_attribute); it != std::sregex_iterator(); ++it) {
+    std::istringstream value((*it)[2].str());
+    long long parsed = -1;
+    value >> parsed;
+    if (!value && !value.eof()) parsed = -1;
+    if (parsed < 0) throw ParseError(path, 0, -1, "the appended offset \"" + (*it)[2].str().substr(0, 30) + "\" is not a number of bytes");
+    const auto offset = static_cast<std::size_t>(parsed);
     const std::size_t start = base + 1 + offset;
     std::string header;
     if (raw) {
