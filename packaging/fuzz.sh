@@ -6,7 +6,7 @@
 # crashing input in build/fuzz/findings/.
 #   packaging/fuzz.sh [SECONDS]   explore: each target for SECONDS (default 30), every reader
 #   packaging/fuzz.sh --ci         the CI run: fixed seed and a fixed number of runs per target
-#                                  (deterministic), the VTK XML target left out (see README)
+#                                  (deterministic)
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 ci=0
@@ -40,10 +40,8 @@ for target in build/fuzz/fuzz/fuzz_*; do
   ext=${name#fuzz_}
   budget=(-max_total_time="$seconds")
   if [ $ci = 1 ]; then
-    # VTK's XML reader: three slow paths found and guarded this week, the last one 4 minutes into
-    # a run; until a 10-minute run comes back clean it stays out of the deterministic CI run.
-    [ "$ext" = vtu ] && continue
     runs=60000
+    [ "$ext" = vtu ] && runs=20000  # VTK's XML reader: about 1,100 runs per second
     [ "$ext" = png ] && runs=300
     [ "$ext" = image_mesh ] && runs=3000
     budget=(-seed=1 -runs=$runs)

@@ -167,7 +167,16 @@ class TestIoRoundTrip : public QObject {
     } catch (const ParseError& e) {
       QVERIFY2(std::string(e.what()).find("blocks") != std::string::npos, e.what());
     }
-    bytes.replace(bytes.find("offset =\" 0\""), 12, "offset=\"-1\" ");
+    // The other quote inside the value (fuzz_vtu's slow unit: 3 s and 1.6 GB for 2 KB).
+    bytes.replace(bytes.find("offset =\" 0\""), 12, "offset=\"0'\"  ");
+    std::ofstream(path, std::ios::binary | std::ios::trunc) << bytes;
+    try {
+      io::read_mesh(path);
+      QFAIL("read a file claiming four billion compressed blocks behind offset=\"0'\"");
+    } catch (const ParseError& e) {
+      QVERIFY2(std::string(e.what()).find("blocks") != std::string::npos, e.what());
+    }
+    bytes.replace(bytes.find("offset=\"0'\"  "), 12, "offset=\"-1\" ");
     std::ofstream(path, std::ios::binary | std::ios::trunc) << bytes;
     QVERIFY_THROWS_EXCEPTION(ParseError, io::read_mesh(path));
   }

@@ -238,14 +238,16 @@ void check_compressed_headers(const std::string& path, const std::string& head, 
   // Every offset attribute as VTK's XML parser sees it: spaces around '=' and inside the value are
   // allowed, the number is read as a stream reads it (fuzz_vtu: `offset =" 625"` escaped a plain
   // search, and VTK then spent seconds on the block table that array claimed).
-  static const std::regex offset_attribute(R"(\soffset\s*=\s*(["'])([^"']*)\1)");
+  // (A value opened by one quote may hold the other: `offset="25'"` is 25 to VTK.)
+  static const std::regex offset_attribute(R"re(\soffset\s*=\s*(?:"([^"]*)"|'([^']*)'))re");
   const auto head_stop = head.begin() + static_cast<std::ptrdiff_t>(head_end);
   for (auto it = std::sregex_iterator(head.begin(), head_stop, offset_attribute); it != std::sregex_iterator(); ++it) {
-    std::istringstream value((*it)[2].str());
+    const std::string written = (*it)[1].matched ? (*it)[1].str() : (*it)[2].str();
+    std::istringstream value(written);
     long long parsed = -1;
     value >> parsed;
     if (!value && !value.eof()) parsed = -1;
-    if (parsed < 0) throw ParseError(path, 0, -1, "the appended offset \"" + (*it)[2].str().substr(0, 30) + "\" is not a number of bytes");
+    if (parsed < 0) throw ParseError(path, 0, -1, "the appended offset \"" + written.substr(0, 30) + "\" is not a number of bytes");
     const auto offset = static_cast<std::size_t>(parsed);
     const std::size_t start = base + 1 + offset;
     std::string header;
