@@ -1,6 +1,6 @@
 // Image meshing on tux-large_garrett_cc0.png (933 x 1139, 1.06 megapixels), default parameters
 // (threshold 4 %, fill mode), compared in the same run with the floor the issue names:
-//   BM_Decode             OpenImageIO decoding into RGBA floats
+//   BM_Decode             OpenImageIO decoding (8-bit files into the byte store)
 //   BM_Classify           kept / boundary / contrast per pixel (recomputed when the layers change)
 //   BM_SliderMove/K       what a threshold move recomputes: importance mask + K thinning iterations
 //   BM_AfterDecoding      classify .. colours and fidelity (everything but decoding)

@@ -30,7 +30,16 @@ Lanes load_lanes(const float* p) {
   std::memcpy(&v, p, sizeof v);
   return v;
 }
-Lanes load_lanes(const std::uint8_t* p) { return Lanes{float(p[0]), float(p[1]), float(p[2]), float(p[3])}; }
+// Four byte channels as one vector, and four bytes widened to four floats.
+using ByteLanes = std::uint8_t __attribute__((vector_size(4)));
+ByteLanes load_bytes(const std::uint8_t* p) {
+  ByteLanes b;
+  std::memcpy(&b, p, sizeof b);
+  return b;
+}
+ByteLanes byte_difference(ByteLanes a, ByteLanes b) { return a > b ? a - b : b - a; }
+ByteLanes byte_maximum(ByteLanes a, ByteLanes b) { return a > b ? a : b; }
+Lanes load_lanes(const std::uint8_t* p) { return __builtin_convertvector(load_bytes(p), Lanes); }
 using Quad = double __attribute__((vector_size(32)));  // four channels in double precision
 Lanes absolute(Lanes v) { return v < 0 ? -v : v; }
 Lanes maximum(Lanes a, Lanes b) { return a > b ? a : b; }
@@ -369,6 +378,22 @@ PixelDomain classify_pixels(const Image& image, const LayerOptions& options) {
             continue;
           }
           const auto* q = p + 4 * x;
+          if constexpr (std::is_same_v<Value, std::uint8_t>) {
+            // Bytes: absolute differences and maxima on the bytes themselves, an ignored
+            // neighbour masked out (the same values as the float path, without conversions).
+            const ByteLanes centre = load_bytes(q);
+            auto term = [&](const std::uint8_t* neighbour, std::uint8_t neighbour_kept) {
+              return byte_difference(centre, load_bytes(neighbour)) & static_cast<std::uint8_t>(-neighbour_kept);
+            };
+            ByteLanes m = term(q - 4, k0[x - 1]);
+            m = byte_maximum(m, term(q + 4, k0[x + 1]));
+            m = byte_maximum(m, term(q - stride, ku[x]));
+            m = byte_maximum(m, term(q - stride - 4, ku[x - 1]));
+            m = byte_maximum(m, term(q + stride, kd[x]));
+            m = byte_maximum(m, term(q + stride + 4, kd[x + 1]));
+            con[x] = std::max(std::max(m[0], m[1]), std::max(m[2], m[3]));
+            continue;
+          }
           const Lanes centre = load_lanes(q);
           Lanes m = absolute(centre - load_lanes(q - 4)) * static_cast<float>(k0[x - 1]);
           m = maximum(m, absolute(centre - load_lanes(q + 4)) * static_cast<float>(k0[x + 1]));
