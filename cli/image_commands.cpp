@@ -1,5 +1,6 @@
 #include "cli/image_commands.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -9,6 +10,7 @@
 #include "cli/json.h"
 #include "cli/progress_line.h"
 #include "cli/report.h"
+#include "core/image/error_driven.h"
 #include "core/image/image_mesher.h"
 #include "core/image/render.h"
 #include "core/io/image_io.h"
@@ -20,10 +22,14 @@ const char* const kImageHelp =
     "usage: amesh image IN -o OUT [--threshold PCT] [--ignore '#RRGGBB[AA]~TOL%']... [--auto-background]\n"
     "                  [--keep-transparent] [--thin K] [--mode fill|holes] [--min-angle DEG] [--max-area A]\n"
     "                  [--classes N] [--engine E] [--mask MASK.png] [--json]\n"
+    "       amesh image IN -o OUT --strategy error (--vertices N | --psnr DB) [--colours auto|sampled|fitted] [same options]\n"
     "       amesh image IN --sweep FROM:TO:STEP [--csv] [same options]\n"
-    "  Meshes an image (any format OpenImageIO reads): vertices where the colour changes by more than\n"
-    "  PCT % of 256 in any RGBA channel (default 4), thinned K times (default 0; the thesis used 3), remeshed by a\n"
-    "  constrained Delaunay engine (default cgal2d). Coordinates are pixels, y up.\n"
+    "       amesh image IN --strategy error --sweep-vertices FROM:TO:xFACTOR|+STEP [--csv] [same options]\n"
+    "  Meshes an image (any format OpenImageIO reads). Strategy threshold (default, the thesis' method):\n"
+    "  vertices where the colour changes by more than PCT % of 256 in any RGBA channel (default 4), thinned K\n"
+    "  times (default 0; the thesis used 3). Strategy error: greedy insertion of the worst-reproduced pixel up to\n"
+    "  N vertices in all, or the fewest vertices whose mesh reaches DB dB PSNR, with least-squares vertex colours.\n"
+    "  Both remesh with a constrained Delaunay engine (default cgal2d). Coordinates are pixels, y up.\n"
     "  --ignore           a colour layer to ignore (repeatable); without AA only RGB is compared\n"
     "  --auto-background  ignore the border colour when the whole border has one colour\n"
     "  --keep-transparent do not ignore fully transparent pixels\n"
@@ -32,6 +38,9 @@ const char* const kImageHelp =
     "  --classes N        k-means colour classes of the triangles become region ids 1..N\n"
     "  --mask MASK.png    also writes the important vertices (white) as an image\n"
     "  --sweep            one report row per threshold, e.g. 4:10:2 (the thesis' Table 5.1); no -o needed\n"
+    "  --sweep-vertices   one row per vertex budget, e.g. 1000:64000:x2 or 1000:5000:+1000 (rate-distortion)\n"
+    "  --colours          vertex colours: sampled at the vertices or fitted by least squares (auto: sampled for\n"
+    "                     threshold, fitted for error); the PSNR is that of the colours written\n"
     "  Writes the mesh (.vtu keeps the vertex and triangle colours) and prints the report.\n";
 
 const char* const kRenderHelp =
@@ -44,7 +53,8 @@ namespace {
 
 const std::set<std::string> kImageFlags{"--auto-background", "--keep-transparent", "--json", "--csv"};
 const std::set<std::string> kImageValued{"-o", "--threshold", "--ignore", "--thin", "--mode", "--min-angle", "--max-area",
-                                         "--classes", "--engine", "--mask", "--sweep", "--to"};
+                                         "--classes", "--engine", "--mask", "--sweep", "--to", "--strategy", "--vertices",
+                                         "--psnr", "--colours", "--sweep-vertices"};
 
 image::ImageMeshParams parse_params(const Args& args) {
   image::ImageMeshParams p;
@@ -73,7 +83,38 @@ image::ImageMeshParams parse_params(const Args& args) {
   p.remesh.max_area = args.real("--max-area", 0.0, 0.0, 1e300);
   p.remesh.classes = args.integer("--classes", 0, 0, 256);
   p.remesh.engine = args.value("--engine").value_or("cgal2d");
+  try {
+    if (auto v = args.value("--strategy")) p.strategy = image::parse_strategy(*v);
+    if (auto v = args.value("--colours")) p.remesh.colours = image::parse_vertex_colours(*v);
+  } catch (const InvalidArgumentError& e) {
+    throw UsageError(e.what());
+  }
+  const bool threshold_options = args.value("--threshold") || args.value("--thin") || args.value("--sweep");
+  const bool error_options = args.value("--vertices") || args.value("--psnr") || args.value("--sweep-vertices");
+  if (p.strategy == image::Strategy::Threshold && error_options)
+    throw UsageError("--vertices, --psnr and --sweep-vertices belong to --strategy error");
+  if (p.strategy == image::Strategy::Error) {
+    if (threshold_options) throw UsageError("--threshold, --thin and --sweep belong to --strategy threshold");
+    const int given = (args.value("--vertices") ? 1 : 0) + (args.value("--psnr") ? 1 : 0) + (args.value("--sweep-vertices") ? 1 : 0);
+    if (given != 1) throw UsageError("--strategy error needs exactly one of --vertices N, --psnr DB and --sweep-vertices");
+    if (args.value("--vertices")) p.vertices = static_cast<std::size_t>(args.integer("--vertices", 0, 3, 2000000000));
+    if (args.value("--psnr")) p.psnr_db = args.real("--psnr", 0.0, 1.0, 200.0);
+  }
   return p;
+}
+
+// FROM:TO:xFACTOR or FROM:TO:+STEP (vertex budgets).
+std::vector<std::size_t> vertex_budgets(const std::string& text) {
+  long long from = 0, to = 0;
+  double step = 0;
+  char kind = 0, tail = 0;
+  if (std::sscanf(text.c_str(), "%lld:%lld:%c%lf%c", &from, &to, &kind, &step, &tail) != 4 || (kind != 'x' && kind != '+') || from < 3 ||
+      to < from || (kind == 'x' && !(step > 1.0)) || (kind == '+' && !(step >= 1.0)) || to > 2000000000)
+    throw UsageError("--sweep-vertices needs FROM:TO:xFACTOR (FACTOR > 1) or FROM:TO:+STEP with 3 <= FROM <= TO, not '" + text + "'");
+  std::vector<std::size_t> out;
+  for (double n = static_cast<double>(from); n <= static_cast<double>(to) + 1e-9 && out.size() < 10000; n = kind == 'x' ? n * step : n + step)
+    out.push_back(static_cast<std::size_t>(std::llround(n)));
+  return out;
 }
 
 std::string colour_text(const image::Rgba& c) {
@@ -85,6 +126,14 @@ std::string colour_text(const image::Rgba& c) {
 
 void report_json(Json& j, const image::ImageMeshReport& r) {
   using ull = unsigned long long;
+  j.key("strategy").value(std::string(image::strategy_name(r.strategy)));
+  j.key("vertex_colours").value(std::string(image::vertex_colours_name(r.colours)));
+  if (r.strategy == image::Strategy::Error) {
+    if (r.budget) j.key("vertex_budget").value(static_cast<ull>(r.budget));
+    else j.key("psnr_target").value(r.psnr_target);
+    j.key("boundary_vertices_initial").value(static_cast<ull>(r.greedy_initial));
+    j.key("greedy_psnr_sampled").value(r.greedy_psnr).key("search_meshes").value(static_cast<ull>(r.search_meshes));
+  }
   j.key("width").value(r.width).key("height").value(r.height).key("pixels").value(static_cast<ull>(r.pixels));
   j.key("kept_pixels").value(static_cast<ull>(r.kept_pixels)).key("raw_vertices").value(static_cast<ull>(r.kept_pixels));
   j.key("raw_triangles").value(static_cast<ull>(r.raw_triangles)).key("boundary_vertices").value(static_cast<ull>(r.boundary_vertices));
@@ -114,8 +163,16 @@ void print_report(std::ostream& out, const image::ImageMeshReport& r, double dec
   out << "  image      " << r.width << " x " << r.height << " = " << r.pixels << " pixels, " << r.kept_pixels << " kept (raw mesh: "
       << r.kept_pixels << " vertices, " << r.raw_triangles << " triangles)\n";
   if (r.background) out << "  background " << colour_text(*r.background) << " ignored (auto)\n";
-  out << "  important  " << r.important_before << " vertices, " << r.important_after << " after thinning (" << r.boundary_vertices
-      << " on the boundary)\n";
+  if (r.strategy == image::Strategy::Error) {
+    out << "  strategy   error-driven (greedy insertion), ";
+    if (r.budget) out << "budget " << r.budget << " vertices";
+    else out << "target " << fixed(r.psnr_target, 2) << " dB (" << r.search_meshes << " meshes searched)";
+    out << "; " << r.greedy_initial << " vertices on the boundary, " << r.important_before - r.greedy_initial << " inserted; greedy PSNR with sampled colours "
+        << fixed(r.greedy_psnr, 2) << " dB\n";
+  } else {
+    out << "  important  " << r.important_before << " vertices, " << r.important_after << " after thinning (" << r.boundary_vertices
+        << " on the boundary)\n";
+  }
   out << "  engine     " << r.engine.engine << ": " << r.input_points << " points, " << r.constraints << " boundary segments; "
       << r.engine.options << '\n';
   out << "  result     " << r.vertices << " vertices, " << r.triangles << " triangles, " << r.steiner_points << " Steiner points; "
@@ -123,11 +180,12 @@ void print_report(std::ostream& out, const image::ImageMeshReport& r, double dec
   out << "  quality    min angle " << fixed(r.min_angle, 2) << " deg; shape min " << fixed(r.quality.min, 4) << " (cell "
       << r.quality.worst_cell << "), mean " << fixed(r.quality.mean, 4) << '\n';
   out << "  fidelity   PSNR " << (std::isfinite(r.fidelity.psnr_db) ? fixed(r.fidelity.psnr_db, 2) + " dB" : std::string("inf (exact)"))
-      << " over " << r.fidelity.compared_pixels << " pixels";
+      << " over " << r.fidelity.compared_pixels << " pixels, " << image::vertex_colours_name(r.colours) << " vertex colours";
   if (r.fidelity.uncovered_pixels) out << " (" << r.fidelity.uncovered_pixels << " kept pixels lie in no triangle)";
   out << '\n';
-  out << "  time       decode " << ms(decode_seconds) << ", classify " << ms(r.times.classify) << ", importance " << ms(r.times.importance)
-      << ", thinning " << ms(r.times.thinning) << ", remesh " << ms(r.times.remesh) << " (engine " << ms(r.engine.seconds)
+  out << "  time       decode " << ms(decode_seconds) << ", classify " << ms(r.times.classify)
+      << (r.strategy == image::Strategy::Threshold ? ", importance " + ms(r.times.importance) : std::string())
+      << (r.strategy == image::Strategy::Error ? ", insertion " + ms(r.times.importance) : ", thinning " + ms(r.times.thinning)) << ", remesh " << ms(r.times.remesh) << " (engine " << ms(r.engine.seconds)
       << "), colour and fidelity " << ms(r.times.colour) << '\n';
   for (const auto& w : r.warnings) out << "  warning: " << w << '\n';
 }
@@ -141,12 +199,48 @@ int run_image(const std::vector<std::string>& argv, std::ostream& out) {
   image::ImageMeshParams params = parse_params(args);
   const auto output = args.value("-o");
   const auto sweep = args.value("--sweep");
-  if (!output && !sweep) throw UsageError("missing -o OUT");
-  if (sweep && output) throw UsageError("--sweep prints a table and writes no mesh; leave out -o");
+  const auto sweep_vertices = args.value("--sweep-vertices");
+  if (!output && !sweep && !sweep_vertices) throw UsageError("missing -o OUT");
+  if ((sweep || sweep_vertices) && output) throw UsageError("a sweep prints a table and writes no mesh; leave out -o");
+  const std::vector<std::size_t> budgets = sweep_vertices ? vertex_budgets(*sweep_vertices) : std::vector<std::size_t>{};
   const auto decode_start = std::chrono::steady_clock::now();
   image::ImagePipeline pipeline(io::read_image(path));
   const double decode = std::chrono::duration<double>(std::chrono::steady_clock::now() - decode_start).count();
 
+  if (sweep_vertices) {
+    const bool csv = args.flag("--csv");
+    if (csv) {
+      out << "vertices_budget,vertices,triangles,steiner_points,psnr_db,greedy_psnr_sampled_db,compression,seconds\n";
+    } else {
+      out << path << ": " << pipeline.image().width << " x " << pipeline.image().height << " pixels, error-driven, "
+          << (params.remesh.colours == image::VertexColours::Sampled ? "sampled" : "fitted") << " vertex colours\n";
+      out << "    budget  vertices  triangles  Steiner   PSNR dB  sampled dB  pixels/vertex   seconds\n";
+    }
+    // Budgets below the boundary's vertices become that count (once): the smallest mesh there is.
+    const std::size_t smallest = pipeline.greedy(params).initial_count();
+    std::size_t previous = 0;
+    for (std::size_t n : budgets) {
+      n = std::max(n, smallest);
+      if (n == previous) continue;
+      previous = n;
+      params.vertices = n;
+      const auto start = std::chrono::steady_clock::now();
+      const image::ImageMeshResult r = pipeline.run(params, nullptr, progress_line());
+      const double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      const auto& rep = r.report;
+      char line[256];
+      if (csv) {
+        std::snprintf(line, sizeof line, "%zu,%zu,%zu,%zu,%.3f,%.3f,%.3f,%.4f\n", n, rep.vertices, rep.triangles, rep.steiner_points, rep.fidelity.psnr_db,
+                      rep.greedy_psnr, rep.compression, took);
+      } else {
+        std::snprintf(line, sizeof line, "  %8zu  %8zu  %9zu  %7zu  %8.2f  %10.2f  %13.1f  %8.3f\n", n, rep.vertices, rep.triangles, rep.steiner_points,
+                      rep.fidelity.psnr_db, rep.greedy_psnr, rep.compression, took);
+      }
+      out << line;
+      if (rep.vertices < n) break;  // exact already: larger budgets give the same mesh
+    }
+    return 0;
+  }
   if (sweep) {
     double from = 0, to = 0, step = 0;
     char tail = 0;
@@ -182,7 +276,7 @@ int run_image(const std::vector<std::string>& argv, std::ostream& out) {
   const image::ImageMeshResult result = pipeline.run(params, nullptr, progress_line());
   io::write_mesh(result.mesh, *output, format_option(args, "--to"));
   if (auto mask = args.value("--mask")) {
-    const auto& m = pipeline.important(params);
+    const auto& m = pipeline.last_mask();
     std::vector<std::uint8_t> bytes(m.size());
     for (std::size_t i = 0; i < m.size(); ++i) bytes[i] = m[i] ? 255 : 0;
     io::write_image(*mask, pipeline.image().width, pipeline.image().height, 1, bytes);
@@ -190,7 +284,7 @@ int run_image(const std::vector<std::string>& argv, std::ostream& out) {
   if (args.flag("--json")) {
     Json j;
     j.begin_object().key("input").value(path).key("output").value(*output);
-    j.key("threshold").value(params.threshold_percent).key("thinning").value(params.thinning_iterations);
+    if (params.strategy == image::Strategy::Threshold) j.key("threshold").value(params.threshold_percent).key("thinning").value(params.thinning_iterations);
     j.key("mode").value(std::string(image::fill_mode_name(params.remesh.mode)));
     j.key("decode_seconds").value(decode);
     report_json(j, result.report);
@@ -198,8 +292,11 @@ int run_image(const std::vector<std::string>& argv, std::ostream& out) {
     out << j.str() << '\n';
     return 0;
   }
-  out << path << " -> " << *output << " (threshold " << params.threshold_percent << " %, thinning " << params.thinning_iterations << ", mode "
-      << image::fill_mode_name(params.remesh.mode) << ")\n";
+  out << path << " -> " << *output << " (";
+  if (params.strategy == image::Strategy::Threshold) out << "threshold " << params.threshold_percent << " %, thinning " << params.thinning_iterations;
+  else if (params.vertices) out << "error-driven, " << params.vertices << " vertices";
+  else out << "error-driven, " << params.psnr_db << " dB";
+  out << ", mode " << image::fill_mode_name(params.remesh.mode) << ")\n";
   print_report(out, result.report, decode);
   return 0;
 }

@@ -15,7 +15,9 @@
 
 #include "core/classify.h"
 #include "core/errors.h"
+#include "core/image/image_mesher.h"
 #include "core/collision/collision.h"
+#include "core/io/image_io.h"
 #include "core/io/mesh_io.h"
 #include "core/quality.h"
 #include "core/refine/refine.h"
@@ -222,6 +224,45 @@ class TestCli : public QObject {
     const Run none = amesh_cli({"image", picture, "-o", out, "--ignore", "#000000~100%"});
     QCOMPARE(none.code, 2);
     QVERIFY2(none.err.contains("every pixel is ignored"), qPrintable(none.err));
+
+    // The error-driven strategy: a budget met exactly, the report naming the strategy and the colours,
+    // the written colours the ones the PSNR was computed with (same mesh as the library's).
+    const Run error = amesh_cli({"image", picture, "-o", out, "--strategy", "error", "--vertices", "900", "--json"});
+    QCOMPARE(error.code, 0);
+    const QJsonObject e = json_of(error);
+    QCOMPARE(e["strategy"].toString(), QString("error"));
+    QCOMPARE(e["vertex_colours"].toString(), QString("fitted"));
+    QCOMPARE(e["vertex_budget"].toInteger(), 900);
+    QCOMPARE(e["vertices"].toInteger(), 900);
+    const Mesh em = io::read_mesh(out.toStdString());
+    image::ImageMeshParams ep;
+    ep.strategy = image::Strategy::Error;
+    ep.vertices = 900;
+    const image::ImageMeshResult lib = image::mesh_image(io::read_image(picture.toStdString()), ep);
+    QVERIFY(em.points == lib.mesh.points);
+    QVERIFY(em.cells == lib.mesh.cells);
+    QCOMPARE(e["psnr_db"].toDouble(), lib.report.fidelity.psnr_db);
+    const Run target = amesh_cli({"image", picture, "-o", out, "--strategy", "error", "--psnr", "30", "--json"});
+    QCOMPARE(target.code, 0);
+    QVERIFY(json_of(target)["psnr_db"].toDouble() >= 30);
+    // The picture's outline needs 588 vertices: smaller budgets become that one row.
+    const Run rd = amesh_cli({"image", picture, "--strategy", "error", "--sweep-vertices", "100:3200:x2", "--csv"});
+    QCOMPARE(rd.code, 0);
+    const QStringList rows = rd.out.trimmed().split('\n');
+    QCOMPARE(rows.size(), 5);  // header + 588, 800, 1600, 3200
+    QVERIFY(rows[0].startsWith("vertices_budget,vertices,"));
+    QVERIFY(rows[1].startsWith("588,588,"));
+    QVERIFY(rows[4].startsWith("3200,3200,"));
+    for (const QStringList& wrong : {QStringList{"--vertices", "100"}, QStringList{"--strategy", "error"},
+                                     QStringList{"--strategy", "error", "--vertices", "100", "--psnr", "30"},
+                                     QStringList{"--strategy", "error", "--threshold", "4", "--vertices", "100"},
+                                     QStringList{"--strategy", "greedy", "--vertices", "100"}}) {
+      const Run bad = amesh_cli(QStringList{"image", picture, "-o", out} + wrong);
+      QVERIFY2(bad.code == 1 && !bad.err.isEmpty(), qPrintable(wrong.join(' ') + ": " + bad.err));
+    }
+    const Run small = amesh_cli({"image", picture, "-o", out, "--strategy", "error", "--vertices", "5", "--mode", "holes"});
+    QCOMPARE(small.code, 2);
+    QVERIFY2(small.err.contains("the boundary needs"), qPrintable(small.err));
   }
 
   void generate_quality_json_agrees_with_core() {

@@ -13,6 +13,7 @@
 #include <unordered_map>
 
 #include "core/errors.h"
+#include "core/image/error_driven.h"
 #include "core/image/raster.h"
 #include "core/parallel.h"
 
@@ -497,6 +498,25 @@ int thin(std::vector<std::uint8_t>& m, int width, int height, int iterations) {
   return effective;
 }
 
+std::string_view strategy_name(Strategy strategy) { return strategy == Strategy::Threshold ? "threshold" : "error"; }
+
+Strategy parse_strategy(std::string_view name) {
+  if (name == "threshold") return Strategy::Threshold;
+  if (name == "error") return Strategy::Error;
+  throw InvalidArgumentError("unknown strategy '" + std::string(name) + "' (expected threshold or error)");
+}
+
+std::string_view vertex_colours_name(VertexColours colours) {
+  return colours == VertexColours::Auto ? "auto" : colours == VertexColours::Sampled ? "sampled" : "fitted";
+}
+
+VertexColours parse_vertex_colours(std::string_view name) {
+  if (name == "auto") return VertexColours::Auto;
+  if (name == "sampled") return VertexColours::Sampled;
+  if (name == "fitted") return VertexColours::Fitted;
+  throw InvalidArgumentError("unknown vertex colours '" + std::string(name) + "' (expected auto, sampled or fitted)");
+}
+
 std::string_view fill_mode_name(FillMode mode) { return mode == FillMode::Fill ? "fill" : "holes"; }
 
 FillMode parse_fill_mode(std::string_view name) {
@@ -522,7 +542,7 @@ engines::MeshRequest remesh_request(const Image& image, const PixelDomain& d, co
   };
   auto breaking = [&](int x, int row) {
     const std::size_t i = static_cast<std::size_t>(row) * static_cast<std::size_t>(w) + static_cast<std::size_t>(x);
-    if (d.contrast_at(i) > t) return true;
+    if (important[i] == kMaskBoundaryPoint || d.contrast_at(i) > t) return true;
     const auto e = edges(x, row);
     const bool straight_h = e[0] && e[1] && !e[2] && !e[3];
     const bool straight_v = !e[0] && !e[1] && e[2] && e[3];
@@ -561,7 +581,7 @@ engines::MeshRequest remesh_request(const Image& image, const PixelDomain& d, co
       const std::size_t i = static_cast<std::size_t>(row) * static_cast<std::size_t>(w) + static_cast<std::size_t>(x);
       if (important[i] == 1) {
         new_point(x, row);  // interior: never on a segment
-      } else if (important[i] == 2) {
+      } else if (important[i] >= 2) {
         const auto e = edges(x, row);
         const bool on_blocks = e[0] || e[1] || e[2] || e[3] || block(x, row) || block(x - 1, row) || block(x, row - 1) || block(x - 1, row - 1);
         if (!on_blocks) {
@@ -661,7 +681,6 @@ engines::MeshRequest remesh_request(const Image& image, const PixelDomain& d, co
   return request;
 }
 
-static std::atomic<long> g_spans{0}, g_cand{0};
 ImageMeshResult remesh_image(const Image& image, const PixelDomain& d, const std::vector<std::uint8_t>& important,
                              const ImageMeshParams& params, const engines::CancelFlag* cancel, Progress* progress) {
   if (image.width < 2 || image.height < 2) {
@@ -684,6 +703,9 @@ ImageMeshResult remesh_image(const Image& image, const PixelDomain& d, const std
   rep.boundary_vertices = d.boundary_count;
   rep.important_after = count_important(important);
   rep.background = d.background;
+  rep.strategy = params.strategy;
+  const bool fitted = opt.colours == VertexColours::Fitted || (opt.colours == VertexColours::Auto && params.strategy == Strategy::Error);
+  rep.colours = fitted ? VertexColours::Fitted : VertexColours::Sampled;
   if (d.kept_count == 0) throw InvalidArgumentError(image.source + ": every pixel is ignored: there is nothing to mesh");
   const bool holes = opt.mode == FillMode::Holes;
   if (holes && d.raw_triangles == 0) throw InvalidArgumentError(image.source + ": no 2x2 block of kept pixels: the non-ignored area is empty (try mode fill)");
@@ -751,6 +773,7 @@ ImageMeshResult remesh_image(const Image& image, const PixelDomain& d, const std
       }
     }
   }
+  if (fitted) vcol.values = fit_vertex_colours(image, d, mesh, vcol.values);
   // One pass over the covered pixels gives the triangles' mean colours and the fidelity (the
   // interpolated vertex colours against the image; each kept pixel counted once, by the first
   // triangle that covers it). The image is cut into bands of rows processed in parallel; within a
@@ -836,7 +859,6 @@ ImageMeshResult remesh_image(const Image& image, const PixelDomain& d, const std
               c2[k] = vcol.values[4 * static_cast<std::size_t>(v[2]) + static_cast<std::size_t>(k)];
             }
             // Running sums in locals, so that they stay in registers along a span.
-            // Running sums in locals, so that they stay in registers along a span.
             double s0 = 0, s1 = 0, s2 = 0, s3 = 0, err = 0;
             std::size_t n_cov = 0, n_cmp = 0;
             rasterize_spans(
@@ -910,6 +932,8 @@ ImageMeshResult remesh_image(const Image& image, const PixelDomain& d, const std
   rep.fidelity.compared_pixels = compared;
   rep.fidelity.uncovered_pixels = d.kept_count - compared;
   rep.fidelity.mse = compared ? error / (3.0 * static_cast<double>(compared)) : 0.0;
+  // An error below kExactMse (fitted colours of an exact mesh leave rounding noise) counts as none.
+  if (rep.fidelity.mse < kExactMse) rep.fidelity.mse = 0.0;
   rep.fidelity.psnr_db = rep.fidelity.mse > 0 ? 10.0 * std::log10(255.0 * 255.0 / rep.fidelity.mse) : std::numeric_limits<double>::infinity();
   progress_set(progress, 0.9);
   if (opt.classes > 0) {
@@ -972,6 +996,14 @@ ImageMeshResult mesh_image(const Image& image, const ImageMeshParams& params, co
   const double classify = seconds_since(start);
   engines::check_cancel(cancel);
   progress_set(progress, 0.15);
+  if (params.strategy == Strategy::Error) {
+    progress_stage(progress, "greedy insertion");
+    GreedyInserter greedy(image, domain, params);
+    Progress rest = progress_part(progress, 0.15, 1.0);
+    ImageMeshResult result = mesh_error_driven(image, domain, greedy, params, cancel, progress ? &rest : nullptr);
+    result.report.times.classify = classify;
+    return result;
+  }
   progress_stage(progress, "important vertices and thinning");
   const MaskStage mask = mask_stage(domain, params);
   engines::check_cancel(cancel);
@@ -980,9 +1012,12 @@ ImageMeshResult mesh_image(const Image& image, const ImageMeshParams& params, co
 }
 
 ImagePipeline::ImagePipeline(Image image) : image_(std::move(image)) {}
+ImagePipeline::~ImagePipeline() = default;
 
 const PixelDomain& ImagePipeline::domain(const LayerOptions& layers) {
   if (!layers_ || !(*layers_ == layers)) {
+    greedy_.reset();  // it refers to the domain
+    layers_.reset();
     const auto start = Clock::now();
     domain_ = classify_pixels(image_, layers);
     layers_ = layers;
@@ -992,7 +1027,34 @@ const PixelDomain& ImagePipeline::domain(const LayerOptions& layers) {
   return domain_;
 }
 
+GreedyInserter& ImagePipeline::greedy(const ImageMeshParams& params) {
+  domain(params.layers);
+  if (!greedy_ || greedy_mode_ != params.remesh.mode) {
+    greedy_.reset();
+    greedy_ = std::make_unique<GreedyInserter>(image_, domain_, params);
+    greedy_mode_ = params.remesh.mode;
+  }
+  return *greedy_;
+}
+
 const std::vector<std::uint8_t>& ImagePipeline::important(const ImageMeshParams& params) {
+  if (params.strategy == Strategy::Error) {
+    GreedyInserter& g = greedy(params);
+    if (params.vertices > 0) {
+      if (params.vertices < g.initial_count())
+        throw InvalidArgumentError("a budget of " + std::to_string(params.vertices) + " vertices is below the " + std::to_string(g.initial_count()) +
+                                   " the boundary needs");
+      g.insert_until_count(params.vertices);
+      error_mask_ = g.mask(std::min(params.vertices, g.vertex_count()));
+    } else {
+      // The overlay's estimate: the running PSNR of sampled colours (mesh_error_driven searches
+      // with the fitted ones, which need fewer vertices). An inserter that went further before
+      // shows its whole sequence.
+      g.insert_until_psnr(params.psnr_db, std::numeric_limits<std::size_t>::max());
+      error_mask_ = g.mask(g.prefix_reaching(params.psnr_db));
+    }
+    return error_mask_;
+  }
   domain(params.layers);
   const std::pair<double, int> key{params.threshold_percent, params.thinning_iterations};
   if (!mask_key_ || *mask_key_ != key) {
@@ -1012,11 +1074,25 @@ StageTimes ImagePipeline::last_times() const {
 
 
 ImageMeshResult ImagePipeline::run(const ImageMeshParams& params, const engines::CancelFlag* cancel, Progress* progress) {
+  if (params.strategy == Strategy::Error) {
+    const bool classified = !layers_ || !(*layers_ == params.layers);
+    progress_stage(progress, classified ? "classifying pixels" : "greedy insertion");
+    const auto start = Clock::now();
+    GreedyInserter& g = greedy(params);
+    const double setup = seconds_since(start);
+    ImageMeshResult result = mesh_error_driven(image_, domain_, g, params, cancel, progress, &error_mask_);
+    last_error_ = true;
+    result.report.times.classify = classified ? classify_seconds_ : 0.0;
+    result.report.times.importance += classified ? std::max(0.0, setup - classify_seconds_) : setup;
+    times_ = result.report.times;
+    return result;
+  }
   // Stages served from the cache report no time.
   const bool classified = !layers_ || !(*layers_ == params.layers);
   const bool masked = classified || !mask_key_ || *mask_key_ != std::pair<double, int>{params.threshold_percent, params.thinning_iterations};
   progress_stage(progress, "classifying pixels and important vertices");
   important(params);
+  last_error_ = false;
   ImageMeshResult result = finish(image_, domain_, mask_, classified ? classify_seconds_ : 0.0, params, cancel, progress);
   if (!masked) result.report.times.importance = result.report.times.thinning = 0.0;
   times_ = result.report.times;

@@ -115,20 +115,46 @@ enum class FillMode {
 std::string_view fill_mode_name(FillMode mode);
 FillMode parse_fill_mode(std::string_view name);
 
+// The vertex colours of the output (and of its fidelity): sampled from the image at the vertices,
+// or fitted by least squares (the colours whose linear interpolation is closest to the image over
+// the compared pixels). Auto: sampled for the threshold strategy (the thesis' method), fitted for the
+// error-driven one.
+enum class VertexColours { Auto, Sampled, Fitted };
+std::string_view vertex_colours_name(VertexColours colours);
+VertexColours parse_vertex_colours(std::string_view name);
+
 struct RemeshOptions {
   FillMode mode = FillMode::Fill;
+  VertexColours colours = VertexColours::Auto;
   double min_angle = 0.0;  // degrees; 0: no bound (plain constrained Delaunay)
   double max_area = 0.0;   // square pixels; 0: no bound
   std::string engine = "cgal2d";
   int classes = 0;         // > 0: k-means colour classes of the triangles become region ids 1..classes
 };
 
+// Which pixels become vertices. Threshold: the thesis' method (contrast above a threshold, thinned).
+// Error: greedy insertion of the worst-reproduced pixel (error_driven.h) up to a vertex budget or
+// until a PSNR target is reached.
+enum class Strategy { Threshold, Error };
+std::string_view strategy_name(Strategy strategy);
+Strategy parse_strategy(std::string_view name);
+
 struct ImageMeshParams {
   LayerOptions layers;
-  double threshold_percent = 4.0;
-  int thinning_iterations = 0;  // the thesis used 3; each iteration costs fidelity (see README)
+  Strategy strategy = Strategy::Threshold;
+  double threshold_percent = 4.0;  // threshold strategy
+  int thinning_iterations = 0;  // threshold strategy; the thesis used 3; each iteration costs fidelity (see README)
+  // Error strategy: exactly one of the two. `vertices` counts every vertex of the mesh (the boundary's
+  // too) before Steiner points of a minimum angle; `psnr_db` asks for the fewest vertices (within
+  // kPsnrSearchTolerance) whose mesh reaches it.
+  std::size_t vertices = 0;
+  double psnr_db = 0.0;
   RemeshOptions remesh;
 };
+
+// The PSNR target's search stops when the bracket [fails, reaches] is at most this fraction of the
+// vertices (or 8 vertices): the result has at most that many vertices to spare.
+constexpr double kPsnrSearchTolerance = 0.01;
 
 struct StageTimes {
   // Seconds. remesh: building the engine's input and the engine; colour: vertex and triangle
@@ -139,6 +165,7 @@ struct StageTimes {
 
 // The mesh's colours (vertex colours interpolated linearly) rasterised back onto the pixel grid and
 // compared with the image over the kept pixels; computed by remesh_image.
+constexpr double kExactMse = 1e-12;  // squared levels; below it a mesh counts as exact (PSNR +inf)
 struct Fidelity {
   double psnr_db = 0.0;          // over compared pixels, RGB, 8-bit peak; +inf when identical
   double mse = 0.0;
@@ -147,12 +174,19 @@ struct Fidelity {
 };
 
 struct ImageMeshReport {
+  Strategy strategy = Strategy::Threshold;
+  VertexColours colours = VertexColours::Sampled;  // what the output's colours are (never Auto)
+  std::size_t budget = 0;               // error strategy: the vertex budget asked for (0: a PSNR target)
+  double psnr_target = 0.0;             // error strategy: the PSNR target asked for (0: a budget)
+  std::size_t greedy_initial = 0;       // error strategy: vertices of the boundary triangulation
+  double greedy_psnr = 0.0;             // error strategy: the greedy run's PSNR with sampled colours
+  std::size_t search_meshes = 0;        // error strategy, PSNR target: meshes made by the search
   int width = 0, height = 0;
   std::size_t pixels = 0;
   std::size_t kept_pixels = 0;          // = raw vertices
   std::size_t raw_triangles = 0;
   std::size_t boundary_vertices = 0;
-  std::size_t important_before = 0;     // after stage 3 (boundary included)
+  std::size_t important_before = 0;     // after stage 3 (boundary included); error strategy: pixels chosen
   std::size_t important_after = 0;      // after thinning
   std::size_t input_points = 0;         // points given to the engine (collinear boundary runs dropped)
   std::size_t constraints = 0;          // boundary segments given to the engine
@@ -182,6 +216,21 @@ engines::MeshRequest remesh_request(const Image& image, const PixelDomain& domai
 ImageMeshResult remesh_image(const Image& image, const PixelDomain& domain, const std::vector<std::uint8_t>& important,
                              const ImageMeshParams& params, const engines::CancelFlag* cancel = nullptr, Progress* progress = nullptr);
 
+// Least-squares vertex colours of a 2D mesh over the image (VertexColours::Fitted): the RGBA
+// colours minimising the squared differences between their linear interpolation and the image over
+// the kept pixels the mesh covers, each pixel counted once (conjugate gradients on the normal
+// equations; a vertex no such pixel supports keeps its colour from `sampled`), clamped to 0..255.
+// `sampled`: 4 values per vertex.
+std::vector<double> fit_vertex_colours(const Image& image, const PixelDomain& domain, const Mesh& mesh, const std::vector<double>& sampled);
+
+class GreedyInserter;
+// The error strategy's stages 5-8: the greedy mesh with params.vertices vertices, or the fewest
+// (within kPsnrSearchTolerance) whose mesh reaches params.psnr_db, inserting as far as needed.
+// `mask` (optional) receives the importance mask of the result.
+ImageMeshResult mesh_error_driven(const Image& image, const PixelDomain& domain, GreedyInserter& greedy, const ImageMeshParams& params,
+                                  const engines::CancelFlag* cancel = nullptr, Progress* progress = nullptr,
+                                  std::vector<std::uint8_t>* mask = nullptr);
+
 // The whole pipeline in one call.
 // `progress` (optional) gets the stage names and fractions; its cancel flag counts like `cancel`.
 ImageMeshResult mesh_image(const Image& image, const ImageMeshParams& params, const engines::CancelFlag* cancel = nullptr,
@@ -199,11 +248,21 @@ struct MaskStage {
 class ImagePipeline {
  public:
   explicit ImagePipeline(Image image);
+  ~ImagePipeline();
+  ImagePipeline(const ImagePipeline&) = delete;  // the inserter refers to the image and domain
+  ImagePipeline& operator=(const ImagePipeline&) = delete;
   const Image& image() const { return image_; }
   // Stage 2 for these layers (recomputed only when they change).
   const PixelDomain& domain(const LayerOptions& layers);
-  // Stages 3 and 4 (recomputed when the layers, threshold or iterations change).
+  // Stages 3 and 4 (recomputed when the layers, threshold or iterations change). Error strategy:
+  // the greedy prefix with params.vertices vertices, or the one whose running PSNR (sampled
+  // colours) reaches params.psnr_db; the inserter is kept for the layers and mode, so a new budget
+  // only inserts further or takes a shorter prefix.
   const std::vector<std::uint8_t>& important(const ImageMeshParams& params);
+  // The importance mask of the last run (for either strategy).
+  const std::vector<std::uint8_t>& last_mask() const { return last_error_ ? error_mask_ : mask_.mask; }
+  // The greedy inserter for these layers and mode (made when they change).
+  GreedyInserter& greedy(const ImageMeshParams& params);
   // Counts before and after thinning for the cached mask.
   std::size_t important_before() const { return mask_.before; }
   std::size_t important_after() const { return mask_.after; }
@@ -220,6 +279,10 @@ class ImagePipeline {
   std::optional<std::pair<double, int>> mask_key_;
   MaskStage mask_;
   StageTimes times_;
+  std::unique_ptr<GreedyInserter> greedy_;
+  FillMode greedy_mode_ = FillMode::Fill;
+  std::vector<std::uint8_t> error_mask_;
+  bool last_error_ = false;
 };
 
 }  // namespace amesh::image

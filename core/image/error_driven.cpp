@@ -1,0 +1,368 @@
+#include "core/image/error_driven.h"
+
+#include <CGAL/Constrained_Delaunay_triangulation_2.h>
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Triangulation_face_base_with_info_2.h>
+#include <CGAL/Triangulation_vertex_base_with_info_2.h>
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cstdio>
+#include <cmath>
+#include <limits>
+#include <queue>
+
+#include "core/errors.h"
+#include "core/progress.h"
+#include "core/image/image_mesher.h"
+#include "core/image/raster.h"
+
+namespace amesh::image {
+namespace {
+
+using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
+struct FaceInfo {
+  std::uint32_t stamp = 0;  // changes whenever the face is made; 0 for faces never scanned
+};
+using VertexBase = CGAL::Triangulation_vertex_base_with_info_2<std::array<float, 3>, Kernel>;
+using FaceBase = CGAL::Triangulation_face_base_with_info_2<FaceInfo, Kernel, CGAL::Constrained_triangulation_face_base_2<Kernel>>;
+using Tds = CGAL::Triangulation_data_structure_2<VertexBase, FaceBase>;
+using Cdt = CGAL::Constrained_Delaunay_triangulation_2<Kernel, Tds, CGAL::Exact_predicates_tag>;
+using Face = Cdt::Face_handle;
+using Point = Kernel::Point_2;
+
+// A face's worst pixel. Entries of faces remade since are skipped when they come up.
+struct Candidate {
+  float error;
+  std::uint32_t pixel;
+  std::uint32_t stamp;
+  Face face;
+  bool operator<(const Candidate& o) const { return error < o.error || (error == o.error && pixel > o.pixel); }
+};
+
+// Below this squared RGB error (a hundredth of a level) a pixel counts as reproduced.
+constexpr float kReproduced = 1e-4f;
+
+}  // namespace
+
+struct GreedyInserter::State {
+  const Image& image;
+  const PixelDomain& domain;
+  bool holes = false;
+  int w = 0, h = 0;
+  Cdt cdt;
+  std::vector<std::uint8_t> initial_mask;
+  std::size_t initial = 0;
+  std::vector<std::uint32_t> order;
+  // Per pixel: the current squared RGB error, -1 for pixels no domain face has covered yet.
+  std::vector<float> error;
+  double total = 0.0;
+  std::vector<double> totals;  // total after each insertion (totals[k]: initial + k + 1 vertices)
+  double initial_total = 0.0;
+  std::size_t compared = 0;
+  std::uint32_t next_stamp = 1;
+  std::priority_queue<Candidate> queue;
+
+  State(const Image& im, const PixelDomain& d, const ImageMeshParams& params)
+      : image(im), domain(d), holes(params.remesh.mode == FillMode::Holes), w(d.width), h(d.height) {}
+
+  std::array<float, 3> colour(std::size_t pixel) const {
+    const Rgba c = image.at(static_cast<int>(pixel % static_cast<std::size_t>(w)), static_cast<int>(pixel / static_cast<std::size_t>(w)));
+    return {c[0], c[1], c[2]};
+  }
+  std::size_t pixel_at(const Point& p) const {
+    const auto x = static_cast<std::size_t>(p.x() - 0.5), row = static_cast<std::size_t>(h - p.y() - 0.5);
+    return row * static_cast<std::size_t>(w) + x;
+  }
+  // Whether a finite face lies in the domain: always in fill mode; in holes mode when its centroid
+  // lies in a 2x2 block of kept pixels (the boundary runs along block edges, so a face is wholly
+  // inside or outside).
+  bool in_domain(Face f) const {
+    if (!holes) return true;
+    double cx = 0, cy = 0;
+    for (int k = 0; k < 3; ++k) {
+      cx += f->vertex(k)->point().x();
+      cy += f->vertex(k)->point().y();
+    }
+    const double u = cx / 3 - 0.5, r = h - cy / 3 - 0.5;
+    const int bx = static_cast<int>(std::floor(u)), br = static_cast<int>(std::floor(r));
+    return bx >= 0 && br >= 0 && bx < w - 1 && br < h - 1 && domain.blocks[domain.block_index(bx, br)];
+  }
+
+  // Scans the pixels a new face covers: updates their errors and the total, queues its worst.
+  template <class T>
+  void scan(Face f, const T* px) {
+    f->info().stamp = next_stamp++;
+    if (!in_domain(f)) return;
+    RasterPoint p[3];
+    const std::array<float, 3>* c[3];
+    for (int k = 0; k < 3; ++k) {
+      p[k] = {f->vertex(k)->point().x(), h - f->vertex(k)->point().y()};
+      c[k] = &f->vertex(k)->info();
+    }
+    float worst = 0;
+    std::uint32_t worst_pixel = 0;
+    double change = 0;
+    rasterize_spans(p[0], p[1], p[2], w, h, [&](int row, int x0, int x1, double l0, double l1, double d0, double d1) {
+      const std::size_t base = static_cast<std::size_t>(row) * static_cast<std::size_t>(w);
+      const std::uint8_t* kept = domain.kept.data() + base;
+      float* err = error.data() + base;
+      const T* pix = px + 4 * base;
+      double v[3], g[3];
+      for (int k = 0; k < 3; ++k) {
+        const double a = (*c[0])[k], b = (*c[1])[k], e = (*c[2])[k];
+        v[k] = l0 * a + l1 * b + (1.0 - l0 - l1) * e;
+        g[k] = d0 * (a - e) + d1 * (b - e);
+      }
+      for (int x = x0; x <= x1; ++x, v[0] += g[0], v[1] += g[1], v[2] += g[2]) {
+        if (!kept[x]) continue;
+        const T* q = pix + 4 * x;
+        const double e0 = v[0] - q[0], e1 = v[1] - q[1], e2 = v[2] - q[2];
+        const float e = static_cast<float>(e0 * e0 + e1 * e1 + e2 * e2);
+        const float old = err[x];
+        if (old < 0) {
+          ++compared;
+          change += e;
+        } else {
+          change += static_cast<double>(e) - static_cast<double>(old);
+        }
+        err[x] = e;
+        if (e > worst) {
+          worst = e;
+          worst_pixel = static_cast<std::uint32_t>(base + static_cast<std::size_t>(x));
+        }
+      }
+    });
+    total += change;
+    if (worst > kReproduced) queue.push({worst, worst_pixel, f->info().stamp, f});
+  }
+
+  template <class T>
+  void insert_one(const T* px) {
+    while (!queue.empty()) {
+      const Candidate top = queue.top();
+      queue.pop();
+      if (!cdt.tds().faces().is_used(top.face) || top.face->info().stamp != top.stamp) continue;
+      const std::size_t i = top.pixel;
+      const auto x = static_cast<int>(i % static_cast<std::size_t>(w)), row = static_cast<int>(i / static_cast<std::size_t>(w));
+      const auto centre = pixel_center(image, x, row);
+      const auto v = cdt.insert(Point(centre[0], centre[1]), top.face);
+      v->info() = colour(i);
+      order.push_back(top.pixel);
+      auto f = cdt.incident_faces(v), end = f;
+      do {
+        if (!cdt.is_infinite(f)) scan(Face(f), px);
+      } while (++f != end);
+      totals.push_back(total);
+      return;
+    }
+  }
+};
+
+GreedyInserter::GreedyInserter(const Image& image, const PixelDomain& domain, const ImageMeshParams& params)
+    : state_(std::make_unique<State>(image, domain, params)) {
+  State& s = *state_;
+  if (domain.width != image.width || domain.height != image.height) throw InvalidArgumentError("pixel domain does not match the image");
+  if (image.pixel_count() >= std::numeric_limits<std::uint32_t>::max())
+    throw InvalidArgumentError(image.source + ": error-driven meshing takes images of fewer than 2^32 pixels");
+  // The boundary triangulation: the threshold method's engine input with no important interior
+  // pixel (threshold 100 %: no contrast exceeds it), so both strategies keep the same outline.
+  s.initial_mask.assign(domain.kept.size(), 0);
+  for (std::size_t i = 0; i < domain.kept.size(); ++i)
+    if (domain.boundary[i]) s.initial_mask[i] = 2;
+  ImageMeshParams outline = params;
+  outline.threshold_percent = 100.0;
+  const engines::MeshRequest request = remesh_request(image, domain, s.initial_mask, outline);
+  const Plc& plc = request.input;
+  std::vector<Cdt::Vertex_handle> handles(plc.point_count());
+  Face hint;
+  for (std::size_t k = 0; k < plc.point_count(); ++k) {
+    handles[k] = s.cdt.insert(Point(plc.points[2 * k], plc.points[2 * k + 1]), hint);
+    handles[k]->info() = s.colour(s.pixel_at(handles[k]->point()));
+    hint = handles[k]->face();
+  }
+  for (std::size_t k = 0; 2 * k + 1 < plc.segments.size(); ++k) {
+    const auto a = handles[static_cast<std::size_t>(plc.segments[2 * k])], b = handles[static_cast<std::size_t>(plc.segments[2 * k + 1])];
+    if (a != b) s.cdt.insert_constraint(a, b);
+  }
+  s.initial = s.cdt.number_of_vertices();
+  s.error.assign(domain.kept.size(), -1.0f);
+  image.for_pixels([&](const auto* px) {
+    for (auto f = s.cdt.finite_faces_begin(); f != s.cdt.finite_faces_end(); ++f) s.scan(Face(f), px);
+  });
+  s.initial_total = s.total;
+}
+
+GreedyInserter::~GreedyInserter() = default;
+
+std::size_t GreedyInserter::initial_count() const { return state_->initial; }
+std::size_t GreedyInserter::vertex_count() const { return state_->cdt.number_of_vertices(); }
+bool GreedyInserter::exhausted() const { return state_->queue.empty(); }
+const std::vector<std::uint32_t>& GreedyInserter::order() const { return state_->order; }
+
+double GreedyInserter::running_psnr() const { return running_psnr(vertex_count()); }
+
+double GreedyInserter::running_psnr(std::size_t vertices) const {
+  const State& s = *state_;
+  if (vertices < s.initial || vertices > vertex_count()) throw InvalidArgumentError("no greedy prefix with " + std::to_string(vertices) + " vertices");
+  const double total = vertices == s.initial ? s.initial_total : s.totals[vertices - s.initial - 1];
+  const double mse = s.compared ? std::max(0.0, total) / (3.0 * static_cast<double>(s.compared)) : 0.0;
+  // Below a hundredth of a level per channel the running sum is rounding noise: exact.
+  return mse > 1e-6 ? 10.0 * std::log10(255.0 * 255.0 / mse) : std::numeric_limits<double>::infinity();
+}
+
+std::size_t GreedyInserter::prefix_reaching(double psnr_db) const {
+  const State& s = *state_;
+  if (running_psnr(s.initial) >= psnr_db) return s.initial;
+  // The running error falls with almost every insertion but not always: the first prefix that
+  // reaches the target.
+  for (std::size_t k = 0; k < s.totals.size(); ++k)
+    if (running_psnr(s.initial + k + 1) >= psnr_db) return s.initial + k + 1;
+  return vertex_count();
+}
+
+void GreedyInserter::insert_until_count(std::size_t vertices, const engines::CancelFlag* cancel) {
+  State& s = *state_;
+  s.image.for_pixels([&](const auto* px) {
+    for (std::size_t k = 0; s.cdt.number_of_vertices() < vertices && !s.queue.empty(); ++k) {
+      if ((k & 1023) == 0) engines::check_cancel(cancel);
+      s.insert_one(px);
+    }
+  });
+}
+
+void GreedyInserter::insert_until_psnr(double psnr_db, std::size_t max_vertices, const engines::CancelFlag* cancel) {
+  State& s = *state_;
+  s.image.for_pixels([&](const auto* px) {
+    for (std::size_t k = 0; s.cdt.number_of_vertices() < max_vertices && !s.queue.empty() && running_psnr() < psnr_db; ++k) {
+      if ((k & 1023) == 0) engines::check_cancel(cancel);
+      s.insert_one(px);
+    }
+  });
+}
+
+std::vector<std::uint8_t> GreedyInserter::mask(std::size_t vertices) const {
+  const State& s = *state_;
+  if (vertices < s.initial || vertices > vertex_count())
+    throw InvalidArgumentError("no greedy mesh with " + std::to_string(vertices) + " vertices (" + std::to_string(s.initial) + ".." +
+                               std::to_string(vertex_count()) + " inserted so far)");
+  std::vector<std::uint8_t> m = s.initial_mask;
+  for (std::size_t k = 0; k < vertices - s.initial; ++k) {
+    const std::uint32_t i = s.order[k];
+    m[i] = s.domain.boundary[i] ? kMaskBoundaryPoint : 1;
+  }
+  return m;
+}
+
+}  // namespace amesh::image
+
+namespace amesh::image {
+namespace {
+
+std::string fixed_text(double x) {
+  char buffer[64];
+  std::snprintf(buffer, sizeof buffer, "%.2f", x);
+  return buffer;
+}
+
+// The parameters remesh_image gets for a greedy prefix: no contrast breaks a boundary run (the
+// prefix's own boundary points do).
+ImageMeshParams prefix_params(const ImageMeshParams& params) {
+  ImageMeshParams p = params;
+  p.threshold_percent = 100.0;
+  return p;
+}
+
+}  // namespace
+
+ImageMeshResult mesh_error_driven(const Image& image, const PixelDomain& domain, GreedyInserter& greedy, const ImageMeshParams& params,
+                                  const engines::CancelFlag* cancel, Progress* progress, std::vector<std::uint8_t>* mask_out) {
+  if (!cancel && progress) cancel = progress->cancel_flag();
+  const bool budget = params.vertices > 0, target = params.psnr_db > 0;
+  if (budget == target) throw InvalidArgumentError("the error strategy needs either a vertex budget or a PSNR target (dB), not both");
+  if (target && !(params.psnr_db < 1000)) throw InvalidArgumentError("the PSNR target must be a finite number of dB below 1000");
+  const auto start = std::chrono::steady_clock::now();
+  const auto seconds = [](auto since) { return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count(); };
+  const ImageMeshParams remesh = prefix_params(params);
+  std::size_t meshes = 0;
+  auto make = [&](std::size_t vertices, Progress* part) {
+    ++meshes;
+    ImageMeshResult r = remesh_image(image, domain, greedy.mask(vertices), remesh, cancel, part);
+    return r;
+  };
+  ImageMeshResult result;
+  std::size_t chosen = 0;
+  if (budget) {
+    if (params.vertices < greedy.initial_count())
+      throw InvalidArgumentError("a budget of " + std::to_string(params.vertices) + " vertices is below the " +
+                                 std::to_string(greedy.initial_count()) + " that the boundary needs");
+    progress_stage(progress, "greedy insertion to " + std::to_string(params.vertices) + " vertices");
+    greedy.insert_until_count(params.vertices, cancel);
+    chosen = std::min(params.vertices, greedy.vertex_count());
+    const double insertion = seconds(start);
+    progress_set(progress, 0.5);
+    Progress rest = progress_part(progress, 0.5, 1.0);
+    result = make(chosen, progress ? &rest : nullptr);
+    result.report.times.importance = insertion;
+    if (chosen < params.vertices)
+      result.report.warnings.push_back("the image is reproduced exactly with " + std::to_string(chosen) + " vertices; the budget of " +
+                                       std::to_string(params.vertices) + " is not needed");
+  } else {
+    // Greedy insertion until its running PSNR (sampled colours) reaches the target, then meshes of
+    // prefixes: further out while the real mesh misses the target, then a bisection down to the
+    // fewest vertices that reach it (fitted colours reach it with fewer).
+    progress_stage(progress, "greedy insertion to " + fixed_text(params.psnr_db) + " dB");
+    greedy.insert_until_psnr(params.psnr_db, std::numeric_limits<std::size_t>::max(), cancel);
+    std::size_t hi = greedy.prefix_reaching(params.psnr_db);
+    double insertion = seconds(start);
+    progress_set(progress, 0.3);
+    result = make(hi, nullptr);
+    while (!(result.report.fidelity.psnr_db >= params.psnr_db) && !greedy.exhausted()) {
+      const auto more = std::chrono::steady_clock::now();
+      greedy.insert_until_count(hi + hi / 8 + 16, cancel);
+      insertion += seconds(more);
+      hi = greedy.vertex_count();
+      result = make(hi, nullptr);
+    }
+    if (!(result.report.fidelity.psnr_db >= params.psnr_db)) {
+      result.report.warnings.push_back("the target of " + fixed_text(params.psnr_db) + " dB is not reachable: every pixel is a vertex or reproduced, at " +
+                                       fixed_text(result.report.fidelity.psnr_db) + " dB");
+    } else {
+      std::size_t lo = greedy.initial_count();
+      ImageMeshResult low = make(lo, nullptr);
+      if (low.report.fidelity.psnr_db >= params.psnr_db) {
+        result = std::move(low);
+        hi = lo;
+      }
+      progress_stage(progress, "the fewest vertices reaching " + fixed_text(params.psnr_db) + " dB");
+      while (hi > lo + std::max<std::size_t>(8, static_cast<std::size_t>(kPsnrSearchTolerance * static_cast<double>(hi)))) {
+        progress_set(progress, 0.4 + 0.5 * std::min(1.0, static_cast<double>(meshes) / 20.0));
+        const std::size_t mid = lo + (hi - lo) / 2;
+        ImageMeshResult m = make(mid, nullptr);
+        if (m.report.fidelity.psnr_db >= params.psnr_db) {
+          hi = mid;
+          result = std::move(m);
+        } else {
+          lo = mid;
+        }
+      }
+    }
+    chosen = hi;
+    result.report.times.importance = insertion;
+    result.report.times.remesh = seconds(start) - insertion - result.report.times.colour;
+  }
+  ImageMeshReport& rep = result.report;
+  rep.strategy = Strategy::Error;
+  rep.budget = params.vertices;
+  rep.psnr_target = params.psnr_db;
+  rep.greedy_initial = greedy.initial_count();
+  rep.greedy_psnr = greedy.running_psnr(chosen);
+  rep.search_meshes = meshes;
+  rep.important_before = chosen;
+  if (mask_out) *mask_out = greedy.mask(chosen);
+  progress_set(progress, 1.0);
+  return result;
+}
+
+}  // namespace amesh::image
