@@ -20,9 +20,11 @@
 #include <QTimer>
 #include <QVBoxLayout>
 
+#include <algorithm>
 #include <cmath>
 
 #include "core/engines/mesher.h"
+#include "core/image/error_driven.h"
 
 namespace amesh::app {
 namespace {
@@ -43,7 +45,7 @@ QString count(std::size_t v) { return QLocale(QLocale::English).toString(static_
 }  // namespace
 
 ImagePanel::ImagePanel(Document* document, Operations* operations, Scene* scene, QWidget* parent)
-    : QWidget(parent), doc_(document), ops_(operations), scene_(scene), preview_jobs_(new JobRunner(this)) {
+    : QWidget(parent), doc_(document), ops_(operations), scene_(scene), preview_jobs_(new JobRunner(this)), curve_jobs_(new JobRunner(this)) {
   build();
   connect(ops_, &Operations::image_meshed, this, [this](ItemId image, const image::ImageMeshReport& report) {
     if (image != item_) return;
@@ -64,12 +66,18 @@ ImagePanel::ImagePanel(Document* document, Operations* operations, Scene* scene,
     }
   });
   connect(preview_jobs_, &JobRunner::failed, this, [this](const QString&, const QString& why) { emit message("preview: " + why); });
+  connect(curve_jobs_, &JobRunner::failed, this, [this](const QString&, const QString& why) {
+    curves_label_->setText("Curves failed: " + why);
+    curves_->setEnabled(true);
+  });
   set_item(0);
 }
 
 ImagePanel::~ImagePanel() {
-  preview_jobs_->cancel();
-  preview_jobs_->wait();
+  for (JobRunner* jobs : {preview_jobs_, curve_jobs_}) {
+    jobs->cancel();
+    jobs->wait();
+  }
 }
 
 void ImagePanel::build() {
@@ -78,8 +86,37 @@ void ImagePanel::build() {
   title_->setWordWrap(true);
   layout->addWidget(title_);
 
-  auto* importance = new QGroupBox("Important vertices", this);
+  auto* importance = new QGroupBox("Vertices", this);
   auto* form = new QFormLayout(importance);
+  importance_form_ = form;
+  strategy_ = new QComboBox(this);
+  strategy_->addItem("threshold (thesis)", "threshold");
+  strategy_->addItem("error-driven", "error");
+  strategy_->setToolTip("Threshold: every pixel whose colour changes by more than the threshold (Table 5.1).\n"
+                        "Error-driven: greedy insertion up to a vertex budget or a PSNR target, least-squares colours.");
+  form->addRow("Strategy", strategy_);
+  target_ = new QComboBox(this);
+  target_->addItem("vertex budget", "budget");
+  target_->addItem("PSNR target", "psnr");
+  form->addRow("Target", target_);
+  auto* budget_row = new QHBoxLayout;
+  budget_slider_ = new QSlider(Qt::Horizontal, this);
+  budget_slider_->setRange(0, 1000);  // log scale
+  budget_slider_->setToolTip("Vertices of the mesh, the boundary's included (log scale)");
+  budget_spin_ = new QSpinBox(this);
+  budget_spin_->setRange(3, 2000000000);
+  budget_spin_->setGroupSeparatorShown(true);
+  budget_row->addWidget(budget_slider_, 1);
+  budget_row->addWidget(budget_spin_);
+  form->addRow("Vertices", budget_row);
+  psnr_spin_ = new QDoubleSpinBox(this);
+  psnr_spin_->setRange(5, 150);
+  psnr_spin_->setDecimals(1);
+  psnr_spin_->setSingleStep(0.5);
+  psnr_spin_->setSuffix(" dB");
+  psnr_spin_->setValue(35);
+  psnr_spin_->setToolTip("The fewest vertices whose mesh reaches this PSNR");
+  form->addRow("PSNR", psnr_spin_);
   auto* threshold_row = new QHBoxLayout;
   threshold_slider_ = new QSlider(Qt::Horizontal, this);
   threshold_slider_->setRange(0, 200);  // 0.5 % steps
@@ -97,6 +134,7 @@ void ImagePanel::build() {
   thinning_->setToolTip("Iterations of symmetric thinning of thick colour transitions");
   form->addRow("Thinning", thinning_);
   important_label_ = new QLabel(this);
+  important_label_->setWordWrap(true);
   form->addRow("Count", important_label_);
   show_overlay_ = new QCheckBox("Show important vertices", this);
   show_overlay_->setChecked(true);
@@ -157,6 +195,12 @@ void ImagePanel::build() {
   classes_->setSpecialValueText("off");
   classes_->setToolTip("k-means colour classes of the triangles become region ids");
   rf->addRow("Colour classes", classes_);
+  colours_ = new QComboBox(this);
+  colours_->addItem("auto", "auto");
+  colours_->addItem("sampled", "sampled");
+  colours_->addItem("fitted (least squares)", "fitted");
+  colours_->setToolTip("Auto: sampled for the threshold strategy, fitted for the error-driven one.\nSampled: the image's colour at each vertex.\nFitted: the vertex colours whose interpolation is closest to the image.");
+  rf->addRow("Vertex colours", colours_);
   engine_ = new QComboBox(this);
   for (const std::string& name : engines::engine_names()) {
     if (engines::make_engine(name)->capabilities().dimension == 2) engine_->addItem(QString::fromStdString(name));
@@ -177,6 +221,30 @@ void ImagePanel::build() {
   report_->setEditTriggers(QAbstractItemView::NoEditTriggers);
   report_->setMinimumHeight(150);
   layout->addWidget(report_, 1);
+
+  // The rate-distortion chart goes to the chart dock (charts()); its button stays here too.
+  charts_ = new QWidget(this);
+  charts_->hide();
+  auto* rl = new QVBoxLayout(charts_);
+  rl->setContentsMargins(0, 0, 0, 0);
+  rate_chart_ = new views::RateChart(charts_);
+  rate_chart_->setToolTip("PSNR over vertices for both strategies; click a point to use its setting");
+  rl->addWidget(rate_chart_, 1);
+  auto* curve_row = new QHBoxLayout;
+  curves_ = new QPushButton("Compute curves", charts_);
+  curves_->setToolTip("Mesh the image at several thresholds and vertex budgets (in the background)");
+  curves_label_ = new QLabel("Both strategies' PSNR over vertices for the selected image: press Compute curves.", charts_);
+  curves_label_->setWordWrap(true);
+  curve_row->addWidget(curves_);
+  curve_row->addWidget(curves_label_, 1);
+  rl->addLayout(curve_row);
+  auto* panel_curves = new QPushButton("Rate-distortion curves", this);
+  panel_curves->setToolTip("Compute both strategies' curves and show them in the chart dock");
+  layout->insertWidget(layout->indexOf(create_) + 1, panel_curves);
+  connect(panel_curves, &QPushButton::clicked, this, [this] {
+    compute_curves();
+    emit charts_wanted();
+  });
 
   debounce_ = new QTimer(this);
   debounce_->setSingleShot(true);
@@ -199,6 +267,49 @@ void ImagePanel::build() {
     threshold_slider_->setValue(static_cast<int>(std::lround(v * 2)));
     loading_ = false;
     push_params();
+  });
+  connect(budget_slider_, &QSlider::sliderPressed, this, [this] { gesture_ = ++gestures_; });
+  connect(budget_slider_, &QSlider::sliderReleased, this, [this] { gesture_ = 0; });
+  connect(budget_slider_, &QSlider::valueChanged, this, [this](int v) {
+    if (loading_) return;
+    loading_ = true;
+    budget_spin_->setValue(static_cast<int>(budget_at(v)));
+    loading_ = false;
+    push_params();
+  });
+  connect(budget_spin_, qOverload<int>(&QSpinBox::valueChanged), this, [this](int v) {
+    if (loading_) return;
+    loading_ = true;
+    budget_slider_->setValue(position_of_budget(static_cast<std::size_t>(v)));
+    loading_ = false;
+    push_params();
+  });
+  for (QComboBox* combo : {strategy_, target_})
+    connect(combo, qOverload<int>(&QComboBox::currentIndexChanged), this, [this] {
+      update_strategy_rows();
+      push_params();
+    });
+  connect(psnr_spin_, qOverload<double>(&QDoubleSpinBox::valueChanged), this, [this] { push_params(); });
+  connect(colours_, qOverload<int>(&QComboBox::currentIndexChanged), this, [this] { push_params(); });
+  connect(curves_, &QPushButton::clicked, this, &ImagePanel::compute_curves);
+  connect(rate_chart_, &views::RateChart::point_clicked, this, [this](int series, int index) {
+    const Item* item = doc_->find(item_);
+    if (!item) return;
+    const views::RatePoint& point = rate_chart_->curve(series)[static_cast<std::size_t>(index)];
+    image::ImageMeshParams p = params_from_widgets();
+    if (series == 0) {
+      p.strategy = image::Strategy::Threshold;
+      p.threshold_percent = point.parameter;
+      p.vertices = 0;
+      p.psnr_db = 0;
+    } else {
+      p.strategy = image::Strategy::Error;
+      p.vertices = static_cast<std::size_t>(point.vertices);
+      p.psnr_db = 0;
+    }
+    ops_->set_image_params(item_, p);
+    emit message(series == 0 ? QStringLiteral("Threshold %1 % from the rate-distortion chart").arg(number(point.parameter))
+                             : QStringLiteral("Vertex budget %1 from the rate-distortion chart").arg(count(p.vertices)));
   });
   for (QSpinBox* spin : {thinning_, classes_}) connect(spin, qOverload<int>(&QSpinBox::valueChanged), this, [this] { push_params(); });
   for (QDoubleSpinBox* spin : {min_angle_, max_area_, layer_tolerance_})
@@ -269,16 +380,63 @@ void ImagePanel::load_from_item() {
   title_->setText(QStringLiteral("<b>%1</b>: %2 x %3 pixels").arg(item->name.toHtmlEscaped()).arg(item->image->width).arg(item->image->height));
   if (pipeline_item_ != item_) {
     pipeline_ = std::make_unique<image::ImagePipeline>(*item->image);
+    set_min_budget(3);
     pipeline_item_ = item_;
+  }
+  if (item->params.vertices == 0) {
+    // A first budget: a tenth of the pixels, at most 10,000 vertices.
+    loading_ = true;
+    budget_spin_->setValue(static_cast<int>(std::clamp<std::size_t>(item->image->pixel_count() / 10, 3, 10000)));
+    loading_ = false;
   }
   widgets_from_params(item->params);
   refresh_overlay();
   schedule_preview();
 }
 
+std::size_t ImagePanel::budget_at(int position) const {
+  const Item* item = doc_->find(item_);
+  const double lo = static_cast<double>(min_budget_);
+  const double hi = std::max(lo + 1, item && item->image ? static_cast<double>(item->image->pixel_count()) : 1e6);
+  return static_cast<std::size_t>(std::llround(lo * std::pow(hi / lo, std::clamp(position, 0, 1000) / 1000.0)));
+}
+
+int ImagePanel::position_of_budget(std::size_t vertices) const {
+  const Item* item = doc_->find(item_);
+  const double lo = static_cast<double>(min_budget_);
+  const double hi = std::max(lo + 1, item && item->image ? static_cast<double>(item->image->pixel_count()) : 1e6);
+  const double v = std::clamp(static_cast<double>(vertices), lo, hi);
+  return static_cast<int>(std::lround(1000.0 * std::log(v / lo) / std::log(hi / lo)));
+}
+
+void ImagePanel::set_min_budget(std::size_t vertices) {
+  if (vertices == min_budget_) return;
+  min_budget_ = std::max<std::size_t>(3, vertices);
+  const bool was = loading_;
+  loading_ = true;
+  budget_spin_->setMinimum(static_cast<int>(std::min<std::size_t>(min_budget_, 2000000000)));
+  budget_slider_->setValue(position_of_budget(static_cast<std::size_t>(budget_spin_->value())));
+  loading_ = was;
+}
+
+void ImagePanel::update_strategy_rows() {
+  const bool error = strategy_->currentData().toString() == "error";
+  const bool budget = target_->currentData().toString() == "budget";
+  importance_form_->setRowVisible(1, error);            // target
+  importance_form_->setRowVisible(2, error && budget);  // vertices
+  importance_form_->setRowVisible(3, error && !budget); // PSNR
+  importance_form_->setRowVisible(4, !error);           // threshold
+  importance_form_->setRowVisible(5, !error);           // thinning
+}
+
 image::ImageMeshParams ImagePanel::params_from_widgets() const {
   image::ImageMeshParams p;
   if (const Item* item = doc_->find(item_)) p = item->params;
+  p.strategy = strategy_->currentData().toString() == "error" ? image::Strategy::Error : image::Strategy::Threshold;
+  const bool budget = target_->currentData().toString() == "budget";
+  p.vertices = budget ? static_cast<std::size_t>(budget_spin_->value()) : 0;
+  p.psnr_db = budget ? 0.0 : psnr_spin_->value();
+  p.remesh.colours = image::parse_vertex_colours(colours_->currentData().toString().toStdString());
   p.threshold_percent = threshold_spin_->value();
   p.thinning_iterations = thinning_->value();
   p.layers.ignore_transparent = transparent_->isChecked();
@@ -295,6 +453,13 @@ image::ImageMeshParams ImagePanel::params_from_widgets() const {
 
 void ImagePanel::widgets_from_params(const image::ImageMeshParams& p) {
   loading_ = true;
+  strategy_->setCurrentIndex(p.strategy == image::Strategy::Error ? 1 : 0);
+  target_->setCurrentIndex(p.psnr_db > 0 ? 1 : 0);
+  if (p.vertices > 0) budget_spin_->setValue(static_cast<int>(std::min<std::size_t>(p.vertices, 2000000000)));
+  budget_slider_->setValue(position_of_budget(static_cast<std::size_t>(budget_spin_->value())));
+  if (p.psnr_db > 0) psnr_spin_->setValue(p.psnr_db);
+  colours_->setCurrentIndex(colours_->findData(QString::fromUtf8(image::vertex_colours_name(p.remesh.colours).data())));
+  update_strategy_rows();
   threshold_spin_->setValue(p.threshold_percent);
   threshold_slider_->setValue(static_cast<int>(std::lround(p.threshold_percent * 2)));
   thinning_->setValue(p.thinning_iterations);
@@ -352,9 +517,22 @@ void ImagePanel::refresh_overlay() {
   QElapsedTimer timer;
   timer.start();
   try {
+    const bool error = item->params.strategy == image::Strategy::Error;
+    // The slider starts at the boundary's vertices (known once the inserter is made).
+    if (error) set_min_budget(pipeline_->greedy(item->params).initial_count());
     const auto& mask = pipeline_->important(item->params);
-    important_ = pipeline_->important_before();
-    thinned_ = pipeline_->important_after();
+    std::size_t vertices = 0, boundary = 0;
+    double running = 0;
+    if (error) {
+      image::GreedyInserter& greedy = pipeline_->greedy(item->params);
+      vertices = item->params.vertices ? std::min(item->params.vertices, greedy.vertex_count()) : greedy.prefix_reaching(item->params.psnr_db);
+      boundary = greedy.initial_count();
+      running = greedy.running_psnr(vertices);
+      important_ = thinned_ = vertices;
+    } else {
+      important_ = pipeline_->important_before();
+      thinned_ = pipeline_->important_after();
+    }
     if (show_overlay_->isChecked()) {
       scene_->set_overlay(item_, mask, item->image->width, item->image->height);
     } else {
@@ -362,7 +540,13 @@ void ImagePanel::refresh_overlay() {
     }
     overlay_ms_ = static_cast<double>(timer.nsecsElapsed()) * 1e-6;
     overlay_threshold_ = item->params.threshold_percent;
-    important_label_->setText(QStringLiteral("%1 important, %2 after thinning (%3 ms)").arg(count(important_), count(thinned_), number(overlay_ms_, 1)));
+    if (error) {
+      important_label_->setText(QStringLiteral("%1 vertices (%2 boundary), %3 sampled (%4 ms)")
+                                    .arg(count(vertices), count(boundary),
+                                         std::isfinite(running) ? number(running, 2) + " dB" : QStringLiteral("exact"), number(overlay_ms_, 1)));
+    } else {
+      important_label_->setText(QStringLiteral("%1 important, %2 after thinning (%3 ms)").arg(count(important_), count(thinned_), number(overlay_ms_, 1)));
+    }
   } catch (const std::exception& e) {
     important_label_->setText(QString::fromUtf8(e.what()));
     scene_->clear_overlay();
@@ -389,14 +573,37 @@ void ImagePanel::run_preview() {
     domain = std::make_shared<image::PixelDomain>(pipeline_->domain(params.layers));
     mask = std::make_shared<std::vector<std::uint8_t>>(pipeline_->important(params));
   } catch (const std::exception&) {
+    scene_->set_preview(0, nullptr);  // the overlay's label says what is wrong
+    has_preview_ = false;
+    report_->setRowCount(0);
     return;
   }
-  const std::size_t before = pipeline_->important_before();
+  const bool error = params.strategy == image::Strategy::Error;
+  std::size_t before = pipeline_->important_before();
+  image::ImageMeshReport greedy_report;
+  if (error) {
+    image::GreedyInserter& greedy = pipeline_->greedy(params);
+    before = params.vertices ? std::min(params.vertices, greedy.vertex_count()) : 0;
+    greedy_report.budget = params.vertices;
+    greedy_report.greedy_initial = greedy.initial_count();
+    greedy_report.greedy_psnr = before ? greedy.running_psnr(before) : 0.0;
+  }
   auto picture = item->image;
   const ItemId id = item_;
-  preview_jobs_->start("preview", [this, picture, domain, mask, params, id, before](Progress& progress) -> JobRunner::Apply {
-    auto result = std::make_shared<image::ImageMeshResult>(image::remesh_image(*picture, *domain, *mask, params, nullptr, &progress));
-    result->report.important_before = before;
+  preview_jobs_->start("preview", [this, picture, domain, mask, params, id, before, error, greedy_report](Progress& progress) -> JobRunner::Apply {
+    std::shared_ptr<image::ImageMeshResult> result;
+    if (error && params.psnr_db > 0) {
+      // The PSNR target's search meshes several prefixes: a greedy run of its own, here.
+      result = std::make_shared<image::ImageMeshResult>(image::mesh_image(*picture, params, nullptr, &progress));
+    } else {
+      result = std::make_shared<image::ImageMeshResult>(image::remesh_image(*picture, *domain, *mask, params, nullptr, &progress));
+      result->report.important_before = before;
+      if (error) {
+        result->report.budget = greedy_report.budget;
+        result->report.greedy_initial = greedy_report.greedy_initial;
+        result->report.greedy_psnr = greedy_report.greedy_psnr;
+      }
+    }
     return [this, result, id] {
       if (id != item_) return;
       preview_ = result->report;
@@ -412,19 +619,31 @@ void ImagePanel::create_mesh() {
 }
 
 void ImagePanel::show_report(const image::ImageMeshReport& r) {
+  const bool error = r.strategy == image::Strategy::Error;
+  const QString strategy = !error ? QStringLiteral("threshold")
+                           : r.budget ? QStringLiteral("error-driven, budget %1 vertices").arg(count(r.budget))
+                                      : QStringLiteral("error-driven, target %1 dB (%2 meshes searched)").arg(number(r.psnr_target, 1)).arg(r.search_meshes);
+  const QString chosen = error ? QStringLiteral("%1 (%2 on the boundary; greedy with sampled colours %3 dB)")
+                                     .arg(count(r.important_before), count(r.greedy_initial), number(r.greedy_psnr, 2))
+                               : QStringLiteral("%1, %2 after thinning").arg(count(r.important_before), count(r.important_after));
   const std::vector<std::pair<QString, QString>> rows = {
+      {"Strategy", strategy},
       {"Pixels", QStringLiteral("%1 (%2 x %3), %4 kept").arg(count(r.pixels)).arg(r.width).arg(r.height).arg(count(r.kept_pixels))},
-      {"Important vertices", QStringLiteral("%1, %2 after thinning").arg(count(r.important_before), count(r.important_after))},
+      {error ? "Chosen pixels" : "Important vertices", chosen},
       {"Engine input", QStringLiteral("%1 points, %2 boundary segments").arg(count(r.input_points), count(r.constraints))},
       {"Vertices", count(r.vertices)},
       {"Triangles", count(r.triangles)},
       {"Steiner points", count(r.steiner_points)},
       {"Minimum angle", number(r.min_angle, 2) + " deg"},
-      {"PSNR", std::isfinite(r.fidelity.psnr_db) ? number(r.fidelity.psnr_db, 2) + " dB" : QStringLiteral("exact")},
+      {"PSNR", (std::isfinite(r.fidelity.psnr_db) ? number(r.fidelity.psnr_db, 2) + " dB" : QStringLiteral("exact")) + ", " +
+                   QString::fromUtf8(image::vertex_colours_name(r.colours).data()) + " colours"},
       {"Compression", number(r.compression, 1) + " pixels per vertex"},
-      {"Time", QStringLiteral("classify %1, mask %2, thinning %3, remesh %4, colours %5 ms")
-                   .arg(number(1000 * r.times.classify), number(1000 * r.times.importance), number(1000 * r.times.thinning),
-                        number(1000 * r.times.remesh), number(1000 * r.times.colour))},
+      {"Time", error ? QStringLiteral("classify %1, insertion %2, remesh %3, colours %4 ms")
+                           .arg(number(1000 * r.times.classify), number(1000 * r.times.importance), number(1000 * r.times.remesh),
+                                number(1000 * r.times.colour))
+                     : QStringLiteral("classify %1, mask %2, thinning %3, remesh %4, colours %5 ms")
+                           .arg(number(1000 * r.times.classify), number(1000 * r.times.importance), number(1000 * r.times.thinning),
+                                number(1000 * r.times.remesh), number(1000 * r.times.colour))},
   };
   report_->setRowCount(static_cast<int>(rows.size()));
   for (std::size_t i = 0; i < rows.size(); ++i) {
@@ -432,6 +651,69 @@ void ImagePanel::show_report(const image::ImageMeshReport& r) {
     report_->setItem(static_cast<int>(i), 1, new QTableWidgetItem(rows[i].second));
   }
   report_->resizeColumnToContents(0);
+  rate_chart_->set_current(static_cast<double>(r.vertices), r.fidelity.psnr_db);
+  if (const Item* item = doc_->find(item_); item && curves_params_) {
+    const image::ImageMeshParams& c = *curves_params_;
+    const bool same = c.layers == item->params.layers && c.remesh.mode == item->params.remesh.mode && c.remesh.min_angle == item->params.remesh.min_angle &&
+                      c.remesh.colours == item->params.remesh.colours;
+    if (!same) curves_label_->setText("The curves are for other layers, mode, angle or colours: Compute curves again.");
+  }
+}
+
+void ImagePanel::compute_curves() {
+  const Item* item = doc_->find(item_);
+  if (!item || !item->image) return;
+  const image::ImageMeshParams params = item->params;
+  auto picture = item->image;
+  const ItemId id = item_;
+  curves_->setEnabled(false);
+  curves_label_->setText("Computing...");
+  curve_jobs_->start("rate-distortion curves", [this, picture, params, id](Progress& progress) -> JobRunner::Apply {
+    QElapsedTimer timer;
+    timer.start();
+    image::ImagePipeline local(*picture);
+    const std::vector<double> thresholds{1, 2, 3, 4, 6, 8, 12, 16, 24, 32};
+    const int budgets = 10, total = static_cast<int>(thresholds.size()) + budgets;
+    int done = 0;
+    auto next = [&](const std::string& what) {
+      progress.stage(what);
+      Progress part = progress.part(static_cast<double>(done) / total, static_cast<double>(done + 1) / total);
+      ++done;
+      return part;
+    };
+    auto th = std::make_shared<std::vector<views::RatePoint>>(), er = std::make_shared<std::vector<views::RatePoint>>();
+    image::ImageMeshParams t = params;
+    t.strategy = image::Strategy::Threshold;
+    double most = 0, fewest = 1e300;
+    for (const double threshold : thresholds) {
+      t.threshold_percent = threshold;
+      Progress part = next("threshold " + std::to_string(static_cast<int>(threshold)) + " %");
+      const image::ImageMeshResult r = local.run(t, nullptr, &part);
+      th->push_back({static_cast<double>(r.report.vertices), r.report.fidelity.psnr_db, threshold});
+      most = std::max(most, static_cast<double>(r.report.vertices));
+      fewest = std::min(fewest, static_cast<double>(r.report.vertices));
+    }
+    image::ImageMeshParams e = params;
+    e.strategy = image::Strategy::Error;
+    e.psnr_db = 0;
+    const double smallest = static_cast<double>(local.greedy(e).initial_count());
+    const double lo = std::max(smallest, fewest / 2), hi = std::max(lo * 16, most);
+    for (int k = 0; k < budgets; ++k) {
+      e.vertices = static_cast<std::size_t>(std::llround(lo * std::pow(hi / lo, k / (budgets - 1.0))));
+      Progress part = next("budget " + std::to_string(e.vertices));
+      const image::ImageMeshResult r = local.run(e, nullptr, &part);
+      er->push_back({static_cast<double>(r.report.vertices), r.report.fidelity.psnr_db, static_cast<double>(e.vertices)});
+      if (r.report.vertices < e.vertices) break;  // exact: larger budgets add nothing
+    }
+    const double seconds = static_cast<double>(timer.elapsed()) / 1000.0;
+    return [this, th, er, id, params, seconds] {
+      curves_->setEnabled(true);
+      if (id != item_) return;
+      rate_chart_->set_curves(*th, *er);
+      curves_params_ = params;
+      curves_label_->setText(QStringLiteral("%1 meshes in %2 s, for these layers, mode and colours").arg(th->size() + er->size()).arg(number(seconds, 1)));
+    };
+  });
 }
 
 bool ImagePanel::eyedropper_armed() const { return eyedropper_->isChecked() && item_ != 0; }

@@ -8,14 +8,17 @@
 
 #include <limits>
 #include <memory>
+#include <optional>
 
 #include "app/document.h"
 #include "app/jobs.h"
 #include "app/operations.h"
 #include "app/scene.h"
 #include "core/image/image_mesher.h"
+#include "views/rate_chart.h"
 
 class QCheckBox;
+class QFormLayout;
 class QComboBox;
 class QDoubleSpinBox;
 class QLabel;
@@ -57,6 +60,20 @@ class ImagePanel : public QWidget {
   QCheckBox* live_preview() const { return live_; }
   QComboBox* mode_combo() const { return mode_; }
   QDoubleSpinBox* layer_tolerance_spin() const { return layer_tolerance_; }
+  QComboBox* strategy_combo() const { return strategy_; }
+  QComboBox* target_combo() const { return target_; }
+  QSlider* budget_slider() const { return budget_slider_; }
+  QSpinBox* budget_spin() const { return budget_spin_; }
+  QDoubleSpinBox* psnr_spin() const { return psnr_spin_; }
+  QComboBox* colours_combo() const { return colours_; }
+  views::RateChart* rate_chart() const { return rate_chart_; }
+  QPushButton* curves_button() const { return curves_; }
+  // The rate-distortion chart with its button and status, for the chart dock.
+  QWidget* charts() const { return charts_; }
+  JobRunner* curve_jobs() const { return curve_jobs_; }
+  // The budget slider's log scale: slider position <-> vertices (3 .. the image's pixels).
+  std::size_t budget_at(int position) const;
+  int position_of_budget(std::size_t vertices) const;
   // The preview runner (tests wait for it).
   JobRunner* preview_jobs() const { return preview_jobs_; }
   // Milliseconds the last overlay update took (mask and dots), for the status line.
@@ -67,6 +84,8 @@ class ImagePanel : public QWidget {
 
  signals:
   void message(const QString& text);
+  // The rate-distortion curves were asked for: the chart dock should show charts().
+  void charts_wanted();
 
  private:
   void build();
@@ -85,11 +104,18 @@ class ImagePanel : public QWidget {
   void create_mesh();
   void show_report(const image::ImageMeshReport& r);
   void update_layers_list(const image::ImageMeshParams& p);
+  // Shows the rows of the chosen strategy and target.
+  void update_strategy_rows();
+  // The smallest budget (the boundary's vertices): the spin box's minimum and the slider's start.
+  void set_min_budget(std::size_t vertices);
+  // Both strategies' rate-distortion curves for the item's layers and mode, in the background.
+  void compute_curves();
 
   Document* doc_;
   Operations* ops_;
   Scene* scene_;
   JobRunner* preview_jobs_;
+  JobRunner* curve_jobs_;
   ItemId item_ = 0;
   std::unique_ptr<image::ImagePipeline> pipeline_;
   ItemId pipeline_item_ = 0;
@@ -101,10 +127,21 @@ class ImagePanel : public QWidget {
   int gesture_ = 0, gestures_ = 0;  // the running slider drag (0: none) and the drags so far
   QWidget* tolerance_row_ = nullptr;
   std::size_t important_ = 0, thinned_ = 0;
+  std::size_t min_budget_ = 3;
   image::ImageMeshReport preview_;
   bool has_preview_ = false;
 
   QLabel* title_;
+  QFormLayout* importance_form_;
+  QComboBox *strategy_, *target_, *colours_;
+  QSlider* budget_slider_;
+  QSpinBox* budget_spin_;
+  QDoubleSpinBox* psnr_spin_;
+  QWidget* charts_;
+  views::RateChart* rate_chart_;
+  QPushButton* curves_;
+  QLabel* curves_label_;
+  std::optional<image::ImageMeshParams> curves_params_;  // what the shown curves were computed for
   QSlider* threshold_slider_;
   QDoubleSpinBox* threshold_spin_;
   QSpinBox* thinning_;

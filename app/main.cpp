@@ -1,6 +1,6 @@
 // amesh-studio [FILES...]: the desktop application. Options for scripted use (the README's run
 // command, the screenshots in docs/): --create-mesh meshes the first image with its parameters,
-// --threshold, --panel, --colour-by, --clip, --highlight-classes, --worst, --remesh, --hull, --size,
+// --threshold, --vertices, --psnr, --panel, --colour-by, --clip, --highlight-classes, --worst, --remesh, --hull, --size,
 // --screenshot. Every step calls an operation or a QAction, as the menus do.
 #include <QApplication>
 #include <QCoreApplication>
@@ -60,6 +60,8 @@ void describe_options(QCommandLineParser& parser) {
       {"create-mesh", "Mesh the first image with its parameters once it is open."},
       {"threshold", "Threshold (percent) for the first image.", "percent"},
       {"thin", "Thinning iterations for the first image.", "k"},
+      {"vertices", "Error-driven strategy with this vertex budget for the first image.", "n"},
+      {"psnr", "Error-driven strategy with this PSNR target (dB) for the first image.", "dB"},
       {"mode", "fill or holes for the first image.", "mode"},
       {"panel", "Panel to show: image, quality or hull.", "panel"},
       {"colour-by", "solid, quality, class, image or region.", "colouring"},
@@ -125,7 +127,7 @@ int main(int argc, char** argv) {
       if (item.kind == amesh::app::ItemKind::Image) return item.id;
     return 0;
   };
-  if (option("threshold") || option("thin") || option("mode")) {
+  if (option("threshold") || option("thin") || option("mode") || option("vertices") || option("psnr")) {
     steps.push_back([=] {
       const auto id = first_image();
       const auto* item = window->document()->find(id);
@@ -133,6 +135,11 @@ int main(int argc, char** argv) {
       auto p = item->params;
       if (option("threshold")) p.threshold_percent = value("threshold").toDouble();
       if (option("thin")) p.thinning_iterations = value("thin").toInt();
+      if (option("vertices") || option("psnr")) {
+        p.strategy = amesh::image::Strategy::Error;
+        p.vertices = option("vertices") ? value("vertices").toULongLong() : 0;
+        p.psnr_db = option("psnr") && !option("vertices") ? value("psnr").toDouble() : 0.0;
+      }
       if (option("mode")) p.remesh.mode = amesh::image::parse_fill_mode(value("mode").toStdString());
       window->select_item(id);
       window->operations()->set_image_params(id, p);

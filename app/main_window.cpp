@@ -55,6 +55,7 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   charts_->addTab(angles_, "Angles");
   charts_->addTab(classes_, "Classes");
   charts_->addTab(refine_panel_->charts(), "Refinement");
+  charts_->addTab(image_panel_->charts(), "Rate-distortion");
   QDockWidget* doc_dock = add_dock("Document", "DocumentDock", tree_, Qt::LeftDockWidgetArea);
   QDockWidget* panel_dock = add_dock("Panels", "PanelDock", panels_, Qt::LeftDockWidgetArea);
   panels_->setMinimumWidth(380);  // the Collision panel's three move fields side by side
@@ -75,6 +76,7 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
     connect(source, SIGNAL(message(QString)), statusBar(), SLOT(showMessage(QString)));
   connect(ops_, &Operations::error, this, &MainWindow::show_error);
   connect(refine_panel_, &RefinePanel::charts_wanted, this, [this] { charts_->setCurrentWidget(refine_panel_->charts()); });
+  connect(image_panel_, &ImagePanel::charts_wanted, this, [this] { charts_->setCurrentWidget(image_panel_->charts()); });
   connect(ops_, &Operations::engine_warnings, this, [this](const QString& w) { job_status_->set_warnings(w); });
   connect(ops_, &Operations::opened, this, [this](const QString& path) { recent_->add(path); });
   // A hull with interfaces is coloured by its region pairs (the Hull panel lists them).
@@ -145,6 +147,16 @@ void MainWindow::restore_settings() {
   d.threshold_percent = s.value("image/threshold", d.threshold_percent).toDouble();
   d.thinning_iterations = s.value("image/thinning", d.thinning_iterations).toInt();
   if (s.value("image/mode").toString() == "holes") d.remesh.mode = image::FillMode::Holes;
+  if (s.value("image/strategy").toString() == "error") d.strategy = image::Strategy::Error;
+  d.vertices = s.value("image/vertices", 0).toULongLong();
+  d.psnr_db = s.value("image/psnr", 0.0).toDouble();
+  if (d.strategy == image::Strategy::Error && (d.vertices > 0) == (d.psnr_db > 0)) d.strategy = image::Strategy::Threshold;  // inconsistent settings
+  if (s.contains("image/colours")) {
+    try {
+      d.remesh.colours = image::parse_vertex_colours(s.value("image/colours").toString().toStdString());
+    } catch (const std::exception&) {
+    }
+  }
   if (s.contains("geometry")) restoreGeometry(s.value("geometry").toByteArray());
   if (s.contains("state")) restoreState(s.value("state").toByteArray());
   clip_bar_->setVisible(false);  // shown with View > Clipping Plane only
@@ -172,6 +184,10 @@ void MainWindow::closeEvent(QCloseEvent* event) {
     s.setValue("image/threshold", item->params.threshold_percent);
     s.setValue("image/thinning", item->params.thinning_iterations);
     s.setValue("image/mode", q(image::fill_mode_name(item->params.remesh.mode)));
+    s.setValue("image/strategy", q(image::strategy_name(item->params.strategy)));
+    s.setValue("image/vertices", static_cast<qulonglong>(item->params.vertices));
+    s.setValue("image/psnr", item->params.psnr_db);
+    s.setValue("image/colours", q(image::vertex_colours_name(item->params.remesh.colours)));
   }
   if (usage_) usage_->close();  // the last window: the application quits with this one
   jobs_->cancel();

@@ -231,12 +231,19 @@ bool Operations::create_image_mesh(ItemId image_id) {
       Item mesh;
       mesh.kind = ItemKind::Mesh;
       mesh.parent = image_id;
-      mesh.name = QStringLiteral("%1 mesh (%2 %)").arg(name).arg(params.threshold_percent);
-      mesh.source = QStringLiteral("image meshing of %1: threshold %2 %, thinning %3, %4")
-                        .arg(name)
-                        .arg(params.threshold_percent)
-                        .arg(params.thinning_iterations)
-                        .arg(q(image::fill_mode_name(params.remesh.mode)));
+      if (params.strategy == image::Strategy::Error) {
+        const QString target = params.vertices ? QStringLiteral("%1 vertices").arg(params.vertices) : QStringLiteral("%1 dB").arg(params.psnr_db);
+        mesh.name = QStringLiteral("%1 mesh (%2)").arg(name, target);
+        mesh.source = QStringLiteral("image meshing of %1: error-driven, %2, %3 colours, %4")
+                          .arg(name, target, q(image::vertex_colours_name(result->report.colours)), q(image::fill_mode_name(params.remesh.mode)));
+      } else {
+        mesh.name = QStringLiteral("%1 mesh (%2 %)").arg(name).arg(params.threshold_percent);
+        mesh.source = QStringLiteral("image meshing of %1: threshold %2 %, thinning %3, %4")
+                          .arg(name)
+                          .arg(params.threshold_percent)
+                          .arg(params.thinning_iterations)
+                          .arg(q(image::fill_mode_name(params.remesh.mode)));
+      }
       mesh.mesh = std::make_shared<const Mesh>(std::move(result->mesh));
       mesh.evaluation = evaluation;
       mesh.derived = true;

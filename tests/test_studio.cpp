@@ -3,6 +3,8 @@
 // cancellation.
 #include <QAction>
 #include <QCheckBox>
+#include <QComboBox>
+#include <QSpinBox>
 #include <fstream>
 #include <QApplication>
 #include <QDialog>
@@ -32,6 +34,7 @@
 #include "core/classify.h"
 #include "core/evaluation.h"
 #include "core/image/image.h"
+#include "core/image/image_mesher.h"
 #include "core/io/image_io.h"
 #include "core/io/mesh_io.h"
 #include "core/quality.h"
@@ -79,6 +82,75 @@ class TestStudio : public QObject {
     QCOMPARE(w->document()->items()[0].params.threshold_percent, 4.0);
     w->action("redo")->trigger();
     QCOMPARE(panel->threshold_spin()->value(), 8.0);
+  }
+
+  void error_strategy_panel_matches_the_cli() {
+    test::TempDir dir;
+    const QString picture = sample_picture(dir);
+    auto w = make_window();
+    open_through_menu(*w, "open_image", picture);
+    app::ImagePanel* panel = w->image_panel();
+    // The strategy and the budget chosen with the keyboard, as a user would.
+    panel->strategy_combo()->setFocus();
+    QTest::keyClick(panel->strategy_combo(), Qt::Key_Down);
+    QCOMPARE(w->document()->items()[0].params.strategy, image::Strategy::Error);
+    QVERIFY(panel->budget_spin()->isVisible());
+    QVERIFY(!panel->threshold_slider()->isVisible());
+    // The picture's outline needs 588 vertices: the spin box starts there.
+    QTRY_COMPARE(panel->budget_spin()->minimum(), 588);
+    panel->budget_spin()->setFocus();
+    panel->budget_spin()->selectAll();
+    QTest::keyClicks(panel->budget_spin(), "1500");
+    QTest::keyClick(panel->budget_spin(), Qt::Key_Enter);
+    QTRY_COMPARE(w->document()->items()[0].params.vertices, std::size_t{1500});
+    QTRY_COMPARE(panel->important_count(), std::size_t{1500});
+    QTRY_VERIFY(panel->preview_report() && panel->preview_report()->vertices == 1500);
+    QCOMPARE(panel->preview_report()->colours, image::VertexColours::Fitted);
+    QTest::mouseClick(panel->create_button(), Qt::LeftButton);
+    QVERIFY(wait_idle(*w));
+    QCOMPARE(w->document()->size(), std::size_t{2});
+    const app::Item& made = w->document()->items()[1];
+    QVERIFY(made.name.contains("1500 vertices"));
+    // The same mesh as the CLI's.
+    const QString cli_out = QString::fromStdString(dir.file("cli.vtu"));
+    QProcess cli;
+    cli.start(AMESH_BINARY, {"image", picture, "-o", cli_out, "--strategy", "error", "--vertices", "1500"});
+    QVERIFY(cli.waitForFinished(60000));
+    QCOMPARE(cli.exitCode(), 0);
+    const Mesh from_cli = io::read_mesh(cli_out.toStdString());
+    QVERIFY(from_cli.points == made.mesh->points);
+    QVERIFY(from_cli.cells == made.mesh->cells);
+    // Rate-distortion curves in the background; clicking a point of the error curve takes its budget.
+    QTest::mouseClick(panel->curves_button(), Qt::LeftButton);
+    QTRY_VERIFY_WITH_TIMEOUT(!panel->curve_jobs()->busy() && !panel->rate_chart()->curve(1).empty(), 60000);
+    views::RateChart* chart = panel->rate_chart();
+    QCOMPARE(chart->curve(0).size(), std::size_t{10});
+    QVERIFY(chart->curve(1).size() >= 3);
+    QVERIFY(chart->has_current());
+    // At about the threshold method's vertex count at 4 %, the error-driven curve lies higher.
+    const views::RatePoint& t4 = chart->curve(0)[3];
+    double best_error = 0;
+    for (const views::RatePoint& p : chart->curve(1))
+      if (p.vertices <= t4.vertices) best_error = std::max(best_error, p.psnr_db);
+    QVERIFY2(best_error > t4.psnr_db, qPrintable(QString::number(best_error) + " vs " + QString::number(t4.psnr_db)));
+    w->show();
+    QVERIFY(QTest::qWaitForWindowExposed(w.get()));
+    chart->show();
+    const views::RatePoint chosen = chart->curve(1)[1];
+    QCOMPARE(chart->point_at(chart->position_of(1, 1)), std::make_pair(1, 1));
+    QTest::mouseClick(chart->viewport(), Qt::LeftButton, {}, chart->position_of(1, 1));
+    QTRY_COMPARE(w->document()->items()[0].params.vertices, static_cast<std::size_t>(chosen.vertices));
+    QCOMPARE(panel->budget_spin()->value(), static_cast<int>(chosen.vertices));
+    // A PSNR target: the preview reaches it.
+    panel->target_combo()->setFocus();
+    QTest::keyClick(panel->target_combo(), Qt::Key_Down);
+    QTRY_COMPARE(w->document()->items()[0].params.vertices, std::size_t{0});
+    QCOMPARE(w->document()->items()[0].params.psnr_db, panel->psnr_spin()->value());
+    QTRY_VERIFY_WITH_TIMEOUT(panel->preview_report() && panel->preview_report()->psnr_target > 0, 30000);
+    QVERIFY(panel->preview_report()->fidelity.psnr_db >= panel->psnr_spin()->value());
+    // Undo walks back through the target, the budget and the strategy.
+    w->action("undo")->trigger();
+    QCOMPARE(w->document()->items()[0].params.vertices, static_cast<std::size_t>(chosen.vertices));
   }
 
   void create_mesh_undo_redo_and_export() {

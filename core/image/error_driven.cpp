@@ -172,7 +172,7 @@ GreedyInserter::GreedyInserter(const Image& image, const PixelDomain& domain, co
   for (std::size_t i = 0; i < domain.kept.size(); ++i)
     if (domain.boundary[i]) s.initial_mask[i] = 2;
   ImageMeshParams outline = params;
-  outline.threshold_percent = 100.0;
+  outline.strategy = Strategy::Error;  // no contrast breaks a boundary run
   const engines::MeshRequest request = remesh_request(image, domain, s.initial_mask, outline);
   const Plc& plc = request.input;
   std::vector<Cdt::Vertex_handle> handles(plc.point_count());
@@ -266,14 +266,6 @@ std::string fixed_text(double x) {
   return buffer;
 }
 
-// The parameters remesh_image gets for a greedy prefix: no contrast breaks a boundary run (the
-// prefix's own boundary points do).
-ImageMeshParams prefix_params(const ImageMeshParams& params) {
-  ImageMeshParams p = params;
-  p.threshold_percent = 100.0;
-  return p;
-}
-
 }  // namespace
 
 ImageMeshResult mesh_error_driven(const Image& image, const PixelDomain& domain, GreedyInserter& greedy, const ImageMeshParams& params,
@@ -284,7 +276,8 @@ ImageMeshResult mesh_error_driven(const Image& image, const PixelDomain& domain,
   if (target && !(params.psnr_db < 1000)) throw InvalidArgumentError("the PSNR target must be a finite number of dB below 1000");
   const auto start = std::chrono::steady_clock::now();
   const auto seconds = [](auto since) { return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count(); };
-  const ImageMeshParams remesh = prefix_params(params);
+  ImageMeshParams remesh = params;
+  remesh.strategy = Strategy::Error;
   std::size_t meshes = 0;
   auto make = [&](std::size_t vertices, Progress* part) {
     ++meshes;

@@ -530,7 +530,9 @@ engines::MeshRequest remesh_request(const Image& image, const PixelDomain& d, co
   if (important.size() != d.kept.size()) throw InvalidArgumentError("importance mask does not match the image");
   const bool holes = params.remesh.mode == FillMode::Holes;
   const int w = d.width, h = d.height;
-  const float t = static_cast<float>(channel_tolerance(params.threshold_percent));
+  // The error strategy's masks name their boundary points (kMaskBoundaryPoint): no contrast breaks a run.
+  const float t = params.strategy == Strategy::Error ? std::numeric_limits<float>::infinity()
+                                                     : static_cast<float>(channel_tolerance(params.threshold_percent));
   auto block = [&](int x, int row) { return x >= 0 && row >= 0 && x < w - 1 && row < h - 1 && d.blocks[d.block_index(x, row)]; };
   // Boundary edges at vertex (x, row): right, left, up, down.
   auto edges = [&](int x, int row) {
