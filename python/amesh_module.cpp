@@ -204,6 +204,14 @@ py::dict engine_report_dict(const engines::MeshReport& r) {
 
 py::dict image_report_dict(const image::ImageMeshReport& r) {
   py::dict d;
+  d["strategy"] = std::string(image::strategy_name(r.strategy));
+  d["vertex_colours"] = std::string(image::vertex_colours_name(r.colours));
+  if (r.strategy == image::Strategy::Error) {
+    d["vertex_budget"] = r.budget;
+    d["psnr_target"] = r.psnr_target;
+    d["greedy_psnr_sampled"] = r.greedy_psnr;
+    d["search_meshes"] = r.search_meshes;
+  }
   d["width"] = r.width;
   d["height"] = r.height;
   d["pixels"] = r.pixels;
@@ -621,7 +629,8 @@ from read_plc (.poly) or plc_from_surface.)")
   // ---- image meshing ----
   m.def("mesh_image", [](const py::object& source, double threshold, int thinning, const std::string& mode, double min_angle,
                          double max_area, int classes, const std::vector<std::string>& ignore, bool ignore_transparent,
-                         bool auto_background, const std::string& engine) {
+                         bool auto_background, const std::string& engine, const std::string& strategy, std::size_t vertices,
+                         double psnr, const std::string& colours) {
     image::Image img;
     if (py::isinstance<py::str>(source) || py::hasattr(source, "__fspath__")) {
       const std::string path = py::str(py::module_::import("os").attr("fsdecode")(source));
@@ -631,6 +640,14 @@ from read_plc (.poly) or plc_from_surface.)")
       img = image_from_array(source.cast<py::array>());
     }
     image::ImageMeshParams p;
+    p.strategy = image::parse_strategy(strategy);
+    if (p.strategy == image::Strategy::Error && (vertices > 0) == (psnr > 0))
+      throw InvalidArgumentError("strategy 'error' needs exactly one of vertices=N and psnr=DB");
+    if (p.strategy == image::Strategy::Threshold && (vertices > 0 || psnr > 0))
+      throw InvalidArgumentError("vertices and psnr belong to strategy='error'");
+    p.vertices = vertices;
+    p.psnr_db = psnr;
+    p.remesh.colours = image::parse_vertex_colours(colours);
     p.threshold_percent = threshold;
     p.thinning_iterations = thinning;
     p.remesh.mode = image::parse_fill_mode(mode);
@@ -650,9 +667,13 @@ from read_plc (.poly) or plc_from_surface.)")
   }, py::arg("image"), py::arg("threshold") = 4.0, py::arg("thinning") = 0, py::arg("mode") = "fill", py::arg("min_angle") = 0.0,
         py::arg("max_area") = 0.0, py::arg("classes") = 0, py::arg("ignore") = std::vector<std::string>{},
         py::arg("ignore_transparent") = true, py::arg("auto_background") = false, py::arg("engine") = "cgal2d",
+        py::arg("strategy") = "threshold", py::arg("vertices") = 0, py::arg("psnr") = 0.0, py::arg("colours") = "auto",
         R"(Meshes an image (a file path, or an array (h, w[, c]) of uint8, uint16 or floats in 0..1): the
-thesis' threshold method. Returns (mesh, report) with the vertex and cell colours as point/cell
-data "color" and the report's fidelity (psnr_db) computed with those colours.)");
+thesis' threshold method (strategy="threshold", threshold, thinning) or error-driven greedy insertion
+(strategy="error" with vertices=N, every vertex counted, or psnr=DB, the fewest vertices reaching it).
+colours: "sampled", "fitted" (least squares) or "auto" (sampled for threshold, fitted for error).
+Returns (mesh, report) with the vertex and cell colours as point/cell data "color" and the report's
+fidelity (psnr_db) computed with those colours.)");
 
   // ---- refinement ----
   m.def("refine", [](const Mesh& input, const std::string& measure, std::optional<double> below, const std::vector<std::string>& classes,

@@ -255,6 +255,24 @@ class Images(unittest.TestCase):
         self.assertEqual(report["vertices"], m.vertex_count)
         self.assertGreater(report["psnr_db"], 25)
         self.assertEqual(set(report["seconds"]), {"classify", "importance", "thinning", "remesh", "colour_and_fidelity"})
+        self.assertEqual(report["strategy"], "threshold")
+        self.assertEqual(report["vertex_colours"], "sampled")
+
+    @unittest.skipUnless(os.path.isdir(os.path.join(SHARED, "images")), "no shared images")
+    def test_error_driven_strategy(self):
+        path = os.path.join(SHARED, "images", "BrainT1Slice.png")
+        m, report = amesh.mesh_image(path, strategy="error", vertices=11652)
+        self.assertEqual(m.vertex_count, 11652)
+        self.assertEqual(report["strategy"], "error")
+        self.assertEqual(report["vertex_colours"], "fitted")
+        self.assertGreater(report["psnr_db"], 38.12 + 1)  # the greedy anchor plus 1 dB
+        t, treport = amesh.mesh_image(path, strategy="error", psnr=35)
+        self.assertGreaterEqual(treport["psnr_db"], 35)
+        self.assertLess(t.vertex_count, 11652)
+        with self.assertRaises(ValueError):
+            amesh.mesh_image(path, strategy="error")
+        with self.assertRaises(ValueError):
+            amesh.mesh_image(path, vertices=100)
 
 
 class RefineAndCollide(unittest.TestCase):
