@@ -39,6 +39,8 @@ const char* const kImageHelp =
     "  --mask MASK.png    also writes the important vertices (white) as an image\n"
     "  --sweep            one report row per threshold, e.g. 4:10:2 (the thesis' Table 5.1); no -o needed\n"
     "  --sweep-vertices   one row per vertex budget, e.g. 1000:64000:x2 or 1000:5000:+1000 (rate-distortion)\n"
+    "  --no-flips         error strategy: the engine's Delaunay triangulation of the chosen pixels instead of the\n"
+    "                     greedy triangulation improved by data-dependent edge flips (quality bounds always use the engine)\n"
     "  --colours          vertex colours: sampled at the vertices or fitted by least squares (auto: sampled for\n"
     "                     threshold, fitted for error); the PSNR is that of the colours written\n"
     "  Writes the mesh (.vtu keeps the vertex and triangle colours) and prints the report.\n";
@@ -51,7 +53,7 @@ const char* const kRenderHelp =
 
 namespace {
 
-const std::set<std::string> kImageFlags{"--auto-background", "--keep-transparent", "--json", "--csv"};
+const std::set<std::string> kImageFlags{"--auto-background", "--keep-transparent", "--json", "--csv", "--no-flips"};
 const std::set<std::string> kImageValued{"-o", "--threshold", "--ignore", "--thin", "--mode", "--min-angle", "--max-area",
                                          "--classes", "--engine", "--mask", "--sweep", "--to", "--strategy", "--vertices",
                                          "--psnr", "--colours", "--sweep-vertices"};
@@ -99,6 +101,9 @@ image::ImageMeshParams parse_params(const Args& args) {
     if (given != 1) throw UsageError("--strategy error needs exactly one of --vertices N, --psnr DB and --sweep-vertices");
     if (args.value("--vertices")) p.vertices = static_cast<std::size_t>(args.integer("--vertices", 0, 3, 2000000000));
     if (args.value("--psnr")) p.psnr_db = args.real("--psnr", 0.0, 1.0, 200.0);
+    p.flips = !args.flag("--no-flips");
+  } else if (args.flag("--no-flips")) {
+    throw UsageError("--no-flips belongs to --strategy error");
   }
   return p;
 }

@@ -186,9 +186,16 @@ class TestImageError : public QObject {
     greedy.insert_until_count(900);
     ImageMeshParams sampled = budget(900);
     sampled.remesh.colours = VertexColours::Sampled;
+    sampled.flips = false;  // the engine's Delaunay triangulation of the same pixels: the greedy one
     const ImageMeshResult r = mesh_image(img, sampled);
     QVERIFY2(std::fabs(greedy.running_psnr() - r.report.fidelity.psnr_db) < 0.05,
              (std::to_string(greedy.running_psnr()) + " vs " + std::to_string(r.report.fidelity.psnr_db)).c_str());
+    // Data-dependent flips only lower the error (same pixels, same colours).
+    sampled.flips = true;
+    const ImageMeshResult flipped = mesh_image(img, sampled);
+    QCOMPARE(flipped.report.vertices, r.report.vertices);
+    QVERIFY2(flipped.report.fidelity.psnr_db > r.report.fidelity.psnr_db, std::to_string(flipped.report.fidelity.psnr_db).c_str());
+    QVERIFY(flipped.report.engine.options.find("data-dependent edge flips") != std::string::npos);
   }
 
   void fitted_colours_beat_sampled() {
@@ -205,6 +212,23 @@ class TestImageError : public QObject {
     QCOMPARE(mesh_image(img, t).report.colours, VertexColours::Sampled);
     t.remesh.colours = VertexColours::Fitted;
     QCOMPARE(mesh_image(img, t).report.colours, VertexColours::Fitted);
+  }
+
+  void data_dependent_flips_end_on_exact_regions() {
+    // Regression: on the sample picture at 1,200 vertices, flat regions reproduced exactly gave the
+    // flip pass two faces whose errors were rounding noise (1e-28, depending on the corners' order),
+    // and it flipped an edge back and forth for ever. Every budget ends, each mesh valid and exact
+    // where the picture is flat.
+    const Image img = sample_picture();
+    ImagePipeline pipeline(img);
+    double previous = 0;
+    for (const std::size_t n : {600u, 1200u, 1500u, 2400u}) {
+      const ImageMeshResult r = pipeline.run(budget(n));
+      QCOMPARE(r.report.vertices, n);
+      validate(r.mesh);
+      QVERIFY(r.report.fidelity.psnr_db > previous);
+      previous = r.report.fidelity.psnr_db;
+    }
   }
 
   void identical_output_twice() {

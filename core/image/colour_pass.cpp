@@ -383,16 +383,16 @@ Pass colour_and_fidelity(const Image& image, const Mesh& mesh, const std::vector
 
 }  // namespace
 
-ImageMeshResult remesh_image(const Image& image, const PixelDomain& d, const std::vector<std::uint8_t>& important,
-                             const ImageMeshParams& params, const engines::CancelFlag* cancel, Progress* progress) {
-  if (!cancel && progress) cancel = progress->cancel_flag();
+namespace {
+
+// Stages 7-8 on the triangulated result: vertex colours (sampled or fitted), the colour and
+// fidelity pass, colour classes, the report's counts.
+ImageMeshResult finish(const Image& image, const PixelDomain& d, const ImageMeshParams& params, ImageMeshReport header, Engined engined,
+                       const engines::CancelFlag* cancel, Progress* progress) {
   const RemeshOptions& opt = params.remesh;
-  check_remesh_inputs(image, d, important, opt);
   ImageMeshResult result;
   ImageMeshReport& rep = result.report;
-  rep = report_header(image, d, important, params);
-  Engined engined = run_engine(image, d, important, params, cancel, progress, rep);
-
+  rep = std::move(header);
   engines::check_cancel(cancel);
   progress_set(progress, 0.7);
   progress_stage(progress, "colours and fidelity");
@@ -430,6 +430,41 @@ ImageMeshResult remesh_image(const Image& image, const PixelDomain& d, const std
   rep.min_angle = nt ? std::acos(bands.largest_cos) * 180.0 / M_PI : 0.0;
   rep.quality = quality_summary(cell_quality(mesh, QualityMeasure::Shape), QualityMeasure::Shape);
   return result;
+}
+
+}  // namespace
+
+ImageMeshResult remesh_image(const Image& image, const PixelDomain& d, const std::vector<std::uint8_t>& important,
+                             const ImageMeshParams& params, const engines::CancelFlag* cancel, Progress* progress) {
+  if (!cancel && progress) cancel = progress->cancel_flag();
+  check_remesh_inputs(image, d, important, params.remesh);
+  ImageMeshReport rep = report_header(image, d, important, params);
+  Engined engined = run_engine(image, d, important, params, cancel, progress, rep);
+  return finish(image, d, params, std::move(rep), std::move(engined), cancel, progress);
+}
+
+ImageMeshResult colour_image_mesh(const Image& image, const PixelDomain& d, const std::vector<std::uint8_t>& important,
+                                  const ImageMeshParams& params, Mesh mesh, const engines::MeshReport& made, const engines::CancelFlag* cancel,
+                                  Progress* progress) {
+  if (!cancel && progress) cancel = progress->cancel_flag();
+  check_remesh_inputs(image, d, important, params.remesh);
+  if (mesh.dimension != 2 || mesh.vertices_per_cell() != 3) throw InvalidArgumentError("colour_image_mesh: a 2D triangle mesh expected");
+  ImageMeshReport rep = report_header(image, d, important, params);
+  rep.engine = made;
+  rep.warnings = made.warnings;
+  rep.input_points = mesh.vertex_count();
+  rep.times.remesh = made.seconds;
+  Engined engined;
+  engined.input = mesh.points;
+  engined.input_colour.resize(2 * mesh.points.size());
+  for (std::size_t v = 0; v < mesh.vertex_count(); ++v) {
+    const Rgba c = sample(image, mesh.points[2 * v], mesh.points[2 * v + 1]);
+    std::copy(c.begin(), c.end(), engined.input_colour.begin() + static_cast<std::ptrdiff_t>(4 * v));
+  }
+  engined.todo.resize(d.kept.size());
+  for (std::size_t i = 0; i < d.kept.size(); ++i) engined.todo[i] = d.kept[i] ? Pending::yes : Pending::no;
+  engined.mesh = std::move(mesh);
+  return finish(image, d, params, std::move(rep), std::move(engined), cancel, progress);
 }
 
 

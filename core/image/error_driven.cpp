@@ -12,6 +12,7 @@
 #include <cmath>
 #include <limits>
 #include <queue>
+#include <unordered_map>
 
 #include "core/errors.h"
 #include "core/progress.h"
@@ -43,6 +44,8 @@ struct Candidate {
 
 // Below this squared RGB error (a hundredth of a level) a pixel counts as reproduced.
 constexpr float kReproduced = 1e-4f;
+// The least lowering of two faces' squared error that makes a data-dependent flip worth it.
+constexpr double kMinGain = 1e-6;
 
 }  // namespace
 
@@ -53,6 +56,7 @@ struct GreedyInserter::State {
   int w = 0, h = 0;
   Cdt cdt;
   std::vector<std::uint8_t> initial_mask;
+  Plc outline;  // the boundary triangulation's input
   std::size_t initial = 0;
   std::vector<std::uint32_t> order;
   // Per pixel: the current squared RGB error, -1 for pixels no domain face has covered yet.
@@ -138,6 +142,104 @@ struct GreedyInserter::State {
     if (worst > kReproduced) queue.push({worst, worst_pixel, f->info().stamp, f});
   }
 
+  // The boundary triangulation (points with their colours, constraints) into `t`.
+  void build_outline(Cdt& t) const {
+    std::vector<Cdt::Vertex_handle> handles(outline.point_count());
+    Face hint;
+    for (std::size_t k = 0; k < outline.point_count(); ++k) {
+      handles[k] = t.insert(Point(outline.points[2 * k], outline.points[2 * k + 1]), hint);
+      handles[k]->info() = colour(pixel_at(handles[k]->point()));
+      hint = handles[k]->face();
+    }
+    for (std::size_t k = 0; 2 * k + 1 < outline.segments.size(); ++k) {
+      const auto a = handles[static_cast<std::size_t>(outline.segments[2 * k])], b = handles[static_cast<std::size_t>(outline.segments[2 * k + 1])];
+      if (a != b) t.insert_constraint(a, b);
+    }
+  }
+
+  // The squared RGB error over the kept pixels a face covers (closed: a pixel on an edge counts for
+  // both faces), with the vertices' sampled colours.
+  template <class T>
+  double face_error(Face f, const T* px) const {
+    RasterPoint p[3];
+    const std::array<float, 3>* c[3];
+    for (int k = 0; k < 3; ++k) {
+      p[k] = {f->vertex(k)->point().x(), h - f->vertex(k)->point().y()};
+      c[k] = &f->vertex(k)->info();
+    }
+    double sum = 0;
+    rasterize_spans(p[0], p[1], p[2], w, h, [&](int row, int x0, int x1, double l0, double l1, double d0, double d1) {
+      const std::size_t base = static_cast<std::size_t>(row) * static_cast<std::size_t>(w);
+      const std::uint8_t* kept = domain.kept.data() + base;
+      const T* pix = px + 4 * base;
+      double v[3], g[3];
+      for (int k = 0; k < 3; ++k) {
+        const double a = (*c[0])[k], b = (*c[1])[k], e = (*c[2])[k];
+        v[k] = l0 * a + l1 * b + (1.0 - l0 - l1) * e;
+        g[k] = d0 * (a - e) + d1 * (b - e);
+      }
+      for (int x = x0; x <= x1; ++x, v[0] += g[0], v[1] += g[1], v[2] += g[2]) {
+        if (!kept[x]) continue;
+        const T* q = pix + 4 * x;
+        const double e0 = v[0] - q[0], e1 = v[1] - q[1], e2 = v[2] - q[2];
+        sum += e0 * e0 + e1 * e1 + e2 * e2;
+      }
+    });
+    return sum;
+  }
+
+  // Data-dependent triangulation (Dyn, Levin & Rippa 1990; Yu, Morse & Sederberg 2001): flips of
+  // unconstrained interior edges of convex quadrilaterals whenever the flip lowers the two faces'
+  // error, until none does. Each flip lowers the sum of the faces' errors, so it ends.
+  template <class T>
+  std::size_t improve_by_flips(Cdt& t, const T* px, const engines::CancelFlag* cancel) const {
+    using Vertex = Cdt::Vertex_handle;
+    using Pair = std::pair<Vertex, Vertex>;
+    // The result depends on the order of the flips, and CGAL's face numbering on how points were
+    // located: edges are taken in the order of their vertices' pixels, so that the result does not.
+    auto key = [&](const Pair& e) {
+      const std::size_t u = pixel_at(e.first->point()), v = pixel_at(e.second->point());
+      return std::pair{std::min(u, v), std::max(u, v)};
+    };
+    auto later_first = [&](const Pair& x, const Pair& y) { return key(x) > key(y); };
+    std::vector<Pair> stack;
+    for (auto e = t.finite_edges_begin(); e != t.finite_edges_end(); ++e)
+      stack.emplace_back(e->first->vertex(t.cw(e->second)), e->first->vertex(t.ccw(e->second)));
+    std::sort(stack.begin(), stack.end(), later_first);  // popped from the back: the smallest first
+    std::size_t flips = 0, checked = 0;
+    while (!stack.empty()) {
+      if ((++checked & 4095) == 0) engines::check_cancel(cancel);
+      const auto [b, c] = stack.back();
+      stack.pop_back();
+      Face f;
+      int i = 0;
+      if (!t.is_edge(b, c, f, i) || t.is_constrained({f, i})) continue;
+      Face g = f->neighbor(i);
+      if (t.is_infinite(f) || t.is_infinite(g) || !in_domain(f) || !in_domain(g)) continue;
+      const Vertex a = f->vertex(i), d = g->vertex(t.mirror_index(f, i));
+      // Convex: b and c strictly on either side of the new diagonal a-d.
+      const auto ob = CGAL::orientation(a->point(), d->point(), b->point()), oc = CGAL::orientation(a->point(), d->point(), c->point());
+      if (ob == CGAL::COLLINEAR || oc == CGAL::COLLINEAR || ob == oc) continue;
+      const double before = face_error(f, px) + face_error(g, px);
+      if (before <= kMinGain) continue;
+      t.flip(f, i);
+      const double after = face_error(f, px) + face_error(g, px);
+      // A real gain, not rounding (the sums differ by ~1e-28 with the corners' order): otherwise
+      // noise could flip an edge back and forth for ever.
+      if (before - after > std::max(kMinGain, 1e-9 * before)) {
+        ++flips;
+        Pair wings[4] = {{a, b}, {b, d}, {d, c}, {c, a}};
+        std::sort(std::begin(wings), std::end(wings), later_first);
+        for (const Pair& e : wings) stack.push_back(e);
+      } else {
+        Face back;
+        int k = 0;
+        if (t.is_edge(a, d, back, k)) t.flip(back, k);  // undo
+      }
+    }
+    return flips;
+  }
+
   template <class T>
   void insert_one(const T* px) {
     while (!queue.empty()) {
@@ -173,19 +275,8 @@ GreedyInserter::GreedyInserter(const Image& image, const PixelDomain& domain, co
     if (domain.boundary[i]) s.initial_mask[i] = 2;
   ImageMeshParams outline = params;
   outline.strategy = Strategy::Error;  // no contrast breaks a boundary run
-  const engines::MeshRequest request = remesh_request(image, domain, s.initial_mask, outline);
-  const Plc& plc = request.input;
-  std::vector<Cdt::Vertex_handle> handles(plc.point_count());
-  Face hint;
-  for (std::size_t k = 0; k < plc.point_count(); ++k) {
-    handles[k] = s.cdt.insert(Point(plc.points[2 * k], plc.points[2 * k + 1]), hint);
-    handles[k]->info() = s.colour(s.pixel_at(handles[k]->point()));
-    hint = handles[k]->face();
-  }
-  for (std::size_t k = 0; 2 * k + 1 < plc.segments.size(); ++k) {
-    const auto a = handles[static_cast<std::size_t>(plc.segments[2 * k])], b = handles[static_cast<std::size_t>(plc.segments[2 * k + 1])];
-    if (a != b) s.cdt.insert_constraint(a, b);
-  }
+  s.outline = remesh_request(image, domain, s.initial_mask, outline).input;
+  s.build_outline(s.cdt);
   s.initial = s.cdt.number_of_vertices();
   s.error.assign(domain.kept.size(), -1.0f);
   image.for_pixels([&](const auto* px) {
@@ -197,6 +288,7 @@ GreedyInserter::GreedyInserter(const Image& image, const PixelDomain& domain, co
 GreedyInserter::~GreedyInserter() = default;
 
 std::size_t GreedyInserter::initial_count() const { return state_->initial; }
+std::size_t GreedyInserter::outline_segments() const { return state_->outline.segments.size() / 2; }
 std::size_t GreedyInserter::vertex_count() const { return state_->cdt.number_of_vertices(); }
 bool GreedyInserter::exhausted() const { return state_->queue.empty(); }
 const std::vector<std::uint32_t>& GreedyInserter::order() const { return state_->order; }
@@ -242,6 +334,49 @@ void GreedyInserter::insert_until_psnr(double psnr_db, std::size_t max_vertices,
   });
 }
 
+Mesh GreedyInserter::triangulation(std::size_t vertices, bool data_dependent, std::size_t* flips, const engines::CancelFlag* cancel) const {
+  const State& s = *state_;
+  if (vertices < s.initial || vertices > vertex_count())
+    throw InvalidArgumentError("no greedy mesh with " + std::to_string(vertices) + " vertices (" + std::to_string(s.initial) + ".." +
+                               std::to_string(vertex_count()) + " inserted so far)");
+  Cdt t;
+  s.build_outline(t);
+  Face hint;
+  for (std::size_t k = 0; k < vertices - s.initial; ++k) {
+    const std::uint32_t i = s.order[k];
+    const auto centre = pixel_center(s.image, static_cast<int>(i % static_cast<std::uint32_t>(s.w)), static_cast<int>(i / static_cast<std::uint32_t>(s.w)));
+    const auto v = t.insert(Point(centre[0], centre[1]), hint);
+    v->info() = s.colour(i);
+    hint = v->face();
+  }
+  std::size_t made = 0;
+  if (data_dependent) s.image.for_pixels([&](const auto* px) { made = s.improve_by_flips(t, px, cancel); });
+  if (flips) *flips = made;
+  Mesh mesh;
+  mesh.dimension = 2;
+  mesh.cell_dimension = 2;
+  std::unordered_map<const void*, Index> id;
+  id.reserve(t.number_of_vertices());
+  for (auto v = t.finite_vertices_begin(); v != t.finite_vertices_end(); ++v) {
+    id.emplace(&*v, static_cast<Index>(mesh.points.size() / 2));
+    mesh.points.push_back(v->point().x());
+    mesh.points.push_back(v->point().y());
+  }
+  // Cells in a canonical order (each starting at its smallest vertex, counter-clockwise, sorted),
+  // independent of how CGAL numbered the faces.
+  std::vector<std::array<Index, 3>> cells;
+  for (auto f = t.finite_faces_begin(); f != t.finite_faces_end(); ++f) {
+    if (!s.in_domain(Face(f))) continue;
+    std::array<Index, 3> c{id.at(&*f->vertex(0)), id.at(&*f->vertex(1)), id.at(&*f->vertex(2))};
+    std::rotate(c.begin(), std::min_element(c.begin(), c.end()), c.end());
+    cells.push_back(c);
+  }
+  std::sort(cells.begin(), cells.end());
+  mesh.cells.reserve(3 * cells.size());
+  for (const auto& c : cells) mesh.cells.insert(mesh.cells.end(), c.begin(), c.end());
+  return mesh;
+}
+
 std::vector<std::uint8_t> GreedyInserter::mask(std::size_t vertices) const {
   const State& s = *state_;
   if (vertices < s.initial || vertices > vertex_count())
@@ -279,9 +414,19 @@ ImageMeshResult mesh_error_driven(const Image& image, const PixelDomain& domain,
   ImageMeshParams remesh = params;
   remesh.strategy = Strategy::Error;
   std::size_t meshes = 0;
+  const bool direct = params.flips && params.remesh.min_angle == 0 && params.remesh.max_area == 0;
   auto make = [&](std::size_t vertices, Progress* part) {
     ++meshes;
-    ImageMeshResult r = remesh_image(image, domain, greedy.mask(vertices), remesh, cancel, part);
+    if (!direct) return remesh_image(image, domain, greedy.mask(vertices), remesh, cancel, part);
+    const auto made_at = std::chrono::steady_clock::now();
+    std::size_t flips = 0;
+    Mesh mesh = greedy.triangulation(vertices, true, &flips, cancel);
+    engines::MeshReport made;
+    made.engine = "greedy";
+    made.options = "its own constrained triangulation, " + std::to_string(flips) + " data-dependent edge flips";
+    made.seconds = seconds(made_at);
+    ImageMeshResult r = colour_image_mesh(image, domain, greedy.mask(vertices), remesh, std::move(mesh), made, cancel, part);
+    r.report.constraints = greedy.outline_segments();
     return r;
   };
   ImageMeshResult result;

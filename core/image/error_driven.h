@@ -17,6 +17,7 @@
 
 #include "core/engines/mesher.h"
 #include "core/image/image.h"
+#include "core/mesh.h"
 
 namespace amesh::image {
 
@@ -36,6 +37,8 @@ class GreedyInserter {
   GreedyInserter(const GreedyInserter&) = delete;
   GreedyInserter& operator=(const GreedyInserter&) = delete;
 
+  // Constraint segments of the boundary triangulation.
+  std::size_t outline_segments() const;
   // Vertices of the boundary triangulation (the smallest mesh) and of the current one.
   std::size_t initial_count() const;
   std::size_t vertex_count() const;
@@ -56,6 +59,10 @@ class GreedyInserter {
   // 2 on every boundary pixel, 1 on inserted interior pixels, kMaskBoundaryPoint on inserted
   // boundary pixels.
   std::vector<std::uint8_t> mask(std::size_t vertices) const;
+  // The triangulation of the prefix with `vertices` vertices (its faces in the domain, counter-
+  // clockwise; vertices at pixel centres), optionally improved by data-dependent edge flips (their
+  // count in `flips`). Polls `cancel`.
+  Mesh triangulation(std::size_t vertices, bool data_dependent, std::size_t* flips = nullptr, const engines::CancelFlag* cancel = nullptr) const;
   // Pixel indices (row * width + x) in insertion order, after the initial ones.
   const std::vector<std::uint32_t>& order() const;
 

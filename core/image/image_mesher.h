@@ -149,6 +149,10 @@ struct ImageMeshParams {
   // kPsnrSearchTolerance) whose mesh reaches it.
   std::size_t vertices = 0;
   double psnr_db = 0.0;
+  // Error strategy without quality bounds: the greedy triangulation itself, improved by
+  // data-dependent edge flips, instead of the engine's constrained Delaunay triangulation of the
+  // chosen pixels (quality bounds always go to the engine, whose refinement needs Delaunay).
+  bool flips = true;
   RemeshOptions remesh;
 };
 
@@ -215,6 +219,13 @@ engines::MeshRequest remesh_request(const Image& image, const PixelDomain& domai
 // Stages 5-8 for a given importance mask: remesh, colours, classes, fidelity.
 ImageMeshResult remesh_image(const Image& image, const PixelDomain& domain, const std::vector<std::uint8_t>& important,
                              const ImageMeshParams& params, const engines::CancelFlag* cancel = nullptr, Progress* progress = nullptr);
+
+// Stages 7-8 for a triangle mesh over the pixel centres made without the engine (the error
+// strategy's data-dependent triangulation): colours, fidelity, classes; `made` describes how it was
+// made (the report's engine section).
+ImageMeshResult colour_image_mesh(const Image& image, const PixelDomain& domain, const std::vector<std::uint8_t>& important,
+                                  const ImageMeshParams& params, Mesh mesh, const engines::MeshReport& made,
+                                  const engines::CancelFlag* cancel = nullptr, Progress* progress = nullptr);
 
 // Least-squares vertex colours of a 2D mesh over the image (VertexColours::Fitted): the RGBA
 // colours minimising the squared differences between their linear interpolation and the image over
