@@ -1,7 +1,8 @@
 // Both image meshing strategies side by side in one run, on the shared images at the threshold
 // method's vertex counts (issue 13's table): the threshold method, greedy insertion with sampled
-// colours (our reproduction of the issue's greedy anchor), the error-driven strategy as it runs by
-// default (fitted colours), and with a 20-degree minimum angle. Then the speed row: the 1-megapixel
+// colours and the engine's Delaunay triangulation (our reproduction of the issue's greedy anchor),
+// with fitted colours, with data-dependent flips too (the default), and with a 20-degree minimum
+// angle. Then the speed row: the 1-megapixel
 // Tux redraw to 28,322 vertices after decoding, against the threshold pipeline on the same image,
 // medians of five runs. Last, a dithered image (Floyd-Steinberg to 2 levels per channel of the
 // BrainT1 slice): the worst case of the threshold method, which keeps half its pixels.
@@ -33,10 +34,11 @@ struct Row {
 
 double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
-ImageMeshParams error_params(std::size_t vertices, VertexColours colours = VertexColours::Auto, double min_angle = 0) {
+ImageMeshParams error_params(std::size_t vertices, VertexColours colours = VertexColours::Auto, double min_angle = 0, bool flips = true) {
   ImageMeshParams p;
   p.strategy = Strategy::Error;
   p.vertices = vertices;
+  p.flips = flips;
   p.remesh.colours = colours;
   p.remesh.min_angle = min_angle;
   return p;
@@ -91,8 +93,8 @@ int main(int argc, char** argv) {
                       {"BrainProtonDensitySlice.png", 8, 12714, 34.91},
                       {"tux_lewing_logo.png", 8, 12739, 44.29},
                       {"tux-large_garrett_cc0.png", 4, 28322, 55.57}};
-  std::printf("| image | vertices | threshold method | greedy anchor (issue) | greedy, sampled colours | error-driven (fitted) | error-driven, min angle 20 (same total) | error-driven time |\n");
-  std::printf("|---|---|---|---|---|---|---|---|\n");
+  std::printf("| image | vertices | threshold method | greedy anchor (issue) | greedy, sampled colours | + fitted colours | + data-dependent flips (default) | min angle 20 (same total) | time |\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|\n");
   try {
     for (const Row& row : rows) {
       const Image image = io::read_image(data + "/images/" + row.file);
@@ -100,15 +102,16 @@ int main(int argc, char** argv) {
       ImageMeshParams t;
       t.threshold_percent = row.threshold;
       const ImageMeshResult th = pipeline.run(t);
-      const ImageMeshResult sampled = pipeline.run(error_params(row.vertices, VertexColours::Sampled));
+      const ImageMeshResult sampled = pipeline.run(error_params(row.vertices, VertexColours::Sampled, 0, false));
+      const ImageMeshResult fitted_only = pipeline.run(error_params(row.vertices, VertexColours::Fitted, 0, false));
       ImagePipeline fresh(image);
       const auto start = Clock::now();
       const ImageMeshResult fitted = fresh.run(error_params(row.vertices));
       const double took = seconds_since(start);
       const ImageMeshResult angle = at_total(pipeline, row.vertices, 20);
-      std::printf("| %s, %g %% | %zu | %.2f dB (%zu vertices) | %.2f dB | %.2f dB | %.2f dB | %.2f dB (%zu vertices, %zu Steiner, min angle %.1f) | %.3f s |\n", row.file,
+      std::printf("| %s, %g %% | %zu | %.2f dB (%zu vertices) | %.2f dB | %.2f dB | %.2f dB | %.2f dB | %.2f dB (%zu vertices, %zu Steiner, min angle %.1f) | %.3f s |\n", row.file,
                   row.threshold, row.vertices, th.report.fidelity.psnr_db, th.report.vertices, row.anchor, sampled.report.fidelity.psnr_db,
-                  fitted.report.fidelity.psnr_db, angle.report.fidelity.psnr_db, angle.report.vertices, angle.report.steiner_points,
+                  fitted_only.report.fidelity.psnr_db, fitted.report.fidelity.psnr_db, angle.report.fidelity.psnr_db, angle.report.vertices, angle.report.steiner_points,
                   angle.report.min_angle, took);
       std::fflush(stdout);
     }
