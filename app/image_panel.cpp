@@ -579,30 +579,19 @@ void ImagePanel::run_preview() {
     return;
   }
   const bool error = params.strategy == image::Strategy::Error;
-  std::size_t before = pipeline_->important_before();
-  image::ImageMeshReport greedy_report;
-  if (error) {
-    image::GreedyInserter& greedy = pipeline_->greedy(params);
-    before = params.vertices ? std::min(params.vertices, greedy.vertex_count()) : 0;
-    greedy_report.budget = params.vertices;
-    greedy_report.greedy_initial = greedy.initial_count();
-    greedy_report.greedy_psnr = before ? greedy.running_psnr(before) : 0.0;
-  }
+  const std::size_t before = pipeline_->important_before();
   auto picture = item->image;
   const ItemId id = item_;
-  preview_jobs_->start("preview", [this, picture, domain, mask, params, id, before, error, greedy_report](Progress& progress) -> JobRunner::Apply {
+  preview_jobs_->start("preview", [this, picture, domain, mask, params, id, before, error](Progress& progress) -> JobRunner::Apply {
     std::shared_ptr<image::ImageMeshResult> result;
-    if (error && params.psnr_db > 0) {
-      // The PSNR target's search meshes several prefixes: a greedy run of its own, here.
+    if (error) {
+      // The error strategy's mesh is its own triangulation (flips) or the PSNR search's: a greedy
+      // run of its own here (the panel's inserter serves the overlay on the GUI thread), so the
+      // preview is exactly what Create mesh makes.
       result = std::make_shared<image::ImageMeshResult>(image::mesh_image(*picture, params, nullptr, &progress));
     } else {
       result = std::make_shared<image::ImageMeshResult>(image::remesh_image(*picture, *domain, *mask, params, nullptr, &progress));
       result->report.important_before = before;
-      if (error) {
-        result->report.budget = greedy_report.budget;
-        result->report.greedy_initial = greedy_report.greedy_initial;
-        result->report.greedy_psnr = greedy_report.greedy_psnr;
-      }
     }
     return [this, result, id] {
       if (id != item_) return;

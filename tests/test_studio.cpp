@@ -106,6 +106,7 @@ class TestStudio : public QObject {
     QTRY_COMPARE(panel->important_count(), std::size_t{1500});
     QTRY_VERIFY(panel->preview_report() && panel->preview_report()->vertices == 1500);
     QCOMPARE(panel->preview_report()->colours, image::VertexColours::Fitted);
+    const double preview_psnr = panel->preview_report()->fidelity.psnr_db;
     QTest::mouseClick(panel->create_button(), Qt::LeftButton);
     QVERIFY(wait_idle(*w));
     QCOMPARE(w->document()->size(), std::size_t{2});
@@ -114,9 +115,11 @@ class TestStudio : public QObject {
     // The same mesh as the CLI's.
     const QString cli_out = QString::fromStdString(dir.file("cli.vtu"));
     QProcess cli;
-    cli.start(AMESH_BINARY, {"image", picture, "-o", cli_out, "--strategy", "error", "--vertices", "1500"});
+    cli.start(AMESH_BINARY, {"image", picture, "-o", cli_out, "--strategy", "error", "--vertices", "1500", "--json"});
     QVERIFY(cli.waitForFinished(60000));
     QCOMPARE(cli.exitCode(), 0);
+    // The preview showed exactly the mesh the CLI makes (its fidelity to the last digit).
+    QCOMPARE(QJsonDocument::fromJson(cli.readAllStandardOutput()).object()["psnr_db"].toDouble(), preview_psnr);
     const Mesh from_cli = io::read_mesh(cli_out.toStdString());
     QVERIFY(from_cli.points == made.mesh->points);
     QVERIFY(from_cli.cells == made.mesh->cells);
