@@ -630,7 +630,7 @@ from read_plc (.poly) or plc_from_surface.)")
   m.def("mesh_image", [](const py::object& source, double threshold, int thinning, const std::string& mode, double min_angle,
                          double max_area, int classes, const std::vector<std::string>& ignore, bool ignore_transparent,
                          bool auto_background, const std::string& engine, const std::string& strategy, std::size_t vertices,
-                         double psnr, const std::string& colours) {
+                         double psnr, const std::string& colours, bool flips) {
     image::Image img;
     if (py::isinstance<py::str>(source) || py::hasattr(source, "__fspath__")) {
       const std::string path = py::str(py::module_::import("os").attr("fsdecode")(source));
@@ -647,6 +647,7 @@ from read_plc (.poly) or plc_from_surface.)")
       throw InvalidArgumentError("vertices and psnr belong to strategy='error'");
     p.vertices = vertices;
     p.psnr_db = psnr;
+    p.flips = flips;
     p.remesh.colours = image::parse_vertex_colours(colours);
     p.threshold_percent = threshold;
     p.thinning_iterations = thinning;
@@ -667,11 +668,13 @@ from read_plc (.poly) or plc_from_surface.)")
   }, py::arg("image"), py::arg("threshold") = 4.0, py::arg("thinning") = 0, py::arg("mode") = "fill", py::arg("min_angle") = 0.0,
         py::arg("max_area") = 0.0, py::arg("classes") = 0, py::arg("ignore") = std::vector<std::string>{},
         py::arg("ignore_transparent") = true, py::arg("auto_background") = false, py::arg("engine") = "cgal2d",
-        py::arg("strategy") = "threshold", py::arg("vertices") = 0, py::arg("psnr") = 0.0, py::arg("colours") = "auto",
+        py::arg("strategy") = "threshold", py::arg("vertices") = 0, py::arg("psnr") = 0.0, py::arg("colours") = "auto", py::arg("flips") = true,
         R"(Meshes an image (a file path, or an array (h, w[, c]) of uint8, uint16 or floats in 0..1): the
 thesis' threshold method (strategy="threshold", threshold, thinning) or error-driven greedy insertion
 (strategy="error" with vertices=N, every vertex counted, or psnr=DB, the fewest vertices reaching it).
 colours: "sampled", "fitted" (least squares) or "auto" (sampled for threshold, fitted for error).
+flips: the error strategy's own triangulation with data-dependent edge flips (False: the engine's
+Delaunay triangulation of the chosen pixels).
 Returns (mesh, report) with the vertex and cell colours as point/cell data "color" and the report's
 fidelity (psnr_db) computed with those colours.)");
 

@@ -266,6 +266,9 @@ class Images(unittest.TestCase):
         self.assertEqual(report["strategy"], "error")
         self.assertEqual(report["vertex_colours"], "fitted")
         self.assertGreater(report["psnr_db"], 38.12 + 1)  # the greedy anchor plus 1 dB
+        d, dreport = amesh.mesh_image(path, strategy="error", vertices=11652, flips=False)
+        self.assertEqual(d.vertex_count, 11652)
+        self.assertLess(dreport["psnr_db"], report["psnr_db"])  # the flips help
         t, treport = amesh.mesh_image(path, strategy="error", psnr=35)
         self.assertGreaterEqual(treport["psnr_db"], 35)
         self.assertLess(t.vertex_count, 11652)
