@@ -56,6 +56,9 @@ for target in build/fuzz/fuzz/fuzz_*; do
     # Seeds: a 4 x 4 two-colour image (fill) and a 6 x 3 one with transparency (holes, classes).
     printf '\x03\x03\x04\x00\x00\x00\x00\x00\xff\x00\x00\xff\x00\x00\xff\xff' >"$corpus/two_colours"
     printf '\x05\x02\x08\x01\x0d\x02\x00\x00\x10\x20\x30\x00\xf0\xe0\xd0\xff\x80\x80\x80\x80' >"$corpus/transparent"
+    # And the error-driven strategy: an 8 x 8 image, a budget of 17 vertices (and a PSNR target).
+    printf '\x07\x07\x00\x00\x60\x00\x10\x00\x10\x90\x30\xff\xf0\x20\xd0\xff\x80\x40\x00\xff' >"$corpus/error_budget"
+    printf '\x07\x07\x00\x00\xc0\x80\x19\x00\x10\x90\x30\xff\xf0\x20\xd0\xff\x80\x40\x00\xff' >"$corpus/error_psnr"
   fi
   log="$work/$name.log"
   # VTK's XML reader allocates what a (compressed) header claims before it reads the data; that
