@@ -24,6 +24,7 @@
 #include <cmath>
 
 #include "core/engines/mesher.h"
+#include "core/errors.h"
 #include "core/image/error_driven.h"
 
 namespace amesh::app {
@@ -294,7 +295,7 @@ void ImagePanel::build() {
   connect(curves_, &QPushButton::clicked, this, &ImagePanel::compute_curves);
   connect(rate_chart_, &views::RateChart::point_clicked, this, [this](int series, int index) {
     const Item* item = doc_->find(item_);
-    if (!item) return;
+    if (!item || curves_item_ != item_) return;  // curves of another image
     const views::RatePoint& point = rate_chart_->curve(series)[static_cast<std::size_t>(index)];
     image::ImageMeshParams p = params_from_widgets();
     if (series == 0) {
@@ -304,7 +305,7 @@ void ImagePanel::build() {
       p.psnr_db = 0;
     } else {
       p.strategy = image::Strategy::Error;
-      p.vertices = static_cast<std::size_t>(point.vertices);
+      p.vertices = static_cast<std::size_t>(point.parameter);  // the budget (vertices may hold Steiner points too)
       p.psnr_db = 0;
     }
     ops_->set_image_params(item_, p);
@@ -362,6 +363,13 @@ void ImagePanel::set_item(ItemId id) {
   if (new_id == item_ && new_id != 0) return;
   item_ = new_id;
   has_preview_ = false;
+  if (curves_item_ != item_) {
+    rate_chart_->set_curves({}, {});
+    rate_chart_->set_current(0, 0);
+    curves_item_ = 0;
+    curves_params_.reset();
+    curves_label_->setText("Both strategies' PSNR over vertices for the selected image: press Compute curves.");
+  }
   scene_->set_preview(0, nullptr);
   setEnabled(item_ != 0);
   if (!item_) {
@@ -380,6 +388,7 @@ void ImagePanel::load_from_item() {
   title_->setText(QStringLiteral("<b>%1</b>: %2 x %3 pixels").arg(item->name.toHtmlEscaped()).arg(item->image->width).arg(item->image->height));
   if (pipeline_item_ != item_) {
     pipeline_ = std::make_unique<image::ImagePipeline>(*item->image);
+    pipeline_->set_insertion_time_limit(0.1);  // the overlay's greedy insertion, in slices
     set_min_budget(3);
     pipeline_item_ = item_;
   }
@@ -414,9 +423,15 @@ void ImagePanel::set_min_budget(std::size_t vertices) {
   min_budget_ = std::max<std::size_t>(3, vertices);
   const bool was = loading_;
   loading_ = true;
+  const int before = budget_spin_->value();
   budget_spin_->setMinimum(static_cast<int>(std::min<std::size_t>(min_budget_, 2000000000)));
   budget_slider_->setValue(position_of_budget(static_cast<std::size_t>(budget_spin_->value())));
   loading_ = was;
+  // A budget the spin box had to raise goes to the document too (after this update, not inside it).
+  const Item* item = doc_->find(item_);
+  if (budget_spin_->value() != before && item && item->params.strategy == image::Strategy::Error && item->params.vertices > 0 &&
+      item->params.vertices < min_budget_)
+    QTimer::singleShot(0, this, [this] { push_params(); });
 }
 
 void ImagePanel::update_strategy_rows() {
@@ -540,7 +555,11 @@ void ImagePanel::refresh_overlay() {
     }
     overlay_ms_ = static_cast<double>(timer.nsecsElapsed()) * 1e-6;
     overlay_threshold_ = item->params.threshold_percent;
-    if (error) {
+    // A long insertion goes on in slices between events: the overlay grows, the window stays live.
+    if (pipeline_->insertion_pending()) schedule_overlay();
+    if (error && pipeline_->insertion_pending()) {
+      important_label_->setText(QStringLiteral("inserting... %1 vertices so far (%2 boundary)").arg(count(pipeline_->greedy(item->params).vertex_count()), count(boundary)));
+    } else if (error) {
       important_label_->setText(QStringLiteral("%1 vertices (%2 boundary), %3 sampled (%4 ms)")
                                     .arg(count(vertices), count(boundary),
                                          std::isfinite(running) ? number(running, 2) + " dB" : QStringLiteral("exact"), number(overlay_ms_, 1)));
@@ -570,8 +589,12 @@ void ImagePanel::run_preview() {
   std::shared_ptr<image::PixelDomain> domain;
   std::shared_ptr<std::vector<std::uint8_t>> mask;
   try {
-    domain = std::make_shared<image::PixelDomain>(pipeline_->domain(params.layers));
-    mask = std::make_shared<std::vector<std::uint8_t>>(pipeline_->important(params));
+    if (params.strategy == image::Strategy::Threshold) {  // (the error strategy's job makes its own)
+      domain = std::make_shared<image::PixelDomain>(pipeline_->domain(params.layers));
+      mask = std::make_shared<std::vector<std::uint8_t>>(pipeline_->important(params));
+    } else if (params.vertices > 0 && params.vertices < min_budget_) {
+      throw InvalidArgumentError("the budget is below the boundary's vertices");
+    }
   } catch (const std::exception&) {
     scene_->set_preview(0, nullptr);  // the overlay's label says what is wrong
     has_preview_ = false;
@@ -655,6 +678,10 @@ void ImagePanel::compute_curves() {
   const image::ImageMeshParams params = item->params;
   auto picture = item->image;
   const ItemId id = item_;
+  if (curve_jobs_->busy()) {
+    curves_label_->setText("Still computing the curves (of the image selected when they started).");
+    return;
+  }
   curves_->setEnabled(false);
   curves_label_->setText("Computing...");
   curve_jobs_->start("rate-distortion curves", [this, picture, params, id](Progress& progress) -> JobRunner::Apply {
@@ -697,8 +724,12 @@ void ImagePanel::compute_curves() {
     const double seconds = static_cast<double>(timer.elapsed()) / 1000.0;
     return [this, th, er, id, params, seconds] {
       curves_->setEnabled(true);
-      if (id != item_) return;
+      if (id != item_) {
+        curves_label_->setText("The curves were for another image: press Compute curves again.");
+        return;
+      }
       rate_chart_->set_curves(*th, *er);
+      curves_item_ = id;
       curves_params_ = params;
       curves_label_->setText(QStringLiteral("%1 meshes in %2 s, for these layers, mode and colours").arg(th->size() + er->size()).arg(number(seconds, 1)));
     };

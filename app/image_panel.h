@@ -142,6 +142,7 @@ class ImagePanel : public QWidget {
   QPushButton* curves_;
   QLabel* curves_label_;
   std::optional<image::ImageMeshParams> curves_params_;  // what the shown curves were computed for
+  ItemId curves_item_ = 0;                               // and for which image
   QSlider* threshold_slider_;
   QDoubleSpinBox* threshold_spin_;
   QSpinBox* thinning_;

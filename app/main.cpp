@@ -9,7 +9,9 @@
 #include <QFileInfo>
 #include <QTimer>
 
+#include <cmath>
 #include <cstdio>
+#include <string>
 #include <functional>
 #include <memory>
 
@@ -111,6 +113,25 @@ int main(int argc, char** argv) {
   parser.process(app);
   auto option = [&parser](const char* name) { return parser.isSet(QString::fromLatin1(name)); };
   auto value = [&parser](const char* name) { return parser.value(QString::fromLatin1(name)); };
+
+  // Numbers for the first image: refused before the window opens when they are not numbers.
+  for (const char* name : {"vertices", "psnr", "threshold"}) {
+    bool ok = true;
+    if (option(name)) {
+      const double v = value(name).toDouble(&ok);
+      ok = ok && v > 0 && (std::string(name) != "vertices" || v == std::floor(v));
+      if (std::string(name) == "threshold") ok = ok || value(name).toDouble() == 0.0;
+    }
+    if (!ok) {
+      std::fprintf(stderr, "amesh-studio: --%s needs a positive number%s, not '%s'\n", name, std::string(name) == "vertices" ? " (whole)" : "",
+                   qPrintable(value(name)));
+      return 1;
+    }
+  }
+  if (option("vertices") && option("psnr")) {
+    std::fprintf(stderr, "amesh-studio: --vertices and --psnr exclude each other (a budget or a target)\n");
+    return 1;
+  }
 
   auto* window = new MainWindow;
   window->setAttribute(Qt::WA_DeleteOnClose);

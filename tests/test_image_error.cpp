@@ -145,8 +145,6 @@ class TestImageError : public QObject {
     ImageMeshParams both = budget(100);
     both.psnr_db = 30;
     QVERIFY_THROWS_EXCEPTION(InvalidArgumentError, mesh_image(img, both));
-    ImageMeshParams neither = budget(0);
-    QVERIFY_THROWS_EXCEPTION(InvalidArgumentError, mesh_image(img, neither));
   }
 
   void psnr_target_reached_without_spare_vertices() {
@@ -168,6 +166,41 @@ class TestImageError : public QObject {
     Image tiny = noise(12, 10, 3);
     const ImageMeshResult all = mesh_image(tiny, target(199));
     QVERIFY(std::isinf(all.report.fidelity.psnr_db) || !all.report.warnings.empty());
+  }
+
+  void pipeline_agrees_with_fresh_runs_and_slices_insertion() {
+    const Image img = scene(160, 120);
+    // A PSNR target after a larger budget (the cached inserter holds longer prefixes) gives the
+    // fresh run's mesh.
+    ImagePipeline pipeline(img);
+    pipeline.run(budget(6000));
+    const ImageMeshResult cached = pipeline.run(target(36)), fresh = mesh_image(img, target(36));
+    QCOMPARE(cached.report.vertices, fresh.report.vertices);
+    QVERIFY(cached.mesh.cells == fresh.mesh.cells);
+    // With a time limit the overlay's insertion goes in slices: each call returns the prefix reached
+    // and says whether more is pending; repeated calls get to the budget.
+    ImagePipeline sliced(img);
+    sliced.set_insertion_time_limit(1e-9);  // stops at the first look at the clock (256 insertions)
+    const ImageMeshParams p = budget(3000);
+    std::size_t calls = 0, shown = 0;
+    do {
+      const std::vector<std::uint8_t>& mask = sliced.important(p);
+      std::size_t now = 0;
+      for (const std::uint8_t m : mask) now += (m == 1 || m == kMaskBoundaryPoint);
+      QVERIFY(now >= shown);
+      shown = now;
+      QVERIFY(++calls < 1000);
+    } while (sliced.insertion_pending());
+    QVERIFY(calls > 2);
+    QCOMPARE(sliced.greedy(p).vertex_count(), std::size_t{3000});
+    QVERIFY(sliced.important(p) == ImagePipeline(img).important(p));
+    // Neither a budget nor a target: refused, saying so.
+    try {
+      mesh_image(img, budget(0));
+      QFAIL("neither a budget nor a target was accepted");
+    } catch (const InvalidArgumentError& e) {
+      QVERIFY2(std::string(e.what()).find("needs a vertex budget") != std::string::npos, e.what());
+    }
   }
 
   void psnr_recomputed_independently() {

@@ -24,7 +24,7 @@ namespace {
 
 using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
 struct FaceInfo {
-  std::uint32_t stamp = 0;  // changes whenever the face is made; 0 for faces never scanned
+  std::uint64_t stamp = 0;  // changes whenever the face is made; 0 for faces never scanned
 };
 using VertexBase = CGAL::Triangulation_vertex_base_with_info_2<std::array<float, 3>, Kernel>;
 using FaceBase = CGAL::Triangulation_face_base_with_info_2<FaceInfo, Kernel, CGAL::Constrained_triangulation_face_base_2<Kernel>>;
@@ -37,7 +37,7 @@ using Point = Kernel::Point_2;
 struct Candidate {
   float error;
   std::uint32_t pixel;
-  std::uint32_t stamp;
+  std::uint64_t stamp;
   Face face;
   bool operator<(const Candidate& o) const { return error < o.error || (error == o.error && pixel > o.pixel); }
 };
@@ -65,7 +65,7 @@ struct GreedyInserter::State {
   std::vector<double> totals;  // total after each insertion (totals[k]: initial + k + 1 vertices)
   double initial_total = 0.0;
   std::size_t compared = 0;
-  std::uint32_t next_stamp = 1;
+  std::uint64_t next_stamp = 1;
   std::priority_queue<Candidate> queue;
 
   State(const Image& im, const PixelDomain& d, const ImageMeshParams& params)
@@ -314,24 +314,45 @@ std::size_t GreedyInserter::prefix_reaching(double psnr_db) const {
   return vertex_count();
 }
 
-void GreedyInserter::insert_until_count(std::size_t vertices, const engines::CancelFlag* cancel) {
+namespace {
+
+// Whether `seconds` (> 0) have passed since `start`, looked at every 256 calls.
+struct Deadline {
+  std::chrono::steady_clock::time_point start = std::chrono::steady_clock::now();
+  double seconds = 0;
+  bool passed(std::size_t k) const {
+    return seconds > 0 && (k & 255) == 255 && std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() > seconds;
+  }
+};
+
+}  // namespace
+
+bool GreedyInserter::insert_until_count(std::size_t vertices, const engines::CancelFlag* cancel, double seconds) {
   State& s = *state_;
+  const Deadline deadline{std::chrono::steady_clock::now(), seconds};
+  bool stopped = false;
   s.image.for_pixels([&](const auto* px) {
     for (std::size_t k = 0; s.cdt.number_of_vertices() < vertices && !s.queue.empty(); ++k) {
       if ((k & 1023) == 0) engines::check_cancel(cancel);
+      if ((stopped = deadline.passed(k))) break;
       s.insert_one(px);
     }
   });
+  return !stopped;
 }
 
-void GreedyInserter::insert_until_psnr(double psnr_db, std::size_t max_vertices, const engines::CancelFlag* cancel) {
+bool GreedyInserter::insert_until_psnr(double psnr_db, std::size_t max_vertices, const engines::CancelFlag* cancel, double seconds) {
   State& s = *state_;
+  const Deadline deadline{std::chrono::steady_clock::now(), seconds};
+  bool stopped = false;
   s.image.for_pixels([&](const auto* px) {
     for (std::size_t k = 0; s.cdt.number_of_vertices() < max_vertices && !s.queue.empty() && running_psnr() < psnr_db; ++k) {
       if ((k & 1023) == 0) engines::check_cancel(cancel);
+      if ((stopped = deadline.passed(k))) break;
       s.insert_one(px);
     }
   });
+  return !stopped;
 }
 
 Mesh GreedyInserter::triangulation(std::size_t vertices, bool data_dependent, std::size_t* flips, const engines::CancelFlag* cancel) const {
@@ -407,7 +428,8 @@ ImageMeshResult mesh_error_driven(const Image& image, const PixelDomain& domain,
                                   const engines::CancelFlag* cancel, Progress* progress, std::vector<std::uint8_t>* mask_out) {
   if (!cancel && progress) cancel = progress->cancel_flag();
   const bool budget = params.vertices > 0, target = params.psnr_db > 0;
-  if (budget == target) throw InvalidArgumentError("the error strategy needs either a vertex budget or a PSNR target (dB), not both");
+  if (budget && target) throw InvalidArgumentError("the error strategy takes a vertex budget or a PSNR target (dB), not both");
+  if (!budget && !target) throw InvalidArgumentError("the error strategy needs a vertex budget (vertices > 0) or a PSNR target (dB > 0)");
   if (target && !(params.psnr_db < 1000)) throw InvalidArgumentError("the PSNR target must be a finite number of dB below 1000");
   const auto start = std::chrono::steady_clock::now();
   const auto seconds = [](auto since) { return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count(); };
@@ -456,11 +478,15 @@ ImageMeshResult mesh_error_driven(const Image& image, const PixelDomain& domain,
     double insertion = seconds(start);
     progress_set(progress, 0.3);
     result = make(hi, nullptr);
-    while (!(result.report.fidelity.psnr_db >= params.psnr_db) && !greedy.exhausted()) {
-      const auto more = std::chrono::steady_clock::now();
-      greedy.insert_until_count(hi + hi / 8 + 16, cancel);
-      insertion += seconds(more);
-      hi = greedy.vertex_count();
+    // (An inserter that went further before already holds longer prefixes: those first.)
+    while (!(result.report.fidelity.psnr_db >= params.psnr_db) && (hi < greedy.vertex_count() || !greedy.exhausted())) {
+      const std::size_t next = hi + hi / 8 + 16;
+      if (next > greedy.vertex_count()) {
+        const auto more = std::chrono::steady_clock::now();
+        greedy.insert_until_count(next, cancel);
+        insertion += seconds(more);
+      }
+      hi = std::min(next, greedy.vertex_count());
       result = make(hi, nullptr);
     }
     if (!(result.report.fidelity.psnr_db >= params.psnr_db)) {

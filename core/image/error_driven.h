@@ -44,11 +44,14 @@ class GreedyInserter {
   std::size_t vertex_count() const;
   // True when no compared pixel differs from the triangulation's colours any more.
   bool exhausted() const;
-  // Inserts until the triangulation has `vertices` vertices (or is exhausted). Polls `cancel`.
-  void insert_until_count(std::size_t vertices, const engines::CancelFlag* cancel = nullptr);
+  // Inserts until the triangulation has `vertices` vertices (or is exhausted). Polls `cancel`; with
+  // `seconds` > 0 stops after about that long and returns false (call again to go on).
+  bool insert_until_count(std::size_t vertices, const engines::CancelFlag* cancel = nullptr, double seconds = 0);
   // Inserts until the running PSNR (sampled vertex colours, each compared pixel counted once)
   // reaches `psnr_db`, or the triangulation is exhausted or has `max_vertices` vertices.
-  void insert_until_psnr(double psnr_db, std::size_t max_vertices, const engines::CancelFlag* cancel = nullptr);
+  bool insert_until_psnr(double psnr_db, std::size_t max_vertices, const engines::CancelFlag* cancel = nullptr, double seconds = 0);
+  // An exception other than Cancelled from an insertion (memory) leaves the inserter inconsistent:
+  // throw it away then (ImagePipeline does).
   // The running PSNR of the current triangulation (vertex colours sampled at their pixels), and of
   // the prefix with `vertices` vertices (initial_count() .. vertex_count()).
   double running_psnr() const;

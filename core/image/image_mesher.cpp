@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "core/errors.h"
+#include "core/progress.h"
 #include "core/image/error_driven.h"
 #include "core/image/stage_support.h"
 
@@ -120,24 +121,41 @@ GreedyInserter& ImagePipeline::greedy(const ImageMeshParams& params) {
   return *greedy_;
 }
 
+template <class F>
+decltype(auto) ImagePipeline::guarded(F&& insert) {
+  // An insertion that fails other than by cancellation (memory) leaves the inserter inconsistent.
+  try {
+    return insert();
+  } catch (const Cancelled&) {
+    throw;
+  } catch (...) {
+    greedy_.reset();
+    throw;
+  }
+}
+
 const std::vector<std::uint8_t>& ImagePipeline::important(const ImageMeshParams& params) {
   if (params.strategy == Strategy::Error) {
+    if ((params.vertices > 0) == (params.psnr_db > 0))
+      throw InvalidArgumentError("the error strategy needs a vertex budget or a PSNR target, one of the two");
     GreedyInserter& g = greedy(params);
     if (params.vertices > 0) {
       if (params.vertices < g.initial_count())
         throw InvalidArgumentError("a budget of " + std::to_string(params.vertices) + " vertices is below the " + std::to_string(g.initial_count()) +
                                    " the boundary needs");
-      g.insert_until_count(params.vertices);
+      insertion_pending_ = !guarded([&] { return g.insert_until_count(params.vertices, nullptr, insertion_time_limit_); });
       error_mask_ = g.mask(std::min(params.vertices, g.vertex_count()));
     } else {
       // The overlay's estimate: the running PSNR of sampled colours (mesh_error_driven searches
-      // with the fitted ones, which need fewer vertices). An inserter that went further before
-      // shows its whole sequence.
-      g.insert_until_psnr(params.psnr_db, std::numeric_limits<std::size_t>::max());
+      // with the fitted ones, which need fewer vertices).
+      insertion_pending_ = !guarded([&] {
+        return g.insert_until_psnr(params.psnr_db, std::numeric_limits<std::size_t>::max(), nullptr, insertion_time_limit_);
+      });
       error_mask_ = g.mask(g.prefix_reaching(params.psnr_db));
     }
     return error_mask_;
   }
+  insertion_pending_ = false;
   domain(params.layers);
   const std::pair<double, int> key{params.threshold_percent, params.thinning_iterations};
   if (!mask_key_ || *mask_key_ != key) {
@@ -163,7 +181,7 @@ ImageMeshResult ImagePipeline::run(const ImageMeshParams& params, const engines:
     const auto start = Clock::now();
     GreedyInserter& g = greedy(params);
     const double setup = seconds_since(start);
-    ImageMeshResult result = mesh_error_driven(image_, domain_, g, params, cancel, progress, &error_mask_);
+    ImageMeshResult result = guarded([&] { return mesh_error_driven(image_, domain_, g, params, cancel, progress, &error_mask_); });
     last_error_ = true;
     result.report.times.classify = classified ? classify_seconds_ : 0.0;
     result.report.times.importance += classified ? std::max(0.0, setup - classify_seconds_) : setup;

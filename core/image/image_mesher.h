@@ -270,6 +270,11 @@ class ImagePipeline {
   // colours) reaches params.psnr_db; the inserter is kept for the layers and mode, so a new budget
   // only inserts further or takes a shorter prefix.
   const std::vector<std::uint8_t>& important(const ImageMeshParams& params);
+  // Error strategy: important() inserts for at most about this long (0: no limit) and then returns
+  // the prefix it reached, with insertion_pending() true until a later call gets there (the studio
+  // keeps its overlay going without freezing on a budget of millions).
+  void set_insertion_time_limit(double seconds) { insertion_time_limit_ = seconds; }
+  bool insertion_pending() const { return insertion_pending_; }
   // The importance mask of the last run (for either strategy).
   const std::vector<std::uint8_t>& last_mask() const { return last_error_ ? error_mask_ : mask_.mask; }
   // The greedy inserter for these layers and mode (made when they change).
@@ -294,6 +299,10 @@ class ImagePipeline {
   FillMode greedy_mode_ = FillMode::Fill;
   std::vector<std::uint8_t> error_mask_;
   bool last_error_ = false;
+  double insertion_time_limit_ = 0.0;
+  bool insertion_pending_ = false;
+  template <class F>
+  decltype(auto) guarded(F&& insert);
 };
 
 }  // namespace amesh::image
