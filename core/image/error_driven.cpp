@@ -94,24 +94,20 @@ struct GreedyInserter::State {
     return bx >= 0 && br >= 0 && bx < w - 1 && br < h - 1 && domain.blocks[domain.block_index(bx, br)];
   }
 
-  // Scans the pixels a new face covers: updates their errors and the total, queues its worst.
-  template <class T>
-  void scan(Face f, const T* px) {
-    f->info().stamp = next_stamp++;
-    if (!in_domain(f)) return;
+  // Calls visit(i, e) for every kept pixel the closed face covers (a pixel on an edge counts for
+  // both faces): i its index, e its squared RGB error against the linear interpolation of the
+  // vertices' sampled colours.
+  template <class T, class Visit>
+  void for_face_errors(Face f, const T* px, Visit&& visit) const {
     RasterPoint p[3];
     const std::array<float, 3>* c[3];
     for (int k = 0; k < 3; ++k) {
       p[k] = {f->vertex(k)->point().x(), h - f->vertex(k)->point().y()};
       c[k] = &f->vertex(k)->info();
     }
-    float worst = 0;
-    std::uint32_t worst_pixel = 0;
-    double change = 0;
     rasterize_spans(p[0], p[1], p[2], w, h, [&](int row, int x0, int x1, double l0, double l1, double d0, double d1) {
       const std::size_t base = static_cast<std::size_t>(row) * static_cast<std::size_t>(w);
       const std::uint8_t* kept = domain.kept.data() + base;
-      float* err = error.data() + base;
       const T* pix = px + 4 * base;
       double v[3], g[3];
       for (int k = 0; k < 3; ++k) {
@@ -123,19 +119,32 @@ struct GreedyInserter::State {
         if (!kept[x]) continue;
         const T* q = pix + 4 * x;
         const double e0 = v[0] - q[0], e1 = v[1] - q[1], e2 = v[2] - q[2];
-        const float e = static_cast<float>(e0 * e0 + e1 * e1 + e2 * e2);
-        const float old = err[x];
-        if (old < 0) {
-          ++compared;
-          change += e;
-        } else {
-          change += static_cast<double>(e) - static_cast<double>(old);
-        }
-        err[x] = e;
-        if (e > worst) {
-          worst = e;
-          worst_pixel = static_cast<std::uint32_t>(base + static_cast<std::size_t>(x));
-        }
+        visit(base + static_cast<std::size_t>(x), e0 * e0 + e1 * e1 + e2 * e2);
+      }
+    });
+  }
+
+  // Scans the pixels a new face covers: updates their errors and the total, queues its worst.
+  template <class T>
+  void scan(Face f, const T* px) {
+    f->info().stamp = next_stamp++;
+    if (!in_domain(f)) return;
+    float worst = 0;
+    std::uint32_t worst_pixel = 0;
+    double change = 0;
+    for_face_errors(f, px, [&](std::size_t i, double squared) {
+      const float e = static_cast<float>(squared);
+      const float old = error[i];
+      if (old < 0) {
+        ++compared;
+        change += e;
+      } else {
+        change += static_cast<double>(e) - static_cast<double>(old);
+      }
+      error[i] = e;
+      if (e > worst) {
+        worst = e;
+        worst_pixel = static_cast<std::uint32_t>(i);
       }
     });
     total += change;
@@ -161,30 +170,8 @@ struct GreedyInserter::State {
   // both faces), with the vertices' sampled colours.
   template <class T>
   double face_error(Face f, const T* px) const {
-    RasterPoint p[3];
-    const std::array<float, 3>* c[3];
-    for (int k = 0; k < 3; ++k) {
-      p[k] = {f->vertex(k)->point().x(), h - f->vertex(k)->point().y()};
-      c[k] = &f->vertex(k)->info();
-    }
     double sum = 0;
-    rasterize_spans(p[0], p[1], p[2], w, h, [&](int row, int x0, int x1, double l0, double l1, double d0, double d1) {
-      const std::size_t base = static_cast<std::size_t>(row) * static_cast<std::size_t>(w);
-      const std::uint8_t* kept = domain.kept.data() + base;
-      const T* pix = px + 4 * base;
-      double v[3], g[3];
-      for (int k = 0; k < 3; ++k) {
-        const double a = (*c[0])[k], b = (*c[1])[k], e = (*c[2])[k];
-        v[k] = l0 * a + l1 * b + (1.0 - l0 - l1) * e;
-        g[k] = d0 * (a - e) + d1 * (b - e);
-      }
-      for (int x = x0; x <= x1; ++x, v[0] += g[0], v[1] += g[1], v[2] += g[2]) {
-        if (!kept[x]) continue;
-        const T* q = pix + 4 * x;
-        const double e0 = v[0] - q[0], e1 = v[1] - q[1], e2 = v[2] - q[2];
-        sum += e0 * e0 + e1 * e1 + e2 * e2;
-      }
-    });
+    for_face_errors(f, px, [&](std::size_t, double squared) { sum += squared; });
     return sum;
   }
 
