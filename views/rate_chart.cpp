@@ -4,7 +4,6 @@
 #include <QLineSeries>
 #include <QLogValueAxis>
 #include <QMouseEvent>
-#include <QSaveFile>
 #include <QScatterSeries>
 #include <QValueAxis>
 
@@ -148,16 +147,6 @@ void RateChart::mousePressEvent(QMouseEvent* event) {
     }
   }
   QChartView::mousePressEvent(event);
-}
-
-bool RateChart::save_png(const QString& path) {
-  QSaveFile f(path);
-  if (!f.open(QIODevice::WriteOnly)) return false;
-  if (!grab().save(&f, "PNG")) {
-    f.cancelWriting();
-    return false;
-  }
-  return f.commit();
 }
 
 }  // namespace amesh::views

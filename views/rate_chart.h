@@ -36,7 +36,6 @@ class RateChart : public QChartView {
   std::pair<int, int> point_at(const QPointF& position) const;
   // The widget position of a point (for tests and for driving the chart with the mouse).
   QPoint position_of(int series, int index) const;
-  bool save_png(const QString& path);
 
  signals:
   void point_clicked(int series, int index);
