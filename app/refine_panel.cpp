@@ -81,14 +81,16 @@ RefinePanel::RefinePanel(Document* document, Operations* operations, JobRunner* 
                         "free: boundary vertices may move anywhere that keeps every cell positive");
   form->addRow("Boundary", boundary_);
   strategy_ = new QComboBox(this);
-  strategy_->addItem("auto (combined in 3D, improve in 2D)", static_cast<int>(refine::Strategy::Auto));
+  strategy_->addItem("auto (better of improve, combined)", static_cast<int>(refine::Strategy::Auto));
   strategy_->addItem("improve (smooth, flip, insert)", static_cast<int>(refine::Strategy::Improve));
-  strategy_->addItem("combined (TetGen, then improve)", static_cast<int>(refine::Strategy::Combined));
-  strategy_->addItem("engine (TetGen -r)", static_cast<int>(refine::Strategy::Engine));
+  strategy_->addItem("combined (engine, then improve)", static_cast<int>(refine::Strategy::Combined));
+  strategy_->addItem("engine (TetGen -r / Delaunay 2D)", static_cast<int>(refine::Strategy::Engine));
   strategy_->addItem("thesis (barycentres, remesh)", static_cast<int>(refine::Strategy::Thesis));
   strategy_->setToolTip("improve: smoothing, flips, edge removal and vertex insertion, each kept only when it lifts the worst cell it replaces\n"
-                        "combined: TetGen refines the mesh (-r -q1.4/15 -O9/7 -o/135), then improve goes on from its result (tetrahedra)\n"
-                        "engine: TetGen's refinement of the existing mesh only\n"
+                        "combined: the engine refines the mesh, then improve goes on from its result\n"
+                        "engine: the engine's refinement of the existing mesh only: TetGen -r -q1.4/15 -O9/7 -o/135 for tetrahedra,\n"
+                        "CGAL's Delaunay refinement at 30 degrees for triangles (splits boundary edges: not under keep)\n"
+                        "auto: improve and combined, the better result\n"
                         "thesis: the barycentre of every cell missing the target inserted and the domain remeshed (kept only if better)");
   form->addRow("Strategy", strategy_);
   iterations_ = new QSpinBox(this);

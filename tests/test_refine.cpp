@@ -228,6 +228,80 @@ class TestRefine : public QObject {
     QVERIFY(worst(r.mesh) > worst(b));
   }
 
+  void triangles_refined_by_delaunay_refinement() {
+    // The 2D engine pass: CGAL's Delaunay refinement of the triangulation itself, under shape
+    // (boundary edges split at midpoints) and free; keep refuses it.
+    Mesh m = square(20, 0.3, 9);
+    m.regions.resize(m.cell_count());
+    for (std::size_t c = 0; c < m.cell_count(); ++c) m.regions[c] = cell_barycentre(m, c)[0] < 0.5 ? 1 : 2;
+    // A linear vertex attribute is reproduced exactly at the new vertices, a cell attribute per
+    // region stays the region's.
+    Attribute linear{"f", 1, {}}, tag{"tag", 1, {}};
+    for (std::size_t v = 0; v < m.vertex_count(); ++v) linear.values.push_back(2 * m.points[2 * v] + 3 * m.points[2 * v + 1]);
+    for (Index r : m.regions) tag.values.push_back(10.0 * r);
+    m.set_vertex_attribute(linear);
+    m.set_cell_attribute(tag);
+    for (Strategy strategy : {Strategy::Engine, Strategy::Combined}) {
+      for (BoundaryPolicy policy : {BoundaryPolicy::Shape, BoundaryPolicy::Free}) {
+        const RefineResult r = check_invariants(m, policy, "square with regions", 30, QualityMeasure::MinAngle, strategy);
+        QVERIFY(r.changed);
+        QVERIFY2(worst(r.mesh, QualityMeasure::MinAngle) >= 30.0, qPrintable(QString::number(worst(r.mesh, QualityMeasure::MinAngle))));
+        // Every input vertex stays where it was, with its number.
+        QVERIFY(r.mesh.vertex_count() > m.vertex_count());
+        QVERIFY(std::equal(m.points.begin(), m.points.end(), r.mesh.points.begin()));
+        const Attribute* f = r.mesh.find_vertex_attribute("f");
+        const Attribute* t = r.mesh.find_cell_attribute("tag");
+        QVERIFY(f && t);
+        for (std::size_t v = 0; v < r.mesh.vertex_count(); ++v)
+          QVERIFY(std::abs(f->values[v] - (2 * r.mesh.points[2 * v] + 3 * r.mesh.points[2 * v + 1])) < 1e-9);
+        for (std::size_t c = 0; c < r.mesh.cell_count(); ++c) QCOMPARE(t->values[c], 10.0 * r.mesh.regions[c]);
+        // Every new triangle lies in an input triangle of its region (the areas are checked above).
+        for (std::size_t c = 0; c < r.mesh.cell_count(); ++c) {
+          const auto b = cell_barycentre(r.mesh, c);
+          Index region = -1;
+          for (std::size_t k = 0; k < m.cell_count() && region < 0; ++k)
+            if (point_in_cell(m, k, b.data()) == Containment::Inside) region = m.regions[k];
+          QCOMPARE(r.mesh.regions[c], region);
+        }
+      }
+    }
+    // The target's angle up to 33 degrees.
+    RefineParams params;
+    params.strategy = Strategy::Engine;
+    params.boundary = BoundaryPolicy::Shape;
+    params.target.measure = QualityMeasure::MinAngle;
+    params.target.threshold = 33;
+    QVERIFY(worst(refine::refine(m, params).mesh, QualityMeasure::MinAngle) >= 33.0);
+    // Auto tries it too and returns the better.
+    params.strategy = Strategy::Auto;
+    const RefineResult a = refine::refine(m, params);
+    QVERIFY(!a.warnings.empty());
+    QVERIFY2(a.warnings.back().find("Delaunay refinement first") != std::string::npos, a.warnings.back().c_str());
+    QVERIFY(worst(a.mesh, QualityMeasure::MinAngle) >= 33.0);
+    params.boundary = BoundaryPolicy::Keep;
+    params.strategy = Strategy::Engine;
+    QVERIFY_THROWS_EXCEPTION(InvalidArgumentError, refine::refine(m, params));
+    params.strategy = Strategy::Auto;
+    QVERIFY(refine::refine(m, params).strategy_used == Strategy::Improve);
+  }
+
+  void delaunay_refinement_keeps_holes() {
+    AMESH_REQUIRE_SHARED_DATA();
+    // A.poly has a hole (the letter's counter), face.poly several.
+    for (const char* file : {"meshes/pslg2d/A.poly", "meshes/pslg2d/face.poly"}) {
+      const Mesh m = mesh_poly(test::shared_file(file));
+      const RefineResult r = check_invariants(m, BoundaryPolicy::Shape, file, 30, QualityMeasure::MinAngle, Strategy::Engine);
+      QVERIFY2(worst(r.mesh, QualityMeasure::MinAngle) >= 30.0, file);
+      // The area is checked above; the topology too: V - E + F = pieces - holes stays.
+      auto euler = [](const Mesh& x) {
+        const auto f = static_cast<long>(x.cell_count()), b = static_cast<long>(hull(x).cell_count());
+        return static_cast<long>(x.vertex_count()) - (3 * f + b) / 2 + f;
+      };
+      QCOMPARE(euler(r.mesh), euler(m));
+      QVERIFY(euler(m) < 1);  // (it has holes)
+    }
+  }
+
   void elephant_beats_tetgen_on_the_worst_cell() {
     AMESH_REQUIRE_SHARED_DATA();
     // TetGen -rYq1.4/15O9/7o/135 reaches min shape 0.182 on this mesh (issue 10's table); the

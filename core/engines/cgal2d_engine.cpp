@@ -26,6 +26,8 @@
 
 #include "core/engines/engine_factories.h"
 #include "core/engines/isolated.h"
+#include "core/engines/remesh.h"
+#include "core/topology.h"
 
 namespace amesh::engines {
 namespace {
@@ -160,6 +162,39 @@ void refuse_tiny_features(const Cdt& cdt, const Plc& plc) {
   }
 }
 
+// One point inside every bounded piece of the plane that the PSLG's segments enclose and no
+// region seed reaches (the holes of a mesh whose every piece has a seed).
+std::vector<double> hole_seeds(const Plc& plc, const CancelFlag* cancel) {
+  using Cdt = Types<false>::Cdt;
+  using Face = Cdt::Face_handle;
+  Cdt cdt;
+  const auto handles = insert_points(cdt, plc.points);
+  for (std::size_t s = 0; s + 1 < plc.segments.size(); s += 2) {
+    const auto a = handles.at(static_cast<std::size_t>(plc.segments[s]));
+    const auto b = handles.at(static_cast<std::size_t>(plc.segments[s + 1]));
+    if (a != b) cdt.insert_constraint(a, b);
+  }
+  check_cancel(cancel);
+  std::vector<double> seeds;
+  if (cdt.dimension() < 2) return seeds;
+  for (auto f = cdt.all_faces_begin(); f != cdt.all_faces_end(); ++f) f->info().mark = 1;
+  flood(cdt, cdt.infinite_face(), 1, 0);
+  Face hint;
+  for (const PlcRegion& r : plc.regions) {
+    const Face f = cdt.locate(Point(r.point[0], r.point[1]), hint);
+    hint = f;
+    if (!cdt.is_infinite(f)) flood(cdt, f, 1, 2);
+  }
+  for (auto f = cdt.finite_faces_begin(); f != cdt.finite_faces_end(); ++f) {
+    if (f->info().mark != 1) continue;
+    const Point c = CGAL::centroid(f->vertex(0)->point(), f->vertex(1)->point(), f->vertex(2)->point());
+    seeds.push_back(c.x());
+    seeds.push_back(c.y());
+    flood(cdt, Face(f), 1, 0);
+  }
+  return seeds;
+}
+
 class Cgal2dEngine : public Mesher {
  public:
   std::string name() const override { return "cgal2d"; }
@@ -172,7 +207,40 @@ class Cgal2dEngine : public Mesher {
     c.min_angle = true;
     c.keep_boundary = false;  // Delaunay_mesher_2 splits encroached segments
     c.options = {"lloyd"};    // iterations of Lloyd optimisation after refinement (moves the vertices off the segments)
+    c.refines_meshes = true;
+    c.refine_options = {"lloyd"};
     return c;
+  }
+
+  // Delaunay refinement of an existing triangulation: its vertices stay (none moves, none goes),
+  // its boundary and region interface edges are the segments, which refinement may split at
+  // their midpoints; every region keeps its id and its area, holes stay holes.
+  MeshResult refine_mesh(const Mesh& mesh, const MeshRequest& request, const CancelFlag* cancel) const override {
+    if (mesh.dimension != 2 || mesh.cell_dimension != 2) throw InvalidMeshError("cgal2d: refinement needs a triangle mesh in the plane");
+    if (!request.split_boundary)
+      throw InvalidArgumentError("cgal2d: Delaunay refinement splits encroached boundary and interface edges; it cannot keep them unsplit");
+    if (request.min_angle <= 0 && request.max_size <= 0) throw InvalidArgumentError("cgal2d: refining a mesh needs a minimum angle or a size bound");
+    TrianglePslg pslg = triangle_mesh_pslg(compact_vertices(mesh));
+    MeshRequest r = request;
+    r.triangulation = Triangulation::Constrained;
+    r.extra_points.clear();
+    r.input = std::move(pslg.plc);
+    r.input.holes = hole_seeds(r.input, cancel);
+    MeshResult result = this->mesh(r, cancel);
+    Mesh& m = result.mesh;
+    if (mesh.has_regions()) {
+      for (Index& region : m.regions) {
+        if (region <= 0 || region > static_cast<Index>(pslg.region_of_piece.size()))
+          throw EngineError("cgal2d: a refined triangle lies in no piece of the input");
+        region = pslg.region_of_piece[static_cast<std::size_t>(region - 1)];
+      }
+    } else {
+      m.regions.clear();
+    }
+    // (The pieces' warnings would name seeds the caller never gave.)
+    std::erase_if(result.report.warnings, [](const std::string& w) { return w.find("region") != std::string::npos; });
+    result.report.options += " on the existing mesh";
+    return result;
   }
 
   MeshResult mesh(const MeshRequest& request, const CancelFlag* cancel) const override {

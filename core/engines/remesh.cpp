@@ -78,6 +78,47 @@ void finish_remesh(MeshResult& result, const RemeshPlan& plan) {
   result.report.cells = m.cell_count();
 }
 
+TrianglePslg triangle_mesh_pslg(const Mesh& mesh) {
+  TrianglePslg out;
+  Plc& plc = out.plc;
+  plc.dimension = 2;
+  plc.points = mesh.points;
+  HullOptions h;
+  h.interfaces = mesh.has_regions();
+  h.compact = false;
+  plc.segments = hull(mesh, h).cells;
+  const std::vector<Index> neighbours = cell_neighbours(mesh);
+  const std::vector<double> shape = cell_quality(mesh, QualityMeasure::Shape);
+  std::vector<std::uint8_t> seen(mesh.cell_count(), 0);
+  std::vector<std::size_t> stack;
+  for (std::size_t start = 0; start < mesh.cell_count(); ++start) {
+    if (seen[start]) continue;
+    const Index region = mesh.has_regions() ? mesh.regions[start] : 0;
+    seen[start] = 1;
+    stack.assign(1, start);
+    std::size_t best = start;
+    while (!stack.empty()) {
+      const std::size_t c = stack.back();
+      stack.pop_back();
+      if (shape[c] > shape[best]) best = c;
+      for (std::size_t i = 0; i < 3; ++i) {
+        const Index n = neighbours[c * 3 + i];
+        if (n < 0 || seen[static_cast<std::size_t>(n)]) continue;
+        if (mesh.has_regions() && mesh.regions[static_cast<std::size_t>(n)] != region) continue;
+        seen[static_cast<std::size_t>(n)] = 1;
+        stack.push_back(static_cast<std::size_t>(n));
+      }
+    }
+    PlcRegion r;
+    const auto b = cell_barycentre(mesh, best);
+    r.point = {b[0], b[1], 0.0};
+    r.attribute = static_cast<double>(out.region_of_piece.size() + 1);
+    plc.regions.push_back(r);
+    out.region_of_piece.push_back(region);
+  }
+  return out;
+}
+
 MeshResult remesh(const Mesh& input, const MeshRequest& options, const std::string& engine, const std::string& name, const CancelFlag* cancel,
                   Progress* progress) {
   if (!cancel && progress) cancel = progress->cancel_flag();

@@ -32,6 +32,15 @@ RemeshPlan plan_remesh(const Mesh& input, const MeshRequest& options, const std:
 // and, for input without regions, the region ids; updates the report's counts.
 void finish_remesh(MeshResult& result, const RemeshPlan& plan);
 
+// The PSLG of a triangle mesh in the plane: every vertex as a point, the boundary and region
+// interface edges as segments, one region seed per connected piece of every region (inside its
+// best-shaped triangle; attribute = the piece's number + 1). Holes get no seed.
+struct TrianglePslg {
+  Plc plc;
+  std::vector<Index> region_of_piece;  // the mesh's region of piece k (0 without regions)
+};
+TrianglePslg triangle_mesh_pslg(const Mesh& mesh);
+
 // plan_remesh, the engine, finish_remesh.
 MeshResult remesh(const Mesh& input, const MeshRequest& options, const std::string& engine, const std::string& name,
                   const CancelFlag* cancel = nullptr, Progress* progress = nullptr);

@@ -15,6 +15,7 @@
 #include "core/geometry.h"
 #include "core/hull.h"
 #include "core/refine/improve.h"
+#include "core/refine/transfer.h"
 #include "core/topology.h"
 
 namespace amesh::refine {
@@ -114,45 +115,10 @@ Mesh thesis_step(const Mesh& mesh, const std::vector<std::uint8_t>& missing, con
   }
   // 2D: every vertex and barycentre as a point, boundary and interface edges as segments, one
   // seed per connected piece of every region; whatever no seed reaches (holes) is dropped.
-  Plc plc;
-  plc.dimension = 2;
-  plc.points = mesh.points;
+  engines::TrianglePslg pslg = engines::triangle_mesh_pslg(mesh);
+  Plc plc = std::move(pslg.plc);
   plc.points.insert(plc.points.end(), barycentres.begin(), barycentres.end());
-  HullOptions h;
-  h.interfaces = mesh.has_regions();
-  h.compact = false;
-  const Mesh edges = hull(mesh, h);
-  plc.segments = edges.cells;
-  const std::vector<Index> neighbours = cell_neighbours(mesh);
-  std::vector<Index> component(mesh.cell_count(), -1);
-  std::vector<Index> seed_region;
-  const std::vector<double> shape = cell_quality(mesh, QualityMeasure::Shape);
-  for (std::size_t start = 0; start < mesh.cell_count(); ++start) {
-    if (component[start] >= 0) continue;
-    const auto id = static_cast<Index>(seed_region.size());
-    const Index region = mesh.has_regions() ? mesh.regions[start] : 0;
-    std::vector<std::size_t> stack{start};
-    component[start] = id;
-    std::size_t best = start;
-    while (!stack.empty()) {
-      const std::size_t c = stack.back();
-      stack.pop_back();
-      if (shape[c] > shape[best]) best = c;
-      for (int i = 0; i < 3; ++i) {
-        const Index n = neighbours[c * 3 + static_cast<std::size_t>(i)];
-        if (n < 0 || component[static_cast<std::size_t>(n)] >= 0) continue;
-        if (mesh.has_regions() && mesh.regions[static_cast<std::size_t>(n)] != region) continue;
-        component[static_cast<std::size_t>(n)] = id;
-        stack.push_back(static_cast<std::size_t>(n));
-      }
-    }
-    PlcRegion r;
-    const auto b = cell_barycentre(mesh, best);
-    r.point = {b[0], b[1], 0.0};
-    r.attribute = id + 1;
-    plc.regions.push_back(r);
-    seed_region.push_back(region);
-  }
+  const std::vector<Index>& seed_region = pslg.region_of_piece;
   request.input = std::move(plc);
   request.split_boundary = true;  // no size or angle bound: a constrained triangulation adds no point
   const auto engine = engines::make_engine(engine_name.empty() ? "cgal2d" : engine_name);
@@ -195,10 +161,51 @@ std::vector<std::array<double, 9>> boundary_faces_key(const Mesh& m) {
 
 // The engine strategy's pass: the engine refines the mesh itself (TetGen's -r with -q, -O, -o/;
 // -Y under keep), aiming at the target where the engine knows the measure.
-Mesh engine_step(const Mesh& mesh, const RefineParams& params, const CancelFlag* cancel) {
-  const auto engine = engines::make_engine(params.engine.empty() ? "tetgen" : params.engine);
-  if (!engine->capabilities().refines_meshes)
-    throw InvalidArgumentError("refine: engine " + engine->name() + " cannot refine an existing mesh (tetgen can)");
+// Delaunay refinement at this angle and below: CGAL's 2D mesher ends up to 20.7 degrees for
+// certain, usually up to about 33.
+constexpr double kEngineAngles2d[] = {30.0, 25.0, 20.7};
+
+// 2D: CGAL's Delaunay refinement of the triangulation itself (its vertices stay, boundary and
+// interface edges split at midpoints, so the domain's geometry and every region's area stay),
+// at the target's angle where it has one (at most 33 degrees), otherwise 30; when it does not
+// end within the cell budget, at the next lower angle.
+Mesh engine_step_2d(const Mesh& mesh, const engines::Mesher& engine, const RefineParams& params, const CancelFlag* cancel,
+                    std::string* note) {
+  engines::MeshRequest request;
+  request.input.dimension = 2;
+  request.split_boundary = true;
+  request.max_cells = static_cast<std::size_t>(std::ceil(params.max_growth * static_cast<double>(mesh.cell_count())));
+  const Target& t = params.target;
+  std::vector<double> angles(std::begin(kEngineAngles2d), std::end(kEngineAngles2d));
+  if (t.classes.empty() && t.measure == QualityMeasure::MinAngle) {
+    const double wanted = std::min(threshold_of(t) + 0.5, 33.0);
+    std::erase_if(angles, [&](double a) { return a >= wanted; });
+    angles.insert(angles.begin(), wanted);
+  }
+  std::string failures;
+  for (const double angle : angles) {
+    request.min_angle = angle;
+    try {
+      Mesh out = engine.refine_mesh(mesh, request, cancel).mesh;
+      std::ostringstream n;
+      n << "engine pass (" << engine.name() << " Delaunay refinement, " << std::setprecision(3) << angle << " deg)";
+      if (!failures.empty()) n << " after " << failures;
+      *note = n.str();
+      return out;
+    } catch (const engines::EngineError& e) {
+      std::ostringstream f;
+      f << (failures.empty() ? "" : ", ") << std::setprecision(3) << angle << " deg did not end";
+      failures += f.str();
+    }
+  }
+  throw engines::EngineError(engine.name() + ": Delaunay refinement did not end within the cell budget (" + failures + ")");
+}
+
+// 3D: TetGen's -r (-q1.4/15 -O9/7 -o/135, -Y under keep and shape), the target's angle or
+// radius-edge bound where it has one.
+Mesh engine_step_3d(const Mesh& mesh, const engines::Mesher& engine, const RefineParams& params, const CancelFlag* cancel,
+                    std::string* note) {
+  *note = "engine pass (TetGen -r)";
   engines::MeshRequest request;
   request.input.dimension = 3;
   request.radius_edge = 1.4;
@@ -212,14 +219,28 @@ Mesh engine_step(const Mesh& mesh, const RefineParams& params, const CancelFlag*
   if (t.classes.empty() && t.measure == QualityMeasure::MaxAngle) request.engine_options["max_dihedral"] = std::clamp(threshold_of(t), 91.0, 179.0);
   if (t.classes.empty() && t.measure == QualityMeasure::RadiusEdgeRatio) request.radius_edge = std::max(1.0, threshold_of(t));
   request.max_cells = static_cast<std::size_t>(std::ceil(params.max_growth * static_cast<double>(mesh.cell_count())));
-  Mesh out = engine->refine_mesh(mesh, request, cancel).mesh;
+  Mesh out = engine.refine_mesh(mesh, request, cancel).mesh;
   // TetGen's -Y keeps the boundary's geometry, yet its optimisation may flip faces within flat
   // facets: under keep the faces themselves must stay.
   if (params.boundary == BoundaryPolicy::Keep && boundary_faces_key(out) != boundary_faces_key(mesh))
-    throw engines::EngineError(engine->name() + " changed boundary or interface faces (flips within flat facets), which keep forbids; "
+    throw engines::EngineError(engine.name() + " changed boundary or interface faces (flips within flat facets), which keep forbids; "
                                "--boundary shape allows it");
+  return out;
+}
+
+Mesh engine_step(const Mesh& mesh, const RefineParams& params, const CancelFlag* cancel, std::string* note) {
+  const auto engine = engines::make_engine(params.engine.empty() ? engines::default_engine(mesh.dimension) : params.engine);
+  if (!engine->capabilities().refines_meshes)
+    throw InvalidArgumentError("refine: engine " + engine->name() + " cannot refine an existing mesh (" +
+                               (mesh.dimension == 2 ? "cgal2d" : "tetgen") + " can)");
+  if (engine->capabilities().dimension != mesh.dimension)
+    throw InvalidArgumentError("refine: engine " + engine->name() + " meshes in " + std::to_string(engine->capabilities().dimension) +
+                               "D, the mesh is " + std::to_string(mesh.dimension) + "D");
+  Mesh out = mesh.dimension == 2 ? engine_step_2d(mesh, *engine, params, cancel, note) : engine_step_3d(mesh, *engine, params, cancel, note);
+  transfer_attributes(mesh, out);
   if (params.boundary == BoundaryPolicy::Shape) {
-    // Flips within facets it judged flat must leave every region's volume where it was.
+    // Flips within facets it judged flat (3D) and split edges (2D) must leave every region's
+    // volume where it was.
     std::map<Index, double> before, after;
     for (std::size_t c = 0; c < mesh.cell_count(); ++c) before[mesh.has_regions() ? mesh.regions[c] : 0] += cell_measure(mesh, c);
     for (std::size_t c = 0; c < out.cell_count(); ++c) after[out.has_regions() ? out.regions[c] : 0] += cell_measure(out, c);
@@ -292,8 +313,10 @@ RefineResult refine_one(const Mesh& input, const RefineParams& params, Progress*
                            std::string(cell_kind_plural(input.cell_dimension)) + " in R^" + std::to_string(input.dimension) + ")");
   if (input.cell_count() == 0) throw InvalidMeshError(name + ": the mesh has no cells");
   const bool uses_engine = params.strategy == Strategy::Engine || params.strategy == Strategy::Combined;
-  if (uses_engine && input.dimension != 3)
-    throw InvalidArgumentError("refine: the " + std::string(strategy_name(params.strategy)) + " strategy (TetGen's -r) needs a tetrahedral mesh");
+  if (uses_engine && input.dimension == 2 && params.boundary == BoundaryPolicy::Keep)
+    throw InvalidArgumentError("refine: the " + std::string(strategy_name(params.strategy)) +
+                               " strategy in 2D (CGAL's Delaunay refinement) splits boundary edges, which --boundary keep forbids; "
+                               "use --boundary shape (the domain's geometry stays) or free");
 
   RefineResult result;
   result.strategy_used = params.strategy;
@@ -362,9 +385,8 @@ RefineResult refine_one(const Mesh& input, const RefineParams& params, Progress*
     const bool engine_pass = strategy == Strategy::Engine || (strategy == Strategy::Combined && !improver);
     if (engine_pass) {
       try {
-        next = engine_step(work, params, cancel);
+        next = engine_step(work, params, cancel, &note);
         operations = next.cell_count() != work.cell_count() || next.points != work.points ? 1 : 0;
-        note = "engine pass (TetGen -r)";
       } catch (const engines::EngineError& e) {
         if (strategy == Strategy::Engine) {
           result.reason = std::string("the engine's pass is not usable: ") + e.what();
@@ -468,9 +490,13 @@ RefineResult refine(const Mesh& input, const RefineParams& params, Progress* pro
   if (params.strategy != Strategy::Auto) return refine_one(input, params, progress, name);
   RefineParams p = params;
   p.strategy = Strategy::Improve;
-  if (input.dimension != 3 || input.cell_dimension != 3) return refine_one(input, p, progress, name);
-  // Tetrahedra: local improvement alone and after TetGen's pass; the better result is returned
-  // (neither wins everywhere). Only the first streams its iterations.
+  const bool tetrahedra = input.dimension == 3 && input.cell_dimension == 3;
+  const bool triangles = input.dimension == 2 && input.cell_dimension == 2;
+  // (2D under keep: Delaunay refinement would split boundary edges.)
+  if (!tetrahedra && !(triangles && params.boundary != BoundaryPolicy::Keep)) return refine_one(input, p, progress, name);
+  // Local improvement alone and after the engine's pass (TetGen -r; CGAL's Delaunay refinement
+  // in 2D); the better result is returned (neither wins everywhere). Only the first streams its
+  // iterations.
   Progress first = progress_part(progress, 0.0, 0.5);
   RefineResult a = refine_one(input, p, progress ? &first : nullptr, name);
   p.strategy = Strategy::Combined;
@@ -479,14 +505,14 @@ RefineResult refine(const Mesh& input, const RefineParams& params, Progress* pro
   if (p.time_limit > 0) p.time_limit = std::max(0.0, p.time_limit - a.seconds);
   if (params.time_limit > 0 && p.time_limit <= 0) return a;
   Progress second = progress_part(progress, 0.5, 1.0);
-  if (progress) second.stage("trying TetGen's refinement first");
+  if (progress) second.stage(tetrahedra ? "trying TetGen's refinement first" : "trying Delaunay refinement first");
   RefineResult b = refine_one(input, p, progress ? &second : nullptr, name);
   const QualityMeasure measure = objective_measure(params.target);
   const Iteration& ra = a.history[a.best_iteration];
   const Iteration& rb = b.history[b.best_iteration];
   std::ostringstream note;
-  note << std::setprecision(4) << "improve alone reached " << measure_name(measure) << ' ' << ra.worst << " (" << ra.below
-       << " missing), TetGen first then improve " << rb.worst << " (" << rb.below << " missing)";
+  note << std::setprecision(4) << "improve alone reached " << measure_name(measure) << ' ' << ra.worst << " (" << ra.below << " missing), "
+       << (tetrahedra ? "TetGen" : "Delaunay refinement") << " first then improve " << rb.worst << " (" << rb.below << " missing)";
   RefineResult& winner = better(rb, ra, measure) ? b : a;
   winner.strategy_used = &winner == &b ? Strategy::Combined : Strategy::Improve;
   winner.warnings.push_back(note.str() + ": the " + std::string(strategy_name(winner.strategy_used)) + " result is returned");

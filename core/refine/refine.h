@@ -13,10 +13,14 @@
 //   thesis   the thesis' method: insert the barycentre of every tagged cell and remesh through an
 //            engine (cgal2d, tetgen) with the boundary kept; reproduced for comparison, its result
 //            is returned only when it is better than the input.
-//   engine   an engine refining the existing mesh: TetGen's -r mode (-q, -o/, -Y, -O), 3D only.
-//   combined the engine's pass, then local improvement from its result (3D).
-//   auto     (the default) for tetrahedra both improve and combined, returning the better (each
-//            wins on some meshes: combined on the shared elephant, improve on generated boxes).
+//   engine   an engine refining the existing mesh: TetGen's -r mode (-q, -o/, -Y, -O) in 3D;
+//            in 2D CGAL's Delaunay refinement of the triangulation (its vertices stay, boundary
+//            and interface edges split at midpoints: not under keep), at 30 degrees or the
+//            target's angle, lower (25, 20.7) when it does not end within the cell budget.
+//   combined the engine's pass, then local improvement from its result.
+//   auto     (the default) both improve and combined, returning the better (each wins on some
+//            meshes: combined on the shared elephant, improve on generated boxes); triangles
+//            under keep: improve.
 // Works on triangle meshes in R^2 and tetrahedral meshes in R^3 (p = d).
 #pragma once
 
@@ -43,9 +47,9 @@ enum class BoundaryPolicy {
 };
 
 enum class Strategy {
-  Auto,      // tetrahedra: improve and combined, the better result; triangles: improve
+  Auto,      // improve and combined, the better result (triangles under keep: improve)
   Improve,   // local improvement only
-  Combined,  // the engine's pass (TetGen -r), then local improvement from its result
+  Combined,  // the engine's pass (TetGen -r, cgal2d's refinement), then local improvement from its result
   Engine,    // the engine's passes only
   Thesis,    // the thesis' barycentres and remeshing
 };
