@@ -90,7 +90,7 @@ RefinePanel::RefinePanel(Document* document, Operations* operations, JobRunner* 
                         "combined: the engine refines the mesh, then improve goes on from its result\n"
                         "engine: the engine's refinement of the existing mesh only: TetGen -r -q1.4/15 -O9/7 -o/135 for tetrahedra,\n"
                         "CGAL's Delaunay refinement at 30 degrees for triangles (splits boundary edges: not under keep)\n"
-                        "auto: improve and combined, the better result\n"
+                        "auto: improve and combined, the better result (triangles: combined first, the result when it meets the target)\n"
                         "thesis: the barycentre of every cell missing the target inserted and the domain remeshed (kept only if better)");
   form->addRow("Strategy", strategy_);
   iterations_ = new QSpinBox(this);
@@ -456,7 +456,10 @@ void RefinePanel::on_refined(ItemId id, std::shared_ptr<const refine::RefineResu
   QString text = QStringLiteral("%1 (%2 s).").arg(q(result->reason)).arg(result->seconds, 0, 'f', 2);
   for (const std::string& w : result->warnings) text += " " + q(w) + ".";
   if (!std::isnan(result->angle_bound))
-    text += QStringLiteral(" The boundary allows a minimum %1angle of %2° at most.").arg(doc_->find(item_)->mesh->cell_dimension == 3 ? "dihedral " : "").arg(result->angle_bound, 0, 'f', 1);
+    text += QStringLiteral(" The boundary allows a minimum %1angle of %2° at most (%3).")
+                .arg(doc_->find(item_)->mesh->cell_dimension == 3 ? "dihedral " : "")
+                .arg(result->angle_bound, 0, 'f', 1)
+                .arg(q(result->angle_bound_reason.substr(0, result->angle_bound_reason.rfind(';'))));
   progress_->setValue(1000);
   progress_->setFormat(result->target_met ? "target met" : "done");
   if (whole_run_ && best_ > 0) add_best();

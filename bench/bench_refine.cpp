@@ -137,14 +137,27 @@ int main(int argc, char** argv) {
       const Mesh refined = image::mesh_image(picture, cgal).mesh;
       print(measure("tux_lewing_logo.png, fill, 4 %", "CGAL Delaunay refinement, 20.7 deg (adds boundary points)", refined, since(t0)), true);
       print(run_ours("tux_lewing_logo.png, fill, 4 %", m, 30.0, true), true);
-      refine::RefineParams shape;
-      shape.target.measure = QualityMeasure::MinAngle;
-      shape.target.threshold = 30;
-      shape.boundary = refine::BoundaryPolicy::Shape;
-      shape.max_iterations = 100;
-      t0 = Clock::now();
-      const refine::RefineResult r = refine::refine(m, shape);
-      print(measure("tux_lewing_logo.png, fill, 4 %", "amesh refine, shape, min angle 30", r.mesh, since(t0)), true);
+      // Under shape the boundary's geometry stays exactly while its edges may be split: auto
+      // (improve alone, and CGAL's Delaunay refinement of the mesh then improve), and the
+      // engine's pass alone, at 30 and at 33 degrees.
+      for (const refine::Strategy strategy : {refine::Strategy::Auto, refine::Strategy::Improve, refine::Strategy::Engine}) {
+        for (const double angle : {30.0, 33.0}) {
+          if (strategy == refine::Strategy::Improve && angle > 30) continue;
+          refine::RefineParams shape;
+          shape.target.measure = QualityMeasure::MinAngle;
+          shape.target.threshold = angle;
+          shape.boundary = refine::BoundaryPolicy::Shape;
+          shape.strategy = strategy;
+          shape.max_iterations = 100;
+          t0 = Clock::now();
+          const refine::RefineResult r = refine::refine(m, shape);
+          const double seconds = since(t0);
+          char tool[160];
+          std::snprintf(tool, sizeof tool, "amesh refine, shape, min angle %g, --strategy %s%s", angle, std::string(refine::strategy_name(strategy)).c_str(),
+                        strategy == refine::Strategy::Auto ? (r.strategy_used == refine::Strategy::Combined ? " (result: combined)" : " (result: improve)") : "");
+          print(measure("tux_lewing_logo.png, fill, 4 %", tool, r.mesh, seconds), true);
+        }
+      }
     }
   } catch (const std::exception& e) {
     std::fprintf(stderr, "bench_refine: %s\n", e.what());

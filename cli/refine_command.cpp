@@ -34,8 +34,9 @@ const char* const kRefineHelp =
     "  --boundary keep  (default) boundary vertices and faces, region interfaces, every region's\n"
     "                   volume exactly as given; shape: boundary vertices may slide within flat\n"
     "                   facets and along straight edges; free: they may move anywhere\n"
-    "  --strategy auto     (default) improve and combined, the better result (triangles under\n"
-    "                      --boundary keep: improve)\n"
+    "  --strategy auto     (default) improve and combined, the better result; triangles:\n"
+    "                      combined first, the result if it meets the target (under --boundary\n"
+    "                      keep: improve)\n"
     "             improve  smoothing, flips, edge removal and vertex insertion (boundary edges\n"
     "                      and faces split under --boundary shape)\n"
     "             combined the engine refines the mesh first, then improve from its result\n"
@@ -180,6 +181,7 @@ int run_refine(const std::vector<std::string>& argv, std::ostream& out) {
     }
     j.key("changed").value(result.changed).key("target_met").value(result.target_met).key("reason").value(result.reason);
     j.key("boundary_bound").value(result.boundary_bound).key("angle_bound").value(result.angle_bound);
+    j.key("angle_bound_reason").value(result.angle_bound_reason);
     j.key("flipped_input").value(result.flipped_input).key("seconds").value(result.seconds);
     for (const auto* s : {&before, &after}) {
       j.key(s == &before ? "before" : "after").begin_object();
@@ -239,7 +241,7 @@ int run_refine(const std::vector<std::string>& argv, std::ostream& out) {
   }
   if (!std::isnan(result.angle_bound)) {
     out << "  the boundary allows a minimum " << (tets ? "dihedral " : "") << "angle of at most " << fixed(result.angle_bound, 2)
-        << " deg (the domain's angle at " << (tets ? "edge" : "vertex");
+        << " deg (" << result.angle_bound_reason;
     for (Index v : result.angle_bound_at) out << ' ' << v;
     out << ")\n";
   }

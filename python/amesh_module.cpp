@@ -710,6 +710,7 @@ fidelity (psnr_db) computed with those colours.)");
     d["warnings"] = r.warnings;
     d["boundary_bound"] = r.boundary_bound;
     d["angle_bound"] = r.angle_bound;
+    d["angle_bound_reason"] = r.angle_bound_reason;
     return std::make_pair(share(std::move(r.mesh)), d);
   }, py::arg("mesh"), py::arg("measure") = "shape", py::arg("below") = py::none(), py::arg("classes") = std::vector<std::string>{},
         py::arg("min_degree") = 0.0, py::arg("boundary") = "keep", py::arg("strategy") = "auto", py::arg("max_iterations") = 30,

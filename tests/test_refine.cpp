@@ -275,8 +275,9 @@ class TestRefine : public QObject {
     // Auto tries it too and returns the better.
     params.strategy = Strategy::Auto;
     const RefineResult a = refine::refine(m, params);
+    QVERIFY(a.strategy_used == Strategy::Combined);
     QVERIFY(!a.warnings.empty());
-    QVERIFY2(a.warnings.back().find("Delaunay refinement first") != std::string::npos, a.warnings.back().c_str());
+    QVERIFY2(a.warnings.back().find("met the target") != std::string::npos, a.warnings.back().c_str());
     QVERIFY(worst(a.mesh, QualityMeasure::MinAngle) >= 33.0);
     params.boundary = BoundaryPolicy::Keep;
     params.strategy = Strategy::Engine;
@@ -560,6 +561,25 @@ class TestRefine : public QObject {
     // In 2D: the square's corners.
     const RefineResult r2 = refine::refine(square(4, 0.0), params);
     QVERIFY2(std::abs(r2.angle_bound - 90.0) < 1e-6, qPrintable(QString::number(r2.angle_bound)));
+    QVERIFY2(r2.angle_bound_reason == "the domain's angle at vertex", r2.angle_bound_reason.c_str());
+    // A boundary edge of 0.01 at a corner of the unit square: the fan of triangles over its 90
+    // degrees grows by at most 1 / sin(alpha) per triangle from 0.01 to the side of 1, so with
+    // four triangles alpha = asin(100^(-1/4)) = 18.43 degrees at most.
+    Mesh graded;
+    graded.dimension = graded.cell_dimension = 2;
+    graded.points = {0, 0, 0.01, 0, 1, 0, 1, 1, 0, 1};
+    graded.cells = {0, 1, 4, 1, 2, 3, 1, 3, 4};
+    params.target.measure = QualityMeasure::MinAngle;
+    params.target.threshold = 30;
+    const RefineResult r3 = refine::refine(graded, params);
+    const double expected = std::asin(std::pow(100.0, -0.25)) * 180.0 / M_PI;
+    QVERIFY2(std::abs(r3.angle_bound - expected) < 1e-9, qPrintable(QString::number(r3.angle_bound)));
+    QCOMPARE(r3.angle_bound_at, std::vector<Index>{0});
+    QVERIFY2(r3.angle_bound_reason.find("boundary edges of lengths 0.01 and 1 in a sector of 90 deg") != std::string::npos, r3.angle_bound_reason.c_str());
+    // Under shape the side may be split: Delaunay refinement reaches 30 degrees.
+    params.boundary = BoundaryPolicy::Shape;
+    params.max_iterations = 30;
+    QVERIFY(worst(refine::refine(graded, params).mesh, QualityMeasure::MinAngle) >= 30.0);
   }
 
   void errors() {

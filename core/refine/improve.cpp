@@ -161,7 +161,7 @@ class ImproverD final : public Improver {
     return lowest;
   }
 
-  double angle_bound(std::vector<Index>* where) const override {
+  double angle_bound(std::vector<Index>* where, std::string* why) const override {
     // Constrained sub-faces: edges of constrained faces (3D) or their vertices (2D).
     std::map<std::vector<Index>, double> angle;
     auto key_of = [](std::vector<Index> k, Index region) {
@@ -203,8 +203,63 @@ class ImproverD final : public Improver {
       if (value < lowest) {
         lowest = value;
         if (where) where->assign(k.begin(), k.end() - 1);
+        if (why) *why = D == 3 ? "the domain's angle at edge" : "the domain's angle at vertex";
       }
+    if constexpr (D == 2) grading_bound(angle, lowest, where, why);
     return lowest;
+  }
+
+  // 2D under keep: at a boundary vertex whose region's sector of angle theta lies between
+  // constrained edges of lengths a <= b, the triangles at the vertex form a fan from one edge
+  // to the other; with every angle at least alpha it has at most theta / alpha triangles, and in
+  // each the two edges at the vertex differ by at most r(alpha) = sin(largest other angle) /
+  // sin(alpha) (1 / sin alpha up to 45 degrees). So b / a <= r(alpha)^floor(theta / alpha):
+  // the largest alpha that allows this bounds the minimum angle (a long boundary edge beside a
+  // short one, as image meshing leaves, allows little).
+  void grading_bound(const std::map<std::vector<Index>, double>& angle, double& lowest, std::vector<Index>* where,
+                     std::string* why) const {
+    std::map<std::pair<Index, Index>, std::vector<double>> lengths;  // (vertex, region) -> its constrained edges
+    for (std::size_t id = 0; id < c_.size(); ++id) {
+      if (!alive_[id]) continue;
+      for (int i = 0; i <= D; ++i) {
+        if (!constrained(static_cast<Index>(id), i)) continue;
+        const Index a = c_[id][(i + 1) % 3], b = c_[id][(i + 2) % 3];
+        const double length = std::hypot(p_[a][0] - p_[b][0], p_[a][1] - p_[b][1]);
+        lengths[{a, reg_[id]}].push_back(length);
+        lengths[{b, reg_[id]}].push_back(length);
+      }
+    }
+    auto ratio_per_triangle = [](double alpha) {  // degrees
+      const double largest = std::min(90.0, 180.0 - 2.0 * alpha);
+      return std::sin(largest / kDegrees) / std::sin(alpha / kDegrees);
+    };
+    for (const auto& [key, edges] : lengths) {
+      if (edges.size() != 2) continue;  // (a vertex where the region meets itself: several sectors)
+      const auto it = angle.find({key.first, key.second});
+      if (it == angle.end()) continue;
+      const double theta = it->second;
+      const double spread = std::log(std::max(edges[0], edges[1]) / std::min(edges[0], edges[1]));
+      if (!(spread > 0)) continue;
+      auto allows = [&](double alpha) { return std::floor(theta / alpha) * std::log(ratio_per_triangle(alpha)) >= spread; };
+      // allows() holds for small alpha and fails from some alpha on (both factors fall).
+      double lo = 0.0, hi = std::min(theta, 60.0);
+      if (allows(hi)) continue;
+      for (int step = 0; step < 60; ++step) {
+        const double mid = 0.5 * (lo + hi);
+        (mid > 0 && allows(mid) ? lo : hi) = mid;
+      }
+      if (hi < lowest) {
+        lowest = hi;
+        if (where) where->assign(1, key.first);
+        if (why) {
+          std::ostringstream w;
+          w.precision(4);
+          w << "the boundary edges of lengths " << std::min(edges[0], edges[1]) << " and " << std::max(edges[0], edges[1])
+            << " in a sector of " << theta << " deg: no fan of triangles with larger angles grades that fast; at vertex";
+          *why = w.str();
+        }
+      }
+    }
   }
 
   Mesh mesh() const override {

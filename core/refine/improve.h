@@ -43,8 +43,10 @@ class Improver {
   // Also under keep: the smallest angle of the domain at a constrained edge (3D: the sum of the
   // dihedral angles of the cells of one region around a boundary or interface edge) or vertex
   // (2D), in degrees; every cell at it has its angle there no larger,
-  // so the mesh's minimum angle cannot exceed it. `where`: the edge's (vertex's) ids.
-  virtual double angle_bound(std::vector<Index>* where) const = 0;
+  // so the mesh's minimum angle cannot exceed it. In 2D also the grading bound at a boundary
+  // vertex between a short and a long boundary edge, when lower. `where`: the edge's (vertex's)
+  // ids; `why`: what bounds it, ending with "at edge" or "at vertex" (where's ids follow).
+  virtual double angle_bound(std::vector<Index>* where, std::string* why) const = 0;
   // The current mesh (live cells, in order; new vertices appended; attributes carried over).
   virtual Mesh mesh() const = 0;
 };

@@ -466,7 +466,7 @@ RefineResult refine_one(const Mesh& input, const RefineParams& params, Progress*
   if (improver && params.boundary == BoundaryPolicy::Keep) {
     const double bound = improver->face_bound(&result.bound_face);
     if (bound < HUGE_VAL) result.boundary_bound = lower_is_worse(measure) ? bound : -bound;
-    const double angle = improver->angle_bound(&result.angle_bound_at);
+    const double angle = improver->angle_bound(&result.angle_bound_at, &result.angle_bound_reason);
     if (angle < HUGE_VAL) result.angle_bound = angle;
   }
   result.changed = result.best_iteration > 0;
@@ -486,6 +486,23 @@ RefineResult refine_one(const Mesh& input, const RefineParams& params, Progress*
   return result;
 }
 
+// Auto's choice between improve alone (a) and the engine then improve (b), with a note.
+static RefineResult pick_better(RefineResult a, RefineResult b, const Target& target, const std::string& engine) {
+  const QualityMeasure measure = objective_measure(target);
+  const Iteration& ra = a.history[a.best_iteration];
+  const Iteration& rb = b.history[b.best_iteration];
+  std::ostringstream note;
+  note << std::setprecision(4) << "improve alone reached " << measure_name(measure) << ' ' << ra.worst << " (" << ra.below << " missing), "
+       << engine << " first then improve " << rb.worst << " (" << rb.below << " missing)";
+  const double seconds = a.seconds + b.seconds;
+  const bool engine_won = better(rb, ra, measure);
+  RefineResult winner = engine_won ? std::move(b) : std::move(a);
+  winner.strategy_used = engine_won ? Strategy::Combined : Strategy::Improve;
+  winner.warnings.push_back(note.str() + ": the " + std::string(strategy_name(winner.strategy_used)) + " result is returned");
+  winner.seconds = seconds;
+  return winner;
+}
+
 RefineResult refine(const Mesh& input, const RefineParams& params, Progress* progress, const std::string& name) {
   if (params.strategy != Strategy::Auto) return refine_one(input, params, progress, name);
   RefineParams p = params;
@@ -494,9 +511,30 @@ RefineResult refine(const Mesh& input, const RefineParams& params, Progress* pro
   const bool triangles = input.dimension == 2 && input.cell_dimension == 2;
   // (2D under keep: Delaunay refinement would split boundary edges.)
   if (!tetrahedra && !(triangles && params.boundary != BoundaryPolicy::Keep)) return refine_one(input, p, progress, name);
-  // Local improvement alone and after the engine's pass (TetGen -r; CGAL's Delaunay refinement
-  // in 2D); the better result is returned (neither wins everywhere). Only the first streams its
-  // iterations.
+  if (triangles) {
+    // Delaunay refinement then improve first: it meets an angle target at once where it can
+    // (local improvement alone rarely does on a graded mesh, and takes seconds to fail), and
+    // then is the result; otherwise improve alone is tried as well and the better returned.
+    p.strategy = Strategy::Combined;
+    Progress first = progress_part(progress, 0.0, 0.5);
+    RefineResult b = refine_one(input, p, progress ? &first : nullptr, name);
+    if (b.target_met) {
+      b.strategy_used = Strategy::Combined;
+      b.warnings.push_back("auto: Delaunay refinement then improve met the target; improve alone was not tried");
+      return b;
+    }
+    p.strategy = Strategy::Improve;
+    p.on_iteration = nullptr;
+    p.publish = false;
+    if (p.time_limit > 0) p.time_limit = std::max(0.0, p.time_limit - b.seconds);
+    if (params.time_limit > 0 && p.time_limit <= 0) return b;
+    Progress second = progress_part(progress, 0.5, 1.0);
+    if (progress) second.stage("trying local improvement alone");
+    RefineResult a = refine_one(input, p, progress ? &second : nullptr, name);
+    return pick_better(std::move(a), std::move(b), params.target, "Delaunay refinement");
+  }
+  // Local improvement alone and after the engine's pass (TetGen -r); the better result is
+  // returned (neither wins everywhere). Only the first streams its iterations.
   Progress first = progress_part(progress, 0.0, 0.5);
   RefineResult a = refine_one(input, p, progress ? &first : nullptr, name);
   p.strategy = Strategy::Combined;
@@ -507,17 +545,7 @@ RefineResult refine(const Mesh& input, const RefineParams& params, Progress* pro
   Progress second = progress_part(progress, 0.5, 1.0);
   if (progress) second.stage(tetrahedra ? "trying TetGen's refinement first" : "trying Delaunay refinement first");
   RefineResult b = refine_one(input, p, progress ? &second : nullptr, name);
-  const QualityMeasure measure = objective_measure(params.target);
-  const Iteration& ra = a.history[a.best_iteration];
-  const Iteration& rb = b.history[b.best_iteration];
-  std::ostringstream note;
-  note << std::setprecision(4) << "improve alone reached " << measure_name(measure) << ' ' << ra.worst << " (" << ra.below << " missing), "
-       << (tetrahedra ? "TetGen" : "Delaunay refinement") << " first then improve " << rb.worst << " (" << rb.below << " missing)";
-  RefineResult& winner = better(rb, ra, measure) ? b : a;
-  winner.strategy_used = &winner == &b ? Strategy::Combined : Strategy::Improve;
-  winner.warnings.push_back(note.str() + ": the " + std::string(strategy_name(winner.strategy_used)) + " result is returned");
-  winner.seconds = a.seconds + b.seconds;
-  return winner;
+  return pick_better(std::move(a), std::move(b), params.target, "TetGen");
 }
 
 }  // namespace amesh::refine

@@ -19,8 +19,8 @@
 //            target's angle, lower (25, 20.7) when it does not end within the cell budget.
 //   combined the engine's pass, then local improvement from its result.
 //   auto     (the default) both improve and combined, returning the better (each wins on some
-//            meshes: combined on the shared elephant, improve on generated boxes); triangles
-//            under keep: improve.
+//            meshes: combined on the shared elephant, improve on generated boxes); triangles:
+//            combined first, which is the result when it meets the target; under keep: improve.
 // Works on triangle meshes in R^2 and tetrahedral meshes in R^3 (p = d).
 #pragma once
 
@@ -112,9 +112,14 @@ struct RefineResult {
   double boundary_bound = std::numeric_limits<double>::quiet_NaN();
   std::vector<Index> bound_face;         // that face's vertices
   // Boundary keep: the smallest angle of the domain at a boundary (interface) edge in 3D or
-  // vertex in 2D, degrees: no mesh with this boundary has a larger minimum (dihedral) angle.
+  // vertex in 2D, or lower in 2D the bound that the grading between a short and a long boundary
+  // edge at a vertex sets, degrees: no mesh with this boundary has a larger minimum (dihedral)
+  // angle.
   double angle_bound = std::numeric_limits<double>::quiet_NaN();
   std::vector<Index> angle_bound_at;
+  // What sets it: "the domain's angle at vertex" (edge), or in 2D the grading of a short and a
+  // long boundary edge at a vertex; angle_bound_at's ids follow it.
+  std::string angle_bound_reason;
 };
 
 // Orientation: see count_orientations and flip_cells in core/geometry.h.
