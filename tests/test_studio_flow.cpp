@@ -653,6 +653,44 @@ class TestStudioFlow : public QObject {
     QVERIFY(panel->history_csv().startsWith("iteration,worst,below"));
   }
 
+  void refinement_panel_refines_triangles_by_delaunay_refinement() {
+    // A 2D mesh under shape: auto runs CGAL's Delaunay refinement of the triangulation first,
+    // which meets a 30-degree target; the result is the CLI's, and the mesh shown with its worst
+    // cell marked is not faded (2D highlights are drawn above the mesh).
+    auto w = make_window();
+    const ItemId square = open_and_wait(*w, kSquare);
+    QVERIFY(square);
+    w->select_item(square);
+    w->action("refine")->trigger();
+    app::RefinePanel* panel = w->refine_panel();
+    QCOMPARE(panel->item(), square);
+    refine::RefineParams params = panel->params();
+    params.target.measure = QualityMeasure::MinAngle;
+    params.target.threshold = 30;
+    params.boundary = refine::BoundaryPolicy::Shape;
+    panel->set_params(params);
+    QTest::mouseClick(panel->run_button(), Qt::LeftButton);
+    QVERIFY(wait_idle(*w));
+    const app::Item& made = w->document()->items().back();
+    QCOMPARE(made.parent, square);
+    QVERIFY(quality_summary(cell_quality(*made.mesh, QualityMeasure::MinAngle), QualityMeasure::MinAngle).worst >= 30.0);
+    const refine::RefineResult cli = refine::refine(*w->document()->find(square)->mesh, panel->params());
+    QVERIFY(cli.strategy_used == refine::Strategy::Combined);
+    QCOMPARE(cli.mesh.points, made.mesh->points);
+    QCOMPARE(cli.mesh.cells, made.mesh->cells);
+    QVERIFY(w->scene()->stand_in_layer());
+    QVERIFY(w->scene()->stand_in_layer()->visible());
+    QVERIFY(!w->scene()->stand_in_layer()->translucent());
+    // Under keep the engine strategy is refused with the reason, the document unchanged.
+    const std::size_t items = w->document()->size();
+    params.boundary = refine::BoundaryPolicy::Keep;
+    params.strategy = refine::Strategy::Engine;
+    panel->set_params(params);
+    QTest::mouseClick(panel->run_button(), Qt::LeftButton);
+    QVERIFY(wait_idle(*w));
+    QCOMPARE(w->document()->size(), items);
+  }
+
   void no_two_actions_share_a_shortcut() {
     auto w = make_window();
     std::map<QString, QString> seen;

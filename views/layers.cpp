@@ -383,7 +383,11 @@ void MeshLayer::set_wireframe(bool on) {
 
 void MeshLayer::set_opacity(double opacity) {
   opacity_ = opacity;
-  actor_->GetProperty()->SetOpacity(highlight_.empty() ? opacity_ : std::min(opacity_, 0.18));
+  // With a highlight a 3D mesh is dimmed so that highlighted cells inside show through. A 2D
+  // mesh is not: its highlighted cells are drawn above it, and a translucent mesh of fine
+  // triangles renders as a grey, striped pattern in which an image mesh's colours are lost.
+  const bool dim = !highlight_.empty() && mesh_->dimension == 3;
+  actor_->GetProperty()->SetOpacity(dim ? std::min(opacity_, 0.18) : opacity_);
 }
 
 void MeshLayer::set_solid_colour(double r, double g, double b) { actor_->GetProperty()->SetColor(r, g, b); }

@@ -76,7 +76,7 @@ class MeshLayer {
   void set_highlight(const std::vector<Index>& cells);
   const std::vector<Index>& highlight() const { return highlight_; }
   // Drawn translucent (faded behind a highlight, or with an opacity below 1).
-  bool translucent() const { return visible_ && (!highlight_.empty() || opacity_ < 1.0); }
+  bool translucent() const { return visible_ && ((!highlight_.empty() && mesh_->dimension == 3) || opacity_ < 1.0); }
   // The highlighted cells that are drawn (those the clipping plane keeps).
   std::size_t drawn_highlight_count() const { return drawn_highlight_; }
   // Above this many highlighted cells they are drawn as dots at their centres, not whole: their
