@@ -2,7 +2,7 @@
 // method's vertex counts (issue 13's table): the threshold method, greedy insertion with sampled
 // colours and the engine's Delaunay triangulation (our reproduction of the issue's greedy anchor),
 // with fitted colours, with data-dependent flips too (the default), and with a 20-degree minimum
-// angle. Then the speed row: the 1-megapixel
+// angle at the same total (pixels chosen on the quality mesh, Steiner points counted). Then the speed row: the 1-megapixel
 // Tux redraw to 28,322 vertices after decoding, against the threshold pipeline on the same image,
 // medians of five runs. Last, a dithered image (Floyd-Steinberg to 2 levels per channel of the
 // BrainT1 slice): the worst case of the threshold method, which keeps half its pixels.
@@ -42,24 +42,6 @@ ImageMeshParams error_params(std::size_t vertices, VertexColours colours = Verte
   p.remesh.colours = colours;
   p.remesh.min_angle = min_angle;
   return p;
-}
-
-// The smallest greedy budget whose mesh, with the minimum angle's Steiner points, has at least
-// `total` vertices (so the comparison is at equal vertex counts).
-ImageMeshResult at_total(ImagePipeline& pipeline, std::size_t total, double min_angle) {
-  std::size_t lo = 4, hi = total;
-  ImageMeshResult best = pipeline.run(error_params(hi, VertexColours::Auto, min_angle));
-  while (hi > lo + std::max<std::size_t>(8, total / 200)) {
-    const std::size_t mid = lo + (hi - lo) / 2;
-    ImageMeshResult r = pipeline.run(error_params(mid, VertexColours::Auto, min_angle));
-    if (r.report.vertices >= total) {
-      hi = mid;
-      best = std::move(r);
-    } else {
-      lo = mid;
-    }
-  }
-  return best;
 }
 
 Image dithered(const Image& source) {
@@ -108,11 +90,14 @@ int main(int argc, char** argv) {
       const auto start = Clock::now();
       const ImageMeshResult fitted = fresh.run(error_params(row.vertices));
       const double took = seconds_since(start);
-      const ImageMeshResult angle = at_total(pipeline, row.vertices, 20);
-      std::printf("| %s, %g %% | %zu | %.2f dB (%zu vertices) | %.2f dB | %.2f dB | %.2f dB | %.2f dB | %.2f dB (%zu vertices, %zu Steiner, min angle %.1f) | %.3f s |\n", row.file,
+      // Under the 20-degree bound the budget counts the Steiner points too (at most that many).
+      const auto angle_start = Clock::now();
+      const ImageMeshResult angle = pipeline.run(error_params(row.vertices, VertexColours::Auto, 20));
+      const double angle_took = seconds_since(angle_start);
+      std::printf("| %s, %g %% | %zu | %.2f dB (%zu vertices) | %.2f dB | %.2f dB | %.2f dB | %.2f dB | %.2f dB (%zu vertices, %zu Steiner, min angle %.1f, %.1f s) | %.3f s |\n", row.file,
                   row.threshold, row.vertices, th.report.fidelity.psnr_db, th.report.vertices, row.anchor, sampled.report.fidelity.psnr_db,
                   fitted_only.report.fidelity.psnr_db, fitted.report.fidelity.psnr_db, angle.report.fidelity.psnr_db, angle.report.vertices, angle.report.steiner_points,
-                  angle.report.min_angle, took);
+                  angle.report.min_angle, angle_took, took);
       std::fflush(stdout);
     }
     // Speed: after decoding, fresh pipelines (nothing cached), medians of five.

@@ -138,6 +138,7 @@ void report_json(Json& j, const image::ImageMeshReport& r) {
     else j.key("psnr_target").value(r.psnr_target);
     j.key("boundary_vertices_initial").value(static_cast<ull>(r.greedy_initial));
     j.key("greedy_psnr_sampled").value(r.greedy_psnr).key("search_meshes").value(static_cast<ull>(r.search_meshes));
+    j.key("quality_insertion").value(r.quality_insertion);
   }
   j.key("width").value(r.width).key("height").value(r.height).key("pixels").value(static_cast<ull>(r.pixels));
   j.key("kept_pixels").value(static_cast<ull>(r.kept_pixels)).key("raw_vertices").value(static_cast<ull>(r.kept_pixels));
@@ -169,11 +170,19 @@ void print_report(std::ostream& out, const image::ImageMeshReport& r, double dec
       << r.kept_pixels << " vertices, " << r.raw_triangles << " triangles)\n";
   if (r.background) out << "  background " << colour_text(*r.background) << " ignored (auto)\n";
   if (r.strategy == image::Strategy::Error) {
-    out << "  strategy   error-driven (greedy insertion), ";
-    if (r.budget) out << "budget " << r.budget << " vertices";
-    else out << "target " << fixed(r.psnr_target, 2) << " dB (" << r.search_meshes << " meshes searched)";
-    out << "; " << r.greedy_initial << " vertices on the boundary, " << r.important_before - r.greedy_initial << " inserted; greedy PSNR with sampled colours "
-        << fixed(r.greedy_psnr, 2) << " dB\n";
+    if (r.quality_insertion) {
+      out << "  strategy   error-driven, judged on the quality mesh, ";
+      if (r.budget) out << "budget " << r.budget << " vertices with Steiner points";
+      else out << "target " << fixed(r.psnr_target, 2) << " dB";
+      out << " (" << r.search_meshes << " meshes made); " << r.greedy_initial << " pixels on the boundary, " << r.important_before - r.greedy_initial
+          << " inserted\n";
+    } else {
+      out << "  strategy   error-driven (greedy insertion), ";
+      if (r.budget) out << "budget " << r.budget << " vertices";
+      else out << "target " << fixed(r.psnr_target, 2) << " dB (" << r.search_meshes << " meshes searched)";
+      out << "; " << r.greedy_initial << " vertices on the boundary, " << r.important_before - r.greedy_initial << " inserted; greedy PSNR with sampled colours "
+          << fixed(r.greedy_psnr, 2) << " dB\n";
+    }
   } else {
     out << "  important  " << r.important_before << " vertices, " << r.important_after << " after thinning (" << r.boundary_vertices
         << " on the boundary)\n";
@@ -221,8 +230,9 @@ int run_image(const std::vector<std::string>& argv, std::ostream& out) {
           << (params.remesh.colours == image::VertexColours::Sampled ? "sampled" : "fitted") << " vertex colours\n";
       out << "    budget  vertices  triangles  Steiner   PSNR dB  sampled dB  pixels/vertex   seconds\n";
     }
-    // Budgets below the boundary's vertices become that count (once): the smallest mesh there is.
-    const std::size_t smallest = pipeline.greedy(params).initial_count();
+    // Budgets below the boundary's vertices (under quality bounds: its quality mesh's) become that
+    // count (once): the smallest mesh there is.
+    const std::size_t smallest = pipeline.smallest_budget(params);
     std::size_t previous = 0;
     for (std::size_t n : budgets) {
       n = std::max(n, smallest);
@@ -238,11 +248,16 @@ int run_image(const std::vector<std::string>& argv, std::ostream& out) {
         std::snprintf(line, sizeof line, "%zu,%zu,%zu,%zu,%.3f,%.3f,%.3f,%.4f\n", n, rep.vertices, rep.triangles, rep.steiner_points, rep.fidelity.psnr_db,
                       rep.greedy_psnr, rep.compression, took);
       } else {
-        std::snprintf(line, sizeof line, "  %8zu  %8zu  %9zu  %7zu  %8.2f  %10.2f  %13.1f  %8.3f\n", n, rep.vertices, rep.triangles, rep.steiner_points,
-                      rep.fidelity.psnr_db, rep.greedy_psnr, rep.compression, took);
+        // (The greedy run's sampled PSNR does not exist under quality bounds: "-".)
+        char sampled[16] = "         -";
+        if (!std::isnan(rep.greedy_psnr)) std::snprintf(sampled, sizeof sampled, "%10.2f", rep.greedy_psnr);
+        std::snprintf(line, sizeof line, "  %8zu  %8zu  %9zu  %7zu  %8.2f  %s  %13.1f  %8.3f\n", n, rep.vertices, rep.triangles, rep.steiner_points,
+                      rep.fidelity.psnr_db, sampled, rep.compression, took);
       }
       out << line;
-      if (rep.vertices < n) break;  // exact already: larger budgets give the same mesh
+      // Exact already: larger budgets give the same mesh. (Under quality bounds the budget is an
+      // upper bound, so fewer vertices alone do not say it.)
+      if (rep.quality_insertion ? std::isinf(rep.fidelity.psnr_db) : rep.vertices < n) break;
     }
     return 0;
   }

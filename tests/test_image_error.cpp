@@ -312,13 +312,64 @@ class TestImageError : public QObject {
       const int x = static_cast<int>(e.mesh.points[2 * v]), row = static_cast<int>(80 - e.mesh.points[2 * v + 1]);
       QCOMPARE(img.at(x, row)[3], 255.0f);
     }
-    // A minimum angle: met, with Steiner points on top of the budget, colours still fitted.
+    // A minimum angle: met, Steiner points within the budget, colours still fitted.
     ImageMeshParams q = budget(400);
     q.remesh.min_angle = 20;
     const ImageMeshResult qr = mesh_image(scene(120, 90), q);
     QVERIFY2(qr.report.min_angle >= 20.0 - 1e-9, std::to_string(qr.report.min_angle).c_str());
-    QCOMPARE(qr.report.vertices, 400 + qr.report.steiner_points);
+    QVERIFY(qr.report.vertices <= 400);
+    QVERIFY(qr.report.steiner_points > 0);
     QCOMPARE(qr.report.colours, VertexColours::Fitted);
+  }
+
+  void minimum_angle_judged_on_the_quality_mesh() {
+    // Under a minimum angle the pixels are chosen on the quality mesh itself: the budget counts the
+    // Steiner points and is nearly filled, the bound holds, the PSNR is the mesh's own, and it beats
+    // refining the plain greedy choice afterwards at no more vertices.
+    const Image img = scene(160, 120);
+    ImageMeshParams q = budget(900);
+    q.remesh.min_angle = 20;
+    const ImageMeshResult r = mesh_image(img, q);
+    QVERIFY(r.report.quality_insertion);
+    QVERIFY2(r.report.vertices <= 900 && r.report.vertices >= 880, std::to_string(r.report.vertices).c_str());
+    QVERIFY2(r.report.min_angle >= 20.0 - 1e-9, std::to_string(r.report.min_angle).c_str());
+    const PixelDomain d = classify_pixels(img, q.layers);
+    QVERIFY(std::abs(independent_psnr(img, d, r.mesh) - r.report.fidelity.psnr_db) < 1e-6);
+    GreedyInserter greedy(img, d, q);
+    greedy.insert_until_count(900);
+    std::size_t lo = greedy.initial_count(), hi = 900;
+    ImageMeshResult plain = remesh_image(img, d, greedy.mask(lo), q);
+    while (hi > lo + 1) {
+      const std::size_t mid = lo + (hi - lo) / 2;
+      ImageMeshResult m = remesh_image(img, d, greedy.mask(mid), q);
+      if (m.report.vertices <= r.report.vertices) {
+        lo = mid;
+        plain = std::move(m);
+      } else {
+        hi = mid;
+      }
+    }
+    QVERIFY(plain.report.vertices <= r.report.vertices);
+    QVERIFY2(r.report.fidelity.psnr_db > plain.report.fidelity.psnr_db + 1.0,
+             (std::to_string(r.report.fidelity.psnr_db) + " vs " + std::to_string(plain.report.fidelity.psnr_db)).c_str());
+    // The same output twice.
+    const ImageMeshResult again = mesh_image(img, q);
+    QCOMPARE(again.mesh.points, r.mesh.points);
+    QCOMPARE(again.mesh.cells, r.mesh.cells);
+    // A PSNR target under the bound: reached, the bound kept, without many more vertices than the
+    // budget that gave that PSNR.
+    ImageMeshParams t = target(r.report.fidelity.psnr_db);
+    t.remesh.min_angle = 20;
+    const ImageMeshResult rt = mesh_image(img, t);
+    QVERIFY(rt.report.fidelity.psnr_db >= t.psnr_db);
+    QVERIFY(rt.report.min_angle >= 20.0 - 1e-9);
+    QVERIFY2(rt.report.vertices <= 1.2 * 900, std::to_string(rt.report.vertices).c_str());
+    // An image the bound reproduces exactly: the budget is not needed, and said so.
+    ImageMeshParams g = budget(5000);
+    g.remesh.min_angle = 20;
+    const ImageMeshResult exact = mesh_image(gradient(60, 40), g);
+    QVERIFY(std::isinf(exact.report.fidelity.psnr_db));
+    QVERIFY(exact.report.vertices < 5000);
   }
 
   void shared_images_beat_the_greedy_anchor() {
@@ -338,6 +389,16 @@ class TestImageError : public QObject {
       const ImageMeshResult r = mesh_image(img, budget(row.vertices));
       QCOMPARE(r.report.vertices, row.vertices);
       QVERIFY2(r.report.fidelity.psnr_db >= row.anchor + row.margin, (std::string(row.file) + ": " + std::to_string(r.report.fidelity.psnr_db)).c_str());
+      // With a 20-degree minimum angle at no more vertices in all: at least the anchor's plain
+      // PSNR on the MRI slices (the goal; on the logo it is not reached, see README).
+      if (row.margin > 0) {
+        ImageMeshParams q = budget(row.vertices);
+        q.remesh.min_angle = 20;
+        const ImageMeshResult a = mesh_image(img, q);
+        QVERIFY(a.report.vertices <= row.vertices);
+        QVERIFY(a.report.min_angle >= 20.0 - 1e-9);
+        QVERIFY2(a.report.fidelity.psnr_db >= row.anchor, (std::string(row.file) + ", 20 degrees: " + std::to_string(a.report.fidelity.psnr_db)).c_str());
+      }
     }
   }
 };

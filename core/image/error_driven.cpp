@@ -418,6 +418,12 @@ ImageMeshResult mesh_error_driven(const Image& image, const PixelDomain& domain,
   if (budget && target) throw InvalidArgumentError("the error strategy takes a vertex budget or a PSNR target (dB), not both");
   if (!budget && !target) throw InvalidArgumentError("the error strategy needs a vertex budget (vertices > 0) or a PSNR target (dB > 0)");
   if (target && !(params.psnr_db < 1000)) throw InvalidArgumentError("the PSNR target must be a finite number of dB below 1000");
+  if (params.remesh.min_angle > 0 || params.remesh.max_area > 0) {
+    if (budget && params.vertices < greedy.initial_count())
+      throw InvalidArgumentError("a budget of " + std::to_string(params.vertices) + " vertices is below the " +
+                                 std::to_string(greedy.initial_count()) + " that the boundary needs");
+    return mesh_error_driven_quality(image, domain, greedy, params, cancel, progress, mask_out);
+  }
   const auto start = std::chrono::steady_clock::now();
   const auto seconds = [](auto since) { return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count(); };
   ImageMeshParams remesh = params;

@@ -121,6 +121,15 @@ GreedyInserter& ImagePipeline::greedy(const ImageMeshParams& params) {
   return *greedy_;
 }
 
+std::size_t ImagePipeline::smallest_budget(const ImageMeshParams& params) {
+  GreedyInserter& g = greedy(params);
+  if (!(params.remesh.min_angle > 0 || params.remesh.max_area > 0)) return g.initial_count();
+  ImageMeshParams p = params;
+  p.strategy = Strategy::Error;
+  p.remesh.colours = VertexColours::Sampled;  // (the count does not depend on the colours)
+  return remesh_image(image_, domain_, g.mask(g.initial_count()), p).report.vertices;
+}
+
 template <class F>
 decltype(auto) ImagePipeline::guarded(F&& insert) {
   // An insertion that fails other than by cancellation (memory) leaves the inserter inconsistent.

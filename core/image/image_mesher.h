@@ -145,8 +145,10 @@ struct ImageMeshParams {
   double threshold_percent = 4.0;  // threshold strategy
   int thinning_iterations = 0;  // threshold strategy; the thesis used 3; each iteration costs fidelity (see README)
   // Error strategy: exactly one of the two. `vertices` counts every vertex of the mesh (the boundary's
-  // too) before Steiner points of a minimum angle; `psnr_db` asks for the fewest vertices (within
-  // kPsnrSearchTolerance) whose mesh reaches it.
+  // too); `psnr_db` asks for the fewest vertices (within kPsnrSearchTolerance) whose mesh reaches
+  // it. Under quality bounds (remesh.min_angle, max_area) the pixels are chosen on the quality mesh
+  // itself, Steiner points count, and the budget is an upper bound (the largest prefix of the
+  // chosen pixels whose mesh stays within it).
   std::size_t vertices = 0;
   double psnr_db = 0.0;
   // Error strategy without quality bounds: the greedy triangulation itself, improved by
@@ -183,8 +185,9 @@ struct ImageMeshReport {
   std::size_t budget = 0;               // error strategy: the vertex budget asked for (0: a PSNR target)
   double psnr_target = 0.0;             // error strategy: the PSNR target asked for (0: a budget)
   std::size_t greedy_initial = 0;       // error strategy: vertices of the boundary triangulation
-  double greedy_psnr = 0.0;             // error strategy: the greedy run's PSNR with sampled colours
-  std::size_t search_meshes = 0;        // error strategy, PSNR target: meshes made by the search
+  double greedy_psnr = 0.0;             // error strategy: the greedy run's PSNR with sampled colours (NaN under quality bounds)
+  std::size_t search_meshes = 0;        // error strategy: meshes made (PSNR target's search; insertion under quality bounds)
+  bool quality_insertion = false;       // error strategy under quality bounds: pixels chosen on the quality mesh
   int width = 0, height = 0;
   std::size_t pixels = 0;
   std::size_t kept_pixels = 0;          // = raw vertices
@@ -242,6 +245,13 @@ ImageMeshResult mesh_error_driven(const Image& image, const PixelDomain& domain,
                                   const engines::CancelFlag* cancel = nullptr, Progress* progress = nullptr,
                                   std::vector<std::uint8_t>* mask = nullptr);
 
+// mesh_error_driven under quality bounds (params.remesh.min_angle or max_area): rounds of insertion
+// judged on the engine's quality mesh, then the prefix of the chosen pixels that fits the budget
+// (Steiner points included) or reaches the target (quality_insertion.cpp).
+ImageMeshResult mesh_error_driven_quality(const Image& image, const PixelDomain& domain, const GreedyInserter& greedy,
+                                          const ImageMeshParams& params, const engines::CancelFlag* cancel, Progress* progress,
+                                          std::vector<std::uint8_t>* mask);
+
 // The whole pipeline in one call.
 // `progress` (optional) gets the stage names and fractions; its cancel flag counts like `cancel`.
 ImageMeshResult mesh_image(const Image& image, const ImageMeshParams& params, const engines::CancelFlag* cancel = nullptr,
@@ -279,6 +289,9 @@ class ImagePipeline {
   const std::vector<std::uint8_t>& last_mask() const { return last_error_ ? error_mask_ : mask_.mask; }
   // The greedy inserter for these layers and mode (made when they change).
   GreedyInserter& greedy(const ImageMeshParams& params);
+  // Error strategy: the fewest vertices a mesh can have (the boundary's; under quality bounds its
+  // quality mesh's, Steiner points included), the smallest budget run() takes.
+  std::size_t smallest_budget(const ImageMeshParams& params);
   // Counts before and after thinning for the cached mask.
   std::size_t important_before() const { return mask_.before; }
   std::size_t important_after() const { return mask_.after; }
