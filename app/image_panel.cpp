@@ -533,8 +533,9 @@ void ImagePanel::refresh_overlay() {
   timer.start();
   try {
     const bool error = item->params.strategy == image::Strategy::Error;
-    // The slider starts at the boundary's vertices (known once the inserter is made).
-    if (error) set_min_budget(pipeline_->greedy(item->params).initial_count());
+    // The slider starts at the boundary's vertices (known once the inserter is made; under quality
+    // bounds its quality mesh's, Steiner points included).
+    if (error) set_min_budget(pipeline_->smallest_budget(item->params));
     const auto& mask = pipeline_->important(item->params);
     std::size_t vertices = 0, boundary = 0;
     double running = 0;
@@ -548,9 +549,12 @@ void ImagePanel::refresh_overlay() {
       important_ = pipeline_->important_before();
       thinned_ = pipeline_->important_after();
     }
-    if (show_overlay_->isChecked()) {
+    // Under quality bounds the error strategy chooses its pixels on the quality mesh, which the
+    // preview makes: the overlay shows those when it arrives, not the plain greedy prefix.
+    const bool bounded = error && (item->params.remesh.min_angle > 0 || item->params.remesh.max_area > 0);
+    if (show_overlay_->isChecked() && !bounded) {
       scene_->set_overlay(item_, mask, item->image->width, item->image->height);
-    } else {
+    } else if (!bounded || !show_overlay_->isChecked()) {
       scene_->clear_overlay();
     }
     overlay_ms_ = static_cast<double>(timer.nsecsElapsed()) * 1e-6;
@@ -559,6 +563,10 @@ void ImagePanel::refresh_overlay() {
     if (pipeline_->insertion_pending()) schedule_overlay();
     if (error && pipeline_->insertion_pending()) {
       important_label_->setText(QStringLiteral("inserting... %1 vertices so far (%2 boundary)").arg(count(pipeline_->greedy(item->params).vertex_count()), count(boundary)));
+    } else if (bounded) {
+      important_label_->setText(item->params.vertices ? QStringLiteral("at most %1 vertices with Steiner points, pixels chosen on the quality mesh (see the preview)")
+                                                            .arg(count(item->params.vertices))
+                                                      : QStringLiteral("pixels chosen on the quality mesh (see the preview)"));
     } else if (error) {
       important_label_->setText(QStringLiteral("%1 vertices (%2 boundary), %3 sampled (%4 ms)")
                                     .arg(count(vertices), count(boundary),
@@ -616,11 +624,22 @@ void ImagePanel::run_preview() {
       result = std::make_shared<image::ImageMeshResult>(image::remesh_image(*picture, *domain, *mask, params, nullptr, &progress));
       result->report.important_before = before;
     }
-    return [this, result, id] {
+    return [this, result, id, picture] {
       if (id != item_) return;
       preview_ = result->report;
       has_preview_ = true;
       show_report(preview_);
+      if (result->report.quality_insertion && show_overlay_->isChecked()) {
+        // The pixels the quality mesh was made from: its vertices at pixel centres.
+        std::vector<std::uint8_t> chosen(picture->pixel_count(), 0);
+        const Mesh& m = result->mesh;
+        for (std::size_t v = 0; v < m.vertex_count(); ++v) {
+          const double fx = m.points[2 * v] - 0.5, fr = picture->height - m.points[2 * v + 1] - 0.5;
+          if (fx != std::floor(fx) || fr != std::floor(fr) || fx < 0 || fr < 0 || fx >= picture->width || fr >= picture->height) continue;
+          chosen[static_cast<std::size_t>(fr) * static_cast<std::size_t>(picture->width) + static_cast<std::size_t>(fx)] = 1;
+        }
+        scene_->set_overlay(id, chosen, picture->width, picture->height);
+      }
       if (live_->isChecked()) scene_->set_preview(id, std::make_shared<const Mesh>(std::move(result->mesh)));
     };
   });
@@ -633,11 +652,14 @@ void ImagePanel::create_mesh() {
 void ImagePanel::show_report(const image::ImageMeshReport& r) {
   const bool error = r.strategy == image::Strategy::Error;
   const QString strategy = !error ? QStringLiteral("threshold")
-                           : r.budget ? QStringLiteral("error-driven, budget %1 vertices").arg(count(r.budget))
+                           : r.budget ? QStringLiteral("error-driven, budget %1 vertices%2").arg(count(r.budget), r.quality_insertion ? " with Steiner points" : "")
                                       : QStringLiteral("error-driven, target %1 dB (%2 meshes searched)").arg(number(r.psnr_target, 1)).arg(r.search_meshes);
-  const QString chosen = error ? QStringLiteral("%1 (%2 on the boundary; greedy with sampled colours %3 dB)")
-                                     .arg(count(r.important_before), count(r.greedy_initial), number(r.greedy_psnr, 2))
-                               : QStringLiteral("%1, %2 after thinning").arg(count(r.important_before), count(r.important_after));
+  const QString chosen = !error ? QStringLiteral("%1, %2 after thinning").arg(count(r.important_before), count(r.important_after))
+                         : r.quality_insertion
+                             ? QStringLiteral("%1 (%2 on the boundary; chosen on the quality mesh, %3 meshes made)")
+                                   .arg(count(r.important_before), count(r.greedy_initial), count(r.search_meshes))
+                             : QStringLiteral("%1 (%2 on the boundary; greedy with sampled colours %3 dB)")
+                                   .arg(count(r.important_before), count(r.greedy_initial), number(r.greedy_psnr, 2));
   const std::vector<std::pair<QString, QString>> rows = {
       {"Strategy", strategy},
       {"Pixels", QStringLiteral("%1 (%2 x %3), %4 kept").arg(count(r.pixels)).arg(r.width).arg(r.height).arg(count(r.kept_pixels))},

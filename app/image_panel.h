@@ -65,6 +65,7 @@ class ImagePanel : public QWidget {
   QSlider* budget_slider() const { return budget_slider_; }
   QSpinBox* budget_spin() const { return budget_spin_; }
   QDoubleSpinBox* psnr_spin() const { return psnr_spin_; }
+  QDoubleSpinBox* min_angle_spin() const { return min_angle_; }
   QComboBox* colours_combo() const { return colours_; }
   views::RateChart* rate_chart() const { return rate_chart_; }
   QPushButton* curves_button() const { return curves_; }

@@ -210,6 +210,7 @@ py::dict image_report_dict(const image::ImageMeshReport& r) {
     d["vertex_budget"] = r.budget;
     d["psnr_target"] = r.psnr_target;
     d["greedy_psnr_sampled"] = r.greedy_psnr;
+    d["quality_insertion"] = r.quality_insertion;
     d["search_meshes"] = r.search_meshes;
   }
   d["width"] = r.width;

@@ -154,6 +154,20 @@ class TestStudio : public QObject {
     // Undo walks back through the target, the budget and the strategy.
     w->action("undo")->trigger();
     QCOMPARE(w->document()->items()[0].params.vertices, static_cast<std::size_t>(chosen.vertices));
+    // A minimum angle: the pixels are chosen on the quality mesh; the spin box starts at the
+    // boundary's quality mesh, the budget holds the Steiner points, the preview is the CLI's mesh.
+    panel->min_angle_spin()->setFocus();
+    panel->min_angle_spin()->selectAll();
+    QTest::keyClicks(panel->min_angle_spin(), "20");
+    QTest::keyClick(panel->min_angle_spin(), Qt::Key_Enter);
+    QTRY_COMPARE(w->document()->items()[0].params.remesh.min_angle, 20.0);
+    const image::ImageMeshParams bounded = w->document()->items()[0].params;
+    image::ImagePipeline pipeline(io::read_image(picture.toStdString()));
+    QTRY_COMPARE(static_cast<std::size_t>(panel->budget_spin()->minimum()), pipeline.smallest_budget(bounded));
+    QTRY_VERIFY_WITH_TIMEOUT(panel->preview_report() && panel->preview_report()->quality_insertion, 30000);
+    QVERIFY(panel->preview_report()->vertices <= bounded.vertices);
+    QVERIFY(panel->preview_report()->min_angle >= 20.0 - 1e-9);
+    QCOMPARE(panel->preview_report()->fidelity.psnr_db, image::mesh_image(pipeline.image(), bounded).report.fidelity.psnr_db);
   }
 
   void create_mesh_undo_redo_and_export() {

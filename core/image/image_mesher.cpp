@@ -117,6 +117,7 @@ GreedyInserter& ImagePipeline::greedy(const ImageMeshParams& params) {
     greedy_.reset();
     greedy_ = std::make_unique<GreedyInserter>(image_, domain_, params);
     greedy_mode_ = params.remesh.mode;
+    ++greedy_made_;
   }
   return *greedy_;
 }
@@ -124,10 +125,15 @@ GreedyInserter& ImagePipeline::greedy(const ImageMeshParams& params) {
 std::size_t ImagePipeline::smallest_budget(const ImageMeshParams& params) {
   GreedyInserter& g = greedy(params);
   if (!(params.remesh.min_angle > 0 || params.remesh.max_area > 0)) return g.initial_count();
+  // (Cached: the studio asks on every change of the budget.)
+  const SmallestKey key{greedy_made_, params.remesh.min_angle, params.remesh.max_area, params.remesh.engine};
+  if (smallest_ && smallest_->first == key) return smallest_->second;
   ImageMeshParams p = params;
   p.strategy = Strategy::Error;
   p.remesh.colours = VertexColours::Sampled;  // (the count does not depend on the colours)
-  return remesh_image(image_, domain_, g.mask(g.initial_count()), p).report.vertices;
+  const std::size_t n = remesh_image(image_, domain_, g.mask(g.initial_count()), p).report.vertices;
+  smallest_ = std::make_pair(key, n);
+  return n;
 }
 
 template <class F>

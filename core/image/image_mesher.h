@@ -15,6 +15,7 @@
 #include <utility>
 #include <string>
 #include <string_view>
+#include <tuple>
 #include <vector>
 
 #include "core/engines/mesher.h"
@@ -310,6 +311,9 @@ class ImagePipeline {
   StageTimes times_;
   std::unique_ptr<GreedyInserter> greedy_;
   FillMode greedy_mode_ = FillMode::Fill;
+  std::uint64_t greedy_made_ = 0;  // inserters made so far (a new one invalidates smallest_)
+  using SmallestKey = std::tuple<std::uint64_t, double, double, std::string>;
+  std::optional<std::pair<SmallestKey, std::size_t>> smallest_;
   std::vector<std::uint8_t> error_mask_;
   bool last_error_ = false;
   double insertion_time_limit_ = 0.0;
