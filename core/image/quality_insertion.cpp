@@ -29,6 +29,9 @@ using detail::to_raster;
 // rounds of 1/8, 1/16, 1/32, 1/64 of the vertices gave 42.7, 43.0, 43.2, 43.2 dB on the small one
 // and 49.4, 52.0, 53.2, 53.8 dB on the large one, in 0.6 to 6 s).
 constexpr std::size_t kRoundGrowth = 32;
+// Flip passes, each followed by the colours fitted again: a second one gained 0.01 dB on the Tux
+// logo for 60 % more time, so one.
+constexpr int kFlipRounds = 1;
 
 struct Worst {
   double error = 0.0;          // squared RGB error, channel units
@@ -281,24 +284,30 @@ ImageMeshResult mesh_error_driven_quality(const Image& image, const PixelDomain&
     lo = hi;
   }
   if (params.flips) {
-    // Flips of the chosen mesh that keep the bounds, then its colours fitted again.
+    // Flips of the chosen mesh that keep the bounds, then its colours fitted again to the new
+    // triangles; again from there while that gains (at most kFlipRounds times).
     const auto flip_start = std::chrono::steady_clock::now();
-    Mesh mesh = result.mesh;
-    const std::size_t flips = quality_flips(image, domain, mesh, params.remesh.min_angle, params.remesh.max_area, cancel);
-    if (flips > 0) {
+    std::size_t total = 0;
+    set_prefix(lo);
+    for (int round = 0; round < kFlipRounds; ++round) {
+      Mesh mesh = result.mesh;
+      const std::size_t flips = quality_flips(image, domain, mesh, params.remesh.min_angle, params.remesh.max_area, cancel);
+      if (flips == 0) break;
       engines::MeshReport made = result.report.engine;
-      made.options += "; " + std::to_string(flips) + " data-dependent edge flips keeping the bounds";
+      if (total == 0) made.options += "; data-dependent edge flips keeping the bounds";
       made.seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - flip_start).count();
       mesh.vertex_attributes.clear();
       mesh.cell_attributes.clear();
-      set_prefix(lo);
       ImageMeshResult flipped = colour_image_mesh(image, domain, mask, remesh, std::move(mesh), made, cancel, nullptr);
       flipped.report.input_points = result.report.input_points;
       flipped.report.constraints = result.report.constraints;
       flipped.report.warnings = result.report.warnings;
-      // (Fitting the colours again to the new triangles can, rarely, lose what the flips gained.)
-      if (flipped.report.fidelity.psnr_db >= result.report.fidelity.psnr_db) result = std::move(flipped);
+      // (Fitting the colours again to the new triangles can lose what the flips gained.)
+      if (!(flipped.report.fidelity.psnr_db > result.report.fidelity.psnr_db)) break;
+      result = std::move(flipped);
+      total += flips;
     }
+    if (total > 0) result.report.engine.options += " (" + std::to_string(total) + ")";
   }
   if (budget && exhausted && result.report.vertices < params.vertices)
     result.report.warnings.push_back("the image is reproduced exactly with " + std::to_string(result.report.vertices) +
