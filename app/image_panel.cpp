@@ -536,6 +536,16 @@ void ImagePanel::refresh_overlay() {
     // The slider starts at the boundary's vertices (known once the inserter is made; under quality
     // bounds its quality mesh's, Steiner points included).
     if (error) set_min_budget(pipeline_->smallest_budget(item->params));
+    // Under quality bounds the error strategy chooses its pixels on the quality mesh, which only
+    // the preview makes: the overlay shows the preview's pixels when it arrives (none until then).
+    if (error && (item->params.remesh.min_angle > 0 || item->params.remesh.max_area > 0)) {
+      scene_->clear_overlay();
+      QString text = item->params.vertices ? QStringLiteral("at most %1 vertices with Steiner points, ").arg(count(item->params.vertices)) : QString();
+      text += live_->isChecked() ? QStringLiteral("pixels chosen on the quality mesh (see the preview)")
+                                 : QStringLiteral("pixels chosen on the quality mesh (turn on the live preview to see them)");
+      important_label_->setText(text);
+      return;
+    }
     const auto& mask = pipeline_->important(item->params);
     std::size_t vertices = 0, boundary = 0;
     double running = 0;
@@ -549,12 +559,9 @@ void ImagePanel::refresh_overlay() {
       important_ = pipeline_->important_before();
       thinned_ = pipeline_->important_after();
     }
-    // Under quality bounds the error strategy chooses its pixels on the quality mesh, which the
-    // preview makes: the overlay shows those when it arrives, not the plain greedy prefix.
-    const bool bounded = error && (item->params.remesh.min_angle > 0 || item->params.remesh.max_area > 0);
-    if (show_overlay_->isChecked() && !bounded) {
+    if (show_overlay_->isChecked()) {
       scene_->set_overlay(item_, mask, item->image->width, item->image->height);
-    } else if (!bounded || !show_overlay_->isChecked()) {
+    } else {
       scene_->clear_overlay();
     }
     overlay_ms_ = static_cast<double>(timer.nsecsElapsed()) * 1e-6;
@@ -563,10 +570,6 @@ void ImagePanel::refresh_overlay() {
     if (pipeline_->insertion_pending()) schedule_overlay();
     if (error && pipeline_->insertion_pending()) {
       important_label_->setText(QStringLiteral("inserting... %1 vertices so far (%2 boundary)").arg(count(pipeline_->greedy(item->params).vertex_count()), count(boundary)));
-    } else if (bounded) {
-      important_label_->setText(item->params.vertices ? QStringLiteral("at most %1 vertices with Steiner points, pixels chosen on the quality mesh (see the preview)")
-                                                            .arg(count(item->params.vertices))
-                                                      : QStringLiteral("pixels chosen on the quality mesh (see the preview)"));
     } else if (error) {
       important_label_->setText(QStringLiteral("%1 vertices (%2 boundary), %3 sampled (%4 ms)")
                                     .arg(count(vertices), count(boundary),
@@ -615,31 +618,24 @@ void ImagePanel::run_preview() {
   const ItemId id = item_;
   preview_jobs_->start("preview", [this, picture, domain, mask, params, id, before, error](Progress& progress) -> JobRunner::Apply {
     std::shared_ptr<image::ImageMeshResult> result;
+    std::shared_ptr<std::vector<std::uint8_t>> chosen;  // under quality bounds: the pixels chosen
     if (error) {
       // The error strategy's mesh is its own triangulation (flips) or the PSNR search's: a greedy
       // run of its own here (the panel's inserter serves the overlay on the GUI thread), so the
       // preview is exactly what Create mesh makes.
-      result = std::make_shared<image::ImageMeshResult>(image::mesh_image(*picture, params, nullptr, &progress));
+      image::ImagePipeline own(*picture);
+      result = std::make_shared<image::ImageMeshResult>(own.run(params, nullptr, &progress));
+      if (result->report.quality_insertion) chosen = std::make_shared<std::vector<std::uint8_t>>(own.last_mask());
     } else {
       result = std::make_shared<image::ImageMeshResult>(image::remesh_image(*picture, *domain, *mask, params, nullptr, &progress));
       result->report.important_before = before;
     }
-    return [this, result, id, picture] {
+    return [this, result, id, picture, chosen] {
       if (id != item_) return;
       preview_ = result->report;
       has_preview_ = true;
       show_report(preview_);
-      if (result->report.quality_insertion && show_overlay_->isChecked()) {
-        // The pixels the quality mesh was made from: its vertices at pixel centres.
-        std::vector<std::uint8_t> chosen(picture->pixel_count(), 0);
-        const Mesh& m = result->mesh;
-        for (std::size_t v = 0; v < m.vertex_count(); ++v) {
-          const double fx = m.points[2 * v] - 0.5, fr = picture->height - m.points[2 * v + 1] - 0.5;
-          if (fx != std::floor(fx) || fr != std::floor(fr) || fx < 0 || fr < 0 || fx >= picture->width || fr >= picture->height) continue;
-          chosen[static_cast<std::size_t>(fr) * static_cast<std::size_t>(picture->width) + static_cast<std::size_t>(fx)] = 1;
-        }
-        scene_->set_overlay(id, chosen, picture->width, picture->height);
-      }
+      if (chosen && show_overlay_->isChecked()) scene_->set_overlay(id, *chosen, picture->width, picture->height);
       if (live_->isChecked()) scene_->set_preview(id, std::make_shared<const Mesh>(std::move(result->mesh)));
     };
   });

@@ -434,8 +434,14 @@ void RefinePanel::on_iteration(ItemId id, const refine::Iteration& row, std::sha
 void RefinePanel::on_refined(ItemId id, std::shared_ptr<const refine::RefineResult> result, ItemId) {
   if (id != item_ || !running_) return;
   running_ = false;
-  // Auto on tetrahedra streams local improvement; when TetGen-first won, its history replaces it.
-  const refine::Strategy streamed = running_params_.strategy == refine::Strategy::Auto ? refine::Strategy::Improve : running_params_.strategy;
+  // Auto streams its first run (tetrahedra: local improvement; triangles outside keep: the
+  // engine's pass then improve); when the other one won, its history replaces it.
+  const Item* input = doc_->find(item_);
+  const bool triangles_first_combined = input && input->mesh && input->mesh->cell_dimension == 2 &&
+                                        running_params_.boundary != refine::BoundaryPolicy::Keep;
+  const refine::Strategy streamed = running_params_.strategy != refine::Strategy::Auto ? running_params_.strategy
+                                    : triangles_first_combined                          ? refine::Strategy::Combined
+                                                                                        : refine::Strategy::Improve;
   if (result->strategy_used != streamed) {
     rows_.resize(static_cast<std::size_t>(base_) + 1);
     meshes_.resize(rows_.size());
@@ -459,7 +465,11 @@ void RefinePanel::on_refined(ItemId id, std::shared_ptr<const refine::RefineResu
     text += QStringLiteral(" The boundary allows a minimum %1angle of %2° at most (%3).")
                 .arg(doc_->find(item_)->mesh->cell_dimension == 3 ? "dihedral " : "")
                 .arg(result->angle_bound, 0, 'f', 1)
-                .arg(q(result->angle_bound_reason.substr(0, result->angle_bound_reason.rfind(';'))));
+                .arg(q(result->angle_bound_reason) + [&] {
+                  QString ids;
+                  for (Index v : result->angle_bound_at) ids += QStringLiteral(" %1").arg(v);
+                  return ids;
+                }());
   progress_->setValue(1000);
   progress_->setFormat(result->target_met ? "target met" : "done");
   if (whole_run_ && best_ > 0) add_best();
@@ -522,8 +532,8 @@ void RefinePanel::show_iteration(int k) {
   }
   auto mesh = iteration_mesh(k);
   if (!mesh) {
-    status_->setText(replaced_ ? QStringLiteral("Iteration %1's mesh is not kept: auto found TetGen first then improve better and ran it "
-                                                "without streaming; its best mesh and the input are kept (choose the combined strategy to see every iteration).")
+    status_->setText(replaced_ ? QStringLiteral("Iteration %1's mesh is not kept: auto found its second run better and ran it without streaming; "
+                                                "its best mesh and the input are kept (choose the improve or combined strategy to see every iteration).")
                                     .arg(k)
                                : QStringLiteral("Iteration %1's mesh is not kept (the session's meshes are large); the best and the input are.").arg(k));
     return;

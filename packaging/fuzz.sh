@@ -59,6 +59,9 @@ for target in build/fuzz/fuzz/fuzz_*; do
     # And the error-driven strategy: an 8 x 8 image, a budget of 17 vertices (and a PSNR target).
     printf '\x07\x07\x00\x00\x60\x00\x10\x00\x10\x90\x30\xff\xf0\x20\xd0\xff\x80\x40\x00\xff' >"$corpus/error_budget"
     printf '\x07\x07\x00\x00\xc0\x80\x19\x00\x10\x90\x30\xff\xf0\x20\xd0\xff\x80\x40\x00\xff' >"$corpus/error_psnr"
+    # Both under a 20-degree minimum angle (pixels chosen on the quality mesh): 24 x 20, 60 vertices, 30 dB.
+    printf '\x17\x13\x00\x00\x62\x00\x3b\x00\x10\x90\x30\xff\xf0\x20\xd0\xff\x80\x40\x00\xff\x22\x33\x44\xff' >"$corpus/error_angle_budget"
+    printf '\x17\x13\x00\x00\xe2\x00\x19\x00\x10\x90\x30\xff\xf0\x20\xd0\xff\x80\x40\x00\xff\x22\x33\x44\xff' >"$corpus/error_angle_psnr"
   fi
   log="$work/$name.log"
   # VTK's XML reader allocates what a (compressed) header claims before it reads the data; that

@@ -2,6 +2,7 @@
 // targets): known answers on generated images, invariants on the shared images.
 #include <cmath>
 #include <random>
+#include <set>
 
 #include "core/errors.h"
 #include "core/image/error_driven.h"
@@ -364,6 +365,48 @@ class TestImageError : public QObject {
     QVERIFY(rt.report.fidelity.psnr_db >= t.psnr_db);
     QVERIFY(rt.report.min_angle >= 20.0 - 1e-9);
     QVERIFY2(rt.report.vertices <= 1.2 * 900, std::to_string(rt.report.vertices).c_str());
+    // Fill mode with an ignored (transparent) part: its outline is a constraint of the engine's
+    // input, and the flips keep it: every segment is still a chain of mesh edges.
+    {
+      Image disc = scene(90, 70);
+      for (int row = 0; row < 70; ++row)
+        for (int x = 0; x < 90; ++x)
+          if (std::hypot(x - 30, row - 35) < 18) set_pixel(disc, x, row, {0, 0, 0, 0});
+      ImageMeshParams f = budget(700);
+      f.remesh.min_angle = 20;
+      ImagePipeline pipeline(disc);
+      const ImageMeshResult fr = pipeline.run(f);
+      QVERIFY(fr.report.quality_insertion);
+      QVERIFY(fr.report.engine.options.find("flips") != std::string::npos);
+      const engines::MeshRequest request = remesh_request(disc, pipeline.domain(f.layers), pipeline.last_mask(), f);
+      std::set<std::pair<Index, Index>> edges;
+      for (std::size_t c = 0; c < fr.mesh.cell_count(); ++c)
+        for (int k = 0; k < 3; ++k) {
+          const Index a = fr.mesh.cells[3 * c + k], b = fr.mesh.cells[3 * c + (k + 1) % 3];
+          edges.insert({std::min(a, b), std::max(a, b)});
+        }
+      const auto& pts = request.input.points;
+      std::size_t interior_segments = 0;
+      for (std::size_t s = 0; s + 1 < request.input.segments.size(); s += 2) {
+        const double* a = &pts[2 * request.input.segments[s]];
+        const double* b = &pts[2 * request.input.segments[s + 1]];
+        // The mesh's vertices on the segment, in order along it; consecutive ones must be edges.
+        std::vector<std::pair<double, Index>> along;
+        const double dx = b[0] - a[0], dy = b[1] - a[1], l2 = dx * dx + dy * dy;
+        for (std::size_t v = 0; v < fr.mesh.vertex_count(); ++v) {
+          const double x = fr.mesh.points[2 * v], y = fr.mesh.points[2 * v + 1];
+          const double cross = dx * (y - a[1]) - dy * (x - a[0]), along_t = dx * (x - a[0]) + dy * (y - a[1]);
+          if (std::fabs(cross) <= 1e-9 * l2 && along_t >= -1e-9 * l2 && along_t <= l2 * (1 + 1e-9)) along.push_back({along_t, static_cast<Index>(v)});
+        }
+        std::sort(along.begin(), along.end());
+        QVERIFY(along.size() >= 2);
+        for (std::size_t k = 0; k + 1 < along.size(); ++k)
+          QVERIFY(edges.count({std::min(along[k].second, along[k + 1].second), std::max(along[k].second, along[k + 1].second)}));
+        const bool on_rectangle = (a[0] == b[0] && (a[0] == 0.5 || a[0] == 89.5)) || (a[1] == b[1] && (a[1] == 0.5 || a[1] == 69.5));
+        if (!on_rectangle) ++interior_segments;
+      }
+      QVERIFY(interior_segments > 10);  // (the disc's outline)
+    }
     // An image the bound reproduces exactly: the budget is not needed, and said so.
     ImageMeshParams g = budget(5000);
     g.remesh.min_angle = 20;

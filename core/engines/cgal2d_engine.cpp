@@ -207,8 +207,7 @@ class Cgal2dEngine : public Mesher {
     c.min_angle = true;
     c.keep_boundary = false;  // Delaunay_mesher_2 splits encroached segments
     c.options = {"lloyd"};    // iterations of Lloyd optimisation after refinement (moves the vertices off the segments)
-    c.refines_meshes = true;
-    c.refine_options = {"lloyd"};
+    c.refines_meshes = true;  // (no refine options: Lloyd would move the mesh's vertices)
     return c;
   }
 
@@ -220,6 +219,9 @@ class Cgal2dEngine : public Mesher {
     if (!request.split_boundary)
       throw InvalidArgumentError("cgal2d: Delaunay refinement splits encroached boundary and interface edges; it cannot keep them unsplit");
     if (request.min_angle <= 0 && request.max_size <= 0) throw InvalidArgumentError("cgal2d: refining a mesh needs a minimum angle or a size bound");
+    if (!request.engine_options.empty())
+      throw InvalidArgumentError("cgal2d: refining a mesh takes no engine options (" + request.engine_options.begin()->first +
+                                 " given; lloyd would move the mesh's vertices)");
     TrianglePslg pslg = triangle_mesh_pslg(compact_vertices(mesh));
     MeshRequest r = request;
     r.triangulation = Triangulation::Constrained;

@@ -148,8 +148,8 @@ struct ImageMeshParams {
   // Error strategy: exactly one of the two. `vertices` counts every vertex of the mesh (the boundary's
   // too); `psnr_db` asks for the fewest vertices (within kPsnrSearchTolerance) whose mesh reaches
   // it. Under quality bounds (remesh.min_angle, max_area) the pixels are chosen on the quality mesh
-  // itself, Steiner points count, and the budget is an upper bound (the largest prefix of the
-  // chosen pixels whose mesh stays within it).
+  // itself, Steiner points count, and the budget is an upper bound (a prefix of the chosen
+  // pixels, found by bisection, whose mesh stays within it).
   std::size_t vertices = 0;
   double psnr_db = 0.0;
   // Error strategy without quality bounds: the greedy triangulation itself, improved by

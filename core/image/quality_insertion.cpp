@@ -5,14 +5,17 @@
 // reaches stays far below the plain greedy's. Here the mesh that is judged is the quality mesh
 // itself: rounds of (mesh the chosen pixels with the bounds through the engine; every triangle's
 // worst pixel against the mesh's own vertex colours; the worst triangles' pixels added). The
-// pixels chosen form one order, so the result is a prefix of it: the largest whose mesh (Steiner
-// points included) stays within the vertex budget, or the smallest whose mesh reaches the PSNR
-// target.
+// pixels chosen form one order, so the result is a prefix of it, found by bisection between the
+// last two rounds: one whose mesh (Steiner points included) stays within the vertex budget and
+// whose next prefix does not (the count is not quite monotone in the prefix), or the smallest
+// (within kPsnrSearchTolerance) whose mesh reaches the PSNR target.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <limits>
 #include <string>
+#include <unordered_map>
+#include <unordered_set>
 
 #include "core/errors.h"
 #include "core/image/error_driven.h"
@@ -112,13 +115,66 @@ bool keeps_bounds(const Mesh& mesh, Index a, Index b, Index c, double min_angle,
   return true;
 }
 
-// Data-dependent edge flips that keep the quality bounds: an interior edge is flipped when the
+std::uint64_t edge_key(Index a, Index b) {
+  const auto lo = static_cast<std::uint64_t>(std::min(a, b)), hi = static_cast<std::uint64_t>(std::max(a, b));
+  return lo << 32 | hi;
+}
+
+// The mesh's edges that lie on the engine input's segments (the outline of the kept pixels in
+// fill mode, the rectangle; pieces of segments that refinement split included): flips must keep
+// them. A vertex lies on a segment when it is collinear with it (to rounding) and between its
+// ends; an edge whose two vertices lie on one segment is a piece of it.
+std::unordered_set<std::uint64_t> constrained_edges(const Mesh& mesh, const engines::MeshRequest& request) {
+  const std::vector<double>& p = request.input.points;
+  const std::vector<Index>& seg = request.input.segments;
+  const std::size_t ns = seg.size() / 2;
+  // Segments by grid cell (8 pixels) of their bounding boxes.
+  constexpr double kCell = 8.0;
+  std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> grid;
+  auto cell_key = [](long x, long y) { return static_cast<std::uint64_t>(static_cast<std::uint32_t>(x)) << 32 | static_cast<std::uint32_t>(y); };
+  for (std::size_t s = 0; s < ns; ++s) {
+    const double* a = &p[2 * static_cast<std::size_t>(seg[2 * s])];
+    const double* b = &p[2 * static_cast<std::size_t>(seg[2 * s + 1])];
+    const long x0 = static_cast<long>(std::floor(std::min(a[0], b[0]) / kCell)), x1 = static_cast<long>(std::floor(std::max(a[0], b[0]) / kCell));
+    const long y0 = static_cast<long>(std::floor(std::min(a[1], b[1]) / kCell)), y1 = static_cast<long>(std::floor(std::max(a[1], b[1]) / kCell));
+    for (long x = x0; x <= x1; ++x)
+      for (long y = y0; y <= y1; ++y) grid[cell_key(x, y)].push_back(static_cast<std::uint32_t>(s));
+  }
+  std::vector<std::vector<std::uint32_t>> on(mesh.vertex_count());
+  for (std::size_t v = 0; v < mesh.vertex_count(); ++v) {
+    const double x = mesh.points[2 * v], y = mesh.points[2 * v + 1];
+    const auto it = grid.find(cell_key(static_cast<long>(std::floor(x / kCell)), static_cast<long>(std::floor(y / kCell))));
+    if (it == grid.end()) continue;
+    for (const std::uint32_t s : it->second) {
+      const double* a = &p[2 * static_cast<std::size_t>(seg[2 * s])];
+      const double* b = &p[2 * static_cast<std::size_t>(seg[2 * s + 1])];
+      const double dx = b[0] - a[0], dy = b[1] - a[1], length2 = dx * dx + dy * dy;
+      const double cross = dx * (y - a[1]) - dy * (x - a[0]);
+      const double along = dx * (x - a[0]) + dy * (y - a[1]);
+      if (std::fabs(cross) <= 1e-9 * length2 && along >= -1e-9 * length2 && along <= length2 * (1 + 1e-9)) on[v].push_back(s);
+    }
+  }
+  std::unordered_set<std::uint64_t> out;
+  for (std::size_t c = 0; c < mesh.cell_count(); ++c)
+    for (int k = 0; k < 3; ++k) {
+      const Index a = mesh.cells[3 * c + static_cast<std::size_t>(k)], b = mesh.cells[3 * c + static_cast<std::size_t>((k + 1) % 3)];
+      for (const std::uint32_t s : on[static_cast<std::size_t>(a)])
+        if (std::find(on[static_cast<std::size_t>(b)].begin(), on[static_cast<std::size_t>(b)].end(), s) != on[static_cast<std::size_t>(b)].end()) {
+          out.insert(edge_key(a, b));
+          break;
+        }
+    }
+  return out;
+}
+
+// Data-dependent edge flips that keep the quality bounds: an interior edge (not on a constraint)
+// is flipped when the
 // other diagonal of its two triangles lowers the squared error of their pixels by a real amount
 // (kMinGain, as the plain strategy's flips) and both new triangles keep the minimum angle and the
 // largest area. Passes over the cells in order until none flips (at most 8); a cell flipped in a
 // pass waits for the next. Returns the number of flips.
 std::size_t quality_flips(const Image& image, const PixelDomain& d, Mesh& mesh, double min_angle, double max_area,
-                          const engines::CancelFlag* cancel) {
+                          const std::unordered_set<std::uint64_t>& constrained, const engines::CancelFlag* cancel) {
   constexpr double kMinGain = 1e-6;
   const Attribute* colour = mesh.find_vertex_attribute("color");
   if (!colour || colour->components != 4) return 0;
@@ -142,7 +198,7 @@ std::size_t quality_flips(const Image& image, const PixelDomain& d, Mesh& mesh, 
           Index f = -1;
           for (int k = 0; k < 3; ++k)
             if (u[k] != b && u[k] != e) f = u[k];
-          if (f < 0) continue;
+          if (f < 0 || constrained.count(edge_key(b, e))) continue;
           // The other diagonal a-f: triangles (a, b, f) and (a, f, e).
           if (!keeps_bounds(mesh, a, b, f, min_angle, max_area) || !keeps_bounds(mesh, a, f, e, min_angle, max_area)) continue;
           const double before = triangle_error(px, image, d, mesh, vc, a, b, e) + triangle_error(px, image, d, mesh, vc, b, f, e);
@@ -222,7 +278,8 @@ ImageMeshResult mesh_error_driven_quality(const Image& image, const PixelDomain&
     const std::size_t v = current.report.vertices;
     std::size_t count = std::max<std::size_t>(16, v / kRoundGrowth);
     if (budget) {
-      const double per_pixel = order.empty() ? 1.0 : std::max(1.0, static_cast<double>(v - first_vertices) / static_cast<double>(order.size()));
+      const double grown = std::max(0.0, static_cast<double>(v) - static_cast<double>(first_vertices));
+      const double per_pixel = order.empty() ? 1.0 : std::max(1.0, grown / static_cast<double>(order.size()));
       count = std::min(count, std::max<std::size_t>(1, static_cast<std::size_t>(static_cast<double>(params.vertices - v) / per_pixel)));
     }
     const std::size_t n_before = order.size();
@@ -289,9 +346,10 @@ ImageMeshResult mesh_error_driven_quality(const Image& image, const PixelDomain&
     const auto flip_start = std::chrono::steady_clock::now();
     std::size_t total = 0;
     set_prefix(lo);
+    const std::unordered_set<std::uint64_t> constrained = constrained_edges(result.mesh, remesh_request(image, domain, mask, remesh));
     for (int round = 0; round < kFlipRounds; ++round) {
       Mesh mesh = result.mesh;
-      const std::size_t flips = quality_flips(image, domain, mesh, params.remesh.min_angle, params.remesh.max_area, cancel);
+      const std::size_t flips = quality_flips(image, domain, mesh, params.remesh.min_angle, params.remesh.max_area, constrained, cancel);
       if (flips == 0) break;
       engines::MeshReport made = result.report.engine;
       if (total == 0) made.options += "; data-dependent edge flips keeping the bounds";
@@ -310,8 +368,12 @@ ImageMeshResult mesh_error_driven_quality(const Image& image, const PixelDomain&
     if (total > 0) result.report.engine.options += " (" + std::to_string(total) + ")";
   }
   if (budget && exhausted && result.report.vertices < params.vertices)
-    result.report.warnings.push_back("the image is reproduced exactly with " + std::to_string(result.report.vertices) +
-                                     " vertices under the quality bounds; the budget of " + std::to_string(params.vertices) + " is not needed");
+    result.report.warnings.push_back(std::isinf(result.report.fidelity.psnr_db)
+                                         ? "the image is reproduced exactly with " + std::to_string(result.report.vertices) +
+                                               " vertices under the quality bounds; the budget of " + std::to_string(params.vertices) + " is not needed"
+                                         : "every pixel that the quality mesh reproduces worst is a vertex already (" + db_text(result.report.fidelity.psnr_db) +
+                                               " dB with " + std::to_string(result.report.vertices) + " vertices); the budget of " +
+                                               std::to_string(params.vertices) + " is not used up");
   set_prefix(lo);
   ImageMeshReport& rep = result.report;
   rep.strategy = Strategy::Error;

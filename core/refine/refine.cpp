@@ -246,7 +246,9 @@ Mesh engine_step(const Mesh& mesh, const RefineParams& params, const CancelFlag*
     for (std::size_t c = 0; c < out.cell_count(); ++c) after[out.has_regions() ? out.regions[c] : 0] += cell_measure(out, c);
     for (const auto& [region, volume] : before) {
       const auto it = after.find(region);
-      if (before.size() != after.size() || it == after.end() || !(std::abs(it->second - volume) <= 1e-12 * std::abs(volume)))
+      // (Summed in cell order: the rounding grows with the count.)
+      const double tolerance = 1e-13 * std::sqrt(static_cast<double>(out.cell_count()) + 100.0) * std::abs(volume);
+      if (before.size() != after.size() || it == after.end() || !(std::abs(it->second - volume) <= tolerance))
         throw engines::EngineError(engine->name() + " changed the volume of region " + std::to_string(region) + ", which shape forbids");
     }
   }
@@ -385,7 +387,13 @@ RefineResult refine_one(const Mesh& input, const RefineParams& params, Progress*
     const bool engine_pass = strategy == Strategy::Engine || (strategy == Strategy::Combined && !improver);
     if (engine_pass) {
       try {
-        next = engine_step(work, params, cancel, &note);
+        try {
+          next = engine_step(work, params, cancel, &note);
+        } catch (const InvalidMeshError& e) {
+          // (An engine that cannot take this mesh, e.g. cgal2d refusing features too small to
+          // refine to, is as unusable as one that fails.)
+          throw engines::EngineError(e.what());
+        }
         operations = next.cell_count() != work.cell_count() || next.points != work.points ? 1 : 0;
       } catch (const engines::EngineError& e) {
         if (strategy == Strategy::Engine) {
@@ -543,7 +551,7 @@ RefineResult refine(const Mesh& input, const RefineParams& params, Progress* pro
   if (p.time_limit > 0) p.time_limit = std::max(0.0, p.time_limit - a.seconds);
   if (params.time_limit > 0 && p.time_limit <= 0) return a;
   Progress second = progress_part(progress, 0.5, 1.0);
-  if (progress) second.stage(tetrahedra ? "trying TetGen's refinement first" : "trying Delaunay refinement first");
+  if (progress) second.stage("trying TetGen's refinement first");
   RefineResult b = refine_one(input, p, progress ? &second : nullptr, name);
   return pick_better(std::move(a), std::move(b), params.target, "TetGen");
 }
