@@ -353,10 +353,12 @@ bool RefinePanel::start(bool whole_run) {
     return false;
   }
   if (!whole_run) p.max_iterations = 1;
-  // A new target starts a new session.
+  // A new target or boundary policy starts a new session from the input (a mesh refined under
+  // shape has another boundary than the input that keep would keep).
   const refine::RefineParams before = running_params_;
   const bool same_target = rows_.size() > 1 && before.target.measure == p.target.measure && before.target.threshold == p.target.threshold &&
-                           before.target.classes == p.target.classes && before.target.min_degree == p.target.min_degree;
+                           before.target.classes == p.target.classes && before.target.min_degree == p.target.min_degree &&
+                           before.boundary == p.boundary;
   if (!same_target && rows_.size() > 1) {
     const ItemId id = item_;
     item_ = 0;
@@ -459,7 +461,12 @@ void RefinePanel::on_refined(ItemId id, std::shared_ptr<const refine::RefineResu
     added_best_ = false;
     replaced_ = true;
   }
-  QString text = QStringLiteral("%1 (%2 s).").arg(q(result->reason)).arg(result->seconds, 0, 'f', 2);
+  // (The session goes on from its best mesh, which the core calls its input.)
+  QString reason = q(result->reason);
+  if (base_ > 0 && result->reason == "the input already meets the target")
+    reason = QStringLiteral("the session's best mesh (iteration %1) already meets the target; change the target or the boundary to start again from the input")
+                 .arg(base_);
+  QString text = QStringLiteral("%1 (%2 s).").arg(reason).arg(result->seconds, 0, 'f', 2);
   for (const std::string& w : result->warnings) text += " " + q(w) + ".";
   if (!std::isnan(result->angle_bound))
     text += QStringLiteral(" The boundary allows a minimum %1angle of %2° at most (%3).")

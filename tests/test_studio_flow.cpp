@@ -689,6 +689,18 @@ class TestStudioFlow : public QObject {
     QTest::mouseClick(panel->run_button(), Qt::LeftButton);
     QVERIFY(wait_idle(*w));
     QCOMPARE(w->document()->size(), items);
+    // Another boundary policy starts again from the input (not from the shape result, which
+    // already meets the target): keep with auto refines the input, as the CLI does.
+    params.strategy = refine::Strategy::Auto;
+    params.max_iterations = 3;
+    panel->set_params(params);
+    QTest::mouseClick(panel->run_button(), Qt::LeftButton);
+    QVERIFY(wait_idle(*w));
+    const Mesh& input = *w->document()->find(square)->mesh;
+    QCOMPARE(panel->history()[0].worst, quality_summary(cell_quality(input, QualityMeasure::MinAngle), QualityMeasure::MinAngle).worst);
+    QVERIFY(panel->history().size() > 1);
+    const refine::RefineResult keep = refine::refine(input, panel->params());
+    QCOMPARE(panel->history().back().worst, keep.history.back().worst);
   }
 
   void no_two_actions_share_a_shortcut() {

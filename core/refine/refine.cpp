@@ -317,8 +317,8 @@ RefineResult refine_one(const Mesh& input, const RefineParams& params, Progress*
   const bool uses_engine = params.strategy == Strategy::Engine || params.strategy == Strategy::Combined;
   if (uses_engine && input.dimension == 2 && params.boundary == BoundaryPolicy::Keep)
     throw InvalidArgumentError("refine: the " + std::string(strategy_name(params.strategy)) +
-                               " strategy in 2D (CGAL's Delaunay refinement) splits boundary edges, which --boundary keep forbids; "
-                               "use --boundary shape (the domain's geometry stays) or free");
+                               " strategy in 2D (CGAL's Delaunay refinement) splits boundary edges, which the boundary policy keep forbids; "
+                               "use the policy shape (the domain's geometry stays) or free");
 
   RefineResult result;
   result.strategy_used = params.strategy;
