@@ -18,6 +18,7 @@
 #include "core/progress.h"
 #include "core/image/image_mesher.h"
 #include "core/image/raster.h"
+#include "core/image/stage_support.h"
 
 namespace amesh::image {
 namespace {
@@ -401,15 +402,8 @@ std::vector<std::uint8_t> GreedyInserter::mask(std::size_t vertices) const {
 }  // namespace amesh::image
 
 namespace amesh::image {
-namespace {
 
-std::string fixed_text(double x) {
-  char buffer[64];
-  std::snprintf(buffer, sizeof buffer, "%.2f", x);
-  return buffer;
-}
-
-}  // namespace
+using detail::fixed_text;
 
 ImageMeshResult mesh_error_driven(const Image& image, const PixelDomain& domain, GreedyInserter& greedy, const ImageMeshParams& params,
                                   const engines::CancelFlag* cancel, Progress* progress, std::vector<std::uint8_t>* mask_out) {
@@ -493,17 +487,10 @@ ImageMeshResult mesh_error_driven(const Image& image, const PixelDomain& domain,
         hi = lo;
       }
       progress_stage(progress, "the fewest vertices reaching " + fixed_text(params.psnr_db) + " dB");
-      while (hi > lo + std::max<std::size_t>(8, static_cast<std::size_t>(kPsnrSearchTolerance * static_cast<double>(hi)))) {
+      hi = detail::fewest_reaching(lo, hi, params.psnr_db, kPsnrSearchTolerance, [&](std::size_t n) {
         progress_set(progress, 0.4 + 0.5 * std::min(1.0, static_cast<double>(meshes) / 20.0));
-        const std::size_t mid = lo + (hi - lo) / 2;
-        ImageMeshResult m = make(mid, nullptr);
-        if (m.report.fidelity.psnr_db >= params.psnr_db) {
-          hi = mid;
-          result = std::move(m);
-        } else {
-          lo = mid;
-        }
-      }
+        return make(n, nullptr);
+      }, result);
     }
     chosen = hi;
     result.report.times.importance = insertion;

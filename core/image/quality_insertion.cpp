@@ -217,11 +217,6 @@ std::size_t quality_flips(const Image& image, const PixelDomain& d, Mesh& mesh, 
   return flips;
 }
 
-std::string db_text(double x) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.2f", x);
-  return buffer;
-}
 
 }  // namespace
 
@@ -262,7 +257,7 @@ ImageMeshResult mesh_error_driven_quality(const Image& image, const PixelDomain&
   // vertices (fewer as the budget nears: the Steiner points an added pixel brings are estimated
   // from the rounds before).
   progress_stage(progress, budget ? "insertion on the quality mesh to " + std::to_string(params.vertices) + " vertices"
-                                  : "insertion on the quality mesh to " + db_text(params.psnr_db) + " dB");
+                                  : "insertion on the quality mesh to " + detail::fixed_text(params.psnr_db) + " dB");
   ImageMeshResult current = make(0);
   if (budget && current.report.vertices > params.vertices)
     throw InvalidArgumentError("a budget of " + std::to_string(params.vertices) + " vertices is below the " +
@@ -324,21 +319,11 @@ ImageMeshResult mesh_error_driven_quality(const Image& image, const PixelDomain&
   } else if (!reached(current)) {
     result = std::move(current);
     lo = hi;
-    result.report.warnings.push_back("the target of " + db_text(params.psnr_db) + " dB is not reachable under the quality bounds: every pixel is a vertex or reproduced, at " +
-                                     db_text(result.report.fidelity.psnr_db) + " dB");
+    result.report.warnings.push_back("the target of " + detail::fixed_text(params.psnr_db) + " dB is not reachable under the quality bounds: every pixel is a vertex or reproduced, at " +
+                                     detail::fixed_text(result.report.fidelity.psnr_db) + " dB");
   } else {
     result = std::move(current);
-    while (hi > lo + std::max<std::size_t>(8, static_cast<std::size_t>(kPsnrSearchTolerance * static_cast<double>(hi)))) {
-      const std::size_t mid = lo + (hi - lo) / 2;
-      ImageMeshResult m = make(mid);
-      if (m.report.fidelity.psnr_db >= params.psnr_db) {
-        hi = mid;
-        result = std::move(m);
-      } else {
-        lo = mid;
-      }
-    }
-    lo = hi;
+    lo = hi = detail::fewest_reaching(lo, hi, params.psnr_db, kPsnrSearchTolerance, make, result);
   }
   if (params.flips) {
     // Flips of the chosen mesh that keep the bounds, then its colours fitted again to the new
@@ -371,7 +356,7 @@ ImageMeshResult mesh_error_driven_quality(const Image& image, const PixelDomain&
     result.report.warnings.push_back(std::isinf(result.report.fidelity.psnr_db)
                                          ? "the image is reproduced exactly with " + std::to_string(result.report.vertices) +
                                                " vertices under the quality bounds; the budget of " + std::to_string(params.vertices) + " is not needed"
-                                         : "every pixel that the quality mesh reproduces worst is a vertex already (" + db_text(result.report.fidelity.psnr_db) +
+                                         : "every pixel that the quality mesh reproduces worst is a vertex already (" + detail::fixed_text(result.report.fidelity.psnr_db) +
                                                " dB with " + std::to_string(result.report.vertices) + " vertices); the budget of " +
                                                std::to_string(params.vertices) + " is not used up");
   set_prefix(lo);

@@ -7,6 +7,7 @@
 #include <iomanip>
 #include <map>
 #include <numeric>
+#include <optional>
 #include <sstream>
 
 #include "core/engines/mesher.h"
@@ -519,6 +520,18 @@ RefineResult refine(const Mesh& input, const RefineParams& params, Progress* pro
   const bool triangles = input.dimension == 2 && input.cell_dimension == 2;
   // (2D under keep: Delaunay refinement would split boundary edges.)
   if (!tetrahedra && !(triangles && params.boundary != BoundaryPolicy::Keep)) return refine_one(input, p, progress, name);
+  // The second of auto's two runs: without streaming, in the time the first left (none: no run).
+  auto second_run = [&](const RefineResult& first, Strategy strategy, const char* stage) -> std::optional<RefineResult> {
+    RefineParams q = p;
+    q.strategy = strategy;
+    q.on_iteration = nullptr;
+    q.publish = false;
+    if (q.time_limit > 0) q.time_limit = std::max(0.0, q.time_limit - first.seconds);
+    if (params.time_limit > 0 && q.time_limit <= 0) return std::nullopt;
+    Progress second = progress_part(progress, 0.5, 1.0);
+    if (progress) second.stage(stage);
+    return refine_one(input, q, progress ? &second : nullptr, name);
+  };
   if (triangles) {
     // Delaunay refinement then improve first: it meets an angle target at once where it can
     // (local improvement alone rarely does on a graded mesh, and takes seconds to fail), and
@@ -531,29 +544,17 @@ RefineResult refine(const Mesh& input, const RefineParams& params, Progress* pro
       b.warnings.push_back("auto: Delaunay refinement then improve met the target; improve alone was not tried");
       return b;
     }
-    p.strategy = Strategy::Improve;
-    p.on_iteration = nullptr;
-    p.publish = false;
-    if (p.time_limit > 0) p.time_limit = std::max(0.0, p.time_limit - b.seconds);
-    if (params.time_limit > 0 && p.time_limit <= 0) return b;
-    Progress second = progress_part(progress, 0.5, 1.0);
-    if (progress) second.stage("trying local improvement alone");
-    RefineResult a = refine_one(input, p, progress ? &second : nullptr, name);
-    return pick_better(std::move(a), std::move(b), params.target, "Delaunay refinement");
+    std::optional<RefineResult> a = second_run(b, Strategy::Improve, "trying local improvement alone");
+    if (!a) return b;
+    return pick_better(std::move(*a), std::move(b), params.target, "Delaunay refinement");
   }
   // Local improvement alone and after the engine's pass (TetGen -r); the better result is
   // returned (neither wins everywhere). Only the first streams its iterations.
   Progress first = progress_part(progress, 0.0, 0.5);
   RefineResult a = refine_one(input, p, progress ? &first : nullptr, name);
-  p.strategy = Strategy::Combined;
-  p.on_iteration = nullptr;
-  p.publish = false;
-  if (p.time_limit > 0) p.time_limit = std::max(0.0, p.time_limit - a.seconds);
-  if (params.time_limit > 0 && p.time_limit <= 0) return a;
-  Progress second = progress_part(progress, 0.5, 1.0);
-  if (progress) second.stage("trying TetGen's refinement first");
-  RefineResult b = refine_one(input, p, progress ? &second : nullptr, name);
-  return pick_better(std::move(a), std::move(b), params.target, "TetGen");
+  std::optional<RefineResult> b = second_run(a, Strategy::Combined, "trying TetGen's refinement first");
+  if (!b) return a;
+  return pick_better(std::move(a), std::move(*b), params.target, "TetGen");
 }
 
 }  // namespace amesh::refine
