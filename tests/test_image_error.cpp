@@ -1,5 +1,6 @@
 // The error-driven image meshing strategy (greedy insertion, fitted colours, budgets, PSNR
 // targets): known answers on generated images, invariants on the shared images.
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <set>
@@ -413,6 +414,55 @@ class TestImageError : public QObject {
     const ImageMeshResult exact = mesh_image(gradient(60, 40), g);
     QVERIFY(std::isinf(exact.report.fidelity.psnr_db));
     QVERIFY(exact.report.vertices < 5000);
+  }
+
+  void vertex_positions_optimised_within_the_bounds() {
+    // The polish under bounds (vertex positions, flips, colours again) changes no vertex count,
+    // keeps every angle and area bound and the domain, and beats the engine's mesh of the same
+    // chosen pixels (`flips` off) by a real amount.
+    const Image img = scene(160, 120);
+    ImageMeshParams q = budget(900);
+    q.remesh.min_angle = 20;
+    q.remesh.max_area = 40;
+    const ImageMeshResult r = mesh_image(img, q);
+    ImageMeshParams plain = q;
+    plain.flips = false;
+    const ImageMeshResult e = mesh_image(img, plain);
+    QCOMPARE(r.report.vertices, e.report.vertices);
+    QVERIFY(r.report.engine.options.find("vertex positions optimised") != std::string::npos);
+    QVERIFY2(r.report.fidelity.psnr_db > e.report.fidelity.psnr_db + 0.5,
+             (std::to_string(r.report.fidelity.psnr_db) + " vs " + std::to_string(e.report.fidelity.psnr_db)).c_str());
+    const PixelDomain d = classify_pixels(img, q.layers);
+    QVERIFY(std::abs(independent_psnr(img, d, r.mesh) - r.report.fidelity.psnr_db) < 1e-6);
+    auto total_area = [](const Mesh& m, double* smallest_angle, double* largest_area) {
+      double sum = 0.0;
+      for (std::size_t c = 0; c < m.cell_count(); ++c) {
+        const double* p[3];
+        for (int k = 0; k < 3; ++k) p[k] = &m.points[2 * static_cast<std::size_t>(m.cells[3 * c + k])];
+        const double area = 0.5 * ((p[1][0] - p[0][0]) * (p[2][1] - p[0][1]) - (p[1][1] - p[0][1]) * (p[2][0] - p[0][0]));
+        sum += area;
+        *largest_area = std::max(*largest_area, area);
+        double a[3];
+        for (int k = 0; k < 3; ++k) a[k] = std::hypot(p[(k + 1) % 3][0] - p[(k + 2) % 3][0], p[(k + 1) % 3][1] - p[(k + 2) % 3][1]);
+        for (int k = 0; k < 3; ++k) {  // the angle opposite side k, by the law of cosines
+          const double b = a[(k + 1) % 3], c2 = a[(k + 2) % 3];
+          *smallest_angle = std::min(*smallest_angle, std::acos(std::clamp((b * b + c2 * c2 - a[k] * a[k]) / (2 * b * c2), -1.0, 1.0)) * 180.0 / M_PI);
+        }
+        if (!(area > 0)) *smallest_angle = -1;
+      }
+      return sum;
+    };
+    double angle_r = 180, area_r = 0, angle_e = 180, area_e = 0;
+    const double domain_r = total_area(r.mesh, &angle_r, &area_r), domain_e = total_area(e.mesh, &angle_e, &area_e);
+    QVERIFY2(angle_r >= 20.0 - 1e-9, std::to_string(angle_r).c_str());
+    QVERIFY2(area_r <= 40.0 * (1 + 1e-12), std::to_string(area_r).c_str());
+    QVERIFY(std::abs(domain_r - domain_e) <= 1e-9 * domain_e);
+    // Vertices did move: some interior vertex of the result is at no position of the engine's mesh.
+    std::set<std::pair<double, double>> before;
+    for (std::size_t v = 0; v < e.mesh.vertex_count(); ++v) before.insert({e.mesh.points[2 * v], e.mesh.points[2 * v + 1]});
+    std::size_t moved = 0;
+    for (std::size_t v = 0; v < r.mesh.vertex_count(); ++v) moved += !before.count({r.mesh.points[2 * v], r.mesh.points[2 * v + 1]});
+    QVERIFY2(moved > r.mesh.vertex_count() / 4, std::to_string(moved).c_str());
   }
 
   void shared_images_beat_the_greedy_anchor() {

@@ -32,9 +32,18 @@ using detail::to_raster;
 // rounds of 1/8, 1/16, 1/32, 1/64 of the vertices gave 42.7, 43.0, 43.2, 43.2 dB on the small one
 // and 49.4, 52.0, 53.2, 53.8 dB on the large one, in 0.6 to 6 s).
 constexpr std::size_t kRoundGrowth = 32;
-// Flip passes, each followed by the colours fitted again: a second one gained 0.01 dB on the Tux
-// logo for 60 % more time, so one.
-constexpr int kFlipRounds = 1;
+// Polish rounds of the chosen mesh (vertex positions, then flips, then the colours fitted again)
+// and the position sweeps in each. Measured at 20 degrees on the two Tux logos (12,739 and 28,322
+// vertices): none 43.53 / 54.16 dB (flips only); 1 round, 3 sweeps 44.76 / 55.24 dB; 3 rounds,
+// 2 sweeps 45.39 / 57.85 dB (+1.2 / +5.5 s); 4 rounds, 3 sweeps 58.36 dB on the large one (+8 s).
+constexpr int kPolishRounds = 3;
+constexpr int kSmoothingSweeps = 2;
+// A PSNR target: polished meshes tried below the plain search's answer (see polish's use).
+constexpr int kPolishSearch = 4;
+// The position search: the first step at most this many pixels (a third of the shortest edge
+// otherwise), halved down to the last.
+constexpr double kFirstStep = 2.0;
+constexpr double kLastStep = 1.0 / 16.0;
 
 struct Worst {
   double error = 0.0;          // squared RGB error, channel units
@@ -218,6 +227,163 @@ std::size_t quality_flips(const Image& image, const PixelDomain& d, Mesh& mesh, 
 }
 
 
+// The smallest angle of triangle (a, b, c) with `moved` at `at`, in degrees, and its signed area
+// (negative or zero: inverted or degenerate, angle 0).
+struct TriangleShape {
+  double min_angle = 0.0;
+  double area = 0.0;
+};
+TriangleShape shape_of(const double* p0, const double* p1, const double* p2) {
+  const double* p[3] = {p0, p1, p2};
+  TriangleShape out;
+  out.area = 0.5 * ((p[1][0] - p[0][0]) * (p[2][1] - p[0][1]) - (p[1][1] - p[0][1]) * (p[2][0] - p[0][0]));
+  if (!(out.area > 0)) return out;
+  double largest_cos = -1.0;
+  for (int k = 0; k < 3; ++k) {
+    const double* o = p[k];
+    const double* u = p[(k + 1) % 3];
+    const double* v = p[(k + 2) % 3];
+    const double ux = u[0] - o[0], uy = u[1] - o[1], vx = v[0] - o[0], vy = v[1] - o[1];
+    largest_cos = std::max(largest_cos, (ux * vx + uy * vy) / std::sqrt((ux * ux + uy * uy) * (vx * vx + vy * vy)));
+  }
+  out.min_angle = std::acos(std::clamp(largest_cos, -1.0, 1.0)) * 180.0 / M_PI;
+  return out;
+}
+
+// Vertex-position optimisation that keeps the quality bounds: every vertex off the constraints
+// (the engine input's segments and the mesh's border) is moved by a pattern search (eight
+// directions, the step halved from a third of its shortest edge down to 1/16 pixel) to where its
+// star's squared error is least, its own colour the best for each tried position (a least-squares
+// fit of that one vertex with its neighbours' colours fixed: E = R - B^2 / L per channel). A move
+// is taken when every triangle of the star stays positively oriented, keeps the minimum angle and
+// the largest area (a triangle below them already may not get worse) and the error falls by a
+// real amount. Updates the positions and the moved vertices' colours; returns the moves.
+std::size_t quality_smoothing(const Image& image, const PixelDomain& d, Mesh& mesh, double min_angle, double max_area,
+                              const std::unordered_set<std::uint64_t>& constrained, int sweeps, const engines::CancelFlag* cancel) {
+  Attribute* colour = nullptr;
+  for (Attribute& a : mesh.vertex_attributes)
+    if (a.name == "color" && a.components == 4) colour = &a;
+  if (!colour) return 0;
+  std::vector<double>& vc = colour->values;
+  const std::size_t nv = mesh.vertex_count();
+  const VertexCells star = vertex_cells(mesh);
+  // Fixed: the vertices of constrained edges and of border edges (one cell only).
+  std::vector<std::uint8_t> fixed(nv, 0);
+  {
+    std::unordered_map<std::uint64_t, int> uses;
+    for (std::size_t c = 0; c < mesh.cell_count(); ++c)
+      for (int k = 0; k < 3; ++k) ++uses[edge_key(mesh.cells[3 * c + static_cast<std::size_t>(k)], mesh.cells[3 * c + static_cast<std::size_t>((k + 1) % 3)])];
+    for (const auto& [key, n] : uses)
+      if (n != 2 || constrained.count(key)) fixed[key >> 32] = fixed[key & 0xffffffffu] = 1;
+  }
+  const int w = image.width, h = image.height;
+  std::size_t moves = 0;
+  image.for_pixels([&](const auto* px) {
+    struct Fit {
+      double error = HUGE_VAL;
+      double c[3] = {0, 0, 0};
+    };
+    // The star of v with v at `at`: its least error over v's colour, or HUGE_VAL when a triangle
+    // would break the bounds.
+    auto fit = [&](Index v, const double* at, bool check) {
+      Fit out;
+      double L = 0.0, B[3] = {0, 0, 0}, R = 0.0;
+      const double* vp = at;
+      for (std::int64_t s = star.offsets[static_cast<std::size_t>(v)]; s < star.offsets[static_cast<std::size_t>(v) + 1]; ++s) {
+        const Index* t = mesh.cells.data() + 3 * static_cast<std::size_t>(star.cells[static_cast<std::size_t>(s)]);
+        int k = 0;
+        while (t[k] != v) ++k;
+        const Index a = t[(k + 1) % 3], b = t[(k + 2) % 3];
+        const double* pa = &mesh.points[2 * static_cast<std::size_t>(a)];
+        const double* pb = &mesh.points[2 * static_cast<std::size_t>(b)];
+        if (check) {
+          const TriangleShape now = shape_of(vp, pa, pb);
+          const TriangleShape was = shape_of(&mesh.points[2 * static_cast<std::size_t>(v)], pa, pb);
+          if (!(now.area > 0)) return out;
+          if (now.min_angle < std::min(min_angle, was.min_angle)) return out;
+          if (max_area > 0 && now.area > std::max(max_area, was.area)) return out;
+        }
+        const double* ca = vc.data() + 4 * static_cast<std::size_t>(a);
+        const double* cb = vc.data() + 4 * static_cast<std::size_t>(b);
+        rasterize_triangle(RasterPoint{vp[0], h - vp[1]}, RasterPoint{pa[0], h - pa[1]}, RasterPoint{pb[0], h - pb[1]}, w, h,
+                           [&](int x, int row, double l0, double l1, double l2) {
+                             const std::size_t i = static_cast<std::size_t>(row) * static_cast<std::size_t>(w) + static_cast<std::size_t>(x);
+                             if (!d.kept[i]) return;
+                             const auto* p = px + 4 * i;
+                             L += l0 * l0;
+                             for (int q = 0; q < 3; ++q) {
+                               const double rest = static_cast<double>(p[q]) - l1 * ca[q] - l2 * cb[q];
+                               B[q] += l0 * rest;
+                               R += rest * rest;
+                             }
+                           });
+      }
+      out.error = R;
+      for (int q = 0; q < 3; ++q) {
+        out.c[q] = L > 0 ? B[q] / L : vc[4 * static_cast<std::size_t>(v) + static_cast<std::size_t>(q)];
+        if (L > 0) out.error -= B[q] * B[q] / L;
+      }
+      return out;
+    };
+    static constexpr double kDir[8][2] = {{1, 0}, {-1, 0}, {0, 1}, {0, -1}, {0.7071067811865476, 0.7071067811865476}, {-0.7071067811865476, 0.7071067811865476},
+                                          {0.7071067811865476, -0.7071067811865476}, {-0.7071067811865476, -0.7071067811865476}};
+    // A star reproduced to within a small fraction of a channel unit has nothing to gain.
+    constexpr double kExactError = 0.25;
+    std::vector<std::uint8_t> active(nv, 1);
+    for (int sweep = 0; sweep < sweeps; ++sweep) {
+      check_cancel(cancel);
+      std::size_t moved = 0;
+      for (std::size_t v = 0; v < nv; ++v) {
+        if (fixed[v] || star.offsets[v] == star.offsets[v + 1]) continue;
+        double* pv = &mesh.points[2 * v];
+        double shortest = HUGE_VAL;
+        for (std::int64_t s = star.offsets[v]; s < star.offsets[v + 1]; ++s) {
+          const Index* t = mesh.cells.data() + 3 * static_cast<std::size_t>(star.cells[static_cast<std::size_t>(s)]);
+          for (int k = 0; k < 3; ++k) {
+            if (t[k] == static_cast<Index>(v)) continue;
+            const double* q = &mesh.points[2 * static_cast<std::size_t>(t[k])];
+            shortest = std::min(shortest, std::hypot(q[0] - pv[0], q[1] - pv[1]));
+          }
+        }
+        if (!active[v]) continue;
+        active[v] = 0;
+        Fit best = fit(static_cast<Index>(v), pv, false);
+        const double start = best.error;
+        if (!(start > kExactError)) continue;
+        double at[2] = {pv[0], pv[1]};
+        for (double step = std::min(kFirstStep, shortest / 3.0); step >= kLastStep; step *= 0.5) {
+          bool improved = true;
+          for (int round = 0; round < 4 && improved; ++round) {
+            improved = false;
+            double best_at[2] = {at[0], at[1]};
+            for (const auto& dir : kDir) {
+              const double candidate[2] = {at[0] + step * dir[0], at[1] + step * dir[1]};
+              const Fit f = fit(static_cast<Index>(v), candidate, true);
+              if (f.error < best.error - 1e-9 * (1.0 + best.error)) {
+                best = f;
+                best_at[0] = candidate[0], best_at[1] = candidate[1];
+                improved = true;
+              }
+            }
+            at[0] = best_at[0], at[1] = best_at[1];
+          }
+        }
+        if (best.error < start - 1e-6 * (1.0 + start)) {
+          pv[0] = at[0], pv[1] = at[1];
+          for (int q = 0; q < 3; ++q) vc[4 * v + static_cast<std::size_t>(q)] = best.c[q];
+          ++moved;
+          for (std::int64_t s = star.offsets[v]; s < star.offsets[v + 1]; ++s)
+            for (int k = 0; k < 3; ++k) active[static_cast<std::size_t>(mesh.cells[3 * static_cast<std::size_t>(star.cells[static_cast<std::size_t>(s)]) + static_cast<std::size_t>(k)])] = 1;
+        }
+      }
+      moves += moved;
+      if (moved == 0) break;
+    }
+  });
+  return moves;
+}
+
+
 }  // namespace
 
 ImageMeshResult mesh_error_driven_quality(const Image& image, const PixelDomain& domain, const GreedyInserter& greedy,
@@ -325,32 +491,79 @@ ImageMeshResult mesh_error_driven_quality(const Image& image, const PixelDomain&
     result = std::move(current);
     lo = hi = detail::fewest_reaching(lo, hi, params.psnr_db, kPsnrSearchTolerance, make, result);
   }
-  if (params.flips) {
-    // Flips of the chosen mesh that keep the bounds, then its colours fitted again to the new
-    // triangles; again from there while that gains (at most kFlipRounds times).
-    const auto flip_start = std::chrono::steady_clock::now();
-    std::size_t total = 0;
-    set_prefix(lo);
-    const std::unordered_set<std::uint64_t> constrained = constrained_edges(result.mesh, remesh_request(image, domain, mask, remesh));
-    for (int round = 0; round < kFlipRounds; ++round) {
-      Mesh mesh = result.mesh;
+  // Vertex positions and flips of the chosen mesh, keeping the bounds, then its colours fitted
+  // again; again from there while that gains (at most kPolishRounds times).
+  auto polish = [&](ImageMeshResult& r, std::size_t prefix) {
+    const auto polish_start = std::chrono::steady_clock::now();
+    set_prefix(prefix);
+    const std::unordered_set<std::uint64_t> constrained = constrained_edges(r.mesh, remesh_request(image, domain, mask, remesh));
+    std::size_t total_moves = 0, total_flips = 0;
+    const engines::MeshReport engine = r.report.engine;
+    for (int round = 0; round < kPolishRounds; ++round) {
+      Mesh mesh = r.mesh;
+      const std::size_t moves = quality_smoothing(image, domain, mesh, params.remesh.min_angle, params.remesh.max_area, constrained, kSmoothingSweeps, cancel);
       const std::size_t flips = quality_flips(image, domain, mesh, params.remesh.min_angle, params.remesh.max_area, constrained, cancel);
-      if (flips == 0) break;
-      engines::MeshReport made = result.report.engine;
-      if (total == 0) made.options += "; data-dependent edge flips keeping the bounds";
-      made.seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - flip_start).count();
+      if (moves == 0 && flips == 0) break;
       mesh.vertex_attributes.clear();
       mesh.cell_attributes.clear();
-      ImageMeshResult flipped = colour_image_mesh(image, domain, mask, remesh, std::move(mesh), made, cancel, nullptr);
-      flipped.report.input_points = result.report.input_points;
-      flipped.report.constraints = result.report.constraints;
-      flipped.report.warnings = result.report.warnings;
-      // (Fitting the colours again to the new triangles can lose what the flips gained.)
-      if (!(flipped.report.fidelity.psnr_db > result.report.fidelity.psnr_db)) break;
-      result = std::move(flipped);
-      total += flips;
+      ImageMeshResult next = colour_image_mesh(image, domain, mask, remesh, std::move(mesh), engine, cancel, nullptr);
+      // (Fitting the colours again to the new triangles can lose what the round gained.)
+      if (!(next.report.fidelity.psnr_db > r.report.fidelity.psnr_db)) break;
+      next.report.input_points = r.report.input_points;
+      next.report.constraints = r.report.constraints;
+      next.report.warnings = r.report.warnings;
+      r = std::move(next);
+      total_moves += moves;
+      total_flips += flips;
     }
-    if (total > 0) result.report.engine.options += " (" + std::to_string(total) + ")";
+    if (total_moves + total_flips > 0)
+      r.report.engine.options += "; vertex positions optimised and data-dependent edge flips, keeping the bounds (" + std::to_string(total_moves) + " moves, " +
+                                 std::to_string(total_flips) + " flips)";
+    r.report.engine.seconds = engine.seconds + std::chrono::duration<double>(std::chrono::steady_clock::now() - polish_start).count();
+    r.report.times.remesh = r.report.engine.seconds;
+  };
+  if (params.flips) {
+    const double plain = result.report.fidelity.psnr_db;
+    polish(result, lo);
+    // For a target: the polish gained `gain` dB at this prefix, so a smaller prefix may reach the
+    // target once polished. Polished meshes are tried (at most kPolishSearch, stopping within
+    // kPsnrSearchTolerance): while none below falls short, the plain meshes' search for the
+    // target less the gain of the smallest reaching one; then interpolation of the PSNR against
+    // the prefix between the polished meshes that bracket the target.
+    if (!budget && reached(result) && result.report.fidelity.psnr_db > plain && std::isfinite(result.report.fidelity.psnr_db) && lo > 0) {
+      std::size_t high_n = lo, low_n = 0;
+      double high_db = result.report.fidelity.psnr_db, low_db = 0.0, high_gain = high_db - plain;
+      bool low_known = false;
+      for (int step = 0; step < kPolishSearch; ++step) {
+        const std::size_t gap = high_n - low_n;
+        if (gap <= std::max<std::size_t>(8, static_cast<std::size_t>(kPsnrSearchTolerance * static_cast<double>(high_n)))) break;
+        std::size_t n = 0;
+        ImageMeshResult m;
+        if (!low_known) {
+          const double easier = params.psnr_db - high_gain;
+          m = make(low_n);
+          n = low_n;
+          if (m.report.fidelity.psnr_db < easier) {
+            m = make(high_n);
+            n = detail::fewest_reaching(low_n, high_n, easier, kPsnrSearchTolerance, make, m);
+          }
+        } else {
+          const double t = std::clamp((params.psnr_db - low_db) / (high_db - low_db), 0.125, 0.875);
+          n = low_n + std::clamp<std::size_t>(static_cast<std::size_t>(t * static_cast<double>(gap)), 1, gap - 1);
+          m = make(n);
+        }
+        if (n >= high_n) break;
+        const double m_plain = m.report.fidelity.psnr_db;
+        polish(m, n);
+        if (reached(m)) {
+          high_n = n, high_db = m.report.fidelity.psnr_db, high_gain = high_db - m_plain;
+          result = std::move(m);
+        } else {
+          low_n = n, low_db = m.report.fidelity.psnr_db, low_known = true;
+        }
+      }
+      lo = hi = high_n;
+    }
   }
   if (budget && exhausted && result.report.vertices < params.vertices)
     result.report.warnings.push_back(std::isinf(result.report.fidelity.psnr_db)
