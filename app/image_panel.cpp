@@ -537,11 +537,11 @@ void ImagePanel::refresh_overlay() {
     // bounds its quality mesh's, Steiner points included).
     if (error) set_min_budget(pipeline_->smallest_budget(item->params));
     // Under quality bounds the error strategy chooses its pixels on the quality mesh, which only
-    // the preview makes: the overlay shows the preview's pixels when it arrives (none until then).
+    // the preview makes: the overlay shows the preview's vertices when it arrives (none until then).
     if (error && (item->params.remesh.min_angle > 0 || item->params.remesh.max_area > 0)) {
       scene_->clear_overlay();
       QString text = item->params.vertices ? QStringLiteral("at most %1 vertices with Steiner points, ").arg(count(item->params.vertices)) : QString();
-      text += live_->isChecked() ? QStringLiteral("pixels chosen on the quality mesh (see the preview)")
+      text += live_->isChecked() ? QStringLiteral("pixels chosen on the quality mesh (the dots: the preview's vertices)")
                                  : QStringLiteral("pixels chosen on the quality mesh (turn on the live preview to see them)");
       important_label_->setText(text);
       return;
@@ -618,24 +618,25 @@ void ImagePanel::run_preview() {
   const ItemId id = item_;
   preview_jobs_->start("preview", [this, picture, domain, mask, params, id, before, error](Progress& progress) -> JobRunner::Apply {
     std::shared_ptr<image::ImageMeshResult> result;
-    std::shared_ptr<std::vector<std::uint8_t>> chosen;  // under quality bounds: the pixels chosen
+    bool quality = false;  // under quality bounds the overlay shows the preview's vertices
     if (error) {
       // The error strategy's mesh is its own triangulation (flips) or the PSNR search's: a greedy
       // run of its own here (the panel's inserter serves the overlay on the GUI thread), so the
       // preview is exactly what Create mesh makes.
       image::ImagePipeline own(*picture);
       result = std::make_shared<image::ImageMeshResult>(own.run(params, nullptr, &progress));
-      if (result->report.quality_insertion) chosen = std::make_shared<std::vector<std::uint8_t>>(own.last_mask());
+      quality = result->report.quality_insertion;
     } else {
       result = std::make_shared<image::ImageMeshResult>(image::remesh_image(*picture, *domain, *mask, params, nullptr, &progress));
       result->report.important_before = before;
     }
-    return [this, result, id, picture, chosen] {
+    return [this, result, id, quality] {
       if (id != item_) return;
       preview_ = result->report;
       has_preview_ = true;
       show_report(preview_);
-      if (chosen && show_overlay_->isChecked()) scene_->set_overlay(id, *chosen, picture->width, picture->height);
+      // (The polish moves vertices off the chosen pixels, and Steiner points are vertices too.)
+      if (quality && show_overlay_->isChecked()) scene_->set_overlay_points(id, result->mesh.points);
       if (live_->isChecked()) scene_->set_preview(id, std::make_shared<const Mesh>(std::move(result->mesh)));
     };
   });

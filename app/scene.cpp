@@ -463,6 +463,15 @@ void Scene::set_overlay(ItemId owner, const std::vector<std::uint8_t>& mask, int
   render();
 }
 
+void Scene::set_overlay_points(ItemId owner, const std::vector<double>& xy) {
+  overlay_owner_ = owner;
+  overlay_.set_points(xy);
+  const Item* item = doc_->find(owner);
+  if (item) overlay_.set_transform(item->transform);
+  overlay_.set_visible(item && doc_->shown(owner) && !comparing());
+  render();
+}
+
 void Scene::clear_overlay() {
   overlay_owner_ = 0;
   overlay_.clear();

@@ -77,6 +77,8 @@ class Scene : public QObject {
 
   // The important-vertex mask of image `owner` (width * height bytes, rows from the top).
   void set_overlay(ItemId owner, const std::vector<std::uint8_t>& mask, int width, int height);
+  // The overlay's dots at a mesh's vertices instead (the image's coordinates, y up).
+  void set_overlay_points(ItemId owner, const std::vector<double>& xy);
   void clear_overlay();
   std::size_t overlay_count() const;
   bool overlay_drawn() const;

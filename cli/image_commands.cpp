@@ -40,7 +40,8 @@ const char* const kImageHelp =
     "  --sweep            one report row per threshold, e.g. 4:10:2 (the thesis' Table 5.1); no -o needed\n"
     "  --sweep-vertices   one row per vertex budget, e.g. 1000:64000:x2 or 1000:5000:+1000 (rate-distortion)\n"
     "  --no-flips         error strategy: the engine's Delaunay triangulation of the chosen pixels instead of the\n"
-    "                     greedy triangulation improved by data-dependent edge flips (quality bounds always use the engine)\n"
+    "                     greedy triangulation improved by data-dependent edge flips; under quality bounds the engine's\n"
+    "                     quality mesh as it is, without moving its vertices and flipping edges within the bounds\n"
     "  --colours          vertex colours: sampled at the vertices or fitted by least squares (auto: sampled for\n"
     "                     threshold, fitted for error); the PSNR is that of the colours written\n"
     "  Writes the mesh (.vtu keeps the vertex and triangle colours) and prints the report.\n";

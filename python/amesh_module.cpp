@@ -675,7 +675,8 @@ thesis' threshold method (strategy="threshold", threshold, thinning) or error-dr
 (strategy="error" with vertices=N, every vertex counted, or psnr=DB, the fewest vertices reaching it).
 colours: "sampled", "fitted" (least squares) or "auto" (sampled for threshold, fitted for error).
 flips: the error strategy's own triangulation with data-dependent edge flips (False: the engine's
-Delaunay triangulation of the chosen pixels).
+Delaunay triangulation of the chosen pixels); under min_angle/max_area, the engine's quality mesh
+with its vertices moved and edges flipped within the bounds (False: as the engine made it).
 Returns (mesh, report) with the vertex and cell colours as point/cell data "color" and the report's
 fidelity (psnr_db) computed with those colours.)");
 

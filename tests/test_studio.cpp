@@ -168,6 +168,8 @@ class TestStudio : public QObject {
     QVERIFY(panel->preview_report()->vertices <= bounded.vertices);
     QVERIFY(panel->preview_report()->min_angle >= 20.0 - 1e-9);
     QCOMPARE(panel->preview_report()->fidelity.psnr_db, image::mesh_image(pipeline.image(), bounded).report.fidelity.psnr_db);
+    // The overlay's dots are the preview's vertices (moved off the pixels, Steiner points too).
+    QTRY_COMPARE(w->scene()->overlay_count(), panel->preview_report()->vertices);
   }
 
   void create_mesh_undo_redo_and_export() {

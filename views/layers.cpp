@@ -705,6 +705,26 @@ void MaskLayer::set_mask(const std::vector<std::uint8_t>& mask, int width, int h
   actor_->SetVisibility(shown_ && n > 0);
 }
 
+void MaskLayer::set_points(const std::vector<double>& xy) {
+  const std::size_t n = xy.size() / 2;
+  vtkNew<vtkFloatArray> xyz;
+  xyz->SetNumberOfComponents(3);
+  xyz->SetNumberOfTuples(static_cast<vtkIdType>(n));
+  float* out = xyz->GetPointer(0);
+  for (std::size_t i = 0; i < n; ++i) {
+    *out++ = static_cast<float>(xy[2 * i]);
+    *out++ = static_cast<float>(xy[2 * i + 1]);
+    *out++ = 0.0f;
+  }
+  vtkNew<vtkPoints> points;
+  points->SetData(xyz);
+  data_->SetPoints(points);
+  data_->SetVerts(one_vertex_per_point(static_cast<vtkIdType>(n)));
+  data_->Modified();
+  count_ = n;
+  actor_->SetVisibility(shown_ && n > 0);
+}
+
 void MaskLayer::clear() {
   count_ = 0;
   actor_->VisibilityOff();

@@ -181,6 +181,9 @@ class MaskLayer {
   void remove_from(vtkRenderer* renderer);
   // `mask` holds width * height bytes, rows from the top (the image mesher's layout).
   void set_mask(const std::vector<std::uint8_t>& mask, int width, int height);
+  // The same dots at arbitrary 2D positions (x0, y0, x1, y1, ...; a mesh's vertices, which need
+  // not lie at pixel centres).
+  void set_points(const std::vector<double>& xy);
   void clear();
   void set_visible(bool visible);
   void set_transform(const Transform& t);

@@ -154,7 +154,9 @@ struct ImageMeshParams {
   double psnr_db = 0.0;
   // Error strategy without quality bounds: the greedy triangulation itself, improved by
   // data-dependent edge flips, instead of the engine's constrained Delaunay triangulation of the
-  // chosen pixels (quality bounds always go to the engine, whose refinement needs Delaunay).
+  // chosen pixels (quality bounds always go to the engine, whose refinement needs Delaunay). Under
+  // quality bounds: the engine's mesh polished (vertex positions optimised, edges flipped, both
+  // within the bounds) instead of as it is.
   bool flips = true;
   RemeshOptions remesh;
 };
