@@ -216,7 +216,10 @@ Mesh engine_step_3d(const Mesh& mesh, const engines::Mesher& engine, const Refin
   request.engine_options["optimisation_kinds"] = 7;
   request.engine_options["max_dihedral"] = 135;
   const Target& t = params.target;
-  if (t.classes.empty() && t.measure == QualityMeasure::MinAngle) request.min_dihedral = std::min(threshold_of(t), 70.0);
+  // TetGen's dihedral bound ends in practice up to about 20 degrees: on the shared elephant /18
+  // gave 15,336 tetrahedra, /20 31,526, /22 did not end in 100 s and /30 ran out of memory after
+  // 22 s; local improvement takes it on from there.
+  if (t.classes.empty() && t.measure == QualityMeasure::MinAngle) request.min_dihedral = std::min(threshold_of(t), 18.0);
   if (t.classes.empty() && t.measure == QualityMeasure::MaxAngle) request.engine_options["max_dihedral"] = std::clamp(threshold_of(t), 91.0, 179.0);
   if (t.classes.empty() && t.measure == QualityMeasure::RadiusEdgeRatio) request.radius_edge = std::max(1.0, threshold_of(t));
   request.max_cells = static_cast<std::size_t>(std::ceil(params.max_growth * static_cast<double>(mesh.cell_count())));
@@ -363,10 +366,20 @@ RefineResult refine_one(const Mesh& input, const RefineParams& params, Progress*
   const int total = std::max(1, params.max_iterations);
 
   const Strategy strategy = params.strategy;
+  // Dihedral-angle targets on tetrahedra: local improvement with the shape objective first, the
+  // target's angle from its best mesh once that stalls. The angle alone is a poor guide from a bad
+  // mesh (it sees one edge of a cell; the shape sees all of it): on the shared elephant, min
+  // dihedral 30 as the objective throughout reached 16.3 degrees, shape first then the angle 23.9.
+  const bool shape_first = input.dimension == 3 && target.classes.empty() &&
+                           (target.measure == QualityMeasure::MinAngle || target.measure == QualityMeasure::MaxAngle);
+  QualityMeasure objective = shape_first ? QualityMeasure::Shape : measure;
   std::unique_ptr<detail::Improver> improver;
   if (strategy == Strategy::Improve)
-    improver = detail::Improver::make(work, measure, params.boundary, params.insertion, max_cells);
-  const double requeue = target.classes.empty() ? detail::Improver::to_objective(measure, threshold_of(target)) : -HUGE_VAL;
+    improver = detail::Improver::make(work, objective, params.boundary, params.insertion, max_cells);
+  auto requeue_for = [&](QualityMeasure o) {
+    return target.classes.empty() && o == measure ? detail::Improver::to_objective(measure, threshold_of(target)) : -HUGE_VAL;
+  };
+  double requeue = requeue_for(objective);
 
   result.reason = "the iteration limit was reached";
   for (int it = 1; it <= params.max_iterations; ++it) {
@@ -455,12 +468,24 @@ RefineResult refine_one(const Mesh& input, const RefineParams& params, Progress*
       }
       if (strategy == Strategy::Combined) {
         // Go on from the better of the two, whichever it is.
-        improver = detail::Improver::make(work, measure, params.boundary, params.insertion, max_cells);
+        improver = detail::Improver::make(work, objective, params.boundary, params.insertion, max_cells);
         current = improved ? std::move(e) : evaluate(work, target);
         continue;
       }
     }
     current = std::move(e);
+    // The shape phase ends when it stalls (nothing to do, or three iterations without a better
+    // mesh): the target's own measure goes on from the best mesh.
+    // (Going back to shape when the angle stalls, up to five times, gained nothing there.)
+    if (objective != measure && improver &&
+        (operations == 0 || static_cast<std::size_t>(it) >= result.best_iteration + 3)) {
+      objective = measure;
+      requeue = requeue_for(objective);
+      work = best;
+      improver = detail::Improver::make(work, objective, params.boundary, params.insertion, max_cells);
+      current = evaluate(work, target);
+      continue;
+    }
     if (operations == 0) {
       result.reason = "no operation improves the cells that miss the target";
       break;
@@ -473,6 +498,8 @@ RefineResult refine_one(const Mesh& input, const RefineParams& params, Progress*
   if (current.row.below == 0 && best_row.below == 0) result.reason = "the target is met";
 
   if (improver && params.boundary == BoundaryPolicy::Keep) {
+    // (The bounds in the target's measure: an improver of the shape phase judges by shape.)
+    if (objective != measure) improver = detail::Improver::make(work, measure, params.boundary, params.insertion, max_cells);
     const double bound = improver->face_bound(&result.bound_face);
     if (bound < HUGE_VAL) result.boundary_bound = lower_is_worse(measure) ? bound : -bound;
     const double angle = improver->angle_bound(&result.angle_bound_at, &result.angle_bound_reason);
