@@ -315,6 +315,11 @@ class TestRefine : public QObject {
     QVERIFY(!std::isnan(r.boundary_bound));
     QVERIFY(r.boundary_bound >= worst(r.mesh));
     QCOMPARE(r.bound_face.size(), std::size_t{3});
+    // A dihedral target: the shape objective first, then the angle (the angle alone as the
+    // objective reached 16.3 degrees here); the boundary's bound is in the target's degrees.
+    const RefineResult d = check_invariants(m, BoundaryPolicy::Keep, "elephant", 30, QualityMeasure::MinAngle, Strategy::Improve);
+    QVERIFY2(worst(d.mesh, QualityMeasure::MinAngle) >= 25.0, qPrintable(QString::number(worst(d.mesh, QualityMeasure::MinAngle))));
+    QVERIFY2(d.boundary_bound >= worst(d.mesh, QualityMeasure::MinAngle) && d.boundary_bound <= 180.0, qPrintable(QString::number(d.boundary_bound)));
   }
 
   void same_result_on_a_worker_thread() {
