@@ -63,16 +63,18 @@ std::optional<Row> run_tetgen(const std::string& name, const Mesh& m, const std:
   return measure(name, "TetGen `-rYq1.4/15O9/7o/135`", out, seconds);
 }
 
-Row run_ours(const std::string& name, const Mesh& m, double threshold, bool dimension2 = false) {
+Row run_ours(const std::string& name, const Mesh& m, double threshold, bool angle = false,
+             refine::BoundaryPolicy policy = refine::BoundaryPolicy::Keep) {
   refine::RefineParams p;
   p.max_iterations = 100;
-  if (dimension2) p.target.measure = QualityMeasure::MinAngle;
+  if (angle) p.target.measure = QualityMeasure::MinAngle;
   p.target.threshold = threshold;
+  p.boundary = policy;
   const auto t0 = Clock::now();
   const refine::RefineResult r = refine::refine(m, p);
   const double seconds = since(t0);
-  std::string tool = "amesh refine, keep, ";
-  tool += dimension2 ? "min angle " : "shape ";
+  std::string tool = "amesh refine, " + std::string(refine::boundary_policy_name(policy)) + ", ";
+  tool += angle ? (m.dimension == 3 ? "min dihedral " : "min angle ") : "shape ";
   char buffer[32];
   std::snprintf(buffer, sizeof buffer, "%g", threshold);
   tool += buffer;
@@ -121,6 +123,23 @@ int main(int argc, char** argv) {
       if (auto t = run_tetgen(in.name, in.mesh, dir)) print(*t, true);
       print(run_ours(in.name, in.mesh, 0.3), true);
       print(run_ours(in.name, in.mesh, 0.5), true);
+      if (in.mesh.cell_count() < 100000) print(run_ours(in.name, in.mesh, 30.0, true), true);
+    }
+    // Flat facets under shape: the goal of 38 degrees (Stellar: 37.4 on its own example). One
+    // region: only the box's six flat sides; two: the generator's jittered interface too, which
+    // shape keeps as it is (it is not flat).
+    for (const bool two : {false, true}) {
+      BoxSampleParams b;
+      b.nx = b.ny = b.nz = 12;
+      b.bad_fraction = 0.05;
+      b.two_regions = two;
+      const Mesh box12 = box_tetrahedra(b);
+      const std::string name = two ? "box 10,368 tets, two regions (generate box --n 12 --bad-fraction 0.05)"
+                                   : "box 10,368 tets, one region (generate box --n 12 --bad-fraction 0.05 --one-region)";
+      print(measure(name, "input", box12, 0.0), true);
+      if (auto t = run_tetgen(name, box12, dir)) print(*t, true);
+      print(run_ours(name, box12, 38.0, true, refine::BoundaryPolicy::Shape), true);
+      if (!two) print(run_ours(name, box12, 40.0, true, refine::BoundaryPolicy::Shape), true);
     }
     // 2D: the Tux logo's image mesh.
     const std::string tux = data + "/images/tux_lewing_logo.png";
