@@ -576,9 +576,15 @@ RefineResult refine(const Mesh& input, const RefineParams& params, Progress* pro
     return pick_better(std::move(*a), std::move(b), params.target, "Delaunay refinement");
   }
   // Local improvement alone and after the engine's pass (TetGen -r); the better result is
-  // returned (neither wins everywhere). Only the first streams its iterations.
+  // returned (neither wins everywhere), or the first when it meets the target. Only the first
+  // streams its iterations.
   Progress first = progress_part(progress, 0.0, 0.5);
   RefineResult a = refine_one(input, p, progress ? &first : nullptr, name);
+  if (a.target_met) {
+    a.strategy_used = Strategy::Improve;
+    a.warnings.push_back("auto: local improvement met the target; TetGen's refinement first was not tried");
+    return a;
+  }
   std::optional<RefineResult> b = second_run(a, Strategy::Combined, "trying TetGen's refinement first");
   if (!b) return a;
   return pick_better(std::move(a), std::move(*b), params.target, "TetGen");
