@@ -81,7 +81,7 @@ RefinePanel::RefinePanel(Document* document, Operations* operations, JobRunner* 
                         "free: boundary vertices may move anywhere that keeps every cell positive");
   form->addRow("Boundary", boundary_);
   strategy_ = new QComboBox(this);
-  strategy_->addItem("auto (better of improve, combined)", static_cast<int>(refine::Strategy::Auto));
+  strategy_->addItem("auto (improve, combined)", static_cast<int>(refine::Strategy::Auto));
   strategy_->addItem("improve (smooth, flip, insert)", static_cast<int>(refine::Strategy::Improve));
   strategy_->addItem("combined (engine, then improve)", static_cast<int>(refine::Strategy::Combined));
   strategy_->addItem("engine (TetGen -r / Delaunay 2D)", static_cast<int>(refine::Strategy::Engine));
@@ -90,7 +90,7 @@ RefinePanel::RefinePanel(Document* document, Operations* operations, JobRunner* 
                         "combined: the engine refines the mesh, then improve goes on from its result\n"
                         "engine: the engine's refinement of the existing mesh only: TetGen -r -q1.4/15 -O9/7 -o/135 for tetrahedra,\n"
                         "CGAL's Delaunay refinement at 30 degrees for triangles (splits boundary edges: not under keep)\n"
-                        "auto: improve and combined, the better result (triangles: combined first, the result when it meets the target)\n"
+                        "auto: improve, the result when it meets the target, otherwise also combined and the better (triangles: combined first)\n"
                         "thesis: the barycentre of every cell missing the target inserted and the domain remeshed (kept only if better)");
   form->addRow("Strategy", strategy_);
   iterations_ = new QSpinBox(this);

@@ -47,7 +47,7 @@ enum class BoundaryPolicy {
 };
 
 enum class Strategy {
-  Auto,      // improve and combined, the better result (triangles under keep: improve)
+  Auto,      // improve (triangles: combined) first, the result if it meets the target; otherwise the other too, the better result (triangles under keep: improve)
   Improve,   // local improvement only
   Combined,  // the engine's pass (TetGen -r, cgal2d's refinement), then local improvement from its result
   Engine,    // the engine's passes only
