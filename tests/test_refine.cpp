@@ -320,6 +320,16 @@ class TestRefine : public QObject {
     const RefineResult d = check_invariants(m, BoundaryPolicy::Keep, "elephant", 30, QualityMeasure::MinAngle, Strategy::Improve);
     QVERIFY2(worst(d.mesh, QualityMeasure::MinAngle) >= 25.0, qPrintable(QString::number(worst(d.mesh, QualityMeasure::MinAngle))));
     QVERIFY2(d.boundary_bound >= worst(d.mesh, QualityMeasure::MinAngle) && d.boundary_bound <= 180.0, qPrintable(QString::number(d.boundary_bound)));
+    // The growth limit holds for the engine's pass too (TetGen made 111,329 cells of these 8,284
+    // under free with a max-angle target, at a limit of 3 x).
+    RefineParams grow;
+    grow.boundary = BoundaryPolicy::Free;
+    grow.strategy = Strategy::Combined;
+    grow.target.measure = QualityMeasure::MaxAngle;
+    grow.target.threshold = 140;
+    grow.max_iterations = 3;
+    const RefineResult g = refine::refine(m, grow);
+    QVERIFY2(g.mesh.cell_count() <= 3 * m.cell_count(), qPrintable(QString::number(g.mesh.cell_count())));
   }
 
   void same_result_on_a_worker_thread() {

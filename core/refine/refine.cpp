@@ -4,6 +4,7 @@
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <iomanip>
 #include <map>
 #include <numeric>
@@ -232,7 +233,8 @@ Mesh engine_step_3d(const Mesh& mesh, const engines::Mesher& engine, const Refin
   return out;
 }
 
-Mesh engine_step(const Mesh& mesh, const RefineParams& params, const CancelFlag* cancel, std::string* note) {
+// `limit`: the cells allowed (the growth limit over the refinement's input).
+Mesh engine_step(const Mesh& mesh, const RefineParams& params, std::size_t limit, const CancelFlag* cancel, std::string* note) {
   const auto engine = engines::make_engine(params.engine.empty() ? engines::default_engine(mesh.dimension) : params.engine);
   if (!engine->capabilities().refines_meshes)
     throw InvalidArgumentError("refine: engine " + engine->name() + " cannot refine an existing mesh (" +
@@ -241,6 +243,13 @@ Mesh engine_step(const Mesh& mesh, const RefineParams& params, const CancelFlag*
     throw InvalidArgumentError("refine: engine " + engine->name() + " meshes in " + std::to_string(engine->capabilities().dimension) +
                                "D, the mesh is " + std::to_string(mesh.dimension) + "D");
   Mesh out = mesh.dimension == 2 ? engine_step_2d(mesh, *engine, params, cancel, note) : engine_step_3d(mesh, *engine, params, cancel, note);
+  // (TetGen does not stop at the request's cell budget; its memory limit is far above it.)
+  if (out.cell_count() > limit) {
+    char growth[32];
+    std::snprintf(growth, sizeof growth, "%g", params.max_growth);
+    throw engines::EngineError(engine->name() + "'s mesh has " + std::to_string(out.cell_count()) + " cells, more than the growth limit (" + growth +
+                               " x the input's cells: " + std::to_string(limit) + ")");
+  }
   transfer_attributes(mesh, out);
   if (params.boundary == BoundaryPolicy::Shape) {
     // Flips within facets it judged flat (3D) and split edges (2D) must leave every region's
@@ -402,7 +411,7 @@ RefineResult refine_one(const Mesh& input, const RefineParams& params, Progress*
     if (engine_pass) {
       try {
         try {
-          next = engine_step(work, params, cancel, &note);
+          next = engine_step(work, params, max_cells, cancel, &note);
         } catch (const InvalidMeshError& e) {
           // (An engine that cannot take this mesh, e.g. cgal2d refusing features too small to
           // refine to, is as unusable as one that fails.)
