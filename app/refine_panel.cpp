@@ -10,6 +10,7 @@
 #include <QListWidget>
 #include <QLocale>
 #include <QMessageBox>
+#include <QSignalBlocker>
 #include <QProgressBar>
 #include <QPushButton>
 #include <QSaveFile>
@@ -172,6 +173,20 @@ RefinePanel::RefinePanel(Document* document, Operations* operations, JobRunner* 
   connect(target_kind_, &QComboBox::currentIndexChanged, this, [this] { update_target_widgets(); });
   connect(measure_, &QComboBox::currentIndexChanged, this,
           [this] { threshold_->setValue(refine::default_threshold(static_cast<QualityMeasure>(measure_->currentData().toInt()))); });
+  // A new target or boundary policy starts a new session at once: the input's row is judged by
+  // the new target, and no result of another target stays on screen (a helper saw "target met"
+  // of threshold 5 next to a threshold of 30). (The start of a run checks again.)
+  auto restart = [this] {
+    if (running_ || !item_ || restoring_) return;
+    const ItemId id = item_;
+    item_ = 0;
+    set_item(id);
+  };
+  connect(target_kind_, &QComboBox::currentIndexChanged, this, restart);
+  connect(threshold_, &QDoubleSpinBox::valueChanged, this, restart);
+  connect(min_degree_, &QDoubleSpinBox::valueChanged, this, restart);
+  connect(classes_, &QListWidget::itemChanged, this, restart);
+  connect(boundary_, &QComboBox::currentIndexChanged, this, restart);
   connect(step_, &QPushButton::clicked, this, [this] { step(); });
   connect(run_, &QPushButton::clicked, this, [this] { run(); });
   connect(stop_, &QPushButton::clicked, this, [this] { stop(); });
@@ -245,6 +260,7 @@ void RefinePanel::set_item(ItemId id) {
   if (adding_ || (next != 0 && next == added_item_ && doc_->find(item_))) return;  // the session's own result
   if (running_ && next != item_) return;  // the running job's session stays until it ends
   if (scene_->stand_in_owner()) scene_->clear_stand_in();
+  const QSignalBlocker quiet_classes(classes_);  // (refilled below: no itemChanged restarts)
   item_ = next;
   rows_.clear();
   meshes_.clear();
@@ -325,6 +341,11 @@ refine::RefineParams RefinePanel::params() const {
 }
 
 void RefinePanel::set_params(const refine::RefineParams& p) {
+  restoring_ = true;
+  struct Done {
+    RefinePanel* panel;
+    ~Done() { panel->restoring_ = false; }
+  } done{this};
   target_kind_->setCurrentIndex(p.target.classes.empty() ? 0 : 1);
   measure_->setCurrentIndex(measure_->findData(static_cast<int>(p.target.measure)));
   threshold_->setValue(p.target.threshold >= 0 ? p.target.threshold : refine::default_threshold(p.target.measure));

@@ -75,6 +75,7 @@ class RefinePanel : public QWidget {
   views::BarChart* compare_chart() const { return compare_; }
   QComboBox* compare_kind() const { return compare_kind_; }
   QLabel* status() const { return status_; }
+  QDoubleSpinBox* threshold_spin() const { return threshold_; }
   QLabel* summary() const { return summary_; }
   QProgressBar* progress() const { return progress_; }
 
@@ -110,6 +111,9 @@ class RefinePanel : public QWidget {
   int shown_ = 0;
   bool running_ = false, whole_run_ = false, added_best_ = false;
   bool adding_ = false;
+  // Set while the panel itself fills its widgets (set_item, set_params): their change signals
+  // then do not restart the session.
+  bool restoring_ = false;
   bool replaced_ = false;  // the history came from a run that did not stream (auto's winner)
   ItemId added_item_ = 0;  // the result this session added (selecting it keeps the session)
   refine::RefineParams running_params_;

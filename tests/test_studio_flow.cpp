@@ -7,6 +7,8 @@
 #include <QAction>
 #include <QCheckBox>
 #include <QComboBox>
+#include <QDoubleSpinBox>
+#include <QLabel>
 #include <QDockWidget>
 #include <QElapsedTimer>
 #include <QFileInfo>
@@ -701,6 +703,16 @@ class TestStudioFlow : public QObject {
     QVERIFY(panel->history().size() > 1);
     const refine::RefineResult keep = refine::refine(input, panel->params());
     QCOMPARE(panel->history().back().worst, keep.history.back().worst);
+    // A new threshold typed in starts a new session at once: only the input's row, judged by it,
+    // and no message of the old run.
+    panel->threshold_spin()->setFocus();
+    panel->threshold_spin()->selectAll();
+    QTest::keyClicks(panel->threshold_spin(), "5");
+    QTest::keyClick(panel->threshold_spin(), Qt::Key_Enter);
+    QTRY_COMPARE(panel->history().size(), std::size_t{1});
+    QVERIFY(panel->status()->text().isEmpty());
+    const std::vector<double> angles = cell_quality(input, QualityMeasure::MinAngle);
+    QCOMPARE(panel->history()[0].below, static_cast<std::size_t>(std::count_if(angles.begin(), angles.end(), [](double a) { return a < 5.0; })));
   }
 
   void no_two_actions_share_a_shortcut() {
