@@ -17,7 +17,9 @@ class WheelGuard : public QObject {
   explicit WheelGuard(QScrollArea* scroll) : QObject(scroll), scroll_(scroll) {}
   bool eventFilter(QObject* watched, QEvent* event) override {
     auto* w = qobject_cast<QWidget*>(watched);
-    if (event->type() != QEvent::Wheel || !w || w->hasFocus()) return false;
+    // A combo box never takes the wheel (its popup chooses): it keeps the focus after a choice,
+    // and scrolling the panel on then changed it (a helper saw boundary free turn into keep).
+    if (event->type() != QEvent::Wheel || !w || (w->hasFocus() && !qobject_cast<QComboBox*>(w))) return false;
     QApplication::sendEvent(scroll_->verticalScrollBar(), event);
     return true;
   }

@@ -10,8 +10,9 @@ class QWidget;
 
 namespace amesh::app {
 
-// `panel` in a frameless scroll area. The wheel over the panel scrolls it: a combo box, spin box
-// or slider that passes under the cursor takes the wheel only once the user has clicked it.
+// `panel` in a frameless scroll area. The wheel over the panel scrolls it: a spin box or slider
+// that passes under the cursor takes the wheel only once the user has clicked it, a combo box
+// never.
 QWidget* scrolled_panel(QWidget* panel, QWidget* parent);
 
 // The given (enabled) actions' shortcuts run while `widget` has the focus, although the widget

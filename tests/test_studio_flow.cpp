@@ -6,9 +6,11 @@
 // studio-flow issue. Each test failed on the studio before that work.
 #include <QAction>
 #include <QCheckBox>
+#include <QApplication>
 #include <QComboBox>
 #include <QDoubleSpinBox>
 #include <QLabel>
+#include <QWheelEvent>
 #include <QDockWidget>
 #include <QElapsedTimer>
 #include <QFileInfo>
@@ -713,6 +715,27 @@ class TestStudioFlow : public QObject {
     QVERIFY(panel->status()->text().isEmpty());
     const std::vector<double> angles = cell_quality(input, QualityMeasure::MinAngle);
     QCOMPARE(panel->history()[0].below, static_cast<std::size_t>(std::count_if(angles.begin(), angles.end(), [](double a) { return a < 5.0; })));
+  }
+
+  void wheel_over_a_panel_scrolls_it() {
+    // A focused combo box does not take the wheel (it keeps the focus after a choice: scrolling
+    // the panel on changed the boundary policy); the wheel goes to the panel's scroll bar.
+    auto w = make_window();
+    w->show();
+    w->activateWindow();
+    QVERIFY(QTest::qWaitForWindowActive(w.get()));
+    w->show_panel(app::Panel::Refine);
+    QComboBox* combo = nullptr;
+    for (QComboBox* c : w->refine_panel()->findChildren<QComboBox*>())
+      if (c->count() == 3 && c->itemText(0) == "keep") combo = c;
+    QVERIFY(combo);
+    combo->setCurrentIndex(2);
+    combo->setFocus();
+    QTRY_VERIFY(combo->hasFocus());
+    const QPointF at(combo->width() / 2.0, combo->height() / 2.0);
+    QWheelEvent wheel(at, combo->mapToGlobal(at), QPoint(), QPoint(0, 120), Qt::NoButton, Qt::NoModifier, Qt::NoScrollPhase, false);
+    QApplication::sendEvent(combo, &wheel);
+    QCOMPARE(combo->currentIndex(), 2);
   }
 
   void no_two_actions_share_a_shortcut() {
