@@ -232,8 +232,9 @@ bool Operations::create_image_mesh(ItemId image_id) {
       mesh.kind = ItemKind::Mesh;
       mesh.parent = image_id;
       if (params.strategy == image::Strategy::Error) {
-        const QString target = params.vertices ? QStringLiteral("%1 vertices").arg(params.vertices) : QStringLiteral("%1 dB").arg(params.psnr_db);
-        mesh.name = QStringLiteral("%1 mesh (%2)").arg(name, target);
+        // (Under quality bounds the budget is an upper bound: the name gives the count made.)
+        const QString target = params.vertices ? QStringLiteral("budget %1 vertices").arg(params.vertices) : QStringLiteral("%1 dB").arg(params.psnr_db);
+        mesh.name = params.vertices ? QStringLiteral("%1 mesh (%2 vertices)").arg(name).arg(result->report.vertices) : QStringLiteral("%1 mesh (%2)").arg(name, target);
         mesh.source = QStringLiteral("image meshing of %1: error-driven, %2, %3 colours, %4")
                           .arg(name, target, q(image::vertex_colours_name(result->report.colours)), q(image::fill_mode_name(params.remesh.mode)));
       } else {
