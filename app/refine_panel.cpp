@@ -585,7 +585,13 @@ void RefinePanel::update_history() {
     worst.push_back(r.worst);
     missing.push_back(static_cast<double>(r.below));
   }
-  history_->set_history(measure_label(), worst, missing);
+  const refine::RefineParams p = rows_.size() > 1 ? running_params_ : params();
+  const bool classes = !p.target.classes.empty();
+  const QualityMeasure m = classes ? QualityMeasure::Shape : p.target.measure;
+  const bool angle = m == QualityMeasure::MinAngle || m == QualityMeasure::MaxAngle;
+  const double floor = 0.0;  // (every measure is at least 0; shape and radius ratio at most 1)
+  const double ceiling = angle ? 180.0 : m == QualityMeasure::RadiusEdgeRatio ? HUGE_VAL : 1.0;
+  history_->set_history(measure_label(), worst, missing, classes ? std::nan("") : p.target.threshold, floor, ceiling);
   history_->set_marked(shown_ < static_cast<int>(rows_.size()) ? shown_ : -1);
 }
 

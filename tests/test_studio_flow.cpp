@@ -586,6 +586,10 @@ class TestStudioFlow : public QObject {
     QVERIFY(panel->history()[1].worst > input_worst);
     QCOMPARE(w->document()->undo_stack()->count(), undo_base);
     QCOMPARE(panel->history_chart()->iterations(), 2);
+    // The chart shows the target's line and stays within shape's range 0..1.
+    QCOMPARE(panel->history_chart()->threshold(), 0.5);
+    QVERIFY(panel->history_chart()->worst_range().first >= 0.0 && panel->history_chart()->worst_range().second <= 1.0);
+    QVERIFY(panel->history_chart()->worst_range().second >= 0.5);
     // Run from there: the best mesh is added under the input in one undo step.
     QTest::mouseClick(panel->run_button(), Qt::LeftButton);
     QVERIFY(wait_idle(*w));

@@ -32,10 +32,18 @@ HistoryChart::HistoryChart(QWidget* parent) : QChartView(parent) {
   QPen pen(QColor(90, 90, 90));
   pen.setStyle(Qt::DashLine);
   marker_->setPen(pen);
-  for (QAbstractSeries* s : std::initializer_list<QAbstractSeries*>{worst_line_, worst_points_, missing_line_, marker_}) c->addSeries(s);
+  threshold_line_ = new QLineSeries;
+  threshold_line_->setName("target");
+  QPen target_pen(QColor(200, 40, 40));
+  target_pen.setStyle(Qt::DotLine);
+  threshold_line_->setPen(target_pen);
+  for (QAbstractSeries* s : std::initializer_list<QAbstractSeries*>{worst_line_, worst_points_, missing_line_, marker_, threshold_line_}) c->addSeries(s);
   x_ = new QValueAxis;
   x_->setTitleText("iteration");
   x_->setLabelFormat("%d");
+  // Ticks at whole iterations (a fixed count of ticks put them between iterations).
+  x_->setTickType(QValueAxis::TicksDynamic);
+  x_->setTickAnchor(0);
   y_worst_ = new QValueAxis;
   y_worst_->setTitleText("worst");
   y_missing_ = new QValueAxis;
@@ -44,7 +52,7 @@ HistoryChart::HistoryChart(QWidget* parent) : QChartView(parent) {
   c->addAxis(x_, Qt::AlignBottom);
   c->addAxis(y_worst_, Qt::AlignLeft);
   c->addAxis(y_missing_, Qt::AlignRight);
-  for (QAbstractSeries* s : std::initializer_list<QAbstractSeries*>{worst_line_, worst_points_, marker_}) {
+  for (QAbstractSeries* s : std::initializer_list<QAbstractSeries*>{worst_line_, worst_points_, marker_, threshold_line_}) {
     s->attachAxis(x_);
     s->attachAxis(y_worst_);
   }
@@ -58,9 +66,11 @@ HistoryChart::HistoryChart(QWidget* parent) : QChartView(parent) {
   set_history("quality", {}, {});
 }
 
-void HistoryChart::set_history(const QString& measure, const std::vector<double>& worst, const std::vector<double>& missing) {
+void HistoryChart::set_history(const QString& measure, const std::vector<double>& worst, const std::vector<double>& missing, double threshold,
+                               double floor, double ceiling) {
   worst_ = worst;
   missing_ = missing;
+  threshold_ = threshold;
   y_worst_->setTitleText(measure);
   QList<QPointF> w, m;
   double lo = HUGE_VAL, hi = -HUGE_VAL, top = 0;
@@ -80,18 +90,31 @@ void HistoryChart::set_history(const QString& measure, const std::vector<double>
   missing_line_->replace(m);
   const int n = std::max<int>(1, static_cast<int>(worst.size()) - 1);
   x_->setRange(0, n);
-  x_->setTickCount(std::min(n, 10) + 1);
-  if (!(lo <= hi)) {
-    lo = 0;
-    hi = 1;
+  x_->setTickInterval(std::max(1, (n + 9) / 10));
+  if (std::isfinite(threshold) && lo <= hi) {
+    lo = std::min(lo, threshold);
+    hi = std::max(hi, threshold);
   }
-  const double pad = std::max(1e-6, 0.08 * (hi - lo));
-  y_worst_->setRange(lo - pad, hi + pad);
+  if (!(lo <= hi)) {
+    lo = std::isfinite(floor) ? floor : 0;
+    hi = std::isfinite(ceiling) ? ceiling : lo + 1;
+  }
+  // (One value alone: a margin of its own size, not a span of 1e-6 with ten ticks in it.)
+  const double pad = hi > lo ? 0.08 * (hi - lo) : std::max(1e-3, 0.1 * std::abs(hi));
+  y_worst_->setRange(std::max(floor, lo - pad), std::min(ceiling, hi + pad));
+  y_worst_->applyNiceNumbers();
+  if (y_worst_->min() < floor || y_worst_->max() > ceiling) y_worst_->setRange(std::max(floor, y_worst_->min()), std::min(ceiling, y_worst_->max()));
+  QList<QPointF> line;
+  if (std::isfinite(threshold)) line = {QPointF(0, threshold), QPointF(n, threshold)};
+  threshold_line_->replace(line);
+  threshold_line_->setVisible(!line.isEmpty());
   y_missing_->setRange(0, std::max(5.0, std::ceil(top * 1.05)));
   y_missing_->setTickCount(6);
   if (marked_ >= static_cast<int>(worst.size())) marked_ = -1;
   update_marker();
 }
+
+std::pair<double, double> HistoryChart::worst_range() const { return {y_worst_->min(), y_worst_->max()}; }
 
 void HistoryChart::set_marked(int iteration) {
   marked_ = iteration >= 0 && iteration < static_cast<int>(worst_.size()) ? iteration : -1;
