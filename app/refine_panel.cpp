@@ -295,15 +295,25 @@ void RefinePanel::set_item(ItemId id) {
     row.vertices = item->mesh->vertex_count();
     row.worst = std::nan("");
     row.note = "input";
-    // Shape and the angles are known from the item's evaluation; the job reports the rest.
+    // The input's figures for the target: from the item's evaluation where it has the measure,
+    // otherwise from the mesh (an item may come without one, e.g. back by redo).
     const refine::RefineParams p0 = params();
-    if (item->evaluation && p0.target.classes.empty()) {
-      const CellEvaluation& e = item->evaluation->cells;
-      const std::vector<double>* values = p0.target.measure == QualityMeasure::Shape      ? &e.shape
-                                          : p0.target.measure == QualityMeasure::MinAngle ? &e.min_angle
-                                          : p0.target.measure == QualityMeasure::MaxAngle ? &e.max_angle
-                                                                                          : nullptr;
-      if (values && !values->empty()) {
+    if (p0.target.classes.empty()) {
+      std::vector<double> computed;
+      const std::vector<double>* values = nullptr;
+      if (item->evaluation) {
+        const CellEvaluation& e = item->evaluation->cells;
+        values = p0.target.measure == QualityMeasure::Shape      ? &e.shape
+                 : p0.target.measure == QualityMeasure::MinAngle ? &e.min_angle
+                 : p0.target.measure == QualityMeasure::MaxAngle ? &e.max_angle
+                                                                 : nullptr;
+        if (values && values->size() != item->mesh->cell_count()) values = nullptr;
+      }
+      if (!values) {
+        computed = cell_quality(*item->mesh, p0.target.measure);
+        values = &computed;
+      }
+      if (!values->empty()) {
         const bool low_bad = lower_is_worse(p0.target.measure);
         row.worst = low_bad ? *std::min_element(values->begin(), values->end()) : *std::max_element(values->begin(), values->end());
         row.below = static_cast<std::size_t>(std::count_if(values->begin(), values->end(), [&](double v) {
