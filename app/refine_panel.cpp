@@ -232,7 +232,13 @@ RefinePanel::RefinePanel(Document* document, Operations* operations, JobRunner* 
     ended();
   });
   connect(jobs_, &JobRunner::cancelled, this, [this, ended] {
-    if (running_) status_->setText(QStringLiteral("Stopped: the document is unchanged; %1 iterations in the history.").arg(rows_.size() - 1));
+    if (running_) {
+      status_->setText(QStringLiteral("Stopped: the document is unchanged; %1 iterations in the history.").arg(rows_.size() - 1));
+      // (The bar showed the stage of the iteration that did not finish; the before/after chart
+      // had only the input, the best arriving with the end of a run.)
+      progress_->setFormat(QStringLiteral("stopped after %1 iterations").arg(rows_.size() - 1));
+      update_compare();
+    }
     ended();
   });
   connect(jobs_, &JobRunner::idle, this, ended);
@@ -539,6 +545,8 @@ ItemId RefinePanel::add_best() {
   added_best_ = true;
   added_item_ = added;
   update_buttons();
+  if (!running_ && status_->text().startsWith("Stopped"))
+    status_->setText(QStringLiteral("Stopped after %1 iterations; the best (iteration %2) is added to the document.").arg(rows_.size() - 1).arg(best_));
   emit message("Added " + doc_->find(added)->name);
   return added;
 }

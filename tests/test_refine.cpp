@@ -88,8 +88,9 @@ double hull_measure(const Mesh& m) {
 
 // Checks every invariant of refine() for one input, policy and target.
 RefineResult check_invariants(const Mesh& input, BoundaryPolicy policy, const std::string& what, int iterations = 30,
-                              QualityMeasure measure = QualityMeasure::Shape, Strategy strategy = Strategy::Auto) {
+                              QualityMeasure measure = QualityMeasure::Shape, Strategy strategy = Strategy::Auto, double growth = 3.0) {
   RefineParams params;
+  params.max_growth = growth;
   params.strategy = strategy;
   params.boundary = policy;
   params.max_iterations = iterations;
@@ -271,6 +272,7 @@ class TestRefine : public QObject {
     params.boundary = BoundaryPolicy::Shape;
     params.target.measure = QualityMeasure::MinAngle;
     params.target.threshold = 33;
+    params.max_growth = 10;
     QVERIFY(worst(refine::refine(m, params).mesh, QualityMeasure::MinAngle) >= 33.0);
     // Auto tries it too and returns the better.
     params.strategy = Strategy::Auto;
@@ -291,8 +293,10 @@ class TestRefine : public QObject {
     // A.poly has a hole (the letter's counter), face.poly several.
     for (const char* file : {"meshes/pslg2d/A.poly", "meshes/pslg2d/face.poly"}) {
       const Mesh m = mesh_poly(test::shared_file(file));
-      const RefineResult r = check_invariants(m, BoundaryPolicy::Shape, file, 30, QualityMeasure::MinAngle, Strategy::Engine);
+      // (A.poly's 29 triangles need 108 at 30 degrees: more than 3 x.)
+      const RefineResult r = check_invariants(m, BoundaryPolicy::Shape, file, 30, QualityMeasure::MinAngle, Strategy::Engine, 10.0);
       QVERIFY2(worst(r.mesh, QualityMeasure::MinAngle) >= 30.0, file);
+      QVERIFY(r.mesh.cell_count() <= 10 * m.cell_count());
       // The area is checked above; the topology too: V - E + F = pieces - holes stays.
       auto euler = [](const Mesh& x) {
         const auto f = static_cast<long>(x.cell_count()), b = static_cast<long>(hull(x).cell_count());

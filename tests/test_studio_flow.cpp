@@ -659,6 +659,13 @@ class TestStudioFlow : public QObject {
     QVERIFY(panel->history().size() > 1);
     QVERIFY(panel->add_button()->isEnabled());
     QVERIFY(panel->history_csv().startsWith("iteration,worst,below"));
+    // The before/after chart has the best beside the input; the bar says it stopped.
+    QCOMPARE(panel->compare_chart()->series_data().size(), std::size_t{2});
+    QVERIFY(panel->progress()->format().startsWith("stopped after"));
+    // Adding the best says so.
+    QTest::mouseClick(panel->add_button(), Qt::LeftButton);
+    QCOMPARE(w->document()->size(), before_stop + 1);
+    QVERIFY2(panel->status()->text().contains("is added to the document"), qPrintable(panel->status()->text()));
   }
 
   void refinement_panel_refines_triangles_by_delaunay_refinement() {
