@@ -171,8 +171,12 @@ RefinePanel::RefinePanel(Document* document, Operations* operations, JobRunner* 
   layout->addStretch(1);
 
   connect(target_kind_, &QComboBox::currentIndexChanged, this, [this] { update_target_widgets(); });
-  connect(measure_, &QComboBox::currentIndexChanged, this,
-          [this] { threshold_->setValue(refine::default_threshold(static_cast<QualityMeasure>(measure_->currentData().toInt()))); });
+  connect(measure_, &QComboBox::currentIndexChanged, this, [this] {
+    const auto m = static_cast<QualityMeasure>(measure_->currentData().toInt());
+    // The before/after view follows: the angles for an angle target, the quality otherwise.
+    if (!restoring_) compare_kind_->setCurrentIndex(m == QualityMeasure::MinAngle || m == QualityMeasure::MaxAngle ? 1 : 0);
+    threshold_->setValue(refine::default_threshold(m));
+  });
   // A new target or boundary policy starts a new session at once: the input's row is judged by
   // the new target, and no result of another target stays on screen (a helper saw "target met"
   // of threshold 5 next to a threshold of 30). (The start of a run checks again.)
