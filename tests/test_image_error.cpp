@@ -483,8 +483,8 @@ class TestImageError : public QObject {
       QCOMPARE(r.report.vertices, row.vertices);
       QVERIFY2(r.report.fidelity.psnr_db >= row.anchor + row.margin, (std::string(row.file) + ": " + std::to_string(r.report.fidelity.psnr_db)).c_str());
       // With a 20-degree minimum angle at no more vertices in all: at least the anchor's plain
-      // PSNR on the MRI slices (the goal; on the logo it is not reached, see README).
-      if (row.margin > 0) {
+      // PSNR (the goal; the logo reaches it with the polish, 45.39 against 44.29 dB).
+      {
         ImageMeshParams q = budget(row.vertices);
         q.remesh.min_angle = 20;
         const ImageMeshResult a = mesh_image(img, q);
