@@ -180,16 +180,34 @@ RefinePanel::RefinePanel(Document* document, Operations* operations, JobRunner* 
   // A new target or boundary policy starts a new session at once: the input's row is judged by
   // the new target, and no result of another target stays on screen (a helper saw "target met"
   // of threshold 5 next to a threshold of 30). (The start of a run checks again.)
+  // Only a change of the effective target counts (not a hidden widget's, not the same value
+  // again); a best not in the document (after Step or Stop) is not dropped: the panel says so,
+  // and the next Step or Run starts the new session.
   auto restart = [this] {
     if (running_ || !item_ || restoring_) return;
+    const refine::RefineParams p = params();
+    const refine::RefineParams& s = session_params_;
+    const bool same = p.boundary == s.boundary && p.target.classes == s.target.classes &&
+                      (p.target.classes.empty() ? p.target.measure == s.target.measure && p.target.threshold == s.target.threshold
+                                                : p.target.min_degree == s.target.min_degree);
+    if (same) return;
+    if (best_ > 0 && !added_best_) {
+      status_->setText("The target has changed: the history is for the previous one, and its best is not in the document (Add best to "
+                       "document keeps it); Step or Run starts a new session from the input.");
+      return;
+    }
     const ItemId id = item_;
     item_ = 0;
     set_item(id);
   };
+  threshold_->setKeyboardTracking(false);  // (a value when typed in, not at every key)
+  min_degree_->setKeyboardTracking(false);
   connect(target_kind_, &QComboBox::currentIndexChanged, this, restart);
+  connect(measure_, &QComboBox::currentIndexChanged, this, restart);  // (shape and radius ratio share a default)
   connect(threshold_, &QDoubleSpinBox::valueChanged, this, restart);
   connect(min_degree_, &QDoubleSpinBox::valueChanged, this, restart);
-  connect(classes_, &QListWidget::itemChanged, this, restart);
+  // (Queued: set_item refills the list, which must not happen inside its own itemChanged.)
+  connect(classes_, &QListWidget::itemChanged, this, restart, Qt::QueuedConnection);
   connect(boundary_, &QComboBox::currentIndexChanged, this, restart);
   connect(step_, &QPushButton::clicked, this, [this] { step(); });
   connect(run_, &QPushButton::clicked, this, [this] { run(); });
@@ -335,6 +353,7 @@ void RefinePanel::set_item(ItemId id) {
   } else {
     item_label_->setText("(select a triangle or tetrahedral mesh)");
   }
+  session_params_ = params();
   update_history();
   update_summary();
   update_compare();
@@ -406,6 +425,7 @@ bool RefinePanel::start(bool whole_run) {
     set_item(id);
   }
   running_params_ = p;
+  session_params_ = p;
   base_ = best_;
   std::shared_ptr<const Mesh> from = best_ > 0 ? iteration_mesh(best_) : nullptr;
   if (best_ > 0 && !from) {

@@ -117,6 +117,7 @@ class RefinePanel : public QWidget {
   bool replaced_ = false;  // the history came from a run that did not stream (auto's winner)
   ItemId added_item_ = 0;  // the result this session added (selecting it keeps the session)
   refine::RefineParams running_params_;
+  refine::RefineParams session_params_;  // the target the session's rows are judged by
 
   QFormLayout* form_;
   QWidget* charts_;

@@ -548,7 +548,7 @@ ImageMeshResult mesh_error_driven_quality(const Image& image, const PixelDomain&
             n = detail::fewest_reaching(low_n, high_n, easier, kPsnrSearchTolerance, make, m);
           }
         } else {
-          const double t = std::clamp((params.psnr_db - low_db) / (high_db - low_db), 0.125, 0.875);
+          const double t = high_db > low_db ? std::clamp((params.psnr_db - low_db) / (high_db - low_db), 0.125, 0.875) : 0.5;
           n = low_n + std::clamp<std::size_t>(static_cast<std::size_t>(t * static_cast<double>(gap)), 1, gap - 1);
           m = make(n);
         }
@@ -556,6 +556,9 @@ ImageMeshResult mesh_error_driven_quality(const Image& image, const PixelDomain&
         const double m_plain = m.report.fidelity.psnr_db;
         polish(m, n);
         if (reached(m)) {
+          // (A smaller prefix can have more vertices, Steiner points counted: the search ends
+          // with the mesh it has.)
+          if (m.report.vertices > result.report.vertices) break;
           high_n = n, high_db = m.report.fidelity.psnr_db, high_gain = high_db - m_plain;
           result = std::move(m);
         } else {

@@ -171,12 +171,12 @@ constexpr double kEngineAngles2d[] = {30.0, 25.0, 20.7};
 // interface edges split at midpoints, so the domain's geometry and every region's area stay),
 // at the target's angle where it has one (at most 33 degrees), otherwise 30; when it does not
 // end within the cell budget, at the next lower angle.
-Mesh engine_step_2d(const Mesh& mesh, const engines::Mesher& engine, const RefineParams& params, const CancelFlag* cancel,
+Mesh engine_step_2d(const Mesh& mesh, const engines::Mesher& engine, const RefineParams& params, std::size_t limit, const CancelFlag* cancel,
                     std::string* note) {
   engines::MeshRequest request;
   request.input.dimension = 2;
   request.split_boundary = true;
-  request.max_cells = static_cast<std::size_t>(std::ceil(params.max_growth * static_cast<double>(mesh.cell_count())));
+  request.max_cells = limit;  // (the growth limit over the refinement's input, not this pass's)
   const Target& t = params.target;
   std::vector<double> angles(std::begin(kEngineAngles2d), std::end(kEngineAngles2d));
   if (t.classes.empty() && t.measure == QualityMeasure::MinAngle) {
@@ -205,7 +205,7 @@ Mesh engine_step_2d(const Mesh& mesh, const engines::Mesher& engine, const Refin
 
 // 3D: TetGen's -r (-q1.4/15 -O9/7 -o/135, -Y under keep and shape), the target's angle or
 // radius-edge bound where it has one.
-Mesh engine_step_3d(const Mesh& mesh, const engines::Mesher& engine, const RefineParams& params, const CancelFlag* cancel,
+Mesh engine_step_3d(const Mesh& mesh, const engines::Mesher& engine, const RefineParams& params, std::size_t limit, const CancelFlag* cancel,
                     std::string* note) {
   *note = "engine pass (TetGen -r)";
   engines::MeshRequest request;
@@ -223,7 +223,7 @@ Mesh engine_step_3d(const Mesh& mesh, const engines::Mesher& engine, const Refin
   if (t.classes.empty() && t.measure == QualityMeasure::MinAngle) request.min_dihedral = std::min(threshold_of(t), 18.0);
   if (t.classes.empty() && t.measure == QualityMeasure::MaxAngle) request.engine_options["max_dihedral"] = std::clamp(threshold_of(t), 91.0, 179.0);
   if (t.classes.empty() && t.measure == QualityMeasure::RadiusEdgeRatio) request.radius_edge = std::max(1.0, threshold_of(t));
-  request.max_cells = static_cast<std::size_t>(std::ceil(params.max_growth * static_cast<double>(mesh.cell_count())));
+  request.max_cells = limit;  // (the growth limit over the refinement's input, not this pass's)
   Mesh out = engine.refine_mesh(mesh, request, cancel).mesh;
   // TetGen's -Y keeps the boundary's geometry, yet its optimisation may flip faces within flat
   // facets: under keep the faces themselves must stay.
@@ -242,7 +242,7 @@ Mesh engine_step(const Mesh& mesh, const RefineParams& params, std::size_t limit
   if (engine->capabilities().dimension != mesh.dimension)
     throw InvalidArgumentError("refine: engine " + engine->name() + " meshes in " + std::to_string(engine->capabilities().dimension) +
                                "D, the mesh is " + std::to_string(mesh.dimension) + "D");
-  Mesh out = mesh.dimension == 2 ? engine_step_2d(mesh, *engine, params, cancel, note) : engine_step_3d(mesh, *engine, params, cancel, note);
+  Mesh out = mesh.dimension == 2 ? engine_step_2d(mesh, *engine, params, limit, cancel, note) : engine_step_3d(mesh, *engine, params, limit, cancel, note);
   // (TetGen does not stop at the request's cell budget; its memory limit is far above it.)
   if (out.cell_count() > limit) {
     char growth[32];
@@ -508,7 +508,7 @@ RefineResult refine_one(const Mesh& input, const RefineParams& params, Progress*
 
   if (improver && params.boundary == BoundaryPolicy::Keep) {
     // (The bounds in the target's measure: an improver of the shape phase judges by shape.)
-    if (objective != measure) improver = detail::Improver::make(work, measure, params.boundary, params.insertion, max_cells);
+    if (objective != measure) improver = detail::Improver::make(best, measure, params.boundary, params.insertion, max_cells);
     const double bound = improver->face_bound(&result.bound_face);
     if (bound < HUGE_VAL) result.boundary_bound = lower_is_worse(measure) ? bound : -bound;
     const double angle = improver->angle_bound(&result.angle_bound_at, &result.angle_bound_reason);
