@@ -568,35 +568,31 @@ RefineResult refine(const Mesh& input, const RefineParams& params, Progress* pro
     if (progress) second.stage(stage);
     return refine_one(input, q, progress ? &second : nullptr, name);
   };
-  if (triangles) {
-    // Delaunay refinement then improve first: it meets an angle target at once where it can
-    // (local improvement alone rarely does on a graded mesh, and takes seconds to fail), and
-    // then is the result; otherwise improve alone is tried as well and the better returned.
-    p.strategy = Strategy::Combined;
+  // The first run streams; it is the result when it meets the target, otherwise the other is
+  // run too and the better returned (pick_better takes improve's result first).
+  auto two_runs = [&](Strategy first_strategy, Strategy other, const char* met, const char* stage, const char* engine) {
+    p.strategy = first_strategy;
     Progress first = progress_part(progress, 0.0, 0.5);
-    RefineResult b = refine_one(input, p, progress ? &first : nullptr, name);
-    if (b.target_met) {
-      b.strategy_used = Strategy::Combined;
-      b.warnings.push_back("auto: Delaunay refinement then improve met the target; improve alone was not tried");
-      return b;
+    RefineResult a = refine_one(input, p, progress ? &first : nullptr, name);
+    if (a.target_met) {
+      a.strategy_used = first_strategy;
+      a.warnings.push_back(met);
+      return a;
     }
-    std::optional<RefineResult> a = second_run(b, Strategy::Improve, "trying local improvement alone");
-    if (!a) return b;
-    return pick_better(std::move(*a), std::move(b), params.target, "Delaunay refinement");
-  }
-  // Local improvement alone and after the engine's pass (TetGen -r); the better result is
-  // returned (neither wins everywhere), or the first when it meets the target. Only the first
-  // streams its iterations.
-  Progress first = progress_part(progress, 0.0, 0.5);
-  RefineResult a = refine_one(input, p, progress ? &first : nullptr, name);
-  if (a.target_met) {
-    a.strategy_used = Strategy::Improve;
-    a.warnings.push_back("auto: local improvement met the target; TetGen's refinement first was not tried");
-    return a;
-  }
-  std::optional<RefineResult> b = second_run(a, Strategy::Combined, "trying TetGen's refinement first");
-  if (!b) return a;
-  return pick_better(std::move(a), std::move(*b), params.target, "TetGen");
+    std::optional<RefineResult> b = second_run(a, other, stage);
+    if (!b) return a;
+    return first_strategy == Strategy::Improve ? pick_better(std::move(a), std::move(*b), params.target, engine)
+                                               : pick_better(std::move(*b), std::move(a), params.target, engine);
+  };
+  // Triangles: Delaunay refinement then improve first: it meets an angle target at once where it
+  // can (local improvement alone rarely does on a graded mesh, and takes seconds to fail).
+  if (triangles)
+    return two_runs(Strategy::Combined, Strategy::Improve, "auto: Delaunay refinement then improve met the target; improve alone was not tried",
+                    "trying local improvement alone", "Delaunay refinement");
+  // Tetrahedra: local improvement alone first, then after the engine's pass (TetGen -r); neither
+  // wins everywhere.
+  return two_runs(Strategy::Improve, Strategy::Combined, "auto: local improvement met the target; TetGen's refinement first was not tried",
+                  "trying TetGen's refinement first", "TetGen");
 }
 
 }  // namespace amesh::refine
