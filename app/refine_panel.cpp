@@ -36,6 +36,13 @@ QString number(double v, int digits = 4) { return std::isfinite(v) ? QString::nu
 // the input and the best are kept.
 constexpr std::size_t kKeptCells = 40'000'000;
 
+// Whether two settings judge a session alike: the same target and boundary policy (params()
+// leaves the fields of the other kind of target at their defaults).
+bool same_target(const refine::RefineParams& a, const refine::RefineParams& b) {
+  return a.target.measure == b.target.measure && a.target.threshold == b.target.threshold && a.target.classes == b.target.classes &&
+         a.target.min_degree == b.target.min_degree && a.boundary == b.boundary;
+}
+
 }  // namespace
 
 RefinePanel::RefinePanel(Document* document, Operations* operations, JobRunner* jobs, Scene* scene, QWidget* parent)
@@ -185,12 +192,7 @@ RefinePanel::RefinePanel(Document* document, Operations* operations, JobRunner* 
   // and the next Step or Run starts the new session.
   auto restart = [this] {
     if (running_ || !item_ || restoring_) return;
-    const refine::RefineParams p = params();
-    const refine::RefineParams& s = session_params_;
-    const bool same = p.boundary == s.boundary && p.target.classes == s.target.classes &&
-                      (p.target.classes.empty() ? p.target.measure == s.target.measure && p.target.threshold == s.target.threshold
-                                                : p.target.min_degree == s.target.min_degree);
-    if (same) return;
+    if (same_target(params(), session_params_)) return;
     if (best_ > 0 && !added_best_) {
       status_->setText("The target has changed: the history is for the previous one, and its best is not in the document (Add best to "
                        "document keeps it); Step or Run starts a new session from the input.");
@@ -415,11 +417,7 @@ bool RefinePanel::start(bool whole_run) {
   if (!whole_run) p.max_iterations = 1;
   // A new target or boundary policy starts a new session from the input (a mesh refined under
   // shape has another boundary than the input that keep would keep).
-  const refine::RefineParams before = running_params_;
-  const bool same_target = rows_.size() > 1 && before.target.measure == p.target.measure && before.target.threshold == p.target.threshold &&
-                           before.target.classes == p.target.classes && before.target.min_degree == p.target.min_degree &&
-                           before.boundary == p.boundary;
-  if (!same_target && rows_.size() > 1) {
+  if (rows_.size() > 1 && !same_target(running_params_, p)) {
     const ItemId id = item_;
     item_ = 0;
     set_item(id);
