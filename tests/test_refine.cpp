@@ -310,19 +310,22 @@ class TestRefine : public QObject {
   void elephant_beats_tetgen_on_the_worst_cell() {
     AMESH_REQUIRE_SHARED_DATA();
     // TetGen -rYq1.4/15O9/7o/135 reaches min shape 0.182 on this mesh (issue 10's table); the
-    // default (auto: the better of improve and TetGen then improve) reaches the goal of 0.3.
+    // default (auto: improve, which meets it with composite insertion, so TetGen is not tried)
+    // reaches the goal of 0.3.
     const Mesh m = io::read_mesh(test::shared_file("meshes/tet/elephant.1.node"));
     RefineParams params;
     const RefineResult r = refine::refine(m, params);
     QVERIFY2(worst(r.mesh) >= 0.3, qPrintable(QString::number(worst(r.mesh))));
-    QVERIFY(r.strategy_used == Strategy::Combined);
+    QVERIFY(r.strategy_used == Strategy::Improve);
     QVERIFY(!std::isnan(r.boundary_bound));
     QVERIFY(r.boundary_bound >= worst(r.mesh));
     QCOMPARE(r.bound_face.size(), std::size_t{3});
     // A dihedral target: the shape objective first, then the angle (the angle alone as the
-    // objective reached 16.3 degrees here); the boundary's bound is in the target's degrees.
+    // objective reached 16.3 degrees here, 25.45 without insertion into edge rings and the
+    // composite insertion); the boundary's bound is in the target's degrees.
     const RefineResult d = check_invariants(m, BoundaryPolicy::Keep, "elephant", 30, QualityMeasure::MinAngle, Strategy::Improve);
-    QVERIFY2(worst(d.mesh, QualityMeasure::MinAngle) >= 25.0, qPrintable(QString::number(worst(d.mesh, QualityMeasure::MinAngle))));
+    QVERIFY(d.target_met);
+    QVERIFY2(worst(d.mesh, QualityMeasure::MinAngle) >= 30.0, qPrintable(QString::number(worst(d.mesh, QualityMeasure::MinAngle))));
     QVERIFY2(d.boundary_bound >= worst(d.mesh, QualityMeasure::MinAngle) && d.boundary_bound <= 180.0, qPrintable(QString::number(d.boundary_bound)));
     // The growth limit holds for the engine's pass too (TetGen made 111,329 cells of these 8,284
     // under free with a max-angle target, at a limit of 3 x).

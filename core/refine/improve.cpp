@@ -327,15 +327,24 @@ class ImproverD final : public Improver {
     parent_.push_back(parent);
     alive_.push_back(1);
     q_.push_back(evaluate(cell));
-    for (Index v : cell) star_[v].push_back(id);
+    for (Index v : cell) {
+      star_[v].push_back(id);
+      if (touched_.size() <= static_cast<std::size_t>(v)) touched_.resize(static_cast<std::size_t>(v) + 1, 0);
+      touched_[v] = ++clock_;
+    }
     added_.push_back(id);
     ++live_;
     return id;
   }
 
   void kill(Index id) {
+    if (journal_.on) {
+      journal_.killed.push_back(id);
+      if (static_cast<std::size_t>(id) < journal_.cells) journal_.before = std::min(journal_.before, q_[id]);
+    }
     alive_[id] = 0;
     for (Index v : c_[id]) {
+      touched_[v] = ++clock_;
       auto& s = star_[v];
       const auto it = std::find(s.begin(), s.end(), id);
       if (it != s.end()) {
@@ -675,8 +684,16 @@ class ImproverD final : public Improver {
     const double after = optimise(v, cells, position, kind, dir_[v], faces);
     if (!(after > before + improvement_margin(before))) return false;
     if (kind == kPlane || kind == kLine) snap_to_constraint(v, position);
+    if (journal_.on) {
+      journal_.moved.emplace_back(v, old);
+      for (Index s : star_[v])
+        if (static_cast<std::size_t>(s) < journal_.cells) journal_.before = std::min(journal_.before, q_[s]);
+    }
     p_[v] = position;
-    for (Index s : star_[v]) q_[s] = evaluate(c_[s]);
+    for (Index s : star_[v]) {
+      q_[s] = evaluate(c_[s]);
+      for (Index w : c_[s]) touched_[w] = ++clock_;
+    }
     // The snap may cost round-off: undo the move if anything got worse than before.
     double check = HUGE_VAL;
     for (Index s : star_[v]) check = std::min(check, q_[s]);
@@ -974,7 +991,7 @@ class ImproverD final : public Improver {
   // Delaunay refinement: its Delaunay cavity), each shrunk until the new vertex sees all of its
   // faces and never grown across a constrained face; the new vertex is smoothed within each, and
   // the best is kept if it improves the worst cell it replaces (which must include `id`).
-  bool insert(Index id) {
+  bool insert(Index id, bool force = false) {
     if (live_ + D > max_cells_) return false;  // a cell alone becomes D + 1
     Pt<D> x{};
     for (Index w : c_[id])
@@ -998,11 +1015,36 @@ class ImproverD final : public Improver {
       const Index holder = locate(id, *centre);
       if (holder >= 0) candidates.push_back({*centre, holder, delaunay_cavity(holder, *centre)});
     }
+    if constexpr (D == 3) {
+      // The ring of cells around each edge of the cell: a new vertex there replaces the edge's
+      // fan by two cells, which is what a badly split fan at a boundary edge (whose end
+      // vertices may not move) needs.
+      for (int i = 0; i < 4; ++i)
+        for (int j = i + 1; j < 4; ++j) {
+          const Index a = c_[id][i], b = c_[id][j];
+          std::vector<Index> ring;
+          Pt<D> centre{};
+          std::size_t count = 0;
+          for (Index s : star_[a]) {
+            if (!has(c_[s], b) || reg_[s] != reg_[id]) continue;
+            ring.push_back(s);
+            for (Index w : c_[s])
+              if (w != a && w != b) {
+                for (int k = 0; k < D; ++k) centre[k] += p_[w][k];
+                ++count;
+              }
+          }
+          if (ring.size() < 2 || count == 0) continue;
+          Pt<D> start{};
+          for (int k = 0; k < D; ++k) start[k] = 0.25 * (p_[a][k] + p_[b][k]) + 0.5 * centre[k] / static_cast<double>(count);
+          candidates.push_back({start, id, std::move(ring)});
+        }
+    }
 
     const auto v = static_cast<Index>(p_.size());
     p_.push_back(x);
     star_.emplace_back();
-    double best_gain = 0.0;
+    double best_gain = -HUGE_VAL;
     std::vector<Index> best_cavity;
     std::vector<Cell> best_cells;
     Pt<D> best_position{};
@@ -1023,9 +1065,10 @@ class ImproverD final : public Improver {
       if (!(std::abs(new_volume - old_volume) <= 1e-9 * std::abs(old_volume))) continue;
       Pt<D> position = candidate.point;
       const double after = optimise(v, created, position, kInterior, Pt<D>{}, {});
-      if (!(after > before + improvement_margin(before))) continue;
-      // Compare cavities by how far the new worst lies above the old one.
-      const double gain = after - before;
+      if (force ? !(after > kInvalid) : !(after > before + improvement_margin(before))) continue;
+      // Compare cavities by how far the new worst lies above the old one (forced: by the new
+      // worst itself, which the repair after it must lift).
+      const double gain = force ? after : after - before;
       if (gain > best_gain) {
         best_gain = gain;
         best_cavity = cavity;
@@ -1042,7 +1085,7 @@ class ImproverD final : public Improver {
     // Grow the best cavity across the faces of its worst new cells (Klingner & Shewchuk's
     // cavity improvement, greedily): a face that limits the new vertex disappears when the cell
     // behind it joins the cavity.
-    double best_after = best_gain + [&] {
+    double best_after = force ? best_gain : best_gain + [&] {
       double b = HUGE_VAL;
       for (Index s : best_cavity) b = std::min(b, q_[s]);
       return b;
@@ -1072,7 +1115,9 @@ class ImproverD final : public Improver {
         if (!(std::abs(new_volume - old_volume) <= 1e-9 * std::abs(old_volume))) continue;
         Pt<D> position = best_position;
         const double after = optimise(v, created, position, kInterior, Pt<D>{}, {});
-        if (!(after > before + improvement_margin(before)) || !(after > best_after + improvement_margin(best_after))) continue;
+        if ((!force && !(after > before + improvement_margin(before))) ||
+            !(after > best_after + improvement_margin(best_after)))
+          continue;
         best_after = after;
         best_cavity = std::move(cavity);
         best_cells = std::move(created);
@@ -1160,6 +1205,144 @@ class ImproverD final : public Improver {
     return true;
   }
 
+  // ------------------------------------------------------------------ composite operations
+
+  // A record of what the operations change while it is on, so that they can be taken back:
+  // the cells and vertices there were, the cells killed, the vertices moved (with their old
+  // positions), and the lowest value the changed cells of the old mesh had.
+  struct Journal {
+    bool on = false;
+    std::size_t cells = 0, points = 0, sources = 0, added = 0, live = 0;
+    std::vector<Index> killed;
+    std::vector<std::pair<Index, Pt<D>>> moved;
+    double before = HUGE_VAL;
+  };
+
+  void begin_journal() {
+    journal_ = Journal{};
+    journal_.on = true;
+    journal_.cells = c_.size();
+    journal_.points = p_.size();
+    journal_.sources = sources_.size();
+    journal_.added = added_.size();
+    journal_.live = live_;
+  }
+
+  // The lowest value of the cells made or changed since begin_journal().
+  double journal_after() const {
+    double after = HUGE_VAL;
+    for (std::size_t id = journal_.cells; id < c_.size(); ++id)
+      if (alive_[id]) after = std::min(after, q_[id]);
+    for (const auto& [v, old] : journal_.moved)
+      for (Index s : star_[v]) after = std::min(after, q_[s]);
+    return after;
+  }
+
+  void rollback() {
+    journal_.on = false;
+    for (std::size_t id = journal_.cells; id < c_.size(); ++id) {
+      if (!alive_[id]) continue;
+      for (Index v : c_[id]) {
+        auto& st = star_[v];
+        const auto it = std::find(st.begin(), st.end(), static_cast<Index>(id));
+        if (it != st.end()) {
+          *it = st.back();
+          st.pop_back();
+        }
+      }
+    }
+    c_.resize(journal_.cells);
+    reg_.resize(journal_.cells);
+    parent_.resize(journal_.cells);
+    alive_.resize(journal_.cells);
+    q_.resize(journal_.cells);
+    for (auto it = journal_.killed.rbegin(); it != journal_.killed.rend(); ++it) {
+      const Index id = *it;
+      if (static_cast<std::size_t>(id) >= journal_.cells) continue;
+      alive_[id] = 1;
+      for (Index v : c_[id]) star_[v].push_back(id);
+    }
+    for (auto it = journal_.moved.rbegin(); it != journal_.moved.rend(); ++it) p_[it->first] = it->second;
+    p_.resize(journal_.points);
+    star_.resize(journal_.points);
+    kind_.resize(journal_.points);
+    dir_.resize(journal_.points);
+    sources_.resize(journal_.sources);
+    for (const auto& [v, old] : journal_.moved)
+      if (static_cast<std::size_t>(v) < journal_.points)
+        for (Index s : star_[v]) q_[s] = evaluate(c_[s]);
+    added_.resize(journal_.added);
+    live_ = journal_.live;
+  }
+
+  // Insertion that the cell's neighbourhood must first make room for (Klingner & Shewchuk's
+  // composite operations): the new vertex goes where its worst cell is best even when that is
+  // below the cells it replaces; then the worst of the cells made or changed is worked on by
+  // edge removal, flips and smoothing, a few times over. All of it is kept only if the lowest
+  // value of those cells ends above the lowest of the cells they replace; otherwise it is taken
+  // back, so the mesh's worst cell is never made worse.
+  bool insert_and_repair(Index id, PassStats& stats) {
+    constexpr int kRepairRounds = 12;
+    begin_journal();
+    if (!insert(id, true)) {
+      rollback();
+      return false;
+    }
+    PassStats local;
+    for (int round = 0; round < kRepairRounds; ++round) {
+      if (journal_after() > journal_.before + improvement_margin(journal_.before)) break;
+      Index worst = -1;
+      double lowest = HUGE_VAL;
+      for (std::size_t s = journal_.cells; s < c_.size(); ++s)
+        if (alive_[s] && q_[s] < lowest) {
+          lowest = q_[s];
+          worst = static_cast<Index>(s);
+        }
+      for (const auto& [v, old] : journal_.moved)
+        for (Index s : star_[v])
+          if (q_[s] < lowest) {
+            lowest = q_[s];
+            worst = s;
+          }
+      if (worst < 0 || !improve_topology_or_smooth(worst, local)) break;
+    }
+    if (!(journal_after() > journal_.before + improvement_margin(journal_.before))) {
+      rollback();
+      return false;
+    }
+    journal_.on = false;
+    stats.flips += local.flips;
+    stats.removals += local.removals;
+    stats.smoothed += local.smoothed;
+    ++stats.insertions;
+    return true;
+  }
+
+  // Edge removal, flips, then smoothing of the cell's vertices: true when one of them did something.
+  bool improve_topology_or_smooth(Index id, PassStats& stats) {
+    const Cell cell = c_[id];
+    if constexpr (D == 3) {
+      for (int i = 0; i < 4; ++i)
+        for (int j = i + 1; j < 4; ++j)
+          if (remove_edge(cell[i], cell[j])) {
+            ++stats.removals;
+            return true;
+          }
+    }
+    for (int i = 0; i <= D; ++i)
+      if (flip_face(id, i)) {
+        ++stats.flips;
+        return true;
+      }
+    bool any = false;
+    for (Index v : cell)
+      if (smooth(v)) {
+        ++stats.smoothed;
+        any = true;
+      }
+    return any;
+  }
+
   // ------------------------------------------------------------------ one cell
 
   bool improve_cell(Index id, PassStats& stats) {
@@ -1200,6 +1383,18 @@ class ImproverD final : public Improver {
         }
     }
     if (smoothed) return true;
+    // (In 2D the composite made the Tux logo's mesh worse under shape, 15.5 -> 9.4 degrees, and
+    // slower: it is used for tetrahedra.) A cell it failed on is tried again only once something
+    // at its vertices has changed.
+    if constexpr (D == 3) {
+      if (failed_at_.size() < c_.size()) failed_at_.resize(c_.size(), 0);
+      bool changed = failed_at_[id] == 0;
+      for (Index v : cell) changed = changed || touched_[v] > failed_at_[id];
+      if (insertion_ && changed) {
+        if (insert_and_repair(id, stats)) return true;
+        failed_at_[id] = ++clock_;
+      }
+    }
     // Stuck: the cell's vertices may be held by their other cells. Smooth the vertices around
     // it, then its own again.
     std::vector<Index> ring;
@@ -1237,6 +1432,11 @@ class ImproverD final : public Improver {
   std::vector<Pt<D>> dir_;
   std::vector<std::array<Index, D + 1>> sources_;
   std::vector<Index> added_;
+  Journal journal_;
+  // When something last changed at each vertex (a cell made or removed, a vertex of its star
+  // moved), and when the composite insertion last failed on each cell, by one clock.
+  std::uint64_t clock_ = 0;
+  std::vector<std::uint64_t> touched_, failed_at_;
 };
 
 }  // namespace
