@@ -103,7 +103,7 @@ RefinePanel::RefinePanel(Document* document, Operations* operations, JobRunner* 
   form->addRow("Strategy", strategy_);
   iterations_ = new QSpinBox(this);
   iterations_->setRange(1, 10000);
-  iterations_->setValue(30);
+  iterations_->setValue(refine::RefineParams{}.max_iterations);
   iterations_->setToolTip("Iterations of a run at most");
   form->addRow("Iterations", iterations_);
   time_limit_ = new QDoubleSpinBox(this);

@@ -19,7 +19,7 @@ namespace amesh::cli {
 
 const char* const kRefineHelp =
     "usage: amesh refine IN -o OUT [--measure M] [--below Q | --class C[,C...] [--min-degree P]]\n"
-    "                   [--boundary keep|shape|free] [--strategy S] [--engine E]\n"
+    "                   [--also M=Q[,M=Q...]] [--boundary keep|shape|free] [--strategy S] [--engine E]\n"
     "                   [--max-iterations N] [--time-limit S] [--max-growth F] [--no-insertion]\n"
     "                   [--history H.csv] [--json]\n"
     "  Improves the cells that miss a target, worst first, and writes the best mesh seen: its worst\n"
@@ -29,6 +29,9 @@ const char* const kRefineHelp =
     "                   radius-edge: the target's measure and the objective of the operations\n"
     "  --below Q        cells worse than Q miss the target (default: shape 0.3, radius-ratio 0.3,\n"
     "                   min-angle 30, max-angle 140, radius-edge 2)\n"
+    "  --also M=Q,...   further bounds every cell must meet as well (a measure target only), e.g.\n"
+    "                   --measure min-dihedral --below 30 --also max-dihedral=140,shape=0.3; the\n"
+    "                   objective is then the lowest value relative to its bound (1: all met)\n"
     "  --class C        instead: cells of these classes (e.g. sliver,cap) at --min-degree P %\n"
     "                   and above miss the target; the objective is then shape\n"
     "  --boundary keep  (default) boundary vertices and faces, region interfaces, every region's\n"
@@ -47,7 +50,7 @@ const char* const kRefineHelp =
     "                      angle or radius-edge bound where it has one\n"
     "             thesis   the thesis' method: barycentres of the tagged cells inserted and the\n"
     "                      domain remeshed by --engine (cgal2d / tetgen) with the boundary kept\n"
-    "  --max-iterations N (default 30), --time-limit S (0: none), --max-growth F (at most F x the\n"
+    "  --max-iterations N (default 50), --time-limit S (0: none), --max-growth F (at most F x the\n"
     "                   input's cells, default 3), --no-insertion (improve: no new vertices)\n"
     "  --history H.csv  one row per iteration: worst, cells missing the target, class counts,\n"
     "                   cells, vertices, seconds\n"
@@ -96,15 +99,49 @@ std::vector<CellClass> parse_classes(const std::string& text) {
   return out;
 }
 
+// "max-dihedral=140,shape=0.3".
+std::vector<refine::Bound> parse_bounds(const std::string& text) {
+  std::vector<refine::Bound> out;
+  std::stringstream in(text);
+  std::string item;
+  while (std::getline(in, item, ',')) {
+    if (item.empty()) continue;
+    const auto eq = item.find('=');
+    if (eq == std::string::npos)
+      throw UsageError("--also: '" + item + "' is not MEASURE=VALUE (e.g. --also max-dihedral=140,shape=0.3)");
+    refine::Bound b;
+    try {
+      b.measure = parse_measure(item.substr(0, eq));
+    } catch (const InvalidArgumentError& e) {
+      throw UsageError(std::string("--also: ") + e.what());
+    }
+    const std::string value = item.substr(eq + 1);
+    std::size_t used = 0;
+    try {
+      b.threshold = std::stod(value, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (value.empty() || used != value.size() || !std::isfinite(b.threshold))
+      throw UsageError("--also: '" + value + "' in '" + item + "' is not a number");
+    out.push_back(b);
+  }
+  if (out.empty()) throw UsageError("--also needs at least one MEASURE=VALUE, e.g. --also shape=0.3");
+  return out;
+}
+
 void write_history(const std::string& path, const refine::RefineResult& r, int cell_dimension) {
   io::write_atomically(path, [&](const std::string& temporary) {
     std::ofstream f(temporary);
     if (!f) throw FileError(path + ": cannot open for writing");
-    f << "iteration,worst,below,cells,vertices,seconds,operations";
+    const bool relative = !r.history.empty() && !std::isnan(r.history.front().relative);
+    f << "iteration,worst," << (relative ? "relative," : "") << "below,cells,vertices,seconds,operations";
     for (CellClass c : classes_for_dimension(cell_dimension)) f << ',' << class_name(c);
     f << ",note\n" << std::setprecision(10);
     for (const auto& row : r.history) {
-      f << row.iteration << ',' << row.worst << ',' << row.below << ',' << row.cells << ',' << row.vertices << ',' << row.seconds << ','
+      f << row.iteration << ',' << row.worst << ',';
+      if (relative) f << row.relative << ',';
+      f << row.below << ',' << row.cells << ',' << row.vertices << ',' << row.seconds << ','
         << row.operations;
       for (const auto& c : row.classes) f << ',' << c.count;
       f << ",\"" << row.note << "\"\n";
@@ -117,7 +154,7 @@ void write_history(const std::string& path, const refine::RefineResult& r, int c
 
 int run_refine(const std::vector<std::string>& argv, std::ostream& out) {
   const Args args(argv, {"--json", "--no-insertion"},
-                  {"-o", "--measure", "--below", "--class", "--min-degree", "--boundary", "--strategy", "--engine", "--max-iterations",
+                  {"-o", "--measure", "--below", "--also", "--class", "--min-degree", "--boundary", "--strategy", "--engine", "--max-iterations",
                    "--time-limit", "--max-growth", "--history", "--format", "--to"});
   args.require_positional(1, "IN");
   const std::string& path = args.positional()[0];
@@ -138,6 +175,10 @@ int run_refine(const std::vector<std::string>& argv, std::ostream& out) {
     params.target.min_degree = args.real("--min-degree", 0.0, 0.0, 100.0);
   } else if (args.value("--min-degree")) {
     throw UsageError("--min-degree needs --class");
+  }
+  if (auto a = args.value("--also")) {
+    if (args.value("--class")) throw UsageError("--also goes with a measure target, not with --class");
+    params.target.also = parse_bounds(*a);
   }
   if (args.value("--below")) params.target.threshold = args.real("--below", 0.0, -1e300, 1e300);
   if (params.target.classes.empty() && params.target.threshold < 0 && args.value("--below"))
@@ -174,6 +215,10 @@ int run_refine(const std::vector<std::string>& argv, std::ostream& out) {
     j.key("measure").value(std::string(measure_name(measure)));
     if (params.target.classes.empty()) {
       j.key("threshold").value(params.target.threshold >= 0 ? params.target.threshold : refine::default_threshold(measure));
+      j.key("also").begin_array();
+      for (const auto& b : params.target.also)
+        j.begin_object().key("measure").value(std::string(measure_name(b.measure))).key("threshold").value(b.threshold).end_object();
+      j.end_array();
     } else {
       j.key("classes").begin_array();
       for (CellClass c : params.target.classes) j.value(std::string(class_name(c)));
@@ -194,6 +239,7 @@ int run_refine(const std::vector<std::string>& argv, std::ostream& out) {
     j.key("history").begin_array();
     for (const auto& row : result.history) {
       j.begin_object().key("iteration").value(row.iteration).key("worst").value(row.worst);
+      if (!std::isnan(row.relative)) j.key("relative").value(row.relative);
       j.key("below").value(static_cast<unsigned long long>(row.below)).key("cells").value(static_cast<unsigned long long>(row.cells));
       j.key("vertices").value(static_cast<unsigned long long>(row.vertices)).key("seconds").value(row.seconds);
       j.key("operations").value(static_cast<unsigned long long>(row.operations)).key("note").value(row.note);
@@ -210,6 +256,8 @@ int run_refine(const std::vector<std::string>& argv, std::ostream& out) {
   if (params.target.classes.empty()) {
     target << measure_name(measure) << (lower_is_worse(measure) ? " below " : " above ")
            << (params.target.threshold >= 0 ? params.target.threshold : refine::default_threshold(measure));
+    for (const auto& b : params.target.also)
+      target << ", or " << measure_name(b.measure) << (lower_is_worse(b.measure) ? " below " : " above ") << b.threshold;
   } else {
     for (std::size_t k = 0; k < params.target.classes.size(); ++k) target << (k ? "," : "") << class_name(params.target.classes[k]);
     target << " of " << params.target.min_degree << " % and above";
@@ -224,6 +272,12 @@ int run_refine(const std::vector<std::string>& argv, std::ostream& out) {
   };
   row("worst " + std::string(measure_name(measure)), fixed(before.worst), fixed(after.worst));
   row("mean " + std::string(measure_name(measure)), fixed(before.mean), fixed(after.mean));
+  if (!std::isnan(result.history.front().relative)) {
+    // (1: every cell meets the target and the further bounds exactly.)
+    const double first = result.history.front().relative;
+    const double last = result.changed ? result.history[result.best_iteration].relative : first;
+    row("worst relative", fixed(first), fixed(last));
+  }
   row("missing the target", std::to_string(before.below), std::to_string(after.below));
   row("min shape", fixed(before.min_shape), fixed(after.min_shape));
   row(tets ? "min dihedral (deg)" : "min angle (deg)", fixed(before.min_angle, 2), fixed(after.min_angle, 2));

@@ -268,6 +268,7 @@ py::dict iteration_dict(const refine::Iteration& it) {
   py::dict d;
   d["iteration"] = it.iteration;
   d["worst"] = it.worst;
+  if (!std::isnan(it.relative)) d["relative"] = it.relative;
   d["below"] = it.below;
   d["cells"] = it.cells;
   d["vertices"] = it.vertices;
@@ -683,9 +684,10 @@ fidelity (psnr_db) computed with those colours.)");
   // ---- refinement ----
   m.def("refine", [](const Mesh& input, const std::string& measure, std::optional<double> below, const std::vector<std::string>& classes,
                      double min_degree, const std::string& boundary, const std::string& strategy, int max_iterations,
-                     double time_limit, double max_growth, bool insertion) {
+                     double time_limit, double max_growth, bool insertion, const std::map<std::string, double>& also) {
     refine::RefineParams p;
     p.target = make_target(measure, below, classes, min_degree);
+    for (const auto& [name, threshold] : also) p.target.also.push_back({parse_measure(name), threshold});
     p.boundary = refine::parse_boundary_policy(boundary);
     p.strategy = refine::parse_strategy(strategy);
     p.max_iterations = max_iterations;
@@ -715,9 +717,11 @@ fidelity (psnr_db) computed with those colours.)");
     d["angle_bound_reason"] = r.angle_bound_reason;
     return std::make_pair(share(std::move(r.mesh)), d);
   }, py::arg("mesh"), py::arg("measure") = "shape", py::arg("below") = py::none(), py::arg("classes") = std::vector<std::string>{},
-        py::arg("min_degree") = 0.0, py::arg("boundary") = "keep", py::arg("strategy") = "auto", py::arg("max_iterations") = 30,
+        py::arg("min_degree") = 0.0, py::arg("boundary") = "keep", py::arg("strategy") = "auto", py::arg("max_iterations") = 50,
         py::arg("time_limit") = 0.0, py::arg("max_growth") = 3.0, py::arg("insertion") = true,
-        "Improves the cells that miss the target without ever making the worst cell worse. Returns (mesh, report with history).");
+        py::arg("also") = std::map<std::string, double>{},
+        "Improves the cells that miss the target without ever making the worst cell worse. also: further bounds every cell "
+        "must meet, e.g. {\"max-dihedral\": 140, \"shape\": 0.3}. Returns (mesh, report with history).");
 
   // ---- collision ----
   m.def("collide", [](const Mesh& a, const Mesh& b, const std::string& mode, bool contact, const std::vector<double>& move,

@@ -416,6 +416,29 @@ class TestCli : public QObject {
     QCOMPARE(amesh_cli({"refine", in.c_str(), "-o", out.c_str(), "--below", "0.3", "--class", "sliver"}).code, 1);
     QCOMPARE(amesh_cli({"refine", in.c_str(), "-o", out.c_str(), "--class", "blob"}).code, 1);
     QCOMPARE(amesh_cli({"refine", in.c_str(), "-o", out.c_str(), "--min-degree", "50"}).code, 1);
+    // Further bounds: the table names them and the relative worst, the history has its column,
+    // the JSON lists them; malformed ones are usage errors.
+    const Run also = amesh_cli({"refine", in.c_str(), "-o", out.c_str(), "--measure", "min-dihedral", "--below", "20", "--also",
+                                "max-dihedral=150,shape=0.2", "--history", history.c_str(), "--strategy", "improve"});
+    QCOMPARE(also.code, 0);
+    QVERIFY2(also.out.contains("min-angle below 20, or max-angle above 150, or shape below 0.2"), qPrintable(also.out));
+    QVERIFY(also.out.contains("worst relative"));
+    std::ifstream ha(history);
+    std::getline(ha, header);
+    QVERIFY2(header.rfind("iteration,worst,relative,below,", 0) == 0, header.c_str());
+    const Mesh bounded = io::read_mesh(out);
+    QVERIFY(quality_summary(cell_quality(bounded, QualityMeasure::Shape), QualityMeasure::Shape).worst >=
+            quality_summary(cell_quality(input, QualityMeasure::Shape), QualityMeasure::Shape).worst);
+    const QJsonObject ja = json_of(amesh_cli({"refine", in.c_str(), "-o", out.c_str(), "--also", "shape=0.2", "--json", "--strategy", "improve"}));
+    QCOMPARE(ja["also"].toArray().size(), 1);
+    QCOMPARE(ja["also"].toArray()[0].toObject()["measure"].toString(), QString("shape"));
+    QVERIFY(ja["history"].toArray()[0].toObject().contains("relative"));
+    for (const char* bad : {"shape", "shape=x", "blob=3", "max-dihedral=190", "shape=0"}) {
+      const Run e = amesh_cli({"refine", in.c_str(), "-o", out.c_str(), "--also", bad});
+      QVERIFY2(e.code == 1, bad);
+      QVERIFY2(!e.err.isEmpty(), bad);
+    }
+    QCOMPARE(amesh_cli({"refine", in.c_str(), "-o", out.c_str(), "--also", "shape=0.3", "--class", "sliver"}).code, 1);
     const std::string surface = dir.file("hull.stl");
     QCOMPARE(amesh_cli({"hull", in.c_str(), "-o", surface.c_str()}).code, 0);
     const Run s = amesh_cli({"refine", surface.c_str(), "-o", out.c_str()});

@@ -86,19 +86,29 @@ double hull_measure(const Mesh& m) {
   return sum;
 }
 
-// Checks every invariant of refine() for one input, policy and target.
-RefineResult check_invariants(const Mesh& input, BoundaryPolicy policy, const std::string& what, int iterations = 30,
-                              QualityMeasure measure = QualityMeasure::Shape, Strategy strategy = Strategy::Auto, double growth = 3.0) {
-  RefineParams params;
-  params.max_growth = growth;
-  params.strategy = strategy;
-  params.boundary = policy;
-  params.max_iterations = iterations;
-  params.target.measure = measure;
+// The lowest value relative to the target's threshold and its further bounds (1: all met),
+// computed here from the cells' values.
+double worst_relative(const Mesh& m, const refine::Target& t) {
+  std::vector<refine::Bound> all{{t.measure, t.threshold >= 0 ? t.threshold : refine::default_threshold(t.measure)}};
+  all.insert(all.end(), t.also.begin(), t.also.end());
+  double lowest = HUGE_VAL;
+  for (const refine::Bound& b : all)
+    for (double v : cell_quality(m, b.measure)) lowest = std::min(lowest, refine::relative_to_bound(b.measure, v, b.threshold));
+  return lowest;
+}
+
+// Checks every invariant of refine() for one input and its parameters.
+RefineResult check_invariants(const Mesh& input, const RefineParams& params, const std::string& what) {
+  const BoundaryPolicy policy = params.boundary;
+  const QualityMeasure measure = params.target.measure;
   const RefineResult r = refine::refine(input, params, nullptr, what);
   const std::string label = what + " (" + std::string(boundary_policy_name(policy)) + ", " + std::string(measure_name(measure)) + ")";
   const double before = worst(input, measure), after = worst(r.mesh, measure);
-  if (lower_is_worse(measure)) {
+  if (!params.target.also.empty()) {
+    // With further bounds the objective is the lowest relative value: it never gets worse.
+    const double rb = worst_relative(input, params.target), ra = worst_relative(r.mesh, params.target);
+    if (!(ra >= rb)) qFatal("%s: the worst relative value got worse: %g -> %g", label.c_str(), rb, ra);
+  } else if (lower_is_worse(measure)) {
     if (!(after >= before)) qFatal("%s: the worst cell got worse: %g -> %g", label.c_str(), before, after);
   } else if (!(after <= before)) {
     qFatal("%s: the worst cell got worse: %g -> %g", label.c_str(), before, after);
@@ -125,6 +135,17 @@ RefineResult check_invariants(const Mesh& input, BoundaryPolicy policy, const st
   if (!r.changed && r.mesh.points != input.points) qFatal("%s: unchanged, yet the mesh differs", label.c_str());
   if (r.history.empty() || r.history.front().iteration != 0) qFatal("%s: no history", label.c_str());
   return r;
+}
+
+RefineResult check_invariants(const Mesh& input, BoundaryPolicy policy, const std::string& what, int iterations = 30,
+                              QualityMeasure measure = QualityMeasure::Shape, Strategy strategy = Strategy::Auto, double growth = 3.0) {
+  RefineParams params;
+  params.max_growth = growth;
+  params.strategy = strategy;
+  params.boundary = policy;
+  params.max_iterations = iterations;
+  params.target.measure = measure;
+  return check_invariants(input, params, what);
 }
 
 Mesh box(int n, double bad, std::uint64_t seed = 3, double jitter = 0.15) {
@@ -327,6 +348,19 @@ class TestRefine : public QObject {
     QVERIFY(d.target_met);
     QVERIFY2(worst(d.mesh, QualityMeasure::MinAngle) >= 30.0, qPrintable(QString::number(worst(d.mesh, QualityMeasure::MinAngle))));
     QVERIFY2(d.boundary_bound >= worst(d.mesh, QualityMeasure::MinAngle) && d.boundary_bound <= 180.0, qPrintable(QString::number(d.boundary_bound)));
+    // Issue 10's goal under keep, all at once: min dihedral 30 with max dihedral 140 and shape 0.3
+    // as further bounds (the defaults otherwise; about 5 s here).
+    RefineParams all;
+    all.target.measure = QualityMeasure::MinAngle;
+    all.target.threshold = 30.0;
+    all.target.also = {{QualityMeasure::MaxAngle, 140.0}, {QualityMeasure::Shape, 0.3}};
+    const RefineResult three = check_invariants(m, all, "elephant, three bounds");
+    QVERIFY(three.target_met);
+    QVERIFY2(worst(three.mesh, QualityMeasure::MinAngle) >= 30.0, qPrintable(QString::number(worst(three.mesh, QualityMeasure::MinAngle))));
+    QVERIFY2(worst(three.mesh, QualityMeasure::MaxAngle) <= 140.0, qPrintable(QString::number(worst(three.mesh, QualityMeasure::MaxAngle))));
+    QVERIFY2(worst(three.mesh) >= 0.3, qPrintable(QString::number(worst(three.mesh))));
+    QVERIFY(worst_relative(three.mesh, all.target) >= 1.0);
+    QVERIFY(!std::isnan(three.history.back().relative));
     // The growth limit holds for the engine's pass too (TetGen made 111,329 cells of these 8,284
     // under free with a max-angle target, at a limit of 3 x).
     RefineParams grow;
@@ -618,6 +652,16 @@ class TestRefine : public QObject {
     params = {};
     params.strategy = Strategy::Engine;
     QVERIFY_THROWS_EXCEPTION(InvalidArgumentError, refine::refine(square(2, 0.0), params));
+    // Further bounds: with a measure target only, and each with a threshold a value can be taken
+    // relative to.
+    params = {};
+    params.target.also = {{QualityMeasure::MaxAngle, 180.0}};
+    QVERIFY_THROWS_EXCEPTION(InvalidArgumentError, refine::refine(box(2, 0.0), params));
+    params.target.also = {{QualityMeasure::Shape, 0.0}};
+    QVERIFY_THROWS_EXCEPTION(InvalidArgumentError, refine::refine(box(2, 0.0), params));
+    params.target.also = {{QualityMeasure::Shape, 0.3}};
+    params.target.classes = {CellClass::Sliver};
+    QVERIFY_THROWS_EXCEPTION(InvalidArgumentError, refine::refine(box(2, 0.0), params));
     QVERIFY_THROWS_EXCEPTION(InvalidArgumentError, parse_boundary_policy("loose"));
     QVERIFY_THROWS_EXCEPTION(InvalidArgumentError, parse_strategy("magic"));
   }

@@ -62,14 +62,50 @@ double objective_of(QualityMeasure measure, const simplex::Vertices<D, D>& v) {
   return kInvalid;
 }
 
+// The lowest of the cell's values relative to the bounds (see refine::Target::also).
+template <int D>
+double objective_of(const std::vector<Bound>& bounds, const simplex::Vertices<D, D>& v) {
+  int sign = 0;
+  if constexpr (D == 3) {
+    sign = collision::orient3d(v[0].data(), v[1].data(), v[2].data(), v[3].data());
+  } else {
+    sign = collision::orient2d(v[0].data(), v[1].data(), v[2].data());
+  }
+  if (sign <= 0) return kInvalid;
+  const auto a = simplex::analyse<D, D>(v);
+  double lowest = HUGE_VAL;
+  for (const Bound& b : bounds) {
+    double value = 0.0;
+    switch (b.measure) {
+      case QualityMeasure::Shape: value = simplex::shape_quality<D, D>(v); break;
+      case QualityMeasure::RadiusRatio: value = simplex::radius_ratio<D>(a); break;
+      case QualityMeasure::MinAngle:
+        value = std::acos(*std::max_element(a.angle_cos.begin(), a.angle_cos.end())) * kDegrees;
+        break;
+      case QualityMeasure::MaxAngle:
+        value = std::acos(*std::min_element(a.angle_cos.begin(), a.angle_cos.end())) * kDegrees;
+        break;
+      case QualityMeasure::RadiusEdgeRatio: {
+        const double shortest = *std::min_element(a.edge_sq.begin(), a.edge_sq.end());
+        const double r = simplex::circumradius<D>(a);
+        value = shortest > 0.0 && r < HUGE_VAL ? r / std::sqrt(shortest) : HUGE_VAL;
+        break;
+      }
+    }
+    lowest = std::min(lowest, relative_to_bound(b.measure, value, b.threshold));
+  }
+  return lowest;
+}
+
 template <int D>
 class ImproverD final : public Improver {
  public:
   using Cell = std::array<Index, D + 1>;
   enum Kind : std::uint8_t { kInterior, kFixed, kPlane, kLine, kFree };
 
-  ImproverD(const Mesh& mesh, QualityMeasure measure, BoundaryPolicy policy, bool insertion, std::size_t max_cells)
-      : measure_(measure), policy_(policy), insertion_(insertion), max_cells_(max_cells) {
+  ImproverD(const Mesh& mesh, QualityMeasure measure, BoundaryPolicy policy, bool insertion, std::size_t max_cells,
+            std::vector<Bound> bounds)
+      : measure_(measure), bounds_(std::move(bounds)), policy_(policy), insertion_(insertion), max_cells_(max_cells) {
     meta_.dimension = mesh.dimension;
     meta_.cell_dimension = mesh.cell_dimension;
     meta_.vertex_attributes = mesh.vertex_attributes;
@@ -307,12 +343,12 @@ class ImproverD final : public Improver {
   double evaluate(const Cell& cell) const {
     simplex::Vertices<D, D> v;
     for (int k = 0; k <= D; ++k) v[k] = p_[cell[k]];
-    return objective_of<D>(measure_, v);
+    return bounds_.empty() ? objective_of<D>(measure_, v) : objective_of<D>(bounds_, v);
   }
   double evaluate_moved(const Cell& cell, Index moved, const Pt<D>& position) const {
     simplex::Vertices<D, D> v;
     for (int k = 0; k <= D; ++k) v[k] = cell[k] == moved ? position : p_[cell[k]];
-    return objective_of<D>(measure_, v);
+    return bounds_.empty() ? objective_of<D>(measure_, v) : objective_of<D>(bounds_, v);
   }
   double volume(const Cell& cell) const {
     simplex::Vertices<D, D> v;
@@ -1415,6 +1451,7 @@ class ImproverD final : public Improver {
   }
 
   QualityMeasure measure_;
+  std::vector<Bound> bounds_;  // non-empty: the objective is the lowest value relative to them
   BoundaryPolicy policy_;
   bool insertion_;
   std::size_t max_cells_;
@@ -1454,10 +1491,10 @@ double Improver::to_objective(QualityMeasure measure, double value) {
 }
 
 std::unique_ptr<Improver> Improver::make(const Mesh& mesh, QualityMeasure objective, BoundaryPolicy policy,
-                                         bool insertion, std::size_t max_cells) {
+                                         bool insertion, std::size_t max_cells, std::vector<Bound> bounds) {
   if (mesh.dimension == 3 && mesh.cell_dimension == 3)
-    return std::make_unique<ImproverD<3>>(mesh, objective, policy, insertion, max_cells);
-  return std::make_unique<ImproverD<2>>(mesh, objective, policy, insertion, max_cells);
+    return std::make_unique<ImproverD<3>>(mesh, objective, policy, insertion, max_cells, std::move(bounds));
+  return std::make_unique<ImproverD<2>>(mesh, objective, policy, insertion, max_cells, std::move(bounds));
 }
 
 }  // namespace amesh::refine::detail

@@ -24,9 +24,10 @@ struct PassStats {
 class Improver {
  public:
   virtual ~Improver() = default;
-  // `mesh`: positively oriented triangles in R^2 or tetrahedra in R^3.
+  // `mesh`: positively oriented triangles in R^2 or tetrahedra in R^3. With `bounds` the
+  // objective is the lowest value relative to them (refine::relative_to_bound), not `objective`.
   static std::unique_ptr<Improver> make(const Mesh& mesh, QualityMeasure objective, BoundaryPolicy policy,
-                                        bool insertion, std::size_t max_cells);
+                                        bool insertion, std::size_t max_cells, std::vector<Bound> bounds = {});
   // One pass over the cells flagged by `missing` (indices of the current mesh()), worst first.
   // New cells whose objective is below `requeue_below` (the target in objective units; -inf for a
   // class target) are worked on in the same pass. `stop` is polled between cells: true ends the

@@ -36,6 +36,14 @@ bool misses(double value, QualityMeasure measure, double threshold) {
   return lower_is_worse(measure) ? value < threshold : value > threshold;
 }
 
+// The target's measure and its further bounds, each with its threshold (empty without bounds).
+std::vector<Bound> bounds_of(const Target& t) {
+  if (t.also.empty() || !t.classes.empty()) return {};
+  std::vector<Bound> all{{t.measure, threshold_of(t)}};
+  all.insert(all.end(), t.also.begin(), t.also.end());
+  return all;
+}
+
 // The state of one mesh for the history: worst, missing cells, class counts.
 struct Evaluated {
   Iteration row;
@@ -56,6 +64,20 @@ Evaluated evaluate(const Mesh& mesh, const Target& target) {
   if (target.classes.empty()) {
     const double threshold = threshold_of(target);
     for (std::size_t c = 0; c < values.size(); ++c) e.missing[c] = misses(values[c], measure, threshold) ? 1 : 0;
+    if (!target.also.empty()) {
+      std::vector<double> relative(values.size());
+      for (std::size_t c = 0; c < values.size(); ++c) relative[c] = relative_to_bound(measure, values[c], threshold);
+      for (const Bound& b : target.also) {
+        const std::vector<double> more = b.measure == measure ? values : cell_quality(mesh, b.measure);
+        for (std::size_t c = 0; c < more.size(); ++c) {
+          if (misses(more[c], b.measure, b.threshold)) e.missing[c] = 1;
+          relative[c] = std::min(relative[c], relative_to_bound(b.measure, more[c], b.threshold));
+        }
+      }
+      double lowest = HUGE_VAL;
+      for (double r : relative) lowest = std::isnan(r) ? -HUGE_VAL : std::min(lowest, r);
+      e.row.relative = lowest;
+    }
   } else {
     for (Index c : filter_cells(classification, target.classes, target.min_degree)) e.missing[static_cast<std::size_t>(c)] = 1;
   }
@@ -65,6 +87,10 @@ Evaluated evaluate(const Mesh& mesh, const Target& target) {
 
 // a better than b: a better worst value, or the same worst with fewer cells missing the target.
 bool better(const Iteration& a, const Iteration& b, QualityMeasure measure) {
+  if (!std::isnan(a.relative) && !std::isnan(b.relative)) {
+    if (a.relative != b.relative) return a.relative > b.relative;
+    return a.below < b.below;
+  }
   const double oa = detail::Improver::to_objective(measure, a.worst);
   const double ob = detail::Improver::to_objective(measure, b.worst);
   if (oa > ob) return true;
@@ -78,9 +104,25 @@ std::string describe(const Iteration& row, QualityMeasure measure) {
   return s.str();
 }
 
+// A threshold a value can be taken relative to (see relative_to_bound); `what` names it.
+void check_bound(QualityMeasure measure, double threshold, const std::string& what) {
+  const bool ok = !std::isfinite(threshold) ? false
+                  : measure == QualityMeasure::MaxAngle ? threshold > 0.0 && threshold < 180.0
+                                                         : threshold > 0.0;
+  if (!ok)
+    throw InvalidArgumentError("refine: " + what + " (" + std::string(measure_name(measure)) + ") must be " +
+                               (measure == QualityMeasure::MaxAngle ? "above 0 and below 180 degrees" : "a number above 0"));
+}
+
 void check_params(const RefineParams& p) {
   if (p.target.threshold >= 0.0 && !std::isfinite(p.target.threshold))
     throw InvalidArgumentError("refine: the threshold must be a finite number");
+  if (!p.target.also.empty()) {
+    if (!p.target.classes.empty())
+      throw InvalidArgumentError("refine: further bounds (also) go with a measure target, not with a class filter");
+    check_bound(p.target.measure, threshold_of(p.target), "the target's threshold with further bounds");
+    for (const Bound& b : p.target.also) check_bound(b.measure, b.threshold, "a further bound");
+  }
   if (!p.target.classes.empty() && !(p.target.min_degree >= 0.0 && p.target.min_degree <= 100.0))
     throw InvalidArgumentError("refine: the minimum class degree must lie in 0..100 %");
   if (p.max_iterations < 0) throw InvalidArgumentError("refine: the number of iterations must not be negative");
@@ -270,6 +312,15 @@ Mesh engine_step(const Mesh& mesh, const RefineParams& params, std::size_t limit
 
 }  // namespace
 
+double relative_to_bound(QualityMeasure measure, double value, double threshold) {
+  if (std::isnan(value)) return value;
+  switch (measure) {
+    case QualityMeasure::MaxAngle: return (180.0 - value) / (180.0 - threshold);
+    case QualityMeasure::RadiusEdgeRatio: return value > 0.0 ? threshold / value : 0.0;
+    default: return value / threshold;
+  }
+}
+
 double default_threshold(QualityMeasure measure) {
   switch (measure) {
     case QualityMeasure::Shape: return 0.3;
@@ -381,12 +432,18 @@ RefineResult refine_one(const Mesh& input, const RefineParams& params, Progress*
   // dihedral 30 as the objective throughout reached 16.3 degrees, shape first then the angle 23.9.
   const bool shape_first = input.dimension == 3 && target.classes.empty() &&
                            (target.measure == QualityMeasure::MinAngle || target.measure == QualityMeasure::MaxAngle);
+  // With further bounds the objective is the lowest value relative to them all (1: all met).
+  const std::vector<Bound> bounds = bounds_of(target);
   QualityMeasure objective = shape_first ? QualityMeasure::Shape : measure;
+  auto make_improver = [&](const Mesh& m) {
+    return detail::Improver::make(m, objective, params.boundary, params.insertion, max_cells,
+                                  objective == measure ? bounds : std::vector<Bound>{});
+  };
   std::unique_ptr<detail::Improver> improver;
-  if (strategy == Strategy::Improve)
-    improver = detail::Improver::make(work, objective, params.boundary, params.insertion, max_cells);
+  if (strategy == Strategy::Improve) improver = make_improver(work);
   auto requeue_for = [&](QualityMeasure o) {
-    return target.classes.empty() && o == measure ? detail::Improver::to_objective(measure, threshold_of(target)) : -HUGE_VAL;
+    if (!target.classes.empty() || o != measure) return -HUGE_VAL;
+    return bounds.empty() ? detail::Improver::to_objective(measure, threshold_of(target)) : 1.0;
   };
   double requeue = requeue_for(objective);
 
@@ -477,7 +534,7 @@ RefineResult refine_one(const Mesh& input, const RefineParams& params, Progress*
       }
       if (strategy == Strategy::Combined) {
         // Go on from the better of the two, whichever it is.
-        improver = detail::Improver::make(work, objective, params.boundary, params.insertion, max_cells);
+        improver = make_improver(work);
         current = improved ? std::move(e) : evaluate(work, target);
         continue;
       }
@@ -491,7 +548,7 @@ RefineResult refine_one(const Mesh& input, const RefineParams& params, Progress*
       objective = measure;
       requeue = requeue_for(objective);
       work = best;
-      improver = detail::Improver::make(work, objective, params.boundary, params.insertion, max_cells);
+      improver = make_improver(work);
       current = evaluate(work, target);
       continue;
     }
@@ -508,7 +565,7 @@ RefineResult refine_one(const Mesh& input, const RefineParams& params, Progress*
 
   if (improver && params.boundary == BoundaryPolicy::Keep) {
     // (The bounds in the target's measure: an improver of the shape phase judges by shape.)
-    if (objective != measure) improver = detail::Improver::make(best, measure, params.boundary, params.insertion, max_cells);
+    if (objective != measure || !bounds.empty()) improver = detail::Improver::make(best, measure, params.boundary, params.insertion, max_cells);
     const double bound = improver->face_bound(&result.bound_face);
     if (bound < HUGE_VAL) result.boundary_bound = lower_is_worse(measure) ? bound : -bound;
     const double angle = improver->angle_bound(&result.angle_bound_at, &result.angle_bound_reason);

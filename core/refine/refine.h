@@ -54,15 +54,30 @@ enum class Strategy {
   Thesis,    // the thesis' barycentres and remeshing
 };
 
+// A measure and the value every cell must reach in it (at least that for the measures where
+// lower is worse, at most that for max angle and radius-edge ratio).
+struct Bound {
+  QualityMeasure measure = QualityMeasure::Shape;
+  double threshold = 0.0;
+};
+
 // What a cell must reach. With classes set, a cell misses the target when its class is one of
 // them at min_degree percent or above; otherwise when its `measure` is worse than `threshold`.
 // The measure is also the objective the operations maximise (for a class target: shape).
+// `also`: further bounds a cell must meet as well (a measure target only), e.g. min dihedral 30
+// with max dihedral 140 and shape 0.3. With them the objective is the lowest of the cell's
+// values each divided by its bound (max angle: by 180 minus it; radius-edge: the bound over the
+// value), so that 1 means a cell meets every bound exactly; the never-worse rule holds for it.
 struct Target {
   QualityMeasure measure = QualityMeasure::Shape;
   double threshold = -1.0;               // < 0: the measure's default (default_threshold)
   std::vector<CellClass> classes;        // empty: a measure target
   double min_degree = 0.0;               // percent
+  std::vector<Bound> also;
 };
+
+// A value of `measure` relative to its bound: 1 at the bound, above 1 when better.
+double relative_to_bound(QualityMeasure measure, double value, double threshold);
 
 // Shape 0.3, radius ratio 0.3, min angle 30 degrees, max angle 140 degrees, radius-edge 2.
 double default_threshold(QualityMeasure measure);
@@ -71,6 +86,9 @@ double default_threshold(QualityMeasure measure);
 struct Iteration {
   int iteration = 0;
   double worst = 0.0;                    // worst value of the target's measure
+  // With bounds in `also`: the lowest relative value over the target's measure and those bounds
+  // (1: every cell meets all of them); the iterations are judged by it. NaN without.
+  double relative = std::numeric_limits<double>::quiet_NaN();
   std::size_t below = 0;                 // cells missing the target
   std::size_t cells = 0;
   std::size_t vertices = 0;
@@ -84,7 +102,7 @@ struct RefineParams {
   Target target;
   BoundaryPolicy boundary = BoundaryPolicy::Keep;
   Strategy strategy = Strategy::Auto;
-  int max_iterations = 30;               // passes over the cells missing the target
+  int max_iterations = 50;               // passes over the cells missing the target (a 3D angle target's shape phase counts)
   double time_limit = 0.0;               // seconds; 0: none
   double max_growth = 3.0;               // the result has at most max_growth x the input's cells
   bool insertion = true;                 // improve: may insert vertices

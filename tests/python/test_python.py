@@ -300,6 +300,17 @@ class RefineAndCollide(unittest.TestCase):
         self.assertAlmostEqual(amesh.total_measure(m), amesh.total_measure(self.box), places=9)  # boundary kept
         self.assertTrue(report["reason"])
 
+    def test_refine_with_further_bounds(self):
+        # also: every cell must meet these too; the history has the lowest relative value (1: met).
+        m, report = amesh.refine(self.box, measure="min-dihedral", below=20, also={"max-dihedral": 150, "shape": 0.2},
+                                 strategy="improve", max_iterations=5)
+        first, best = report["history"][0], report["history"][report["best_iteration"]]
+        self.assertIn("relative", first)
+        self.assertGreaterEqual(best["relative"], first["relative"])
+        self.assertLess(first["relative"], 1.0)
+        with self.assertRaises(ValueError):
+            amesh.refine(self.box, also={"blob": 1.0})
+
     def test_collide_along_a_path(self):
         steps = amesh.collide(self.box, self.box, mode="overlap", move=(2, 0, 0), steps=4)
         self.assertEqual(len(steps), 5)
