@@ -40,7 +40,7 @@ constexpr std::size_t kKeptCells = 40'000'000;
 // leaves the fields of the other kind of target at their defaults).
 bool same_target(const refine::RefineParams& a, const refine::RefineParams& b) {
   return a.target.measure == b.target.measure && a.target.threshold == b.target.threshold && a.target.classes == b.target.classes &&
-         a.target.min_degree == b.target.min_degree && a.boundary == b.boundary;
+         a.target.min_degree == b.target.min_degree && a.target.also == b.target.also && a.boundary == b.boundary;
 }
 
 }  // namespace
@@ -71,6 +71,33 @@ RefinePanel::RefinePanel(Document* document, Operations* operations, JobRunner* 
   threshold_->setKeyboardTracking(false);
   threshold_->setToolTip("Cells worse than this miss the target");
   form->addRow("Threshold", threshold_);
+  // Further bounds: by default max angle 140 and shape 0.3, off.
+  const QualityMeasure also_defaults[2] = {QualityMeasure::MaxAngle, QualityMeasure::Shape};
+  for (int k = 0; k < 2; ++k) {
+    AlsoRow& a = also_[k];
+    a.row = new QWidget(this);
+    auto* h = new QHBoxLayout(a.row);
+    h->setContentsMargins(0, 0, 0, 0);
+    a.on = new QCheckBox(a.row);
+    a.measure = new QComboBox(a.row);
+    for (QualityMeasure m : all_quality_measures()) a.measure->addItem(q(measure_name(m)), static_cast<int>(m));
+    a.measure->setCurrentIndex(a.measure->findData(static_cast<int>(also_defaults[k])));
+    a.threshold = new QDoubleSpinBox(a.row);
+    a.threshold->setRange(0.001, 1000);
+    a.threshold->setDecimals(3);
+    a.threshold->setSingleStep(0.05);
+    a.threshold->setValue(refine::default_threshold(also_defaults[k]));
+    a.threshold->setKeyboardTracking(false);
+    h->addWidget(a.on);
+    h->addWidget(a.measure, 1);
+    h->addWidget(a.threshold);
+    a.row->setToolTip("A further bound every cell must meet as well (at least the value for shape, radius ratio and min angle; at most it "
+                      "for max angle and radius-edge). With bounds the operations maximise the lowest value relative to its bound.");
+    form->addRow(k == 0 ? "Also" : "", a.row);
+    connect(a.measure, &QComboBox::currentIndexChanged, this, [this, k] {
+      if (!restoring_) also_[k].threshold->setValue(refine::default_threshold(static_cast<QualityMeasure>(also_[k].measure->currentData().toInt())));
+    });
+  }
   classes_ = new QListWidget(this);
   classes_->setMaximumHeight(120);
   classes_->setToolTip("Cells of the checked classes at the minimum degree and above miss the target (the objective is then shape)");
@@ -211,6 +238,11 @@ RefinePanel::RefinePanel(Document* document, Operations* operations, JobRunner* 
   // (Queued: set_item refills the list, which must not happen inside its own itemChanged.)
   connect(classes_, &QListWidget::itemChanged, this, restart, Qt::QueuedConnection);
   connect(boundary_, &QComboBox::currentIndexChanged, this, restart);
+  for (const AlsoRow& a : also_) {
+    connect(a.on, &QCheckBox::toggled, this, restart);
+    connect(a.measure, &QComboBox::currentIndexChanged, this, restart);
+    connect(a.threshold, &QDoubleSpinBox::valueChanged, this, restart);
+  }
   connect(step_, &QPushButton::clicked, this, [this] { step(); });
   connect(run_, &QPushButton::clicked, this, [this] { run(); });
   connect(stop_, &QPushButton::clicked, this, [this] { stop(); });
@@ -277,6 +309,7 @@ void RefinePanel::update_target_widgets() {
   const bool classes = target_kind_->currentIndex() == 1;
   form_->setRowVisible(measure_, !classes);
   form_->setRowVisible(threshold_, !classes);
+  for (const AlsoRow& a : also_) form_->setRowVisible(a.row, !classes);
   form_->setRowVisible(classes_, classes);
   form_->setRowVisible(min_degree_, classes);
 }
@@ -328,7 +361,11 @@ void RefinePanel::set_item(ItemId id) {
     // The input's figures for the target: from the item's evaluation where it has the measure,
     // otherwise from the mesh (an item may come without one, e.g. back by redo).
     const refine::RefineParams p0 = params();
-    if (p0.target.classes.empty()) {
+    if (!p0.target.also.empty()) {
+      // (Every bound's values and the relative lowest: the core's own row.)
+      row = refine::evaluate_target(*item->mesh, p0.target);
+      row.note = "input";
+    } else if (p0.target.classes.empty()) {
       std::vector<double> computed;
       const std::vector<double>* values = nullptr;
       if (item->evaluation) {
@@ -371,6 +408,8 @@ refine::RefineParams RefinePanel::params() const {
   } else {
     p.target.measure = static_cast<QualityMeasure>(measure_->currentData().toInt());
     p.target.threshold = threshold_->value();
+    for (const AlsoRow& a : also_)
+      if (a.on->isChecked()) p.target.also.push_back({static_cast<QualityMeasure>(a.measure->currentData().toInt()), a.threshold->value()});
   }
   p.boundary = static_cast<refine::BoundaryPolicy>(boundary_->currentData().toInt());
   p.strategy = static_cast<refine::Strategy>(strategy_->currentData().toInt());
@@ -396,6 +435,14 @@ void RefinePanel::set_params(const refine::RefineParams& p) {
     classes_->item(i)->setCheckState(on ? Qt::Checked : Qt::Unchecked);
   }
   min_degree_->setValue(p.target.min_degree);
+  for (std::size_t k = 0; k < 2; ++k) {
+    const AlsoRow& a = also_[k];
+    a.on->setChecked(k < p.target.also.size());
+    if (k < p.target.also.size()) {
+      a.measure->setCurrentIndex(a.measure->findData(static_cast<int>(p.target.also[k].measure)));
+      a.threshold->setValue(p.target.also[k].threshold);
+    }
+  }
   boundary_->setCurrentIndex(boundary_->findData(static_cast<int>(p.boundary)));
   strategy_->setCurrentIndex(strategy_->findData(static_cast<int>(p.strategy)));
   iterations_->setValue(p.max_iterations);
@@ -470,13 +517,9 @@ void RefinePanel::on_iteration(ItemId id, const refine::Iteration& row, std::sha
     if (m) kept += m->cell_count();
   meshes_.push_back(kept + (mesh ? mesh->cell_count() : 0) <= kKeptCells ? mesh : nullptr);
   evaluations_.push_back(nullptr);
-  // The best so far: a better worst value, or the same with fewer cells missing the target.
-  const QualityMeasure measure = running_params_.target.classes.empty() ? running_params_.target.measure : QualityMeasure::Shape;
-  auto better = [&](const refine::Iteration& a, const refine::Iteration& b) {
-    const double sa = lower_is_worse(measure) ? a.worst : -a.worst, sb = lower_is_worse(measure) ? b.worst : -b.worst;
-    return sa > sb || (sa == sb && a.below < b.below);
-  };
-  if (better(rows_.back(), rows_[static_cast<std::size_t>(best_)])) {
+  // The best so far, by the core's rule (a better worst value or lowest relative value; on a tie,
+  // fewer cells missing the target).
+  if (refine::better_iteration(rows_.back(), rows_[static_cast<std::size_t>(best_)], running_params_.target)) {
     best_ = static_cast<int>(rows_.size()) - 1;
     meshes_.back() = mesh;
     added_best_ = false;
@@ -649,6 +692,8 @@ void RefinePanel::update_summary() {
   };
   const bool known = !std::isnan(a.worst);
   row("worst " + measure_label(), number(a.worst), best_ > 0 ? number(b.worst) : QString("-"));
+  if (!std::isnan(a.relative))
+    row("worst relative (1: all met)", number(a.relative), best_ > 0 ? number(b.relative) : QString("-"));
   row("missing the target", known ? count(a.below) : QString("-"), best_ > 0 ? count(b.below) : QString("-"));
   row("cells", count(a.cells), best_ > 0 ? count(b.cells) : QString("-"));
   row("vertices", count(a.vertices), best_ > 0 ? count(b.vertices) : QString("-"));
@@ -716,17 +761,20 @@ void RefinePanel::update_buttons() {
   worst_after_->setEnabled(item_ != 0 && best_ > 0);
   csv_->setEnabled(rows_.size() > 1);
   for (QWidget* w : std::initializer_list<QWidget*>{target_kind_, measure_, threshold_, classes_, min_degree_, boundary_, strategy_, iterations_,
-                                                     time_limit_, growth_, insertion_})
+                                                     time_limit_, growth_, insertion_, also_[0].row, also_[1].row})
     w->setEnabled(!running_);
   if (!running_) update_target_widgets();
 }
 
 QString RefinePanel::history_csv() const {
-  QString out = "iteration,worst,below,cells,vertices,seconds,operations,note\n";
+  const bool relative = !rows_.empty() && !std::isnan(rows_.front().relative);
+  QString out = relative ? "iteration,worst,relative,below,cells,vertices,seconds,operations,note\n"
+                         : "iteration,worst,below,cells,vertices,seconds,operations,note\n";
   for (const auto& r : rows_)
-    out += QStringLiteral("%1,%2,%3,%4,%5,%6,%7,\"%8\"\n")
+    out += QStringLiteral("%1,%2,%3%4,%5,%6,%7,%8,\"%9\"\n")
                .arg(r.iteration)
                .arg(r.worst, 0, 'g', 10)
+               .arg(relative ? QString::number(r.relative, 'g', 10) + "," : QString())
                .arg(r.below)
                .arg(r.cells)
                .arg(r.vertices)

@@ -62,7 +62,8 @@ class RefinePanel : public QWidget {
   const std::vector<refine::Iteration>& history() const { return rows_; }
   int best_iteration() const { return best_; }
   std::shared_ptr<const Mesh> iteration_mesh(int k) const;
-  // iteration,worst,below,cells,vertices,seconds,operations,note
+  // iteration,worst,below,cells,vertices,seconds,operations,note (with further bounds: relative
+  // after worst)
   QString history_csv() const;
 
   QPushButton* step_button() const { return step_; }
@@ -76,6 +77,10 @@ class RefinePanel : public QWidget {
   QComboBox* compare_kind() const { return compare_kind_; }
   QLabel* status() const { return status_; }
   QDoubleSpinBox* threshold_spin() const { return threshold_; }
+  // The further bounds' rows (k = 0, 1): on, measure, threshold.
+  QCheckBox* also_check(int k) const { return also_[k].on; }
+  QComboBox* also_measure(int k) const { return also_[k].measure; }
+  QDoubleSpinBox* also_threshold(int k) const { return also_[k].threshold; }
   QLabel* summary() const { return summary_; }
   QProgressBar* progress() const { return progress_; }
 
@@ -127,6 +132,14 @@ class RefinePanel : public QWidget {
   QSpinBox* iterations_;
   QListWidget* classes_;
   QCheckBox* insertion_;
+  // Further bounds every cell must meet as well (refine::Target::also), two at most.
+  struct AlsoRow {
+    QWidget* row;
+    QCheckBox* on;
+    QComboBox* measure;
+    QDoubleSpinBox* threshold;
+  };
+  AlsoRow also_[2];
   QPushButton *step_, *run_, *stop_, *add_, *worst_before_, *worst_after_, *csv_;
   QProgressBar* progress_;
   views::HistoryChart* history_;

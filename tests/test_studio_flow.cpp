@@ -728,6 +728,59 @@ class TestStudioFlow : public QObject {
     QCOMPARE(panel->history()[0].below, static_cast<std::size_t>(std::count_if(angles.begin(), angles.end(), [](double a) { return a < 5.0; })));
   }
 
+  void refinement_panel_takes_further_bounds() {
+    // Two "Also" rows: a bound every cell must meet as well. Checking one starts a new session
+    // judged by all bounds (the input's lowest relative value); a run gives the core's mesh.
+    auto w = make_window();
+    const ItemId box = open_and_wait(*w, kBox);
+    QVERIFY(box);
+    w->select_item(box);
+    w->action("refine")->trigger();
+    app::RefinePanel* panel = w->refine_panel();
+    QCOMPARE(panel->item(), box);
+    QVERIFY(panel->params().target.also.empty());
+    QVERIFY(std::isnan(panel->history()[0].relative));
+    panel->show();
+    QVERIFY(panel->also_check(0)->isVisible());
+    QTest::mouseClick(panel->also_check(0), Qt::LeftButton, {}, QPoint(8, panel->also_check(0)->height() / 2));
+    QVERIFY(panel->also_check(0)->isChecked());
+    QTest::mouseClick(panel->also_check(1), Qt::LeftButton, {}, QPoint(8, panel->also_check(1)->height() / 2));
+    const refine::Target t = panel->params().target;
+    QCOMPARE(t.also.size(), std::size_t{2});
+    QVERIFY(t.also[0].measure == QualityMeasure::MaxAngle && t.also[0].threshold == 140.0);
+    QVERIFY(t.also[1].measure == QualityMeasure::Shape && t.also[1].threshold == 0.3);
+    const Mesh input = *w->document()->find(box)->mesh;
+    QCOMPARE(panel->history().size(), std::size_t{1});
+    const refine::Iteration first = refine::evaluate_target(input, t);
+    QCOMPARE(panel->history()[0].relative, first.relative);
+    QCOMPARE(panel->history()[0].below, first.below);
+    QVERIFY(panel->summary()->text().contains("worst relative"));
+    // A measure chosen in a row brings its default bound.
+    panel->also_measure(1)->setCurrentIndex(panel->also_measure(1)->findData(static_cast<int>(QualityMeasure::RadiusEdgeRatio)));
+    QCOMPARE(panel->also_threshold(1)->value(), 2.0);
+    panel->also_measure(1)->setCurrentIndex(panel->also_measure(1)->findData(static_cast<int>(QualityMeasure::Shape)));
+    refine::RefineParams params = panel->params();
+    params.strategy = refine::Strategy::Improve;
+    params.max_iterations = 3;
+    panel->set_params(params);
+    QCOMPARE(panel->params().target.also, t.also);
+    QTest::mouseClick(panel->run_button(), Qt::LeftButton);
+    QVERIFY(wait_idle(*w));
+    QVERIFY(panel->history().size() > 1);
+    const refine::Iteration& best = panel->history()[static_cast<std::size_t>(panel->best_iteration())];
+    QVERIFY(best.relative > first.relative);
+    const refine::RefineResult core = refine::refine(input, panel->params());
+    const app::Item& made = w->document()->items().back();
+    QCOMPARE(made.parent, box);
+    QCOMPARE(core.mesh.cells, made.mesh->cells);
+    QVERIFY(panel->history_csv().startsWith("iteration,worst,relative,below"));
+    // Unchecking both starts again under the plain target.
+    panel->also_check(0)->setChecked(false);
+    panel->also_check(1)->setChecked(false);
+    QCOMPARE(panel->history().size(), std::size_t{1});
+    QVERIFY(std::isnan(panel->history()[0].relative));
+  }
+
   void wheel_over_a_panel_scrolls_it() {
     // A focused combo box does not take the wheel (it keeps the focus after a choice: scrolling
     // the panel on changed the boundary policy); the wheel goes to the panel's scroll bar.

@@ -369,6 +369,8 @@ Strategy parse_strategy(std::string_view name) {
 }
 
 std::vector<std::uint8_t> cells_missing(const Mesh& mesh, const Target& target) { return evaluate(mesh, target).missing; }
+Iteration evaluate_target(const Mesh& mesh, const Target& target) { return evaluate(mesh, target).row; }
+bool better_iteration(const Iteration& a, const Iteration& b, const Target& target) { return better(a, b, objective_measure(target)); }
 
 RefineResult refine_one(const Mesh& input, const RefineParams& params, Progress* progress, const std::string& name) {
   const auto start = Clock::now();

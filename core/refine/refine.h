@@ -59,6 +59,7 @@ enum class Strategy {
 struct Bound {
   QualityMeasure measure = QualityMeasure::Shape;
   double threshold = 0.0;
+  friend bool operator==(const Bound&, const Bound&) = default;
 };
 
 // What a cell must reach. With classes set, a cell misses the target when its class is one of
@@ -144,6 +145,11 @@ struct RefineResult {
 
 // The "worse than" rule of a target: per-cell flags (1 = misses the target).
 std::vector<std::uint8_t> cells_missing(const Mesh& mesh, const Target& target);
+// A mesh's row for the history (worst, cells missing, relative, classes, counts; iteration 0).
+Iteration evaluate_target(const Mesh& mesh, const Target& target);
+// Whether row a is better than row b for the target: the better lowest relative value with
+// further bounds, otherwise the better worst value; on a tie, fewer cells missing the target.
+bool better_iteration(const Iteration& a, const Iteration& b, const Target& target);
 
 // Refines `input`. Throws InvalidMeshError (wrong kind of mesh, inverted cells; named `name`),
 // InvalidArgumentError (bad parameters), Cancelled. Iterations are reported through `progress`
