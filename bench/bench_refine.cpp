@@ -64,11 +64,12 @@ std::optional<Row> run_tetgen(const std::string& name, const Mesh& m, const std:
 }
 
 Row run_ours(const std::string& name, const Mesh& m, double threshold, bool angle = false,
-             refine::BoundaryPolicy policy = refine::BoundaryPolicy::Keep) {
+             refine::BoundaryPolicy policy = refine::BoundaryPolicy::Keep, const std::vector<refine::Bound>& also = {}) {
   refine::RefineParams p;
   p.max_iterations = 100;
   if (angle) p.target.measure = QualityMeasure::MinAngle;
   p.target.threshold = threshold;
+  p.target.also = also;
   p.boundary = policy;
   const auto t0 = Clock::now();
   const refine::RefineResult r = refine::refine(m, p);
@@ -78,6 +79,10 @@ Row run_ours(const std::string& name, const Mesh& m, double threshold, bool angl
   char buffer[32];
   std::snprintf(buffer, sizeof buffer, "%g", threshold);
   tool += buffer;
+  for (const refine::Bound& b : also) {
+    std::snprintf(buffer, sizeof buffer, "%g", b.threshold);
+    tool += std::string(", ") + (b.measure == QualityMeasure::MaxAngle ? "max dihedral " : std::string(measure_name(b.measure)) + " ") + buffer;
+  }
   tool += " (" + std::string(refine::strategy_name(r.strategy_used)) + ")";
   return measure(name, tool, r.mesh, seconds);
 }
@@ -123,7 +128,13 @@ int main(int argc, char** argv) {
       if (auto t = run_tetgen(in.name, in.mesh, dir)) print(*t, true);
       print(run_ours(in.name, in.mesh, 0.3), true);
       print(run_ours(in.name, in.mesh, 0.5), true);
-      if (in.mesh.cell_count() < 100000) print(run_ours(in.name, in.mesh, 30.0, true), true);
+      if (in.mesh.cell_count() < 100000) {
+        print(run_ours(in.name, in.mesh, 30.0, true), true);
+        // Issue 10's goal for the elephant, all at once (further bounds).
+        print(run_ours(in.name, in.mesh, 30.0, true, refine::BoundaryPolicy::Keep,
+                       {{QualityMeasure::MaxAngle, 140.0}, {QualityMeasure::Shape, 0.3}}),
+              true);
+      }
     }
     // Flat facets under shape: the goal of 38 degrees (Stellar: 37.4 on its own example). One
     // region: only the box's six flat sides; two: the generator's jittered interface too, which

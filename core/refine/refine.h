@@ -8,8 +8,12 @@
 //            smoothing that maximises the worst quality of a vertex's star, edge removal (3-2, 4-4
 //            and larger rings, best retriangulation by dynamic programming), 2-3 flips, edge flips
 //            in 2D, and vertex insertion (a star-shaped cavity around a new interior vertex, which
-//            is then smoothed). Every operation is accepted only when the worst cell it replaces
-//            gets strictly better, so the mesh's worst cell can never get worse.
+//            is then smoothed; among the cavities the ring of cells around each edge of the cell).
+//            Every operation is accepted only when the worst cell it replaces gets strictly
+//            better, so the mesh's worst cell can never get worse. Tetrahedra also get composite
+//            insertion: the new vertex goes in although its worst cell is below the ones replaced,
+//            then flips, edge removal and smoothing repair the new cells; all of it is kept only
+//            when their worst ends above the cells replaced, otherwise it is rolled back.
 //   thesis   the thesis' method: insert the barycentre of every tagged cell and remesh through an
 //            engine (cgal2d, tetgen) with the boundary kept; reproduced for comparison, its result
 //            is returned only when it is better than the input.
@@ -18,9 +22,9 @@
 //            and interface edges split at midpoints: not under keep), at 30 degrees or the
 //            target's angle, lower (25, 20.7) when it does not end within the cell budget.
 //   combined the engine's pass, then local improvement from its result.
-//   auto     (the default) both improve and combined, returning the better (each wins on some
-//            meshes: combined on the shared elephant, improve on generated boxes); triangles:
-//            combined first, which is the result when it meets the target; under keep: improve.
+//   auto     (the default) improve first, the result when it meets the target, otherwise also
+//            combined and the better of the two (combined wins on the shared elephant at shape 0.5,
+//            improve on generated boxes); triangles: combined first; under keep: improve.
 // Works on triangle meshes in R^2 and tetrahedral meshes in R^3 (p = d).
 #pragma once
 
