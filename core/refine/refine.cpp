@@ -599,7 +599,13 @@ static RefineResult pick_better(RefineResult a, RefineResult b, const Target& ta
   note << std::setprecision(4) << "improve alone reached " << measure_name(measure) << ' ' << ra.worst << " (" << ra.below << " missing), "
        << engine << " first then improve " << rb.worst << " (" << rb.below << " missing)";
   const double seconds = a.seconds + b.seconds;
+  // (With further bounds the rows are judged by their relative values.)
   const bool engine_won = better(rb, ra, measure);
+  // When the engine's pass could not be used, the second run was local improvement alone: say so.
+  std::string unusable;
+  for (const std::string& w : b.warnings)
+    if (w.rfind("the engine's pass is not usable", 0) == 0) unusable = w;
+  if (!unusable.empty()) note << " (" << unusable << ")";
   RefineResult winner = engine_won ? std::move(b) : std::move(a);
   winner.strategy_used = engine_won ? Strategy::Combined : Strategy::Improve;
   winner.warnings.push_back(note.str() + ": the " + std::string(strategy_name(winner.strategy_used)) + " result is returned");
