@@ -10,6 +10,7 @@
 #include <QLabel>
 #include <QLocale>
 #include <QPushButton>
+#include <QSignalBlocker>
 #include <QSpinBox>
 #include <QVBoxLayout>
 
@@ -17,6 +18,7 @@
 #include <cmath>
 
 #include "core/classify.h"
+#include "core/refine/refine.h"
 
 namespace amesh::app {
 namespace {
@@ -110,7 +112,17 @@ QualityPanel::QualityPanel(Document* document, Scene* scene, views::BarChart* hi
   layout->addWidget(highlight_box);
   layout->addStretch(1);
 
-  connect(measure_, qOverload<int>(&QComboBox::currentIndexChanged), this, [this] { recompute(); });
+  connect(measure_, qOverload<int>(&QComboBox::currentIndexChanged), this, [this] {
+    // The highlight's threshold follows the measure (a helper saw 0.300 kept for min angle): the
+    // refinement's default for it, in degrees for the angles.
+    const auto m = static_cast<QualityMeasure>(measure_->currentData().toInt());
+    {
+      const QSignalBlocker quiet(threshold_);  // (recompute highlights with the new value)
+      threshold_->setValue(refine::default_threshold(m));
+      threshold_->setSuffix(m == QualityMeasure::MinAngle || m == QualityMeasure::MaxAngle ? "°" : "");
+    }
+    recompute();
+  });
   connect(bins_spin_, qOverload<int>(&QSpinBox::valueChanged), this, [this](int b) {
     bins_ = b;
     recompute();

@@ -260,6 +260,17 @@ class TestStudio : public QObject {
     std::size_t below = 0;
     for (double v : shape) below += v <= 0.3;
     QCOMPARE(w->quality_panel()->highlighted().size(), below);
+    // Another measure brings its own threshold (degrees for the angles) and highlights by it.
+    QComboBox* measure = w->quality_panel()->measure_combo();
+    measure->setCurrentIndex(measure->findData(static_cast<int>(QualityMeasure::MinAngle)));
+    QCOMPARE(w->quality_panel()->threshold_spin()->value(), 30.0);
+    QCOMPARE(w->quality_panel()->threshold_spin()->suffix(), QString("°"));
+    const std::vector<double> angles = cell_quality(*w->document()->items()[0].mesh, QualityMeasure::MinAngle);
+    QCOMPARE(w->quality_panel()->highlighted().size(),
+             static_cast<std::size_t>(std::count_if(angles.begin(), angles.end(), [](double a) { return a <= 30.0; })));
+    measure->setCurrentIndex(measure->findData(static_cast<int>(QualityMeasure::Shape)));
+    QCOMPARE(w->quality_panel()->threshold_spin()->value(), 0.3);
+    QVERIFY(w->quality_panel()->threshold_spin()->suffix().isEmpty());
   }
 
   void corrupt_file_shows_an_error_and_keeps_the_document() {
