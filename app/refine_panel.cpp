@@ -48,7 +48,8 @@ bool same_target(const refine::RefineParams& a, const refine::RefineParams& b) {
 RefinePanel::RefinePanel(Document* document, Operations* operations, JobRunner* jobs, Scene* scene, QWidget* parent)
     : QWidget(parent), doc_(document), ops_(operations), jobs_(jobs), scene_(scene) {
   auto* layout = new QVBoxLayout(this);
-  auto* intro = new QLabel("Improves the cells that miss a target, worst first. The worst cell never gets worse.", this);
+  auto* intro = new QLabel("Improves the cells that miss a target, worst first. The worst cell never gets worse (with further bounds: "
+                           "the lowest value relative to its bound).", this);
   intro->setWordWrap(true);
   layout->addWidget(intro);
   auto* form = form_ = new QFormLayout;

@@ -1,6 +1,7 @@
 // amesh refine: quality refinement that never makes the worst cell worse (core/refine).
 #include "cli/refine_command.h"
 
+#include <charconv>
 #include <cmath>
 #include <fstream>
 #include <iomanip>
@@ -116,14 +117,12 @@ std::vector<refine::Bound> parse_bounds(const std::string& text) {
       throw UsageError(std::string("--also: ") + e.what());
     }
     const std::string value = item.substr(eq + 1);
-    std::size_t used = 0;
-    try {
-      b.threshold = std::stod(value, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (value.empty() || used != value.size() || !std::isfinite(b.threshold))
-      throw UsageError("--also: '" + value + "' in '" + item + "' is not a number");
+    const char* end = value.data() + value.size();
+    const auto [ptr, ec] = std::from_chars(value.data(), end, b.threshold);
+    if (value.empty() || ec != std::errc() || ptr != end || !std::isfinite(b.threshold))
+      throw UsageError("--also: '" + value + "' in '" + item + "' is not a finite number");
+    for (const refine::Bound& earlier : out)
+      if (earlier.measure == b.measure) throw UsageError("--also: " + std::string(measure_name(b.measure)) + " is given twice");
     out.push_back(b);
   }
   if (out.empty()) throw UsageError("--also needs at least one MEASURE=VALUE, e.g. --also shape=0.3");

@@ -13,6 +13,7 @@
 #include <optional>
 #include <queue>
 #include <sstream>
+#include <unordered_map>
 
 #include "core/collision/predicates.h"
 #include "core/simplex.h"
@@ -88,7 +89,8 @@ double objective_of(const std::vector<Bound>& bounds, const simplex::Vertices<D,
       case QualityMeasure::RadiusEdgeRatio: {
         const double shortest = *std::min_element(a.edge_sq.begin(), a.edge_sq.end());
         const double r = simplex::circumradius<D>(a);
-        value = shortest > 0.0 && r < HUGE_VAL ? r / std::sqrt(shortest) : HUGE_VAL;
+        if (!(shortest > 0.0) || !(r < HUGE_VAL)) return kInvalid;  // (as the measure alone judges it)
+        value = r / std::sqrt(shortest);
         break;
       }
     }
@@ -366,7 +368,7 @@ class ImproverD final : public Improver {
     for (Index v : cell) {
       star_[v].push_back(id);
       if (touched_.size() <= static_cast<std::size_t>(v)) touched_.resize(static_cast<std::size_t>(v) + 1, 0);
-      touched_[v] = ++clock_;
+      stamp(v);
     }
     added_.push_back(id);
     ++live_;
@@ -376,11 +378,11 @@ class ImproverD final : public Improver {
   void kill(Index id) {
     if (journal_.on) {
       journal_.killed.push_back(id);
-      if (static_cast<std::size_t>(id) < journal_.cells) journal_.before = std::min(journal_.before, q_[id]);
+      note_original(id, q_[id]);
     }
     alive_[id] = 0;
     for (Index v : c_[id]) {
-      touched_[v] = ++clock_;
+      stamp(v);
       auto& s = star_[v];
       const auto it = std::find(s.begin(), s.end(), id);
       if (it != s.end()) {
@@ -389,6 +391,19 @@ class ImproverD final : public Improver {
       }
     }
     --live_;
+  }
+
+  // Something changed at vertex v now (its old stamp kept by the journal, for a rollback).
+  void stamp(Index v) {
+    if (journal_.on) journal_.stamps.emplace(v, touched_[v]);
+    touched_[v] = ++clock_;
+  }
+
+  // An old cell changes (is killed, or a vertex of it moves) while the journal is on: its value
+  // before the journal began is the one that counts, so only its first change is recorded.
+  void note_original(Index id, double value) {
+    if (static_cast<std::size_t>(id) >= journal_.cells) return;
+    if (journal_.values.emplace(id, value).second) journal_.before = std::min(journal_.before, value);
   }
 
   static bool has(const Cell& cell, Index v) { return std::find(cell.begin(), cell.end(), v) != cell.end(); }
@@ -720,24 +735,25 @@ class ImproverD final : public Improver {
     const double after = optimise(v, cells, position, kind, dir_[v], faces);
     if (!(after > before + improvement_margin(before))) return false;
     if (kind == kPlane || kind == kLine) snap_to_constraint(v, position);
-    if (journal_.on) {
-      journal_.moved.emplace_back(v, old);
-      for (Index s : star_[v])
-        if (static_cast<std::size_t>(s) < journal_.cells) journal_.before = std::min(journal_.before, q_[s]);
-    }
+    // (The cells' values before the move, for the journal and for the undo below.)
+    std::vector<double> old_values;
+    for (Index s : star_[v]) old_values.push_back(q_[s]);
     p_[v] = position;
-    for (Index s : star_[v]) {
-      q_[s] = evaluate(c_[s]);
-      for (Index w : c_[s]) touched_[w] = ++clock_;
-    }
+    for (Index s : star_[v]) q_[s] = evaluate(c_[s]);
     // The snap may cost round-off: undo the move if anything got worse than before.
     double check = HUGE_VAL;
     for (Index s : star_[v]) check = std::min(check, q_[s]);
     if (!(check > before)) {
       p_[v] = old;
-      for (Index s : star_[v]) q_[s] = evaluate(c_[s]);
+      for (std::size_t k = 0; k < star_[v].size(); ++k) q_[star_[v][k]] = old_values[k];
       return false;
     }
+    if (journal_.on) {
+      journal_.moved.emplace_back(v, old);
+      for (std::size_t k = 0; k < star_[v].size(); ++k) note_original(star_[v][k], old_values[k]);
+    }
+    for (Index s : star_[v])
+      for (Index w : c_[s]) stamp(w);
     // Their values changed: the pass looks at them again where they still miss the target.
     added_.insert(added_.end(), star_[v].begin(), star_[v].end());
     return true;
@@ -1251,6 +1267,8 @@ class ImproverD final : public Improver {
     std::size_t cells = 0, points = 0, sources = 0, added = 0, live = 0;
     std::vector<Index> killed;
     std::vector<std::pair<Index, Pt<D>>> moved;
+    std::unordered_map<Index, double> values;           // old cells' values before their first change
+    std::unordered_map<Index, std::uint64_t> stamps;    // vertices' change stamps before the first
     double before = HUGE_VAL;
   };
 
@@ -1304,9 +1322,10 @@ class ImproverD final : public Improver {
     kind_.resize(journal_.points);
     dir_.resize(journal_.points);
     sources_.resize(journal_.sources);
-    for (const auto& [v, old] : journal_.moved)
-      if (static_cast<std::size_t>(v) < journal_.points)
-        for (Index s : star_[v]) q_[s] = evaluate(c_[s]);
+    // (Restored, not evaluated again: the pass's queue compares values exactly.)
+    for (const auto& [id, value] : journal_.values) q_[id] = value;
+    for (const auto& [v, stamp] : journal_.stamps)
+      if (static_cast<std::size_t>(v) < touched_.size()) touched_[v] = stamp;
     added_.resize(journal_.added);
     live_ = journal_.live;
   }

@@ -25,6 +25,9 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
+// Iterations without a better mesh after which a run of local improvement ends.
+constexpr std::size_t kStallIterations = 10;
+
 double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
 QualityMeasure objective_measure(const Target& t) { return t.classes.empty() ? t.measure : QualityMeasure::Shape; }
@@ -74,9 +77,7 @@ Evaluated evaluate(const Mesh& mesh, const Target& target) {
           relative[c] = std::min(relative[c], relative_to_bound(b.measure, more[c], b.threshold));
         }
       }
-      double lowest = HUGE_VAL;
-      for (double r : relative) lowest = std::isnan(r) ? -HUGE_VAL : std::min(lowest, r);
-      e.row.relative = lowest;
+      e.row.relative = relative.empty() ? HUGE_VAL : *std::min_element(relative.begin(), relative.end());
     }
   } else {
     for (Index c : filter_cells(classification, target.classes, target.min_degree)) e.missing[static_cast<std::size_t>(c)] = 1;
@@ -106,12 +107,16 @@ std::string describe(const Iteration& row, QualityMeasure measure) {
 
 // A threshold a value can be taken relative to (see relative_to_bound); `what` names it.
 void check_bound(QualityMeasure measure, double threshold, const std::string& what) {
-  const bool ok = !std::isfinite(threshold) ? false
-                  : measure == QualityMeasure::MaxAngle ? threshold > 0.0 && threshold < 180.0
-                                                         : threshold > 0.0;
+  const bool at_most_one = measure == QualityMeasure::Shape || measure == QualityMeasure::RadiusRatio;
+  const bool ok = !std::isfinite(threshold)                  ? false
+                  : measure == QualityMeasure::MaxAngle       ? threshold > 0.0 && threshold < 180.0
+                  : at_most_one                               ? threshold > 0.0 && threshold <= 1.0
+                                                              : threshold > 0.0;
   if (!ok)
     throw InvalidArgumentError("refine: " + what + " (" + std::string(measure_name(measure)) + ") must be " +
-                               (measure == QualityMeasure::MaxAngle ? "above 0 and below 180 degrees" : "a number above 0"));
+                               (measure == QualityMeasure::MaxAngle ? "above 0 and below 180 degrees"
+                                : at_most_one                       ? "above 0 and at most 1"
+                                                                    : "a number above 0"));
 }
 
 void check_params(const RefineParams& p) {
@@ -313,7 +318,7 @@ Mesh engine_step(const Mesh& mesh, const RefineParams& params, std::size_t limit
 }  // namespace
 
 double relative_to_bound(QualityMeasure measure, double value, double threshold) {
-  if (std::isnan(value)) return value;
+  if (std::isnan(value)) return -HUGE_VAL;  // (an undefined value is the worst)
   switch (measure) {
     case QualityMeasure::MaxAngle: return (180.0 - value) / (180.0 - threshold);
     case QualityMeasure::RadiusEdgeRatio: return value > 0.0 ? threshold / value : 0.0;
@@ -450,6 +455,7 @@ RefineResult refine_one(const Mesh& input, const RefineParams& params, Progress*
   double requeue = requeue_for(objective);
 
   result.reason = "the iteration limit was reached";
+  std::size_t phase_start = 0;  // (the angle phase after the shape phase counts its stall anew)
   for (int it = 1; it <= params.max_iterations; ++it) {
     if (current.row.below == 0) {
       result.reason = "the target is met";
@@ -549,6 +555,7 @@ RefineResult refine_one(const Mesh& input, const RefineParams& params, Progress*
         (operations == 0 || static_cast<std::size_t>(it) >= result.best_iteration + 3)) {
       objective = measure;
       requeue = requeue_for(objective);
+      phase_start = static_cast<std::size_t>(it);
       work = best;
       improver = make_improver(work);
       current = evaluate(work, target);
@@ -556,6 +563,14 @@ RefineResult refine_one(const Mesh& input, const RefineParams& params, Progress*
     }
     if (operations == 0) {
       result.reason = "no operation improves the cells that miss the target";
+      break;
+    }
+    // Operations that lift neither the worst cell nor the count missing the target for this
+    // many iterations end the run (the two-region cylinder at shape 0.6 ran 49 iterations past
+    // its best). Not for the engine's passes, each of which is judged on its own.
+    if (!engine_pass && strategy != Strategy::Thesis &&
+        static_cast<std::size_t>(it) >= std::max(result.best_iteration, phase_start) + kStallIterations) {
+      result.reason = "the last " + std::to_string(kStallIterations) + " iterations improved neither the worst cell nor the count missing the target";
       break;
     }
     if (current.row.cells >= max_cells) {
@@ -596,10 +611,15 @@ static RefineResult pick_better(RefineResult a, RefineResult b, const Target& ta
   const Iteration& ra = a.history[a.best_iteration];
   const Iteration& rb = b.history[b.best_iteration];
   std::ostringstream note;
-  note << std::setprecision(4) << "improve alone reached " << measure_name(measure) << ' ' << ra.worst << " (" << ra.below << " missing), "
-       << engine << " first then improve " << rb.worst << " (" << rb.below << " missing)";
+  auto relative = [](const Iteration& r) {
+    std::ostringstream t;
+    if (!std::isnan(r.relative)) t << std::setprecision(4) << ", relative " << r.relative;
+    return t.str();
+  };
+  note << std::setprecision(4) << "improve alone reached " << measure_name(measure) << ' ' << ra.worst << relative(ra) << " (" << ra.below
+       << " missing), " << engine << " first then improve " << rb.worst << relative(rb) << " (" << rb.below << " missing)";
   const double seconds = a.seconds + b.seconds;
-  // (With further bounds the rows are judged by their relative values.)
+  // (With further bounds the rows are judged by their lowest relative values.)
   const bool engine_won = better(rb, ra, measure);
   // When the engine's pass could not be used, the second run was local improvement alone: say so.
   std::string unusable;

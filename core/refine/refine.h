@@ -81,7 +81,8 @@ struct Target {
   std::vector<Bound> also;
 };
 
-// A value of `measure` relative to its bound: 1 at the bound, above 1 when better.
+// A value of `measure` relative to its bound: 1 at the bound, above 1 when better; -inf for NaN.
+// The threshold must be one check_params accepts (above 0; max angle below 180).
 double relative_to_bound(QualityMeasure measure, double value, double threshold);
 
 // Shape 0.3, radius ratio 0.3, min angle 30 degrees, max angle 140 degrees, radius-edge 2.
