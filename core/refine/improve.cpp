@@ -147,7 +147,7 @@ class ImproverD final : public Improver {
       const auto [value, id] = queue.top();
       queue.pop();
       if (!alive_[id] || q_[id] != value) continue;
-      if ((stats.attempts & 15) == 0 && stop && stop()) break;
+      if (stop && stop()) break;  // (every cell: a composite insertion can take milliseconds)
       ++stats.attempts;
       if (tries.size() < c_.size()) tries.resize(c_.size(), 0);
       if (tries[id] >= 3) continue;
