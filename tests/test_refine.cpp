@@ -348,19 +348,6 @@ class TestRefine : public QObject {
     QVERIFY(d.target_met);
     QVERIFY2(worst(d.mesh, QualityMeasure::MinAngle) >= 30.0, qPrintable(QString::number(worst(d.mesh, QualityMeasure::MinAngle))));
     QVERIFY2(d.boundary_bound >= worst(d.mesh, QualityMeasure::MinAngle) && d.boundary_bound <= 180.0, qPrintable(QString::number(d.boundary_bound)));
-    // Issue 10's goal under keep, all at once: min dihedral 30 with max dihedral 140 and shape 0.3
-    // as further bounds (the defaults otherwise; about 5 s here).
-    RefineParams all;
-    all.target.measure = QualityMeasure::MinAngle;
-    all.target.threshold = 30.0;
-    all.target.also = {{QualityMeasure::MaxAngle, 140.0}, {QualityMeasure::Shape, 0.3}};
-    const RefineResult three = check_invariants(m, all, "elephant, three bounds");
-    QVERIFY(three.target_met);
-    QVERIFY2(worst(three.mesh, QualityMeasure::MinAngle) >= 30.0, qPrintable(QString::number(worst(three.mesh, QualityMeasure::MinAngle))));
-    QVERIFY2(worst(three.mesh, QualityMeasure::MaxAngle) <= 140.0, qPrintable(QString::number(worst(three.mesh, QualityMeasure::MaxAngle))));
-    QVERIFY2(worst(three.mesh) >= 0.3, qPrintable(QString::number(worst(three.mesh))));
-    QVERIFY(worst_relative(three.mesh, all.target) >= 1.0);
-    QVERIFY(!std::isnan(three.history.back().relative));
     // The growth limit holds for the engine's pass too (TetGen made 111,329 cells of these 8,284
     // under free with a max-angle target, at a limit of 3 x).
     RefineParams grow;
@@ -636,6 +623,24 @@ class TestRefine : public QObject {
     params.boundary = BoundaryPolicy::Shape;
     params.max_iterations = 30;
     QVERIFY(worst(refine::refine(graded, params).mesh, QualityMeasure::MinAngle) >= 30.0);
+  }
+
+  void elephant_meets_three_bounds_at_once() {
+    AMESH_REQUIRE_SHARED_DATA();
+    const Mesh m = io::read_mesh(test::shared_file("meshes/tet/elephant.1.node"));
+    // Issue 10's goal under keep, all at once: min dihedral 30 with max dihedral 140 and shape 0.3
+    // as further bounds (the defaults otherwise; about 5 s here).
+    RefineParams all;
+    all.target.measure = QualityMeasure::MinAngle;
+    all.target.threshold = 30.0;
+    all.target.also = {{QualityMeasure::MaxAngle, 140.0}, {QualityMeasure::Shape, 0.3}};
+    const RefineResult three = check_invariants(m, all, "elephant, three bounds");
+    QVERIFY(three.target_met);
+    QVERIFY2(worst(three.mesh, QualityMeasure::MinAngle) >= 30.0, qPrintable(QString::number(worst(three.mesh, QualityMeasure::MinAngle))));
+    QVERIFY2(worst(three.mesh, QualityMeasure::MaxAngle) <= 140.0, qPrintable(QString::number(worst(three.mesh, QualityMeasure::MaxAngle))));
+    QVERIFY2(worst(three.mesh) >= 0.3, qPrintable(QString::number(worst(three.mesh))));
+    QVERIFY(worst_relative(three.mesh, all.target) >= 1.0);
+    QVERIFY(!std::isnan(three.history.back().relative));
   }
 
   void errors() {
