@@ -95,9 +95,25 @@ RefinePanel::RefinePanel(Document* document, Operations* operations, JobRunner* 
     a.row->setToolTip("A further bound every cell must meet as well (at least the value for shape, radius ratio and min angle; at most it "
                       "for max angle and radius-edge). With bounds the operations maximise the lowest value relative to its bound.");
     form->addRow(k == 0 ? "Also" : "", a.row);
-    connect(a.measure, &QComboBox::currentIndexChanged, this, [this, k] {
+    // The value's range is the measure's (check_params refuses the rest); the default comes with it.
+    auto fit_range = [this, k] {
+      const auto m = static_cast<QualityMeasure>(also_[k].measure->currentData().toInt());
+      const bool unit = m == QualityMeasure::Shape || m == QualityMeasure::RadiusRatio;
+      also_[k].threshold->setRange(0.001, unit ? 1.0 : m == QualityMeasure::MaxAngle ? 179.9 : m == QualityMeasure::MinAngle ? 180.0 : 1000.0);
+      also_[k].threshold->setSuffix(m == QualityMeasure::MinAngle || m == QualityMeasure::MaxAngle ? "°" : "");
+    };
+    fit_range();
+    connect(a.measure, &QComboBox::currentIndexChanged, this, [this, k, fit_range] {
+      fit_range();
       if (!restoring_) also_[k].threshold->setValue(refine::default_threshold(static_cast<QualityMeasure>(also_[k].measure->currentData().toInt())));
     });
+    // An unticked row looks off.
+    auto enable = [this, k] {
+      also_[k].measure->setEnabled(also_[k].on->isChecked());
+      also_[k].threshold->setEnabled(also_[k].on->isChecked());
+    };
+    enable();
+    connect(a.on, &QCheckBox::toggled, this, enable);
   }
   classes_ = new QListWidget(this);
   classes_->setMaximumHeight(120);
@@ -566,6 +582,7 @@ void RefinePanel::on_refined(ItemId id, std::shared_ptr<const refine::RefineResu
   }
   // (The session goes on from its best mesh, which the core calls its input.)
   QString reason = q(result->reason);
+  if (!whole_run_ && result->reason == "the iteration limit was reached") reason = "one iteration done (Run goes on until the target or a limit)";
   if (base_ > 0 && result->reason == "the input already meets the target")
     reason = QStringLiteral("the session's best mesh (iteration %1) already meets the target; change the target or the boundary to start again from the input")
                  .arg(base_);
@@ -693,8 +710,17 @@ void RefinePanel::update_summary() {
   };
   const bool known = !std::isnan(a.worst);
   row("worst " + measure_label(), number(a.worst), best_ > 0 ? number(b.worst) : QString("-"));
-  if (!std::isnan(a.relative))
+  if (!std::isnan(a.relative)) {
     row("worst relative (1: all met)", number(a.relative), best_ > 0 ? number(b.relative) : QString("-"));
+    // Each further bound's worst value: which of them holds the run back.
+    const refine::RefineParams p = rows_.size() > 1 ? running_params_ : params();
+    for (std::size_t k = 0; k < p.target.also.size(); ++k) {
+      const refine::Bound& bound = p.target.also[k];
+      auto value = [&](const refine::Iteration& r) { return k < r.also_worst.size() ? number(r.also_worst[k]) : QString("-"); };
+      row(QStringLiteral("worst %1 (bound %2)").arg(q(measure_name(bound.measure))).arg(bound.threshold), value(a),
+          best_ > 0 ? value(b) : QString("-"));
+    }
+  }
   row("missing the target", known ? count(a.below) : QString("-"), best_ > 0 ? count(b.below) : QString("-"));
   row("cells", count(a.cells), best_ > 0 ? count(b.cells) : QString("-"));
   row("vertices", count(a.vertices), best_ > 0 ? count(b.vertices) : QString("-"));

@@ -429,11 +429,12 @@ class TestCli : public QObject {
     const Mesh bounded = io::read_mesh(out);
     QVERIFY(quality_summary(cell_quality(bounded, QualityMeasure::Shape), QualityMeasure::Shape).worst >=
             quality_summary(cell_quality(input, QualityMeasure::Shape), QualityMeasure::Shape).worst);
-    const QJsonObject ja = json_of(amesh_cli({"refine", in.c_str(), "-o", out.c_str(), "--also", "shape=0.2", "--json", "--strategy", "improve"}));
+    const QJsonObject ja = json_of(amesh_cli({"refine", in.c_str(), "-o", out.c_str(), "--also", "min-dihedral=10", "--json", "--strategy", "improve"}));
     QCOMPARE(ja["also"].toArray().size(), 1);
-    QCOMPARE(ja["also"].toArray()[0].toObject()["measure"].toString(), QString("shape"));
+    QCOMPARE(ja["also"].toArray()[0].toObject()["measure"].toString(), QString("min-angle"));
     QVERIFY(ja["history"].toArray()[0].toObject().contains("relative"));
-    for (const char* bad : {"shape", "shape=x", "blob=3", "max-dihedral=190", "shape=0"}) {
+    // (shape=0.3 beside the default shape target repeats the target's measure.)
+    for (const char* bad : {"shape", "shape=x", "blob=3", "max-dihedral=190", "min-angle=0", "shape=0.3"}) {
       const Run e = amesh_cli({"refine", in.c_str(), "-o", out.c_str(), "--also", bad});
       QVERIFY2(e.code == 1, bad);
       QVERIFY2(!e.err.isEmpty(), bad);

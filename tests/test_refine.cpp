@@ -664,7 +664,11 @@ class TestRefine : public QObject {
     QVERIFY_THROWS_EXCEPTION(InvalidArgumentError, refine::refine(box(2, 0.0), params));
     params.target.also = {{QualityMeasure::Shape, 0.0}};
     QVERIFY_THROWS_EXCEPTION(InvalidArgumentError, refine::refine(box(2, 0.0), params));
-    params.target.also = {{QualityMeasure::Shape, 0.3}};
+    params.target.also = {{QualityMeasure::Shape, 0.3}};  // (the target's own measure again)
+    QVERIFY_THROWS_EXCEPTION(InvalidArgumentError, refine::refine(box(2, 0.0), params));
+    params.target.also = {{QualityMeasure::MaxAngle, 150.0}, {QualityMeasure::MaxAngle, 140.0}};
+    QVERIFY_THROWS_EXCEPTION(InvalidArgumentError, refine::refine(box(2, 0.0), params));
+    params.target.also = {{QualityMeasure::MaxAngle, 150.0}};
     params.target.classes = {CellClass::Sliver};
     QVERIFY_THROWS_EXCEPTION(InvalidArgumentError, refine::refine(box(2, 0.0), params));
     QVERIFY_THROWS_EXCEPTION(InvalidArgumentError, parse_boundary_policy("loose"));

@@ -740,6 +740,12 @@ class TestStudioFlow : public QObject {
     QCOMPARE(panel->item(), box);
     QVERIFY(panel->params().target.also.empty());
     QVERIFY(std::isnan(panel->history()[0].relative));
+    // (A dihedral target: the second row's shape would repeat a shape target, which is refused.)
+    refine::RefineParams dihedral = panel->params();
+    dihedral.target.measure = QualityMeasure::MinAngle;
+    dihedral.target.threshold = 20;
+    panel->set_params(dihedral);
+    QVERIFY(!panel->also_measure(0)->isEnabled());
     panel->show();
     QVERIFY(panel->also_check(0)->isVisible());
     QTest::mouseClick(panel->also_check(0), Qt::LeftButton, {}, QPoint(8, panel->also_check(0)->height() / 2));
@@ -755,6 +761,12 @@ class TestStudioFlow : public QObject {
     QCOMPARE(panel->history()[0].relative, first.relative);
     QCOMPARE(panel->history()[0].below, first.below);
     QVERIFY(panel->summary()->text().contains("worst relative"));
+    QVERIFY2(panel->summary()->text().contains("worst max-angle (bound 140)"), qPrintable(panel->summary()->text()));
+    QCOMPARE(panel->history()[0].also_worst.size(), std::size_t{2});
+    // An unticked row's controls are off; the value's range is the measure's.
+    QVERIFY(panel->also_measure(0)->isEnabled());
+    QCOMPARE(panel->also_threshold(0)->maximum(), 179.9);
+    QCOMPARE(panel->also_threshold(1)->maximum(), 1.0);
     // A measure chosen in a row brings its default bound.
     panel->also_measure(1)->setCurrentIndex(panel->also_measure(1)->findData(static_cast<int>(QualityMeasure::RadiusEdgeRatio)));
     QCOMPARE(panel->also_threshold(1)->value(), 2.0);
@@ -779,6 +791,7 @@ class TestStudioFlow : public QObject {
     panel->also_check(1)->setChecked(false);
     QCOMPARE(panel->history().size(), std::size_t{1});
     QVERIFY(std::isnan(panel->history()[0].relative));
+    QVERIFY(!panel->also_threshold(1)->isEnabled());
   }
 
   void wheel_over_a_panel_scrolls_it() {

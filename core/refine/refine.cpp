@@ -72,6 +72,7 @@ Evaluated evaluate(const Mesh& mesh, const Target& target) {
       for (std::size_t c = 0; c < values.size(); ++c) relative[c] = relative_to_bound(measure, values[c], threshold);
       for (const Bound& b : target.also) {
         const std::vector<double> more = b.measure == measure ? values : cell_quality(mesh, b.measure);
+        e.row.also_worst.push_back(quality_summary(more, b.measure).worst);
         for (std::size_t c = 0; c < more.size(); ++c) {
           if (misses(more[c], b.measure, b.threshold)) e.missing[c] = 1;
           relative[c] = std::min(relative[c], relative_to_bound(b.measure, more[c], b.threshold));
@@ -126,7 +127,17 @@ void check_params(const RefineParams& p) {
     if (!p.target.classes.empty())
       throw InvalidArgumentError("refine: further bounds (also) go with a measure target, not with a class filter");
     check_bound(p.target.measure, threshold_of(p.target), "the target's threshold with further bounds");
-    for (const Bound& b : p.target.also) check_bound(b.measure, b.threshold, "a further bound");
+    for (std::size_t k = 0; k < p.target.also.size(); ++k) {
+      const Bound& b = p.target.also[k];
+      check_bound(b.measure, b.threshold, "a further bound");
+      // (Two bounds of one measure: one of them is the one that counts, and the other only confuses.)
+      if (b.measure == p.target.measure)
+        throw InvalidArgumentError("refine: a further bound repeats the target's measure (" + std::string(measure_name(b.measure)) +
+                                   "); change the target's threshold instead");
+      for (std::size_t j = 0; j < k; ++j)
+        if (p.target.also[j].measure == b.measure)
+          throw InvalidArgumentError("refine: two further bounds of " + std::string(measure_name(b.measure)));
+    }
   }
   if (!p.target.classes.empty() && !(p.target.min_degree >= 0.0 && p.target.min_degree <= 100.0))
     throw InvalidArgumentError("refine: the minimum class degree must lie in 0..100 %");
@@ -276,7 +287,7 @@ Mesh engine_step_3d(const Mesh& mesh, const engines::Mesher& engine, const Refin
   // facets: under keep the faces themselves must stay.
   if (params.boundary == BoundaryPolicy::Keep && boundary_faces_key(out) != boundary_faces_key(mesh))
     throw engines::EngineError(engine.name() + " changed boundary or interface faces (flips within flat facets), which keep forbids; "
-                               "--boundary shape allows it");
+                               "the boundary policy shape allows it");
   return out;
 }
 

@@ -95,6 +95,7 @@ struct Iteration {
   // With bounds in `also`: the lowest relative value over the target's measure and those bounds
   // (1: every cell meets all of them); the iterations are judged by it. NaN without.
   double relative = std::numeric_limits<double>::quiet_NaN();
+  std::vector<double> also_worst;        // the worst value of each further bound's measure, in order
   std::size_t below = 0;                 // cells missing the target
   std::size_t cells = 0;
   std::size_t vertices = 0;
