@@ -234,18 +234,7 @@ RefinePanel::RefinePanel(Document* document, Operations* operations, JobRunner* 
   // Only a change of the effective target counts (not a hidden widget's, not the same value
   // again); a best not in the document (after Step or Stop) is not dropped: the panel says so,
   // and the next Step or Run starts the new session.
-  auto restart = [this] {
-    if (running_ || !item_ || restoring_) return;
-    if (same_target(params(), session_params_)) return;
-    if (best_ > 0 && !added_best_) {
-      status_->setText("The target has changed: the history is for the previous one, and its best is not in the document (Add best to "
-                       "document keeps it); Step or Run starts a new session from the input.");
-      return;
-    }
-    const ItemId id = item_;
-    item_ = 0;
-    set_item(id);
-  };
+  auto restart = [this] { restart_if_target_changed(); };
   threshold_->setKeyboardTracking(false);  // (a value when typed in, not at every key)
   min_degree_->setKeyboardTracking(false);
   connect(target_kind_, &QComboBox::currentIndexChanged, this, restart);
@@ -271,6 +260,21 @@ RefinePanel::RefinePanel(Document* document, Operations* operations, JobRunner* 
     if (const Index c = worst_cell(0); c >= 0) scene_->fly_to(item_, c);
   });
   connect(worst_after_, &QPushButton::clicked, this, [this] {
+    // The best already in the document: fly to its worst cell there (a helper saw the camera stay
+    // and the marker on the input's cell).
+    if (const Item* added = added_best_ ? doc_->find(added_item_) : nullptr; best_ > 0 && added && added->mesh == iteration_mesh(best_)) {
+      if (scene_->stand_in_owner()) scene_->clear_stand_in();
+      shown_ = best_;
+      history_->set_marked(best_);
+      const Index c = worst_cell(best_);
+      scene_->fly_to(added_item_, c);
+      status_->setText(QStringLiteral("The best mesh (iteration %1) is %2 in the document: its worst cell %3 is marked, worst %4 %5.")
+                           .arg(best_)
+                           .arg(added->name)
+                           .arg(c)
+                           .arg(measure_label(), number(rows_[static_cast<std::size_t>(best_)].worst)));
+      return;
+    }
     show_iteration(best_);
     // The stand-in is drawn in place of the item: its worst cell is marked in it.
     if (best_ > 0) {
@@ -320,6 +324,19 @@ RefinePanel::RefinePanel(Document* document, Operations* operations, JobRunner* 
   });
   update_target_widgets();
   set_item(0);
+}
+
+void RefinePanel::restart_if_target_changed() {
+  if (running_ || !item_ || restoring_) return;
+  if (same_target(params(), session_params_)) return;
+  if (best_ > 0 && !added_best_) {
+    status_->setText("The target has changed: the history is for the previous one, and its best is not in the document (Add best to "
+                     "document keeps it); Step or Run starts a new session from the input.");
+    return;
+  }
+  const ItemId id = item_;
+  item_ = 0;
+  set_item(id);
 }
 
 void RefinePanel::update_target_widgets() {
@@ -378,8 +395,9 @@ void RefinePanel::set_item(ItemId id) {
     // The input's figures for the target: from the item's evaluation where it has the measure,
     // otherwise from the mesh (an item may come without one, e.g. back by redo).
     const refine::RefineParams p0 = params();
-    if (!p0.target.also.empty()) {
-      // (Every bound's values and the relative lowest: the core's own row.)
+    if (!p0.target.also.empty() || !p0.target.classes.empty()) {
+      // (Every bound's values and the relative lowest, or the class filter's count: the core's
+      // own row.)
       row = refine::evaluate_target(*item->mesh, p0.target);
       row.note = "input";
     } else if (p0.target.classes.empty()) {
@@ -438,6 +456,12 @@ refine::RefineParams RefinePanel::params() const {
 }
 
 void RefinePanel::set_params(const refine::RefineParams& p) {
+  set_widgets(p);
+  // Like a change by hand: a new target starts a new session (the input's row judged by it).
+  restart_if_target_changed();
+}
+
+void RefinePanel::set_widgets(const refine::RefineParams& p) {
   restoring_ = true;
   struct Done {
     RefinePanel* panel;
@@ -657,6 +681,7 @@ void RefinePanel::show_iteration(int k) {
   history_->set_marked(k);
   if (k == 0) {
     scene_->clear_stand_in();
+    status_->setText(QStringLiteral("Showing the input (iteration 0): worst %1 %2.").arg(measure_label(), number(rows_.front().worst)));
     return;
   }
   auto mesh = iteration_mesh(k);

@@ -70,6 +70,7 @@ class RefinePanel : public QWidget {
   QPushButton* run_button() const { return run_; }
   QPushButton* stop_button() const { return stop_; }
   QPushButton* add_button() const { return add_; }
+  QPushButton* worst_after_button() const { return worst_after_; }
   // The history and before/after charts, for the window to place (e.g. as a tab of its charts).
   QWidget* charts() const { return charts_; }
   views::HistoryChart* history_chart() const { return history_; }
@@ -91,6 +92,10 @@ class RefinePanel : public QWidget {
 
  private:
   void update_target_widgets();
+  // A new target (params() against the session's) starts a new session, unless a best not in the
+  // document would be lost (then the status says so).
+  void restart_if_target_changed();
+  void set_widgets(const refine::RefineParams& p);
   void update_buttons();
   void update_history();
   void update_summary();

@@ -786,12 +786,26 @@ class TestStudioFlow : public QObject {
     QCOMPARE(made.parent, box);
     QCOMPARE(core.mesh.cells, made.mesh->cells);
     QVERIFY(panel->history_csv().startsWith("iteration,worst,relative,below"));
+    // Worst cell after: the result is in the document, so the marker goes to its worst cell there.
+    QTest::mouseClick(panel->worst_after_button(), Qt::LeftButton);
+    QVERIFY2(panel->status()->text().contains("in the document"), qPrintable(panel->status()->text()));
+    QCOMPARE(panel->shown_iteration(), panel->best_iteration());
+    QVERIFY(w->scene()->marker_shown());
     // Unchecking both starts again under the plain target.
     panel->also_check(0)->setChecked(false);
     panel->also_check(1)->setChecked(false);
     QCOMPARE(panel->history().size(), std::size_t{1});
     QVERIFY(std::isnan(panel->history()[0].relative));
     QVERIFY(!panel->also_threshold(1)->isEnabled());
+    // A class target's input row has its figures at once (worst shape, cells of the classes).
+    refine::RefineParams slivers = panel->params();
+    slivers.target.classes = {CellClass::Sliver};
+    slivers.target.min_degree = 50;
+    panel->set_params(slivers);
+    const refine::Iteration cls = refine::evaluate_target(input, panel->params().target);
+    QVERIFY(!std::isnan(panel->history()[0].worst));
+    QCOMPARE(panel->history()[0].below, cls.below);
+    QVERIFY(!panel->also_check(0)->isVisible());
   }
 
   void wheel_over_a_panel_scrolls_it() {
