@@ -381,8 +381,14 @@ class ImproverD final : public Improver {
       note_original(id, q_[id]);
     }
     alive_[id] = 0;
+    for (Index v : c_[id]) stamp(v);
+    unlink(id);
+    --live_;
+  }
+
+  // Takes the cell out of its vertices' stars.
+  void unlink(Index id) {
     for (Index v : c_[id]) {
-      stamp(v);
       auto& s = star_[v];
       const auto it = std::find(s.begin(), s.end(), id);
       if (it != s.end()) {
@@ -390,7 +396,6 @@ class ImproverD final : public Improver {
         s.pop_back();
       }
     }
-    --live_;
   }
 
   // Something changed at vertex v now (its old stamp kept by the journal, for a rollback).
@@ -1294,17 +1299,8 @@ class ImproverD final : public Improver {
 
   void rollback() {
     journal_.on = false;
-    for (std::size_t id = journal_.cells; id < c_.size(); ++id) {
-      if (!alive_[id]) continue;
-      for (Index v : c_[id]) {
-        auto& st = star_[v];
-        const auto it = std::find(st.begin(), st.end(), static_cast<Index>(id));
-        if (it != st.end()) {
-          *it = st.back();
-          st.pop_back();
-        }
-      }
-    }
+    for (std::size_t id = journal_.cells; id < c_.size(); ++id)
+      if (alive_[id]) unlink(static_cast<Index>(id));
     c_.resize(journal_.cells);
     reg_.resize(journal_.cells);
     parent_.resize(journal_.cells);
@@ -1375,6 +1371,12 @@ class ImproverD final : public Improver {
 
   // Edge removal, flips, then smoothing of the cell's vertices: true when one of them did something.
   bool improve_topology_or_smooth(Index id, PassStats& stats) {
+    if (change_topology(id, stats)) return true;
+    return smooth_vertices(c_[id], stats);
+  }
+
+  // The cell's edges removed, or its faces flipped (the first that improves): true when one was.
+  bool change_topology(Index id, PassStats& stats) {
     const Cell cell = c_[id];
     if constexpr (D == 3) {
       for (int i = 0; i < 4; ++i)
@@ -1389,6 +1391,11 @@ class ImproverD final : public Improver {
         ++stats.flips;
         return true;
       }
+    return false;
+  }
+
+  // Smooths each vertex of `cell`: true when one moved.
+  bool smooth_vertices(const Cell& cell, PassStats& stats) {
     bool any = false;
     for (Index v : cell)
       if (smooth(v)) {
@@ -1402,28 +1409,10 @@ class ImproverD final : public Improver {
 
   bool improve_cell(Index id, PassStats& stats) {
     // Topological changes first: they are cheap and keep the vertex count.
+    if (change_topology(id, stats)) return true;
     const Cell cell = c_[id];
-    if constexpr (D == 3) {
-      for (int i = 0; i < 4; ++i)
-        for (int j = i + 1; j < 4; ++j)
-          if (remove_edge(cell[i], cell[j])) {
-            ++stats.removals;
-            return true;
-          }
-    }
-    for (int i = 0; i <= D; ++i)
-      if (flip_face(id, i)) {
-        ++stats.flips;
-        return true;
-      }
     const double before = q_[id];
-    bool smoothed = false;
-    for (Index v : cell) {
-      if (smooth(v)) {
-        ++stats.smoothed;
-        smoothed = true;
-      }
-    }
+    const bool smoothed = smooth_vertices(cell, stats);
     // Smoothing that lifted this cell is enough for now; otherwise a new vertex may help.
     if (smoothed && q_[id] > before + improvement_margin(before)) return true;
     if (insertion_ && insert(id)) {
