@@ -54,15 +54,23 @@ image::Image to_image(const QImage& picture) {
     const uchar* row = rgba.constScanLine(y);
     for (int x = 0; x < rgba.width(); ++x)
       for (int k = 0; k < 4; ++k)
-        out.rgba[(static_cast<std::size_t>(y) * static_cast<std::size_t>(rgba.width()) + static_cast<std::size_t>(x)) * 4 + static_cast<std::size_t>(k)] = row[4 * x + k];
+        out.rgba[(static_cast<std::size_t>(y) * static_cast<std::size_t>(rgba.width()) + static_cast<std::size_t>(x)) *
+                     4 +
+                 static_cast<std::size_t>(k)] = row[4 * x + k];
   }
   return out;
 }
 
 }  // namespace
 
-CollisionPanel::CollisionPanel(Document* document, Operations* operations, Scene* scene, views::VtkViewport* viewport, QWidget* parent)
-    : QWidget(parent), doc_(document), ops_(operations), scene_(scene), viewport_(viewport), jobs_(new JobRunner(this)) {
+CollisionPanel::CollisionPanel(Document* document, Operations* operations, Scene* scene, views::VtkViewport* viewport,
+                               QWidget* parent)
+    : QWidget(parent),
+      doc_(document),
+      ops_(operations),
+      scene_(scene),
+      viewport_(viewport),
+      jobs_(new JobRunner(this)) {
   auto* layout = new QVBoxLayout(this);
   auto* intro = new QLabel("Cells of A that collide with B while B moves along a path.", this);
   intro->setWordWrap(true);
@@ -82,8 +90,10 @@ CollisionPanel::CollisionPanel(Document* document, Operations* operations, Scene
   mode_ = new QComboBox(this);
   mode_->addItem("vertex of A in a cell of B (thesis)", static_cast<int>(collision::Mode::Vertex));
   mode_->addItem("cells overlap (exact)", static_cast<int>(collision::Mode::Overlap));
-  mode_->setToolTip("Vertex: a cell of A collides when one of its vertices lies strictly inside a cell of B (B must be a volume mesh).\n"
-                    "Overlap: when its interior meets the interior of a cell of B, also with no vertex inside.");
+  mode_->setToolTip(
+      "Vertex: a cell of A collides when one of its vertices lies strictly inside a cell of B (B must be a volume "
+      "mesh).\n"
+      "Overlap: when its interior meets the interior of a cell of B, also with no vertex inside.");
   form->addRow("Test", mode_);
   contact_ = new QCheckBox("touching counts as collision", this);
   form->addRow("", contact_);
@@ -116,7 +126,8 @@ CollisionPanel::CollisionPanel(Document* document, Operations* operations, Scene
   removed_ = new QComboBox(this);
   removed_->addItem("ghosts (red)");
   removed_->addItem("hidden");
-  removed_->setToolTip("Ghosts: A faded with its colliding cells in red. Hidden: A drawn without them (the collision-free mesh).");
+  removed_->setToolTip(
+      "Ghosts: A faded with its colliding cells in red. Hidden: A drawn without them (the collision-free mesh).");
   form->addRow("Removed cells", removed_);
   layout->addLayout(form);
   drag_ = new QPushButton("Drag B in the view", this);
@@ -183,7 +194,8 @@ CollisionPanel::CollisionPanel(Document* document, Operations* operations, Scene
   connect(removed_, qOverload<int>(&QComboBox::currentIndexChanged), this, [this] { draw(); });
   connect(timeline_, &QSlider::valueChanged, this, [this](int k) { show_step(k); });
   connect(play_, &QPushButton::toggled, this, [this](bool on) { set_playing(on); });
-  connect(speed_, &QDoubleSpinBox::valueChanged, this, [this](double v) { timer_->setInterval(static_cast<int>(1000.0 / v)); });
+  connect(speed_, &QDoubleSpinBox::valueChanged, this,
+          [this](double v) { timer_->setInterval(static_cast<int>(1000.0 / v)); });
   timer_->setInterval(static_cast<int>(1000.0 / speed_->value()));
   connect(timer_, &QTimer::timeout, this, [this] {
     int next = timeline_->value() + 1;
@@ -199,8 +211,10 @@ CollisionPanel::CollisionPanel(Document* document, Operations* operations, Scene
   connect(chart_, &views::BarChart::bar_clicked, this, [this](int k) { timeline_->setValue(k); });
   connect(create_, &QPushButton::clicked, this, [this] { create_collision_free(merge_->isChecked()); });
   connect(drag_, &QPushButton::toggled, this, [this](bool on) {
-    if (on) viewport_->installEventFilter(this);
-    else viewport_->removeEventFilter(this);
+    if (on)
+      viewport_->installEventFilter(this);
+    else
+      viewport_->removeEventFilter(this);
   });
   connect(frames_, &QPushButton::clicked, this, [this] {
     const QString dir = QFileDialog::getExistingDirectory(this, "Export the frames into a folder");
@@ -213,7 +227,8 @@ CollisionPanel::CollisionPanel(Document* document, Operations* operations, Scene
     }
   });
   connect(csv_, &QPushButton::clicked, this, [this] {
-    const QString file = QFileDialog::getSaveFileName(this, "Export the counts per step", "collisions.csv", "CSV (*.csv)");
+    const QString file =
+        QFileDialog::getSaveFileName(this, "Export the counts per step", "collisions.csv", "CSV (*.csv)");
     if (file.isEmpty()) return;
     QSaveFile out(file);
     if (!out.open(QIODevice::WriteOnly) || out.write(csv().toUtf8()) < 0 || !out.commit())
@@ -258,7 +273,8 @@ void CollisionPanel::refill_combos() {
     box->addItem("(choose a mesh)", 0ULL);
     for (const Item& item : doc_->items()) {
       if (!item.mesh || (item.mesh->cell_dimension != 2 && item.mesh->cell_dimension != 3)) continue;
-      box->addItem(item.name + "  (" + count(item.mesh->cell_count()) + " " + QString::fromStdString(std::string(cell_kind_plural(item.mesh->cell_dimension))) + ")",
+      box->addItem(item.name + "  (" + count(item.mesh->cell_count()) + " " +
+                       QString::fromStdString(std::string(cell_kind_plural(item.mesh->cell_dimension))) + ")",
                    static_cast<qulonglong>(item.id));
     }
     const int at = box->findData(static_cast<qulonglong>(keep));
@@ -339,8 +355,10 @@ void CollisionPanel::set_playing(bool on) {
     play_->setChecked(on);
   }
   play_->setText(on ? "Pause" : "Play");
-  if (on && collider_) timer_->start();
-  else timer_->stop();
+  if (on && collider_)
+    timer_->start();
+  else
+    timer_->stop();
 }
 
 void CollisionPanel::set_hide_removed(bool on) { removed_->setCurrentIndex(on ? 1 : 0); }
@@ -362,7 +380,8 @@ void CollisionPanel::rebuild() {
     return;
   }
   if (a_ == b_) {
-    status_->setText("A and B are the same item: choose two (duplicate an item to test a mesh against a copy of itself).");
+    status_->setText(
+        "A and B are the same item: choose two (duplicate an item to test a mesh against a copy of itself).");
     clear_view();
     return;
   }
@@ -389,27 +408,29 @@ void CollisionPanel::start_job(bool new_tree) {
   collider_.reset();  // the job owns it until it hands it back
   const collision::Path p = path();
   const Transform start = b_start(), place_a = a_placement();
-  jobs_->start("Counting collisions", [this, a, b, options, collider, p, start, place_a](Progress& progress) mutable -> JobRunner::Apply {
-    const bool build_tree = !collider;
-    Progress build = progress.part(0.0, build_tree ? 0.3 : 0.0);
-    if (build_tree) collider = std::make_shared<collision::Collider>(*a, *b, options, &build);
-    std::vector<std::size_t> counts;
-    Progress sweep = progress.part(build_tree ? 0.3 : 0.0, 1.0);
-    for (int k = 0; k <= p.steps; ++k) {
-      sweep.stage("step " + std::to_string(k) + " of " + std::to_string(p.steps));
-      Progress one = sweep.part(static_cast<double>(k) / (p.steps + 1), static_cast<double>(k + 1) / (p.steps + 1));
-      counts.push_back(collider->run(p.at_step(k, start), place_a, &one).tagged_count);
-    }
-    return [this, collider, counts, a, b] {
-      if (a != mesh_a_ || b != mesh_b_) return;  // the pair changed meanwhile
-      collider_ = collider;
-      counts_ = counts;
-      update_chart();
-      create_->setEnabled(true);
-      show_step(timeline_->value());
-      if (play_->isChecked()) timer_->start();
-    };
-  });
+  jobs_->start("Counting collisions",
+               [this, a, b, options, collider, p, start, place_a](Progress& progress) mutable -> JobRunner::Apply {
+                 const bool build_tree = !collider;
+                 Progress build = progress.part(0.0, build_tree ? 0.3 : 0.0);
+                 if (build_tree) collider = std::make_shared<collision::Collider>(*a, *b, options, &build);
+                 std::vector<std::size_t> counts;
+                 Progress sweep = progress.part(build_tree ? 0.3 : 0.0, 1.0);
+                 for (int k = 0; k <= p.steps; ++k) {
+                   sweep.stage("step " + std::to_string(k) + " of " + std::to_string(p.steps));
+                   Progress one =
+                       sweep.part(static_cast<double>(k) / (p.steps + 1), static_cast<double>(k + 1) / (p.steps + 1));
+                   counts.push_back(collider->run(p.at_step(k, start), place_a, &one).tagged_count);
+                 }
+                 return [this, collider, counts, a, b] {
+                   if (a != mesh_a_ || b != mesh_b_) return;  // the pair changed meanwhile
+                   collider_ = collider;
+                   counts_ = counts;
+                   update_chart();
+                   create_->setEnabled(true);
+                   show_step(timeline_->value());
+                   if (play_->isChecked()) timer_->start();
+                 };
+               });
 }
 
 void CollisionPanel::show_step(int k) {
@@ -425,13 +446,16 @@ void CollisionPanel::show_step(int k) {
   result_ = collider_->run(p.at_step(shown_step_, b_start()), a_placement());
   draw();
   const auto& r = *result_;
-  QString text = QString("Step %1 of %2: <b>%3</b> of %4 cells of A collide, held by %5 cells of B (%6 vertices of A inside B); %7 ms")
-                     .arg(shown_step_)
-                     .arg(p.steps)
-                     .arg(count(r.tagged_count), count(mesh_a_->cell_count()), count(r.involved_count), count(r.vertices_inside))
-                     .arg(clock.elapsed());
+  QString text =
+      QString(
+          "Step %1 of %2: <b>%3</b> of %4 cells of A collide, held by %5 cells of B (%6 vertices of A inside B); %7 ms")
+          .arg(shown_step_)
+          .arg(p.steps)
+          .arg(count(r.tagged_count), count(mesh_a_->cell_count()), count(r.involved_count), count(r.vertices_inside))
+          .arg(clock.elapsed());
   if (collider_->options().mode == collision::Mode::Overlap)
-    text += QString("<br>The thesis' vertex test finds %1 of them; %2 only the overlap test.").arg(count(r.vertex_rule_count), count(r.tagged_count - r.vertex_rule_count));
+    text += QString("<br>The thesis' vertex test finds %1 of them; %2 only the overlap test.")
+                .arg(count(r.vertex_rule_count), count(r.tagged_count - r.vertex_rule_count));
   status_->setText(text);
   chart_->set_selected({shown_step_});
 }
@@ -444,7 +468,8 @@ void CollisionPanel::draw() {
   view.b_placement = path().at_step(shown_step_, b_start());
   view.tagged = indices_of(result_->tagged);
   view.involved = indices_of(result_->involved);
-  if (removed_->currentIndex() == 1) view.a_free = std::make_shared<const Mesh>(collision::collision_free(*mesh_a_, *result_));
+  if (removed_->currentIndex() == 1)
+    view.a_free = std::make_shared<const Mesh>(collision::collision_free(*mesh_a_, *result_));
   scene_->set_collision_view(std::move(view));
 }
 
@@ -457,18 +482,21 @@ void CollisionPanel::update_chart() {
     categories << QString::number(k);
     values.push_back(static_cast<double>(counts_[k]));
   }
-  chart_->set_data(counts_.empty() ? QString() : "Colliding cells of A per step", categories, {{"colliding cells", values, QColor(220, 40, 40)}});
+  chart_->set_data(counts_.empty() ? QString() : "Colliding cells of A per step", categories,
+                   {{"colliding cells", values, QColor(220, 40, 40)}});
   std::size_t worst = 0, at = 0;
   for (std::size_t k = 0; k < counts_.size(); ++k)
     if (counts_[k] > worst) {
       worst = counts_[k];
       at = k;
     }
-  summary_->setText(counts_.empty() ? QString() : QString("Most collisions at step %1: %2 cells. Steps free of collisions: %3 of %4.")
-                                                     .arg(at)
-                                                     .arg(count(worst))
-                                                     .arg(std::count(counts_.begin(), counts_.end(), std::size_t{0}))
-                                                     .arg(counts_.size()));
+  summary_->setText(counts_.empty()
+                        ? QString()
+                        : QString("Most collisions at step %1: %2 cells. Steps free of collisions: %3 of %4.")
+                              .arg(at)
+                              .arg(count(worst))
+                              .arg(std::count(counts_.begin(), counts_.end(), std::size_t{0}))
+                              .arg(counts_.size()));
 }
 
 ItemId CollisionPanel::create_collision_free(bool merge) {
@@ -477,9 +505,11 @@ ItemId CollisionPanel::create_collision_free(bool merge) {
   const Item* ib = doc_->find(b_);
   if (!ia || !ib) return 0;
   Mesh free = collision::collision_free(*mesh_a_, *result_);
-  if (merge) free = collision::merge_with(free, *mesh_b_, ia->transform.inverse() * path().at_step(shown_step_, b_start()));
+  if (merge)
+    free = collision::merge_with(free, *mesh_b_, ia->transform.inverse() * path().at_step(shown_step_, b_start()));
   const QString name = QString("%1 without %2 (step %3)").arg(ia->name, ib->name).arg(shown_step_);
-  return ops_->add_derived_mesh(a_, std::make_shared<const Mesh>(std::move(free)), merge ? name + " + " + ib->name : name,
+  return ops_->add_derived_mesh(a_, std::make_shared<const Mesh>(std::move(free)),
+                                merge ? name + " + " + ib->name : name,
                                 "collision-free at step " + QString::number(shown_step_));
 }
 
@@ -504,7 +534,8 @@ void CollisionPanel::export_frames(const QString& directory) {
     const QImage picture = viewport_->grabFramebuffer();
     const QString file = QDir(directory).filePath(QString("frame_%1.png").arg(k, 3, 10, QChar('0')));
     QSaveFile out(file);
-    if (!out.open(QIODevice::WriteOnly) || !picture.save(&out, "PNG") || !out.commit()) throw FileError(file.toStdString() + ": cannot write");
+    if (!out.open(QIODevice::WriteOnly) || !picture.save(&out, "PNG") || !out.commit())
+      throw FileError(file.toStdString() + ": cannot write");
     frames.push_back(to_image(picture.scaledToWidth(std::min(picture.width(), 640), Qt::SmoothTransformation)));
   }
   io::write_animation(QDir(directory).filePath("animation.gif").toStdString(), frames, speed_->value());
@@ -531,7 +562,8 @@ std::array<double, 3> CollisionPanel::world_at(int x, int y, const std::array<do
 bool CollisionPanel::eventFilter(QObject* watched, QEvent* event) {
   if (watched != viewport_ || !drag_->isChecked() || !collider_) return QWidget::eventFilter(watched, event);
   const auto type = event->type();
-  if (type != QEvent::MouseButtonPress && type != QEvent::MouseMove && type != QEvent::MouseButtonRelease) return QWidget::eventFilter(watched, event);
+  if (type != QEvent::MouseButtonPress && type != QEvent::MouseMove && type != QEvent::MouseButtonRelease)
+    return QWidget::eventFilter(watched, event);
   auto* mouse = static_cast<QMouseEvent*>(event);
   const double ratio = viewport_->devicePixelRatioF();
   const int x = static_cast<int>(mouse->position().x() * ratio);

@@ -41,7 +41,8 @@ class Scene;
 class CollisionPanel : public QWidget {
   Q_OBJECT
  public:
-  CollisionPanel(Document* document, Operations* operations, Scene* scene, views::VtkViewport* viewport, QWidget* parent = nullptr);
+  CollisionPanel(Document* document, Operations* operations, Scene* scene, views::VtkViewport* viewport,
+                 QWidget* parent = nullptr);
   ~CollisionPanel() override;
 
   // The pair (0: none); starts counting the steps when both are set.
@@ -88,10 +89,10 @@ class CollisionPanel : public QWidget {
 
  private:
   void refill_combos();
-  void rebuild();        // new collider (pair, mode or contact changed), then recount
-  void recount();        // the path changed: count every step again
+  void rebuild();  // new collider (pair, mode or contact changed), then recount
+  void recount();  // the path changed: count every step again
   void start_job(bool new_tree);
-  void draw();           // the shown step into the scene
+  void draw();  // the shown step into the scene
   void clear_view();
   void update_chart();
   Transform b_start() const;

@@ -2,7 +2,8 @@
 
 namespace amesh::app {
 
-AddItemCommand::AddItemCommand(Document* doc, Item item, const QString& text) : DocumentCommand(doc), item_(std::move(item)) {
+AddItemCommand::AddItemCommand(Document* doc, Item item, const QString& text)
+    : DocumentCommand(doc), item_(std::move(item)) {
   if (item_.id == 0) item_.id = new_id();
   setText(text.isEmpty() ? QStringLiteral("Add %1").arg(item_.name) : text);
 }
@@ -63,7 +64,8 @@ RenameItemCommand::RenameItemCommand(Document* doc, const Item& item, const QStr
     : ChangeItemCommand(doc, item, with_name(item, name), QStringLiteral("Rename %1 to %2").arg(item.name, name)) {}
 
 SetVisibilityCommand::SetVisibilityCommand(Document* doc, const Item& item, bool visible)
-    : ChangeItemCommand(doc, item, with_visibility(item, visible), QStringLiteral("%1 %2").arg(visible ? "Show" : "Hide", item.name)) {}
+    : ChangeItemCommand(doc, item, with_visibility(item, visible),
+                        QStringLiteral("%1 %2").arg(visible ? "Show" : "Hide", item.name)) {}
 
 bool GestureCommand::mergeWith(const QUndoCommand* other) {
   const auto* o = dynamic_cast<const GestureCommand*>(other);
@@ -72,10 +74,13 @@ bool GestureCommand::mergeWith(const QUndoCommand* other) {
   return true;
 }
 
-SetImageParamsCommand::SetImageParamsCommand(Document* doc, const Item& item, const image::ImageMeshParams& params, int gesture)
-    : GestureCommand(doc, item, with_params(item, params), QStringLiteral("Change image-meshing parameters of %1").arg(item.name), 1, gesture) {}
+SetImageParamsCommand::SetImageParamsCommand(Document* doc, const Item& item, const image::ImageMeshParams& params,
+                                             int gesture)
+    : GestureCommand(doc, item, with_params(item, params),
+                     QStringLiteral("Change image-meshing parameters of %1").arg(item.name), 1, gesture) {}
 
 SetTransformCommand::SetTransformCommand(Document* doc, const Item& item, const Transform& transform, int gesture)
-    : GestureCommand(doc, item, with_transform(item, transform), QStringLiteral("Move %1").arg(item.name), 2, gesture) {}
+    : GestureCommand(doc, item, with_transform(item, transform), QStringLiteral("Move %1").arg(item.name), 2, gesture) {
+}
 
 }  // namespace amesh::app

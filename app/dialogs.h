@@ -25,7 +25,8 @@ struct RemeshChoice {
 std::optional<RemeshChoice> ask_remesh(QWidget* parent, const QString& item_name);
 
 // A translation and a rotation (degrees about an axis through `pivot`) for Edit > Place Item.
-std::optional<Transform> ask_placement(QWidget* parent, const QString& item_name, const Transform& current, const std::array<double, 3>& pivot);
+std::optional<Transform> ask_placement(QWidget* parent, const QString& item_name, const Transform& current,
+                                       const std::array<double, 3>& pivot);
 
 struct Preferences {
   double eyedropper_tolerance = 2.0;

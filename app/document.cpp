@@ -10,7 +10,8 @@
 namespace amesh::app {
 
 std::shared_ptr<const MeshEvaluation> evaluate_mesh(const Mesh& mesh, Progress* progress) {
-  if (!(mesh.cell_dimension == 2 || mesh.cell_dimension == 3) || (mesh.cell_dimension == 3 && mesh.dimension != 3)) return nullptr;
+  if (!(mesh.cell_dimension == 2 || mesh.cell_dimension == 3) || (mesh.cell_dimension == 3 && mesh.dimension != 3))
+    return nullptr;
   auto e = std::make_shared<MeshEvaluation>();
   e->cells = evaluate_cells(mesh, progress);
   progress_check(progress);
@@ -137,7 +138,9 @@ QModelIndex Document::index_of(ItemId id, int column) const {
   return createIndex(row, column, static_cast<quintptr>(id));
 }
 
-ItemId Document::id_of(const QModelIndex& index) const { return index.isValid() ? static_cast<ItemId>(index.internalId()) : 0; }
+ItemId Document::id_of(const QModelIndex& index) const {
+  return index.isValid() ? static_cast<ItemId>(index.internalId()) : 0;
+}
 
 QModelIndex Document::index(int row, int column, const QModelIndex& parent) const {
   const auto kids = children(id_of(parent));
@@ -160,15 +163,18 @@ int Document::columnCount(const QModelIndex&) const { return 3; }
 
 QString Document::kind_text(const Item& item) {
   if (item.kind == ItemKind::Image) return QStringLiteral("image");
-  return item.mesh ? QString::fromUtf8(std::string(cell_kind_plural(item.mesh->cell_dimension)).c_str()) : QStringLiteral("mesh");
+  return item.mesh ? QString::fromUtf8(std::string(cell_kind_plural(item.mesh->cell_dimension)).c_str())
+                   : QStringLiteral("mesh");
 }
 
 QString Document::counts_text(const Item& item) {
   QLocale locale(QLocale::English);
-  if (item.kind == ItemKind::Image && item.image) return QStringLiteral("%1 x %2 pixels").arg(item.image->width).arg(item.image->height);
+  if (item.kind == ItemKind::Image && item.image)
+    return QStringLiteral("%1 x %2 pixels").arg(item.image->width).arg(item.image->height);
   if (!item.mesh) return {};
   return QStringLiteral("%1 %2, %3 vertices")
-      .arg(locale.toString(static_cast<qulonglong>(item.mesh->cell_count())), QString::fromUtf8(std::string(cell_kind_plural(item.mesh->cell_dimension)).c_str()),
+      .arg(locale.toString(static_cast<qulonglong>(item.mesh->cell_count())),
+           QString::fromUtf8(std::string(cell_kind_plural(item.mesh->cell_dimension)).c_str()),
            locale.toString(static_cast<qulonglong>(item.mesh->vertex_count())));
 }
 

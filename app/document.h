@@ -41,14 +41,14 @@ struct Item {
   ItemId parent = 0;  // 0: top level
   ItemKind kind = ItemKind::Mesh;
   QString name;
-  QString source;     // file it came from, or how it was made
+  QString source;  // file it came from, or how it was made
   bool visible = true;
-  std::shared_ptr<const Mesh> mesh;            // mesh items
+  std::shared_ptr<const Mesh> mesh;                  // mesh items
   std::shared_ptr<const MeshEvaluation> evaluation;  // mesh items: may be null (computed on demand)
-  std::shared_ptr<const image::Image> image;   // image items
-  image::ImageMeshParams params;               // image items: the image-meshing parameters
-  Transform transform;                         // where the layer is drawn (the mesh's points are untouched)
-  bool derived = false;                        // made in the studio (not read from a file): lost unless exported
+  std::shared_ptr<const image::Image> image;         // image items
+  image::ImageMeshParams params;                     // image items: the image-meshing parameters
+  Transform transform;                               // where the layer is drawn (the mesh's points are untouched)
+  bool derived = false;                              // made in the studio (not read from a file): lost unless exported
 };
 
 class Document : public QAbstractItemModel {

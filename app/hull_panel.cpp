@@ -71,15 +71,17 @@ HullPanel::HullPanel(Document* document, Operations* operations, QWidget* parent
       refresh();
     }
   });
-  connect(preview_, &JobRunner::failed, this, [this](const QString&, const QString& why) { caption_->setText("Cannot extract: " + why); });
-  connect(ops_, &Operations::hull_extracted, this, [this](ItemId source, ItemId, const HullReport& r, const HullPairs& pairs) {
-    // The new hull item is selected by now, which moved the panel to it: it goes back to the mesh
-    // the hull was made from and shows what was made.
-    if (!doc_->find(source)) return;
-    preview_->cancel();
-    show_item(source);
-    show_report(r, pairs, "Created:");
-  });
+  connect(preview_, &JobRunner::failed, this,
+          [this](const QString&, const QString& why) { caption_->setText("Cannot extract: " + why); });
+  connect(ops_, &Operations::hull_extracted, this,
+          [this](ItemId source, ItemId, const HullReport& r, const HullPairs& pairs) {
+            // The new hull item is selected by now, which moved the panel to it: it goes back to the mesh
+            // the hull was made from and shows what was made.
+            if (!doc_->find(source)) return;
+            preview_->cancel();
+            show_item(source);
+            show_report(r, pairs, "Created:");
+          });
   connect(doc_, &Document::item_removed, this, [this](ItemId id) {
     if (id == item_) set_item(0);
   });
@@ -159,13 +161,18 @@ void HullPanel::create() {
 
 void HullPanel::show_report(const HullReport& r, const HullPairs& pairs, const QString& caption) {
   report_data_ = r;
-  caption_->setText(r.faces == 0 ? QStringLiteral("Nothing to extract: %1").arg(selection() == HullSelection::Interfaces ? "no faces lie between two regions." : "the mesh is closed, it has no boundary faces.")
+  caption_->setText(r.faces == 0 ? QStringLiteral("Nothing to extract: %1")
+                                       .arg(selection() == HullSelection::Interfaces
+                                                ? "no faces lie between two regions."
+                                                : "the mesh is closed, it has no boundary faces.")
                                  : caption);
   create_->setEnabled(r.faces > 0);
   const Item* item = doc_->find(item_);
   const bool volume = item && item->mesh && item->mesh->cell_dimension == 3;
   std::vector<std::pair<QString, QString>> rows = {
-      {"Faces", count(r.faces) + (r.interface_faces ? QStringLiteral(" (%1 on interfaces)").arg(count(r.interface_faces)) : QString())},
+      {"Faces",
+       count(r.faces) +
+           (r.interface_faces ? QStringLiteral(" (%1 on interfaces)").arg(count(r.interface_faces)) : QString())},
       {"Vertices", count(r.vertices)},
       {"Components", count(r.components)},
       {"Closed", r.closed ? "yes" : "no (it has a boundary)"},
@@ -187,7 +194,8 @@ void HullPanel::show_report(const HullReport& r, const HullPairs& pairs, const Q
   pairs_->setRowCount(static_cast<int>(pairs.pairs.size()));
   for (std::size_t k = 0; k < pairs.pairs.size(); ++k) {
     const auto [a, b] = pairs.pairs[k];
-    const QString text = b < 0 ? QStringLiteral("region %1 and the outside").arg(a) : QStringLiteral("regions %1 and %2").arg(a).arg(b);
+    const QString text =
+        b < 0 ? QStringLiteral("region %1 and the outside").arg(a) : QStringLiteral("regions %1 and %2").arg(a).arg(b);
     auto* cell = new QTableWidgetItem(swatch(k), QStringLiteral("%1: %2").arg(k).arg(text));
     pairs_->setItem(static_cast<int>(k), 0, cell);
     pairs_->setItem(static_cast<int>(k), 1, new QTableWidgetItem(count(pairs.counts[k])));

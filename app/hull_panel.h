@@ -1,8 +1,8 @@
 // The Hull Extraction panel: for the selected mesh, the boundary, the region interfaces or both;
 // the report of `amesh hull --json` (faces, vertices, components, Euler characteristic and genus,
 // closed and manifold, area, enclosed volume against the cells' volume), computed in the
-// background as the choice changes (while the panel is shown); the region pairs with their colours (the view colours the
-// created hull by pair); Create hull adds the hull to the document (undoable).
+// background as the choice changes (while the panel is shown); the region pairs with their colours (the view colours
+// the created hull by pair); Create hull adds the hull to the document (undoable).
 #pragma once
 
 #include <QWidget>

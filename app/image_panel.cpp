@@ -35,7 +35,8 @@ QIcon swatch(const image::IgnoreLayer& layer) {
   pixmap.fill(Qt::transparent);
   QPainter p(&pixmap);
   p.setPen(Qt::black);
-  p.setBrush(QColor(static_cast<int>(layer.colour[0]), static_cast<int>(layer.colour[1]), static_cast<int>(layer.colour[2])));
+  p.setBrush(
+      QColor(static_cast<int>(layer.colour[0]), static_cast<int>(layer.colour[1]), static_cast<int>(layer.colour[2])));
   p.drawRect(1, 1, 13, 13);
   return QIcon(pixmap);
 }
@@ -46,7 +47,12 @@ QString count(std::size_t v) { return QLocale(QLocale::English).toString(static_
 }  // namespace
 
 ImagePanel::ImagePanel(Document* document, Operations* operations, Scene* scene, QWidget* parent)
-    : QWidget(parent), doc_(document), ops_(operations), scene_(scene), preview_jobs_(new JobRunner(this)), curve_jobs_(new JobRunner(this)) {
+    : QWidget(parent),
+      doc_(document),
+      ops_(operations),
+      scene_(scene),
+      preview_jobs_(new JobRunner(this)),
+      curve_jobs_(new JobRunner(this)) {
   build();
   connect(ops_, &Operations::image_meshed, this, [this](ItemId image, const image::ImageMeshReport& report) {
     if (image != item_) return;
@@ -66,7 +72,8 @@ ImagePanel::ImagePanel(Document* document, Operations* operations, Scene* scene,
       run_preview();
     }
   });
-  connect(preview_jobs_, &JobRunner::failed, this, [this](const QString&, const QString& why) { emit message("preview: " + why); });
+  connect(preview_jobs_, &JobRunner::failed, this,
+          [this](const QString&, const QString& why) { emit message("preview: " + why); });
   connect(curve_jobs_, &JobRunner::failed, this, [this](const QString&, const QString& why) {
     curves_label_->setText("Curves failed: " + why);
     curves_->setEnabled(true);
@@ -93,8 +100,9 @@ void ImagePanel::build() {
   strategy_ = new QComboBox(this);
   strategy_->addItem("threshold (thesis)", "threshold");
   strategy_->addItem("error-driven", "error");
-  strategy_->setToolTip("Threshold: every pixel whose colour changes by more than the threshold (Table 5.1).\n"
-                        "Error-driven: greedy insertion up to a vertex budget or a PSNR target, least-squares colours.");
+  strategy_->setToolTip(
+      "Threshold: every pixel whose colour changes by more than the threshold (Table 5.1).\n"
+      "Error-driven: greedy insertion up to a vertex budget or a PSNR target, least-squares colours.");
   form->addRow("Strategy", strategy_);
   target_ = new QComboBox(this);
   target_->addItem("vertex budget", "budget");
@@ -200,7 +208,9 @@ void ImagePanel::build() {
   colours_->addItem("auto", "auto");
   colours_->addItem("sampled", "sampled");
   colours_->addItem("fitted (least squares)", "fitted");
-  colours_->setToolTip("Auto: sampled for the threshold strategy, fitted for the error-driven one.\nSampled: the image's colour at each vertex.\nFitted: the vertex colours whose interpolation is closest to the image.");
+  colours_->setToolTip(
+      "Auto: sampled for the threshold strategy, fitted for the error-driven one.\nSampled: the image's colour at each "
+      "vertex.\nFitted: the vertex colours whose interpolation is closest to the image.");
   rf->addRow("Vertex colours", colours_);
   engine_ = new QComboBox(this);
   for (const std::string& name : engines::engine_names()) {
@@ -234,7 +244,8 @@ void ImagePanel::build() {
   auto* curve_row = new QHBoxLayout;
   curves_ = new QPushButton("Compute curves", charts_);
   curves_->setToolTip("Mesh the image at several thresholds and vertex budgets (in the background)");
-  curves_label_ = new QLabel("Both strategies' PSNR over vertices for the selected image: press Compute curves.", charts_);
+  curves_label_ =
+      new QLabel("Both strategies' PSNR over vertices for the selected image: press Compute curves.", charts_);
   curves_label_->setWordWrap(true);
   curve_row->addWidget(curves_);
   curve_row->addWidget(curves_label_, 1);
@@ -309,14 +320,18 @@ void ImagePanel::build() {
       p.psnr_db = 0;
     }
     ops_->set_image_params(item_, p);
-    emit message(series == 0 ? QStringLiteral("Threshold %1 % from the rate-distortion chart").arg(number(point.parameter))
-                             : QStringLiteral("Vertex budget %1 from the rate-distortion chart").arg(count(p.vertices)));
+    emit message(series == 0
+                     ? QStringLiteral("Threshold %1 % from the rate-distortion chart").arg(number(point.parameter))
+                     : QStringLiteral("Vertex budget %1 from the rate-distortion chart").arg(count(p.vertices)));
   });
-  for (QSpinBox* spin : {thinning_, classes_}) connect(spin, qOverload<int>(&QSpinBox::valueChanged), this, [this] { push_params(); });
+  for (QSpinBox* spin : {thinning_, classes_})
+    connect(spin, qOverload<int>(&QSpinBox::valueChanged), this, [this] { push_params(); });
   for (QDoubleSpinBox* spin : {min_angle_, max_area_, layer_tolerance_})
     connect(spin, qOverload<double>(&QDoubleSpinBox::valueChanged), this, [this] { push_params(); });
-  for (QCheckBox* check : {transparent_, auto_background_}) connect(check, &QCheckBox::toggled, this, [this] { push_params(); });
-  for (QComboBox* combo : {mode_, engine_}) connect(combo, qOverload<int>(&QComboBox::currentIndexChanged), this, [this] { push_params(); });
+  for (QCheckBox* check : {transparent_, auto_background_})
+    connect(check, &QCheckBox::toggled, this, [this] { push_params(); });
+  for (QComboBox* combo : {mode_, engine_})
+    connect(combo, qOverload<int>(&QComboBox::currentIndexChanged), this, [this] { push_params(); });
   connect(layers_, &QListWidget::currentRowChanged, this, [this](int row) {
     const Item* item = doc_->find(item_);
     const bool valid = item && row >= 0 && row < static_cast<int>(item->params.layers.ignore.size());
@@ -330,8 +345,10 @@ void ImagePanel::build() {
     const QColor c = QColorDialog::getColor(Qt::white, this, "Colour to ignore", QColorDialog::ShowAlphaChannel);
     if (!c.isValid() || !doc_->find(item_)) return;
     image::ImageMeshParams p = params_from_widgets();
-    p.layers.ignore.push_back({{static_cast<float>(c.red()), static_cast<float>(c.green()), static_cast<float>(c.blue()), static_cast<float>(c.alpha())},
-                               c.alpha() != 255, eyedropper_tolerance});
+    p.layers.ignore.push_back({{static_cast<float>(c.red()), static_cast<float>(c.green()),
+                                static_cast<float>(c.blue()), static_cast<float>(c.alpha())},
+                               c.alpha() != 255,
+                               eyedropper_tolerance});
     ops_->set_image_params(item_, p);
   });
   connect(remove_layer_, &QPushButton::clicked, this, [this] {
@@ -385,7 +402,10 @@ void ImagePanel::set_item(ItemId id) {
 void ImagePanel::load_from_item() {
   const Item* item = doc_->find(item_);
   if (!item || !item->image) return;
-  title_->setText(QStringLiteral("<b>%1</b>: %2 x %3 pixels").arg(item->name.toHtmlEscaped()).arg(item->image->width).arg(item->image->height));
+  title_->setText(QStringLiteral("<b>%1</b>: %2 x %3 pixels")
+                      .arg(item->name.toHtmlEscaped())
+                      .arg(item->image->width)
+                      .arg(item->image->height));
   if (pipeline_item_ != item_) {
     pipeline_ = std::make_unique<image::ImagePipeline>(*item->image);
     pipeline_->set_insertion_time_limit(0.1);  // the overlay's greedy insertion, in slices
@@ -429,19 +449,19 @@ void ImagePanel::set_min_budget(std::size_t vertices) {
   loading_ = was;
   // A budget the spin box had to raise goes to the document too (after this update, not inside it).
   const Item* item = doc_->find(item_);
-  if (budget_spin_->value() != before && item && item->params.strategy == image::Strategy::Error && item->params.vertices > 0 &&
-      item->params.vertices < min_budget_)
+  if (budget_spin_->value() != before && item && item->params.strategy == image::Strategy::Error &&
+      item->params.vertices > 0 && item->params.vertices < min_budget_)
     QTimer::singleShot(0, this, [this] { push_params(); });
 }
 
 void ImagePanel::update_strategy_rows() {
   const bool error = strategy_->currentData().toString() == "error";
   const bool budget = target_->currentData().toString() == "budget";
-  importance_form_->setRowVisible(1, error);            // target
-  importance_form_->setRowVisible(2, error && budget);  // vertices
-  importance_form_->setRowVisible(3, error && !budget); // PSNR
-  importance_form_->setRowVisible(4, !error);           // threshold
-  importance_form_->setRowVisible(5, !error);           // thinning
+  importance_form_->setRowVisible(1, error);             // target
+  importance_form_->setRowVisible(2, error && budget);   // vertices
+  importance_form_->setRowVisible(3, error && !budget);  // PSNR
+  importance_form_->setRowVisible(4, !error);            // threshold
+  importance_form_->setRowVisible(5, !error);            // thinning
 }
 
 image::ImageMeshParams ImagePanel::params_from_widgets() const {
@@ -457,7 +477,8 @@ image::ImageMeshParams ImagePanel::params_from_widgets() const {
   p.layers.ignore_transparent = transparent_->isChecked();
   p.layers.auto_background = auto_background_->isChecked();
   const int row = layers_->currentRow();
-  if (row >= 0 && row < static_cast<int>(p.layers.ignore.size())) p.layers.ignore[static_cast<std::size_t>(row)].tolerance_percent = layer_tolerance_->value();
+  if (row >= 0 && row < static_cast<int>(p.layers.ignore.size()))
+    p.layers.ignore[static_cast<std::size_t>(row)].tolerance_percent = layer_tolerance_->value();
   p.remesh.mode = mode_->currentData().toString() == "holes" ? image::FillMode::Holes : image::FillMode::Fill;
   p.remesh.min_angle = min_angle_->value();
   p.remesh.max_area = max_area_->value();
@@ -493,7 +514,8 @@ void ImagePanel::widgets_from_params(const image::ImageMeshParams& p) {
 void ImagePanel::update_layers_list(const image::ImageMeshParams& p) {
   const int row = layers_->currentRow();
   layers_->clear();
-  for (const image::IgnoreLayer& layer : p.layers.ignore) layers_->addItem(new QListWidgetItem(swatch(layer), QString::fromStdString(image::format_ignore_layer(layer))));
+  for (const image::IgnoreLayer& layer : p.layers.ignore)
+    layers_->addItem(new QListWidgetItem(swatch(layer), QString::fromStdString(image::format_ignore_layer(layer))));
   if (row >= 0 && row < layers_->count()) layers_->setCurrentRow(row);
   const bool selected = layers_->currentRow() >= 0 && layers_->currentRow() < static_cast<int>(p.layers.ignore.size());
   if (selected) {
@@ -540,9 +562,12 @@ void ImagePanel::refresh_overlay() {
     // the preview makes: the overlay shows the preview's vertices when it arrives (none until then).
     if (error && (item->params.remesh.min_angle > 0 || item->params.remesh.max_area > 0)) {
       scene_->clear_overlay();
-      QString text = item->params.vertices ? QStringLiteral("at most %1 vertices with Steiner points, ").arg(count(item->params.vertices)) : QString();
-      text += live_->isChecked() ? QStringLiteral("pixels chosen on the quality mesh (the dots: the preview's vertices)")
-                                 : QStringLiteral("pixels chosen on the quality mesh (turn on the live preview to see them)");
+      QString text = item->params.vertices
+                         ? QStringLiteral("at most %1 vertices with Steiner points, ").arg(count(item->params.vertices))
+                         : QString();
+      text += live_->isChecked()
+                  ? QStringLiteral("pixels chosen on the quality mesh (the dots: the preview's vertices)")
+                  : QStringLiteral("pixels chosen on the quality mesh (turn on the live preview to see them)");
       important_label_->setText(text);
       return;
     }
@@ -551,7 +576,8 @@ void ImagePanel::refresh_overlay() {
     double running = 0;
     if (error) {
       image::GreedyInserter& greedy = pipeline_->greedy(item->params);
-      vertices = item->params.vertices ? std::min(item->params.vertices, greedy.vertex_count()) : greedy.prefix_reaching(item->params.psnr_db);
+      vertices = item->params.vertices ? std::min(item->params.vertices, greedy.vertex_count())
+                                       : greedy.prefix_reaching(item->params.psnr_db);
       boundary = greedy.initial_count();
       running = greedy.running_psnr(vertices);
       important_ = thinned_ = vertices;
@@ -569,13 +595,16 @@ void ImagePanel::refresh_overlay() {
     // A long insertion goes on in slices between events: the overlay grows, the window stays live.
     if (pipeline_->insertion_pending()) schedule_overlay();
     if (error && pipeline_->insertion_pending()) {
-      important_label_->setText(QStringLiteral("inserting... %1 vertices so far (%2 boundary)").arg(count(pipeline_->greedy(item->params).vertex_count()), count(boundary)));
+      important_label_->setText(QStringLiteral("inserting... %1 vertices so far (%2 boundary)")
+                                    .arg(count(pipeline_->greedy(item->params).vertex_count()), count(boundary)));
     } else if (error) {
       important_label_->setText(QStringLiteral("%1 vertices (%2 boundary), %3 sampled (%4 ms)")
                                     .arg(count(vertices), count(boundary),
-                                         std::isfinite(running) ? number(running, 2) + " dB" : QStringLiteral("exact"), number(overlay_ms_, 1)));
+                                         std::isfinite(running) ? number(running, 2) + " dB" : QStringLiteral("exact"),
+                                         number(overlay_ms_, 1)));
     } else {
-      important_label_->setText(QStringLiteral("%1 important, %2 after thinning (%3 ms)").arg(count(important_), count(thinned_), number(overlay_ms_, 1)));
+      important_label_->setText(QStringLiteral("%1 important, %2 after thinning (%3 ms)")
+                                    .arg(count(important_), count(thinned_), number(overlay_ms_, 1)));
     }
   } catch (const std::exception& e) {
     important_label_->setText(QString::fromUtf8(e.what()));
@@ -616,30 +645,32 @@ void ImagePanel::run_preview() {
   const std::size_t before = pipeline_->important_before();
   auto picture = item->image;
   const ItemId id = item_;
-  preview_jobs_->start("preview", [this, picture, domain, mask, params, id, before, error](Progress& progress) -> JobRunner::Apply {
-    std::shared_ptr<image::ImageMeshResult> result;
-    bool quality = false;  // under quality bounds the overlay shows the preview's vertices
-    if (error) {
-      // The error strategy's mesh is its own triangulation (flips) or the PSNR search's: a greedy
-      // run of its own here (the panel's inserter serves the overlay on the GUI thread), so the
-      // preview is exactly what Create mesh makes.
-      image::ImagePipeline own(*picture);
-      result = std::make_shared<image::ImageMeshResult>(own.run(params, nullptr, &progress));
-      quality = result->report.quality_insertion;
-    } else {
-      result = std::make_shared<image::ImageMeshResult>(image::remesh_image(*picture, *domain, *mask, params, nullptr, &progress));
-      result->report.important_before = before;
-    }
-    return [this, result, id, quality] {
-      if (id != item_) return;
-      preview_ = result->report;
-      has_preview_ = true;
-      show_report(preview_);
-      // (The polish moves vertices off the chosen pixels, and Steiner points are vertices too.)
-      if (quality && show_overlay_->isChecked()) scene_->set_overlay_points(id, result->mesh.points);
-      if (live_->isChecked()) scene_->set_preview(id, std::make_shared<const Mesh>(std::move(result->mesh)));
-    };
-  });
+  preview_jobs_->start(
+      "preview", [this, picture, domain, mask, params, id, before, error](Progress& progress) -> JobRunner::Apply {
+        std::shared_ptr<image::ImageMeshResult> result;
+        bool quality = false;  // under quality bounds the overlay shows the preview's vertices
+        if (error) {
+          // The error strategy's mesh is its own triangulation (flips) or the PSNR search's: a greedy
+          // run of its own here (the panel's inserter serves the overlay on the GUI thread), so the
+          // preview is exactly what Create mesh makes.
+          image::ImagePipeline own(*picture);
+          result = std::make_shared<image::ImageMeshResult>(own.run(params, nullptr, &progress));
+          quality = result->report.quality_insertion;
+        } else {
+          result = std::make_shared<image::ImageMeshResult>(
+              image::remesh_image(*picture, *domain, *mask, params, nullptr, &progress));
+          result->report.important_before = before;
+        }
+        return [this, result, id, quality] {
+          if (id != item_) return;
+          preview_ = result->report;
+          has_preview_ = true;
+          show_report(preview_);
+          // (The polish moves vertices off the chosen pixels, and Steiner points are vertices too.)
+          if (quality && show_overlay_->isChecked()) scene_->set_overlay_points(id, result->mesh.points);
+          if (live_->isChecked()) scene_->set_preview(id, std::make_shared<const Mesh>(std::move(result->mesh)));
+        };
+      });
 }
 
 void ImagePanel::create_mesh() {
@@ -648,33 +679,42 @@ void ImagePanel::create_mesh() {
 
 void ImagePanel::show_report(const image::ImageMeshReport& r) {
   const bool error = r.strategy == image::Strategy::Error;
-  const QString strategy = !error ? QStringLiteral("threshold")
-                           : r.budget ? QStringLiteral("error-driven, budget %1 vertices%2").arg(count(r.budget), r.quality_insertion ? " with Steiner points" : "")
-                                      : QStringLiteral("error-driven, target %1 dB (%2 meshes searched)").arg(number(r.psnr_target, 1)).arg(r.search_meshes);
-  const QString chosen = !error ? QStringLiteral("%1, %2 after thinning").arg(count(r.important_before), count(r.important_after))
-                         : r.quality_insertion
-                             ? QStringLiteral("%1 (%2 on the boundary; chosen on the quality mesh, %3 meshes made)")
-                                   .arg(count(r.important_before), count(r.greedy_initial), count(r.search_meshes))
-                             : QStringLiteral("%1 (%2 on the boundary; greedy with sampled colours %3 dB)")
-                                   .arg(count(r.important_before), count(r.greedy_initial), number(r.greedy_psnr, 2));
+  const QString strategy = !error     ? QStringLiteral("threshold")
+                           : r.budget ? QStringLiteral("error-driven, budget %1 vertices%2")
+                                            .arg(count(r.budget), r.quality_insertion ? " with Steiner points" : "")
+                                      : QStringLiteral("error-driven, target %1 dB (%2 meshes searched)")
+                                            .arg(number(r.psnr_target, 1))
+                                            .arg(r.search_meshes);
+  const QString chosen =
+      !error ? QStringLiteral("%1, %2 after thinning").arg(count(r.important_before), count(r.important_after))
+      : r.quality_insertion ? QStringLiteral("%1 (%2 on the boundary; chosen on the quality mesh, %3 meshes made)")
+                                  .arg(count(r.important_before), count(r.greedy_initial), count(r.search_meshes))
+                            : QStringLiteral("%1 (%2 on the boundary; greedy with sampled colours %3 dB)")
+                                  .arg(count(r.important_before), count(r.greedy_initial), number(r.greedy_psnr, 2));
   const std::vector<std::pair<QString, QString>> rows = {
       {"Strategy", strategy},
-      {"Pixels", QStringLiteral("%1 (%2 x %3), %4 kept").arg(count(r.pixels)).arg(r.width).arg(r.height).arg(count(r.kept_pixels))},
+      {"Pixels", QStringLiteral("%1 (%2 x %3), %4 kept")
+                     .arg(count(r.pixels))
+                     .arg(r.width)
+                     .arg(r.height)
+                     .arg(count(r.kept_pixels))},
       {error ? "Chosen pixels" : "Important vertices", chosen},
-      {"Engine input", QStringLiteral("%1 points, %2 boundary segments").arg(count(r.input_points), count(r.constraints))},
+      {"Engine input",
+       QStringLiteral("%1 points, %2 boundary segments").arg(count(r.input_points), count(r.constraints))},
       {"Vertices", count(r.vertices)},
       {"Triangles", count(r.triangles)},
       {"Steiner points", count(r.steiner_points)},
       {"Minimum angle", number(r.min_angle, 2) + " deg"},
-      {"PSNR", (std::isfinite(r.fidelity.psnr_db) ? number(r.fidelity.psnr_db, 2) + " dB" : QStringLiteral("exact")) + ", " +
-                   QString::fromUtf8(image::vertex_colours_name(r.colours).data()) + " colours"},
+      {"PSNR", (std::isfinite(r.fidelity.psnr_db) ? number(r.fidelity.psnr_db, 2) + " dB" : QStringLiteral("exact")) +
+                   ", " + QString::fromUtf8(image::vertex_colours_name(r.colours).data()) + " colours"},
       {"Compression", number(r.compression, 1) + " pixels per vertex"},
-      {"Time", error ? QStringLiteral("classify %1, insertion %2, remesh %3, colours %4 ms")
-                           .arg(number(1000 * r.times.classify), number(1000 * r.times.importance), number(1000 * r.times.remesh),
-                                number(1000 * r.times.colour))
-                     : QStringLiteral("classify %1, mask %2, thinning %3, remesh %4, colours %5 ms")
-                           .arg(number(1000 * r.times.classify), number(1000 * r.times.importance), number(1000 * r.times.thinning),
-                                number(1000 * r.times.remesh), number(1000 * r.times.colour))},
+      {"Time",
+       error ? QStringLiteral("classify %1, insertion %2, remesh %3, colours %4 ms")
+                   .arg(number(1000 * r.times.classify), number(1000 * r.times.importance),
+                        number(1000 * r.times.remesh), number(1000 * r.times.colour))
+             : QStringLiteral("classify %1, mask %2, thinning %3, remesh %4, colours %5 ms")
+                   .arg(number(1000 * r.times.classify), number(1000 * r.times.importance),
+                        number(1000 * r.times.thinning), number(1000 * r.times.remesh), number(1000 * r.times.colour))},
   };
   report_->setRowCount(static_cast<int>(rows.size()));
   for (std::size_t i = 0; i < rows.size(); ++i) {
@@ -685,7 +725,8 @@ void ImagePanel::show_report(const image::ImageMeshReport& r) {
   rate_chart_->set_current(static_cast<double>(r.vertices), r.fidelity.psnr_db);
   if (const Item* item = doc_->find(item_); item && curves_params_) {
     const image::ImageMeshParams& c = *curves_params_;
-    const bool same = c.layers == item->params.layers && c.remesh.mode == item->params.remesh.mode && c.remesh.min_angle == item->params.remesh.min_angle &&
+    const bool same = c.layers == item->params.layers && c.remesh.mode == item->params.remesh.mode &&
+                      c.remesh.min_angle == item->params.remesh.min_angle &&
                       c.remesh.colours == item->params.remesh.colours;
     if (!same) curves_label_->setText("The curves are for other layers, mode, angle or colours: Compute curves again.");
   }
@@ -737,7 +778,8 @@ void ImagePanel::compute_curves() {
       e.vertices = static_cast<std::size_t>(std::llround(lo * std::pow(hi / lo, k / (budgets - 1.0))));
       Progress part = next("budget " + std::to_string(e.vertices));
       const image::ImageMeshResult r = local.run(e, nullptr, &part);
-      er->push_back({static_cast<double>(r.report.vertices), r.report.fidelity.psnr_db, static_cast<double>(e.vertices)});
+      er->push_back(
+          {static_cast<double>(r.report.vertices), r.report.fidelity.psnr_db, static_cast<double>(e.vertices)});
       if (r.report.vertices < e.vertices) break;  // exact: larger budgets add nothing
     }
     const double seconds = static_cast<double>(timer.elapsed()) / 1000.0;
@@ -750,7 +792,9 @@ void ImagePanel::compute_curves() {
       rate_chart_->set_curves(*th, *er);
       curves_item_ = id;
       curves_params_ = params;
-      curves_label_->setText(QStringLiteral("%1 meshes in %2 s, for these layers, mode and colours").arg(th->size() + er->size()).arg(number(seconds, 1)));
+      curves_label_->setText(QStringLiteral("%1 meshes in %2 s, for these layers, mode and colours")
+                                 .arg(th->size() + er->size())
+                                 .arg(number(seconds, 1)));
     };
   });
 }
@@ -771,7 +815,10 @@ void ImagePanel::pick_colour_at(double x, double y) {
   const image::Rgba c = item->image->at(px, row);
   p.layers.ignore.push_back({c, true, eyedropper_tolerance});
   ops_->set_image_params(item_, p);
-  emit message(QStringLiteral("Ignoring %1 (pixel %2, %3)").arg(QString::fromStdString(image::format_ignore_layer(p.layers.ignore.back()))).arg(px).arg(row));
+  emit message(QStringLiteral("Ignoring %1 (pixel %2, %3)")
+                   .arg(QString::fromStdString(image::format_ignore_layer(p.layers.ignore.back())))
+                   .arg(px)
+                   .arg(row));
 }
 
 }  // namespace amesh::app

@@ -10,7 +10,8 @@
 
 namespace amesh::app {
 
-JobStatus::JobStatus(JobRunner* jobs, QStatusBar* bar, ErrorReport on_failure, QObject* parent) : QObject(parent), jobs_(jobs), bar_(bar) {
+JobStatus::JobStatus(JobRunner* jobs, QStatusBar* bar, ErrorReport on_failure, QObject* parent)
+    : QObject(parent), jobs_(jobs), bar_(bar) {
   label_ = new QLabel(bar);
   progress_ = new QProgressBar(bar);
   progress_->setMaximumWidth(200);
@@ -53,8 +54,10 @@ JobStatus::JobStatus(JobRunner* jobs, QStatusBar* bar, ErrorReport on_failure, Q
     warnings_.clear();
     bar_->showMessage(text, warned ? 20000 : 8000);
   });
-  connect(jobs_, &JobRunner::cancelled, this, [this](const QString& title) { bar_->showMessage(title + ": cancelled; the document is unchanged", 8000); });
-  connect(jobs_, &JobRunner::failed, this, [on_failure](const QString& title, const QString& why) { on_failure(title, why); });
+  connect(jobs_, &JobRunner::cancelled, this,
+          [this](const QString& title) { bar_->showMessage(title + ": cancelled; the document is unchanged", 8000); });
+  connect(jobs_, &JobRunner::failed, this,
+          [on_failure](const QString& title, const QString& why) { on_failure(title, why); });
 }
 
 }  // namespace amesh::app

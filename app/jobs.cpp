@@ -8,6 +8,22 @@
 
 namespace amesh::app {
 
+QString remedy_advice(Remedy remedy) {
+  switch (remedy) {
+    case Remedy::None:
+      return {};
+    case Remedy::RaiseCellBudget:
+      return QStringLiteral(" (loosen the bounds: a larger size bound or smaller angle bounds)");
+    case Remedy::PlainDelaunay:
+      return QStringLiteral(" (the input needs facets; `amesh mesh --delaunay` triangulates its points alone)");
+    case Remedy::ColourByQuality:
+      return QStringLiteral(" (choose View > Colour By > Quality)");
+    case Remedy::TetrahedraliseB:
+      return QStringLiteral(" (tetrahedralise B first with Mesh > Remesh with Engine, or choose the overlap mode)");
+  }
+  return {};
+}
+
 JobRunner::JobRunner(QObject* parent) : QObject(parent), watcher_(new QFutureWatcher<Outcome>(this)) {
   qRegisterMetaType<std::shared_ptr<const amesh::Mesh>>("std::shared_ptr<const amesh::Mesh>");
   connect(watcher_, &QFutureWatcher<Outcome>::finished, this, &JobRunner::on_finished);
@@ -61,6 +77,8 @@ bool JobRunner::start(const QString& title, Work work) {
       o.cancelled = true;
     } catch (const std::bad_alloc&) {
       o.error = QStringLiteral("out of memory");
+    } catch (const Error& e) {
+      o.error = QString::fromUtf8(e.what()) + remedy_advice(e.remedy());
     } catch (const std::exception& e) {
       o.error = QString::fromUtf8(e.what());
     } catch (...) {

@@ -14,10 +14,15 @@
 #include <functional>
 #include <memory>
 
+#include "core/errors.h"
 #include "core/mesh.h"
 #include "core/progress.h"
 
 namespace amesh::app {
+
+// The core's remedy for an error in the studio's terms (menus and dialogs), with a leading space
+// and parentheses, or empty.
+QString remedy_advice(Remedy remedy);
 
 class JobRunner : public QObject {
   Q_OBJECT

@@ -1,6 +1,7 @@
 // amesh-studio [FILES...]: the desktop application. Options for scripted use (the README's run
 // command, the screenshots in docs/): --create-mesh meshes the first image with its parameters,
-// --threshold, --vertices, --psnr, --panel, --colour-by, --clip, --highlight-classes, --worst, --remesh, --hull, --size,
+// --threshold, --vertices, --psnr, --panel, --colour-by, --clip, --highlight-classes, --worst, --remesh, --hull,
+// --size,
 // --screenshot. Every step calls an operation or a QAction, as the menus do.
 #include <QApplication>
 #include <QCoreApplication>
@@ -123,8 +124,8 @@ int main(int argc, char** argv) {
       if (std::string(name) == "threshold") ok = ok || value(name).toDouble() == 0.0;
     }
     if (!ok) {
-      std::fprintf(stderr, "amesh-studio: --%s needs a positive number%s, not '%s'\n", name, std::string(name) == "vertices" ? " (whole)" : "",
-                   qPrintable(value(name)));
+      std::fprintf(stderr, "amesh-studio: --%s needs a positive number%s, not '%s'\n", name,
+                   std::string(name) == "vertices" ? " (whole)" : "", qPrintable(value(name)));
       return 1;
     }
   }
@@ -142,7 +143,8 @@ int main(int argc, char** argv) {
   window->show();
 
   std::vector<std::function<void()>> steps;
-  for (const QString& file : parser.positionalArguments()) steps.push_back([window, file] { window->operations()->open_file(file); });
+  for (const QString& file : parser.positionalArguments())
+    steps.push_back([window, file] { window->operations()->open_file(file); });
   auto first_image = [window]() -> amesh::app::ItemId {
     for (const auto& item : window->document()->items())
       if (item.kind == amesh::app::ItemKind::Image) return item.id;
@@ -184,7 +186,9 @@ int main(int argc, char** argv) {
   if (option("hull")) {
     steps.push_back([=] {
       const QString v = value("hull");
-      const auto s = v == "interfaces" ? amesh::app::HullSelection::Interfaces : v == "both" ? amesh::app::HullSelection::Both : amesh::app::HullSelection::Boundary;
+      const auto s = v == "interfaces" ? amesh::app::HullSelection::Interfaces
+                     : v == "both"     ? amesh::app::HullSelection::Both
+                                       : amesh::app::HullSelection::Boundary;
       window->show_panel(amesh::app::Panel::Hull);
       window->hull_panel()->set_selection(s);
       window->operations()->extract_hull(window->selected_item(), s);
@@ -227,7 +231,8 @@ int main(int argc, char** argv) {
       for (const QString& part : parts) {
         const int n = part.toInt();
         if (n >= 1 && n <= static_cast<int>(items.size()))
-          selection->select(window->document()->index_of(items[static_cast<std::size_t>(n - 1)].id), QItemSelectionModel::Select | QItemSelectionModel::Rows);
+          selection->select(window->document()->index_of(items[static_cast<std::size_t>(n - 1)].id),
+                            QItemSelectionModel::Select | QItemSelectionModel::Rows);
       }
       window->action("compare")->trigger();
     });
@@ -243,7 +248,9 @@ int main(int argc, char** argv) {
   if (option("panel")) {
     steps.push_back([=] {
       const QString p = value("panel");
-      window->show_panel(p == "quality" ? amesh::app::Panel::Quality : p == "hull" ? amesh::app::Panel::Hull : amesh::app::Panel::Image);
+      window->show_panel(p == "quality" ? amesh::app::Panel::Quality
+                         : p == "hull"  ? amesh::app::Panel::Hull
+                                        : amesh::app::Panel::Image);
     });
   }
   if (option("screenshot")) {
@@ -257,7 +264,8 @@ int main(int argc, char** argv) {
           std::fprintf(stderr, "amesh-studio: cannot write %s\n", path.toLocal8Bit().constData());
         }
         std::fflush(stdout);
-        if (!window->last_error().isEmpty()) std::fprintf(stderr, "amesh-studio: %s\n", window->last_error().toLocal8Bit().constData());
+        if (!window->last_error().isEmpty())
+          std::fprintf(stderr, "amesh-studio: %s\n", window->last_error().toLocal8Bit().constData());
         if (and_quit) window->close();
       });
     });

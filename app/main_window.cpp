@@ -70,13 +70,18 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
 
   connect(tree_->selectionModel(), &QItemSelectionModel::selectionChanged, this, [this] { on_selection_changed(); });
   std::vector<QAction*> view_keys;
-  for (const char* name : {"reset_camera", "view_pX", "view_mX", "view_pY", "view_mY", "view_pZ", "view_mZ", "worst", "collide"}) view_keys.push_back(action(name));
+  for (const char* name :
+       {"reset_camera", "view_pX", "view_mX", "view_pY", "view_mY", "view_pZ", "view_mZ", "worst", "collide"})
+    view_keys.push_back(action(name));
   give_shortcuts_priority(tree_, view_keys);
-  for (auto* source : {static_cast<QObject*>(image_panel_), static_cast<QObject*>(quality_panel_), static_cast<QObject*>(ops_), static_cast<QObject*>(refine_panel_)})
+  for (auto* source : {static_cast<QObject*>(image_panel_), static_cast<QObject*>(quality_panel_),
+                       static_cast<QObject*>(ops_), static_cast<QObject*>(refine_panel_)})
     connect(source, SIGNAL(message(QString)), statusBar(), SLOT(showMessage(QString)));
   connect(ops_, &Operations::error, this, &MainWindow::show_error);
-  connect(refine_panel_, &RefinePanel::charts_wanted, this, [this] { charts_->setCurrentWidget(refine_panel_->charts()); });
-  connect(image_panel_, &ImagePanel::charts_wanted, this, [this] { charts_->setCurrentWidget(image_panel_->charts()); });
+  connect(refine_panel_, &RefinePanel::charts_wanted, this,
+          [this] { charts_->setCurrentWidget(refine_panel_->charts()); });
+  connect(image_panel_, &ImagePanel::charts_wanted, this,
+          [this] { charts_->setCurrentWidget(image_panel_->charts()); });
   connect(ops_, &Operations::engine_warnings, this, [this](const QString& w) { job_status_->set_warnings(w); });
   connect(ops_, &Operations::opened, this, [this](const QString& path) { recent_->add(path); });
   // A hull with interfaces is coloured by its region pairs (the Hull panel lists them).
@@ -132,7 +137,8 @@ QAction* MainWindow::action(const QString& name) const {
 
 void MainWindow::build_status_bar() {
   pointer_ = new PointerReadout(viewport_, scene_, image_panel_, quality_panel_, statusBar(), this);
-  job_status_ = new JobStatus(jobs_, statusBar(), [this](const QString& title, const QString& why) { show_error(title, why); }, this);
+  job_status_ = new JobStatus(
+      jobs_, statusBar(), [this](const QString& title, const QString& why) { show_error(title, why); }, this);
 }
 
 void MainWindow::restore_settings() {
@@ -150,7 +156,8 @@ void MainWindow::restore_settings() {
   if (s.value("image/strategy").toString() == "error") d.strategy = image::Strategy::Error;
   d.vertices = s.value("image/vertices", 0).toULongLong();
   d.psnr_db = s.value("image/psnr", 0.0).toDouble();
-  if (d.strategy == image::Strategy::Error && (d.vertices > 0) == (d.psnr_db > 0)) d.strategy = image::Strategy::Threshold;  // inconsistent settings
+  if (d.strategy == image::Strategy::Error && (d.vertices > 0) == (d.psnr_db > 0))
+    d.strategy = image::Strategy::Threshold;  // inconsistent settings
   if (s.contains("image/colours")) {
     try {
       d.remesh.colours = image::parse_vertex_colours(s.value("image/colours").toString().toStdString());
@@ -167,10 +174,12 @@ void MainWindow::closeEvent(QCloseEvent* event) {
   if (preferences_.confirm_quit && !unsaved.empty()) {
     QStringList names;
     for (ItemId id : unsaved) names << doc_.find(id)->name;
-    const auto answer = QMessageBox::question(this, "Quit", QStringLiteral("%1 result(s) made in this session were not exported:\n%2\n\nQuit anyway?")
-                                                                .arg(unsaved.size())
-                                                                .arg(names.mid(0, 8).join("\n")),
-                                              QMessageBox::Discard | QMessageBox::Cancel, QMessageBox::Cancel);
+    const auto answer =
+        QMessageBox::question(this, "Quit",
+                              QStringLiteral("%1 result(s) made in this session were not exported:\n%2\n\nQuit anyway?")
+                                  .arg(unsaved.size())
+                                  .arg(names.mid(0, 8).join("\n")),
+                              QMessageBox::Discard | QMessageBox::Cancel, QMessageBox::Cancel);
     if (answer != QMessageBox::Discard) {
       event->ignore();
       return;
@@ -219,7 +228,8 @@ std::vector<ItemId> MainWindow::selected_items() const {
 
 void MainWindow::select_item(ItemId id) {
   const QModelIndex index = doc_.index_of(id);
-  if (index.isValid()) tree_->selectionModel()->setCurrentIndex(index, QItemSelectionModel::ClearAndSelect | QItemSelectionModel::Rows);
+  if (index.isValid())
+    tree_->selectionModel()->setCurrentIndex(index, QItemSelectionModel::ClearAndSelect | QItemSelectionModel::Rows);
 }
 
 void MainWindow::show_panel(Panel panel) { panels_->setCurrentIndex(static_cast<int>(panel)); }
@@ -239,14 +249,19 @@ void MainWindow::on_selection_changed() {
     const bool quality_applies = quality_panel_->item() != 0;
     const bool hull_applies = hull_panel_->item() != 0;
     const Panel now = current_panel();
-    const bool current_applies = (now == Panel::Image && image_applies) || (now == Panel::Quality && quality_applies) || (now == Panel::Hull && hull_applies) ||
+    const bool current_applies = (now == Panel::Image && image_applies) || (now == Panel::Quality && quality_applies) ||
+                                 (now == Panel::Hull && hull_applies) ||
                                  (now == Panel::Refine && refine_panel_->item() != 0);
     if (!current_applies) {
-      if (item->kind == ItemKind::Image) show_panel(Panel::Image);
-      else if (quality_applies) show_panel(Panel::Quality);
-      else if (hull_applies) show_panel(Panel::Hull);
+      if (item->kind == ItemKind::Image)
+        show_panel(Panel::Image);
+      else if (quality_applies)
+        show_panel(Panel::Quality);
+      else if (hull_applies)
+        show_panel(Panel::Hull);
     }
-    if (item->mesh && item->mesh->find_vertex_attribute("color") && scene_->colouring() == views::Colouring::Solid) action("colour_image")->setChecked(true);
+    if (item->mesh && item->mesh->find_vertex_attribute("color") && scene_->colouring() == views::Colouring::Solid)
+      action("colour_image")->setChecked(true);
   }
   update_actions();
 }
@@ -254,7 +269,8 @@ void MainWindow::on_selection_changed() {
 void MainWindow::update_actions() {
   const Item* item = doc_.find(selected_item());
   const bool mesh = item && item->mesh;
-  for (const char* name : {"export_mesh", "quality", "classify", "place"}) action(name)->setEnabled(name[0] == 'p' ? item != nullptr : mesh);
+  for (const char* name : {"export_mesh", "quality", "classify", "place"})
+    action(name)->setEnabled(name[0] == 'p' ? item != nullptr : mesh);
   action("worst")->setEnabled(quality_panel_->item() != 0);
   action("hull")->setEnabled(hull_panel_->item() != 0);
   action("refine")->setEnabled(refine_panel_->item() != 0);

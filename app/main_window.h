@@ -1,8 +1,8 @@
 // The studio's main window: builds and wires the widgets (the viewport, the Document, Panels and
 // Charts docks, menus, the status bar with the pointer readout and the running job), the panel
 // that follows the selection, drag and drop, settings. The menus are built in window_menus.cpp,
-// the dialogs behind them in window_actions.cpp. What the user does is in Operations (app/operations.h); what is drawn follows
-// the document through Scene.
+// the dialogs behind them in window_actions.cpp. What the user does is in Operations (app/operations.h); what is drawn
+// follows the document through Scene.
 #pragma once
 
 #include <QMainWindow>

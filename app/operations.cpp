@@ -83,7 +83,8 @@ HullPairs hull_pairs(const Mesh& h) {
   std::sort(out.pairs.begin(), out.pairs.end());
   out.pairs.erase(std::unique(out.pairs.begin(), out.pairs.end()), out.pairs.end());
   out.counts.assign(out.pairs.size(), 0);
-  for (const auto& k : key) ++out.counts[static_cast<std::size_t>(std::lower_bound(out.pairs.begin(), out.pairs.end(), k) - out.pairs.begin())];
+  for (const auto& k : key)
+    ++out.counts[static_cast<std::size_t>(std::lower_bound(out.pairs.begin(), out.pairs.end(), k) - out.pairs.begin())];
   return out;
 }
 
@@ -99,7 +100,8 @@ void relabel_by_pair(Mesh& h, const HullPairs& pairs) {
   h.regions = std::move(labels);
 }
 
-Operations::Operations(Document* document, JobRunner* jobs, QObject* parent) : QObject(parent), doc_(document), jobs_(jobs) {}
+Operations::Operations(Document* document, JobRunner* jobs, QObject* parent)
+    : QObject(parent), doc_(document), jobs_(jobs) {}
 
 bool Operations::start(const QString& title, JobRunner::Work work) {
   if (jobs_->start(title, std::move(work))) return true;
@@ -111,28 +113,29 @@ bool Operations::open_file(const QString& path) {
   const bool mesh = is_mesh_path(path);
   const std::string file = path.toStdString();
   const image::ImageMeshParams defaults = image_defaults;
-  return start("Opening " + QFileInfo(path).fileName(), [this, mesh, file, path, defaults](Progress& progress) -> JobRunner::Apply {
-    Item item;
-    item.name = QFileInfo(path).fileName();
-    item.source = QFileInfo(path).absoluteFilePath();
-    if (mesh) {
-      item.kind = ItemKind::Mesh;
-      Progress read = progress.part(0.0, 0.6);
-      auto m = std::make_shared<const Mesh>(io::read_mesh(file, std::nullopt, &read));
-      Progress evaluate = progress.part(0.6, 1.0);
-      item.evaluation = evaluate_mesh(*m, &evaluate);
-      item.mesh = std::move(m);
-    } else {
-      item.kind = ItemKind::Image;
-      progress.stage("reading " + item.name.toStdString());
-      item.image = std::make_shared<const image::Image>(io::read_image(file));
-      item.params = defaults;
-    }
-    return [this, item, path] {
-      const ItemId id = doc_->add_item(item, "Open " + item.name);
-      emit opened(path, id);
-    };
-  });
+  return start("Opening " + QFileInfo(path).fileName(),
+               [this, mesh, file, path, defaults](Progress& progress) -> JobRunner::Apply {
+                 Item item;
+                 item.name = QFileInfo(path).fileName();
+                 item.source = QFileInfo(path).absoluteFilePath();
+                 if (mesh) {
+                   item.kind = ItemKind::Mesh;
+                   Progress read = progress.part(0.0, 0.6);
+                   auto m = std::make_shared<const Mesh>(io::read_mesh(file, std::nullopt, &read));
+                   Progress evaluate = progress.part(0.6, 1.0);
+                   item.evaluation = evaluate_mesh(*m, &evaluate);
+                   item.mesh = std::move(m);
+                 } else {
+                   item.kind = ItemKind::Image;
+                   progress.stage("reading " + item.name.toStdString());
+                   item.image = std::make_shared<const image::Image>(io::read_image(file));
+                   item.params = defaults;
+                 }
+                 return [this, item, path] {
+                   const ItemId id = doc_->add_item(item, "Open " + item.name);
+                   emit opened(path, id);
+                 };
+               });
 }
 
 bool Operations::extract_hull(ItemId id, HullSelection selection) {
@@ -148,36 +151,43 @@ bool Operations::extract_hull(ItemId id, HullSelection selection) {
   auto mesh = item->mesh;
   const QString name = item->name;
   const HullOptions options = hull_options(selection);
-  const QString what = selection == HullSelection::Boundary ? "hull" : selection == HullSelection::Interfaces ? "region interfaces" : "hull and interfaces";
-  return start("Extracting the " + what + " of " + name, [this, mesh, id, name, options, what](Progress& progress) -> JobRunner::Apply {
-    progress.stage("finding the faces");
-    Mesh found = hull(*mesh, options);
-    if (found.cell_count() == 0) {
-      throw InvalidMeshError(name.toStdString() + (options.interfaces && !options.boundary ? ": no faces lie between two regions (it has " + std::string(mesh->has_regions() ? "one region" : "no regions") + ")"
-                                                                                          : ": the mesh is closed, it has no boundary faces"));
-    }
-    progress.check();
-    progress.set(0.7);
-    progress.stage("measuring the hull");
-    const HullReport report = hull_report(*mesh, found, options);
-    const HullPairs pairs = hull_pairs(found);
-    if (options.interfaces) relabel_by_pair(found, pairs);
-    auto faces = std::make_shared<const Mesh>(std::move(found));
-    Progress evaluate = progress.part(0.8, 1.0);
-    auto evaluation = evaluate_mesh(*faces, &evaluate);
-    return [this, faces, evaluation, id, name, what, report, pairs] {
-      Item h;
-      h.kind = ItemKind::Mesh;
-      h.parent = doc_->find(id) ? id : 0;
-      h.name = what + " of " + name;
-      h.source = "faces of " + name;
-      h.mesh = faces;
-      h.evaluation = evaluation;
-      h.derived = true;
-      const ItemId hull_id = doc_->add_item(h, "Extract " + what + " of " + name);
-      emit hull_extracted(id, hull_id, report, pairs);
-    };
-  });
+  const QString what = selection == HullSelection::Boundary     ? "hull"
+                       : selection == HullSelection::Interfaces ? "region interfaces"
+                                                                : "hull and interfaces";
+  return start(
+      "Extracting the " + what + " of " + name,
+      [this, mesh, id, name, options, what](Progress& progress) -> JobRunner::Apply {
+        progress.stage("finding the faces");
+        Mesh found = hull(*mesh, options);
+        if (found.cell_count() == 0) {
+          throw InvalidMeshError(name.toStdString() +
+                                 (options.interfaces && !options.boundary
+                                      ? ": no faces lie between two regions (it has " +
+                                            std::string(mesh->has_regions() ? "one region" : "no regions") + ")"
+                                      : ": the mesh is closed, it has no boundary faces"));
+        }
+        progress.check();
+        progress.set(0.7);
+        progress.stage("measuring the hull");
+        const HullReport report = hull_report(*mesh, found, options);
+        const HullPairs pairs = hull_pairs(found);
+        if (options.interfaces) relabel_by_pair(found, pairs);
+        auto faces = std::make_shared<const Mesh>(std::move(found));
+        Progress evaluate = progress.part(0.8, 1.0);
+        auto evaluation = evaluate_mesh(*faces, &evaluate);
+        return [this, faces, evaluation, id, name, what, report, pairs] {
+          Item h;
+          h.kind = ItemKind::Mesh;
+          h.parent = doc_->find(id) ? id : 0;
+          h.name = what + " of " + name;
+          h.source = "faces of " + name;
+          h.mesh = faces;
+          h.evaluation = evaluation;
+          h.derived = true;
+          const ItemId hull_id = doc_->add_item(h, "Extract " + what + " of " + name);
+          emit hull_extracted(id, hull_id, report, pairs);
+        };
+      });
 }
 
 bool Operations::remesh(ItemId id, const std::string& engine_name, const engines::MeshRequest& request) {
@@ -191,7 +201,8 @@ bool Operations::remesh(ItemId id, const std::string& engine_name, const engines
   return start(QStringLiteral("Remeshing %1 with %2").arg(name, q(engine_name)),
                [this, mesh, request, engine_name, id, name](Progress& progress) -> JobRunner::Apply {
                  Progress engine = progress.part(0.0, 0.9);
-                 auto result = std::make_shared<engines::MeshResult>(engines::remesh(*mesh, request, engine_name, name.toStdString(), nullptr, &engine));
+                 auto result = std::make_shared<engines::MeshResult>(
+                     engines::remesh(*mesh, request, engine_name, name.toStdString(), nullptr, &engine));
                  Progress evaluate = progress.part(0.9, 1.0);
                  auto evaluation = evaluate_mesh(result->mesh, &evaluate);
                  return [this, result, evaluation, id, name, engine_name] {
@@ -221,43 +232,48 @@ bool Operations::create_image_mesh(ItemId image_id) {
   const image::ImageMeshParams params = item->params;
   auto picture = item->image;
   const QString name = item->name;
-  return start("Image meshing " + name, [this, picture, params, image_id, name](Progress& progress) -> JobRunner::Apply {
-    Progress meshing = progress.part(0.0, 0.95);
-    auto result = std::make_shared<image::ImageMeshResult>(image::mesh_image(*picture, params, nullptr, &meshing));
-    Progress evaluate = progress.part(0.95, 1.0);
-    auto evaluation = evaluate_mesh(result->mesh, &evaluate);
-    return [this, result, evaluation, image_id, name, params] {
-      if (!doc_->find(image_id)) return;
-      Item mesh;
-      mesh.kind = ItemKind::Mesh;
-      mesh.parent = image_id;
-      if (params.strategy == image::Strategy::Error) {
-        // (Under quality bounds the budget is an upper bound: the name gives the count made.)
-        const QString target = params.vertices ? QStringLiteral("budget %1 vertices").arg(params.vertices) : QStringLiteral("%1 dB").arg(params.psnr_db);
-        mesh.name = params.vertices ? QStringLiteral("%1 mesh (%2 vertices)").arg(name).arg(result->report.vertices) : QStringLiteral("%1 mesh (%2)").arg(name, target);
-        mesh.source = QStringLiteral("image meshing of %1: error-driven, %2, %3 colours, %4")
-                          .arg(name, target, q(image::vertex_colours_name(result->report.colours)), q(image::fill_mode_name(params.remesh.mode)));
-      } else {
-        mesh.name = QStringLiteral("%1 mesh (%2 %)").arg(name).arg(params.threshold_percent);
-        mesh.source = QStringLiteral("image meshing of %1: threshold %2 %, thinning %3, %4")
-                          .arg(name)
-                          .arg(params.threshold_percent)
-                          .arg(params.thinning_iterations)
-                          .arg(q(image::fill_mode_name(params.remesh.mode)));
-      }
-      mesh.mesh = std::make_shared<const Mesh>(std::move(result->mesh));
-      mesh.evaluation = evaluation;
-      mesh.derived = true;
-      doc_->add_item(std::move(mesh), "Create image mesh");
-      emit image_meshed(image_id, result->report);
-      QStringList warnings;
-      for (const std::string& w : result->report.warnings) warnings << QString::fromStdString(w);
-      emit engine_warnings(warnings.join("; "));
-    };
-  });
+  return start(
+      "Image meshing " + name, [this, picture, params, image_id, name](Progress& progress) -> JobRunner::Apply {
+        Progress meshing = progress.part(0.0, 0.95);
+        auto result = std::make_shared<image::ImageMeshResult>(image::mesh_image(*picture, params, nullptr, &meshing));
+        Progress evaluate = progress.part(0.95, 1.0);
+        auto evaluation = evaluate_mesh(result->mesh, &evaluate);
+        return [this, result, evaluation, image_id, name, params] {
+          if (!doc_->find(image_id)) return;
+          Item mesh;
+          mesh.kind = ItemKind::Mesh;
+          mesh.parent = image_id;
+          if (params.strategy == image::Strategy::Error) {
+            // (Under quality bounds the budget is an upper bound: the name gives the count made.)
+            const QString target = params.vertices ? QStringLiteral("budget %1 vertices").arg(params.vertices)
+                                                   : QStringLiteral("%1 dB").arg(params.psnr_db);
+            mesh.name = params.vertices ? QStringLiteral("%1 mesh (%2 vertices)").arg(name).arg(result->report.vertices)
+                                        : QStringLiteral("%1 mesh (%2)").arg(name, target);
+            mesh.source = QStringLiteral("image meshing of %1: error-driven, %2, %3 colours, %4")
+                              .arg(name, target, q(image::vertex_colours_name(result->report.colours)),
+                                   q(image::fill_mode_name(params.remesh.mode)));
+          } else {
+            mesh.name = QStringLiteral("%1 mesh (%2 %)").arg(name).arg(params.threshold_percent);
+            mesh.source = QStringLiteral("image meshing of %1: threshold %2 %, thinning %3, %4")
+                              .arg(name)
+                              .arg(params.threshold_percent)
+                              .arg(params.thinning_iterations)
+                              .arg(q(image::fill_mode_name(params.remesh.mode)));
+          }
+          mesh.mesh = std::make_shared<const Mesh>(std::move(result->mesh));
+          mesh.evaluation = evaluation;
+          mesh.derived = true;
+          doc_->add_item(std::move(mesh), "Create image mesh");
+          emit image_meshed(image_id, result->report);
+          QStringList warnings;
+          for (const std::string& w : result->report.warnings) warnings << QString::fromStdString(w);
+          emit engine_warnings(warnings.join("; "));
+        };
+      });
 }
 
-bool Operations::refine_mesh(ItemId id, const refine::RefineParams& params, std::shared_ptr<const Mesh> from, bool add_result) {
+bool Operations::refine_mesh(ItemId id, const refine::RefineParams& params, std::shared_ptr<const Mesh> from,
+                             bool add_result) {
   const Item* item = doc_->find(id);
   if (!item || !item->mesh) {
     emit error("Refine", "Select a triangle or tetrahedral mesh first.");
@@ -265,51 +281,59 @@ bool Operations::refine_mesh(ItemId id, const refine::RefineParams& params, std:
   }
   const Mesh& m = from ? *from : *item->mesh;
   if (!((m.dimension == 2 && m.cell_dimension == 2) || (m.dimension == 3 && m.cell_dimension == 3))) {
-    emit error("Refine", item->name + QStringLiteral(": refinement needs triangles in the plane or tetrahedra (this mesh has %1 in R^%2).")
-                                          .arg(q(std::string(cell_kind_plural(m.cell_dimension))))
-                                          .arg(m.dimension));
+    emit error("Refine",
+               item->name +
+                   QStringLiteral(": refinement needs triangles in the plane or tetrahedra (this mesh has %1 in R^%2).")
+                       .arg(q(std::string(cell_kind_plural(m.cell_dimension))))
+                       .arg(m.dimension));
     return false;
   }
   auto mesh = from ? from : item->mesh;
   const QString name = item->name;
   refine::RefineParams p = params;
-  return start(QStringLiteral("Refining %1").arg(name), [this, mesh, p, id, name, add_result](Progress& progress) mutable -> JobRunner::Apply {
-    // Iterations go to the GUI thread as they finish (queued: this runs on the worker).
-    QPointer<Operations> self(this);
-    p.on_iteration = [self, id](const refine::Iteration& row, std::shared_ptr<const Mesh> snapshot) {
-      if (!self) return;
-      QMetaObject::invokeMethod(self, [self, id, row, snapshot] {
-        if (self) emit self->refine_iteration(id, row, snapshot);
-      }, Qt::QueuedConnection);
-    };
-    Progress work = progress.part(0.0, 0.95);
-    auto result = std::make_shared<refine::RefineResult>(refine::refine(*mesh, p, &work, name.toStdString()));
-    std::shared_ptr<const MeshEvaluation> evaluation;
-    if (result->changed && add_result) {
-      Progress evaluate = progress.part(0.95, 1.0);
-      evaluation = evaluate_mesh(result->mesh, &evaluate);
-    }
-    return [this, result, evaluation, id, name, add_result, p] {
-      ItemId added = 0;
-      if (result->changed && add_result && doc_->find(id)) {
-        Item r;
-        r.kind = ItemKind::Mesh;
-        r.parent = id;
-        r.name = QStringLiteral("%1 refined").arg(name);
-        r.source = QStringLiteral("refine (%1, boundary %2): %3 iterations, %4")
-                       .arg(q(std::string(refine::strategy_name(p.strategy))), q(std::string(refine::boundary_policy_name(p.boundary))))
-                       .arg(result->history.size() - 1)
-                       .arg(q(result->reason));
-        r.mesh = std::make_shared<const Mesh>(result->mesh);
-        r.evaluation = evaluation;
-        r.transform = doc_->find(id)->transform;
-        r.derived = true;
-        added = doc_->add_item(r, "Refine " + name);
-      }
-      if (!result->changed) emit message(name + ": " + q(result->reason));
-      emit refined(id, result, added);
-    };
-  });
+  return start(QStringLiteral("Refining %1").arg(name),
+               [this, mesh, p, id, name, add_result](Progress& progress) mutable -> JobRunner::Apply {
+                 // Iterations go to the GUI thread as they finish (queued: this runs on the worker).
+                 QPointer<Operations> self(this);
+                 p.on_iteration = [self, id](const refine::Iteration& row, std::shared_ptr<const Mesh> snapshot) {
+                   if (!self) return;
+                   QMetaObject::invokeMethod(
+                       self,
+                       [self, id, row, snapshot] {
+                         if (self) emit self->refine_iteration(id, row, snapshot);
+                       },
+                       Qt::QueuedConnection);
+                 };
+                 Progress work = progress.part(0.0, 0.95);
+                 auto result =
+                     std::make_shared<refine::RefineResult>(refine::refine(*mesh, p, &work, name.toStdString()));
+                 std::shared_ptr<const MeshEvaluation> evaluation;
+                 if (result->changed && add_result) {
+                   Progress evaluate = progress.part(0.95, 1.0);
+                   evaluation = evaluate_mesh(result->mesh, &evaluate);
+                 }
+                 return [this, result, evaluation, id, name, add_result, p] {
+                   ItemId added = 0;
+                   if (result->changed && add_result && doc_->find(id)) {
+                     Item r;
+                     r.kind = ItemKind::Mesh;
+                     r.parent = id;
+                     r.name = QStringLiteral("%1 refined").arg(name);
+                     r.source = QStringLiteral("refine (%1, boundary %2): %3 iterations, %4")
+                                    .arg(q(std::string(refine::strategy_name(p.strategy))),
+                                         q(std::string(refine::boundary_policy_name(p.boundary))))
+                                    .arg(result->history.size() - 1)
+                                    .arg(q(result->reason));
+                     r.mesh = std::make_shared<const Mesh>(result->mesh);
+                     r.evaluation = evaluation;
+                     r.transform = doc_->find(id)->transform;
+                     r.derived = true;
+                     added = doc_->add_item(r, "Refine " + name);
+                   }
+                   if (!result->changed) emit message(name + ": " + q(result->reason));
+                   emit refined(id, result, added);
+                 };
+               });
 }
 
 void Operations::export_mesh(ItemId id, const ExportTarget& target, const std::vector<Attribute>& extra) {
@@ -333,12 +357,17 @@ std::vector<ItemId> Operations::unsaved_items() const {
   return out;
 }
 
-void Operations::set_image_params(ItemId id, const image::ImageMeshParams& params, int gesture) { doc_->set_params(id, params, gesture); }
-void Operations::set_transform(ItemId id, const Transform& transform, int gesture) { doc_->set_transform(id, transform, gesture); }
+void Operations::set_image_params(ItemId id, const image::ImageMeshParams& params, int gesture) {
+  doc_->set_params(id, params, gesture);
+}
+void Operations::set_transform(ItemId id, const Transform& transform, int gesture) {
+  doc_->set_transform(id, transform, gesture);
+}
 void Operations::rename(ItemId id, const QString& name) { doc_->rename_item(id, name); }
 ItemId Operations::duplicate(ItemId id) { return doc_->duplicate_item(id); }
 
-ItemId Operations::add_derived_mesh(ItemId parent, std::shared_ptr<const Mesh> mesh, const QString& name, const QString& source) {
+ItemId Operations::add_derived_mesh(ItemId parent, std::shared_ptr<const Mesh> mesh, const QString& name,
+                                    const QString& source) {
   const Item* p = doc_->find(parent);
   if (!p || !mesh) return 0;
   Item item;

@@ -63,7 +63,8 @@ class Operations : public QObject {
   // last iteration): iterations stream as refine_iteration; at the end `refined` carries the
   // result. With `add_result` a changed result is added under `id` (one undo step); an unchanged
   // one adds nothing and says why.
-  bool refine_mesh(ItemId id, const refine::RefineParams& params, std::shared_ptr<const Mesh> from = nullptr, bool add_result = true);
+  bool refine_mesh(ItemId id, const refine::RefineParams& params, std::shared_ptr<const Mesh> from = nullptr,
+                   bool add_result = true);
   // Writes the mesh of `id` (with `extra` cell attributes, e.g. the quality) in `format`; throws
   // amesh::Error. Marks the item as saved.
   void export_mesh(ItemId id, const ExportTarget& target, const std::vector<Attribute>& extra = {});
@@ -90,11 +91,14 @@ class Operations : public QObject {
   void message(const QString& text);
   void opened(const QString& path, amesh::app::ItemId id);
   void image_meshed(amesh::app::ItemId image, const amesh::image::ImageMeshReport& report);
-  void hull_extracted(amesh::app::ItemId source, amesh::app::ItemId hull, const amesh::HullReport& report, const amesh::app::HullPairs& pairs);
+  void hull_extracted(amesh::app::ItemId source, amesh::app::ItemId hull, const amesh::HullReport& report,
+                      const amesh::app::HullPairs& pairs);
   // One refinement iteration (on the GUI thread, while the job runs); mesh null for iteration 0.
-  void refine_iteration(amesh::app::ItemId id, const amesh::refine::Iteration& row, std::shared_ptr<const amesh::Mesh> mesh);
+  void refine_iteration(amesh::app::ItemId id, const amesh::refine::Iteration& row,
+                        std::shared_ptr<const amesh::Mesh> mesh);
   // A refinement job ended: its result (the mesh is the best one seen), the item added (0: none).
-  void refined(amesh::app::ItemId id, std::shared_ptr<const amesh::refine::RefineResult> result, amesh::app::ItemId added);
+  void refined(amesh::app::ItemId id, std::shared_ptr<const amesh::refine::RefineResult> result,
+               amesh::app::ItemId added);
   // What the last finished engine job warned about (empty: nothing).
   void engine_warnings(const QString& warnings);
 

@@ -28,8 +28,8 @@ bool display_to_world(vtkRenderer* r, int x, int y, double z, std::array<double,
 
 }  // namespace
 
-PointerReadout::PointerReadout(views::VtkViewport* viewport, Scene* scene, ImagePanel* image_panel, QualityPanel* quality_panel, QStatusBar* bar,
-                               QObject* parent)
+PointerReadout::PointerReadout(views::VtkViewport* viewport, Scene* scene, ImagePanel* image_panel,
+                               QualityPanel* quality_panel, QStatusBar* bar, QObject* parent)
     : QObject(parent), viewport_(viewport), scene_(scene), image_panel_(image_panel), quality_panel_(quality_panel) {
   position_ = new QLabel(bar);
   position_->setMinimumWidth(200);
@@ -73,7 +73,10 @@ void PointerReadout::hovered(int x, int y) {
   } else {
     display_to_world(viewport_->renderer(), x, y, 0.5, position);
   }
-  position_->setText(QStringLiteral("x %1  y %2  z %3").arg(position[0], 0, 'g', 5).arg(position[1], 0, 'g', 5).arg(position[2], 0, 'g', 5));
+  position_->setText(QStringLiteral("x %1  y %2  z %3")
+                         .arg(position[0], 0, 'g', 5)
+                         .arg(position[1], 0, 'g', 5)
+                         .arg(position[2], 0, 'g', 5));
   cell_->setText(cell_text);
 }
 

@@ -22,7 +22,8 @@ class Scene;
 class PointerReadout : public QObject {
   Q_OBJECT
  public:
-  PointerReadout(views::VtkViewport* viewport, Scene* scene, ImagePanel* image_panel, QualityPanel* quality_panel, QStatusBar* bar, QObject* parent);
+  PointerReadout(views::VtkViewport* viewport, Scene* scene, ImagePanel* image_panel, QualityPanel* quality_panel,
+                 QStatusBar* bar, QObject* parent);
 
   void set_hover_pick(bool on) { hover_pick_ = on; }
   // Forgets the cell described (its item may be gone).

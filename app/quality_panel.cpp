@@ -46,8 +46,8 @@ QString number(double v, int digits = 4) {
 
 }  // namespace
 
-QualityPanel::QualityPanel(Document* document, Scene* scene, views::BarChart* histogram, views::BarChart* angles, views::BarChart* classes,
-                           QWidget* parent)
+QualityPanel::QualityPanel(Document* document, Scene* scene, views::BarChart* histogram, views::BarChart* angles,
+                           views::BarChart* classes, QWidget* parent)
     : QWidget(parent), doc_(document), scene_(scene), histogram_(histogram), angles_(angles), classes_(classes) {
   auto* layout = new QVBoxLayout(this);
   title_ = new QLabel(this);
@@ -57,7 +57,8 @@ QualityPanel::QualityPanel(Document* document, Scene* scene, views::BarChart* hi
   auto* measure_box = new QGroupBox("Measure", this);
   auto* mf = new QFormLayout(measure_box);
   measure_ = new QComboBox(this);
-  for (const QualityMeasure m : all_quality_measures()) measure_->addItem(QString::fromUtf8(std::string(measure_name(m)).c_str()), static_cast<int>(m));
+  for (const QualityMeasure m : all_quality_measures())
+    measure_->addItem(QString::fromUtf8(std::string(measure_name(m)).c_str()), static_cast<int>(m));
   mf->addRow("Measure", measure_);
   bins_spin_ = new QSpinBox(this);
   bins_spin_->setRange(2, 200);
@@ -118,8 +119,8 @@ QualityPanel::QualityPanel(Document* document, Scene* scene, views::BarChart* hi
     const auto m = static_cast<QualityMeasure>(measure_->currentData().toInt());
     {
       const QSignalBlocker quiet(threshold_);  // (recompute highlights with the new value)
-      threshold_->setValue(refine::default_threshold(m));
-      threshold_->setSuffix(m == QualityMeasure::MinAngle || m == QualityMeasure::MaxAngle ? "°" : "");
+      threshold_->setValue(default_threshold(m));
+      threshold_->setSuffix(measure_info(m).angle ? "°" : "");
     }
     recompute();
   });
@@ -147,7 +148,8 @@ QualityPanel::QualityPanel(Document* document, Scene* scene, views::BarChart* hi
     std::vector<Index> cells;
     for (std::size_t c = 0; c < e->values.size(); ++c)
       if (e->summary.histogram.bin_of(e->values[c]) == bin) cells.push_back(static_cast<Index>(c));
-    set_highlight(cells, QStringLiteral("histogram bin %1").arg(histogram_->categories().value(bin)), std::set<int>{bin});
+    set_highlight(cells, QStringLiteral("histogram bin %1").arg(histogram_->categories().value(bin)),
+                  std::set<int>{bin});
   });
   connect(histogram_, &views::BarChart::range_selected, this, [this](int first, int last) {
     Evaluation* e = evaluation(item_);
@@ -159,7 +161,10 @@ QualityPanel::QualityPanel(Document* document, Scene* scene, views::BarChart* hi
     }
     std::set<int> bars;
     for (int b = first; b <= last; ++b) bars.insert(b);
-    set_highlight(cells, QStringLiteral("histogram bins %1 .. %2").arg(histogram_->categories().value(first), histogram_->categories().value(last)), bars);
+    set_highlight(cells,
+                  QStringLiteral("histogram bins %1 .. %2")
+                      .arg(histogram_->categories().value(first), histogram_->categories().value(last)),
+                  bars);
   });
   auto angle_cells = [this](int first, int last) {
     Evaluation* e = evaluation(item_);
@@ -179,7 +184,8 @@ QualityPanel::QualityPanel(Document* document, Scene* scene, views::BarChart* hi
     std::set<int> bars;
     for (int b = first; b <= last; ++b) bars.insert(b);
     angles_->set_selected(bars);
-    set_highlight(cells, QStringLiteral("cells with an angle in %1 .. %2 deg").arg(first * width).arg((last + 1) * width));
+    set_highlight(cells,
+                  QStringLiteral("cells with an angle in %1 .. %2 deg").arg(first * width).arg((last + 1) * width));
   };
   connect(angles_, &views::BarChart::bar_clicked, this, [angle_cells](int bin) { angle_cells(bin, bin); });
   connect(angles_, &views::BarChart::range_selected, this, angle_cells);
@@ -193,7 +199,9 @@ QualityPanel::QualityPanel(Document* document, Scene* scene, views::BarChart* hi
       class_checks_[j]->setChecked(static_cast<int>(j) == k);
     }
     set_highlight(filter_cells(e->base->cells.classification, {c}, min_degree_->value()),
-                  QStringLiteral("%1 cells of degree >= %2 %").arg(QString::fromUtf8(std::string(class_name(c)).c_str())).arg(min_degree_->value()));
+                  QStringLiteral("%1 cells of degree >= %2 %")
+                      .arg(QString::fromUtf8(std::string(class_name(c)).c_str()))
+                      .arg(min_degree_->value()));
     classes_->set_selected({k});
   });
   connect(doc_, &Document::item_removed, this, [this](ItemId id) {
@@ -260,7 +268,8 @@ void QualityPanel::rebuild_class_checks() {
 void QualityPanel::set_item(ItemId id) {
   const Item* item = doc_->find(id);
   // The highlight belongs to the item it was made on: clear it there and in the label.
-  if (views::MeshLayer* previous = scene_->mesh_layer(item_); previous && !highlight_.empty()) previous->set_highlight({});
+  if (views::MeshLayer* previous = scene_->mesh_layer(item_); previous && !highlight_.empty())
+    previous->set_highlight({});
   if (id != item_) scene_->clear_marker();
   item_ = item && item->kind == ItemKind::Mesh && evaluation(id) ? id : 0;
   highlight_.clear();
@@ -268,7 +277,8 @@ void QualityPanel::set_item(ItemId id) {
   rebuild_class_checks();
   setEnabled(item_ != 0);
   if (!item_) {
-    title_->setText(item && item->kind == ItemKind::Mesh ? "Quality needs triangles or tetrahedra." : "Select a mesh in the document.");
+    title_->setText(item && item->kind == ItemKind::Mesh ? "Quality needs triangles or tetrahedra."
+                                                         : "Select a mesh in the document.");
     for (QLabel* l : {count_, min_, mean_, max_, highlight_label_}) l->clear();
     histogram_->set_data("Quality", {}, {});
     angles_->set_data("Angles", {}, {});
@@ -286,7 +296,8 @@ void QualityPanel::set_compare(ItemId other) {
     const Evaluation* e = evaluation(item_);
     const double lo = e ? e->summary.histogram.lower : o->summary.histogram.lower;
     const double hi = e ? e->summary.histogram.upper : o->summary.histogram.upper;
-    scene_->compare_layer()->set_quality(o->values, lo, hi, std::string(measure_name(o->measure)), lower_is_worse(o->measure));
+    scene_->compare_layer()->set_quality(o->values, lo, hi, std::string(measure_name(o->measure)),
+                                         lower_is_worse(o->measure));
     scene_->compare_layer()->set_classes(o->base->cells.classification);
     scene_->render();
   }
@@ -297,14 +308,16 @@ void QualityPanel::recompute() {
   Evaluation* e = evaluation(item_);
   if (!e) return;
   const QualitySummary& s = e->summary;
-  const QString unit = (s.measure == QualityMeasure::MinAngle || s.measure == QualityMeasure::MaxAngle) ? " deg" : "";
-  count_->setText(count(s.count) + (s.non_finite ? QStringLiteral(" (%1 degenerate)").arg(count(s.non_finite)) : QString()));
+  const QString unit = measure_info(s.measure).angle ? " deg" : "";
+  count_->setText(count(s.count) +
+                  (s.non_finite ? QStringLiteral(" (%1 degenerate)").arg(count(s.non_finite)) : QString()));
   min_->setText(QStringLiteral("%1%2 (cell %3)").arg(number(s.min), unit).arg(s.min_cell));
   mean_->setText(number(s.mean) + unit);
   max_->setText(QStringLiteral("%1%2 (cell %3)").arg(number(s.max), unit).arg(s.max_cell));
   use_threshold_->setText(lower_is_worse(s.measure) ? "cells with quality <=" : "cells with quality >=");
   if (views::MeshLayer* layer = scene_->mesh_layer(item_)) {
-    layer->set_quality(e->values, s.histogram.lower, s.histogram.upper, std::string(measure_name(s.measure)), lower_is_worse(s.measure));
+    layer->set_quality(e->values, s.histogram.lower, s.histogram.upper, std::string(measure_name(s.measure)),
+                       lower_is_worse(s.measure));
     layer->set_classes(e->base->cells.classification);
     layer->set_highlight(highlight_);
   }
@@ -328,7 +341,8 @@ void QualityPanel::update_charts(bool histogram_only) {
     // click highlights.
     views::BarSeriesData marked{"highlighted", std::vector<double>(h.counts.size(), 0.0), QColor(255, 110, 20)};
     for (const Index c : highlight_)
-      if (const int bin = bin_index(h, e->values[static_cast<std::size_t>(c)]); bin >= 0) marked.values[static_cast<std::size_t>(bin)] += 1.0;
+      if (const int bin = bin_index(h, e->values[static_cast<std::size_t>(c)]); bin >= 0)
+        marked.values[static_cast<std::size_t>(bin)] += 1.0;
     series.push_back(marked);
   }
   const Item* other = compare_ != item_ ? doc_->find(compare_) : nullptr;
@@ -372,7 +386,8 @@ void QualityPanel::update_charts(bool histogram_only) {
   }
   std::vector<double> angle_edges;
   const QStringList angle_bins = bin_labels(e->base->angles, angle_edges);
-  angles_->set_data(item->mesh->cell_dimension == 3 ? "Dihedral angles (deg)" : "Angles (deg)", angle_bins, angle_series);
+  angles_->set_data(item->mesh->cell_dimension == 3 ? "Dihedral angles (deg)" : "Angles (deg)", angle_bins,
+                    angle_series);
   angles_->set_bin_edges(angle_edges);
   QStringList names;
   std::vector<QColor> colours;
@@ -380,13 +395,15 @@ void QualityPanel::update_charts(bool histogram_only) {
   for (const ClassCount& c : class_counts(e->base->cells.classification)) {
     names << QString::fromUtf8(std::string(class_name(c.cell_class)).c_str());
     const auto rgb = views::class_colour(c.cell_class);
-    colours.push_back(QColor::fromRgbF(static_cast<float>(rgb[0]), static_cast<float>(rgb[1]), static_cast<float>(rgb[2])));
+    colours.push_back(
+        QColor::fromRgbF(static_cast<float>(rgb[0]), static_cast<float>(rgb[1]), static_cast<float>(rgb[2])));
     class_series.values.push_back(static_cast<double>(c.count));
   }
   classes_->set_data("Classes", names, {class_series}, colours);
 }
 
-void QualityPanel::set_highlight(std::vector<Index> cells, const QString& why, std::optional<std::set<int>> histogram_bins) {
+void QualityPanel::set_highlight(std::vector<Index> cells, const QString& why,
+                                 std::optional<std::set<int>> histogram_bins) {
   highlight_ = std::move(cells);
   // The histogram shows the highlighted cells per bin next to all cells; its selected bars are the
   // ones the user dragged over, or else the bins of the highlighted cells.
@@ -395,19 +412,23 @@ void QualityPanel::set_highlight(std::vector<Index> cells, const QString& why, s
   std::set<int> bins = histogram_bins.value_or(std::set<int>{});
   if (e && !histogram_bins) {
     for (const Index c : highlight_)
-      if (const int bin = bin_index(e->summary.histogram, e->values[static_cast<std::size_t>(c)]); bin >= 0) bins.insert(bin);
+      if (const int bin = bin_index(e->summary.histogram, e->values[static_cast<std::size_t>(c)]); bin >= 0)
+        bins.insert(bin);
   }
   histogram_->set_selected(bins);
   if (views::MeshLayer* layer = scene_->mesh_layer(item_)) layer->set_highlight(highlight_);
   const Item* item = doc_->find(item_);
   const std::size_t total = item && item->mesh ? item->mesh->cell_count() : 0;
   const views::MeshLayer* shown = scene_->mesh_layer(item_);
-  const QString dots = shown && shown->highlight_as_dots()
-                           ? QStringLiteral(" (drawn as dots at their centres: more than %1; narrow the selection to see whole cells)").arg(count(views::MeshLayer::kDotsAbove))
-                           : QString();
-  highlight_label_->setText(highlight_.empty() && why.isEmpty()
-                                ? QString()
-                                : QStringLiteral("%1 of %2 cells highlighted: %3%4").arg(count(highlight_.size()), count(total), why, dots));
+  const QString dots =
+      shown && shown->highlight_as_dots()
+          ? QStringLiteral(" (drawn as dots at their centres: more than %1; narrow the selection to see whole cells)")
+                .arg(count(views::MeshLayer::kDotsAbove))
+          : QString();
+  highlight_label_->setText(
+      highlight_.empty() && why.isEmpty()
+          ? QString()
+          : QStringLiteral("%1 of %2 cells highlighted: %3%4").arg(count(highlight_.size()), count(total), why, dots));
   scene_->render();
 }
 
@@ -428,7 +449,9 @@ void QualityPanel::highlight_from_threshold() {
     const double v = e->values[c];
     if (!std::isfinite(v) || (low_bad ? v <= t : v >= t)) cells.push_back(static_cast<Index>(c));
   }
-  set_highlight(cells, QStringLiteral("%1 %2 %3").arg(QString::fromUtf8(std::string(measure_name(e->measure)).c_str()), low_bad ? "<=" : ">=", QString::number(t)));
+  set_highlight(cells, QStringLiteral("%1 %2 %3")
+                           .arg(QString::fromUtf8(std::string(measure_name(e->measure)).c_str()),
+                                low_bad ? "<=" : ">=", QString::number(t)));
 }
 
 void QualityPanel::highlight_from_classes() {
@@ -485,7 +508,8 @@ void QualityPanel::cell_picked(ItemId item, Index cell) {
   angles_->set_selected(angle_bins);
   const CellClass c = e->base->cells.classification.classes[static_cast<std::size_t>(cell)];
   const auto pos = std::find(class_order_.begin(), class_order_.end(), c);
-  classes_->set_selected(pos == class_order_.end() ? std::set<int>{} : std::set<int>{static_cast<int>(pos - class_order_.begin())});
+  classes_->set_selected(pos == class_order_.end() ? std::set<int>{}
+                                                   : std::set<int>{static_cast<int>(pos - class_order_.begin())});
 }
 
 QString QualityPanel::describe(ItemId item, Index cell) {

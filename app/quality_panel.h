@@ -30,8 +30,8 @@ namespace amesh::app {
 class QualityPanel : public QWidget {
   Q_OBJECT
  public:
-  QualityPanel(Document* document, Scene* scene, views::BarChart* histogram, views::BarChart* angles, views::BarChart* classes,
-               QWidget* parent = nullptr);
+  QualityPanel(Document* document, Scene* scene, views::BarChart* histogram, views::BarChart* angles,
+               views::BarChart* classes, QWidget* parent = nullptr);
 
   void set_item(ItemId id);
   ItemId item() const { return item_; }
@@ -65,14 +65,15 @@ class QualityPanel : public QWidget {
  private:
   struct Evaluation {
     std::shared_ptr<const MeshEvaluation> base;  // the item's (computed by the job that made it)
-    std::vector<double> values;  // the selected measure
+    std::vector<double> values;                  // the selected measure
     QualityMeasure measure = QualityMeasure::Shape;
     QualitySummary summary;
   };
   Evaluation* evaluation(ItemId id);
   void recompute();
   void update_charts(bool histogram_only = false);
-  void set_highlight(std::vector<Index> cells, const QString& why, std::optional<std::set<int>> histogram_bins = std::nullopt);
+  void set_highlight(std::vector<Index> cells, const QString& why,
+                     std::optional<std::set<int>> histogram_bins = std::nullopt);
   void highlight_from_threshold();
   void highlight_from_classes();
   void rebuild_class_checks();

@@ -7,7 +7,8 @@
 
 namespace amesh::app {
 
-RecentFiles::RecentFiles(QMenu* menu, std::function<void(const QString&)> open, QObject* parent) : QObject(parent), menu_(menu), open_(std::move(open)) {
+RecentFiles::RecentFiles(QMenu* menu, std::function<void(const QString&)> open, QObject* parent)
+    : QObject(parent), menu_(menu), open_(std::move(open)) {
   rebuild_menu();
 }
 
@@ -36,7 +37,8 @@ void RecentFiles::add(const QString& path) {
 
 void RecentFiles::rebuild_menu() {
   menu_->clear();
-  for (const QString& path : files_) connect(menu_->addAction(path), &QAction::triggered, this, [this, path] { open_(path); });
+  for (const QString& path : files_)
+    connect(menu_->addAction(path), &QAction::triggered, this, [this, path] { open_(path); });
   menu_->setEnabled(!files_.isEmpty());
 }
 

@@ -39,8 +39,9 @@ constexpr std::size_t kKeptCells = 40'000'000;
 // Whether two settings judge a session alike: the same target and boundary policy (params()
 // leaves the fields of the other kind of target at their defaults).
 bool same_target(const refine::RefineParams& a, const refine::RefineParams& b) {
-  return a.target.measure == b.target.measure && a.target.threshold == b.target.threshold && a.target.classes == b.target.classes &&
-         a.target.min_degree == b.target.min_degree && a.target.also == b.target.also && a.boundary == b.boundary;
+  return a.target.measure == b.target.measure && a.target.threshold == b.target.threshold &&
+         a.target.classes == b.target.classes && a.target.min_degree == b.target.min_degree &&
+         a.target.also == b.target.also && a.boundary == b.boundary;
 }
 
 }  // namespace
@@ -48,8 +49,10 @@ bool same_target(const refine::RefineParams& a, const refine::RefineParams& b) {
 RefinePanel::RefinePanel(Document* document, Operations* operations, JobRunner* jobs, Scene* scene, QWidget* parent)
     : QWidget(parent), doc_(document), ops_(operations), jobs_(jobs), scene_(scene) {
   auto* layout = new QVBoxLayout(this);
-  auto* intro = new QLabel("Improves the cells that miss a target, worst first. The worst cell never gets worse (with further bounds: "
-                           "the lowest value relative to its bound).", this);
+  auto* intro = new QLabel(
+      "Improves the cells that miss a target, worst first. The worst cell never gets worse (with further bounds: "
+      "the lowest value relative to its bound).",
+      this);
   intro->setWordWrap(true);
   layout->addWidget(intro);
   auto* form = form_ = new QFormLayout;
@@ -68,7 +71,7 @@ RefinePanel::RefinePanel(Document* document, Operations* operations, JobRunner* 
   threshold_->setRange(0, 1000);
   threshold_->setDecimals(3);
   threshold_->setSingleStep(0.05);
-  threshold_->setValue(refine::default_threshold(QualityMeasure::Shape));
+  threshold_->setValue(default_threshold(QualityMeasure::Shape));
   threshold_->setKeyboardTracking(false);
   threshold_->setToolTip("Cells worse than this miss the target");
   form->addRow("Threshold", threshold_);
@@ -87,25 +90,31 @@ RefinePanel::RefinePanel(Document* document, Operations* operations, JobRunner* 
     a.threshold->setRange(0.001, 1000);
     a.threshold->setDecimals(3);
     a.threshold->setSingleStep(0.05);
-    a.threshold->setValue(refine::default_threshold(also_defaults[k]));
+    a.threshold->setValue(default_threshold(also_defaults[k]));
     a.threshold->setKeyboardTracking(false);
     h->addWidget(a.on);
     h->addWidget(a.measure, 1);
     h->addWidget(a.threshold);
-    a.row->setToolTip("A further bound every cell must meet as well (at least the value for shape, radius ratio and min angle; at most it "
-                      "for max angle and radius-edge). With bounds the operations maximise the lowest value relative to its bound.");
+    a.row->setToolTip(
+        "A further bound every cell must meet as well (at least the value for shape, radius ratio and min angle; at "
+        "most it "
+        "for max angle and radius-edge). With bounds the operations maximise the lowest value relative to its bound.");
     form->addRow(k == 0 ? "Also" : "", a.row);
     // The value's range is the measure's (check_params refuses the rest); the default comes with it.
     auto fit_range = [this, k] {
       const auto m = static_cast<QualityMeasure>(also_[k].measure->currentData().toInt());
-      const bool unit = m == QualityMeasure::Shape || m == QualityMeasure::RadiusRatio;
-      also_[k].threshold->setRange(0.001, unit ? 1.0 : m == QualityMeasure::MaxAngle ? 179.9 : m == QualityMeasure::MinAngle ? 180.0 : 1000.0);
-      also_[k].threshold->setSuffix(m == QualityMeasure::MinAngle || m == QualityMeasure::MaxAngle ? "°" : "");
+      const MeasureInfo& info = measure_info(m);
+      const double top =
+          std::isfinite(info.bound_limit) ? info.bound_limit - (info.bound_limit_inclusive ? 0.0 : 0.1) : 1000.0;
+      also_[k].threshold->setRange(0.001, top);
+      also_[k].threshold->setSuffix(info.angle ? "°" : "");
     };
     fit_range();
     connect(a.measure, &QComboBox::currentIndexChanged, this, [this, k, fit_range] {
       fit_range();
-      if (!restoring_) also_[k].threshold->setValue(refine::default_threshold(static_cast<QualityMeasure>(also_[k].measure->currentData().toInt())));
+      if (!restoring_)
+        also_[k].threshold->setValue(
+            default_threshold(static_cast<QualityMeasure>(also_[k].measure->currentData().toInt())));
     });
     // An unticked row looks off.
     auto enable = [this, k] {
@@ -117,7 +126,8 @@ RefinePanel::RefinePanel(Document* document, Operations* operations, JobRunner* 
   }
   classes_ = new QListWidget(this);
   classes_->setMaximumHeight(120);
-  classes_->setToolTip("Cells of the checked classes at the minimum degree and above miss the target (the objective is then shape)");
+  classes_->setToolTip(
+      "Cells of the checked classes at the minimum degree and above miss the target (the objective is then shape)");
   form->addRow("Classes", classes_);
   min_degree_ = new QDoubleSpinBox(this);
   min_degree_->setRange(0, 100);
@@ -128,9 +138,10 @@ RefinePanel::RefinePanel(Document* document, Operations* operations, JobRunner* 
   boundary_->addItem("keep", static_cast<int>(refine::BoundaryPolicy::Keep));
   boundary_->addItem("shape", static_cast<int>(refine::BoundaryPolicy::Shape));
   boundary_->addItem("free", static_cast<int>(refine::BoundaryPolicy::Free));
-  boundary_->setToolTip("keep: boundary vertices, faces and region interfaces exactly as given\n"
-                        "shape: boundary vertices may slide within flat facets and along straight edges (the domain stays)\n"
-                        "free: boundary vertices may move anywhere that keeps every cell positive");
+  boundary_->setToolTip(
+      "keep: boundary vertices, faces and region interfaces exactly as given\n"
+      "shape: boundary vertices may slide within flat facets and along straight edges (the domain stays)\n"
+      "free: boundary vertices may move anywhere that keeps every cell positive");
   form->addRow("Boundary", boundary_);
   strategy_ = new QComboBox(this);
   strategy_->addItem("auto (improve, combined)", static_cast<int>(refine::Strategy::Auto));
@@ -138,12 +149,15 @@ RefinePanel::RefinePanel(Document* document, Operations* operations, JobRunner* 
   strategy_->addItem("combined (engine, then improve)", static_cast<int>(refine::Strategy::Combined));
   strategy_->addItem("engine (TetGen -r / Delaunay 2D)", static_cast<int>(refine::Strategy::Engine));
   strategy_->addItem("thesis (barycentres, remesh)", static_cast<int>(refine::Strategy::Thesis));
-  strategy_->setToolTip("improve: smoothing, flips, edge removal and vertex insertion, each kept only when it lifts the worst cell it replaces\n"
-                        "combined: the engine refines the mesh, then improve goes on from its result\n"
-                        "engine: the engine's refinement of the existing mesh only: TetGen -r -q1.4/15 -O9/7 -o/135 for tetrahedra,\n"
-                        "CGAL's Delaunay refinement at 30 degrees for triangles (splits boundary edges: not under keep)\n"
-                        "auto: improve, the result when it meets the target, otherwise also combined and the better (triangles: combined first)\n"
-                        "thesis: the barycentre of every cell missing the target inserted and the domain remeshed (kept only if better)");
+  strategy_->setToolTip(
+      "improve: smoothing, flips, edge removal and vertex insertion, each kept only when it lifts the worst cell it "
+      "replaces\n"
+      "combined: the engine refines the mesh, then improve goes on from its result\n"
+      "engine: the engine's refinement of the existing mesh only: TetGen -r -q1.4/15 -O9/7 -o/135 for tetrahedra,\n"
+      "CGAL's Delaunay refinement at 30 degrees for triangles (splits boundary edges: not under keep)\n"
+      "auto: improve, the result when it meets the target, otherwise also combined and the better (triangles: combined "
+      "first)\n"
+      "thesis: the barycentre of every cell missing the target inserted and the domain remeshed (kept only if better)");
   form->addRow("Strategy", strategy_);
   iterations_ = new QSpinBox(this);
   iterations_->setRange(1, 10000);
@@ -173,7 +187,9 @@ RefinePanel::RefinePanel(Document* document, Operations* operations, JobRunner* 
   step_ = new QPushButton("Step", this);
   step_->setToolTip("One iteration from the best mesh so far");
   run_ = new QPushButton("Run", this);
-  run_->setToolTip("Iterate until the target is met, nothing improves or a limit is reached; the best mesh is added under the input");
+  run_->setToolTip(
+      "Iterate until the target is met, nothing improves or a limit is reached; the best mesh is added under the "
+      "input");
   stop_ = new QPushButton("Stop", this);
   stop_->setToolTip("Cancel: the document stays as it was; the iterations done so far stay in the history");
   for (QPushButton* b : {step_, run_, stop_}) buttons->addWidget(b);
@@ -225,8 +241,8 @@ RefinePanel::RefinePanel(Document* document, Operations* operations, JobRunner* 
   connect(measure_, &QComboBox::currentIndexChanged, this, [this] {
     const auto m = static_cast<QualityMeasure>(measure_->currentData().toInt());
     // The before/after view follows: the angles for an angle target, the quality otherwise.
-    if (!restoring_) compare_kind_->setCurrentIndex(m == QualityMeasure::MinAngle || m == QualityMeasure::MaxAngle ? 1 : 0);
-    threshold_->setValue(refine::default_threshold(m));
+    if (!restoring_) compare_kind_->setCurrentIndex(measure_info(m).angle ? 1 : 0);
+    threshold_->setValue(default_threshold(m));
   });
   // A new target or boundary policy starts a new session at once: the input's row is judged by
   // the new target, and no result of another target stays on screen (a helper saw "target met"
@@ -262,30 +278,35 @@ RefinePanel::RefinePanel(Document* document, Operations* operations, JobRunner* 
   connect(worst_after_, &QPushButton::clicked, this, [this] {
     // The best already in the document: fly to its worst cell there (a helper saw the camera stay
     // and the marker on the input's cell).
-    if (const Item* added = added_best_ ? doc_->find(added_item_) : nullptr; best_ > 0 && added && added->mesh == iteration_mesh(best_)) {
+    if (const Item* added = added_best_ ? doc_->find(added_item_) : nullptr;
+        best_ > 0 && added && added->mesh == iteration_mesh(best_)) {
       if (scene_->stand_in_owner()) scene_->clear_stand_in();
       shown_ = best_;
       history_->set_marked(best_);
       const Index c = worst_cell(best_);
       scene_->fly_to(added_item_, c);
-      status_->setText(QStringLiteral("The best mesh (iteration %1) is %2 in the document: its worst cell %3 is marked, worst %4 %5.")
-                           .arg(best_)
-                           .arg(added->name)
-                           .arg(c)
-                           .arg(measure_label(), number(rows_[static_cast<std::size_t>(best_)].worst)));
+      status_->setText(
+          QStringLiteral(
+              "The best mesh (iteration %1) is %2 in the document: its worst cell %3 is marked, worst %4 %5.")
+              .arg(best_)
+              .arg(added->name)
+              .arg(c)
+              .arg(measure_label(), number(rows_[static_cast<std::size_t>(best_)].worst)));
       return;
     }
     show_iteration(best_);
     // The stand-in is drawn in place of the item: its worst cell is marked in it.
     if (best_ > 0) {
-      if (auto e = evaluation(best_); e && scene_->stand_in_layer()) scene_->stand_in_layer()->set_highlight({worst_cell(best_)});
+      if (auto e = evaluation(best_); e && scene_->stand_in_layer())
+        scene_->stand_in_layer()->set_highlight({worst_cell(best_)});
       scene_->render();
     } else if (const Index c = worst_cell(0); c >= 0) {
       scene_->fly_to(item_, c);
     }
   });
   connect(csv_, &QPushButton::clicked, this, [this] {
-    const QString path = QFileDialog::getSaveFileName(this, "Save the refinement history", "refinement_history.csv", "CSV (*.csv)");
+    const QString path =
+        QFileDialog::getSaveFileName(this, "Save the refinement history", "refinement_history.csv", "CSV (*.csv)");
     if (path.isEmpty()) return;
     QSaveFile f(path);
     const QByteArray bytes = history_csv().toUtf8();
@@ -310,7 +331,8 @@ RefinePanel::RefinePanel(Document* document, Operations* operations, JobRunner* 
   });
   connect(jobs_, &JobRunner::cancelled, this, [this, ended] {
     if (running_) {
-      status_->setText(QStringLiteral("Stopped: the document is unchanged; %1 iterations in the history.").arg(rows_.size() - 1));
+      status_->setText(
+          QStringLiteral("Stopped: the document is unchanged; %1 iterations in the history.").arg(rows_.size() - 1));
       // (The bar showed the stage of the iteration that did not finish; the before/after chart
       // had only the input, the best arriving with the end of a run.)
       progress_->setFormat(QStringLiteral("stopped after %1 iterations").arg(rows_.size() - 1));
@@ -330,8 +352,9 @@ void RefinePanel::restart_if_target_changed() {
   if (running_ || !item_ || restoring_) return;
   if (same_target(params(), session_params_)) return;
   if (best_ > 0 && !added_best_) {
-    status_->setText("The target has changed: the history is for the previous one, and its best is not in the document (Add best to "
-                     "document keeps it); Step or Run starts a new session from the input.");
+    status_->setText(
+        "The target has changed: the history is for the previous one, and its best is not in the document (Add best to "
+        "document keeps it); Step or Run starts a new session from the input.");
     return;
   }
   const ItemId id = item_;
@@ -351,7 +374,8 @@ void RefinePanel::update_target_widgets() {
 void RefinePanel::set_item(ItemId id) {
   const Item* item = doc_->find(id);
   const bool usable = item && item->mesh &&
-                      ((item->mesh->dimension == 2 && item->mesh->cell_dimension == 2) || (item->mesh->dimension == 3 && item->mesh->cell_dimension == 3));
+                      ((item->mesh->dimension == 2 && item->mesh->cell_dimension == 2) ||
+                       (item->mesh->dimension == 3 && item->mesh->cell_dimension == 3));
   const ItemId next = usable ? id : 0;
   if (next == item_ && !rows_.empty()) return;
   if (adding_ || (next != 0 && next == added_item_ && doc_->find(item_))) return;  // the session's own result
@@ -387,42 +411,19 @@ void RefinePanel::set_item(ItemId id) {
     // Iteration 0: the input (its figures for the target arrive with the first job).
     meshes_.push_back(item->mesh);
     evaluations_.push_back(item->evaluation);
-    refine::Iteration row;
-    row.cells = item->mesh->cell_count();
-    row.vertices = item->mesh->vertex_count();
-    row.worst = std::nan("");
-    row.note = "input";
-    // The input's figures for the target: from the item's evaluation where it has the measure,
-    // otherwise from the mesh (an item may come without one, e.g. back by redo).
+    // The input's row is the core's (evaluate_target: the same rule for missing and NaN cells as every
+    // iteration); the item's evaluation supplies the measure's values where it has them.
     const refine::RefineParams p0 = params();
-    if (!p0.target.also.empty() || !p0.target.classes.empty()) {
-      // (Every bound's values and the relative lowest, or the class filter's count: the core's
-      // own row.)
-      row = refine::evaluate_target(*item->mesh, p0.target);
-      row.note = "input";
-    } else if (p0.target.classes.empty()) {
-      std::vector<double> computed;
-      const std::vector<double>* values = nullptr;
-      if (item->evaluation) {
-        const CellEvaluation& e = item->evaluation->cells;
-        values = p0.target.measure == QualityMeasure::Shape      ? &e.shape
-                 : p0.target.measure == QualityMeasure::MinAngle ? &e.min_angle
-                 : p0.target.measure == QualityMeasure::MaxAngle ? &e.max_angle
-                                                                 : nullptr;
-        if (values && values->size() != item->mesh->cell_count()) values = nullptr;
-      }
-      if (!values) {
-        computed = cell_quality(*item->mesh, p0.target.measure);
-        values = &computed;
-      }
-      if (!values->empty()) {
-        const bool low_bad = lower_is_worse(p0.target.measure);
-        row.worst = low_bad ? *std::min_element(values->begin(), values->end()) : *std::max_element(values->begin(), values->end());
-        row.below = static_cast<std::size_t>(std::count_if(values->begin(), values->end(), [&](double v) {
-          return low_bad ? v < p0.target.threshold : v > p0.target.threshold;
-        }));
-      }
+    const std::vector<double>* values = nullptr;
+    if (item->evaluation && p0.target.also.empty() && p0.target.classes.empty()) {
+      const CellEvaluation& e = item->evaluation->cells;
+      values = p0.target.measure == QualityMeasure::Shape      ? &e.shape
+               : p0.target.measure == QualityMeasure::MinAngle ? &e.min_angle
+               : p0.target.measure == QualityMeasure::MaxAngle ? &e.max_angle
+                                                               : nullptr;
     }
+    refine::Iteration row = refine::evaluate_target(*item->mesh, p0.target, values);
+    row.note = "input";
     rows_.push_back(row);
   } else {
     item_label_->setText("(select a triangle or tetrahedral mesh)");
@@ -438,13 +439,15 @@ refine::RefineParams RefinePanel::params() const {
   refine::RefineParams p;
   if (target_kind_->currentIndex() == 1) {
     for (int i = 0; i < classes_->count(); ++i)
-      if (classes_->item(i)->checkState() == Qt::Checked) p.target.classes.push_back(parse_cell_class(classes_->item(i)->text().toStdString()));
+      if (classes_->item(i)->checkState() == Qt::Checked)
+        p.target.classes.push_back(parse_cell_class(classes_->item(i)->text().toStdString()));
     p.target.min_degree = min_degree_->value();
   } else {
     p.target.measure = static_cast<QualityMeasure>(measure_->currentData().toInt());
     p.target.threshold = threshold_->value();
     for (const AlsoRow& a : also_)
-      if (a.on->isChecked()) p.target.also.push_back({static_cast<QualityMeasure>(a.measure->currentData().toInt()), a.threshold->value()});
+      if (a.on->isChecked())
+        p.target.also.push_back({static_cast<QualityMeasure>(a.measure->currentData().toInt()), a.threshold->value()});
   }
   p.boundary = static_cast<refine::BoundaryPolicy>(boundary_->currentData().toInt());
   p.strategy = static_cast<refine::Strategy>(strategy_->currentData().toInt());
@@ -469,7 +472,7 @@ void RefinePanel::set_widgets(const refine::RefineParams& p) {
   } done{this};
   target_kind_->setCurrentIndex(p.target.classes.empty() ? 0 : 1);
   measure_->setCurrentIndex(measure_->findData(static_cast<int>(p.target.measure)));
-  threshold_->setValue(p.target.threshold >= 0 ? p.target.threshold : refine::default_threshold(p.target.measure));
+  threshold_->setValue(p.target.threshold >= 0 ? p.target.threshold : default_threshold(p.target.measure));
   for (int i = 0; i < classes_->count(); ++i) {
     const CellClass c = parse_cell_class(classes_->item(i)->text().toStdString());
     const bool on = std::find(p.target.classes.begin(), p.target.classes.end(), c) != p.target.classes.end();
@@ -585,8 +588,8 @@ void RefinePanel::on_refined(ItemId id, std::shared_ptr<const refine::RefineResu
   const bool triangles_first_combined = input && input->mesh && input->mesh->cell_dimension == 2 &&
                                         running_params_.boundary != refine::BoundaryPolicy::Keep;
   const refine::Strategy streamed = running_params_.strategy != refine::Strategy::Auto ? running_params_.strategy
-                                    : triangles_first_combined                          ? refine::Strategy::Combined
-                                                                                        : refine::Strategy::Improve;
+                                    : triangles_first_combined                         ? refine::Strategy::Combined
+                                                                                       : refine::Strategy::Improve;
   if (result->strategy_used != streamed) {
     rows_.resize(static_cast<std::size_t>(base_) + 1);
     meshes_.resize(rows_.size());
@@ -606,9 +609,12 @@ void RefinePanel::on_refined(ItemId id, std::shared_ptr<const refine::RefineResu
   }
   // (The session goes on from its best mesh, which the core calls its input.)
   QString reason = q(result->reason);
-  if (!whole_run_ && result->reason == "the iteration limit was reached") reason = "one iteration done (Run goes on until the target or a limit)";
-  if (base_ > 0 && result->reason == "the input already meets the target")
-    reason = QStringLiteral("the session's best mesh (iteration %1) already meets the target; change the target or the boundary to start again from the input")
+  if (!whole_run_ && result->stop == refine::StopReason::IterationLimit)
+    reason = "one iteration done (Run goes on until the target or a limit)";
+  if (base_ > 0 && result->stop == refine::StopReason::InputMeetsTarget)
+    reason = QStringLiteral(
+                 "the session's best mesh (iteration %1) already meets the target; change the target or the boundary "
+                 "to start again from the input")
                  .arg(base_);
   QString text = QStringLiteral("%1 (%2 s).").arg(reason).arg(result->seconds, 0, 'f', 2);
   for (const std::string& w : result->warnings) text += " " + q(w) + ".";
@@ -641,19 +647,22 @@ ItemId RefinePanel::add_best() {
   scene_->clear_stand_in();
   const ItemId input = item_;
   adding_ = true;
-  const ItemId added = ops_->add_derived_mesh(input, mesh,
-                                              QStringLiteral("%1 refined (worst %2 %3)").arg(name, measure_label(), number(row.worst, 3)),
-                                              QStringLiteral("refine (%1, boundary %2), iteration %3: worst %4 %5, %6 cells missing the target")
-                                                  .arg(q(refine::strategy_name(running_params_.strategy)), q(refine::boundary_policy_name(running_params_.boundary)))
-                                                  .arg(best_)
-                                                  .arg(measure_label(), number(row.worst))
-                                                  .arg(count(row.below)));
+  const ItemId added = ops_->add_derived_mesh(
+      input, mesh, QStringLiteral("%1 refined (worst %2 %3)").arg(name, measure_label(), number(row.worst, 3)),
+      QStringLiteral("refine (%1, boundary %2), iteration %3: worst %4 %5, %6 cells missing the target")
+          .arg(q(refine::strategy_name(running_params_.strategy)),
+               q(refine::boundary_policy_name(running_params_.boundary)))
+          .arg(best_)
+          .arg(measure_label(), number(row.worst))
+          .arg(count(row.below)));
   adding_ = false;
   added_best_ = true;
   added_item_ = added;
   update_buttons();
   if (!running_ && status_->text().startsWith("Stopped"))
-    status_->setText(QStringLiteral("Stopped after %1 iterations; the best (iteration %2) is added to the document.").arg(rows_.size() - 1).arg(best_));
+    status_->setText(QStringLiteral("Stopped after %1 iterations; the best (iteration %2) is added to the document.")
+                         .arg(rows_.size() - 1)
+                         .arg(best_));
   emit message("Added " + doc_->find(added)->name);
   return added;
 }
@@ -681,20 +690,28 @@ void RefinePanel::show_iteration(int k) {
   history_->set_marked(k);
   if (k == 0) {
     scene_->clear_stand_in();
-    status_->setText(QStringLiteral("Showing the input (iteration 0): worst %1 %2.").arg(measure_label(), number(rows_.front().worst)));
+    status_->setText(QStringLiteral("Showing the input (iteration 0): worst %1 %2.")
+                         .arg(measure_label(), number(rows_.front().worst)));
     return;
   }
   auto mesh = iteration_mesh(k);
   if (!mesh) {
-    status_->setText(replaced_ ? QStringLiteral("Iteration %1's mesh is not kept: auto found its second run better and ran it without streaming; "
-                                                "its best mesh and the input are kept (choose the improve or combined strategy to see every iteration).")
-                                    .arg(k)
-                               : QStringLiteral("Iteration %1's mesh is not kept (the session's meshes are large); the best and the input are.").arg(k));
+    status_->setText(
+        replaced_
+            ? QStringLiteral(
+                  "Iteration %1's mesh is not kept: auto found its second run better and ran it without streaming; "
+                  "its best mesh and the input are kept (choose the improve or combined strategy to see every "
+                  "iteration).")
+                  .arg(k)
+            : QStringLiteral(
+                  "Iteration %1's mesh is not kept (the session's meshes are large); the best and the input are.")
+                  .arg(k));
     return;
   }
   scene_->set_stand_in(item_, mesh, evaluation(k), {worst_cell(k)});
   const refine::Iteration& r = rows_[static_cast<std::size_t>(k)];
-  status_->setText(QStringLiteral("Showing iteration %1 in place of the input: worst %2 %3 (marked), %4 cells missing the target. Click iteration 0 for the input.")
+  status_->setText(QStringLiteral("Showing iteration %1 in place of the input: worst %2 %3 (marked), %4 cells missing "
+                                  "the target. Click iteration 0 for the input.")
                        .arg(k)
                        .arg(measure_label(), number(r.worst))
                        .arg(count(r.below)));
@@ -714,9 +731,9 @@ void RefinePanel::update_history() {
   const refine::RefineParams p = rows_.size() > 1 ? running_params_ : params();
   const bool classes = !p.target.classes.empty();
   const QualityMeasure m = classes ? QualityMeasure::Shape : p.target.measure;
-  const bool angle = m == QualityMeasure::MinAngle || m == QualityMeasure::MaxAngle;
+  const NaturalRange range = measure_info(m).range;
   const double floor = 0.0;  // (every measure is at least 0; shape and radius ratio at most 1)
-  const double ceiling = angle ? 180.0 : m == QualityMeasure::RadiusEdgeRatio ? HUGE_VAL : 1.0;
+  const double ceiling = range == NaturalRange::Degrees ? 180.0 : range == NaturalRange::Unit ? 1.0 : HUGE_VAL;
   history_->set_history(measure_label(), worst, missing, classes ? std::nan("") : p.target.threshold, floor, ceiling);
   history_->set_marked(shown_ < static_cast<int>(rows_.size()) ? shown_ : -1);
 }
@@ -728,8 +745,10 @@ void RefinePanel::update_summary() {
   }
   const auto& a = rows_.front();
   const auto& b = rows_[static_cast<std::size_t>(best_)];
-  QString html = "<table cellspacing=0 cellpadding=2><tr><td></td><td align=right><b>input</b></td><td align=right><b>best</b> (iteration " +
-                 QString::number(best_) + ")</td></tr>";
+  QString html =
+      "<table cellspacing=0 cellpadding=2><tr><td></td><td align=right><b>input</b></td><td align=right><b>best</b> "
+      "(iteration " +
+      QString::number(best_) + ")</td></tr>";
   auto row = [&](const QString& label, const QString& x, const QString& y) {
     html += "<tr><td>" + label + "</td><td align=right>" + x + "</td><td align=right>" + y + "</td></tr>";
   };
@@ -741,7 +760,9 @@ void RefinePanel::update_summary() {
     const refine::RefineParams p = rows_.size() > 1 ? running_params_ : params();
     for (std::size_t k = 0; k < p.target.also.size(); ++k) {
       const refine::Bound& bound = p.target.also[k];
-      auto value = [&](const refine::Iteration& r) { return k < r.also_worst.size() ? number(r.also_worst[k]) : QString("-"); };
+      auto value = [&](const refine::Iteration& r) {
+        return k < r.also_worst.size() ? number(r.also_worst[k]) : QString("-");
+      };
       row(QStringLiteral("worst %1 (bound %2)").arg(q(measure_name(bound.measure))).arg(bound.threshold), value(a),
           best_ > 0 ? value(b) : QString("-"));
     }
@@ -764,7 +785,9 @@ void RefinePanel::update_compare() {
   std::vector<views::BarSeriesData> series;
   QStringList categories;
   const int kind = compare_kind_->currentIndex();
-  auto add = [&](const QString& name, const std::vector<double>& values, const QColor& colour) { series.push_back({name, values, colour}); };
+  auto add = [&](const QString& name, const std::vector<double>& values, const QColor& colour) {
+    series.push_back({name, values, colour});
+  };
   if (kind == 0) {
     constexpr int bins = 10;
     for (int i = 0; i < bins; ++i) categories << QString::number(i / 10.0, 'f', 1);
@@ -788,9 +811,11 @@ void RefinePanel::update_compare() {
       add(e == before.get() ? "input" : "best", merged(e->angles), e == before.get() ? before_colour : after_colour);
     }
     for (std::size_t i = 0; i < (before->angles.counts.size() + 1) / 2; ++i)
-      categories << QString::number(before->angles.lower + static_cast<double>(2 * i) * before->angles.bin_width(), 'f', 0);
-    compare_->set_data(QStringLiteral("%1 angles (degrees), input and best").arg(meshes_.front()->cell_dimension == 3 ? "Dihedral" : "Triangle"), categories,
-                       series);
+      categories << QString::number(before->angles.lower + static_cast<double>(2 * i) * before->angles.bin_width(), 'f',
+                                    0);
+    compare_->set_data(QStringLiteral("%1 angles (degrees), input and best")
+                           .arg(meshes_.front()->cell_dimension == 3 ? "Dihedral" : "Triangle"),
+                       categories, series);
   } else {
     for (const auto& c : class_counts(before->cells.classification)) categories << q(class_name(c.cell_class));
     for (const auto* e : {before.get(), after.get()}) {
@@ -812,28 +837,17 @@ void RefinePanel::update_buttons() {
   worst_before_->setEnabled(item_ != 0);
   worst_after_->setEnabled(item_ != 0 && best_ > 0);
   csv_->setEnabled(rows_.size() > 1);
-  for (QWidget* w : std::initializer_list<QWidget*>{target_kind_, measure_, threshold_, classes_, min_degree_, boundary_, strategy_, iterations_,
-                                                     time_limit_, growth_, insertion_, also_[0].row, also_[1].row})
+  for (QWidget* w :
+       std::initializer_list<QWidget*>{target_kind_, measure_, threshold_, classes_, min_degree_, boundary_, strategy_,
+                                       iterations_, time_limit_, growth_, insertion_, also_[0].row, also_[1].row})
     w->setEnabled(!running_);
   if (!running_) update_target_widgets();
 }
 
 QString RefinePanel::history_csv() const {
-  const bool relative = !rows_.empty() && !std::isnan(rows_.front().relative);
-  QString out = relative ? "iteration,worst,relative,below,cells,vertices,seconds,operations,note\n"
-                         : "iteration,worst,below,cells,vertices,seconds,operations,note\n";
-  for (const auto& r : rows_)
-    out += QStringLiteral("%1,%2,%3%4,%5,%6,%7,%8,\"%9\"\n")
-               .arg(r.iteration)
-               .arg(r.worst, 0, 'g', 10)
-               .arg(relative ? QString::number(r.relative, 'g', 10) + "," : QString())
-               .arg(r.below)
-               .arg(r.cells)
-               .arg(r.vertices)
-               .arg(r.seconds, 0, 'g', 6)
-               .arg(r.operations)
-               .arg(q(r.note));
-  return out;
+  // (The CLI's --history writes the same text: refine::history_csv.)
+  const int cell_dimension = meshes_.empty() || !meshes_.front() ? 3 : meshes_.front()->cell_dimension;
+  return q(refine::history_csv(rows_, cell_dimension));
 }
 
 }  // namespace amesh::app

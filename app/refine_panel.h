@@ -18,6 +18,7 @@
 #include "app/document.h"
 #include "app/operations.h"
 #include "core/refine/refine.h"
+#include "core/refine/refine_report.h"
 
 class QCheckBox;
 class QComboBox;
@@ -116,7 +117,7 @@ class RefinePanel : public QWidget {
   std::vector<refine::Iteration> rows_;
   std::vector<std::shared_ptr<const Mesh>> meshes_;
   std::vector<std::shared_ptr<const MeshEvaluation>> evaluations_;
-  int base_ = 0;      // row index the running job's iteration 0 stands for
+  int base_ = 0;  // row index the running job's iteration 0 stands for
   int best_ = 0;
   int shown_ = 0;
   bool running_ = false, whole_run_ = false, added_best_ = false;

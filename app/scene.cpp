@@ -36,7 +36,8 @@ void merge_box(std::optional<std::array<double, 6>>& into, const std::array<doub
 
 }  // namespace
 
-Scene::Scene(Document* document, views::VtkViewport* viewport, QObject* parent) : QObject(parent), doc_(document), view_(viewport) {
+Scene::Scene(Document* document, views::VtkViewport* viewport, QObject* parent)
+    : QObject(parent), doc_(document), view_(viewport) {
   overlay_.add_to(view_->renderer());
   marker_.add_to(view_->renderer());
   connect(doc_, &Document::item_added, this, [this] { sync(); });
@@ -195,7 +196,8 @@ void Scene::clear_collision_view() {
     b->set_highlight_edges(true);
     b->set_highlight({});
     b->set_highlight_colour(views::MeshLayer::kHighlightColour, views::MeshLayer::kHighlightEdges);
-    b->set_solid_colour(views::MeshLayer::kSolidColour[0], views::MeshLayer::kSolidColour[1], views::MeshLayer::kSolidColour[2]);
+    b->set_solid_colour(views::MeshLayer::kSolidColour[0], views::MeshLayer::kSolidColour[1],
+                        views::MeshLayer::kSolidColour[2]);
     b->set_opacity(1.0);
   }
   if (collision_free_) {
@@ -312,7 +314,8 @@ void Scene::set_clip(bool on, int axis, double fraction) {
   for (auto& [id, layer] : meshes_) layer->set_clip(on, axis, fraction);
   if (compare_right_layer_) compare_right_layer_->set_clip(on, axis, fraction);
   if (stand_in_) stand_in_->set_clip(on, axis, fraction);
-  if (views::MeshLayer* m = mesh_layer(marker_item_)) marker_.set_visible(drawn(marker_item_) && m->kept_by_clip(marker_cell_));
+  if (views::MeshLayer* m = mesh_layer(marker_item_))
+    marker_.set_visible(drawn(marker_item_) && m->kept_by_clip(marker_cell_));
   render();
 }
 
@@ -328,14 +331,16 @@ std::optional<std::array<double, 6>> Scene::item_bounds(ItemId id) const {
   const Item* item = doc_->find(id);
   if (!item) return std::nullopt;
   if (auto it = meshes_.find(id); it != meshes_.end()) return it->second->world_bounds();
-  if (item->image) return item->transform.apply_to_box({0, double(item->image->width), 0, double(item->image->height), 0, 0});
+  if (item->image)
+    return item->transform.apply_to_box({0, double(item->image->width), 0, double(item->image->height), 0, 0});
   return std::nullopt;
 }
 
 void Scene::reset_camera() {
   std::vector<ItemId> shown;
   for (const Item& item : doc_->items())
-    if (doc_->shown(item.id) && (!comparing() || item.id == compare_left_ || item.id == compare_right_id_)) shown.push_back(item.id);
+    if (doc_->shown(item.id) && (!comparing() || item.id == compare_left_ || item.id == compare_right_id_))
+      shown.push_back(item.id);
   frame(shown, true);
 }
 
@@ -378,7 +383,8 @@ void Scene::fit(const std::array<double, 6>& b, bool reorient) {
   // The corners of the box in the camera's frame: right, up, towards the camera.
   double up[3];
   cam->GetViewUp(up);
-  const double right[3] = {up[1] * dir[2] - up[2] * dir[1], up[2] * dir[0] - up[0] * dir[2], up[0] * dir[1] - up[1] * dir[0]};
+  const double right[3] = {up[1] * dir[2] - up[2] * dir[1], up[2] * dir[0] - up[0] * dir[2],
+                           up[0] * dir[1] - up[1] * dir[0]};
   const int* size = r->GetSize();
   const double aspect = size && size[0] > 0 && size[1] > 0 ? double(size[0]) / double(size[1]) : 4.0 / 3.0;
   const double margin = 1.06;
@@ -386,7 +392,8 @@ void Scene::fit(const std::array<double, 6>& b, bool reorient) {
   const double t = std::tan(half);
   double scale = 0, distance = 0;
   for (int corner = 0; corner < 8; ++corner) {
-    const double p[3] = {b[(corner & 1) ? 1 : 0] - centre[0], b[(corner & 2) ? 3 : 2] - centre[1], b[(corner & 4) ? 5 : 4] - centre[2]};
+    const double p[3] = {b[(corner & 1) ? 1 : 0] - centre[0], b[(corner & 2) ? 3 : 2] - centre[1],
+                         b[(corner & 4) ? 5 : 4] - centre[2]};
     const double x = p[0] * right[0] + p[1] * right[1] + p[2] * right[2];
     const double y = p[0] * up[0] + p[1] * up[1] + p[2] * up[2];
     const double z = p[0] * dir[0] + p[1] * dir[1] + p[2] * dir[2];
@@ -436,7 +443,8 @@ void Scene::fly_to(ItemId item, Index cell) {
   const double distance = std::max(closest, std::min(len > 0 ? len : target, target));
   cam->SetFocalPoint(c[0], c[1], c[2]);
   cam->SetPosition(c[0] + dir[0] * distance, c[1] + dir[1] * distance, c[2] + dir[2] * distance);
-  if (cam->GetParallelProjection()) cam->SetParallelScale(std::max(0.6 * size, std::min(cam->GetParallelScale(), 2.0 * size)));
+  if (cam->GetParallelProjection())
+    cam->SetParallelScale(std::max(0.6 * size, std::min(cam->GetParallelScale(), 2.0 * size)));
   view_->renderer()->ResetCameraClippingRange();
   marker_item_ = item;
   marker_cell_ = cell;
@@ -479,7 +487,9 @@ void Scene::clear_overlay() {
 }
 
 std::size_t Scene::overlay_count() const { return overlay_owner_ ? overlay_.count() : 0; }
-bool Scene::overlay_drawn() const { return overlay_owner_ && overlay_.count() > 0 && doc_->shown(overlay_owner_) && !comparing(); }
+bool Scene::overlay_drawn() const {
+  return overlay_owner_ && overlay_.count() > 0 && doc_->shown(overlay_owner_) && !comparing();
+}
 
 void Scene::set_preview(ItemId owner, std::shared_ptr<const Mesh> mesh) {
   if (preview_) preview_->remove_from(view_->renderer());
@@ -501,8 +511,8 @@ void Scene::set_preview(ItemId owner, std::shared_ptr<const Mesh> mesh) {
   render();
 }
 
-void Scene::set_stand_in(ItemId owner, std::shared_ptr<const Mesh> mesh, std::shared_ptr<const MeshEvaluation> evaluation,
-                         const std::vector<Index>& marked) {
+void Scene::set_stand_in(ItemId owner, std::shared_ptr<const Mesh> mesh,
+                         std::shared_ptr<const MeshEvaluation> evaluation, const std::vector<Index>& marked) {
   if (stand_in_) stand_in_->remove_from(view_->renderer());
   stand_in_.reset();
   stand_in_owner_ = 0;

@@ -95,9 +95,9 @@ class Scene : public QObject {
   views::MeshLayer* collision_free_layer() { return collision_free_.get(); }
 
   // A mesh drawn in place of item `owner` (a refinement iteration, app/refine_panel.h): the layers
-  // of the item and its children are hidden and `mesh` drawn where the item is, in the scene's colouring, its quality and
-  // classes from `evaluation`, `marked` cells highlighted. It follows the item (hidden with it,
-  // ends when it leaves the document) and is no document edit.
+  // of the item and its children are hidden and `mesh` drawn where the item is, in the scene's colouring, its quality
+  // and classes from `evaluation`, `marked` cells highlighted. It follows the item (hidden with it, ends when it leaves
+  // the document) and is no document edit.
   void set_stand_in(ItemId owner, std::shared_ptr<const Mesh> mesh, std::shared_ptr<const MeshEvaluation> evaluation,
                     const std::vector<Index>& marked = {});
   void clear_stand_in();

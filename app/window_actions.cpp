@@ -32,11 +32,13 @@ void MainWindow::open_dialog(bool images) {
     for (const std::string& e : io::image_extensions()) patterns << "*" + q(e);
   } else {
     for (const auto& f : io::mesh_formats()) patterns << "*" + q(f.extension);
-    patterns << "*.ele" << "*.face";
+    patterns << "*.ele"
+             << "*.face";
     patterns.removeDuplicates();
   }
   const QString filter = (images ? "Images (" : "Meshes (") + patterns.join(' ') + ");;All files (*)";
-  const QString path = QFileDialog::getOpenFileName(this, images ? "Open image" : "Open mesh", recent_->last_dir(), filter);
+  const QString path =
+      QFileDialog::getOpenFileName(this, images ? "Open image" : "Open mesh", recent_->last_dir(), filter);
   if (!path.isEmpty()) ops_->open_file(path);
 }
 
@@ -47,7 +49,9 @@ void MainWindow::export_dialog() {
   QStringList filters;
   for (const auto& f : io::mesh_formats()) filters << filter_of(f);
   QString selected = filters.front();
-  const QString path = QFileDialog::getSaveFileName(this, "Export mesh", recent_->last_dir() + "/" + file_name_for(item->name) + ".vtu", filters.join(";;"), &selected);
+  const QString path =
+      QFileDialog::getSaveFileName(this, "Export mesh", recent_->last_dir() + "/" + file_name_for(item->name) + ".vtu",
+                                   filters.join(";;"), &selected);
   if (path.isEmpty()) return;
   std::optional<io::MeshFormat> format;
   for (const auto& f : io::mesh_formats())
@@ -57,10 +61,12 @@ void MainWindow::export_dialog() {
     // The quality and class of every cell travel with the mesh where the format holds attributes.
     std::vector<Attribute> extra;
     if (const QualitySummary* s = quality_panel_->item() == id ? quality_panel_->summary() : nullptr)
-      extra.push_back({std::string("quality_") + std::string(measure_name(s->measure)), 1, cell_quality(*item->mesh, s->measure)});
+      extra.push_back(
+          {std::string("quality_") + std::string(measure_name(s->measure)), 1, cell_quality(*item->mesh, s->measure)});
     ops_->export_mesh(id, target, extra);
     recent_->add(target.path);
-    statusBar()->showMessage(QStringLiteral("Exported %1 as %2").arg(target.path, q(io::format_info(target.format).description)), 8000);
+    statusBar()->showMessage(
+        QStringLiteral("Exported %1 as %2").arg(target.path, q(io::format_info(target.format).description)), 8000);
   } catch (const std::exception& e) {
     show_error("Export mesh", QString::fromUtf8(e.what()));
   }
@@ -72,7 +78,9 @@ void MainWindow::export_chart(const QString& kind) {
     show_error("Export chart", "The chart is empty: select a mesh first.");
     return;
   }
-  const QString filter = kind == "png" ? "PNG image (*.png)" : kind == "svg" ? "SVG drawing (*.svg)" : "CSV table (*.csv)";
+  const QString filter = kind == "png"   ? "PNG image (*.png)"
+                         : kind == "svg" ? "SVG drawing (*.svg)"
+                                         : "CSV table (*.csv)";
   QString path = QFileDialog::getSaveFileName(this, "Export chart", recent_->last_dir() + "/chart." + kind, filter);
   if (path.isEmpty()) return;
   if (QFileInfo(path).suffix().isEmpty()) path += "." + kind;

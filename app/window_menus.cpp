@@ -15,26 +15,36 @@ namespace amesh::app {
 
 void MainWindow::build_menus() {
   QMenu* file = menuBar()->addMenu("&File");
-  connect(add_action(file, "open_image", "Open &Image...", QKeySequence("Ctrl+I")), &QAction::triggered, this, [this] { open_dialog(true); });
-  connect(add_action(file, "open_mesh", "&Open Mesh...", QKeySequence::Open), &QAction::triggered, this, [this] { open_dialog(false); });
-  recent_ = new RecentFiles(file->addMenu("Open &Recent"), [this](const QString& path) { ops_->open_file(path); }, this);
+  connect(add_action(file, "open_image", "Open &Image...", QKeySequence("Ctrl+I")), &QAction::triggered, this,
+          [this] { open_dialog(true); });
+  connect(add_action(file, "open_mesh", "&Open Mesh...", QKeySequence::Open), &QAction::triggered, this,
+          [this] { open_dialog(false); });
+  recent_ = new RecentFiles(
+      file->addMenu("Open &Recent"), [this](const QString& path) { ops_->open_file(path); }, this);
   file->addSeparator();
-  connect(add_action(file, "export_mesh", "&Export Mesh As...", QKeySequence("Ctrl+E")), &QAction::triggered, this, &MainWindow::export_dialog);
+  connect(add_action(file, "export_mesh", "&Export Mesh As...", QKeySequence("Ctrl+E")), &QAction::triggered, this,
+          &MainWindow::export_dialog);
   QMenu* chart = file->addMenu("Export &Chart");
-  connect(add_action(chart, "export_chart_png", "as PNG..."), &QAction::triggered, this, [this] { export_chart("png"); });
-  connect(add_action(chart, "export_chart_svg", "as SVG..."), &QAction::triggered, this, [this] { export_chart("svg"); });
-  connect(add_action(chart, "export_chart_csv", "bin counts as CSV..."), &QAction::triggered, this, [this] { export_chart("csv"); });
-  connect(add_action(file, "screenshot", "Save &Screenshot...", QKeySequence("Ctrl+Shift+S")), &QAction::triggered, this, [this] {
-    const QString path = QFileDialog::getSaveFileName(this, "Save screenshot", recent_->last_dir() + "/screenshot.png", "PNG image (*.png)");
-    if (!path.isEmpty() && !save_screenshot(path)) show_error("Save screenshot", "Cannot write " + path);
-  });
+  connect(add_action(chart, "export_chart_png", "as PNG..."), &QAction::triggered, this,
+          [this] { export_chart("png"); });
+  connect(add_action(chart, "export_chart_svg", "as SVG..."), &QAction::triggered, this,
+          [this] { export_chart("svg"); });
+  connect(add_action(chart, "export_chart_csv", "bin counts as CSV..."), &QAction::triggered, this,
+          [this] { export_chart("csv"); });
+  connect(add_action(file, "screenshot", "Save &Screenshot...", QKeySequence("Ctrl+Shift+S")), &QAction::triggered,
+          this, [this] {
+            const QString path = QFileDialog::getSaveFileName(
+                this, "Save screenshot", recent_->last_dir() + "/screenshot.png", "PNG image (*.png)");
+            if (!path.isEmpty() && !save_screenshot(path)) show_error("Save screenshot", "Cannot write " + path);
+          });
   file->addSeparator();
   connect(add_action(file, "quit", "&Quit", QKeySequence::Quit), &QAction::triggered, this, &QWidget::close);
 
   QMenu* edit = menuBar()->addMenu("&Edit");
   for (const char* name : {"undo", "redo"}) {
     const bool undo = name[0] == 'u';
-    QAction* a = undo ? doc_.undo_stack()->createUndoAction(this, "&Undo") : doc_.undo_stack()->createRedoAction(this, "&Redo");
+    QAction* a =
+        undo ? doc_.undo_stack()->createUndoAction(this, "&Undo") : doc_.undo_stack()->createRedoAction(this, "&Redo");
     a->setShortcut(undo ? QKeySequence::Undo : QKeySequence::Redo);
     a->setObjectName(name);
     actions_[name] = a;
@@ -44,12 +54,16 @@ void MainWindow::build_menus() {
   connect(add_action(edit, "rename", "Re&name Item", QKeySequence("F2")), &QAction::triggered, this, [this] {
     const Item* item = doc_.find(selected_item());
     bool ok = false;
-    const QString name = item ? QInputDialog::getText(this, "Rename", "Name", QLineEdit::Normal, item->name, &ok) : QString();
+    const QString name =
+        item ? QInputDialog::getText(this, "Rename", "Name", QLineEdit::Normal, item->name, &ok) : QString();
     if (ok) ops_->rename(item->id, name);
   });
-  connect(add_action(edit, "duplicate", "&Duplicate Item", QKeySequence("Ctrl+D")), &QAction::triggered, this, [this] { ops_->duplicate(selected_item()); });
-  connect(add_action(edit, "delete", "De&lete Item", QKeySequence::Delete), &QAction::triggered, this, [this] { ops_->remove(selected_item()); });
-  connect(add_action(edit, "place", "&Place Item...", QKeySequence("Ctrl+T")), &QAction::triggered, this, &MainWindow::place_dialog);
+  connect(add_action(edit, "duplicate", "&Duplicate Item", QKeySequence("Ctrl+D")), &QAction::triggered, this,
+          [this] { ops_->duplicate(selected_item()); });
+  connect(add_action(edit, "delete", "De&lete Item", QKeySequence::Delete), &QAction::triggered, this,
+          [this] { ops_->remove(selected_item()); });
+  connect(add_action(edit, "place", "&Place Item...", QKeySequence("Ctrl+T")), &QAction::triggered, this,
+          &MainWindow::place_dialog);
   edit->addSeparator();
   connect(add_action(edit, "preferences", "&Preferences..."), &QAction::triggered, this, [this] {
     if (auto p = ask_preferences(this, preferences_)) {
@@ -75,20 +89,24 @@ void MainWindow::build_menus() {
     charts_->setCurrentIndex(2);
     action("colour_class")->trigger();
   });
-  connect(add_action(mesh, "worst", "Go to &Worst Cell", QKeySequence("Ctrl+G")), &QAction::triggered, quality_panel_, &QualityPanel::go_to_worst);
+  connect(add_action(mesh, "worst", "Go to &Worst Cell", QKeySequence("Ctrl+G")), &QAction::triggered, quality_panel_,
+          &QualityPanel::go_to_worst);
   connect(add_action(mesh, "hull", "Extract &Hull", QKeySequence("Ctrl+H")), &QAction::triggered, this, [this] {
     show_panel(Panel::Hull);
     hull_panel_->create();
   });
-  connect(add_action(mesh, "remesh", "&Remesh with Engine...", QKeySequence("Ctrl+M")), &QAction::triggered, this, &MainWindow::remesh_dialog);
-  connect(add_action(mesh, "refine", "Re&fine Quality...", QKeySequence("Ctrl+Shift+R")), &QAction::triggered, this, [this] { show_panel(Panel::Refine); });
-  connect(add_action(mesh, "collide", "Collision &Preview of Two Selected Meshes", QKeySequence("Ctrl+Shift+L")), &QAction::triggered, this, [this] {
-    std::vector<ItemId> meshes;
-    for (ItemId id : selected_items())
-      if (const Item* i = doc_.find(id); i && i->mesh) meshes.push_back(id);
-    show_panel(Panel::Collision);
-    if (meshes.size() == 2) collision_panel_->set_pair(meshes[0], meshes[1]);
-  });
+  connect(add_action(mesh, "remesh", "&Remesh with Engine...", QKeySequence("Ctrl+M")), &QAction::triggered, this,
+          &MainWindow::remesh_dialog);
+  connect(add_action(mesh, "refine", "Re&fine Quality...", QKeySequence("Ctrl+Shift+R")), &QAction::triggered, this,
+          [this] { show_panel(Panel::Refine); });
+  connect(add_action(mesh, "collide", "Collision &Preview of Two Selected Meshes", QKeySequence("Ctrl+Shift+L")),
+          &QAction::triggered, this, [this] {
+            std::vector<ItemId> meshes;
+            for (ItemId id : selected_items())
+              if (const Item* i = doc_.find(id); i && i->mesh) meshes.push_back(id);
+            show_panel(Panel::Collision);
+            if (meshes.size() == 2) collision_panel_->set_pair(meshes[0], meshes[1]);
+          });
 
   QMenu* help = menuBar()->addMenu("&Help");
   connect(add_action(help, "usage", "&Usage", QKeySequence::HelpContents), &QAction::triggered, this, [this] {
@@ -96,18 +114,21 @@ void MainWindow::build_menus() {
     usage_->show();
     usage_->raise();
   });
-  connect(add_action(help, "about", "&About Adaptive Mesh Studio"), &QAction::triggered, this, [this] { show_about(this); });
+  connect(add_action(help, "about", "&About Adaptive Mesh Studio"), &QAction::triggered, this,
+          [this] { show_about(this); });
 }
 
 void MainWindow::build_view_menu(QMenu* view) {
-  connect(add_action(view, "reset_camera", "&Reset Camera", QKeySequence("Home")), &QAction::triggered, scene_, &Scene::reset_camera);
+  connect(add_action(view, "reset_camera", "&Reset Camera", QKeySequence("Home")), &QAction::triggered, scene_,
+          &Scene::reset_camera);
   const char* axes[] = {"X", "Y", "Z"};
   for (int axis = 0; axis < 3; ++axis) {
     for (int sign : {1, -1}) {
       const QString name = QStringLiteral("view_%1%2").arg(sign > 0 ? "p" : "m").arg(axes[axis]);
       const QString text = QStringLiteral("View from %1%2").arg(sign > 0 ? "+" : "-").arg(axes[axis]);
-      connect(add_action(view, name, text, QKeySequence(QStringLiteral("Ctrl+Alt+%1").arg(axis * 2 + (sign > 0 ? 1 : 2)))), &QAction::triggered, this,
-              [this, axis, sign] { scene_->view_along(axis, sign); });
+      connect(
+          add_action(view, name, text, QKeySequence(QStringLiteral("Ctrl+Alt+%1").arg(axis * 2 + (sign > 0 ? 1 : 2)))),
+          &QAction::triggered, this, [this, axis, sign] { scene_->view_along(axis, sign); });
     }
   }
   auto toggle = [this, view](const char* name, const QString& text, const char* keys, bool on, auto apply) {
@@ -117,7 +138,8 @@ void MainWindow::build_view_menu(QMenu* view) {
     connect(a, &QAction::toggled, this, apply);
     return a;
   };
-  QAction* parallel = toggle("parallel", "&Parallel Projection", "Ctrl+P", false, [this](bool on) { scene_->set_parallel(on); });
+  QAction* parallel =
+      toggle("parallel", "&Parallel Projection", "Ctrl+P", false, [this](bool on) { scene_->set_parallel(on); });
   connect(scene_, &Scene::layers_changed, this, [this, parallel] {
     const QSignalBlocker block(parallel);
     parallel->setChecked(scene_->parallel());
@@ -148,7 +170,8 @@ void MainWindow::build_view_menu(QMenu* view) {
     });
   }
   view->addSeparator();
-  connect(add_action(view, "compare", "Compare &Two Selected Items", QKeySequence("Ctrl+K")), &QAction::triggered, this, &MainWindow::compare_selected);
+  connect(add_action(view, "compare", "Compare &Two Selected Items", QKeySequence("Ctrl+K")), &QAction::triggered, this,
+          &MainWindow::compare_selected);
   connect(add_action(view, "end_compare", "End Comparison"), &QAction::triggered, this, [this] {
     scene_->end_compare();
     quality_panel_->set_compare(0);

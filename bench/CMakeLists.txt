@@ -28,13 +28,13 @@ amesh_use_huge_pages(bench_studio)
 set_target_properties(bench_studio PROPERTIES AUTOMOC ON)
 amesh_warnings(bench_studio)
 
-# Quality refinement against the tetgen program (plain program: it prints the README's table).
+# Quality refinement against the tetgen program (plain program: it prints the table in docs/performance.md).
 add_executable(bench_refine bench_refine.cpp)
 amesh_needs_worker(bench_refine)
 target_link_libraries(bench_refine PRIVATE amesh_refine amesh_image amesh_io)
 amesh_warnings(bench_refine)
 
-# Both image meshing strategies and the greedy anchor (plain program: it prints the README's table).
+# Both image meshing strategies and the greedy anchor (plain program: it prints the table in docs/performance.md).
 add_executable(bench_image_strategies bench_image_strategies.cpp)
 amesh_needs_worker(bench_image_strategies)
 target_link_libraries(bench_image_strategies PRIVATE amesh_image amesh_io)

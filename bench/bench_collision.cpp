@@ -1,4 +1,4 @@
-// Collision tests side by side with their peers in the same run (issue targets in README):
+// Collision tests side by side with their peers in the same run (issue targets in docs/performance.md):
 //   BM_VtkStaticCellLocator_FindCell   the peer: VTK's locator, 1M random points in the 998k-tet box,
 //                                      single-threaded (FindCell is not documented thread-safe)
 //   BM_Amesh_Locate                     the same points one by one through the collision tree
@@ -104,9 +104,12 @@ void BM_Amesh_Locate(benchmark::State& state) {
   const std::size_t n = pts.size() / 3;
   std::vector<Index> where(n);
   for (auto _ : state) {
-    parallel_for_chunks(n, [&](std::size_t b, std::size_t e) {
-      for (std::size_t i = b; i < e; ++i) where[i] = c.locate(pts.data() + 3 * i);
-    }, 8192);
+    parallel_for_chunks(
+        n,
+        [&](std::size_t b, std::size_t e) {
+          for (std::size_t i = b; i < e; ++i) where[i] = c.locate(pts.data() + 3 * i);
+        },
+        8192);
   }
   std::size_t found = 0;
   for (Index w : where) found += w >= 0;
@@ -146,7 +149,8 @@ void BM_ThesisBruteForce_PerVertex(benchmark::State& state) {
     benchmark::DoNotOptimize(r.tagged_count);
     seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   }
-  const double per_vertex = seconds / static_cast<double>(state.iterations()) / static_cast<double>(sample.vertex_count());
+  const double per_vertex =
+      seconds / static_cast<double>(state.iterations()) / static_cast<double>(sample.vertex_count());
   state.counters["sample_vertices"] = static_cast<double>(sample.vertex_count());
   state.counters["est_full_s"] = per_vertex * static_cast<double>(a.vertex_count());
 }

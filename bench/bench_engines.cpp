@@ -31,8 +31,8 @@
 
 namespace {
 
-constexpr double kCubeVolumeBound = 1.5e-6;   // ~1M tetrahedra in the unit cube
-constexpr double kSquareAreaBound = 1.0e-6;   // ~1M triangles in the unit square (via edge bound)
+constexpr double kCubeVolumeBound = 1.5e-6;  // ~1M tetrahedra in the unit cube
+constexpr double kSquareAreaBound = 1.0e-6;  // ~1M triangles in the unit square (via edge bound)
 
 amesh::Plc cube_plc() {
   amesh::Plc plc;
@@ -62,7 +62,8 @@ void BM_TetgenCli(benchmark::State& state) {
   std::filesystem::create_directories(dir);
   amesh::io::write_poly(cube_plc(), dir + "/cube.poly");
   char command[512];
-  std::snprintf(command, sizeof command, "tetgen -pQNEFa%.17g %s/cube.poly > /dev/null 2>&1", kCubeVolumeBound, dir.c_str());
+  std::snprintf(command, sizeof command, "tetgen -pQNEFa%.17g %s/cube.poly > /dev/null 2>&1", kCubeVolumeBound,
+                dir.c_str());
   for (auto _ : state) {
     if (std::system(command) != 0) {
       state.SkipWithError("the tetgen program is not installed (Debian package tetgen)");
@@ -91,8 +92,8 @@ void BM_TetgenLibrary(benchmark::State& state) {
       tetgenio::init(&facet.polygonlist[0]);
       facet.polygonlist[0].numberofvertices = 4;
       facet.polygonlist[0].vertexlist = new int[4];
-      std::copy(plc.facets[static_cast<std::size_t>(f)].polygons[0].begin(), plc.facets[static_cast<std::size_t>(f)].polygons[0].end(),
-                facet.polygonlist[0].vertexlist);
+      std::copy(plc.facets[static_cast<std::size_t>(f)].polygons[0].begin(),
+                plc.facets[static_cast<std::size_t>(f)].polygons[0].end(), facet.polygonlist[0].vertexlist);
     }
     char switches[64];
     std::snprintf(switches, sizeof switches, "pzQa%.17g", kCubeVolumeBound);
@@ -123,7 +124,8 @@ void BM_AmeshTetgenBounds(benchmark::State& state) { run_amesh_tetgen(state, tru
 
 void BM_CgalDirect(benchmark::State& state) {
   using K = CGAL::Exact_predicates_inexact_constructions_kernel;
-  using Tds = CGAL::Triangulation_data_structure_2<CGAL::Delaunay_mesh_vertex_base_2<K>, CGAL::Delaunay_mesh_face_base_2<K>>;
+  using Tds =
+      CGAL::Triangulation_data_structure_2<CGAL::Delaunay_mesh_vertex_base_2<K>, CGAL::Delaunay_mesh_face_base_2<K>>;
   using Cdt = CGAL::Constrained_Delaunay_triangulation_2<K, Tds, CGAL::Exact_predicates_tag>;
   std::size_t faces = 0;
   for (auto _ : state) {
@@ -134,7 +136,8 @@ void BM_CgalDirect(benchmark::State& state) {
     cdt.insert_constraint(b, c);
     cdt.insert_constraint(c, d);
     cdt.insert_constraint(d, a);
-    CGAL::refine_Delaunay_mesh_2(cdt, CGAL::Delaunay_mesh_size_criteria_2<Cdt>(0.125, std::sqrt(4.0 * kSquareAreaBound / std::sqrt(3.0))));
+    CGAL::refine_Delaunay_mesh_2(
+        cdt, CGAL::Delaunay_mesh_size_criteria_2<Cdt>(0.125, std::sqrt(4.0 * kSquareAreaBound / std::sqrt(3.0))));
     faces = cdt.number_of_faces();
   }
   state.counters["triangles"] = static_cast<double>(faces);

@@ -2,10 +2,10 @@
 // method's vertex counts (issue 13's table): the threshold method, greedy insertion with sampled
 // colours and the engine's Delaunay triangulation (our reproduction of the issue's greedy anchor),
 // with fitted colours, with data-dependent flips too (the default), and with a 20-degree minimum
-// angle at the same total (pixels chosen on the quality mesh, Steiner points counted). Then the speed row: the 1-megapixel
-// Tux redraw to 28,322 vertices after decoding, against the threshold pipeline on the same image,
-// medians of five runs. Last, a dithered image (Floyd-Steinberg to 2 levels per channel of the
-// BrainT1 slice): the worst case of the threshold method, which keeps half its pixels.
+// angle at the same total (pixels chosen on the quality mesh, Steiner points counted). Then the speed row: the
+// 1-megapixel Tux redraw to 28,322 vertices after decoding, against the threshold pipeline on the same image, medians
+// of five runs. Last, a dithered image (Floyd-Steinberg to 2 levels per channel of the BrainT1 slice): the worst case
+// of the threshold method, which keeps half its pixels.
 //
 //   bench_image_strategies [SHARED_DATA]
 #include <algorithm>
@@ -34,7 +34,8 @@ struct Row {
 
 double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
-ImageMeshParams error_params(std::size_t vertices, VertexColours colours = VertexColours::Auto, double min_angle = 0, bool flips = true) {
+ImageMeshParams error_params(std::size_t vertices, VertexColours colours = VertexColours::Auto, double min_angle = 0,
+                             bool flips = true) {
   ImageMeshParams p;
   p.strategy = Strategy::Error;
   p.vertices = vertices;
@@ -75,7 +76,9 @@ int main(int argc, char** argv) {
                       {"BrainProtonDensitySlice.png", 8, 12714, 34.91},
                       {"tux_lewing_logo.png", 8, 12739, 44.29},
                       {"tux-large_garrett_cc0.png", 4, 28322, 55.57}};
-  std::printf("| image | vertices | threshold method | greedy anchor (issue) | greedy, sampled colours | + fitted colours | + data-dependent flips (default) | min angle 20 (same total) | time |\n");
+  std::printf(
+      "| image | vertices | threshold method | greedy anchor (issue) | greedy, sampled colours | + fitted colours | + "
+      "data-dependent flips (default) | min angle 20 (same total) | time |\n");
   std::printf("|---|---|---|---|---|---|---|---|---|\n");
   try {
     for (const Row& row : rows) {
@@ -94,10 +97,13 @@ int main(int argc, char** argv) {
       const auto angle_start = Clock::now();
       const ImageMeshResult angle = pipeline.run(error_params(row.vertices, VertexColours::Auto, 20));
       const double angle_took = seconds_since(angle_start);
-      std::printf("| %s, %g %% | %zu | %.2f dB (%zu vertices) | %.2f dB | %.2f dB | %.2f dB | %.2f dB | %.2f dB (%zu vertices, %zu Steiner, min angle %.1f, %.1f s) | %.3f s |\n", row.file,
-                  row.threshold, row.vertices, th.report.fidelity.psnr_db, th.report.vertices, row.anchor, sampled.report.fidelity.psnr_db,
-                  fitted_only.report.fidelity.psnr_db, fitted.report.fidelity.psnr_db, angle.report.fidelity.psnr_db, angle.report.vertices, angle.report.steiner_points,
-                  angle.report.min_angle, angle_took, took);
+      std::printf(
+          "| %s, %g %% | %zu | %.2f dB (%zu vertices) | %.2f dB | %.2f dB | %.2f dB | %.2f dB | %.2f dB (%zu vertices, "
+          "%zu Steiner, min angle %.1f, %.1f s) | %.3f s |\n",
+          row.file, row.threshold, row.vertices, th.report.fidelity.psnr_db, th.report.vertices, row.anchor,
+          sampled.report.fidelity.psnr_db, fitted_only.report.fidelity.psnr_db, fitted.report.fidelity.psnr_db,
+          angle.report.fidelity.psnr_db, angle.report.vertices, angle.report.steiner_points, angle.report.min_angle,
+          angle_took, took);
       std::fflush(stdout);
     }
     // Speed: after decoding, fresh pipelines (nothing cached), medians of five.
@@ -118,7 +124,8 @@ int main(int argc, char** argv) {
     };
     std::printf("\nspeed, tux-large_garrett_cc0.png (%d x %d), after decoding, median of 5:\n", tux.width, tux.height);
     std::printf("  threshold 4 %%:                 %.3f s\n", median(threshold_times));
-    std::printf("  error-driven, 28,322 vertices:  %.3f s (greedy insertion %.3f s)\n", median(error_times), median(insertion_times));
+    std::printf("  error-driven, 28,322 vertices:  %.3f s (greedy insertion %.3f s)\n", median(error_times),
+                median(insertion_times));
 
     const Image dither = dithered(io::read_image(data + "/images/BrainT1Slice.png"));
     const ImageMeshResult dt = mesh_image(dither, ImageMeshParams{});

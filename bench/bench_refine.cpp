@@ -64,7 +64,8 @@ std::optional<Row> run_tetgen(const std::string& name, const Mesh& m, const std:
 }
 
 Row run_ours(const std::string& name, const Mesh& m, double threshold, bool angle = false,
-             refine::BoundaryPolicy policy = refine::BoundaryPolicy::Keep, const std::vector<refine::Bound>& also = {}) {
+             refine::BoundaryPolicy policy = refine::BoundaryPolicy::Keep,
+             const std::vector<refine::Bound>& also = {}) {
   refine::RefineParams p;
   p.max_iterations = 100;
   if (angle) p.target.measure = QualityMeasure::MinAngle;
@@ -81,14 +82,17 @@ Row run_ours(const std::string& name, const Mesh& m, double threshold, bool angl
   tool += buffer;
   for (const refine::Bound& b : also) {
     std::snprintf(buffer, sizeof buffer, "%g", b.threshold);
-    tool += std::string(", ") + (b.measure == QualityMeasure::MaxAngle ? "max dihedral " : std::string(measure_name(b.measure)) + " ") + buffer;
+    tool += std::string(", ") +
+            (b.measure == QualityMeasure::MaxAngle ? "max dihedral " : std::string(measure_name(b.measure)) + " ") +
+            buffer;
   }
   tool += " (" + std::string(refine::strategy_name(r.strategy_used)) + ")";
   return measure(name, tool, r.mesh, seconds);
 }
 
 void print(const Row& r, bool angles) {
-  std::printf("| %s | %s | %.2f..%.2f | %.3f | %zu | %.2f s |\n", r.mesh.c_str(), r.tool.c_str(), r.lo, r.hi, r.shape, r.cells, r.seconds);
+  std::printf("| %s | %s | %.2f..%.2f | %.3f | %zu | %.2f s |\n", r.mesh.c_str(), r.tool.c_str(), r.lo, r.hi, r.shape,
+              r.cells, r.seconds);
   (void)angles;
   std::fflush(stdout);
 }
@@ -100,12 +104,16 @@ int main(int argc, char** argv) {
   bool with_box = true;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
-    if (a == "--no-box") with_box = false;
-    else data = a;
+    if (a == "--no-box")
+      with_box = false;
+    else
+      data = a;
   }
-  const std::filesystem::path dir = std::filesystem::temp_directory_path() / ("amesh-bench-refine-" + std::to_string(::getpid()));
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("amesh-bench-refine-" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
-  std::printf("| mesh | tool, boundary kept | dihedral (deg) | min shape | cells | time |\n|---|---|---|---|---|---|\n");
+  std::printf(
+      "| mesh | tool, boundary kept | dihedral (deg) | min shape | cells | time |\n|---|---|---|---|---|---|\n");
   struct Input {
     std::string name;
     Mesh mesh;
@@ -113,7 +121,8 @@ int main(int argc, char** argv) {
   std::vector<Input> inputs;
   for (const char* f : {"meshes/tet/elephant.1.node", "meshes/tet/sphere.1.node", "meshes/tet/sphere_cgal.mesh"}) {
     const std::string path = data + "/" + f;
-    if (std::filesystem::exists(path)) inputs.push_back({std::filesystem::path(f).filename().string(), io::read_mesh(path)});
+    if (std::filesystem::exists(path))
+      inputs.push_back({std::filesystem::path(f).filename().string(), io::read_mesh(path)});
   }
   if (with_box) {
     BoxSampleParams b;
@@ -145,8 +154,9 @@ int main(int argc, char** argv) {
       b.bad_fraction = 0.05;
       b.two_regions = two;
       const Mesh box12 = box_tetrahedra(b);
-      const std::string name = two ? "box 10,368 tets, two regions (generate box --n 12 --bad-fraction 0.05)"
-                                   : "box 10,368 tets, one region (generate box --n 12 --bad-fraction 0.05 --one-region)";
+      const std::string name =
+          two ? "box 10,368 tets, two regions (generate box --n 12 --bad-fraction 0.05)"
+              : "box 10,368 tets, one region (generate box --n 12 --bad-fraction 0.05 --one-region)";
       print(measure(name, "input", box12, 0.0), true);
       if (auto t = run_tetgen(name, box12, dir)) print(*t, true);
       print(run_ours(name, box12, 38.0, true, refine::BoundaryPolicy::Shape), true);
@@ -165,12 +175,15 @@ int main(int argc, char** argv) {
       cgal.remesh.min_angle = 20.7;
       auto t0 = Clock::now();
       const Mesh refined = image::mesh_image(picture, cgal).mesh;
-      print(measure("tux_lewing_logo.png, fill, 4 %", "CGAL Delaunay refinement, 20.7 deg (adds boundary points)", refined, since(t0)), true);
+      print(measure("tux_lewing_logo.png, fill, 4 %", "CGAL Delaunay refinement, 20.7 deg (adds boundary points)",
+                    refined, since(t0)),
+            true);
       print(run_ours("tux_lewing_logo.png, fill, 4 %", m, 30.0, true), true);
       // Under shape the boundary's geometry stays exactly while its edges may be split: auto
       // (improve alone, and CGAL's Delaunay refinement of the mesh then improve), and the
       // engine's pass alone, at 30 and at 33 degrees.
-      for (const refine::Strategy strategy : {refine::Strategy::Auto, refine::Strategy::Improve, refine::Strategy::Engine}) {
+      for (const refine::Strategy strategy :
+           {refine::Strategy::Auto, refine::Strategy::Improve, refine::Strategy::Engine}) {
         for (const double angle : {30.0, 33.0}) {
           if (strategy == refine::Strategy::Improve && angle > 30) continue;
           refine::RefineParams shape;
@@ -183,8 +196,12 @@ int main(int argc, char** argv) {
           const refine::RefineResult r = refine::refine(m, shape);
           const double seconds = since(t0);
           char tool[160];
-          std::snprintf(tool, sizeof tool, "amesh refine, shape, min angle %g, --strategy %s%s", angle, std::string(refine::strategy_name(strategy)).c_str(),
-                        strategy == refine::Strategy::Auto ? (r.strategy_used == refine::Strategy::Combined ? " (result: combined)" : " (result: improve)") : "");
+          std::snprintf(
+              tool, sizeof tool, "amesh refine, shape, min angle %g, --strategy %s%s", angle,
+              std::string(refine::strategy_name(strategy)).c_str(),
+              strategy == refine::Strategy::Auto
+                  ? (r.strategy_used == refine::Strategy::Combined ? " (result: combined)" : " (result: improve)")
+                  : "");
           print(measure("tux_lewing_logo.png, fill, 4 %", tool, r.mesh, seconds), true);
         }
       }

@@ -132,7 +132,9 @@ int slider_bench(const QString& image) {
   panel->live_preview()->setChecked(false);  // the overlay alone (the preview runs on its own thread anyway)
   QSlider* slider = panel->threshold_slider();
   slider->setValue(8);  // 4 %
-  auto overlay_shows = [&](double threshold) { return !panel->overlay_pending() && panel->overlay_threshold() == threshold; };
+  auto overlay_shows = [&](double threshold) {
+    return !panel->overlay_pending() && panel->overlay_threshold() == threshold;
+  };
   wait_for([&] { return overlay_shows(4.0); });
   QApplication::processEvents();
   const double step_px = pixels_per_step(slider);
@@ -157,8 +159,10 @@ int slider_bench(const QString& image) {
   }
   // What a frame costs alone (nothing changed), empty and with the image, and the overlay
   // computation of the last move.
-  std::printf("a frame alone: %.1f ms empty, %.1f ms with the image and overlay; overlay computation (mask and dots) of the last move %.1f ms\n",
-              empty_frame, frame_alone(), panel->last_overlay_ms());
+  std::printf(
+      "a frame alone: %.1f ms empty, %.1f ms with the image and overlay; overlay computation (mask and dots) of the "
+      "last move %.1f ms\n",
+      empty_frame, frame_alone(), panel->last_overlay_ms());
   // Fast drags: 20 moves queued at once (as a fast mouse delivers them), then the release; time
   // from the release being handled to the frame showing the final value, nothing left queued.
   std::vector<double> settle, drag_frames;
@@ -199,12 +203,15 @@ int slider_bench(const QString& image) {
   }
   const Stats s = stats(single), d = stats(settle);
   const amesh::app::Item* item = &w.document()->items()[0];
-  std::printf("slider on %s (%d x %d), %.0f important vertices per move (median)\n", QFileInfo(image).fileName().toLocal8Bit().constData(),
-              item->image->width, item->image->height, stats(counts).median);
+  std::printf("slider on %s (%d x %d), %.0f important vertices per move (median)\n",
+              QFileInfo(image).fileName().toLocal8Bit().constData(), item->image->width, item->image->height,
+              stats(counts).median);
   std::printf("| measure | median | p90 | max | target |\n|---|---|---|---|---|\n");
-  std::printf("| value change -> overlay on screen (30 single moves) | %.1f ms | %.1f ms | %.1f ms | <= 50 ms |\n", s.median, s.p90, s.max);
-  std::printf("| 20-step drag: release -> settled (10 drags, %.0f frames each) | %.1f ms | %.1f ms | %.1f ms | <= 100 ms |\n", stats(drag_frames).median,
-              d.median, d.p90, d.max);
+  std::printf("| value change -> overlay on screen (30 single moves) | %.1f ms | %.1f ms | %.1f ms | <= 50 ms |\n",
+              s.median, s.p90, s.max);
+  std::printf(
+      "| 20-step drag: release -> settled (10 drags, %.0f frames each) | %.1f ms | %.1f ms | %.1f ms | <= 100 ms |\n",
+      stats(drag_frames).median, d.median, d.p90, d.max);
   return 0;
 }
 
@@ -230,8 +237,9 @@ int open_child(const QString& mesh) {
   const double opened = now_ms(since_main);
   const int after_open = frames;
   if (!wait_for([&] { return frames > after_open && !w.histogram_chart()->categories().isEmpty(); })) return 1;
-  std::printf("FIRST_PICTURE %.1f (window %.0f, job and layers %.0f, frame %.0f ms; stages:%s item at %.0f)\n", now_ms(since_main), window_ready,
-              opened - window_ready, now_ms(since_main) - opened, stages.toLocal8Bit().constData(), opened);
+  std::printf("FIRST_PICTURE %.1f (window %.0f, job and layers %.0f, frame %.0f ms; stages:%s item at %.0f)\n",
+              now_ms(since_main), window_ready, opened - window_ready, now_ms(since_main) - opened,
+              stages.toLocal8Bit().constData(), opened);
   std::fflush(stdout);
   // A bar click: the largest bin, through mouse events on the chart.
   auto* chart = w.histogram_chart();
@@ -239,7 +247,8 @@ int open_child(const QString& mesh) {
   const int bin = static_cast<int>(std::max_element(values.begin(), values.end()) - values.begin());
   const QRectF area = chart->chart()->plotArea();
   const double step = area.width() / chart->categories().size();
-  const QPoint p = chart->mapFromScene(chart->chart()->mapToScene(QPointF(area.left() + (bin + 0.5) * step, area.center().y())));
+  const QPoint p =
+      chart->mapFromScene(chart->chart()->mapToScene(QPointF(area.left() + (bin + 0.5) * step, area.center().y())));
   std::vector<double> clicks, handled_ms;
   for (int k = 0; k < 5; ++k) {
     w.quality_panel()->clear_highlight();
@@ -256,7 +265,8 @@ int open_child(const QString& mesh) {
   }
   // What a frame of this view costs with nothing changed.
   std::printf("FRAME_ALONE %.1f\n", median_frame(w, frames, 5));
-  std::printf("BAR_CLICK %.1f %zu (handled %.1f ms, then the frame)\n", stats(clicks).median, w.quality_panel()->highlighted().size(), stats(handled_ms).median);
+  std::printf("BAR_CLICK %.1f %zu (handled %.1f ms, then the frame)\n", stats(clicks).median,
+              w.quality_panel()->highlighted().size(), stats(handled_ms).median);
   return 0;
 }
 
@@ -313,15 +323,22 @@ int open_bench(const QString& mesh, const QString& pvpython, const QString& self
         "h.UpdatePipeline()\n"
         "print('HISTOGRAM', flush=True)\n");
   }
-  const auto pv = pvpython.isEmpty() ? std::map<QString, double>{} : timed_run(pvpython, {"--force-offscreen-rendering", script, mesh}, &pv_out);
-  std::printf("open %s (each a fresh process, timed from its launch)\n", QFileInfo(mesh).fileName().toLocal8Bit().constData());
-  std::printf("| | start -> first picture | start -> histogram | bar click -> highlighted cells on screen |\n|---|---|---|---|\n");
-  const double bar = studio.count("BAR_CLICK") ? studio_out.section("BAR_CLICK ", 1).section(' ', 0, 0).toDouble() : NAN;
+  const auto pv = pvpython.isEmpty() ? std::map<QString, double>{}
+                                     : timed_run(pvpython, {"--force-offscreen-rendering", script, mesh}, &pv_out);
+  std::printf("open %s (each a fresh process, timed from its launch)\n",
+              QFileInfo(mesh).fileName().toLocal8Bit().constData());
+  std::printf(
+      "| | start -> first picture | start -> histogram | bar click -> highlighted cells on screen "
+      "|\n|---|---|---|---|\n");
+  const double bar =
+      studio.count("BAR_CLICK") ? studio_out.section("BAR_CLICK ", 1).section(' ', 0, 0).toDouble() : NAN;
   auto get = [](const std::map<QString, double>& m, const char* k) { return m.count(k) ? m.at(k) : NAN; };
   std::printf("| amesh-studio | %.0f ms | (with the picture) | %.1f ms |\n", get(studio, "FIRST_PICTURE"), bar);
-  if (!pvpython.isEmpty()) std::printf("| ParaView (pvpython) | %.0f ms | %.0f ms | |\n", get(pv, "FIRST_PICTURE"), get(pv, "HISTOGRAM"));
+  if (!pvpython.isEmpty())
+    std::printf("| ParaView (pvpython) | %.0f ms | %.0f ms | |\n", get(pv, "FIRST_PICTURE"), get(pv, "HISTOGRAM"));
   if (!studio.count("FIRST_PICTURE")) std::printf("studio output:\n%s\n", studio_out.toLocal8Bit().constData());
-  if (!pvpython.isEmpty() && !pv.count("FIRST_PICTURE")) std::printf("pvpython output:\n%s\n", pv_out.toLocal8Bit().constData());
+  if (!pvpython.isEmpty() && !pv.count("FIRST_PICTURE"))
+    std::printf("pvpython output:\n%s\n", pv_out.toLocal8Bit().constData());
   return 0;
 }
 
@@ -358,9 +375,10 @@ int collide_bench(const QString& a, const QString& b) {
     }
     const Stats st = stats(steps);
     const double frame = median_frame(w, frames, 10);
-    std::printf("collide %s: step to frame median %.1f ms, p90 %.1f ms; the frame alone %.1f ms (A %zu cells, B %zu cells)\n",
-                hidden ? "hidden" : "ghosts", st.median, st.p90, frame, w.document()->items()[0].mesh->cell_count(),
-                w.document()->items()[1].mesh->cell_count());
+    std::printf(
+        "collide %s: step to frame median %.1f ms, p90 %.1f ms; the frame alone %.1f ms (A %zu cells, B %zu cells)\n",
+        hidden ? "hidden" : "ghosts", st.median, st.p90, frame, w.document()->items()[0].mesh->cell_count(),
+        w.document()->items()[1].mesh->cell_count());
   }
   return 0;
 }

@@ -5,10 +5,12 @@
 
 namespace amesh::cli {
 
-Args::Args(const std::vector<std::string>& argv, const std::set<std::string>& flags, const std::set<std::string>& valued) {
+Args::Args(const std::vector<std::string>& argv, const std::set<std::string>& flags,
+           const std::set<std::string>& valued) {
   for (std::size_t i = 0; i < argv.size(); ++i) {
     std::string a = argv[i];
-    if (a.size() > 1 && a[0] == '-' && !(a.size() > 1 && (std::isdigit(static_cast<unsigned char>(a[1])) || a[1] == '.'))) {
+    if (a.size() > 1 && a[0] == '-' &&
+        !(a.size() > 1 && (std::isdigit(static_cast<unsigned char>(a[1])) || a[1] == '.'))) {
       std::string inline_value;
       bool has_inline = false;
       const auto eq = a.find('=');
@@ -54,7 +56,8 @@ int Args::integer(const std::string& name, int fallback, int min, int max) const
   int x = 0;
   const auto [end, ec] = std::from_chars(v->data(), v->data() + v->size(), x);
   if (ec != std::errc() || end != v->data() + v->size()) throw UsageError(name + " needs an integer, not '" + *v + "'");
-  if (x < min || x > max) throw UsageError(name + " must be between " + std::to_string(min) + " and " + std::to_string(max));
+  if (x < min || x > max)
+    throw UsageError(name + " must be between " + std::to_string(min) + " and " + std::to_string(max));
   return x;
 }
 
@@ -63,8 +66,10 @@ double Args::real(const std::string& name, double fallback, double min, double m
   if (!v) return fallback;
   double x = 0;
   const auto [end, ec] = std::from_chars(v->data(), v->data() + v->size(), x);
-  if (ec != std::errc() || end != v->data() + v->size() || !std::isfinite(x)) throw UsageError(name + " needs a number, not '" + *v + "'");
-  if (x < min || x > max) throw UsageError(name + " must be between " + std::to_string(min) + " and " + std::to_string(max));
+  if (ec != std::errc() || end != v->data() + v->size() || !std::isfinite(x))
+    throw UsageError(name + " needs a number, not '" + *v + "'");
+  if (x < min || x > max)
+    throw UsageError(name + " must be between " + std::to_string(min) + " and " + std::to_string(max));
   return x;
 }
 

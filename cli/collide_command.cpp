@@ -44,7 +44,8 @@ const char* const kCollideHelp =
 
 namespace {
 
-std::vector<double> parse_numbers(const std::string& option, const std::string& text, std::size_t min, std::size_t max) {
+std::vector<double> parse_numbers(const std::string& option, const std::string& text, std::size_t min,
+                                  std::size_t max) {
   std::vector<double> out;
   std::stringstream in(text);
   std::string item;
@@ -55,11 +56,13 @@ std::vector<double> parse_numbers(const std::string& option, const std::string& 
       if (used != item.size() || !std::isfinite(v)) throw std::invalid_argument(item);
       out.push_back(v);
     } catch (const std::exception&) {
-      throw UsageError(option + ": '" + item + "' is not a number (expected " + text + " to be numbers separated by commas)");
+      throw UsageError(option + ": '" + item + "' is not a number (expected " + text +
+                       " to be numbers separated by commas)");
     }
   }
   if (out.size() < min || out.size() > max)
-    throw UsageError(option + " takes " + (min == max ? std::to_string(min) : std::to_string(min) + " to " + std::to_string(max)) +
+    throw UsageError(option + " takes " +
+                     (min == max ? std::to_string(min) : std::to_string(min) + " to " + std::to_string(max)) +
                      " numbers separated by commas, got '" + text + "'");
   return out;
 }
@@ -83,14 +86,17 @@ std::string frame_name(const std::string& pattern, int k) {
     std::size_t j = i + 1;
     while (j < pattern.size() && std::isdigit(static_cast<unsigned char>(pattern[j]))) ++j;
     if (j >= pattern.size() || pattern[j] != 'd' || used || j - i > 4)
-      throw UsageError("--frames needs a file name with one %d (or %03d), e.g. frames/frame_%03d.png; got '" + pattern + "'");
+      throw UsageError("--frames needs a file name with one %d (or %03d), e.g. frames/frame_%03d.png; got '" + pattern +
+                       "'");
     char buffer[32];
     std::snprintf(buffer, sizeof buffer, pattern.substr(i, j - i + 1).c_str(), k);
     out += buffer;
     used = true;
     i = j;
   }
-  if (!used) throw UsageError("--frames needs a file name with one %d (or %03d), e.g. frames/frame_%03d.png; got '" + pattern + "'");
+  if (!used)
+    throw UsageError("--frames needs a file name with one %d (or %03d), e.g. frames/frame_%03d.png; got '" + pattern +
+                     "'");
   return out;
 }
 
@@ -98,7 +104,8 @@ std::string frame_name(const std::string& pattern, int k) {
 
 int run_collide(const std::vector<std::string>& argv, std::ostream& out) {
   const Args args(argv, {"--contact", "--merge", "--csv", "--json"},
-                  {"-o", "--mode", "--move", "--rotate", "--pivot", "--keyframes", "--steps", "--step", "--frames", "--size", "--format", "--to"});
+                  {"-o", "--mode", "--move", "--rotate", "--pivot", "--keyframes", "--steps", "--step", "--frames",
+                   "--size", "--format", "--to"});
   args.require_positional(2, "A B");
   const std::string path_a = args.positional()[0], path_b = args.positional()[1];
   collision::Options options;
@@ -157,7 +164,8 @@ int run_collide(const std::vector<std::string>& argv, std::ostream& out) {
   } else {
     for (std::size_t k = 0; k < 3; ++k) path.pivot[k] = 0.5 * (box_b[k] + box_b[3 + k]);
   }
-  if (std::max(a.dimension, b.dimension) == 2 && (path.move[2] != 0 || (path.degrees != 0 && (path.axis[0] != 0 || path.axis[1] != 0))))
+  if (std::max(a.dimension, b.dimension) == 2 &&
+      (path.move[2] != 0 || (path.degrees != 0 && (path.axis[0] != 0 || path.axis[1] != 0))))
     throw UsageError("both meshes are 2D: move in x and y only and rotate about the z axis");
 
   std::unique_ptr<collision::Collider> collider;
@@ -187,7 +195,8 @@ int run_collide(const std::vector<std::string>& argv, std::ostream& out) {
   collision::StepResult kept;
   Progress* progress = progress_line();
   for (int k = 0; k <= path.steps; ++k) {
-    Progress part = progress_part(progress, static_cast<double>(k) / (path.steps + 1), static_cast<double>(k + 1) / (path.steps + 1));
+    Progress part = progress_part(progress, static_cast<double>(k) / (path.steps + 1),
+                                  static_cast<double>(k + 1) / (path.steps + 1));
     if (progress) part.stage("step " + std::to_string(k) + " of " + std::to_string(path.steps));
     collision::StepResult r = collider->run(path.at_step(k), Transform::identity(), progress ? &part : nullptr);
     if (frames) {
@@ -228,19 +237,31 @@ int run_collide(const std::vector<std::string>& argv, std::ostream& out) {
     Json j;
     j.begin_object().key("a").value(path_a).key("b").value(path_b);
     j.key("mode").value(std::string(collision::mode_name(options.mode))).key("contact").value(options.contact);
-    j.key("a_cells").value(static_cast<unsigned long long>(a.cell_count())).key("b_cells").value(static_cast<unsigned long long>(b.cell_count()));
+    j.key("a_cells")
+        .value(static_cast<unsigned long long>(a.cell_count()))
+        .key("b_cells")
+        .value(static_cast<unsigned long long>(b.cell_count()));
     j.key("tree_seconds").value(collider->build_seconds());
     j.key("steps").begin_array();
     for (std::size_t k = 0; k < results.size(); ++k) {
       const auto& r = results[k];
       j.begin_object().key("step").value(static_cast<int>(k)).key("t").value(t_of(static_cast<int>(k)));
-      j.key("tagged").value(static_cast<unsigned long long>(r.tagged_count)).key("involved").value(static_cast<unsigned long long>(r.involved_count));
+      j.key("tagged")
+          .value(static_cast<unsigned long long>(r.tagged_count))
+          .key("involved")
+          .value(static_cast<unsigned long long>(r.involved_count));
       j.key("vertices_inside").value(static_cast<unsigned long long>(r.vertices_inside));
       j.key("vertex_rule").value(static_cast<unsigned long long>(r.vertex_rule_count)).key("seconds").value(r.seconds);
       j.end_object();
     }
     j.end_array();
-    if (output) j.key("output").value(*output).key("output_step").value(chosen).key("output_cells").value(static_cast<unsigned long long>(written_cells));
+    if (output)
+      j.key("output")
+          .value(*output)
+          .key("output_step")
+          .value(chosen)
+          .key("output_cells")
+          .value(static_cast<unsigned long long>(written_cells));
     j.end_object();
     out << j.str() << '\n';
     return 0;
@@ -249,33 +270,36 @@ int run_collide(const std::vector<std::string>& argv, std::ostream& out) {
     out << "step,t,tagged,involved,vertices_inside,vertex_rule,seconds\n";
     for (std::size_t k = 0; k < results.size(); ++k) {
       const auto& r = results[k];
-      out << k << ',' << t_of(static_cast<int>(k)) << ',' << r.tagged_count << ',' << r.involved_count << ',' << r.vertices_inside << ','
-          << r.vertex_rule_count << ',' << r.seconds << '\n';
+      out << k << ',' << t_of(static_cast<int>(k)) << ',' << r.tagged_count << ',' << r.involved_count << ','
+          << r.vertices_inside << ',' << r.vertex_rule_count << ',' << r.seconds << '\n';
     }
     return 0;
   }
-  out << path_a << " (" << a.cell_count() << " " << cell_kind_plural(a.cell_dimension) << ") against " << path_b << " (" << b.cell_count()
-      << " " << cell_kind_plural(b.cell_dimension) << "), mode " << collision::mode_name(options.mode)
+  out << path_a << " (" << a.cell_count() << " " << cell_kind_plural(a.cell_dimension) << ") against " << path_b << " ("
+      << b.cell_count() << " " << cell_kind_plural(b.cell_dimension) << "), mode " << collision::mode_name(options.mode)
       << (options.contact ? ", contact counts" : ", contact is not collision") << '\n';
   out << "  tree over B: " << collider->tree().node_count() << " nodes, built in " << std::fixed << std::setprecision(3)
-      << collider->build_seconds() << " s\n" << std::defaultfloat;
-  out << "  step      t   tagged in A   cells of B   A vertices in B" << (overlap ? "   by vertex rule" : "") << "      ms\n";
+      << collider->build_seconds() << " s\n"
+      << std::defaultfloat;
+  out << "  step      t   tagged in A   cells of B   A vertices in B" << (overlap ? "   by vertex rule" : "")
+      << "      ms\n";
   for (std::size_t k = 0; k < results.size(); ++k) {
     const auto& r = results[k];
-    out << "  " << std::setw(4) << k << "  " << std::setw(5) << std::fixed << std::setprecision(3) << t_of(static_cast<int>(k))
-        << std::defaultfloat << "  " << std::setw(12) << r.tagged_count << "  " << std::setw(11) << r.involved_count << "  " << std::setw(16)
-        << r.vertices_inside;
+    out << "  " << std::setw(4) << k << "  " << std::setw(5) << std::fixed << std::setprecision(3)
+        << t_of(static_cast<int>(k)) << std::defaultfloat << "  " << std::setw(12) << r.tagged_count << "  "
+        << std::setw(11) << r.involved_count << "  " << std::setw(16) << r.vertices_inside;
     if (overlap) out << "  " << std::setw(15) << r.vertex_rule_count;
     out << "  " << std::setw(6) << std::fixed << std::setprecision(1) << r.seconds * 1000 << std::defaultfloat << '\n';
   }
   if (overlap) {
     const auto& r = kept;
-    out << "  step " << chosen << ": the thesis' vertex test finds " << r.vertex_rule_count << " of the " << r.tagged_count
-        << " colliding cells; " << (r.tagged_count - r.vertex_rule_count) << " are found only by the overlap test\n";
+    out << "  step " << chosen << ": the thesis' vertex test finds " << r.vertex_rule_count << " of the "
+        << r.tagged_count << " colliding cells; " << (r.tagged_count - r.vertex_rule_count)
+        << " are found only by the overlap test\n";
   }
   if (output) {
-    out << "  -> " << *output << ": step " << chosen << ", " << written_cells << " cells (" << kept.tagged_count << " removed"
-        << (args.flag("--merge") ? ", B merged" : "") << ")\n";
+    out << "  -> " << *output << ": step " << chosen << ", " << written_cells << " cells (" << kept.tagged_count
+        << " removed" << (args.flag("--merge") ? ", B merged" : "") << ")\n";
   }
   if (frames) out << "  frames: " << frame_name(*frames, 0) << " .. " << frame_name(*frames, path.steps) << '\n';
   return 0;

@@ -64,8 +64,10 @@ int run_info(const std::vector<std::string>& argv, std::ostream& out) {
     }
     out << path << ": " << (plc.dimension == 2 ? "2D PSLG" : "3D PLC") << '\n';
     out << "  points    " << plc.point_count() << '\n';
-    if (plc.dimension == 2) out << "  segments  " << plc.segments.size() / 2 << '\n';
-    else out << "  facets    " << plc.facets.size() << '\n';
+    if (plc.dimension == 2)
+      out << "  segments  " << plc.segments.size() / 2 << '\n';
+    else
+      out << "  facets    " << plc.facets.size() << '\n';
     out << "  holes     " << plc.holes.size() / static_cast<std::size_t>(plc.dimension) << '\n';
     out << "  regions   " << plc.regions.size() << '\n';
     for (const PlcRegion& r : plc.regions) {
@@ -107,7 +109,8 @@ int run_info(const std::vector<std::string>& argv, std::ostream& out) {
     j.key("bounds").begin_array();
     for (std::size_t x = 0; x < d; ++x) j.begin_array().value(lo[x]).value(hi[x]).end_array();
     j.end_array();
-    if (measurable) j.key("total_measure").value(measure).key("inverted_cells").value(static_cast<unsigned long long>(inverted));
+    if (measurable)
+      j.key("total_measure").value(measure).key("inverted_cells").value(static_cast<unsigned long long>(inverted));
     if (measurable && m.cell_dimension == m.dimension) j.key("consistently_flipped").value(flipped);
     j.key("regions").begin_object();
     for (const auto& [r, n] : regions) j.key(std::to_string(r)).value(static_cast<unsigned long long>(n));
@@ -128,7 +131,9 @@ int run_info(const std::vector<std::string>& argv, std::ostream& out) {
   if (measurable) {
     out << "  " << (m.cell_dimension == 3 ? "volume" : "area") << "    " << measure << '\n';
     if (m.cell_dimension == m.dimension)
-      out << "  inverted  " << inverted << " cells" << (flipped ? " (every cell is negatively oriented: consistently flipped, measured as its mirror)" : "") << '\n';
+      out << "  inverted  " << inverted << " cells"
+          << (flipped ? " (every cell is negatively oriented: consistently flipped, measured as its mirror)" : "")
+          << '\n';
   }
   if (regions.empty()) {
     out << "  regions   none\n";
@@ -147,7 +152,8 @@ int run_info(const std::vector<std::string>& argv, std::ostream& out) {
   auto list = [&out](const char* label, const std::vector<Attribute>& attributes) {
     out << "  " << label;
     if (attributes.empty()) out << " none";
-    for (const auto& a : attributes) out << ' ' << a.name << (a.components > 1 ? "[" + std::to_string(a.components) + "]" : "");
+    for (const auto& a : attributes)
+      out << ' ' << a.name << (a.components > 1 ? "[" + std::to_string(a.components) + "]" : "");
     out << '\n';
   };
   list("vertex attributes:", m.vertex_attributes);
@@ -166,7 +172,8 @@ int run_quality(const std::vector<std::string>& argv, std::ostream& out) {
   options.bins = args.integer("--bins", 10, 1, 10000);
   const double angle_bin = args.real("--angle-bin", 5.0, 0.01, 180.0);
   const Mesh m = io::read_mesh(path, format_option(args, "--format"), progress_line());
-  if (m.cell_dimension < 2) throw InvalidMeshError(path + ": quality needs triangles or tetrahedra, the file holds " + plural_cells(m));
+  if (m.cell_dimension < 2)
+    throw InvalidMeshError(path + ": quality needs triangles or tetrahedra, the file holds " + plural_cells(m));
   const CellEvaluation e = evaluate_cells(m, progress_line());
   const std::vector<double> values = measure == QualityMeasure::Shape ? e.shape : cell_quality(m, measure);
   const QualitySummary s = quality_summary(values, measure, options);
@@ -184,8 +191,9 @@ int run_quality(const std::vector<std::string>& argv, std::ostream& out) {
     for (std::size_t c = 0; c < m.cell_count(); ++c) {
       f << c << ',' << (m.has_regions() ? std::to_string(m.regions[c]) : std::string()) << ',';
       if (extra) f << values[c] << ',';
-      f << e.shape[c] << ',' << e.min_angle[c] << ',' << e.max_angle[c] << ',' << class_name(e.classification.classes[c])
-        << ',' << e.classification.degrees[c] << ',' << int{e.classification.degenerate[c]} << '\n';
+      f << e.shape[c] << ',' << e.min_angle[c] << ',' << e.max_angle[c] << ','
+        << class_name(e.classification.classes[c]) << ',' << e.classification.degrees[c] << ','
+        << int{e.classification.degenerate[c]} << '\n';
     }
     if (!f) throw FileError(*csv + ": write failed");
   }
@@ -222,8 +230,10 @@ int run_quality(const std::vector<std::string>& argv, std::ostream& out) {
   if (s.non_finite) out << "  non-finite values (degenerate cells): " << s.non_finite << '\n';
   describe_cell(out, m, s.worst_cell, e);
   out << "\ndistribution of " << measure_name(measure) << " (" << s.histogram.counts.size() << " bins)\n";
-  print_histogram(out, s.histogram, measure == QualityMeasure::Shape || measure == QualityMeasure::RadiusRatio ? 2 : 1);
-  out << '\n' << (m.cell_dimension == 3 ? "dihedral angles" : "angles") << " (degrees, " << fixed(angle_bin, 1) << " per bin)\n";
+  print_histogram(out, s.histogram, measure_info(measure).range == NaturalRange::Unit ? 2 : 1);
+  out << '\n'
+      << (m.cell_dimension == 3 ? "dihedral angles" : "angles") << " (degrees, " << fixed(angle_bin, 1)
+      << " per bin)\n";
   print_histogram(out, angles, 0);
   out << "\nclassification\n";
   print_classes(out, e.classification);
@@ -274,7 +284,8 @@ int run_classify(const std::vector<std::string>& argv, std::ostream& out) {
       const auto id = static_cast<std::size_t>(selected[i]);
       out << "  cell " << id << "  " << class_name(c.classes[id]) << ' ' << fixed(c.degrees[id], 1) << " %\n";
     }
-    if (selected.size() > static_cast<std::size_t>(list)) out << "  ... (" << selected.size() - static_cast<std::size_t>(list) << " more; --list N shows more)\n";
+    if (selected.size() > static_cast<std::size_t>(list))
+      out << "  ... (" << selected.size() - static_cast<std::size_t>(list) << " more; --list N shows more)\n";
   }
   return 0;
 }
@@ -304,7 +315,12 @@ int run_hull(const std::vector<std::string>& argv, std::ostream& out) {
     j.key("interface_faces").value(static_cast<unsigned long long>(r.interface_faces));
     j.key("vertices").value(static_cast<unsigned long long>(r.vertices));
     j.key("components").value(static_cast<unsigned long long>(r.components));
-    j.key("closed").value(r.closed).key("manifold").value(r.manifold).key("euler_characteristic").value(static_cast<long long>(r.euler_characteristic));
+    j.key("closed")
+        .value(r.closed)
+        .key("manifold")
+        .value(r.manifold)
+        .key("euler_characteristic")
+        .value(static_cast<long long>(r.euler_characteristic));
     if (r.genus) j.key("genus").value(static_cast<long long>(*r.genus));
     j.key(h.cell_dimension == 1 ? "length" : "area").value(r.area);
     if (r.volume_check) j.key("mesh_measure").value(r.mesh_measure).key("enclosed_measure").value(r.enclosed_measure);
@@ -323,7 +339,8 @@ int run_hull(const std::vector<std::string>& argv, std::ostream& out) {
   out << '\n';
   out << "  " << (h.cell_dimension == 1 ? "length" : "area") << "        " << r.area << '\n';
   if (r.volume_check) {
-    out << "  " << (m.cell_dimension == 3 ? "volume" : "area") << " of the cells " << r.mesh_measure << ", enclosed by the hull " << r.enclosed_measure << '\n';
+    out << "  " << (m.cell_dimension == 3 ? "volume" : "area") << " of the cells " << r.mesh_measure
+        << ", enclosed by the hull " << r.enclosed_measure << '\n';
   }
   return 0;
 }
@@ -338,22 +355,25 @@ int run_convert(const std::vector<std::string>& argv, std::ostream& out) {
   const auto to = format_option(args, "--to");
   const Mesh m = io::read_mesh(in_path, format_option(args, "--from"), progress_line());
   io::write_mesh(m, out_path, to);
-  out << in_path << " -> " << out_path << " (" << io::format_info(to.value_or(io::format_for_path(out_path))).description
-      << "): " << m.cell_count() << ' ' << plural_cells(m) << ", " << m.vertex_count() << " vertices\n";
+  out << in_path << " -> " << out_path << " ("
+      << io::format_info(to.value_or(io::format_for_path(out_path))).description << "): " << m.cell_count() << ' '
+      << plural_cells(m) << ", " << m.vertex_count() << " vertices\n";
   return 0;
 }
 
 // ---------------------------------------------------------------- generate
 
 int run_generate(const std::vector<std::string>& argv, std::ostream& out) {
-  const Args args(argv, {"--one-region"}, {"-o", "--output", "--n", "--jitter", "--bad-fraction", "--seed", "--to", "--width", "--height"});
+  const Args args(argv, {"--one-region"},
+                  {"-o", "--output", "--n", "--jitter", "--bad-fraction", "--seed", "--to", "--width", "--height"});
   args.require_positional(1, "KIND (box, square or picture)");
   auto output = args.value("-o");
   if (!output) output = args.value("--output");
   if (!output) throw UsageError("missing -o OUT");
   const std::string& kind = args.positional()[0];
   if (kind == "picture") {
-    const image::Image picture = image::sample_picture(args.integer("--width", 320, 16, 8192), args.integer("--height", 240, 16, 8192));
+    const image::Image picture =
+        image::sample_picture(args.integer("--width", 320, 16, 8192), args.integer("--height", 240, 16, 8192));
     io::write_image(*output, picture);
     out << "generated picture: " << picture.width << " x " << picture.height << " pixels -> " << *output << '\n';
     return 0;
@@ -392,7 +412,8 @@ int run_generate(const std::vector<std::string>& argv, std::ostream& out) {
 int run_formats(const std::vector<std::string>& argv, std::ostream& out) {
   const Args args(argv, {}, {});
   args.require_positional(0, "");
-  out << "  " << std::left << std::setw(11) << "name" << std::setw(7) << "ext" << std::setw(36) << "format" << "holds\n";
+  out << "  " << std::left << std::setw(11) << "name" << std::setw(7) << "ext" << std::setw(36) << "format"
+      << "holds\n";
   for (const io::FormatInfo& f : io::mesh_formats()) {
     out << "  " << std::left << std::setw(11) << f.name << std::setw(7) << f.extension << std::setw(36) << f.description
         << f.holds << '\n';
@@ -407,7 +428,8 @@ const std::vector<Command>& commands() {
       {"info", "counts, bounds, regions and attributes of a mesh (or a .poly PLC)",
        "usage: amesh info FILE [--format F] [--json]\n"
        "  Prints the cell kind, vertex and cell counts, bounding box, total area/volume,\n"
-       "  inverted cells (against the others' orientation), regions and attributes. For a .poly file: its points, segments or\n"
+       "  inverted cells (against the others' orientation), regions and attributes. For a .poly file: its points, "
+       "segments or\n"
        "  facets, holes and regions.\n",
        run_info},
       {"quality", "quality distribution, worst cell, angle histogram and class counts",
@@ -447,9 +469,11 @@ const std::vector<Command>& commands() {
        run_generate},
       {"mesh", "meshes a 2D PSLG or 3D PLC (.poly) with a mesher engine", kMeshHelp, run_mesh},
       {"remesh", "a new tetrahedral mesh from the hull of a mesh or a closed surface", kRemeshHelp, run_remesh},
-      {"refine", "improves the cells that miss a quality target; never worsens the worst cell", kRefineHelp, run_refine},
+      {"refine", "improves the cells that miss a quality target; never worsens the worst cell", kRefineHelp,
+       run_refine},
       {"image", "meshes an image: vertices where the colour changes, thinned, remeshed", kImageHelp, run_image},
-      {"collide", "cells of A that collide with B moving along a path; the collision-free mesh", kCollideHelp, run_collide},
+      {"collide", "cells of A that collide with B moving along a path; the collision-free mesh", kCollideHelp,
+       run_collide},
       {"render", "draws a mesh into a PNG (2D from above, 3D as its shaded boundary)", kRenderHelp, run_render},
       {"formats", "lists the mesh formats", "usage: amesh formats\n", run_formats},
   };

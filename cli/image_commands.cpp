@@ -8,6 +8,7 @@
 
 #include "cli/args.h"
 #include "cli/json.h"
+#include "core/image/image_report.h"
 #include "cli/progress_line.h"
 #include "cli/report.h"
 #include "core/image/error_driven.h"
@@ -22,7 +23,8 @@ const char* const kImageHelp =
     "usage: amesh image IN -o OUT [--threshold PCT] [--ignore '#RRGGBB[AA]~TOL%']... [--auto-background]\n"
     "                  [--keep-transparent] [--thin K] [--mode fill|holes] [--min-angle DEG] [--max-area A]\n"
     "                  [--classes N] [--engine E] [--mask MASK.png] [--json]\n"
-    "       amesh image IN -o OUT --strategy error (--vertices N | --psnr DB) [--colours auto|sampled|fitted] [same options]\n"
+    "       amesh image IN -o OUT --strategy error (--vertices N | --psnr DB) [--colours auto|sampled|fitted] [same "
+    "options]\n"
     "       amesh image IN --sweep FROM:TO:STEP [--csv] [same options]\n"
     "       amesh image IN --strategy error --sweep-vertices FROM:TO:xFACTOR|+STEP [--csv] [same options]\n"
     "  Meshes an image (any format OpenImageIO reads). Strategy threshold (default, the thesis' method):\n"
@@ -40,7 +42,8 @@ const char* const kImageHelp =
     "  --sweep            one report row per threshold, e.g. 4:10:2 (the thesis' Table 5.1); no -o needed\n"
     "  --sweep-vertices   one row per vertex budget, e.g. 1000:64000:x2 or 1000:5000:+1000 (rate-distortion)\n"
     "  --no-flips         error strategy: the engine's Delaunay triangulation of the chosen pixels instead of the\n"
-    "                     greedy triangulation improved by data-dependent edge flips; under quality bounds the engine's\n"
+    "                     greedy triangulation improved by data-dependent edge flips; under quality bounds the "
+    "engine's\n"
     "                     quality mesh as it is, without moving its vertices and flipping edges within the bounds\n"
     "  --colours          vertex colours: sampled at the vertices or fitted by least squares (auto: sampled for\n"
     "                     threshold, fitted for error); the PSNR is that of the colours written\n"
@@ -55,15 +58,17 @@ const char* const kRenderHelp =
 namespace {
 
 const std::set<std::string> kImageFlags{"--auto-background", "--keep-transparent", "--json", "--csv", "--no-flips"};
-const std::set<std::string> kImageValued{"-o", "--threshold", "--ignore", "--thin", "--mode", "--min-angle", "--max-area",
-                                         "--classes", "--engine", "--mask", "--sweep", "--to", "--strategy", "--vertices",
-                                         "--psnr", "--colours", "--sweep-vertices"};
+const std::set<std::string> kImageValued{
+    "-o",         "--threshold", "--ignore", "--thin",    "--mode",          "--min-angle",
+    "--max-area", "--classes",   "--engine", "--mask",    "--sweep",         "--to",
+    "--strategy", "--vertices",  "--psnr",   "--colours", "--sweep-vertices"};
 
 image::ImageMeshParams parse_params(const Args& args) {
   image::ImageMeshParams p;
   if (auto t = args.value("--threshold")) {
     p.threshold_percent = args.real("--threshold", 4.0, -1e300, 1e300);
-    if (!(p.threshold_percent >= 0 && p.threshold_percent <= 100)) throw UsageError("--threshold must lie in 0..100 (percent), not " + *t);
+    if (!(p.threshold_percent >= 0 && p.threshold_percent <= 100))
+      throw UsageError("--threshold must lie in 0..100 (percent), not " + *t);
   }
   for (const std::string& s : args.values("--ignore")) {
     try {
@@ -98,8 +103,10 @@ image::ImageMeshParams parse_params(const Args& args) {
     throw UsageError("--vertices, --psnr and --sweep-vertices belong to --strategy error");
   if (p.strategy == image::Strategy::Error) {
     if (threshold_options) throw UsageError("--threshold, --thin and --sweep belong to --strategy threshold");
-    const int given = (args.value("--vertices") ? 1 : 0) + (args.value("--psnr") ? 1 : 0) + (args.value("--sweep-vertices") ? 1 : 0);
-    if (given != 1) throw UsageError("--strategy error needs exactly one of --vertices N, --psnr DB and --sweep-vertices");
+    const int given =
+        (args.value("--vertices") ? 1 : 0) + (args.value("--psnr") ? 1 : 0) + (args.value("--sweep-vertices") ? 1 : 0);
+    if (given != 1)
+      throw UsageError("--strategy error needs exactly one of --vertices N, --psnr DB and --sweep-vertices");
     if (args.value("--vertices")) p.vertices = static_cast<std::size_t>(args.integer("--vertices", 0, 3, 2000000000));
     if (args.value("--psnr")) p.psnr_db = args.real("--psnr", 0.0, 1.0, 200.0);
     p.flips = !args.flag("--no-flips");
@@ -114,94 +121,67 @@ std::vector<std::size_t> vertex_budgets(const std::string& text) {
   long long from = 0, to = 0;
   double step = 0;
   char kind = 0, tail = 0;
-  if (std::sscanf(text.c_str(), "%lld:%lld:%c%lf%c", &from, &to, &kind, &step, &tail) != 4 || (kind != 'x' && kind != '+') || from < 3 ||
-      to < from || (kind == 'x' && !(step > 1.0)) || (kind == '+' && !(step >= 1.0)) || to > 2000000000)
-    throw UsageError("--sweep-vertices needs FROM:TO:xFACTOR (FACTOR > 1) or FROM:TO:+STEP with 3 <= FROM <= TO, not '" + text + "'");
+  if (std::sscanf(text.c_str(), "%lld:%lld:%c%lf%c", &from, &to, &kind, &step, &tail) != 4 ||
+      (kind != 'x' && kind != '+') || from < 3 || to < from || (kind == 'x' && !(step > 1.0)) ||
+      (kind == '+' && !(step >= 1.0)) || to > 2000000000)
+    throw UsageError(
+        "--sweep-vertices needs FROM:TO:xFACTOR (FACTOR > 1) or FROM:TO:+STEP with 3 <= FROM <= TO, not '" + text +
+        "'");
   std::vector<std::size_t> out;
-  for (double n = static_cast<double>(from); n <= static_cast<double>(to) + 1e-9 && out.size() < 10000; n = kind == 'x' ? n * step : n + step)
+  for (double n = static_cast<double>(from); n <= static_cast<double>(to) + 1e-9 && out.size() < 10000;
+       n = kind == 'x' ? n * step : n + step)
     out.push_back(static_cast<std::size_t>(std::llround(n)));
   return out;
 }
 
-std::string colour_text(const image::Rgba& c) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "#%02X%02X%02X%02X", static_cast<int>(std::lround(c[0])), static_cast<int>(std::lround(c[1])),
-                static_cast<int>(std::lround(c[2])), static_cast<int>(std::lround(c[3])));
-  return buffer;
-}
-
-void report_json(Json& j, const image::ImageMeshReport& r) {
-  using ull = unsigned long long;
-  j.key("strategy").value(std::string(image::strategy_name(r.strategy)));
-  j.key("vertex_colours").value(std::string(image::vertex_colours_name(r.colours)));
-  if (r.strategy == image::Strategy::Error) {
-    if (r.budget) j.key("vertex_budget").value(static_cast<ull>(r.budget));
-    else j.key("psnr_target").value(r.psnr_target);
-    j.key("boundary_vertices_initial").value(static_cast<ull>(r.greedy_initial));
-    j.key("greedy_psnr_sampled").value(r.greedy_psnr).key("search_meshes").value(static_cast<ull>(r.search_meshes));
-    j.key("quality_insertion").value(r.quality_insertion);
-  }
-  j.key("width").value(r.width).key("height").value(r.height).key("pixels").value(static_cast<ull>(r.pixels));
-  j.key("kept_pixels").value(static_cast<ull>(r.kept_pixels)).key("raw_vertices").value(static_cast<ull>(r.kept_pixels));
-  j.key("raw_triangles").value(static_cast<ull>(r.raw_triangles)).key("boundary_vertices").value(static_cast<ull>(r.boundary_vertices));
-  j.key("important_before_thinning").value(static_cast<ull>(r.important_before));
-  j.key("important_after_thinning").value(static_cast<ull>(r.important_after));
-  j.key("engine_points").value(static_cast<ull>(r.input_points)).key("constraints").value(static_cast<ull>(r.constraints));
-  j.key("vertices").value(static_cast<ull>(r.vertices)).key("triangles").value(static_cast<ull>(r.triangles));
-  j.key("steiner_points").value(static_cast<ull>(r.steiner_points));
-  j.key("min_angle").value(r.min_angle).key("shape_min").value(r.quality.min).key("shape_mean").value(r.quality.mean);
-  j.key("worst_cell").value(static_cast<ull>(r.quality.worst_cell));
-  j.key("psnr_db").value(r.fidelity.psnr_db).key("compared_pixels").value(static_cast<ull>(r.fidelity.compared_pixels));
-  j.key("uncovered_pixels").value(static_cast<ull>(r.fidelity.uncovered_pixels));
-  j.key("compression").value(r.compression);
-  if (r.background) j.key("auto_background").value(colour_text(*r.background));
-  j.key("engine").value(r.engine.engine).key("engine_options").value(r.engine.options);
-  j.key("seconds").begin_object();
-  j.key("classify").value(r.times.classify).key("importance").value(r.times.importance).key("thinning").value(r.times.thinning);
-  j.key("remesh").value(r.times.remesh).key("engine").value(r.engine.seconds).key("colour_and_fidelity").value(r.times.colour);
-  j.end_object();
-  j.key("warnings").begin_array();
-  for (const auto& w : r.warnings) j.value(w);
-  j.end_array();
-}
+using image::colour_text;
 
 void print_report(std::ostream& out, const image::ImageMeshReport& r, double decode_seconds) {
   auto ms = [](double s) { return fixed(1000.0 * s, 1) + " ms"; };
-  out << "  image      " << r.width << " x " << r.height << " = " << r.pixels << " pixels, " << r.kept_pixels << " kept (raw mesh: "
-      << r.kept_pixels << " vertices, " << r.raw_triangles << " triangles)\n";
+  out << "  image      " << r.width << " x " << r.height << " = " << r.pixels << " pixels, " << r.kept_pixels
+      << " kept (raw mesh: " << r.kept_pixels << " vertices, " << r.raw_triangles << " triangles)\n";
   if (r.background) out << "  background " << colour_text(*r.background) << " ignored (auto)\n";
   if (r.strategy == image::Strategy::Error) {
     if (r.quality_insertion) {
       out << "  strategy   error-driven, judged on the quality mesh, ";
-      if (r.budget) out << "budget " << r.budget << " vertices with Steiner points";
-      else out << "target " << fixed(r.psnr_target, 2) << " dB";
-      out << " (" << r.search_meshes << " meshes made); " << r.greedy_initial << " pixels on the boundary, " << r.important_before - r.greedy_initial
-          << " inserted\n";
+      if (r.budget)
+        out << "budget " << r.budget << " vertices with Steiner points";
+      else
+        out << "target " << fixed(r.psnr_target, 2) << " dB";
+      out << " (" << r.search_meshes << " meshes made); " << r.greedy_initial << " pixels on the boundary, "
+          << r.important_before - r.greedy_initial << " inserted\n";
     } else {
       out << "  strategy   error-driven (greedy insertion), ";
-      if (r.budget) out << "budget " << r.budget << " vertices";
-      else out << "target " << fixed(r.psnr_target, 2) << " dB (" << r.search_meshes << " meshes searched)";
-      out << "; " << r.greedy_initial << " vertices on the boundary, " << r.important_before - r.greedy_initial << " inserted; greedy PSNR with sampled colours "
-          << fixed(r.greedy_psnr, 2) << " dB\n";
+      if (r.budget)
+        out << "budget " << r.budget << " vertices";
+      else
+        out << "target " << fixed(r.psnr_target, 2) << " dB (" << r.search_meshes << " meshes searched)";
+      out << "; " << r.greedy_initial << " vertices on the boundary, " << r.important_before - r.greedy_initial
+          << " inserted; greedy PSNR with sampled colours " << fixed(r.greedy_psnr, 2) << " dB\n";
     }
   } else {
-    out << "  important  " << r.important_before << " vertices, " << r.important_after << " after thinning (" << r.boundary_vertices
-        << " on the boundary)\n";
+    out << "  important  " << r.important_before << " vertices, " << r.important_after << " after thinning ("
+        << r.boundary_vertices << " on the boundary)\n";
   }
-  out << "  engine     " << r.engine.engine << ": " << r.input_points << " points, " << r.constraints << " boundary segments; "
-      << r.engine.options << '\n';
-  out << "  result     " << r.vertices << " vertices, " << r.triangles << " triangles, " << r.steiner_points << " Steiner points; "
+  out << "  engine     " << r.engine.engine << ": " << r.input_points << " points, " << r.constraints
+      << " boundary segments; " << r.engine.options << '\n';
+  out << "  result     " << r.vertices << " vertices, " << r.triangles << " triangles, " << r.steiner_points
+      << " Steiner points; "
       << "compression " << fixed(r.compression, 1) << " pixels per vertex\n";
-  out << "  quality    min angle " << fixed(r.min_angle, 2) << " deg; shape min " << fixed(r.quality.min, 4) << " (cell "
-      << r.quality.worst_cell << "), mean " << fixed(r.quality.mean, 4) << '\n';
-  out << "  fidelity   PSNR " << (std::isfinite(r.fidelity.psnr_db) ? fixed(r.fidelity.psnr_db, 2) + " dB" : std::string("inf (exact)"))
-      << " over " << r.fidelity.compared_pixels << " pixels, " << image::vertex_colours_name(r.colours) << " vertex colours";
+  out << "  quality    min angle " << fixed(r.min_angle, 2) << " deg; shape min " << fixed(r.quality.min, 4)
+      << " (cell " << r.quality.worst_cell << "), mean " << fixed(r.quality.mean, 4) << '\n';
+  out << "  fidelity   PSNR "
+      << (std::isfinite(r.fidelity.psnr_db) ? fixed(r.fidelity.psnr_db, 2) + " dB" : std::string("inf (exact)"))
+      << " over " << r.fidelity.compared_pixels << " pixels, " << image::vertex_colours_name(r.colours)
+      << " vertex colours";
   if (r.fidelity.uncovered_pixels) out << " (" << r.fidelity.uncovered_pixels << " kept pixels lie in no triangle)";
   out << '\n';
   out << "  time       decode " << ms(decode_seconds) << ", classify " << ms(r.times.classify)
       << (r.strategy == image::Strategy::Threshold ? ", importance " + ms(r.times.importance) : std::string())
-      << (r.strategy == image::Strategy::Error ? ", insertion " + ms(r.times.importance) : ", thinning " + ms(r.times.thinning)) << ", remesh " << ms(r.times.remesh) << " (engine " << ms(r.engine.seconds)
-      << "), colour and fidelity " << ms(r.times.colour) << '\n';
+      << (r.strategy == image::Strategy::Error ? ", insertion " + ms(r.times.importance)
+                                               : ", thinning " + ms(r.times.thinning))
+      << ", remesh " << ms(r.times.remesh) << " (engine " << ms(r.engine.seconds) << "), colour and fidelity "
+      << ms(r.times.colour) << '\n';
   for (const auto& w : r.warnings) out << "  warning: " << w << '\n';
 }
 
@@ -217,7 +197,8 @@ int run_image(const std::vector<std::string>& argv, std::ostream& out) {
   const auto sweep_vertices = args.value("--sweep-vertices");
   if (!output && !sweep && !sweep_vertices) throw UsageError("missing -o OUT");
   if ((sweep || sweep_vertices) && output) throw UsageError("a sweep prints a table and writes no mesh; leave out -o");
-  const std::vector<std::size_t> budgets = sweep_vertices ? vertex_budgets(*sweep_vertices) : std::vector<std::size_t>{};
+  const std::vector<std::size_t> budgets =
+      sweep_vertices ? vertex_budgets(*sweep_vertices) : std::vector<std::size_t>{};
   const auto decode_start = std::chrono::steady_clock::now();
   image::ImagePipeline pipeline(io::read_image(path));
   const double decode = std::chrono::duration<double>(std::chrono::steady_clock::now() - decode_start).count();
@@ -246,14 +227,14 @@ int run_image(const std::vector<std::string>& argv, std::ostream& out) {
       const auto& rep = r.report;
       char line[256];
       if (csv) {
-        std::snprintf(line, sizeof line, "%zu,%zu,%zu,%zu,%.3f,%.3f,%.3f,%.4f\n", n, rep.vertices, rep.triangles, rep.steiner_points, rep.fidelity.psnr_db,
-                      rep.greedy_psnr, rep.compression, took);
+        std::snprintf(line, sizeof line, "%zu,%zu,%zu,%zu,%.3f,%.3f,%.3f,%.4f\n", n, rep.vertices, rep.triangles,
+                      rep.steiner_points, rep.fidelity.psnr_db, rep.greedy_psnr, rep.compression, took);
       } else {
         // (The greedy run's sampled PSNR does not exist under quality bounds: "-".)
         char sampled[16] = "         -";
         if (!std::isnan(rep.greedy_psnr)) std::snprintf(sampled, sizeof sampled, "%10.2f", rep.greedy_psnr);
-        std::snprintf(line, sizeof line, "  %8zu  %8zu  %9zu  %7zu  %8.2f  %s  %13.1f  %8.3f\n", n, rep.vertices, rep.triangles, rep.steiner_points,
-                      rep.fidelity.psnr_db, sampled, rep.compression, took);
+        std::snprintf(line, sizeof line, "  %8zu  %8zu  %9zu  %7zu  %8.2f  %s  %13.1f  %8.3f\n", n, rep.vertices,
+                      rep.triangles, rep.steiner_points, rep.fidelity.psnr_db, sampled, rep.compression, took);
       }
       out << line;
       // Exact already: larger budgets give the same mesh. (Under quality bounds the budget is an
@@ -265,11 +246,13 @@ int run_image(const std::vector<std::string>& argv, std::ostream& out) {
   if (sweep) {
     double from = 0, to = 0, step = 0;
     char tail = 0;
-    if (std::sscanf(sweep->c_str(), "%lf:%lf:%lf%c", &from, &to, &step, &tail) != 3 || !(step > 0) || !(from <= to) || from < 0 || to > 100)
+    if (std::sscanf(sweep->c_str(), "%lf:%lf:%lf%c", &from, &to, &step, &tail) != 3 || !(step > 0) || !(from <= to) ||
+        from < 0 || to > 100)
       throw UsageError("--sweep needs FROM:TO:STEP with 0 <= FROM <= TO <= 100 and STEP > 0, not '" + *sweep + "'");
     const bool csv = args.flag("--csv");
     if (csv) {
-      out << "threshold,pixels,kept_pixels,important_before,important_after,vertices,triangles,steiner_points,psnr_db,compression,seconds\n";
+      out << "threshold,pixels,kept_pixels,important_before,important_after,vertices,triangles,steiner_points,psnr_db,"
+             "compression,seconds\n";
     } else {
       out << path << ": " << pipeline.image().width << " x " << pipeline.image().height << " pixels\n";
       out << "  threshold  important  thinned  vertices  triangles  Steiner   PSNR dB  pixels/vertex\n";
@@ -282,12 +265,13 @@ int run_image(const std::vector<std::string>& argv, std::ostream& out) {
       const auto& rep = r.report;
       char line[256];
       if (csv) {
-        std::snprintf(line, sizeof line, "%g,%zu,%zu,%zu,%zu,%zu,%zu,%zu,%.3f,%.3f,%.4f\n", t, rep.pixels, rep.kept_pixels, rep.important_before,
-                      rep.important_after, rep.vertices, rep.triangles, rep.steiner_points, rep.fidelity.psnr_db, rep.compression,
-                      rep.times.after_decoding());
+        std::snprintf(line, sizeof line, "%g,%zu,%zu,%zu,%zu,%zu,%zu,%zu,%.3f,%.3f,%.4f\n", t, rep.pixels,
+                      rep.kept_pixels, rep.important_before, rep.important_after, rep.vertices, rep.triangles,
+                      rep.steiner_points, rep.fidelity.psnr_db, rep.compression, rep.times.after_decoding());
       } else {
-        std::snprintf(line, sizeof line, "  %8g %%  %9zu  %7zu  %8zu  %9zu  %7zu  %8.2f  %13.1f\n", t, rep.important_before, rep.important_after,
-                      rep.vertices, rep.triangles, rep.steiner_points, rep.fidelity.psnr_db, rep.compression);
+        std::snprintf(line, sizeof line, "  %8g %%  %9zu  %7zu  %8zu  %9zu  %7zu  %8.2f  %13.1f\n", t,
+                      rep.important_before, rep.important_after, rep.vertices, rep.triangles, rep.steiner_points,
+                      rep.fidelity.psnr_db, rep.compression);
       }
       out << line;
     }
@@ -305,18 +289,22 @@ int run_image(const std::vector<std::string>& argv, std::ostream& out) {
   if (args.flag("--json")) {
     Json j;
     j.begin_object().key("input").value(path).key("output").value(*output);
-    if (params.strategy == image::Strategy::Threshold) j.key("threshold").value(params.threshold_percent).key("thinning").value(params.thinning_iterations);
+    if (params.strategy == image::Strategy::Threshold)
+      j.key("threshold").value(params.threshold_percent).key("thinning").value(params.thinning_iterations);
     j.key("mode").value(std::string(image::fill_mode_name(params.remesh.mode)));
     j.key("decode_seconds").value(decode);
-    report_json(j, result.report);
+    j.members(image::report_node(result.report));
     j.end_object();
     out << j.str() << '\n';
     return 0;
   }
   out << path << " -> " << *output << " (";
-  if (params.strategy == image::Strategy::Threshold) out << "threshold " << params.threshold_percent << " %, thinning " << params.thinning_iterations;
-  else if (params.vertices) out << "error-driven, " << params.vertices << " vertices";
-  else out << "error-driven, " << params.psnr_db << " dB";
+  if (params.strategy == image::Strategy::Threshold)
+    out << "threshold " << params.threshold_percent << " %, thinning " << params.thinning_iterations;
+  else if (params.vertices)
+    out << "error-driven, " << params.vertices << " vertices";
+  else
+    out << "error-driven, " << params.psnr_db << " dB";
   out << ", mode " << image::fill_mode_name(params.remesh.mode) << ")\n";
   print_report(out, result.report, decode);
   return 0;
@@ -340,7 +328,8 @@ int run_render(const std::vector<std::string>& argv, std::ostream& out) {
   const Mesh mesh = io::read_mesh(args.positional()[0], format_option(args, "--format"), progress_line());
   image::Image picture;
   if (mesh.dimension == 3 && (mesh.cell_dimension == 2 || mesh.cell_dimension == 3)) {
-    if (options.edges || args.value("--color-by")) throw UsageError("--edges and --color-by apply to 2D meshes; this one is 3D");
+    if (options.edges || args.value("--color-by"))
+      throw UsageError("--edges and --color-by apply to 2D meshes; this one is 3D");
     image::SceneLayer layer;
     layer.mesh = &mesh;
     image::SceneOptions scene;

@@ -16,8 +16,10 @@
 namespace {
 
 void print_overview(std::ostream& out) {
-  out << "amesh: adaptive mesh generation toolkit\n\nusage: amesh COMMAND [ARGS] (amesh COMMAND --help for details)\n\ncommands:\n";
-  for (const auto& c : amesh::cli::commands()) out << "  " << c.name << std::string(10 - std::string(c.name).size(), ' ') << c.summary << '\n';
+  out << "amesh: adaptive mesh generation toolkit\n\nusage: amesh COMMAND [ARGS] (amesh COMMAND --help for "
+         "details)\n\ncommands:\n";
+  for (const auto& c : amesh::cli::commands())
+    out << "  " << c.name << std::string(10 - std::string(c.name).size(), ' ') << c.summary << '\n';
   out << "\nEvery command takes --quiet: no progress line on stderr (shown only when stderr is a terminal).\n";
   out << "amesh --version prints the version; amesh --manpage [FILE] prints (or writes) the manual page (roff).\n";
 }
@@ -30,9 +32,12 @@ std::string roff(const std::string& text) {
   while (std::getline(lines, line)) {
     std::string escaped;
     for (char c : line) {
-      if (c == '\\') escaped += "\\e";
-      else if (c == '-') escaped += "\\-";
-      else escaped += c;
+      if (c == '\\')
+        escaped += "\\e";
+      else if (c == '-')
+        escaped += "\\-";
+      else
+        escaped += c;
     }
     if (!escaped.empty() && (escaped[0] == '.' || escaped[0] == '\'')) escaped = "\\&" + escaped;
     out += escaped + '\n';
@@ -44,20 +49,28 @@ std::string roff(const std::string& text) {
 // share/man/man1/amesh.1; a test checks every command and option is in it).
 void print_manpage(std::ostream& out) {
   out << ".TH AMESH 1 \"\" \"amesh 0.1.0\" \"Adaptive Mesh Studio\"\n"
-      << ".SH NAME\namesh \\- adaptive mesh generation: quality, classification, hulls, meshing, refinement, collisions\n"
-      << ".SH SYNOPSIS\n.B amesh\n.I COMMAND\n.RI [ ARGS ]\n.br\n.B amesh\n.I COMMAND\n.B \\-\\-help\n.br\n.B amesh \\-\\-version\n"
-      << ".SH DESCRIPTION\nThe command-line tool of Adaptive Mesh Studio. It reads and writes ten mesh formats (see\n.BR \"amesh formats\" ),\n"
+      << ".SH NAME\namesh \\- adaptive mesh generation: quality, classification, hulls, meshing, refinement, "
+         "collisions\n"
+      << ".SH SYNOPSIS\n.B amesh\n.I COMMAND\n.RI [ ARGS ]\n.br\n.B amesh\n.I COMMAND\n.B \\-\\-help\n.br\n.B amesh "
+         "\\-\\-version\n"
+      << ".SH DESCRIPTION\nThe command-line tool of Adaptive Mesh Studio. It reads and writes ten mesh formats "
+         "(see\n.BR \"amesh formats\" ),\n"
       << "measures the quality of triangle and tetrahedral meshes like VTK's Verdict, classifies their cells,\n"
       << "extracts hulls, meshes PSLGs, PLCs and images, refines meshes and previews collisions.\n"
-      << "Every command takes\n.BR \\-\\-quiet :\nno progress line on standard error (shown only when it is a terminal).\n"
+      << "Every command takes\n.BR \\-\\-quiet :\nno progress line on standard error (shown only when it is a "
+         "terminal).\n"
       << ".SH COMMANDS\n";
   for (const auto& c : amesh::cli::commands()) {
     out << ".SS " << c.name << "\n" << roff(c.summary) << ".PP\n.nf\n" << roff(c.help) << ".fi\n";
   }
-  out << ".SH EXIT STATUS\n0 on success, 1 for a usage error (an unknown option, a value out of range), 2 for an input\n"
-      << "error (a file that cannot be read, names the file, the line and what is wrong; a mesh an engine cannot take).\n"
-      << ".SH ENVIRONMENT\n.TP\n.B AMESH_PLUGIN_DIR\nwhere the image plugin libamesh_oiio.so is looked for (only there when set).\n"
-      << ".TP\n.B AMESH_WORKER\nthe engine worker program (default: lib/amesh/amesh\\-worker beside the program's folder).\n"
+  out << ".SH EXIT STATUS\n0 on success, 1 for a usage error (an unknown option, a value out of range), 2 for an "
+         "input\n"
+      << "error (a file that cannot be read, names the file, the line and what is wrong; a mesh an engine cannot "
+         "take).\n"
+      << ".SH ENVIRONMENT\n.TP\n.B AMESH_PLUGIN_DIR\nwhere the image plugin libamesh_oiio.so is looked for (only there "
+         "when set).\n"
+      << ".TP\n.B AMESH_WORKER\nthe engine worker program (default: lib/amesh/amesh\\-worker beside the program's "
+         "folder).\n"
       << ".SH SEE ALSO\n.BR tetgen (1),\n.BR gmsh (1)\n";
 }
 
@@ -126,7 +139,10 @@ int main(int argc, char** argv) {
   } catch (const amesh::Error& e) {
     amesh::cli::end_progress_line();
     std::cout << out.str();
-    std::cerr << "amesh " << command->name << ": error: " << e.what() << '\n';
+    std::cerr << "amesh " << command->name << ": error: " << e.what();
+    const std::string advice = amesh::cli::remedy_advice(e.remedy());
+    if (!advice.empty()) std::cerr << " (" << advice << ')';
+    std::cerr << '\n';
     return 2;
   } catch (const std::bad_alloc&) {
     std::cerr << "amesh " << command->name << ": error: out of memory\n";

@@ -24,7 +24,8 @@ namespace amesh::cli {
 
 const char* const kMeshHelp =
     "usage: amesh mesh IN.poly -o OUT [--engine E] [--min-angle DEG] [--max-area A] [--radius-edge R]\n"
-    "                  [--max-volume V] [--min-dihedral DEG] [--conforming | --delaunay] [--no-boundary-split] [--json]\n"
+    "                  [--max-volume V] [--min-dihedral DEG] [--conforming | --delaunay] [--no-boundary-split] "
+    "[--json]\n"
     "  Meshes a 2D PSLG or a 3D PLC (.poly). Engines: cgal2d (2D, default), tetgen (3D, default),\n"
     "  cgal3d (3D, PLCs of triangles only).\n"
     "  --min-angle     2D minimum angle in degrees (guaranteed up to 20.7)\n"
@@ -58,13 +59,15 @@ EngineOptions parse_engine_options(const Args& args, int dimension) {
   r.min_angle = args.real("--min-angle", 0.0, 0.0, 60.0);
   r.radius_edge = args.real("--radius-edge", 0.0, 0.0, 1e9);
   r.min_dihedral = args.real("--min-dihedral", 0.0, 0.0, 70.0);
-  r.max_cells = static_cast<std::size_t>(args.real("--max-cells", static_cast<double>(engines::MeshRequest::kDefaultMaxCells), 0.0, 1e12));
+  r.max_cells = static_cast<std::size_t>(
+      args.real("--max-cells", static_cast<double>(engines::MeshRequest::kDefaultMaxCells), 0.0, 1e12));
   const double area = args.real("--max-area", 0.0, 0.0, 1e300);
   const double volume = args.real("--max-volume", 0.0, 0.0, 1e300);
   if (area > 0 && dimension == 3) throw UsageError("--max-area is for 2D input (use --max-volume)");
   if (volume > 0 && dimension == 2) throw UsageError("--max-volume is for 3D input (use --max-area)");
   r.max_size = dimension == 2 ? area : volume;
-  if (args.flag("--conforming") && args.flag("--delaunay")) throw UsageError("--conforming and --delaunay exclude each other");
+  if (args.flag("--conforming") && args.flag("--delaunay"))
+    throw UsageError("--conforming and --delaunay exclude each other");
   if (args.flag("--conforming")) r.triangulation = engines::Triangulation::Conforming;
   if (args.flag("--delaunay")) r.triangulation = engines::Triangulation::Delaunay;
   r.split_boundary = !args.flag("--no-boundary-split");
@@ -74,7 +77,8 @@ EngineOptions parse_engine_options(const Args& args, int dimension) {
     const std::string value = kv.substr(eq + 1);
     char* end = nullptr;
     const double x = std::strtod(value.c_str(), &end);
-    if (value.empty() || *end != '\0' || !std::isfinite(x)) throw UsageError("--option " + kv.substr(0, eq) + " needs a number");
+    if (value.empty() || *end != '\0' || !std::isfinite(x))
+      throw UsageError("--option " + kv.substr(0, eq) + " needs a number");
     r.engine_options[kv.substr(0, eq)] = x;
   }
   return o;
@@ -126,7 +130,12 @@ int run_engine(const Args& args, EngineOptions options, const std::string& input
     for (const auto& w : rep.warnings) j.value(w);
     j.end_array();
     j.key("measure").value(total_measure(result.mesh));
-    j.key("shape_min").value(q.min).key("shape_mean").value(q.mean).key("worst_cell").value(static_cast<unsigned long long>(q.worst_cell));
+    j.key("shape_min")
+        .value(q.min)
+        .key("shape_mean")
+        .value(q.mean)
+        .key("worst_cell")
+        .value(static_cast<unsigned long long>(q.worst_cell));
     j.key("min_angle").value(lo.min);
     j.key("regions").begin_object();
     for (const auto& [r, n] : regions) j.key(std::to_string(r)).value(static_cast<unsigned long long>(n));
@@ -139,7 +148,8 @@ int run_engine(const Args& args, EngineOptions options, const std::string& input
   out << input << " -> " << *output << '\n';
   out << "  engine     " << rep.engine << ": " << rep.options << '\n';
   out << "  result     " << rep.cells << ' ' << plural_cells(result.mesh) << ", " << rep.vertices << " vertices ("
-      << rep.input_points << " input points, " << rep.steiner_points << " Steiner points), " << fixed(rep.seconds, 3) << " s\n";
+      << rep.input_points << " input points, " << rep.steiner_points << " Steiner points), " << fixed(rep.seconds, 3)
+      << " s\n";
   out << "  " << (result.mesh.cell_dimension == 3 ? "volume" : "area") << "     " << total_measure(result.mesh) << '\n';
   if (!regions.empty()) {
     out << "  regions   ";
@@ -147,16 +157,17 @@ int run_engine(const Args& args, EngineOptions options, const std::string& input
     out << '\n';
   }
   for (const auto& w : rep.warnings) out << "  warning: " << w << '\n';
-  out << "  quality    shape min " << fixed(q.min, 4) << " (cell " << q.min_cell << "), mean " << fixed(q.mean, 4) << "; "
-      << (result.mesh.cell_dimension == 3 ? "min dihedral " : "min angle ") << fixed(lo.min, 2) << " deg\n";
+  out << "  quality    shape min " << fixed(q.min, 4) << " (cell " << q.min_cell << "), mean " << fixed(q.mean, 4)
+      << "; " << (result.mesh.cell_dimension == 3 ? "min dihedral " : "min angle ") << fixed(lo.min, 2) << " deg\n";
   out << "\nclassification\n";
   print_classes(out, e.classification);
   return 0;
 }
 
 const std::set<std::string> kFlags{"--conforming", "--delaunay", "--no-boundary-split", "--json"};
-const std::set<std::string> kValued{"-o", "--engine", "--min-angle", "--max-area", "--radius-edge", "--max-volume", "--max-cells",
-                                    "--min-dihedral", "--to", "--option", "--format"};
+const std::set<std::string> kValued{"-o",           "--engine",    "--min-angle",    "--max-area", "--radius-edge",
+                                    "--max-volume", "--max-cells", "--min-dihedral", "--to",       "--option",
+                                    "--format"};
 
 }  // namespace
 
@@ -176,7 +187,8 @@ int run_remesh(const std::vector<std::string>& argv, std::ostream& out) {
   const std::string& path = args.positional()[0];
   const Mesh input = io::read_mesh(path, format_option(args, "--format"), progress_line());
   EngineOptions options = parse_engine_options(args, 3);
-  if (options.request.triangulation == engines::Triangulation::Delaunay) throw UsageError("remesh builds a constrained mesh; --delaunay does not apply");
+  if (options.request.triangulation == engines::Triangulation::Delaunay)
+    throw UsageError("remesh builds a constrained mesh; --delaunay does not apply");
   engines::RemeshPlan plan = engines::plan_remesh(input, options.request, path);
   try {
     engines::fit_plan(plan, *engines::make_engine(options.engine));

@@ -15,6 +15,7 @@
 #include "core/evaluation.h"
 #include "core/io/mesh_io.h"
 #include "core/refine/refine.h"
+#include "core/refine/refine_report.h"
 
 namespace amesh::cli {
 
@@ -59,31 +60,6 @@ const char* const kRefineHelp =
 
 namespace {
 
-struct Summary {
-  double worst = 0, mean = 0, min_angle = 0, max_angle = 0, min_shape = 0;
-  std::size_t below = 0, cells = 0, vertices = 0;
-  Classification classes;
-};
-
-Summary summarise(const Mesh& m, const refine::Target& target) {
-  Summary s;
-  const QualityMeasure measure = target.classes.empty() ? target.measure : QualityMeasure::Shape;
-  const auto values = cell_quality(m, measure);
-  const auto q = quality_summary(values, measure);
-  s.worst = q.worst;
-  s.mean = q.mean;
-  const CellEvaluation e = evaluate_cells(m);
-  s.min_angle = *std::min_element(e.min_angle.begin(), e.min_angle.end());
-  s.max_angle = *std::max_element(e.max_angle.begin(), e.max_angle.end());
-  s.min_shape = *std::min_element(e.shape.begin(), e.shape.end());
-  const auto missing = refine::cells_missing(m, target);
-  s.below = static_cast<std::size_t>(std::count(missing.begin(), missing.end(), std::uint8_t{1}));
-  s.cells = m.cell_count();
-  s.vertices = m.vertex_count();
-  s.classes = e.classification;
-  return s;
-}
-
 std::vector<CellClass> parse_classes(const std::string& text) {
   std::vector<CellClass> out;
   std::stringstream in(text);
@@ -122,7 +98,8 @@ std::vector<refine::Bound> parse_bounds(const std::string& text) {
     if (value.empty() || ec != std::errc() || ptr != end || !std::isfinite(b.threshold))
       throw UsageError("--also: '" + value + "' in '" + item + "' is not a finite number");
     for (const refine::Bound& earlier : out)
-      if (earlier.measure == b.measure) throw UsageError("--also: " + std::string(measure_name(b.measure)) + " is given twice");
+      if (earlier.measure == b.measure)
+        throw UsageError("--also: " + std::string(measure_name(b.measure)) + " is given twice");
     out.push_back(b);
   }
   if (out.empty()) throw UsageError("--also needs at least one MEASURE=VALUE, e.g. --also shape=0.3");
@@ -130,21 +107,11 @@ std::vector<refine::Bound> parse_bounds(const std::string& text) {
 }
 
 void write_history(const std::string& path, const refine::RefineResult& r, int cell_dimension) {
+  const std::string csv = refine::history_csv(r.history, cell_dimension);
   io::write_atomically(path, [&](const std::string& temporary) {
     std::ofstream f(temporary);
     if (!f) throw FileError(path + ": cannot open for writing");
-    const bool relative = !r.history.empty() && !std::isnan(r.history.front().relative);
-    f << "iteration,worst," << (relative ? "relative," : "") << "below,cells,vertices,seconds,operations";
-    for (CellClass c : classes_for_dimension(cell_dimension)) f << ',' << class_name(c);
-    f << ",note\n" << std::setprecision(10);
-    for (const auto& row : r.history) {
-      f << row.iteration << ',' << row.worst << ',';
-      if (relative) f << row.relative << ',';
-      f << row.below << ',' << row.cells << ',' << row.vertices << ',' << row.seconds << ','
-        << row.operations;
-      for (const auto& c : row.classes) f << ',' << c.count;
-      f << ",\"" << row.note << "\"\n";
-    }
+    f << csv;
     if (!f) throw FileError(path + ": write failed");
   });
 }
@@ -153,8 +120,8 @@ void write_history(const std::string& path, const refine::RefineResult& r, int c
 
 int run_refine(const std::vector<std::string>& argv, std::ostream& out) {
   const Args args(argv, {"--json", "--no-insertion"},
-                  {"-o", "--measure", "--below", "--also", "--class", "--min-degree", "--boundary", "--strategy", "--engine", "--max-iterations",
-                   "--time-limit", "--max-growth", "--history", "--format", "--to"});
+                  {"-o", "--measure", "--below", "--also", "--class", "--min-degree", "--boundary", "--strategy",
+                   "--engine", "--max-iterations", "--time-limit", "--max-growth", "--history", "--format", "--to"});
   args.require_positional(1, "IN");
   const std::string& path = args.positional()[0];
   const auto output = args.value("-o");
@@ -169,7 +136,8 @@ int run_refine(const std::vector<std::string>& argv, std::ostream& out) {
   }
   if (args.value("--class")) {
     if (args.value("--below")) throw UsageError("--below and --class exclude each other");
-    if (args.value("--measure")) throw UsageError("--class targets use shape as the objective; --measure does not apply");
+    if (args.value("--measure"))
+      throw UsageError("--class targets use shape as the objective; --measure does not apply");
     params.target.classes = parse_classes(*args.value("--class"));
     params.target.min_degree = args.real("--min-degree", 0.0, 0.0, 100.0);
   } else if (args.value("--min-degree")) {
@@ -202,72 +170,37 @@ int run_refine(const std::vector<std::string>& argv, std::ostream& out) {
   io::write_mesh(result.mesh, *output, format_option(args, "--to"));
   if (auto h = args.value("--history")) write_history(*h, result, input.cell_dimension);
 
-  const Summary before = summarise(input, params.target);
-  const Summary after = summarise(result.mesh, params.target);
-  const QualityMeasure measure = params.target.classes.empty() ? params.target.measure : QualityMeasure::Shape;
+  const refine::MeshFigures before = refine::mesh_figures(input, params.target);
+  const refine::MeshFigures after = refine::mesh_figures(result.mesh, params.target);
+  const QualityMeasure measure = refine::target_measure(params.target);
   const bool tets = input.cell_dimension == 3;
   if (args.flag("--json")) {
     Json j;
     j.begin_object().key("input").value(path).key("output").value(*output);
-    j.key("strategy").value(std::string(refine::strategy_name(params.strategy)));
-    j.key("boundary").value(std::string(refine::boundary_policy_name(params.boundary)));
-    j.key("measure").value(std::string(measure_name(measure)));
-    if (params.target.classes.empty()) {
-      j.key("threshold").value(params.target.threshold >= 0 ? params.target.threshold : refine::default_threshold(measure));
-      j.key("also").begin_array();
-      for (const auto& b : params.target.also)
-        j.begin_object().key("measure").value(std::string(measure_name(b.measure))).key("threshold").value(b.threshold).end_object();
-      j.end_array();
-    } else {
-      j.key("classes").begin_array();
-      for (CellClass c : params.target.classes) j.value(std::string(class_name(c)));
-      j.end_array().key("min_degree").value(params.target.min_degree);
-    }
-    j.key("changed").value(result.changed).key("target_met").value(result.target_met).key("reason").value(result.reason);
-    j.key("boundary_bound").value(result.boundary_bound).key("angle_bound").value(result.angle_bound);
-    j.key("angle_bound_reason").value(result.angle_bound_reason);
-    j.key("flipped_input").value(result.flipped_input).key("seconds").value(result.seconds);
-    for (const auto* s : {&before, &after}) {
-      j.key(s == &before ? "before" : "after").begin_object();
-      j.key("worst").value(s->worst).key("mean").value(s->mean).key("below").value(static_cast<unsigned long long>(s->below));
-      j.key("min_shape").value(s->min_shape).key("min_angle").value(s->min_angle).key("max_angle").value(s->max_angle);
-      j.key("cells").value(static_cast<unsigned long long>(s->cells)).key("vertices").value(static_cast<unsigned long long>(s->vertices));
-      classes_json(j, s->classes);  // "classes": [...]
-      j.end_object();
-    }
-    j.key("history").begin_array();
-    for (const auto& row : result.history) {
-      j.begin_object().key("iteration").value(row.iteration).key("worst").value(row.worst);
-      if (!std::isnan(row.relative)) j.key("relative").value(row.relative);
-      j.key("below").value(static_cast<unsigned long long>(row.below)).key("cells").value(static_cast<unsigned long long>(row.cells));
-      j.key("vertices").value(static_cast<unsigned long long>(row.vertices)).key("seconds").value(row.seconds);
-      j.key("operations").value(static_cast<unsigned long long>(row.operations)).key("note").value(row.note);
-      j.end_object();
-    }
-    j.end_array();
-    j.key("warnings").begin_array();
-    for (const auto& w : result.warnings) j.value(w);
-    j.end_array().end_object();
+    j.members(refine::report_node(params, result, before, after)).end_object();
     out << j.str() << '\n';
     return 0;
   }
   std::ostringstream target;
   if (params.target.classes.empty()) {
     target << measure_name(measure) << (lower_is_worse(measure) ? " below " : " above ")
-           << (params.target.threshold >= 0 ? params.target.threshold : refine::default_threshold(measure));
+           << refine::target_threshold(params.target);
     for (const auto& b : params.target.also)
-      target << ", or " << measure_name(b.measure) << (lower_is_worse(b.measure) ? " below " : " above ") << b.threshold;
+      target << ", or " << measure_name(b.measure) << (lower_is_worse(b.measure) ? " below " : " above ")
+             << b.threshold;
   } else {
-    for (std::size_t k = 0; k < params.target.classes.size(); ++k) target << (k ? "," : "") << class_name(params.target.classes[k]);
+    for (std::size_t k = 0; k < params.target.classes.size(); ++k)
+      target << (k ? "," : "") << class_name(params.target.classes[k]);
     target << " of " << params.target.min_degree << " % and above";
   }
   out << mesh_headline(path, input) << '\n';
-  out << "refine: strategy " << refine::strategy_name(params.strategy) << ", boundary " << refine::boundary_policy_name(params.boundary)
-      << ", cells missing the target: " << target.str() << '\n';
+  out << "refine: strategy " << refine::strategy_name(params.strategy) << ", boundary "
+      << refine::boundary_policy_name(params.boundary) << ", cells missing the target: " << target.str() << '\n';
   for (const auto& w : result.warnings) out << "  warning: " << w << '\n';
   out << "\n                        before        after\n";
   auto row = [&](const std::string& label, const std::string& a, const std::string& b) {
-    out << "  " << std::left << std::setw(20) << label << std::right << std::setw(10) << a << "  " << std::setw(11) << b << '\n';
+    out << "  " << std::left << std::setw(20) << label << std::right << std::setw(10) << a << "  " << std::setw(11) << b
+        << '\n';
   };
   row("worst " + std::string(measure_name(measure)), fixed(before.worst), fixed(after.worst));
   row("mean " + std::string(measure_name(measure)), fixed(before.mean), fixed(after.mean));
@@ -284,17 +217,18 @@ int run_refine(const std::vector<std::string>& argv, std::ostream& out) {
   row("cells", std::to_string(before.cells), std::to_string(after.cells));
   row("vertices", std::to_string(before.vertices), std::to_string(after.vertices));
   const auto cb = class_counts(before.classes), ca = class_counts(after.classes);
-  for (std::size_t k = 0; k < cb.size(); ++k) row(std::string(class_name(cb[k].cell_class)), std::to_string(cb[k].count), std::to_string(ca[k].count));
-  out << "\n  iterations: " << result.history.size() - 1 << " (best: " << result.best_iteration << "), " << fixed(result.seconds, 2)
-      << " s; " << result.reason << '\n';
+  for (std::size_t k = 0; k < cb.size(); ++k)
+    row(std::string(class_name(cb[k].cell_class)), std::to_string(cb[k].count), std::to_string(ca[k].count));
+  out << "\n  iterations: " << result.history.size() - 1 << " (best: " << result.best_iteration << "), "
+      << fixed(result.seconds, 2) << " s; " << result.reason << '\n';
   if (!std::isnan(result.boundary_bound)) {
     out << "  the boundary allows at best " << measure_name(measure) << ' ' << fixed(result.boundary_bound) << " (face";
     for (Index v : result.bound_face) out << ' ' << v;
     out << ": no apex gives a better cell on it)\n";
   }
   if (!std::isnan(result.angle_bound)) {
-    out << "  the boundary allows a minimum " << (tets ? "dihedral " : "") << "angle of at most " << fixed(result.angle_bound, 2)
-        << " deg (" << result.angle_bound_reason;
+    out << "  the boundary allows a minimum " << (tets ? "dihedral " : "") << "angle of at most "
+        << fixed(result.angle_bound, 2) << " deg (" << result.angle_bound_reason;
     for (Index v : result.angle_bound_at) out << ' ' << v;
     out << ")\n";
   }

@@ -22,8 +22,10 @@ std::string fixed(double x, int digits) {
 
 std::string plural_cells(const Mesh& m) { return std::string(cell_kind_plural(m.cell_dimension)); }
 
-void print_bar_row(std::ostream& out, const std::string& label, std::int64_t count, std::int64_t total, std::int64_t peak) {
-  const int width = peak > 0 ? static_cast<int>(std::lround(40.0 * static_cast<double>(count) / static_cast<double>(peak))) : 0;
+void print_bar_row(std::ostream& out, const std::string& label, std::int64_t count, std::int64_t total,
+                   std::int64_t peak) {
+  const int width =
+      peak > 0 ? static_cast<int>(std::lround(40.0 * static_cast<double>(count) / static_cast<double>(peak))) : 0;
   const double percent = total > 0 ? 100.0 * static_cast<double>(count) / static_cast<double>(total) : 0.0;
   out << "  " << std::left << std::setw(20) << label << std::right << std::setw(10) << count << std::setw(8)
       << fixed(percent, 1) << " %  " << std::string(static_cast<std::size_t>(width), '#') << '\n';
@@ -41,7 +43,8 @@ void print_histogram(std::ostream& out, const Histogram& h, int digits) {
     const double lo = h.lower + static_cast<double>(i) * h.bin_width();
     const double hi = lo + h.bin_width();
     const bool last = i + 1 == h.counts.size();
-    print_bar_row(out, "[" + fixed(lo, digits) + ", " + fixed(hi, digits) + (last ? "]" : ")"), h.counts[i], total, peak);
+    print_bar_row(out, "[" + fixed(lo, digits) + ", " + fixed(hi, digits) + (last ? "]" : ")"), h.counts[i], total,
+                  peak);
   }
   if (h.above > 0) print_bar_row(out, "> " + fixed(h.upper, digits), h.above, total, peak);
 }
@@ -84,7 +87,8 @@ void print_classes(std::ostream& out, const Classification& c) {
     ++d.second;
   }
   out << "  " << std::left << std::setw(20) << "class" << std::right << std::setw(10) << "cells" << std::setw(10)
-      << "share" << "  mean degree\n";
+      << "share"
+      << "  mean degree\n";
   for (const auto& k : counts) {
     const auto& d = degree[k.cell_class];
     out << "  " << std::left << std::setw(20) << class_name(k.cell_class) << std::right << std::setw(10) << k.count
@@ -96,7 +100,8 @@ void print_classes(std::ostream& out, const Classification& c) {
 
 std::string mesh_headline(const std::string& path, const Mesh& m) {
   std::ostringstream s;
-  s << path << ": " << m.cell_count() << ' ' << plural_cells(m) << ", " << m.vertex_count() << " vertices in R^" << m.dimension;
+  s << path << ": " << m.cell_count() << ' ' << plural_cells(m) << ", " << m.vertex_count() << " vertices in R^"
+    << m.dimension;
   return s.str();
 }
 
@@ -105,9 +110,10 @@ void describe_cell(std::ostream& out, const Mesh& m, std::size_t cell, const Cel
   const auto d = static_cast<std::size_t>(m.dimension);
   out << "  worst cell " << cell;
   if (m.has_regions()) out << " (region " << m.regions[cell] << ")";
-  out << ": class " << class_name(e.classification.classes[cell]) << " " << fixed(e.classification.degrees[cell], 1) << " %"
-      << (e.classification.degenerate[cell] ? ", degenerate" : "") << "; " << (m.cell_dimension == 3 ? "dihedral" : "angles")
-      << ' ' << fixed(e.min_angle[cell], 2) << " .. " << fixed(e.max_angle[cell], 2) << " deg\n";
+  out << ": class " << class_name(e.classification.classes[cell]) << " " << fixed(e.classification.degrees[cell], 1)
+      << " %" << (e.classification.degenerate[cell] ? ", degenerate" : "") << "; "
+      << (m.cell_dimension == 3 ? "dihedral" : "angles") << ' ' << fixed(e.min_angle[cell], 2) << " .. "
+      << fixed(e.max_angle[cell], 2) << " deg\n";
   for (std::size_t i = 0; i < k; ++i) {
     const auto v = static_cast<std::size_t>(m.cells[cell * k + i]);
     out << "    vertex " << v << " (";
@@ -133,10 +139,27 @@ namespace amesh::cli {
 std::string orientation_note(const Mesh& m) {
   const OrientationCount o = count_orientations(m);
   if (o.consistently_flipped())
-    return "  note: every cell is negatively oriented (consistently flipped): evaluated as its mirror, hull facing outward\n";
+    return "  note: every cell is negatively oriented (consistently flipped): evaluated as its mirror, hull facing "
+           "outward\n";
   if (o.mixed())
     return "  warning: " + std::to_string(std::min(o.negative, o.positive)) + " of " + std::to_string(m.cell_count()) +
            " cells are inverted (oriented against the others)\n";
+  return {};
+}
+
+std::string remedy_advice(Remedy remedy) {
+  switch (remedy) {
+    case Remedy::None:
+      return {};
+    case Remedy::RaiseCellBudget:
+      return "loosen the bounds, or raise the cell budget with --max-cells N";
+    case Remedy::PlainDelaunay:
+      return "--delaunay triangulates the points alone";
+    case Remedy::ColourByQuality:
+      return "try --color-by quality";
+    case Remedy::TetrahedraliseB:
+      return "amesh remesh B -o B.vtu tetrahedralises it";
+  }
   return {};
 }
 

@@ -18,7 +18,8 @@ namespace amesh::cli {
 
 std::string fixed(double x, int digits = 4);
 std::string plural_cells(const Mesh& m);
-void print_bar_row(std::ostream& out, const std::string& label, std::int64_t count, std::int64_t total, std::int64_t peak);
+void print_bar_row(std::ostream& out, const std::string& label, std::int64_t count, std::int64_t total,
+                   std::int64_t peak);
 void print_histogram(std::ostream& out, const Histogram& h, int digits);
 void histogram_json(Json& j, const Histogram& h);
 void classes_json(Json& j, const Classification& c);
@@ -30,5 +31,7 @@ std::string orientation_note(const Mesh& m);
 void describe_cell(std::ostream& out, const Mesh& m, std::size_t cell, const CellEvaluation& e);
 // The format named by option `name` (UsageError for an unknown name), or none.
 std::optional<io::MeshFormat> format_option(const Args& args, const char* name);
+// The core's remedy for an error in the CLI's terms ("raise it with --max-cells N"), or empty.
+std::string remedy_advice(Remedy remedy);
 
 }  // namespace amesh::cli

@@ -1,14 +1,14 @@
-# core: the mesh model and its algorithms. No Qt or VTK; CGAL only inside geometry.cpp and
-# collision/predicates.cpp (the exact fallback of the collision predicates).
-# CGAL's exact predicates need -frounding-math, which CGAL's target adds to every file that links
-# it and which stops the vectoriser: geometry.cpp is therefore compiled on its own.
-add_library(amesh_predicates OBJECT geometry.cpp collision/predicates.cpp)
+# core: the mesh model and its algorithms. No Qt or VTK; CGAL only inside predicates.cpp (the
+# exact fallback of the orientation predicates that geometry, collision and refinement share).
+# CGAL's target adds -frounding-math to every file that links it, which stops the vectoriser:
+# predicates.cpp is therefore compiled on its own.
+add_library(amesh_predicates OBJECT predicates.cpp)
 target_include_directories(amesh_predicates PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(amesh_predicates PRIVATE CGAL::CGAL)
 amesh_warnings(amesh_predicates)
 
 add_library(amesh_core STATIC
-  errors.cpp progress.cpp fast_math.cpp mesh.cpp plc.cpp quality.cpp classify.cpp evaluation.cpp topology.cpp hull.cpp sample.cpp image/image.cpp
+  errors.cpp progress.cpp fast_math.cpp geometry.cpp measures.cpp report_tree.cpp mesh.cpp plc.cpp quality.cpp classify.cpp evaluation.cpp topology.cpp hull.cpp sample.cpp image/image.cpp
   collision/cell_tree.cpp collision/collision.cpp
   $<TARGET_OBJECTS:amesh_predicates>)
 target_include_directories(amesh_core PUBLIC ${PROJECT_SOURCE_DIR})

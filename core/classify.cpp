@@ -13,16 +13,26 @@ namespace amesh {
 
 std::string_view class_name(CellClass c) {
   switch (c) {
-    case CellClass::Round: return "round";
-    case CellClass::Dagger: return "dagger";
-    case CellClass::Blade: return "blade";
-    case CellClass::Wedge: return "wedge";
-    case CellClass::Slat: return "slat";
-    case CellClass::Needle: return "needle";
-    case CellClass::Spindle: return "spindle";
-    case CellClass::Spade: return "spade";
-    case CellClass::Cap: return "cap";
-    case CellClass::Sliver: return "sliver";
+    case CellClass::Round:
+      return "round";
+    case CellClass::Dagger:
+      return "dagger";
+    case CellClass::Blade:
+      return "blade";
+    case CellClass::Wedge:
+      return "wedge";
+    case CellClass::Slat:
+      return "slat";
+    case CellClass::Needle:
+      return "needle";
+    case CellClass::Spindle:
+      return "spindle";
+    case CellClass::Spade:
+      return "spade";
+    case CellClass::Cap:
+      return "cap";
+    case CellClass::Sliver:
+      return "sliver";
   }
   return "?";
 }
@@ -37,8 +47,8 @@ CellClass parse_cell_class(std::string_view name) {
 
 std::vector<CellClass> classes_for_dimension(int cell_dimension) {
   if (cell_dimension == 2) return {CellClass::Round, CellClass::Dagger, CellClass::Blade};
-  return {CellClass::Round, CellClass::Wedge, CellClass::Slat, CellClass::Needle,
-          CellClass::Spindle, CellClass::Spade, CellClass::Cap, CellClass::Sliver};
+  return {CellClass::Round,   CellClass::Wedge, CellClass::Slat, CellClass::Needle,
+          CellClass::Spindle, CellClass::Spade, CellClass::Cap,  CellClass::Sliver};
 }
 
 ClassAndDegree classify_triangle(double a, double b, double c) {
@@ -46,9 +56,8 @@ ClassAndDegree classify_triangle(double a, double b, double c) {
   std::sort(l.begin(), l.end());
   // Radius ratio 2 r_in / r_circ from the sides: (b+c-a)(c+a-b)(a+b-c) / (abc).
   const double product = l[0] * l[1] * l[2];
-  const double rho = product > 0.0
-      ? std::max(0.0, (l[1] + l[2] - l[0]) * (l[2] + l[0] - l[1]) * (l[0] + l[1] - l[2]) / product)
-      : 0.0;
+  const double rho =
+      product > 0.0 ? std::max(0.0, (l[1] + l[2] - l[0]) * (l[2] + l[0] - l[1]) * (l[0] + l[1] - l[2]) / product) : 0.0;
   if (rho >= 0.5) return {CellClass::Round, static_cast<float>(100.0 * std::min(rho, 1.0))};
   // Angles opposite the sorted sides are sorted the same way: a1 is opposite l1, a2 opposite l2.
   // Law of cosines; a side opposite two zero-length sides has the angle 180 degrees (or 0 when all

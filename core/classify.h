@@ -25,9 +25,9 @@ std::vector<CellClass> classes_for_dimension(int cell_dimension);
 
 struct Classification {
   int cell_dimension = 3;
-  std::vector<CellClass> classes;       // one per cell
-  std::vector<float> degrees;           // percent, 0..100
-  std::vector<std::uint8_t> degenerate; // 1 where the cell has zero measure
+  std::vector<CellClass> classes;        // one per cell
+  std::vector<float> degrees;            // percent, 0..100
+  std::vector<std::uint8_t> degenerate;  // 1 where the cell has zero measure
 };
 
 // Class and degree of every cell (triangles in R^2/R^3 or tetrahedra); uses all cores.

@@ -74,7 +74,8 @@ inline CellShapeClass classify_simplex(const simplex::Vertices<P, D>& v, const s
     (void)v;
     return classify_tetrahedron(a);
   } else {
-    const ClassAndDegree t = classify_triangle(std::sqrt(a.edge_sq[0]), std::sqrt(a.edge_sq[1]), std::sqrt(a.edge_sq[2]));
+    const ClassAndDegree t =
+        classify_triangle(std::sqrt(a.edge_sq[0]), std::sqrt(a.edge_sq[1]), std::sqrt(a.edge_sq[2]));
     return CellShapeClass{t.cell_class, t.degree, a.measure == 0.0};
   }
 }

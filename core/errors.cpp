@@ -3,8 +3,7 @@
 namespace amesh {
 namespace {
 
-std::string compose(const std::string& file, std::int64_t line, std::int64_t byte_offset,
-                    const std::string& problem) {
+std::string compose(const std::string& file, std::int64_t line, std::int64_t byte_offset, const std::string& problem) {
   std::string where = file;
   if (line > 0) {
     where += ":" + std::to_string(line);
@@ -16,8 +15,7 @@ std::string compose(const std::string& file, std::int64_t line, std::int64_t byt
 
 }  // namespace
 
-ParseError::ParseError(std::string file, std::int64_t line, std::int64_t byte_offset,
-                       const std::string& problem)
+ParseError::ParseError(std::string file, std::int64_t line, std::int64_t byte_offset, const std::string& problem)
     : Error(compose(file, line, byte_offset, problem)),
       file_(std::move(file)),
       line_(line),

@@ -8,10 +8,26 @@
 
 namespace amesh {
 
+// What a user can do about an error, named without a front end's words: the core's message says
+// what is wrong, and each front end (CLI flags, studio dialogs, Python arguments) turns the remedy
+// into advice in its own terms (see remedy_advice in cli/, app/ and python/).
+enum class Remedy : std::uint8_t {
+  None,
+  RaiseCellBudget,  // the result would pass the cell budget: loosen the bounds or raise it
+  PlainDelaunay,    // a PLC without facets can only be triangulated as plain Delaunay
+  ColourByQuality,  // the mesh has no colours to draw: colour by quality instead
+  TetrahedraliseB,  // the collision's mesh B must fill its space: tetrahedralise it first
+};
+
 // Base of every error the libraries throw on purpose.
 class Error : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
+  Error(const std::string& what, Remedy remedy) : std::runtime_error(what), remedy_(remedy) {}
+  Remedy remedy() const { return remedy_; }
+
+ private:
+  Remedy remedy_ = Remedy::None;
 };
 
 // A file could not be read or parsed. line is 1-based (0: unknown); byte_offset is used for

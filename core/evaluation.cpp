@@ -23,7 +23,6 @@ CellEvaluation evaluate_cells(const Mesh& mesh, Progress* progress) {
   out.classification.classes.resize(n);
   out.classification.degrees.resize(n);
   out.classification.degenerate.resize(n);
-  constexpr double kDegrees = 57.295779513082320877;
   dispatch_simplex(mesh.cell_dimension, mesh.dimension, [&](auto p, auto d) {
     constexpr int P = p;
     constexpr int D = d;
@@ -36,15 +35,16 @@ CellEvaluation evaluate_cells(const Mesh& mesh, Progress* progress) {
         // they become angles while still in cache.
         double radius_ratio[detail::kTetBatch];
         for (; c + detail::kTetBatch <= e; c += detail::kTetBatch) {
-          detail::evaluate_tet_batch(mesh.points.data(), mesh.cells.data(), c,
-                                     {out.shape.data() + c, out.min_angle.data() + c, out.max_angle.data() + c, radius_ratio});
+          detail::evaluate_tet_batch(
+              mesh.points.data(), mesh.cells.data(), c,
+              {out.shape.data() + c, out.min_angle.data() + c, out.max_angle.data() + c, radius_ratio});
           double* lo = out.min_angle.data() + c;
           double* hi = out.max_angle.data() + c;
           detail::acos_many(lo, lo, detail::kTetBatch);
           detail::acos_many(hi, hi, detail::kTetBatch);
           for (int l = 0; l < detail::kTetBatch; ++l) {
-            lo[l] *= kDegrees;
-            hi[l] *= kDegrees;
+            lo[l] *= kDegreesPerRadian;
+            hi[l] *= kDegreesPerRadian;
           }
           for (int l = 0; l < detail::kTetBatch; ++l) {
             const std::size_t cell = c + static_cast<std::size_t>(l);
@@ -69,8 +69,8 @@ CellEvaluation evaluate_cells(const Mesh& mesh, Progress* progress) {
         const auto [lo, hi] = std::minmax_element(a.angle_cos.begin(), a.angle_cos.end());
         double angles[2] = {*hi, *lo};  // the smallest angle has the largest cosine
         detail::acos_many(angles, angles, 2);
-        out.min_angle[c] = angles[0] * kDegrees;
-        out.max_angle[c] = angles[1] * kDegrees;
+        out.min_angle[c] = angles[0] * kDegreesPerRadian;
+        out.max_angle[c] = angles[1] * kDegreesPerRadian;
         const auto r = detail::classify_simplex<P, D>(v, a);
         out.classification.classes[c] = r.cell_class;
         out.classification.degrees[c] = r.degree;

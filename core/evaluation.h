@@ -12,9 +12,9 @@
 namespace amesh {
 
 struct CellEvaluation {
-  std::vector<double> shape;       // core/quality.h QualityMeasure::Shape
-  std::vector<double> min_angle;   // degrees (dihedral for tetrahedra)
-  std::vector<double> max_angle;   // degrees
+  std::vector<double> shape;      // core/quality.h QualityMeasure::Shape
+  std::vector<double> min_angle;  // degrees (dihedral for tetrahedra)
+  std::vector<double> max_angle;  // degrees
   Classification classification;
 };
 

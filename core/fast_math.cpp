@@ -2,7 +2,8 @@
 
 #include <cmath>
 
-#if defined(AMESH_HAVE_LIBMVEC) && defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)  // (clang: the fuzz build)
+#if defined(AMESH_HAVE_LIBMVEC) && defined(__x86_64__) && defined(__GNUC__) && \
+    !defined(__clang__)  // (clang: the fuzz build)
 #include <immintrin.h>
 #define AMESH_USE_LIBMVEC 1
 extern "C" __m128d _ZGVbN2v_acos(__m128d);  // libmvec, SSE2 variant

@@ -1,27 +1,17 @@
 #include "core/geometry.h"
 
-#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
-
 #include <cmath>
 
 #include "core/dispatch.h"
 #include "core/parallel.h"
+#include "core/predicates.h"
 #include "core/simplex.h"
 
 namespace amesh {
 namespace {
 
-using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
-
-int sign_of(CGAL::Orientation o) { return o == CGAL::POSITIVE ? 1 : (o == CGAL::NEGATIVE ? -1 : 0); }
-
 int orient(const double* a, const double* b, const double* c, const double* d, int dim) {
-  if (dim == 2) {
-    return sign_of(CGAL::orientation(Kernel::Point_2(a[0], a[1]), Kernel::Point_2(b[0], b[1]),
-                                     Kernel::Point_2(c[0], c[1])));
-  }
-  return sign_of(CGAL::orientation(Kernel::Point_3(a[0], a[1], a[2]), Kernel::Point_3(b[0], b[1], b[2]),
-                                   Kernel::Point_3(c[0], c[1], c[2]), Kernel::Point_3(d[0], d[1], d[2])));
+  return dim == 2 ? predicates::orient2d(a, b, c) : predicates::orient3d(a, b, c, d);
 }
 
 const Index* cell_ids(const Mesh& mesh, std::size_t cell) {
@@ -42,7 +32,8 @@ void cell_coordinates(const Mesh& mesh, std::size_t cell, double* buffer) {
 
 void require_full_dimension(const Mesh& mesh, const char* what) {
   if (mesh.cell_dimension != mesh.dimension || mesh.dimension < 2) {
-    throw InvalidMeshError(std::string(what) + " needs cells of full dimension (triangles in R^2 or "
+    throw InvalidMeshError(std::string(what) +
+                           " needs cells of full dimension (triangles in R^2 or "
                            "tetrahedra in R^3)");
   }
 }
@@ -61,7 +52,8 @@ std::vector<double> cell_measures(const Mesh& mesh) {
   dispatch_simplex(mesh.cell_dimension, mesh.dimension, [&](auto p, auto d) {
     parallel_for_chunks(out.size(), [&](std::size_t b, std::size_t e) {
       for (std::size_t c = b; c < e; ++c) {
-        out[c] = simplex::signed_measure<p, d>(simplex::load<p, d>(mesh.points.data(), mesh.cells.data() + c * (p + 1)));
+        out[c] =
+            simplex::signed_measure<p, d>(simplex::load<p, d>(mesh.points.data(), mesh.cells.data() + c * (p + 1)));
       }
     });
   });
@@ -84,7 +76,9 @@ double enclosed_volume(const Mesh& hull) {
     for (std::size_t c = 0; c < hull.cell_count(); ++c) {
       simplex::Vertices<D, D> v{};  // v[0] is the origin
       for (int i = 0; i < D; ++i)
-        for (int x = 0; x < D; ++x) v[i + 1][x] = hull.points[static_cast<std::size_t>(hull.cells[c * D + static_cast<std::size_t>(i)]) * D + static_cast<std::size_t>(x)];
+        for (int x = 0; x < D; ++x)
+          v[i + 1][x] = hull.points[static_cast<std::size_t>(hull.cells[c * D + static_cast<std::size_t>(i)]) * D +
+                                    static_cast<std::size_t>(x)];
       sum += simplex::signed_measure<D, D>(v);
     }
     return sum;
@@ -134,22 +128,10 @@ Containment point_in_simplex(const double* point, const double* vertices, int p)
     // predicates cannot decide without a lower-dimensional test: report Outside.
     return Containment::Outside;
   }
-  bool on_boundary = false;
-  double buffer[12];
-  for (int i = 0; i <= p; ++i) {
-    // Replace vertex i by the point: the sign tells on which side of face i the point lies.
-    for (int j = 0; j <= p; ++j) {
-      const double* src = (j == i) ? point : vertices + j * p;
-      for (int c = 0; c < p; ++c) buffer[j * p + c] = src[c];
-    }
-    const int s = orientation(buffer, p);
-    if (s == 0) {
-      on_boundary = true;
-    } else if (s != cell_sign) {
-      return Containment::Outside;
-    }
-  }
-  return on_boundary ? Containment::Boundary : Containment::Inside;
+  const double* v = vertices;
+  const int where = p == 3 ? predicates::point_in_tet(point, v, v + 3, v + 6, v + 9, cell_sign)
+                           : predicates::point_in_triangle(point, v, v + 2, v + 4, cell_sign);
+  return where == 2 ? Containment::Inside : where == 1 ? Containment::Boundary : Containment::Outside;
 }
 
 Containment point_in_cell(const Mesh& mesh, std::size_t cell, const double* point) {

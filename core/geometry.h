@@ -1,7 +1,7 @@
 // Generalised geometry of mesh cells (DOMAIN.md section 2): metric quantity, robust
 // orientation, point in cell, barycentre and circumcentre. One implementation per quantity,
 // specialised by (p, d) through core/simplex.h. Orientation and containment use exact
-// predicates (CGAL's Exact_predicates_inexact_constructions_kernel), so a point on a face
+// predicates (core/predicates.h, shared with the collision tests and refinement), so a point on a face
 // shared by two cells is on the boundary of both and inside neither.
 #pragma once
 

@@ -32,7 +32,8 @@ Mesh hull(const Mesh& mesh, const HullOptions& options) {
   std::vector<Picked> picked;
   for (std::size_t c = 0; c < n; ++c) {
     for (int l = 0; l < k; ++l) {
-      const auto f = static_cast<std::size_t>(faces.cell_sub_cells[c * static_cast<std::size_t>(k) + static_cast<std::size_t>(l)]);
+      const auto f =
+          static_cast<std::size_t>(faces.cell_sub_cells[c * static_cast<std::size_t>(k) + static_cast<std::size_t>(l)]);
       const int opposite = p - l;  // lexicographic local tuple l omits vertex p - l
       if (faces.incidence[f] == 1) {
         if (options.boundary) picked.push_back({c, opposite, -1});
@@ -69,7 +70,8 @@ Mesh hull(const Mesh& mesh, const HullOptions& options) {
   neighbour.values.reserve(picked.size());
   out.cells.reserve(picked.size() * static_cast<std::size_t>(p));
   for (const Picked& f : picked) {
-    const std::size_t start = (f.cell * static_cast<std::size_t>(k) + static_cast<std::size_t>(f.opposite)) * static_cast<std::size_t>(p);
+    const std::size_t start =
+        (f.cell * static_cast<std::size_t>(k) + static_cast<std::size_t>(f.opposite)) * static_cast<std::size_t>(p);
     out.cells.insert(out.cells.end(), oriented.begin() + static_cast<std::ptrdiff_t>(start),
                      oriented.begin() + static_cast<std::ptrdiff_t>(start + static_cast<std::size_t>(p)));
     if (regions) out.regions.push_back(mesh.regions[f.cell]);
@@ -140,7 +142,8 @@ HullReport hull_report(const Mesh& input, const Mesh& h, const HullOptions& opti
   r.volume_check = options.boundary && !options.interfaces && input.cell_dimension == input.dimension && r.faces > 0;
   if (r.volume_check) {
     r.mesh_measure = total_measure(input);
-    if (r.mesh_measure < 0 && count_orientations(input).consistently_flipped()) r.mesh_measure = -r.mesh_measure;  // the mirror
+    if (r.mesh_measure < 0 && count_orientations(input).consistently_flipped())
+      r.mesh_measure = -r.mesh_measure;  // the mirror
     r.enclosed_measure = enclosed_volume(h);
   }
   return r;

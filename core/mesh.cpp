@@ -28,9 +28,8 @@ void validate_attributes(const std::vector<Attribute>& list, std::size_t items, 
                          const std::string& what) {
   for (const Attribute& a : list) {
     if (a.components < 1 || a.values.size() != items * static_cast<std::size_t>(a.components)) {
-      throw InvalidMeshError(what + ": " + kind + " attribute '" + a.name + "' has " +
-                             std::to_string(a.values.size()) + " values, expected " +
-                             std::to_string(items) + " x " + std::to_string(a.components));
+      throw InvalidMeshError(what + ": " + kind + " attribute '" + a.name + "' has " + std::to_string(a.values.size()) +
+                             " values, expected " + std::to_string(items) + " x " + std::to_string(a.components));
     }
   }
 }
@@ -52,8 +51,8 @@ void validate(const Mesh& mesh, const std::string& what) {
                            " is not supported (2 or 3)");
   }
   if (mesh.cell_dimension < 0 || mesh.cell_dimension > mesh.dimension) {
-    throw InvalidMeshError(what + ": cell dimension " + std::to_string(mesh.cell_dimension) +
-                           " does not fit in R^" + std::to_string(mesh.dimension));
+    throw InvalidMeshError(what + ": cell dimension " + std::to_string(mesh.cell_dimension) + " does not fit in R^" +
+                           std::to_string(mesh.dimension));
   }
   if (mesh.points.size() % static_cast<std::size_t>(mesh.dimension) != 0) {
     throw InvalidMeshError(what + ": coordinate array is not a multiple of the dimension");
@@ -72,8 +71,7 @@ void validate(const Mesh& mesh, const std::string& what) {
   for (std::size_t i = 0; i < mesh.cells.size(); ++i) {
     if (mesh.cells[i] < 0 || mesh.cells[i] >= n) {
       throw InvalidMeshError(what + ": cell " + std::to_string(i / k) + " refers to vertex " +
-                             std::to_string(mesh.cells[i]) + ", but there are " + std::to_string(n) +
-                             " vertices");
+                             std::to_string(mesh.cells[i]) + ", but there are " + std::to_string(n) + " vertices");
     }
   }
   if (!mesh.regions.empty() && mesh.regions.size() != mesh.cell_count()) {
@@ -86,21 +84,31 @@ void validate(const Mesh& mesh, const std::string& what) {
 
 std::string_view cell_kind_name(int cell_dimension) {
   switch (cell_dimension) {
-    case 0: return "point";
-    case 1: return "segment";
-    case 2: return "triangle";
-    case 3: return "tetrahedron";
-    default: return "cell";
+    case 0:
+      return "point";
+    case 1:
+      return "segment";
+    case 2:
+      return "triangle";
+    case 3:
+      return "tetrahedron";
+    default:
+      return "cell";
   }
 }
 
 std::string_view cell_kind_plural(int cell_dimension) {
   switch (cell_dimension) {
-    case 0: return "points";
-    case 1: return "segments";
-    case 2: return "triangles";
-    case 3: return "tetrahedra";
-    default: return "cells";
+    case 0:
+      return "points";
+    case 1:
+      return "segments";
+    case 2:
+      return "triangles";
+    case 3:
+      return "tetrahedra";
+    default:
+      return "cells";
   }
 }
 

@@ -22,13 +22,13 @@ struct PlcRegion {
 };
 
 struct Plc {
-  int dimension = 3;                // 2: PSLG, 3: PLC
-  std::vector<double> points;       // dimension coordinates per point
-  std::vector<int> point_markers;   // empty or one per point
-  std::vector<Index> segments;      // 2D: 2 point ids per segment
-  std::vector<int> segment_markers; // 2D: empty or one per segment
-  std::vector<PlcFacet> facets;     // 3D
-  std::vector<double> holes;        // dimension coordinates per hole seed point
+  int dimension = 3;                 // 2: PSLG, 3: PLC
+  std::vector<double> points;        // dimension coordinates per point
+  std::vector<int> point_markers;    // empty or one per point
+  std::vector<Index> segments;       // 2D: 2 point ids per segment
+  std::vector<int> segment_markers;  // 2D: empty or one per segment
+  std::vector<PlcFacet> facets;      // 3D
+  std::vector<double> holes;         // dimension coordinates per hole seed point
   std::vector<PlcRegion> regions;
 
   std::size_t point_count() const { return points.size() / static_cast<std::size_t>(dimension); }

@@ -4,7 +4,8 @@
 
 namespace amesh {
 
-Progress::Progress(Listener listener, const CancelFlag* cancel, Publisher publisher) : shared_(std::make_shared<Shared>()), cancel_(cancel) {
+Progress::Progress(Listener listener, const CancelFlag* cancel, Publisher publisher)
+    : shared_(std::make_shared<Shared>()), cancel_(cancel) {
   shared_->listener = std::move(listener);
   shared_->publisher = std::move(publisher);
 }

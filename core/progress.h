@@ -58,7 +58,9 @@ class Progress {
   // Reports `fraction` (0..1) of this range in the current stage (throttled).
   void set(double fraction);
   // Reports done / total.
-  void set(std::size_t done, std::size_t total) { set(total ? static_cast<double>(done) / static_cast<double>(total) : 1.0); }
+  void set(std::size_t done, std::size_t total) {
+    set(total ? static_cast<double>(done) / static_cast<double>(total) : 1.0);
+  }
 
   bool cancelled() const { return cancel_ && cancel_->load(std::memory_order_relaxed); }
   // Throws Cancelled when cancelled.

@@ -12,85 +12,6 @@
 #include "core/tet_batch_kernel.h"
 
 namespace amesh {
-namespace {
-
-constexpr double kDegreesPerRadian = 57.295779513082320877;
-
-template <int P, int D>
-double measure_value(QualityMeasure measure, const simplex::Vertices<P, D>& v) {
-  if (measure == QualityMeasure::Shape) return simplex::shape_quality<P, D>(v);
-  const auto a = simplex::analyse<P, D>(v);
-  switch (measure) {
-    case QualityMeasure::RadiusRatio: {
-      const double rho = simplex::radius_ratio<P>(a);
-      return a.measure < 0.0 ? -rho : rho;
-    }
-    case QualityMeasure::MinAngle:
-    case QualityMeasure::MaxAngle: {
-      const auto [lo, hi] = std::minmax_element(a.angle_cos.begin(), a.angle_cos.end());
-      // The smallest angle has the largest cosine.
-      return std::acos(measure == QualityMeasure::MinAngle ? *hi : *lo) * kDegreesPerRadian;
-    }
-    case QualityMeasure::RadiusEdgeRatio: {
-      const double shortest = *std::min_element(a.edge_sq.begin(), a.edge_sq.end());
-      const double r = simplex::circumradius<P>(a);
-      if (!(shortest > 0.0) || !(r < HUGE_VAL)) return HUGE_VAL;
-      return r / std::sqrt(shortest);
-    }
-    case QualityMeasure::Shape: break;
-  }
-  return 0.0;
-}
-
-}  // namespace
-
-const std::vector<QualityMeasure>& all_quality_measures() {
-  static const std::vector<QualityMeasure> all{QualityMeasure::Shape, QualityMeasure::RadiusRatio,
-                                               QualityMeasure::MinAngle, QualityMeasure::MaxAngle,
-                                               QualityMeasure::RadiusEdgeRatio};
-  return all;
-}
-
-std::string_view measure_name(QualityMeasure measure) {
-  switch (measure) {
-    case QualityMeasure::Shape: return "shape";
-    case QualityMeasure::RadiusRatio: return "radius-ratio";
-    case QualityMeasure::MinAngle: return "min-angle";
-    case QualityMeasure::MaxAngle: return "max-angle";
-    case QualityMeasure::RadiusEdgeRatio: return "radius-edge";
-  }
-  return "?";
-}
-
-QualityMeasure parse_measure(std::string_view name) {
-  for (QualityMeasure m : all_quality_measures()) {
-    if (measure_name(m) == name) return m;
-  }
-  if (name == "min-dihedral") return QualityMeasure::MinAngle;
-  if (name == "max-dihedral") return QualityMeasure::MaxAngle;
-  if (name == "area-length" || name == "volume-length") return QualityMeasure::Shape;
-  std::string valid;
-  for (QualityMeasure m : all_quality_measures()) valid += (valid.empty() ? "" : ", ") + std::string(measure_name(m));
-  throw InvalidArgumentError("unknown quality measure '" + std::string(name) + "' (valid: " + valid +
-                             ", min-dihedral, max-dihedral)");
-}
-
-std::string measure_description(QualityMeasure measure, int cell_dimension) {
-  const bool tet = cell_dimension == 3;
-  switch (measure) {
-    case QualityMeasure::Shape:
-      return tet ? "volume / l_rms^3 (normalised, 1 = regular)" : "area / l_rms^2 (normalised, 1 = equilateral)";
-    case QualityMeasure::RadiusRatio: return tet ? "3 r_in / r_circ" : "2 r_in / r_circ";
-    case QualityMeasure::MinAngle: return tet ? "minimum dihedral angle (degrees)" : "minimum angle (degrees)";
-    case QualityMeasure::MaxAngle: return tet ? "maximum dihedral angle (degrees)" : "maximum angle (degrees)";
-    case QualityMeasure::RadiusEdgeRatio: return "circumradius / shortest edge";
-  }
-  return {};
-}
-
-bool lower_is_worse(QualityMeasure measure) {
-  return measure != QualityMeasure::MaxAngle && measure != QualityMeasure::RadiusEdgeRatio;
-}
 
 std::vector<double> cell_quality(const Mesh& mesh, QualityMeasure measure) {
   std::vector<double> out(mesh.cell_count());
@@ -103,18 +24,17 @@ std::vector<double> cell_quality(const Mesh& mesh, QualityMeasure measure) {
       if (measure == QualityMeasure::Shape) {  // the hot path: no analysis beyond the measure
         std::size_t c = b;
         if constexpr (P == 3 && D == 3) {
-          for (; c + detail::kTetBatch <= e; c += detail::kTetBatch) detail::shape_tet_batch(pts, cells, c, out.data() + c);
+          for (; c + detail::kTetBatch <= e; c += detail::kTetBatch)
+            detail::shape_tet_batch(pts, cells, c, out.data() + c);
         }
-        for (; c < e; ++c)
-          out[c] = simplex::shape_quality<P, D>(simplex::load<P, D>(pts, cells + c * (P + 1)));
+        for (; c < e; ++c) out[c] = simplex::shape_quality<P, D>(simplex::load<P, D>(pts, cells + c * (P + 1)));
       } else {
         for (std::size_t c = b; c < e; ++c)
           out[c] = measure_value<P, D>(measure, simplex::load<P, D>(pts, cells + c * (P + 1)));
       }
     });
   });
-  if (mesh.cell_dimension == mesh.dimension && (measure == QualityMeasure::Shape || measure == QualityMeasure::RadiusRatio))
-    mirror_if_flipped(out);
+  if (mesh.cell_dimension == mesh.dimension && measure_info(measure).signed_value) mirror_if_flipped(out);
   return out;
 }
 
@@ -140,7 +60,8 @@ std::ptrdiff_t Histogram::bin_of(double value) const {
 }
 
 Histogram make_histogram(const std::vector<double>& values, double lower, double upper, int bins) {
-  if (bins < 1 || bins > 10000) throw InvalidArgumentError("histogram bins must be between 1 and 10000, not " + std::to_string(bins));
+  if (bins < 1 || bins > 10000)
+    throw InvalidArgumentError("histogram bins must be between 1 and 10000, not " + std::to_string(bins));
   if (!(lower < upper) || !std::isfinite(lower) || !std::isfinite(upper)) {
     // A constant distribution gets a unit-wide range around its value.
     if (std::isfinite(lower) && lower == upper) {
@@ -184,8 +105,14 @@ QualitySummary quality_summary(const std::vector<double>& values, QualityMeasure
       ++s.non_finite;
       continue;
     }
-    if (v < s.min) { s.min = v; s.min_cell = i; }
-    if (v > s.max) { s.max = v; s.max_cell = i; }
+    if (v < s.min) {
+      s.min = v;
+      s.min_cell = i;
+    }
+    if (v > s.max) {
+      s.max = v;
+      s.max_cell = i;
+    }
     if (std::isfinite(v)) {
       sum += v;
       ++finite;
@@ -205,18 +132,16 @@ QualitySummary quality_summary(const std::vector<double>& values, QualityMeasure
 
   double lower = 0.0;
   double upper = 1.0;
-  switch (measure) {
-    case QualityMeasure::Shape:
-    case QualityMeasure::RadiusRatio:
+  switch (measure_info(measure).range) {
+    case NaturalRange::Unit:
       lower = finite > 0 ? std::min(0.0, min_finite) : 0.0;
       upper = 1.0;
       break;
-    case QualityMeasure::MinAngle:
-    case QualityMeasure::MaxAngle:
+    case NaturalRange::Degrees:
       lower = 0.0;
       upper = 180.0;
       break;
-    case QualityMeasure::RadiusEdgeRatio:
+    case NaturalRange::Data:
       lower = finite > 0 ? min_finite : 0.0;
       upper = finite > 0 ? max_finite : 1.0;
       break;
@@ -247,8 +172,9 @@ Histogram angle_histogram(const Mesh& mesh, double bin_width_degrees) {
       for (std::size_t c = b; c < e; ++c) {
         const auto a = simplex::analyse<P, D>(simplex::load<P, D>(mesh.points.data(), mesh.cells.data() + c * (P + 1)));
         for (double cs : a.angle_cos) {
-          const double deg = std::acos(cs) * kDegreesPerRadian;
-          const auto i = std::min<std::size_t>(static_cast<std::size_t>(deg / bin_width_degrees), static_cast<std::size_t>(bins - 1));
+          const double deg = to_degrees(std::acos(cs));
+          const auto i = std::min<std::size_t>(static_cast<std::size_t>(deg / bin_width_degrees),
+                                               static_cast<std::size_t>(bins - 1));
           ++local[i];
         }
       }
@@ -268,7 +194,7 @@ std::vector<double> cell_angles(const Mesh& mesh, std::size_t cell) {
     constexpr int P = p;
     constexpr int D = d;
     const auto a = simplex::analyse<P, D>(simplex::load<P, D>(mesh.points.data(), mesh.cells.data() + cell * (P + 1)));
-    for (double cs : a.angle_cos) out.push_back(std::acos(std::clamp(cs, -1.0, 1.0)) * kDegreesPerRadian);
+    for (double cs : a.angle_cos) out.push_back(to_degrees(std::acos(std::clamp(cs, -1.0, 1.0))));
   });
   return out;
 }

@@ -13,29 +13,12 @@
 #include <string_view>
 #include <vector>
 
+#include "core/measures.h"
 #include "core/mesh.h"
 
 namespace amesh {
 
-enum class QualityMeasure {
-  Shape,            // area/l_rms^2 or volume/l_rms^3, normalised; higher is better, 1 at best
-  RadiusRatio,      // p * r_in / r_circ; higher is better, 1 at best (signed like shape)
-  MinAngle,         // smallest angle (triangles) or dihedral angle (tetrahedra), degrees
-  MaxAngle,         // largest angle or dihedral angle, degrees; lower is better
-  RadiusEdgeRatio,  // circumradius / shortest edge; lower is better (+inf when degenerate)
-};
-
-// All measures, in the order the CLI lists them.
-const std::vector<QualityMeasure>& all_quality_measures();
-// "shape", "radius-ratio", "min-angle", "max-angle", "radius-edge".
-std::string_view measure_name(QualityMeasure measure);
-// Accepts the names above and "min-dihedral", "max-dihedral", "area-length", "volume-length";
-// throws InvalidArgumentError listing the valid names otherwise.
-QualityMeasure parse_measure(std::string_view name);
-// What the measure means for cells of dimension p ("volume / l_rms^3 (normalised)").
-std::string measure_description(QualityMeasure measure, int cell_dimension);
-// True when small values are bad (the worst cell is the minimum).
-bool lower_is_worse(QualityMeasure measure);
+// The measures themselves (names, directions, ranges, the per-cell value): core/measures.h.
 
 // One value per cell. Needs triangles (in R^2 or R^3) or tetrahedra; uses all cores.
 // A consistently flipped mesh (every cell negatively oriented, as some tools store them) is
@@ -46,11 +29,11 @@ std::vector<double> cell_quality(const Mesh& mesh, QualityMeasure measure = Qual
 bool mirror_if_flipped(std::vector<double>& signed_values);
 
 struct Histogram {
-  double lower = 0.0;                 // left edge of the first bin
-  double upper = 1.0;                 // right edge of the last bin
-  std::vector<std::int64_t> counts;   // one count per bin; bins are [lo, hi) except the last
-  std::int64_t below = 0;             // values < lower (not in any bin)
-  std::int64_t above = 0;             // values > upper, including +inf
+  double lower = 0.0;                // left edge of the first bin
+  double upper = 1.0;                // right edge of the last bin
+  std::vector<std::int64_t> counts;  // one count per bin; bins are [lo, hi) except the last
+  std::int64_t below = 0;            // values < lower (not in any bin)
+  std::int64_t above = 0;            // values > upper, including +inf
   double bin_width() const { return counts.empty() ? 0.0 : (upper - lower) / static_cast<double>(counts.size()); }
   // Bin of a value in [lower, upper]; -1 below, counts.size() above or for NaN.
   std::ptrdiff_t bin_of(double value) const;
@@ -60,8 +43,8 @@ struct Histogram {
 Histogram make_histogram(const std::vector<double>& values, double lower, double upper, int bins);
 
 struct HistogramOptions {
-  int bins = 10;                 // number of equal bins, 1..10000
-  std::optional<double> lower;   // default: the measure's natural range (see quality_summary)
+  int bins = 10;                // number of equal bins, 1..10000
+  std::optional<double> lower;  // default: the measure's natural range (see quality_summary)
   std::optional<double> upper;
 };
 
@@ -72,10 +55,10 @@ struct QualitySummary {
   std::size_t min_cell = 0;
   double max = 0.0;
   std::size_t max_cell = 0;
-  double mean = 0.0;             // over finite values
-  std::size_t worst_cell = 0;    // min_cell or max_cell, whichever is worse for this measure
+  double mean = 0.0;           // over finite values
+  std::size_t worst_cell = 0;  // min_cell or max_cell, whichever is worse for this measure
   double worst = 0.0;
-  std::size_t non_finite = 0;    // cells whose value is +-inf or NaN (degenerate)
+  std::size_t non_finite = 0;  // cells whose value is +-inf or NaN (degenerate)
   Histogram histogram;
 };
 

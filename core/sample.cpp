@@ -87,7 +87,8 @@ void perturb(Mesh& m, const std::array<int, 3>& n, double h, double jitter, doub
 
 void check_count(int n, int max, const char* what) {
   if (n < 1 || n > max) {
-    throw InvalidArgumentError(std::string(what) + " must be between 1 and " + std::to_string(max) + ", not " + std::to_string(n));
+    throw InvalidArgumentError(std::string(what) + " must be between 1 and " + std::to_string(max) + ", not " +
+                               std::to_string(n));
   }
 }
 
@@ -114,9 +115,7 @@ Mesh box_tetrahedra(const BoxSampleParams& params) {
   Mesh m;
   m.dimension = 3;
   m.cell_dimension = 3;
-  auto vid = [&](int i, int j, int k) {
-    return static_cast<Index>(i + (n[0] + 1) * (j + (n[1] + 1) * k));
-  };
+  auto vid = [&](int i, int j, int k) { return static_cast<Index>(i + (n[0] + 1) * (j + (n[1] + 1) * k)); };
   m.points.reserve(static_cast<std::size_t>((n[0] + 1) * (n[1] + 1) * (n[2] + 1)) * 3);
   for (int k = 0; k <= n[2]; ++k)
     for (int j = 0; j <= n[1]; ++j)

@@ -8,12 +8,12 @@
 namespace amesh {
 
 struct BoxSampleParams {
-  int nx = 6, ny = 6, nz = 6;     // cubes per axis, 1..1000; 6 tetrahedra per cube
-  double size = 1.0;              // edge length of the box [0, size]^3
-  double jitter = 0.15;           // random displacement of interior vertices, fraction of a cube, 0..0.3
-  double bad_fraction = 0.02;     // fraction of interior vertices pushed hard (slivers, caps, needles), 0..1
-  std::uint64_t seed = 1;         // the same seed gives the same mesh
-  bool two_regions = true;        // region 1 for x < size/2, region 2 otherwise
+  int nx = 6, ny = 6, nz = 6;  // cubes per axis, 1..1000; 6 tetrahedra per cube
+  double size = 1.0;           // edge length of the box [0, size]^3
+  double jitter = 0.15;        // random displacement of interior vertices, fraction of a cube, 0..0.3
+  double bad_fraction = 0.02;  // fraction of interior vertices pushed hard (slivers, caps, needles), 0..1
+  std::uint64_t seed = 1;      // the same seed gives the same mesh
+  bool two_regions = true;     // region 1 for x < size/2, region 2 otherwise
 };
 
 // A positively oriented, conforming tetrahedral mesh of a box (Kuhn subdivision of a cube grid)
@@ -22,7 +22,7 @@ struct BoxSampleParams {
 Mesh box_tetrahedra(const BoxSampleParams& params = {});
 
 struct SquareSampleParams {
-  int nx = 8, ny = 8;             // squares per axis, 1..5000; 2 triangles per square
+  int nx = 8, ny = 8;  // squares per axis, 1..5000; 2 triangles per square
   double size = 1.0;
   double jitter = 0.15;
   double bad_fraction = 0.05;

@@ -73,7 +73,8 @@ struct TetLane {
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__SANITIZE_ADDRESS__)
 __attribute__((target_clones("avx2", "default")))
 #endif
-inline void evaluate_tet_batch(const double* points, const Index* cells, std::size_t first, const TetBatchOutput& r) {
+inline void
+evaluate_tet_batch(const double* points, const Index* cells, std::size_t first, const TetBatchOutput& r) {
   // The computation is one straight-line body per lane over the gathered arrays, which the
   // compiler vectorises as a whole (packed sqrt/div, selects instead of branches).
   double xs[4][3][kTetBatch];
@@ -149,7 +150,8 @@ inline void evaluate_tet_batch(const double* points, const Index* cells, std::si
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__SANITIZE_ADDRESS__)
 __attribute__((target_clones("avx2", "default")))
 #endif
-inline void shape_tet_batch(const double* points, const Index* cells, std::size_t first, double* shape) {
+inline void
+shape_tet_batch(const double* points, const Index* cells, std::size_t first, double* shape) {
   double xs[4][3][kTetBatch];
   gather_tet_batch(points, cells, first, xs);
   for (int l = 0; l < kTetBatch; ++l) shape[l] = tet_lane_shape(tet_lane(xs, l));

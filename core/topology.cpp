@@ -85,9 +85,8 @@ SubCells unique_sub_cells(const Mesh& mesh, int dim) {
       e.slot = c * per_cell + l;
     }
   }
-  std::sort(entries.begin(), entries.end(), [](const Entry& a, const Entry& b) {
-    return a.key != b.key ? a.key < b.key : a.slot < b.slot;
-  });
+  std::sort(entries.begin(), entries.end(),
+            [](const Entry& a, const Entry& b) { return a.key != b.key ? a.key < b.key : a.slot < b.slot; });
 
   SubCells out;
   out.dimension = dim;
@@ -168,7 +167,8 @@ std::vector<Index> tet_neighbours(const Mesh& mesh) {
         for (std::size_t v = begin; v < end; ++v) {
           Entry* first = entries.get() + start[v];
           Entry* last = entries.get() + start[v + 1];
-          std::sort(first, last, [](const Entry& x, const Entry& y) { return x.f1 != y.f1 ? x.f1 < y.f1 : x.f2 < y.f2; });
+          std::sort(first, last,
+                    [](const Entry& x, const Entry& y) { return x.f1 != y.f1 ? x.f1 < y.f1 : x.f2 < y.f2; });
           for (Entry* i = first; i < last;) {
             Entry* j = i + 1;
             while (j < last && j->f1 == i->f1 && j->f2 == i->f2) ++j;

@@ -21,9 +21,9 @@ std::vector<Index> boundary_faces(const Mesh& mesh);
 // The distinct sub-cells of dimension `dim` (0 <= dim <= p), each as sorted vertex ids.
 struct SubCells {
   int dimension = 0;
-  std::vector<Index> vertices;            // count * (dim + 1), each tuple sorted ascending
-  std::vector<std::int32_t> incidence;    // number of cells containing each sub-cell
-  std::vector<Index> cell_sub_cells;      // per cell, its C(p+1, dim+1) sub-cell ids
+  std::vector<Index> vertices;          // count * (dim + 1), each tuple sorted ascending
+  std::vector<std::int32_t> incidence;  // number of cells containing each sub-cell
+  std::vector<Index> cell_sub_cells;    // per cell, its C(p+1, dim+1) sub-cell ids
   std::size_t count() const { return incidence.size(); }
 };
 SubCells unique_sub_cells(const Mesh& mesh, int dim);

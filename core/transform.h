@@ -32,9 +32,10 @@ struct Transform {
            z * x * k - y * s, z * y * k + x * s, c + z * z * k,     0};
     // Keep the pivot fixed: t = pivot - R pivot.
     for (int r = 0; r < 3; ++r)
-      t.m[static_cast<std::size_t>(4 * r + 3)] = pivot[static_cast<std::size_t>(r)] - (t.m[static_cast<std::size_t>(4 * r)] * pivot[0] +
-                                                                                        t.m[static_cast<std::size_t>(4 * r + 1)] * pivot[1] +
-                                                                                        t.m[static_cast<std::size_t>(4 * r + 2)] * pivot[2]);
+      t.m[static_cast<std::size_t>(4 * r + 3)] =
+          pivot[static_cast<std::size_t>(r)] -
+          (t.m[static_cast<std::size_t>(4 * r)] * pivot[0] + t.m[static_cast<std::size_t>(4 * r + 1)] * pivot[1] +
+           t.m[static_cast<std::size_t>(4 * r + 2)] * pivot[2]);
     return t;
   }
 
@@ -77,9 +78,9 @@ struct Transform {
     if (!(std::fabs(det) > 0)) return {};
     const double r = 1.0 / det;
     Transform t;
-    t.m = {A * r, -(b * i - c * h) * r, (b * f - c * e) * r, 0,  //
+    t.m = {A * r, -(b * i - c * h) * r, (b * f - c * e) * r,  0,  //
            B * r, (a * i - c * g) * r,  -(a * f - c * d) * r, 0,  //
-           C * r, -(a * h - b * g) * r, (a * e - b * d) * r, 0};
+           C * r, -(a * h - b * g) * r, (a * e - b * d) * r,  0};
     for (std::size_t row = 0; row < 3; ++row)
       t.m[4 * row + 3] = -(t.m[4 * row] * m[3] + t.m[4 * row + 1] * m[7] + t.m[4 * row + 2] * m[11]);
     return t;

@@ -37,7 +37,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     } else {
       params.vertices = std::size_t{data[6]} + 1;
     }
-    params.remesh.colours = (data[5] & 128) ? amesh::image::VertexColours::Sampled : amesh::image::VertexColours::Fitted;
+    params.remesh.colours =
+        (data[5] & 128) ? amesh::image::VertexColours::Sampled : amesh::image::VertexColours::Fitted;
   }
   const std::uint8_t* pixels = data + 8;
   const std::size_t available = size - 8;

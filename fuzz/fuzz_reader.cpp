@@ -20,7 +20,8 @@ namespace {
 
 const std::string& input_path() {
   static const std::string path = [] {
-    const std::string dir = std::filesystem::is_directory("/dev/shm") ? "/dev/shm" : std::filesystem::temp_directory_path().string();
+    const std::string dir =
+        std::filesystem::is_directory("/dev/shm") ? "/dev/shm" : std::filesystem::temp_directory_path().string();
     return dir + "/amesh-fuzz-" + std::to_string(::getpid()) + "." AMESH_FUZZ_EXTENSION;
   }();
   return path;

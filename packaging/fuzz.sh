@@ -65,7 +65,7 @@ for target in build/fuzz/fuzz/fuzz_*; do
   fi
   log="$work/$name.log"
   # VTK's XML reader allocates what a (compressed) header claims before it reads the data; that
-  # is VTK's code, not ours: its target gets room for it (see README, Robustness).
+  # is VTK's code, not ours: its target gets room for it (see docs/testing.md, Robustness and fuzzing).
   # VTK's XML reader also leaks its arrays when it gives up on a corrupt file (frames in
   # libvtkCommonCore only, which no suppression can tell from ours): no leak checks there.
   # (LeakSanitizer's check at exit too: libFuzzer's -detect_leaks=0 covers only the runs.)

@@ -1,10 +1,13 @@
 #!/usr/bin/env bash
-# Fresh Debian 12 machine -> the whole test suite: installs the missing packages, then builds and
+# Fresh Debian 12 machine -> the whole test suite: installs the missing packages, checks the
+# formatting of the C++ sources (packaging/check-format.sh), then builds and
 # runs every test twice, in the dev preset and under AddressSanitizer + UBSan (asan preset), then
 # every reader's fuzz target for a fixed number of runs (fuzz preset).
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 packaging/install-deps.sh
+# Formatting first: a file off .clang-format fails the run in seconds, before any build.
+packaging/check-format.sh
 jobs=$(nproc)
 for preset in dev asan; do
   echo "== preset $preset"

@@ -37,7 +37,10 @@
 #include "core/plc.h"
 #include "core/progress.h"
 #include "core/quality.h"
+#include "core/image/image_report.h"
 #include "core/refine/refine.h"
+#include "core/refine/refine_report.h"
+#include "core/report_tree.h"
 
 namespace py = pybind11;
 using namespace amesh;
@@ -88,11 +91,14 @@ std::vector<T> from_numpy(const py::handle& obj, const char* what, int columns, 
   }
   auto a = py::array_t<T, py::array::c_style | py::array::forcecast>::ensure(obj);
   if (!a) throw InvalidArgumentError(std::string(what) + ": not an array of numbers");
-  if (a.ndim() != 1 && a.ndim() != 2) throw InvalidArgumentError(std::string(what) + ": expected a 1-D or 2-D array, got " + std::to_string(a.ndim()) + " dimensions");
+  if (a.ndim() != 1 && a.ndim() != 2)
+    throw InvalidArgumentError(std::string(what) + ": expected a 1-D or 2-D array, got " + std::to_string(a.ndim()) +
+                               " dimensions");
   const std::size_t rows = static_cast<std::size_t>(a.shape(0));
   const int cols = a.ndim() == 2 ? static_cast<int>(a.shape(1)) : 1;
   if (columns > 0 && cols != columns) {
-    throw InvalidArgumentError(std::string(what) + ": expected " + std::to_string(columns) + " columns, got " + std::to_string(cols));
+    throw InvalidArgumentError(std::string(what) + ": expected " + std::to_string(columns) + " columns, got " +
+                               std::to_string(cols));
   }
   if (rows_out) *rows_out = rows;
   if (columns_out) *columns_out = cols;
@@ -108,31 +114,34 @@ std::vector<Attribute> attributes_from(const py::object& data, std::size_t items
     std::size_t rows = 0;
     a.values = from_numpy<double>(value, (std::string(what) + " '" + a.name + "'").c_str(), 0, &rows, &a.components);
     if (rows != items) {
-      throw InvalidArgumentError(std::string(what) + " '" + a.name + "' has " + std::to_string(rows) + " rows, the mesh " +
-                                 std::to_string(items));
+      throw InvalidArgumentError(std::string(what) + " '" + a.name + "' has " + std::to_string(rows) +
+                                 " rows, the mesh " + std::to_string(items));
     }
     out.push_back(std::move(a));
   }
   return out;
 }
 
-Mesh make_mesh(const py::object& points, const py::object& cells, const py::object& regions, const py::object& point_data,
-               const py::object& cell_data) {
+Mesh make_mesh(const py::object& points, const py::object& cells, const py::object& regions,
+               const py::object& point_data, const py::object& cell_data) {
   Mesh m;
   std::size_t vertices = 0;
   int d = 0;
   m.points = from_numpy<double>(points, "points", 0, &vertices, &d);
-  if (d != 2 && d != 3) throw InvalidArgumentError("points: expected 2 or 3 columns (coordinates), got " + std::to_string(d));
+  if (d != 2 && d != 3)
+    throw InvalidArgumentError("points: expected 2 or 3 columns (coordinates), got " + std::to_string(d));
   m.dimension = d;
   std::size_t count = 0;
   int k = 0;
   m.cells = from_numpy<Index>(cells, "cells", 0, &count, &k);
-  if (k < 1 || k > 4) throw InvalidArgumentError("cells: expected 1 to 4 columns (vertices per cell), got " + std::to_string(k));
+  if (k < 1 || k > 4)
+    throw InvalidArgumentError("cells: expected 1 to 4 columns (vertices per cell), got " + std::to_string(k));
   m.cell_dimension = k - 1;
   if (!regions.is_none()) {
     std::size_t n = 0;
     m.regions = from_numpy<Index>(regions, "regions", 1, &n);
-    if (n != count) throw InvalidArgumentError("regions: " + std::to_string(n) + " values for " + std::to_string(count) + " cells");
+    if (n != count)
+      throw InvalidArgumentError("regions: " + std::to_string(n) + " values for " + std::to_string(count) + " cells");
   }
   for (Attribute& a : attributes_from(point_data, vertices, "point_data")) m.set_vertex_attribute(std::move(a));
   for (Attribute& a : attributes_from(cell_data, count, "cell_data")) m.set_cell_attribute(std::move(a));
@@ -145,31 +154,44 @@ MeshPtr share(Mesh&& m) { return std::make_shared<Mesh>(std::move(m)); }
 
 // ---- reports as dicts ----
 
-py::dict histogram_dict(const Histogram& h) {
-  py::dict d;
-  d["lower"] = h.lower;
-  d["upper"] = h.upper;
-  d["counts"] = to_numpy(std::vector<std::int64_t>(h.counts));
-  d["below"] = h.below;
-  d["above"] = h.above;
-  return d;
+// A core report tree as Python objects: maps as dicts, lists as lists, numeric arrays as numpy
+// arrays (the same schema as the CLI's JSON, docs/reports.md).
+py::object to_python(const report::Node& n) {
+  using K = report::Node::Kind;
+  switch (n.kind()) {
+    case K::Null:
+      return py::none();
+    case K::Bool:
+      return py::bool_(n.as_bool());
+    case K::Int:
+      return py::int_(n.as_int());
+    case K::UInt:
+      return py::int_(n.as_uint());
+    case K::Real:
+      return py::float_(n.as_real());
+    case K::Text:
+      return py::str(n.as_text());
+    case K::List: {
+      py::list l;
+      for (const auto& item : n.items()) l.append(to_python(item));
+      return l;
+    }
+    case K::Map: {
+      py::dict d;
+      for (std::size_t i = 0; i < n.keys().size(); ++i) d[py::str(n.keys()[i])] = to_python(n.items()[i]);
+      return d;
+    }
+    case K::Ints:
+      return to_numpy(std::vector<std::int64_t>(n.int_values()));
+    case K::Reals:
+      return to_numpy(std::vector<double>(n.real_values()));
+  }
+  return py::none();
 }
 
-py::dict summary_dict(const QualitySummary& s) {
-  py::dict d;
-  d["measure"] = std::string(measure_name(s.measure));
-  d["count"] = s.count;
-  d["min"] = s.min;
-  d["min_cell"] = s.min_cell;
-  d["max"] = s.max;
-  d["max_cell"] = s.max_cell;
-  d["mean"] = s.mean;
-  d["worst"] = s.worst;
-  d["worst_cell"] = s.worst_cell;
-  d["non_finite"] = s.non_finite;
-  d["histogram"] = histogram_dict(s.histogram);
-  return d;
-}
+py::dict histogram_dict(const Histogram& h) { return py::dict(to_python(report::histogram_node(h))); }
+
+py::dict summary_dict(const QualitySummary& s) { return py::dict(to_python(report::summary_node(s))); }
 
 py::dict class_counts_dict(const std::vector<ClassCount>& counts) {
   py::dict d;
@@ -202,49 +224,7 @@ py::dict engine_report_dict(const engines::MeshReport& r) {
   return d;
 }
 
-py::dict image_report_dict(const image::ImageMeshReport& r) {
-  py::dict d;
-  d["strategy"] = std::string(image::strategy_name(r.strategy));
-  d["vertex_colours"] = std::string(image::vertex_colours_name(r.colours));
-  if (r.strategy == image::Strategy::Error) {
-    d["vertex_budget"] = r.budget;
-    d["psnr_target"] = r.psnr_target;
-    d["greedy_psnr_sampled"] = r.greedy_psnr;
-    d["quality_insertion"] = r.quality_insertion;
-    d["search_meshes"] = r.search_meshes;
-  }
-  d["width"] = r.width;
-  d["height"] = r.height;
-  d["pixels"] = r.pixels;
-  d["kept_pixels"] = r.kept_pixels;
-  d["raw_triangles"] = r.raw_triangles;
-  d["boundary_vertices"] = r.boundary_vertices;
-  d["important_before_thinning"] = r.important_before;
-  d["important_after_thinning"] = r.important_after;
-  d["engine_points"] = r.input_points;
-  d["constraints"] = r.constraints;
-  d["vertices"] = r.vertices;
-  d["triangles"] = r.triangles;
-  d["steiner_points"] = r.steiner_points;
-  d["min_angle"] = r.min_angle;
-  d["quality"] = summary_dict(r.quality);
-  d["psnr_db"] = r.fidelity.psnr_db;
-  d["mse"] = r.fidelity.mse;
-  d["compared_pixels"] = r.fidelity.compared_pixels;
-  d["uncovered_pixels"] = r.fidelity.uncovered_pixels;
-  d["compression"] = r.compression;
-  if (r.background) d["auto_background"] = std::vector<float>(r.background->begin(), r.background->end());
-  d["engine"] = engine_report_dict(r.engine);
-  py::dict seconds;
-  seconds["classify"] = r.times.classify;
-  seconds["importance"] = r.times.importance;
-  seconds["thinning"] = r.times.thinning;
-  seconds["remesh"] = r.times.remesh;
-  seconds["colour_and_fidelity"] = r.times.colour;
-  d["seconds"] = seconds;
-  d["warnings"] = r.warnings;
-  return d;
-}
+py::dict image_report_dict(const image::ImageMeshReport& r) { return py::dict(to_python(image::report_node(r))); }
 
 py::dict hull_report_dict(const HullReport& r) {
   py::dict d;
@@ -261,21 +241,6 @@ py::dict hull_report_dict(const HullReport& r) {
     d["mesh_measure"] = r.mesh_measure;
     d["enclosed_measure"] = r.enclosed_measure;
   }
-  return d;
-}
-
-py::dict iteration_dict(const refine::Iteration& it) {
-  py::dict d;
-  d["iteration"] = it.iteration;
-  d["worst"] = it.worst;
-  if (!std::isnan(it.relative)) d["relative"] = it.relative;
-  d["below"] = it.below;
-  d["cells"] = it.cells;
-  d["vertices"] = it.vertices;
-  d["classes"] = class_counts_dict(it.classes);
-  d["seconds"] = it.seconds;
-  d["operations"] = it.operations;
-  d["note"] = it.note;
   return d;
 }
 
@@ -325,9 +290,11 @@ std::pair<MeshPtr, py::dict> run_mesher(const Plc& plc, const EngineArgs& args) 
 }
 
 image::Image image_from_array(const py::array& array) {
-  if (array.ndim() != 2 && array.ndim() != 3) throw InvalidArgumentError("image: expected an array of shape (height, width) or (height, width, channels)");
+  if (array.ndim() != 2 && array.ndim() != 3)
+    throw InvalidArgumentError("image: expected an array of shape (height, width) or (height, width, channels)");
   const int channels = array.ndim() == 3 ? static_cast<int>(array.shape(2)) : 1;
-  if (channels < 1 || channels > 4) throw InvalidArgumentError("image: 1 to 4 channels (grey, grey+alpha, RGB, RGBA), got " + std::to_string(channels));
+  if (channels < 1 || channels > 4)
+    throw InvalidArgumentError("image: 1 to 4 channels (grey, grey+alpha, RGB, RGBA), got " + std::to_string(channels));
   double scale = 1.0;  // to the 0..255 scale of image::Image
   int bits = 8;
   if (py::isinstance<py::array_t<std::uint8_t>>(array)) {
@@ -374,8 +341,8 @@ image::Image image_from_array(const py::array& array) {
   return img;
 }
 
-refine::Target make_target(const std::string& measure, std::optional<double> below, const std::vector<std::string>& classes,
-                           double min_degree) {
+refine::Target make_target(const std::string& measure, std::optional<double> below,
+                           const std::vector<std::string>& classes, double min_degree) {
   refine::Target t;
   t.measure = parse_measure(measure);
   if (below) t.threshold = *below;
@@ -392,17 +359,53 @@ std::array<double, 3> triple(const std::vector<double>& v, const char* what) {
 }  // namespace
 
 PYBIND11_MODULE(_amesh, m) {
-  m.doc() = "Adaptive Mesh Studio's core: meshes, formats, quality, hulls, engines, image meshing, refinement, collision";
+  m.doc() =
+      "Adaptive Mesh Studio's core: meshes, formats, quality, hulls, engines, image meshing, refinement, collision";
   m.attr("__version__") = engines::amesh_version();
 
   // Base classes first: pybind11 tries the translators of derived classes (registered later) first.
   auto error = py::register_exception<Error>(m, "Error", PyExc_RuntimeError);
-  py::register_exception<FileError>(m, "FileError", PyExc_OSError);
+  static py::handle file_error = py::register_exception<FileError>(m, "FileError", PyExc_OSError).ptr();
   py::register_exception<ParseError>(m, "ParseError", PyExc_ValueError);
-  py::register_exception<InvalidMeshError>(m, "InvalidMeshError", PyExc_ValueError);
-  py::register_exception<InvalidArgumentError>(m, "InvalidArgumentError", PyExc_ValueError);
-  py::register_exception<engines::EngineError>(m, "EngineError", error.ptr());
+  static py::handle mesh_error =
+      py::register_exception<InvalidMeshError>(m, "InvalidMeshError", PyExc_ValueError).ptr();
+  static py::handle argument_error =
+      py::register_exception<InvalidArgumentError>(m, "InvalidArgumentError", PyExc_ValueError).ptr();
+  static py::handle engine_error = py::register_exception<engines::EngineError>(m, "EngineError", error.ptr()).ptr();
+  static py::handle base_error = error.ptr();
   py::register_exception<Cancelled>(m, "Cancelled", error.ptr());
+  // Errors that carry a remedy get the advice in Python's terms (the module's arguments); the
+  // translator runs before the ones above (pybind11 tries the latest registered first).
+  py::register_exception_translator([](std::exception_ptr p) {
+    try {
+      if (p) std::rethrow_exception(p);
+    } catch (const Error& e) {
+      const char* advice = nullptr;
+      switch (e.remedy()) {
+        case Remedy::None:
+          throw;
+        case Remedy::RaiseCellBudget:
+          advice = "loosen the bounds, or raise max_cells";
+          break;
+        case Remedy::PlainDelaunay:
+          advice = "triangulation=\"delaunay\" triangulates the points alone";
+          break;
+        case Remedy::ColourByQuality:
+          advice = "colour by quality instead";
+          break;
+        case Remedy::TetrahedraliseB:
+          advice = "amesh.remesh(B) tetrahedralises it";
+          break;
+      }
+      const std::string text = std::string(e.what()) + " (" + advice + ")";
+      const py::handle kind = dynamic_cast<const InvalidArgumentError*>(&e)   ? argument_error
+                              : dynamic_cast<const InvalidMeshError*>(&e)     ? mesh_error
+                              : dynamic_cast<const engines::EngineError*>(&e) ? engine_error
+                              : dynamic_cast<const FileError*>(&e)            ? file_error
+                                                                              : base_error;
+      PyErr_SetString(kind.ptr(), text.c_str());
+    }
+  });
   (void)error;
 
   py::class_<Mesh, MeshPtr>(m, "Mesh", R"(A simplicial mesh: points (n, d) and cells (m, p + 1) of one kind.
@@ -410,52 +413,71 @@ PYBIND11_MODULE(_amesh, m) {
 Mesh(points, cells, regions=None, point_data=None, cell_data=None) copies the arrays in and
 validates them (vertex ids 0-based and in range, coordinates finite). The properties are
 read-only numpy views of the mesh's own arrays.)")
-      .def(py::init([](const py::object& points, const py::object& cells, const py::object& regions, const py::object& point_data,
-                       const py::object& cell_data) { return share(make_mesh(points, cells, regions, point_data, cell_data)); }),
+      .def(py::init([](const py::object& points, const py::object& cells, const py::object& regions,
+                       const py::object& point_data, const py::object& cell_data) {
+             return share(make_mesh(points, cells, regions, point_data, cell_data));
+           }),
            py::arg("points"), py::arg("cells"), py::arg("regions") = py::none(), py::arg("point_data") = py::none(),
            py::arg("cell_data") = py::none())
-      .def_property_readonly("dimension", [](const Mesh& self) { return self.dimension; }, "embedding dimension d (2 or 3)")
-      .def_property_readonly("cell_dimension", [](const Mesh& self) { return self.cell_dimension; },
-                             "topological dimension p of the cells (3 tetrahedra, 2 triangles, 1 segments, 0 points)")
-      .def_property_readonly("cell_kind", [](const Mesh& self) { return std::string(cell_kind_name(self.cell_dimension)); })
+      .def_property_readonly(
+          "dimension", [](const Mesh& self) { return self.dimension; }, "embedding dimension d (2 or 3)")
+      .def_property_readonly(
+          "cell_dimension", [](const Mesh& self) { return self.cell_dimension; },
+          "topological dimension p of the cells (3 tetrahedra, 2 triangles, 1 segments, 0 points)")
+      .def_property_readonly("cell_kind",
+                             [](const Mesh& self) { return std::string(cell_kind_name(self.cell_dimension)); })
       .def_property_readonly("vertex_count", &Mesh::vertex_count)
       .def_property_readonly("cell_count", &Mesh::cell_count)
-      .def_property_readonly("points", [](py::object self) {
-        const Mesh& mesh = self.cast<const Mesh&>();
-        return view(mesh.points, {static_cast<py::ssize_t>(mesh.vertex_count()), mesh.dimension}, self);
-      })
-      .def_property_readonly("cells", [](py::object self) {
-        const Mesh& mesh = self.cast<const Mesh&>();
-        return view(mesh.cells, {static_cast<py::ssize_t>(mesh.cell_count()), mesh.vertices_per_cell()}, self);
-      })
-      .def_property_readonly("regions", [](py::object self) -> py::object {
-        const Mesh& mesh = self.cast<const Mesh&>();
-        if (!mesh.has_regions()) return py::none();
-        return view(mesh.regions, {static_cast<py::ssize_t>(mesh.cell_count())}, self);
-      }, "one region id per cell, or None")
-      .def_property_readonly("point_data", [](py::object self) {
-        const Mesh& mesh = self.cast<const Mesh&>();
-        py::dict d;
-        for (const Attribute& a : mesh.vertex_attributes) d[py::str(a.name)] = attribute_view(a, mesh.vertex_count(), self);
-        return d;
-      })
-      .def_property_readonly("cell_data", [](py::object self) {
-        const Mesh& mesh = self.cast<const Mesh&>();
-        py::dict d;
-        for (const Attribute& a : mesh.cell_attributes) d[py::str(a.name)] = attribute_view(a, mesh.cell_count(), self);
-        return d;
-      })
+      .def_property_readonly(
+          "points",
+          [](py::object self) {
+            const Mesh& mesh = self.cast<const Mesh&>();
+            return view(mesh.points, {static_cast<py::ssize_t>(mesh.vertex_count()), mesh.dimension}, self);
+          })
+      .def_property_readonly(
+          "cells",
+          [](py::object self) {
+            const Mesh& mesh = self.cast<const Mesh&>();
+            return view(mesh.cells, {static_cast<py::ssize_t>(mesh.cell_count()), mesh.vertices_per_cell()}, self);
+          })
+      .def_property_readonly(
+          "regions",
+          [](py::object self) -> py::object {
+            const Mesh& mesh = self.cast<const Mesh&>();
+            if (!mesh.has_regions()) return py::none();
+            return view(mesh.regions, {static_cast<py::ssize_t>(mesh.cell_count())}, self);
+          },
+          "one region id per cell, or None")
+      .def_property_readonly("point_data",
+                             [](py::object self) {
+                               const Mesh& mesh = self.cast<const Mesh&>();
+                               py::dict d;
+                               for (const Attribute& a : mesh.vertex_attributes)
+                                 d[py::str(a.name)] = attribute_view(a, mesh.vertex_count(), self);
+                               return d;
+                             })
+      .def_property_readonly("cell_data",
+                             [](py::object self) {
+                               const Mesh& mesh = self.cast<const Mesh&>();
+                               py::dict d;
+                               for (const Attribute& a : mesh.cell_attributes)
+                                 d[py::str(a.name)] = attribute_view(a, mesh.cell_count(), self);
+                               return d;
+                             })
       .def("__repr__", [](const Mesh& self) {
-        return "<amesh.Mesh: " + std::to_string(self.cell_count()) + " " + std::string(cell_kind_plural(self.cell_dimension)) + ", " +
-               std::to_string(self.vertex_count()) + " vertices in R^" + std::to_string(self.dimension) + ">";
+        return "<amesh.Mesh: " + std::to_string(self.cell_count()) + " " +
+               std::string(cell_kind_plural(self.cell_dimension)) + ", " + std::to_string(self.vertex_count()) +
+               " vertices in R^" + std::to_string(self.dimension) + ">";
       });
 
-  py::class_<Plc, std::shared_ptr<Plc>>(m, "Plc", R"(A mesher's input: a 2D PSLG (points and segments) or a 3D PLC (facets).
+  py::class_<Plc, std::shared_ptr<Plc>>(m, "Plc",
+                                        R"(A mesher's input: a 2D PSLG (points and segments) or a 3D PLC (facets).
 
 Plc(points, segments=None, holes=None, regions=None) builds a 2D PSLG: points (n, 2), segments
 (k, 2) point ids, holes (h, 2) seed points, regions a list of (x, y, id[, max_area]). A 3D PLC comes
 from read_plc (.poly) or plc_from_surface.)")
-      .def(py::init([](const py::object& points, const py::object& segments, const py::object& holes, const py::object& regions) {
+      .def(py::init([](const py::object& points, const py::object& segments, const py::object& holes,
+                       const py::object& regions) {
              auto plc = std::make_shared<Plc>();
              plc->dimension = 2;
              plc->points = from_numpy<double>(points, "points", 2);
@@ -468,43 +490,57 @@ from read_plc (.poly) or plc_from_surface.)")
              if (!holes.is_none()) plc->holes = from_numpy<double>(holes, "holes", 2);
              if (!regions.is_none()) {
                for (const auto& r : regions.cast<std::vector<std::vector<double>>>()) {
-                 if (r.size() < 3 || r.size() > 4) throw InvalidArgumentError("regions: each is (x, y, id[, max_area])");
+                 if (r.size() < 3 || r.size() > 4)
+                   throw InvalidArgumentError("regions: each is (x, y, id[, max_area])");
                  plc->regions.push_back({{r[0], r[1], 0.0}, r[2], r.size() == 4 ? r[3] : -1.0});
                }
              }
              return plc;
            }),
-           py::arg("points"), py::arg("segments") = py::none(), py::arg("holes") = py::none(), py::arg("regions") = py::none())
+           py::arg("points"), py::arg("segments") = py::none(), py::arg("holes") = py::none(),
+           py::arg("regions") = py::none())
       .def_property_readonly("dimension", [](const Plc& self) { return self.dimension; })
       .def_property_readonly("point_count", &Plc::point_count)
-      .def_property_readonly("points", [](py::object self) {
-        const Plc& plc = self.cast<const Plc&>();
-        return view(plc.points, {static_cast<py::ssize_t>(plc.point_count()), plc.dimension}, self);
-      })
+      .def_property_readonly(
+          "points",
+          [](py::object self) {
+            const Plc& plc = self.cast<const Plc&>();
+            return view(plc.points, {static_cast<py::ssize_t>(plc.point_count()), plc.dimension}, self);
+          })
       .def_property_readonly("segment_count", [](const Plc& self) { return self.segments.size() / 2; })
       .def_property_readonly("facet_count", [](const Plc& self) { return self.facets.size(); })
       .def("__repr__", [](const Plc& self) {
-        return "<amesh.Plc: " + std::to_string(self.dimension) + "D, " + std::to_string(self.point_count()) + " points, " +
-               (self.dimension == 2 ? std::to_string(self.segments.size() / 2) + " segments>" : std::to_string(self.facets.size()) + " facets>");
+        return "<amesh.Plc: " + std::to_string(self.dimension) + "D, " + std::to_string(self.point_count()) +
+               " points, " +
+               (self.dimension == 2 ? std::to_string(self.segments.size() / 2) + " segments>"
+                                    : std::to_string(self.facets.size()) + " facets>");
       });
 
   // ---- files ----
-  m.def("read", [](const std::string& path, std::optional<std::string> format) {
-    std::optional<io::MeshFormat> f;
-    if (format) f = io::parse_format_name(*format);
-    Mesh mesh;
-    {
-      py::gil_scoped_release release;
-      mesh = io::read_mesh(path, f);
-    }
-    return share(std::move(mesh));
-  }, py::arg("path"), py::arg("format") = py::none(), "Reads a mesh file; the format follows from the extension unless given (see formats()).");
-  m.def("write", [](const Mesh& mesh, const std::string& path, std::optional<std::string> format) {
-    std::optional<io::MeshFormat> f;
-    if (format) f = io::parse_format_name(*format);
-    py::gil_scoped_release release;
-    io::write_mesh(mesh, path, f);
-  }, py::arg("mesh"), py::arg("path"), py::arg("format") = py::none(), "Writes a mesh atomically (an old file stays intact on failure).");
+  m.def(
+      "read",
+      [](const std::string& path, std::optional<std::string> format) {
+        std::optional<io::MeshFormat> f;
+        if (format) f = io::parse_format_name(*format);
+        Mesh mesh;
+        {
+          py::gil_scoped_release release;
+          mesh = io::read_mesh(path, f);
+        }
+        return share(std::move(mesh));
+      },
+      py::arg("path"), py::arg("format") = py::none(),
+      "Reads a mesh file; the format follows from the extension unless given (see formats()).");
+  m.def(
+      "write",
+      [](const Mesh& mesh, const std::string& path, std::optional<std::string> format) {
+        std::optional<io::MeshFormat> f;
+        if (format) f = io::parse_format_name(*format);
+        py::gil_scoped_release release;
+        io::write_mesh(mesh, path, f);
+      },
+      py::arg("mesh"), py::arg("path"), py::arg("format") = py::none(),
+      "Writes a mesh atomically (an old file stays intact on failure).");
   m.def("formats", [] {
     py::list out;
     for (const io::FormatInfo& f : io::mesh_formats()) {
@@ -517,10 +553,16 @@ from read_plc (.poly) or plc_from_surface.)")
     }
     return out;
   });
-  m.def("detect_format", [](const std::string& path) { return std::string(io::format_info(io::detect_format(path)).name); }, py::arg("path"));
-  m.def("read_plc", [](const std::string& path) { return std::make_shared<Plc>(io::read_poly(path)); }, py::arg("path"),
-        "Reads a TetGen/Triangle .poly file as a PSLG (2D) or PLC (3D).");
-  m.def("plc_from_surface", [](const Mesh& surface) { return std::make_shared<Plc>(plc_from_surface(surface)); }, py::arg("surface"));
+  m.def(
+      "detect_format",
+      [](const std::string& path) { return std::string(io::format_info(io::detect_format(path)).name); },
+      py::arg("path"));
+  m.def(
+      "read_plc", [](const std::string& path) { return std::make_shared<Plc>(io::read_poly(path)); }, py::arg("path"),
+      "Reads a TetGen/Triangle .poly file as a PSLG (2D) or PLC (3D).");
+  m.def(
+      "plc_from_surface", [](const Mesh& surface) { return std::make_shared<Plc>(plc_from_surface(surface)); },
+      py::arg("surface"));
 
   // ---- evaluation ----
   m.def("measures", [] {
@@ -528,150 +570,191 @@ from read_plc (.poly) or plc_from_surface.)")
     for (QualityMeasure q : all_quality_measures()) out.emplace_back(measure_name(q));
     return out;
   });
-  m.def("class_names", [] {
-    std::vector<std::string> out;
-    for (int c = 0; c <= static_cast<int>(CellClass::Sliver); ++c) out.emplace_back(class_name(static_cast<CellClass>(c)));
-    return out;
-  }, "Names of the class codes evaluate() and classify() return, by code.");
-  m.def("quality", [](const Mesh& mesh, const std::string& measure) {
-    const QualityMeasure q = parse_measure(measure);
-    std::vector<double> values;
-    {
-      py::gil_scoped_release release;
-      values = cell_quality(mesh, q);
-    }
-    return to_numpy(std::move(values));
-  }, py::arg("mesh"), py::arg("measure") = "shape", "Per-cell quality (measures() lists the names).");
-  m.def("quality_summary", [](const Mesh& mesh, const std::string& measure) {
-    const QualityMeasure q = parse_measure(measure);
-    QualitySummary s;
-    {
-      py::gil_scoped_release release;
-      s = quality_summary(cell_quality(mesh, q), q);
-    }
-    return summary_dict(s);
-  }, py::arg("mesh"), py::arg("measure") = "shape");
-  m.def("evaluate", [](const Mesh& mesh) {
-    CellEvaluation e;
-    {
-      py::gil_scoped_release release;
-      e = evaluate_cells(mesh);
-    }
-    py::dict d = classification_dict(std::move(e.classification));
-    d["shape"] = to_numpy(std::move(e.shape));
-    d["min_angle"] = to_numpy(std::move(e.min_angle));
-    d["max_angle"] = to_numpy(std::move(e.max_angle));
-    return d;
-  }, py::arg("mesh"),
-        "Shape quality, min and max (dihedral) angle in degrees, class code, degree (percent) and "
-        "degenerate flag of every cell, with the counts per class.");
-  m.def("classify", [](const Mesh& mesh) {
-    Classification c;
-    {
-      py::gil_scoped_release release;
-      c = classify_cells(mesh);
-    }
-    return classification_dict(std::move(c));
-  }, py::arg("mesh"));
-  m.def("cell_angles", [](const Mesh& mesh, std::size_t cell) {
-    if (cell >= mesh.cell_count()) throw InvalidArgumentError("cell " + std::to_string(cell) + " is out of range");
-    return cell_angles(mesh, cell);
-  }, py::arg("mesh"), py::arg("cell"), "The angles (triangles) or dihedral angles (tetrahedra) of one cell, degrees.");
-  m.def("angle_histogram", [](const Mesh& mesh, double bin_width) { return histogram_dict(angle_histogram(mesh, bin_width)); },
-        py::arg("mesh"), py::arg("bin_width") = 5.0);
-  m.def("total_measure", [](const Mesh& mesh) { return total_measure(mesh); }, py::arg("mesh"));
+  m.def(
+      "class_names",
+      [] {
+        std::vector<std::string> out;
+        for (int c = 0; c <= static_cast<int>(CellClass::Sliver); ++c)
+          out.emplace_back(class_name(static_cast<CellClass>(c)));
+        return out;
+      },
+      "Names of the class codes evaluate() and classify() return, by code.");
+  m.def(
+      "quality",
+      [](const Mesh& mesh, const std::string& measure) {
+        const QualityMeasure q = parse_measure(measure);
+        std::vector<double> values;
+        {
+          py::gil_scoped_release release;
+          values = cell_quality(mesh, q);
+        }
+        return to_numpy(std::move(values));
+      },
+      py::arg("mesh"), py::arg("measure") = "shape", "Per-cell quality (measures() lists the names).");
+  m.def(
+      "quality_summary",
+      [](const Mesh& mesh, const std::string& measure) {
+        const QualityMeasure q = parse_measure(measure);
+        QualitySummary s;
+        {
+          py::gil_scoped_release release;
+          s = quality_summary(cell_quality(mesh, q), q);
+        }
+        return summary_dict(s);
+      },
+      py::arg("mesh"), py::arg("measure") = "shape");
+  m.def(
+      "evaluate",
+      [](const Mesh& mesh) {
+        CellEvaluation e;
+        {
+          py::gil_scoped_release release;
+          e = evaluate_cells(mesh);
+        }
+        py::dict d = classification_dict(std::move(e.classification));
+        d["shape"] = to_numpy(std::move(e.shape));
+        d["min_angle"] = to_numpy(std::move(e.min_angle));
+        d["max_angle"] = to_numpy(std::move(e.max_angle));
+        return d;
+      },
+      py::arg("mesh"),
+      "Shape quality, min and max (dihedral) angle in degrees, class code, degree (percent) and "
+      "degenerate flag of every cell, with the counts per class.");
+  m.def(
+      "classify",
+      [](const Mesh& mesh) {
+        Classification c;
+        {
+          py::gil_scoped_release release;
+          c = classify_cells(mesh);
+        }
+        return classification_dict(std::move(c));
+      },
+      py::arg("mesh"));
+  m.def(
+      "cell_angles",
+      [](const Mesh& mesh, std::size_t cell) {
+        if (cell >= mesh.cell_count()) throw InvalidArgumentError("cell " + std::to_string(cell) + " is out of range");
+        return cell_angles(mesh, cell);
+      },
+      py::arg("mesh"), py::arg("cell"), "The angles (triangles) or dihedral angles (tetrahedra) of one cell, degrees.");
+  m.def(
+      "angle_histogram",
+      [](const Mesh& mesh, double bin_width) { return histogram_dict(angle_histogram(mesh, bin_width)); },
+      py::arg("mesh"), py::arg("bin_width") = 5.0);
+  m.def(
+      "total_measure", [](const Mesh& mesh) { return total_measure(mesh); }, py::arg("mesh"));
 
   // ---- hull ----
-  m.def("hull", [](const Mesh& mesh, bool boundary, bool interfaces, bool compact) {
-    HullOptions o;
-    o.boundary = boundary;
-    o.interfaces = interfaces;
-    o.compact = compact;
-    Mesh h;
-    {
-      py::gil_scoped_release release;
-      h = hull(mesh, o);
-    }
-    return share(std::move(h));
-  }, py::arg("mesh"), py::arg("boundary") = true, py::arg("interfaces") = false, py::arg("compact") = true,
-        "The boundary faces (and region interfaces), outward oriented; cell data source_cell and neighbour_region.");
-  m.def("hull_report", [](const Mesh& input, const Mesh& h, bool boundary, bool interfaces) {
-    HullOptions o;
-    o.boundary = boundary;
-    o.interfaces = interfaces;
-    return hull_report_dict(hull_report(input, h, o));
-  }, py::arg("mesh"), py::arg("hull"), py::arg("boundary") = true, py::arg("interfaces") = false);
+  m.def(
+      "hull",
+      [](const Mesh& mesh, bool boundary, bool interfaces, bool compact) {
+        HullOptions o;
+        o.boundary = boundary;
+        o.interfaces = interfaces;
+        o.compact = compact;
+        Mesh h;
+        {
+          py::gil_scoped_release release;
+          h = hull(mesh, o);
+        }
+        return share(std::move(h));
+      },
+      py::arg("mesh"), py::arg("boundary") = true, py::arg("interfaces") = false, py::arg("compact") = true,
+      "The boundary faces (and region interfaces), outward oriented; cell data source_cell and neighbour_region.");
+  m.def(
+      "hull_report",
+      [](const Mesh& input, const Mesh& h, bool boundary, bool interfaces) {
+        HullOptions o;
+        o.boundary = boundary;
+        o.interfaces = interfaces;
+        return hull_report_dict(hull_report(input, h, o));
+      },
+      py::arg("mesh"), py::arg("hull"), py::arg("boundary") = true, py::arg("interfaces") = false);
 
   // ---- engines ----
   m.def("engines", &engines::engine_names);
-  m.def("mesh", [](const Plc& plc, std::optional<std::string> engine, const std::string& triangulation, double min_angle,
-                   double radius_edge, double min_dihedral, double max_size, bool split_boundary, std::size_t max_cells,
-                   const std::map<std::string, double>& options) {
-    return run_mesher(plc, {engine, triangulation, min_angle, radius_edge, min_dihedral, max_size, split_boundary, max_cells, options});
-  }, py::arg("plc"), py::arg("engine") = py::none(), py::arg("triangulation") = "constrained", py::arg("min_angle") = 0.0,
-        py::arg("radius_edge") = 0.0, py::arg("min_dihedral") = 0.0, py::arg("max_size") = 0.0, py::arg("split_boundary") = true,
-        py::arg("max_cells") = engines::MeshRequest::kDefaultMaxCells, py::arg("options") = std::map<std::string, double>{},
-        "Meshes a PSLG or PLC with an engine (engines(); default cgal2d in 2D, tetgen in 3D). Returns (mesh, report).");
-  m.def("remesh", [](const Mesh& input, std::optional<std::string> engine, double radius_edge, double min_dihedral,
-                     double max_size, std::size_t max_cells, const std::map<std::string, double>& options) {
-    EngineArgs args{engine, "constrained", 0.0, radius_edge, min_dihedral, max_size, true, max_cells, options};
-    engines::MeshResult result;
-    const engines::MeshRequest request = args.request();
-    const std::string name = engine.value_or(engines::default_engine(3));
-    {
-      py::gil_scoped_release release;
-      result = engines::remesh(input, request, name, "mesh");
-    }
-    return std::make_pair(share(std::move(result.mesh)), engine_report_dict(result.report));
-  }, py::arg("mesh"), py::arg("engine") = py::none(), py::arg("radius_edge") = 0.0, py::arg("min_dihedral") = 0.0,
-        py::arg("max_size") = 0.0, py::arg("max_cells") = engines::MeshRequest::kDefaultMaxCells,
-        py::arg("options") = std::map<std::string, double>{},
-        "A new tetrahedral mesh of a volume mesh's hull (regions kept) or of a closed surface. Returns (mesh, report).");
+  m.def(
+      "mesh",
+      [](const Plc& plc, std::optional<std::string> engine, const std::string& triangulation, double min_angle,
+         double radius_edge, double min_dihedral, double max_size, bool split_boundary, std::size_t max_cells,
+         const std::map<std::string, double>& options) {
+        return run_mesher(plc, {engine, triangulation, min_angle, radius_edge, min_dihedral, max_size, split_boundary,
+                                max_cells, options});
+      },
+      py::arg("plc"), py::arg("engine") = py::none(), py::arg("triangulation") = "constrained",
+      py::arg("min_angle") = 0.0, py::arg("radius_edge") = 0.0, py::arg("min_dihedral") = 0.0,
+      py::arg("max_size") = 0.0, py::arg("split_boundary") = true,
+      py::arg("max_cells") = engines::MeshRequest::kDefaultMaxCells,
+      py::arg("options") = std::map<std::string, double>{},
+      "Meshes a PSLG or PLC with an engine (engines(); default cgal2d in 2D, tetgen in 3D). Returns (mesh, report).");
+  m.def(
+      "remesh",
+      [](const Mesh& input, std::optional<std::string> engine, double radius_edge, double min_dihedral, double max_size,
+         std::size_t max_cells, const std::map<std::string, double>& options) {
+        EngineArgs args{engine, "constrained", 0.0, radius_edge, min_dihedral, max_size, true, max_cells, options};
+        engines::MeshResult result;
+        const engines::MeshRequest request = args.request();
+        const std::string name = engine.value_or(engines::default_engine(3));
+        {
+          py::gil_scoped_release release;
+          result = engines::remesh(input, request, name, "mesh");
+        }
+        return std::make_pair(share(std::move(result.mesh)), engine_report_dict(result.report));
+      },
+      py::arg("mesh"), py::arg("engine") = py::none(), py::arg("radius_edge") = 0.0, py::arg("min_dihedral") = 0.0,
+      py::arg("max_size") = 0.0, py::arg("max_cells") = engines::MeshRequest::kDefaultMaxCells,
+      py::arg("options") = std::map<std::string, double>{},
+      "A new tetrahedral mesh of a volume mesh's hull (regions kept) or of a closed surface. Returns (mesh, report).");
 
   // ---- image meshing ----
-  m.def("mesh_image", [](const py::object& source, double threshold, int thinning, const std::string& mode, double min_angle,
-                         double max_area, int classes, const std::vector<std::string>& ignore, bool ignore_transparent,
-                         bool auto_background, const std::string& engine, const std::string& strategy, std::size_t vertices,
-                         double psnr, const std::string& colours, bool flips) {
-    image::Image img;
-    if (py::isinstance<py::str>(source) || py::hasattr(source, "__fspath__")) {
-      const std::string path = py::str(py::module_::import("os").attr("fsdecode")(source));
-      py::gil_scoped_release release;
-      img = io::read_image(path);
-    } else {
-      img = image_from_array(source.cast<py::array>());
-    }
-    image::ImageMeshParams p;
-    p.strategy = image::parse_strategy(strategy);
-    if (p.strategy == image::Strategy::Error && (vertices > 0) == (psnr > 0))
-      throw InvalidArgumentError("strategy 'error' needs exactly one of vertices=N and psnr=DB");
-    if (p.strategy == image::Strategy::Threshold && (vertices > 0 || psnr > 0))
-      throw InvalidArgumentError("vertices and psnr belong to strategy='error'");
-    p.vertices = vertices;
-    p.psnr_db = psnr;
-    p.flips = flips;
-    p.remesh.colours = image::parse_vertex_colours(colours);
-    p.threshold_percent = threshold;
-    p.thinning_iterations = thinning;
-    p.remesh.mode = image::parse_fill_mode(mode);
-    p.remesh.min_angle = min_angle;
-    p.remesh.max_area = max_area;
-    p.remesh.classes = classes;
-    p.remesh.engine = engine;
-    for (const std::string& layer : ignore) p.layers.ignore.push_back(image::parse_ignore_layer(layer));
-    p.layers.ignore_transparent = ignore_transparent;
-    p.layers.auto_background = auto_background;
-    image::ImageMeshResult result;
-    {
-      py::gil_scoped_release release;
-      result = image::mesh_image(img, p);
-    }
-    return std::make_pair(share(std::move(result.mesh)), image_report_dict(result.report));
-  }, py::arg("image"), py::arg("threshold") = 4.0, py::arg("thinning") = 0, py::arg("mode") = "fill", py::arg("min_angle") = 0.0,
-        py::arg("max_area") = 0.0, py::arg("classes") = 0, py::arg("ignore") = std::vector<std::string>{},
-        py::arg("ignore_transparent") = true, py::arg("auto_background") = false, py::arg("engine") = "cgal2d",
-        py::arg("strategy") = "threshold", py::arg("vertices") = 0, py::arg("psnr") = 0.0, py::arg("colours") = "auto", py::arg("flips") = true,
-        R"(Meshes an image (a file path, or an array (h, w[, c]) of uint8, uint16 or floats in 0..1): the
+  m.def(
+      "mesh_image",
+      [](const py::object& source, double threshold, int thinning, const std::string& mode, double min_angle,
+         double max_area, int classes, const std::vector<std::string>& ignore, bool ignore_transparent,
+         bool auto_background, const std::string& engine, const std::string& strategy, std::size_t vertices,
+         double psnr, const std::string& colours, bool flips) {
+        image::Image img;
+        if (py::isinstance<py::str>(source) || py::hasattr(source, "__fspath__")) {
+          const std::string path = py::str(py::module_::import("os").attr("fsdecode")(source));
+          py::gil_scoped_release release;
+          img = io::read_image(path);
+        } else {
+          img = image_from_array(source.cast<py::array>());
+        }
+        image::ImageMeshParams p;
+        p.strategy = image::parse_strategy(strategy);
+        if (p.strategy == image::Strategy::Error && (vertices > 0) == (psnr > 0))
+          throw InvalidArgumentError("strategy 'error' needs exactly one of vertices=N and psnr=DB");
+        if (p.strategy == image::Strategy::Threshold && (vertices > 0 || psnr > 0))
+          throw InvalidArgumentError("vertices and psnr belong to strategy='error'");
+        p.vertices = vertices;
+        p.psnr_db = psnr;
+        p.flips = flips;
+        p.remesh.colours = image::parse_vertex_colours(colours);
+        p.threshold_percent = threshold;
+        p.thinning_iterations = thinning;
+        p.remesh.mode = image::parse_fill_mode(mode);
+        p.remesh.min_angle = min_angle;
+        p.remesh.max_area = max_area;
+        p.remesh.classes = classes;
+        p.remesh.engine = engine;
+        for (const std::string& layer : ignore) p.layers.ignore.push_back(image::parse_ignore_layer(layer));
+        p.layers.ignore_transparent = ignore_transparent;
+        p.layers.auto_background = auto_background;
+        image::ImageMeshResult result;
+        {
+          py::gil_scoped_release release;
+          result = image::mesh_image(img, p);
+        }
+        return std::make_pair(share(std::move(result.mesh)), image_report_dict(result.report));
+      },
+      py::arg("image"), py::arg("threshold") = 4.0, py::arg("thinning") = 0, py::arg("mode") = "fill",
+      py::arg("min_angle") = 0.0, py::arg("max_area") = 0.0, py::arg("classes") = 0,
+      py::arg("ignore") = std::vector<std::string>{}, py::arg("ignore_transparent") = true,
+      py::arg("auto_background") = false, py::arg("engine") = "cgal2d", py::arg("strategy") = "threshold",
+      py::arg("vertices") = 0, py::arg("psnr") = 0.0, py::arg("colours") = "auto", py::arg("flips") = true,
+      R"(Meshes an image (a file path, or an array (h, w[, c]) of uint8, uint16 or floats in 0..1): the
 thesis' threshold method (strategy="threshold", threshold, thinning) or error-driven greedy insertion
 (strategy="error" with vertices=N, every vertex counted, or psnr=DB, the fewest vertices reaching it).
 colours: "sampled", "fitted" (least squares) or "auto" (sampled for threshold, fitted for error).
@@ -682,93 +765,95 @@ Returns (mesh, report) with the vertex and cell colours as point/cell data "colo
 fidelity (psnr_db) computed with those colours.)");
 
   // ---- refinement ----
-  m.def("refine", [](const Mesh& input, const std::string& measure, std::optional<double> below, const std::vector<std::string>& classes,
-                     double min_degree, const std::string& boundary, const std::string& strategy, int max_iterations,
-                     double time_limit, double max_growth, bool insertion, const std::map<std::string, double>& also) {
-    refine::RefineParams p;
-    p.target = make_target(measure, below, classes, min_degree);
-    for (const auto& [name, threshold] : also) p.target.also.push_back({parse_measure(name), threshold});
-    p.boundary = refine::parse_boundary_policy(boundary);
-    p.strategy = refine::parse_strategy(strategy);
-    p.max_iterations = max_iterations;
-    p.time_limit = time_limit;
-    p.max_growth = max_growth;
-    p.insertion = insertion;
-    p.publish = false;
-    refine::RefineResult r;
-    {
-      py::gil_scoped_release release;
-      r = refine::refine(input, p);
-    }
-    py::dict d;
-    py::list history;
-    for (const refine::Iteration& it : r.history) history.append(iteration_dict(it));
-    d["history"] = history;
-    d["best_iteration"] = r.best_iteration;
-    d["changed"] = r.changed;
-    d["target_met"] = r.target_met;
-    d["flipped_input"] = r.flipped_input;
-    d["strategy"] = std::string(refine::strategy_name(r.strategy_used));
-    d["reason"] = r.reason;
-    d["seconds"] = r.seconds;
-    d["warnings"] = r.warnings;
-    d["boundary_bound"] = r.boundary_bound;
-    d["angle_bound"] = r.angle_bound;
-    d["angle_bound_reason"] = r.angle_bound_reason;
-    return std::make_pair(share(std::move(r.mesh)), d);
-  }, py::arg("mesh"), py::arg("measure") = "shape", py::arg("below") = py::none(), py::arg("classes") = std::vector<std::string>{},
-        py::arg("min_degree") = 0.0, py::arg("boundary") = "keep", py::arg("strategy") = "auto", py::arg("max_iterations") = 50,
-        py::arg("time_limit") = 0.0, py::arg("max_growth") = 3.0, py::arg("insertion") = true,
-        py::arg("also") = std::map<std::string, double>{},
-        "Improves the cells that miss the target without ever making the worst cell worse. also: further bounds every cell "
-        "must meet, e.g. {\"max-dihedral\": 140, \"shape\": 0.3}. Returns (mesh, report with history).");
+  m.def(
+      "refine",
+      [](const Mesh& input, const std::string& measure, std::optional<double> below,
+         const std::vector<std::string>& classes, double min_degree, const std::string& boundary,
+         const std::string& strategy, int max_iterations, double time_limit, double max_growth, bool insertion,
+         const std::map<std::string, double>& also) {
+        refine::RefineParams p;
+        p.target = make_target(measure, below, classes, min_degree);
+        for (const auto& [name, threshold] : also) p.target.also.push_back({parse_measure(name), threshold});
+        p.boundary = refine::parse_boundary_policy(boundary);
+        p.strategy = refine::parse_strategy(strategy);
+        p.max_iterations = max_iterations;
+        p.time_limit = time_limit;
+        p.max_growth = max_growth;
+        p.insertion = insertion;
+        p.publish = false;
+        refine::RefineResult r;
+        {
+          py::gil_scoped_release release;
+          r = refine::refine(input, p);
+        }
+        const refine::MeshFigures before = refine::mesh_figures(input, p.target);
+        const refine::MeshFigures after = refine::mesh_figures(r.mesh, p.target);
+        py::dict d(to_python(refine::report_node(p, r, before, after)));
+        return std::make_pair(share(std::move(r.mesh)), d);
+      },
+      py::arg("mesh"), py::arg("measure") = "shape", py::arg("below") = py::none(),
+      py::arg("classes") = std::vector<std::string>{}, py::arg("min_degree") = 0.0, py::arg("boundary") = "keep",
+      py::arg("strategy") = "auto", py::arg("max_iterations") = 50, py::arg("time_limit") = 0.0,
+      py::arg("max_growth") = 3.0, py::arg("insertion") = true, py::arg("also") = std::map<std::string, double>{},
+      "Improves the cells that miss the target without ever making the worst cell worse. also: further bounds every "
+      "cell "
+      "must meet, e.g. {\"max-dihedral\": 140, \"shape\": 0.3}. Returns (mesh, report with history).");
 
   // ---- collision ----
-  m.def("collide", [](const Mesh& a, const Mesh& b, const std::string& mode, bool contact, const std::vector<double>& move,
-                      double degrees, const std::vector<double>& axis, const std::vector<double>& pivot, int steps) {
-    if (steps < 1) throw InvalidArgumentError("steps must be at least 1");
-    collision::Options o;
-    o.mode = collision::parse_mode(mode);
-    o.contact = contact;
-    collision::Path path;
-    path.move = triple(move, "move");
-    path.degrees = degrees;
-    path.axis = triple(axis, "axis");
-    path.pivot = triple(pivot, "pivot");
-    path.steps = steps;
-    // Without a motion B stays in place: one step.
-    const bool moves = steps > 1 || degrees != 0 || path.move != std::array<double, 3>{0, 0, 0};
-    const int last = moves ? steps : 0;
-    std::vector<collision::StepResult> results;
-    {
-      py::gil_scoped_release release;
-      collision::Collider collider(a, b, o);
-      for (int k = 0; k <= last; ++k) results.push_back(collider.run(path.at_step(k)));
-    }
-    py::list out;
-    for (collision::StepResult& s : results) {
-      py::dict d;
-      d["tagged_count"] = s.tagged_count;
-      d["involved_count"] = s.involved_count;
-      d["vertices_inside"] = s.vertices_inside;
-      d["vertex_rule_count"] = s.vertex_rule_count;
-      d["seconds"] = s.seconds;
-      d["tagged"] = to_numpy(std::move(s.tagged));
-      d["involved"] = to_numpy(std::move(s.involved));
-      out.append(d);
-    }
-    return out;
-  }, py::arg("a"), py::arg("b"), py::arg("mode") = "vertex", py::arg("contact") = false,
-        py::arg("move") = std::vector<double>{0, 0, 0}, py::arg("degrees") = 0.0, py::arg("axis") = std::vector<double>{0, 0, 1},
-        py::arg("pivot") = std::vector<double>{0, 0, 0}, py::arg("steps") = 1,
-        R"(The cells of A that collide with B as B moves (rotation about pivot by up to `degrees`, translation
+  m.def(
+      "collide",
+      [](const Mesh& a, const Mesh& b, const std::string& mode, bool contact, const std::vector<double>& move,
+         double degrees, const std::vector<double>& axis, const std::vector<double>& pivot, int steps) {
+        if (steps < 1) throw InvalidArgumentError("steps must be at least 1");
+        collision::Options o;
+        o.mode = collision::parse_mode(mode);
+        o.contact = contact;
+        collision::Path path;
+        path.move = triple(move, "move");
+        path.degrees = degrees;
+        path.axis = triple(axis, "axis");
+        path.pivot = triple(pivot, "pivot");
+        path.steps = steps;
+        // Without a motion B stays in place: one step.
+        const bool moves = steps > 1 || degrees != 0 || path.move != std::array<double, 3>{0, 0, 0};
+        const int last = moves ? steps : 0;
+        std::vector<collision::StepResult> results;
+        {
+          py::gil_scoped_release release;
+          collision::Collider collider(a, b, o);
+          for (int k = 0; k <= last; ++k) results.push_back(collider.run(path.at_step(k)));
+        }
+        py::list out;
+        for (collision::StepResult& s : results) {
+          py::dict d;
+          d["tagged_count"] = s.tagged_count;
+          d["involved_count"] = s.involved_count;
+          d["vertices_inside"] = s.vertices_inside;
+          d["vertex_rule_count"] = s.vertex_rule_count;
+          d["seconds"] = s.seconds;
+          d["tagged"] = to_numpy(std::move(s.tagged));
+          d["involved"] = to_numpy(std::move(s.involved));
+          out.append(d);
+        }
+        return out;
+      },
+      py::arg("a"), py::arg("b"), py::arg("mode") = "vertex", py::arg("contact") = false,
+      py::arg("move") = std::vector<double>{0, 0, 0}, py::arg("degrees") = 0.0,
+      py::arg("axis") = std::vector<double>{0, 0, 1}, py::arg("pivot") = std::vector<double>{0, 0, 0},
+      py::arg("steps") = 1,
+      R"(The cells of A that collide with B as B moves (rotation about pivot by up to `degrees`, translation
 by up to `move`, in `steps` steps; without a move, one step with B in place). Returns one dict per
 step with the per-cell flags "tagged" (A) and "involved" (B) and their counts.)");
-  m.def("collision_free", [](const Mesh& a, const py::object& tagged) {
-    collision::StepResult s;
-    std::size_t n = 0;
-    s.tagged = from_numpy<std::uint8_t>(tagged, "tagged", 1, &n);
-    if (n != a.cell_count()) throw InvalidArgumentError("tagged: " + std::to_string(n) + " flags for " + std::to_string(a.cell_count()) + " cells");
-    return share(collision::collision_free(a, s));
-  }, py::arg("a"), py::arg("tagged"), "A without its tagged cells (vertices compacted; regions and attributes kept).");
+  m.def(
+      "collision_free",
+      [](const Mesh& a, const py::object& tagged) {
+        collision::StepResult s;
+        std::size_t n = 0;
+        s.tagged = from_numpy<std::uint8_t>(tagged, "tagged", 1, &n);
+        if (n != a.cell_count())
+          throw InvalidArgumentError("tagged: " + std::to_string(n) + " flags for " + std::to_string(a.cell_count()) +
+                                     " cells");
+        return share(collision::collision_free(a, s));
+      },
+      py::arg("a"), py::arg("tagged"), "A without its tagged cells (vertices compacted; regions and attributes kept).");
 }

@@ -27,7 +27,6 @@ namespace amesh::test {
 
 using amesh::app::MainWindow;
 
-
 // Calls `act` on the first modal dialog of type T that appears (polling), within a few seconds.
 template <class T>
 void when_dialog(std::function<void(T*)> act) {
@@ -89,18 +88,22 @@ inline QMessageBox* visible_message_box() {
 inline void drag_chart(views::BarChart* chart, int from, int to) {
   const QRectF area = chart->chart()->plotArea();
   const double step = area.width() / chart->categories().size();
-  auto point = [&](int k) { return chart->mapFromScene(chart->chart()->mapToScene(QPointF(area.left() + (k + 0.5) * step, area.center().y()))); };
+  auto point = [&](int k) {
+    return chart->mapFromScene(chart->chart()->mapToScene(QPointF(area.left() + (k + 0.5) * step, area.center().y())));
+  };
   // Mouse events of a QGraphicsView arrive at its viewport, in viewport coordinates.
   QWidget* target = chart->viewport();
   const QPoint a = point(from), b = point(to);
-  QMouseEvent press(QEvent::MouseButtonPress, a, target->mapToGlobal(a), Qt::LeftButton, Qt::LeftButton, Qt::NoModifier);
+  QMouseEvent press(QEvent::MouseButtonPress, a, target->mapToGlobal(a), Qt::LeftButton, Qt::LeftButton,
+                    Qt::NoModifier);
   QApplication::sendEvent(target, &press);
   for (int i = 1; i <= 5; ++i) {
     const QPoint p = a + (b - a) * i / 5;
     QMouseEvent move(QEvent::MouseMove, p, target->mapToGlobal(p), Qt::NoButton, Qt::LeftButton, Qt::NoModifier);
     QApplication::sendEvent(target, &move);
   }
-  QMouseEvent release(QEvent::MouseButtonRelease, b, target->mapToGlobal(b), Qt::LeftButton, Qt::NoButton, Qt::NoModifier);
+  QMouseEvent release(QEvent::MouseButtonRelease, b, target->mapToGlobal(b), Qt::LeftButton, Qt::NoButton,
+                      Qt::NoModifier);
   QApplication::sendEvent(target, &release);
 }
 
@@ -130,11 +133,14 @@ inline void drag_slider(QSlider* slider, int target) {
 inline void click_chart(views::BarChart* chart, int k) {
   const QRectF area = chart->chart()->plotArea();
   const double step = area.width() / chart->categories().size();
-  const QPoint p = chart->mapFromScene(chart->chart()->mapToScene(QPointF(area.left() + (k + 0.5) * step, area.center().y())));
+  const QPoint p =
+      chart->mapFromScene(chart->chart()->mapToScene(QPointF(area.left() + (k + 0.5) * step, area.center().y())));
   QWidget* target = chart->viewport();
-  QMouseEvent press(QEvent::MouseButtonPress, p, target->mapToGlobal(p), Qt::LeftButton, Qt::LeftButton, Qt::NoModifier);
+  QMouseEvent press(QEvent::MouseButtonPress, p, target->mapToGlobal(p), Qt::LeftButton, Qt::LeftButton,
+                    Qt::NoModifier);
   QApplication::sendEvent(target, &press);
-  QMouseEvent release(QEvent::MouseButtonRelease, p, target->mapToGlobal(p), Qt::LeftButton, Qt::NoButton, Qt::NoModifier);
+  QMouseEvent release(QEvent::MouseButtonRelease, p, target->mapToGlobal(p), Qt::LeftButton, Qt::NoButton,
+                      Qt::NoModifier);
   QApplication::sendEvent(target, &release);
 }
 
@@ -145,6 +151,5 @@ inline std::unique_ptr<MainWindow> make_window() {
   if (!QTest::qWaitForWindowExposed(w.get())) qWarning("window not exposed");
   return w;
 }
-
 
 }  // namespace amesh::test

@@ -60,7 +60,8 @@ class TestCli : public QObject {
  private slots:
   void help_and_usage_errors() {
     QCOMPARE(amesh_cli({"--help"}).code, 0);
-    for (const char* c : {"info", "quality", "classify", "hull", "convert", "generate", "formats", "image", "render", "mesh", "remesh"}) {
+    for (const char* c : {"info", "quality", "classify", "hull", "convert", "generate", "formats", "image", "render",
+                          "mesh", "remesh"}) {
       const Run r = amesh_cli({c, "--help"});
       QCOMPARE(r.code, 0);
       QVERIFY2(r.out.contains("usage: amesh"), qPrintable(r.out));
@@ -109,7 +110,8 @@ class TestCli : public QObject {
     env.insert("AMESH_PLUGIN_DIR", QString::fromStdString(dir.file("no-plugins-here")));
     const Run r = amesh_cli({"image", picture, "-o", QString::fromStdString(dir.file("x.vtu"))}, env);
     QCOMPARE(r.code, 2);
-    QVERIFY2(r.err.contains("shapes.png") && r.err.contains("libamesh_oiio.so") && r.err.contains("no-plugins-here"), qPrintable(r.err));
+    QVERIFY2(r.err.contains("shapes.png") && r.err.contains("libamesh_oiio.so") && r.err.contains("no-plugins-here"),
+             qPrintable(r.err));
     QVERIFY(!QFileInfo::exists(QString::fromStdString(dir.file("x.vtu"))));
     // Mesh files other than .vtu need no plugin; .vtu (VTK's XML I/O) is a plugin too.
     const QString box = QString::fromStdString(dir.file("box.msh"));
@@ -118,7 +120,8 @@ class TestCli : public QObject {
     const QString vtu = QString::fromStdString(dir.file("box.vtu"));
     const Run v = amesh_cli({"convert", box, vtu}, env);
     QCOMPARE(v.code, 2);
-    QVERIFY2(v.err.contains("box.vtu") && v.err.contains("libamesh_vtu.so") && v.err.contains("no-plugins-here"), qPrintable(v.err));
+    QVERIFY2(v.err.contains("box.vtu") && v.err.contains("libamesh_vtu.so") && v.err.contains("no-plugins-here"),
+             qPrintable(v.err));
     QVERIFY(!QFileInfo::exists(vtu));
     QCOMPARE(amesh_cli({"convert", box, vtu}).code, 0);
     QCOMPARE(amesh_cli({"info", vtu}).code, 0);
@@ -156,8 +159,10 @@ class TestCli : public QObject {
     const QString completion = QStringLiteral(AMESH_SOURCE_DIR) + "/packaging/desktop/amesh.bash-completion";
     auto complete = [&](const QString& words, int cword) {
       QProcess bash;
-      bash.start("bash", {"-c", QStringLiteral("source '%1'; COMP_WORDS=(%2); COMP_CWORD=%3; _amesh; echo \"${COMPREPLY[*]}\"")
-                                    .arg(completion, words).arg(cword)});
+      bash.start("bash",
+                 {"-c", QStringLiteral("source '%1'; COMP_WORDS=(%2); COMP_CWORD=%3; _amesh; echo \"${COMPREPLY[*]}\"")
+                            .arg(completion, words)
+                            .arg(cword)});
       bash.waitForFinished(30000);
       return QString::fromUtf8(bash.readAllStandardOutput()).trimmed().split(' ');
     };
@@ -182,7 +187,8 @@ class TestCli : public QObject {
     QFile globs(mime + "/globs2");
     QVERIFY(globs.open(QIODevice::ReadOnly));
     const QString known = QString::fromUtf8(globs.readAll());
-    for (const char* glob : {"*.vtu", "*.msh", "*.mesh", "*.off", "*.ply", "*.node", "*.vtk"}) QVERIFY2(known.contains(glob), glob);
+    for (const char* glob : {"*.vtu", "*.msh", "*.mesh", "*.off", "*.ply", "*.node", "*.vtk"})
+      QVERIFY2(known.contains(glob), glob);
   }
 
   void image_command() {
@@ -260,7 +266,8 @@ class TestCli : public QObject {
       const Run bad = amesh_cli(QStringList{"image", picture, "-o", out} + wrong);
       QVERIFY2(bad.code == 1 && !bad.err.isEmpty(), qPrintable(wrong.join(' ') + ": " + bad.err));
     }
-    const Run small = amesh_cli({"image", picture, "-o", out, "--strategy", "error", "--vertices", "5", "--mode", "holes"});
+    const Run small =
+        amesh_cli({"image", picture, "-o", out, "--strategy", "error", "--vertices", "5", "--mode", "holes"});
     QCOMPARE(small.code, 2);
     QVERIFY2(small.err.contains("the boundary needs"), qPrintable(small.err));
   }
@@ -294,8 +301,10 @@ class TestCli : public QObject {
     const auto expected = class_counts(c);
     QCOMPARE(classes.size(), static_cast<int>(expected.size()));
     for (int i = 0; i < classes.size(); ++i) {
-      QCOMPARE(classes[i].toObject()["class"].toString().toStdString(), std::string(class_name(expected[static_cast<std::size_t>(i)].cell_class)));
-      QCOMPARE(classes[i].toObject()["count"].toInteger(), static_cast<qint64>(expected[static_cast<std::size_t>(i)].count));
+      QCOMPARE(classes[i].toObject()["class"].toString().toStdString(),
+               std::string(class_name(expected[static_cast<std::size_t>(i)].cell_class)));
+      QCOMPARE(classes[i].toObject()["count"].toInteger(),
+               static_cast<qint64>(expected[static_cast<std::size_t>(i)].count));
     }
     const QJsonArray dihedral = j["dihedral_angles"].toObject()["counts"].toArray();
     qint64 angles = 0;
@@ -360,13 +369,15 @@ class TestCli : public QObject {
   // estimate, and a mesh passing the budget anyway stops with an error.
   void absurd_size_bounds_are_refused() {
     AMESH_REQUIRE_SHARED_DATA();
-    const std::string a = test::shared_file("meshes/pslg2d/A.poly"), example = test::shared_file("meshes/tet/example.poly");
+    const std::string a = test::shared_file("meshes/pslg2d/A.poly"),
+                      example = test::shared_file("meshes/tet/example.poly");
     QElapsedTimer t;
     t.start();
     const Run two = amesh_cli({"mesh", a.c_str(), "-o", "/tmp/never.vtu", "--max-area", "1e-12"});
     QCOMPARE(two.code, 1);
     QVERIFY2(two.err.contains("more than the cell budget of 50000000"), qPrintable(two.err));
-    const Run three = amesh_cli({"mesh", example.c_str(), "-o", "/tmp/never.vtu", "--engine", "tetgen", "--max-volume", "1e-12"});
+    const Run three =
+        amesh_cli({"mesh", example.c_str(), "-o", "/tmp/never.vtu", "--engine", "tetgen", "--max-volume", "1e-12"});
     QCOMPARE(three.code, 1);
     QVERIFY(three.err.contains("--max-cells"));
     QVERIFY(t.elapsed() < 20000);
@@ -380,7 +391,8 @@ class TestCli : public QObject {
     test::TempDir dir;
     const std::string in = dir.file("box.vtu"), out = dir.file("refined.vtu"), history = dir.file("h.csv");
     QCOMPARE(amesh_cli({"generate", "box", "--n", "6", "--bad-fraction", "0.2", "-o", in.c_str()}).code, 0);
-    const Run r = amesh_cli({"refine", in.c_str(), "-o", out.c_str(), "--json", "--history", history.c_str(), "--strategy", "improve"});
+    const Run r = amesh_cli(
+        {"refine", in.c_str(), "-o", out.c_str(), "--json", "--history", history.c_str(), "--strategy", "improve"});
     QCOMPARE(r.code, 0);
     const QJsonObject j = json_of(r);
     QVERIFY(j["changed"].toBool());
@@ -401,12 +413,14 @@ class TestCli : public QObject {
     std::ifstream h(history);
     std::string header;
     std::getline(h, header);
-    QVERIFY2(header.rfind("iteration,worst,below,cells,vertices,seconds,operations,round,wedge", 0) == 0, header.c_str());
+    QVERIFY2(header.rfind("iteration,worst,below,cells,vertices,seconds,operations,round,wedge", 0) == 0,
+             header.c_str());
     int rows = 0;
     for (std::string line; std::getline(h, line);) ++rows;
     QCOMPARE(rows, static_cast<int>(core.history.size()));
     // The table and its reason.
-    const Run table = amesh_cli({"refine", in.c_str(), "-o", out.c_str(), "--class", "sliver,cap", "--min-degree", "60", "--boundary", "shape"});
+    const Run table = amesh_cli({"refine", in.c_str(), "-o", out.c_str(), "--class", "sliver,cap", "--min-degree", "60",
+                                 "--boundary", "shape"});
     QCOMPARE(table.code, 0);
     QVERIFY(table.out.contains("missing the target"));
     QVERIFY(table.out.contains("sliver"));
@@ -418,8 +432,9 @@ class TestCli : public QObject {
     QCOMPARE(amesh_cli({"refine", in.c_str(), "-o", out.c_str(), "--min-degree", "50"}).code, 1);
     // Further bounds: the table names them and the relative worst, the history has its column,
     // the JSON lists them; malformed ones are usage errors.
-    const Run also = amesh_cli({"refine", in.c_str(), "-o", out.c_str(), "--measure", "min-dihedral", "--below", "20", "--also",
-                                "max-dihedral=150,shape=0.2", "--history", history.c_str(), "--strategy", "improve"});
+    const Run also =
+        amesh_cli({"refine", in.c_str(), "-o", out.c_str(), "--measure", "min-dihedral", "--below", "20", "--also",
+                   "max-dihedral=150,shape=0.2", "--history", history.c_str(), "--strategy", "improve"});
     QCOMPARE(also.code, 0);
     QVERIFY2(also.out.contains("min-angle below 20, or max-angle above 150, or shape below 0.2"), qPrintable(also.out));
     QVERIFY(also.out.contains("worst relative"));
@@ -429,7 +444,8 @@ class TestCli : public QObject {
     const Mesh bounded = io::read_mesh(out);
     QVERIFY(quality_summary(cell_quality(bounded, QualityMeasure::Shape), QualityMeasure::Shape).worst >=
             quality_summary(cell_quality(input, QualityMeasure::Shape), QualityMeasure::Shape).worst);
-    const QJsonObject ja = json_of(amesh_cli({"refine", in.c_str(), "-o", out.c_str(), "--also", "min-dihedral=10", "--json", "--strategy", "improve"}));
+    const QJsonObject ja = json_of(amesh_cli(
+        {"refine", in.c_str(), "-o", out.c_str(), "--also", "min-dihedral=10", "--json", "--strategy", "improve"}));
     QCOMPARE(ja["also"].toArray().size(), 1);
     QCOMPARE(ja["also"].toArray()[0].toObject()["measure"].toString(), QString("min-angle"));
     QVERIFY(ja["history"].toArray()[0].toObject().contains("relative"));
@@ -463,8 +479,9 @@ class TestCli : public QObject {
     QCOMPARE(amesh_cli({"generate", "box", "--n", "8", "-o", a.c_str()}).code, 0);
     QCOMPARE(amesh_cli({"generate", "box", "--n", "4", "--seed", "3", "-o", b.c_str()}).code, 0);
     const std::string out = dir.file("free.vtu");
-    const Run r = amesh_cli({"collide", a.c_str(), b.c_str(), "-o", out.c_str(), "--move", "0.6,0.5,0.4", "--rotate", "30", "--steps", "4",
-                             "--step", "2", "--json", "--frames", dir.file("f/frame_%02d.png").c_str(), "--size", "120"});
+    const Run r = amesh_cli({"collide", a.c_str(), b.c_str(), "-o", out.c_str(), "--move", "0.6,0.5,0.4", "--rotate",
+                             "30", "--steps", "4", "--step", "2", "--json", "--frames",
+                             dir.file("f/frame_%02d.png").c_str(), "--size", "120"});
     QCOMPARE(r.code, 0);
     const QJsonObject j = json_of(r);
     QCOMPARE(j["steps"].toArray().size(), 5);
@@ -481,7 +498,8 @@ class TestCli : public QObject {
     QCOMPARE(j["output_cells"].toInt(), static_cast<int>(ma.cell_count() - expected.tagged_count));
     QVERIFY(QFileInfo::exists(QString::fromStdString(dir.file("f/frame_04.png"))));
     // Overlap mode reports what the vertex test misses; CSV has one row per step.
-    const Run o = amesh_cli({"collide", a.c_str(), b.c_str(), "--mode", "overlap", "--move", "0.6,0.5,0.4", "--steps", "2"});
+    const Run o =
+        amesh_cli({"collide", a.c_str(), b.c_str(), "--mode", "overlap", "--move", "0.6,0.5,0.4", "--steps", "2"});
     QCOMPARE(o.code, 0);
     QVERIFY(o.out.contains("found only by the overlap test"));
     const Run csv = amesh_cli({"collide", a.c_str(), b.c_str(), "--move", "0.6,0,0", "--steps", "3", "--csv"});
@@ -519,7 +537,8 @@ class TestCli : public QObject {
     const Run wrong = amesh_cli({"convert", box.c_str(), dir.file("box.off").c_str()});
     QCOMPARE(wrong.code, 2);
     QVERIFY(wrong.err.contains("OFF cannot hold tetrahedra in R^3"));
-    const Run interfaces = amesh_cli({"hull", box.c_str(), "-o", dir.file("i.vtu").c_str(), "--interfaces", "--no-boundary", "--json"});
+    const Run interfaces =
+        amesh_cli({"hull", box.c_str(), "-o", dir.file("i.vtu").c_str(), "--interfaces", "--no-boundary", "--json"});
     QCOMPARE(json_of(interfaces)["interface_faces"].toInt(), 18);
   }
 
@@ -527,7 +546,8 @@ class TestCli : public QObject {
     AMESH_REQUIRE_SHARED_DATA();
     test::TempDir dir;
     const std::string a = dir.file("A.vtu");
-    const Run r = amesh_cli({"mesh", test::shared_file("meshes/pslg2d/A.poly").c_str(), "-o", a.c_str(), "--min-angle", "20.7", "--json"});
+    const Run r = amesh_cli(
+        {"mesh", test::shared_file("meshes/pslg2d/A.poly").c_str(), "-o", a.c_str(), "--min-angle", "20.7", "--json"});
     QCOMPARE(r.code, 0);
     const QJsonObject j = json_of(r);
     QCOMPARE(j["engine"].toString(), QString("cgal2d"));
@@ -543,10 +563,17 @@ class TestCli : public QObject {
     QCOMPARE(rr.code, 0);
     QCOMPARE(json_of(rr)["regions"].toObject().keys(), QStringList({"10", "20"}));
     // Usage errors (1) and engine failures (2).
-    QCOMPARE(amesh_cli({"mesh", test::shared_file("meshes/pslg2d/A.poly").c_str(), "-o", a.c_str(), "--engine", "gmsh"}).code, 1);
-    QCOMPARE(amesh_cli({"mesh", test::shared_file("meshes/pslg2d/A.poly").c_str(), "-o", a.c_str(), "--max-volume", "1"}).code, 1);
-    QCOMPARE(amesh_cli({"remesh", ex.c_str(), "-o", again.c_str(), "--engine", "cgal3d", "--option", "teapot=1"}).code, 1);
-    const Run cow = amesh_cli({"remesh", test::shared_file("meshes/surface/cow.off").c_str(), "-o", dir.file("cow.vtu").c_str()});
+    QCOMPARE(amesh_cli({"mesh", test::shared_file("meshes/pslg2d/A.poly").c_str(), "-o", a.c_str(), "--engine", "gmsh"})
+                 .code,
+             1);
+    QCOMPARE(
+        amesh_cli({"mesh", test::shared_file("meshes/pslg2d/A.poly").c_str(), "-o", a.c_str(), "--max-volume", "1"})
+            .code,
+        1);
+    QCOMPARE(amesh_cli({"remesh", ex.c_str(), "-o", again.c_str(), "--engine", "cgal3d", "--option", "teapot=1"}).code,
+             1);
+    const Run cow =
+        amesh_cli({"remesh", test::shared_file("meshes/surface/cow.off").c_str(), "-o", dir.file("cow.vtu").c_str()});
     QCOMPARE(cow.code, 2);
     QVERIFY2(cow.err.contains("tetgen"), qPrintable(cow.err));
   }
@@ -593,8 +620,11 @@ class TestCli : public QObject {
     m.regions.clear();
     const std::string none = dir.file("none.vtu");
     io::write_mesh(m, none);
-    const QStringList fast{"--engine", "cgal3d", "--option", "perturb=0", "--option", "exude=0", "--option", "lloyd=0", "--option", "odt=0"};
-    const Run one = amesh_cli(QStringList{"remesh", QString::fromStdString(none), "-o", QString::fromStdString(dir.file("one.vtu")), "--json"} + fast);
+    const QStringList fast{"--engine", "cgal3d",   "--option", "perturb=0", "--option",
+                           "exude=0",  "--option", "lloyd=0",  "--option",  "odt=0"};
+    const Run one = amesh_cli(QStringList{"remesh", QString::fromStdString(none), "-o",
+                                          QString::fromStdString(dir.file("one.vtu")), "--json"} +
+                              fast);
     QVERIFY2(one.code == 0, qPrintable(one.err));
     const Mesh result = io::read_mesh(dir.file("one.vtu"));
     QCOMPARE(result.cell_dimension, 3);
@@ -610,7 +640,11 @@ class TestCli : public QObject {
     // One region id other than 0 comes back on every cell.
     m.regions.assign(m.cell_count(), 7);
     io::write_mesh(m, two);
-    QCOMPARE(amesh_cli(QStringList{"remesh", QString::fromStdString(two), "-o", QString::fromStdString(dir.file("seven.vtu"))} + fast).code, 0);
+    QCOMPARE(amesh_cli(QStringList{"remesh", QString::fromStdString(two), "-o",
+                                   QString::fromStdString(dir.file("seven.vtu"))} +
+                       fast)
+                 .code,
+             0);
     const Mesh seven = io::read_mesh(dir.file("seven.vtu"));
     QVERIFY(seven.has_regions());
     QVERIFY(std::all_of(seven.regions.begin(), seven.regions.end(), [](Index r) { return r == 7; }));
@@ -634,12 +668,15 @@ class TestCli : public QObject {
     // Through a pseudo-terminal (script(1)): the line shows and is cleared before the output.
     auto through_tty = [&](const QString& extra) {
       QProcess p;
-      p.start("script", {"-qec", QStringLiteral("%1 quality %2 %3").arg(AMESH_BINARY, QString::fromStdString(box), extra), "/dev/null"});
+      p.start("script",
+              {"-qec", QStringLiteral("%1 quality %2 %3").arg(AMESH_BINARY, QString::fromStdString(box), extra),
+               "/dev/null"});
       p.waitForFinished(60000);
       return QString::fromUtf8(p.readAllStandardOutput());
     };
     const QString shown = through_tty("");
-    QVERIFY2(shown.contains("amesh: reading box.vtu") && shown.contains("\033[K") && shown.contains("cells"), qPrintable(shown));
+    QVERIFY2(shown.contains("amesh: reading box.vtu") && shown.contains("\033[K") && shown.contains("cells"),
+             qPrintable(shown));
     const QString quiet = through_tty("--quiet");
     QVERIFY2(!quiet.contains("amesh: reading") && quiet.contains("cells"), qPrintable(quiet));
     // Not a terminal: nothing on stderr.

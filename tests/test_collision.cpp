@@ -1,11 +1,13 @@
 // Collision tests (core/collision): the exact simplex overlap rules on hand-made configurations,
 // the accelerated collider against the brute force on generated and shared pairs, along paths
 // (the walk from last step's answers), the collision-free and merged meshes, errors and cancel.
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+
 #include <cmath>
 #include <random>
 
 #include "core/collision/collision.h"
-#include "core/collision/predicates.h"
+#include "core/predicates.h"
 #include "core/engines/remesh.h"
 #include "core/errors.h"
 #include "core/geometry.h"
@@ -16,11 +18,25 @@
 
 using namespace amesh;
 using namespace amesh::collision;
+using namespace amesh::predicates;
 
 namespace {
 
+using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
+
+// CGAL's exact orientation, the reference the project's own predicates are checked against.
+int cgal_orient2d(const double* a, const double* b, const double* c) {
+  return static_cast<int>(
+      CGAL::orientation(Kernel::Point_2(a[0], a[1]), Kernel::Point_2(b[0], b[1]), Kernel::Point_2(c[0], c[1])));
+}
+int cgal_orient3d(const double* a, const double* b, const double* c, const double* d) {
+  return static_cast<int>(CGAL::orientation(Kernel::Point_3(a[0], a[1], a[2]), Kernel::Point_3(b[0], b[1], b[2]),
+                                            Kernel::Point_3(c[0], c[1], c[2]), Kernel::Point_3(d[0], d[1], d[2])));
+}
+
 bool overlap3(std::vector<double> a, std::vector<double> b, bool contact = false) {
-  return simplices_overlap(a.data(), static_cast<int>(a.size() / 3) - 1, b.data(), static_cast<int>(b.size() / 3) - 1, 3, contact);
+  return simplices_overlap(a.data(), static_cast<int>(a.size() / 3) - 1, b.data(), static_cast<int>(b.size() / 3) - 1,
+                           3, contact);
 }
 
 const std::vector<double> kUnitTet = {0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1};
@@ -65,7 +81,9 @@ Mesh component_of(const Mesh& m, std::size_t first) {
   Mesh out = m;
   out.cells.clear();
   for (std::size_t c = 0; c < m.cell_count(); ++c)
-    if (comp[c] == 0) out.cells.insert(out.cells.end(), m.cells.begin() + static_cast<std::ptrdiff_t>(c * k), m.cells.begin() + static_cast<std::ptrdiff_t>((c + 1) * k));
+    if (comp[c] == 0)
+      out.cells.insert(out.cells.end(), m.cells.begin() + static_cast<std::ptrdiff_t>(c * k),
+                       m.cells.begin() + static_cast<std::ptrdiff_t>((c + 1) * k));
   return compact_vertices(out);
 }
 
@@ -77,7 +95,8 @@ Mesh every_nth_cell(const Mesh& m, std::size_t stride) {
   out.regions.clear();
   out.cell_attributes.clear();
   for (std::size_t c = 0; c < m.cell_count(); c += stride)
-    out.cells.insert(out.cells.end(), m.cells.begin() + static_cast<std::ptrdiff_t>(c * k), m.cells.begin() + static_cast<std::ptrdiff_t>((c + 1) * k));
+    out.cells.insert(out.cells.end(), m.cells.begin() + static_cast<std::ptrdiff_t>(c * k),
+                     m.cells.begin() + static_cast<std::ptrdiff_t>((c + 1) * k));
   return compact_vertices(out);
 }
 
@@ -86,8 +105,8 @@ Mesh tetrahedralise(const Mesh& surface, const std::string& name) {
 }
 
 void expect_same(const StepResult& fast, const StepResult& slow, bool compare_involved, const char* what) {
-  QVERIFY2(fast.tagged == slow.tagged, (std::string(what) + ": tagged cells differ: " + std::to_string(fast.tagged_count) + " vs " +
-                                        std::to_string(slow.tagged_count))
+  QVERIFY2(fast.tagged == slow.tagged, (std::string(what) + ": tagged cells differ: " +
+                                        std::to_string(fast.tagged_count) + " vs " + std::to_string(slow.tagged_count))
                                            .c_str());
   QCOMPARE(fast.tagged_count, slow.tagged_count);
   QCOMPARE(fast.vertex_rule_count, slow.vertex_rule_count);
@@ -108,8 +127,9 @@ class TestCollision : public QObject {
     c[0] = a[0] + (b[0] - a[0]) * 2;  // exactly representable here: on the line through a and b
     c[1] = a[1] + (b[1] - a[1]) * 2;
     const double fa[2] = {a[0], a[1]}, fb[2] = {b[0], b[1]}, fc[2] = {c[0], c[1]};
-    QCOMPARE(orient2d(fa, fb, fc), orient2d(fa, fb, fc));
-    // orient2d agrees with geometry.cpp's CGAL predicate on near-degenerate random triples.
+    QCOMPARE(orient2d(fa, fb, fc), cgal_orient2d(fa, fb, fc));
+    // orient2d / orient3d agree with CGAL's exact predicates on near-degenerate random points, and
+    // geometry's orientation (which uses them) with both.
     std::mt19937_64 rng(7);
     std::uniform_real_distribution<double> u(-1, 1);
     for (int i = 0; i < 20000; ++i) {
@@ -117,11 +137,14 @@ class TestCollision : public QObject {
       const double t = u(rng);
       p[4] = p[0] + t * (p[2] - p[0]);  // nearly on the line
       p[5] = p[1] + t * (p[3] - p[1]);
-      QCOMPARE(orient2d(p, p + 2, p + 4), orientation(p, 2));
+      QCOMPARE(orient2d(p, p + 2, p + 4), cgal_orient2d(p, p + 2, p + 4));
+      QCOMPARE(orientation(p, 2), cgal_orient2d(p, p + 2, p + 4));
       double q[12];
       for (double& x : q) x = u(rng);
-      for (int k = 0; k < 3; ++k) q[9 + k] = q[k] + t * (q[3 + k] - q[k]) + (1 - t) * (q[6 + k] - q[k]);  // nearly in the plane
-      QCOMPARE(orient3d(q, q + 3, q + 6, q + 9), orientation(q, 3));
+      for (int k = 0; k < 3; ++k)
+        q[9 + k] = q[k] + t * (q[3 + k] - q[k]) + (1 - t) * (q[6 + k] - q[k]);  // nearly in the plane
+      QCOMPARE(orient3d(q, q + 3, q + 6, q + 9), cgal_orient3d(q, q + 3, q + 6, q + 9));
+      QCOMPARE(orientation(q, 3), cgal_orient3d(q, q + 3, q + 6, q + 9));
     }
     const double z0[3] = {0, 0, 0}, x1[3] = {1, 0, 0}, x2[3] = {2, 0, 0}, y1[3] = {0, 1, 0};
     QVERIFY(cross_is_zero(z0, x1, z0, x2));
@@ -141,7 +164,8 @@ class TestCollision : public QObject {
     }
     // Touching along a face, an edge, at a vertex: contact, not overlap.
     const std::vector<double> below = {0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, -1};
-    const std::vector<double> edge = {1, 0, 0, 0, 1, 0, 1, 1, 0, 1, 1, 1};  // shares edge (1,0,0)-(0,1,0)? only touches it
+    const std::vector<double> edge = {1, 0, 0, 0, 1, 0,
+                                      1, 1, 0, 1, 1, 1};  // shares edge (1,0,0)-(0,1,0)? only touches it
     const std::vector<double> corner = {0, 0, 1, 1, 1, 2, -1, 1, 2, 0, -1, 2};
     for (const auto* other : {&below, &edge, &corner}) {
       QVERIFY(!overlap3(kUnitTet, *other));
@@ -174,7 +198,9 @@ class TestCollision : public QObject {
       return out;
     };
     const auto a = tri({0, 0, 1, 0, 0, 1});
-    auto ov = [&](const std::vector<double>& b, bool contact) { return simplices_overlap(a.data(), 2, b.data(), 2, 2, contact); };
+    auto ov = [&](const std::vector<double>& b, bool contact) {
+      return simplices_overlap(a.data(), 2, b.data(), 2, 2, contact);
+    };
     QVERIFY(ov(tri({0.2, 0.2, 2, 0.2, 0.2, 2}), false));
     QVERIFY(!ov(tri({1, 0, 0, 1, 1, 1}), false));  // shares the edge
     QVERIFY(ov(tri({1, 0, 0, 1, 1, 1}), true));
@@ -190,7 +216,8 @@ class TestCollision : public QObject {
     for (int trial = 0; trial < 6; ++trial) {
       const Mesh a = box(5, 1 + static_cast<std::uint64_t>(trial));
       const Mesh b = box(4, 100 + static_cast<std::uint64_t>(trial), 0.7, 0.1);
-      const Transform place = Transform::translation(u(rng), u(rng), u(rng)) * Transform::rotation(60 * u(rng), {u(rng), u(rng), 1}, {0.35, 0.35, 0.35});
+      const Transform place = Transform::translation(u(rng), u(rng), u(rng)) *
+                              Transform::rotation(60 * u(rng), {u(rng), u(rng), 1}, {0.35, 0.35, 0.35});
       for (Mode mode : {Mode::Vertex, Mode::Overlap}) {
         for (bool contact : {false, true}) {
           const Options o{mode, contact};
@@ -206,7 +233,8 @@ class TestCollision : public QObject {
     for (int trial = 0; trial < 4; ++trial) {
       const Mesh a = square(12, 3 + static_cast<std::uint64_t>(trial));
       const Mesh b = square(7, 50 + static_cast<std::uint64_t>(trial), 0.5);
-      const Transform place = Transform::translation(u(rng), u(rng), 0) * Transform::rotation(90 * u(rng), {0, 0, 1}, {0.25, 0.25, 0});
+      const Transform place =
+          Transform::translation(u(rng), u(rng), 0) * Transform::rotation(90 * u(rng), {0, 0, 1}, {0.25, 0.25, 0});
       for (Mode mode : {Mode::Vertex, Mode::Overlap}) {
         Collider collider(a, b, {mode, false});
         expect_same(collider.run(place), brute_force(a, b, {mode, false}, place), mode == Mode::Vertex, "square pair");
@@ -263,7 +291,13 @@ class TestCollision : public QObject {
     Collider c(a, b, {Mode::Vertex, false});
     const StepResult moved_both = c.run(ta * tb, ta);
     const StepResult moved_b = c.run(tb);
+    // b lies inside a here: the counts must be positive, or the comparison would prove nothing.
+    QVERIFY(moved_b.tagged_count > 0);
     QCOMPARE(moved_both.tagged_count, moved_b.tagged_count);
+    QVERIFY(moved_both.tagged == moved_b.tagged);
+    // Moving both by the same placement keeps the answer; moving only a by it does not.
+    const StepResult moved_a_only = c.run(tb, ta);
+    QVERIFY(moved_a_only.tagged_count != moved_b.tagged_count);
   }
 
   void path_positions() {
@@ -334,7 +368,8 @@ class TestCollision : public QObject {
         Collider sc(solid_a, solid_b, {mode, true});
         const StepResult contact = sc.run(Transform::identity());
         QVERIFY(contact.tagged_count > 0);
-        expect_same(contact, brute_force(solid_a, solid_b, {mode, true}), false, "solid cubes, contact");  // holders on shared faces: any of the cells
+        expect_same(contact, brute_force(solid_a, solid_b, {mode, true}), false,
+                    "solid cubes, contact");  // holders on shared faces: any of the cells
       }
       // Vertex mode against a surface is refused with a clear message.
       try {

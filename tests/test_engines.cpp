@@ -82,14 +82,16 @@ class TestEngines : public QObject {
     const MeshResult two = run("cgal2d", r);
     QVERIFY(two.mesh.cell_count() > 0);
     QCOMPARE(two.report.warnings.size(), std::size_t{1});
-    QVERIFY2(two.report.warnings[0].find("hole 1 at (5, 5) lies outside the domain") != std::string::npos, two.report.warnings[0].c_str());
+    QVERIFY2(two.report.warnings[0].find("hole 1 at (5, 5) lies outside the domain") != std::string::npos,
+             two.report.warnings[0].c_str());
     MeshRequest t;
     t.input = plc_from_surface(hull(box_tetrahedra({})));
     t.input.holes = {7, 7, 7};
     const MeshResult three = run("tetgen", t);
     QVERIFY(three.mesh.cell_count() > 0);
     bool warned = false;
-    for (const auto& w : three.report.warnings) warned |= w.find("hole 1 at (7.0") != std::string::npos && w.find("outside") != std::string::npos;
+    for (const auto& w : three.report.warnings)
+      warned |= w.find("hole 1 at (7.0") != std::string::npos && w.find("outside") != std::string::npos;
     QVERIFY(warned);
   }
 
@@ -106,7 +108,9 @@ class TestEngines : public QObject {
       run("cgal2d", r);
       QFAIL("refined a PSLG with a point 1e-300 from a segment");
     } catch (const InvalidMeshError& e) {
-      QVERIFY2(std::string(e.what()).find("point 5 (0.5, 1e-300) and the segment from point 1 (0, 0) to point 2 (1, 0)") != std::string::npos, e.what());
+      QVERIFY2(std::string(e.what()).find(
+                   "point 5 (0.5, 1e-300) and the segment from point 1 (0, 0) to point 2 (1, 0)") != std::string::npos,
+               e.what());
     }
     QVERIFY(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() < 2.0);
     // Two points 1e-14 apart.
@@ -118,7 +122,8 @@ class TestEngines : public QObject {
   }
 
   void cgal2d_refuses_input_that_spans_no_area() {
-    const std::vector<std::vector<double>> inputs = {{0, 0}, {0, 0, 1, 1}, {0, 0, 1, 1, 2, 2}, {0, 0, 1, 1, 2, 2, 1, 1}};
+    const std::vector<std::vector<double>> inputs = {
+        {0, 0}, {0, 0, 1, 1}, {0, 0, 1, 1, 2, 2}, {0, 0, 1, 1, 2, 2, 1, 1}};
     for (const auto& points : inputs) {
       for (double min_angle : {0.0, 20.0}) {
         MeshRequest r;
@@ -160,7 +165,8 @@ class TestEngines : public QObject {
     const Mesh& m = result.mesh;
     QVERIFY(m.cell_count() > 0);
     // Every angle at least the bound, every triangle positively oriented.
-    for (double a : cell_quality(m, QualityMeasure::MinAngle)) QVERIFY2(a >= 20.7 - 1e-9, qPrintable(QString::number(a)));
+    for (double a : cell_quality(m, QualityMeasure::MinAngle))
+      QVERIFY2(a >= 20.7 - 1e-9, qPrintable(QString::number(a)));
     for (std::size_t c = 0; c < m.cell_count(); ++c) QCOMPARE(cell_orientation(m, c), 1);
     // The area is the PSLG's: that of its constrained triangulation without refinement (the
     // domain the segments and hole seeds define), and every boundary edge of the refined mesh
@@ -168,7 +174,8 @@ class TestEngines : public QObject {
     MeshRequest plain = r;
     plain.min_angle = 0;
     const double area = total_measure(run("cgal2d", plain).mesh);
-    QVERIFY2(std::abs(total_measure(m) - area) < 1e-9 * area, qPrintable(QString("%1 vs %2").arg(total_measure(m)).arg(area)));
+    QVERIFY2(std::abs(total_measure(m) - area) < 1e-9 * area,
+             qPrintable(QString("%1 vs %2").arg(total_measure(m)).arg(area)));
     const Mesh boundary = hull(m, HullOptions{true, false, false});
     for (std::size_t b = 0; b < boundary.cell_count(); ++b) {
       bool on_segment = false;
@@ -177,12 +184,15 @@ class TestEngines : public QObject {
         const double* pb = &r.input.points[2 * static_cast<std::size_t>(r.input.segments[s + 1])];
         bool both = true;
         for (int k = 0; k < 2; ++k) {
-          const double* q = &m.points[2 * static_cast<std::size_t>(boundary.cells[2 * b + static_cast<std::size_t>(k)])];
+          const double* q =
+              &m.points[2 * static_cast<std::size_t>(boundary.cells[2 * b + static_cast<std::size_t>(k)])];
           const double pts[6] = {pa[0], pa[1], pb[0], pb[1], q[0], q[1]};
           const bool inside_box = q[0] >= std::min(pa[0], pb[0]) - 1e-12 && q[0] <= std::max(pa[0], pb[0]) + 1e-12 &&
                                   q[1] >= std::min(pa[1], pb[1]) - 1e-12 && q[1] <= std::max(pa[1], pb[1]) + 1e-12;
           const double cross = (pb[0] - pa[0]) * (q[1] - pa[1]) - (pb[1] - pa[1]) * (q[0] - pa[0]);
-          both = both && inside_box && (orientation(pts, 2) == 0 || std::abs(cross) < 1e-9 * (std::abs(pb[0] - pa[0]) + std::abs(pb[1] - pa[1])));
+          both = both && inside_box &&
+                 (orientation(pts, 2) == 0 ||
+                  std::abs(cross) < 1e-9 * (std::abs(pb[0] - pa[0]) + std::abs(pb[1] - pa[1])));
         }
         on_segment = both;
       }
@@ -231,7 +241,8 @@ class TestEngines : public QObject {
     const Mesh& m = lloyd.mesh;
     for (std::size_t c = 0; c < m.cell_count(); ++c) QCOMPARE(cell_orientation(m, c), 1);
     // Lloyd can undo the angle bound; the engine refines again afterwards, so it holds.
-    for (double a : cell_quality(m, QualityMeasure::MinAngle)) QVERIFY2(a >= 20.0 - 1e-9, qPrintable(QString::number(a)));
+    for (double a : cell_quality(m, QualityMeasure::MinAngle))
+      QVERIFY2(a >= 20.0 - 1e-9, qPrintable(QString::number(a)));
     // Vertices on the segments stay: the same domain, the same area, the holes still empty.
     const double area = total_measure(refined.mesh);
     QVERIFY(std::abs(total_measure(m) - area) < 1e-9 * area);
@@ -240,8 +251,11 @@ class TestEngines : public QObject {
       for (std::size_t c = 0; c < m.cell_count(); ++c) QVERIFY(point_in_cell(m, c, p) == Containment::Outside);
     }
     // What Lloyd is for: more even triangles (a higher mean shape quality).
-    const auto mean = [](const std::vector<double>& v) { return std::accumulate(v.begin(), v.end(), 0.0) / static_cast<double>(v.size()); };
-    const double before = mean(cell_quality(refined.mesh, QualityMeasure::Shape)), after = mean(cell_quality(m, QualityMeasure::Shape));
+    const auto mean = [](const std::vector<double>& v) {
+      return std::accumulate(v.begin(), v.end(), 0.0) / static_cast<double>(v.size());
+    };
+    const double before = mean(cell_quality(refined.mesh, QualityMeasure::Shape)),
+                 after = mean(cell_quality(m, QualityMeasure::Shape));
     QVERIFY2(after > before, qPrintable(QString("mean shape %1 before, %2 after").arg(before).arg(after)));
     // Bad values are refused.
     smooth.engine_options["lloyd"] = 2.5;
@@ -264,7 +278,10 @@ class TestEngines : public QObject {
       QVERIFY(volumes[c] > 0);
       QVERIFY(bound.count(m.regions[c]));
       const double b = bound[m.regions[c]];
-      QVERIFY2(!(b > 0) || volumes[c] <= b * (1 + 1e-9), qPrintable(QString("cell %1 of region %2: volume %3 above %4").arg(c).arg(m.regions[c]).arg(volumes[c]).arg(b)));
+      QVERIFY2(
+          !(b > 0) || volumes[c] <= b * (1 + 1e-9),
+          qPrintable(
+              QString("cell %1 of region %2: volume %3 above %4").arg(c).arg(m.regions[c]).arg(volumes[c]).arg(b)));
     }
     for (std::size_t h = 0; h + 2 < r.input.holes.size() + 2; h += 3) {
       const double* p = &r.input.holes[h];
@@ -298,9 +315,11 @@ class TestEngines : public QObject {
     // TetGen puts its Steiner points on the facets (2e-8 relative after its first run, 7e-8 after
     // the refinement passes).
     const double inside = enclosed_volume(surface), enclosed = enclosed_volume(hull(result.mesh));
-    QVERIFY2(std::abs(enclosed - inside) < 1e-7 * inside, qPrintable(QString("relative difference %1").arg((enclosed - inside) / inside)));
+    QVERIFY2(std::abs(enclosed - inside) < 1e-7 * inside,
+             qPrintable(QString("relative difference %1").arg((enclosed - inside) / inside)));
     const std::vector<double> ratio = cell_quality(result.mesh, QualityMeasure::RadiusEdgeRatio);
-    for (std::size_t c = 0; c < ratio.size(); ++c) QVERIFY2(ratio[c] <= 2.0 * (1 + 1e-9), qPrintable(QString("cell %1: %2").arg(c).arg(ratio[c], 0, 'g', 17)));
+    for (std::size_t c = 0; c < ratio.size(); ++c)
+      QVERIFY2(ratio[c] <= 2.0 * (1 + 1e-9), qPrintable(QString("cell %1: %2").arg(c).arg(ratio[c], 0, 'g', 17)));
     QVERIFY(result.report.warnings.empty());
     QVERIFY(result.report.options.find("refinement pass") != std::string::npos);
     // A tighter bound on example.poly keeps its regions and volume bounds as well.
@@ -327,7 +346,8 @@ class TestEngines : public QObject {
     double area = 0;
     for (std::size_t c = 0; c < surface.cell_count(); ++c) area += cell_measure(surface, c);
     const double inside = enclosed_volume(surface);
-    QVERIFY2(std::abs(total_measure(m) - inside) <= 0.002 * area, qPrintable(QString("%1 vs %2").arg(total_measure(m)).arg(inside)));
+    QVERIFY2(std::abs(total_measure(m) - inside) <= 0.002 * area,
+             qPrintable(QString("%1 vs %2").arg(total_measure(m)).arg(inside)));
     QCOMPARE(hull(hull(m)).cell_count(), std::size_t{0});
     QVERIFY(result.report.options.find("facet_distance = 0.002") != std::string::npos);
     // The same input twice gives the identical mesh: Lloyd and ODT are bounded by iteration counts,
@@ -471,7 +491,9 @@ class TestEngines : public QObject {
       QVERIFY2(QString(e.what()).contains("101 pairs of facets intersect"), e.what());
     }
     QCOMPARE(intersecting_facets(elephant_request().input).pairs, std::size_t{0});
-    QVERIFY(intersecting_facets(plc_from_surface(io::read_mesh(test::shared_file("meshes/collision/tetra_intersected_by_triangle.off")))).pairs > 0);
+    QVERIFY(intersecting_facets(plc_from_surface(io::read_mesh(
+                                    test::shared_file("meshes/collision/tetra_intersected_by_triangle.off"))))
+                .pairs > 0);
     MeshRequest cube;
     cube.input = plc_from_surface(io::read_mesh(test::shared_file("meshes/collision/cube.off")));
     QCOMPARE(total_measure(run("tetgen", cube).mesh), 8.0);  // still running

@@ -38,7 +38,8 @@ class TestGeometry : public QObject {
     QVERIFY(done.load() < 1024);  // the hand-out stopped
     // Serial (below two blocks) and parallel runs after a failure work as before.
     std::atomic<std::size_t> sum{0};
-    parallel_for_chunks(std::size_t{100000}, [&](std::size_t b, std::size_t e) { sum.fetch_add(e - b); }, 1000);
+    parallel_for_chunks(
+        std::size_t{100000}, [&](std::size_t b, std::size_t e) { sum.fetch_add(e - b); }, 1000);
     QCOMPARE(sum.load(), std::size_t{100000});
   }
 
@@ -72,7 +73,8 @@ class TestGeometry : public QObject {
       for (int j = 0; j < 64; ++j) {
         const double pts[] = {0.5 + i * u, 0.5 + j * u, 12, 12, 24, 24};
         auto scaled = [u](double x) { return static_cast<int128>(std::llround(x / u)); };
-        const int128 px = scaled(pts[0]), py = scaled(pts[1]), qx = scaled(12), qy = scaled(12), rx = scaled(24), ry = scaled(24);
+        const int128 px = scaled(pts[0]), py = scaled(pts[1]), qx = scaled(12), qy = scaled(12), rx = scaled(24),
+                     ry = scaled(24);
         const int128 det = (qx - px) * (ry - py) - (qy - py) * (rx - px);
         const int exact = det > 0 ? 1 : (det < 0 ? -1 : 0);
         QCOMPARE(orientation(pts, 2), exact);
@@ -94,7 +96,8 @@ class TestGeometry : public QObject {
     QCOMPARE(point_in_simplex(inside, t2, 2), Containment::Outside);
     // Points just off the shared edge are inside exactly one of the two cells.
     const double near[] = {0.5, 0.5 + 1e-17};
-    const int inside_count = (point_in_simplex(near, t1, 2) == Containment::Inside) + (point_in_simplex(near, t2, 2) == Containment::Inside);
+    const int inside_count =
+        (point_in_simplex(near, t1, 2) == Containment::Inside) + (point_in_simplex(near, t2, 2) == Containment::Inside);
     QVERIFY(inside_count <= 1);
   }
 

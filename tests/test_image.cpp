@@ -20,7 +20,8 @@ using namespace amesh::image;
 
 namespace {
 
-const Rgba kRed{200, 30, 30, 255}, kBlue{30, 30, 200, 255}, kWhite{255, 255, 255, 255}, kBlack{0, 0, 0, 255}, kClear{0, 0, 0, 0};
+const Rgba kRed{200, 30, 30, 255}, kBlue{30, 30, 200, 255}, kWhite{255, 255, 255, 255}, kBlack{0, 0, 0, 255},
+    kClear{0, 0, 0, 0};
 
 Image two_colours(int w, int h, int split) {
   Image img = make_image(w, h, kRed);
@@ -77,7 +78,8 @@ int components(const std::vector<std::uint8_t>& m, int w, int h) {
     while (!stack.empty()) {
       const std::size_t i = stack.back();
       stack.pop_back();
-      const int x = static_cast<int>(i % static_cast<std::size_t>(w)), r = static_cast<int>(i / static_cast<std::size_t>(w));
+      const int x = static_cast<int>(i % static_cast<std::size_t>(w)),
+                r = static_cast<int>(i / static_cast<std::size_t>(w));
       for (int dy = -1; dy <= 1; ++dy)
         for (int dx = -1; dx <= 1; ++dx) {
           const int nx = x + dx, ny = r + dy;
@@ -101,7 +103,8 @@ ImageMeshParams plain(double threshold = 4.0, int thin = 0) {
 }
 
 void require_positive(const Mesh& m) {
-  for (std::size_t c = 0; c < m.cell_count(); ++c) QVERIFY2(cell_measure(m, c) > 0, qPrintable("triangle " + QString::number(c) + " is not positively oriented"));
+  for (std::size_t c = 0; c < m.cell_count(); ++c)
+    QVERIFY2(cell_measure(m, c) > 0, qPrintable("triangle " + QString::number(c) + " is not positively oriented"));
 }
 
 }  // namespace
@@ -119,11 +122,12 @@ class TestImage : public QObject {
     for (int t = 0; t < 400; ++t) {
       std::array<long long, 6> c{};
       for (long long& v : c) v = coord(rng);
-      if (pick(rng) == 0) c[3] = c[1];            // a horizontal edge
-      if (pick(rng) == 0) c[4] = c[0];            // a vertical edge
+      if (pick(rng) == 0) c[3] = c[1];                             // a horizontal edge
+      if (pick(rng) == 0) c[4] = c[0];                             // a vertical edge
       if (t % 7 == 0) c[0] = 256 * 5 + 128, c[1] = 256 * 4 + 128;  // a corner on a pixel centre
       std::vector<int> covered(static_cast<std::size_t>(w * h), 0);
-      amesh::image::rasterize_triangle({c[0] / 256.0, c[1] / 256.0}, {c[2] / 256.0, c[3] / 256.0}, {c[4] / 256.0, c[5] / 256.0}, w, h,
+      amesh::image::rasterize_triangle({c[0] / 256.0, c[1] / 256.0}, {c[2] / 256.0, c[3] / 256.0},
+                                       {c[4] / 256.0, c[5] / 256.0}, w, h,
                                        [&](int x, int row, double l0, double l1, double l2) {
                                          QVERIFY(l0 > -1e-9 && l1 > -1e-9 && l2 > -1e-9);
                                          ++covered[static_cast<std::size_t>(row * w + x)];
@@ -132,11 +136,19 @@ class TestImage : public QObject {
       for (int row = 0; row < h; ++row) {
         for (int x = 0; x < w; ++x) {
           const long long px = 256LL * x + 128, py = 256LL * row + 128;
-          auto edge = [&](int i, int j) { return (c[2 * j] - c[2 * i]) * (py - c[2 * i + 1]) - (c[2 * j + 1] - c[2 * i + 1]) * (px - c[2 * i]); };
+          auto edge = [&](int i, int j) {
+            return (c[2 * j] - c[2 * i]) * (py - c[2 * i + 1]) - (c[2 * j + 1] - c[2 * i + 1]) * (px - c[2 * i]);
+          };
           const long long e0 = edge(0, 1), e1 = edge(1, 2), e2 = edge(2, 0);
-          const bool inside = area != 0 && (area > 0 ? (e0 >= 0 && e1 >= 0 && e2 >= 0) : (e0 <= 0 && e1 <= 0 && e2 <= 0));
+          const bool inside =
+              area != 0 && (area > 0 ? (e0 >= 0 && e1 >= 0 && e2 >= 0) : (e0 <= 0 && e1 <= 0 && e2 <= 0));
           QVERIFY2(covered[static_cast<std::size_t>(row * w + x)] == (inside ? 1 : 0),
-                   qPrintable(QString("triangle %1, pixel (%2, %3): covered %4, inside %5").arg(t).arg(x).arg(row).arg(covered[static_cast<std::size_t>(row * w + x)]).arg(inside)));
+                   qPrintable(QString("triangle %1, pixel (%2, %3): covered %4, inside %5")
+                                  .arg(t)
+                                  .arg(x)
+                                  .arg(row)
+                                  .arg(covered[static_cast<std::size_t>(row * w + x)])
+                                  .arg(inside)));
         }
       }
     }
@@ -228,7 +240,8 @@ class TestImage : public QObject {
       const int w = 48, h = 40;
       std::vector<std::uint8_t> m(static_cast<std::size_t>(w * h), 0);
       for (int b = 0; b < 6; ++b) {
-        const int cx = 4 + static_cast<int>(rng() % 40), cy = 4 + static_cast<int>(rng() % 32), rad = 1 + static_cast<int>(rng() % 6);
+        const int cx = 4 + static_cast<int>(rng() % 40), cy = 4 + static_cast<int>(rng() % 32),
+                  rad = 1 + static_cast<int>(rng() % 6);
         for (int r = 1; r < h - 1; ++r)
           for (int x = 1; x < w - 1; ++x)
             if ((x - cx) * (x - cx) + (r - cy) * (r - cy) <= rad * rad) m[static_cast<std::size_t>(r * w + x)] = 1;
@@ -319,8 +332,11 @@ class TestImage : public QObject {
     for (std::size_t c = 0; c < holes.mesh.cell_count(); ++c) {
       double cx = 0, cy = 0;
       for (int k = 0; k < 3; ++k) {
-        cx += holes.mesh.points[2 * static_cast<std::size_t>(holes.mesh.cells[3 * c + static_cast<std::size_t>(k)])] / 3;
-        cy += holes.mesh.points[2 * static_cast<std::size_t>(holes.mesh.cells[3 * c + static_cast<std::size_t>(k)]) + 1] / 3;
+        cx +=
+            holes.mesh.points[2 * static_cast<std::size_t>(holes.mesh.cells[3 * c + static_cast<std::size_t>(k)])] / 3;
+        cy +=
+            holes.mesh.points[2 * static_cast<std::size_t>(holes.mesh.cells[3 * c + static_cast<std::size_t>(k)]) + 1] /
+            3;
       }
       const int bx = static_cast<int>(std::floor(cx - 0.5)), row = static_cast<int>(std::floor(36 - cy - 0.5));
       QVERIFY(d.blocks[d.block_index(bx, row)]);
@@ -334,9 +350,12 @@ class TestImage : public QObject {
     const Attribute* colour = fill.mesh.find_vertex_attribute("color");
     QVERIFY(colour && colour->components == 4);
     for (std::size_t v = 0; v < fill.mesh.vertex_count(); ++v) {
-      const int x = static_cast<int>(fill.mesh.points[2 * v]), row = 36 - 1 - static_cast<int>(fill.mesh.points[2 * v + 1]);
+      const int x = static_cast<int>(fill.mesh.points[2 * v]),
+                row = 36 - 1 - static_cast<int>(fill.mesh.points[2 * v + 1]);
       const Rgba c = img.at(x, row);
-      for (int k = 0; k < 4; ++k) QCOMPARE(colour->values[4 * v + static_cast<std::size_t>(k)], static_cast<double>(c[static_cast<std::size_t>(k)]));
+      for (int k = 0; k < 4; ++k)
+        QCOMPARE(colour->values[4 * v + static_cast<std::size_t>(k)],
+                 static_cast<double>(c[static_cast<std::size_t>(k)]));
     }
     QVERIFY(fill.mesh.find_cell_attribute("color"));
   }
@@ -442,8 +461,9 @@ class TestImage : public QObject {
 
   void real_images_end_to_end() {
     AMESH_REQUIRE_SHARED_DATA();
-    for (const char* name : {"tux_lewing_logo.gif", "tux_lewing_logo.png", "tux-large_garrett_cc0.png", "BrainProtonDensitySlice.png",
-                             "BrainT1Slice.png", "logo_debian_nuskool_openclipart.png"}) {
+    for (const char* name :
+         {"tux_lewing_logo.gif", "tux_lewing_logo.png", "tux-large_garrett_cc0.png", "BrainProtonDensitySlice.png",
+          "BrainT1Slice.png", "logo_debian_nuskool_openclipart.png"}) {
       const Image img = io::read_image(test::shared_file(std::string("images/") + name));
       ImagePipeline pipeline(img);
       std::size_t previous = std::numeric_limits<std::size_t>::max();
@@ -482,7 +502,8 @@ class TestImage : public QObject {
         const PixelDomain da = classify_pixels(bytes, p.layers), db = classify_pixels(floats, p.layers);
         QVERIFY2(da.contrast8.size() == da.kept.size() && da.contrast.empty(), name);  // one byte per pixel
         for (std::size_t i = 0; i < da.kept.size(); ++i) {
-          if (da.contrast_at(i) != db.contrast_at(i)) QFAIL(qPrintable(QString("%1: contrast of pixel %2 differs").arg(name).arg(i)));
+          if (da.contrast_at(i) != db.contrast_at(i))
+            QFAIL(qPrintable(QString("%1: contrast of pixel %2 differs").arg(name).arg(i)));
         }
         QVERIFY(std::equal(da.kept.begin(), da.kept.end(), db.kept.begin(), db.kept.end()));
         const ImageMeshResult a = mesh_image(bytes, p), b = mesh_image(floats, p);

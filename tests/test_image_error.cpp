@@ -71,17 +71,19 @@ double independent_psnr(const Image& img, const PixelDomain& d, const Mesh& m) {
   for (std::size_t c = 0; c < m.cell_count(); ++c) {
     const Index* v = m.cells.data() + 3 * c;
     auto corner = [&](int k) { return RasterPoint{m.points[2 * v[k]], img.height - m.points[2 * v[k] + 1]}; };
-    rasterize_triangle(corner(0), corner(1), corner(2), img.width, img.height, [&](int x, int row, double l0, double l1, double l2) {
-      const std::size_t i = static_cast<std::size_t>(row) * img.width + x;
-      if (!d.kept[i] || seen[i]) return;
-      seen[i] = 1;
-      const Rgba p = img.at(x, row);
-      for (int ch = 0; ch < 3; ++ch) {
-        const double value = l0 * colour->values[4 * v[0] + ch] + l1 * colour->values[4 * v[1] + ch] + l2 * colour->values[4 * v[2] + ch];
-        sum += (value - p[ch]) * (value - p[ch]);
-      }
-      ++n;
-    });
+    rasterize_triangle(corner(0), corner(1), corner(2), img.width, img.height,
+                       [&](int x, int row, double l0, double l1, double l2) {
+                         const std::size_t i = static_cast<std::size_t>(row) * img.width + x;
+                         if (!d.kept[i] || seen[i]) return;
+                         seen[i] = 1;
+                         const Rgba p = img.at(x, row);
+                         for (int ch = 0; ch < 3; ++ch) {
+                           const double value = l0 * colour->values[4 * v[0] + ch] +
+                                                l1 * colour->values[4 * v[1] + ch] + l2 * colour->values[4 * v[2] + ch];
+                           sum += (value - p[ch]) * (value - p[ch]);
+                         }
+                         ++n;
+                       });
   }
   const double mse = sum / (3.0 * n);
   return mse < kExactMse ? INFINITY : 10 * std::log10(255.0 * 255.0 / mse);
@@ -162,7 +164,8 @@ class TestImageError : public QObject {
       const std::size_t spare = std::max<std::size_t>(8, static_cast<std::size_t>(kPsnrSearchTolerance * n)) + 1;
       QVERIFY(n > spare);
       const ImageMeshResult fewer = pipeline.run(budget(n - spare));
-      QVERIFY2(fewer.report.fidelity.psnr_db < db, (std::to_string(n) + " vertices: " + std::to_string(fewer.report.fidelity.psnr_db)).c_str());
+      QVERIFY2(fewer.report.fidelity.psnr_db < db,
+               (std::to_string(n) + " vertices: " + std::to_string(fewer.report.fidelity.psnr_db)).c_str());
     }
     // An unreachable target ends with a warning, not a loop.
     Image tiny = noise(12, 10, 3);
@@ -214,7 +217,8 @@ class TestImageError : public QObject {
       const ImageMeshResult r = mesh_image(img, p);
       QCOMPARE(r.report.colours, colours);
       const double mine = independent_psnr(img, d, r.mesh);
-      QVERIFY2(std::fabs(mine - r.report.fidelity.psnr_db) < 1e-9, (std::to_string(mine) + " vs " + std::to_string(r.report.fidelity.psnr_db)).c_str());
+      QVERIFY2(std::fabs(mine - r.report.fidelity.psnr_db) < 1e-9,
+               (std::to_string(mine) + " vs " + std::to_string(r.report.fidelity.psnr_db)).c_str());
     }
     // The running PSNR of the greedy insertion (sampled colours) is the mesh's own.
     GreedyInserter greedy(img, d, budget(900));
@@ -229,7 +233,8 @@ class TestImageError : public QObject {
     sampled.flips = true;
     const ImageMeshResult flipped = mesh_image(img, sampled);
     QCOMPARE(flipped.report.vertices, r.report.vertices);
-    QVERIFY2(flipped.report.fidelity.psnr_db > r.report.fidelity.psnr_db, std::to_string(flipped.report.fidelity.psnr_db).c_str());
+    QVERIFY2(flipped.report.fidelity.psnr_db > r.report.fidelity.psnr_db,
+             std::to_string(flipped.report.fidelity.psnr_db).c_str());
     QVERIFY(flipped.report.engine.options.find("data-dependent edge flips") != std::string::npos);
   }
 
@@ -285,7 +290,8 @@ class TestImageError : public QObject {
     Image img = make_image(80, 80, {0, 0, 0, 0});
     for (int r = 0; r < 80; ++r)
       for (int x = 0; x < 80; ++x)
-        if (std::hypot(x - 40, r - 40) < 30) set_pixel(img, x, r, {float(120 + 100 * std::sin(0.3 * x)), float(2 * r), float((x * r) % 256), 255});
+        if (std::hypot(x - 40, r - 40) < 30)
+          set_pixel(img, x, r, {float(120 + 100 * std::sin(0.3 * x)), float(2 * r), float((x * r) % 256), 255});
     ImageMeshParams p = budget(400);
     p.remesh.mode = FillMode::Holes;
     const ImageMeshResult e = mesh_image(img, p);
@@ -352,8 +358,9 @@ class TestImageError : public QObject {
       }
     }
     QVERIFY(plain.report.vertices <= r.report.vertices);
-    QVERIFY2(r.report.fidelity.psnr_db > plain.report.fidelity.psnr_db + 1.0,
-             (std::to_string(r.report.fidelity.psnr_db) + " vs " + std::to_string(plain.report.fidelity.psnr_db)).c_str());
+    QVERIFY2(
+        r.report.fidelity.psnr_db > plain.report.fidelity.psnr_db + 1.0,
+        (std::to_string(r.report.fidelity.psnr_db) + " vs " + std::to_string(plain.report.fidelity.psnr_db)).c_str());
     // The same output twice.
     const ImageMeshResult again = mesh_image(img, q);
     QCOMPARE(again.mesh.points, r.mesh.points);
@@ -397,13 +404,16 @@ class TestImageError : public QObject {
         for (std::size_t v = 0; v < fr.mesh.vertex_count(); ++v) {
           const double x = fr.mesh.points[2 * v], y = fr.mesh.points[2 * v + 1];
           const double cross = dx * (y - a[1]) - dy * (x - a[0]), along_t = dx * (x - a[0]) + dy * (y - a[1]);
-          if (std::fabs(cross) <= 1e-9 * l2 && along_t >= -1e-9 * l2 && along_t <= l2 * (1 + 1e-9)) along.push_back({along_t, static_cast<Index>(v)});
+          if (std::fabs(cross) <= 1e-9 * l2 && along_t >= -1e-9 * l2 && along_t <= l2 * (1 + 1e-9))
+            along.push_back({along_t, static_cast<Index>(v)});
         }
         std::sort(along.begin(), along.end());
         QVERIFY(along.size() >= 2);
         for (std::size_t k = 0; k + 1 < along.size(); ++k)
-          QVERIFY(edges.count({std::min(along[k].second, along[k + 1].second), std::max(along[k].second, along[k + 1].second)}));
-        const bool on_rectangle = (a[0] == b[0] && (a[0] == 0.5 || a[0] == 89.5)) || (a[1] == b[1] && (a[1] == 0.5 || a[1] == 69.5));
+          QVERIFY(edges.count(
+              {std::min(along[k].second, along[k + 1].second), std::max(along[k].second, along[k + 1].second)}));
+        const bool on_rectangle =
+            (a[0] == b[0] && (a[0] == 0.5 || a[0] == 89.5)) || (a[1] == b[1] && (a[1] == 0.5 || a[1] == 69.5));
         if (!on_rectangle) ++interior_segments;
       }
       QVERIFY(interior_segments > 10);  // (the disc's outline)
@@ -439,14 +449,18 @@ class TestImageError : public QObject {
       for (std::size_t c = 0; c < m.cell_count(); ++c) {
         const double* p[3];
         for (int k = 0; k < 3; ++k) p[k] = &m.points[2 * static_cast<std::size_t>(m.cells[3 * c + k])];
-        const double area = 0.5 * ((p[1][0] - p[0][0]) * (p[2][1] - p[0][1]) - (p[1][1] - p[0][1]) * (p[2][0] - p[0][0]));
+        const double area =
+            0.5 * ((p[1][0] - p[0][0]) * (p[2][1] - p[0][1]) - (p[1][1] - p[0][1]) * (p[2][0] - p[0][0]));
         sum += area;
         *largest_area = std::max(*largest_area, area);
         double a[3];
-        for (int k = 0; k < 3; ++k) a[k] = std::hypot(p[(k + 1) % 3][0] - p[(k + 2) % 3][0], p[(k + 1) % 3][1] - p[(k + 2) % 3][1]);
+        for (int k = 0; k < 3; ++k)
+          a[k] = std::hypot(p[(k + 1) % 3][0] - p[(k + 2) % 3][0], p[(k + 1) % 3][1] - p[(k + 2) % 3][1]);
         for (int k = 0; k < 3; ++k) {  // the angle opposite side k, by the law of cosines
           const double b = a[(k + 1) % 3], c2 = a[(k + 2) % 3];
-          *smallest_angle = std::min(*smallest_angle, std::acos(std::clamp((b * b + c2 * c2 - a[k] * a[k]) / (2 * b * c2), -1.0, 1.0)) * 180.0 / M_PI);
+          *smallest_angle =
+              std::min(*smallest_angle,
+                       std::acos(std::clamp((b * b + c2 * c2 - a[k] * a[k]) / (2 * b * c2), -1.0, 1.0)) * 180.0 / M_PI);
         }
         if (!(area > 0)) *smallest_angle = -1;
       }
@@ -459,9 +473,11 @@ class TestImageError : public QObject {
     QVERIFY(std::abs(domain_r - domain_e) <= 1e-9 * domain_e);
     // Vertices did move: some interior vertex of the result is at no position of the engine's mesh.
     std::set<std::pair<double, double>> before;
-    for (std::size_t v = 0; v < e.mesh.vertex_count(); ++v) before.insert({e.mesh.points[2 * v], e.mesh.points[2 * v + 1]});
+    for (std::size_t v = 0; v < e.mesh.vertex_count(); ++v)
+      before.insert({e.mesh.points[2 * v], e.mesh.points[2 * v + 1]});
     std::size_t moved = 0;
-    for (std::size_t v = 0; v < r.mesh.vertex_count(); ++v) moved += !before.count({r.mesh.points[2 * v], r.mesh.points[2 * v + 1]});
+    for (std::size_t v = 0; v < r.mesh.vertex_count(); ++v)
+      moved += !before.count({r.mesh.points[2 * v], r.mesh.points[2 * v + 1]});
     QVERIFY2(moved > r.mesh.vertex_count() / 4, std::to_string(moved).c_str());
   }
 
@@ -474,14 +490,16 @@ class TestImageError : public QObject {
       double anchor;
       double margin;
     };
-    for (const Row row : {Row{"BrainT1Slice.png", 11652, 38.12, 1.0}, Row{"BrainProtonDensitySlice.png", 12714, 34.91, 1.0},
-                          Row{"tux_lewing_logo.png", 12739, 44.29, 0.0}}) {
+    for (const Row row :
+         {Row{"BrainT1Slice.png", 11652, 38.12, 1.0}, Row{"BrainProtonDensitySlice.png", 12714, 34.91, 1.0},
+          Row{"tux_lewing_logo.png", 12739, 44.29, 0.0}}) {
       if (!test::have_shared_data()) QSKIP("../shared/data is absent");
       const std::string path = test::shared_file(std::string("images/") + row.file);
       const Image img = io::read_image(path);
       const ImageMeshResult r = mesh_image(img, budget(row.vertices));
       QCOMPARE(r.report.vertices, row.vertices);
-      QVERIFY2(r.report.fidelity.psnr_db >= row.anchor + row.margin, (std::string(row.file) + ": " + std::to_string(r.report.fidelity.psnr_db)).c_str());
+      QVERIFY2(r.report.fidelity.psnr_db >= row.anchor + row.margin,
+               (std::string(row.file) + ": " + std::to_string(r.report.fidelity.psnr_db)).c_str());
       // With a 20-degree minimum angle at no more vertices in all: at least the anchor's plain
       // PSNR (the goal; the logo reaches it with the polish, 45.39 against 44.29 dB).
       {
@@ -490,7 +508,8 @@ class TestImageError : public QObject {
         const ImageMeshResult a = mesh_image(img, q);
         QVERIFY(a.report.vertices <= row.vertices);
         QVERIFY(a.report.min_angle >= 20.0 - 1e-9);
-        QVERIFY2(a.report.fidelity.psnr_db >= row.anchor, (std::string(row.file) + ", 20 degrees: " + std::to_string(a.report.fidelity.psnr_db)).c_str());
+        QVERIFY2(a.report.fidelity.psnr_db >= row.anchor,
+                 (std::string(row.file) + ", 20 degrees: " + std::to_string(a.report.fidelity.psnr_db)).c_str());
       }
     }
   }

@@ -59,165 +59,253 @@ class TestIoMalformed : public QObject {
   Q_OBJECT
  private slots:
   void rejects_data() {
-    QTest::addColumn<QString>("name");      // file name (its extension picks the reader)
+    QTest::addColumn<QString>("name");  // file name (its extension picks the reader)
     QTest::addColumn<QByteArray>("content");
-    QTest::addColumn<QString>("problem");   // a fragment the message must contain
-    QTest::addColumn<int>("line");          // expected line; 0: not checked; -1: a byte offset is expected
+    QTest::addColumn<QString>("problem");  // a fragment the message must contain
+    QTest::addColumn<int>("line");         // expected line; 0: not checked; -1: a byte offset is expected
 
     // legacy VTK
     QTest::newRow("vtk empty") << "a.vtk" << QByteArray() << "empty" << 0;
     QTest::newRow("vtk not vtk") << "a.vtk" << QByteArray("hello\n") << "not a legacy VTK file" << 1;
-    QTest::newRow("vtk truncated points") << "a.vtk" << (QByteArray(kVtkHead) + "POINTS 4 double\n0 0 0\n1 0 0\n") << "truncated" << 5;
-    QTest::newRow("vtk cut in a point") << "a.vtk" << (QByteArray(kVtkHead) + "POINTS 2 double\n0 0 0 1 0    \n") << "unexpected end of file" << 6;
+    QTest::newRow("vtk truncated points")
+        << "a.vtk" << (QByteArray(kVtkHead) + "POINTS 4 double\n0 0 0\n1 0 0\n") << "truncated" << 5;
+    QTest::newRow("vtk cut in a point") << "a.vtk" << (QByteArray(kVtkHead) + "POINTS 2 double\n0 0 0 1 0    \n")
+                                        << "unexpected end of file" << 6;
     QTest::newRow("vtk nan") << "a.vtk" << (QByteArray(kVtkHead) + "POINTS 1 double\n0 nan 0\n") << "not finite" << 6;
-    QTest::newRow("vtk absurd count") << "a.vtk" << (QByteArray(kVtkHead) + "POINTS 1000000000000 double\n0 0 0\n") << "out of range" << 5;
-    QTest::newRow("vtk huge but valid count") << "a.vtk" << (QByteArray(kVtkHead) + "POINTS 2000000000 double\n0 0 0\n") << "the header claims" << 5;
+    QTest::newRow("vtk absurd count") << "a.vtk" << (QByteArray(kVtkHead) + "POINTS 1000000000000 double\n0 0 0\n")
+                                      << "out of range" << 5;
+    QTest::newRow("vtk huge but valid count")
+        << "a.vtk" << (QByteArray(kVtkHead) + "POINTS 2000000000 double\n0 0 0\n") << "the header claims" << 5;
     QTest::newRow("vtk index out of range")
-        << "a.vtk" << (QByteArray(kVtkHead) + "POINTS 3 double\n0 0 0 1 0 0 0 1 0\nCELLS 1 4\n3 0 1 7\nCELL_TYPES 1\n5\n") << "refers to point 7" << 0;
+        << "a.vtk"
+        << (QByteArray(kVtkHead) + "POINTS 3 double\n0 0 0 1 0 0 0 1 0\nCELLS 1 4\n3 0 1 7\nCELL_TYPES 1\n5\n")
+        << "refers to point 7" << 0;
     QTest::newRow("vtk unknown cell type")
-        << "a.vtk" << (QByteArray(kVtkHead) + "POINTS 3 double\n0 0 0 1 0 0 0 1 0\nCELLS 1 4\n3 0 1 2\nCELL_TYPES 1\n12\n") << "VTK cell type 12" << 0;
+        << "a.vtk"
+        << (QByteArray(kVtkHead) + "POINTS 3 double\n0 0 0 1 0 0 0 1 0\nCELLS 1 4\n3 0 1 2\nCELL_TYPES 1\n12\n")
+        << "VTK cell type 12" << 0;
     QTest::newRow("vtk wrong type count")
-        << "a.vtk" << (QByteArray(kVtkHead) + "POINTS 3 double\n0 0 0 1 0 0 0 1 0\nCELLS 1 4\n3 0 1 2\nCELL_TYPES 2\n5 5\n") << "CELL_TYPES lists 2 types for 1 cells" << 9;
+        << "a.vtk"
+        << (QByteArray(kVtkHead) + "POINTS 3 double\n0 0 0 1 0 0 0 1 0\nCELLS 1 4\n3 0 1 2\nCELL_TYPES 2\n5 5\n")
+        << "CELL_TYPES lists 2 types for 1 cells" << 9;
     // Issue 12.5: the cell list's size was not checked before allocating ("out of memory", no file).
     QTest::newRow("vtk huge cell list")
-        << "a.vtk" << (QByteArray(kVtkHead) + "POINTS 4 double\n0 0 0 1 0 0 0 1 0 0 0 1\nCELLS 1 2147483647\n4 0 1 2 3\nCELL_TYPES 1\n10\n")
+        << "a.vtk"
+        << (QByteArray(kVtkHead) +
+            "POINTS 4 double\n0 0 0 1 0 0 0 1 0 0 0 1\nCELLS 1 2147483647\n4 0 1 2 3\nCELL_TYPES 1\n10\n")
         << "the header claims 2147483647 cell connectivity" << 7;
-    QTest::newRow("vtk huge binary cell list")
-        << "a.vtk" << QByteArray("# vtk DataFile Version 4.2\nt\nBINARY\nDATASET UNSTRUCTURED_GRID\nPOINTS 0 double\nCELLS 1 2147483647\n")
-        << "the header claims 2147483647 cell connectivity" << -1;
+    QTest::newRow("vtk huge binary cell list") << "a.vtk"
+                                               << QByteArray(
+                                                      "# vtk DataFile Version 4.2\nt\nBINARY\nDATASET "
+                                                      "UNSTRUCTURED_GRID\nPOINTS 0 double\nCELLS 1 2147483647\n")
+                                               << "the header claims 2147483647 cell connectivity" << -1;
     // Found by fuzz_vtk: an integer beyond int64 was converted (undefined behaviour).
     QTest::newRow("vtk integer out of range")
-        << "a.vtk" << (QByteArray(kVtkHead) + "POINTS 3 double\n0 0 0 1 0 0 0 1 0\nCELLS 1 4\n3 0 1 5.33333e+113\nCELL_TYPES 1\n5\n") << "is out of range" << 0;
+        << "a.vtk"
+        << (QByteArray(kVtkHead) +
+            "POINTS 3 double\n0 0 0 1 0 0 0 1 0\nCELLS 1 4\n3 0 1 5.33333e+113\nCELL_TYPES 1\n5\n")
+        << "is out of range" << 0;
     // Found by fuzz_vtk (10-minute run): a region of 2e68 was converted to int (undefined).
     QTest::newRow("vtk region out of range")
         << "a.vtk"
-        << (QByteArray(kVtkHead) + "POINTS 3 double\n0 0 0 1 0 0 0 1 0\nCELLS 1 4\n3 0 1 2\nCELL_TYPES 1\n5\nCELL_DATA 1\nSCALARS region double 1\nLOOKUP_TABLE default\n2.11111e+68\n")
+        << (QByteArray(kVtkHead) +
+            "POINTS 3 double\n0 0 0 1 0 0 0 1 0\nCELLS 1 4\n3 0 1 2\nCELL_TYPES 1\n5\nCELL_DATA 1\nSCALARS region "
+            "double 1\nLOOKUP_TABLE default\n2.11111e+68\n")
         << "the region of cell 0 is 2.11111e+68" << 0;
     QTest::newRow("vtk wrong cell count")
-        << "a.vtk" << (QByteArray(kVtkHead) + "POINTS 3 double\n0 0 0 1 0 0 0 1 0\nCELLS 2 4\n3 0 1 2\n") << "ends after 1 of 2 cells" << 0;
+        << "a.vtk" << (QByteArray(kVtkHead) + "POINTS 3 double\n0 0 0 1 0 0 0 1 0\nCELLS 2 4\n3 0 1 2\n")
+        << "ends after 1 of 2 cells" << 0;
 
     // Issue 12.8: Gmsh requires node tags > 0.
-    QTest::newRow("msh node tag -1") << "a.msh" << (QByteArray(kMsh22Head) + "$Nodes\n1\n-1 0 0 0\n$EndNodes\n") << "node tag -1 is not positive" << 6;
-    QTest::newRow("msh node tag 0") << "a.msh" << (QByteArray(kMsh22Head) + "$Nodes\n1\n0 0 0 0\n$EndNodes\n") << "node tag 0 is not positive" << 6;
+    QTest::newRow("msh node tag -1") << "a.msh" << (QByteArray(kMsh22Head) + "$Nodes\n1\n-1 0 0 0\n$EndNodes\n")
+                                     << "node tag -1 is not positive" << 6;
+    QTest::newRow("msh node tag 0") << "a.msh" << (QByteArray(kMsh22Head) + "$Nodes\n1\n0 0 0 0\n$EndNodes\n")
+                                    << "node tag 0 is not positive" << 6;
     QTest::newRow("msh41 node tag 0")
-        << "a.msh" << QByteArray("$MeshFormat\n4.1 0 8\n$EndMeshFormat\n$Nodes\n1 1 0 0\n3 1 0 1\n0\n0 0 0\n$EndNodes\n") << "node tag 0 is not positive" << 0;
+        << "a.msh"
+        << QByteArray("$MeshFormat\n4.1 0 8\n$EndMeshFormat\n$Nodes\n1 1 0 0\n3 1 0 1\n0\n0 0 0\n$EndNodes\n")
+        << "node tag 0 is not positive" << 0;
 
     // VTK XML
     QTest::newRow("vtu empty") << "a.vtu" << QByteArray() << "empty" << 0;
     QTest::newRow("vtu not xml") << "a.vtu" << QByteArray("solid x\n") << "not a VTK XML file" << 1;
     QTest::newRow("vtu absurd count")
-        << "a.vtu" << QByteArray("<?xml version=\"1.0\"?>\n<VTKFile type=\"UnstructuredGrid\">\n<UnstructuredGrid>\n<Piece NumberOfPoints=\"1000000000000\" NumberOfCells=\"1\">\n")
+        << "a.vtu"
+        << QByteArray(
+               "<?xml version=\"1.0\"?>\n<VTKFile type=\"UnstructuredGrid\">\n<UnstructuredGrid>\n<Piece "
+               "NumberOfPoints=\"1000000000000\" NumberOfCells=\"1\">\n")
         << "claims 1000000000000 points" << 4;
-    QTest::newRow("vtu truncated")
-        << "a.vtu" << QByteArray("<?xml version=\"1.0\"?>\n<VTKFile type=\"UnstructuredGrid\" version=\"0.1\">\n<UnstructuredGrid>\n<Piece NumberOfPoints=\"3\" NumberOfCells=\"1\">\n<Points><DataArray type=\"Float32\" NumberOfComponents=\"3\" format=\"ascii\">0 0 0 1")
-        << "XML" << 5;
+    QTest::newRow("vtu truncated") << "a.vtu"
+                                   << QByteArray(
+                                          "<?xml version=\"1.0\"?>\n<VTKFile type=\"UnstructuredGrid\" "
+                                          "version=\"0.1\">\n<UnstructuredGrid>\n<Piece NumberOfPoints=\"3\" "
+                                          "NumberOfCells=\"1\">\n<Points><DataArray type=\"Float32\" "
+                                          "NumberOfComponents=\"3\" format=\"ascii\">0 0 0 1")
+                                   << "XML" << 5;
 
     // Gmsh
     QTest::newRow("msh empty") << "a.msh" << QByteArray() << "empty" << 0;
     QTest::newRow("msh no header") << "a.msh" << QByteArray("$Nodes\n") << "expected '$MeshFormat'" << 1;
-    QTest::newRow("msh version") << "a.msh" << QByteArray("$MeshFormat\n3.0 0 8\n$EndMeshFormat\n") << "version 3 is not supported" << 2;
-    QTest::newRow("msh binary no mark") << "a.msh" << QByteArray("$MeshFormat\n4.1 1 8\n") << "expected the byte-order mark" << -1;
-    QTest::newRow("msh binary bad mark")
-        << "a.msh" << (QByteArray("$MeshFormat\n4.1 1 8\n") + raw<std::int32_t>(2) + "\n$EndMeshFormat\n") << "byte-order mark is 2" << -1;
+    QTest::newRow("msh version") << "a.msh" << QByteArray("$MeshFormat\n3.0 0 8\n$EndMeshFormat\n")
+                                 << "version 3 is not supported" << 2;
+    QTest::newRow("msh binary no mark") << "a.msh" << QByteArray("$MeshFormat\n4.1 1 8\n")
+                                        << "expected the byte-order mark" << -1;
+    QTest::newRow("msh binary bad mark") << "a.msh"
+                                         << (QByteArray("$MeshFormat\n4.1 1 8\n") + raw<std::int32_t>(2) +
+                                             "\n$EndMeshFormat\n")
+                                         << "byte-order mark is 2" << -1;
     QTest::newRow("msh binary data size") << "a.msh" << QByteArray("$MeshFormat\n2.2 1 2\n") << "data size 2" << 2;
-    QTest::newRow("msh binary nan") << "a.msh" << (msh_binary_head("2.2") + msh22_binary_node(std::nan(""))) << "not finite" << -1;
+    QTest::newRow("msh binary nan") << "a.msh" << (msh_binary_head("2.2") + msh22_binary_node(std::nan("")))
+                                    << "not finite" << -1;
     QTest::newRow("msh binary truncated nodes")
-        << "a.msh" << (msh_binary_head("2.2") + "$Nodes\n2\n" + raw<std::int32_t>(1) + raw(0.0)) << "the header claims 2 nodes" << 0;
-    QTest::newRow("msh binary undefined node")
-        << "a.msh"
-        << (msh_binary_head("2.2") + msh22_binary_node(0) + "$Elements\n1\n" + raw<std::int32_t>(15) + raw<std::int32_t>(1) +
-            raw<std::int32_t>(0) + raw<std::int32_t>(1) + raw<std::int32_t>(9) + "\n$EndElements\n")
-        << "node 9, which is not defined" << -1;
-    QTest::newRow("msh binary group overflow")
-        << "a.msh"
-        << (msh_binary_head("2.2") + msh22_binary_node(0) + "$Elements\n1\n" + raw<std::int32_t>(15) + raw<std::int32_t>(5) +
-            raw<std::int32_t>(0) + raw<std::int32_t>(1) + raw<std::int32_t>(1) + "\n$EndElements\n")
-        << "an element group of 5 elements, but 1 remain" << -1;
+        << "a.msh" << (msh_binary_head("2.2") + "$Nodes\n2\n" + raw<std::int32_t>(1) + raw(0.0))
+        << "the header claims 2 nodes" << 0;
+    QTest::newRow("msh binary undefined node") << "a.msh"
+                                               << (msh_binary_head("2.2") + msh22_binary_node(0) + "$Elements\n1\n" +
+                                                   raw<std::int32_t>(15) + raw<std::int32_t>(1) + raw<std::int32_t>(0) +
+                                                   raw<std::int32_t>(1) + raw<std::int32_t>(9) + "\n$EndElements\n")
+                                               << "node 9, which is not defined" << -1;
+    QTest::newRow("msh binary group overflow") << "a.msh"
+                                               << (msh_binary_head("2.2") + msh22_binary_node(0) + "$Elements\n1\n" +
+                                                   raw<std::int32_t>(15) + raw<std::int32_t>(5) + raw<std::int32_t>(0) +
+                                                   raw<std::int32_t>(1) + raw<std::int32_t>(1) + "\n$EndElements\n")
+                                               << "an element group of 5 elements, but 1 remain" << -1;
     QTest::newRow("msh4 binary absurd nodes")
         << "a.msh"
-        << (msh_binary_head("4.1") + "$Nodes\n" + raw<std::uint64_t>(1) + raw<std::uint64_t>(1000000000) + raw<std::uint64_t>(1) +
-            raw<std::uint64_t>(1000000000) + "\n$EndNodes\n")
+        << (msh_binary_head("4.1") + "$Nodes\n" + raw<std::uint64_t>(1) + raw<std::uint64_t>(1000000000) +
+            raw<std::uint64_t>(1) + raw<std::uint64_t>(1000000000) + "\n$EndNodes\n")
         << "the header claims 1000000000 nodes" << -1;
     QTest::newRow("msh4 binary count beyond int")
-        << "a.msh" << (msh_binary_head("4.1") + "$Nodes\n" + raw<std::uint64_t>(1ull << 40)) << "outside [0, 2147483647]" << -1;
-    QTest::newRow("msh truncated nodes") << "a.msh" << (QByteArray(kMsh22Head) + "$Nodes\n3\n1 0 0 0\n2 1 0") << "truncated" << 5;
-    QTest::newRow("msh cut in a node") << "a.msh" << (QByteArray(kMsh22Head) + "$Nodes\n2\n1 0 0 0\n2 1 0                        ") << "unexpected end of file" << 7;
-    QTest::newRow("msh absurd nodes") << "a.msh" << (QByteArray(kMsh22Head) + "$Nodes\n900000000\n1 0 0 0\n") << "the header claims 900000000 nodes" << 5;
-    QTest::newRow("msh undefined node")
-        << "a.msh" << (QByteArray(kMsh22Head) + kTet + "$Elements\n1\n1 4 0 1 2 3 9\n$EndElements\n") << "node 9, which is not defined" << 13;
-    QTest::newRow("msh unknown element")
-        << "a.msh" << (QByteArray(kMsh22Head) + kTet + "$Elements\n1\n1 99 0 1 2 3\n$EndElements\n") << "unknown type 99" << 13;
-    QTest::newRow("msh hexahedron")
-        << "a.msh" << (QByteArray(kMsh22Head) + kTet + "$Elements\n1\n1 5 0 1 2 3 4 1 2 3 4\n$EndElements\n") << "hexahedron" << 13;
-    QTest::newRow("msh nan") << "a.msh" << (QByteArray(kMsh22Head) + "$Nodes\n1\n1 inf 0 0\n$EndNodes\n") << "not finite" << 6;
-    QTest::newRow("msh unclosed section") << "a.msh" << (QByteArray(kMsh22Head) + "$PhysicalNames\n1\n3 1 \"x\"\n") << "not closed by $EndPhysicalNames" << 4;
-    QTest::newRow("msh4 block overflow")
-        << "a.msh" << QByteArray("$MeshFormat\n4.1 0 8\n$EndMeshFormat\n$Nodes\n1 2 1 2\n3 1 0 3\n1\n2\n3\n0 0 0\n1 0 0\n0 1 0\n$EndNodes\n")
-        << "more nodes than the header's 2" << 6;
+        << "a.msh" << (msh_binary_head("4.1") + "$Nodes\n" + raw<std::uint64_t>(1ull << 40))
+        << "outside [0, 2147483647]" << -1;
+    QTest::newRow("msh truncated nodes") << "a.msh" << (QByteArray(kMsh22Head) + "$Nodes\n3\n1 0 0 0\n2 1 0")
+                                         << "truncated" << 5;
+    QTest::newRow("msh cut in a node") << "a.msh"
+                                       << (QByteArray(kMsh22Head) + "$Nodes\n2\n1 0 0 0\n2 1 0                        ")
+                                       << "unexpected end of file" << 7;
+    QTest::newRow("msh absurd nodes") << "a.msh" << (QByteArray(kMsh22Head) + "$Nodes\n900000000\n1 0 0 0\n")
+                                      << "the header claims 900000000 nodes" << 5;
+    QTest::newRow("msh undefined node") << "a.msh"
+                                        << (QByteArray(kMsh22Head) + kTet +
+                                            "$Elements\n1\n1 4 0 1 2 3 9\n$EndElements\n")
+                                        << "node 9, which is not defined" << 13;
+    QTest::newRow("msh unknown element") << "a.msh"
+                                         << (QByteArray(kMsh22Head) + kTet +
+                                             "$Elements\n1\n1 99 0 1 2 3\n$EndElements\n")
+                                         << "unknown type 99" << 13;
+    QTest::newRow("msh hexahedron") << "a.msh"
+                                    << (QByteArray(kMsh22Head) + kTet +
+                                        "$Elements\n1\n1 5 0 1 2 3 4 1 2 3 4\n$EndElements\n")
+                                    << "hexahedron" << 13;
+    QTest::newRow("msh nan") << "a.msh" << (QByteArray(kMsh22Head) + "$Nodes\n1\n1 inf 0 0\n$EndNodes\n")
+                             << "not finite" << 6;
+    QTest::newRow("msh unclosed section") << "a.msh" << (QByteArray(kMsh22Head) + "$PhysicalNames\n1\n3 1 \"x\"\n")
+                                          << "not closed by $EndPhysicalNames" << 4;
+    QTest::newRow("msh4 block overflow") << "a.msh"
+                                         << QByteArray(
+                                                "$MeshFormat\n4.1 0 8\n$EndMeshFormat\n$Nodes\n1 2 1 2\n3 1 0 "
+                                                "3\n1\n2\n3\n0 0 0\n1 0 0\n0 1 0\n$EndNodes\n")
+                                         << "more nodes than the header's 2" << 6;
     QTest::newRow("msh no elements") << "a.msh" << (QByteArray(kMsh22Head) + kTet) << "no $Elements" << 0;
 
     // TetGen
     QTest::newRow("node truncated") << "a.node" << QByteArray("4 3 0 0\n0 0 0 0\n1 1 0 0\n") << "truncated" << 1;
-    QTest::newRow("node cut in a point") << "a.node" << QByteArray("2 3 0 0\n0 0 0 0\n1 1 0                    \n") << "unexpected end of file" << 3;
-    QTest::newRow("node absurd") << "a.node" << QByteArray("2000000000 3 0 0\n0 0 0 0\n") << "the header claims 2000000000 points" << 1;
+    QTest::newRow("node cut in a point") << "a.node" << QByteArray("2 3 0 0\n0 0 0 0\n1 1 0                    \n")
+                                         << "unexpected end of file" << 3;
+    QTest::newRow("node absurd") << "a.node" << QByteArray("2000000000 3 0 0\n0 0 0 0\n")
+                                 << "the header claims 2000000000 points" << 1;
     QTest::newRow("node nan") << "a.node" << QByteArray("1 3 0 0\n0 0 NaN 0\n") << "not finite" << 2;
-    QTest::newRow("node bad first id") << "a.node" << QByteArray("1 3 0 0\n7 0 0 0\n") << "first point id must be 0 or 1" << 2;
+    QTest::newRow("node bad first id") << "a.node" << QByteArray("1 3 0 0\n7 0 0 0\n")
+                                       << "first point id must be 0 or 1" << 2;
     QTest::newRow("node dimension") << "a.node" << QByteArray("1 4 0 0\n") << "dimension 4 is out of range" << 1;
 
     // .poly
-    QTest::newRow("poly bad index")
-        << "a.poly" << QByteArray("3 2 0 0\n1 0 0\n2 1 0\n3 0 1\n3 0\n1 1 2\n2 2 3\n3 3 9\n") << "vertex id 9 is out of range" << 8;
-    QTest::newRow("poly absurd facets") << "a.poly" << QByteArray("3 3 0 0\n1 0 0 0\n2 1 0 0\n3 0 1 0\n999999999 0\n") << "the header claims 999999999 facets" << 5;
-    QTest::newRow("poly trailing") << "a.poly" << QByteArray("2 2 0 0\n1 0 0\n2 1 0\n1 0\n1 1 2\n0\n0\nextra\n") << "unexpected data after the region list" << 8;
+    QTest::newRow("poly bad index") << "a.poly"
+                                    << QByteArray("3 2 0 0\n1 0 0\n2 1 0\n3 0 1\n3 0\n1 1 2\n2 2 3\n3 3 9\n")
+                                    << "vertex id 9 is out of range" << 8;
+    QTest::newRow("poly absurd facets") << "a.poly" << QByteArray("3 3 0 0\n1 0 0 0\n2 1 0 0\n3 0 1 0\n999999999 0\n")
+                                        << "the header claims 999999999 facets" << 5;
+    QTest::newRow("poly trailing") << "a.poly" << QByteArray("2 2 0 0\n1 0 0\n2 1 0\n1 0\n1 1 2\n0\n0\nextra\n")
+                                   << "unexpected data after the region list" << 8;
 
     // Medit
     QTest::newRow("mesh index")
-        << "a.mesh" << QByteArray("MeshVersionFormatted 1\nDimension 3\nVertices\n1\n0 0 0 0\nTetrahedra\n1\n1 2 3 4 0\nEnd\n") << "vertex id 2 is out of range" << 8;
-    QTest::newRow("mesh absurd")
-        << "a.mesh" << QByteArray("MeshVersionFormatted 1\nDimension 3\nVertices\n2000000000\n0 0 0 0\n") << "the header claims 2000000000 vertices" << 4;
-    QTest::newRow("mesh keyword") << "a.mesh" << QByteArray("MeshVersionFormatted 1\nDimension 3\nTeapots 3\n") << "unknown keyword 'Teapots'" << 3;
-    QTest::newRow("mesh hexahedra") << "a.mesh" << QByteArray("MeshVersionFormatted 1\nDimension 3\nVertices\n0\nHexahedra\n0\n") << "'Hexahedra' are not supported" << 5;
-    QTest::newRow("mesh no dimension") << "a.mesh" << QByteArray("MeshVersionFormatted 1\nVertices\n0\n") << "'Vertices' before 'Dimension'" << 2;
+        << "a.mesh"
+        << QByteArray("MeshVersionFormatted 1\nDimension 3\nVertices\n1\n0 0 0 0\nTetrahedra\n1\n1 2 3 4 0\nEnd\n")
+        << "vertex id 2 is out of range" << 8;
+    QTest::newRow("mesh absurd") << "a.mesh"
+                                 << QByteArray("MeshVersionFormatted 1\nDimension 3\nVertices\n2000000000\n0 0 0 0\n")
+                                 << "the header claims 2000000000 vertices" << 4;
+    QTest::newRow("mesh keyword") << "a.mesh" << QByteArray("MeshVersionFormatted 1\nDimension 3\nTeapots 3\n")
+                                  << "unknown keyword 'Teapots'" << 3;
+    QTest::newRow("mesh hexahedra") << "a.mesh"
+                                    << QByteArray("MeshVersionFormatted 1\nDimension 3\nVertices\n0\nHexahedra\n0\n")
+                                    << "'Hexahedra' are not supported" << 5;
+    QTest::newRow("mesh no dimension") << "a.mesh" << QByteArray("MeshVersionFormatted 1\nVertices\n0\n")
+                                       << "'Vertices' before 'Dimension'" << 2;
 
     // OFF
     QTest::newRow("off header") << "a.off" << QByteArray("PLY\n") << "not an OFF file" << 1;
-    QTest::newRow("off truncated") << "a.off" << QByteArray("OFF\n3 1 0\n0 0 0\n1 0 0\n") << "unexpected end of file" << 4;
-    QTest::newRow("off index") << "a.off" << QByteArray("OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 3\n") << "vertex id 3 is out of range" << 6;
-    QTest::newRow("off absurd") << "a.off" << QByteArray("OFF\n1000000000 1 0\n0 0 0\n") << "the header claims 1000000000 vertices" << 2;
-    QTest::newRow("off nan") << "a.off" << QByteArray("OFF\n3 1 0\n0 0 0\n1 nan 0\n0 1 0\n3 0 1 2\n") << "not finite" << 4;
-    QTest::newRow("off two corners") << "a.off" << QByteArray("OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n2 0 1\n") << "has 2 corners" << 6;
-    QTest::newRow("off no faces") << "a.off" << QByteArray("OFF\n3 0 0\n0 0 0\n1 0 0\n0 1 0\n") << "no segments, triangles or tetrahedra" << 0;
+    QTest::newRow("off truncated") << "a.off" << QByteArray("OFF\n3 1 0\n0 0 0\n1 0 0\n") << "unexpected end of file"
+                                   << 4;
+    QTest::newRow("off index") << "a.off" << QByteArray("OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 3\n")
+                               << "vertex id 3 is out of range" << 6;
+    QTest::newRow("off absurd") << "a.off" << QByteArray("OFF\n1000000000 1 0\n0 0 0\n")
+                                << "the header claims 1000000000 vertices" << 2;
+    QTest::newRow("off nan") << "a.off" << QByteArray("OFF\n3 1 0\n0 0 0\n1 nan 0\n0 1 0\n3 0 1 2\n") << "not finite"
+                             << 4;
+    QTest::newRow("off two corners") << "a.off" << QByteArray("OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n2 0 1\n")
+                                     << "has 2 corners" << 6;
+    QTest::newRow("off no faces") << "a.off" << QByteArray("OFF\n3 0 0\n0 0 0\n1 0 0\n0 1 0\n")
+                                  << "no segments, triangles or tetrahedra" << 0;
 
     // OBJ
-    QTest::newRow("obj index") << "a.obj" << QByteArray("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 4\n") << "vertex index 4 is out of range" << 4;
-    QTest::newRow("obj zero index") << "a.obj" << QByteArray("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 0 1 2\n") << "vertex index 0 is out of range" << 4;
+    QTest::newRow("obj index") << "a.obj" << QByteArray("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 4\n")
+                               << "vertex index 4 is out of range" << 4;
+    QTest::newRow("obj zero index") << "a.obj" << QByteArray("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 0 1 2\n")
+                                    << "vertex index 0 is out of range" << 4;
     QTest::newRow("obj nan") << "a.obj" << QByteArray("v 0 0 0\nv 1 inf 0\n") << "not finite" << 2;
     QTest::newRow("obj statement") << "a.obj" << QByteArray("v 0 0 0\nteapot 1\n") << "unknown statement 'teapot'" << 2;
     QTest::newRow("obj short face") << "a.obj" << QByteArray("v 0 0 0\nv 1 0 0\nf 1 2\n") << "at least 3 corners" << 3;
 
     // STL
     QTest::newRow("stl binary truncated") << "a.stl" << binary_stl(5, 2) << "the header claims 5 triangles" << -1;
-    QTest::newRow("stl binary absurd") << "a.stl" << binary_stl(4000000000u, 1) << "the header claims 4000000000 triangles" << -1;
-    QTest::newRow("stl binary nan") << "a.stl" << binary_stl(1, 1, std::numeric_limits<float>::quiet_NaN()) << "not finite" << -1;
+    QTest::newRow("stl binary absurd") << "a.stl" << binary_stl(4000000000u, 1)
+                                       << "the header claims 4000000000 triangles" << -1;
+    QTest::newRow("stl binary nan") << "a.stl" << binary_stl(1, 1, std::numeric_limits<float>::quiet_NaN())
+                                    << "not finite" << -1;
     QTest::newRow("stl short") << "a.stl" << QByteArray("abc") << "84-byte header" << -1;
-    QTest::newRow("stl ascii no endloop")
-        << "a.stl" << QByteArray("solid x\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 0 1 0\nendfacet\nendsolid\n") << "expected 'endloop'" << 7;
-    QTest::newRow("stl ascii nan")
-        << "a.stl" << QByteArray("solid x\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 nan 0\n") << "not finite" << 5;
+    QTest::newRow("stl ascii no endloop") << "a.stl"
+                                          << QByteArray(
+                                                 "solid x\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 "
+                                                 "0\nvertex 0 1 0\nendfacet\nendsolid\n")
+                                          << "expected 'endloop'" << 7;
+    QTest::newRow("stl ascii nan") << "a.stl"
+                                   << QByteArray(
+                                          "solid x\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 nan 0\n")
+                                   << "not finite" << 5;
 
     // PLY
     QTest::newRow("ply magic") << "a.ply" << QByteArray("plx\n") << "not a PLY file" << 1;
-    QTest::newRow("ply no end_header") << "a.ply" << QByteArray("ply\nformat ascii 1.0\nelement vertex 1\n") << "no 'end_header'" << 3;
+    QTest::newRow("ply no end_header") << "a.ply" << QByteArray("ply\nformat ascii 1.0\nelement vertex 1\n")
+                                       << "no 'end_header'" << 3;
     QTest::newRow("ply binary truncated") << "a.ply" << binary_ply(3, 20) << "the header claims 3 vertex" << -1;
-    QTest::newRow("ply binary absurd") << "a.ply" << binary_ply(2000000000u, 12) << "the header claims 2000000000 vertex" << -1;
+    QTest::newRow("ply binary absurd") << "a.ply" << binary_ply(2000000000u, 12)
+                                       << "the header claims 2000000000 vertex" << -1;
     QTest::newRow("ply ascii index")
-        << "a.ply" << QByteArray("ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
-                                 "element face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 5\n")
+        << "a.ply"
+        << QByteArray(
+               "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+               "element face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 5\n")
         << "vertex index 5 is out of range" << 13;
-    QTest::newRow("ply ascii nan")
-        << "a.ply" << QByteArray("ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\nproperty float z\nend_header\n0 nan 0\n")
-        << "not finite" << 8;
-    QTest::newRow("ply bad type") << "a.ply" << QByteArray("ply\nformat ascii 1.0\nelement vertex 1\nproperty quaternion x\n") << "unknown property type" << 4;
+    QTest::newRow("ply ascii nan") << "a.ply"
+                                   << QByteArray(
+                                          "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float "
+                                          "y\nproperty float z\nend_header\n0 nan 0\n")
+                                   << "not finite" << 8;
+    QTest::newRow("ply bad type") << "a.ply"
+                                  << QByteArray("ply\nformat ascii 1.0\nelement vertex 1\nproperty quaternion x\n")
+                                  << "unknown property type" << 4;
   }
 
   void rejects() {
@@ -240,7 +328,8 @@ class TestIoMalformed : public QObject {
       QFAIL("the reader accepted a malformed file");
     } catch (const ParseError& e) {
       const QString message = QString::fromStdString(e.what());
-      QVERIFY2(message.startsWith(QString::fromStdString(path)), qPrintable("message does not name the file: " + message));
+      QVERIFY2(message.startsWith(QString::fromStdString(path)),
+               qPrintable("message does not name the file: " + message));
       QVERIFY2(message.contains(problem), qPrintable("message lacks '" + problem + "': " + message));
       if (line > 0) QVERIFY2(e.line() == line, qPrintable(QString("line %1 expected: ").arg(line) + message));
       if (line < 0) QVERIFY2(e.byte_offset() >= 0, qPrintable("no byte offset: " + message));

@@ -87,7 +87,9 @@ Mesh by_name(const QString& name) {
 
 std::array<double, 3> vertex(const Mesh& m, Index v) {
   std::array<double, 3> x{0, 0, 0};
-  for (int c = 0; c < m.dimension; ++c) x[static_cast<std::size_t>(c)] = m.points[static_cast<std::size_t>(v) * static_cast<std::size_t>(m.dimension) + static_cast<std::size_t>(c)];
+  for (int c = 0; c < m.dimension; ++c)
+    x[static_cast<std::size_t>(c)] =
+        m.points[static_cast<std::size_t>(v) * static_cast<std::size_t>(m.dimension) + static_cast<std::size_t>(c)];
   return x;
 }
 
@@ -134,13 +136,14 @@ class TestIoRoundTrip : public QObject {
     }
     const std::size_t start = bytes.find('_', bytes.find("<AppendedData")) + 1;
     QCOMPARE(bytes.substr(start, 4), std::string("AQAA"));  // base64 of the header (1 block, ...)
-    bytes.replace(start, 16, "AAAAAACAAACIAgAA");               // base64 of (0, 32768, 648)
+    bytes.replace(start, 16, "AAAAAACAAACIAgAA");           // base64 of (0, 32768, 648)
     std::ofstream(path, std::ios::binary | std::ios::trunc) << bytes;
     try {
       io::read_mesh(path);
       QFAIL("read a file whose array has no blocks but a last block");
     } catch (const ParseError& e) {
-      QVERIFY2(std::string(e.what()).find("claims no blocks but a last block of 648 bytes") != std::string::npos, e.what());
+      QVERIFY2(std::string(e.what()).find("claims no blocks but a last block of 648 bytes") != std::string::npos,
+               e.what());
     }
   }
 
@@ -283,7 +286,9 @@ class TestIoRoundTrip : public QObject {
       io::read_mesh(path);
       QFAIL("read an inline array claiming four billion compressed blocks");
     } catch (const ParseError& e) {
-      QVERIFY2(std::string(e.what()).find("blocks") != std::string::npos && std::string(e.what()).find("inline") != std::string::npos, e.what());
+      QVERIFY2(std::string(e.what()).find("blocks") != std::string::npos &&
+                   std::string(e.what()).find("inline") != std::string::npos,
+               e.what());
     }
     // An empty appended section beside the inline arrays does not switch the check off.
     bytes.insert(bytes.rfind("</VTKFile>"), "  <AppendedData encoding=\"raw\">_</AppendedData>\n");
@@ -305,10 +310,10 @@ class TestIoRoundTrip : public QObject {
     be(i32{1});
     b += "\n$EndMeshFormat\n$Entities\n";
     for (u32 count : {0u, 0u, 1u, 0u}) be(count);
-    be(i32{7});                                     // surface 7
+    be(i32{7});  // surface 7
     for (double x : {0.0, 0.0, 0.0, 1.0, 1.0, 0.0}) be(x);
     be(u32{1});
-    be(i32{42});                                    // physical 42
+    be(i32{42});  // physical 42
     be(u32{0});
     b += "\n$EndEntities\n$Nodes\n";
     for (u32 v : {1u, 3u, 10u, 12u}) be(v);
@@ -322,7 +327,7 @@ class TestIoRoundTrip : public QObject {
     for (u32 v : {1u, 1u, 5u, 5u}) be(v);
     be(i32{2});
     be(i32{7});
-    be(i32{2});                                     // triangle
+    be(i32{2});  // triangle
     be(u32{1});
     for (u32 v : {5u, 12u, 10u, 11u}) be(v);
     b += "\n$EndElements\n";
@@ -390,8 +395,10 @@ class TestIoRoundTrip : public QObject {
           vtkNew<vtkUnstructuredGridWriter> w;
           w->SetInputData(grid);
           w->SetFileName(path.c_str());
-          if (binary) w->SetFileTypeToBinary();
-          else w->SetFileTypeToASCII();
+          if (binary)
+            w->SetFileTypeToBinary();
+          else
+            w->SetFileTypeToASCII();
           w->SetFileVersion(version == 51 ? 51 : 42);
           QVERIFY(w->Write());
           if (version == 30) {
@@ -417,7 +424,8 @@ class TestIoRoundTrip : public QObject {
           QCOMPARE(back.vertex_count(), m.vertex_count());
           // Binary files carry the doubles exactly; VTK's ASCII writer prints about 9 digits.
           for (std::size_t i = 0; i < m.points.size(); ++i)
-            QVERIFY(binary ? back.points[i] == m.points[i] : std::fabs(back.points[i] - m.points[i]) <= 1e-7 * std::max(1.0, std::fabs(m.points[i])));
+            QVERIFY(binary ? back.points[i] == m.points[i]
+                           : std::fabs(back.points[i] - m.points[i]) <= 1e-7 * std::max(1.0, std::fabs(m.points[i])));
           QCOMPARE(back.regions, m.regions);
         }
       }
@@ -478,8 +486,10 @@ class TestIoRoundTrip : public QObject {
         {"segments", MeshFormat::Medit, ".mesh", true, false, false, 0},
     };
     for (const Row& r : rows) {
-      const QString name = QString("%1 as %2").arg(r.mesh, QString::fromStdString(std::string(io::format_info(r.format).name)));
-      QTest::newRow(qPrintable(name)) << r.mesh << r.format << r.ext << r.regions << r.attributes << r.renumbers << r.tolerance;
+      const QString name =
+          QString("%1 as %2").arg(r.mesh, QString::fromStdString(std::string(io::format_info(r.format).name)));
+      QTest::newRow(qPrintable(name)) << r.mesh << r.format << r.ext << r.regions << r.attributes << r.renumbers
+                                      << r.tolerance;
     }
   }
 
@@ -553,7 +563,8 @@ class TestIoRoundTrip : public QObject {
   void plc_round_trip() {
     AMESH_REQUIRE_SHARED_DATA();
     test::TempDir dir;
-    for (const char* file : {"meshes/tet/example.poly", "meshes/pslg2d/A.poly", "meshes/pslg2d/face.poly", "meshes/pslg2d/fish_cgal.poly"}) {
+    for (const char* file : {"meshes/tet/example.poly", "meshes/pslg2d/A.poly", "meshes/pslg2d/face.poly",
+                             "meshes/pslg2d/fish_cgal.poly"}) {
       const Plc a = io::read_poly(test::shared_file(file));
       io::write_poly(a, dir.file("p.poly"));
       const Plc b = io::read_poly(dir.file("p.poly"));

@@ -22,18 +22,21 @@ namespace {
 
 double only(const Mesh& m, QualityMeasure q) { return cell_quality(m, q).at(0); }
 
-std::vector<double> verdict_shape(const Mesh& m) {
+// Verdict's values of one measure (vtkMeshQuality's measure ids) for every cell.
+std::vector<double> verdict_values(const Mesh& m, int triangle_measure, int tet_measure) {
   auto grid = io::mesh_to_grid(m);
   auto quality = vtkSmartPointer<vtkMeshQuality>::New();
   quality->SetInputData(grid);
-  quality->SetTriangleQualityMeasureToShape();
-  quality->SetTetQualityMeasureToShape();
+  quality->SetTriangleQualityMeasure(triangle_measure);
+  quality->SetTetQualityMeasure(tet_measure);
   quality->Update();
   vtkDataArray* q = vtkDataSet::SafeDownCast(quality->GetOutput())->GetCellData()->GetArray("Quality");
   std::vector<double> out(static_cast<std::size_t>(q->GetNumberOfTuples()));
   for (vtkIdType i = 0; i < q->GetNumberOfTuples(); ++i) out[static_cast<std::size_t>(i)] = q->GetComponent(i, 0);
   return out;
 }
+
+std::vector<double> verdict_shape(const Mesh& m) { return verdict_values(m, VTK_QUALITY_SHAPE, VTK_QUALITY_SHAPE); }
 
 }  // namespace
 
@@ -126,7 +129,8 @@ class TestQuality : public QObject {
       QVERIFY(b >= 0 && b < 7);
       QVERIFY(v >= s.histogram.lower + static_cast<double>(b) * s.histogram.bin_width() - 1e-12);
     }
-    const QualitySummary r = quality_summary(cell_quality(m, QualityMeasure::RadiusEdgeRatio), QualityMeasure::RadiusEdgeRatio);
+    const QualitySummary r =
+        quality_summary(cell_quality(m, QualityMeasure::RadiusEdgeRatio), QualityMeasure::RadiusEdgeRatio);
     QCOMPARE(r.worst_cell, r.max_cell);
   }
 
@@ -134,13 +138,16 @@ class TestQuality : public QObject {
     const Mesh m = box_tetrahedra({});
     const Histogram h = angle_histogram(m, 5.0);
     QCOMPARE(h.counts.size(), std::size_t{36});
-    QCOMPARE(std::accumulate(h.counts.begin(), h.counts.end(), std::int64_t{0}), static_cast<std::int64_t>(6 * m.cell_count()));
+    QCOMPARE(std::accumulate(h.counts.begin(), h.counts.end(), std::int64_t{0}),
+             static_cast<std::int64_t>(6 * m.cell_count()));
     const Mesh t = square_triangles({});
     const Histogram a = angle_histogram(t, 10.0);
-    QCOMPARE(std::accumulate(a.counts.begin(), a.counts.end(), std::int64_t{0}), static_cast<std::int64_t>(3 * t.cell_count()));
+    QCOMPARE(std::accumulate(a.counts.begin(), a.counts.end(), std::int64_t{0}),
+             static_cast<std::int64_t>(3 * t.cell_count()));
     // Triangle angles sum to 180: the mean angle is exactly 60.
     double weighted = 0;
-    for (std::size_t i = 0; i < a.counts.size(); ++i) weighted += static_cast<double>(a.counts[i]) * (10.0 * static_cast<double>(i) + 5.0);
+    for (std::size_t i = 0; i < a.counts.size(); ++i)
+      weighted += static_cast<double>(a.counts[i]) * (10.0 * static_cast<double>(i) + 5.0);
     QVERIFY(std::abs(weighted / (3.0 * static_cast<double>(t.cell_count())) - 60.0) < 5.0);
   }
 
@@ -159,7 +166,8 @@ class TestQuality : public QObject {
       // Angles come from arc cosines, which amplify round-off near 0 and 180 degrees: compare
       // the cosines.
       const double to_rad = M_PI / 180.0;
-      QVERIFY2(std::abs(std::cos(e.min_angle[c] * to_rad) - std::cos(lo[c] * to_rad)) < 1e-12, qPrintable(QString("cell %1: %2 vs %3").arg(c).arg(e.min_angle[c], 0, 'g', 17).arg(lo[c], 0, 'g', 17)));
+      QVERIFY2(std::abs(std::cos(e.min_angle[c] * to_rad) - std::cos(lo[c] * to_rad)) < 1e-12,
+               qPrintable(QString("cell %1: %2 vs %3").arg(c).arg(e.min_angle[c], 0, 'g', 17).arg(lo[c], 0, 'g', 17)));
       QVERIFY(std::abs(std::cos(e.max_angle[c] * to_rad) - std::cos(hi[c] * to_rad)) < 1e-12);
       QCOMPARE(e.classification.classes[c], reference.classes[c]);
       QVERIFY(std::abs(e.classification.degrees[c] - reference.degrees[c]) < 1e-3f);
@@ -191,11 +199,76 @@ class TestQuality : public QObject {
       if (ours[c] <= 0) continue;  // Verdict reports 0 for inverted cells
       const double expected = std::pow(ours[c], exponent);
       if (std::abs(expected - verdict[c]) > 1e-9) {
-        QFAIL(qPrintable(QString("cell %1: ours^(%2) = %3, Verdict %4").arg(c).arg(exponent).arg(expected, 0, 'g', 17).arg(verdict[c], 0, 'g', 17)));
+        QFAIL(qPrintable(QString("cell %1: ours^(%2) = %3, Verdict %4")
+                             .arg(c)
+                             .arg(exponent)
+                             .arg(expected, 0, 'g', 17)
+                             .arg(verdict[c], 0, 'g', 17)));
       }
       ++compared;
     }
     QCOMPARE(compared, ours.size());  // every shared mesh is positively oriented
+  }
+
+  // The other measures against Verdict: min angle (triangles) and min dihedral angle (tetrahedra)
+  // in degrees, max angle of triangles, and the radius ratio, which Verdict reports inverted
+  // (R / (p r) >= 1 where ours is p r / R <= 1).
+  void other_measures_agree_with_verdict_data() { shape_agrees_with_verdict_data(); }
+  void other_measures_agree_with_verdict() {
+    QFETCH(QString, file);
+    QFETCH(bool, shared);
+    if (shared) AMESH_REQUIRE_SHARED_DATA();
+    const Mesh m = shared ? io::read_mesh(test::shared_file(file.toStdString())) : box_tetrahedra({});
+    const bool tets = m.cell_dimension == 3;
+    struct Case {
+      QualityMeasure ours;
+      int triangle, tet;
+      bool inverted, triangles_only;
+      double tolerance;
+    };
+    const Case cases[] = {
+        {QualityMeasure::MinAngle, VTK_QUALITY_MIN_ANGLE, VTK_QUALITY_MIN_ANGLE, false, false, 1e-5},
+        {QualityMeasure::MaxAngle, VTK_QUALITY_MAX_ANGLE, VTK_QUALITY_MAX_ANGLE, false, true, 1e-5},
+        {QualityMeasure::RadiusRatio, VTK_QUALITY_RADIUS_RATIO, VTK_QUALITY_RADIUS_RATIO, true, false, 1e-7},
+    };
+    for (const Case& k : cases) {
+      if (k.triangles_only && tets) continue;
+      const auto ours = cell_quality(m, k.ours);
+      const auto verdict = verdict_values(m, k.triangle, k.tet);
+      QCOMPARE(verdict.size(), ours.size());
+      QVERIFY(!ours.empty());
+      for (std::size_t c = 0; c < ours.size(); ++c) {
+        const double expected = k.inverted ? 1.0 / ours[c] : ours[c];
+        if (!(std::abs(expected - verdict[c]) <= k.tolerance * std::max(1.0, std::abs(expected))))
+          QFAIL(qPrintable(QString("%1, cell %2: ours %3, Verdict %4")
+                               .arg(QString::fromUtf8(measure_name(k.ours).data()))
+                               .arg(c)
+                               .arg(expected, 0, 'g', 17)
+                               .arg(verdict[c], 0, 'g', 17)));
+      }
+    }
+  }
+
+  // The measure table: every name and alias parses back, the directions and ranges are the ones
+  // refinement and the panels rely on.
+  void measure_table_is_consistent() {
+    for (QualityMeasure m : all_quality_measures()) {
+      const MeasureInfo& info = measure_info(m);
+      QCOMPARE(info.measure, m);
+      QCOMPARE(parse_measure(info.name), m);
+      for (std::string_view alias : info.aliases)
+        if (!alias.empty()) QCOMPARE(parse_measure(alias), m);
+      QVERIFY(valid_bound(m, info.default_threshold));
+      QVERIFY(!valid_bound(m, 0.0));
+      QVERIFY(!valid_bound(m, std::nan("")));
+      QCOMPARE(relative_to_bound(m, info.default_threshold, info.default_threshold), 1.0);
+    }
+    QVERIFY(valid_bound(QualityMeasure::Shape, 1.0) && !valid_bound(QualityMeasure::Shape, 1.01));
+    QVERIFY(!valid_bound(QualityMeasure::MaxAngle, 180.0) && valid_bound(QualityMeasure::MaxAngle, 179.9));
+    QVERIFY(valid_bound(QualityMeasure::RadiusEdgeRatio, 1e6));
+    QVERIFY(!lower_is_worse(QualityMeasure::MaxAngle) && !lower_is_worse(QualityMeasure::RadiusEdgeRatio));
+    QVERIFY(lower_is_worse(QualityMeasure::Shape) && lower_is_worse(QualityMeasure::MinAngle));
+    QCOMPARE(valid_bound_text(QualityMeasure::MaxAngle), std::string("above 0 and below 180 degrees"));
   }
 
   void bad_arguments_are_errors() {

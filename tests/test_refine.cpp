@@ -70,7 +70,9 @@ double hull_measure(const Mesh& m) {
   const Mesh faces = hull(m);
   double sum = 0;
   const int d = faces.dimension;
-  auto at = [&](std::size_t f, int i, int k) { return faces.points[static_cast<std::size_t>(faces.cells[f * (faces.cell_dimension + 1) + i]) * d + k]; };
+  auto at = [&](std::size_t f, int i, int k) {
+    return faces.points[static_cast<std::size_t>(faces.cells[f * (faces.cell_dimension + 1) + i]) * d + k];
+  };
   for (std::size_t f = 0; f < faces.cell_count(); ++f) {
     if (faces.cell_dimension == 1) {
       sum += std::hypot(at(f, 1, 0) - at(f, 0, 0), at(f, 1, 1) - at(f, 0, 1));
@@ -80,7 +82,8 @@ double hull_measure(const Mesh& m) {
         u[k] = at(f, 1, k) - at(f, 0, k);
         w[k] = at(f, 2, k) - at(f, 0, k);
       }
-      sum += 0.5 * std::sqrt(std::pow(u[1] * w[2] - u[2] * w[1], 2) + std::pow(u[2] * w[0] - u[0] * w[2], 2) + std::pow(u[0] * w[1] - u[1] * w[0], 2));
+      sum += 0.5 * std::sqrt(std::pow(u[1] * w[2] - u[2] * w[1], 2) + std::pow(u[2] * w[0] - u[0] * w[2], 2) +
+                             std::pow(u[0] * w[1] - u[1] * w[0], 2));
     }
   }
   return sum;
@@ -89,11 +92,11 @@ double hull_measure(const Mesh& m) {
 // The lowest value relative to the target's threshold and its further bounds (1: all met),
 // computed here from the cells' values.
 double worst_relative(const Mesh& m, const refine::Target& t) {
-  std::vector<refine::Bound> all{{t.measure, t.threshold >= 0 ? t.threshold : refine::default_threshold(t.measure)}};
+  std::vector<refine::Bound> all{{t.measure, t.threshold >= 0 ? t.threshold : default_threshold(t.measure)}};
   all.insert(all.end(), t.also.begin(), t.also.end());
   double lowest = HUGE_VAL;
   for (const refine::Bound& b : all)
-    for (double v : cell_quality(m, b.measure)) lowest = std::min(lowest, refine::relative_to_bound(b.measure, v, b.threshold));
+    for (double v : cell_quality(m, b.measure)) lowest = std::min(lowest, relative_to_bound(b.measure, v, b.threshold));
   return lowest;
 }
 
@@ -102,7 +105,8 @@ RefineResult check_invariants(const Mesh& input, const RefineParams& params, con
   const BoundaryPolicy policy = params.boundary;
   const QualityMeasure measure = params.target.measure;
   const RefineResult r = refine::refine(input, params, nullptr, what);
-  const std::string label = what + " (" + std::string(boundary_policy_name(policy)) + ", " + std::string(measure_name(measure)) + ")";
+  const std::string label =
+      what + " (" + std::string(boundary_policy_name(policy)) + ", " + std::string(measure_name(measure)) + ")";
   const double before = worst(input, measure), after = worst(r.mesh, measure);
   if (!params.target.also.empty()) {
     // With further bounds the objective is the lowest relative value: it never gets worse.
@@ -138,7 +142,8 @@ RefineResult check_invariants(const Mesh& input, const RefineParams& params, con
 }
 
 RefineResult check_invariants(const Mesh& input, BoundaryPolicy policy, const std::string& what, int iterations = 30,
-                              QualityMeasure measure = QualityMeasure::Shape, Strategy strategy = Strategy::Auto, double growth = 3.0) {
+                              QualityMeasure measure = QualityMeasure::Shape, Strategy strategy = Strategy::Auto,
+                              double growth = 3.0) {
   RefineParams params;
   params.max_growth = growth;
   params.strategy = strategy;
@@ -189,7 +194,8 @@ class TestRefine : public QObject {
       for (BoundaryPolicy policy : {BoundaryPolicy::Keep, BoundaryPolicy::Shape, BoundaryPolicy::Free}) {
         const RefineResult r = check_invariants(m, policy, "square", 30, QualityMeasure::MinAngle);
         QVERIFY(r.changed);
-        QVERIFY2(worst(r.mesh, QualityMeasure::MinAngle) > 25.0, qPrintable(QString::number(worst(r.mesh, QualityMeasure::MinAngle))));
+        QVERIFY2(worst(r.mesh, QualityMeasure::MinAngle) > 25.0,
+                 qPrintable(QString::number(worst(r.mesh, QualityMeasure::MinAngle))));
         check_invariants(m, policy, "square", 10, QualityMeasure::Shape);
       }
     }
@@ -259,15 +265,18 @@ class TestRefine : public QObject {
     // A linear vertex attribute is reproduced exactly at the new vertices, a cell attribute per
     // region stays the region's.
     Attribute linear{"f", 1, {}}, tag{"tag", 1, {}};
-    for (std::size_t v = 0; v < m.vertex_count(); ++v) linear.values.push_back(2 * m.points[2 * v] + 3 * m.points[2 * v + 1]);
+    for (std::size_t v = 0; v < m.vertex_count(); ++v)
+      linear.values.push_back(2 * m.points[2 * v] + 3 * m.points[2 * v + 1]);
     for (Index r : m.regions) tag.values.push_back(10.0 * r);
     m.set_vertex_attribute(linear);
     m.set_cell_attribute(tag);
     for (Strategy strategy : {Strategy::Engine, Strategy::Combined}) {
       for (BoundaryPolicy policy : {BoundaryPolicy::Shape, BoundaryPolicy::Free}) {
-        const RefineResult r = check_invariants(m, policy, "square with regions", 30, QualityMeasure::MinAngle, strategy);
+        const RefineResult r =
+            check_invariants(m, policy, "square with regions", 30, QualityMeasure::MinAngle, strategy);
         QVERIFY(r.changed);
-        QVERIFY2(worst(r.mesh, QualityMeasure::MinAngle) >= 30.0, qPrintable(QString::number(worst(r.mesh, QualityMeasure::MinAngle))));
+        QVERIFY2(worst(r.mesh, QualityMeasure::MinAngle) >= 30.0,
+                 qPrintable(QString::number(worst(r.mesh, QualityMeasure::MinAngle))));
         // Every input vertex stays where it was, with its number.
         QVERIFY(r.mesh.vertex_count() > m.vertex_count());
         QVERIFY(std::equal(m.points.begin(), m.points.end(), r.mesh.points.begin()));
@@ -315,7 +324,8 @@ class TestRefine : public QObject {
     for (const char* file : {"meshes/pslg2d/A.poly", "meshes/pslg2d/face.poly"}) {
       const Mesh m = mesh_poly(test::shared_file(file));
       // (A.poly's 29 triangles need 108 at 30 degrees: more than 3 x.)
-      const RefineResult r = check_invariants(m, BoundaryPolicy::Shape, file, 30, QualityMeasure::MinAngle, Strategy::Engine, 10.0);
+      const RefineResult r =
+          check_invariants(m, BoundaryPolicy::Shape, file, 30, QualityMeasure::MinAngle, Strategy::Engine, 10.0);
       QVERIFY2(worst(r.mesh, QualityMeasure::MinAngle) >= 30.0, file);
       QVERIFY(r.mesh.cell_count() <= 10 * m.cell_count());
       // The area is checked above; the topology too: V - E + F = pieces - holes stays.
@@ -344,10 +354,13 @@ class TestRefine : public QObject {
     // A dihedral target: the shape objective first, then the angle (the angle alone as the
     // objective reached 16.3 degrees here, 25.45 without insertion into edge rings and the
     // composite insertion); the boundary's bound is in the target's degrees.
-    const RefineResult d = check_invariants(m, BoundaryPolicy::Keep, "elephant", 30, QualityMeasure::MinAngle, Strategy::Improve);
+    const RefineResult d =
+        check_invariants(m, BoundaryPolicy::Keep, "elephant", 30, QualityMeasure::MinAngle, Strategy::Improve);
     QVERIFY(d.target_met);
-    QVERIFY2(worst(d.mesh, QualityMeasure::MinAngle) >= 30.0, qPrintable(QString::number(worst(d.mesh, QualityMeasure::MinAngle))));
-    QVERIFY2(d.boundary_bound >= worst(d.mesh, QualityMeasure::MinAngle) && d.boundary_bound <= 180.0, qPrintable(QString::number(d.boundary_bound)));
+    QVERIFY2(worst(d.mesh, QualityMeasure::MinAngle) >= 30.0,
+             qPrintable(QString::number(worst(d.mesh, QualityMeasure::MinAngle))));
+    QVERIFY2(d.boundary_bound >= worst(d.mesh, QualityMeasure::MinAngle) && d.boundary_bound <= 180.0,
+             qPrintable(QString::number(d.boundary_bound)));
     // The growth limit holds for the engine's pass too (TetGen made 111,329 cells of these 8,284
     // under free with a max-angle target, at a limit of 3 x).
     RefineParams grow;
@@ -403,9 +416,11 @@ class TestRefine : public QObject {
     }
     QVERIFY(worst(bad) < 0.1);
     const RefineResult r = check_invariants(bad, BoundaryPolicy::Keep, "perturbed box", 40);
-    qInfo("perturbed box: worst %.4f -> %.4f (unperturbed %.4f), %s", worst(bad), worst(r.mesh), reference, r.reason.c_str());
+    qInfo("perturbed box: worst %.4f -> %.4f (unperturbed %.4f), %s", worst(bad), worst(r.mesh), reference,
+          r.reason.c_str());
     QVERIFY(r.target_met);
-    QVERIFY2(worst(r.mesh) >= 0.3, qPrintable(QString::number(worst(r.mesh)) + " vs the unperturbed " + QString::number(reference)));
+    QVERIFY2(worst(r.mesh) >= 0.3,
+             qPrintable(QString::number(worst(r.mesh)) + " vs the unperturbed " + QString::number(reference)));
   }
 
   void thesis_method_is_reproduced_and_never_returned_worse() {
@@ -495,9 +510,11 @@ class TestRefine : public QObject {
     const RefineResult r = check_invariants(thin, BoundaryPolicy::Shape, "thin triangle", 30, QualityMeasure::MaxAngle);
     QVERIFY(r.changed);
     QVERIFY(r.mesh.vertex_count() > 3);
-    QVERIFY2(worst(r.mesh, QualityMeasure::MaxAngle) <= 90.0 + 1e-9, qPrintable(QString::number(worst(r.mesh, QualityMeasure::MaxAngle))));
+    QVERIFY2(worst(r.mesh, QualityMeasure::MaxAngle) <= 90.0 + 1e-9,
+             qPrintable(QString::number(worst(r.mesh, QualityMeasure::MaxAngle))));
     QVERIFY(worst(check_invariants(thin, BoundaryPolicy::Shape, "thin triangle", 30).mesh) > worst(thin));
-    for (std::size_t v = 3; v < r.mesh.vertex_count(); ++v) QVERIFY2(r.mesh.points[v * 2 + 1] >= 0, "a new vertex left the domain");
+    for (std::size_t v = 3; v < r.mesh.vertex_count(); ++v)
+      QVERIFY2(r.mesh.points[v * 2 + 1] >= 0, "a new vertex left the domain");
     // 3D: a flat tetrahedron's faces may be split too; its volume stays.
     const Mesh flat = test::single_cell(3, {0, 0, 0, 1, 0, 0, 0, 1, 0, 0.3, 0.3, 0.05});
     check_invariants(flat, BoundaryPolicy::Shape, "flat tetrahedron", 30);
@@ -522,7 +539,8 @@ class TestRefine : public QObject {
     QCOMPARE(labels.front(), std::string("iteration 1"));
     QCOMPARE(cells_missing(r.mesh, params.target).size(), r.mesh.cell_count());
     const auto missing = cells_missing(r.mesh, params.target);
-    QCOMPARE(static_cast<std::size_t>(std::count(missing.begin(), missing.end(), 1)), r.history[r.best_iteration].below);
+    QCOMPARE(static_cast<std::size_t>(std::count(missing.begin(), missing.end(), 1)),
+             r.history[r.best_iteration].below);
   }
 
   void attributes_follow_and_runs_repeat() {
@@ -546,7 +564,8 @@ class TestRefine : public QObject {
     QVERIFY(t && t->values.size() == a.mesh.vertex_count());
     // Input vertices keep their values; new ones get those of the cell they were put in.
     for (std::size_t v = 0; v < m.vertex_count(); ++v) QCOMPARE(t->values[v], temperature.values[v]);
-    for (std::size_t v = m.vertex_count(); v < a.mesh.vertex_count(); ++v) QVERIFY(t->values[v] >= 0 && t->values[v] <= 1);
+    for (std::size_t v = m.vertex_count(); v < a.mesh.vertex_count(); ++v)
+      QVERIFY(t->values[v] >= 0 && t->values[v] <= 1);
   }
 
   void cancel_stops_within_a_second() {
@@ -618,7 +637,9 @@ class TestRefine : public QObject {
     const double expected = std::asin(std::pow(100.0, -0.25)) * 180.0 / M_PI;
     QVERIFY2(std::abs(r3.angle_bound - expected) < 1e-9, qPrintable(QString::number(r3.angle_bound)));
     QCOMPARE(r3.angle_bound_at, std::vector<Index>{0});
-    QVERIFY2(r3.angle_bound_reason.find("boundary edges of lengths 0.01 and 1 in a sector of 90 deg") != std::string::npos, r3.angle_bound_reason.c_str());
+    QVERIFY2(
+        r3.angle_bound_reason.find("boundary edges of lengths 0.01 and 1 in a sector of 90 deg") != std::string::npos,
+        r3.angle_bound_reason.c_str());
     // Under shape the side may be split: Delaunay refinement reaches 30 degrees.
     params.boundary = BoundaryPolicy::Shape;
     params.max_iterations = 30;
@@ -636,8 +657,10 @@ class TestRefine : public QObject {
     all.target.also = {{QualityMeasure::MaxAngle, 140.0}, {QualityMeasure::Shape, 0.3}};
     const RefineResult three = check_invariants(m, all, "elephant, three bounds");
     QVERIFY(three.target_met);
-    QVERIFY2(worst(three.mesh, QualityMeasure::MinAngle) >= 30.0, qPrintable(QString::number(worst(three.mesh, QualityMeasure::MinAngle))));
-    QVERIFY2(worst(three.mesh, QualityMeasure::MaxAngle) <= 140.0, qPrintable(QString::number(worst(three.mesh, QualityMeasure::MaxAngle))));
+    QVERIFY2(worst(three.mesh, QualityMeasure::MinAngle) >= 30.0,
+             qPrintable(QString::number(worst(three.mesh, QualityMeasure::MinAngle))));
+    QVERIFY2(worst(three.mesh, QualityMeasure::MaxAngle) <= 140.0,
+             qPrintable(QString::number(worst(three.mesh, QualityMeasure::MaxAngle))));
     QVERIFY2(worst(three.mesh) >= 0.3, qPrintable(QString::number(worst(three.mesh))));
     QVERIFY(worst_relative(three.mesh, all.target) >= 1.0);
     QVERIFY(!std::isnan(three.history.back().relative));

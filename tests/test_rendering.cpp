@@ -65,7 +65,8 @@ void compare_with_baseline(const std::string& name, const std::function<void(vtk
   writer->Write();
   if (!std::filesystem::exists(baseline)) {
     std::filesystem::copy_file(actual, baseline);
-    QFAIL(qPrintable(QString("no baseline for %1: wrote %2; look at it and commit it").arg(QString::fromStdString(name), QString::fromStdString(baseline))));
+    QFAIL(qPrintable(QString("no baseline for %1: wrote %2; look at it and commit it")
+                         .arg(QString::fromStdString(name), QString::fromStdString(baseline))));
   }
   vtkNew<vtkPNGReader> reader;
   reader->SetFileName(baseline.c_str());
@@ -75,11 +76,15 @@ void compare_with_baseline(const std::string& name, const std::function<void(vtk
   diff->SetImageConnection(reader->GetOutputPort());
   diff->Update();
   const double error = diff->GetThresholdedError();
-  QVERIFY2(error <= 15.0, qPrintable(QString("%1 differs from its baseline by %2 (the render is %3)").arg(QString::fromStdString(name)).arg(error).arg(QString::fromStdString(actual))));
+  QVERIFY2(error <= 15.0, qPrintable(QString("%1 differs from its baseline by %2 (the render is %3)")
+                                         .arg(QString::fromStdString(name))
+                                         .arg(error)
+                                         .arg(QString::fromStdString(actual))));
 }
 
 std::shared_ptr<const Mesh> box() {
-  static auto mesh = std::make_shared<const Mesh>(io::read_mesh(std::string(AMESH_SOURCE_DIR) + "/resources/samples/box-bad-cells.mesh"));
+  static auto mesh = std::make_shared<const Mesh>(
+      io::read_mesh(std::string(AMESH_SOURCE_DIR) + "/resources/samples/box-bad-cells.mesh"));
   return mesh;
 }
 
@@ -100,7 +105,8 @@ class TestRendering : public QObject {
  private slots:
   void box_solid() {
     views::MeshLayer layer(box());
-    compare_with_baseline("box-solid", [&](vtkRenderer* r) { layer.add_to(r); }, false);
+    compare_with_baseline(
+        "box-solid", [&](vtkRenderer* r) { layer.add_to(r); }, false);
   }
 
   void box_quality() {
@@ -108,7 +114,8 @@ class TestRendering : public QObject {
     const auto q = cell_quality(*box(), QualityMeasure::Shape);
     layer.set_quality(q, 0.0, 1.0, "shape", true);
     layer.set_colouring(views::Colouring::Quality);
-    compare_with_baseline("box-quality", [&](vtkRenderer* r) { layer.add_to(r); }, false);
+    compare_with_baseline(
+        "box-quality", [&](vtkRenderer* r) { layer.add_to(r); }, false);
   }
 
   void box_class_with_sliver_highlight_and_clip() {
@@ -118,19 +125,22 @@ class TestRendering : public QObject {
     layer.set_colouring(views::Colouring::Class);
     layer.set_clip(true, 0, 0.5);
     layer.set_highlight(filter_cells(c, {CellClass::Sliver}, 60.0));
-    compare_with_baseline("box-class-clip-slivers", [&](vtkRenderer* r) { layer.add_to(r); }, false);
+    compare_with_baseline(
+        "box-class-clip-slivers", [&](vtkRenderer* r) { layer.add_to(r); }, false);
   }
 
   void box_regions() {
     views::MeshLayer layer(box());
     layer.set_colouring(views::Colouring::Region);
-    compare_with_baseline("box-region", [&](vtkRenderer* r) { layer.add_to(r); }, false);
+    compare_with_baseline(
+        "box-region", [&](vtkRenderer* r) { layer.add_to(r); }, false);
   }
 
   void image_mesh_colours() {
     views::MeshLayer layer(shapes_mesh());
     layer.set_colouring(views::Colouring::ImageColour);
-    compare_with_baseline("shapes-image-colour", [&](vtkRenderer* r) { layer.add_to(r); }, true);
+    compare_with_baseline(
+        "shapes-image-colour", [&](vtkRenderer* r) { layer.add_to(r); }, true);
   }
 };
 

@@ -45,7 +45,6 @@ using amesh::app::ItemKind;
 using amesh::app::MainWindow;
 using namespace amesh::test;
 
-
 class TestStudio : public QObject {
   Q_OBJECT
  private slots:
@@ -65,7 +64,8 @@ class TestStudio : public QObject {
     QCOMPARE(panel->threshold_spin()->value(), 8.0);
     QCOMPARE(w->document()->items()[0].params.threshold_percent, 8.0);
     QProcess cli;
-    cli.start(AMESH_BINARY, {"image", picture, "-o", QString::fromStdString(dir.file("cli.vtu")), "--threshold", "8", "--json"});
+    cli.start(AMESH_BINARY,
+              {"image", picture, "-o", QString::fromStdString(dir.file("cli.vtu")), "--threshold", "8", "--json"});
     QVERIFY(cli.waitForFinished(60000));
     QCOMPARE(cli.exitCode(), 0);
     const QJsonObject report = QJsonDocument::fromJson(cli.readAllStandardOutput()).object();
@@ -73,7 +73,8 @@ class TestStudio : public QObject {
     QVERIFY(expected > 0);
     // The overlay follows after the queued events (only the latest value is computed).
     QTRY_COMPARE(panel->important_count(), expected);
-    QVERIFY(panel->important_label()->text().contains(QLocale(QLocale::English).toString(static_cast<qulonglong>(expected))));
+    QVERIFY(panel->important_label()->text().contains(
+        QLocale(QLocale::English).toString(static_cast<qulonglong>(expected))));
     QTRY_COMPARE(w->scene()->overlay_count(), panel->thinned_count());
     QVERIFY(w->scene()->overlay_drawn());
     // The slider drag is one undo step.
@@ -167,7 +168,8 @@ class TestStudio : public QObject {
     QTRY_VERIFY_WITH_TIMEOUT(panel->preview_report() && panel->preview_report()->quality_insertion, 30000);
     QVERIFY(panel->preview_report()->vertices <= bounded.vertices);
     QVERIFY(panel->preview_report()->min_angle >= 20.0 - 1e-9);
-    QCOMPARE(panel->preview_report()->fidelity.psnr_db, image::mesh_image(pipeline.image(), bounded).report.fidelity.psnr_db);
+    QCOMPARE(panel->preview_report()->fidelity.psnr_db,
+             image::mesh_image(pipeline.image(), bounded).report.fidelity.psnr_db);
     // The overlay's dots are the preview's vertices (moved off the pixels, Steiner points too).
     QTRY_COMPARE(w->scene()->overlay_count(), panel->preview_report()->vertices);
   }
@@ -194,7 +196,10 @@ class TestStudio : public QObject {
     const QString out = QString::fromStdString(dir.file("exported.vtu"));
     QString filter;
     for (const auto& f : io::mesh_formats())
-      if (f.format == io::MeshFormat::Vtu) filter = QStringLiteral("%1 (*%2)").arg(QString::fromUtf8(f.description.data(), static_cast<int>(f.description.size())), QString(f.extension.data()));
+      if (f.format == io::MeshFormat::Vtu)
+        filter = QStringLiteral("%1 (*%2)")
+                     .arg(QString::fromUtf8(f.description.data(), static_cast<int>(f.description.size())),
+                          QString(f.extension.data()));
     answer_file_dialog(out, filter);
     w->action("export_mesh")->trigger();
     QTest::qWait(200);
@@ -231,15 +236,18 @@ class TestStudio : public QObject {
       QVERIFY(bin >= 8 && bin <= 12);
     }
     QCOMPARE(hist->selected(), (std::set<int>{8, 9, 10, 11, 12}));
-    QCOMPARE(w->scene()->mesh_layer(w->document()->items()[0].id)->highlight().size(), static_cast<std::size_t>(expected));
+    QCOMPARE(w->scene()->mesh_layer(w->document()->items()[0].id)->highlight().size(),
+             static_cast<std::size_t>(expected));
     // A class bar: that class, at the panel's minimum degree.
     const Classification classes = classify_cells(mesh);
     const auto order = classes_for_dimension(3);
     const int sliver = static_cast<int>(std::find(order.begin(), order.end(), CellClass::Sliver) - order.begin());
     click_chart(w->class_chart(), sliver);
-    QCOMPARE(w->quality_panel()->highlighted(), filter_cells(classes, {CellClass::Sliver}, w->quality_panel()->min_degree_spin()->value()));
+    QCOMPARE(w->quality_panel()->highlighted(),
+             filter_cells(classes, {CellClass::Sliver}, w->quality_panel()->min_degree_spin()->value()));
     const auto counts = class_counts(classes);
-    for (std::size_t k = 0; k < counts.size(); ++k) QCOMPARE(w->class_chart()->series_data()[0].values[k], static_cast<double>(counts[k].count));
+    for (std::size_t k = 0; k < counts.size(); ++k)
+      QCOMPARE(w->class_chart()->series_data()[0].values[k], static_cast<double>(counts[k].count));
     // Picking a cell in the middle of the view selects it and its histogram bar.
     w->scene()->reset_camera();
     QTest::qWait(100);
@@ -249,8 +257,10 @@ class TestStudio : public QObject {
     QTest::qWait(100);
     QCOMPARE(w->quality_panel()->highlighted().size(), std::size_t{1});
     const Index picked = w->quality_panel()->highlighted()[0];
-    QCOMPARE(hist->selected(), (std::set<int>{static_cast<int>(core.histogram.bin_of(shape[static_cast<std::size_t>(picked)]))}));
-    QVERIFY(w->quality_panel()->describe(w->document()->items()[0].id, picked).contains(QString("cell %1").arg(picked)));
+    QCOMPARE(hist->selected(),
+             (std::set<int>{static_cast<int>(core.histogram.bin_of(shape[static_cast<std::size_t>(picked)]))}));
+    QVERIFY(
+        w->quality_panel()->describe(w->document()->items()[0].id, picked).contains(QString("cell %1").arg(picked)));
     // Go to worst cell selects the worst cell.
     QTest::mouseClick(w->quality_panel()->worst_button(), Qt::LeftButton);
     QCOMPARE(w->quality_panel()->highlighted(), std::vector<Index>{static_cast<Index>(core.worst_cell)});
@@ -363,7 +373,8 @@ class TestStudio : public QObject {
       box->accept();
     });
     w->action("about")->trigger();
-    for (const char* name : {"Qt 6", "VTK 9", "CGAL 5", "TetGen 1.5", "OpenImageIO 2"}) QVERIFY2(about.contains(name), qPrintable(about));
+    for (const char* name : {"Qt 6", "VTK 9", "CGAL 5", "TetGen 1.5", "OpenImageIO 2"})
+      QVERIFY2(about.contains(name), qPrintable(about));
     // A screenshot is written.
     test::TempDir dir;
     QVERIFY(w->save_screenshot(QString::fromStdString(dir.file("shot.png"))));

@@ -62,7 +62,8 @@ const QString kSquare = QString(AMESH_SOURCE_DIR) + "/resources/samples/square-b
 void select_items(MainWindow& w, std::initializer_list<ItemId> ids) {
   auto* selection = w.tree()->selectionModel();
   selection->clearSelection();
-  for (ItemId id : ids) selection->select(w.document()->index_of(id), QItemSelectionModel::Select | QItemSelectionModel::Rows);
+  for (ItemId id : ids)
+    selection->select(w.document()->index_of(id), QItemSelectionModel::Select | QItemSelectionModel::Rows);
 }
 
 ItemId open_and_wait(MainWindow& w, const QString& path) {
@@ -157,7 +158,8 @@ class TestStudioFlow : public QObject {
     w->document()->setData(w->document()->index_of(image), Qt::Unchecked, Qt::CheckStateRole);
     QVERIFY(!w->scene()->overlay_drawn());
     QVERIFY(!w->scene()->drawn(mesh));
-    QVERIFY(!w->scene()->mesh_layer(mesh)->pick(w->viewport()->renderer(), w->viewport()->width() / 2, w->viewport()->height() / 2));
+    QVERIFY(!w->scene()->mesh_layer(mesh)->pick(w->viewport()->renderer(), w->viewport()->width() / 2,
+                                                w->viewport()->height() / 2));
     w->action("undo")->trigger();
     QVERIFY(w->scene()->overlay_drawn());
     QVERIFY(w->scene()->drawn(mesh));
@@ -184,7 +186,8 @@ class TestStudioFlow : public QObject {
     std::size_t expected = 0;
     for (std::size_t c = 0; c < m.cell_count(); ++c) {
       bool kept = false;
-      for (int i = 0; i < 4; ++i) kept = kept || m.points[3 * static_cast<std::size_t>(m.cells[4 * c + static_cast<std::size_t>(i)])] <= plane;
+      for (int i = 0; i < 4; ++i)
+        kept = kept || m.points[3 * static_cast<std::size_t>(m.cells[4 * c + static_cast<std::size_t>(i)])] <= plane;
       expected += kept;
     }
     QCOMPARE(clipped, expected);
@@ -287,7 +290,8 @@ class TestStudioFlow : public QObject {
     QVERIFY(open_and_wait(*w, kBox));
     QVERIFY(!fractions.empty());
     QVERIFY(std::is_sorted(fractions.begin(), fractions.end()));
-    QVERIFY2(stages.join('|').contains("reading") && stages.join('|').contains("evaluating"), qPrintable(stages.join('|')));
+    QVERIFY2(stages.join('|').contains("reading") && stages.join('|').contains("evaluating"),
+             qPrintable(stages.join('|')));
     QVERIFY(fractions.back() > 0.9);
     QVERIFY(!w->progress_bar()->isVisible());
     // A job that polls its progress object stops at Cancel, and its result is not applied.
@@ -306,9 +310,10 @@ class TestStudioFlow : public QObject {
     QVERIFY(!applied);
     // Intermediate results reach the GUI thread while the job runs.
     QStringList labels;
-    connect(w->jobs(), &app::JobRunner::intermediate, w.get(), [&labels](const QString& label, std::shared_ptr<const Mesh> mesh) {
-      if (mesh && mesh->cell_count() == 1) labels << label;
-    });
+    connect(w->jobs(), &app::JobRunner::intermediate, w.get(),
+            [&labels](const QString& label, std::shared_ptr<const Mesh> mesh) {
+              if (mesh && mesh->cell_count() == 1) labels << label;
+            });
     w->jobs()->start("passes", [](Progress& p) -> app::JobRunner::Apply {
       for (int pass = 1; pass <= 3; ++pass) {
         p.publish("pass " + std::to_string(pass), std::make_shared<const Mesh>(test::regular_tetrahedron()));
@@ -331,7 +336,8 @@ class TestStudioFlow : public QObject {
     QCOMPARE(w->document()->find(box)->mesh, mesh);  // the same mesh
     QCOMPARE(w->scene()->mesh_layer(box)->cell_centre(0)[0], cell_barycentre(*mesh, 0)[0] + 2);
     // Rotation about the centre keeps the centre.
-    w->operations()->set_transform(box, Transform::rotation(90, {0, 0, 1}, {0.5 + 2, 0.5, 0.5}) * Transform::translation(2, 0, 0));
+    w->operations()->set_transform(
+        box, Transform::rotation(90, {0, 0, 1}, {0.5 + 2, 0.5, 0.5}) * Transform::translation(2, 0, 0));
     const auto turned = w->scene()->mesh_layer(box)->world_bounds();
     QVERIFY(std::abs((turned[0] + turned[1]) / 2 - (after[0] + after[1]) / 2) < 1e-9);
     w->action("undo")->trigger();
@@ -381,7 +387,10 @@ class TestStudioFlow : public QObject {
     w->select_item(square);
     QString vtu_filter;
     for (const auto& f : io::mesh_formats())
-      if (f.format == io::MeshFormat::Vtu) vtu_filter = QStringLiteral("%1 (*%2)").arg(QString::fromUtf8(f.description.data(), int(f.description.size())), QString(f.extension.data()));
+      if (f.format == io::MeshFormat::Vtu)
+        vtu_filter =
+            QStringLiteral("%1 (*%2)")
+                .arg(QString::fromUtf8(f.description.data(), int(f.description.size())), QString(f.extension.data()));
     const QString out = QString::fromStdString(dir.file("out.msh"));
     answer_file_dialog(out, vtu_filter);
     w->action("export_mesh")->trigger();
@@ -431,7 +440,8 @@ class TestStudioFlow : public QObject {
     QVERIFY(asked);
     QVERIFY(w->isVisible());
     // Once exported, nothing is lost.
-    w->operations()->export_mesh(w->document()->items()[1].id, {QString::fromStdString(dir.file("hull.off")), io::MeshFormat::Off});
+    w->operations()->export_mesh(w->document()->items()[1].id,
+                                 {QString::fromStdString(dir.file("hull.off")), io::MeshFormat::Off});
     QVERIFY(w->operations()->unsaved_items().empty());
     QVERIFY(w->close());
   }
@@ -540,7 +550,8 @@ class TestStudioFlow : public QObject {
     // Hidden removed cells: A is drawn as the collision-free mesh.
     panel->set_hide_removed(true);
     QVERIFY(w->scene()->collision_free_layer());
-    QCOMPARE(w->scene()->collision_free_layer()->mesh().cell_count(), w->document()->find(a)->mesh->cell_count() - panel->counts()[7]);
+    QCOMPARE(w->scene()->collision_free_layer()->mesh().cell_count(),
+             w->document()->find(a)->mesh->cell_count() - panel->counts()[7]);
     panel->set_hide_removed(false);
     // Create the collision-free mesh: one undo step, a child of A, without the tagged cells.
     QTest::mouseClick(panel->create_button(), Qt::LeftButton);
@@ -624,7 +635,8 @@ class TestStudioFlow : public QObject {
     const QRectF plot = panel->history_chart()->chart()->plotArea();
     const int k = 1;
     const double x = plot.left() + plot.width() * k / (panel->history().size() - 1);
-    QTest::mouseClick(panel->history_chart()->viewport(), Qt::LeftButton, {}, panel->history_chart()->mapFromScene(QPointF(x, plot.center().y())));
+    QTest::mouseClick(panel->history_chart()->viewport(), Qt::LeftButton, {},
+                      panel->history_chart()->mapFromScene(QPointF(x, plot.center().y())));
     QCOMPARE(panel->shown_iteration(), 1);
     QVERIFY(w->scene()->stand_in_layer());
     QCOMPARE(&w->scene()->stand_in_layer()->mesh(), panel->iteration_mesh(1).get());
@@ -651,7 +663,8 @@ class TestStudioFlow : public QObject {
     QTest::mouseClick(panel->stop_button(), Qt::LeftButton);
     QVERIFY(wait_idle(*w));
 #if defined(__SANITIZE_ADDRESS__)
-    QVERIFY2(timer.elapsed() < 4000, qPrintable(QString::number(timer.elapsed())));  // the sanitizers are several times slower
+    QVERIFY2(timer.elapsed() < 4000,
+             qPrintable(QString::number(timer.elapsed())));  // the sanitizers are several times slower
 #else
     QVERIFY2(timer.elapsed() < 1500, qPrintable(QString::number(timer.elapsed())));
 #endif
@@ -688,7 +701,8 @@ class TestStudioFlow : public QObject {
     QVERIFY(wait_idle(*w));
     const app::Item& made = w->document()->items().back();
     QCOMPARE(made.parent, square);
-    QVERIFY(quality_summary(cell_quality(*made.mesh, QualityMeasure::MinAngle), QualityMeasure::MinAngle).worst >= 30.0);
+    QVERIFY(quality_summary(cell_quality(*made.mesh, QualityMeasure::MinAngle), QualityMeasure::MinAngle).worst >=
+            30.0);
     const refine::RefineResult cli = refine::refine(*w->document()->find(square)->mesh, panel->params());
     QVERIFY(cli.strategy_used == refine::Strategy::Combined);
     QCOMPARE(cli.mesh.points, made.mesh->points);
@@ -712,7 +726,8 @@ class TestStudioFlow : public QObject {
     QTest::mouseClick(panel->run_button(), Qt::LeftButton);
     QVERIFY(wait_idle(*w));
     const Mesh& input = *w->document()->find(square)->mesh;
-    QCOMPARE(panel->history()[0].worst, quality_summary(cell_quality(input, QualityMeasure::MinAngle), QualityMeasure::MinAngle).worst);
+    QCOMPARE(panel->history()[0].worst,
+             quality_summary(cell_quality(input, QualityMeasure::MinAngle), QualityMeasure::MinAngle).worst);
     QVERIFY(panel->history().size() > 1);
     const refine::RefineResult keep = refine::refine(input, panel->params());
     QCOMPARE(panel->history().back().worst, keep.history.back().worst);
@@ -725,7 +740,8 @@ class TestStudioFlow : public QObject {
     QTRY_COMPARE(panel->history().size(), std::size_t{1});
     QVERIFY(panel->status()->text().isEmpty());
     const std::vector<double> angles = cell_quality(input, QualityMeasure::MinAngle);
-    QCOMPARE(panel->history()[0].below, static_cast<std::size_t>(std::count_if(angles.begin(), angles.end(), [](double a) { return a < 5.0; })));
+    QCOMPARE(panel->history()[0].below,
+             static_cast<std::size_t>(std::count_if(angles.begin(), angles.end(), [](double a) { return a < 5.0; })));
   }
 
   void refinement_panel_takes_further_bounds() {
@@ -768,7 +784,8 @@ class TestStudioFlow : public QObject {
     QCOMPARE(panel->also_threshold(0)->maximum(), 179.9);
     QCOMPARE(panel->also_threshold(1)->maximum(), 1.0);
     // A measure chosen in a row brings its default bound.
-    panel->also_measure(1)->setCurrentIndex(panel->also_measure(1)->findData(static_cast<int>(QualityMeasure::RadiusEdgeRatio)));
+    panel->also_measure(1)->setCurrentIndex(
+        panel->also_measure(1)->findData(static_cast<int>(QualityMeasure::RadiusEdgeRatio)));
     QCOMPARE(panel->also_threshold(1)->value(), 2.0);
     panel->also_measure(1)->setCurrentIndex(panel->also_measure(1)->findData(static_cast<int>(QualityMeasure::Shape)));
     refine::RefineParams params = panel->params();
@@ -824,7 +841,8 @@ class TestStudioFlow : public QObject {
     combo->setFocus();
     QTRY_VERIFY(combo->hasFocus());
     const QPointF at(combo->width() / 2.0, combo->height() / 2.0);
-    QWheelEvent wheel(at, combo->mapToGlobal(at), QPoint(), QPoint(0, 120), Qt::NoButton, Qt::NoModifier, Qt::NoScrollPhase, false);
+    QWheelEvent wheel(at, combo->mapToGlobal(at), QPoint(), QPoint(0, 120), Qt::NoButton, Qt::NoModifier,
+                      Qt::NoScrollPhase, false);
     QApplication::sendEvent(combo, &wheel);
     QCOMPARE(combo->currentIndex(), 2);
   }

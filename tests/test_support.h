@@ -38,7 +38,8 @@ inline Mesh equilateral_triangle(double scale = 1.0) {
 class TempDir {
  public:
   TempDir() {
-    path_ = std::filesystem::temp_directory_path() / ("amesh-test-" + std::to_string(::getpid()) + "-" + std::to_string(counter()++));
+    path_ = std::filesystem::temp_directory_path() /
+            ("amesh-test-" + std::to_string(::getpid()) + "-" + std::to_string(counter()++));
     std::filesystem::create_directories(path_);
   }
   ~TempDir() {
@@ -57,8 +58,8 @@ class TempDir {
 
 }  // namespace amesh::test
 
-#define AMESH_REQUIRE_SHARED_DATA()                                                                   \
-  do {                                                                                                \
-    if (!amesh::test::have_shared_data())                                                             \
+#define AMESH_REQUIRE_SHARED_DATA()                                                                         \
+  do {                                                                                                      \
+    if (!amesh::test::have_shared_data())                                                                   \
       QSKIP(("shared test data not found at " + amesh::test::shared_data() + " (../shared/data)").c_str()); \
   } while (0)

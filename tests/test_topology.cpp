@@ -30,7 +30,8 @@ bool boundary_of_boundary_vanishes(const Mesh& m) {
   const auto k = static_cast<std::size_t>(faces.cell_dimension);  // vertices per ridge
   std::map<std::vector<Index>, int> sum;
   for (std::size_t r = 0; r < ridges.size() / k; ++r) {
-    std::vector<Index> v(ridges.begin() + static_cast<std::ptrdiff_t>(r * k), ridges.begin() + static_cast<std::ptrdiff_t>((r + 1) * k));
+    std::vector<Index> v(ridges.begin() + static_cast<std::ptrdiff_t>(r * k),
+                         ridges.begin() + static_cast<std::ptrdiff_t>((r + 1) * k));
     // Orientation sign of the permutation that sorts v.
     int sign = 1;
     for (std::size_t i = 0; i < v.size(); ++i)
@@ -60,13 +61,16 @@ class TestTopology : public QObject {
     const Mesh h = hull(tet);
     QCOMPARE(h.cell_count(), std::size_t{4});
     const double* c = tet.points.data();
-    const double centre[3] = {(c[0] + c[3] + c[6] + c[9]) / 4, (c[1] + c[4] + c[7] + c[10]) / 4, (c[2] + c[5] + c[8] + c[11]) / 4};
+    const double centre[3] = {(c[0] + c[3] + c[6] + c[9]) / 4, (c[1] + c[4] + c[7] + c[10]) / 4,
+                              (c[2] + c[5] + c[8] + c[11]) / 4};
     for (std::size_t f = 0; f < 4; ++f) {
       // The normal (b-a)x(c-a) of an outward face points away from the centre, so the centre
       // lies on its negative side: orient3d(a, b, c, centre) < 0.
       double pts[12];
       for (int i = 0; i < 3; ++i)
-        for (int x = 0; x < 3; ++x) pts[i * 3 + x] = h.points[static_cast<std::size_t>(h.cells[f * 3 + static_cast<std::size_t>(i)]) * 3 + static_cast<std::size_t>(x)];
+        for (int x = 0; x < 3; ++x)
+          pts[i * 3 + x] = h.points[static_cast<std::size_t>(h.cells[f * 3 + static_cast<std::size_t>(i)]) * 3 +
+                                    static_cast<std::size_t>(x)];
       for (int x = 0; x < 3; ++x) pts[9 + x] = centre[x];
       QCOMPARE(orientation(pts, 3), -1);
     }
@@ -132,12 +136,15 @@ class TestTopology : public QObject {
           continue;
         }
         bool back = false;
-        for (int j = 0; j < 4; ++j) back = back || n[static_cast<std::size_t>(o) * 4 + static_cast<std::size_t>(j)] == static_cast<Index>(c);
+        for (int j = 0; j < 4; ++j)
+          back = back || n[static_cast<std::size_t>(o) * 4 + static_cast<std::size_t>(j)] == static_cast<Index>(c);
         QVERIFY(back);
         // Neighbours across face i share exactly the three vertices other than vertex i.
         int shared = 0;
         for (int a = 0; a < 4; ++a)
-          for (int b = 0; b < 4; ++b) shared += m.cells[c * 4 + static_cast<std::size_t>(a)] == m.cells[static_cast<std::size_t>(o) * 4 + static_cast<std::size_t>(b)];
+          for (int b = 0; b < 4; ++b)
+            shared += m.cells[c * 4 + static_cast<std::size_t>(a)] ==
+                      m.cells[static_cast<std::size_t>(o) * 4 + static_cast<std::size_t>(b)];
         QCOMPARE(shared, 3);
       }
     }
@@ -186,7 +193,8 @@ class TestTopology : public QObject {
     for (std::size_t v = 0; v < m.vertex_count(); ++v)
       for (auto k = vc.offsets[v]; k < vc.offsets[v + 1]; ++k) {
         const auto c = static_cast<std::size_t>(vc.cells[static_cast<std::size_t>(k)]);
-        QVERIFY(std::count(m.cells.begin() + static_cast<std::ptrdiff_t>(3 * c), m.cells.begin() + static_cast<std::ptrdiff_t>(3 * c + 3), static_cast<Index>(v)) == 1);
+        QVERIFY(std::count(m.cells.begin() + static_cast<std::ptrdiff_t>(3 * c),
+                           m.cells.begin() + static_cast<std::ptrdiff_t>(3 * c + 3), static_cast<Index>(v)) == 1);
       }
   }
 

@@ -54,7 +54,8 @@ void BarChart::set_data(const QString& title, const QStringList& categories, con
     auto* stacked = new QStackedBarSeries;
     for (int k = 0; k < categories.size(); ++k) {
       auto* set = new QBarSet(categories[k]);
-      for (int j = 0; j < categories.size(); ++j) *set << (j == k ? series[0].values[static_cast<std::size_t>(k)] : 0.0);
+      for (int j = 0; j < categories.size(); ++j)
+        *set << (j == k ? series[0].values[static_cast<std::size_t>(k)] : 0.0);
       set->setColor(category_colours[static_cast<std::size_t>(k)]);
       set->setBorderColor(category_colours[static_cast<std::size_t>(k)].darker(130));
       set->setSelectedColor(QColor(255, 90, 10));
@@ -110,7 +111,8 @@ void BarChart::set_selected(const std::set<int>& bars) {
 void BarChart::apply_selection() {
   for (std::size_t s = 0; s < sets_.size(); ++s) {
     QBarSet* set = sets_[s];
-    for (int k = 0; k < categories_.size(); ++k) set->setBarSelected(k, selected_.count(k) > 0 && (!per_category_ || static_cast<int>(s) == k));
+    for (int k = 0; k < categories_.size(); ++k)
+      set->setBarSelected(k, selected_.count(k) > 0 && (!per_category_ || static_cast<int>(s) == k));
   }
 }
 
@@ -121,7 +123,8 @@ int BarChart::category_at(const QPointF& position) const {
   const QPointF in_chart = chart()->mapFromScene(scene);
   if (!area.contains(QPointF(in_chart.x(), area.center().y()))) return -1;
   const double fraction = (in_chart.x() - area.left()) / area.width();
-  return std::clamp(static_cast<int>(std::floor(fraction * categories_.size())), 0, static_cast<int>(categories_.size()) - 1);
+  return std::clamp(static_cast<int>(std::floor(fraction * categories_.size())), 0,
+                    static_cast<int>(categories_.size()) - 1);
 }
 
 void BarChart::mousePressEvent(QMouseEvent* event) {
@@ -170,7 +173,8 @@ QString BarChart::csv() const {
   s << '\n';
   for (int k = 0; k < categories_.size(); ++k) {
     if (histogram) {
-      s << QString::number(edges_[static_cast<std::size_t>(k)], 'g', 10) << ',' << QString::number(edges_[static_cast<std::size_t>(k) + 1], 'g', 10);
+      s << QString::number(edges_[static_cast<std::size_t>(k)], 'g', 10) << ','
+        << QString::number(edges_[static_cast<std::size_t>(k) + 1], 'g', 10);
     } else {
       s << categories_[k];
     }

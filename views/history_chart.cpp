@@ -37,7 +37,9 @@ HistoryChart::HistoryChart(QWidget* parent) : QChartView(parent) {
   QPen target_pen(QColor(200, 40, 40));
   target_pen.setStyle(Qt::DotLine);
   threshold_line_->setPen(target_pen);
-  for (QAbstractSeries* s : std::initializer_list<QAbstractSeries*>{worst_line_, worst_points_, missing_line_, marker_, threshold_line_}) c->addSeries(s);
+  for (QAbstractSeries* s :
+       std::initializer_list<QAbstractSeries*>{worst_line_, worst_points_, missing_line_, marker_, threshold_line_})
+    c->addSeries(s);
   x_ = new QValueAxis;
   x_->setTitleText("iteration");
   x_->setLabelFormat("%d");
@@ -52,7 +54,8 @@ HistoryChart::HistoryChart(QWidget* parent) : QChartView(parent) {
   c->addAxis(x_, Qt::AlignBottom);
   c->addAxis(y_worst_, Qt::AlignLeft);
   c->addAxis(y_missing_, Qt::AlignRight);
-  for (QAbstractSeries* s : std::initializer_list<QAbstractSeries*>{worst_line_, worst_points_, marker_, threshold_line_}) {
+  for (QAbstractSeries* s :
+       std::initializer_list<QAbstractSeries*>{worst_line_, worst_points_, marker_, threshold_line_}) {
     s->attachAxis(x_);
     s->attachAxis(y_worst_);
   }
@@ -66,8 +69,8 @@ HistoryChart::HistoryChart(QWidget* parent) : QChartView(parent) {
   set_history("quality", {}, {});
 }
 
-void HistoryChart::set_history(const QString& measure, const std::vector<double>& worst, const std::vector<double>& missing, double threshold,
-                               double floor, double ceiling) {
+void HistoryChart::set_history(const QString& measure, const std::vector<double>& worst,
+                               const std::vector<double>& missing, double threshold, double floor, double ceiling) {
   worst_ = worst;
   missing_ = missing;
   threshold_ = threshold;
@@ -103,7 +106,8 @@ void HistoryChart::set_history(const QString& measure, const std::vector<double>
   const double pad = hi > lo ? 0.08 * (hi - lo) : std::max(1e-3, 0.1 * std::abs(hi));
   y_worst_->setRange(std::max(floor, lo - pad), std::min(ceiling, hi + pad));
   y_worst_->applyNiceNumbers();
-  if (y_worst_->min() < floor || y_worst_->max() > ceiling) y_worst_->setRange(std::max(floor, y_worst_->min()), std::min(ceiling, y_worst_->max()));
+  if (y_worst_->min() < floor || y_worst_->max() > ceiling)
+    y_worst_->setRange(std::max(floor, y_worst_->min()), std::min(ceiling, y_worst_->max()));
   QList<QPointF> line;
   if (std::isfinite(threshold)) line = {QPointF(0, threshold), QPointF(n, threshold)};
   threshold_line_->replace(line);

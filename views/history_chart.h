@@ -25,8 +25,8 @@ class HistoryChart : public QChartView {
   // One value per iteration (iteration k at x = k); `measure` names the left axis. The target's
   // threshold (NaN: none) is drawn as a dashed line and kept in view; the axis stays within the
   // measure's range [floor, ceiling] (angles: 0..180).
-  void set_history(const QString& measure, const std::vector<double>& worst, const std::vector<double>& missing, double threshold = NAN,
-                   double floor = -HUGE_VAL, double ceiling = HUGE_VAL);
+  void set_history(const QString& measure, const std::vector<double>& worst, const std::vector<double>& missing,
+                   double threshold = NAN, double floor = -HUGE_VAL, double ceiling = HUGE_VAL);
   double threshold() const { return threshold_; }
   std::pair<double, double> worst_range() const;
   void set_marked(int iteration);  // -1: none

@@ -54,8 +54,10 @@ vtkSmartPointer<vtkUnsignedCharArray> rgba_array(const Attribute& a, const char*
   out->SetNumberOfTuples(static_cast<vtkIdType>(n));
   for (std::size_t i = 0; i < n; ++i) {
     for (int k = 0; k < 4; ++k) {
-      const double v = k < a.components ? a.values[i * static_cast<std::size_t>(a.components) + static_cast<std::size_t>(k)] : 255.0;
-      out->SetTypedComponent(static_cast<vtkIdType>(i), k, static_cast<unsigned char>(std::lround(std::clamp(v, 0.0, 255.0))));
+      const double v =
+          k < a.components ? a.values[i * static_cast<std::size_t>(a.components) + static_cast<std::size_t>(k)] : 255.0;
+      out->SetTypedComponent(static_cast<vtkIdType>(i), k,
+                             static_cast<unsigned char>(std::lround(std::clamp(v, 0.0, 255.0))));
     }
   }
   return out;
@@ -68,7 +70,8 @@ void style_legend(vtkScalarBarActor* legend) {
   legend->GetPositionCoordinate()->SetValue(0.86, 0.1);
   legend->SetWidth(0.13);
   legend->SetHeight(0.7);
-  for (vtkTextProperty* t : {legend->GetTitleTextProperty(), legend->GetLabelTextProperty(), legend->GetAnnotationTextProperty()}) {
+  for (vtkTextProperty* t :
+       {legend->GetTitleTextProperty(), legend->GetLabelTextProperty(), legend->GetAnnotationTextProperty()}) {
     t->SetColor(0.1, 0.1, 0.12);
     t->ShadowOff();
     t->ItalicOff();
@@ -113,27 +116,42 @@ vtkSmartPointer<vtkCellArray> one_vertex_per_point(vtkIdType n) {
 
 const char* colouring_label(Colouring c) {
   switch (c) {
-    case Colouring::Solid: return "solid";
-    case Colouring::Quality: return "quality";
-    case Colouring::Class: return "class";
-    case Colouring::ImageColour: return "image colour";
-    case Colouring::Region: return "region";
+    case Colouring::Solid:
+      return "solid";
+    case Colouring::Quality:
+      return "quality";
+    case Colouring::Class:
+      return "class";
+    case Colouring::ImageColour:
+      return "image colour";
+    case Colouring::Region:
+      return "region";
   }
   return "solid";
 }
 
 std::array<double, 3> class_colour(CellClass c) {
   switch (c) {
-    case CellClass::Round: return {0.55, 0.75, 0.55};
-    case CellClass::Dagger: return {0.90, 0.33, 0.20};
-    case CellClass::Blade: return {0.58, 0.40, 0.74};
-    case CellClass::Wedge: return {0.95, 0.65, 0.15};
-    case CellClass::Slat: return {0.55, 0.35, 0.25};
-    case CellClass::Needle: return {0.85, 0.20, 0.45};
-    case CellClass::Spindle: return {0.25, 0.60, 0.80};
-    case CellClass::Spade: return {0.15, 0.45, 0.45};
-    case CellClass::Cap: return {0.95, 0.85, 0.25};
-    case CellClass::Sliver: return {0.80, 0.10, 0.10};
+    case CellClass::Round:
+      return {0.55, 0.75, 0.55};
+    case CellClass::Dagger:
+      return {0.90, 0.33, 0.20};
+    case CellClass::Blade:
+      return {0.58, 0.40, 0.74};
+    case CellClass::Wedge:
+      return {0.95, 0.65, 0.15};
+    case CellClass::Slat:
+      return {0.55, 0.35, 0.25};
+    case CellClass::Needle:
+      return {0.85, 0.20, 0.45};
+    case CellClass::Spindle:
+      return {0.25, 0.60, 0.80};
+    case CellClass::Spade:
+      return {0.15, 0.45, 0.45};
+    case CellClass::Cap:
+      return {0.95, 0.85, 0.25};
+    case CellClass::Sliver:
+      return {0.80, 0.10, 0.10};
   }
   return {0.5, 0.5, 0.5};
 }
@@ -165,7 +183,8 @@ MeshLayer::MeshLayer(std::shared_ptr<const Mesh> mesh, std::shared_ptr<const std
   {
     auto* ids_of_faces = vtkIdTypeArray::SafeDownCast(boundary_->GetCellData()->GetArray("mesh_cell"));
     boundary_source_->SetNumberOfIds(ids_of_faces->GetNumberOfTuples());
-    for (vtkIdType f = 0; f < ids_of_faces->GetNumberOfTuples(); ++f) boundary_source_->SetId(f, ids_of_faces->GetValue(f));
+    for (vtkIdType f = 0; f < ids_of_faces->GetNumberOfTuples(); ++f)
+      boundary_source_->SetId(f, ids_of_faces->GetValue(f));
   }
   boundary_->GetPointData()->ShallowCopy(holder_->GetPointData());
   for (int a = 0; a < holder_->GetCellData()->GetNumberOfArrays(); ++a) {
@@ -177,7 +196,8 @@ MeshLayer::MeshLayer(std::shared_ptr<const Mesh> mesh, std::shared_ptr<const std
   mapper_->SetResolveCoincidentTopologyToPolygonOffset();
   // A surface of a volume mesh (its hull, its interfaces) coincides with the volume's boundary
   // faces: drawn a little nearer, it wins the depth test instead of flickering against them.
-  if (mesh_->cell_dimension == mesh_->dimension - 1 && mesh_->cell_dimension >= 2) mapper_->SetRelativeCoincidentTopologyPolygonOffsetParameters(-1.0, -2.0);
+  if (mesh_->cell_dimension == mesh_->dimension - 1 && mesh_->cell_dimension >= 2)
+    mapper_->SetRelativeCoincidentTopologyPolygonOffsetParameters(-1.0, -2.0);
   actor_ = vtkSmartPointer<vtkActor>::New();
   actor_->SetMapper(mapper_);
   actor_->GetProperty()->SetColor(kSolidColour[0], kSolidColour[1], kSolidColour[2]);
@@ -246,14 +266,16 @@ void MeshLayer::remove_from(vtkRenderer* renderer) {
 }
 
 void MeshLayer::set_visible(bool visible) {
-  if (visible == visible_ && actor_->GetVisibility() == (visible ? 1 : 0)) return;  // Scene::sync calls this on every change
+  if (visible == visible_ && actor_->GetVisibility() == (visible ? 1 : 0))
+    return;  // Scene::sync calls this on every change
   visible_ = visible;
   actor_->SetVisibility(visible);
   highlight_actor_->SetVisibility(visible && drawn_highlight_ > 0);
   rebuild_colouring();
 }
 
-void MeshLayer::set_quality(const std::vector<double>& values, double lower, double upper, const std::string& title, bool low_is_bad) {
+void MeshLayer::set_quality(const std::vector<double>& values, double lower, double upper, const std::string& title,
+                            bool low_is_bad) {
   vtkNew<vtkDoubleArray> q;
   q->SetName("quality");
   q->SetNumberOfTuples(static_cast<vtkIdType>(values.size()));
@@ -289,7 +311,8 @@ void MeshLayer::set_classes(const Classification& classification) {
   vtkNew<vtkIntArray> c;
   c->SetName("class");
   c->SetNumberOfTuples(static_cast<vtkIdType>(classification.classes.size()));
-  for (std::size_t i = 0; i < classification.classes.size(); ++i) c->SetValue(static_cast<vtkIdType>(i), static_cast<int>(classification.classes[i]));
+  for (std::size_t i = 0; i < classification.classes.size(); ++i)
+    c->SetValue(static_cast<vtkIdType>(i), static_cast<int>(classification.classes[i]));
   holder_->GetCellData()->RemoveArray("class");
   holder_->GetCellData()->AddArray(c);
   if (grid_) {
@@ -352,7 +375,8 @@ void MeshLayer::rebuild_colouring() {
       break;
     case Colouring::ImageColour:
       mapper_->ScalarVisibilityOn();
-      mapper_->SetScalarMode(holder_->GetPointData()->HasArray("color_rgba") ? VTK_SCALAR_MODE_USE_POINT_FIELD_DATA : VTK_SCALAR_MODE_USE_CELL_FIELD_DATA);
+      mapper_->SetScalarMode(holder_->GetPointData()->HasArray("color_rgba") ? VTK_SCALAR_MODE_USE_POINT_FIELD_DATA
+                                                                             : VTK_SCALAR_MODE_USE_CELL_FIELD_DATA);
       mapper_->SelectColorArray("color_rgba");
       mapper_->SetColorModeToDirectScalars();
       break;
@@ -413,8 +437,11 @@ bool MeshLayer::kept_by_clip(Index c) const {
   if (c < 0 || static_cast<std::size_t>(c) >= mesh_->cell_count()) return false;
   const int k = mesh_->vertices_per_cell(), d = mesh_->dimension;
   for (int i = 0; i < k; ++i) {
-    const Index v = mesh_->cells[static_cast<std::size_t>(c) * static_cast<std::size_t>(k) + static_cast<std::size_t>(i)];
-    const double x = clip_axis_ < d ? mesh_->points[static_cast<std::size_t>(v) * static_cast<std::size_t>(d) + static_cast<std::size_t>(clip_axis_)] : 0.0;
+    const Index v =
+        mesh_->cells[static_cast<std::size_t>(c) * static_cast<std::size_t>(k) + static_cast<std::size_t>(i)];
+    const double x = clip_axis_ < d ? mesh_->points[static_cast<std::size_t>(v) * static_cast<std::size_t>(d) +
+                                                    static_cast<std::size_t>(clip_axis_)]
+                                    : 0.0;
     if (x <= clip_at_) return true;
   }
   return false;
@@ -492,7 +519,8 @@ vtkSmartPointer<vtkPolyData> MeshLayer::outline(const std::vector<Index>* cells)
       for (std::size_t c = 0; c < n; ++c) visit(c);
     }
   } else if (cells) {
-    for (Index c : *cells) add(cv + static_cast<std::size_t>(c) * static_cast<std::size_t>(k), k, static_cast<std::size_t>(c));
+    for (Index c : *cells)
+      add(cv + static_cast<std::size_t>(c) * static_cast<std::size_t>(k), k, static_cast<std::size_t>(c));
   } else {
     for (std::size_t c = 0; c < n; ++c) add(cv + c * static_cast<std::size_t>(k), k, c);
   }
@@ -585,9 +613,7 @@ std::optional<Index> MeshLayer::pick(vtkRenderer* renderer, int x, int y, std::a
   return static_cast<Index>(ids->GetValue(cell));
 }
 
-std::array<double, 6> MeshLayer::bounds() const {
-  return bounds_;
-}
+std::array<double, 6> MeshLayer::bounds() const { return bounds_; }
 
 std::array<double, 6> MeshLayer::world_bounds() const { return transform_.apply_to_box(bounds()); }
 
@@ -603,8 +629,9 @@ double MeshLayer::cell_size(Index cell) const {
     for (int j = i + 1; j < k; ++j) {
       double s = 0;
       for (int a = 0; a < d; ++a) {
-        const double diff = mesh_->points[static_cast<std::size_t>(mesh_->cells[static_cast<std::size_t>(cell * k + i)] * d + a)] -
-                            mesh_->points[static_cast<std::size_t>(mesh_->cells[static_cast<std::size_t>(cell * k + j)] * d + a)];
+        const double diff =
+            mesh_->points[static_cast<std::size_t>(mesh_->cells[static_cast<std::size_t>(cell * k + i)] * d + a)] -
+            mesh_->points[static_cast<std::size_t>(mesh_->cells[static_cast<std::size_t>(cell * k + j)] * d + a)];
         s += diff * diff;
       }
       longest = std::max(longest, std::sqrt(s));
@@ -630,7 +657,9 @@ ImageLayer::ImageLayer(const image::Image& image) {
     const int row = image.height - 1 - j;  // VTK's rows go up
     for (int x = 0; x < image.width; ++x) {
       const image::Rgba p = image.at(x, row);
-      unsigned char* q = out + static_cast<std::size_t>(channels) * (static_cast<std::size_t>(j) * static_cast<std::size_t>(image.width) + static_cast<std::size_t>(x));
+      unsigned char* q =
+          out + static_cast<std::size_t>(channels) *
+                    (static_cast<std::size_t>(j) * static_cast<std::size_t>(image.width) + static_cast<std::size_t>(x));
       const float alpha = std::clamp(p[3], 0.0f, 255.0f) / 255.0f;
       const float board = ((x / 8 + j / 8) % 2 == 0) ? 238.0f : 212.0f;
       for (int k = 0; k < channels; ++k) {
@@ -769,7 +798,9 @@ MarkerLayer::MarkerLayer() {
 MarkerLayer::~MarkerLayer() = default;
 void MarkerLayer::add_to(vtkRenderer* renderer) { renderer->AddViewProp(actor_); }
 void MarkerLayer::remove_from(vtkRenderer* renderer) { renderer->RemoveViewProp(actor_); }
-void MarkerLayer::set_position(const std::array<double, 3>& p) { actor_->GetPositionCoordinate()->SetValue(p[0], p[1], p[2]); }
+void MarkerLayer::set_position(const std::array<double, 3>& p) {
+  actor_->GetPositionCoordinate()->SetValue(p[0], p[1], p[2]);
+}
 void MarkerLayer::set_visible(bool visible) { actor_->SetVisibility(visible); }
 bool MarkerLayer::visible() const { return actor_->GetVisibility() != 0; }
 

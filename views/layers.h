@@ -55,7 +55,8 @@ class MeshLayer {
   bool visible() const { return visible_; }
 
   // Per-cell values for Colouring::Quality (NaN/inf drawn grey), their range and legend title.
-  void set_quality(const std::vector<double>& values, double lower, double upper, const std::string& title, bool low_is_bad);
+  void set_quality(const std::vector<double>& values, double lower, double upper, const std::string& title,
+                   bool low_is_bad);
   void set_classes(const Classification& classification);
   void set_colouring(Colouring colouring);
   Colouring colouring() const { return colouring_; }
@@ -98,8 +99,8 @@ class MeshLayer {
 
   // The mesh cell under display position (x, y) of `renderer`, if any, and the picked point.
   std::optional<Index> pick(vtkRenderer* renderer, int x, int y, std::array<double, 3>* position = nullptr) const;
-  std::array<double, 6> bounds() const;        // of the mesh's own points
-  std::array<double, 6> world_bounds() const;  // with the transform applied
+  std::array<double, 6> bounds() const;                 // of the mesh's own points
+  std::array<double, 6> world_bounds() const;           // with the transform applied
   std::array<double, 3> cell_centre(Index cell) const;  // with the transform applied
   double cell_size(Index cell) const;
   // The legend for the active colouring (hidden for solid and image colours).
@@ -123,7 +124,7 @@ class MeshLayer {
   vtkSmartPointer<vtkUnstructuredGrid> holder_;
   vtkSmartPointer<vtkUnstructuredGrid> grid_;
   std::array<double, 6> bounds_{};
-  vtkSmartPointer<vtkPolyData> boundary_;     // the faces drawn without clipping
+  vtkSmartPointer<vtkPolyData> boundary_;       // the faces drawn without clipping
   vtkSmartPointer<vtkIdList> boundary_source_;  // their cells
   vtkSmartPointer<vtkPolyData> highlight_poly_;
   std::vector<char> in_set_;

@@ -49,7 +49,8 @@ RateChart::RateChart(QWidget* parent) : QChartView(parent) {
   y_->setTitleText("PSNR (dB)");
   c->addAxis(x_, Qt::AlignBottom);
   c->addAxis(y_, Qt::AlignLeft);
-  for (QAbstractSeries* s : std::initializer_list<QAbstractSeries*>{threshold_line_, threshold_points_, error_line_, error_points_, current_}) {
+  for (QAbstractSeries* s : std::initializer_list<QAbstractSeries*>{threshold_line_, threshold_points_, error_line_,
+                                                                    error_points_, current_}) {
     c->addSeries(s);
     s->attachAxis(x_);
     s->attachAxis(y_);
@@ -119,7 +120,8 @@ QPoint RateChart::position_of(int series, int index) const {
   const auto& c = curve(series);
   if (index < 0 || index >= static_cast<int>(c.size())) return {};
   const RatePoint& p = c[static_cast<std::size_t>(index)];
-  const QPointF in_chart = chart()->mapToPosition(QPointF(p.vertices, shown_psnr(p.psnr_db)), series == 0 ? threshold_line_ : error_line_);
+  const QPointF in_chart =
+      chart()->mapToPosition(QPointF(p.vertices, shown_psnr(p.psnr_db)), series == 0 ? threshold_line_ : error_line_);
   return mapFromScene(chart()->mapToScene(in_chart));
 }
 

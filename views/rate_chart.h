@@ -17,8 +17,8 @@ namespace amesh::views {
 
 struct RatePoint {
   double vertices = 0;
-  double psnr_db = 0;     // +inf: exact (drawn at the top of the axis)
-  double parameter = 0;   // the threshold (percent) or the vertex budget that gave the point
+  double psnr_db = 0;    // +inf: exact (drawn at the top of the axis)
+  double parameter = 0;  // the threshold (percent) or the vertex budget that gave the point
 };
 
 class RateChart : public QChartView {

@@ -29,7 +29,8 @@ VtkViewport::VtkViewport(QWidget* parent) : QOpenGLWidget(parent) {
   interactor_->EnableRenderOff();
   vtkNew<vtkCallbackCommand> on_render;
   on_render->SetClientData(this);
-  on_render->SetCallback([](vtkObject*, unsigned long, void* self, void*) { static_cast<VtkViewport*>(self)->update(); });
+  on_render->SetCallback(
+      [](vtkObject*, unsigned long, void* self, void*) { static_cast<VtkViewport*>(self)->update(); });
   interactor_->AddObserver(vtkCommand::RenderEvent, on_render);
   // VTK makes the context current through the widget.
   vtkNew<vtkCallbackCommand> make_current;
@@ -119,8 +120,8 @@ void VtkViewport::paintGL() {
 void VtkViewport::forward_position(const QPointF& position, Qt::KeyboardModifiers modifiers, bool repeat) {
   const double ratio = devicePixelRatioF();
   interactor_->SetEventInformationFlipY(static_cast<int>(position.x() * ratio), static_cast<int>(position.y() * ratio),
-                                        (modifiers & Qt::ControlModifier) ? 1 : 0, (modifiers & Qt::ShiftModifier) ? 1 : 0, 0,
-                                        repeat ? 1 : 0);
+                                        (modifiers & Qt::ControlModifier) ? 1 : 0,
+                                        (modifiers & Qt::ShiftModifier) ? 1 : 0, 0, repeat ? 1 : 0);
   interactor_->SetAltKey((modifiers & Qt::AltModifier) ? 1 : 0);
 }
 
@@ -129,10 +130,17 @@ void VtkViewport::mousePressEvent(QMouseEvent* event) {
   dragged_ = false;
   forward_position(event->position(), event->modifiers());
   switch (event->button()) {
-    case Qt::LeftButton: interactor_->InvokeEvent(vtkCommand::LeftButtonPressEvent); break;
-    case Qt::MiddleButton: interactor_->InvokeEvent(vtkCommand::MiddleButtonPressEvent); break;
-    case Qt::RightButton: interactor_->InvokeEvent(vtkCommand::RightButtonPressEvent); break;
-    default: break;
+    case Qt::LeftButton:
+      interactor_->InvokeEvent(vtkCommand::LeftButtonPressEvent);
+      break;
+    case Qt::MiddleButton:
+      interactor_->InvokeEvent(vtkCommand::MiddleButtonPressEvent);
+      break;
+    case Qt::RightButton:
+      interactor_->InvokeEvent(vtkCommand::RightButtonPressEvent);
+      break;
+    default:
+      break;
   }
 }
 
@@ -141,20 +149,29 @@ void VtkViewport::mouseMoveEvent(QMouseEvent* event) {
   forward_position(event->position(), event->modifiers());
   interactor_->InvokeEvent(vtkCommand::MouseMoveEvent);
   const double ratio = devicePixelRatioF();
-  emit hovered(static_cast<int>(event->position().x() * ratio), static_cast<int>((height() - event->position().y() - 1) * ratio));
+  emit hovered(static_cast<int>(event->position().x() * ratio),
+               static_cast<int>((height() - event->position().y() - 1) * ratio));
 }
 
 void VtkViewport::mouseReleaseEvent(QMouseEvent* event) {
   forward_position(event->position(), event->modifiers());
   switch (event->button()) {
-    case Qt::LeftButton: interactor_->InvokeEvent(vtkCommand::LeftButtonReleaseEvent); break;
-    case Qt::MiddleButton: interactor_->InvokeEvent(vtkCommand::MiddleButtonReleaseEvent); break;
-    case Qt::RightButton: interactor_->InvokeEvent(vtkCommand::RightButtonReleaseEvent); break;
-    default: break;
+    case Qt::LeftButton:
+      interactor_->InvokeEvent(vtkCommand::LeftButtonReleaseEvent);
+      break;
+    case Qt::MiddleButton:
+      interactor_->InvokeEvent(vtkCommand::MiddleButtonReleaseEvent);
+      break;
+    case Qt::RightButton:
+      interactor_->InvokeEvent(vtkCommand::RightButtonReleaseEvent);
+      break;
+    default:
+      break;
   }
   if (event->button() == Qt::LeftButton && !dragged_) {
     const double ratio = devicePixelRatioF();
-    emit clicked(static_cast<int>(event->position().x() * ratio), static_cast<int>((height() - event->position().y() - 1) * ratio), event->modifiers());
+    emit clicked(static_cast<int>(event->position().x() * ratio),
+                 static_cast<int>((height() - event->position().y() - 1) * ratio), event->modifiers());
   }
 }
 
@@ -180,7 +197,8 @@ void VtkViewport::keyPressEvent(QKeyEvent* event) {
     QOpenGLWidget::keyPressEvent(event);
     return;
   }
-  interactor_->SetKeyEventInformation((event->modifiers() & Qt::ControlModifier) ? 1 : 0, (event->modifiers() & Qt::ShiftModifier) ? 1 : 0, key,
+  interactor_->SetKeyEventInformation((event->modifiers() & Qt::ControlModifier) ? 1 : 0,
+                                      (event->modifiers() & Qt::ShiftModifier) ? 1 : 0, key,
                                       event->isAutoRepeat() ? 1 : 0, text.toLatin1().constData());
   interactor_->InvokeEvent(vtkCommand::KeyPressEvent);
   interactor_->InvokeEvent(vtkCommand::CharEvent);

@@ -33,7 +33,8 @@ struct Builder {
   std::int32_t build(std::size_t begin, std::size_t end, int depth) {
     const auto index = static_cast<std::int32_t>(out.size());
     out.emplace_back();
-    float lo[3] = {std::numeric_limits<float>::infinity(), std::numeric_limits<float>::infinity(), std::numeric_limits<float>::infinity()};
+    float lo[3] = {std::numeric_limits<float>::infinity(), std::numeric_limits<float>::infinity(),
+                   std::numeric_limits<float>::infinity()};
     float hi[3] = {-lo[0], -lo[0], -lo[0]};
     float clo[3] = {lo[0], lo[1], lo[2]}, chi[3] = {hi[0], hi[1], hi[2]};
     for (std::size_t i = begin; i < end; ++i) {
@@ -61,8 +62,9 @@ struct Builder {
     for (int k = 1; k < 3; ++k)
       if (chi[k] - clo[k] > chi[axis] - clo[axis]) axis = k;
     const std::size_t mid = begin + n / 2;
-    std::nth_element(order.begin() + static_cast<std::ptrdiff_t>(begin), order.begin() + static_cast<std::ptrdiff_t>(mid),
-                     order.begin() + static_cast<std::ptrdiff_t>(end), [&](Index a, Index b) {
+    std::nth_element(order.begin() + static_cast<std::ptrdiff_t>(begin),
+                     order.begin() + static_cast<std::ptrdiff_t>(mid), order.begin() + static_cast<std::ptrdiff_t>(end),
+                     [&](Index a, Index b) {
                        return centres[3 * static_cast<std::size_t>(a) + static_cast<std::size_t>(axis)] <
                               centres[3 * static_cast<std::size_t>(b) + static_cast<std::size_t>(axis)];
                      });

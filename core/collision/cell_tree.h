@@ -47,7 +47,8 @@ class CellTree {
     stack[top++] = 0;
     while (top > 0) {
       const Node& n = nodes_[static_cast<std::size_t>(stack[--top])];
-      if (!(lo[0] <= n.hi[0] && hi[0] >= n.lo[0] && lo[1] <= n.hi[1] && hi[1] >= n.lo[1] && lo[2] <= n.hi[2] && hi[2] >= n.lo[2]))
+      if (!(lo[0] <= n.hi[0] && hi[0] >= n.lo[0] && lo[1] <= n.hi[1] && hi[1] >= n.lo[1] && lo[2] <= n.hi[2] &&
+            hi[2] >= n.lo[2]))
         continue;
       if (n.count > 0) {
         for (std::int32_t i = 0; i < n.count; ++i) {
@@ -59,8 +60,8 @@ class CellTree {
         }
       } else {
         const auto self = static_cast<std::int32_t>(&n - nodes_.data());
-        stack[top++] = n.first;  // right child
-        stack[top++] = self + 1; // left child, visited first
+        stack[top++] = n.first;   // right child
+        stack[top++] = self + 1;  // left child, visited first
       }
     }
     return true;

@@ -6,12 +6,20 @@
 #include <cmath>
 #include <limits>
 
-#include "core/collision/predicates.h"
 #include "core/errors.h"
 #include "core/parallel.h"
+#include "core/predicates.h"
 #include "core/topology.h"
 
 namespace amesh::collision {
+
+using predicates::cross_is_zero;
+using predicates::det2_sign;
+using predicates::det3_sign;
+using predicates::orient2d;
+using predicates::orient3d;
+using predicates::point_in_tet;
+using predicates::point_in_triangle;
 
 namespace {
 
@@ -27,16 +35,20 @@ std::string mesh_kind(const Mesh& m) {
 int pair_dimension(const Mesh& a, const Mesh& b, const Options& options) {
   for (const Mesh* m : {&a, &b}) {
     const char* name = m == &a ? "A" : "B";
-    if (m->dimension != 2 && m->dimension != 3) throw InvalidMeshError(std::string("collision: mesh ") + name + " is not in R^2 or R^3");
+    if (m->dimension != 2 && m->dimension != 3)
+      throw InvalidMeshError(std::string("collision: mesh ") + name + " is not in R^2 or R^3");
     if (m->cell_dimension != 2 && m->cell_dimension != 3)
       throw InvalidMeshError(std::string("collision: mesh ") + name + " has " + mesh_kind(*m) +
                              "; the tests need triangles or tetrahedra");
   }
   const int d = std::max(a.dimension, b.dimension);
   if (options.mode == Mode::Vertex && b.cell_dimension != d) {
-    throw InvalidMeshError("collision: vertex mode needs a mesh B that fills its space (tetrahedra in R^3, triangles in R^2); B has " +
-                           mesh_kind(b) + ": a vertex of A can only lie on such cells, never strictly inside. Tetrahedralise B first "
-                           "(amesh remesh B -o B.vtu) or use the overlap mode");
+    throw InvalidMeshError(
+        "collision: vertex mode needs a mesh B that fills its space (tetrahedra in R^3, triangles in R^2); B has " +
+            mesh_kind(b) +
+            ": a vertex of A can only lie on such cells, never strictly inside. Tetrahedralise B first "
+            "or use the overlap mode",
+        Remedy::TetrahedraliseB);
   }
   return d;
 }
@@ -57,48 +69,18 @@ void map_points(const Mesh& a, const Transform& rel, int d, std::vector<double>&
   out.resize(3 * n);
   const auto da = static_cast<std::size_t>(a.dimension);
   const bool identity = rel.is_identity();
-  parallel_for_chunks(n, [&](std::size_t begin, std::size_t end) {
-    for (std::size_t v = begin; v < end; ++v) {
-      std::array<double, 3> p{a.points[da * v], a.points[da * v + 1], da == 3 ? a.points[da * v + 2] : 0.0};
-      if (!identity) p = rel.apply(p);
-      out[3 * v] = p[0];
-      out[3 * v + 1] = p[1];
-      out[3 * v + 2] = d == 2 ? 0.0 : p[2];
-    }
-  }, 65536);
-}
-
-// 0: outside, 1: on the boundary (closed cell holds it), 2: strictly inside. `sign`: the cell's
-// orientation (non-zero).
-int point_in_tet(const double* p, const double* v0, const double* v1, const double* v2, const double* v3, int sign) {
-  int boundary = 0;
-  int s = orient3d(p, v1, v2, v3) * sign;
-  if (s < 0) return 0;
-  boundary |= s == 0;
-  s = orient3d(v0, p, v2, v3) * sign;
-  if (s < 0) return 0;
-  boundary |= s == 0;
-  s = orient3d(v0, v1, p, v3) * sign;
-  if (s < 0) return 0;
-  boundary |= s == 0;
-  s = orient3d(v0, v1, v2, p) * sign;
-  if (s < 0) return 0;
-  boundary |= s == 0;
-  return boundary ? 1 : 2;
-}
-
-int point_in_triangle(const double* p, const double* v0, const double* v1, const double* v2, int sign) {
-  int boundary = 0;
-  int s = orient2d(p, v1, v2) * sign;
-  if (s < 0) return 0;
-  boundary |= s == 0;
-  s = orient2d(v0, p, v2) * sign;
-  if (s < 0) return 0;
-  boundary |= s == 0;
-  s = orient2d(v0, v1, p) * sign;
-  if (s < 0) return 0;
-  boundary |= s == 0;
-  return boundary ? 1 : 2;
+  parallel_for_chunks(
+      n,
+      [&](std::size_t begin, std::size_t end) {
+        for (std::size_t v = begin; v < end; ++v) {
+          std::array<double, 3> p{a.points[da * v], a.points[da * v + 1], da == 3 ? a.points[da * v + 2] : 0.0};
+          if (!identity) p = rel.apply(p);
+          out[3 * v] = p[0];
+          out[3 * v + 1] = p[1];
+          out[3 * v + 2] = d == 2 ? 0.0 : p[2];
+        }
+      },
+      65536);
 }
 
 // Where `p` lies in cell `c` of a space-filling mesh (points as triples `pts`, cell orientation
@@ -156,7 +138,8 @@ struct AxisSigns {
   bool weakly_apart() const { return (max_a <= 0 && min_b >= 0) || (min_a >= 0 && max_b <= 0); }
   // Closed sets apart: on opposite sides with a gap on one of them.
   bool strictly_apart() const {
-    return (max_a <= 0 && min_b >= 0 && !(max_a == 0 && min_b == 0)) || (min_a >= 0 && max_b <= 0 && !(min_a == 0 && max_b == 0));
+    return (max_a <= 0 && min_b >= 0 && !(max_a == 0 && min_b == 0)) ||
+           (min_a >= 0 && max_b <= 0 && !(min_a == 0 && max_b == 0));
   }
 };
 
@@ -267,11 +250,11 @@ bool simplices_overlap(const double* a, int pa, const double* b, int pb, int d, 
 
 struct Collider::Impl {
   int d = 3;
-  std::vector<double> b_points;      // B's vertices as triples
-  std::vector<std::int8_t> b_sign;   // orientation of each cell of B (p = d), 0 when degenerate
-  std::vector<Index> b_neighbours;   // across face i (opposite vertex i), -1 on the boundary
-  std::vector<double> a_points;      // A's vertices in B's frame, per run
-  std::vector<Index> hints;          // per vertex of A: where the last search ended
+  std::vector<double> b_points;     // B's vertices as triples
+  std::vector<std::int8_t> b_sign;  // orientation of each cell of B (p = d), 0 when degenerate
+  std::vector<Index> b_neighbours;  // across face i (opposite vertex i), -1 on the boundary
+  std::vector<double> a_points;     // A's vertices in B's frame, per run
+  std::vector<Index> hints;         // per vertex of A: where the last search ended
   std::array<double, 6> b_box{};
 
   const double* bp(Index v) const { return b_points.data() + 3 * static_cast<std::size_t>(v); }
@@ -380,31 +363,39 @@ std::vector<Index> Collider::locate_all(const double* points, std::size_t count)
   // of one grid cell are next to each other, which is all the walks need.
   constexpr int kBits = 21;
   std::vector<std::uint32_t> key(count);
-  parallel_for_chunks(count, [&](std::size_t begin, std::size_t end) {
-    for (std::size_t i = begin; i < end; ++i) {
-      std::uint64_t code = 0;
-      for (int k = 0; k < 3; ++k) {
-        const double t = std::clamp((points[3 * i + static_cast<std::size_t>(k)] - box[static_cast<std::size_t>(k)]) * scale[k], 0.0, 2097151.0);
-        code |= spread_bits(static_cast<std::uint64_t>(t)) << k;
-      }
-      key[i] = static_cast<std::uint32_t>(code >> (63 - kBits));
-    }
-  }, 65536);
+  parallel_for_chunks(
+      count,
+      [&](std::size_t begin, std::size_t end) {
+        for (std::size_t i = begin; i < end; ++i) {
+          std::uint64_t code = 0;
+          for (int k = 0; k < 3; ++k) {
+            const double t =
+                std::clamp((points[3 * i + static_cast<std::size_t>(k)] - box[static_cast<std::size_t>(k)]) * scale[k],
+                           0.0, 2097151.0);
+            code |= spread_bits(static_cast<std::uint64_t>(t)) << k;
+          }
+          key[i] = static_cast<std::uint32_t>(code >> (63 - kBits));
+        }
+      },
+      65536);
   std::vector<std::uint32_t> start((std::size_t{1} << kBits) + 1, 0);
   for (std::uint32_t k : key) ++start[k + 1];
   for (std::size_t b = 1; b < start.size(); ++b) start[b] += start[b - 1];
   std::vector<std::uint32_t> order(count);
   for (std::size_t i = 0; i < count; ++i) order[start[key[i]]++] = static_cast<std::uint32_t>(i);
   std::vector<Index> out(count, -1);
-  parallel_for_chunks(count, [&](std::size_t begin, std::size_t end) {
-    Index hint = -1;
-    for (std::size_t j = begin; j < end; ++j) {
-      const std::size_t i = order[j];
-      const Index c = locate(points + 3 * i, hint);
-      out[i] = c;
-      if (c >= 0) hint = c;
-    }
-  }, 16384);
+  parallel_for_chunks(
+      count,
+      [&](std::size_t begin, std::size_t end) {
+        Index hint = -1;
+        for (std::size_t j = begin; j < end; ++j) {
+          const std::size_t i = order[j];
+          const Index c = locate(points + 3 * i, hint);
+          out[i] = c;
+          if (c >= 0) hint = c;
+        }
+      },
+      16384);
   return out;
 }
 
@@ -432,15 +423,18 @@ StepResult Collider::run(const Transform& b_placement, const Transform& a_placem
     Progress part = progress_part(progress, 0.0, 0.5);
     progress_stage(&part, "locating A's vertices in B");
     std::atomic<std::size_t> done{0};
-    parallel_for_chunks(na, [&](std::size_t begin, std::size_t end) {
-      if (cancelled()) return;
-      for (std::size_t v = begin; v < end; ++v) {
-        const Index h = locate(m.a_points.data() + 3 * v, m.hints[v]);
-        out.holder[v] = h;
-        if (h >= 0) m.hints[v] = h;
-      }
-      if (progress) part.set(done.fetch_add(end - begin) + (end - begin), na);
-    }, 4096);
+    parallel_for_chunks(
+        na,
+        [&](std::size_t begin, std::size_t end) {
+          if (cancelled()) return;
+          for (std::size_t v = begin; v < end; ++v) {
+            const Index h = locate(m.a_points.data() + 3 * v, m.hints[v]);
+            out.holder[v] = h;
+            if (h >= 0) m.hints[v] = h;
+          }
+          if (progress) part.set(done.fetch_add(end - begin) + (end - begin), na);
+        },
+        4096);
     if (stop) throw Cancelled();
   }
 
@@ -452,55 +446,62 @@ StepResult Collider::run(const Transform& b_placement, const Transform& a_placem
   Progress part = progress_part(progress, 0.5, 1.0);
   progress_stage(&part, overlap ? "testing A's cells against B" : "tagging A's cells");
   std::atomic<std::size_t> done{0};
-  parallel_for_chunks(ca, [&](std::size_t begin, std::size_t end) {
-    if (cancelled()) return;
-    double ac[12], bc[12];
-    for (std::size_t c = begin; c < end; ++c) {
-      const Index* v = a_.cells.data() + c * ka;
-      bool hit = false;
-      for (std::size_t i = 0; i < ka; ++i) {
-        const Index h = out.holder[static_cast<std::size_t>(v[i])];
-        if (h >= 0) {
-          hit = true;
-          std::atomic_ref<std::uint8_t>(out.involved[static_cast<std::size_t>(h)]).store(1, std::memory_order_relaxed);
+  parallel_for_chunks(
+      ca,
+      [&](std::size_t begin, std::size_t end) {
+        if (cancelled()) return;
+        double ac[12], bc[12];
+        for (std::size_t c = begin; c < end; ++c) {
+          const Index* v = a_.cells.data() + c * ka;
+          bool hit = false;
+          for (std::size_t i = 0; i < ka; ++i) {
+            const Index h = out.holder[static_cast<std::size_t>(v[i])];
+            if (h >= 0) {
+              hit = true;
+              std::atomic_ref<std::uint8_t>(out.involved[static_cast<std::size_t>(h)])
+                  .store(1, std::memory_order_relaxed);
+            }
+          }
+          if (hit) {
+            out.tagged[c] = 2;  // 2: tagged by the vertex rule
+            continue;
+          }
+          if (!overlap) continue;
+          double lo[3] = {std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity(),
+                          std::numeric_limits<double>::infinity()};
+          double hi[3] = {-lo[0], -lo[0], -lo[0]};
+          for (std::size_t i = 0; i < ka; ++i) {
+            const double* p = m.a_points.data() + 3 * static_cast<std::size_t>(v[i]);
+            for (int k = 0; k < 3; ++k) {
+              ac[3 * i + static_cast<std::size_t>(k)] = p[k];
+              lo[k] = std::min(lo[k], p[k]);
+              hi[k] = std::max(hi[k], p[k]);
+            }
+          }
+          if (lo[0] > box[3] || hi[0] < box[0] || lo[1] > box[4] || hi[1] < box[1] || lo[2] > box[5] || hi[2] < box[2])
+            continue;
+          tree_.visit_box(lo, hi, [&](Index bcell) {
+            const Index* w = b_.cells.data() + static_cast<std::size_t>(bcell) * kb;
+            for (std::size_t i = 0; i < kb; ++i) std::copy_n(m.bp(w[i]), 3, bc + 3 * i);
+            if (simplices_overlap(ac, pa, bc, pb, d, options_.contact)) {
+              out.tagged[c] = 1;
+              std::atomic_ref<std::uint8_t>(out.involved[static_cast<std::size_t>(bcell)])
+                  .store(1, std::memory_order_relaxed);
+            }
+            return true;
+          });
         }
-      }
-      if (hit) {
-        out.tagged[c] = 2;  // 2: tagged by the vertex rule
-        continue;
-      }
-      if (!overlap) continue;
-      double lo[3] = {std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()};
-      double hi[3] = {-lo[0], -lo[0], -lo[0]};
-      for (std::size_t i = 0; i < ka; ++i) {
-        const double* p = m.a_points.data() + 3 * static_cast<std::size_t>(v[i]);
-        for (int k = 0; k < 3; ++k) {
-          ac[3 * i + static_cast<std::size_t>(k)] = p[k];
-          lo[k] = std::min(lo[k], p[k]);
-          hi[k] = std::max(hi[k], p[k]);
-        }
-      }
-      if (lo[0] > box[3] || hi[0] < box[0] || lo[1] > box[4] || hi[1] < box[1] || lo[2] > box[5] || hi[2] < box[2]) continue;
-      tree_.visit_box(lo, hi, [&](Index bcell) {
-        const Index* w = b_.cells.data() + static_cast<std::size_t>(bcell) * kb;
-        for (std::size_t i = 0; i < kb; ++i) std::copy_n(m.bp(w[i]), 3, bc + 3 * i);
-        if (simplices_overlap(ac, pa, bc, pb, d, options_.contact)) {
-          out.tagged[c] = 1;
-          std::atomic_ref<std::uint8_t>(out.involved[static_cast<std::size_t>(bcell)]).store(1, std::memory_order_relaxed);
-        }
-        return true;
-      });
-    }
-    if (progress) part.set(done.fetch_add(end - begin) + (end - begin), ca);
-  }, 2048);
+        if (progress) part.set(done.fetch_add(end - begin) + (end - begin), ca);
+      },
+      2048);
   if (stop) throw Cancelled();
   finish_counts(out);
   out.seconds = seconds_since(t0);
   return out;
 }
 
-StepResult brute_force(const Mesh& a, const Mesh& b, const Options& options, const Transform& b_placement, const Transform& a_placement,
-                       const CancelFlag* cancel) {
+StepResult brute_force(const Mesh& a, const Mesh& b, const Options& options, const Transform& b_placement,
+                       const Transform& a_placement, const CancelFlag* cancel) {
   validate(a, "mesh A");
   validate(b, "mesh B");
   const int d = pair_dimension(a, b, options);
@@ -513,54 +514,64 @@ StepResult brute_force(const Mesh& a, const Mesh& b, const Options& options, con
   out.tagged.assign(ca, 0);
   out.involved.assign(cb, 0);
   out.holder.assign(na, -1);
-  auto bvert = [&](std::size_t c, std::size_t i) { return bp.data() + 3 * static_cast<std::size_t>(b.cells[c * kb + i]); };
+  auto bvert = [&](std::size_t c, std::size_t i) {
+    return bp.data() + 3 * static_cast<std::size_t>(b.cells[c * kb + i]);
+  };
   std::atomic<bool> stop{false};
   if (b.cell_dimension == d) {
     const std::vector<std::int8_t> sign = cell_signs(b, bp);
-    parallel_for_chunks(na, [&](std::size_t begin, std::size_t end) {
-      for (std::size_t v = begin; v < end; ++v) {
-        if (cancel && cancel->load(std::memory_order_relaxed)) {
-          stop = true;
-          return;
-        }
-        const double* p = ap.data() + 3 * v;
-        for (std::size_t c = 0; c < cb; ++c) {
-          if (sign[c] == 0) continue;
-          const int r = point_in_cell(b, bp, c, sign[c], p);
-          if (r == 2 || (r == 1 && options.contact)) {
-            out.holder[v] = static_cast<Index>(c);
-            break;
+    parallel_for_chunks(
+        na,
+        [&](std::size_t begin, std::size_t end) {
+          for (std::size_t v = begin; v < end; ++v) {
+            if (cancel && cancel->load(std::memory_order_relaxed)) {
+              stop = true;
+              return;
+            }
+            const double* p = ap.data() + 3 * v;
+            for (std::size_t c = 0; c < cb; ++c) {
+              if (sign[c] == 0) continue;
+              const int r = point_in_cell(b, bp, c, sign[c], p);
+              if (r == 2 || (r == 1 && options.contact)) {
+                out.holder[v] = static_cast<Index>(c);
+                break;
+              }
+            }
           }
-        }
-      }
-    }, 64);
+        },
+        64);
   }
   if (stop) throw Cancelled();
-  parallel_for_chunks(ca, [&](std::size_t begin, std::size_t end) {
-    double ac[12], bc[12];
-    for (std::size_t c = begin; c < end; ++c) {
-      if (cancel && cancel->load(std::memory_order_relaxed)) {
-        stop = true;
-        return;
-      }
-      for (std::size_t i = 0; i < ka; ++i) {
-        const Index h = out.holder[static_cast<std::size_t>(a.cells[c * ka + i])];
-        if (h >= 0) {
-          out.tagged[c] = 2;
-          std::atomic_ref<std::uint8_t>(out.involved[static_cast<std::size_t>(h)]).store(1, std::memory_order_relaxed);
+  parallel_for_chunks(
+      ca,
+      [&](std::size_t begin, std::size_t end) {
+        double ac[12], bc[12];
+        for (std::size_t c = begin; c < end; ++c) {
+          if (cancel && cancel->load(std::memory_order_relaxed)) {
+            stop = true;
+            return;
+          }
+          for (std::size_t i = 0; i < ka; ++i) {
+            const Index h = out.holder[static_cast<std::size_t>(a.cells[c * ka + i])];
+            if (h >= 0) {
+              out.tagged[c] = 2;
+              std::atomic_ref<std::uint8_t>(out.involved[static_cast<std::size_t>(h)])
+                  .store(1, std::memory_order_relaxed);
+            }
+          }
+          if (options.mode != Mode::Overlap) continue;
+          for (std::size_t i = 0; i < ka; ++i)
+            std::copy_n(ap.data() + 3 * static_cast<std::size_t>(a.cells[c * ka + i]), 3, ac + 3 * i);
+          for (std::size_t bcell = 0; bcell < cb; ++bcell) {
+            for (std::size_t i = 0; i < kb; ++i) std::copy_n(bvert(bcell, i), 3, bc + 3 * i);
+            if (simplices_overlap(ac, a.cell_dimension, bc, b.cell_dimension, d, options.contact)) {
+              if (!out.tagged[c]) out.tagged[c] = 1;
+              std::atomic_ref<std::uint8_t>(out.involved[bcell]).store(1, std::memory_order_relaxed);
+            }
+          }
         }
-      }
-      if (options.mode != Mode::Overlap) continue;
-      for (std::size_t i = 0; i < ka; ++i) std::copy_n(ap.data() + 3 * static_cast<std::size_t>(a.cells[c * ka + i]), 3, ac + 3 * i);
-      for (std::size_t bcell = 0; bcell < cb; ++bcell) {
-        for (std::size_t i = 0; i < kb; ++i) std::copy_n(bvert(bcell, i), 3, bc + 3 * i);
-        if (simplices_overlap(ac, a.cell_dimension, bc, b.cell_dimension, d, options.contact)) {
-          if (!out.tagged[c]) out.tagged[c] = 1;
-          std::atomic_ref<std::uint8_t>(out.involved[bcell]).store(1, std::memory_order_relaxed);
-        }
-      }
-    }
-  }, 64);
+      },
+      64);
   if (stop) throw Cancelled();
   finish_counts(out);
   return out;
@@ -591,7 +602,8 @@ Transform Path::at(double t, const Transform& start) const {
 }
 
 Mesh collision_free(const Mesh& a, const StepResult& result) {
-  if (result.tagged.size() != a.cell_count()) throw InvalidArgumentError("collision_free: the result belongs to another mesh");
+  if (result.tagged.size() != a.cell_count())
+    throw InvalidArgumentError("collision_free: the result belongs to another mesh");
   Mesh kept;
   kept.dimension = a.dimension;
   kept.cell_dimension = a.cell_dimension;
@@ -601,12 +613,14 @@ Mesh collision_free(const Mesh& a, const StepResult& result) {
   for (const Attribute& at : a.cell_attributes) kept.cell_attributes.push_back({at.name, at.components, {}});
   for (std::size_t c = 0; c < a.cell_count(); ++c) {
     if (result.tagged[c]) continue;
-    kept.cells.insert(kept.cells.end(), a.cells.begin() + static_cast<std::ptrdiff_t>(c * k), a.cells.begin() + static_cast<std::ptrdiff_t>((c + 1) * k));
+    kept.cells.insert(kept.cells.end(), a.cells.begin() + static_cast<std::ptrdiff_t>(c * k),
+                      a.cells.begin() + static_cast<std::ptrdiff_t>((c + 1) * k));
     if (a.has_regions()) kept.regions.push_back(a.regions[c]);
     for (std::size_t i = 0; i < a.cell_attributes.size(); ++i) {
       const Attribute& at = a.cell_attributes[i];
       const auto n = static_cast<std::size_t>(at.components);
-      kept.cell_attributes[i].values.insert(kept.cell_attributes[i].values.end(), at.values.begin() + static_cast<std::ptrdiff_t>(c * n),
+      kept.cell_attributes[i].values.insert(kept.cell_attributes[i].values.end(),
+                                            at.values.begin() + static_cast<std::ptrdiff_t>(c * n),
                                             at.values.begin() + static_cast<std::ptrdiff_t>((c + 1) * n));
     }
   }
@@ -615,7 +629,8 @@ Mesh collision_free(const Mesh& a, const StepResult& result) {
 
 Mesh merge_with(const Mesh& a_free, const Mesh& b, const Transform& b_in_a) {
   if (a_free.cell_dimension != b.cell_dimension)
-    throw InvalidMeshError("collision: only meshes of the same cell kind can be merged (A has " + mesh_kind(a_free) + ", B " + mesh_kind(b) + ")");
+    throw InvalidMeshError("collision: only meshes of the same cell kind can be merged (A has " + mesh_kind(a_free) +
+                           ", B " + mesh_kind(b) + ")");
   Mesh out;
   out.dimension = std::max(a_free.dimension, b.dimension);
   out.cell_dimension = a_free.cell_dimension;
@@ -636,8 +651,10 @@ Mesh merge_with(const Mesh& a_free, const Mesh& b, const Transform& b_in_a) {
   Index max_a = 0;
   for (Index r : a_free.regions) max_a = std::max(max_a, r);
   out.regions.reserve(a_free.cell_count() + b.cell_count());
-  for (std::size_t c = 0; c < a_free.cell_count(); ++c) out.regions.push_back(a_free.has_regions() ? a_free.regions[c] : 0);
-  for (std::size_t c = 0; c < b.cell_count(); ++c) out.regions.push_back(max_a + 1 + (b.has_regions() ? b.regions[c] : 0));
+  for (std::size_t c = 0; c < a_free.cell_count(); ++c)
+    out.regions.push_back(a_free.has_regions() ? a_free.regions[c] : 0);
+  for (std::size_t c = 0; c < b.cell_count(); ++c)
+    out.regions.push_back(max_a + 1 + (b.has_regions() ? b.regions[c] : 0));
   for (const Attribute& at : a_free.cell_attributes) {
     const Attribute* other = b.find_cell_attribute(at.name);
     if (!other || other->components != at.components) continue;

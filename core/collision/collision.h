@@ -1,7 +1,7 @@
 // Inclusion and overlap tests between two meshes A and B (DOMAIN.md section 9), for a B that
 // moves along a path.
 //
-// Rules (every decision uses the exact predicates of core/collision/predicates.h on the
+// Rules (every decision uses the exact predicates of core/predicates.h on the
 // coordinates as placed; see "Coordinates" below):
 //   - Mode::Vertex (the thesis): a cell of A is tagged when one of its vertices lies strictly
 //     inside a cell of B. B must fill its space (tetrahedra in R^3, triangles in R^2).
@@ -57,9 +57,9 @@ struct StepResult {
   std::vector<Index> holder;           // per vertex of A: the cell of B holding it, -1 outside
   std::size_t tagged_count = 0;
   std::size_t involved_count = 0;
-  std::size_t vertices_inside = 0;     // vertices of A that a cell of B holds
-  std::size_t vertex_rule_count = 0;   // cells of A the vertex rule tags (overlap mode: the
-                                       // overlap cells that the thesis' test would find too)
+  std::size_t vertices_inside = 0;    // vertices of A that a cell of B holds
+  std::size_t vertex_rule_count = 0;  // cells of A the vertex rule tags (overlap mode: the
+                                      // overlap cells that the thesis' test would find too)
   double seconds = 0;
 };
 
@@ -80,7 +80,8 @@ class Collider {
 
   // B placed by `b_placement`, A by `a_placement` (both map own coordinates to the world).
   // Uses both cores for large meshes; progress reports and cancellation (throws Cancelled).
-  StepResult run(const Transform& b_placement, const Transform& a_placement = Transform::identity(), Progress* progress = nullptr);
+  StepResult run(const Transform& b_placement, const Transform& a_placement = Transform::identity(),
+                 Progress* progress = nullptr);
 
   // Locates one point given in B's own coordinates: the cell of B holding it (strictly, or
   // closed under contact), -1 outside. `hint`: a cell to start walking from, or -1.
@@ -102,7 +103,8 @@ class Collider {
 // The thesis' brute force (every vertex of A against every cell of B; overlap: every cell of A
 // against every cell of B), with the same rules and predicates: the reference the accelerated
 // version is tested and measured against. Slow by design. Only `tagged`, `involved`, counts.
-StepResult brute_force(const Mesh& a, const Mesh& b, const Options& options, const Transform& b_placement = Transform::identity(),
+StepResult brute_force(const Mesh& a, const Mesh& b, const Options& options,
+                       const Transform& b_placement = Transform::identity(),
                        const Transform& a_placement = Transform::identity(), const CancelFlag* cancel = nullptr);
 
 // The exact overlap test of two simplices (vertex coordinates in R^3, z = 0 for 2D when `d` is

@@ -51,7 +51,8 @@ struct Types {
   using ConstrainedFace = std::conditional_t<Refinable, CGAL::Constrained_Delaunay_triangulation_face_base_2<Kernel>,
                                              CGAL::Constrained_triangulation_face_base_2<Kernel>>;
   using FaceWithInfo = CGAL::Triangulation_face_base_with_info_2<FaceInfo, Kernel, ConstrainedFace>;
-  using VertexBase = std::conditional_t<Refinable, CGAL::Delaunay_mesh_vertex_base_2<Kernel, VertexWithInfo>, VertexWithInfo>;
+  using VertexBase =
+      std::conditional_t<Refinable, CGAL::Delaunay_mesh_vertex_base_2<Kernel, VertexWithInfo>, VertexWithInfo>;
   using FaceBase = std::conditional_t<Refinable, CGAL::Delaunay_mesh_face_base_2<Kernel, FaceWithInfo>, FaceWithInfo>;
   using Tds = CGAL::Triangulation_data_structure_2<VertexBase, FaceBase>;
   using Cdt = CGAL::Constrained_Delaunay_triangulation_2<Kernel, Tds, CGAL::Exact_predicates_tag>;
@@ -125,7 +126,8 @@ std::string point_name(const Plc& plc, const Point& p) {
 
 template <class Cdt>
 void refuse_tiny_features(const Cdt& cdt, const Plc& plc) {
-  double lo[2] = {cdt.finite_vertices_begin()->point().x(), cdt.finite_vertices_begin()->point().y()}, hi[2] = {lo[0], lo[1]};
+  double lo[2] = {cdt.finite_vertices_begin()->point().x(), cdt.finite_vertices_begin()->point().y()},
+         hi[2] = {lo[0], lo[1]};
   for (auto v = cdt.finite_vertices_begin(); v != cdt.finite_vertices_end(); ++v) {
     lo[0] = std::min(lo[0], v->point().x());
     hi[0] = std::max(hi[0], v->point().x());
@@ -138,7 +140,8 @@ void refuse_tiny_features(const Cdt& cdt, const Plc& plc) {
     std::ostringstream out;
     out.precision(3);
     out << "cgal2d: " << what << " " << distance << " apart, " << distance / size
-        << " of the input's size: refinement to a minimum angle or a size bound would not end; move or merge them, or mesh without bounds";
+        << " of the input's size: refinement to a minimum angle or a size bound would not end; move or merge them, or "
+           "mesh without bounds";
     throw InvalidMeshError(out.str());
   };
   for (auto e = cdt.finite_edges_begin(); e != cdt.finite_edges_end(); ++e) {
@@ -157,7 +160,10 @@ void refuse_tiny_features(const Cdt& cdt, const Plc& plc) {
       const double t = ((c.x() - a.x()) * dx + (c.y() - a.y()) * dy) / (length * length);
       if (t <= 0 || t >= 1) continue;
       const double distance = std::fabs(dx * (c.y() - a.y()) - dy * (c.x() - a.x())) / length;
-      if (distance < limit) refuse(point_name(plc, c) + " and the segment from " + point_name(plc, a) + " to " + point_name(plc, b) + " lie", distance);
+      if (distance < limit)
+        refuse(
+            point_name(plc, c) + " and the segment from " + point_name(plc, a) + " to " + point_name(plc, b) + " lie",
+            distance);
     }
   }
 }
@@ -215,12 +221,16 @@ class Cgal2dEngine : public Mesher {
   // its boundary and region interface edges are the segments, which refinement may split at
   // their midpoints; every region keeps its id and its area, holes stay holes.
   MeshResult refine_mesh(const Mesh& mesh, const MeshRequest& request, const CancelFlag* cancel) const override {
-    if (mesh.dimension != 2 || mesh.cell_dimension != 2) throw InvalidMeshError("cgal2d: refinement needs a triangle mesh in the plane");
+    if (mesh.dimension != 2 || mesh.cell_dimension != 2)
+      throw InvalidMeshError("cgal2d: refinement needs a triangle mesh in the plane");
     if (!request.split_boundary)
-      throw InvalidArgumentError("cgal2d: Delaunay refinement splits encroached boundary and interface edges; it cannot keep them unsplit");
-    if (request.min_angle <= 0 && request.max_size <= 0) throw InvalidArgumentError("cgal2d: refining a mesh needs a minimum angle or a size bound");
+      throw InvalidArgumentError(
+          "cgal2d: Delaunay refinement splits encroached boundary and interface edges; it cannot keep them unsplit");
+    if (request.min_angle <= 0 && request.max_size <= 0)
+      throw InvalidArgumentError("cgal2d: refining a mesh needs a minimum angle or a size bound");
     if (!request.engine_options.empty())
-      throw InvalidArgumentError("cgal2d: refining a mesh takes no engine options (" + request.engine_options.begin()->first +
+      throw InvalidArgumentError("cgal2d: refining a mesh takes no engine options (" +
+                                 request.engine_options.begin()->first +
                                  " given; lloyd would move the mesh's vertices)");
     TrianglePslg pslg = triangle_mesh_pslg(compact_vertices(mesh));
     MeshRequest r = request;
@@ -260,8 +270,11 @@ class Cgal2dEngine : public Mesher {
     }
 
     const double lloyd = request.engine_options.count("lloyd") ? request.engine_options.at("lloyd") : 0.0;
-    if (!(lloyd >= 0 && lloyd <= 1000 && lloyd == std::floor(lloyd))) throw InvalidArgumentError("cgal2d: lloyd (iterations) must be a whole number in 0..1000");
-    if (lloyd > 0 && request.triangulation == Triangulation::Delaunay) throw InvalidArgumentError("cgal2d: Lloyd optimisation needs a constrained mesh, not a plain Delaunay triangulation");
+    if (!(lloyd >= 0 && lloyd <= 1000 && lloyd == std::floor(lloyd)))
+      throw InvalidArgumentError("cgal2d: lloyd (iterations) must be a whole number in 0..1000");
+    if (lloyd > 0 && request.triangulation == Triangulation::Delaunay)
+      throw InvalidArgumentError(
+          "cgal2d: Lloyd optimisation needs a constrained mesh, not a plain Delaunay triangulation");
     const bool refine = request.min_angle > 0 || request.max_size > 0 || lloyd > 0;
     // One Lloyd iteration cannot be interrupted and takes seconds on a large mesh: with Lloyd the
     // whole call runs in a worker process that Cancel kills (core/engines/isolated.h).
@@ -294,7 +307,8 @@ class Cgal2dEngine : public Mesher {
   // The triangulation, refinement and conversion, on the lighter triangulation type unless the
   // request asks for refinement.
   template <bool Refinable>
-  static void triangulate(const MeshRequest& request, int lloyd_iterations, const CancelFlag* cancel, MeshResult& result) {
+  static void triangulate(const MeshRequest& request, int lloyd_iterations, const CancelFlag* cancel,
+                          MeshResult& result) {
     using Cdt = typename Types<Refinable>::Cdt;
     using Face = typename Cdt::Face_handle;
     using Vertex = typename Cdt::Vertex_handle;
@@ -317,8 +331,9 @@ class Cgal2dEngine : public Mesher {
     if (cdt.dimension() < 2) {
       // No face exists to refine or flood: one point, two, or all on one line.
       const std::size_t n = cdt.number_of_vertices();
-      throw InvalidMeshError("cgal2d: the input spans no area (" + std::to_string(n) + (n == 1 ? " distinct point" : " distinct points") +
-                             (n > 2 ? ", all on one line" : "") + "): a triangulation needs three points that are not collinear");
+      throw InvalidMeshError("cgal2d: the input spans no area (" + std::to_string(n) +
+                             (n == 1 ? " distinct point" : " distinct points") + (n > 2 ? ", all on one line" : "") +
+                             "): a triangulation needs three points that are not collinear");
     }
 
     std::ostringstream options;
@@ -337,7 +352,8 @@ class Cgal2dEngine : public Mesher {
       // edge longer than S has an area of at most A (the equilateral one is the largest).
       const double b = request.min_angle > 0 ? std::pow(std::sin(request.min_angle * M_PI / 180.0), 2) : 0.0;
       const double s = request.max_size > 0 ? std::sqrt(4.0 * request.max_size / std::sqrt(3.0)) : 0.0;
-      options << "Delaunay_mesh_size_criteria_2(B = " << b << ", S = " << s << "), " << hole_seeds.size() << " hole seeds";
+      options << "Delaunay_mesh_size_criteria_2(B = " << b << ", S = " << s << "), " << hole_seeds.size()
+              << " hole seeds";
       auto refine_step_by_step = [&] {
         Refiner refiner(cdt, Criteria(b, s));
         refiner.set_seeds(hole_seeds.begin(), hole_seeds.end(), false);
@@ -349,7 +365,8 @@ class Cgal2dEngine : public Mesher {
             check_cancel(cancel);
             if (request.max_cells > 0 && cdt.number_of_faces() > request.max_cells)
               throw EngineError("cgal2d: the mesh passed the cell budget of " + std::to_string(request.max_cells) +
-                                " triangles; loosen the bounds or raise the budget (--max-cells)");
+                                    " triangles; loosen the bounds or raise the cell budget",
+                                Remedy::RaiseCellBudget);
           }
           if (steps > 50'000'000) throw EngineError("cgal2d: refinement did not finish after 50 million steps");
         }
@@ -360,11 +377,14 @@ class Cgal2dEngine : public Mesher {
       // which evens the mesh but can undo the angle bound: a second refinement restores it.
       for (int i = 0; i < lloyd_iterations; ++i) {
         check_cancel(cancel);
-        const CGAL::Mesh_optimization_return_code code = CGAL::lloyd_optimize_mesh_2(cdt, CGAL::parameters::max_iteration_number = 1);
+        const CGAL::Mesh_optimization_return_code code =
+            CGAL::lloyd_optimize_mesh_2(cdt, CGAL::parameters::max_iteration_number = 1);
         if (code == CGAL::CONVERGENCE_REACHED || code == CGAL::ALL_VERTICES_FROZEN) break;
       }
       if (lloyd_iterations > 0 && (b > 0 || s > 0)) refine_step_by_step();
-      if (lloyd_iterations > 0) options << ", lloyd_optimize_mesh_2 (" << lloyd_iterations << " iterations at most)" << (b > 0 || s > 0 ? " and refinement again" : "");
+      if (lloyd_iterations > 0)
+        options << ", lloyd_optimize_mesh_2 (" << lloyd_iterations << " iterations at most)"
+                << (b > 0 || s > 0 ? " and refinement again" : "");
     } else {
       options << (plain ? "Delaunay triangulation of the points" : "constrained Delaunay triangulation, no refinement");
     }
@@ -372,7 +392,8 @@ class Cgal2dEngine : public Mesher {
     check_cancel(cancel);
 
     // Domain and regions: 0 outside, 1 inside; regions get 2 + their index.
-    for (auto f = cdt.all_faces_begin(); f != cdt.all_faces_end(); ++f) f->info().mark = plain && cdt.is_infinite(f) ? 0 : 1;
+    for (auto f = cdt.all_faces_begin(); f != cdt.all_faces_end(); ++f)
+      f->info().mark = plain && cdt.is_infinite(f) ? 0 : 1;
     if (!plain) {
       flood(cdt, cdt.infinite_face(), 1, 0);
       Face hint;
@@ -437,10 +458,12 @@ class Cgal2dEngine : public Mesher {
       for (int i = 0; i < 3; ++i) m.cells.push_back(id_of(f->vertex(i)));
       if (regions) {
         if (mark == 1) ++unassigned;
-        m.regions.push_back(mark >= 2 ? static_cast<Index>(std::lround(plc.regions[static_cast<std::size_t>(mark - 2)].attribute)) : 0);
+        m.regions.push_back(
+            mark >= 2 ? static_cast<Index>(std::lround(plc.regions[static_cast<std::size_t>(mark - 2)].attribute)) : 0);
       }
     }
-    if (unassigned > 0) report.warnings.push_back(std::to_string(unassigned) + " triangles lie in no region (region 0)");
+    if (unassigned > 0)
+      report.warnings.push_back(std::to_string(unassigned) + " triangles lie in no region (region 0)");
     if (m.cells.empty()) throw EngineError("cgal2d: the domain is empty (are the holes or the outer boundary wrong?)");
   }
 };

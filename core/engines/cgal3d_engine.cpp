@@ -46,7 +46,9 @@ double option(const MeshRequest& r, const char* name, double fallback) {
 class Cgal3dEngine : public Mesher {
  public:
   std::string name() const override { return "cgal3d"; }
-  std::string description() const override { return "CGAL Mesh_3 from a closed triangle surface (Polyhedral_mesh_domain_3)"; }
+  std::string description() const override {
+    return "CGAL Mesh_3 from a closed triangle surface (Polyhedral_mesh_domain_3)";
+  }
   Capabilities capabilities() const override {
     Capabilities c;
     c.dimension = 3;
@@ -79,16 +81,20 @@ class Cgal3dEngine : public Mesher {
     for (std::size_t f = 0; f < plc.facets.size(); ++f) {
       const PlcFacet& facet = plc.facets[f];
       if (facet.polygons.size() != 1 || facet.polygons[0].size() != 3 || !facet.holes.empty()) {
-        throw InvalidArgumentError("cgal3d needs a triangle surface; facet " + std::to_string(f + 1) + " is not a triangle");
+        throw InvalidArgumentError("cgal3d needs a triangle surface; facet " + std::to_string(f + 1) +
+                                   " is not a triangle");
       }
-      triangles.push_back({static_cast<std::size_t>(facet.polygons[0][0]), static_cast<std::size_t>(facet.polygons[0][1]),
+      triangles.push_back({static_cast<std::size_t>(facet.polygons[0][0]),
+                           static_cast<std::size_t>(facet.polygons[0][1]),
                            static_cast<std::size_t>(facet.polygons[0][2])});
     }
     if (triangles.empty()) throw InvalidArgumentError("cgal3d: the input has no facets");
     if (!CGAL::Polygon_mesh_processing::is_polygon_soup_a_polygon_mesh(triangles)) {
-      throw InvalidArgumentError("cgal3d: the surface is not a valid closed manifold mesh (non-manifold edges or vertices)");
+      throw InvalidArgumentError(
+          "cgal3d: the surface is not a valid closed manifold mesh (non-manifold edges or vertices)");
     }
-    const double diagonal = std::sqrt((hi[0] - lo[0]) * (hi[0] - lo[0]) + (hi[1] - lo[1]) * (hi[1] - lo[1]) + (hi[2] - lo[2]) * (hi[2] - lo[2]));
+    const double diagonal = std::sqrt((hi[0] - lo[0]) * (hi[0] - lo[0]) + (hi[1] - lo[1]) * (hi[1] - lo[1]) +
+                                      (hi[2] - lo[2]) * (hi[2] - lo[2]));
     const double facet_angle = option(request, "facet_angle", 25.0);
     const double facet_size = option(request, "facet_size", diagonal / 20.0);
     const double facet_distance = option(request, "facet_distance", diagonal / 500.0);
@@ -101,9 +107,10 @@ class Cgal3dEngine : public Mesher {
     const double time_limit = option(request, "time_limit", 30.0);
     if (!(time_limit >= 0)) throw InvalidArgumentError("cgal3d: time_limit must be >= 0 seconds");
     std::ostringstream o;
-    o << "Mesh_criteria_3(facet_angle = " << facet_angle << ", facet_size = " << facet_size << ", facet_distance = "
-      << facet_distance << ", cell_radius_edge_ratio = " << radius_edge << ", cell_size = " << cell_size << ")"
-      << (lloyd ? " lloyd" : "") << (odt ? " odt" : "") << (perturb ? " perturb" : "") << (exude ? " exude" : "");
+    o << "Mesh_criteria_3(facet_angle = " << facet_angle << ", facet_size = " << facet_size
+      << ", facet_distance = " << facet_distance << ", cell_radius_edge_ratio = " << radius_edge
+      << ", cell_size = " << cell_size << ")" << (lloyd ? " lloyd" : "") << (odt ? " odt" : "")
+      << (perturb ? " perturb" : "") << (exude ? " exude" : "");
     if (perturb || exude) o << " (time_limit = " << time_limit << " s)";
 
     const auto start_time = std::chrono::steady_clock::now();
@@ -118,7 +125,8 @@ class Cgal3dEngine : public Mesher {
       Surface surface;
       CGAL::Polygon_mesh_processing::polygon_soup_to_polygon_mesh(points, triangles, surface);
       if (!CGAL::is_closed(surface)) throw EngineError("cgal3d: the surface is not closed");
-      if (!CGAL::Polygon_mesh_processing::is_outward_oriented(surface)) CGAL::Polygon_mesh_processing::reverse_face_orientations(surface);
+      if (!CGAL::Polygon_mesh_processing::is_outward_oriented(surface))
+        CGAL::Polygon_mesh_processing::reverse_face_orientations(surface);
       Domain domain(surface);
       Criteria criteria(params::facet_angle = facet_angle, params::facet_size = facet_size,
                         params::facet_distance = facet_distance, params::cell_radius_edge_ratio = radius_edge,
@@ -133,8 +141,12 @@ class Cgal3dEngine : public Mesher {
       auto note = [&](CGAL::Mesh_optimization_return_code code, const char* what) {
         if (code == CGAL::TIME_LIMIT_REACHED) stopped += std::string(stopped.empty() ? "" : " and ") + what;
       };
-      if (lloyd) CGAL::lloyd_optimize_mesh_3(c3t3, domain, params::time_limit = 0, params::max_iteration_number = kOptimiserIterations);
-      if (odt) CGAL::odt_optimize_mesh_3(c3t3, domain, params::time_limit = 0, params::max_iteration_number = kOptimiserIterations);
+      if (lloyd)
+        CGAL::lloyd_optimize_mesh_3(c3t3, domain, params::time_limit = 0,
+                                    params::max_iteration_number = kOptimiserIterations);
+      if (odt)
+        CGAL::odt_optimize_mesh_3(c3t3, domain, params::time_limit = 0,
+                                  params::max_iteration_number = kOptimiserIterations);
       if (perturb) note(CGAL::perturb_mesh_3(c3t3, domain, params::time_limit = time_limit), "perturb_mesh_3");
       if (exude) note(CGAL::exude_mesh_3(c3t3, params::time_limit = time_limit), "exude_mesh_3");
       Mesh m;
@@ -152,7 +164,9 @@ class Cgal3dEngine : public Mesher {
           m.cells.push_back(it->second);
         }
       }
-      if (m.cells.empty()) throw EngineError("cgal3d: Mesh_3 produced no tetrahedra (is the surface closed and large enough for the criteria?)");
+      if (m.cells.empty())
+        throw EngineError(
+            "cgal3d: Mesh_3 produced no tetrahedra (is the surface closed and large enough for the criteria?)");
       return pack_reply({stopped}, m);
     };
     MeshResult result = begin_result(*this, request);
@@ -164,15 +178,18 @@ class Cgal3dEngine : public Mesher {
     report.options = o.str();
     if (!which.empty()) {
       std::ostringstream w;
-      w << which << (which.find(" and ") != std::string::npos ? " stopped at their time limit of " : " stopped at its time limit of ") << time_limit
-        << " s: a second run may give a different mesh (engine option time_limit=0 runs to the end)";
+      w << which
+        << (which.find(" and ") != std::string::npos ? " stopped at their time limit of "
+                                                     : " stopped at its time limit of ")
+        << time_limit << " s: a second run may give a different mesh (engine option time_limit=0 runs to the end)";
       report.warnings.push_back(w.str());
     }
     finish_report(result, request, start_time);
     // Mesh_3 resamples the surface: count the vertices that are not input points.
     std::set<std::array<double, 3>> input;
     std::size_t steiner = 0;
-    for (std::size_t i = 0; i < plc.point_count(); ++i) input.insert({plc.points[3 * i], plc.points[3 * i + 1], plc.points[3 * i + 2]});
+    for (std::size_t i = 0; i < plc.point_count(); ++i)
+      input.insert({plc.points[3 * i], plc.points[3 * i + 1], plc.points[3 * i + 2]});
     for (std::size_t v = 0; v < result.mesh.vertex_count(); ++v) {
       const double* p = &result.mesh.points[3 * v];
       steiner += input.count({p[0], p[1], p[2]}) == 0 ? 1 : 0;

@@ -8,7 +8,6 @@
 
 namespace amesh::engines {
 
-
 // A result whose report names the engine and counts the input points.
 MeshResult begin_result(const Mesher& engine, const MeshRequest& request);
 

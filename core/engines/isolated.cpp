@@ -56,11 +56,13 @@ void limit_memory(std::size_t budget) {
   std::size_t current = 0;
   if (FILE* f = std::fopen("/proc/self/statm", "r")) {
     unsigned long pages = 0;
-    if (std::fscanf(f, "%lu", &pages) == 1) current = static_cast<std::size_t>(pages) * static_cast<std::size_t>(::sysconf(_SC_PAGESIZE));
+    if (std::fscanf(f, "%lu", &pages) == 1)
+      current = static_cast<std::size_t>(pages) * static_cast<std::size_t>(::sysconf(_SC_PAGESIZE));
     std::fclose(f);
   }
   const long phys = ::sysconf(_SC_PHYS_PAGES), page = ::sysconf(_SC_PAGESIZE);
-  if (phys > 0 && page > 0) budget = std::min(budget, static_cast<std::size_t>(phys) * static_cast<std::size_t>(page) / 4 * 3);
+  if (phys > 0 && page > 0)
+    budget = std::min(budget, static_cast<std::size_t>(phys) * static_cast<std::size_t>(page) / 4 * 3);
   rlimit r{};
   r.rlim_cur = r.rlim_max = static_cast<rlim_t>(current + budget);
   ::setrlimit(RLIMIT_AS, &r);
@@ -74,7 +76,7 @@ bool g_in_worker = false;
 
 std::string over_budget_message(const std::string& what, std::size_t memory_budget) {
   return what + ": the mesh passed its memory budget (" + std::to_string(memory_budget >> 20) +
-         " MiB for the cell budget); loosen the bounds or raise the budget (--max-cells)";
+         " MiB for the cell budget); loosen the bounds or raise the cell budget";
 }
 
 // --- the job and the reply as bytes --------------------------------------------------------
@@ -327,7 +329,8 @@ MeshResult run_job(const std::string& engine, const std::string& job, const Canc
   posix_spawn_file_actions_init(&actions);
   posix_spawn_file_actions_adddup2(&actions, input, 0);
   posix_spawn_file_actions_adddup2(&actions, fds[1], 1);
-  char* argv[] = {const_cast<char*>(program.c_str()), const_cast<char*>(engine.c_str()), nullptr};  // (the engine for ps)
+  char* argv[] = {const_cast<char*>(program.c_str()), const_cast<char*>(engine.c_str()),
+                  nullptr};  // (the engine for ps)
   pid_t pid = 0;
   const int spawned = ::posix_spawn(&pid, program.c_str(), &actions, nullptr, argv, environ);
   posix_spawn_file_actions_destroy(&actions);
@@ -387,11 +390,13 @@ MeshResult run_job(const std::string& engine, const std::string& job, const Canc
   if (cancelled) throw Cancelled();
   if (broken) throw WorkerError(engine + ": the worker's reply could not be read: " + std::strerror(broken_errno));
   if (WIFSIGNALED(status)) {
-    throw EngineError(engine + " crashed (signal " + std::to_string(WTERMSIG(status)) + ": " + strsignal(WTERMSIG(status)) +
+    throw EngineError(engine + " crashed (signal " + std::to_string(WTERMSIG(status)) + ": " +
+                      strsignal(WTERMSIG(status)) +
                       "); this happens on invalid input such as self-intersecting facets");
   }
   if (received.empty()) {
-    throw EngineError(engine + " ended without a result (exit status " + std::to_string(WIFEXITED(status) ? WEXITSTATUS(status) : -1) + ")");
+    throw EngineError(engine + " ended without a result (exit status " +
+                      std::to_string(WIFEXITED(status) ? WEXITSTATUS(status) : -1) + ")");
   }
   if (received[0] == 'R') {
     Reader r(received, 1);
@@ -400,12 +405,19 @@ MeshResult run_job(const std::string& engine, const std::string& job, const Canc
     validate(result.mesh, engine + " result");
     return result;
   }
-  const std::string payload = received.substr(1);
+  // An error: its kind, its remedy (one digit) and its message.
+  if (received.size() < 2) throw EngineError(engine + ": truncated reply from the worker (no error message)");
+  const auto remedy = static_cast<Remedy>(received[1] >= '0' && received[1] <= '9' ? received[1] - '0' : 0);
+  const std::string payload = received.substr(2);
   switch (received[0]) {
-    case 'I': throw InvalidArgumentError(payload);
-    case 'M': throw InvalidMeshError(payload);
-    case 'F': throw FileError(payload);
-    default: throw EngineError(payload);
+    case 'I':
+      throw InvalidArgumentError(payload, remedy);
+    case 'M':
+      throw InvalidMeshError(payload, remedy);
+    case 'F':
+      throw FileError(payload, remedy);
+    default:
+      throw EngineError(payload, remedy);
   }
 }
 
@@ -424,7 +436,8 @@ MeshResult mesh_in_worker(const std::string& engine, const MeshRequest& request,
   return run_job(engine, w.take(), cancel);
 }
 
-MeshResult refine_in_worker(const std::string& engine, const Mesh& mesh, const MeshRequest& request, const CancelFlag* cancel) {
+MeshResult refine_in_worker(const std::string& engine, const Mesh& mesh, const MeshRequest& request,
+                            const CancelFlag* cancel) {
   Writer w;
   w.str(kJobMagic);
   w.str(engine);
@@ -456,6 +469,7 @@ int worker_main(int in, int out) {
     }
   }
   char status = 'R';
+  Remedy remedy = Remedy::None;
   std::string message;
   std::size_t budget = 0;
   std::string engine_name = "engine";
@@ -480,26 +494,37 @@ int worker_main(int in, int out) {
     message = w.take();
   } catch (const std::bad_alloc&) {
     status = 'E';
+    if (budget) remedy = Remedy::RaiseCellBudget;
     message = budget ? over_budget_message(engine_name, budget) : engine_name + ": out of memory";
   } catch (const InvalidArgumentError& e) {
     status = 'I';
+    remedy = e.remedy();
     message = e.what();
   } catch (const InvalidMeshError& e) {
     status = 'M';
+    remedy = e.remedy();
     message = e.what();
   } catch (const FileError& e) {
     status = 'F';
+    remedy = e.remedy();
     message = e.what();
   } catch (const std::exception& e) {
     status = 'E';
+    if (const auto* known = dynamic_cast<const Error*>(&e)) remedy = known->remedy();
     message = e.what();
   } catch (...) {
     status = 'E';
-    message = budget ? engine_name + ": the engine failed; it may have passed its memory budget (" + std::to_string(budget >> 20) +
-                           " MiB for the cell budget): loosen the bounds or raise the budget (--max-cells)"
+    if (budget) remedy = Remedy::RaiseCellBudget;
+    message = budget ? engine_name + ": the engine failed; it may have passed its memory budget (" +
+                           std::to_string(budget >> 20) +
+                           " MiB for the cell budget): loosen the bounds or raise the cell budget"
                      : engine_name + ": unknown failure";
   }
   write_all(out, &status, 1);
+  if (status != 'R') {
+    const char digit = static_cast<char>('0' + static_cast<int>(remedy));
+    write_all(out, &digit, 1);
+  }
   write_all(out, message.data(), message.size());
   ::close(out);
   return 0;
@@ -511,16 +536,20 @@ std::string run_isolated(const std::function<std::string()>& work, const CancelF
   try {
     return work();
   } catch (const std::bad_alloc&) {
-    throw EngineError(memory_budget ? over_budget_message(what, memory_budget) : what + ": out of memory");
+    if (memory_budget) throw EngineError(over_budget_message(what, memory_budget), Remedy::RaiseCellBudget);
+    throw EngineError(what + ": out of memory");
   } catch (const Error&) {
     throw;
   } catch (const std::exception& e) {
     throw EngineError(e.what());
   } catch (...) {
     // TetGen reports running out of memory (and other failures) by throwing an int.
-    throw EngineError(memory_budget ? what + ": the engine failed; it may have passed its memory budget (" + std::to_string(memory_budget >> 20) +
-                                          " MiB for the cell budget): loosen the bounds or raise the budget (--max-cells)"
-                                    : what + ": unknown failure");
+    if (memory_budget)
+      throw EngineError(what + ": the engine failed; it may have passed its memory budget (" +
+                            std::to_string(memory_budget >> 20) +
+                            " MiB for the cell budget): loosen the bounds or raise the cell budget",
+                        Remedy::RaiseCellBudget);
+    throw EngineError(what + ": unknown failure");
   }
 }
 

@@ -29,7 +29,8 @@ void set_in_worker();
 // `engine`'s mesh(request) in a worker process; the result as engine->mesh would return it.
 MeshResult mesh_in_worker(const std::string& engine, const MeshRequest& request, const CancelFlag* cancel);
 // `engine`'s refine_mesh(mesh, request) in a worker process.
-MeshResult refine_in_worker(const std::string& engine, const Mesh& mesh, const MeshRequest& request, const CancelFlag* cancel);
+MeshResult refine_in_worker(const std::string& engine, const Mesh& mesh, const MeshRequest& request,
+                            const CancelFlag* cancel);
 
 // The worker's side: reads a job (as mesh_in_worker writes it) from `in`, runs it and writes the
 // reply to `out`. The program amesh-worker is this call.

@@ -24,19 +24,19 @@ enum class Triangulation {
 };
 
 struct MeshRequest {
-  Plc input;                                      // 2D PSLG or 3D PLC
+  Plc input;  // 2D PSLG or 3D PLC
   Triangulation triangulation = Triangulation::Constrained;
-  double min_angle = 0.0;        // 2D: smallest angle in degrees (0: no bound; engines guarantee ~20.7)
-  double radius_edge = 0.0;      // 3D: largest circumradius / shortest edge (0: no bound; TetGen >= 1.0)
-  double min_dihedral = 0.0;     // 3D: smallest dihedral angle in degrees (0: no bound), where supported
-  double max_size = 0.0;         // largest cell area (2D) or volume (3D) (0: no bound); regions may set their own
+  double min_angle = 0.0;     // 2D: smallest angle in degrees (0: no bound; engines guarantee ~20.7)
+  double radius_edge = 0.0;   // 3D: largest circumradius / shortest edge (0: no bound; TetGen >= 1.0)
+  double min_dihedral = 0.0;  // 3D: smallest dihedral angle in degrees (0: no bound), where supported
+  double max_size = 0.0;      // largest cell area (2D) or volume (3D) (0: no bound); regions may set their own
   // The cell budget: a request whose size bound asks for more cells (estimated as the input's
   // bounding-box area or volume over max_size) is refused before any work, and an engine that
   // passes it anyway stops with an error (cgal2d counts its triangles, the engines in worker
   // processes get a memory limit in proportion). 0: no budget.
   std::size_t max_cells = kDefaultMaxCells;
   static constexpr std::size_t kDefaultMaxCells = 50'000'000;
-  bool split_boundary = true;    // whether Steiner points may be added on input segments / facets
+  bool split_boundary = true;        // whether Steiner points may be added on input segments / facets
   std::vector<double> extra_points;  // more points to insert (dimension coordinates each)
   // Engine-specific settings by name (Capabilities::options lists what an engine takes), e.g.
   // cgal3d's facet_distance or lloyd. An unknown name is an error.
@@ -45,7 +45,7 @@ struct MeshRequest {
 
 struct MeshReport {
   std::string engine;
-  std::string options;           // the request in the engine's own terms (TetGen switches, CGAL criteria)
+  std::string options;  // the request in the engine's own terms (TetGen switches, CGAL criteria)
   std::size_t input_points = 0;
   std::size_t vertices = 0;
   std::size_t cells = 0;
@@ -84,8 +84,8 @@ struct Capabilities {
   bool extra_points = true;
   bool regions = true;
   bool holes = true;
-  std::vector<std::string> options;  // names accepted in MeshRequest::engine_options
-  bool refines_meshes = false;       // Mesher::refine_mesh takes an existing mesh
+  std::vector<std::string> options;         // names accepted in MeshRequest::engine_options
+  bool refines_meshes = false;              // Mesher::refine_mesh takes an existing mesh
   std::vector<std::string> refine_options;  // names accepted by refine_mesh in engine_options
 };
 
@@ -101,7 +101,8 @@ class Mesher {
   // constraints) with the request's quality bounds, split_boundary and engine_options (the input
   // PLC of the request is not used). Engines without Capabilities::refines_meshes throw
   // InvalidArgumentError.
-  virtual MeshResult refine_mesh(const Mesh& mesh, const MeshRequest& request, const CancelFlag* cancel = nullptr) const;
+  virtual MeshResult refine_mesh(const Mesh& mesh, const MeshRequest& request,
+                                 const CancelFlag* cancel = nullptr) const;
 };
 
 // The registry: every engine built into this program.

@@ -51,12 +51,15 @@ void finish_report(MeshResult& result, const MeshRequest& request, std::chrono::
   MeshReport& report = result.report;
   report.vertices = result.mesh.vertex_count();
   report.cells = result.mesh.cell_count();
-  const std::size_t given = request.input.point_count() + request.extra_points.size() / static_cast<std::size_t>(request.input.dimension);
+  const std::size_t given =
+      request.input.point_count() + request.extra_points.size() / static_cast<std::size_t>(request.input.dimension);
   report.steiner_points = report.vertices > given ? report.vertices - given : 0;
   report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (request.max_cells > 0 && report.cells > request.max_cells) {
-    throw EngineError(report.engine + ": the mesh has " + std::to_string(report.cells) + " cells, more than the cell budget of " +
-                      std::to_string(request.max_cells) + "; loosen the bounds or raise the budget (--max-cells)");
+    throw EngineError(report.engine + ": the mesh has " + std::to_string(report.cells) +
+                          " cells, more than the cell budget of " + std::to_string(request.max_cells) +
+                          "; loosen the bounds or raise the cell budget",
+                      Remedy::RaiseCellBudget);
   }
   // A hole seed beyond the input's bounding box removes nothing: say so (in 2D cgal2d tells
   // exactly whether a seed lies outside the domain).
@@ -70,8 +73,9 @@ void finish_report(MeshResult& result, const MeshRequest& request, std::chrono::
       bool outside = false;
       for (std::size_t k = 0; k < 3; ++k) outside |= p[k] < lo[k] || p[k] > hi[k];
       if (outside) {
-        report.warnings.push_back("hole " + std::to_string(h / 3 + 1) + " at (" + std::to_string(p[0]) + ", " + std::to_string(p[1]) + ", " +
-                                  std::to_string(p[2]) + ") lies outside the input's bounding box: it removes nothing");
+        report.warnings.push_back("hole " + std::to_string(h / 3 + 1) + " at (" + std::to_string(p[0]) + ", " +
+                                  std::to_string(p[1]) + ", " + std::to_string(p[2]) +
+                                  ") lies outside the input's bounding box: it removes nothing");
       }
     }
   }
@@ -87,12 +91,15 @@ std::optional<std::string> input_problem(const Mesher& engine, const MeshRequest
   const Capabilities c = engine.capabilities();
   const std::string who = "engine " + engine.name() + " cannot ";
   if (request.input.dimension != c.dimension) {
-    return who + "mesh a " + std::to_string(request.input.dimension) + "D input (it meshes " + std::to_string(c.dimension) + "D input)";
+    return who + "mesh a " + std::to_string(request.input.dimension) + "D input (it meshes " +
+           std::to_string(c.dimension) + "D input)";
   }
   if (request.input.point_count() == 0) return std::string("the input has no points");
-  if (!request.input.regions.empty() && !c.regions) return who + "keep regions (the input has " + std::to_string(request.input.regions.size()) + ")";
+  if (!request.input.regions.empty() && !c.regions)
+    return who + "keep regions (the input has " + std::to_string(request.input.regions.size()) + ")";
   if (!request.input.holes.empty() && !c.holes) {
-    return who + "cut holes (the input has " + std::to_string(request.input.holes.size() / static_cast<std::size_t>(request.input.dimension)) + ")";
+    return who + "cut holes (the input has " +
+           std::to_string(request.input.holes.size() / static_cast<std::size_t>(request.input.dimension)) + ")";
   }
   return std::nullopt;
 }
@@ -109,20 +116,24 @@ void check_options(const Mesher& engine, const MeshRequest& request) {
   auto refuse = [&who](const std::string& what) { throw InvalidArgumentError(who + " cannot " + what); };
   if (request.triangulation == Triangulation::Delaunay && !c.delaunay) refuse("build a plain Delaunay triangulation");
   if (request.triangulation == Triangulation::Conforming && !c.conforming) refuse("build a conforming Delaunay mesh");
-  if (request.triangulation == Triangulation::Constrained && !c.constrained) refuse("build a constrained Delaunay mesh");
+  if (request.triangulation == Triangulation::Constrained && !c.constrained)
+    refuse("build a constrained Delaunay mesh");
   auto bad_number = [](double x) { return !std::isfinite(x) || x < 0.0; };
   if (bad_number(request.min_angle) || bad_number(request.radius_edge) || bad_number(request.min_dihedral) ||
       bad_number(request.max_size)) {
     throw InvalidArgumentError("quality and size bounds must be finite and not negative");
   }
-  if (request.min_angle > 0 && !c.min_angle) refuse("bound the minimum angle (it is a " + std::to_string(c.dimension) + "D engine)");
+  if (request.min_angle > 0 && !c.min_angle)
+    refuse("bound the minimum angle (it is a " + std::to_string(c.dimension) + "D engine)");
   if (request.radius_edge > 0 && !c.radius_edge) refuse("bound the radius-edge ratio");
   if (request.min_dihedral > 0 && !c.min_dihedral) refuse("bound the minimum dihedral angle");
   if (request.max_size > 0 && !c.max_size) refuse("bound the cell size");
   if (!request.split_boundary && !c.keep_boundary) refuse("keep the boundary free of Steiner points");
   if (!request.extra_points.empty() && !c.extra_points) refuse("insert extra points");
-  if (request.input.dimension > 0 && request.extra_points.size() % static_cast<std::size_t>(request.input.dimension) != 0) {
-    throw InvalidArgumentError("extra points must have " + std::to_string(request.input.dimension) + " coordinates each");
+  if (request.input.dimension > 0 &&
+      request.extra_points.size() % static_cast<std::size_t>(request.input.dimension) != 0) {
+    throw InvalidArgumentError("extra points must have " + std::to_string(request.input.dimension) +
+                               " coordinates each");
   }
   for (const auto& [option, value] : request.engine_options) {
     if (std::find(c.options.begin(), c.options.end(), option) == c.options.end()) {
@@ -132,8 +143,10 @@ void check_options(const Mesher& engine, const MeshRequest& request) {
     }
     if (!std::isfinite(value)) throw InvalidArgumentError("option " + option + " must be finite");
   }
-  if (request.triangulation == Triangulation::Delaunay && (request.min_angle > 0 || request.radius_edge > 0 || request.max_size > 0)) {
-    throw InvalidArgumentError("a plain Delaunay triangulation takes no quality or size bounds (ask for a constrained mesh)");
+  if (request.triangulation == Triangulation::Delaunay &&
+      (request.min_angle > 0 || request.radius_edge > 0 || request.max_size > 0)) {
+    throw InvalidArgumentError(
+        "a plain Delaunay triangulation takes no quality or size bounds (ask for a constrained mesh)");
   }
   if (request.max_cells > 0 && request.max_size > 0) {
     const double estimate = estimated_cells(request);
@@ -141,8 +154,8 @@ void check_options(const Mesher& engine, const MeshRequest& request) {
       std::ostringstream why;
       why << "the size bound " << request.max_size << " asks for about " << std::setprecision(3) << estimate
           << " cells (the input's bounding box over the bound), more than the cell budget of " << request.max_cells
-          << " (raise it with --max-cells N if you mean it)";
-      throw InvalidArgumentError(why.str());
+          << " (raise the cell budget if you mean it)";
+      throw InvalidArgumentError(why.str(), Remedy::RaiseCellBudget);
     }
   }
 }

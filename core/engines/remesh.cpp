@@ -39,7 +39,8 @@ RemeshPlan plan_remesh(const Mesh& input, const MeshRequest& options, const std:
     plan.volume_input = true;
     plan.drop_regions = !input.has_regions();
   } else if (input.cell_dimension == 2 && input.dimension == 3) {
-    if (hull(input).cell_count() != 0) throw InvalidMeshError(name + ": the surface is not closed (it has boundary edges)");
+    if (hull(input).cell_count() != 0)
+      throw InvalidMeshError(name + ": the surface is not closed (it has boundary edges)");
     plc = plc_from_surface(input);
   } else {
     throw InvalidMeshError(name + ": remesh needs a tetrahedral mesh or a closed triangle surface in R^3");
@@ -56,7 +57,8 @@ void fit_plan(RemeshPlan& plan, const Mesher& engine) {
 
 void finish_remesh(MeshResult& result, const RemeshPlan& plan) {
   Mesh& m = result.mesh;
-  if (plan.volume_input && !m.has_regions() && plan.single_region) m.regions.assign(m.cell_count(), *plan.single_region);
+  if (plan.volume_input && !m.has_regions() && plan.single_region)
+    m.regions.assign(m.cell_count(), *plan.single_region);
   if (!plan.volume_input || !m.has_regions()) return;
   Mesh kept;
   kept.dimension = m.dimension;
@@ -69,10 +71,12 @@ void finish_remesh(MeshResult& result, const RemeshPlan& plan) {
       ++removed;
       continue;
     }
-    kept.cells.insert(kept.cells.end(), m.cells.begin() + static_cast<std::ptrdiff_t>(c * k), m.cells.begin() + static_cast<std::ptrdiff_t>((c + 1) * k));
+    kept.cells.insert(kept.cells.end(), m.cells.begin() + static_cast<std::ptrdiff_t>(c * k),
+                      m.cells.begin() + static_cast<std::ptrdiff_t>((c + 1) * k));
     if (!plan.drop_regions) kept.regions.push_back(m.regions[c]);
   }
-  if (removed > 0) result.report.warnings.push_back(std::to_string(removed) + " cells in cavities of the input removed");
+  if (removed > 0)
+    result.report.warnings.push_back(std::to_string(removed) + " cells in cavities of the input removed");
   m = compact_vertices(kept);
   result.report.vertices = m.vertex_count();
   result.report.cells = m.cell_count();
@@ -119,8 +123,8 @@ TrianglePslg triangle_mesh_pslg(const Mesh& mesh) {
   return out;
 }
 
-MeshResult remesh(const Mesh& input, const MeshRequest& options, const std::string& engine, const std::string& name, const CancelFlag* cancel,
-                  Progress* progress) {
+MeshResult remesh(const Mesh& input, const MeshRequest& options, const std::string& engine, const std::string& name,
+                  const CancelFlag* cancel, Progress* progress) {
   if (!cancel && progress) cancel = progress->cancel_flag();
   progress_stage(progress, "extracting the hull and region interfaces");
   RemeshPlan plan = plan_remesh(input, options, name);

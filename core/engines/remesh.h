@@ -12,10 +12,10 @@
 namespace amesh::engines {
 
 struct RemeshPlan {
-  MeshRequest request;          // input filled in; quality options copied from the caller's request
-  bool volume_input = false;    // the input was a tetrahedral mesh
-  std::set<Index> keep;         // regions to keep (volume input): cells elsewhere lie in cavities
-  bool drop_regions = false;    // the input had no regions: the result gets none either
+  MeshRequest request;                 // input filled in; quality options copied from the caller's request
+  bool volume_input = false;           // the input was a tetrahedral mesh
+  std::set<Index> keep;                // regions to keep (volume input): cells elsewhere lie in cavities
+  bool drop_regions = false;           // the input had no regions: the result gets none either
   std::optional<Index> single_region;  // the input's one region, restored after an engine without regions
 };
 

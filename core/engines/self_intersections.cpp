@@ -27,8 +27,10 @@ bool intersect(const std::vector<Point>& p, const Tri& a, const Tri& b) {
   int shared = 0;
   for (Index x : a.v)
     for (Index y : b.v) shared += x == y;
-  const Triangle ta(p[static_cast<std::size_t>(a.v[0])], p[static_cast<std::size_t>(a.v[1])], p[static_cast<std::size_t>(a.v[2])]);
-  const Triangle tb(p[static_cast<std::size_t>(b.v[0])], p[static_cast<std::size_t>(b.v[1])], p[static_cast<std::size_t>(b.v[2])]);
+  const Triangle ta(p[static_cast<std::size_t>(a.v[0])], p[static_cast<std::size_t>(a.v[1])],
+                    p[static_cast<std::size_t>(a.v[2])]);
+  const Triangle tb(p[static_cast<std::size_t>(b.v[0])], p[static_cast<std::size_t>(b.v[1])],
+                    p[static_cast<std::size_t>(b.v[2])]);
   if (ta.is_degenerate() || tb.is_degenerate()) return false;
   if (shared == 0) return CGAL::do_intersect(ta, tb);
   auto opposite = [&](const Tri& t, const Tri& other) {
@@ -54,8 +56,10 @@ bool intersect(const std::vector<Point>& p, const Tri& a, const Tri& b) {
       if (x != c) edge.push_back(x);
     const Point& e0 = p[static_cast<std::size_t>(edge[0])];
     const Point& e1 = p[static_cast<std::size_t>(edge[1])];
-    if (CGAL::orientation(e0, e1, p[static_cast<std::size_t>(c)], p[static_cast<std::size_t>(d)]) != CGAL::COPLANAR) return false;
-    return CGAL::coplanar_orientation(e0, e1, p[static_cast<std::size_t>(c)], p[static_cast<std::size_t>(d)]) == CGAL::POSITIVE;
+    if (CGAL::orientation(e0, e1, p[static_cast<std::size_t>(c)], p[static_cast<std::size_t>(d)]) != CGAL::COPLANAR)
+      return false;
+    return CGAL::coplanar_orientation(e0, e1, p[static_cast<std::size_t>(c)], p[static_cast<std::size_t>(d)]) ==
+           CGAL::POSITIVE;
   }
   return false;  // the same triangle twice
 }
@@ -67,11 +71,13 @@ FacetIntersections intersecting_facets(const Plc& plc, std::size_t limit) {
   if (plc.dimension != 3) return found;
   std::vector<Point> p;
   p.reserve(plc.point_count());
-  for (std::size_t i = 0; i < plc.point_count(); ++i) p.emplace_back(plc.points[3 * i], plc.points[3 * i + 1], plc.points[3 * i + 2]);
+  for (std::size_t i = 0; i < plc.point_count(); ++i)
+    p.emplace_back(plc.points[3 * i], plc.points[3 * i + 1], plc.points[3 * i + 2]);
   std::vector<Tri> tris;
   for (std::size_t f = 0; f < plc.facets.size(); ++f) {
     for (const auto& polygon : plc.facets[f].polygons) {
-      for (std::size_t k = 1; k + 1 < polygon.size(); ++k) tris.push_back({{polygon[0], polygon[k], polygon[k + 1]}, f});
+      for (std::size_t k = 1; k + 1 < polygon.size(); ++k)
+        tris.push_back({{polygon[0], polygon[k], polygon[k + 1]}, f});
     }
   }
   std::vector<Box> boxes;
@@ -80,7 +86,8 @@ FacetIntersections intersecting_facets(const Plc& plc, std::size_t limit) {
     const auto& v = tris[t].v;
     for (Index id : v)
       if (id < 0 || static_cast<std::size_t>(id) >= p.size()) return found;  // invalid input: the engine reports it
-    const auto bbox = p[static_cast<std::size_t>(v[0])].bbox() + p[static_cast<std::size_t>(v[1])].bbox() + p[static_cast<std::size_t>(v[2])].bbox();
+    const auto bbox = p[static_cast<std::size_t>(v[0])].bbox() + p[static_cast<std::size_t>(v[1])].bbox() +
+                      p[static_cast<std::size_t>(v[2])].bbox();
     boxes.emplace_back(bbox, t);
   }
   std::set<std::pair<std::size_t, std::size_t>> pairs;
@@ -100,7 +107,9 @@ FacetIntersections intersecting_facets(const Plc& plc, std::size_t limit) {
 
 std::string describe(const FacetIntersections& found) {
   if (found.pairs == 0) return {};
-  std::string out = std::to_string(found.pairs) + (found.pairs == 1 ? " pair of facets intersects" : " pairs of facets intersect") + " (facet ids from 0: ";
+  std::string out = std::to_string(found.pairs) +
+                    (found.pairs == 1 ? " pair of facets intersects" : " pairs of facets intersect") +
+                    " (facet ids from 0: ";
   for (std::size_t i = 0; i < found.first.size(); ++i) {
     if (i) out += ", ";
     out += std::to_string(found.first[i].first) + " and " + std::to_string(found.first[i].second);

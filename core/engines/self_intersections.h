@@ -12,7 +12,7 @@
 namespace amesh::engines {
 
 struct FacetIntersections {
-  std::size_t pairs = 0;                                  // all intersecting facet pairs
+  std::size_t pairs = 0;                                   // all intersecting facet pairs
   std::vector<std::pair<std::size_t, std::size_t>> first;  // the first `limit` of them (facet ids)
 };
 

@@ -24,16 +24,23 @@ namespace {
 
 std::string tetgen_error(int code) {
   switch (code) {
-    case 1: return "out of memory";
-    case 2: return "internal error";
-    case 3: return "the input has at least two self-intersecting facets";
-    case 4: return "a very small input feature size was detected (the input may be degenerate or have nearly coincident points)";
-    case 5: return "two very close input facets were detected";
-    case 10: return "an input error was detected (e.g. a facet with too few points or an invalid index)";
-    default: return "error code " + std::to_string(code);
+    case 1:
+      return "out of memory";
+    case 2:
+      return "internal error";
+    case 3:
+      return "the input has at least two self-intersecting facets";
+    case 4:
+      return "a very small input feature size was detected (the input may be degenerate or have nearly coincident "
+             "points)";
+    case 5:
+      return "two very close input facets were detected";
+    case 10:
+      return "an input error was detected (e.g. a facet with too few points or an invalid index)";
+    default:
+      return "error code " + std::to_string(code);
   }
 }
-
 
 // The refinement that follows TetGen's first run. TetGen does not always meet its own bounds in
 // one run: it refuses circumcentres that fall in the protecting balls of sharp input features
@@ -46,10 +53,10 @@ std::string tetgen_error(int code) {
 constexpr int kRepairPasses = 8;
 
 struct Violations {
-  std::size_t ratio = 0;   // tetrahedra above the radius-edge bound
+  std::size_t ratio = 0;  // tetrahedra above the radius-edge bound
   double worst_ratio = 0;
-  std::size_t volume = 0;  // tetrahedra above their volume bound
-  double worst_volume = 0; // largest volume / bound
+  std::size_t volume = 0;   // tetrahedra above their volume bound
+  double worst_volume = 0;  // largest volume / bound
   std::size_t count() const { return ratio + volume; }
 };
 
@@ -68,17 +75,21 @@ Mesh to_mesh(const tetgenio& out) {
   }
   const auto attributes = static_cast<std::size_t>(out.numberoftetrahedronattributes);
   for (int t = 0; t < out.numberoftetrahedra && attributes > 0; ++t) {
-    m.regions.push_back(static_cast<Index>(std::lround(out.tetrahedronattributelist[static_cast<std::size_t>(t) * attributes])));
+    m.regions.push_back(
+        static_cast<Index>(std::lround(out.tetrahedronattributelist[static_cast<std::size_t>(t) * attributes])));
   }
   return m;
 }
 
 // The volume bound of each tetrahedron of `out` (<= 0: none): the global bound and its region's.
 std::vector<double> volume_bounds(const tetgenio& out, const MeshRequest& request) {
-  std::vector<double> bound(static_cast<std::size_t>(out.numberoftetrahedra), request.max_size > 0 ? request.max_size : -1.0);
+  std::vector<double> bound(static_cast<std::size_t>(out.numberoftetrahedra),
+                            request.max_size > 0 ? request.max_size : -1.0);
   if (out.numberoftetrahedronattributes > 0) {
     for (int t = 0; t < out.numberoftetrahedra; ++t) {
-      const double attribute = out.tetrahedronattributelist[static_cast<std::size_t>(t) * static_cast<std::size_t>(out.numberoftetrahedronattributes)];
+      const double attribute =
+          out.tetrahedronattributelist[static_cast<std::size_t>(t) *
+                                       static_cast<std::size_t>(out.numberoftetrahedronattributes)];
       for (const PlcRegion& r : request.input.regions) {
         if (r.attribute != attribute || !(r.max_size > 0)) continue;
         double& b = bound[static_cast<std::size_t>(t)];
@@ -130,12 +141,17 @@ void refinement_input(const tetgenio& out, const std::vector<double>& bound, tet
   next.pointlist = copy_array(out.pointlist, 3 * static_cast<std::size_t>(out.numberofpoints));
   next.pointmarkerlist = copy_array(out.pointmarkerlist, static_cast<std::size_t>(out.numberofpoints));
   next.numberofpointattributes = out.numberofpointattributes;
-  next.pointattributelist = copy_array(out.pointattributelist, static_cast<std::size_t>(out.numberofpoints) * static_cast<std::size_t>(out.numberofpointattributes));
+  next.pointattributelist =
+      copy_array(out.pointattributelist,
+                 static_cast<std::size_t>(out.numberofpoints) * static_cast<std::size_t>(out.numberofpointattributes));
   next.numberoftetrahedra = out.numberoftetrahedra;
   next.numberofcorners = out.numberofcorners;
-  next.tetrahedronlist = copy_array(out.tetrahedronlist, static_cast<std::size_t>(out.numberoftetrahedra) * static_cast<std::size_t>(out.numberofcorners));
+  next.tetrahedronlist = copy_array(out.tetrahedronlist, static_cast<std::size_t>(out.numberoftetrahedra) *
+                                                             static_cast<std::size_t>(out.numberofcorners));
   next.numberoftetrahedronattributes = out.numberoftetrahedronattributes;
-  next.tetrahedronattributelist = copy_array(out.tetrahedronattributelist, static_cast<std::size_t>(out.numberoftetrahedra) * static_cast<std::size_t>(out.numberoftetrahedronattributes));
+  next.tetrahedronattributelist =
+      copy_array(out.tetrahedronattributelist, static_cast<std::size_t>(out.numberoftetrahedra) *
+                                                   static_cast<std::size_t>(out.numberoftetrahedronattributes));
   next.tetrahedronvolumelist = copy_array(bound.data(), bound.size());
   next.numberoftrifaces = out.numberoftrifaces;
   next.trifacelist = copy_array(out.trifacelist, 3 * static_cast<std::size_t>(out.numberoftrifaces));
@@ -165,16 +181,24 @@ class TetgenEngine : public Mesher {
   // input; q radius-edge/min-dihedral, Y to keep the boundary, O level/kinds (mesh optimisation),
   // o/ the largest dihedral angle the optimisation aims at.
   MeshResult refine_mesh(const Mesh& mesh, const MeshRequest& request, const CancelFlag* cancel) const override {
-    if (mesh.dimension != 3 || mesh.cell_dimension != 3) throw InvalidMeshError("tetgen: refinement needs a tetrahedral mesh");
+    if (mesh.dimension != 3 || mesh.cell_dimension != 3)
+      throw InvalidMeshError("tetgen: refinement needs a tetrahedral mesh");
     if (request.radius_edge > 0 && request.radius_edge < 1.0)
-      throw InvalidArgumentError("tetgen: a radius-edge ratio below 1.0 is not reachable (TetGen's refinement needs >= 1.0)");
+      throw InvalidArgumentError(
+          "tetgen: a radius-edge ratio below 1.0 is not reachable (TetGen's refinement needs >= 1.0)");
     if (!in_worker()) return refine_in_worker(name(), mesh, request, cancel);  // TetGen runs in a worker process
     double level = 2, kinds = 7, max_dihedral = 0;
     for (const auto& [key, value] : request.engine_options) {
-      if (key == "optimisation_level" && value >= 0 && value <= 10 && value == std::floor(value)) level = value;
-      else if (key == "optimisation_kinds" && value >= 0 && value <= 7 && value == std::floor(value)) kinds = value;
-      else if (key == "max_dihedral" && value > 90 && value < 180) max_dihedral = value;
-      else throw InvalidArgumentError("tetgen: refine option " + key + " = " + std::to_string(value) + " is unknown or out of range (optimisation_level 0..10, optimisation_kinds 0..7, max_dihedral 90..180)");
+      if (key == "optimisation_level" && value >= 0 && value <= 10 && value == std::floor(value))
+        level = value;
+      else if (key == "optimisation_kinds" && value >= 0 && value <= 7 && value == std::floor(value))
+        kinds = value;
+      else if (key == "max_dihedral" && value > 90 && value < 180)
+        max_dihedral = value;
+      else
+        throw InvalidArgumentError(
+            "tetgen: refine option " + key + " = " + std::to_string(value) +
+            " is unknown or out of range (optimisation_level 0..10, optimisation_kinds 0..7, max_dihedral 90..180)");
     }
     check_cancel(cancel);
     const auto start_time = std::chrono::steady_clock::now();
@@ -229,7 +253,8 @@ class TetgenEngine : public Mesher {
     if (!mesh.has_regions()) result.mesh.regions.clear();
     result.report.vertices = result.mesh.vertex_count();
     result.report.cells = result.mesh.cell_count();
-    result.report.steiner_points = result.report.vertices > mesh.vertex_count() ? result.report.vertices - mesh.vertex_count() : 0;
+    result.report.steiner_points =
+        result.report.vertices > mesh.vertex_count() ? result.report.vertices - mesh.vertex_count() : 0;
     result.report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_time).count();
     return result;
   }
@@ -245,12 +270,15 @@ class TetgenEngine : public Mesher {
         // Self-intersecting facets make TetGen fail or crash (the worker with it): name them.
         if (std::string(e.what()).find("intersects itself") != std::string::npos) throw;
         const FacetIntersections found = intersecting_facets(request.input);
-        if (found.pairs > 0) throw EngineError("tetgen: the input intersects itself: " + describe(found) + "; " + e.what());
+        if (found.pairs > 0)
+          throw EngineError("tetgen: the input intersects itself: " + describe(found) + "; " + e.what());
         throw;
       }
     }
     if (request.radius_edge > 0 && request.radius_edge < 1.0) {
-      throw InvalidArgumentError("tetgen: a radius-edge ratio below 1.0 is not reachable (TetGen's refinement needs >= 1.0; 2.0 is its default)");
+      throw InvalidArgumentError(
+          "tetgen: a radius-edge ratio below 1.0 is not reachable (TetGen's refinement needs >= 1.0; 2.0 is its "
+          "default)");
     }
     int pass_limit = kRepairPasses;
     if (const auto it = request.engine_options.find("refinement_passes"); it != request.engine_options.end()) {
@@ -273,7 +301,10 @@ class TetgenEngine : public Mesher {
     std::copy(plc.points.begin(), plc.points.end(), in.pointlist);
     const bool plain = request.triangulation == Triangulation::Delaunay;
     if (!plain) {
-      if (plc.facets.empty()) throw InvalidArgumentError("tetgen: the PLC has no facets (a plain Delaunay triangulation of its points needs --delaunay)");
+      if (plc.facets.empty())
+        throw InvalidArgumentError(
+            "tetgen: the PLC has no facets (only a plain Delaunay triangulation of its points is possible)",
+            Remedy::PlainDelaunay);
       in.numberoffacets = static_cast<int>(plc.facets.size());
       in.facetlist = new tetgenio::facet[plc.facets.size()];
       in.facetmarkerlist = new int[plc.facets.size()];
@@ -389,7 +420,8 @@ class TetgenEngine : public Mesher {
           run(repair_switches.data(), &next, refined.get(), nullptr);
           if (refined->numberoftetrahedra <= 0) throw EngineError("tetgen: a refinement pass returned no tetrahedra");
           ++passes;
-          const bool changed = refined->numberofpoints != current->numberofpoints || refined->numberoftetrahedra != current->numberoftetrahedra;
+          const bool changed = refined->numberofpoints != current->numberofpoints ||
+                               refined->numberoftetrahedra != current->numberoftetrahedra;
           owned = std::move(refined);
           current = owned.get();
           m = to_mesh(*current);
@@ -410,23 +442,29 @@ class TetgenEngine : public Mesher {
       std::istringstream head(reply.lines.front());
       int passes = 0;
       Violations left;
-      if (!(head >> passes >> left.ratio >> left.worst_ratio >> left.volume >> left.worst_volume)) throw EngineError("tetgen: the worker's summary line is unreadable");
+      if (!(head >> passes >> left.ratio >> left.worst_ratio >> left.volume >> left.worst_volume))
+        throw EngineError("tetgen: the worker's summary line is unreadable");
       result.mesh = std::move(reply.mesh);
-      if (passes > 0) report.options += " + " + std::to_string(passes) + " refinement pass" + (passes > 1 ? "es" : "") + " tetrahedralize(\"" + repair_switches + "\")";
+      if (passes > 0)
+        report.options += " + " + std::to_string(passes) + " refinement pass" + (passes > 1 ? "es" : "") +
+                          " tetrahedralize(\"" + repair_switches + "\")";
       if (left.ratio > 0) {
         std::ostringstream w;
-        w << left.ratio << " tetrahedra above the radius-edge bound (worst " << left.worst_ratio << ") after " << passes << " refinement passes";
+        w << left.ratio << " tetrahedra above the radius-edge bound (worst " << left.worst_ratio << ") after " << passes
+          << " refinement passes";
         report.warnings.push_back(w.str());
       }
       if (left.volume > 0) {
         std::ostringstream w;
-        w << left.volume << " tetrahedra above their volume bound (worst " << left.worst_volume << " times it) after " << passes << " refinement passes";
+        w << left.volume << " tetrahedra above their volume bound (worst " << left.worst_volume << " times it) after "
+          << passes << " refinement passes";
         report.warnings.push_back(w.str());
       }
     } catch (const EngineError& e) {
       // Self-intersecting facets make TetGen fail or crash: name them.
       const FacetIntersections found = intersecting_facets(plc);
-      if (found.pairs > 0) throw EngineError("tetgen: the input intersects itself: " + describe(found) + "; " + e.what());
+      if (found.pairs > 0)
+        throw EngineError("tetgen: the input intersects itself: " + describe(found) + "; " + e.what());
       throw;
     }
     finish_report(result, request, start_time);

@@ -34,7 +34,8 @@ using Channels = std::array<double, 4>;
 // side the elements' sums plus kAnchor times the sampled colours), by Jacobi-preconditioned
 // conjugate gradients per channel (the channels share the matrix, not the step lengths), started
 // from the sampled colours.
-std::vector<Channels> solve(const Mesh& mesh, const std::vector<Element>& elements, const std::vector<double>& sampled) {
+std::vector<Channels> solve(const Mesh& mesh, const std::vector<Element>& elements,
+                            const std::vector<double>& sampled) {
   const std::size_t nv = mesh.vertex_count(), nt = mesh.cell_count();
   // A x for the four channels: the anchors plus each element's Gram matrix on its corners.
   auto apply = [&](const std::vector<Channels>& x, std::vector<Channels>& y) {
@@ -66,7 +67,8 @@ std::vector<Channels> solve(const Mesh& mesh, const std::vector<Element>& elemen
     const double diag[3] = {e.gram[0], e.gram[3], e.gram[5]};
     for (int k = 0; k < 3; ++k) {
       diagonal[static_cast<std::size_t>(v[k])] += diag[k];
-      for (std::size_t c = 0; c < 4; ++c) b[static_cast<std::size_t>(v[k])][c] += e.rhs[4 * static_cast<std::size_t>(k) + c];
+      for (std::size_t c = 0; c < 4; ++c)
+        b[static_cast<std::size_t>(v[k])][c] += e.rhs[4 * static_cast<std::size_t>(k) + c];
     }
   }
   apply(x, q);
@@ -108,40 +110,45 @@ std::vector<Channels> solve(const Mesh& mesh, const std::vector<Element>& elemen
 
 }  // namespace
 
-std::vector<double> fit_vertex_colours(const Image& image, const PixelDomain& d, const Mesh& mesh, const std::vector<double>& sampled) {
+std::vector<double> fit_vertex_colours(const Image& image, const PixelDomain& d, const Mesh& mesh,
+                                       const std::vector<double>& sampled) {
   const std::size_t nv = mesh.vertex_count(), nt = mesh.cell_count();
   if (sampled.size() != 4 * nv) throw InvalidArgumentError("fit_vertex_colours: 4 sampled values per vertex expected");
-  if (mesh.dimension != 2 || (nt && mesh.vertices_per_cell() != 3)) throw InvalidArgumentError("fit_vertex_colours: a 2D triangle mesh expected");
+  if (mesh.dimension != 2 || (nt && mesh.vertices_per_cell() != 3))
+    throw InvalidArgumentError("fit_vertex_colours: a 2D triangle mesh expected");
   const int w = image.width, h = image.height;
   std::vector<Element> elements(nt);
   std::vector<std::uint8_t> claimed(d.kept.size(), 0);
   auto corner = [&](Index v) {
-    return RasterPoint{mesh.points[2 * static_cast<std::size_t>(v)], h - mesh.points[2 * static_cast<std::size_t>(v) + 1]};
+    return RasterPoint{mesh.points[2 * static_cast<std::size_t>(v)],
+                       h - mesh.points[2 * static_cast<std::size_t>(v) + 1]};
   };
   image.for_pixels([&](const auto* px) {
     for (std::size_t t = 0; t < nt; ++t) {
       const Index* v = mesh.cells.data() + 3 * t;
       Element& e = elements[t];
-      rasterize_spans(corner(v[0]), corner(v[1]), corner(v[2]), w, h, [&](int row, int x0, int x1, double l0, double l1, double d0, double d1) {
-        const std::size_t base = static_cast<std::size_t>(row) * static_cast<std::size_t>(w);
-        for (int x = x0; x <= x1; ++x, l0 += d0, l1 += d1) {
-          const std::size_t i = base + static_cast<std::size_t>(x);
-          if (!d.kept[i] || claimed[i]) continue;
-          claimed[i] = 1;
-          const double l[3] = {l0, l1, 1.0 - l0 - l1};
-          e.gram[0] += l[0] * l[0], e.gram[1] += l[0] * l[1], e.gram[2] += l[0] * l[2];
-          e.gram[3] += l[1] * l[1], e.gram[4] += l[1] * l[2], e.gram[5] += l[2] * l[2];
-          const auto* p = px + 4 * i;
-          for (int k = 0; k < 3; ++k)
-            for (int c = 0; c < 4; ++c) e.rhs[static_cast<std::size_t>(4 * k + c)] += l[k] * p[c];
-        }
-      });
+      rasterize_spans(corner(v[0]), corner(v[1]), corner(v[2]), w, h,
+                      [&](int row, int x0, int x1, double l0, double l1, double d0, double d1) {
+                        const std::size_t base = static_cast<std::size_t>(row) * static_cast<std::size_t>(w);
+                        for (int x = x0; x <= x1; ++x, l0 += d0, l1 += d1) {
+                          const std::size_t i = base + static_cast<std::size_t>(x);
+                          if (!d.kept[i] || claimed[i]) continue;
+                          claimed[i] = 1;
+                          const double l[3] = {l0, l1, 1.0 - l0 - l1};
+                          e.gram[0] += l[0] * l[0], e.gram[1] += l[0] * l[1], e.gram[2] += l[0] * l[2];
+                          e.gram[3] += l[1] * l[1], e.gram[4] += l[1] * l[2], e.gram[5] += l[2] * l[2];
+                          const auto* p = px + 4 * i;
+                          for (int k = 0; k < 3; ++k)
+                            for (int c = 0; c < 4; ++c) e.rhs[static_cast<std::size_t>(4 * k + c)] += l[k] * p[c];
+                        }
+                      });
     }
   });
   std::vector<Channels> x = solve(mesh, elements, sampled);
   std::vector<double> out(4 * nv);
   for (std::size_t i = 0; i < nv; ++i)
-    for (std::size_t c = 0; c < 4; ++c) out[4 * i + c] = std::isfinite(x[i][c]) ? std::clamp(x[i][c], 0.0, 255.0) : sampled[4 * i + c];
+    for (std::size_t c = 0; c < 4; ++c)
+      out[4 * i + c] = std::isfinite(x[i][c]) ? std::clamp(x[i][c], 0.0, 255.0) : sampled[4 * i + c];
   return out;
 }
 

@@ -19,7 +19,8 @@ using namespace detail;
 
 // Deterministic k-means of colours (weighted), initialised by farthest-point selection from the
 // weighted mean. Returns one class per item, classes numbered 1..k by increasing luminance.
-std::vector<Index> colour_classes(const std::vector<std::array<double, 3>>& colours, const std::vector<double>& weights, int k) {
+std::vector<Index> colour_classes(const std::vector<std::array<double, 3>>& colours, const std::vector<double>& weights,
+                                  int k) {
   const std::size_t n = colours.size();
   std::vector<Index> label(n, 1);
   if (n == 0 || k <= 1) return label;
@@ -29,7 +30,8 @@ std::vector<Index> colour_classes(const std::vector<std::array<double, 3>>& colo
   std::array<double, 3> mean{};
   double total = 0;
   for (std::size_t i = 0; i < n; ++i) {
-    for (int c = 0; c < 3; ++c) mean[static_cast<std::size_t>(c)] += weights[i] * colours[i][static_cast<std::size_t>(c)];
+    for (int c = 0; c < 3; ++c)
+      mean[static_cast<std::size_t>(c)] += weights[i] * colours[i][static_cast<std::size_t>(c)];
     total += weights[i];
   }
   if (total > 0)
@@ -69,24 +71,26 @@ std::vector<Index> colour_classes(const std::vector<std::array<double, 3>>& colo
     std::vector<std::array<double, 3>> sum(kk, {0, 0, 0});
     std::vector<double> weight(kk, 0.0);
     for (std::size_t i = 0; i < n; ++i) {
-      for (int c = 0; c < 3; ++c) sum[assign[i]][static_cast<std::size_t>(c)] += weights[i] * colours[i][static_cast<std::size_t>(c)];
+      for (int c = 0; c < 3; ++c)
+        sum[assign[i]][static_cast<std::size_t>(c)] += weights[i] * colours[i][static_cast<std::size_t>(c)];
       weight[assign[i]] += weights[i];
     }
     for (std::size_t c = 0; c < kk; ++c)
       if (weight[c] > 0)
-        for (int j = 0; j < 3; ++j) centres[c][static_cast<std::size_t>(j)] = sum[c][static_cast<std::size_t>(j)] / weight[c];
+        for (int j = 0; j < 3; ++j)
+          centres[c][static_cast<std::size_t>(j)] = sum[c][static_cast<std::size_t>(j)] / weight[c];
     if (!changed && iteration > 0) break;
   }
   std::vector<std::size_t> order(kk);
   for (std::size_t c = 0; c < kk; ++c) order[c] = c;
   auto luminance = [](const std::array<double, 3>& c) { return 0.2126 * c[0] + 0.7152 * c[1] + 0.0722 * c[2]; };
-  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return luminance(centres[a]) < luminance(centres[b]); });
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::size_t a, std::size_t b) { return luminance(centres[a]) < luminance(centres[b]); });
   std::vector<Index> rank(kk);
   for (std::size_t r = 0; r < kk; ++r) rank[order[r]] = static_cast<Index>(r + 1);
   for (std::size_t i = 0; i < n; ++i) label[i] = rank[assign[i]];
   return label;
 }
-
 
 }  // namespace
 
@@ -94,22 +98,29 @@ namespace {
 
 enum class Pending : std::uint8_t { no, yes };  // kept pixels still to compare (not a char type: no aliasing)
 
-void check_remesh_inputs(const Image& image, const PixelDomain& d, const std::vector<std::uint8_t>& important, const RemeshOptions& opt) {
+void check_remesh_inputs(const Image& image, const PixelDomain& d, const std::vector<std::uint8_t>& important,
+                         const RemeshOptions& opt) {
   if (image.width < 2 || image.height < 2) {
-    throw InvalidArgumentError(image.source + ": the image is " + std::to_string(image.width) + " x " + std::to_string(image.height) +
+    throw InvalidArgumentError(image.source + ": the image is " + std::to_string(image.width) + " x " +
+                               std::to_string(image.height) +
                                " pixels; a mesh over its pixel centres needs at least 2 x 2 pixels");
   }
-  if (!(opt.min_angle >= 0) || !(opt.max_area >= 0)) throw InvalidArgumentError("minimum angle and maximum area must be >= 0");
+  if (!(opt.min_angle >= 0) || !(opt.max_area >= 0))
+    throw InvalidArgumentError("minimum angle and maximum area must be >= 0");
   if (opt.classes < 0 || opt.classes > 256) throw InvalidArgumentError("colour classes must lie in 0..256");
   if (important.size() != d.kept.size()) throw InvalidArgumentError("importance mask does not match the image");
-  if (d.width != image.width || d.height != image.height) throw InvalidArgumentError("pixel domain does not match the image");
-  if (d.kept_count == 0) throw InvalidArgumentError(image.source + ": every pixel is ignored: there is nothing to mesh");
+  if (d.width != image.width || d.height != image.height)
+    throw InvalidArgumentError("pixel domain does not match the image");
+  if (d.kept_count == 0)
+    throw InvalidArgumentError(image.source + ": every pixel is ignored: there is nothing to mesh");
   if (opt.mode == FillMode::Holes && d.raw_triangles == 0)
-    throw InvalidArgumentError(image.source + ": no 2x2 block of kept pixels: the non-ignored area is empty (try mode fill)");
+    throw InvalidArgumentError(image.source +
+                               ": no 2x2 block of kept pixels: the non-ignored area is empty (try mode fill)");
 }
 
 // What the report knows before the engine runs.
-ImageMeshReport report_header(const Image& image, const PixelDomain& d, const std::vector<std::uint8_t>& important, const ImageMeshParams& params) {
+ImageMeshReport report_header(const Image& image, const PixelDomain& d, const std::vector<std::uint8_t>& important,
+                              const ImageMeshParams& params) {
   ImageMeshReport rep;
   rep.width = image.width;
   rep.height = image.height;
@@ -136,8 +147,9 @@ struct Engined {
 // Stage 6: the engine input and the engine. While the engine runs (on this thread), a second
 // thread samples the colours of the input points and marks the kept pixels still to compare;
 // neither depends on the triangles.
-Engined run_engine(const Image& image, const PixelDomain& d, const std::vector<std::uint8_t>& important, const ImageMeshParams& params,
-                   const engines::CancelFlag* cancel, Progress* progress, ImageMeshReport& rep) {
+Engined run_engine(const Image& image, const PixelDomain& d, const std::vector<std::uint8_t>& important,
+                   const ImageMeshParams& params, const engines::CancelFlag* cancel, Progress* progress,
+                   ImageMeshReport& rep) {
   const RemeshOptions& opt = params.remesh;
   progress_stage(progress, "building the engine input");
   const auto start = Clock::now();
@@ -146,7 +158,8 @@ Engined run_engine(const Image& image, const PixelDomain& d, const std::vector<s
   rep.constraints = request.input.segments.size() / 2;
   const double prepare = seconds_since(start);
   auto engine = engines::make_engine(opt.engine);
-  if (engine->capabilities().dimension != 2) throw InvalidArgumentError("engine '" + opt.engine + "' does not mesh 2D input");
+  if (engine->capabilities().dimension != 2)
+    throw InvalidArgumentError("engine '" + opt.engine + "' does not mesh 2D input");
   Engined out;
   const std::vector<double>& input = request.input.points;
   out.input_colour.resize(2 * input.size());
@@ -205,7 +218,7 @@ struct Bands {
   std::vector<std::pair<int, int>> extent;  // per triangle: the rows whose centres it may cover (clamped)
   std::vector<std::size_t> start;           // CSR: the band's triangles are triangles[start[b] .. start[b + 1])
   std::vector<std::uint32_t> triangles;
-  double largest_cos = -1.0;                // of the triangles' smallest angles, for the report
+  double largest_cos = -1.0;  // of the triangles' smallest angles, for the report
 };
 
 Bands triangle_bands(const Mesh& mesh, int h) {
@@ -214,29 +227,35 @@ Bands triangle_bands(const Mesh& mesh, int h) {
   b.count = (h + Bands::kRows - 1) / Bands::kRows;
   b.extent.resize(nt);
   std::mutex chunk_mutex;
-  parallel_for_chunks(nt, [&](std::size_t first, std::size_t last) {
-    double most = -1.0;
-    for (std::size_t c = first; c < last; ++c) {
-      const Index* v = mesh.cells.data() + 3 * c;
-      const double* p[3] = {mesh.points.data() + 2 * static_cast<std::size_t>(v[0]), mesh.points.data() + 2 * static_cast<std::size_t>(v[1]),
-                            mesh.points.data() + 2 * static_cast<std::size_t>(v[2])};
-      // Raster rows run downwards: y_raster = h - y.
-      const double ylo = h - std::max({p[0][1], p[1][1], p[2][1]}), yhi = h - std::min({p[0][1], p[1][1], p[2][1]});
-      b.extent[c] = {std::clamp(static_cast<int>(std::ceil(ylo - 0.5)) - 1, 0, h - 1), std::clamp(static_cast<int>(std::floor(yhi - 0.5)) + 1, 0, h - 1)};
-      // The cosine of the smallest angle, the one opposite the shortest edge.
-      double e[3];  // squared length of the edge opposite corner k
-      for (int k = 0; k < 3; ++k) {
-        const double* a = p[(k + 1) % 3];
-        const double* q = p[(k + 2) % 3];
-        e[k] = (a[0] - q[0]) * (a[0] - q[0]) + (a[1] - q[1]) * (a[1] - q[1]);
-      }
-      const int k = e[0] <= e[1] ? (e[0] <= e[2] ? 0 : 2) : (e[1] <= e[2] ? 1 : 2);
-      const double u = e[(k + 1) % 3], w2 = e[(k + 2) % 3];
-      most = std::max(most, u > 0 && w2 > 0 ? std::clamp((u + w2 - e[k]) / (2.0 * std::sqrt(u * w2)), -1.0, 1.0) : 1.0);
-    }
-    const std::lock_guard lock(chunk_mutex);
-    b.largest_cos = std::max(b.largest_cos, most);
-  }, 4096);
+  parallel_for_chunks(
+      nt,
+      [&](std::size_t first, std::size_t last) {
+        double most = -1.0;
+        for (std::size_t c = first; c < last; ++c) {
+          const Index* v = mesh.cells.data() + 3 * c;
+          const double* p[3] = {mesh.points.data() + 2 * static_cast<std::size_t>(v[0]),
+                                mesh.points.data() + 2 * static_cast<std::size_t>(v[1]),
+                                mesh.points.data() + 2 * static_cast<std::size_t>(v[2])};
+          // Raster rows run downwards: y_raster = h - y.
+          const double ylo = h - std::max({p[0][1], p[1][1], p[2][1]}), yhi = h - std::min({p[0][1], p[1][1], p[2][1]});
+          b.extent[c] = {std::clamp(static_cast<int>(std::ceil(ylo - 0.5)) - 1, 0, h - 1),
+                         std::clamp(static_cast<int>(std::floor(yhi - 0.5)) + 1, 0, h - 1)};
+          // The cosine of the smallest angle, the one opposite the shortest edge.
+          double e[3];  // squared length of the edge opposite corner k
+          for (int k = 0; k < 3; ++k) {
+            const double* a = p[(k + 1) % 3];
+            const double* q = p[(k + 2) % 3];
+            e[k] = (a[0] - q[0]) * (a[0] - q[0]) + (a[1] - q[1]) * (a[1] - q[1]);
+          }
+          const int k = e[0] <= e[1] ? (e[0] <= e[2] ? 0 : 2) : (e[1] <= e[2] ? 1 : 2);
+          const double u = e[(k + 1) % 3], w2 = e[(k + 2) % 3];
+          most = std::max(most,
+                          u > 0 && w2 > 0 ? std::clamp((u + w2 - e[k]) / (2.0 * std::sqrt(u * w2)), -1.0, 1.0) : 1.0);
+        }
+        const std::lock_guard lock(chunk_mutex);
+        b.largest_cos = std::max(b.largest_cos, most);
+      },
+      4096);
   // Each band's triangles, in order of their top row (a stable counting sort into a CSR list).
   std::vector<std::size_t> order(nt), first_at(static_cast<std::size_t>(h) + 1, 0);
   for (std::size_t c = 0; c < nt; ++c) ++first_at[static_cast<std::size_t>(b.extent[c].first) + 1];
@@ -244,7 +263,8 @@ Bands triangle_bands(const Mesh& mesh, int h) {
   for (std::size_t c = 0; c < nt; ++c) order[first_at[static_cast<std::size_t>(b.extent[c].first)]++] = c;
   b.start.assign(static_cast<std::size_t>(b.count) + 1, 0);
   for (std::size_t c = 0; c < nt; ++c)
-    for (int k = b.extent[c].first / Bands::kRows; k <= b.extent[c].second / Bands::kRows; ++k) ++b.start[static_cast<std::size_t>(k) + 1];
+    for (int k = b.extent[c].first / Bands::kRows; k <= b.extent[c].second / Bands::kRows; ++k)
+      ++b.start[static_cast<std::size_t>(k) + 1];
   for (std::size_t k = 1; k < b.start.size(); ++k) b.start[k] += b.start[k - 1];
   b.triangles.resize(b.start.back());
   std::vector<std::size_t> fill(b.start.begin(), b.start.end() - 1);
@@ -270,13 +290,15 @@ struct Partial {
 
 // One band of the pass: every triangle of the band drawn over the band's rows.
 template <class T>
-void pass_band(const T* px, const Mesh& mesh, const std::vector<double>& vcol, const Bands& b, std::size_t band, int w, int h,
-               std::vector<Pending>& todo, Pass& out, std::vector<Partial>& partials, double& error, std::size_t& compared) {
+void pass_band(const T* px, const Mesh& mesh, const std::vector<double>& vcol, const Bands& b, std::size_t band, int w,
+               int h, std::vector<Pending>& todo, Pass& out, std::vector<Partial>& partials, double& error,
+               std::size_t& compared) {
   const int r0 = static_cast<int>(band) * Bands::kRows, r1 = std::min(h, r0 + Bands::kRows);
   {
     // Stream the band's pixels into cache first: the triangles visit them out of order.
     const char* p = reinterpret_cast<const char*>(px + 4 * static_cast<std::size_t>(r0) * static_cast<std::size_t>(w));
-    const char* end = reinterpret_cast<const char*>(px + 4 * static_cast<std::size_t>(r1) * static_cast<std::size_t>(w));
+    const char* end =
+        reinterpret_cast<const char*>(px + 4 * static_cast<std::size_t>(r1) * static_cast<std::size_t>(w));
     for (; p < end; p += 64) __builtin_prefetch(p);
   }
   for (std::size_t e = b.start[band]; e < b.start[band + 1]; ++e) {
@@ -338,7 +360,8 @@ void pass_band(const T* px, const Mesh& mesh, const std::vector<double>& vcol, c
 // against the image; each kept pixel counted once, by the first triangle that covers it). The bands
 // run in parallel; within a band triangles go in order and the bands' sums are added in order, so
 // the result does not depend on the schedule.
-Pass colour_and_fidelity(const Image& image, const Mesh& mesh, const std::vector<double>& vcol, const Bands& b, std::vector<Pending>& todo) {
+Pass colour_and_fidelity(const Image& image, const Mesh& mesh, const std::vector<double>& vcol, const Bands& b,
+                         std::vector<Pending>& todo) {
   const int w = image.width, h = image.height;
   const std::size_t nt = mesh.cell_count();
   Pass out;
@@ -370,7 +393,8 @@ Pass colour_and_fidelity(const Image& image, const Mesh& mesh, const std::vector
       const Index* v = mesh.cells.data() + 3 * c;
       double centroid[2] = {0, 0};
       for (int k = 0; k < 3; ++k)
-        for (int j = 0; j < 2; ++j) centroid[j] += mesh.points[2 * static_cast<std::size_t>(v[k]) + static_cast<std::size_t>(j)] / 3;
+        for (int j = 0; j < 2; ++j)
+          centroid[j] += mesh.points[2 * static_cast<std::size_t>(v[k]) + static_cast<std::size_t>(j)] / 3;
       const Rgba s = sample(image, centroid[0], centroid[1]);
       for (int k = 0; k < 4; ++k) colour[k] = s[static_cast<std::size_t>(k)];
     } else {
@@ -387,8 +411,8 @@ namespace {
 
 // Stages 7-8 on the triangulated result: vertex colours (sampled or fitted), the colour and
 // fidelity pass, colour classes, the report's counts.
-ImageMeshResult finish(const Image& image, const PixelDomain& d, const ImageMeshParams& params, ImageMeshReport header, Engined engined,
-                       const engines::CancelFlag* cancel, Progress* progress) {
+ImageMeshResult finish(const Image& image, const PixelDomain& d, const ImageMeshParams& params, ImageMeshReport header,
+                       Engined engined, const engines::CancelFlag* cancel, Progress* progress) {
   const RemeshOptions& opt = params.remesh;
   ImageMeshResult result;
   ImageMeshReport& rep = result.report;
@@ -409,12 +433,14 @@ ImageMeshResult finish(const Image& image, const PixelDomain& d, const ImageMesh
   rep.fidelity.mse = pass.compared ? pass.error / (3.0 * static_cast<double>(pass.compared)) : 0.0;
   // An error below kExactMse (fitted colours of an exact mesh leave rounding noise) counts as none.
   if (rep.fidelity.mse < kExactMse) rep.fidelity.mse = 0.0;
-  rep.fidelity.psnr_db = rep.fidelity.mse > 0 ? 10.0 * std::log10(255.0 * 255.0 / rep.fidelity.mse) : std::numeric_limits<double>::infinity();
+  rep.fidelity.psnr_db = rep.fidelity.mse > 0 ? 10.0 * std::log10(255.0 * 255.0 / rep.fidelity.mse)
+                                              : std::numeric_limits<double>::infinity();
   progress_set(progress, 0.9);
   if (opt.classes > 0) {
     progress_stage(progress, "colour classes");
     std::vector<std::array<double, 3>> colours(nt);
-    for (std::size_t c = 0; c < nt; ++c) colours[c] = {pass.cell_colours[4 * c], pass.cell_colours[4 * c + 1], pass.cell_colours[4 * c + 2]};
+    for (std::size_t c = 0; c < nt; ++c)
+      colours[c] = {pass.cell_colours[4 * c], pass.cell_colours[4 * c + 1], pass.cell_colours[4 * c + 2]};
     mesh.regions = colour_classes(colours, pass.covered, opt.classes);
   } else {
     mesh.regions.clear();
@@ -427,7 +453,7 @@ ImageMeshResult finish(const Image& image, const PixelDomain& d, const ImageMesh
   rep.triangles = nt;
   rep.steiner_points = rep.engine.steiner_points;
   rep.compression = nv ? static_cast<double>(rep.pixels) / static_cast<double>(nv) : 0.0;
-  rep.min_angle = nt ? std::acos(bands.largest_cos) * 180.0 / M_PI : 0.0;
+  rep.min_angle = nt ? to_degrees(std::acos(bands.largest_cos)) : 0.0;
   rep.quality = quality_summary(cell_quality(mesh, QualityMeasure::Shape), QualityMeasure::Shape);
   return result;
 }
@@ -444,11 +470,12 @@ ImageMeshResult remesh_image(const Image& image, const PixelDomain& d, const std
 }
 
 ImageMeshResult colour_image_mesh(const Image& image, const PixelDomain& d, const std::vector<std::uint8_t>& important,
-                                  const ImageMeshParams& params, Mesh mesh, const engines::MeshReport& made, const engines::CancelFlag* cancel,
-                                  Progress* progress) {
+                                  const ImageMeshParams& params, Mesh mesh, const engines::MeshReport& made,
+                                  const engines::CancelFlag* cancel, Progress* progress) {
   if (!cancel && progress) cancel = progress->cancel_flag();
   check_remesh_inputs(image, d, important, params.remesh);
-  if (mesh.dimension != 2 || mesh.vertices_per_cell() != 3) throw InvalidArgumentError("colour_image_mesh: a 2D triangle mesh expected");
+  if (mesh.dimension != 2 || mesh.vertices_per_cell() != 3)
+    throw InvalidArgumentError("colour_image_mesh: a 2D triangle mesh expected");
   ImageMeshReport rep = report_header(image, d, important, params);
   rep.engine = made;
   rep.warnings = made.warnings;
@@ -466,6 +493,5 @@ ImageMeshResult colour_image_mesh(const Image& image, const PixelDomain& d, cons
   engined.mesh = std::move(mesh);
   return finish(image, d, params, std::move(rep), std::move(engined), cancel, progress);
 }
-
 
 }  // namespace amesh::image

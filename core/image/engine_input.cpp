@@ -20,10 +20,17 @@ namespace {
 // the points kept on them), the image rectangle (fill mode) and hole seeds (holes mode).
 class RequestBuilder {
  public:
-  RequestBuilder(const Image& image, const PixelDomain& d, const std::vector<std::uint8_t>& important, const ImageMeshParams& params)
-      : image_(image), d_(d), important_(important), w_(d.width), h_(d.height), holes_(params.remesh.mode == FillMode::Holes),
+  RequestBuilder(const Image& image, const PixelDomain& d, const std::vector<std::uint8_t>& important,
+                 const ImageMeshParams& params)
+      : image_(image),
+        d_(d),
+        important_(important),
+        w_(d.width),
+        h_(d.height),
+        holes_(params.remesh.mode == FillMode::Holes),
         // The error strategy's masks name their boundary points (kMaskBoundaryPoint): no contrast breaks a run.
-        t_(params.strategy == Strategy::Error ? std::numeric_limits<float>::infinity() : static_cast<float>(channel_tolerance(params.threshold_percent))) {
+        t_(params.strategy == Strategy::Error ? std::numeric_limits<float>::infinity()
+                                              : static_cast<float>(channel_tolerance(params.threshold_percent))) {
     point_of_.reserve(d.boundary_count + 8);
   }
 
@@ -36,7 +43,8 @@ class RequestBuilder {
           new_point(x, row);  // interior: never on a segment
         } else if (mark >= 2) {
           const auto e = edges(x, row);
-          const bool on_blocks = e[0] || e[1] || e[2] || e[3] || block(x, row) || block(x - 1, row) || block(x, row - 1) || block(x - 1, row - 1);
+          const bool on_blocks = e[0] || e[1] || e[2] || e[3] || block(x, row) || block(x - 1, row) ||
+                                 block(x, row - 1) || block(x - 1, row - 1);
           if (!on_blocks) {
             if (!holes_) add_point(x, row);  // a kept pixel in no 2x2 block: a point of its own
           } else if (breaking(x, row)) {
@@ -142,8 +150,12 @@ class RequestBuilder {
 
  private:
   Plc& plc() { return request_.input; }
-  std::size_t index(int x, int row) const { return static_cast<std::size_t>(row) * static_cast<std::size_t>(w_) + static_cast<std::size_t>(x); }
-  bool block(int x, int row) const { return x >= 0 && row >= 0 && x < w_ - 1 && row < h_ - 1 && d_.blocks[d_.block_index(x, row)]; }
+  std::size_t index(int x, int row) const {
+    return static_cast<std::size_t>(row) * static_cast<std::size_t>(w_) + static_cast<std::size_t>(x);
+  }
+  bool block(int x, int row) const {
+    return x >= 0 && row >= 0 && x < w_ - 1 && row < h_ - 1 && d_.blocks[d_.block_index(x, row)];
+  }
   // Boundary edges at vertex (x, row): right, left, up, down.
   std::array<bool, 4> edges(int x, int row) const {
     const bool right = block(x, row - 1) != block(x, row);
@@ -193,8 +205,8 @@ class RequestBuilder {
 
 }  // namespace
 
-engines::MeshRequest remesh_request(const Image& image, const PixelDomain& d, const std::vector<std::uint8_t>& important,
-                                    const ImageMeshParams& params) {
+engines::MeshRequest remesh_request(const Image& image, const PixelDomain& d,
+                                    const std::vector<std::uint8_t>& important, const ImageMeshParams& params) {
   if (important.size() != d.kept.size()) throw InvalidArgumentError("importance mask does not match the image");
   RequestBuilder builder(image, d, important, params);
   engines::MeshRequest& request = builder.request();
@@ -212,6 +224,5 @@ engines::MeshRequest remesh_request(const Image& image, const PixelDomain& d, co
   builder.add_hole_seeds();
   return std::move(request);
 }
-
 
 }  // namespace amesh::image

@@ -28,7 +28,8 @@ struct FaceInfo {
   std::uint64_t stamp = 0;  // changes whenever the face is made; 0 for faces never scanned
 };
 using VertexBase = CGAL::Triangulation_vertex_base_with_info_2<std::array<float, 3>, Kernel>;
-using FaceBase = CGAL::Triangulation_face_base_with_info_2<FaceInfo, Kernel, CGAL::Constrained_triangulation_face_base_2<Kernel>>;
+using FaceBase =
+    CGAL::Triangulation_face_base_with_info_2<FaceInfo, Kernel, CGAL::Constrained_triangulation_face_base_2<Kernel>>;
 using Tds = CGAL::Triangulation_data_structure_2<VertexBase, FaceBase>;
 using Cdt = CGAL::Constrained_Delaunay_triangulation_2<Kernel, Tds, CGAL::Exact_predicates_tag>;
 using Face = Cdt::Face_handle;
@@ -73,7 +74,8 @@ struct GreedyInserter::State {
       : image(im), domain(d), holes(params.remesh.mode == FillMode::Holes), w(d.width), h(d.height) {}
 
   std::array<float, 3> colour(std::size_t pixel) const {
-    const Rgba c = image.at(static_cast<int>(pixel % static_cast<std::size_t>(w)), static_cast<int>(pixel / static_cast<std::size_t>(w)));
+    const Rgba c = image.at(static_cast<int>(pixel % static_cast<std::size_t>(w)),
+                            static_cast<int>(pixel / static_cast<std::size_t>(w)));
     return {c[0], c[1], c[2]};
   }
   std::size_t pixel_at(const Point& p) const {
@@ -162,7 +164,8 @@ struct GreedyInserter::State {
       hint = handles[k]->face();
     }
     for (std::size_t k = 0; 2 * k + 1 < outline.segments.size(); ++k) {
-      const auto a = handles[static_cast<std::size_t>(outline.segments[2 * k])], b = handles[static_cast<std::size_t>(outline.segments[2 * k + 1])];
+      const auto a = handles[static_cast<std::size_t>(outline.segments[2 * k])],
+                 b = handles[static_cast<std::size_t>(outline.segments[2 * k + 1])];
       if (a != b) t.insert_constraint(a, b);
     }
   }
@@ -206,7 +209,8 @@ struct GreedyInserter::State {
       if (t.is_infinite(f) || t.is_infinite(g) || !in_domain(f) || !in_domain(g)) continue;
       const Vertex a = f->vertex(i), d = g->vertex(t.mirror_index(f, i));
       // Convex: b and c strictly on either side of the new diagonal a-d.
-      const auto ob = CGAL::orientation(a->point(), d->point(), b->point()), oc = CGAL::orientation(a->point(), d->point(), c->point());
+      const auto ob = CGAL::orientation(a->point(), d->point(), b->point()),
+                 oc = CGAL::orientation(a->point(), d->point(), c->point());
       if (ob == CGAL::COLLINEAR || oc == CGAL::COLLINEAR || ob == oc) continue;
       const double before = face_error(f, px) + face_error(g, px);
       if (before <= kMinGain) continue;
@@ -235,7 +239,8 @@ struct GreedyInserter::State {
       queue.pop();
       if (!cdt.tds().faces().is_used(top.face) || top.face->info().stamp != top.stamp) continue;
       const std::size_t i = top.pixel;
-      const auto x = static_cast<int>(i % static_cast<std::size_t>(w)), row = static_cast<int>(i / static_cast<std::size_t>(w));
+      const auto x = static_cast<int>(i % static_cast<std::size_t>(w)),
+                 row = static_cast<int>(i / static_cast<std::size_t>(w));
       const auto centre = pixel_center(image, x, row);
       const auto v = cdt.insert(Point(centre[0], centre[1]), top.face);
       v->info() = colour(i);
@@ -253,7 +258,8 @@ struct GreedyInserter::State {
 GreedyInserter::GreedyInserter(const Image& image, const PixelDomain& domain, const ImageMeshParams& params)
     : state_(std::make_unique<State>(image, domain, params)) {
   State& s = *state_;
-  if (domain.width != image.width || domain.height != image.height) throw InvalidArgumentError("pixel domain does not match the image");
+  if (domain.width != image.width || domain.height != image.height)
+    throw InvalidArgumentError("pixel domain does not match the image");
   if (image.pixel_count() >= std::numeric_limits<std::uint32_t>::max())
     throw InvalidArgumentError(image.source + ": error-driven meshing takes images of fewer than 2^32 pixels");
   // The boundary triangulation: the threshold method's engine input with no important interior
@@ -285,7 +291,8 @@ double GreedyInserter::running_psnr() const { return running_psnr(vertex_count()
 
 double GreedyInserter::running_psnr(std::size_t vertices) const {
   const State& s = *state_;
-  if (vertices < s.initial || vertices > vertex_count()) throw InvalidArgumentError("no greedy prefix with " + std::to_string(vertices) + " vertices");
+  if (vertices < s.initial || vertices > vertex_count())
+    throw InvalidArgumentError("no greedy prefix with " + std::to_string(vertices) + " vertices");
   const double total = vertices == s.initial ? s.initial_total : s.totals[vertices - s.initial - 1];
   const double mse = s.compared ? std::max(0.0, total) / (3.0 * static_cast<double>(s.compared)) : 0.0;
   // Below a hundredth of a level per channel the running sum is rounding noise: exact.
@@ -309,7 +316,8 @@ struct Deadline {
   std::chrono::steady_clock::time_point start = std::chrono::steady_clock::now();
   double seconds = 0;
   bool passed(std::size_t k) const {
-    return seconds > 0 && (k & 255) == 255 && std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() > seconds;
+    return seconds > 0 && (k & 255) == 255 &&
+           std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() > seconds;
   }
 };
 
@@ -329,12 +337,14 @@ bool GreedyInserter::insert_until_count(std::size_t vertices, const engines::Can
   return !stopped;
 }
 
-bool GreedyInserter::insert_until_psnr(double psnr_db, std::size_t max_vertices, const engines::CancelFlag* cancel, double seconds) {
+bool GreedyInserter::insert_until_psnr(double psnr_db, std::size_t max_vertices, const engines::CancelFlag* cancel,
+                                       double seconds) {
   State& s = *state_;
   const Deadline deadline{std::chrono::steady_clock::now(), seconds};
   bool stopped = false;
   s.image.for_pixels([&](const auto* px) {
-    for (std::size_t k = 0; s.cdt.number_of_vertices() < max_vertices && !s.queue.empty() && running_psnr() < psnr_db; ++k) {
+    for (std::size_t k = 0; s.cdt.number_of_vertices() < max_vertices && !s.queue.empty() && running_psnr() < psnr_db;
+         ++k) {
       if ((k & 1023) == 0) engines::check_cancel(cancel);
       if ((stopped = deadline.passed(k))) break;
       s.insert_one(px);
@@ -343,17 +353,19 @@ bool GreedyInserter::insert_until_psnr(double psnr_db, std::size_t max_vertices,
   return !stopped;
 }
 
-Mesh GreedyInserter::triangulation(std::size_t vertices, bool data_dependent, std::size_t* flips, const engines::CancelFlag* cancel) const {
+Mesh GreedyInserter::triangulation(std::size_t vertices, bool data_dependent, std::size_t* flips,
+                                   const engines::CancelFlag* cancel) const {
   const State& s = *state_;
   if (vertices < s.initial || vertices > vertex_count())
-    throw InvalidArgumentError("no greedy mesh with " + std::to_string(vertices) + " vertices (" + std::to_string(s.initial) + ".." +
-                               std::to_string(vertex_count()) + " inserted so far)");
+    throw InvalidArgumentError("no greedy mesh with " + std::to_string(vertices) + " vertices (" +
+                               std::to_string(s.initial) + ".." + std::to_string(vertex_count()) + " inserted so far)");
   Cdt t;
   s.build_outline(t);
   Face hint;
   for (std::size_t k = 0; k < vertices - s.initial; ++k) {
     const std::uint32_t i = s.order[k];
-    const auto centre = pixel_center(s.image, static_cast<int>(i % static_cast<std::uint32_t>(s.w)), static_cast<int>(i / static_cast<std::uint32_t>(s.w)));
+    const auto centre = pixel_center(s.image, static_cast<int>(i % static_cast<std::uint32_t>(s.w)),
+                                     static_cast<int>(i / static_cast<std::uint32_t>(s.w)));
     const auto v = t.insert(Point(centre[0], centre[1]), hint);
     v->info() = s.colour(i);
     hint = v->face();
@@ -389,8 +401,8 @@ Mesh GreedyInserter::triangulation(std::size_t vertices, bool data_dependent, st
 std::vector<std::uint8_t> GreedyInserter::mask(std::size_t vertices) const {
   const State& s = *state_;
   if (vertices < s.initial || vertices > vertex_count())
-    throw InvalidArgumentError("no greedy mesh with " + std::to_string(vertices) + " vertices (" + std::to_string(s.initial) + ".." +
-                               std::to_string(vertex_count()) + " inserted so far)");
+    throw InvalidArgumentError("no greedy mesh with " + std::to_string(vertices) + " vertices (" +
+                               std::to_string(s.initial) + ".." + std::to_string(vertex_count()) + " inserted so far)");
   std::vector<std::uint8_t> m = s.initial_mask;
   for (std::size_t k = 0; k < vertices - s.initial; ++k) {
     const std::uint32_t i = s.order[k];
@@ -405,13 +417,17 @@ namespace amesh::image {
 
 using detail::fixed_text;
 
-ImageMeshResult mesh_error_driven(const Image& image, const PixelDomain& domain, GreedyInserter& greedy, const ImageMeshParams& params,
-                                  const engines::CancelFlag* cancel, Progress* progress, std::vector<std::uint8_t>* mask_out) {
+ImageMeshResult mesh_error_driven(const Image& image, const PixelDomain& domain, GreedyInserter& greedy,
+                                  const ImageMeshParams& params, const engines::CancelFlag* cancel, Progress* progress,
+                                  std::vector<std::uint8_t>* mask_out) {
   if (!cancel && progress) cancel = progress->cancel_flag();
   const bool budget = params.vertices > 0, target = params.psnr_db > 0;
-  if (budget && target) throw InvalidArgumentError("the error strategy takes a vertex budget or a PSNR target (dB), not both");
-  if (!budget && !target) throw InvalidArgumentError("the error strategy needs a vertex budget (vertices > 0) or a PSNR target (dB > 0)");
-  if (target && !(params.psnr_db < 1000)) throw InvalidArgumentError("the PSNR target must be a finite number of dB below 1000");
+  if (budget && target)
+    throw InvalidArgumentError("the error strategy takes a vertex budget or a PSNR target (dB), not both");
+  if (!budget && !target)
+    throw InvalidArgumentError("the error strategy needs a vertex budget (vertices > 0) or a PSNR target (dB > 0)");
+  if (target && !(params.psnr_db < 1000))
+    throw InvalidArgumentError("the PSNR target must be a finite number of dB below 1000");
   if (params.remesh.min_angle > 0 || params.remesh.max_area > 0) {
     if (budget && params.vertices < greedy.initial_count())
       throw InvalidArgumentError("a budget of " + std::to_string(params.vertices) + " vertices is below the " +
@@ -419,7 +435,9 @@ ImageMeshResult mesh_error_driven(const Image& image, const PixelDomain& domain,
     return mesh_error_driven_quality(image, domain, greedy, params, cancel, progress, mask_out);
   }
   const auto start = std::chrono::steady_clock::now();
-  const auto seconds = [](auto since) { return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count(); };
+  const auto seconds = [](auto since) {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
+  };
   ImageMeshParams remesh = params;
   remesh.strategy = Strategy::Error;
   std::size_t meshes = 0;
@@ -434,7 +452,8 @@ ImageMeshResult mesh_error_driven(const Image& image, const PixelDomain& domain,
     made.engine = "greedy";
     made.options = "its own constrained triangulation, " + std::to_string(flips) + " data-dependent edge flips";
     made.seconds = seconds(made_at);
-    ImageMeshResult r = colour_image_mesh(image, domain, greedy.mask(vertices), remesh, std::move(mesh), made, cancel, part);
+    ImageMeshResult r =
+        colour_image_mesh(image, domain, greedy.mask(vertices), remesh, std::move(mesh), made, cancel, part);
     r.report.constraints = greedy.outline_segments();
     return r;
   };
@@ -453,8 +472,9 @@ ImageMeshResult mesh_error_driven(const Image& image, const PixelDomain& domain,
     result = make(chosen, progress ? &rest : nullptr);
     result.report.times.importance = insertion;
     if (chosen < params.vertices)
-      result.report.warnings.push_back("the image is reproduced exactly with " + std::to_string(chosen) + " vertices; the budget of " +
-                                       std::to_string(params.vertices) + " is not needed");
+      result.report.warnings.push_back("the image is reproduced exactly with " + std::to_string(chosen) +
+                                       " vertices; the budget of " + std::to_string(params.vertices) +
+                                       " is not needed");
   } else {
     // Greedy insertion until its running PSNR (sampled colours) reaches the target, then meshes of
     // prefixes: further out while the real mesh misses the target, then a bisection down to the
@@ -477,7 +497,8 @@ ImageMeshResult mesh_error_driven(const Image& image, const PixelDomain& domain,
       result = make(hi, nullptr);
     }
     if (!(result.report.fidelity.psnr_db >= params.psnr_db)) {
-      result.report.warnings.push_back("the target of " + fixed_text(params.psnr_db) + " dB is not reachable: every pixel is a vertex or reproduced, at " +
+      result.report.warnings.push_back("the target of " + fixed_text(params.psnr_db) +
+                                       " dB is not reachable: every pixel is a vertex or reproduced, at " +
                                        fixed_text(result.report.fidelity.psnr_db) + " dB");
     } else {
       std::size_t lo = greedy.initial_count();
@@ -487,10 +508,13 @@ ImageMeshResult mesh_error_driven(const Image& image, const PixelDomain& domain,
         hi = lo;
       }
       progress_stage(progress, "the fewest vertices reaching " + fixed_text(params.psnr_db) + " dB");
-      hi = detail::fewest_reaching(lo, hi, params.psnr_db, kPsnrSearchTolerance, [&](std::size_t n) {
-        progress_set(progress, 0.4 + 0.5 * std::min(1.0, static_cast<double>(meshes) / 20.0));
-        return make(n, nullptr);
-      }, result);
+      hi = detail::fewest_reaching(
+          lo, hi, params.psnr_db, kPsnrSearchTolerance,
+          [&](std::size_t n) {
+            progress_set(progress, 0.4 + 0.5 * std::min(1.0, static_cast<double>(meshes) / 20.0));
+            return make(n, nullptr);
+          },
+          result);
     }
     chosen = hi;
     result.report.times.importance = insertion;

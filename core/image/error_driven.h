@@ -49,7 +49,8 @@ class GreedyInserter {
   bool insert_until_count(std::size_t vertices, const engines::CancelFlag* cancel = nullptr, double seconds = 0);
   // Inserts until the running PSNR (sampled vertex colours, each compared pixel counted once)
   // reaches `psnr_db`, or the triangulation is exhausted or has `max_vertices` vertices.
-  bool insert_until_psnr(double psnr_db, std::size_t max_vertices, const engines::CancelFlag* cancel = nullptr, double seconds = 0);
+  bool insert_until_psnr(double psnr_db, std::size_t max_vertices, const engines::CancelFlag* cancel = nullptr,
+                         double seconds = 0);
   // An exception other than Cancelled from an insertion (memory) leaves the inserter inconsistent:
   // throw it away then (ImagePipeline does).
   // The running PSNR of the current triangulation (vertex colours sampled at their pixels), and of
@@ -65,7 +66,8 @@ class GreedyInserter {
   // The triangulation of the prefix with `vertices` vertices (its faces in the domain, counter-
   // clockwise; vertices at pixel centres), optionally improved by data-dependent edge flips (their
   // count in `flips`). Polls `cancel`.
-  Mesh triangulation(std::size_t vertices, bool data_dependent, std::size_t* flips = nullptr, const engines::CancelFlag* cancel = nullptr) const;
+  Mesh triangulation(std::size_t vertices, bool data_dependent, std::size_t* flips = nullptr,
+                     const engines::CancelFlag* cancel = nullptr) const;
   // Pixel indices (row * width + x) in insertion order, after the initial ones.
   const std::vector<std::uint32_t>& order() const;
 

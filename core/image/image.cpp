@@ -10,7 +10,8 @@ Image make_image(int width, int height, Rgba fill) {
   image.width = width;
   image.height = height;
   image.rgba.resize(image.pixel_count() * 4);
-  for (std::size_t i = 0; i < image.pixel_count(); ++i) std::copy(fill.begin(), fill.end(), image.rgba.begin() + static_cast<std::ptrdiff_t>(4 * i));
+  for (std::size_t i = 0; i < image.pixel_count(); ++i)
+    std::copy(fill.begin(), fill.end(), image.rgba.begin() + static_cast<std::ptrdiff_t>(4 * i));
   image.source = "generated " + std::to_string(width) + "x" + std::to_string(height) + " image";
   return image;
 }
@@ -18,7 +19,8 @@ Image make_image(int width, int height, Rgba fill) {
 void set_pixel(Image& image, int x, int row, Rgba colour) {
   const std::size_t i = image.index(x, row);
   if (image.eight_bit()) {
-    for (std::size_t c = 0; c < 4; ++c) image.rgba8[i + c] = static_cast<std::uint8_t>(std::lround(std::clamp(colour[c], 0.0f, 255.0f)));
+    for (std::size_t c = 0; c < 4; ++c)
+      image.rgba8[i + c] = static_cast<std::uint8_t>(std::lround(std::clamp(colour[c], 0.0f, 255.0f)));
   } else {
     std::copy(colour.begin(), colour.end(), image.rgba.begin() + static_cast<std::ptrdiff_t>(i));
   }
@@ -68,7 +70,8 @@ Image sample_picture(int width, int height) {
         if (hits == 0) continue;
         const double a = hits / 16.0;
         const Rgba c = colour(x + 0.5, row + 0.5);
-        float* p = img.rgba.data() + (static_cast<std::size_t>(row) * static_cast<std::size_t>(width) + static_cast<std::size_t>(x)) * 4;
+        float* p = img.rgba.data() +
+                   (static_cast<std::size_t>(row) * static_cast<std::size_t>(width) + static_cast<std::size_t>(x)) * 4;
         const double ca = a * c[3] / 255.0, da = p[3] / 255.0;
         const double out_a = ca + da * (1 - ca);
         for (int k = 0; k < 3; ++k) {
@@ -93,15 +96,21 @@ Image sample_picture(int width, int height) {
   paint([&](double x, double y) { return std::hypot(x - cx, y - cy) <= r - 7 * s; }, flat({60, 120, 210, 255}));
   // Triangle.
   const double ax = 170 * s, ay = 220 * s, bx = 300 * s, by = 215 * s, qx = 230 * s, qy = 120 * s;
-  auto edge = [](double px, double py, double ux, double uy, double vx, double vy) { return (vx - ux) * (py - uy) - (vy - uy) * (px - ux); };
-  paint([&](double x, double y) {
-          const double e0 = edge(x, y, ax, ay, bx, by), e1 = edge(x, y, bx, by, qx, qy), e2 = edge(x, y, qx, qy, ax, ay);
-          return (e0 >= 0 && e1 >= 0 && e2 >= 0) || (e0 <= 0 && e1 <= 0 && e2 <= 0);
-        },
-        flat({200, 40, 50, 255}));
+  auto edge = [](double px, double py, double ux, double uy, double vx, double vy) {
+    return (vx - ux) * (py - uy) - (vy - uy) * (px - ux);
+  };
+  paint(
+      [&](double x, double y) {
+        const double e0 = edge(x, y, ax, ay, bx, by), e1 = edge(x, y, bx, by, qx, qy), e2 = edge(x, y, qx, qy, ax, ay);
+        return (e0 >= 0 && e1 >= 0 && e2 >= 0) || (e0 <= 0 && e1 <= 0 && e2 <= 0);
+      },
+      flat({200, 40, 50, 255}));
   // A thin grey line across the picture.
-  paint([&](double x, double y) { return std::fabs((y - 200 * s) - 0.25 * (x - 20 * s)) <= 1.0 * s && x >= 20 * s && x <= 140 * s; },
-        flat({90, 90, 90, 255}));
+  paint(
+      [&](double x, double y) {
+        return std::fabs((y - 200 * s) - 0.25 * (x - 20 * s)) <= 1.0 * s && x >= 20 * s && x <= 140 * s;
+      },
+      flat({90, 90, 90, 255}));
   return img;
 }
 

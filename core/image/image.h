@@ -22,9 +22,9 @@ struct Image {
   int height = 0;
   std::vector<float> rgba;          // width * height * 4, or empty when rgba8 holds the pixels
   std::vector<std::uint8_t> rgba8;  // width * height * 4, or empty
-  std::string source;       // file name or description, for messages
-  int source_channels = 4;  // channels in the file (1 grey, 2 grey+alpha, 3 RGB, 4 RGBA)
-  int source_bits = 8;      // bits per channel in the file (8, 16, 32 for float)
+  std::string source;               // file name or description, for messages
+  int source_channels = 4;          // channels in the file (1 grey, 2 grey+alpha, 3 RGB, 4 RGBA)
+  int source_bits = 8;              // bits per channel in the file (8, 16, 32 for float)
 
   std::size_t pixel_count() const { return static_cast<std::size_t>(width) * static_cast<std::size_t>(height); }
   bool eight_bit() const { return !rgba8.empty(); }

@@ -59,8 +59,8 @@ MaskStage mask_stage(const PixelDomain& domain, const ImageMeshParams& params) {
 }
 
 // Stages 5-8 on the results of the earlier stages, with their counts and times in the report.
-ImageMeshResult finish(const Image& image, const PixelDomain& domain, const MaskStage& m, double classify, const ImageMeshParams& params,
-                       const engines::CancelFlag* cancel, Progress* progress) {
+ImageMeshResult finish(const Image& image, const PixelDomain& domain, const MaskStage& m, double classify,
+                       const ImageMeshParams& params, const engines::CancelFlag* cancel, Progress* progress) {
   Progress rest = progress_part(progress, 0.25, 1.0);
   ImageMeshResult result = remesh_image(image, domain, m.mask, params, cancel, progress ? &rest : nullptr);
   result.report.important_before = m.before;
@@ -72,7 +72,8 @@ ImageMeshResult finish(const Image& image, const PixelDomain& domain, const Mask
 
 }  // namespace
 
-ImageMeshResult mesh_image(const Image& image, const ImageMeshParams& params, const engines::CancelFlag* cancel, Progress* progress) {
+ImageMeshResult mesh_image(const Image& image, const ImageMeshParams& params, const engines::CancelFlag* cancel,
+                           Progress* progress) {
   if (!cancel && progress) cancel = progress->cancel_flag();
   const auto start = Clock::now();
   progress_stage(progress, "classifying pixels");
@@ -156,15 +157,17 @@ const std::vector<std::uint8_t>& ImagePipeline::important(const ImageMeshParams&
     GreedyInserter& g = greedy(params);
     if (params.vertices > 0) {
       if (params.vertices < g.initial_count())
-        throw InvalidArgumentError("a budget of " + std::to_string(params.vertices) + " vertices is below the " + std::to_string(g.initial_count()) +
-                                   " the boundary needs");
-      insertion_pending_ = !guarded([&] { return g.insert_until_count(params.vertices, nullptr, insertion_time_limit_); });
+        throw InvalidArgumentError("a budget of " + std::to_string(params.vertices) + " vertices is below the " +
+                                   std::to_string(g.initial_count()) + " the boundary needs");
+      insertion_pending_ =
+          !guarded([&] { return g.insert_until_count(params.vertices, nullptr, insertion_time_limit_); });
       error_mask_ = g.mask(std::min(params.vertices, g.vertex_count()));
     } else {
       // The overlay's estimate: the running PSNR of sampled colours (mesh_error_driven searches
       // with the fitted ones, which need fewer vertices).
       insertion_pending_ = !guarded([&] {
-        return g.insert_until_psnr(params.psnr_db, std::numeric_limits<std::size_t>::max(), nullptr, insertion_time_limit_);
+        return g.insert_until_psnr(params.psnr_db, std::numeric_limits<std::size_t>::max(), nullptr,
+                                   insertion_time_limit_);
       });
       error_mask_ = g.mask(g.prefix_reaching(params.psnr_db));
     }
@@ -188,15 +191,16 @@ StageTimes ImagePipeline::last_times() const {
   return t;
 }
 
-
-ImageMeshResult ImagePipeline::run(const ImageMeshParams& params, const engines::CancelFlag* cancel, Progress* progress) {
+ImageMeshResult ImagePipeline::run(const ImageMeshParams& params, const engines::CancelFlag* cancel,
+                                   Progress* progress) {
   if (params.strategy == Strategy::Error) {
     const bool classified = !layers_ || !(*layers_ == params.layers);
     progress_stage(progress, classified ? "classifying pixels" : "greedy insertion");
     const auto start = Clock::now();
     GreedyInserter& g = greedy(params);
     const double setup = seconds_since(start);
-    ImageMeshResult result = guarded([&] { return mesh_error_driven(image_, domain_, g, params, cancel, progress, &error_mask_); });
+    ImageMeshResult result =
+        guarded([&] { return mesh_error_driven(image_, domain_, g, params, cancel, progress, &error_mask_); });
     last_error_ = true;
     result.report.times.classify = classified ? classify_seconds_ : 0.0;
     result.report.times.importance += classified ? std::max(0.0, setup - classify_seconds_) : setup;
@@ -205,15 +209,16 @@ ImageMeshResult ImagePipeline::run(const ImageMeshParams& params, const engines:
   }
   // Stages served from the cache report no time.
   const bool classified = !layers_ || !(*layers_ == params.layers);
-  const bool masked = classified || !mask_key_ || *mask_key_ != std::pair<double, int>{params.threshold_percent, params.thinning_iterations};
+  const bool masked = classified || !mask_key_ ||
+                      *mask_key_ != std::pair<double, int>{params.threshold_percent, params.thinning_iterations};
   progress_stage(progress, "classifying pixels and important vertices");
   important(params);
   last_error_ = false;
-  ImageMeshResult result = finish(image_, domain_, mask_, classified ? classify_seconds_ : 0.0, params, cancel, progress);
+  ImageMeshResult result =
+      finish(image_, domain_, mask_, classified ? classify_seconds_ : 0.0, params, cancel, progress);
   if (!masked) result.report.times.importance = result.report.times.thinning = 0.0;
   times_ = result.report.times;
   return result;
 }
-
 
 }  // namespace amesh::image

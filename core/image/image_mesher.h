@@ -42,8 +42,8 @@ std::string format_ignore_layer(const IgnoreLayer& layer);
 
 struct LayerOptions {
   std::vector<IgnoreLayer> ignore;
-  bool ignore_transparent = true;       // pixels with alpha 0 are ignored
-  bool auto_background = false;         // ignore the border colour when the border is uniform
+  bool ignore_transparent = true;          // pixels with alpha 0 are ignored
+  bool auto_background = false;            // ignore the border colour when the border is uniform
   double auto_background_tolerance = 2.0;  // percent, both for "uniform" and for the ignored layer
   bool operator==(const LayerOptions&) const = default;
 };
@@ -79,17 +79,19 @@ using PixelArray = std::vector<T, UninitialisedAllocator<T>>;
 struct PixelDomain {
   int width = 0;
   int height = 0;
-  PixelArray<std::uint8_t> kept;      // 1 per pixel: not ignored
-  PixelArray<std::uint8_t> boundary;  // kept and on the image border or next to an ignored pixel
-  PixelArray<std::uint8_t> blocks;    // (width-1) * (height-1): 2x2 block (x..x+1, row..row+1) all kept
-  PixelArray<float> contrast;         // per pixel; 0 for ignored pixels (images in the float store)
-  PixelArray<std::uint8_t> contrast8; // the same for images in the byte store (whole numbers 0..255)
+  PixelArray<std::uint8_t> kept;       // 1 per pixel: not ignored
+  PixelArray<std::uint8_t> boundary;   // kept and on the image border or next to an ignored pixel
+  PixelArray<std::uint8_t> blocks;     // (width-1) * (height-1): 2x2 block (x..x+1, row..row+1) all kept
+  PixelArray<float> contrast;          // per pixel; 0 for ignored pixels (images in the float store)
+  PixelArray<std::uint8_t> contrast8;  // the same for images in the byte store (whole numbers 0..255)
   std::size_t kept_count = 0;
   std::size_t boundary_count = 0;
-  std::size_t raw_triangles = 0;       // 2 * complete blocks
-  std::optional<Rgba> background;      // the colour auto_background ignored, if it did
+  std::size_t raw_triangles = 0;   // 2 * complete blocks
+  std::optional<Rgba> background;  // the colour auto_background ignored, if it did
   float contrast_at(std::size_t i) const { return contrast8.empty() ? contrast[i] : static_cast<float>(contrast8[i]); }
-  std::size_t block_index(int x, int row) const { return static_cast<std::size_t>(row) * static_cast<std::size_t>(width - 1) + static_cast<std::size_t>(x); }
+  std::size_t block_index(int x, int row) const {
+    return static_cast<std::size_t>(row) * static_cast<std::size_t>(width - 1) + static_cast<std::size_t>(x);
+  }
 };
 
 PixelDomain classify_pixels(const Image& image, const LayerOptions& options);
@@ -130,7 +132,7 @@ struct RemeshOptions {
   double min_angle = 0.0;  // degrees; 0: no bound (plain constrained Delaunay)
   double max_area = 0.0;   // square pixels; 0: no bound
   std::string engine = "cgal2d";
-  int classes = 0;         // > 0: k-means colour classes of the triangles become region ids 1..classes
+  int classes = 0;  // > 0: k-means colour classes of the triangles become region ids 1..classes
 };
 
 // Which pixels become vertices. Threshold: the thesis' method (contrast above a threshold, thinned).
@@ -144,7 +146,7 @@ struct ImageMeshParams {
   LayerOptions layers;
   Strategy strategy = Strategy::Threshold;
   double threshold_percent = 4.0;  // threshold strategy
-  int thinning_iterations = 0;  // threshold strategy; the thesis used 3; each iteration costs fidelity (see README)
+  int thinning_iterations = 0;     // threshold strategy; the thesis used 3; each iteration costs fidelity (see README)
   // Error strategy: exactly one of the two. `vertices` counts every vertex of the mesh (the boundary's
   // too); `psnr_db` asks for the fewest vertices (within kPsnrSearchTolerance) whose mesh reaches
   // it. Under quality bounds (remesh.min_angle, max_area) the pixels are chosen on the quality mesh
@@ -176,35 +178,35 @@ struct StageTimes {
 // compared with the image over the kept pixels; computed by remesh_image.
 constexpr double kExactMse = 1e-12;  // squared levels; below it a mesh counts as exact (PSNR +inf)
 struct Fidelity {
-  double psnr_db = 0.0;          // over compared pixels, RGB, 8-bit peak; +inf when identical
+  double psnr_db = 0.0;  // over compared pixels, RGB, 8-bit peak; +inf when identical
   double mse = 0.0;
-  std::size_t compared_pixels = 0;  // kept pixels whose centre the mesh covers
-  std::size_t uncovered_pixels = 0; // kept pixels outside the mesh (holes mode: pixels in no 2x2 block)
+  std::size_t compared_pixels = 0;   // kept pixels whose centre the mesh covers
+  std::size_t uncovered_pixels = 0;  // kept pixels outside the mesh (holes mode: pixels in no 2x2 block)
 };
 
 struct ImageMeshReport {
   Strategy strategy = Strategy::Threshold;
   VertexColours colours = VertexColours::Sampled;  // what the output's colours are (never Auto)
-  std::size_t budget = 0;               // error strategy: the vertex budget asked for (0: a PSNR target)
-  double psnr_target = 0.0;             // error strategy: the PSNR target asked for (0: a budget)
-  std::size_t greedy_initial = 0;       // error strategy: vertices of the boundary triangulation
-  double greedy_psnr = 0.0;             // error strategy: the greedy run's PSNR with sampled colours (NaN under quality bounds)
-  std::size_t search_meshes = 0;        // error strategy: meshes made (PSNR target's search; insertion under quality bounds)
-  bool quality_insertion = false;       // error strategy under quality bounds: pixels chosen on the quality mesh
+  std::size_t budget = 0;                          // error strategy: the vertex budget asked for (0: a PSNR target)
+  double psnr_target = 0.0;                        // error strategy: the PSNR target asked for (0: a budget)
+  std::size_t greedy_initial = 0;                  // error strategy: vertices of the boundary triangulation
+  double greedy_psnr = 0.0;  // error strategy: the greedy run's PSNR with sampled colours (NaN under quality bounds)
+  std::size_t search_meshes = 0;   // error strategy: meshes made (PSNR target's search; insertion under quality bounds)
+  bool quality_insertion = false;  // error strategy under quality bounds: pixels chosen on the quality mesh
   int width = 0, height = 0;
   std::size_t pixels = 0;
-  std::size_t kept_pixels = 0;          // = raw vertices
+  std::size_t kept_pixels = 0;  // = raw vertices
   std::size_t raw_triangles = 0;
   std::size_t boundary_vertices = 0;
-  std::size_t important_before = 0;     // after stage 3 (boundary included); error strategy: pixels chosen
-  std::size_t important_after = 0;      // after thinning
-  std::size_t input_points = 0;         // points given to the engine (collinear boundary runs dropped)
-  std::size_t constraints = 0;          // boundary segments given to the engine
+  std::size_t important_before = 0;  // after stage 3 (boundary included); error strategy: pixels chosen
+  std::size_t important_after = 0;   // after thinning
+  std::size_t input_points = 0;      // points given to the engine (collinear boundary runs dropped)
+  std::size_t constraints = 0;       // boundary segments given to the engine
   std::size_t vertices = 0, triangles = 0, steiner_points = 0;
-  double min_angle = 0.0;               // smallest angle of the output, degrees
-  QualitySummary quality;               // shape quality of the output triangles
+  double min_angle = 0.0;  // smallest angle of the output, degrees
+  QualitySummary quality;  // shape quality of the output triangles
   Fidelity fidelity;
-  double compression = 0.0;             // pixels / output vertices
+  double compression = 0.0;  // pixels / output vertices
   std::optional<Rgba> background;
   engines::MeshReport engine;
   StageTimes times;
@@ -212,54 +214,56 @@ struct ImageMeshReport {
 };
 
 struct ImageMeshResult {
-  Mesh mesh;                            // 2D triangles; vertex and cell attribute "color" (RGBA 0..255)
+  Mesh mesh;  // 2D triangles; vertex and cell attribute "color" (RGBA 0..255)
   ImageMeshReport report;
 };
 
 // What stage 6 gives the engine: the kept points (important vertices, minus boundary vertices
 // inside straight boundary runs), the raw mesh's boundary as segments, hole seeds (holes mode), the
 // image rectangle (fill mode) and the quality bounds.
-engines::MeshRequest remesh_request(const Image& image, const PixelDomain& domain, const std::vector<std::uint8_t>& important,
-                                    const ImageMeshParams& params);
+engines::MeshRequest remesh_request(const Image& image, const PixelDomain& domain,
+                                    const std::vector<std::uint8_t>& important, const ImageMeshParams& params);
 
 // Stages 5-8 for a given importance mask: remesh, colours, classes, fidelity.
 ImageMeshResult remesh_image(const Image& image, const PixelDomain& domain, const std::vector<std::uint8_t>& important,
-                             const ImageMeshParams& params, const engines::CancelFlag* cancel = nullptr, Progress* progress = nullptr);
+                             const ImageMeshParams& params, const engines::CancelFlag* cancel = nullptr,
+                             Progress* progress = nullptr);
 
 // Stages 7-8 for a triangle mesh over the pixel centres made without the engine (the error
 // strategy's data-dependent triangulation): colours, fidelity, classes; `made` describes how it was
 // made (the report's engine section).
-ImageMeshResult colour_image_mesh(const Image& image, const PixelDomain& domain, const std::vector<std::uint8_t>& important,
-                                  const ImageMeshParams& params, Mesh mesh, const engines::MeshReport& made,
-                                  const engines::CancelFlag* cancel = nullptr, Progress* progress = nullptr);
+ImageMeshResult colour_image_mesh(const Image& image, const PixelDomain& domain,
+                                  const std::vector<std::uint8_t>& important, const ImageMeshParams& params, Mesh mesh,
+                                  const engines::MeshReport& made, const engines::CancelFlag* cancel = nullptr,
+                                  Progress* progress = nullptr);
 
 // Least-squares vertex colours of a 2D mesh over the image (VertexColours::Fitted): the RGBA
 // colours minimising the squared differences between their linear interpolation and the image over
 // the kept pixels the mesh covers, each pixel counted once (conjugate gradients on the normal
 // equations; a vertex no such pixel supports keeps its colour from `sampled`), clamped to 0..255.
 // `sampled`: 4 values per vertex.
-std::vector<double> fit_vertex_colours(const Image& image, const PixelDomain& domain, const Mesh& mesh, const std::vector<double>& sampled);
+std::vector<double> fit_vertex_colours(const Image& image, const PixelDomain& domain, const Mesh& mesh,
+                                       const std::vector<double>& sampled);
 
 class GreedyInserter;
 // The error strategy's stages 5-8: the greedy mesh with params.vertices vertices, or the fewest
 // (within kPsnrSearchTolerance) whose mesh reaches params.psnr_db, inserting as far as needed.
 // `mask` (optional) receives the importance mask of the result.
-ImageMeshResult mesh_error_driven(const Image& image, const PixelDomain& domain, GreedyInserter& greedy, const ImageMeshParams& params,
-                                  const engines::CancelFlag* cancel = nullptr, Progress* progress = nullptr,
-                                  std::vector<std::uint8_t>* mask = nullptr);
+ImageMeshResult mesh_error_driven(const Image& image, const PixelDomain& domain, GreedyInserter& greedy,
+                                  const ImageMeshParams& params, const engines::CancelFlag* cancel = nullptr,
+                                  Progress* progress = nullptr, std::vector<std::uint8_t>* mask = nullptr);
 
 // mesh_error_driven under quality bounds (params.remesh.min_angle or max_area): rounds of insertion
 // judged on the engine's quality mesh, then the prefix of the chosen pixels that fits the budget
 // (Steiner points included) or reaches the target (quality_insertion.cpp).
 ImageMeshResult mesh_error_driven_quality(const Image& image, const PixelDomain& domain, const GreedyInserter& greedy,
-                                          const ImageMeshParams& params, const engines::CancelFlag* cancel, Progress* progress,
-                                          std::vector<std::uint8_t>* mask);
+                                          const ImageMeshParams& params, const engines::CancelFlag* cancel,
+                                          Progress* progress, std::vector<std::uint8_t>* mask);
 
 // The whole pipeline in one call.
 // `progress` (optional) gets the stage names and fractions; its cancel flag counts like `cancel`.
-ImageMeshResult mesh_image(const Image& image, const ImageMeshParams& params, const engines::CancelFlag* cancel = nullptr,
-                           Progress* progress = nullptr);
-
+ImageMeshResult mesh_image(const Image& image, const ImageMeshParams& params,
+                           const engines::CancelFlag* cancel = nullptr, Progress* progress = nullptr);
 
 // The result of stages 3 and 4: the mask after thinning, the counts before and after, the times.
 struct MaskStage {
@@ -299,7 +303,8 @@ class ImagePipeline {
   std::size_t important_before() const { return mask_.before; }
   std::size_t important_after() const { return mask_.after; }
   // Everything; stage times of cached stages are 0.
-  ImageMeshResult run(const ImageMeshParams& params, const engines::CancelFlag* cancel = nullptr, Progress* progress = nullptr);
+  ImageMeshResult run(const ImageMeshParams& params, const engines::CancelFlag* cancel = nullptr,
+                      Progress* progress = nullptr);
   // The times of the cached stages when they were computed, and of the last run's later stages.
   StageTimes last_times() const;
 

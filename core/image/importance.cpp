@@ -50,7 +50,6 @@ inline int neighbour_code(const std::uint8_t* m, std::ptrdiff_t i, std::ptrdiff_
          (m[i + w] != 0) << 4 | (m[i + w - 1] != 0) << 5 | (m[i - 1] != 0) << 6 | (m[i - w - 1] != 0) << 7;
 }
 
-
 }  // namespace
 
 std::vector<std::uint8_t> important_vertices(const PixelDomain& domain, double threshold_percent) {
@@ -79,7 +78,8 @@ std::size_t count_important(const std::vector<std::uint8_t>& important) {
 
 int thin(std::vector<std::uint8_t>& m, int width, int height, int iterations) {
   if (iterations < 0) throw InvalidArgumentError("thinning iterations must be >= 0");
-  if (m.size() != static_cast<std::size_t>(width) * static_cast<std::size_t>(height)) throw InvalidArgumentError("thinning: mask size does not match the image");
+  if (m.size() != static_cast<std::size_t>(width) * static_cast<std::size_t>(height))
+    throw InvalidArgumentError("thinning: mask size does not match the image");
   if (iterations == 0) return 0;
   const auto& table = thinning_table().deletable;
   const std::ptrdiff_t w = width;
@@ -100,7 +100,9 @@ int thin(std::vector<std::uint8_t>& m, int width, int height, int iterations) {
       if (start[static_cast<std::size_t>(i + step[k])]) continue;  // not open towards k
       const std::ptrdiff_t inner = i - step[k], beyond = i - 2 * step[k];
       const bool wrapped = (k == 1 || k == 3) && (beyond / w != i / w);
-      if (start[static_cast<std::size_t>(inner)] && (beyond < 0 || beyond >= size || wrapped || !start[static_cast<std::size_t>(beyond)])) return true;
+      if (start[static_cast<std::size_t>(inner)] &&
+          (beyond < 0 || beyond >= size || wrapped || !start[static_cast<std::size_t>(beyond)]))
+        return true;
     }
     return false;
   };
@@ -113,7 +115,8 @@ int thin(std::vector<std::uint8_t>& m, int width, int height, int iterations) {
       marked.clear();
       // Parallel test against the state at the start of the sub-iteration ...
       for (const std::ptrdiff_t i : candidates)
-        if ((table[static_cast<std::size_t>(neighbour_code(m.data(), i, w))] & bit) && !sharp_edge(i)) marked.push_back(i);
+        if ((table[static_cast<std::size_t>(neighbour_code(m.data(), i, w))] & bit) && !sharp_edge(i))
+          marked.push_back(i);
       // ... and each deletion re-checked against the deletions already made (this keeps 2x2
       // squares and 2-wide diagonal bands, which plain Zhang-Suen erases completely).
       for (const std::ptrdiff_t i : marked) {
@@ -129,6 +132,5 @@ int thin(std::vector<std::uint8_t>& m, int width, int height, int iterations) {
   }
   return effective;
 }
-
 
 }  // namespace amesh::image

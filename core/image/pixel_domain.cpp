@@ -39,7 +39,6 @@ using Quad = double __attribute__((vector_size(32)));  // four channels in doubl
 Lanes absolute(Lanes v) { return v < 0 ? -v : v; }
 Lanes maximum(Lanes a, Lanes b) { return a > b ? a : b; }
 
-
 template <class T>
 bool matches(const T* p, const IgnoreLayer& layer) {
   const double tol = channel_tolerance(layer.tolerance_percent);
@@ -70,20 +69,21 @@ std::optional<Rgba> uniform_border(const Image& image, double percent) {
   return probe.colour;
 }
 
-
 }  // namespace
 
 IgnoreLayer parse_ignore_layer(std::string_view text) {
   const std::string original(text);
   auto fail = [&](const std::string& why) {
-    throw InvalidArgumentError("ignore layer '" + original + "': " + why + " (expected #RRGGBB or #RRGGBBAA, optionally ~TOL%)");
+    throw InvalidArgumentError("ignore layer '" + original + "': " + why +
+                               " (expected #RRGGBB or #RRGGBBAA, optionally ~TOL%)");
   };
   IgnoreLayer layer;
   const auto tilde = text.find('~');
   std::string_view colour = text.substr(0, tilde);
   if (colour.empty() || colour[0] != '#') fail("a colour starts with '#'");
   colour.remove_prefix(1);
-  if (colour.size() != 6 && colour.size() != 8) fail("the colour has " + std::to_string(colour.size()) + " hex digits, not 6 or 8");
+  if (colour.size() != 6 && colour.size() != 8)
+    fail("the colour has " + std::to_string(colour.size()) + " hex digits, not 6 or 8");
   for (std::size_t c = 0; c < colour.size() / 2; ++c) {
     const int hi = hex_digit(colour[2 * c]);
     const int lo = hex_digit(colour[2 * c + 1]);
@@ -113,11 +113,11 @@ std::string format_ignore_layer(const IgnoreLayer& layer) {
   char buffer[64];
   auto byte = [](float v) { return static_cast<int>(std::lround(std::clamp(v, 0.0f, 255.0f))); };
   if (layer.has_alpha) {
-    std::snprintf(buffer, sizeof buffer, "#%02X%02X%02X%02X~%g%%", byte(layer.colour[0]), byte(layer.colour[1]), byte(layer.colour[2]),
-                  byte(layer.colour[3]), layer.tolerance_percent);
+    std::snprintf(buffer, sizeof buffer, "#%02X%02X%02X%02X~%g%%", byte(layer.colour[0]), byte(layer.colour[1]),
+                  byte(layer.colour[2]), byte(layer.colour[3]), layer.tolerance_percent);
   } else {
-    std::snprintf(buffer, sizeof buffer, "#%02X%02X%02X~%g%%", byte(layer.colour[0]), byte(layer.colour[1]), byte(layer.colour[2]),
-                  layer.tolerance_percent);
+    std::snprintf(buffer, sizeof buffer, "#%02X%02X%02X~%g%%", byte(layer.colour[0]), byte(layer.colour[1]),
+                  byte(layer.colour[2]), layer.tolerance_percent);
   }
   return buffer;
 }
@@ -128,14 +128,17 @@ namespace {
 template <class T>
 void mark_kept(const T* px, const std::vector<IgnoreLayer>& layers, bool ignore_transparent, PixelDomain& d) {
   const std::size_t rows = static_cast<std::size_t>(d.height), width = static_cast<std::size_t>(d.width);
-  parallel_for_chunks(rows, [&](std::size_t r0, std::size_t r1) {
-    for (std::size_t i = r0 * width; i < r1 * width; ++i) {
-      const T* p = px + 4 * i;
-      bool ignored = ignore_transparent && p[3] <= 0.0f;
-      for (std::size_t l = 0; !ignored && l < layers.size(); ++l) ignored = matches(p, layers[l]);
-      d.kept[i] = ignored ? 0 : 1;
-    }
-  }, 64);
+  parallel_for_chunks(
+      rows,
+      [&](std::size_t r0, std::size_t r1) {
+        for (std::size_t i = r0 * width; i < r1 * width; ++i) {
+          const T* p = px + 4 * i;
+          bool ignored = ignore_transparent && p[3] <= 0.0f;
+          for (std::size_t l = 0; !ignored && l < layers.size(); ++l) ignored = matches(p, layers[l]);
+          d.kept[i] = ignored ? 0 : 1;
+        }
+      },
+      64);
 }
 
 struct RowCounts {
@@ -291,12 +294,15 @@ PixelDomain classify_pixels(const Image& image, const LayerOptions& options) {
   // parallel; the results do not depend on the schedule.
   image.for_pixels([&](const auto* px) {
     mark_kept(px, layers, options.ignore_transparent, d);
-    parallel_for_chunks(rows, [&](std::size_t r0, std::size_t r1) {
-      for (std::size_t r = r0; r < r1; ++r) {
-        counts[r] = blocks_and_boundary_row(d, r);
-        contrast_row(px, d, r);
-      }
-    }, 32);
+    parallel_for_chunks(
+        rows,
+        [&](std::size_t r0, std::size_t r1) {
+          for (std::size_t r = r0; r < r1; ++r) {
+            counts[r] = blocks_and_boundary_row(d, r);
+            contrast_row(px, d, r);
+          }
+        },
+        32);
   });
   std::size_t blocks = 0;
   for (const RowCounts& c : counts) {
@@ -307,6 +313,5 @@ PixelDomain classify_pixels(const Image& image, const LayerOptions& options) {
   d.raw_triangles = 2 * blocks;
   return d;
 }
-
 
 }  // namespace amesh::image

@@ -46,14 +46,15 @@ constexpr double kFirstStep = 2.0;
 constexpr double kLastStep = 1.0 / 16.0;
 
 struct Worst {
-  double error = 0.0;          // squared RGB error, channel units
-  std::uint32_t pixel = 0;     // row * width + x
+  double error = 0.0;       // squared RGB error, channel units
+  std::uint32_t pixel = 0;  // row * width + x
 };
 
 // Every triangle's worst kept pixel that is not chosen yet (`mask` 1 or kMaskBoundaryPoint),
 // against the linear interpolation of the mesh's vertex colours (the ones its fidelity was
 // computed with; fitted colours need not match the image at the vertices).
-std::vector<Worst> worst_pixels(const Image& image, const PixelDomain& d, const Mesh& mesh, const std::vector<std::uint8_t>& mask) {
+std::vector<Worst> worst_pixels(const Image& image, const PixelDomain& d, const Mesh& mesh,
+                                const std::vector<std::uint8_t>& mask) {
   const Attribute* colour = mesh.find_vertex_attribute("color");
   std::vector<Worst> out(mesh.cell_count());
   if (!colour || colour->components != 4) return out;
@@ -68,7 +69,8 @@ std::vector<Worst> worst_pixels(const Image& image, const PixelDomain& d, const 
       Worst& worst = out[c];
       rasterize_triangle(to_raster(mesh, v[0], h), to_raster(mesh, v[1], h), to_raster(mesh, v[2], h), w, h,
                          [&](int x, int row, double l0, double l1, double l2) {
-                           const std::size_t i = static_cast<std::size_t>(row) * static_cast<std::size_t>(w) + static_cast<std::size_t>(x);
+                           const std::size_t i = static_cast<std::size_t>(row) * static_cast<std::size_t>(w) +
+                                                 static_cast<std::size_t>(x);
                            if (!d.kept[i] || mask[i] == 1 || mask[i] == kMaskBoundaryPoint) return;
                            const auto* p = px + 4 * i;
                            double e = 0.0;
@@ -85,22 +87,24 @@ std::vector<Worst> worst_pixels(const Image& image, const PixelDomain& d, const 
 
 // Squared RGB error of the kept pixels in triangle (a, b, c) of `mesh` against its vertex colours.
 template <class T>
-double triangle_error(const T* px, const Image& image, const PixelDomain& d, const Mesh& mesh, const std::vector<double>& vc, Index a, Index b,
-                      Index c) {
+double triangle_error(const T* px, const Image& image, const PixelDomain& d, const Mesh& mesh,
+                      const std::vector<double>& vc, Index a, Index b, Index c) {
   const int w = image.width, h = image.height;
   const double* c0 = vc.data() + 4 * static_cast<std::size_t>(a);
   const double* c1 = vc.data() + 4 * static_cast<std::size_t>(b);
   const double* c2 = vc.data() + 4 * static_cast<std::size_t>(c);
   double sum = 0.0;
-  rasterize_triangle(to_raster(mesh, a, h), to_raster(mesh, b, h), to_raster(mesh, c, h), w, h, [&](int x, int row, double l0, double l1, double l2) {
-    const std::size_t i = static_cast<std::size_t>(row) * static_cast<std::size_t>(w) + static_cast<std::size_t>(x);
-    if (!d.kept[i]) return;
-    const T* p = px + 4 * i;
-    for (int k = 0; k < 3; ++k) {
-      const double diff = l0 * c0[k] + l1 * c1[k] + l2 * c2[k] - static_cast<double>(p[k]);
-      sum += diff * diff;
-    }
-  });
+  rasterize_triangle(to_raster(mesh, a, h), to_raster(mesh, b, h), to_raster(mesh, c, h), w, h,
+                     [&](int x, int row, double l0, double l1, double l2) {
+                       const std::size_t i =
+                           static_cast<std::size_t>(row) * static_cast<std::size_t>(w) + static_cast<std::size_t>(x);
+                       if (!d.kept[i]) return;
+                       const T* p = px + 4 * i;
+                       for (int k = 0; k < 3; ++k) {
+                         const double diff = l0 * c0[k] + l1 * c1[k] + l2 * c2[k] - static_cast<double>(p[k]);
+                         sum += diff * diff;
+                       }
+                     });
   return sum;
 }
 
@@ -140,19 +144,24 @@ std::unordered_set<std::uint64_t> constrained_edges(const Mesh& mesh, const engi
   // Segments by grid cell (8 pixels) of their bounding boxes.
   constexpr double kCell = 8.0;
   std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> grid;
-  auto cell_key = [](long x, long y) { return static_cast<std::uint64_t>(static_cast<std::uint32_t>(x)) << 32 | static_cast<std::uint32_t>(y); };
+  auto cell_key = [](long x, long y) {
+    return static_cast<std::uint64_t>(static_cast<std::uint32_t>(x)) << 32 | static_cast<std::uint32_t>(y);
+  };
   for (std::size_t s = 0; s < ns; ++s) {
     const double* a = &p[2 * static_cast<std::size_t>(seg[2 * s])];
     const double* b = &p[2 * static_cast<std::size_t>(seg[2 * s + 1])];
-    const long x0 = static_cast<long>(std::floor(std::min(a[0], b[0]) / kCell)), x1 = static_cast<long>(std::floor(std::max(a[0], b[0]) / kCell));
-    const long y0 = static_cast<long>(std::floor(std::min(a[1], b[1]) / kCell)), y1 = static_cast<long>(std::floor(std::max(a[1], b[1]) / kCell));
+    const long x0 = static_cast<long>(std::floor(std::min(a[0], b[0]) / kCell)),
+               x1 = static_cast<long>(std::floor(std::max(a[0], b[0]) / kCell));
+    const long y0 = static_cast<long>(std::floor(std::min(a[1], b[1]) / kCell)),
+               y1 = static_cast<long>(std::floor(std::max(a[1], b[1]) / kCell));
     for (long x = x0; x <= x1; ++x)
       for (long y = y0; y <= y1; ++y) grid[cell_key(x, y)].push_back(static_cast<std::uint32_t>(s));
   }
   std::vector<std::vector<std::uint32_t>> on(mesh.vertex_count());
   for (std::size_t v = 0; v < mesh.vertex_count(); ++v) {
     const double x = mesh.points[2 * v], y = mesh.points[2 * v + 1];
-    const auto it = grid.find(cell_key(static_cast<long>(std::floor(x / kCell)), static_cast<long>(std::floor(y / kCell))));
+    const auto it =
+        grid.find(cell_key(static_cast<long>(std::floor(x / kCell)), static_cast<long>(std::floor(y / kCell))));
     if (it == grid.end()) continue;
     for (const std::uint32_t s : it->second) {
       const double* a = &p[2 * static_cast<std::size_t>(seg[2 * s])];
@@ -160,15 +169,18 @@ std::unordered_set<std::uint64_t> constrained_edges(const Mesh& mesh, const engi
       const double dx = b[0] - a[0], dy = b[1] - a[1], length2 = dx * dx + dy * dy;
       const double cross = dx * (y - a[1]) - dy * (x - a[0]);
       const double along = dx * (x - a[0]) + dy * (y - a[1]);
-      if (std::fabs(cross) <= 1e-9 * length2 && along >= -1e-9 * length2 && along <= length2 * (1 + 1e-9)) on[v].push_back(s);
+      if (std::fabs(cross) <= 1e-9 * length2 && along >= -1e-9 * length2 && along <= length2 * (1 + 1e-9))
+        on[v].push_back(s);
     }
   }
   std::unordered_set<std::uint64_t> out;
   for (std::size_t c = 0; c < mesh.cell_count(); ++c)
     for (int k = 0; k < 3; ++k) {
-      const Index a = mesh.cells[3 * c + static_cast<std::size_t>(k)], b = mesh.cells[3 * c + static_cast<std::size_t>((k + 1) % 3)];
+      const Index a = mesh.cells[3 * c + static_cast<std::size_t>(k)],
+                  b = mesh.cells[3 * c + static_cast<std::size_t>((k + 1) % 3)];
       for (const std::uint32_t s : on[static_cast<std::size_t>(a)])
-        if (std::find(on[static_cast<std::size_t>(b)].begin(), on[static_cast<std::size_t>(b)].end(), s) != on[static_cast<std::size_t>(b)].end()) {
+        if (std::find(on[static_cast<std::size_t>(b)].begin(), on[static_cast<std::size_t>(b)].end(), s) !=
+            on[static_cast<std::size_t>(b)].end()) {
           out.insert(edge_key(a, b));
           break;
         }
@@ -209,9 +221,12 @@ std::size_t quality_flips(const Image& image, const PixelDomain& d, Mesh& mesh, 
             if (u[k] != b && u[k] != e) f = u[k];
           if (f < 0 || constrained.count(edge_key(b, e))) continue;
           // The other diagonal a-f: triangles (a, b, f) and (a, f, e).
-          if (!keeps_bounds(mesh, a, b, f, min_angle, max_area) || !keeps_bounds(mesh, a, f, e, min_angle, max_area)) continue;
-          const double before = triangle_error(px, image, d, mesh, vc, a, b, e) + triangle_error(px, image, d, mesh, vc, b, f, e);
-          const double after = triangle_error(px, image, d, mesh, vc, a, b, f) + triangle_error(px, image, d, mesh, vc, a, f, e);
+          if (!keeps_bounds(mesh, a, b, f, min_angle, max_area) || !keeps_bounds(mesh, a, f, e, min_angle, max_area))
+            continue;
+          const double before =
+              triangle_error(px, image, d, mesh, vc, a, b, e) + triangle_error(px, image, d, mesh, vc, b, f, e);
+          const double after =
+              triangle_error(px, image, d, mesh, vc, a, b, f) + triangle_error(px, image, d, mesh, vc, a, f, e);
           if (!(before - after > kMinGain)) continue;
           t[0] = a, t[1] = b, t[2] = f;
           u[0] = a, u[1] = f, u[2] = e;
@@ -225,7 +240,6 @@ std::size_t quality_flips(const Image& image, const PixelDomain& d, Mesh& mesh, 
   });
   return flips;
 }
-
 
 // The smallest angle of triangle (a, b, c) with `moved` at `at`, in degrees, and its signed area
 // (negative or zero: inverted or degenerate, angle 0).
@@ -246,7 +260,7 @@ TriangleShape shape_of(const double* p0, const double* p1, const double* p2) {
     const double ux = u[0] - o[0], uy = u[1] - o[1], vx = v[0] - o[0], vy = v[1] - o[1];
     largest_cos = std::max(largest_cos, (ux * vx + uy * vy) / std::sqrt((ux * ux + uy * uy) * (vx * vx + vy * vy)));
   }
-  out.min_angle = std::acos(std::clamp(largest_cos, -1.0, 1.0)) * 180.0 / M_PI;
+  out.min_angle = to_degrees(std::acos(std::clamp(largest_cos, -1.0, 1.0)));
   return out;
 }
 
@@ -259,7 +273,8 @@ TriangleShape shape_of(const double* p0, const double* p1, const double* p2) {
 // the largest area (a triangle below them already may not get worse) and the error falls by a
 // real amount. Updates the positions and the moved vertices' colours; returns the moves.
 std::size_t quality_smoothing(const Image& image, const PixelDomain& d, Mesh& mesh, double min_angle, double max_area,
-                              const std::unordered_set<std::uint64_t>& constrained, int sweeps, const engines::CancelFlag* cancel) {
+                              const std::unordered_set<std::uint64_t>& constrained, int sweeps,
+                              const engines::CancelFlag* cancel) {
   Attribute* colour = nullptr;
   for (Attribute& a : mesh.vertex_attributes)
     if (a.name == "color" && a.components == 4) colour = &a;
@@ -272,7 +287,9 @@ std::size_t quality_smoothing(const Image& image, const PixelDomain& d, Mesh& me
   {
     std::unordered_map<std::uint64_t, int> uses;
     for (std::size_t c = 0; c < mesh.cell_count(); ++c)
-      for (int k = 0; k < 3; ++k) ++uses[edge_key(mesh.cells[3 * c + static_cast<std::size_t>(k)], mesh.cells[3 * c + static_cast<std::size_t>((k + 1) % 3)])];
+      for (int k = 0; k < 3; ++k)
+        ++uses[edge_key(mesh.cells[3 * c + static_cast<std::size_t>(k)],
+                        mesh.cells[3 * c + static_cast<std::size_t>((k + 1) % 3)])];
     for (const auto& [key, n] : uses)
       if (n != 2 || constrained.count(key)) fixed[key >> 32] = fixed[key & 0xffffffffu] = 1;
   }
@@ -289,7 +306,8 @@ std::size_t quality_smoothing(const Image& image, const PixelDomain& d, Mesh& me
       Fit out;
       double L = 0.0, B[3] = {0, 0, 0}, R = 0.0;
       const double* vp = at;
-      for (std::int64_t s = star.offsets[static_cast<std::size_t>(v)]; s < star.offsets[static_cast<std::size_t>(v) + 1]; ++s) {
+      for (std::int64_t s = star.offsets[static_cast<std::size_t>(v)];
+           s < star.offsets[static_cast<std::size_t>(v) + 1]; ++s) {
         const Index* t = mesh.cells.data() + 3 * static_cast<std::size_t>(star.cells[static_cast<std::size_t>(s)]);
         int k = 0;
         while (t[k] != v) ++k;
@@ -305,9 +323,10 @@ std::size_t quality_smoothing(const Image& image, const PixelDomain& d, Mesh& me
         }
         const double* ca = vc.data() + 4 * static_cast<std::size_t>(a);
         const double* cb = vc.data() + 4 * static_cast<std::size_t>(b);
-        rasterize_triangle(RasterPoint{vp[0], h - vp[1]}, RasterPoint{pa[0], h - pa[1]}, RasterPoint{pb[0], h - pb[1]}, w, h,
-                           [&](int x, int row, double l0, double l1, double l2) {
-                             const std::size_t i = static_cast<std::size_t>(row) * static_cast<std::size_t>(w) + static_cast<std::size_t>(x);
+        rasterize_triangle(RasterPoint{vp[0], h - vp[1]}, RasterPoint{pa[0], h - pa[1]}, RasterPoint{pb[0], h - pb[1]},
+                           w, h, [&](int x, int row, double l0, double l1, double l2) {
+                             const std::size_t i = static_cast<std::size_t>(row) * static_cast<std::size_t>(w) +
+                                                   static_cast<std::size_t>(x);
                              if (!d.kept[i]) return;
                              const auto* p = px + 4 * i;
                              L += l0 * l0;
@@ -325,8 +344,14 @@ std::size_t quality_smoothing(const Image& image, const PixelDomain& d, Mesh& me
       }
       return out;
     };
-    static constexpr double kDir[8][2] = {{1, 0}, {-1, 0}, {0, 1}, {0, -1}, {0.7071067811865476, 0.7071067811865476}, {-0.7071067811865476, 0.7071067811865476},
-                                          {0.7071067811865476, -0.7071067811865476}, {-0.7071067811865476, -0.7071067811865476}};
+    static constexpr double kDir[8][2] = {{1, 0},
+                                          {-1, 0},
+                                          {0, 1},
+                                          {0, -1},
+                                          {0.7071067811865476, 0.7071067811865476},
+                                          {-0.7071067811865476, 0.7071067811865476},
+                                          {0.7071067811865476, -0.7071067811865476},
+                                          {-0.7071067811865476, -0.7071067811865476}};
     // A star reproduced to within a small fraction of a channel unit has nothing to gain.
     constexpr double kExactError = 0.25;
     std::vector<std::uint8_t> active(nv, 1);
@@ -373,7 +398,10 @@ std::size_t quality_smoothing(const Image& image, const PixelDomain& d, Mesh& me
           for (int q = 0; q < 3; ++q) vc[4 * v + static_cast<std::size_t>(q)] = best.c[q];
           ++moved;
           for (std::int64_t s = star.offsets[v]; s < star.offsets[v + 1]; ++s)
-            for (int k = 0; k < 3; ++k) active[static_cast<std::size_t>(mesh.cells[3 * static_cast<std::size_t>(star.cells[static_cast<std::size_t>(s)]) + static_cast<std::size_t>(k)])] = 1;
+            for (int k = 0; k < 3; ++k)
+              active[static_cast<std::size_t>(
+                  mesh.cells[3 * static_cast<std::size_t>(star.cells[static_cast<std::size_t>(s)]) +
+                             static_cast<std::size_t>(k)])] = 1;
         }
       }
       moves += moved;
@@ -383,12 +411,11 @@ std::size_t quality_smoothing(const Image& image, const PixelDomain& d, Mesh& me
   return moves;
 }
 
-
 }  // namespace
 
 ImageMeshResult mesh_error_driven_quality(const Image& image, const PixelDomain& domain, const GreedyInserter& greedy,
-                                          const ImageMeshParams& params, const engines::CancelFlag* cancel, Progress* progress,
-                                          std::vector<std::uint8_t>* mask_out) {
+                                          const ImageMeshParams& params, const engines::CancelFlag* cancel,
+                                          Progress* progress, std::vector<std::uint8_t>* mask_out) {
   const bool budget = params.vertices > 0;
   const auto start = std::chrono::steady_clock::now();
   ImageMeshParams remesh = params;
@@ -435,13 +462,16 @@ ImageMeshResult mesh_error_driven_quality(const Image& image, const PixelDomain&
   while (!reached(current)) {
     std::vector<Worst> worst = worst_pixels(image, domain, current.mesh, mask);
     std::erase_if(worst, [&](const Worst& x) { return !(x.error > kExactMse); });
-    std::sort(worst.begin(), worst.end(), [](const Worst& a, const Worst& b) { return a.error > b.error || (a.error == b.error && a.pixel < b.pixel); });
+    std::sort(worst.begin(), worst.end(), [](const Worst& a, const Worst& b) {
+      return a.error > b.error || (a.error == b.error && a.pixel < b.pixel);
+    });
     const std::size_t v = current.report.vertices;
     std::size_t count = std::max<std::size_t>(16, v / kRoundGrowth);
     if (budget) {
       const double grown = std::max(0.0, static_cast<double>(v) - static_cast<double>(first_vertices));
       const double per_pixel = order.empty() ? 1.0 : std::max(1.0, grown / static_cast<double>(order.size()));
-      count = std::min(count, std::max<std::size_t>(1, static_cast<std::size_t>(static_cast<double>(params.vertices - v) / per_pixel)));
+      count = std::min(count, std::max<std::size_t>(
+                                  1, static_cast<std::size_t>(static_cast<double>(params.vertices - v) / per_pixel)));
     }
     const std::size_t n_before = order.size();
     for (const Worst& x : worst) {
@@ -456,7 +486,8 @@ ImageMeshResult mesh_error_driven_quality(const Image& image, const PixelDomain&
     }
     before = n_before;
     current = make(order.size());
-    progress_set(progress, budget ? 0.8 * std::min(1.0, static_cast<double>(current.report.vertices) / static_cast<double>(params.vertices))
+    progress_set(progress, budget ? 0.8 * std::min(1.0, static_cast<double>(current.report.vertices) /
+                                                            static_cast<double>(params.vertices))
                                   : 0.8 * std::min(1.0, current.report.fidelity.psnr_db / params.psnr_db));
   }
   const double insertion = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -485,8 +516,10 @@ ImageMeshResult mesh_error_driven_quality(const Image& image, const PixelDomain&
   } else if (!reached(current)) {
     result = std::move(current);
     lo = hi;
-    result.report.warnings.push_back("the target of " + detail::fixed_text(params.psnr_db) + " dB is not reachable under the quality bounds: every pixel is a vertex or reproduced, at " +
-                                     detail::fixed_text(result.report.fidelity.psnr_db) + " dB");
+    result.report.warnings.push_back(
+        "the target of " + detail::fixed_text(params.psnr_db) +
+        " dB is not reachable under the quality bounds: every pixel is a vertex or reproduced, at " +
+        detail::fixed_text(result.report.fidelity.psnr_db) + " dB");
   } else {
     result = std::move(current);
     lo = hi = detail::fewest_reaching(lo, hi, params.psnr_db, kPsnrSearchTolerance, make, result);
@@ -496,13 +529,16 @@ ImageMeshResult mesh_error_driven_quality(const Image& image, const PixelDomain&
   auto polish = [&](ImageMeshResult& r, std::size_t prefix) {
     const auto polish_start = std::chrono::steady_clock::now();
     set_prefix(prefix);
-    const std::unordered_set<std::uint64_t> constrained = constrained_edges(r.mesh, remesh_request(image, domain, mask, remesh));
+    const std::unordered_set<std::uint64_t> constrained =
+        constrained_edges(r.mesh, remesh_request(image, domain, mask, remesh));
     std::size_t total_moves = 0, total_flips = 0;
     const engines::MeshReport engine = r.report.engine;
     for (int round = 0; round < kPolishRounds; ++round) {
       Mesh mesh = r.mesh;
-      const std::size_t moves = quality_smoothing(image, domain, mesh, params.remesh.min_angle, params.remesh.max_area, constrained, kSmoothingSweeps, cancel);
-      const std::size_t flips = quality_flips(image, domain, mesh, params.remesh.min_angle, params.remesh.max_area, constrained, cancel);
+      const std::size_t moves = quality_smoothing(image, domain, mesh, params.remesh.min_angle, params.remesh.max_area,
+                                                  constrained, kSmoothingSweeps, cancel);
+      const std::size_t flips =
+          quality_flips(image, domain, mesh, params.remesh.min_angle, params.remesh.max_area, constrained, cancel);
       if (moves == 0 && flips == 0) break;
       mesh.vertex_attributes.clear();
       mesh.cell_attributes.clear();
@@ -517,9 +553,10 @@ ImageMeshResult mesh_error_driven_quality(const Image& image, const PixelDomain&
       total_flips += flips;
     }
     if (total_moves + total_flips > 0)
-      r.report.engine.options += "; vertex positions optimised and data-dependent edge flips, keeping the bounds (" + std::to_string(total_moves) + " moves, " +
-                                 std::to_string(total_flips) + " flips)";
-    r.report.engine.seconds = engine.seconds + std::chrono::duration<double>(std::chrono::steady_clock::now() - polish_start).count();
+      r.report.engine.options += "; vertex positions optimised and data-dependent edge flips, keeping the bounds (" +
+                                 std::to_string(total_moves) + " moves, " + std::to_string(total_flips) + " flips)";
+    r.report.engine.seconds =
+        engine.seconds + std::chrono::duration<double>(std::chrono::steady_clock::now() - polish_start).count();
     r.report.times.remesh = r.report.engine.seconds;
   };
   if (params.flips) {
@@ -530,13 +567,16 @@ ImageMeshResult mesh_error_driven_quality(const Image& image, const PixelDomain&
     // kPsnrSearchTolerance): while none below falls short, the plain meshes' search for the
     // target less the gain of the smallest reaching one; then interpolation of the PSNR against
     // the prefix between the polished meshes that bracket the target.
-    if (!budget && reached(result) && result.report.fidelity.psnr_db > plain && std::isfinite(result.report.fidelity.psnr_db) && lo > 0) {
+    if (!budget && reached(result) && result.report.fidelity.psnr_db > plain &&
+        std::isfinite(result.report.fidelity.psnr_db) && lo > 0) {
       std::size_t high_n = lo, low_n = 0;
       double high_db = result.report.fidelity.psnr_db, low_db = 0.0, high_gain = high_db - plain;
       bool low_known = false;
       for (int step = 0; step < kPolishSearch; ++step) {
         const std::size_t gap = high_n - low_n;
-        if (gap <= std::max<std::size_t>(8, static_cast<std::size_t>(kPsnrSearchTolerance * static_cast<double>(high_n)))) break;
+        if (gap <=
+            std::max<std::size_t>(8, static_cast<std::size_t>(kPsnrSearchTolerance * static_cast<double>(high_n))))
+          break;
         std::size_t n = 0;
         ImageMeshResult m;
         if (!low_known) {
@@ -548,7 +588,8 @@ ImageMeshResult mesh_error_driven_quality(const Image& image, const PixelDomain&
             n = detail::fewest_reaching(low_n, high_n, easier, kPsnrSearchTolerance, make, m);
           }
         } else {
-          const double t = high_db > low_db ? std::clamp((params.psnr_db - low_db) / (high_db - low_db), 0.125, 0.875) : 0.5;
+          const double t =
+              high_db > low_db ? std::clamp((params.psnr_db - low_db) / (high_db - low_db), 0.125, 0.875) : 0.5;
           n = low_n + std::clamp<std::size_t>(static_cast<std::size_t>(t * static_cast<double>(gap)), 1, gap - 1);
           m = make(n);
         }
@@ -570,10 +611,13 @@ ImageMeshResult mesh_error_driven_quality(const Image& image, const PixelDomain&
   }
   if (budget && exhausted && result.report.vertices < params.vertices)
     result.report.warnings.push_back(std::isinf(result.report.fidelity.psnr_db)
-                                         ? "the image is reproduced exactly with " + std::to_string(result.report.vertices) +
-                                               " vertices under the quality bounds; the budget of " + std::to_string(params.vertices) + " is not needed"
-                                         : "every pixel that the quality mesh reproduces worst is a vertex already (" + detail::fixed_text(result.report.fidelity.psnr_db) +
-                                               " dB with " + std::to_string(result.report.vertices) + " vertices); the budget of " +
+                                         ? "the image is reproduced exactly with " +
+                                               std::to_string(result.report.vertices) +
+                                               " vertices under the quality bounds; the budget of " +
+                                               std::to_string(params.vertices) + " is not needed"
+                                         : "every pixel that the quality mesh reproduces worst is a vertex already (" +
+                                               detail::fixed_text(result.report.fidelity.psnr_db) + " dB with " +
+                                               std::to_string(result.report.vertices) + " vertices); the budget of " +
                                                std::to_string(params.vertices) + " is not used up");
   set_prefix(lo);
   ImageMeshReport& rep = result.report;

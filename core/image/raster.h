@@ -60,8 +60,8 @@ void rasterize_spans(RasterPoint a, RasterPoint b, RasterPoint c, int width, int
   for (int k = 0; k < 3; ++k) {
     const int p = (k + 1) % 3, q = (k + 2) % 3;
     const std::int64_t A = -(Y[q] - Y[p]) * sign, B = (X[q] - X[p]) * sign;
-    ax[k] = A << kSubpixelBits;  // per pixel along a row
-    ay[k] = B << kSubpixelBits;  // per row
+    ax[k] = A << kSubpixelBits;                       // per pixel along a row
+    ay[k] = B << kSubpixelBits;                       // per row
     e0[k] = A * (kHalf - X[p]) + B * (kHalf - Y[p]);  // at the centre of pixel (0, 0)
   }
   // Rows whose centres lie within the triangle's vertical extent.
@@ -70,7 +70,8 @@ void rasterize_spans(RasterPoint a, RasterPoint b, RasterPoint c, int width, int
   const std::int64_t first = -((kHalf - ymin) >> kSubpixelBits);  // ceil((ymin - half) / unit)
   const std::int64_t last = (ymax - kHalf) >> kSubpixelBits;
   const int y0 = static_cast<int>(std::max<std::int64_t>({first, 0, row_begin}));
-  const int y1 = static_cast<int>(std::min<std::int64_t>({last, static_cast<std::int64_t>(height) - 1, static_cast<std::int64_t>(row_end) - 1}));
+  const int y1 = static_cast<int>(
+      std::min<std::int64_t>({last, static_cast<std::int64_t>(height) - 1, static_cast<std::int64_t>(row_end) - 1}));
   if (y0 > y1 || width <= 0) return;
   double inv_ax[3];
   for (int k = 0; k < 3; ++k) inv_ax[k] = ax[k] != 0 ? 1.0 / static_cast<double>(ax[k]) : 0.0;
@@ -88,12 +89,14 @@ void rasterize_spans(RasterPoint a, RasterPoint b, RasterPoint c, int width, int
       // clamped to the row (-1 or width) may be off by more, but then the bound lies beyond the
       // row and the clamped value decides the same.
       if (ax[k] > 0) {
-        std::int64_t x = fast_ceil(std::clamp(-static_cast<double>(e[k]) * inv_ax[k], -1.0, static_cast<double>(width)));
+        std::int64_t x =
+            fast_ceil(std::clamp(-static_cast<double>(e[k]) * inv_ax[k], -1.0, static_cast<double>(width)));
         x += ax[k] * x + e[k] < 0;
         x -= ax[k] * (x - 1) + e[k] >= 0;
         lo = std::max(lo, x);
       } else if (ax[k] < 0) {
-        std::int64_t x = fast_floor(std::clamp(-static_cast<double>(e[k]) * inv_ax[k], -1.0, static_cast<double>(width)));
+        std::int64_t x =
+            fast_floor(std::clamp(-static_cast<double>(e[k]) * inv_ax[k], -1.0, static_cast<double>(width)));
         x -= ax[k] * x + e[k] < 0;
         x += ax[k] * (x + 1) + e[k] >= 0;
         hi = std::min(hi, x);
@@ -111,8 +114,8 @@ void rasterize_spans(RasterPoint a, RasterPoint b, RasterPoint c, int width, int
 // Calls visit(x, row, l0, l1, l2) for every pixel centre of the grid that lies in the closed
 // triangle (a, b, c), with the barycentric coordinates of the centre.
 template <class Visit>
-void rasterize_triangle(RasterPoint a, RasterPoint b, RasterPoint c, int width, int height, Visit&& visit, int row_begin = 0,
-                        int row_end = std::numeric_limits<int>::max()) {
+void rasterize_triangle(RasterPoint a, RasterPoint b, RasterPoint c, int width, int height, Visit&& visit,
+                        int row_begin = 0, int row_end = std::numeric_limits<int>::max()) {
   rasterize_spans(
       a, b, c, width, height,
       [&](int row, int x0, int x1, double l0, double l1, double d0, double d1) {

@@ -11,9 +11,9 @@
 namespace amesh::image {
 
 Rgba region_palette(std::size_t k) {
-  static const Rgba palette[kRegionPaletteSize] = {{31, 119, 180, 255}, {255, 127, 14, 255}, {44, 160, 44, 255},  {214, 39, 40, 255},
-                                                   {148, 103, 189, 255}, {140, 86, 75, 255}, {227, 119, 194, 255}, {127, 127, 127, 255},
-                                                   {188, 189, 34, 255},  {23, 190, 207, 255}};
+  static const Rgba palette[kRegionPaletteSize] = {
+      {31, 119, 180, 255}, {255, 127, 14, 255},  {44, 160, 44, 255},   {214, 39, 40, 255},  {148, 103, 189, 255},
+      {140, 86, 75, 255},  {227, 119, 194, 255}, {127, 127, 127, 255}, {188, 189, 34, 255}, {23, 190, 207, 255}};
   return palette[k % kRegionPaletteSize];
 }
 
@@ -34,7 +34,8 @@ Rgba quality_colour(double q) {
 
 void blend(Image& img, int x, int row, const Rgba& c, double coverage) {
   if (x < 0 || row < 0 || x >= img.width || row >= img.height) return;
-  float* p = img.rgba.data() + (static_cast<std::size_t>(row) * static_cast<std::size_t>(img.width) + static_cast<std::size_t>(x)) * 4;
+  float* p = img.rgba.data() +
+             (static_cast<std::size_t>(row) * static_cast<std::size_t>(img.width) + static_cast<std::size_t>(x)) * 4;
   const double a = std::clamp(coverage * c[3] / 255.0, 0.0, 1.0);
   for (int k = 0; k < 3; ++k) p[k] = static_cast<float>(p[k] * (1 - a) + c[static_cast<std::size_t>(k)] * a);
 }
@@ -76,22 +77,31 @@ Colouring parse_colouring(std::string_view name) {
   if (name == "region") return Colouring::Region;
   if (name == "quality") return Colouring::Quality;
   if (name == "solid") return Colouring::Solid;
-  throw InvalidArgumentError("unknown colouring '" + std::string(name) + "' (expected auto, color, region, quality or solid)");
+  throw InvalidArgumentError("unknown colouring '" + std::string(name) +
+                             "' (expected auto, color, region, quality or solid)");
 }
 
 std::string_view colouring_name(Colouring c) {
   switch (c) {
-    case Colouring::Auto: return "auto";
-    case Colouring::Colour: return "color";
-    case Colouring::Region: return "region";
-    case Colouring::Quality: return "quality";
-    case Colouring::Solid: return "solid";
+    case Colouring::Auto:
+      return "auto";
+    case Colouring::Colour:
+      return "color";
+    case Colouring::Region:
+      return "region";
+    case Colouring::Quality:
+      return "quality";
+    case Colouring::Solid:
+      return "solid";
   }
   return "auto";
 }
 
 Image render_mesh(const Mesh& mesh, const RenderOptions& options) {
-  if (mesh.dimension != 2 || mesh.cell_dimension != 2) throw InvalidArgumentError("render draws 2D triangle meshes; this mesh has " + std::string(cell_kind_plural(mesh.cell_dimension)) + " in R^" + std::to_string(mesh.dimension));
+  if (mesh.dimension != 2 || mesh.cell_dimension != 2)
+    throw InvalidArgumentError("render draws 2D triangle meshes; this mesh has " +
+                               std::string(cell_kind_plural(mesh.cell_dimension)) + " in R^" +
+                               std::to_string(mesh.dimension));
   if (mesh.cell_count() == 0) throw InvalidArgumentError("render: the mesh has no triangles");
   if (options.size < 16 || options.size > 16384) throw InvalidArgumentError("render size must lie in 16..16384 pixels");
   validate(mesh);
@@ -103,8 +113,10 @@ Image render_mesh(const Mesh& mesh, const RenderOptions& options) {
   if (colouring == Colouring::Auto) {
     colouring = (vcol || ccol) ? Colouring::Colour : mesh.has_regions() ? Colouring::Region : Colouring::Quality;
   }
-  if (colouring == Colouring::Colour && !vcol && !ccol) throw InvalidArgumentError("render: the mesh has no 'color' attribute (try --color-by quality)");
-  if (colouring == Colouring::Region && !mesh.has_regions()) throw InvalidArgumentError("render: the mesh has no regions");
+  if (colouring == Colouring::Colour && !vcol && !ccol)
+    throw InvalidArgumentError("render: the mesh has no 'color' attribute to draw", Remedy::ColourByQuality);
+  if (colouring == Colouring::Region && !mesh.has_regions())
+    throw InvalidArgumentError("render: the mesh has no regions");
 
   double xmin = std::numeric_limits<double>::infinity(), ymin = xmin, xmax = -xmin, ymax = -xmin;
   for (std::size_t v = 0; v < mesh.vertex_count(); ++v) {
@@ -121,7 +133,8 @@ Image render_mesh(const Mesh& mesh, const RenderOptions& options) {
   Image img = make_image(width, height, options.background);
   img.source = "rendering";
   auto raster = [&](Index v) {
-    return RasterPoint{(mesh.points[2 * static_cast<std::size_t>(v)] - xmin) * scale, (ymax - mesh.points[2 * static_cast<std::size_t>(v) + 1]) * scale};
+    return RasterPoint{(mesh.points[2 * static_cast<std::size_t>(v)] - xmin) * scale,
+                       (ymax - mesh.points[2 * static_cast<std::size_t>(v) + 1]) * scale};
   };
   std::vector<double> quality;
   if (colouring == Colouring::Quality) quality = cell_quality(mesh, QualityMeasure::Shape);
@@ -131,25 +144,37 @@ Image render_mesh(const Mesh& mesh, const RenderOptions& options) {
     const bool smooth = colouring == Colouring::Colour && vcol;
     if (colouring == Colouring::Colour && !vcol) {
       for (int k = 0; k < ccol->components && k < 4; ++k)
-        flat[static_cast<std::size_t>(k)] = static_cast<float>(ccol->values[static_cast<std::size_t>(ccol->components) * c + static_cast<std::size_t>(k)]);
+        flat[static_cast<std::size_t>(k)] = static_cast<float>(
+            ccol->values[static_cast<std::size_t>(ccol->components) * c + static_cast<std::size_t>(k)]);
     } else if (colouring == Colouring::Region) {
       flat = region_colour(mesh.regions[c]);
     } else if (colouring == Colouring::Quality) {
       flat = quality_colour(quality[c]);
     }
-    const double* c0 = smooth ? vcol->values.data() + static_cast<std::size_t>(vcol->components) * static_cast<std::size_t>(v[0]) : nullptr;
-    const double* c1 = smooth ? vcol->values.data() + static_cast<std::size_t>(vcol->components) * static_cast<std::size_t>(v[1]) : nullptr;
-    const double* c2 = smooth ? vcol->values.data() + static_cast<std::size_t>(vcol->components) * static_cast<std::size_t>(v[2]) : nullptr;
-    rasterize_triangle(raster(v[0]), raster(v[1]), raster(v[2]), width, height, [&](int x, int row, double l0, double l1, double l2) {
-      float* p = img.rgba.data() + (static_cast<std::size_t>(row) * static_cast<std::size_t>(width) + static_cast<std::size_t>(x)) * 4;
-      // Colours with alpha are composited over the background (transparent areas stay background).
-      const double alpha = smooth && vcol->components >= 4 ? std::clamp((l0 * c0[3] + l1 * c1[3] + l2 * c2[3]) / 255.0, 0.0, 1.0) : flat[3] / 255.0;
-      for (int k = 0; k < 3; ++k) {
-        const double colour = smooth ? l0 * c0[k] + l1 * c1[k] + l2 * c2[k] : flat[static_cast<std::size_t>(k)];
-        p[k] = static_cast<float>(colour * alpha + options.background[static_cast<std::size_t>(k)] * (1.0 - alpha));
-      }
-      p[3] = 255.0f;
-    });
+    const double* c0 =
+        smooth ? vcol->values.data() + static_cast<std::size_t>(vcol->components) * static_cast<std::size_t>(v[0])
+               : nullptr;
+    const double* c1 =
+        smooth ? vcol->values.data() + static_cast<std::size_t>(vcol->components) * static_cast<std::size_t>(v[1])
+               : nullptr;
+    const double* c2 =
+        smooth ? vcol->values.data() + static_cast<std::size_t>(vcol->components) * static_cast<std::size_t>(v[2])
+               : nullptr;
+    rasterize_triangle(
+        raster(v[0]), raster(v[1]), raster(v[2]), width, height, [&](int x, int row, double l0, double l1, double l2) {
+          float* p =
+              img.rgba.data() +
+              (static_cast<std::size_t>(row) * static_cast<std::size_t>(width) + static_cast<std::size_t>(x)) * 4;
+          // Colours with alpha are composited over the background (transparent areas stay background).
+          const double alpha = smooth && vcol->components >= 4
+                                   ? std::clamp((l0 * c0[3] + l1 * c1[3] + l2 * c2[3]) / 255.0, 0.0, 1.0)
+                                   : flat[3] / 255.0;
+          for (int k = 0; k < 3; ++k) {
+            const double colour = smooth ? l0 * c0[k] + l1 * c1[k] + l2 * c2[k] : flat[static_cast<std::size_t>(k)];
+            p[k] = static_cast<float>(colour * alpha + options.background[static_cast<std::size_t>(k)] * (1.0 - alpha));
+          }
+          p[3] = 255.0f;
+        });
   }
   if (options.edges) {
     // Every edge once, so that shared edges are not blended twice.

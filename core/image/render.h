@@ -21,8 +21,8 @@ Colouring parse_colouring(std::string_view name);  // auto, color, region, quali
 std::string_view colouring_name(Colouring c);
 
 struct RenderOptions {
-  int size = 1024;           // pixels along the longer side of the mesh's bounding box
-  bool edges = false;        // draw the triangle edges
+  int size = 1024;     // pixels along the longer side of the mesh's bounding box
+  bool edges = false;  // draw the triangle edges
   Colouring colouring = Colouring::Auto;
   Rgba background{255, 255, 255, 255};
   Rgba edge_colour{20, 20, 20, 150};
@@ -53,15 +53,15 @@ namespace amesh::image {
 // marked cells inside the mesh show through a translucent layer in front of them.
 struct SceneLayer {
   const Mesh* mesh = nullptr;
-  Transform placement;                 // own coordinates -> the view's world
+  Transform placement;  // own coordinates -> the view's world
   Rgba colour{200, 200, 200, 255};
-  double opacity = 1.0;                // below 1: translucent
+  double opacity = 1.0;                               // below 1: translucent
   const std::vector<std::uint8_t>* marked = nullptr;  // per cell, optional
   Rgba mark_colour{220, 30, 30, 255};
 };
 
 struct SceneOptions {
-  int size = 800;                      // pixels along the longer side of the framed box
+  int size = 800;  // pixels along the longer side of the framed box
   Rgba background{255, 255, 255, 255};
   // The world box to frame {xmin, ymin, zmin, xmax, ymax, zmax}; all zeros: the layers' boxes.
   std::array<double, 6> frame{0, 0, 0, 0, 0, 0};

@@ -46,7 +46,8 @@ std::vector<Face> layer_faces(const SceneLayer& layer) {
       }
     }
   } else {
-    throw InvalidArgumentError("render: " + std::string(cell_kind_plural(m.cell_dimension)) + " cannot be drawn (triangles or tetrahedra needed)");
+    throw InvalidArgumentError("render: " + std::string(cell_kind_plural(m.cell_dimension)) +
+                               " cannot be drawn (triangles or tetrahedra needed)");
   }
   return out;
 }
@@ -62,14 +63,18 @@ Image render_scene(const std::vector<SceneLayer>& layers, const SceneOptions& op
     three_d |= l.mesh->dimension == 3;
   }
   // Camera: world -> (screen x, screen y, depth); 2D scenes are seen from above.
-  const double az = options.azimuth * 3.14159265358979323846 / 180, el = options.elevation * 3.14159265358979323846 / 180;
+  const double az = options.azimuth * 3.14159265358979323846 / 180,
+               el = options.elevation * 3.14159265358979323846 / 180;
   std::array<double, 3> right{1, 0, 0}, up{0, 1, 0}, towards{0, 0, 1};
   if (three_d) {
     towards = {std::cos(el) * std::sin(az), -std::cos(el) * std::cos(az), std::sin(el)};  // from the scene to the eye
     right = {std::cos(az), std::sin(az), 0};
-    up = {towards[1] * right[2] - towards[2] * right[1], towards[2] * right[0] - towards[0] * right[2], towards[0] * right[1] - towards[1] * right[0]};
+    up = {towards[1] * right[2] - towards[2] * right[1], towards[2] * right[0] - towards[0] * right[2],
+          towards[0] * right[1] - towards[1] * right[0]};
   }
-  auto dot = [](const std::array<double, 3>& a, const std::array<double, 3>& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; };
+  auto dot = [](const std::array<double, 3>& a, const std::array<double, 3>& b) {
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+  };
   std::vector<std::vector<Face>> faces;
   for (const SceneLayer& l : layers) faces.push_back(layer_faces(l));
   // The screen box of the frame (or of everything drawn).
@@ -83,14 +88,16 @@ Image render_scene(const std::vector<SceneLayer>& layers, const SceneOptions& op
   };
   const auto& fr = options.frame;
   if (fr[3] > fr[0] || fr[4] > fr[1] || fr[5] > fr[2]) {
-    for (int corner = 0; corner < 8; ++corner) extend({fr[(corner & 1) ? 3 : 0], fr[(corner & 2) ? 4 : 1], fr[(corner & 4) ? 5 : 2]});
+    for (int corner = 0; corner < 8; ++corner)
+      extend({fr[(corner & 1) ? 3 : 0], fr[(corner & 2) ? 4 : 1], fr[(corner & 4) ? 5 : 2]});
   } else {
     for (const auto& fs : faces)
       for (const Face& f : fs)
         for (const auto& p : f.p) extend(p);
   }
   const double extent = std::max(sx1 - sx0, sy1 - sy0);
-  if (!(extent > 0) || !std::isfinite(extent)) throw InvalidArgumentError("render: nothing to draw (the scene has no extent)");
+  if (!(extent > 0) || !std::isfinite(extent))
+    throw InvalidArgumentError("render: nothing to draw (the scene has no extent)");
   const double margin = 0.03 * extent;
   sx0 -= margin;
   sy0 -= margin;
@@ -103,11 +110,13 @@ Image render_scene(const std::vector<SceneLayer>& layers, const SceneOptions& op
   img.source = "rendering";
   const std::size_t pixels = static_cast<std::size_t>(width) * static_cast<std::size_t>(height);
   std::vector<double> depth(pixels, -std::numeric_limits<double>::infinity());
-  const std::array<double, 3> light{towards[0] + 0.3 * right[0] + 0.4 * up[0], towards[1] + 0.3 * right[1] + 0.4 * up[1],
+  const std::array<double, 3> light{towards[0] + 0.3 * right[0] + 0.4 * up[0],
+                                    towards[1] + 0.3 * right[1] + 0.4 * up[1],
                                     towards[2] + 0.3 * right[2] + 0.4 * up[2]};
   const double light_len = std::sqrt(dot(light, light));
   // Draws the faces of one layer into (colour, depth) buffers.
-  auto draw = [&](const std::vector<Face>& fs, std::vector<float>& rgba, std::vector<double>& z, std::vector<std::size_t>* hit, bool shade_2d) {
+  auto draw = [&](const std::vector<Face>& fs, std::vector<float>& rgba, std::vector<double>& z,
+                  std::vector<std::size_t>* hit, bool shade_2d) {
     for (const Face& f : fs) {
       RasterPoint r[3];
       double zs[3];
@@ -125,11 +134,13 @@ Image render_scene(const std::vector<SceneLayer>& layers, const SceneOptions& op
         shade = 0.35 + 0.65 * c;
       }
       rasterize_triangle(r[0], r[1], r[2], width, height, [&](int x, int row, double l0, double l1, double l2) {
-        const std::size_t i = static_cast<std::size_t>(row) * static_cast<std::size_t>(width) + static_cast<std::size_t>(x);
+        const std::size_t i =
+            static_cast<std::size_t>(row) * static_cast<std::size_t>(width) + static_cast<std::size_t>(x);
         const double zz = l0 * zs[0] + l1 * zs[1] + l2 * zs[2];
         if (zz < z[i]) return;
         z[i] = zz;
-        for (int k = 0; k < 3; ++k) rgba[4 * i + static_cast<std::size_t>(k)] = static_cast<float>(f.colour[static_cast<std::size_t>(k)] * shade);
+        for (int k = 0; k < 3; ++k)
+          rgba[4 * i + static_cast<std::size_t>(k)] = static_cast<float>(f.colour[static_cast<std::size_t>(k)] * shade);
         if (hit) hit->push_back(i);
       });
     }
@@ -152,7 +163,8 @@ Image render_scene(const std::vector<SceneLayer>& layers, const SceneOptions& op
     hit.erase(std::unique(hit.begin(), hit.end()), hit.end());
     for (std::size_t i : hit) {
       if (three_d && z[i] < depth[i]) continue;  // behind an opaque surface
-      for (std::size_t k = 0; k < 3; ++k) img.rgba[4 * i + k] = static_cast<float>(img.rgba[4 * i + k] * (1 - alpha) + rgba[4 * i + k] * alpha);
+      for (std::size_t k = 0; k < 3; ++k)
+        img.rgba[4 * i + k] = static_cast<float>(img.rgba[4 * i + k] * (1 - alpha) + rgba[4 * i + k] * alpha);
     }
   }
   return img;

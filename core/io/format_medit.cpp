@@ -13,10 +13,11 @@ struct Skippable {
   const char* keyword;
   int values;
 };
-constexpr Skippable kSkippable[] = {
-    {"Corners", 1}, {"RequiredVertices", 1}, {"Ridges", 1}, {"RequiredEdges", 1}, {"RequiredTriangles", 1},
-    {"Normals", 3}, {"Tangents", 3}, {"NormalAtVertices", 2}, {"TangentAtVertices", 2}, {"TangentAtEdges", 3},
-    {"Quadrilaterals", 5}, {"Identifier", 0}, {"Geometry", 0}};
+constexpr Skippable kSkippable[] = {{"Corners", 1},        {"RequiredVertices", 1},  {"Ridges", 1},
+                                    {"RequiredEdges", 1},  {"RequiredTriangles", 1}, {"Normals", 3},
+                                    {"Tangents", 3},       {"NormalAtVertices", 2},  {"TangentAtVertices", 2},
+                                    {"TangentAtEdges", 3}, {"Quadrilaterals", 5},    {"Identifier", 0},
+                                    {"Geometry", 0}};
 
 }  // namespace
 

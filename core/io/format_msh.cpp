@@ -23,18 +23,30 @@ struct ElementType {
 
 ElementType element_type(std::int64_t type) {
   switch (type) {
-    case 15: return {0, 1, "point"};
-    case 1: return {1, 2, "line"};
-    case 2: return {2, 3, "triangle"};
-    case 4: return {3, 4, "tetrahedron"};
-    case 8: return {1, 3, "3-node line"};
-    case 9: return {2, 6, "6-node triangle"};
-    case 11: return {3, 10, "10-node tetrahedron"};
-    case 3: return {-1, 4, "quadrangle"};
-    case 5: return {-1, 8, "hexahedron"};
-    case 6: return {-1, 6, "prism"};
-    case 7: return {-1, 5, "pyramid"};
-    default: return {-1, 0, nullptr};
+    case 15:
+      return {0, 1, "point"};
+    case 1:
+      return {1, 2, "line"};
+    case 2:
+      return {2, 3, "triangle"};
+    case 4:
+      return {3, 4, "tetrahedron"};
+    case 8:
+      return {1, 3, "3-node line"};
+    case 9:
+      return {2, 6, "6-node triangle"};
+    case 11:
+      return {3, 10, "10-node tetrahedron"};
+    case 3:
+      return {-1, 4, "quadrangle"};
+    case 5:
+      return {-1, 8, "hexahedron"};
+    case 6:
+      return {-1, 6, "prism"};
+    case 7:
+      return {-1, 5, "pyramid"};
+    default:
+      return {-1, 0, nullptr};
   }
 }
 
@@ -49,9 +61,11 @@ class BinaryIn {
   std::int64_t i32(const char* what) { return bytes_.read<std::int32_t>(big_, what); }
   // A size_t value that must lie in [min, max].
   std::int64_t size(const char* what, std::int64_t min = 0, std::int64_t max = INT32_MAX) {
-    const std::uint64_t v = size_bytes_ == 8 ? bytes_.read<std::uint64_t>(big_, what) : bytes_.read<std::uint32_t>(big_, what);
+    const std::uint64_t v =
+        size_bytes_ == 8 ? bytes_.read<std::uint64_t>(big_, what) : bytes_.read<std::uint32_t>(big_, what);
     if (v > static_cast<std::uint64_t>(max) || static_cast<std::int64_t>(v) < min) {
-      fail(std::string(what) + " is " + std::to_string(v) + ", outside [" + std::to_string(min) + ", " + std::to_string(max) + "]");
+      fail(std::string(what) + " is " + std::to_string(v) + ", outside [" + std::to_string(min) + ", " +
+           std::to_string(max) + "]");
     }
     return static_cast<std::int64_t>(v);
   }
@@ -167,7 +181,8 @@ void read_nodes_22(TextReader& in, const Format& f, CellSoup& soup, NodeTags& ta
   in.expect("$EndNodes");
 }
 
-void read_elements_22_binary(TextReader& in, const Format& f, std::int64_t count, CellSoup& soup, const NodeTags& tags) {
+void read_elements_22_binary(TextReader& in, const Format& f, std::int64_t count, CellSoup& soup,
+                             const NodeTags& tags) {
   BinaryIn b = binary_after_line(in, f.big_endian, f.size_bytes);
   std::int64_t seen = 0;
   while (seen < count) {
@@ -176,7 +191,8 @@ void read_elements_22_binary(TextReader& in, const Format& f, std::int64_t count
     const auto n = b.i32("elements in group");
     const auto ntags = b.i32("number of element tags");
     if (n < 1 || n > count - seen) {
-      b.fail("an element group of " + std::to_string(n) + " elements, but " + std::to_string(count - seen) + " remain of the header's " + std::to_string(count));
+      b.fail("an element group of " + std::to_string(n) + " elements, but " + std::to_string(count - seen) +
+             " remain of the header's " + std::to_string(count));
     }
     if (ntags < 0 || ntags > 100) b.fail("an element group with " + std::to_string(ntags) + " tags per element");
     const ElementType t = checked_type(b, type, seen + 1);
@@ -223,11 +239,17 @@ void read_elements_22(TextReader& in, const Format& f, CellSoup& soup, const Nod
 
 struct TextValues {
   TextReader& in;
-  std::int64_t i32(const char* what, std::int64_t min = INT32_MIN, std::int64_t max = INT32_MAX) { return in.integer(what, min, max); }
-  std::int64_t size(const char* what, std::int64_t min = 0, std::int64_t max = INT32_MAX) { return in.integer(what, min, max); }
+  std::int64_t i32(const char* what, std::int64_t min = INT32_MIN, std::int64_t max = INT32_MAX) {
+    return in.integer(what, min, max);
+  }
+  std::int64_t size(const char* what, std::int64_t min = 0, std::int64_t max = INT32_MAX) {
+    return in.integer(what, min, max);
+  }
   std::int64_t tag(const char* what) { return in.integer(what); }
   double real(const char* what) { return in.real(what); }
-  void check_count(std::int64_t count, std::int64_t, std::int64_t text_bytes, const char* what) { in.check_count(count, text_bytes, what); }
+  void check_count(std::int64_t count, std::int64_t, std::int64_t text_bytes, const char* what) {
+    in.check_count(count, text_bytes, what);
+  }
   [[noreturn]] void fail(const std::string& problem) const { in.fail(problem); }
 };
 
@@ -235,13 +257,19 @@ struct BinaryValues {
   BinaryIn& b;
   std::int64_t i32(const char* what, std::int64_t min = INT32_MIN, std::int64_t max = INT32_MAX) {
     const auto v = b.i32(what);
-    if (v < min || v > max) b.fail(std::string(what) + " is " + std::to_string(v) + ", outside [" + std::to_string(min) + ", " + std::to_string(max) + "]");
+    if (v < min || v > max)
+      b.fail(std::string(what) + " is " + std::to_string(v) + ", outside [" + std::to_string(min) + ", " +
+             std::to_string(max) + "]");
     return v;
   }
-  std::int64_t size(const char* what, std::int64_t min = 0, std::int64_t max = INT32_MAX) { return b.size(what, min, max); }
+  std::int64_t size(const char* what, std::int64_t min = 0, std::int64_t max = INT32_MAX) {
+    return b.size(what, min, max);
+  }
   std::int64_t tag(const char* what) { return b.tag(what); }
   double real(const char* what) { return b.real(what); }
-  void check_count(std::int64_t count, std::int64_t binary_bytes, std::int64_t, const char* what) { b.check_count(count, binary_bytes, what); }
+  void check_count(std::int64_t count, std::int64_t binary_bytes, std::int64_t, const char* what) {
+    b.check_count(count, binary_bytes, what);
+  }
   [[noreturn]] void fail(const std::string& problem) const { b.fail(problem); }
 };
 
@@ -313,11 +341,13 @@ void read_nodes_41(Values& in, int size_bytes, CellSoup& soup, NodeTags& tags) {
     }
     seen += n;
   }
-  if (seen != count) in.fail("node blocks hold " + std::to_string(seen) + " nodes, the header says " + std::to_string(count));
+  if (seen != count)
+    in.fail("node blocks hold " + std::to_string(seen) + " nodes, the header says " + std::to_string(count));
 }
 
 template <class Values>
-void read_elements_41(Values& in, int size_bytes, CellSoup& soup, const NodeTags& tags, const EntityPhysicals& physicals) {
+void read_elements_41(Values& in, int size_bytes, CellSoup& soup, const NodeTags& tags,
+                      const EntityPhysicals& physicals) {
   const auto blocks = in.size("number of element blocks");
   const auto count = in.size("number of elements");
   in.tag("minimum element tag");
@@ -343,7 +373,8 @@ void read_elements_41(Values& in, int size_bytes, CellSoup& soup, const NodeTags
     }
     seen += n;
   }
-  if (seen != count) in.fail("element blocks hold " + std::to_string(seen) + " elements, the header says " + std::to_string(count));
+  if (seen != count)
+    in.fail("element blocks hold " + std::to_string(seen) + " elements, the header says " + std::to_string(count));
 }
 
 Format read_header(TextReader& in) {
@@ -357,7 +388,8 @@ Format read_header(TextReader& in) {
   }
   const auto data_size = in.integer("data size");
   if (f.binary) {
-    if (data_size != 4 && data_size != 8) in.fail("data size " + std::to_string(data_size) + " (the size of size_t) must be 4 or 8");
+    if (data_size != 4 && data_size != 8)
+      in.fail("data size " + std::to_string(data_size) + " (the size of size_t) must be 4 or 8");
     f.size_bytes = static_cast<int>(data_size);
     // The integer 1 in the writer's byte order.
     BinaryIn b = binary_after_line(in, false, f.size_bytes);
@@ -534,7 +566,8 @@ void emit_msh41(const Mesh& mesh, MshOut& out) {
   }
   out.end_data();
   out.text("$EndNodes\n$Elements\n");
-  for (std::uint64_t v : {std::uint64_t{runs.size()}, std::uint64_t{n}, std::uint64_t{1}, std::uint64_t{n}}) out.size(v);
+  for (std::uint64_t v : {std::uint64_t{runs.size()}, std::uint64_t{n}, std::uint64_t{1}, std::uint64_t{n}})
+    out.size(v);
   out.end_record();
   const auto k = static_cast<std::size_t>(mesh.vertices_per_cell());
   for (const auto& [begin, end] : runs) {
@@ -565,7 +598,8 @@ Mesh read_msh(const std::string& path) {
   bool elements = false;
   while (!in.at_end()) {
     const std::string_view section = in.token("section");
-    if (section.empty() || section[0] != '$') in.fail("expected a section such as $Nodes, found '" + std::string(section.substr(0, 40)) + "'");
+    if (section.empty() || section[0] != '$')
+      in.fail("expected a section such as $Nodes, found '" + std::string(section.substr(0, 40)) + "'");
     if (iequals(section, "$Nodes")) {
       if (nodes) in.fail("a second $Nodes section");
       if (f.v4) {
@@ -577,7 +611,8 @@ Mesh read_msh(const std::string& path) {
     } else if (iequals(section, "$Elements")) {
       if (!nodes) in.fail("$Elements before $Nodes");
       if (f.v4) {
-        read_section(in, f, "$EndElements", [&](auto& values) { read_elements_41(values, f.size_bytes, soup, tags, physicals); });
+        read_section(in, f, "$EndElements",
+                     [&](auto& values) { read_elements_41(values, f.size_bytes, soup, tags, physicals); });
       } else {
         read_elements_22(in, f, soup, tags);
       }

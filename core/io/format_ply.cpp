@@ -18,9 +18,9 @@ enum class Type { Int8, UInt8, Int16, UInt16, Int32, UInt32, Float32, Float64 };
 
 bool parse_type(std::string_view name, Type& t) {
   static const std::pair<const char*, Type> names[] = {
-      {"char", Type::Int8},     {"int8", Type::Int8},       {"uchar", Type::UInt8},   {"uint8", Type::UInt8},
-      {"short", Type::Int16},   {"int16", Type::Int16},     {"ushort", Type::UInt16}, {"uint16", Type::UInt16},
-      {"int", Type::Int32},     {"int32", Type::Int32},     {"uint", Type::UInt32},   {"uint32", Type::UInt32},
+      {"char", Type::Int8},     {"int8", Type::Int8},       {"uchar", Type::UInt8},    {"uint8", Type::UInt8},
+      {"short", Type::Int16},   {"int16", Type::Int16},     {"ushort", Type::UInt16},  {"uint16", Type::UInt16},
+      {"int", Type::Int32},     {"int32", Type::Int32},     {"uint", Type::UInt32},    {"uint32", Type::UInt32},
       {"float", Type::Float32}, {"float32", Type::Float32}, {"double", Type::Float64}, {"float64", Type::Float64}};
   for (const auto& [n, type] : names) {
     if (name == n) {
@@ -33,10 +33,18 @@ bool parse_type(std::string_view name, Type& t) {
 
 std::size_t type_size(Type t) {
   switch (t) {
-    case Type::Int8: case Type::UInt8: return 1;
-    case Type::Int16: case Type::UInt16: return 2;
-    case Type::Int32: case Type::UInt32: case Type::Float32: return 4;
-    case Type::Float64: return 8;
+    case Type::Int8:
+    case Type::UInt8:
+      return 1;
+    case Type::Int16:
+    case Type::UInt16:
+      return 2;
+    case Type::Int32:
+    case Type::UInt32:
+    case Type::Float32:
+      return 4;
+    case Type::Float64:
+      return 8;
   }
   return 1;
 }
@@ -62,14 +70,30 @@ class ValueSource {
     if (!bytes_) return text_.real(what);
     double v = 0.0;
     switch (t) {
-      case Type::Int8: v = bytes_->read<std::int8_t>(big_, what); break;
-      case Type::UInt8: v = bytes_->read<std::uint8_t>(big_, what); break;
-      case Type::Int16: v = bytes_->read<std::int16_t>(big_, what); break;
-      case Type::UInt16: v = bytes_->read<std::uint16_t>(big_, what); break;
-      case Type::Int32: v = bytes_->read<std::int32_t>(big_, what); break;
-      case Type::UInt32: v = bytes_->read<std::uint32_t>(big_, what); break;
-      case Type::Float32: v = bytes_->read<float>(big_, what); break;
-      case Type::Float64: v = bytes_->read<double>(big_, what); break;
+      case Type::Int8:
+        v = bytes_->read<std::int8_t>(big_, what);
+        break;
+      case Type::UInt8:
+        v = bytes_->read<std::uint8_t>(big_, what);
+        break;
+      case Type::Int16:
+        v = bytes_->read<std::int16_t>(big_, what);
+        break;
+      case Type::UInt16:
+        v = bytes_->read<std::uint16_t>(big_, what);
+        break;
+      case Type::Int32:
+        v = bytes_->read<std::int32_t>(big_, what);
+        break;
+      case Type::UInt32:
+        v = bytes_->read<std::uint32_t>(big_, what);
+        break;
+      case Type::Float32:
+        v = bytes_->read<float>(big_, what);
+        break;
+      case Type::Float64:
+        v = bytes_->read<double>(big_, what);
+        break;
     }
     if (!std::isfinite(v)) fail(std::string(what) + " is not finite");
     return v;
@@ -93,7 +117,8 @@ class ValueSource {
 };
 
 std::int64_t as_index(ValueSource& src, double v, const char* what) {
-  if (v != std::floor(v) || std::abs(v) > 2.1e9) src.fail(std::string(what) + " " + format_double(v) + " is not an integer");
+  if (v != std::floor(v) || std::abs(v) > 2.1e9)
+    src.fail(std::string(what) + " " + format_double(v) + " is not an integer");
   return static_cast<std::int64_t>(v);
 }
 
@@ -116,10 +141,14 @@ Mesh read_ply(const std::string& path) {
     if (t[0] == "comment" || t[0] == "obj_info") continue;
     if (t[0] == "format") {
       if (n < 3) in.fail("incomplete format line");
-      if (t[1] == "ascii") encoding = Encoding::Ascii;
-      else if (t[1] == "binary_little_endian") encoding = Encoding::Little;
-      else if (t[1] == "binary_big_endian") encoding = Encoding::Big;
-      else in.fail("unknown PLY format '" + std::string(t[1].substr(0, 30)) + "'");
+      if (t[1] == "ascii")
+        encoding = Encoding::Ascii;
+      else if (t[1] == "binary_little_endian")
+        encoding = Encoding::Little;
+      else if (t[1] == "binary_big_endian")
+        encoding = Encoding::Big;
+      else
+        in.fail("unknown PLY format '" + std::string(t[1].substr(0, 30)) + "'");
       have_format = true;
     } else if (t[0] == "element") {
       if (n < 3) in.fail("an element needs a name and a count");
@@ -173,14 +202,22 @@ Mesh read_ply(const std::string& path) {
         const std::string& name = e.properties[i].name;
         const int k = static_cast<int>(i);
         if (e.properties[i].list) continue;
-        if (name == "x") xyz[0] = k;
-        else if (name == "y") xyz[1] = k;
-        else if (name == "z") xyz[2] = k;
-        else if (name == "red") rgba[0] = k;
-        else if (name == "green") rgba[1] = k;
-        else if (name == "blue") rgba[2] = k;
-        else if (name == "alpha") rgba[3] = k;
-        else extra.push_back(k);
+        if (name == "x")
+          xyz[0] = k;
+        else if (name == "y")
+          xyz[1] = k;
+        else if (name == "z")
+          xyz[2] = k;
+        else if (name == "red")
+          rgba[0] = k;
+        else if (name == "green")
+          rgba[1] = k;
+        else if (name == "blue")
+          rgba[2] = k;
+        else if (name == "alpha")
+          rgba[3] = k;
+        else
+          extra.push_back(k);
       }
       if (xyz[0] < 0 || xyz[1] < 0 || xyz[2] < 0) in.fail("the vertex element lacks x, y or z");
       const bool has_colour = rgba[0] >= 0 && rgba[1] >= 0 && rgba[2] >= 0;
@@ -202,7 +239,8 @@ Mesh read_ply(const std::string& path) {
           for (int c = 0; c < 3; ++c) colour.values.push_back(row[static_cast<std::size_t>(rgba[c])]);
           colour.values.push_back(rgba[3] >= 0 ? row[static_cast<std::size_t>(rgba[3])] : 255.0);
         }
-        for (std::size_t k = 0; k < extra.size(); ++k) vertex_attributes[k].values.push_back(row[static_cast<std::size_t>(extra[k])]);
+        for (std::size_t k = 0; k < extra.size(); ++k)
+          vertex_attributes[k].values.push_back(row[static_cast<std::size_t>(extra[k])]);
       }
       if (has_colour) vertex_attributes.insert(vertex_attributes.begin(), std::move(colour));
     } else if (e.name == "face") {
@@ -213,9 +251,12 @@ Mesh read_ply(const std::string& path) {
       std::vector<int> extra;
       for (std::size_t i = 0; i < e.properties.size(); ++i) {
         const Property& p = e.properties[i];
-        if (p.list && (p.name == "vertex_indices" || p.name == "vertex_index")) indices = static_cast<int>(i);
-        else if (!p.list && p.name == "region") region = static_cast<int>(i);
-        else if (!p.list) extra.push_back(static_cast<int>(i));
+        if (p.list && (p.name == "vertex_indices" || p.name == "vertex_index"))
+          indices = static_cast<int>(i);
+        else if (!p.list && p.name == "region")
+          region = static_cast<int>(i);
+        else if (!p.list)
+          extra.push_back(static_cast<int>(i));
       }
       if (indices < 0) in.fail("the face element has no vertex_indices list");
       for (int k : extra) cell_attributes.push_back({e.properties[static_cast<std::size_t>(k)].name, 1, {}});
@@ -230,7 +271,8 @@ Mesh read_ply(const std::string& path) {
             for (std::int64_t k = 0; k < n; ++k) {
               const auto v = as_index(src, src.value(p.type, "vertex index"), "vertex index");
               if (static_cast<int>(i) != indices) continue;
-              if (v < 0 || v >= nv) src.fail("vertex index " + std::to_string(v) + " is out of range (0.." + std::to_string(nv - 1) + ")");
+              if (v < 0 || v >= nv)
+                src.fail("vertex index " + std::to_string(v) + " is out of range (0.." + std::to_string(nv - 1) + ")");
               corners.push_back(static_cast<Index>(v));
             }
           } else {
@@ -238,11 +280,13 @@ Mesh read_ply(const std::string& path) {
           }
         }
         if (corners.size() < 3) src.fail("face " + std::to_string(f) + " has fewer than 3 corners");
-        const Index r = region >= 0 ? static_cast<Index>(as_index(src, row[static_cast<std::size_t>(region)], "region")) : 0;
+        const Index r =
+            region >= 0 ? static_cast<Index>(as_index(src, row[static_cast<std::size_t>(region)], "region")) : 0;
         for (std::size_t i = 1; i + 1 < corners.size(); ++i) {
           soup.cells[2].insert(soup.cells[2].end(), {corners[0], corners[i], corners[i + 1]});
           soup.regions[2].push_back(r);
-          for (std::size_t k = 0; k < extra.size(); ++k) cell_attributes[k].values.push_back(row[static_cast<std::size_t>(extra[k])]);
+          for (std::size_t k = 0; k < extra.size(); ++k)
+            cell_attributes[k].values.push_back(row[static_cast<std::size_t>(extra[k])]);
         }
       }
       soup.has_regions[2] = region >= 0;
@@ -292,33 +336,54 @@ void write_ply(const Mesh& mesh, const std::string& path, bool binary) {
   for (std::size_t v = 0; v < mesh.vertex_count(); ++v) {
     for (int c = 0; c < 3; ++c) {
       const double x = mesh.points[3 * v + static_cast<std::size_t>(c)];
-      if (binary) put(&x, 8); else text << format_double(x) << ' ';
+      if (binary)
+        put(&x, 8);
+      else
+        text << format_double(x) << ' ';
     }
     if (colour) {
       const auto nc = static_cast<std::size_t>(colour->components);
       for (std::size_t c = 0; c < 4; ++c) {
         const std::uint8_t b = c < nc ? byte_of(colour->values[v * nc + c]) : 255;
-        if (binary) put(&b, 1); else text << int{b} << ' ';
+        if (binary)
+          put(&b, 1);
+        else
+          text << int{b} << ' ';
       }
     }
     for (const Attribute* a : vertex_scalars) {
-      if (binary) put(&a->values[v], 8); else text << format_double(a->values[v]) << ' ';
+      if (binary)
+        put(&a->values[v], 8);
+      else
+        text << format_double(a->values[v]) << ' ';
     }
     if (!binary) text << '\n';
   }
   for (std::size_t c = 0; c < mesh.cell_count(); ++c) {
     const std::uint8_t three = 3;
-    if (binary) put(&three, 1); else text << "3";
+    if (binary)
+      put(&three, 1);
+    else
+      text << "3";
     for (std::size_t k = 0; k < 3; ++k) {
       const std::int32_t id = mesh.cells[3 * c + k];
-      if (binary) put(&id, 4); else text << ' ' << id;
+      if (binary)
+        put(&id, 4);
+      else
+        text << ' ' << id;
     }
     if (mesh.has_regions()) {
       const std::int32_t r = mesh.regions[c];
-      if (binary) put(&r, 4); else text << ' ' << r;
+      if (binary)
+        put(&r, 4);
+      else
+        text << ' ' << r;
     }
     for (const Attribute* a : cell_scalars) {
-      if (binary) put(&a->values[c], 8); else text << ' ' << format_double(a->values[c]);
+      if (binary)
+        put(&a->values[c], 8);
+      else
+        text << ' ' << format_double(a->values[c]);
     }
     if (!binary) text << '\n';
   }

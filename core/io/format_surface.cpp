@@ -21,7 +21,6 @@ void add_polygon(CellSoup& soup, const std::vector<Index>& corners, Index region
   }
 }
 
-
 // Merges STL's per-facet vertices by exact coordinates.
 class VertexWelder {
  public:
@@ -41,7 +40,8 @@ class VertexWelder {
   };
   struct Hash {
     std::size_t operator()(const Key& k) const {
-      return static_cast<std::size_t>(k.x * 0x9E3779B97F4A7C15ull ^ (k.y + 0x632BE59BD9B4E019ull) * 31 ^ k.z * 0xBF58476D1CE4E5B9ull);
+      return static_cast<std::size_t>(k.x * 0x9E3779B97F4A7C15ull ^ (k.y + 0x632BE59BD9B4E019ull) * 31 ^
+                                      k.z * 0xBF58476D1CE4E5B9ull);
     }
   };
   CellSoup& soup_;
@@ -67,7 +67,8 @@ Mesh read_off(const std::string& path) {
   const std::string_view magic = in.token("OFF header");
   const bool colours = iequals(magic, "COFF") || iequals(magic, "CNOFF");
   const bool normals = iequals(magic, "NOFF") || iequals(magic, "CNOFF");
-  if (!iequals(magic, "OFF") && !colours && !normals) in.fail("not an OFF file (header '" + std::string(magic.substr(0, 20)) + "')");
+  if (!iequals(magic, "OFF") && !colours && !normals)
+    in.fail("not an OFF file (header '" + std::string(magic.substr(0, 20)) + "')");
   const auto nv = in.integer("number of vertices", 0, INT32_MAX);
   const auto nf = in.integer("number of faces", 0, INT32_MAX);
   in.integer("number of edges", 0, INT64_MAX);
@@ -96,7 +97,8 @@ Mesh read_off(const std::string& path) {
     corners.clear();
     for (std::int64_t k = 0; k < n; ++k) {
       const auto v = in.integer("vertex id", INT32_MIN, INT32_MAX);
-      if (v < 0 || v >= nv) in.fail("vertex id " + std::to_string(v) + " is out of range (0.." + std::to_string(nv - 1) + ")");
+      if (v < 0 || v >= nv)
+        in.fail("vertex id " + std::to_string(v) + " is out of range (0.." + std::to_string(nv - 1) + ")");
       corners.push_back(static_cast<Index>(v));
     }
     in.skip_line();  // optional face colour
@@ -153,9 +155,12 @@ Mesh read_obj(const std::string& path) {
         const std::string_view t = tokens[k].substr(0, tokens[k].find('/'));
         std::int64_t v = 0;
         const auto [end, ec] = std::from_chars(t.data(), t.data() + t.size(), v);
-        if (ec != std::errc() || end != t.data() + t.size()) in.fail("face corner '" + std::string(tokens[k].substr(0, 30)) + "' is not a vertex index");
+        if (ec != std::errc() || end != t.data() + t.size())
+          in.fail("face corner '" + std::string(tokens[k].substr(0, 30)) + "' is not a vertex index");
         const std::int64_t id = v > 0 ? v - 1 : nv + v;  // negative: relative to the end
-        if (v == 0 || id < 0 || id >= nv) in.fail("vertex index " + std::to_string(v) + " is out of range (" + std::to_string(nv) + " vertices so far)");
+        if (v == 0 || id < 0 || id >= nv)
+          in.fail("vertex index " + std::to_string(v) + " is out of range (" + std::to_string(nv) +
+                  " vertices so far)");
         corners.push_back(static_cast<Index>(id));
       }
       add_polygon(soup, corners, region);
@@ -184,8 +189,10 @@ void write_obj(const Mesh& mesh, const std::string& path) {
         << format_double(mesh.points[3 * v + 2]) << '\n';
   }
   for (std::size_t c = 0; c < mesh.cell_count(); ++c) {
-    if (mesh.has_regions() && (c == 0 || mesh.regions[c] != mesh.regions[c - 1])) out << "g region_" << mesh.regions[c] << '\n';
-    out << "f " << mesh.cells[3 * c] + 1 << ' ' << mesh.cells[3 * c + 1] + 1 << ' ' << mesh.cells[3 * c + 2] + 1 << '\n';
+    if (mesh.has_regions() && (c == 0 || mesh.regions[c] != mesh.regions[c - 1]))
+      out << "g region_" << mesh.regions[c] << '\n';
+    out << "f " << mesh.cells[3 * c] + 1 << ' ' << mesh.cells[3 * c + 1] + 1 << ' ' << mesh.cells[3 * c + 2] + 1
+        << '\n';
   }
   write_text_file(path, out.str());
 }
@@ -203,13 +210,14 @@ Mesh read_stl(const std::string& path) {
   const bool ascii = !binary_size && data.compare(first, 5, "solid") == 0;
   if (!ascii) {
     ByteReader bytes(path, data, 0);
-    if (data.size() < 84) bytes.fail("a binary STL needs an 84-byte header; the file has " + std::to_string(data.size()) + " bytes");
+    if (data.size() < 84)
+      bytes.fail("a binary STL needs an 84-byte header; the file has " + std::to_string(data.size()) + " bytes");
     bytes.skip(80, "header");
     const auto count = bytes.read<std::uint32_t>(false, "triangle count");
     bytes.check_count(count, 50, "triangles");
     if (bytes.remaining() != 50ull * count) {
-      bytes.fail("binary STL with " + std::to_string(count) + " triangles must have " + std::to_string(84 + 50ull * count) +
-                 " bytes, the file has " + std::to_string(data.size()));
+      bytes.fail("binary STL with " + std::to_string(count) + " triangles must have " +
+                 std::to_string(84 + 50ull * count) + " bytes, the file has " + std::to_string(data.size()));
     }
     soup.cells[2].reserve(count * 3ull);
     for (std::uint32_t t = 0; t < count; ++t) {
@@ -295,7 +303,9 @@ void write_stl(const Mesh& mesh, const std::string& path, bool binary) {
       }
       for (int k = 0; k < 3; ++k)
         for (int i = 0; i < 3; ++i) {
-          const auto f = static_cast<float>(mesh.points[3 * static_cast<std::size_t>(mesh.cells[3 * c + static_cast<std::size_t>(k)]) + static_cast<std::size_t>(i)]);
+          const auto f = static_cast<float>(
+              mesh.points[3 * static_cast<std::size_t>(mesh.cells[3 * c + static_cast<std::size_t>(k)]) +
+                          static_cast<std::size_t>(i)]);
           put(&f, 4);
         }
       const std::uint16_t attribute = 0;
@@ -315,7 +325,8 @@ void write_stl(const Mesh& mesh, const std::string& path, bool binary) {
       out << '\n';
     }
     const auto n = normal(c);
-    out << " facet normal " << format_double(n[0]) << ' ' << format_double(n[1]) << ' ' << format_double(n[2]) << "\n  outer loop\n";
+    out << " facet normal " << format_double(n[0]) << ' ' << format_double(n[1]) << ' ' << format_double(n[2])
+        << "\n  outer loop\n";
     for (int k = 0; k < 3; ++k) {
       const std::size_t v = static_cast<std::size_t>(mesh.cells[3 * c + static_cast<std::size_t>(k)]);
       out << "   vertex " << format_double(mesh.points[3 * v]) << ' ' << format_double(mesh.points[3 * v + 1]) << ' '

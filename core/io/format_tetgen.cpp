@@ -12,14 +12,12 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string sibling(const std::string& path, const char* ext) {
-  return fs::path(path).replace_extension(ext).string();
-}
+std::string sibling(const std::string& path, const char* ext) { return fs::path(path).replace_extension(ext).string(); }
 
 struct NodeFile {
   int dimension = 3;
-  int base = 0;                 // first id: 0 or 1
-  std::vector<double> points;   // `dimension` per point
+  int base = 0;                // first id: 0 or 1
+  std::vector<double> points;  // `dimension` per point
   std::vector<int> markers;
 };
 
@@ -96,7 +94,8 @@ void read_cells_file(const std::string& path, bool face_file, const NodeFile& no
     }
     if (attributes > 0) {
       const double a = in.real("cell attribute");
-      if (a != std::floor(a) || std::abs(a) > 2e9) in.fail("region attribute " + format_double(a) + " is not an integer");
+      if (a != std::floor(a) || std::abs(a) > 2e9)
+        in.fail("region attribute " + format_double(a) + " is not an integer");
       soup.regions[p_index].push_back(static_cast<Index>(a));
       for (std::int64_t k = 1; k < attributes; ++k) in.real("cell attribute");
     }
@@ -110,7 +109,10 @@ CellSoup soup_from_nodes(const NodeFile& nodes) {
   soup.points.reserve(nv * 3);
   for (std::size_t i = 0; i < nv; ++i) {
     for (int c = 0; c < 3; ++c) {
-      soup.points.push_back(c < nodes.dimension ? nodes.points[i * static_cast<std::size_t>(nodes.dimension) + static_cast<std::size_t>(c)] : 0.0);
+      soup.points.push_back(
+          c < nodes.dimension
+              ? nodes.points[i * static_cast<std::size_t>(nodes.dimension) + static_cast<std::size_t>(c)]
+              : 0.0);
     }
   }
   return soup;
@@ -168,7 +170,8 @@ void write_tetgen(const Mesh& mesh, const std::string& path) {
   }
   for (std::size_t c = 0; c < mesh.cell_count(); ++c) {
     cells << c + 1;
-    for (int i = 0; i < k; ++i) cells << ' ' << mesh.cells[c * static_cast<std::size_t>(k) + static_cast<std::size_t>(i)] + 1;
+    for (int i = 0; i < k; ++i)
+      cells << ' ' << mesh.cells[c * static_cast<std::size_t>(k) + static_cast<std::size_t>(i)] + 1;
     if (mesh.has_regions()) cells << ' ' << mesh.regions[c];
     cells << '\n';
   }
@@ -220,7 +223,8 @@ Plc read_poly(const std::string& path) {
       std::int64_t holes = 0;
       if (in.more_on_line()) {
         holes = in.integer("number of facet holes", 0, INT32_MAX);
-        if (in.more_on_line() && markers) facet.marker = static_cast<int>(in.integer("facet marker", INT32_MIN, INT32_MAX));
+        if (in.more_on_line() && markers)
+          facet.marker = static_cast<int>(in.integer("facet marker", INT32_MIN, INT32_MAX));
       }
       in.check_count(polygons, 4, "polygons");
       in.check_count(holes, 6, "facet holes");
@@ -332,9 +336,10 @@ Mesh read_poly_mesh(const std::string& path) {
     for (std::size_t f = 0; f < plc.facets.size(); ++f) {
       const PlcFacet& facet = plc.facets[f];
       if (facet.polygons.size() != 1 || facet.polygons[0].size() != 3 || !facet.holes.empty()) {
-        throw ParseError(path, 0, -1, "facet " + std::to_string(f + 1) +
-                                          " is not a single triangle: this .poly is a PLC, not a surface mesh "
-                                          "(amesh info shows it; a mesher engine turns it into a mesh)");
+        throw ParseError(path, 0, -1,
+                         "facet " + std::to_string(f + 1) +
+                             " is not a single triangle: this .poly is a PLC, not a surface mesh "
+                             "(amesh info shows it; a mesher engine turns it into a mesh)");
       }
       soup.cells[2].insert(soup.cells[2].end(), facet.polygons[0].begin(), facet.polygons[0].end());
       soup.regions[2].push_back(facet.marker);

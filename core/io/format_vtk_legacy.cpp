@@ -20,11 +20,14 @@ enum class Scalar { Int8, UInt8, Int16, UInt16, Int32, UInt32, Int64, UInt64, Fl
 bool parse_scalar(std::string_view name, Scalar& s) {
   const std::string n = lower(name);
   static const std::pair<const char*, Scalar> names[] = {
-      {"char", Scalar::Int8},           {"unsigned_char", Scalar::UInt8},   {"short", Scalar::Int16},
-      {"unsigned_short", Scalar::UInt16}, {"int", Scalar::Int32},           {"unsigned_int", Scalar::UInt32},
-      {"long", Scalar::Int64},          {"unsigned_long", Scalar::UInt64},  {"vtktypeint64", Scalar::Int64},
-      {"vtktypeuint64", Scalar::UInt64}, {"vtkidtype", Scalar::Int32},      {"float", Scalar::Float32},
-      {"double", Scalar::Float64},      {"vtktypeint32", Scalar::Int32},    {"vtktypeuint32", Scalar::UInt32}};
+      {"char", Scalar::Int8},           {"unsigned_char", Scalar::UInt8},
+      {"short", Scalar::Int16},         {"unsigned_short", Scalar::UInt16},
+      {"int", Scalar::Int32},           {"unsigned_int", Scalar::UInt32},
+      {"long", Scalar::Int64},          {"unsigned_long", Scalar::UInt64},
+      {"vtktypeint64", Scalar::Int64},  {"vtktypeuint64", Scalar::UInt64},
+      {"vtkidtype", Scalar::Int32},     {"float", Scalar::Float32},
+      {"double", Scalar::Float64},      {"vtktypeint32", Scalar::Int32},
+      {"vtktypeuint32", Scalar::UInt32}};
   for (const auto& [key, value] : names) {
     if (n == key) {
       s = value;
@@ -36,10 +39,20 @@ bool parse_scalar(std::string_view name, Scalar& s) {
 
 std::size_t scalar_size(Scalar s) {
   switch (s) {
-    case Scalar::Int8: case Scalar::UInt8: return 1;
-    case Scalar::Int16: case Scalar::UInt16: return 2;
-    case Scalar::Int32: case Scalar::UInt32: case Scalar::Float32: return 4;
-    case Scalar::Int64: case Scalar::UInt64: case Scalar::Float64: return 8;
+    case Scalar::Int8:
+    case Scalar::UInt8:
+      return 1;
+    case Scalar::Int16:
+    case Scalar::UInt16:
+      return 2;
+    case Scalar::Int32:
+    case Scalar::UInt32:
+    case Scalar::Float32:
+      return 4;
+    case Scalar::Int64:
+    case Scalar::UInt64:
+    case Scalar::Float64:
+      return 8;
   }
   return 1;
 }
@@ -68,16 +81,36 @@ class Reader {
       out.resize(static_cast<std::size_t>(count));
       for (auto& v : out) {
         switch (s) {
-          case Scalar::Int8: v = bytes.read<std::int8_t>(true, what); break;
-          case Scalar::UInt8: v = bytes.read<std::uint8_t>(true, what); break;
-          case Scalar::Int16: v = bytes.read<std::int16_t>(true, what); break;
-          case Scalar::UInt16: v = bytes.read<std::uint16_t>(true, what); break;
-          case Scalar::Int32: v = bytes.read<std::int32_t>(true, what); break;
-          case Scalar::UInt32: v = bytes.read<std::uint32_t>(true, what); break;
-          case Scalar::Int64: v = static_cast<double>(bytes.read<std::int64_t>(true, what)); break;
-          case Scalar::UInt64: v = static_cast<double>(bytes.read<std::uint64_t>(true, what)); break;
-          case Scalar::Float32: v = bytes.read<float>(true, what); break;
-          case Scalar::Float64: v = bytes.read<double>(true, what); break;
+          case Scalar::Int8:
+            v = bytes.read<std::int8_t>(true, what);
+            break;
+          case Scalar::UInt8:
+            v = bytes.read<std::uint8_t>(true, what);
+            break;
+          case Scalar::Int16:
+            v = bytes.read<std::int16_t>(true, what);
+            break;
+          case Scalar::UInt16:
+            v = bytes.read<std::uint16_t>(true, what);
+            break;
+          case Scalar::Int32:
+            v = bytes.read<std::int32_t>(true, what);
+            break;
+          case Scalar::UInt32:
+            v = bytes.read<std::uint32_t>(true, what);
+            break;
+          case Scalar::Int64:
+            v = static_cast<double>(bytes.read<std::int64_t>(true, what));
+            break;
+          case Scalar::UInt64:
+            v = static_cast<double>(bytes.read<std::uint64_t>(true, what));
+            break;
+          case Scalar::Float32:
+            v = bytes.read<float>(true, what);
+            break;
+          case Scalar::Float64:
+            v = bytes.read<double>(true, what);
+            break;
         }
         if (!std::isfinite(v)) bytes.fail(std::string(what) + " is not finite");
       }
@@ -115,7 +148,7 @@ class Reader {
   std::vector<double> points_;
   std::vector<std::int64_t> offsets_;  // cell c uses connectivity_[offsets_[c] .. offsets_[c+1])
   std::vector<std::int64_t> connectivity_;
-  std::vector<int> types_;             // VTK cell type per cell
+  std::vector<int> types_;  // VTK cell type per cell
   std::vector<Attribute> point_arrays_;
   std::vector<Attribute> cell_arrays_;
 };
@@ -131,11 +164,14 @@ void Reader::read_classic_cells(std::int64_t count, std::int64_t size, int fixed
   const std::vector<std::int64_t> data = integers(size, Scalar::Int32, "cell connectivity");
   std::size_t i = 0;
   for (std::int64_t c = 0; c < count; ++c) {
-    if (i >= data.size()) in_.fail("the cell list ends after " + std::to_string(c) + " of " + std::to_string(count) + " cells");
+    if (i >= data.size())
+      in_.fail("the cell list ends after " + std::to_string(c) + " of " + std::to_string(count) + " cells");
     const std::int64_t n = data[i++];
-    if (n < 1 || static_cast<std::size_t>(n) > data.size() - i) in_.fail("cell " + std::to_string(c) + " has an invalid vertex count " + std::to_string(n));
+    if (n < 1 || static_cast<std::size_t>(n) > data.size() - i)
+      in_.fail("cell " + std::to_string(c) + " has an invalid vertex count " + std::to_string(n));
     if (offsets_.empty()) offsets_.push_back(static_cast<std::int64_t>(connectivity_.size()));
-    connectivity_.insert(connectivity_.end(), data.begin() + static_cast<std::ptrdiff_t>(i), data.begin() + static_cast<std::ptrdiff_t>(i + static_cast<std::size_t>(n)));
+    connectivity_.insert(connectivity_.end(), data.begin() + static_cast<std::ptrdiff_t>(i),
+                         data.begin() + static_cast<std::ptrdiff_t>(i + static_cast<std::size_t>(n)));
     offsets_.push_back(static_cast<std::int64_t>(connectivity_.size()));
     i += static_cast<std::size_t>(n);
     if (fixed_type != 0) {
@@ -173,7 +209,8 @@ void Reader::read_offsets_cells(std::int64_t offsets_count, std::int64_t connect
 void Reader::read_cell_types() {
   const auto n = in_.integer("number of cell types", 0, INT32_MAX);
   const std::size_t cells = offsets_.empty() ? 0 : offsets_.size() - 1;
-  if (static_cast<std::size_t>(n) != cells) in_.fail("CELL_TYPES lists " + std::to_string(n) + " types for " + std::to_string(cells) + " cells");
+  if (static_cast<std::size_t>(n) != cells)
+    in_.fail("CELL_TYPES lists " + std::to_string(n) + " types for " + std::to_string(cells) + " cells");
   for (std::int64_t t : integers(n, Scalar::Int32, "cell types")) types_.push_back(static_cast<int>(t));
 }
 
@@ -207,9 +244,11 @@ void Reader::read_data(bool cells, std::int64_t count) {
         std::string name(in_.token("array name"));
         const auto components = in_.integer("number of components", 1, 1000);
         const auto tuples = in_.integer("number of tuples", 0, INT32_MAX);
-        if (tuples != count) in_.fail("array '" + name + "' has " + std::to_string(tuples) + " tuples, expected " + std::to_string(count));
+        if (tuples != count)
+          in_.fail("array '" + name + "' has " + std::to_string(tuples) + " tuples, expected " + std::to_string(count));
         const Scalar s = type_token("array type");
-        add_array(cells, std::move(name), static_cast<int>(components), numbers(tuples * components, s, "array values"));
+        add_array(cells, std::move(name), static_cast<int>(components),
+                  numbers(tuples * components, s, "array values"));
         if (iequals(in_.peek(), "METADATA")) {
           std::string_view line;
           while (in_.next_line(line) && !line.empty()) {
@@ -221,7 +260,8 @@ void Reader::read_data(bool cells, std::int64_t count) {
       while (in_.next_line(line) && !line.empty()) {
       }
     } else {
-      in_.fail("unsupported data section '" + std::string(keyword.substr(0, 30)) + "' (SCALARS, VECTORS, NORMALS, FIELD)");
+      in_.fail("unsupported data section '" + std::string(keyword.substr(0, 30)) +
+               "' (SCALARS, VECTORS, NORMALS, FIELD)");
     }
   }
 }
@@ -229,11 +269,14 @@ void Reader::read_data(bool cells, std::int64_t count) {
 Mesh Reader::read() {
   std::string_view line;
   in_.next_line(line);
-  if (line.rfind("# vtk DataFile", 0) != 0) in_.fail("not a legacy VTK file (the first line must start with '# vtk DataFile')");
+  if (line.rfind("# vtk DataFile", 0) != 0)
+    in_.fail("not a legacy VTK file (the first line must start with '# vtk DataFile')");
   in_.next_line(line);  // title
   const std::string_view encoding = in_.token("ASCII or BINARY");
-  if (iequals(encoding, "BINARY")) binary_ = true;
-  else if (!iequals(encoding, "ASCII")) in_.fail("expected ASCII or BINARY, found '" + std::string(encoding.substr(0, 30)) + "'");
+  if (iequals(encoding, "BINARY"))
+    binary_ = true;
+  else if (!iequals(encoding, "ASCII"))
+    in_.fail("expected ASCII or BINARY, found '" + std::string(encoding.substr(0, 30)) + "'");
   in_.expect("DATASET");
   const std::string_view dataset = in_.token("dataset type");
   const bool polydata = iequals(dataset, "POLYDATA");
@@ -259,7 +302,8 @@ Mesh Reader::read() {
         const auto tuples = in_.integer("number of tuples", 0, INT32_MAX);
         numbers(components * tuples, type_token("array type"), "field values");
       }
-    } else if (iequals(keyword, "CELLS") || (polydata && (iequals(keyword, "POLYGONS") || iequals(keyword, "LINES") || iequals(keyword, "VERTICES")))) {
+    } else if (iequals(keyword, "CELLS") || (polydata && (iequals(keyword, "POLYGONS") || iequals(keyword, "LINES") ||
+                                                          iequals(keyword, "VERTICES")))) {
       const int fixed = polydata ? (iequals(keyword, "POLYGONS") ? 5 : (iequals(keyword, "LINES") ? 3 : 1)) : 0;
       const auto a = in_.integer("number of cells", 0, INT32_MAX);
       const auto b = in_.integer("size of the cell list", 0, INT32_MAX);
@@ -289,10 +333,15 @@ Mesh Reader::read() {
   }
   if (!have_points) throw ParseError(in_.path(), 0, -1, "no POINTS section");
   const std::size_t cells = offsets_.empty() ? 0 : offsets_.size() - 1;
-  if (types_.size() != cells) throw ParseError(in_.path(), 0, -1, "CELLS and CELL_TYPES disagree (or CELL_TYPES is missing)");
+  if (types_.size() != cells)
+    throw ParseError(in_.path(), 0, -1, "CELLS and CELL_TYPES disagree (or CELL_TYPES is missing)");
   const std::size_t nv = points_.size() / 3;
-  if (point_data != 0 && point_data != nv) throw ParseError(in_.path(), 0, -1, "POINT_DATA has " + std::to_string(point_data) + " tuples for " + std::to_string(nv) + " points");
-  if (cell_data != 0 && cell_data != cells) throw ParseError(in_.path(), 0, -1, "CELL_DATA has " + std::to_string(cell_data) + " tuples for " + std::to_string(cells) + " cells");
+  if (point_data != 0 && point_data != nv)
+    throw ParseError(in_.path(), 0, -1,
+                     "POINT_DATA has " + std::to_string(point_data) + " tuples for " + std::to_string(nv) + " points");
+  if (cell_data != 0 && cell_data != cells)
+    throw ParseError(in_.path(), 0, -1,
+                     "CELL_DATA has " + std::to_string(cell_data) + " tuples for " + std::to_string(cells) + " cells");
 
   CellSoup soup;
   soup.points = std::move(points_);
@@ -301,20 +350,39 @@ Mesh Reader::read() {
     int p = -1;
     std::size_t expected = 0;
     switch (types_[c]) {
-      case 1: p = 0; expected = 1; break;
-      case 3: p = 1; expected = 2; break;
-      case 5: p = 2; expected = 3; break;
-      case 10: p = 3; expected = 4; break;
+      case 1:
+        p = 0;
+        expected = 1;
+        break;
+      case 3:
+        p = 1;
+        expected = 2;
+        break;
+      case 5:
+        p = 2;
+        expected = 3;
+        break;
+      case 10:
+        p = 3;
+        expected = 4;
+        break;
       default:
-        throw ParseError(in_.path(), 0, -1, "cell " + std::to_string(c) + " has VTK cell type " + std::to_string(types_[c]) +
-                                                ", which is not supported (vertex 1, line 3, triangle 5, tetrahedron 10)");
+        throw ParseError(in_.path(), 0, -1,
+                         "cell " + std::to_string(c) + " has VTK cell type " + std::to_string(types_[c]) +
+                             ", which is not supported (vertex 1, line 3, triangle 5, tetrahedron 10)");
     }
     const auto begin = static_cast<std::size_t>(offsets_[c]);
     const auto end = static_cast<std::size_t>(offsets_[c + 1]);
-    if (end - begin != expected) throw ParseError(in_.path(), 0, -1, "cell " + std::to_string(c) + " of type " + std::to_string(types_[c]) + " has " + std::to_string(end - begin) + " vertices");
+    if (end - begin != expected)
+      throw ParseError(in_.path(), 0, -1,
+                       "cell " + std::to_string(c) + " of type " + std::to_string(types_[c]) + " has " +
+                           std::to_string(end - begin) + " vertices");
     for (std::size_t i = begin; i < end; ++i) {
       const std::int64_t v = connectivity_[i];
-      if (v < 0 || static_cast<std::size_t>(v) >= nv) throw ParseError(in_.path(), 0, -1, "cell " + std::to_string(c) + " refers to point " + std::to_string(v) + ", but there are " + std::to_string(nv));
+      if (v < 0 || static_cast<std::size_t>(v) >= nv)
+        throw ParseError(in_.path(), 0, -1,
+                         "cell " + std::to_string(c) + " refers to point " + std::to_string(v) + ", but there are " +
+                             std::to_string(nv));
       if (p > 0) soup.cells[static_cast<std::size_t>(p)].push_back(static_cast<Index>(v));
     }
     kept[static_cast<std::size_t>(p)].push_back(c);
@@ -350,7 +418,8 @@ void write_arrays(std::ostringstream& out, const std::vector<Attribute>& arrays,
   out << "FIELD FieldData " << arrays.size() << '\n';
   for (const Attribute& a : arrays) {
     out << safe_name(a.name) << ' ' << a.components << ' ' << count << " double\n";
-    for (std::size_t i = 0; i < a.values.size(); ++i) out << format_double(a.values[i]) << ((i + 1) % 9 == 0 ? '\n' : ' ');
+    for (std::size_t i = 0; i < a.values.size(); ++i)
+      out << format_double(a.values[i]) << ((i + 1) % 9 == 0 ? '\n' : ' ');
     out << '\n';
   }
 }

@@ -30,8 +30,7 @@ namespace {
 class CollectingWindow : public vtkOutputWindow {
  public:
   static CollectingWindow* New();
-  vtkTypeMacro(CollectingWindow, vtkOutputWindow)
-  void DisplayText(const char* text) override {
+  vtkTypeMacro(CollectingWindow, vtkOutputWindow) void DisplayText(const char* text) override {
     if (!text || messages.size() > 2000) return;
     // VTK formats "ERROR: In file.cxx, line N\nvtkClass (0x...): message\n\n": keep the messages.
     std::string t(text);
@@ -42,7 +41,8 @@ class CollectingWindow : public vtkOutputWindow {
       const std::string line = t.substr(start, end - start);
       const auto colon = line.find("): ");
       const bool pipeline_echo = line.find("returned failure for request") != std::string::npos;
-      if (colon != std::string::npos && !pipeline_echo && line.rfind("ERROR", 0) != 0 && line.rfind("Warning", 0) != 0) {
+      if (colon != std::string::npos && !pipeline_echo && line.rfind("ERROR", 0) != 0 &&
+          line.rfind("Warning", 0) != 0) {
         if (!messages.empty()) messages += "; ";
         messages += line.substr(colon + 3);
       }
@@ -63,7 +63,9 @@ std::mutex& vtk_io_mutex() {
 class CollectVtkMessages {
  public:
   CollectVtkMessages()
-      : lock_(vtk_io_mutex()), previous_(vtkOutputWindow::GetInstance()), display_(vtkObject::GetGlobalWarningDisplay()) {
+      : lock_(vtk_io_mutex()),
+        previous_(vtkOutputWindow::GetInstance()),
+        display_(vtkObject::GetGlobalWarningDisplay()) {
     previous_->Register(nullptr);
     window_ = vtkSmartPointer<CollectingWindow>::New();
     vtkOutputWindow::SetInstance(window_);
@@ -101,8 +103,9 @@ void check_declared_counts(const std::string& path, const std::string& head, std
       throw ParseError(path, line, -1, std::string((*it)[1]) + "=\"" + value.substr(0, 30) + "\" is not a valid count");
     }
     if (static_cast<double>(n) > limit) {
-      throw ParseError(path, line, -1, "the header claims " + value + " " + ((*it)[1] == "NumberOfPoints" ? "points" : "cells") +
-                                           ", which cannot fit in a file of " + std::to_string(file_size) + " bytes");
+      throw ParseError(path, line, -1,
+                       "the header claims " + value + " " + ((*it)[1] == "NumberOfPoints" ? "points" : "cells") +
+                           ", which cannot fit in a file of " + std::to_string(file_size) + " bytes");
     }
   }
 }
@@ -149,7 +152,8 @@ void check_inline_compressed_headers(const std::string& path, const std::string&
   const bool big = text.find("byte_order=\"BigEndian\"") != std::string::npos;
   const std::size_t word = wide ? 8 : 4;
   int index = 0;
-  for (std::size_t at = text.find("<DataArray"); at != std::string::npos; at = text.find("<DataArray", at + 1), ++index) {
+  for (std::size_t at = text.find("<DataArray"); at != std::string::npos;
+       at = text.find("<DataArray", at + 1), ++index) {
     const std::size_t tag_end = text.find('>', at);
     if (tag_end == std::string::npos) return;
     const std::string tag = text.substr(at, tag_end - at);
@@ -165,7 +169,8 @@ void check_inline_compressed_headers(const std::string& path, const std::string&
     }
     auto read_word = [&](std::size_t i) {
       std::uint64_t v = 0;
-      for (std::size_t k = 0; k < word; ++k) v = (v << 8) | static_cast<unsigned char>(header[i * word + (big ? k : word - 1 - k)]);
+      for (std::size_t k = 0; k < word; ++k)
+        v = (v << 8) | static_cast<unsigned char>(header[i * word + (big ? k : word - 1 - k)]);
       return v;
     };
     const std::uint64_t blocks = read_word(0), block_size = read_word(1), last = read_word(2);
@@ -175,14 +180,18 @@ void check_inline_compressed_headers(const std::string& path, const std::string&
     // No blocks means no data: a last block of some size then is a contradiction VTK does not
     // survive (fuzz_vtu: a segfault in vtkXMLDataParser::ReadBlock).
     const bool sizes_fit = blocks == 0 ? last == 0
-                                       : block_size <= can_hold && last <= block_size && (block_size == 0 || blocks - 1 <= can_hold / block_size);
+                                       : block_size <= can_hold && last <= block_size &&
+                                             (block_size == 0 || blocks - 1 <= can_hold / block_size);
     if (blocks == 0 && last != 0) {
-      throw ParseError(path, 0, -1, "the compressed inline array " + std::to_string(index) + " claims no blocks but a last block of " + std::to_string(last) + " bytes");
+      throw ParseError(path, 0, -1,
+                       "the compressed inline array " + std::to_string(index) +
+                           " claims no blocks but a last block of " + std::to_string(last) + " bytes");
     }
     if (!table_fits || !sizes_fit) {
-      throw ParseError(path, 0, -1, "the compressed inline array " + std::to_string(index) + " claims " + std::to_string(blocks) + " blocks of " +
-                                        std::to_string(block_size) + " bytes, more than its " + std::to_string(remaining) +
-                                        " characters of data can hold");
+      throw ParseError(path, 0, -1,
+                       "the compressed inline array " + std::to_string(index) + " claims " + std::to_string(blocks) +
+                           " blocks of " + std::to_string(block_size) + " bytes, more than its " +
+                           std::to_string(remaining) + " characters of data can hold");
     }
   }
 }
@@ -208,13 +217,15 @@ void check_compressed_headers(const std::string& path, const std::string& head, 
   const bool base64 = encoding == "base64";
   // VTK reads any other encoding as raw bytes, and base64 text read as raw headers claims absurd
   // sizes (fuzz_vtu: 36 s and gigabytes for a 2 KB file with encoding="base80").
-  if (!tag.empty() && !raw && !base64) throw ParseError(path, 0, -1, "the AppendedData encoding is '" + encoding + "'; VTK XML files use raw or base64");
+  if (!tag.empty() && !raw && !base64)
+    throw ParseError(path, 0, -1, "the AppendedData encoding is '" + encoding + "'; VTK XML files use raw or base64");
   if (!tag.empty()) {
     // The data begins after an underscore; without it VTK reads from wherever it stops looking
     // (fuzz_vtu: 25 s and gigabytes of allocations for a 2 KB file).
     std::size_t first = tag_end + 1;
     while (first < head.size() && std::isspace(static_cast<unsigned char>(head[first]))) ++first;
-    if (first < head.size() && head[first] != '_') throw ParseError(path, 0, -1, "the AppendedData section does not begin with '_', the mark before its data");
+    if (first < head.size() && head[first] != '_')
+      throw ParseError(path, 0, -1, "the AppendedData section does not begin with '_', the mark before its data");
   }
   if (head.find("compressor=") == std::string::npos) return;
   // Arrays written inline (format="binary") are checked wherever they are, appended data or not.
@@ -247,7 +258,8 @@ void check_compressed_headers(const std::string& path, const std::string& head, 
     long long parsed = -1;
     value >> parsed;
     if (!value && !value.eof()) parsed = -1;
-    if (parsed < 0) throw ParseError(path, 0, -1, "the appended offset \"" + written.substr(0, 30) + "\" is not a number of bytes");
+    if (parsed < 0)
+      throw ParseError(path, 0, -1, "the appended offset \"" + written.substr(0, 30) + "\" is not a number of bytes");
     const auto offset = static_cast<std::size_t>(parsed);
     const std::size_t start = base + 1 + offset;
     std::string header;
@@ -258,10 +270,13 @@ void check_compressed_headers(const std::string& path, const std::string& head, 
       const std::string text = start + chars <= file_size ? bytes_at(start, chars) : std::string();
       if (text.size() != chars || !decode_base64(text.data(), chars, header)) header.clear();
     }
-    if (header.size() < 3 * word) throw ParseError(path, 0, -1, "the compressed array at appended offset " + std::to_string(offset) + " has no complete header");
+    if (header.size() < 3 * word)
+      throw ParseError(path, 0, -1,
+                       "the compressed array at appended offset " + std::to_string(offset) + " has no complete header");
     auto read_word = [&](std::size_t i) {
       std::uint64_t v = 0;
-      for (std::size_t k = 0; k < word; ++k) v = (v << 8) | static_cast<unsigned char>(header[i * word + (big ? k : word - 1 - k)]);
+      for (std::size_t k = 0; k < word; ++k)
+        v = (v << 8) | static_cast<unsigned char>(header[i * word + (big ? k : word - 1 - k)]);
       return v;
     };
     const std::uint64_t blocks = read_word(0), block_size = read_word(1), last = read_word(2);
@@ -271,14 +286,18 @@ void check_compressed_headers(const std::string& path, const std::string& head, 
     // No blocks means no data: a last block of some size then is a contradiction VTK does not
     // survive (fuzz_vtu: a segfault in vtkXMLDataParser::ReadBlock).
     const bool sizes_fit = blocks == 0 ? last == 0
-                                       : block_size <= can_hold && last <= block_size && (block_size == 0 || blocks - 1 <= can_hold / block_size);
+                                       : block_size <= can_hold && last <= block_size &&
+                                             (block_size == 0 || blocks - 1 <= can_hold / block_size);
     if (blocks == 0 && last != 0) {
-      throw ParseError(path, 0, -1, "the compressed array at appended offset " + std::to_string(offset) + " claims no blocks but a last block of " + std::to_string(last) + " bytes");
+      throw ParseError(path, 0, -1,
+                       "the compressed array at appended offset " + std::to_string(offset) +
+                           " claims no blocks but a last block of " + std::to_string(last) + " bytes");
     }
     if (!table_fits || !sizes_fit) {
-      throw ParseError(path, 0, -1, "the compressed array at appended offset " + std::to_string(offset) + " claims " + std::to_string(blocks) +
-                                        " blocks of " + std::to_string(block_size) + " bytes, more than the " + std::to_string(remaining) +
-                                        " bytes that follow can hold");
+      throw ParseError(path, 0, -1,
+                       "the compressed array at appended offset " + std::to_string(offset) + " claims " +
+                           std::to_string(blocks) + " blocks of " + std::to_string(block_size) +
+                           " bytes, more than the " + std::to_string(remaining) + " bytes that follow can hold");
     }
   }
 }
@@ -298,8 +317,10 @@ Mesh read_vtu_with_vtk(const std::string& path) {
     in.read(head.data(), static_cast<std::streamsize>(head.size()));
   }
   if (size == 0) throw ParseError(path, 0, -1, "the file is empty");
-  if (head.find("<VTKFile") == std::string::npos) throw ParseError(path, 1, -1, "not a VTK XML file (no <VTKFile> element)");
-  if (head.find("UnstructuredGrid") == std::string::npos) throw ParseError(path, 1, -1, "not an UnstructuredGrid VTK XML file");
+  if (head.find("<VTKFile") == std::string::npos)
+    throw ParseError(path, 1, -1, "not a VTK XML file (no <VTKFile> element)");
+  if (head.find("UnstructuredGrid") == std::string::npos)
+    throw ParseError(path, 1, -1, "not an UnstructuredGrid VTK XML file");
   check_declared_counts(path, head, size);
   check_compressed_headers(path, head, size);
 
@@ -336,7 +357,8 @@ void write_vtu_with_vtk(const Mesh& mesh, const std::string& path) {
   writer->SetDataModeToAppended();
   writer->SetCompressorTypeToZLib();
   if (writer->Write() != 1 || writer->GetErrorCode() != 0 || !vtk_messages.messages().empty()) {
-    throw FileError(path + ": cannot write the file" + (vtk_messages.messages().empty() ? "" : " (" + vtk_messages.messages() + ")"));
+    throw FileError(path + ": cannot write the file" +
+                    (vtk_messages.messages().empty() ? "" : " (" + vtk_messages.messages() + ")"));
   }
 }
 

@@ -26,7 +26,8 @@ const Loaded& loaded() {
       const plugin::ImagePluginApi* api = reinterpret_cast<Entry>(entry)();
       return api && api->version == plugin::kImagePluginVersion && api->image_size == sizeof(image::Image);
     };
-    if (void* entry = open_plugin("libamesh_oiio.so", "amesh_image_plugin", matching, r.why)) r.api = reinterpret_cast<Entry>(entry)();
+    if (void* entry = open_plugin("libamesh_oiio.so", "amesh_image_plugin", matching, r.why))
+      r.api = reinterpret_cast<Entry>(entry)();
     return r;
   }();
   return result;
@@ -34,7 +35,11 @@ const Loaded& loaded() {
 
 const plugin::ImagePluginApi& api(const std::string& path) {
   const Loaded& l = loaded();
-  if (!l.api) throw FileError(path + ": image support is not available: the OpenImageIO plugin libamesh_oiio.so was not found or not loaded:" + l.why);
+  if (!l.api)
+    throw FileError(
+        path +
+        ": image support is not available: the OpenImageIO plugin libamesh_oiio.so was not found or not loaded:" +
+        l.why);
   return *l.api;
 }
 
@@ -59,7 +64,8 @@ image::Image read_image(const std::string& path) {
 
 namespace {
 
-void write_pixels(const std::string& path, int width, int height, int channels, int bits, const void* data, std::size_t size) {
+void write_pixels(const std::string& path, int width, int height, int channels, int bits, const void* data,
+                  std::size_t size) {
   if (width <= 0 || height <= 0 || channels < 1 || channels > 4 ||
       size != static_cast<std::size_t>(width) * static_cast<std::size_t>(height) * static_cast<std::size_t>(channels)) {
     throw InvalidArgumentError(path + ": image size and pixel data disagree");
@@ -73,25 +79,29 @@ void write_pixels(const std::string& path, int width, int height, int channels, 
 
 }  // namespace
 
-void write_image(const std::string& path, int width, int height, int channels, const std::vector<std::uint8_t>& pixels) {
+void write_image(const std::string& path, int width, int height, int channels,
+                 const std::vector<std::uint8_t>& pixels) {
   write_pixels(path, width, height, channels, 8, pixels.data(), pixels.size());
 }
 
-void write_image(const std::string& path, int width, int height, int channels, const std::vector<std::uint16_t>& pixels) {
+void write_image(const std::string& path, int width, int height, int channels,
+                 const std::vector<std::uint16_t>& pixels) {
   write_pixels(path, width, height, channels, 16, pixels.data(), pixels.size());
 }
 
 void write_image(const std::string& path, const image::Image& image) {
   if (image.eight_bit()) return write_image(path, image.width, image.height, 4, image.rgba8);
   std::vector<std::uint8_t> bytes(image.rgba.size());
-  for (std::size_t i = 0; i < bytes.size(); ++i) bytes[i] = static_cast<std::uint8_t>(std::lround(std::clamp(image.rgba[i], 0.0f, 255.0f)));
+  for (std::size_t i = 0; i < bytes.size(); ++i)
+    bytes[i] = static_cast<std::uint8_t>(std::lround(std::clamp(image.rgba[i], 0.0f, 255.0f)));
   write_image(path, image.width, image.height, 4, bytes);
 }
 
 void write_animation(const std::string& path, const std::vector<image::Image>& frames, double fps) {
   if (frames.empty()) throw FileError(path + ": an animation needs at least one frame");
   for (const auto& f : frames)
-    if (f.width != frames[0].width || f.height != frames[0].height) throw FileError(path + ": the frames of an animation must have one size");
+    if (f.width != frames[0].width || f.height != frames[0].height)
+      throw FileError(path + ": the frames of an animation must have one size");
   const auto& oiio = api(path);
   write_atomically(path, [&](const std::string& temporary) {
     std::string error;

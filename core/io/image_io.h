@@ -23,7 +23,8 @@ image::Image read_image(const std::string& path);
 void write_image(const std::string& path, int width, int height, int channels, const std::vector<std::uint8_t>& pixels);
 
 // The same with 16-bit pixels (for formats that hold them: .png, .tif).
-void write_image(const std::string& path, int width, int height, int channels, const std::vector<std::uint16_t>& pixels);
+void write_image(const std::string& path, int width, int height, int channels,
+                 const std::vector<std::uint16_t>& pixels);
 
 // Writes an Image (values rounded and clamped to 0..255).
 void write_image(const std::string& path, const image::Image& image);

@@ -25,9 +25,11 @@ struct ImagePluginApi {
   // Decodes the first subimage into `out` (RGBA 0..255, source, width, height, channels, bits).
   Status (*read)(const std::string& path, image::Image& out, std::string& error);
   // Writes `bits` (8 or 16) bit pixels, `channels` 1..4, row 0 on top, in the extension's format.
-  Status (*write)(const std::string& path, int width, int height, int channels, int bits, const void* pixels, std::string& error);
+  Status (*write)(const std::string& path, int width, int height, int channels, int bits, const void* pixels,
+                  std::string& error);
   // An animated GIF (or another multi-image format) of equally sized frames.
-  Status (*write_animation)(const std::string& path, const std::vector<image::Image>& frames, double fps, std::string& error);
+  Status (*write_animation)(const std::string& path, const std::vector<image::Image>& frames, double fps,
+                            std::string& error);
   // The extensions the library reads, lower case with the dot, sorted.
   std::vector<std::string> (*extensions)();
   const char* (*library_version)();

@@ -96,7 +96,8 @@ Status read(const std::string& path, amesh::image::Image& img, std::string& erro
   return Status::ParseError;
 }
 
-Status write(const std::string& path, int width, int height, int channels, int bits, const void* pixels, std::string& error) try {
+Status write(const std::string& path, int width, int height, int channels, int bits, const void* pixels,
+             std::string& error) try {
   const OIIO::TypeDesc type = bits == 16 ? OIIO::TypeDesc::UINT16 : OIIO::TypeDesc::UINT8;
   auto output = OIIO::ImageOutput::create(path);
   if (!output) {
@@ -115,7 +116,8 @@ Status write(const std::string& path, int width, int height, int channels, int b
   return Status::FileError;
 }
 
-Status write_animation(const std::string& path, const std::vector<amesh::image::Image>& frames, double fps, std::string& error) try {
+Status write_animation(const std::string& path, const std::vector<amesh::image::Image>& frames, double fps,
+                       std::string& error) try {
   const int w = frames[0].width, h = frames[0].height;
   auto output = OIIO::ImageOutput::create(path);
   if (!output) {
@@ -177,8 +179,16 @@ std::vector<std::string> extensions() {
 
 const char* library_version() { return OIIO_VERSION_STRING; }
 
-const amesh::io::plugin::ImagePluginApi kApi{amesh::io::plugin::kImagePluginVersion, sizeof(amesh::image::Image), read, write, write_animation, extensions, library_version};
+const amesh::io::plugin::ImagePluginApi kApi{amesh::io::plugin::kImagePluginVersion,
+                                             sizeof(amesh::image::Image),
+                                             read,
+                                             write,
+                                             write_animation,
+                                             extensions,
+                                             library_version};
 
 }  // namespace
 
-extern "C" __attribute__((visibility("default"))) const amesh::io::plugin::ImagePluginApi* amesh_image_plugin() { return &kApi; }
+extern "C" __attribute__((visibility("default"))) const amesh::io::plugin::ImagePluginApi* amesh_image_plugin() {
+  return &kApi;
+}

@@ -31,7 +31,8 @@ const std::vector<FormatInfo>& mesh_formats() {
       {MeshFormat::Obj, "obj", ".obj", "Wavefront OBJ", "surfaces; regions (groups)"},
       {MeshFormat::StlBinary, "stl", ".stl", "STL binary", "surfaces"},
       {MeshFormat::StlAscii, "stl-ascii", ".stl", "STL ASCII", "surfaces; regions (solids)"},
-      {MeshFormat::PlyBinary, "ply", ".ply", "PLY binary little endian", "surfaces; regions, vertex colours, cell attributes"},
+      {MeshFormat::PlyBinary, "ply", ".ply", "PLY binary little endian",
+       "surfaces; regions, vertex colours, cell attributes"},
       {MeshFormat::PlyAscii, "ply-ascii", ".ply", "PLY ASCII", "surfaces; regions, vertex colours, cell attributes"},
   };
   return formats;
@@ -73,7 +74,8 @@ MeshFormat detect_format(const std::string& path) {
       if (at == std::string_view::npos) return by_extension;
       double version = 0;
       int binary = 0;
-      if (std::sscanf(std::string(head.substr(at + 11, 64)).c_str(), "%lf %d", &version, &binary) != 2) return by_extension;
+      if (std::sscanf(std::string(head.substr(at + 11, 64)).c_str(), "%lf %d", &version, &binary) != 2)
+        return by_extension;
       if (version < 4.0) return binary ? MeshFormat::Msh22Binary : MeshFormat::Msh22;
       return binary ? MeshFormat::Msh41Binary : MeshFormat::Msh41;
     }
@@ -91,7 +93,8 @@ MeshFormat detect_format(const std::string& path) {
       }
       return head.substr(0, 5) == "solid" ? MeshFormat::StlAscii : MeshFormat::StlBinary;
     }
-    default: return by_extension;
+    default:
+      return by_extension;
   }
 }
 
@@ -115,21 +118,41 @@ Mesh read_mesh(const std::string& path, std::optional<MeshFormat> format, Progre
   progress_stage(progress, "reading " + std::filesystem::path(path).filename().string());
   Mesh mesh;
   switch (f) {
-    case MeshFormat::Vtu: mesh = read_vtu(path); break;
-    case MeshFormat::VtkLegacy: mesh = read_vtk_legacy(path); break;
+    case MeshFormat::Vtu:
+      mesh = read_vtu(path);
+      break;
+    case MeshFormat::VtkLegacy:
+      mesh = read_vtk_legacy(path);
+      break;
     case MeshFormat::Msh22:
     case MeshFormat::Msh41:
     case MeshFormat::Msh22Binary:
-    case MeshFormat::Msh41Binary: mesh = read_msh(path); break;
-    case MeshFormat::TetGen: mesh = read_tetgen(path); break;
-    case MeshFormat::Poly: mesh = read_poly_mesh(path); break;
-    case MeshFormat::Medit: mesh = read_medit(path); break;
-    case MeshFormat::Off: mesh = read_off(path); break;
-    case MeshFormat::Obj: mesh = read_obj(path); break;
+    case MeshFormat::Msh41Binary:
+      mesh = read_msh(path);
+      break;
+    case MeshFormat::TetGen:
+      mesh = read_tetgen(path);
+      break;
+    case MeshFormat::Poly:
+      mesh = read_poly_mesh(path);
+      break;
+    case MeshFormat::Medit:
+      mesh = read_medit(path);
+      break;
+    case MeshFormat::Off:
+      mesh = read_off(path);
+      break;
+    case MeshFormat::Obj:
+      mesh = read_obj(path);
+      break;
     case MeshFormat::StlAscii:
-    case MeshFormat::StlBinary: mesh = read_stl(path); break;
+    case MeshFormat::StlBinary:
+      mesh = read_stl(path);
+      break;
     case MeshFormat::PlyAscii:
-    case MeshFormat::PlyBinary: mesh = read_ply(path); break;
+    case MeshFormat::PlyBinary:
+      mesh = read_ply(path);
+      break;
   }
   progress_check(progress);
   progress_set(progress, 0.85);
@@ -154,21 +177,51 @@ void write_mesh(const Mesh& mesh, const std::string& path, std::optional<MeshFor
 
 void write_format(const Mesh& mesh, const std::string& path, MeshFormat f) {
   switch (f) {
-    case MeshFormat::Vtu: write_vtu(mesh, path); break;
-    case MeshFormat::VtkLegacy: write_vtk_legacy(mesh, path); break;
-    case MeshFormat::Msh22: write_msh22(mesh, path, false); break;
-    case MeshFormat::Msh41: write_msh41(mesh, path, false); break;
-    case MeshFormat::Msh22Binary: write_msh22(mesh, path, true); break;
-    case MeshFormat::Msh41Binary: write_msh41(mesh, path, true); break;
-    case MeshFormat::TetGen: write_tetgen(mesh, path); break;
-    case MeshFormat::Poly: write_poly_mesh(mesh, path); break;
-    case MeshFormat::Medit: write_medit(mesh, path); break;
-    case MeshFormat::Off: write_off(mesh, path); break;
-    case MeshFormat::Obj: write_obj(mesh, path); break;
-    case MeshFormat::StlAscii: write_stl(mesh, path, false); break;
-    case MeshFormat::StlBinary: write_stl(mesh, path, true); break;
-    case MeshFormat::PlyAscii: write_ply(mesh, path, false); break;
-    case MeshFormat::PlyBinary: write_ply(mesh, path, true); break;
+    case MeshFormat::Vtu:
+      write_vtu(mesh, path);
+      break;
+    case MeshFormat::VtkLegacy:
+      write_vtk_legacy(mesh, path);
+      break;
+    case MeshFormat::Msh22:
+      write_msh22(mesh, path, false);
+      break;
+    case MeshFormat::Msh41:
+      write_msh41(mesh, path, false);
+      break;
+    case MeshFormat::Msh22Binary:
+      write_msh22(mesh, path, true);
+      break;
+    case MeshFormat::Msh41Binary:
+      write_msh41(mesh, path, true);
+      break;
+    case MeshFormat::TetGen:
+      write_tetgen(mesh, path);
+      break;
+    case MeshFormat::Poly:
+      write_poly_mesh(mesh, path);
+      break;
+    case MeshFormat::Medit:
+      write_medit(mesh, path);
+      break;
+    case MeshFormat::Off:
+      write_off(mesh, path);
+      break;
+    case MeshFormat::Obj:
+      write_obj(mesh, path);
+      break;
+    case MeshFormat::StlAscii:
+      write_stl(mesh, path, false);
+      break;
+    case MeshFormat::StlBinary:
+      write_stl(mesh, path, true);
+      break;
+    case MeshFormat::PlyAscii:
+      write_ply(mesh, path, false);
+      break;
+    case MeshFormat::PlyBinary:
+      write_ply(mesh, path, true);
+      break;
   }
 }
 
@@ -180,9 +233,11 @@ void write_atomically(const std::string& path, const std::function<void(const st
   std::error_code ec;
   if (target.filename().empty()) throw FileError(path + ": cannot write: the path names no file");
   if (fs::is_directory(target, ec)) throw FileError(path + ": cannot write: it is a directory");
-  if (!fs::is_directory(dir, ec)) throw FileError(path + ": cannot write: the folder " + dir.string() + " does not exist");
+  if (!fs::is_directory(dir, ec))
+    throw FileError(path + ": cannot write: the folder " + dir.string() + " does not exist");
   std::string pattern = (dir / ".amesh-write-XXXXXX").string();
-  if (!::mkdtemp(pattern.data())) throw FileError(path + ": cannot write into " + dir.string() + ": " + std::strerror(errno));
+  if (!::mkdtemp(pattern.data()))
+    throw FileError(path + ": cannot write into " + dir.string() + ": " + std::strerror(errno));
   const fs::path temp(pattern);
   auto cleanup = [&] { fs::remove_all(temp, ec); };
   try {
@@ -191,7 +246,8 @@ void write_atomically(const std::string& path, const std::function<void(const st
     cleanup();
     // Name the real target, not the hidden folder (other errors keep their type and text).
     std::string message = e.what();
-    for (std::size_t at; (at = message.find(temp.string())) != std::string::npos;) message.replace(at, temp.string().size(), dir.string());
+    for (std::size_t at; (at = message.find(temp.string())) != std::string::npos;)
+      message.replace(at, temp.string().size(), dir.string());
     throw FileError(message);
   } catch (...) {
     cleanup();
@@ -224,8 +280,9 @@ Mesh finish_soup(CellSoup&& soup, const std::string& path, bool planar_to_2d, in
   const std::size_t nv = soup.points.size() / 3;
   for (Index v : soup.cells[static_cast<std::size_t>(p)]) {
     if (v < 0 || static_cast<std::size_t>(v) >= nv) {
-      throw ParseError(path, 0, -1, "a cell refers to vertex " + std::to_string(v) + ", but there are " +
-                                        std::to_string(nv) + " vertices");
+      throw ParseError(
+          path, 0, -1,
+          "a cell refers to vertex " + std::to_string(v) + ", but there are " + std::to_string(nv) + " vertices");
     }
   }
   Mesh m;
@@ -271,8 +328,11 @@ std::string format_double(double x) {
 }
 
 Index region_id(double value, const std::string& path, std::size_t cell) {
-  if (!(value == std::floor(value) && value >= std::numeric_limits<Index>::min() && value <= std::numeric_limits<Index>::max())) {
-    throw ParseError(path, 0, -1, "the region of cell " + std::to_string(cell) + " is " + format_double(value) + ", not a whole number in the range of region ids");
+  if (!(value == std::floor(value) && value >= std::numeric_limits<Index>::min() &&
+        value <= std::numeric_limits<Index>::max())) {
+    throw ParseError(path, 0, -1,
+                     "the region of cell " + std::to_string(cell) + " is " + format_double(value) +
+                         ", not a whole number in the range of region ids");
   }
   return static_cast<Index>(value);
 }
@@ -285,8 +345,9 @@ void require_kind(const Mesh& mesh, const char* format, std::initializer_list<st
   for (const auto& a : allowed) {
     kinds += (kinds.empty() ? "" : ", ") + std::string(cell_kind_plural(a[0])) + " in R^" + std::to_string(a[1]);
   }
-  throw InvalidArgumentError(std::string(format) + " cannot hold " + std::string(cell_kind_plural(mesh.cell_dimension)) +
-                             " in R^" + std::to_string(mesh.dimension) + " (it holds " + kinds + ")");
+  throw InvalidArgumentError(std::string(format) + " cannot hold " +
+                             std::string(cell_kind_plural(mesh.cell_dimension)) + " in R^" +
+                             std::to_string(mesh.dimension) + " (it holds " + kinds + ")");
 }
 
 }  // namespace amesh::io

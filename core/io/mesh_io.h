@@ -15,29 +15,30 @@
 namespace amesh::io {
 
 enum class MeshFormat {
-  Vtu,        // VTK XML unstructured grid (.vtu), through VTK's own reader and writer
-  VtkLegacy,  // legacy VTK (.vtk), UNSTRUCTURED_GRID (and POLYDATA when reading), ASCII or BINARY
-  Msh22,      // Gmsh 2.2 ASCII (.msh)
-  Msh41,      // Gmsh 4.1 ASCII (.msh; the default when writing .msh)
+  Vtu,          // VTK XML unstructured grid (.vtu), through VTK's own reader and writer
+  VtkLegacy,    // legacy VTK (.vtk), UNSTRUCTURED_GRID (and POLYDATA when reading), ASCII or BINARY
+  Msh22,        // Gmsh 2.2 ASCII (.msh)
+  Msh41,        // Gmsh 4.1 ASCII (.msh; the default when writing .msh)
   Msh22Binary,  // Gmsh 2.2 binary (.msh)
   Msh41Binary,  // Gmsh 4.1 binary (.msh)
-  TetGen,     // TetGen / Triangle .node + .ele (tetrahedra, 2D triangles) or .node + .face (surfaces)
-  Poly,       // TetGen / Triangle .poly (surfaces as PLC facets, 2D segments as a PSLG)
-  Medit,      // Medit / INRIA .mesh
-  Off,        // Object File Format (.off)
-  Obj,        // Wavefront (.obj)
-  StlAscii,   // STL, ASCII
-  StlBinary,  // STL, binary (the default when writing .stl)
-  PlyAscii,   // Stanford PLY, ASCII
-  PlyBinary,  // Stanford PLY, binary little endian (the default when writing .ply)
+  TetGen,       // TetGen / Triangle .node + .ele (tetrahedra, 2D triangles) or .node + .face (surfaces)
+  Poly,         // TetGen / Triangle .poly (surfaces as PLC facets, 2D segments as a PSLG)
+  Medit,        // Medit / INRIA .mesh
+  Off,          // Object File Format (.off)
+  Obj,          // Wavefront (.obj)
+  StlAscii,     // STL, ASCII
+  StlBinary,    // STL, binary (the default when writing .stl)
+  PlyAscii,     // Stanford PLY, ASCII
+  PlyBinary,    // Stanford PLY, binary little endian (the default when writing .ply)
 };
 
 struct FormatInfo {
   MeshFormat format;
-  std::string_view name;         // what --format takes: vtu, vtk, msh2, msh4, msh2-binary, msh4-binary, node, poly, mesh, off, obj, stl-ascii, stl, ply-ascii, ply
-  std::string_view extension;    // with the dot
+  std::string_view name;  // what --format takes: vtu, vtk, msh2, msh4, msh2-binary, msh4-binary, node, poly, mesh, off,
+                          // obj, stl-ascii, stl, ply-ascii, ply
+  std::string_view extension;  // with the dot
   std::string_view description;
-  std::string_view holds;        // which cells and attributes survive
+  std::string_view holds;  // which cells and attributes survive
 };
 
 const std::vector<FormatInfo>& mesh_formats();
@@ -56,7 +57,8 @@ MeshFormat detect_format(const std::string& path);
 Mesh read_mesh(const std::string& path, std::optional<MeshFormat> format = std::nullopt, Progress* progress = nullptr);
 // Writes a mesh. Throws FileError, or InvalidArgumentError when the format cannot hold the mesh
 // (a tetrahedral mesh as .off, say).
-void write_mesh(const Mesh& mesh, const std::string& path, std::optional<MeshFormat> format = std::nullopt, Progress* progress = nullptr);
+void write_mesh(const Mesh& mesh, const std::string& path, std::optional<MeshFormat> format = std::nullopt,
+                Progress* progress = nullptr);
 
 // Writes atomically: `write` gets a path with the same file name in a fresh hidden folder beside
 // `path`; only when it returns are the files it made there renamed into place (each rename

@@ -28,7 +28,8 @@ std::vector<fs::path> plugin_dirs() {
 
 }  // namespace
 
-void* open_plugin(const std::string& file, const char* symbol, const std::function<bool(void*)>& accept, std::string& why) {
+void* open_plugin(const std::string& file, const char* symbol, const std::function<bool(void*)>& accept,
+                  std::string& why) {
   why.clear();
   for (const fs::path& dir : plugin_dirs()) {
     const fs::path candidate = dir / file;
@@ -48,7 +49,8 @@ void* open_plugin(const std::string& file, const char* symbol, const std::functi
       why.clear();
       return entry;
     }
-    why += "\n  " + candidate.string() + (entry ? ": another version or build of the plugin" : std::string(": has no ") + symbol);
+    why += "\n  " + candidate.string() +
+           (entry ? ": another version or build of the plugin" : std::string(": has no ") + symbol);
     dlclose(handle);
   }
   return nullptr;

@@ -14,6 +14,7 @@ namespace amesh::io {
 // accepts, e.g. by the plugin's version and layout; a rejected one is closed and the search goes
 // on. The plugin stays loaded for the life of the process. Null, with `why` listing what was
 // tried, when none is accepted.
-void* open_plugin(const std::string& file, const char* symbol, const std::function<bool(void*)>& accept, std::string& why);
+void* open_plugin(const std::string& file, const char* symbol, const std::function<bool(void*)>& accept,
+                  std::string& why);
 
 }  // namespace amesh::io

@@ -126,7 +126,8 @@ double TextReader::real(const char* what) {
   if (!s.empty() && s.front() == '+') s.remove_prefix(1);
   double value = 0.0;
   const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), value);
-  if (ec == std::errc::result_out_of_range) fail(std::string(what) + " '" + printable(t) + "' is out of the range of double");
+  if (ec == std::errc::result_out_of_range)
+    fail(std::string(what) + " '" + printable(t) + "' is out of the range of double");
   if (ec != std::errc() || end != s.data() + s.size()) {
     fail(std::string("expected a number for ") + what + ", found '" + printable(t) + "'");
   }

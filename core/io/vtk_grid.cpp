@@ -113,15 +113,20 @@ Mesh grid_to_mesh(vtkUnstructuredGrid* grid, const std::string& source) {
     for (int i = 0; i < 4; ++i)
       if (kVtkType[i] == type) p = i;
     if (p < 0) {
-      throw ParseError(source, 0, -1, "cell " + std::to_string(c) + " has VTK cell type " + std::to_string(type) + " (" +
-                                          vtkCellTypes::GetClassNameFromTypeId(type) +
-                                          "), which is not supported (vertex, line, triangle, tetrahedron)");
+      throw ParseError(source, 0, -1,
+                       "cell " + std::to_string(c) + " has VTK cell type " + std::to_string(type) + " (" +
+                           vtkCellTypes::GetClassNameFromTypeId(type) +
+                           "), which is not supported (vertex, line, triangle, tetrahedron)");
     }
     grid->GetCellPoints(c, ids);
-    if (ids->GetNumberOfIds() != p + 1) throw ParseError(source, 0, -1, "cell " + std::to_string(c) + " has the wrong number of points");
+    if (ids->GetNumberOfIds() != p + 1)
+      throw ParseError(source, 0, -1, "cell " + std::to_string(c) + " has the wrong number of points");
     for (vtkIdType i = 0; i < ids->GetNumberOfIds(); ++i) {
       const vtkIdType v = ids->GetId(i);
-      if (v < 0 || v >= nv) throw ParseError(source, 0, -1, "cell " + std::to_string(c) + " refers to point " + std::to_string(v) + ", but there are " + std::to_string(nv));
+      if (v < 0 || v >= nv)
+        throw ParseError(source, 0, -1,
+                         "cell " + std::to_string(c) + " refers to point " + std::to_string(v) + ", but there are " +
+                             std::to_string(nv));
       if (p > 0) soup.cells[static_cast<std::size_t>(p)].push_back(static_cast<Index>(v));
     }
     kept[static_cast<std::size_t>(p)].push_back(c);
@@ -135,7 +140,8 @@ Mesh grid_to_mesh(vtkUnstructuredGrid* grid, const std::string& source) {
     Attribute a = from_array(array, &subset);
     if (a.name == "region" && a.components == 1) {
       m.regions.reserve(a.values.size());
-      for (std::size_t c = 0; c < a.values.size(); ++c) m.regions.push_back(region_id(a.values[c], source, static_cast<std::size_t>(subset[c])));
+      for (std::size_t c = 0; c < a.values.size(); ++c)
+        m.regions.push_back(region_id(a.values[c], source, static_cast<std::size_t>(subset[c])));
     } else {
       m.set_cell_attribute(std::move(a));
     }

@@ -20,20 +20,29 @@ const plugin::VtuPluginApi& api(const std::string& path) {
     void* entry = open_plugin("libamesh_vtu.so", "amesh_vtu_plugin", matching, why);
     return entry ? reinterpret_cast<Entry>(entry)() : nullptr;
   }();
-  if (!loaded) throw FileError(path + ": .vtu support is not available: the VTK plugin libamesh_vtu.so was not found or not loaded:" + why);
+  if (!loaded)
+    throw FileError(
+        path + ": .vtu support is not available: the VTK plugin libamesh_vtu.so was not found or not loaded:" + why);
   return *loaded;
 }
 
 void rethrow(const plugin::VtuError& e) {
   using plugin::ErrorKind;
   switch (e.kind) {
-    case ErrorKind::None: return;
-    case ErrorKind::Parse: throw ParseError(e.file, e.line, e.byte_offset, e.message);
-    case ErrorKind::File: throw FileError(e.message);
-    case ErrorKind::InvalidMesh: throw InvalidMeshError(e.message);
-    case ErrorKind::InvalidArgument: throw InvalidArgumentError(e.message);
-    case ErrorKind::OutOfMemory: throw std::bad_alloc();
-    case ErrorKind::Other: throw Error(e.message);
+    case ErrorKind::None:
+      return;
+    case ErrorKind::Parse:
+      throw ParseError(e.file, e.line, e.byte_offset, e.message);
+    case ErrorKind::File:
+      throw FileError(e.message);
+    case ErrorKind::InvalidMesh:
+      throw InvalidMeshError(e.message);
+    case ErrorKind::InvalidArgument:
+      throw InvalidArgumentError(e.message);
+    case ErrorKind::OutOfMemory:
+      throw std::bad_alloc();
+    case ErrorKind::Other:
+      throw Error(e.message);
   }
   throw Error("the .vtu plugin returned an unknown error kind " + std::to_string(static_cast<int>(e.kind)));
 }

@@ -12,12 +12,20 @@
 
 namespace amesh::io::plugin {
 
-enum class ErrorKind : int { None = 0, File = 1, Parse = 2, InvalidMesh = 3, InvalidArgument = 4, OutOfMemory = 5, Other = 6 };
+enum class ErrorKind : int {
+  None = 0,
+  File = 1,
+  Parse = 2,
+  InvalidMesh = 3,
+  InvalidArgument = 4,
+  OutOfMemory = 5,
+  Other = 6
+};
 
 struct VtuError {
   ErrorKind kind = ErrorKind::None;
-  std::string message;   // what() of the error (Parse: the problem only)
-  std::string file;      // Parse: the file, line and byte offset as ParseError has them
+  std::string message;  // what() of the error (Parse: the problem only)
+  std::string file;     // Parse: the file, line and byte offset as ParseError has them
   std::int64_t line = 0;
   std::int64_t byte_offset = -1;
 };

@@ -15,14 +15,13 @@
 #include <sstream>
 #include <unordered_map>
 
-#include "core/collision/predicates.h"
+#include "core/predicates.h"
 #include "core/simplex.h"
 
 namespace amesh::refine::detail {
 namespace {
 
 constexpr double kInvalid = -1e300;
-constexpr double kDegrees = 57.295779513082320877;
 constexpr std::size_t kMaxCavity = 48;
 constexpr std::size_t kMaxRing = 9;
 
@@ -31,69 +30,47 @@ double improvement_margin(double old_value) { return 1e-10 * (1.0 + std::abs(old
 template <int D>
 using Pt = std::array<double, D>;
 
+// Validity by the exact orientation predicate: a cell is usable only when strictly positive.
+template <int D>
+bool positive(const simplex::Vertices<D, D>& v) {
+  if constexpr (D == 3) {
+    return predicates::orient3d(v[0].data(), v[1].data(), v[2].data(), v[3].data()) > 0;
+  } else {
+    return predicates::orient2d(v[0].data(), v[1].data(), v[2].data()) > 0;
+  }
+}
+
+// A positive cell's value of `measure` as an objective (higher is better; see to_objective), from
+// the measure table's per-cell value; kInvalid where the value is undefined.
+double objective_from_value(QualityMeasure measure, double value) {
+  switch (measure) {
+    case QualityMeasure::Shape:
+      return value > 0.0 ? value : std::numeric_limits<double>::min();
+    case QualityMeasure::RadiusRatio:
+      return std::abs(value);  // (signed by a rounded measure; the cell is positive)
+    case QualityMeasure::RadiusEdgeRatio:
+      return value < HUGE_VAL ? -value : kInvalid;
+    default:
+      return lower_is_worse(measure) ? value : -value;
+  }
+}
+
 template <int D>
 double objective_of(QualityMeasure measure, const simplex::Vertices<D, D>& v) {
-  // Validity by the exact orientation predicate: a cell is usable only when strictly positive.
-  int sign = 0;
-  if constexpr (D == 3) {
-    sign = collision::orient3d(v[0].data(), v[1].data(), v[2].data(), v[3].data());
-  } else {
-    sign = collision::orient2d(v[0].data(), v[1].data(), v[2].data());
-  }
-  if (sign <= 0) return kInvalid;
-  if (measure == QualityMeasure::Shape) {
-    const double q = simplex::shape_quality<D, D>(v);
-    return q > 0.0 ? q : std::numeric_limits<double>::min();
-  }
-  const auto a = simplex::analyse<D, D>(v);
-  switch (measure) {
-    case QualityMeasure::RadiusRatio: return simplex::radius_ratio<D>(a);
-    case QualityMeasure::MinAngle:
-      return std::acos(*std::max_element(a.angle_cos.begin(), a.angle_cos.end())) * kDegrees;
-    case QualityMeasure::MaxAngle:
-      return -std::acos(*std::min_element(a.angle_cos.begin(), a.angle_cos.end())) * kDegrees;
-    case QualityMeasure::RadiusEdgeRatio: {
-      const double shortest = *std::min_element(a.edge_sq.begin(), a.edge_sq.end());
-      const double r = simplex::circumradius<D>(a);
-      if (!(shortest > 0.0) || !(r < HUGE_VAL)) return kInvalid;
-      return -r / std::sqrt(shortest);
-    }
-    case QualityMeasure::Shape: break;
-  }
-  return kInvalid;
+  if (!positive<D>(v)) return kInvalid;
+  return objective_from_value(measure, measure_value<D, D>(measure, v));
 }
 
 // The lowest of the cell's values relative to the bounds (see refine::Target::also).
 template <int D>
 double objective_of(const std::vector<Bound>& bounds, const simplex::Vertices<D, D>& v) {
-  int sign = 0;
-  if constexpr (D == 3) {
-    sign = collision::orient3d(v[0].data(), v[1].data(), v[2].data(), v[3].data());
-  } else {
-    sign = collision::orient2d(v[0].data(), v[1].data(), v[2].data());
-  }
-  if (sign <= 0) return kInvalid;
+  if (!positive<D>(v)) return kInvalid;
   const auto a = simplex::analyse<D, D>(v);
   double lowest = HUGE_VAL;
   for (const Bound& b : bounds) {
-    double value = 0.0;
-    switch (b.measure) {
-      case QualityMeasure::Shape: value = simplex::shape_quality<D, D>(v); break;
-      case QualityMeasure::RadiusRatio: value = simplex::radius_ratio<D>(a); break;
-      case QualityMeasure::MinAngle:
-        value = std::acos(*std::max_element(a.angle_cos.begin(), a.angle_cos.end())) * kDegrees;
-        break;
-      case QualityMeasure::MaxAngle:
-        value = std::acos(*std::min_element(a.angle_cos.begin(), a.angle_cos.end())) * kDegrees;
-        break;
-      case QualityMeasure::RadiusEdgeRatio: {
-        const double shortest = *std::min_element(a.edge_sq.begin(), a.edge_sq.end());
-        const double r = simplex::circumradius<D>(a);
-        if (!(shortest > 0.0) || !(r < HUGE_VAL)) return kInvalid;  // (as the measure alone judges it)
-        value = r / std::sqrt(shortest);
-        break;
-      }
-    }
+    double value = measure_value<D, D>(b.measure, v, a);
+    if (b.measure == QualityMeasure::RadiusRatio) value = std::abs(value);
+    if (!(value < HUGE_VAL)) return kInvalid;  // (a degenerate radius-edge, as the measure alone judges it)
     lowest = std::min(lowest, relative_to_bound(b.measure, value, b.threshold));
   }
   return lowest;
@@ -233,7 +210,7 @@ class ImproverD final : public Improver {
         for (int m = 0; m <= D; ++m)
           if (m != pairs[n][0] && m != pairs[n][1]) k.push_back(c_[id][m]);
         const auto it = angle.find(key_of(k, reg_[id]));
-        if (it != angle.end()) it->second += std::acos(a.angle_cos[n]) * kDegrees;
+        if (it != angle.end()) it->second += to_degrees(std::acos(a.angle_cos[n]));
       }
     }
     double lowest = HUGE_VAL;
@@ -269,7 +246,7 @@ class ImproverD final : public Improver {
     }
     auto ratio_per_triangle = [](double alpha) {  // degrees
       const double largest = std::min(90.0, 180.0 - 2.0 * alpha);
-      return std::sin(largest / kDegrees) / std::sin(alpha / kDegrees);
+      return std::sin(largest / kDegreesPerRadian) / std::sin(alpha / kDegreesPerRadian);
     };
     for (const auto& [key, edges] : lengths) {
       if (edges.size() != 2) continue;  // (a vertex where the region meets itself: several sectors)
@@ -278,7 +255,9 @@ class ImproverD final : public Improver {
       const double theta = it->second;
       const double spread = std::log(std::max(edges[0], edges[1]) / std::min(edges[0], edges[1]));
       if (!(spread > 0)) continue;
-      auto allows = [&](double alpha) { return std::floor(theta / alpha) * std::log(ratio_per_triangle(alpha)) >= spread; };
+      auto allows = [&](double alpha) {
+        return std::floor(theta / alpha) * std::log(ratio_per_triangle(alpha)) >= spread;
+      };
       // allows() holds for small alpha and fails from some alpha on (both factors fall).
       double lo = 0.0, hi = std::min(theta, 60.0);
       if (allows(hi)) continue;
@@ -292,8 +271,9 @@ class ImproverD final : public Improver {
         if (why) {
           std::ostringstream w;
           w.precision(4);
-          w << "the boundary edges of lengths " << std::min(edges[0], edges[1]) << " and " << std::max(edges[0], edges[1])
-            << " in a sector of " << theta << " deg: no fan of triangles with larger angles grades that fast; at vertex";
+          w << "the boundary edges of lengths " << std::min(edges[0], edges[1]) << " and "
+            << std::max(edges[0], edges[1]) << " in a sector of " << theta
+            << " deg: no fan of triangles with larger angles grades that fast; at vertex";
           *why = w.str();
         }
       }
@@ -464,8 +444,12 @@ class ImproverD final : public Improver {
     for (std::size_t v = 0; v < p_.size(); ++v) {
       if (!boundary[v]) continue;
       switch (policy_) {
-        case BoundaryPolicy::Keep: kind_[v] = kFixed; break;
-        case BoundaryPolicy::Free: kind_[v] = kFree; break;
+        case BoundaryPolicy::Keep:
+          kind_[v] = kFixed;
+          break;
+        case BoundaryPolicy::Free:
+          kind_[v] = kFree;
+          break;
         case BoundaryPolicy::Shape: {
           const auto& ds = directions[v];
           if constexpr (D == 3) {
@@ -554,7 +538,8 @@ class ImproverD final : public Improver {
 
   // Whether moving v to `candidate` folds one of its constrained faces or takes it out of its
   // plane (3D).
-  bool folds_at(Index v, const Pt<D>& candidate, const std::vector<std::pair<std::array<Index, D>, Pt<D>>>& faces) const {
+  bool folds_at(Index v, const Pt<D>& candidate,
+                const std::vector<std::pair<std::array<Index, D>, Pt<D>>>& faces) const {
     for (const auto& [face, before] : faces) {
       Pt<D> after;
       if constexpr (D == 3) {
@@ -848,7 +833,7 @@ class ImproverD final : public Improver {
       }
       if (u.back() != u.front()) return false;
       u.pop_back();
-      if (collision::orient3d(p_[a].data(), p_[b].data(), p_[u[0]].data(), p_[u[1]].data()) < 0)
+      if (predicates::orient3d(p_[a].data(), p_[b].data(), p_[u[0]].data(), p_[u[1]].data()) < 0)
         std::reverse(u.begin(), u.end());
       double before = HUGE_VAL;
       for (Index s : ring_cells) before = std::min(before, q_[s]);
@@ -1015,9 +1000,9 @@ class ImproverD final : public Improver {
         for (int k = 0; k <= D; ++k) vs[k] = k == i ? x : p_[c[k]];
         int sign = 0;
         if constexpr (D == 3) {
-          sign = collision::orient3d(vs[0].data(), vs[1].data(), vs[2].data(), vs[3].data());
+          sign = predicates::orient3d(vs[0].data(), vs[1].data(), vs[2].data(), vs[3].data());
         } else {
-          sign = collision::orient2d(vs[0].data(), vs[1].data(), vs[2].data());
+          sign = predicates::orient2d(vs[0].data(), vs[1].data(), vs[2].data());
         }
         if (sign < 0) exit = i;
       }
@@ -1093,7 +1078,8 @@ class ImproverD final : public Improver {
           }
           if (ring.size() < 2 || count == 0) continue;
           Pt<D> start{};
-          for (int k = 0; k < D; ++k) start[k] = 0.25 * (p_[a][k] + p_[b][k]) + 0.5 * centre[k] / static_cast<double>(count);
+          for (int k = 0; k < D; ++k)
+            start[k] = 0.25 * (p_[a][k] + p_[b][k]) + 0.5 * centre[k] / static_cast<double>(count);
           candidates.push_back({start, id, std::move(ring)});
         }
     }
@@ -1272,8 +1258,8 @@ class ImproverD final : public Improver {
     std::size_t cells = 0, points = 0, sources = 0, added = 0, live = 0;
     std::vector<Index> killed;
     std::vector<std::pair<Index, Pt<D>>> moved;
-    std::unordered_map<Index, double> values;           // old cells' values before their first change
-    std::unordered_map<Index, std::uint64_t> stamps;    // vertices' change stamps before the first
+    std::unordered_map<Index, double> values;         // old cells' values before their first change
+    std::unordered_map<Index, std::uint64_t> stamps;  // vertices' change stamps before the first
     double before = HUGE_VAL;
   };
 
@@ -1494,9 +1480,7 @@ std::string PassStats::note() const {
   return s.str();
 }
 
-double Improver::to_objective(QualityMeasure measure, double value) {
-  return lower_is_worse(measure) ? value : -value;
-}
+double Improver::to_objective(QualityMeasure measure, double value) { return lower_is_worse(measure) ? value : -value; }
 
 std::unique_ptr<Improver> Improver::make(const Mesh& mesh, QualityMeasure objective, BoundaryPolicy policy,
                                          bool insertion, std::size_t max_cells, std::vector<Bound> bounds) {

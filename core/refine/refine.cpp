@@ -28,6 +28,11 @@ using Clock = std::chrono::steady_clock;
 // Iterations without a better mesh after which a run of local improvement ends.
 constexpr std::size_t kStallIterations = 10;
 
+void stop(RefineResult& result, StopReason why, std::string text) {
+  result.stop = why;
+  result.reason = std::move(text);
+}
+
 double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
 QualityMeasure objective_measure(const Target& t) { return t.classes.empty() ? t.measure : QualityMeasure::Shape; }
@@ -53,16 +58,21 @@ struct Evaluated {
   std::vector<std::uint8_t> missing;
 };
 
-Evaluated evaluate(const Mesh& mesh, const Target& target) {
+// `known`: the objective measure's values of the cells when the caller has them (then no class
+// counts unless the target needs the classification).
+Evaluated evaluate(const Mesh& mesh, const Target& target, const std::vector<double>* known = nullptr) {
   Evaluated e;
   const QualityMeasure measure = objective_measure(target);
-  const std::vector<double> values = cell_quality(mesh, measure);
+  const bool reuse = known && known->size() == mesh.cell_count();
+  const std::vector<double> computed = reuse ? std::vector<double>{} : cell_quality(mesh, measure);
+  const std::vector<double>& values = reuse ? *known : computed;
   const QualitySummary s = quality_summary(values, measure);
-  const Classification classification = classify_cells(mesh);
+  const bool classify = !reuse || !target.classes.empty();
+  const Classification classification = classify ? classify_cells(mesh) : Classification{};
   e.row.worst = s.worst;
   e.row.cells = mesh.cell_count();
   e.row.vertices = mesh.vertex_count();
-  e.row.classes = class_counts(classification);
+  if (classify) e.row.classes = class_counts(classification);
   e.missing.assign(mesh.cell_count(), 0);
   if (target.classes.empty()) {
     const double threshold = threshold_of(target);
@@ -81,7 +91,8 @@ Evaluated evaluate(const Mesh& mesh, const Target& target) {
       e.row.relative = relative.empty() ? HUGE_VAL : *std::min_element(relative.begin(), relative.end());
     }
   } else {
-    for (Index c : filter_cells(classification, target.classes, target.min_degree)) e.missing[static_cast<std::size_t>(c)] = 1;
+    for (Index c : filter_cells(classification, target.classes, target.min_degree))
+      e.missing[static_cast<std::size_t>(c)] = 1;
   }
   e.row.below = static_cast<std::size_t>(std::count(e.missing.begin(), e.missing.end(), std::uint8_t{1}));
   return e;
@@ -108,16 +119,9 @@ std::string describe(const Iteration& row, QualityMeasure measure) {
 
 // A threshold a value can be taken relative to (see relative_to_bound); `what` names it.
 void check_bound(QualityMeasure measure, double threshold, const std::string& what) {
-  const bool at_most_one = measure == QualityMeasure::Shape || measure == QualityMeasure::RadiusRatio;
-  const bool ok = !std::isfinite(threshold)                  ? false
-                  : measure == QualityMeasure::MaxAngle       ? threshold > 0.0 && threshold < 180.0
-                  : at_most_one                               ? threshold > 0.0 && threshold <= 1.0
-                                                              : threshold > 0.0;
-  if (!ok)
+  if (!valid_bound(measure, threshold))
     throw InvalidArgumentError("refine: " + what + " (" + std::string(measure_name(measure)) + ") must be " +
-                               (measure == QualityMeasure::MaxAngle ? "above 0 and below 180 degrees"
-                                : at_most_one                       ? "above 0 and at most 1"
-                                                                    : "a number above 0"));
+                               valid_bound_text(measure));
 }
 
 void check_params(const RefineParams& p) {
@@ -132,13 +136,16 @@ void check_params(const RefineParams& p) {
       check_bound(b.measure, b.threshold, "a further bound");
       // (Two bounds of one measure: one of them is the one that counts, and the other only confuses.)
       if (b.measure == p.target.measure)
-        throw InvalidArgumentError("refine: a further bound repeats the target's measure (" + std::string(measure_name(b.measure)) +
-                                   "); change the target's threshold instead");
+        throw InvalidArgumentError("refine: a further bound repeats the target's measure (" +
+                                   std::string(measure_name(b.measure)) + "); change the target's threshold instead");
       for (std::size_t j = 0; j < k; ++j)
         if (p.target.also[j].measure == b.measure)
           throw InvalidArgumentError("refine: two further bounds of " + std::string(measure_name(b.measure)));
     }
   }
+  // (A class target judges by its classes alone: a threshold beside it would be ignored.)
+  if (!p.target.classes.empty() && p.target.threshold >= 0.0)
+    throw InvalidArgumentError("refine: a class target takes no threshold (the classes decide which cells miss it)");
   if (!p.target.classes.empty() && !(p.target.min_degree >= 0.0 && p.target.min_degree <= 100.0))
     throw InvalidArgumentError("refine: the minimum class degree must lie in 0..100 %");
   if (p.max_iterations < 0) throw InvalidArgumentError("refine: the number of iterations must not be negative");
@@ -209,7 +216,8 @@ std::vector<std::array<double, 9>> boundary_faces_key(const Mesh& m) {
   for (std::size_t f = 0; f < faces.cell_count(); ++f) {
     std::array<std::array<double, 3>, 3> corners{};
     for (std::size_t i = 0; i < 3; ++i)
-      for (std::size_t k = 0; k < 3; ++k) corners[i][k] = faces.points[static_cast<std::size_t>(faces.cells[f * 3 + i]) * 3 + k];
+      for (std::size_t k = 0; k < 3; ++k)
+        corners[i][k] = faces.points[static_cast<std::size_t>(faces.cells[f * 3 + i]) * 3 + k];
     std::sort(corners.begin(), corners.end());
     std::array<double, 9> flat{};
     for (std::size_t i = 0; i < 9; ++i) flat[i] = corners[i / 3][i % 3];
@@ -229,8 +237,8 @@ constexpr double kEngineAngles2d[] = {30.0, 25.0, 20.7};
 // interface edges split at midpoints, so the domain's geometry and every region's area stay),
 // at the target's angle where it has one (at most 33 degrees), otherwise 30; when it does not
 // end within the cell budget, at the next lower angle.
-Mesh engine_step_2d(const Mesh& mesh, const engines::Mesher& engine, const RefineParams& params, std::size_t limit, const CancelFlag* cancel,
-                    std::string* note) {
+Mesh engine_step_2d(const Mesh& mesh, const engines::Mesher& engine, const RefineParams& params, std::size_t limit,
+                    const CancelFlag* cancel, std::string* note) {
   engines::MeshRequest request;
   request.input.dimension = 2;
   request.split_boundary = true;
@@ -258,13 +266,14 @@ Mesh engine_step_2d(const Mesh& mesh, const engines::Mesher& engine, const Refin
       failures += f.str();
     }
   }
-  throw engines::EngineError(engine.name() + ": Delaunay refinement did not end within the cell budget (" + failures + ")");
+  throw engines::EngineError(engine.name() + ": Delaunay refinement did not end within the cell budget (" + failures +
+                             ")");
 }
 
 // 3D: TetGen's -r (-q1.4/15 -O9/7 -o/135, -Y under keep and shape), the target's angle or
 // radius-edge bound where it has one.
-Mesh engine_step_3d(const Mesh& mesh, const engines::Mesher& engine, const RefineParams& params, std::size_t limit, const CancelFlag* cancel,
-                    std::string* note) {
+Mesh engine_step_3d(const Mesh& mesh, const engines::Mesher& engine, const RefineParams& params, std::size_t limit,
+                    const CancelFlag* cancel, std::string* note) {
   *note = "engine pass (TetGen -r)";
   engines::MeshRequest request;
   request.input.dimension = 3;
@@ -278,34 +287,43 @@ Mesh engine_step_3d(const Mesh& mesh, const engines::Mesher& engine, const Refin
   // TetGen's dihedral bound ends in practice up to about 20 degrees: on the shared elephant /18
   // gave 15,336 tetrahedra, /20 31,526, /22 did not end in 100 s and /30 ran out of memory after
   // 22 s; local improvement takes it on from there.
-  if (t.classes.empty() && t.measure == QualityMeasure::MinAngle) request.min_dihedral = std::min(threshold_of(t), 18.0);
-  if (t.classes.empty() && t.measure == QualityMeasure::MaxAngle) request.engine_options["max_dihedral"] = std::clamp(threshold_of(t), 91.0, 179.0);
-  if (t.classes.empty() && t.measure == QualityMeasure::RadiusEdgeRatio) request.radius_edge = std::max(1.0, threshold_of(t));
+  if (t.classes.empty() && t.measure == QualityMeasure::MinAngle)
+    request.min_dihedral = std::min(threshold_of(t), 18.0);
+  if (t.classes.empty() && t.measure == QualityMeasure::MaxAngle)
+    request.engine_options["max_dihedral"] = std::clamp(threshold_of(t), 91.0, 179.0);
+  if (t.classes.empty() && t.measure == QualityMeasure::RadiusEdgeRatio)
+    request.radius_edge = std::max(1.0, threshold_of(t));
   request.max_cells = limit;  // (the growth limit over the refinement's input, not this pass's)
   Mesh out = engine.refine_mesh(mesh, request, cancel).mesh;
   // TetGen's -Y keeps the boundary's geometry, yet its optimisation may flip faces within flat
   // facets: under keep the faces themselves must stay.
   if (params.boundary == BoundaryPolicy::Keep && boundary_faces_key(out) != boundary_faces_key(mesh))
-    throw engines::EngineError(engine.name() + " changed boundary or interface faces (flips within flat facets), which keep forbids; "
+    throw engines::EngineError(engine.name() +
+                               " changed boundary or interface faces (flips within flat facets), which keep forbids; "
                                "the boundary policy shape allows it");
   return out;
 }
 
 // `limit`: the cells allowed (the growth limit over the refinement's input).
-Mesh engine_step(const Mesh& mesh, const RefineParams& params, std::size_t limit, const CancelFlag* cancel, std::string* note) {
-  const auto engine = engines::make_engine(params.engine.empty() ? engines::default_engine(mesh.dimension) : params.engine);
+Mesh engine_step(const Mesh& mesh, const RefineParams& params, std::size_t limit, const CancelFlag* cancel,
+                 std::string* note) {
+  const auto engine =
+      engines::make_engine(params.engine.empty() ? engines::default_engine(mesh.dimension) : params.engine);
   if (!engine->capabilities().refines_meshes)
     throw InvalidArgumentError("refine: engine " + engine->name() + " cannot refine an existing mesh (" +
                                (mesh.dimension == 2 ? "cgal2d" : "tetgen") + " can)");
   if (engine->capabilities().dimension != mesh.dimension)
-    throw InvalidArgumentError("refine: engine " + engine->name() + " meshes in " + std::to_string(engine->capabilities().dimension) +
-                               "D, the mesh is " + std::to_string(mesh.dimension) + "D");
-  Mesh out = mesh.dimension == 2 ? engine_step_2d(mesh, *engine, params, limit, cancel, note) : engine_step_3d(mesh, *engine, params, limit, cancel, note);
+    throw InvalidArgumentError("refine: engine " + engine->name() + " meshes in " +
+                               std::to_string(engine->capabilities().dimension) + "D, the mesh is " +
+                               std::to_string(mesh.dimension) + "D");
+  Mesh out = mesh.dimension == 2 ? engine_step_2d(mesh, *engine, params, limit, cancel, note)
+                                 : engine_step_3d(mesh, *engine, params, limit, cancel, note);
   // (TetGen does not stop at the request's cell budget; its memory limit is far above it.)
   if (out.cell_count() > limit) {
     char growth[32];
     std::snprintf(growth, sizeof growth, "%g", params.max_growth);
-    throw engines::EngineError(engine->name() + "'s mesh has " + std::to_string(out.cell_count()) + " cells, more than the growth limit (" + growth +
+    throw engines::EngineError(engine->name() + "'s mesh has " + std::to_string(out.cell_count()) +
+                               " cells, more than the growth limit (" + growth +
                                " x the input's cells: " + std::to_string(limit) + ")");
   }
   transfer_attributes(mesh, out);
@@ -313,14 +331,17 @@ Mesh engine_step(const Mesh& mesh, const RefineParams& params, std::size_t limit
     // Flips within facets it judged flat (3D) and split edges (2D) must leave every region's
     // volume where it was.
     std::map<Index, double> before, after;
-    for (std::size_t c = 0; c < mesh.cell_count(); ++c) before[mesh.has_regions() ? mesh.regions[c] : 0] += cell_measure(mesh, c);
-    for (std::size_t c = 0; c < out.cell_count(); ++c) after[out.has_regions() ? out.regions[c] : 0] += cell_measure(out, c);
+    for (std::size_t c = 0; c < mesh.cell_count(); ++c)
+      before[mesh.has_regions() ? mesh.regions[c] : 0] += cell_measure(mesh, c);
+    for (std::size_t c = 0; c < out.cell_count(); ++c)
+      after[out.has_regions() ? out.regions[c] : 0] += cell_measure(out, c);
     for (const auto& [region, volume] : before) {
       const auto it = after.find(region);
       // (Summed in cell order: the rounding grows with the count.)
       const double tolerance = 1e-13 * std::sqrt(static_cast<double>(out.cell_count()) + 100.0) * std::abs(volume);
       if (before.size() != after.size() || it == after.end() || !(std::abs(it->second - volume) <= tolerance))
-        throw engines::EngineError(engine->name() + " changed the volume of region " + std::to_string(region) + ", which shape forbids");
+        throw engines::EngineError(engine->name() + " changed the volume of region " + std::to_string(region) +
+                                   ", which shape forbids");
     }
   }
   return out;
@@ -328,31 +349,40 @@ Mesh engine_step(const Mesh& mesh, const RefineParams& params, std::size_t limit
 
 }  // namespace
 
-double relative_to_bound(QualityMeasure measure, double value, double threshold) {
-  if (std::isnan(value)) return -HUGE_VAL;  // (an undefined value is the worst)
-  switch (measure) {
-    case QualityMeasure::MaxAngle: return (180.0 - value) / (180.0 - threshold);
-    case QualityMeasure::RadiusEdgeRatio: return value > 0.0 ? threshold / value : 0.0;
-    default: return value / threshold;
+std::string_view stop_reason_name(StopReason reason) {
+  switch (reason) {
+    case StopReason::TargetMet:
+      return "target-met";
+    case StopReason::InputMeetsTarget:
+      return "input-meets-target";
+    case StopReason::IterationLimit:
+      return "iteration-limit";
+    case StopReason::TimeLimit:
+      return "time-limit";
+    case StopReason::GrowthLimit:
+      return "growth-limit";
+    case StopReason::NoOperation:
+      return "no-operation";
+    case StopReason::Stalled:
+      return "stalled";
+    case StopReason::EngineUnusable:
+      return "engine-unusable";
+    case StopReason::EngineFailed:
+      return "engine-failed";
+    case StopReason::EngineNoGain:
+      return "engine-no-gain";
   }
-}
-
-double default_threshold(QualityMeasure measure) {
-  switch (measure) {
-    case QualityMeasure::Shape: return 0.3;
-    case QualityMeasure::RadiusRatio: return 0.3;
-    case QualityMeasure::MinAngle: return 30.0;
-    case QualityMeasure::MaxAngle: return 140.0;
-    case QualityMeasure::RadiusEdgeRatio: return 2.0;
-  }
-  return 0.3;
+  return "?";
 }
 
 std::string_view boundary_policy_name(BoundaryPolicy policy) {
   switch (policy) {
-    case BoundaryPolicy::Keep: return "keep";
-    case BoundaryPolicy::Shape: return "shape";
-    case BoundaryPolicy::Free: return "free";
+    case BoundaryPolicy::Keep:
+      return "keep";
+    case BoundaryPolicy::Shape:
+      return "shape";
+    case BoundaryPolicy::Free:
+      return "free";
   }
   return "keep";
 }
@@ -366,11 +396,16 @@ BoundaryPolicy parse_boundary_policy(std::string_view name) {
 
 std::string_view strategy_name(Strategy strategy) {
   switch (strategy) {
-    case Strategy::Improve: return "improve";
-    case Strategy::Thesis: return "thesis";
-    case Strategy::Engine: return "engine";
-    case Strategy::Combined: return "combined";
-    case Strategy::Auto: return "auto";
+    case Strategy::Improve:
+      return "improve";
+    case Strategy::Thesis:
+      return "thesis";
+    case Strategy::Engine:
+      return "engine";
+    case Strategy::Combined:
+      return "combined";
+    case Strategy::Auto:
+      return "auto";
   }
   return "improve";
 }
@@ -381,12 +416,19 @@ Strategy parse_strategy(std::string_view name) {
   if (name == "engine") return Strategy::Engine;
   if (name == "combined") return Strategy::Combined;
   if (name == "auto") return Strategy::Auto;
-  throw InvalidArgumentError("unknown refinement strategy '" + std::string(name) + "' (auto, improve, combined, engine or thesis)");
+  throw InvalidArgumentError("unknown refinement strategy '" + std::string(name) +
+                             "' (auto, improve, combined, engine or thesis)");
 }
 
-std::vector<std::uint8_t> cells_missing(const Mesh& mesh, const Target& target) { return evaluate(mesh, target).missing; }
-Iteration evaluate_target(const Mesh& mesh, const Target& target) { return evaluate(mesh, target).row; }
-bool better_iteration(const Iteration& a, const Iteration& b, const Target& target) { return better(a, b, objective_measure(target)); }
+std::vector<std::uint8_t> cells_missing(const Mesh& mesh, const Target& target) {
+  return evaluate(mesh, target).missing;
+}
+Iteration evaluate_target(const Mesh& mesh, const Target& target, const std::vector<double>* values) {
+  return evaluate(mesh, target, values).row;
+}
+bool better_iteration(const Iteration& a, const Iteration& b, const Target& target) {
+  return better(a, b, objective_measure(target));
+}
 
 RefineResult refine_one(const Mesh& input, const RefineParams& params, Progress* progress, const std::string& name) {
   const auto start = Clock::now();
@@ -394,13 +436,15 @@ RefineResult refine_one(const Mesh& input, const RefineParams& params, Progress*
   check_params(params);
   if (!((input.dimension == 2 && input.cell_dimension == 2) || (input.dimension == 3 && input.cell_dimension == 3)))
     throw InvalidMeshError(name + ": refinement needs triangles in the plane or tetrahedra (this mesh has " +
-                           std::string(cell_kind_plural(input.cell_dimension)) + " in R^" + std::to_string(input.dimension) + ")");
+                           std::string(cell_kind_plural(input.cell_dimension)) + " in R^" +
+                           std::to_string(input.dimension) + ")");
   if (input.cell_count() == 0) throw InvalidMeshError(name + ": the mesh has no cells");
   const bool uses_engine = params.strategy == Strategy::Engine || params.strategy == Strategy::Combined;
   if (uses_engine && input.dimension == 2 && params.boundary == BoundaryPolicy::Keep)
-    throw InvalidArgumentError("refine: the " + std::string(strategy_name(params.strategy)) +
-                               " strategy in 2D (CGAL's Delaunay refinement) splits boundary edges, which the boundary policy keep forbids; "
-                               "use the policy shape (the domain's geometry stays) or free");
+    throw InvalidArgumentError(
+        "refine: the " + std::string(strategy_name(params.strategy)) +
+        " strategy in 2D (CGAL's Delaunay refinement) splits boundary edges, which the boundary policy keep forbids; "
+        "use the policy shape (the domain's geometry stays) or free");
 
   RefineResult result;
   result.strategy_used = params.strategy;
@@ -423,12 +467,14 @@ RefineResult refine_one(const Mesh& input, const RefineParams& params, Progress*
   if (orientation.consistently_flipped()) {
     flip_cells(work);
     result.flipped_input = true;
-    result.warnings.push_back("every cell is negatively oriented: refined as its mirror, returned with the input's orientation");
+    result.warnings.push_back(
+        "every cell is negatively oriented: refined as its mirror, returned with the input's orientation");
   }
 
   const Target& target = params.target;
   const QualityMeasure measure = objective_measure(target);
-  const std::size_t max_cells = static_cast<std::size_t>(std::ceil(params.max_growth * static_cast<double>(input.cell_count())));
+  const std::size_t max_cells =
+      static_cast<std::size_t>(std::ceil(params.max_growth * static_cast<double>(input.cell_count())));
   const CancelFlag* cancel = progress ? progress->cancel_flag() : nullptr;
   auto time_up = [&] { return params.time_limit > 0.0 && seconds_since(start) >= params.time_limit; };
 
@@ -448,8 +494,7 @@ RefineResult refine_one(const Mesh& input, const RefineParams& params, Progress*
   // target's angle from its best mesh once that stalls. The angle alone is a poor guide from a bad
   // mesh (it sees one edge of a cell; the shape sees all of it): on the shared elephant, min
   // dihedral 30 as the objective throughout reached 16.3 degrees, shape first then the angle 23.9.
-  const bool shape_first = input.dimension == 3 && target.classes.empty() &&
-                           (target.measure == QualityMeasure::MinAngle || target.measure == QualityMeasure::MaxAngle);
+  const bool shape_first = input.dimension == 3 && target.classes.empty() && measure_info(target.measure).angle;
   // With further bounds the objective is the lowest value relative to them all (1: all met).
   const std::vector<Bound> bounds = bounds_of(target);
   QualityMeasure objective = shape_first ? QualityMeasure::Shape : measure;
@@ -465,19 +510,21 @@ RefineResult refine_one(const Mesh& input, const RefineParams& params, Progress*
   };
   double requeue = requeue_for(objective);
 
-  result.reason = "the iteration limit was reached";
+  stop(result, StopReason::IterationLimit, "the iteration limit was reached");
   std::size_t phase_start = 0;  // (the angle phase after the shape phase counts its stall anew)
   for (int it = 1; it <= params.max_iterations; ++it) {
     if (current.row.below == 0) {
-      result.reason = "the target is met";
+      stop(result, StopReason::TargetMet, "the target is met");
       break;
     }
     progress_check(progress);
     if (time_up()) {
-      result.reason = "the time limit was reached";
+      stop(result, StopReason::TimeLimit, "the time limit was reached");
       break;
     }
-    if (progress) progress->stage("iteration " + std::to_string(it) + "/" + std::to_string(total) + ": " + describe(current.row, measure));
+    if (progress)
+      progress->stage("iteration " + std::to_string(it) + "/" + std::to_string(total) + ": " +
+                      describe(current.row, measure));
     const auto t0 = Clock::now();
     Mesh next;
     std::size_t operations = 0;
@@ -496,7 +543,7 @@ RefineResult refine_one(const Mesh& input, const RefineParams& params, Progress*
         operations = next.cell_count() != work.cell_count() || next.points != work.points ? 1 : 0;
       } catch (const engines::EngineError& e) {
         if (strategy == Strategy::Engine) {
-          result.reason = std::string("the engine's pass is not usable: ") + e.what();
+          stop(result, StopReason::EngineUnusable, std::string("the engine's pass is not usable: ") + e.what());
           break;
         }
         result.warnings.push_back(std::string("the engine's pass is not usable, local improvement only: ") + e.what());
@@ -510,13 +557,15 @@ RefineResult refine_one(const Mesh& input, const RefineParams& params, Progress*
       } catch (const engines::EngineError& e) {
         // The engine may fail on the inserted points (TetGen with points close to the facets):
         // the best mesh so far stands.
-        result.reason = "the engine failed in iteration " + std::to_string(it) + ": " + e.what();
+        stop(result, StopReason::EngineFailed,
+             "the engine failed in iteration " + std::to_string(it) + ": " + e.what());
         break;
       }
       operations = current.row.below;
       note = "inserted " + std::to_string(current.row.below) + " barycentres, remeshed";
     } else {
-      const auto stats = improver->pass(current.missing, requeue, [&] { return (cancel && cancel->load()) || time_up(); });
+      const auto stats =
+          improver->pass(current.missing, requeue, [&] { return (cancel && cancel->load()) || time_up(); });
       progress_check(progress);
       operations = stats.operations();
       note = stats.note();
@@ -547,7 +596,7 @@ RefineResult refine_one(const Mesh& input, const RefineParams& params, Progress*
     } else if (engine_pass) {
       if (improved) work = std::move(next);
       if (strategy == Strategy::Engine && !improved) {
-        result.reason = "another engine pass does not improve the mesh";
+        stop(result, StopReason::EngineNoGain, "another engine pass does not improve the mesh");
         current = std::move(e);
         break;
       }
@@ -573,7 +622,7 @@ RefineResult refine_one(const Mesh& input, const RefineParams& params, Progress*
       continue;
     }
     if (operations == 0) {
-      result.reason = "no operation improves the cells that miss the target";
+      stop(result, StopReason::NoOperation, "no operation improves the cells that miss the target");
       break;
     }
     // Operations that lift neither the worst cell nor the count missing the target for this
@@ -581,19 +630,22 @@ RefineResult refine_one(const Mesh& input, const RefineParams& params, Progress*
     // its best). Not for the engine's passes, each of which is judged on its own.
     if (!engine_pass && strategy != Strategy::Thesis &&
         static_cast<std::size_t>(it) >= std::max(result.best_iteration, phase_start) + kStallIterations) {
-      result.reason = "the last " + std::to_string(kStallIterations) + " iterations improved neither the worst cell nor the count missing the target";
+      stop(result, StopReason::Stalled,
+           "the last " + std::to_string(kStallIterations) +
+               " iterations improved neither the worst cell nor the count missing the target");
       break;
     }
     if (current.row.cells >= max_cells) {
-      result.reason = "the cell growth limit was reached";
+      stop(result, StopReason::GrowthLimit, "the cell growth limit was reached");
       break;
     }
   }
-  if (current.row.below == 0 && best_row.below == 0) result.reason = "the target is met";
+  if (current.row.below == 0 && best_row.below == 0) stop(result, StopReason::TargetMet, "the target is met");
 
   if (improver && params.boundary == BoundaryPolicy::Keep) {
     // (The bounds in the target's measure: an improver of the shape phase judges by shape.)
-    if (objective != measure || !bounds.empty()) improver = detail::Improver::make(best, measure, params.boundary, params.insertion, max_cells);
+    if (objective != measure || !bounds.empty())
+      improver = detail::Improver::make(best, measure, params.boundary, params.insertion, max_cells);
     const double bound = improver->face_bound(&result.bound_face);
     if (bound < HUGE_VAL) result.boundary_bound = lower_is_worse(measure) ? bound : -bound;
     const double angle = improver->angle_bound(&result.angle_bound_at, &result.angle_bound_reason);
@@ -607,7 +659,7 @@ RefineResult refine_one(const Mesh& input, const RefineParams& params, Progress*
   } else {
     result.mesh = input;
     if (result.history.front().below == 0) {
-      result.reason = "the input already meets the target";
+      stop(result, StopReason::InputMeetsTarget, "the input already meets the target");
     } else {
       result.reason = "nothing improved the worst cell (" + result.reason + "); the input is returned unchanged";
     }
@@ -627,8 +679,9 @@ static RefineResult pick_better(RefineResult a, RefineResult b, const Target& ta
     if (!std::isnan(r.relative)) t << std::setprecision(4) << ", relative " << r.relative;
     return t.str();
   };
-  note << std::setprecision(4) << "improve alone reached " << measure_name(measure) << ' ' << ra.worst << relative(ra) << " (" << ra.below
-       << " missing), " << engine << " first then improve " << rb.worst << relative(rb) << " (" << rb.below << " missing)";
+  note << std::setprecision(4) << "improve alone reached " << measure_name(measure) << ' ' << ra.worst << relative(ra)
+       << " (" << ra.below << " missing), " << engine << " first then improve " << rb.worst << relative(rb) << " ("
+       << rb.below << " missing)";
   const double seconds = a.seconds + b.seconds;
   // (With further bounds the rows are judged by their lowest relative values.)
   const bool engine_won = better(rb, ra, measure);
@@ -639,7 +692,8 @@ static RefineResult pick_better(RefineResult a, RefineResult b, const Target& ta
   if (!unusable.empty()) note << " (" << unusable << ")";
   RefineResult winner = engine_won ? std::move(b) : std::move(a);
   winner.strategy_used = engine_won ? Strategy::Combined : Strategy::Improve;
-  winner.warnings.push_back(note.str() + ": the " + std::string(strategy_name(winner.strategy_used)) + " result is returned");
+  winner.warnings.push_back(note.str() + ": the " + std::string(strategy_name(winner.strategy_used)) +
+                            " result is returned");
   winner.seconds = seconds;
   return winner;
 }
@@ -651,9 +705,11 @@ RefineResult refine(const Mesh& input, const RefineParams& params, Progress* pro
   const bool tetrahedra = input.dimension == 3 && input.cell_dimension == 3;
   const bool triangles = input.dimension == 2 && input.cell_dimension == 2;
   // (2D under keep: Delaunay refinement would split boundary edges.)
-  if (!tetrahedra && !(triangles && params.boundary != BoundaryPolicy::Keep)) return refine_one(input, p, progress, name);
+  if (!tetrahedra && !(triangles && params.boundary != BoundaryPolicy::Keep))
+    return refine_one(input, p, progress, name);
   // The second of auto's two runs: without streaming, in the time the first left (none: no run).
-  auto second_run = [&](const RefineResult& first, Strategy strategy, const char* stage) -> std::optional<RefineResult> {
+  auto second_run = [&](const RefineResult& first, Strategy strategy,
+                        const char* stage) -> std::optional<RefineResult> {
     RefineParams q = p;
     q.strategy = strategy;
     q.on_iteration = nullptr;
@@ -683,11 +739,13 @@ RefineResult refine(const Mesh& input, const RefineParams& params, Progress* pro
   // Triangles: Delaunay refinement then improve first: it meets an angle target at once where it
   // can (local improvement alone rarely does on a graded mesh, and takes seconds to fail).
   if (triangles)
-    return two_runs(Strategy::Combined, Strategy::Improve, "auto: Delaunay refinement then improve met the target; improve alone was not tried",
+    return two_runs(Strategy::Combined, Strategy::Improve,
+                    "auto: Delaunay refinement then improve met the target; improve alone was not tried",
                     "trying local improvement alone", "Delaunay refinement");
   // Tetrahedra: local improvement alone first, then after the engine's pass (TetGen -r); neither
   // wins everywhere.
-  return two_runs(Strategy::Improve, Strategy::Combined, "auto: local improvement met the target; TetGen's refinement first was not tried",
+  return two_runs(Strategy::Improve, Strategy::Combined,
+                  "auto: local improvement met the target; TetGen's refinement first was not tried",
                   "trying TetGen's refinement first", "TetGen");
 }
 

@@ -51,7 +51,8 @@ enum class BoundaryPolicy {
 };
 
 enum class Strategy {
-  Auto,      // improve (triangles: combined) first, the result if it meets the target; otherwise the other too, the better result (triangles under keep: improve)
+  Auto,  // improve (triangles: combined) first, the result if it meets the target; otherwise the other too, the better
+         // result (triangles under keep: improve)
   Improve,   // local improvement only
   Combined,  // the engine's pass (TetGen -r, cgal2d's refinement), then local improvement from its result
   Engine,    // the engine's passes only
@@ -75,67 +76,79 @@ struct Bound {
 // value), so that 1 means a cell meets every bound exactly; the never-worse rule holds for it.
 struct Target {
   QualityMeasure measure = QualityMeasure::Shape;
-  double threshold = -1.0;               // < 0: the measure's default (default_threshold)
-  std::vector<CellClass> classes;        // empty: a measure target
-  double min_degree = 0.0;               // percent
+  double threshold = -1.0;         // < 0: the measure's default (measure_info)
+  std::vector<CellClass> classes;  // empty: a measure target
+  double min_degree = 0.0;         // percent
   std::vector<Bound> also;
 };
 
-// A value of `measure` relative to its bound: 1 at the bound, above 1 when better; -inf for NaN.
-// The threshold must be one check_params accepts (above 0; max angle below 180).
-double relative_to_bound(QualityMeasure measure, double value, double threshold);
-
-// Shape 0.3, radius ratio 0.3, min angle 30 degrees, max angle 140 degrees, radius-edge 2.
-double default_threshold(QualityMeasure measure);
+// (relative_to_bound, default_threshold and valid bounds: the measure table, core/measures.h.)
 
 // One row of the history (iteration 0 is the input).
 struct Iteration {
   int iteration = 0;
-  double worst = 0.0;                    // worst value of the target's measure
+  double worst = 0.0;  // worst value of the target's measure
   // With bounds in `also`: the lowest relative value over the target's measure and those bounds
   // (1: every cell meets all of them); the iterations are judged by it. NaN without.
   double relative = std::numeric_limits<double>::quiet_NaN();
-  std::vector<double> also_worst;        // the worst value of each further bound's measure, in order
-  std::size_t below = 0;                 // cells missing the target
+  std::vector<double> also_worst;  // the worst value of each further bound's measure, in order
+  std::size_t below = 0;           // cells missing the target
   std::size_t cells = 0;
   std::size_t vertices = 0;
   std::vector<ClassCount> classes;
-  double seconds = 0.0;                  // time of this iteration
-  std::size_t operations = 0;            // operations applied in this iteration
-  std::string note;                      // e.g. "smoothed 120, flips 40, inserted 12"
+  double seconds = 0.0;        // time of this iteration
+  std::size_t operations = 0;  // operations applied in this iteration
+  std::string note;            // e.g. "smoothed 120, flips 40, inserted 12"
 };
 
 struct RefineParams {
   Target target;
   BoundaryPolicy boundary = BoundaryPolicy::Keep;
   Strategy strategy = Strategy::Auto;
-  int max_iterations = 50;               // passes over the cells missing the target (a 3D angle target's shape phase counts)
-  double time_limit = 0.0;               // seconds; 0: none
-  double max_growth = 3.0;               // the result has at most max_growth x the input's cells
-  bool insertion = true;                 // improve: may insert vertices
-  std::string engine;                    // thesis: the engine ("" = cgal2d in 2D, tetgen in 3D)
+  int max_iterations = 50;  // passes over the cells missing the target (a 3D angle target's shape phase counts)
+  double time_limit = 0.0;  // seconds; 0: none
+  double max_growth = 3.0;  // the result has at most max_growth x the input's cells
+  bool insertion = true;    // improve: may insert vertices
+  std::string engine;       // thesis: the engine ("" = cgal2d in 2D, tetgen in 3D)
   // Called on the refining thread after every iteration (iteration 0: the input, mesh null) with
   // its row of the history and its mesh; may be empty.
   std::function<void(const Iteration&, std::shared_ptr<const Mesh>)> on_iteration;
   bool publish = true;  // hand each iteration's mesh to the progress' listener for results too
 };
 
+// Why a refinement loop ended (RefineResult::stop); front ends decide on it, never on the text.
+enum class StopReason {
+  TargetMet,         // every cell meets the target
+  InputMeetsTarget,  // the input met it already (returned unchanged)
+  IterationLimit,
+  TimeLimit,
+  GrowthLimit,     // the cell growth limit
+  NoOperation,     // no operation improves the cells that miss the target
+  Stalled,         // several iterations improved neither the worst cell nor the count missing
+  EngineUnusable,  // the engine's pass could not be used (its reason in `reason`)
+  EngineFailed,    // the engine failed in a later iteration
+  EngineNoGain,    // another engine pass does not improve the mesh
+};
+std::string_view stop_reason_name(StopReason reason);  // "target-met", "iteration-limit", ...
+
 struct RefineResult {
-  Mesh mesh;                             // the best mesh seen (the input when nothing helped)
+  Mesh mesh;  // the best mesh seen (the input when nothing helped)
   std::vector<Iteration> history;
   std::size_t best_iteration = 0;
-  bool changed = false;                  // false: the input came back unchanged
+  bool changed = false;  // false: the input came back unchanged
   bool target_met = false;
   bool flipped_input = false;
-  Strategy strategy_used = Strategy::Improve;  // what produced the mesh (auto: the winner)            // every input cell was negatively oriented (handled as its mirror)
-  std::string reason;                    // why the loop stopped (or why the input came back)
+  Strategy strategy_used = Strategy::Improve;    // what produced the mesh (auto: the winner)            // every input
+                                                 // cell was negatively oriented (handled as its mirror)
+  StopReason stop = StopReason::IterationLimit;  // why the loop stopped
+  std::string reason;                            // the same in words, with details (and why the input came back)
   double seconds = 0.0;
   std::vector<std::string> warnings;
   // Boundary keep: the best value of the measure that some constrained face (hull or interface)
   // allows any cell on it, found by optimising an apex over it (NaN when not computed); no
   // refinement that keeps the boundary can bring the worst cell above it.
   double boundary_bound = std::numeric_limits<double>::quiet_NaN();
-  std::vector<Index> bound_face;         // that face's vertices
+  std::vector<Index> bound_face;  // that face's vertices
   // Boundary keep: the smallest angle of the domain at a boundary (interface) edge in 3D or
   // vertex in 2D, or lower in 2D the bound that the grading between a short and a long boundary
   // edge at a vertex sets, degrees: no mesh with this boundary has a larger minimum (dihedral)
@@ -152,7 +165,10 @@ struct RefineResult {
 // The "worse than" rule of a target: per-cell flags (1 = misses the target).
 std::vector<std::uint8_t> cells_missing(const Mesh& mesh, const Target& target);
 // A mesh's row for the history (worst, cells missing, relative, classes, counts; iteration 0).
-Iteration evaluate_target(const Mesh& mesh, const Target& target);
+// `values`: the target's measure per cell (shape for a class target) when the caller has them
+// already, e.g. from the studio's evaluation; the class counts are then left empty unless the
+// target is a class filter.
+Iteration evaluate_target(const Mesh& mesh, const Target& target, const std::vector<double>* values = nullptr);
 // Whether row a is better than row b for the target: the better lowest relative value with
 // further bounds, otherwise the better worst value; on a tie, fewer cells missing the target.
 bool better_iteration(const Iteration& a, const Iteration& b, const Target& target);

@@ -50,7 +50,8 @@ class CellGrid {
     for (std::size_t b = 1; b < count.size(); ++b) count[b] += count[b - 1];
     start_.assign(count.begin(), count.end());
     cells_.resize(count.back());
-    for (std::size_t c = 0; c < m.cell_count(); ++c) each_bucket(c, [&](std::size_t b) { cells_[count[b]++] = static_cast<Index>(c); });
+    for (std::size_t c = 0; c < m.cell_count(); ++c)
+      each_bucket(c, [&](std::size_t b) { cells_[count[b]++] = static_cast<Index>(c); });
   }
 
   // The cell that contains p best (the largest smallest barycentric coordinate), looked for in
@@ -144,7 +145,9 @@ class CellGrid {
 
 void transfer_attributes(const Mesh& from, Mesh& to) {
   if (from.vertex_attributes.empty() && from.cell_attributes.empty()) return;
-  if (from.cell_count() == 0 || from.dimension != to.dimension || from.cell_dimension != from.dimension || to.cell_dimension != to.dimension) return;
+  if (from.cell_count() == 0 || from.dimension != to.dimension || from.cell_dimension != from.dimension ||
+      to.cell_dimension != to.dimension)
+    return;
   const int d = from.dimension;
   const CellGrid grid(from);
   const std::size_t n = to.vertex_count();
@@ -164,8 +167,10 @@ void transfer_attributes(const Mesh& from, Mesh& to) {
           value = src.values[v * k + j];
         } else if (c >= 0) {
           for (int corner = 0; corner <= d; ++corner)
-            value += w[static_cast<std::size_t>(corner)] *
-                     src.values[static_cast<std::size_t>(from.cells[static_cast<std::size_t>(c) * (d + 1) + corner]) * k + j];
+            value +=
+                w[static_cast<std::size_t>(corner)] *
+                src.values[static_cast<std::size_t>(from.cells[static_cast<std::size_t>(c) * (d + 1) + corner]) * k +
+                           j];
         }
         vertex[i].values[v * k + j] = value;
       }
@@ -180,7 +185,8 @@ void transfer_attributes(const Mesh& from, Mesh& to) {
     if (c < 0) continue;
     for (std::size_t i = 0; i < cell.size(); ++i) {
       const auto k = static_cast<std::size_t>(cell[i].components);
-      for (std::size_t j = 0; j < k; ++j) cell[i].values[t * k + j] = from.cell_attributes[i].values[static_cast<std::size_t>(c) * k + j];
+      for (std::size_t j = 0; j < k; ++j)
+        cell[i].values[t * k + j] = from.cell_attributes[i].values[static_cast<std::size_t>(c) * k + j];
     }
   }
   to.vertex_attributes = std::move(vertex);

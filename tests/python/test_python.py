@@ -25,6 +25,28 @@ def cli(*args):
     return done.stdout
 
 
+def plain(value):
+    """A report as JSON would hold it: numpy arrays as lists, non-finite numbers as None."""
+    if isinstance(value, dict):
+        return {k: plain(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [plain(v) for v in value]
+    if isinstance(value, np.ndarray):
+        return plain(value.tolist())
+    if isinstance(value, float) and not np.isfinite(value):
+        return None
+    return value
+
+
+def without_times(report):
+    """The report without its wall-clock figures (they differ between two runs)."""
+    if isinstance(report, dict):
+        return {k: without_times(v) for k, v in report.items() if k not in ("seconds", "decode_seconds")}
+    if isinstance(report, list):
+        return [without_times(v) for v in report]
+    return report
+
+
 def square_mesh():
     """Two triangles of the unit square, regions 1 and 2."""
     points = np.array([[0, 0], [1, 0], [1, 1], [0, 1]], dtype=float)
@@ -240,6 +262,18 @@ class Images(unittest.TestCase):
         np.testing.assert_allclose(from_file.points, from_cli.points)
         self.assertEqual(file_report["vertices"], from_cli.vertex_count)
 
+    def test_image_report_equals_the_cli_json(self):
+        # One schema (core's report tree): the CLI's --json and Python's dict hold the same report.
+        with tempfile.TemporaryDirectory() as d:
+            path = os.path.join(d, "p.png")
+            cli("generate", "picture", "-o", path, "--width", "120", "--height", "90")
+            _, report = amesh.mesh_image(path, threshold=6)
+            printed = json.loads(cli("image", path, "-o", os.path.join(d, "p.vtu"), "--threshold", "6", "--json"))
+        for key in ("input", "output", "mode", "decode_seconds"):  # the command's own fields
+            printed.pop(key, None)
+        self.assertIn("quality", report)
+        self.assertEqual(without_times(plain(report)), without_times(printed))
+
     def test_grey_uint16_and_float_arrays(self):
         ramp = np.tile(np.linspace(0, 1, 50), (20, 1))
         a, ra = amesh.mesh_image(ramp.astype(np.float32), threshold=2)
@@ -254,7 +288,7 @@ class Images(unittest.TestCase):
         m, report = amesh.mesh_image(os.path.join(SHARED, "images", "BrainT1Slice.png"), threshold=8)
         self.assertEqual(report["vertices"], m.vertex_count)
         self.assertGreater(report["psnr_db"], 25)
-        self.assertEqual(set(report["seconds"]), {"classify", "importance", "thinning", "remesh", "colour_and_fidelity"})
+        self.assertEqual(set(report["seconds"]), {"classify", "importance", "thinning", "remesh", "engine", "colour_and_fidelity"})
         self.assertEqual(report["strategy"], "threshold")
         self.assertEqual(report["vertex_colours"], "sampled")
 
@@ -299,6 +333,22 @@ class RefineAndCollide(unittest.TestCase):
         self.assertAlmostEqual(report["history"][0]["worst"], before, places=12)
         self.assertAlmostEqual(amesh.total_measure(m), amesh.total_measure(self.box), places=9)  # boundary kept
         self.assertTrue(report["reason"])
+
+    def test_refine_report_equals_the_cli_json(self):
+        with tempfile.TemporaryDirectory() as d:
+            path = os.path.join(d, "box.vtu")
+            amesh.write(self.box, path)
+            _, report = amesh.refine(self.box, below=0.4, max_iterations=3, strategy="improve")
+            printed = json.loads(cli("refine", path, "-o", os.path.join(d, "r.vtu"), "--below", "0.4", "--max-iterations", "3",
+                                     "--strategy", "improve", "--json"))
+        for key in ("input", "output"):
+            printed.pop(key)
+        self.assertEqual(report["stop"], printed["stop"])
+        self.assertEqual(without_times(plain(report)), without_times(printed))
+
+    def test_refine_refuses_a_threshold_with_classes(self):
+        with self.assertRaisesRegex(ValueError, "class target takes no threshold"):
+            amesh.refine(self.box, below=0.4, classes=["sliver"])
 
     def test_refine_with_further_bounds(self):
         # also: every cell must meet these too; the history has the lowest relative value (1: met).

@@ -1,8 +1,8 @@
-#include "core/collision/predicates.h"
+#include "core/predicates.h"
 
 #include <CGAL/Mpzf.h>
 
-namespace amesh::collision {
+namespace amesh::predicates {
 
 namespace {
 
@@ -17,7 +17,8 @@ int sign_of(const Exact& v) {
 
 namespace detail {
 
-int det3_exact(const double* u0, const double* u1, const double* v0, const double* v1, const double* o, const double* x) {
+int det3_exact(const double* u0, const double* u1, const double* v0, const double* v1, const double* o,
+               const double* x) {
   const Exact ux = Exact(u1[0]) - Exact(u0[0]), uy = Exact(u1[1]) - Exact(u0[1]), uz = Exact(u1[2]) - Exact(u0[2]);
   const Exact vx = Exact(v1[0]) - Exact(v0[0]), vy = Exact(v1[1]) - Exact(v0[1]), vz = Exact(v1[2]) - Exact(v0[2]);
   const Exact wx = Exact(x[0]) - Exact(o[0]), wy = Exact(x[1]) - Exact(o[1]), wz = Exact(x[2]) - Exact(o[2]);
@@ -44,4 +45,4 @@ bool cross_is_zero(const double* u0, const double* u1, const double* v0, const d
   return true;
 }
 
-}  // namespace amesh::collision
+}  // namespace amesh::predicates
