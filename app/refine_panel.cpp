@@ -609,7 +609,7 @@ void RefinePanel::on_refined(ItemId id, std::shared_ptr<const refine::RefineResu
   }
   // (The session goes on from its best mesh, which the core calls its input.)
   QString reason = q(result->reason);
-  if (!whole_run_ && result->stop == refine::StopReason::IterationLimit)
+  if (!whole_run_ && result->stop == refine::StopReason::IterationLimit && result->changed)
     reason = "one iteration done (Run goes on until the target or a limit)";
   if (base_ > 0 && result->stop == refine::StopReason::InputMeetsTarget)
     reason = QStringLiteral(

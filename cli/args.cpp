@@ -78,4 +78,25 @@ void Args::require_positional(std::size_t n, const std::string& names) const {
   if (positional_.size() > n) throw UsageError("unexpected argument '" + positional_[n] + "'");
 }
 
+std::string remedy_advice(Remedy remedy) {
+  switch (remedy) {
+    case Remedy::None:
+      return {};
+    case Remedy::RaiseCellBudget:
+      return "loosen the bounds, or raise the cell budget with --max-cells N";
+    case Remedy::PlainDelaunay:
+      return "--delaunay triangulates the points alone";
+    case Remedy::ColourByQuality:
+      return "try --color-by quality";
+    case Remedy::TetrahedraliseB:
+      return "amesh remesh B -o B.vtu tetrahedralises it";
+  }
+  return {};
+}
+
+UsageError::UsageError(const Error& e)
+    : std::runtime_error(remedy_advice(e.remedy()).empty()
+                             ? std::string(e.what())
+                             : std::string(e.what()) + " (" + remedy_advice(e.remedy()) + ")") {}
+
 }  // namespace amesh::cli

@@ -8,12 +8,20 @@
 #include <string>
 #include <vector>
 
+#include "core/errors.h"
+
 namespace amesh::cli {
 
 // Wrong usage: the CLI prints the message and the command's help and exits with 1.
+// The core's remedy for an error in the CLI's terms ("raise the cell budget with --max-cells N"),
+// or empty.
+std::string remedy_advice(Remedy remedy);
+
 class UsageError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
+  // A core error turned into a usage error, with its remedy's advice in the CLI's terms.
+  explicit UsageError(const Error& e);
 };
 
 class Args {

@@ -113,7 +113,7 @@ int run_collide(const std::vector<std::string>& argv, std::ostream& out) {
     try {
       options.mode = collision::parse_mode(*m);
     } catch (const InvalidArgumentError& e) {
-      throw UsageError(e.what());
+      throw UsageError(e);
     }
   }
   options.contact = args.flag("--contact");

@@ -38,7 +38,7 @@ QualityMeasure measure_option(const Args& args) {
   try {
     return parse_measure(*v);
   } catch (const InvalidArgumentError& e) {
-    throw UsageError(e.what());
+    throw UsageError(e);
   }
 }
 
@@ -251,7 +251,7 @@ int run_classify(const std::vector<std::string>& argv, std::ostream& out) {
     try {
       wanted.push_back(parse_cell_class(name));
     } catch (const InvalidArgumentError& e) {
-      throw UsageError(e.what());
+      throw UsageError(e);
     }
   }
   const double min_degree = args.real("--min-degree", 0.0, 0.0, 100.0);

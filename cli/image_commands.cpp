@@ -84,7 +84,7 @@ image::ImageMeshParams parse_params(const Args& args) {
     try {
       p.remesh.mode = image::parse_fill_mode(*m);
     } catch (const InvalidArgumentError& e) {
-      throw UsageError(e.what());
+      throw UsageError(e);
     }
   }
   p.remesh.min_angle = args.real("--min-angle", 0.0, 0.0, 60.0);
@@ -95,7 +95,7 @@ image::ImageMeshParams parse_params(const Args& args) {
     if (auto v = args.value("--strategy")) p.strategy = image::parse_strategy(*v);
     if (auto v = args.value("--colours")) p.remesh.colours = image::parse_vertex_colours(*v);
   } catch (const InvalidArgumentError& e) {
-    throw UsageError(e.what());
+    throw UsageError(e);
   }
   const bool threshold_options = args.value("--threshold") || args.value("--thin") || args.value("--sweep");
   const bool error_options = args.value("--vertices") || args.value("--psnr") || args.value("--sweep-vertices");
@@ -322,7 +322,7 @@ int run_render(const std::vector<std::string>& argv, std::ostream& out) {
     try {
       options.colouring = image::parse_colouring(*c);
     } catch (const InvalidArgumentError& e) {
-      throw UsageError(e.what());
+      throw UsageError(e);
     }
   }
   const Mesh mesh = io::read_mesh(args.positional()[0], format_option(args, "--format"), progress_line());

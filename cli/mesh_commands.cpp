@@ -92,12 +92,12 @@ int run_engine(const Args& args, EngineOptions options, const std::string& input
   try {
     engine = engines::make_engine(options.engine);
   } catch (const InvalidArgumentError& e) {
-    throw UsageError(e.what());
+    throw UsageError(e);
   }
   try {
     engines::check_options(*engine, options.request);
   } catch (const InvalidArgumentError& e) {
-    throw UsageError(e.what());  // an option the engine does not take is a usage error
+    throw UsageError(e);  // an option the engine does not take is a usage error
   }
   engines::check_input(*engine, options.request);  // an input the engine cannot take: an input error (exit 2)
   progress_stage(progress_line(), "meshing with " + options.engine);
@@ -193,7 +193,7 @@ int run_remesh(const std::vector<std::string>& argv, std::ostream& out) {
   try {
     engines::fit_plan(plan, *engines::make_engine(options.engine));
   } catch (const InvalidArgumentError& e) {
-    throw UsageError(e.what());  // unknown engine
+    throw UsageError(e);  // unknown engine
   }
   options.request = plan.request;
   return run_engine(args, std::move(options), path, out, plan);

@@ -132,7 +132,7 @@ int run_refine(const std::vector<std::string>& argv, std::ostream& out) {
     if (auto b = args.value("--boundary")) params.boundary = refine::parse_boundary_policy(*b);
     if (auto s = args.value("--strategy")) params.strategy = refine::parse_strategy(*s);
   } catch (const InvalidArgumentError& e) {
-    throw UsageError(e.what());
+    throw UsageError(e);
   }
   if (args.value("--class")) {
     if (args.value("--below")) throw UsageError("--below and --class exclude each other");
@@ -164,7 +164,7 @@ int run_refine(const std::vector<std::string>& argv, std::ostream& out) {
   try {
     result = refine::refine(input, params, progress_line(), path);
   } catch (const InvalidArgumentError& e) {
-    throw UsageError(e.what());
+    throw UsageError(e);
   }
   end_progress_line();
   io::write_mesh(result.mesh, *output, format_option(args, "--to"));

@@ -128,7 +128,7 @@ std::optional<io::MeshFormat> format_option(const Args& args, const char* name) 
   try {
     return io::parse_format_name(*v);
   } catch (const InvalidArgumentError& e) {
-    throw UsageError(e.what());
+    throw UsageError(e);
   }
 }
 
@@ -144,22 +144,6 @@ std::string orientation_note(const Mesh& m) {
   if (o.mixed())
     return "  warning: " + std::to_string(std::min(o.negative, o.positive)) + " of " + std::to_string(m.cell_count()) +
            " cells are inverted (oriented against the others)\n";
-  return {};
-}
-
-std::string remedy_advice(Remedy remedy) {
-  switch (remedy) {
-    case Remedy::None:
-      return {};
-    case Remedy::RaiseCellBudget:
-      return "loosen the bounds, or raise the cell budget with --max-cells N";
-    case Remedy::PlainDelaunay:
-      return "--delaunay triangulates the points alone";
-    case Remedy::ColourByQuality:
-      return "try --color-by quality";
-    case Remedy::TetrahedraliseB:
-      return "amesh remesh B -o B.vtu tetrahedralises it";
-  }
   return {};
 }
 

@@ -31,7 +31,5 @@ std::string orientation_note(const Mesh& m);
 void describe_cell(std::ostream& out, const Mesh& m, std::size_t cell, const CellEvaluation& e);
 // The format named by option `name` (UsageError for an unknown name), or none.
 std::optional<io::MeshFormat> format_option(const Args& args, const char* name);
-// The core's remedy for an error in the CLI's terms ("raise it with --max-cells N"), or empty.
-std::string remedy_advice(Remedy remedy);
 
 }  // namespace amesh::cli

@@ -31,6 +31,10 @@ class Node {
   Node(const char* s) : kind_(Kind::Text), text_(s) {}
   Node(std::string_view s) : kind_(Kind::Text), text_(s) {}
   Node(const std::vector<std::string>& list);
+  // (Any other pointer would silently become a bool: refused.)
+  template <class T>
+  Node(T*) = delete;
+  Node(std::nullptr_t) = delete;
 
   static Node map() { return Node(Kind::Map); }
   static Node list() { return Node(Kind::List); }

@@ -380,9 +380,10 @@ PYBIND11_MODULE(_amesh, m) {
     try {
       if (p) std::rethrow_exception(p);
     } catch (const Error& e) {
-      const char* advice = nullptr;
+      const char* advice = "";
       switch (e.remedy()) {
         case Remedy::None:
+        default:
           throw;
         case Remedy::RaiseCellBudget:
           advice = "loosen the bounds, or raise max_cells";

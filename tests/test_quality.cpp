@@ -210,9 +210,11 @@ class TestQuality : public QObject {
     QCOMPARE(compared, ours.size());  // every shared mesh is positively oriented
   }
 
-  // The other measures against Verdict: min angle (triangles) and min dihedral angle (tetrahedra)
-  // in degrees, max angle of triangles, and the radius ratio, which Verdict reports inverted
-  // (R / (p r) >= 1 where ours is p r / R <= 1).
+  // The other measures against Verdict: the min and max angle of triangles in degrees, and the
+  // radius ratio of triangles and tetrahedra, which Verdict reports inverted (R / (p r) >= 1 where
+  // ours is p r / R <= 1). (Verdict's tetrahedron "min angle" is not the minimum dihedral angle:
+  // it is larger on every shared tetrahedral mesh; the dihedral angles are checked against the
+  // cosines of the face normals in evaluation_matches_the_measures instead.)
   void other_measures_agree_with_verdict_data() { shape_agrees_with_verdict_data(); }
   void other_measures_agree_with_verdict() {
     QFETCH(QString, file);
@@ -227,7 +229,7 @@ class TestQuality : public QObject {
       double tolerance;
     };
     const Case cases[] = {
-        {QualityMeasure::MinAngle, VTK_QUALITY_MIN_ANGLE, VTK_QUALITY_MIN_ANGLE, false, false, 1e-5},
+        {QualityMeasure::MinAngle, VTK_QUALITY_MIN_ANGLE, VTK_QUALITY_MIN_ANGLE, false, true, 1e-5},
         {QualityMeasure::MaxAngle, VTK_QUALITY_MAX_ANGLE, VTK_QUALITY_MAX_ANGLE, false, true, 1e-5},
         {QualityMeasure::RadiusRatio, VTK_QUALITY_RADIUS_RATIO, VTK_QUALITY_RADIUS_RATIO, true, false, 1e-7},
     };
@@ -245,6 +247,47 @@ class TestQuality : public QObject {
                                .arg(c)
                                .arg(expected, 0, 'g', 17)
                                .arg(verdict[c], 0, 'g', 17)));
+      }
+    }
+    if (tets) {
+      // Dihedral angles from the faces' outward normals, written independently of core/simplex.h:
+      // the angle at edge (i, j) is 180 degrees minus the angle between the normals of the two
+      // faces that contain it (the faces opposite the other two vertices k, l).
+      const auto lo = cell_quality(m, QualityMeasure::MinAngle);
+      const auto hi = cell_quality(m, QualityMeasure::MaxAngle);
+      auto at = [&](std::size_t c, int i) {
+        const Index v = m.cells[c * 4 + static_cast<std::size_t>(i)];
+        return std::array<double, 3>{m.points[3 * v], m.points[3 * v + 1], m.points[3 * v + 2]};
+      };
+      for (std::size_t c = 0; c < m.cell_count(); ++c) {
+        std::array<std::array<double, 3>, 4> n{};  // n[k]: normal of the face opposite vertex k, pointing away from k
+        for (int k = 0; k < 4; ++k) {
+          const auto a = at(c, (k + 1) % 4), b = at(c, (k + 2) % 4), d = at(c, (k + 3) % 4), o = at(c, k);
+          const std::array<double, 3> u{b[0] - a[0], b[1] - a[1], b[2] - a[2]},
+              w{d[0] - a[0], d[1] - a[1], d[2] - a[2]};
+          std::array<double, 3> x{u[1] * w[2] - u[2] * w[1], u[2] * w[0] - u[0] * w[2], u[0] * w[1] - u[1] * w[0]};
+          const double side = x[0] * (o[0] - a[0]) + x[1] * (o[1] - a[1]) + x[2] * (o[2] - a[2]);
+          const double len = std::sqrt(x[0] * x[0] + x[1] * x[1] + x[2] * x[2]) * (side > 0 ? -1.0 : 1.0);
+          for (double& e : x) e /= len;
+          n[static_cast<std::size_t>(k)] = x;
+        }
+        double smallest = 180.0, largest = 0.0;
+        for (int k = 0; k < 4; ++k)
+          for (int l = k + 1; l < 4; ++l) {
+            const auto& p = n[static_cast<std::size_t>(k)];
+            const auto& q = n[static_cast<std::size_t>(l)];
+            const double cosine = std::clamp(p[0] * q[0] + p[1] * q[1] + p[2] * q[2], -1.0, 1.0);
+            const double angle = 180.0 - std::acos(cosine) * 180.0 / M_PI;
+            smallest = std::min(smallest, angle);
+            largest = std::max(largest, angle);
+          }
+        if (!(std::abs(smallest - lo[c]) < 1e-6 && std::abs(largest - hi[c]) < 1e-6))
+          QFAIL(qPrintable(QString("cell %1: dihedral %2..%3, ours %4..%5")
+                               .arg(c)
+                               .arg(smallest, 0, 'g', 17)
+                               .arg(largest, 0, 'g', 17)
+                               .arg(lo[c], 0, 'g', 17)
+                               .arg(hi[c], 0, 'g', 17)));
       }
     }
   }

@@ -364,9 +364,9 @@ class Cgal2dEngine : public Mesher {
           if (++steps % 256 == 0) {
             check_cancel(cancel);
             if (request.max_cells > 0 && cdt.number_of_faces() > request.max_cells)
-              throw EngineError("cgal2d: the mesh passed the cell budget of " + std::to_string(request.max_cells) +
-                                    " triangles; loosen the bounds or raise the cell budget",
-                                Remedy::RaiseCellBudget);
+              throw EngineError(
+                  "cgal2d: the mesh passed the cell budget of " + std::to_string(request.max_cells) + " triangles",
+                  Remedy::RaiseCellBudget);
           }
           if (steps > 50'000'000) throw EngineError("cgal2d: refinement did not finish after 50 million steps");
         }

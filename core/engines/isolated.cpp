@@ -76,7 +76,7 @@ bool g_in_worker = false;
 
 std::string over_budget_message(const std::string& what, std::size_t memory_budget) {
   return what + ": the mesh passed its memory budget (" + std::to_string(memory_budget >> 20) +
-         " MiB for the cell budget); loosen the bounds or raise the cell budget";
+         " MiB for the cell budget)";
 }
 
 // --- the job and the reply as bytes --------------------------------------------------------
@@ -283,7 +283,7 @@ MeshResult get_result(Reader& r) {
   return result;
 }
 
-constexpr char kJobMagic[] = "amesh-worker-job-1";
+constexpr char kJobMagic[] = "amesh-worker-job-2";  // (2: error replies carry a remedy digit)
 enum class Operation : std::uint64_t { Mesh = 1, Refine = 2 };
 
 // --- the caller's side ---------------------------------------------------------------------
@@ -407,7 +407,9 @@ MeshResult run_job(const std::string& engine, const std::string& job, const Canc
   }
   // An error: its kind, its remedy (one digit) and its message.
   if (received.size() < 2) throw EngineError(engine + ": truncated reply from the worker (no error message)");
-  const auto remedy = static_cast<Remedy>(received[1] >= '0' && received[1] <= '9' ? received[1] - '0' : 0);
+  const int digit = received[1] - '0';
+  const auto remedy =
+      digit >= 0 && digit <= static_cast<int>(Remedy::TetrahedraliseB) ? static_cast<Remedy>(digit) : Remedy::None;
   const std::string payload = received.substr(2);
   switch (received[0]) {
     case 'I':
@@ -516,8 +518,7 @@ int worker_main(int in, int out) {
     status = 'E';
     if (budget) remedy = Remedy::RaiseCellBudget;
     message = budget ? engine_name + ": the engine failed; it may have passed its memory budget (" +
-                           std::to_string(budget >> 20) +
-                           " MiB for the cell budget): loosen the bounds or raise the cell budget"
+                           std::to_string(budget >> 20) + " MiB for the cell budget)"
                      : engine_name + ": unknown failure";
   }
   write_all(out, &status, 1);
@@ -546,8 +547,7 @@ std::string run_isolated(const std::function<std::string()>& work, const CancelF
     // TetGen reports running out of memory (and other failures) by throwing an int.
     if (memory_budget)
       throw EngineError(what + ": the engine failed; it may have passed its memory budget (" +
-                            std::to_string(memory_budget >> 20) +
-                            " MiB for the cell budget): loosen the bounds or raise the cell budget",
+                            std::to_string(memory_budget >> 20) + " MiB for the cell budget)",
                         Remedy::RaiseCellBudget);
     throw EngineError(what + ": unknown failure");
   }

@@ -57,8 +57,7 @@ void finish_report(MeshResult& result, const MeshRequest& request, std::chrono::
   report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (request.max_cells > 0 && report.cells > request.max_cells) {
     throw EngineError(report.engine + ": the mesh has " + std::to_string(report.cells) +
-                          " cells, more than the cell budget of " + std::to_string(request.max_cells) +
-                          "; loosen the bounds or raise the cell budget",
+                          " cells, more than the cell budget of " + std::to_string(request.max_cells),
                       Remedy::RaiseCellBudget);
   }
   // A hole seed beyond the input's bounding box removes nothing: say so (in 2D cgal2d tells
@@ -153,8 +152,7 @@ void check_options(const Mesher& engine, const MeshRequest& request) {
     if (estimate > static_cast<double>(request.max_cells)) {
       std::ostringstream why;
       why << "the size bound " << request.max_size << " asks for about " << std::setprecision(3) << estimate
-          << " cells (the input's bounding box over the bound), more than the cell budget of " << request.max_cells
-          << " (raise the cell budget if you mean it)";
+          << " cells (the input's bounding box over the bound), more than the cell budget of " << request.max_cells;
       throw InvalidArgumentError(why.str(), Remedy::RaiseCellBudget);
     }
   }

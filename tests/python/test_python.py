@@ -269,7 +269,7 @@ class Images(unittest.TestCase):
             cli("generate", "picture", "-o", path, "--width", "120", "--height", "90")
             _, report = amesh.mesh_image(path, threshold=6)
             printed = json.loads(cli("image", path, "-o", os.path.join(d, "p.vtu"), "--threshold", "6", "--json"))
-        for key in ("input", "output", "mode", "decode_seconds"):  # the command's own fields
+        for key in ("input", "output", "mode", "threshold", "thinning", "decode_seconds"):  # the command's own fields
             printed.pop(key, None)
         self.assertIn("quality", report)
         self.assertEqual(without_times(plain(report)), without_times(printed))
