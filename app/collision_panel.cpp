@@ -545,18 +545,9 @@ void CollisionPanel::export_frames(const QString& directory) {
 
 std::array<double, 3> CollisionPanel::world_at(int x, int y, const std::array<double, 3>& reference) const {
   vtkRenderer* r = viewport_->renderer();
-  r->SetWorldPoint(reference[0], reference[1], reference[2], 1.0);
-  r->WorldToDisplay();
-  double display[3];
-  r->GetDisplayPoint(display);
-  r->SetDisplayPoint(x, y, display[2]);
-  r->DisplayToWorld();
-  double world[4];
-  r->GetWorldPoint(world);
-  if (world[3] != 0) {
-    for (int k = 0; k < 3; ++k) world[k] /= world[3];
-  }
-  return {world[0], world[1], world[2]};
+  std::array<double, 3> world = reference;  // (at infinity: the reference itself)
+  views::display_to_world(r, x, y, views::display_depth(r, reference), world);
+  return world;
 }
 
 bool CollisionPanel::eventFilter(QObject* watched, QEvent* event) {

@@ -13,20 +13,7 @@
 #include "views/vtk_viewport.h"
 
 namespace amesh::app {
-namespace {
-
-// The world point at display (x, y) and depth z in [0, 1] (false at infinity).
-bool display_to_world(vtkRenderer* r, int x, int y, double z, std::array<double, 3>& out) {
-  r->SetDisplayPoint(x, y, z);
-  r->DisplayToWorld();
-  double world[4];
-  r->GetWorldPoint(world);
-  if (world[3] == 0) return false;
-  for (int k = 0; k < 3; ++k) out[static_cast<std::size_t>(k)] = world[k] / world[3];
-  return true;
-}
-
-}  // namespace
+using views::display_to_world;
 
 PointerReadout::PointerReadout(views::VtkViewport* viewport, Scene* scene, ImagePanel* image_panel,
                                QualityPanel* quality_panel, QStatusBar* bar, QObject* parent)

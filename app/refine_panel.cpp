@@ -32,18 +32,6 @@ QString q(std::string_view s) { return QString::fromUtf8(s.data(), static_cast<i
 QString count(std::size_t v) { return QLocale(QLocale::English).toString(static_cast<qulonglong>(v)); }
 QString number(double v, int digits = 4) { return std::isfinite(v) ? QString::number(v, 'f', digits) : QString("-"); }
 
-// Meshes kept per session for clicking through the history: beyond this many cells in all, only
-// the input and the best are kept.
-constexpr std::size_t kKeptCells = 40'000'000;
-
-// Whether two settings judge a session alike: the same target and boundary policy (params()
-// leaves the fields of the other kind of target at their defaults).
-bool same_target(const refine::RefineParams& a, const refine::RefineParams& b) {
-  return a.target.measure == b.target.measure && a.target.threshold == b.target.threshold &&
-         a.target.classes == b.target.classes && a.target.min_degree == b.target.min_degree &&
-         a.target.also == b.target.also && a.boundary == b.boundary;
-}
-
 }  // namespace
 
 RefinePanel::RefinePanel(Document* document, Operations* operations, JobRunner* jobs, Scene* scene, QWidget* parent)
@@ -278,30 +266,28 @@ RefinePanel::RefinePanel(Document* document, Operations* operations, JobRunner* 
   connect(worst_after_, &QPushButton::clicked, this, [this] {
     // The best already in the document: fly to its worst cell there (a helper saw the camera stay
     // and the marker on the input's cell).
-    if (const Item* added = added_best_ ? doc_->find(added_item_) : nullptr;
-        best_ > 0 && added && added->mesh == iteration_mesh(best_)) {
+    const int best = session_.best();
+    if (const Item* added = session_.best_added() ? doc_->find(added_item_) : nullptr;
+        best > 0 && added && added->mesh == iteration_mesh(best)) {
       if (scene_->stand_in_owner()) scene_->clear_stand_in();
-      shown_ = best_;
-      history_->set_marked(best_);
-      const Index c = worst_cell(best_);
+      shown_ = best;
+      history_->set_marked(best);
+      const Index c = worst_cell(best);
       scene_->fly_to(added_item_, c);
       status_->setText(
           QStringLiteral(
               "The best mesh (iteration %1) is %2 in the document: its worst cell %3 is marked, worst %4 %5.")
-              .arg(best_)
+              .arg(best)
               .arg(added->name)
               .arg(c)
-              .arg(measure_label(), number(rows_[static_cast<std::size_t>(best_)].worst)));
+              .arg(measure_label(), number(session_.row(best).worst)));
       return;
     }
-    show_iteration(best_);
-    // The stand-in is drawn in place of the item: its worst cell is marked in it.
-    if (best_ > 0) {
-      if (auto e = evaluation(best_); e && scene_->stand_in_layer())
-        scene_->stand_in_layer()->set_highlight({worst_cell(best_)});
-      scene_->render();
-    } else if (const Index c = worst_cell(0); c >= 0) {
-      scene_->fly_to(item_, c);
+    // The stand-in is drawn in place of the item with its worst cell marked (the scene's
+    // set_stand_in, through show_iteration); the input's worst cell is flown to.
+    show_iteration(best);
+    if (best == 0) {
+      if (const Index c = worst_cell(0); c >= 0) scene_->fly_to(item_, c);
     }
   });
   connect(csv_, &QPushButton::clicked, this, [this] {
@@ -331,11 +317,11 @@ RefinePanel::RefinePanel(Document* document, Operations* operations, JobRunner* 
   });
   connect(jobs_, &JobRunner::cancelled, this, [this, ended] {
     if (running_) {
-      status_->setText(
-          QStringLiteral("Stopped: the document is unchanged; %1 iterations in the history.").arg(rows_.size() - 1));
+      status_->setText(QStringLiteral("Stopped: the document is unchanged; %1 iterations in the history.")
+                           .arg(session_.rows().size() - 1));
       // (The bar showed the stage of the iteration that did not finish; the before/after chart
       // had only the input, the best arriving with the end of a run.)
-      progress_->setFormat(QStringLiteral("stopped after %1 iterations").arg(rows_.size() - 1));
+      progress_->setFormat(QStringLiteral("stopped after %1 iterations").arg(session_.rows().size() - 1));
       update_compare();
     }
     ended();
@@ -350,8 +336,8 @@ RefinePanel::RefinePanel(Document* document, Operations* operations, JobRunner* 
 
 void RefinePanel::restart_if_target_changed() {
   if (running_ || !item_ || restoring_) return;
-  if (same_target(params(), session_params_)) return;
-  if (best_ > 0 && !added_best_) {
+  if (RefineSession::same_target(params(), session_.judged_by())) return;
+  if (session_.best() > 0 && !session_.best_added()) {
     status_->setText(
         "The target has changed: the history is for the previous one, and its best is not in the document (Add best to "
         "document keeps it); Step or Run starts a new session from the input.");
@@ -377,19 +363,14 @@ void RefinePanel::set_item(ItemId id) {
                       ((item->mesh->dimension == 2 && item->mesh->cell_dimension == 2) ||
                        (item->mesh->dimension == 3 && item->mesh->cell_dimension == 3));
   const ItemId next = usable ? id : 0;
-  if (next == item_ && !rows_.empty()) return;
+  if (next == item_ && !session_.empty()) return;
   if (adding_ || (next != 0 && next == added_item_ && doc_->find(item_))) return;  // the session's own result
   if (running_ && next != item_) return;  // the running job's session stays until it ends
   if (scene_->stand_in_owner()) scene_->clear_stand_in();
   const QSignalBlocker quiet_classes(classes_);  // (refilled below: no itemChanged restarts)
   item_ = next;
-  rows_.clear();
-  meshes_.clear();
-  evaluations_.clear();
-  best_ = shown_ = 0;
-  added_best_ = false;
+  shown_ = 0;
   added_item_ = 0;
-  replaced_ = false;
   status_->clear();
   progress_->setValue(0);
   progress_->setFormat("");
@@ -408,27 +389,12 @@ void RefinePanel::set_item(ItemId id) {
                       (previously.empty() && (w->text() == (p == 3 ? "sliver" : "dagger")));
       w->setCheckState(on ? Qt::Checked : Qt::Unchecked);
     }
-    // Iteration 0: the input (its figures for the target arrive with the first job).
-    meshes_.push_back(item->mesh);
-    evaluations_.push_back(item->evaluation);
-    // The input's row is the core's (evaluate_target: the same rule for missing and NaN cells as every
-    // iteration); the item's evaluation supplies the measure's values where it has them.
-    const refine::RefineParams p0 = params();
-    const std::vector<double>* values = nullptr;
-    if (item->evaluation && p0.target.also.empty() && p0.target.classes.empty()) {
-      const CellEvaluation& e = item->evaluation->cells;
-      values = p0.target.measure == QualityMeasure::Shape      ? &e.shape
-               : p0.target.measure == QualityMeasure::MinAngle ? &e.min_angle
-               : p0.target.measure == QualityMeasure::MaxAngle ? &e.max_angle
-                                                               : nullptr;
-    }
-    refine::Iteration row = refine::evaluate_target(*item->mesh, p0.target, values);
-    row.note = "input";
-    rows_.push_back(row);
+    // Iteration 0: the input, judged by the core's rule (RefineSession::start).
+    session_.start(item->mesh, item->evaluation, params());
   } else {
     item_label_->setText("(select a triangle or tetrahedral mesh)");
+    session_.start(nullptr, nullptr, params());
   }
-  session_params_ = params();
   update_history();
   update_summary();
   update_compare();
@@ -508,23 +474,16 @@ bool RefinePanel::start(bool whole_run) {
   if (!whole_run) p.max_iterations = 1;
   // A new target or boundary policy starts a new session from the input (a mesh refined under
   // shape has another boundary than the input that keep would keep).
-  if (rows_.size() > 1 && !same_target(running_params_, p)) {
+  if (session_.rows().size() > 1 && !RefineSession::same_target(session_.job_params(), p)) {
     const ItemId id = item_;
     item_ = 0;
     set_item(id);
   }
-  running_params_ = p;
-  session_params_ = p;
-  base_ = best_;
-  std::shared_ptr<const Mesh> from = best_ > 0 ? iteration_mesh(best_) : nullptr;
-  if (best_ > 0 && !from) {
+  std::shared_ptr<const Mesh> from;
+  if (!session_.begin_job(p, &from)) {
     status_->setText("The best mesh of this session was not kept (too large); start again from the input.");
     return false;
   }
-  // Rows after the best are superseded by the new ones.
-  rows_.resize(static_cast<std::size_t>(best_) + 1);
-  meshes_.resize(rows_.size());
-  evaluations_.resize(rows_.size());
   whole_run_ = whole_run;
   running_ = true;
   progress_->setValue(0);
@@ -547,27 +506,13 @@ void RefinePanel::stop() {
 void RefinePanel::on_iteration(ItemId id, const refine::Iteration& row, std::shared_ptr<const Mesh> mesh) {
   if (!running_ || id != item_) return;
   if (row.iteration == 0) {
-    if (base_ == 0) rows_.front() = row;
+    session_.job_input(row);
     update_history();
     update_summary();
     return;
   }
-  refine::Iteration r = row;
-  r.iteration = base_ + row.iteration;
-  rows_.push_back(r);
-  // Keep the meshes while they fit; beyond that only the input and the best stay.
-  std::size_t kept = 0;
-  for (const auto& m : meshes_)
-    if (m) kept += m->cell_count();
-  meshes_.push_back(kept + (mesh ? mesh->cell_count() : 0) <= kKeptCells ? mesh : nullptr);
-  evaluations_.push_back(nullptr);
-  // The best so far, by the core's rule (a better worst value or lowest relative value; on a tie,
-  // fewer cells missing the target).
-  if (refine::better_iteration(rows_.back(), rows_[static_cast<std::size_t>(best_)], running_params_.target)) {
-    best_ = static_cast<int>(rows_.size()) - 1;
-    meshes_.back() = mesh;
-    added_best_ = false;
-  }
+  session_.add(row, std::move(mesh));
+  const refine::Iteration& r = session_.rows().back();
   status_->setText(QStringLiteral("Iteration %1: worst %2 %3, %4 cells missing the target, %5 cells (%6)")
                        .arg(r.iteration)
                        .arg(measure_label())
@@ -584,38 +529,16 @@ void RefinePanel::on_refined(ItemId id, std::shared_ptr<const refine::RefineResu
   running_ = false;
   // Auto streams its first run (tetrahedra: local improvement; triangles outside keep: the
   // engine's pass then improve); when the other one won, its history replaces it.
-  const Item* input = doc_->find(item_);
-  const bool triangles_first_combined = input && input->mesh && input->mesh->cell_dimension == 2 &&
-                                        running_params_.boundary != refine::BoundaryPolicy::Keep;
-  const refine::Strategy streamed = running_params_.strategy != refine::Strategy::Auto ? running_params_.strategy
-                                    : triangles_first_combined                         ? refine::Strategy::Combined
-                                                                                       : refine::Strategy::Improve;
-  if (result->strategy_used != streamed) {
-    rows_.resize(static_cast<std::size_t>(base_) + 1);
-    meshes_.resize(rows_.size());
-    evaluations_.resize(rows_.size());
-    best_ = base_;
-    for (std::size_t k = 1; k < result->history.size(); ++k) {
-      refine::Iteration r = result->history[k];
-      r.iteration = base_ + static_cast<int>(k);
-      rows_.push_back(r);
-      const bool is_best = result->changed && k == result->best_iteration;
-      meshes_.push_back(is_best ? std::make_shared<const Mesh>(result->mesh) : nullptr);
-      evaluations_.push_back(nullptr);
-      if (is_best) best_ = r.iteration;
-    }
-    added_best_ = false;
-    replaced_ = true;
-  }
+  if (const Item* input = doc_->find(item_); input && input->mesh) session_.finish(*result, *input->mesh);
   // (The session goes on from its best mesh, which the core calls its input.)
   QString reason = q(result->reason);
   if (!whole_run_ && result->stop == refine::StopReason::IterationLimit && result->changed)
     reason = "one iteration done (Run goes on until the target or a limit)";
-  if (base_ > 0 && result->stop == refine::StopReason::InputMeetsTarget)
+  if (session_.base() > 0 && result->stop == refine::StopReason::InputMeetsTarget)
     reason = QStringLiteral(
                  "the session's best mesh (iteration %1) already meets the target; change the target or the boundary "
                  "to start again from the input")
-                 .arg(base_);
+                 .arg(session_.base());
   QString text = QStringLiteral("%1 (%2 s).").arg(reason).arg(result->seconds, 0, 'f', 2);
   for (const std::string& w : result->warnings) text += " " + q(w) + ".";
   if (!std::isnan(result->angle_bound))
@@ -629,20 +552,21 @@ void RefinePanel::on_refined(ItemId id, std::shared_ptr<const refine::RefineResu
                 }());
   progress_->setValue(1000);
   progress_->setFormat(result->target_met ? "target met" : "done");
-  if (whole_run_ && best_ > 0) add_best();
+  if (whole_run_ && session_.best() > 0) add_best();
   update_history();
   update_summary();
   update_compare();
   update_buttons();
-  if (best_ > 0) show_iteration(best_);
+  if (session_.best() > 0) show_iteration(session_.best());
   status_->setText(text);
 }
 
 ItemId RefinePanel::add_best() {
   const Item* item = doc_->find(item_);
-  auto mesh = iteration_mesh(best_);
-  if (!item || best_ == 0 || !mesh || added_best_) return 0;
-  const refine::Iteration& row = rows_[static_cast<std::size_t>(best_)];
+  const int best = session_.best();
+  auto mesh = iteration_mesh(best);
+  if (!item || best == 0 || !mesh || session_.best_added()) return 0;
+  const refine::Iteration& row = session_.row(best);
   const QString name = item->name;
   scene_->clear_stand_in();
   const ItemId input = item_;
@@ -650,54 +574,43 @@ ItemId RefinePanel::add_best() {
   const ItemId added = ops_->add_derived_mesh(
       input, mesh, QStringLiteral("%1 refined (worst %2 %3)").arg(name, measure_label(), number(row.worst, 3)),
       QStringLiteral("refine (%1, boundary %2), iteration %3: worst %4 %5, %6 cells missing the target")
-          .arg(q(refine::strategy_name(running_params_.strategy)),
-               q(refine::boundary_policy_name(running_params_.boundary)))
-          .arg(best_)
+          .arg(q(refine::strategy_name(session_.job_params().strategy)),
+               q(refine::boundary_policy_name(session_.job_params().boundary)))
+          .arg(best)
           .arg(measure_label(), number(row.worst))
           .arg(count(row.below)));
   adding_ = false;
-  added_best_ = true;
+  session_.set_best_added(true);
   added_item_ = added;
   update_buttons();
   if (!running_ && status_->text().startsWith("Stopped"))
     status_->setText(QStringLiteral("Stopped after %1 iterations; the best (iteration %2) is added to the document.")
-                         .arg(rows_.size() - 1)
-                         .arg(best_));
+                         .arg(session_.rows().size() - 1)
+                         .arg(best));
   emit message("Added " + doc_->find(added)->name);
   return added;
 }
 
-std::shared_ptr<const Mesh> RefinePanel::iteration_mesh(int k) const {
-  return k >= 0 && k < static_cast<int>(meshes_.size()) ? meshes_[static_cast<std::size_t>(k)] : nullptr;
-}
+std::shared_ptr<const Mesh> RefinePanel::iteration_mesh(int k) const { return session_.mesh(k); }
 
-std::shared_ptr<const MeshEvaluation> RefinePanel::evaluation(int k) {
-  if (k < 0 || k >= static_cast<int>(meshes_.size()) || !meshes_[static_cast<std::size_t>(k)]) return nullptr;
-  auto& e = evaluations_[static_cast<std::size_t>(k)];
-  if (!e) e = evaluate_mesh(*meshes_[static_cast<std::size_t>(k)]);
-  return e;
-}
+std::shared_ptr<const MeshEvaluation> RefinePanel::evaluation(int k) { return session_.evaluation(k); }
 
-Index RefinePanel::worst_cell(int k) {
-  const auto e = evaluation(k);
-  if (!e || e->cells.shape.empty()) return -1;
-  return static_cast<Index>(std::min_element(e->cells.shape.begin(), e->cells.shape.end()) - e->cells.shape.begin());
-}
+Index RefinePanel::worst_cell(int k) { return session_.worst_cell(k); }
 
 void RefinePanel::show_iteration(int k) {
-  if (!item_ || k < 0 || k >= static_cast<int>(rows_.size())) return;
+  if (!item_ || k < 0 || k >= static_cast<int>(session_.rows().size())) return;
   shown_ = k;
   history_->set_marked(k);
   if (k == 0) {
     scene_->clear_stand_in();
     status_->setText(QStringLiteral("Showing the input (iteration 0): worst %1 %2.")
-                         .arg(measure_label(), number(rows_.front().worst)));
+                         .arg(measure_label(), number(session_.rows().front().worst)));
     return;
   }
   auto mesh = iteration_mesh(k);
   if (!mesh) {
     status_->setText(
-        replaced_
+        session_.replaced()
             ? QStringLiteral(
                   "Iteration %1's mesh is not kept: auto found its second run better and ran it without streaming; "
                   "its best mesh and the input are kept (choose the improve or combined strategy to see every "
@@ -709,7 +622,7 @@ void RefinePanel::show_iteration(int k) {
     return;
   }
   scene_->set_stand_in(item_, mesh, evaluation(k), {worst_cell(k)});
-  const refine::Iteration& r = rows_[static_cast<std::size_t>(k)];
+  const refine::Iteration& r = session_.row(k);
   status_->setText(QStringLiteral("Showing iteration %1 in place of the input: worst %2 %3 (marked), %4 cells missing "
                                   "the target. Click iteration 0 for the input.")
                        .arg(k)
@@ -718,65 +631,66 @@ void RefinePanel::show_iteration(int k) {
 }
 
 QString RefinePanel::measure_label() const {
-  const refine::RefineParams p = rows_.size() > 1 ? running_params_ : params();
+  const refine::RefineParams p = session_.describing(params());
   return q(measure_name(p.target.classes.empty() ? p.target.measure : QualityMeasure::Shape));
 }
 
 void RefinePanel::update_history() {
   std::vector<double> worst, missing;
-  for (const auto& r : rows_) {
+  for (const auto& r : session_.rows()) {
     worst.push_back(r.worst);
     missing.push_back(static_cast<double>(r.below));
   }
-  const refine::RefineParams p = rows_.size() > 1 ? running_params_ : params();
+  const refine::RefineParams p = session_.describing(params());
   const bool classes = !p.target.classes.empty();
   const QualityMeasure m = classes ? QualityMeasure::Shape : p.target.measure;
   const NaturalRange range = measure_info(m).range;
   const double floor = 0.0;  // (every measure is at least 0; shape and radius ratio at most 1)
   const double ceiling = range == NaturalRange::Degrees ? 180.0 : range == NaturalRange::Unit ? 1.0 : HUGE_VAL;
   history_->set_history(measure_label(), worst, missing, classes ? std::nan("") : p.target.threshold, floor, ceiling);
-  history_->set_marked(shown_ < static_cast<int>(rows_.size()) ? shown_ : -1);
+  history_->set_marked(shown_ < static_cast<int>(session_.rows().size()) ? shown_ : -1);
 }
 
 void RefinePanel::update_summary() {
-  if (rows_.empty()) {
+  if (session_.empty()) {
     summary_->clear();
     return;
   }
-  const auto& a = rows_.front();
-  const auto& b = rows_[static_cast<std::size_t>(best_)];
+  const int best = session_.best();
+  const auto& a = session_.rows().front();
+  const auto& b = session_.row(best);
   QString html =
       "<table cellspacing=0 cellpadding=2><tr><td></td><td align=right><b>input</b></td><td align=right><b>best</b> "
       "(iteration " +
-      QString::number(best_) + ")</td></tr>";
+      QString::number(best) + ")</td></tr>";
   auto row = [&](const QString& label, const QString& x, const QString& y) {
     html += "<tr><td>" + label + "</td><td align=right>" + x + "</td><td align=right>" + y + "</td></tr>";
   };
   const bool known = !std::isnan(a.worst);
-  row("worst " + measure_label(), number(a.worst), best_ > 0 ? number(b.worst) : QString("-"));
+  row("worst " + measure_label(), number(a.worst), best > 0 ? number(b.worst) : QString("-"));
   if (!std::isnan(a.relative)) {
-    row("worst relative (1: all met)", number(a.relative), best_ > 0 ? number(b.relative) : QString("-"));
+    row("worst relative (1: all met)", number(a.relative), best > 0 ? number(b.relative) : QString("-"));
     // Each further bound's worst value: which of them holds the run back.
-    const refine::RefineParams p = rows_.size() > 1 ? running_params_ : params();
+    const refine::RefineParams p = session_.describing(params());
     for (std::size_t k = 0; k < p.target.also.size(); ++k) {
       const refine::Bound& bound = p.target.also[k];
       auto value = [&](const refine::Iteration& r) {
         return k < r.also_worst.size() ? number(r.also_worst[k]) : QString("-");
       };
       row(QStringLiteral("worst %1 (bound %2)").arg(q(measure_name(bound.measure))).arg(bound.threshold), value(a),
-          best_ > 0 ? value(b) : QString("-"));
+          best > 0 ? value(b) : QString("-"));
     }
   }
-  row("missing the target", known ? count(a.below) : QString("-"), best_ > 0 ? count(b.below) : QString("-"));
-  row("cells", count(a.cells), best_ > 0 ? count(b.cells) : QString("-"));
-  row("vertices", count(a.vertices), best_ > 0 ? count(b.vertices) : QString("-"));
+  row("missing the target", known ? count(a.below) : QString("-"), best > 0 ? count(b.below) : QString("-"));
+  row("cells", count(a.cells), best > 0 ? count(b.cells) : QString("-"));
+  row("vertices", count(a.vertices), best > 0 ? count(b.vertices) : QString("-"));
   html += "</table>";
   summary_->setText(html);
 }
 
 void RefinePanel::update_compare() {
   const auto before = evaluation(0);
-  const auto after = best_ > 0 ? evaluation(best_) : nullptr;
+  const auto after = session_.best() > 0 ? evaluation(session_.best()) : nullptr;
   if (!before) {
     compare_->set_data("Before / after", {}, {});
     return;
@@ -814,7 +728,7 @@ void RefinePanel::update_compare() {
       categories << QString::number(before->angles.lower + static_cast<double>(2 * i) * before->angles.bin_width(), 'f',
                                     0);
     compare_->set_data(QStringLiteral("%1 angles (degrees), input and best")
-                           .arg(meshes_.front()->cell_dimension == 3 ? "Dihedral" : "Triangle"),
+                           .arg(session_.cell_dimension() == 3 ? "Dihedral" : "Triangle"),
                        categories, series);
   } else {
     for (const auto& c : class_counts(before->cells.classification)) categories << q(class_name(c.cell_class));
@@ -833,10 +747,10 @@ void RefinePanel::update_buttons() {
   step_->setEnabled(ready);
   run_->setEnabled(ready);
   stop_->setEnabled(running_);
-  add_->setEnabled(ready && best_ > 0 && !added_best_ && iteration_mesh(best_));
+  add_->setEnabled(ready && session_.best() > 0 && !session_.best_added() && iteration_mesh(session_.best()));
   worst_before_->setEnabled(item_ != 0);
-  worst_after_->setEnabled(item_ != 0 && best_ > 0);
-  csv_->setEnabled(rows_.size() > 1);
+  worst_after_->setEnabled(item_ != 0 && session_.best() > 0);
+  csv_->setEnabled(session_.rows().size() > 1);
   for (QWidget* w :
        std::initializer_list<QWidget*>{target_kind_, measure_, threshold_, classes_, min_degree_, boundary_, strategy_,
                                        iterations_, time_limit_, growth_, insertion_, also_[0].row, also_[1].row})
@@ -844,10 +758,6 @@ void RefinePanel::update_buttons() {
   if (!running_) update_target_widgets();
 }
 
-QString RefinePanel::history_csv() const {
-  // (The CLI's --history writes the same text: refine::history_csv.)
-  const int cell_dimension = meshes_.empty() || !meshes_.front() ? 3 : meshes_.front()->cell_dimension;
-  return q(refine::history_csv(rows_, cell_dimension));
-}
+QString RefinePanel::history_csv() const { return q(session_.history_csv()); }
 
 }  // namespace amesh::app

@@ -17,6 +17,7 @@
 
 #include "app/document.h"
 #include "app/operations.h"
+#include "app/refine_session.h"
 #include "core/refine/refine.h"
 #include "core/refine/refine_report.h"
 
@@ -60,8 +61,9 @@ class RefinePanel : public QWidget {
   void show_iteration(int k);
   int shown_iteration() const { return shown_; }
   // The session: rows (iteration 0 = the input) and the index of the best.
-  const std::vector<refine::Iteration>& history() const { return rows_; }
-  int best_iteration() const { return best_; }
+  const std::vector<refine::Iteration>& history() const { return session_.rows(); }
+  int best_iteration() const { return session_.best(); }
+  const RefineSession& session() const { return session_; }
   std::shared_ptr<const Mesh> iteration_mesh(int k) const;
   // iteration,worst,below,cells,vertices,seconds,operations,note (with further bounds: relative
   // after worst)
@@ -113,22 +115,15 @@ class RefinePanel : public QWidget {
   JobRunner* jobs_;
   Scene* scene_;
   ItemId item_ = 0;
-  // The session: rows and meshes (meshes_[0] is the input; a mesh may be dropped to save memory).
-  std::vector<refine::Iteration> rows_;
-  std::vector<std::shared_ptr<const Mesh>> meshes_;
-  std::vector<std::shared_ptr<const MeshEvaluation>> evaluations_;
-  int base_ = 0;  // row index the running job's iteration 0 stands for
-  int best_ = 0;
+  // The session: rows, meshes, the best (the widget-free model the panel shows).
+  RefineSession session_;
   int shown_ = 0;
-  bool running_ = false, whole_run_ = false, added_best_ = false;
+  bool running_ = false, whole_run_ = false;
   bool adding_ = false;
   // Set while the panel itself fills its widgets (set_item, set_params): their change signals
   // then do not restart the session.
   bool restoring_ = false;
-  bool replaced_ = false;  // the history came from a run that did not stream (auto's winner)
   ItemId added_item_ = 0;  // the result this session added (selecting it keeps the session)
-  refine::RefineParams running_params_;
-  refine::RefineParams session_params_;  // the target the session's rows are judged by
 
   QFormLayout* form_;
   QWidget* charts_;

@@ -26,7 +26,7 @@
 #include "core/collision/collision.h"
 #include "core/io/vtk_grid.h"
 #include "core/parallel.h"
-#include "core/sample.h"
+#include "core/sample_meshes.h"
 
 namespace {
 

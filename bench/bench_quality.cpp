@@ -15,7 +15,7 @@
 #include "core/evaluation.h"
 #include "core/io/vtk_grid.h"
 #include "core/quality.h"
-#include "core/sample.h"
+#include "core/sample_meshes.h"
 
 namespace {
 

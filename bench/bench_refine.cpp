@@ -24,7 +24,7 @@
 #include "core/io/image_io.h"
 #include "core/io/mesh_io.h"
 #include "core/refine/refine.h"
-#include "core/sample.h"
+#include "core/sample_meshes.h"
 
 namespace {
 

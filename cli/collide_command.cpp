@@ -3,6 +3,8 @@
 #include <cstdio>
 #include <filesystem>
 #include <iomanip>
+#include <memory>
+#include <optional>
 #include <sstream>
 
 #include "cli/collide_command.h"
@@ -100,39 +102,47 @@ std::string frame_name(const std::string& pattern, int k) {
   return out;
 }
 
-}  // namespace
-
-int run_collide(const std::vector<std::string>& argv, std::ostream& out) {
-  const Args args(argv, {"--contact", "--merge", "--csv", "--json"},
-                  {"-o", "--mode", "--move", "--rotate", "--pivot", "--keyframes", "--steps", "--step", "--frames",
-                   "--size", "--format", "--to"});
-  args.require_positional(2, "A B");
-  const std::string path_a = args.positional()[0], path_b = args.positional()[1];
+// What the command line asks for (everything but the pivot's default, which needs B).
+struct Request {
+  std::string path_a, path_b;
   collision::Options options;
+  collision::Path path;
+  int chosen = 0;  // the step whose collision-free mesh -o writes
+  std::optional<std::string> output, frames;
+  int size = 800;
+  bool merge = false, csv = false, json = false;
+};
+
+Request parse_request(const Args& args) {
+  Request q;
+  args.require_positional(2, "A B");
+  q.path_a = args.positional()[0];
+  q.path_b = args.positional()[1];
   if (auto m = args.value("--mode")) {
     try {
-      options.mode = collision::parse_mode(*m);
+      q.options.mode = collision::parse_mode(*m);
     } catch (const InvalidArgumentError& e) {
       throw UsageError(e);
     }
   }
-  options.contact = args.flag("--contact");
-  if (args.flag("--csv") && args.flag("--json")) throw UsageError("--csv and --json exclude each other");
-  const auto output = args.value("-o");
-  if (args.flag("--merge") && !output) throw UsageError("--merge needs -o OUT");
-
-  collision::Path path;
+  q.options.contact = args.flag("--contact");
+  q.csv = args.flag("--csv");
+  q.json = args.flag("--json");
+  q.merge = args.flag("--merge");
+  if (q.csv && q.json) throw UsageError("--csv and --json exclude each other");
+  q.output = args.value("-o");
+  if (q.merge && !q.output) throw UsageError("--merge needs -o OUT");
   bool moving = false;
   if (auto v = args.value("--move")) {
-    path.move = vec3(parse_numbers("--move", *v, 2, 3));
+    q.path.move = vec3(parse_numbers("--move", *v, 2, 3));
     moving = true;
   }
   if (auto v = args.value("--rotate")) {
     const auto r = parse_numbers("--rotate", *v, 1, 4);
     if (r.size() == 2 || r.size() == 3) throw UsageError("--rotate takes DEG or DEG,AX,AY,AZ");
-    path.degrees = r[0];
+    q.path.degrees = r[0];
     if (r.size() == 4) {
-      path.axis = {r[1], r[2], r[3]};
+      q.path.axis = {r[1], r[2], r[3]};
       if (r[1] == 0 && r[2] == 0 && r[3] == 0) throw UsageError("--rotate: the axis 0,0,0 has no direction");
     }
     moving = true;
@@ -144,38 +154,36 @@ int run_collide(const std::vector<std::string>& argv, std::ostream& out) {
     while (std::getline(in, item, ';')) {
       if (item.empty()) continue;
       const auto k = parse_numbers("--keyframes", item, 3, 4);
-      path.keyframes.push_back({{k[0], k[1], k[2]}, k.size() > 3 ? k[3] : 0.0});
+      q.path.keyframes.push_back({{k[0], k[1], k[2]}, k.size() > 3 ? k[3] : 0.0});
     }
-    if (path.keyframes.empty()) throw UsageError("--keyframes: no keyframe given");
+    if (q.path.keyframes.empty()) throw UsageError("--keyframes: no keyframe given");
     moving = true;
   }
-  path.steps = args.integer("--steps", moving ? 1 : 0, 0, 100000);
-  if (path.steps > 0 && !moving) throw UsageError("--steps without a path: give --move, --rotate or --keyframes");
-  const int chosen = args.integer("--step", path.steps, 0, path.steps);
-  const auto frames = args.value("--frames");
-  if (frames) frame_name(*frames, 0);  // checks the pattern before any work
-  const int size = args.integer("--size", 800, 16, 8192);
+  q.path.steps = args.integer("--steps", moving ? 1 : 0, 0, 100000);
+  if (q.path.steps > 0 && !moving) throw UsageError("--steps without a path: give --move, --rotate or --keyframes");
+  q.chosen = args.integer("--step", q.path.steps, 0, q.path.steps);
+  q.frames = args.value("--frames");
+  if (q.frames) frame_name(*q.frames, 0);  // checks the pattern before any work
+  q.size = args.integer("--size", 800, 16, 8192);
+  return q;
+}
 
-  const Mesh a = io::read_mesh(path_a, format_option(args, "--format"), progress_line());
-  const Mesh b = io::read_mesh(path_b, format_option(args, "--format"), progress_line());
+// The pivot (given, or the centre of B's box), and the 2D rule for the path.
+void place_pivot(const Args& args, Request& q, const Mesh& a, const Mesh& b) {
   const auto box_b = collision::mesh_box(b);
   if (auto v = args.value("--pivot")) {
-    path.pivot = vec3(parse_numbers("--pivot", *v, 2, 3));
+    q.path.pivot = vec3(parse_numbers("--pivot", *v, 2, 3));
   } else {
-    for (std::size_t k = 0; k < 3; ++k) path.pivot[k] = 0.5 * (box_b[k] + box_b[3 + k]);
+    for (std::size_t k = 0; k < 3; ++k) q.path.pivot[k] = 0.5 * (box_b[k] + box_b[3 + k]);
   }
   if (std::max(a.dimension, b.dimension) == 2 &&
-      (path.move[2] != 0 || (path.degrees != 0 && (path.axis[0] != 0 || path.axis[1] != 0))))
+      (q.path.move[2] != 0 || (q.path.degrees != 0 && (q.path.axis[0] != 0 || q.path.axis[1] != 0))))
     throw UsageError("both meshes are 2D: move in x and y only and rotate about the z axis");
+}
 
-  std::unique_ptr<collision::Collider> collider;
-  try {
-    collider = std::make_unique<collision::Collider>(a, b, options, progress_line());
-  } catch (const InvalidMeshError& e) {
-    throw InvalidMeshError(path_a + " / " + path_b + ": " + e.what());
-  }
-
-  // The frame covers A and B at every step, so that the pictures do not jump.
+// The frame covering A and B at every step, so that the pictures do not jump.
+std::array<double, 6> path_frame(const collision::Path& path, const Mesh& a, const Mesh& b) {
+  const auto box_b = collision::mesh_box(b);
   std::array<double, 6> frame = collision::mesh_box(a);
   for (int k = 0; k <= path.steps; ++k) {
     const auto t = path.at_step(k).apply_to_box({box_b[0], box_b[3], box_b[1], box_b[4], box_b[2], box_b[5]});
@@ -184,124 +192,170 @@ int run_collide(const std::vector<std::string>& argv, std::ostream& out) {
       frame[3 + i] = std::max(frame[3 + i], t[2 * i + 1]);
     }
   }
-  if (frames) {
-    const std::filesystem::path dir = std::filesystem::path(frame_name(*frames, 0)).parent_path();
+  return frame;
+}
+
+void write_frame(const Request& q, int k, const Mesh& a, const Mesh& b, const collision::StepResult& r,
+                 const std::array<double, 6>& frame) {
+  image::SceneLayer la, lb;
+  la.mesh = &a;
+  la.marked = &r.tagged;
+  lb.mesh = &b;
+  lb.placement = q.path.at_step(k);
+  lb.colour = {60, 110, 210, 255};
+  lb.opacity = 0.35;
+  image::SceneOptions so;
+  so.size = q.size;
+  so.frame = frame;
+  io::write_image(frame_name(*q.frames, k), image::render_scene({la, lb}, so));
+}
+
+// Every step's counts (their per-cell arrays dropped) and the chosen step's whole result.
+struct Steps {
+  std::vector<collision::StepResult> results;
+  collision::StepResult kept;
+};
+
+Steps run_steps(const Request& q, const Mesh& a, const Mesh& b, collision::Collider& collider) {
+  const std::array<double, 6> frame = path_frame(q.path, a, b);
+  if (q.frames) {
+    const std::filesystem::path dir = std::filesystem::path(frame_name(*q.frames, 0)).parent_path();
     std::error_code ec;
     if (!dir.empty()) std::filesystem::create_directories(dir, ec);
     if (ec) throw FileError(dir.string() + ": cannot create the frames directory: " + ec.message());
   }
-
-  std::vector<collision::StepResult> results;
-  collision::StepResult kept;
+  Steps s;
   Progress* progress = progress_line();
-  for (int k = 0; k <= path.steps; ++k) {
-    Progress part = progress_part(progress, static_cast<double>(k) / (path.steps + 1),
-                                  static_cast<double>(k + 1) / (path.steps + 1));
-    if (progress) part.stage("step " + std::to_string(k) + " of " + std::to_string(path.steps));
-    collision::StepResult r = collider->run(path.at_step(k), Transform::identity(), progress ? &part : nullptr);
-    if (frames) {
-      image::SceneLayer la, lb;
-      la.mesh = &a;
-      la.marked = &r.tagged;
-      lb.mesh = &b;
-      lb.placement = path.at_step(k);
-      lb.colour = {60, 110, 210, 255};
-      lb.opacity = 0.35;
-      image::SceneOptions so;
-      so.size = size;
-      so.frame = frame;
-      io::write_image(frame_name(*frames, k), image::render_scene({la, lb}, so));
-    }
-    if (k == chosen) kept = r;
+  const int steps = q.path.steps;
+  for (int k = 0; k <= steps; ++k) {
+    Progress part =
+        progress_part(progress, static_cast<double>(k) / (steps + 1), static_cast<double>(k + 1) / (steps + 1));
+    if (progress) part.stage("step " + std::to_string(k) + " of " + std::to_string(steps));
+    collision::StepResult r = collider.run(q.path.at_step(k), Transform::identity(), progress ? &part : nullptr);
+    if (q.frames) write_frame(q, k, a, b, r, frame);
+    if (k == q.chosen) s.kept = r;
     r.tagged.clear();
     r.tagged.shrink_to_fit();
     r.involved.clear();
     r.involved.shrink_to_fit();
     r.holder.clear();
     r.holder.shrink_to_fit();
-    results.push_back(std::move(r));
+    s.results.push_back(std::move(r));
   }
   end_progress_line();
+  return s;
+}
 
-  std::size_t written_cells = 0;
-  if (output) {
-    Mesh free = collision::collision_free(a, kept);
-    if (args.flag("--merge")) free = collision::merge_with(free, b, path.at_step(chosen));
-    io::write_mesh(free, *output, format_option(args, "--to"));
-    written_cells = free.cell_count();
-  }
+double t_of(const Request& q, int k) { return q.path.steps > 0 ? static_cast<double>(k) / q.path.steps : 0.0; }
 
-  const bool overlap = options.mode == collision::Mode::Overlap;
-  auto t_of = [&](int k) { return path.steps > 0 ? static_cast<double>(k) / path.steps : 0.0; };
-  if (args.flag("--json")) {
-    Json j;
-    j.begin_object().key("a").value(path_a).key("b").value(path_b);
-    j.key("mode").value(std::string(collision::mode_name(options.mode))).key("contact").value(options.contact);
-    j.key("a_cells")
-        .value(static_cast<unsigned long long>(a.cell_count()))
-        .key("b_cells")
-        .value(static_cast<unsigned long long>(b.cell_count()));
-    j.key("tree_seconds").value(collider->build_seconds());
-    j.key("steps").begin_array();
-    for (std::size_t k = 0; k < results.size(); ++k) {
-      const auto& r = results[k];
-      j.begin_object().key("step").value(static_cast<int>(k)).key("t").value(t_of(static_cast<int>(k)));
-      j.key("tagged")
-          .value(static_cast<unsigned long long>(r.tagged_count))
-          .key("involved")
-          .value(static_cast<unsigned long long>(r.involved_count));
-      j.key("vertices_inside").value(static_cast<unsigned long long>(r.vertices_inside));
-      j.key("vertex_rule").value(static_cast<unsigned long long>(r.vertex_rule_count)).key("seconds").value(r.seconds);
-      j.end_object();
-    }
-    j.end_array();
-    if (output)
-      j.key("output")
-          .value(*output)
-          .key("output_step")
-          .value(chosen)
-          .key("output_cells")
-          .value(static_cast<unsigned long long>(written_cells));
+void print_json(std::ostream& out, const Request& q, const Mesh& a, const Mesh& b, const collision::Collider& collider,
+                const Steps& s, std::size_t written_cells) {
+  Json j;
+  j.begin_object().key("a").value(q.path_a).key("b").value(q.path_b);
+  j.key("mode").value(std::string(collision::mode_name(q.options.mode))).key("contact").value(q.options.contact);
+  j.key("a_cells")
+      .value(static_cast<unsigned long long>(a.cell_count()))
+      .key("b_cells")
+      .value(static_cast<unsigned long long>(b.cell_count()));
+  j.key("tree_seconds").value(collider.build_seconds());
+  j.key("steps").begin_array();
+  for (std::size_t k = 0; k < s.results.size(); ++k) {
+    const auto& r = s.results[k];
+    j.begin_object().key("step").value(static_cast<int>(k)).key("t").value(t_of(q, static_cast<int>(k)));
+    j.key("tagged")
+        .value(static_cast<unsigned long long>(r.tagged_count))
+        .key("involved")
+        .value(static_cast<unsigned long long>(r.involved_count));
+    j.key("vertices_inside").value(static_cast<unsigned long long>(r.vertices_inside));
+    j.key("vertex_rule").value(static_cast<unsigned long long>(r.vertex_rule_count)).key("seconds").value(r.seconds);
     j.end_object();
-    out << j.str() << '\n';
-    return 0;
   }
-  if (args.flag("--csv")) {
-    out << "step,t,tagged,involved,vertices_inside,vertex_rule,seconds\n";
-    for (std::size_t k = 0; k < results.size(); ++k) {
-      const auto& r = results[k];
-      out << k << ',' << t_of(static_cast<int>(k)) << ',' << r.tagged_count << ',' << r.involved_count << ','
-          << r.vertices_inside << ',' << r.vertex_rule_count << ',' << r.seconds << '\n';
-    }
-    return 0;
+  j.end_array();
+  if (q.output)
+    j.key("output")
+        .value(*q.output)
+        .key("output_step")
+        .value(q.chosen)
+        .key("output_cells")
+        .value(static_cast<unsigned long long>(written_cells));
+  j.end_object();
+  out << j.str() << '\n';
+}
+
+void print_csv(std::ostream& out, const Request& q, const Steps& s) {
+  out << "step,t,tagged,involved,vertices_inside,vertex_rule,seconds\n";
+  for (std::size_t k = 0; k < s.results.size(); ++k) {
+    const auto& r = s.results[k];
+    out << k << ',' << t_of(q, static_cast<int>(k)) << ',' << r.tagged_count << ',' << r.involved_count << ','
+        << r.vertices_inside << ',' << r.vertex_rule_count << ',' << r.seconds << '\n';
   }
-  out << path_a << " (" << a.cell_count() << " " << cell_kind_plural(a.cell_dimension) << ") against " << path_b << " ("
-      << b.cell_count() << " " << cell_kind_plural(b.cell_dimension) << "), mode " << collision::mode_name(options.mode)
-      << (options.contact ? ", contact counts" : ", contact is not collision") << '\n';
-  out << "  tree over B: " << collider->tree().node_count() << " nodes, built in " << std::fixed << std::setprecision(3)
-      << collider->build_seconds() << " s\n"
+}
+
+void print_text(std::ostream& out, const Request& q, const Mesh& a, const Mesh& b, const collision::Collider& collider,
+                const Steps& s, std::size_t written_cells) {
+  const bool overlap = q.options.mode == collision::Mode::Overlap;
+  out << q.path_a << " (" << a.cell_count() << " " << cell_kind_plural(a.cell_dimension) << ") against " << q.path_b
+      << " (" << b.cell_count() << " " << cell_kind_plural(b.cell_dimension) << "), mode "
+      << collision::mode_name(q.options.mode) << (q.options.contact ? ", contact counts" : ", contact is not collision")
+      << '\n';
+  out << "  tree over B: " << collider.tree().node_count() << " nodes, built in " << std::fixed << std::setprecision(3)
+      << collider.build_seconds() << " s\n"
       << std::defaultfloat;
   out << "  step      t   tagged in A   cells of B   A vertices in B" << (overlap ? "   by vertex rule" : "")
       << "      ms\n";
-  for (std::size_t k = 0; k < results.size(); ++k) {
-    const auto& r = results[k];
+  for (std::size_t k = 0; k < s.results.size(); ++k) {
+    const auto& r = s.results[k];
     out << "  " << std::setw(4) << k << "  " << std::setw(5) << std::fixed << std::setprecision(3)
-        << t_of(static_cast<int>(k)) << std::defaultfloat << "  " << std::setw(12) << r.tagged_count << "  "
+        << t_of(q, static_cast<int>(k)) << std::defaultfloat << "  " << std::setw(12) << r.tagged_count << "  "
         << std::setw(11) << r.involved_count << "  " << std::setw(16) << r.vertices_inside;
     if (overlap) out << "  " << std::setw(15) << r.vertex_rule_count;
     out << "  " << std::setw(6) << std::fixed << std::setprecision(1) << r.seconds * 1000 << std::defaultfloat << '\n';
   }
   if (overlap) {
-    const auto& r = kept;
-    out << "  step " << chosen << ": the thesis' vertex test finds " << r.vertex_rule_count << " of the "
+    const auto& r = s.kept;
+    out << "  step " << q.chosen << ": the thesis' vertex test finds " << r.vertex_rule_count << " of the "
         << r.tagged_count << " colliding cells; " << (r.tagged_count - r.vertex_rule_count)
         << " are found only by the overlap test\n";
   }
-  if (output) {
-    out << "  -> " << *output << ": step " << chosen << ", " << written_cells << " cells (" << kept.tagged_count
-        << " removed" << (args.flag("--merge") ? ", B merged" : "") << ")\n";
+  if (q.output) {
+    out << "  -> " << *q.output << ": step " << q.chosen << ", " << written_cells << " cells (" << s.kept.tagged_count
+        << " removed" << (q.merge ? ", B merged" : "") << ")\n";
   }
-  if (frames) out << "  frames: " << frame_name(*frames, 0) << " .. " << frame_name(*frames, path.steps) << '\n';
+  if (q.frames)
+    out << "  frames: " << frame_name(*q.frames, 0) << " .. " << frame_name(*q.frames, q.path.steps) << '\n';
+}
+
+}  // namespace
+
+int run_collide(const std::vector<std::string>& argv, std::ostream& out) {
+  const Args args(argv, {"--contact", "--merge", "--csv", "--json"},
+                  {"-o", "--mode", "--move", "--rotate", "--pivot", "--keyframes", "--steps", "--step", "--frames",
+                   "--size", "--format", "--to"});
+  Request q = parse_request(args);
+  const Mesh a = io::read_mesh(q.path_a, format_option(args, "--format"), progress_line());
+  const Mesh b = io::read_mesh(q.path_b, format_option(args, "--format"), progress_line());
+  place_pivot(args, q, a, b);
+  std::unique_ptr<collision::Collider> collider;
+  try {
+    collider = std::make_unique<collision::Collider>(a, b, q.options, progress_line());
+  } catch (const InvalidMeshError& e) {
+    throw InvalidMeshError(q.path_a + " / " + q.path_b + ": " + e.what());
+  }
+  const Steps s = run_steps(q, a, b, *collider);
+  std::size_t written_cells = 0;
+  if (q.output) {
+    Mesh free = collision::collision_free(a, s.kept);
+    if (q.merge) free = collision::merge_with(free, b, q.path.at_step(q.chosen));
+    io::write_mesh(free, *q.output, format_option(args, "--to"));
+    written_cells = free.cell_count();
+  }
+  if (q.json) {
+    print_json(out, q, a, b, *collider, s, written_cells);
+  } else if (q.csv) {
+    print_csv(out, q, s);
+  } else {
+    print_text(out, q, a, b, *collider, s, written_cells);
+  }
   return 0;
 }
 

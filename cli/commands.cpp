@@ -26,7 +26,7 @@
 #include "core/io/mesh_io.h"
 #include "core/io/poly_io.h"
 #include "core/quality.h"
-#include "core/sample.h"
+#include "core/sample_meshes.h"
 #include "core/topology.h"
 
 namespace amesh::cli {

@@ -116,16 +116,8 @@ void write_history(const std::string& path, const refine::RefineResult& r, int c
   });
 }
 
-}  // namespace
-
-int run_refine(const std::vector<std::string>& argv, std::ostream& out) {
-  const Args args(argv, {"--json", "--no-insertion"},
-                  {"-o", "--measure", "--below", "--also", "--class", "--min-degree", "--boundary", "--strategy",
-                   "--engine", "--max-iterations", "--time-limit", "--max-growth", "--history", "--format", "--to"});
-  args.require_positional(1, "IN");
-  const std::string& path = args.positional()[0];
-  const auto output = args.value("-o");
-  if (!output) throw UsageError("missing -o OUT");
+// The command line's target, boundary policy, strategy and limits.
+refine::RefineParams parse_params(const Args& args) {
   refine::RefineParams params;
   try {
     if (auto m = args.value("--measure")) params.target.measure = parse_measure(*m);
@@ -159,44 +151,27 @@ int run_refine(const std::vector<std::string>& argv, std::ostream& out) {
     params.engine = *e;
   }
 
-  const Mesh input = io::read_mesh(path, format_option(args, "--format"), progress_line());
-  refine::RefineResult result;
-  try {
-    result = refine::refine(input, params, progress_line(), path);
-  } catch (const InvalidArgumentError& e) {
-    throw UsageError(e);
-  }
-  end_progress_line();
-  io::write_mesh(result.mesh, *output, format_option(args, "--to"));
-  if (auto h = args.value("--history")) write_history(*h, result, input.cell_dimension);
+  return params;
+}
 
-  const refine::MeshFigures before = refine::mesh_figures(input, params.target);
-  const refine::MeshFigures after = refine::mesh_figures(result.mesh, params.target);
-  const QualityMeasure measure = refine::target_measure(params.target);
-  const bool tets = input.cell_dimension == 3;
-  if (args.flag("--json")) {
-    Json j;
-    j.begin_object().key("input").value(path).key("output").value(*output);
-    j.members(refine::report_node(params, result, before, after)).end_object();
-    out << j.str() << '\n';
-    return 0;
-  }
+// The cells missing the target, in words ("shape below 0.3, or max-angle above 140").
+std::string target_text(const refine::Target& t) {
   std::ostringstream target;
-  if (params.target.classes.empty()) {
-    target << measure_name(measure) << (lower_is_worse(measure) ? " below " : " above ")
-           << refine::target_threshold(params.target);
-    for (const auto& b : params.target.also)
+  const QualityMeasure measure = refine::target_measure(t);
+  if (t.classes.empty()) {
+    target << measure_name(measure) << (lower_is_worse(measure) ? " below " : " above ") << refine::target_threshold(t);
+    for (const auto& b : t.also)
       target << ", or " << measure_name(b.measure) << (lower_is_worse(b.measure) ? " below " : " above ")
              << b.threshold;
   } else {
-    for (std::size_t k = 0; k < params.target.classes.size(); ++k)
-      target << (k ? "," : "") << class_name(params.target.classes[k]);
-    target << " of " << params.target.min_degree << " % and above";
+    for (std::size_t k = 0; k < t.classes.size(); ++k) target << (k ? "," : "") << class_name(t.classes[k]);
+    target << " of " << t.min_degree << " % and above";
   }
-  out << mesh_headline(path, input) << '\n';
-  out << "refine: strategy " << refine::strategy_name(params.strategy) << ", boundary "
-      << refine::boundary_policy_name(params.boundary) << ", cells missing the target: " << target.str() << '\n';
-  for (const auto& w : result.warnings) out << "  warning: " << w << '\n';
+  return target.str();
+}
+
+void print_before_after(std::ostream& out, const refine::RefineResult& result, const refine::MeshFigures& before,
+                        const refine::MeshFigures& after, QualityMeasure measure, bool tets) {
   out << "\n                        before        after\n";
   auto row = [&](const std::string& label, const std::string& a, const std::string& b) {
     out << "  " << std::left << std::setw(20) << label << std::right << std::setw(10) << a << "  " << std::setw(11) << b
@@ -219,6 +194,19 @@ int run_refine(const std::vector<std::string>& argv, std::ostream& out) {
   const auto cb = class_counts(before.classes), ca = class_counts(after.classes);
   for (std::size_t k = 0; k < cb.size(); ++k)
     row(std::string(class_name(cb[k].cell_class)), std::to_string(cb[k].count), std::to_string(ca[k].count));
+}
+
+void print_text(std::ostream& out, const std::string& path, const std::string& output, const Mesh& input,
+                const refine::RefineParams& params, const refine::RefineResult& result,
+                const refine::MeshFigures& before, const refine::MeshFigures& after) {
+  const QualityMeasure measure = refine::target_measure(params.target);
+  const bool tets = input.cell_dimension == 3;
+  out << mesh_headline(path, input) << '\n';
+  out << "refine: strategy " << refine::strategy_name(params.strategy) << ", boundary "
+      << refine::boundary_policy_name(params.boundary) << ", cells missing the target: " << target_text(params.target)
+      << '\n';
+  for (const auto& w : result.warnings) out << "  warning: " << w << '\n';
+  print_before_after(out, result, before, after, measure, tets);
   out << "\n  iterations: " << result.history.size() - 1 << " (best: " << result.best_iteration << "), "
       << fixed(result.seconds, 2) << " s; " << result.reason << '\n';
   if (!std::isnan(result.boundary_bound)) {
@@ -232,7 +220,40 @@ int run_refine(const std::vector<std::string>& argv, std::ostream& out) {
     for (Index v : result.angle_bound_at) out << ' ' << v;
     out << ")\n";
   }
-  out << "  -> " << *output << (result.changed ? "" : " (the input, unchanged)") << '\n';
+  out << "  -> " << output << (result.changed ? "" : " (the input, unchanged)") << '\n';
+}
+
+}  // namespace
+
+int run_refine(const std::vector<std::string>& argv, std::ostream& out) {
+  const Args args(argv, {"--json", "--no-insertion"},
+                  {"-o", "--measure", "--below", "--also", "--class", "--min-degree", "--boundary", "--strategy",
+                   "--engine", "--max-iterations", "--time-limit", "--max-growth", "--history", "--format", "--to"});
+  args.require_positional(1, "IN");
+  const std::string& path = args.positional()[0];
+  const auto output = args.value("-o");
+  if (!output) throw UsageError("missing -o OUT");
+  const refine::RefineParams params = parse_params(args);
+  const Mesh input = io::read_mesh(path, format_option(args, "--format"), progress_line());
+  refine::RefineResult result;
+  try {
+    result = refine::refine(input, params, progress_line(), path);
+  } catch (const InvalidArgumentError& e) {
+    throw UsageError(e);
+  }
+  end_progress_line();
+  io::write_mesh(result.mesh, *output, format_option(args, "--to"));
+  if (auto h = args.value("--history")) write_history(*h, result, input.cell_dimension);
+  const refine::MeshFigures before = refine::mesh_figures(input, params.target);
+  const refine::MeshFigures after = refine::mesh_figures(result.mesh, params.target);
+  if (args.flag("--json")) {
+    Json j;
+    j.begin_object().key("input").value(path).key("output").value(*output);
+    j.members(refine::report_node(params, result, before, after)).end_object();
+    out << j.str() << '\n';
+  } else {
+    print_text(out, path, *output, input, params, result, before, after);
+  }
   return 0;
 }
 

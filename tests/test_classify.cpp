@@ -2,7 +2,7 @@
 #include <cmath>
 
 #include "core/classify.h"
-#include "core/sample.h"
+#include "core/sample_meshes.h"
 #include "core/errors.h"
 #include "test_support.h"
 

@@ -21,7 +21,7 @@
 #include "core/io/mesh_io.h"
 #include "core/quality.h"
 #include "core/refine/refine.h"
-#include "core/sample.h"
+#include "core/sample_meshes.h"
 #include <QFileInfo>
 
 #include "core/geometry.h"

@@ -12,7 +12,7 @@
 #include "core/errors.h"
 #include "core/geometry.h"
 #include "core/io/mesh_io.h"
-#include "core/sample.h"
+#include "core/sample_meshes.h"
 #include "core/topology.h"
 #include "test_support.h"
 

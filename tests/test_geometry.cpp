@@ -7,7 +7,7 @@
 #include "core/geometry.h"
 #include "core/hull.h"
 #include "core/parallel.h"
-#include "core/sample.h"
+#include "core/sample_meshes.h"
 #include "core/errors.h"
 #include "test_support.h"
 

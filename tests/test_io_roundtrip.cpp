@@ -23,7 +23,7 @@
 #include "core/io/vtk_grid.h"
 #include "core/io/poly_io.h"
 #include "core/quality.h"
-#include "core/sample.h"
+#include "core/sample_meshes.h"
 #include "test_support.h"
 
 using namespace amesh;

@@ -12,7 +12,7 @@
 #include "core/io/mesh_io.h"
 #include "core/io/vtk_grid.h"
 #include "core/quality.h"
-#include "core/sample.h"
+#include "core/sample_meshes.h"
 #include "core/errors.h"
 #include "test_support.h"
 

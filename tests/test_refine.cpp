@@ -19,7 +19,7 @@
 #include "core/io/poly_io.h"
 #include "core/quality.h"
 #include "core/refine/refine.h"
-#include "core/sample.h"
+#include "core/sample_meshes.h"
 #include "test_support.h"
 
 using namespace amesh;

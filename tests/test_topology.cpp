@@ -8,7 +8,7 @@
 #include "core/geometry.h"
 #include "core/hull.h"
 #include "core/io/mesh_io.h"
-#include "core/sample.h"
+#include "core/sample_meshes.h"
 #include "core/topology.h"
 #include "core/errors.h"
 #include "test_support.h"

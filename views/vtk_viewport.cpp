@@ -216,4 +216,22 @@ void VtkViewport::leaveEvent(QEvent* event) {
   QOpenGLWidget::leaveEvent(event);
 }
 
+bool display_to_world(vtkRenderer* renderer, double x, double y, double z, std::array<double, 3>& out) {
+  renderer->SetDisplayPoint(x, y, z);
+  renderer->DisplayToWorld();
+  double world[4];
+  renderer->GetWorldPoint(world);
+  if (world[3] == 0) return false;
+  for (int k = 0; k < 3; ++k) out[static_cast<std::size_t>(k)] = world[k] / world[3];
+  return true;
+}
+
+double display_depth(vtkRenderer* renderer, const std::array<double, 3>& world) {
+  renderer->SetWorldPoint(world[0], world[1], world[2], 1.0);
+  renderer->WorldToDisplay();
+  double display[3];
+  renderer->GetDisplayPoint(display);
+  return display[2];
+}
+
 }  // namespace amesh::views

@@ -6,6 +6,8 @@
 #include <QOpenGLWidget>
 #include <QPoint>
 
+#include <array>
+
 #include <vtkNew.h>
 #include <vtkSmartPointer.h>
 
@@ -15,6 +17,12 @@ class vtkRenderer;
 class vtkInteractorStyle;
 
 namespace amesh::views {
+
+// The world point under display position (x, y) at display depth z in [0, 1] (false at
+// infinity): the one conversion the studio's pointer readout, picking and dragging use.
+bool display_to_world(vtkRenderer* renderer, double x, double y, double z, std::array<double, 3>& out);
+// The display depth of a world point (for a drag that keeps a point at its depth).
+double display_depth(vtkRenderer* renderer, const std::array<double, 3>& world);
 
 class VtkViewport : public QOpenGLWidget {
   Q_OBJECT

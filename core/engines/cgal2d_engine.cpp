@@ -25,7 +25,7 @@
 #include <utility>
 
 #include "core/engines/engine_factories.h"
-#include "core/engines/isolated.h"
+#include "core/engines/worker_process.h"
 #include "core/engines/remesh.h"
 #include "core/topology.h"
 
@@ -277,7 +277,7 @@ class Cgal2dEngine : public Mesher {
           "cgal2d: Lloyd optimisation needs a constrained mesh, not a plain Delaunay triangulation");
     const bool refine = request.min_angle > 0 || request.max_size > 0 || lloyd > 0;
     // One Lloyd iteration cannot be interrupted and takes seconds on a large mesh: with Lloyd the
-    // whole call runs in a worker process that Cancel kills (core/engines/isolated.h).
+    // whole call runs in a worker process that Cancel kills (core/engines/worker_process.h).
     if (lloyd > 0 && !in_worker()) return mesh_in_worker(name(), request, cancel);
     if (lloyd > 0) {
       // (In the worker.) The options and the warnings travel with the mesh.

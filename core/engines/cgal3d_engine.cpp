@@ -22,7 +22,7 @@
 
 #include "core/engines/engine_factories.h"
 #include "core/engines/self_intersections.h"
-#include "core/engines/isolated.h"
+#include "core/engines/worker_process.h"
 
 namespace amesh::engines {
 namespace {

@@ -1,7 +1,7 @@
 // Engine tetgen: TetGen 1.5 (the library, tetrahedralize with switches). TetGen reports errors by
 // throwing an int when built as a library; they become EngineErrors with TetGen's meaning.
 // TetGen cannot be interrupted in-process and crashes on some invalid input, so it runs in a
-// child process (core/engines/isolated.h) that the cancel flag can kill.
+// child process (core/engines/worker_process.h) that the cancel flag can kill.
 #define TETLIBRARY
 #include <tetgen.h>
 
@@ -13,7 +13,7 @@
 #include <vector>
 
 #include "core/engines/engine_factories.h"
-#include "core/engines/isolated.h"
+#include "core/engines/worker_process.h"
 #include "core/hull.h"
 #include "core/engines/self_intersections.h"
 #include "core/quality.h"

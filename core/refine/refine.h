@@ -180,6 +180,11 @@ bool better_iteration(const Iteration& a, const Iteration& b, const Target& targ
 RefineResult refine(const Mesh& input, const RefineParams& params, Progress* progress = nullptr,
                     const std::string& name = "mesh");
 
+// The strategy whose iterations refine() streams (on_iteration, the published meshes): the
+// strategy asked for, or for auto the first of its runs (triangles outside keep: combined;
+// otherwise improve). When RefineResult::strategy_used differs, the other run won.
+Strategy streamed_strategy(const RefineParams& params, const Mesh& input);
+
 std::string_view boundary_policy_name(BoundaryPolicy policy);
 BoundaryPolicy parse_boundary_policy(std::string_view name);
 std::string_view strategy_name(Strategy strategy);

@@ -1,4 +1,4 @@
-#include "core/engines/isolated.h"
+#include "core/engines/worker_process.h"
 
 #include <fcntl.h>
 #include <poll.h>

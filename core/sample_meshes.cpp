@@ -1,4 +1,4 @@
-#include "core/sample.h"
+#include "core/sample_meshes.h"
 
 #include <array>
 #include <cmath>

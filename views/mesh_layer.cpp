@@ -1,31 +1,21 @@
-#include "views/layers.h"
+#include "views/mesh_layer.h"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <set>
 
 #include <vtkActor.h>
-#include <vtkActor2D.h>
-#include <vtkCoordinate.h>
-#include <vtkPolyDataMapper2D.h>
-#include <vtkProperty2D.h>
 #include <vtkCellArray.h>
 #include <vtkCellData.h>
 #include <vtkCellPicker.h>
 #include <vtkDataSetSurfaceFilter.h>
 #include <vtkDoubleArray.h>
-#include <vtkFloatArray.h>
 #include <vtkExtractGeometry.h>
 #include <vtkIdList.h>
 #include <vtkIdTypeArray.h>
-#include <vtkImageActor.h>
-#include <vtkProp3D.h>
-#include <vtkImageData.h>
-#include <vtkImageMapper3D.h>
 #include <vtkIntArray.h>
 #include <vtkLookupTable.h>
-#include <vtkMatrix4x4.h>
+#include <vtkNew.h>
 #include <vtkPlane.h>
 #include <vtkPointData.h>
 #include <vtkPoints.h>
@@ -34,127 +24,91 @@
 #include <vtkProperty.h>
 #include <vtkRenderer.h>
 #include <vtkScalarBarActor.h>
-#include <vtkTextProperty.h>
 #include <vtkUnsignedCharArray.h>
 #include <vtkUnstructuredGrid.h>
 
 #include "core/geometry.h"
-#include "core/image/render.h"
 #include "core/io/vtk_grid.h"
 #include "core/topology.h"
+#include "views/layer_support.h"
 
 namespace amesh::views {
 namespace {
 
-vtkSmartPointer<vtkUnsignedCharArray> rgba_array(const Attribute& a, const char* name) {
-  auto out = vtkSmartPointer<vtkUnsignedCharArray>::New();
-  out->SetName(name);
-  out->SetNumberOfComponents(4);
-  const std::size_t n = a.values.size() / static_cast<std::size_t>(a.components);
-  out->SetNumberOfTuples(static_cast<vtkIdType>(n));
-  for (std::size_t i = 0; i < n; ++i) {
-    for (int k = 0; k < 4; ++k) {
-      const double v =
-          k < a.components ? a.values[i * static_cast<std::size_t>(a.components) + static_cast<std::size_t>(k)] : 255.0;
-      out->SetTypedComponent(static_cast<vtkIdType>(i), k,
-                             static_cast<unsigned char>(std::lround(std::clamp(v, 0.0, 255.0))));
-    }
+// Adds the mesh's own colours (per vertex, else per cell) to `holder` as "color_rgba". True when
+// the mesh has them.
+bool add_image_colours(vtkUnstructuredGrid* holder, const Mesh& mesh) {
+  if (const Attribute* a = mesh.find_vertex_attribute("color"); a && a->components >= 3) {
+    holder->GetPointData()->AddArray(rgba_array(*a, "color_rgba"));
+    return true;
   }
-  return out;
-}
-
-void style_legend(vtkScalarBarActor* legend) {
-  legend->SetNumberOfLabels(5);
-  legend->SetMaximumWidthInPixels(150);
-  legend->SetMaximumHeightInPixels(320);
-  legend->GetPositionCoordinate()->SetValue(0.86, 0.1);
-  legend->SetWidth(0.13);
-  legend->SetHeight(0.7);
-  for (vtkTextProperty* t :
-       {legend->GetTitleTextProperty(), legend->GetLabelTextProperty(), legend->GetAnnotationTextProperty()}) {
-    t->SetColor(0.1, 0.1, 0.12);
-    t->ShadowOff();
-    t->ItalicOff();
-    t->BoldOff();
-    t->SetFontSize(12);
+  if (const Attribute* c = mesh.find_cell_attribute("color"); c && c->components >= 3) {
+    holder->GetCellData()->AddArray(rgba_array(*c, "color_rgba"));
+    return true;
   }
-  legend->UnconstrainedFontSizeOn();
+  return false;
 }
 
-vtkSmartPointer<vtkMatrix4x4> to_matrix(const Transform& t) {
-  auto m = vtkSmartPointer<vtkMatrix4x4>::New();
-  for (int r = 0; r < 3; ++r)
-    for (int c = 0; c < 4; ++c) m->SetElement(r, c, t.m[static_cast<std::size_t>(4 * r + c)]);
-  return m;
+// The source cells of `faces` (their "mesh_cell" array) as an id list.
+vtkSmartPointer<vtkIdList> source_cells(vtkPolyData* faces) {
+  auto ids = vtkSmartPointer<vtkIdList>::New();
+  auto* ids_of_faces = vtkIdTypeArray::SafeDownCast(faces->GetCellData()->GetArray("mesh_cell"));
+  ids->SetNumberOfIds(ids_of_faces->GetNumberOfTuples());
+  for (vtkIdType f = 0; f < ids_of_faces->GetNumberOfTuples(); ++f) ids->SetId(f, ids_of_faces->GetValue(f));
+  return ids;
 }
 
-// Places `prop` by `t` unless it is there already (Scene::sync calls this on every change);
-// `current` is the layer's record of its placement. True when the placement changed.
-bool place(vtkProp3D* prop, Transform& current, const Transform& t) {
-  if (t == current && prop->GetUserMatrix()) return false;
-  current = t;
-  prop->SetUserMatrix(to_matrix(t));
-  return true;
+vtkSmartPointer<vtkPolyDataMapper> make_mesh_mapper(vtkPolyData* boundary, const Mesh& mesh) {
+  auto mapper = vtkSmartPointer<vtkPolyDataMapper>::New();
+  mapper->SetInputData(boundary);
+  mapper->SetResolveCoincidentTopologyToPolygonOffset();
+  // A surface of a volume mesh (its hull, its interfaces) coincides with the volume's boundary
+  // faces: drawn a little nearer, it wins the depth test instead of flickering against them.
+  if (mesh.cell_dimension == mesh.dimension - 1 && mesh.cell_dimension >= 2)
+    mapper->SetRelativeCoincidentTopologyPolygonOffsetParameters(-1.0, -2.0);
+  return mapper;
 }
 
-// Vertex cells 0, 1, ..., n-1: one per point (dots).
-vtkSmartPointer<vtkCellArray> one_vertex_per_point(vtkIdType n) {
-  vtkNew<vtkIdTypeArray> connectivity, offsets;
-  connectivity->SetNumberOfTuples(n);
-  offsets->SetNumberOfTuples(n + 1);
-  for (vtkIdType i = 0; i < n; ++i) {
-    connectivity->SetValue(i, i);
-    offsets->SetValue(i, i);
+vtkSmartPointer<vtkActor> make_mesh_actor(vtkPolyDataMapper* mapper, int dimension) {
+  auto actor = vtkSmartPointer<vtkActor>::New();
+  actor->SetMapper(mapper);
+  actor->GetProperty()->SetColor(MeshLayer::kSolidColour[0], MeshLayer::kSolidColour[1], MeshLayer::kSolidColour[2]);
+  actor->GetProperty()->SetEdgeColor(0.15, 0.17, 0.2);
+  actor->GetProperty()->SetLineWidth(1.0f);
+  actor->GetProperty()->EdgeVisibilityOn();
+  if (dimension == 2) actor->GetProperty()->LightingOff();
+  return actor;
+}
+
+// The actor of the highlighted cells `poly`, hidden; for a 2D mesh it is lifted just above the
+// mesh (`width`: the mesh's extent along x).
+vtkSmartPointer<vtkActor> make_highlight_actor(vtkPolyData* poly, int dimension, double width) {
+  vtkNew<vtkPolyDataMapper> mapper;
+  mapper->SetInputData(poly);
+  mapper->ScalarVisibilityOff();
+  mapper->SetResolveCoincidentTopologyToPolygonOffset();
+  auto actor = vtkSmartPointer<vtkActor>::New();
+  actor->SetMapper(mapper);
+  actor->GetProperty()->EdgeVisibilityOn();
+  actor->GetProperty()->SetLineWidth(2.0f);
+  if (dimension == 2) {
+    actor->GetProperty()->LightingOff();
+    actor->SetPosition(0, 0, 1e-3 * std::max(1.0, width));
   }
-  offsets->SetValue(n, n);
-  auto verts = vtkSmartPointer<vtkCellArray>::New();
-  verts->SetData(offsets, connectivity);
-  return verts;
+  actor->VisibilityOff();
+  return actor;
+}
+
+vtkSmartPointer<vtkCellPicker> make_picker(vtkActor* mesh, vtkActor* highlight) {
+  auto picker = vtkSmartPointer<vtkCellPicker>::New();
+  picker->SetTolerance(0.0005);
+  picker->PickFromListOn();
+  picker->AddPickList(mesh);
+  picker->AddPickList(highlight);
+  return picker;
 }
 
 }  // namespace
-
-const char* colouring_label(Colouring c) {
-  switch (c) {
-    case Colouring::Solid:
-      return "solid";
-    case Colouring::Quality:
-      return "quality";
-    case Colouring::Class:
-      return "class";
-    case Colouring::ImageColour:
-      return "image colour";
-    case Colouring::Region:
-      return "region";
-  }
-  return "solid";
-}
-
-std::array<double, 3> class_colour(CellClass c) {
-  switch (c) {
-    case CellClass::Round:
-      return {0.55, 0.75, 0.55};
-    case CellClass::Dagger:
-      return {0.90, 0.33, 0.20};
-    case CellClass::Blade:
-      return {0.58, 0.40, 0.74};
-    case CellClass::Wedge:
-      return {0.95, 0.65, 0.15};
-    case CellClass::Slat:
-      return {0.55, 0.35, 0.25};
-    case CellClass::Needle:
-      return {0.85, 0.20, 0.45};
-    case CellClass::Spindle:
-      return {0.25, 0.60, 0.80};
-    case CellClass::Spade:
-      return {0.15, 0.45, 0.45};
-    case CellClass::Cap:
-      return {0.95, 0.85, 0.25};
-    case CellClass::Sliver:
-      return {0.80, 0.10, 0.10};
-  }
-  return {0.5, 0.5, 0.5};
-}
 
 MeshLayer::MeshLayer(std::shared_ptr<const Mesh> mesh, std::shared_ptr<const std::vector<Index>> neighbours)
     : mesh_(std::move(mesh)), neighbours_(std::move(neighbours)) {
@@ -162,13 +116,7 @@ MeshLayer::MeshLayer(std::shared_ptr<const Mesh> mesh, std::shared_ptr<const std
     neighbours_ = std::make_shared<const std::vector<Index>>(cell_neighbours(*mesh_));
   holder_ = io::mesh_to_grid(*mesh_, false);
   holder_->GetPoints()->GetBounds(bounds_.data());
-  if (const Attribute* a = mesh_->find_vertex_attribute("color"); a && a->components >= 3) {
-    holder_->GetPointData()->AddArray(rgba_array(*a, "color_rgba"));
-    has_colours_ = true;
-  } else if (const Attribute* c = mesh_->find_cell_attribute("color"); c && c->components >= 3) {
-    holder_->GetCellData()->AddArray(rgba_array(*c, "color_rgba"));
-    has_colours_ = true;
-  }
+  has_colours_ = add_image_colours(holder_, *mesh_);
   plane_ = vtkSmartPointer<vtkPlane>::New();
   clip_ = vtkSmartPointer<vtkExtractGeometry>::New();
   clip_->SetImplicitFunction(plane_);
@@ -179,48 +127,18 @@ MeshLayer::MeshLayer(std::shared_ptr<const Mesh> mesh, std::shared_ptr<const std
   surface_ = vtkSmartPointer<vtkDataSetSurfaceFilter>::New();
   surface_->SetInputConnection(clip_->GetOutputPort());
   boundary_ = outline(nullptr);
-  boundary_source_ = vtkSmartPointer<vtkIdList>::New();
-  {
-    auto* ids_of_faces = vtkIdTypeArray::SafeDownCast(boundary_->GetCellData()->GetArray("mesh_cell"));
-    boundary_source_->SetNumberOfIds(ids_of_faces->GetNumberOfTuples());
-    for (vtkIdType f = 0; f < ids_of_faces->GetNumberOfTuples(); ++f)
-      boundary_source_->SetId(f, ids_of_faces->GetValue(f));
-  }
+  boundary_source_ = source_cells(boundary_);
   boundary_->GetPointData()->ShallowCopy(holder_->GetPointData());
   for (int a = 0; a < holder_->GetCellData()->GetNumberOfArrays(); ++a) {
     const char* name = holder_->GetCellData()->GetArrayName(a);
     if (name) gather_to_boundary(name);
   }
-  mapper_ = vtkSmartPointer<vtkPolyDataMapper>::New();
-  mapper_->SetInputData(boundary_);
-  mapper_->SetResolveCoincidentTopologyToPolygonOffset();
-  // A surface of a volume mesh (its hull, its interfaces) coincides with the volume's boundary
-  // faces: drawn a little nearer, it wins the depth test instead of flickering against them.
-  if (mesh_->cell_dimension == mesh_->dimension - 1 && mesh_->cell_dimension >= 2)
-    mapper_->SetRelativeCoincidentTopologyPolygonOffsetParameters(-1.0, -2.0);
-  actor_ = vtkSmartPointer<vtkActor>::New();
-  actor_->SetMapper(mapper_);
-  actor_->GetProperty()->SetColor(kSolidColour[0], kSolidColour[1], kSolidColour[2]);
-  actor_->GetProperty()->SetEdgeColor(0.15, 0.17, 0.2);
-  actor_->GetProperty()->SetLineWidth(1.0f);
-  actor_->GetProperty()->EdgeVisibilityOn();
-  if (mesh_->dimension == 2) actor_->GetProperty()->LightingOff();
+  mapper_ = make_mesh_mapper(boundary_, *mesh_);
+  actor_ = make_mesh_actor(mapper_, mesh_->dimension);
 
   highlight_poly_ = vtkSmartPointer<vtkPolyData>::New();
-  vtkNew<vtkPolyDataMapper> hmapper;
-  hmapper->SetInputData(highlight_poly_);
-  hmapper->ScalarVisibilityOff();
-  hmapper->SetResolveCoincidentTopologyToPolygonOffset();
-  highlight_actor_ = vtkSmartPointer<vtkActor>::New();
-  highlight_actor_->SetMapper(hmapper);
+  highlight_actor_ = make_highlight_actor(highlight_poly_, mesh_->dimension, bounds()[1] - bounds()[0]);
   set_highlight_colour(kHighlightColour, kHighlightEdges);
-  highlight_actor_->GetProperty()->EdgeVisibilityOn();
-  highlight_actor_->GetProperty()->SetLineWidth(2.0f);
-  if (mesh_->dimension == 2) {
-    highlight_actor_->GetProperty()->LightingOff();
-    highlight_actor_->SetPosition(0, 0, 1e-3 * std::max(1.0, bounds()[1] - bounds()[0]));
-  }
-  highlight_actor_->VisibilityOff();
 
   quality_lut_ = vtkSmartPointer<vtkLookupTable>::New();
   quality_lut_->SetNanColor(0.5, 0.5, 0.5, 1.0);
@@ -229,25 +147,8 @@ MeshLayer::MeshLayer(std::shared_ptr<const Mesh> mesh, std::shared_ptr<const std
   legend_ = vtkSmartPointer<vtkScalarBarActor>::New();
   style_legend(legend_);
   legend_->VisibilityOff();
-  picker_ = vtkSmartPointer<vtkCellPicker>::New();
-  picker_->SetTolerance(0.0005);
-  picker_->PickFromListOn();
-  picker_->AddPickList(actor_);
-  picker_->AddPickList(highlight_actor_);
-
-  // Regions: an indexed table over the ids present.
-  if (mesh_->has_regions()) {
-    const std::set<Index> ids_present(mesh_->regions.begin(), mesh_->regions.end());
-    region_lut_->IndexedLookupOn();
-    region_lut_->SetNumberOfTableValues(static_cast<vtkIdType>(ids_present.size()));
-    vtkIdType k = 0;
-    for (const Index r : ids_present) {
-      const image::Rgba c = image::region_palette(static_cast<std::size_t>(k));
-      region_lut_->SetTableValue(k, c[0] / 255.0, c[1] / 255.0, c[2] / 255.0, 1.0);
-      region_lut_->SetAnnotation(vtkVariant(r), std::to_string(r));
-      ++k;
-    }
-  }
+  picker_ = make_picker(actor_, highlight_actor_);
+  build_region_lut(region_lut_, *mesh_);
   rebuild_colouring();
 }
 
@@ -291,17 +192,7 @@ void MeshLayer::set_quality(const std::vector<double>& values, double lower, dou
     grid_->Modified();
   }
   gather_to_boundary("quality");
-  if (!(upper > lower)) upper = lower + 1.0;
-  quality_lut_->SetTableRange(lower, upper);
-  // Red where the quality is bad, green where it is good.
-  if (low_is_bad) {
-    quality_lut_->SetHueRange(0.0, 0.33);
-  } else {
-    quality_lut_->SetHueRange(0.33, 0.0);
-  }
-  quality_lut_->SetSaturationRange(0.85, 0.85);
-  quality_lut_->SetValueRange(0.92, 0.92);
-  quality_lut_->Build();
+  build_quality_lut(quality_lut_, lower, upper, low_is_bad);
   quality_title_ = title;
   has_quality_ = true;
   rebuild_colouring();
@@ -321,15 +212,7 @@ void MeshLayer::set_classes(const Classification& classification) {
     grid_->Modified();
   }
   gather_to_boundary("class");
-  const auto classes = classes_for_dimension(classification.cell_dimension);
-  class_lut_->IndexedLookupOn();
-  class_lut_->SetNumberOfTableValues(static_cast<vtkIdType>(classes.size()));
-  class_lut_->ResetAnnotations();
-  for (std::size_t k = 0; k < classes.size(); ++k) {
-    const auto rgb = class_colour(classes[k]);
-    class_lut_->SetTableValue(static_cast<vtkIdType>(k), rgb[0], rgb[1], rgb[2], 1.0);
-    class_lut_->SetAnnotation(vtkVariant(static_cast<int>(classes[k])), std::string(class_name(classes[k])));
-  }
+  build_class_lut(class_lut_, classification.cell_dimension);
   has_classes_ = true;
   rebuild_colouring();
 }
@@ -641,167 +524,5 @@ double MeshLayer::cell_size(Index cell) const {
 }
 
 vtkScalarBarActor* MeshLayer::legend() const { return legend_; }
-
-ImageLayer::ImageLayer(const image::Image& image) {
-  // Drawn opaque (RGB), transparent pixels composited over a light checkerboard as image editors
-  // show them: a translucent image needs depth peeling (several passes per frame), and VTK 9.1
-  // blends an RGBA image without peeling with wrong colours.
-  const int channels = 3;
-  vtkNew<vtkImageData> data;
-  data->SetDimensions(image.width, image.height, 1);
-  data->SetOrigin(0.5, 0.5, 0.0);
-  data->SetSpacing(1.0, 1.0, 1.0);
-  data->AllocateScalars(VTK_UNSIGNED_CHAR, channels);
-  auto* out = static_cast<unsigned char*>(data->GetScalarPointer());
-  for (int j = 0; j < image.height; ++j) {
-    const int row = image.height - 1 - j;  // VTK's rows go up
-    for (int x = 0; x < image.width; ++x) {
-      const image::Rgba p = image.at(x, row);
-      unsigned char* q =
-          out + static_cast<std::size_t>(channels) *
-                    (static_cast<std::size_t>(j) * static_cast<std::size_t>(image.width) + static_cast<std::size_t>(x));
-      const float alpha = std::clamp(p[3], 0.0f, 255.0f) / 255.0f;
-      const float board = ((x / 8 + j / 8) % 2 == 0) ? 238.0f : 212.0f;
-      for (int k = 0; k < channels; ++k) {
-        const float v = alpha * std::clamp(p[k], 0.0f, 255.0f) + (1.0f - alpha) * board;
-        q[k] = static_cast<unsigned char>(std::lround(v));
-      }
-    }
-  }
-  actor_ = vtkSmartPointer<vtkImageActor>::New();
-  actor_->GetMapper()->SetInputData(data);
-  actor_->SetPosition(0, 0, -0.02);
-  actor_->InterpolateOff();
-}
-
-ImageLayer::~ImageLayer() = default;
-void ImageLayer::add_to(vtkRenderer* renderer) { renderer->AddActor(actor_); }
-void ImageLayer::remove_from(vtkRenderer* renderer) { renderer->RemoveActor(actor_); }
-void ImageLayer::set_visible(bool visible) { actor_->SetVisibility(visible); }
-void ImageLayer::set_transform(const Transform& t) { place(actor_, transform_, t); }
-
-MaskLayer::MaskLayer() {
-  data_ = vtkSmartPointer<vtkPolyData>::New();
-  vtkNew<vtkPolyDataMapper> mapper;
-  mapper->SetInputData(data_);
-  mapper->ScalarVisibilityOff();
-  actor_ = vtkSmartPointer<vtkActor>::New();
-  actor_->SetMapper(mapper);
-  actor_->GetProperty()->SetColor(0.9, 0.05, 0.1);
-  actor_->GetProperty()->SetPointSize(2.0f);
-  actor_->GetProperty()->LightingOff();
-  actor_->SetPosition(0, 0, 0.05);
-  actor_->VisibilityOff();
-}
-
-MaskLayer::~MaskLayer() = default;
-void MaskLayer::add_to(vtkRenderer* renderer) { renderer->AddActor(actor_); }
-void MaskLayer::remove_from(vtkRenderer* renderer) { renderer->RemoveActor(actor_); }
-void MaskLayer::set_visible(bool visible) {
-  shown_ = visible;
-  actor_->SetVisibility(shown_ && count_ > 0);
-}
-void MaskLayer::set_transform(const Transform& t) { place(actor_, transform_, t); }
-
-void MaskLayer::set_mask(const std::vector<std::uint8_t>& mask, int width, int height) {
-  if (width <= 0 || height <= 0 || mask.size() != static_cast<std::size_t>(width) * static_cast<std::size_t>(height)) {
-    clear();
-    return;
-  }
-  std::size_t n = 0;
-  for (const std::uint8_t m : mask) n += m != 0;
-  vtkNew<vtkFloatArray> xyz;
-  xyz->SetNumberOfComponents(3);
-  xyz->SetNumberOfTuples(static_cast<vtkIdType>(n));
-  float* out = xyz->GetPointer(0);
-  const auto w = static_cast<std::size_t>(width);
-  for (int row = 0; row < height; ++row) {
-    const std::uint8_t* src = mask.data() + static_cast<std::size_t>(row) * w;
-    const float y = static_cast<float>(height - row) - 0.5f;
-    for (std::size_t x = 0; x < w; ++x) {
-      if (!src[x]) continue;
-      *out++ = static_cast<float>(x) + 0.5f;
-      *out++ = y;
-      *out++ = 0.0f;
-    }
-  }
-  vtkNew<vtkPoints> points;
-  points->SetData(xyz);
-  data_->SetPoints(points);
-  data_->SetVerts(one_vertex_per_point(static_cast<vtkIdType>(n)));
-  data_->Modified();
-  count_ = n;
-  actor_->SetVisibility(shown_ && n > 0);
-}
-
-void MaskLayer::set_points(const std::vector<double>& xy) {
-  const std::size_t n = xy.size() / 2;
-  vtkNew<vtkFloatArray> xyz;
-  xyz->SetNumberOfComponents(3);
-  xyz->SetNumberOfTuples(static_cast<vtkIdType>(n));
-  float* out = xyz->GetPointer(0);
-  for (std::size_t i = 0; i < n; ++i) {
-    *out++ = static_cast<float>(xy[2 * i]);
-    *out++ = static_cast<float>(xy[2 * i + 1]);
-    *out++ = 0.0f;
-  }
-  vtkNew<vtkPoints> points;
-  points->SetData(xyz);
-  data_->SetPoints(points);
-  data_->SetVerts(one_vertex_per_point(static_cast<vtkIdType>(n)));
-  data_->Modified();
-  count_ = n;
-  actor_->SetVisibility(shown_ && n > 0);
-}
-
-void MaskLayer::clear() {
-  count_ = 0;
-  actor_->VisibilityOff();
-}
-
-MarkerLayer::MarkerLayer() {
-  // A ring of radius 14 px and a cross through it, in pixels around the marked point.
-  vtkNew<vtkPoints> points;
-  vtkNew<vtkCellArray> lines;
-  const int n = 32;
-  for (int i = 0; i < n; ++i) {
-    const double a = 2 * 3.14159265358979323846 * i / n;
-    points->InsertNextPoint(14 * std::cos(a), 14 * std::sin(a), 0);
-  }
-  std::vector<vtkIdType> ring(n + 1);
-  for (int i = 0; i <= n; ++i) ring[static_cast<std::size_t>(i)] = i % n;
-  lines->InsertNextCell(n + 1, ring.data());
-  const double arms[4][2] = {{-22, 0}, {-7, 0}, {7, 0}, {22, 0}};
-  for (int axis = 0; axis < 2; ++axis) {
-    for (int seg = 0; seg < 2; ++seg) {
-      vtkIdType ids[2];
-      for (int e = 0; e < 2; ++e) {
-        const double* a = arms[2 * seg + e];
-        ids[e] = points->InsertNextPoint(axis == 0 ? a[0] : 0, axis == 0 ? 0 : a[0], 0);
-      }
-      lines->InsertNextCell(2, ids);
-    }
-  }
-  vtkNew<vtkPolyData> shape;
-  shape->SetPoints(points);
-  shape->SetLines(lines);
-  vtkNew<vtkPolyDataMapper2D> mapper;
-  mapper->SetInputData(shape);
-  actor_ = vtkSmartPointer<vtkActor2D>::New();
-  actor_->SetMapper(mapper);
-  actor_->GetPositionCoordinate()->SetCoordinateSystemToWorld();
-  actor_->GetProperty()->SetColor(1.0, 0.0, 0.85);
-  actor_->GetProperty()->SetLineWidth(2.5f);
-  actor_->VisibilityOff();
-}
-
-MarkerLayer::~MarkerLayer() = default;
-void MarkerLayer::add_to(vtkRenderer* renderer) { renderer->AddViewProp(actor_); }
-void MarkerLayer::remove_from(vtkRenderer* renderer) { renderer->RemoveViewProp(actor_); }
-void MarkerLayer::set_position(const std::array<double, 3>& p) {
-  actor_->GetPositionCoordinate()->SetValue(p[0], p[1], p[2]);
-}
-void MarkerLayer::set_visible(bool visible) { actor_->SetVisibility(visible); }
-bool MarkerLayer::visible() const { return actor_->GetVisibility() != 0; }
 
 }  // namespace amesh::views

@@ -1,0 +1,164 @@
+// Topological changes: face flips (2D edge flip, 3D 2-3 flip) and edge removal (3-2, 4-4 and
+// larger rings, the best retriangulation by dynamic programming).
+// Part of core/refine/improve.cpp's translation unit (see improver.h).
+#pragma once
+
+#include "core/refine/improver.h"
+
+namespace amesh::refine::detail {
+
+// Replaces the two cells of the face opposite vertex i of `id` by D cells around the segment
+// joining the two apexes (2D: edge flip; 3D: 2-3 flip), if that improves their worst.
+template <int D>
+bool ImproverD<D>::flip_face(Index id, int i) {
+  const Index n = neighbour(id, i);
+  if (n < 0 || reg_[n] != reg_[id]) return false;
+  const Cell t = c_[id];
+  Index apex = -1;
+  for (Index w : c_[n])
+    if (!has(t, w)) apex = w;
+  if (apex < 0 || edge_exists(t[i], apex)) return false;
+  if (live_ + D - 2 > max_cells_) return false;
+  const double before = std::min(q_[id], q_[n]);
+  std::array<Cell, D> created{};
+  double after = HUGE_VAL;
+  int m = 0;
+  for (int j = 0; j <= D; ++j) {
+    if (j == i) continue;
+    Cell c = t;
+    c[j] = apex;
+    after = std::min(after, evaluate(c));
+    if (!(after > before)) return false;
+    created[m++] = c;
+  }
+  if (!(after > before + improvement_margin(before))) return false;
+  const Index region = reg_[id], parent = parent_[id];
+  kill(id);
+  kill(n);
+  for (const Cell& c : created) add(c, region, parent);
+  return true;
+}
+
+// Edge removal (3D): the ring of cells around the interior edge (a, b) is retriangulated by the
+// triangulation of its ring polygon that maximises the worst new cell (3-2, 4-4, ... flips).
+template <int D>
+bool ImproverD<D>::remove_edge(Index a, Index b) {
+  static_assert(D == 3 || D == 2);
+  if constexpr (D == 2) {
+    return false;
+  } else {
+    std::vector<Index> ring_cells;
+    for (Index s : star_[a])
+      if (has(c_[s], b)) ring_cells.push_back(s);
+    const std::size_t n = ring_cells.size();
+    if (n < 3 || n > kMaxRing) return false;
+    const Index region = reg_[ring_cells[0]];
+    std::vector<std::array<Index, 2>> others;
+    for (Index s : ring_cells) {
+      if (reg_[s] != region) return false;
+      std::array<Index, 2> o{};
+      int k = 0;
+      for (Index w : c_[s])
+        if (w != a && w != b) o[k++] = w;
+      others.push_back(o);
+    }
+    // Order the ring: a closed cycle in which every vertex appears twice.
+    std::vector<Index> u{others[0][0], others[0][1]};
+    std::vector<std::uint8_t> used(n, 0);
+    used[0] = 1;
+    while (u.size() < n + 1) {
+      const Index last = u.back();
+      bool found = false;
+      for (std::size_t s = 0; s < n; ++s) {
+        if (used[s]) continue;
+        if (others[s][0] == last || others[s][1] == last) {
+          used[s] = 1;
+          u.push_back(others[s][0] == last ? others[s][1] : others[s][0]);
+          found = true;
+          break;
+        }
+      }
+      if (!found) return false;  // an open ring: (a, b) is on the boundary
+    }
+    if (u.back() != u.front()) return false;
+    u.pop_back();
+    if (predicates::orient3d(p_[a].data(), p_[b].data(), p_[u[0]].data(), p_[u[1]].data()) < 0)
+      std::reverse(u.begin(), u.end());
+    double before = HUGE_VAL;
+    for (Index s : ring_cells) before = std::min(before, q_[s]);
+    // Triangle (i, k, j), i < k < j, of the ring polygon gives the cells (a, ui, uk, uj) and
+    // (b, uj, uk, ui).
+    const auto N = static_cast<int>(n);
+    auto diagonal_ok = [&](int i, int j) { return j == i + 1 || (i == 0 && j == N - 1) || !edge_exists(u[i], u[j]); };
+    std::vector<double> best(n * n, HUGE_VAL);
+    std::vector<int> choice(n * n, -1);
+    for (int length = 2; length < N; ++length) {
+      for (int i = 0; i + length < N; ++i) {
+        const int j = i + length;
+        double value = kInvalid;
+        if (diagonal_ok(i, j)) {
+          for (int k = i + 1; k < j; ++k) {
+            const double sub = std::min(best[i * n + k], best[k * n + j]);
+            if (!(sub > value) || !(sub > before)) continue;
+            const double t = std::min(evaluate(Cell{a, u[i], u[k], u[j]}), evaluate(Cell{b, u[j], u[k], u[i]}));
+            const double m = std::min(sub, t);
+            if (m > value) {
+              value = m;
+              choice[i * n + j] = k;
+            }
+          }
+        }
+        best[i * n + j] = value;
+      }
+    }
+    if (live_ + 2 * (n - 2) - n > max_cells_) return false;
+    const double after = best[n - 1];
+    if (!(after > before + improvement_margin(before))) return false;
+    std::vector<std::array<int, 2>> stack{{0, N - 1}};
+    std::vector<Cell> created;
+    while (!stack.empty()) {
+      const auto [i, j] = stack.back();
+      stack.pop_back();
+      if (j - i < 2) continue;
+      const int k = choice[i * n + j];
+      if (k < 0) return false;
+      created.push_back(Cell{a, u[i], u[k], u[j]});
+      created.push_back(Cell{b, u[j], u[k], u[i]});
+      stack.push_back({i, k});
+      stack.push_back({k, j});
+    }
+    const Index parent = parent_[ring_cells[0]];
+    for (Index s : ring_cells) kill(s);
+    for (const Cell& c : created) add(c, region, parent);
+    return true;
+  }
+}
+
+// Edge removal, flips, then smoothing of the cell's vertices: true when one of them did something.
+template <int D>
+bool ImproverD<D>::improve_topology_or_smooth(Index id, PassStats& stats) {
+  if (change_topology(id, stats)) return true;
+  return smooth_vertices(c_[id], stats);
+}
+
+// The cell's edges removed, or its faces flipped (the first that improves): true when one was.
+template <int D>
+bool ImproverD<D>::change_topology(Index id, PassStats& stats) {
+  const Cell cell = c_[id];
+  if constexpr (D == 3) {
+    for (int i = 0; i < 4; ++i)
+      for (int j = i + 1; j < 4; ++j)
+        if (remove_edge(cell[i], cell[j])) {
+          ++stats.removals;
+          return true;
+        }
+  }
+  for (int i = 0; i <= D; ++i)
+    if (flip_face(id, i)) {
+      ++stats.flips;
+      return true;
+    }
+  return false;
+}
+
+}  // namespace amesh::refine::detail

@@ -1,0 +1,57 @@
+// Hulls: the boundary faces (and region interfaces) of a mesh, and the hull's report.
+#include "core/hull.h"
+#include "python/bindings.h"
+
+namespace amesh::python {
+
+namespace {
+
+py::dict hull_report_dict(const HullReport& r) {
+  py::dict d;
+  d["faces"] = r.faces;
+  d["interface_faces"] = r.interface_faces;
+  d["vertices"] = r.vertices;
+  d["components"] = r.components;
+  d["closed"] = r.closed;
+  d["manifold"] = r.manifold;
+  d["euler_characteristic"] = r.euler_characteristic;
+  d["genus"] = r.genus ? py::object(py::int_(*r.genus)) : py::object(py::none());
+  d["area"] = r.area;
+  if (r.volume_check) {
+    d["mesh_measure"] = r.mesh_measure;
+    d["enclosed_measure"] = r.enclosed_measure;
+  }
+  return d;
+}
+
+}  // namespace
+
+void bind_hull(py::module_& m) {
+  m.def(
+      "hull",
+      [](const Mesh& mesh, bool boundary, bool interfaces, bool compact) {
+        HullOptions o;
+        o.boundary = boundary;
+        o.interfaces = interfaces;
+        o.compact = compact;
+        Mesh h;
+        {
+          py::gil_scoped_release release;
+          h = hull(mesh, o);
+        }
+        return share(std::move(h));
+      },
+      py::arg("mesh"), py::arg("boundary") = true, py::arg("interfaces") = false, py::arg("compact") = true,
+      "The boundary faces (and region interfaces), outward oriented; cell data source_cell and neighbour_region.");
+  m.def(
+      "hull_report",
+      [](const Mesh& input, const Mesh& h, bool boundary, bool interfaces) {
+        HullOptions o;
+        o.boundary = boundary;
+        o.interfaces = interfaces;
+        return hull_report_dict(hull_report(input, h, o));
+      },
+      py::arg("mesh"), py::arg("hull"), py::arg("boundary") = true, py::arg("interfaces") = false);
+}
+
+}  // namespace amesh::python

@@ -1,0 +1,84 @@
+// What the viewports show with a mesh: an image under it, a per-pixel mask over the image (the
+// important-pixel overlay of image meshing) and the worst-cell marker over everything.
+// No Qt here: the same layers render in the studio's viewport and in offscreen rendering tests.
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include <vtkSmartPointer.h>
+
+#include "core/image/image.h"
+#include "core/transform.h"
+
+class vtkActor;
+class vtkActor2D;
+class vtkImageActor;
+class vtkPolyData;
+class vtkRenderer;
+
+namespace amesh::views {
+
+// An image shown in the plane z = 0 below the mesh, pixel (x, row) centred at
+// (x + 0.5, height - row - 0.5) like the image mesher's coordinates.
+class ImageLayer {
+ public:
+  explicit ImageLayer(const image::Image& image);
+  ~ImageLayer();
+  void add_to(vtkRenderer* renderer);
+  void remove_from(vtkRenderer* renderer);
+  void set_visible(bool visible);
+  void set_transform(const Transform& t);
+
+ private:
+  vtkSmartPointer<vtkImageActor> actor_;
+  Transform transform_;
+};
+
+// A per-pixel mask drawn over an image (e.g. the important vertices): an opaque screen-sized dot
+// at the centre of every set pixel, built straight from the mask bytes (no intermediate
+// coordinate list). Opaque, so it needs no depth peeling: a translucent texture would make every
+// frame of the image view several passes.
+class MaskLayer {
+ public:
+  MaskLayer();
+  ~MaskLayer();
+  void add_to(vtkRenderer* renderer);
+  void remove_from(vtkRenderer* renderer);
+  // `mask` holds width * height bytes, rows from the top (the image mesher's layout).
+  void set_mask(const std::vector<std::uint8_t>& mask, int width, int height);
+  // The same dots at arbitrary 2D positions (x0, y0, x1, y1, ...; a mesh's vertices, which need
+  // not lie at pixel centres).
+  void set_points(const std::vector<double>& xy);
+  void clear();
+  void set_visible(bool visible);
+  void set_transform(const Transform& t);
+  std::size_t count() const { return count_; }
+
+ private:
+  vtkSmartPointer<vtkActor> actor_;
+  vtkSmartPointer<vtkPolyData> data_;
+  std::size_t count_ = 0;
+  bool shown_ = true;
+  Transform transform_;
+};
+
+// A screen-sized ring with a cross at a point in space, drawn over everything (the worst cell's
+// marker: visible even when the cell is a near-zero-area dagger or lies inside the mesh).
+class MarkerLayer {
+ public:
+  MarkerLayer();
+  ~MarkerLayer();
+  void add_to(vtkRenderer* renderer);
+  void remove_from(vtkRenderer* renderer);
+  void set_position(const std::array<double, 3>& p);
+  void set_visible(bool visible);
+  bool visible() const;
+
+ private:
+  vtkSmartPointer<vtkActor2D> actor_;
+};
+
+}  // namespace amesh::views
