@@ -54,15 +54,18 @@ Curves rate_distortion(const image::Image& picture, const image::ImageMeshParams
   image::ImageMeshParams e = params;
   e.strategy = image::Strategy::Error;
   e.psnr_db = 0;
-  const double smallest = static_cast<double>(local.greedy(e).initial_count());
-  const double lo = std::max(smallest, fewest / 2), hi = std::max(lo * 16, most);
-  for (int k = 0; k < budgets; ++k) {
-    e.vertices = static_cast<std::size_t>(std::llround(lo * std::pow(hi / lo, k / (budgets - 1.0))));
-    Progress part = next("budget " + std::to_string(e.vertices));
+  // The sweep's rules are the CLI's (image::sweep_budgets, image::sweep_exhausted).
+  const std::size_t smallest = local.smallest_budget(e);
+  const double lo = std::max(static_cast<double>(smallest), fewest / 2), hi = std::max(lo * 16, most);
+  std::vector<std::size_t> wanted;
+  for (int k = 0; k < budgets; ++k)
+    wanted.push_back(static_cast<std::size_t>(std::llround(lo * std::pow(hi / lo, k / (budgets - 1.0)))));
+  for (const std::size_t n : image::sweep_budgets(wanted, smallest)) {
+    e.vertices = n;
+    Progress part = next("budget " + std::to_string(n));
     const image::ImageMeshResult r = local.run(e, nullptr, &part);
-    curves.error.push_back(
-        {static_cast<double>(r.report.vertices), r.report.fidelity.psnr_db, static_cast<double>(e.vertices)});
-    if (r.report.vertices < e.vertices) break;  // exact: larger budgets add nothing
+    curves.error.push_back({static_cast<double>(r.report.vertices), r.report.fidelity.psnr_db, static_cast<double>(n)});
+    if (image::sweep_exhausted(r.report, n)) break;
   }
   curves.seconds = static_cast<double>(timer.elapsed()) / 1000.0;
   return curves;

@@ -311,20 +311,7 @@ int run_hull(const std::vector<std::string>& argv, std::ostream& out) {
   if (args.flag("--json")) {
     Json j;
     j.begin_object().key("input").value(path).key("output").value(*output);
-    j.key("faces").value(static_cast<unsigned long long>(r.faces));
-    j.key("interface_faces").value(static_cast<unsigned long long>(r.interface_faces));
-    j.key("vertices").value(static_cast<unsigned long long>(r.vertices));
-    j.key("components").value(static_cast<unsigned long long>(r.components));
-    j.key("closed")
-        .value(r.closed)
-        .key("manifold")
-        .value(r.manifold)
-        .key("euler_characteristic")
-        .value(static_cast<long long>(r.euler_characteristic));
-    if (r.genus) j.key("genus").value(static_cast<long long>(*r.genus));
-    j.key(h.cell_dimension == 1 ? "length" : "area").value(r.area);
-    if (r.volume_check) j.key("mesh_measure").value(r.mesh_measure).key("enclosed_measure").value(r.enclosed_measure);
-    j.end_object();
+    j.members(report::hull_node(r)).end_object();
     out << j.str() << '\n';
     return 0;
   }

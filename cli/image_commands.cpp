@@ -214,12 +214,7 @@ int run_image(const std::vector<std::string>& argv, std::ostream& out) {
     }
     // Budgets below the boundary's vertices (under quality bounds: its quality mesh's) become that
     // count (once): the smallest mesh there is.
-    const std::size_t smallest = pipeline.smallest_budget(params);
-    std::size_t previous = 0;
-    for (std::size_t n : budgets) {
-      n = std::max(n, smallest);
-      if (n == previous) continue;
-      previous = n;
+    for (const std::size_t n : image::sweep_budgets(budgets, pipeline.smallest_budget(params))) {
       params.vertices = n;
       const auto start = std::chrono::steady_clock::now();
       const image::ImageMeshResult r = pipeline.run(params, nullptr, progress_line());
@@ -237,9 +232,7 @@ int run_image(const std::vector<std::string>& argv, std::ostream& out) {
                       rep.triangles, rep.steiner_points, rep.fidelity.psnr_db, sampled, rep.compression, took);
       }
       out << line;
-      // Exact already: larger budgets give the same mesh. (Under quality bounds the budget is an
-      // upper bound, so fewer vertices alone do not say it.)
-      if (rep.quality_insertion ? std::isinf(rep.fidelity.psnr_db) : rep.vertices < n) break;
+      if (image::sweep_exhausted(rep, n)) break;
     }
     return 0;
   }

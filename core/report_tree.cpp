@@ -4,6 +4,7 @@
 #include <cstdio>
 
 #include "core/errors.h"
+#include "core/hull.h"
 
 namespace amesh::report {
 
@@ -167,6 +168,17 @@ Node class_counts_node(const std::vector<ClassCount>& counts) {
     list.push(std::move(c));
   }
   return list;
+}
+
+Node hull_node(const HullReport& r) {
+  Node n = Node::map();
+  n.set("faces", r.faces).set("interface_faces", r.interface_faces).set("vertices", r.vertices);
+  n.set("components", r.components).set("closed", r.closed).set("manifold", r.manifold);
+  n.set("euler_characteristic", static_cast<long long>(r.euler_characteristic));
+  n.set("genus", r.genus ? Node(static_cast<long long>(*r.genus)) : Node());
+  n.set("area", r.area);
+  if (r.volume_check) n.set("mesh_measure", r.mesh_measure).set("enclosed_measure", r.enclosed_measure);
+  return n;
 }
 
 }  // namespace amesh::report

@@ -85,3 +85,15 @@ Node summary_node(const QualitySummary& s);                     // measure, coun
 Node class_counts_node(const std::vector<ClassCount>& counts);  // [{class, count, percent}, ...]
 
 }  // namespace amesh::report
+
+namespace amesh {
+struct HullReport;
+namespace report {
+// The hull report (amesh hull --json, Python's hull_report): faces, interface_faces, vertices,
+// components, closed, manifold, euler_characteristic, genus (null where not defined), area (the
+// faces' total measure: a length for segments), and with the volume check mesh_measure and
+// enclosed_measure.
+Node hull_node(const HullReport& r);
+}  // namespace report
+
+}  // namespace amesh

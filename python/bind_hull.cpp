@@ -6,23 +6,7 @@ namespace amesh::python {
 
 namespace {
 
-py::dict hull_report_dict(const HullReport& r) {
-  py::dict d;
-  d["faces"] = r.faces;
-  d["interface_faces"] = r.interface_faces;
-  d["vertices"] = r.vertices;
-  d["components"] = r.components;
-  d["closed"] = r.closed;
-  d["manifold"] = r.manifold;
-  d["euler_characteristic"] = r.euler_characteristic;
-  d["genus"] = r.genus ? py::object(py::int_(*r.genus)) : py::object(py::none());
-  d["area"] = r.area;
-  if (r.volume_check) {
-    d["mesh_measure"] = r.mesh_measure;
-    d["enclosed_measure"] = r.enclosed_measure;
-  }
-  return d;
-}
+py::dict hull_report_dict(const HullReport& r) { return py::dict(to_python(report::hull_node(r))); }
 
 }  // namespace
 

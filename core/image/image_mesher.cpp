@@ -3,6 +3,7 @@
 #include "core/image/image_mesher.h"
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 
 #include "core/errors.h"
@@ -219,6 +220,19 @@ ImageMeshResult ImagePipeline::run(const ImageMeshParams& params, const engines:
   if (!masked) result.report.times.importance = result.report.times.thinning = 0.0;
   times_ = result.report.times;
   return result;
+}
+
+std::vector<std::size_t> sweep_budgets(const std::vector<std::size_t>& wanted, std::size_t smallest) {
+  std::vector<std::size_t> out;
+  for (std::size_t n : wanted) {
+    n = std::max(n, smallest);
+    if (out.empty() || out.back() != n) out.push_back(n);
+  }
+  return out;
+}
+
+bool sweep_exhausted(const ImageMeshReport& report, std::size_t budget) {
+  return report.quality_insertion ? std::isinf(report.fidelity.psnr_db) : report.vertices < budget;
 }
 
 }  // namespace amesh::image

@@ -329,4 +329,13 @@ class ImagePipeline {
   decltype(auto) guarded(F&& insert);
 };
 
+// The rate-distortion sweep's rules, shared by `amesh image --sweep-vertices` and the studio's
+// curves. The budgets meshed: each at least `smallest` (ImagePipeline::smallest_budget), repeats
+// in a row dropped, in the order given.
+std::vector<std::size_t> sweep_budgets(const std::vector<std::size_t>& wanted, std::size_t smallest);
+// Whether a sweep may stop after the mesh made for `budget`: it is exact already, so larger
+// budgets give the same mesh. (Under quality bounds the budget is an upper bound, Steiner points
+// counted, so fewer vertices than asked alone do not say it.)
+bool sweep_exhausted(const ImageMeshReport& report, std::size_t budget);
+
 }  // namespace amesh::image

@@ -201,6 +201,11 @@ class Evaluation(unittest.TestCase):
         self.assertAlmostEqual(report["area"], 6.0, places=9)
         self.assertAlmostEqual(report["enclosed_measure"], report["mesh_measure"], places=9)
         self.assertIn("source_cell", h.cell_data)
+        # One schema: the CLI's hull --json holds the same report.
+        printed = json.loads(cli("hull", self.path, "-o", os.path.join(self.dir.name, "hull.vtu"), "--json"))
+        for key in ("input", "output"):
+            printed.pop(key)
+        self.assertEqual(plain(report), printed)
         hi = amesh.hull(self.mesh, boundary=False, interfaces=True)
         self.assertGreater(hi.cell_count, 0)
         self.assertTrue(np.all(hi.cell_data["neighbour_region"] >= 0))
