@@ -43,7 +43,24 @@ RefinePanel::RefinePanel(Document* document, Operations* operations, JobRunner* 
       this);
   intro->setWordWrap(true);
   layout->addWidget(intro);
-  auto* form = form_ = new QFormLayout;
+  form_ = new QFormLayout;
+  build_target_rows();
+  build_limit_rows();
+  layout->addLayout(form_);
+  build_actions(layout);
+  build_charts();
+  build_end_rows(layout);
+  connect_target_widgets();
+  connect_actions();
+  connect_jobs();
+  update_target_widgets();
+  set_item(0);
+}
+
+// The target: the mesh, the kind of target, the measure and threshold, the further bounds, or the
+// classes and their degree.
+void RefinePanel::build_target_rows() {
+  QFormLayout* form = form_;
   item_label_ = new QLabel("(select a triangle or tetrahedral mesh)", this);
   item_label_->setWordWrap(true);
   form->addRow("Mesh", item_label_);
@@ -122,6 +139,11 @@ RefinePanel::RefinePanel(Document* document, Operations* operations, JobRunner* 
   min_degree_->setSuffix(" %");
   min_degree_->setValue(60);
   form->addRow("Minimum degree", min_degree_);
+}
+
+// The boundary policy, the strategy and the limits.
+void RefinePanel::build_limit_rows() {
+  QFormLayout* form = form_;
   boundary_ = new QComboBox(this);
   boundary_->addItem("keep", static_cast<int>(refine::BoundaryPolicy::Keep));
   boundary_->addItem("shape", static_cast<int>(refine::BoundaryPolicy::Shape));
@@ -169,8 +191,10 @@ RefinePanel::RefinePanel(Document* document, Operations* operations, JobRunner* 
   insertion_ = new QCheckBox("may insert vertices", this);
   insertion_->setChecked(true);
   form->addRow("", insertion_);
-  layout->addLayout(form);
+}
 
+// Step, Run, Stop, the progress, the status and the summary.
+void RefinePanel::build_actions(QVBoxLayout* layout) {
   auto* buttons = new QHBoxLayout;
   step_ = new QPushButton("Step", this);
   step_->setToolTip("One iteration from the best mesh so far");
@@ -193,6 +217,10 @@ RefinePanel::RefinePanel(Document* document, Operations* operations, JobRunner* 
   summary_->setTextFormat(Qt::RichText);
   summary_->setWordWrap(true);
   layout->addWidget(summary_);
+}
+
+// The history and before/after charts.
+void RefinePanel::build_charts() {
   // The charts go where the window puts them (its chart dock); until then they live here, hidden.
   charts_ = new QWidget(this);
   charts_->hide();
@@ -210,6 +238,10 @@ RefinePanel::RefinePanel(Document* document, Operations* operations, JobRunner* 
   compare_ = new views::BarChart(charts_);
   compare_column->addWidget(compare_, 1);
   chart_row->addLayout(compare_column, 1);
+}
+
+// The worst cell before / after, Add best, Save history.
+void RefinePanel::build_end_rows(QVBoxLayout* layout) {
   auto* worst_row = new QHBoxLayout;
   worst_before_ = new QPushButton("Worst cell before", this);
   worst_after_ = new QPushButton("Worst cell after", this);
@@ -224,7 +256,9 @@ RefinePanel::RefinePanel(Document* document, Operations* operations, JobRunner* 
   end_row->addWidget(csv_);
   layout->addLayout(end_row);
   layout->addStretch(1);
+}
 
+void RefinePanel::connect_target_widgets() {
   connect(target_kind_, &QComboBox::currentIndexChanged, this, [this] { update_target_widgets(); });
   connect(measure_, &QComboBox::currentIndexChanged, this, [this] {
     const auto m = static_cast<QualityMeasure>(measure_->currentData().toInt());
@@ -253,6 +287,9 @@ RefinePanel::RefinePanel(Document* document, Operations* operations, JobRunner* 
     connect(a.measure, &QComboBox::currentIndexChanged, this, restart);
     connect(a.threshold, &QDoubleSpinBox::valueChanged, this, restart);
   }
+}
+
+void RefinePanel::connect_actions() {
   connect(step_, &QPushButton::clicked, this, [this] { step(); });
   connect(run_, &QPushButton::clicked, this, [this] { run(); });
   connect(stop_, &QPushButton::clicked, this, [this] { stop(); });
@@ -299,6 +336,10 @@ RefinePanel::RefinePanel(Document* document, Operations* operations, JobRunner* 
     if (!f.open(QIODevice::WriteOnly) || f.write(bytes) != bytes.size() || !f.commit())
       QMessageBox::warning(this, "Save history", path + ": " + f.errorString());
   });
+}
+
+// The job's progress, end, failure and cancel, and the item leaving the document.
+void RefinePanel::connect_jobs() {
   connect(ops_, &Operations::refine_iteration, this, &RefinePanel::on_iteration);
   connect(ops_, &Operations::refined, this, &RefinePanel::on_refined);
   connect(jobs_, &JobRunner::progressed, this, [this](const QString& stage, double fraction) {
@@ -330,8 +371,6 @@ RefinePanel::RefinePanel(Document* document, Operations* operations, JobRunner* 
   connect(doc_, &Document::item_removed, this, [this](ItemId id) {
     if (id == item_ || !doc_->find(item_)) set_item(0);
   });
-  update_target_widgets();
-  set_item(0);
 }
 
 void RefinePanel::restart_if_target_changed() {

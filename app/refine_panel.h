@@ -30,6 +30,7 @@ class QListWidget;
 class QProgressBar;
 class QPushButton;
 class QSpinBox;
+class QVBoxLayout;
 
 namespace amesh::views {
 class BarChart;
@@ -94,6 +95,15 @@ class RefinePanel : public QWidget {
   void charts_wanted();
 
  private:
+  // The constructor's parts.
+  void build_target_rows();
+  void build_limit_rows();
+  void build_actions(QVBoxLayout* layout);
+  void build_charts();
+  void build_end_rows(QVBoxLayout* layout);
+  void connect_target_widgets();
+  void connect_actions();
+  void connect_jobs();
   void update_target_widgets();
   // A new target (params() against the session's) starts a new session, unless a best not in the
   // document would be lost (then the status says so).

@@ -145,4 +145,9 @@ Mesh merge_with(const Mesh& a_free, const Mesh& b, const Transform& b_in_a);
 // The axis-aligned box of a mesh's vertices: {xmin, ymin, zmin, xmax, ymax, zmax} (z = 0 in 2D).
 std::array<double, 6> mesh_box(const Mesh& mesh);
 
+namespace detail {
+// "tetrahedra in R^3": a mesh's kind in messages (collider.cpp, results.cpp).
+std::string mesh_kind(const Mesh& m);
+}  // namespace detail
+
 }  // namespace amesh::collision

@@ -1,3 +1,5 @@
+// The collider: the tree over B, the walk from the previous step's answers, and one step's
+// counts under the vertex or the overlap rule (collision.h: Collider).
 #include "core/collision/collision.h"
 
 #include <algorithm>
@@ -27,9 +29,7 @@ using Clock = std::chrono::steady_clock;
 
 double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
-std::string mesh_kind(const Mesh& m) {
-  return std::string(cell_kind_plural(m.cell_dimension)) + " in R^" + std::to_string(m.dimension);
-}
+using detail::mesh_kind;
 
 // The working dimension of a pair and the checks of what the tests support.
 int pair_dimension(const Mesh& a, const Mesh& b, const Options& options) {
@@ -121,132 +121,11 @@ void finish_counts(StepResult& out) {
   for (Index h : out.holder) out.vertices_inside += h >= 0;
 }
 
-// Separation of two point sets along one candidate axis, given the signs of all their points
-// relative to a plane: -1 separated, 0 not separated by this axis, 1 all points on the plane.
-struct AxisSigns {
-  int min_a = 1, max_a = -1, min_b = 1, max_b = -1;
-  void add_a(int s) {
-    min_a = std::min(min_a, s);
-    max_a = std::max(max_a, s);
-  }
-  void add_b(int s) {
-    min_b = std::min(min_b, s);
-    max_b = std::max(max_b, s);
-  }
-  bool all_zero() const { return min_a == 0 && max_a == 0 && min_b == 0 && max_b == 0; }
-  // Interiors apart: weakly on opposite sides.
-  bool weakly_apart() const { return (max_a <= 0 && min_b >= 0) || (min_a >= 0 && max_b <= 0); }
-  // Closed sets apart: on opposite sides with a gap on one of them.
-  bool strictly_apart() const {
-    return (max_a <= 0 && min_b >= 0 && !(max_a == 0 && min_b == 0)) ||
-           (min_a >= 0 && max_b <= 0 && !(min_a == 0 && max_b == 0));
-  }
-};
-
-constexpr int kTriangleEdges[3][2] = {{0, 1}, {1, 2}, {2, 0}};
-constexpr int kTetEdges[6][2] = {{0, 1}, {0, 2}, {0, 3}, {1, 2}, {1, 3}, {2, 3}};
-constexpr int kTetFaces[4][3] = {{1, 2, 3}, {0, 2, 3}, {0, 1, 3}, {0, 1, 2}};
-
-// Triangles in the plane (first two coordinates of each point, `stride` doubles apart).
-bool triangles_overlap_2d(const double* a, const double* b, int stride, bool contact) {
-  for (int side = 0; side < 2; ++side) {
-    const double* t = side == 0 ? a : b;
-    for (const auto& e : kTriangleEdges) {
-      const double* e0 = t + stride * e[0];
-      const double* e1 = t + stride * e[1];
-      AxisSigns s;
-      for (int i = 0; i < 3; ++i) s.add_a(det2_sign(e0, e1, e0, a + stride * i));
-      for (int i = 0; i < 3; ++i) s.add_b(det2_sign(e0, e1, e0, b + stride * i));
-      if (s.all_zero()) {
-        if (!contact) return false;  // all six points on one line: no area in common
-        continue;
-      }
-      if (contact ? s.strictly_apart() : s.weakly_apart()) return false;
-    }
-  }
-  return true;
-}
-
-// Two triangles of R^3 in one plane, under contact: the 2D test in the coordinate plane that the
-// plane's normal is most nearly perpendicular to (the projection keeps incidences exactly).
-bool coplanar_triangles_touch(const double* a, const double* b) {
-  const double ux = a[3] - a[0], uy = a[4] - a[1], uz = a[5] - a[2];
-  const double vx = a[6] - a[0], vy = a[7] - a[1], vz = a[8] - a[2];
-  const double n[3] = {std::fabs(uy * vz - uz * vy), std::fabs(uz * vx - ux * vz), std::fabs(ux * vy - uy * vx)};
-  const int drop = n[0] >= n[1] && n[0] >= n[2] ? 0 : (n[1] >= n[2] ? 1 : 2);
-  double pa[6], pb[6];
-  for (int i = 0; i < 3; ++i) {
-    int j = 0;
-    for (int k = 0; k < 3; ++k) {
-      if (k == drop) continue;
-      pa[2 * i + j] = a[3 * i + k];
-      pb[2 * i + j] = b[3 * i + k];
-      ++j;
-    }
-  }
-  return triangles_overlap_2d(pa, pb, 2, true);
-}
-
 }  // namespace
 
-Mode parse_mode(std::string_view name) {
-  if (name == "vertex") return Mode::Vertex;
-  if (name == "overlap") return Mode::Overlap;
-  throw InvalidArgumentError("unknown collision mode '" + std::string(name) + "' (expected vertex or overlap)");
+std::string detail::mesh_kind(const Mesh& m) {
+  return std::string(cell_kind_plural(m.cell_dimension)) + " in R^" + std::to_string(m.dimension);
 }
-
-std::string_view mode_name(Mode mode) { return mode == Mode::Vertex ? "vertex" : "overlap"; }
-
-bool simplices_overlap(const double* a, int pa, const double* b, int pb, int d, bool contact) {
-  if (d == 2) return triangles_overlap_2d(a, b, 3, contact);
-  const int na = pa + 1, nb = pb + 1;
-  // One candidate axis: the plane through o spanned by (u1 - u0) and (v1 - v0).
-  // Returns -1 when it separates, 1 when everything lies in that plane (and the axis is a real
-  // one), 0 otherwise.
-  auto test = [&](const double* u0, const double* u1, const double* v0, const double* v1, const double* o) {
-    AxisSigns s;
-    for (int i = 0; i < na; ++i) s.add_a(det3_sign(u0, u1, v0, v1, o, a + 3 * i));
-    for (int i = 0; i < nb; ++i) s.add_b(det3_sign(u0, u1, v0, v1, o, b + 3 * i));
-    if (s.all_zero()) return cross_is_zero(u0, u1, v0, v1) ? 0 : 1;
-    return (contact ? s.strictly_apart() : s.weakly_apart()) ? -1 : 0;
-  };
-  auto coplanar = [&]() {
-    // Everything lies in one plane: no open set of R^3 in common. Under contact, only two
-    // triangles can be coplanar and non-degenerate: decide in the plane.
-    if (!contact) return false;
-    if (pa == 2 && pb == 2) return coplanar_triangles_touch(a, b);
-    return true;  // a flat tetrahedron in the plane of the other cell: closed sets meet or not, undecided here
-  };
-  // Face planes of both cells.
-  for (int side = 0; side < 2; ++side) {
-    const double* t = side == 0 ? a : b;
-    const int p = side == 0 ? pa : pb;
-    const int faces = p == 3 ? 4 : 1;
-    for (int f = 0; f < faces; ++f) {
-      const int* ids = p == 3 ? kTetFaces[f] : kTetFaces[3];
-      const double* f0 = t + 3 * ids[0];
-      const int r = test(f0, t + 3 * ids[1], f0, t + 3 * ids[2], f0);
-      if (r < 0) return false;
-      if (r > 0) return coplanar();
-    }
-  }
-  // Planes through an edge of A parallel to an edge of B.
-  const int ea = pa == 3 ? 6 : 3, eb = pb == 3 ? 6 : 3;
-  for (int i = 0; i < ea; ++i) {
-    const int* e = pa == 3 ? kTetEdges[i] : kTriangleEdges[i];
-    const double* a0 = a + 3 * e[0];
-    const double* a1 = a + 3 * e[1];
-    for (int j = 0; j < eb; ++j) {
-      const int* f = pb == 3 ? kTetEdges[j] : kTriangleEdges[j];
-      const int r = test(a0, a1, b + 3 * f[0], b + 3 * f[1], a0);
-      if (r < 0) return false;
-      if (r > 0) return coplanar();
-    }
-  }
-  return true;
-}
-
-// ---------------------------------------------------------------------------------------------
 
 struct Collider::Impl {
   int d = 3;
@@ -575,122 +454,6 @@ StepResult brute_force(const Mesh& a, const Mesh& b, const Options& options, con
   if (stop) throw Cancelled();
   finish_counts(out);
   return out;
-}
-
-Transform Path::at(double t, const Transform& start) const {
-  t = std::clamp(std::isfinite(t) ? t : 0.0, 0.0, 1.0);
-  std::array<double, 3> mv{};
-  double deg = 0;
-  if (!keyframes.empty()) {
-    if (keyframes.size() == 1) {
-      mv = keyframes[0].move;
-      deg = keyframes[0].degrees;
-    } else {
-      const double s = t * static_cast<double>(keyframes.size() - 1);
-      const std::size_t i = std::min(static_cast<std::size_t>(s), keyframes.size() - 2);
-      const double f = s - static_cast<double>(i);
-      for (std::size_t k = 0; k < 3; ++k) mv[k] = keyframes[i].move[k] * (1 - f) + keyframes[i + 1].move[k] * f;
-      deg = keyframes[i].degrees * (1 - f) + keyframes[i + 1].degrees * f;
-    }
-  } else {
-    for (std::size_t k = 0; k < 3; ++k) mv[k] = move[k] * t;
-    deg = degrees * t;
-  }
-  Transform motion = Transform::translation(mv[0], mv[1], mv[2]);
-  if (deg != 0) motion = motion * Transform::rotation(deg, axis, pivot);
-  return motion * start;
-}
-
-Mesh collision_free(const Mesh& a, const StepResult& result) {
-  if (result.tagged.size() != a.cell_count())
-    throw InvalidArgumentError("collision_free: the result belongs to another mesh");
-  Mesh kept;
-  kept.dimension = a.dimension;
-  kept.cell_dimension = a.cell_dimension;
-  kept.points = a.points;
-  kept.vertex_attributes = a.vertex_attributes;
-  const auto k = static_cast<std::size_t>(a.vertices_per_cell());
-  for (const Attribute& at : a.cell_attributes) kept.cell_attributes.push_back({at.name, at.components, {}});
-  for (std::size_t c = 0; c < a.cell_count(); ++c) {
-    if (result.tagged[c]) continue;
-    kept.cells.insert(kept.cells.end(), a.cells.begin() + static_cast<std::ptrdiff_t>(c * k),
-                      a.cells.begin() + static_cast<std::ptrdiff_t>((c + 1) * k));
-    if (a.has_regions()) kept.regions.push_back(a.regions[c]);
-    for (std::size_t i = 0; i < a.cell_attributes.size(); ++i) {
-      const Attribute& at = a.cell_attributes[i];
-      const auto n = static_cast<std::size_t>(at.components);
-      kept.cell_attributes[i].values.insert(kept.cell_attributes[i].values.end(),
-                                            at.values.begin() + static_cast<std::ptrdiff_t>(c * n),
-                                            at.values.begin() + static_cast<std::ptrdiff_t>((c + 1) * n));
-    }
-  }
-  return compact_vertices(kept);
-}
-
-Mesh merge_with(const Mesh& a_free, const Mesh& b, const Transform& b_in_a) {
-  if (a_free.cell_dimension != b.cell_dimension)
-    throw InvalidMeshError("collision: only meshes of the same cell kind can be merged (A has " + mesh_kind(a_free) +
-                           ", B " + mesh_kind(b) + ")");
-  Mesh out;
-  out.dimension = std::max(a_free.dimension, b.dimension);
-  out.cell_dimension = a_free.cell_dimension;
-  const auto d = static_cast<std::size_t>(out.dimension);
-  auto append_points = [&](const Mesh& m, const Transform* t) {
-    const auto dm = static_cast<std::size_t>(m.dimension);
-    for (std::size_t v = 0; v < m.vertex_count(); ++v) {
-      std::array<double, 3> p{m.points[dm * v], m.points[dm * v + 1], dm == 3 ? m.points[dm * v + 2] : 0.0};
-      if (t) p = t->apply(p);
-      for (std::size_t k = 0; k < d; ++k) out.points.push_back(p[k]);
-    }
-  };
-  append_points(a_free, nullptr);
-  append_points(b, &b_in_a);
-  out.cells = a_free.cells;
-  const auto offset = static_cast<Index>(a_free.vertex_count());
-  for (Index v : b.cells) out.cells.push_back(v + offset);
-  Index max_a = 0;
-  for (Index r : a_free.regions) max_a = std::max(max_a, r);
-  out.regions.reserve(a_free.cell_count() + b.cell_count());
-  for (std::size_t c = 0; c < a_free.cell_count(); ++c)
-    out.regions.push_back(a_free.has_regions() ? a_free.regions[c] : 0);
-  for (std::size_t c = 0; c < b.cell_count(); ++c)
-    out.regions.push_back(max_a + 1 + (b.has_regions() ? b.regions[c] : 0));
-  for (const Attribute& at : a_free.cell_attributes) {
-    const Attribute* other = b.find_cell_attribute(at.name);
-    if (!other || other->components != at.components) continue;
-    Attribute merged = at;
-    merged.values.insert(merged.values.end(), other->values.begin(), other->values.end());
-    out.set_cell_attribute(std::move(merged));
-  }
-  for (const Attribute& at : a_free.vertex_attributes) {
-    const Attribute* other = b.find_vertex_attribute(at.name);
-    if (!other || other->components != at.components) continue;
-    Attribute merged = at;
-    merged.values.insert(merged.values.end(), other->values.begin(), other->values.end());
-    out.set_vertex_attribute(std::move(merged));
-  }
-  Attribute part{"part", 1, {}};
-  part.values.assign(a_free.cell_count(), 0.0);
-  part.values.resize(a_free.cell_count() + b.cell_count(), 1.0);
-  out.set_cell_attribute(std::move(part));
-  return out;
-}
-
-std::array<double, 6> mesh_box(const Mesh& mesh) {
-  std::array<double, 6> box{0, 0, 0, 0, 0, 0};
-  const auto d = static_cast<std::size_t>(mesh.dimension);
-  const std::size_t n = mesh.vertex_count();
-  if (n == 0 || d == 0) return box;
-  for (std::size_t k = 0; k < d && k < 3; ++k) {
-    box[k] = std::numeric_limits<double>::infinity();
-    box[3 + k] = -box[k];
-  }
-  for (std::size_t v = 0; v < n; ++v)
-    for (std::size_t k = 0; k < d && k < 3; ++k) {
-      box[k] = std::min(box[k], mesh.points[d * v + k]);
-      box[3 + k] = std::max(box[3 + k], mesh.points[d * v + k]);
-    }
-  return box;
 }
 
 }  // namespace amesh::collision
