@@ -76,6 +76,29 @@ CollisionPanel::CollisionPanel(Document* document, Operations* operations, Scene
   intro->setWordWrap(true);
   layout->addWidget(intro);
   auto* form = new QFormLayout;
+  build_mesh_rows(form);
+  build_path_rows(form);
+  layout->addLayout(form);
+  drag_ = new QPushButton("Drag B in the view", this);
+  drag_->setCheckable(true);
+  drag_->setToolTip("While on, dragging with the left button in the view moves B: the path ends where B is dropped");
+  layout->addWidget(drag_);
+
+  build_playback(layout);
+  build_results(layout);
+  build_exports(layout);
+  timer_ = new QTimer(this);
+
+  connect_inputs();
+  connect_playback();
+  connect_actions();
+  connect_jobs();
+  connect_document();
+  refill_combos();
+}
+
+// The pair and the test: A, B, the mode and whether touching counts.
+void CollisionPanel::build_mesh_rows(QFormLayout* form) {
   a_box_ = new QComboBox(this);
   b_box_ = new QComboBox(this);
   a_box_->setToolTip("The mesh whose colliding cells are tagged (and removed in the collision-free mesh)");
@@ -97,6 +120,10 @@ CollisionPanel::CollisionPanel(Document* document, Operations* operations, Scene
   form->addRow("Test", mode_);
   contact_ = new QCheckBox("touching counts as collision", this);
   form->addRow("", contact_);
+}
+
+// B's path (move, rotation, steps) and how the removed cells are drawn.
+void CollisionPanel::build_path_rows(QFormLayout* form) {
   auto* move_row = new QHBoxLayout;
   dx_ = number_box(this, -1e5, 1e5, 0.05, 3);
   dy_ = number_box(this, -1e5, 1e5, 0.05, 3);
@@ -129,12 +156,10 @@ CollisionPanel::CollisionPanel(Document* document, Operations* operations, Scene
   removed_->setToolTip(
       "Ghosts: A faded with its colliding cells in red. Hidden: A drawn without them (the collision-free mesh).");
   form->addRow("Removed cells", removed_);
-  layout->addLayout(form);
-  drag_ = new QPushButton("Drag B in the view", this);
-  drag_->setCheckable(true);
-  drag_->setToolTip("While on, dragging with the left button in the view moves B: the path ends where B is dropped");
-  layout->addWidget(drag_);
+}
 
+// The timeline and Play / Loop / speed.
+void CollisionPanel::build_playback(QVBoxLayout* layout) {
   timeline_ = new QSlider(Qt::Horizontal, this);
   timeline_->setRange(0, steps_->value());
   timeline_->setToolTip("The step shown");
@@ -151,6 +176,10 @@ CollisionPanel::CollisionPanel(Document* document, Operations* operations, Scene
   play_row->addWidget(loop_);
   play_row->addWidget(speed_);
   layout->addLayout(play_row);
+}
+
+// The status, the chart of the counts, their summary and "Create collision-free mesh".
+void CollisionPanel::build_results(QVBoxLayout* layout) {
   status_ = new QLabel(this);
   status_->setWordWrap(true);
   layout->addWidget(status_);
@@ -166,6 +195,9 @@ CollisionPanel::CollisionPanel(Document* document, Operations* operations, Scene
   create_ = new QPushButton("Create collision-free mesh", this);
   create_->setToolTip("Add A without the colliding cells of the shown step under A (undoable)");
   layout->addWidget(create_);
+}
+
+void CollisionPanel::build_exports(QVBoxLayout* layout) {
   auto* export_row = new QHBoxLayout;
   frames_ = new QPushButton("Export frames…", this);
   frames_->setToolTip("Every step as PNG files and an animated GIF in a folder");
@@ -173,8 +205,10 @@ CollisionPanel::CollisionPanel(Document* document, Operations* operations, Scene
   export_row->addWidget(frames_);
   export_row->addWidget(csv_);
   layout->addLayout(export_row);
-  timer_ = new QTimer(this);
+}
 
+// The pair, the test and the path: a new collider or a recount; the removed cells' drawing.
+void CollisionPanel::connect_inputs() {
   auto pair_changed = [this] {
     if (filling_) return;
     set_pair(a_box_->currentData().toULongLong(), b_box_->currentData().toULongLong());
@@ -192,6 +226,10 @@ CollisionPanel::CollisionPanel(Document* document, Operations* operations, Scene
     recount();
   });
   connect(removed_, qOverload<int>(&QComboBox::currentIndexChanged), this, [this] { draw(); });
+}
+
+// The timeline, Play, the speed, the timer's steps and the chart's bars.
+void CollisionPanel::connect_playback() {
   connect(timeline_, &QSlider::valueChanged, this, [this](int k) { show_step(k); });
   connect(play_, &QPushButton::toggled, this, [this](bool on) { set_playing(on); });
   connect(speed_, &QDoubleSpinBox::valueChanged, this,
@@ -209,6 +247,10 @@ CollisionPanel::CollisionPanel(Document* document, Operations* operations, Scene
     timeline_->setValue(next);
   });
   connect(chart_, &views::BarChart::bar_clicked, this, [this](int k) { timeline_->setValue(k); });
+}
+
+// Create, Drag and the exports.
+void CollisionPanel::connect_actions() {
   connect(create_, &QPushButton::clicked, this, [this] { create_collision_free(merge_->isChecked()); });
   connect(drag_, &QPushButton::toggled, this, [this](bool on) {
     if (on)
@@ -234,7 +276,10 @@ CollisionPanel::CollisionPanel(Document* document, Operations* operations, Scene
     if (!out.open(QIODevice::WriteOnly) || out.write(csv().toUtf8()) < 0 || !out.commit())
       QMessageBox::warning(this, "Export CSV", file + ": cannot write: " + out.errorString());
   });
+}
 
+// The counting job: its progress, its failure, and the request that waited for it.
+void CollisionPanel::connect_jobs() {
   connect(jobs_, &JobRunner::progressed, this, [this](const QString& stage, double f) {
     status_->setText(f >= 0 ? QString("%1 (%2 %)").arg(stage).arg(static_cast<int>(100 * f)) : stage);
   });
@@ -249,7 +294,10 @@ CollisionPanel::CollisionPanel(Document* document, Operations* operations, Scene
       start_job(tree);
     }
   });
-  // The panel follows the document: the lists of meshes, and the pair when one of it leaves.
+}
+
+// The panel follows the document: the lists of meshes, and the pair when one of it leaves.
+void CollisionPanel::connect_document() {
   connect(doc_, &QAbstractItemModel::rowsInserted, this, [this] { refill_combos(); });
   connect(doc_, &QAbstractItemModel::rowsRemoved, this, [this] { refill_combos(); });
   connect(doc_, &QAbstractItemModel::dataChanged, this, [this] { refill_combos(); });
@@ -257,7 +305,6 @@ CollisionPanel::CollisionPanel(Document* document, Operations* operations, Scene
   connect(doc_, &Document::item_removed, this, [this](ItemId id) {
     if (id == a_ || id == b_) set_pair(id == a_ ? 0 : a_, id == b_ ? 0 : b_);
   });
-  refill_combos();
 }
 
 CollisionPanel::~CollisionPanel() {

@@ -23,11 +23,13 @@
 class QCheckBox;
 class QComboBox;
 class QDoubleSpinBox;
+class QFormLayout;
 class QLabel;
 class QPushButton;
 class QSlider;
 class QSpinBox;
 class QTimer;
+class QVBoxLayout;
 
 namespace amesh::views {
 class BarChart;
@@ -88,6 +90,17 @@ class CollisionPanel : public QWidget {
   void hideEvent(QHideEvent* event) override;
 
  private:
+  // The constructor's parts.
+  void build_mesh_rows(QFormLayout* form);
+  void build_path_rows(QFormLayout* form);
+  void build_playback(QVBoxLayout* layout);
+  void build_results(QVBoxLayout* layout);
+  void build_exports(QVBoxLayout* layout);
+  void connect_inputs();
+  void connect_playback();
+  void connect_actions();
+  void connect_jobs();
+  void connect_document();
   void refill_combos();
   void rebuild();  // new collider (pair, mode or contact changed), then recount
   void recount();  // the path changed: count every step again

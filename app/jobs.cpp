@@ -15,7 +15,7 @@ QString remedy_advice(Remedy remedy) {
     case Remedy::RaiseCellBudget:
       return QStringLiteral(" (loosen the bounds: a larger size bound or smaller angle bounds)");
     case Remedy::PlainDelaunay:
-      return QStringLiteral(" (the input needs facets; `amesh mesh --delaunay` triangulates its points alone)");
+      return QStringLiteral(" (the studio meshes PLCs with facets: add the facets to the file)");
     case Remedy::ColourByQuality:
       return QStringLiteral(" (choose View > Colour By > Quality)");
     case Remedy::TetrahedraliseB:

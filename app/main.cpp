@@ -15,6 +15,8 @@
 #include <string>
 #include <functional>
 #include <memory>
+#include <optional>
+#include <vector>
 
 #include "app/main_window.h"
 #include "core/engines/versions.h"
@@ -83,10 +85,9 @@ void describe_options(QCommandLineParser& parser) {
   });
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  // --help and --version need no display: answer them before the GUI application exists.
+// --help and --version need no display: answers them before the GUI application exists. Returns
+// the exit code when one of them was asked for.
+std::optional<int> answer_without_display(int& argc, char** argv) {
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--") break;
@@ -103,89 +104,103 @@ int main(int argc, char** argv) {
       return 0;
     }
   }
-  amesh::views::VtkViewport::install_default_format();
-  QApplication app(argc, argv);
-  QApplication::setOrganizationName("AdaptiveMeshStudio");
-  QApplication::setApplicationName("amesh-studio");
-  QApplication::setApplicationVersion(QString::fromStdString(amesh::engines::amesh_version()));
+  return std::nullopt;
+}
 
-  QCommandLineParser parser;
-  describe_options(parser);
-  parser.process(app);
-  auto option = [&parser](const char* name) { return parser.isSet(QString::fromLatin1(name)); };
-  auto value = [&parser](const char* name) { return parser.value(QString::fromLatin1(name)); };
+// The parsed command line as the steps read it. It refers to main's parser, which lives until the
+// application ends.
+struct Args {
+  const QCommandLineParser* parser;
+  bool option(const char* name) const { return parser->isSet(QString::fromLatin1(name)); }
+  QString value(const char* name) const { return parser->value(QString::fromLatin1(name)); }
+};
 
-  // Numbers for the first image: refused before the window opens when they are not numbers.
+using Steps = std::vector<std::function<void()>>;
+
+// Numbers for the first image: refused before the window opens when they are not numbers. False
+// (with the message written) when one is refused.
+bool numbers_valid(const Args& args) {
   for (const char* name : {"vertices", "psnr", "threshold"}) {
     bool ok = true;
-    if (option(name)) {
-      const double v = value(name).toDouble(&ok);
+    if (args.option(name)) {
+      const double v = args.value(name).toDouble(&ok);
       ok = ok && v > 0 && (std::string(name) != "vertices" || v == std::floor(v));
-      if (std::string(name) == "threshold") ok = ok || value(name).toDouble() == 0.0;
+      if (std::string(name) == "threshold") ok = ok || args.value(name).toDouble() == 0.0;
     }
     if (!ok) {
       std::fprintf(stderr, "amesh-studio: --%s needs a positive number%s, not '%s'\n", name,
-                   std::string(name) == "vertices" ? " (whole)" : "", qPrintable(value(name)));
-      return 1;
+                   std::string(name) == "vertices" ? " (whole)" : "", qPrintable(args.value(name)));
+      return false;
     }
   }
-  if (option("vertices") && option("psnr")) {
+  if (args.option("vertices") && args.option("psnr")) {
     std::fprintf(stderr, "amesh-studio: --vertices and --psnr exclude each other (a budget or a target)\n");
-    return 1;
+    return false;
   }
+  return true;
+}
 
+MainWindow* open_window(const Args& args) {
   auto* window = new MainWindow;
   window->setAttribute(Qt::WA_DeleteOnClose);
   // Scripted runs do not stop to ask about unsaved results.
-  if (option("quit")) window->set_confirm_quit(false);
-  const QStringList wh = value("size").split('x');
+  if (args.option("quit")) window->set_confirm_quit(false);
+  const QStringList wh = args.value("size").split('x');
   if (wh.size() == 2) window->resize(wh[0].toInt(), wh[1].toInt());
   window->show();
+  return window;
+}
 
-  std::vector<std::function<void()>> steps;
-  for (const QString& file : parser.positionalArguments())
+// The files, the first image's parameters, --create-mesh.
+void add_image_steps(Steps& steps, MainWindow* window, const Args& args) {
+  for (const QString& file : args.parser->positionalArguments())
     steps.push_back([window, file] { window->operations()->open_file(file); });
   auto first_image = [window]() -> amesh::app::ItemId {
     for (const auto& item : window->document()->items())
       if (item.kind == amesh::app::ItemKind::Image) return item.id;
     return 0;
   };
-  if (option("threshold") || option("thin") || option("mode") || option("vertices") || option("psnr")) {
+  if (args.option("threshold") || args.option("thin") || args.option("mode") || args.option("vertices") ||
+      args.option("psnr")) {
     steps.push_back([=] {
       const auto id = first_image();
       const auto* item = window->document()->find(id);
       if (!item) return;
       auto p = item->params;
-      if (option("threshold")) p.threshold_percent = value("threshold").toDouble();
-      if (option("thin")) p.thinning_iterations = value("thin").toInt();
-      if (option("vertices") || option("psnr")) {
+      if (args.option("threshold")) p.threshold_percent = args.value("threshold").toDouble();
+      if (args.option("thin")) p.thinning_iterations = args.value("thin").toInt();
+      if (args.option("vertices") || args.option("psnr")) {
         p.strategy = amesh::image::Strategy::Error;
-        p.vertices = option("vertices") ? value("vertices").toULongLong() : 0;
-        p.psnr_db = option("psnr") && !option("vertices") ? value("psnr").toDouble() : 0.0;
+        p.vertices = args.option("vertices") ? args.value("vertices").toULongLong() : 0;
+        p.psnr_db = args.option("psnr") && !args.option("vertices") ? args.value("psnr").toDouble() : 0.0;
       }
-      if (option("mode")) p.remesh.mode = amesh::image::parse_fill_mode(value("mode").toStdString());
+      if (args.option("mode")) p.remesh.mode = amesh::image::parse_fill_mode(args.value("mode").toStdString());
       window->select_item(id);
       window->operations()->set_image_params(id, p);
     });
   }
-  if (option("create-mesh")) steps.push_back([=] { window->operations()->create_image_mesh(first_image()); });
-  if (option("select")) {
+  if (args.option("create-mesh")) steps.push_back([=] { window->operations()->create_image_mesh(first_image()); });
+}
+
+// --select, --remesh, --hull.
+void add_item_steps(Steps& steps, MainWindow* window, const Args& args) {
+  if (args.option("select")) {
     steps.push_back([=] {
-      const int n = value("select").toInt();
+      const int n = args.value("select").toInt();
       const auto& items = window->document()->items();
       if (n >= 1 && n <= static_cast<int>(items.size())) window->select_item(items[static_cast<std::size_t>(n - 1)].id);
     });
   }
-  if (option("remesh")) {
+  if (args.option("remesh")) {
     steps.push_back([=] {
       amesh::engines::MeshRequest request;
       request.radius_edge = 2.0;
-      window->operations()->remesh(window->selected_item(), value("remesh").toStdString(), request);
+      window->operations()->remesh(window->selected_item(), args.value("remesh").toStdString(), request);
     });
   }
-  if (option("hull")) {
+  if (args.option("hull")) {
     steps.push_back([=] {
-      const QString v = value("hull");
+      const QString v = args.value("hull");
       const auto s = v == "interfaces" ? amesh::app::HullSelection::Interfaces
                      : v == "both"     ? amesh::app::HullSelection::Both
                                        : amesh::app::HullSelection::Boundary;
@@ -194,37 +209,45 @@ int main(int argc, char** argv) {
       window->operations()->extract_hull(window->selected_item(), s);
     });
   }
-  if (option("colour-by")) {
+}
+
+// --colour-by, --clip, --highlight-classes.
+void add_colour_steps(Steps& steps, MainWindow* window, const Args& args) {
+  if (args.option("colour-by")) {
     steps.push_back([=] {
-      const QString c = value("colour-by");
+      const QString c = args.value("colour-by");
       if (QAction* a = window->action(c == "image" ? "colour_image" : "colour_" + c)) a->trigger();
     });
   }
-  if (option("clip")) {
+  if (args.option("clip")) {
     steps.push_back([=] {
-      const QStringList parts = value("clip").split(':');
+      const QStringList parts = args.value("clip").split(':');
       const int axis = parts.value(0) == "y" ? 1 : parts.value(0) == "z" ? 2 : 0;
       const double fraction = parts.size() > 1 ? parts[1].toDouble() : 0.5;
       window->action("clip")->setChecked(true);
       window->scene()->set_clip(true, axis, fraction);
     });
   }
-  if (option("highlight-classes")) {
+  if (args.option("highlight-classes")) {
     steps.push_back([=] {
       std::vector<amesh::CellClass> wanted;
-      for (const QString& name : value("highlight-classes").split(',')) {
+      for (const QString& name : args.value("highlight-classes").split(',')) {
         try {
           wanted.push_back(amesh::parse_cell_class(name.trimmed().toStdString()));
         } catch (const std::exception& e) {
           std::fprintf(stderr, "amesh-studio: %s\n", e.what());
         }
       }
-      window->quality_panel()->highlight_classes(wanted, value("min-degree").toDouble());
+      window->quality_panel()->highlight_classes(wanted, args.value("min-degree").toDouble());
     });
   }
-  if (option("compare")) {
+}
+
+// --compare, --view, --worst, --panel.
+void add_view_steps(Steps& steps, MainWindow* window, const Args& args) {
+  if (args.option("compare")) {
     steps.push_back([=] {
-      const QStringList parts = value("compare").split(',');
+      const QStringList parts = args.value("compare").split(',');
       const auto& items = window->document()->items();
       auto* selection = window->tree()->selectionModel();
       selection->clearSelection();
@@ -237,25 +260,29 @@ int main(int argc, char** argv) {
       window->action("compare")->trigger();
     });
   }
-  if (option("view")) {
+  if (args.option("view")) {
     steps.push_back([=] {
-      const QString v = value("view");
+      const QString v = args.value("view");
       const QChar axis = v.back();
       window->scene()->view_along(axis == 'y' ? 1 : axis == 'z' ? 2 : 0, v.startsWith('-') ? -1 : 1);
     });
   }
-  if (option("worst")) steps.push_back([=] { window->action("worst")->trigger(); });
-  if (option("panel")) {
+  if (args.option("worst")) steps.push_back([=] { window->action("worst")->trigger(); });
+  if (args.option("panel")) {
     steps.push_back([=] {
-      const QString p = value("panel");
+      const QString p = args.value("panel");
       window->show_panel(p == "quality" ? amesh::app::Panel::Quality
                          : p == "hull"  ? amesh::app::Panel::Hull
                                         : amesh::app::Panel::Image);
     });
   }
-  if (option("screenshot")) {
-    const QString path = QFileInfo(value("screenshot")).absoluteFilePath();
-    const bool and_quit = option("quit");
+}
+
+// --screenshot (and --quit after it).
+void add_screenshot_step(Steps& steps, MainWindow* window, const Args& args) {
+  if (args.option("screenshot")) {
+    const QString path = QFileInfo(args.value("screenshot")).absoluteFilePath();
+    const bool and_quit = args.option("quit");
     steps.push_back([=] {
       QTimer::singleShot(400, window, [=] {
         if (window->save_screenshot(path)) {
@@ -270,8 +297,42 @@ int main(int argc, char** argv) {
       });
     });
   }
+}
+
+// What the options ask for, in the order the steps run.
+Steps scripted_steps(MainWindow* window, const Args& args) {
+  Steps steps;
+  add_image_steps(steps, window, args);
+  add_item_steps(steps, window, args);
+  add_colour_steps(steps, window, args);
+  add_view_steps(steps, window, args);
+  add_screenshot_step(steps, window, args);
+  return steps;
+}
+
+// Runs the steps once the event loop runs, then the application until its last window closes.
+int run(MainWindow* window, Steps steps) {
   auto* script = new Script(window, steps);
   script->setParent(window);
   QTimer::singleShot(0, window, [script] { script->run_next(); });
   return QApplication::exec();
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (const std::optional<int> code = answer_without_display(argc, argv)) return *code;
+  amesh::views::VtkViewport::install_default_format();
+  QApplication app(argc, argv);
+  QApplication::setOrganizationName("AdaptiveMeshStudio");
+  QApplication::setApplicationName("amesh-studio");
+  QApplication::setApplicationVersion(QString::fromStdString(amesh::engines::amesh_version()));
+
+  QCommandLineParser parser;
+  describe_options(parser);
+  parser.process(app);
+  const Args args{&parser};
+  if (!numbers_valid(args)) return 1;
+  MainWindow* window = open_window(args);
+  return run(window, scripted_steps(window, args));
 }

@@ -18,6 +18,32 @@ namespace {
 
 QString q(std::string_view s) { return QString::fromUtf8(s.data(), static_cast<int>(s.size())); }
 
+// The Document dock's tree: the items, several selectable, renamed in place.
+QTreeView* document_tree(Document* doc, QWidget* parent) {
+  auto* tree = new QTreeView(parent);
+  tree->setModel(doc);
+  tree->setSelectionMode(QAbstractItemView::ExtendedSelection);
+  tree->setEditTriggers(QAbstractItemView::EditKeyPressed | QAbstractItemView::DoubleClicked);
+  tree->header()->setStretchLastSection(true);
+  tree->setColumnWidth(0, 190);
+  tree->setColumnWidth(1, 80);
+  return tree;
+}
+
+// The actions whose keys win over the tree's own (Home, the digits of its search).
+std::vector<QAction*> view_key_actions(const MainWindow& window) {
+  std::vector<QAction*> view_keys;
+  for (const char* name :
+       {"reset_camera", "view_pX", "view_mX", "view_pY", "view_mY", "view_pZ", "view_mZ", "worst", "collide"})
+    view_keys.push_back(window.action(name));
+  return view_keys;
+}
+
+// The sources' message(QString) signals are shown in the status bar.
+void forward_messages(std::initializer_list<QObject*> sources, QStatusBar* bar) {
+  for (auto* source : sources) QObject::connect(source, SIGNAL(message(QString)), bar, SLOT(showMessage(QString)));
+}
+
 }  // namespace
 
 MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
@@ -37,13 +63,7 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   collision_panel_ = new CollisionPanel(&doc_, ops_, scene_, viewport_, this);
   refine_panel_ = new RefinePanel(&doc_, ops_, jobs_, scene_, this);
 
-  tree_ = new QTreeView(this);
-  tree_->setModel(&doc_);
-  tree_->setSelectionMode(QAbstractItemView::ExtendedSelection);
-  tree_->setEditTriggers(QAbstractItemView::EditKeyPressed | QAbstractItemView::DoubleClicked);
-  tree_->header()->setStretchLastSection(true);
-  tree_->setColumnWidth(0, 190);
-  tree_->setColumnWidth(1, 80);
+  tree_ = document_tree(&doc_, this);
   panels_ = new QTabWidget(this);
   panels_->addTab(scrolled_panel(image_panel_, this), "Image Meshing");
   panels_->addTab(scrolled_panel(quality_panel_, this), "Quality");
@@ -69,14 +89,8 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   restore_settings();
 
   connect(tree_->selectionModel(), &QItemSelectionModel::selectionChanged, this, [this] { on_selection_changed(); });
-  std::vector<QAction*> view_keys;
-  for (const char* name :
-       {"reset_camera", "view_pX", "view_mX", "view_pY", "view_mY", "view_pZ", "view_mZ", "worst", "collide"})
-    view_keys.push_back(action(name));
-  give_shortcuts_priority(tree_, view_keys);
-  for (auto* source : {static_cast<QObject*>(image_panel_), static_cast<QObject*>(quality_panel_),
-                       static_cast<QObject*>(ops_), static_cast<QObject*>(refine_panel_)})
-    connect(source, SIGNAL(message(QString)), statusBar(), SLOT(showMessage(QString)));
+  give_shortcuts_priority(tree_, view_key_actions(*this));
+  forward_messages({image_panel_, quality_panel_, ops_, refine_panel_}, statusBar());
   connect(ops_, &Operations::error, this, &MainWindow::show_error);
   connect(refine_panel_, &RefinePanel::charts_wanted, this,
           [this] { charts_->setCurrentWidget(refine_panel_->charts()); });

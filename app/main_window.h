@@ -86,8 +86,14 @@ class MainWindow : public QMainWindow {
 
  private:
   QDockWidget* add_dock(const QString& title, const char* name, QWidget* widget, Qt::DockWidgetArea area);
+  // The menu bar: one part per menu (window_menus.cpp).
   void build_menus();
+  void build_file_menu(QMenu* file);
+  void build_edit_menu(QMenu* edit);
   void build_view_menu(QMenu* view);
+  void build_colour_menu(QMenu* colour);
+  void build_mesh_menu(QMenu* mesh);
+  void build_help_menu(QMenu* help);
   void build_status_bar();
   void restore_settings();
   void update_actions();

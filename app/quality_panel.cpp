@@ -54,6 +54,22 @@ QualityPanel::QualityPanel(Document* document, Scene* scene, views::BarChart* hi
   title_->setWordWrap(true);
   layout->addWidget(title_);
 
+  build_measure_box(layout);
+  build_highlight_box(layout);
+  layout->addStretch(1);
+
+  connect_controls();
+  connect_charts();
+  connect(doc_, &Document::item_removed, this, [this](ItemId id) {
+    cache_.erase(id);
+    if (id == item_) set_item(0);
+    if (id == compare_) set_compare(0);
+  });
+  set_item(0);
+}
+
+// The measure, the bins, the summary, "Go to worst cell" and the shares.
+void QualityPanel::build_measure_box(QVBoxLayout* layout) {
   auto* measure_box = new QGroupBox("Measure", this);
   auto* mf = new QFormLayout(measure_box);
   measure_ = new QComboBox(this);
@@ -79,7 +95,10 @@ QualityPanel::QualityPanel(Document* document, Scene* scene, views::BarChart* hi
   shares_->setToolTip("Compare meshes of different sizes: each histogram counts percent of its own mesh's cells");
   mf->addRow(shares_);
   layout->addWidget(measure_box);
+}
 
+// The threshold, the class check boxes with their minimum degree, the highlight's description.
+void QualityPanel::build_highlight_box(QVBoxLayout* layout) {
   auto* highlight_box = new QGroupBox("Highlight", this);
   auto* hv = new QVBoxLayout(highlight_box);
   auto* threshold_row = new QHBoxLayout;
@@ -111,8 +130,10 @@ QualityPanel::QualityPanel(Document* document, Scene* scene, views::BarChart* hi
   clear_ = new QPushButton("Clear highlight", this);
   hv->addWidget(clear_);
   layout->addWidget(highlight_box);
-  layout->addStretch(1);
+}
 
+// The panel's own widgets.
+void QualityPanel::connect_controls() {
   connect(measure_, qOverload<int>(&QComboBox::currentIndexChanged), this, [this] {
     // The highlight's threshold follows the measure (a helper saw 0.300 kept for min angle): the
     // refinement's default for it, in degrees for the angles.
@@ -142,6 +163,10 @@ QualityPanel::QualityPanel(Document* document, Scene* scene, views::BarChart* hi
   connect(shares_, &QCheckBox::toggled, this, [this] { update_charts(); });
   connect(worst_, &QPushButton::clicked, this, &QualityPanel::go_to_worst);
   connect(clear_, &QPushButton::clicked, this, &QualityPanel::clear_highlight);
+}
+
+// The linked charts: a bar or a range of bars highlights its cells.
+void QualityPanel::connect_charts() {
   connect(histogram_, &views::BarChart::bar_clicked, this, [this](int bin) {
     Evaluation* e = evaluation(item_);
     if (!e) return;
@@ -166,29 +191,9 @@ QualityPanel::QualityPanel(Document* document, Scene* scene, views::BarChart* hi
                       .arg(histogram_->categories().value(first), histogram_->categories().value(last)),
                   bars);
   });
-  auto angle_cells = [this](int first, int last) {
-    Evaluation* e = evaluation(item_);
-    const Item* item = doc_->find(item_);
-    if (!e || !item) return;
-    const double width = e->base->angles.bin_width();
-    std::vector<Index> cells;
-    for (std::size_t c = 0; c < item->mesh->cell_count(); ++c) {
-      for (const double a : cell_angles(*item->mesh, c)) {
-        const int b = bin_index(e->base->angles, a);
-        if (b >= first && b <= last) {
-          cells.push_back(static_cast<Index>(c));
-          break;
-        }
-      }
-    }
-    std::set<int> bars;
-    for (int b = first; b <= last; ++b) bars.insert(b);
-    angles_->set_selected(bars);
-    set_highlight(cells,
-                  QStringLiteral("cells with an angle in %1 .. %2 deg").arg(first * width).arg((last + 1) * width));
-  };
-  connect(angles_, &views::BarChart::bar_clicked, this, [angle_cells](int bin) { angle_cells(bin, bin); });
-  connect(angles_, &views::BarChart::range_selected, this, angle_cells);
+  connect(angles_, &views::BarChart::bar_clicked, this, [this](int bin) { highlight_angle_bins(bin, bin); });
+  connect(angles_, &views::BarChart::range_selected, this,
+          [this](int first, int last) { highlight_angle_bins(first, last); });
   connect(classes_, &views::BarChart::bar_clicked, this, [this](int k) {
     Evaluation* e = evaluation(item_);
     if (!e || k < 0 || k >= static_cast<int>(class_order_.size())) return;
@@ -204,12 +209,29 @@ QualityPanel::QualityPanel(Document* document, Scene* scene, views::BarChart* hi
                       .arg(min_degree_->value()));
     classes_->set_selected({k});
   });
-  connect(doc_, &Document::item_removed, this, [this](ItemId id) {
-    cache_.erase(id);
-    if (id == item_) set_item(0);
-    if (id == compare_) set_compare(0);
-  });
-  set_item(0);
+}
+
+// The angle chart's bars first .. last: the cells with an angle in them.
+void QualityPanel::highlight_angle_bins(int first, int last) {
+  Evaluation* e = evaluation(item_);
+  const Item* item = doc_->find(item_);
+  if (!e || !item) return;
+  const double width = e->base->angles.bin_width();
+  std::vector<Index> cells;
+  for (std::size_t c = 0; c < item->mesh->cell_count(); ++c) {
+    for (const double a : cell_angles(*item->mesh, c)) {
+      const int b = bin_index(e->base->angles, a);
+      if (b >= first && b <= last) {
+        cells.push_back(static_cast<Index>(c));
+        break;
+      }
+    }
+  }
+  std::set<int> bars;
+  for (int b = first; b <= last; ++b) bars.insert(b);
+  angles_->set_selected(bars);
+  set_highlight(cells,
+                QStringLiteral("cells with an angle in %1 .. %2 deg").arg(first * width).arg((last + 1) * width));
 }
 
 QualityPanel::Evaluation* QualityPanel::evaluation(ItemId id) {

@@ -24,6 +24,7 @@ class QDoubleSpinBox;
 class QLabel;
 class QPushButton;
 class QSpinBox;
+class QVBoxLayout;
 
 namespace amesh::app {
 
@@ -63,6 +64,11 @@ class QualityPanel : public QWidget {
   void message(const QString& text);
 
  private:
+  // The constructor's parts.
+  void build_measure_box(QVBoxLayout* layout);
+  void build_highlight_box(QVBoxLayout* layout);
+  void connect_controls();
+  void connect_charts();
   struct Evaluation {
     std::shared_ptr<const MeshEvaluation> base;  // the item's (computed by the job that made it)
     std::vector<double> values;                  // the selected measure
@@ -76,6 +82,8 @@ class QualityPanel : public QWidget {
                      std::optional<std::set<int>> histogram_bins = std::nullopt);
   void highlight_from_threshold();
   void highlight_from_classes();
+  // Highlights the cells with an angle in the angle chart's bins first .. last (and selects them).
+  void highlight_angle_bins(int first, int last);
   void rebuild_class_checks();
 
   Document* doc_;

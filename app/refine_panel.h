@@ -7,7 +7,8 @@
 //
 // Run adds the best mesh under its input (one undo step; the input is hidden with it). Steps build
 // a session from the input; "Add best" adds its best mesh. Stop cancels the running job: the
-// document is unchanged and the iterations done so far stay in the history.
+// document is unchanged and the iterations done so far stay in the history. The settings are a
+// form of their own (app/refine_form.h).
 #pragma once
 
 #include <QWidget>
@@ -17,6 +18,7 @@
 
 #include "app/document.h"
 #include "app/operations.h"
+#include "app/refine_form.h"
 #include "app/refine_session.h"
 #include "core/refine/refine.h"
 #include "core/refine/refine_report.h"
@@ -24,12 +26,9 @@
 class QCheckBox;
 class QComboBox;
 class QDoubleSpinBox;
-class QFormLayout;
 class QLabel;
-class QListWidget;
 class QProgressBar;
 class QPushButton;
-class QSpinBox;
 class QVBoxLayout;
 
 namespace amesh::views {
@@ -81,11 +80,11 @@ class RefinePanel : public QWidget {
   views::BarChart* compare_chart() const { return compare_; }
   QComboBox* compare_kind() const { return compare_kind_; }
   QLabel* status() const { return status_; }
-  QDoubleSpinBox* threshold_spin() const { return threshold_; }
+  QDoubleSpinBox* threshold_spin() const { return form_->threshold_spin(); }
   // The further bounds' rows (k = 0, 1): on, measure, threshold.
-  QCheckBox* also_check(int k) const { return also_[k].on; }
-  QComboBox* also_measure(int k) const { return also_[k].measure; }
-  QDoubleSpinBox* also_threshold(int k) const { return also_[k].threshold; }
+  QCheckBox* also_check(int k) const { return form_->also_check(k); }
+  QComboBox* also_measure(int k) const { return form_->also_measure(k); }
+  QDoubleSpinBox* also_threshold(int k) const { return form_->also_threshold(k); }
   QLabel* summary() const { return summary_; }
   QProgressBar* progress() const { return progress_; }
 
@@ -96,19 +95,15 @@ class RefinePanel : public QWidget {
 
  private:
   // The constructor's parts.
-  void build_target_rows();
-  void build_limit_rows();
   void build_actions(QVBoxLayout* layout);
   void build_charts();
   void build_end_rows(QVBoxLayout* layout);
   void connect_target_widgets();
   void connect_actions();
   void connect_jobs();
-  void update_target_widgets();
   // A new target (params() against the session's) starts a new session, unless a best not in the
   // document would be lost (then the status says so).
   void restart_if_target_changed();
-  void set_widgets(const refine::RefineParams& p);
   void update_buttons();
   void update_history();
   void update_summary();
@@ -130,27 +125,14 @@ class RefinePanel : public QWidget {
   int shown_ = 0;
   bool running_ = false, whole_run_ = false;
   bool adding_ = false;
-  // Set while the panel itself fills its widgets (set_item, set_params): their change signals
-  // then do not restart the session.
-  bool restoring_ = false;
   ItemId added_item_ = 0;  // the result this session added (selecting it keeps the session)
 
-  QFormLayout* form_;
+  // The settings; while it fills its widgets itself (set_params: form_->restoring()) their changes
+  // do not restart the session.
+  RefineForm* form_;
   QWidget* charts_;
-  QLabel *item_label_, *status_, *summary_;
-  QComboBox *target_kind_, *measure_, *boundary_, *strategy_, *compare_kind_;
-  QDoubleSpinBox *threshold_, *min_degree_, *time_limit_, *growth_;
-  QSpinBox* iterations_;
-  QListWidget* classes_;
-  QCheckBox* insertion_;
-  // Further bounds every cell must meet as well (refine::Target::also), two at most.
-  struct AlsoRow {
-    QWidget* row;
-    QCheckBox* on;
-    QComboBox* measure;
-    QDoubleSpinBox* threshold;
-  };
-  AlsoRow also_[2];
+  QLabel *status_, *summary_;
+  QComboBox* compare_kind_;
   QPushButton *step_, *run_, *stop_, *add_, *worst_before_, *worst_after_, *csv_;
   QProgressBar* progress_;
   views::HistoryChart* history_;

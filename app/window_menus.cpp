@@ -14,7 +14,14 @@
 namespace amesh::app {
 
 void MainWindow::build_menus() {
-  QMenu* file = menuBar()->addMenu("&File");
+  build_file_menu(menuBar()->addMenu("&File"));
+  build_edit_menu(menuBar()->addMenu("&Edit"));
+  build_view_menu(menuBar()->addMenu("&View"));
+  build_mesh_menu(menuBar()->addMenu("&Mesh"));
+  build_help_menu(menuBar()->addMenu("&Help"));
+}
+
+void MainWindow::build_file_menu(QMenu* file) {
   connect(add_action(file, "open_image", "Open &Image...", QKeySequence("Ctrl+I")), &QAction::triggered, this,
           [this] { open_dialog(true); });
   connect(add_action(file, "open_mesh", "&Open Mesh...", QKeySequence::Open), &QAction::triggered, this,
@@ -39,8 +46,9 @@ void MainWindow::build_menus() {
           });
   file->addSeparator();
   connect(add_action(file, "quit", "&Quit", QKeySequence::Quit), &QAction::triggered, this, &QWidget::close);
+}
 
-  QMenu* edit = menuBar()->addMenu("&Edit");
+void MainWindow::build_edit_menu(QMenu* edit) {
   for (const char* name : {"undo", "redo"}) {
     const bool undo = name[0] == 'u';
     QAction* a =
@@ -76,10 +84,9 @@ void MainWindow::build_menus() {
       s.setValue("confirm_quit", p->confirm_quit);
     }
   });
+}
 
-  build_view_menu(menuBar()->addMenu("&View"));
-
-  QMenu* mesh = menuBar()->addMenu("&Mesh");
+void MainWindow::build_mesh_menu(QMenu* mesh) {
   connect(add_action(mesh, "quality", "&Quality", QKeySequence("Ctrl+Shift+Q")), &QAction::triggered, this, [this] {
     show_panel(Panel::Quality);
     action("colour_quality")->trigger();
@@ -107,8 +114,9 @@ void MainWindow::build_menus() {
             show_panel(Panel::Collision);
             if (meshes.size() == 2) collision_panel_->set_pair(meshes[0], meshes[1]);
           });
+}
 
-  QMenu* help = menuBar()->addMenu("&Help");
+void MainWindow::build_help_menu(QMenu* help) {
   connect(add_action(help, "usage", "&Usage", QKeySequence::HelpContents), &QAction::triggered, this, [this] {
     if (!usage_) usage_ = make_usage_window(this);
     usage_->show();
@@ -150,7 +158,21 @@ void MainWindow::build_view_menu(QMenu* view) {
   addToolBar(clip_bar_);
   toggle("clip", "&Clipping Plane", "Ctrl+Shift+C", false, [this](bool on) { clip_bar_->set_clipping(on); });
   view->addSeparator();
-  QMenu* colour = view->addMenu("C&olour By");
+  build_colour_menu(view->addMenu("C&olour By"));
+  view->addSeparator();
+  connect(add_action(view, "compare", "Compare &Two Selected Items", QKeySequence("Ctrl+K")), &QAction::triggered, this,
+          &MainWindow::compare_selected);
+  connect(add_action(view, "end_compare", "End Comparison"), &QAction::triggered, this, [this] {
+    scene_->end_compare();
+    quality_panel_->set_compare(0);
+  });
+  view->addSeparator();
+  docks_menu_ = view->addMenu("&Docks and Toolbars");
+  for (QDockWidget* dock : findChildren<QDockWidget*>()) docks_menu_->addAction(dock->toggleViewAction());
+}
+
+// One checkable action per colouring, exclusive; Solid to begin with.
+void MainWindow::build_colour_menu(QMenu* colour) {
   auto* group = new QActionGroup(this);
   const std::pair<views::Colouring, const char*> colourings[] = {{views::Colouring::Solid, "colour_solid"},
                                                                  {views::Colouring::Quality, "colour_quality"},
@@ -169,16 +191,6 @@ void MainWindow::build_view_menu(QMenu* view) {
       if (on) scene_->set_colouring(c);
     });
   }
-  view->addSeparator();
-  connect(add_action(view, "compare", "Compare &Two Selected Items", QKeySequence("Ctrl+K")), &QAction::triggered, this,
-          &MainWindow::compare_selected);
-  connect(add_action(view, "end_compare", "End Comparison"), &QAction::triggered, this, [this] {
-    scene_->end_compare();
-    quality_panel_->set_compare(0);
-  });
-  view->addSeparator();
-  docks_menu_ = view->addMenu("&Docks and Toolbars");
-  for (QDockWidget* dock : findChildren<QDockWidget*>()) docks_menu_->addAction(dock->toggleViewAction());
 }
 
 }  // namespace amesh::app

@@ -89,7 +89,7 @@ std::string remedy_advice(Remedy remedy) {
     case Remedy::ColourByQuality:
       return "try --color-by quality";
     case Remedy::TetrahedraliseB:
-      return "amesh remesh B -o B.vtu tetrahedralises it";
+      return "tetrahedralise B first with amesh remesh B -o B.vtu, or use --mode overlap";
   }
   return {};
 }

@@ -339,7 +339,7 @@ int run_collide(const std::vector<std::string>& argv, std::ostream& out) {
   try {
     collider = std::make_unique<collision::Collider>(a, b, q.options, progress_line());
   } catch (const InvalidMeshError& e) {
-    throw InvalidMeshError(q.path_a + " / " + q.path_b + ": " + e.what());
+    throw InvalidMeshError(q.path_a + " / " + q.path_b + ": " + e.what(), e.remedy());
   }
   const Steps s = run_steps(q, a, b, *collider);
   std::size_t written_cells = 0;

@@ -44,103 +44,112 @@ QualityMeasure measure_option(const Args& args) {
 
 // ---------------------------------------------------------------- info
 
-int run_info(const std::vector<std::string>& argv, std::ostream& out) {
-  const Args args(argv, {"--json"}, {"--format"});
-  args.require_positional(1, "FILE");
-  const std::string& path = args.positional()[0];
-  const auto format = format_option(args, "--format");
-  Json j;
-  if (format.value_or(io::format_for_path(path)) == io::MeshFormat::Poly) {
-    const Plc plc = io::read_poly(path);
-    if (args.flag("--json")) {
-      j.begin_object().key("file").value(path).key("kind").value(plc.dimension == 2 ? "pslg" : "plc");
-      j.key("points").value(static_cast<unsigned long long>(plc.point_count()));
-      j.key("segments").value(static_cast<unsigned long long>(plc.segments.size() / 2));
-      j.key("facets").value(static_cast<unsigned long long>(plc.facets.size()));
-      j.key("holes").value(static_cast<unsigned long long>(plc.holes.size() / static_cast<std::size_t>(plc.dimension)));
-      j.key("regions").value(static_cast<unsigned long long>(plc.regions.size())).end_object();
-      out << j.str() << '\n';
-      return 0;
-    }
-    out << path << ": " << (plc.dimension == 2 ? "2D PSLG" : "3D PLC") << '\n';
-    out << "  points    " << plc.point_count() << '\n';
-    if (plc.dimension == 2)
-      out << "  segments  " << plc.segments.size() / 2 << '\n';
-    else
-      out << "  facets    " << plc.facets.size() << '\n';
-    out << "  holes     " << plc.holes.size() / static_cast<std::size_t>(plc.dimension) << '\n';
-    out << "  regions   " << plc.regions.size() << '\n';
-    for (const PlcRegion& r : plc.regions) {
-      out << "    attribute " << r.attribute << " at (" << r.point[0] << ", " << r.point[1];
-      if (plc.dimension == 3) out << ", " << r.point[2];
-      out << ")" << (r.max_size > 0 ? ", max size " + fixed(r.max_size, 6) : std::string()) << '\n';
-    }
-    return 0;
+void print_plc_info(std::ostream& out, const std::string& path, const Plc& plc, bool json) {
+  if (json) {
+    Json j;
+    j.begin_object().key("file").value(path).key("kind").value(plc.dimension == 2 ? "pslg" : "plc");
+    j.key("points").value(static_cast<unsigned long long>(plc.point_count()));
+    j.key("segments").value(static_cast<unsigned long long>(plc.segments.size() / 2));
+    j.key("facets").value(static_cast<unsigned long long>(plc.facets.size()));
+    j.key("holes").value(static_cast<unsigned long long>(plc.holes.size() / static_cast<std::size_t>(plc.dimension)));
+    j.key("regions").value(static_cast<unsigned long long>(plc.regions.size())).end_object();
+    out << j.str() << '\n';
+    return;
   }
-  const Mesh m = io::read_mesh(path, format, progress_line());
-  const auto d = static_cast<std::size_t>(m.dimension);
-  std::array<double, 3> lo{0, 0, 0}, hi{0, 0, 0};
-  for (std::size_t v = 0; v < m.vertex_count(); ++v)
-    for (std::size_t x = 0; x < d; ++x) {
-      const double c = m.points[v * d + x];
-      lo[x] = v == 0 ? c : std::min(lo[x], c);
-      hi[x] = v == 0 ? c : std::max(hi[x], c);
-    }
-  std::map<Index, std::size_t> regions;
-  for (Index r : m.regions) ++regions[r];
-  const bool measurable = m.cell_dimension >= 2;
-  double measure = measurable ? total_measure(m) : 0.0;
+  out << path << ": " << (plc.dimension == 2 ? "2D PSLG" : "3D PLC") << '\n';
+  out << "  points    " << plc.point_count() << '\n';
+  if (plc.dimension == 2)
+    out << "  segments  " << plc.segments.size() / 2 << '\n';
+  else
+    out << "  facets    " << plc.facets.size() << '\n';
+  out << "  holes     " << plc.holes.size() / static_cast<std::size_t>(plc.dimension) << '\n';
+  out << "  regions   " << plc.regions.size() << '\n';
+  for (const PlcRegion& r : plc.regions) {
+    out << "    attribute " << r.attribute << " at (" << r.point[0] << ", " << r.point[1];
+    if (plc.dimension == 3) out << ", " << r.point[2];
+    out << ")" << (r.max_size > 0 ? ", max size " + fixed(r.max_size, 6) : std::string()) << '\n';
+  }
+}
+
+// What `amesh info` says of a mesh besides its counts.
+struct MeshFacts {
+  std::size_t d = 0;
+  std::array<double, 3> lo{0, 0, 0}, hi{0, 0, 0};  // bounds
+  std::map<Index, std::size_t> regions;            // cells per region
+  bool measurable = false;                         // cells of dimension 2 or 3
+  double measure = 0.0;
   std::size_t inverted = 0;
   bool flipped = false;
-  if (measurable && m.cell_dimension == m.dimension) {
+};
+
+MeshFacts facts_of(const Mesh& m) {
+  MeshFacts f;
+  f.d = static_cast<std::size_t>(m.dimension);
+  for (std::size_t v = 0; v < m.vertex_count(); ++v)
+    for (std::size_t x = 0; x < f.d; ++x) {
+      const double c = m.points[v * f.d + x];
+      f.lo[x] = v == 0 ? c : std::min(f.lo[x], c);
+      f.hi[x] = v == 0 ? c : std::max(f.hi[x], c);
+    }
+  for (Index r : m.regions) ++f.regions[r];
+  f.measurable = m.cell_dimension >= 2;
+  f.measure = f.measurable ? total_measure(m) : 0.0;
+  if (f.measurable && m.cell_dimension == m.dimension) {
     // Inverted: oriented against the others; a mesh of negative cells only is its mirror.
     const OrientationCount o = count_orientations(m);
-    flipped = o.consistently_flipped();
-    inverted = o.mixed() ? std::min(o.negative, o.positive) : 0;
-    if (flipped) measure = -measure;
+    f.flipped = o.consistently_flipped();
+    f.inverted = o.mixed() ? std::min(o.negative, o.positive) : 0;
+    if (f.flipped) f.measure = -f.measure;
   }
-  if (args.flag("--json")) {
-    j.begin_object().key("file").value(path);
-    j.key("format").value(std::string(io::format_info(format ? *format : io::detect_format(path)).name));
-    j.key("dimension").value(m.dimension).key("cell_dimension").value(m.cell_dimension);
-    j.key("cell_kind").value(std::string(cell_kind_name(m.cell_dimension)));
-    j.key("vertices").value(static_cast<unsigned long long>(m.vertex_count()));
-    j.key("cells").value(static_cast<unsigned long long>(m.cell_count()));
-    j.key("bounds").begin_array();
-    for (std::size_t x = 0; x < d; ++x) j.begin_array().value(lo[x]).value(hi[x]).end_array();
-    j.end_array();
-    if (measurable)
-      j.key("total_measure").value(measure).key("inverted_cells").value(static_cast<unsigned long long>(inverted));
-    if (measurable && m.cell_dimension == m.dimension) j.key("consistently_flipped").value(flipped);
-    j.key("regions").begin_object();
-    for (const auto& [r, n] : regions) j.key(std::to_string(r)).value(static_cast<unsigned long long>(n));
-    j.end_object();
-    j.key("vertex_attributes").begin_array();
-    for (const auto& a : m.vertex_attributes) j.value(a.name);
-    j.end_array().key("cell_attributes").begin_array();
-    for (const auto& a : m.cell_attributes) j.value(a.name);
-    j.end_array().end_object();
-    out << j.str() << '\n';
-    return 0;
-  }
+  return f;
+}
+
+void print_mesh_info_json(std::ostream& out, const std::string& path, const std::string& format, const Mesh& m,
+                          const MeshFacts& f) {
+  Json j;
+  j.begin_object().key("file").value(path);
+  j.key("format").value(format);
+  j.key("dimension").value(m.dimension).key("cell_dimension").value(m.cell_dimension);
+  j.key("cell_kind").value(std::string(cell_kind_name(m.cell_dimension)));
+  j.key("vertices").value(static_cast<unsigned long long>(m.vertex_count()));
+  j.key("cells").value(static_cast<unsigned long long>(m.cell_count()));
+  j.key("bounds").begin_array();
+  for (std::size_t x = 0; x < f.d; ++x) j.begin_array().value(f.lo[x]).value(f.hi[x]).end_array();
+  j.end_array();
+  if (f.measurable)
+    j.key("total_measure").value(f.measure).key("inverted_cells").value(static_cast<unsigned long long>(f.inverted));
+  if (f.measurable && m.cell_dimension == m.dimension) j.key("consistently_flipped").value(f.flipped);
+  j.key("regions").begin_object();
+  for (const auto& [r, n] : f.regions) j.key(std::to_string(r)).value(static_cast<unsigned long long>(n));
+  j.end_object();
+  j.key("vertex_attributes").begin_array();
+  for (const auto& a : m.vertex_attributes) j.value(a.name);
+  j.end_array().key("cell_attributes").begin_array();
+  for (const auto& a : m.cell_attributes) j.value(a.name);
+  j.end_array().end_object();
+  out << j.str() << '\n';
+}
+
+void print_mesh_info_text(std::ostream& out, const std::string& path, const std::string& format, const Mesh& m,
+                          const MeshFacts& f) {
   out << mesh_headline(path, m) << '\n';
-  out << "  format    " << io::format_info(format ? *format : io::detect_format(path)).description << '\n';
+  out << "  format    " << format << '\n';
   out << "  bounds   ";
-  for (std::size_t x = 0; x < d; ++x) out << " [" << lo[x] << ", " << hi[x] << "]";
+  for (std::size_t x = 0; x < f.d; ++x) out << " [" << f.lo[x] << ", " << f.hi[x] << "]";
   out << '\n';
-  if (measurable) {
-    out << "  " << (m.cell_dimension == 3 ? "volume" : "area") << "    " << measure << '\n';
+  if (f.measurable) {
+    out << "  " << (m.cell_dimension == 3 ? "volume" : "area") << "    " << f.measure << '\n';
     if (m.cell_dimension == m.dimension)
-      out << "  inverted  " << inverted << " cells"
-          << (flipped ? " (every cell is negatively oriented: consistently flipped, measured as its mirror)" : "")
+      out << "  inverted  " << f.inverted << " cells"
+          << (f.flipped ? " (every cell is negatively oriented: consistently flipped, measured as its mirror)" : "")
           << '\n';
   }
-  if (regions.empty()) {
+  if (f.regions.empty()) {
     out << "  regions   none\n";
   } else {
-    out << "  regions   " << regions.size() << ":";
+    out << "  regions   " << f.regions.size() << ":";
     int shown = 0;
-    for (const auto& [r, n] : regions) {
+    for (const auto& [r, n] : f.regions) {
       if (shown++ == 12) {
         out << " ...";
         break;
@@ -158,6 +167,24 @@ int run_info(const std::vector<std::string>& argv, std::ostream& out) {
   };
   list("vertex attributes:", m.vertex_attributes);
   list("cell attributes:  ", m.cell_attributes);
+}
+
+int run_info(const std::vector<std::string>& argv, std::ostream& out) {
+  const Args args(argv, {"--json"}, {"--format"});
+  args.require_positional(1, "FILE");
+  const std::string& path = args.positional()[0];
+  const auto format = format_option(args, "--format");
+  if (format.value_or(io::format_for_path(path)) == io::MeshFormat::Poly) {
+    print_plc_info(out, path, io::read_poly(path), args.flag("--json"));
+    return 0;
+  }
+  const Mesh m = io::read_mesh(path, format, progress_line());
+  const MeshFacts facts = facts_of(m);
+  const io::FormatInfo& info = io::format_info(format ? *format : io::detect_format(path));
+  if (args.flag("--json"))
+    print_mesh_info_json(out, path, std::string(info.name), m, facts);
+  else
+    print_mesh_info_text(out, path, std::string(info.description), m, facts);
   return 0;
 }
 

@@ -185,6 +185,109 @@ void print_report(std::ostream& out, const image::ImageMeshReport& r, double dec
   for (const auto& w : r.warnings) out << "  warning: " << w << '\n';
 }
 
+// --sweep-vertices: one row per vertex budget (rate-distortion).
+void sweep_vertices_table(std::ostream& out, const std::string& path, image::ImagePipeline& pipeline,
+                          image::ImageMeshParams params, const std::vector<std::size_t>& budgets, bool csv) {
+  if (csv) {
+    out << "vertices_budget,vertices,triangles,steiner_points,psnr_db,greedy_psnr_sampled_db,compression,seconds\n";
+  } else {
+    out << path << ": " << pipeline.image().width << " x " << pipeline.image().height << " pixels, error-driven, "
+        << (params.remesh.colours == image::VertexColours::Sampled ? "sampled" : "fitted") << " vertex colours\n";
+    out << "    budget  vertices  triangles  Steiner   PSNR dB  sampled dB  pixels/vertex   seconds\n";
+  }
+  // Budgets below the boundary's vertices (under quality bounds: its quality mesh's) become that
+  // count (once): the smallest mesh there is.
+  for (const std::size_t n : image::sweep_budgets(budgets, pipeline.smallest_budget(params))) {
+    params.vertices = n;
+    const auto start = std::chrono::steady_clock::now();
+    const image::ImageMeshResult r = pipeline.run(params, nullptr, progress_line());
+    const double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const auto& rep = r.report;
+    char line[256];
+    if (csv) {
+      std::snprintf(line, sizeof line, "%zu,%zu,%zu,%zu,%.3f,%.3f,%.3f,%.4f\n", n, rep.vertices, rep.triangles,
+                    rep.steiner_points, rep.fidelity.psnr_db, rep.greedy_psnr, rep.compression, took);
+    } else {
+      // (The greedy run's sampled PSNR does not exist under quality bounds: "-".)
+      char sampled[16] = "         -";
+      if (!std::isnan(rep.greedy_psnr)) std::snprintf(sampled, sizeof sampled, "%10.2f", rep.greedy_psnr);
+      std::snprintf(line, sizeof line, "  %8zu  %8zu  %9zu  %7zu  %8.2f  %s  %13.1f  %8.3f\n", n, rep.vertices,
+                    rep.triangles, rep.steiner_points, rep.fidelity.psnr_db, sampled, rep.compression, took);
+    }
+    out << line;
+    if (image::sweep_exhausted(rep, n)) break;
+  }
+}
+
+// --sweep: one row per threshold (the thesis' Table 5.1).
+void sweep_thresholds_table(std::ostream& out, const std::string& path, image::ImagePipeline& pipeline,
+                            image::ImageMeshParams params, const std::string& sweep, bool csv) {
+  double from = 0, to = 0, step = 0;
+  char tail = 0;
+  if (std::sscanf(sweep.c_str(), "%lf:%lf:%lf%c", &from, &to, &step, &tail) != 3 || !(step > 0) || !(from <= to) ||
+      from < 0 || to > 100)
+    throw UsageError("--sweep needs FROM:TO:STEP with 0 <= FROM <= TO <= 100 and STEP > 0, not '" + sweep + "'");
+  if (csv) {
+    out << "threshold,pixels,kept_pixels,important_before,important_after,vertices,triangles,steiner_points,psnr_db,"
+           "compression,seconds\n";
+  } else {
+    out << path << ": " << pipeline.image().width << " x " << pipeline.image().height << " pixels\n";
+    out << "  threshold  important  thinned  vertices  triangles  Steiner   PSNR dB  pixels/vertex\n";
+  }
+  for (int k = 0;; ++k) {
+    const double t = from + k * step;
+    if (t > to + 1e-9) break;
+    params.threshold_percent = t;
+    const image::ImageMeshResult r = pipeline.run(params, nullptr, progress_line());
+    const auto& rep = r.report;
+    char line[256];
+    if (csv) {
+      std::snprintf(line, sizeof line, "%g,%zu,%zu,%zu,%zu,%zu,%zu,%zu,%.3f,%.3f,%.4f\n", t, rep.pixels,
+                    rep.kept_pixels, rep.important_before, rep.important_after, rep.vertices, rep.triangles,
+                    rep.steiner_points, rep.fidelity.psnr_db, rep.compression, rep.times.after_decoding());
+    } else {
+      std::snprintf(line, sizeof line, "  %8g %%  %9zu  %7zu  %8zu  %9zu  %7zu  %8.2f  %13.1f\n", t,
+                    rep.important_before, rep.important_after, rep.vertices, rep.triangles, rep.steiner_points,
+                    rep.fidelity.psnr_db, rep.compression);
+    }
+    out << line;
+  }
+}
+
+// One mesh: written, its mask, the report (JSON or text).
+void mesh_once(std::ostream& out, const Args& args, const std::string& path, const std::string& output,
+               image::ImagePipeline& pipeline, const image::ImageMeshParams& params, double decode) {
+  const image::ImageMeshResult result = pipeline.run(params, nullptr, progress_line());
+  io::write_mesh(result.mesh, output, format_option(args, "--to"));
+  if (auto mask = args.value("--mask")) {
+    const auto& m = pipeline.last_mask();
+    std::vector<std::uint8_t> bytes(m.size());
+    for (std::size_t i = 0; i < m.size(); ++i) bytes[i] = m[i] ? 255 : 0;
+    io::write_image(*mask, pipeline.image().width, pipeline.image().height, 1, bytes);
+  }
+  if (args.flag("--json")) {
+    Json j;
+    j.begin_object().key("input").value(path).key("output").value(output);
+    if (params.strategy == image::Strategy::Threshold)
+      j.key("threshold").value(params.threshold_percent).key("thinning").value(params.thinning_iterations);
+    j.key("mode").value(std::string(image::fill_mode_name(params.remesh.mode)));
+    j.key("decode_seconds").value(decode);
+    j.members(image::report_node(result.report));
+    j.end_object();
+    out << j.str() << '\n';
+    return;
+  }
+  out << path << " -> " << output << " (";
+  if (params.strategy == image::Strategy::Threshold)
+    out << "threshold " << params.threshold_percent << " %, thinning " << params.thinning_iterations;
+  else if (params.vertices)
+    out << "error-driven, " << params.vertices << " vertices";
+  else
+    out << "error-driven, " << params.psnr_db << " dB";
+  out << ", mode " << image::fill_mode_name(params.remesh.mode) << ")\n";
+  print_report(out, result.report, decode);
+}
+
 }  // namespace
 
 int run_image(const std::vector<std::string>& argv, std::ostream& out) {
@@ -202,104 +305,12 @@ int run_image(const std::vector<std::string>& argv, std::ostream& out) {
   const auto decode_start = std::chrono::steady_clock::now();
   image::ImagePipeline pipeline(io::read_image(path));
   const double decode = std::chrono::duration<double>(std::chrono::steady_clock::now() - decode_start).count();
-
-  if (sweep_vertices) {
-    const bool csv = args.flag("--csv");
-    if (csv) {
-      out << "vertices_budget,vertices,triangles,steiner_points,psnr_db,greedy_psnr_sampled_db,compression,seconds\n";
-    } else {
-      out << path << ": " << pipeline.image().width << " x " << pipeline.image().height << " pixels, error-driven, "
-          << (params.remesh.colours == image::VertexColours::Sampled ? "sampled" : "fitted") << " vertex colours\n";
-      out << "    budget  vertices  triangles  Steiner   PSNR dB  sampled dB  pixels/vertex   seconds\n";
-    }
-    // Budgets below the boundary's vertices (under quality bounds: its quality mesh's) become that
-    // count (once): the smallest mesh there is.
-    for (const std::size_t n : image::sweep_budgets(budgets, pipeline.smallest_budget(params))) {
-      params.vertices = n;
-      const auto start = std::chrono::steady_clock::now();
-      const image::ImageMeshResult r = pipeline.run(params, nullptr, progress_line());
-      const double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-      const auto& rep = r.report;
-      char line[256];
-      if (csv) {
-        std::snprintf(line, sizeof line, "%zu,%zu,%zu,%zu,%.3f,%.3f,%.3f,%.4f\n", n, rep.vertices, rep.triangles,
-                      rep.steiner_points, rep.fidelity.psnr_db, rep.greedy_psnr, rep.compression, took);
-      } else {
-        // (The greedy run's sampled PSNR does not exist under quality bounds: "-".)
-        char sampled[16] = "         -";
-        if (!std::isnan(rep.greedy_psnr)) std::snprintf(sampled, sizeof sampled, "%10.2f", rep.greedy_psnr);
-        std::snprintf(line, sizeof line, "  %8zu  %8zu  %9zu  %7zu  %8.2f  %s  %13.1f  %8.3f\n", n, rep.vertices,
-                      rep.triangles, rep.steiner_points, rep.fidelity.psnr_db, sampled, rep.compression, took);
-      }
-      out << line;
-      if (image::sweep_exhausted(rep, n)) break;
-    }
-    return 0;
-  }
-  if (sweep) {
-    double from = 0, to = 0, step = 0;
-    char tail = 0;
-    if (std::sscanf(sweep->c_str(), "%lf:%lf:%lf%c", &from, &to, &step, &tail) != 3 || !(step > 0) || !(from <= to) ||
-        from < 0 || to > 100)
-      throw UsageError("--sweep needs FROM:TO:STEP with 0 <= FROM <= TO <= 100 and STEP > 0, not '" + *sweep + "'");
-    const bool csv = args.flag("--csv");
-    if (csv) {
-      out << "threshold,pixels,kept_pixels,important_before,important_after,vertices,triangles,steiner_points,psnr_db,"
-             "compression,seconds\n";
-    } else {
-      out << path << ": " << pipeline.image().width << " x " << pipeline.image().height << " pixels\n";
-      out << "  threshold  important  thinned  vertices  triangles  Steiner   PSNR dB  pixels/vertex\n";
-    }
-    for (int k = 0;; ++k) {
-      const double t = from + k * step;
-      if (t > to + 1e-9) break;
-      params.threshold_percent = t;
-      const image::ImageMeshResult r = pipeline.run(params, nullptr, progress_line());
-      const auto& rep = r.report;
-      char line[256];
-      if (csv) {
-        std::snprintf(line, sizeof line, "%g,%zu,%zu,%zu,%zu,%zu,%zu,%zu,%.3f,%.3f,%.4f\n", t, rep.pixels,
-                      rep.kept_pixels, rep.important_before, rep.important_after, rep.vertices, rep.triangles,
-                      rep.steiner_points, rep.fidelity.psnr_db, rep.compression, rep.times.after_decoding());
-      } else {
-        std::snprintf(line, sizeof line, "  %8g %%  %9zu  %7zu  %8zu  %9zu  %7zu  %8.2f  %13.1f\n", t,
-                      rep.important_before, rep.important_after, rep.vertices, rep.triangles, rep.steiner_points,
-                      rep.fidelity.psnr_db, rep.compression);
-      }
-      out << line;
-    }
-    return 0;
-  }
-
-  const image::ImageMeshResult result = pipeline.run(params, nullptr, progress_line());
-  io::write_mesh(result.mesh, *output, format_option(args, "--to"));
-  if (auto mask = args.value("--mask")) {
-    const auto& m = pipeline.last_mask();
-    std::vector<std::uint8_t> bytes(m.size());
-    for (std::size_t i = 0; i < m.size(); ++i) bytes[i] = m[i] ? 255 : 0;
-    io::write_image(*mask, pipeline.image().width, pipeline.image().height, 1, bytes);
-  }
-  if (args.flag("--json")) {
-    Json j;
-    j.begin_object().key("input").value(path).key("output").value(*output);
-    if (params.strategy == image::Strategy::Threshold)
-      j.key("threshold").value(params.threshold_percent).key("thinning").value(params.thinning_iterations);
-    j.key("mode").value(std::string(image::fill_mode_name(params.remesh.mode)));
-    j.key("decode_seconds").value(decode);
-    j.members(image::report_node(result.report));
-    j.end_object();
-    out << j.str() << '\n';
-    return 0;
-  }
-  out << path << " -> " << *output << " (";
-  if (params.strategy == image::Strategy::Threshold)
-    out << "threshold " << params.threshold_percent << " %, thinning " << params.thinning_iterations;
-  else if (params.vertices)
-    out << "error-driven, " << params.vertices << " vertices";
+  if (sweep_vertices)
+    sweep_vertices_table(out, path, pipeline, params, budgets, args.flag("--csv"));
+  else if (sweep)
+    sweep_thresholds_table(out, path, pipeline, params, *sweep, args.flag("--csv"));
   else
-    out << "error-driven, " << params.psnr_db << " dB";
-  out << ", mode " << image::fill_mode_name(params.remesh.mode) << ")\n";
-  print_report(out, result.report, decode);
+    mesh_once(out, args, path, *output, pipeline, params, decode);
   return 0;
 }
 

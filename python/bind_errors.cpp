@@ -43,7 +43,7 @@ void bind_errors(py::module_& m) {
           advice = "colour by quality instead";
           break;
         case Remedy::TetrahedraliseB:
-          advice = "amesh.remesh(B) tetrahedralises it";
+          advice = "tetrahedralise B first with amesh.remesh(B), or use mode=\"overlap\"";
           break;
       }
       const std::string text = std::string(e.what()) + " (" + advice + ")";

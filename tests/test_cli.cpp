@@ -473,6 +473,24 @@ class TestCli : public QObject {
     QVERIFY(count_orientations(io::read_mesh(out)).consistently_flipped());
   }
 
+  // A core error says what is wrong; the CLI adds its remedy in its own terms (flags), once.
+  void errors_give_the_remedy_in_cli_terms() {
+    test::TempDir dir;
+    const std::string a = dir.file("a.vtu"), b = dir.file("b.vtu"), hull = dir.file("hull.vtu");
+    QCOMPARE(amesh_cli({"generate", "box", "--n", "3", "-o", a.c_str()}).code, 0);
+    QCOMPARE(amesh_cli({"generate", "box", "--n", "3", "-o", b.c_str()}).code, 0);
+    QCOMPARE(amesh_cli({"hull", b.c_str(), "-o", hull.c_str()}).code, 0);
+    const Run r = amesh_cli({"collide", a.c_str(), hull.c_str()});
+    QCOMPARE(r.code, 2);
+    QVERIFY2(r.err.contains("never strictly inside"), qPrintable(r.err));
+    QVERIFY2(r.err.contains("--mode overlap") && r.err.contains("amesh remesh"), qPrintable(r.err));
+    QCOMPARE(r.err.count("overlap"), 1);  // (the advice once: the core's text has none)
+    // The size bound's estimate over the cell budget: the budget's flag.
+    const Run m = amesh_cli({"remesh", b.c_str(), "-o", dir.file("r.vtu").c_str(), "--max-volume", "1e-12"});
+    QVERIFY(m.code != 0);
+    QVERIFY2(m.err.contains("--max-cells"), qPrintable(m.err));
+  }
+
   void collide_command() {
     test::TempDir dir;
     const std::string a = dir.file("a.vtu"), b = dir.file("b.vtu");

@@ -45,9 +45,7 @@ int pair_dimension(const Mesh& a, const Mesh& b, const Options& options) {
   if (options.mode == Mode::Vertex && b.cell_dimension != d) {
     throw InvalidMeshError(
         "collision: vertex mode needs a mesh B that fills its space (tetrahedra in R^3, triangles in R^2); B has " +
-            mesh_kind(b) +
-            ": a vertex of A can only lie on such cells, never strictly inside. Tetrahedralise B first "
-            "or use the overlap mode",
+            mesh_kind(b) + ": a vertex of A can only lie on such cells, never strictly inside",
         Remedy::TetrahedraliseB);
   }
   return d;
