@@ -74,6 +74,15 @@ void validate(const Mesh& mesh, const std::string& what) {
                              std::to_string(mesh.cells[i]) + ", but there are " + std::to_string(n) + " vertices");
     }
   }
+  // A cell that repeats a vertex is degenerate in every sense (and makes engines spin).
+  for (std::size_t c = 0; c < mesh.cells.size() / k; ++c) {
+    const Index* v = mesh.cells.data() + c * k;
+    for (std::size_t i = 0; i < k; ++i)
+      for (std::size_t j = i + 1; j < k; ++j)
+        if (v[i] == v[j])
+          throw InvalidMeshError(what + ": cell " + std::to_string(c) + " uses vertex " + std::to_string(v[i]) +
+                                 " twice (a degenerate cell)");
+  }
   if (!mesh.regions.empty() && mesh.regions.size() != mesh.cell_count()) {
     throw InvalidMeshError(what + ": " + std::to_string(mesh.regions.size()) + " region ids for " +
                            std::to_string(mesh.cell_count()) + " cells");

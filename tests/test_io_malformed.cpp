@@ -7,6 +7,9 @@
 #include <cstring>
 #include <fstream>
 
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include "core/errors.h"
 #include "core/io/mesh_io.h"
 #include "core/io/poly_io.h"
@@ -350,6 +353,53 @@ class TestIoMalformed : public QObject {
       out << "1 3 0 0\n1 0 0 0\n";
     }
     QVERIFY_THROWS_EXCEPTION(FileError, io::read_mesh(dir.file("lonely.node")));
+  }
+
+  // A cell that repeats a vertex is refused by name (issue 28: it made the engine worker spin).
+  void degenerate_cells_are_refused() {
+    test::TempDir dir;
+    const std::string path = dir.file("repeat.vtk");
+    {
+      std::ofstream out(path);
+      out << kVtkHead << "POINTS 4 double\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n"
+          << "CELLS 2 10\n4 0 1 2 3\n4 0 1 2 0\nCELL_TYPES 2\n10\n10\n";
+    }
+    try {
+      (void)io::read_mesh(path);
+      QFAIL("a cell with a repeated vertex was accepted");
+    } catch (const Error& e) {
+      const QString message = QString::fromStdString(e.what());
+      QVERIFY2(message.contains("cell 1") && message.contains("vertex 0 twice"), qPrintable(message));
+    }
+    Mesh m;
+    m.dimension = 2;
+    m.cell_dimension = 2;
+    m.points = {0, 0, 1, 0, 0, 1};
+    m.cells = {0, 1, 1};
+    QVERIFY_THROWS_EXCEPTION(InvalidMeshError, validate(m));
+  }
+
+  // Devices and pipes behind a mesh or image name are refused before any read (issue 28: /dev/zero
+  // read until memory ran out, a FIFO blocked forever).
+  void non_regular_files_are_refused() {
+    test::TempDir dir;
+    const std::string zero = dir.file("zero.off"), fifo = dir.file("pipe.stl");
+    QVERIFY(::symlink("/dev/zero", zero.c_str()) == 0);
+    QVERIFY(::mkfifo(fifo.c_str(), 0600) == 0);
+    for (const std::string& path : {zero, fifo}) {
+      try {
+        (void)io::read_mesh(path);
+        QFAIL("a non-regular file was read");
+      } catch (const FileError& e) {
+        QVERIFY2(QString(e.what()).contains("not a regular file"), e.what());
+      }
+      try {
+        (void)io::read_poly(path);
+        QFAIL("a non-regular file was read as a PLC");
+      } catch (const FileError& e) {
+        QVERIFY2(QString(e.what()).contains("not a regular file"), e.what());
+      }
+    }
   }
 
   void plc_is_not_a_mesh() {

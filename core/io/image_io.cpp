@@ -6,6 +6,7 @@
 #include <cstdlib>
 
 #include "core/errors.h"
+#include "core/io/text_reader.h"
 #include "core/io/image_plugin.h"
 #include "core/io/plugin_loader.h"
 #include "core/io/mesh_io.h"
@@ -52,9 +53,7 @@ void check(plugin::Status status, const std::string& path, const std::string& er
 }  // namespace
 
 image::Image read_image(const std::string& path) {
-  std::error_code ec;
-  if (!std::filesystem::exists(path, ec)) throw FileError(path + ": no such file");
-  if (std::filesystem::is_directory(path, ec)) throw FileError(path + ": is a directory, not an image");
+  require_regular_file(path, "an image");
   const auto& oiio = api(path);
   image::Image img;
   std::string error;

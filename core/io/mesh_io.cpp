@@ -11,6 +11,7 @@
 #include <fstream>
 
 #include "core/errors.h"
+#include "core/io/text_reader.h"
 #include "core/io/formats.h"
 
 namespace amesh::io {
@@ -63,6 +64,8 @@ MeshFormat format_for_path(const std::string& path) {
 
 MeshFormat detect_format(const std::string& path) {
   const MeshFormat by_extension = format_for_path(path);
+  std::error_code status_error;
+  if (!std::filesystem::is_regular_file(path, status_error)) return by_extension;  // (never open a FIFO to look)
   std::ifstream in(path, std::ios::binary);
   char buffer[512] = {};
   in.read(buffer, sizeof buffer);
@@ -112,8 +115,7 @@ MeshFormat parse_format_name(std::string_view name) {
 
 Mesh read_mesh(const std::string& path, std::optional<MeshFormat> format, Progress* progress) {
   const MeshFormat f = format.value_or(format_for_path(path));
-  if (!std::filesystem::exists(path)) throw FileError(path + ": no such file");
-  if (std::filesystem::is_directory(path)) throw FileError(path + ": is a directory, not a mesh file");
+  require_regular_file(path, "a mesh file");
   progress_check(progress);
   progress_stage(progress, "reading " + std::filesystem::path(path).filename().string());
   Mesh mesh;

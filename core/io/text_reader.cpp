@@ -3,6 +3,7 @@
 #include <cctype>
 #include <charconv>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -48,7 +49,17 @@ std::size_t split_blanks(std::string_view line, std::string_view* out, std::size
   return n;
 }
 
+void require_regular_file(const std::string& path, const char* kind) {
+  std::error_code ec;
+  const auto status = std::filesystem::status(path, ec);
+  if (ec || status.type() == std::filesystem::file_type::not_found) throw FileError(path + ": no such file");
+  if (status.type() == std::filesystem::file_type::directory) throw FileError(path + ": is a directory, not " + kind);
+  if (status.type() != std::filesystem::file_type::regular)
+    throw FileError(path + ": is not a regular file (a device, pipe or socket), not " + kind);
+}
+
 TextReader::TextReader(const std::string& path) : path_(path) {
+  require_regular_file(path, "a readable file");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw FileError(path + ": cannot open file for reading");
   std::ostringstream buffer;

@@ -9,6 +9,12 @@
 
 namespace amesh::io {
 
+// Throws FileError unless `path` names an existing regular file (symlinks followed): "no such
+// file", "is a directory", or "is not a regular file" for a device, pipe or socket, which a
+// reader would otherwise read until memory runs out (/dev/zero) or wait on forever (a FIFO).
+// `kind` names what the file should be ("a mesh file", "an image").
+void require_regular_file(const std::string& path, const char* kind);
+
 class TextReader {
  public:
   // Reads the whole file; throws FileError when it cannot be opened, ParseError when empty.
