@@ -146,6 +146,15 @@ class TestIoMalformed : public QObject {
                                           "NumberOfComponents=\"3\" format=\"ascii\">0 0 0 1")
                                    << "XML" << 5;
 
+    // (Issue 28: 539 bytes declaring 2147483647 components grew to 16.8 GB in VTK's reader.)
+    QTest::newRow("vtu absurd component count")
+        << "a.vtu"
+        << QByteArray(
+               "<?xml version=\"1.0\"?>\n<VTKFile type=\"UnstructuredGrid\" version=\"0.1\">\n<UnstructuredGrid>\n"
+               "<Piece NumberOfPoints=\"3\" NumberOfCells=\"1\">\n<Points><DataArray type=\"Float32\" "
+               "NumberOfComponents=\"2147483647\" format=\"ascii\">0 0 0 1 0 0 0 1 0</DataArray></Points>\n")
+        << "is not a component count" << 5;
+
     // Gmsh
     QTest::newRow("msh empty") << "a.msh" << QByteArray() << "empty" << 0;
     QTest::newRow("msh no header") << "a.msh" << QByteArray("$Nodes\n") << "expected '$MeshFormat'" << 1;
@@ -377,6 +386,27 @@ class TestIoMalformed : public QObject {
     m.points = {0, 0, 1, 0, 0, 1};
     m.cells = {0, 1, 1};
     QVERIFY_THROWS_EXCEPTION(InvalidMeshError, validate(m));
+  }
+
+  // Deep XML nesting is refused before VTK's recursive parser sees it (issue 28: 150,000 nested
+  // elements overflowed the stack in VTK's element destructor).
+  void deep_xml_nesting_is_refused() {
+    test::TempDir dir;
+    const std::string path = dir.file("deep.vtu");
+    {
+      std::ofstream out(path);
+      out << "<?xml version=\"1.0\"?>\n<VTKFile type=\"UnstructuredGrid\" version=\"1.0\">\n";
+      for (int k = 0; k < 150000; ++k) out << "<a>";
+      for (int k = 0; k < 150000; ++k) out << "</a>";
+      out << "\n</VTKFile>\n";
+    }
+    try {
+      (void)io::read_mesh(path);
+      QFAIL("deep nesting was accepted");
+    } catch (const ParseError& e) {
+      QVERIFY2(QString(e.what()).contains("nested more than"), e.what());
+      QCOMPARE(e.line(), std::int64_t{3});  // (where the nesting begins)
+    }
   }
 
   // Devices and pipes behind a mesh or image name are refused before any read (issue 28: /dev/zero

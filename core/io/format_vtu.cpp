@@ -16,6 +16,7 @@
 #include <mutex>
 #include <regex>
 #include <sstream>
+#include <vector>
 
 #include "core/errors.h"
 #include "core/io/formats.h"
@@ -90,10 +91,12 @@ class CollectVtkMessages {
   vtkSmartPointer<CollectingWindow> window_;
 };
 
+constexpr long long kMaxComponents = 4096;
+
 void check_declared_counts(const std::string& path, const std::string& head, std::size_t file_size) {
   // Compressed data can expand ~1000x; anything beyond that cannot be in the file.
   const double limit = 2000.0 * static_cast<double>(file_size) + 1000.0;
-  static const std::regex counts(R"rx((NumberOfPoints|NumberOfCells)\s*=\s*"([^"]*)")rx");
+  static const std::regex counts(R"rx((NumberOfPoints|NumberOfCells|NumberOfComponents)\s*=\s*"([^"]*)")rx");
   for (auto it = std::sregex_iterator(head.begin(), head.end(), counts); it != std::sregex_iterator(); ++it) {
     const std::string value = (*it)[2];
     long long n = 0;
@@ -101,6 +104,15 @@ void check_declared_counts(const std::string& path, const std::string& head, std
     const auto line = 1 + std::count(head.begin(), head.begin() + it->position(), '\n');
     if (ec != std::errc() || end != value.data() + value.size() || n < 0) {
       throw ParseError(path, line, -1, std::string((*it)[1]) + "=\"" + value.substr(0, 30) + "\" is not a valid count");
+    }
+    // (VTK reserves components x tuples before it reads a value: issue 28's 539-byte file declaring
+    // 2147483647 components grew to 16.8 GB. Tensors have 9; allow far more, not absurdly more.)
+    if ((*it)[1] == "NumberOfComponents") {
+      if (n < 1 || n > kMaxComponents)
+        throw ParseError(path, line, -1,
+                         "NumberOfComponents=\"" + value.substr(0, 30) + "\" is not a component count of 1 to " +
+                             std::to_string(kMaxComponents));
+      continue;
     }
     if (static_cast<double>(n) > limit) {
       throw ParseError(path, line, -1,
@@ -302,6 +314,68 @@ void check_compressed_headers(const std::string& path, const std::string& head, 
   }
 }
 
+// VTK's XML reader builds and destroys its element tree recursively: nesting of a hundred thousand
+// elements overflows the stack (issue 28). VTK's own files nest about six deep; refuse more than
+// kMaxDepth. The scan stops at the appended data, whose raw bytes are not XML.
+constexpr int kMaxDepth = 64;
+
+void check_nesting(const std::string& path, std::size_t file_size) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw FileError(path + ": cannot open file for reading");
+  enum { kText, kTagStart, kClosingOrOther, kOpening } state = kText;
+  int depth = 0;
+  std::int64_t line = 1;
+  char previous = 0;
+  std::string name;  // the opening tag's name, up to its first blank
+  bool naming = false;
+  std::vector<char> chunk(1 << 20);
+  for (std::size_t done = 0; done < file_size;) {
+    in.read(chunk.data(), static_cast<std::streamsize>(std::min(chunk.size(), file_size - done)));
+    const auto got = static_cast<std::size_t>(in.gcount());
+    if (got == 0) break;
+    done += got;
+    for (std::size_t i = 0; i < got; ++i) {
+      const char c = chunk[i];
+      if (c == '\n') ++line;
+      switch (state) {
+        case kText:
+          if (c == '<') state = kTagStart;
+          break;
+        case kTagStart:
+          if (c == '/') {
+            --depth;
+            state = kClosingOrOther;
+          } else if (c == '?' || c == '!') {
+            state = kClosingOrOther;
+          } else {
+            if (++depth > kMaxDepth)
+              throw ParseError(path, line, -1, "XML elements nested more than " + std::to_string(kMaxDepth) + " deep");
+            state = kOpening;
+            name.assign(1, c);
+            naming = true;
+          }
+          break;
+        case kOpening:
+          if (naming && (c == ' ' || c == '\t' || c == '\n' || c == '\r' || c == '>' || c == '/')) {
+            naming = false;
+            if (name == "AppendedData") return;  // (raw bytes follow)
+          } else if (naming && name.size() < 32) {
+            name.push_back(c);
+          }
+          if (c == '>') {
+            if (previous == '/') --depth;
+            state = kText;
+          }
+          break;
+        case kClosingOrOther:
+          if (c == '>') state = kText;
+          break;
+      }
+      previous = c;
+    }
+  }
+}
+
 }  // namespace
 
 Mesh read_vtu_with_vtk(const std::string& path) {
@@ -323,6 +397,7 @@ Mesh read_vtu_with_vtk(const std::string& path) {
     throw ParseError(path, 1, -1, "not an UnstructuredGrid VTK XML file");
   check_declared_counts(path, head, size);
   check_compressed_headers(path, head, size);
+  check_nesting(path, size);
 
   const CollectVtkMessages vtk_messages;
   auto reader = vtkSmartPointer<vtkXMLUnstructuredGridReader>::New();
