@@ -158,11 +158,16 @@ void print_mesh_info_text(std::ostream& out, const std::string& path, const std:
     }
     out << '\n';
   }
+  // (At most 24 names: a PLY header may declare 100,000 properties.)
   auto list = [&out](const char* label, const std::vector<Attribute>& attributes) {
+    constexpr std::size_t kShown = 24;
     out << "  " << label;
     if (attributes.empty()) out << " none";
-    for (const auto& a : attributes)
+    for (std::size_t i = 0; i < std::min(attributes.size(), kShown); ++i) {
+      const Attribute& a = attributes[i];
       out << ' ' << a.name << (a.components > 1 ? "[" + std::to_string(a.components) + "]" : "");
+    }
+    if (attributes.size() > kShown) out << " ... (" << attributes.size() << " in all)";
     out << '\n';
   };
   list("vertex attributes:", m.vertex_attributes);

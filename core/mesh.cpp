@@ -1,6 +1,7 @@
 #include "core/mesh.h"
 
 #include <cmath>
+#include <unordered_map>
 
 #include "core/errors.h"
 
@@ -24,6 +25,18 @@ void set_attribute(std::vector<Attribute>& list, Attribute attribute) {
   list.push_back(std::move(attribute));
 }
 
+void set_attributes(std::vector<Attribute>& list, std::vector<Attribute> more) {
+  std::unordered_map<std::string, std::size_t> at;
+  for (std::size_t i = 0; i < list.size(); ++i) at.emplace(list[i].name, i);
+  for (Attribute& a : more) {
+    const auto [it, added] = at.emplace(a.name, list.size());
+    if (added)
+      list.push_back(std::move(a));
+    else
+      list[it->second] = std::move(a);
+  }
+}
+
 void validate_attributes(const std::vector<Attribute>& list, std::size_t items, const char* kind,
                          const std::string& what) {
   for (const Attribute& a : list) {
@@ -44,6 +57,12 @@ const Attribute* Mesh::find_cell_attribute(std::string_view name) const {
 }
 void Mesh::set_cell_attribute(Attribute attribute) { set_attribute(cell_attributes, std::move(attribute)); }
 void Mesh::set_vertex_attribute(Attribute attribute) { set_attribute(vertex_attributes, std::move(attribute)); }
+void Mesh::set_cell_attributes(std::vector<Attribute> attributes) {
+  set_attributes(cell_attributes, std::move(attributes));
+}
+void Mesh::set_vertex_attributes(std::vector<Attribute> attributes) {
+  set_attributes(vertex_attributes, std::move(attributes));
+}
 
 void validate(const Mesh& mesh, const std::string& what) {
   if (mesh.dimension != 2 && mesh.dimension != 3) {

@@ -42,6 +42,10 @@ struct Mesh {
   // Adds or replaces a cell / vertex attribute.
   void set_cell_attribute(Attribute attribute);
   void set_vertex_attribute(Attribute attribute);
+  // Many at once, in order, as if set one by one (a name given again replaces the earlier one),
+  // in time linear in their number (a PLY header may declare 100,000 properties).
+  void set_cell_attributes(std::vector<Attribute> attributes);
+  void set_vertex_attributes(std::vector<Attribute> attributes);
 };
 
 // Throws InvalidMeshError when array sizes disagree, a vertex id is out of range, a coordinate

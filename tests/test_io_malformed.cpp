@@ -409,6 +409,31 @@ class TestIoMalformed : public QObject {
     }
   }
 
+  // A PLY header with 100,000 properties is read in linear time (issue 28: 13-17 s, a quadratic
+  // search for each attribute's name), and a name given twice is set twice, the later one kept.
+  void wide_ply_headers_are_read() {
+    test::TempDir dir;
+    const std::string path = dir.file("wide.ply");
+    constexpr int kProperties = 100000;
+    {
+      std::ofstream out(path);
+      out << "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n";
+      for (int k = 0; k < kProperties; ++k) out << "property float p" << k << '\n';
+      out << "property float p7\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n";
+      for (int v = 0; v < 3; ++v) {
+        out << (v == 1 ? 1 : 0) << ' ' << (v == 2 ? 1 : 0) << " 0";
+        for (int k = 0; k <= kProperties; ++k) out << ' ' << (k == kProperties ? 9 : 1);
+        out << '\n';
+      }
+      out << "3 0 1 2\n";
+    }
+    const Mesh m = io::read_mesh(path);
+    QCOMPARE(m.vertex_attributes.size(), std::size_t{kProperties});
+    const Attribute* p7 = m.find_vertex_attribute("p7");
+    QVERIFY(p7 && p7->values.size() == 3 && p7->values[0] == 9.0);  // (the later p7)
+    QCOMPARE(m.vertex_attributes[7].name, std::string("p7"));       // (in the first one's place)
+  }
+
   // Devices and pipes behind a mesh or image name are refused before any read (issue 28: /dev/zero
   // read until memory ran out, a FIFO blocked forever).
   void non_regular_files_are_refused() {

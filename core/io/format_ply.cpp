@@ -303,8 +303,8 @@ Mesh read_ply(const std::string& path) {
     }
   }
   Mesh m = finish_soup(std::move(soup), path, false, 3);
-  for (Attribute& a : vertex_attributes) m.set_vertex_attribute(std::move(a));
-  for (Attribute& a : cell_attributes) m.set_cell_attribute(std::move(a));
+  m.set_vertex_attributes(std::move(vertex_attributes));
+  m.set_cell_attributes(std::move(cell_attributes));
   return m;
 }
 

@@ -389,6 +389,7 @@ Mesh Reader::read() {
   }
   Mesh m = finish_soup(std::move(soup), in_.path(), true);
   const auto& ids = kept[static_cast<std::size_t>(m.cell_dimension)];
+  std::vector<Attribute> cell_attributes;
   for (Attribute& a : cell_arrays_) {
     const auto nc = static_cast<std::size_t>(a.components);
     Attribute b{a.name, a.components, {}};
@@ -399,10 +400,11 @@ Mesh Reader::read() {
       // (fuzz_vtk: a region of 2e68 was converted to int, which is undefined.)
       for (std::size_t i = 0; i < b.values.size(); ++i) m.regions.push_back(region_id(b.values[i], in_.path(), ids[i]));
     } else {
-      m.set_cell_attribute(std::move(b));
+      cell_attributes.push_back(std::move(b));
     }
   }
-  for (Attribute& a : point_arrays_) m.set_vertex_attribute(std::move(a));
+  m.set_cell_attributes(std::move(cell_attributes));
+  m.set_vertex_attributes(std::move(point_arrays_));
   return m;
 }
 

@@ -134,6 +134,7 @@ Mesh grid_to_mesh(vtkUnstructuredGrid* grid, const std::string& source) {
   Mesh m = finish_soup(std::move(soup), source, true);
   const auto& subset = kept[static_cast<std::size_t>(m.cell_dimension)];
   vtkCellData* cd = grid->GetCellData();
+  std::vector<Attribute> cell_attributes, vertex_attributes;
   for (int i = 0; i < cd->GetNumberOfArrays(); ++i) {
     vtkDataArray* array = cd->GetArray(i);
     if (!array) continue;  // string arrays and the like
@@ -143,13 +144,15 @@ Mesh grid_to_mesh(vtkUnstructuredGrid* grid, const std::string& source) {
       for (std::size_t c = 0; c < a.values.size(); ++c)
         m.regions.push_back(region_id(a.values[c], source, static_cast<std::size_t>(subset[c])));
     } else {
-      m.set_cell_attribute(std::move(a));
+      cell_attributes.push_back(std::move(a));
     }
   }
   vtkPointData* pd = grid->GetPointData();
   for (int i = 0; i < pd->GetNumberOfArrays(); ++i) {
-    if (vtkDataArray* array = pd->GetArray(i)) m.set_vertex_attribute(from_array(array, nullptr));
+    if (vtkDataArray* array = pd->GetArray(i)) vertex_attributes.push_back(from_array(array, nullptr));
   }
+  m.set_cell_attributes(std::move(cell_attributes));
+  m.set_vertex_attributes(std::move(vertex_attributes));
   return m;
 }
 
