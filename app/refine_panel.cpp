@@ -347,9 +347,10 @@ void RefinePanel::on_refined(ItemId id, std::shared_ptr<const refine::RefineResu
                  .arg(session_.base());
   QString text = QStringLiteral("%1 (%2 s).").arg(reason).arg(result->seconds, 0, 'f', 2);
   for (const std::string& w : result->warnings) text += " " + q(w) + ".";
-  if (!std::isnan(result->angle_bound))
+  const Item* input = doc_->find(item_);  // (the item may have gone during the job)
+  if (!std::isnan(result->angle_bound) && input && input->mesh)
     text += QStringLiteral(" The boundary allows a minimum %1angle of %2° at most (%3).")
-                .arg(doc_->find(item_)->mesh->cell_dimension == 3 ? "dihedral " : "")
+                .arg(input->mesh->cell_dimension == 3 ? "dihedral " : "")
                 .arg(result->angle_bound, 0, 'f', 1)
                 .arg(q(result->angle_bound_reason) + [&] {
                   QString ids;

@@ -93,8 +93,10 @@ void validate(const Mesh& mesh, const std::string& what) {
                              std::to_string(mesh.cells[i]) + ", but there are " + std::to_string(n) + " vertices");
     }
   }
-  // A cell that repeats a vertex is degenerate in every sense (and makes engines spin).
-  for (std::size_t c = 0; c < mesh.cells.size() / k; ++c) {
+  // A space-filling cell (triangles in the plane, tetrahedra) that repeats a vertex is degenerate
+  // in every sense and made the engines spin. (Surface meshes keep theirs: an STL facet with two
+  // equal corners welds into one, which quality scores 0, as CAD exports often have.)
+  for (std::size_t c = 0; mesh.cell_dimension == mesh.dimension && c < mesh.cells.size() / k; ++c) {
     const Index* v = mesh.cells.data() + c * k;
     for (std::size_t i = 0; i < k; ++i)
       for (std::size_t j = i + 1; j < k; ++j)

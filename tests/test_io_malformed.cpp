@@ -409,6 +409,42 @@ class TestIoMalformed : public QObject {
     }
   }
 
+  // Component counts are checked wherever they stand, not in the first 64 KiB only.
+  void late_component_counts_are_refused() {
+    test::TempDir dir;
+    const std::string path = dir.file("late.vtu");
+    {
+      std::ofstream out(path);
+      out << "<?xml version=\"1.0\"?>\n<VTKFile type=\"UnstructuredGrid\" version=\"0.1\">\n<UnstructuredGrid>\n"
+          << "<Piece NumberOfPoints=\"30000\" NumberOfCells=\"1\">\n<Points><DataArray type=\"Float64\" "
+          << "NumberOfComponents=\"3\" format=\"ascii\">\n";
+      for (int k = 0; k < 30000; ++k) out << "0 0 0\n";
+      out << "</DataArray></Points>\n<PointData><DataArray type=\"Float32\" Name=\"a>b\" "
+          << "NumberOfComponents=\"2147483647\" format=\"ascii\">0</DataArray></PointData>\n";
+    }
+    try {
+      (void)io::read_mesh(path);
+      QFAIL("an absurd component count after 64 KiB was accepted");
+    } catch (const ParseError& e) {
+      QVERIFY2(QString(e.what()).contains("is not a component count"), e.what());
+    }
+  }
+
+  // Surface meshes keep a facet whose corners weld into one (CAD exports have them; its quality is
+  // 0); only space-filling cells that repeat a vertex are refused.
+  void collapsed_surface_facets_are_read() {
+    test::TempDir dir;
+    const std::string path = dir.file("collapsed.stl");
+    {
+      std::ofstream out(path);
+      out << "solid s\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 0 1 0\nendloop\nendfacet\n"
+          << "facet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 1 0 0\nendloop\nendfacet\n"
+          << "endsolid s\n";
+    }
+    const Mesh m = io::read_mesh(path);
+    QCOMPARE(m.cell_count(), std::size_t{2});
+  }
+
   // A PLY header with 100,000 properties is read in linear time (issue 28: 13-17 s, a quadratic
   // search for each attribute's name), and a name given twice is set twice, the later one kept.
   void wide_ply_headers_are_read() {

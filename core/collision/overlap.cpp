@@ -18,10 +18,6 @@ namespace amesh::collision {
 using predicates::cross_is_zero;
 using predicates::det2_sign;
 using predicates::det3_sign;
-using predicates::orient2d;
-using predicates::orient3d;
-using predicates::point_in_tet;
-using predicates::point_in_triangle;
 
 namespace {
 

@@ -10,19 +10,11 @@
 
 #include "core/errors.h"
 #include "core/parallel.h"
-#include "core/predicates.h"
 #include "core/topology.h"
 
 namespace amesh::collision {
 
 using detail::mesh_kind;
-using predicates::cross_is_zero;
-using predicates::det2_sign;
-using predicates::det3_sign;
-using predicates::orient2d;
-using predicates::orient3d;
-using predicates::point_in_tet;
-using predicates::point_in_triangle;
 
 Transform Path::at(double t, const Transform& start) const {
   t = std::clamp(std::isfinite(t) ? t : 0.0, 0.0, 1.0);

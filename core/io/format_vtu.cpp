@@ -91,12 +91,10 @@ class CollectVtkMessages {
   vtkSmartPointer<CollectingWindow> window_;
 };
 
-constexpr long long kMaxComponents = 4096;
-
 void check_declared_counts(const std::string& path, const std::string& head, std::size_t file_size) {
   // Compressed data can expand ~1000x; anything beyond that cannot be in the file.
   const double limit = 2000.0 * static_cast<double>(file_size) + 1000.0;
-  static const std::regex counts(R"rx((NumberOfPoints|NumberOfCells|NumberOfComponents)\s*=\s*"([^"]*)")rx");
+  static const std::regex counts(R"rx((NumberOfPoints|NumberOfCells)\s*=\s*"([^"]*)")rx");
   for (auto it = std::sregex_iterator(head.begin(), head.end(), counts); it != std::sregex_iterator(); ++it) {
     const std::string value = (*it)[2];
     long long n = 0;
@@ -104,15 +102,6 @@ void check_declared_counts(const std::string& path, const std::string& head, std
     const auto line = 1 + std::count(head.begin(), head.begin() + it->position(), '\n');
     if (ec != std::errc() || end != value.data() + value.size() || n < 0) {
       throw ParseError(path, line, -1, std::string((*it)[1]) + "=\"" + value.substr(0, 30) + "\" is not a valid count");
-    }
-    // (VTK reserves components x tuples before it reads a value: issue 28's 539-byte file declaring
-    // 2147483647 components grew to 16.8 GB. Tensors have 9; allow far more, not absurdly more.)
-    if ((*it)[1] == "NumberOfComponents") {
-      if (n < 1 || n > kMaxComponents)
-        throw ParseError(path, line, -1,
-                         "NumberOfComponents=\"" + value.substr(0, 30) + "\" is not a component count of 1 to " +
-                             std::to_string(kMaxComponents));
-      continue;
     }
     if (static_cast<double>(n) > limit) {
       throw ParseError(path, line, -1,
@@ -318,16 +307,35 @@ void check_compressed_headers(const std::string& path, const std::string& head, 
 // elements overflows the stack (issue 28). VTK's own files nest about six deep; refuse more than
 // kMaxDepth. The scan stops at the appended data, whose raw bytes are not XML.
 constexpr int kMaxDepth = 64;
+// Tensors have 9 components; allow far more, not absurdly more.
+constexpr long long kMaxComponents = 4096;
 
+// NumberOfComponents in one opening tag's text (VTK reserves components x tuples before it reads a
+// value: issue 28's 539-byte file declaring 2147483647 components grew to 16.8 GB).
+void check_components(const std::string& path, const std::string& tag, std::int64_t line) {
+  static const std::regex components(R"rx(NumberOfComponents\s*=\s*"([^"]*)")rx");
+  std::smatch m;
+  if (!std::regex_search(tag, m, components)) return;
+  const std::string value = m[1];
+  long long n = 0;
+  const auto [end, ec] = std::from_chars(value.data(), value.data() + value.size(), n);
+  if (ec != std::errc() || end != value.data() + value.size() || n < 1 || n > kMaxComponents)
+    throw ParseError(path, line, -1,
+                     "NumberOfComponents=\"" + value.substr(0, 30) + "\" is not a component count of 1 to " +
+                         std::to_string(kMaxComponents));
+}
+
+// One pass over the XML up to the appended data: the nesting depth (at most kMaxDepth) and every
+// opening tag's declared component count, wherever in the file it stands.
 void check_nesting(const std::string& path, std::size_t file_size) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw FileError(path + ": cannot open file for reading");
   enum { kText, kTagStart, kClosingOrOther, kOpening } state = kText;
   int depth = 0;
-  std::int64_t line = 1;
+  std::int64_t line = 1, tag_line = 1;
   char previous = 0;
-  std::string name;  // the opening tag's name, up to its first blank
-  bool naming = false;
+  char quote = 0;   // the quote an attribute value is open in (a '>' there ends nothing)
+  std::string tag;  // the opening tag's text (its first 16 KiB)
   std::vector<char> chunk(1 << 20);
   for (std::size_t done = 0; done < file_size;) {
     in.read(chunk.data(), static_cast<std::streamsize>(std::min(chunk.size(), file_size - done)));
@@ -351,21 +359,24 @@ void check_nesting(const std::string& path, std::size_t file_size) {
             if (++depth > kMaxDepth)
               throw ParseError(path, line, -1, "XML elements nested more than " + std::to_string(kMaxDepth) + " deep");
             state = kOpening;
-            name.assign(1, c);
-            naming = true;
+            tag.assign(1, c);
+            tag_line = line;
+            quote = 0;
           }
           break;
         case kOpening:
-          if (naming && (c == ' ' || c == '\t' || c == '\n' || c == '\r' || c == '>' || c == '/')) {
-            naming = false;
-            if (name == "AppendedData") return;  // (raw bytes follow)
-          } else if (naming && name.size() < 32) {
-            name.push_back(c);
-          }
-          if (c == '>') {
+          if (quote) {
+            if (c == quote) quote = 0;
+          } else if (c == '"' || c == '\'') {
+            quote = c;
+          } else if (c == '>') {
             if (previous == '/') --depth;
             state = kText;
+            check_components(path, tag, tag_line);
+            if (tag.rfind("AppendedData", 0) == 0) return;  // (raw bytes follow)
+            break;
           }
+          if (tag.size() < (1 << 14)) tag.push_back(c);
           break;
         case kClosingOrOther:
           if (c == '>') state = kText;

@@ -52,7 +52,8 @@ std::size_t split_blanks(std::string_view line, std::string_view* out, std::size
 void require_regular_file(const std::string& path, const char* kind) {
   std::error_code ec;
   const auto status = std::filesystem::status(path, ec);
-  if (ec || status.type() == std::filesystem::file_type::not_found) throw FileError(path + ": no such file");
+  if (status.type() == std::filesystem::file_type::not_found) throw FileError(path + ": no such file");
+  if (ec) throw FileError(path + ": cannot read the file's status: " + ec.message());
   if (status.type() == std::filesystem::file_type::directory) throw FileError(path + ": is a directory, not " + kind);
   if (status.type() != std::filesystem::file_type::regular)
     throw FileError(path + ": is not a regular file (a device, pipe or socket), not " + kind);
