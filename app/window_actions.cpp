@@ -93,7 +93,10 @@ bool MainWindow::save_screenshot(const QString& path) {
   // The window, with the viewport's OpenGL framebuffer drawn in (QWidget::grab does not always
   // include it).
   QPixmap shot = grab();
-  const QImage gl = viewport_->snapshot();
+  // (Opaque: where translucent layers leave the framebuffer's alpha below 1, the screen shows its
+  // stored colours as they are; drawn with their alpha over the grab they came out lighter.)
+  QImage gl = viewport_->snapshot().convertToFormat(QImage::Format_ARGB32_Premultiplied);
+  gl.reinterpretAsFormat(QImage::Format_RGB32);  // (the stored colours as they are, alpha ignored)
   QPainter painter(&shot);
   painter.drawImage(QRect(viewport_->mapTo(this, QPoint(0, 0)), viewport_->size()), gl);
   painter.end();

@@ -18,6 +18,7 @@
 #include <QMessageBox>
 #include <QProcess>
 #include <QPushButton>
+#include <QScreen>
 #include <QSlider>
 #include <QStyle>
 #include <QStyleOptionSlider>
@@ -211,6 +212,32 @@ class TestStudio : public QObject {
     for (std::size_t i = 0; i < back.points.size(); ++i) QCOMPARE(back.points[i], original.points[i]);
     QVERIFY(back.find_vertex_attribute("color"));
     QCOMPARE(back.find_vertex_attribute("color")->values, original.find_vertex_attribute("color")->values);
+  }
+
+  // Save Screenshot writes what the screen shows, also where highlighted cells leave the rest of
+  // the mesh translucent (the framebuffer's alpha below 1 made the saved file lighter).
+  void saved_screenshot_equals_the_screen() {
+    auto w = make_window();
+    const QString sample = QString(AMESH_SOURCE_DIR) + "/resources/samples/box-bad-cells.mesh";
+    open_through_menu(*w, "open_mesh", sample);
+    drag_chart(w->histogram_chart(), 8, 12);  // highlighted cells: the others are drawn faded
+    QVERIFY(!w->quality_panel()->highlighted().empty());
+    for (int k = 0; k < 5; ++k) QTest::qWait(100);
+    test::TempDir dir;
+    const QString path = QString::fromStdString(dir.file("shot.png"));
+    QVERIFY(w->save_screenshot(path));
+    const QImage saved = QImage(path).convertToFormat(QImage::Format_RGB32);
+    const QImage screen =
+        QGuiApplication::primaryScreen()->grabWindow(w->winId()).toImage().convertToFormat(QImage::Format_RGB32);
+    QCOMPARE(saved.size(), screen.size());
+    std::int64_t differing = 0;
+    for (int y = 0; y < saved.height(); ++y)
+      for (int x = 0; x < saved.width(); ++x) {
+        const QRgb a = saved.pixel(x, y), b = screen.pixel(x, y);
+        if (std::abs(qRed(a) - qRed(b)) > 2 || std::abs(qGreen(a) - qGreen(b)) > 2 || std::abs(qBlue(a) - qBlue(b)) > 2)
+          ++differing;
+      }
+    QVERIFY2(differing == 0, qPrintable(QString("%1 pixels differ").arg(differing)));
   }
 
   void histogram_counts_range_selection_classes_and_picking() {
