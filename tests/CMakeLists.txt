@@ -45,7 +45,9 @@ target_link_libraries(test_refine_session PRIVATE amesh_app)
 amesh_test(test_studio LABELS gui)
 target_link_libraries(test_studio PRIVATE amesh_app)
 add_dependencies(test_studio amesh)
-set_tests_properties(test_studio PROPERTIES TIMEOUT 600)
+# RUN_SERIAL: saved_screenshot_equals_the_screen grabs its window from the screen, which the other
+# GUI tests' windows on the same virtual X server must not cover.
+set_tests_properties(test_studio PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)
 amesh_test(test_studio_flow LABELS gui)
 target_link_libraries(test_studio_flow PRIVATE amesh_app)
 target_compile_definitions(test_studio_flow PRIVATE AMESH_STUDIO_BINARY="$<TARGET_FILE:amesh-studio>")
