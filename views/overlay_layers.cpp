@@ -87,6 +87,17 @@ void MaskLayer::set_visible(bool visible) {
 }
 void MaskLayer::set_transform(const Transform& t) { place(actor_, transform_, t); }
 
+// The layer's points: xyz (n triples) drawn as one vertex each.
+void MaskLayer::show_points(vtkFloatArray* xyz, std::size_t n) {
+  vtkNew<vtkPoints> points;
+  points->SetData(xyz);
+  data_->SetPoints(points);
+  data_->SetVerts(one_vertex_per_point(static_cast<vtkIdType>(n)));
+  data_->Modified();
+  count_ = n;
+  actor_->SetVisibility(shown_ && n > 0);
+}
+
 void MaskLayer::set_mask(const std::vector<std::uint8_t>& mask, int width, int height) {
   if (width <= 0 || height <= 0 || mask.size() != static_cast<std::size_t>(width) * static_cast<std::size_t>(height)) {
     clear();
@@ -109,13 +120,7 @@ void MaskLayer::set_mask(const std::vector<std::uint8_t>& mask, int width, int h
       *out++ = 0.0f;
     }
   }
-  vtkNew<vtkPoints> points;
-  points->SetData(xyz);
-  data_->SetPoints(points);
-  data_->SetVerts(one_vertex_per_point(static_cast<vtkIdType>(n)));
-  data_->Modified();
-  count_ = n;
-  actor_->SetVisibility(shown_ && n > 0);
+  show_points(xyz, n);
 }
 
 void MaskLayer::set_points(const std::vector<double>& xy) {
@@ -129,13 +134,7 @@ void MaskLayer::set_points(const std::vector<double>& xy) {
     *out++ = static_cast<float>(xy[2 * i + 1]);
     *out++ = 0.0f;
   }
-  vtkNew<vtkPoints> points;
-  points->SetData(xyz);
-  data_->SetPoints(points);
-  data_->SetVerts(one_vertex_per_point(static_cast<vtkIdType>(n)));
-  data_->Modified();
-  count_ = n;
-  actor_->SetVisibility(shown_ && n > 0);
+  show_points(xyz, n);
 }
 
 void MaskLayer::clear() {

@@ -15,6 +15,7 @@
 
 class vtkActor;
 class vtkActor2D;
+class vtkFloatArray;
 class vtkImageActor;
 class vtkPolyData;
 class vtkRenderer;
@@ -58,6 +59,7 @@ class MaskLayer {
   std::size_t count() const { return count_; }
 
  private:
+  void show_points(vtkFloatArray* xyz, std::size_t n);
   vtkSmartPointer<vtkActor> actor_;
   vtkSmartPointer<vtkPolyData> data_;
   std::size_t count_ = 0;
