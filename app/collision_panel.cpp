@@ -287,13 +287,6 @@ void CollisionPanel::connect_jobs() {
     status_->setText("Cannot test: " + why);
     clear_view();
   });
-  connect(jobs_, &JobRunner::idle, this, [this] {
-    if (pending_) {
-      const bool tree = pending_tree_;
-      pending_ = pending_tree_ = false;
-      start_job(tree);
-    }
-  });
 }
 
 // The panel follows the document: the lists of meshes, and the pair when one of it leaves.
@@ -441,13 +434,16 @@ void CollisionPanel::recount() {
 }
 
 void CollisionPanel::start_job(bool new_tree) {
-  if (jobs_->busy()) {
-    // One job at a time: the newest request runs when this one ends.
-    pending_ = true;
-    pending_tree_ = pending_tree_ || new_tree;
-    jobs_->cancel();
-    return;
-  }
+  // One job at a time: the newest request runs when this one ends (with a new tree if any request
+  // since the last count asked for one).
+  needs_tree_ = needs_tree_ || new_tree;
+  jobs_->request_latest("Counting collisions", [this] { return count_work(); });
+}
+
+JobRunner::Work CollisionPanel::count_work() {
+  if (!mesh_a_ || !mesh_b_ || a_ == b_) return {};
+  const bool new_tree = needs_tree_ || !collider_;
+  needs_tree_ = false;
   const collision::Options options{static_cast<collision::Mode>(mode_->currentData().toInt()), contact_->isChecked()};
   auto a = mesh_a_;
   auto b = mesh_b_;
@@ -455,29 +451,27 @@ void CollisionPanel::start_job(bool new_tree) {
   collider_.reset();  // the job owns it until it hands it back
   const collision::Path p = path();
   const Transform start = b_start(), place_a = a_placement();
-  jobs_->start("Counting collisions",
-               [this, a, b, options, collider, p, start, place_a](Progress& progress) mutable -> JobRunner::Apply {
-                 const bool build_tree = !collider;
-                 Progress build = progress.part(0.0, build_tree ? 0.3 : 0.0);
-                 if (build_tree) collider = std::make_shared<collision::Collider>(*a, *b, options, &build);
-                 std::vector<std::size_t> counts;
-                 Progress sweep = progress.part(build_tree ? 0.3 : 0.0, 1.0);
-                 for (int k = 0; k <= p.steps; ++k) {
-                   sweep.stage("step " + std::to_string(k) + " of " + std::to_string(p.steps));
-                   Progress one =
-                       sweep.part(static_cast<double>(k) / (p.steps + 1), static_cast<double>(k + 1) / (p.steps + 1));
-                   counts.push_back(collider->run(p.at_step(k, start), place_a, &one).tagged_count);
-                 }
-                 return [this, collider, counts, a, b] {
-                   if (a != mesh_a_ || b != mesh_b_) return;  // the pair changed meanwhile
-                   collider_ = collider;
-                   counts_ = counts;
-                   update_chart();
-                   create_->setEnabled(true);
-                   show_step(timeline_->value());
-                   if (play_->isChecked()) timer_->start();
-                 };
-               });
+  return [this, a, b, options, collider, p, start, place_a](Progress& progress) mutable -> JobRunner::Apply {
+    const bool build_tree = !collider;
+    Progress build = progress.part(0.0, build_tree ? 0.3 : 0.0);
+    if (build_tree) collider = std::make_shared<collision::Collider>(*a, *b, options, &build);
+    std::vector<std::size_t> counts;
+    Progress sweep = progress.part(build_tree ? 0.3 : 0.0, 1.0);
+    for (int k = 0; k <= p.steps; ++k) {
+      sweep.stage("step " + std::to_string(k) + " of " + std::to_string(p.steps));
+      Progress one = sweep.part(static_cast<double>(k) / (p.steps + 1), static_cast<double>(k + 1) / (p.steps + 1));
+      counts.push_back(collider->run(p.at_step(k, start), place_a, &one).tagged_count);
+    }
+    return [this, collider, counts, a, b] {
+      if (a != mesh_a_ || b != mesh_b_) return;  // the pair changed meanwhile
+      collider_ = collider;
+      counts_ = counts;
+      update_chart();
+      create_->setEnabled(true);
+      show_step(timeline_->value());
+      if (play_->isChecked()) timer_->start();
+    };
+  };
 }
 
 void CollisionPanel::show_step(int k) {
@@ -546,18 +540,16 @@ void CollisionPanel::update_chart() {
                               .arg(counts_.size()));
 }
 
-ItemId CollisionPanel::create_collision_free(bool merge) {
-  if (!result_ || !collider_) return 0;
+bool CollisionPanel::create_collision_free(bool merge) {
+  if (!result_ || !collider_) return false;
   const Item* ia = doc_->find(a_);
   const Item* ib = doc_->find(b_);
-  if (!ia || !ib) return 0;
-  Mesh free = collision::collision_free(*mesh_a_, *result_);
-  if (merge)
-    free = collision::merge_with(free, *mesh_b_, ia->transform.inverse() * path().at_step(shown_step_, b_start()));
+  if (!ia || !ib) return false;
   const QString name = QString("%1 without %2 (step %3)").arg(ia->name, ib->name).arg(shown_step_);
-  return ops_->add_derived_mesh(a_, std::make_shared<const Mesh>(std::move(free)),
-                                merge ? name + " + " + ib->name : name,
-                                "collision-free at step " + QString::number(shown_step_));
+  const QString source = "collision-free at step " + QString::number(shown_step_);
+  if (!merge) return ops_->create_collision_free(a_, *result_, name, source);
+  return ops_->create_collision_free(a_, *result_, name + " + " + ib->name, source, b_,
+                                     ia->transform.inverse() * path().at_step(shown_step_, b_start()));
 }
 
 QString CollisionPanel::csv() const {

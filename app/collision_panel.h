@@ -66,9 +66,9 @@ class CollisionPanel : public QWidget {
   const std::optional<collision::StepResult>& result() const { return result_; }
   const std::vector<std::size_t>& counts() const { return counts_; }
   bool ready() const { return collider_ != nullptr; }
-  // Adds A without the colliding cells of the shown step (with B merged) under A; 0 when nothing
-  // is shown.
-  ItemId create_collision_free(bool merge);
+  // Starts the job that adds A without the colliding cells of the shown step (with B merged)
+  // under A; false when nothing is shown or another job runs.
+  bool create_collision_free(bool merge);
   // Every step as dir/frame_000.png ... and dir/animation.gif (the viewport's pictures); throws.
   void export_frames(const QString& directory);
   // step,t,tagged,involved,vertices_inside,vertex_rule
@@ -105,6 +105,8 @@ class CollisionPanel : public QWidget {
   void rebuild();  // new collider (pair, mode or contact changed), then recount
   void recount();  // the path changed: count every step again
   void start_job(bool new_tree);
+  // The counting job of the pair, path and options now (empty without a pair).
+  JobRunner::Work count_work();
   void draw();  // the shown step into the scene
   void clear_view();
   void update_chart();
@@ -124,7 +126,7 @@ class CollisionPanel : public QWidget {
   std::optional<collision::StepResult> result_;
   std::vector<std::size_t> counts_;
   int shown_step_ = 0;
-  bool pending_ = false, pending_tree_ = false, filling_ = false;
+  bool needs_tree_ = false, filling_ = false;
   // Dragging B: the path's move when the drag began and the world point under the press.
   bool dragging_ = false;
   std::array<double, 3> drag_move_{}, drag_from_{};

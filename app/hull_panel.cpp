@@ -65,12 +65,6 @@ HullPanel::HullPanel(Document* document, Operations* operations, QWidget* parent
 
   connect(choice_, qOverload<int>(&QComboBox::currentIndexChanged), this, [this] { refresh(); });
   connect(create_, &QPushButton::clicked, this, &HullPanel::create);
-  connect(preview_, &JobRunner::idle, this, [this] {
-    if (pending_) {
-      pending_ = false;
-      refresh();
-    }
-  });
   connect(preview_, &JobRunner::failed, this,
           [this](const QString&, const QString& why) { caption_->setText("Cannot extract: " + why); });
   connect(ops_, &Operations::hull_extracted, this,
@@ -129,17 +123,18 @@ void HullPanel::refresh() {
     return;
   }
   stale_ = false;
-  if (preview_->busy()) {
-    preview_->cancel();
-    pending_ = true;
-    return;
-  }
+  preview_->request_latest("hull preview", [this] { return preview_work(); });
+}
+
+JobRunner::Work HullPanel::preview_work() {
+  const Item* item = doc_->find(item_);
+  if (!item || !item->mesh) return {};
   auto mesh = item->mesh;
   const HullOptions options = hull_options(selection());
   const ItemId id = item_;
   const HullSelection chosen = selection();
   caption_->setText("Measuring...");
-  preview_->start("hull preview", [this, mesh, options, id, chosen](Progress& progress) -> JobRunner::Apply {
+  return [this, mesh, options, id, chosen](Progress& progress) -> JobRunner::Apply {
     const Mesh h = hull(*mesh, options);
     progress.check();
     auto report = hull_report(*mesh, h, options);
@@ -147,7 +142,7 @@ void HullPanel::refresh() {
     return [this, report, pairs, id, chosen] {
       if (id == item_ && chosen == selection()) show_report(report, pairs, "If created now:");
     };
-  });
+  };
 }
 
 void HullPanel::showEvent(QShowEvent* event) {

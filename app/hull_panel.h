@@ -43,13 +43,14 @@ class HullPanel : public QWidget {
   // Shows item `id` (title, cleared report); true when it is a new mesh with a hull to measure.
   bool show_item(ItemId id);
   void refresh();
+  // The preview job of the item and choice now (empty when there is no mesh).
+  JobRunner::Work preview_work();
   void show_report(const HullReport& r, const HullPairs& pairs, const QString& caption);
   void showEvent(QShowEvent* event) override;
   Document* doc_;
   Operations* ops_;
   JobRunner* preview_;
   ItemId item_ = 0;
-  bool pending_ = false;
   bool stale_ = false;  // the report waits for the panel to be shown
   std::optional<HullReport> report_data_;
   QLabel *title_, *caption_;

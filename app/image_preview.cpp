@@ -17,12 +17,6 @@ ImagePreview::ImagePreview(Document* document, Scene* scene, QObject* parent)
   debounce_->setSingleShot(true);
   debounce_->setInterval(250);
   connect(debounce_, &QTimer::timeout, this, &ImagePreview::run_preview);
-  connect(jobs_, &JobRunner::idle, this, [this] {
-    if (preview_pending_) {
-      preview_pending_ = false;
-      run_preview();
-    }
-  });
   connect(jobs_, &JobRunner::failed, this,
           [this](const QString&, const QString& why) { emit message("preview: " + why); });
 }
@@ -152,11 +146,12 @@ void ImagePreview::schedule_preview() {
 void ImagePreview::run_preview() {
   const Item* item = doc_->find(item_);
   if (!item || !pipeline_ || !live_) return;
-  if (jobs_->busy()) {
-    jobs_->cancel();
-    preview_pending_ = true;
-    return;
-  }
+  jobs_->request_latest("preview", [this] { return make_preview(); });
+}
+
+JobRunner::Work ImagePreview::make_preview() {
+  const Item* item = doc_->find(item_);
+  if (!item || !pipeline_ || !live_) return {};
   const image::ImageMeshParams params = item->params;
   std::shared_ptr<image::PixelDomain> domain;
   std::shared_ptr<std::vector<std::uint8_t>> mask;
@@ -171,44 +166,43 @@ void ImagePreview::run_preview() {
     scene_->set_preview(0, nullptr);  // the overlay's label says what is wrong
     has_preview_ = false;
     emit preview_unavailable();
-    return;
+    return {};
   }
-  start_preview(*item, params, std::move(domain), std::move(mask));
+  return preview_work(*item, params, std::move(domain), std::move(mask));
 }
 
-void ImagePreview::start_preview(const Item& item, const image::ImageMeshParams& params,
-                                 std::shared_ptr<image::PixelDomain> domain,
-                                 std::shared_ptr<std::vector<std::uint8_t>> mask) {
+JobRunner::Work ImagePreview::preview_work(const Item& item, const image::ImageMeshParams& params,
+                                           std::shared_ptr<image::PixelDomain> domain,
+                                           std::shared_ptr<std::vector<std::uint8_t>> mask) {
   const bool error = params.strategy == image::Strategy::Error;
   const std::size_t before = pipeline_->important_before();
   auto picture = item.image;
   const ItemId id = item_;
-  jobs_->start("preview",
-               [this, picture, domain, mask, params, id, before, error](Progress& progress) -> JobRunner::Apply {
-                 std::shared_ptr<image::ImageMeshResult> result;
-                 bool quality = false;  // under quality bounds the overlay shows the preview's vertices
-                 if (error) {
-                   // The error strategy's mesh is its own triangulation (flips) or the PSNR search's: a greedy
-                   // run of its own here (the pipeline of the overlay serves the GUI thread), so the preview is
-                   // exactly what Create mesh makes.
-                   image::ImagePipeline own(*picture);
-                   result = std::make_shared<image::ImageMeshResult>(own.run(params, nullptr, &progress));
-                   quality = result->report.quality_insertion;
-                 } else {
-                   result = std::make_shared<image::ImageMeshResult>(
-                       image::remesh_image(*picture, *domain, *mask, params, nullptr, &progress));
-                   result->report.important_before = before;
-                 }
-                 return [this, result, id, quality] {
-                   if (id != item_) return;
-                   preview_ = result->report;
-                   has_preview_ = true;
-                   emit previewed(preview_);
-                   // (The polish moves vertices off the chosen pixels, and Steiner points are vertices too.)
-                   if (quality && show_overlay_) scene_->set_overlay_points(id, result->mesh.points);
-                   if (live_) scene_->set_preview(id, std::make_shared<const Mesh>(std::move(result->mesh)));
-                 };
-               });
+  return [this, picture, domain, mask, params, id, before, error](Progress& progress) -> JobRunner::Apply {
+    std::shared_ptr<image::ImageMeshResult> result;
+    bool quality = false;  // under quality bounds the overlay shows the preview's vertices
+    if (error) {
+      // The error strategy's mesh is its own triangulation (flips) or the PSNR search's: a greedy
+      // run of its own here (the pipeline of the overlay serves the GUI thread), so the preview is
+      // exactly what Create mesh makes.
+      image::ImagePipeline own(*picture);
+      result = std::make_shared<image::ImageMeshResult>(own.run(params, nullptr, &progress));
+      quality = result->report.quality_insertion;
+    } else {
+      result = std::make_shared<image::ImageMeshResult>(
+          image::remesh_image(*picture, *domain, *mask, params, nullptr, &progress));
+      result->report.important_before = before;
+    }
+    return [this, result, id, quality] {
+      if (id != item_) return;
+      preview_ = result->report;
+      has_preview_ = true;
+      emit previewed(preview_);
+      // (The polish moves vertices off the chosen pixels, and Steiner points are vertices too.)
+      if (quality && show_overlay_) scene_->set_overlay_points(id, result->mesh.points);
+      if (live_) scene_->set_preview(id, std::make_shared<const Mesh>(std::move(result->mesh)));
+    };
+  };
 }
 
 }  // namespace amesh::app

@@ -75,9 +75,11 @@ class ImagePreview : public QObject {
   // The overlay's counts and timing (during a long insertion, how far it got).
   QString overlay_status(const image::ImageMeshParams& params, std::size_t vertices, std::size_t boundary,
                          double running);
-  // Starts the preview job of `params` on the item's image.
-  void start_preview(const Item& item, const image::ImageMeshParams& params, std::shared_ptr<image::PixelDomain> domain,
-                     std::shared_ptr<std::vector<std::uint8_t>> mask);
+  // The preview job of the item's parameters now (empty when there is nothing to preview).
+  JobRunner::Work make_preview();
+  JobRunner::Work preview_work(const Item& item, const image::ImageMeshParams& params,
+                               std::shared_ptr<image::PixelDomain> domain,
+                               std::shared_ptr<std::vector<std::uint8_t>> mask);
 
   Document* doc_;
   Scene* scene_;
@@ -87,7 +89,6 @@ class ImagePreview : public QObject {
   std::unique_ptr<image::ImagePipeline> pipeline_;
   ItemId pipeline_item_ = 0;
   bool live_ = true, show_overlay_ = true;
-  bool preview_pending_ = false;
   bool overlay_pending_ = false;
   double overlay_ms_ = 0;
   double overlay_threshold_ = std::numeric_limits<double>::quiet_NaN();

@@ -91,7 +91,18 @@ bool JobRunner::start(const QString& title, Work work) {
   return true;
 }
 
+void JobRunner::request_latest(const QString& title, Maker make) {
+  if (running_) {
+    cancel();
+    pending_title_ = title;
+    pending_ = std::move(make);
+    return;
+  }
+  if (Work work = make()) start(title, std::move(work));
+}
+
 void JobRunner::cancel() {
+  pending_ = nullptr;
   if (flag_) flag_->store(true);
 }
 
@@ -108,6 +119,14 @@ void JobRunner::on_finished() {
   } else {
     if (o.apply) o.apply();
     emit succeeded(title, o.seconds);
+  }
+  if (pending_) {
+    Maker make = std::move(pending_);
+    pending_ = nullptr;
+    if (Work work = make()) {
+      start(pending_title_, std::move(work));
+      return;  // (idle when the latest request has ended)
+    }
   }
   emit idle();
 }

@@ -29,18 +29,25 @@ class JobRunner : public QObject {
  public:
   using Apply = std::function<void()>;
   using Work = std::function<Apply(Progress& progress)>;
+  // Builds a job from the state of the moment it starts; an empty Work means nothing to do.
+  using Maker = std::function<Work()>;
 
   explicit JobRunner(QObject* parent = nullptr);
   ~JobRunner() override;
 
   // Starts `work` unless a job is running (returns false then).
   bool start(const QString& title, Work work);
+  // The newest request wins (previews that follow a slider or a selection): starts `make()` now
+  // if no job runs; otherwise cancels the running one and starts the latest request's `make()`
+  // when it has ended. Earlier pending requests are dropped.
+  void request_latest(const QString& title, Maker make);
   bool busy() const { return running_; }
   QString title() const { return title_; }
   // The last stage and fraction the running job reported.
   QString stage() const { return stage_; }
   double fraction() const { return fraction_; }
-  // Asks the running job to stop; its result is discarded even if it finishes anyway.
+  // Asks the running job to stop and drops a pending request; the running job's result is
+  // discarded even if it finishes anyway.
   void cancel();
   // Blocks until the running job has ended (used on shutdown and by tests).
   void wait();
@@ -68,6 +75,8 @@ class JobRunner : public QObject {
   QString title_, stage_;
   double fraction_ = 0;
   std::uint64_t serial_ = 0;
+  QString pending_title_;
+  Maker pending_;
 };
 
 }  // namespace amesh::app

@@ -336,6 +336,30 @@ bool Operations::refine_mesh(ItemId id, const refine::RefineParams& params, std:
                });
 }
 
+bool Operations::create_collision_free(ItemId a, const collision::StepResult& result, const QString& name,
+                                       const QString& source, ItemId b, const Transform& b_in_a) {
+  const Item* ia = doc_->find(a);
+  const Item* ib = b ? doc_->find(b) : nullptr;
+  if (!ia || !ia->mesh || (b && (!ib || !ib->mesh))) return false;
+  auto mesh_a = ia->mesh;
+  auto mesh_b = ib ? ib->mesh : nullptr;
+  auto tags = std::make_shared<const collision::StepResult>(result);
+  return start("Collision-free " + name,
+               [this, mesh_a, mesh_b, tags, b_in_a, a, name, source](Progress& progress) -> JobRunner::Apply {
+                 progress.stage("removing the colliding cells");
+                 Mesh free = collision::collision_free(*mesh_a, *tags);
+                 progress.check();
+                 if (mesh_b) {
+                   progress.stage("merging with B");
+                   free = collision::merge_with(free, *mesh_b, b_in_a);
+                 }
+                 auto made = std::make_shared<const Mesh>(std::move(free));
+                 return [this, a, made, name, source] {
+                   if (doc_->find(a)) add_derived_mesh(a, made, name, source);
+                 };
+               });
+}
+
 void Operations::export_mesh(ItemId id, const ExportTarget& target, const std::vector<Attribute>& extra) {
   const Item* item = doc_->find(id);
   if (!item || !item->mesh) throw InvalidArgumentError("select a mesh item to export");

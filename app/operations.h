@@ -13,6 +13,7 @@
 
 #include "app/document.h"
 #include "app/jobs.h"
+#include "core/collision/collision.h"
 #include "core/engines/mesher.h"
 #include "core/hull.h"
 #include "core/image/image_mesher.h"
@@ -65,6 +66,10 @@ class Operations : public QObject {
   // one adds nothing and says why.
   bool refine_mesh(ItemId id, const refine::RefineParams& params, std::shared_ptr<const Mesh> from = nullptr,
                    bool add_result = true);
+  // Adds A (`a`) without the cells `result` tags, under A; with `b` and `b_in_a` (B's placement in
+  // A's coordinates) merged with B's cells. The collision-free mesh is made in the job.
+  bool create_collision_free(ItemId a, const collision::StepResult& result, const QString& name, const QString& source,
+                             ItemId b = 0, const Transform& b_in_a = Transform::identity());
   // Writes the mesh of `id` (with `extra` cell attributes, e.g. the quality) in `format`; throws
   // amesh::Error. Marks the item as saved.
   void export_mesh(ItemId id, const ExportTarget& target, const std::vector<Attribute>& extra = {});

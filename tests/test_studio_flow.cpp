@@ -325,6 +325,44 @@ class TestStudioFlow : public QObject {
     QCOMPARE(labels, (QStringList{"pass 1", "pass 2", "pass 3"}));
   }
 
+  // Previews ask for the latest state: a running job is cancelled, only the newest of the
+  // requests made meanwhile starts (built from the state when it starts), idle comes once.
+  void latest_request_wins() {
+    app::JobRunner jobs;
+    int idles = 0;
+    connect(&jobs, &app::JobRunner::idle, &jobs, [&idles] { ++idles; });
+    std::vector<int> applied, made;
+    int state = 0;
+    auto request = [&] {
+      jobs.request_latest("preview", [&]() -> app::JobRunner::Work {
+        const int seen = state;
+        made.push_back(seen);
+        return [&applied, seen](Progress& p) -> app::JobRunner::Apply {
+          for (int i = 0; i < 500; ++i) {
+            p.check();
+            QThread::msleep(2);
+          }
+          return [&applied, seen] { applied.push_back(seen); };
+        };
+      });
+    };
+    request();  // starts at once, with state 0
+    for (state = 1; state <= 3; ++state) request();
+    state = 7;  // the pending request is built when it starts
+    QTRY_COMPARE_WITH_TIMEOUT(idles, 1, 10000);
+    QCOMPARE(made, (std::vector<int>{0, 7}));
+    QCOMPARE(applied, (std::vector<int>{7}));
+    // An empty job means nothing to do; cancel drops a pending request.
+    jobs.request_latest("nothing", [] { return app::JobRunner::Work{}; });
+    QVERIFY(!jobs.busy());
+    request();
+    request();
+    jobs.cancel();
+    QTRY_COMPARE_WITH_TIMEOUT(idles, 2, 10000);
+    QCOMPARE(made.size(), std::size_t{3});
+    QCOMPARE(applied.size(), std::size_t{1});
+  }
+
   void layers_move_without_a_new_mesh() {
     auto w = make_window();
     const ItemId box = open_and_wait(*w, kBox);
@@ -555,6 +593,7 @@ class TestStudioFlow : public QObject {
     panel->set_hide_removed(false);
     // Create the collision-free mesh: one undo step, a child of A, without the tagged cells.
     QTest::mouseClick(panel->create_button(), Qt::LeftButton);
+    QVERIFY(wait_idle(*w));
     QCOMPARE(w->document()->undo_stack()->count(), undo_base + 1);
     const app::Item& made = w->document()->items().back();
     QCOMPARE(made.parent, a);
