@@ -1,6 +1,8 @@
 // Mesher engines through the common interface: guarantees on shared PSLGs/PLCs, regions, holes,
 // determinism, failures as typed errors, cancellation.
 #include <chrono>
+#include <filesystem>
+#include <fstream>
 #include <cmath>
 #include <map>
 #include <numeric>
@@ -8,6 +10,7 @@
 #include <thread>
 
 #include "core/engines/mesher.h"
+#include "core/engines/worker_process.h"
 #include "core/engines/self_intersections.h"
 #include "core/errors.h"
 #include "core/geometry.h"
@@ -15,6 +18,7 @@
 #include "core/io/mesh_io.h"
 #include "core/io/poly_io.h"
 #include "core/quality.h"
+#include "core/refine/refine.h"
 #include "core/sample_meshes.h"
 #include "core/topology.h"
 #include "test_support.h"
@@ -497,6 +501,57 @@ class TestEngines : public QObject {
     MeshRequest cube;
     cube.input = plc_from_surface(io::read_mesh(test::shared_file("meshes/collision/cube.off")));
     QCOMPARE(total_measure(run("tetgen", cube).mesh), 8.0);  // still running
+  }
+
+  // Issue 28: a worker that does not answer is stopped at the request's time limit (the engine's
+  // strategy of refine ends at it with the input); a worker killed from outside is not blamed on
+  // the input; an engine's last words (an assertion) come in the message, not raw on the terminal.
+  void workers_that_hang_are_stopped_and_outside_kills_are_named() {
+    test::TempDir dir;
+    auto script = [&](const std::string& name, const std::string& body) {
+      const std::string path = dir.file(name);
+      std::ofstream(path) << "#!/bin/sh\n" << body << "\n";
+      std::filesystem::permissions(path, std::filesystem::perms::owner_all);
+      return path;
+    };
+    BoxSampleParams small;
+    small.nx = small.ny = small.nz = 3;
+    small.bad_fraction = 0.5;
+    const Mesh box = box_tetrahedra(small);
+    MeshRequest request;
+    request.input.dimension = 3;
+    request.time_limit = 1.0;
+    const auto tetgen = make_engine("tetgen");
+    qputenv("AMESH_WORKER", script("hang", "exec sleep 100").c_str());
+    const auto t0 = std::chrono::steady_clock::now();
+    QVERIFY_THROWS_EXCEPTION(TimeLimitError, tetgen->refine_mesh(box, request));
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    QVERIFY2(seconds < 2.0, qPrintable(QString("took %1 s").arg(seconds)));
+    refine::RefineParams params;
+    params.strategy = refine::Strategy::Engine;
+    params.time_limit = 1.0;
+    const refine::RefineResult r = refine::refine(box, params);
+    QVERIFY2(r.stop == refine::StopReason::TimeLimit, r.reason.c_str());
+    QCOMPARE(r.mesh.cells, box.cells);
+    qputenv("AMESH_WORKER", script("killed", "kill -9 $$").c_str());
+    try {
+      tetgen->refine_mesh(box, request);
+      QFAIL("a killed worker gave a mesh");
+    } catch (const WorkerError& e) {
+      QVERIFY2(QString(e.what()).contains("stopped from outside"), e.what());
+      QVERIFY2(!QString(e.what()).contains("invalid input"), e.what());
+    }
+    QVERIFY_THROWS_EXCEPTION(WorkerError, refine::refine(box, params));  // not "the input is returned"
+    qputenv("AMESH_WORKER", script("abort", "echo 'predicates.cxx:634: Assertion failed' >&2; kill -6 $$").c_str());
+    try {
+      tetgen->refine_mesh(box, request);
+      QFAIL("an aborted worker gave a mesh");
+    } catch (const EngineError& e) {
+      QVERIFY2(QString(e.what()).contains("crashed (signal 6") && QString(e.what()).contains("Assertion failed"),
+               e.what());
+    }
+    qunsetenv("AMESH_WORKER");
+    QVERIFY(tetgen->refine_mesh(box, request).mesh.cell_count() > 0);  // the real worker, within the limit
   }
 
   void tetgen_is_cancelled_within_a_second() {

@@ -41,6 +41,9 @@ struct MeshRequest {
   // Engine-specific settings by name (Capabilities::options lists what an engine takes), e.g.
   // cgal3d's facet_distance or lloyd. An unknown name is an error.
   std::map<std::string, double> engine_options;
+  // Wall-clock seconds the engine may take (0: no limit): an engine in a worker process is killed
+  // when they have passed (a TimeLimitError). Not part of the engine's own options.
+  double time_limit = 0.0;
 };
 
 struct MeshReport {
@@ -68,6 +71,12 @@ using amesh::check_cancel;
 class EngineError : public Error {
  public:
   using Error::Error;
+};
+
+// The engine did not end within the request's time limit (it was stopped).
+class TimeLimitError : public EngineError {
+ public:
+  using EngineError::EngineError;
 };
 
 // What an engine offers; asking for anything else is an InvalidArgumentError.

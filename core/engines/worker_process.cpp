@@ -12,6 +12,8 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <chrono>
+#include <sstream>
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
@@ -312,92 +314,119 @@ std::string worker_program() {
   throw WorkerError("the engine worker program amesh-worker was not found (looked for:" + tried + ")");
 }
 
-MeshResult run_job(const std::string& engine, const std::string& job, const CancelFlag* cancel) {
-  check_cancel(cancel);
-  const std::string program = worker_program();
-  // The job in a memory file: the worker's standard input (no pipe to fill, nothing to block on).
-  const int input = ::memfd_create("amesh-worker-job", MFD_CLOEXEC);
-  if (input < 0) throw WorkerError(engine + ": cannot create the worker's input: " + std::strerror(errno));
-  write_all(input, job.data(), job.size());
-  ::lseek(input, 0, SEEK_SET);
-  int fds[2];
-  if (::pipe2(fds, O_CLOEXEC) != 0) {
-    ::close(input);
-    throw WorkerError(engine + ": cannot create a pipe: " + std::strerror(errno));
+// A memory file holding `bytes` (the worker's standard input), or for its standard error.
+int memory_file(const std::string& engine, const char* name, const std::string& bytes = {}) {
+  const int fd = ::memfd_create(name, MFD_CLOEXEC);
+  if (fd < 0) throw WorkerError(engine + ": cannot create the worker's " + name + ": " + std::strerror(errno));
+  write_all(fd, bytes.data(), bytes.size());
+  ::lseek(fd, 0, SEEK_SET);
+  return fd;
+}
+
+// The last line the worker printed to its standard error (an engine's own words, e.g. TetGen's
+// "Found two facets intersect each other." or an assertion), printable characters only.
+std::string last_words(int fd) {
+  const off_t size = ::lseek(fd, 0, SEEK_END);
+  if (size <= 0) return {};
+  const off_t from = std::max<off_t>(0, size - 2048);
+  std::string text(static_cast<std::size_t>(size - from), '\0');
+  const ssize_t r = ::pread(fd, text.data(), text.size(), from);
+  text.resize(r > 0 ? static_cast<std::size_t>(r) : 0);
+  while (!text.empty() && (text.back() == '\n' || text.back() == '\r' || text.back() == ' ')) text.pop_back();
+  if (const auto nl = text.find_last_of('\n'); nl != std::string::npos) text.erase(0, nl + 1);
+  std::string clean;
+  for (const char c : text)
+    if (static_cast<unsigned char>(c) >= 0x20 && c != 0x7f) clean += c;
+  return clean.size() > 200 ? clean.substr(0, 200) + "..." : clean;
+}
+
+#if defined(__SANITIZE_ADDRESS__)
+void forward_error_output(int fd) {
+  char buffer[4096];
+  off_t at = 0;
+  for (ssize_t r; (r = ::pread(fd, buffer, sizeof buffer, at)) > 0; at += r) write_all(STDERR_FILENO, buffer, r);
+}
+#endif
+
+// On every way out (also an exception, e.g. no memory for the reply): the worker is killed
+// unless it has ended, the pipe closed and the worker waited for.
+struct Reaper {
+  pid_t pid;
+  int fd;
+  bool done = false;
+  int status = 0;
+  void finish(bool kill_first) {
+    if (done) return;
+    done = true;
+    if (kill_first) ::kill(pid, SIGKILL);
+    ::close(fd);
+    while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+    }
   }
+  ~Reaper() { finish(true); }
+};
+
+// Starts the worker for `engine` with standard input `input`, output `output` and error `error`.
+pid_t spawn_worker(const std::string& engine, int input, int output, int error) {
+  const std::string program = worker_program();
   posix_spawn_file_actions_t actions;
   posix_spawn_file_actions_init(&actions);
   posix_spawn_file_actions_adddup2(&actions, input, 0);
-  posix_spawn_file_actions_adddup2(&actions, fds[1], 1);
+  posix_spawn_file_actions_adddup2(&actions, output, 1);
+  posix_spawn_file_actions_adddup2(&actions, error, 2);
   char* argv[] = {const_cast<char*>(program.c_str()), const_cast<char*>(engine.c_str()),
                   nullptr};  // (the engine for ps)
   pid_t pid = 0;
   const int spawned = ::posix_spawn(&pid, program.c_str(), &actions, nullptr, argv, environ);
   posix_spawn_file_actions_destroy(&actions);
-  ::close(input);
-  ::close(fds[1]);
-  if (spawned != 0) {
-    ::close(fds[0]);
-    throw WorkerError(engine + ": cannot start the worker " + program + ": " + std::strerror(spawned));
-  }
-  // On every way out (also an exception, e.g. no memory for the reply): the worker is killed
-  // unless it has ended, the pipe closed and the worker waited for.
-  struct Reaper {
-    pid_t pid;
-    int fd;
-    bool done = false;
-    int status = 0;
-    void finish(bool kill_first) {
-      if (done) return;
-      done = true;
-      if (kill_first) ::kill(pid, SIGKILL);
-      ::close(fd);
-      while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
-      }
-    }
-    ~Reaper() { finish(true); }
-  } reaper{pid, fds[0]};
-  std::string received;
+  if (spawned != 0) throw WorkerError(engine + ": cannot start the worker " + program + ": " + std::strerror(spawned));
+  return pid;
+}
+
+// How reading the reply ended.
+enum class Ending { Complete, Cancelled, TimeUp, Broken };
+
+// Reads the worker's reply until it closes its output; polls the cancel flag and the time limit
+// every 50 ms.
+Ending read_reply(int fd, const CancelFlag* cancel, double time_limit, std::string& received, int& broken_errno) {
+  const auto start = std::chrono::steady_clock::now();
   char buffer[1 << 16];
-  bool cancelled = false;
-  bool broken = false;
-  int broken_errno = 0;
   while (true) {
-    pollfd p{fds[0], POLLIN, 0};
+    pollfd p{fd, POLLIN, 0};
     const int ready = ::poll(&p, 1, 50);
-    if (cancel && cancel->load()) {
-      cancelled = true;
-      break;
-    }
+    if (cancel && cancel->load()) return Ending::Cancelled;
+    if (time_limit > 0 && std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() > time_limit)
+      return Ending::TimeUp;
     if (ready < 0) {
       if (errno == EINTR) continue;
-      broken = true;
       broken_errno = errno;
-      break;
+      return Ending::Broken;
     }
     if (ready == 0) continue;
-    const ssize_t r = ::read(fds[0], buffer, sizeof buffer);
+    const ssize_t r = ::read(fd, buffer, sizeof buffer);
     if (r < 0 && errno == EINTR) continue;
     if (r < 0) {
-      broken = true;
       broken_errno = errno;
+      return Ending::Broken;
     }
-    if (r <= 0) break;  // end of data: the worker closed its output or died
+    if (r == 0) return Ending::Complete;  // end of data: the worker closed its output or died
     received.append(buffer, static_cast<std::size_t>(r));
   }
-  reaper.finish(cancelled || broken);
-  const int status = reaper.status;
-  if (cancelled) throw Cancelled();
-  if (broken) throw WorkerError(engine + ": the worker's reply could not be read: " + std::strerror(broken_errno));
-  if (WIFSIGNALED(status)) {
-    throw EngineError(engine + " crashed (signal " + std::to_string(WTERMSIG(status)) + ": " +
-                      strsignal(WTERMSIG(status)) +
-                      "); this happens on invalid input such as self-intersecting facets");
-  }
-  if (received.empty()) {
-    throw EngineError(engine + " ended without a result (exit status " +
-                      std::to_string(WIFEXITED(status) ? WEXITSTATUS(status) : -1) + ")");
-  }
+}
+
+// A worker that ended by a signal: a crash of the engine (on its input), or stopped from outside.
+[[noreturn]] void throw_signalled(const std::string& engine, int signal, const std::string& said) {
+  const std::string what = "signal " + std::to_string(signal) + ": " + strsignal(signal);
+  const std::string words = said.empty() ? std::string() : " (it said: \"" + said + "\")";
+  if (signal == SIGKILL || signal == SIGTERM || signal == SIGINT || signal == SIGHUP || signal == SIGQUIT)
+    throw WorkerError(engine + ": the engine's worker was stopped from outside (" + what +
+                      "): by another program or by the system, e.g. when memory ran out" + words);
+  throw EngineError(engine + " crashed (" + what + ")" + words +
+                    "; this happens on invalid input such as self-intersecting facets");
+}
+
+// The worker's reply: a result, or an error of its kind with its remedy (one digit) and message.
+MeshResult decode_reply(const std::string& engine, const std::string& received) {
   if (received[0] == 'R') {
     Reader r(received, 1);
     MeshResult result = get_result(r);
@@ -405,7 +434,6 @@ MeshResult run_job(const std::string& engine, const std::string& job, const Canc
     validate(result.mesh, engine + " result");
     return result;
   }
-  // An error: its kind, its remedy (one digit) and its message.
   if (received.size() < 2) throw EngineError(engine + ": truncated reply from the worker (no error message)");
   const int digit = received[1] - '0';
   const auto remedy =
@@ -423,6 +451,65 @@ MeshResult run_job(const std::string& engine, const std::string& job, const Canc
   }
 }
 
+MeshResult run_job(const std::string& engine, const std::string& job, const CancelFlag* cancel, double time_limit) {
+  check_cancel(cancel);
+  // The job in a memory file: the worker's standard input (no pipe to fill, nothing to block on);
+  // its standard error in another, read when it has ended.
+  const int input = memory_file(engine, "input", job);
+  int error = -1;
+  try {
+    error = memory_file(engine, "standard error");
+  } catch (...) {
+    ::close(input);
+    throw;
+  }
+  struct Closer {
+    int fd;
+    ~Closer() { ::close(fd); }
+  } close_error{error};
+  int fds[2];
+  if (::pipe2(fds, O_CLOEXEC) != 0) {
+    ::close(input);
+    throw WorkerError(engine + ": cannot create a pipe: " + std::strerror(errno));
+  }
+  pid_t pid = 0;
+  try {
+    pid = spawn_worker(engine, input, fds[1], error);
+  } catch (...) {
+    ::close(input);
+    ::close(fds[0]);
+    ::close(fds[1]);
+    throw;
+  }
+  ::close(input);
+  ::close(fds[1]);
+  Reaper reaper{pid, fds[0]};
+  std::string received;
+  int broken_errno = 0;
+  const Ending ending = read_reply(fds[0], cancel, time_limit, received, broken_errno);
+  reaper.finish(ending != Ending::Complete);
+#if defined(__SANITIZE_ADDRESS__)
+  forward_error_output(error);  // (a sanitizer's report in the worker stays visible)
+#endif
+  const int status = reaper.status;
+  if (ending == Ending::Cancelled) throw Cancelled();
+  if (ending == Ending::TimeUp) {
+    std::ostringstream limit;
+    limit << time_limit;
+    throw TimeLimitError(engine + ": stopped at the time limit (" + limit.str() + " s)");
+  }
+  if (ending == Ending::Broken)
+    throw WorkerError(engine + ": the worker's reply could not be read: " + std::strerror(broken_errno));
+  if (WIFSIGNALED(status)) throw_signalled(engine, WTERMSIG(status), last_words(error));
+  if (received.empty()) {
+    const std::string said = last_words(error);
+    throw EngineError(engine + " ended without a result (exit status " +
+                      std::to_string(WIFEXITED(status) ? WEXITSTATUS(status) : -1) + ")" +
+                      (said.empty() ? std::string() : ": \"" + said + "\""));
+  }
+  return decode_reply(engine, received);
+}
+
 }  // namespace
 
 bool in_worker() { return g_in_worker; }
@@ -435,7 +522,7 @@ MeshResult mesh_in_worker(const std::string& engine, const MeshRequest& request,
   w.u64(static_cast<std::uint64_t>(Operation::Mesh));
   w.u64(memory_budget_for(request));
   put_request(w, request);
-  return run_job(engine, w.take(), cancel);
+  return run_job(engine, w.take(), cancel, request.time_limit);
 }
 
 MeshResult refine_in_worker(const std::string& engine, const Mesh& mesh, const MeshRequest& request,
@@ -447,7 +534,7 @@ MeshResult refine_in_worker(const std::string& engine, const Mesh& mesh, const M
   w.u64(memory_budget_for(request));
   put_request(w, request);
   put_mesh(w, mesh);
-  return run_job(engine, w.take(), cancel);
+  return run_job(engine, w.take(), cancel, request.time_limit);
 }
 
 int worker_main(int in, int out) {

@@ -52,8 +52,9 @@ constexpr double kEngineAngles2d[] = {30.0, 25.0, 20.7};
 // at the target's angle where it has one (at most 33 degrees), otherwise 30; when it does not
 // end within the cell budget, at the next lower angle.
 Mesh engine_step_2d(const Mesh& mesh, const engines::Mesher& engine, const RefineParams& params, std::size_t limit,
-                    const CancelFlag* cancel, std::string* note) {
+                    const CancelFlag* cancel, std::string* note, double time_left) {
   engines::MeshRequest request;
+  request.time_limit = time_left;
   request.input.dimension = 2;
   request.split_boundary = true;
   request.max_cells = limit;  // (the growth limit over the refinement's input, not this pass's)
@@ -74,7 +75,9 @@ Mesh engine_step_2d(const Mesh& mesh, const engines::Mesher& engine, const Refin
       if (!failures.empty()) n << " after " << failures;
       *note = n.str();
       return out;
-    } catch (const engines::EngineError& e) {
+    } catch (const engines::TimeLimitError&) {
+      throw;
+    } catch (const engines::EngineError&) {
       std::ostringstream f;
       f << (failures.empty() ? "" : ", ") << std::setprecision(3) << angle << " deg did not end";
       failures += f.str();
@@ -87,9 +90,10 @@ Mesh engine_step_2d(const Mesh& mesh, const engines::Mesher& engine, const Refin
 // 3D: TetGen's -r (-q1.4/15 -O9/7 -o/135, -Y under keep and shape), the target's angle or
 // radius-edge bound where it has one.
 Mesh engine_step_3d(const Mesh& mesh, const engines::Mesher& engine, const RefineParams& params, std::size_t limit,
-                    const CancelFlag* cancel, std::string* note) {
+                    const CancelFlag* cancel, std::string* note, double time_left) {
   *note = "engine pass (TetGen -r)";
   engines::MeshRequest request;
+  request.time_limit = time_left;
   request.input.dimension = 3;
   request.radius_edge = 1.4;
   request.min_dihedral = 15.0;
@@ -123,7 +127,7 @@ Mesh engine_step_3d(const Mesh& mesh, const engines::Mesher& engine, const Refin
 // The thesis' iteration: barycentres of the cells missing the target inserted, the domain
 // remeshed by an engine with its boundary kept.
 Mesh thesis_step(const Mesh& mesh, const std::vector<std::uint8_t>& missing, const std::string& engine_name,
-                 const CancelFlag* cancel) {
+                 const CancelFlag* cancel, double time_left) {
   std::vector<double> barycentres;
   for (std::size_t c = 0; c < mesh.cell_count(); ++c) {
     if (!missing[c]) continue;
@@ -132,6 +136,7 @@ Mesh thesis_step(const Mesh& mesh, const std::vector<std::uint8_t>& missing, con
   }
   engines::MeshRequest request;
   request.split_boundary = false;
+  request.time_limit = time_left;
   if (mesh.dimension == 3) {
     // Interior vertices stay; the boundary (and interfaces) are the facets of the request.
     HullOptions h;
@@ -173,7 +178,7 @@ Mesh thesis_step(const Mesh& mesh, const std::vector<std::uint8_t>& missing, con
 
 // `limit`: the cells allowed (the growth limit over the refinement's input).
 Mesh engine_step(const Mesh& mesh, const RefineParams& params, std::size_t limit, const CancelFlag* cancel,
-                 std::string* note) {
+                 std::string* note, double time_left) {
   const auto engine =
       engines::make_engine(params.engine.empty() ? engines::default_engine(mesh.dimension) : params.engine);
   if (!engine->capabilities().refines_meshes)
@@ -183,8 +188,8 @@ Mesh engine_step(const Mesh& mesh, const RefineParams& params, std::size_t limit
     throw InvalidArgumentError("refine: engine " + engine->name() + " meshes in " +
                                std::to_string(engine->capabilities().dimension) + "D, the mesh is " +
                                std::to_string(mesh.dimension) + "D");
-  Mesh out = mesh.dimension == 2 ? engine_step_2d(mesh, *engine, params, limit, cancel, note)
-                                 : engine_step_3d(mesh, *engine, params, limit, cancel, note);
+  Mesh out = mesh.dimension == 2 ? engine_step_2d(mesh, *engine, params, limit, cancel, note, time_left)
+                                 : engine_step_3d(mesh, *engine, params, limit, cancel, note, time_left);
   // (TetGen does not stop at the request's cell budget; its memory limit is far above it.)
   if (out.cell_count() > limit) {
     char growth[32];

@@ -1,5 +1,7 @@
 #include "core/refine/refine.h"
 
+#include "core/engines/worker_process.h"
+
 #include <algorithm>
 #include <array>
 #include <chrono>
@@ -204,6 +206,10 @@ class Run {
   };
 
   bool time_up() const { return params_.time_limit > 0.0 && seconds_since(start_) >= params_.time_limit; }
+  // Seconds an engine may still take (0: no limit; a small positive number once the time is up).
+  double time_left() const {
+    return params_.time_limit > 0.0 ? std::max(1e-3, params_.time_limit - seconds_since(start_)) : 0.0;
+  }
 
   std::unique_ptr<detail::Improver> make_improver(const Mesh& m) const {
     return detail::Improver::make(m, objective_, params_.boundary, params_.insertion, max_cells_,
@@ -246,13 +252,18 @@ class Run {
   bool engine_operation(Made& made) {
     try {
       try {
-        made.next = engine_step(work_, params_, max_cells_, cancel_, &made.note);
+        made.next = engine_step(work_, params_, max_cells_, cancel_, &made.note, time_left());
       } catch (const InvalidMeshError& e) {
         // (An engine that cannot take this mesh, e.g. cgal2d refusing features too small to
         // refine to, is as unusable as one that fails.)
         throw engines::EngineError(e.what());
       }
       made.operations = made.next.cell_count() != work_.cell_count() || made.next.points != work_.points ? 1 : 0;
+    } catch (const engines::TimeLimitError&) {
+      stop(result_, StopReason::TimeLimit, "the time limit was reached in the engine's pass (the engine was stopped)");
+      return false;
+    } catch (const engines::WorkerError&) {
+      throw;  // (the worker could not run or was stopped from outside: not the engine's verdict on the mesh)
     } catch (const engines::EngineError& e) {
       if (strategy_ == Strategy::Engine) {
         stop(result_, StopReason::EngineUnusable, std::string("the engine's pass is not usable: ") + e.what());
@@ -268,7 +279,13 @@ class Run {
 
   bool thesis_operation(int it, Made& made) {
     try {
-      made.next = thesis_step(work_, current_.missing, params_.engine, cancel_);
+      made.next = thesis_step(work_, current_.missing, params_.engine, cancel_, time_left());
+    } catch (const engines::TimeLimitError&) {
+      stop(result_, StopReason::TimeLimit,
+           "the time limit was reached in the engine's remeshing (the engine was stopped)");
+      return false;
+    } catch (const engines::WorkerError&) {
+      throw;
     } catch (const engines::EngineError& e) {
       // The engine may fail on the inserted points (TetGen with points close to the facets):
       // the best mesh so far stands.

@@ -137,9 +137,8 @@ struct RefineResult {
   std::size_t best_iteration = 0;
   bool changed = false;  // false: the input came back unchanged
   bool target_met = false;
-  bool flipped_input = false;
-  Strategy strategy_used = Strategy::Improve;    // what produced the mesh (auto: the winner)            // every input
-                                                 // cell was negatively oriented (handled as its mirror)
+  bool flipped_input = false;                    // every input cell was negatively oriented (handled as its mirror)
+  Strategy strategy_used = Strategy::Improve;    // what produced the mesh (auto: the winner)
   StopReason stop = StopReason::IterationLimit;  // why the loop stopped
   std::string reason;                            // the same in words, with details (and why the input came back)
   double seconds = 0.0;

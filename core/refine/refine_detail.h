@@ -45,12 +45,14 @@ std::string describe(const Iteration& row, QualityMeasure measure);
 void check_params(const RefineParams& p);
 
 // The thesis' iteration: barycentres of the cells missing the target inserted, the domain
-// remeshed by an engine with its boundary kept.
+// remeshed by an engine with its boundary kept. `time_left`: seconds the engine may take (0: no
+// limit; an engine in a worker process is stopped then, engines::TimeLimitError).
 Mesh thesis_step(const Mesh& mesh, const std::vector<std::uint8_t>& missing, const std::string& engine_name,
-                 const CancelFlag* cancel);
+                 const CancelFlag* cancel, double time_left = 0.0);
 // The engine's refinement of the mesh; `limit`: the cells allowed (the growth limit over the
-// refinement's input). Throws EngineError when its result breaks the boundary policy.
+// refinement's input), `time_left` as for thesis_step. Throws EngineError when its result breaks
+// the boundary policy.
 Mesh engine_step(const Mesh& mesh, const RefineParams& params, std::size_t limit, const CancelFlag* cancel,
-                 std::string* note);
+                 std::string* note, double time_left = 0.0);
 
 }  // namespace amesh::refine::detail
