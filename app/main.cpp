@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "app/main_window.h"
+#include "core/io/output_file.h"
 #include "core/engines/versions.h"
 
 #include <QAction>
@@ -321,6 +322,7 @@ int run(MainWindow* window, Steps steps) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  amesh::io::clean_up_on_signals();  // (an interrupted export leaves no partial file)
   if (const std::optional<int> code = answer_without_display(argc, argv)) return *code;
   amesh::views::VtkViewport::install_default_format();
   QApplication app(argc, argv);

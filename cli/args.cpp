@@ -99,4 +99,19 @@ UsageError::UsageError(const Error& e)
                              ? std::string(e.what())
                              : std::string(e.what()) + " (" + remedy_advice(e.remedy()) + ")") {}
 
+std::vector<io::NamedFile> given_files(const Args& args, const std::vector<std::string>& options) {
+  std::vector<io::NamedFile> files;
+  for (const std::string& o : options)
+    for (const std::string& v : args.values(o)) files.push_back({o, v});
+  return files;
+}
+
+void refuse_overwrites(const std::vector<io::NamedFile>& inputs, const std::vector<io::NamedFile>& outputs) {
+  try {
+    io::check_distinct(inputs, outputs);
+  } catch (const InvalidArgumentError& e) {
+    throw UsageError(e.what());
+  }
+}
+
 }  // namespace amesh::cli

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "core/errors.h"
+#include "core/io/output_file.h"
 
 namespace amesh::cli {
 
@@ -44,5 +45,10 @@ class Args {
   std::set<std::string> flags_;
   std::map<std::string, std::vector<std::string>> values_;
 };
+
+// The files a command reads and writes: refuses (UsageError) an output that is an input or another
+// output (also through links). `outputs`: the options among these that were given.
+std::vector<io::NamedFile> given_files(const Args& args, const std::vector<std::string>& options);
+void refuse_overwrites(const std::vector<io::NamedFile>& inputs, const std::vector<io::NamedFile>& outputs);
 
 }  // namespace amesh::cli

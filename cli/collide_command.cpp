@@ -131,6 +131,7 @@ Request parse_request(const Args& args) {
   q.merge = args.flag("--merge");
   if (q.csv && q.json) throw UsageError("--csv and --json exclude each other");
   q.output = args.value("-o");
+  refuse_overwrites({{"A", q.path_a}, {"B", q.path_b}}, given_files(args, {"-o"}));
   if (q.merge && !q.output) throw UsageError("--merge needs -o OUT");
   bool moving = false;
   if (auto v = args.value("--move")) {

@@ -203,6 +203,7 @@ int run_quality(const std::vector<std::string>& argv, std::ostream& out) {
   HistogramOptions options;
   options.bins = args.integer("--bins", 10, 1, 10000);
   const double angle_bin = args.real("--angle-bin", 5.0, 0.01, 180.0);
+  refuse_overwrites({{"FILE", path}}, given_files(args, {"--cells"}));
   const Mesh m = io::read_mesh(path, format_option(args, "--format"), progress_line());
   if (m.cell_dimension < 2)
     throw InvalidMeshError(path + ": quality needs triangles or tetrahedra, the file holds " + plural_cells(m));
@@ -212,8 +213,7 @@ int run_quality(const std::vector<std::string>& argv, std::ostream& out) {
   const Histogram angles = angle_histogram(m, angle_bin);
 
   if (const auto csv = args.value("--cells")) {
-    std::ofstream f(*csv);
-    if (!f) throw FileError(*csv + ": cannot open file for writing");
+    std::ostringstream f;
     // One column per quantity: the measure's own column only when it is not shape.
     const bool extra = measure != QualityMeasure::Shape;
     f << "cell,region,";
@@ -227,7 +227,7 @@ int run_quality(const std::vector<std::string>& argv, std::ostream& out) {
         << class_name(e.classification.classes[c]) << ',' << e.classification.degrees[c] << ','
         << int{e.classification.degenerate[c]} << '\n';
     }
-    if (!f) throw FileError(*csv + ": write failed");
+    io::write_file(*csv, f.str());
   }
 
   if (args.flag("--json")) {
@@ -335,6 +335,7 @@ int run_hull(const std::vector<std::string>& argv, std::ostream& out) {
   options.interfaces = args.flag("--interfaces");
   options.boundary = !args.flag("--no-boundary");
   if (!options.boundary && !options.interfaces) throw UsageError("--no-boundary without --interfaces selects nothing");
+  refuse_overwrites({{"IN", path}}, {{"-o", *output}});
   const Mesh m = io::read_mesh(path, format_option(args, "--format"), progress_line());
   if (m.cell_dimension < 1) throw InvalidMeshError(path + ": a mesh of points has no hull");
   const Mesh h = hull(m, options);
@@ -372,6 +373,7 @@ int run_convert(const std::vector<std::string>& argv, std::ostream& out) {
   const std::string& in_path = args.positional()[0];
   const std::string& out_path = args.positional()[1];
   const auto to = format_option(args, "--to");
+  refuse_overwrites({{"IN", in_path}}, {{"OUT", out_path}});
   const Mesh m = io::read_mesh(in_path, format_option(args, "--from"), progress_line());
   io::write_mesh(m, out_path, to);
   out << in_path << " -> " << out_path << " ("

@@ -296,6 +296,7 @@ int run_image(const std::vector<std::string>& argv, std::ostream& out) {
   const std::string& path = args.positional()[0];
   image::ImageMeshParams params = parse_params(args);
   const auto output = args.value("-o");
+  refuse_overwrites({{"IN", path}}, given_files(args, {"-o", "--mask"}));
   const auto sweep = args.value("--sweep");
   const auto sweep_vertices = args.value("--sweep-vertices");
   if (!output && !sweep && !sweep_vertices) throw UsageError("missing -o OUT");
@@ -319,6 +320,7 @@ int run_render(const std::vector<std::string>& argv, std::ostream& out) {
   args.require_positional(1, "MESH");
   const auto output = args.value("-o");
   if (!output) throw UsageError("missing -o OUT.png");
+  refuse_overwrites({{"MESH", args.positional()[0]}}, {{"-o", *output}});
   image::RenderOptions options;
   options.size = args.integer("--size", 1024, 16, 16384);
   options.edges = args.flag("--edges");

@@ -12,6 +12,7 @@
 #include "cli/commands.h"
 #include "cli/progress_line.h"
 #include "core/errors.h"
+#include "core/io/output_file.h"
 
 namespace {
 
@@ -77,6 +78,7 @@ void print_manpage(std::ostream& out) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  amesh::io::clean_up_on_signals();  // (an interrupted write leaves no partial file)
   std::vector<std::string> args(argv + 1, argv + argc);
   if (args.empty() || args[0] == "--help" || args[0] == "-h" || args[0] == "help") {
     print_overview(args.empty() ? std::cerr : std::cout);
@@ -87,11 +89,12 @@ int main(int argc, char** argv) {
       print_manpage(std::cout);
       return 0;
     }
-    std::ofstream file(args[1]);
-    print_manpage(file);
-    file.close();
-    if (!file) {
-      std::cerr << "amesh: cannot write " << args[1] << '\n';
+    std::ostringstream page;
+    print_manpage(page);
+    try {
+      amesh::io::write_file(args[1], page.str());
+    } catch (const amesh::Error& e) {
+      std::cerr << "amesh: " << e.what() << '\n';
       return 2;
     }
     return 0;

@@ -175,6 +175,7 @@ int run_mesh(const std::vector<std::string>& argv, std::ostream& out) {
   const Args args(argv, kFlags, kValued);
   args.require_positional(1, "IN.poly");
   const std::string& path = args.positional()[0];
+  refuse_overwrites({{"IN", path}}, given_files(args, {"-o"}));
   Plc plc = io::read_poly(path);
   EngineOptions options = parse_engine_options(args, plc.dimension);
   options.request.input = std::move(plc);
@@ -185,6 +186,7 @@ int run_remesh(const std::vector<std::string>& argv, std::ostream& out) {
   const Args args(argv, kFlags, kValued);
   args.require_positional(1, "IN");
   const std::string& path = args.positional()[0];
+  refuse_overwrites({{"IN", path}}, given_files(args, {"-o"}));
   const Mesh input = io::read_mesh(path, format_option(args, "--format"), progress_line());
   EngineOptions options = parse_engine_options(args, 3);
   if (options.request.triangulation == engines::Triangulation::Delaunay)

@@ -108,12 +108,7 @@ std::vector<refine::Bound> parse_bounds(const std::string& text) {
 
 void write_history(const std::string& path, const refine::RefineResult& r, int cell_dimension) {
   const std::string csv = refine::history_csv(r.history, cell_dimension);
-  io::write_atomically(path, [&](const std::string& temporary) {
-    std::ofstream f(temporary);
-    if (!f) throw FileError(path + ": cannot open for writing");
-    f << csv;
-    if (!f) throw FileError(path + ": write failed");
-  });
+  io::write_file(path, csv);
 }
 
 // The command line's target, boundary policy, strategy and limits.
@@ -233,6 +228,7 @@ int run_refine(const std::vector<std::string>& argv, std::ostream& out) {
   const std::string& path = args.positional()[0];
   const auto output = args.value("-o");
   if (!output) throw UsageError("missing -o OUT");
+  refuse_overwrites({{"IN", path}}, given_files(args, {"-o", "--history"}));
   const refine::RefineParams params = parse_params(args);
   const Mesh input = io::read_mesh(path, format_option(args, "--format"), progress_line());
   refine::RefineResult result;

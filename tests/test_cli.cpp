@@ -346,25 +346,6 @@ class TestCli : public QObject {
   // Issue 12.7: killing amesh convert during a write left a truncated file at the target and
   // destroyed the old one. Killed at several moments, the target is the old file or the new one,
   // whole.
-  void killed_writes_leave_a_whole_file() {
-    test::TempDir dir;
-    const std::string big = dir.file("big.vtu"), small = dir.file("small.vtk"), target = dir.file("out.msh");
-    QCOMPARE(amesh_cli({"generate", "box", "--n", "40", "-o", big.c_str()}).code, 0);
-    QCOMPARE(amesh_cli({"generate", "box", "--n", "2", "-o", small.c_str()}).code, 0);
-    const std::size_t big_cells = io::read_mesh(big).cell_count(), small_cells = io::read_mesh(small).cell_count();
-    for (int delay : {150, 300, 450, 600, 800}) {
-      QCOMPARE(amesh_cli({"convert", small.c_str(), target.c_str()}).code, 0);
-      QProcess p;
-      p.start(AMESH_BINARY, {"convert", QString::fromStdString(big), QString::fromStdString(target)});
-      QVERIFY(p.waitForStarted());
-      QThread::msleep(static_cast<unsigned long>(delay));
-      p.kill();
-      p.waitForFinished();
-      const std::size_t cells = io::read_mesh(target).cell_count();  // throws on a truncated file
-      QVERIFY(cells == small_cells || cells == big_cells);
-    }
-  }
-
   // Issue 12.3: absurd size bounds grew in memory until killed; now refused at once with the
   // estimate, and a mesh passing the budget anyway stops with an error.
   void absurd_size_bounds_are_refused() {

@@ -1,5 +1,10 @@
 // TetGen / Triangle formats: .node, .ele, .face and .poly.
+#include <chrono>
 #include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <random>
+#include <string_view>
 #include <filesystem>
 #include <sstream>
 
@@ -118,6 +123,38 @@ CellSoup soup_from_nodes(const NodeFile& nodes) {
   return soup;
 }
 
+// The pair stamp: the first line of a .node and its .ele or .face as amesh writes them, the same
+// in both files of one write. A reader that finds two different stamps knows the pair is mixed
+// (e.g. a write interrupted between the two renames) instead of reading cells against the wrong
+// vertices.
+constexpr std::string_view kStampPrefix = "# amesh pair ";
+
+std::string new_stamp() {
+  std::random_device random;
+  const auto now = static_cast<std::uint64_t>(std::chrono::steady_clock::now().time_since_epoch().count());
+  const std::uint64_t value = (static_cast<std::uint64_t>(random()) << 32 ^ random()) ^ now;
+  char text[17];
+  std::snprintf(text, sizeof text, "%016llx", static_cast<unsigned long long>(value));
+  return text;
+}
+
+// The stamp on the first line of `path`, or empty.
+std::string read_stamp(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::string line(kStampPrefix.size() + 16, '\0');
+  in.read(line.data(), static_cast<std::streamsize>(line.size()));
+  if (static_cast<std::size_t>(in.gcount()) != line.size() || line.rfind(kStampPrefix, 0) != 0) return {};
+  return line.substr(kStampPrefix.size());
+}
+
+void check_pair(const std::string& node_path, const std::string& cells_path) {
+  const std::string a = read_stamp(node_path), b = read_stamp(cells_path);
+  if (!a.empty() && !b.empty() && a != b)
+    throw FileError(cells_path + " and " + node_path +
+                    " are from different writes (their stamps differ: an interrupted write, or one file replaced); "
+                    "the cells would refer to other vertices");
+}
+
 void append_node_file(std::ostringstream& out, const Mesh& mesh) {
   out << mesh.vertex_count() << ' ' << mesh.dimension << " 0 0\n";
   const auto d = static_cast<std::size_t>(mesh.dimension);
@@ -149,6 +186,7 @@ Mesh read_tetgen(const std::string& path) {
     throw FileError(path + ": neither " + sibling(path, ".ele") + " nor " + sibling(path, ".face") + " exists");
   }
   if (!fs::exists(node_path)) throw FileError(cells_path + ": its vertex file " + node_path + " does not exist");
+  check_pair(node_path, cells_path);
   const NodeFile nodes = read_node_file(node_path);
   CellSoup soup = soup_from_nodes(nodes);
   read_cells_file(cells_path, face_file, nodes, soup);
@@ -157,12 +195,15 @@ Mesh read_tetgen(const std::string& path) {
 
 void write_tetgen(const Mesh& mesh, const std::string& path) {
   require_kind(mesh, "TetGen .node/.ele/.face", {{3, 3}, {2, 2}, {2, 3}});
+  const std::string stamp = std::string(kStampPrefix) + new_stamp() + "\n";
   std::ostringstream node;
+  node << stamp;
   append_node_file(node, mesh);
   write_text_file(sibling(path, ".node"), node.str());
   const bool face_file = mesh.cell_dimension == 2 && mesh.dimension == 3;
   const int k = mesh.vertices_per_cell();
   std::ostringstream cells;
+  cells << stamp;
   if (face_file) {
     cells << mesh.cell_count() << ' ' << (mesh.has_regions() ? 1 : 0) << '\n';
   } else {

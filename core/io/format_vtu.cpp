@@ -20,6 +20,7 @@
 
 #include "core/errors.h"
 #include "core/io/formats.h"
+#include "core/io/output_file.h"
 #include "core/io/vtk_grid.h"
 
 namespace amesh::io {
@@ -437,15 +438,18 @@ Mesh read_vtu_with_vtk(const std::string& path) {
 void write_vtu_with_vtk(const Mesh& mesh, const std::string& path) {
   const CollectVtkMessages vtk_messages;
   auto writer = vtkSmartPointer<vtkXMLUnstructuredGridWriter>::New();
-  writer->SetFileName(path.c_str());
+  // VTK encodes into memory; the bytes go to the file through the one checked writer (VTK's own
+  // file output says only "cannot write" on a full disk).
+  writer->WriteToOutputStringOn();
   auto grid = mesh_to_grid(mesh);
   writer->SetInputData(grid);
   writer->SetDataModeToAppended();
   writer->SetCompressorTypeToZLib();
   if (writer->Write() != 1 || writer->GetErrorCode() != 0 || !vtk_messages.messages().empty()) {
-    throw FileError(path + ": cannot write the file" +
+    throw FileError(path + ": cannot encode the mesh" +
                     (vtk_messages.messages().empty() ? "" : " (" + vtk_messages.messages() + ")"));
   }
+  write_checked(path, writer->GetOutputString());
 }
 
 }  // namespace amesh::io

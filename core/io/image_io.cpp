@@ -72,7 +72,10 @@ void write_pixels(const std::string& path, int width, int height, int channels, 
   const auto& oiio = api(path);
   write_atomically(path, [&](const std::string& temporary) {
     std::string error;
-    check(oiio.write(temporary, width, height, channels, bits, data, error), path, error);
+    std::vector<unsigned char> encoded;
+    check(oiio.write(temporary, width, height, channels, bits, data, encoded, error), path, error);
+    if (!encoded.empty())
+      write_checked(temporary, {reinterpret_cast<const char*>(encoded.data()), encoded.size()}, path);
   });
 }
 
@@ -104,7 +107,10 @@ void write_animation(const std::string& path, const std::vector<image::Image>& f
   const auto& oiio = api(path);
   write_atomically(path, [&](const std::string& temporary) {
     std::string error;
-    check(oiio.write_animation(temporary, frames, fps, error), path, error);
+    std::vector<unsigned char> encoded;
+    check(oiio.write_animation(temporary, frames, fps, encoded, error), path, error);
+    if (!encoded.empty())
+      write_checked(temporary, {reinterpret_cast<const char*>(encoded.data()), encoded.size()}, path);
   });
 }
 

@@ -24,18 +24,20 @@ struct ImagePluginApi {
 
   // Decodes the first subimage into `out` (RGBA 0..255, source, width, height, channels, bits).
   Status (*read)(const std::string& path, image::Image& out, std::string& error);
-  // Writes `bits` (8 or 16) bit pixels, `channels` 1..4, row 0 on top, in the extension's format.
+  // Encodes `bits` (8 or 16) bit pixels, `channels` 1..4, row 0 on top, in the format of `path`'s
+  // extension: into `encoded` where the format's writer can write to memory (the caller writes the
+  // bytes and checks every write), otherwise to the file `path` (`encoded` left empty).
   Status (*write)(const std::string& path, int width, int height, int channels, int bits, const void* pixels,
-                  std::string& error);
-  // An animated GIF (or another multi-image format) of equally sized frames.
+                  std::vector<unsigned char>& encoded, std::string& error);
+  // An animated GIF (or another multi-image format) of equally sized frames, as `write` does.
   Status (*write_animation)(const std::string& path, const std::vector<image::Image>& frames, double fps,
-                            std::string& error);
+                            std::vector<unsigned char>& encoded, std::string& error);
   // The extensions the library reads, lower case with the dot, sorted.
   std::vector<std::string> (*extensions)();
   const char* (*library_version)();
 };
 
-inline constexpr int kImagePluginVersion = 2;  // 2: Image has the byte store
+inline constexpr int kImagePluginVersion = 3;  // 2: Image has the byte store; 3: writes to memory
 
 }  // namespace amesh::io::plugin
 

@@ -1,5 +1,6 @@
 // libamesh_oiio.so: image decoding and encoding through OpenImageIO (see image_plugin.h).
 #include <OpenImageIO/imageio.h>
+#include <OpenImageIO/filesystem.h>
 
 #include <algorithm>
 #include <cmath>
@@ -96,14 +97,21 @@ Status read(const std::string& path, amesh::image::Image& img, std::string& erro
   return Status::ParseError;
 }
 
+// Where a writer can write to memory, it does (`memory` holds the bytes after close).
+void to_memory(OIIO::ImageOutput& output, OIIO::Filesystem::IOVecOutput& memory) {
+  if (output.supports("ioproxy")) output.set_ioproxy(&memory);
+}
+
 Status write(const std::string& path, int width, int height, int channels, int bits, const void* pixels,
-             std::string& error) try {
+             std::vector<unsigned char>& encoded, std::string& error) try {
   const OIIO::TypeDesc type = bits == 16 ? OIIO::TypeDesc::UINT16 : OIIO::TypeDesc::UINT8;
   auto output = OIIO::ImageOutput::create(path);
   if (!output) {
     error = "no image writer for this extension: " + last_oiio_error();
     return Status::FileError;
   }
+  OIIO::Filesystem::IOVecOutput memory(encoded);
+  to_memory(*output, memory);
   OIIO::ImageSpec spec(width, height, channels, type);
   if (channels == 4) spec.alpha_channel = 3;
   if (!output->open(path, spec) || !output->write_image(type, pixels) || !output->close()) {
@@ -117,13 +125,15 @@ Status write(const std::string& path, int width, int height, int channels, int b
 }
 
 Status write_animation(const std::string& path, const std::vector<amesh::image::Image>& frames, double fps,
-                       std::string& error) try {
+                       std::vector<unsigned char>& encoded, std::string& error) try {
   const int w = frames[0].width, h = frames[0].height;
   auto output = OIIO::ImageOutput::create(path);
   if (!output) {
     error = "no image writer for this extension: " + last_oiio_error();
     return Status::FileError;
   }
+  OIIO::Filesystem::IOVecOutput memory(encoded);
+  to_memory(*output, memory);
   if (frames.size() > 1 && !output->supports("multiimage")) {
     error = "this format cannot hold an animation (use .gif)";
     return Status::FileError;

@@ -227,47 +227,6 @@ void write_format(const Mesh& mesh, const std::string& path, MeshFormat f) {
   }
 }
 
-void write_atomically(const std::string& path, const std::function<void(const std::string&)>& write) {
-  namespace fs = std::filesystem;
-  const fs::path target(path);
-  fs::path dir = target.parent_path();
-  if (dir.empty()) dir = ".";
-  std::error_code ec;
-  if (target.filename().empty()) throw FileError(path + ": cannot write: the path names no file");
-  if (fs::is_directory(target, ec)) throw FileError(path + ": cannot write: it is a directory");
-  if (!fs::is_directory(dir, ec))
-    throw FileError(path + ": cannot write: the folder " + dir.string() + " does not exist");
-  std::string pattern = (dir / ".amesh-write-XXXXXX").string();
-  if (!::mkdtemp(pattern.data()))
-    throw FileError(path + ": cannot write into " + dir.string() + ": " + std::strerror(errno));
-  const fs::path temp(pattern);
-  auto cleanup = [&] { fs::remove_all(temp, ec); };
-  try {
-    write((temp / target.filename()).string());
-  } catch (const FileError& e) {
-    cleanup();
-    // Name the real target, not the hidden folder (other errors keep their type and text).
-    std::string message = e.what();
-    for (std::size_t at; (at = message.find(temp.string())) != std::string::npos;)
-      message.replace(at, temp.string().size(), dir.string());
-    throw FileError(message);
-  } catch (...) {
-    cleanup();
-    throw;
-  }
-  std::vector<fs::path> made;
-  for (const auto& entry : fs::directory_iterator(temp, ec)) made.push_back(entry.path());
-  for (const fs::path& file : made) {
-    fs::rename(file, dir / file.filename(), ec);
-    if (ec) {
-      const std::string why = ec.message();
-      cleanup();
-      throw FileError((dir / file.filename()).string() + ": cannot write: " + why);
-    }
-  }
-  cleanup();
-}
-
 // ---- helpers shared by the formats ----
 
 Mesh finish_soup(CellSoup&& soup, const std::string& path, bool planar_to_2d, int dimension) {
@@ -314,14 +273,9 @@ Mesh finish_soup(CellSoup&& soup, const std::string& path, bool planar_to_2d, in
   return m;
 }
 
-void write_text_file(const std::string& path, const std::string& text) {
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  if (!out) throw FileError(path + ": cannot open file for writing");
-  out.write(text.data(), static_cast<std::streamsize>(text.size()));
-  if (!out) throw FileError(path + ": write failed (disk full?)");
-}
+void write_text_file(const std::string& path, const std::string& text) { write_checked(path, text); }
 
-void write_binary_file(const std::string& path, const std::string& bytes) { write_text_file(path, bytes); }
+void write_binary_file(const std::string& path, const std::string& bytes) { write_checked(path, bytes); }
 
 std::string format_double(double x) {
   char buffer[64];

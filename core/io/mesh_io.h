@@ -9,6 +9,7 @@
 #include <string_view>
 #include <vector>
 
+#include "core/io/output_file.h"
 #include "core/mesh.h"
 #include "core/progress.h"
 
@@ -59,12 +60,5 @@ Mesh read_mesh(const std::string& path, std::optional<MeshFormat> format = std::
 // (a tetrahedral mesh as .off, say).
 void write_mesh(const Mesh& mesh, const std::string& path, std::optional<MeshFormat> format = std::nullopt,
                 Progress* progress = nullptr);
-
-// Writes atomically: `write` gets a path with the same file name in a fresh hidden folder beside
-// `path`; only when it returns are the files it made there renamed into place (each rename
-// replaces the old file at once), so a failure or a kill during the write leaves any old file
-// intact and no half-written file at the target. Throws FileError naming `path`. Every mesh and
-// image writer goes through it.
-void write_atomically(const std::string& path, const std::function<void(const std::string& temporary)>& write);
 
 }  // namespace amesh::io
