@@ -7,7 +7,6 @@
 #include <QElapsedTimer>
 #include <QFileDialog>
 #include <QMessageBox>
-#include <QSaveFile>
 #include <QFormLayout>
 #include <QHBoxLayout>
 #include <QLabel>
@@ -21,6 +20,7 @@
 
 #include <vtkRenderer.h>
 
+#include "views/save_file.h"
 #include "app/scene.h"
 #include "core/io/image_io.h"
 #include "views/bar_chart.h"
@@ -272,9 +272,11 @@ void CollisionPanel::connect_actions() {
     const QString file =
         QFileDialog::getSaveFileName(this, "Export the counts per step", "collisions.csv", "CSV (*.csv)");
     if (file.isEmpty()) return;
-    QSaveFile out(file);
-    if (!out.open(QIODevice::WriteOnly) || out.write(csv().toUtf8()) < 0 || !out.commit())
-      QMessageBox::warning(this, "Export CSV", file + ": cannot write: " + out.errorString());
+    try {
+      views::save_bytes(file, csv().toUtf8());
+    } catch (const Error& e) {
+      QMessageBox::warning(this, "Export CSV", QString::fromStdString(e.what()));
+    }
   });
 }
 
@@ -572,9 +574,7 @@ void CollisionPanel::export_frames(const QString& directory) {
     scene_->render();
     const QImage picture = viewport_->grabFramebuffer();
     const QString file = QDir(directory).filePath(QString("frame_%1.png").arg(k, 3, 10, QChar('0')));
-    QSaveFile out(file);
-    if (!out.open(QIODevice::WriteOnly) || !picture.save(&out, "PNG") || !out.commit())
-      throw FileError(file.toStdString() + ": cannot write");
+    views::save_png(file, picture);
     frames.push_back(to_image(picture.scaledToWidth(std::min(picture.width(), 640), Qt::SmoothTransformation)));
   }
   io::write_animation(QDir(directory).filePath("animation.gif").toStdString(), frames, speed_->value());

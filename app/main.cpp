@@ -286,10 +286,11 @@ void add_screenshot_step(Steps& steps, MainWindow* window, const Args& args) {
     const bool and_quit = args.option("quit");
     steps.push_back([=] {
       QTimer::singleShot(400, window, [=] {
-        if (window->save_screenshot(path)) {
+        try {
+          window->save_screenshot(path);
           std::printf("amesh-studio: screenshot saved to %s\n", path.toLocal8Bit().constData());
-        } else {
-          std::fprintf(stderr, "amesh-studio: cannot write %s\n", path.toLocal8Bit().constData());
+        } catch (const amesh::Error& e) {
+          std::fprintf(stderr, "amesh-studio: %s\n", e.what());
         }
         std::fflush(stdout);
         if (!window->last_error().isEmpty())

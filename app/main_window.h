@@ -49,7 +49,8 @@ class MainWindow : public QMainWindow {
   explicit MainWindow(QWidget* parent = nullptr);
   ~MainWindow() override;
 
-  bool save_screenshot(const QString& path);
+  // The window as the screen shows it, as a PNG; throws amesh::FileError.
+  void save_screenshot(const QString& path);
   ItemId selected_item() const;
   std::vector<ItemId> selected_items() const;
   void select_item(ItemId id);

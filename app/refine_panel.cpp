@@ -8,12 +8,12 @@
 #include <QMessageBox>
 #include <QProgressBar>
 #include <QPushButton>
-#include <QSaveFile>
 #include <QVBoxLayout>
 
 #include <algorithm>
 #include <cmath>
 
+#include "views/save_file.h"
 #include "app/jobs.h"
 #include "app/scene.h"
 #include "views/bar_chart.h"
@@ -172,10 +172,11 @@ void RefinePanel::connect_actions() {
     const QString path =
         QFileDialog::getSaveFileName(this, "Save the refinement history", "refinement_history.csv", "CSV (*.csv)");
     if (path.isEmpty()) return;
-    QSaveFile f(path);
-    const QByteArray bytes = history_csv().toUtf8();
-    if (!f.open(QIODevice::WriteOnly) || f.write(bytes) != bytes.size() || !f.commit())
-      QMessageBox::warning(this, "Save history", path + ": " + f.errorString());
+    try {
+      views::save_bytes(path, history_csv().toUtf8());
+    } catch (const Error& e) {
+      QMessageBox::warning(this, "Save history", QString::fromStdString(e.what()));
+    }
   });
 }
 

@@ -8,12 +8,12 @@
 #include <QFileInfo>
 #include <QMimeData>
 #include <QPainter>
-#include <QSaveFile>
 #include <QStatusBar>
 #include <QTabWidget>
 #include <QTimer>
 #include <QTreeView>
 
+#include "views/save_file.h"
 #include "app/main_window.h"
 #include "core/errors.h"
 #include "core/io/image_io.h"
@@ -84,11 +84,20 @@ void MainWindow::export_chart(const QString& kind) {
   QString path = QFileDialog::getSaveFileName(this, "Export chart", recent_->last_dir() + "/chart." + kind, filter);
   if (path.isEmpty()) return;
   if (QFileInfo(path).suffix().isEmpty()) path += "." + kind;
-  const bool ok = kind == "png" ? chart->save_png(path) : kind == "svg" ? chart->save_svg(path) : chart->save_csv(path);
-  if (!ok) show_error("Export chart", "Cannot write " + path);
+  try {
+    if (kind == "png") {
+      chart->save_png(path);
+    } else if (kind == "svg") {
+      chart->save_svg(path);
+    } else {
+      chart->save_csv(path);
+    }
+  } catch (const Error& e) {
+    show_error("Export chart", QString::fromStdString(e.what()));
+  }
 }
 
-bool MainWindow::save_screenshot(const QString& path) {
+void MainWindow::save_screenshot(const QString& path) {
   QApplication::processEvents();
   // The window, with the viewport's OpenGL framebuffer drawn in (QWidget::grab does not always
   // include it).
@@ -100,9 +109,7 @@ bool MainWindow::save_screenshot(const QString& path) {
   QPainter painter(&shot);
   painter.drawImage(QRect(viewport_->mapTo(this, QPoint(0, 0)), viewport_->size()), gl);
   painter.end();
-  QSaveFile file(path);  // renamed into place only when complete
-  if (!file.open(QIODevice::WriteOnly) || !shot.save(&file, "PNG")) return false;
-  return file.commit();
+  views::save_png(path, shot.toImage());
 }
 
 void MainWindow::remesh_dialog() {

@@ -42,7 +42,12 @@ void MainWindow::build_file_menu(QMenu* file) {
           this, [this] {
             const QString path = QFileDialog::getSaveFileName(
                 this, "Save screenshot", recent_->last_dir() + "/screenshot.png", "PNG image (*.png)");
-            if (!path.isEmpty() && !save_screenshot(path)) show_error("Save screenshot", "Cannot write " + path);
+            if (path.isEmpty()) return;
+            try {
+              save_screenshot(path);
+            } catch (const Error& e) {
+              show_error("Save screenshot", QString::fromStdString(e.what()));
+            }
           });
   file->addSeparator();
   connect(add_action(file, "quit", "&Quit", QKeySequence::Quit), &QAction::triggered, this, &QWidget::close);

@@ -225,7 +225,7 @@ class TestStudio : public QObject {
     for (int k = 0; k < 5; ++k) QTest::qWait(100);
     test::TempDir dir;
     const QString path = QString::fromStdString(dir.file("shot.png"));
-    QVERIFY(w->save_screenshot(path));
+    w->save_screenshot(path);
     const QImage saved = QImage(path).convertToFormat(QImage::Format_RGB32);
     const QImage screen =
         QGuiApplication::primaryScreen()->grabWindow(w->winId()).toImage().convertToFormat(QImage::Format_RGB32);
@@ -308,6 +308,24 @@ class TestStudio : public QObject {
     measure->setCurrentIndex(measure->findData(static_cast<int>(QualityMeasure::Shape)));
     QCOMPARE(w->quality_panel()->threshold_spin()->value(), 0.3);
     QVERIFY(w->quality_panel()->threshold_spin()->suffix().isEmpty());
+    // The chart's exports: the table is the chart's counts; a failed export says why and keeps
+    // the old file.
+    test::TempDir dir;
+    const QString csv = QString::fromStdString(dir.file("hist.csv"));
+    hist->save_csv(csv);
+    hist->save_png(QString::fromStdString(dir.file("hist.png")));
+    hist->save_svg(QString::fromStdString(dir.file("hist.svg")));
+    QFile table(csv);
+    QVERIFY(table.open(QIODevice::ReadOnly));
+    QCOMPARE(QString::fromUtf8(table.readAll()), hist->csv());
+    QVERIFY(QImage(QString::fromStdString(dir.file("hist.png"))).width() > 100);
+    QVERIFY(QFileInfo(QString::fromStdString(dir.file("hist.svg"))).size() > 1000);
+    try {
+      hist->save_csv(QString::fromStdString(dir.file("missing/hist.csv")));
+      QFAIL("an export into a missing folder succeeded");
+    } catch (const FileError& e) {
+      QVERIFY2(QString(e.what()).contains("does not exist"), e.what());
+    }
   }
 
   void corrupt_file_shows_an_error_and_keeps_the_document() {
@@ -404,7 +422,7 @@ class TestStudio : public QObject {
       QVERIFY2(about.contains(name), qPrintable(about));
     // A screenshot is written.
     test::TempDir dir;
-    QVERIFY(w->save_screenshot(QString::fromStdString(dir.file("shot.png"))));
+    w->save_screenshot(QString::fromStdString(dir.file("shot.png")));
     QVERIFY(QImage(QString::fromStdString(dir.file("shot.png"))).width() > 100);
   }
 };

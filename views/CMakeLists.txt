@@ -4,7 +4,7 @@
 # the linked bar charts (bar_chart.h, Qt Charts).
 set(CMAKE_AUTOMOC ON)
 add_library(amesh_views STATIC vtk_viewport.cpp palette.cpp layer_support.cpp mesh_layer.cpp
-  overlay_layers.cpp bar_chart.cpp history_chart.cpp rate_chart.cpp)
+  overlay_layers.cpp save_file.cpp bar_chart.cpp history_chart.cpp rate_chart.cpp)
 target_link_libraries(amesh_views PUBLIC amesh_io amesh_image Qt6::Widgets Qt6::OpenGLWidgets Qt6::Charts Qt6::Svg
   amesh_vtk VTK::RenderingOpenGL2 VTK::RenderingUI VTK::InteractionStyle VTK::RenderingAnnotation VTK::RenderingFreeType
   VTK::FiltersGeometry VTK::FiltersExtraction VTK::FiltersSources VTK::ImagingCore VTK::IOImage)

@@ -1,6 +1,9 @@
 #include "views/bar_chart.h"
 
-#include <QSaveFile>
+#include "core/errors.h"
+#include "views/save_file.h"
+
+#include <QBuffer>
 
 #include <QBarCategoryAxis>
 #include <QBarSeries>
@@ -184,48 +187,25 @@ QString BarChart::csv() const {
   return out;
 }
 
-// Every export goes through QSaveFile: written beside the target and renamed into place on
-// commit, so a failed or interrupted export leaves an existing file intact.
-bool BarChart::save_png(const QString& path) {
-  QSaveFile f(path);
-  if (!f.open(QIODevice::WriteOnly)) return false;
-  if (!grab().save(&f, "PNG")) {
-    f.cancelWriting();
-    return false;
-  }
-  return f.commit();
-}
+// Every export goes through save_file.h (core's one writer): a failed or interrupted export
+// leaves an existing file intact and says why.
+void BarChart::save_png(const QString& path) { views::save_png(path, grab().toImage()); }
 
-bool BarChart::save_svg(const QString& path) {
-  QSaveFile f(path);
-  if (!f.open(QIODevice::WriteOnly)) return false;
+void BarChart::save_svg(const QString& path) {
+  QBuffer buffer;
+  buffer.open(QIODevice::WriteOnly);
   QSvgGenerator svg;
-  svg.setOutputDevice(&f);
+  svg.setOutputDevice(&buffer);
   svg.setSize(size());
   svg.setViewBox(QRect(QPoint(0, 0), size()));
   svg.setTitle(title_);
   QPainter painter;
-  if (!painter.begin(&svg)) {
-    f.cancelWriting();
-    return false;
-  }
+  if (!painter.begin(&svg)) throw FileError(path.toStdString() + ": cannot draw the chart as SVG");
   render(&painter);
-  if (!painter.end()) {
-    f.cancelWriting();
-    return false;
-  }
-  return f.commit();
+  painter.end();
+  save_bytes(path, buffer.data());
 }
 
-bool BarChart::save_csv(const QString& path) const {
-  QSaveFile f(path);
-  if (!f.open(QIODevice::WriteOnly | QIODevice::Text)) return false;
-  const QByteArray bytes = csv().toUtf8();
-  if (f.write(bytes) != bytes.size()) {
-    f.cancelWriting();
-    return false;
-  }
-  return f.commit();
-}
+void BarChart::save_csv(const QString& path) const { save_bytes(path, csv().toUtf8()); }
 
 }  // namespace amesh::views

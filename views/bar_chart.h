@@ -41,9 +41,10 @@ class BarChart : public QChartView {
   int category_at(const QPointF& position) const;  // -1 outside
 
   QString csv() const;
-  bool save_png(const QString& path);
-  bool save_svg(const QString& path);
-  bool save_csv(const QString& path) const;
+  // Exports; throw amesh::FileError with the reason.
+  void save_png(const QString& path);
+  void save_svg(const QString& path);
+  void save_csv(const QString& path) const;
 
  signals:
   void bar_clicked(int index);

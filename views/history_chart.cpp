@@ -1,9 +1,10 @@
 #include "views/history_chart.h"
 
+#include "views/save_file.h"
+
 #include <QLegendMarker>
 #include <QLineSeries>
 #include <QMouseEvent>
-#include <QSaveFile>
 #include <QScatterSeries>
 #include <QValueAxis>
 
@@ -154,14 +155,6 @@ void HistoryChart::mousePressEvent(QMouseEvent* event) {
   QChartView::mousePressEvent(event);
 }
 
-bool HistoryChart::save_png(const QString& path) {
-  QSaveFile f(path);
-  if (!f.open(QIODevice::WriteOnly)) return false;
-  if (!grab().save(&f, "PNG")) {
-    f.cancelWriting();
-    return false;
-  }
-  return f.commit();
-}
+void HistoryChart::save_png(const QString& path) { views::save_png(path, grab().toImage()); }
 
 }  // namespace amesh::views

@@ -34,7 +34,7 @@ class HistoryChart : public QChartView {
   int iterations() const { return static_cast<int>(worst_.size()); }
   // The iteration nearest to a position in widget coordinates (-1: no history).
   int iteration_at(const QPointF& position) const;
-  bool save_png(const QString& path);
+  void save_png(const QString& path);  // throws amesh::FileError
 
  signals:
   void iteration_clicked(int iteration);
