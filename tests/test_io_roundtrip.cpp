@@ -6,6 +6,7 @@
 #include <vtkCellData.h>
 #include <vtkDoubleArray.h>
 #include <vtkUnstructuredGrid.h>
+#include <vtkPoints.h>
 #include <vtkUnstructuredGridWriter.h>
 #include <vtkXMLUnstructuredGridReader.h>
 #include <vtkXMLUnstructuredGridWriter.h>
@@ -384,11 +385,20 @@ class TestIoRoundTrip : public QObject {
 
   // Issue 12.6: legacy VTK BINARY files in the classic layout (CELLS n size), as VTK 9.1's own
   // writer makes them for version 4.2 (and 3.0, the same layout), were rejected; the 5.1 layout
-  // and ASCII worked. Written here by VTK's vtkUnstructuredGridWriter, read back by ours.
+  // and ASCII worked. Written here by VTK's vtkUnstructuredGridWriter, read back by ours. Issue
+  // 28.13: with component names and information keys on the arrays (as a grid read from any
+  // .vtu has them), VTK writes METADATA blocks, which were refused as an unknown section.
   void reads_what_vtks_legacy_writer_writes() {
     test::TempDir dir;
     for (const Mesh& m : {box_tetrahedra({}), square_triangles({})}) {
       vtkSmartPointer<vtkUnstructuredGrid> grid = io::mesh_to_grid(m);
+      vtkDataArray* points = grid->GetPoints()->GetData();
+      points->SetComponentName(0, "x");
+      points->GetRange(-1);  // (stores the L2 norm range as an information key)
+      if (vtkDataArray* regions = grid->GetCellData()->GetArray("region")) {
+        regions->SetComponentName(0, "region id");
+        regions->GetRange(-1);
+      }
       for (int version : {42, 51, 30}) {
         for (bool binary : {true, false}) {
           const std::string path = dir.file("v" + std::to_string(version) + (binary ? "b" : "a") + ".vtk");

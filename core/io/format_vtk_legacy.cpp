@@ -141,6 +141,7 @@ class Reader {
   void read_offsets_cells(std::int64_t offsets_count, std::int64_t connectivity_count, int fixed_type);
   void read_cell_types();
   void read_data(bool cells, std::int64_t count);
+  void skip_metadata(std::int64_t components);
   void add_array(bool cells, std::string name, int components, std::vector<double> values);
 
   TextReader in_;
@@ -151,15 +152,18 @@ class Reader {
   std::vector<int> types_;  // VTK cell type per cell
   std::vector<Attribute> point_arrays_;
   std::vector<Attribute> cell_arrays_;
+  std::int64_t last_components_ = 1;  // of the last array read (its METADATA names them)
 };
 
 void Reader::read_points() {
   const auto n = in_.integer("number of points", 0, INT32_MAX);
   const Scalar s = type_token("point data type");
   points_ = numbers(n * 3, s, "point coordinates");
+  last_components_ = 3;
 }
 
 void Reader::read_classic_cells(std::int64_t count, std::int64_t size, int fixed_type) {
+  last_components_ = 1;
   in_.check_count(count, binary_ ? 4 : 2, "cells");
   const std::vector<std::int64_t> data = integers(size, Scalar::Int32, "cell connectivity");
   std::size_t i = 0;
@@ -185,6 +189,7 @@ void Reader::read_classic_cells(std::int64_t count, std::int64_t size, int fixed
 }
 
 void Reader::read_offsets_cells(std::int64_t offsets_count, std::int64_t connectivity_count, int fixed_type) {
+  last_components_ = 1;
   in_.expect("OFFSETS");
   const auto offsets = integers(offsets_count, type_token("offset type"), "cell offsets");
   in_.expect("CONNECTIVITY");
@@ -215,7 +220,39 @@ void Reader::read_cell_types() {
 }
 
 void Reader::add_array(bool cells, std::string name, int components, std::vector<double> values) {
+  last_components_ = components;
   (cells ? cell_arrays_ : point_arrays_).push_back({std::move(name), components, std::move(values)});
+}
+
+// A METADATA block (its keyword read) after an array of `components` components, as VTK 9 writes
+// it: COMPONENT_NAMES (one line per component, empty for an unnamed one) and INFORMATION N (N
+// keys of a NAME and a DATA line each), ended by an empty line.
+void Reader::skip_metadata(std::int64_t components) {
+  std::string_view line;
+  in_.next_line(line);  // (the rest of the keyword's line)
+  while (in_.next_line(line)) {
+    const std::size_t first = line.find_first_not_of(" \t");
+    if (first == std::string_view::npos) return;  // the end of the block
+    const std::string_view word = line.substr(first, line.find_first_of(" \t", first) - first);
+    if (iequals(word, "COMPONENT_NAMES")) {
+      for (std::int64_t k = 0; k < components && in_.next_line(line); ++k) {
+      }
+    } else if (iequals(word, "INFORMATION")) {
+      std::int64_t keys = -1;
+      const std::string_view count = line.substr(first + word.size());
+      const std::size_t digits = count.find_first_not_of(" \t");
+      if (digits != std::string_view::npos) {
+        keys = 0;
+        for (std::size_t i = digits; i < count.size() && count[i] >= '0' && count[i] <= '9' && keys < 100000; ++i)
+          keys = keys * 10 + (count[i] - '0');
+      }
+      if (keys < 0) in_.fail("INFORMATION needs the number of keys");
+      for (std::int64_t k = 0; k < 2 * keys && in_.next_line(line); ++k) {  // NAME and DATA lines
+      }
+    } else {
+      in_.fail("unexpected '" + std::string(word.substr(0, 30)) + "' in METADATA (COMPONENT_NAMES or INFORMATION)");
+    }
+  }
 }
 
 void Reader::read_data(bool cells, std::int64_t count) {
@@ -250,15 +287,12 @@ void Reader::read_data(bool cells, std::int64_t count) {
         add_array(cells, std::move(name), static_cast<int>(components),
                   numbers(tuples * components, s, "array values"));
         if (iequals(in_.peek(), "METADATA")) {
-          std::string_view line;
-          while (in_.next_line(line) && !line.empty()) {
-          }
+          in_.token("METADATA");
+          skip_metadata(components);
         }
       }
     } else if (iequals(keyword, "METADATA")) {
-      std::string_view line;
-      while (in_.next_line(line) && !line.empty()) {
-      }
+      skip_metadata(last_components_);
     } else {
       in_.fail("unsupported data section '" + std::string(keyword.substr(0, 30)) +
                "' (SCALARS, VECTORS, NORMALS, FIELD)");
@@ -317,6 +351,8 @@ Mesh Reader::read() {
         in_.set_position(at, at_line);
         read_classic_cells(a, b, fixed);
       }
+    } else if (iequals(keyword, "METADATA")) {
+      skip_metadata(last_components_);  // (information keys and component names VTK 9 writes after an array)
     } else if (iequals(keyword, "TRIANGLE_STRIPS")) {
       in_.fail("triangle strips are not supported");
     } else if (iequals(keyword, "CELL_TYPES")) {
