@@ -1,5 +1,7 @@
 #include "cli/args.h"
 
+#include "core/numbers.h"
+
 #include <charconv>
 #include <cmath>
 
@@ -51,26 +53,31 @@ std::vector<std::string> Args::values(const std::string& name) const {
 }
 
 int Args::integer(const std::string& name, int fallback, int min, int max) const {
+  return static_cast<int>(whole(name, fallback, min, max));
+}
+
+std::int64_t Args::whole(const std::string& name, std::int64_t fallback, std::int64_t min, std::int64_t max) const {
   const auto v = value(name);
   if (!v) return fallback;
-  int x = 0;
-  const auto [end, ec] = std::from_chars(v->data(), v->data() + v->size(), x);
-  if (ec != std::errc() || end != v->data() + v->size()) throw UsageError(name + " needs an integer, not '" + *v + "'");
-  if (x < min || x > max)
-    throw UsageError(name + " must be between " + std::to_string(min) + " and " + std::to_string(max));
-  return x;
+  try {
+    const std::int64_t x = parse_whole(*v, name);
+    check_range(static_cast<double>(x), static_cast<double>(min), static_cast<double>(max), name);
+    return x;
+  } catch (const InvalidArgumentError& e) {
+    throw UsageError(e.what());
+  }
 }
 
 double Args::real(const std::string& name, double fallback, double min, double max) const {
   const auto v = value(name);
   if (!v) return fallback;
-  double x = 0;
-  const auto [end, ec] = std::from_chars(v->data(), v->data() + v->size(), x);
-  if (ec != std::errc() || end != v->data() + v->size() || !std::isfinite(x))
-    throw UsageError(name + " needs a number, not '" + *v + "'");
-  if (x < min || x > max)
-    throw UsageError(name + " must be between " + std::to_string(min) + " and " + std::to_string(max));
-  return x;
+  try {
+    const double x = parse_real(*v, name);
+    check_range(x, min, max, name);
+    return x;
+  } catch (const InvalidArgumentError& e) {
+    throw UsageError(e.what());
+  }
 }
 
 void Args::require_positional(std::size_t n, const std::string& names) const {

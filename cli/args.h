@@ -1,6 +1,7 @@
 // A small command-line parser: positional arguments and --options with values or flags.
 #pragma once
 
+#include <cstdint>
 #include <map>
 #include <optional>
 #include <set>
@@ -35,7 +36,10 @@ class Args {
   bool flag(const std::string& name) const { return flags_.count(name) > 0; }
   std::optional<std::string> value(const std::string& name) const;
   std::vector<std::string> values(const std::string& name) const;
+  // Numbers through core/numbers.h (decimal only, whole where a count is meant), in [min, max];
+  // UsageError naming the option otherwise.
   int integer(const std::string& name, int fallback, int min, int max) const;
+  std::int64_t whole(const std::string& name, std::int64_t fallback, std::int64_t min, std::int64_t max) const;
   double real(const std::string& name, double fallback, double min, double max) const;
   // Exactly `n` positional arguments, named in the message when missing.
   void require_positional(std::size_t n, const std::string& names) const;

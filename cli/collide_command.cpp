@@ -14,6 +14,7 @@
 #include "cli/json.h"
 #include "cli/progress_line.h"
 #include "cli/report.h"
+#include "core/numbers.h"
 #include "core/collision/collision.h"
 #include "core/errors.h"
 #include "core/image/render.h"
@@ -53,11 +54,8 @@ std::vector<double> parse_numbers(const std::string& option, const std::string& 
   std::string item;
   while (std::getline(in, item, ',')) {
     try {
-      std::size_t used = 0;
-      const double v = std::stod(item, &used);
-      if (used != item.size() || !std::isfinite(v)) throw std::invalid_argument(item);
-      out.push_back(v);
-    } catch (const std::exception&) {
+      out.push_back(parse_real(item, option));
+    } catch (const InvalidArgumentError&) {
       throw UsageError(option + ": '" + item + "' is not a number (expected " + text +
                        " to be numbers separated by commas)");
     }
@@ -160,7 +158,7 @@ Request parse_request(const Args& args) {
     if (q.path.keyframes.empty()) throw UsageError("--keyframes: no keyframe given");
     moving = true;
   }
-  q.path.steps = args.integer("--steps", moving ? 1 : 0, 0, 100000);
+  q.path.steps = args.integer("--steps", moving ? 1 : 0, 0, collision::kMaxSteps);
   if (q.path.steps > 0 && !moving) throw UsageError("--steps without a path: give --move, --rotate or --keyframes");
   q.chosen = args.integer("--step", q.path.steps, 0, q.path.steps);
   q.frames = args.value("--frames");
@@ -336,6 +334,7 @@ int run_collide(const std::vector<std::string>& argv, std::ostream& out) {
   const Mesh a = io::read_mesh(q.path_a, format_option(args, "--format"), progress_line());
   const Mesh b = io::read_mesh(q.path_b, format_option(args, "--format"), progress_line());
   place_pivot(args, q, a, b);
+  collision::check_path(q.path);  // (the same rule as Python's)
   std::unique_ptr<collision::Collider> collider;
   try {
     collider = std::make_unique<collision::Collider>(a, b, q.options, progress_line());

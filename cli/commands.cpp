@@ -179,7 +179,7 @@ int run_info(const std::vector<std::string>& argv, std::ostream& out) {
   args.require_positional(1, "FILE");
   const std::string& path = args.positional()[0];
   const auto format = format_option(args, "--format");
-  if (format.value_or(io::format_for_path(path)) == io::MeshFormat::Poly) {
+  if ((format ? *format : io::format_for_path(path)) == io::MeshFormat::Poly) {
     print_plc_info(out, path, io::read_poly(path), args.flag("--json"));
     return 0;
   }
@@ -376,9 +376,8 @@ int run_convert(const std::vector<std::string>& argv, std::ostream& out) {
   refuse_overwrites({{"IN", in_path}}, {{"OUT", out_path}});
   const Mesh m = io::read_mesh(in_path, format_option(args, "--from"), progress_line());
   io::write_mesh(m, out_path, to);
-  out << in_path << " -> " << out_path << " ("
-      << io::format_info(to.value_or(io::format_for_path(out_path))).description << "): " << m.cell_count() << ' '
-      << plural_cells(m) << ", " << m.vertex_count() << " vertices\n";
+  out << in_path << " -> " << out_path << " (" << io::format_info(to ? *to : io::format_for_path(out_path)).description
+      << "): " << m.cell_count() << ' ' << plural_cells(m) << ", " << m.vertex_count() << " vertices\n";
   return 0;
 }
 

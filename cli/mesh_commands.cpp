@@ -10,6 +10,7 @@
 #include "cli/json.h"
 #include "cli/progress_line.h"
 #include "cli/report.h"
+#include "core/numbers.h"
 #include "core/engines/mesher.h"
 #include "core/engines/remesh.h"
 #include "core/evaluation.h"
@@ -57,10 +58,10 @@ EngineOptions parse_engine_options(const Args& args, int dimension) {
   o.engine = args.value("--engine").value_or(engines::default_engine(dimension));
   engines::MeshRequest& r = o.request;
   r.min_angle = args.real("--min-angle", 0.0, 0.0, 60.0);
-  r.radius_edge = args.real("--radius-edge", 0.0, 0.0, 1e9);
+  r.radius_edge = args.real("--radius-edge", 0.0, 1.0, 1e9);  // (no bound: leave it out)
   r.min_dihedral = args.real("--min-dihedral", 0.0, 0.0, 70.0);
-  r.max_cells = static_cast<std::size_t>(
-      args.real("--max-cells", static_cast<double>(engines::MeshRequest::kDefaultMaxCells), 0.0, 1e12));
+  r.max_cells = static_cast<std::size_t>(args.whole(
+      "--max-cells", static_cast<std::int64_t>(engines::MeshRequest::kDefaultMaxCells), 0, 1'000'000'000'000));
   const double area = args.real("--max-area", 0.0, 0.0, 1e300);
   const double volume = args.real("--max-volume", 0.0, 0.0, 1e300);
   if (area > 0 && dimension == 3) throw UsageError("--max-area is for 2D input (use --max-volume)");
@@ -74,12 +75,11 @@ EngineOptions parse_engine_options(const Args& args, int dimension) {
   for (const std::string& kv : args.values("--option")) {
     const auto eq = kv.find('=');
     if (eq == std::string::npos || eq == 0) throw UsageError("--option needs NAME=VALUE, not '" + kv + "'");
-    const std::string value = kv.substr(eq + 1);
-    char* end = nullptr;
-    const double x = std::strtod(value.c_str(), &end);
-    if (value.empty() || *end != '\0' || !std::isfinite(x))
-      throw UsageError("--option " + kv.substr(0, eq) + " needs a number");
-    r.engine_options[kv.substr(0, eq)] = x;
+    try {
+      r.engine_options[kv.substr(0, eq)] = parse_real(kv.substr(eq + 1), "--option " + kv.substr(0, eq));
+    } catch (const InvalidArgumentError& e) {
+      throw UsageError(e.what());
+    }
   }
   return o;
 }

@@ -11,6 +11,7 @@
 #include "cli/json.h"
 #include "cli/progress_line.h"
 #include "cli/report.h"
+#include "core/numbers.h"
 #include "core/errors.h"
 #include "core/evaluation.h"
 #include "core/io/mesh_io.h"
@@ -92,11 +93,11 @@ std::vector<refine::Bound> parse_bounds(const std::string& text) {
     } catch (const InvalidArgumentError& e) {
       throw UsageError(std::string("--also: ") + e.what());
     }
-    const std::string value = item.substr(eq + 1);
-    const char* end = value.data() + value.size();
-    const auto [ptr, ec] = std::from_chars(value.data(), end, b.threshold);
-    if (value.empty() || ec != std::errc() || ptr != end || !std::isfinite(b.threshold))
-      throw UsageError("--also: '" + value + "' in '" + item + "' is not a finite number");
+    try {
+      b.threshold = parse_real(item.substr(eq + 1), "--also " + item.substr(0, eq));
+    } catch (const InvalidArgumentError& e) {
+      throw UsageError(e.what());
+    }
     for (const refine::Bound& earlier : out)
       if (earlier.measure == b.measure)
         throw UsageError("--also: " + std::string(measure_name(b.measure)) + " is given twice");

@@ -1,5 +1,6 @@
 #include "cli/report.h"
 
+#include "core/numbers.h"
 #include "core/geometry.h"
 
 #include <algorithm>
@@ -15,6 +16,7 @@ namespace amesh::cli {
 
 std::string fixed(double x, int digits) {
   if (!std::isfinite(x)) return x > 0 ? "inf" : (x < 0 ? "-inf" : "nan");
+  if (std::fabs(x) >= 1e9) return number_text(x);  // (not hundreds of digits)
   std::ostringstream s;
   s << std::fixed << std::setprecision(digits) << x;
   return s.str();

@@ -34,6 +34,7 @@ void bind_collision(py::module_& m) {
         path.axis = triple(axis, "axis");
         path.pivot = triple(pivot, "pivot");
         path.steps = steps;
+        collision::check_path(path);  // (the CLI's checks: finite numbers, at most kMaxSteps steps)
         // Without a motion B stays in place: one step.
         const bool moves = steps > 1 || degrees != 0 || path.move != std::array<double, 3>{0, 0, 0};
         const int last = moves ? steps : 0;

@@ -113,9 +113,12 @@ void bind_evaluation(py::module_& m) {
       py::arg("mesh"));
   m.def(
       "cell_angles",
-      [](const Mesh& mesh, std::size_t cell) {
-        if (cell >= mesh.cell_count()) throw InvalidArgumentError("cell " + std::to_string(cell) + " is out of range");
-        return cell_angles(mesh, cell);
+      [](const Mesh& mesh, std::int64_t cell) {
+        // (A signed index: -1 is out of range with the reason, not pybind11's "incompatible arguments".)
+        if (cell < 0 || static_cast<std::size_t>(cell) >= mesh.cell_count())
+          throw InvalidArgumentError("cell " + std::to_string(cell) + " is out of range (the mesh has " +
+                                     std::to_string(mesh.cell_count()) + " cells)");
+        return cell_angles(mesh, static_cast<std::size_t>(cell));
       },
       py::arg("mesh"), py::arg("cell"), "The angles (triangles) or dihedral angles (tetrahedra) of one cell, degrees.");
   m.def(

@@ -19,6 +19,7 @@
 #include "core/collision/collision.h"
 #include "core/io/image_io.h"
 #include "core/io/mesh_io.h"
+#include "core/numbers.h"
 #include "core/quality.h"
 #include "core/refine/refine.h"
 #include "core/sample_meshes.h"
@@ -455,6 +456,45 @@ class TestCli : public QObject {
   }
 
   // A core error says what is wrong; the CLI adds its remedy in its own terms (flags), once.
+  // Issue 28.15: one number parser with ranges for every option (core/numbers.h): no truncation, no
+  // hex, no zero that means "no budget", bounds printed short; --to/--from/--format decide the
+  // format of a file without an extension.
+  void numbers_are_read_one_way_and_formats_override_extensions() {
+    test::TempDir dir;
+    const std::string box = dir.file("box.vtu"), out = dir.file("out.vtu");
+    QCOMPARE(amesh_cli({"generate", "box", "--n", "3", "-o", box.c_str()}).code, 0);
+    const std::vector<std::pair<QStringList, QString>> refused = {
+        {{"remesh", box.c_str(), "-o", out.c_str(), "--max-cells", "3.5"}, "--max-cells needs a whole number"},
+        {{"remesh", box.c_str(), "-o", out.c_str(), "--max-cells", "1e-320"}, "--max-cells needs a whole number"},
+        {{"remesh", box.c_str(), "-o", out.c_str(), "--option", "refinement_passes=0x10"},
+         "needs a number, not '0x10'"},
+        {{"remesh", box.c_str(), "-o", out.c_str(), "--radius-edge", "0"}, "--radius-edge must be between 1 and"},
+        {{"remesh", box.c_str(), "-o", out.c_str(), "--min-angle", "1e308"}, "not 1e+308"},
+        {{"refine", box.c_str(), "-o", out.c_str(), "--below", "3.5"}, "at most 1"},
+        {{"refine", box.c_str(), "-o", out.c_str(), "--also", "shape=0x1"}, "needs a number"},
+        {{"collide", box.c_str(), box.c_str(), "--move", "nan,0,0"}, "is not a number"},
+        {{"collide", box.c_str(), box.c_str(), "--move", "1,0,0", "--steps", "200000"}, "between 0 and 100000"},
+    };
+    for (const auto& [args, message] : refused) {
+      const Run r = amesh_cli(args);
+      QVERIFY2(r.code == 1 && r.err.contains(message), qPrintable(args.join(' ') + ": " + r.err));
+      QVERIFY2(r.err.size() < 4000, "a runaway message");
+    }
+    QVERIFY_THROWS_EXCEPTION(InvalidArgumentError, parse_real("inf", "x"));
+    QCOMPARE(parse_real("+2.5e1", "x"), 25.0);
+    QCOMPARE(parse_whole("1e6", "x"), std::int64_t{1000000});
+    QCOMPARE(number_text(1e308), std::string("1e+308"));
+    QCOMPARE(number_text(0.1), std::string("0.1"));
+    // Files without an extension.
+    const std::string bare = dir.file("bare");
+    QCOMPARE(amesh_cli({"convert", box.c_str(), bare.c_str(), "--to", "msh"}).code, 0);
+    QCOMPARE(amesh_cli({"info", bare.c_str(), "--format", "msh"}).code, 0);
+    QCOMPARE(amesh_cli({"convert", bare.c_str(), out.c_str(), "--from", "msh"}).code, 0);
+    QCOMPARE(io::read_mesh(out).cell_count(), io::read_mesh(box).cell_count());
+    QCOMPARE(amesh_cli({"generate", "box", "-o", dir.file("gen").c_str(), "--to", "vtu"}).code, 0);
+    QCOMPARE(amesh_cli({"info", bare.c_str()}).code, 2);  // (without --format: the unknown extension, named)
+  }
+
   void errors_give_the_remedy_in_cli_terms() {
     test::TempDir dir;
     const std::string a = dir.file("a.vtu"), b = dir.file("b.vtu"), hull = dir.file("hull.vtu");

@@ -133,6 +133,11 @@ struct Path {
     return at(steps > 0 ? static_cast<double>(k) / steps : 0.0, start);
   }
 };
+inline constexpr int kMaxSteps = 100'000;
+// Refuses (InvalidArgumentError) a path the front ends must not run: a number that is not finite
+// (a NaN move or pivot would count nonsense), a rotation without an axis, steps outside
+// 0..kMaxSteps. The CLI and Python both call it.
+void check_path(const Path& path);
 
 // A without its tagged cells (vertices compacted; regions, cell and vertex attributes kept).
 Mesh collision_free(const Mesh& a, const StepResult& result);

@@ -9,12 +9,31 @@
 #include <limits>
 
 #include "core/errors.h"
+#include "core/numbers.h"
 #include "core/parallel.h"
 #include "core/topology.h"
 
 namespace amesh::collision {
 
 using detail::mesh_kind;
+
+void check_path(const Path& path) {
+  auto finite = [](const std::array<double, 3>& v, const char* what) {
+    for (double x : v)
+      if (!std::isfinite(x)) throw InvalidArgumentError(std::string("the path's ") + what + " must be finite numbers");
+  };
+  finite(path.move, "move");
+  finite(path.axis, "axis");
+  finite(path.pivot, "pivot");
+  if (!std::isfinite(path.degrees)) throw InvalidArgumentError("the path's rotation angle must be a finite number");
+  if (path.degrees != 0 && path.axis == std::array<double, 3>{0, 0, 0})
+    throw InvalidArgumentError("the path's rotation axis 0,0,0 has no direction");
+  for (const Keyframe& k : path.keyframes) {
+    finite(k.move, "keyframe positions");
+    if (!std::isfinite(k.degrees)) throw InvalidArgumentError("the path's keyframe angles must be finite numbers");
+  }
+  check_range(path.steps, 0, kMaxSteps, "the path's steps");
+}
 
 Transform Path::at(double t, const Transform& start) const {
   t = std::clamp(std::isfinite(t) ? t : 0.0, 0.0, 1.0);

@@ -20,6 +20,7 @@
 #include <set>
 #include <unordered_map>
 
+#include "core/numbers.h"
 #include "core/engines/engine_factories.h"
 #include "core/engines/self_intersections.h"
 #include "core/engines/worker_process.h"
@@ -38,9 +39,21 @@ namespace params = CGAL::parameters;
 
 constexpr int kOptimiserIterations = 100;
 
-double option(const MeshRequest& r, const char* name, double fallback) {
+// An engine option's value, or `fallback`; a given value must lie in (min, max] (`open`) or
+// [min, max].
+double option(const MeshRequest& r, const char* name, double fallback, double min, double max, bool open = false) {
   const auto it = r.engine_options.find(name);
-  return it == r.engine_options.end() ? fallback : it->second;
+  if (it == r.engine_options.end()) return fallback;
+  const std::string what = std::string("cgal3d: ") + name;
+  open ? check_above(it->second, min, max, what) : check_range(it->second, min, max, what);
+  return it->second;
+}
+
+// A switch option (0 or 1).
+bool flag(const MeshRequest& r, const char* name, bool fallback) {
+  const double v = option(r, name, fallback ? 1.0 : 0.0, 0.0, 1.0);
+  if (v != 0.0 && v != 1.0) throw InvalidArgumentError(std::string("cgal3d: ") + name + " is 0 or 1");
+  return v != 0.0;
 }
 
 class Cgal3dEngine : public Mesher {
@@ -95,17 +108,17 @@ class Cgal3dEngine : public Mesher {
     }
     const double diagonal = std::sqrt((hi[0] - lo[0]) * (hi[0] - lo[0]) + (hi[1] - lo[1]) * (hi[1] - lo[1]) +
                                       (hi[2] - lo[2]) * (hi[2] - lo[2]));
-    const double facet_angle = option(request, "facet_angle", 25.0);
-    const double facet_size = option(request, "facet_size", diagonal / 20.0);
-    const double facet_distance = option(request, "facet_distance", diagonal / 500.0);
+    // (Mesh_3's surface meshing is proven to end for facet angles up to 30 degrees.)
+    const double facet_angle = option(request, "facet_angle", 25.0, 0.0, 30.0, true);
+    const double facet_size = option(request, "facet_size", diagonal / 20.0, 0.0, HUGE_VAL, true);
+    const double facet_distance = option(request, "facet_distance", diagonal / 500.0, 0.0, HUGE_VAL, true);
     const double radius_edge = request.radius_edge > 0 ? request.radius_edge : 3.0;
     // Among tetrahedra inscribed in a sphere of radius R the regular one is the largest, with volume
     // 8 R^3 / (9 sqrt 3): bounding the circumradius by R = (9 sqrt 3 V / 8)^(1/3) bounds the volume by V.
     const double cell_size = request.max_size > 0 ? std::cbrt(request.max_size * 9.0 * std::sqrt(3.0) / 8.0) : 0.0;
-    const bool lloyd = option(request, "lloyd", 0) != 0, odt = option(request, "odt", 0) != 0;
-    const bool perturb = option(request, "perturb", 1) != 0, exude = option(request, "exude", 1) != 0;
-    const double time_limit = option(request, "time_limit", 30.0);
-    if (!(time_limit >= 0)) throw InvalidArgumentError("cgal3d: time_limit must be >= 0 seconds");
+    const bool lloyd = flag(request, "lloyd", false), odt = flag(request, "odt", false);
+    const bool perturb = flag(request, "perturb", true), exude = flag(request, "exude", true);
+    const double time_limit = option(request, "time_limit", 30.0, 0.0, 1e6);
     std::ostringstream o;
     o << "Mesh_criteria_3(facet_angle = " << facet_angle << ", facet_size = " << facet_size
       << ", facet_distance = " << facet_distance << ", cell_radius_edge_ratio = " << radius_edge

@@ -114,7 +114,7 @@ MeshFormat parse_format_name(std::string_view name) {
 }
 
 Mesh read_mesh(const std::string& path, std::optional<MeshFormat> format, Progress* progress) {
-  const MeshFormat f = format.value_or(format_for_path(path));
+  const MeshFormat f = format ? *format : format_for_path(path);  // (the extension only when no format is given)
   require_regular_file(path, "a mesh file");
   progress_check(progress);
   progress_stage(progress, "reading " + std::filesystem::path(path).filename().string());
@@ -172,7 +172,7 @@ void write_mesh(const Mesh& mesh, const std::string& path, std::optional<MeshFor
   progress_check(progress);
   progress_set(progress, 0.1);
   progress_stage(progress, "writing " + std::filesystem::path(path).filename().string());
-  const MeshFormat f = format.value_or(format_for_path(path));
+  const MeshFormat f = format ? *format : format_for_path(path);  // (the extension only when no format is given)
   write_atomically(path, [&](const std::string& target) { write_format(mesh, target, f); });
   progress_set(progress, 1.0);
 }

@@ -106,6 +106,10 @@ void check_bound(QualityMeasure measure, double threshold, const std::string& wh
 void check_params(const RefineParams& p) {
   if (p.target.threshold >= 0.0 && !std::isfinite(p.target.threshold))
     throw InvalidArgumentError("refine: the threshold must be a finite number");
+  // (A threshold beyond the measure's values, e.g. shape below 3.5, would make every cell miss the
+  // target and the loop run to its limits.)
+  if (p.target.classes.empty() && p.target.threshold > 0.0)
+    check_bound(p.target.measure, p.target.threshold, "the target's threshold");
   if (!p.target.also.empty()) {
     if (!p.target.classes.empty())
       throw InvalidArgumentError("refine: further bounds (also) go with a measure target, not with a class filter");

@@ -378,6 +378,23 @@ class RefineAndCollide(unittest.TestCase):
         self.assertEqual(free.cell_count, self.box.cell_count - half["tagged_count"])
 
 
+    def test_the_cli_checks_apply_to_python_too(self):
+        # Issue 28.7 and 28.15: one validation for both front ends.
+        for bad in ([float("nan"), 0.2, 0.1], [float("inf"), 0, 0]):
+            with self.assertRaisesRegex(ValueError, "finite"):
+                amesh.collide(self.box, self.box, move=bad, steps=2)
+        with self.assertRaisesRegex(ValueError, "finite"):
+            amesh.collide(self.box, self.box, degrees=float("nan"), steps=2)
+        with self.assertRaisesRegex(ValueError, "finite"):
+            amesh.collide(self.box, self.box, move=(1, 0, 0), pivot=[float("nan"), 0, 0], steps=2)
+        with self.assertRaisesRegex(ValueError, "steps"):
+            amesh.collide(self.box, self.box, move=(1, 0, 0), steps=2**31 - 1)
+        with self.assertRaisesRegex(ValueError, "at most 1"):
+            amesh.refine(self.box, below=3.5)
+        with self.assertRaisesRegex(ValueError, "out of range"):
+            amesh.cell_angles(self.box, -1)
+
+
 class Meshio(unittest.TestCase):
     def test_round_trip(self):
         import meshio
