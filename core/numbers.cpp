@@ -60,6 +60,10 @@ void check_above(double x, double min, double max, const std::string& what) {
 std::string number_text(double x) {
   if (std::isnan(x)) return "nan";
   char buffer[64];
+  if (x == std::floor(x) && std::fabs(x) < 1e15) {
+    std::snprintf(buffer, sizeof buffer, "%.0f", x);
+    return buffer;
+  }
   // Up to 6 significant digits where they read back as the same number, else the shortest form.
   for (int digits = 6; digits <= 17; ++digits) {
     std::snprintf(buffer, sizeof buffer, "%.*g", digits, x);

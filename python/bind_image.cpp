@@ -38,11 +38,16 @@ image::Image image_from_array(const py::array& array) {
   } else {
     throw InvalidArgumentError("image: dtype must be uint8, uint16 or float (0..1)");
   }
+  if (array.shape(0) < 1 || array.shape(1) < 1) throw InvalidArgumentError("image: empty");
+  if (static_cast<double>(array.shape(0)) * static_cast<double>(array.shape(1)) >
+      static_cast<double>(image::kMaxPixels))
+    throw InvalidArgumentError("image: " + std::to_string(array.shape(1)) + " x " + std::to_string(array.shape(0)) +
+                               " pixels is more than the " + std::to_string(image::kMaxPixels / 1'000'000) +
+                               " megapixels an image may have");
   const auto values = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(array);
   image::Image img;
   img.height = static_cast<int>(array.shape(0));
   img.width = static_cast<int>(array.shape(1));
-  if (img.width < 1 || img.height < 1) throw InvalidArgumentError("image: empty");
   img.source = "array";
   img.source_channels = channels;
   img.source_bits = bits;

@@ -7,6 +7,8 @@
 #include <queue>
 #include <random>
 
+#include <QProcess>
+
 #include "core/errors.h"
 #include "core/geometry.h"
 #include "core/image/image_mesher.h"
@@ -445,6 +447,62 @@ class TestImage : public QObject {
     ImageMeshParams p = plain();
     p.remesh.engine = "tetgen";
     QVERIFY_THROWS_EXCEPTION(InvalidArgumentError, mesh_image(disc(20, 5, kRed, kWhite), p));
+  }
+
+  // Issue 28.5: a small PNG declaring a huge image (or a valid huge one) is refused from its
+  // header, before any pixel is stored; a size bound asking for more triangles than the cell
+  // budget is refused before any stage runs; a truncated PNG's decoder lines do not reach the
+  // terminal (the message says it once).
+  void images_beyond_the_budgets_are_refused_up_front() {
+    test::TempDir dir;
+    const std::string small = dir.file("small.png"), huge = dir.file("huge.png");
+    io::write_image(small, make_image(16, 16));
+    std::string bytes;
+    {
+      std::ifstream in(small, std::ios::binary);
+      bytes.assign(std::istreambuf_iterator<char>(in), {});
+    }
+    // IHDR: length (4), "IHDR" (4), width, height (4 each, big-endian), ..., CRC over type and data.
+    QCOMPARE(bytes.substr(12, 4), std::string("IHDR"));
+    auto put32 = [&](std::size_t at, std::uint32_t v) {
+      for (int k = 0; k < 4; ++k) bytes[at + static_cast<std::size_t>(k)] = static_cast<char>(v >> (24 - 8 * k));
+    };
+    put32(16, 30000);
+    put32(20, 30000);
+    std::uint32_t crc = 0xffffffffu;
+    for (std::size_t i = 12; i < 12 + 4 + 13; ++i) {
+      crc ^= static_cast<std::uint8_t>(bytes[i]);
+      for (int k = 0; k < 8; ++k) crc = (crc >> 1) ^ (0xedb88320u & (0u - (crc & 1u)));
+    }
+    put32(29, ~crc);
+    std::ofstream(huge, std::ios::binary) << bytes;
+    try {
+      io::read_image(huge);
+      QFAIL("a 900-megapixel image was decoded");
+    } catch (const ParseError& e) {
+      QVERIFY2(QString(e.what()).contains("900 megapixels") && QString(e.what()).contains("at most 250"), e.what());
+    }
+    ImageMeshParams p = plain();
+    p.remesh.max_area = 1e-6;  // 1e8 triangles over 100 pixels
+    try {
+      mesh_image(make_image(10, 10), p);
+      QFAIL("a size bound over the cell budget was meshed");
+    } catch (const InvalidArgumentError& e) {
+      QVERIFY2(QString(e.what()).contains("cell budget of 50000000"), e.what());
+    }
+    const std::string cut = dir.file("cut.png");
+    io::write_image(dir.file("whole.png"), disc(400, 150, kRed, kWhite));
+    {
+      std::ifstream in(dir.file("whole.png"), std::ios::binary);
+      std::string whole((std::istreambuf_iterator<char>(in)), {});
+      std::ofstream(cut, std::ios::binary) << whole.substr(0, whole.size() / 2);
+    }
+    QProcess cli;
+    cli.start(AMESH_BINARY, {"image", QString::fromStdString(cut), "-o", QString::fromStdString(dir.file("c.vtu"))});
+    QVERIFY(cli.waitForFinished(60000));
+    QCOMPARE(cli.exitCode(), 2);
+    const QString err = QString::fromUtf8(cli.readAllStandardError()).trimmed();
+    QVERIFY2(!err.contains("libpng") && !err.contains('\n') && err.contains("cut.png"), qPrintable(err));
   }
 
   void render_draws_the_colours() {

@@ -13,6 +13,10 @@ namespace amesh::image {
 
 using Rgba = std::array<float, 4>;
 
+// The largest image read (or built from an array): 250 megapixels, about 1 GB decoded and 3 GB
+// while it is meshed; a larger one is refused before any pixel is stored.
+inline constexpr std::size_t kMaxPixels = 250'000'000;
+
 // The pixels are RGBA, row-major from the top row, in one of two stores: `rgba8` (bytes, 4 per
 // pixel) for 8-bit files, where a float would only cost 4 times the memory, or `rgba` (floats) for
 // 16-bit and float files and for images made in memory. Exactly one of the two holds the pixels;

@@ -194,6 +194,7 @@ StageTimes ImagePipeline::last_times() const {
 
 ImageMeshResult ImagePipeline::run(const ImageMeshParams& params, const engines::CancelFlag* cancel,
                                    Progress* progress) {
+  check_size_bound(image_, params.remesh);  // (before the stages spend time and memory)
   if (params.strategy == Strategy::Error) {
     const bool classified = !layers_ || !(*layers_ == params.layers);
     progress_stage(progress, classified ? "classifying pixels" : "greedy insertion");

@@ -224,6 +224,11 @@ struct ImageMeshResult {
 engines::MeshRequest remesh_request(const Image& image, const PixelDomain& domain,
                                     const std::vector<std::uint8_t>& important, const ImageMeshParams& params);
 
+// The cell budget of image meshing: a size bound (max_area, square pixels) asking for more than
+// engines::MeshRequest::kDefaultMaxCells triangles over the image is refused before any work
+// (InvalidArgumentError with the estimate), as mesh and remesh refuse theirs.
+void check_size_bound(const Image& image, const RemeshOptions& options);
+
 // Stages 5-8 for a given importance mask: remesh, colours, classes, fidelity.
 ImageMeshResult remesh_image(const Image& image, const PixelDomain& domain, const std::vector<std::uint8_t>& important,
                              const ImageMeshParams& params, const engines::CancelFlag* cancel = nullptr,

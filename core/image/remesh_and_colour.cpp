@@ -1,4 +1,5 @@
 // Stages 6-8: the engine, the vertex and triangle colours, the fidelity and the colour classes.
+#include "core/numbers.h"
 #include "core/image/image_mesher.h"
 
 #include <algorithm>
@@ -98,6 +99,22 @@ namespace {
 
 enum class Pending : std::uint8_t { no, yes };  // kept pixels still to compare (not a char type: no aliasing)
 
+}  // namespace
+
+void check_size_bound(const Image& image, const RemeshOptions& opt) {
+  if (!(opt.max_area > 0)) return;
+  const double estimate = static_cast<double>(image.pixel_count()) / opt.max_area;
+  const auto budget = static_cast<double>(engines::MeshRequest::kDefaultMaxCells);
+  if (estimate > budget)
+    throw InvalidArgumentError(image.source + ": the size bound " + number_text(opt.max_area) +
+                               " square pixels asks for about " + number_text(std::round(estimate / 1e4) * 1e4) +
+                               " triangles over the " + std::to_string(image.width) + " x " +
+                               std::to_string(image.height) + " image, more than the cell budget of " +
+                               number_text(budget) + " (choose a larger size bound)");
+}
+
+namespace {
+
 void check_remesh_inputs(const Image& image, const PixelDomain& d, const std::vector<std::uint8_t>& important,
                          const RemeshOptions& opt) {
   if (image.width < 2 || image.height < 2) {
@@ -108,6 +125,7 @@ void check_remesh_inputs(const Image& image, const PixelDomain& d, const std::ve
   if (!(opt.min_angle >= 0) || !(opt.max_area >= 0))
     throw InvalidArgumentError("minimum angle and maximum area must be >= 0");
   if (opt.classes < 0 || opt.classes > 256) throw InvalidArgumentError("colour classes must lie in 0..256");
+  check_size_bound(image, opt);
   if (important.size() != d.kept.size()) throw InvalidArgumentError("importance mask does not match the image");
   if (d.width != image.width || d.height != image.height)
     throw InvalidArgumentError("pixel domain does not match the image");

@@ -2,7 +2,13 @@
 #include <OpenImageIO/imageio.h>
 #include <OpenImageIO/filesystem.h>
 
+#include <fcntl.h>
+#include <sys/mman.h>
+#include <unistd.h>
+
 #include <algorithm>
+#include <cstdio>
+#include <mutex>
 #include <cmath>
 #include <exception>
 #include <sstream>
@@ -19,7 +25,64 @@ std::string last_oiio_error() {
   return message.empty() ? "unknown decoder error" : message;
 }
 
+// libpng prints its own "libpng error: ..." lines to the standard error before OpenImageIO turns
+// them into an error message: while a file is decoded, the standard error goes to a memory file
+// (one decode at a time holds it; what the library said is dropped, its message comes back as
+// the error).
+class QuietStandardError {
+ public:
+  QuietStandardError() : lock_(mutex()) {
+    std::fflush(stderr);
+    saved_ = ::dup(STDERR_FILENO);
+    const int sink = ::memfd_create("amesh-image-decoder", MFD_CLOEXEC);
+    if (saved_ >= 0 && sink >= 0) ::dup2(sink, STDERR_FILENO);
+    if (sink >= 0) ::close(sink);
+  }
+  ~QuietStandardError() {
+    std::fflush(stderr);
+    if (saved_ >= 0) {
+      ::dup2(saved_, STDERR_FILENO);
+      ::close(saved_);
+    }
+  }
+  QuietStandardError(const QuietStandardError&) = delete;
+  QuietStandardError& operator=(const QuietStandardError&) = delete;
+
+ private:
+  static std::mutex& mutex() {
+    static std::mutex m;
+    return m;
+  }
+  std::lock_guard<std::mutex> lock_;
+  int saved_ = -1;
+};
+
+// The error of a failed decode; every pending message of the input and of the library is taken
+// (OpenImageIO prints messages nobody retrieved when the input is destroyed).
+std::string take_errors(OIIO::ImageInput& input) {
+  std::string error = input.geterror();
+  input.close();
+  input.geterror();
+  const std::string global = last_oiio_error();
+  if (error.empty()) error = global;
+  while (!error.empty() && (error.back() == '\n' || error.back() == ' ')) error.pop_back();
+  if (const auto nl = error.find('\n'); nl != std::string::npos) error.erase(nl);  // (the first line says it)
+  return error;
+}
+
+// One pixel's channels as RGBA (0..255): grey, grey + alpha, RGB, RGBA (further channels ignored).
+struct Layout {
+  int channels, colour_channels, alpha;
+};
+
+template <typename In, typename Out, typename Scale>
+void to_rgba(const In* p, Out* q, const Layout& l, Scale scale) {
+  for (int c = 0; c < 3; ++c) q[c] = scale(p[l.colour_channels == 3 ? c : 0]);
+  q[3] = l.alpha >= 0 ? scale(p[l.alpha]) : static_cast<Out>(255);
+}
+
 Status read(const std::string& path, amesh::image::Image& img, std::string& error) try {
+  const QuietStandardError quiet;
   OIIO::ImageSpec config;
   config.attribute("oiio:UnassociatedAlpha", 1);
   auto input = OIIO::ImageInput::open(path, &config);
@@ -37,8 +100,14 @@ Status read(const std::string& path, amesh::image::Image& img, std::string& erro
     error = "the image has no channels";
     return Status::ParseError;
   }
-  if (static_cast<double>(width) * height > 1.0e9) {
-    error = "the image is larger than a gigapixel";
+  // Checked before any pixel is stored: a small file may declare a huge image.
+  const double pixels = static_cast<double>(width) * height;
+  if (pixels > static_cast<double>(amesh::image::kMaxPixels)) {
+    std::ostringstream why;
+    why << "the image is " << width << " x " << height << " pixels (" << std::llround(pixels / 1e6)
+        << " megapixels); at most " << amesh::image::kMaxPixels / 1'000'000
+        << " megapixels are read (image meshing needs about 12 bytes per pixel): scale it down first";
+    error = why.str();
     return Status::ParseError;
   }
   img.width = width;
@@ -46,51 +115,40 @@ Status read(const std::string& path, amesh::image::Image& img, std::string& erro
   img.source = path;
   img.source_channels = channels;
   img.source_bits = static_cast<int>(spec.format.size() * 8);
-  const std::size_t n = img.pixel_count();
-  // Channel layout: grey, grey + alpha, RGB, RGBA (further channels ignored). The alpha channel
-  // is the one the file names alpha, else the 2nd (of 2) or the 4th.
-  int alpha = spec.alpha_channel;
-  if (alpha >= channels) alpha = -1;
-  if (alpha < 0 && (channels == 2 || channels >= 4)) alpha = channels == 2 ? 1 : 3;
-  const int colour_channels = channels >= 3 ? 3 : 1;
-  // 8-bit files are decoded as bytes into the byte store (no float copy: 4 bytes per pixel
-  // instead of 16, and the file's channels as bytes on the way); the others as floats.
+  // The alpha channel is the one the file names alpha, else the 2nd (of 2) or the 4th.
+  Layout layout{channels, channels >= 3 ? 3 : 1, spec.alpha_channel};
+  if (layout.alpha >= channels) layout.alpha = -1;
+  if (layout.alpha < 0 && (channels == 2 || channels >= 4)) layout.alpha = channels == 2 ? 1 : 3;
+  // Decoded in strips of rows straight into the RGBA store: 8-bit files as bytes (4 bytes per
+  // pixel), the others as floats; no copy of the whole image in the file's channels.
   const bool bytes = spec.format == OIIO::TypeDesc::UINT8;
-  auto decode = [&](auto* raw, OIIO::TypeDesc type) {
-    if (input->read_image(0, 0, 0, channels, type, raw)) return true;
-    error = input->geterror();
-    if (error.empty()) error = last_oiio_error();
-    error = "cannot decode the pixels: " + error;
-    return false;
-  };
-  const auto stride = static_cast<std::size_t>(channels);
-  if (bytes) {
-    std::vector<std::uint8_t> raw(n * stride);
-    if (!decode(raw.data(), OIIO::TypeDesc::UINT8)) return Status::ParseError;
-    input->close();
-    img.rgba8.resize(n * 4);
-    for (std::size_t i = 0; i < n; ++i) {
-      const std::uint8_t* p = raw.data() + i * stride;
-      std::uint8_t* q = img.rgba8.data() + 4 * i;
-      for (int c = 0; c < 3; ++c) q[c] = p[colour_channels == 3 ? c : 0];
-      q[3] = alpha >= 0 ? p[alpha] : 255;
+  const auto w = static_cast<std::size_t>(width), stride = static_cast<std::size_t>(channels);
+  const int rows = static_cast<int>(std::clamp<std::size_t>((std::size_t{8} << 20) / (w * stride * 4), 1, 4096));
+  (bytes ? img.rgba8.resize(img.pixel_count() * 4) : img.rgba.resize(img.pixel_count() * 4));
+  std::vector<std::uint8_t> strip8(bytes ? w * stride * static_cast<std::size_t>(rows) : 0);
+  std::vector<float> strip(bytes ? 0 : w * stride * static_cast<std::size_t>(rows));
+  for (int y = spec.y; y < spec.y + height; y += rows) {
+    const int end = std::min(y + rows, spec.y + height);
+    const bool ok = bytes ? input->read_scanlines(0, 0, y, end, 0, 0, channels, OIIO::TypeDesc::UINT8, strip8.data())
+                          : input->read_scanlines(0, 0, y, end, 0, 0, channels, OIIO::TypeDesc::FLOAT, strip.data());
+    if (!ok) {
+      error = "cannot decode the pixels: " + take_errors(*input);
+      return Status::ParseError;
     }
-    return Status::Ok;
+    const std::size_t first = static_cast<std::size_t>(y - spec.y) * w;
+    const std::size_t count = static_cast<std::size_t>(end - y) * w;
+    for (std::size_t i = 0; i < count; ++i) {
+      if (bytes) {
+        to_rgba(strip8.data() + i * stride, img.rgba8.data() + 4 * (first + i), layout,
+                [](std::uint8_t v) { return v; });
+      } else {
+        float* q = img.rgba.data() + 4 * (first + i);
+        to_rgba(strip.data() + i * stride, q, layout, [](float v) { return 255.0f * v; });
+        for (int c = 0; c < 4; ++c) q[c] = std::isfinite(q[c]) ? std::clamp(q[c], 0.0f, 255.0f) : 0.0f;
+      }
+    }
   }
-  std::vector<float> raw(n * stride);
-  if (!decode(raw.data(), OIIO::TypeDesc::FLOAT)) return Status::ParseError;
   input->close();
-  img.rgba.resize(n * 4);
-  for (std::size_t i = 0; i < n; ++i) {
-    const float* p = raw.data() + i * stride;
-    float* q = img.rgba.data() + 4 * i;
-    for (int c = 0; c < 3; ++c) q[c] = 255.0f * p[colour_channels == 3 ? c : 0];
-    q[3] = alpha >= 0 ? 255.0f * p[alpha] : 255.0f;
-    for (int c = 0; c < 4; ++c) {
-      if (!std::isfinite(q[c])) q[c] = 0.0f;
-      q[c] = std::clamp(q[c], 0.0f, 255.0f);
-    }
-  }
   return Status::Ok;
 } catch (const std::exception& e) {  // out of memory, or OpenImageIO throwing
   error = std::string("cannot decode: ") + e.what();
