@@ -2,6 +2,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <sstream>
@@ -149,6 +150,11 @@ int main(int argc, char** argv) {
     return 2;
   } catch (const std::bad_alloc&) {
     std::cerr << "amesh " << command->name << ": error: out of memory\n";
+    return 2;
+  } catch (const std::filesystem::filesystem_error& e) {
+    // (The file and the reason, not the library's "filesystem error: ... [path]".)
+    const amesh::FileError error(e.path1().string() + ": " + e.code().message());
+    std::cerr << "amesh " << command->name << ": error: " << error.what() << '\n';
     return 2;
   } catch (const std::exception& e) {
     std::cerr << "amesh " << command->name << ": error: " << e.what() << '\n';

@@ -102,13 +102,7 @@ int run_engine(const Args& args, EngineOptions options, const std::string& input
   engines::check_input(*engine, options.request);  // an input the engine cannot take: an input error (exit 2)
   progress_stage(progress_line(), "meshing with " + options.engine);
   engines::MeshResult result;
-  try {
-    result = engine->mesh(options.request);
-  } catch (const InvalidMeshError& e) {
-    // The engine does not know the file: name it.
-    if (std::string(e.what()).find(input) == std::string::npos) throw InvalidMeshError(input + ": " + e.what());
-    throw;
-  }
+  result = engines::naming_input(input, [&] { return engine->mesh(options.request); });  // (errors name the file)
   if (plan) engines::finish_remesh(result, *plan);
   io::write_mesh(result.mesh, *output, format_option(args, "--to"));
   const engines::MeshReport& rep = result.report;

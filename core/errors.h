@@ -20,10 +20,12 @@ enum class Remedy : std::uint8_t {
 };
 
 // Base of every error the libraries throw on purpose.
+// Its message is printable whatever a file held: control bytes (a NUL that would cut the text
+// short in C strings, escape sequences, carriage returns) become \xNN; newlines and tabs stay.
 class Error : public std::runtime_error {
  public:
-  using std::runtime_error::runtime_error;
-  Error(const std::string& what, Remedy remedy) : std::runtime_error(what), remedy_(remedy) {}
+  explicit Error(const std::string& what, Remedy remedy = Remedy::None);
+  explicit Error(const char* what, Remedy remedy = Remedy::None) : Error(std::string(what), remedy) {}
   Remedy remedy() const { return remedy_; }
 
  private:

@@ -501,6 +501,16 @@ class TestEngines : public QObject {
     MeshRequest cube;
     cube.input = plc_from_surface(io::read_mesh(test::shared_file("meshes/collision/cube.off")));
     QCOMPARE(total_measure(run("tetgen", cube).mesh), 8.0);  // still running
+    // Issue 28.14: a duplicated face (TetGen crashes on it) is named as such, not as a crash on
+    // self-intersection.
+    MeshRequest twice = cube;
+    twice.input.facets.push_back(twice.input.facets[0]);
+    try {
+      run("tetgen", twice);
+      QFAIL("a surface with a duplicated face was meshed");
+    } catch (const EngineError& e) {
+      QVERIFY2(QString(e.what()).contains("facets 0 and 12 are the same triangle (a duplicated face"), e.what());
+    }
   }
 
   // Issue 28: a worker that does not answer is stopped at the request's time limit (the engine's

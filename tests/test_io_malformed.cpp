@@ -13,6 +13,7 @@
 #include "core/errors.h"
 #include "core/io/mesh_io.h"
 #include "core/io/poly_io.h"
+#include "core/sample_meshes.h"
 #include "test_support.h"
 
 using namespace amesh;
@@ -500,6 +501,33 @@ class TestIoMalformed : public QObject {
       QFAIL("a PLC with polygonal facets was read as a mesh");
     } catch (const ParseError& e) {
       QVERIFY(QString(e.what()).contains("is a PLC, not a surface mesh"));
+    }
+  }
+
+  // Issue 28.14: bytes from a file that reach a message are printable (an escape sequence, a NUL
+  // that would cut a C string short); a format that cannot hold the mesh names the file.
+  void messages_are_printable_and_name_the_file() {
+    test::TempDir dir;
+    const std::string path = dir.file("ctl.vtk");
+    {
+      std::ofstream f(path, std::ios::binary);
+      f << "# vtk DataFile Version 3.0\nx\nASCII\nDATASET UNSTRUCTURED_GRID\nPOINTS 1 double\n0 0 0\n";
+      f << "BOGUS" << '\x1b' << "[31m" << '\0' << "x\n";
+    }
+    try {
+      (void)io::read_mesh(path);
+      QFAIL("an unknown section was read");
+    } catch (const ParseError& e) {
+      const std::string what = e.what();
+      QVERIFY2(what.find("BOGUS\\x1b[31m\\x00x'") != std::string::npos, e.what());
+      for (const char c : what) QVERIFY(static_cast<unsigned char>(c) >= 0x20 || c == '\n' || c == '\t');
+    }
+    QVERIFY(std::string(Error(std::string("a\0b\rc", 5)).what()) == "a\\x00b\\x0dc");
+    try {
+      io::write_mesh(box_tetrahedra({}), dir.file("box.off"));
+      QFAIL("tetrahedra were written as OFF");
+    } catch (const InvalidArgumentError& e) {
+      QVERIFY2(QString(e.what()).contains("box.off: OFF cannot hold tetrahedra"), e.what());
     }
   }
 };

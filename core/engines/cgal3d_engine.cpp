@@ -131,8 +131,9 @@ class Cgal3dEngine : public Mesher {
       // Mesh_3's polyhedral domain needs a surface without self-intersections (it would mesh
       // garbage): check first, in the child process so that Cancel stops this too, and name the
       // facets.
-      if (const FacetIntersections found = intersecting_facets(plc); found.pairs > 0) {
-        throw EngineError("cgal3d: the input surface intersects itself: " + describe(found));
+      if (const FacetIntersections found = intersecting_facets(plc); found.any()) {
+        throw EngineError(std::string("cgal3d: the input surface ") +
+                          (found.pairs ? "intersects itself: " : "is not valid: ") + describe(found));
       }
       CGAL::get_default_random() = CGAL::Random(0);  // Mesh_3's random choices start from one seed
       Surface surface;

@@ -1,5 +1,7 @@
 #include "core/engines/remesh.h"
 
+#include "core/engines/worker_process.h"
+
 #include <map>
 
 #include "core/geometry.h"
@@ -123,6 +125,25 @@ TrianglePslg triangle_mesh_pslg(const Mesh& mesh) {
   return out;
 }
 
+MeshResult naming_input(const std::string& name, const std::function<MeshResult()>& run) {
+  if (name.empty()) return run();
+  const auto named = [&name](const Error& e) {
+    const std::string what = e.what();
+    return what.find(name) == std::string::npos ? name + ": " + what : what;
+  };
+  try {
+    return run();
+  } catch (const TimeLimitError& e) {
+    throw TimeLimitError(named(e), e.remedy());
+  } catch (const WorkerError& e) {
+    throw WorkerError(named(e), e.remedy());
+  } catch (const EngineError& e) {
+    throw EngineError(named(e), e.remedy());
+  } catch (const InvalidMeshError& e) {
+    throw InvalidMeshError(named(e), e.remedy());
+  }
+}
+
 MeshResult remesh(const Mesh& input, const MeshRequest& options, const std::string& engine, const std::string& name,
                   const CancelFlag* cancel, Progress* progress) {
   if (!cancel && progress) cancel = progress->cancel_flag();
@@ -133,7 +154,7 @@ MeshResult remesh(const Mesh& input, const MeshRequest& options, const std::stri
   check_cancel(cancel);
   progress_set(progress, 0.05);
   if (progress) progress->stage_of_unknown_length("meshing with " + engine);
-  MeshResult result = mesher->mesh(plan.request, cancel);
+  MeshResult result = naming_input(name, [&] { return mesher->mesh(plan.request, cancel); });
   progress_set(progress, 0.95);
   progress_stage(progress, "removing cavities");
   finish_remesh(result, plan);

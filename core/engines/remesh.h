@@ -3,6 +3,8 @@
 // region) or of a closed triangle surface, and the clean-up of the engine's result.
 #pragma once
 
+#include <functional>
+
 #include <optional>
 #include <set>
 #include <string>
@@ -40,6 +42,10 @@ struct TrianglePslg {
   std::vector<Index> region_of_piece;  // the mesh's region of piece k (0 without regions)
 };
 TrianglePslg triangle_mesh_pslg(const Mesh& mesh);
+
+// Runs an engine call whose errors then name the input `name` (its file), keeping their kind
+// (EngineError, WorkerError, TimeLimitError, InvalidMeshError); an empty name adds nothing.
+MeshResult naming_input(const std::string& name, const std::function<MeshResult()>& run);
 
 // plan_remesh, the engine, finish_remesh.
 MeshResult remesh(const Mesh& input, const MeshRequest& options, const std::string& engine, const std::string& name,

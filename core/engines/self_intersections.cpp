@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <array>
+#include <map>
 #include <set>
 
 namespace amesh::engines {
@@ -90,6 +91,14 @@ FacetIntersections intersecting_facets(const Plc& plc, std::size_t limit) {
                       p[static_cast<std::size_t>(v[2])].bbox();
     boxes.emplace_back(bbox, t);
   }
+  // The same triangle in two facets (its corners in any order): a duplicated face.
+  std::map<std::array<Index, 3>, std::size_t> seen;
+  for (const Tri& t : tris) {
+    std::array<Index, 3> key = t.v;
+    std::sort(key.begin(), key.end());
+    const auto [it, fresh] = seen.emplace(key, t.facet);
+    if (!fresh && it->second != t.facet && found.duplicates++ == 0) found.first_duplicate = {it->second, t.facet};
+  }
   std::set<std::pair<std::size_t, std::size_t>> pairs;
   CGAL::box_self_intersection_d<CGAL::Sequential_tag>(boxes.begin(), boxes.end(), [&](const Box& a, const Box& b) {
     const Tri& ta = tris[a.handle()];
@@ -106,8 +115,14 @@ FacetIntersections intersecting_facets(const Plc& plc, std::size_t limit) {
 }
 
 std::string describe(const FacetIntersections& found) {
-  if (found.pairs == 0) return {};
-  std::string out = std::to_string(found.pairs) +
+  std::string duplicated;
+  if (found.duplicates > 0)
+    duplicated = "facets " + std::to_string(found.first_duplicate.first) + " and " +
+                 std::to_string(found.first_duplicate.second) + " are the same triangle (a duplicated face; " +
+                 std::to_string(found.duplicates) + (found.duplicates == 1 ? " pair" : " pairs") +
+                 "): remove one of each";
+  if (found.pairs == 0) return duplicated;
+  std::string out = (duplicated.empty() ? std::string() : duplicated + "; ") + std::to_string(found.pairs) +
                     (found.pairs == 1 ? " pair of facets intersects" : " pairs of facets intersect") +
                     " (facet ids from 0: ";
   for (std::size_t i = 0; i < found.first.size(); ++i) {

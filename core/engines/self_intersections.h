@@ -14,13 +14,18 @@ namespace amesh::engines {
 struct FacetIntersections {
   std::size_t pairs = 0;                                   // all intersecting facet pairs
   std::vector<std::pair<std::size_t, std::size_t>> first;  // the first `limit` of them (facet ids)
+  // Facets that are the same triangle (a duplicated face): how many pairs, and the first.
+  std::size_t duplicates = 0;
+  std::pair<std::size_t, std::size_t> first_duplicate{0, 0};
+  bool any() const { return pairs > 0 || duplicates > 0; }
 };
 
 // Pairs of facets that intersect other than along the edges and corners they share (facets are
 // triangulated as fans for the test; exact predicates).
 FacetIntersections intersecting_facets(const Plc& plc, std::size_t limit = 10);
 
-// "205 pairs of facets intersect, e.g. facets 12 and 340, ..." (empty when none).
+// "205 pairs of facets intersect (facet ids from 0: 12 and 340, ...)", "facets 0 and 12 are the
+// same triangle (a duplicated face; 1 pair)" (empty when none).
 std::string describe(const FacetIntersections& found);
 
 }  // namespace amesh::engines

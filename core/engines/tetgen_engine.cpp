@@ -268,10 +268,12 @@ class TetgenEngine : public Mesher {
         throw;  // the machinery, not the input
       } catch (const EngineError& e) {
         // Self-intersecting facets make TetGen fail or crash (the worker with it): name them.
-        if (std::string(e.what()).find("intersects itself") != std::string::npos) throw;
+        if (std::string(e.what()).find("tetgen: the input ") != std::string::npos) throw;
         const FacetIntersections found = intersecting_facets(request.input);
-        if (found.pairs > 0)
-          throw EngineError("tetgen: the input intersects itself: " + describe(found) + "; " + e.what());
+        if (found.any())
+          throw EngineError(std::string("tetgen: the input ") +
+                            (found.pairs ? "intersects itself: " : "is not valid: ") + describe(found) +
+                            " (tetgen failed on it: " + e.what() + ")");
         throw;
       }
     }
@@ -463,8 +465,9 @@ class TetgenEngine : public Mesher {
     } catch (const EngineError& e) {
       // Self-intersecting facets make TetGen fail or crash: name them.
       const FacetIntersections found = intersecting_facets(plc);
-      if (found.pairs > 0)
-        throw EngineError("tetgen: the input intersects itself: " + describe(found) + "; " + e.what());
+      if (found.any())
+        throw EngineError(std::string("tetgen: the input ") + (found.pairs ? "intersects itself: " : "is not valid: ") +
+                          describe(found) + " (tetgen failed on it: " + e.what() + ")");
       throw;
     }
     finish_report(result, request, start_time);

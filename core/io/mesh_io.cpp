@@ -173,7 +173,12 @@ void write_mesh(const Mesh& mesh, const std::string& path, std::optional<MeshFor
   progress_set(progress, 0.1);
   progress_stage(progress, "writing " + std::filesystem::path(path).filename().string());
   const MeshFormat f = format ? *format : format_for_path(path);  // (the extension only when no format is given)
-  write_atomically(path, [&](const std::string& target) { write_format(mesh, target, f); });
+  try {
+    write_atomically(path, [&](const std::string& target) { write_format(mesh, target, f); });
+  } catch (const InvalidArgumentError& e) {
+    if (std::string_view(e.what()).find(path) != std::string_view::npos) throw;
+    throw InvalidArgumentError(path + ": " + e.what(), e.remedy());  // (a format that cannot hold the mesh)
+  }
   progress_set(progress, 1.0);
 }
 
