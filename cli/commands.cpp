@@ -398,7 +398,8 @@ int run_generate(const std::vector<std::string>& argv, std::ostream& out) {
     out << "generated picture: " << picture.width << " x " << picture.height << " pixels -> " << *output << '\n';
     return 0;
   }
-  const int n = args.integer("--n", 6, 1, kind == "box" ? 1000 : 5000);
+  // (At most the default cell budget of 50 M cells: box 6 n^3 tetrahedra, square 2 n^2 triangles.)
+  const int n = args.integer("--n", 6, 1, kind == "box" ? 200 : 5000);
   const double jitter = args.real("--jitter", 0.15, 0.0, 0.3);
   const double bad = args.real("--bad-fraction", kind == "box" ? 0.02 : 0.05, 0.0, 1.0);
   const int seed = args.integer("--seed", 1, 0, 1 << 30);

@@ -8,6 +8,7 @@
 
 #include "cli/args.h"
 #include "cli/json.h"
+#include "core/numbers.h"
 #include "core/image/image_report.h"
 #include "cli/progress_line.h"
 #include "cli/report.h"
@@ -227,6 +228,10 @@ void sweep_thresholds_table(std::ostream& out, const std::string& path, image::I
   if (std::sscanf(sweep.c_str(), "%lf:%lf:%lf%c", &from, &to, &step, &tail) != 3 || !(step > 0) || !(from <= to) ||
       from < 0 || to > 100)
     throw UsageError("--sweep needs FROM:TO:STEP with 0 <= FROM <= TO <= 100 and STEP > 0, not '" + sweep + "'");
+  constexpr double kMaxRows = 1000;  // (a mesh per row)
+  if ((to - from) / step + 1 > kMaxRows)
+    throw UsageError("--sweep " + sweep + " makes " + number_text(std::floor((to - from) / step) + 1) +
+                     " rows, at most 1000 (a larger STEP)");
   if (csv) {
     out << "threshold,pixels,kept_pixels,important_before,important_after,vertices,triangles,steiner_points,psnr_db,"
            "compression,seconds\n";

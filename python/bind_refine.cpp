@@ -1,4 +1,5 @@
 // Refinement: improving the cells that miss a target, with the report and its history.
+#include <cmath>
 #include <map>
 #include <optional>
 #include <string>
@@ -19,7 +20,10 @@ refine::Target make_target(const std::string& measure, std::optional<double> bel
                            const std::vector<std::string>& classes, double min_degree) {
   refine::Target t;
   t.measure = parse_measure(measure);
-  if (below) t.threshold = *below;
+  if (below) {
+    if (!std::isfinite(*below)) throw InvalidArgumentError("refine: below must be a finite number");
+    t.threshold = *below;
+  }
   for (const std::string& c : classes) t.classes.push_back(parse_cell_class(c));
   t.min_degree = min_degree;
   return t;

@@ -493,6 +493,15 @@ class TestCli : public QObject {
     QCOMPARE(io::read_mesh(out).cell_count(), io::read_mesh(box).cell_count());
     QCOMPARE(amesh_cli({"generate", "box", "-o", dir.file("gen").c_str(), "--to", "vtu"}).code, 0);
     QCOMPARE(amesh_cli({"info", bare.c_str()}).code, 2);  // (without --format: the unknown extension, named)
+    // From the adversarial pass: a sweep of countless rows, a sample past the cell budget.
+    const std::string pic = dir.file("pic.png");
+    QCOMPARE(amesh_cli({"generate", "picture", "-o", pic.c_str()}).code, 0);
+    Run r = amesh_cli({"image", pic.c_str(), "--sweep", "0:100:1e-10"});
+    QVERIFY2(r.code == 1 && r.err.contains("at most 1000"), qPrintable(r.err));
+    r = amesh_cli({"generate", "box", "--n", "300", "-o", out.c_str()});
+    QVERIFY2(r.code == 1 && r.err.contains("between 1 and 200"), qPrintable(r.err));
+    r = amesh_cli({"remesh", box.c_str(), "-o", out.c_str(), "--max-volume", "1e-320"});
+    QVERIFY2(r.code == 1 && r.err.contains("countless cells"), qPrintable(r.err));
   }
 
   void errors_give_the_remedy_in_cli_terms() {

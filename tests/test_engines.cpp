@@ -1,6 +1,9 @@
 // Mesher engines through the common interface: guarantees on shared PSLGs/PLCs, regions, holes,
 // determinism, failures as typed errors, cancellation.
+#include <QThread>
+
 #include <chrono>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <cmath>
@@ -560,6 +563,29 @@ class TestEngines : public QObject {
       QVERIFY2(QString(e.what()).contains("crashed (signal 6") && QString(e.what()).contains("Assertion failed"),
                e.what());
     }
+    // Garbage or endless output is not a reply: a short message, a bounded read; stopping a worker
+    // stops what it started (its process group).
+    qputenv("AMESH_WORKER", script("garbage", "head -c 100000 /dev/urandom").c_str());
+    try {
+      tetgen->refine_mesh(box, request);
+      QFAIL("garbage was read as a reply");
+    } catch (const WorkerError& e) {
+      QVERIFY2(QString(e.what()).contains("reply is not valid") && std::strlen(e.what()) < 300, e.what());
+    }
+    qputenv("AMESH_WORKER", script("endless", "printf R; exec yes 1").c_str());
+    MeshRequest bounded = request;
+    bounded.max_cells = 1000;
+    try {
+      tetgen->refine_mesh(box, bounded);
+      QFAIL("an endless reply was read");
+    } catch (const WorkerError& e) {
+      QVERIFY2(QString(e.what()).contains("more than a mesh within the cell budget"), e.what());
+    }
+    const std::string marker = dir.file("child-alive");
+    qputenv("AMESH_WORKER", script("parent", "(sleep 2; touch " + marker + ") & exec sleep 100").c_str());
+    QVERIFY_THROWS_EXCEPTION(TimeLimitError, tetgen->refine_mesh(box, request));
+    QThread::msleep(2500);
+    QVERIFY2(!std::filesystem::exists(marker), "the worker's child outlived it");
     qunsetenv("AMESH_WORKER");
     QVERIFY(tetgen->refine_mesh(box, request).mesh.cell_count() > 0);  // the real worker, within the limit
   }

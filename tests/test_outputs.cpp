@@ -5,6 +5,9 @@
 #include <QProcess>
 #include <QThread>
 
+#include <sys/stat.h>
+#include <sys/sysmacros.h>
+
 #include <cerrno>
 #include <csignal>
 #include <filesystem>
@@ -129,6 +132,46 @@ class TestOutputs : public QObject {
     QCOMPARE(content(box), before);
     QCOMPARE(content(pic), picture);
     QVERIFY(!fs::exists(dir.file("x.vtu")));
+  }
+
+  // From the adversarial pass after the fixes: a device or a pipe as the output was replaced by a
+  // regular file (/dev/null among them), a link by a file, a read-only file's mode lost, and
+  // `convert t.node t.vtk --to node` rewrote the input pair.
+  void outputs_land_on_regular_files_only() {
+    test::TempDir dir;
+    const std::string box = dir.file("box.vtu");
+    QCOMPARE(run_amesh({"generate", "box", "--n", "2", "-o", q(box)}).code, 0);
+    const std::string fifo = dir.file("pipe.vtu");
+    QCOMPARE(::mkfifo(fifo.c_str(), 0644), 0);
+    Run r = run_amesh({"convert", q(box), q(fifo)});
+    QVERIFY2(r.code == 2 && r.err.contains("not a regular file"), qPrintable(r.err));
+    QVERIFY(fs::is_fifo(fifo));
+    const std::string device = dir.file("null.vtu");
+    if (::mknod(device.c_str(), S_IFCHR | 0666, makedev(1, 3)) == 0) {  // (needs root)
+      r = run_amesh({"convert", q(box), q(device)});
+      QVERIFY2(r.code == 2 && r.err.contains("not a regular file"), qPrintable(r.err));
+      QVERIFY(fs::is_character_file(device));
+    }
+    // A link: the file it points to is replaced, the link stays, and so does the mode.
+    const std::string target = dir.file("target.vtu"), link = dir.file("link.vtu");
+    put(target, "old");
+    fs::permissions(target, fs::perms::owner_read | fs::perms::group_read | fs::perms::others_read);
+    fs::create_symlink(target, link);
+    QCOMPARE(run_amesh({"convert", q(box), q(link)}).code, 0);
+    QVERIFY(fs::is_symlink(link));
+    QCOMPARE(io::read_mesh(target).cell_count(), io::read_mesh(box).cell_count());
+    QCOMPARE(fs::status(target).permissions() & fs::perms::all,
+             fs::perms::owner_read | fs::perms::group_read | fs::perms::others_read);
+    // TetGen pairs: another extension is refused; the pair of the input is the input.
+    QCOMPARE(run_amesh({"convert", q(box), q(dir.file("t.ele"))}).code, 0);
+    const std::string node = content(dir.file("t.node"));
+    r = run_amesh({"convert", q(dir.file("t.node")), q(dir.file("t.vtk")), "--to", "node"});
+    QVERIFY2(r.code == 2 && r.err.contains("name the output NAME.ele"), qPrintable(r.err));
+    r = run_amesh({"convert", q(dir.file("t.node")), q(dir.file("t.ele"))});
+    QVERIFY2(r.code == 1 && r.err.contains("overwrite the input"), qPrintable(r.err));
+    QCOMPARE(content(dir.file("t.node")), node);
+    r = run_amesh({"convert", q(box), ""});
+    QVERIFY2(r.code == 2 && r.err.contains("the file name is empty"), qPrintable(r.err));
   }
 
   // Item 12: SIGINT, SIGTERM and SIGHUP during a write remove its partial files; the process

@@ -4,6 +4,7 @@
 #include <optional>
 #include <cmath>
 
+#include "core/numbers.h"
 #include "core/engines/engine_factories.h"
 #include "core/engines/mesher.h"
 
@@ -151,7 +152,8 @@ void check_options(const Mesher& engine, const MeshRequest& request) {
     const double estimate = estimated_cells(request);
     if (estimate > static_cast<double>(request.max_cells)) {
       std::ostringstream why;
-      why << "the size bound " << request.max_size << " asks for about " << std::setprecision(3) << estimate
+      why << "the size bound " << number_text(request.max_size) << " asks for "
+          << (std::isfinite(estimate) && estimate < 1e300 ? "about " + number_text(std::round(estimate)) : "countless")
           << " cells (the input's bounding box over the bound), more than the cell budget of " << request.max_cells;
       throw InvalidArgumentError(why.str(), Remedy::RaiseCellBudget);
     }

@@ -96,6 +96,10 @@ FacetIntersections intersecting_facets(const Plc& plc, std::size_t limit) {
   for (const Tri& t : tris) {
     std::array<Index, 3> key = t.v;
     std::sort(key.begin(), key.end());
+    if (key[0] == key[1] || key[1] == key[2]) {
+      if (found.degenerate++ == 0) found.first_degenerate = t.facet;
+      continue;
+    }
     const auto [it, fresh] = seen.emplace(key, t.facet);
     if (!fresh && it->second != t.facet && found.duplicates++ == 0) found.first_duplicate = {it->second, t.facet};
   }
@@ -121,6 +125,9 @@ std::string describe(const FacetIntersections& found) {
                  std::to_string(found.first_duplicate.second) + " are the same triangle (a duplicated face; " +
                  std::to_string(found.duplicates) + (found.duplicates == 1 ? " pair" : " pairs") +
                  "): remove one of each";
+  if (found.degenerate > 0)
+    duplicated = "facet " + std::to_string(found.first_degenerate) + " uses a vertex twice (a face without area; " +
+                 std::to_string(found.degenerate) + " such) " + (duplicated.empty() ? "" : "; " + duplicated);
   if (found.pairs == 0) return duplicated;
   std::string out = (duplicated.empty() ? std::string() : duplicated + "; ") + std::to_string(found.pairs) +
                     (found.pairs == 1 ? " pair of facets intersects" : " pairs of facets intersect") +

@@ -17,7 +17,10 @@ struct FacetIntersections {
   // Facets that are the same triangle (a duplicated face): how many pairs, and the first.
   std::size_t duplicates = 0;
   std::pair<std::size_t, std::size_t> first_duplicate{0, 0};
-  bool any() const { return pairs > 0 || duplicates > 0; }
+  // Facets with a corner repeated (a face without area): how many, and the first.
+  std::size_t degenerate = 0;
+  std::size_t first_degenerate = 0;
+  bool any() const { return pairs > 0 || duplicates > 0 || degenerate > 0; }
 };
 
 // Pairs of facets that intersect other than along the edges and corners they share (facets are

@@ -5,6 +5,7 @@
 #include <signal.h>
 #include <spawn.h>
 #include <sys/mman.h>
+#include <sys/prctl.h>
 #include <algorithm>
 #include <cstdio>
 #include <sys/resource.h>
@@ -14,6 +15,7 @@
 #include <cerrno>
 #include <chrono>
 #include <sstream>
+#include <string_view>
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
@@ -358,10 +360,15 @@ struct Reaper {
   void finish(bool kill_first) {
     if (done) return;
     done = true;
-    if (kill_first) ::kill(pid, SIGKILL);
+    // (The whole process group: a worker's own children, e.g. of a wrapper script, go with it.)
+    if (kill_first) {
+      ::kill(-pid, SIGKILL);
+      ::kill(pid, SIGKILL);
+    }
     ::close(fd);
     while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
     }
+    ::kill(-pid, SIGKILL);  // (what the worker left running)
   }
   ~Reaper() { finish(true); }
 };
@@ -376,19 +383,26 @@ pid_t spawn_worker(const std::string& engine, int input, int output, int error) 
   posix_spawn_file_actions_adddup2(&actions, error, 2);
   char* argv[] = {const_cast<char*>(program.c_str()), const_cast<char*>(engine.c_str()),
                   nullptr};  // (the engine for ps)
+  // In a process group of its own, so that stopping it stops whatever it started.
+  posix_spawnattr_t attributes;
+  posix_spawnattr_init(&attributes);
+  posix_spawnattr_setflags(&attributes, POSIX_SPAWN_SETPGROUP);
+  posix_spawnattr_setpgroup(&attributes, 0);
   pid_t pid = 0;
-  const int spawned = ::posix_spawn(&pid, program.c_str(), &actions, nullptr, argv, environ);
+  const int spawned = ::posix_spawn(&pid, program.c_str(), &actions, &attributes, argv, environ);
+  posix_spawnattr_destroy(&attributes);
   posix_spawn_file_actions_destroy(&actions);
   if (spawned != 0) throw WorkerError(engine + ": cannot start the worker " + program + ": " + std::strerror(spawned));
   return pid;
 }
 
 // How reading the reply ended.
-enum class Ending { Complete, Cancelled, TimeUp, Broken };
+enum class Ending { Complete, Cancelled, TimeUp, Broken, TooLong };
 
 // Reads the worker's reply until it closes its output; polls the cancel flag and the time limit
 // every 50 ms.
-Ending read_reply(int fd, const CancelFlag* cancel, double time_limit, std::string& received, int& broken_errno) {
+Ending read_reply(int fd, const CancelFlag* cancel, double time_limit, std::size_t limit, std::string& received,
+                  int& broken_errno) {
   const auto start = std::chrono::steady_clock::now();
   char buffer[1 << 16];
   while (true) {
@@ -411,6 +425,7 @@ Ending read_reply(int fd, const CancelFlag* cancel, double time_limit, std::stri
     }
     if (r == 0) return Ending::Complete;  // end of data: the worker closed its output or died
     received.append(buffer, static_cast<std::size_t>(r));
+    if (received.size() > limit) return Ending::TooLong;
   }
 }
 
@@ -423,6 +438,19 @@ Ending read_reply(int fd, const CancelFlag* cancel, double time_limit, std::stri
                       "): by another program or by the system, e.g. when memory ran out" + words);
   throw EngineError(engine + " crashed (" + what + ")" + words +
                     "; this happens on invalid input such as self-intersecting facets");
+}
+
+// The first `n` bytes in hex ("52 0a ff ..."), for a reply that is not one.
+std::string hex_excerpt(const std::string& bytes, std::size_t n) {
+  static const char digits[] = "0123456789abcdef";
+  std::string out;
+  for (std::size_t i = 0; i < std::min(n, bytes.size()); ++i) {
+    const auto b = static_cast<unsigned char>(bytes[i]);
+    if (i) out += ' ';
+    out += digits[b >> 4];
+    out += digits[b & 15];
+  }
+  return out + (bytes.size() > n ? " ..." : "");
 }
 
 // The worker's reply: a result, or an error of its kind with its remedy (one digit) and message.
@@ -438,6 +466,11 @@ MeshResult decode_reply(const std::string& engine, const std::string& received) 
   const int digit = received[1] - '0';
   const auto remedy =
       digit >= 0 && digit <= static_cast<int>(Remedy::TetrahedraliseB) ? static_cast<Remedy>(digit) : Remedy::None;
+  // (An error message is a line of text: anything else is not a reply of the worker.)
+  const bool kind_known = std::string_view("IMFE").find(received[0]) != std::string_view::npos;
+  if (!kind_known || digit < 0 || digit > 9 || received.size() > 64 * 1024)
+    throw WorkerError(engine + ": the worker's reply is not valid (" + std::to_string(received.size()) +
+                      " bytes starting with " + hex_excerpt(received, 12) + ")");
   const std::string payload = received.substr(2);
   switch (received[0]) {
     case 'I':
@@ -451,7 +484,18 @@ MeshResult decode_reply(const std::string& engine, const std::string& received) 
   }
 }
 
-MeshResult run_job(const std::string& engine, const std::string& job, const CancelFlag* cancel, double time_limit) {
+// The largest reply a result within the request's cell budget can be: its cells and as many
+// vertices (at most 4 corners and 3 coordinates each), with room for the report; 16 GiB without a
+// budget.
+std::size_t reply_limit_for(const MeshRequest& request) {
+  if (request.max_cells == 0) return std::size_t{16} << 30;
+  const double bytes =
+      static_cast<double>(request.max_cells) * (4 * sizeof(Index) + 3 * sizeof(double) + sizeof(Index));
+  return static_cast<std::size_t>(std::min(bytes, 16.0 * (1ull << 30))) + (std::size_t{64} << 20);
+}
+
+MeshResult run_job(const std::string& engine, const std::string& job, const CancelFlag* cancel, double time_limit,
+                   std::size_t reply_limit) {
   check_cancel(cancel);
   // The job in a memory file: the worker's standard input (no pipe to fill, nothing to block on);
   // its standard error in another, read when it has ended.
@@ -486,7 +530,7 @@ MeshResult run_job(const std::string& engine, const std::string& job, const Canc
   Reaper reaper{pid, fds[0]};
   std::string received;
   int broken_errno = 0;
-  const Ending ending = read_reply(fds[0], cancel, time_limit, received, broken_errno);
+  const Ending ending = read_reply(fds[0], cancel, time_limit, reply_limit, received, broken_errno);
   reaper.finish(ending != Ending::Complete);
 #if defined(__SANITIZE_ADDRESS__)
   forward_error_output(error);  // (a sanitizer's report in the worker stays visible)
@@ -500,6 +544,9 @@ MeshResult run_job(const std::string& engine, const std::string& job, const Canc
   }
   if (ending == Ending::Broken)
     throw WorkerError(engine + ": the worker's reply could not be read: " + std::strerror(broken_errno));
+  if (ending == Ending::TooLong)
+    throw WorkerError(engine + ": the worker's reply passed " + std::to_string(reply_limit >> 20) +
+                      " MiB, more than a mesh within the cell budget: not a valid reply (the worker was stopped)");
   if (WIFSIGNALED(status)) throw_signalled(engine, WTERMSIG(status), last_words(error));
   if (received.empty()) {
     const std::string said = last_words(error);
@@ -522,7 +569,7 @@ MeshResult mesh_in_worker(const std::string& engine, const MeshRequest& request,
   w.u64(static_cast<std::uint64_t>(Operation::Mesh));
   w.u64(memory_budget_for(request));
   put_request(w, request);
-  return run_job(engine, w.take(), cancel, request.time_limit);
+  return run_job(engine, w.take(), cancel, request.time_limit, reply_limit_for(request));
 }
 
 MeshResult refine_in_worker(const std::string& engine, const Mesh& mesh, const MeshRequest& request,
@@ -534,12 +581,16 @@ MeshResult refine_in_worker(const std::string& engine, const Mesh& mesh, const M
   w.u64(memory_budget_for(request));
   put_request(w, request);
   put_mesh(w, mesh);
-  return run_job(engine, w.take(), cancel, request.time_limit);
+  return run_job(engine, w.take(), cancel, request.time_limit, reply_limit_for(request));
 }
 
 int worker_main(int in, int out) {
   // A crash is the caller's to report: no handler of a library may turn it into something else.
   for (int s : {SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGABRT}) ::signal(s, SIG_DFL);
+  // The worker ends with its caller (killed, or ended by a signal during the job): it is in a
+  // process group of its own, which the terminal's Ctrl+C does not reach.
+  ::prctl(PR_SET_PDEATHSIG, SIGKILL);
+  if (::getppid() == 1) return 1;  // (the caller has already gone)
   // The reply keeps the channel to itself: TetGen prints to standard output even when quiet
   // ("Found two facets intersect each other."), which goes to standard error instead.
   if (out == STDOUT_FILENO) {

@@ -195,6 +195,13 @@ Mesh read_tetgen(const std::string& path) {
 
 void write_tetgen(const Mesh& mesh, const std::string& path) {
   require_kind(mesh, "TetGen .node/.ele/.face", {{3, 3}, {2, 2}, {2, 3}});
+  // (NAME.node and NAME.ele come from the name: another extension would be replaced, and the
+  // files written under names nobody asked for.)
+  const std::string ext = lower(fs::path(path).extension().string());
+  if (ext != ".node" && ext != ".ele" && ext != ".face")
+    throw InvalidArgumentError(fs::path(path).filename().string() +
+                               ": the TetGen format writes NAME.node beside NAME.ele (or NAME.face); name the "
+                               "output NAME.ele");
   const std::string stamp = std::string(kStampPrefix) + new_stamp() + "\n";
   std::ostringstream node;
   node << stamp;

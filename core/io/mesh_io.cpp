@@ -47,6 +47,7 @@ const FormatInfo& format_info(MeshFormat format) {
 }
 
 MeshFormat format_for_path(const std::string& path) {
+  if (path.empty()) throw InvalidArgumentError("the file name is empty");
   const std::string ext = lower(std::filesystem::path(path).extension().string());
   if (ext == ".vtu") return MeshFormat::Vtu;
   if (ext == ".vtk") return MeshFormat::VtkLegacy;

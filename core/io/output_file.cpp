@@ -206,13 +206,38 @@ void write_checked(const std::string& path, std::string_view bytes, const std::s
   if (::close(fd) != 0) throw FileError(name + ": cannot write: " + write_failure(errno));
 }
 
+namespace {
+
+// Where a write to `path` lands: the file a symbolic link points to (the link stays a link), and
+// never over something that is not a regular file (a device such as /dev/null, a pipe, a socket:
+// renaming over it would replace it).
+fs::path landing(const std::string& shown, const fs::path& path) {
+  std::error_code ec;
+  fs::path real = path;
+  if (fs::is_symlink(path, ec)) real = fs::weakly_canonical(fs::absolute(path, ec), ec);
+  const fs::file_status st = fs::status(real, ec);
+  if (fs::exists(st) && fs::is_directory(st)) throw FileError(shown + ": cannot write: it is a directory");
+  if (fs::exists(st) && !fs::is_regular_file(st))
+    throw FileError(shown + ": cannot write: it is not a regular file (a device, pipe or socket); " +
+                    "outputs are regular files");
+  return real;
+}
+
+// The staged file takes the permissions of the file it replaces.
+void keep_mode(const fs::path& staged, const fs::path& old) {
+  struct stat st {};
+  if (::stat(old.c_str(), &st) == 0) ::chmod(staged.c_str(), st.st_mode & 07777);
+}
+
+}  // namespace
+
 void write_atomically(const std::string& path, const std::function<void(const std::string&)>& write) {
-  const fs::path target(path);
+  if (path.empty()) throw FileError("cannot write: the output's name is empty");
+  if (fs::path(path).filename().empty()) throw FileError(path + ": cannot write: the path names no file");
+  const fs::path target = landing(path, fs::path(path));
   fs::path dir = target.parent_path();
   if (dir.empty()) dir = ".";
   std::error_code ec;
-  if (target.filename().empty()) throw FileError(path + ": cannot write: the path names no file");
-  if (fs::is_directory(target, ec)) throw FileError(path + ": cannot write: it is a directory");
   if (!fs::is_directory(dir, ec))
     throw FileError(path + ": cannot write: the folder " + dir.string() + " does not exist");
   remove_leftovers(dir);
@@ -225,10 +250,17 @@ void write_atomically(const std::string& path, const std::function<void(const st
     throw FileError(replace_all(e.what(), temp.string(), dir.string()), e.remedy());
   }
   const std::vector<fs::path> made = staged_files(temp, target.filename());
-  for (const fs::path& file : made) sync_path(file, O_RDONLY);
-  for (const fs::path& file : made) {
-    fs::rename(file, dir / file.filename(), ec);
-    if (ec) throw FileError((dir / file.filename()).string() + ": cannot write: " + ec.message());
+  // Every destination checked before the first rename (a companion file may be a link or a device).
+  std::vector<fs::path> destinations;
+  for (const fs::path& file : made)
+    destinations.push_back(landing((dir / file.filename()).string(), dir / file.filename()));
+  for (std::size_t i = 0; i < made.size(); ++i) {
+    keep_mode(made[i], destinations[i]);
+    sync_path(made[i], O_RDONLY);
+  }
+  for (std::size_t i = 0; i < made.size(); ++i) {
+    fs::rename(made[i], destinations[i], ec);
+    if (ec) throw FileError(destinations[i].string() + ": cannot write: " + ec.message());
   }
   sync_path(dir, O_RDONLY | O_DIRECTORY);
 }
@@ -237,7 +269,23 @@ void write_file(const std::string& path, std::string_view bytes) {
   write_atomically(path, [&](const std::string& temporary) { write_checked(temporary, bytes, path); });
 }
 
-void check_distinct(const std::vector<NamedFile>& inputs, const std::vector<NamedFile>& outputs) {
+// A TetGen name stands for its pair: NAME.node, NAME.ele and NAME.face are read or written together.
+std::vector<NamedFile> with_companions(const std::vector<NamedFile>& files) {
+  std::vector<NamedFile> out;
+  for (const NamedFile& f : files) {
+    out.push_back(f);
+    fs::path p(f.path);
+    std::string ext = p.extension().string();
+    for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    if (ext != ".node" && ext != ".ele" && ext != ".face") continue;
+    for (const char* other : {".node", ".ele", ".face"})
+      if (ext != other) out.push_back({f.role, fs::path(p).replace_extension(other).string()});
+  }
+  return out;
+}
+
+void check_distinct(const std::vector<NamedFile>& given_inputs, const std::vector<NamedFile>& given_outputs) {
+  const std::vector<NamedFile> inputs = with_companions(given_inputs), outputs = with_companions(given_outputs);
   std::vector<Identity> in_ids, out_ids;
   for (const NamedFile& f : inputs) in_ids.push_back(identify(f.path));
   for (const NamedFile& f : outputs) out_ids.push_back(identify(f.path));
@@ -247,7 +295,7 @@ void check_distinct(const std::vector<NamedFile>& inputs, const std::vector<Name
         throw InvalidArgumentError(described(outputs[o]) + " is the input " + described(inputs[i]) +
                                    ": writing it would overwrite the input (choose another name)");
     for (std::size_t p = 0; p < o; ++p)
-      if (same(out_ids[o], out_ids[p]))
+      if (outputs[p].role != outputs[o].role && same(out_ids[o], out_ids[p]))
         throw InvalidArgumentError(described(outputs[o]) + " is the same file as " + described(outputs[p]) +
                                    ": one would overwrite the other (choose two names)");
   }
