@@ -22,6 +22,15 @@
 namespace amesh::engines {
 namespace {
 
+// TetGen failed (or crashed) on `plc`: when its facets intersect, repeat or have no area, throws
+// that message (with TetGen's own); otherwise returns, and the caller rethrows `failure` as it is.
+void explain_failure(const Plc& plc, const EngineError& failure) {
+  const FacetIntersections found = intersecting_facets(plc);
+  if (!found.any()) return;
+  throw EngineError(std::string("tetgen: the input ") + (found.pairs ? "intersects itself: " : "is not valid: ") +
+                    describe(found) + " (tetgen failed on it: " + failure.what() + ")");
+}
+
 std::string tetgen_error(int code) {
   switch (code) {
     case 1:
@@ -269,11 +278,7 @@ class TetgenEngine : public Mesher {
       } catch (const EngineError& e) {
         // Self-intersecting facets make TetGen fail or crash (the worker with it): name them.
         if (std::string(e.what()).find("tetgen: the input ") != std::string::npos) throw;
-        const FacetIntersections found = intersecting_facets(request.input);
-        if (found.any())
-          throw EngineError(std::string("tetgen: the input ") +
-                            (found.pairs ? "intersects itself: " : "is not valid: ") + describe(found) +
-                            " (tetgen failed on it: " + e.what() + ")");
+        explain_failure(request.input, e);
         throw;
       }
     }
@@ -464,10 +469,7 @@ class TetgenEngine : public Mesher {
       }
     } catch (const EngineError& e) {
       // Self-intersecting facets make TetGen fail or crash: name them.
-      const FacetIntersections found = intersecting_facets(plc);
-      if (found.any())
-        throw EngineError(std::string("tetgen: the input ") + (found.pairs ? "intersects itself: " : "is not valid: ") +
-                          describe(found) + " (tetgen failed on it: " + e.what() + ")");
+      explain_failure(plc, e);
       throw;
     }
     finish_report(result, request, start_time);

@@ -63,6 +63,19 @@ image::Image read_image(const std::string& path) {
 
 namespace {
 
+// An image write through the plugin, atomically: `encode` fills the bytes (written here, every
+// write checked) or, for a format that cannot encode to memory, writes the temporary itself.
+template <typename Encode>
+void write_encoded(const std::string& path, Encode&& encode) {
+  write_atomically(path, [&](const std::string& temporary) {
+    std::string error;
+    std::vector<unsigned char> encoded;
+    check(encode(temporary, encoded, error), path, error);
+    if (!encoded.empty())
+      write_checked(temporary, {reinterpret_cast<const char*>(encoded.data()), encoded.size()}, path);
+  });
+}
+
 void write_pixels(const std::string& path, int width, int height, int channels, int bits, const void* data,
                   std::size_t size) {
   if (width <= 0 || height <= 0 || channels < 1 || channels > 4 ||
@@ -70,12 +83,8 @@ void write_pixels(const std::string& path, int width, int height, int channels, 
     throw InvalidArgumentError(path + ": image size and pixel data disagree");
   }
   const auto& oiio = api(path);
-  write_atomically(path, [&](const std::string& temporary) {
-    std::string error;
-    std::vector<unsigned char> encoded;
-    check(oiio.write(temporary, width, height, channels, bits, data, encoded, error), path, error);
-    if (!encoded.empty())
-      write_checked(temporary, {reinterpret_cast<const char*>(encoded.data()), encoded.size()}, path);
+  write_encoded(path, [&](const std::string& temporary, std::vector<unsigned char>& encoded, std::string& error) {
+    return oiio.write(temporary, width, height, channels, bits, data, encoded, error);
   });
 }
 
@@ -105,12 +114,8 @@ void write_animation(const std::string& path, const std::vector<image::Image>& f
     if (f.width != frames[0].width || f.height != frames[0].height)
       throw FileError(path + ": the frames of an animation must have one size");
   const auto& oiio = api(path);
-  write_atomically(path, [&](const std::string& temporary) {
-    std::string error;
-    std::vector<unsigned char> encoded;
-    check(oiio.write_animation(temporary, frames, fps, encoded, error), path, error);
-    if (!encoded.empty())
-      write_checked(temporary, {reinterpret_cast<const char*>(encoded.data()), encoded.size()}, path);
+  write_encoded(path, [&](const std::string& temporary, std::vector<unsigned char>& encoded, std::string& error) {
+    return oiio.write_animation(temporary, frames, fps, encoded, error);
   });
 }
 

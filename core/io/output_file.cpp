@@ -17,6 +17,7 @@
 #include <optional>
 
 #include "core/errors.h"
+#include "core/io/text_reader.h"
 
 namespace amesh::io {
 namespace fs = std::filesystem;
@@ -275,8 +276,7 @@ std::vector<NamedFile> with_companions(const std::vector<NamedFile>& files) {
   for (const NamedFile& f : files) {
     out.push_back(f);
     fs::path p(f.path);
-    std::string ext = p.extension().string();
-    for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    const std::string ext = lower(p.extension().string());
     if (ext != ".node" && ext != ".ele" && ext != ".face") continue;
     for (const char* other : {".node", ".ele", ".face"})
       if (ext != other) out.push_back({f.role, fs::path(p).replace_extension(other).string()});
