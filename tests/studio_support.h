@@ -13,6 +13,7 @@
 #include <QStyleOptionSlider>
 #include <QTest>
 #include <QTimer>
+#include <QTreeView>
 
 #include <cmath>
 #include <functional>
@@ -142,6 +143,21 @@ inline void click_chart(views::BarChart* chart, int k) {
   QMouseEvent release(QEvent::MouseButtonRelease, p, target->mapToGlobal(p), Qt::LeftButton, Qt::NoButton,
                       Qt::NoModifier);
   QApplication::sendEvent(target, &release);
+}
+
+// Selects exactly these items in the document tree, as a Ctrl+click on each would.
+inline void select_items(MainWindow& w, std::initializer_list<app::ItemId> ids) {
+  auto* selection = w.tree()->selectionModel();
+  selection->clearSelection();
+  for (app::ItemId id : ids)
+    selection->select(w.document()->index_of(id), QItemSelectionModel::Select | QItemSelectionModel::Rows);
+}
+
+inline app::ItemId open_and_wait(MainWindow& w, const QString& path) {
+  const std::size_t before = w.document()->size();
+  w.operations()->open_file(path);
+  if (!wait_idle(w) || w.document()->size() != before + 1) return 0;
+  return w.document()->items().back().id;
 }
 
 inline std::unique_ptr<MainWindow> make_window() {
