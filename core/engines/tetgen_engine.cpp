@@ -170,6 +170,243 @@ void refinement_input(const tetgenio& out, const std::vector<double>& bound, tet
   next.edgemarkerlist = copy_array(out.edgemarkerlist, static_cast<std::size_t>(out.numberofedges));
 }
 
+// TetGen's tetrahedralize with its failures as engine errors.
+void run_tetgen(char* switches, tetgenio* from, tetgenio* to, tetgenio* add) {
+  try {
+    tetrahedralize(switches, from, to, add, nullptr);
+  } catch (int code) {
+    throw EngineError("tetgen: " + tetgen_error(code));
+  } catch (const std::bad_alloc&) {
+    throw EngineError("tetgen: out of memory");
+  }
+}
+
+// The switches of a refinement of an existing mesh (-r): regions (A), q radius-edge/min-dihedral,
+// Y to keep the boundary, O level/kinds (mesh optimisation), o/ the largest dihedral angle the
+// optimisation aims at; the engine options checked.
+std::string refine_switches(const Mesh& mesh, const MeshRequest& request) {
+  double level = 2, kinds = 7, max_dihedral = 0;
+  for (const auto& [key, value] : request.engine_options) {
+    if (key == "optimisation_level" && value >= 0 && value <= 10 && value == std::floor(value))
+      level = value;
+    else if (key == "optimisation_kinds" && value >= 0 && value <= 7 && value == std::floor(value))
+      kinds = value;
+    else if (key == "max_dihedral" && value > 90 && value < 180)
+      max_dihedral = value;
+    else
+      throw InvalidArgumentError(
+          "tetgen: refine option " + key + " = " + std::to_string(value) +
+          " is unknown or out of range (optimisation_level 0..10, optimisation_kinds 0..7, max_dihedral 90..180)");
+  }
+  std::ostringstream sw;
+  sw.precision(17);
+  sw << "rzQ";
+  if (mesh.has_regions()) sw << 'A';
+  sw << 'q' << (request.radius_edge > 0 ? request.radius_edge : 2.0);
+  if (request.min_dihedral > 0) sw << '/' << request.min_dihedral;
+  if (!request.split_boundary) sw << 'Y';
+  sw << 'O' << level << '/' << kinds;
+  if (max_dihedral > 0) sw << "o/" << max_dihedral;
+  return sw.str();
+}
+
+// An existing mesh as TetGen's input: its tetrahedra, their regions and its boundary and interface
+// faces `faces`.
+void mesh_input(const Mesh& mesh, const Mesh& faces, tetgenio& in) {
+  in.firstnumber = 0;
+  in.mesh_dim = 3;
+  in.numberofpoints = static_cast<int>(mesh.vertex_count());
+  in.pointlist = copy_array(mesh.points.data(), mesh.points.size());
+  in.numberoftetrahedra = static_cast<int>(mesh.cell_count());
+  in.numberofcorners = 4;
+  in.tetrahedronlist = copy_array(mesh.cells.data(), mesh.cells.size());
+  if (mesh.has_regions()) {
+    in.numberoftetrahedronattributes = 1;
+    in.tetrahedronattributelist = new REAL[mesh.cell_count()];
+    for (std::size_t c = 0; c < mesh.cell_count(); ++c) in.tetrahedronattributelist[c] = mesh.regions[c];
+  }
+  in.numberoftrifaces = static_cast<int>(faces.cell_count());
+  in.trifacelist = copy_array(faces.cells.data(), faces.cells.size());
+  in.trifacemarkerlist = new int[faces.cell_count()];
+  for (std::size_t f = 0; f < faces.cell_count(); ++f) in.trifacemarkerlist[f] = 1;
+}
+
+// The number of refinement passes the request allows (refinement_passes, else kRepairPasses); the
+// radius-edge bound checked.
+int pass_limit_of(const MeshRequest& request) {
+  if (request.radius_edge > 0 && request.radius_edge < 1.0) {
+    throw InvalidArgumentError(
+        "tetgen: a radius-edge ratio below 1.0 is not reachable (TetGen's refinement needs >= 1.0; 2.0 is its "
+        "default)");
+  }
+  int pass_limit = kRepairPasses;
+  if (const auto it = request.engine_options.find("refinement_passes"); it != request.engine_options.end()) {
+    if (!(it->second >= 0 && it->second <= 100 && it->second == std::floor(it->second)))
+      throw InvalidArgumentError("tetgen: refinement_passes must be a whole number in 0..100");
+    pass_limit = static_cast<int>(it->second);
+  }
+  return pass_limit;
+}
+
+// The PLC's facets (with their polygons, holes and markers), holes and regions as TetGen's input.
+void plc_facets_input(const Plc& plc, tetgenio& in) {
+  in.numberoffacets = static_cast<int>(plc.facets.size());
+  in.facetlist = new tetgenio::facet[plc.facets.size()];
+  in.facetmarkerlist = new int[plc.facets.size()];
+  for (std::size_t f = 0; f < plc.facets.size(); ++f) {
+    const PlcFacet& src = plc.facets[f];
+    tetgenio::facet& dst = in.facetlist[f];
+    tetgenio::init(&dst);
+    dst.numberofpolygons = static_cast<int>(src.polygons.size());
+    dst.polygonlist = new tetgenio::polygon[src.polygons.size()];
+    for (std::size_t p = 0; p < src.polygons.size(); ++p) {
+      tetgenio::polygon& poly = dst.polygonlist[p];
+      tetgenio::init(&poly);
+      poly.numberofvertices = static_cast<int>(src.polygons[p].size());
+      poly.vertexlist = new int[src.polygons[p].size()];
+      std::copy(src.polygons[p].begin(), src.polygons[p].end(), poly.vertexlist);
+    }
+    dst.numberofholes = static_cast<int>(src.holes.size() / 3);
+    if (dst.numberofholes > 0) {
+      dst.holelist = new REAL[src.holes.size()];
+      std::copy(src.holes.begin(), src.holes.end(), dst.holelist);
+    }
+    in.facetmarkerlist[f] = src.marker;
+  }
+  in.numberofholes = static_cast<int>(plc.holes.size() / 3);
+  if (in.numberofholes > 0) {
+    in.holelist = new REAL[plc.holes.size()];
+    std::copy(plc.holes.begin(), plc.holes.end(), in.holelist);
+  }
+  in.numberofregions = static_cast<int>(plc.regions.size());
+  if (in.numberofregions > 0) {
+    in.regionlist = new REAL[plc.regions.size() * 5];
+    for (std::size_t r = 0; r < plc.regions.size(); ++r) {
+      const PlcRegion& region = plc.regions[r];
+      REAL* dst = in.regionlist + 5 * r;
+      dst[0] = region.point[0];
+      dst[1] = region.point[1];
+      dst[2] = region.point[2];
+      dst[3] = region.attribute;
+      dst[4] = region.max_size > 0 ? region.max_size : -1.0;
+    }
+  }
+}
+
+// The switches of a meshing request and of its refinement passes. First run: p PLC, z zero-based,
+// Q quiet, A region attributes, a volume bounds, q quality, Y keep boundary, D conforming, i insert
+// extra points. The passes: the mesh as input (r), the same bounds (per-tetrahedron volumes a), no
+// optimisation afterwards (O0).
+struct MeshSwitches {
+  std::string first;
+  std::string repair;
+  bool bounded = false;  // any bound the passes repair
+};
+
+MeshSwitches mesh_switches(const MeshRequest& request) {
+  const Plc& plc = request.input;
+  const bool plain = request.triangulation == Triangulation::Delaunay;
+  // The quality and boundary switches, the same in the first run and the refinement passes.
+  auto quality_switches = [&](std::ostream& o) {
+    if (request.radius_edge > 0 || request.min_dihedral > 0) {
+      o << 'q' << (request.radius_edge > 0 ? request.radius_edge : 2.0);
+      if (request.min_dihedral > 0) o << '/' << request.min_dihedral;
+    }
+    if (!request.split_boundary) o << 'Y';
+  };
+  bool region_sizes = false;
+  for (const PlcRegion& r : plc.regions) region_sizes = region_sizes || r.max_size > 0;
+  std::ostringstream sw;
+  sw.precision(17);
+  if (!plain) sw << 'p';
+  sw << "zQ";
+  if (!plain && !plc.regions.empty()) sw << 'A';
+  if (!plain && region_sizes) sw << 'a';
+  if (request.max_size > 0) sw << 'a' << request.max_size;
+  quality_switches(sw);
+  if (request.triangulation == Triangulation::Conforming) sw << 'D';
+  if (!request.extra_points.empty()) sw << 'i';
+  std::ostringstream rsw;
+  rsw.precision(17);
+  rsw << "rzQ";
+  if (!plain && !plc.regions.empty()) rsw << 'A';
+  if (request.max_size > 0 || region_sizes) rsw << 'a';
+  quality_switches(rsw);
+  rsw << "O0";
+  MeshSwitches out;
+  out.first = sw.str();
+  out.repair = rsw.str();
+  out.bounded = request.radius_edge > 0 || request.min_dihedral > 0 || request.max_size > 0 || region_sizes;
+  return out;
+}
+
+// In the worker: TetGen's first run, then refinement passes while tetrahedra exceed their bounds
+// (see kRepairPasses). The reply: the passes and what is left over ("passes ratio worst_ratio
+// volume worst_volume"), with the mesh.
+std::string mesh_and_repair(const MeshRequest& request, MeshSwitches switches, int pass_limit, tetgenio& in,
+                            tetgenio* extra) {
+  tetgenio out;
+  run_tetgen(switches.first.data(), &in, &out, extra);
+  if (out.numberoftetrahedra <= 0) throw EngineError("tetgen: the result has no tetrahedra (is the PLC closed?)");
+  tetgenio* current = &out;
+  std::unique_ptr<tetgenio> owned;
+  Mesh m = to_mesh(out);
+  int passes = 0;
+  Violations v;
+  if (switches.bounded) {
+    std::vector<double> bound = volume_bounds(*current, request);
+    v = find_violations(m, request, bound);
+    while (v.count() > 0 && passes < pass_limit) {
+      tetgenio next;
+      refinement_input(*current, bound, next);
+      auto refined = std::make_unique<tetgenio>();
+      run_tetgen(switches.repair.data(), &next, refined.get(), nullptr);
+      if (refined->numberoftetrahedra <= 0) throw EngineError("tetgen: a refinement pass returned no tetrahedra");
+      ++passes;
+      const bool changed = refined->numberofpoints != current->numberofpoints ||
+                           refined->numberoftetrahedra != current->numberoftetrahedra;
+      owned = std::move(refined);
+      current = owned.get();
+      m = to_mesh(*current);
+      bound = volume_bounds(*current, request);
+      v = find_violations(m, request, bound);
+      if (!changed) break;
+    }
+  }
+  std::ostringstream head;
+  head.precision(17);
+  head << passes << ' ' << v.ratio << ' ' << v.worst_ratio << ' ' << v.volume << ' ' << v.worst_volume;
+  return pack_reply({head.str()}, m);
+}
+
+// The worker's reply to mesh_and_repair into `result`: the mesh, the passes in the options and
+// what is left over as warnings.
+void take_repaired(WorkerReply reply, const std::string& repair_switches, MeshResult& result) {
+  if (reply.lines.size() != 1) throw EngineError("tetgen: the worker's reply has no summary line");
+  std::istringstream head(reply.lines.front());
+  int passes = 0;
+  Violations left;
+  if (!(head >> passes >> left.ratio >> left.worst_ratio >> left.volume >> left.worst_volume))
+    throw EngineError("tetgen: the worker's summary line is unreadable");
+  result.mesh = std::move(reply.mesh);
+  MeshReport& report = result.report;
+  if (passes > 0)
+    report.options += " + " + std::to_string(passes) + " refinement pass" + (passes > 1 ? "es" : "") +
+                      " tetrahedralize(\"" + repair_switches + "\")";
+  if (left.ratio > 0) {
+    std::ostringstream w;
+    w << left.ratio << " tetrahedra above the radius-edge bound (worst " << left.worst_ratio << ") after " << passes
+      << " refinement passes";
+    report.warnings.push_back(w.str());
+  }
+  if (left.volume > 0) {
+    std::ostringstream w;
+    w << left.volume << " tetrahedra above their volume bound (worst " << left.worst_volume << " times it) after "
+      << passes << " refinement passes";
+    report.warnings.push_back(w.str());
+  }
+}
+
 class TetgenEngine : public Mesher {
  public:
   std::string name() const override { return "tetgen"; }
@@ -186,9 +423,8 @@ class TetgenEngine : public Mesher {
     return c;
   }
 
-  // TetGen's -r: the tetrahedra, their regions (A) and the boundary and interface faces as the
-  // input; q radius-edge/min-dihedral, Y to keep the boundary, O level/kinds (mesh optimisation),
-  // o/ the largest dihedral angle the optimisation aims at.
+  // TetGen's -r on the tetrahedra, their regions and the boundary and interface faces (see
+  // refine_switches).
   MeshResult refine_mesh(const Mesh& mesh, const MeshRequest& request, const CancelFlag* cancel) const override {
     if (mesh.dimension != 3 || mesh.cell_dimension != 3)
       throw InvalidMeshError("tetgen: refinement needs a tetrahedral mesh");
@@ -196,34 +432,12 @@ class TetgenEngine : public Mesher {
       throw InvalidArgumentError(
           "tetgen: a radius-edge ratio below 1.0 is not reachable (TetGen's refinement needs >= 1.0)");
     if (!in_worker()) return refine_in_worker(name(), mesh, request, cancel);  // TetGen runs in a worker process
-    double level = 2, kinds = 7, max_dihedral = 0;
-    for (const auto& [key, value] : request.engine_options) {
-      if (key == "optimisation_level" && value >= 0 && value <= 10 && value == std::floor(value))
-        level = value;
-      else if (key == "optimisation_kinds" && value >= 0 && value <= 7 && value == std::floor(value))
-        kinds = value;
-      else if (key == "max_dihedral" && value > 90 && value < 180)
-        max_dihedral = value;
-      else
-        throw InvalidArgumentError(
-            "tetgen: refine option " + key + " = " + std::to_string(value) +
-            " is unknown or out of range (optimisation_level 0..10, optimisation_kinds 0..7, max_dihedral 90..180)");
-    }
+    std::string switches = refine_switches(mesh, request);
     check_cancel(cancel);
     const auto start_time = std::chrono::steady_clock::now();
     MeshResult result;
     result.report.engine = name();
     result.report.input_points = mesh.vertex_count();
-    std::ostringstream sw;
-    sw.precision(17);
-    sw << "rzQ";
-    if (mesh.has_regions()) sw << 'A';
-    sw << 'q' << (request.radius_edge > 0 ? request.radius_edge : 2.0);
-    if (request.min_dihedral > 0) sw << '/' << request.min_dihedral;
-    if (!request.split_boundary) sw << 'Y';
-    sw << 'O' << level << '/' << kinds;
-    if (max_dihedral > 0) sw << "o/" << max_dihedral;
-    std::string switches = sw.str();
     result.report.options = "tetrahedralize(\"" + switches + "\") on the existing mesh";
     HullOptions h;
     h.interfaces = mesh.has_regions();
@@ -231,29 +445,8 @@ class TetgenEngine : public Mesher {
     const Mesh faces = hull(mesh, h);
     auto work = [&]() -> std::string {
       tetgenio in, out;
-      in.firstnumber = 0;
-      in.mesh_dim = 3;
-      in.numberofpoints = static_cast<int>(mesh.vertex_count());
-      in.pointlist = copy_array(mesh.points.data(), mesh.points.size());
-      in.numberoftetrahedra = static_cast<int>(mesh.cell_count());
-      in.numberofcorners = 4;
-      in.tetrahedronlist = copy_array(mesh.cells.data(), mesh.cells.size());
-      if (mesh.has_regions()) {
-        in.numberoftetrahedronattributes = 1;
-        in.tetrahedronattributelist = new REAL[mesh.cell_count()];
-        for (std::size_t c = 0; c < mesh.cell_count(); ++c) in.tetrahedronattributelist[c] = mesh.regions[c];
-      }
-      in.numberoftrifaces = static_cast<int>(faces.cell_count());
-      in.trifacelist = copy_array(faces.cells.data(), faces.cells.size());
-      in.trifacemarkerlist = new int[faces.cell_count()];
-      for (std::size_t f = 0; f < faces.cell_count(); ++f) in.trifacemarkerlist[f] = 1;
-      try {
-        tetrahedralize(switches.data(), &in, &out, nullptr, nullptr);
-      } catch (int code) {
-        throw EngineError("tetgen: " + tetgen_error(code));
-      } catch (const std::bad_alloc&) {
-        throw EngineError("tetgen: out of memory");
-      }
+      mesh_input(mesh, faces, in);
+      run_tetgen(switches.data(), &in, &out, nullptr);
       if (out.numberoftetrahedra <= 0) throw EngineError("tetgen: the refined mesh has no tetrahedra");
       return pack_reply({}, to_mesh(out));
     };
@@ -282,77 +475,23 @@ class TetgenEngine : public Mesher {
         throw;
       }
     }
-    if (request.radius_edge > 0 && request.radius_edge < 1.0) {
-      throw InvalidArgumentError(
-          "tetgen: a radius-edge ratio below 1.0 is not reachable (TetGen's refinement needs >= 1.0; 2.0 is its "
-          "default)");
-    }
-    int pass_limit = kRepairPasses;
-    if (const auto it = request.engine_options.find("refinement_passes"); it != request.engine_options.end()) {
-      if (!(it->second >= 0 && it->second <= 100 && it->second == std::floor(it->second)))
-        throw InvalidArgumentError("tetgen: refinement_passes must be a whole number in 0..100");
-      pass_limit = static_cast<int>(it->second);
-    }
+    const int pass_limit = pass_limit_of(request);
     check_cancel(cancel);
     const auto start_time = std::chrono::steady_clock::now();
     const Plc& plc = request.input;
     MeshResult result = begin_result(*this, request);
-    MeshReport& report = result.report;
-
     tetgenio in;
-    tetgenio out;
     tetgenio extra;
     in.firstnumber = 0;
     in.numberofpoints = static_cast<int>(plc.point_count());
     in.pointlist = new REAL[plc.points.size()];
     std::copy(plc.points.begin(), plc.points.end(), in.pointlist);
-    const bool plain = request.triangulation == Triangulation::Delaunay;
-    if (!plain) {
+    if (request.triangulation != Triangulation::Delaunay) {
       if (plc.facets.empty())
         throw InvalidArgumentError(
             "tetgen: the PLC has no facets (only a plain Delaunay triangulation of its points is possible)",
             Remedy::PlainDelaunay);
-      in.numberoffacets = static_cast<int>(plc.facets.size());
-      in.facetlist = new tetgenio::facet[plc.facets.size()];
-      in.facetmarkerlist = new int[plc.facets.size()];
-      for (std::size_t f = 0; f < plc.facets.size(); ++f) {
-        const PlcFacet& src = plc.facets[f];
-        tetgenio::facet& dst = in.facetlist[f];
-        tetgenio::init(&dst);
-        dst.numberofpolygons = static_cast<int>(src.polygons.size());
-        dst.polygonlist = new tetgenio::polygon[src.polygons.size()];
-        for (std::size_t p = 0; p < src.polygons.size(); ++p) {
-          tetgenio::polygon& poly = dst.polygonlist[p];
-          tetgenio::init(&poly);
-          poly.numberofvertices = static_cast<int>(src.polygons[p].size());
-          poly.vertexlist = new int[src.polygons[p].size()];
-          std::copy(src.polygons[p].begin(), src.polygons[p].end(), poly.vertexlist);
-        }
-        dst.numberofholes = static_cast<int>(src.holes.size() / 3);
-        if (dst.numberofholes > 0) {
-          dst.holelist = new REAL[src.holes.size()];
-          std::copy(src.holes.begin(), src.holes.end(), dst.holelist);
-        }
-        in.facetmarkerlist[f] = src.marker;
-      }
-      in.numberofholes = static_cast<int>(plc.holes.size() / 3);
-      if (in.numberofholes > 0) {
-        in.holelist = new REAL[plc.holes.size()];
-        std::copy(plc.holes.begin(), plc.holes.end(), in.holelist);
-      }
-      in.numberofregions = static_cast<int>(plc.regions.size());
-      if (in.numberofregions > 0) {
-        in.regionlist = new REAL[plc.regions.size() * 5];
-        for (std::size_t r = 0; r < plc.regions.size(); ++r) {
-          const PlcRegion& region = plc.regions[r];
-          REAL* dst = in.regionlist + 5 * r;
-          dst[0] = region.point[0];
-          dst[1] = region.point[1];
-          dst[2] = region.point[2];
-          dst[3] = region.attribute;
-          dst[4] = region.max_size > 0 ? region.max_size : -1.0;
-        }
-      }
+      plc_facets_input(plc, in);
     }
     if (!request.extra_points.empty()) {
       extra.firstnumber = 0;
@@ -360,113 +499,16 @@ class TetgenEngine : public Mesher {
       extra.pointlist = new REAL[request.extra_points.size()];
       std::copy(request.extra_points.begin(), request.extra_points.end(), extra.pointlist);
     }
-
-    // Switches: p PLC, z zero-based, Q quiet, A region attributes, a volume bounds, q quality,
-    // Y keep boundary, D conforming, i insert extra points.
-    // The quality and boundary switches, the same in the first run and the refinement passes.
-    auto quality_switches = [&](std::ostream& o) {
-      if (request.radius_edge > 0 || request.min_dihedral > 0) {
-        o << 'q' << (request.radius_edge > 0 ? request.radius_edge : 2.0);
-        if (request.min_dihedral > 0) o << '/' << request.min_dihedral;
-      }
-      if (!request.split_boundary) o << 'Y';
-    };
-    std::ostringstream sw;
-    sw.precision(17);
-    if (!plain) sw << 'p';
-    sw << "zQ";
-    if (!plain && !plc.regions.empty()) sw << 'A';
-    bool region_sizes = false;
-    for (const PlcRegion& r : plc.regions) region_sizes = region_sizes || r.max_size > 0;
-    if (!plain && region_sizes) sw << 'a';
-    if (request.max_size > 0) sw << 'a' << request.max_size;
-    quality_switches(sw);
-    if (request.triangulation == Triangulation::Conforming) sw << 'D';
-    if (!request.extra_points.empty()) sw << 'i';
-    std::string switches = sw.str();
-    // The refinement passes: the mesh as input (r), the same bounds (per-tetrahedron volumes a),
-    // no optimisation afterwards (O0).
-    const bool bounded = request.radius_edge > 0 || request.min_dihedral > 0 || request.max_size > 0 || region_sizes;
-    std::ostringstream rsw;
-    rsw.precision(17);
-    rsw << "rzQ";
-    if (!plain && !plc.regions.empty()) rsw << 'A';
-    if (request.max_size > 0 || region_sizes) rsw << 'a';
-    quality_switches(rsw);
-    rsw << "O0";
-    std::string repair_switches = rsw.str();
-    report.options = "tetrahedralize(\"" + switches + "\")";
-
+    const MeshSwitches switches = mesh_switches(request);
+    result.report.options = "tetrahedralize(\"" + switches.first + "\")";
     // TetGen crashes on some invalid input (self-intersecting facets) and cannot be interrupted:
     // it runs in a child process, which sends the mesh back as raw arrays.
     auto work = [&]() -> std::string {
-      auto run = [](char* which, tetgenio* from, tetgenio* to, tetgenio* add) {
-        try {
-          tetrahedralize(which, from, to, add, nullptr);
-        } catch (int code) {
-          throw EngineError("tetgen: " + tetgen_error(code));
-        } catch (const std::bad_alloc&) {
-          throw EngineError("tetgen: out of memory");
-        }
-      };
-      run(switches.data(), &in, &out, request.extra_points.empty() ? nullptr : &extra);
-      if (out.numberoftetrahedra <= 0) throw EngineError("tetgen: the result has no tetrahedra (is the PLC closed?)");
-      // Refinement passes while tetrahedra exceed their bounds (see kRepairPasses).
-      tetgenio* current = &out;
-      std::unique_ptr<tetgenio> owned;
-      Mesh m = to_mesh(out);
-      int passes = 0;
-      Violations v;
-      if (bounded) {
-        std::vector<double> bound = volume_bounds(*current, request);
-        v = find_violations(m, request, bound);
-        while (v.count() > 0 && passes < pass_limit) {
-          tetgenio next;
-          refinement_input(*current, bound, next);
-          auto refined = std::make_unique<tetgenio>();
-          run(repair_switches.data(), &next, refined.get(), nullptr);
-          if (refined->numberoftetrahedra <= 0) throw EngineError("tetgen: a refinement pass returned no tetrahedra");
-          ++passes;
-          const bool changed = refined->numberofpoints != current->numberofpoints ||
-                               refined->numberoftetrahedra != current->numberoftetrahedra;
-          owned = std::move(refined);
-          current = owned.get();
-          m = to_mesh(*current);
-          bound = volume_bounds(*current, request);
-          v = find_violations(m, request, bound);
-          if (!changed) break;
-        }
-      }
-      // The passes and what is left over, with the mesh.
-      std::ostringstream head;
-      head.precision(17);
-      head << passes << ' ' << v.ratio << ' ' << v.worst_ratio << ' ' << v.volume << ' ' << v.worst_volume;
-      return pack_reply({head.str()}, m);
+      return mesh_and_repair(request, switches, pass_limit, in, request.extra_points.empty() ? nullptr : &extra);
     };
     try {
-      WorkerReply reply = unpack_reply(run_isolated(work, cancel, "tetgen", memory_budget_for(request)), "tetgen");
-      if (reply.lines.size() != 1) throw EngineError("tetgen: the worker's reply has no summary line");
-      std::istringstream head(reply.lines.front());
-      int passes = 0;
-      Violations left;
-      if (!(head >> passes >> left.ratio >> left.worst_ratio >> left.volume >> left.worst_volume))
-        throw EngineError("tetgen: the worker's summary line is unreadable");
-      result.mesh = std::move(reply.mesh);
-      if (passes > 0)
-        report.options += " + " + std::to_string(passes) + " refinement pass" + (passes > 1 ? "es" : "") +
-                          " tetrahedralize(\"" + repair_switches + "\")";
-      if (left.ratio > 0) {
-        std::ostringstream w;
-        w << left.ratio << " tetrahedra above the radius-edge bound (worst " << left.worst_ratio << ") after " << passes
-          << " refinement passes";
-        report.warnings.push_back(w.str());
-      }
-      if (left.volume > 0) {
-        std::ostringstream w;
-        w << left.volume << " tetrahedra above their volume bound (worst " << left.worst_volume << " times it) after "
-          << passes << " refinement passes";
-        report.warnings.push_back(w.str());
-      }
+      take_repaired(unpack_reply(run_isolated(work, cancel, "tetgen", memory_budget_for(request)), "tetgen"),
+                    switches.repair, result);
     } catch (const EngineError& e) {
       // Self-intersecting facets make TetGen fail or crash: name them.
       explain_failure(plc, e);
