@@ -122,16 +122,36 @@ std::int64_t as_index(ValueSource& src, double v, const char* what) {
   return static_cast<std::int64_t>(v);
 }
 
-}  // namespace
+enum class Encoding { Ascii, Little, Big };
 
-Mesh read_ply(const std::string& path) {
-  TextReader in(path);
+struct Header {
+  Encoding encoding = Encoding::Ascii;
+  std::vector<Element> elements;
+};
+
+// One property line ("property TYPE NAME" or "property list COUNT_TYPE TYPE NAME").
+Property read_property(TextReader& in, const std::string_view* t, std::size_t n) {
+  Property p;
+  if (n >= 5 && t[1] == "list") {
+    p.list = true;
+    if (!parse_type(t[2], p.count_type) || !parse_type(t[3], p.type)) in.fail("unknown property type in list");
+    p.name = std::string(t[4]);
+  } else if (n >= 3) {
+    if (!parse_type(t[1], p.type)) in.fail("unknown property type '" + std::string(t[1].substr(0, 30)) + "'");
+    p.name = std::string(t[2]);
+  } else {
+    in.fail("incomplete property line");
+  }
+  return p;
+}
+
+// The header up to and including end_header: the encoding and the elements with their properties.
+Header read_header(TextReader& in, const std::string& path) {
   std::string_view line;
   in.next_line(line);
   if (line != "ply") in.fail("not a PLY file (the first line must be 'ply')");
-  enum class Encoding { Ascii, Little, Big } encoding = Encoding::Ascii;
+  Header h;
   bool have_format = false;
-  std::vector<Element> elements;
   std::string_view t[8];
   while (true) {
     if (!in.next_line(line)) in.fail("the header has no 'end_header'");
@@ -142,11 +162,11 @@ Mesh read_ply(const std::string& path) {
     if (t[0] == "format") {
       if (n < 3) in.fail("incomplete format line");
       if (t[1] == "ascii")
-        encoding = Encoding::Ascii;
+        h.encoding = Encoding::Ascii;
       else if (t[1] == "binary_little_endian")
-        encoding = Encoding::Little;
+        h.encoding = Encoding::Little;
       else if (t[1] == "binary_big_endian")
-        encoding = Encoding::Big;
+        h.encoding = Encoding::Big;
       else
         in.fail("unknown PLY format '" + std::string(t[1].substr(0, 30)) + "'");
       have_format = true;
@@ -160,151 +180,167 @@ Mesh read_ply(const std::string& path) {
       } catch (const ParseError& err) {
         in.fail(err.problem());
       }
-      elements.push_back(std::move(e));
+      h.elements.push_back(std::move(e));
     } else if (t[0] == "property") {
-      if (elements.empty()) in.fail("a property before any element");
-      Property p;
-      if (n >= 5 && t[1] == "list") {
-        p.list = true;
-        if (!parse_type(t[2], p.count_type) || !parse_type(t[3], p.type)) in.fail("unknown property type in list");
-        p.name = std::string(t[4]);
-      } else if (n >= 3) {
-        if (!parse_type(t[1], p.type)) in.fail("unknown property type '" + std::string(t[1].substr(0, 30)) + "'");
-        p.name = std::string(t[2]);
-      } else {
-        in.fail("incomplete property line");
-      }
-      elements.back().properties.push_back(std::move(p));
+      if (h.elements.empty()) in.fail("a property before any element");
+      h.elements.back().properties.push_back(read_property(in, t, n));
     } else {
       in.fail("unknown header line '" + std::string(t[0].substr(0, 30)) + "'");
     }
   }
   if (!have_format) in.fail("the header has no format line");
+  return h;
+}
 
-  ByteReader bytes(in.path(), in.contents(), in.position());
-  ValueSource src(in, encoding == Encoding::Ascii ? nullptr : &bytes, encoding == Encoding::Big);
+// A list property's values, read and dropped.
+void skip_list(ValueSource& src, const Property& p) {
+  const auto n = as_index(src, src.value(p.count_type, "list length"), "list length");
+  for (std::int64_t k = 0; k < n; ++k) src.value(p.type, "list value");
+}
+
+// What the elements give the mesh.
+struct Body {
   CellSoup soup;
   std::vector<Attribute> vertex_attributes;
   std::vector<Attribute> cell_attributes;
   bool have_vertices = false;
+};
+
+// The vertex element: x, y, z; red, green, blue (and alpha) as "colour"; other scalars as
+// attributes.
+void read_vertices(TextReader& in, ValueSource& src, const Element& e, Body& body) {
+  body.have_vertices = true;
+  int xyz[3] = {-1, -1, -1};
+  int rgba[4] = {-1, -1, -1, -1};
+  std::vector<int> extra;
+  static const char* const kNamed[7] = {"x", "y", "z", "red", "green", "blue", "alpha"};
+  for (std::size_t i = 0; i < e.properties.size(); ++i) {
+    if (e.properties[i].list) continue;
+    const std::string& name = e.properties[i].name;
+    const auto named = std::find_if(std::begin(kNamed), std::end(kNamed), [&](const char* n) { return name == n; });
+    const auto which = named - std::begin(kNamed);
+    if (which < 3)
+      xyz[which] = static_cast<int>(i);
+    else if (which < 7)
+      rgba[which - 3] = static_cast<int>(i);
+    else
+      extra.push_back(static_cast<int>(i));
+  }
+  if (xyz[0] < 0 || xyz[1] < 0 || xyz[2] < 0) in.fail("the vertex element lacks x, y or z");
+  const bool has_colour = rgba[0] >= 0 && rgba[1] >= 0 && rgba[2] >= 0;
+  const std::size_t first_extra = body.vertex_attributes.size();
+  for (int k : extra) body.vertex_attributes.push_back({e.properties[static_cast<std::size_t>(k)].name, 1, {}});
   Attribute colour{"colour", 4, {}};
+  body.soup.points.reserve(static_cast<std::size_t>(e.count) * 3);
+  std::vector<double> row(e.properties.size());
+  for (std::int64_t v = 0; v < e.count; ++v) {
+    for (std::size_t i = 0; i < e.properties.size(); ++i) {
+      const Property& p = e.properties[i];
+      if (p.list)
+        skip_list(src, p);
+      else
+        row[i] = src.value(p.type, p.name.c_str());
+    }
+    for (int c = 0; c < 3; ++c) body.soup.points.push_back(row[static_cast<std::size_t>(xyz[c])]);
+    if (has_colour) {
+      for (int c = 0; c < 3; ++c) colour.values.push_back(row[static_cast<std::size_t>(rgba[c])]);
+      colour.values.push_back(rgba[3] >= 0 ? row[static_cast<std::size_t>(rgba[3])] : 255.0);
+    }
+    for (std::size_t k = 0; k < extra.size(); ++k)
+      body.vertex_attributes[first_extra + k].values.push_back(row[static_cast<std::size_t>(extra[k])]);
+  }
+  if (has_colour) body.vertex_attributes.insert(body.vertex_attributes.begin(), std::move(colour));
+}
+
+// One face's corners (of the vertex_indices list `indices`; other lists skipped) and scalars.
+void read_face(ValueSource& src, const Element& e, std::int64_t f, int indices, std::int64_t nv,
+               std::vector<Index>& corners, std::vector<double>& row) {
+  corners.clear();
+  for (std::size_t i = 0; i < e.properties.size(); ++i) {
+    const Property& p = e.properties[i];
+    if (!p.list) {
+      row[i] = src.value(p.type, p.name.c_str());
+      continue;
+    }
+    const auto n = as_index(src, src.value(p.count_type, "number of face corners"), "number of face corners");
+    if (n < 0 || n > 100000) src.fail("face " + std::to_string(f) + " has " + std::to_string(n) + " corners");
+    for (std::int64_t k = 0; k < n; ++k) {
+      const auto v = as_index(src, src.value(p.type, "vertex index"), "vertex index");
+      if (static_cast<int>(i) != indices) continue;
+      if (v < 0 || v >= nv)
+        src.fail("vertex index " + std::to_string(v) + " is out of range (0.." + std::to_string(nv - 1) + ")");
+      corners.push_back(static_cast<Index>(v));
+    }
+  }
+  if (corners.size() < 3) src.fail("face " + std::to_string(f) + " has fewer than 3 corners");
+}
+
+// The face element: vertex_indices (fans for polygons), "region" as the region id, other scalars
+// as cell attributes.
+void read_faces(TextReader& in, ValueSource& src, const Element& e, Body& body) {
+  if (!body.have_vertices) in.fail("the face element comes before the vertex element");
+  const auto nv = static_cast<std::int64_t>(body.soup.points.size() / 3);
+  int indices = -1;
+  int region = -1;
+  std::vector<int> extra;
+  for (std::size_t i = 0; i < e.properties.size(); ++i) {
+    const Property& p = e.properties[i];
+    if (p.list && (p.name == "vertex_indices" || p.name == "vertex_index"))
+      indices = static_cast<int>(i);
+    else if (!p.list && p.name == "region")
+      region = static_cast<int>(i);
+    else if (!p.list)
+      extra.push_back(static_cast<int>(i));
+  }
+  if (indices < 0) in.fail("the face element has no vertex_indices list");
+  const std::size_t first_extra = body.cell_attributes.size();
+  for (int k : extra) body.cell_attributes.push_back({e.properties[static_cast<std::size_t>(k)].name, 1, {}});
+  std::vector<double> row(e.properties.size());
   std::vector<Index> corners;
-  for (const Element& e : elements) {
+  CellSoup& soup = body.soup;
+  for (std::int64_t f = 0; f < e.count; ++f) {
+    read_face(src, e, f, indices, nv, corners, row);
+    const Index r =
+        region >= 0 ? static_cast<Index>(as_index(src, row[static_cast<std::size_t>(region)], "region")) : 0;
+    for (std::size_t i = 1; i + 1 < corners.size(); ++i) {
+      soup.cells[2].insert(soup.cells[2].end(), {corners[0], corners[i], corners[i + 1]});
+      soup.regions[2].push_back(r);
+      for (std::size_t k = 0; k < extra.size(); ++k)
+        body.cell_attributes[first_extra + k].values.push_back(row[static_cast<std::size_t>(extra[k])]);
+    }
+  }
+  soup.has_regions[2] = region >= 0;
+}
+
+}  // namespace
+
+Mesh read_ply(const std::string& path) {
+  TextReader in(path);
+  const Header header = read_header(in, path);
+  ByteReader bytes(in.path(), in.contents(), in.position());
+  ValueSource src(in, header.encoding == Encoding::Ascii ? nullptr : &bytes, header.encoding == Encoding::Big);
+  Body body;
+  for (const Element& e : header.elements) {
     std::size_t min_bytes = 0;
     for (const Property& p : e.properties) min_bytes += p.list ? type_size(p.count_type) : type_size(p.type);
     src.check_count(e.count, std::max<std::size_t>(min_bytes, 1), e.name.c_str());
     if (e.name == "vertex") {
-      have_vertices = true;
-      int xyz[3] = {-1, -1, -1};
-      int rgba[4] = {-1, -1, -1, -1};
-      std::vector<int> extra;
-      for (std::size_t i = 0; i < e.properties.size(); ++i) {
-        const std::string& name = e.properties[i].name;
-        const int k = static_cast<int>(i);
-        if (e.properties[i].list) continue;
-        if (name == "x")
-          xyz[0] = k;
-        else if (name == "y")
-          xyz[1] = k;
-        else if (name == "z")
-          xyz[2] = k;
-        else if (name == "red")
-          rgba[0] = k;
-        else if (name == "green")
-          rgba[1] = k;
-        else if (name == "blue")
-          rgba[2] = k;
-        else if (name == "alpha")
-          rgba[3] = k;
-        else
-          extra.push_back(k);
-      }
-      if (xyz[0] < 0 || xyz[1] < 0 || xyz[2] < 0) in.fail("the vertex element lacks x, y or z");
-      const bool has_colour = rgba[0] >= 0 && rgba[1] >= 0 && rgba[2] >= 0;
-      for (int k : extra) vertex_attributes.push_back({e.properties[static_cast<std::size_t>(k)].name, 1, {}});
-      soup.points.reserve(static_cast<std::size_t>(e.count) * 3);
-      std::vector<double> row(e.properties.size());
-      for (std::int64_t v = 0; v < e.count; ++v) {
-        for (std::size_t i = 0; i < e.properties.size(); ++i) {
-          const Property& p = e.properties[i];
-          if (p.list) {
-            const auto n = as_index(src, src.value(p.count_type, "list length"), "list length");
-            for (std::int64_t k = 0; k < n; ++k) src.value(p.type, "list value");
-          } else {
-            row[i] = src.value(p.type, p.name.c_str());
-          }
-        }
-        for (int c = 0; c < 3; ++c) soup.points.push_back(row[static_cast<std::size_t>(xyz[c])]);
-        if (has_colour) {
-          for (int c = 0; c < 3; ++c) colour.values.push_back(row[static_cast<std::size_t>(rgba[c])]);
-          colour.values.push_back(rgba[3] >= 0 ? row[static_cast<std::size_t>(rgba[3])] : 255.0);
-        }
-        for (std::size_t k = 0; k < extra.size(); ++k)
-          vertex_attributes[k].values.push_back(row[static_cast<std::size_t>(extra[k])]);
-      }
-      if (has_colour) vertex_attributes.insert(vertex_attributes.begin(), std::move(colour));
+      read_vertices(in, src, e, body);
     } else if (e.name == "face") {
-      if (!have_vertices) in.fail("the face element comes before the vertex element");
-      const auto nv = static_cast<std::int64_t>(soup.points.size() / 3);
-      int indices = -1;
-      int region = -1;
-      std::vector<int> extra;
-      for (std::size_t i = 0; i < e.properties.size(); ++i) {
-        const Property& p = e.properties[i];
-        if (p.list && (p.name == "vertex_indices" || p.name == "vertex_index"))
-          indices = static_cast<int>(i);
-        else if (!p.list && p.name == "region")
-          region = static_cast<int>(i);
-        else if (!p.list)
-          extra.push_back(static_cast<int>(i));
-      }
-      if (indices < 0) in.fail("the face element has no vertex_indices list");
-      for (int k : extra) cell_attributes.push_back({e.properties[static_cast<std::size_t>(k)].name, 1, {}});
-      std::vector<double> row(e.properties.size());
-      for (std::int64_t f = 0; f < e.count; ++f) {
-        corners.clear();
-        for (std::size_t i = 0; i < e.properties.size(); ++i) {
-          const Property& p = e.properties[i];
-          if (p.list) {
-            const auto n = as_index(src, src.value(p.count_type, "number of face corners"), "number of face corners");
-            if (n < 0 || n > 100000) src.fail("face " + std::to_string(f) + " has " + std::to_string(n) + " corners");
-            for (std::int64_t k = 0; k < n; ++k) {
-              const auto v = as_index(src, src.value(p.type, "vertex index"), "vertex index");
-              if (static_cast<int>(i) != indices) continue;
-              if (v < 0 || v >= nv)
-                src.fail("vertex index " + std::to_string(v) + " is out of range (0.." + std::to_string(nv - 1) + ")");
-              corners.push_back(static_cast<Index>(v));
-            }
-          } else {
-            row[i] = src.value(p.type, p.name.c_str());
-          }
-        }
-        if (corners.size() < 3) src.fail("face " + std::to_string(f) + " has fewer than 3 corners");
-        const Index r =
-            region >= 0 ? static_cast<Index>(as_index(src, row[static_cast<std::size_t>(region)], "region")) : 0;
-        for (std::size_t i = 1; i + 1 < corners.size(); ++i) {
-          soup.cells[2].insert(soup.cells[2].end(), {corners[0], corners[i], corners[i + 1]});
-          soup.regions[2].push_back(r);
-          for (std::size_t k = 0; k < extra.size(); ++k)
-            cell_attributes[k].values.push_back(row[static_cast<std::size_t>(extra[k])]);
-        }
-      }
-      soup.has_regions[2] = region >= 0;
+      read_faces(in, src, e, body);
     } else {
       for (std::int64_t i = 0; i < e.count; ++i)
         for (const Property& p : e.properties) {
-          if (p.list) {
-            const auto n = as_index(src, src.value(p.count_type, "list length"), "list length");
-            for (std::int64_t k = 0; k < n; ++k) src.value(p.type, "list value");
-          } else {
+          if (p.list)
+            skip_list(src, p);
+          else
             src.value(p.type, p.name.c_str());
-          }
         }
     }
   }
-  Mesh m = finish_soup(std::move(soup), path, false, 3);
-  m.set_vertex_attributes(std::move(vertex_attributes));
-  m.set_cell_attributes(std::move(cell_attributes));
+  Mesh m = finish_soup(std::move(body.soup), path, false, 3);
+  m.set_vertex_attributes(std::move(body.vertex_attributes));
+  m.set_cell_attributes(std::move(body.cell_attributes));
   return m;
 }
 
