@@ -143,6 +143,11 @@ class Reader {
   void read_data(bool cells, std::int64_t count);
   void skip_metadata(std::int64_t components);
   void add_array(bool cells, std::string name, int components, std::vector<double> values);
+  bool read_preamble();
+  void skip_dataset_field();
+  void read_cells_section(std::string_view keyword, bool polydata);
+  void check_sizes(bool have_points, std::size_t point_data, std::size_t cell_data) const;
+  Mesh build_mesh();
 
   TextReader in_;
   bool binary_ = false;
@@ -300,7 +305,8 @@ void Reader::read_data(bool cells, std::int64_t count) {
   }
 }
 
-Mesh Reader::read() {
+// The first lines up to the dataset type; returns whether it is POLYDATA.
+bool Reader::read_preamble() {
   std::string_view line;
   in_.next_line(line);
   if (line.rfind("# vtk DataFile", 0) != 0)
@@ -317,56 +323,39 @@ Mesh Reader::read() {
   if (!polydata && !iequals(dataset, "UNSTRUCTURED_GRID")) {
     in_.fail("dataset " + std::string(dataset.substr(0, 30)) + " is not supported (UNSTRUCTURED_GRID or POLYDATA)");
   }
-  bool have_points = false;
-  std::size_t point_data = 0;
-  std::size_t cell_data = 0;
-  bool data_cells = false;
-  while (!in_.at_end()) {
-    const std::string_view keyword = in_.token("section keyword");
-    if (iequals(keyword, "POINTS")) {
-      read_points();
-      have_points = true;
-    } else if (iequals(keyword, "FIELD") && !have_points) {
-      // Dataset-level field data (e.g. TIME): skip its arrays.
-      in_.token("field name");
-      const auto arrays = in_.integer("number of arrays", 0, 10000);
-      for (std::int64_t a = 0; a < arrays; ++a) {
-        in_.token("array name");
-        const auto components = in_.integer("number of components", 1, 1000);
-        const auto tuples = in_.integer("number of tuples", 0, INT32_MAX);
-        numbers(components * tuples, type_token("array type"), "field values");
-      }
-    } else if (iequals(keyword, "CELLS") || (polydata && (iequals(keyword, "POLYGONS") || iequals(keyword, "LINES") ||
-                                                          iequals(keyword, "VERTICES")))) {
-      const int fixed = polydata ? (iequals(keyword, "POLYGONS") ? 5 : (iequals(keyword, "LINES") ? 3 : 1)) : 0;
-      const auto a = in_.integer("number of cells", 0, INT32_MAX);
-      const auto b = in_.integer("size of the cell list", 0, INT32_MAX);
-      // Looking ahead for the 5.1 layout's OFFSETS must not move past the end of this line: in a
-      // BINARY file of the classic layout the cell list starts right after it.
-      const std::size_t at = in_.position();
-      const std::int64_t at_line = in_.line();
-      if (iequals(in_.peek(), "OFFSETS")) {
-        read_offsets_cells(a, b, fixed);
-      } else {
-        in_.set_position(at, at_line);
-        read_classic_cells(a, b, fixed);
-      }
-    } else if (iequals(keyword, "METADATA")) {
-      skip_metadata(last_components_);  // (information keys and component names VTK 9 writes after an array)
-    } else if (iequals(keyword, "TRIANGLE_STRIPS")) {
-      in_.fail("triangle strips are not supported");
-    } else if (iequals(keyword, "CELL_TYPES")) {
-      if (polydata) in_.fail("CELL_TYPES in POLYDATA");
-      read_cell_types();
-    } else if (iequals(keyword, "POINT_DATA") || iequals(keyword, "CELL_DATA")) {
-      data_cells = iequals(keyword, "CELL_DATA");
-      const auto n = in_.integer("number of data tuples", 0, INT32_MAX);
-      (data_cells ? cell_data : point_data) = static_cast<std::size_t>(n);
-      read_data(data_cells, n);
-    } else {
-      in_.fail("unknown section '" + std::string(keyword.substr(0, 30)) + "'");
-    }
+  return polydata;
+}
+
+// Dataset-level field data (e.g. TIME), after its keyword: its arrays are skipped.
+void Reader::skip_dataset_field() {
+  in_.token("field name");
+  const auto arrays = in_.integer("number of arrays", 0, 10000);
+  for (std::int64_t a = 0; a < arrays; ++a) {
+    in_.token("array name");
+    const auto components = in_.integer("number of components", 1, 1000);
+    const auto tuples = in_.integer("number of tuples", 0, INT32_MAX);
+    numbers(components * tuples, type_token("array type"), "field values");
   }
+}
+
+// CELLS (or POLYDATA's POLYGONS, LINES, VERTICES), after its keyword, in either layout.
+void Reader::read_cells_section(std::string_view keyword, bool polydata) {
+  const int fixed = polydata ? (iequals(keyword, "POLYGONS") ? 5 : (iequals(keyword, "LINES") ? 3 : 1)) : 0;
+  const auto a = in_.integer("number of cells", 0, INT32_MAX);
+  const auto b = in_.integer("size of the cell list", 0, INT32_MAX);
+  // Looking ahead for the 5.1 layout's OFFSETS must not move past the end of this line: in a
+  // BINARY file of the classic layout the cell list starts right after it.
+  const std::size_t at = in_.position();
+  const std::int64_t at_line = in_.line();
+  if (iequals(in_.peek(), "OFFSETS")) {
+    read_offsets_cells(a, b, fixed);
+  } else {
+    in_.set_position(at, at_line);
+    read_classic_cells(a, b, fixed);
+  }
+}
+
+void Reader::check_sizes(bool have_points, std::size_t point_data, std::size_t cell_data) const {
   if (!have_points) throw ParseError(in_.path(), 0, -1, "no POINTS section");
   const std::size_t cells = offsets_.empty() ? 0 : offsets_.size() - 1;
   if (types_.size() != cells)
@@ -378,35 +367,82 @@ Mesh Reader::read() {
   if (cell_data != 0 && cell_data != cells)
     throw ParseError(in_.path(), 0, -1,
                      "CELL_DATA has " + std::to_string(cell_data) + " tuples for " + std::to_string(cells) + " cells");
+}
 
+Mesh Reader::read() {
+  const bool polydata = read_preamble();
+  bool have_points = false;
+  std::size_t point_data = 0;
+  std::size_t cell_data = 0;
+  while (!in_.at_end()) {
+    const std::string_view keyword = in_.token("section keyword");
+    if (iequals(keyword, "POINTS")) {
+      read_points();
+      have_points = true;
+    } else if (iequals(keyword, "FIELD") && !have_points) {
+      skip_dataset_field();
+    } else if (iequals(keyword, "CELLS") || (polydata && (iequals(keyword, "POLYGONS") || iequals(keyword, "LINES") ||
+                                                          iequals(keyword, "VERTICES")))) {
+      read_cells_section(keyword, polydata);
+    } else if (iequals(keyword, "METADATA")) {
+      skip_metadata(last_components_);  // (information keys and component names VTK 9 writes after an array)
+    } else if (iequals(keyword, "TRIANGLE_STRIPS")) {
+      in_.fail("triangle strips are not supported");
+    } else if (iequals(keyword, "CELL_TYPES")) {
+      if (polydata) in_.fail("CELL_TYPES in POLYDATA");
+      read_cell_types();
+    } else if (iequals(keyword, "POINT_DATA") || iequals(keyword, "CELL_DATA")) {
+      const bool data_cells = iequals(keyword, "CELL_DATA");
+      const auto n = in_.integer("number of data tuples", 0, INT32_MAX);
+      (data_cells ? cell_data : point_data) = static_cast<std::size_t>(n);
+      read_data(data_cells, n);
+    } else {
+      in_.fail("unknown section '" + std::string(keyword.substr(0, 30)) + "'");
+    }
+  }
+  check_sizes(have_points, point_data, cell_data);
+  return build_mesh();
+}
+
+namespace {
+
+// A VTK cell type's dimension and number of vertices; false for the types amesh does not read.
+bool cell_shape(int type, int& dimension, std::size_t& vertices) {
+  switch (type) {
+    case 1:
+      dimension = 0, vertices = 1;
+      return true;
+    case 3:
+      dimension = 1, vertices = 2;
+      return true;
+    case 5:
+      dimension = 2, vertices = 3;
+      return true;
+    case 10:
+      dimension = 3, vertices = 4;
+      return true;
+    default:
+      return false;
+  }
+}
+
+}  // namespace
+
+// The cells checked and sorted by dimension, the mesh of the highest, its cell arrays ("region" as
+// the region ids) and point arrays.
+Mesh Reader::build_mesh() {
+  const std::size_t cells = types_.size();
+  const std::size_t nv = points_.size() / 3;
   CellSoup soup;
   soup.points = std::move(points_);
   std::array<std::vector<std::size_t>, 4> kept;  // original cell ids per dimension
   for (std::size_t c = 0; c < cells; ++c) {
     int p = -1;
     std::size_t expected = 0;
-    switch (types_[c]) {
-      case 1:
-        p = 0;
-        expected = 1;
-        break;
-      case 3:
-        p = 1;
-        expected = 2;
-        break;
-      case 5:
-        p = 2;
-        expected = 3;
-        break;
-      case 10:
-        p = 3;
-        expected = 4;
-        break;
-      default:
-        throw ParseError(in_.path(), 0, -1,
-                         "cell " + std::to_string(c) + " has VTK cell type " + std::to_string(types_[c]) +
-                             ", which is not supported (vertex 1, line 3, triangle 5, tetrahedron 10)");
-    }
+    if (!cell_shape(types_[c], p, expected))
+      throw ParseError(in_.path(), 0, -1,
+                       "cell " + std::to_string(c) + " has VTK cell type " + std::to_string(types_[c]) +
+                           ", which is not supported (vertex 1, line 3, triangle 5, tetrahedron 10)");
     const auto begin = static_cast<std::size_t>(offsets_[c]);
     const auto end = static_cast<std::size_t>(offsets_[c + 1]);
     if (end - begin != expected)
