@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
 #include <map>
 #include <optional>
 #include <set>
@@ -18,6 +19,7 @@
 #include "core/hull.h"
 #include "core/io/mesh_io.h"
 #include "core/io/poly_io.h"
+#include "core/io/text_reader.h"
 #include "core/quality.h"
 #include "core/topology.h"
 
@@ -170,6 +172,19 @@ int run_mesh(const std::vector<std::string>& argv, std::ostream& out) {
   args.require_positional(1, "IN.poly");
   const std::string& path = args.positional()[0];
   refuse_overwrites({{"IN", path}}, given_files(args, {"-o"}));
+  // A mesh file is not a PLC: its boundary is what remesh meshes.
+  const std::string ext = io::lower(std::filesystem::path(path).extension().string());
+  if (ext != ".poly" && ext != ".node" && !ext.empty()) {
+    io::MeshFormat format{};
+    try {
+      format = io::format_for_path(path);
+    } catch (const InvalidArgumentError&) {
+      format = io::MeshFormat::Poly;  // (an unknown extension: read as a .poly file)
+    }
+    if (format != io::MeshFormat::Poly)
+      throw UsageError("amesh mesh reads a piecewise linear complex (.poly); " + path +
+                       " is a mesh: amesh remesh " + path + " -o OUT meshes its boundary again");
+  }
   Plc plc = io::read_poly(path);
   EngineOptions options = parse_engine_options(args, plc.dimension);
   options.request.input = std::move(plc);

@@ -251,6 +251,10 @@ class TestCliMeshing : public QObject {
     QCOMPARE(j["engine"].toString(), QString("cgal2d"));
     QVERIFY(j["min_angle"].toDouble() >= 20.7);
     QCOMPARE(static_cast<std::size_t>(j["cells"].toInt()), io::read_mesh(a).cell_count());
+    // A mesh given to mesh: the command that meshes it named, not a parse error on its first line.
+    const Run off = amesh_cli({"mesh", test::shared_file("meshes/surface/elephant.off").c_str(), "-o", a.c_str()});
+    QCOMPARE(off.code, 1);
+    QVERIFY2(off.err.contains("is a mesh: amesh remesh"), qPrintable(off.err));
     const std::string ex = dir.file("example.mesh");
     const Run t = amesh_cli({"mesh", test::shared_file("meshes/tet/example.poly").c_str(), "-o", ex.c_str()});
     QCOMPARE(t.code, 0);
