@@ -155,22 +155,8 @@ std::vector<Index> ImproverD<D>::delaunay_cavity(Index seed, const Pt<D>& x) con
   return cavity;
 }
 
-// Inserts a vertex for `id`: several candidates are tried (at the barycentre: the cell alone,
-// the cell and its neighbours, the cells whose circumsphere holds it; at the circumcentre, as in
-// Delaunay refinement: its Delaunay cavity), each shrunk until the new vertex sees all of its
-// faces and never grown across a constrained face; the new vertex is smoothed within each, and
-// the best is kept if it improves the worst cell it replaces (which must include `id`).
 template <int D>
-bool ImproverD<D>::insert(Index id, bool force) {
-  if (live_ + D > max_cells_) return false;  // a cell alone becomes D + 1
-  Pt<D> x{};
-  for (Index w : c_[id])
-    for (int k = 0; k < D; ++k) x[k] += p_[w][k] / (D + 1);
-  struct Candidate {
-    Pt<D> point;
-    Index seed;
-    std::vector<Index> cavity;
-  };
+std::vector<typename ImproverD<D>::Candidate> ImproverD<D>::insertion_candidates(Index id, const Pt<D>& x) const {
   std::vector<Candidate> candidates;
   candidates.push_back({x, id, {id}});
   std::vector<Index> near{id};
@@ -211,6 +197,39 @@ bool ImproverD<D>::insert(Index id, bool force) {
         candidates.push_back({start, id, std::move(ring)});
       }
   }
+  return candidates;
+}
+
+template <int D>
+std::optional<typename ImproverD<D>::Trial> ImproverD<D>::try_cavity(Index seed, Index v, std::vector<Index>& cavity,
+                                                                     Index must, const Pt<D>& start) {
+  Trial t;
+  star_cavity(seed, v, cavity, t.created);
+  if (t.created.empty() || std::find(cavity.begin(), cavity.end(), must) == cavity.end()) return std::nullopt;
+  if (live_ + t.created.size() - cavity.size() > max_cells_) return std::nullopt;
+  double old_volume = 0.0, new_volume = 0.0;
+  for (Index s : cavity) {
+    t.before = std::min(t.before, q_[s]);
+    old_volume += volume(c_[s]);
+  }
+  for (const Cell& c : t.created) new_volume += volume(c);
+  if (!(std::abs(new_volume - old_volume) <= 1e-9 * std::abs(old_volume))) return std::nullopt;
+  t.position = start;
+  t.after = optimise(v, t.created, t.position, kInterior, Pt<D>{}, {});
+  return t;
+}
+
+// Inserts a vertex for `id`: several candidates are tried (insertion_candidates), each shrunk until
+// the new vertex sees all of its faces and never grown across a constrained face; the new vertex
+// is smoothed within each, and the best is kept if it improves the worst cell it replaces (which
+// must include `id`). The best cavity is then grown across the faces of its worst new cells.
+template <int D>
+bool ImproverD<D>::insert(Index id, bool force) {
+  if (live_ + D > max_cells_) return false;  // a cell alone becomes D + 1
+  Pt<D> x{};
+  for (Index w : c_[id])
+    for (int k = 0; k < D; ++k) x[k] += p_[w][k] / (D + 1);
+  std::vector<Candidate> candidates = insertion_candidates(id, x);
 
   const auto v = static_cast<Index>(p_.size());
   p_.push_back(x);
@@ -222,29 +241,17 @@ bool ImproverD<D>::insert(Index id, bool force) {
   Index best_seed = id;
   for (auto& candidate : candidates) {
     p_[v] = candidate.point;
-    std::vector<Cell> created;
-    std::vector<Index>& cavity = candidate.cavity;
-    star_cavity(candidate.seed, v, cavity, created);
-    if (created.empty() || std::find(cavity.begin(), cavity.end(), id) == cavity.end()) continue;
-    if (live_ + created.size() - cavity.size() > max_cells_) continue;
-    double before = HUGE_VAL, old_volume = 0.0, new_volume = 0.0;
-    for (Index s : cavity) {
-      before = std::min(before, q_[s]);
-      old_volume += volume(c_[s]);
-    }
-    for (const Cell& c : created) new_volume += volume(c);
-    if (!(std::abs(new_volume - old_volume) <= 1e-9 * std::abs(old_volume))) continue;
-    Pt<D> position = candidate.point;
-    const double after = optimise(v, created, position, kInterior, Pt<D>{}, {});
-    if (force ? !(after > kInvalid) : !(after > before + improvement_margin(before))) continue;
+    std::optional<Trial> t = try_cavity(candidate.seed, v, candidate.cavity, id, candidate.point);
+    if (!t) continue;
+    if (force ? !(t->after > kInvalid) : !(t->after > t->before + improvement_margin(t->before))) continue;
     // Compare cavities by how far the new worst lies above the old one (forced: by the new
     // worst itself, which the repair after it must lift).
-    const double gain = force ? after : after - before;
+    const double gain = force ? t->after : t->after - t->before;
     if (gain > best_gain) {
       best_gain = gain;
-      best_cavity = cavity;
-      best_cells = std::move(created);
-      best_position = position;
+      best_cavity = candidate.cavity;
+      best_cells = std::move(t->created);
+      best_position = t->position;
       best_seed = candidate.seed;
     }
   }
@@ -268,31 +275,19 @@ bool ImproverD<D>::insert(Index id, bool force) {
     std::sort(worst.begin(), worst.end());
     bool grown = false;
     for (std::size_t w = 0; w < std::min<std::size_t>(3, worst.size()) && !grown; ++w) {
-      const Cell& c = best_cells[worst[w].second];
-      const Index behind = cell_behind(c, v, best_cavity);
+      const Index behind = cell_behind(best_cells[worst[w].second], v, best_cavity);
       if (behind < 0 || reg_[behind] != reg_[id]) continue;
       std::vector<Index> cavity = best_cavity;
       cavity.push_back(behind);
-      std::vector<Cell> created;
-      star_cavity(best_seed, v, cavity, created);
-      if (created.empty() || std::find(cavity.begin(), cavity.end(), behind) == cavity.end()) continue;
-      if (live_ + created.size() - cavity.size() > max_cells_) continue;
-      double before = HUGE_VAL, old_volume = 0.0, new_volume = 0.0;
-      for (Index s : cavity) {
-        before = std::min(before, q_[s]);
-        old_volume += volume(c_[s]);
-      }
-      for (const Cell& n : created) new_volume += volume(n);
-      if (!(std::abs(new_volume - old_volume) <= 1e-9 * std::abs(old_volume))) continue;
-      Pt<D> position = best_position;
-      const double after = optimise(v, created, position, kInterior, Pt<D>{}, {});
-      if ((!force && !(after > before + improvement_margin(before))) ||
-          !(after > best_after + improvement_margin(best_after)))
+      std::optional<Trial> t = try_cavity(best_seed, v, cavity, behind, best_position);
+      if (!t) continue;
+      if ((!force && !(t->after > t->before + improvement_margin(t->before))) ||
+          !(t->after > best_after + improvement_margin(best_after)))
         continue;
-      best_after = after;
+      best_after = t->after;
       best_cavity = std::move(cavity);
-      best_cells = std::move(created);
-      best_position = position;
+      best_cells = std::move(t->created);
+      best_position = t->position;
       grown = true;
     }
     if (!grown) break;

@@ -254,10 +254,6 @@ class ImproverD final : public Improver {
   // keeping it connected to `id`; fills `created` with the new cells (empty: impossible).
   void star_cavity(Index id, Index v, std::vector<Index>& cavity, std::vector<Cell>& created) const;
 
-  // Inserts a vertex inside `id`: several cavities are tried (the cell alone, the cell and its
-  // neighbours, the cells whose circumsphere holds the barycentre), each shrunk until the new
-  // vertex sees all of its faces and never grown across a constrained face; the new vertex is
-  // smoothed within each, and the best is kept if it improves the worst cell it replaces.
   // The cell holding x, walking from `start` towards it (-1: x lies outside the domain or beyond
   // a constrained face, or the walk failed).
   Index locate(Index start, const Pt<D>& x) const;
@@ -270,6 +266,28 @@ class ImproverD final : public Improver {
   // faces and never grown across a constrained face; the new vertex is smoothed within each, and
   // the best is kept if it improves the worst cell it replaces (which must include `id`).
   bool insert(Index id, bool force = false);
+
+  // A place for a vertex inserted for a cell: its start position, the cell to star from and the
+  // cavity (before star_cavity shrinks it).
+  struct Candidate {
+    Pt<D> point;
+    Index seed;
+    std::vector<Index> cavity;
+  };
+  // The candidates for `id`, x its barycentre (see insert).
+  std::vector<Candidate> insertion_candidates(Index id, const Pt<D>& x) const;
+
+  // A cavity tried for the new vertex v (at p_[v]): its new cells, the worst cell it replaces,
+  // the worst new cell with v smoothed from `start`, and v's position then.
+  struct Trial {
+    std::vector<Cell> created;
+    double before = HUGE_VAL;
+    double after = 0.0;
+    Pt<D> position{};
+  };
+  // Shrinks `cavity` (star_cavity from `seed`); none when it no longer holds `must`, passes the
+  // cell budget or changes the volume.
+  std::optional<Trial> try_cavity(Index seed, Index v, std::vector<Index>& cavity, Index must, const Pt<D>& start);
 
   // Boundary shape policy: a new vertex at the barycentre of the constrained face opposite vertex
   // i of `id` (a boundary edge in 2D, a boundary or interface triangle in 3D), splitting the cells
