@@ -33,18 +33,126 @@ bool ImproverD<D>::folds_at(Index v, const Pt<D>& candidate,
   return false;
 }
 
+template <int D>
+double ImproverD<D>::star_worst(Index v, const std::vector<Cell>& cells, const Pt<D>& candidate, double floor,
+                                std::vector<double>& fc) const {
+  const std::size_t n = cells.size();
+  fc.assign(n, 0.0);
+  double worst = HUGE_VAL;
+  for (std::size_t s = 0; s < n && worst > floor; ++s) {
+    fc[s] = evaluate_moved(cells[s], v, candidate);
+    worst = std::min(worst, fc[s]);
+  }
+  return worst;
+}
+
+template <int D>
+void ImproverD<D>::try_centroid(Index v, StarState& s, const Pt<D>& centroid, Kind kind, const Pt<D>& dir,
+                                const std::vector<std::pair<std::array<Index, D>, Pt<D>>>& faces) const {
+  Pt<D> candidate = s.position;
+  const Pt<D> offset = project(simplex::sub<D>(centroid, s.position), kind, dir);
+  for (int k = 0; k < D; ++k) candidate[k] += offset[k];
+  if (!faces.empty() && folds_at(v, candidate, faces)) return;
+  std::vector<double> fc;
+  const double w = star_worst(v, s.cells, candidate, s.current, fc);
+  if (w > s.current) {
+    s.position = candidate;
+    s.f = std::move(fc);
+    s.current = w;
+  }
+}
+
+template <int D>
+void ImproverD<D>::star_gradients(Index v, const StarState& s, double h, std::vector<Pt<D>>& g) const {
+  for (std::size_t c = 0; c < s.cells.size(); ++c) {
+    for (int k = 0; k < D; ++k) {
+      Pt<D> a = s.position, b = s.position;
+      a[k] += h;
+      b[k] -= h;
+      const double fa = evaluate_moved(s.cells[c], v, a);
+      const double fb = evaluate_moved(s.cells[c], v, b);
+      if (fa > kInvalid && fb > kInvalid) {
+        g[c][k] = (fa - fb) / (2 * h);
+      } else if (fa > kInvalid) {
+        g[c][k] = (fa - s.f[c]) / h;
+      } else if (fb > kInvalid) {
+        g[c][k] = (s.f[c] - fb) / h;
+      } else {
+        g[c][k] = 0.0;
+      }
+    }
+  }
+}
+
+template <int D>
+Pt<D> ImproverD<D>::ascent_direction(const StarState& s, const std::vector<Pt<D>>& g, double tolerance, Kind kind,
+                                     const Pt<D>& dir) const {
+  std::vector<std::size_t> active;
+  for (std::size_t c = 0; c < s.cells.size(); ++c)
+    if (s.f[c] <= s.current + tolerance) active.push_back(c);
+  Pt<D> d = project(g[active[0]], kind, dir);
+  for (int round = 0; round < 30 && active.size() > 1; ++round) {
+    std::size_t best = active[0];
+    double lowest = HUGE_VAL;
+    for (std::size_t c : active) {
+      const double x = simplex::dot<D>(project(g[c], kind, dir), d);
+      if (x < lowest) {
+        lowest = x;
+        best = c;
+      }
+    }
+    const Pt<D> e = project(g[best], kind, dir);
+    const Pt<D> diff = simplex::sub<D>(e, d);
+    const double dd = simplex::dot<D>(diff, diff);
+    if (!(dd > 0.0)) break;
+    const double t = std::clamp(-simplex::dot<D>(d, diff) / dd, 0.0, 1.0);
+    if (t <= 0.0) break;
+    for (int k = 0; k < D; ++k) d[k] += t * diff[k];
+  }
+  return d;
+}
+
+template <int D>
+bool ImproverD<D>::line_search(Index v, StarState& s, const std::vector<Pt<D>>& g, const Pt<D>& d, double tolerance,
+                               double length, const std::vector<std::pair<std::array<Index, D>, Pt<D>>>& faces) const {
+  const double dnorm2 = simplex::dot<D>(d, d);
+  const double dnorm = std::sqrt(dnorm2);
+  // Step to where the first inactive cell's linear model meets the active minimum.
+  double alpha = 0.25 * length / dnorm;
+  for (std::size_t c = 0; c < s.cells.size(); ++c) {
+    if (s.f[c] <= s.current + tolerance) continue;
+    const double slope = simplex::dot<D>(g[c], d);
+    if (slope < dnorm2) {
+      const double a = (s.f[c] - s.current) / (dnorm2 - slope);
+      if (a > 0.0 && a < alpha) alpha = a;
+    }
+  }
+  for (int halving = 0; halving < 12; ++halving, alpha *= 0.5) {
+    Pt<D> candidate = s.position;
+    for (int k = 0; k < D; ++k) candidate[k] += alpha * d[k];
+    if (!faces.empty() && folds_at(v, candidate, faces)) continue;
+    std::vector<double> fc;
+    const double worst = star_worst(v, s.cells, candidate, s.current, fc);
+    if (worst > s.current + improvement_margin(s.current) * 1e-2) {
+      s.position = candidate;
+      s.f = std::move(fc);
+      s.current = worst;
+      return true;
+    }
+  }
+  return false;
+}
+
 // Maximises the worst objective of `cells` over the position of `v` (Freitag & Ollivier-Gooch:
-// steepest ascent of the active set's minimum-norm gradient, a step to the next crossing).
-// Returns the best worst value found; `position` holds the best position.
+// steepest ascent of the active set's minimum-norm gradient, a step to the next crossing), after a
+// smart Laplacian step. Returns the best worst value found; `position` holds the best position.
 template <int D>
 double ImproverD<D>::optimise(Index v, const std::vector<Cell>& cells, Pt<D>& position, Kind kind, const Pt<D>& dir,
                               const std::vector<std::pair<std::array<Index, D>, Pt<D>>>& faces) const {
-  const std::size_t n = cells.size();
-  std::vector<double> f(n);
-  double current = HUGE_VAL;
-  for (std::size_t s = 0; s < n; ++s) {
-    f[s] = evaluate_moved(cells[s], v, position);
-    current = std::min(current, f[s]);
+  StarState s{cells, position, std::vector<double>(cells.size()), HUGE_VAL};
+  for (std::size_t c = 0; c < cells.size(); ++c) {
+    s.f[c] = evaluate_moved(cells[c], v, position);
+    s.current = std::min(s.current, s.f[c]);
   }
   // Length scale: the mean distance to the star's vertices.
   double length = 0.0;
@@ -56,115 +164,27 @@ double ImproverD<D>::optimise(Index v, const std::vector<Cell>& cells, Pt<D>& po
         length += std::sqrt(simplex::dot<D>(d, d));
         ++count;
       }
-  if (count == 0 || !(length > 0.0)) return current;
+  if (count == 0 || !(length > 0.0)) return s.current;
   length /= static_cast<double>(count);
-  const double h = 1e-6 * length;
-  std::vector<Pt<D>> g(n);
-  // Smart Laplacian first: the centroid of the star's other vertices, where that is better.
   if (kind != kFixed) {
     Pt<D> centroid{};
     for (const Cell& cell : cells)
       for (Index w : cell)
         if (w != v)
           for (int k = 0; k < D; ++k) centroid[k] += p_[w][k] / static_cast<double>(count);
-    Pt<D> candidate = position;
-    const Pt<D> offset = project(simplex::sub<D>(centroid, position), kind, dir);
-    for (int k = 0; k < D; ++k) candidate[k] += offset[k];
-    if (faces.empty() || !folds_at(v, candidate, faces)) {
-      double w = HUGE_VAL;
-      std::vector<double> fc(n);
-      for (std::size_t s = 0; s < n && w > current; ++s) {
-        fc[s] = evaluate_moved(cells[s], v, candidate);
-        w = std::min(w, fc[s]);
-      }
-      if (w > current) {
-        position = candidate;
-        f = std::move(fc);
-        current = w;
-      }
-    }
+    try_centroid(v, s, centroid, kind, dir, faces);
   }
-  auto folds = [&](const Pt<D>& candidate) { return folds_at(v, candidate, faces); };
+  const double h = 1e-6 * length;
+  std::vector<Pt<D>> g(cells.size());
   for (int iteration = 0; iteration < 16; ++iteration) {
-    if (current <= kInvalid) return current;
-    // Gradients by central differences.
-    for (std::size_t s = 0; s < n; ++s) {
-      for (int k = 0; k < D; ++k) {
-        Pt<D> a = position, b = position;
-        a[k] += h;
-        b[k] -= h;
-        const double fa = evaluate_moved(cells[s], v, a);
-        const double fb = evaluate_moved(cells[s], v, b);
-        if (fa > kInvalid && fb > kInvalid) {
-          g[s][k] = (fa - fb) / (2 * h);
-        } else if (fa > kInvalid) {
-          g[s][k] = (fa - f[s]) / h;
-        } else if (fb > kInvalid) {
-          g[s][k] = (f[s] - fb) / h;
-        } else {
-          g[s][k] = 0.0;
-        }
-      }
-    }
-    // The active set and the minimum-norm point of its gradients' convex hull (Frank-Wolfe).
-    const double tolerance = 1e-5 * (1.0 + std::abs(current));
-    std::vector<std::size_t> active;
-    for (std::size_t s = 0; s < n; ++s)
-      if (f[s] <= current + tolerance) active.push_back(s);
-    Pt<D> d = project(g[active[0]], kind, dir);
-    for (int round = 0; round < 30 && active.size() > 1; ++round) {
-      std::size_t best = active[0];
-      double lowest = HUGE_VAL;
-      for (std::size_t s : active) {
-        const double x = simplex::dot<D>(project(g[s], kind, dir), d);
-        if (x < lowest) {
-          lowest = x;
-          best = s;
-        }
-      }
-      const Pt<D> e = project(g[best], kind, dir);
-      const Pt<D> diff = simplex::sub<D>(e, d);
-      const double dd = simplex::dot<D>(diff, diff);
-      if (!(dd > 0.0)) break;
-      const double t = std::clamp(-simplex::dot<D>(d, diff) / dd, 0.0, 1.0);
-      if (t <= 0.0) break;
-      for (int k = 0; k < D; ++k) d[k] += t * diff[k];
-    }
-    const double dnorm2 = simplex::dot<D>(d, d);
-    if (!(dnorm2 > 1e-30)) break;
-    const double dnorm = std::sqrt(dnorm2);
-    // Step to where the first inactive cell's linear model meets the active minimum.
-    double alpha = 0.25 * length / dnorm;
-    for (std::size_t s = 0; s < n; ++s) {
-      if (f[s] <= current + tolerance) continue;
-      const double slope = simplex::dot<D>(g[s], d);
-      if (slope < dnorm2) {
-        const double a = (f[s] - current) / (dnorm2 - slope);
-        if (a > 0.0 && a < alpha) alpha = a;
-      }
-    }
-    bool moved = false;
-    for (int halving = 0; halving < 12; ++halving, alpha *= 0.5) {
-      Pt<D> candidate = position;
-      for (int k = 0; k < D; ++k) candidate[k] += alpha * d[k];
-      if (!faces.empty() && folds(candidate)) continue;
-      double worst = HUGE_VAL;
-      std::vector<double> fc(n);
-      for (std::size_t s = 0; s < n && worst > current; ++s) {
-        fc[s] = evaluate_moved(cells[s], v, candidate);
-        worst = std::min(worst, fc[s]);
-      }
-      if (worst > current + improvement_margin(current) * 1e-2) {
-        position = candidate;
-        f = std::move(fc);
-        current = worst;
-        moved = true;
-        break;
-      }
-    }
-    if (!moved) break;
+    if (s.current <= kInvalid) return s.current;
+    star_gradients(v, s, h, g);
+    const double tolerance = 1e-5 * (1.0 + std::abs(s.current));
+    const Pt<D> d = ascent_direction(s, g, tolerance, kind, dir);
+    if (!(simplex::dot<D>(d, d) > 1e-30)) break;
+    if (!line_search(v, s, g, d, tolerance, length, faces)) break;
   }
-  return current;
+  return s.current;
 }
 
 template <int D>

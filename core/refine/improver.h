@@ -223,6 +223,33 @@ class ImproverD final : public Improver {
   double optimise(Index v, const std::vector<Cell>& cells, Pt<D>& position, Kind kind, const Pt<D>& dir,
                   const std::vector<std::pair<std::array<Index, D>, Pt<D>>>& faces) const;
 
+  // The star of v being optimised: its cells, v's position, the cells' objectives there and the
+  // worst of them.
+  struct StarState {
+    const std::vector<Cell>& cells;
+    Pt<D>& position;
+    std::vector<double> f;
+    double current = HUGE_VAL;
+  };
+  // The worst objective of the star with v at `candidate` (stops early at or below `floor`),
+  // with every cell's in `fc`.
+  double star_worst(Index v, const std::vector<Cell>& cells, const Pt<D>& candidate, double floor,
+                    std::vector<double>& fc) const;
+  // The smart Laplacian step: v to the centroid `centroid` of its star's other vertices (projected
+  // for its kind) where that is better.
+  void try_centroid(Index v, StarState& s, const Pt<D>& centroid, Kind kind, const Pt<D>& dir,
+                    const std::vector<std::pair<std::array<Index, D>, Pt<D>>>& faces) const;
+  // Every cell's objective gradient at v's position by central differences (step h).
+  void star_gradients(Index v, const StarState& s, double h, std::vector<Pt<D>>& g) const;
+  // The minimum-norm point of the convex hull of the active cells' projected gradients
+  // (Frank-Wolfe): the steepest ascent direction of the worst cell.
+  Pt<D> ascent_direction(const StarState& s, const std::vector<Pt<D>>& g, double tolerance, Kind kind,
+                         const Pt<D>& dir) const;
+  // A step along d from the first crossing of an inactive cell's linear model (at most a quarter
+  // of `length`), halved until it improves the worst cell; whether v moved.
+  bool line_search(Index v, StarState& s, const std::vector<Pt<D>>& g, const Pt<D>& d, double tolerance, double length,
+                   const std::vector<std::pair<std::array<Index, D>, Pt<D>>>& faces) const;
+
   static Pt<D> project(const Pt<D>& g, Kind kind, const Pt<D>& dir);
 
   bool smooth(Index v);
