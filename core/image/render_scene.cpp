@@ -1,3 +1,5 @@
+// Software rendering of mesh layers (render.h): flat-shaded faces with a depth buffer, opaque layers
+// first and translucent ones blended over them.
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -52,39 +54,42 @@ std::vector<Face> layer_faces(const SceneLayer& layer) {
   return out;
 }
 
-}  // namespace
+double dot(const std::array<double, 3>& a, const std::array<double, 3>& b) {
+  return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+}
 
-Image render_scene(const std::vector<SceneLayer>& layers, const SceneOptions& options) {
-  if (options.size < 16 || options.size > 16384) throw InvalidArgumentError("render size must lie in 16..16384 pixels");
+// World -> (screen x, screen y, depth); 2D scenes are seen from above.
+struct Camera {
+  std::array<double, 3> right{1, 0, 0}, up{0, 1, 0}, towards{0, 0, 1};  // towards: from the scene to the eye
   bool three_d = false;
-  for (const SceneLayer& l : layers) {
-    if (!l.mesh) throw InvalidArgumentError("render: a layer without a mesh");
-    validate(*l.mesh);
-    three_d |= l.mesh->dimension == 3;
-  }
-  // Camera: world -> (screen x, screen y, depth); 2D scenes are seen from above.
+};
+
+Camera camera_for(const SceneOptions& options, bool three_d) {
+  Camera c;
+  c.three_d = three_d;
+  if (!three_d) return c;
   const double az = options.azimuth * 3.14159265358979323846 / 180,
                el = options.elevation * 3.14159265358979323846 / 180;
-  std::array<double, 3> right{1, 0, 0}, up{0, 1, 0}, towards{0, 0, 1};
-  if (three_d) {
-    towards = {std::cos(el) * std::sin(az), -std::cos(el) * std::cos(az), std::sin(el)};  // from the scene to the eye
-    right = {std::cos(az), std::sin(az), 0};
-    up = {towards[1] * right[2] - towards[2] * right[1], towards[2] * right[0] - towards[0] * right[2],
-          towards[0] * right[1] - towards[1] * right[0]};
-  }
-  auto dot = [](const std::array<double, 3>& a, const std::array<double, 3>& b) {
-    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
-  };
-  std::vector<std::vector<Face>> faces;
-  for (const SceneLayer& l : layers) faces.push_back(layer_faces(l));
-  // The screen box of the frame (or of everything drawn).
-  double sx0 = std::numeric_limits<double>::infinity(), sy0 = sx0, sx1 = -sx0, sy1 = -sx0;
+  c.towards = {std::cos(el) * std::sin(az), -std::cos(el) * std::cos(az), std::sin(el)};
+  c.right = {std::cos(az), std::sin(az), 0};
+  c.up = {c.towards[1] * c.right[2] - c.towards[2] * c.right[1], c.towards[2] * c.right[0] - c.towards[0] * c.right[2],
+          c.towards[0] * c.right[1] - c.towards[1] * c.right[0]};
+  return c;
+}
+
+// The screen box of the frame (or of everything drawn), with a margin of 3 %.
+struct ScreenBox {
+  double x0 = std::numeric_limits<double>::infinity(), y0 = x0, x1 = -x0, y1 = -x0;
+};
+
+ScreenBox screen_box(const Camera& cam, const SceneOptions& options, const std::vector<std::vector<Face>>& faces) {
+  ScreenBox b;
   auto extend = [&](const std::array<double, 3>& w) {
-    const double x = dot(w, right), y = dot(w, up);
-    sx0 = std::min(sx0, x);
-    sx1 = std::max(sx1, x);
-    sy0 = std::min(sy0, y);
-    sy1 = std::max(sy1, y);
+    const double x = dot(w, cam.right), y = dot(w, cam.up);
+    b.x0 = std::min(b.x0, x);
+    b.x1 = std::max(b.x1, x);
+    b.y0 = std::min(b.y0, y);
+    b.y1 = std::max(b.y1, y);
   };
   const auto& fr = options.frame;
   if (fr[3] > fr[0] || fr[4] > fr[1] || fr[5] > fr[2]) {
@@ -95,47 +100,46 @@ Image render_scene(const std::vector<SceneLayer>& layers, const SceneOptions& op
       for (const Face& f : fs)
         for (const auto& p : f.p) extend(p);
   }
-  const double extent = std::max(sx1 - sx0, sy1 - sy0);
+  const double extent = std::max(b.x1 - b.x0, b.y1 - b.y0);
   if (!(extent > 0) || !std::isfinite(extent))
     throw InvalidArgumentError("render: nothing to draw (the scene has no extent)");
   const double margin = 0.03 * extent;
-  sx0 -= margin;
-  sy0 -= margin;
-  sx1 += margin;
-  sy1 += margin;
-  const double scale = options.size / std::max(sx1 - sx0, sy1 - sy0);
-  const int width = std::max(1, static_cast<int>(std::ceil((sx1 - sx0) * scale)));
-  const int height = std::max(1, static_cast<int>(std::ceil((sy1 - sy0) * scale)));
-  Image img = make_image(width, height, options.background);
-  img.source = "rendering";
-  const std::size_t pixels = static_cast<std::size_t>(width) * static_cast<std::size_t>(height);
-  std::vector<double> depth(pixels, -std::numeric_limits<double>::infinity());
-  const std::array<double, 3> light{towards[0] + 0.3 * right[0] + 0.4 * up[0],
-                                    towards[1] + 0.3 * right[1] + 0.4 * up[1],
-                                    towards[2] + 0.3 * right[2] + 0.4 * up[2]};
-  const double light_len = std::sqrt(dot(light, light));
-  // Draws the faces of one layer into (colour, depth) buffers.
-  auto draw = [&](const std::vector<Face>& fs, std::vector<float>& rgba, std::vector<double>& z,
-                  std::vector<std::size_t>* hit, bool shade_2d) {
+  b.x0 -= margin;
+  b.y0 -= margin;
+  b.x1 += margin;
+  b.y1 += margin;
+  return b;
+}
+
+// Draws faces into (colour, depth) buffers of width x height pixels, flat-shaded in 3D by a light
+// from over the viewer's shoulder.
+class Painter {
+ public:
+  Painter(const Camera& cam, const ScreenBox& box, double scale, int width, int height)
+      : cam_(cam),
+        box_(box),
+        scale_(scale),
+        width_(width),
+        height_(height),
+        light_{cam.towards[0] + 0.3 * cam.right[0] + 0.4 * cam.up[0],
+               cam.towards[1] + 0.3 * cam.right[1] + 0.4 * cam.up[1],
+               cam.towards[2] + 0.3 * cam.right[2] + 0.4 * cam.up[2]},
+        light_len_(std::sqrt(dot(light_, light_))) {}
+
+  // The pixels drawn go to `hit` when given.
+  void draw(const std::vector<Face>& fs, std::vector<float>& rgba, std::vector<double>& z,
+            std::vector<std::size_t>* hit) const {
     for (const Face& f : fs) {
       RasterPoint r[3];
       double zs[3];
       for (int k = 0; k < 3; ++k) {
-        r[k] = {(dot(f.p[k], right) - sx0) * scale, (sy1 - dot(f.p[k], up)) * scale};
-        zs[k] = dot(f.p[k], towards);
+        r[k] = {(dot(f.p[k], cam_.right) - box_.x0) * scale_, (box_.y1 - dot(f.p[k], cam_.up)) * scale_};
+        zs[k] = dot(f.p[k], cam_.towards);
       }
-      double shade = 1.0;
-      if (three_d && !shade_2d) {
-        const std::array<double, 3> u{f.p[1][0] - f.p[0][0], f.p[1][1] - f.p[0][1], f.p[1][2] - f.p[0][2]};
-        const std::array<double, 3> v{f.p[2][0] - f.p[0][0], f.p[2][1] - f.p[0][1], f.p[2][2] - f.p[0][2]};
-        const std::array<double, 3> n{u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]};
-        const double len = std::sqrt(dot(n, n));
-        const double c = len > 0 ? std::fabs(dot(n, light)) / (len * light_len) : 0.5;  // two-sided
-        shade = 0.35 + 0.65 * c;
-      }
-      rasterize_triangle(r[0], r[1], r[2], width, height, [&](int x, int row, double l0, double l1, double l2) {
+      const double shade = shade_of(f);
+      rasterize_triangle(r[0], r[1], r[2], width_, height_, [&](int x, int row, double l0, double l1, double l2) {
         const std::size_t i =
-            static_cast<std::size_t>(row) * static_cast<std::size_t>(width) + static_cast<std::size_t>(x);
+            static_cast<std::size_t>(row) * static_cast<std::size_t>(width_) + static_cast<std::size_t>(x);
         const double zz = l0 * zs[0] + l1 * zs[1] + l2 * zs[2];
         if (zz < z[i]) return;
         z[i] = zz;
@@ -144,12 +148,55 @@ Image render_scene(const std::vector<SceneLayer>& layers, const SceneOptions& op
         if (hit) hit->push_back(i);
       });
     }
-  };
+  }
+
+ private:
+  // Two-sided: 0.35 + 0.65 |cos| of the face's normal to the light (1 in 2D).
+  double shade_of(const Face& f) const {
+    if (!cam_.three_d) return 1.0;
+    const std::array<double, 3> u{f.p[1][0] - f.p[0][0], f.p[1][1] - f.p[0][1], f.p[1][2] - f.p[0][2]};
+    const std::array<double, 3> v{f.p[2][0] - f.p[0][0], f.p[2][1] - f.p[0][1], f.p[2][2] - f.p[0][2]};
+    const std::array<double, 3> n{u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]};
+    const double len = std::sqrt(dot(n, n));
+    const double c = len > 0 ? std::fabs(dot(n, light_)) / (len * light_len_) : 0.5;
+    return 0.35 + 0.65 * c;
+  }
+
+  const Camera& cam_;
+  const ScreenBox& box_;
+  double scale_;
+  int width_, height_;
+  std::array<double, 3> light_;
+  double light_len_;
+};
+
+}  // namespace
+
+Image render_scene(const std::vector<SceneLayer>& layers, const SceneOptions& options) {
+  if (options.size < 16 || options.size > 16384) throw InvalidArgumentError("render size must lie in 16..16384 pixels");
+  bool three_d = false;
+  for (const SceneLayer& l : layers) {
+    if (!l.mesh) throw InvalidArgumentError("render: a layer without a mesh");
+    validate(*l.mesh);
+    three_d |= l.mesh->dimension == 3;
+  }
+  const Camera cam = camera_for(options, three_d);
+  std::vector<std::vector<Face>> faces;
+  for (const SceneLayer& l : layers) faces.push_back(layer_faces(l));
+  const ScreenBox box = screen_box(cam, options, faces);
+  const double scale = options.size / std::max(box.x1 - box.x0, box.y1 - box.y0);
+  const int width = std::max(1, static_cast<int>(std::ceil((box.x1 - box.x0) * scale)));
+  const int height = std::max(1, static_cast<int>(std::ceil((box.y1 - box.y0) * scale)));
+  Image img = make_image(width, height, options.background);
+  img.source = "rendering";
+  const std::size_t pixels = static_cast<std::size_t>(width) * static_cast<std::size_t>(height);
+  std::vector<double> depth(pixels, -std::numeric_limits<double>::infinity());
+  const Painter painter(cam, box, scale, width, height);
   // Opaque layers first, into the image; 2D layers are drawn in order (later on top).
   for (std::size_t li = 0; li < layers.size(); ++li) {
     if (layers[li].opacity < 1.0) continue;
     if (!three_d) std::fill(depth.begin(), depth.end(), -std::numeric_limits<double>::infinity());
-    draw(faces[li], img.rgba, depth, nullptr, false);
+    painter.draw(faces[li], img.rgba, depth, nullptr);
   }
   // Translucent layers: the nearest face of the layer, blended where it lies in front.
   for (std::size_t li = 0; li < layers.size(); ++li) {
@@ -158,7 +205,7 @@ Image render_scene(const std::vector<SceneLayer>& layers, const SceneOptions& op
     std::vector<float> rgba(4 * pixels, 0.0f);
     std::vector<double> z(pixels, -std::numeric_limits<double>::infinity());
     std::vector<std::size_t> hit;
-    draw(faces[li], rgba, z, &hit, false);
+    painter.draw(faces[li], rgba, z, &hit);
     std::sort(hit.begin(), hit.end());
     hit.erase(std::unique(hit.begin(), hit.end()), hit.end());
     for (std::size_t i : hit) {
