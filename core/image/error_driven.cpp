@@ -417,10 +417,14 @@ namespace amesh::image {
 
 using detail::fixed_text;
 
-ImageMeshResult mesh_error_driven(const Image& image, const PixelDomain& domain, GreedyInserter& greedy,
-                                  const ImageMeshParams& params, const engines::CancelFlag* cancel, Progress* progress,
-                                  std::vector<std::uint8_t>* mask_out) {
-  if (!cancel && progress) cancel = progress->cancel_flag();
+namespace {
+
+double seconds_since(std::chrono::steady_clock::time_point since) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
+}
+
+// The budget or the target: one and only one, within range.
+void check_error_params(const ImageMeshParams& params) {
   const bool budget = params.vertices > 0, target = params.psnr_db > 0;
   if (budget && target)
     throw InvalidArgumentError("the error strategy takes a vertex budget or a PSNR target (dB), not both");
@@ -428,109 +432,159 @@ ImageMeshResult mesh_error_driven(const Image& image, const PixelDomain& domain,
     throw InvalidArgumentError("the error strategy needs a vertex budget (vertices > 0) or a PSNR target (dB > 0)");
   if (target && !(params.psnr_db < 1000))
     throw InvalidArgumentError("the PSNR target must be a finite number of dB below 1000");
+}
+
+// The plain error strategy (no quality bounds): greedy insertion, then the mesh of the chosen
+// prefix (the inserter's own triangulation with data-dependent flips, or the engine's).
+class ErrorSearch {
+ public:
+  ErrorSearch(const Image& image, const PixelDomain& domain, GreedyInserter& greedy, const ImageMeshParams& params,
+              const engines::CancelFlag* cancel, Progress* progress)
+      : image_(image),
+        domain_(domain),
+        greedy_(greedy),
+        params_(params),
+        remesh_(params),
+        cancel_(cancel),
+        progress_(progress),
+        direct_(params.flips && params.remesh.min_angle == 0 && params.remesh.max_area == 0) {
+    remesh_.strategy = Strategy::Error;
+  }
+
+  ImageMeshResult run(std::vector<std::uint8_t>* mask_out) {
+    start_ = std::chrono::steady_clock::now();
+    ImageMeshResult result = params_.vertices > 0 ? by_budget() : by_target();
+    ImageMeshReport& rep = result.report;
+    rep.strategy = Strategy::Error;
+    rep.budget = params_.vertices;
+    rep.psnr_target = params_.psnr_db;
+    rep.greedy_initial = greedy_.initial_count();
+    rep.greedy_psnr = greedy_.running_psnr(chosen_);
+    rep.search_meshes = meshes_;
+    rep.important_before = chosen_;
+    if (mask_out) *mask_out = greedy_.mask(chosen_);
+    progress_set(progress_, 1.0);
+    return result;
+  }
+
+ private:
+  // The mesh of the first `vertices` chosen pixels.
+  ImageMeshResult make(std::size_t vertices, Progress* part) {
+    ++meshes_;
+    if (!direct_) return remesh_image(image_, domain_, greedy_.mask(vertices), remesh_, cancel_, part);
+    const auto made_at = std::chrono::steady_clock::now();
+    std::size_t flips = 0;
+    Mesh mesh = greedy_.triangulation(vertices, true, &flips, cancel_);
+    engines::MeshReport made;
+    made.engine = "greedy";
+    made.options = "its own constrained triangulation, " + std::to_string(flips) + " data-dependent edge flips";
+    made.seconds = seconds_since(made_at);
+    ImageMeshResult r =
+        colour_image_mesh(image_, domain_, greedy_.mask(vertices), remesh_, std::move(mesh), made, cancel_, part);
+    r.report.constraints = greedy_.outline_segments();
+    return r;
+  }
+
+  ImageMeshResult by_budget() {
+    if (params_.vertices < greedy_.initial_count())
+      throw InvalidArgumentError("a budget of " + std::to_string(params_.vertices) + " vertices is below the " +
+                                 std::to_string(greedy_.initial_count()) + " that the boundary needs");
+    progress_stage(progress_, "greedy insertion to " + std::to_string(params_.vertices) + " vertices");
+    greedy_.insert_until_count(params_.vertices, cancel_);
+    chosen_ = std::min(params_.vertices, greedy_.vertex_count());
+    const double insertion = seconds_since(start_);
+    progress_set(progress_, 0.5);
+    Progress rest = progress_part(progress_, 0.5, 1.0);
+    ImageMeshResult result = make(chosen_, progress_ ? &rest : nullptr);
+    result.report.times.importance = insertion;
+    if (chosen_ < params_.vertices)
+      result.report.warnings.push_back("the image is reproduced exactly with " + std::to_string(chosen_) +
+                                       " vertices; the budget of " + std::to_string(params_.vertices) +
+                                       " is not needed");
+    return result;
+  }
+
+  // Greedy insertion until its running PSNR (sampled colours) reaches the target, then meshes of
+  // prefixes: further out while the real mesh misses the target, then a bisection down to the
+  // fewest vertices that reach it (fitted colours reach it with fewer).
+  ImageMeshResult by_target() {
+    progress_stage(progress_, "greedy insertion to " + fixed_text(params_.psnr_db) + " dB");
+    greedy_.insert_until_psnr(params_.psnr_db, std::numeric_limits<std::size_t>::max(), cancel_);
+    std::size_t hi = greedy_.prefix_reaching(params_.psnr_db);
+    double insertion = seconds_since(start_);
+    progress_set(progress_, 0.3);
+    ImageMeshResult result = make(hi, nullptr);
+    // (An inserter that went further before already holds longer prefixes: those first.)
+    while (!(result.report.fidelity.psnr_db >= params_.psnr_db) &&
+           (hi < greedy_.vertex_count() || !greedy_.exhausted())) {
+      const std::size_t next = hi + hi / 8 + 16;
+      if (next > greedy_.vertex_count()) {
+        const auto more = std::chrono::steady_clock::now();
+        greedy_.insert_until_count(next, cancel_);
+        insertion += seconds_since(more);
+      }
+      hi = std::min(next, greedy_.vertex_count());
+      result = make(hi, nullptr);
+    }
+    if (!(result.report.fidelity.psnr_db >= params_.psnr_db)) {
+      result.report.warnings.push_back("the target of " + fixed_text(params_.psnr_db) +
+                                       " dB is not reachable: every pixel is a vertex or reproduced, at " +
+                                       fixed_text(result.report.fidelity.psnr_db) + " dB");
+    } else {
+      hi = fewest_reaching(hi, result);
+    }
+    chosen_ = hi;
+    result.report.times.importance = insertion;
+    result.report.times.remesh = seconds_since(start_) - insertion - result.report.times.colour;
+    return result;
+  }
+
+  // The fewest vertices (within kPsnrSearchTolerance) between the boundary's and `hi`, whose mesh
+  // `result` reaches the target; `result` becomes the mesh found.
+  std::size_t fewest_reaching(std::size_t hi, ImageMeshResult& result) {
+    const std::size_t lo = greedy_.initial_count();
+    ImageMeshResult low = make(lo, nullptr);
+    if (low.report.fidelity.psnr_db >= params_.psnr_db) {
+      result = std::move(low);
+      hi = lo;
+    }
+    progress_stage(progress_, "the fewest vertices reaching " + fixed_text(params_.psnr_db) + " dB");
+    return detail::fewest_reaching(
+        lo, hi, params_.psnr_db, kPsnrSearchTolerance,
+        [&](std::size_t n) {
+          progress_set(progress_, 0.4 + 0.5 * std::min(1.0, static_cast<double>(meshes_) / 20.0));
+          return make(n, nullptr);
+        },
+        result);
+  }
+
+  const Image& image_;
+  const PixelDomain& domain_;
+  GreedyInserter& greedy_;
+  const ImageMeshParams& params_;
+  ImageMeshParams remesh_;
+  const engines::CancelFlag* cancel_;
+  Progress* progress_;
+  const bool direct_;  // the inserter's own triangulation with flips
+  std::chrono::steady_clock::time_point start_;
+  std::size_t meshes_ = 0;
+  std::size_t chosen_ = 0;  // the vertices of the result's prefix
+};
+
+}  // namespace
+
+ImageMeshResult mesh_error_driven(const Image& image, const PixelDomain& domain, GreedyInserter& greedy,
+                                  const ImageMeshParams& params, const engines::CancelFlag* cancel, Progress* progress,
+                                  std::vector<std::uint8_t>* mask_out) {
+  if (!cancel && progress) cancel = progress->cancel_flag();
+  check_error_params(params);
   if (params.remesh.min_angle > 0 || params.remesh.max_area > 0) {
-    if (budget && params.vertices < greedy.initial_count())
+    if (params.vertices > 0 && params.vertices < greedy.initial_count())
       throw InvalidArgumentError("a budget of " + std::to_string(params.vertices) + " vertices is below the " +
                                  std::to_string(greedy.initial_count()) + " that the boundary needs");
     return mesh_error_driven_quality(image, domain, greedy, params, cancel, progress, mask_out);
   }
-  const auto start = std::chrono::steady_clock::now();
-  const auto seconds = [](auto since) {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
-  };
-  ImageMeshParams remesh = params;
-  remesh.strategy = Strategy::Error;
-  std::size_t meshes = 0;
-  const bool direct = params.flips && params.remesh.min_angle == 0 && params.remesh.max_area == 0;
-  auto make = [&](std::size_t vertices, Progress* part) {
-    ++meshes;
-    if (!direct) return remesh_image(image, domain, greedy.mask(vertices), remesh, cancel, part);
-    const auto made_at = std::chrono::steady_clock::now();
-    std::size_t flips = 0;
-    Mesh mesh = greedy.triangulation(vertices, true, &flips, cancel);
-    engines::MeshReport made;
-    made.engine = "greedy";
-    made.options = "its own constrained triangulation, " + std::to_string(flips) + " data-dependent edge flips";
-    made.seconds = seconds(made_at);
-    ImageMeshResult r =
-        colour_image_mesh(image, domain, greedy.mask(vertices), remesh, std::move(mesh), made, cancel, part);
-    r.report.constraints = greedy.outline_segments();
-    return r;
-  };
-  ImageMeshResult result;
-  std::size_t chosen = 0;
-  if (budget) {
-    if (params.vertices < greedy.initial_count())
-      throw InvalidArgumentError("a budget of " + std::to_string(params.vertices) + " vertices is below the " +
-                                 std::to_string(greedy.initial_count()) + " that the boundary needs");
-    progress_stage(progress, "greedy insertion to " + std::to_string(params.vertices) + " vertices");
-    greedy.insert_until_count(params.vertices, cancel);
-    chosen = std::min(params.vertices, greedy.vertex_count());
-    const double insertion = seconds(start);
-    progress_set(progress, 0.5);
-    Progress rest = progress_part(progress, 0.5, 1.0);
-    result = make(chosen, progress ? &rest : nullptr);
-    result.report.times.importance = insertion;
-    if (chosen < params.vertices)
-      result.report.warnings.push_back("the image is reproduced exactly with " + std::to_string(chosen) +
-                                       " vertices; the budget of " + std::to_string(params.vertices) +
-                                       " is not needed");
-  } else {
-    // Greedy insertion until its running PSNR (sampled colours) reaches the target, then meshes of
-    // prefixes: further out while the real mesh misses the target, then a bisection down to the
-    // fewest vertices that reach it (fitted colours reach it with fewer).
-    progress_stage(progress, "greedy insertion to " + fixed_text(params.psnr_db) + " dB");
-    greedy.insert_until_psnr(params.psnr_db, std::numeric_limits<std::size_t>::max(), cancel);
-    std::size_t hi = greedy.prefix_reaching(params.psnr_db);
-    double insertion = seconds(start);
-    progress_set(progress, 0.3);
-    result = make(hi, nullptr);
-    // (An inserter that went further before already holds longer prefixes: those first.)
-    while (!(result.report.fidelity.psnr_db >= params.psnr_db) && (hi < greedy.vertex_count() || !greedy.exhausted())) {
-      const std::size_t next = hi + hi / 8 + 16;
-      if (next > greedy.vertex_count()) {
-        const auto more = std::chrono::steady_clock::now();
-        greedy.insert_until_count(next, cancel);
-        insertion += seconds(more);
-      }
-      hi = std::min(next, greedy.vertex_count());
-      result = make(hi, nullptr);
-    }
-    if (!(result.report.fidelity.psnr_db >= params.psnr_db)) {
-      result.report.warnings.push_back("the target of " + fixed_text(params.psnr_db) +
-                                       " dB is not reachable: every pixel is a vertex or reproduced, at " +
-                                       fixed_text(result.report.fidelity.psnr_db) + " dB");
-    } else {
-      std::size_t lo = greedy.initial_count();
-      ImageMeshResult low = make(lo, nullptr);
-      if (low.report.fidelity.psnr_db >= params.psnr_db) {
-        result = std::move(low);
-        hi = lo;
-      }
-      progress_stage(progress, "the fewest vertices reaching " + fixed_text(params.psnr_db) + " dB");
-      hi = detail::fewest_reaching(
-          lo, hi, params.psnr_db, kPsnrSearchTolerance,
-          [&](std::size_t n) {
-            progress_set(progress, 0.4 + 0.5 * std::min(1.0, static_cast<double>(meshes) / 20.0));
-            return make(n, nullptr);
-          },
-          result);
-    }
-    chosen = hi;
-    result.report.times.importance = insertion;
-    result.report.times.remesh = seconds(start) - insertion - result.report.times.colour;
-  }
-  ImageMeshReport& rep = result.report;
-  rep.strategy = Strategy::Error;
-  rep.budget = params.vertices;
-  rep.psnr_target = params.psnr_db;
-  rep.greedy_initial = greedy.initial_count();
-  rep.greedy_psnr = greedy.running_psnr(chosen);
-  rep.search_meshes = meshes;
-  rep.important_before = chosen;
-  if (mask_out) *mask_out = greedy.mask(chosen);
-  progress_set(progress, 1.0);
-  return result;
+  return ErrorSearch(image, domain, greedy, params, cancel, progress).run(mask_out);
 }
 
 }  // namespace amesh::image
