@@ -198,6 +198,84 @@ void check_inline_compressed_headers(const std::string& path, const std::string&
   }
 }
 
+// The AppendedData tag of `head` (empty when there is none), where it ends, and its encoding
+// (raw or base64, checked), with the underscore before the data checked.
+struct AppendedTag {
+  std::size_t start = std::string::npos;  // "<AppendedData" in head
+  std::size_t end = std::string::npos;    // its '>'
+  bool raw = true;
+};
+
+AppendedTag appended_tag(const std::string& path, const std::string& head) {
+  AppendedTag t;
+  t.start = head.find("<AppendedData");
+  t.end = t.start == std::string::npos ? std::string::npos : head.find('>', t.start);
+  if (t.end == std::string::npos) return t;
+  const std::string tag = head.substr(t.start, t.end - t.start);
+  // The encoding attribute, in either quotes, spaces allowed around '='; none means raw (VTK).
+  std::string encoding = "raw";
+  static const std::regex attribute(R"(\sencoding\s*=\s*(["'])([^"']*)\1)");
+  std::smatch m;
+  if (std::regex_search(tag, m, attribute)) encoding = m[2].str();
+  t.raw = encoding == "raw";
+  // VTK reads any other encoding as raw bytes, and base64 text read as raw headers claims absurd
+  // sizes (fuzz_vtu: 36 s and gigabytes for a 2 KB file with encoding="base80").
+  if (!t.raw && encoding != "base64")
+    throw ParseError(path, 0, -1, "the AppendedData encoding is '" + encoding + "'; VTK XML files use raw or base64");
+  // The data begins after an underscore; without it VTK reads from wherever it stops looking
+  // (fuzz_vtu: 25 s and gigabytes of allocations for a 2 KB file).
+  std::size_t first = t.end + 1;
+  while (first < head.size() && std::isspace(static_cast<unsigned char>(head[first]))) ++first;
+  if (first < head.size() && head[first] != '_')
+    throw ParseError(path, 0, -1, "the AppendedData section does not begin with '_', the mark before its data");
+  return t;
+}
+
+// Every offset attribute before `stop` as VTK's XML parser sees it: spaces around '=' and inside
+// the value are allowed, the number is read as a stream reads it (fuzz_vtu: `offset =" 625"`
+// escaped a plain search, and VTK then spent seconds on the block table that array claimed). (A
+// value opened by one quote may hold the other: `offset="25'"` is 25 to VTK.)
+std::vector<std::size_t> appended_offsets(const std::string& path, const std::string& head, std::size_t stop) {
+  static const std::regex offset_attribute(R"re(\soffset\s*=\s*(?:"([^"]*)"|'([^']*)'))re");
+  std::vector<std::size_t> out;
+  const auto head_stop = head.begin() + static_cast<std::ptrdiff_t>(stop);
+  for (auto it = std::sregex_iterator(head.begin(), head_stop, offset_attribute); it != std::sregex_iterator(); ++it) {
+    const std::string written = (*it)[1].matched ? (*it)[1].str() : (*it)[2].str();
+    std::istringstream value(written);
+    long long parsed = -1;
+    value >> parsed;
+    if (!value && !value.eof()) parsed = -1;
+    if (parsed < 0)
+      throw ParseError(path, 0, -1, "the appended offset \"" + written.substr(0, 30) + "\" is not a number of bytes");
+    out.push_back(static_cast<std::size_t>(parsed));
+  }
+  return out;
+}
+
+// One compressed array's block header (blocks, block size, last block size) against the
+// `remaining` bytes of the file after its start.
+void check_block_header(const std::string& path, std::size_t offset, std::uint64_t blocks, std::uint64_t block_size,
+                        std::uint64_t last, std::uint64_t remaining, std::size_t word, bool raw) {
+  const bool table_fits = blocks <= remaining && (3 + blocks) * word <= remaining * (raw ? 1 : 2);
+  const std::uint64_t can_hold = remaining * kMaxCompressionRatio;
+  // No blocks means no data: a last block of some size then is a contradiction VTK does not
+  // survive (fuzz_vtu: a segfault in vtkXMLDataParser::ReadBlock).
+  const bool sizes_fit = blocks == 0 ? last == 0
+                                     : block_size <= can_hold && last <= block_size &&
+                                           (block_size == 0 || blocks - 1 <= can_hold / block_size);
+  if (blocks == 0 && last != 0) {
+    throw ParseError(path, 0, -1,
+                     "the compressed array at appended offset " + std::to_string(offset) +
+                         " claims no blocks but a last block of " + std::to_string(last) + " bytes");
+  }
+  if (!table_fits || !sizes_fit) {
+    throw ParseError(path, 0, -1,
+                     "the compressed array at appended offset " + std::to_string(offset) + " claims " +
+                         std::to_string(blocks) + " blocks of " + std::to_string(block_size) +
+                         " bytes, more than the " + std::to_string(remaining) + " bytes that follow can hold");
+  }
+}
+
 // The block headers of compressed arrays in raw appended data: VTK allocates a table of as many
 // entries as the first header word claims before it reads anything (a 3 KB file claiming two
 // billion blocks took 8.6 GB; found by fuzz_vtu). Each claimed table must fit in the bytes that
@@ -205,38 +283,15 @@ void check_inline_compressed_headers(const std::string& path, const std::string&
 void check_compressed_headers(const std::string& path, const std::string& head, std::size_t file_size) {
   // The XML part (attributes and offsets) lies in `head`, the file's first bytes; the block
   // headers are read where the offsets point, a few bytes each.
-  const std::size_t head_end = head.find("<AppendedData");
-  const std::size_t tag_end = head_end == std::string::npos ? std::string::npos : head.find('>', head_end);
-  const std::string tag = tag_end == std::string::npos ? std::string() : head.substr(head_end, tag_end - head_end);
-  // The encoding attribute, in either quotes, spaces allowed around '='; none means raw (VTK).
-  std::string encoding = "raw";
-  {
-    static const std::regex attribute(R"(\sencoding\s*=\s*(["'])([^"']*)\1)");
-    std::smatch m;
-    if (std::regex_search(tag, m, attribute)) encoding = m[2].str();
-  }
-  const bool raw = encoding == "raw";
-  const bool base64 = encoding == "base64";
-  // VTK reads any other encoding as raw bytes, and base64 text read as raw headers claims absurd
-  // sizes (fuzz_vtu: 36 s and gigabytes for a 2 KB file with encoding="base80").
-  if (!tag.empty() && !raw && !base64)
-    throw ParseError(path, 0, -1, "the AppendedData encoding is '" + encoding + "'; VTK XML files use raw or base64");
-  if (!tag.empty()) {
-    // The data begins after an underscore; without it VTK reads from wherever it stops looking
-    // (fuzz_vtu: 25 s and gigabytes of allocations for a 2 KB file).
-    std::size_t first = tag_end + 1;
-    while (first < head.size() && std::isspace(static_cast<unsigned char>(head[first]))) ++first;
-    if (first < head.size() && head[first] != '_')
-      throw ParseError(path, 0, -1, "the AppendedData section does not begin with '_', the mark before its data");
-  }
+  const AppendedTag tag = appended_tag(path, head);
   if (head.find("compressor=") == std::string::npos) return;
   // Arrays written inline (format="binary") are checked wherever they are, appended data or not.
   if (head.find("format=\"binary\"") != std::string::npos) check_inline_compressed_headers(path, head, file_size);
-  if (tag_end == std::string::npos) return;
-  const std::size_t base = head.find('_', tag_end);
+  if (tag.end == std::string::npos) return;
+  const std::size_t base = head.find('_', tag.end);
   if (base == std::string::npos) return;
-  const bool wide = head.find("header_type=\"UInt64\"") < head_end;
-  const bool big = head.find("byte_order=\"BigEndian\"") < head_end;
+  const bool wide = head.find("header_type=\"UInt64\"") < tag.start;
+  const bool big = head.find("byte_order=\"BigEndian\"") < tag.start;
   const std::size_t word = wide ? 8 : 4;
   std::ifstream in(path, std::ios::binary);
   auto bytes_at = [&](std::size_t start, std::size_t n) {
@@ -247,25 +302,10 @@ void check_compressed_headers(const std::string& path, const std::string& head, 
     in.clear();
     return out;
   };
-  constexpr std::uint64_t kMaxRatio = kMaxCompressionRatio;
-  // Every offset attribute as VTK's XML parser sees it: spaces around '=' and inside the value are
-  // allowed, the number is read as a stream reads it (fuzz_vtu: `offset =" 625"` escaped a plain
-  // search, and VTK then spent seconds on the block table that array claimed).
-  // (A value opened by one quote may hold the other: `offset="25'"` is 25 to VTK.)
-  static const std::regex offset_attribute(R"re(\soffset\s*=\s*(?:"([^"]*)"|'([^']*)'))re");
-  const auto head_stop = head.begin() + static_cast<std::ptrdiff_t>(head_end);
-  for (auto it = std::sregex_iterator(head.begin(), head_stop, offset_attribute); it != std::sregex_iterator(); ++it) {
-    const std::string written = (*it)[1].matched ? (*it)[1].str() : (*it)[2].str();
-    std::istringstream value(written);
-    long long parsed = -1;
-    value >> parsed;
-    if (!value && !value.eof()) parsed = -1;
-    if (parsed < 0)
-      throw ParseError(path, 0, -1, "the appended offset \"" + written.substr(0, 30) + "\" is not a number of bytes");
-    const auto offset = static_cast<std::size_t>(parsed);
+  for (const std::size_t offset : appended_offsets(path, head, tag.start)) {
     const std::size_t start = base + 1 + offset;
     std::string header;
-    if (raw) {
+    if (tag.raw) {
       if (start + 3 * word <= file_size) header = bytes_at(start, 3 * word);
     } else {
       const std::size_t chars = (3 * word + 2) / 3 * 4;
@@ -281,26 +321,7 @@ void check_compressed_headers(const std::string& path, const std::string& head, 
         v = (v << 8) | static_cast<unsigned char>(header[i * word + (big ? k : word - 1 - k)]);
       return v;
     };
-    const std::uint64_t blocks = read_word(0), block_size = read_word(1), last = read_word(2);
-    const std::uint64_t remaining = file_size - start;
-    const bool table_fits = blocks <= remaining && (3 + blocks) * word <= remaining * (raw ? 1 : 2);
-    const std::uint64_t can_hold = remaining * kMaxRatio;
-    // No blocks means no data: a last block of some size then is a contradiction VTK does not
-    // survive (fuzz_vtu: a segfault in vtkXMLDataParser::ReadBlock).
-    const bool sizes_fit = blocks == 0 ? last == 0
-                                       : block_size <= can_hold && last <= block_size &&
-                                             (block_size == 0 || blocks - 1 <= can_hold / block_size);
-    if (blocks == 0 && last != 0) {
-      throw ParseError(path, 0, -1,
-                       "the compressed array at appended offset " + std::to_string(offset) +
-                           " claims no blocks but a last block of " + std::to_string(last) + " bytes");
-    }
-    if (!table_fits || !sizes_fit) {
-      throw ParseError(path, 0, -1,
-                       "the compressed array at appended offset " + std::to_string(offset) + " claims " +
-                           std::to_string(blocks) + " blocks of " + std::to_string(block_size) +
-                           " bytes, more than the " + std::to_string(remaining) + " bytes that follow can hold");
-    }
+    check_block_header(path, offset, read_word(0), read_word(1), read_word(2), file_size - start, word, tag.raw);
   }
 }
 
