@@ -273,98 +273,100 @@ std::vector<Index> Collider::locate_all(const double* points, std::size_t count)
   return out;
 }
 
+void Collider::locate_vertices(StepResult& out, Progress* progress, const std::function<bool()>& cancelled) {
+  Impl& m = *impl_;
+  const std::size_t na = a_.vertex_count();
+  Progress part = progress_part(progress, 0.0, 0.5);
+  progress_stage(&part, "locating A's vertices in B");
+  std::atomic<std::size_t> done{0};
+  parallel_for_chunks(
+      na,
+      [&](std::size_t begin, std::size_t end) {
+        if (cancelled()) return;
+        for (std::size_t v = begin; v < end; ++v) {
+          const Index h = locate(m.a_points.data() + 3 * v, m.hints[v]);
+          out.holder[v] = h;
+          if (h >= 0) m.hints[v] = h;
+        }
+        if (progress) part.set(done.fetch_add(end - begin) + (end - begin), na);
+      },
+      4096);
+}
+
+void Collider::tag_cell(std::size_t c, StepResult& out) const {
+  const Impl& m = *impl_;
+  const auto ka = static_cast<std::size_t>(a_.vertices_per_cell());
+  const auto kb = static_cast<std::size_t>(b_.vertices_per_cell());
+  const Index* v = a_.cells.data() + c * ka;
+  bool hit = false;
+  for (std::size_t i = 0; i < ka; ++i) {
+    const Index h = out.holder[static_cast<std::size_t>(v[i])];
+    if (h >= 0) {
+      hit = true;
+      std::atomic_ref<std::uint8_t>(out.involved[static_cast<std::size_t>(h)]).store(1, std::memory_order_relaxed);
+    }
+  }
+  if (hit) {
+    out.tagged[c] = 2;  // 2: tagged by the vertex rule
+    return;
+  }
+  if (options_.mode != Mode::Overlap) return;
+  double ac[12], bc[12];
+  double lo[3] = {std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity(),
+                  std::numeric_limits<double>::infinity()};
+  double hi[3] = {-lo[0], -lo[0], -lo[0]};
+  for (std::size_t i = 0; i < ka; ++i) {
+    const double* p = m.a_points.data() + 3 * static_cast<std::size_t>(v[i]);
+    for (int k = 0; k < 3; ++k) {
+      ac[3 * i + static_cast<std::size_t>(k)] = p[k];
+      lo[k] = std::min(lo[k], p[k]);
+      hi[k] = std::max(hi[k], p[k]);
+    }
+  }
+  const auto& box = m.b_box;
+  if (lo[0] > box[3] || hi[0] < box[0] || lo[1] > box[4] || hi[1] < box[1] || lo[2] > box[5] || hi[2] < box[2]) return;
+  const int pa = a_.cell_dimension, pb = b_.cell_dimension;
+  tree_.visit_box(lo, hi, [&](Index bcell) {
+    const Index* w = b_.cells.data() + static_cast<std::size_t>(bcell) * kb;
+    for (std::size_t i = 0; i < kb; ++i) std::copy_n(m.bp(w[i]), 3, bc + 3 * i);
+    if (simplices_overlap(ac, pa, bc, pb, m.d, options_.contact)) {
+      out.tagged[c] = 1;
+      std::atomic_ref<std::uint8_t>(out.involved[static_cast<std::size_t>(bcell)]).store(1, std::memory_order_relaxed);
+    }
+    return true;
+  });
+}
+
 StepResult Collider::run(const Transform& b_placement, const Transform& a_placement, Progress* progress) {
   const auto t0 = Clock::now();
   Impl& m = *impl_;
-  const int d = m.d;
   const Transform rel = b_placement.inverse() * a_placement;
-  map_points(a_, rel, d, m.a_points);
-  const std::size_t na = a_.vertex_count(), ca = a_.cell_count(), cb = b_.cell_count();
-  const auto ka = static_cast<std::size_t>(a_.vertices_per_cell());
-  const auto kb = static_cast<std::size_t>(b_.vertices_per_cell());
+  map_points(a_, rel, m.d, m.a_points);
+  const std::size_t ca = a_.cell_count();
   StepResult out;
   out.tagged.assign(ca, 0);
-  out.involved.assign(cb, 0);
-  out.holder.assign(na, -1);
+  out.involved.assign(b_.cell_count(), 0);
+  out.holder.assign(a_.vertex_count(), -1);
   std::atomic<bool> stop{false};
-  auto cancelled = [&] {
+  const std::function<bool()> cancelled = [&] {
     if (progress && progress->cancelled()) stop = true;
     return stop.load(std::memory_order_relaxed);
   };
-
   // 1. Where each vertex of A lies in B.
   if (!m.b_sign.empty()) {
-    Progress part = progress_part(progress, 0.0, 0.5);
-    progress_stage(&part, "locating A's vertices in B");
-    std::atomic<std::size_t> done{0};
-    parallel_for_chunks(
-        na,
-        [&](std::size_t begin, std::size_t end) {
-          if (cancelled()) return;
-          for (std::size_t v = begin; v < end; ++v) {
-            const Index h = locate(m.a_points.data() + 3 * v, m.hints[v]);
-            out.holder[v] = h;
-            if (h >= 0) m.hints[v] = h;
-          }
-          if (progress) part.set(done.fetch_add(end - begin) + (end - begin), na);
-        },
-        4096);
+    locate_vertices(out, progress, cancelled);
     if (stop) throw Cancelled();
   }
-
   // 2. Cells of A: the vertex rule, then (overlap mode) the exact test against the cells of B
   // near the cells that no vertex tags.
-  const bool overlap = options_.mode == Mode::Overlap;
-  const int pa = a_.cell_dimension, pb = b_.cell_dimension;
-  const auto& box = m.b_box;
   Progress part = progress_part(progress, 0.5, 1.0);
-  progress_stage(&part, overlap ? "testing A's cells against B" : "tagging A's cells");
+  progress_stage(&part, options_.mode == Mode::Overlap ? "testing A's cells against B" : "tagging A's cells");
   std::atomic<std::size_t> done{0};
   parallel_for_chunks(
       ca,
       [&](std::size_t begin, std::size_t end) {
         if (cancelled()) return;
-        double ac[12], bc[12];
-        for (std::size_t c = begin; c < end; ++c) {
-          const Index* v = a_.cells.data() + c * ka;
-          bool hit = false;
-          for (std::size_t i = 0; i < ka; ++i) {
-            const Index h = out.holder[static_cast<std::size_t>(v[i])];
-            if (h >= 0) {
-              hit = true;
-              std::atomic_ref<std::uint8_t>(out.involved[static_cast<std::size_t>(h)])
-                  .store(1, std::memory_order_relaxed);
-            }
-          }
-          if (hit) {
-            out.tagged[c] = 2;  // 2: tagged by the vertex rule
-            continue;
-          }
-          if (!overlap) continue;
-          double lo[3] = {std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity(),
-                          std::numeric_limits<double>::infinity()};
-          double hi[3] = {-lo[0], -lo[0], -lo[0]};
-          for (std::size_t i = 0; i < ka; ++i) {
-            const double* p = m.a_points.data() + 3 * static_cast<std::size_t>(v[i]);
-            for (int k = 0; k < 3; ++k) {
-              ac[3 * i + static_cast<std::size_t>(k)] = p[k];
-              lo[k] = std::min(lo[k], p[k]);
-              hi[k] = std::max(hi[k], p[k]);
-            }
-          }
-          if (lo[0] > box[3] || hi[0] < box[0] || lo[1] > box[4] || hi[1] < box[1] || lo[2] > box[5] || hi[2] < box[2])
-            continue;
-          tree_.visit_box(lo, hi, [&](Index bcell) {
-            const Index* w = b_.cells.data() + static_cast<std::size_t>(bcell) * kb;
-            for (std::size_t i = 0; i < kb; ++i) std::copy_n(m.bp(w[i]), 3, bc + 3 * i);
-            if (simplices_overlap(ac, pa, bc, pb, d, options_.contact)) {
-              out.tagged[c] = 1;
-              std::atomic_ref<std::uint8_t>(out.involved[static_cast<std::size_t>(bcell)])
-                  .store(1, std::memory_order_relaxed);
-            }
-            return true;
-          });
-        }
+        for (std::size_t c = begin; c < end; ++c) tag_cell(c, out);
         if (progress) part.set(done.fetch_add(end - begin) + (end - begin), ca);
       },
       2048);

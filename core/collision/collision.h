@@ -28,6 +28,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 #include <string_view>
@@ -92,6 +93,10 @@ class Collider {
 
  private:
   struct Impl;
+  // run()'s two stages: where each vertex of A lies in B (out.holder), and each cell of A tagged
+  // by the vertex rule or (overlap mode) the exact test. `cancelled` is polled per chunk.
+  void locate_vertices(StepResult& out, Progress* progress, const std::function<bool()>& cancelled);
+  void tag_cell(std::size_t c, StepResult& out) const;
   const Mesh& a_;
   const Mesh& b_;
   Options options_;
