@@ -1,7 +1,7 @@
 # core/io: readers and writers. VTK is used for .vtu (and the Mesh <-> vtkUnstructuredGrid
 # conversion); every other format has its own reader here. Images go through OpenImageIO, in a plugin.
 add_library(amesh_io STATIC
-  text_reader.cpp output_file.cpp mesh_io.cpp format_vtk_legacy.cpp format_msh.cpp format_tetgen.cpp format_medit.cpp
+  text_reader.cpp output_file.cpp mesh_io.cpp format_vtk_legacy.cpp format_msh.cpp format_msh_write.cpp format_tetgen.cpp format_medit.cpp
   format_surface.cpp format_ply.cpp image_io.cpp vtu_client.cpp plugin_loader.cpp)
 target_link_libraries(amesh_io PUBLIC amesh_core PRIVATE ${CMAKE_DL_LIBS})
 amesh_warnings(amesh_io)
