@@ -118,6 +118,12 @@ class Scene : public QObject {
 
  private:
   void sync();
+  // sync()'s parts: the layers of the document's items (returns the items opened since the last
+  // sync), the stand-in, the overlay, preview and marker of their items, the one legend.
+  std::vector<ItemId> sync_layers();
+  void sync_stand_in();
+  void sync_owned();
+  void sync_legend();
   void add_layer(const Item& item);
   void remove_layer(ItemId id);
   void apply_style(views::MeshLayer& layer);
