@@ -48,6 +48,85 @@ void limit_memory(std::size_t budget) {
 bool in_worker() { return g_in_worker; }
 void set_in_worker() { g_in_worker = true; }
 
+namespace {
+
+// Everything on `fd` until its end.
+std::string read_all(int fd) {
+  std::string bytes;
+  char buffer[1 << 16];
+  while (true) {
+    const ssize_t r = ::read(fd, buffer, sizeof buffer);
+    if (r < 0 && errno == EINTR) continue;
+    if (r <= 0) break;
+    bytes.append(buffer, static_cast<std::size_t>(r));
+  }
+  return bytes;
+}
+
+// The reply to send: 'R' and the result, or an error's kind letter, its remedy and its message.
+struct Reply {
+  char status = 'R';
+  Remedy remedy = Remedy::None;
+  std::string message;
+};
+
+// Runs the job: the request read, the memory limit set, the engine's mesh or refinement.
+void run_job(const std::string& job, Reply& reply, std::size_t& budget, std::string& engine_name) {
+  Reader r(job);
+  if (r.str() != kJobMagic) throw EngineError("worker: not a job of this version of amesh");
+  engine_name = r.str();
+  const auto operation = static_cast<Operation>(r.u64());
+  budget = r.u64();
+  const MeshRequest request = get_request(r);
+  limit_memory(budget);
+  const std::unique_ptr<Mesher> engine = make_engine(engine_name);
+  MeshResult result;
+  if (operation == Operation::Refine) {
+    const Mesh mesh = get_mesh(r);
+    result = engine->refine_mesh(mesh, request, nullptr);
+  } else {
+    result = engine->mesh(request, nullptr);
+  }
+  Writer w;
+  put_result(w, result);
+  reply.message = w.take();
+}
+
+// The job's reply, every failure turned into an error reply of its kind.
+Reply answer(const std::string& job) {
+  Reply reply;
+  std::size_t budget = 0;
+  std::string engine_name = "engine";
+  auto fail = [&reply](char status, Remedy remedy, std::string message) {
+    reply.status = status;
+    reply.remedy = remedy;
+    reply.message = std::move(message);
+  };
+  try {
+    run_job(job, reply, budget, engine_name);
+  } catch (const std::bad_alloc&) {
+    fail('E', budget ? Remedy::RaiseCellBudget : Remedy::None,
+         budget ? over_budget_message(engine_name, budget) : engine_name + ": out of memory");
+  } catch (const InvalidArgumentError& e) {
+    fail('I', e.remedy(), e.what());
+  } catch (const InvalidMeshError& e) {
+    fail('M', e.remedy(), e.what());
+  } catch (const FileError& e) {
+    fail('F', e.remedy(), e.what());
+  } catch (const std::exception& e) {
+    const auto* known = dynamic_cast<const Error*>(&e);
+    fail('E', known ? known->remedy() : Remedy::None, e.what());
+  } catch (...) {
+    fail('E', budget ? Remedy::RaiseCellBudget : Remedy::None,
+         budget ? engine_name + ": the engine failed; it may have passed its memory budget (" +
+                      std::to_string(budget >> 20) + " MiB for the cell budget)"
+                : engine_name + ": unknown failure");
+  }
+  return reply;
+}
+
+}  // namespace
+
 int worker_main(int in, int out) {
   // A crash is the caller's to report: no handler of a library may turn it into something else.
   for (int s : {SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGABRT}) ::signal(s, SIG_DFL);
@@ -62,73 +141,13 @@ int worker_main(int in, int out) {
     if (reply >= 0 && ::dup2(STDERR_FILENO, STDOUT_FILENO) >= 0) out = reply;
   }
   set_in_worker();
-  std::string job;
-  {
-    char buffer[1 << 16];
-    while (true) {
-      const ssize_t r = ::read(in, buffer, sizeof buffer);
-      if (r < 0 && errno == EINTR) continue;
-      if (r <= 0) break;
-      job.append(buffer, static_cast<std::size_t>(r));
-    }
-  }
-  char status = 'R';
-  Remedy remedy = Remedy::None;
-  std::string message;
-  std::size_t budget = 0;
-  std::string engine_name = "engine";
-  try {
-    Reader r(job);
-    if (r.str() != kJobMagic) throw EngineError("worker: not a job of this version of amesh");
-    engine_name = r.str();
-    const auto operation = static_cast<Operation>(r.u64());
-    budget = r.u64();
-    const MeshRequest request = get_request(r);
-    limit_memory(budget);
-    const std::unique_ptr<Mesher> engine = make_engine(engine_name);
-    MeshResult result;
-    if (operation == Operation::Refine) {
-      const Mesh mesh = get_mesh(r);
-      result = engine->refine_mesh(mesh, request, nullptr);
-    } else {
-      result = engine->mesh(request, nullptr);
-    }
-    Writer w;
-    put_result(w, result);
-    message = w.take();
-  } catch (const std::bad_alloc&) {
-    status = 'E';
-    if (budget) remedy = Remedy::RaiseCellBudget;
-    message = budget ? over_budget_message(engine_name, budget) : engine_name + ": out of memory";
-  } catch (const InvalidArgumentError& e) {
-    status = 'I';
-    remedy = e.remedy();
-    message = e.what();
-  } catch (const InvalidMeshError& e) {
-    status = 'M';
-    remedy = e.remedy();
-    message = e.what();
-  } catch (const FileError& e) {
-    status = 'F';
-    remedy = e.remedy();
-    message = e.what();
-  } catch (const std::exception& e) {
-    status = 'E';
-    if (const auto* known = dynamic_cast<const Error*>(&e)) remedy = known->remedy();
-    message = e.what();
-  } catch (...) {
-    status = 'E';
-    if (budget) remedy = Remedy::RaiseCellBudget;
-    message = budget ? engine_name + ": the engine failed; it may have passed its memory budget (" +
-                           std::to_string(budget >> 20) + " MiB for the cell budget)"
-                     : engine_name + ": unknown failure";
-  }
-  write_all(out, &status, 1);
-  if (status != 'R') {
-    const char digit = static_cast<char>('0' + static_cast<int>(remedy));
+  const Reply reply = answer(read_all(in));
+  write_all(out, &reply.status, 1);
+  if (reply.status != 'R') {
+    const char digit = static_cast<char>('0' + static_cast<int>(reply.remedy));
     write_all(out, &digit, 1);
   }
-  write_all(out, message.data(), message.size());
+  write_all(out, reply.message.data(), reply.message.size());
   ::close(out);
   return 0;
 }
