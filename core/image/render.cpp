@@ -97,6 +97,37 @@ std::string_view colouring_name(Colouring c) {
   return "auto";
 }
 
+namespace {
+
+// The colouring asked for, auto resolved (the mesh's colours, else its regions, else quality),
+// refused when the mesh has nothing to draw by it.
+Colouring resolve_colouring(const Mesh& mesh, Colouring colouring, const Attribute* vcol, const Attribute* ccol) {
+  if (colouring == Colouring::Auto) {
+    colouring = (vcol || ccol) ? Colouring::Colour : mesh.has_regions() ? Colouring::Region : Colouring::Quality;
+  }
+  if (colouring == Colouring::Colour && !vcol && !ccol)
+    throw InvalidArgumentError("render: the mesh has no 'color' attribute to draw", Remedy::ColourByQuality);
+  if (colouring == Colouring::Region && !mesh.has_regions())
+    throw InvalidArgumentError("render: the mesh has no regions");
+  return colouring;
+}
+
+// Every edge of the triangles once, so that shared edges are not blended twice.
+template <class Raster>
+void draw_edges(const Mesh& mesh, Image& img, const Raster& raster, const Rgba& colour) {
+  std::vector<std::pair<Index, Index>> edges;
+  edges.reserve(3 * mesh.cell_count());
+  for (std::size_t c = 0; c < mesh.cell_count(); ++c) {
+    const Index* v = mesh.cells.data() + 3 * c;
+    for (int e = 0; e < 3; ++e) edges.emplace_back(std::min(v[e], v[(e + 1) % 3]), std::max(v[e], v[(e + 1) % 3]));
+  }
+  std::sort(edges.begin(), edges.end());
+  edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
+  for (const auto& [a, b] : edges) draw_line(img, raster(a), raster(b), colour);
+}
+
+}  // namespace
+
 Image render_mesh(const Mesh& mesh, const RenderOptions& options) {
   if (mesh.dimension != 2 || mesh.cell_dimension != 2)
     throw InvalidArgumentError("render draws 2D triangle meshes; this mesh has " +
@@ -109,14 +140,7 @@ Image render_mesh(const Mesh& mesh, const RenderOptions& options) {
   const Attribute* ccol = mesh.find_cell_attribute("color");
   if (vcol && vcol->components < 3) vcol = nullptr;
   if (ccol && ccol->components < 3) ccol = nullptr;
-  Colouring colouring = options.colouring;
-  if (colouring == Colouring::Auto) {
-    colouring = (vcol || ccol) ? Colouring::Colour : mesh.has_regions() ? Colouring::Region : Colouring::Quality;
-  }
-  if (colouring == Colouring::Colour && !vcol && !ccol)
-    throw InvalidArgumentError("render: the mesh has no 'color' attribute to draw", Remedy::ColourByQuality);
-  if (colouring == Colouring::Region && !mesh.has_regions())
-    throw InvalidArgumentError("render: the mesh has no regions");
+  const Colouring colouring = resolve_colouring(mesh, options.colouring, vcol, ccol);
 
   double xmin = std::numeric_limits<double>::infinity(), ymin = xmin, xmax = -xmin, ymax = -xmin;
   for (std::size_t v = 0; v < mesh.vertex_count(); ++v) {
@@ -176,18 +200,7 @@ Image render_mesh(const Mesh& mesh, const RenderOptions& options) {
           p[3] = 255.0f;
         });
   }
-  if (options.edges) {
-    // Every edge once, so that shared edges are not blended twice.
-    std::vector<std::pair<Index, Index>> edges;
-    edges.reserve(3 * mesh.cell_count());
-    for (std::size_t c = 0; c < mesh.cell_count(); ++c) {
-      const Index* v = mesh.cells.data() + 3 * c;
-      for (int e = 0; e < 3; ++e) edges.emplace_back(std::min(v[e], v[(e + 1) % 3]), std::max(v[e], v[(e + 1) % 3]));
-    }
-    std::sort(edges.begin(), edges.end());
-    edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
-    for (const auto& [a, b] : edges) draw_line(img, raster(a), raster(b), options.edge_colour);
-  }
+  if (options.edges) draw_edges(mesh, img, raster, options.edge_colour);
   return img;
 }
 
