@@ -39,6 +39,47 @@ bool ImproverD<D>::flip_face(Index id, int i) {
   return true;
 }
 
+template <int D>
+bool ImproverD<D>::edge_ring(Index a, Index b, std::vector<Index>& ring_cells, std::vector<Index>& u) const {
+  for (Index s : star_[a])
+    if (has(c_[s], b)) ring_cells.push_back(s);
+  const std::size_t n = ring_cells.size();
+  if (n < 3 || n > kMaxRing) return false;
+  const Index region = reg_[ring_cells[0]];
+  std::vector<std::array<Index, 2>> others;
+  for (Index s : ring_cells) {
+    if (reg_[s] != region) return false;
+    std::array<Index, 2> o{};
+    int k = 0;
+    for (Index w : c_[s])
+      if (w != a && w != b) o[k++] = w;
+    others.push_back(o);
+  }
+  // Order the ring: a closed cycle in which every vertex appears twice.
+  u = {others[0][0], others[0][1]};
+  std::vector<std::uint8_t> used(n, 0);
+  used[0] = 1;
+  while (u.size() < n + 1) {
+    const Index last = u.back();
+    bool found = false;
+    for (std::size_t s = 0; s < n; ++s) {
+      if (used[s]) continue;
+      if (others[s][0] == last || others[s][1] == last) {
+        used[s] = 1;
+        u.push_back(others[s][0] == last ? others[s][1] : others[s][0]);
+        found = true;
+        break;
+      }
+    }
+    if (!found) return false;  // an open ring: (a, b) is on the boundary
+  }
+  if (u.back() != u.front()) return false;
+  u.pop_back();
+  if (predicates::orient3d(p_[a].data(), p_[b].data(), p_[u[0]].data(), p_[u[1]].data()) < 0)
+    std::reverse(u.begin(), u.end());
+  return true;
+}
+
 // Edge removal (3D): the ring of cells around the interior edge (a, b) is retriangulated by the
 // triangulation of its ring polygon that maximises the worst new cell (3-2, 4-4, ... flips).
 template <int D>
@@ -47,43 +88,10 @@ bool ImproverD<D>::remove_edge(Index a, Index b) {
   if constexpr (D == 2) {
     return false;
   } else {
-    std::vector<Index> ring_cells;
-    for (Index s : star_[a])
-      if (has(c_[s], b)) ring_cells.push_back(s);
+    std::vector<Index> ring_cells, u;
+    if (!edge_ring(a, b, ring_cells, u)) return false;
     const std::size_t n = ring_cells.size();
-    if (n < 3 || n > kMaxRing) return false;
     const Index region = reg_[ring_cells[0]];
-    std::vector<std::array<Index, 2>> others;
-    for (Index s : ring_cells) {
-      if (reg_[s] != region) return false;
-      std::array<Index, 2> o{};
-      int k = 0;
-      for (Index w : c_[s])
-        if (w != a && w != b) o[k++] = w;
-      others.push_back(o);
-    }
-    // Order the ring: a closed cycle in which every vertex appears twice.
-    std::vector<Index> u{others[0][0], others[0][1]};
-    std::vector<std::uint8_t> used(n, 0);
-    used[0] = 1;
-    while (u.size() < n + 1) {
-      const Index last = u.back();
-      bool found = false;
-      for (std::size_t s = 0; s < n; ++s) {
-        if (used[s]) continue;
-        if (others[s][0] == last || others[s][1] == last) {
-          used[s] = 1;
-          u.push_back(others[s][0] == last ? others[s][1] : others[s][0]);
-          found = true;
-          break;
-        }
-      }
-      if (!found) return false;  // an open ring: (a, b) is on the boundary
-    }
-    if (u.back() != u.front()) return false;
-    u.pop_back();
-    if (predicates::orient3d(p_[a].data(), p_[b].data(), p_[u[0]].data(), p_[u[1]].data()) < 0)
-      std::reverse(u.begin(), u.end());
     double before = HUGE_VAL;
     for (Index s : ring_cells) before = std::min(before, q_[s]);
     // Triangle (i, k, j), i < k < j, of the ring polygon gives the cells (a, ui, uk, uj) and

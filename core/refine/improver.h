@@ -267,6 +267,9 @@ class ImproverD final : public Improver {
   // Edge removal (3D): the ring of cells around the interior edge (a, b) is retriangulated by the
   // triangulation of its ring polygon that maximises the worst new cell (3-2, 4-4, ... flips).
   bool remove_edge(Index a, Index b);
+  // The ring of edge (a, b): its cells (all of one region, at most kMaxRing) and the ring polygon
+  // of their other vertices, a closed cycle oriented about a -> b; none for a boundary edge.
+  bool edge_ring(Index a, Index b, std::vector<Index>& ring_cells, std::vector<Index>& u) const;
 
   // ------------------------------------------------------------------ insertion
 
