@@ -226,79 +226,78 @@ void write_tetgen(const Mesh& mesh, const std::string& path) {
   write_text_file(sibling(path, face_file ? ".face" : ".ele"), cells.str());
 }
 
-Plc read_poly(const std::string& path) {
-  TextReader in(path);
-  in.set_comment('#');
-  Plc plc;
+namespace {
+
+// The .poly's point list, or its sibling .node file when the list is empty.
+NodeFile read_poly_points(TextReader& in, const std::string& path) {
   NodeFile nodes;
   const auto count = in.integer("number of points", 0, INT32_MAX);
   const auto dimension = in.integer("dimension", 2, 3);
   if (count > 0) {
     read_points(in, count, static_cast<int>(dimension), nodes);
-  } else {
-    in.integer("number of point attributes", 0, 1000);
-    in.integer("number of boundary markers", 0, 1);
-    const std::string node_path = sibling(path, ".node");
-    if (!fs::exists(node_path)) in.fail("the .poly lists no points and " + node_path + " does not exist");
-    nodes = read_node_file(node_path);
-    if (nodes.dimension != dimension) in.fail("dimension differs from that of " + node_path);
+    return nodes;
   }
-  plc.dimension = static_cast<int>(dimension);
-  plc.points = nodes.points;
-  plc.point_markers = nodes.markers;
-  const std::size_t np = plc.point_count();
-  const int d = plc.dimension;
+  in.integer("number of point attributes", 0, 1000);
+  in.integer("number of boundary markers", 0, 1);
+  const std::string node_path = sibling(path, ".node");
+  if (!fs::exists(node_path)) in.fail("the .poly lists no points and " + node_path + " does not exist");
+  nodes = read_node_file(node_path);
+  if (nodes.dimension != dimension) in.fail("dimension differs from that of " + node_path);
+  return nodes;
+}
 
-  if (d == 2) {
-    const auto segments = in.integer("number of segments", 0, INT32_MAX);
-    const auto markers = in.integer("number of segment markers", 0, 1);
-    in.check_count(segments, 6, "segments");
-    for (std::int64_t i = 0; i < segments; ++i) {
-      in.integer("segment id");
-      plc.segments.push_back(read_vertex_id(in, nodes.base, np));
-      plc.segments.push_back(read_vertex_id(in, nodes.base, np));
-      if (markers) plc.segment_markers.push_back(static_cast<int>(in.integer("segment marker", INT32_MIN, INT32_MAX)));
-    }
-  } else {
-    const auto facets = in.integer("number of facets", 0, INT32_MAX);
-    const auto markers = in.integer("number of facet markers", 0, 1);
-    in.check_count(facets, 6, "facets");
-    plc.facets.reserve(static_cast<std::size_t>(facets));
-    for (std::int64_t f = 0; f < facets; ++f) {
-      PlcFacet facet;
-      // "npolygons [nholes [marker]]" on one line; the optional fields may be left out.
-      const auto polygons = in.integer("number of polygons", 1, INT32_MAX);
-      std::int64_t holes = 0;
-      if (in.more_on_line()) {
-        holes = in.integer("number of facet holes", 0, INT32_MAX);
-        if (in.more_on_line() && markers)
-          facet.marker = static_cast<int>(in.integer("facet marker", INT32_MIN, INT32_MAX));
-      }
-      in.check_count(polygons, 4, "polygons");
-      in.check_count(holes, 6, "facet holes");
-      for (std::int64_t p = 0; p < polygons; ++p) {
-        const auto corners = in.integer("number of polygon corners", 1, INT32_MAX);
-        in.check_count(corners, 2, "polygon corners");
-        std::vector<Index> polygon;
-        polygon.reserve(static_cast<std::size_t>(corners));
-        for (std::int64_t c = 0; c < corners; ++c) polygon.push_back(read_vertex_id(in, nodes.base, np));
-        facet.polygons.push_back(std::move(polygon));
-      }
-      for (std::int64_t h = 0; h < holes; ++h) {
-        in.integer("facet hole id");
-        for (int c = 0; c < 3; ++c) facet.holes.push_back(in.real("facet hole coordinate"));
-      }
-      plc.facets.push_back(std::move(facet));
-    }
+// 2D: the segment list, with its markers.
+void read_poly_segments(TextReader& in, const NodeFile& nodes, Plc& plc) {
+  const std::size_t np = plc.point_count();
+  const auto segments = in.integer("number of segments", 0, INT32_MAX);
+  const auto markers = in.integer("number of segment markers", 0, 1);
+  in.check_count(segments, 6, "segments");
+  for (std::int64_t i = 0; i < segments; ++i) {
+    in.integer("segment id");
+    plc.segments.push_back(read_vertex_id(in, nodes.base, np));
+    plc.segments.push_back(read_vertex_id(in, nodes.base, np));
+    if (markers) plc.segment_markers.push_back(static_cast<int>(in.integer("segment marker", INT32_MIN, INT32_MAX)));
   }
-  if (in.at_end()) return plc;  // holes and regions are optional at the end of the file
+}
+
+// 3D: one facet, "npolygons [nholes [marker]]" on one line (the optional fields may be left
+// out), its polygons and its holes.
+PlcFacet read_poly_facet(TextReader& in, const NodeFile& nodes, std::size_t np, bool markers) {
+  PlcFacet facet;
+  const auto polygons = in.integer("number of polygons", 1, INT32_MAX);
+  std::int64_t holes = 0;
+  if (in.more_on_line()) {
+    holes = in.integer("number of facet holes", 0, INT32_MAX);
+    if (in.more_on_line() && markers) facet.marker = static_cast<int>(in.integer("facet marker", INT32_MIN, INT32_MAX));
+  }
+  in.check_count(polygons, 4, "polygons");
+  in.check_count(holes, 6, "facet holes");
+  for (std::int64_t p = 0; p < polygons; ++p) {
+    const auto corners = in.integer("number of polygon corners", 1, INT32_MAX);
+    in.check_count(corners, 2, "polygon corners");
+    std::vector<Index> polygon;
+    polygon.reserve(static_cast<std::size_t>(corners));
+    for (std::int64_t c = 0; c < corners; ++c) polygon.push_back(read_vertex_id(in, nodes.base, np));
+    facet.polygons.push_back(std::move(polygon));
+  }
+  for (std::int64_t h = 0; h < holes; ++h) {
+    in.integer("facet hole id");
+    for (int c = 0; c < 3; ++c) facet.holes.push_back(in.real("facet hole coordinate"));
+  }
+  return facet;
+}
+
+// The optional hole and region lists at the end of the file.
+void read_poly_holes_and_regions(TextReader& in, Plc& plc) {
+  const int d = plc.dimension;
+  if (in.at_end()) return;
   const auto holes = in.integer("number of holes", 0, INT32_MAX);
   in.check_count(holes, 2 * (1 + d), "holes");
   for (std::int64_t h = 0; h < holes; ++h) {
     in.integer("hole id");
     for (int c = 0; c < d; ++c) plc.holes.push_back(in.real("hole coordinate"));
   }
-  if (in.at_end()) return plc;
+  if (in.at_end()) return;
   const auto regions = in.integer("number of regions", 0, INT32_MAX);
   in.check_count(regions, 2 * (2 + d), "regions");
   for (std::int64_t r = 0; r < regions; ++r) {
@@ -314,6 +313,29 @@ Plc read_poly(const std::string& path) {
     in.token("trailing data");
     in.fail("unexpected data after the region list");
   }
+}
+
+}  // namespace
+
+Plc read_poly(const std::string& path) {
+  TextReader in(path);
+  in.set_comment('#');
+  const NodeFile nodes = read_poly_points(in, path);
+  Plc plc;
+  plc.dimension = nodes.dimension;
+  plc.points = nodes.points;
+  plc.point_markers = nodes.markers;
+  if (plc.dimension == 2) {
+    read_poly_segments(in, nodes, plc);
+  } else {
+    const auto facets = in.integer("number of facets", 0, INT32_MAX);
+    const auto markers = in.integer("number of facet markers", 0, 1);
+    in.check_count(facets, 6, "facets");
+    plc.facets.reserve(static_cast<std::size_t>(facets));
+    for (std::int64_t f = 0; f < facets; ++f)
+      plc.facets.push_back(read_poly_facet(in, nodes, plc.point_count(), markers != 0));
+  }
+  read_poly_holes_and_regions(in, plc);
   return plc;
 }
 
