@@ -97,6 +97,108 @@ void print(const Row& r, bool angles) {
   std::fflush(stdout);
 }
 
+struct Input {
+  std::string name;
+  Mesh mesh;
+};
+
+// The shared tetrahedral meshes and (with_box) the generated box of 998k tetrahedra.
+std::vector<Input> tet_inputs(const std::string& data, bool with_box) {
+  std::vector<Input> inputs;
+  for (const char* f : {"meshes/tet/elephant.1.node", "meshes/tet/sphere.1.node", "meshes/tet/sphere_cgal.mesh"}) {
+    const std::string path = data + "/" + f;
+    if (std::filesystem::exists(path))
+      inputs.push_back({std::filesystem::path(f).filename().string(), io::read_mesh(path)});
+  }
+  if (with_box) {
+    BoxSampleParams b;
+    b.nx = b.ny = b.nz = 55;
+    b.bad_fraction = 0.05;
+    b.two_regions = false;
+    inputs.push_back({"box 998k tets (generate box --n 55 --bad-fraction 0.05 --one-region)", box_tetrahedra(b)});
+  }
+  return inputs;
+}
+
+void bench_tets(const std::vector<Input>& inputs, const std::filesystem::path& dir) {
+  for (const Input& in : inputs) {
+    print(measure(in.name, "input", in.mesh, 0.0), true);
+    if (auto t = run_tetgen(in.name, in.mesh, dir)) print(*t, true);
+    print(run_ours(in.name, in.mesh, 0.3), true);
+    print(run_ours(in.name, in.mesh, 0.5), true);
+    if (in.mesh.cell_count() < 100000) {
+      print(run_ours(in.name, in.mesh, 30.0, true), true);
+      // Issue 10's goal for the elephant, all at once (further bounds).
+      print(run_ours(in.name, in.mesh, 30.0, true, refine::BoundaryPolicy::Keep,
+                     {{QualityMeasure::MaxAngle, 140.0}, {QualityMeasure::Shape, 0.3}}),
+            true);
+    }
+  }
+}
+
+// Flat facets under shape: the goal of 38 degrees (Stellar: 37.4 on its own example). One region:
+// only the box's six flat sides; two: the generator's jittered interface too, which shape keeps as
+// it is (it is not flat).
+void bench_flat_facets(const std::filesystem::path& dir) {
+  for (const bool two : {false, true}) {
+    BoxSampleParams b;
+    b.nx = b.ny = b.nz = 12;
+    b.bad_fraction = 0.05;
+    b.two_regions = two;
+    const Mesh box12 = box_tetrahedra(b);
+    const std::string name = two ? "box 10,368 tets, two regions (generate box --n 12 --bad-fraction 0.05)"
+                                 : "box 10,368 tets, one region (generate box --n 12 --bad-fraction 0.05 --one-region)";
+    print(measure(name, "input", box12, 0.0), true);
+    if (auto t = run_tetgen(name, box12, dir)) print(*t, true);
+    print(run_ours(name, box12, 38.0, true, refine::BoundaryPolicy::Shape), true);
+    if (!two) print(run_ours(name, box12, 40.0, true, refine::BoundaryPolicy::Shape), true);
+  }
+}
+
+// 2D: the Tux logo's image mesh, against CGAL's Delaunay refinement and by strategy under shape.
+void bench_tux(const std::string& data) {
+  const std::string tux = data + "/images/tux_lewing_logo.png";
+  if (!std::filesystem::exists(tux)) return;
+  const std::string name = "tux_lewing_logo.png, fill, 4 %";
+  std::printf("\n| mesh | tool | angles (deg) | min shape | triangles | time |\n|---|---|---|---|---|---|\n");
+  const image::Image picture = io::read_image(tux);
+  image::ImageMeshParams params;
+  params.threshold_percent = 4;
+  const Mesh m = image::mesh_image(picture, params).mesh;
+  print(measure(name, "input (amesh image)", m, 0.0), true);
+  image::ImageMeshParams cgal = params;
+  cgal.remesh.min_angle = 20.7;
+  auto t0 = Clock::now();
+  const Mesh refined = image::mesh_image(picture, cgal).mesh;
+  print(measure(name, "CGAL Delaunay refinement, 20.7 deg (adds boundary points)", refined, since(t0)), true);
+  print(run_ours(name, m, 30.0, true), true);
+  // Under shape the boundary's geometry stays exactly while its edges may be split: auto (improve
+  // alone, and CGAL's Delaunay refinement of the mesh then improve), and the engine's pass alone,
+  // at 30 and at 33 degrees.
+  for (const refine::Strategy strategy :
+       {refine::Strategy::Auto, refine::Strategy::Improve, refine::Strategy::Engine}) {
+    for (const double angle : {30.0, 33.0}) {
+      if (strategy == refine::Strategy::Improve && angle > 30) continue;
+      refine::RefineParams shape;
+      shape.target.measure = QualityMeasure::MinAngle;
+      shape.target.threshold = angle;
+      shape.boundary = refine::BoundaryPolicy::Shape;
+      shape.strategy = strategy;
+      shape.max_iterations = 100;
+      t0 = Clock::now();
+      const refine::RefineResult r = refine::refine(m, shape);
+      const double seconds = since(t0);
+      char tool[160];
+      std::snprintf(tool, sizeof tool, "amesh refine, shape, min angle %g, --strategy %s%s", angle,
+                    std::string(refine::strategy_name(strategy)).c_str(),
+                    strategy == refine::Strategy::Auto
+                        ? (r.strategy_used == refine::Strategy::Combined ? " (result: combined)" : " (result: improve)")
+                        : "");
+      print(measure(name, tool, r.mesh, seconds), true);
+    }
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -114,98 +216,10 @@ int main(int argc, char** argv) {
   std::filesystem::create_directories(dir);
   std::printf(
       "| mesh | tool, boundary kept | dihedral (deg) | min shape | cells | time |\n|---|---|---|---|---|---|\n");
-  struct Input {
-    std::string name;
-    Mesh mesh;
-  };
-  std::vector<Input> inputs;
-  for (const char* f : {"meshes/tet/elephant.1.node", "meshes/tet/sphere.1.node", "meshes/tet/sphere_cgal.mesh"}) {
-    const std::string path = data + "/" + f;
-    if (std::filesystem::exists(path))
-      inputs.push_back({std::filesystem::path(f).filename().string(), io::read_mesh(path)});
-  }
-  if (with_box) {
-    BoxSampleParams b;
-    b.nx = b.ny = b.nz = 55;
-    b.bad_fraction = 0.05;
-    b.two_regions = false;
-    inputs.push_back({"box 998k tets (generate box --n 55 --bad-fraction 0.05 --one-region)", box_tetrahedra(b)});
-  }
   try {
-    for (const Input& in : inputs) {
-      print(measure(in.name, "input", in.mesh, 0.0), true);
-      if (auto t = run_tetgen(in.name, in.mesh, dir)) print(*t, true);
-      print(run_ours(in.name, in.mesh, 0.3), true);
-      print(run_ours(in.name, in.mesh, 0.5), true);
-      if (in.mesh.cell_count() < 100000) {
-        print(run_ours(in.name, in.mesh, 30.0, true), true);
-        // Issue 10's goal for the elephant, all at once (further bounds).
-        print(run_ours(in.name, in.mesh, 30.0, true, refine::BoundaryPolicy::Keep,
-                       {{QualityMeasure::MaxAngle, 140.0}, {QualityMeasure::Shape, 0.3}}),
-              true);
-      }
-    }
-    // Flat facets under shape: the goal of 38 degrees (Stellar: 37.4 on its own example). One
-    // region: only the box's six flat sides; two: the generator's jittered interface too, which
-    // shape keeps as it is (it is not flat).
-    for (const bool two : {false, true}) {
-      BoxSampleParams b;
-      b.nx = b.ny = b.nz = 12;
-      b.bad_fraction = 0.05;
-      b.two_regions = two;
-      const Mesh box12 = box_tetrahedra(b);
-      const std::string name =
-          two ? "box 10,368 tets, two regions (generate box --n 12 --bad-fraction 0.05)"
-              : "box 10,368 tets, one region (generate box --n 12 --bad-fraction 0.05 --one-region)";
-      print(measure(name, "input", box12, 0.0), true);
-      if (auto t = run_tetgen(name, box12, dir)) print(*t, true);
-      print(run_ours(name, box12, 38.0, true, refine::BoundaryPolicy::Shape), true);
-      if (!two) print(run_ours(name, box12, 40.0, true, refine::BoundaryPolicy::Shape), true);
-    }
-    // 2D: the Tux logo's image mesh.
-    const std::string tux = data + "/images/tux_lewing_logo.png";
-    if (std::filesystem::exists(tux)) {
-      std::printf("\n| mesh | tool | angles (deg) | min shape | triangles | time |\n|---|---|---|---|---|---|\n");
-      const image::Image picture = io::read_image(tux);
-      image::ImageMeshParams params;
-      params.threshold_percent = 4;
-      const Mesh m = image::mesh_image(picture, params).mesh;
-      print(measure("tux_lewing_logo.png, fill, 4 %", "input (amesh image)", m, 0.0), true);
-      image::ImageMeshParams cgal = params;
-      cgal.remesh.min_angle = 20.7;
-      auto t0 = Clock::now();
-      const Mesh refined = image::mesh_image(picture, cgal).mesh;
-      print(measure("tux_lewing_logo.png, fill, 4 %", "CGAL Delaunay refinement, 20.7 deg (adds boundary points)",
-                    refined, since(t0)),
-            true);
-      print(run_ours("tux_lewing_logo.png, fill, 4 %", m, 30.0, true), true);
-      // Under shape the boundary's geometry stays exactly while its edges may be split: auto
-      // (improve alone, and CGAL's Delaunay refinement of the mesh then improve), and the
-      // engine's pass alone, at 30 and at 33 degrees.
-      for (const refine::Strategy strategy :
-           {refine::Strategy::Auto, refine::Strategy::Improve, refine::Strategy::Engine}) {
-        for (const double angle : {30.0, 33.0}) {
-          if (strategy == refine::Strategy::Improve && angle > 30) continue;
-          refine::RefineParams shape;
-          shape.target.measure = QualityMeasure::MinAngle;
-          shape.target.threshold = angle;
-          shape.boundary = refine::BoundaryPolicy::Shape;
-          shape.strategy = strategy;
-          shape.max_iterations = 100;
-          t0 = Clock::now();
-          const refine::RefineResult r = refine::refine(m, shape);
-          const double seconds = since(t0);
-          char tool[160];
-          std::snprintf(
-              tool, sizeof tool, "amesh refine, shape, min angle %g, --strategy %s%s", angle,
-              std::string(refine::strategy_name(strategy)).c_str(),
-              strategy == refine::Strategy::Auto
-                  ? (r.strategy_used == refine::Strategy::Combined ? " (result: combined)" : " (result: improve)")
-                  : "");
-          print(measure("tux_lewing_logo.png, fill, 4 %", tool, r.mesh, seconds), true);
-        }
-      }
-    }
+    bench_tets(tet_inputs(data, with_box), dir);
+    bench_flat_facets(dir);
+    bench_tux(data);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "bench_refine: %s\n", e.what());
     std::filesystem::remove_all(dir);
