@@ -23,6 +23,10 @@ struct Attribute {
   std::vector<double> values;  // items * components
 };
 
+// The name of the colour attribute (RGBA, 0..255; per vertex, or per cell): image meshes carry it,
+// the renderer and the studio draw it, PLY and OFF read and write it as their colours.
+inline constexpr const char* kColourAttribute = "color";
+
 struct Mesh {
   int dimension = 3;           // embedding dimension d: 2 or 3
   int cell_dimension = 3;      // topological dimension p of every cell: 0..3

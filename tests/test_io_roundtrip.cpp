@@ -36,7 +36,7 @@ namespace {
 
 // A vertex colour attribute (RGBA bytes) whose red channel varies with the vertex id.
 void add_colour(Mesh& m, int modulus, std::array<double, 3> gba) {
-  Attribute colour{"colour", 4, {}};
+  Attribute colour{kColourAttribute, 4, {}};
   for (std::size_t v = 0; v < m.vertex_count(); ++v) {
     colour.values.insert(colour.values.end(), {double(v % static_cast<std::size_t>(modulus)), gba[0], gba[1], gba[2]});
   }
@@ -370,6 +370,33 @@ class TestIoRoundTrip : public QObject {
     QVERIFY_THROWS_EXCEPTION(InvalidArgumentError, io::format_for_path("m.xyz"));
     QVERIFY_THROWS_EXCEPTION(FileError, io::write_mesh(tet_mesh(), "/nonexistent-dir/m.vtu"));
     QVERIFY_THROWS_EXCEPTION(FileError, io::read_mesh(dir.file("missing.vtk")));
+  }
+
+  // Issue 27: 2D image meshes exported as surfaces (PLY, OFF, STL, OBJ) at z = 0, with their colours
+  // where the format holds them, so that MeshLab and the like open them.
+  void planar_meshes_become_surfaces_at_z_0() {
+    test::TempDir dir;
+    Mesh flat = triangle_mesh_2d();
+    add_colour(flat, 200, {30, 60, 255});
+    for (const char* name : {"m.ply", "m.off", "m.stl", "m.obj"}) {
+      const std::string path = dir.file(name);
+      io::write_mesh(flat, path);
+      const Mesh back = io::read_mesh(path);
+      QCOMPARE(back.dimension, 3);
+      QCOMPARE(back.cell_dimension, 2);
+      QCOMPARE(back.cell_count(), flat.cell_count());
+      if (std::string(name) == "m.stl") continue;  // (STL repeats vertices per triangle)
+      QCOMPARE(back.vertex_count(), flat.vertex_count());
+      for (std::size_t v = 0; v < flat.vertex_count(); ++v) {
+        QCOMPARE(back.points[3 * v], flat.points[2 * v]);
+        QCOMPARE(back.points[3 * v + 1], flat.points[2 * v + 1]);
+        QCOMPARE(back.points[3 * v + 2], 0.0);
+      }
+      if (std::string(name) == "m.obj") continue;  // (OBJ holds no colours)
+      const Attribute* colour = back.find_vertex_attribute(kColourAttribute);
+      QVERIFY2(colour && colour->components == 4, name);
+      QVERIFY(colour->values == flat.find_vertex_attribute(kColourAttribute)->values);
+    }
   }
 
   void plc_round_trip() {

@@ -1,5 +1,5 @@
 // Stanford PLY, ASCII and binary (both byte orders). Vertex x/y/z, red/green/blue[/alpha] as the
-// "colour" attribute, other vertex scalars as attributes; face vertex_indices (fans for
+// colour attribute (kColourAttribute), other vertex scalars as attributes; face vertex_indices (fans for
 // polygons), "region" as the region id, other face scalars as cell attributes. Other elements
 // are skipped.
 #include <algorithm>
@@ -206,7 +206,7 @@ struct Body {
   bool have_vertices = false;
 };
 
-// The vertex element: x, y, z; red, green, blue (and alpha) as "colour"; other scalars as
+// The vertex element: x, y, z; red, green, blue (and alpha) as the colour; other scalars as
 // attributes.
 void read_vertices(TextReader& in, ValueSource& src, const Element& e, Body& body) {
   body.have_vertices = true;
@@ -230,7 +230,7 @@ void read_vertices(TextReader& in, ValueSource& src, const Element& e, Body& bod
   const bool has_colour = rgba[0] >= 0 && rgba[1] >= 0 && rgba[2] >= 0;
   const std::size_t first_extra = body.vertex_attributes.size();
   for (int k : extra) body.vertex_attributes.push_back({e.properties[static_cast<std::size_t>(k)].name, 1, {}});
-  Attribute colour{"colour", 4, {}};
+  Attribute colour{kColourAttribute, 4, {}};
   body.soup.points.reserve(static_cast<std::size_t>(e.count) * 3);
   std::vector<double> row(e.properties.size());
   for (std::int64_t v = 0; v < e.count; ++v) {
@@ -344,9 +344,11 @@ Mesh read_ply(const std::string& path) {
   return m;
 }
 
-void write_ply(const Mesh& mesh, const std::string& path, bool binary) {
+void write_ply(const Mesh& given, const std::string& path, bool binary) {
+  Mesh lifted;
+  const Mesh& mesh = in_space(given, lifted);
   require_kind(mesh, "PLY", {{2, 3}});
-  const Attribute* colour = mesh.find_vertex_attribute("colour");
+  const Attribute* colour = mesh.find_vertex_attribute(kColourAttribute);
   if (colour && colour->components != 3 && colour->components != 4) colour = nullptr;
   std::vector<const Attribute*> vertex_scalars;
   for (const Attribute& a : mesh.vertex_attributes)

@@ -2,6 +2,7 @@
 // corners are split into a fan of triangles from their first corner.
 #include <bit>
 #include <charconv>
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <sstream>
@@ -76,7 +77,7 @@ Mesh read_off(const std::string& path) {
   in.check_count(nf, 6, "faces");
   CellSoup soup;
   soup.points.reserve(static_cast<std::size_t>(nv) * 3);
-  Attribute colour{"colour", 4, {}};
+  Attribute colour{kColourAttribute, 4, {}};
   for (std::int64_t v = 0; v < nv; ++v) {
     for (int c = 0; c < 3; ++c) soup.points.push_back(in.real("vertex coordinate"));
     if (normals)
@@ -109,13 +110,24 @@ Mesh read_off(const std::string& path) {
   return m;
 }
 
-void write_off(const Mesh& mesh, const std::string& path) {
+void write_off(const Mesh& given, const std::string& path) {
+  Mesh lifted;
+  const Mesh& mesh = in_space(given, lifted);
   require_kind(mesh, "OFF", {{2, 3}});
+  // Vertex colours as COFF (RGBA bytes after the coordinates), as the reader takes them.
+  const Attribute* colour = mesh.find_vertex_attribute(kColourAttribute);
+  if (colour && colour->components != 3 && colour->components != 4) colour = nullptr;
   std::ostringstream out;
-  out << "OFF\n" << mesh.vertex_count() << ' ' << mesh.cell_count() << " 0\n";
+  out << (colour ? "COFF\n" : "OFF\n") << mesh.vertex_count() << ' ' << mesh.cell_count() << " 0\n";
   for (std::size_t v = 0; v < mesh.vertex_count(); ++v) {
     out << format_double(mesh.points[3 * v]) << ' ' << format_double(mesh.points[3 * v + 1]) << ' '
-        << format_double(mesh.points[3 * v + 2]) << '\n';
+        << format_double(mesh.points[3 * v + 2]);
+    if (colour) {
+      const auto k = static_cast<std::size_t>(colour->components);
+      for (std::size_t c = 0; c < 4; ++c)
+        out << ' ' << (c < k ? std::clamp(std::lround(colour->values[k * v + c]), 0L, 255L) : 255L);
+    }
+    out << '\n';
   }
   for (std::size_t c = 0; c < mesh.cell_count(); ++c) {
     out << "3 " << mesh.cells[3 * c] << ' ' << mesh.cells[3 * c + 1] << ' ' << mesh.cells[3 * c + 2] << '\n';
@@ -180,7 +192,9 @@ Mesh read_obj(const std::string& path) {
   return finish_soup(std::move(soup), path, false, 3);
 }
 
-void write_obj(const Mesh& mesh, const std::string& path) {
+void write_obj(const Mesh& given, const std::string& path) {
+  Mesh lifted;
+  const Mesh& mesh = in_space(given, lifted);
   require_kind(mesh, "OBJ", {{2, 3}});
   std::ostringstream out;
   out << "# written by amesh\n";
@@ -275,7 +289,9 @@ Mesh read_stl(const std::string& path) {
   return finish_soup(std::move(soup), path, false, 3);
 }
 
-void write_stl(const Mesh& mesh, const std::string& path, bool binary) {
+void write_stl(const Mesh& given, const std::string& path, bool binary) {
+  Mesh lifted;
+  const Mesh& mesh = in_space(given, lifted);
   require_kind(mesh, "STL", {{2, 3}});
   auto normal = [&](std::size_t c) {
     const double* a = &mesh.points[3 * static_cast<std::size_t>(mesh.cells[3 * c])];

@@ -31,6 +31,10 @@ std::string format_double(double x);
 // a ParseError naming the file and the cell.
 Index region_id(double value, const std::string& path, std::size_t cell);
 
+// For the formats of surfaces in space (PLY, STL, OFF, OBJ): a 2D mesh as the same mesh at z = 0 in
+// R^3 (copied into `storage`); any other mesh as it is.
+const Mesh& in_space(const Mesh& mesh, Mesh& storage);
+
 // Throws InvalidArgumentError unless mesh has cells of one of the allowed (p, d) kinds.
 void require_kind(const Mesh& mesh, const char* format, std::initializer_list<std::array<int, 2>> allowed);
 

@@ -299,6 +299,17 @@ Index region_id(double value, const std::string& path, std::size_t cell) {
   return static_cast<Index>(value);
 }
 
+const Mesh& in_space(const Mesh& mesh, Mesh& storage) {
+  if (mesh.dimension != 2) return mesh;
+  storage = mesh;
+  storage.dimension = 3;
+  storage.points.clear();
+  storage.points.reserve(mesh.vertex_count() * 3);
+  for (std::size_t v = 0; v < mesh.vertex_count(); ++v)
+    storage.points.insert(storage.points.end(), {mesh.points[2 * v], mesh.points[2 * v + 1], 0.0});
+  return storage;
+}
+
 void require_kind(const Mesh& mesh, const char* format, std::initializer_list<std::array<int, 2>> allowed) {
   for (const auto& a : allowed) {
     if (mesh.cell_dimension == a[0] && mesh.dimension == a[1]) return;
