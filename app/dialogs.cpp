@@ -173,7 +173,7 @@ QDialog* make_usage_window(QWidget* parent) {
       "class (with the "
       "minimum degree). Highlight cells under a threshold, or classes of a minimum degree (e.g. slivers of 90 % and "
       "above).</li>"
-      "<li>Go to worst cell (Ctrl+G) flies to it and marks it with a magenta dot.</li></ul>"
+      "<li>Go to worst cell (Ctrl+G) flies to it and marks it with a magenta ring and cross.</li></ul>"
       "<h3>Hull extraction</h3><ul><li>The Hull panel extracts the boundary, the region interfaces or both, reports "
       "faces, "
       "vertices, components, Euler characteristic and genus, closedness and the enclosed volume, and adds the hull to "

@@ -109,31 +109,68 @@ bool Operations::start(const QString& title, JobRunner::Work work) {
   return false;
 }
 
-bool Operations::open_file(const QString& path) {
-  const bool mesh = is_mesh_path(path);
+namespace {
+
+// A file read into a new item: a mesh (with its evaluation) or an image (with the meshing defaults).
+Item read_item(const QString& path, const image::ImageMeshParams& defaults, Progress& progress) {
   const std::string file = path.toStdString();
+  Item item;
+  item.name = QFileInfo(path).fileName();
+  item.source = QFileInfo(path).absoluteFilePath();
+  if (is_mesh_path(path)) {
+    item.kind = ItemKind::Mesh;
+    Progress read = progress.part(0.0, 0.6);
+    auto m = std::make_shared<const Mesh>(io::read_mesh(file, std::nullopt, &read));
+    Progress evaluate = progress.part(0.6, 1.0);
+    item.evaluation = evaluate_mesh(*m, &evaluate);
+    item.mesh = std::move(m);
+  } else {
+    item.kind = ItemKind::Image;
+    progress.stage("reading " + item.name.toStdString());
+    item.image = std::make_shared<const image::Image>(io::read_image(file));
+    item.params = defaults;
+  }
+  return item;
+}
+
+}  // namespace
+
+bool Operations::open_file(const QString& path) {
   const image::ImageMeshParams defaults = image_defaults;
-  return start("Opening " + QFileInfo(path).fileName(),
-               [this, mesh, file, path, defaults](Progress& progress) -> JobRunner::Apply {
-                 Item item;
-                 item.name = QFileInfo(path).fileName();
-                 item.source = QFileInfo(path).absoluteFilePath();
-                 if (mesh) {
-                   item.kind = ItemKind::Mesh;
-                   Progress read = progress.part(0.0, 0.6);
-                   auto m = std::make_shared<const Mesh>(io::read_mesh(file, std::nullopt, &read));
-                   Progress evaluate = progress.part(0.6, 1.0);
-                   item.evaluation = evaluate_mesh(*m, &evaluate);
-                   item.mesh = std::move(m);
-                 } else {
-                   item.kind = ItemKind::Image;
-                   progress.stage("reading " + item.name.toStdString());
-                   item.image = std::make_shared<const image::Image>(io::read_image(file));
-                   item.params = defaults;
+  return start("Opening " + QFileInfo(path).fileName(), [this, path, defaults](Progress& progress) -> JobRunner::Apply {
+    Item item = read_item(path, defaults, progress);
+    return [this, item, path] {
+      const ItemId id = doc_->add_item(item, "Open " + item.name);
+      emit opened(path, id);
+    };
+  });
+}
+
+bool Operations::open_files(const QStringList& paths) {
+  if (paths.size() == 1) return open_file(paths.front());
+  if (paths.isEmpty()) return false;
+  const image::ImageMeshParams defaults = image_defaults;
+  return start(QStringLiteral("Opening %1 files").arg(paths.size()),
+               [this, paths, defaults](Progress& progress) -> JobRunner::Apply {
+                 std::vector<std::pair<QString, Item>> read;
+                 QStringList failed;
+                 for (qsizetype k = 0; k < paths.size(); ++k) {
+                   Progress part = progress.part(static_cast<double>(k) / static_cast<double>(paths.size()),
+                                                 static_cast<double>(k + 1) / static_cast<double>(paths.size()));
+                   try {
+                     read.emplace_back(paths[k], read_item(paths[k], defaults, part));
+                   } catch (const Cancelled&) {
+                     throw;
+                   } catch (const std::exception& e) {
+                     failed << QString::fromUtf8(e.what());
+                   }
                  }
-                 return [this, item, path] {
-                   const ItemId id = doc_->add_item(item, "Open " + item.name);
-                   emit opened(path, id);
+                 return [this, read, failed] {
+                   for (const auto& [path, item] : read) {
+                     const ItemId id = doc_->add_item(item, "Open " + item.name);
+                     emit opened(path, id);
+                   }
+                   if (!failed.isEmpty()) emit error("Open", failed.join('\n'));
                  };
                });
 }

@@ -57,6 +57,9 @@ class Operations : public QObject {
   // Jobs. Each returns false when it cannot start (another job runs, nothing to work on); the
   // reason goes to `error`. Failures of the job go to JobRunner::failed and change nothing.
   bool open_file(const QString& path);
+  // Several files in one job, in order; each becomes an item (one undo step each). A file that
+  // cannot be read is reported by name and the others are still opened.
+  bool open_files(const QStringList& paths);
   bool extract_hull(ItemId id, HullSelection selection = HullSelection::Boundary);
   bool remesh(ItemId id, const std::string& engine, const engines::MeshRequest& request);
   bool create_image_mesh(ItemId image);

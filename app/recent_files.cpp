@@ -35,6 +35,8 @@ void RecentFiles::add(const QString& path) {
   rebuild_menu();
 }
 
+void RecentFiles::set_folder_of(const QString& path) { last_dir_ = QFileInfo(path).absolutePath(); }
+
 void RecentFiles::rebuild_menu() {
   menu_->clear();
   for (const QString& path : files_)

@@ -21,6 +21,8 @@ class RecentFiles : public QObject {
   void save() const;
   // `path` opened: first in the list, its folder the dialogs' folder.
   void add(const QString& path);
+  // `path` written (an export): its folder the dialogs' folder; the list keeps what was opened.
+  void set_folder_of(const QString& path);
   const QStringList& files() const { return files_; }
   const QString& last_dir() const { return last_dir_; }
 

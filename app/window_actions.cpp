@@ -37,9 +37,10 @@ void MainWindow::open_dialog(bool images) {
     patterns.removeDuplicates();
   }
   const QString filter = (images ? "Images (" : "Meshes (") + patterns.join(' ') + ");;All files (*)";
-  const QString path =
-      QFileDialog::getOpenFileName(this, images ? "Open image" : "Open mesh", recent_->last_dir(), filter);
-  if (!path.isEmpty()) ops_->open_file(path);
+  // Every file chosen is opened, in order.
+  const QStringList paths =
+      QFileDialog::getOpenFileNames(this, images ? "Open images" : "Open meshes", recent_->last_dir(), filter);
+  ops_->open_files(paths);
 }
 
 void MainWindow::export_dialog() {
@@ -64,7 +65,7 @@ void MainWindow::export_dialog() {
       extra.push_back(
           {std::string("quality_") + std::string(measure_name(s->measure)), 1, cell_quality(*item->mesh, s->measure)});
     ops_->export_mesh(id, target, extra);
-    recent_->add(target.path);
+    recent_->set_folder_of(target.path);  // (Open Recent keeps what the user opened)
     statusBar()->showMessage(
         QStringLiteral("Exported %1 as %2").arg(target.path, q(io::format_info(target.format).description)), 8000);
   } catch (const std::exception& e) {

@@ -17,6 +17,7 @@
 #include <QJsonDocument>
 #include <QJsonObject>
 #include <QMenu>
+#include <QMessageBox>
 #include <QMenuBar>
 #include <QProcess>
 #include <QProgressBar>
@@ -473,6 +474,44 @@ class TestStudioFlow : public QObject {
   // created and undone; the animation never edits the document; the preview ends when B leaves.
   // A window destroyed while the Collision panel shows a preview (as a test or a script does): the
   // panel's hide event used to redraw the scene from the already destroyed document.
+  // Issue 27 item 5: Open with several files opens them all (a bad one named, the others kept);
+  // an export does not push the opened files out of Open Recent; a screenshot named without an
+  // extension is written as NAME.png.
+  void open_several_recent_and_screenshot_names() {
+    auto w = make_window();
+    test::TempDir dir;
+    const std::string bad = dir.file("bad.vtk");
+    std::ofstream(bad) << "not a mesh\n";
+    const std::size_t before = w->document()->size();
+    answer_file_dialog(QStringLiteral("\"%1\" \"%2\" \"%3\"").arg(kBox, kSquare, QString::fromStdString(bad)));
+    bool reported = false;
+    when_dialog<QMessageBox>([&reported](QMessageBox* box) {
+      reported = box->text().contains("bad.vtk");
+      box->accept();
+    });
+    w->action("open_mesh")->trigger();
+    QVERIFY(wait_idle(*w));
+    QTRY_VERIFY_WITH_TIMEOUT(reported, 5000);
+    QCOMPARE(w->document()->size(), before + 2);
+    QCOMPARE(w->recent()->files().value(0), QFileInfo(kSquare).absoluteFilePath());
+    QCOMPARE(w->recent()->files().value(1), QFileInfo(kBox).absoluteFilePath());
+    // Export the square: Open Recent still starts with what was opened.
+    const QString exported = QString::fromStdString(dir.file("square-out.vtu"));
+    w->select_item(w->document()->items().back().id);
+    answer_file_dialog(exported);
+    w->action("export_mesh")->trigger();
+    QVERIFY(wait_idle(*w));
+    QVERIFY(QFileInfo::exists(exported));
+    QCOMPARE(w->recent()->files().value(0), QFileInfo(kSquare).absoluteFilePath());
+    QVERIFY(!w->recent()->files().contains(QFileInfo(exported).absoluteFilePath()));
+    // A screenshot typed without an extension.
+    const QString shot = QString::fromStdString(dir.file("view"));
+    answer_file_dialog(shot);
+    w->action("screenshot")->trigger();
+    QTRY_VERIFY_WITH_TIMEOUT(QFileInfo::exists(shot + ".png"), 10000);
+    QVERIFY(!QFileInfo::exists(shot));
+  }
+
   void wheel_over_a_panel_scrolls_it() {
     // A focused combo box does not take the wheel (it keeps the focus after a choice: scrolling
     // the panel on changed the boundary policy); the wheel goes to the panel's scroll bar.
