@@ -155,6 +155,8 @@ void ImagePanel::build_layers(QVBoxLayout* layout) {
   layer_tolerance_->setRange(0, 100);
   layer_tolerance_->setSingleStep(0.5);
   layer_tolerance_->setSuffix(" %");
+  // (Applied on Enter or when the field loses focus: applied per keystroke, "10" became 1.00.)
+  layer_tolerance_->setKeyboardTracking(false);
   tol_row->addWidget(layer_tolerance_);
   ig->addWidget(tolerance_row_);
   tolerance_row_->setVisible(false);  // shown while an ignored layer is selected

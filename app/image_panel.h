@@ -62,6 +62,7 @@ class ImagePanel : public QWidget {
   QCheckBox* live_preview() const { return live_; }
   QComboBox* mode_combo() const { return mode_; }
   QDoubleSpinBox* layer_tolerance_spin() const { return layer_tolerance_; }
+  QListWidget* layers_list() const { return layers_; }
   QComboBox* strategy_combo() const { return strategy_; }
   QComboBox* target_combo() const { return target_; }
   QSlider* budget_slider() const { return budget_->slider(); }

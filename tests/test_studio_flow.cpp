@@ -10,6 +10,7 @@
 #include <QComboBox>
 #include <QDoubleSpinBox>
 #include <QLabel>
+#include <QListWidget>
 #include <QWheelEvent>
 #include <QDockWidget>
 #include <QElapsedTimer>
@@ -207,6 +208,30 @@ class TestStudioFlow : public QObject {
     const int sliver = static_cast<int>(std::find(order.begin(), order.end(), CellClass::Sliver) - order.begin());
     click_chart(w->class_chart(), sliver);
     for (QCheckBox* check : w->quality_panel()->class_checks()) QCOMPARE(check->isChecked(), check->text() == "sliver");
+  }
+
+  // Issue 27 item 4: typing "10" into the selected layer's tolerance gives 10 %, not 1.00 %.
+  void layer_tolerance_takes_what_is_typed() {
+    test::TempDir dir;
+    auto w = make_window();
+    const ItemId image = open_and_wait(*w, sample_picture(dir));
+    w->select_item(image);
+    w->image_panel()->pick_colour_at(1.5, 1.5);  // the border colour, as the eyedropper picks it
+    QVERIFY(wait_idle(*w));
+    QListWidget* layers = w->image_panel()->layers_list();
+    QTRY_COMPARE(layers->count(), 1);
+    QTest::mouseClick(layers->viewport(), Qt::LeftButton, {}, layers->visualItemRect(layers->item(0)).center());
+    QDoubleSpinBox* spin = w->image_panel()->layer_tolerance_spin();
+    QTRY_VERIFY(spin->isVisibleTo(w->image_panel()));
+    spin->setFocus();
+    spin->selectAll();
+    QTest::keyClicks(spin, "10");
+    QTest::keyClick(spin, Qt::Key_Return);
+    QVERIFY(wait_idle(*w));
+    QCOMPARE(spin->value(), 10.0);
+    const app::Item* item = w->document()->find(image);
+    QCOMPARE(item->params.layers.ignore.size(), std::size_t{1});
+    QCOMPARE(item->params.layers.ignore[0].tolerance_percent, 10.0);
   }
 
   void one_legend_at_a_time() {
