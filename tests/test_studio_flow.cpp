@@ -225,7 +225,11 @@ class TestStudioFlow : public QObject {
     QTRY_VERIFY(spin->isVisibleTo(w->image_panel()));
     spin->setFocus();
     spin->selectAll();
-    QTest::keyClicks(spin, "10");
+    // At a person's pace: the document may answer each keystroke before the next.
+    QTest::keyClick(spin, Qt::Key_1);
+    QTest::qWait(300);
+    QTest::keyClick(spin, Qt::Key_0);
+    QTest::qWait(300);
     QTest::keyClick(spin, Qt::Key_Return);
     QVERIFY(wait_idle(*w));
     QCOMPARE(spin->value(), 10.0);
