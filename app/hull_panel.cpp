@@ -164,16 +164,24 @@ void HullPanel::show_report(const HullReport& r, const HullPairs& pairs, const Q
   create_->setEnabled(r.faces > 0);
   const Item* item = doc_->find(item_);
   const bool volume = item && item->mesh && item->mesh->cell_dimension == 3;
+  const QString kNoFaces = QStringLiteral("- (no faces)");
   std::vector<std::pair<QString, QString>> rows = {
       {"Faces",
        count(r.faces) +
            (r.interface_faces ? QStringLiteral(" (%1 on interfaces)").arg(count(r.interface_faces)) : QString())},
       {"Vertices", count(r.vertices)},
       {"Components", count(r.components)},
-      {"Closed", r.closed ? "yes" : "no (it has a boundary)"},
-      {"Manifold", r.manifold ? "yes" : "no (faces meet more than two at a time)"},
-      {"Euler characteristic", QString::number(r.euler_characteristic)},
-      {"Genus", r.genus ? QString::number(*r.genus) : QStringLiteral("(closed manifold surfaces only)")},
+      // (No faces: nothing is closed, open, manifold or not.)
+      {"Closed", r.faces == 0 ? kNoFaces
+                 : r.closed   ? "yes"
+                              : "no (it has a boundary)"},
+      {"Manifold", r.faces == 0 ? kNoFaces
+                   : r.manifold ? "yes"
+                                : "no (faces meet more than two at a time)"},
+      {"Euler characteristic", r.faces == 0 ? kNoFaces : QString::number(r.euler_characteristic)},
+      {"Genus", r.faces == 0 ? kNoFaces
+                : r.genus    ? QString::number(*r.genus)
+                             : QStringLiteral("(closed manifold surfaces only)")},
       {volume ? "Area" : "Length", number(r.area)},
   };
   if (r.volume_check) {

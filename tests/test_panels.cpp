@@ -22,9 +22,11 @@
 #include "core/classify.h"
 #include "core/collision/collision.h"
 #include "core/geometry.h"
+#include "core/hull.h"
 #include "core/io/mesh_io.h"
 #include "core/quality.h"
 #include "core/refine/refine.h"
+#include "core/sample_meshes.h"
 #include "views/history_chart.h"
 #include "studio_support.h"
 
@@ -77,6 +79,31 @@ class TestPanels : public QObject {
     QCOMPARE(hull->report()->faces, r.faces);
     w->action("undo")->trigger();
     QCOMPARE(w->document()->size(), std::size_t{1});
+  }
+
+  // Issue 27 item 4: a selection without faces (no interfaces in a one-region mesh) is neither
+  // "not closed" nor "not manifold".
+  void hull_panel_of_no_faces_claims_nothing() {
+    test::TempDir dir;
+    BoxSampleParams p;
+    p.nx = p.ny = p.nz = 3;
+    p.two_regions = false;
+    const std::string path = dir.file("one-region.vtu");
+    io::write_mesh(box_tetrahedra(p), path);
+    auto w = make_window();
+    const ItemId box = open_and_wait(*w, QString::fromStdString(path));
+    w->select_item(box);
+    w->show_panel(Panel::Hull);
+    app::HullPanel* hull = w->hull_panel();
+    hull->set_selection(app::HullSelection::Interfaces);
+    QTRY_VERIFY(hull->report().has_value() && hull->report()->faces == 0);
+    QTableWidget* table = hull->report_table();
+    for (int row = 0; row < table->rowCount(); ++row) {
+      const QString name = table->item(row, 0)->text();
+      if (name == "Closed" || name == "Manifold" || name == "Genus" || name == "Euler characteristic")
+        QVERIFY2(table->item(row, 1)->text().contains("no faces"),
+                 qPrintable(name + ": " + table->item(row, 1)->text()));
+    }
   }
 
   void closing_with_a_collision_preview_shown() {
