@@ -361,7 +361,9 @@ void QualityPanel::update_charts(bool histogram_only) {
     // The highlighted cells per bin, next to all cells: brushing in the viewport shows in the chart.
     // Always present (empty without a highlight), so the bars do not move under the mouse when a
     // click highlights.
-    views::BarSeriesData marked{"highlighted", std::vector<double>(h.counts.size(), 0.0), QColor(255, 110, 20)};
+    const auto& hc = views::kHighlightColour;
+    views::BarSeriesData marked{"highlighted", std::vector<double>(h.counts.size(), 0.0),
+                                QColor::fromRgbF(hc[0], hc[1], hc[2])};
     for (const Index c : highlight_)
       if (const int bin = bin_index(h, e->values[static_cast<std::size_t>(c)]); bin >= 0)
         marked.values[static_cast<std::size_t>(bin)] += 1.0;
@@ -427,17 +429,17 @@ void QualityPanel::update_charts(bool histogram_only) {
 void QualityPanel::set_highlight(std::vector<Index> cells, const QString& why,
                                  std::optional<std::set<int>> histogram_bins) {
   highlight_ = std::move(cells);
-  // The histogram shows the highlighted cells per bin next to all cells; its selected bars are the
-  // ones the user dragged over, or else the bins of the highlighted cells.
-  update_charts(true);
-  Evaluation* e = evaluation(item_);
-  std::set<int> bins = histogram_bins.value_or(std::set<int>{});
-  if (e && !histogram_bins) {
-    for (const Index c : highlight_)
-      if (const int bin = bin_index(e->summary.histogram, e->values[static_cast<std::size_t>(c)]); bin >= 0)
-        bins.insert(bin);
+  // Any other highlight replaces the threshold's: its box is unticked.
+  if (!threshold_highlight_) {
+    const QSignalBlocker quiet(use_threshold_);
+    use_threshold_->setChecked(false);
   }
-  histogram_->set_selected(bins);
+  // The histogram shows the highlighted cells per bin next to all cells; its selected bars are the
+  // ones the user clicked or dragged over, whose cells are all highlighted. (A picked cell or a
+  // class does not select its bins: a whole bar in the highlight's colour would claim every cell
+  // of the bin.)
+  update_charts(true);
+  histogram_->set_selected(histogram_bins.value_or(std::set<int>{}));
   if (views::MeshLayer* layer = scene_->mesh_layer(item_)) layer->set_highlight(highlight_);
   const Item* item = doc_->find(item_);
   const std::size_t total = item && item->mesh ? item->mesh->cell_count() : 0;
@@ -471,9 +473,11 @@ void QualityPanel::highlight_from_threshold() {
     const double v = e->values[c];
     if (!std::isfinite(v) || (low_bad ? v <= t : v >= t)) cells.push_back(static_cast<Index>(c));
   }
+  threshold_highlight_ = true;
   set_highlight(cells, QStringLiteral("%1 %2 %3")
                            .arg(QString::fromUtf8(std::string(measure_name(e->measure)).c_str()),
                                 low_bad ? "<=" : ">=", QString::number(t)));
+  threshold_highlight_ = false;
 }
 
 void QualityPanel::highlight_from_classes() {

@@ -108,6 +108,7 @@ class QualityPanel : public QWidget {
   std::vector<CellClass> class_order_;
   QDoubleSpinBox* min_degree_;
   QPushButton *apply_classes_, *worst_, *clear_;
+  bool threshold_highlight_ = false;  // set_highlight called for the threshold
 };
 
 }  // namespace amesh::app

@@ -284,8 +284,12 @@ class TestStudio : public QObject {
     QTest::qWait(100);
     QCOMPARE(w->quality_panel()->highlighted().size(), std::size_t{1});
     const Index picked = w->quality_panel()->highlighted()[0];
-    QCOMPARE(hist->selected(),
-             (std::set<int>{static_cast<int>(core.histogram.bin_of(shape[static_cast<std::size_t>(picked)]))}));
+    // (Issue 27: its bar is not selected, which would paint the whole bin in the highlight's colour;
+    // the "highlighted" series holds the one cell, in its bin.)
+    QVERIFY(hist->selected().empty());
+    const int picked_bin = static_cast<int>(core.histogram.bin_of(shape[static_cast<std::size_t>(picked)]));
+    const std::vector<double>& marked = hist->series_data()[1].values;
+    for (std::size_t k = 0; k < marked.size(); ++k) QCOMPARE(marked[k], static_cast<int>(k) == picked_bin ? 1.0 : 0.0);
     QVERIFY(
         w->quality_panel()->describe(w->document()->items()[0].id, picked).contains(QString("cell %1").arg(picked)));
     // Go to worst cell selects the worst cell.

@@ -238,6 +238,28 @@ class TestStudioFlow : public QObject {
     QCOMPARE(item->params.layers.ignore[0].tolerance_percent, 10.0);
   }
 
+  // Issue 27 item 3: a clicked histogram bar replaces the threshold's highlight, and its box is
+  // unticked; the highlighted series then holds exactly the bin's cells.
+  void a_clicked_bar_replaces_the_threshold() {
+    auto w = make_window();
+    const ItemId box = open_and_wait(*w, kBox);
+    w->select_item(box);
+    QCheckBox* threshold = w->quality_panel()->threshold_check();
+    QTest::mouseClick(threshold, Qt::LeftButton, {}, QPoint(6, threshold->height() / 2));
+    QVERIFY(threshold->isChecked());
+    QVERIFY(!w->quality_panel()->highlighted().empty());
+    views::BarChart* hist = w->histogram_chart();
+    int bin = 0;
+    while (hist->series_data()[0].values[static_cast<std::size_t>(bin)] == 0) ++bin;
+    click_chart(hist, bin);
+    QVERIFY(!threshold->isChecked());
+    QCOMPARE(hist->selected(), std::set<int>{bin});
+    QCOMPARE(static_cast<double>(w->quality_panel()->highlighted().size()),
+             hist->series_data()[0].values[static_cast<std::size_t>(bin)]);
+    QCOMPARE(hist->series_data()[1].values[static_cast<std::size_t>(bin)],
+             hist->series_data()[0].values[static_cast<std::size_t>(bin)]);
+  }
+
   void one_legend_at_a_time() {
     auto w = make_window();
     const ItemId box = open_and_wait(*w, kBox);

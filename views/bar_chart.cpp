@@ -1,6 +1,7 @@
 #include "views/bar_chart.h"
 
 #include "core/errors.h"
+#include "views/palette.h"
 #include "views/save_file.h"
 
 #include <QBuffer>
@@ -61,7 +62,7 @@ void BarChart::set_data(const QString& title, const QStringList& categories, con
         *set << (j == k ? series[0].values[static_cast<std::size_t>(k)] : 0.0);
       set->setColor(category_colours[static_cast<std::size_t>(k)]);
       set->setBorderColor(category_colours[static_cast<std::size_t>(k)].darker(130));
-      set->setSelectedColor(QColor(255, 90, 10));
+      set->setSelectedColor(QColor::fromRgbF(kHighlightColour[0], kHighlightColour[1], kHighlightColour[2]));
       stacked->append(set);
       sets_.push_back(set);
       peak = std::max(peak, series[0].values[static_cast<std::size_t>(k)]);
@@ -77,7 +78,7 @@ void BarChart::set_data(const QString& title, const QStringList& categories, con
       }
       set->setColor(s.colour);
       set->setBorderColor(s.colour.darker(130));
-      set->setSelectedColor(QColor(255, 90, 10));
+      set->setSelectedColor(QColor::fromRgbF(kHighlightColour[0], kHighlightColour[1], kHighlightColour[2]));
       grouped->append(set);
       sets_.push_back(set);
     }

@@ -64,7 +64,8 @@ class MeshLayer {
   void set_highlight_colour(const std::array<double, 3>& fill, const std::array<double, 3>& edges);
   // Whether highlighted cells show their edges (default on).
   void set_highlight_edges(bool on);
-  static constexpr std::array<double, 3> kHighlightColour{1.0, 0.35, 0.05}, kHighlightEdges{0.35, 0.05, 0.0};
+  static constexpr std::array<double, 3> kHighlightColour = views::kHighlightColour,
+                                         kHighlightEdges = views::kHighlightEdges;
   // Highlighted cells are drawn on top, whole (for tetrahedra inside the mesh too), while the
   // rest of the mesh fades. Empty: no highlight. The clipping plane applies to them too: only
   // those the clip keeps are drawn.

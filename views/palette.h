@@ -22,6 +22,11 @@ const char* colouring_label(Colouring c);
 // RGB (0..1) of class c, the same in the 3D view and the charts.
 std::array<double, 3> class_colour(CellClass c);
 
+// The highlight's colour (and its edges'), the same in the 3D view and the charts: a cyan that no
+// class, no quality colour and no region colour near it uses (it was an orange close to the
+// dagger class's).
+inline constexpr std::array<double, 3> kHighlightColour{0.0, 0.95, 1.0}, kHighlightEdges{0.0, 0.35, 0.45};
+
 // The quality table over [lower, upper] (lower + 1 when the range is empty): red where the
 // quality is bad, green where it is good.
 void build_quality_lut(vtkLookupTable* lut, double lower, double upper, bool low_is_bad);
