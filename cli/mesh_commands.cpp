@@ -182,8 +182,8 @@ int run_mesh(const std::vector<std::string>& argv, std::ostream& out) {
       format = io::MeshFormat::Poly;  // (an unknown extension: read as a .poly file)
     }
     if (format != io::MeshFormat::Poly)
-      throw UsageError("amesh mesh reads a piecewise linear complex (.poly); " + path +
-                       " is a mesh: amesh remesh " + path + " -o OUT meshes its boundary again");
+      throw UsageError("amesh mesh reads a piecewise linear complex (.poly); " + path + " is a mesh: amesh remesh " +
+                       path + " -o OUT meshes its boundary again");
   }
   Plc plc = io::read_poly(path);
   EngineOptions options = parse_engine_options(args, plc.dimension);
