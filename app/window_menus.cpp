@@ -41,8 +41,8 @@ void MainWindow::build_file_menu(QMenu* file) {
           [this] { export_chart("csv"); });
   connect(add_action(file, "screenshot", "Save &Screenshot...", QKeySequence("Ctrl+Shift+S")), &QAction::triggered,
           this, [this] {
-            QString path = QFileDialog::getSaveFileName(this, "Save screenshot", recent_->last_dir() + "/screenshot.png",
-                                                        "PNG image (*.png)");
+            QString path = QFileDialog::getSaveFileName(this, "Save screenshot",
+                                                        recent_->last_dir() + "/screenshot.png", "PNG image (*.png)");
             if (path.isEmpty()) return;
             if (QFileInfo(path).suffix().isEmpty()) path += ".png";  // (a PNG is what is written)
             try {
