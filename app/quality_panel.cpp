@@ -254,11 +254,11 @@ QualityPanel::Evaluation* QualityPanel::evaluation(ItemId id) {
     }
     slot->measure = measure;
     slot->values = values_of(*slot->base, measure);
-    slot->summary = quality_summary(slot->values, measure, {bins_, std::nullopt, std::nullopt});
+    slot->summary = quality_summary(slot->values, measure, {bins_, std::nullopt, std::nullopt, mesh.cell_dimension});
   } else if (slot->measure != measure || static_cast<int>(slot->summary.histogram.counts.size()) != bins_) {
     slot->measure = measure;
     slot->values = values_of(*slot->base, measure);
-    slot->summary = quality_summary(slot->values, measure, {bins_, std::nullopt, std::nullopt});
+    slot->summary = quality_summary(slot->values, measure, {bins_, std::nullopt, std::nullopt, mesh.cell_dimension});
   }
   return slot.get();
 }

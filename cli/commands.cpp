@@ -209,6 +209,7 @@ int run_quality(const std::vector<std::string>& argv, std::ostream& out) {
     throw InvalidMeshError(path + ": quality needs triangles or tetrahedra, the file holds " + plural_cells(m));
   const CellEvaluation e = evaluate_cells(m, progress_line());
   const std::vector<double> values = measure == QualityMeasure::Shape ? e.shape : cell_quality(m, measure);
+  options.cell_dimension = m.cell_dimension;
   const QualitySummary s = quality_summary(values, measure, options);
   const Histogram angles = angle_histogram(m, angle_bin);
 

@@ -137,10 +137,17 @@ QualitySummary quality_summary(const std::vector<double>& values, QualityMeasure
       lower = finite > 0 ? std::min(0.0, min_finite) : 0.0;
       upper = 1.0;
       break;
-    case NaturalRange::Degrees:
+    case NaturalRange::Degrees: {
       lower = 0.0;
       upper = 180.0;
+      // The equilateral cell's angle bounds the smallest angle from above, the largest from below.
+      const double regular = options.cell_dimension == 2   ? 60.0
+                             : options.cell_dimension == 3 ? to_degrees(std::acos(1.0 / 3.0))
+                                                           : 0.0;
+      if (regular > 0 && measure == QualityMeasure::MinAngle) upper = std::ceil(regular);
+      if (regular > 0 && measure == QualityMeasure::MaxAngle) lower = std::floor(regular);
       break;
+    }
     case NaturalRange::Data:
       lower = finite > 0 ? min_finite : 0.0;
       upper = finite > 0 ? max_finite : 1.0;

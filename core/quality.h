@@ -46,6 +46,10 @@ struct HistogramOptions {
   int bins = 10;                // number of equal bins, 1..10000
   std::optional<double> lower;  // default: the measure's natural range (see quality_summary)
   std::optional<double> upper;
+  // The cells' dimension (2 triangles, 3 tetrahedra; 0 unknown): the angle measures' natural range
+  // then spans what such cells can have (a triangle's smallest angle is at most 60 degrees, its
+  // largest at least 60; a tetrahedron's dihedral angles the same about arccos(1/3)).
+  int cell_dimension = 0;
 };
 
 struct QualitySummary {
@@ -63,7 +67,8 @@ struct QualitySummary {
 };
 
 // Summary of per-cell values of `measure`. Default ranges: shape and radius ratio [min(0, min), 1],
-// angles [0, 180], radius-edge ratio [min, max of the finite values].
+// angles [0, 180] (min angle [0, 60] and max angle [60, 180] for triangles, 70.53 for tetrahedra:
+// see HistogramOptions::cell_dimension), radius-edge ratio [min, max of the finite values].
 QualitySummary quality_summary(const std::vector<double>& values, QualityMeasure measure,
                                const HistogramOptions& options = {});
 

@@ -74,7 +74,9 @@ void bind_measures(py::module_& m) {
         QualitySummary s;
         {
           py::gil_scoped_release release;
-          s = quality_summary(cell_quality(mesh, q), q);
+          HistogramOptions options;
+          options.cell_dimension = mesh.cell_dimension;  // (the CLI's and the studio's ranges)
+          s = quality_summary(cell_quality(mesh, q), q, options);
         }
         return summary_dict(s);
       },

@@ -43,6 +43,34 @@ std::vector<double> verdict_shape(const Mesh& m) { return verdict_values(m, VTK_
 class TestQuality : public QObject {
   Q_OBJECT
  private slots:
+  // Issue 27 item 3: the angle measures' histograms span what the cells can have (a triangle's
+  // smallest angle is at most 60 degrees, a tetrahedron's smallest dihedral at most 70.53).
+  void angle_histograms_span_what_the_cells_can_have() {
+    SquareSampleParams sq;
+    const Mesh tri = square_triangles(sq);
+    BoxSampleParams bx;
+    const Mesh tet = box_tetrahedra(bx);
+    struct Case {
+      const Mesh* mesh;
+      QualityMeasure measure;
+      double lower, upper;
+    };
+    for (const Case& c : {Case{&tri, QualityMeasure::MinAngle, 0, 60}, Case{&tri, QualityMeasure::MaxAngle, 60, 180},
+                          Case{&tet, QualityMeasure::MinAngle, 0, 71}, Case{&tet, QualityMeasure::MaxAngle, 70, 180}}) {
+      HistogramOptions o;
+      o.bins = 12;
+      o.cell_dimension = c.mesh->cell_dimension;
+      const std::vector<double> values = cell_quality(*c.mesh, c.measure);
+      const QualitySummary s = quality_summary(values, c.measure, o);
+      QCOMPARE(s.histogram.lower, c.lower);
+      QCOMPARE(s.histogram.upper, c.upper);
+      QVERIFY(s.min >= c.lower && s.max <= c.upper);
+      // Every cell is counted: nothing falls outside the range.
+      QCOMPARE(std::accumulate(s.histogram.counts.begin(), s.histogram.counts.end(), std::int64_t{0}),
+               static_cast<std::int64_t>(values.size()));
+    }
+  }
+
   void regular_cells_score_one() {
     for (double scale : {1e-6, 1.0, 1e6}) {
       const Mesh tet = test::regular_tetrahedron(scale);
