@@ -8,6 +8,7 @@
 
 #include <vtkCoordinate.h>
 #include <vtkLookupTable.h>
+#include <vtkProperty2D.h>
 #include <vtkScalarBarActor.h>
 #include <vtkTextProperty.h>
 #include <vtkUnsignedCharArray.h>
@@ -117,6 +118,12 @@ void style_legend(vtkScalarBarActor* legend) {
     t->SetFontSize(12);
   }
   legend->UnconstrainedFontSizeOn();
+  // Labels as numbers are written ("180", "0.75"; VTK's default "%-#6.3g" gave "180." and "0.750"),
+  // on a light panel so that geometry behind the legend does not cover them.
+  legend->SetLabelFormat("%-6.4g");
+  legend->DrawBackgroundOn();
+  legend->GetBackgroundProperty()->SetColor(1.0, 1.0, 1.0);
+  legend->GetBackgroundProperty()->SetOpacity(0.85);
 }
 
 vtkSmartPointer<vtkUnsignedCharArray> rgba_array(const Attribute& a, const char* name) {
