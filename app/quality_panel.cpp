@@ -417,7 +417,9 @@ void QualityPanel::update_charts(bool histogram_only) {
   std::vector<QColor> colours;
   views::BarSeriesData class_series{item->name, {}, QColor(70, 120, 190)};
   for (const ClassCount& c : class_counts(e->base->cells.classification)) {
-    names << QString::fromUtf8(std::string(class_name(c.cell_class)).c_str());
+    // The count under the name: 216 blades beside 15,000 rounds make no visible bar.
+    names << QStringLiteral("%1\n%2").arg(QString::fromUtf8(std::string(class_name(c.cell_class)).c_str()),
+                                          QLocale(QLocale::English).toString(static_cast<qulonglong>(c.count)));
     const auto rgb = views::class_colour(c.cell_class);
     colours.push_back(
         QColor::fromRgbF(static_cast<float>(rgb[0]), static_cast<float>(rgb[1]), static_cast<float>(rgb[2])));

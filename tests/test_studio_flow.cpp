@@ -10,6 +10,7 @@
 #include <QComboBox>
 #include <QDoubleSpinBox>
 #include <QLabel>
+#include <QLocale>
 #include <QListWidget>
 #include <QWheelEvent>
 #include <QDockWidget>
@@ -258,6 +259,15 @@ class TestStudioFlow : public QObject {
              hist->series_data()[0].values[static_cast<std::size_t>(bin)]);
     QCOMPARE(hist->series_data()[1].values[static_cast<std::size_t>(bin)],
              hist->series_data()[0].values[static_cast<std::size_t>(bin)]);
+    // The class chart writes each class's count under its name (small classes make no visible
+    // bar); its CSV keeps one row per class.
+    views::BarChart* classes = w->class_chart();
+    for (int k = 0; k < classes->categories().size(); ++k) {
+      const auto n = static_cast<qulonglong>(classes->series_data()[0].values[static_cast<std::size_t>(k)]);
+      QVERIFY2(classes->categories()[k].endsWith("\n" + QLocale(QLocale::English).toString(n)),
+               qPrintable(classes->categories()[k]));
+    }
+    QCOMPARE(classes->csv().count('\n'), classes->categories().size() + 1);
   }
 
   void one_legend_at_a_time() {

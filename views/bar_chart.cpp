@@ -180,7 +180,7 @@ QString BarChart::csv() const {
       s << QString::number(edges_[static_cast<std::size_t>(k)], 'g', 10) << ','
         << QString::number(edges_[static_cast<std::size_t>(k) + 1], 'g', 10);
     } else {
-      s << categories_[k];
+      s << categories_[k].section('\n', 0, 0);  // (a label's further lines repeat the values)
     }
     for (const BarSeriesData& d : data_) s << ',' << QString::number(d.values[static_cast<std::size_t>(k)], 'g', 15);
     s << '\n';
