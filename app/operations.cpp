@@ -103,6 +103,15 @@ void relabel_by_pair(Mesh& h, const HullPairs& pairs) {
 Operations::Operations(Document* document, JobRunner* jobs, QObject* parent)
     : QObject(parent), doc_(document), jobs_(jobs) {}
 
+QString Operations::distinct_name(const QString& name) const {
+  auto taken = [this](const QString& n) {
+    return std::any_of(doc_->items().begin(), doc_->items().end(), [&n](const Item& i) { return i.name == n; });
+  };
+  if (!taken(name)) return name;
+  for (int k = 2;; ++k)
+    if (const QString numbered = QStringLiteral("%1 #%2").arg(name).arg(k); !taken(numbered)) return numbered;
+}
+
 bool Operations::start(const QString& title, JobRunner::Work work) {
   if (jobs_->start(title, std::move(work))) return true;
   emit error(title, QStringLiteral("Another job is running (%1); cancel it or wait.").arg(jobs_->title()));
@@ -284,19 +293,26 @@ bool Operations::create_image_mesh(ItemId image_id) {
             // (Under quality bounds the budget is an upper bound: the name gives the count made.)
             const QString target = params.vertices ? QStringLiteral("budget %1 vertices").arg(params.vertices)
                                                    : QStringLiteral("%1 dB").arg(params.psnr_db);
-            mesh.name = params.vertices ? QStringLiteral("%1 mesh (%2 vertices)").arg(name).arg(result->report.vertices)
-                                        : QStringLiteral("%1 mesh (%2)").arg(name, target);
+            mesh.name = params.vertices ? QStringLiteral("%1 mesh (%2 vertices").arg(name).arg(result->report.vertices)
+                                        : QStringLiteral("%1 mesh (%2").arg(name, target);
             mesh.source = QStringLiteral("image meshing of %1: error-driven, %2, %3 colours, %4")
                               .arg(name, target, q(image::vertex_colours_name(result->report.colours)),
                                    q(image::fill_mode_name(params.remesh.mode)));
           } else {
-            mesh.name = QStringLiteral("%1 mesh (%2 %)").arg(name).arg(params.threshold_percent);
+            mesh.name = QStringLiteral("%1 mesh (%2 %").arg(name).arg(params.threshold_percent);
             mesh.source = QStringLiteral("image meshing of %1: threshold %2 %, thinning %3, %4")
                               .arg(name)
                               .arg(params.threshold_percent)
                               .arg(params.thinning_iterations)
                               .arg(q(image::fill_mode_name(params.remesh.mode)));
           }
+          // The settings that tell meshes of one image apart (issue 27: two were both "shapes.png
+          // mesh (4 %)"), then a number when that is not enough.
+          if (params.remesh.mode != image::FillMode::Fill)
+            mesh.name += QStringLiteral(", %1").arg(q(image::fill_mode_name(params.remesh.mode)));
+          if (params.remesh.min_angle > 0) mesh.name += QStringLiteral(", %1°").arg(params.remesh.min_angle);
+          if (params.remesh.max_area > 0) mesh.name += QStringLiteral(", area <= %1").arg(params.remesh.max_area);
+          mesh.name = distinct_name(mesh.name + ")");
           mesh.mesh = std::make_shared<const Mesh>(std::move(result->mesh));
           mesh.evaluation = evaluation;
           mesh.derived = true;

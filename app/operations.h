@@ -94,6 +94,9 @@ class Operations : public QObject {
   // settings).
   image::ImageMeshParams image_defaults;
 
+  // `name`, or "name #2", "name #3", ... when an item of the document has it already.
+  QString distinct_name(const QString& name) const;
+
  signals:
   void error(const QString& title, const QString& message);
   void message(const QString& text);

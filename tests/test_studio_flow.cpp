@@ -132,6 +132,31 @@ class TestStudioFlow : public QObject {
     QCOMPARE(w->viewport()->renderer()->GetViewport()[2], 1.0);
   }
 
+  // Issue 27 item 4: meshes of one image have names that tell them apart (the fill mode, the
+  // quality bounds, else a number).
+  void meshes_of_one_image_have_distinct_names() {
+    test::TempDir dir;
+    auto w = make_window();
+    const ItemId image = open_and_wait(*w, sample_picture(dir));
+    QStringList names;
+    for (int k = 0; k < 2; ++k) {
+      QVERIFY(w->operations()->create_image_mesh(image));
+      QVERIFY(wait_idle(*w));
+      names << w->document()->items().back().name;
+    }
+    image::ImageMeshParams p = w->document()->find(image)->params;
+    p.remesh.mode = image::FillMode::Holes;
+    p.remesh.min_angle = 20;
+    w->operations()->set_image_params(image, p);
+    QVERIFY(w->operations()->create_image_mesh(image));
+    QVERIFY(wait_idle(*w));
+    names << w->document()->items().back().name;
+    QCOMPARE(names.size(), 3);
+    QCOMPARE(QSet<QString>(names.begin(), names.end()).size(), 3);
+    QVERIFY2(names[1].endsWith("#2"), qPrintable(names[1]));
+    QVERIFY2(names[2].contains("holes") && names[2].contains("20"), qPrintable(names[2]));
+  }
+
   void hidden_parents_hide_children_and_overlays() {
     test::TempDir dir;
     auto w = make_window();
