@@ -349,7 +349,12 @@ void RefinePanel::on_refined(ItemId id, std::shared_ptr<const refine::RefineResu
   QString text = QStringLiteral("%1 (%2 s).").arg(reason).arg(result->seconds, 0, 'f', 2);
   for (const std::string& w : result->warnings) text += " " + q(w) + ".";
   const Item* input = doc_->find(item_);  // (the item may have gone during the job)
-  if (!std::isnan(result->angle_bound) && input && input->mesh)
+  // (The angle bound speaks of angles: only for an angle target or bound, not under a shape target.)
+  const refine::Target& target = session_.job_params().target;
+  const bool angle_target = target.measure == QualityMeasure::MinAngle ||
+                            std::any_of(target.also.begin(), target.also.end(),
+                                        [](const refine::Bound& b) { return b.measure == QualityMeasure::MinAngle; });
+  if (angle_target && !std::isnan(result->angle_bound) && input && input->mesh)
     text += QStringLiteral(" The boundary allows a minimum %1angle of %2° at most (%3).")
                 .arg(input->mesh->cell_dimension == 3 ? "dihedral " : "")
                 .arg(result->angle_bound, 0, 'f', 1)

@@ -2,6 +2,7 @@
 #include "cli/refine_command.h"
 
 #include <charconv>
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <iomanip>
@@ -210,7 +211,11 @@ void print_text(std::ostream& out, const std::string& path, const std::string& o
     for (Index v : result.bound_face) out << ' ' << v;
     out << ": no apex gives a better cell on it)\n";
   }
-  if (!std::isnan(result.angle_bound)) {
+  // (The angle bound speaks of angles: only for an angle target or bound.)
+  const bool angle_target = params.target.measure == QualityMeasure::MinAngle ||
+                            std::any_of(params.target.also.begin(), params.target.also.end(),
+                                        [](const refine::Bound& b) { return b.measure == QualityMeasure::MinAngle; });
+  if (angle_target && !std::isnan(result.angle_bound)) {
     out << "  the boundary allows a minimum " << (tets ? "dihedral " : "") << "angle of at most "
         << fixed(result.angle_bound, 2) << " deg (" << result.angle_bound_reason;
     for (Index v : result.angle_bound_at) out << ' ' << v;

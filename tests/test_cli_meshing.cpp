@@ -108,6 +108,22 @@ class TestCliMeshing : public QObject {
     QVERIFY2(small.err.contains("the boundary needs"), qPrintable(small.err));
   }
 
+  // Issue 27 item 4: the boundary's angle bound is spoken of under an angle target only (a shape
+  // target ended with "the boundary allows a minimum dihedral angle of 61.1 at most").
+  void refine_speaks_of_the_targets_measure() {
+    const std::string box = std::string(AMESH_SOURCE_DIR) + "/resources/samples/box-bad-cells.mesh";
+    test::TempDir dir;
+    const std::string out = dir.file("r.vtu");
+    const Run shape = amesh_cli({"refine", box.c_str(), "-o", out.c_str(), "--below", "0.99", "--max-iterations", "2"});
+    QCOMPARE(shape.code, 0);
+    QVERIFY2(shape.out.contains("allows at best shape"), qPrintable(shape.out));
+    QVERIFY2(!shape.out.contains("angle of at most"), qPrintable(shape.out));
+    const Run angle = amesh_cli({"refine", box.c_str(), "-o", out.c_str(), "--measure", "min-dihedral", "--below", "60",
+                                 "--max-iterations", "2"});
+    QCOMPARE(angle.code, 0);
+    QVERIFY2(angle.out.contains("minimum dihedral angle of at most"), qPrintable(angle.out));
+  }
+
   void refine_command() {
     test::TempDir dir;
     const std::string in = dir.file("box.vtu"), out = dir.file("refined.vtu"), history = dir.file("h.csv");
