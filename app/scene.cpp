@@ -146,8 +146,11 @@ void Scene::sync_stand_in() {
 // The overlay, the preview and the marker belong to an item: drawn with it, placed with it.
 void Scene::sync_owned() {
   if (overlay_owner_ && !doc_->find(overlay_owner_)) clear_overlay();
+  // The image panel's overlay and preview are drawn while their image is the selected item (or
+  // none is): over another item, e.g. the image's mesh in the Quality panel, they showed the
+  // panel's parameters through that mesh (issue 27).
   const Item* owner = doc_->find(overlay_owner_);
-  overlay_.set_visible(owner && doc_->shown(owner->id) && !comparing());
+  overlay_.set_visible(owner && doc_->shown(owner->id) && !comparing() && (active_ == 0 || active_ == owner->id));
   if (owner) overlay_.set_transform(owner->transform);
   if (preview_ && !doc_->find(preview_owner_)) {
     preview_->remove_from(view_->renderer());
@@ -157,7 +160,7 @@ void Scene::sync_owned() {
   if (preview_) {
     const Item* p = doc_->find(preview_owner_);
     preview_->set_transform(p->transform);
-    preview_->set_visible(doc_->shown(preview_owner_) && !comparing());
+    preview_->set_visible(doc_->shown(preview_owner_) && !comparing() && (active_ == 0 || active_ == preview_owner_));
   }
   if (marker_item_ && !doc_->find(marker_item_)) clear_marker();
   if (marker_item_) {
@@ -323,7 +326,8 @@ void Scene::clear_overlay() {
 
 std::size_t Scene::overlay_count() const { return overlay_owner_ ? overlay_.count() : 0; }
 bool Scene::overlay_drawn() const {
-  return overlay_owner_ && overlay_.count() > 0 && doc_->shown(overlay_owner_) && !comparing();
+  return overlay_owner_ && overlay_.count() > 0 && doc_->shown(overlay_owner_) && !comparing() &&
+         (active_ == 0 || active_ == overlay_owner_);
 }
 
 void Scene::set_preview(ItemId owner, std::shared_ptr<const Mesh> mesh) {
@@ -370,7 +374,9 @@ void Scene::clear_stand_in() {
   set_stand_in(0, nullptr, nullptr);
 }
 
-bool Scene::preview_drawn() const { return preview_ && doc_->shown(preview_owner_) && !comparing(); }
+bool Scene::preview_drawn() const {
+  return preview_ && doc_->shown(preview_owner_) && !comparing() && (active_ == 0 || active_ == preview_owner_);
+}
 
 std::optional<Pick> Scene::pick(int x, int y) {
   // The topmost item under the cursor: later items are drawn over earlier ones.

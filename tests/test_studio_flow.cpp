@@ -134,6 +134,24 @@ class TestStudioFlow : public QObject {
 
   // Issue 27 item 4: meshes of one image have names that tell them apart (the fill mode, the
   // quality bounds, else a number).
+  // Issue 27 item 1: the image panel's overlay belongs to its image: not drawn over the image's
+  // mesh selected in the Quality panel, drawn again when the image is selected.
+  void image_overlay_follows_its_item() {
+    test::TempDir dir;
+    auto w = make_window();
+    const ItemId image = open_and_wait(*w, sample_picture(dir));
+    w->select_item(image);
+    QTRY_VERIFY(w->scene()->overlay_drawn());
+    QVERIFY(w->operations()->create_image_mesh(image));
+    QVERIFY(wait_idle(*w));
+    const ItemId mesh = w->document()->items().back().id;
+    w->select_item(mesh);
+    QVERIFY(!w->scene()->overlay_drawn());
+    QVERIFY(!w->scene()->preview_drawn());
+    w->select_item(image);
+    QTRY_VERIFY(w->scene()->overlay_drawn());
+  }
+
   void meshes_of_one_image_have_distinct_names() {
     test::TempDir dir;
     auto w = make_window();
@@ -174,8 +192,9 @@ class TestStudioFlow : public QObject {
     QVERIFY(!w->scene()->mesh_layer(mesh)->pick(w->viewport()->renderer(), w->viewport()->width() / 2,
                                                 w->viewport()->height() / 2));
     w->action("undo")->trigger();
-    QVERIFY(w->scene()->overlay_drawn());
     QVERIFY(w->scene()->drawn(mesh));
+    w->select_item(image);  // (the overlay is drawn while its image is the selected item)
+    QVERIFY(w->scene()->overlay_drawn());
   }
 
   void highlight_follows_the_clipping_plane() {
