@@ -64,6 +64,7 @@ class MainWindow : public QMainWindow {
   Scene* scene() { return scene_; }
   JobRunner* jobs() { return jobs_; }
   const RecentFiles* recent() const { return recent_; }
+  const PointerReadout* pointer() const { return pointer_; }
   ImagePanel* image_panel() { return image_panel_; }
   QualityPanel* quality_panel() { return quality_panel_; }
   HullPanel* hull_panel() { return hull_panel_; }

@@ -33,9 +33,18 @@ PointerReadout::PointerReadout(views::VtkViewport* viewport, Scene* scene, Image
     hover_timer_->start();
   });
   connect(hover_timer_, &QTimer::timeout, this, [this] { hovered(hover_x_, hover_y_); });
+  // A cell of an item no longer drawn (hidden, or gone) is not described (issue 27).
+  connect(scene_, &Scene::layers_changed, this, [this] {
+    if (described_ && !scene_->drawn(described_)) clear_cell();
+  });
 }
 
-void PointerReadout::clear_cell() { cell_->clear(); }
+void PointerReadout::clear_cell() {
+  cell_->clear();
+  described_ = 0;
+}
+
+QString PointerReadout::cell_text() const { return cell_->text(); }
 
 void PointerReadout::clicked(int x, int y) {
   if (image_panel_->eyedropper_armed()) {
@@ -46,6 +55,7 @@ void PointerReadout::clicked(int x, int y) {
   if (auto p = scene_->pick(x, y)) {
     quality_panel_->cell_picked(p->item, p->cell);
     cell_->setText(quality_panel_->describe(p->item, p->cell));
+    described_ = p->item;
   } else {
     quality_panel_->clear_highlight();
   }
@@ -57,6 +67,7 @@ void PointerReadout::hovered(int x, int y) {
   if (auto p = hover_pick_ ? scene_->pick(x, y) : std::nullopt) {
     position = p->position;
     cell_text = quality_panel_->describe(p->item, p->cell);
+    described_ = p->item;
   } else {
     display_to_world(viewport_->renderer(), x, y, 0.5, position);
   }

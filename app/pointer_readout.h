@@ -5,6 +5,8 @@
 
 #include <QObject>
 
+#include <cstdint>
+
 class QLabel;
 class QStatusBar;
 class QTimer;
@@ -28,6 +30,8 @@ class PointerReadout : public QObject {
   void set_hover_pick(bool on) { hover_pick_ = on; }
   // Forgets the cell described (its item may be gone).
   void clear_cell();
+  // The cell's description shown (empty: none), and the item it belongs to.
+  QString cell_text() const;
 
  private:
   void clicked(int x, int y);
@@ -42,6 +46,7 @@ class PointerReadout : public QObject {
   QTimer* hover_timer_;
   int hover_x_ = 0, hover_y_ = 0;
   bool hover_pick_ = true;
+  std::uint64_t described_ = 0;  // the item whose cell the status bar describes (0: none)
 };
 
 }  // namespace amesh::app

@@ -152,6 +152,20 @@ class TestStudioFlow : public QObject {
     QTRY_VERIFY(w->scene()->overlay_drawn());
   }
 
+  // Issue 27 item 5: the status bar does not keep describing a cell of a mesh that was hidden.
+  void status_bar_forgets_a_hidden_meshs_cell() {
+    auto w = make_window();
+    const ItemId box = open_and_wait(*w, kBox);
+    w->select_item(box);
+    w->scene()->reset_camera();
+    QTest::qWait(100);
+    views::VtkViewport* view = w->viewport();
+    QTest::mouseClick(view, Qt::LeftButton, Qt::NoModifier, QPoint(view->width() / 2, view->height() / 2));
+    QTRY_VERIFY(!w->pointer()->cell_text().isEmpty());
+    w->document()->setData(w->document()->index_of(box), Qt::Unchecked, Qt::CheckStateRole);
+    QTRY_VERIFY(w->pointer()->cell_text().isEmpty());
+  }
+
   void meshes_of_one_image_have_distinct_names() {
     test::TempDir dir;
     auto w = make_window();
