@@ -133,6 +133,16 @@ bool decode_base64(const char* text, std::size_t chars, std::string& out) {
   return true;
 }
 
+// Whether a compressed array's block sizes (blocks, block size, last block size) are what `remaining`
+// bytes can decompress to. No blocks means no data: a last block of some size then is a
+// contradiction VTK does not survive (fuzz_vtu: a segfault in vtkXMLDataParser::ReadBlock).
+bool block_sizes_fit(std::uint64_t blocks, std::uint64_t block_size, std::uint64_t last, std::uint64_t remaining) {
+  const std::uint64_t can_hold = remaining * kMaxCompressionRatio;
+  return blocks == 0
+             ? last == 0
+             : block_size <= can_hold && last <= block_size && (block_size == 0 || blocks - 1 <= can_hold / block_size);
+}
+
 // The same for compressed arrays written inline (format="binary": base64 text inside each
 // DataArray element, the block header encoded on its own first): VTK reserves what the header
 // claims before it decodes anything (fuzz_vtu: seconds and gigabytes for a few kilobytes).
@@ -178,12 +188,7 @@ void check_inline_compressed_headers(const std::string& path, const std::string&
     const std::uint64_t blocks = read_word(0), block_size = read_word(1), last = read_word(2);
     const std::uint64_t remaining = end - start;  // base64 characters: 4 for every 3 bytes
     const bool table_fits = blocks <= remaining && (3 + blocks) * word * 4 <= remaining * 3 + 12;
-    const std::uint64_t can_hold = remaining * kMaxCompressionRatio;
-    // No blocks means no data: a last block of some size then is a contradiction VTK does not
-    // survive (fuzz_vtu: a segfault in vtkXMLDataParser::ReadBlock).
-    const bool sizes_fit = blocks == 0 ? last == 0
-                                       : block_size <= can_hold && last <= block_size &&
-                                             (block_size == 0 || blocks - 1 <= can_hold / block_size);
+    const bool sizes_fit = block_sizes_fit(blocks, block_size, last, remaining);
     if (blocks == 0 && last != 0) {
       throw ParseError(path, 0, -1,
                        "the compressed inline array " + std::to_string(index) +
@@ -257,12 +262,7 @@ std::vector<std::size_t> appended_offsets(const std::string& path, const std::st
 void check_block_header(const std::string& path, std::size_t offset, std::uint64_t blocks, std::uint64_t block_size,
                         std::uint64_t last, std::uint64_t remaining, std::size_t word, bool raw) {
   const bool table_fits = blocks <= remaining && (3 + blocks) * word <= remaining * (raw ? 1 : 2);
-  const std::uint64_t can_hold = remaining * kMaxCompressionRatio;
-  // No blocks means no data: a last block of some size then is a contradiction VTK does not
-  // survive (fuzz_vtu: a segfault in vtkXMLDataParser::ReadBlock).
-  const bool sizes_fit = blocks == 0 ? last == 0
-                                     : block_size <= can_hold && last <= block_size &&
-                                           (block_size == 0 || blocks - 1 <= can_hold / block_size);
+  const bool sizes_fit = block_sizes_fit(blocks, block_size, last, remaining);
   if (blocks == 0 && last != 0) {
     throw ParseError(path, 0, -1,
                      "the compressed array at appended offset " + std::to_string(offset) +
