@@ -485,10 +485,8 @@ class ErrorSearch {
     return r;
   }
 
+  // (mesh_error_driven has checked the budget against the boundary's vertices.)
   ImageMeshResult by_budget() {
-    if (params_.vertices < greedy_.initial_count())
-      throw InvalidArgumentError("a budget of " + std::to_string(params_.vertices) + " vertices is below the " +
-                                 std::to_string(greedy_.initial_count()) + " that the boundary needs");
     progress_stage(progress_, "greedy insertion to " + std::to_string(params_.vertices) + " vertices");
     greedy_.insert_until_count(params_.vertices, cancel_);
     chosen_ = std::min(params_.vertices, greedy_.vertex_count());
@@ -578,12 +576,11 @@ ImageMeshResult mesh_error_driven(const Image& image, const PixelDomain& domain,
                                   std::vector<std::uint8_t>* mask_out) {
   if (!cancel && progress) cancel = progress->cancel_flag();
   check_error_params(params);
-  if (params.remesh.min_angle > 0 || params.remesh.max_area > 0) {
-    if (params.vertices > 0 && params.vertices < greedy.initial_count())
-      throw InvalidArgumentError("a budget of " + std::to_string(params.vertices) + " vertices is below the " +
-                                 std::to_string(greedy.initial_count()) + " that the boundary needs");
+  if (params.vertices > 0 && params.vertices < greedy.initial_count())
+    throw InvalidArgumentError("a budget of " + std::to_string(params.vertices) + " vertices is below the " +
+                               std::to_string(greedy.initial_count()) + " that the boundary needs");
+  if (params.remesh.min_angle > 0 || params.remesh.max_area > 0)
     return mesh_error_driven_quality(image, domain, greedy, params, cancel, progress, mask_out);
-  }
   return ErrorSearch(image, domain, greedy, params, cancel, progress).run(mask_out);
 }
 
