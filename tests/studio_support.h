@@ -26,6 +26,10 @@
 
 namespace amesh::test {
 
+// The shipped samples the studio tests open.
+inline const QString kBox = QString(AMESH_SOURCE_DIR) + "/resources/samples/box-bad-cells.mesh";
+inline const QString kSquare = QString(AMESH_SOURCE_DIR) + "/resources/samples/square-bad-cells.msh";
+
 using amesh::app::MainWindow;
 
 // Calls `act` on the first modal dialog of type T that appears (polling), within a few seconds.

@@ -36,13 +36,6 @@ using amesh::app::ItemId;
 using amesh::app::MainWindow;
 using amesh::app::Panel;
 
-namespace {
-
-const QString kBox = QString(AMESH_SOURCE_DIR) + "/resources/samples/box-bad-cells.mesh";
-const QString kSquare = QString(AMESH_SOURCE_DIR) + "/resources/samples/square-bad-cells.msh";
-
-}  // namespace
-
 class TestPanels : public QObject {
   Q_OBJECT
  private slots:

@@ -58,9 +58,6 @@ using amesh::app::Panel;
 
 namespace {
 
-const QString kBox = QString(AMESH_SOURCE_DIR) + "/resources/samples/box-bad-cells.mesh";
-const QString kSquare = QString(AMESH_SOURCE_DIR) + "/resources/samples/square-bad-cells.msh";
-
 // Whether all eight corners of `b` project inside the viewport.
 bool inside_view(MainWindow& w, const std::array<double, 6>& b) {
   vtkRenderer* r = w.viewport()->renderer();
