@@ -457,11 +457,7 @@ class TestImage : public QObject {
     test::TempDir dir;
     const std::string small = dir.file("small.png"), huge = dir.file("huge.png");
     io::write_image(small, make_image(16, 16));
-    std::string bytes;
-    {
-      std::ifstream in(small, std::ios::binary);
-      bytes.assign(std::istreambuf_iterator<char>(in), {});
-    }
+    std::string bytes = test::file_bytes(small);
     // IHDR: length (4), "IHDR" (4), width, height (4 each, big-endian), ..., CRC over type and data.
     QCOMPARE(bytes.substr(12, 4), std::string("IHDR"));
     auto put32 = [&](std::size_t at, std::uint32_t v) {

@@ -151,19 +151,11 @@ class TestIoRoundTrip : public QObject {
     const std::string target = dir.file("out.off");
     const Mesh surface = hull(box_tetrahedra({}));
     io::write_mesh(surface, target);
-    std::string before;
-    {
-      std::ifstream in(target, std::ios::binary);
-      before.assign(std::istreambuf_iterator<char>(in), {});
-    }
+    std::string before = test::file_bytes(target);
     QVERIFY(!before.empty());
     // OFF cannot hold tetrahedra: the writer fails after the write began.
     QVERIFY_THROWS_EXCEPTION(Error, io::write_mesh(box_tetrahedra({}), target));
-    std::string after;
-    {
-      std::ifstream in(target, std::ios::binary);
-      after.assign(std::istreambuf_iterator<char>(in), {});
-    }
+    std::string after = test::file_bytes(target);
     QVERIFY(after == before);
     // No hidden folder is left behind, and the message names the target's folder.
     for (const auto& entry : std::filesystem::directory_iterator(dir.file("")))
@@ -215,11 +207,7 @@ class TestIoRoundTrip : public QObject {
           QVERIFY(w->Write());
           if (version == 30) {
             // VTK 9.1 writes no 3.0 header; 3.0 files have the 4.2 layout: change the header.
-            std::string bytes;
-            {
-              std::ifstream in(path, std::ios::binary);
-              bytes.assign(std::istreambuf_iterator<char>(in), {});
-            }
+            std::string bytes = test::file_bytes(path);
             const auto at = bytes.find("Version 4.2");
             QVERIFY(at != std::string::npos);
             bytes.replace(at, 11, "Version 3.0");

@@ -32,11 +32,7 @@ class TestIoVtu : public QObject {
     test::TempDir dir;
     const std::string path = dir.file("box.vtu");
     io::write_mesh(box_tetrahedra({}), path);
-    std::string bytes;
-    {
-      std::ifstream in(path, std::ios::binary);
-      bytes.assign(std::istreambuf_iterator<char>(in), {});
-    }
+    std::string bytes = test::file_bytes(path);
     const std::size_t appended = bytes.find("<AppendedData");
     QVERIFY(appended != std::string::npos);
     const std::size_t start = bytes.find('_', appended) + 1;
@@ -57,11 +53,7 @@ class TestIoVtu : public QObject {
     test::TempDir dir;
     const std::string path = dir.file("box.vtu");
     io::write_mesh(box_tetrahedra({}), path);
-    std::string bytes;
-    {
-      std::ifstream in(path, std::ios::binary);
-      bytes.assign(std::istreambuf_iterator<char>(in), {});
-    }
+    std::string bytes = test::file_bytes(path);
     const std::size_t start = bytes.find('_', bytes.find("<AppendedData")) + 1;
     QCOMPARE(bytes.substr(start, 4), std::string("AQAA"));  // base64 of the header (1 block, ...)
     bytes.replace(start, 16, "AAAAAACAAACIAgAA");           // base64 of (0, 32768, 648)
@@ -81,11 +73,7 @@ class TestIoVtu : public QObject {
     test::TempDir dir;
     const std::string path = dir.file("box.vtu");
     io::write_mesh(box_tetrahedra({}), path);
-    std::string bytes;
-    {
-      std::ifstream in(path, std::ios::binary);
-      bytes.assign(std::istreambuf_iterator<char>(in), {});
-    }
+    std::string bytes = test::file_bytes(path);
     const std::size_t start = bytes.find('_', bytes.find("<AppendedData")) + 1;
     bytes.replace(start, 8, "////////");  // the first array's header: 0xffffffff blocks
     const std::size_t first = bytes.find("offset=\"0\"");
@@ -142,11 +130,7 @@ class TestIoVtu : public QObject {
     test::TempDir dir;
     const std::string path = dir.file("box.vtu");
     io::write_mesh(box_tetrahedra({}), path);
-    std::string bytes;
-    {
-      std::ifstream in(path, std::ios::binary);
-      bytes.assign(std::istreambuf_iterator<char>(in), {});
-    }
+    std::string bytes = test::file_bytes(path);
     const std::size_t at = bytes.find("encoding=\"");
     QVERIFY(at != std::string::npos);
     const std::size_t end = bytes.find('"', at + 10);
@@ -199,11 +183,7 @@ class TestIoVtu : public QObject {
       writer->SetCompressorTypeToZLib();
       QVERIFY(writer->Write() == 1);
     }
-    std::string bytes;
-    {
-      std::ifstream in(path, std::ios::binary);
-      bytes.assign(std::istreambuf_iterator<char>(in), {});
-    }
+    std::string bytes = test::file_bytes(path);
     QVERIFY(bytes.find("<AppendedData") == std::string::npos && bytes.find("format=\"binary\"") != std::string::npos);
     QCOMPARE(io::read_mesh(path).cell_count(), box.cell_count());
     std::size_t start = bytes.find('>', bytes.find("format=\"binary\"")) + 1;

@@ -4,6 +4,8 @@
 #include <QtTest/QtTest>
 
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <string>
 
 #include "core/mesh.h"
@@ -15,6 +17,12 @@ inline std::string shared_data() { return AMESH_SHARED_DATA; }
 inline bool have_shared_data() { return std::filesystem::is_directory(shared_data() + "/meshes"); }
 
 inline std::string shared_file(const std::string& relative) { return shared_data() + "/" + relative; }
+
+// The whole file at `path` as bytes (empty when it cannot be read).
+inline std::string file_bytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
 
 // One tetrahedron (or triangle) mesh from explicit coordinates.
 inline Mesh single_cell(int dimension, std::vector<double> points) {
