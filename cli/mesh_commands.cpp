@@ -28,7 +28,7 @@ namespace amesh::cli {
 const char* const kMeshHelp =
     "usage: amesh mesh IN.poly -o OUT [--engine E] [--min-angle DEG] [--max-area A] [--radius-edge R]\n"
     "                  [--max-volume V] [--min-dihedral DEG] [--conforming | --delaunay] [--no-boundary-split] "
-    "[--json]\n"
+    "[--time-limit S] [--json]\n"
     "  Meshes a 2D PSLG or a 3D PLC (.poly). Engines: cgal2d (2D, default), tetgen (3D, default),\n"
     "  cgal3d (3D, PLCs of triangles only).\n"
     "  --min-angle     2D minimum angle in degrees (guaranteed up to 20.7)\n"
@@ -39,11 +39,13 @@ const char* const kMeshHelp =
     "  --option NAME=VALUE  an engine's own setting (repeatable), e.g. cgal3d's facet_distance=0.002\n"
     "  --max-cells N   the cell budget (default 50000000, 0: none): a size bound asking for more\n"
     "                  cells is refused at once, an engine passing it stops with an error\n"
+    "  --time-limit S  stop the engine after S seconds (default: none, but 60 s for a TetGen bound\n"
+    "                  past what ends in practice: min dihedral above 20, radius-edge below 1.1)\n"
     "  Prints the engine report and the quality summary of the result.\n";
 
 const char* const kRemeshHelp =
     "usage: amesh remesh IN -o OUT [--engine tetgen|cgal3d] [--radius-edge R] [--max-volume V] [--min-dihedral DEG]\n"
-    "                    [--no-boundary-split] [--option NAME=VALUE]... [--max-cells N] [--json]\n"
+    "                    [--no-boundary-split] [--option NAME=VALUE]... [--max-cells N] [--time-limit S] [--json]\n"
     "  Builds a new tetrahedral mesh from the hull of a volume mesh (keeping its regions: the region\n"
     "  interfaces become internal facets and every region gets a seed) or from a closed surface.\n"
     "  cgal3d options: facet_angle, facet_size, facet_distance (lengths), lloyd, odt, perturb, exude (0/1).\n";
@@ -74,6 +76,7 @@ EngineOptions parse_engine_options(const Args& args, int dimension) {
   if (args.flag("--conforming")) r.triangulation = engines::Triangulation::Conforming;
   if (args.flag("--delaunay")) r.triangulation = engines::Triangulation::Delaunay;
   r.split_boundary = !args.flag("--no-boundary-split");
+  r.time_limit = args.real("--time-limit", 0.0, 0.0, 1e9);
   for (const std::string& kv : args.values("--option")) {
     const auto eq = kv.find('=');
     if (eq == std::string::npos || eq == 0) throw UsageError("--option needs NAME=VALUE, not '" + kv + "'");
@@ -163,7 +166,7 @@ int run_engine(const Args& args, EngineOptions options, const std::string& input
 const std::set<std::string> kFlags{"--conforming", "--delaunay", "--no-boundary-split", "--json"};
 const std::set<std::string> kValued{"-o",           "--engine",    "--min-angle",    "--max-area", "--radius-edge",
                                     "--max-volume", "--max-cells", "--min-dihedral", "--to",       "--option",
-                                    "--format"};
+                                    "--format",     "--time-limit"};
 
 }  // namespace
 

@@ -41,6 +41,7 @@ struct EngineArgs {
   bool split_boundary;
   std::size_t max_cells;
   std::map<std::string, double> options;
+  double time_limit = 0.0;
   engines::MeshRequest request() const {
     engines::MeshRequest r;
     r.triangulation = parse_triangulation(triangulation);
@@ -51,6 +52,7 @@ struct EngineArgs {
     r.split_boundary = split_boundary;
     r.max_cells = max_cells;
     r.engine_options = options;
+    r.time_limit = time_limit;
     return r;
   }
 };
@@ -78,21 +80,23 @@ void bind_engines(py::module_& m) {
       "mesh",
       [](const Plc& plc, std::optional<std::string> engine, const std::string& triangulation, double min_angle,
          double radius_edge, double min_dihedral, double max_size, bool split_boundary, std::size_t max_cells,
-         const std::map<std::string, double>& options) {
+         const std::map<std::string, double>& options, double time_limit) {
         return run_mesher(plc, {engine, triangulation, min_angle, radius_edge, min_dihedral, max_size, split_boundary,
-                                max_cells, options});
+                                max_cells, options, time_limit});
       },
       py::arg("plc"), py::arg("engine") = py::none(), py::arg("triangulation") = "constrained",
       py::arg("min_angle") = 0.0, py::arg("radius_edge") = 0.0, py::arg("min_dihedral") = 0.0,
       py::arg("max_size") = 0.0, py::arg("split_boundary") = true,
       py::arg("max_cells") = engines::MeshRequest::kDefaultMaxCells,
-      py::arg("options") = std::map<std::string, double>{},
-      "Meshes a PSLG or PLC with an engine (engines(); default cgal2d in 2D, tetgen in 3D). Returns (mesh, report).");
+      py::arg("options") = std::map<std::string, double>{}, py::arg("time_limit") = 0.0,
+      "Meshes a PSLG or PLC with an engine (engines(); default cgal2d in 2D, tetgen in 3D); time_limit in seconds "
+      "(0: none, but 60 s for a bound that may keep the engine from ending). Returns (mesh, report).");
   m.def(
       "remesh",
       [](const Mesh& input, std::optional<std::string> engine, double radius_edge, double min_dihedral, double max_size,
-         std::size_t max_cells, const std::map<std::string, double>& options) {
-        EngineArgs args{engine, "constrained", 0.0, radius_edge, min_dihedral, max_size, true, max_cells, options};
+         std::size_t max_cells, const std::map<std::string, double>& options, double time_limit) {
+        EngineArgs args{engine,   "constrained", 0.0,       radius_edge, min_dihedral,
+                        max_size, true,          max_cells, options,     time_limit};
         engines::MeshResult result;
         const engines::MeshRequest request = args.request();
         const std::string name = engine.value_or(engines::default_engine(3));
@@ -104,7 +108,7 @@ void bind_engines(py::module_& m) {
       },
       py::arg("mesh"), py::arg("engine") = py::none(), py::arg("radius_edge") = 0.0, py::arg("min_dihedral") = 0.0,
       py::arg("max_size") = 0.0, py::arg("max_cells") = engines::MeshRequest::kDefaultMaxCells,
-      py::arg("options") = std::map<std::string, double>{},
+      py::arg("options") = std::map<std::string, double>{}, py::arg("time_limit") = 0.0,
       "A new tetrahedral mesh of a volume mesh's hull (regions kept) or of a closed surface. Returns (mesh, report).");
 }
 

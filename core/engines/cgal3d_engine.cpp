@@ -61,6 +61,7 @@ struct SurfaceInput {
   std::vector<Point> points;
   std::vector<std::vector<std::size_t>> triangles;
   double diagonal = 0.0;
+  double area = 0.0;  // of the triangles
 };
 
 SurfaceInput surface_input(const Plc& plc) {
@@ -83,6 +84,12 @@ SurfaceInput surface_input(const Plc& plc) {
     s.triangles.push_back({static_cast<std::size_t>(facet.polygons[0][0]),
                            static_cast<std::size_t>(facet.polygons[0][1]),
                            static_cast<std::size_t>(facet.polygons[0][2])});
+    const auto& t = s.triangles.back();
+    for (std::size_t id : t)
+      if (id >= s.points.size())
+        throw InvalidArgumentError("cgal3d: facet " + std::to_string(f + 1) + " uses point " + std::to_string(id) +
+                                   ", beyond the input's " + std::to_string(s.points.size()));
+    s.area += std::sqrt(CGAL::squared_area(s.points[t[0]], s.points[t[1]], s.points[t[2]]));
   }
   if (s.triangles.empty()) throw InvalidArgumentError("cgal3d: the input has no facets");
   if (!CGAL::Polygon_mesh_processing::is_polygon_soup_a_polygon_mesh(s.triangles)) {
@@ -129,6 +136,26 @@ Settings settings_for(const MeshRequest& request, double diagonal) {
   s.time_limit = option(request, "time_limit", 30.0, 0.0, 1e6);
   return s;
 }
+
+// Mesh_3 keeps every surface triangle's circumradius within facet_size, so it needs at least the
+// surface's area over the largest such triangle (an equilateral one, 3 sqrt 3 / 4 facet_size^2)
+// of them, and a tetrahedron has at most three faces on the surface. A bound asking for more
+// cells than the budget is refused before the worker starts (a facet size far below the
+// coordinates' precision otherwise spins without end and without growing).
+void check_cell_budget(const MeshRequest& request, const SurfaceInput& input, const Settings& s) {
+  if (request.max_cells == 0 || !(s.facet_size > 0)) return;
+  const double facets = input.area / (3.0 * std::sqrt(3.0) / 4.0 * s.facet_size * s.facet_size);
+  const double cells = facets / 3.0;
+  if (!(cells > static_cast<double>(request.max_cells))) return;
+  std::ostringstream why;
+  why << "cgal3d: facet_size " << number_text(s.facet_size) << " asks for "
+      << (std::isfinite(cells) && cells < 1e300 ? "at least " + number_text(std::round(cells)) : "countless")
+      << " cells (the surface's area over the largest triangle of that size), more than the cell budget of "
+      << request.max_cells;
+  throw InvalidArgumentError(why.str(), Remedy::RaiseCellBudget);
+}
+
+constexpr double kCloseDistance = 1e-6;
 
 // The tetrahedra of the complex as a mesh (vertices numbered as first met).
 Mesh complex_to_mesh(const Complex& c3t3) {
@@ -228,7 +255,20 @@ class Cgal3dEngine : public Mesher {
 
   MeshResult mesh(const MeshRequest& request, const CancelFlag* cancel) const override {
     check_request(*this, request);
-    if (!in_worker()) return mesh_in_worker(name(), request, cancel);  // Mesh_3 runs in a worker process
+    if (!in_worker()) {  // Mesh_3 runs in a worker process
+      const SurfaceInput input = surface_input(request.input);
+      const Settings settings = settings_for(request, input.diagonal);
+      check_cell_budget(request, input, settings);
+      // A facet distance far below the size of the surface (1e-6 of the elephant's: minutes and
+      // counting; 1e-300: without end, at a few megabytes) may keep Mesh_3 from ending.
+      std::string risk;
+      if (settings.facet_distance > 0 && settings.facet_distance < kCloseDistance * input.diagonal)
+        risk = "a facet distance below " + number_text(kCloseDistance) +
+               " of the bounding box's diagonal (asked: " + number_text(settings.facet_distance) + ", the diagonal " +
+               number_text(input.diagonal) + ")";
+      return run_guarded(request, name(), risk, "ask for a larger facet_distance",
+                         [&](const MeshRequest& r) { return mesh_in_worker(name(), r, cancel); });
+    }
     const Plc& plc = request.input;
     const SurfaceInput input = surface_input(plc);
     const Settings settings = settings_for(request, input.diagonal);

@@ -2,7 +2,9 @@
 #pragma once
 
 #include <chrono>
+#include <functional>
 #include <memory>
+#include <string>
 
 #include "core/engines/mesher.h"
 
@@ -14,6 +16,14 @@ MeshResult begin_result(const Mesher& engine, const MeshRequest& request);
 // Fills the report's counts from the result mesh: vertices, cells, Steiner points (vertices
 // beyond the input and extra points) and the time since `start`.
 void finish_report(MeshResult& result, const MeshRequest& request, std::chrono::steady_clock::time_point start);
+
+// Runs `job` (an engine's call of its worker) on the request. When `risk` is not empty (a bound
+// that may keep the engine from ending, in words: "a minimum dihedral angle above 20 degrees")
+// and the request has no time limit of its own, the job runs under request.guard_time_limit; the
+// result then carries a warning, and a stop at the limit is a TimeLimitError naming the risk and
+// `remedy`.
+MeshResult run_guarded(const MeshRequest& request, const std::string& engine, const std::string& risk,
+                       const std::string& remedy, const std::function<MeshResult(const MeshRequest&)>& job);
 
 std::unique_ptr<Mesher> make_cgal2d_engine();
 std::unique_ptr<Mesher> make_tetgen_engine();

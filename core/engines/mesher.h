@@ -44,6 +44,9 @@ struct MeshRequest {
   // Wall-clock seconds the engine may take (0: no limit): an engine in a worker process is killed
   // when they have passed (a TimeLimitError). Not part of the engine's own options.
   double time_limit = 0.0;
+  // The time limit an engine sets itself when time_limit is 0 and a bound may keep it from ending
+  // (TetGen's dihedral bound past about 20 degrees); the error then says so.
+  double guard_time_limit = 60.0;
 };
 
 struct MeshReport {

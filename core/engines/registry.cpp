@@ -123,6 +123,8 @@ void check_options(const Mesher& engine, const MeshRequest& request) {
       bad_number(request.max_size)) {
     throw InvalidArgumentError("quality and size bounds must be finite and not negative");
   }
+  if (bad_number(request.time_limit) || bad_number(request.guard_time_limit))
+    throw InvalidArgumentError("time limits must be finite and not negative (0: none)");
   if (request.min_angle > 0 && !c.min_angle)
     refuse("bound the minimum angle (it is a " + std::to_string(c.dimension) + "D engine)");
   if (request.radius_edge > 0 && !c.radius_edge) refuse("bound the radius-edge ratio");
@@ -157,6 +159,23 @@ void check_options(const Mesher& engine, const MeshRequest& request) {
           << " cells (the input's bounding box over the bound), more than the cell budget of " << request.max_cells;
       throw InvalidArgumentError(why.str(), Remedy::RaiseCellBudget);
     }
+  }
+}
+
+MeshResult run_guarded(const MeshRequest& request, const std::string& engine, const std::string& risk,
+                       const std::string& remedy, const std::function<MeshResult(const MeshRequest&)>& job) {
+  if (risk.empty() || request.time_limit > 0 || request.guard_time_limit <= 0) return job(request);
+  MeshRequest limited = request;
+  limited.time_limit = request.guard_time_limit;
+  const std::string limit = number_text(request.guard_time_limit) + " s";
+  try {
+    MeshResult result = job(limited);
+    result.report.warnings.push_back(risk + " may keep " + engine + " from ending: it ran under a time limit of " +
+                                     limit);
+    return result;
+  } catch (const TimeLimitError&) {
+    throw TimeLimitError(engine + " did not end within " + limit + ": it need not end for " + risk + "; " + remedy +
+                         ", or give a time limit of your own");
   }
 }
 

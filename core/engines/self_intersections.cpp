@@ -65,6 +65,29 @@ bool intersect(const std::vector<Point>& p, const Tri& a, const Tri& b) {
   return false;  // the same triangle twice
 }
 
+// Is the facet one planar, strictly convex polygon (so that its fan covers exactly its area)? A
+// facet with holes or several polygons (an outline and the outline of a hole, or segments within
+// it), or a concave one, is not tested: its fan would cover what the facet leaves out.
+bool fan_is_exact(const std::vector<Point>& p, const PlcFacet& facet) {
+  if (facet.polygons.size() != 1 || !facet.holes.empty()) return false;
+  const auto& poly = facet.polygons[0];
+  if (poly.size() < 3) return false;
+  for (Index id : poly)
+    if (id < 0 || static_cast<std::size_t>(id) >= p.size()) return true;  // (the caller returns on invalid ids)
+  if (poly.size() == 3) return true;
+  std::vector<Index> sorted(poly.begin(), poly.end());
+  std::sort(sorted.begin(), sorted.end());
+  if (std::adjacent_find(sorted.begin(), sorted.end()) != sorted.end()) return true;  // (reported as without area)
+  auto at = [&](std::size_t k) -> const Point& { return p[static_cast<std::size_t>(poly[k % poly.size()])]; };
+  for (std::size_t k = 3; k < poly.size(); ++k)
+    if (CGAL::orientation(at(0), at(1), at(2), at(k)) != CGAL::COPLANAR) return false;
+  const CGAL::Orientation turn = CGAL::coplanar_orientation(at(0), at(1), at(2));
+  if (turn == CGAL::COLLINEAR) return false;
+  for (std::size_t k = 1; k < poly.size(); ++k)
+    if (CGAL::coplanar_orientation(at(k), at(k + 1), at(k + 2)) != turn) return false;
+  return true;
+}
+
 }  // namespace
 
 FacetIntersections intersecting_facets(const Plc& plc, std::size_t limit) {
@@ -76,6 +99,7 @@ FacetIntersections intersecting_facets(const Plc& plc, std::size_t limit) {
     p.emplace_back(plc.points[3 * i], plc.points[3 * i + 1], plc.points[3 * i + 2]);
   std::vector<Tri> tris;
   for (std::size_t f = 0; f < plc.facets.size(); ++f) {
+    if (!fan_is_exact(p, plc.facets[f])) continue;
     for (const auto& polygon : plc.facets[f].polygons) {
       for (std::size_t k = 1; k + 1 < polygon.size(); ++k)
         tris.push_back({{polygon[0], polygon[k], polygon[k + 1]}, f});

@@ -23,8 +23,9 @@ struct FacetIntersections {
   bool any() const { return pairs > 0 || duplicates > 0 || degenerate > 0; }
 };
 
-// Pairs of facets that intersect other than along the edges and corners they share (facets are
-// triangulated as fans for the test; exact predicates).
+// Pairs of facets that intersect other than along the edges and corners they share (exact
+// predicates). Facets are tested as fans of triangles, so only those a fan covers exactly: one
+// planar convex polygon without holes (every triangle facet); others are left out of the test.
 FacetIntersections intersecting_facets(const Plc& plc, std::size_t limit = 10);
 
 // "205 pairs of facets intersect (facet ids from 0: 12 and 340, ...)", "facets 0 and 12 are the

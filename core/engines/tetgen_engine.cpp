@@ -16,6 +16,7 @@
 #include "core/engines/worker_process.h"
 #include "core/hull.h"
 #include "core/engines/self_intersections.h"
+#include "core/numbers.h"
 #include "core/quality.h"
 #include "core/geometry.h"
 
@@ -407,6 +408,30 @@ void take_repaired(WorkerReply reply, const std::string& repair_switches, MeshRe
   }
 }
 
+// TetGen's Delaunay refinement ends for radius-edge bounds of 2 and above; its dihedral bound has
+// no such guarantee. In practice (example.poly, the shared elephant) it ends up to about 20 degrees
+// and radius-edge ratios down to 1.1, and beyond either it can run forever without growing: 25 to
+// 70 degrees or a ratio of 1.0 spin for minutes at a few megabytes, so the cell budget never stops
+// them. Such a request without a time limit of its own gets its guard_time_limit; when that ends
+// it, the error says why and what to do.
+constexpr double kEndingDihedral = 20.0;
+constexpr double kEndingRadiusEdge = 1.1;
+
+// What in the request may keep TetGen from ending ("" when nothing).
+std::string ending_risk(const MeshRequest& r) {
+  std::ostringstream risk;
+  if (r.min_dihedral > kEndingDihedral)
+    risk << "a minimum dihedral angle above " << number_text(kEndingDihedral)
+         << " degrees (asked: " << number_text(r.min_dihedral) << ")";
+  if (r.radius_edge > 0 && r.radius_edge < kEndingRadiusEdge)
+    risk << (risk.tellp() > 0 ? " and " : "") << "a radius-edge ratio below " << number_text(kEndingRadiusEdge)
+         << " (asked: " << number_text(r.radius_edge) << ")";
+  return risk.str();
+}
+
+constexpr const char* kEndingRemedy =
+    "ask for less and raise the angles afterwards by refinement (amesh refine, the Refinement panel)";
+
 class TetgenEngine : public Mesher {
  public:
   std::string name() const override { return "tetgen"; }
@@ -431,7 +456,9 @@ class TetgenEngine : public Mesher {
     if (request.radius_edge > 0 && request.radius_edge < 1.0)
       throw InvalidArgumentError(
           "tetgen: a radius-edge ratio below 1.0 is not reachable (TetGen's refinement needs >= 1.0)");
-    if (!in_worker()) return refine_in_worker(name(), mesh, request, cancel);  // TetGen runs in a worker process
+    if (!in_worker())  // TetGen runs in a worker process
+      return run_guarded(request, name(), ending_risk(request), kEndingRemedy,
+                         [&](const MeshRequest& r) { return refine_in_worker(name(), mesh, r, cancel); });
     std::string switches = refine_switches(mesh, request);
     check_cancel(cancel);
     const auto start_time = std::chrono::steady_clock::now();
@@ -465,9 +492,12 @@ class TetgenEngine : public Mesher {
     check_request(*this, request);
     if (!in_worker()) {  // TetGen runs in a worker process
       try {
-        return mesh_in_worker(name(), request, cancel);
+        return run_guarded(request, name(), ending_risk(request), kEndingRemedy,
+                           [&](const MeshRequest& r) { return mesh_in_worker(name(), r, cancel); });
       } catch (const WorkerError&) {
         throw;  // the machinery, not the input
+      } catch (const TimeLimitError&) {
+        throw;  // stopped, not failed
       } catch (const EngineError& e) {
         // Self-intersecting facets make TetGen fail or crash (the worker with it): name them.
         if (std::string(e.what()).find("tetgen: the input ") != std::string::npos) throw;

@@ -231,6 +231,10 @@ class Engines(unittest.TestCase):
             amesh.Plc([[0, 0], [1, 0]], segments=[[0, 9]])
         with self.assertRaises(ValueError):  # beyond the cell budget
             amesh.mesh(square, max_size=1e-12)
+        with self.assertRaisesRegex(ValueError, "time limits must be finite"):
+            amesh.mesh(square, time_limit=float("nan"))
+        m, _ = amesh.mesh(square, time_limit=30)
+        self.assertGreater(m.cell_count, 0)
 
     def test_remesh_keeps_the_volume_and_regions(self):
         with tempfile.TemporaryDirectory() as d:
