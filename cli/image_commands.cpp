@@ -166,15 +166,19 @@ void print_report(std::ostream& out, const image::ImageMeshReport& r, double dec
   }
   out << "  engine     " << r.engine.engine << ": " << r.input_points << " points, " << r.constraints
       << " boundary segments; " << r.engine.options << '\n';
-  out << "  result     " << r.vertices << " vertices, " << r.triangles << " triangles, " << r.steiner_points
-      << " Steiner points; "
-      << "compression " << fixed(r.compression, 1) << " pixels per vertex\n";
+  out << "  result     " << r.vertices << " vertices, " << r.triangles << " triangles";
+  if (r.ignored_triangles)
+    out << " (" << r.ignored_triangles << " of them fill ignored areas: flagged '" << kIgnoredAttribute
+        << "', drawn as background)";
+  out << ", " << r.steiner_points << " Steiner points; compression " << fixed(r.compression, 1)
+      << " pixels per vertex\n";
   out << "  quality    min angle " << fixed(r.min_angle, 2) << " deg; shape min " << fixed(r.quality.min, 4)
       << " (cell " << r.quality.worst_cell << "), mean " << fixed(r.quality.mean, 4) << '\n';
   out << "  fidelity   PSNR "
       << (std::isfinite(r.fidelity.psnr_db) ? fixed(r.fidelity.psnr_db, 2) + " dB" : std::string("inf (exact)"))
-      << " over " << r.fidelity.compared_pixels << " pixels, " << image::vertex_colours_name(r.colours)
-      << " vertex colours";
+      << " over " << r.fidelity.compared_pixels
+      << (r.kept_pixels < r.pixels ? " kept pixels (of " + std::to_string(r.pixels) + ")" : std::string(" pixels"))
+      << ", " << image::vertex_colours_name(r.colours) << " vertex colours";
   if (r.fidelity.uncovered_pixels) out << " (" << r.fidelity.uncovered_pixels << " kept pixels lie in no triangle)";
   out << '\n';
   out << "  time       decode " << ms(decode_seconds) << ", classify " << ms(r.times.classify)

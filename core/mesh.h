@@ -26,6 +26,10 @@ struct Attribute {
 // The name of the colour attribute (RGBA, 0..255; per vertex, or per cell): image meshes carry it,
 // the renderer and the studio draw it, PLY and OFF read and write it as their colours.
 inline constexpr const char* kColourAttribute = "color";
+// The name of the per-cell flag of an image mesh in fill mode: 1 for a triangle over ignored pixels
+// (a transparent or ignored-colour area the mesh fills but the picture does not have), else 0.
+// Pictures draw those triangles as background, not in the colours interpolated across them.
+inline constexpr const char* kIgnoredAttribute = "ignored";
 
 struct Mesh {
   int dimension = 3;           // embedding dimension d: 2 or 3

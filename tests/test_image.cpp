@@ -360,6 +360,34 @@ class TestImage : public QObject {
                  static_cast<double>(c[static_cast<std::size_t>(k)]));
     }
     QVERIFY(fill.mesh.find_cell_attribute("color"));
+    // Issue 27: the triangles filling the ignored areas are flagged (exactly those outside the
+    // complete blocks: their area is the rectangle's minus the holes mesh's), and pictures leave
+    // them background instead of smearing the ring's colours to the corners.
+    const Attribute* ignored = fill.mesh.find_cell_attribute(kIgnoredAttribute);
+    QVERIFY(ignored && ignored->components == 1 && ignored->values.size() == fill.mesh.cell_count());
+    double kept_area = 0;
+    std::size_t flagged = 0;
+    for (std::size_t c = 0; c < fill.mesh.cell_count(); ++c) {
+      if (ignored->values[c] != 0) {
+        ++flagged;
+        continue;
+      }
+      const Index* v = fill.mesh.cells.data() + 3 * c;
+      const double* a = fill.mesh.points.data() + 2 * static_cast<std::size_t>(v[0]);
+      const double* b = fill.mesh.points.data() + 2 * static_cast<std::size_t>(v[1]);
+      const double* e = fill.mesh.points.data() + 2 * static_cast<std::size_t>(v[2]);
+      kept_area += 0.5 * std::fabs((b[0] - a[0]) * (e[1] - a[1]) - (e[0] - a[0]) * (b[1] - a[1]));
+    }
+    QCOMPARE(kept_area, static_cast<double>(d.raw_triangles) / 2.0);
+    QCOMPARE(fill.report.ignored_triangles, flagged);
+    QVERIFY(flagged > 0);
+    QVERIFY(!holes.mesh.find_cell_attribute(kIgnoredAttribute));
+    RenderOptions o;
+    o.size = 400;  // about 10 picture pixels per image pixel
+    const Image pic = render_mesh(fill.mesh, o);
+    for (const auto& [x, row] : {std::pair{20, 18}, std::pair{2, 2}, std::pair{37, 33}, std::pair{20, 34}})
+      QCOMPARE(pic.at(10 * x + 5, 10 * row + 5), kWhite);  // the centre and the corners: ignored
+    QCOMPARE(pic.at(10 * 8 + 5, 10 * 18 + 5), kRed);       // on the ring
   }
 
   void flat_image_is_two_triangles_and_exact() {

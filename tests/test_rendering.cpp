@@ -98,6 +98,16 @@ std::shared_ptr<const Mesh> shapes_mesh() {
   return mesh;
 }
 
+// The default (fill mode) mesh of the same picture: its triangles over transparent pixels drawn
+// as background (issue 27), not as fans of colours smeared from the shapes to the corners.
+std::shared_ptr<const Mesh> shapes_fill_mesh() {
+  static auto mesh = [] {
+    const image::Image picture = io::read_image(std::string(AMESH_SOURCE_DIR) + "/resources/samples/shapes.png");
+    return std::make_shared<const Mesh>(image::mesh_image(picture, image::ImageMeshParams{}).mesh);
+  }();
+  return mesh;
+}
+
 }  // namespace
 
 class TestRendering : public QObject {
@@ -141,6 +151,15 @@ class TestRendering : public QObject {
     layer.set_colouring(views::Colouring::ImageColour);
     compare_with_baseline(
         "shapes-image-colour", [&](vtkRenderer* r) { layer.add_to(r); }, true);
+  }
+
+  void fill_mode_leaves_ignored_areas_background() {
+    QVERIFY(shapes_fill_mesh()->find_cell_attribute(kIgnoredAttribute));
+    views::MeshLayer layer(shapes_fill_mesh());
+    layer.set_colouring(views::Colouring::ImageColour);
+    layer.set_edges(false);
+    compare_with_baseline(
+        "shapes-fill-image-colour", [&](vtkRenderer* r) { layer.add_to(r); }, true);
   }
 };
 

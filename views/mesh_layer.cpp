@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <vector>
 
 #include <vtkActor.h>
 #include <vtkCellArray.h>
@@ -47,6 +48,57 @@ bool add_image_colours(vtkUnstructuredGrid* holder, const Mesh& mesh) {
     return true;
   }
   return false;
+}
+
+// An image mesh's triangles over ignored pixels (kIgnoredAttribute) get corners of their own in
+// `faces` (a 2D mesh's faces, one per cell in order) whose "color_rgba" is kIgnoredAreaColour: drawn
+// as background, not in colours interpolated from the kept area's outline to the image's corners.
+// Other colourings are per cell and unaffected; picking reads "mesh_cell" and is unaffected.
+void detach_ignored_triangles(vtkPolyData* faces, const Mesh& mesh) {
+  const Attribute* ignored = mesh.find_cell_attribute(kIgnoredAttribute);
+  if (!ignored || ignored->components != 1 || ignored->values.size() != mesh.cell_count() || mesh.cell_dimension != 2)
+    return;
+  vtkPointData* pd = faces->GetPointData();
+  if (!pd->HasArray("color_rgba") || faces->GetNumberOfPolys() != static_cast<vtkIdType>(mesh.cell_count())) return;
+  std::size_t corners = 0;
+  for (std::size_t c = 0; c < mesh.cell_count(); ++c)
+    if (ignored->values[c] != 0) corners += static_cast<std::size_t>(mesh.vertices_per_cell());
+  if (corners == 0) return;
+  vtkNew<vtkPoints> points;
+  points->DeepCopy(faces->GetPoints());
+  vtkNew<vtkPointData> data;
+  data->CopyAllocate(pd, points->GetNumberOfPoints() + static_cast<vtkIdType>(corners));
+  for (vtkIdType p = 0; p < points->GetNumberOfPoints(); ++p) data->CopyData(pd, p, p);
+  vtkNew<vtkCellArray> polys;
+  const int k = mesh.vertices_per_cell();
+  std::vector<vtkIdType> ids(static_cast<std::size_t>(k));
+  std::vector<vtkIdType> own;  // the detached corners
+  own.reserve(corners);
+  for (std::size_t c = 0; c < mesh.cell_count(); ++c) {
+    const Index* v = mesh.cells.data() + c * static_cast<std::size_t>(k);
+    for (int i = 0; i < k; ++i) {
+      ids[static_cast<std::size_t>(i)] = v[i];
+      if (ignored->values[c] == 0) continue;
+      double x[3];
+      points->GetPoint(v[i], x);
+      const vtkIdType copy = points->InsertNextPoint(x);
+      data->CopyData(pd, v[i], copy);
+      ids[static_cast<std::size_t>(i)] = copy;
+      own.push_back(copy);
+    }
+    polys->InsertNextCell(k, ids.data());
+  }
+  auto* colours = vtkUnsignedCharArray::SafeDownCast(data->GetArray("color_rgba"));
+  if (colours) {
+    const unsigned char rgba[4] = {static_cast<unsigned char>(std::lround(255 * kIgnoredAreaColour[0])),
+                                   static_cast<unsigned char>(std::lround(255 * kIgnoredAreaColour[1])),
+                                   static_cast<unsigned char>(std::lround(255 * kIgnoredAreaColour[2])), 255};
+    for (vtkIdType p : own)
+      for (int j = 0; j < colours->GetNumberOfComponents() && j < 4; ++j) colours->SetTypedComponent(p, j, rgba[j]);
+  }
+  faces->SetPoints(points);
+  faces->GetPointData()->ShallowCopy(data);
+  faces->SetPolys(polys);
 }
 
 // The source cells of `faces` (their "mesh_cell" array) as an id list.
@@ -129,6 +181,7 @@ MeshLayer::MeshLayer(std::shared_ptr<const Mesh> mesh, std::shared_ptr<const std
   boundary_ = outline(nullptr);
   boundary_source_ = source_cells(boundary_);
   boundary_->GetPointData()->ShallowCopy(holder_->GetPointData());
+  detach_ignored_triangles(boundary_, *mesh_);
   for (int a = 0; a < holder_->GetCellData()->GetNumberOfArrays(); ++a) {
     const char* name = holder_->GetCellData()->GetArrayName(a);
     if (name) gather_to_boundary(name);

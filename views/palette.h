@@ -27,6 +27,10 @@ std::array<double, 3> class_colour(CellClass c);
 // dagger class's).
 inline constexpr std::array<double, 3> kHighlightColour{0.0, 0.95, 1.0}, kHighlightEdges{0.0, 0.35, 0.45};
 
+// Triangles of an image mesh over ignored pixels (kIgnoredAttribute), in the image's colours: the
+// white that `amesh render` leaves there too.
+inline constexpr std::array<double, 3> kIgnoredAreaColour{1.0, 1.0, 1.0};
+
 // The quality table over [lower, upper] (lower + 1 when the range is empty): red where the
 // quality is bad, green where it is good.
 void build_quality_lut(vtkLookupTable* lut, double lower, double upper, bool low_is_bad);

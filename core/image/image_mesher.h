@@ -203,7 +203,8 @@ struct ImageMeshReport {
   std::size_t input_points = 0;      // points given to the engine (collinear boundary runs dropped)
   std::size_t constraints = 0;       // boundary segments given to the engine
   std::size_t vertices = 0, triangles = 0, steiner_points = 0;
-  double min_angle = 0.0;  // smallest angle of the output, degrees
+  std::size_t ignored_triangles = 0;  // fill mode: triangles over ignored pixels (the kIgnoredAttribute flag)
+  double min_angle = 0.0;             // smallest angle of the output, degrees
   QualitySummary quality;  // shape quality of the output triangles
   Fidelity fidelity;
   double compression = 0.0;  // pixels / output vertices

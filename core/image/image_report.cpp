@@ -31,6 +31,7 @@ report::Node report_node(const ImageMeshReport& r) {
   n.set("important_before_thinning", r.important_before).set("important_after_thinning", r.important_after);
   n.set("engine_points", r.input_points).set("constraints", r.constraints);
   n.set("vertices", r.vertices).set("triangles", r.triangles).set("steiner_points", r.steiner_points);
+  n.set("ignored_triangles", r.ignored_triangles);
   n.set("min_angle", r.min_angle);
   n.set("quality", report::summary_node(r.quality));
   n.set("psnr_db", r.fidelity.psnr_db).set("mse", r.fidelity.mse);

@@ -423,6 +423,35 @@ Pass colour_and_fidelity(const Image& image, const Mesh& mesh, const std::vector
   return out;
 }
 
+// Fill mode: which triangles lie over ignored pixels. The kept area is the union of the complete
+// 2x2 blocks and its outline is constrained, so each triangle lies wholly inside or outside it; its
+// centroid tells which. A centroid on a line between blocks (pixel centres put it there often) lies
+// inside the triangle, so the blocks on both sides of the line meet the triangle's inside and are
+// alike: the one floor() picks answers.
+std::vector<double> ignored_triangles(const Image& image, const PixelDomain& d, const Mesh& mesh) {
+  const std::size_t nt = mesh.cell_count();
+  std::vector<double> flags(nt, 0.0);
+  const int bw = d.width - 1, bh = d.height - 1;
+  parallel_for_chunks(
+      nt,
+      [&](std::size_t first, std::size_t last) {
+        for (std::size_t c = first; c < last; ++c) {
+          const Index* v = mesh.cells.data() + 3 * c;
+          double x = 0, y = 0;
+          for (int k = 0; k < 3; ++k) {
+            x += mesh.points[2 * static_cast<std::size_t>(v[k])] / 3.0;
+            y += mesh.points[2 * static_cast<std::size_t>(v[k]) + 1] / 3.0;
+          }
+          // Block coordinates (rows run down); the image's blocks span [0, bw] x [0, bh].
+          const int bx = std::clamp(static_cast<int>(std::floor(x - 0.5)), 0, bw - 1);
+          const int br = std::clamp(static_cast<int>(std::floor(image.height - 0.5 - y)), 0, bh - 1);
+          if (!d.blocks[d.block_index(bx, br)]) flags[c] = 1.0;
+        }
+      },
+      4096);
+  return flags;
+}
+
 }  // namespace
 
 namespace {
@@ -465,6 +494,11 @@ ImageMeshResult finish(const Image& image, const PixelDomain& d, const ImageMesh
   }
   mesh.set_vertex_attribute(std::move(vcol));
   mesh.set_cell_attribute(Attribute{"color", 4, std::move(pass.cell_colours)});
+  if (opt.mode == FillMode::Fill && d.kept_count < d.kept.size()) {
+    std::vector<double> ignored = ignored_triangles(image, d, mesh);
+    rep.ignored_triangles = static_cast<std::size_t>(std::count(ignored.begin(), ignored.end(), 1.0));
+    if (rep.ignored_triangles > 0) mesh.set_cell_attribute(Attribute{kIgnoredAttribute, 1, std::move(ignored)});
+  }
   rep.times.colour = seconds_since(start);
 
   rep.vertices = nv;

@@ -162,7 +162,11 @@ Image render_mesh(const Mesh& mesh, const RenderOptions& options) {
   };
   std::vector<double> quality;
   if (colouring == Colouring::Quality) quality = cell_quality(mesh, QualityMeasure::Shape);
+  // In the image's colours, triangles over ignored pixels stay background (their edges are drawn).
+  const Attribute* ignored = colouring == Colouring::Colour ? mesh.find_cell_attribute(kIgnoredAttribute) : nullptr;
+  if (ignored && (ignored->components != 1 || ignored->values.size() != mesh.cell_count())) ignored = nullptr;
   for (std::size_t c = 0; c < mesh.cell_count(); ++c) {
+    if (ignored && ignored->values[c] != 0) continue;
     const Index* v = mesh.cells.data() + 3 * c;
     Rgba flat{200, 200, 200, 255};
     const bool smooth = colouring == Colouring::Colour && vcol;
