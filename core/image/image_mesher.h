@@ -205,7 +205,7 @@ struct ImageMeshReport {
   std::size_t vertices = 0, triangles = 0, steiner_points = 0;
   std::size_t ignored_triangles = 0;  // fill mode: triangles over ignored pixels (the kIgnoredAttribute flag)
   double min_angle = 0.0;             // smallest angle of the output, degrees
-  QualitySummary quality;  // shape quality of the output triangles
+  QualitySummary quality;             // shape quality of the output triangles
   Fidelity fidelity;
   double compression = 0.0;  // pixels / output vertices
   std::optional<Rgba> background;
