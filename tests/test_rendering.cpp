@@ -12,6 +12,7 @@
 #include <vtkPNGWriter.h>
 #include <vtkRenderWindow.h>
 #include <vtkRenderer.h>
+#include <vtkTrivialProducer.h>
 #include <vtkWindowToImageFilter.h>
 
 #include "core/classify.h"
@@ -29,8 +30,8 @@ namespace {
 const std::string kBaselines = std::string(AMESH_SOURCE_DIR) + "/tests/baselines/";
 constexpr int kWidth = 480, kHeight = 360;
 
-// Renders the layer offscreen and compares it with baselines/<name>.png.
-void compare_with_baseline(const std::string& name, const std::function<void(vtkRenderer*)>& fill, bool flat) {
+// Renders what `fill` adds offscreen (white background; `flat`: a 2D view from +z) as RGB.
+vtkSmartPointer<vtkImageData> render_offscreen(const std::function<void(vtkRenderer*)>& fill, bool flat) {
   vtkNew<vtkRenderWindow> window;
   window->SetOffScreenRendering(1);
   window->SetSize(kWidth, kHeight);
@@ -57,6 +58,15 @@ void compare_with_baseline(const std::string& name, const std::function<void(vtk
   grab->SetInputBufferTypeToRGB();
   grab->ReadFrontBufferOff();
   grab->Update();
+  auto image = vtkSmartPointer<vtkImageData>::New();
+  image->DeepCopy(grab->GetOutput());
+  return image;
+}
+
+// Renders the layer offscreen and compares it with baselines/<name>.png.
+void compare_with_baseline(const std::string& name, const std::function<void(vtkRenderer*)>& fill, bool flat) {
+  vtkNew<vtkTrivialProducer> grab;
+  grab->SetOutput(render_offscreen(fill, flat));
   const std::string baseline = kBaselines + name + ".png";
   const std::string actual = std::filesystem::temp_directory_path().string() + "/amesh-render-" + name + ".png";
   vtkNew<vtkPNGWriter> writer;
@@ -151,6 +161,24 @@ class TestRendering : public QObject {
     layer.set_colouring(views::Colouring::ImageColour);
     compare_with_baseline(
         "shapes-image-colour", [&](vtkRenderer* r) { layer.add_to(r); }, true);
+  }
+
+  // Issue 27: the legend's bar is visible (a background panel drawn over it left a white box)
+  // and its labels are numbers as written.
+  void legend_shows_its_bar() {
+    views::MeshLayer layer(box());
+    const auto q = cell_quality(*box(), QualityMeasure::Shape);
+    layer.set_quality(q, 0.0, 1.0, "shape", true);
+    layer.set_colouring(views::Colouring::Quality);
+    const auto image = render_offscreen([&](vtkRenderer* r) { layer.add_to(r); }, false);
+    int red = 0, green = 0;
+    for (int y = 0; y < kHeight; ++y)
+      for (int x = static_cast<int>(0.85 * kWidth); x < kWidth; ++x) {
+        const auto* p = static_cast<unsigned char*>(image->GetScalarPointer(x, y, 0));
+        red += p[0] > 200 && p[1] < 80 && p[2] < 80;
+        green += p[1] > 200 && p[0] < 80 && p[2] < 80;
+      }
+    QVERIFY2(red > 20 && green > 20, qPrintable(QString("legend bar: %1 red, %2 green pixels").arg(red).arg(green)));
   }
 
   void fill_mode_leaves_ignored_areas_background() {

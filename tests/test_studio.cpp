@@ -240,6 +240,29 @@ class TestStudio : public QObject {
     QVERIFY2(differing == 0, qPrintable(QString("%1 pixels differ").arg(differing)));
   }
 
+  // Issue 27: the legend shows its colour bar on the screen (a light panel behind it was drawn
+  // over the bar in the on-screen window and left a white box; offscreen renders did not show it).
+  void legend_bar_is_on_the_screen() {
+    auto w = make_window();
+    open_through_menu(*w, "open_mesh", QString(AMESH_SOURCE_DIR) + "/resources/samples/box-bad-cells.mesh");
+    w->action("colour_quality")->trigger();
+    for (int k = 0; k < 5; ++k) QTest::qWait(100);
+    views::VtkViewport* view = w->viewport();
+    const QImage screen = QGuiApplication::primaryScreen()
+                              ->grabWindow(w->winId())
+                              .toImage()
+                              .convertToFormat(QImage::Format_RGB32)
+                              .copy(QRect(view->mapTo(w.get(), QPoint(0, 0)), view->size()));
+    int red = 0, green = 0;
+    for (int y = 0; y < screen.height(); ++y)
+      for (int x = static_cast<int>(0.85 * screen.width()); x < screen.width(); ++x) {
+        const QRgb p = screen.pixel(x, y);
+        red += qRed(p) > 200 && qGreen(p) < 80 && qBlue(p) < 80;
+        green += qGreen(p) > 200 && qRed(p) < 80 && qBlue(p) < 80;
+      }
+    QVERIFY2(red > 20 && green > 20, qPrintable(QString("legend bar: %1 red, %2 green pixels").arg(red).arg(green)));
+  }
+
   void histogram_counts_range_selection_classes_and_picking() {
     auto w = make_window();
     const QString sample = QString(AMESH_SOURCE_DIR) + "/resources/samples/box-bad-cells.mesh";

@@ -118,12 +118,15 @@ void style_legend(vtkScalarBarActor* legend) {
     t->SetFontSize(12);
   }
   legend->UnconstrainedFontSizeOn();
-  // Labels as numbers are written ("180", "0.75"; VTK's default "%-#6.3g" gave "180." and "0.750"),
-  // on a light panel so that geometry behind the legend does not cover them.
+  // Labels as numbers are written ("180", "0.75"; VTK's default "%-#6.3g" gave "180." and "0.750").
   legend->SetLabelFormat("%-6.4g");
-  legend->DrawBackgroundOn();
-  legend->GetBackgroundProperty()->SetColor(1.0, 1.0, 1.0);
-  legend->GetBackgroundProperty()->SetOpacity(0.85);
+  // Each text on a light box of its own, so that geometry behind the legend does not cover it (the
+  // actor's own background panel, in VTK 9.1, is drawn over the bar and hides it).
+  for (vtkTextProperty* t :
+       {legend->GetTitleTextProperty(), legend->GetLabelTextProperty(), legend->GetAnnotationTextProperty()}) {
+    t->SetBackgroundColor(1.0, 1.0, 1.0);
+    t->SetBackgroundOpacity(0.8);
+  }
 }
 
 vtkSmartPointer<vtkUnsignedCharArray> rgba_array(const Attribute& a, const char* name) {
