@@ -330,6 +330,10 @@ class TestImage : public QObject {
     const PixelDomain d = classify_pixels(img, p.layers);
     const ImageMeshResult holes = mesh_image(img, p);
     require_positive(holes.mesh);
+    // One seed, in the ring's middle: the transparent outside is open to the border and needs none
+    // (a seed there was reported as "lies outside the domain: it removes nothing").
+    QCOMPARE(remesh_request(img, d, important_vertices(d, 4.0), p).input.holes.size(), std::size_t{2});
+    QCOMPARE(holes.report.warnings.size(), std::size_t{0});
     QCOMPARE(mesh_area(holes.mesh), static_cast<double>(d.raw_triangles) / 2.0);
     for (std::size_t c = 0; c < holes.mesh.cell_count(); ++c) {
       double cx = 0, cy = 0;

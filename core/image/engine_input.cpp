@@ -115,23 +115,26 @@ class RequestBuilder {
     }
   }
 
-  // Holes mode: one seed inside each 4-connected component of missing blocks.
+  // Holes mode: one seed inside each 4-connected component of missing blocks that the kept area
+  // encloses. A component touching the image's border is open to the outside (no segment runs
+  // along the border beside a missing block), so the engine leaves it out without a seed; a seed
+  // there would only be reported as removing nothing.
   void add_hole_seeds() {
     if (!holes_ || w_ < 2 || h_ < 2) return;
     std::vector<std::uint8_t> seen(d_.blocks.size(), 0);
     std::vector<std::size_t> stack;
-    const std::size_t bw = static_cast<std::size_t>(w_ - 1);
+    const std::size_t bw = static_cast<std::size_t>(w_ - 1), bh = static_cast<std::size_t>(h_ - 1);
     for (std::size_t b = 0; b < d_.blocks.size(); ++b) {
       if (d_.blocks[b] || seen[b]) continue;
       const int bx = static_cast<int>(b % bw), br = static_cast<int>(b / bw);
-      plc().holes.push_back(bx + 1.0);
-      plc().holes.push_back(h_ - br - 1.0);
+      bool open = false;
       seen[b] = 1;
       stack.push_back(b);
       while (!stack.empty()) {
         const std::size_t c = stack.back();
         stack.pop_back();
         const std::size_t cx = c % bw, cy = c / bw;
+        open |= cx == 0 || cy == 0 || cx + 1 == bw || cy + 1 == bh;
         auto visit = [&](std::size_t nb) {
           if (!d_.blocks[nb] && !seen[nb]) {
             seen[nb] = 1;
@@ -143,6 +146,9 @@ class RequestBuilder {
         if (cy > 0) visit(c - bw);
         if (c + bw < d_.blocks.size()) visit(c + bw);
       }
+      if (open) continue;
+      plc().holes.push_back(bx + 1.0);
+      plc().holes.push_back(h_ - br - 1.0);
     }
   }
 
