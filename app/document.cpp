@@ -41,6 +41,17 @@ ItemId Document::add_item(Item item, const QString& action) {
   return id;
 }
 
+ItemId Document::add_item_over_parent(Item item, const QString& action) {
+  const Item* parent = item.parent ? find(item.parent) : nullptr;
+  if (!parent || !parent->visible) return add_item(std::move(item), action);
+  const ItemId parent_id = parent->id;
+  undo_.beginMacro(action);
+  const ItemId id = add_item(std::move(item), action);
+  set_visible(parent_id, false);
+  undo_.endMacro();
+  return id;
+}
+
 void Document::remove_item(ItemId id) {
   if (find(id)) undo_.push(new RemoveItemsCommand(this, id));
 }
@@ -78,9 +89,8 @@ void Document::set_transform(ItemId id, const Transform& transform, int gesture)
 }
 
 bool Document::shown(ItemId id) const {
-  for (const Item* item = find(id); item; item = item->parent ? find(item->parent) : nullptr)
-    if (!item->visible) return false;
-  return find(id) != nullptr;
+  const Item* item = find(id);
+  return item && item->visible;
 }
 
 void Document::insert_raw(const Item& item, std::size_t position) {

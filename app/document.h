@@ -61,12 +61,17 @@ class Document : public QAbstractItemModel {
   const Item* find(ItemId id) const;
   std::size_t size() const { return items_.size(); }
 
-  // The item is visible and so are all its ancestors (what the view shows).
+  // The item is ticked visible (what the view shows; children are shown without their parent,
+  // e.g. an image mesh without its image).
   bool shown(ItemId id) const;
   std::vector<ItemId> children(ItemId parent) const;
 
   // Undoable edits: each pushes one command of app/commands.h and returns at once.
   ItemId add_item(Item item, const QString& action = {});
+  // Adds a mesh made from its parent that covers the parent where it is drawn (refined, remeshed,
+  // collision-free: the same place, the same cells or fewer) and hides the parent, in one undo
+  // step: otherwise the two z-fight or the new one is hidden inside the old.
+  ItemId add_item_over_parent(Item item, const QString& action);
   void remove_item(ItemId id);  // with its children
   void rename_item(ItemId id, const QString& name);
   void set_visible(ItemId id, bool visible);

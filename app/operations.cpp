@@ -263,7 +263,7 @@ bool Operations::remesh(ItemId id, const std::string& engine_name, const engines
                    r.mesh = std::make_shared<const Mesh>(std::move(result->mesh));
                    r.evaluation = evaluation;
                    r.derived = true;
-                   doc_->add_item(r, "Remesh " + name);
+                   doc_->add_item_over_parent(r, "Remesh " + name);
                    emit engine_warnings(warnings.join("; "));
                  };
                });
@@ -381,7 +381,7 @@ bool Operations::refine_mesh(ItemId id, const refine::RefineParams& params, std:
                      r.evaluation = evaluation;
                      r.transform = doc_->find(id)->transform;
                      r.derived = true;
-                     added = doc_->add_item(r, "Refine " + name);
+                     added = doc_->add_item_over_parent(r, "Refine " + name);
                    }
                    if (!result->changed) emit message(name + ": " + q(result->reason));
                    emit refined(id, result, added);
@@ -455,7 +455,7 @@ ItemId Operations::add_derived_mesh(ItemId parent, std::shared_ptr<const Mesh> m
   item.mesh = std::move(mesh);
   item.transform = p->transform;
   item.derived = true;
-  return doc_->add_item(item, "Add " + name);
+  return doc_->add_item_over_parent(item, "Add " + name);
 }
 void Operations::remove(ItemId id) { doc_->remove_item(id); }
 void Operations::set_visible(ItemId id, bool visible) { doc_->set_visible(id, visible); }

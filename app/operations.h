@@ -82,7 +82,8 @@ class Operations : public QObject {
   void set_transform(ItemId id, const Transform& transform, int gesture = 0);
   void rename(ItemId id, const QString& name);
   ItemId duplicate(ItemId id);
-  // Adds a mesh made from `parent` (e.g. the collision-free mesh) under it, placed like it.
+  // Adds a mesh made from `parent` (e.g. the collision-free mesh) under it, placed like it; the
+  // parent is hidden in the same undo step (Document::add_item_over_parent).
   ItemId add_derived_mesh(ItemId parent, std::shared_ptr<const Mesh> mesh, const QString& name, const QString& source);
   void remove(ItemId id);
   void set_visible(ItemId id, bool visible);

@@ -415,7 +415,12 @@ void RefinePanel::show_iteration(int k) {
   shown_ = k;
   history_->set_marked(k);
   if (k == 0) {
-    scene_->clear_stand_in();
+    // The input as it is; hidden (its result hides it when added), it stands in for the result.
+    const Item* input = doc_->find(item_);
+    if (input && !doc_->shown(item_) && iteration_mesh(0))
+      scene_->set_stand_in(item_, iteration_mesh(0), evaluation(0), {worst_cell(0)});
+    else
+      scene_->clear_stand_in();
     status_->setText(QStringLiteral("Showing the input (iteration 0): worst %1 %2.")
                          .arg(measure_label(), number(session_.rows().front().worst)));
     return;

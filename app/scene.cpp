@@ -137,10 +137,15 @@ void Scene::sync_stand_in() {
   if (!stand_in_) return;
   const Item* owner = doc_->find(stand_in_owner_);
   if (auto* m = mesh_layer(stand_in_owner_)) m->set_visible(false);
-  for (ItemId child : doc_->children(stand_in_owner_))  // e.g. the refinement's result, drawn over it
+  // Drawn while the item or one of its children (e.g. the refinement's result, which hides the
+  // item when it is added) is shown; those are drawn in its place.
+  bool shown = doc_->shown(stand_in_owner_);
+  for (ItemId child : doc_->children(stand_in_owner_)) {
+    shown |= doc_->shown(child);
     if (auto* m = mesh_layer(child)) m->set_visible(false);
+  }
   stand_in_->set_transform(owner->transform);
-  stand_in_->set_visible(doc_->shown(stand_in_owner_) && !comparing());
+  stand_in_->set_visible(shown && !comparing());
 }
 
 // The overlay, the preview and the marker belong to an item: drawn with it, placed with it.

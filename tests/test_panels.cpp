@@ -260,13 +260,18 @@ class TestPanels : public QObject {
     QVERIFY(w->scene()->stand_in_layer()->visible());
     QVERIFY(!w->scene()->mesh_layer(made.id)->visible());
     QVERIFY(!w->scene()->mesh_layer(box)->visible());
-    // Iteration 0 is the input itself.
+    // The result hid its input when it was added (they coincide); iteration 0 shows the input
+    // itself in the result's place.
+    QVERIFY(!w->document()->find(box)->visible);
+    QVERIFY(w->scene()->drawn(made.id));
     panel->show_iteration(0);
-    QVERIFY(!w->scene()->stand_in_layer());
-    QVERIFY(w->scene()->drawn(box));
-    // Undo: the result goes.
+    QVERIFY(w->scene()->stand_in_layer() && w->scene()->stand_in_layer()->visible());
+    QCOMPARE(&w->scene()->stand_in_layer()->mesh(), w->document()->find(box)->mesh.get());
+    // Undo: the result goes and the input is shown again, in one step.
     w->action("undo")->trigger();
     QCOMPARE(w->document()->size(), std::size_t{1});
+    QVERIFY(w->document()->find(box)->visible);
+    QVERIFY(w->scene()->drawn(box));
     // Stop: a long run cancelled within a second leaves the document as it was.
     const std::size_t before_stop = w->document()->size();
     refine::RefineParams long_run = panel->params();

@@ -186,7 +186,9 @@ class TestStudioFlow : public QObject {
     QVERIFY2(names[2].contains("holes") && names[2].contains("20"), qPrintable(names[2]));
   }
 
-  void hidden_parents_hide_children_and_overlays() {
+  // Issue 27, per-item display: unticking an image hides it and its overlay, not its mesh (a mesh
+  // is shown without its image); unticking the mesh hides it.
+  void children_are_shown_without_their_parent() {
     test::TempDir dir;
     auto w = make_window();
     const ItemId image = open_and_wait(*w, sample_picture(dir));
@@ -196,12 +198,18 @@ class TestStudioFlow : public QObject {
     const ItemId mesh = w->document()->items().back().id;
     QCOMPARE(w->document()->find(mesh)->parent, image);
     QVERIFY(w->scene()->drawn(mesh));
-    // Unchecking the image in the tree hides its overlay and its mesh.
+    // Unchecking the image in the tree hides its overlay and the image, not its mesh.
     w->document()->setData(w->document()->index_of(image), Qt::Unchecked, Qt::CheckStateRole);
     QVERIFY(!w->scene()->overlay_drawn());
+    QVERIFY(!w->scene()->drawn(image));
+    QVERIFY(w->scene()->drawn(mesh));
+    QCOMPARE(w->document()->data(w->document()->index_of(mesh), Qt::CheckStateRole).toInt(),
+             static_cast<int>(Qt::Checked));
+    w->document()->setData(w->document()->index_of(mesh), Qt::Unchecked, Qt::CheckStateRole);
     QVERIFY(!w->scene()->drawn(mesh));
     QVERIFY(!w->scene()->mesh_layer(mesh)->pick(w->viewport()->renderer(), w->viewport()->width() / 2,
                                                 w->viewport()->height() / 2));
+    w->action("undo")->trigger();
     w->action("undo")->trigger();
     QVERIFY(w->scene()->drawn(mesh));
     w->select_item(image);  // (the overlay is drawn while its image is the selected item)
