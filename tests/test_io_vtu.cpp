@@ -124,6 +124,33 @@ class TestIoVtu : public QObject {
     }
   }
 
+  // The adversarial pass of session 16: a second CellData array of the same name crashed VTK's
+  // reader (SIGSEGV); it is refused before VTK reads the file.
+  void vtu_with_two_cell_arrays_of_one_name_is_refused() {
+    test::TempDir dir;
+    const std::string good = dir.file("good.vtu"), bad = dir.file("bad.vtu");
+    const Mesh box = box_tetrahedra({});
+    io::write_mesh(box, good, io::MeshFormat::Vtu);
+    QCOMPARE(io::read_mesh(good).cell_count(), box.cell_count());
+    std::ifstream in(good, std::ios::binary);
+    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const auto cell_data = text.find("<CellData");
+    QVERIFY(cell_data != std::string::npos);
+    const auto start = text.find("<DataArray", cell_data);
+    const auto end = text.find("/>", start) + 2;  // (appended arrays are empty elements)
+    QVERIFY(text.substr(start, end - start).find("Name=\"region\"") != std::string::npos);
+    text.insert(end, "\n" + text.substr(start, end - start));
+    std::ofstream(bad, std::ios::binary) << text;
+    try {
+      io::read_mesh(bad);
+      QFAIL("read two cell arrays of one name");
+    } catch (const ParseError& e) {
+      QVERIFY2(std::string(e.what()).find("two DataArrays named \"region\" in one <CellData> section") !=
+                   std::string::npos,
+               e.what());
+    }
+  }
+
   // fuzz_vtu (10-minute run): encoding="base80" made VTK read the base64 text as raw headers and
   // spend 36 s and gigabytes on a 2 KB file; an encoding other than raw or base64 is refused.
   void vtu_with_an_unknown_encoding_is_refused() {

@@ -15,6 +15,7 @@
 #include <algorithm>
 #include <mutex>
 #include <regex>
+#include <set>
 #include <sstream>
 #include <vector>
 
@@ -347,9 +348,42 @@ void check_components(const std::string& path, const std::string& tag, std::int6
                          std::to_string(kMaxComponents));
 }
 
-// One pass over the XML up to the appended data: the nesting depth (at most kMaxDepth) and every
-// opening tag's declared component count, wherever in the file it stands.
+// The DataArray names of the PointData or CellData section being read: VTK's reader crashes on
+// two CellData arrays of one name (a 1.4 KB file, SIGSEGV in ReadArrayForCells), so a repeated
+// name in one section is refused. `tag` is a complete opening tag's text.
+class ArrayNames {
+ public:
+  void opened(const std::string& path, const std::string& tag, std::int64_t line) {
+    const std::string element = tag.substr(0, tag.find_first_of(" \t\r\n/>"));
+    if (element == "PointData" || element == "CellData" || element == "FieldData") {
+      section_ = element;
+      names_.clear();
+      return;
+    }
+    if (element != "DataArray") {
+      if (element == "Points" || element == "Cells" || element == "Piece") section_.clear();
+      return;
+    }
+    if (section_.empty()) return;
+    static const std::regex name(R"rx((?:^|\s)Name\s*=\s*"([^"]*)")rx");
+    std::smatch m;
+    if (!std::regex_search(tag, m, name)) return;
+    if (!names_.insert(m[1]).second)
+      throw ParseError(path, line, -1,
+                       "two DataArrays named \"" + std::string(m[1]).substr(0, 40) + "\" in one <" +
+                           section_ + "> section");
+  }
+
+ private:
+  std::string section_;
+  std::set<std::string> names_;
+};
+
+// One pass over the XML up to the appended data: the nesting depth (at most kMaxDepth), every
+// opening tag's declared component count, wherever in the file it stands, and the array names of
+// each data section (ArrayNames).
 void check_nesting(const std::string& path, std::size_t file_size) {
+  ArrayNames names;
   std::ifstream in(path, std::ios::binary);
   if (!in) throw FileError(path + ": cannot open file for reading");
   enum { kText, kTagStart, kClosingOrOther, kOpening } state = kText;
@@ -395,6 +429,7 @@ void check_nesting(const std::string& path, std::size_t file_size) {
             if (previous == '/') --depth;
             state = kText;
             check_components(path, tag, tag_line);
+            names.opened(path, tag, tag_line);
             if (tag.rfind("AppendedData", 0) == 0) return;  // (raw bytes follow)
             break;
           }
