@@ -60,6 +60,25 @@ class TestEngineGuards : public QObject {
     QVERIFY_THROWS_EXCEPTION(InvalidArgumentError, tetgen->mesh(r));
   }
 
+  // The adversarial pass: Python took radius-edge 1e17, written "q1e+17", which TetGen reads as
+  // -q1 -e (a bound that never ends); bounds are checked against the front ends' ranges in core,
+  // and -q's numbers are written without an exponent.
+  void bounds_out_of_range_are_refused_and_written_plainly() {
+    AMESH_REQUIRE_SHARED_DATA();
+    const auto tetgen = make_engine("tetgen");
+    MeshRequest r;
+    r.input = io::read_poly(test::shared_file("meshes/tet/example.poly"));
+    r.radius_edge = 1e17;
+    QVERIFY_THROWS_EXCEPTION(InvalidArgumentError, check_options(*tetgen, r));
+    r.radius_edge = 0;
+    r.min_dihedral = 1e308;
+    QVERIFY_THROWS_EXCEPTION(InvalidArgumentError, check_options(*tetgen, r));
+    r.min_dihedral = 0;
+    r.radius_edge = 1e9;
+    const MeshResult m = tetgen->mesh(r);
+    QVERIFY2(QString::fromStdString(m.report.options).contains("q1000000000\""), m.report.options.c_str());
+  }
+
   // A facet with a hole (example.poly's facet 2 and the facet that fills its hole) is not a
   // duplicated face or an intersection; real duplicates still are.
   void facets_with_holes_are_not_reported_as_intersections() {

@@ -145,9 +145,9 @@ class TestIoVtu : public QObject {
       io::read_mesh(bad);
       QFAIL("read two cell arrays of one name");
     } catch (const ParseError& e) {
-      QVERIFY2(std::string(e.what()).find("two DataArrays named \"region\" in one <CellData> section") !=
-                   std::string::npos,
-               e.what());
+      QVERIFY2(
+          std::string(e.what()).find("two DataArrays named \"region\" in one <CellData> section") != std::string::npos,
+          e.what());
     }
   }
 

@@ -123,6 +123,18 @@ void check_options(const Mesher& engine, const MeshRequest& request) {
       bad_number(request.max_size)) {
     throw InvalidArgumentError("quality and size bounds must be finite and not negative");
   }
+  // The front ends' ranges (the CLI's options, Python's arguments): past them a bound means
+  // nothing (no tetrahedron has all dihedral angles above 70.53 degrees, no triangle all angles
+  // above 60) or nothing more (radius-edge ratios of a billion).
+  auto above = [](double x, double most, const char* what, const char* range) {
+    if (x > most)
+      throw InvalidArgumentError(std::string(what) + " " + number_text(x) + " is out of range (" + range + ")");
+  };
+  above(request.min_angle, 60.0, "the minimum angle", "0 to 60 degrees");
+  above(request.min_dihedral, 70.0, "the minimum dihedral angle", "0 to 70 degrees");
+  above(request.radius_edge, 1e9, "the radius-edge ratio", "1 to 1e9");
+  above(request.max_size, 1e300, "the size bound", "at most 1e300");
+  above(request.time_limit, 1e9, "the time limit", "0 to 1e9 s");
   if (bad_number(request.time_limit) || bad_number(request.guard_time_limit))
     throw InvalidArgumentError("time limits must be finite and not negative (0: none)");
   if (request.min_angle > 0 && !c.min_angle)

@@ -32,6 +32,21 @@ void explain_failure(const Plc& plc, const EngineError& failure) {
                     describe(found) + " (tetgen failed on it: " + failure.what() + ")");
 }
 
+// A number for TetGen's -q: its parser takes digits and '.' only ("q1e+17" is -q1 and -e), so the
+// value is written without an exponent (check_options bounds it to 1e9 and 70.6 degrees).
+std::string plain_decimal(double x) {
+  std::ostringstream o;
+  o.setf(std::ios::fixed);
+  o.precision(12);
+  o << x;
+  std::string t = o.str();
+  if (t.find('.') != std::string::npos) {
+    t.erase(t.find_last_not_of('0') + 1);
+    if (t.back() == '.') t.pop_back();
+  }
+  return t;
+}
+
 std::string tetgen_error(int code) {
   switch (code) {
     case 1:
@@ -203,8 +218,8 @@ std::string refine_switches(const Mesh& mesh, const MeshRequest& request) {
   sw.precision(17);
   sw << "rzQ";
   if (mesh.has_regions()) sw << 'A';
-  sw << 'q' << (request.radius_edge > 0 ? request.radius_edge : 2.0);
-  if (request.min_dihedral > 0) sw << '/' << request.min_dihedral;
+  sw << 'q' << plain_decimal(request.radius_edge > 0 ? request.radius_edge : 2.0);
+  if (request.min_dihedral > 0) sw << '/' << plain_decimal(request.min_dihedral);
   if (!request.split_boundary) sw << 'Y';
   sw << 'O' << level << '/' << kinds;
   if (max_dihedral > 0) sw << "o/" << max_dihedral;
@@ -310,8 +325,8 @@ MeshSwitches mesh_switches(const MeshRequest& request) {
   // The quality and boundary switches, the same in the first run and the refinement passes.
   auto quality_switches = [&](std::ostream& o) {
     if (request.radius_edge > 0 || request.min_dihedral > 0) {
-      o << 'q' << (request.radius_edge > 0 ? request.radius_edge : 2.0);
-      if (request.min_dihedral > 0) o << '/' << request.min_dihedral;
+      o << 'q' << plain_decimal(request.radius_edge > 0 ? request.radius_edge : 2.0);
+      if (request.min_dihedral > 0) o << '/' << plain_decimal(request.min_dihedral);
     }
     if (!request.split_boundary) o << 'Y';
   };

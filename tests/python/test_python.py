@@ -231,6 +231,8 @@ class Engines(unittest.TestCase):
             amesh.Plc([[0, 0], [1, 0]], segments=[[0, 9]])
         with self.assertRaises(ValueError):  # beyond the cell budget
             amesh.mesh(square, max_size=1e-12)
+        with self.assertRaisesRegex(ValueError, "radius-edge ratio 1e\\+17 is out of range"):
+            amesh.mesh(square, engine="cgal2d", radius_edge=1e17)
         with self.assertRaisesRegex(ValueError, "time limits must be finite"):
             amesh.mesh(square, time_limit=float("nan"))
         m, _ = amesh.mesh(square, time_limit=30)
