@@ -369,9 +369,9 @@ class ArrayNames {
     std::smatch m;
     if (!std::regex_search(tag, m, name)) return;
     if (!names_.insert(m[1]).second)
-      throw ParseError(path, line, -1,
-                       "two DataArrays named \"" + std::string(m[1]).substr(0, 40) + "\" in one <" +
-                           section_ + "> section");
+      throw ParseError(
+          path, line, -1,
+          "two DataArrays named \"" + std::string(m[1]).substr(0, 40) + "\" in one <" + section_ + "> section");
   }
 
  private:
