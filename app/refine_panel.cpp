@@ -145,7 +145,7 @@ void RefinePanel::connect_actions() {
     // The best already in the document: fly to its worst cell there (a helper saw the camera stay
     // and the marker on the input's cell).
     const int best = session_.best();
-    if (const Item* added = session_.best_added() ? doc_->find(added_item_) : nullptr;
+    if (const Item* added = best_in_document() ? doc_->find(added_item_) : nullptr;
         best > 0 && added && added->mesh == iteration_mesh(best)) {
       if (scene_->stand_in_owner()) scene_->clear_stand_in();
       shown_ = best;
@@ -164,9 +164,7 @@ void RefinePanel::connect_actions() {
     // The stand-in is drawn in place of the item with its worst cell marked (the scene's
     // set_stand_in, through show_iteration); the input's worst cell is flown to.
     show_iteration(best);
-    if (best == 0) {
-      if (const Index c = worst_cell(0); c >= 0) scene_->fly_to(item_, c);
-    }
+    if (const Index c = worst_cell(best); c >= 0) scene_->fly_to(item_, c);  // (the stand-in's cell)
   });
   connect(csv_, &QPushButton::clicked, this, [this] {
     const QString path =
@@ -212,13 +210,16 @@ void RefinePanel::connect_jobs() {
   connect(jobs_, &JobRunner::idle, this, ended);
   connect(doc_, &Document::item_removed, this, [this](ItemId id) {
     if (id == item_ || !doc_->find(item_)) set_item(0);
+    if (id == added_item_) update_buttons();  // (Add best to document again)
   });
+  // A Redo brings the session's result back: Add best is off again.
+  connect(doc_, &QAbstractItemModel::rowsInserted, this, [this] { update_buttons(); });
 }
 
 void RefinePanel::restart_if_target_changed() {
   if (running_ || !item_ || form_->restoring()) return;
   if (RefineSession::same_target(params(), session_.judged_by())) return;
-  if (session_.best() > 0 && !session_.best_added()) {
+  if (session_.best() > 0 && !best_in_document()) {
     status_->setText(
         "The target has changed: the history is for the previous one, and its best is not in the document (Add best to "
         "document keeps it); Step or Run starts a new session from the input.");
@@ -239,6 +240,8 @@ void RefinePanel::set_item(ItemId id) {
   if (adding_ || (next != 0 && next == added_item_ && doc_->find(item_))) return;  // the session's own result
   if (running_ && next != item_) return;  // the running job's session stays until it ends
   if (scene_->stand_in_owner()) scene_->clear_stand_in();
+  if (item_ && next != item_ && session_.rows().size() > 1)
+    if (const Item* left = doc_->find(item_)) parked_ = Parked{item_, left->mesh, session_, added_item_};
   item_ = next;
   shown_ = 0;
   added_item_ = 0;
@@ -248,8 +251,14 @@ void RefinePanel::set_item(ItemId id) {
   if (item_) {
     form_->set_mesh_text(item->name + " (" + Document::counts_text(*item) + ")");
     form_->fill_classes(item->mesh->cell_dimension);  // (no itemChanged: no restart)
-    // Iteration 0: the input, judged by the core's rule (RefineSession::start).
-    session_.start(item->mesh, item->evaluation, params());
+    if (parked_ && parked_->item == item_ && parked_->mesh == item->mesh) {
+      session_ = std::move(parked_->session);  // the history of this item, as it was left
+      added_item_ = parked_->added;
+      parked_.reset();
+    } else {
+      // Iteration 0: the input, judged by the core's rule (RefineSession::start).
+      session_.start(item->mesh, item->evaluation, params());
+    }
   } else {
     form_->set_mesh_text("(select a triangle or tetrahedral mesh)");
     session_.start(nullptr, nullptr, params());
@@ -370,7 +379,12 @@ void RefinePanel::on_refined(ItemId id, std::shared_ptr<const refine::RefineResu
   update_summary();
   update_compare();
   update_buttons();
-  if (session_.best() > 0) show_iteration(session_.best());
+  if (session_.best() > 0) {
+    show_iteration(session_.best());
+    // The best's worst cell marked where it is drawn (after a single Step the faded mesh had
+    // nothing to look at).
+    scene_->mark_cell(item_, worst_cell(session_.best()));
+  }
   status_->setText(text);
 }
 
@@ -378,7 +392,7 @@ ItemId RefinePanel::add_best() {
   const Item* item = doc_->find(item_);
   const int best = session_.best();
   auto mesh = iteration_mesh(best);
-  if (!item || best == 0 || !mesh || session_.best_added()) return 0;
+  if (!item || best == 0 || !mesh || best_in_document()) return 0;
   const refine::Iteration& row = session_.row(best);
   const QString name = item->name;
   scene_->clear_stand_in();
@@ -560,12 +574,17 @@ void RefinePanel::update_compare() {
   }
 }
 
+bool RefinePanel::best_in_document() const {
+  const Item* added = session_.best_added() ? doc_->find(added_item_) : nullptr;
+  return added && added->mesh == session_.mesh(session_.best());
+}
+
 void RefinePanel::update_buttons() {
   const bool ready = item_ != 0 && !running_;
   step_->setEnabled(ready);
   run_->setEnabled(ready);
   stop_->setEnabled(running_);
-  add_->setEnabled(ready && session_.best() > 0 && !session_.best_added() && iteration_mesh(session_.best()));
+  add_->setEnabled(ready && session_.best() > 0 && !best_in_document() && iteration_mesh(session_.best()));
   worst_before_->setEnabled(item_ != 0);
   worst_after_->setEnabled(item_ != 0 && session_.best() > 0);
   csv_->setEnabled(session_.rows().size() > 1);

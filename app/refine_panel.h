@@ -14,6 +14,7 @@
 #include <QWidget>
 
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "app/document.h"
@@ -126,6 +127,17 @@ class RefinePanel : public QWidget {
   bool running_ = false, whole_run_ = false;
   bool adding_ = false;
   ItemId added_item_ = 0;  // the result this session added (selecting it keeps the session)
+  // Whether the session's best is in the document now (an Undo takes it out, a Redo back).
+  bool best_in_document() const;
+  // The session of the item last left (e.g. when an Undo of the result leaves nothing selected for
+  // a moment): selecting that item again, with the same mesh, brings its history back.
+  struct Parked {
+    ItemId item = 0;
+    std::shared_ptr<const Mesh> mesh;
+    RefineSession session;
+    ItemId added = 0;
+  };
+  std::optional<Parked> parked_;
 
   // The settings; while it fills its widgets itself (set_params: form_->restoring()) their changes
   // do not restart the session.

@@ -169,11 +169,21 @@ void Scene::sync_owned() {
   }
   if (marker_item_ && !doc_->find(marker_item_)) clear_marker();
   if (marker_item_) {
-    views::MeshLayer* layer = mesh_layer(marker_item_);
+    bool on_screen = false;
+    views::MeshLayer* layer = marked_layer(marker_item_, &on_screen);
     const bool ok = layer && marker_cell_ >= 0 && static_cast<std::size_t>(marker_cell_) < layer->mesh().cell_count();
     if (ok) marker_.set_position(layer->cell_centre(marker_cell_));
-    marker_.set_visible(ok && drawn(marker_item_) && layer->kept_by_clip(marker_cell_));
+    marker_.set_visible(ok && on_screen && layer->kept_by_clip(marker_cell_));
   }
+}
+
+views::MeshLayer* Scene::marked_layer(ItemId item, bool* on_screen) const {
+  if (stand_in_ && stand_in_owner_ == item) {
+    *on_screen = stand_in_->visible();
+    return stand_in_.get();
+  }
+  *on_screen = drawn(item);
+  return const_cast<Scene*>(this)->mesh_layer(item);
 }
 
 // One legend: the active item's when it is drawn, else the last drawn mesh's.
@@ -300,8 +310,9 @@ void Scene::set_clip(bool on, int axis, double fraction) {
   for (auto& [id, layer] : meshes_) layer->set_clip(on, axis, fraction);
   if (compare_right_layer_) compare_right_layer_->set_clip(on, axis, fraction);
   if (stand_in_) stand_in_->set_clip(on, axis, fraction);
-  if (views::MeshLayer* m = mesh_layer(marker_item_))
-    marker_.set_visible(drawn(marker_item_) && m->kept_by_clip(marker_cell_));
+  bool on_screen = false;
+  if (views::MeshLayer* m = marker_item_ ? marked_layer(marker_item_, &on_screen) : nullptr)
+    marker_.set_visible(on_screen && m->kept_by_clip(marker_cell_));
   render();
 }
 

@@ -71,7 +71,11 @@ class Scene : public QObject {
   // Looks along -axis (sign > 0: from the positive side).
   void view_along(int axis, int sign);
   // Centres the cell, close enough to see it (never zooming out from a closer view), and marks it.
+  // (While the item's stand-in is drawn in its place, e.g. a refinement iteration, the cell is
+  // the stand-in's.)
   void fly_to(ItemId item, Index cell);
+  // Marks the cell (the ring and cross) without moving the camera.
+  void mark_cell(ItemId item, Index cell);
   void clear_marker();
   bool marker_shown() const;
 
@@ -140,6 +144,9 @@ class Scene : public QObject {
   ItemId overlay_owner_ = 0;
   std::unique_ptr<views::MeshLayer> preview_;
   ItemId preview_owner_ = 0;
+  // The layer the marker's cell belongs to: the item's stand-in while there is one, else its own;
+  // *drawn says whether it is on the screen.
+  views::MeshLayer* marked_layer(ItemId item, bool* drawn) const;
   views::MarkerLayer marker_;
   ItemId marker_item_ = 0;
   Index marker_cell_ = -1;

@@ -153,7 +153,8 @@ void Scene::view_along(int axis, int sign) {
 }
 
 void Scene::fly_to(ItemId item, Index cell) {
-  views::MeshLayer* layer = mesh_layer(item);
+  bool on_screen = false;
+  views::MeshLayer* layer = marked_layer(item, &on_screen);
   if (!layer || cell < 0 || static_cast<std::size_t>(cell) >= layer->mesh().cell_count()) return;
   const auto c = layer->cell_centre(cell);
   const double size = std::max(layer->cell_size(cell), 1e-12);
@@ -175,10 +176,17 @@ void Scene::fly_to(ItemId item, Index cell) {
   if (cam->GetParallelProjection())
     cam->SetParallelScale(std::max(0.6 * size, std::min(cam->GetParallelScale(), 2.0 * size)));
   view_->renderer()->ResetCameraClippingRange();
+  mark_cell(item, cell);
+}
+
+void Scene::mark_cell(ItemId item, Index cell) {
+  bool on_screen = false;
+  views::MeshLayer* layer = marked_layer(item, &on_screen);
+  if (!layer || cell < 0 || static_cast<std::size_t>(cell) >= layer->mesh().cell_count()) return;
   marker_item_ = item;
   marker_cell_ = cell;
-  marker_.set_position(c);
-  marker_.set_visible(drawn(item) && layer->kept_by_clip(cell));
+  marker_.set_position(layer->cell_centre(cell));
+  marker_.set_visible(on_screen && layer->kept_by_clip(cell));
   render();
 }
 

@@ -108,25 +108,30 @@ class TestEngineGuards : public QObject {
     const auto cgal3d = make_engine("cgal3d");
     MeshRequest cube;
     cube.input = plc_from_surface(io::read_mesh(test::shared_file("meshes/collision/cube.off")));
-    for (double size : {1e-300, 1e-4}) {
-      cube.engine_options["facet_size"] = size;
-      const auto t0 = std::chrono::steady_clock::now();
-      try {
-        cgal3d->mesh(cube);
-        QFAIL("a facet size far below the cube was meshed");
-      } catch (const InvalidArgumentError& e) {
-        QVERIFY2(QString(e.what()).contains("more than the cell budget of 50000000"), e.what());
-        QCOMPARE(e.remedy(), Remedy::RaiseCellBudget);
-      }
-      QVERIFY(seconds_since(t0) < 1.0);
+    cube.engine_options["facet_size"] = 1e-4;
+    const auto t0 = std::chrono::steady_clock::now();
+    try {
+      cgal3d->mesh(cube);
+      QFAIL("a facet size far below the cube was meshed");
+    } catch (const InvalidArgumentError& e) {
+      QVERIFY2(QString(e.what()).contains("more than the cell budget of 50000000"), e.what());
+      QCOMPARE(e.remedy(), Remedy::RaiseCellBudget);
+    }
+    QVERIFY(seconds_since(t0) < 1.0);
+    // Lengths whose squares underflow (Mesh_3 compares squares; its assertion failed on them).
+    for (const char* length : {"facet_size", "facet_distance"}) {
+      MeshRequest tiny = cube;
+      tiny.engine_options.clear();
+      tiny.engine_options[length] = 1e-300;
+      QVERIFY_THROWS_EXCEPTION(InvalidArgumentError, cgal3d->mesh(tiny));
     }
     MeshRequest elephant;
     elephant.input = plc_from_surface(io::read_mesh(test::shared_file("meshes/surface/elephant.off")));
-    elephant.engine_options["facet_distance"] = 1e-300;
+    elephant.engine_options["facet_distance"] = 1e-100;
     elephant.guard_time_limit = 1.5;
     try {
       cgal3d->mesh(elephant);
-      QFAIL("Mesh_3 ended with a facet distance of 1e-300");
+      QFAIL("Mesh_3 ended with a facet distance of 1e-100");
     } catch (const TimeLimitError& e) {
       QVERIFY2(QString(e.what()).contains("facet distance below 1e-06 of the bounding box's diagonal"), e.what());
     }

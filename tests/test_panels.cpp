@@ -214,6 +214,10 @@ class TestPanels : public QObject {
     QVERIFY(panel->history()[1].worst > input_worst);
     QCOMPARE(w->document()->undo_stack()->count(), undo_base);
     QCOMPARE(panel->history_chart()->iterations(), 2);
+    // The step's mesh is drawn in the input's place with its worst cell marked (issue 27: a faded
+    // mesh with nothing to look at).
+    QVERIFY(w->scene()->stand_in_layer() && w->scene()->stand_in_layer()->visible());
+    QVERIFY(w->scene()->marker_shown());
     // The chart shows the target's line and stays within shape's range 0..1.
     QCOMPARE(panel->history_chart()->threshold(), 0.5);
     QVERIFY(panel->history_chart()->worst_range().first >= 0.0 && panel->history_chart()->worst_range().second <= 1.0);
@@ -267,11 +271,25 @@ class TestPanels : public QObject {
     panel->show_iteration(0);
     QVERIFY(w->scene()->stand_in_layer() && w->scene()->stand_in_layer()->visible());
     QCOMPARE(&w->scene()->stand_in_layer()->mesh(), w->document()->find(box)->mesh.get());
-    // Undo: the result goes and the input is shown again, in one step.
+    // Undo: the result goes and the input is shown again, in one step; the session's history
+    // stays (it was wiped) and its best can be added again; Redo brings the result back as the
+    // session's best.
+    const std::size_t rows = panel->history().size();
+    QVERIFY(rows > 1);
+    QVERIFY(!panel->add_button()->isEnabled());
     w->action("undo")->trigger();
     QCOMPARE(w->document()->size(), std::size_t{1});
     QVERIFY(w->document()->find(box)->visible);
     QVERIFY(w->scene()->drawn(box));
+    w->select_item(box);
+    QCOMPARE(panel->history().size(), rows);
+    QVERIFY(panel->add_button()->isEnabled());
+    w->action("redo")->trigger();
+    QCOMPARE(w->document()->size(), std::size_t{2});
+    QVERIFY(!panel->add_button()->isEnabled());
+    QCOMPARE(panel->history().size(), rows);
+    w->action("undo")->trigger();
+    QCOMPARE(w->document()->size(), std::size_t{1});
     // Stop: a long run cancelled within a second leaves the document as it was.
     const std::size_t before_stop = w->document()->size();
     refine::RefineParams long_run = panel->params();

@@ -119,12 +119,16 @@ struct Settings {
   }
 };
 
+constexpr double kSmallestLength = 1e-150;
+
 Settings settings_for(const MeshRequest& request, double diagonal) {
   Settings s;
   // (Mesh_3's surface meshing is proven to end for facet angles up to 30 degrees.)
   s.facet_angle = option(request, "facet_angle", 25.0, 0.0, 30.0, true);
-  s.facet_size = option(request, "facet_size", diagonal / 20.0, 0.0, HUGE_VAL, true);
-  s.facet_distance = option(request, "facet_distance", diagonal / 500.0, 0.0, HUGE_VAL, true);
+  // Mesh_3 compares the squares of these lengths: below kSmallestLength a square underflows to 0
+  // (and its assertion "B_ != 0" fails, or it spins).
+  s.facet_size = option(request, "facet_size", diagonal / 20.0, kSmallestLength, HUGE_VAL, true);
+  s.facet_distance = option(request, "facet_distance", diagonal / 500.0, kSmallestLength, HUGE_VAL, true);
   s.radius_edge = request.radius_edge > 0 ? request.radius_edge : 3.0;
   // Among tetrahedra inscribed in a sphere of radius R the regular one is the largest, with volume
   // 8 R^3 / (9 sqrt 3): bounding the circumradius by R = (9 sqrt 3 V / 8)^(1/3) bounds the volume by V.
