@@ -81,9 +81,7 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   panels_->setMinimumWidth(380);  // the Collision panel's three move fields side by side
   QDockWidget* chart_dock = add_dock("Charts", "ChartDock", charts_, Qt::BottomDockWidgetArea);
   splitDockWidget(doc_dock, panel_dock, Qt::Vertical);
-  // About a dozen rows of the tree (200 showed seven: an image, its meshes and their results fill
-  // it); the panels scroll.
-  resizeDocks({doc_dock, panel_dock}, {280, 520}, Qt::Vertical);
+  resizeDocks({doc_dock, panel_dock}, {200, 600}, Qt::Vertical);
   resizeDocks({doc_dock}, {440}, Qt::Horizontal);
   resizeDocks({chart_dock}, {300}, Qt::Vertical);
   build_menus();
