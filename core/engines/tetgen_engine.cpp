@@ -7,6 +7,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <memory>
 #include <sstream>
@@ -33,16 +34,16 @@ void explain_failure(const Plc& plc, const EngineError& failure) {
 }
 
 // A number for TetGen's -q: its parser takes digits and '.' only ("q1e+17" is -q1 and -e), so the
-// value is written without an exponent (check_options bounds it to 1e9 and 70.6 degrees).
+// value is written without an exponent (check_options bounds it to 1e9 and 70 degrees).
 std::string plain_decimal(double x) {
-  std::ostringstream o;
-  o.setf(std::ios::fixed);
-  o.precision(12);
-  o << x;
-  std::string t = o.str();
-  if (t.find('.') != std::string::npos) {
-    t.erase(t.find_last_not_of('0') + 1);
-    if (t.back() == '.') t.pop_back();
+  std::string t;
+  for (int digits = 0; digits <= 17; ++digits) {  // the fewest digits after the point that read back as x
+    std::ostringstream o;
+    o.setf(std::ios::fixed);
+    o.precision(digits);
+    o << x;
+    t = o.str();
+    if (std::strtod(t.c_str(), nullptr) == x) break;
   }
   return t;
 }
