@@ -316,6 +316,15 @@ class TestIoMalformed : public QObject {
                                           "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float "
                                           "y\nproperty float z\nend_header\n0 nan 0\n")
                                    << "not finite" << 8;
+    // The adversarial pass of session 16: numbers and names in messages stay short and printable.
+    QTest::newRow("vtk id 1e308") << "a.vtk"
+                                  << (QByteArray(kVtkHead) +
+                                      "POINTS 4 double\n0 0 0 1 0 0 0 1 0 0 0 1\nCELLS 1 5\n4 0 1 2 1e308\n"
+                                      "CELL_TYPES 1\n10\n")
+                                  << "cell connectivity: 1e+308 is out of range" << 0;
+    QTest::newRow("msh raw section name")
+        << "a.msh" << (QByteArray(kMsh22Head) + "$" + QByteArray(100, '\xff') + "\n1 2\n") << "section $\\xff\\xff"
+        << 0;
     QTest::newRow("ply bad type") << "a.ply"
                                   << QByteArray("ply\nformat ascii 1.0\nelement vertex 1\nproperty quaternion x\n")
                                   << "unknown property type" << 4;
@@ -344,6 +353,7 @@ class TestIoMalformed : public QObject {
       QVERIFY2(message.startsWith(QString::fromStdString(path)),
                qPrintable("message does not name the file: " + message));
       QVERIFY2(message.contains(problem), qPrintable("message lacks '" + problem + "': " + message));
+      QVERIFY2(message.size() < 400 + path.size(), qPrintable("a long message: " + message));
       if (line > 0) QVERIFY2(e.line() == line, qPrintable(QString("line %1 expected: ").arg(line) + message));
       if (line < 0) QVERIFY2(e.byte_offset() >= 0, qPrintable("no byte offset: " + message));
     } catch (const std::exception& e) {

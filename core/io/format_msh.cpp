@@ -109,13 +109,31 @@ class NodeTags {
   std::unordered_map<std::int64_t, Index> map_;
 };
 
+// A section name as a message shows it: its first 40 bytes, any byte beyond printable ASCII as
+// \xNN (a damaged binary file made "names" of a thousand raw bytes).
+std::string section_text(std::string_view name) {
+  static const char* hex = "0123456789abcdef";
+  std::string out;
+  for (const char ch : name.substr(0, 40)) {
+    const auto c = static_cast<unsigned char>(ch);
+    if (c > 0x20 && c < 0x7f) {
+      out += ch;
+    } else {
+      out += "\\x";
+      out += hex[c >> 4];
+      out += hex[c & 15];
+    }
+  }
+  return name.size() > 40 ? out + "..." : out;
+}
+
 void skip_section(TextReader& in, std::string_view name) {
   const std::string end = "$End" + std::string(name.substr(1));
   const std::int64_t start_line = in.line();
   while (!in.at_end()) {
     if (iequals(in.token("section end"), end)) return;
   }
-  in.fail_at_line(start_line, "section " + std::string(name) + " is not closed by " + end);
+  in.fail_at_line(start_line, "section " + section_text(name) + " is not closed by " + section_text(end));
 }
 
 template <class Reader>
@@ -419,7 +437,7 @@ Mesh read_msh(const std::string& path) {
   while (!in.at_end()) {
     const std::string_view section = in.token("section");
     if (section.empty() || section[0] != '$')
-      in.fail("expected a section such as $Nodes, found '" + std::string(section.substr(0, 40)) + "'");
+      in.fail("expected a section such as $Nodes, found '" + section_text(section) + "'");
     if (iequals(section, "$Nodes")) {
       if (nodes) in.fail("a second $Nodes section");
       if (f.v4) {

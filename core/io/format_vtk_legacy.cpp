@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "core/errors.h"
+#include "core/numbers.h"
 #include "core/io/byte_reader.h"
 #include "core/io/formats.h"
 
@@ -130,7 +131,7 @@ class Reader {
     out.reserve(values.size());
     for (double v : values) {
       if (v != std::floor(v)) in_.fail(std::string(what) + " must be integers");
-      if (!(std::fabs(v) <= 9.0e15)) in_.fail(std::string(what) + ": " + std::to_string(v) + " is out of range");
+      if (!(std::fabs(v) <= 9.0e15)) in_.fail(std::string(what) + ": " + number_text(v) + " is out of range");
       out.push_back(static_cast<std::int64_t>(v));
     }
     return out;
