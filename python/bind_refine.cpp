@@ -22,9 +22,13 @@ refine::Target make_target(const std::string& measure, std::optional<double> bel
   t.measure = parse_measure(measure);
   if (below) {
     if (!std::isfinite(*below)) throw InvalidArgumentError("refine: below must be a finite number");
+    // (A negative threshold stands for the measure's default in core: as the CLI's --below, refused.)
+    if (*below < 0) throw InvalidArgumentError("refine: below must not be negative");
     t.threshold = *below;
   }
   for (const std::string& c : classes) t.classes.push_back(parse_cell_class(c));
+  if (!(min_degree >= 0.0 && min_degree <= 100.0))
+    throw InvalidArgumentError("refine: the minimum class degree must lie in 0..100 %");
   t.min_degree = min_degree;
   return t;
 }

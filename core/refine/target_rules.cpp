@@ -132,7 +132,8 @@ void check_params(const RefineParams& p) {
   if (!p.target.classes.empty() && !(p.target.min_degree >= 0.0 && p.target.min_degree <= 100.0))
     throw InvalidArgumentError("refine: the minimum class degree must lie in 0..100 %");
   if (p.max_iterations < 0) throw InvalidArgumentError("refine: the number of iterations must not be negative");
-  if (!(p.time_limit >= 0.0)) throw InvalidArgumentError("refine: the time limit must not be negative");
+  if (!(p.time_limit >= 0.0 && p.time_limit <= 1e9))
+    throw InvalidArgumentError("refine: the time limit must lie in 0..1e9 s (0: none)");
   if (!(p.max_growth >= 1.0) || !std::isfinite(p.max_growth))
     throw InvalidArgumentError("refine: the cell growth limit must be at least 1");
 }

@@ -344,6 +344,13 @@ class RefineAndCollide(unittest.TestCase):
         self.assertAlmostEqual(report["history"][0]["worst"], before, places=12)
         self.assertAlmostEqual(amesh.total_measure(m), amesh.total_measure(self.box), places=9)  # boundary kept
         self.assertTrue(report["reason"])
+        # As the CLI: a negative threshold and a degree outside 0..100 are refused (they were taken).
+        with self.assertRaisesRegex(ValueError, "below must not be negative"):
+            amesh.refine(self.box, below=-1.0)
+        with self.assertRaisesRegex(ValueError, "degree must lie in 0..100"):
+            amesh.refine(self.box, below=0.4, min_degree=float("nan"))
+        with self.assertRaisesRegex(ValueError, "time limit must lie in"):
+            amesh.refine(self.box, below=0.4, time_limit=1e308)
 
     def test_refine_report_equals_the_cli_json(self):
         with tempfile.TemporaryDirectory() as d:
