@@ -539,6 +539,20 @@ class TestIoMalformed : public QObject {
     } catch (const InvalidArgumentError& e) {
       QVERIFY2(QString(e.what()).contains("box.off: OFF cannot hold tetrahedra"), e.what());
     }
+    // A mesh in R^2 is named in R^2 (it was named after its lifting, "segments in R^3").
+    Mesh segments;
+    segments.dimension = 2;
+    segments.cell_dimension = 1;
+    segments.points = {0, 0, 1, 0};
+    segments.cells = {0, 1};
+    for (const char* name : {"s.off", "s.ply", "s.stl", "s.obj"}) {
+      try {
+        io::write_mesh(segments, dir.file(name));
+        QFAIL("segments were written as a surface");
+      } catch (const InvalidArgumentError& e) {
+        QVERIFY2(QString(e.what()).contains("cannot hold segments in R^2"), e.what());
+      }
+    }
   }
 };
 

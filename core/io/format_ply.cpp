@@ -345,9 +345,9 @@ Mesh read_ply(const std::string& path) {
 }
 
 void write_ply(const Mesh& given, const std::string& path, bool binary) {
+  require_kind(given, "PLY", {{2, 3}, {2, 2}});  // (before lifting: the message names the mesh's own space)
   Mesh lifted;
   const Mesh& mesh = in_space(given, lifted);
-  require_kind(mesh, "PLY", {{2, 3}});
   const Attribute* colour = mesh.find_vertex_attribute(kColourAttribute);
   if (colour && colour->components != 3 && colour->components != 4) colour = nullptr;
   std::vector<const Attribute*> vertex_scalars;

@@ -111,9 +111,9 @@ Mesh read_off(const std::string& path) {
 }
 
 void write_off(const Mesh& given, const std::string& path) {
+  require_kind(given, "OFF", {{2, 3}, {2, 2}});  // (before lifting: the message names the mesh's own space)
   Mesh lifted;
   const Mesh& mesh = in_space(given, lifted);
-  require_kind(mesh, "OFF", {{2, 3}});
   // Vertex colours as COFF (RGBA bytes after the coordinates), as the reader takes them.
   const Attribute* colour = mesh.find_vertex_attribute(kColourAttribute);
   if (colour && colour->components != 3 && colour->components != 4) colour = nullptr;
@@ -193,9 +193,9 @@ Mesh read_obj(const std::string& path) {
 }
 
 void write_obj(const Mesh& given, const std::string& path) {
+  require_kind(given, "OBJ", {{2, 3}, {2, 2}});  // (before lifting: the message names the mesh's own space)
   Mesh lifted;
   const Mesh& mesh = in_space(given, lifted);
-  require_kind(mesh, "OBJ", {{2, 3}});
   std::ostringstream out;
   out << "# written by amesh\n";
   for (std::size_t v = 0; v < mesh.vertex_count(); ++v) {
@@ -290,9 +290,9 @@ Mesh read_stl(const std::string& path) {
 }
 
 void write_stl(const Mesh& given, const std::string& path, bool binary) {
+  require_kind(given, "STL", {{2, 3}, {2, 2}});  // (before lifting: the message names the mesh's own space)
   Mesh lifted;
   const Mesh& mesh = in_space(given, lifted);
-  require_kind(mesh, "STL", {{2, 3}});
   auto normal = [&](std::size_t c) {
     const double* a = &mesh.points[3 * static_cast<std::size_t>(mesh.cells[3 * c])];
     const double* b = &mesh.points[3 * static_cast<std::size_t>(mesh.cells[3 * c + 1])];
