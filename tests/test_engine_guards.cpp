@@ -23,6 +23,13 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
+// A request to mesh TetGen's example.poly (shared data).
+MeshRequest example_request() {
+  MeshRequest r;
+  r.input = io::read_poly(test::shared_file("meshes/tet/example.poly"));
+  return r;
+}
+
 }  // namespace
 
 class TestEngineGuards : public QObject {
@@ -33,8 +40,7 @@ class TestEngineGuards : public QObject {
   void tetgen_bounds_that_need_not_end_are_stopped_with_the_reason() {
     AMESH_REQUIRE_SHARED_DATA();
     const auto tetgen = make_engine("tetgen");
-    MeshRequest r;
-    r.input = io::read_poly(test::shared_file("meshes/tet/example.poly"));
+    MeshRequest r = example_request();
     r.min_dihedral = 20.0;
     const MeshResult fine = tetgen->mesh(r);
     QVERIFY(fine.mesh.cell_count() > 1000);
@@ -66,8 +72,7 @@ class TestEngineGuards : public QObject {
   void bounds_out_of_range_are_refused_and_written_plainly() {
     AMESH_REQUIRE_SHARED_DATA();
     const auto tetgen = make_engine("tetgen");
-    MeshRequest r;
-    r.input = io::read_poly(test::shared_file("meshes/tet/example.poly"));
+    MeshRequest r = example_request();
     r.radius_edge = 1e17;
     QVERIFY_THROWS_EXCEPTION(InvalidArgumentError, check_options(*tetgen, r));
     r.radius_edge = 0;
