@@ -177,13 +177,13 @@ void Scene::sync_owned() {
   }
 }
 
-views::MeshLayer* Scene::marked_layer(ItemId item, bool* on_screen) const {
+views::MeshLayer* Scene::marked_layer(ItemId item, bool* on_screen) {
   if (stand_in_ && stand_in_owner_ == item) {
     *on_screen = stand_in_->visible();
     return stand_in_.get();
   }
   *on_screen = drawn(item);
-  return const_cast<Scene*>(this)->mesh_layer(item);
+  return mesh_layer(item);
 }
 
 // One legend: the active item's when it is drawn, else the last drawn mesh's.

@@ -146,7 +146,7 @@ class Scene : public QObject {
   ItemId preview_owner_ = 0;
   // The layer the marker's cell belongs to: the item's stand-in while there is one, else its own;
   // *drawn says whether it is on the screen.
-  views::MeshLayer* marked_layer(ItemId item, bool* drawn) const;
+  views::MeshLayer* marked_layer(ItemId item, bool* drawn);
   views::MarkerLayer marker_;
   ItemId marker_item_ = 0;
   Index marker_cell_ = -1;
