@@ -216,8 +216,15 @@ void add_item_steps(Steps& steps, MainWindow* window, const Args& args) {
 void add_colour_steps(Steps& steps, MainWindow* window, const Args& args) {
   if (args.option("colour-by")) {
     steps.push_back([=] {
+      // Every item (and those made later) in this colouring.
       const QString c = args.value("colour-by");
-      if (QAction* a = window->action(c == "image" ? "colour_image" : "colour_" + c)) a->trigger();
+      const auto colouring = c == "quality" ? amesh::views::Colouring::Quality
+                             : c == "class" ? amesh::views::Colouring::Class
+                             : c == "image" ? amesh::views::Colouring::ImageColour
+                             : c == "region" ? amesh::views::Colouring::Region
+                                             : amesh::views::Colouring::Solid;
+      window->scene()->set_colouring(colouring);
+      window->display_bar()->refresh();
     });
   }
   if (args.option("clip")) {

@@ -1,5 +1,7 @@
 #include "app/main_window.h"
 
+#include <algorithm>
+
 #include <QCloseEvent>
 #include <QDockWidget>
 #include <QHeaderView>
@@ -85,6 +87,15 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   resizeDocks({doc_dock}, {440}, Qt::Horizontal);
   resizeDocks({chart_dock}, {300}, Qt::Vertical);
   build_menus();
+  // The Display toolbar edits the selected items, the current one first.
+  auto targets = [this] {
+    std::vector<ItemId> all = selected_items();
+    if (const auto it = std::find(all.begin(), all.end(), selected_item()); it != all.end() && it != all.begin())
+      std::rotate(all.begin(), it, it + 1);
+    return all;
+  };
+  display_bar_ = new DisplayBar(&doc_, scene_, targets, colour_actions_, action("edges"), action("wireframe"), this);
+  addToolBar(display_bar_);
   build_status_bar();
   restore_settings();
 
@@ -99,8 +110,13 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   connect(ops_, &Operations::engine_warnings, this, [this](const QString& w) { job_status_->set_warnings(w); });
   connect(ops_, &Operations::opened, this, [this](const QString& path) { recent_->add(path); });
   // A hull with interfaces is coloured by its region pairs (the Hull panel lists them).
-  connect(ops_, &Operations::hull_extracted, this, [this](ItemId, ItemId, const HullReport&, const HullPairs& pairs) {
-    if (pairs.pairs.size() > 1) action("colour_region")->setChecked(true);
+  connect(ops_, &Operations::hull_extracted, this, [this](ItemId, ItemId hull, const HullReport&, const HullPairs& pairs) {
+    if (pairs.pairs.size() > 1) {
+      Display d = scene_->display(hull);
+      d.colouring = views::Colouring::Region;
+      scene_->set_display(hull, d);
+      display_bar_->refresh();
+    }
   });
   connect(&doc_, &Document::item_added, this, [this](ItemId id) {
     select_item(id);
@@ -274,9 +290,8 @@ void MainWindow::on_selection_changed() {
       else if (hull_applies)
         show_panel(Panel::Hull);
     }
-    if (item->mesh && item->mesh->find_vertex_attribute("color") && scene_->colouring() == views::Colouring::Solid)
-      action("colour_image")->setChecked(true);
   }
+  display_bar_->refresh();
   update_actions();
 }
 

@@ -12,6 +12,7 @@
 #include "app/dialogs.h"
 #include "app/document.h"
 #include "app/clip_bar.h"
+#include "app/display_bar.h"
 #include "app/collision_panel.h"
 #include "app/job_status.h"
 #include "app/pointer_readout.h"
@@ -75,6 +76,7 @@ class MainWindow : public QMainWindow {
   views::BarChart* angle_chart() { return angles_; }
   views::BarChart* class_chart() { return classes_; }
   QTreeView* tree() { return tree_; }
+  DisplayBar* display_bar() { return display_bar_; }
   QAction* action(const QString& name) const;
   QPushButton* cancel_button() { return job_status_->cancel(); }
   QProgressBar* progress_bar() { return job_status_->progress(); }
@@ -129,6 +131,8 @@ class MainWindow : public QMainWindow {
   RecentFiles* recent_;
   QMenu* docks_menu_;
   ClipBar* clip_bar_;
+  DisplayBar* display_bar_ = nullptr;
+  std::vector<QAction*> colour_actions_;  // View > Colour By, in views::Colouring's order
   QPointer<QDialog> usage_;
   QString last_error_;
   std::map<QString, QAction*> actions_;

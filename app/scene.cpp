@@ -47,21 +47,56 @@ bool Scene::drawn(ItemId id) const {
   return meshes_.count(id) || images_.count(id);
 }
 
-void Scene::apply_style(views::MeshLayer& layer) {
-  layer.set_colouring(colouring_);
-  layer.set_edges(edges_);
-  layer.set_wireframe(wireframe_);
+void Scene::apply_style(views::MeshLayer& layer, const Display& d) {
+  layer.set_colouring(d.colouring);
+  layer.set_edges(d.edges);
+  layer.set_wireframe(d.wireframe);
+  layer.set_opacity(d.opacity);
+  layer.set_point_size(d.point_size);
   layer.set_clip(clip_on_, clip_axis_, clip_fraction_);
+}
+
+Display Scene::display(ItemId id) const {
+  auto it = displays_.find(id);
+  return it == displays_.end() ? default_ : it->second;
+}
+
+Display Scene::initial_display(const Item& item, const views::MeshLayer* layer) const {
+  Display d = default_;
+  if (auto it = displays_.find(item.parent); it != displays_.end()) d = it->second;
+  if (layer && layer->has_image_colours() && d.colouring == views::Colouring::Solid)
+    d.colouring = views::Colouring::ImageColour;
+  if (layer && !layer->has_image_colours() && d.colouring == views::Colouring::ImageColour)
+    d.colouring = views::Colouring::Solid;
+  return d;
+}
+
+void Scene::set_display(ItemId id, const Display& d) {
+  apply_display(id, d);
+  sync();
+}
+
+void Scene::apply_display(ItemId id, const Display& d) {
+  if (!doc_->find(id)) return;
+  displays_[id] = d;
+  if (auto* m = mesh_layer(id)) apply_style(*m, d);
+  if (auto it = images_.find(id); it != images_.end()) it->second->set_opacity(d.opacity);
+  if (stand_in_ && stand_in_owner_ == id) apply_style(*stand_in_, d);
+  if (collision_free_ && collision_ && collision_->a == id) apply_style(*collision_free_, d);
+  if (compare_right_layer_ && id == compare_left_) apply_style(*compare_right_layer_, d);
 }
 
 void Scene::add_layer(const Item& item) {
   if (item.kind == ItemKind::Mesh && item.mesh) {
     auto layer = std::make_unique<views::MeshLayer>(item.mesh, item.evaluation ? item.evaluation->neighbours : nullptr);
-    apply_style(*layer);
+    if (!displays_.count(item.id)) displays_[item.id] = initial_display(item, layer.get());
+    apply_style(*layer, displays_[item.id]);
     layer->add_to(view_->renderer());
     meshes_[item.id] = std::move(layer);
   } else if (item.kind == ItemKind::Image && item.image) {
     auto layer = std::make_unique<views::ImageLayer>(*item.image);
+    if (!displays_.count(item.id)) displays_[item.id] = initial_display(item, nullptr);
+    layer->set_opacity(displays_[item.id].opacity);
     layer->add_to(view_->renderer());
     images_[item.id] = std::move(layer);
   }
@@ -207,18 +242,19 @@ void Scene::clear_collision_view() {
   const CollisionView old = *collision_;
   collision_.reset();
   if (auto* a = mesh_layer(old.a)) {
-    a->set_edges(edges_);
+    a->set_edges(display(old.a).edges);
     a->set_highlight({});
     a->set_highlight_colour(views::MeshLayer::kHighlightColour, views::MeshLayer::kHighlightEdges);
   }
   if (auto* b = mesh_layer(old.b)) {
-    b->set_edges(edges_);
+    const Display db = display(old.b);
+    b->set_edges(db.edges);
     b->set_highlight_edges(true);
     b->set_highlight({});
     b->set_highlight_colour(views::MeshLayer::kHighlightColour, views::MeshLayer::kHighlightEdges);
     b->set_solid_colour(views::MeshLayer::kSolidColour[0], views::MeshLayer::kSolidColour[1],
                         views::MeshLayer::kSolidColour[2]);
-    b->set_opacity(1.0);
+    b->set_opacity(db.opacity);
   }
   if (collision_free_) {
     collision_free_->remove_from(view_->renderer());
@@ -257,7 +293,7 @@ void Scene::apply_collision_view() {
     if (!collision_free_ || &collision_free_->mesh() != collision_->a_free.get()) {
       if (collision_free_) collision_free_->remove_from(view_->renderer());
       collision_free_ = std::make_unique<views::MeshLayer>(collision_->a_free);
-      apply_style(*collision_free_);
+      apply_style(*collision_free_, display(collision_->a));
       collision_free_->add_to(view_->renderer());
     }
     collision_free_->set_transform(item_a->transform);
@@ -280,27 +316,33 @@ void Scene::set_active(ItemId id) {
 }
 
 void Scene::set_colouring(views::Colouring colouring) {
-  colouring_ = colouring;
-  for (auto& [id, layer] : meshes_) layer->set_colouring(colouring);
-  if (compare_right_layer_) compare_right_layer_->set_colouring(colouring);
-  if (stand_in_) stand_in_->set_colouring(colouring);
-  render();
+  default_.colouring = colouring;
+  for (const Item& item : doc_->items()) {
+    Display d = display(item.id);
+    d.colouring = colouring;
+    apply_display(item.id, d);
+  }
+  sync();
 }
 
 void Scene::set_edges(bool on) {
-  edges_ = on;
-  for (auto& [id, layer] : meshes_) layer->set_edges(on);
-  if (compare_right_layer_) compare_right_layer_->set_edges(on);
-  if (stand_in_) stand_in_->set_edges(on);
-  render();
+  default_.edges = on;
+  for (const Item& item : doc_->items()) {
+    Display d = display(item.id);
+    d.edges = on;
+    apply_display(item.id, d);
+  }
+  sync();
 }
 
 void Scene::set_wireframe(bool on) {
-  wireframe_ = on;
-  for (auto& [id, layer] : meshes_) layer->set_wireframe(on);
-  if (compare_right_layer_) compare_right_layer_->set_wireframe(on);
-  if (stand_in_) stand_in_->set_wireframe(on);
-  render();
+  default_.wireframe = on;
+  for (const Item& item : doc_->items()) {
+    Display d = display(item.id);
+    d.wireframe = on;
+    apply_display(item.id, d);
+  }
+  sync();
 }
 
 void Scene::set_clip(bool on, int axis, double fraction) {
@@ -378,7 +420,7 @@ void Scene::set_stand_in(ItemId owner, std::shared_ptr<const Mesh> mesh,
       stand_in_->set_quality(evaluation->cells.shape, 0.0, 1.0, "shape", true);
       stand_in_->set_classes(evaluation->cells.classification);
     }
-    apply_style(*stand_in_);
+    apply_style(*stand_in_, display(owner));
     stand_in_->set_highlight(marked);
     stand_in_->add_to(view_->renderer());
   }
@@ -424,7 +466,9 @@ void Scene::compare(ItemId left, ItemId right) {
   compare_right_->GradientBackgroundOn();
   compare_right_->SetActiveCamera(view_->renderer()->GetActiveCamera());
   compare_right_layer_ = std::make_unique<views::MeshLayer>(b->mesh);
-  apply_style(*compare_right_layer_);
+  // Both sides in the left item's display and on one scale (app/quality_panel.cpp set_compare),
+  // each with its legend.
+  apply_style(*compare_right_layer_, display(left));
   compare_right_layer_->add_to(compare_right_);
   left_label_ = make_label();
   left_label_->SetInput(a->name.toUtf8().constData());
@@ -455,10 +499,13 @@ void Scene::render() {
   // (65 ms a frame in software on a megapixel image), so it is on only while something drawn
   // needs it: a mesh faded behind a highlight and coloured per cell (faces of one colour and one
   // opacity blend to the same result in any order). Images, the overlay and the preview are opaque.
-  bool faded = false;
-  for (const auto& [id, layer] : meshes_) faded = faded || (layer->translucent() && drawn(id));
-  if (compare_right_layer_ && compare_right_layer_->translucent()) faded = true;
-  const bool peel = faded && colouring_ != views::Colouring::Solid;
+  bool peel = false;
+  auto needs_peeling = [](const views::MeshLayer& layer) {
+    return layer.visible() && layer.translucent() && layer.colouring() != views::Colouring::Solid;
+  };
+  for (const auto& [id, layer] : meshes_) peel = peel || (needs_peeling(*layer) && drawn(id));
+  if (compare_right_layer_ && needs_peeling(*compare_right_layer_)) peel = true;
+  if (stand_in_ && needs_peeling(*stand_in_)) peel = true;
   view_->renderer()->SetUseDepthPeeling(peel);
   if (compare_right_) compare_right_->SetUseDepthPeeling(peel);
   view_->request_render();

@@ -3,7 +3,8 @@
 // visible; the colouring, edges, wireframe and clipping; the image-meshing overlay and preview,
 // which belong to their image (hidden with it); the worst-cell marker; one legend at a time (the
 // active item's); the side-by-side comparison of two items with one shared camera, labelled, which
-// ends when either item leaves the document. Newly opened items are framed.
+// ends when either item leaves the document. Newly opened items are framed. Every item has its own
+// display properties (colouring, edges, wireframe, opacity, point size).
 #pragma once
 
 #include <QObject>
@@ -42,6 +43,17 @@ struct CollisionView {
   std::shared_ptr<const Mesh> a_free;  // set: removed cells hidden (A drawn as this mesh)
 };
 
+// How one item is drawn: its display properties, edited for the selected items by the View menu
+// and the Display toolbar. View state like the camera: no document edit, no undo step.
+struct Display {
+  views::Colouring colouring = views::Colouring::Solid;
+  bool edges = true;
+  bool wireframe = false;
+  double opacity = 1.0;     // 0..1
+  double point_size = 3.0;  // pixels: vertices of point meshes and of the Points look
+  bool operator==(const Display&) const = default;
+};
+
 class Scene : public QObject {
   Q_OBJECT
  public:
@@ -51,8 +63,15 @@ class Scene : public QObject {
   views::MeshLayer* mesh_layer(ItemId id);
   // Whether the item's layer is drawn now (in either viewport while comparing).
   bool drawn(ItemId id) const;
+  // The item's display properties. An item gets them when its layer is made: a derived item
+  // (a hull, a refined mesh) its parent's, others the default; a mesh with image colours starts
+  // in image colours.
+  Display display(ItemId id) const;
+  void set_display(ItemId id, const Display& display);
+  const Display& default_display() const { return default_; }
+  void set_default_display(const Display& display) { default_ = display; }
+  // Every item's colouring (edges, wireframe) and the default's.
   void set_colouring(views::Colouring colouring);
-  views::Colouring colouring() const { return colouring_; }
   void set_edges(bool on);
   void set_wireframe(bool on);
   void set_clip(bool on, int axis, double fraction);
@@ -130,7 +149,9 @@ class Scene : public QObject {
   void sync_legend();
   void add_layer(const Item& item);
   void remove_layer(ItemId id);
-  void apply_style(views::MeshLayer& layer);
+  void apply_style(views::MeshLayer& layer, const Display& display);
+  void apply_display(ItemId id, const Display& display);  // set_display without the sync
+  Display initial_display(const Item& item, const views::MeshLayer* layer) const;
   void update_projection();
   bool all_2d() const;
   std::optional<std::array<double, 6>> item_bounds(ItemId id) const;
@@ -160,8 +181,9 @@ class Scene : public QObject {
   ItemId stand_in_owner_ = 0;
   std::unique_ptr<views::MeshLayer> collision_free_;
   void apply_collision_view();
-  views::Colouring colouring_ = views::Colouring::Solid;
-  bool edges_ = true, wireframe_ = false, clip_on_ = false, parallel_ = false, parallel_forced_ = false;
+  std::map<ItemId, Display> displays_;
+  Display default_;
+  bool clip_on_ = false, parallel_ = false, parallel_forced_ = false;
   int clip_axis_ = 0;
   double clip_fraction_ = 0.5;
 };

@@ -159,8 +159,11 @@ void MainWindow::build_view_menu(QMenu* view) {
     const QSignalBlocker block(parallel);
     parallel->setChecked(scene_->parallel());
   });
-  toggle("edges", "Show &Edges", "Ctrl+Shift+E", true, [this](bool on) { scene_->set_edges(on); });
-  toggle("wireframe", "&Wireframe", "Ctrl+Shift+W", false, [this](bool on) { scene_->set_wireframe(on); });
+  // The display properties apply to the selected items (app/display_bar.h).
+  toggle("edges", "Show &Edges", "Ctrl+Shift+E", true,
+         [this](bool on) { display_bar_->edit([on](Display& d) { d.edges = on; }); });
+  toggle("wireframe", "&Wireframe", "Ctrl+Shift+W", false,
+         [this](bool on) { display_bar_->edit([on](Display& d) { d.wireframe = on; }); });
   clip_bar_ = new ClipBar(scene_, this);
   addToolBar(clip_bar_);
   toggle("clip", "&Clipping Plane", "Ctrl+Shift+C", false, [this](bool on) { clip_bar_->set_clipping(on); });
@@ -194,9 +197,10 @@ void MainWindow::build_colour_menu(QMenu* colour) {
     a->setCheckable(true);
     a->setChecked(c == views::Colouring::Solid);
     group->addAction(a);
-    connect(a, &QAction::toggled, this, [this, c = c](bool on) {
-      if (on) scene_->set_colouring(c);
-    });
+    colour_actions_.push_back(a);
+    // triggered, not toggled: choosing the checked colouring again applies it to the selection.
+    connect(a, &QAction::triggered, this,
+            [this, c = c] { display_bar_->edit([c](Display& d) { d.colouring = c; }); });
   }
 }
 

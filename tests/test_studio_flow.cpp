@@ -337,8 +337,9 @@ class TestStudioFlow : public QObject {
     auto w = make_window();
     const ItemId box = open_and_wait(*w, kBox);
     const ItemId square = open_and_wait(*w, kSquare);
-    w->action("colour_class")->trigger();
+    w->action("colour_class")->trigger();  // the square's colouring (the selected item's)
     w->select_item(box);
+    w->action("colour_class")->trigger();
     QCOMPARE(w->scene()->legend_item(), box);
     int shown = 0;
     for (ItemId id : {box, square}) shown += w->scene()->mesh_layer(id)->legend()->GetVisibility();
@@ -346,6 +347,81 @@ class TestStudioFlow : public QObject {
     w->select_item(square);
     QCOMPARE(w->scene()->legend_item(), square);
     QVERIFY(!w->scene()->mesh_layer(box)->legend()->GetVisibility());
+  }
+
+  // Issue 27: colouring, edges, wireframe, opacity and point size belong to each item; the View
+  // menu and the Display toolbar edit the selected ones and show the current one's.
+  void display_properties_are_per_item() {
+    auto w = make_window();
+    const ItemId box = open_and_wait(*w, kBox);
+    const ItemId square = open_and_wait(*w, kSquare);
+    QVERIFY(box && square);
+    w->select_item(box);
+    w->action("colour_class")->trigger();
+    QCOMPARE(w->scene()->mesh_layer(box)->colouring(), views::Colouring::Class);
+    QCOMPARE(w->scene()->mesh_layer(square)->colouring(), views::Colouring::Solid);
+    w->select_item(square);
+    QVERIFY(w->action("colour_solid")->isChecked());
+    QVERIFY(!w->action("colour_class")->isChecked());
+    QCOMPARE(w->display_bar()->colour_combo()->currentText(), QString("Solid"));
+    // Image colours: the square has none, so it cannot take them.
+    QVERIFY(!w->action("colour_image")->isEnabled());
+    w->display_bar()->opacity_spin()->setValue(40);
+    w->action("edges")->setChecked(false);
+    w->display_bar()->point_size_spin()->setValue(7);
+    QCOMPARE(w->scene()->mesh_layer(square)->opacity(), 0.4);
+    QVERIFY(!w->scene()->mesh_layer(square)->edges());
+    QCOMPARE(w->scene()->mesh_layer(square)->point_size(), 7.0);
+    QCOMPARE(w->scene()->mesh_layer(box)->opacity(), 1.0);
+    QVERIFY(w->scene()->mesh_layer(box)->edges());
+    // Back on the box: its own properties in the menu and the toolbar.
+    w->select_item(box);
+    QVERIFY(w->action("edges")->isChecked());
+    QVERIFY(w->action("colour_class")->isChecked());
+    QCOMPARE(w->display_bar()->colour_combo()->currentText(), QString("Class"));
+    QCOMPARE(w->display_bar()->opacity_spin()->value(), 100);
+    QVERIFY(w->scene()->legend_item() == box && w->scene()->mesh_layer(box)->legend()->GetVisibility());
+    // A derived item starts with its parent's properties; a hull with interfaces is coloured by
+    // its region pairs.
+    w->display_bar()->opacity_spin()->setValue(60);
+    w->action("hull")->trigger();
+    QVERIFY(wait_idle(*w));
+    const ItemId hull = w->document()->items().back().id;
+    QCOMPARE(w->scene()->display(hull).opacity, 0.6);
+    QCOMPARE(w->scene()->display(hull).colouring, views::Colouring::Region);
+    QCOMPARE(w->display_bar()->colour_combo()->currentText(), QString("Region"));
+    // The square's legend never shows: it is solid (a legend of another colouring would lie).
+    w->select_item(square);
+    QVERIFY(!w->scene()->mesh_layer(square)->legend()->GetVisibility());
+    // Nothing selected: every item and the default.
+    w->tree()->selectionModel()->clearSelection();
+    w->action("colour_solid")->trigger();
+    for (ItemId id : {box, square, hull}) QCOMPARE(w->scene()->display(id).colouring, views::Colouring::Solid);
+    QCOMPARE(w->scene()->default_display().colouring, views::Colouring::Solid);
+  }
+
+  // Issue 27: in Compare both sides are drawn in the left item's colouring, on one scale, each
+  // with its legend.
+  void compare_draws_both_in_one_colouring() {
+    auto w = make_window();
+    const ItemId a = open_and_wait(*w, kBox);
+    const ItemId b = open_and_wait(*w, kBox);
+    w->select_item(a);
+    w->action("colour_quality")->trigger();
+    w->select_item(b);
+    w->action("colour_class")->trigger();
+    auto* sel = w->tree()->selectionModel();
+    sel->select(w->document()->index_of(a), QItemSelectionModel::ClearAndSelect | QItemSelectionModel::Rows);
+    sel->select(w->document()->index_of(b), QItemSelectionModel::Select | QItemSelectionModel::Rows);
+    w->action("compare")->trigger();
+    QVERIFY(w->scene()->comparing());
+    views::MeshLayer* right = w->scene()->compare_layer();
+    QVERIFY(right);
+    QCOMPARE(right->colouring(), views::Colouring::Quality);
+    QVERIFY(right->can_colour(views::Colouring::Quality));
+    QVERIFY(right->legend()->GetVisibility());
+    QVERIFY(w->scene()->mesh_layer(a)->legend()->GetVisibility());
+    QCOMPARE(std::string(right->legend()->GetTitle()), std::string(w->scene()->mesh_layer(a)->legend()->GetTitle()));
   }
 
   void opened_items_are_framed_and_home_looks_at_2d_from_above() {

@@ -275,12 +275,24 @@ void MeshLayer::set_colouring(Colouring colouring) {
   rebuild_colouring();
 }
 
+bool MeshLayer::can_colour(Colouring c) const {
+  switch (c) {
+    case Colouring::Solid:
+      return true;
+    case Colouring::Quality:
+      return has_quality_;
+    case Colouring::Class:
+      return has_classes_;
+    case Colouring::ImageColour:
+      return has_colours_;
+    case Colouring::Region:
+      return mesh_->has_regions();
+  }
+  return false;
+}
+
 void MeshLayer::rebuild_colouring() {
-  Colouring c = colouring_;
-  if (c == Colouring::Quality && !has_quality_) c = Colouring::Solid;
-  if (c == Colouring::Class && !has_classes_) c = Colouring::Solid;
-  if (c == Colouring::ImageColour && !has_colours_) c = Colouring::Solid;
-  if (c == Colouring::Region && !mesh_->has_regions()) c = Colouring::Solid;
+  const Colouring c = can_colour(colouring_) ? colouring_ : Colouring::Solid;
   mapper_->SetColorModeToMapScalars();
   legend_->VisibilityOff();
   switch (c) {
@@ -332,6 +344,12 @@ void MeshLayer::rebuild_colouring() {
 }
 
 void MeshLayer::set_edges(bool on) { actor_->GetProperty()->SetEdgeVisibility(on); }
+bool MeshLayer::edges() const { return actor_->GetProperty()->GetEdgeVisibility() != 0; }
+bool MeshLayer::wireframe() const { return actor_->GetProperty()->GetRepresentation() == VTK_WIREFRAME; }
+void MeshLayer::set_point_size(double pixels) {
+  actor_->GetProperty()->SetPointSize(static_cast<float>(std::clamp(pixels, 1.0, 50.0)));
+}
+double MeshLayer::point_size() const { return actor_->GetProperty()->GetPointSize(); }
 
 void MeshLayer::set_wireframe(bool on) {
   if (on) {
@@ -342,7 +360,7 @@ void MeshLayer::set_wireframe(bool on) {
 }
 
 void MeshLayer::set_opacity(double opacity) {
-  opacity_ = opacity;
+  opacity_ = std::clamp(opacity, 0.0, 1.0);
   // With a highlight a 3D mesh is dimmed so that highlighted cells inside show through. A 2D
   // mesh is not: its highlighted cells are drawn above it, and a translucent mesh of fine
   // triangles renders as a grey, striped pattern in which an image mesh's colours are lost.

@@ -55,9 +55,18 @@ class MeshLayer {
   void set_colouring(Colouring colouring);
   Colouring colouring() const { return colouring_; }
   bool has_image_colours() const { return has_colours_; }
+  // Whether the layer has what the colouring draws (quality values, classes, image colours,
+  // regions); without it the layer is drawn solid.
+  bool can_colour(Colouring colouring) const;
   void set_edges(bool on);
   void set_wireframe(bool on);
   void set_opacity(double opacity);
+  double opacity() const { return opacity_; }
+  // The size of drawn vertices (point meshes) in pixels.
+  void set_point_size(double pixels);
+  double point_size() const;
+  bool edges() const;
+  bool wireframe() const;
   void set_solid_colour(double r, double g, double b);
   static constexpr std::array<double, 3> kSolidColour{0.62, 0.72, 0.84};
   // The colour of highlighted cells (default orange) and of their edges.

@@ -63,6 +63,8 @@ void ImageLayer::add_to(vtkRenderer* renderer) { renderer->AddActor(actor_); }
 void ImageLayer::remove_from(vtkRenderer* renderer) { renderer->RemoveActor(actor_); }
 void ImageLayer::set_visible(bool visible) { actor_->SetVisibility(visible); }
 void ImageLayer::set_transform(const Transform& t) { place(actor_, transform_, t); }
+void ImageLayer::set_opacity(double opacity) { actor_->SetOpacity(std::clamp(opacity, 0.0, 1.0)); }
+double ImageLayer::opacity() const { return actor_->GetOpacity(); }
 
 MaskLayer::MaskLayer() {
   data_ = vtkSmartPointer<vtkPolyData>::New();

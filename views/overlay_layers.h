@@ -32,6 +32,8 @@ class ImageLayer {
   void remove_from(vtkRenderer* renderer);
   void set_visible(bool visible);
   void set_transform(const Transform& t);
+  void set_opacity(double opacity);
+  double opacity() const;
 
  private:
   vtkSmartPointer<vtkImageActor> actor_;
