@@ -76,6 +76,8 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   charts_->addTab(histogram_, "Quality");
   charts_->addTab(angles_, "Angles");
   charts_->addTab(classes_, "Classes");
+  cell_table_ = new CellTable(&doc_, quality_panel_, this);
+  charts_->addTab(cell_table_, "Cells");
   charts_->addTab(refine_panel_->charts(), "Refinement");
   charts_->addTab(image_panel_->charts(), "Rate-distortion");
   QDockWidget* doc_dock = add_dock("Document", "DocumentDock", tree_, Qt::LeftDockWidgetArea);
@@ -103,6 +105,7 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   give_shortcuts_priority(tree_, view_key_actions(*this));
   forward_messages({image_panel_, quality_panel_, ops_, refine_panel_}, statusBar());
   connect(ops_, &Operations::error, this, &MainWindow::show_error);
+  connect(cell_table_, &CellTable::export_requested, this, &MainWindow::export_cell_table);
   connect(refine_panel_, &RefinePanel::charts_wanted, this,
           [this] { charts_->setCurrentWidget(refine_panel_->charts()); });
   connect(image_panel_, &ImagePanel::charts_wanted, this,
@@ -271,6 +274,7 @@ void MainWindow::on_selection_changed() {
   const Item* item = doc_.find(id);
   image_panel_->set_item(id);
   quality_panel_->set_item(item && item->kind == ItemKind::Mesh ? id : 0);
+  cell_table_->set_item(quality_panel_->item());
   hull_panel_->set_item(id);
   refine_panel_->set_item(id);
   scene_->set_active(id);

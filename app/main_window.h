@@ -11,6 +11,7 @@
 
 #include "app/dialogs.h"
 #include "app/document.h"
+#include "app/cell_table.h"
 #include "app/clip_bar.h"
 #include "app/display_bar.h"
 #include "app/collision_panel.h"
@@ -77,6 +78,8 @@ class MainWindow : public QMainWindow {
   views::BarChart* class_chart() { return classes_; }
   QTreeView* tree() { return tree_; }
   DisplayBar* display_bar() { return display_bar_; }
+  CellTable* cell_table() { return cell_table_; }
+  QTabWidget* charts() { return charts_; }
   QAction* action(const QString& name) const;
   QPushButton* cancel_button() { return job_status_->cancel(); }
   QProgressBar* progress_bar() { return job_status_->progress(); }
@@ -107,6 +110,7 @@ class MainWindow : public QMainWindow {
   void open_dialog(bool images);
   void export_dialog();
   void export_chart(const QString& kind);
+  void export_cell_table();
   void remesh_dialog();
   void place_dialog();
   void compare_selected();
@@ -132,6 +136,7 @@ class MainWindow : public QMainWindow {
   QMenu* docks_menu_;
   ClipBar* clip_bar_;
   DisplayBar* display_bar_ = nullptr;
+  CellTable* cell_table_ = nullptr;
   std::vector<QAction*> colour_actions_;  // View > Colour By, in views::Colouring's order
   QPointer<QDialog> usage_;
   QString last_error_;

@@ -456,6 +456,21 @@ void QualityPanel::set_highlight(std::vector<Index> cells, const QString& why,
           ? QString()
           : QStringLiteral("%1 of %2 cells highlighted: %3%4").arg(count(highlight_.size()), count(total), why, dots));
   scene_->render();
+  emit highlight_changed(item_, highlight_);
+}
+
+void QualityPanel::highlight_cells(ItemId item, std::vector<Index> cells, const QString& why) {
+  if (item != item_) set_item(item);
+  if (!item_) return;
+  scene_->clear_marker();
+  angles_->set_selected({});
+  classes_->set_selected({});
+  set_highlight(std::move(cells), why, std::set<int>{});
+}
+
+std::shared_ptr<const MeshEvaluation> QualityPanel::evaluation_of(ItemId id) {
+  const Evaluation* e = evaluation(id);
+  return e ? e->base : nullptr;
 }
 
 void QualityPanel::clear_highlight() {

@@ -44,6 +44,10 @@ class QualityPanel : public QWidget {
   QString describe(ItemId item, Index cell);
   void go_to_worst();
   void clear_highlight();
+  // Highlights these cells of `item` (the cell table's selected rows).
+  void highlight_cells(ItemId item, std::vector<Index> cells, const QString& why);
+  // The item's evaluation (computed here when its job did not bring one; null: no quality view).
+  std::shared_ptr<const MeshEvaluation> evaluation_of(ItemId id);
   // Highlights the cells of these classes with at least `min_degree` percent (what the class
   // check boxes and "Highlight classes" do).
   void highlight_classes(const std::vector<CellClass>& classes, double min_degree);
@@ -62,6 +66,8 @@ class QualityPanel : public QWidget {
 
  signals:
   void message(const QString& text);
+  // After every change of the highlight (of the panel's item).
+  void highlight_changed(amesh::app::ItemId item, const std::vector<amesh::Index>& cells);
 
  private:
   // The constructor's parts.

@@ -134,6 +134,25 @@ void MainWindow::place_dialog() {
   if (auto t = ask_placement(this, item->name, item->transform, pivot)) ops_->set_transform(id, *t);
 }
 
+void MainWindow::export_cell_table() {
+  const Item* item = doc_.find(cell_table_->item());
+  if (!item) {
+    show_error("Export cell table", "The cell table is empty: select a mesh with triangles or tetrahedra first.");
+    return;
+  }
+  QString path = QFileDialog::getSaveFileName(this, "Export cell table",
+                                              recent_->last_dir() + "/" + file_name_for(item->name) + "-cells.csv",
+                                              "CSV table (*.csv)");
+  if (path.isEmpty()) return;
+  if (QFileInfo(path).suffix().isEmpty()) path += ".csv";
+  try {
+    cell_table_->export_csv(path);
+    statusBar()->showMessage(QStringLiteral("Exported %1 rows to %2").arg(cell_table_->model()->rowCount()).arg(path));
+  } catch (const Error& e) {
+    show_error("Export cell table", QString::fromStdString(e.what()));
+  }
+}
+
 void MainWindow::compare_selected() {
   std::vector<ItemId> meshes;
   for (ItemId id : selected_items())

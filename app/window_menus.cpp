@@ -39,6 +39,8 @@ void MainWindow::build_file_menu(QMenu* file) {
           [this] { export_chart("svg"); });
   connect(add_action(chart, "export_chart_csv", "bin counts as CSV..."), &QAction::triggered, this,
           [this] { export_chart("csv"); });
+  connect(add_action(file, "export_cells", "Export Cell &Table as CSV..."), &QAction::triggered, this,
+          &MainWindow::export_cell_table);
   connect(add_action(file, "screenshot", "Save &Screenshot...", QKeySequence("Ctrl+Shift+S")), &QAction::triggered,
           this, [this] {
             QString path = QFileDialog::getSaveFileName(this, "Save screenshot",

@@ -11,6 +11,9 @@
 //                               MeshQuality shape, render, 20-bin histogram), each a fresh process
 //                               timed from its launch by this program.
 //   bench_studio open-child MESH   (internal) the studio's half of `open`.
+//   bench_studio table MESH     the Cells table on MESH: building it for the selected item,
+//                               sorting by shape, filtering shape <= 0.3, all rows selected ->
+//                               highlighted cells on screen, a jump to the last row, the CSV.
 //   bench_studio collide A B    the Collision panel: a 60-step path, each step from show_step()
 //                               to its frame on screen (ghosts, then removed cells hidden).
 #include <QApplication>
@@ -24,7 +27,12 @@
 #include <QSlider>
 #include <QStyle>
 #include <QStyleOptionSlider>
+#include <QTableView>
+#include <QTreeView>
+#include <QTabWidget>
 #include <QTemporaryDir>
+#include <QComboBox>
+#include <QLineEdit>
 #include <QTimer>
 
 #include <algorithm>
@@ -385,6 +393,58 @@ int collide_bench(const QString& a, const QString& b) {
 
 }  // namespace
 
+int table_bench(const QString& mesh) {
+  MainWindow w;
+  int frames = 0;
+  show_counting_frames(w, frames);
+  w.operations()->open_file(mesh);
+  if (!wait_for([&] { return !w.jobs()->busy() && w.document()->size() == 1; }, 120000)) return 1;
+  const amesh::app::ItemId id = w.document()->items()[0].id;
+  amesh::app::CellTable* table = w.cell_table();
+  w.charts()->setCurrentWidget(table);
+  // The step and the table's repaint (events processed); with `frame`, until the viewport's next
+  // frame (the highlight on screen).
+  auto timed = [&](const char* what, const std::function<void()>& step, bool frame = false) {
+    QElapsedTimer t;
+    t.start();
+    const int before = frames;
+    step();
+    QApplication::processEvents();
+    const double handled = now_ms(t);
+    if (frame) {
+      wait_for([&] { return frames > before; }, 5000);
+      std::printf("%-36s %8.1f ms handled, %8.1f ms to the frame\n", what, handled, now_ms(t));
+    } else {
+      std::printf("%-36s %8.1f ms\n", what, handled);
+    }
+    std::fflush(stdout);
+  };
+  timed("select the item (table built)", [&] {
+    w.tree()->clearSelection();
+    w.select_item(id);
+  });
+  std::printf("rows %d\n", table->model()->rowCount());
+  timed("sort by shape (header click)", [&] { table->view()->sortByColumn(amesh::app::CellTableModel::Shape, Qt::AscendingOrder); });
+  timed("sort by class, descending", [&] { table->view()->sortByColumn(amesh::app::CellTableModel::Class, Qt::DescendingOrder); });
+  timed("filter shape <= 0.3", [&] {
+    table->filter_column()->setCurrentIndex(table->filter_column()->findData(amesh::app::CellTableModel::Shape));
+    table->filter_value()->setText("0.3");
+    emit table->filter_value()->editingFinished();
+  });
+  std::printf("rows %d\n", table->model()->rowCount());
+  timed("select all rows -> highlight", [&] { table->view()->selectAll(); }, true);
+  std::printf("highlighted %zu\n", w.quality_panel()->highlighted().size());
+  timed("jump to the last row", [&] { table->view()->scrollToBottom(); });
+  timed("filter off", [&] { table->filter_column()->setCurrentIndex(0); });
+  timed("select every row -> highlight", [&] { table->view()->selectAll(); }, true);
+  std::printf("highlighted %zu\n", w.quality_panel()->highlighted().size());
+  QElapsedTimer t;
+  t.start();
+  const QByteArray csv = table->model()->csv();
+  std::printf("%-36s %8.1f ms (%lld bytes)\n", "CSV of every row", now_ms(t), static_cast<long long>(csv.size()));
+  return 0;
+}
+
 int main(int argc, char** argv) {
   amesh::views::VtkViewport::install_default_format();
   QApplication app(argc, argv);
@@ -393,7 +453,8 @@ int main(int argc, char** argv) {
   if (args.size() >= 3 && args[1] == "slider") return slider_bench(args[2]);
   if (args.size() >= 3 && args[1] == "open-child") return open_child(args[2]);
   if (args.size() >= 4 && args[1] == "collide") return collide_bench(args[2], args[3]);
+  if (args.size() >= 3 && args[1] == "table") return table_bench(args[2]);
   if (args.size() >= 3 && args[1] == "open") return open_bench(args[2], args.value(3), args[0]);
-  std::fprintf(stderr, "usage: bench_studio slider IMAGE | open MESH [PVPYTHON]\n");
+  std::fprintf(stderr, "usage: bench_studio slider IMAGE | open MESH [PVPYTHON] | table MESH | collide A B\n");
   return 1;
 }

@@ -15,6 +15,7 @@
 #include <QWheelEvent>
 #include <QDockWidget>
 #include <QElapsedTimer>
+#include <QFile>
 #include <QFileInfo>
 #include <QJsonDocument>
 #include <QJsonObject>
@@ -422,6 +423,81 @@ class TestStudioFlow : public QObject {
     QVERIFY(right->legend()->GetVisibility());
     QVERIFY(w->scene()->mesh_layer(a)->legend()->GetVisibility());
     QCOMPARE(std::string(right->legend()->GetTitle()), std::string(w->scene()->mesh_layer(a)->legend()->GetTitle()));
+  }
+
+  // Issue 27: the cell table: every cell, sorted, filtered, linked both ways with the highlight,
+  // exported as CSV.
+  void cell_table_sorts_filters_links_and_exports() {
+    auto w = make_window();
+    const ItemId box = open_and_wait(*w, kBox);
+    w->select_item(box);
+    app::CellTable* table = w->cell_table();
+    app::CellTableModel* model = table->model();
+    QCOMPARE(table->item(), box);
+    QCOMPARE(model->rowCount(), 1296);
+    QCOMPARE(table->status()->text(), QString("1,296 of 1,296 cells"));
+    const auto evaluation = w->quality_panel()->evaluation_of(box);
+    const std::vector<double>& shape = evaluation->cells.shape;
+    // Sorted by shape through the header: the first row is the worst cell.
+    table->view()->sortByColumn(app::CellTableModel::Shape, Qt::AscendingOrder);
+    const auto worst = static_cast<Index>(std::min_element(shape.begin(), shape.end()) - shape.begin());
+    QCOMPARE(model->cell_at(0), worst);
+    for (int r = 1; r < model->rowCount(); ++r)
+      QVERIFY(shape[static_cast<std::size_t>(model->cell_at(r - 1))] <= shape[static_cast<std::size_t>(model->cell_at(r))]);
+    // Filter: shape <= 0.3.
+    table->filter_column()->setCurrentIndex(table->filter_column()->findData(app::CellTableModel::Shape));
+    table->filter_op()->setCurrentIndex(0);
+    table->filter_value()->setText("0.3");
+    emit table->filter_value()->editingFinished();
+    const auto low = std::count_if(shape.begin(), shape.end(), [](double v) { return v <= 0.3; });
+    QVERIFY(low > 0);
+    QCOMPARE(model->rowCount(), static_cast<int>(low));
+    // Not a number: said, and every cell shown.
+    table->filter_value()->setText("abc");
+    emit table->filter_value()->editingFinished();
+    QCOMPARE(model->rowCount(), 1296);
+    QVERIFY(table->status()->text().contains("not a number"));
+    // A class by name.
+    table->filter_column()->setCurrentIndex(table->filter_column()->findData(app::CellTableModel::Class));
+    table->filter_value()->setText("Sliver");
+    emit table->filter_value()->editingFinished();
+    const auto& classes = evaluation->cells.classification.classes;
+    QCOMPARE(model->rowCount(), static_cast<int>(std::count(classes.begin(), classes.end(), CellClass::Sliver)));
+    table->filter_column()->setCurrentIndex(0);
+    QCOMPARE(model->rowCount(), 1296);
+    // Rows -> highlight.
+    table->view()->selectionModel()->select(
+        QItemSelection(model->index(0, 0), model->index(2, app::CellTableModel::ColumnCount - 1)),
+        QItemSelectionModel::ClearAndSelect);
+    std::vector<Index> rows{model->cell_at(0), model->cell_at(1), model->cell_at(2)};
+    std::sort(rows.begin(), rows.end());
+    QCOMPARE(w->quality_panel()->highlighted(), rows);
+    QCOMPARE(w->scene()->mesh_layer(box)->highlight(), rows);
+    // Pick (here: Go to worst cell) -> its row selected.
+    table->view()->sortByColumn(app::CellTableModel::Cell, Qt::DescendingOrder);
+    w->quality_panel()->go_to_worst();
+    const QModelIndexList selected = table->view()->selectionModel()->selectedRows();
+    QCOMPARE(selected.size(), 1);
+    QCOMPARE(model->cell_at(selected.front().row()), worst);
+    // A chart's highlight, "highlighted only".
+    table->highlighted_only()->setChecked(true);
+    w->quality_panel()->highlight_classes({CellClass::Sliver, CellClass::Dagger}, 0.0);
+    QCOMPARE(model->rowCount(), static_cast<int>(w->quality_panel()->highlighted().size()));
+    QVERIFY(model->rowCount() > 0);
+    // CSV: the header and every row shown.
+    test::TempDir dir;
+    const QString path = QString::fromStdString(dir.file("cells.csv"));
+    table->export_csv(path);
+    QFile f(path);
+    QVERIFY(f.open(QIODevice::ReadOnly));
+    const QList<QByteArray> lines = f.readAll().split('\n');
+    QCOMPARE(lines.front(), QByteArray("cell,region,shape,min dihedral,max dihedral,class,degree %,volume"));
+    QCOMPARE(lines.size(), model->rowCount() + 2);  // the last line ends with a newline
+    const QList<QByteArray> first = lines[1].split(',');
+    QCOMPARE(first.size(), 8);
+    const auto cell = static_cast<std::size_t>(first[0].toLongLong());
+    QCOMPARE(first[2].toDouble(), shape[cell]);
+    QCOMPARE(first[7].toDouble(), cell_measure(*w->document()->find(box)->mesh, cell));
   }
 
   void opened_items_are_framed_and_home_looks_at_2d_from_above() {
