@@ -296,7 +296,7 @@ void CellTable::set_item(ItemId id) {
   highlighted_.clear();
   {
     const QSignalBlocker block(column_);
-    const int was = column_->currentData().toInt();
+    const int was = column_->count() ? column_->currentData().toInt() : -1;
     column_->clear();
     column_->addItem("(all cells)", -1);
     model_->set_mesh(evaluation ? item->mesh : nullptr, evaluation);

@@ -9,7 +9,9 @@
 #include <QUndoStack>
 
 #include <cstdint>
+#include <map>
 #include <memory>
+#include <string>
 #include <optional>
 #include <vector>
 
@@ -49,6 +51,7 @@ struct Item {
   image::ImageMeshParams params;                     // image items: the image-meshing parameters
   Transform transform;                               // where the layer is drawn (the mesh's points are untouched)
   bool derived = false;                              // made in the studio (not read from a file): lost unless exported
+  std::map<Index, std::string> region_names;         // the legend's labels of region ids (a hull's region pairs)
 };
 
 class Document : public QAbstractItemModel {

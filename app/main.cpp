@@ -1,6 +1,6 @@
 // amesh-studio [FILES...]: the desktop application. Options for scripted use (the README's run
 // command, the screenshots in docs/): --create-mesh meshes the first image with its parameters,
-// --threshold, --vertices, --psnr, --panel, --colour-by, --clip, --highlight-classes, --worst, --remesh, --hull,
+// --threshold, --vertices, --psnr, --panel, --chart, --sort-cells, --colour-by, --clip, --highlight-classes, --worst, --remesh, --hull,
 // --size,
 // --screenshot. Every step calls an operation or a QAction, as the menus do.
 #include <QApplication>
@@ -24,6 +24,8 @@
 
 #include <QAction>
 #include <QItemSelectionModel>
+#include <QTabWidget>
+#include <QTableView>
 #include <QTreeView>
 
 #include "core/classify.h"
@@ -78,6 +80,9 @@ void describe_options(QCommandLineParser& parser) {
       {"select", "Select the item with this 1-based position in the document.", "n"},
       {"compare", "Compare the items at these 1-based positions side by side, e.g. 1,2.", "n,m"},
       {"view", "Look from +x, -x, +y, -y, +z or -z.", "axis"},
+      {"chart", "Chart tab to show: quality, angles, classes, cells, refinement or rate-distortion.", "tab"},
+      {"sort-cells", "Sort the Cells table by this column (cell, region, shape, ..., volume), :desc for descending.",
+       "column"},
       {"size", "Window size WxH.", "size", "1600x1000"},
       {"remesh", "Remesh the selected mesh with this engine (radius-edge 2).", "engine"},
       {"hull", "Extract boundary, interfaces or both of the selected mesh.", "what"},
@@ -275,7 +280,24 @@ void add_view_steps(Steps& steps, MainWindow* window, const Args& args) {
       window->scene()->view_along(axis == 'y' ? 1 : axis == 'z' ? 2 : 0, v.startsWith('-') ? -1 : 1);
     });
   }
+  if (args.option("sort-cells")) {
+    steps.push_back([=] {
+      const QStringList parts = args.value("sort-cells").split(':');
+      amesh::app::CellTableModel* model = window->cell_table()->model();
+      for (int c = 0; c < amesh::app::CellTableModel::ColumnCount; ++c)
+        if (model->column_name(c).compare(parts.front(), Qt::CaseInsensitive) == 0)
+          window->cell_table()->view()->sortByColumn(
+              c, parts.value(1) == "desc" ? Qt::DescendingOrder : Qt::AscendingOrder);
+    });
+  }
   if (args.option("worst")) steps.push_back([=] { window->action("worst")->trigger(); });
+  if (args.option("chart")) {
+    steps.push_back([=] {
+      for (int k = 0; k < window->charts()->count(); ++k)
+        if (window->charts()->tabText(k).compare(args.value("chart"), Qt::CaseInsensitive) == 0)
+          window->charts()->setCurrentIndex(k);
+    });
+  }
   if (args.option("panel")) {
     steps.push_back([=] {
       const QString p = args.value("panel");

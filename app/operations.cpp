@@ -221,7 +221,8 @@ bool Operations::extract_hull(ItemId id, HullSelection selection) {
         auto faces = std::make_shared<const Mesh>(std::move(found));
         Progress evaluate = progress.part(0.8, 1.0);
         auto evaluation = evaluate_mesh(*faces, &evaluate);
-        return [this, faces, evaluation, id, name, what, report, pairs] {
+        const bool relabelled = options.interfaces;
+        return [this, faces, evaluation, id, name, what, report, pairs, relabelled] {
           Item h;
           h.kind = ItemKind::Mesh;
           h.parent = doc_->find(id) ? id : 0;
@@ -230,6 +231,13 @@ bool Operations::extract_hull(ItemId id, HullSelection selection) {
           h.mesh = faces;
           h.evaluation = evaluation;
           h.derived = true;
+          // Relabelled faces carry the index of their region pair: the legend names the pair.
+          if (relabelled)
+            for (std::size_t k = 0; k < pairs.pairs.size(); ++k) {
+              const auto [a, b] = pairs.pairs[k];
+              h.region_names[static_cast<Index>(k)] = b < 0 ? std::to_string(a) + " | outside"
+                                                            : std::to_string(a) + " | " + std::to_string(b);
+            }
           const ItemId hull_id = doc_->add_item(h, "Extract " + what + " of " + name);
           emit hull_extracted(id, hull_id, report, pairs);
         };

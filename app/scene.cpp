@@ -89,6 +89,7 @@ void Scene::apply_display(ItemId id, const Display& d) {
 void Scene::add_layer(const Item& item) {
   if (item.kind == ItemKind::Mesh && item.mesh) {
     auto layer = std::make_unique<views::MeshLayer>(item.mesh, item.evaluation ? item.evaluation->neighbours : nullptr);
+    if (!item.region_names.empty()) layer->set_region_names(item.region_names);
     if (!displays_.count(item.id)) displays_[item.id] = initial_display(item, layer.get());
     apply_style(*layer, displays_[item.id]);
     layer->add_to(view_->renderer());

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Regenerates the pictures in docs/ under a virtual X server: the studio's image-meshing panel on
 # a real image, the quality view of a tetrahedral mesh with sliver highlights and its histograms,
-# the Hull panel with the box's boundary and region interfaces, the clipping view, and two image-meshing results drawn by `amesh render`.
+# the Cells table sorted by shape, the Hull panel with the box's boundary and region interfaces, the clipping view, and two image-meshing results drawn by `amesh render`.
 # Needs a build (BUILD=build/release by default) and ../shared/data.
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
@@ -14,6 +14,8 @@ run() { xvfb-run -a -s "-screen 0 1920x1080x24" "$studio" --size 1600x1000 "$@" 
 run "$data/images/tux_lewing_logo.png" --threshold 6 --panel image --screenshot docs/studio-image-meshing.png
 run resources/samples/box-bad-cells.mesh --colour-by quality --highlight-classes sliver,needle,cap --min-degree 60 \
   --panel quality --screenshot docs/studio-quality.png
+run resources/samples/box-bad-cells.mesh --colour-by quality --highlight-classes sliver,needle,cap --min-degree 60 \
+  --chart cells --sort-cells shape --panel quality --screenshot docs/studio-cells.png
 run resources/samples/box-bad-cells.mesh --hull both --select 1 --panel hull --screenshot docs/studio-hull.png
 run "$data/meshes/tet/elephant.1.node" --colour-by class --clip x:0.45 --view +x --panel quality --screenshot docs/studio-clipping.png
 tmp=$(mktemp -d)

@@ -35,6 +35,7 @@
 #include <vtkGenericOpenGLRenderWindow.h>
 #include <vtkRendererCollection.h>
 #include <vtkScalarBarActor.h>
+#include <vtkScalarsToColors.h>
 #include <vtkRenderer.h>
 
 #include <fstream>
@@ -391,6 +392,23 @@ class TestStudioFlow : public QObject {
     QCOMPARE(w->scene()->display(hull).opacity, 0.6);
     QCOMPARE(w->scene()->display(hull).colouring, views::Colouring::Region);
     QCOMPARE(w->display_bar()->colour_combo()->currentText(), QString("Region"));
+    // Its legend names the region pairs, not their indices.
+    vtkScalarsToColors* pairs = w->scene()->mesh_layer(hull)->legend()->GetLookupTable();
+    QCOMPARE(pairs->GetNumberOfAnnotatedValues(), vtkIdType{2});  // the boundary of regions 1 and 2: their ids
+    QCOMPARE(std::string(pairs->GetAnnotation(0)), std::string("1"));
+    w->hull_panel()->set_selection(app::HullSelection::Both);
+    w->select_item(box);
+    w->action("hull")->trigger();
+    QVERIFY(wait_idle(*w));
+    const ItemId both = w->document()->items().back().id;
+    QVERIFY(both != hull);
+    pairs = w->scene()->mesh_layer(both)->legend()->GetLookupTable();
+    QCOMPARE(pairs->GetNumberOfAnnotatedValues(), vtkIdType{3});
+    QCOMPARE(std::string(pairs->GetAnnotation(0)), std::string("1 | outside"));
+    QCOMPARE(std::string(pairs->GetAnnotation(1)), std::string("1 | 2"));
+    QCOMPARE(std::string(pairs->GetAnnotation(2)), std::string("2 | outside"));
+    QVERIFY(w->document()->undo_stack()->canUndo());
+    w->action("undo")->trigger();
     // The square's legend never shows: it is solid (a legend of another colouring would lie).
     w->select_item(square);
     QVERIFY(!w->scene()->mesh_layer(square)->legend()->GetVisibility());

@@ -275,6 +275,12 @@ void MeshLayer::set_colouring(Colouring colouring) {
   rebuild_colouring();
 }
 
+void MeshLayer::set_region_names(const std::map<Index, std::string>& names) {
+  region_lut_->ResetAnnotations();
+  build_region_lut(region_lut_, *mesh_, names);
+  rebuild_colouring();
+}
+
 bool MeshLayer::can_colour(Colouring c) const {
   switch (c) {
     case Colouring::Solid:

@@ -7,6 +7,7 @@
 #include <cstddef>
 #include <memory>
 #include <optional>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -52,6 +53,8 @@ class MeshLayer {
   void set_quality(const std::vector<double>& values, double lower, double upper, const std::string& title,
                    bool low_is_bad);
   void set_classes(const Classification& classification);
+  // The region legend's labels (a hull's region pairs "1 | 2", "1 | outside"); default: the ids.
+  void set_region_names(const std::map<Index, std::string>& names);
   void set_colouring(Colouring colouring);
   Colouring colouring() const { return colouring_; }
   bool has_image_colours() const { return has_colours_; }

@@ -86,7 +86,7 @@ void build_class_lut(vtkLookupTable* lut, int cell_dimension) {
   }
 }
 
-void build_region_lut(vtkLookupTable* lut, const Mesh& mesh) {
+void build_region_lut(vtkLookupTable* lut, const Mesh& mesh, const std::map<Index, std::string>& names) {
   // Regions: an indexed table over the ids present.
   if (mesh.has_regions()) {
     const std::set<Index> ids_present(mesh.regions.begin(), mesh.regions.end());
@@ -96,7 +96,8 @@ void build_region_lut(vtkLookupTable* lut, const Mesh& mesh) {
     for (const Index r : ids_present) {
       const image::Rgba c = image::region_palette(static_cast<std::size_t>(k));
       lut->SetTableValue(k, c[0] / 255.0, c[1] / 255.0, c[2] / 255.0, 1.0);
-      lut->SetAnnotation(vtkVariant(r), std::to_string(r));
+      const auto name = names.find(r);
+      lut->SetAnnotation(vtkVariant(r), name == names.end() ? std::to_string(r) : name->second);
       ++k;
     }
   }

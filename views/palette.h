@@ -4,6 +4,8 @@
 #pragma once
 
 #include <array>
+#include <map>
+#include <string>
 
 #include <vtkSmartPointer.h>
 
@@ -39,7 +41,8 @@ void build_quality_lut(vtkLookupTable* lut, double lower, double upper, bool low
 void build_class_lut(vtkLookupTable* lut, int cell_dimension);
 // An indexed table over the region ids present in `mesh`, in the region palette (untouched when
 // the mesh has no regions).
-void build_region_lut(vtkLookupTable* lut, const Mesh& mesh);
+// `names`: the legend's label of a region id (default: the id).
+void build_region_lut(vtkLookupTable* lut, const Mesh& mesh, const std::map<Index, std::string>& names = {});
 // The legend's place, size and fonts in the viewport.
 void style_legend(vtkScalarBarActor* legend);
 // The colour attribute `a` (RGB or RGBA, 0..255) as bytes, RGBA, opaque when it has no alpha.

@@ -1,6 +1,7 @@
 #include "views/rate_chart.h"
 
 #include <QLegendMarker>
+#include <QLocale>
 #include <QLineSeries>
 #include <QLogValueAxis>
 #include <QMouseEvent>
@@ -63,6 +64,8 @@ RateChart::RateChart(QWidget* parent) : QChartView(parent) {
   update_ranges();
 }
 
+QString RateChart::current_label() const { return current_->name(); }
+
 double RateChart::shown_psnr(double psnr) const { return std::isfinite(psnr) ? psnr : top_; }
 
 void RateChart::set_curves(const std::vector<RatePoint>& threshold, const std::vector<RatePoint>& error) {
@@ -74,6 +77,14 @@ void RateChart::set_curves(const std::vector<RatePoint>& threshold, const std::v
 void RateChart::set_current(double vertices, double psnr_db) {
   current_vertices_ = vertices;
   current_psnr_ = psnr_db;
+  // The numbers in the legend: the mark's height is read against the axis, and next to a curve
+  // point (of other parameters: curves are kept until recomputed) it is easily misread.
+  const QLocale en(QLocale::English);
+  current_->setName(vertices > 0 ? QStringLiteral("current setting: %1 vertices, %2")
+                                       .arg(en.toString(static_cast<qlonglong>(std::llround(vertices))),
+                                            std::isfinite(psnr_db) ? QString::number(psnr_db, 'f', 2) + " dB"
+                                                                   : QStringLiteral("exact"))
+                                 : QStringLiteral("current setting"));
   update_ranges();
 }
 

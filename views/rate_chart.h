@@ -32,6 +32,8 @@ class RateChart : public QChartView {
   // The current setting (vertices, PSNR); vertices <= 0 hides the mark.
   void set_current(double vertices, double psnr_db);
   bool has_current() const { return current_vertices_ > 0; }
+  // The mark's legend entry ("current setting: 1,500 vertices, 42.02 dB").
+  QString current_label() const;
   // The point nearest to a widget position, as (series, index); (-1, -1) when there is none.
   std::pair<int, int> point_at(const QPointF& position) const;
   // The widget position of a point (for tests and for driving the chart with the mouse).
