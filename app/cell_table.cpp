@@ -223,7 +223,8 @@ QByteArray CellTableModel::csv() const {
         out += text(cell, c).toUtf8();
       else if (std::isfinite(v))
         // Full precision: the file is for computation, not for the eye.
-        out += (c == Cell || c == Region ? QByteArray::number(static_cast<qlonglong>(v)) : QByteArray::number(v, 'g', 17));
+        out +=
+            (c == Cell || c == Region ? QByteArray::number(static_cast<qlonglong>(v)) : QByteArray::number(v, 'g', 17));
     }
     out += '\n';
   }

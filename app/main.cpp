@@ -1,6 +1,7 @@
 // amesh-studio [FILES...]: the desktop application. Options for scripted use (the README's run
 // command, the screenshots in docs/): --create-mesh meshes the first image with its parameters,
-// --threshold, --vertices, --psnr, --panel, --chart, --sort-cells, --colour-by, --clip, --highlight-classes, --worst, --remesh, --hull,
+// --threshold, --vertices, --psnr, --panel, --chart, --sort-cells, --colour-by, --clip, --highlight-classes, --worst,
+// --remesh, --hull,
 // --size,
 // --screenshot. Every step calls an operation or a QAction, as the menus do.
 #include <QApplication>
@@ -223,9 +224,9 @@ void add_colour_steps(Steps& steps, MainWindow* window, const Args& args) {
     steps.push_back([=] {
       // Every item (and those made later) in this colouring.
       const QString c = args.value("colour-by");
-      const auto colouring = c == "quality" ? amesh::views::Colouring::Quality
-                             : c == "class" ? amesh::views::Colouring::Class
-                             : c == "image" ? amesh::views::Colouring::ImageColour
+      const auto colouring = c == "quality"  ? amesh::views::Colouring::Quality
+                             : c == "class"  ? amesh::views::Colouring::Class
+                             : c == "image"  ? amesh::views::Colouring::ImageColour
                              : c == "region" ? amesh::views::Colouring::Region
                                              : amesh::views::Colouring::Solid;
       window->scene()->set_colouring(colouring);

@@ -113,14 +113,15 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   connect(ops_, &Operations::engine_warnings, this, [this](const QString& w) { job_status_->set_warnings(w); });
   connect(ops_, &Operations::opened, this, [this](const QString& path) { recent_->add(path); });
   // A hull with interfaces is coloured by its region pairs (the Hull panel lists them).
-  connect(ops_, &Operations::hull_extracted, this, [this](ItemId, ItemId hull, const HullReport&, const HullPairs& pairs) {
-    if (pairs.pairs.size() > 1) {
-      Display d = scene_->display(hull);
-      d.colouring = views::Colouring::Region;
-      scene_->set_display(hull, d);
-      display_bar_->refresh();
-    }
-  });
+  connect(ops_, &Operations::hull_extracted, this,
+          [this](ItemId, ItemId hull, const HullReport&, const HullPairs& pairs) {
+            if (pairs.pairs.size() > 1) {
+              Display d = scene_->display(hull);
+              d.colouring = views::Colouring::Region;
+              scene_->set_display(hull, d);
+              display_bar_->refresh();
+            }
+          });
   connect(&doc_, &Document::item_added, this, [this](ItemId id) {
     select_item(id);
     tree_->expandAll();

@@ -235,8 +235,8 @@ bool Operations::extract_hull(ItemId id, HullSelection selection) {
           if (relabelled)
             for (std::size_t k = 0; k < pairs.pairs.size(); ++k) {
               const auto [a, b] = pairs.pairs[k];
-              h.region_names[static_cast<Index>(k)] = b < 0 ? std::to_string(a) + " | outside"
-                                                            : std::to_string(a) + " | " + std::to_string(b);
+              h.region_names[static_cast<Index>(k)] =
+                  b < 0 ? std::to_string(a) + " | outside" : std::to_string(a) + " | " + std::to_string(b);
             }
           const ItemId hull_id = doc_->add_item(h, "Extract " + what + " of " + name);
           emit hull_extracted(id, hull_id, report, pairs);

@@ -201,8 +201,7 @@ void MainWindow::build_colour_menu(QMenu* colour) {
     group->addAction(a);
     colour_actions_.push_back(a);
     // triggered, not toggled: choosing the checked colouring again applies it to the selection.
-    connect(a, &QAction::triggered, this,
-            [this, c = c] { display_bar_->edit([c](Display& d) { d.colouring = c; }); });
+    connect(a, &QAction::triggered, this, [this, c = c] { display_bar_->edit([c](Display& d) { d.colouring = c; }); });
   }
 }
 

@@ -424,19 +424,23 @@ int table_bench(const QString& mesh) {
     w.select_item(id);
   });
   std::printf("rows %d\n", table->model()->rowCount());
-  timed("sort by shape (header click)", [&] { table->view()->sortByColumn(amesh::app::CellTableModel::Shape, Qt::AscendingOrder); });
-  timed("sort by class, descending", [&] { table->view()->sortByColumn(amesh::app::CellTableModel::Class, Qt::DescendingOrder); });
+  timed("sort by shape (header click)",
+        [&] { table->view()->sortByColumn(amesh::app::CellTableModel::Shape, Qt::AscendingOrder); });
+  timed("sort by class, descending",
+        [&] { table->view()->sortByColumn(amesh::app::CellTableModel::Class, Qt::DescendingOrder); });
   timed("filter shape <= 0.3", [&] {
     table->filter_column()->setCurrentIndex(table->filter_column()->findData(amesh::app::CellTableModel::Shape));
     table->filter_value()->setText("0.3");
     emit table->filter_value()->editingFinished();
   });
   std::printf("rows %d\n", table->model()->rowCount());
-  timed("select all rows -> highlight", [&] { table->view()->selectAll(); }, true);
+  timed(
+      "select all rows -> highlight", [&] { table->view()->selectAll(); }, true);
   std::printf("highlighted %zu\n", w.quality_panel()->highlighted().size());
   timed("jump to the last row", [&] { table->view()->scrollToBottom(); });
   timed("filter off", [&] { table->filter_column()->setCurrentIndex(0); });
-  timed("select every row -> highlight", [&] { table->view()->selectAll(); }, true);
+  timed(
+      "select every row -> highlight", [&] { table->view()->selectAll(); }, true);
   std::printf("highlighted %zu\n", w.quality_panel()->highlighted().size());
   QElapsedTimer t;
   t.start();

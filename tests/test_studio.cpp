@@ -133,8 +133,9 @@ class TestStudio : public QObject {
     QVERIFY(chart->curve(1).size() >= 3);
     QVERIFY(chart->has_current());
     // The mark says its numbers: the panel's report.
-    QVERIFY2(chart->current_label().contains(QString::number(panel->preview_report()->fidelity.psnr_db, 'f', 2) + " dB"),
-             qPrintable(chart->current_label()));
+    QVERIFY2(
+        chart->current_label().contains(QString::number(panel->preview_report()->fidelity.psnr_db, 'f', 2) + " dB"),
+        qPrintable(chart->current_label()));
     // At about the threshold method's vertex count at 4 %, the error-driven curve lies higher.
     const views::RatePoint& t4 = chart->curve(0)[3];
     double best_error = 0;

@@ -461,7 +461,8 @@ class TestStudioFlow : public QObject {
     const auto worst = static_cast<Index>(std::min_element(shape.begin(), shape.end()) - shape.begin());
     QCOMPARE(model->cell_at(0), worst);
     for (int r = 1; r < model->rowCount(); ++r)
-      QVERIFY(shape[static_cast<std::size_t>(model->cell_at(r - 1))] <= shape[static_cast<std::size_t>(model->cell_at(r))]);
+      QVERIFY(shape[static_cast<std::size_t>(model->cell_at(r - 1))] <=
+              shape[static_cast<std::size_t>(model->cell_at(r))]);
     // Filter: shape <= 0.3.
     table->filter_column()->setCurrentIndex(table->filter_column()->findData(app::CellTableModel::Shape));
     table->filter_op()->setCurrentIndex(0);
