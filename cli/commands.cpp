@@ -17,6 +17,7 @@
 #include "cli/mesh_commands.h"
 #include "cli/progress_line.h"
 #include "cli/refine_command.h"
+#include "cli/volume_commands.h"
 #include "cli/report.h"
 #include "core/classify.h"
 #include "core/errors.h"
@@ -175,10 +176,12 @@ void print_mesh_info_text(std::ostream& out, const std::string& path, const std:
 }
 
 int run_info(const std::vector<std::string>& argv, std::ostream& out) {
-  const Args args(argv, {"--json"}, {"--format"});
+  const Args args(argv, {"--json"}, {"--format", "--spacing", "--frame"});
   args.require_positional(1, "FILE");
   const std::string& path = args.positional()[0];
   const auto format = format_option(args, "--format");
+  if (!format && io::is_volume_path(path))
+    return print_volume_info(out, path, volume_options(args), args.flag("--json"));
   if ((format ? *format : io::format_for_path(path)) == io::MeshFormat::Poly) {
     print_plc_info(out, path, io::read_poly(path), args.flag("--json"));
     return 0;
@@ -447,12 +450,14 @@ int run_formats(const std::vector<std::string>& argv, std::ostream& out) {
 
 const std::vector<Command>& commands() {
   static const std::vector<Command> list{
-      {"info", "counts, bounds, regions and attributes of a mesh (or a .poly PLC)",
-       "usage: amesh info FILE [--format F] [--json]\n"
+      {"info", "counts, bounds, regions and attributes of a mesh (or a .poly PLC, or a 3D image)",
+       "usage: amesh info FILE [--format F] [--json] [--spacing X[,Y,Z]] [--frame N]\n"
        "  Prints the cell kind, vertex and cell counts, bounding box, total area/volume,\n"
        "  inverted cells (against the others' orientation), regions and attributes. For a .poly file: its points, "
        "segments or\n"
-       "  facets, holes and regions.\n",
+       "  facets, holes and regions. For a 3D image (.inr, .inr.gz, .nii, .nii.gz, .mha, .mhd, .nrrd, .nhdr, or a\n"
+       "  folder of 2D slices): dimensions, voxel type, spacing (--spacing sets it), origin, value range and, for\n"
+       "  integer images, every label with its voxel count and volume; --frame N picks a frame of a 4D image.\n",
        run_info},
       {"quality", "quality distribution, worst cell, angle histogram and class counts",
        "usage: amesh quality FILE [--measure M] [--bins N] [--angle-bin DEG] [--json] [--cells out.csv]\n"

@@ -8,7 +8,7 @@ target_link_libraries(amesh_predicates PRIVATE CGAL::CGAL)
 amesh_warnings(amesh_predicates)
 
 add_library(amesh_core STATIC
-  errors.cpp numbers.cpp progress.cpp fast_math.cpp geometry.cpp measures.cpp report_tree.cpp mesh.cpp plc.cpp quality.cpp classify.cpp evaluation.cpp topology.cpp hull.cpp sample_meshes.cpp image/image.cpp
+  errors.cpp numbers.cpp progress.cpp fast_math.cpp geometry.cpp measures.cpp report_tree.cpp mesh.cpp plc.cpp quality.cpp classify.cpp evaluation.cpp topology.cpp hull.cpp sample_meshes.cpp image/image.cpp volume/volume.cpp
   collision/cell_tree.cpp collision/overlap.cpp collision/collider.cpp collision/results.cpp
   $<TARGET_OBJECTS:amesh_predicates>)
 target_include_directories(amesh_core PUBLIC ${PROJECT_SOURCE_DIR})

@@ -2,7 +2,7 @@
 # the image-meshing pipeline. Built with
 # `cmake --build --preset fuzz --target fuzzers`; packaging/fuzz.sh makes the seed corpora and runs
 # them.
-set(AMESH_FUZZ_READERS vtu vtk msh mesh off obj stl ply poly node png)
+set(AMESH_FUZZ_READERS vtu vtk msh mesh off obj stl ply poly node png inr nii mha nrrd)
 add_custom_target(fuzzers)
 foreach(ext IN LISTS AMESH_FUZZ_READERS)
   add_executable(fuzz_${ext} fuzz_reader.cpp)

@@ -15,6 +15,7 @@
 #include "core/io/image_io.h"
 #include "core/io/mesh_io.h"
 #include "core/io/poly_io.h"
+#include "core/io/volume_io.h"
 
 namespace {
 
@@ -44,6 +45,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       (void)amesh::io::read_mesh(path);
     } else if (extension == "png" || extension == "jpg" || extension == "bmp" || extension == "tif") {
       (void)amesh::io::read_image(path);
+    } else if (extension == "inr" || extension == "nii" || extension == "mha" || extension == "nrrd") {
+      // 3D images (gzip-compressed too: the reader goes by the magic bytes, not the name).
+      (void)amesh::io::read_volume(path);
     } else {
       (void)amesh::io::read_mesh(path);
     }

@@ -31,6 +31,41 @@ if [ -x build/dev/cli/amesh ]; then
     build/dev/cli/amesh convert "$work/seeds/$f.vtu" "$work/seeds/$f.obj" >/dev/null 2>&1 || true
   done
 fi
+# Seeds for the 3D image readers: small volumes in every format (plain and compressed).
+python3 - "$work/seeds" <<'PY'
+import gzip, struct, sys, zlib
+out = sys.argv[1]
+data = bytes((i * 37) % 256 for i in range(4 * 3 * 2))
+def inr(keys, payload):
+    h = "#INRIMAGE-4#{\n" + keys
+    h += "\n" * (256 - len(h) % 256 - 4) + "##}\n"
+    return h.encode() + payload
+plain = inr("XDIM=4\nYDIM=3\nZDIM=2\nVDIM=1\nTYPE=unsigned fixed\nPIXSIZE=8 bits\nCPU=decm\nVX=0.5\nVY=1\nVZ=2\n", data)
+open(out + "/v.inr", "wb").write(plain)
+open(out + "/vgz.inr", "wb").write(gzip.compress(plain))
+words = struct.pack("<24h", *range(24))
+open(out + "/s.inr", "wb").write(inr("XDIM=4\nYDIM=3\nZDIM=2\nTYPE=signed fixed\nPIXSIZE=16 bits\nCPU=sun\n", struct.pack(">24h", *range(24))))
+h = bytearray(352)
+struct.pack_into("<i", h, 0, 348)
+struct.pack_into("<8h", h, 40, 4, 4, 3, 2, 2, 1, 1, 1)
+struct.pack_into("<hh", h, 70, 4, 16)
+struct.pack_into("<4f", h, 76, 1, 0.5, 1, 2)
+struct.pack_into("<f", h, 108, 352)
+struct.pack_into("<ff", h, 112, 1, 0)
+struct.pack_into("<h", h, 252, 1)
+struct.pack_into("<3f", h, 268, 1, 2, 3)
+h[344:348] = b"n+1\0"
+nii = bytes(h) + words + words
+open(out + "/v.nii", "wb").write(nii)
+open(out + "/vgz.nii", "wb").write(gzip.compress(nii))
+head = "ObjectType = Image\nNDims = 3\nDimSize = 4 3 2\nElementSpacing = 0.5 1 2\nOffset = 1 2 3\nElementType = MET_SHORT\n"
+open(out + "/v.mha", "wb").write((head + "ElementDataFile = LOCAL\n").encode() + words)
+open(out + "/z.mha", "wb").write((head + "CompressedData = True\nElementDataFile = LOCAL\n").encode() + zlib.compress(words))
+nh = "NRRD0004\ntype: short\ndimension: 3\nsizes: 4 3 2\nspace directions: (0.5,0,0) (0,1,0) (0,0,2)\nspace origin: (1,2,3)\nendian: little\n"
+open(out + "/v.nrrd", "wb").write((nh + "encoding: raw\n\n").encode() + words)
+open(out + "/z.nrrd", "wb").write((nh + "encoding: gzip\n\n").encode() + gzip.compress(words))
+open(out + "/t.nrrd", "wb").write((nh + "encoding: ascii\n\n" + " ".join(str(i) for i in range(24))).encode())
+PY
 shared=../shared/data
 status=0
 # Third-party leaks on error paths (OpenImageIO's error strings, VTK's XML reader) are known.

@@ -2,8 +2,10 @@
 # conversion); every other format has its own reader here. Images go through OpenImageIO, in a plugin.
 add_library(amesh_io STATIC
   text_reader.cpp output_file.cpp mesh_io.cpp format_vtk_legacy.cpp format_msh.cpp format_msh_write.cpp format_tetgen.cpp format_medit.cpp
-  format_surface.cpp format_ply.cpp image_io.cpp vtu_client.cpp plugin_loader.cpp)
-target_link_libraries(amesh_io PUBLIC amesh_core PRIVATE ${CMAKE_DL_LIBS})
+  format_surface.cpp format_ply.cpp image_io.cpp vtu_client.cpp plugin_loader.cpp volume_io.cpp)
+# zlib: gzip-compressed 3D images (.inr.gz, .nii.gz) and compressed MetaImage / NRRD data.
+find_package(ZLIB REQUIRED)
+target_link_libraries(amesh_io PUBLIC amesh_core PRIVATE ${CMAKE_DL_LIBS} ZLIB::ZLIB)
 amesh_warnings(amesh_io)
 
 # VTK: the Mesh <-> vtkUnstructuredGrid conversion (views, tests, benchmarks) and VTK's XML I/O,

@@ -1,0 +1,238 @@
+#include "core/volume/volume.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <map>
+#include <unordered_map>
+
+#include "core/errors.h"
+
+namespace amesh::volume {
+namespace {
+
+template <class T>
+T load(const std::uint8_t* p) {
+  T value;
+  std::memcpy(&value, p, sizeof(T));
+  return value;
+}
+
+template <class T>
+void store_integer(std::uint8_t* p, double value) {
+  const double lo = static_cast<double>(std::numeric_limits<T>::lowest());
+  const double hi = static_cast<double>(std::numeric_limits<T>::max());
+  const T v = static_cast<T>(std::isfinite(value) ? std::clamp(std::round(value), lo, hi) : 0.0);
+  std::memcpy(p, &v, sizeof(T));
+}
+
+// Calls f(values, count) with the voxels as their own type.
+template <class F>
+void for_values(const Volume& v, F&& f) {
+  const std::uint8_t* b = v.bytes.data();
+  const std::size_t n = v.voxel_count();
+  auto typed = [&](auto tag) {
+    using T = decltype(tag);
+    std::vector<T> chunk(std::min<std::size_t>(n, 1 << 16));
+    for (std::size_t start = 0; start < n; start += chunk.size()) {
+      const std::size_t m = std::min(chunk.size(), n - start);
+      std::memcpy(chunk.data(), b + start * sizeof(T), m * sizeof(T));
+      f(chunk.data(), m);
+    }
+  };
+  switch (v.type) {
+    case VoxelType::U8:
+      f(b, n);  // bytes are the values
+      break;
+    case VoxelType::I8:
+      typed(std::int8_t{});
+      break;
+    case VoxelType::U16:
+      typed(std::uint16_t{});
+      break;
+    case VoxelType::I16:
+      typed(std::int16_t{});
+      break;
+    case VoxelType::U32:
+      typed(std::uint32_t{});
+      break;
+    case VoxelType::I32:
+      typed(std::int32_t{});
+      break;
+    case VoxelType::F32:
+      typed(float{});
+      break;
+    case VoxelType::F64:
+      typed(double{});
+      break;
+  }
+}
+
+}  // namespace
+
+std::string_view voxel_type_name(VoxelType type) {
+  switch (type) {
+    case VoxelType::U8:
+      return "uint8";
+    case VoxelType::I8:
+      return "int8";
+    case VoxelType::U16:
+      return "uint16";
+    case VoxelType::I16:
+      return "int16";
+    case VoxelType::U32:
+      return "uint32";
+    case VoxelType::I32:
+      return "int32";
+    case VoxelType::F32:
+      return "float32";
+    case VoxelType::F64:
+      return "float64";
+  }
+  return "?";
+}
+
+std::size_t voxel_bytes(VoxelType type) {
+  switch (type) {
+    case VoxelType::U8:
+    case VoxelType::I8:
+      return 1;
+    case VoxelType::U16:
+    case VoxelType::I16:
+      return 2;
+    case VoxelType::U32:
+    case VoxelType::I32:
+    case VoxelType::F32:
+      return 4;
+    case VoxelType::F64:
+      return 8;
+  }
+  return 1;
+}
+
+bool is_integer(VoxelType type) { return type != VoxelType::F32 && type != VoxelType::F64; }
+
+double Volume::at(std::size_t v) const {
+  const std::uint8_t* p = bytes.data() + v * voxel_bytes(type);
+  switch (type) {
+    case VoxelType::U8:
+      return *p;
+    case VoxelType::I8:
+      return load<std::int8_t>(p);
+    case VoxelType::U16:
+      return load<std::uint16_t>(p);
+    case VoxelType::I16:
+      return load<std::int16_t>(p);
+    case VoxelType::U32:
+      return load<std::uint32_t>(p);
+    case VoxelType::I32:
+      return load<std::int32_t>(p);
+    case VoxelType::F32:
+      return load<float>(p);
+    case VoxelType::F64:
+      return load<double>(p);
+  }
+  return 0;
+}
+
+Volume make_volume(std::array<std::int64_t, 3> dims, VoxelType type) {
+  double count = 1;
+  for (const std::int64_t d : dims) {
+    if (d < 1) throw InvalidArgumentError("a volume needs at least one voxel along each axis");
+    count *= static_cast<double>(d);
+  }
+  if (count > static_cast<double>(kMaxVoxels))
+    throw InvalidArgumentError("a volume of " + std::to_string(dims[0]) + " x " + std::to_string(dims[1]) + " x " +
+                               std::to_string(dims[2]) + " voxels is larger than the " + std::to_string(kMaxVoxels) +
+                               " voxels this program handles");
+  Volume v;
+  v.dims = dims;
+  v.type = type;
+  v.bytes.assign(v.voxel_count() * voxel_bytes(type), 0);
+  return v;
+}
+
+void set_voxel(Volume& volume, std::size_t v, double value) {
+  std::uint8_t* p = volume.bytes.data() + v * voxel_bytes(volume.type);
+  switch (volume.type) {
+    case VoxelType::U8:
+      store_integer<std::uint8_t>(p, value);
+      break;
+    case VoxelType::I8:
+      store_integer<std::int8_t>(p, value);
+      break;
+    case VoxelType::U16:
+      store_integer<std::uint16_t>(p, value);
+      break;
+    case VoxelType::I16:
+      store_integer<std::int16_t>(p, value);
+      break;
+    case VoxelType::U32:
+      store_integer<std::uint32_t>(p, value);
+      break;
+    case VoxelType::I32:
+      store_integer<std::int32_t>(p, value);
+      break;
+    case VoxelType::F32: {
+      const auto f = static_cast<float>(value);
+      std::memcpy(p, &f, 4);
+      break;
+    }
+    case VoxelType::F64:
+      std::memcpy(p, &value, 8);
+      break;
+  }
+}
+
+VolumeSummary summarize(const Volume& volume) {
+  VolumeSummary s;
+  s.dims = volume.dims;
+  s.spacing = volume.spacing;
+  s.origin = volume.origin;
+  s.type = volume.type;
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  const bool integer = is_integer(volume.type);
+  // Integer types: a histogram (direct for 8 bits, a map for wider types).
+  std::array<std::size_t, 256> small{};
+  std::unordered_map<std::int64_t, std::size_t> counts;
+  for_values(volume, [&](const auto* values, std::size_t n) {
+    using T = std::remove_cv_t<std::remove_pointer_t<decltype(values)>>;
+    for (std::size_t i = 0; i < n; ++i) {
+      const auto x = static_cast<double>(values[i]);
+      if constexpr (std::is_floating_point_v<T>) {
+        if (!std::isfinite(x)) {
+          ++s.non_finite;
+          continue;
+        }
+      }
+      lo = std::min(lo, x);
+      hi = std::max(hi, x);
+      if constexpr (std::is_same_v<T, std::uint8_t>) {
+        ++small[values[i]];
+      } else if constexpr (std::is_integral_v<T>) {
+        if (counts.size() <= VolumeSummary::kMaxListedLabels || counts.count(static_cast<std::int64_t>(values[i])))
+          ++counts[static_cast<std::int64_t>(values[i])];
+        else
+          s.labels_truncated = true;
+      }
+    }
+  });
+  s.min = std::isfinite(lo) ? lo : 0;
+  s.max = std::isfinite(hi) ? hi : 0;
+  if (integer) {
+    if (volume.type == VoxelType::U8)
+      for (std::size_t k = 0; k < small.size(); ++k)
+        if (small[k]) counts[static_cast<std::int64_t>(k)] = small[k];
+    std::map<std::int64_t, std::size_t> sorted(counts.begin(), counts.end());
+    while (sorted.size() > VolumeSummary::kMaxListedLabels) {
+      sorted.erase(std::prev(sorted.end()));
+      s.labels_truncated = true;
+    }
+    for (const auto& [label, n] : sorted)
+      s.labels.push_back({label, n, static_cast<double>(n) * volume.voxel_volume()});
+  }
+  return s;
+}
+
+}  // namespace amesh::volume
