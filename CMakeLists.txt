@@ -34,7 +34,7 @@ find_package(MPI COMPONENTS C REQUIRED)
 find_package(VTK REQUIRED COMPONENTS CommonCore CommonDataModel IOXML FiltersVerdict RenderingOpenGL2 RenderingUI
              InteractionStyle RenderingAnnotation RenderingFreeType FiltersGeometry FiltersExtraction FiltersSources
              ImagingCore IOImage IOLegacy)
-find_package(CGAL REQUIRED)
+find_package(CGAL REQUIRED COMPONENTS ImageIO)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
 if(AMESH_FUZZ)

@@ -502,6 +502,8 @@ const std::vector<Command>& commands() {
       {"collide", "cells of A that collide with B moving along a path; the collision-free mesh", kCollideHelp,
        run_collide},
       {"render", "draws a mesh into a PNG (2D from above, 3D as its shaded boundary)", kRenderHelp, run_render},
+      {"volume", "tetrahedral mesh of a 3D image (labels kept as regions), with volume and Dice per label", kVolumeHelp,
+       run_volume},
       {"formats", "lists the mesh formats", "usage: amesh formats\n", run_formats},
   };
   return list;

@@ -1,13 +1,22 @@
 #include "cli/volume_commands.h"
 
+#include <chrono>
 #include <cmath>
+#include <iomanip>
 #include <sstream>
 
 #include "cli/json.h"
 #include "cli/report.h"
+#include "cli/args.h"
 #include "core/errors.h"
 #include "core/numbers.h"
 #include "core/volume/volume.h"
+#include "core/volume/volume_mesher.h"
+#include "cli/progress_line.h"
+#include "core/evaluation.h"
+#include "core/io/mesh_io.h"
+#include "core/quality.h"
+#include "core/numbers.h"
 
 namespace amesh::cli {
 namespace {
@@ -30,6 +39,185 @@ std::string sig(double x) {
 }
 
 }  // namespace
+
+namespace {
+
+std::int64_t label_value(const std::string& text, const std::string& option) {
+  try {
+    return parse_whole(text, option);
+  } catch (const InvalidArgumentError& e) {
+    throw UsageError(e);
+  }
+}
+
+// "A:B" as two labels.
+std::pair<std::int64_t, std::int64_t> label_pair(const std::string& text, const std::string& option) {
+  const auto colon = text.find(':');
+  if (colon == std::string::npos) throw UsageError(option + " " + text + ": LABEL:VALUE expected");
+  return {label_value(text.substr(0, colon), option), label_value(text.substr(colon + 1), option)};
+}
+
+volume::VolumeMeshParams volume_params(const Args& args) {
+  volume::VolumeMeshParams p;
+  if (const auto m = args.value("--method")) {
+    if (*m != "cgal")
+      throw UsageError("--method " + *m +
+                       ": the methods are cgal (CGAL Mesh_3 on the labelled image); thesis and "
+                       "conforming are not built yet");
+  }
+  for (const std::string& list : args.values("--labels")) {
+    std::stringstream in(list);
+    for (std::string item; std::getline(in, item, ',');) p.labels.keep.push_back(label_value(item, "--labels"));
+  }
+  for (const std::string& l : args.values("--ignore-label"))
+    p.labels.ignore.push_back(label_value(l, "--ignore-label"));
+  for (const std::string& m : args.values("--merge")) p.labels.merge.push_back(label_pair(m, "--merge"));
+  if (const auto b = args.value("--background")) p.labels.background = label_value(*b, "--background");
+  if (args.value("--isovalue")) p.isovalue = args.real("--isovalue", 0, -1e300, 1e300);
+  p.facet_angle = args.real("--facet-angle", 30, 1e-6, 30);
+  p.facet_size = args.real("--facet-size", 0, 0, 1e300);
+  p.facet_distance = args.real("--facet-distance", 0, 0, 1e300);
+  p.radius_edge = args.real("--radius-edge", 3, 1, 1e9);
+  p.cell_size = args.real("--cell-size", 0, 0, 1e300);
+  for (const std::string& s : args.values("--label-cell-size")) {
+    const auto colon = s.find(':');
+    if (colon == std::string::npos) throw UsageError("--label-cell-size " + s + ": LABEL:SIZE expected");
+    double size = 0;
+    try {
+      size = std::stod(s.substr(colon + 1));
+    } catch (const std::exception&) {
+      throw UsageError("--label-cell-size " + s + ": the size is not a number");
+    }
+    if (!(size > 0 && size < 1e300)) throw UsageError("--label-cell-size " + s + ": the size must be positive");
+    p.label_cell_size[label_value(s.substr(0, colon), "--label-cell-size")] = size;
+  }
+  p.time_limit = args.real("--time-limit", 0, 0, 1e9);
+  p.perturb = !args.flag("--no-perturb");
+  p.exude = !args.flag("--no-exude");
+  p.max_cells =
+      static_cast<std::size_t>(args.whole("--max-cells", static_cast<std::int64_t>(p.max_cells), 1, 2'000'000'000));
+  return p;
+}
+
+}  // namespace
+
+const char* const kVolumeHelp =
+    "usage: amesh volume IN -o OUT [--method cgal] [--labels L,...] [--ignore-label L]... [--merge A:B]...\n"
+    "                    [--background L] [--isovalue V] [--facet-angle DEG] [--facet-size S]\n"
+    "                    [--facet-distance D] [--radius-edge R] [--cell-size S] [--label-cell-size L:S]...\n"
+    "                    [--no-perturb] [--no-exude] [--spacing X[,Y,Z]] [--frame N] [--time-limit SEC]\n"
+    "                    [--max-cells N] [--to FORMAT] [--json]\n"
+    "  Meshes a 3D image (.inr, .inr.gz, .nii, .nii.gz, .mha, .mhd, .nrrd, .nhdr, or a folder of slices) into\n"
+    "  tetrahedra, each cell in one label (its region id). Lengths are in the image's units (its spacing).\n"
+    "  --method cgal        CGAL Mesh_3 on the labelled image (thesis and conforming are not built yet)\n"
+    "  --labels L,...       mesh only these labels; --ignore-label L: mesh L as background (repeatable)\n"
+    "  --merge A:B          label A becomes part of B (repeatable); --background L: the outside (default 0)\n"
+    "  --isovalue V         a grey image: the domain is where the value is above V\n"
+    "  --facet-angle, --facet-size, --facet-distance, --radius-edge, --cell-size: Mesh_3's criteria\n"
+    "                       (defaults 30 degrees, 8, 2 and 10 voxels, 3); --label-cell-size L:S per label\n"
+    "  --no-perturb, --no-exude  skip Mesh_3's sliver optimisers (each stops after 30 s)\n"
+    "  Prints per label the voxels' volume, the mesh's, their relative error and the Dice overlap of\n"
+    "  the label image with the mesh probed at every voxel centre; the quality and the time of each stage.\n";
+
+int run_volume(const std::vector<std::string>& argv, std::ostream& out) {
+  const Args args(argv, {"--json", "--no-perturb", "--no-exude"},
+                  {"-o", "--method", "--labels", "--ignore-label", "--merge", "--background", "--isovalue",
+                   "--facet-angle", "--facet-size", "--facet-distance", "--radius-edge", "--cell-size",
+                   "--label-cell-size", "--spacing", "--frame", "--time-limit", "--max-cells", "--to"});
+  args.require_positional(1, "IN");
+  const std::string& path = args.positional()[0];
+  const auto output = args.value("-o");
+  if (!output) throw UsageError("missing -o OUT");
+  refuse_overwrites({{"IN", path}}, given_files(args, {"-o"}));
+  const auto to = format_option(args, "--to");
+  const volume::VolumeMeshParams params = volume_params(args);
+  const io::VolumeReadOptions read_options = volume_options(args);
+  const auto start = std::chrono::steady_clock::now();
+  Progress* progress = progress_line();
+  if (progress) progress->stage_of_unknown_length("reading " + path);
+  const volume::Volume image = io::read_volume(path, read_options);
+  const double read_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  volume::VolumeMeshResult result = volume::mesh_volume(image, params, nullptr, progress);
+  auto t = std::chrono::steady_clock::now();
+  if (progress) progress->stage_of_unknown_length("evaluating the quality");
+  const CellEvaluation e = evaluate_cells(result.mesh);
+  HistogramOptions h;
+  h.cell_dimension = 3;
+  const QualitySummary shape = quality_summary(e.shape, QualityMeasure::Shape, h);
+  const QualitySummary min_dihedral = quality_summary(e.min_angle, QualityMeasure::MinAngle, h);
+  const QualitySummary max_dihedral = quality_summary(e.max_angle, QualityMeasure::MaxAngle, h);
+  const double quality_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+  t = std::chrono::steady_clock::now();
+  if (progress) progress->stage_of_unknown_length("writing " + *output);
+  io::write_mesh(result.mesh, *output, to);
+  const double write_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+  end_progress_line();
+  const volume::VolumeMeshReport& r = result.report;
+  std::vector<std::pair<std::string, double>> stages{{"read", read_seconds}};
+  stages.insert(stages.end(), r.stages.begin(), r.stages.end());
+  stages.emplace_back("quality", quality_seconds);
+  stages.emplace_back("write", write_seconds);
+  double total = 0;
+  for (const auto& [name, s] : stages) total += s;
+  if (args.flag("--json")) {
+    Json j;
+    j.begin_object().key("input").value(path).key("output").value(*output).key("method").value(r.method);
+    j.key("engine").value(r.engine).key("options").value(r.options);
+    j.key("vertices")
+        .value(static_cast<unsigned long long>(r.vertices))
+        .key("cells")
+        .value(static_cast<unsigned long long>(r.cells));
+    j.key("min_dihedral")
+        .value(min_dihedral.min)
+        .key("max_dihedral")
+        .value(max_dihedral.max)
+        .key("min_shape")
+        .value(shape.min);
+    j.key("labels").begin_array();
+    for (const auto& f : r.labels)
+      j.begin_object()
+          .key("label")
+          .value(static_cast<long long>(f.label))
+          .key("voxels")
+          .value(static_cast<unsigned long long>(f.voxels))
+          .key("voxel_volume")
+          .value(f.voxel_volume)
+          .key("mesh_volume")
+          .value(f.mesh_volume)
+          .key("relative_error")
+          .value(f.relative_error)
+          .key("dice")
+          .value(f.dice)
+          .end_object();
+    j.end_array().key("outside_voxels_in_mesh").value(static_cast<unsigned long long>(r.outside_probed));
+    j.key("seconds").begin_object();
+    for (const auto& [name, s] : stages) j.key(name).value(s);
+    j.key("total").value(total).end_object();
+    j.key("warnings").begin_array();
+    for (const auto& w : r.warnings) j.value(w);
+    j.end_array().end_object();
+    out << j.str() << '\n';
+    return 0;
+  }
+  out << path << " -> " << *output << ": " << r.cells << " tetrahedra, " << r.vertices << " vertices (" << r.method
+      << ": " << r.options << ")\n";
+  out << "  dihedral angles " << fixed(min_dihedral.min, 2) << " .. " << fixed(max_dihedral.max, 2)
+      << " deg, min shape " << fixed(shape.min, 3) << '\n';
+  out << "  label      voxels   voxel volume    mesh volume   error     Dice\n";
+  for (const auto& f : r.labels) {
+    std::ostringstream line;
+    line << "  " << std::left << std::setw(7) << f.label << std::right << std::setw(10) << f.voxels << std::setw(15)
+         << sig(f.voxel_volume) << std::setw(15) << sig(f.mesh_volume) << std::setw(8)
+         << fixed(100 * f.relative_error, 2) << " %" << std::setw(8) << fixed(f.dice, 4);
+    out << line.str() << '\n';
+  }
+  if (r.outside_probed) out << "  " << r.outside_probed << " background voxel centres lie inside cells\n";
+  out << "  seconds:";
+  for (const auto& [name, s] : stages) out << ' ' << name << ' ' << fixed(s, 2);
+  out << " (total " << fixed(total, 2) << ")\n";
+  for (const auto& w : r.warnings) out << "  warning: " << w << '\n';
+  return 0;
+}
 
 io::VolumeReadOptions volume_options(const Args& args) {
   io::VolumeReadOptions o;

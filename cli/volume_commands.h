@@ -5,6 +5,7 @@
 
 #include <ostream>
 #include <string>
+#include <vector>
 
 #include "cli/args.h"
 #include "core/io/volume_io.h"
@@ -13,6 +14,8 @@ namespace amesh::cli {
 
 // --spacing X[,Y,Z] (one number: the same along every axis) and --frame N.
 io::VolumeReadOptions volume_options(const Args& args);
+int run_volume(const std::vector<std::string>& argv, std::ostream& out);
+extern const char* const kVolumeHelp;
 int print_volume_info(std::ostream& out, const std::string& path, const io::VolumeReadOptions& options, bool json);
 
 }  // namespace amesh::cli

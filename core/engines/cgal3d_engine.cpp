@@ -254,7 +254,15 @@ class Cgal3dEngine : public Mesher {
     c.regions = false;
     c.holes = false;
     c.options = {"facet_angle", "facet_size", "facet_distance", "lloyd", "odt", "perturb", "exude", "time_limit"};
+    c.meshes_images = true;
+    c.image_options = {"facet_angle", "facet_size", "facet_distance", "cell_size", "label_cell_size_L",
+                       "isovalue",    "perturb",    "exude",          "time_limit"};
     return c;
+  }
+
+  MeshResult mesh_volume(const volume::Volume& image, const MeshRequest& request,
+                         const CancelFlag* cancel) const override {
+    return cgal3d_mesh_volume(*this, image, request, cancel);
   }
 
   MeshResult mesh(const MeshRequest& request, const CancelFlag* cancel) const override {

@@ -25,6 +25,10 @@ void finish_report(MeshResult& result, const MeshRequest& request, std::chrono::
 MeshResult run_guarded(const MeshRequest& request, const std::string& engine, const std::string& risk,
                        const std::string& remedy, const std::function<MeshResult(const MeshRequest&)>& job);
 
+// cgal3d's Mesher::mesh_volume (cgal_image_engine.cpp): Mesh_3 on a labelled or grey image.
+MeshResult cgal3d_mesh_volume(const Mesher& engine, const volume::Volume& image, const MeshRequest& request,
+                              const CancelFlag* cancel);
+
 std::unique_ptr<Mesher> make_cgal2d_engine();
 std::unique_ptr<Mesher> make_tetgen_engine();
 std::unique_ptr<Mesher> make_cgal3d_engine();

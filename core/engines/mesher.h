@@ -15,6 +15,10 @@
 #include "core/mesh.h"
 #include "core/plc.h"
 
+namespace amesh::volume {
+struct Volume;
+}
+
 namespace amesh::engines {
 
 enum class Triangulation {
@@ -99,6 +103,8 @@ struct Capabilities {
   std::vector<std::string> options;         // names accepted in MeshRequest::engine_options
   bool refines_meshes = false;              // Mesher::refine_mesh takes an existing mesh
   std::vector<std::string> refine_options;  // names accepted by refine_mesh in engine_options
+  bool meshes_images = false;               // Mesher::mesh_volume takes a 3D image
+  std::vector<std::string> image_options;   // names accepted by mesh_volume in engine_options
 };
 
 class Mesher {
@@ -114,6 +120,13 @@ class Mesher {
   // PLC of the request is not used). Engines without Capabilities::refines_meshes throw
   // InvalidArgumentError.
   virtual MeshResult refine_mesh(const Mesh& mesh, const MeshRequest& request,
+                                 const CancelFlag* cancel = nullptr) const;
+  // Meshes a 3D image (core/volume/volume.h): every cell inside one label, region id = the
+  // label; voxels of value 0 are outside. With the engine option "isovalue", a grey image: the
+  // domain is where the value is above it (region 1). The request's input PLC is not used; its
+  // radius_edge, max_cells, time_limit and engine_options are. Engines without
+  // Capabilities::meshes_images throw InvalidArgumentError.
+  virtual MeshResult mesh_volume(const volume::Volume& image, const MeshRequest& request,
                                  const CancelFlag* cancel = nullptr) const;
 };
 

@@ -25,6 +25,10 @@ MeshResult Mesher::refine_mesh(const Mesh&, const MeshRequest&, const CancelFlag
   throw InvalidArgumentError("engine " + name() + " cannot refine an existing mesh");
 }
 
+MeshResult Mesher::mesh_volume(const volume::Volume&, const MeshRequest&, const CancelFlag*) const {
+  throw InvalidArgumentError("engine " + name() + " cannot mesh 3D images");
+}
+
 MeshResult begin_result(const Mesher& engine, const MeshRequest& request) {
   MeshResult result;
   result.report.engine = engine.name();

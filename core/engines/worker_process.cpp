@@ -314,6 +314,18 @@ MeshResult mesh_in_worker(const std::string& engine, const MeshRequest& request,
   return run_job(engine, w.take(), cancel, request.time_limit, reply_limit_for(request));
 }
 
+MeshResult volume_in_worker(const std::string& engine, const volume::Volume& image, const MeshRequest& request,
+                            const CancelFlag* cancel) {
+  Writer w;
+  w.str(kJobMagic);
+  w.str(engine);
+  w.u64(static_cast<std::uint64_t>(Operation::Volume));
+  w.u64(memory_budget_for(request) + image.bytes.size() * 4);
+  put_request(w, request);
+  put_volume(w, image);
+  return run_job(engine, w.take(), cancel, request.time_limit, reply_limit_for(request));
+}
+
 MeshResult refine_in_worker(const std::string& engine, const Mesh& mesh, const MeshRequest& request,
                             const CancelFlag* cancel) {
   Writer w;

@@ -32,6 +32,10 @@ MeshResult mesh_in_worker(const std::string& engine, const MeshRequest& request,
 MeshResult refine_in_worker(const std::string& engine, const Mesh& mesh, const MeshRequest& request,
                             const CancelFlag* cancel);
 
+// `engine`'s mesh_volume(image, request) in a worker process.
+MeshResult volume_in_worker(const std::string& engine, const volume::Volume& image, const MeshRequest& request,
+                            const CancelFlag* cancel);
+
 // The worker's side: reads a job (as mesh_in_worker writes it) from `in`, runs it and writes the
 // reply to `out`. The program amesh-worker is this call.
 int worker_main(int in, int out);

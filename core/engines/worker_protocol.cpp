@@ -66,6 +66,31 @@ Mesh get_mesh(Reader& r) {
   return m;
 }
 
+void put_volume(Writer& w, const volume::Volume& v) {
+  for (const std::int64_t d : v.dims) w.u64(static_cast<std::uint64_t>(d));
+  for (const double x : v.spacing) w.f64(x);
+  for (const double x : v.origin) w.f64(x);
+  w.u64(static_cast<std::uint64_t>(v.type));
+  w.vec(v.bytes);
+  w.str(v.source);
+}
+
+volume::Volume get_volume(Reader& r) {
+  volume::Volume v;
+  for (std::int64_t& d : v.dims) d = static_cast<std::int64_t>(r.u64());
+  for (double& x : v.spacing) x = r.f64();
+  for (double& x : v.origin) x = r.f64();
+  const std::uint64_t type = r.u64();
+  if (type > static_cast<std::uint64_t>(volume::VoxelType::F64)) throw EngineError("worker: malformed volume");
+  v.type = static_cast<volume::VoxelType>(type);
+  v.bytes = r.vec<std::uint8_t>();
+  v.source = r.str();
+  for (const std::int64_t d : v.dims)
+    if (d < 1 || static_cast<std::uint64_t>(d) > volume::kMaxVoxels) throw EngineError("worker: malformed volume");
+  if (!v.consistent()) throw EngineError("worker: malformed volume");
+  return v;
+}
+
 void put_request(Writer& w, const MeshRequest& q) {
   const Plc& p = q.input;
   w.u64(static_cast<std::uint64_t>(p.dimension));

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "core/engines/mesher.h"
+#include "core/volume/volume.h"
 
 namespace amesh::engines::protocol {
 
@@ -92,8 +93,10 @@ void put_request(Writer& w, const MeshRequest& q);
 MeshRequest get_request(Reader& r);
 void put_result(Writer& w, const MeshResult& result);
 MeshResult get_result(Reader& r);
+void put_volume(Writer& w, const volume::Volume& v);
+volume::Volume get_volume(Reader& r);
 
 constexpr char kJobMagic[] = "amesh-worker-job-2";  // (2: error replies carry a remedy digit)
-enum class Operation : std::uint64_t { Mesh = 1, Refine = 2 };
+enum class Operation : std::uint64_t { Mesh = 1, Refine = 2, Volume = 3 };
 
 }  // namespace amesh::engines::protocol

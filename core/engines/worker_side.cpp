@@ -84,6 +84,9 @@ void run_job(const std::string& job, Reply& reply, std::size_t& budget, std::str
   if (operation == Operation::Refine) {
     const Mesh mesh = get_mesh(r);
     result = engine->refine_mesh(mesh, request, nullptr);
+  } else if (operation == Operation::Volume) {
+    const volume::Volume image = get_volume(r);
+    result = engine->mesh_volume(image, request, nullptr);
   } else {
     result = engine->mesh(request, nullptr);
   }

@@ -1,0 +1,86 @@
+// 3D images to tetrahedral meshes (issue 29): the labels chosen (kept, ignored, merged, the
+// background), a method behind one interface (today: cgal, CGAL Mesh_3 on the labelled image, in
+// the worker), every cell's region its label, and the fidelity of the result per label: the
+// voxels' volume against the mesh's, and the Dice overlap of the label image with the mesh probed
+// at every voxel centre.
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "core/engines/mesher.h"
+#include "core/mesh.h"
+#include "core/progress.h"
+#include "core/volume/volume.h"
+
+namespace amesh::volume {
+
+struct LabelSelection {
+  std::vector<std::int64_t> keep;                            // empty: every label but the ignored
+  std::vector<std::int64_t> ignore;                          // meshed as background
+  std::vector<std::pair<std::int64_t, std::int64_t>> merge;  // (label, into): one region
+  std::int64_t background = 0;                               // the outside
+};
+
+// The image an engine meshes: the chosen labels coded (the background and ignored labels 0,
+// merged labels their target's code), in the smallest unsigned type that holds the codes;
+// `label_of` maps a code back to its label (the region id of the mesh).
+struct PreparedLabels {
+  Volume image;
+  std::map<std::int64_t, std::int64_t> label_of;
+};
+// Throws InvalidArgumentError for a selection that names labels the image lacks or keeps none.
+PreparedLabels prepare_labels(const Volume& volume, const LabelSelection& selection);
+
+enum class VolumeMethod { Cgal };
+std::string_view method_name(VolumeMethod method);
+
+struct VolumeMeshParams {
+  VolumeMethod method = VolumeMethod::Cgal;
+  LabelSelection labels;
+  std::optional<double> isovalue;  // grey images: the domain is where the value is above it
+  // CGAL's criteria (0: the engine's default, in voxels).
+  double facet_angle = 30, facet_size = 0, facet_distance = 0, radius_edge = 3, cell_size = 0;
+  std::map<std::int64_t, double> label_cell_size;  // per label (original ids)
+  bool perturb = true, exude = true;               // Mesh_3's sliver optimisers (each up to 30 s)
+  double time_limit = 0;                           // seconds for the whole engine call (0: none)
+  std::size_t max_cells = engines::MeshRequest::kDefaultMaxCells;
+};
+
+struct LabelFidelity {
+  std::int64_t label = 0;
+  std::size_t voxels = 0;     // of the label in the (selected) image
+  double voxel_volume = 0;    // voxels * voxel volume
+  double mesh_volume = 0;     // of the cells of this region
+  double relative_error = 0;  // mesh_volume / voxel_volume - 1
+  std::size_t probed = 0;     // voxel centres inside cells of this region
+  double dice = 0;            // 2 |image ∩ mesh| / (|image| + |mesh|) over voxel centres
+};
+
+struct VolumeMeshReport {
+  std::string method, engine, options;
+  std::size_t vertices = 0, cells = 0;
+  std::vector<LabelFidelity> labels;
+  std::size_t outside_probed = 0;                      // voxel centres of the background inside some cell
+  std::vector<std::pair<std::string, double>> stages;  // seconds per stage
+  std::vector<std::string> warnings;
+};
+
+struct VolumeMeshResult {
+  Mesh mesh;  // tetrahedra, regions = labels
+  VolumeMeshReport report;
+};
+
+// Per label: the volumes and Dice of `mesh` (regions = the image's values) against `labels`
+// (integer image; value 0 outside). Uses all cores.
+std::vector<LabelFidelity> label_fidelity(const Volume& labels, const Mesh& mesh,
+                                          std::size_t* outside_probed = nullptr);
+
+VolumeMeshResult mesh_volume(const Volume& volume, const VolumeMeshParams& params,
+                             const engines::CancelFlag* cancel = nullptr, Progress* progress = nullptr);
+
+}  // namespace amesh::volume
