@@ -5,9 +5,9 @@ set(PYBIND11_FINDPYTHON ON)
 find_package(pybind11 CONFIG REQUIRED)
 # One binding file per subject (bindings.h declares them); amesh_module.cpp calls them in order.
 pybind11_add_module(amesh_python MODULE amesh_module.cpp bindings.cpp bind_errors.cpp bind_mesh.cpp bind_plc.cpp
-  bind_files.cpp bind_quality.cpp bind_hull.cpp bind_engines.cpp bind_image.cpp bind_refine.cpp bind_collision.cpp)
+  bind_files.cpp bind_quality.cpp bind_hull.cpp bind_engines.cpp bind_image.cpp bind_volume.cpp bind_refine.cpp bind_collision.cpp)
 set_target_properties(amesh_python PROPERTIES OUTPUT_NAME _amesh LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python/amesh)
-target_link_libraries(amesh_python PRIVATE amesh_io amesh_engines amesh_image amesh_refine)
+target_link_libraries(amesh_python PRIVATE amesh_io amesh_engines amesh_image amesh_refine amesh_volume)
 amesh_warnings(amesh_python)
 amesh_needs_worker(amesh_python)
 add_dependencies(amesh_python amesh_oiio)

@@ -28,6 +28,7 @@ PYBIND11_MODULE(_amesh, m) {
   amesh::python::bind_hull(m);
   amesh::python::bind_engines(m);
   amesh::python::bind_image(m);
+  amesh::python::bind_volume(m);
   amesh::python::bind_refine(m);
   amesh::python::bind_collision(m);
 }

@@ -106,6 +106,7 @@ void bind_hull(py::module_& m);
 void bind_engines(py::module_& m);
 // Image meshing.
 void bind_image(py::module_& m);
+void bind_volume(py::module_& m);
 // Refinement.
 void bind_refine(py::module_& m);
 // Collision of two meshes.

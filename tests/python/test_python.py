@@ -408,6 +408,59 @@ class RefineAndCollide(unittest.TestCase):
             amesh.cell_angles(self.box, -1)
 
 
+class Volumes(unittest.TestCase):
+    """3D images: volume_info and mesh_volume from arrays and files, against the CLI."""
+
+    def ball(self):
+        z, y, x = np.mgrid[0:30, 0:30, 0:30]
+        labels = np.zeros((30, 30, 30), np.uint8)
+        labels[((x - 15) ** 2 + (y - 15) ** 2 + (z - 15) ** 2) < 100] = 3
+        labels[20:26, 4:26, 4:26] = 5  # a block above the ball (z 20..25)
+        return labels
+
+    def test_array_in_mesh_and_report_out(self):
+        labels = self.ball()
+        info = amesh.volume_info(labels, spacing=(0.5, 0.5, 2.0))
+        self.assertEqual(info["dims"], [30, 30, 30])
+        self.assertEqual([l["label"] for l in info["labels"]], [0, 3, 5])
+        self.assertEqual(info["labels"][2]["voxels"], int((labels == 5).sum()))
+        mesh, report = amesh.mesh_volume(labels, spacing=(0.5, 0.5, 0.5), facet_distance=0.1, perturb=False)
+        self.assertEqual(set(np.unique(mesh.regions)), {3, 5})
+        for entry in report["labels"]:
+            self.assertLess(abs(entry["relative_error"]), 0.05)
+            self.assertGreater(entry["dice"], 0.9)
+        # z is the array's first axis: the block lies at z >= 20 voxels = 10 units.
+        block = mesh.points[np.unique(mesh.cells[np.asarray(mesh.regions) == 5])]
+        self.assertGreater(block[:, 2].min(), 9.0)
+        only, _ = amesh.mesh_volume(labels, spacing=(0.5, 0.5, 0.5), ignore=[5], perturb=False)
+        self.assertEqual(set(np.unique(only.regions)), {3})
+
+    def test_errors(self):
+        labels = self.ball()
+        with self.assertRaises(ValueError):
+            amesh.mesh_volume(labels, labels=[9])
+        with self.assertRaises(ValueError):
+            amesh.mesh_volume(labels.astype(np.float32))  # no isovalue: no labels
+        with self.assertRaises(ValueError):
+            amesh.mesh_volume(labels[0])
+        with self.assertRaises(ValueError):
+            amesh.mesh_volume(labels, method="thesis")
+        with self.assertRaises(OSError):
+            amesh.mesh_volume("/nonexistent/volume.nii")
+
+    @unittest.skipUnless(os.path.isdir(os.path.join(SHARED, "volumes")), "no shared volumes")
+    def test_liver_as_the_cli(self):
+        path = os.path.join(SHARED, "volumes", "liver.inr.gz")
+        mesh, report = amesh.mesh_volume(path, facet_size=6, facet_distance=4, cell_size=8)
+        with tempfile.TemporaryDirectory() as tmp:
+            out = subprocess.run([AMESH, "volume", path, "-o", os.path.join(tmp, "l.vtu"), "--facet-size", "6",
+                                  "--facet-distance", "4", "--cell-size", "8", "--json"],
+                                 check=True, capture_output=True, text=True)
+        cli = json.loads(out.stdout)
+        self.assertEqual(cli["cells"], len(mesh.cells))
+        self.assertEqual([l["dice"] for l in cli["labels"]], [l["dice"] for l in report["labels"]])
+
+
 class Meshio(unittest.TestCase):
     def test_round_trip(self):
         import meshio

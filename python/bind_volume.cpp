@@ -1,0 +1,186 @@
+// 3D images: read_volume / volume_info (dimensions, spacing, labels) and mesh_volume (a file, a
+// folder of slices, or a numpy array (z, y, x) with its spacing) -> (mesh, report).
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "core/io/volume_io.h"
+#include "core/volume/volume.h"
+#include "core/volume/volume_mesher.h"
+#include "python/bindings.h"
+
+namespace amesh::python {
+namespace {
+
+// An array indexed [z][y][x] (numpy's C order of a stack of slices) as a volume.
+volume::Volume volume_from_array(const py::array& array, const std::array<double, 3>& spacing,
+                                 const std::array<double, 3>& origin) {
+  if (array.ndim() != 3) throw InvalidArgumentError("volume: expected an array of shape (z, y, x)");
+  volume::VoxelType type;
+  if (py::isinstance<py::array_t<std::uint8_t>>(array))
+    type = volume::VoxelType::U8;
+  else if (py::isinstance<py::array_t<std::int8_t>>(array))
+    type = volume::VoxelType::I8;
+  else if (py::isinstance<py::array_t<std::uint16_t>>(array))
+    type = volume::VoxelType::U16;
+  else if (py::isinstance<py::array_t<std::int16_t>>(array))
+    type = volume::VoxelType::I16;
+  else if (py::isinstance<py::array_t<std::uint32_t>>(array))
+    type = volume::VoxelType::U32;
+  else if (py::isinstance<py::array_t<std::int32_t>>(array))
+    type = volume::VoxelType::I32;
+  else if (py::isinstance<py::array_t<float>>(array))
+    type = volume::VoxelType::F32;
+  else if (py::isinstance<py::array_t<double>>(array))
+    type = volume::VoxelType::F64;
+  else
+    throw InvalidArgumentError("volume: dtype must be an 8-, 16- or 32-bit integer, float32 or float64");
+  volume::Volume v = volume::make_volume({array.shape(2), array.shape(1), array.shape(0)}, type);
+  v.source = "array";
+  for (const double s : spacing)
+    if (!(std::isfinite(s) && s > 0)) throw InvalidArgumentError("volume: spacing must be positive");
+  for (const double o : origin)
+    if (!std::isfinite(o)) throw InvalidArgumentError("volume: origin must be finite");
+  v.spacing = spacing;
+  v.origin = origin;
+  const py::array contiguous = py::array::ensure(array, py::array::c_style);
+  std::memcpy(v.bytes.data(), contiguous.data(), v.bytes.size());
+  return v;
+}
+
+volume::Volume volume_of(const py::object& source, const std::optional<std::array<double, 3>>& spacing,
+                         const std::array<double, 3>& origin, std::optional<std::int64_t> frame) {
+  if (py::isinstance<py::str>(source) || py::hasattr(source, "__fspath__")) {
+    const std::string path = py::str(py::module_::import("os").attr("fsdecode")(source));
+    io::VolumeReadOptions options;
+    options.spacing = spacing;
+    options.frame = frame;
+    py::gil_scoped_release release;
+    return io::read_volume(path, options);
+  }
+  return volume_from_array(source.cast<py::array>(), spacing.value_or(std::array<double, 3>{1, 1, 1}), origin);
+}
+
+py::dict report_dict(const volume::VolumeMeshReport& r) {
+  py::dict d;
+  d["method"] = r.method;
+  d["engine"] = r.engine;
+  d["options"] = r.options;
+  d["vertices"] = r.vertices;
+  d["cells"] = r.cells;
+  py::list labels;
+  for (const auto& f : r.labels) {
+    py::dict l;
+    l["label"] = f.label;
+    l["voxels"] = f.voxels;
+    l["voxel_volume"] = f.voxel_volume;
+    l["mesh_volume"] = f.mesh_volume;
+    l["relative_error"] = f.relative_error;
+    l["dice"] = f.dice;
+    labels.append(l);
+  }
+  d["labels"] = labels;
+  d["outside_voxels_in_mesh"] = r.outside_probed;
+  py::dict seconds;
+  for (const auto& [name, s] : r.stages) seconds[py::str(name)] = s;
+  d["seconds"] = seconds;
+  d["warnings"] = r.warnings;
+  return d;
+}
+
+}  // namespace
+
+void bind_volume(py::module_& m) {
+  m.def(
+      "volume_info",
+      [](const py::object& source, std::optional<std::array<double, 3>> spacing, std::optional<std::int64_t> frame) {
+        const volume::Volume v = volume_of(source, spacing, {0, 0, 0}, frame);
+        const volume::VolumeSummary s = volume::summarize(v);
+        py::dict d;
+        d["dims"] = s.dims;
+        d["spacing"] = s.spacing;
+        d["origin"] = s.origin;
+        d["voxel_type"] = std::string(volume::voxel_type_name(s.type));
+        d["min"] = s.min;
+        d["max"] = s.max;
+        py::list labels;
+        for (const auto& l : s.labels) {
+          py::dict e;
+          e["label"] = l.label;
+          e["voxels"] = l.voxels;
+          e["volume"] = l.volume;
+          labels.append(e);
+        }
+        d["labels"] = labels;
+        return d;
+      },
+      py::arg("volume"), py::arg("spacing") = py::none(), py::arg("frame") = py::none(),
+      R"(Dimensions (x, y, z), spacing, origin, voxel type, value range and, for integer images,
+every label with its voxel count and volume, of a 3D image file (.inr[.gz], .nii[.gz], .mha, .mhd,
+.nrrd, .nhdr, a folder of slices) or an array (z, y, x).)");
+  m.def(
+      "mesh_volume",
+      [](const py::object& source, std::optional<std::array<double, 3>> spacing, std::array<double, 3> origin,
+         std::optional<std::int64_t> frame, const std::string& method, std::vector<std::int64_t> labels,
+         std::vector<std::int64_t> ignore, std::vector<std::pair<std::int64_t, std::int64_t>> merge,
+         std::int64_t background, std::optional<double> isovalue, double facet_angle, double facet_size,
+         double facet_distance, double radius_edge, double cell_size, std::map<std::int64_t, double> label_cell_size,
+         bool perturb, bool exude, double time_limit) {
+        if (method != "cgal")
+          throw InvalidArgumentError("method " + method +
+                                     ": the methods are 'cgal' (CGAL Mesh_3); 'thesis' and 'conforming' are not built "
+                                     "yet");
+        const volume::Volume v = volume_of(source, spacing, origin, frame);
+        volume::VolumeMeshParams p;
+        p.labels.keep = std::move(labels);
+        p.labels.ignore = std::move(ignore);
+        p.labels.merge = std::move(merge);
+        p.labels.background = background;
+        p.isovalue = isovalue;
+        auto check = [](double x, double lo, double hi, const char* what) {
+          if (!(x >= lo && x <= hi))
+            throw InvalidArgumentError(std::string(what) + " must be between " + std::to_string(lo) + " and " +
+                                       std::to_string(hi));
+        };
+        check(facet_angle, 1e-6, 30, "facet_angle");
+        check(facet_size, 0, 1e300, "facet_size");
+        check(facet_distance, 0, 1e300, "facet_distance");
+        check(radius_edge, 1, 1e9, "radius_edge");
+        check(cell_size, 0, 1e300, "cell_size");
+        check(time_limit, 0, 1e9, "time_limit");
+        p.facet_angle = facet_angle;
+        p.facet_size = facet_size;
+        p.facet_distance = facet_distance;
+        p.radius_edge = radius_edge;
+        p.cell_size = cell_size;
+        p.label_cell_size = std::move(label_cell_size);
+        p.perturb = perturb;
+        p.exude = exude;
+        p.time_limit = time_limit;
+        volume::VolumeMeshResult result;
+        {
+          py::gil_scoped_release release;
+          result = volume::mesh_volume(v, p);
+        }
+        return std::make_pair(share(std::move(result.mesh)), report_dict(result.report));
+      },
+      py::arg("volume"), py::arg("spacing") = py::none(), py::arg("origin") = std::array<double, 3>{0, 0, 0},
+      py::arg("frame") = py::none(), py::arg("method") = "cgal", py::arg("labels") = std::vector<std::int64_t>{},
+      py::arg("ignore") = std::vector<std::int64_t>{},
+      py::arg("merge") = std::vector<std::pair<std::int64_t, std::int64_t>>{}, py::arg("background") = 0,
+      py::arg("isovalue") = py::none(), py::arg("facet_angle") = 30.0, py::arg("facet_size") = 0.0,
+      py::arg("facet_distance") = 0.0, py::arg("radius_edge") = 3.0, py::arg("cell_size") = 0.0,
+      py::arg("label_cell_size") = std::map<std::int64_t, double>{}, py::arg("perturb") = true, py::arg("exude") = true,
+      py::arg("time_limit") = 0.0,
+      R"(Meshes a 3D image (a file as volume_info reads, or an array (z, y, x) with spacing (x, y, z)
+and origin) into tetrahedra whose regions are the labels: method "cgal" (CGAL Mesh_3 on the
+labelled image; with isovalue=V a grey image, the domain where the value is above V). labels keeps
+only these, ignore meshes labels as background, merge=[(a, b)] makes a part of b; the criteria are
+in the image's units (0: the defaults of 8, 2 and 10 voxels). Returns (mesh, report): per label the
+voxels' volume, the mesh's, the relative error and the Dice overlap at the voxel centres; the
+seconds of each stage.)");
+}
+
+}  // namespace amesh::python
