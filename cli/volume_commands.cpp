@@ -92,8 +92,11 @@ volume::VolumeMeshParams volume_params(const Args& args) {
     p.label_cell_size[label_value(s.substr(0, colon), "--label-cell-size")] = size;
   }
   p.time_limit = args.real("--time-limit", 0, 0, 1e9);
-  p.perturb = !args.flag("--no-perturb");
-  p.exude = !args.flag("--no-exude");
+  p.min_dihedral = args.real("--min-dihedral", 20, 0, 40);
+  if (args.flag("--no-perturb")) p.perturb = false;
+  if (args.flag("--no-exude")) p.exude = false;
+  if (args.flag("--perturb")) p.perturb = true;
+  if (args.flag("--exude")) p.exude = true;
   p.max_cells =
       static_cast<std::size_t>(args.whole("--max-cells", static_cast<std::int64_t>(p.max_cells), 1, 2'000'000'000));
   return p;
@@ -105,7 +108,8 @@ const char* const kVolumeHelp =
     "usage: amesh volume IN -o OUT [--method cgal] [--labels L,...] [--ignore-label L]... [--merge A:B]...\n"
     "                    [--background L] [--isovalue V] [--facet-angle DEG] [--facet-size S]\n"
     "                    [--facet-distance D] [--radius-edge R] [--cell-size S] [--label-cell-size L:S]...\n"
-    "                    [--no-perturb] [--no-exude] [--spacing X[,Y,Z]] [--frame N] [--time-limit SEC]\n"
+    "                    [--min-dihedral DEG] [--[no-]perturb] [--[no-]exude] [--spacing X[,Y,Z]] [--frame N]\n"
+    "                    [--time-limit SEC]\n"
     "                    [--max-cells N] [--to FORMAT] [--json]\n"
     "  Meshes a 3D image (.inr, .inr.gz, .nii, .nii.gz, .mha, .mhd, .nrrd, .nhdr, or a folder of slices) into\n"
     "  tetrahedra, each cell in one label (its region id). Lengths are in the image's units (its spacing).\n"
@@ -115,15 +119,19 @@ const char* const kVolumeHelp =
     "  --isovalue V         a grey image: the domain is where the value is above V\n"
     "  --facet-angle, --facet-size, --facet-distance, --radius-edge, --cell-size: Mesh_3's criteria\n"
     "                       (defaults 30 degrees, 8, 2 and 10 voxels, 3); --label-cell-size L:S per label\n"
+    "  --min-dihedral DEG   then refine (amesh refine, boundary and interfaces kept) to this minimum dihedral\n"
+    "                       angle (default 20; 0: none); Mesh_3's own sliver optimisers are then off unless\n"
+    "                       --perturb / --exude (without a target they are on, as in CGAL's examples)\n"
     "  --no-perturb, --no-exude  skip Mesh_3's sliver optimisers (each stops after 30 s)\n"
     "  Prints per label the voxels' volume, the mesh's, their relative error and the Dice overlap of\n"
     "  the label image with the mesh probed at every voxel centre; the quality and the time of each stage.\n";
 
 int run_volume(const std::vector<std::string>& argv, std::ostream& out) {
-  const Args args(argv, {"--json", "--no-perturb", "--no-exude"},
-                  {"-o", "--method", "--labels", "--ignore-label", "--merge", "--background", "--isovalue",
-                   "--facet-angle", "--facet-size", "--facet-distance", "--radius-edge", "--cell-size",
-                   "--label-cell-size", "--spacing", "--frame", "--time-limit", "--max-cells", "--to"});
+  const Args args(
+      argv, {"--json", "--no-perturb", "--no-exude", "--perturb", "--exude"},
+      {"-o", "--method", "--labels", "--ignore-label", "--merge", "--background", "--isovalue", "--facet-angle",
+       "--facet-size", "--facet-distance", "--radius-edge", "--cell-size", "--label-cell-size", "--spacing", "--frame",
+       "--time-limit", "--max-cells", "--to", "--min-dihedral"});
   args.require_positional(1, "IN");
   const std::string& path = args.positional()[0];
   const auto output = args.value("-o");
@@ -162,7 +170,7 @@ int run_volume(const std::vector<std::string>& argv, std::ostream& out) {
   if (args.flag("--json")) {
     Json j;
     j.begin_object().key("input").value(path).key("output").value(*output).key("method").value(r.method);
-    j.key("engine").value(r.engine).key("options").value(r.options);
+    j.key("engine").value(r.engine).key("options").value(r.options).key("refinement").value(r.refinement);
     j.key("vertices")
         .value(static_cast<unsigned long long>(r.vertices))
         .key("cells")
@@ -201,6 +209,7 @@ int run_volume(const std::vector<std::string>& argv, std::ostream& out) {
   }
   out << path << " -> " << *output << ": " << r.cells << " tetrahedra, " << r.vertices << " vertices (" << r.method
       << ": " << r.options << ")\n";
+  if (!r.refinement.empty()) out << "  refinement: " << r.refinement << '\n';
   out << "  dihedral angles " << fixed(min_dihedral.min, 2) << " .. " << fixed(max_dihedral.max, 2)
       << " deg, min shape " << fixed(shape.min, 3) << '\n';
   out << "  label      voxels   voxel volume    mesh volume   error     Dice\n";

@@ -68,6 +68,7 @@ py::dict report_dict(const volume::VolumeMeshReport& r) {
   d["method"] = r.method;
   d["engine"] = r.engine;
   d["options"] = r.options;
+  d["refinement"] = r.refinement;
   d["vertices"] = r.vertices;
   d["cells"] = r.cells;
   py::list labels;
@@ -92,7 +93,47 @@ py::dict report_dict(const volume::VolumeMeshReport& r) {
 
 }  // namespace
 
+// The voxels as a numpy array (z, y, x) of their own type (a copy).
+py::array to_array(const volume::Volume& v) {
+  const std::vector<py::ssize_t> shape{static_cast<py::ssize_t>(v.dims[2]), static_cast<py::ssize_t>(v.dims[1]),
+                                       static_cast<py::ssize_t>(v.dims[0])};
+  auto make = [&](auto tag) -> py::array {
+    using T = decltype(tag);
+    py::array_t<T> a(shape);
+    std::memcpy(a.mutable_data(), v.bytes.data(), v.bytes.size());
+    return a;
+  };
+  switch (v.type) {
+    case volume::VoxelType::U8:
+      return make(std::uint8_t{});
+    case volume::VoxelType::I8:
+      return make(std::int8_t{});
+    case volume::VoxelType::U16:
+      return make(std::uint16_t{});
+    case volume::VoxelType::I16:
+      return make(std::int16_t{});
+    case volume::VoxelType::U32:
+      return make(std::uint32_t{});
+    case volume::VoxelType::I32:
+      return make(std::int32_t{});
+    case volume::VoxelType::F32:
+      return make(float{});
+    case volume::VoxelType::F64:
+      return make(double{});
+  }
+  return make(std::uint8_t{});
+}
+
 void bind_volume(py::module_& m) {
+  m.def(
+      "read_volume",
+      [](const py::object& path, std::optional<std::array<double, 3>> spacing, std::optional<std::int64_t> frame) {
+        const volume::Volume v = volume_of(path, spacing, {0, 0, 0}, frame);
+        return py::make_tuple(to_array(v), py::dict(py::arg("spacing") = v.spacing, py::arg("origin") = v.origin));
+      },
+      py::arg("path"), py::arg("spacing") = py::none(), py::arg("frame") = py::none(),
+      R"(A 3D image file (as volume_info reads) as (array (z, y, x) of the file's type, {"spacing": (x, y, z),
+"origin": (x, y, z)}).)");
   m.def(
       "volume_info",
       [](const py::object& source, std::optional<std::array<double, 3>> spacing, std::optional<std::int64_t> frame) {
@@ -121,13 +162,35 @@ void bind_volume(py::module_& m) {
 every label with its voxel count and volume, of a 3D image file (.inr[.gz], .nii[.gz], .mha, .mhd,
 .nrrd, .nhdr, a folder of slices) or an array (z, y, x).)");
   m.def(
+      "volume_fidelity",
+      [](const py::object& source, const Mesh& mesh, std::optional<std::array<double, 3>> spacing,
+         std::array<double, 3> origin) {
+        const volume::Volume v = volume_of(source, spacing, origin, std::nullopt);
+        std::vector<volume::LabelFidelity> labels;
+        std::size_t outside = 0;
+        {
+          py::gil_scoped_release release;
+          labels = volume::label_fidelity(v, mesh, &outside);
+        }
+        volume::VolumeMeshReport r;
+        r.labels = std::move(labels);
+        r.outside_probed = outside;
+        py::dict d = report_dict(r);
+        return py::dict(py::arg("labels") = d["labels"], py::arg("outside_voxels_in_mesh") = outside);
+      },
+      py::arg("volume"), py::arg("mesh"), py::arg("spacing") = py::none(),
+      py::arg("origin") = std::array<double, 3>{0, 0, 0},
+      R"(The fidelity of any tetrahedral mesh whose regions are the labels of an integer 3D image (a
+file or an array (z, y, x)): per label the voxels' volume, the mesh's, the relative error and the
+Dice overlap with the mesh probed at every voxel centre (what mesh_volume reports).)");
+  m.def(
       "mesh_volume",
       [](const py::object& source, std::optional<std::array<double, 3>> spacing, std::array<double, 3> origin,
          std::optional<std::int64_t> frame, const std::string& method, std::vector<std::int64_t> labels,
          std::vector<std::int64_t> ignore, std::vector<std::pair<std::int64_t, std::int64_t>> merge,
          std::int64_t background, std::optional<double> isovalue, double facet_angle, double facet_size,
          double facet_distance, double radius_edge, double cell_size, std::map<std::int64_t, double> label_cell_size,
-         bool perturb, bool exude, double time_limit) {
+         std::optional<bool> perturb, std::optional<bool> exude, double time_limit, double min_dihedral) {
         if (method != "cgal")
           throw InvalidArgumentError("method " + method +
                                      ": the methods are 'cgal' (CGAL Mesh_3); 'thesis' and 'conforming' are not built "
@@ -150,6 +213,8 @@ every label with its voxel count and volume, of a 3D image file (.inr[.gz], .nii
         check(radius_edge, 1, 1e9, "radius_edge");
         check(cell_size, 0, 1e300, "cell_size");
         check(time_limit, 0, 1e9, "time_limit");
+        check(min_dihedral, 0, 40, "min_dihedral");
+        p.min_dihedral = min_dihedral;
         p.facet_angle = facet_angle;
         p.facet_size = facet_size;
         p.facet_distance = facet_distance;
@@ -172,15 +237,17 @@ every label with its voxel count and volume, of a 3D image file (.inr[.gz], .nii
       py::arg("merge") = std::vector<std::pair<std::int64_t, std::int64_t>>{}, py::arg("background") = 0,
       py::arg("isovalue") = py::none(), py::arg("facet_angle") = 30.0, py::arg("facet_size") = 0.0,
       py::arg("facet_distance") = 0.0, py::arg("radius_edge") = 3.0, py::arg("cell_size") = 0.0,
-      py::arg("label_cell_size") = std::map<std::int64_t, double>{}, py::arg("perturb") = true, py::arg("exude") = true,
-      py::arg("time_limit") = 0.0,
+      py::arg("label_cell_size") = std::map<std::int64_t, double>{}, py::arg("perturb") = py::none(),
+      py::arg("exude") = py::none(), py::arg("time_limit") = 0.0, py::arg("min_dihedral") = 20.0,
       R"(Meshes a 3D image (a file as volume_info reads, or an array (z, y, x) with spacing (x, y, z)
 and origin) into tetrahedra whose regions are the labels: method "cgal" (CGAL Mesh_3 on the
 labelled image; with isovalue=V a grey image, the domain where the value is above V). labels keeps
 only these, ignore meshes labels as background, merge=[(a, b)] makes a part of b; the criteria are
 in the image's units (0: the defaults of 8, 2 and 10 voxels). Returns (mesh, report): per label the
 voxels' volume, the mesh's, the relative error and the Dice overlap at the voxel centres; the
-seconds of each stage.)");
+seconds of each stage. min_dihedral=D (default 20, 0: none) then refines the mesh (boundary and
+interfaces kept) to that minimum dihedral angle, with Mesh_3's perturb and exude off unless asked for
+(on without a target, as in CGAL's examples).)");
 }
 
 }  // namespace amesh::python

@@ -12,6 +12,7 @@
 #include <set>
 
 #include "core/errors.h"
+#include "core/evaluation.h"
 #include "core/io/mesh_io.h"
 #include "core/io/volume_io.h"
 #include "core/sample_meshes.h"
@@ -237,8 +238,9 @@ class TestVolumeMesh : public QObject {
     p.facet_size = 6;
     p.facet_distance = 4;
     p.cell_size = 8;
-    const volume::VolumeMeshResult r =
-        volume::mesh_volume(io::read_volume(test::shared_file("volumes/liver.inr.gz")), p);
+    p.min_dihedral = 0;  // Mesh_3's own optimisers, as pygalmesh runs them
+    const Volume liver_image = io::read_volume(test::shared_file("volumes/liver.inr.gz"));
+    const volume::VolumeMeshResult r = volume::mesh_volume(liver_image, p);
     QVERIFY2(r.mesh.cell_count() > 15000 && r.mesh.cell_count() < 18000,
              qPrintable(QString::number(r.mesh.cell_count())));
     const auto* vessels = find(r.report.labels, 85);
@@ -247,6 +249,18 @@ class TestVolumeMesh : public QObject {
     QVERIFY2(std::abs(vessels->relative_error + 0.096) < 0.02, qPrintable(QString::number(vessels->relative_error)));
     QVERIFY2(std::abs(vessels->dice - 0.877) < 0.02, qPrintable(QString::number(vessels->dice)));
     QVERIFY(std::abs(liver->relative_error) < 0.01 && liver->dice > 0.98);
+    QVERIFY(r.report.refinement.empty());
+    // The default: Mesh_3 without its optimisers, then the refinement to 20 degrees with the
+    // interfaces kept: every dihedral angle at least 20, the fidelity as good.
+    p.min_dihedral = 20;
+    const volume::VolumeMeshResult refined = volume::mesh_volume(liver_image, p);
+    QVERIFY2(refined.report.refinement.find(": met") != std::string::npos, refined.report.refinement.c_str());
+    const CellEvaluation e = evaluate_cells(refined.mesh);
+    QVERIFY(*std::min_element(e.min_angle.begin(), e.min_angle.end()) >= 20.0 - 1e-9);
+    const auto* v2 = find(refined.report.labels, 85);
+    QVERIFY2(v2 && v2->dice > 0.87 && std::abs(v2->relative_error) < 0.1, qPrintable(QString::number(v2->dice)));
+    QCOMPARE(std::set<Index>(refined.mesh.regions.begin(), refined.mesh.regions.end()),
+             (std::set<Index>{85, 127, 255}));
   }
 };
 

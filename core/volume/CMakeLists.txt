@@ -2,5 +2,5 @@
 # The methods go through the engine interface (cgal3d's image meshing runs in the worker); reading
 # the files is core/io's (volume_io.h).
 add_library(amesh_volume STATIC volume_mesher.cpp)
-target_link_libraries(amesh_volume PUBLIC amesh_core amesh_engines)
+target_link_libraries(amesh_volume PUBLIC amesh_core amesh_engines amesh_refine)
 amesh_warnings(amesh_volume)

@@ -4,10 +4,17 @@
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <limits>
+#include <mutex>
 #include <set>
 
 #include "core/errors.h"
 #include "core/geometry.h"
+#include "core/numbers.h"
+#include "core/parallel.h"
+#include "core/refine/refine.h"
+
+#include <sstream>
 
 namespace amesh::volume {
 namespace {
@@ -109,90 +116,193 @@ PreparedLabels prepare_labels(const Volume& v, const LabelSelection& s) {
 std::vector<LabelFidelity> label_fidelity(const Volume& labels, const Mesh& mesh, std::size_t* outside_probed) {
   if (!is_integer(labels.type)) throw InvalidArgumentError("label_fidelity needs an integer image");
   if (mesh.dimension != 3 || mesh.cell_dimension != 3) throw InvalidMeshError("label_fidelity needs tetrahedra in 3D");
-  // The region of the cell holding each voxel centre (-1: none), the cells rasterised one by one
-  // over their bounding boxes in voxel index space.
   const std::size_t n = labels.voxel_count();
-  std::vector<std::int64_t> probe(n, -1);
   const auto& o = labels.origin;
   const auto& h = labels.spacing;
-  for (std::size_t c = 0; c < mesh.cell_count(); ++c) {
-    std::array<std::array<double, 3>, 4> p;
-    for (int k = 0; k < 4; ++k)
-      for (int d = 0; d < 3; ++d)
-        p[static_cast<std::size_t>(k)][static_cast<std::size_t>(d)] =
-            mesh.points[3 * static_cast<std::size_t>(mesh.cells[4 * c + static_cast<std::size_t>(k)]) +
-                        static_cast<std::size_t>(d)];
-    // Barycentric coordinates: solve [p1-p0 p2-p0 p3-p0] l = x - p0.
-    double m[3][3];
-    for (int d = 0; d < 3; ++d)
-      for (int k = 0; k < 3; ++k)
-        m[d][k] = p[static_cast<std::size_t>(k + 1)][static_cast<std::size_t>(d)] - p[0][static_cast<std::size_t>(d)];
-    const double det = m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1]) -
-                       m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0]) +
-                       m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0]);
-    if (!(std::abs(det) > 0)) continue;
+  // Every cell's barycentric map (x -> the coordinates of vertices 1..3) and its bounding box in
+  // voxel indices (empty for a degenerate cell).
+  struct Cell {
+    std::array<double, 3> p0;
     double inv[3][3];
-    inv[0][0] = (m[1][1] * m[2][2] - m[1][2] * m[2][1]) / det;
-    inv[0][1] = (m[0][2] * m[2][1] - m[0][1] * m[2][2]) / det;
-    inv[0][2] = (m[0][1] * m[1][2] - m[0][2] * m[1][1]) / det;
-    inv[1][0] = (m[1][2] * m[2][0] - m[1][0] * m[2][2]) / det;
-    inv[1][1] = (m[0][0] * m[2][2] - m[0][2] * m[2][0]) / det;
-    inv[1][2] = (m[0][2] * m[1][0] - m[0][0] * m[1][2]) / det;
-    inv[2][0] = (m[1][0] * m[2][1] - m[1][1] * m[2][0]) / det;
-    inv[2][1] = (m[0][1] * m[2][0] - m[0][0] * m[2][1]) / det;
-    inv[2][2] = (m[0][0] * m[1][1] - m[0][1] * m[1][0]) / det;
-    std::array<std::int64_t, 3> lo{}, hi{};
-    for (std::size_t d = 0; d < 3; ++d) {
-      double a = p[0][d], b = p[0][d];
-      for (std::size_t k = 1; k < 4; ++k) {
-        a = std::min(a, p[k][d]);
-        b = std::max(b, p[k][d]);
-      }
-      lo[d] = std::max<std::int64_t>(0, static_cast<std::int64_t>(std::ceil((a - o[d]) / h[d])));
-      hi[d] = std::min<std::int64_t>(labels.dims[d] - 1, static_cast<std::int64_t>(std::floor((b - o[d]) / h[d])));
-    }
-    const std::int64_t region = mesh.has_regions() ? mesh.regions[c] : 1;
-    constexpr double kTolerance = -1e-12;
-    for (std::int64_t k = lo[2]; k <= hi[2]; ++k)
-      for (std::int64_t j = lo[1]; j <= hi[1]; ++j)
-        for (std::int64_t i = lo[0]; i <= hi[0]; ++i) {
-          const double x[3] = {o[0] + static_cast<double>(i) * h[0] - p[0][0],
-                               o[1] + static_cast<double>(j) * h[1] - p[0][1],
-                               o[2] + static_cast<double>(k) * h[2] - p[0][2]};
-          const double l1 = inv[0][0] * x[0] + inv[0][1] * x[1] + inv[0][2] * x[2];
-          const double l2 = inv[1][0] * x[0] + inv[1][1] * x[1] + inv[1][2] * x[2];
-          const double l3 = inv[2][0] * x[0] + inv[2][1] * x[1] + inv[2][2] * x[2];
-          if (l1 < kTolerance || l2 < kTolerance || l3 < kTolerance || 1 - l1 - l2 - l3 < kTolerance) continue;
-          std::int64_t& slot = probe[labels.index(i, j, k)];
-          if (slot < 0) slot = region;
+    std::array<std::int64_t, 3> lo, hi;
+  };
+  std::vector<Cell> cells(mesh.cell_count());
+  parallel_for_chunks(mesh.cell_count(), [&](std::size_t begin, std::size_t end) {
+    for (std::size_t c = begin; c < end; ++c) {
+      std::array<std::array<double, 3>, 4> p;
+      for (std::size_t k = 0; k < 4; ++k)
+        for (std::size_t d = 0; d < 3; ++d)
+          p[k][d] = mesh.points[3 * static_cast<std::size_t>(mesh.cells[4 * c + k]) + d];
+      double m[3][3];
+      for (std::size_t d = 0; d < 3; ++d)
+        for (std::size_t k = 0; k < 3; ++k) m[d][k] = p[k + 1][d] - p[0][d];
+      const double det = m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1]) -
+                         m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0]) +
+                         m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0]);
+      Cell& cell = cells[c];
+      cell.p0 = p[0];
+      cell.lo = {0, 0, 0};
+      cell.hi = {-1, -1, -1};
+      if (!(std::abs(det) > 0)) continue;
+      cell.inv[0][0] = (m[1][1] * m[2][2] - m[1][2] * m[2][1]) / det;
+      cell.inv[0][1] = (m[0][2] * m[2][1] - m[0][1] * m[2][2]) / det;
+      cell.inv[0][2] = (m[0][1] * m[1][2] - m[0][2] * m[1][1]) / det;
+      cell.inv[1][0] = (m[1][2] * m[2][0] - m[1][0] * m[2][2]) / det;
+      cell.inv[1][1] = (m[0][0] * m[2][2] - m[0][2] * m[2][0]) / det;
+      cell.inv[1][2] = (m[0][2] * m[1][0] - m[0][0] * m[1][2]) / det;
+      cell.inv[2][0] = (m[1][0] * m[2][1] - m[1][1] * m[2][0]) / det;
+      cell.inv[2][1] = (m[0][1] * m[2][0] - m[0][0] * m[2][1]) / det;
+      cell.inv[2][2] = (m[0][0] * m[1][1] - m[0][1] * m[1][0]) / det;
+      for (std::size_t d = 0; d < 3; ++d) {
+        double a = p[0][d], b = p[0][d];
+        for (std::size_t k = 1; k < 4; ++k) {
+          a = std::min(a, p[k][d]);
+          b = std::max(b, p[k][d]);
         }
-  }
-  std::map<std::int64_t, LabelFidelity> by_label;
-  std::map<std::int64_t, std::size_t> both;
-  std::size_t outside = 0;
-  for (std::size_t v = 0; v < n; ++v) {
-    const auto label = static_cast<std::int64_t>(labels.at(v));
-    if (label != 0) ++by_label[label].voxels;
-    if (probe[v] >= 0) {
-      ++by_label[probe[v]].probed;
-      if (probe[v] == label) ++both[label];
-      if (label == 0) ++outside;
+        cell.lo[d] = std::max<std::int64_t>(0, static_cast<std::int64_t>(std::ceil((a - o[d]) / h[d])));
+        cell.hi[d] =
+            std::min<std::int64_t>(labels.dims[d] - 1, static_cast<std::int64_t>(std::floor((b - o[d]) / h[d])));
+      }
     }
+  });
+  // The largest label (of the image and of the mesh's regions): the size of the dense counters,
+  // and whether a byte per voxel holds the probe.
+  std::int64_t top = 0;
+  double lowest = 0;
+  if (labels.type == VoxelType::U8) {
+    top = 255;
+  } else {
+    const VolumeSummary summary = summarize(labels);
+    lowest = summary.min;
+    top = static_cast<std::int64_t>(summary.max);
   }
+  for (std::size_t c = 0; c < mesh.cell_count() && mesh.has_regions(); ++c) {
+    top = std::max<std::int64_t>(top, mesh.regions[c]);
+    lowest = std::min<double>(lowest, static_cast<double>(mesh.regions[c]));
+  }
+  if (lowest < 0 || top > (1 << 24))
+    throw InvalidArgumentError("label_fidelity: labels must lie in 0.." + std::to_string(1 << 24));
+  const auto size = static_cast<std::size_t>(top) + 1;
+  struct Counts {
+    std::vector<std::size_t> voxels, probed, both;
+    std::size_t outside = 0;
+  };
+  std::mutex merge;
+  Counts total{std::vector<std::size_t>(size), std::vector<std::size_t>(size), std::vector<std::size_t>(size), 0};
+  // The probe: the region of the cell holding each voxel centre (`none`: no cell; the first cell
+  // in order where a centre lies on a shared face), rasterised in slabs of z that run in parallel;
+  // then the counts.
+  auto run = [&](auto tag) {
+    using P = decltype(tag);
+    const P none = std::numeric_limits<P>::max();
+    std::vector<P> probe(n, none);
+    parallel_for_chunks(
+        static_cast<std::size_t>(labels.dims[2]),
+        [&](std::size_t k0, std::size_t k1) {
+          constexpr double kTolerance = -1e-12;
+          for (std::size_t c = 0; c < cells.size(); ++c) {
+            const Cell& cell = cells[c];
+            const std::int64_t klo = std::max<std::int64_t>(cell.lo[2], static_cast<std::int64_t>(k0));
+            const std::int64_t khi = std::min<std::int64_t>(cell.hi[2], static_cast<std::int64_t>(k1) - 1);
+            if (klo > khi || cell.lo[0] > cell.hi[0] || cell.lo[1] > cell.hi[1]) continue;
+            const auto region = static_cast<P>(mesh.has_regions() ? mesh.regions[c] : 1);
+            for (std::int64_t k = klo; k <= khi; ++k)
+              for (std::int64_t j = cell.lo[1]; j <= cell.hi[1]; ++j) {
+                const double y = o[1] + static_cast<double>(j) * h[1] - cell.p0[1];
+                const double z = o[2] + static_cast<double>(k) * h[2] - cell.p0[2];
+                // Along the row every barycentric coordinate is affine in x: the cell's interval of
+                // the row, widened by a voxel for rounding; each candidate is then tested as is.
+                double xlo = -HUGE_VAL, xhi = HUGE_VAL;
+                double c0 = 1, b0 = 0;
+                bool empty = false;
+                auto bound = [&](double at0, double b) {
+                  if (b > 0)
+                    xlo = std::max(xlo, (kTolerance - at0) / b);
+                  else if (b < 0)
+                    xhi = std::min(xhi, (kTolerance - at0) / b);
+                  else if (at0 < kTolerance)
+                    empty = true;
+                };
+                for (int m = 0; m < 3; ++m) {
+                  const double at0 = cell.inv[m][1] * y + cell.inv[m][2] * z;
+                  bound(at0, cell.inv[m][0]);
+                  c0 -= at0;
+                  b0 -= cell.inv[m][0];
+                }
+                bound(c0, b0);
+                if (empty || !(xlo <= xhi)) continue;
+                const double ilo = std::floor((xlo + cell.p0[0] - o[0]) / h[0]) - 1;
+                const double ihi = std::ceil((xhi + cell.p0[0] - o[0]) / h[0]) + 1;
+                const std::int64_t first =
+                    ilo > static_cast<double>(cell.lo[0]) ? static_cast<std::int64_t>(ilo) : cell.lo[0];
+                const std::int64_t last =
+                    ihi < static_cast<double>(cell.hi[0]) ? static_cast<std::int64_t>(ihi) : cell.hi[0];
+                for (std::int64_t i = first; i <= last; ++i) {
+                  const double x = o[0] + static_cast<double>(i) * h[0] - cell.p0[0];
+                  const double l1 = cell.inv[0][0] * x + cell.inv[0][1] * y + cell.inv[0][2] * z;
+                  const double l2 = cell.inv[1][0] * x + cell.inv[1][1] * y + cell.inv[1][2] * z;
+                  const double l3 = cell.inv[2][0] * x + cell.inv[2][1] * y + cell.inv[2][2] * z;
+                  if (l1 < kTolerance || l2 < kTolerance || l3 < kTolerance || 1 - l1 - l2 - l3 < kTolerance) continue;
+                  P& slot = probe[labels.index(i, j, k)];
+                  if (slot == none) slot = region;
+                }
+              }
+          }
+        },
+        4);
+    parallel_for_chunks(
+        n,
+        [&](std::size_t begin, std::size_t end) {
+          Counts mine{std::vector<std::size_t>(size), std::vector<std::size_t>(size), std::vector<std::size_t>(size),
+                      0};
+          const bool bytes = labels.type == VoxelType::U8;
+          for (std::size_t v = begin; v < end; ++v) {
+            const auto label =
+                bytes ? static_cast<std::size_t>(labels.bytes[v]) : static_cast<std::size_t>(labels.at(v));
+            ++mine.voxels[label];
+            const P p = probe[v];
+            if (p != none) {
+              ++mine.probed[static_cast<std::size_t>(p)];
+              if (static_cast<std::size_t>(p) == label) ++mine.both[label];
+              if (label == 0) ++mine.outside;
+            }
+          }
+          std::lock_guard<std::mutex> lock(merge);
+          for (std::size_t k = 0; k < size; ++k) {
+            total.voxels[k] += mine.voxels[k];
+            total.probed[k] += mine.probed[k];
+            total.both[k] += mine.both[k];
+          }
+          total.outside += mine.outside;
+        },
+        1 << 22);
+  };
+  if (top < 255)
+    run(std::uint8_t{});
+  else
+    run(std::int32_t{});
+  std::vector<double> mesh_volume(size, 0.0);
+  std::vector<char> in_mesh(size, 0);
   for (std::size_t c = 0; c < mesh.cell_count(); ++c) {
-    const std::int64_t region = mesh.has_regions() ? mesh.regions[c] : 1;
-    by_label[region].mesh_volume += std::abs(cell_measure(mesh, c));
+    const auto region = static_cast<std::size_t>(mesh.has_regions() ? mesh.regions[c] : 1);
+    mesh_volume[region] += std::abs(cell_measure(mesh, c));
+    in_mesh[region] = 1;
   }
   std::vector<LabelFidelity> out;
-  for (auto& [label, f] : by_label) {
-    f.label = label;
+  for (std::size_t label = 1; label < size; ++label) {
+    if (!total.voxels[label] && !in_mesh[label] && !total.probed[label]) continue;
+    LabelFidelity f;
+    f.label = static_cast<std::int64_t>(label);
+    f.voxels = total.voxels[label];
+    f.probed = total.probed[label];
     f.voxel_volume = static_cast<double>(f.voxels) * labels.voxel_volume();
+    f.mesh_volume = mesh_volume[label];
     f.relative_error = f.voxel_volume > 0 ? f.mesh_volume / f.voxel_volume - 1 : 0;
     const double sum = static_cast<double>(f.voxels + f.probed);
-    f.dice = sum > 0 ? 2.0 * static_cast<double>(both[label]) / sum : 1.0;
+    f.dice = sum > 0 ? 2.0 * static_cast<double>(total.both[label]) / sum : 1.0;
     out.push_back(f);
   }
-  if (outside_probed) *outside_probed = outside;
+  if (outside_probed) *outside_probed = total.outside;
   return out;
 }
 
@@ -226,8 +336,9 @@ VolumeMeshResult mesh_volume(const Volume& volume, const VolumeMeshParams& param
   set("facet_distance", params.facet_distance);
   set("cell_size", params.cell_size);
   if (params.isovalue) request.engine_options["isovalue"] = *params.isovalue;
-  request.engine_options["perturb"] = params.perturb ? 1 : 0;
-  request.engine_options["exude"] = params.exude ? 1 : 0;
+  const bool optimise = !(params.min_dihedral > 0);
+  request.engine_options["perturb"] = params.perturb.value_or(optimise) ? 1 : 0;
+  request.engine_options["exude"] = params.exude.value_or(optimise) ? 1 : 0;
   for (const auto& [label, size] : params.label_cell_size) {
     std::int64_t code = -1;
     for (const auto& [c, l] : prepared.label_of)
@@ -245,6 +356,25 @@ VolumeMeshResult mesh_volume(const Volume& volume, const VolumeMeshParams& param
   report.options = meshed.report.options;
   report.warnings = meshed.report.warnings;
   result.mesh = std::move(meshed.mesh);
+  if (params.min_dihedral > 0) {
+    t = Clock::now();
+    if (progress) progress->stage("refining to a minimum dihedral angle of " + number_text(params.min_dihedral));
+    refine::RefineParams rp;
+    rp.target.measure = QualityMeasure::MinAngle;
+    rp.target.threshold = params.min_dihedral;
+    rp.boundary = refine::BoundaryPolicy::Keep;  // the hull and every label interface stay
+    rp.time_limit = params.time_limit;
+    rp.publish = false;
+    refine::RefineResult refined = refine::refine(result.mesh, rp, nullptr, "the image's mesh");
+    std::ostringstream what;
+    what << "min dihedral " << number_text(params.min_dihedral)
+         << " with the interfaces kept: " << (refined.target_met ? "met" : "not met (" + refined.reason + ")") << " in "
+         << refined.history.size() - 1 << " iterations";
+    report.refinement = what.str();
+    for (const std::string& w : refined.warnings) report.warnings.push_back("refinement: " + w);
+    result.mesh = std::move(refined.mesh);
+    report.stages.emplace_back("refinement", seconds_since(t));
+  }
   t = Clock::now();
   if (progress) progress->stage_of_unknown_length("measuring the fidelity");
   if (!params.isovalue) {

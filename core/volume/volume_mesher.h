@@ -46,8 +46,13 @@ struct VolumeMeshParams {
   // CGAL's criteria (0: the engine's default, in voxels).
   double facet_angle = 30, facet_size = 0, facet_distance = 0, radius_edge = 3, cell_size = 0;
   std::map<std::int64_t, double> label_cell_size;  // per label (original ids)
-  bool perturb = true, exude = true;               // Mesh_3's sliver optimisers (each up to 30 s)
-  double time_limit = 0;                           // seconds for the whole engine call (0: none)
+  // After Mesh_3: the project's refinement (core/refine, the boundary and the label interfaces
+  // kept) to this minimum dihedral angle, degrees; 0: none. With a target Mesh_3's own sliver
+  // optimisers are off unless asked for: the refinement removes the slivers faster and further
+  // (liver.inr.gz: 20 degrees in 0.3 s, where perturb and exude take 1 s to reach 12.4).
+  double min_dihedral = 20;
+  std::optional<bool> perturb, exude;  // Mesh_3's optimisers (each up to 30 s); default: on without min_dihedral
+  double time_limit = 0;               // seconds for the whole engine call (0: none)
   std::size_t max_cells = engines::MeshRequest::kDefaultMaxCells;
 };
 
@@ -63,6 +68,7 @@ struct LabelFidelity {
 
 struct VolumeMeshReport {
   std::string method, engine, options;
+  std::string refinement;  // what the refinement to min_dihedral did (empty: none asked)
   std::size_t vertices = 0, cells = 0;
   std::vector<LabelFidelity> labels;
   std::size_t outside_probed = 0;                      // voxel centres of the background inside some cell

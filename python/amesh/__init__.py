@@ -9,7 +9,8 @@ read-only views of the mesh's own arrays. The functions:
   hull, hull_report                        boundary faces and region interfaces
   read_plc, Plc, mesh, remesh, engines     the mesher engines (cgal2d, cgal3d, tetgen)
   mesh_image                               image meshing with its report (PSNR, stage times)
-  volume_info, mesh_volume                 3D images (CT, MRI, segmentations) to tetrahedra, per-label fidelity
+  read_volume, volume_info, mesh_volume,   3D images (CT, MRI, segmentations) to tetrahedra, per-label
+  volume_fidelity                          fidelity (volume and Dice) of any mesh against labels
   refine                                   quality refinement with its iteration history
   collide, collision_free                  collision of two meshes along a path
   from_meshio, to_meshio                   meshio.Mesh in and out
