@@ -96,7 +96,7 @@ def main():
                 seconds = time.perf_counter() - t
                 report = json.loads(done.stdout)
                 mesh = amesh.read(out)
-                rows.append((name, seconds, mesh, report["labels"], report["seconds"]))
+                rows.append((name, seconds, mesh, report["labels"], report["seconds"], report["interface_distance"]))
             if pygalmesh is not None:
                 t = time.perf_counter()
                 peer = pygalmesh.generate_from_inr(peer_input, min_facet_angle=a.facet_angle,
@@ -107,7 +107,7 @@ def main():
                 seconds = time.perf_counter() - t
                 peer_mesh = relabel_by_overlap(amesh.from_meshio(peer), a.volume)
                 fidelity = amesh.volume_fidelity(a.volume, peer_mesh)
-                rows.append(("pygalmesh", seconds, peer_mesh, fidelity["labels"], {}))
+                rows.append(("pygalmesh", seconds, peer_mesh, fidelity["labels"], {}, None))
         refined = os.path.join(tmp, "refined.vtu")
         t = time.perf_counter()
         subprocess.run([a.amesh, "refine", out, "-o", refined, "--boundary", "keep", "--measure", "min-dihedral",
@@ -128,6 +128,10 @@ def main():
               f"min shape {shape:.3f}")
         if mine[-1][4]:
             print("  stages: " + ", ".join(f"{k} {v:.2f} s" for k, v in mine[-1][4].items()))
+        if mine[-1][5]:
+            d = mine[-1][5]
+            print(f"  interfaces: {d['faces']} faces, distance to the voxel boundary mean {d['mean_voxels']:.2f}, "
+                  f"max {d['max_voxels']:.2f}{'+' if d['beyond_radius'] else ''} voxels")
         for l in labels:
             print(f"  label {l['label']:>4}: volume {100 * l['relative_error']:+7.2f} %, Dice {l['dice']:.4f}")
     lo, hi, shape = quality(refined_mesh)

@@ -198,6 +198,17 @@ int run_volume(const std::vector<std::string>& argv, std::ostream& out) {
           .value(f.dice)
           .end_object();
     j.end_array().key("outside_voxels_in_mesh").value(static_cast<unsigned long long>(r.outside_probed));
+    j.key("interface_distance")
+        .begin_object()
+        .key("max_voxels")
+        .value(r.interface.max)
+        .key("mean_voxels")
+        .value(r.interface.mean)
+        .key("faces")
+        .value(static_cast<unsigned long long>(r.interface.faces))
+        .key("beyond_radius")
+        .value(static_cast<unsigned long long>(r.interface.beyond_radius))
+        .end_object();
     j.key("seconds").begin_object();
     for (const auto& [name, s] : stages) j.key(name).value(s);
     j.key("total").value(total).end_object();
@@ -221,6 +232,10 @@ int run_volume(const std::vector<std::string>& argv, std::ostream& out) {
     out << line.str() << '\n';
   }
   if (r.outside_probed) out << "  " << r.outside_probed << " background voxel centres lie inside cells\n";
+  out << "  interfaces: " << r.interface.faces << " faces, distance to the voxel boundary max "
+      << fixed(r.interface.max, 2) << (r.interface.beyond_radius ? "+" : "") << " voxels, mean "
+      << fixed(r.interface.mean, 2) << " (at " << sig(r.interface.max_at[0]) << ", " << sig(r.interface.max_at[1])
+      << ", " << sig(r.interface.max_at[2]) << ")\n";
   out << "  seconds:";
   for (const auto& [name, s] : stages) out << ' ' << name << ' ' << fixed(s, 2);
   out << " (total " << fixed(total, 2) << ")\n";

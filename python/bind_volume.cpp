@@ -84,6 +84,9 @@ py::dict report_dict(const volume::VolumeMeshReport& r) {
   }
   d["labels"] = labels;
   d["outside_voxels_in_mesh"] = r.outside_probed;
+  d["interface_distance"] =
+      py::dict(py::arg("max_voxels") = r.interface.max, py::arg("mean_voxels") = r.interface.mean,
+               py::arg("faces") = r.interface.faces, py::arg("beyond_radius") = r.interface.beyond_radius);
   py::dict seconds;
   for (const auto& [name, s] : r.stages) seconds[py::str(name)] = s;
   d["seconds"] = seconds;

@@ -126,6 +126,16 @@ class TestVolumeMesh : public QObject {
     QCOMPARE(one->dice, 1.0);
     QCOMPARE(two->dice, 1.0);
     QCOMPARE(one->probed + two->probed, std::size_t{1000});
+    // Its interfaces (the hull and the plane x = 0.5) lie on the image's voxel faces.
+    const volume::InterfaceDistance d = volume::interface_distance(v, box);
+    QVERIFY(d.faces > 0 && d.samples == 7 * d.faces);
+    QVERIFY2(d.max < 1e-9, qPrintable(QString::number(d.max)));
+    // Moved by 0.15 along x (1.5 voxels): the faces across x are 1.5 voxels off, the others not.
+    Mesh moved = box;
+    for (std::size_t p = 0; p < moved.vertex_count(); ++p) moved.points[3 * p] += 0.15;
+    const volume::InterfaceDistance off = volume::interface_distance(v, moved);
+    QVERIFY2(std::abs(off.max - 1.5) < 1e-9, qPrintable(QString::number(off.max)));
+    QCOMPARE(off.beyond_radius, std::size_t{0});
   }
 
   void cgal_meshes_labels_with_their_volumes() {

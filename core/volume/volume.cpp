@@ -191,6 +191,31 @@ VolumeSummary summarize(const Volume& volume) {
   s.spacing = volume.spacing;
   s.origin = volume.origin;
   s.type = volume.type;
+  if (volume.type == VoxelType::U8) {
+    // Bytes: a histogram in four interleaved counters (no dependency between neighbours), the
+    // range from it.
+    std::array<std::array<std::size_t, 256>, 4> h{};
+    const std::uint8_t* b = volume.bytes.data();
+    const std::size_t n = volume.voxel_count();
+    std::size_t i = 0;
+    for (; i + 4 <= n; i += 4) {
+      ++h[0][b[i]];
+      ++h[1][b[i + 1]];
+      ++h[2][b[i + 2]];
+      ++h[3][b[i + 3]];
+    }
+    for (; i < n; ++i) ++h[0][b[i]];
+    bool any = false;
+    for (std::size_t k = 0; k < 256; ++k) {
+      const std::size_t count = h[0][k] + h[1][k] + h[2][k] + h[3][k];
+      if (!count) continue;
+      if (!any) s.min = static_cast<double>(k);
+      any = true;
+      s.max = static_cast<double>(k);
+      s.labels.push_back({static_cast<std::int64_t>(k), count, static_cast<double>(count) * volume.voxel_volume()});
+    }
+    return s;
+  }
   double lo = std::numeric_limits<double>::infinity(), hi = -lo;
   const bool integer = is_integer(volume.type);
   // Integer types: a histogram (direct for 8 bits, a map for wider types).

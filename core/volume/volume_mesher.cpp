@@ -94,11 +94,19 @@ PreparedLabels prepare_labels(const Volume& v, const LabelSelection& s) {
   PreparedLabels out;
   const std::int64_t top = *used.rbegin();
   const VoxelType type = top <= 255 ? VoxelType::U8 : top <= 65535 ? VoxelType::U16 : VoxelType::U32;
+  for (const auto& [target, code] : code_of) out.label_of[code] = target;
+  // Every value its own code (the common case: no selection, background 0): the image as it is.
+  bool identity = v.type == type;
+  for (const auto& [l, target] : final_label)
+    identity = identity && ((target < 0 && l == 0) || (target >= 0 && code_of[target] == l));
+  if (identity) {
+    out.image = v;
+    return out;
+  }
   out.image = make_volume(v.dims, type);
   out.image.spacing = v.spacing;
   out.image.origin = v.origin;
   out.image.source = v.source;
-  for (const auto& [target, code] : code_of) out.label_of[code] = target;
   std::map<std::int64_t, std::int64_t> value_code;
   for (const auto& [l, target] : final_label) value_code[l] = target < 0 ? 0 : code_of[target];
   const std::size_t n = v.voxel_count();
@@ -379,6 +387,7 @@ VolumeMeshResult mesh_volume(const Volume& volume, const VolumeMeshParams& param
   if (progress) progress->stage_of_unknown_length("measuring the fidelity");
   if (!params.isovalue) {
     report.labels = label_fidelity(prepared.image, result.mesh, &report.outside_probed);
+    report.interface = interface_distance(prepared.image, result.mesh);
   } else {
     // Grey images: the domain is the voxels above the isovalue (label 1).
     Volume inside = make_volume(volume.dims, VoxelType::U8);
@@ -386,6 +395,7 @@ VolumeMeshResult mesh_volume(const Volume& volume, const VolumeMeshParams& param
     inside.origin = volume.origin;
     for (std::size_t i = 0; i < volume.voxel_count(); ++i) inside.bytes[i] = volume.at(i) > *params.isovalue ? 1 : 0;
     report.labels = label_fidelity(inside, result.mesh, &report.outside_probed);
+    report.interface = interface_distance(inside, result.mesh);
   }
   report.stages.emplace_back("fidelity", seconds_since(t));
   // Codes back to labels: the regions and the report.

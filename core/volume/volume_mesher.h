@@ -15,6 +15,7 @@
 #include "core/engines/mesher.h"
 #include "core/mesh.h"
 #include "core/progress.h"
+#include "core/volume/interface_distance.h"
 #include "core/volume/volume.h"
 
 namespace amesh::volume {
@@ -72,6 +73,7 @@ struct VolumeMeshReport {
   std::size_t vertices = 0, cells = 0;
   std::vector<LabelFidelity> labels;
   std::size_t outside_probed = 0;                      // voxel centres of the background inside some cell
+  InterfaceDistance interface;                         // the mesh's interfaces against the image's (in voxels)
   std::vector<std::pair<std::string, double>> stages;  // seconds per stage
   std::vector<std::string> warnings;
 };
