@@ -173,6 +173,7 @@ int Document::columnCount(const QModelIndex&) const { return 3; }
 
 QString Document::kind_text(const Item& item) {
   if (item.kind == ItemKind::Image) return QStringLiteral("image");
+  if (item.kind == ItemKind::Volume) return QStringLiteral("3D image");
   return item.mesh ? QString::fromUtf8(std::string(cell_kind_plural(item.mesh->cell_dimension)).c_str())
                    : QStringLiteral("mesh");
 }
@@ -181,6 +182,11 @@ QString Document::counts_text(const Item& item) {
   QLocale locale(QLocale::English);
   if (item.kind == ItemKind::Image && item.image)
     return QStringLiteral("%1 x %2 pixels").arg(item.image->width).arg(item.image->height);
+  if (item.kind == ItemKind::Volume && item.volume)
+    return QStringLiteral("%1 x %2 x %3 voxels")
+        .arg(item.volume->dims[0])
+        .arg(item.volume->dims[1])
+        .arg(item.volume->dims[2]);
   if (!item.mesh) return {};
   return QStringLiteral("%1 %2, %3 vertices")
       .arg(locale.toString(static_cast<qulonglong>(item.mesh->cell_count())),

@@ -20,13 +20,14 @@
 #include "core/image/image.h"
 #include "core/image/image_mesher.h"
 #include "core/mesh.h"
+#include "core/volume/volume.h"
 #include "core/transform.h"
 
 namespace amesh::app {
 
 using ItemId = std::uint64_t;
 
-enum class ItemKind { Image, Mesh };
+enum class ItemKind { Image, Mesh, Volume };
 
 // The per-cell evaluation of a mesh item (shape, angles, classes) and its angle histogram:
 // computed with the job that made the mesh (off the GUI thread), immutable like the mesh.
@@ -48,6 +49,7 @@ struct Item {
   std::shared_ptr<const Mesh> mesh;                  // mesh items
   std::shared_ptr<const MeshEvaluation> evaluation;  // mesh items: may be null (computed on demand)
   std::shared_ptr<const image::Image> image;         // image items
+  std::shared_ptr<const volume::Volume> volume;      // volume items (3D images)
   image::ImageMeshParams params;                     // image items: the image-meshing parameters
   Transform transform;                               // where the layer is drawn (the mesh's points are untouched)
   bool derived = false;                              // made in the studio (not read from a file): lost unless exported

@@ -64,6 +64,7 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   hull_panel_ = new HullPanel(&doc_, ops_, this);
   collision_panel_ = new CollisionPanel(&doc_, ops_, scene_, viewport_, this);
   refine_panel_ = new RefinePanel(&doc_, ops_, jobs_, scene_, this);
+  volume_panel_ = new VolumePanel(&doc_, ops_, scene_, this);
 
   tree_ = document_tree(&doc_, this);
   panels_ = new QTabWidget(this);
@@ -72,6 +73,7 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   panels_->addTab(scrolled_panel(hull_panel_, this), "Hull");
   panels_->addTab(scrolled_panel(refine_panel_, this), "Refinement");
   panels_->addTab(scrolled_panel(collision_panel_, this), "Collision");
+  panels_->addTab(scrolled_panel(volume_panel_, this), "Volume");
   charts_ = new QTabWidget(this);
   charts_->addTab(histogram_, "Quality");
   charts_->addTab(angles_, "Angles");
@@ -103,7 +105,7 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
 
   connect(tree_->selectionModel(), &QItemSelectionModel::selectionChanged, this, [this] { on_selection_changed(); });
   give_shortcuts_priority(tree_, view_key_actions(*this));
-  forward_messages({image_panel_, quality_panel_, ops_, refine_panel_}, statusBar());
+  forward_messages({image_panel_, quality_panel_, ops_, refine_panel_, volume_panel_}, statusBar());
   connect(ops_, &Operations::error, this, &MainWindow::show_error);
   connect(cell_table_, &CellTable::export_requested, this, &MainWindow::export_cell_table);
   connect(refine_panel_, &RefinePanel::charts_wanted, this,
@@ -122,6 +124,13 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
               display_bar_->refresh();
             }
           });
+  // A mesh of a 3D image is coloured by its regions (the labels).
+  connect(ops_, &Operations::volume_meshed, this, [this](ItemId, ItemId mesh, auto) {
+    Display d = scene_->display(mesh);
+    d.colouring = views::Colouring::Region;
+    scene_->set_display(mesh, d);
+    display_bar_->refresh();
+  });
   connect(&doc_, &Document::item_added, this, [this](ItemId id) {
     select_item(id);
     tree_->expandAll();
@@ -278,6 +287,7 @@ void MainWindow::on_selection_changed() {
   cell_table_->set_item(quality_panel_->item());
   hull_panel_->set_item(id);
   refine_panel_->set_item(id);
+  volume_panel_->set_item(id);
   scene_->set_active(id);
   if (item) {
     const bool image_applies = image_panel_->item() != 0;
@@ -286,10 +296,13 @@ void MainWindow::on_selection_changed() {
     const Panel now = current_panel();
     const bool current_applies = (now == Panel::Image && image_applies) || (now == Panel::Quality && quality_applies) ||
                                  (now == Panel::Hull && hull_applies) ||
-                                 (now == Panel::Refine && refine_panel_->item() != 0);
+                                 (now == Panel::Refine && refine_panel_->item() != 0) ||
+                                 (now == Panel::Volume && volume_panel_->item() != 0);
     if (!current_applies) {
       if (item->kind == ItemKind::Image)
         show_panel(Panel::Image);
+      else if (item->kind == ItemKind::Volume)
+        show_panel(Panel::Volume);
       else if (quality_applies)
         show_panel(Panel::Quality);
       else if (hull_applies)

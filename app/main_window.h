@@ -19,6 +19,7 @@
 #include "app/pointer_readout.h"
 #include "app/recent_files.h"
 #include "app/refine_panel.h"
+#include "app/volume_panel.h"
 #include "app/hull_panel.h"
 #include "app/image_panel.h"
 #include "app/jobs.h"
@@ -43,7 +44,7 @@ class QTreeView;
 
 namespace amesh::app {
 
-enum class Panel { Image = 0, Quality = 1, Hull = 2, Refine = 3, Collision = 4 };
+enum class Panel { Image = 0, Quality = 1, Hull = 2, Refine = 3, Collision = 4, Volume = 5 };
 
 class MainWindow : public QMainWindow {
   Q_OBJECT
@@ -72,6 +73,7 @@ class MainWindow : public QMainWindow {
   HullPanel* hull_panel() { return hull_panel_; }
   CollisionPanel* collision_panel() { return collision_panel_; }
   RefinePanel* refine_panel() { return refine_panel_; }
+  VolumePanel* volume_panel() { return volume_panel_; }
   views::VtkViewport* viewport() { return viewport_; }
   views::BarChart* histogram_chart() { return histogram_; }
   views::BarChart* angle_chart() { return angles_; }
@@ -129,6 +131,7 @@ class MainWindow : public QMainWindow {
   HullPanel* hull_panel_;
   CollisionPanel* collision_panel_;
   RefinePanel* refine_panel_;
+  VolumePanel* volume_panel_;
   views::BarChart *histogram_, *angles_, *classes_;
   JobStatus* job_status_;
   PointerReadout* pointer_;

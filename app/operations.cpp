@@ -11,6 +11,8 @@
 #include "core/engines/remesh.h"
 #include "core/errors.h"
 #include "core/io/image_io.h"
+#include "core/io/volume_io.h"
+#include "core/volume/volume_mesher.h"
 
 namespace amesh::app {
 namespace {
@@ -126,7 +128,11 @@ Item read_item(const QString& path, const image::ImageMeshParams& defaults, Prog
   Item item;
   item.name = QFileInfo(path).fileName();
   item.source = QFileInfo(path).absoluteFilePath();
-  if (is_mesh_path(path)) {
+  if (io::is_volume_path(file)) {
+    item.kind = ItemKind::Volume;
+    progress.stage("reading " + item.name.toStdString());
+    item.volume = std::make_shared<const volume::Volume>(io::read_volume(file));
+  } else if (is_mesh_path(path)) {
     item.kind = ItemKind::Mesh;
     Progress read = progress.part(0.0, 0.6);
     auto m = std::make_shared<const Mesh>(io::read_mesh(file, std::nullopt, &read));
@@ -273,6 +279,41 @@ bool Operations::remesh(ItemId id, const std::string& engine_name, const engines
                    r.derived = true;
                    doc_->add_item_over_parent(r, "Remesh " + name);
                    emit engine_warnings(warnings.join("; "));
+                 };
+               });
+}
+
+bool Operations::create_volume_mesh(ItemId volume_id, const volume::VolumeMeshParams& params) {
+  const Item* item = doc_->find(volume_id);
+  if (!item || item->kind != ItemKind::Volume || !item->volume) {
+    emit error("Create mesh", "Select a 3D image first (File > Open Mesh... takes .inr, .nii, .mha, .nrrd).");
+    return false;
+  }
+  auto image = item->volume;
+  const QString name = item->name;
+  return start("Meshing the 3D image " + name,
+               [this, image, params, volume_id, name](Progress& progress) -> JobRunner::Apply {
+                 Progress meshing = progress.part(0.0, 0.95);
+                 auto result = std::make_shared<volume::VolumeMeshResult>(
+                     volume::mesh_volume(*image, params, progress.cancel_flag(), &meshing));
+                 Progress evaluate = progress.part(0.95, 1.0);
+                 auto evaluation = evaluate_mesh(result->mesh, &evaluate);
+                 return [this, result, evaluation, volume_id, name, params] {
+                   if (!doc_->find(volume_id)) return;
+                   Item mesh;
+                   mesh.kind = ItemKind::Mesh;
+                   mesh.parent = volume_id;
+                   mesh.name = distinct_name(QStringLiteral("%1 mesh (%2)").arg(name, q(result->report.method)));
+                   mesh.source = QStringLiteral("volume meshing of %1: %2").arg(name, q(result->report.options));
+                   mesh.mesh = std::make_shared<const Mesh>(std::move(result->mesh));
+                   mesh.evaluation = evaluation;
+                   mesh.derived = true;
+                   const ItemId id = doc_->add_item(mesh, "Mesh " + name);
+                   auto report = std::make_shared<const volume::VolumeMeshReport>(std::move(result->report));
+                   emit volume_meshed(volume_id, id, report);
+                   QStringList warnings;
+                   for (const std::string& w : report->warnings) warnings << q(w);
+                   emit engine_warnings(warnings.join('\n'));
                  };
                });
 }

@@ -16,6 +16,7 @@
 #include "core/collision/collision.h"
 #include "core/engines/mesher.h"
 #include "core/hull.h"
+#include "core/volume/volume_mesher.h"
 #include "core/image/image_mesher.h"
 #include "core/io/mesh_io.h"
 #include "core/refine/refine.h"
@@ -63,6 +64,9 @@ class Operations : public QObject {
   bool extract_hull(ItemId id, HullSelection selection = HullSelection::Boundary);
   bool remesh(ItemId id, const std::string& engine, const engines::MeshRequest& request);
   bool create_image_mesh(ItemId image);
+  // Meshes the 3D image of `volume` (core/volume/volume_mesher.h); the mesh goes under it (its
+  // regions the labels), `volume_meshed` carries the report.
+  bool create_volume_mesh(ItemId volume, const volume::VolumeMeshParams& params);
   // Refines the mesh of `id` (or `from`, a mesh derived from it, e.g. a previous refinement's
   // last iteration): iterations stream as refine_iteration; at the end `refined` carries the
   // result. With `add_result` a changed result is added under `id` (one undo step); an unchanged
@@ -103,6 +107,8 @@ class Operations : public QObject {
   void message(const QString& text);
   void opened(const QString& path, amesh::app::ItemId id);
   void image_meshed(amesh::app::ItemId image, const amesh::image::ImageMeshReport& report);
+  void volume_meshed(amesh::app::ItemId volume, amesh::app::ItemId mesh,
+                     std::shared_ptr<const amesh::volume::VolumeMeshReport> report);
   void hull_extracted(amesh::app::ItemId source, amesh::app::ItemId hull, const amesh::HullReport& report,
                       const amesh::app::HullPairs& pairs);
   // One refinement iteration (on the GUI thread, while the job runs); mesh null for iteration 0.

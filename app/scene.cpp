@@ -41,10 +41,29 @@ views::MeshLayer* Scene::mesh_layer(ItemId id) {
   return it == meshes_.end() ? nullptr : it->second.get();
 }
 
+views::VolumeSliceLayer* Scene::volume_layer(ItemId id) {
+  auto it = volumes_.find(id);
+  return it == volumes_.end() ? nullptr : it->second.get();
+}
+
+void Scene::set_volume_slice(ItemId id, int axis, std::int64_t index) {
+  if (auto* v = volume_layer(id)) {
+    v->set_slice(axis, index);
+    render();
+  }
+}
+
+void Scene::set_volume_dimmed(ItemId id, const std::vector<std::int64_t>& labels) {
+  if (auto* v = volume_layer(id)) {
+    v->set_dimmed(labels);
+    render();
+  }
+}
+
 bool Scene::drawn(ItemId id) const {
   if (!doc_->shown(id)) return false;
   if (comparing()) return id == compare_left_ || id == compare_right_id_;
-  return meshes_.count(id) || images_.count(id);
+  return meshes_.count(id) || images_.count(id) || volumes_.count(id);
 }
 
 void Scene::apply_style(views::MeshLayer& layer, const Display& d) {
@@ -100,6 +119,11 @@ void Scene::add_layer(const Item& item) {
     layer->set_opacity(displays_[item.id].opacity);
     layer->add_to(view_->renderer());
     images_[item.id] = std::move(layer);
+  } else if (item.kind == ItemKind::Volume && item.volume) {
+    auto layer = std::make_unique<views::VolumeSliceLayer>(item.volume);
+    if (!displays_.count(item.id)) displays_[item.id] = initial_display(item, nullptr);
+    layer->add_to(view_->renderer());
+    volumes_[item.id] = std::move(layer);
   }
 }
 
@@ -111,6 +135,10 @@ void Scene::remove_layer(ItemId id) {
   if (auto it = images_.find(id); it != images_.end()) {
     it->second->remove_from(view_->renderer());
     images_.erase(it);
+  }
+  if (auto it = volumes_.find(id); it != volumes_.end()) {
+    it->second->remove_from(view_->renderer());
+    volumes_.erase(it);
   }
 }
 
@@ -138,10 +166,12 @@ std::vector<ItemId> Scene::sync_layers() {
     if (!doc_->find(id)) stale.push_back(id);
   for (const auto& [id, layer] : images_)
     if (!doc_->find(id)) stale.push_back(id);
+  for (const auto& [id, layer] : volumes_)
+    if (!doc_->find(id)) stale.push_back(id);
   for (ItemId id : stale) remove_layer(id);
   std::vector<ItemId> opened;
   for (const Item& item : doc_->items()) {
-    if (!meshes_.count(item.id) && !images_.count(item.id)) {
+    if (!meshes_.count(item.id) && !images_.count(item.id) && !volumes_.count(item.id)) {
       add_layer(item);
       if (seen_.insert(item.id).second && item.parent == 0 && !item.derived) opened.push_back(item.id);
     }
@@ -152,6 +182,9 @@ std::vector<ItemId> Scene::sync_layers() {
     } else if (auto it = images_.find(item.id); it != images_.end()) {
       it->second->set_transform(item.transform);
       it->second->set_visible(shown);
+    } else if (auto v = volumes_.find(item.id); v != volumes_.end()) {
+      v->second->set_transform(item.transform);
+      v->second->set_visible(shown);
     }
   }
   if (comparing()) {

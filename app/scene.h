@@ -61,6 +61,10 @@ class Scene : public QObject {
   ~Scene() override;
 
   views::MeshLayer* mesh_layer(ItemId id);
+  // The drawn slice of a volume item (null for other items), and its choice of slice.
+  views::VolumeSliceLayer* volume_layer(ItemId id);
+  void set_volume_slice(ItemId id, int axis, std::int64_t index);
+  void set_volume_dimmed(ItemId id, const std::vector<std::int64_t>& labels);
   // Whether the item's layer is drawn now (in either viewport while comparing).
   bool drawn(ItemId id) const;
   // The item's display properties. An item gets them when its layer is made: a derived item
@@ -160,6 +164,7 @@ class Scene : public QObject {
   views::VtkViewport* view_;
   std::map<ItemId, std::unique_ptr<views::MeshLayer>> meshes_;
   std::map<ItemId, std::unique_ptr<views::ImageLayer>> images_;
+  std::map<ItemId, std::unique_ptr<views::VolumeSliceLayer>> volumes_;
   std::set<ItemId> seen_;  // items that had a layer once (re-added by Redo: not framed again)
   views::MaskLayer overlay_;
   ItemId overlay_owner_ = 0;

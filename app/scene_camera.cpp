@@ -30,6 +30,7 @@ bool Scene::all_2d() const {
     if (!doc_->shown(item.id)) continue;
     any = true;
     if (item.kind == ItemKind::Mesh && item.mesh && item.mesh->dimension == 3) return false;
+    if (item.kind == ItemKind::Volume) return false;
     // A 2D item moved out of its plane is 3D content.
     const auto& m = item.transform.m;
     if (m[8] != 0 || m[9] != 0 || m[11] != 0 || m[2] != 0 || m[6] != 0) return false;
@@ -62,6 +63,15 @@ std::optional<std::array<double, 6>> Scene::item_bounds(ItemId id) const {
   if (auto it = meshes_.find(id); it != meshes_.end()) return it->second->world_bounds();
   if (item->image)
     return item->transform.apply_to_box({0, double(item->image->width), 0, double(item->image->height), 0, 0});
+  if (item->volume) {
+    const volume::Volume& v = *item->volume;
+    std::array<double, 6> box{};
+    for (std::size_t d = 0; d < 3; ++d) {
+      box[2 * d] = v.origin[d] - 0.5 * v.spacing[d];
+      box[2 * d + 1] = v.origin[d] + (static_cast<double>(v.dims[d]) - 0.5) * v.spacing[d];
+    }
+    return item->transform.apply_to_box(box);
+  }
   return std::nullopt;
 }
 

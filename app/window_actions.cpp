@@ -36,7 +36,10 @@ void MainWindow::open_dialog(bool images) {
              << "*.face";
     patterns.removeDuplicates();
   }
-  const QString filter = (images ? "Images (" : "Meshes (") + patterns.join(' ') + ");;All files (*)";
+  // 3D images open from the mesh dialog too (the Volume Meshing panel meshes them).
+  const QString volumes = "3D images (*.inr *.inr.gz *.nii *.nii.gz *.mha *.mhd *.nrrd *.nhdr)";
+  const QString filter = (images ? "Images (" : "Meshes (") + patterns.join(' ') + ");;" +
+                         (images ? QString() : volumes + ";;") + "All files (*)";
   // Every file chosen is opened, in order.
   const QStringList paths =
       QFileDialog::getOpenFileNames(this, images ? "Open images" : "Open meshes", recent_->last_dir(), filter);

@@ -8,6 +8,9 @@
 #include <QCheckBox>
 #include <QApplication>
 #include <QComboBox>
+#include <QListWidget>
+#include <QSlider>
+#include <QTableWidget>
 #include <QDoubleSpinBox>
 #include <QLabel>
 #include <QLocale>
@@ -47,6 +50,8 @@
 #include "core/geometry.h"
 #include "core/hull.h"
 #include "core/io/mesh_io.h"
+#include "core/io/volume_io.h"
+#include "core/volume/volume_mesher.h"
 #include "core/quality.h"
 #include "core/refine/refine.h"
 #include "views/history_chart.h"
@@ -517,6 +522,59 @@ class TestStudioFlow : public QObject {
     const auto cell = static_cast<std::size_t>(first[0].toLongLong());
     QCOMPARE(first[2].toDouble(), shape[cell]);
     QCOMPARE(first[7].toDouble(), cell_measure(*w->document()->find(box)->mesh, cell));
+  }
+
+  // Issue 29: the Volume panel: a 3D image opens as an item, its slice follows the slider, labels
+  // are ticked to mesh or not, Create mesh adds the library's (and `amesh volume`'s) mesh under it,
+  // coloured by region, and the report stays with the image.
+  void volume_panel_meshes_a_3d_image() {
+    test::TempDir dir;
+    volume::Volume v = volume::make_volume({24, 24, 24}, volume::VoxelType::U8);
+    v.spacing = {0.5, 0.5, 0.5};
+    for (std::int64_t k = 0; k < 24; ++k)
+      for (std::int64_t j = 0; j < 24; ++j)
+        for (std::int64_t i = 0; i < 24; ++i) {
+          const double x = i - 11.5, y = j - 11.5, z = k - 11.5;
+          v.bytes[v.index(i, j, k)] = x * x + y * y + z * z < 49                       ? 1
+                                      : (i > 19 && j > 4 && j < 19 && k > 4 && k < 19) ? 2
+                                                                                       : 0;
+        }
+    const std::string path = dir.file("ball.inr.gz");
+    io::write_inr(v, path);
+    auto w = make_window();
+    const ItemId id = open_and_wait(*w, QString::fromStdString(path));
+    QVERIFY(id);
+    QCOMPARE(w->document()->find(id)->kind, app::ItemKind::Volume);
+    w->select_item(id);
+    app::VolumePanel* panel = w->volume_panel();
+    QCOMPARE(panel->item(), id);
+    QCOMPARE(w->current_panel(), app::Panel::Volume);
+    QCOMPARE(panel->label_list()->count(), 3);  // 0 (the outside), 1, 2
+    panel->slice_slider()->setValue(5);
+    QCOMPARE(w->scene()->volume_layer(id)->index(), std::int64_t{5});
+    QCOMPARE(w->scene()->volume_layer(id)->axis(), 2);
+    panel->axis_combo()->setCurrentIndex(0);
+    QCOMPARE(w->scene()->volume_layer(id)->axis(), 0);
+    // Label 2 set aside: drawn grey, not meshed.
+    panel->label_list()->item(2)->setCheckState(Qt::Unchecked);
+    QCOMPARE(panel->params().labels.ignore, std::vector<std::int64_t>{2});
+    const auto grey = w->scene()->volume_layer(id)->label_colour(2);
+    QVERIFY(grey[0] == grey[1] && grey[1] == grey[2]);
+    panel->facet_distance_spin()->setValue(0.2);
+    const volume::VolumeMeshParams params = panel->params();
+    QTest::mouseClick(panel->create_button(), Qt::LeftButton);
+    QVERIFY(wait_idle(*w, 60000));
+    QCOMPARE(w->document()->size(), std::size_t{2});
+    const app::Item& made = w->document()->items()[1];
+    QCOMPARE(made.parent, id);
+    QCOMPARE(std::set<Index>(made.mesh->regions.begin(), made.mesh->regions.end()), std::set<Index>{1});
+    const volume::VolumeMeshResult same = volume::mesh_volume(io::read_volume(path), params);
+    QVERIFY(same.mesh.points == made.mesh->points);
+    QVERIFY(same.mesh.cells == made.mesh->cells);
+    QCOMPARE(w->scene()->display(made.id).colouring, views::Colouring::Region);
+    w->select_item(id);
+    QCOMPARE(panel->report_table()->rowCount(), 1);
+    QVERIFY(panel->summary_label()->text().contains("tetrahedra"));
   }
 
   void opened_items_are_framed_and_home_looks_at_2d_from_above() {

@@ -22,6 +22,7 @@
 #include <vtkProperty2D.h>
 #include <vtkRenderer.h>
 
+#include "core/image/render.h"
 #include "views/layer_support.h"
 
 namespace amesh::views {
@@ -65,6 +66,81 @@ void ImageLayer::set_visible(bool visible) { actor_->SetVisibility(visible); }
 void ImageLayer::set_transform(const Transform& t) { place(actor_, transform_, t); }
 void ImageLayer::set_opacity(double opacity) { actor_->SetOpacity(std::clamp(opacity, 0.0, 1.0)); }
 double ImageLayer::opacity() const { return actor_->GetOpacity(); }
+
+VolumeSliceLayer::VolumeSliceLayer(std::shared_ptr<const volume::Volume> v) : volume_(std::move(v)) {
+  const volume::VolumeSummary s = volume::summarize(*volume_);
+  for (const volume::LabelCount& l : s.labels) labels_.push_back(l.label);
+  lo_ = s.min;
+  hi_ = s.max > s.min ? s.max : s.min + 1;
+  actor_ = vtkSmartPointer<vtkImageActor>::New();
+  actor_->InterpolateOff();
+  index_ = volume_->dims[2] / 2;
+  rebuild();
+}
+
+VolumeSliceLayer::~VolumeSliceLayer() = default;
+void VolumeSliceLayer::add_to(vtkRenderer* renderer) { renderer->AddActor(actor_); }
+void VolumeSliceLayer::remove_from(vtkRenderer* renderer) { renderer->RemoveActor(actor_); }
+void VolumeSliceLayer::set_visible(bool visible) { actor_->SetVisibility(visible); }
+bool VolumeSliceLayer::visible() const { return actor_->GetVisibility() != 0; }
+void VolumeSliceLayer::set_transform(const Transform& t) { place(actor_, transform_, t); }
+
+void VolumeSliceLayer::set_slice(int axis, std::int64_t index) {
+  axis_ = std::clamp(axis, 0, 2);
+  index_ = std::clamp<std::int64_t>(index, 0, volume_->dims[static_cast<std::size_t>(axis_)] - 1);
+  rebuild();
+}
+
+void VolumeSliceLayer::set_dimmed(const std::vector<std::int64_t>& labels) {
+  dimmed_ = labels;
+  rebuild();
+}
+
+std::array<unsigned char, 3> VolumeSliceLayer::label_colour(std::int64_t label) const {
+  if (label == 0) return {30, 32, 38};
+  if (std::find(dimmed_.begin(), dimmed_.end(), label) != dimmed_.end()) return {120, 120, 120};
+  const auto rank = static_cast<std::size_t>(std::lower_bound(labels_.begin(), labels_.end(), label) - labels_.begin());
+  const image::Rgba c = image::region_palette(rank);
+  return {static_cast<unsigned char>(c[0]), static_cast<unsigned char>(c[1]), static_cast<unsigned char>(c[2])};
+}
+
+void VolumeSliceLayer::rebuild() {
+  const volume::Volume& v = *volume_;
+  const auto a = static_cast<std::size_t>(axis_);
+  int extent[6] = {0, static_cast<int>(v.dims[0] - 1), 0, static_cast<int>(v.dims[1] - 1),
+                   0, static_cast<int>(v.dims[2] - 1)};
+  extent[2 * a] = extent[2 * a + 1] = static_cast<int>(index_);
+  vtkNew<vtkImageData> data;
+  data->SetExtent(extent);
+  data->SetOrigin(v.origin[0], v.origin[1], v.origin[2]);
+  data->SetSpacing(v.spacing[0], v.spacing[1], v.spacing[2]);
+  data->AllocateScalars(VTK_UNSIGNED_CHAR, 3);
+  const bool integer = volume::is_integer(v.type);
+  // Label colours looked up once per label, not per voxel.
+  std::vector<std::array<unsigned char, 3>> colours;
+  for (const std::int64_t l : labels_) colours.push_back(label_colour(l));
+  for (int k = extent[4]; k <= extent[5]; ++k)
+    for (int j = extent[2]; j <= extent[3]; ++j)
+      for (int i = extent[0]; i <= extent[1]; ++i) {
+        auto* q = static_cast<unsigned char*>(data->GetScalarPointer(i, j, k));
+        const double x = v.at(i, j, k);
+        if (integer) {
+          const auto l = static_cast<std::int64_t>(x);
+          const auto at = std::lower_bound(labels_.begin(), labels_.end(), l);
+          const auto c = at != labels_.end() && *at == l ? colours[static_cast<std::size_t>(at - labels_.begin())]
+                                                         : label_colour(l);
+          q[0] = c[0];
+          q[1] = c[1];
+          q[2] = c[2];
+        } else {
+          const double t = std::isfinite(x) ? std::clamp((x - lo_) / (hi_ - lo_), 0.0, 1.0) : 0.0;
+          q[0] = q[1] = q[2] = static_cast<unsigned char>(std::lround(255 * t));
+        }
+      }
+  actor_->GetMapper()->SetInputData(data);
+  actor_->SetDisplayExtent(extent);
+  actor_->Modified();
+}
 
 MaskLayer::MaskLayer() {
   data_ = vtkSmartPointer<vtkPolyData>::New();

@@ -6,12 +6,14 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include <vtkSmartPointer.h>
 
 #include "core/image/image.h"
 #include "core/transform.h"
+#include "core/volume/volume.h"
 
 class vtkActor;
 class vtkActor2D;
@@ -36,6 +38,41 @@ class ImageLayer {
   double opacity() const;
 
  private:
+  vtkSmartPointer<vtkImageActor> actor_;
+  Transform transform_;
+};
+
+// One axis-aligned slice of a 3D image drawn in place (voxel (i, j, k) centred at origin + (i, j,
+// k) * spacing, as the volume meshers place it): an integer image's labels in the region palette
+// (by rank among its labels; label 0 dark, labels set aside grey), a float image's values as grey
+// over their range. Opaque.
+class VolumeSliceLayer {
+ public:
+  explicit VolumeSliceLayer(std::shared_ptr<const volume::Volume> volume);
+  ~VolumeSliceLayer();
+  void add_to(vtkRenderer* renderer);
+  void remove_from(vtkRenderer* renderer);
+  void set_visible(bool visible);
+  bool visible() const;
+  void set_transform(const Transform& t);
+  // axis 0 x, 1 y, 2 z; the index is clamped to the volume.
+  void set_slice(int axis, std::int64_t index);
+  int axis() const { return axis_; }
+  std::int64_t index() const { return index_; }
+  // Labels drawn grey (set aside: ignored, or not kept).
+  void set_dimmed(const std::vector<std::int64_t>& labels);
+  // The colour of a label (0..255 RGB) as the slice draws it.
+  std::array<unsigned char, 3> label_colour(std::int64_t label) const;
+  const volume::Volume& volume() const { return *volume_; }
+
+ private:
+  void rebuild();
+  std::shared_ptr<const volume::Volume> volume_;
+  std::vector<std::int64_t> labels_;  // the image's labels, ascending (integer images)
+  std::vector<std::int64_t> dimmed_;
+  double lo_ = 0, hi_ = 1;  // the value range (float images)
+  int axis_ = 2;
+  std::int64_t index_ = 0;
   vtkSmartPointer<vtkImageActor> actor_;
   Transform transform_;
 };

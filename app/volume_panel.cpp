@@ -1,0 +1,283 @@
+#include "app/volume_panel.h"
+
+#include <QComboBox>
+#include <QDoubleSpinBox>
+#include <QFormLayout>
+#include <QGroupBox>
+#include <QHBoxLayout>
+#include <QHeaderView>
+#include <QLabel>
+#include <QListWidget>
+#include <QLocale>
+#include <QPixmap>
+#include <QPushButton>
+#include <QSignalBlocker>
+#include <QSlider>
+#include <QTableWidget>
+#include <QVBoxLayout>
+
+#include <cmath>
+
+#include "core/volume/volume.h"
+
+namespace amesh::app {
+namespace {
+
+QString count(std::size_t v) { return QLocale(QLocale::English).toString(static_cast<qulonglong>(v)); }
+QString number(double v, int digits = 4) { return QLocale(QLocale::English).toString(v, 'g', digits); }
+
+QDoubleSpinBox* length_spin(QWidget* parent, const char* name, const QString& tip) {
+  auto* s = new QDoubleSpinBox(parent);
+  s->setObjectName(name);
+  s->setDecimals(3);
+  s->setRange(0.001, 1e6);
+  s->setKeyboardTracking(false);
+  s->setToolTip(tip);
+  return s;
+}
+
+}  // namespace
+
+VolumePanel::VolumePanel(Document* document, Operations* operations, Scene* scene, QWidget* parent)
+    : QWidget(parent), doc_(document), ops_(operations), scene_(scene) {
+  auto* layout = new QVBoxLayout(this);
+  title_ = new QLabel(this);
+  title_->setWordWrap(true);
+  layout->addWidget(title_);
+
+  auto* slice_box = new QGroupBox("Slice", this);
+  auto* sl = new QHBoxLayout(slice_box);
+  axis_ = new QComboBox(slice_box);
+  axis_->addItems({"x", "y", "z"});
+  axis_->setCurrentIndex(2);
+  axis_->setToolTip("The axis across the drawn slice");
+  slice_ = new QSlider(Qt::Horizontal, slice_box);
+  slice_->setToolTip("The slice drawn in the view");
+  slice_label_ = new QLabel(slice_box);
+  slice_label_->setMinimumWidth(110);
+  sl->addWidget(axis_);
+  sl->addWidget(slice_, 1);
+  sl->addWidget(slice_label_);
+  layout->addWidget(slice_box);
+
+  auto* labels_group = new QGroupBox("Labels (ticked: meshed; 0 is the outside)", this);
+  labels_box_ = labels_group;
+  auto* ll = new QVBoxLayout(labels_group);
+  labels_ = new QListWidget(labels_group);
+  labels_->setMinimumHeight(110);
+  ll->addWidget(labels_);
+  layout->addWidget(labels_group);
+  isovalue_row_ = new QWidget(this);
+  auto* iso = new QFormLayout(isovalue_row_);
+  iso->setContentsMargins(0, 0, 0, 0);
+  isovalue_ = new QDoubleSpinBox(isovalue_row_);
+  isovalue_->setObjectName("volume_isovalue");
+  isovalue_->setDecimals(4);
+  isovalue_->setRange(-1e12, 1e12);
+  isovalue_->setToolTip("A grey image: the domain is where the value is above this");
+  iso->addRow("Isovalue", isovalue_);
+  layout->addWidget(isovalue_row_);
+
+  auto* criteria = new QGroupBox("Mesh_3 criteria (image units) and refinement", this);
+  auto* form = new QFormLayout(criteria);
+  facet_size_ = length_spin(criteria, "volume_facet_size", "Largest radius of a surface triangle's Delaunay ball");
+  facet_distance_ = length_spin(criteria, "volume_facet_distance", "Largest distance of a triangle to the surface");
+  cell_size_ = length_spin(criteria, "volume_cell_size", "Largest circumradius of a tetrahedron");
+  min_dihedral_ = new QDoubleSpinBox(criteria);
+  min_dihedral_->setObjectName("volume_min_dihedral");
+  min_dihedral_->setRange(0, 40);
+  min_dihedral_->setValue(20);
+  min_dihedral_->setSuffix(" deg");
+  min_dihedral_->setToolTip(
+      "Then refine to this minimum dihedral angle with the interfaces kept (0: Mesh_3's perturb and exude instead)");
+  form->addRow("Facet size", facet_size_);
+  form->addRow("Facet distance", facet_distance_);
+  form->addRow("Cell size", cell_size_);
+  form->addRow("Min dihedral", min_dihedral_);
+  layout->addWidget(criteria);
+  create_ = new QPushButton("Create mesh", this);
+  create_->setToolTip("Mesh the 3D image (CGAL Mesh_3 on its labels, then the refinement) in the background");
+  layout->addWidget(create_);
+  summary_ = new QLabel(this);
+  summary_->setWordWrap(true);
+  layout->addWidget(summary_);
+  report_ = new QTableWidget(0, 4, this);
+  report_->setHorizontalHeaderLabels({"label", "voxels", "volume error", "Dice"});
+  report_->verticalHeader()->setVisible(false);
+  report_->horizontalHeader()->setStretchLastSection(true);
+  report_->setEditTriggers(QAbstractItemView::NoEditTriggers);
+  report_->setMinimumHeight(140);
+  layout->addWidget(report_);
+  layout->addStretch(1);
+
+  connect(axis_, qOverload<int>(&QComboBox::currentIndexChanged), this, [this] {
+    const Item* item = doc_->find(item_);
+    if (!item || !item->volume) return;
+    const QSignalBlocker block(slice_);
+    const auto n = item->volume->dims[static_cast<std::size_t>(axis_->currentIndex())];
+    slice_->setRange(0, static_cast<int>(n - 1));
+    slice_->setValue(static_cast<int>(n / 2));
+    show_slice();
+  });
+  connect(slice_, &QSlider::valueChanged, this, [this] { show_slice(); });
+  connect(labels_, &QListWidget::itemChanged, this, [this] { labels_changed(); });
+  connect(create_, &QPushButton::clicked, this, &VolumePanel::create_mesh);
+  connect(ops_, &Operations::volume_meshed, this,
+          [this](ItemId volume, ItemId mesh, std::shared_ptr<const volume::VolumeMeshReport> report) {
+            if (!report) return;
+            reports_[volume] = report;
+            if (volume == item_) show_report(*report, mesh);
+          });
+  set_item(0);
+}
+
+void VolumePanel::set_item(ItemId id) {
+  const Item* item = doc_->find(id);
+  const bool volume = item && item->kind == ItemKind::Volume && item->volume;
+  if (volume && id == item_) return;
+  item_ = volume ? id : 0;
+  setEnabled(item_ != 0);
+  const QSignalBlocker b1(labels_), b2(slice_), b3(axis_);
+  labels_->clear();
+  report_->setRowCount(0);
+  summary_->clear();
+  if (!volume) {
+    title_->setText(
+        "Select a 3D image in the document (File > Open Mesh... reads .inr, .inr.gz, .nii, .nii.gz, .mha, "
+        ".mhd, .nrrd and folders of slices).");
+    return;
+  }
+  const volume::Volume& v = *item->volume;
+  const volume::VolumeSummary s = volume::summarize(v);
+  title_->setText(QStringLiteral("<b>%1</b>: %2 x %3 x %4 voxels of %5, spacing %6 x %7 x %8")
+                      .arg(item->name.toHtmlEscaped())
+                      .arg(v.dims[0])
+                      .arg(v.dims[1])
+                      .arg(v.dims[2])
+                      .arg(QString::fromUtf8(std::string(volume::voxel_type_name(v.type)).c_str()))
+                      .arg(number(v.spacing[0]), number(v.spacing[1]), number(v.spacing[2])));
+  const bool integer = volume::is_integer(v.type);
+  labels_box_->setVisible(integer);
+  isovalue_row_->setVisible(!integer);
+  const views::VolumeSliceLayer* layer = scene_->volume_layer(item_);
+  if (integer) {
+    for (const volume::LabelCount& l : s.labels) {
+      auto* row = new QListWidgetItem(
+          QStringLiteral("%1: %2 voxels, volume %3").arg(l.label).arg(count(l.voxels), number(l.volume, 6)), labels_);
+      row->setData(Qt::UserRole, static_cast<qlonglong>(l.label));
+      if (l.label == 0) {
+        row->setFlags(row->flags() & ~Qt::ItemIsUserCheckable & ~Qt::ItemIsEnabled);
+        row->setText(row->text() + " (outside)");
+      } else {
+        row->setFlags(row->flags() | Qt::ItemIsUserCheckable);
+        row->setCheckState(Qt::Checked);
+      }
+      if (layer) {
+        const auto c = layer->label_colour(l.label);
+        QPixmap swatch(14, 14);
+        swatch.fill(QColor(c[0], c[1], c[2]));
+        row->setIcon(QIcon(swatch));
+      }
+    }
+  } else {
+    isovalue_->setValue(0.5 * (s.min + s.max));
+  }
+  // Mesh_3's criteria in the image's units: the engine's defaults (8, 2 and 10 voxels).
+  const double unit = std::cbrt(v.voxel_volume());
+  facet_size_->setValue(8 * unit);
+  facet_distance_->setValue(2 * unit);
+  cell_size_->setValue(10 * unit);
+  const int axis = layer ? layer->axis() : 2;
+  axis_->setCurrentIndex(axis);
+  slice_->setRange(0, static_cast<int>(v.dims[static_cast<std::size_t>(axis)] - 1));
+  slice_->setValue(static_cast<int>(layer ? layer->index() : v.dims[2] / 2));
+  show_slice();
+  if (const auto it = reports_.find(item_); it != reports_.end() && it->second) show_report(*it->second, 0);
+}
+
+void VolumePanel::show_slice() {
+  const Item* item = doc_->find(item_);
+  if (!item || !item->volume) return;
+  const int axis = axis_->currentIndex();
+  const auto a = static_cast<std::size_t>(axis);
+  scene_->set_volume_slice(item_, axis, slice_->value());
+  const double at = item->volume->origin[a] + slice_->value() * item->volume->spacing[a];
+  slice_label_->setText(QStringLiteral("%1 of %2 (%3 = %4)")
+                            .arg(slice_->value())
+                            .arg(item->volume->dims[a] - 1)
+                            .arg(axis_->currentText(), number(at, 5)));
+}
+
+void VolumePanel::labels_changed() {
+  std::vector<std::int64_t> off;
+  for (int k = 0; k < labels_->count(); ++k) {
+    const QListWidgetItem* row = labels_->item(k);
+    if ((row->flags() & Qt::ItemIsUserCheckable) && row->checkState() != Qt::Checked)
+      off.push_back(row->data(Qt::UserRole).toLongLong());
+  }
+  scene_->set_volume_dimmed(item_, off);
+  // The swatches follow the slice's colours.
+  if (const views::VolumeSliceLayer* layer = scene_->volume_layer(item_)) {
+    const QSignalBlocker block(labels_);
+    for (int k = 0; k < labels_->count(); ++k) {
+      QListWidgetItem* row = labels_->item(k);
+      const auto c = layer->label_colour(row->data(Qt::UserRole).toLongLong());
+      QPixmap swatch(14, 14);
+      swatch.fill(QColor(c[0], c[1], c[2]));
+      row->setIcon(QIcon(swatch));
+    }
+  }
+}
+
+volume::VolumeMeshParams VolumePanel::params() const {
+  volume::VolumeMeshParams p;
+  const Item* item = doc_->find(item_);
+  if (item && item->volume && !volume::is_integer(item->volume->type)) {
+    p.isovalue = isovalue_->value();
+  } else {
+    for (int k = 0; k < labels_->count(); ++k) {
+      const QListWidgetItem* row = labels_->item(k);
+      if ((row->flags() & Qt::ItemIsUserCheckable) && row->checkState() != Qt::Checked)
+        p.labels.ignore.push_back(row->data(Qt::UserRole).toLongLong());
+    }
+  }
+  p.facet_size = facet_size_->value();
+  p.facet_distance = facet_distance_->value();
+  p.cell_size = cell_size_->value();
+  p.min_dihedral = min_dihedral_->value();
+  return p;
+}
+
+void VolumePanel::create_mesh() {
+  if (!item_) return;
+  summary_->setText("Meshing...");
+  if (!ops_->create_volume_mesh(item_, params())) summary_->clear();
+}
+
+void VolumePanel::show_report(const volume::VolumeMeshReport& r, ItemId mesh) {
+  (void)mesh;
+  QString stages;
+  double total = 0;
+  for (const auto& [name, s] : r.stages) {
+    stages += QStringLiteral("%1 %2 s, ").arg(QString::fromStdString(name), number(s, 2));
+    total += s;
+  }
+  summary_->setText(QStringLiteral("%1 tetrahedra, %2 vertices in %3 s (%4). %5Interfaces: mean %6, max %7%8 voxels "
+                                   "from the image's.")
+                        .arg(count(r.cells), count(r.vertices), number(total, 3), stages.chopped(2))
+                        .arg(r.refinement.empty() ? QString() : QString::fromStdString(r.refinement) + ". ")
+                        .arg(number(r.interface.mean, 2), number(r.interface.max, 2))
+                        .arg(r.interface.beyond_radius ? "+" : ""));
+  report_->setRowCount(static_cast<int>(r.labels.size()));
+  for (std::size_t k = 0; k < r.labels.size(); ++k) {
+    const volume::LabelFidelity& f = r.labels[k];
+    const int row = static_cast<int>(k);
+    report_->setItem(row, 0, new QTableWidgetItem(QString::number(f.label)));
+    report_->setItem(row, 1, new QTableWidgetItem(count(f.voxels)));
+    report_->setItem(row, 2, new QTableWidgetItem(QStringLiteral("%1 %").arg(100 * f.relative_error, 0, 'f', 2)));
+    report_->setItem(row, 3, new QTableWidgetItem(QString::number(f.dice, 'f', 4)));
+  }
+  emit message(QStringLiteral("Meshed: %1 tetrahedra").arg(count(r.cells)));
+}
+
+}  // namespace amesh::app
