@@ -109,6 +109,15 @@ void Scene::add_layer(const Item& item) {
   if (item.kind == ItemKind::Mesh && item.mesh) {
     auto layer = std::make_unique<views::MeshLayer>(item.mesh, item.evaluation ? item.evaluation->neighbours : nullptr);
     if (!item.region_names.empty()) layer->set_region_names(item.region_names);
+    // A mesh of a 3D image: its regions (the labels) in the colours the image's slices draw.
+    if (const views::VolumeSliceLayer* image = volume_layer(item.parent); image && item.mesh->has_regions()) {
+      std::map<Index, std::array<double, 3>> colours;
+      for (const Index r : std::set<Index>(item.mesh->regions.begin(), item.mesh->regions.end())) {
+        const auto c = image->label_colour(r);
+        colours[r] = {c[0] / 255.0, c[1] / 255.0, c[2] / 255.0};
+      }
+      layer->set_region_colours(colours);
+    }
     if (!displays_.count(item.id)) displays_[item.id] = initial_display(item, layer.get());
     apply_style(*layer, displays_[item.id]);
     layer->add_to(view_->renderer());

@@ -281,6 +281,15 @@ void MeshLayer::set_region_names(const std::map<Index, std::string>& names) {
   rebuild_colouring();
 }
 
+void MeshLayer::set_region_colours(const std::map<Index, std::array<double, 3>>& colours) {
+  for (const auto& [region, rgb] : colours) {
+    const vtkIdType k = region_lut_->GetAnnotatedValueIndex(vtkVariant(static_cast<int>(region)));
+    if (k >= 0) region_lut_->SetTableValue(k, rgb[0], rgb[1], rgb[2], 1.0);
+  }
+  region_lut_->Modified();
+  rebuild_colouring();
+}
+
 bool MeshLayer::can_colour(Colouring c) const {
   switch (c) {
     case Colouring::Solid:

@@ -55,6 +55,9 @@ class MeshLayer {
   void set_classes(const Classification& classification);
   // The region legend's labels (a hull's region pairs "1 | 2", "1 | outside"); default: the ids.
   void set_region_names(const std::map<Index, std::string>& names);
+  // The region colouring's colour of these regions (RGB 0..1), e.g. a 3D image's label colours so
+  // that its mesh and its slices agree.
+  void set_region_colours(const std::map<Index, std::array<double, 3>>& colours);
   void set_colouring(Colouring colouring);
   Colouring colouring() const { return colouring_; }
   bool has_image_colours() const { return has_colours_; }

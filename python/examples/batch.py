@@ -3,6 +3,8 @@
 
   batch.py images DIR OUT [--thresholds 4,8] [--min-angle A]   images -> meshes + reports
   batch.py quality DIR [--measure shape]                       a quality row per mesh file
+  batch.py volumes DIR OUT [--min-dihedral 20] [--facet-distance D]
+                                                                3D images -> meshes + per-label rows
 
 Where the tasks run:
   (default)            a dask.distributed.LocalCluster on this machine (--workers N)
@@ -20,6 +22,7 @@ import json
 import os
 import sys
 
+VOLUME_SUFFIXES = (".inr", ".inr.gz", ".nii", ".nii.gz", ".mha", ".mhd", ".nrrd", ".nhdr")
 IMAGE_EXTENSIONS = {".png", ".gif", ".jpg", ".jpeg", ".tif", ".tiff", ".bmp", ".pgm", ".ppm"}
 
 
@@ -47,6 +50,24 @@ def mesh_one_image(task):
     }
 
 
+def mesh_one_volume(task):
+    """Meshes one 3D image (labels as regions); writes the mesh and its report; returns one row per
+    label (its volume error and Dice)."""
+    import amesh
+
+    path, min_dihedral, facet_distance, out_dir = task
+    mesh, report = amesh.mesh_volume(path, min_dihedral=min_dihedral, facet_distance=facet_distance)
+    name = os.path.basename(path)
+    stem = name.split(".")[0]
+    amesh.write(mesh, os.path.join(out_dir, stem + ".vtu"))
+    with open(os.path.join(out_dir, stem + ".json"), "w") as f:
+        json.dump(report, f, indent=1)
+    return [{"volume": name, "label": label["label"], "voxels": label["voxels"],
+             "volume_error": round(label["relative_error"], 6), "dice": round(label["dice"], 6),
+             "cells": report["cells"], "seconds": round(sum(report["seconds"].values()), 4), "worker": os.getpid()}
+            for label in report["labels"]]
+
+
 def quality_of_one_mesh(task):
     """The quality summary and class counts of one mesh file as a table row."""
     import amesh
@@ -63,6 +84,9 @@ def quality_of_one_mesh(task):
 
 def tasks_for(args):
     files = sorted(os.path.join(args.dir, f) for f in os.listdir(args.dir))
+    if args.kind == "volumes":
+        volumes = [f for f in files if f.lower().endswith(VOLUME_SUFFIXES)]
+        return mesh_one_volume, [(f, args.min_dihedral, args.facet_distance, args.out) for f in volumes]
     if args.kind == "images":
         images = [f for f in files if os.path.splitext(f)[1].lower() in IMAGE_EXTENSIONS]
         thresholds = [float(t) for t in args.thresholds.split(",")]
@@ -78,13 +102,13 @@ def run(args):
     work, tasks = tasks_for(args)
     if not tasks:
         raise SystemExit(f"batch.py: nothing to do in {args.dir}")
-    if args.kind == "images":
+    if args.kind in ("images", "volumes"):
         os.makedirs(args.out, exist_ok=True)
     if args.shard:
         index, count = (int(x) for x in args.shard.split("/"))
         if not 0 <= index < count:
             raise SystemExit(f"batch.py: --shard {args.shard}: need 0 <= I < N")
-        return [work(t) for t in tasks[index::count]]
+        return flatten([work(t) for t in tasks[index::count]])
     from dask.distributed import Client, LocalCluster
 
     if args.scheduler:
@@ -94,15 +118,24 @@ def run(args):
         client = Client(cluster)
     try:
         futures = client.map(work, tasks, pure=False)
-        return client.gather(futures)
+        return flatten(client.gather(futures))
     finally:
         client.close()
         if cluster is not None:
             cluster.close()
 
 
+def flatten(results):
+    """Tasks return a row or a list of rows (a volume: one per label)."""
+    rows = []
+    for r in results:
+        rows.extend(r if isinstance(r, list) else [r])
+    return rows
+
+
 def table(rows):
-    ordered = sorted(rows, key=lambda r: (r.get("image", r.get("mesh")), r.get("threshold", 0)))
+    ordered = sorted(rows, key=lambda r: (r.get("image", r.get("mesh", r.get("volume"))), r.get("threshold", 0),
+                                          r.get("label", 0)))
     out = io.StringIO()
     fields = list(dict.fromkeys(k for r in rows for k in r))
     writer = csv.DictWriter(out, fieldnames=fields)
@@ -122,7 +155,12 @@ def main(argv=None):
     quality = sub.add_parser("quality", help="a quality row for every mesh file of DIR")
     quality.add_argument("dir")
     quality.add_argument("--measure", default="shape")
-    for p in (images, quality):
+    volumes = sub.add_parser("volumes", help="mesh every 3D image of DIR into OUT")
+    volumes.add_argument("dir")
+    volumes.add_argument("out")
+    volumes.add_argument("--min-dihedral", type=float, default=20.0)
+    volumes.add_argument("--facet-distance", type=float, default=0.0, help="0: two voxels")
+    for p in (images, quality, volumes):
         where = p.add_mutually_exclusive_group()
         where.add_argument("--scheduler", help="address of a running Dask scheduler")
         where.add_argument("--shard", help="I/N: run only this shard of the tasks, without Dask")

@@ -64,5 +64,35 @@ class DaskBatch(unittest.TestCase):
             self.assertAlmostEqual(float(r["worst"]), amesh.quality_summary(mesh)["worst"], places=12)
 
 
+class DaskVolumes(unittest.TestCase):
+    """The volume mode: 3D images (here two MetaImage files made here) meshed on the cluster, one row
+    per label, as amesh.mesh_volume gives them."""
+
+    def test_volumes_on_a_local_cluster(self):
+        import numpy as np
+
+        with tempfile.TemporaryDirectory() as tmp:
+            source = os.path.join(tmp, "in")
+            out = os.path.join(tmp, "out")
+            os.makedirs(source)
+            z, y, x = np.mgrid[0:20, 0:20, 0:20]
+            ball = np.where((x - 10) ** 2 + (y - 10) ** 2 + (z - 10) ** 2 < 40, 1, 0).astype(np.uint8)
+            two = ball.copy()
+            two[14:18, 3:17, 3:17] = 2
+            for name, labels in (("ball.mha", ball), ("two.mha", two)):
+                header = ("ObjectType = Image\nNDims = 3\nDimSize = 20 20 20\nElementSpacing = 0.5 0.5 0.5\n"
+                          "ElementType = MET_UCHAR\nElementDataFile = LOCAL\n")
+                with open(os.path.join(source, name), "wb") as f:
+                    f.write(header.encode() + labels.tobytes())
+            rows = batch("volumes", source, out, "--workers", "2")
+            self.assertEqual([(r["volume"], r["label"]) for r in rows],
+                             [("ball.mha", "1"), ("two.mha", "1"), ("two.mha", "2")])
+            for r in rows:
+                _, report = amesh.mesh_volume(os.path.join(source, r["volume"]))
+                mine = [l for l in report["labels"] if str(l["label"]) == r["label"]][0]
+                self.assertAlmostEqual(float(r["dice"]), round(mine["dice"], 6), places=6)
+                self.assertTrue(os.path.exists(os.path.join(out, r["volume"].split(".")[0] + ".vtu")))
+
+
 if __name__ == "__main__":
     unittest.main()
