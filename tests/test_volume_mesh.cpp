@@ -16,6 +16,7 @@
 #include "core/io/mesh_io.h"
 #include "core/io/volume_io.h"
 #include "core/sample_meshes.h"
+#include "core/topology.h"
 #include "core/volume/volume_mesher.h"
 #include "test_support.h"
 
@@ -238,6 +239,43 @@ class TestVolumeMesh : public QObject {
     QVERIFY(p.waitForFinished(60000));
     QCOMPARE(p.exitCode(), 2);
     QVERIFY(QString(p.readAllStandardError()).contains("label 9 is not in the image"));
+  }
+
+  // Issue 29's thin structures: a plate two voxels thick stays one piece and keeps its volume within
+  // 5 % at criteria of a few voxels (the defaults, 8 and 2 voxels, lose 89 % of it: see README).
+  void thin_plate_stays_connected() {
+    Volume v = volume::make_volume({48, 48, 48}, VoxelType::U8);
+    v.source = "plate";
+    for (std::int64_t k = 23; k < 25; ++k)
+      for (std::int64_t j = 4; j < 44; ++j)
+        for (std::int64_t i = 4; i < 44; ++i) v.bytes[v.index(i, j, k)] = 1;
+    volume::VolumeMeshParams p;
+    p.facet_size = 2;
+    p.facet_distance = 0.25;
+    p.cell_size = 3;
+    const volume::VolumeMeshResult r = volume::mesh_volume(v, p);
+    const auto* plate = find(r.report.labels, 1);
+    QVERIFY(plate);
+    QVERIFY2(std::abs(plate->relative_error) < 0.05, qPrintable(QString::number(plate->relative_error)));
+    // One piece: the cells joined across shared faces.
+    const std::vector<Index> neighbours = cell_neighbours(r.mesh);
+    std::vector<char> seen(r.mesh.cell_count(), 0);
+    std::vector<std::size_t> stack{0};
+    seen[0] = 1;
+    std::size_t reached = 1;
+    while (!stack.empty()) {
+      const std::size_t c = stack.back();
+      stack.pop_back();
+      for (int f = 0; f < 4; ++f) {
+        const Index n = neighbours[4 * c + static_cast<std::size_t>(f)];
+        if (n >= 0 && !seen[static_cast<std::size_t>(n)]) {
+          seen[static_cast<std::size_t>(n)] = 1;
+          ++reached;
+          stack.push_back(static_cast<std::size_t>(n));
+        }
+      }
+    }
+    QCOMPARE(reached, r.mesh.cell_count());
   }
 
   // The shared CT segmentation with the criteria of CGAL's example: pygalmesh's figures (3,718
