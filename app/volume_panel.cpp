@@ -16,6 +16,7 @@
 #include <QTableWidget>
 #include <QVBoxLayout>
 
+#include <algorithm>
 #include <cmath>
 
 #include "core/volume/volume.h"
@@ -131,10 +132,27 @@ VolumePanel::VolumePanel(Document* document, Operations* operations, Scene* scen
   set_item(0);
 }
 
+void VolumePanel::remember() {
+  if (!item_ || !doc_->find(item_)) return;
+  Choices c;
+  for (int k = 0; k < labels_->count(); ++k) {
+    const QListWidgetItem* row = labels_->item(k);
+    if ((row->flags() & Qt::ItemIsUserCheckable) && row->checkState() != Qt::Checked)
+      c.off.push_back(row->data(Qt::UserRole).toLongLong());
+  }
+  c.facet_size = facet_size_->value();
+  c.facet_distance = facet_distance_->value();
+  c.cell_size = cell_size_->value();
+  c.min_dihedral = min_dihedral_->value();
+  c.isovalue = isovalue_->value();
+  choices_[item_] = c;
+}
+
 void VolumePanel::set_item(ItemId id) {
   const Item* item = doc_->find(id);
   const bool volume = item && item->kind == ItemKind::Volume && item->volume;
   if (volume && id == item_) return;
+  remember();
   item_ = volume ? id : 0;
   setEnabled(item_ != 0);
   const QSignalBlocker b1(labels_), b2(slice_), b3(axis_);
@@ -187,6 +205,21 @@ void VolumePanel::set_item(ItemId id) {
   facet_size_->setValue(8 * unit);
   facet_distance_->setValue(2 * unit);
   cell_size_->setValue(10 * unit);
+  min_dihedral_->setValue(20);
+  if (const auto it = choices_.find(item_); it != choices_.end()) {
+    const Choices& c = it->second;
+    for (int k = 0; k < labels_->count(); ++k) {
+      QListWidgetItem* row = labels_->item(k);
+      const auto label = row->data(Qt::UserRole).toLongLong();
+      if ((row->flags() & Qt::ItemIsUserCheckable) && std::find(c.off.begin(), c.off.end(), label) != c.off.end())
+        row->setCheckState(Qt::Unchecked);
+    }
+    facet_size_->setValue(c.facet_size);
+    facet_distance_->setValue(c.facet_distance);
+    cell_size_->setValue(c.cell_size);
+    min_dihedral_->setValue(c.min_dihedral);
+    if (!integer) isovalue_->setValue(c.isovalue);
+  }
   const int axis = layer ? layer->axis() : 2;
   axis_->setCurrentIndex(axis);
   slice_->setRange(0, static_cast<int>(v.dims[static_cast<std::size_t>(axis)] - 1));

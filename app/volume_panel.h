@@ -70,6 +70,14 @@ class VolumePanel : public QWidget {
   QWidget *labels_box_, *isovalue_row_;
   // The last report of each volume item (shown again when it is selected again).
   std::map<ItemId, std::shared_ptr<const volume::VolumeMeshReport>> reports_;
+  // Each volume item's choices (labels left out, criteria, isovalue), kept while another item is
+  // selected: the slice keeps drawing the labels left out grey, so the list must say so too.
+  struct Choices {
+    std::vector<std::int64_t> off;
+    double facet_size = 0, facet_distance = 0, cell_size = 0, min_dihedral = 20, isovalue = 0;
+  };
+  std::map<ItemId, Choices> choices_;
+  void remember();
 };
 
 }  // namespace amesh::app

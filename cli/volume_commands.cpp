@@ -74,6 +74,20 @@ volume::VolumeMeshParams volume_params(const Args& args) {
   for (const std::string& m : args.values("--merge")) p.labels.merge.push_back(label_pair(m, "--merge"));
   if (const auto b = args.value("--background")) p.labels.background = label_value(*b, "--background");
   if (args.value("--isovalue")) p.isovalue = args.real("--isovalue", 0, -1e300, 1e300);
+  for (const std::string& r : args.values("--range")) {
+    const auto colon = r.find(':');
+    try {
+      if (colon == std::string::npos) throw std::invalid_argument("");
+      std::size_t used = 0;
+      const double lo = std::stod(r.substr(0, colon), &used);
+      if (used != colon) throw std::invalid_argument("");
+      const double hi = std::stod(r.substr(colon + 1), &used);
+      if (used != r.size() - colon - 1) throw std::invalid_argument("");
+      p.ranges.emplace_back(lo, hi);
+    } catch (const std::exception&) {
+      throw UsageError("--range " + r + ": LOW:HIGH expected (two numbers)");
+    }
+  }
   p.facet_angle = args.real("--facet-angle", 30, 1e-6, 30);
   p.facet_size = args.real("--facet-size", 0, 0, 1e300);
   p.facet_distance = args.real("--facet-distance", 0, 0, 1e300);
@@ -106,7 +120,8 @@ volume::VolumeMeshParams volume_params(const Args& args) {
 
 const char* const kVolumeHelp =
     "usage: amesh volume IN -o OUT [--method cgal] [--labels L,...] [--ignore-label L]... [--merge A:B]...\n"
-    "                    [--background L] [--isovalue V] [--facet-angle DEG] [--facet-size S]\n"
+    "                    [--background L] [--isovalue V | --range LOW:HIGH...] [--facet-angle DEG]\n"
+    "                    [--facet-size S]\n"
     "                    [--facet-distance D] [--radius-edge R] [--cell-size S] [--label-cell-size L:S]...\n"
     "                    [--min-dihedral DEG] [--[no-]perturb] [--[no-]exude] [--spacing X[,Y,Z]] [--frame N]\n"
     "                    [--time-limit SEC]\n"
@@ -117,6 +132,7 @@ const char* const kVolumeHelp =
     "  --labels L,...       mesh only these labels; --ignore-label L: mesh L as background (repeatable)\n"
     "  --merge A:B          label A becomes part of B (repeatable); --background L: the outside (default 0)\n"
     "  --isovalue V         a grey image: the domain is where the value is above V\n"
+    "  --range LOW:HIGH     values in [LOW, HIGH] as label 1, the next --range as label 2, ... (repeatable)\n"
     "  --facet-angle, --facet-size, --facet-distance, --radius-edge, --cell-size: Mesh_3's criteria\n"
     "                       (defaults 30 degrees, 8, 2 and 10 voxels, 3); --label-cell-size L:S per label\n"
     "  --min-dihedral DEG   then refine (amesh refine, boundary and interfaces kept) to this minimum dihedral\n"
@@ -127,11 +143,27 @@ const char* const kVolumeHelp =
     "  the label image with the mesh probed at every voxel centre; the quality and the time of each stage.\n";
 
 int run_volume(const std::vector<std::string>& argv, std::ostream& out) {
-  const Args args(
-      argv, {"--json", "--no-perturb", "--no-exude", "--perturb", "--exude"},
-      {"-o", "--method", "--labels", "--ignore-label", "--merge", "--background", "--isovalue", "--facet-angle",
-       "--facet-size", "--facet-distance", "--radius-edge", "--cell-size", "--label-cell-size", "--spacing", "--frame",
-       "--time-limit", "--max-cells", "--to", "--min-dihedral"});
+  const Args args(argv, {"--json", "--no-perturb", "--no-exude", "--perturb", "--exude"},
+                  {"-o",
+                   "--method",
+                   "--labels",
+                   "--ignore-label",
+                   "--merge",
+                   "--background",
+                   "--isovalue",
+                   "--facet-angle",
+                   "--facet-size",
+                   "--facet-distance",
+                   "--radius-edge",
+                   "--cell-size",
+                   "--label-cell-size",
+                   "--spacing",
+                   "--frame",
+                   "--time-limit",
+                   "--max-cells",
+                   "--to",
+                   "--min-dihedral",
+                   "--range"});
   args.require_positional(1, "IN");
   const std::string& path = args.positional()[0];
   const auto output = args.value("-o");

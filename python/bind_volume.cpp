@@ -193,7 +193,8 @@ Dice overlap with the mesh probed at every voxel centre (what mesh_volume report
          std::vector<std::int64_t> ignore, std::vector<std::pair<std::int64_t, std::int64_t>> merge,
          std::int64_t background, std::optional<double> isovalue, double facet_angle, double facet_size,
          double facet_distance, double radius_edge, double cell_size, std::map<std::int64_t, double> label_cell_size,
-         std::optional<bool> perturb, std::optional<bool> exude, double time_limit, double min_dihedral) {
+         std::optional<bool> perturb, std::optional<bool> exude, double time_limit, double min_dihedral,
+         std::vector<std::pair<double, double>> ranges) {
         if (method != "cgal")
           throw InvalidArgumentError("method " + method +
                                      ": the methods are 'cgal' (CGAL Mesh_3); 'thesis' and 'conforming' are not built "
@@ -205,6 +206,7 @@ Dice overlap with the mesh probed at every voxel centre (what mesh_volume report
         p.labels.merge = std::move(merge);
         p.labels.background = background;
         p.isovalue = isovalue;
+        p.ranges = std::move(ranges);
         auto check = [](double x, double lo, double hi, const char* what) {
           if (!(x >= lo && x <= hi))
             throw InvalidArgumentError(std::string(what) + " must be between " + std::to_string(lo) + " and " +
@@ -242,9 +244,11 @@ Dice overlap with the mesh probed at every voxel centre (what mesh_volume report
       py::arg("facet_distance") = 0.0, py::arg("radius_edge") = 3.0, py::arg("cell_size") = 0.0,
       py::arg("label_cell_size") = std::map<std::int64_t, double>{}, py::arg("perturb") = py::none(),
       py::arg("exude") = py::none(), py::arg("time_limit") = 0.0, py::arg("min_dihedral") = 20.0,
+      py::arg("ranges") = std::vector<std::pair<double, double>>{},
       R"(Meshes a 3D image (a file as volume_info reads, or an array (z, y, x) with spacing (x, y, z)
 and origin) into tetrahedra whose regions are the labels: method "cgal" (CGAL Mesh_3 on the
-labelled image; with isovalue=V a grey image, the domain where the value is above V). labels keeps
+labelled image; with isovalue=V a grey image, the domain where the value is above V; with
+ranges=[(lo, hi), ...] the values in each range as labels 1, 2, ...). labels keeps
 only these, ignore meshes labels as background, merge=[(a, b)] makes a part of b; the criteria are
 in the image's units (0: the defaults of 8, 2 and 10 voxels). Returns (mesh, report): per label the
 voxels' volume, the mesh's, the relative error and the Dice overlap at the voxel centres; the

@@ -575,6 +575,11 @@ class TestStudioFlow : public QObject {
     w->select_item(id);
     QCOMPARE(panel->report_table()->rowCount(), 1);
     QVERIFY(panel->summary_label()->text().contains("tetrahedra"));
+    // The choices stay with the image while another item is selected (the slice still draws
+    // label 2 grey, and the list says so).
+    QCOMPARE(panel->label_list()->item(2)->checkState(), Qt::Unchecked);
+    QCOMPARE(panel->facet_distance_spin()->value(), 0.2);
+    QCOMPARE(panel->params().labels.ignore, std::vector<std::int64_t>{2});
   }
 
   void opened_items_are_framed_and_home_looks_at_2d_from_above() {

@@ -205,6 +205,40 @@ class TestVolumeMesh : public QObject {
     QVERIFY(ball->dice > 0.95);
   }
 
+  // Value ranges of a grey image as labels: a ball (values above 6, radius < 4) inside a shell
+  // (values 2..6, radius 4..8).
+  void value_ranges_become_labels() {
+    Volume v = volume::make_volume({24, 24, 24}, VoxelType::F32);
+    v.source = "grey ball";
+    for (std::int64_t k = 0; k < 24; ++k)
+      for (std::int64_t j = 0; j < 24; ++j)
+        for (std::int64_t i = 0; i < 24; ++i) {
+          const double x = static_cast<double>(i) - 11.5, y = static_cast<double>(j) - 11.5,
+                       z = static_cast<double>(k) - 11.5;
+          volume::set_voxel(v, v.index(i, j, k), 10.0 - std::sqrt(x * x + y * y + z * z));
+        }
+    const Volume labels = volume::label_ranges(v, {{6.0, 100.0}, {2.0, 6.0}});
+    QCOMPARE(labels.at(12, 12, 12), 1.0);
+    QCOMPARE(labels.at(12, 12, 18), 2.0);  // radius 6.5
+    QCOMPARE(labels.at(0, 0, 0), 0.0);
+    volume::VolumeMeshParams p;
+    p.ranges = {{6.0, 100.0}, {2.0, 6.0}};
+    p.facet_size = 2;
+    p.facet_distance = 0.2;
+    p.cell_size = 2;
+    const volume::VolumeMeshResult r = volume::mesh_volume(v, p);
+    QCOMPARE(std::set<Index>(r.mesh.regions.begin(), r.mesh.regions.end()), (std::set<Index>{1, 2}));
+    for (const std::int64_t l : {1, 2}) {
+      const auto* f = find(r.report.labels, l);
+      QVERIFY(f);
+      QVERIFY2(std::abs(f->relative_error) < 0.08 && f->dice > 0.9,
+               qPrintable(QString("%1: %2 %3").arg(l).arg(f->relative_error).arg(f->dice)));
+    }
+    QVERIFY_THROWS_EXCEPTION(InvalidArgumentError, (void)volume::label_ranges(v, {{3.0, 1.0}}));
+    p.isovalue = 2.0;
+    QVERIFY_THROWS_EXCEPTION(InvalidArgumentError, (void)volume::mesh_volume(v, p));
+  }
+
   void cli_volume_matches_the_library() {
     test::TempDir dir;
     const Volume v = ball_and_block();

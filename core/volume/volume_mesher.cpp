@@ -121,6 +121,30 @@ PreparedLabels prepare_labels(const Volume& v, const LabelSelection& s) {
   return out;
 }
 
+Volume label_ranges(const Volume& v, const std::vector<std::pair<double, double>>& ranges) {
+  if (ranges.empty()) throw InvalidArgumentError("no value range given");
+  if (ranges.size() > 65535) throw InvalidArgumentError("more than 65535 value ranges");
+  for (const auto& [lo, hi] : ranges)
+    if (!(std::isfinite(lo) && std::isfinite(hi) && lo <= hi))
+      throw InvalidArgumentError("the value range " + number_text(lo) + ":" + number_text(hi) +
+                                 " is not LOW:HIGH with LOW <= HIGH");
+  Volume out = make_volume(v.dims, ranges.size() <= 255 ? VoxelType::U8 : VoxelType::U16);
+  out.spacing = v.spacing;
+  out.origin = v.origin;
+  out.source = v.source;
+  parallel_for_chunks(v.voxel_count(), [&](std::size_t begin, std::size_t end) {
+    for (std::size_t i = begin; i < end; ++i) {
+      const double x = v.at(i);
+      for (std::size_t r = 0; r < ranges.size(); ++r)
+        if (x >= ranges[r].first && x <= ranges[r].second) {
+          set_voxel(out, i, static_cast<double>(r + 1));
+          break;
+        }
+    }
+  });
+  return out;
+}
+
 std::vector<LabelFidelity> label_fidelity(const Volume& labels, const Mesh& mesh, std::size_t* outside_probed) {
   if (!is_integer(labels.type)) throw InvalidArgumentError("label_fidelity needs an integer image");
   if (mesh.dimension != 3 || mesh.cell_dimension != 3) throw InvalidMeshError("label_fidelity needs tetrahedra in 3D");
@@ -324,7 +348,10 @@ VolumeMeshResult mesh_volume(const Volume& volume, const VolumeMeshParams& param
   if (progress) progress->stage("choosing the labels");
   // The image the engine meshes: coded labels, or the grey values themselves.
   PreparedLabels prepared;
-  if (params.isovalue) {
+  if (!params.ranges.empty() && params.isovalue) throw InvalidArgumentError("an isovalue or value ranges, not both");
+  if (!params.ranges.empty()) {
+    prepared = prepare_labels(label_ranges(volume, params.ranges), params.labels);
+  } else if (params.isovalue) {
     if (!std::isfinite(*params.isovalue)) throw InvalidArgumentError("the isovalue must be finite");
     prepared.image = volume;
     prepared.label_of[1] = 1;

@@ -36,6 +36,9 @@ struct PreparedLabels {
 };
 // Throws InvalidArgumentError for a selection that names labels the image lacks or keeps none.
 PreparedLabels prepare_labels(const Volume& volume, const LabelSelection& selection);
+// The label image of value ranges: voxel = 1 + the index of the first range [lo, hi] holding its
+// value, 0 in none. Throws InvalidArgumentError for an empty or inverted range, or none at all.
+Volume label_ranges(const Volume& volume, const std::vector<std::pair<double, double>>& ranges);
 
 enum class VolumeMethod { Cgal };
 std::string_view method_name(VolumeMethod method);
@@ -44,6 +47,9 @@ struct VolumeMeshParams {
   VolumeMethod method = VolumeMethod::Cgal;
   LabelSelection labels;
   std::optional<double> isovalue;  // grey images: the domain is where the value is above it
+  // Grey images (or any): value ranges [lo, hi] as labels 1, 2, ... (the first range holding a
+  // value wins; values in none are outside), then meshed like a label image.
+  std::vector<std::pair<double, double>> ranges;
   // CGAL's criteria (0: the engine's default, in voxels).
   double facet_angle = 30, facet_size = 0, facet_distance = 0, radius_edge = 3, cell_size = 0;
   std::map<std::int64_t, double> label_cell_size;  // per label (original ids)
