@@ -66,13 +66,13 @@ void describe_options(QCommandLineParser& parser) {
   parser.addVersionOption();
   parser.addPositionalArgument("files", "Meshes and images to open");
   parser.addOptions({
-      {"create-mesh", "Mesh the first image with its parameters once it is open."},
+      {"create-mesh", "Mesh the first image with its parameters once it is open (no image: the first 3D image)."},
       {"threshold", "Threshold (percent) for the first image.", "percent"},
       {"thin", "Thinning iterations for the first image.", "k"},
       {"vertices", "Error-driven strategy with this vertex budget for the first image.", "n"},
       {"psnr", "Error-driven strategy with this PSNR target (dB) for the first image.", "dB"},
       {"mode", "fill or holes for the first image.", "mode"},
-      {"panel", "Panel to show: image, quality or hull.", "panel"},
+      {"panel", "Panel to show: image, quality, hull or volume.", "panel"},
       {"colour-by", "solid, quality, class, image or region.", "colouring"},
       {"clip", "Clipping plane AXIS:FRACTION, e.g. x:0.5.", "plane"},
       {"highlight-classes", "Highlight these classes (comma separated) in the selected mesh.", "classes"},
@@ -186,7 +186,21 @@ void add_image_steps(Steps& steps, MainWindow* window, const Args& args) {
       window->operations()->set_image_params(id, p);
     });
   }
-  if (args.option("create-mesh")) steps.push_back([=] { window->operations()->create_image_mesh(first_image()); });
+  // The first image's mesh, or with no image the first 3D image's (with the Volume panel's settings).
+  if (args.option("create-mesh")) {
+    steps.push_back([=] {
+      if (const auto image = first_image()) {
+        window->operations()->create_image_mesh(image);
+        return;
+      }
+      for (const auto& item : window->document()->items())
+        if (item.kind == amesh::app::ItemKind::Volume) {
+          window->select_item(item.id);
+          window->volume_panel()->create_mesh();
+          return;
+        }
+    });
+  }
 }
 
 // --select, --remesh, --hull.
@@ -302,9 +316,10 @@ void add_view_steps(Steps& steps, MainWindow* window, const Args& args) {
   if (args.option("panel")) {
     steps.push_back([=] {
       const QString p = args.value("panel");
-      window->show_panel(p == "quality" ? amesh::app::Panel::Quality
-                         : p == "hull"  ? amesh::app::Panel::Hull
-                                        : amesh::app::Panel::Image);
+      window->show_panel(p == "quality"  ? amesh::app::Panel::Quality
+                         : p == "hull"   ? amesh::app::Panel::Hull
+                         : p == "volume" ? amesh::app::Panel::Volume
+                                         : amesh::app::Panel::Image);
     });
   }
 }

@@ -11,6 +11,7 @@
 #include <QLocale>
 #include <QPixmap>
 #include <QPushButton>
+#include <QScrollArea>
 #include <QSignalBlocker>
 #include <QSlider>
 #include <QTableWidget>
@@ -311,6 +312,12 @@ void VolumePanel::show_report(const volume::VolumeMeshReport& r, ItemId mesh) {
     report_->setItem(row, 3, new QTableWidgetItem(QString::number(f.dice, 'f', 4)));
   }
   emit message(QStringLiteral("Meshed: %1 tetrahedra").arg(count(r.cells)));
+  // The report in sight (the panel scrolls in its dock).
+  for (QWidget* w = parentWidget(); w; w = w->parentWidget())
+    if (auto* area = qobject_cast<QScrollArea*>(w)) {
+      area->ensureWidgetVisible(report_, 0, 0);
+      break;
+    }
 }
 
 }  // namespace amesh::app

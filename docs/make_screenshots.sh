@@ -18,6 +18,7 @@ run resources/samples/box-bad-cells.mesh --colour-by quality --highlight-classes
   --chart cells --sort-cells shape --panel quality --screenshot docs/studio-cells.png
 run resources/samples/box-bad-cells.mesh --hull both --select 1 --panel hull --screenshot docs/studio-hull.png
 run "$data/meshes/tet/elephant.1.node" --colour-by class --clip x:0.45 --view +x --panel quality --screenshot docs/studio-clipping.png
+run "$data/volumes/liver.inr.gz" --create-mesh --select 1 --panel volume --clip x:0.5 --screenshot docs/studio-volume.png
 tmp=$(mktemp -d)
 "$amesh" remesh resources/samples/box-bad-cells.mesh -o "$tmp/box-remeshed.vtu" --radius-edge 1.5 >/dev/null
 run resources/samples/box-bad-cells.mesh "$tmp/box-remeshed.vtu" --colour-by quality --compare 1,2 --panel quality \
