@@ -87,6 +87,9 @@ volume::VolumeMeshParams volume_params(const Args& args) {
     } catch (const std::exception&) {
       throw UsageError("--range " + r + ": LOW:HIGH expected (two numbers)");
     }
+    if (!(std::isfinite(p.ranges.back().first) && std::isfinite(p.ranges.back().second) &&
+          p.ranges.back().first <= p.ranges.back().second))
+      throw UsageError("--range " + r + ": LOW must not be above HIGH, both finite");
   }
   p.facet_angle = args.real("--facet-angle", 30, 1e-6, 30);
   p.facet_size = args.real("--facet-size", 0, 0, 1e300);
@@ -121,11 +124,9 @@ volume::VolumeMeshParams volume_params(const Args& args) {
 const char* const kVolumeHelp =
     "usage: amesh volume IN -o OUT [--method cgal] [--labels L,...] [--ignore-label L]... [--merge A:B]...\n"
     "                    [--background L] [--isovalue V | --range LOW:HIGH...] [--facet-angle DEG]\n"
-    "                    [--facet-size S]\n"
-    "                    [--facet-distance D] [--radius-edge R] [--cell-size S] [--label-cell-size L:S]...\n"
-    "                    [--min-dihedral DEG] [--[no-]perturb] [--[no-]exude] [--spacing X[,Y,Z]] [--frame N]\n"
-    "                    [--time-limit SEC]\n"
-    "                    [--max-cells N] [--to FORMAT] [--json]\n"
+    "                    [--facet-size S] [--facet-distance D] [--radius-edge R] [--cell-size S]\n"
+    "                    [--label-cell-size L:S]... [--min-dihedral DEG] [--[no-]perturb] [--[no-]exude]\n"
+    "                    [--spacing X[,Y,Z]] [--frame N] [--time-limit SEC] [--max-cells N] [--to FORMAT] [--json]\n"
     "  Meshes a 3D image (.inr, .inr.gz, .nii, .nii.gz, .mha, .mhd, .nrrd, .nhdr, or a folder of slices) into\n"
     "  tetrahedra, each cell in one label (its region id). Lengths are in the image's units (its spacing).\n"
     "  --method cgal        CGAL Mesh_3 on the labelled image (thesis and conforming are not built yet)\n"
