@@ -41,6 +41,24 @@ views::MeshLayer* Scene::mesh_layer(ItemId id) {
   return it == meshes_.end() ? nullptr : it->second.get();
 }
 
+// A mesh of a 3D image (or one derived from it: refined, remeshed; `from` is its parent, or for a
+// stand-in its owner): its regions (the labels) in the colours the image's slices draw.
+void Scene::apply_label_colours(views::MeshLayer& layer, ItemId from) {
+  const views::VolumeSliceLayer* image = nullptr;
+  for (ItemId a = from; a && !image;) {
+    image = volume_layer(a);
+    const Item* ancestor = doc_->find(a);
+    a = ancestor ? ancestor->parent : 0;
+  }
+  if (!image || !layer.mesh().has_regions()) return;
+  std::map<Index, std::array<double, 3>> colours;
+  for (const Index r : std::set<Index>(layer.mesh().regions.begin(), layer.mesh().regions.end())) {
+    const auto c = image->label_colour(r);
+    colours[r] = {c[0] / 255.0, c[1] / 255.0, c[2] / 255.0};
+  }
+  layer.set_region_colours(colours);
+}
+
 views::VolumeSliceLayer* Scene::volume_layer(ItemId id) {
   auto it = volumes_.find(id);
   return it == volumes_.end() ? nullptr : it->second.get();
@@ -109,15 +127,7 @@ void Scene::add_layer(const Item& item) {
   if (item.kind == ItemKind::Mesh && item.mesh) {
     auto layer = std::make_unique<views::MeshLayer>(item.mesh, item.evaluation ? item.evaluation->neighbours : nullptr);
     if (!item.region_names.empty()) layer->set_region_names(item.region_names);
-    // A mesh of a 3D image: its regions (the labels) in the colours the image's slices draw.
-    if (const views::VolumeSliceLayer* image = volume_layer(item.parent); image && item.mesh->has_regions()) {
-      std::map<Index, std::array<double, 3>> colours;
-      for (const Index r : std::set<Index>(item.mesh->regions.begin(), item.mesh->regions.end())) {
-        const auto c = image->label_colour(r);
-        colours[r] = {c[0] / 255.0, c[1] / 255.0, c[2] / 255.0};
-      }
-      layer->set_region_colours(colours);
-    }
+    apply_label_colours(*layer, item.parent);
     if (!displays_.count(item.id)) displays_[item.id] = initial_display(item, layer.get());
     apply_style(*layer, displays_[item.id]);
     layer->add_to(view_->renderer());
@@ -463,6 +473,7 @@ void Scene::set_stand_in(ItemId owner, std::shared_ptr<const Mesh> mesh,
       stand_in_->set_quality(evaluation->cells.shape, 0.0, 1.0, "shape", true);
       stand_in_->set_classes(evaluation->cells.classification);
     }
+    apply_label_colours(*stand_in_, owner);
     apply_style(*stand_in_, display(owner));
     stand_in_->set_highlight(marked);
     stand_in_->add_to(view_->renderer());

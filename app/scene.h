@@ -155,6 +155,7 @@ class Scene : public QObject {
   void remove_layer(ItemId id);
   void apply_style(views::MeshLayer& layer, const Display& display);
   void apply_display(ItemId id, const Display& display);  // set_display without the sync
+  void apply_label_colours(views::MeshLayer& layer, ItemId from);
   Display initial_display(const Item& item, const views::MeshLayer* layer) const;
   void update_projection();
   bool all_2d() const;

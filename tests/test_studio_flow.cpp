@@ -572,6 +572,16 @@ class TestStudioFlow : public QObject {
     QVERIFY(same.mesh.points == made.mesh->points);
     QVERIFY(same.mesh.cells == made.mesh->cells);
     QCOMPARE(w->scene()->display(made.id).colouring, views::Colouring::Region);
+    // Its regions in the slice's label colours (so the mesh and the slice agree).
+    {
+      const auto c = w->scene()->volume_layer(id)->label_colour(1);
+      vtkScalarsToColors* lut = w->scene()->mesh_layer(made.id)->legend()->GetLookupTable();
+      double rgb[3];
+      lut->GetColor(1.0, rgb);
+      QVERIFY2(
+          std::abs(rgb[0] * 255 - c[0]) < 1 && std::abs(rgb[1] * 255 - c[1]) < 1 && std::abs(rgb[2] * 255 - c[2]) < 1,
+          qPrintable(QString("%1 %2 %3").arg(rgb[0]).arg(rgb[1]).arg(rgb[2])));
+    }
     w->select_item(id);
     QCOMPARE(panel->report_table()->rowCount(), 1);
     QVERIFY(panel->summary_label()->text().contains("tetrahedra"));
