@@ -82,15 +82,7 @@ DisplayBar::DisplayBar(Document* document, Scene* scene, std::function<std::vect
 void DisplayBar::edit(const std::function<void(Display&)>& change) {
   std::vector<ItemId> targets = targets_();
   if (targets.empty()) {
-    Display d = scene_->default_display();
-    change(d);
-    // Every item and the default for those to come.
-    for (const Item& item : doc_->items()) {
-      Display di = scene_->display(item.id);
-      change(di);
-      scene_->set_display(item.id, di);
-    }
-    scene_->set_default_display(d);
+    scene_->edit_all_displays(change);  // every item and the default for those to come
   } else {
     for (ItemId id : targets) {
       Display d = scene_->display(id);

@@ -368,34 +368,26 @@ void Scene::set_active(ItemId id) {
   sync();
 }
 
-void Scene::set_colouring(views::Colouring colouring) {
-  default_.colouring = colouring;
+void Scene::edit_all_displays(const std::function<void(Display&)>& change) {
+  change(default_);
   for (const Item& item : doc_->items()) {
     Display d = display(item.id);
-    d.colouring = colouring;
+    change(d);
     apply_display(item.id, d);
   }
   sync();
+}
+
+void Scene::set_colouring(views::Colouring colouring) {
+  edit_all_displays([colouring](Display& d) { d.colouring = colouring; });
 }
 
 void Scene::set_edges(bool on) {
-  default_.edges = on;
-  for (const Item& item : doc_->items()) {
-    Display d = display(item.id);
-    d.edges = on;
-    apply_display(item.id, d);
-  }
-  sync();
+  edit_all_displays([on](Display& d) { d.edges = on; });
 }
 
 void Scene::set_wireframe(bool on) {
-  default_.wireframe = on;
-  for (const Item& item : doc_->items()) {
-    Display d = display(item.id);
-    d.wireframe = on;
-    apply_display(item.id, d);
-  }
-  sync();
+  edit_all_displays([on](Display& d) { d.wireframe = on; });
 }
 
 void Scene::set_clip(bool on, int axis, double fraction) {

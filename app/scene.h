@@ -10,6 +10,7 @@
 #include <QObject>
 
 #include <array>
+#include <functional>
 #include <map>
 #include <memory>
 #include <optional>
@@ -73,7 +74,8 @@ class Scene : public QObject {
   Display display(ItemId id) const;
   void set_display(ItemId id, const Display& display);
   const Display& default_display() const { return default_; }
-  void set_default_display(const Display& display) { default_ = display; }
+  // Applies `change` to every item's display properties and to the default, in one update.
+  void edit_all_displays(const std::function<void(Display&)>& change);
   // Every item's colouring (edges, wireframe) and the default's.
   void set_colouring(views::Colouring colouring);
   void set_edges(bool on);
