@@ -60,11 +60,18 @@ std::pair<std::int64_t, std::int64_t> label_pair(const std::string& text, const 
 volume::VolumeMeshParams volume_params(const Args& args) {
   volume::VolumeMeshParams p;
   if (const auto m = args.value("--method")) {
-    if (*m != "cgal")
-      throw UsageError("--method " + *m +
-                       ": the methods are cgal (CGAL Mesh_3 on the labelled image); thesis and "
-                       "conforming are not built yet");
+    try {
+      p.method = volume::method_from_name(*m);
+    } catch (const InvalidArgumentError& e) {
+      throw UsageError("--method " + std::string(e.what()).substr(std::string("method ").size()));
+    }
   }
+  if (p.method != volume::VolumeMethod::Thesis)
+    for (const char* o : {"--threshold", "--thin"})
+      if (args.value(o)) throw UsageError(std::string(o) + " is an option of --method thesis");
+  p.threshold = args.real("--threshold", 4.0, 0, 100);
+  p.thinning = args.integer("--thin", 0, 0, 1000);
+  p.grey = args.flag("--grey");
   for (const std::string& list : args.values("--labels")) {
     std::stringstream in(list);
     for (std::string item; std::getline(in, item, ',');) p.labels.keep.push_back(label_value(item, "--labels"));
@@ -109,7 +116,7 @@ volume::VolumeMeshParams volume_params(const Args& args) {
     p.label_cell_size[label_value(s.substr(0, colon), "--label-cell-size")] = size;
   }
   p.time_limit = args.real("--time-limit", 0, 0, 1e9);
-  p.min_dihedral = args.real("--min-dihedral", 20, 0, 40);
+  if (args.value("--min-dihedral")) p.min_dihedral = args.real("--min-dihedral", 0, 0, 40);
   if (args.flag("--no-perturb")) p.perturb = false;
   if (args.flag("--no-exude")) p.exude = false;
   if (args.flag("--perturb")) p.perturb = true;
@@ -122,14 +129,21 @@ volume::VolumeMeshParams volume_params(const Args& args) {
 }  // namespace
 
 const char* const kVolumeHelp =
-    "usage: amesh volume IN -o OUT [--method cgal] [--labels L,...] [--ignore-label L]... [--merge A:B]...\n"
+    "usage: amesh volume IN -o OUT [--method cgal|thesis] [--labels L,...] [--ignore-label L]... [--merge A:B]...\n"
     "                    [--background L] [--isovalue V | --range LOW:HIGH...] [--facet-angle DEG]\n"
     "                    [--facet-size S] [--facet-distance D] [--radius-edge R] [--cell-size S]\n"
     "                    [--label-cell-size L:S]... [--min-dihedral DEG] [--[no-]perturb] [--[no-]exude]\n"
     "                    [--spacing X[,Y,Z]] [--frame N] [--time-limit SEC] [--max-cells N] [--to FORMAT] [--json]\n"
     "  Meshes a 3D image (.inr, .inr.gz, .nii, .nii.gz, .mha, .mhd, .nrrd, .nhdr, or a folder of slices) into\n"
     "  tetrahedra, each cell in one label (its region id). Lengths are in the image's units (its spacing).\n"
-    "  --method cgal        CGAL Mesh_3 on the labelled image (thesis and conforming are not built yet)\n"
+    "  --method cgal        CGAL Mesh_3 on the labelled image (the default)\n"
+    "  --method thesis      the thesis' method in 3D: the voxels at a label change (or, for grey values, with a\n"
+    "                       face neighbour differing by more than --threshold PCT, default 4, of 256 for 8-bit\n"
+    "                       images, of the value range otherwise), --thin N rounds of symmetric thinning\n"
+    "                       (default 0), a Delaunay tetrahedralisation of their centres and the box's corners,\n"
+    "                       each cell the label at its centroid; grey images report the PSNR of the values\n"
+    "  --grey               the values of an integer image are grey values, not labels (thesis: one region,\n"
+    "                       the whole image or the part above --isovalue; float images always are)\n"
     "  --labels L,...       mesh only these labels; --ignore-label L: mesh L as background (repeatable)\n"
     "  --merge A:B          label A becomes part of B (repeatable); --background L: the outside (default 0)\n"
     "  --isovalue V         a grey image: the domain is where the value is above V\n"
@@ -137,14 +151,15 @@ const char* const kVolumeHelp =
     "  --facet-angle, --facet-size, --facet-distance, --radius-edge, --cell-size: Mesh_3's criteria\n"
     "                       (defaults 30 degrees, 8, 2 and 10 voxels, 3); --label-cell-size L:S per label\n"
     "  --min-dihedral DEG   then refine (amesh refine, boundary and interfaces kept) to this minimum dihedral\n"
-    "                       angle (default 20; 0: none); Mesh_3's own sliver optimisers are then off unless\n"
+    "                       angle (default 20 after cgal, none after thesis; 0: none); Mesh_3's own sliver optimisers "
+    "are then off unless\n"
     "                       --perturb / --exude (without a target they are on, as in CGAL's examples)\n"
     "  --no-perturb, --no-exude  skip Mesh_3's sliver optimisers (each stops after 30 s)\n"
     "  Prints per label the voxels' volume, the mesh's, their relative error and the Dice overlap of\n"
     "  the label image with the mesh probed at every voxel centre; the quality and the time of each stage.\n";
 
 int run_volume(const std::vector<std::string>& argv, std::ostream& out) {
-  const Args args(argv, {"--json", "--no-perturb", "--no-exude", "--perturb", "--exude"},
+  const Args args(argv, {"--json", "--no-perturb", "--no-exude", "--perturb", "--exude", "--grey"},
                   {"-o",
                    "--method",
                    "--labels",
@@ -164,7 +179,9 @@ int run_volume(const std::vector<std::string>& argv, std::ostream& out) {
                    "--max-cells",
                    "--to",
                    "--min-dihedral",
-                   "--range"});
+                   "--range",
+                   "--threshold",
+                   "--thin"});
   args.require_positional(1, "IN");
   const std::string& path = args.positional()[0];
   const auto output = args.value("-o");
@@ -242,6 +259,28 @@ int run_volume(const std::vector<std::string>& argv, std::ostream& out) {
         .key("beyond_radius")
         .value(static_cast<unsigned long long>(r.interface.beyond_radius))
         .end_object();
+    if (r.thesis) {
+      const volume::ThesisStats& th = *r.thesis;
+      j.key("thesis")
+          .begin_object()
+          .key("threshold")
+          .value(th.threshold)
+          .key("tolerance")
+          .value(th.tolerance)
+          .key("important_voxels")
+          .value(static_cast<unsigned long long>(th.important))
+          .key("boundary_voxels")
+          .value(static_cast<unsigned long long>(th.boundary))
+          .key("kept_voxels")
+          .value(static_cast<unsigned long long>(th.kept))
+          .key("thinning_rounds")
+          .value(th.thinning)
+          .key("dropped_cells")
+          .value(static_cast<unsigned long long>(th.dropped_cells));
+      if (th.psnr)
+        j.key("psnr").value(*th.psnr).key("psnr_voxels").value(static_cast<unsigned long long>(th.psnr_voxels));
+      j.end_object();
+    }
     j.key("seconds").begin_object();
     for (const auto& [name, s] : stages) j.key(name).value(s);
     j.key("total").value(total).end_object();
@@ -253,6 +292,15 @@ int run_volume(const std::vector<std::string>& argv, std::ostream& out) {
   }
   out << path << " -> " << *output << ": " << r.cells << " tetrahedra, " << r.vertices << " vertices (" << r.method
       << ": " << r.options << ")\n";
+  if (r.thesis) {
+    const volume::ThesisStats& th = *r.thesis;
+    out << "  important voxels " << thousands(th.important) << " + " << thousands(th.boundary) << " on the boundary, "
+        << thousands(th.kept) << " kept after " << th.thinning << " thinning rounds; " << thousands(th.dropped_cells)
+        << " cells outside dropped\n";
+    if (th.psnr)
+      out << "  PSNR " << fixed(*th.psnr, 2) << " dB over " << thousands(th.psnr_voxels)
+          << " voxels (values interpolated linearly)\n";
+  }
   if (!r.refinement.empty()) out << "  refinement: " << r.refinement << '\n';
   out << "  dihedral angles " << fixed(min_dihedral.min, 2) << " .. " << fixed(max_dihedral.max, 2)
       << " deg, min shape " << fixed(shape.min, 3) << '\n';

@@ -354,6 +354,20 @@ class TestVolumeIo : public QObject {
     expect_refused(dir.file("b.nrrd"), "not a NRRD file");
     write_bytes(dir.file("c.nrrd"), "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 5 4 -3\nencoding: raw\n\n");
     expect_refused(dir.file("c.nrrd"), "not positive whole numbers");
+    // Numbers too large for an integer are refused before they are converted (fuzz finding).
+    write_bytes(dir.file("e.mha"),
+                "NDims = 22222222222222222222\nDimSize = 4 3 2\nElementType = MET_SHORT\nElementDataFile = LOCAL\n");
+    expect_refused(dir.file("e.mha"), "NDims = 22222222222222222222: a whole number");
+    write_bytes(dir.file("f.mha"),
+                "NDims = 3\nDimSize = 2 2 2\nHeaderSize = 1e300\nElementType = MET_UCHAR\n"
+                "ElementDataFile = f.raw\n");
+    write_bytes(dir.file("f.raw"), "12345678");
+    expect_refused(dir.file("f.mha"), "HeaderSize = 1e300");
+    write_bytes(dir.file("d.nrrd"), "NRRD0004\ntype: uchar\ndimension: 2\nsizes: 5 1e40\nencoding: raw\n\n");
+    expect_refused(dir.file("d.nrrd"), "not positive whole numbers");
+    write_bytes(dir.file("e.nrrd"),
+                "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 2 2 2\nbyte skip: 1e99\nencoding: raw\n\n");
+    expect_refused(dir.file("e.nrrd"), "byte skip = 1e99");
     write_bytes(dir.file("x.vol"), "x");
     expect_refused(dir.file("x.vol"), "not a 3D image by its name");
   }

@@ -265,7 +265,7 @@ class TestVolumeMesh : public QObject {
     QCOMPARE(j["labels"].toArray()[0].toObject()["dice"].toDouble(), r.report.labels[0].dice);
     // Usage and input errors.
     p.start(AMESH_BINARY,
-            {"volume", QString::fromStdString(in), "-o", QString::fromStdString(out), "--method", "thesis"});
+            {"volume", QString::fromStdString(in), "-o", QString::fromStdString(out), "--method", "conforming"});
     QVERIFY(p.waitForFinished(60000));
     QCOMPARE(p.exitCode(), 1);
     QVERIFY(QString(p.readAllStandardError()).contains("not built yet"));

@@ -469,6 +469,15 @@ std::array<double, N> numbers(const std::string& path, const std::string& key, c
   return out;
 }
 
+// A header number that must be a whole number in [lo, hi]; checked before it is converted.
+std::int64_t whole_number(const std::string& path, const std::string& key, const std::string& value, double x,
+                          double lo, double hi) {
+  if (!(x >= lo && x <= hi && x == std::floor(x)))
+    fail(path, key + " = " + value + ": a whole number from " + std::to_string(static_cast<std::int64_t>(lo)) + " to " +
+                   std::to_string(static_cast<std::int64_t>(hi)) + " expected");
+  return static_cast<std::int64_t>(x);
+}
+
 // ---- MetaImage ----
 
 Volume read_metaimage(Input& in, const VolumeReadOptions& options) {
@@ -489,8 +498,9 @@ Volume read_metaimage(Input& in, const VolumeReadOptions& options) {
   if (!keys.count("ElementDataFile"))
     fail(path, "the MetaImage header has no ElementDataFile (it must be the last key)");
   if (!keys.count("DimSize")) fail(path, "the MetaImage header has no DimSize");
-  const std::int64_t ndims =
-      keys.count("NDims") ? static_cast<std::int64_t>(numbers<1>(path, "NDims", keys["NDims"])[0]) : 3;
+  const std::int64_t ndims = keys.count("NDims") ? whole_number(path, "NDims", keys["NDims"],
+                                                                numbers<1>(path, "NDims", keys["NDims"])[0], 1, 99)
+                                                 : 3;
   if (ndims < 2 || ndims > 4) fail(path, "NDims = " + keys["NDims"] + ": 2, 3 or 4 dimensions are read");
   Volume v;
   v.source = path;
@@ -580,7 +590,8 @@ Volume read_metaimage(Input& in, const VolumeReadOptions& options) {
     const fs::path file = fs::path(path).parent_path() / data;
     Input detached(file.string());
     if (keys.count("HeaderSize")) {
-      const double skip = numbers<1>(path, "HeaderSize", keys["HeaderSize"])[0];
+      const std::int64_t skip = whole_number(path, "HeaderSize", keys["HeaderSize"],
+                                             numbers<1>(path, "HeaderSize", keys["HeaderSize"])[0], -1, 1e15);
       if (skip > 0 && !detached.skip(static_cast<std::uint64_t>(skip))) fail(file.string(), "shorter than HeaderSize");
     }
     load(detached);
@@ -649,10 +660,10 @@ Volume read_nrrd(Input& in, const VolumeReadOptions& options) {
     fail(path, "dimension: " + keys["dimension"] + ": 2D and 3D images are read (one value per voxel)");
   if (dimension == 2) {
     const auto s = numbers<2>(path, "sizes", keys["sizes"]);
-    v.dims = {static_cast<std::int64_t>(s[0]), static_cast<std::int64_t>(s[1]), 1};
     for (const double x : s)
       if (!(x >= 1 && x < 1e12 && x == std::floor(x)))
         fail(path, "sizes: " + keys["sizes"] + " are not positive whole numbers");
+    v.dims = {static_cast<std::int64_t>(s[0]), static_cast<std::int64_t>(s[1]), 1};
   } else {
     const auto s = numbers<3>(path, "sizes", keys["sizes"]);
     for (const double x : s)
@@ -692,7 +703,8 @@ Volume read_nrrd(Input& in, const VolumeReadOptions& options) {
   const std::uint64_t bytes = static_cast<std::uint64_t>(v.voxel_count()) * volume::voxel_bytes(v.type);
   auto load = [&](Input& from) {
     if (keys.count("byte skip")) {
-      const double skip = numbers<1>(path, "byte skip", keys["byte skip"])[0];
+      const std::int64_t skip = whole_number(path, "byte skip", keys["byte skip"],
+                                             numbers<1>(path, "byte skip", keys["byte skip"])[0], -1, 1e15);
       if (skip > 0 && !from.skip(static_cast<std::uint64_t>(skip))) fail(from.path(), "shorter than its byte skip");
     }
     if (encoding == "raw") {

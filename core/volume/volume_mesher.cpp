@@ -13,6 +13,8 @@
 #include "core/numbers.h"
 #include "core/parallel.h"
 #include "core/refine/refine.h"
+#include "core/volume/thesis_method.h"
+#include "core/volume/voxel_raster.h"
 
 #include <sstream>
 
@@ -39,9 +41,21 @@ std::string_view method_name(VolumeMethod method) {
   switch (method) {
     case VolumeMethod::Cgal:
       return "cgal";
+    case VolumeMethod::Thesis:
+      return "thesis";
   }
   return "?";
 }
+
+VolumeMethod method_from_name(std::string_view name) {
+  if (name == "cgal") return VolumeMethod::Cgal;
+  if (name == "thesis") return VolumeMethod::Thesis;
+  throw InvalidArgumentError("method \"" + std::string(name) +
+                             "\": the methods are cgal (CGAL Mesh_3 on the labelled image) and thesis (important "
+                             "voxels, thinning, Delaunay); conforming is not built yet");
+}
+
+double default_min_dihedral(VolumeMethod method) { return method == VolumeMethod::Cgal ? 20.0 : 0.0; }
 
 PreparedLabels prepare_labels(const Volume& v, const LabelSelection& s) {
   if (!is_integer(v.type))
@@ -149,54 +163,7 @@ std::vector<LabelFidelity> label_fidelity(const Volume& labels, const Mesh& mesh
   if (!is_integer(labels.type)) throw InvalidArgumentError("label_fidelity needs an integer image");
   if (mesh.dimension != 3 || mesh.cell_dimension != 3) throw InvalidMeshError("label_fidelity needs tetrahedra in 3D");
   const std::size_t n = labels.voxel_count();
-  const auto& o = labels.origin;
-  const auto& h = labels.spacing;
-  // Every cell's barycentric map (x -> the coordinates of vertices 1..3) and its bounding box in
-  // voxel indices (empty for a degenerate cell).
-  struct Cell {
-    std::array<double, 3> p0;
-    double inv[3][3];
-    std::array<std::int64_t, 3> lo, hi;
-  };
-  std::vector<Cell> cells(mesh.cell_count());
-  parallel_for_chunks(mesh.cell_count(), [&](std::size_t begin, std::size_t end) {
-    for (std::size_t c = begin; c < end; ++c) {
-      std::array<std::array<double, 3>, 4> p;
-      for (std::size_t k = 0; k < 4; ++k)
-        for (std::size_t d = 0; d < 3; ++d)
-          p[k][d] = mesh.points[3 * static_cast<std::size_t>(mesh.cells[4 * c + k]) + d];
-      double m[3][3];
-      for (std::size_t d = 0; d < 3; ++d)
-        for (std::size_t k = 0; k < 3; ++k) m[d][k] = p[k + 1][d] - p[0][d];
-      const double det = m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1]) -
-                         m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0]) +
-                         m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0]);
-      Cell& cell = cells[c];
-      cell.p0 = p[0];
-      cell.lo = {0, 0, 0};
-      cell.hi = {-1, -1, -1};
-      if (!(std::abs(det) > 0)) continue;
-      cell.inv[0][0] = (m[1][1] * m[2][2] - m[1][2] * m[2][1]) / det;
-      cell.inv[0][1] = (m[0][2] * m[2][1] - m[0][1] * m[2][2]) / det;
-      cell.inv[0][2] = (m[0][1] * m[1][2] - m[0][2] * m[1][1]) / det;
-      cell.inv[1][0] = (m[1][2] * m[2][0] - m[1][0] * m[2][2]) / det;
-      cell.inv[1][1] = (m[0][0] * m[2][2] - m[0][2] * m[2][0]) / det;
-      cell.inv[1][2] = (m[0][2] * m[1][0] - m[0][0] * m[1][2]) / det;
-      cell.inv[2][0] = (m[1][0] * m[2][1] - m[1][1] * m[2][0]) / det;
-      cell.inv[2][1] = (m[0][1] * m[2][0] - m[0][0] * m[2][1]) / det;
-      cell.inv[2][2] = (m[0][0] * m[1][1] - m[0][1] * m[1][0]) / det;
-      for (std::size_t d = 0; d < 3; ++d) {
-        double a = p[0][d], b = p[0][d];
-        for (std::size_t k = 1; k < 4; ++k) {
-          a = std::min(a, p[k][d]);
-          b = std::max(b, p[k][d]);
-        }
-        cell.lo[d] = std::max<std::int64_t>(0, static_cast<std::int64_t>(std::ceil((a - o[d]) / h[d])));
-        cell.hi[d] =
-            std::min<std::int64_t>(labels.dims[d] - 1, static_cast<std::int64_t>(std::floor((b - o[d]) / h[d])));
-      }
-    }
-  });
+  const std::vector<detail::RasterCell> cells = detail::raster_cells(labels, mesh);
   // The largest label (of the image and of the mesh's regions): the size of the dense counters,
   // and whether a byte per voxel holds the probe.
   std::int64_t top = 0;
@@ -228,60 +195,10 @@ std::vector<LabelFidelity> label_fidelity(const Volume& labels, const Mesh& mesh
     using P = decltype(tag);
     const P none = std::numeric_limits<P>::max();
     std::vector<P> probe(n, none);
-    parallel_for_chunks(
-        static_cast<std::size_t>(labels.dims[2]),
-        [&](std::size_t k0, std::size_t k1) {
-          constexpr double kTolerance = -1e-12;
-          for (std::size_t c = 0; c < cells.size(); ++c) {
-            const Cell& cell = cells[c];
-            const std::int64_t klo = std::max<std::int64_t>(cell.lo[2], static_cast<std::int64_t>(k0));
-            const std::int64_t khi = std::min<std::int64_t>(cell.hi[2], static_cast<std::int64_t>(k1) - 1);
-            if (klo > khi || cell.lo[0] > cell.hi[0] || cell.lo[1] > cell.hi[1]) continue;
-            const auto region = static_cast<P>(mesh.has_regions() ? mesh.regions[c] : 1);
-            for (std::int64_t k = klo; k <= khi; ++k)
-              for (std::int64_t j = cell.lo[1]; j <= cell.hi[1]; ++j) {
-                const double y = o[1] + static_cast<double>(j) * h[1] - cell.p0[1];
-                const double z = o[2] + static_cast<double>(k) * h[2] - cell.p0[2];
-                // Along the row every barycentric coordinate is affine in x: the cell's interval of
-                // the row, widened by a voxel for rounding; each candidate is then tested as is.
-                double xlo = -HUGE_VAL, xhi = HUGE_VAL;
-                double c0 = 1, b0 = 0;
-                bool empty = false;
-                auto bound = [&](double at0, double b) {
-                  if (b > 0)
-                    xlo = std::max(xlo, (kTolerance - at0) / b);
-                  else if (b < 0)
-                    xhi = std::min(xhi, (kTolerance - at0) / b);
-                  else if (at0 < kTolerance)
-                    empty = true;
-                };
-                for (int m = 0; m < 3; ++m) {
-                  const double at0 = cell.inv[m][1] * y + cell.inv[m][2] * z;
-                  bound(at0, cell.inv[m][0]);
-                  c0 -= at0;
-                  b0 -= cell.inv[m][0];
-                }
-                bound(c0, b0);
-                if (empty || !(xlo <= xhi)) continue;
-                const double ilo = std::floor((xlo + cell.p0[0] - o[0]) / h[0]) - 1;
-                const double ihi = std::ceil((xhi + cell.p0[0] - o[0]) / h[0]) + 1;
-                const std::int64_t first =
-                    ilo > static_cast<double>(cell.lo[0]) ? static_cast<std::int64_t>(ilo) : cell.lo[0];
-                const std::int64_t last =
-                    ihi < static_cast<double>(cell.hi[0]) ? static_cast<std::int64_t>(ihi) : cell.hi[0];
-                for (std::int64_t i = first; i <= last; ++i) {
-                  const double x = o[0] + static_cast<double>(i) * h[0] - cell.p0[0];
-                  const double l1 = cell.inv[0][0] * x + cell.inv[0][1] * y + cell.inv[0][2] * z;
-                  const double l2 = cell.inv[1][0] * x + cell.inv[1][1] * y + cell.inv[1][2] * z;
-                  const double l3 = cell.inv[2][0] * x + cell.inv[2][1] * y + cell.inv[2][2] * z;
-                  if (l1 < kTolerance || l2 < kTolerance || l3 < kTolerance || 1 - l1 - l2 - l3 < kTolerance) continue;
-                  P& slot = probe[labels.index(i, j, k)];
-                  if (slot == none) slot = region;
-                }
-              }
-          }
-        },
-        4);
+    detail::scan_cells(labels, cells, [&](std::size_t c, std::size_t v, double, double, double) {
+      P& slot = probe[v];
+      if (slot == none) slot = static_cast<P>(mesh.has_regions() ? mesh.regions[c] : 1);
+    });
     parallel_for_chunks(
         n,
         [&](std::size_t begin, std::size_t end) {
@@ -346,63 +263,113 @@ VolumeMeshResult mesh_volume(const Volume& volume, const VolumeMeshParams& param
   report.method = std::string(method_name(params.method));
   auto t = Clock::now();
   if (progress) progress->stage("choosing the labels");
-  // The image the engine meshes: coded labels, or the grey values themselves.
+  const bool thesis = params.method == VolumeMethod::Thesis;
+  const double min_dihedral = params.min_dihedral.value_or(default_min_dihedral(params.method));
+  // Grey values: a float image, or an integer image declared grey, unless ranges make labels.
+  const bool grey = params.ranges.empty() && (params.grey || !is_integer(volume.type));
+  // The image the engine meshes: coded labels, or the grey values themselves (cgal with an
+  // isovalue); `domain`: the voxels meshed as region 1 of a grey image (above the isovalue, or all).
   PreparedLabels prepared;
+  Volume domain;
   if (!params.ranges.empty() && params.isovalue) throw InvalidArgumentError("an isovalue or value ranges, not both");
-  if (!params.ranges.empty()) {
-    prepared = prepare_labels(label_ranges(volume, params.ranges), params.labels);
-  } else if (params.isovalue) {
-    if (!std::isfinite(*params.isovalue)) throw InvalidArgumentError("the isovalue must be finite");
-    prepared.image = volume;
+  if (params.isovalue && !std::isfinite(*params.isovalue)) throw InvalidArgumentError("the isovalue must be finite");
+  if (grey || params.isovalue) {
+    if (!params.isovalue && !thesis)
+      throw InvalidArgumentError(volume.source +
+                                 ": the cgal method meshes a grey image where it is above an isovalue: "
+                                 "give one (or value ranges)");
+    domain = make_volume(volume.dims, VoxelType::U8);
+    domain.spacing = volume.spacing;
+    domain.origin = volume.origin;
+    domain.source = volume.source;
+    const double iso = params.isovalue.value_or(-HUGE_VAL);
+    parallel_for_chunks(volume.voxel_count(), [&](std::size_t b, std::size_t e) {
+      for (std::size_t i = b; i < e; ++i) domain.bytes[i] = volume.at(i) > iso ? 1 : 0;
+    });
+    prepared.image = thesis ? domain : volume;
     prepared.label_of[1] = 1;
+  } else if (!params.ranges.empty()) {
+    prepared = prepare_labels(label_ranges(volume, params.ranges), params.labels);
   } else {
     prepared = prepare_labels(volume, params.labels);
   }
   report.stages.emplace_back("labels", seconds_since(t));
-  engines::MeshRequest request;
-  request.radius_edge = params.radius_edge;
-  request.max_cells = params.max_cells;
-  request.time_limit = params.time_limit;
-  auto set = [&](const char* name, double value) {
-    if (value > 0) request.engine_options[name] = value;
-  };
-  set("facet_angle", params.facet_angle);
-  set("facet_size", params.facet_size);
-  set("facet_distance", params.facet_distance);
-  set("cell_size", params.cell_size);
-  if (params.isovalue) request.engine_options["isovalue"] = *params.isovalue;
-  const bool optimise = !(params.min_dihedral > 0);
-  request.engine_options["perturb"] = params.perturb.value_or(optimise) ? 1 : 0;
-  request.engine_options["exude"] = params.exude.value_or(optimise) ? 1 : 0;
-  for (const auto& [label, size] : params.label_cell_size) {
-    std::int64_t code = -1;
-    for (const auto& [c, l] : prepared.label_of)
-      if (l == label) code = c;
-    if (code < 0)
-      throw InvalidArgumentError("a cell size for label " + std::to_string(label) + ", which is not meshed");
-    request.engine_options["label_cell_size_" + std::to_string(code)] = size;
-  }
-  t = Clock::now();
-  if (progress) progress->stage_of_unknown_length("meshing (CGAL Mesh_3)");
-  const auto engine = engines::make_engine("cgal3d");
-  engines::MeshResult meshed = engine->mesh_volume(prepared.image, request, cancel);
-  report.stages.emplace_back("meshing", seconds_since(t));
-  report.engine = meshed.report.engine;
-  report.options = meshed.report.options;
-  report.warnings = meshed.report.warnings;
-  result.mesh = std::move(meshed.mesh);
-  if (params.min_dihedral > 0) {
+  if (thesis) {
+    if (!(params.threshold >= 0 && params.threshold <= 100))
+      throw InvalidArgumentError("threshold " + number_text(params.threshold) + " % is outside 0..100 %");
+    if (params.thinning < 0) throw InvalidArgumentError("thinning rounds must be >= 0");
+    const bool contrast_by_value = grey || params.isovalue.has_value();
+    ThesisInput input{&prepared.image, contrast_by_value ? &volume : nullptr,
+                      contrast_by_value ? grey_tolerance(volume, params.threshold) : 0.0};
+    ThesisMesh made = thesis_mesh(input, params.thinning, params.max_cells, params.time_limit, cancel, progress);
+    report.stages.insert(report.stages.end(), made.stages.begin(), made.stages.end());
+    ThesisStats stats;
+    stats.threshold = params.threshold;
+    stats.tolerance = input.tolerance;
+    stats.important = made.important;
+    stats.boundary = made.boundary;
+    stats.kept = made.kept;
+    stats.thinning = made.thinning;
+    stats.dropped_cells = made.dropped_cells;
+    if (input.grey) {
+      stats.psnr = made.psnr;
+      stats.psnr_voxels = made.psnr_voxels;
+    }
+    report.thesis = stats;
+    report.engine = "tetgen";
+    std::ostringstream what;
+    what.precision(4);
+    what << "important voxels " << (input.grey ? "by a contrast above " : "at label changes");
+    if (input.grey) what << input.tolerance;
+    what << ", " << params.thinning << " thinning rounds, Delaunay";
+    report.options = what.str();
+    result.mesh = std::move(made.mesh);
+  } else {
+    engines::MeshRequest request;
+    request.radius_edge = params.radius_edge;
+    request.max_cells = params.max_cells;
+    request.time_limit = params.time_limit;
+    auto set = [&](const char* name, double value) {
+      if (value > 0) request.engine_options[name] = value;
+    };
+    set("facet_angle", params.facet_angle);
+    set("facet_size", params.facet_size);
+    set("facet_distance", params.facet_distance);
+    set("cell_size", params.cell_size);
+    if (params.isovalue) request.engine_options["isovalue"] = *params.isovalue;
+    const bool optimise = !(min_dihedral > 0);
+    request.engine_options["perturb"] = params.perturb.value_or(optimise) ? 1 : 0;
+    request.engine_options["exude"] = params.exude.value_or(optimise) ? 1 : 0;
+    for (const auto& [label, size] : params.label_cell_size) {
+      std::int64_t code = -1;
+      for (const auto& [c, l] : prepared.label_of)
+        if (l == label) code = c;
+      if (code < 0)
+        throw InvalidArgumentError("a cell size for label " + std::to_string(label) + ", which is not meshed");
+      request.engine_options["label_cell_size_" + std::to_string(code)] = size;
+    }
     t = Clock::now();
-    if (progress) progress->stage("refining to a minimum dihedral angle of " + number_text(params.min_dihedral));
+    if (progress) progress->stage_of_unknown_length("meshing (CGAL Mesh_3)");
+    const auto engine = engines::make_engine("cgal3d");
+    engines::MeshResult meshed = engine->mesh_volume(prepared.image, request, cancel);
+    report.stages.emplace_back("meshing", seconds_since(t));
+    report.engine = meshed.report.engine;
+    report.options = meshed.report.options;
+    report.warnings = meshed.report.warnings;
+    result.mesh = std::move(meshed.mesh);
+  }
+  if (min_dihedral > 0) {
+    t = Clock::now();
+    if (progress) progress->stage("refining to a minimum dihedral angle of " + number_text(min_dihedral));
     refine::RefineParams rp;
     rp.target.measure = QualityMeasure::MinAngle;
-    rp.target.threshold = params.min_dihedral;
+    rp.target.threshold = min_dihedral;
     rp.boundary = refine::BoundaryPolicy::Keep;  // the hull and every label interface stay
     rp.time_limit = params.time_limit;
     rp.publish = false;
     refine::RefineResult refined = refine::refine(result.mesh, rp, nullptr, "the image's mesh");
     std::ostringstream what;
-    what << "min dihedral " << number_text(params.min_dihedral)
+    what << "min dihedral " << number_text(min_dihedral)
          << " with the interfaces kept: " << (refined.target_met ? "met" : "not met (" + refined.reason + ")") << " in "
          << refined.history.size() - 1 << " iterations";
     report.refinement = what.str();
@@ -412,18 +379,10 @@ VolumeMeshResult mesh_volume(const Volume& volume, const VolumeMeshParams& param
   }
   t = Clock::now();
   if (progress) progress->stage_of_unknown_length("measuring the fidelity");
-  if (!params.isovalue) {
-    report.labels = label_fidelity(prepared.image, result.mesh, &report.outside_probed);
-    report.interface = interface_distance(prepared.image, result.mesh);
-  } else {
-    // Grey images: the domain is the voxels above the isovalue (label 1).
-    Volume inside = make_volume(volume.dims, VoxelType::U8);
-    inside.spacing = volume.spacing;
-    inside.origin = volume.origin;
-    for (std::size_t i = 0; i < volume.voxel_count(); ++i) inside.bytes[i] = volume.at(i) > *params.isovalue ? 1 : 0;
-    report.labels = label_fidelity(inside, result.mesh, &report.outside_probed);
-    report.interface = interface_distance(inside, result.mesh);
-  }
+  // Grey images: against the voxels meshed (above the isovalue, or all: label 1).
+  const Volume& against = domain.voxel_count() ? domain : prepared.image;
+  report.labels = label_fidelity(against, result.mesh, &report.outside_probed);
+  report.interface = interface_distance(against, result.mesh);
   report.stages.emplace_back("fidelity", seconds_since(t));
   // Codes back to labels: the regions and the report.
   for (Index& r : result.mesh.regions) {

@@ -40,8 +40,16 @@ PreparedLabels prepare_labels(const Volume& volume, const LabelSelection& select
 // value, 0 in none. Throws InvalidArgumentError for an empty or inverted range, or none at all.
 Volume label_ranges(const Volume& volume, const std::vector<std::pair<double, double>>& ranges);
 
-enum class VolumeMethod { Cgal };
+// cgal: CGAL Mesh_3 on the labelled image (in the worker); thesis: the thesis' method in 3D
+// (core/volume/thesis_method.h: important voxels, thinning, Delaunay of the kept voxel centres).
+enum class VolumeMethod { Cgal, Thesis };
 std::string_view method_name(VolumeMethod method);
+// The method of a name ("cgal", "thesis"); InvalidArgumentError naming the methods otherwise.
+VolumeMethod method_from_name(std::string_view name);
+// The refinement target a method gets unless one is given: 20 degrees after cgal (its slivers go
+// in 0.3 s with the interfaces kept), none after thesis (its cells stand on the voxel grid, and
+// its boundary, kept, bounds what a refinement can reach).
+double default_min_dihedral(VolumeMethod method);
 
 struct VolumeMeshParams {
   VolumeMethod method = VolumeMethod::Cgal;
@@ -57,9 +65,15 @@ struct VolumeMeshParams {
   // kept) to this minimum dihedral angle, degrees; 0: none. With a target Mesh_3's own sliver
   // optimisers are off unless asked for: the refinement removes the slivers faster and further
   // (liver.inr.gz: 20 degrees in 0.3 s, where perturb and exude take 1 s to reach 12.4).
-  double min_dihedral = 20;
+  std::optional<double> min_dihedral;  // unset: default_min_dihedral(method)
   std::optional<bool> perturb, exude;  // Mesh_3's optimisers (each up to 30 s); default: on without min_dihedral
-  double time_limit = 0;               // seconds for the whole engine call (0: none)
+  // The thesis method: the contrast threshold (percent, grey_tolerance's scale) and the rounds of
+  // thinning; `grey`: an integer image's values are grey values, not labels (float images always
+  // are): the whole image is meshed (or the part above the isovalue), one region.
+  double threshold = 4.0;
+  int thinning = 0;
+  bool grey = false;
+  double time_limit = 0;  // seconds for the whole engine call (0: none)
   std::size_t max_cells = engines::MeshRequest::kDefaultMaxCells;
 };
 
@@ -73,6 +87,18 @@ struct LabelFidelity {
   double dice = 0;            // 2 |image ∩ mesh| / (|image| + |mesh|) over voxel centres
 };
 
+// What the thesis method did (the counts before thinning, what thinning left).
+struct ThesisStats {
+  double threshold = 0;                     // percent
+  double tolerance = 0;                     // in the image's values (grey images)
+  std::size_t important = 0, boundary = 0;  // voxels
+  std::size_t kept = 0;                     // voxels after thinning
+  int thinning = 0;                         // rounds that removed something
+  std::size_t dropped_cells = 0;            // Delaunay cells outside the meshed voxels
+  std::optional<double> psnr;               // grey images: dB of the interpolated values
+  std::size_t psnr_voxels = 0;
+};
+
 struct VolumeMeshReport {
   std::string method, engine, options;
   std::string refinement;  // what the refinement to min_dihedral did (empty: none asked)
@@ -82,6 +108,7 @@ struct VolumeMeshReport {
   InterfaceDistance interface;                         // the mesh's interfaces against the image's (in voxels)
   std::vector<std::pair<std::string, double>> stages;  // seconds per stage
   std::vector<std::string> warnings;
+  std::optional<ThesisStats> thesis;  // the thesis method's figures
 };
 
 struct VolumeMeshResult {
