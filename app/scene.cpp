@@ -64,8 +64,9 @@ views::VolumeSliceLayer* Scene::volume_layer(ItemId id) {
   return it == volumes_.end() ? nullptr : it->second.get();
 }
 
-void Scene::set_volume_slice(ItemId id, int axis, std::int64_t index) {
+void Scene::set_volume_slice(ItemId id, int axis, std::int64_t index, std::vector<std::uint8_t> marks) {
   if (auto* v = volume_layer(id)) {
+    v->set_marks(axis, index, std::move(marks));
     v->set_slice(axis, index);
     render();
   }

@@ -64,7 +64,8 @@ class Scene : public QObject {
   views::MeshLayer* mesh_layer(ItemId id);
   // The drawn slice of a volume item (null for other items), and its choice of slice.
   views::VolumeSliceLayer* volume_layer(ItemId id);
-  void set_volume_slice(ItemId id, int axis, std::int64_t index);
+  // The slice drawn and, when given, the marks over it (views::VolumeSliceLayer::set_marks).
+  void set_volume_slice(ItemId id, int axis, std::int64_t index, std::vector<std::uint8_t> marks = {});
   void set_volume_dimmed(ItemId id, const std::vector<std::int64_t>& labels);
   // Whether the item's layer is drawn now (in either viewport while comparing).
   bool drawn(ItemId id) const;

@@ -1,5 +1,6 @@
 #include "app/volume_panel.h"
 
+#include <QCheckBox>
 #include <QComboBox>
 #include <QDoubleSpinBox>
 #include <QFormLayout>
@@ -14,12 +15,14 @@
 #include <QScrollArea>
 #include <QSignalBlocker>
 #include <QSlider>
+#include <QSpinBox>
 #include <QTableWidget>
 #include <QVBoxLayout>
 
 #include <algorithm>
 #include <cmath>
 
+#include "core/volume/thesis_method.h"
 #include "core/volume/volume.h"
 
 namespace amesh::app {
@@ -80,12 +83,52 @@ VolumePanel::VolumePanel(Document* document, Operations* operations, Scene* scen
   iso->addRow("Isovalue", isovalue_);
   layout->addWidget(isovalue_row_);
 
-  auto* criteria = new QGroupBox("Mesh_3 criteria (image units) and refinement", this);
+  auto* method_row = new QWidget(this);
+  auto* mf = new QFormLayout(method_row);
+  mf->setContentsMargins(0, 0, 0, 0);
+  method_ = new QComboBox(method_row);
+  method_->setObjectName("volume_method");
+  method_->addItem("CGAL Mesh_3", "cgal");
+  method_->addItem("Thesis (important voxels, Delaunay)", "thesis");
+  method_->setToolTip(
+      "cgal: CGAL Mesh_3 on the labelled image; thesis: the voxels at label changes (grey images: "
+      "with a contrast above the threshold), thinned, tetrahedralised");
+  mf->addRow("Method", method_);
+  layout->addWidget(method_row);
+  thesis_box_ = new QGroupBox("Thesis method", this);
+  auto* tf = new QFormLayout(thesis_box_);
+  threshold_ = new QDoubleSpinBox(thesis_box_);
+  threshold_->setObjectName("volume_threshold");
+  threshold_->setRange(0, 100);
+  threshold_->setSingleStep(0.5);
+  threshold_->setDecimals(1);
+  threshold_->setSuffix(" %");
+  threshold_->setValue(4);
+  threshold_->setToolTip(
+      "Grey images: a voxel is important when a face neighbour differs by more than this (of 256 for 8-bit "
+      "images, of the value range otherwise); label images: at every label change");
+  thinning_ = new QSpinBox(thesis_box_);
+  thinning_->setObjectName("volume_thinning");
+  thinning_->setRange(0, 50);
+  thinning_->setToolTip("Rounds of symmetric thinning of the important voxels (each peels one layer per side)");
+  show_important_ = new QCheckBox("Show on the slice", thesis_box_);
+  show_important_->setObjectName("volume_show_important");
+  show_important_->setChecked(true);
+  marks_label_ = new QLabel(thesis_box_);
+  marks_label_->setWordWrap(true);
+  tf->addRow("Threshold", threshold_);
+  tf->addRow("Thinning rounds", thinning_);
+  tf->addRow("Important voxels", show_important_);
+  tf->addRow(marks_label_);
+  layout->addWidget(thesis_box_);
+
+  auto* criteria = new QGroupBox("Mesh_3 criteria (image units)", this);
+  criteria_box_ = criteria;
   auto* form = new QFormLayout(criteria);
   facet_size_ = length_spin(criteria, "volume_facet_size", "Largest radius of a surface triangle's Delaunay ball");
   facet_distance_ = length_spin(criteria, "volume_facet_distance", "Largest distance of a triangle to the surface");
   cell_size_ = length_spin(criteria, "volume_cell_size", "Largest circumradius of a tetrahedron");
-  min_dihedral_ = new QDoubleSpinBox(criteria);
+  min_dihedral_ = new QDoubleSpinBox(this);
   min_dihedral_->setObjectName("volume_min_dihedral");
   min_dihedral_->setRange(0, 40);
   min_dihedral_->setValue(20);
@@ -95,8 +138,12 @@ VolumePanel::VolumePanel(Document* document, Operations* operations, Scene* scen
   form->addRow("Facet size", facet_size_);
   form->addRow("Facet distance", facet_distance_);
   form->addRow("Cell size", cell_size_);
-  form->addRow("Min dihedral", min_dihedral_);
   layout->addWidget(criteria);
+  auto* refine_row = new QWidget(this);
+  auto* rf = new QFormLayout(refine_row);
+  rf->setContentsMargins(0, 0, 0, 0);
+  rf->addRow("Then refine to min dihedral", min_dihedral_);
+  layout->addWidget(refine_row);
   create_ = new QPushButton("Create mesh", this);
   create_->setToolTip("Mesh the 3D image (CGAL Mesh_3 on its labels, then the refinement) in the background");
   layout->addWidget(create_);
@@ -123,6 +170,16 @@ VolumePanel::VolumePanel(Document* document, Operations* operations, Scene* scen
   });
   connect(slice_, &QSlider::valueChanged, this, [this] { show_slice(); });
   connect(labels_, &QListWidget::itemChanged, this, [this] { labels_changed(); });
+  connect(method_, qOverload<int>(&QComboBox::currentIndexChanged), this, [this] {
+    method_changed();
+    min_dihedral_->setValue(volume::default_min_dihedral(params().method));
+  });
+  connect(threshold_, qOverload<double>(&QDoubleSpinBox::valueChanged), this, [this] { show_slice(); });
+  connect(show_important_, &QCheckBox::toggled, this, [this] { show_slice(); });
+  connect(isovalue_, qOverload<double>(&QDoubleSpinBox::valueChanged), this, [this] {
+    codes_stale_ = true;
+    show_slice();
+  });
   connect(create_, &QPushButton::clicked, this, &VolumePanel::create_mesh);
   connect(ops_, &Operations::volume_meshed, this,
           [this](ItemId volume, ItemId mesh, std::shared_ptr<const volume::VolumeMeshReport> report) {
@@ -130,7 +187,45 @@ VolumePanel::VolumePanel(Document* document, Operations* operations, Scene* scen
             reports_[volume] = report;
             if (volume == item_) show_report(*report, mesh);
           });
+  method_changed();
   set_item(0);
+}
+
+void VolumePanel::method_changed() {
+  show_method();
+  show_slice();
+}
+
+void VolumePanel::show_method() {
+  const bool thesis = method_->currentData().toString() == "thesis";
+  thesis_box_->setVisible(thesis);
+  criteria_box_->setVisible(!thesis);
+  create_->setToolTip(thesis ? "Mesh the 3D image with the thesis' method (important voxels, thinning, Delaunay) in "
+                               "the background"
+                             : "Mesh the 3D image (CGAL Mesh_3 on its labels, then the refinement) in the background");
+}
+
+const volume::Volume* VolumePanel::codes() {
+  const Item* item = doc_->find(item_);
+  if (!item || !item->volume) return nullptr;
+  if (codes_stale_) {
+    codes_stale_ = false;
+    codes_.reset();
+    const volume::Volume& v = *item->volume;
+    try {
+      if (!volume::is_integer(v.type)) {
+        volume::Volume d = volume::make_volume(v.dims, volume::VoxelType::U8);
+        const double iso = isovalue_->value();
+        for (std::size_t i = 0; i < v.voxel_count(); ++i) d.bytes[i] = v.at(i) > iso ? 1 : 0;
+        codes_ = std::move(d);
+      } else {
+        codes_ = volume::prepare_labels(v, params().labels).image;
+      }
+    } catch (const Error& e) {
+      marks_label_->setText(QString::fromUtf8(e.what()));
+    }
+  }
+  return codes_ ? &*codes_ : nullptr;
 }
 
 void VolumePanel::remember() {
@@ -146,6 +241,9 @@ void VolumePanel::remember() {
   c.cell_size = cell_size_->value();
   c.min_dihedral = min_dihedral_->value();
   c.isovalue = isovalue_->value();
+  c.method = method_->currentIndex();
+  c.threshold = threshold_->value();
+  c.thinning = thinning_->value();
   choices_[item_] = c;
 }
 
@@ -156,7 +254,9 @@ void VolumePanel::set_item(ItemId id) {
   remember();
   item_ = volume ? id : 0;
   setEnabled(item_ != 0);
-  const QSignalBlocker b1(labels_), b2(slice_), b3(axis_);
+  const QSignalBlocker b1(labels_), b2(slice_), b3(axis_), b4(method_), b5(threshold_), b6(isovalue_);
+  codes_stale_ = true;
+  codes_.reset();
   labels_->clear();
   report_->setRowCount(0);
   summary_->clear();
@@ -177,6 +277,7 @@ void VolumePanel::set_item(ItemId id) {
                       .arg(number(v.spacing[0]), number(v.spacing[1]), number(v.spacing[2])));
   const bool integer = volume::is_integer(v.type);
   labels_box_->setVisible(integer);
+  threshold_->setEnabled(!integer);  // a label image: every label change is important
   isovalue_row_->setVisible(!integer);
   const views::VolumeSliceLayer* layer = scene_->volume_layer(item_);
   if (integer) {
@@ -206,7 +307,10 @@ void VolumePanel::set_item(ItemId id) {
   facet_size_->setValue(8 * unit);
   facet_distance_->setValue(2 * unit);
   cell_size_->setValue(10 * unit);
-  min_dihedral_->setValue(20);
+  method_->setCurrentIndex(0);
+  threshold_->setValue(4);
+  thinning_->setValue(0);
+  min_dihedral_->setValue(volume::default_min_dihedral(volume::VolumeMethod::Cgal));
   if (const auto it = choices_.find(item_); it != choices_.end()) {
     const Choices& c = it->second;
     for (int k = 0; k < labels_->count(); ++k) {
@@ -220,7 +324,11 @@ void VolumePanel::set_item(ItemId id) {
     cell_size_->setValue(c.cell_size);
     min_dihedral_->setValue(c.min_dihedral);
     if (!integer) isovalue_->setValue(c.isovalue);
+    method_->setCurrentIndex(c.method);
+    threshold_->setValue(c.threshold);
+    thinning_->setValue(c.thinning);
   }
+  show_method();
   const int axis = layer ? layer->axis() : 2;
   axis_->setCurrentIndex(axis);
   slice_->setRange(0, static_cast<int>(v.dims[static_cast<std::size_t>(axis)] - 1));
@@ -234,7 +342,32 @@ void VolumePanel::show_slice() {
   if (!item || !item->volume) return;
   const int axis = axis_->currentIndex();
   const auto a = static_cast<std::size_t>(axis);
-  scene_->set_volume_slice(item_, axis, slice_->value());
+  // The thesis method's important voxels on this slice, live (label changes, or a contrast above
+  // the threshold).
+  std::vector<std::uint8_t> marks;
+  marks_label_->clear();
+  if (method_->currentData().toString() == "thesis" && show_important_->isChecked()) {
+    if (const volume::Volume* c = codes()) {
+      const volume::Volume& v = *item->volume;
+      const bool grey = !volume::is_integer(v.type);
+      try {
+        const volume::ThesisInput in{c, grey ? &v : nullptr,
+                                     grey ? volume::grey_tolerance(v, threshold_->value()) : 0.0};
+        marks = volume::important_voxels_slice(in, axis, slice_->value());
+        std::size_t important = 0, boundary = 0;
+        for (const std::uint8_t m : marks) {
+          important += m == 1;
+          boundary += m == 2;
+        }
+        marks_label_->setText(
+            QStringLiteral("On this slice: %1 important (magenta), %2 on the boundary (yellow), before thinning")
+                .arg(count(important), count(boundary)));
+      } catch (const Error& e) {
+        marks_label_->setText(QString::fromUtf8(e.what()));
+      }
+    }
+  }
+  scene_->set_volume_slice(item_, axis, slice_->value(), std::move(marks));
   const double at = item->volume->origin[a] + slice_->value() * item->volume->spacing[a];
   slice_label_->setText(QStringLiteral("%1 of %2 (%3 = %4)")
                             .arg(slice_->value())
@@ -243,6 +376,7 @@ void VolumePanel::show_slice() {
 }
 
 void VolumePanel::labels_changed() {
+  codes_stale_ = true;
   std::vector<std::int64_t> off;
   for (int k = 0; k < labels_->count(); ++k) {
     const QListWidgetItem* row = labels_->item(k);
@@ -250,6 +384,7 @@ void VolumePanel::labels_changed() {
       off.push_back(row->data(Qt::UserRole).toLongLong());
   }
   scene_->set_volume_dimmed(item_, off);
+  show_slice();
   // The swatches follow the slice's colours.
   if (const views::VolumeSliceLayer* layer = scene_->volume_layer(item_)) {
     const QSignalBlocker block(labels_);
@@ -279,6 +414,9 @@ volume::VolumeMeshParams VolumePanel::params() const {
   p.facet_distance = facet_distance_->value();
   p.cell_size = cell_size_->value();
   p.min_dihedral = min_dihedral_->value();
+  p.method = volume::method_from_name(method_->currentData().toString().toStdString());
+  p.threshold = threshold_->value();
+  p.thinning = thinning_->value();
   return p;
 }
 
@@ -302,6 +440,17 @@ void VolumePanel::show_report(const volume::VolumeMeshReport& r, ItemId mesh) {
                         .arg(r.refinement.empty() ? QString() : QString::fromStdString(r.refinement) + ". ")
                         .arg(number(r.interface.mean, 2), number(r.interface.max, 2))
                         .arg(r.interface.beyond_radius ? "+" : ""));
+  if (r.thesis) {
+    const volume::ThesisStats& t = *r.thesis;
+    QString text = summary_->text() + QStringLiteral(
+                                          " Thesis: %1 important + %2 boundary voxels, %3 kept after %4 "
+                                          "thinning rounds, %5 cells outside dropped.")
+                                          .arg(count(t.important), count(t.boundary), count(t.kept))
+                                          .arg(t.thinning)
+                                          .arg(count(t.dropped_cells));
+    if (t.psnr) text += QStringLiteral(" PSNR %1 dB.").arg(*t.psnr, 0, 'f', 2);
+    summary_->setText(text);
+  }
   report_->setRowCount(static_cast<int>(r.labels.size()));
   for (std::size_t k = 0; k < r.labels.size(); ++k) {
     const volume::LabelFidelity& f = r.labels[k];

@@ -91,6 +91,21 @@ py::dict report_dict(const volume::VolumeMeshReport& r) {
   for (const auto& [name, s] : r.stages) seconds[py::str(name)] = s;
   d["seconds"] = seconds;
   d["warnings"] = r.warnings;
+  if (r.thesis) {
+    py::dict t;
+    t["threshold"] = r.thesis->threshold;
+    t["tolerance"] = r.thesis->tolerance;
+    t["important_voxels"] = r.thesis->important;
+    t["boundary_voxels"] = r.thesis->boundary;
+    t["kept_voxels"] = r.thesis->kept;
+    t["thinning_rounds"] = r.thesis->thinning;
+    t["dropped_cells"] = r.thesis->dropped_cells;
+    if (r.thesis->psnr) {
+      t["psnr"] = *r.thesis->psnr;
+      t["psnr_voxels"] = r.thesis->psnr_voxels;
+    }
+    d["thesis"] = t;
+  }
   return d;
 }
 
@@ -193,14 +208,14 @@ Dice overlap with the mesh probed at every voxel centre (what mesh_volume report
          std::vector<std::int64_t> ignore, std::vector<std::pair<std::int64_t, std::int64_t>> merge,
          std::int64_t background, std::optional<double> isovalue, double facet_angle, double facet_size,
          double facet_distance, double radius_edge, double cell_size, std::map<std::int64_t, double> label_cell_size,
-         std::optional<bool> perturb, std::optional<bool> exude, double time_limit, double min_dihedral,
-         std::vector<std::pair<double, double>> ranges) {
-        if (method != "cgal")
-          throw InvalidArgumentError("method " + method +
-                                     ": the methods are 'cgal' (CGAL Mesh_3); 'thesis' and 'conforming' are not built "
-                                     "yet");
-        const volume::Volume v = volume_of(source, spacing, origin, frame);
+         std::optional<bool> perturb, std::optional<bool> exude, double time_limit, std::optional<double> min_dihedral,
+         std::vector<std::pair<double, double>> ranges, double threshold, int thinning, bool grey) {
         volume::VolumeMeshParams p;
+        p.method = volume::method_from_name(method);
+        const volume::Volume v = volume_of(source, spacing, origin, frame);
+        p.threshold = threshold;  // mesh_volume checks the thesis method's options
+        p.thinning = thinning;
+        p.grey = grey;
         p.labels.keep = std::move(labels);
         p.labels.ignore = std::move(ignore);
         p.labels.merge = std::move(merge);
@@ -218,7 +233,7 @@ Dice overlap with the mesh probed at every voxel centre (what mesh_volume report
         check(radius_edge, 1, 1e9, "radius_edge");
         check(cell_size, 0, 1e300, "cell_size");
         check(time_limit, 0, 1e9, "time_limit");
-        check(min_dihedral, 0, 40, "min_dihedral");
+        if (min_dihedral) check(*min_dihedral, 0, 40, "min_dihedral");
         p.min_dihedral = min_dihedral;
         p.facet_angle = facet_angle;
         p.facet_size = facet_size;
@@ -243,16 +258,20 @@ Dice overlap with the mesh probed at every voxel centre (what mesh_volume report
       py::arg("isovalue") = py::none(), py::arg("facet_angle") = 30.0, py::arg("facet_size") = 0.0,
       py::arg("facet_distance") = 0.0, py::arg("radius_edge") = 3.0, py::arg("cell_size") = 0.0,
       py::arg("label_cell_size") = std::map<std::int64_t, double>{}, py::arg("perturb") = py::none(),
-      py::arg("exude") = py::none(), py::arg("time_limit") = 0.0, py::arg("min_dihedral") = 20.0,
-      py::arg("ranges") = std::vector<std::pair<double, double>>{},
+      py::arg("exude") = py::none(), py::arg("time_limit") = 0.0, py::arg("min_dihedral") = py::none(),
+      py::arg("ranges") = std::vector<std::pair<double, double>>{}, py::arg("threshold") = 4.0, py::arg("thinning") = 0,
+      py::arg("grey") = false,
       R"(Meshes a 3D image (a file as volume_info reads, or an array (z, y, x) with spacing (x, y, z)
 and origin) into tetrahedra whose regions are the labels: method "cgal" (CGAL Mesh_3 on the
-labelled image; with isovalue=V a grey image, the domain where the value is above V; with
+labelled image) or "thesis" (the voxels at label changes, or for grey values with a face neighbour
+differing by more than threshold percent, thinned `thinning` rounds, a Delaunay tetrahedralisation
+of their centres, each cell the label at its centroid; grey=True reads an integer image's values
+as grey values; the report's "thesis" entry has the counts and, for grey values, the PSNR). For cgal: with isovalue=V a grey image, the domain where the value is above V; with
 ranges=[(lo, hi), ...] the values in each range as labels 1, 2, ...). labels keeps
 only these, ignore meshes labels as background, merge=[(a, b)] makes a part of b; the criteria are
 in the image's units (0: the defaults of 8, 2 and 10 voxels). Returns (mesh, report): per label the
 voxels' volume, the mesh's, the relative error and the Dice overlap at the voxel centres; the
-seconds of each stage. min_dihedral=D (default 20, 0: none) then refines the mesh (boundary and
+seconds of each stage. min_dihedral=D (default 20 after cgal, none after thesis; 0: none) then refines the mesh (boundary and
 interfaces kept) to that minimum dihedral angle, with Mesh_3's perturb and exude off unless asked for
 (on without a target, as in CGAL's examples).)");
 }

@@ -51,6 +51,7 @@
 #include "core/hull.h"
 #include "core/io/mesh_io.h"
 #include "core/io/volume_io.h"
+#include "core/volume/thesis_method.h"
 #include "core/volume/volume_mesher.h"
 #include "core/quality.h"
 #include "core/refine/refine.h"
@@ -590,6 +591,40 @@ class TestStudioFlow : public QObject {
     QCOMPARE(panel->label_list()->item(2)->checkState(), Qt::Unchecked);
     QCOMPARE(panel->facet_distance_spin()->value(), 0.2);
     QCOMPARE(panel->params().labels.ignore, std::vector<std::int64_t>{2});
+    // The thesis method: its important voxels drawn on the slice at once (the label changes of
+    // the labels meshed; label 2 is set aside), no refinement by default, the same mesh as the
+    // library's for the same parameters.
+    panel->axis_combo()->setCurrentIndex(2);
+    panel->slice_slider()->setValue(12);
+    panel->method_combo()->setCurrentIndex(panel->method_combo()->findData("thesis"));
+    QCOMPARE(panel->params().method, volume::VolumeMethod::Thesis);
+    QCOMPARE(panel->min_dihedral_spin()->value(), 0.0);
+    QVERIFY(!panel->threshold_spin()->isEnabled());  // a label image: every label change counts
+    const views::VolumeSliceLayer* layer = w->scene()->volume_layer(id);
+    const std::size_t marks = layer->marks_shown();
+    QVERIFY(marks > 0);
+    QVERIFY2(panel->marks_label()->text().contains("on the boundary"), qPrintable(panel->marks_label()->text()));
+    {
+      volume::ThesisInput in;
+      const volume::Volume codes = volume::prepare_labels(v, panel->params().labels).image;
+      in.codes = &codes;
+      std::size_t expected = 0;
+      for (const std::uint8_t m : volume::important_voxels_slice(in, 2, 12)) expected += m != 0;
+      QCOMPARE(marks, expected);
+    }
+    panel->show_important_check()->setChecked(false);
+    QCOMPARE(layer->marks_shown(), std::size_t{0});
+    panel->show_important_check()->setChecked(true);
+    const volume::VolumeMeshParams thesis = panel->params();
+    QTest::mouseClick(panel->create_button(), Qt::LeftButton);
+    QVERIFY(wait_idle(*w, 60000));
+    QCOMPARE(w->document()->size(), std::size_t{3});
+    const app::Item& by_thesis = w->document()->items()[2];
+    const volume::VolumeMeshResult library = volume::mesh_volume(io::read_volume(path), thesis);
+    QVERIFY(library.mesh.cells == by_thesis.mesh->cells);
+    QVERIFY(library.mesh.regions == by_thesis.mesh->regions);
+    w->select_item(id);
+    QVERIFY2(panel->summary_label()->text().contains("Thesis:"), qPrintable(panel->summary_label()->text()));
   }
 
   void opened_items_are_framed_and_home_looks_at_2d_from_above() {

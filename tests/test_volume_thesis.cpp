@@ -99,10 +99,17 @@ class TestVolumeThesis : public QObject {
     QCOMPARE(m[v.index(8, 10, 10)], std::uint8_t{1});  // label 2 next to label 1
     QCOMPARE(m[v.index(10, 10, 10)], std::uint8_t{0});
     // The slice version agrees with the whole.
-    for (const std::int64_t k : {0, 4, 8, 12, 23}) {
-      const std::vector<std::uint8_t> s = volume::important_voxels_slice(in, k);
-      for (std::int64_t j = 0; j < 24; ++j)
-        for (std::int64_t i = 0; i < 24; ++i) QCOMPARE(s[static_cast<std::size_t>(j * 24 + i)], m[v.index(i, j, k)]);
+    for (const std::int64_t n : {0, 4, 8, 12, 23}) {
+      const std::vector<std::uint8_t> z = volume::important_voxels_slice(in, 2, n);
+      const std::vector<std::uint8_t> y = volume::important_voxels_slice(in, 1, n);
+      const std::vector<std::uint8_t> x = volume::important_voxels_slice(in, 0, n);
+      for (std::int64_t b = 0; b < 24; ++b)
+        for (std::int64_t a = 0; a < 24; ++a) {
+          const auto at = static_cast<std::size_t>(b * 24 + a);
+          QCOMPARE(z[at], m[v.index(a, b, n)]);
+          QCOMPARE(y[at], m[v.index(a, n, b)]);
+          QCOMPARE(x[at], m[v.index(n, a, b)]);
+        }
     }
     // Grey: a ramp along x, 10 per voxel; a tolerance of 5 makes every inner voxel important, 15 none.
     Volume g = volume::make_volume({8, 8, 8}, VoxelType::F32);
@@ -120,7 +127,7 @@ class TestVolumeThesis : public QObject {
     Volume bytes = volume::make_volume({2, 2, 2}, VoxelType::U8);
     QCOMPARE(volume::grey_tolerance(bytes, 4), 10.24);  // the 2D pipeline's scale
     QVERIFY_THROWS_EXCEPTION(InvalidArgumentError, (void)volume::grey_tolerance(g, 101));
-    QVERIFY_THROWS_EXCEPTION(InvalidArgumentError, (void)volume::important_voxels_slice(in, 24));
+    QVERIFY_THROWS_EXCEPTION(InvalidArgumentError, (void)volume::important_voxels_slice(in, 2, 24));
   }
 
   // A band of important voxels 7 thick (x = 10..16) across a 30^3 box thins to its middle: after

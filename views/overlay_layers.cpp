@@ -86,8 +86,11 @@ bool VolumeSliceLayer::visible() const { return actor_->GetVisibility() != 0; }
 void VolumeSliceLayer::set_transform(const Transform& t) { place(actor_, transform_, t); }
 
 void VolumeSliceLayer::set_slice(int axis, std::int64_t index) {
-  axis_ = std::clamp(axis, 0, 2);
-  index_ = std::clamp<std::int64_t>(index, 0, volume_->dims[static_cast<std::size_t>(axis_)] - 1);
+  axis = std::clamp(axis, 0, 2);
+  index = std::clamp<std::int64_t>(index, 0, volume_->dims[static_cast<std::size_t>(axis)] - 1);
+  if (axis == axis_ && index == index_ && built_) return;
+  axis_ = axis;
+  index_ = index;
   rebuild();
 }
 
@@ -102,6 +105,18 @@ std::array<unsigned char, 3> VolumeSliceLayer::label_colour(std::int64_t label) 
   const auto rank = static_cast<std::size_t>(std::lower_bound(labels_.begin(), labels_.end(), label) - labels_.begin());
   const image::Rgba c = image::region_palette(rank);
   return {static_cast<unsigned char>(c[0]), static_cast<unsigned char>(c[1]), static_cast<unsigned char>(c[2])};
+}
+
+void VolumeSliceLayer::set_marks(int axis, std::int64_t index, std::vector<std::uint8_t> marks) {
+  marks_axis_ = axis;
+  marks_index_ = index;
+  marks_ = std::move(marks);
+  if (axis == axis_ && index == index_) rebuild();  // else the next set_slice draws them
+}
+
+std::size_t VolumeSliceLayer::marks_shown() const {
+  if (marks_axis_ != axis_ || marks_index_ != index_) return 0;
+  return static_cast<std::size_t>(std::count_if(marks_.begin(), marks_.end(), [](std::uint8_t m) { return m != 0; }));
 }
 
 void VolumeSliceLayer::rebuild() {
@@ -137,9 +152,29 @@ void VolumeSliceLayer::rebuild() {
           q[0] = q[1] = q[2] = static_cast<unsigned char>(std::lround(255 * t));
         }
       }
+  // The marks: the slice's two free axes in order, the first fastest.
+  const std::size_t first = a == 0 ? 1 : 0, second = a == 2 ? 1 : 2;
+  const auto n1 = static_cast<std::size_t>(v.dims[first]), n2 = static_cast<std::size_t>(v.dims[second]);
+  if (marks_axis_ == axis_ && marks_index_ == index_ && marks_.size() == n1 * n2) {
+    int at[3] = {0, 0, 0};
+    at[a] = static_cast<int>(index_);
+    for (std::size_t b = 0; b < n2; ++b)
+      for (std::size_t f = 0; f < n1; ++f) {
+        const std::uint8_t m = marks_[b * n1 + f];
+        if (!m) continue;
+        at[first] = static_cast<int>(f);
+        at[second] = static_cast<int>(b);
+        auto* q = static_cast<unsigned char*>(data->GetScalarPointer(at[0], at[1], at[2]));
+        const auto& c = m == 1 ? kImportantColour : kBoundaryColour;
+        q[0] = c[0];
+        q[1] = c[1];
+        q[2] = c[2];
+      }
+  }
   actor_->GetMapper()->SetInputData(data);
   actor_->SetDisplayExtent(extent);
   actor_->Modified();
+  built_ = true;
 }
 
 MaskLayer::MaskLayer() {

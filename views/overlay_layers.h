@@ -64,12 +64,23 @@ class VolumeSliceLayer {
   // The colour of a label (0..255 RGB) as the slice draws it.
   std::array<unsigned char, 3> label_colour(std::int64_t label) const;
   const volume::Volume& volume() const { return *volume_; }
+  // Marks drawn over the slice (axis, index) (drawn now when it is the current slice, else by the
+  // set_slice to it) in their own colours (mark 1 kImportantColour,
+  // 2 kBoundaryColour; 0: the voxel as it is): the thesis method's important voxels, in the order
+  // volume::important_voxels_slice gives. Empty, or for another slice: none drawn.
+  void set_marks(int axis, std::int64_t index, std::vector<std::uint8_t> marks);
+  std::size_t marks_shown() const;  // marks on the drawn slice
+  static constexpr std::array<unsigned char, 3> kImportantColour{255, 0, 255}, kBoundaryColour{255, 255, 0};
 
  private:
   void rebuild();
   std::shared_ptr<const volume::Volume> volume_;
   std::vector<std::int64_t> labels_;  // the image's labels, ascending (integer images)
   std::vector<std::int64_t> dimmed_;
+  bool built_ = false;  // rebuild has run (set_slice to the same slice then does nothing)
+  int marks_axis_ = -1;
+  std::int64_t marks_index_ = -1;
+  std::vector<std::uint8_t> marks_;
   double lo_ = 0, hi_ = 1;  // the value range (float images)
   int axis_ = 2;
   std::int64_t index_ = 0;

@@ -134,20 +134,30 @@ std::vector<std::uint8_t> important_voxels(const ThesisInput& in) {
   return out;
 }
 
-std::vector<std::uint8_t> important_voxels_slice(const ThesisInput& in, std::int64_t k) {
+std::vector<std::uint8_t> important_voxels_slice(const ThesisInput& in, int axis, std::int64_t index) {
   check_input(in);
   const Volume& v = *in.codes;
-  if (k < 0 || k >= v.dims[2])
-    throw InvalidArgumentError("slice " + std::to_string(k) + " is outside 0.." + std::to_string(v.dims[2] - 1));
+  if (axis < 0 || axis > 2) throw InvalidArgumentError("the slice axis must be 0, 1 or 2");
+  const auto across = static_cast<std::size_t>(axis);
+  if (index < 0 || index >= v.dims[across])
+    throw InvalidArgumentError("slice " + std::to_string(index) + " is outside 0.." +
+                               std::to_string(v.dims[across] - 1));
+  const std::size_t first = axis == 0 ? 1 : 0, second = axis == 2 ? 1 : 2;
   const auto code = [&](std::size_t i) {
     return v.type == VoxelType::U8 ? std::uint32_t{v.bytes[i]} : static_cast<std::uint32_t>(v.at(i));
   };
   const auto value = [&](std::size_t i) { return in.grey->at(i); };
-  std::vector<std::uint8_t> out(static_cast<std::size_t>(v.dims[0] * v.dims[1]));
-  for (std::int64_t j = 0; j < v.dims[1]; ++j)
-    for (std::int64_t i = 0; i < v.dims[0]; ++i)
-      out[static_cast<std::size_t>(j * v.dims[0] + i)] =
-          importance(v.dims, i, j, k, code, value, in.grey != nullptr, in.tolerance);
+  const std::int64_t n1 = v.dims[first], n2 = v.dims[second];
+  std::vector<std::uint8_t> out(static_cast<std::size_t>(n1 * n2));
+  std::array<std::int64_t, 3> at{};
+  at[across] = index;
+  for (std::int64_t b = 0; b < n2; ++b)
+    for (std::int64_t a = 0; a < n1; ++a) {
+      at[first] = a;
+      at[second] = b;
+      out[static_cast<std::size_t>(b * n1 + a)] =
+          importance(v.dims, at[0], at[1], at[2], code, value, in.grey != nullptr, in.tolerance);
+    }
   return out;
 }
 

@@ -33,9 +33,10 @@ double grey_tolerance(const Volume& grey, double threshold_percent);
 // Per voxel: 0 not important, 1 important, 2 on the boundary of the meshed voxels (a face
 // neighbour outside, or the image's border): always kept. Uses every core.
 std::vector<std::uint8_t> important_voxels(const ThesisInput& input);
-// The same for the voxels of slice z = k only (dims[0] * dims[1] values, x fastest): what the
-// studio draws live while a threshold or the slice moves.
-std::vector<std::uint8_t> important_voxels_slice(const ThesisInput& input, std::int64_t k);
+// The same for the voxels of one slice only, across `axis` (0 x, 1 y, 2 z) at `index`: the two
+// other axes in order, the first fastest (z: x then y; y: x then z; x: y then z). What the studio
+// draws live while a threshold or the slice moves. InvalidArgumentError for a slice outside.
+std::vector<std::uint8_t> important_voxels_slice(const ThesisInput& input, int axis, std::int64_t index);
 
 // `iterations` rounds of symmetric thinning of the 1-voxels of `mask` (2-voxels stay): each round
 // peels one layer from each of the six sides, deleting only simple voxels (26-connected

@@ -3,7 +3,7 @@
 
   batch.py images DIR OUT [--thresholds 4,8] [--min-angle A]   images -> meshes + reports
   batch.py quality DIR [--measure shape]                       a quality row per mesh file
-  batch.py volumes DIR OUT [--min-dihedral 20] [--facet-distance D]
+  batch.py volumes DIR OUT [--method cgal|thesis] [--min-dihedral DEG] [--facet-distance D]
                                                                 3D images -> meshes + per-label rows
 
 Where the tasks run:
@@ -55,8 +55,9 @@ def mesh_one_volume(task):
     label (its volume error and Dice)."""
     import amesh
 
-    path, min_dihedral, facet_distance, out_dir = task
-    mesh, report = amesh.mesh_volume(path, min_dihedral=min_dihedral, facet_distance=facet_distance)
+    path, method, min_dihedral, facet_distance, out_dir = task
+    options = {"facet_distance": facet_distance} if method == "cgal" else {}
+    mesh, report = amesh.mesh_volume(path, method=method, min_dihedral=min_dihedral, **options)
     name = os.path.basename(path)
     stem = name.split(".")[0]
     amesh.write(mesh, os.path.join(out_dir, stem + ".vtu"))
@@ -86,7 +87,7 @@ def tasks_for(args):
     files = sorted(os.path.join(args.dir, f) for f in os.listdir(args.dir))
     if args.kind == "volumes":
         volumes = [f for f in files if f.lower().endswith(VOLUME_SUFFIXES)]
-        return mesh_one_volume, [(f, args.min_dihedral, args.facet_distance, args.out) for f in volumes]
+        return mesh_one_volume, [(f, args.method, args.min_dihedral, args.facet_distance, args.out) for f in volumes]
     if args.kind == "images":
         images = [f for f in files if os.path.splitext(f)[1].lower() in IMAGE_EXTENSIONS]
         thresholds = [float(t) for t in args.thresholds.split(",")]
@@ -158,7 +159,8 @@ def main(argv=None):
     volumes = sub.add_parser("volumes", help="mesh every 3D image of DIR into OUT")
     volumes.add_argument("dir")
     volumes.add_argument("out")
-    volumes.add_argument("--min-dihedral", type=float, default=20.0)
+    volumes.add_argument("--method", choices=("cgal", "thesis"), default="cgal")
+    volumes.add_argument("--min-dihedral", type=float, default=None, help="default: 20 after cgal, none after thesis")
     volumes.add_argument("--facet-distance", type=float, default=0.0, help="0: two voxels")
     for p in (images, quality, volumes):
         where = p.add_mutually_exclusive_group()

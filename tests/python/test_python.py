@@ -444,9 +444,31 @@ class Volumes(unittest.TestCase):
         with self.assertRaises(ValueError):
             amesh.mesh_volume(labels[0])
         with self.assertRaises(ValueError):
-            amesh.mesh_volume(labels, method="thesis")
+            amesh.mesh_volume(labels, method="conforming")
+        with self.assertRaises(ValueError):
+            amesh.mesh_volume(labels, method="thesis", threshold=101)
         with self.assertRaises(OSError):
             amesh.mesh_volume("/nonexistent/volume.nii")
+
+    def test_thesis_method_labels_and_grey(self):
+        labels = self.ball()
+        mesh, report = amesh.mesh_volume(labels, spacing=(0.5, 0.5, 0.5), method="thesis")
+        self.assertEqual(report["method"], "thesis")
+        self.assertEqual(set(np.unique(mesh.regions)), {3, 5})
+        self.assertEqual(report["refinement"], "")  # no refinement after thesis unless asked
+        self.assertNotIn("psnr", report["thesis"])
+        for entry in report["labels"]:
+            self.assertGreater(entry["dice"], 0.9)
+        # Grey values: a smooth ball; thinning keeps fewer points, the PSNR is reported.
+        z, y, x = np.mgrid[0:24, 0:24, 0:24]
+        r = np.sqrt((x - 11.5) ** 2 + (y - 11.5) ** 2 + (z - 11.5) ** 2)
+        grey = (200 / (1 + np.exp((r - 7) * 1.5))).astype(np.uint8)
+        plain, a = amesh.mesh_volume(grey, method="thesis", grey=True, threshold=2)
+        thin, b = amesh.mesh_volume(grey, method="thesis", grey=True, threshold=2, thinning=2)
+        self.assertGreater(a["thesis"]["psnr"], 30)
+        self.assertLess(b["thesis"]["kept_voxels"], a["thesis"]["kept_voxels"])
+        self.assertEqual(len(plain.point_data["value"]), len(plain.points))
+        self.assertLess(len(thin.points), len(plain.points))
 
     @unittest.skipUnless(os.path.isdir(os.path.join(SHARED, "volumes")), "no shared volumes")
     def test_liver_as_the_cli(self):
