@@ -90,6 +90,7 @@ VolumePanel::VolumePanel(Document* document, Operations* operations, Scene* scen
   method_->setObjectName("volume_method");
   method_->addItem("CGAL Mesh_3", "cgal");
   method_->addItem("Thesis (important voxels, Delaunay)", "thesis");
+  method_->addItem("Conforming (voxel faces, TetGen)", "conforming");
   method_->setToolTip(
       "cgal: CGAL Mesh_3 on the labelled image; thesis: the voxels at label changes (grey images: "
       "with a contrast above the threshold), thinned, tetrahedralised");
@@ -199,10 +200,14 @@ void VolumePanel::method_changed() {
 void VolumePanel::show_method() {
   const bool thesis = method_->currentData().toString() == "thesis";
   thesis_box_->setVisible(thesis);
-  criteria_box_->setVisible(!thesis);
-  create_->setToolTip(thesis ? "Mesh the 3D image with the thesis' method (important voxels, thinning, Delaunay) in "
-                               "the background"
-                             : "Mesh the 3D image (CGAL Mesh_3 on its labels, then the refinement) in the background");
+  criteria_box_->setVisible(method_->currentData().toString() == "cgal");
+  const QString m = method_->currentData().toString();
+  create_->setToolTip(m == "thesis"       ? "Mesh the 3D image with the thesis' method (important voxels, thinning, "
+                                            "Delaunay) in the background"
+                      : m == "conforming" ? "Mesh the 3D image with its voxel faces between labels as the interfaces "
+                                            "(TetGen inside) in the background"
+                                          : "Mesh the 3D image (CGAL Mesh_3 on its labels, then the refinement) in the "
+                                            "background");
 }
 
 const volume::Volume* VolumePanel::codes() {

@@ -129,7 +129,8 @@ volume::VolumeMeshParams volume_params(const Args& args) {
 }  // namespace
 
 const char* const kVolumeHelp =
-    "usage: amesh volume IN -o OUT [--method cgal|thesis] [--labels L,...] [--ignore-label L]... [--merge A:B]...\n"
+    "usage: amesh volume IN -o OUT [--method cgal|thesis|conforming] [--labels L,...] [--ignore-label L]... [--merge "
+    "A:B]...\n"
     "                    [--background L] [--isovalue V | --range LOW:HIGH...] [--facet-angle DEG]\n"
     "                    [--facet-size S] [--facet-distance D] [--radius-edge R] [--cell-size S]\n"
     "                    [--label-cell-size L:S]... [--min-dihedral DEG] [--[no-]perturb] [--[no-]exude]\n"
@@ -142,6 +143,9 @@ const char* const kVolumeHelp =
     "                       images, of the value range otherwise), --thin N rounds of symmetric thinning\n"
     "                       (default 0), a Delaunay tetrahedralisation of their centres and the box's corners,\n"
     "                       each cell the label at its centroid; grey images report the PSNR of the values\n"
+    "  --method conforming  the voxel faces between labels (and to the outside) as the interfaces, exactly, then\n"
+    "                       TetGen inside (radius-edge 2, dihedral angles >= 10 degrees); each cell the label of\n"
+    "                       its centroid's voxel: volumes and Dice exact, many cells (a face per voxel face)\n"
     "  --grey               the values of an integer image are grey values, not labels (thesis: one region,\n"
     "                       the whole image or the part above --isovalue; float images always are)\n"
     "  --labels L,...       mesh only these labels; --ignore-label L: mesh L as background (repeatable)\n"
@@ -151,7 +155,8 @@ const char* const kVolumeHelp =
     "  --facet-angle, --facet-size, --facet-distance, --radius-edge, --cell-size: Mesh_3's criteria\n"
     "                       (defaults 30 degrees, 8, 2 and 10 voxels, 3); --label-cell-size L:S per label\n"
     "  --min-dihedral DEG   then refine (amesh refine, boundary and interfaces kept) to this minimum dihedral\n"
-    "                       angle (default 20 after cgal, none after thesis; 0: none); Mesh_3's own sliver optimisers "
+    "                       angle (default 20 after cgal, none after thesis and conforming; 0: none); Mesh_3's own "
+    "sliver optimisers "
     "are then off unless\n"
     "                       --perturb / --exude (without a target they are on, as in CGAL's examples)\n"
     "  --no-perturb, --no-exude  skip Mesh_3's sliver optimisers (each stops after 30 s)\n"

@@ -266,12 +266,14 @@ and origin) into tetrahedra whose regions are the labels: method "cgal" (CGAL Me
 labelled image) or "thesis" (the voxels at label changes, or for grey values with a face neighbour
 differing by more than threshold percent, thinned `thinning` rounds, a Delaunay tetrahedralisation
 of their centres, each cell the label at its centroid; grey=True reads an integer image's values
-as grey values; the report's "thesis" entry has the counts and, for grey values, the PSNR). For cgal: with isovalue=V a grey image, the domain where the value is above V; with
+as grey values; the report's "thesis" entry has the counts and, for grey values, the PSNR) or
+"conforming" (the voxel faces between labels as the interfaces, TetGen inside: exact volumes and
+Dice, many cells). For cgal: with isovalue=V a grey image, the domain where the value is above V; with
 ranges=[(lo, hi), ...] the values in each range as labels 1, 2, ...). labels keeps
 only these, ignore meshes labels as background, merge=[(a, b)] makes a part of b; the criteria are
 in the image's units (0: the defaults of 8, 2 and 10 voxels). Returns (mesh, report): per label the
 voxels' volume, the mesh's, the relative error and the Dice overlap at the voxel centres; the
-seconds of each stage. min_dihedral=D (default 20 after cgal, none after thesis; 0: none) then refines the mesh (boundary and
+seconds of each stage. min_dihedral=D (default 20 after cgal, none after thesis and conforming; 0: none) then refines the mesh (boundary and
 interfaces kept) to that minimum dihedral angle, with Mesh_3's perturb and exude off unless asked for
 (on without a target, as in CGAL's examples).)");
 }

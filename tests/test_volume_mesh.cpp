@@ -265,10 +265,10 @@ class TestVolumeMesh : public QObject {
     QCOMPARE(j["labels"].toArray()[0].toObject()["dice"].toDouble(), r.report.labels[0].dice);
     // Usage and input errors.
     p.start(AMESH_BINARY,
-            {"volume", QString::fromStdString(in), "-o", QString::fromStdString(out), "--method", "conforming"});
+            {"volume", QString::fromStdString(in), "-o", QString::fromStdString(out), "--method", "voxels"});
     QVERIFY(p.waitForFinished(60000));
     QCOMPARE(p.exitCode(), 1);
-    QVERIFY(QString(p.readAllStandardError()).contains("not built yet"));
+    QVERIFY(QString(p.readAllStandardError()).contains("the methods are cgal"));
     p.start(AMESH_BINARY, {"volume", QString::fromStdString(in), "-o", QString::fromStdString(out), "--labels", "9"});
     QVERIFY(p.waitForFinished(60000));
     QCOMPARE(p.exitCode(), 2);

@@ -1,8 +1,10 @@
-// The thesis method in 3D (core/volume/thesis_method.h): the simple-voxel test on known blocks,
+// The thesis method in 3D (core/volume/thesis_method.h) and the conforming method
+// (core/volume/conforming_method.h). Thesis: the simple-voxel test on known blocks,
 // the important voxels of labels and grey values, thinning that thins a thick band to its middle
 // without breaking it, the whole method on synthetic volumes with known labels (nested blocks,
 // three labels meeting at a line, a grey ball), and `amesh volume --method thesis` against the
-// library.
+// library. Conforming: the interfaces of one voxel, exact volumes, Dice and interfaces on nested
+// labels meeting at a line, a plate and a tube two voxels thick kept whole.
 #include <QJsonDocument>
 #include <QJsonObject>
 #include <QProcess>
@@ -14,7 +16,9 @@
 #include "core/geometry.h"
 #include "core/io/mesh_io.h"
 #include "core/io/volume_io.h"
+#include "core/volume/conforming_method.h"
 #include "core/volume/thesis_method.h"
+#include "core/topology.h"
 #include "core/volume/volume_mesher.h"
 #include "test_support.h"
 
@@ -254,6 +258,91 @@ class TestVolumeThesis : public QObject {
     }
     QCOMPARE(std::string(volume::method_name(volume::method_from_name("thesis"))), std::string("thesis"));
     QVERIFY_THROWS_EXCEPTION(InvalidArgumentError, (void)volume::method_from_name("voxels"));
+  }
+
+  void conforming_interfaces_of_one_voxel() {
+    Volume v = volume::make_volume({3, 3, 3}, VoxelType::U8);
+    v.bytes[v.index(1, 1, 1)] = 4;
+    std::size_t squares = 0;
+    const Plc plc = volume::interface_plc(v, &squares);
+    QCOMPARE(squares, std::size_t{6});
+    QCOMPARE(plc.point_count(), std::size_t{8});
+    for (const double x : plc.points) QVERIFY(x == 0.5 || x == 1.5);  // the voxel's corners
+    QCOMPARE(plc.facets[0].marker, 4 << 16);
+    // Two labels side by side: their shared face once, 11 squares in all.
+    v.bytes[v.index(2, 1, 1)] = 5;
+    QCOMPARE(volume::interface_plc(v).facets.size(), std::size_t{11});
+    Volume empty = volume::make_volume({3, 3, 3}, VoxelType::U8);
+    QVERIFY_THROWS_EXCEPTION(InvalidArgumentError, (void)volume::interface_plc(empty));
+  }
+
+  // Every label's volume and voxels exactly, its interfaces on the voxel faces, where three labels
+  // meet along a line too.
+  void conforming_is_exact_on_nested_labels() {
+    const Volume v = nested_blocks();
+    volume::VolumeMeshParams p;
+    p.method = volume::VolumeMethod::Conforming;
+    const volume::VolumeMeshResult r = volume::mesh_volume(v, p);
+    QCOMPARE(r.report.method, std::string("conforming"));
+    QVERIFY(r.report.refinement.empty());
+    QCOMPARE(std::set<Index>(r.mesh.regions.begin(), r.mesh.regions.end()), (std::set<Index>{1, 2, 3}));
+    QCOMPARE(r.report.labels.size(), std::size_t{3});
+    for (const auto& f : r.report.labels) {
+      QVERIFY2(std::abs(f.relative_error) < 1e-9, qPrintable(QString::number(f.relative_error)));
+      QCOMPARE(f.dice, 1.0);
+    }
+    QCOMPARE(r.report.outside_probed, std::size_t{0});
+    QVERIFY2(r.report.interface.max < 1e-9, qPrintable(QString::number(r.report.interface.max)));
+    // TetGen's bound holds.
+    for (std::size_t c = 0; c < r.mesh.cell_count(); ++c) QVERIFY(cell_measure(r.mesh, c) > 0);
+  }
+
+  // Issue 29's thin structures: a plate and a tube two voxels thick stay one piece with their
+  // exact volume.
+  void conforming_keeps_thin_structures() {
+    Volume v = volume::make_volume({32, 32, 32}, VoxelType::U8);
+    v.spacing = {0.7, 0.7, 0.7};
+    for (std::int64_t k = 15; k < 17; ++k)
+      for (std::int64_t j = 4; j < 28; ++j)
+        for (std::int64_t i = 4; i < 28; ++i) v.bytes[v.index(i, j, k)] = 1;  // the plate
+    for (std::int64_t k = 20; k < 22; ++k)
+      for (std::int64_t j = 14; j < 16; ++j)
+        for (std::int64_t i = 2; i < 30; ++i) v.bytes[v.index(i, j, k)] = 2;  // the tube (2 x 2 voxels)
+    volume::VolumeMeshParams p;
+    p.method = volume::VolumeMethod::Conforming;
+    const volume::VolumeMeshResult r = volume::mesh_volume(v, p);
+    for (const std::int64_t l : {1, 2}) {
+      const auto* f = find(r.report.labels, l);
+      QVERIFY(f);
+      QVERIFY2(std::abs(f->relative_error) < 1e-9, qPrintable(QString::number(f->relative_error)));
+      // One piece: the cells of the label joined across shared faces.
+      const std::vector<Index> neighbours = cell_neighbours(r.mesh);
+      std::vector<char> seen(r.mesh.cell_count(), 0);
+      std::vector<std::size_t> stack;
+      std::size_t total = 0, reached = 0;
+      for (std::size_t c = 0; c < r.mesh.cell_count(); ++c)
+        if (r.mesh.regions[c] == l) {
+          ++total;
+          if (stack.empty() && !reached) {
+            stack.push_back(c);
+            seen[c] = 1;
+            reached = 1;
+          }
+        }
+      while (!stack.empty()) {
+        const std::size_t c = stack.back();
+        stack.pop_back();
+        for (int n = 0; n < 4; ++n) {
+          const Index o = neighbours[4 * c + static_cast<std::size_t>(n)];
+          if (o >= 0 && !seen[static_cast<std::size_t>(o)] && r.mesh.regions[static_cast<std::size_t>(o)] == l) {
+            seen[static_cast<std::size_t>(o)] = 1;
+            ++reached;
+            stack.push_back(static_cast<std::size_t>(o));
+          }
+        }
+      }
+      QCOMPARE(reached, total);
+    }
   }
 
   void cli_thesis_matches_the_library() {

@@ -13,6 +13,7 @@
 #include "core/numbers.h"
 #include "core/parallel.h"
 #include "core/refine/refine.h"
+#include "core/volume/conforming_method.h"
 #include "core/volume/thesis_method.h"
 #include "core/volume/voxel_raster.h"
 
@@ -43,6 +44,8 @@ std::string_view method_name(VolumeMethod method) {
       return "cgal";
     case VolumeMethod::Thesis:
       return "thesis";
+    case VolumeMethod::Conforming:
+      return "conforming";
   }
   return "?";
 }
@@ -50,12 +53,17 @@ std::string_view method_name(VolumeMethod method) {
 VolumeMethod method_from_name(std::string_view name) {
   if (name == "cgal") return VolumeMethod::Cgal;
   if (name == "thesis") return VolumeMethod::Thesis;
+  if (name == "conforming") return VolumeMethod::Conforming;
   throw InvalidArgumentError("method \"" + std::string(name) +
-                             "\": the methods are cgal (CGAL Mesh_3 on the labelled image) and thesis (important "
-                             "voxels, thinning, Delaunay); conforming is not built yet");
+                             "\": the methods are cgal (CGAL Mesh_3 on the labelled image), thesis (important "
+                             "voxels, thinning, Delaunay) and conforming (the voxel faces between labels, TetGen)");
 }
 
 double default_min_dihedral(VolumeMethod method) { return method == VolumeMethod::Cgal ? 20.0 : 0.0; }
+
+namespace {
+constexpr double kConformingDihedral = 10.0;  // TetGen's dihedral bound in the conforming method
+}
 
 PreparedLabels prepare_labels(const Volume& v, const LabelSelection& s) {
   if (!is_integer(v.type))
@@ -274,7 +282,7 @@ VolumeMeshResult mesh_volume(const Volume& volume, const VolumeMeshParams& param
   if (!params.ranges.empty() && params.isovalue) throw InvalidArgumentError("an isovalue or value ranges, not both");
   if (params.isovalue && !std::isfinite(*params.isovalue)) throw InvalidArgumentError("the isovalue must be finite");
   if (grey || params.isovalue) {
-    if (!params.isovalue && !thesis)
+    if (!params.isovalue && params.method == VolumeMethod::Cgal)
       throw InvalidArgumentError(volume.source +
                                  ": the cgal method meshes a grey image where it is above an isovalue: "
                                  "give one (or value ranges)");
@@ -286,7 +294,7 @@ VolumeMeshResult mesh_volume(const Volume& volume, const VolumeMeshParams& param
     parallel_for_chunks(volume.voxel_count(), [&](std::size_t b, std::size_t e) {
       for (std::size_t i = b; i < e; ++i) domain.bytes[i] = volume.at(i) > iso ? 1 : 0;
     });
-    prepared.image = thesis ? domain : volume;
+    prepared.image = params.method == VolumeMethod::Cgal ? volume : domain;
     prepared.label_of[1] = 1;
   } else if (!params.ranges.empty()) {
     prepared = prepare_labels(label_ranges(volume, params.ranges), params.labels);
@@ -323,6 +331,17 @@ VolumeMeshResult mesh_volume(const Volume& volume, const VolumeMeshParams& param
     if (input.grey) what << input.tolerance;
     what << ", " << params.thinning << " thinning rounds, Delaunay";
     report.options = what.str();
+    result.mesh = std::move(made.mesh);
+  } else if (params.method == VolumeMethod::Conforming) {
+    // TetGen's bounds: radius-edge 2 (or the request's, if tighter) and 10 degrees. On liver.inr.gz
+    // 18 degrees took 99 s and 3.8 M cells where 10 take 33 s and 1.5 M; the refinement reaches 20
+    // with the interfaces kept (136 s there) when min_dihedral asks for it.
+    ConformingMesh made = conforming_mesh(prepared.image, std::min(params.radius_edge, 2.0), kConformingDihedral,
+                                          params.max_cells, params.time_limit, cancel, progress);
+    report.stages.insert(report.stages.end(), made.stages.begin(), made.stages.end());
+    report.engine = "tetgen";
+    report.options = std::to_string(made.interface_squares) + " interface squares, TetGen " + made.options;
+    report.warnings = made.warnings;
     result.mesh = std::move(made.mesh);
   } else {
     engines::MeshRequest request;

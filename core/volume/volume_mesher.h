@@ -42,13 +42,16 @@ Volume label_ranges(const Volume& volume, const std::vector<std::pair<double, do
 
 // cgal: CGAL Mesh_3 on the labelled image (in the worker); thesis: the thesis' method in 3D
 // (core/volume/thesis_method.h: important voxels, thinning, Delaunay of the kept voxel centres).
-enum class VolumeMethod { Cgal, Thesis };
+// conforming: the voxel faces between labels as the interfaces, TetGen inside
+// (core/volume/conforming_method.h).
+enum class VolumeMethod { Cgal, Thesis, Conforming };
 std::string_view method_name(VolumeMethod method);
-// The method of a name ("cgal", "thesis"); InvalidArgumentError naming the methods otherwise.
+// The method of a name ("cgal", "thesis", "conforming"); InvalidArgumentError naming the methods otherwise.
 VolumeMethod method_from_name(std::string_view name);
 // The refinement target a method gets unless one is given: 20 degrees after cgal (its slivers go
 // in 0.3 s with the interfaces kept), none after thesis (its cells stand on the voxel grid, and
-// its boundary, kept, bounds what a refinement can reach).
+// its boundary, kept, bounds what a refinement can reach) and after conforming (TetGen's own bound,
+// 10 degrees, is met; 20 costs minutes on a CT segmentation's million cells).
 double default_min_dihedral(VolumeMethod method);
 
 struct VolumeMeshParams {

@@ -444,7 +444,7 @@ class Volumes(unittest.TestCase):
         with self.assertRaises(ValueError):
             amesh.mesh_volume(labels[0])
         with self.assertRaises(ValueError):
-            amesh.mesh_volume(labels, method="conforming")
+            amesh.mesh_volume(labels, method="voxels")
         with self.assertRaises(ValueError):
             amesh.mesh_volume(labels, method="thesis", threshold=101)
         with self.assertRaises(OSError):
@@ -469,6 +469,16 @@ class Volumes(unittest.TestCase):
         self.assertLess(b["thesis"]["kept_voxels"], a["thesis"]["kept_voxels"])
         self.assertEqual(len(plain.point_data["value"]), len(plain.points))
         self.assertLess(len(thin.points), len(plain.points))
+
+    def test_conforming_method_is_exact(self):
+        labels = self.ball()
+        mesh, report = amesh.mesh_volume(labels, spacing=(0.5, 0.5, 0.5), method="conforming")
+        self.assertEqual(report["method"], "conforming")
+        self.assertEqual(set(np.unique(mesh.regions)), {3, 5})
+        for entry in report["labels"]:
+            self.assertAlmostEqual(entry["relative_error"], 0.0, places=9)
+            self.assertEqual(entry["dice"], 1.0)
+        self.assertLess(report["interface_distance"]["max_voxels"], 1e-9)
 
     @unittest.skipUnless(os.path.isdir(os.path.join(SHARED, "volumes")), "no shared volumes")
     def test_liver_as_the_cli(self):
