@@ -63,6 +63,8 @@ def main():
     parser.add_argument("--cell-size", type=float, default=8.0)
     parser.add_argument("--radius-edge", type=float, default=3.0)
     parser.add_argument("--runs", type=int, default=3)
+    parser.add_argument("--methods", default="cgal,thesis,conforming",
+                        help="amesh's methods to run (thesis and conforming take no Mesh_3 criteria)")
     a = parser.parse_args()
     try:
         import pygalmesh
@@ -85,17 +87,28 @@ def main():
         for run in range(a.runs):
             # amesh's default (Mesh_3, then its refinement to 20 degrees with the interfaces kept),
             # to 30 degrees, and with Mesh_3's own optimisers as pygalmesh runs them.
-            for name, extra in (("amesh volume (default: refined to 20 deg)", []),
-                                ("amesh volume --min-dihedral 30", ["--min-dihedral", "30"]),
-                                ("amesh volume --min-dihedral 0 (Mesh_3's perturb + exude)", ["--min-dihedral", "0"])):
+            methods = a.methods.split(",")
+            criteria = ["--facet-angle", str(a.facet_angle), "--facet-size", str(a.facet_size), "--facet-distance",
+                        str(a.facet_distance), "--cell-size", str(a.cell_size), "--radius-edge", str(a.radius_edge)]
+            variants = []
+            if "cgal" in methods:
+                variants += [("amesh volume (default: refined to 20 deg)", criteria),
+                             ("amesh volume --min-dihedral 30", criteria + ["--min-dihedral", "30"]),
+                             ("amesh volume --min-dihedral 0 (Mesh_3's perturb + exude)",
+                              criteria + ["--min-dihedral", "0"])]
+            if "thesis" in methods:
+                variants.append(("amesh volume --method thesis", ["--method", "thesis"]))
+            if "conforming" in methods:
+                variants.append(("amesh volume --method conforming", ["--method", "conforming"]))
+            for name, extra in variants:
                 t = time.perf_counter()
-                done = subprocess.run([a.amesh, "volume", a.volume, "-o", out, "--facet-angle", str(a.facet_angle),
-                                       "--facet-size", str(a.facet_size), "--facet-distance", str(a.facet_distance),
-                                       "--cell-size", str(a.cell_size), "--radius-edge", str(a.radius_edge), "--json",
-                                       "--quiet", *extra], check=True, capture_output=True, text=True)
+                done = subprocess.run([a.amesh, "volume", a.volume, "-o", out, "--json", "--quiet", *extra],
+                                      check=True, capture_output=True, text=True)
                 seconds = time.perf_counter() - t
                 report = json.loads(done.stdout)
                 mesh = amesh.read(out)
+                if "perturb" in name:
+                    os.replace(out, os.path.join(tmp, "perturbed.vtu"))
                 rows.append((name, seconds, mesh, report["labels"], report["seconds"], report["interface_distance"]))
             if pygalmesh is not None:
                 t = time.perf_counter()
@@ -109,13 +122,19 @@ def main():
                 fidelity = amesh.volume_fidelity(a.volume, peer_mesh)
                 rows.append(("pygalmesh", seconds, peer_mesh, fidelity["labels"], {}, None))
         refined = os.path.join(tmp, "refined.vtu")
+        perturbed = os.path.join(tmp, "perturbed.vtu")
+        if not os.path.exists(perturbed):
+            return report_rows(a, rows, None, 0, None)
         t = time.perf_counter()
-        subprocess.run([a.amesh, "refine", out, "-o", refined, "--boundary", "keep", "--measure", "min-dihedral",
+        subprocess.run([a.amesh, "refine", perturbed, "-o", refined, "--boundary", "keep", "--measure", "min-dihedral",
                         "--below", "30", "--quiet"], check=True, capture_output=True, text=True)
         refine_seconds = time.perf_counter() - t
         refined_mesh = amesh.read(refined)
         refined_fidelity = amesh.volume_fidelity(a.volume, refined_mesh)
+    report_rows(a, rows, refined_mesh, refine_seconds, refined_fidelity)
 
+
+def report_rows(a, rows, refined_mesh, refine_seconds, refined_fidelity):
     print(f"{os.path.basename(a.volume)}: facet angle {a.facet_angle}, size {a.facet_size}, distance "
           f"{a.facet_distance}, radius-edge {a.radius_edge}, cell size {a.cell_size}; {a.runs} runs")
     for name in dict.fromkeys(r[0] for r in rows):
@@ -134,6 +153,8 @@ def main():
                   f"max {d['max_voxels']:.2f}{'+' if d['beyond_radius'] else ''} voxels")
         for l in labels:
             print(f"  label {l['label']:>4}: volume {100 * l['relative_error']:+7.2f} %, Dice {l['dice']:.4f}")
+    if refined_mesh is None:
+        return
     lo, hi, shape = quality(refined_mesh)
     print(f"\namesh refine --boundary keep --below 30 (min dihedral) on the last (perturb + exude) mesh: {refine_seconds:.2f} s, "
           f"{len(refined_mesh.cells)} tetrahedra, dihedral {lo:.2f}..{hi:.2f}, min shape {shape:.3f}")

@@ -39,6 +39,7 @@ InterfaceDistance interface_distance(const Volume& labels, const Mesh& mesh, int
     throw InvalidMeshError("interface_distance needs tetrahedra in 3D");
   radius = std::clamp(radius, 1, 16);
   const double unit = std::cbrt(labels.voxel_volume());
+  const double shortest = std::min({labels.spacing[0], labels.spacing[1], labels.spacing[2]});
   const std::vector<Index> neighbours = cell_neighbours(mesh);
   // The faces between two regions, or between a region and the outside: (cell, face).
   std::vector<std::pair<std::size_t, int>> faces;
@@ -88,26 +89,31 @@ InterfaceDistance interface_distance(const Volume& labels, const Mesh& mesh, int
             for (std::size_t d = 0; d < 3; ++d)
               at[d] = static_cast<std::int64_t>(std::floor((p[d] - labels.origin[d]) / labels.spacing[d]));
             double best = HUGE_VAL;
-            for (std::int64_t k = at[2] - radius; k <= at[2] + radius; ++k)
-              for (std::int64_t j = at[1] - radius; j <= at[1] + radius; ++j)
-                for (std::int64_t i = at[0] - radius; i <= at[0] + radius; ++i) {
-                  const std::array<std::int64_t, 3> here{i, j, k};
-                  auto label_at = [&](const std::array<std::int64_t, 3>& x) -> std::int64_t {
-                    for (std::size_t d = 0; d < 3; ++d)
-                      if (x[d] < 0 || x[d] >= labels.dims[d]) return 0;  // outside the image: background
-                    const std::size_t at_index = labels.index(x[0], x[1], x[2]);
-                    return bytes ? static_cast<std::int64_t>(labels.bytes[at_index])
-                                 : static_cast<std::int64_t>(labels.at(at_index));
-                  };
-                  const std::int64_t l = label_at(here);
-                  if (l != a && l != b) continue;
-                  for (int axis = 0; axis < 3; ++axis) {
-                    std::array<std::int64_t, 3> next = here;
-                    ++next[static_cast<std::size_t>(axis)];
-                    const std::int64_t m = label_at(next);
-                    if ((l == a && m == b) || (l == b && m == a)) best = std::min(best, to_face(labels, p, here, axis));
+            // Boxes of growing radius r about the voxel below p: a face whose lower voxel lies
+            // outside the box is at least (r + 1/2) voxels away along one axis, so a nearer face
+            // found ends the search (the result is the full box's, found sooner).
+            for (int r = 1; r <= radius && !(best <= (r - 0.5) * shortest); ++r)
+              for (std::int64_t k = at[2] - r; k <= at[2] + r; ++k)
+                for (std::int64_t j = at[1] - r; j <= at[1] + r; ++j)
+                  for (std::int64_t i = at[0] - r; i <= at[0] + r; ++i) {
+                    const std::array<std::int64_t, 3> here{i, j, k};
+                    auto label_at = [&](const std::array<std::int64_t, 3>& x) -> std::int64_t {
+                      for (std::size_t d = 0; d < 3; ++d)
+                        if (x[d] < 0 || x[d] >= labels.dims[d]) return 0;  // outside the image: background
+                      const std::size_t at_index = labels.index(x[0], x[1], x[2]);
+                      return bytes ? static_cast<std::int64_t>(labels.bytes[at_index])
+                                   : static_cast<std::int64_t>(labels.at(at_index));
+                    };
+                    const std::int64_t l = label_at(here);
+                    if (l != a && l != b) continue;
+                    for (int axis = 0; axis < 3; ++axis) {
+                      std::array<std::int64_t, 3> next = here;
+                      ++next[static_cast<std::size_t>(axis)];
+                      const std::int64_t m = label_at(next);
+                      if ((l == a && m == b) || (l == b && m == a))
+                        best = std::min(best, to_face(labels, p, here, axis));
+                    }
                   }
-                }
             const double d = std::min(best, radius * unit) / unit;
             if (best > radius * unit) ++far;
             sum += d;
