@@ -259,7 +259,39 @@ class TestVolumeIo : public QObject {
     check_pattern(v);
     QCOMPARE(v.spacing, (std::array<double, 3>{0.5, 1.25, 2.0}));
     io::write_image(folder + "/slice_11.png", 3, 3, 1, std::vector<std::uint8_t>(9, 0));
-    expect_refused(folder, "slice 3 is 3 x 3 pixels");
+    expect_refused(folder, "slice 3 (slice_11.png) is 3 x 3 pixels");
+  }
+
+  // A multi-page TIFF: a page per slice, the first z = 0; one page is a 2D image, not a volume.
+  void multi_page_tiff() {
+    if (io::image_extensions().empty()) QSKIP("the image plugin is not built");
+    test::TempDir dir;
+    std::vector<image::Image> pages;
+    for (int z = 0; z < 3; ++z) {
+      image::Image page;
+      page.width = 5;
+      page.height = 4;
+      page.rgba8.resize(5 * 4 * 4);
+      for (int row = 0; row < 4; ++row)
+        for (int x = 0; x < 5; ++x) {
+          std::uint8_t* q = &page.rgba8[static_cast<std::size_t>(4 * (row * 5 + x))];
+          q[0] = q[1] = q[2] = static_cast<std::uint8_t>(100 * z + 10 * (3 - row) + x);
+          q[3] = 255;
+        }
+      pages.push_back(page);
+    }
+    const std::string stack = dir.file("stack.tif");
+    io::write_animation(stack, pages, 1);
+    QCOMPARE(io::image_page_count(stack), 3);
+    QVERIFY(io::is_volume_path(stack));
+    QCOMPARE(io::volume_format(stack), std::string("multi-page TIFF"));
+    const Volume v = io::read_volume(stack, {std::array<double, 3>{0.5, 1.25, 2.0}, {}});
+    QCOMPARE(v.type, VoxelType::U8);
+    check_pattern(v);
+    const std::string single = dir.file("single.tif");
+    io::write_image(single, 5, 4, 1, std::vector<std::uint8_t>(20, 7));
+    QVERIFY(!io::is_volume_path(single));
+    expect_refused(single, "a TIFF of one page is a 2D image");
   }
 
   void shared_ct_volumes() {

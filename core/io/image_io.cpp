@@ -61,6 +61,25 @@ image::Image read_image(const std::string& path) {
   return img;
 }
 
+image::Image read_image_page(const std::string& path, int page, int& pages) {
+  require_regular_file(path, "an image");
+  const auto& oiio = api(path);
+  image::Image img;
+  std::string error;
+  check(oiio.read_page(path, page, img, pages, error), path, error);
+  return img;
+}
+
+int image_page_count(const std::string& path) {
+  require_regular_file(path, "an image");
+  const auto& oiio = api(path);
+  image::Image img;
+  std::string error;
+  int pages = 0;
+  check(oiio.read_page(path, -1, img, pages, error), path, error);
+  return pages;
+}
+
 namespace {
 
 // An image write through the plugin, atomically: `encode` fills the bytes (written here, every

@@ -17,6 +17,10 @@ namespace amesh::io {
 // 255). Throws FileError when the file cannot be opened, ParseError when it is not a readable
 // image (the decoder's message, e.g. a corrupt PNG) or has no pixels.
 image::Image read_image(const std::string& path);
+// Page `page` (0 the first) of a multi-image file (a multi-page TIFF), and the number of pages.
+image::Image read_image_page(const std::string& path, int page, int& pages);
+// The number of pages (subimages) of an image file, without decoding them.
+int image_page_count(const std::string& path);
 
 // Writes 8-bit pixels (channels 1..4, row 0 on top) in the format of the extension (.png, .tif,
 // .jpg, ...). Throws FileError.
@@ -30,7 +34,8 @@ void write_image(const std::string& path, int width, int height, int channels,
 void write_image(const std::string& path, const image::Image& image);
 
 // An animated GIF of equally sized frames (OpenImageIO's GIF writer, one subimage per frame)
-// played at `fps` frames per second and looping. Throws FileError.
+// played at `fps` frames per second and looping, or a multi-page TIFF (a page per frame: a stack
+// read_volume reads back). Throws FileError.
 void write_animation(const std::string& path, const std::vector<image::Image>& frames, double fps);
 
 // File extensions OpenImageIO reads here, lower case with the dot (".png", ".gif", ...); empty

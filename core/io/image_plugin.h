@@ -24,6 +24,9 @@ struct ImagePluginApi {
 
   // Decodes the first subimage into `out` (RGBA 0..255, source, width, height, channels, bits).
   Status (*read)(const std::string& path, image::Image& out, std::string& error);
+  // Decodes subimage `page` (0 the first) as `read` does, and counts the file's subimages into
+  // `pages` (a multi-page TIFF: the slices of a 3D image); page -1 only counts.
+  Status (*read_page)(const std::string& path, int page, image::Image& out, int& pages, std::string& error);
   // Encodes `bits` (8 or 16) bit pixels, `channels` 1..4, row 0 on top, in the format of `path`'s
   // extension: into `encoded` where the format's writer can write to memory (the caller writes the
   // bytes and checks every write), otherwise to the file `path` (`encoded` left empty).
@@ -37,7 +40,8 @@ struct ImagePluginApi {
   const char* (*library_version)();
 };
 
-inline constexpr int kImagePluginVersion = 3;  // 2: Image has the byte store; 3: writes to memory
+// 2: Image has the byte store; 3: writes to memory; 4: read_page
+inline constexpr int kImagePluginVersion = 4;
 
 }  // namespace amesh::io::plugin
 

@@ -81,13 +81,20 @@ void to_rgba(const In* p, Out* q, const Layout& l, Scale scale) {
   q[3] = l.alpha >= 0 ? scale(p[l.alpha]) : static_cast<Out>(255);
 }
 
-Status read(const std::string& path, amesh::image::Image& img, std::string& error) try {
+Status read_page(const std::string& path, int page, amesh::image::Image& img, int& pages, std::string& error) try {
   const QuietStandardError quiet;
   OIIO::ImageSpec config;
   config.attribute("oiio:UnassociatedAlpha", 1);
   auto input = OIIO::ImageInput::open(path, &config);
   if (!input) {
     error = "not a readable image: " + last_oiio_error();
+    return Status::ParseError;
+  }
+  pages = 1;
+  while (pages < 1'000'000 && input->seek_subimage(pages, 0)) ++pages;
+  if (page == -1) return Status::Ok;
+  if (page < 0 || page >= pages || !input->seek_subimage(page, 0)) {
+    error = "page " + std::to_string(page) + " of " + std::to_string(pages) + " cannot be read";
     return Status::ParseError;
   }
   const OIIO::ImageSpec& spec = input->spec();
@@ -129,8 +136,8 @@ Status read(const std::string& path, amesh::image::Image& img, std::string& erro
   std::vector<float> strip(bytes ? 0 : w * stride * static_cast<std::size_t>(rows));
   for (int y = spec.y; y < spec.y + height; y += rows) {
     const int end = std::min(y + rows, spec.y + height);
-    const bool ok = bytes ? input->read_scanlines(0, 0, y, end, 0, 0, channels, OIIO::TypeDesc::UINT8, strip8.data())
-                          : input->read_scanlines(0, 0, y, end, 0, 0, channels, OIIO::TypeDesc::FLOAT, strip.data());
+    const bool ok = bytes ? input->read_scanlines(page, 0, y, end, 0, 0, channels, OIIO::TypeDesc::UINT8, strip8.data())
+                          : input->read_scanlines(page, 0, y, end, 0, 0, channels, OIIO::TypeDesc::FLOAT, strip.data());
     if (!ok) {
       error = "cannot decode the pixels: " + take_errors(*input);
       return Status::ParseError;
@@ -153,6 +160,11 @@ Status read(const std::string& path, amesh::image::Image& img, std::string& erro
 } catch (const std::exception& e) {  // out of memory, or OpenImageIO throwing
   error = std::string("cannot decode: ") + e.what();
   return Status::ParseError;
+}
+
+Status read(const std::string& path, amesh::image::Image& img, std::string& error) {
+  int pages = 0;
+  return read_page(path, 0, img, pages, error);
 }
 
 // Where a writer can write to memory, it does (`memory` holds the bytes after close).
@@ -191,7 +203,10 @@ Status write_animation(const std::string& path, const std::vector<amesh::image::
     return Status::FileError;
   }
   OIIO::Filesystem::IOVecOutput memory(encoded);
-  to_memory(*output, memory);
+  // TIFF's writer appends its pages through the file, not through a memory proxy (to memory it
+  // kept the first page only): several pages go to the file itself.
+  const bool tiff = output->format_name() == std::string("tiff");
+  if (frames.size() == 1 || !tiff) to_memory(*output, memory);
   if (frames.size() > 1 && !output->supports("multiimage")) {
     error = "this format cannot hold an animation (use .gif)";
     return Status::FileError;
@@ -250,6 +265,7 @@ const char* library_version() { return OIIO_VERSION_STRING; }
 const amesh::io::plugin::ImagePluginApi kApi{amesh::io::plugin::kImagePluginVersion,
                                              sizeof(amesh::image::Image),
                                              read,
+                                             read_page,
                                              write,
                                              write_animation,
                                              extensions,

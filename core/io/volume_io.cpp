@@ -772,6 +772,31 @@ bool natural_less(const std::string& a, const std::string& b) {
   return a.size() - i < b.size() - j;
 }
 
+// Slice z of `count` into v (the first slice sizes v): grey as the first channel of grey images,
+// else the luminance; 16-bit values back on their own scale; y up (row 0 of the file is the top:
+// j = height - 1 - row).
+void add_slice(Volume& v, const image::Image& slice, std::size_t z, std::size_t count, const std::string& source,
+               const std::string& what, const std::string& first_name) {
+  if (z == 0) {
+    v.dims = {slice.width, slice.height, static_cast<std::int64_t>(count)};
+    check_dims(source, v.dims);
+    v.type = slice.source_bits <= 8 ? VoxelType::U8 : slice.source_bits <= 16 ? VoxelType::U16 : VoxelType::F32;
+    v.bytes.assign(v.voxel_count() * volume::voxel_bytes(v.type), 0);
+  } else if (slice.width != v.dims[0] || slice.height != v.dims[1]) {
+    fail(source, what + " is " + std::to_string(slice.width) + " x " + std::to_string(slice.height) +
+                     " pixels, the first (" + first_name + ") " + std::to_string(v.dims[0]) + " x " +
+                     std::to_string(v.dims[1]));
+  }
+  const double scale = v.type == VoxelType::U16 ? 65535.0 / 255.0 : v.type == VoxelType::F32 ? 1.0 / 255.0 : 1.0;
+  const bool grey = slice.source_channels <= 2;
+  for (int row = 0; row < slice.height; ++row)
+    for (int x = 0; x < slice.width; ++x) {
+      const image::Rgba c = slice.at(x, row);
+      const double g = grey ? c[0] : 0.299 * c[0] + 0.587 * c[1] + 0.114 * c[2];
+      volume::set_voxel(v, v.index(x, slice.height - 1 - row, static_cast<std::int64_t>(z)), g * scale);
+    }
+}
+
 Volume read_slices(const std::string& folder, const VolumeReadOptions& options) {
   std::vector<std::string> extensions = image_extensions();
   std::vector<std::string> files;
@@ -789,32 +814,31 @@ Volume read_slices(const std::string& folder, const VolumeReadOptions& options) 
   });
   Volume v;
   v.source = folder;
-  for (std::size_t z = 0; z < files.size(); ++z) {
-    const image::Image slice = read_image(files[z]);
-    if (z == 0) {
-      v.dims = {slice.width, slice.height, static_cast<std::int64_t>(files.size())};
-      check_dims(folder, v.dims);
-      v.type = slice.source_bits <= 8 ? VoxelType::U8 : slice.source_bits <= 16 ? VoxelType::U16 : VoxelType::F32;
-      v.bytes.assign(v.voxel_count() * volume::voxel_bytes(v.type), 0);
-    } else if (slice.width != v.dims[0] || slice.height != v.dims[1]) {
-      fail(files[z], "slice " + std::to_string(z) + " is " + std::to_string(slice.width) + " x " +
-                         std::to_string(slice.height) + " pixels, the first (" +
-                         fs::path(files[0]).filename().string() + ") " + std::to_string(v.dims[0]) + " x " +
-                         std::to_string(v.dims[1]));
-    }
-    // Grey: the first channel of grey images, else the luminance; 16-bit values back on their
-    // own scale; y up (row 0 of the file is the top: j = height - 1 - row).
-    const double scale = v.type == VoxelType::U16 ? 65535.0 / 255.0 : v.type == VoxelType::F32 ? 1.0 / 255.0 : 1.0;
-    const bool grey = slice.source_channels <= 2;
-    for (int row = 0; row < slice.height; ++row)
-      for (int x = 0; x < slice.width; ++x) {
-        const image::Rgba c = slice.at(x, row);
-        const double g = grey ? c[0] : 0.299 * c[0] + 0.587 * c[1] + 0.114 * c[2];
-        volume::set_voxel(v, v.index(x, slice.height - 1 - row, static_cast<std::int64_t>(z)), g * scale);
-      }
-  }
+  for (std::size_t z = 0; z < files.size(); ++z)
+    add_slice(v, read_image(files[z]), z, files.size(), folder,
+              "slice " + std::to_string(z) + " (" + fs::path(files[z]).filename().string() + ")",
+              fs::path(files[0]).filename().string());
   if (options.spacing) v.spacing = *options.spacing;
   check_spacing(folder, v.spacing);
+  return v;
+}
+
+// A multi-page TIFF: one page per slice, the first page z = 0.
+Volume read_pages(const std::string& path, const VolumeReadOptions& options) {
+  int pages = 0;
+  image::Image first = read_image_page(path, 0, pages);
+  if (pages < 2)
+    fail(path, "a TIFF of one page is a 2D image (amesh image meshes it); a 3D image needs a page per slice");
+  Volume v;
+  v.source = path;
+  for (int z = 0; z < pages; ++z) {
+    int count = 0;
+    const image::Image page = z == 0 ? std::move(first) : read_image_page(path, z, count);
+    add_slice(v, page, static_cast<std::size_t>(z), static_cast<std::size_t>(pages), path, "page " + std::to_string(z),
+              "page 0");
+  }
+  if (options.spacing) v.spacing = *options.spacing;
+  check_spacing(path, v.spacing);
   return v;
 }
 
@@ -830,6 +854,14 @@ bool is_volume_path(const std::string& path) {
   const std::string p = lower(path);
   for (const char* ext : {".inr", ".inr.gz", ".nii", ".nii.gz", ".mha", ".mhd", ".nrrd", ".nhdr"})
     if (ends_with(p, ext)) return true;
+  // A TIFF of several pages is a stack of slices; of one page, a 2D image.
+  if (ends_with(p, ".tif") || ends_with(p, ".tiff")) {
+    try {
+      return image_page_count(path) >= 2;
+    } catch (const Error&) {
+      return false;  // the 2D reader says what is wrong with it
+    }
+  }
   return false;
 }
 
@@ -840,6 +872,7 @@ std::string volume_format(const std::string& path) {
   if (ends_with(p, ".nii") || ends_with(p, ".nii.gz")) return "NIfTI-1";
   if (ends_with(p, ".mha") || ends_with(p, ".mhd")) return "MetaImage";
   if (ends_with(p, ".nrrd") || ends_with(p, ".nhdr")) return "NRRD";
+  if (ends_with(p, ".tif") || ends_with(p, ".tiff")) return "multi-page TIFF";
   return "INRIMAGE-4";
 }
 
@@ -848,6 +881,7 @@ Volume read_volume(const std::string& path, const VolumeReadOptions& options) {
   if (fs::is_directory(path, ec)) return read_slices(path, options);
   if (!fs::exists(path, ec)) throw FileError(path + ": no such file");
   const std::string p = lower(path);
+  if (ends_with(p, ".tif") || ends_with(p, ".tiff")) return read_pages(path, options);
   Input in(path);
   Volume v;
   if (ends_with(p, ".nii") || ends_with(p, ".nii.gz"))
@@ -860,7 +894,8 @@ Volume read_volume(const std::string& path, const VolumeReadOptions& options) {
     v = read_inr(in, options);
   else
     fail(path,
-         "not a 3D image by its name (.inr, .inr.gz, .nii, .nii.gz, .mha, .mhd, .nrrd, .nhdr, or a folder of slices)");
+         "not a 3D image by its name (.inr, .inr.gz, .nii, .nii.gz, .mha, .mhd, .nrrd, .nhdr, a multi-page .tif, or "
+         "a folder of slices)");
   v.source = path;
   return v;
 }

@@ -25,10 +25,12 @@ struct VolumeReadOptions {
   std::optional<std::int64_t> frame;
 };
 
-// Whether `path` names a 3D image this reader takes (by its extension, or a directory).
+// Whether `path` names a 3D image this reader takes (by its extension, a directory, or a TIFF of
+// two or more pages: that one is opened to count them).
 bool is_volume_path(const std::string& path);
 
-// "INRIMAGE-4", "NIfTI-1", "MetaImage", "NRRD" or "2D slices" (by the name, as read_volume decides).
+// "INRIMAGE-4", "NIfTI-1", "MetaImage", "NRRD", "multi-page TIFF" or "2D slices" (by the name, as
+// read_volume decides).
 std::string volume_format(const std::string& path);
 
 volume::Volume read_volume(const std::string& path, const VolumeReadOptions& options = {});
