@@ -273,6 +273,8 @@ void VolumePanel::set_item(ItemId id) {
   }
   const volume::Volume& v = *item->volume;
   const volume::VolumeSummary s = volume::summarize(v);
+  value_min_ = s.min;
+  value_max_ = s.max;
   title_->setText(QStringLiteral("<b>%1</b>: %2 x %3 x %4 voxels of %5, spacing %6 x %7 x %8")
                       .arg(item->name.toHtmlEscaped())
                       .arg(v.dims[0])
@@ -356,8 +358,9 @@ void VolumePanel::show_slice() {
       const volume::Volume& v = *item->volume;
       const bool grey = !volume::is_integer(v.type);
       try {
-        const volume::ThesisInput in{c, grey ? &v : nullptr,
-                                     grey ? volume::grey_tolerance(v, threshold_->value()) : 0.0};
+        const volume::ThesisInput in{
+            c, grey ? &v : nullptr,
+            grey ? volume::grey_tolerance(v.type, value_min_, value_max_, threshold_->value()) : 0.0};
         marks = volume::important_voxels_slice(in, axis, slice_->value());
         std::size_t important = 0, boundary = 0;
         for (const std::uint8_t m : marks) {

@@ -89,6 +89,7 @@ class VolumePanel : public QWidget {
   QLabel* marks_label_;
   QGroupBox *criteria_box_, *thesis_box_;
   std::optional<volume::Volume> codes_;
+  double value_min_ = 0, value_max_ = 0;  // the selected image's value range (for the threshold's scale)
   bool codes_stale_ = true;
   QTableWidget* report_;
   QWidget *labels_box_, *isovalue_row_;

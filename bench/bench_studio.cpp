@@ -14,6 +14,9 @@
 //   bench_studio table MESH     the Cells table on MESH: building it for the selected item,
 //                               sorting by shape, filtering shape <= 0.3, all rows selected ->
 //                               highlighted cells on screen, a jump to the last row, the CSV.
+//   bench_studio volume VOLUME  the Volume panel with the thesis method: 20 moves of the slice
+//                               slider and 10 of the threshold, each from the value change to the
+//                               next frame (the important voxels of the slice computed and drawn).
 //   bench_studio collide A B    the Collision panel: a 60-step path, each step from show_step()
 //                               to its frame on screen (ghosts, then removed cells hidden).
 #include <QApplication>
@@ -32,6 +35,7 @@
 #include <QTabWidget>
 #include <QTemporaryDir>
 #include <QComboBox>
+#include <QDoubleSpinBox>
 #include <QLineEdit>
 #include <QTimer>
 
@@ -44,6 +48,7 @@
 #include <vector>
 
 #include "app/main_window.h"
+#include "app/volume_panel.h"
 #include "views/layers.h"
 
 using amesh::app::MainWindow;
@@ -449,6 +454,45 @@ int table_bench(const QString& mesh) {
   return 0;
 }
 
+int volume_bench(const QString& path) {
+  MainWindow w;
+  int frames = 0;
+  show_counting_frames(w, frames);
+  w.operations()->open_file(path);
+  if (!wait_for([&] { return !w.jobs()->busy() && w.document()->size() == 1; }, 120000)) return 1;
+  const amesh::app::ItemId id = w.document()->items()[0].id;
+  w.select_item(id);
+  amesh::app::VolumePanel* panel = w.volume_panel();
+  panel->method_combo()->setCurrentIndex(panel->method_combo()->findData("thesis"));
+  QApplication::processEvents();
+  const auto& v = *w.document()->find(id)->volume;
+  std::printf("%lld x %lld x %lld voxels\n", static_cast<long long>(v.dims[0]), static_cast<long long>(v.dims[1]),
+              static_cast<long long>(v.dims[2]));
+  auto frame_after = [&](const std::function<void()>& step) {
+    QElapsedTimer t;
+    t.start();
+    const int before = frames;
+    step();
+    wait_for([&] { return frames > before; }, 5000);
+    return now_ms(t);
+  };
+  // The first move makes the region codes (once per choice of labels or isovalue).
+  std::printf("%-40s %8.1f ms\n", "first slice move (codes made)",
+              frame_after([&] { panel->slice_slider()->setValue(panel->slice_slider()->value() - 1); }));
+  std::vector<double> slices, thresholds;
+  const int middle = panel->slice_slider()->maximum() / 2;
+  for (int k = 0; k < 20; ++k) slices.push_back(frame_after([&] { panel->slice_slider()->setValue(middle - 10 + k); }));
+  for (int k = 0; k < 10; ++k) thresholds.push_back(frame_after([&] { panel->threshold_spin()->setValue(2.0 + k); }));
+  auto report = [](const char* what, std::vector<double> ms) {
+    std::sort(ms.begin(), ms.end());
+    std::printf("%-40s median %6.1f ms, max %6.1f ms (%zu moves)\n", what, ms[ms.size() / 2], ms.back(), ms.size());
+  };
+  report("slice slider -> marks on screen", slices);
+  report("threshold -> marks on screen", thresholds);
+  std::printf("marks on the last slice %zu\n", w.scene()->volume_layer(id)->marks_shown());
+  return 0;
+}
+
 int main(int argc, char** argv) {
   amesh::views::VtkViewport::install_default_format();
   QApplication app(argc, argv);
@@ -458,7 +502,9 @@ int main(int argc, char** argv) {
   if (args.size() >= 3 && args[1] == "open-child") return open_child(args[2]);
   if (args.size() >= 4 && args[1] == "collide") return collide_bench(args[2], args[3]);
   if (args.size() >= 3 && args[1] == "table") return table_bench(args[2]);
+  if (args.size() >= 3 && args[1] == "volume") return volume_bench(args[2]);
   if (args.size() >= 3 && args[1] == "open") return open_bench(args[2], args.value(3), args[0]);
-  std::fprintf(stderr, "usage: bench_studio slider IMAGE | open MESH [PVPYTHON] | table MESH | collide A B\n");
+  std::fprintf(stderr,
+               "usage: bench_studio slider IMAGE | open MESH [PVPYTHON] | table MESH | volume VOLUME | collide A B\n");
   return 1;
 }

@@ -69,6 +69,12 @@ volume::VolumeMeshParams volume_params(const Args& args) {
   if (p.method != volume::VolumeMethod::Thesis)
     for (const char* o : {"--threshold", "--thin"})
       if (args.value(o)) throw UsageError(std::string(o) + " is an option of --method thesis");
+  if (p.method != volume::VolumeMethod::Cgal) {
+    for (const char* o : {"--facet-angle", "--facet-size", "--facet-distance", "--cell-size", "--label-cell-size"})
+      if (args.value(o)) throw UsageError(std::string(o) + " is one of Mesh_3's criteria (--method cgal)");
+    for (const char* o : {"--perturb", "--no-perturb", "--exude", "--no-exude"})
+      if (args.flag(o)) throw UsageError(std::string(o) + " is one of Mesh_3's optimisers (--method cgal)");
+  }
   p.threshold = args.real("--threshold", 4.0, 0, 100);
   p.thinning = args.integer("--thin", 0, 0, 1000);
   p.grey = args.flag("--grey");

@@ -230,7 +230,13 @@ class TestVolumeThesis : public QObject {
     QVERIFY(plain.report.thesis && plain.report.thesis->psnr);
     QCOMPARE(plain.report.thesis->psnr_voxels, v.voxel_count());  // the whole box is meshed
     QVERIFY2(*plain.report.thesis->psnr > 30, qPrintable(QString::number(*plain.report.thesis->psnr)));
-    QVERIFY(plain.mesh.find_vertex_attribute("value"));
+    const Attribute* value = plain.mesh.find_vertex_attribute("value");
+    const Attribute* colour = plain.mesh.find_vertex_attribute(kColourAttribute);
+    QVERIFY(value && colour && colour->components == 4);
+    // The grey colour follows the value over the image's range (0 .. 100 here, nearly).
+    const volume::VolumeSummary range = volume::summarize(v);
+    for (std::size_t p = 0; p < plain.mesh.vertex_count(); p += 97)
+      QVERIFY(std::abs(colour->values[4 * p] - 255 * (value->values[p] - range.min) / (range.max - range.min)) < 1e-9);
     p.thinning = 2;
     const volume::VolumeMeshResult thinned = volume::mesh_volume(v, p);
     QVERIFY(thinned.report.thesis->thinning >= 1);
@@ -376,6 +382,11 @@ class TestVolumeThesis : public QObject {
     QVERIFY(p.waitForFinished(60000));
     QCOMPARE(p.exitCode(), 1);
     QVERIFY(QString(p.readAllStandardError()).contains("--threshold is an option of --method thesis"));
+    p.start(AMESH_BINARY, {"volume", QString::fromStdString(dir.file("nested.inr")), "-o", QString::fromStdString(out),
+                           "--method", "conforming", "--facet-size", "2"});
+    QVERIFY(p.waitForFinished(60000));
+    QCOMPARE(p.exitCode(), 1);
+    QVERIFY(QString(p.readAllStandardError()).contains("--facet-size is one of Mesh_3's criteria"));
   }
 };
 

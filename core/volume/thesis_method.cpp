@@ -100,12 +100,18 @@ std::uint8_t importance(const std::array<std::int64_t, 3>& dims, std::int64_t i,
 
 }  // namespace
 
-double grey_tolerance(const Volume& grey, double threshold_percent) {
+double grey_tolerance(VoxelType type, double min, double max, double threshold_percent) {
   if (!(threshold_percent >= 0 && threshold_percent <= 100))
     throw InvalidArgumentError("threshold " + number_text(threshold_percent) + " % is outside 0..100 %");
-  if (grey.type == VoxelType::U8 || grey.type == VoxelType::I8) return threshold_percent * 256.0 / 100.0;
+  if (type == VoxelType::U8 || type == VoxelType::I8) return threshold_percent * 256.0 / 100.0;
+  return threshold_percent * (max - min) / 100.0;
+}
+
+double grey_tolerance(const Volume& grey, double threshold_percent) {
+  if (grey.type == VoxelType::U8 || grey.type == VoxelType::I8)
+    return grey_tolerance(grey.type, 0, 255, threshold_percent);
   const VolumeSummary s = summarize(grey);
-  return threshold_percent * (s.max - s.min) / 100.0;
+  return grey_tolerance(grey.type, s.min, s.max, threshold_percent);
 }
 
 std::vector<std::uint8_t> important_voxels(const ThesisInput& in) {
@@ -412,7 +418,18 @@ ThesisMesh thesis_mesh(const ThesisInput& in, int thinning_iterations, std::size
       }
       value.values[p] = in.grey->at(at[0], at[1], at[2]);
     }
+    // And as grey colours over the image's value range, so that the studio's image colouring
+    // draws the interpolation the PSNR measures (as the 2D pipeline's vertex colours do).
+    const VolumeSummary range = summarize(*in.grey);
+    const double span = range.max > range.min ? range.max - range.min : 1.0;
+    Attribute colour{kColourAttribute, 4, {}};
+    colour.values.reserve(4 * value.values.size());
+    for (const double x : value.values) {
+      const double g = std::clamp(255.0 * (x - range.min) / span, 0.0, 255.0);
+      colour.values.insert(colour.values.end(), {g, g, g, 255.0});
+    }
     out.mesh.set_vertex_attribute(std::move(value));
+    out.mesh.set_vertex_attribute(std::move(colour));
   }
   out.stages.emplace_back("cell labels", seconds_since(t));
   if (in.grey) {

@@ -29,6 +29,9 @@ struct ThesisInput {
 // 8-bit images, percent of the value range (max - min) for any other. Throws
 // InvalidArgumentError unless 0 <= percent <= 100.
 double grey_tolerance(const Volume& grey, double threshold_percent);
+// The same for an image of `type` whose values span min..max (what a caller that keeps the range
+// passes, instead of a pass over every voxel per call).
+double grey_tolerance(VoxelType type, double min, double max, double threshold_percent);
 
 // Per voxel: 0 not important, 1 important, 2 on the boundary of the meshed voxels (a face
 // neighbour outside, or the image's border): always kept. Uses every core.
