@@ -9,7 +9,7 @@
 
 #include "core/engines/mesher.h"
 #include "core/parallel.h"
-#include "core/topology.h"
+#include "core/volume/voxel_raster.h"
 
 namespace amesh::volume {
 namespace {
@@ -103,37 +103,7 @@ ConformingMesh conforming_mesh(const Volume& codes, double radius_edge, double m
   out.stages.emplace_back("tetgen", seconds_since(t));
   t = Clock::now();
   if (progress) progress->stage("labelling the cells");
-  Mesh& m = made.mesh;
-  const std::size_t cells = m.cell_count();
-  std::vector<std::uint32_t> region(cells);
-  parallel_for_chunks(cells, [&](std::size_t b, std::size_t e) {
-    for (std::size_t c = b; c < e; ++c) {
-      std::array<std::int64_t, 3> at{};
-      for (std::size_t a = 0; a < 3; ++a) {
-        double s = 0;
-        for (std::size_t k = 0; k < 4; ++k) s += m.points[3 * static_cast<std::size_t>(m.cells[4 * c + k]) + a];
-        const double x = std::round((s / 4 - codes.origin[a]) / codes.spacing[a]);
-        at[a] = static_cast<std::int64_t>(std::clamp(x, 0.0, static_cast<double>(codes.dims[a] - 1)));
-      }
-      const std::size_t v = codes.index(at[0], at[1], at[2]);
-      region[c] = codes.type == VoxelType::U8 ? codes.bytes[v] : static_cast<std::uint32_t>(codes.at(v));
-    }
-  });
-  Mesh kept;
-  kept.dimension = 3;
-  kept.cell_dimension = 3;
-  kept.points = std::move(m.points);
-  for (std::size_t c = 0; c < cells; ++c) {
-    if (!region[c]) {
-      ++out.dropped_cells;
-      continue;
-    }
-    kept.cells.insert(kept.cells.end(), m.cells.begin() + static_cast<std::ptrdiff_t>(4 * c),
-                      m.cells.begin() + static_cast<std::ptrdiff_t>(4 * c + 4));
-    kept.regions.push_back(static_cast<Index>(region[c]));
-  }
-  m = {};
-  out.mesh = out.dropped_cells ? compact_vertices(kept) : std::move(kept);
+  out.mesh = detail::keep_labelled_cells(std::move(made.mesh), codes, out.dropped_cells);
   out.stages.emplace_back("cell labels", seconds_since(t));
   return out;
 }

@@ -373,39 +373,7 @@ ThesisMesh thesis_mesh(const ThesisInput& in, int thinning_iterations, std::size
       x = v.origin[a] + std::round(x / step[a]) * v.spacing[a];
     }
   // Every cell's region: the code of the voxel nearest its centroid; cells outside are dropped.
-  const Codes codes(v);
-  const std::size_t cells = d.cell_count();
-  std::vector<std::uint32_t> region(cells);
-  parallel_for_chunks(cells, [&](std::size_t b, std::size_t e) {
-    for (std::size_t c = b; c < e; ++c) {
-      std::array<std::int64_t, 3> at{};
-      for (std::size_t a = 0; a < 3; ++a) {
-        double s = 0;
-        for (std::size_t k = 0; k < 4; ++k) s += d.points[3 * static_cast<std::size_t>(d.cells[4 * c + k]) + a];
-        const double x = std::round((s / 4 - v.origin[a]) / v.spacing[a]);
-        at[a] = static_cast<std::int64_t>(std::clamp(x, 0.0, static_cast<double>(v.dims[a] - 1)));
-      }
-      region[c] = codes[v.index(at[0], at[1], at[2])];
-    }
-  });
-  Mesh kept;
-  kept.dimension = 3;
-  kept.cell_dimension = 3;
-  kept.points = std::move(d.points);
-  for (std::size_t c = 0; c < cells; ++c) {
-    if (!region[c]) {
-      ++out.dropped_cells;
-      continue;
-    }
-    kept.cells.insert(kept.cells.end(), d.cells.begin() + static_cast<std::ptrdiff_t>(4 * c),
-                      d.cells.begin() + static_cast<std::ptrdiff_t>(4 * c + 4));
-    kept.regions.push_back(static_cast<Index>(region[c]));
-  }
-  d = {};
-  if (kept.cells.empty())
-    throw InvalidArgumentError(v.source + ": every tetrahedron's centroid lies outside the meshed voxels");
-  out.mesh = compact_vertices(kept);
-  kept = {};
+  out.mesh = detail::keep_labelled_cells(std::move(d), v, out.dropped_cells);
   if (in.grey) {
     // Every vertex stands on a voxel centre (a kept voxel or a corner of the box): its value.
     Attribute value{"value", 1, {}};
@@ -448,6 +416,7 @@ ThesisMesh thesis_mesh(const ThesisInput& in, int thinning_iterations, std::size
           (1 - l1 - l2 - l3) * value[static_cast<std::size_t>(q[0])] + l1 * value[static_cast<std::size_t>(q[1])] +
           l2 * value[static_cast<std::size_t>(q[2])] + l3 * value[static_cast<std::size_t>(q[3])]);
     });
+    const Codes codes(v);
     std::mutex merge;
     double sum = 0;
     std::size_t count = 0;

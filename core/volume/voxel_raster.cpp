@@ -1,5 +1,8 @@
 #include "core/volume/voxel_raster.h"
 
+#include "core/errors.h"
+#include "core/topology.h"
+
 namespace amesh::volume::detail {
 
 std::vector<RasterCell> raster_cells(const Volume& grid, const Mesh& mesh) {
@@ -54,6 +57,41 @@ std::vector<RasterCell> raster_cells(const Volume& grid, const Mesh& mesh) {
     }
   });
   return cells;
+}
+
+Mesh keep_labelled_cells(Mesh mesh, const Volume& codes, std::size_t& dropped) {
+  const std::size_t cells = mesh.cell_count();
+  std::vector<std::uint32_t> region(cells);
+  parallel_for_chunks(cells, [&](std::size_t b, std::size_t e) {
+    for (std::size_t c = b; c < e; ++c) {
+      std::array<std::int64_t, 3> at{};
+      for (std::size_t a = 0; a < 3; ++a) {
+        double s = 0;
+        for (std::size_t k = 0; k < 4; ++k) s += mesh.points[3 * static_cast<std::size_t>(mesh.cells[4 * c + k]) + a];
+        const double x = std::round((s / 4 - codes.origin[a]) / codes.spacing[a]);
+        at[a] = static_cast<std::int64_t>(std::clamp(x, 0.0, static_cast<double>(codes.dims[a] - 1)));
+      }
+      const std::size_t v = codes.index(at[0], at[1], at[2]);
+      region[c] = codes.type == VoxelType::U8 ? codes.bytes[v] : static_cast<std::uint32_t>(codes.at(v));
+    }
+  });
+  Mesh kept;
+  kept.dimension = 3;
+  kept.cell_dimension = 3;
+  kept.points = std::move(mesh.points);
+  dropped = 0;
+  for (std::size_t c = 0; c < cells; ++c) {
+    if (!region[c]) {
+      ++dropped;
+      continue;
+    }
+    kept.cells.insert(kept.cells.end(), mesh.cells.begin() + static_cast<std::ptrdiff_t>(4 * c),
+                      mesh.cells.begin() + static_cast<std::ptrdiff_t>(4 * c + 4));
+    kept.regions.push_back(static_cast<Index>(region[c]));
+  }
+  if (kept.cells.empty())
+    throw InvalidArgumentError(codes.source + ": every tetrahedron's centroid lies outside the meshed voxels");
+  return dropped ? compact_vertices(kept) : kept;
 }
 
 }  // namespace amesh::volume::detail

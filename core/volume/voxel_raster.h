@@ -88,4 +88,9 @@ void scan_cells(const Volume& grid, const std::vector<RasterCell>& cells, Visit&
       4);
 }
 
+// The tetrahedra of `mesh` in the image's labels: each cell's region the code of the voxel nearest
+// its centroid (`codes`: an integer image, 0 outside); cells of code 0 are dropped (counted in
+// `dropped`) and vertices no cell uses with them. Throws InvalidArgumentError when no cell is left.
+Mesh keep_labelled_cells(Mesh mesh, const Volume& codes, std::size_t& dropped);
+
 }  // namespace amesh::volume::detail
