@@ -216,6 +216,7 @@ const volume::Volume* VolumePanel::codes() {
   if (codes_stale_) {
     codes_stale_ = false;
     codes_.reset();
+    codes_error_.clear();
     const volume::Volume& v = *item->volume;
     try {
       if (!volume::is_integer(v.type)) {
@@ -227,9 +228,10 @@ const volume::Volume* VolumePanel::codes() {
         codes_ = volume::prepare_labels(v, params().labels).image;
       }
     } catch (const Error& e) {
-      marks_label_->setText(QString::fromUtf8(e.what()));
+      codes_error_ = QString::fromUtf8(e.what());
     }
   }
+  if (!codes_) marks_label_->setText(codes_error_);
   return codes_ ? &*codes_ : nullptr;
 }
 

@@ -91,6 +91,7 @@ class VolumePanel : public QWidget {
   std::optional<volume::Volume> codes_;
   double value_min_ = 0, value_max_ = 0;  // the selected image's value range (for the threshold's scale)
   bool codes_stale_ = true;
+  QString codes_error_;  // why the codes could not be made (shown while the choice stands)
   QTableWidget* report_;
   QWidget *labels_box_, *isovalue_row_;
   // The last report of each volume item (shown again when it is selected again).

@@ -165,6 +165,11 @@ class TestVolumeThesis : public QObject {
     QCOMPARE(volume::thin_voxels(two, dims, 5), 0);
     QVERIFY(two == before);
     QVERIFY_THROWS_EXCEPTION(InvalidArgumentError, (void)volume::thin_voxels(two, {30, 30, 29}, 1));
+    // 1-voxels on the image's border (importance never makes them) stay, and nothing is read
+    // outside (a review finding).
+    std::vector<std::uint8_t> full(27, 1);
+    volume::thin_voxels(full, {3, 3, 3}, 2);
+    QCOMPARE(full[0], std::uint8_t{1});
   }
 
   // Labels: every cell in one label, the label at its centroid; the volumes lose about half a voxel
@@ -235,8 +240,8 @@ class TestVolumeThesis : public QObject {
     QVERIFY(value && colour && colour->components == 4);
     // The grey colour follows the value over the image's range (0 .. 100 here, nearly).
     const volume::VolumeSummary range = volume::summarize(v);
-    for (std::size_t p = 0; p < plain.mesh.vertex_count(); p += 97)
-      QVERIFY(std::abs(colour->values[4 * p] - 255 * (value->values[p] - range.min) / (range.max - range.min)) < 1e-9);
+    for (std::size_t q = 0; q < plain.mesh.vertex_count(); q += 97)
+      QVERIFY(std::abs(colour->values[4 * q] - 255 * (value->values[q] - range.min) / (range.max - range.min)) < 1e-9);
     p.thinning = 2;
     const volume::VolumeMeshResult thinned = volume::mesh_volume(v, p);
     QVERIFY(thinned.report.thesis->thinning >= 1);

@@ -592,6 +592,8 @@ Volume read_metaimage(Input& in, const VolumeReadOptions& options) {
     if (keys.count("HeaderSize")) {
       const std::int64_t skip = whole_number(path, "HeaderSize", keys["HeaderSize"],
                                              numbers<1>(path, "HeaderSize", keys["HeaderSize"])[0], -1, 1e15);
+      if (skip < 0)
+        fail(path, "HeaderSize = -1 (the data at the end of the file) is not supported: give the header's size");
       if (skip > 0 && !detached.skip(static_cast<std::uint64_t>(skip))) fail(file.string(), "shorter than HeaderSize");
     }
     load(detached);
@@ -705,6 +707,8 @@ Volume read_nrrd(Input& in, const VolumeReadOptions& options) {
     if (keys.count("byte skip")) {
       const std::int64_t skip = whole_number(path, "byte skip", keys["byte skip"],
                                              numbers<1>(path, "byte skip", keys["byte skip"])[0], -1, 1e15);
+      if (skip < 0)
+        fail(path, "byte skip: -1 (the data at the end of the file) is not supported: give the number of bytes");
       if (skip > 0 && !from.skip(static_cast<std::uint64_t>(skip))) fail(from.path(), "shorter than its byte skip");
     }
     if (encoding == "raw") {

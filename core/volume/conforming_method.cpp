@@ -14,6 +14,8 @@
 namespace amesh::volume {
 namespace {
 
+using detail::code_value;
+
 using Clock = std::chrono::steady_clock;
 double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
@@ -26,7 +28,7 @@ Plc interface_plc(const Volume& codes, std::size_t* squares) {
   auto code = [&](std::int64_t i, std::int64_t j, std::int64_t k) -> std::uint32_t {
     if (i < 0 || j < 0 || k < 0 || i >= nx || j >= ny || k >= nz) return 0;
     const std::size_t v = codes.index(i, j, k);
-    return codes.type == VoxelType::U8 ? codes.bytes[v] : static_cast<std::uint32_t>(codes.at(v));
+    return codes.type == VoxelType::U8 ? codes.bytes[v] : code_value(codes.at(v));
   };
   Plc plc;
   plc.dimension = 3;

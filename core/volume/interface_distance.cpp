@@ -89,10 +89,11 @@ InterfaceDistance interface_distance(const Volume& labels, const Mesh& mesh, int
             for (std::size_t d = 0; d < 3; ++d)
               at[d] = static_cast<std::int64_t>(std::floor((p[d] - labels.origin[d]) / labels.spacing[d]));
             double best = HUGE_VAL;
-            // Boxes of growing radius r about the voxel below p: a face whose lower voxel lies
-            // outside the box is at least (r + 1/2) voxels away along one axis, so a nearer face
-            // found ends the search (the result is the full box's, found sooner).
-            for (int r = 1; r <= radius && !(best <= (r - 0.5) * shortest); ++r)
+            // Boxes of growing radius r about the voxel below p (p lies between its centre and
+            // the next voxel's along each axis): a face whose lower voxel lies outside box r is at
+            // least r - 1/2 voxels away, so a face found nearer than that ends the search (the
+            // result is the full box's, found sooner).
+            for (int r = 1; r <= radius && !(best <= (r - 1.5) * shortest); ++r)
               for (std::int64_t k = at[2] - r; k <= at[2] + r; ++k)
                 for (std::int64_t j = at[1] - r; j <= at[1] + r; ++j)
                   for (std::int64_t i = at[0] - r; i <= at[0] + r; ++i) {

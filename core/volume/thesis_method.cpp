@@ -15,6 +15,8 @@
 namespace amesh::volume {
 namespace {
 
+using detail::code_value;
+
 using Clock = std::chrono::steady_clock;
 double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
@@ -59,7 +61,7 @@ class Codes {
     }
     wide_.resize(v.voxel_count());
     parallel_for_chunks(wide_.size(), [&](std::size_t b, std::size_t e) {
-      for (std::size_t i = b; i < e; ++i) wide_[i] = static_cast<std::uint32_t>(v.at(i));
+      for (std::size_t i = b; i < e; ++i) wide_[i] = code_value(v.at(i));
     });
   }
   std::uint32_t operator[](std::size_t i) const { return bytes_ ? bytes_[i] : wide_[i]; }
@@ -150,9 +152,10 @@ std::vector<std::uint8_t> important_voxels_slice(const ThesisInput& in, int axis
                                std::to_string(v.dims[across] - 1));
   const std::size_t first = axis == 0 ? 1 : 0, second = axis == 2 ? 1 : 2;
   const auto code = [&](std::size_t i) {
-    return v.type == VoxelType::U8 ? std::uint32_t{v.bytes[i]} : static_cast<std::uint32_t>(v.at(i));
+    return v.type == VoxelType::U8 ? std::uint32_t{v.bytes[i]} : code_value(v.at(i));
   };
-  const auto value = [&](std::size_t i) { return in.grey->at(i); };
+  // Rounded to float, as important_voxels stores the values: the overlay and the mesh agree.
+  const auto value = [&](std::size_t i) { return static_cast<double>(static_cast<float>(in.grey->at(i))); };
   const std::int64_t n1 = v.dims[first], n2 = v.dims[second];
   std::vector<std::uint8_t> out(static_cast<std::size_t>(n1 * n2));
   std::array<std::int64_t, 3> at{};
@@ -228,9 +231,14 @@ int thin_voxels(std::vector<std::uint8_t>& m, const std::array<std::int64_t, 3>&
       for (int x = -1; x <= 1; ++x) offset[(x + 1) + 3 * (y + 1) + 9 * (z + 1)] = x * sx + y * sy + z * sz;
   // Candidates: the 1-voxels. A 1-voxel is not on the image's border (importance gives those 2),
   // so its whole 3x3x3 block lies inside the image.
+  // (A 1-voxel on the border, which importance never makes, is left as it is.)
   std::vector<std::ptrdiff_t> candidates;
-  for (std::size_t i = 0; i < m.size(); ++i)
-    if (m[i] == 1) candidates.push_back(static_cast<std::ptrdiff_t>(i));
+  for (std::int64_t k = 1; k + 1 < dims[2]; ++k)
+    for (std::int64_t j = 1; j + 1 < dims[1]; ++j)
+      for (std::int64_t i = 1; i + 1 < dims[0]; ++i) {
+        const std::ptrdiff_t v = i * sx + j * sy + k * sz;
+        if (m[static_cast<std::size_t>(v)] == 1) candidates.push_back(v);
+      }
   auto coordinate = [&](std::ptrdiff_t v, int axis) {
     return axis == 0 ? v % sy : axis == 1 ? (v / sy) % dims[1] : v / sz;
   };

@@ -72,7 +72,7 @@ Mesh keep_labelled_cells(Mesh mesh, const Volume& codes, std::size_t& dropped) {
         at[a] = static_cast<std::int64_t>(std::clamp(x, 0.0, static_cast<double>(codes.dims[a] - 1)));
       }
       const std::size_t v = codes.index(at[0], at[1], at[2]);
-      region[c] = codes.type == VoxelType::U8 ? codes.bytes[v] : static_cast<std::uint32_t>(codes.at(v));
+      region[c] = codes.type == VoxelType::U8 ? codes.bytes[v] : code_value(codes.at(v));
     }
   });
   Mesh kept;

@@ -15,6 +15,12 @@
 
 namespace amesh::volume::detail {
 
+// A region code read as a double (an integer image's voxel), as an unsigned code: through a
+// 64-bit integer, so a negative value (a signed image given directly) is a defined, if odd, code.
+inline std::uint32_t code_value(double x) {
+  return static_cast<std::uint32_t>(static_cast<std::int64_t>(std::isfinite(x) ? std::clamp(x, -9e18, 9e18) : 0.0));
+}
+
 // A tetrahedron's barycentric map (x -> the coordinates of vertices 1..3 of x - p0) and its
 // bounding box in voxel indices (empty, lo > hi, for a degenerate cell or one off the grid).
 struct RasterCell {
@@ -70,10 +76,11 @@ void scan_cells(const Volume& grid, const std::vector<RasterCell>& cells, Visit&
               if (empty || !(xlo <= xhi)) continue;
               const double ilo = std::floor((xlo + cell.p0[0] - o[0]) / h[0]) - 1;
               const double ihi = std::ceil((xhi + cell.p0[0] - o[0]) / h[0]) + 1;
-              const std::int64_t first =
-                  ilo > static_cast<double>(cell.lo[0]) ? static_cast<std::int64_t>(ilo) : cell.lo[0];
-              const std::int64_t last =
-                  ihi < static_cast<double>(cell.hi[0]) ? static_cast<std::int64_t>(ihi) : cell.hi[0];
+              // Clamped in floating point before the conversion (a nearly flat cell's bounds may
+              // be infinite).
+              const double lo = static_cast<double>(cell.lo[0]), hi = static_cast<double>(cell.hi[0]);
+              const auto first = static_cast<std::int64_t>(ilo > lo ? std::min(ilo, hi + 1) : lo);
+              const auto last = static_cast<std::int64_t>(ihi < hi ? std::max(ihi, lo - 1) : hi);
               for (std::int64_t i = first; i <= last; ++i) {
                 const double x = o[0] + static_cast<double>(i) * h[0] - cell.p0[0];
                 const double l1 = cell.inv[0][0] * x + cell.inv[0][1] * y + cell.inv[0][2] * z;
