@@ -587,7 +587,11 @@ class TestEngines : public QObject {
     QThread::msleep(2500);
     QVERIFY2(!std::filesystem::exists(marker), "the worker's child outlived it");
     qunsetenv("AMESH_WORKER");
-    QVERIFY(tetgen->refine_mesh(box, request).mesh.cell_count() > 0);  // the real worker, within the limit
+    // The real worker again: it works. (With a limit of its own: under ASan on a loaded machine the
+    // 1 s above was once not enough for a real run, which is not what this test is about.)
+    MeshRequest real = request;
+    real.time_limit = 120.0;
+    QVERIFY(tetgen->refine_mesh(box, real).mesh.cell_count() > 0);
   }
 
   void tetgen_is_cancelled_within_a_second() {
