@@ -19,6 +19,7 @@
 #include "core/topology.h"
 #include "core/volume/volume_mesher.h"
 #include "test_support.h"
+#include "volume_test_support.h"
 
 using namespace amesh;
 using volume::Volume;
@@ -45,12 +46,6 @@ Volume ball_and_block() {
       }
   v.bytes[v.index(2, 2, 2)] = 7;
   return v;
-}
-
-const volume::LabelFidelity* find(const std::vector<volume::LabelFidelity>& all, std::int64_t label) {
-  for (const auto& f : all)
-    if (f.label == label) return &f;
-  return nullptr;
 }
 
 }  // namespace
@@ -116,8 +111,8 @@ class TestVolumeMesh : public QObject {
     std::size_t outside = 99;
     const auto f = volume::label_fidelity(v, box, &outside);
     QCOMPARE(outside, std::size_t{0});
-    const auto* one = find(f, 1);
-    const auto* two = find(f, 2);
+    const auto* one = test::find_label(f, 1);
+    const auto* two = test::find_label(f, 2);
     QVERIFY(one && two);
     QCOMPARE(one->voxels, std::size_t{500});
     QVERIFY(std::abs(one->voxel_volume - 0.5) < 1e-12);
@@ -150,10 +145,10 @@ class TestVolumeMesh : public QObject {
     QVERIFY(r.mesh.cell_count() > 1000);
     std::set<Index> regions(r.mesh.regions.begin(), r.mesh.regions.end());
     QCOMPARE(regions, (std::set<Index>{1, 2}));
-    const auto* ball = find(r.report.labels, 1);
-    const auto* block = find(r.report.labels, 2);
+    const auto* ball = test::find_label(r.report.labels, 1);
+    const auto* block = test::find_label(r.report.labels, 2);
     QVERIFY(ball && block);
-    QVERIFY(!find(r.report.labels, 7));
+    QVERIFY(!test::find_label(r.report.labels, 7));
     // The ball's voxels: 4/3 pi 5^3 = 523.6 in the limit; its mesh within 5 % of its voxels.
     QVERIFY2(std::abs(ball->relative_error) < 0.05, qPrintable(QString::number(ball->relative_error)));
     QVERIFY2(std::abs(block->relative_error) < 0.05, qPrintable(QString::number(block->relative_error)));
@@ -198,7 +193,7 @@ class TestVolumeMesh : public QObject {
     p.perturb = false;
     const volume::VolumeMeshResult r = volume::mesh_volume(v, p);
     QVERIFY(r.mesh.cell_count() > 100);
-    const auto* ball = find(r.report.labels, 1);
+    const auto* ball = test::find_label(r.report.labels, 1);
     QVERIFY(ball);
     const double exact = 4.0 / 3.0 * std::numbers::pi * 512;
     QVERIFY2(std::abs(ball->mesh_volume / exact - 1) < 0.03, qPrintable(QString::number(ball->mesh_volume)));
@@ -229,7 +224,7 @@ class TestVolumeMesh : public QObject {
     const volume::VolumeMeshResult r = volume::mesh_volume(v, p);
     QCOMPARE(std::set<Index>(r.mesh.regions.begin(), r.mesh.regions.end()), (std::set<Index>{1, 2}));
     for (const std::int64_t l : {1, 2}) {
-      const auto* f = find(r.report.labels, l);
+      const auto* f = test::find_label(r.report.labels, l);
       QVERIFY(f);
       QVERIFY2(std::abs(f->relative_error) < 0.08 && f->dice > 0.9,
                qPrintable(QString("%1: %2 %3").arg(l).arg(f->relative_error).arg(f->dice)));
@@ -288,28 +283,10 @@ class TestVolumeMesh : public QObject {
     p.facet_distance = 0.25;
     p.cell_size = 3;
     const volume::VolumeMeshResult r = volume::mesh_volume(v, p);
-    const auto* plate = find(r.report.labels, 1);
+    const auto* plate = test::find_label(r.report.labels, 1);
     QVERIFY(plate);
     QVERIFY2(std::abs(plate->relative_error) < 0.05, qPrintable(QString::number(plate->relative_error)));
-    // One piece: the cells joined across shared faces.
-    const std::vector<Index> neighbours = cell_neighbours(r.mesh);
-    std::vector<char> seen(r.mesh.cell_count(), 0);
-    std::vector<std::size_t> stack{0};
-    seen[0] = 1;
-    std::size_t reached = 1;
-    while (!stack.empty()) {
-      const std::size_t c = stack.back();
-      stack.pop_back();
-      for (int f = 0; f < 4; ++f) {
-        const Index n = neighbours[4 * c + static_cast<std::size_t>(f)];
-        if (n >= 0 && !seen[static_cast<std::size_t>(n)]) {
-          seen[static_cast<std::size_t>(n)] = 1;
-          ++reached;
-          stack.push_back(static_cast<std::size_t>(n));
-        }
-      }
-    }
-    QCOMPARE(reached, r.mesh.cell_count());
+    QVERIFY(test::one_piece(r.mesh));  // joined across shared faces
   }
 
   // The shared CT segmentation with the criteria of CGAL's example: pygalmesh's figures (3,718
@@ -325,8 +302,8 @@ class TestVolumeMesh : public QObject {
     const volume::VolumeMeshResult r = volume::mesh_volume(liver_image, p);
     QVERIFY2(r.mesh.cell_count() > 15000 && r.mesh.cell_count() < 18000,
              qPrintable(QString::number(r.mesh.cell_count())));
-    const auto* vessels = find(r.report.labels, 85);
-    const auto* liver = find(r.report.labels, 255);
+    const auto* vessels = test::find_label(r.report.labels, 85);
+    const auto* liver = test::find_label(r.report.labels, 255);
     QVERIFY(vessels && liver);
     QVERIFY2(std::abs(vessels->relative_error + 0.096) < 0.02, qPrintable(QString::number(vessels->relative_error)));
     QVERIFY2(std::abs(vessels->dice - 0.877) < 0.02, qPrintable(QString::number(vessels->dice)));
@@ -339,7 +316,7 @@ class TestVolumeMesh : public QObject {
     QVERIFY2(refined.report.refinement.find(": met") != std::string::npos, refined.report.refinement.c_str());
     const CellEvaluation e = evaluate_cells(refined.mesh);
     QVERIFY(*std::min_element(e.min_angle.begin(), e.min_angle.end()) >= 20.0 - 1e-9);
-    const auto* v2 = find(refined.report.labels, 85);
+    const auto* v2 = test::find_label(refined.report.labels, 85);
     QVERIFY2(v2 && v2->dice > 0.87 && std::abs(v2->relative_error) < 0.1, qPrintable(QString::number(v2->dice)));
     QCOMPARE(std::set<Index>(refined.mesh.regions.begin(), refined.mesh.regions.end()),
              (std::set<Index>{85, 127, 255}));

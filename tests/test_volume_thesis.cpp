@@ -21,6 +21,7 @@
 #include "core/topology.h"
 #include "core/volume/volume_mesher.h"
 #include "test_support.h"
+#include "volume_test_support.h"
 
 using namespace amesh;
 using volume::Volume;
@@ -50,12 +51,6 @@ Volume nested_blocks() {
         v.bytes[v.index(i, j, k)] = l;
       }
   return v;
-}
-
-const volume::LabelFidelity* find(const std::vector<volume::LabelFidelity>& all, std::int64_t label) {
-  for (const auto& f : all)
-    if (f.label == label) return &f;
-  return nullptr;
 }
 
 }  // namespace
@@ -199,12 +194,12 @@ class TestVolumeThesis : public QObject {
     }
     // Label 2 (6^3 voxels): the points are its outer voxels' centres and those of label 1 around it;
     // the cells between the two layers go to the label at their centroid.
-    const auto* inner = find(r.report.labels, 2);
+    const auto* inner = test::find_label(r.report.labels, 2);
     QVERIFY(inner);
     QCOMPARE(inner->voxels, std::size_t{216});
     QVERIFY2(std::abs(inner->relative_error) < 0.1, qPrintable(QString::number(inner->relative_error)));
     for (const std::int64_t l : {1, 2, 3}) {
-      const auto* f = find(r.report.labels, l);
+      const auto* f = test::find_label(r.report.labels, l);
       QVERIFY(f);
       // The outer voxels of a label are vertices: their centres lie on the interface, probed into
       // either side. Label 2's outer layer is 152 of its 216 voxels.
@@ -251,7 +246,7 @@ class TestVolumeThesis : public QObject {
     p.thinning = 0;
     p.isovalue = 50;
     const volume::VolumeMeshResult above = volume::mesh_volume(v, p);
-    const auto* ball = find(above.report.labels, 1);
+    const auto* ball = test::find_label(above.report.labels, 1);
     QVERIFY(ball);
     QVERIFY2(ball->dice > 0.95, qPrintable(QString::number(ball->dice)));
     // Errors: a threshold outside 0..100, an image one voxel thin.
@@ -323,36 +318,10 @@ class TestVolumeThesis : public QObject {
     p.method = volume::VolumeMethod::Conforming;
     const volume::VolumeMeshResult r = volume::mesh_volume(v, p);
     for (const std::int64_t l : {1, 2}) {
-      const auto* f = find(r.report.labels, l);
+      const auto* f = test::find_label(r.report.labels, l);
       QVERIFY(f);
       QVERIFY2(std::abs(f->relative_error) < 1e-9, qPrintable(QString::number(f->relative_error)));
-      // One piece: the cells of the label joined across shared faces.
-      const std::vector<Index> neighbours = cell_neighbours(r.mesh);
-      std::vector<char> seen(r.mesh.cell_count(), 0);
-      std::vector<std::size_t> stack;
-      std::size_t total = 0, reached = 0;
-      for (std::size_t c = 0; c < r.mesh.cell_count(); ++c)
-        if (r.mesh.regions[c] == l) {
-          ++total;
-          if (stack.empty() && !reached) {
-            stack.push_back(c);
-            seen[c] = 1;
-            reached = 1;
-          }
-        }
-      while (!stack.empty()) {
-        const std::size_t c = stack.back();
-        stack.pop_back();
-        for (int n = 0; n < 4; ++n) {
-          const Index o = neighbours[4 * c + static_cast<std::size_t>(n)];
-          if (o >= 0 && !seen[static_cast<std::size_t>(o)] && r.mesh.regions[static_cast<std::size_t>(o)] == l) {
-            seen[static_cast<std::size_t>(o)] = 1;
-            ++reached;
-            stack.push_back(static_cast<std::size_t>(o));
-          }
-        }
-      }
-      QCOMPARE(reached, total);
+      QVERIFY(test::one_piece(r.mesh, static_cast<Index>(l)));  // its cells joined across shared faces
     }
   }
 
