@@ -25,6 +25,7 @@ struct CubeTables {
   std::vector<int> adjacent26[27];  // 26-neighbours of n inside the block, the centre excluded
   std::vector<int> adjacent6[27];   // 6-neighbours of n among the 18-neighbourhood, the centre excluded
   bool in18[27]{};                  // n is a face or edge neighbour of the centre
+  std::uint32_t in18_mask = 0;      // the same as a 27-bit set
   CubeTables() {
     auto at = [](int x, int y, int z) { return (x + 1) + 3 * (y + 1) + 9 * (z + 1); };
     for (int z = -1; z <= 1; ++z)
@@ -32,6 +33,7 @@ struct CubeTables {
         for (int x = -1; x <= 1; ++x) {
           const int n = at(x, y, z);
           in18[n] = n != 13 && std::abs(x) + std::abs(y) + std::abs(z) <= 2;
+          in18_mask |= static_cast<std::uint32_t>(in18[n]) << n;
           for (int c = -1; c <= 1; ++c)
             for (int b = -1; b <= 1; ++b)
               for (int a = -1; a <= 1; ++a) {
@@ -170,49 +172,44 @@ std::vector<std::uint8_t> important_voxels_slice(const ThesisInput& in, int axis
   return out;
 }
 
+namespace {
+
+// The connected components (counted up to 2) of the block positions in `members` (a 27-bit set)
+// joined by `adjacent`, counting only components that hold one of `starts`.
+int components(std::uint32_t members, const std::vector<int> (&adjacent)[27], const int* starts, int count) {
+  std::uint32_t seen = 0;
+  int stack[27];
+  int found = 0;
+  for (int k = 0; k < count; ++k) {
+    const int s = starts[k];
+    if (!((members >> s) & 1u) || ((seen >> s) & 1u)) continue;
+    if (++found > 1) return found;
+    int top = 0;
+    stack[top++] = s;
+    seen |= 1u << s;
+    while (top) {
+      for (const int m : adjacent[stack[--top]])
+        if (((members >> m) & 1u) && !((seen >> m) & 1u)) {
+          seen |= 1u << m;
+          stack[top++] = m;
+        }
+    }
+  }
+  return found;
+}
+
+}  // namespace
+
 bool simple_voxel(std::uint32_t cube) {
   const CubeTables& t = cube_tables();
-  auto set = [&](int n) { return (cube >> n) & 1u; };
-  // One 26-connected foreground component among the 26 neighbours.
-  int seen[27] = {};
-  int stack[27];
-  int components = 0;
-  for (int s = 0; s < 27; ++s) {
-    if (s == 13 || !set(s) || seen[s]) continue;
-    if (++components > 1) return false;
-    int top = 0;
-    stack[top++] = s;
-    seen[s] = 1;
-    while (top) {
-      const int n = stack[--top];
-      for (const int m : t.adjacent26[n])
-        if (set(m) && !seen[m]) {
-          seen[m] = 1;
-          stack[top++] = m;
-        }
-    }
-  }
-  if (components != 1) return false;
-  // One 6-connected background component in the 18-neighbourhood touching the centre's faces.
-  constexpr int faces[6] = {4, 10, 12, 14, 16, 22};
-  int mark[27] = {};
-  components = 0;
-  for (const int s : faces) {
-    if (set(s) || mark[s]) continue;
-    if (++components > 1) return false;
-    int top = 0;
-    stack[top++] = s;
-    mark[s] = 1;
-    while (top) {
-      const int n = stack[--top];
-      for (const int m : t.adjacent6[n])
-        if (t.in18[m] && !set(m) && !mark[m]) {
-          mark[m] = 1;
-          stack[top++] = m;
-        }
-    }
-  }
-  return components == 1;
+  static constexpr int all[27] = {0,  1,  2,  3,  4,  5,  6,  7,  8,  9,  10, 11, 12, 13,
+                                  14, 15, 16, 17, 18, 19, 20, 21, 22, 23, 24, 25, 26};
+  static constexpr int faces[6] = {4, 10, 12, 14, 16, 22};
+  // One 26-connected foreground component among the 26 neighbours, and one 6-connected background
+  // component in the 18-neighbourhood touching the centre's faces.
+  const std::uint32_t foreground = cube & ((1u << 27) - 1) & ~(1u << 13);
+  const std::uint32_t background = ~cube & t.in18_mask;
+  return components(foreground, t.adjacent26, all, 27) == 1 && components(background, t.adjacent6, faces, 6) == 1;
 }
 
 int thin_voxels(std::vector<std::uint8_t>& m, const std::array<std::int64_t, 3>& dims, int iterations,
