@@ -379,6 +379,8 @@ ThesisMesh thesis_mesh(const ThesisInput& in, int thinning_iterations, std::size
     }
   // Every cell's region: the code of the voxel nearest its centroid; cells outside are dropped.
   out.mesh = detail::keep_labelled_cells(std::move(d), v, out.dropped_cells);
+  // The grey values' range: the colours' scale and the PSNR's peak (one pass over the image).
+  const VolumeSummary range = in.grey ? summarize(*in.grey) : VolumeSummary{};
   if (in.grey) {
     // Every vertex stands on a voxel centre (a kept voxel or a corner of the box): its value.
     Attribute value{"value", 1, {}};
@@ -393,7 +395,6 @@ ThesisMesh thesis_mesh(const ThesisInput& in, int thinning_iterations, std::size
     }
     // And as grey colours over the image's value range, so that the studio's image colouring
     // draws the interpolation the PSNR measures (as the 2D pipeline's vertex colours do).
-    const VolumeSummary range = summarize(*in.grey);
     const double span = range.max > range.min ? range.max - range.min : 1.0;
     Attribute colour{kColourAttribute, 4, {}};
     colour.values.reserve(4 * value.values.size());
@@ -438,8 +439,7 @@ ThesisMesh thesis_mesh(const ThesisInput& in, int thinning_iterations, std::size
       sum += s;
       count += n;
     });
-    const VolumeSummary summary = summarize(*in.grey);
-    const double peak = in.grey->type == VoxelType::U8 ? 255.0 : std::max(summary.max - summary.min, 1e-300);
+    const double peak = in.grey->type == VoxelType::U8 ? 255.0 : std::max(range.max - range.min, 1e-300);
     out.psnr_voxels = count;
     const double mse = count ? sum / static_cast<double>(count) : 0;
     out.psnr = mse > 0 ? 10 * std::log10(peak * peak / mse) : std::numeric_limits<double>::infinity();
