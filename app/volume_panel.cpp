@@ -379,10 +379,12 @@ void VolumePanel::show_slice() {
   }
   scene_->set_volume_slice(item_, axis, slice_->value(), std::move(marks));
   const double at = item->volume->origin[a] + slice_->value() * item->volume->spacing[a];
-  slice_label_->setText(QStringLiteral("%1 of %2 (%3 = %4)")
+  // A turned volume (its file's directions): the coordinate is along the image's own axis.
+  slice_label_->setText(QStringLiteral("%1 of %2 (%3 = %4%5)")
                             .arg(slice_->value())
                             .arg(item->volume->dims[a] - 1)
-                            .arg(axis_->currentText(), number(at, 5)));
+                            .arg(axis_->currentText(), number(at, 5),
+                                 item->volume->axis_aligned() ? QString() : QStringLiteral(" on the image's axis")));
 }
 
 void VolumePanel::labels_changed() {

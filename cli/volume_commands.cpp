@@ -373,6 +373,8 @@ int print_volume_info(std::ostream& out, const std::string& path, const io::Volu
     for (const double x : s.spacing) j.value(x);
     j.end_array().key("origin").begin_array();
     for (const double x : s.origin) j.value(x);
+    j.end_array().key("direction").begin_array();
+    for (const double x : s.direction) j.value(x);
     j.end_array();
     j.key("voxel_type").value(std::string(volume::voxel_type_name(s.type)));
     j.key("voxels").value(static_cast<unsigned long long>(v.voxel_count()));
@@ -399,6 +401,15 @@ int print_volume_info(std::ostream& out, const std::string& path, const io::Volu
       << " voxels of " << volume::voxel_type_name(s.type) << '\n';
   out << "  spacing   " << sig(s.spacing[0]) << " " << sig(s.spacing[1]) << " " << sig(s.spacing[2]) << '\n';
   out << "  origin    " << sig(s.origin[0]) << " " << sig(s.origin[1]) << " " << sig(s.origin[2]) << '\n';
+  if (!v.axis_aligned()) {
+    // The axes' world directions (columns of the matrix), where the file turns the grid.
+    out << "  axes     ";
+    for (std::size_t a = 0; a < 3; ++a)
+      out << " "
+          << "xyz"[a] << " (" << sig(s.direction[a]) << ", " << sig(s.direction[3 + a]) << ", "
+          << sig(s.direction[6 + a]) << ")";
+    out << "; meshes are placed in this frame\n";
+  }
   out << "  extent    " << sig(s.spacing[0] * static_cast<double>(s.dims[0])) << " x "
       << sig(s.spacing[1] * static_cast<double>(s.dims[1])) << " x "
       << sig(s.spacing[2] * static_cast<double>(s.dims[2])) << " (voxel volume " << sig(v.voxel_volume()) << ")\n";

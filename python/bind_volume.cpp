@@ -147,11 +147,13 @@ void bind_volume(py::module_& m) {
       "read_volume",
       [](const py::object& path, std::optional<std::array<double, 3>> spacing, std::optional<std::int64_t> frame) {
         const volume::Volume v = volume_of(path, spacing, {0, 0, 0}, frame);
-        return py::make_tuple(to_array(v), py::dict(py::arg("spacing") = v.spacing, py::arg("origin") = v.origin));
+        return py::make_tuple(to_array(v), py::dict(py::arg("spacing") = v.spacing, py::arg("origin") = v.origin,
+                                                    py::arg("direction") = v.direction));
       },
       py::arg("path"), py::arg("spacing") = py::none(), py::arg("frame") = py::none(),
       R"(A 3D image file (as volume_info reads) as (array (z, y, x) of the file's type, {"spacing": (x, y, z),
-"origin": (x, y, z)}).)");
+"origin": (x, y, z), "direction": the 3x3 matrix row by row, whose columns are the axes' world
+directions}). mesh_volume places its meshes in that world frame.)");
   m.def(
       "volume_info",
       [](const py::object& source, std::optional<std::array<double, 3>> spacing, std::optional<std::int64_t> frame) {
@@ -161,6 +163,7 @@ void bind_volume(py::module_& m) {
         d["dims"] = s.dims;
         d["spacing"] = s.spacing;
         d["origin"] = s.origin;
+        d["direction"] = s.direction;
         d["voxel_type"] = std::string(volume::voxel_type_name(s.type));
         d["min"] = s.min;
         d["max"] = s.max;
@@ -188,7 +191,13 @@ every label with its voxel count and volume, of a 3D image file (.inr[.gz], .nii
         std::size_t outside = 0;
         {
           py::gil_scoped_release release;
-          labels = volume::label_fidelity(v, mesh, &outside);
+          if (v.axis_aligned()) {
+            labels = volume::label_fidelity(v, mesh, &outside);
+          } else {  // a mesh in the file's world frame: measured in the axes' frame
+            Mesh in_axes = mesh;
+            volume::to_axis_frame(v, in_axes);
+            labels = volume::label_fidelity(v, in_axes, &outside);
+          }
         }
         volume::VolumeMeshReport r;
         r.labels = std::move(labels);

@@ -218,6 +218,88 @@ class TestVolumeIo : public QObject {
     }
   }
 
+  // The files' turned axes: NIfTI's qform (a quaternion, qfac) and sform (scaled directions),
+  // NRRD's space directions and MetaImage's TransformMatrix, each read as the same direction
+  // matrix (x axis -> world +y, y axis -> world -x); shears refused with the file named.
+  void orientation_of_each_format() {
+    test::TempDir dir;
+    const Volume v = pattern(VoxelType::U16);
+    const std::array<double, 9> turned{0, -1, 0, 1, 0, 0, 0, 0, 1};
+    auto near = [](const std::array<double, 9>& a, const std::array<double, 9>& b) {
+      for (std::size_t k = 0; k < 9; ++k)
+        if (std::abs(a[k] - b[k]) > 1e-6) return false;
+      return true;
+    };
+    // qform: 90 degrees about z (b = c = 0, d = sin 45).
+    std::string q = nifti(v, 512);
+    put<float>(q, 264, static_cast<float>(std::sqrt(0.5)));
+    write_bytes(dir.file("q.nii"), q);
+    Volume back = io::read_volume(dir.file("q.nii"));
+    check_pattern(back);
+    QVERIFY(near(back.direction, turned));
+    QVERIFY(!back.axis_aligned());
+    QCOMPARE(back.origin, v.origin);
+    put<float>(q, 76, -1.0f);  // qfac -1: the z axis reflected
+    write_bytes(dir.file("qfac.nii"), q);
+    QVERIFY(near(io::read_volume(dir.file("qfac.nii")).direction, {0, -1, 0, 1, 0, 0, 0, 0, -1}));
+    // An untouched qform (all zero) is the identity, exactly.
+    write_bytes(dir.file("plain.nii"), nifti(v, 512));
+    QVERIFY(io::read_volume(dir.file("plain.nii")).axis_aligned());
+    // sform: rows srow_x, srow_y, srow_z; axis x = (0, 0.5, 0), y = (-1.25, 0, 0), z = (0, 0, 2).
+    std::string s = nifti(v, 512);
+    put<std::int16_t>(s, 254, 1);
+    const float rows[3][4] = {{0, -1.25f, 0, 7}, {0.5f, 0, 0, 8}, {0, 0, 2, 9}};
+    for (std::size_t r = 0; r < 3; ++r)
+      for (std::size_t c = 0; c < 4; ++c) put<float>(s, 280 + 16 * r + 4 * c, rows[r][c]);
+    write_bytes(dir.file("s.nii"), s);
+    back = io::read_volume(dir.file("s.nii"));
+    QVERIFY(near(back.direction, turned));
+    QCOMPARE(back.spacing, v.spacing);
+    QCOMPARE(back.origin, (std::array<double, 3>{7, 8, 9}));
+    // A sheared sform: the qform is used instead; without one, refused.
+    put<float>(s, 280 + 8, 0.3f);  // axis z gains an x part
+    write_bytes(dir.file("shear.nii"), s);
+    QCOMPARE(io::read_volume(dir.file("shear.nii")).origin, v.origin);  // the qform's
+    put<std::int16_t>(s, 252, 0);
+    write_bytes(dir.file("shear0.nii"), s);
+    expect_refused(dir.file("shear0.nii"), "not orthogonal");
+    // NRRD.
+    const std::string nrrd_head =
+        "NRRD0004\ntype: ushort\ndimension: 3\nsizes: 5 4 3\n"
+        "space directions: (0,0.5,0) (-1.25,0,0) (0,0,2)\nspace origin: (1,-2,3.5)\nendian: little\n"
+        "encoding: raw\n\n";
+    write_bytes(dir.file("t.nrrd"), nrrd_head + raw(v));
+    back = io::read_volume(dir.file("t.nrrd"));
+    check_pattern(back);
+    QVERIFY(near(back.direction, turned));
+    QCOMPARE(back.spacing, v.spacing);
+    write_bytes(dir.file("tz.nrrd"),
+                "NRRD0004\ntype: ushort\ndimension: 3\nsizes: 5 4 3\n"
+                "space directions: (0.5,0,0) (0,0,0) (0,0,2)\nencoding: raw\n\n" +
+                    raw(v));
+    expect_refused(dir.file("tz.nrrd"), "no length");
+    // MetaImage: row a is axis a's direction.
+    const std::string mha_head =
+        "ObjectType = Image\nNDims = 3\nDimSize = 5 4 3\nElementSpacing = 0.5 1.25 2\n"
+        "TransformMatrix = 0 1 0 -1 0 0 0 0 1\nOffset = 1 -2 3.5\nElementType = MET_USHORT\n";
+    write_bytes(dir.file("t.mha"), mha_head + "ElementDataFile = LOCAL\n" + raw(v));
+    back = io::read_volume(dir.file("t.mha"));
+    check_pattern(back);
+    QVERIFY(near(back.direction, turned));
+    write_bytes(dir.file("shear.mha"),
+                "ObjectType = Image\nNDims = 3\nDimSize = 5 4 3\nTransformMatrix = 1 0 0 0.5 1 0 0 0 1\n"
+                "ElementType = MET_USHORT\nElementDataFile = LOCAL\n" +
+                    raw(v));
+    expect_refused(dir.file("shear.mha"), "TransformMatrix: the directions of axes 0 and 1 are not orthogonal");
+    // ITK's identity as written: axis-aligned.
+    write_bytes(dir.file("id.mha"),
+                "ObjectType = Image\nNDims = 3\nDimSize = 5 4 3\n"
+                "TransformMatrix = 1 0 0 0 1 0 0 0 1\nElementType = MET_USHORT\n"
+                "ElementDataFile = LOCAL\n" +
+                    raw(v));
+    QVERIFY(io::read_volume(dir.file("id.mha")).axis_aligned());
+  }
+
   void nrrd_raw_gzip_detached_directions() {
     test::TempDir dir;
     const Volume v = pattern(VoxelType::F32);

@@ -325,6 +325,42 @@ class TestVolumeThesis : public QObject {
     }
   }
 
+  // A volume whose file turns its axes (90 degrees about z, the z axis reflected): the mesh is the
+  // axis-aligned one placed in that frame, cells still positive, the report unchanged; the
+  // fidelity of the placed mesh, measured back in the axes' frame, is the same.
+  void turned_volume_places_its_mesh() {
+    Volume v = nested_blocks();
+    volume::VolumeMeshParams p;
+    p.method = volume::VolumeMethod::Conforming;
+    const volume::VolumeMeshResult plain = volume::mesh_volume(v, p);
+    v.direction = {0, -1, 0, 1, 0, 0, 0, 0, -1};
+    const volume::VolumeMeshResult turned = volume::mesh_volume(v, p);
+    QCOMPARE(turned.mesh.cell_count(), plain.mesh.cell_count());
+    QCOMPARE(turned.mesh.regions, plain.mesh.regions);
+    const auto& o = v.origin;
+    for (std::size_t q = 0; q < plain.mesh.vertex_count(); ++q) {
+      const double* a = &plain.mesh.points[3 * q];
+      const double* b = &turned.mesh.points[3 * q];
+      // x axis -> world +y, y axis -> world -x, z axis -> world -z (about the origin)
+      QVERIFY(std::abs(b[0] - (o[0] - (a[1] - o[1]))) < 1e-9);
+      QVERIFY(std::abs(b[1] - (o[1] + (a[0] - o[0]))) < 1e-9);
+      QVERIFY(std::abs(b[2] - (o[2] - (a[2] - o[2]))) < 1e-9);
+    }
+    for (std::size_t c = 0; c < turned.mesh.cell_count(); ++c) {
+      QVERIFY(cell_measure(turned.mesh, c) > 0);
+      QVERIFY(std::abs(cell_measure(turned.mesh, c) - cell_measure(plain.mesh, c)) < 1e-9);
+    }
+    for (std::size_t l = 0; l < plain.report.labels.size(); ++l) {
+      QCOMPARE(turned.report.labels[l].dice, plain.report.labels[l].dice);
+      QVERIFY(std::abs(turned.report.labels[l].mesh_volume - plain.report.labels[l].mesh_volume) < 1e-9);
+    }
+    Mesh back = turned.mesh;
+    volume::to_axis_frame(v, back);
+    for (std::size_t q = 0; q < back.points.size(); ++q)
+      QVERIFY(std::abs(back.points[q] - plain.mesh.points[q]) < 1e-9);
+    for (std::size_t c = 0; c < back.cell_count(); ++c) QVERIFY(cell_measure(back, c) > 0);
+  }
+
   void cli_thesis_matches_the_library() {
     test::TempDir dir;
     const Volume v = nested_blocks();

@@ -75,6 +75,18 @@ VolumeSliceLayer::VolumeSliceLayer(std::shared_ptr<const volume::Volume> v) : vo
   actor_ = vtkSmartPointer<vtkImageActor>::New();
   actor_->InterpolateOff();
   index_ = volume_->dims[2] / 2;
+  // The file's rotation about the origin (the identity for an axis-aligned volume), under the
+  // item's own transform: the slice lies where the volume's meshes are placed.
+  const volume::Volume& g = *volume_;
+  for (std::size_t r = 0; r < 3; ++r) {
+    double t = g.origin[r];
+    for (std::size_t c = 0; c < 3; ++c) {
+      world_.m[4 * r + c] = g.direction[3 * r + c];
+      t -= g.direction[3 * r + c] * g.origin[c];
+    }
+    world_.m[4 * r + 3] = t;
+  }
+  if (!g.axis_aligned()) place(actor_, transform_, world_);
   rebuild();
 }
 
@@ -83,7 +95,7 @@ void VolumeSliceLayer::add_to(vtkRenderer* renderer) { renderer->AddActor(actor_
 void VolumeSliceLayer::remove_from(vtkRenderer* renderer) { renderer->RemoveActor(actor_); }
 void VolumeSliceLayer::set_visible(bool visible) { actor_->SetVisibility(visible); }
 bool VolumeSliceLayer::visible() const { return actor_->GetVisibility() != 0; }
-void VolumeSliceLayer::set_transform(const Transform& t) { place(actor_, transform_, t); }
+void VolumeSliceLayer::set_transform(const Transform& t) { place(actor_, transform_, t * world_); }
 
 void VolumeSliceLayer::set_slice(int axis, std::int64_t index) {
   axis = std::clamp(axis, 0, 2);

@@ -85,7 +85,8 @@ class VolumeSliceLayer {
   int axis_ = 2;
   std::int64_t index_ = 0;
   vtkSmartPointer<vtkImageActor> actor_;
-  Transform transform_;
+  Transform transform_;  // the actor's placement: the item's transform after world_
+  Transform world_;      // the volume's axes to the world (its direction about its origin)
 };
 
 // A per-pixel mask drawn over an image (e.g. the important vertices): an opaque screen-sized dot

@@ -66,6 +66,8 @@ Mesh get_mesh(Reader& r) {
   return m;
 }
 
+// The direction is not sent: engines mesh in the volume's axis frame (volume::place_in_world
+// turns the result afterwards).
 void put_volume(Writer& w, const volume::Volume& v) {
   for (const std::int64_t d : v.dims) w.u64(static_cast<std::uint64_t>(d));
   for (const double x : v.spacing) w.f64(x);

@@ -363,11 +363,45 @@ Volume read_nifti(Input& in, const VolumeReadOptions& options) {
   if (dim[0] < 3) v.spacing[2] = 1.0;
   if (options.spacing) v.spacing = *options.spacing;
   check_spacing(path, v.spacing);
+  // The voxel-to-world map: the sform (any affine; used when it is a rotation and scaling), else
+  // the qform (a quaternion, always rigid), else none (the axes as they are).
   const auto sform = field<std::int16_t>(h, 254, swap), qform = field<std::int16_t>(h, 252, swap);
-  if (sform > 0)
-    v.origin = {field<float>(h, 280 + 12, swap), field<float>(h, 296 + 12, swap), field<float>(h, 312 + 12, swap)};
-  else if (qform > 0)
+  bool placed = false;
+  if (sform > 0) {
+    std::array<double, 9> axes{};  // axis a's world vector: column a of the srow rows
+    for (std::size_t r = 0; r < 3; ++r)
+      for (std::size_t a = 0; a < 3; ++a) axes[3 * a + r] = field<float>(h, 280 + 16 * r + 4 * a, swap);
+    std::array<double, 3> lengths{};
+    try {
+      v.direction = volume::direction_from_axes(axes, &lengths);
+      if (!options.spacing && dim[0] >= 3) v.spacing = lengths;
+      v.origin = {field<float>(h, 280 + 12, swap), field<float>(h, 296 + 12, swap), field<float>(h, 312 + 12, swap)};
+      placed = true;
+    } catch (const InvalidArgumentError& e) {
+      if (!(qform > 0)) fail(path, std::string("the sform's directions ") + e.what());
+    }
+  }
+  if (!placed && qform > 0) {
+    const double b = field<float>(h, 256, swap), c = field<float>(h, 260, swap), d = field<float>(h, 264, swap);
+    const double qfac = field<float>(h, 76, swap) < 0 ? -1.0 : 1.0;
+    if (!std::isfinite(b) || !std::isfinite(c) || !std::isfinite(d) || b * b + c * c + d * d > 1.0 + 1e-6)
+      fail(path, "the qform's quaternion (" + format_double(b) + ", " + format_double(c) + ", " + format_double(d) +
+                     ") is not a rotation");
+    const double a = std::sqrt(std::max(0.0, 1.0 - (b * b + c * c + d * d)));
+    // The quaternion's rotation matrix (NIfTI-1's formula), the third column times qfac; given
+    // here as its columns (each axis' vector).
+    const std::array<double, 9> axes{
+        a * a + b * b - c * c - d * d, 2 * (b * c + a * d),           2 * (b * d - a * c),
+        2 * (b * c - a * d),           a * a + c * c - b * b - d * d, 2 * (c * d + a * b),
+        qfac * 2 * (b * d + a * c),    qfac * 2 * (c * d - a * b),    qfac * (a * a + d * d - c * c - b * b)};
+    try {
+      v.direction = volume::direction_from_axes(axes);
+    } catch (const InvalidArgumentError& e) {
+      fail(path, std::string("the qform's directions ") + e.what());
+    }
     v.origin = {field<float>(h, 268, swap), field<float>(h, 272, swap), field<float>(h, 276, swap)};
+  }
+  check_spacing(path, v.spacing);
   for (const double o : v.origin)
     if (!std::isfinite(o)) fail(path, "the origin (qoffset or srow) is not finite");
   const float offset = field<float>(h, 108, swap);
@@ -559,6 +593,27 @@ Volume read_metaimage(Input& in, const VolumeReadOptions& options) {
     }
   for (const double o : v.origin)
     if (!std::isfinite(o)) fail(path, "the origin (Offset) is not finite");
+  for (const char* key : {"TransformMatrix", "Rotation", "Orientation"})
+    if (keys.count(key)) {
+      // Row a: the direction of axis a (ITK's reading); 2D: a 2x2 matrix, the third axis z.
+      std::array<double, 9> axes{0, 0, 0, 0, 0, 0, 0, 0, 1};
+      if (ndims == 2) {
+        const auto m = numbers<4>(path, key, keys[key]);
+        axes = {m[0], m[1], 0, m[2], m[3], 0, 0, 0, 1};
+      } else if (ndims == 3) {
+        axes = numbers<9>(path, key, keys[key]);
+      } else {  // 4D: the spatial 3x3 of the 4x4
+        const auto m = numbers<16>(path, key, keys[key]);
+        for (std::size_t r = 0; r < 3; ++r)
+          for (std::size_t c = 0; c < 3; ++c) axes[3 * r + c] = m[4 * r + c];
+      }
+      try {
+        v.direction = volume::direction_from_axes(axes);
+      } catch (const InvalidArgumentError& e) {
+        fail(path, std::string(key) + ": the directions " + e.what());
+      }
+      break;
+    }
   auto truth = [&](const char* key) { return keys.count(key) && lower(keys[key]) == "true"; };
   const bool big = truth("BinaryDataByteOrderMSB") || truth("ElementByteOrderMSB");
   const bool compressed = truth("CompressedData");
@@ -682,13 +737,23 @@ Volume read_nrrd(Input& in, const VolumeReadOptions& options) {
       v.spacing = numbers<3>(path, "spacings", keys["spacings"]);
     }
   } else if (keys.count("space directions")) {
-    // (a,b,c) per axis: the spacing is each vector's length (the rotation is not kept).
+    // (a,b,c) per axis: the spacing is each vector's length, the direction the vector's.
     std::string d = keys["space directions"];
     for (char& c : d)
       if (c == '(' || c == ')' || c == ',') c = ' ';
-    const auto w = numbers<9>(path, "space directions", dimension == 3 ? d : d + " 0 0 0");
-    for (std::size_t k = 0; k < static_cast<std::size_t>(dimension); ++k)
-      v.spacing[k] = std::sqrt(w[3 * k] * w[3 * k] + w[3 * k + 1] * w[3 * k + 1] + w[3 * k + 2] * w[3 * k + 2]);
+    auto w = numbers<9>(path, "space directions", dimension == 3 ? d : d + " 0 0 0");
+    if (dimension == 2) {  // a slice in space: its normal is the third axis
+      w[6] = w[1] * w[5] - w[2] * w[4];
+      w[7] = w[2] * w[3] - w[0] * w[5];
+      w[8] = w[0] * w[4] - w[1] * w[3];
+    }
+    std::array<double, 3> lengths{};
+    try {
+      v.direction = volume::direction_from_axes(w, &lengths);
+    } catch (const InvalidArgumentError& e) {
+      fail(path, std::string("space directions: the directions ") + e.what());
+    }
+    for (std::size_t k = 0; k < static_cast<std::size_t>(dimension); ++k) v.spacing[k] = lengths[k];
   }
   if (options.spacing) v.spacing = *options.spacing;
   check_spacing(path, v.spacing);

@@ -8,6 +8,7 @@
 #include <unordered_map>
 
 #include "core/errors.h"
+#include "core/mesh.h"
 
 namespace amesh::volume {
 namespace {
@@ -190,6 +191,7 @@ VolumeSummary summarize(const Volume& volume) {
   s.dims = volume.dims;
   s.spacing = volume.spacing;
   s.origin = volume.origin;
+  s.direction = volume.direction;
   s.type = volume.type;
   if (volume.type == VoxelType::U8) {
     // Bytes: a histogram in four interleaved counters (no dependency between neighbours), the
@@ -258,6 +260,69 @@ VolumeSummary summarize(const Volume& volume) {
       s.labels.push_back({label, n, static_cast<double>(n) * volume.voxel_volume()});
   }
   return s;
+}
+
+std::array<double, 9> direction_from_axes(const std::array<double, 9>& axes, std::array<double, 3>* lengths) {
+  std::array<double, 9> d{};
+  std::array<double, 3> len{};
+  for (std::size_t a = 0; a < 3; ++a) {
+    const double* v = &axes[3 * a];
+    len[a] = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+    if (!(len[a] > 0) || !std::isfinite(len[a]))
+      throw InvalidArgumentError("of axis " + std::to_string(a) + " has no length");
+    for (std::size_t r = 0; r < 3; ++r) d[3 * r + a] = v[r] / len[a];
+  }
+  // Orthogonal within float precision (files store them as float32 text or binary).
+  for (std::size_t a = 0; a < 3; ++a)
+    for (std::size_t b = a + 1; b < 3; ++b) {
+      double dot = 0;
+      for (std::size_t r = 0; r < 3; ++r) dot += d[3 * r + a] * d[3 * r + b];
+      if (std::abs(dot) > 1e-4)
+        throw InvalidArgumentError("of axes " + std::to_string(a) + " and " + std::to_string(b) +
+                                   " are not orthogonal (a sheared grid is not read)");
+    }
+  // Exact zeros and ones where float noise made them almost so: an axis-aligned file stays
+  // axis_aligned().
+  for (double& x : d) {
+    if (std::abs(x) < 1e-7) x = 0;
+    if (std::abs(std::abs(x) - 1) < 1e-7) x = x > 0 ? 1 : -1;
+  }
+  if (lengths) *lengths = len;
+  return d;
+}
+
+namespace {
+
+double determinant(const std::array<double, 9>& m) {
+  return m[0] * (m[4] * m[8] - m[5] * m[7]) - m[1] * (m[3] * m[8] - m[5] * m[6]) + m[2] * (m[3] * m[7] - m[4] * m[6]);
+}
+
+void move_points(const Volume& volume, Mesh& mesh, const std::array<double, 9>& m) {
+  if (mesh.dimension != 3) throw InvalidMeshError("a volume's mesh must lie in 3D");
+  const auto& o = volume.origin;
+  for (std::size_t p = 0; p < mesh.points.size(); p += 3) {
+    const double x = mesh.points[p] - o[0], y = mesh.points[p + 1] - o[1], z = mesh.points[p + 2] - o[2];
+    for (std::size_t r = 0; r < 3; ++r) mesh.points[p + r] = o[r] + m[3 * r] * x + m[3 * r + 1] * y + m[3 * r + 2] * z;
+  }
+  // A reflection turns positive tetrahedra (and triangles' normals) inside out: swap two vertices.
+  if (determinant(m) < 0 && mesh.cell_dimension >= 2) {
+    const auto n = static_cast<std::size_t>(mesh.vertices_per_cell());
+    for (std::size_t c = 0; c + n <= mesh.cells.size(); c += n) std::swap(mesh.cells[c], mesh.cells[c + 1]);
+  }
+}
+
+}  // namespace
+
+void place_in_world(const Volume& volume, Mesh& mesh) {
+  if (!volume.axis_aligned()) move_points(volume, mesh, volume.direction);
+}
+
+void to_axis_frame(const Volume& volume, Mesh& mesh) {
+  if (volume.axis_aligned()) return;
+  std::array<double, 9> t{};  // the inverse of an orthonormal matrix is its transpose
+  for (std::size_t r = 0; r < 3; ++r)
+    for (std::size_t c = 0; c < 3; ++c) t[3 * r + c] = volume.direction[3 * c + r];
+  move_points(volume, mesh, t);
 }
 
 }  // namespace amesh::volume

@@ -412,6 +412,8 @@ VolumeMeshResult mesh_volume(const Volume& volume, const VolumeMeshParams& param
     const auto it = prepared.label_of.find(f.label);
     if (it != prepared.label_of.end()) f.label = it->second;
   }
+  // Measured in the axes' frame; the file's rotation, if any, last (volumes and angles stay).
+  place_in_world(volume, result.mesh);
   report.vertices = result.mesh.vertex_count();
   report.cells = result.mesh.cell_count();
   return result;

@@ -435,6 +435,28 @@ class Volumes(unittest.TestCase):
         only, _ = amesh.mesh_volume(labels, spacing=(0.5, 0.5, 0.5), ignore=[5], perturb=False)
         self.assertEqual(set(np.unique(only.regions)), {3})
 
+    def test_turned_file_places_the_mesh(self):
+        """A NRRD whose axes are turned (x -> world y, y -> world -x): read_volume reports the
+        direction, mesh_volume places the mesh there, volume_fidelity measures it back."""
+        labels = self.ball()
+        with tempfile.TemporaryDirectory() as d:
+            path = os.path.join(d, "turned.nrrd")
+            with open(path, "wb") as f:
+                f.write(b"NRRD0004\ntype: uchar\ndimension: 3\nsizes: 30 30 30\n"
+                        b"space directions: (0,1,0) (-1,0,0) (0,0,1)\nspace origin: (0,0,0)\n"
+                        b"encoding: raw\n\n" + labels.tobytes())
+            _, meta = amesh.read_volume(path)
+            self.assertEqual(list(meta["direction"]), [0, -1, 0, 1, 0, 0, 0, 0, 1])
+            mesh, report = amesh.mesh_volume(path, method="conforming")
+            # The block (z >= 20) spans x voxels 4..25 -> world y 3.5..25.5, y voxels -> world -x.
+            block = np.asarray(mesh.points)[np.unique(np.asarray(mesh.cells)[np.asarray(mesh.regions) == 5])]
+            self.assertAlmostEqual(block[:, 1].min(), 3.5)
+            self.assertAlmostEqual(block[:, 0].max(), -3.5)
+            back = amesh.volume_fidelity(path, mesh)
+            for entry in back["labels"]:
+                self.assertAlmostEqual(entry["dice"], 1.0)
+                self.assertLess(abs(entry["relative_error"]), 1e-9)
+
     def test_errors(self):
         labels = self.ball()
         with self.assertRaises(ValueError):
