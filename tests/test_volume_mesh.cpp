@@ -8,6 +8,7 @@
 #include <QProcess>
 
 #include <cmath>
+#include <mutex>
 #include <numbers>
 #include <set>
 
@@ -15,6 +16,7 @@
 #include "core/evaluation.h"
 #include "core/io/mesh_io.h"
 #include "core/io/volume_io.h"
+#include "core/progress.h"
 #include "core/sample_meshes.h"
 #include "core/topology.h"
 #include "core/volume/volume_mesher.h"
@@ -173,6 +175,49 @@ class TestVolumeMesh : public QObject {
     p.labels.merge = {{2, 1}};
     const volume::VolumeMeshResult merged = volume::mesh_volume(v, p);
     QCOMPARE(std::set<Index>(merged.mesh.regions.begin(), merged.mesh.regions.end()), std::set<Index>{1});
+  }
+
+  // The progress bar: determinate through the stages (labels, the method, the refinement, the
+  // fidelity), never going back; busy (negative) only inside an engine that reports nothing;
+  // a cancel during the refinement stops it.
+  void progress_is_determinate_and_cancel_stops() {
+    const Volume v = ball_and_block();
+    for (const auto method : {volume::VolumeMethod::Cgal, volume::VolumeMethod::Thesis}) {
+      volume::VolumeMeshParams p;
+      p.method = method;
+      p.labels.ignore = {7};
+      const bool refined = method == volume::VolumeMethod::Cgal;  // (the thesis mesh's refinement is slow)
+      p.min_dihedral = refined ? 15 : 0;
+      std::vector<std::pair<std::string, double>> reports;
+      std::mutex mutex;
+      Progress progress([&](const std::string& stage, double f) {
+        const std::lock_guard lock(mutex);
+        reports.emplace_back(stage, f);
+      });
+      (void)volume::mesh_volume(v, p, nullptr, &progress);
+      double last = 0;
+      std::set<std::string> stages;
+      bool busy = false;
+      for (const auto& [stage, f] : reports) {
+        stages.insert(stage.substr(0, stage.find(' ')));
+        if (f < 0) {
+          busy = true;
+          continue;
+        }
+        QVERIFY2(f >= last - 1e-12, qPrintable(QString::fromStdString(stage) + " " + QString::number(f)));
+        last = f;
+      }
+      QVERIFY(busy);  // Mesh_3 or TetGen
+      QVERIFY2(last >= 0.9, qPrintable(QString::number(last)));
+      for (const char* s : {"choosing", "measuring"}) QVERIFY2(stages.count(s), s);
+      QCOMPARE(stages.count("refining"), std::size_t{refined});
+      if (!refined) QVERIFY(stages.count("thinning") && stages.count("labelling"));
+    }
+    // Cancelled before it starts: the first check throws.
+    volume::VolumeMeshParams p;
+    p.labels.ignore = {7};
+    CancelFlag cancel{true};
+    QVERIFY_THROWS_EXCEPTION(Cancelled, (void)volume::mesh_volume(v, p, &cancel));
   }
 
   void cgal_meshes_a_grey_image_above_an_isovalue() {

@@ -83,7 +83,7 @@ ConformingMesh conforming_mesh(const Volume& codes, double radius_edge, double m
                                double time_limit, const CancelFlag* cancel, Progress* progress) {
   ConformingMesh out;
   auto t = Clock::now();
-  if (progress) progress->stage("extracting the interfaces");
+  if (progress) progress->stage("extracting the interfaces", 0, 0.1);
   engines::MeshRequest request;
   request.input = interface_plc(codes, &out.interface_squares);
   out.interface_vertices = request.input.point_count();
@@ -95,8 +95,10 @@ ConformingMesh conforming_mesh(const Volume& codes, double radius_edge, double m
   request.max_cells = max_cells;
   request.time_limit = time_limit;
   t = Clock::now();
-  if (progress)
+  if (progress) {  // TetGen reports nothing while it runs: the bar is busy
+    progress->stage("TetGen", 0.1, 0.9);
     progress->stage_of_unknown_length("TetGen on " + std::to_string(out.interface_squares) + " interface squares");
+  }
   const auto engine = engines::make_engine("tetgen");
   engines::MeshResult made = engine->mesh(request, cancel);
   request = {};
@@ -104,7 +106,7 @@ ConformingMesh conforming_mesh(const Volume& codes, double radius_edge, double m
   out.warnings = made.report.warnings;
   out.stages.emplace_back("tetgen", seconds_since(t));
   t = Clock::now();
-  if (progress) progress->stage("labelling the cells");
+  if (progress) progress->stage("labelling the cells", 0.9, 1.0);
   out.mesh = detail::keep_labelled_cells(std::move(made.mesh), codes, out.dropped_cells);
   out.stages.emplace_back("cell labels", seconds_since(t));
   return out;

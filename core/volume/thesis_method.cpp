@@ -311,7 +311,7 @@ ThesisMesh thesis_mesh(const ThesisInput& in, int thinning_iterations, std::size
                                  std::to_string(v.dims[2]) + ")");
   ThesisMesh out;
   auto t = Clock::now();
-  if (progress) progress->stage("important voxels");
+  if (progress) progress->stage("important voxels", 0, 0.1);
   std::vector<std::uint8_t> mask = important_voxels(in);
   for (const std::uint8_t x : mask) {
     out.important += x == 1;
@@ -320,7 +320,7 @@ ThesisMesh thesis_mesh(const ThesisInput& in, int thinning_iterations, std::size
   out.stages.emplace_back("important voxels", seconds_since(t));
   check_cancel(cancel);
   t = Clock::now();
-  if (progress) progress->stage("thinning");
+  if (progress) progress->stage("thinning", 0.1, 0.3);
   out.thinning = thin_voxels(mask, v.dims, thinning_iterations, cancel);
   out.stages.emplace_back("thinning", seconds_since(t));
   // The points: the kept voxels' centres and the corners of the image's box.
@@ -363,14 +363,16 @@ ThesisMesh thesis_mesh(const ThesisInput& in, int thinning_iterations, std::size
   }
   check_cancel(cancel);
   t = Clock::now();
-  if (progress)
+  if (progress) {  // TetGen reports nothing while it runs: the bar is busy
+    progress->stage("Delaunay tetrahedralisation", 0.3, 0.8);
     progress->stage_of_unknown_length("Delaunay tetrahedralisation of " + std::to_string(voxel_of.size()) + " points");
+  }
   const auto engine = engines::make_engine("tetgen");
   engines::MeshResult delaunay = engine->mesh(request, cancel);
   request = {};
   out.stages.emplace_back("delaunay", seconds_since(t));
   t = Clock::now();
-  if (progress) progress->stage("labelling the cells");
+  if (progress) progress->stage("labelling the cells", 0.8, 0.9);
   Mesh& d = delaunay.mesh;
   for (std::size_t p = 0; p < d.vertex_count(); ++p)
     for (std::size_t a = 0; a < 3; ++a) {
@@ -408,7 +410,7 @@ ThesisMesh thesis_mesh(const ThesisInput& in, int thinning_iterations, std::size
   out.stages.emplace_back("cell labels", seconds_since(t));
   if (in.grey) {
     t = Clock::now();
-    if (progress) progress->stage("PSNR of the interpolated values");
+    if (progress) progress->stage("PSNR of the interpolated values", 0.9, 1.0);
     // The linearly interpolated value at every voxel centre in a cell (the first cell where a
     // centre lies on a shared face: the interpolation is continuous there).
     const std::vector<double>& value = out.mesh.find_vertex_attribute("value")->values;

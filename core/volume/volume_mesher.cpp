@@ -270,9 +270,14 @@ VolumeMeshResult mesh_volume(const Volume& volume, const VolumeMeshParams& param
   VolumeMeshReport& report = result.report;
   report.method = std::string(method_name(params.method));
   auto t = Clock::now();
-  if (progress) progress->stage("choosing the labels");
   const bool thesis = params.method == VolumeMethod::Thesis;
   const double min_dihedral = params.min_dihedral.value_or(default_min_dihedral(params.method));
+  // The bar's share of each stage: labels 5 %, the method up to 75 % (90 % without a
+  // refinement), the refinement to 90 %, the fidelity the rest. Engines that report nothing
+  // while they run (Mesh_3, TetGen) show a busy bar in their stage.
+  Progress root = progress ? *progress : Progress(Progress::Listener{}, cancel);
+  const double method_end = min_dihedral > 0 ? 0.75 : 0.9;
+  root.part(0, 1).stage("choosing the labels");
   // Grey values: a float image, or an integer image declared grey, unless ranges make labels.
   const bool grey = params.ranges.empty() && (params.grey || !is_integer(volume.type));
   // The image the engine meshes: coded labels, or the grey values themselves (cgal with an
@@ -309,7 +314,8 @@ VolumeMeshResult mesh_volume(const Volume& volume, const VolumeMeshParams& param
     const bool contrast_by_value = grey || params.isovalue.has_value();
     ThesisInput input{&prepared.image, contrast_by_value ? &volume : nullptr,
                       contrast_by_value ? grey_tolerance(volume, params.threshold) : 0.0};
-    ThesisMesh made = thesis_mesh(input, params.thinning, params.max_cells, params.time_limit, cancel, progress);
+    Progress part = root.part(0.05, method_end);
+    ThesisMesh made = thesis_mesh(input, params.thinning, params.max_cells, params.time_limit, cancel, &part);
     report.stages.insert(report.stages.end(), made.stages.begin(), made.stages.end());
     ThesisStats stats;
     stats.threshold = params.threshold;
@@ -336,8 +342,9 @@ VolumeMeshResult mesh_volume(const Volume& volume, const VolumeMeshParams& param
     // TetGen's bounds: radius-edge 2 (or the request's, if tighter) and 10 degrees. On liver.inr.gz
     // 18 degrees took 99 s and 3.8 M cells where 10 take 33 s and 1.5 M; the refinement reaches 20
     // with the interfaces kept (136 s there) when min_dihedral asks for it.
+    Progress part = root.part(0.05, method_end);
     ConformingMesh made = conforming_mesh(prepared.image, std::min(params.radius_edge, 2.0), kConformingDihedral,
-                                          params.max_cells, params.time_limit, cancel, progress);
+                                          params.max_cells, params.time_limit, cancel, &part);
     report.stages.insert(report.stages.end(), made.stages.begin(), made.stages.end());
     report.engine = "tetgen";
     report.options = std::to_string(made.interface_squares) + " interface squares, TetGen " + made.options;
@@ -368,7 +375,8 @@ VolumeMeshResult mesh_volume(const Volume& volume, const VolumeMeshParams& param
       request.engine_options["label_cell_size_" + std::to_string(code)] = size;
     }
     t = Clock::now();
-    if (progress) progress->stage_of_unknown_length("meshing (CGAL Mesh_3)");
+    Progress part = root.stage("meshing (CGAL Mesh_3)", 0.05, method_end);
+    part.stage_of_unknown_length("meshing (CGAL Mesh_3)");
     const auto engine = engines::make_engine("cgal3d");
     engines::MeshResult meshed = engine->mesh_volume(prepared.image, request, cancel);
     report.stages.emplace_back("meshing", seconds_since(t));
@@ -379,14 +387,14 @@ VolumeMeshResult mesh_volume(const Volume& volume, const VolumeMeshParams& param
   }
   if (min_dihedral > 0) {
     t = Clock::now();
-    if (progress) progress->stage("refining to a minimum dihedral angle of " + number_text(min_dihedral));
+    Progress part = root.stage("refining to a minimum dihedral angle of " + number_text(min_dihedral), method_end, 0.9);
     refine::RefineParams rp;
     rp.target.measure = QualityMeasure::MinAngle;
     rp.target.threshold = min_dihedral;
     rp.boundary = refine::BoundaryPolicy::Keep;  // the hull and every label interface stay
     rp.time_limit = params.time_limit;
     rp.publish = false;
-    refine::RefineResult refined = refine::refine(result.mesh, rp, nullptr, "the image's mesh");
+    refine::RefineResult refined = refine::refine(result.mesh, rp, &part, "the image's mesh");
     std::ostringstream what;
     what << "min dihedral " << number_text(min_dihedral)
          << " with the interfaces kept: " << (refined.target_met ? "met" : "not met (" + refined.reason + ")") << " in "
@@ -397,10 +405,12 @@ VolumeMeshResult mesh_volume(const Volume& volume, const VolumeMeshParams& param
     report.stages.emplace_back("refinement", seconds_since(t));
   }
   t = Clock::now();
-  if (progress) progress->stage_of_unknown_length("measuring the fidelity");
+  Progress measuring = root.stage("measuring the fidelity", 0.9, 1.0);
   // Grey images: against the voxels meshed (above the isovalue, or all: label 1).
   const Volume& against = domain.voxel_count() ? domain : prepared.image;
   report.labels = label_fidelity(against, result.mesh, &report.outside_probed);
+  measuring.set(0.5);
+  check_cancel(cancel);
   report.interface = interface_distance(against, result.mesh);
   report.stages.emplace_back("fidelity", seconds_since(t));
   // Codes back to labels: the regions and the report.
