@@ -30,7 +30,8 @@ const char* const kMeshHelp =
     "                  [--max-volume V] [--min-dihedral DEG] [--conforming | --delaunay] [--no-boundary-split] "
     "[--time-limit S] [--json]\n"
     "  Meshes a 2D PSLG or a 3D PLC (.poly). Engines: cgal2d (2D, default), tetgen (3D, default),\n"
-    "  cgal3d (3D, PLCs of triangles only).\n"
+    "  cgal3d, netgen and gmsh (3D, a closed surface of triangles, one region; netgen and gmsh keep\n"
+    "  the triangles as they are).\n"
     "  --min-angle     2D minimum angle in degrees (guaranteed up to 20.7)\n"
     "  --max-area      2D maximum triangle area;   --max-volume  3D maximum tetrahedron volume\n"
     "  --radius-edge   3D maximum circumradius / shortest edge (>= 1.0);  --min-dihedral  3D, degrees\n"
@@ -44,11 +45,15 @@ const char* const kMeshHelp =
     "  Prints the engine report and the quality summary of the result.\n";
 
 const char* const kRemeshHelp =
-    "usage: amesh remesh IN -o OUT [--engine tetgen|cgal3d] [--radius-edge R] [--max-volume V] [--min-dihedral DEG]\n"
+    "usage: amesh remesh IN -o OUT [--engine tetgen|cgal3d|netgen|gmsh] [--radius-edge R] [--max-volume V] [--min-dihedral DEG]\n"
     "                    [--no-boundary-split] [--option NAME=VALUE]... [--max-cells N] [--time-limit S] [--json]\n"
     "  Builds a new tetrahedral mesh from the hull of a volume mesh (keeping its regions: the region\n"
     "  interfaces become internal facets and every region gets a seed) or from a closed surface.\n"
-    "  cgal3d options: facet_angle, facet_size, facet_distance (lengths), lloyd, odt, perturb, exude (0/1).\n";
+    "  cgal3d options: facet_angle, facet_size, facet_distance (lengths), lloyd, odt, perturb, exude (0/1).\n"
+    "  netgen options: maxh, minh (lengths), fineness, grading (0..1), optsteps (0..100), optimise (0/1).\n"
+    "  gmsh options: algorithm (1 Delaunay, 10 HXT), threads (0: Gmsh's choice), size_max (a length),\n"
+    "  optimise (0/1). netgen and gmsh take a closed surface or a mesh of one region;\n"
+    "  --max-volume becomes their edge length (that of a regular tetrahedron of that volume).\n";
 
 namespace {
 

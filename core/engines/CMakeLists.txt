@@ -1,8 +1,8 @@
 # core/engines: mesher engines behind one interface (mesher.h). CGAL and TetGen types stay in the
 # engine files.
 find_library(AMESH_TETGEN NAMES tet REQUIRED)
-add_library(amesh_engines STATIC registry.cpp worker_process.cpp worker_protocol.cpp worker_side.cpp cgal2d_engine.cpp tetgen_engine.cpp cgal3d_engine.cpp cgal_image_engine.cpp remesh.cpp versions.cpp self_intersections.cpp)
-target_link_libraries(amesh_engines PUBLIC amesh_core PRIVATE CGAL::CGAL CGAL::CGAL_ImageIO ${AMESH_TETGEN})
+add_library(amesh_engines STATIC registry.cpp worker_process.cpp worker_protocol.cpp worker_side.cpp cgal2d_engine.cpp tetgen_engine.cpp cgal3d_engine.cpp cgal_image_engine.cpp remesh.cpp versions.cpp self_intersections.cpp plugin_engines.cpp)
+target_link_libraries(amesh_engines PUBLIC amesh_core PRIVATE amesh_io CGAL::CGAL CGAL::CGAL_ImageIO ${AMESH_TETGEN})
 amesh_warnings(amesh_engines)
 target_compile_definitions(amesh_engines PRIVATE AMESH_VERSION="${PROJECT_VERSION}")
 
@@ -21,3 +21,28 @@ function(amesh_needs_worker target)
   add_dependencies(${target} amesh-worker)
   amesh_needs_plugins(${target})
 endfunction()
+
+# Engines netgen and gmsh: their libraries (each with OpenCASCADE, MPI and about ninety shared
+# libraries) in plugins that only the worker opens (engine_plugin.h), next to the other plugins
+# in build/<preset>/lib/amesh, installed in <prefix>/lib/amesh.
+find_library(AMESH_NGLIB NAMES nglib PATHS /usr/lib/x86_64-linux-gnu/netgen REQUIRED)
+find_path(AMESH_NGLIB_INCLUDE nglib.h PATH_SUFFIXES netgen REQUIRED)
+get_filename_component(AMESH_NGLIB_DIR ${AMESH_NGLIB} DIRECTORY)
+add_library(amesh_netgen MODULE netgen_plugin.cpp)
+target_include_directories(amesh_netgen PRIVATE ${AMESH_NGLIB_INCLUDE})
+target_link_libraries(amesh_netgen PRIVATE amesh_core ${AMESH_NGLIB})
+find_library(AMESH_GMSH NAMES gmsh REQUIRED)
+find_path(AMESH_GMSH_INCLUDE gmsh.h REQUIRED)
+add_library(amesh_gmsh MODULE gmsh_plugin.cpp)
+target_include_directories(amesh_gmsh PRIVATE ${AMESH_GMSH_INCLUDE})
+target_link_libraries(amesh_gmsh PRIVATE amesh_core ${AMESH_GMSH})
+foreach(plugin amesh_netgen amesh_gmsh)
+  set_target_properties(${plugin} PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib/amesh CXX_VISIBILITY_PRESET hidden
+                                             VISIBILITY_INLINES_HIDDEN ON)
+  target_link_options(${plugin} PRIVATE -Wl,--exclude-libs,ALL)
+  amesh_warnings(${plugin})
+  install(TARGETS ${plugin} LIBRARY DESTINATION lib/amesh)
+endforeach()
+# nglib lives outside the loader's path: the plugin finds it by its run path.
+set_target_properties(amesh_netgen PROPERTIES BUILD_RPATH ${AMESH_NGLIB_DIR} INSTALL_RPATH ${AMESH_NGLIB_DIR})
+add_dependencies(amesh-worker amesh_netgen amesh_gmsh)

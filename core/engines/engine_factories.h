@@ -32,5 +32,7 @@ MeshResult cgal3d_mesh_volume(const Mesher& engine, const volume::Volume& image,
 std::unique_ptr<Mesher> make_cgal2d_engine();
 std::unique_ptr<Mesher> make_tetgen_engine();
 std::unique_ptr<Mesher> make_cgal3d_engine();
+std::unique_ptr<Mesher> make_netgen_engine();
+std::unique_ptr<Mesher> make_gmsh_engine();
 
 }  // namespace amesh::engines

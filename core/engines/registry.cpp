@@ -10,12 +10,14 @@
 
 namespace amesh::engines {
 
-std::vector<std::string> engine_names() { return {"cgal2d", "tetgen", "cgal3d"}; }
+std::vector<std::string> engine_names() { return {"cgal2d", "tetgen", "cgal3d", "netgen", "gmsh"}; }
 
 std::unique_ptr<Mesher> make_engine(const std::string& name) {
   if (name == "cgal2d") return make_cgal2d_engine();
   if (name == "tetgen") return make_tetgen_engine();
   if (name == "cgal3d") return make_cgal3d_engine();
+  if (name == "netgen") return make_netgen_engine();
+  if (name == "gmsh") return make_gmsh_engine();
   std::string known;
   for (const auto& n : engine_names()) known += (known.empty() ? "" : ", ") + n;
   throw InvalidArgumentError("unknown engine '" + name + "' (available: " + known + ")");

@@ -1,0 +1,79 @@
+// The interface between the engines netgen and gmsh (plugin_engines.cpp) and their libraries'
+// plugins (libamesh_netgen.so on nglib, libamesh_gmsh.so on the Gmsh API). The libraries pull in
+// OpenCASCADE, MPI and more (about ninety shared libraries each): the programs and the worker's
+// other engines do not load them; the worker opens a plugin on the first job for its engine.
+// The request arrives checked and prepared (a closed, outward-oriented triangle surface in 3D, a
+// PSLG in 2D); the plugin meshes it and fills `out` with the cells as the library made them. No
+// exception crosses the boundary: the plugin returns the error's kind and message.
+#pragma once
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cstddef>
+#include <cstdio>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "core/engines/mesher.h"
+
+namespace amesh::engines::plugin {
+
+enum class EngineErrorKind : int { None = 0, Engine = 1, InvalidArgument = 2, InvalidInput = 3, OutOfMemory = 4 };
+
+struct EngineFailure {
+  EngineErrorKind kind = EngineErrorKind::None;
+  std::string message;
+};
+
+// What a plugin made: the mesh (3D: tetrahedra; 2D: triangles), the request in the library's own
+// terms for the report, and warnings.
+struct EngineOutput {
+  Mesh mesh;
+  std::string options;
+  std::vector<std::string> warnings;
+};
+
+struct EnginePluginApi {
+  int version;                    // kEnginePluginVersion
+  std::size_t mesh_size;          // sizeof(Mesh) in the plugin's build: a layout check
+  std::size_t request_size;       // sizeof(MeshRequest)
+  const char* engine;             // "netgen" or "gmsh"
+  const char* library_version;    // the library's version, for `amesh --version` and reports
+  void (*mesh)(const MeshRequest& request, EngineOutput& out, EngineFailure& failure);
+};
+
+inline constexpr int kEnginePluginVersion = 1;
+
+// While it lives, standard output goes to /dev/null: the libraries print their progress there,
+// and in the worker standard output is the reply's pipe. (Their messages to standard error stay.)
+class QuietStdout {
+ public:
+  QuietStdout() {
+    std::cout.flush();
+    std::fflush(stdout);
+    saved_ = ::dup(STDOUT_FILENO);
+    const int null = ::open("/dev/null", O_WRONLY | O_CLOEXEC);
+    if (saved_ >= 0 && null >= 0) ::dup2(null, STDOUT_FILENO);
+    if (null >= 0) ::close(null);
+  }
+  ~QuietStdout() {
+    std::cout.flush();
+    std::fflush(stdout);
+    if (saved_ >= 0) {
+      ::dup2(saved_, STDOUT_FILENO);
+      ::close(saved_);
+    }
+  }
+  QuietStdout(const QuietStdout&) = delete;
+  QuietStdout& operator=(const QuietStdout&) = delete;
+
+ private:
+  int saved_ = -1;
+};
+
+}  // namespace amesh::engines::plugin
+
+// Each plugin's one exported symbol.
+extern "C" const amesh::engines::plugin::EnginePluginApi* amesh_engine_plugin();

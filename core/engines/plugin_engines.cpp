@@ -1,0 +1,210 @@
+// Engines netgen and gmsh: Netgen's (nglib) and Gmsh's volume meshers from a closed triangle
+// surface. Their libraries live in plugins (engine_plugin.h) that only the worker opens, so the
+// programs start as fast as before and a crash inside either library ends the worker only. The
+// surface is checked here (triangles, closed, one consistent orientation) and handed over outward.
+#include <chrono>
+#include <cmath>
+#include <map>
+#include <mutex>
+#include <unordered_map>
+
+#include "core/engines/engine_factories.h"
+#include "core/engines/engine_plugin.h"
+#include "core/engines/worker_process.h"
+#include "core/io/plugin_loader.h"
+#include "core/numbers.h"
+
+namespace amesh::engines {
+namespace {
+
+// An engine option: its name, its range and whether it is a whole number, and what it does.
+struct OptionSpec {
+  const char* name;
+  double min, max;
+  bool whole;
+  bool open_min;  // (min, max] rather than [min, max]
+};
+
+struct EngineSpec {
+  const char* name;
+  const char* description;
+  std::vector<OptionSpec> options;
+};
+
+const EngineSpec kNetgen{"netgen",
+                         "Netgen 6.2 (nglib) advancing-front volume mesher with its volume optimisation; keeps "
+                         "the surface triangles as they are",
+                         {{"maxh", 0, 1e300, false, true},
+                          {"minh", 0, 1e300, false, false},
+                          {"fineness", 0, 1, false, false},
+                          {"grading", 0, 1, false, false},
+                          {"optsteps", 0, 100, true, false},
+                          {"optimise", 0, 1, true, false}}};
+
+const EngineSpec kGmsh{"gmsh",
+                       "Gmsh 4.8 volume meshers (algorithm 1 Delaunay, 10 HXT in parallel) with its optimiser; "
+                       "keeps the surface triangles as they are",
+                       {{"algorithm", 1, 10, true, false},
+                        {"threads", 0, 64, true, false},
+                        {"size_max", 0, 1e300, false, true},
+                        {"optimise", 0, 1, true, false}}};
+
+void check_engine_options(const EngineSpec& spec, const MeshRequest& request) {
+  for (const OptionSpec& o : spec.options) {
+    const auto it = request.engine_options.find(o.name);
+    if (it == request.engine_options.end()) continue;
+    const std::string what = std::string(spec.name) + ": " + o.name;
+    o.open_min ? check_above(it->second, o.min, o.max, what) : check_range(it->second, o.min, o.max, what);
+    if (o.whole && it->second != std::floor(it->second)) throw InvalidArgumentError(what + " is a whole number");
+  }
+  if (std::string(spec.name) == "gmsh") {
+    const auto a = request.engine_options.find("algorithm");
+    if (a != request.engine_options.end() && a->second != 1 && a->second != 10)
+      throw InvalidArgumentError(
+          "gmsh: algorithm " + number_text(a->second) +
+          " is not available (1: Delaunay, 10: HXT; Gmsh's Frontal and MMG3D need libraries Debian's Gmsh lacks)");
+  }
+}
+
+// The PLC's facets as one closed surface of triangles, every edge shared by exactly two of them in
+// opposite directions, turned outward (a positive enclosed volume). Input errors otherwise.
+Plc closed_outward_surface(const Plc& plc, const std::string& engine) {
+  Plc out;
+  out.dimension = 3;
+  out.points = plc.points;
+  const std::size_t n = plc.point_count();
+  std::unordered_map<std::uint64_t, int> directed;  // edge (a -> b): count
+  auto key = [](std::uint64_t a, std::uint64_t b) { return (a << 32) | b; };
+  double volume = 0;
+  for (std::size_t f = 0; f < plc.facets.size(); ++f) {
+    const PlcFacet& facet = plc.facets[f];
+    if (facet.polygons.size() != 1 || facet.polygons[0].size() != 3 || !facet.holes.empty())
+      throw InvalidMeshError(engine + " needs a triangle surface; facet " + std::to_string(f + 1) + " is not a triangle");
+    const auto& t = facet.polygons[0];
+    for (const Index v : t)
+      if (v < 0 || static_cast<std::size_t>(v) >= n)
+        throw InvalidMeshError(engine + ": facet " + std::to_string(f + 1) + " uses point " + std::to_string(v) +
+                               ", beyond the input's " + std::to_string(n));
+    if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2])
+      throw InvalidMeshError(engine + ": facet " + std::to_string(f + 1) + " repeats a point");
+    for (int k = 0; k < 3; ++k) {
+      const auto a = static_cast<std::uint64_t>(t[static_cast<std::size_t>(k)]),
+                 b = static_cast<std::uint64_t>(t[static_cast<std::size_t>((k + 1) % 3)]);
+      if (++directed[key(a, b)] > 1)
+        throw InvalidMeshError(engine + ": the surface's triangles do not have one orientation, or an edge has more "
+                                        "than two triangles (edge " +
+                               std::to_string(a) + "-" + std::to_string(b) + ", facet " + std::to_string(f + 1) + ")");
+    }
+    const double* p = &plc.points[3 * static_cast<std::size_t>(t[0])];
+    const double* q = &plc.points[3 * static_cast<std::size_t>(t[1])];
+    const double* r = &plc.points[3 * static_cast<std::size_t>(t[2])];
+    volume += p[0] * (q[1] * r[2] - q[2] * r[1]) - p[1] * (q[0] * r[2] - q[2] * r[0]) + p[2] * (q[0] * r[1] - q[1] * r[0]);
+    out.facets.push_back(facet);
+  }
+  if (out.facets.empty()) throw InvalidMeshError(engine + ": the input has no facets");
+  for (const auto& [k, count] : directed) {
+    (void)count;
+    if (!directed.count(((k & 0xffffffffu) << 32) | (k >> 32)))
+      throw InvalidMeshError(engine + ": the surface is not closed (edge " + std::to_string(k >> 32) + "-" +
+                             std::to_string(k & 0xffffffffu) + " has one triangle)");
+  }
+  if (!(volume > 0)) {
+    if (!(volume < 0)) throw InvalidMeshError(engine + ": the surface encloses no volume");
+    for (PlcFacet& f : out.facets) std::swap(f.polygons[0][1], f.polygons[0][2]);
+  }
+  return out;
+}
+
+// The plugin of `engine`, opened once (in the worker).
+const plugin::EnginePluginApi& plugin_api(const std::string& engine) {
+  static std::mutex mutex;
+  static std::map<std::string, const plugin::EnginePluginApi*> opened;
+  const std::lock_guard lock(mutex);
+  if (const auto it = opened.find(engine); it != opened.end()) return *it->second;
+  using Entry = const plugin::EnginePluginApi* (*)();
+  auto accept = [&engine](void* entry) {
+    const plugin::EnginePluginApi* a = reinterpret_cast<Entry>(entry)();
+    return a && a->version == plugin::kEnginePluginVersion && a->mesh_size == sizeof(Mesh) &&
+           a->request_size == sizeof(MeshRequest) && engine == a->engine;
+  };
+  std::string why;
+  void* entry = io::open_plugin("libamesh_" + engine + ".so", "amesh_engine_plugin", accept, why);
+  if (!entry)
+    throw EngineError(engine + ": the engine's plugin libamesh_" + engine + ".so was not found or not loaded:" + why);
+  const plugin::EnginePluginApi* api = reinterpret_cast<Entry>(entry)();
+  opened[engine] = api;
+  return *api;
+}
+
+class PluginEngine : public Mesher {
+ public:
+  explicit PluginEngine(const EngineSpec& spec) : spec_(spec) {}
+  std::string name() const override { return spec_.name; }
+  std::string description() const override { return spec_.description; }
+  Capabilities capabilities() const override {
+    Capabilities c;
+    c.dimension = 3;
+    c.delaunay = false;
+    c.conforming = false;
+    c.keep_boundary = true;  // both keep the surface triangles
+    c.extra_points = false;
+    c.regions = false;
+    c.holes = false;
+    for (const OptionSpec& o : spec_.options) c.options.emplace_back(o.name);
+    return c;
+  }
+
+  MeshResult mesh(const MeshRequest& request, const CancelFlag* cancel) const override {
+    check_request(*this, request);
+    check_engine_options(spec_, request);
+    const Plc surface = closed_outward_surface(request.input, name());
+    if (!in_worker()) return mesh_in_worker(name(), request, cancel);
+    check_cancel(cancel);
+    const auto start = std::chrono::steady_clock::now();
+    MeshResult result = begin_result(*this, request);
+    MeshRequest prepared = request;
+    prepared.input = surface;
+    auto work = [&]() -> std::string {
+      const plugin::EnginePluginApi& api = plugin_api(name());
+      plugin::EngineOutput out;
+      plugin::EngineFailure failure;
+      api.mesh(prepared, out, failure);
+      switch (failure.kind) {
+        case plugin::EngineErrorKind::None:
+          break;
+        case plugin::EngineErrorKind::InvalidArgument:
+          throw InvalidArgumentError(failure.message);
+        case plugin::EngineErrorKind::InvalidInput:
+          throw InvalidMeshError(failure.message);
+        case plugin::EngineErrorKind::OutOfMemory:
+          throw std::bad_alloc();
+        case plugin::EngineErrorKind::Engine:
+          throw EngineError(failure.message);
+      }
+      std::vector<std::string> lines{out.options};
+      lines.insert(lines.end(), out.warnings.begin(), out.warnings.end());
+      for (std::string& line : lines)
+        for (char& ch : line)
+          if (ch == '\n') ch = ' ';
+      return pack_reply(lines, out.mesh);
+    };
+    WorkerReply reply = unpack_reply(run_isolated(work, cancel, name(), memory_budget_for(request)), name());
+    result.mesh = std::move(reply.mesh);
+    if (!reply.lines.empty()) {
+      result.report.options = reply.lines.front();
+      result.report.warnings.assign(reply.lines.begin() + 1, reply.lines.end());
+    }
+    finish_report(result, request, start);
+    return result;
+  }
+
+ private:
+  const EngineSpec& spec_;
+};
+
+}  // namespace
+
+std::unique_ptr<Mesher> make_netgen_engine() { return std::make_unique<PluginEngine>(kNetgen); }
+std::unique_ptr<Mesher> make_gmsh_engine() { return std::make_unique<PluginEngine>(kGmsh); }
+
+}  // namespace amesh::engines
