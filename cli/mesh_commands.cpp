@@ -45,7 +45,8 @@ const char* const kMeshHelp =
     "  Prints the engine report and the quality summary of the result.\n";
 
 const char* const kRemeshHelp =
-    "usage: amesh remesh IN -o OUT [--engine tetgen|cgal3d|netgen|gmsh] [--radius-edge R] [--max-volume V] [--min-dihedral DEG]\n"
+    "usage: amesh remesh IN -o OUT [--engine tetgen|cgal3d|netgen|gmsh] [--radius-edge R] [--max-volume V] "
+    "[--min-dihedral DEG]\n"
     "                    [--no-boundary-split] [--option NAME=VALUE]... [--max-cells N] [--time-limit S] [--json]\n"
     "  Builds a new tetrahedral mesh from the hull of a volume mesh (keeping its regions: the region\n"
     "  interfaces become internal facets and every region gets a seed) or from a closed surface.\n"

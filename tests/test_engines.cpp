@@ -149,11 +149,13 @@ class TestEngines : public QObject {
   }
 
   void registry_lists_engines() {
-    QCOMPARE(engine_names().size(), std::size_t{3});
+    QCOMPARE(engine_names(), (std::vector<std::string>{"cgal2d", "tetgen", "cgal3d", "netgen", "gmsh"}));
     QCOMPARE(make_engine("cgal3d")->capabilities().dimension, 3);
     QCOMPARE(make_engine("cgal2d")->capabilities().dimension, 2);
     QCOMPARE(make_engine("tetgen")->capabilities().dimension, 3);
-    QVERIFY_THROWS_EXCEPTION(InvalidArgumentError, make_engine("gmsh"));
+    QCOMPARE(make_engine("netgen")->capabilities().dimension, 3);
+    QCOMPARE(make_engine("gmsh")->capabilities().dimension, 3);
+    QVERIFY_THROWS_EXCEPTION(InvalidArgumentError, make_engine("mmg"));
   }
 
   void cgal2d_meets_the_angle_bound_data() {
@@ -384,6 +386,111 @@ class TestEngines : public QObject {
     r.engine_options.erase("teapot");
     r.split_boundary = false;
     QVERIFY_THROWS_EXCEPTION(InvalidArgumentError, run("cgal3d", r));
+  }
+
+  // Issue 31: netgen and gmsh fill a closed surface and keep its triangles as they are (the hull
+  // of the result is the input surface: same count, every vertex an input point, the enclosed
+  // volume); every cell positive; the options reach the library (a finer size gives more cells).
+  void netgen_and_gmsh_keep_the_surface_data() {
+    QTest::addColumn<QString>("engine");
+    QTest::addColumn<QString>("file");
+    for (const char* engine : {"netgen", "gmsh"})
+      for (const char* file : {"meshes/surface/elephant.off", "meshes/surface/part1_netgen.stl"})
+        QTest::newRow((std::string(engine) + " " + file).c_str()) << engine << file;
+  }
+  void netgen_and_gmsh_keep_the_surface() {
+    AMESH_REQUIRE_SHARED_DATA();
+    QFETCH(QString, engine);
+    QFETCH(QString, file);
+    const Mesh surface = io::read_mesh(test::shared_file(file.toStdString()));
+    MeshRequest r;
+    r.input = plc_from_surface(surface);
+    const MeshResult result = run(engine.toStdString(), r);
+    const Mesh& m = result.mesh;
+    QCOMPARE(result.report.engine, engine.toStdString());
+    QVERIFY(m.cell_count() > surface.cell_count() / 2);
+    for (const double v : cell_measures(m)) QVERIFY(v > 0);
+    const Mesh faces = hull(m);
+    QCOMPARE(faces.cell_count(), surface.cell_count());
+    std::set<std::array<double, 3>> input_points;
+    for (std::size_t p = 0; p < surface.vertex_count(); ++p)
+      input_points.insert({surface.points[3 * p], surface.points[3 * p + 1], surface.points[3 * p + 2]});
+    for (std::size_t p = 0; p < faces.vertex_count(); ++p)
+      QVERIFY(input_points.count({faces.points[3 * p], faces.points[3 * p + 1], faces.points[3 * p + 2]}));
+    const double inside = enclosed_volume(surface);
+    QVERIFY2(std::abs(total_measure(m) - inside) < 1e-9 * inside,
+             qPrintable(QString("%1 vs %2").arg(total_measure(m)).arg(inside)));
+    // A size bound: more cells, still the same boundary. (Only on the elephant: on the coarse
+    // part1 surface neither refines its inside, Gmsh's 3D refinement ends with the points it has
+    // and Netgen stops with "Illegal position in Geomsearch" for a maxh far below its triangles.)
+    if (!file.contains("elephant")) return;
+    MeshRequest fine = r;
+    fine.max_size = inside / (4.0 * static_cast<double>(m.cell_count()));
+    const MeshResult finer = run(engine.toStdString(), fine);
+    QVERIFY2(finer.mesh.cell_count() > m.cell_count(),
+             qPrintable(QString("%1 <= %2").arg(finer.mesh.cell_count()).arg(m.cell_count())));
+    QCOMPARE(hull(finer.mesh).cell_count(), surface.cell_count());
+  }
+
+  // What netgen and gmsh refuse, each as its kind: open or non-triangle surfaces, inconsistent
+  // orientation (input errors), unknown or out-of-range options, Gmsh's algorithms Debian lacks,
+  // bounds the engines do not take (argument errors). A surface turned inside out is turned back.
+  void netgen_and_gmsh_refuse_what_they_cannot_do() {
+    const Mesh cube = hull(box_tetrahedra());  // a closed, outward triangle surface
+    for (const std::string engine : {"netgen", "gmsh"}) {
+      MeshRequest r;
+      r.input = plc_from_surface(cube);
+      MeshRequest open = r;
+      open.input.facets.pop_back();
+      QVERIFY_THROWS_EXCEPTION(InvalidMeshError, run(engine, open));
+      MeshRequest flipped_one = r;
+      std::swap(flipped_one.input.facets[0].polygons[0][1], flipped_one.input.facets[0].polygons[0][2]);
+      QVERIFY_THROWS_EXCEPTION(InvalidMeshError, run(engine, flipped_one));
+      MeshRequest inside_out = r;
+      for (PlcFacet& f : inside_out.input.facets) std::swap(f.polygons[0][1], f.polygons[0][2]);
+      QCOMPARE(total_measure(run(engine, inside_out).mesh), total_measure(run(engine, r).mesh));
+      MeshRequest square = r;
+      square.input.facets[0].polygons[0].push_back(square.input.facets[0].polygons[0][0]);
+      QVERIFY_THROWS_EXCEPTION(InvalidMeshError, run(engine, square));
+      MeshRequest options = r;
+      options.engine_options["teapot"] = 1;
+      QVERIFY_THROWS_EXCEPTION(InvalidArgumentError, run(engine, options));
+      MeshRequest bound = r;
+      bound.radius_edge = 2;
+      QVERIFY_THROWS_EXCEPTION(InvalidArgumentError, run(engine, bound));
+    }
+    MeshRequest r;
+    r.input = plc_from_surface(cube);
+    const MeshRequest inside = r;
+    r.engine_options["fineness"] = 2;
+    QVERIFY_THROWS_EXCEPTION(InvalidArgumentError, run("netgen", r));
+    r.engine_options = {{"algorithm", 4}};
+    try {
+      run("gmsh", r);
+      QFAIL("Gmsh's Frontal was accepted");
+    } catch (const InvalidArgumentError& e) {
+      QVERIFY2(std::string(e.what()).find("not available") != std::string::npos, e.what());
+    }
+#if !defined(__SANITIZE_ADDRESS__)
+    // HXT on both cores. Gmsh carries its own TetGen for HXT's boundary recovery; the worker's
+    // TetGen 1.5 replaced it (a crash in tetgenmesh::makepoint2submap on this cube) until the
+    // plugin was opened with its own symbols first, which AddressSanitizer does not allow.
+    r.engine_options = {{"algorithm", 10}, {"threads", 2}};
+    const MeshResult hxt = run("gmsh", r);
+    QVERIFY(hxt.report.options.find("HXT") != std::string::npos);
+    QCOMPARE(total_measure(hxt.mesh), total_measure(run("gmsh", inside).mesh));
+#endif
+  }
+
+  void netgen_and_gmsh_are_cancelled_within_a_second() {
+    AMESH_REQUIRE_SHARED_DATA();
+    for (const char* engine : {"netgen", "gmsh"}) {
+      MeshRequest r = elephant_request();
+      r.max_size = 1e-10;  // tens of millions of cells
+      r.max_cells = 0;
+      const double seconds = seconds_until_cancelled(engine, r);
+      QVERIFY2(seconds < 1.3, qPrintable(QString("%1 took %2 s").arg(engine).arg(seconds)));
+    }
   }
 
   void cgal2d_is_cancelled_within_a_second() {

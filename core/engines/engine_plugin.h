@@ -36,11 +36,11 @@ struct EngineOutput {
 };
 
 struct EnginePluginApi {
-  int version;                    // kEnginePluginVersion
-  std::size_t mesh_size;          // sizeof(Mesh) in the plugin's build: a layout check
-  std::size_t request_size;       // sizeof(MeshRequest)
-  const char* engine;             // "netgen" or "gmsh"
-  const char* library_version;    // the library's version, for `amesh --version` and reports
+  int version;                  // kEnginePluginVersion
+  std::size_t mesh_size;        // sizeof(Mesh) in the plugin's build: a layout check
+  std::size_t request_size;     // sizeof(MeshRequest)
+  const char* engine;           // "netgen" or "gmsh"
+  const char* library_version;  // the library's version, for `amesh --version` and reports
   void (*mesh)(const MeshRequest& request, EngineOutput& out, EngineFailure& failure);
 };
 

@@ -79,7 +79,8 @@ Plc closed_outward_surface(const Plc& plc, const std::string& engine) {
   for (std::size_t f = 0; f < plc.facets.size(); ++f) {
     const PlcFacet& facet = plc.facets[f];
     if (facet.polygons.size() != 1 || facet.polygons[0].size() != 3 || !facet.holes.empty())
-      throw InvalidMeshError(engine + " needs a triangle surface; facet " + std::to_string(f + 1) + " is not a triangle");
+      throw InvalidMeshError(engine + " needs a triangle surface; facet " + std::to_string(f + 1) +
+                             " is not a triangle");
     const auto& t = facet.polygons[0];
     for (const Index v : t)
       if (v < 0 || static_cast<std::size_t>(v) >= n)
@@ -91,14 +92,16 @@ Plc closed_outward_surface(const Plc& plc, const std::string& engine) {
       const auto a = static_cast<std::uint64_t>(t[static_cast<std::size_t>(k)]),
                  b = static_cast<std::uint64_t>(t[static_cast<std::size_t>((k + 1) % 3)]);
       if (++directed[key(a, b)] > 1)
-        throw InvalidMeshError(engine + ": the surface's triangles do not have one orientation, or an edge has more "
-                                        "than two triangles (edge " +
+        throw InvalidMeshError(engine +
+                               ": the surface's triangles do not have one orientation, or an edge has more "
+                               "than two triangles (edge " +
                                std::to_string(a) + "-" + std::to_string(b) + ", facet " + std::to_string(f + 1) + ")");
     }
     const double* p = &plc.points[3 * static_cast<std::size_t>(t[0])];
     const double* q = &plc.points[3 * static_cast<std::size_t>(t[1])];
     const double* r = &plc.points[3 * static_cast<std::size_t>(t[2])];
-    volume += p[0] * (q[1] * r[2] - q[2] * r[1]) - p[1] * (q[0] * r[2] - q[2] * r[0]) + p[2] * (q[0] * r[1] - q[1] * r[0]);
+    volume +=
+        p[0] * (q[1] * r[2] - q[2] * r[1]) - p[1] * (q[0] * r[2] - q[2] * r[0]) + p[2] * (q[0] * r[1] - q[1] * r[0]);
     out.facets.push_back(facet);
   }
   if (out.facets.empty()) throw InvalidMeshError(engine + ": the input has no facets");
@@ -128,7 +131,8 @@ const plugin::EnginePluginApi& plugin_api(const std::string& engine) {
            a->request_size == sizeof(MeshRequest) && engine == a->engine;
   };
   std::string why;
-  void* entry = io::open_plugin("libamesh_" + engine + ".so", "amesh_engine_plugin", accept, why);
+  // (Its own symbols first: Gmsh bundles a TetGen of its own, the worker links TetGen 1.5.)
+  void* entry = io::open_plugin("libamesh_" + engine + ".so", "amesh_engine_plugin", accept, why, true);
   if (!entry)
     throw EngineError(engine + ": the engine's plugin libamesh_" + engine + ".so was not found or not loaded:" + why);
   const plugin::EnginePluginApi* api = reinterpret_cast<Entry>(entry)();

@@ -29,7 +29,7 @@ std::vector<fs::path> plugin_dirs() {
 }  // namespace
 
 void* open_plugin(const std::string& file, const char* symbol, const std::function<bool(void*)>& accept,
-                  std::string& why) {
+                  std::string& why, bool own_symbols_first) {
   why.clear();
   for (const fs::path& dir : plugin_dirs()) {
     const fs::path candidate = dir / file;
@@ -38,7 +38,11 @@ void* open_plugin(const std::string& file, const char* symbol, const std::functi
       why += "\n  " + candidate.string() + ": not there";
       continue;
     }
-    void* handle = dlopen(candidate.c_str(), RTLD_NOW | RTLD_LOCAL);
+    int flags = RTLD_NOW | RTLD_LOCAL;
+#if !defined(__SANITIZE_ADDRESS__)
+    if (own_symbols_first) flags |= RTLD_DEEPBIND;
+#endif
+    void* handle = dlopen(candidate.c_str(), flags);
     if (!handle) {
       const char* e = dlerror();
       why += "\n  " + candidate.string() + ": " + (e ? e : "cannot be opened");

@@ -14,7 +14,11 @@ namespace amesh::io {
 // accepts, e.g. by the plugin's version and layout; a rejected one is closed and the search goes
 // on. The plugin stays loaded for the life of the process. Null, with `why` listing what was
 // tried, when none is accepted.
+// `own_symbols_first` opens it with RTLD_DEEPBIND: the plugin and its libraries use their own
+// definitions before the program's (Gmsh carries its own TetGen, which the worker's TetGen 1.5
+// would otherwise replace, and Gmsh crashes in it). Ignored under AddressSanitizer, which
+// refuses RTLD_DEEPBIND.
 void* open_plugin(const std::string& file, const char* symbol, const std::function<bool(void*)>& accept,
-                  std::string& why);
+                  std::string& why, bool own_symbols_first = false);
 
 }  // namespace amesh::io
