@@ -70,6 +70,10 @@ worst cell worse and previews collisions between two meshes along a path.
 The package holds the desktop studio (amesh-studio), the command-line tool
 amesh and the Python module amesh (numpy arrays, meshio conversion).")
 set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
+# The netgen engine's plugin needs nglib, which lives in its own folder (the worker opens it by
+# its path): dpkg-shlibdeps is told where to look.
+get_filename_component(AMESH_NGLIB_FOLDER ${AMESH_NGLIB} DIRECTORY)
+set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS_PRIVATE_DIRS ${AMESH_NGLIB_FOLDER})
 # dpkg-shlibdeps cannot see what Python loads: the interpreter the module was built for and numpy.
 set(CPACK_DEBIAN_PACKAGE_DEPENDS "python3 (>= ${Python_VERSION_MAJOR}.${Python_VERSION_MINOR}), python3 (<< ${Python_VERSION_MAJOR}.${Python_VERSION_MINOR}.99), python3-numpy, shared-mime-info, desktop-file-utils")
 set(CPACK_DEBIAN_PACKAGE_SUGGESTS "python3-meshio, python3-distributed")

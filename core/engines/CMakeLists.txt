@@ -27,7 +27,6 @@ endfunction()
 # in build/<preset>/lib/amesh, installed in <prefix>/lib/amesh.
 find_library(AMESH_NGLIB NAMES nglib PATHS /usr/lib/x86_64-linux-gnu/netgen REQUIRED)
 find_path(AMESH_NGLIB_INCLUDE nglib.h PATH_SUFFIXES netgen REQUIRED)
-get_filename_component(AMESH_NGLIB_DIR ${AMESH_NGLIB} DIRECTORY)
 add_library(amesh_netgen MODULE netgen_plugin.cpp)
 target_include_directories(amesh_netgen PRIVATE ${AMESH_NGLIB_INCLUDE})
 target_link_libraries(amesh_netgen PRIVATE amesh_core ${AMESH_NGLIB})
@@ -43,6 +42,8 @@ foreach(plugin amesh_netgen amesh_gmsh)
   amesh_warnings(${plugin})
   install(TARGETS ${plugin} LIBRARY DESTINATION lib/amesh)
 endforeach()
-# nglib lives outside the loader's path: the plugin finds it by its run path.
-set_target_properties(amesh_netgen PROPERTIES BUILD_RPATH ${AMESH_NGLIB_DIR} INSTALL_RPATH ${AMESH_NGLIB_DIR})
+# nglib lives outside the loader's path (/usr/lib/<arch>/netgen) and a run path in a Debian
+# package is a lintian error: the worker opens nglib by its full path before the plugin, whose
+# need of it is then met (plugin_engines.cpp).
+target_compile_definitions(amesh_engines PRIVATE AMESH_NGLIB_LIBRARY="${AMESH_NGLIB}")
 add_dependencies(amesh-worker amesh_netgen amesh_gmsh)

@@ -2,6 +2,8 @@
 // surface. Their libraries live in plugins (engine_plugin.h) that only the worker opens, so the
 // programs start as fast as before and a crash inside either library ends the worker only. The
 // surface is checked here (triangles, closed, one consistent orientation) and handed over outward.
+#include <dlfcn.h>
+
 #include <chrono>
 #include <cmath>
 #include <map>
@@ -131,6 +133,20 @@ const plugin::EnginePluginApi& plugin_api(const std::string& engine) {
            a->request_size == sizeof(MeshRequest) && engine == a->engine;
   };
   std::string why;
+#ifdef AMESH_NGLIB_LIBRARY
+  // nglib is outside the loader's path: opened by its full path first, it meets the plugin's need.
+  if (engine == "netgen") {
+    int flags = RTLD_NOW | RTLD_LOCAL;
+#if !defined(__SANITIZE_ADDRESS__)
+    flags |= RTLD_DEEPBIND;
+#endif
+    if (!dlopen(AMESH_NGLIB_LIBRARY, flags)) {
+      const char* e = dlerror();
+      throw EngineError(std::string("netgen: Netgen's library ") + AMESH_NGLIB_LIBRARY +
+                        " cannot be opened (is libnglib-6.2 installed?): " + (e ? e : "unknown error"));
+    }
+  }
+#endif
   // (Its own symbols first: Gmsh bundles a TetGen of its own, the worker links TetGen 1.5.)
   void* entry = io::open_plugin("libamesh_" + engine + ".so", "amesh_engine_plugin", accept, why, true);
   if (!entry)

@@ -35,7 +35,8 @@ installed=1
 cd "$work"
 # The programs find their worker and plugins next to themselves (the build tree's copies would
 # hide a package that lacks them): the package must hold all three.
-for f in /usr/lib/amesh/amesh-worker /usr/lib/amesh/libamesh_vtu.so /usr/lib/amesh/libamesh_oiio.so /usr/bin/amesh /usr/bin/amesh-studio; do
+for f in /usr/lib/amesh/amesh-worker /usr/lib/amesh/libamesh_vtu.so /usr/lib/amesh/libamesh_oiio.so \
+  /usr/lib/amesh/libamesh_netgen.so /usr/lib/amesh/libamesh_gmsh.so /usr/bin/amesh /usr/bin/amesh-studio; do
   dpkg -L amesh-studio | grep -qx "$f" || fail "the package lacks $f"
 done
 env -u PYTHONPATH /usr/bin/amesh --version | grep -q "amesh" || fail "amesh --version"
@@ -43,6 +44,11 @@ sample=/usr/share/amesh-studio/samples/box-bad-cells.mesh
 /usr/bin/amesh quality "$sample" --json >quality.json || fail "amesh quality on the installed sample"
 grep -q '"cells"' quality.json || fail "amesh quality printed no cells"
 /usr/bin/amesh remesh "$sample" -o remeshed.vtu --quiet >/dev/null || fail "amesh remesh (the installed engine worker)"
+# The engine plugins as installed (no run path: the worker opens nglib by its path).
+/usr/bin/amesh hull "$sample" -o hull.off >/dev/null || fail "amesh hull on the installed sample"
+for engine in netgen gmsh; do
+  /usr/bin/amesh remesh hull.off -o "$engine.vtu" --engine "$engine" --quiet >/dev/null || fail "amesh remesh --engine $engine (the installed plugin)"
+done
 man -l /usr/share/man/man1/amesh.1.gz >/dev/null 2>&1 || fail "the installed manual page does not format"
 env -u PYTHONPATH /usr/bin/python3 -c "
 import amesh, sys
