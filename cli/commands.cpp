@@ -11,6 +11,7 @@
 #include "cli/args.h"
 #include "cli/json.h"
 #include "cli/collide_command.h"
+#include "cli/compare_command.h"
 #include "cli/image_commands.h"
 #include "core/image/image.h"
 #include "core/io/image_io.h"
@@ -496,6 +497,8 @@ const std::vector<Command>& commands() {
        run_generate},
       {"mesh", "meshes a 2D PSLG or 3D PLC (.poly) with a mesher engine", kMeshHelp, run_mesh},
       {"remesh", "a new tetrahedral mesh from the hull of a mesh or a closed surface", kRemeshHelp, run_remesh},
+      {"compare-engines", "meshes one input with every engine that takes it: one table of counts, angles, time, memory",
+       kCompareEnginesHelp, run_compare_engines},
       {"refine", "improves the cells that miss a quality target; never worsens the worst cell", kRefineHelp,
        run_refine},
       {"image", "meshes an image: vertices where the colour changes, thinned, remeshed", kImageHelp, run_image},

@@ -281,9 +281,14 @@ class TestCliMeshing : public QObject {
     QCOMPARE(rr.code, 0);
     QCOMPARE(json_of(rr)["regions"].toObject().keys(), QStringList({"10", "20"}));
     // Usage errors (1) and engine failures (2).
-    QCOMPARE(amesh_cli({"mesh", test::shared_file("meshes/pslg2d/A.poly").c_str(), "-o", a.c_str(), "--engine", "gmsh"})
-                 .code,
-             1);
+    QCOMPARE(
+        amesh_cli({"mesh", test::shared_file("meshes/pslg2d/A.poly").c_str(), "-o", a.c_str(), "--engine", "mmg"}).code,
+        1);
+    // An engine that cannot take the input: an input error (2) with the reason.
+    const Run flat =
+        amesh_cli({"mesh", test::shared_file("meshes/pslg2d/A.poly").c_str(), "-o", a.c_str(), "--engine", "gmsh"});
+    QCOMPARE(flat.code, 2);
+    QVERIFY2(flat.err.contains("cannot mesh a 2D input"), qPrintable(flat.err));
     QCOMPARE(
         amesh_cli({"mesh", test::shared_file("meshes/pslg2d/A.poly").c_str(), "-o", a.c_str(), "--max-volume", "1"})
             .code,
@@ -294,6 +299,41 @@ class TestCliMeshing : public QObject {
         amesh_cli({"remesh", test::shared_file("meshes/surface/cow.off").c_str(), "-o", dir.file("cow.vtu").c_str()});
     QCOMPARE(cow.code, 2);
     QVERIFY2(cow.err.contains("tetgen"), qPrintable(cow.err));
+  }
+
+  // amesh compare-engines: the table, JSON and CSV agree with the library's rows; --save writes
+  // each engine's mesh; refusals are rows, usage errors exit 1.
+  void compare_engines_command() {
+    AMESH_REQUIRE_SHARED_DATA();
+    test::TempDir dir;
+    const std::string surface = test::shared_file("meshes/surface/part1_netgen.stl");
+    const Run json = amesh_cli({"compare-engines", surface.c_str(), "--engines", "tetgen,netgen,gmsh", "--option",
+                                "gmsh:algorithm=10", "--save", dir.file("").c_str(), "--json"});
+    QVERIFY2(json.code == 0, qPrintable(json.err));
+    const QJsonArray rows = json_of(json)["engines"].toArray();
+    QCOMPARE(rows.size(), 3);
+    for (const auto& v : rows) {
+      const QJsonObject row = v.toObject();
+      QCOMPARE(row["outcome"].toString(), QString("meshed"));
+      const Mesh saved = io::read_mesh(dir.file("part1_netgen-" + row["engine"].toString().toStdString() + ".vtu"));
+      QCOMPARE(static_cast<qint64>(saved.cell_count()), row["cells"].toInteger());
+      QVERIFY(row["min_dihedral"].toDouble() > 0);
+      QVERIFY(row["peak_bytes"].toInteger() > 0);
+    }
+    QVERIFY(rows[2].toObject()["options"].toString().contains("HXT"));
+    const Run csv =
+        amesh_cli({"compare-engines", surface.c_str(), "--engines", "tetgen,netgen", "--radius-edge", "2", "--csv"});
+    QCOMPARE(csv.code, 0);
+    const QStringList lines = csv.out.trimmed().split('\n');
+    QCOMPARE(lines.size(), 3);
+    QVERIFY(lines[1].startsWith("tetgen,meshed,"));
+    QVERIFY2(lines[2].startsWith("netgen,refused,") && lines[2].contains("radius-edge"), qPrintable(lines[2]));
+    const Run text = amesh_cli({"compare-engines", surface.c_str(), "--engines", "netgen", "--radius-edge", "2"});
+    QCOMPARE(text.code, 2);  // no engine meshed it
+    QVERIFY(text.out.contains("refused: engine netgen cannot bound the radius-edge ratio"));
+    QCOMPARE(amesh_cli({"compare-engines", surface.c_str(), "--engines", "mmg"}).code, 1);
+    QCOMPARE(amesh_cli({"compare-engines", surface.c_str(), "--option", "gmsh-algorithm=10"}).code, 1);
+    QCOMPARE(amesh_cli({"compare-engines", surface.c_str(), "--json", "--csv"}).code, 1);
   }
 
   void remesh_takes_one_region_and_refuses_inputs_with_a_reason() {

@@ -12,6 +12,7 @@
 #include <set>
 #include <thread>
 
+#include "core/engines/compare.h"
 #include "core/engines/mesher.h"
 #include "core/engines/worker_process.h"
 #include "core/engines/self_intersections.h"
@@ -491,6 +492,41 @@ class TestEngines : public QObject {
       const double seconds = seconds_until_cancelled(engine, r);
       QVERIFY2(seconds < 1.3, qPrintable(QString("%1 took %2 s").arg(engine).arg(seconds)));
     }
+  }
+
+  // Issue 31's comparison: every 3D engine on one surface, one row each with its measures; a bound
+  // an engine does not take refuses that engine only (its row says why); the CLI prints the same.
+  void compare_engines_rows() {
+    AMESH_REQUIRE_SHARED_DATA();
+    const Mesh& surface = elephant();
+    CompareRequest request;
+    request.engines = {"tetgen", "netgen", "gmsh"};
+    std::vector<EngineRow> rows = compare_engines(&surface, nullptr, request, "elephant.off");
+    QCOMPARE(rows.size(), std::size_t{3});
+    for (const EngineRow& row : rows) {
+      QVERIFY2(row.outcome == EngineRow::Outcome::Meshed, row.why.c_str());
+      QVERIFY(row.mesh && row.cells == row.mesh->cell_count() && row.cells > 0);
+      QVERIFY(row.min_angle > 0 && row.min_angle < row.max_angle && row.max_angle < 180);
+      QVERIFY(row.min_shape > 0 && row.min_shape <= 1);
+      QVERIFY(row.seconds > 0);
+      QVERIFY2(row.peak_bytes > 1'000'000, qPrintable(QString::number(row.peak_bytes)));  // the worker's
+      QVERIFY(std::abs(total_measure(*row.mesh) - enclosed_volume(surface)) < 1e-9);
+    }
+    request.bounds.radius_edge = 2;
+    request.engine_options["gmsh"]["algorithm"] = 10;
+    rows = compare_engines(&surface, nullptr, request, "elephant.off");
+    QVERIFY(rows[0].outcome == EngineRow::Outcome::Meshed);
+    for (std::size_t k : {1, 2}) {
+      QVERIFY(rows[k].outcome == EngineRow::Outcome::Refused);
+      QVERIFY2(rows[k].why.find("radius-edge") != std::string::npos, rows[k].why.c_str());
+    }
+    // All engines of the dimension by default: the 2D face gets cgal2d only.
+    const Plc face = io::read_poly(test::shared_file("meshes/pslg2d/face.poly"));
+    rows = compare_engines(nullptr, &face, {}, "face.poly");
+    QCOMPARE(rows.size(), std::size_t{1});
+    QCOMPARE(rows[0].engine, std::string("cgal2d"));
+    QCOMPARE(rows[0].peak_bytes, std::size_t{0});  // in process
+    QVERIFY_THROWS_EXCEPTION(InvalidArgumentError, compare_engines(&surface, nullptr, {{}, {}, {"mmg"}}, "x"));
   }
 
   void cgal2d_is_cancelled_within_a_second() {
