@@ -8,8 +8,13 @@
 #include <QLabel>
 #include <QMessageBox>
 #include <QSettings>
+#include <QHeaderView>
+#include <QTableWidget>
 #include <QTextBrowser>
 #include <QVBoxLayout>
+
+#include <cmath>
+#include <map>
 
 #include <vtkVersion.h>
 
@@ -49,9 +54,21 @@ std::optional<RemeshChoice> ask_remesh(QWidget* parent, const QString& item_name
   auto* form = new QFormLayout(&dialog);
   auto* engine = new QComboBox(&dialog);
   engine->setObjectName("engine");
-  for (const std::string& name : engines::engine_names())
-    if (engines::make_engine(name)->capabilities().dimension == 3) engine->addItem(q(name));
+  std::map<QString, engines::Capabilities> capabilities;
+  for (const std::string& name : engines::engine_names()) {
+    const auto e = engines::make_engine(name);
+    engines::Capabilities c = e->capabilities();
+    if (c.dimension != 3) continue;
+    engine->addItem(q(name));
+    engine->setItemData(engine->count() - 1, q(e->description() + ".\n" + c.guarantees), Qt::ToolTipRole);
+    capabilities[q(name)] = std::move(c);
+  }
   form->addRow("Engine", engine);
+  auto* promise = new QLabel(&dialog);
+  promise->setObjectName("guarantees");
+  promise->setWordWrap(true);
+  promise->setMinimumWidth(420);
+  form->addRow(promise);
   auto* radius_edge = spin(&dialog, "radius_edge", 0, 100, 2.0, 2, "off");
   form->addRow("Radius-edge ratio", radius_edge);
   auto* max_volume = spin(&dialog, "max_volume", 0, 1e12, 0, 6, "off");
@@ -62,26 +79,190 @@ std::optional<RemeshChoice> ask_remesh(QWidget* parent, const QString& item_name
   split->setObjectName("split_boundary");
   split->setChecked(true);
   form->addRow(split);
-  // The last choice is the starting point.
+  // The engine's own settings (Capabilities::option_info): ticked ones are passed, the others
+  // keep the engine's default.
+  auto* settings_box = new QWidget(&dialog);
+  auto* settings_form = new QFormLayout(settings_box);
+  settings_form->setContentsMargins(0, 0, 0, 0);
+  form->addRow(new QLabel("<b>Engine settings</b> (ticked: given; else the engine's default)", &dialog));
+  form->addRow(settings_box);
+  struct OptionField {
+    std::string name;
+    QCheckBox* use;
+    QDoubleSpinBox* value;
+  };
+  std::vector<OptionField> fields;
   QSettings settings;
-  engine->setCurrentText(settings.value("remesh/engine", engine->currentText()).toString());
+  auto key = [](const QString& e, const std::string& option) { return "remesh/" + e + "/" + q(option); };
+  auto show_engine = [&](const QString& name) {
+    const engines::Capabilities& c = capabilities[name];
+    promise->setText(c.guarantees.empty() ? QString() : q(c.guarantees));
+    // Bounds the engine does not take are off and disabled, with the reason as tooltip.
+    auto offer = [&](QWidget* w, bool takes) {
+      w->setEnabled(takes);
+      w->setToolTip(takes ? QString() : name + " does not take this bound");
+    };
+    offer(radius_edge, c.radius_edge);
+    offer(min_dihedral, c.min_dihedral);
+    offer(max_volume, c.max_size);
+    offer(split, c.keep_boundary);
+    if (!c.radius_edge) radius_edge->setValue(0);
+    if (!c.min_dihedral) min_dihedral->setValue(0);
+    if (!c.keep_boundary) split->setChecked(true);
+    while (settings_form->rowCount() > 0) settings_form->removeRow(0);
+    fields.clear();
+    for (const engines::EngineOption& o : c.option_info) {
+      auto* use = new QCheckBox(q(o.name), settings_box);
+      use->setObjectName(q("use_" + o.name));
+      auto* value = new QDoubleSpinBox(settings_box);
+      value->setObjectName(q("option_" + o.name));
+      value->setDecimals(o.whole ? 0 : 6);
+      value->setRange(o.min, std::min(o.max, 1e12));
+      value->setValue(std::isfinite(o.fallback) ? o.fallback : o.min);
+      const QString what = q(o.what) + (std::isfinite(o.fallback) ? QStringLiteral(" (default %1)").arg(o.fallback)
+                                                                  : QStringLiteral(" (default: from the input)"));
+      use->setToolTip(what);
+      value->setToolTip(what);
+      value->setEnabled(false);
+      QObject::connect(use, &QCheckBox::toggled, value, &QWidget::setEnabled);
+      const QVariant saved = settings.value(key(name, o.name));
+      if (saved.isValid()) {
+        use->setChecked(true);
+        value->setValue(saved.toDouble());
+      }
+      settings_form->addRow(use, value);
+      fields.push_back({o.name, use, value});
+    }
+    if (c.option_info.empty()) settings_form->addRow(new QLabel("none", settings_box));
+  };
+  QObject::connect(engine, &QComboBox::currentTextChanged, &dialog, show_engine);
+  // The last choice is the starting point.
   radius_edge->setValue(settings.value("remesh/radius_edge", radius_edge->value()).toDouble());
   max_volume->setValue(settings.value("remesh/max_volume", 0.0).toDouble());
   min_dihedral->setValue(settings.value("remesh/min_dihedral", 0.0).toDouble());
   split->setChecked(settings.value("remesh/split_boundary", true).toBool());
+  const QString last = settings.value("remesh/engine", engine->currentText()).toString();
+  if (last == engine->currentText() || engine->findText(last) < 0)
+    show_engine(engine->currentText());
+  else
+    engine->setCurrentText(last);
   if (!run_dialog(dialog, form)) return std::nullopt;
-  settings.setValue("remesh/engine", engine->currentText());
+  const QString chosen = engine->currentText();
+  settings.setValue("remesh/engine", chosen);
   settings.setValue("remesh/radius_edge", radius_edge->value());
   settings.setValue("remesh/max_volume", max_volume->value());
   settings.setValue("remesh/min_dihedral", min_dihedral->value());
   settings.setValue("remesh/split_boundary", split->isChecked());
   RemeshChoice c;
-  c.engine = engine->currentText().toStdString();
+  c.engine = chosen.toStdString();
   c.request.radius_edge = radius_edge->value();
   c.request.max_size = max_volume->value();
   c.request.min_dihedral = min_dihedral->value();
   c.request.split_boundary = split->isChecked();
+  for (const OptionField& f : fields) {
+    if (f.use->isChecked()) {
+      c.request.engine_options[f.name] = f.value->value();
+      settings.setValue(key(chosen, f.name), f.value->value());
+    } else {
+      settings.remove(key(chosen, f.name));
+    }
+  }
   return c;
+}
+
+std::optional<engines::CompareRequest> ask_compare_engines(QWidget* parent, const QString& item_name) {
+  QDialog dialog(parent);
+  dialog.setWindowTitle("Compare engines on " + item_name);
+  auto* form = new QFormLayout(&dialog);
+  form->addRow(
+      new QLabel("Meshes the item with each ticked engine, with the same bounds. An engine that\n"
+                 "cannot take the input or a bound says why in its row; the others still run.",
+                 &dialog));
+  std::vector<std::pair<std::string, QCheckBox*>> ticks;
+  for (const std::string& name : engines::engine_names()) {
+    const auto e = engines::make_engine(name);
+    const engines::Capabilities c = e->capabilities();
+    if (c.dimension != 3) continue;
+    auto* box = new QCheckBox(q(name), &dialog);
+    box->setObjectName(q("engine_" + name));
+    box->setChecked(true);
+    box->setToolTip(q(e->description() + ".\n" + c.guarantees));
+    form->addRow(box);
+    ticks.emplace_back(name, box);
+  }
+  auto* max_volume = spin(&dialog, "max_volume", 0, 1e12, 0, 6, "off");
+  form->addRow("Maximum volume", max_volume);
+  auto* radius_edge = spin(&dialog, "radius_edge", 0, 100, 0, 2, "off");
+  form->addRow("Radius-edge ratio", radius_edge);
+  auto* min_dihedral = spin(&dialog, "min_dihedral", 0, 70, 0, 2, "off");
+  form->addRow("Minimum dihedral angle", min_dihedral);
+  if (!run_dialog(dialog, form)) return std::nullopt;
+  engines::CompareRequest r;
+  for (const auto& [name, box] : ticks)
+    if (box->isChecked()) r.engines.push_back(name);
+  if (r.engines.empty()) return std::nullopt;
+  r.bounds.max_size = max_volume->value();
+  r.bounds.radius_edge = radius_edge->value() >= 1 ? radius_edge->value() : 0;
+  r.bounds.min_dihedral = min_dihedral->value();
+  return r;
+}
+
+QDialog* engine_table_window(QWidget* parent, const QString& title, const std::vector<engines::EngineRow>& rows,
+                             std::function<void(int row)> select) {
+  auto* window = new QDialog(parent);
+  window->setAttribute(Qt::WA_DeleteOnClose);
+  window->setWindowTitle(title);
+  auto* layout = new QVBoxLayout(window);
+  auto* table = new QTableWidget(static_cast<int>(rows.size()), 10, window);
+  table->setObjectName("engine_table");
+  table->setHorizontalHeaderLabels({"engine", "cells", "vertices", "min dihedral", "max dihedral", "min shape",
+                                    "bad cells", "seconds", "peak memory", "note"});
+  table->setEditTriggers(QAbstractItemView::NoEditTriggers);
+  table->setSelectionBehavior(QAbstractItemView::SelectRows);
+  table->setSelectionMode(QAbstractItemView::SingleSelection);
+  table->verticalHeader()->hide();
+  for (int r = 0; r < static_cast<int>(rows.size()); ++r) {
+    const engines::EngineRow& row = rows[static_cast<std::size_t>(r)];
+    auto set = [&](int column, const QString& text, bool number = true) {
+      auto* cell = new QTableWidgetItem(text);
+      if (number) cell->setTextAlignment(Qt::AlignRight | Qt::AlignVCenter);
+      table->setItem(r, column, cell);
+    };
+    set(0, q(row.engine), false);
+    if (row.outcome != engines::EngineRow::Outcome::Meshed) {
+      set(9, q(std::string(engines::outcome_name(row.outcome)) + ": " + row.why), false);
+      table->item(r, 9)->setToolTip(q(row.why));
+      continue;
+    }
+    set(1, QString::number(row.cells));
+    set(2, QString::number(row.vertices));
+    set(3, QString::number(row.min_angle, 'f', 2));
+    set(4, QString::number(row.max_angle, 'f', 2));
+    set(5, QString::number(row.min_shape, 'f', 4));
+    QStringList bad;
+    for (const ClassCount& c : row.classes)
+      if (c.count) bad << QStringLiteral("%1 %2").arg(q(std::string(class_name(c.cell_class)))).arg(c.count);
+    set(6, bad.isEmpty() ? "none" : bad.join(", "), false);
+    set(7, QString::number(row.seconds, 'f', 3));
+    set(8, row.peak_bytes ? QStringLiteral("%1 MB").arg(static_cast<double>(row.peak_bytes) / 1048576.0, 0, 'f', 1)
+                          : QStringLiteral("in process"));
+    QStringList notes;
+    for (const std::string& w : row.report.warnings) notes << q(w);
+    set(9, notes.join("; "), false);
+    table->item(r, 0)->setToolTip(q(row.report.options));
+  }
+  table->resizeColumnsToContents();
+  QObject::connect(table, &QTableWidget::cellClicked, window, [select](int row, int) { select(row); });
+  layout->addWidget(
+      new QLabel("Click a row to select its mesh (each is an item under the input; tick two and use "
+                 "Compare to see them side by side).",
+                 window));
+  layout->addWidget(table);
+  auto* close = new QDialogButtonBox(QDialogButtonBox::Close, window);
+  QObject::connect(close, &QDialogButtonBox::rejected, window, &QDialog::close);
+  layout->addWidget(close);
+  window->resize(std::min(1500, table->horizontalHeader()->length() + 60), 120 + 32 * static_cast<int>(rows.size()));
+  return window;
 }
 
 std::optional<Transform> ask_placement(QWidget* parent, const QString& item_name, const Transform& current,

@@ -6,9 +6,11 @@
 #include <QDialog>
 #include <QString>
 
+#include <functional>
 #include <optional>
 #include <string>
 
+#include "core/engines/compare.h"
 #include "core/engines/mesher.h"
 #include "core/transform.h"
 
@@ -20,9 +22,21 @@ struct RemeshChoice {
   std::string engine;
   engines::MeshRequest request;
 };
-// Engine and bounds for Mesh > Remesh with Engine (nullopt: cancelled). Object names of the
-// fields: engine, radius_edge, max_volume, min_dihedral, split_boundary.
+// Engine, bounds and the engine's own settings for Mesh > Remesh with Engine (nullopt:
+// cancelled). Each engine's tooltip and the label "guarantees" say what it promises; bounds it
+// does not take are disabled. Object names: engine, guarantees, radius_edge, max_volume,
+// min_dihedral, split_boundary, and per engine option use_<name> (ticked: given) and option_<name>.
 std::optional<RemeshChoice> ask_remesh(QWidget* parent, const QString& item_name);
+
+// The engines and common bounds for Mesh > Compare Engines (nullopt: cancelled). Object names:
+// engine_<name> (ticked: run), max_volume, radius_edge, min_dihedral.
+std::optional<engines::CompareRequest> ask_compare_engines(QWidget* parent, const QString& item_name);
+
+// The comparison's table (a window of its own, deleted when closed): one row per engine, as
+// amesh compare-engines prints it; `select(row)` is called when a row is clicked. Object names:
+// the table "engine_table".
+QDialog* engine_table_window(QWidget* parent, const QString& title, const std::vector<engines::EngineRow>& rows,
+                             std::function<void(int row)> select);
 
 // A translation and a rotation (degrees about an axis through `pivot`) for Edit > Place Item.
 std::optional<Transform> ask_placement(QWidget* parent, const QString& item_name, const Transform& current,

@@ -113,6 +113,17 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   connect(image_panel_, &ImagePanel::charts_wanted, this,
           [this] { charts_->setCurrentWidget(image_panel_->charts()); });
   connect(ops_, &Operations::engine_warnings, this, [this](const QString& w) { job_status_->set_warnings(w); });
+  // The engine comparison's table, in a window of its own; a click selects that engine's mesh.
+  connect(ops_, &Operations::engines_compared, this, [this](ItemId source, auto rows, std::vector<ItemId> items) {
+    const Item* item = doc_.find(source);
+    QDialog* table = engine_table_window(
+        this, "Engines on " + (item ? item->name : QString("the mesh")), *rows, [this, items](int row) {
+          if (row >= 0 && row < static_cast<int>(items.size()) && items[row] && doc_.find(items[row]))
+            select_item(items[row]);
+        });
+    table->setObjectName("engine_table_window");
+    table->show();
+  });
   connect(ops_, &Operations::opened, this, [this](const QString& path) { recent_->add(path); });
   // A hull with interfaces is coloured by its region pairs (the Hull panel lists them).
   connect(ops_, &Operations::hull_extracted, this,

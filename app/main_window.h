@@ -114,6 +114,7 @@ class MainWindow : public QMainWindow {
   void export_chart(const QString& kind);
   void export_cell_table();
   void remesh_dialog();
+  void compare_engines_dialog();
   void place_dialog();
   void compare_selected();
   QAction* add_action(QMenu* menu, const QString& name, const QString& text, const QKeySequence& shortcut = {});

@@ -14,6 +14,7 @@
 #include "app/document.h"
 #include "app/jobs.h"
 #include "core/collision/collision.h"
+#include "core/engines/compare.h"
 #include "core/engines/mesher.h"
 #include "core/hull.h"
 #include "core/volume/volume_mesher.h"
@@ -63,6 +64,10 @@ class Operations : public QObject {
   bool open_files(const QStringList& paths);
   bool extract_hull(ItemId id, HullSelection selection = HullSelection::Boundary);
   bool remesh(ItemId id, const std::string& engine, const engines::MeshRequest& request);
+  // Meshes the item with every engine of the request (core/engines/compare.h); each mesh made goes
+  // under the item (the first shown over it, the others hidden: they coincide), all in one undo
+  // step; `engines_compared` carries the rows and the items (0 where the engine made none).
+  bool compare_engines(ItemId id, const engines::CompareRequest& request);
   bool create_image_mesh(ItemId image);
   // Meshes the 3D image of `volume` (core/volume/volume_mesher.h); the mesh goes under it (its
   // regions the labels), `volume_meshed` carries the report.
@@ -117,6 +122,8 @@ class Operations : public QObject {
   // A refinement job ended: its result (the mesh is the best one seen), the item added (0: none).
   void refined(amesh::app::ItemId id, std::shared_ptr<const amesh::refine::RefineResult> result,
                amesh::app::ItemId added);
+  void engines_compared(amesh::app::ItemId source, std::shared_ptr<const std::vector<amesh::engines::EngineRow>> rows,
+                        const std::vector<amesh::app::ItemId>& items);
   // What the last finished engine job warned about (empty: nothing).
   void engine_warnings(const QString& warnings);
 

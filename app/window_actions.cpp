@@ -123,6 +123,13 @@ void MainWindow::remesh_dialog() {
   if (auto choice = ask_remesh(this, item->name)) ops_->remesh(id, choice->engine, choice->request);
 }
 
+void MainWindow::compare_engines_dialog() {
+  const Item* item = doc_.find(selected_item());
+  if (!item || !item->mesh) return;
+  const ItemId id = item->id;
+  if (auto request = ask_compare_engines(this, item->name)) ops_->compare_engines(id, *request);
+}
+
 void MainWindow::place_dialog() {
   const Item* item = doc_.find(selected_item());
   if (!item) return;

@@ -113,6 +113,8 @@ void MainWindow::build_mesh_menu(QMenu* mesh) {
   });
   connect(add_action(mesh, "remesh", "&Remesh with Engine...", QKeySequence("Ctrl+M")), &QAction::triggered, this,
           &MainWindow::remesh_dialog);
+  connect(add_action(mesh, "compare_engines", "Compare &Engines...", QKeySequence("Ctrl+Shift+G")), &QAction::triggered,
+          this, &MainWindow::compare_engines_dialog);
   connect(add_action(mesh, "refine", "Re&fine Quality...", QKeySequence("Ctrl+Shift+R")), &QAction::triggered, this,
           [this] { show_panel(Panel::Refine); });
   connect(add_action(mesh, "collide", "Collision &Preview of Two Selected Meshes", QKeySequence("Ctrl+Shift+L")),

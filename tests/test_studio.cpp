@@ -23,6 +23,8 @@
 #include <QStyle>
 #include <QStyleOptionSlider>
 #include <QStandardPaths>
+#include <QSettings>
+#include <QTableWidget>
 #include <QTimer>
 #include <QTreeView>
 
@@ -387,6 +389,84 @@ class TestStudio : public QObject {
     QVERIFY(box);
     QVERIFY2(box->text().contains("bad.off") && box->text().contains("5"), qPrintable(box->text()));
     box->close();
+  }
+
+  // Issue 31 in the studio: the Remesh dialog offers each engine's own settings and disables the
+  // bounds it does not take; Mesh > Compare Engines meshes with each ticked engine, adds the meshes
+  // under the input in one undo step (one shown, the others hidden) and shows the table, whose rows
+  // select their meshes.
+  void remesh_dialog_and_engine_comparison() {
+    AMESH_REQUIRE_SHARED_DATA();
+    QSettings().remove("remesh");  // (the dialog starts from the last choice)
+    auto w = make_window();
+    open_through_menu(*w, "open_mesh", QString::fromStdString(test::shared_file("meshes/surface/elephant.off")));
+    const app::ItemId input = w->document()->items()[0].id;
+    w->select_item(input);
+    bool checked = false;
+    when_dialog<QDialog>([&checked](QDialog* d) {
+      d->findChild<QComboBox*>("engine")->setCurrentText("netgen");
+      checked = !d->findChild<QDoubleSpinBox*>("radius_edge")->isEnabled() &&
+                !d->findChild<QDoubleSpinBox*>("min_dihedral")->isEnabled() &&
+                d->findChild<QLabel*>("guarantees")->text().contains("Keeps the surface triangles") &&
+                !d->findChild<QDoubleSpinBox*>("option_optsteps")->isEnabled();
+      d->findChild<QDoubleSpinBox*>("max_volume")->setValue(0);
+      d->findChild<QCheckBox*>("use_optsteps")->setChecked(true);
+      d->findChild<QDoubleSpinBox*>("option_optsteps")->setValue(5);
+      d->accept();
+    });
+    w->action("remesh")->trigger();
+    QVERIFY(wait_idle(*w));
+    QVERIFY(checked);
+    QCOMPARE(w->document()->size(), std::size_t{2});
+    QVERIFY2(w->document()->items()[1].source.contains("optsteps_3d = 5"),
+             qPrintable(w->document()->items()[1].source));
+    w->action("undo")->trigger();
+    QCOMPARE(w->document()->size(), std::size_t{1});
+    // The comparison: tetgen and gmsh, a radius-edge bound that gmsh does not take.
+    w->select_item(input);
+    when_dialog<QDialog>([](QDialog* d) {
+      for (const char* off : {"engine_cgal3d", "engine_netgen"}) d->findChild<QCheckBox*>(off)->setChecked(false);
+      d->findChild<QDoubleSpinBox*>("radius_edge")->setValue(2);
+      d->accept();
+    });
+    w->action("compare_engines")->trigger();
+    QVERIFY(wait_idle(*w));
+    QCOMPARE(w->document()->size(), std::size_t{2});  // gmsh refused: only tetgen's mesh
+    QTRY_VERIFY(w->findChild<QDialog*>("engine_table_window"));
+    auto* table = w->findChild<QDialog*>("engine_table_window")->findChild<QTableWidget*>("engine_table");
+    QCOMPARE(table->rowCount(), 2);
+    QCOMPARE(table->item(0, 0)->text(), QString("tetgen"));
+    QVERIFY(table->item(1, 9)->text().contains("refused: engine gmsh cannot bound the radius-edge ratio"));
+    w->findChild<QDialog*>("engine_table_window")->close();
+    QTest::qWait(50);
+    w->action("undo")->trigger();
+    QCOMPARE(w->document()->size(), std::size_t{1});
+    // Both meshed: two items under the input, one shown over the hidden input, one undo step.
+    w->select_item(input);
+    when_dialog<QDialog>([](QDialog* d) {
+      for (const char* off : {"engine_cgal3d", "engine_netgen"}) d->findChild<QCheckBox*>(off)->setChecked(false);
+      d->findChild<QDoubleSpinBox*>("radius_edge")->setValue(0);
+      d->accept();
+    });
+    const int steps = w->document()->undo_stack()->index();
+    w->action("compare_engines")->trigger();
+    QVERIFY(wait_idle(*w));
+    QCOMPARE(w->document()->size(), std::size_t{3});
+    QCOMPARE(w->document()->undo_stack()->index(), steps + 1);
+    const auto& items = w->document()->items();
+    QVERIFY(!items[0].visible && items[1].visible && !items[2].visible);
+    QVERIFY(items[1].name.contains("tetgen") && items[2].name.contains("gmsh"));
+    QTRY_VERIFY(w->findChild<QDialog*>("engine_table_window"));
+    table = w->findChild<QDialog*>("engine_table_window")->findChild<QTableWidget*>("engine_table");
+    QCOMPARE(table->item(1, 1)->text().toULongLong(), static_cast<qulonglong>(items[2].mesh->cell_count()));
+    QVERIFY(table->item(1, 8)->text().endsWith("MB"));
+    const app::ItemId gmsh_item = items[2].id;
+    emit table->cellClicked(1, 0);
+    QCOMPARE(w->selected_item(), gmsh_item);
+    w->findChild<QDialog*>("engine_table_window")->close();
+    w->action("undo")->trigger();
+    QCOMPARE(w->document()->size(), std::size_t{1});
+    QVERIFY(w->document()->items()[0].visible);
   }
 
   void cancelling_a_long_job_keeps_the_document() {

@@ -213,6 +213,11 @@ class Cgal2dEngine : public Mesher {
     c.min_angle = true;
     c.keep_boundary = false;  // Delaunay_mesher_2 splits encroached segments
     c.options = {"lloyd"};    // iterations of Lloyd optimisation after refinement (moves the vertices off the segments)
+    c.option_info = {
+        {"lloyd", 0, 1e6, 0, true, false, "iterations of Lloyd optimisation after refinement (it runs in the worker)"}};
+    c.guarantees =
+        "Every input segment is a union of mesh edges; with a minimum angle up to 20.7 degrees every triangle meets "
+        "it (Delaunay refinement), and the area bound holds.";
     c.refines_meshes = true;  // (no refine options: Lloyd would move the mesh's vertices)
     return c;
   }

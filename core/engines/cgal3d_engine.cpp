@@ -254,6 +254,20 @@ class Cgal3dEngine : public Mesher {
     c.regions = false;
     c.holes = false;
     c.options = {"facet_angle", "facet_size", "facet_distance", "lloyd", "odt", "perturb", "exude", "time_limit"};
+    c.option_info = {
+        {"facet_angle", 0, 30, 25, false, true, "the smallest angle of the new surface triangles, degrees"},
+        {"facet_size", kSmallestLength, 1e300, std::nan(""), false, true,
+         "the largest surface triangle's circumradius (default: the box diagonal / 20)"},
+        {"facet_distance", kSmallestLength, 1e300, std::nan(""), false, true,
+         "how far the new surface may lie from the input (default: the box diagonal / 500)"},
+        {"lloyd", 0, 1, 0, true, false, "Lloyd optimisation of the cells (0/1)"},
+        {"odt", 0, 1, 0, true, false, "ODT optimisation of the cells (0/1)"},
+        {"perturb", 0, 1, 1, true, false, "sliver perturbation (0/1)"},
+        {"exude", 0, 1, 1, true, false, "sliver exudation (0/1)"},
+        {"time_limit", 0, 1e6, 30, false, false, "seconds for each of perturb and exude (0: to the end)"}};
+    c.guarantees =
+        "Resamples the surface within facet_distance of the input (its vertices are new); cells meet the "
+        "radius-edge bound; the optimisers raise the smallest dihedral angles without a guarantee.";
     c.meshes_images = true;
     c.image_options = {"facet_angle", "facet_size", "facet_distance", "cell_size", "label_cell_size_L",
                        "isovalue",    "perturb",    "exude",          "time_limit"};

@@ -4,7 +4,6 @@
 #include <chrono>
 
 #include "core/engines/remesh.h"
-#include "core/engines/worker_process.h"
 #include "core/evaluation.h"
 
 namespace amesh::engines {
@@ -38,7 +37,6 @@ EngineRow run_one(const std::string& engine_name, const Mesh* input, const Plc* 
   if (const auto it = request.engine_options.find(engine_name); it != request.engine_options.end())
     r.engine_options.insert(it->second.begin(), it->second.end());
   MeshResult result;
-  reset_last_worker_peak();
   const auto start = std::chrono::steady_clock::now();
   try {
     const std::unique_ptr<Mesher> engine = make_engine(engine_name);
@@ -75,7 +73,7 @@ EngineRow run_one(const std::string& engine_name, const Mesh* input, const Plc* 
     return row;
   }
   row.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  row.peak_bytes = last_worker_peak_bytes();
+  row.peak_bytes = result.report.worker_peak_bytes;
   row.report = result.report;
   row.cells = result.mesh.cell_count();
   row.vertices = result.mesh.vertex_count();

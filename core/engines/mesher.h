@@ -61,6 +61,9 @@ struct MeshReport {
   std::size_t cells = 0;
   std::size_t steiner_points = 0;  // vertices - input points - extra points
   double seconds = 0.0;
+  // The peak resident memory of the worker process that ran the engine (its own, from
+  // /proc/self/status VmHWM); 0 when the engine ran in the caller's process.
+  std::size_t worker_peak_bytes = 0;
   std::vector<std::string> warnings;
 };
 
@@ -86,6 +89,17 @@ class TimeLimitError : public EngineError {
   using EngineError::EngineError;
 };
 
+// One engine option of Mesher::mesh, with its range (check_options enforces it), its default and
+// what it does: the CLI's help, the studio's Remesh dialog and the checks read it from here.
+struct EngineOption {
+  std::string name;
+  double min = 0, max = 1;
+  double fallback = 0;    // the engine's value when the option is not given (NaN: from the input)
+  bool whole = false;     // a count (or a switch when the range is 0..1)
+  bool open_min = false;  // the range is (min, max]
+  std::string what;
+};
+
 // What an engine offers; asking for anything else is an InvalidArgumentError.
 struct Capabilities {
   int dimension = 2;
@@ -101,6 +115,8 @@ struct Capabilities {
   bool regions = true;
   bool holes = true;
   std::vector<std::string> options;         // names accepted in MeshRequest::engine_options
+  std::vector<EngineOption> option_info;    // those options described (every engine describes all of them)
+  std::string guarantees;                   // what the engine promises, in a sentence (tooltips, help)
   bool refines_meshes = false;              // Mesher::refine_mesh takes an existing mesh
   std::vector<std::string> refine_options;  // names accepted by refine_mesh in engine_options
   bool meshes_images = false;               // Mesher::mesh_volume takes a 3D image

@@ -19,46 +19,37 @@
 namespace amesh::engines {
 namespace {
 
-// An engine option: its name, its range and whether it is a whole number, and what it does.
-struct OptionSpec {
-  const char* name;
-  double min, max;
-  bool whole;
-  bool open_min;  // (min, max] rather than [min, max]
-};
-
 struct EngineSpec {
   const char* name;
   const char* description;
-  std::vector<OptionSpec> options;
+  const char* guarantees;
+  std::vector<EngineOption> options;
 };
 
-const EngineSpec kNetgen{"netgen",
-                         "Netgen 6.2 (nglib) advancing-front volume mesher with its volume optimisation; keeps "
-                         "the surface triangles as they are",
-                         {{"maxh", 0, 1e300, false, true},
-                          {"minh", 0, 1e300, false, false},
-                          {"fineness", 0, 1, false, false},
-                          {"grading", 0, 1, false, false},
-                          {"optsteps", 0, 100, true, false},
-                          {"optimise", 0, 1, true, false}}};
+const EngineSpec kNetgen{
+    "netgen",
+    "Netgen 6.2 (nglib) advancing-front volume mesher with its volume optimisation",
+    "Keeps the surface triangles as they are (no point added on them); fills one region with well-shaped "
+    "tetrahedra graded from the surface; no angle bound is guaranteed.",
+    {{"maxh", 0, 1e300, 1000, false, true, "the largest edge length inside (Netgen's maxh; default 1000)"},
+     {"minh", 0, 1e300, 0, false, false, "the smallest edge length Netgen aims at"},
+     {"fineness", 0, 1, 0.5, false, false, "mesh density: 0 coarse .. 1 fine"},
+     {"grading", 0, 1, 0.3, false, false, "how fast sizes change: 0 uniform .. 1 aggressive"},
+     {"optsteps", 0, 100, 3, true, false, "volume optimisation steps"},
+     {"optimise", 0, 1, 1, true, false, "run Netgen's volume optimisation (0/1)"}}};
 
-const EngineSpec kGmsh{"gmsh",
-                       "Gmsh 4.8 volume meshers (algorithm 1 Delaunay, 10 HXT in parallel) with its optimiser; "
-                       "keeps the surface triangles as they are",
-                       {{"algorithm", 1, 10, true, false},
-                        {"threads", 0, 64, true, false},
-                        {"size_max", 0, 1e300, false, true},
-                        {"optimise", 0, 1, true, false}}};
+const EngineSpec kGmsh{
+    "gmsh",
+    "Gmsh 4.8 volume meshers (Delaunay, or HXT in parallel) with its optimiser",
+    "Keeps the surface triangles as they are; fills one region by Delaunay refinement (algorithm 1) or HXT "
+    "(10, parallel); no angle bound is guaranteed.",
+    {{"algorithm", 1, 10, 1, true, false,
+      "3D algorithm: 1 Delaunay, 10 HXT (Frontal and MMG3D are not in Debian's Gmsh)"},
+     {"threads", 0, 64, 0, true, false, "threads for HXT (0: Gmsh's choice)"},
+     {"size_max", 0, 1e300, std::nan(""), false, true, "the largest edge length (Mesh.MeshSizeMax)"},
+     {"optimise", 0, 1, 1, true, false, "run Gmsh's tetrahedron optimiser (0/1)"}}};
 
 void check_engine_options(const EngineSpec& spec, const MeshRequest& request) {
-  for (const OptionSpec& o : spec.options) {
-    const auto it = request.engine_options.find(o.name);
-    if (it == request.engine_options.end()) continue;
-    const std::string what = std::string(spec.name) + ": " + o.name;
-    o.open_min ? check_above(it->second, o.min, o.max, what) : check_range(it->second, o.min, o.max, what);
-    if (o.whole && it->second != std::floor(it->second)) throw InvalidArgumentError(what + " is a whole number");
-  }
   if (std::string(spec.name) == "gmsh") {
     const auto a = request.engine_options.find("algorithm");
     if (a != request.engine_options.end() && a->second != 1 && a->second != 10)
@@ -170,7 +161,9 @@ class PluginEngine : public Mesher {
     c.extra_points = false;
     c.regions = false;
     c.holes = false;
-    for (const OptionSpec& o : spec_.options) c.options.emplace_back(o.name);
+    for (const EngineOption& o : spec_.options) c.options.push_back(o.name);
+    c.option_info = spec_.options;
+    c.guarantees = spec_.guarantees;
     return c;
   }
 

@@ -162,6 +162,13 @@ void check_options(const Mesher& engine, const MeshRequest& request) {
       refuse("take the option '" + option + "' (it takes: " + (known.empty() ? std::string("none") : known) + ")");
     }
     if (!std::isfinite(value)) throw InvalidArgumentError("option " + option + " must be finite");
+    for (const EngineOption& o : c.option_info) {
+      if (o.name != option) continue;
+      const std::string what = engine.name() + ": " + option;
+      o.open_min ? check_above(value, o.min, o.max, what) : check_range(value, o.min, o.max, what);
+      if (o.whole && value != std::floor(value))
+        throw InvalidArgumentError(what + " is a whole number" + (o.min == 0 && o.max == 1 ? " (0 or 1)" : ""));
+    }
   }
   if (request.triangulation == Triangulation::Delaunay &&
       (request.min_angle > 0 || request.radius_edge > 0 || request.max_size > 0)) {

@@ -459,6 +459,11 @@ class TetgenEngine : public Mesher {
     c.min_dihedral = true;
     c.keep_boundary = true;
     c.options = {"refinement_passes"};
+    c.option_info = {{"refinement_passes", 0, 100, kRepairPasses, true, false,
+                      "runs of TetGen's refinement on its own output while cells exceed their bounds"}};
+    c.guarantees =
+        "Keeps every input facet (split by Steiner points unless the boundary is kept whole) and the regions; "
+        "radius-edge ratio and volume bounds hold, dihedral bounds where TetGen reaches them.";
     c.refines_meshes = true;
     c.refine_options = {"optimisation_level", "optimisation_kinds", "max_dihedral"};
     return c;

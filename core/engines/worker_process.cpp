@@ -8,12 +8,10 @@
 #include <signal.h>
 #include <spawn.h>
 #include <sys/mman.h>
-#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
-#include <atomic>
 #include <cerrno>
 #include <chrono>
 #include <cstdint>
@@ -29,14 +27,6 @@
 extern char** environ;
 
 namespace amesh::engines {
-
-namespace {
-// The peak resident memory of the last worker this thread waited for.
-thread_local std::size_t g_last_peak = 0;
-}  // namespace
-
-std::size_t last_worker_peak_bytes() { return g_last_peak; }
-void reset_last_worker_peak() { g_last_peak = 0; }
 
 std::size_t memory_budget_for(const MeshRequest& request) {
   if (request.max_cells == 0) return 0;
@@ -105,8 +95,6 @@ void forward_error_output(int fd) {
 }
 #endif
 
-void record_peak(std::size_t bytes) { g_last_peak = bytes; }
-
 // On every way out (also an exception, e.g. no memory for the reply): the worker is killed
 // unless it has ended, the pipe closed and the worker waited for.
 struct Reaper {
@@ -123,11 +111,9 @@ struct Reaper {
       ::kill(pid, SIGKILL);
     }
     ::close(fd);
-    struct rusage usage {};
-    while (::wait4(pid, &status, 0, &usage) < 0 && errno == EINTR) {
+    while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
     }
-    record_peak(static_cast<std::size_t>(usage.ru_maxrss) * 1024);  // (Linux: kilobytes)
-    ::kill(-pid, SIGKILL);                                          // (what the worker left running)
+    ::kill(-pid, SIGKILL);  // (what the worker left running)
   }
   ~Reaper() { finish(true); }
 };

@@ -46,11 +46,6 @@ int worker_main(int in, int out);
 // call with mesh_in_worker first; this is then only reached by a direct call, and runs in place.)
 std::string run_isolated(const std::function<std::string()>& work, const CancelFlag* cancel, const std::string& what,
                          std::size_t memory_budget = 0);
-// The peak resident memory (bytes) of the last worker this thread waited for, 0 when none ran
-// since reset_last_worker_peak (the engine comparison's memory column).
-std::size_t last_worker_peak_bytes();
-void reset_last_worker_peak();
-
 // The memory budget for a request's cell budget (about 1 KiB per cell, at least 1 GiB).
 std::size_t memory_budget_for(const MeshRequest& request);
 

@@ -168,6 +168,7 @@ void put_result(Writer& w, const MeshResult& result) {
   w.u64(t.cells);
   w.u64(t.steiner_points);
   w.f64(t.seconds);
+  w.u64(t.worker_peak_bytes);
   w.u64(t.warnings.size());
   for (const std::string& warning : t.warnings) w.str(warning);
   put_mesh(w, result.mesh);
@@ -183,6 +184,7 @@ MeshResult get_result(Reader& r) {
   t.cells = r.u64();
   t.steiner_points = r.u64();
   t.seconds = r.f64();
+  t.worker_peak_bytes = r.u64();
   const std::uint64_t warnings = r.u64();
   for (std::uint64_t i = 0; i < warnings; ++i) t.warnings.push_back(r.str());
   result.mesh = get_mesh(r);

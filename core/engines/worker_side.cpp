@@ -63,6 +63,18 @@ std::string read_all(int fd) {
   return bytes;
 }
 
+// This process's peak resident memory (VmHWM), 0 when unknown.
+std::size_t peak_resident_bytes() {
+  std::size_t kb = 0;
+  if (FILE* f = std::fopen("/proc/self/status", "r")) {
+    char line[256];
+    while (std::fgets(line, sizeof line, f))
+      if (std::sscanf(line, "VmHWM: %zu kB", &kb) == 1) break;
+    std::fclose(f);
+  }
+  return kb * 1024;
+}
+
 // The reply to send: 'R' and the result, or an error's kind letter, its remedy and its message.
 struct Reply {
   char status = 'R';
@@ -90,6 +102,7 @@ void run_job(const std::string& job, Reply& reply, std::size_t& budget, std::str
   } else {
     result = engine->mesh(request, nullptr);
   }
+  result.report.worker_peak_bytes = peak_resident_bytes();
   Writer w;
   put_result(w, result);
   reply.message = w.take();
