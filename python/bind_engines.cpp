@@ -5,8 +5,10 @@
 #include <string>
 #include <utility>
 
+#include "core/engines/compare.h"
 #include "core/engines/mesher.h"
 #include "core/engines/remesh.h"
+#include "core/classify.h"
 #include "core/plc.h"
 #include "python/bindings.h"
 
@@ -23,6 +25,7 @@ py::dict engine_report_dict(const engines::MeshReport& r) {
   d["cells"] = r.cells;
   d["steiner_points"] = r.steiner_points;
   d["seconds"] = r.seconds;
+  d["worker_peak_bytes"] = r.worker_peak_bytes;
   d["warnings"] = r.warnings;
   return d;
 }
@@ -110,6 +113,84 @@ void bind_engines(py::module_& m) {
       py::arg("max_size") = 0.0, py::arg("max_cells") = engines::MeshRequest::kDefaultMaxCells,
       py::arg("options") = std::map<std::string, double>{}, py::arg("time_limit") = 0.0,
       "A new tetrahedral mesh of a volume mesh's hull (regions kept) or of a closed surface. Returns (mesh, report).");
+  m.def(
+      "engine_info",
+      [](const std::string& name) {
+        const auto engine = engines::make_engine(name);
+        const engines::Capabilities c = engine->capabilities();
+        py::dict d;
+        d["name"] = engine->name();
+        d["description"] = engine->description();
+        d["guarantees"] = c.guarantees;
+        d["dimension"] = c.dimension;
+        py::list options;
+        for (const engines::EngineOption& o : c.option_info)
+          options.append(py::dict(py::arg("name") = o.name, py::arg("min") = o.min, py::arg("max") = o.max,
+                                  py::arg("default") = o.fallback, py::arg("whole") = o.whole,
+                                  py::arg("what") = o.what));
+        d["options"] = options;
+        return d;
+      },
+      py::arg("engine"),
+      "What an engine is and promises, with its own options (name, range, default, meaning), as the studio's "
+      "Remesh dialog shows them.");
+  m.def(
+      "compare_engines",
+      [](const py::object& input, std::optional<std::vector<std::string>> names, double radius_edge,
+         double min_dihedral, double min_angle, double max_size, std::size_t max_cells,
+         const std::map<std::string, std::map<std::string, double>>& options, double time_limit) {
+        engines::CompareRequest request;
+        if (names) request.engines = *names;
+        request.bounds.radius_edge = radius_edge;
+        request.bounds.min_dihedral = min_dihedral;
+        request.bounds.min_angle = min_angle;
+        request.bounds.max_size = max_size;
+        request.bounds.max_cells = max_cells;
+        request.bounds.time_limit = time_limit;
+        request.engine_options = options;
+        const Mesh* mesh = nullptr;
+        const Plc* plc = nullptr;
+        if (py::isinstance<Plc>(input))
+          plc = &input.cast<const Plc&>();
+        else
+          mesh = &input.cast<const Mesh&>();
+        std::vector<engines::EngineRow> rows;
+        {
+          py::gil_scoped_release release;
+          rows = engines::compare_engines(mesh, plc, request, "input");
+        }
+        py::list out;
+        for (engines::EngineRow& row : rows) {
+          py::dict d;
+          d["engine"] = row.engine;
+          d["outcome"] = std::string(engines::outcome_name(row.outcome));
+          d["why"] = row.why;
+          if (row.mesh) {
+            d["cells"] = row.cells;
+            d["vertices"] = row.vertices;
+            d["min_angle"] = row.min_angle;
+            d["max_angle"] = row.max_angle;
+            d["min_shape"] = row.min_shape;
+            py::dict bad;
+            for (const ClassCount& c : row.classes) bad[py::str(std::string(class_name(c.cell_class)))] = c.count;
+            d["bad_classes"] = bad;
+            d["seconds"] = row.seconds;
+            d["peak_bytes"] = row.peak_bytes;
+            d["report"] = engine_report_dict(row.report);
+            d["mesh"] = share(Mesh(*row.mesh));
+          }
+          out.append(d);
+        }
+        return out;
+      },
+      py::arg("input"), py::arg("engines") = py::none(), py::arg("radius_edge") = 0.0, py::arg("min_dihedral") = 0.0,
+      py::arg("min_angle") = 0.0, py::arg("max_size") = 0.0,
+      py::arg("max_cells") = engines::MeshRequest::kDefaultMaxCells,
+      py::arg("options") = std::map<std::string, std::map<std::string, double>>{}, py::arg("time_limit") = 0.0,
+      "Meshes a mesh (its hull, as remesh) or a PLC/PSLG (as mesh) with each engine (default: every engine of its "
+      "dimension) under the same bounds; options: {engine: {name: value}}. One dict per engine: outcome "
+      "('meshed', 'refused', 'failed'), why, cells, vertices, min_angle/max_angle (dihedral in 3D), min_shape, "
+      "bad_classes, seconds, peak_bytes (the worker's) and the mesh, as amesh compare-engines prints them.");
 }
 
 }  // namespace amesh::python

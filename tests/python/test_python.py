@@ -249,6 +249,34 @@ class Engines(unittest.TestCase):
         self.assertEqual(sorted(set(m.regions.tolist())), sorted(set(box.regions.tolist())))
 
 
+    def test_netgen_gmsh_and_the_engine_comparison(self):
+        """Issue 31: the new engines through remesh, their settings described, and compare_engines
+        as amesh compare-engines prints it."""
+        d = tempfile.TemporaryDirectory()
+        self.addCleanup(d.cleanup)
+        path = os.path.join(d.name, "box.vtu")
+        cli("generate", "box", "-o", path, "--n", "3", "--one-region")
+        box = amesh.read(path)
+        for engine in ("netgen", "gmsh"):
+            m, report = amesh.remesh(box, engine=engine)
+            self.assertEqual(report["engine"], engine)
+            self.assertAlmostEqual(amesh.total_measure(m), 1.0, places=9)
+            self.assertGreater(report["worker_peak_bytes"], 0)
+        info = amesh.engine_info("gmsh")
+        self.assertIn("Keeps the surface triangles", info["guarantees"])
+        self.assertEqual([o["name"] for o in info["options"]], ["algorithm", "threads", "size_max", "optimise"])
+        with self.assertRaisesRegex(ValueError, "fineness must be between 0 and 1"):
+            amesh.remesh(box, engine="netgen", options={"fineness": 2})
+        rows = amesh.compare_engines(box, engines=["tetgen", "netgen", "gmsh"], radius_edge=2,
+                                     options={"tetgen": {"refinement_passes": 2}})
+        self.assertEqual([r["outcome"] for r in rows], ["meshed", "refused", "refused"])
+        self.assertIn("radius-edge", rows[1]["why"])
+        self.assertEqual(rows[0]["cells"], rows[0]["mesh"].cell_count)
+        self.assertGreater(rows[0]["min_angle"], 0)
+        csv = cli("compare-engines", path, "--engines", "tetgen,netgen,gmsh", "--radius-edge", "2",
+                  "--option", "tetgen:refinement_passes=2", "--csv")
+        self.assertEqual(csv.splitlines()[1].split(",")[2], str(rows[0]["cells"]))
+
 class Images(unittest.TestCase):
     def test_a_two_colour_split_needs_only_its_edge(self):
         img = np.zeros((30, 40, 3), np.uint8)
