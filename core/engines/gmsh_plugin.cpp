@@ -8,7 +8,7 @@
 #include <new>
 #include <sstream>
 #include <string>
-#include <unordered_map>
+#include <algorithm>
 
 #include "core/engines/engine_plugin.h"
 
@@ -84,16 +84,21 @@ void build_and_mesh(const MeshRequest& request, EngineOutput& out) {
   std::vector<std::size_t> node_tags;
   std::vector<double> coords, parametric;
   gmsh::model::mesh::getNodes(node_tags, coords, parametric, -1, -1, false, false);
-  std::unordered_map<std::size_t, Index> index;
-  index.reserve(node_tags.size());
+  // Node tags are small positive numbers (Gmsh numbers them 1, 2, ...): a table from tag to index.
+  std::size_t largest = 0;
+  for (const std::size_t t : node_tags) largest = std::max(largest, t);
+  if (largest > 4 * node_tags.size() + 16) throw std::runtime_error("gmsh: the node numbers are not compact");
+  constexpr Index kNone = -1;
+  std::vector<Index> index(largest + 1, kNone);
   Mesh& m = out.mesh;
   m.dimension = 3;
   m.cell_dimension = 3;
   m.points.reserve(coords.size());
   for (std::size_t k = 0; k < node_tags.size(); ++k) {
-    if (index.emplace(node_tags[k], static_cast<Index>(m.points.size() / 3)).second)
-      m.points.insert(m.points.end(), coords.begin() + static_cast<std::ptrdiff_t>(3 * k),
-                      coords.begin() + static_cast<std::ptrdiff_t>(3 * k + 3));
+    if (index[node_tags[k]] != kNone) continue;
+    index[node_tags[k]] = static_cast<Index>(m.points.size() / 3);
+    m.points.insert(m.points.end(), coords.begin() + static_cast<std::ptrdiff_t>(3 * k),
+                    coords.begin() + static_cast<std::ptrdiff_t>(3 * k + 3));
   }
   std::vector<std::size_t> element_tags, element_nodes;
   gmsh::model::mesh::getElementsByType(4, element_tags, element_nodes);  // 4: 4-node tetrahedra
@@ -102,9 +107,10 @@ void build_and_mesh(const MeshRequest& request, EngineOutput& out) {
   for (std::size_t e = 0; e + 4 <= element_nodes.size(); e += 4) {
     Index c[4];
     for (std::size_t k = 0; k < 4; ++k) {
-      const auto it = index.find(element_nodes[e + k]);
-      if (it == index.end()) throw std::runtime_error("gmsh: a tetrahedron uses a node that does not exist");
-      c[k] = it->second;
+      const std::size_t tag = element_nodes[e + k];
+      if (tag > largest || index[tag] == kNone)
+        throw std::runtime_error("gmsh: a tetrahedron uses a node that does not exist");
+      c[k] = index[tag];
     }
     const auto at = [&](Index v) { return &m.points[3 * static_cast<std::size_t>(v)]; };
     if (signed_volume(at(c[0]), at(c[1]), at(c[2]), at(c[3])) < 0) std::swap(c[0], c[1]);

@@ -1,0 +1,119 @@
+#!/usr/bin/env python3
+"""The netgen and gmsh engines against their own libraries' Python interfaces, in one run.
+
+For each case the same closed surface is meshed with the same size by
+  - the library itself from Python (python3-netgen: netgen.meshing.Mesh.GenerateVolumeMesh;
+    python3-gmsh: a discrete surface, a volume, gmsh.model.mesh.generate(3)), in process, and
+  - amesh.remesh(engine=...) (the engine in a fresh worker process: the request packed, the
+    surface checked and turned outward, the plugin opened, the mesh packed back and validated).
+Both start from the surface in memory and end with the tetrahedra in memory; the median of
+--repeat runs is printed with the overhead (ours / the library's - 1).
+
+  PYTHONPATH=build/release/python bench/bench_engine_peers.py [--repeat 3] [--surface FILE]
+"""
+import argparse
+import os
+import statistics
+import sys
+import time
+
+import numpy as np
+
+import amesh
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+SHARED = os.environ.get("AMESH_SHARED_DATA", os.path.join(HERE, "..", "..", "shared", "data"))
+
+
+class QuietStdout:
+    """Netgen's Python module prints its progress to standard output: sent to /dev/null."""
+
+    def __enter__(self):
+        sys.stdout.flush()
+        self.saved = os.dup(1)
+        null = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(null, 1)
+        os.close(null)
+
+    def __exit__(self, *exc):
+        os.dup2(self.saved, 1)
+        os.close(self.saved)
+
+
+def netgen_library(points, triangles, maxh):
+    from netgen.csg import Pnt
+    from netgen.meshing import Element2D, FaceDescriptor, Mesh, MeshingParameters, MeshPoint
+
+    mesh = Mesh(dim=3)
+    fd = mesh.Add(FaceDescriptor(surfnr=1, domin=1, domout=0, bc=1))
+    ids = [mesh.Add(MeshPoint(Pnt(*p))) for p in points]
+    for t in triangles:
+        mesh.Add(Element2D(fd, [ids[i] for i in t]))
+    with QuietStdout():
+        mesh.GenerateVolumeMesh(MeshingParameters(maxh=maxh))
+    return len(mesh.Elements3D())
+
+
+def gmsh_library(points, triangles, size, algorithm, threads):
+    import gmsh
+
+    gmsh.initialize()
+    try:
+        gmsh.option.setNumber("General.Terminal", 0)
+        gmsh.model.add("bench")
+        s = gmsh.model.addDiscreteEntity(2)
+        gmsh.model.mesh.addNodes(2, s, list(range(1, len(points) + 1)), points.ravel().tolist())
+        gmsh.model.mesh.addElementsByType(s, 2, [], (triangles + 1).ravel().tolist())
+        loop = gmsh.model.geo.addSurfaceLoop([s])
+        gmsh.model.geo.addVolume([loop])
+        gmsh.model.geo.synchronize()
+        gmsh.option.setNumber("Mesh.Algorithm3D", algorithm)
+        gmsh.option.setNumber("General.NumThreads", threads)
+        gmsh.option.setNumber("Mesh.MeshSizeMax", size)
+        gmsh.model.mesh.generate(3)
+        tags, _ = gmsh.model.mesh.getElementsByType(4)
+        return len(tags)
+    finally:
+        gmsh.finalize()
+
+
+def median_time(run, repeat):
+    times, result = [], None
+    for _ in range(repeat):
+        t = time.perf_counter()
+        result = run()
+        times.append(time.perf_counter() - t)
+    return statistics.median(times), result
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--repeat", type=int, default=3)
+    ap.add_argument("--surface", default=os.path.join(SHARED, "meshes", "surface", "elephant.off"))
+    args = ap.parse_args()
+    surface = amesh.read(args.surface)
+    points = np.asarray(surface.points, dtype=float)
+    triangles = np.asarray(surface.cells, dtype=np.int64)
+    print(f"{os.path.basename(args.surface)}: {len(triangles)} triangles; median of {args.repeat} runs")
+    print(f"{'case':34} {'library s':>10} {'cells':>9} {'amesh s':>9} {'cells':>9} {'overhead':>9}")
+    # Sizes: edge lengths of regular tetrahedra of these volumes (what --max-volume becomes).
+    for max_volume in (1e-6, 1e-7):
+        h = (6 * 2 ** 0.5 * max_volume) ** (1 / 3)
+        cases = [
+            (f"netgen maxh {h:.4g}", lambda: netgen_library(points, triangles, h),
+             lambda: amesh.remesh(surface, engine="netgen", options={"maxh": h})),
+            (f"gmsh Delaunay size {h:.4g}", lambda: gmsh_library(points, triangles, h, 1, 1),
+             lambda: amesh.remesh(surface, engine="gmsh", options={"size_max": h, "threads": 1})),
+            (f"gmsh HXT 2 threads size {h:.4g}", lambda: gmsh_library(points, triangles, h, 10, 2),
+             lambda: amesh.remesh(surface, engine="gmsh", options={"size_max": h, "algorithm": 10, "threads": 2})),
+        ]
+        for name, library, ours in cases:
+            t_lib, cells_lib = median_time(library, args.repeat)
+            t_ours, (mesh, _) = median_time(ours, args.repeat)
+            print(f"{name:34} {t_lib:10.3f} {cells_lib:9d} {t_ours:9.3f} {mesh.cell_count:9d} "
+                  f"{100 * (t_ours / t_lib - 1):+8.1f}%")
+            sys.stdout.flush()
+
+
+if __name__ == "__main__":
+    main()
