@@ -20,8 +20,10 @@ namespace {
 void print_overview(std::ostream& out) {
   out << "amesh: adaptive mesh generation toolkit\n\nusage: amesh COMMAND [ARGS] (amesh COMMAND --help for "
          "details)\n\ncommands:\n";
+  std::size_t width = 0;  // the longest name and two spaces
+  for (const auto& c : amesh::cli::commands()) width = std::max(width, std::string(c.name).size() + 2);
   for (const auto& c : amesh::cli::commands())
-    out << "  " << c.name << std::string(10 - std::string(c.name).size(), ' ') << c.summary << '\n';
+    out << "  " << c.name << std::string(width - std::string(c.name).size(), ' ') << c.summary << '\n';
   out << "\nEvery command takes --quiet: no progress line on stderr (shown only when stderr is a terminal).\n";
   out << "amesh --version prints the version; amesh --manpage [FILE] prints (or writes) the manual page (roff).\n";
 }

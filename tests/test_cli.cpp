@@ -143,6 +143,8 @@ class TestCli : public QObject {
       return QString::fromUtf8(bash.readAllStandardOutput()).trimmed().split(' ');
     };
     QVERIFY(complete(QStringLiteral("'%1' qu").arg(AMESH_BINARY), 1).contains("quality"));
+    QVERIFY(complete(QStringLiteral("'%1' compare").arg(AMESH_BINARY), 1).contains("compare-engines"));
+    QVERIFY(names.contains("compare-engines"));
     QVERIFY(complete(QStringLiteral("'%1' quality --me").arg(AMESH_BINARY), 2).contains("--measure"));
     QVERIFY(complete(QStringLiteral("'%1' convert a.vtu --to ms").arg(AMESH_BINARY), 4).contains("msh2"));
     // The desktop files.

@@ -467,6 +467,7 @@ class TestStudio : public QObject {
     w->action("undo")->trigger();
     QCOMPARE(w->document()->size(), std::size_t{1});
     QVERIFY(w->document()->items()[0].visible);
+    QSettings().remove("remesh");
   }
 
   void cancelling_a_long_job_keeps_the_document() {
@@ -476,6 +477,7 @@ class TestStudio : public QObject {
     w->select_item(w->document()->items()[0].id);
     // Remesh with a volume bound that would give tens of millions of tetrahedra.
     when_dialog<QDialog>([](QDialog* d) {
+      d->findChild<QComboBox*>("engine")->setCurrentText("tetgen");  // (the dialog starts from the last choice)
       d->findChild<QDoubleSpinBox*>("max_volume")->setValue(1e-6);
       d->accept();
     });
