@@ -92,6 +92,7 @@ std::optional<RemeshChoice> ask_remesh(QWidget* parent, const QString& item_name
     QDoubleSpinBox* value;
   };
   std::vector<OptionField> fields;
+  double parked_radius_edge = 0, parked_min_dihedral = 0;
   QSettings settings;
   auto key = [](const QString& e, const std::string& option) { return "remesh/" + e + "/" + q(option); };
   auto show_engine = [&](const QString& name) {
@@ -102,12 +103,21 @@ std::optional<RemeshChoice> ask_remesh(QWidget* parent, const QString& item_name
       w->setEnabled(takes);
       w->setToolTip(takes ? QString() : name + " does not take this bound");
     };
+    // A bound set aside for an engine that does not take it comes back with the next one that does.
+    auto park = [](QDoubleSpinBox* box, bool takes, double& parked) {
+      if (!takes && box->isEnabled()) {
+        parked = box->value();
+        box->setValue(0);
+      } else if (takes && !box->isEnabled()) {
+        box->setValue(parked);
+      }
+    };
+    park(radius_edge, c.radius_edge, parked_radius_edge);
+    park(min_dihedral, c.min_dihedral, parked_min_dihedral);
     offer(radius_edge, c.radius_edge);
     offer(min_dihedral, c.min_dihedral);
     offer(max_volume, c.max_size);
     offer(split, c.keep_boundary);
-    if (!c.radius_edge) radius_edge->setValue(0);
-    if (!c.min_dihedral) min_dihedral->setValue(0);
     if (!c.keep_boundary) split->setChecked(true);
     while (settings_form->rowCount() > 0) settings_form->removeRow(0);
     fields.clear();
@@ -117,8 +127,10 @@ std::optional<RemeshChoice> ask_remesh(QWidget* parent, const QString& item_name
       auto* value = new QDoubleSpinBox(settings_box);
       value->setObjectName(q("option_" + o.name));
       value->setDecimals(o.whole ? 0 : 6);
-      value->setRange(o.min, std::min(o.max, 1e12));
-      value->setValue(std::isfinite(o.fallback) ? o.fallback : o.min);
+      // An open minimum (a length above 0): the field's smallest value is its first step above it.
+      value->setRange(o.open_min ? std::max(o.min, 0.0) + 1e-6 : o.min, std::min(o.max, 1e12));
+      value->setValue(std::isfinite(o.fallback) ? o.fallback
+                                                : std::max(value->minimum(), std::min(1.0, value->maximum())));
       const QString what = q(o.what) + (std::isfinite(o.fallback) ? QStringLiteral(" (default %1)").arg(o.fallback)
                                                                   : QStringLiteral(" (default: from the input)"));
       use->setToolTip(what);
@@ -170,7 +182,7 @@ std::optional<RemeshChoice> ask_remesh(QWidget* parent, const QString& item_name
   return c;
 }
 
-std::optional<engines::CompareRequest> ask_compare_engines(QWidget* parent, const QString& item_name) {
+std::optional<engines::CompareRequest> ask_compare_engines(QWidget* parent, const QString& item_name, int dimension) {
   QDialog dialog(parent);
   dialog.setWindowTitle("Compare engines on " + item_name);
   auto* form = new QFormLayout(&dialog);
@@ -182,7 +194,7 @@ std::optional<engines::CompareRequest> ask_compare_engines(QWidget* parent, cons
   for (const std::string& name : engines::engine_names()) {
     const auto e = engines::make_engine(name);
     const engines::Capabilities c = e->capabilities();
-    if (c.dimension != 3) continue;
+    if (c.dimension != dimension) continue;
     auto* box = new QCheckBox(q(name), &dialog);
     box->setObjectName(q("engine_" + name));
     box->setChecked(true);
@@ -190,20 +202,25 @@ std::optional<engines::CompareRequest> ask_compare_engines(QWidget* parent, cons
     form->addRow(box);
     ticks.emplace_back(name, box);
   }
-  auto* max_volume = spin(&dialog, "max_volume", 0, 1e12, 0, 6, "off");
-  form->addRow("Maximum volume", max_volume);
+  const bool solid = dimension == 3;
+  auto* max_size = spin(&dialog, "max_volume", 0, 1e12, 0, 6, "off");
+  form->addRow(solid ? "Maximum volume" : "Maximum area", max_size);
   auto* radius_edge = spin(&dialog, "radius_edge", 0, 100, 0, 2, "off");
-  form->addRow("Radius-edge ratio", radius_edge);
-  auto* min_dihedral = spin(&dialog, "min_dihedral", 0, 70, 0, 2, "off");
-  form->addRow("Minimum dihedral angle", min_dihedral);
+  auto* min_angle = spin(&dialog, "min_dihedral", 0, solid ? 70 : 60, 0, 2, "off");
+  if (solid) form->addRow("Radius-edge ratio", radius_edge);
+  form->addRow(solid ? "Minimum dihedral angle" : "Minimum angle", min_angle);
   if (!run_dialog(dialog, form)) return std::nullopt;
   engines::CompareRequest r;
   for (const auto& [name, box] : ticks)
     if (box->isChecked()) r.engines.push_back(name);
   if (r.engines.empty()) return std::nullopt;
-  r.bounds.max_size = max_volume->value();
-  r.bounds.radius_edge = radius_edge->value() >= 1 ? radius_edge->value() : 0;
-  r.bounds.min_dihedral = min_dihedral->value();
+  r.bounds.max_size = max_size->value();
+  if (solid) {
+    r.bounds.radius_edge = radius_edge->value() >= 1 ? radius_edge->value() : 0;
+    r.bounds.min_dihedral = min_angle->value();
+  } else {
+    r.bounds.min_angle = min_angle->value();
+  }
   return r;
 }
 

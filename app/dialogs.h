@@ -29,8 +29,10 @@ struct RemeshChoice {
 std::optional<RemeshChoice> ask_remesh(QWidget* parent, const QString& item_name);
 
 // The engines and common bounds for Mesh > Compare Engines (nullopt: cancelled). Object names:
-// engine_<name> (ticked: run), max_volume, radius_edge, min_dihedral.
-std::optional<engines::CompareRequest> ask_compare_engines(QWidget* parent, const QString& item_name);
+// engine_<name> (ticked: run), max_volume (the area bound in 2D), radius_edge, min_dihedral (the
+// minimum angle in 2D).
+// The engines listed are those of the item's `dimension` (2: triangles in the plane, 3).
+std::optional<engines::CompareRequest> ask_compare_engines(QWidget* parent, const QString& item_name, int dimension);
 
 // The comparison's table (a window of its own, deleted when closed): one row per engine, as
 // amesh compare-engines prints it; `select(row)` is called when a row is clicked. Object names:

@@ -291,45 +291,46 @@ bool Operations::compare_engines(ItemId id, const engines::CompareRequest& reque
   }
   auto mesh = item->mesh;
   const QString name = item->name;
-  return start(QStringLiteral("Comparing engines on %1").arg(name),
-               [this, mesh, request, id, name](Progress& progress) -> JobRunner::Apply {
-                 Progress meshing = progress.part(0.0, 0.9);
-                 auto rows = std::make_shared<std::vector<engines::EngineRow>>(engines::compare_engines(
-                     mesh.get(), nullptr, request, name.toStdString(), progress.cancel_flag(), &meshing));
-                 std::vector<std::shared_ptr<const MeshEvaluation>> evaluations;
-                 for (std::size_t k = 0; k < rows->size(); ++k) {
-                   Progress evaluate =
-                       progress.part(0.9 + 0.1 * static_cast<double>(k) / static_cast<double>(rows->size()),
-                                     0.9 + 0.1 * static_cast<double>(k + 1) / static_cast<double>(rows->size()));
-                   evaluations.push_back((*rows)[k].mesh ? evaluate_mesh(*(*rows)[k].mesh, &evaluate) : nullptr);
-                 }
-                 return [this, rows, evaluations, id, name] {
-                   std::vector<ItemId> items(rows->size(), 0);
-                   doc_->undo_stack()->beginMacro("Compare engines on " + name);
-                   bool first = true;
-                   for (std::size_t k = 0; k < rows->size(); ++k) {
-                     const engines::EngineRow& row = (*rows)[k];
-                     if (!row.mesh) continue;
-                     Item r;
-                     r.kind = ItemKind::Mesh;
-                     r.parent = doc_->find(id) ? id : 0;
-                     r.name = QStringLiteral("%1 (%2)").arg(name, q(row.engine));
-                     r.source = q(row.report.engine + ": " + row.report.options);
-                     r.mesh = row.mesh;
-                     r.evaluation = evaluations[k];
-                     r.derived = true;
-                     if (first) {
-                       items[k] = doc_->add_item_over_parent(r, "Compare engines on " + name);
-                     } else {
-                       r.visible = false;  // the results coincide: one is shown, tick the others
-                       items[k] = doc_->add_item(r, "Compare engines on " + name);
-                     }
-                     first = false;
-                   }
-                   doc_->undo_stack()->endMacro();
-                   emit engines_compared(id, rows, items);
-                 };
-               });
+  return start(
+      QStringLiteral("Comparing engines on %1").arg(name),
+      [this, mesh, request, id, name](Progress& progress) -> JobRunner::Apply {
+        Progress meshing = progress.part(0.0, 0.9);
+        auto rows = std::make_shared<std::vector<engines::EngineRow>>(engines::compare_engines(
+            mesh.get(), nullptr, request, name.toStdString(), progress.cancel_flag(), &meshing));
+        std::vector<std::shared_ptr<const MeshEvaluation>> evaluations;
+        for (std::size_t k = 0; k < rows->size(); ++k) {
+          Progress evaluate = progress.part(0.9 + 0.1 * static_cast<double>(k) / static_cast<double>(rows->size()),
+                                            0.9 + 0.1 * static_cast<double>(k + 1) / static_cast<double>(rows->size()));
+          evaluations.push_back((*rows)[k].mesh ? evaluate_mesh(*(*rows)[k].mesh, &evaluate) : nullptr);
+        }
+        return [this, rows, evaluations, id, name] {
+          std::vector<ItemId> items(rows->size(), 0);
+          const bool any = std::any_of(rows->begin(), rows->end(), [](const auto& r) { return r.mesh != nullptr; });
+          if (any) doc_->undo_stack()->beginMacro("Compare engines on " + name);  // (no empty step)
+          bool first = true;
+          for (std::size_t k = 0; k < rows->size(); ++k) {
+            const engines::EngineRow& row = (*rows)[k];
+            if (!row.mesh) continue;
+            Item r;
+            r.kind = ItemKind::Mesh;
+            r.parent = doc_->find(id) ? id : 0;
+            r.name = QStringLiteral("%1 (%2)").arg(name, q(row.engine));
+            r.source = q(row.report.engine + ": " + row.report.options);
+            r.mesh = row.mesh;
+            r.evaluation = evaluations[k];
+            r.derived = true;
+            if (first) {
+              items[k] = doc_->add_item_over_parent(r, "Compare engines on " + name);
+            } else {
+              r.visible = false;  // the results coincide: one is shown, tick the others
+              items[k] = doc_->add_item(r, "Compare engines on " + name);
+            }
+            first = false;
+          }
+          if (any) doc_->undo_stack()->endMacro();
+          emit engines_compared(id, rows, items);
+        };
+      });
 }
 
 bool Operations::create_volume_mesh(ItemId volume_id, const volume::VolumeMeshParams& params) {

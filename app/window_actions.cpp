@@ -127,7 +127,8 @@ void MainWindow::compare_engines_dialog() {
   const Item* item = doc_.find(selected_item());
   if (!item || !item->mesh) return;
   const ItemId id = item->id;
-  if (auto request = ask_compare_engines(this, item->name)) ops_->compare_engines(id, *request);
+  const int dimension = item->mesh->dimension == 2 ? 2 : 3;
+  if (auto request = ask_compare_engines(this, item->name, dimension)) ops_->compare_engines(id, *request);
 }
 
 void MainWindow::place_dialog() {

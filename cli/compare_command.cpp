@@ -1,6 +1,7 @@
 // amesh compare-engines: one input, every engine that takes it, one table (core/engines/compare.h).
 #include "cli/compare_command.h"
 
+#include <algorithm>
 #include <filesystem>
 #include <iomanip>
 #include <set>
@@ -22,7 +23,7 @@ namespace amesh::cli {
 const char* const kCompareEnginesHelp =
     "usage: amesh compare-engines IN [--engines E,...] [--max-volume V | --max-area A] [--radius-edge R]\n"
     "                             [--min-dihedral DEG] [--min-angle DEG] [--option ENGINE:NAME=VALUE]...\n"
-    "                             [--save DIR] [--time-limit S] [--max-cells N] [--json | --csv]\n"
+    "                             [--save DIR] [--time-limit S] [--max-cells N] [--format F] [--json | --csv]\n"
     "  Meshes IN with every engine that takes it (default: all engines of its dimension; a .poly as\n"
     "  amesh mesh does, a mesh or closed surface as amesh remesh does) with the same bounds, and\n"
     "  prints one row per engine: cells, vertices, smallest and largest angle (dihedral angles of\n"
@@ -30,6 +31,7 @@ const char* const kCompareEnginesHelp =
     "  An engine that cannot take the input or a bound says why in its row; the others still run.\n"
     "  --option ENGINE:NAME=VALUE  one engine's own setting, e.g. gmsh:algorithm=10 (repeatable)\n"
     "  --save DIR      writes each engine's mesh as DIR/<input name>-<engine>.vtu\n"
+    "  --format F      reads IN in format F (amesh formats lists them) whatever its extension\n"
     "  Exit status 0 when at least one engine meshed the input, 2 when none did.\n";
 
 namespace {
@@ -90,6 +92,10 @@ int run_compare_engines(const std::vector<std::string>& argv, std::ostream& out)
   if (const auto list = args.value("--engines")) {
     request.engines = split(*list);
     if (request.engines.empty()) throw UsageError("--engines needs a list of engines, e.g. tetgen,netgen");
+    for (std::size_t i = 0; i < request.engines.size(); ++i)
+      for (std::size_t j = 0; j < i; ++j)
+        if (request.engines[i] == request.engines[j])
+          throw UsageError("--engines names " + request.engines[i] + " twice");
     for (const std::string& e : request.engines) {
       try {
         (void)engines::make_engine(e);
@@ -115,7 +121,16 @@ int run_compare_engines(const std::vector<std::string>& argv, std::ostream& out)
       throw UsageError("--option needs ENGINE:NAME=VALUE, not '" + kv + "'");
     const std::string engine = kv.substr(0, colon), name = kv.substr(colon + 1, eq - colon - 1);
     try {
-      (void)engines::make_engine(engine);
+      const auto known = engines::make_engine(engine)->capabilities().options;
+      if (std::find(known.begin(), known.end(), name) == known.end()) {
+        std::string list;
+        for (const std::string& k : known) list += (list.empty() ? "" : ", ") + k;
+        throw UsageError("--option " + kv + ": engine " + engine + " has no option '" + name +
+                         "' (it takes: " + (list.empty() ? std::string("none") : list) + ")");
+      }
+      if (!request.engines.empty() &&
+          std::find(request.engines.begin(), request.engines.end(), engine) == request.engines.end())
+        throw UsageError("--option " + kv + ": engine " + engine + " is not among --engines");
       request.engine_options[engine][name] = parse_real(kv.substr(eq + 1), "--option " + engine + ":" + name);
     } catch (const InvalidArgumentError& e) {
       throw UsageError(e);

@@ -307,8 +307,15 @@ class TestCliMeshing : public QObject {
     AMESH_REQUIRE_SHARED_DATA();
     test::TempDir dir;
     const std::string surface = test::shared_file("meshes/surface/part1_netgen.stl");
+#if defined(__SANITIZE_ADDRESS__)
+    // (HXT needs the plugin opened with its own symbols first, which AddressSanitizer refuses:
+    // without it Gmsh's bundled TetGen is replaced by the worker's and HXT can crash.)
+    const char* gmsh_option = "gmsh:threads=1";
+#else
+    const char* gmsh_option = "gmsh:algorithm=10";
+#endif
     const Run json = amesh_cli({"compare-engines", surface.c_str(), "--engines", "tetgen,netgen,gmsh", "--option",
-                                "gmsh:algorithm=10", "--save", dir.file("").c_str(), "--json"});
+                                gmsh_option, "--save", dir.file("").c_str(), "--json"});
     QVERIFY2(json.code == 0, qPrintable(json.err));
     const QJsonArray rows = json_of(json)["engines"].toArray();
     QCOMPARE(rows.size(), 3);
@@ -320,7 +327,9 @@ class TestCliMeshing : public QObject {
       QVERIFY(row["min_dihedral"].toDouble() > 0);
       QVERIFY(row["peak_bytes"].toInteger() > 0);
     }
+#if !defined(__SANITIZE_ADDRESS__)
     QVERIFY(rows[2].toObject()["options"].toString().contains("HXT"));
+#endif
     const Run csv =
         amesh_cli({"compare-engines", surface.c_str(), "--engines", "tetgen,netgen", "--radius-edge", "2", "--csv"});
     QCOMPARE(csv.code, 0);
@@ -334,6 +343,11 @@ class TestCliMeshing : public QObject {
     QCOMPARE(amesh_cli({"compare-engines", surface.c_str(), "--engines", "mmg"}).code, 1);
     QCOMPARE(amesh_cli({"compare-engines", surface.c_str(), "--option", "gmsh-algorithm=10"}).code, 1);
     QCOMPARE(amesh_cli({"compare-engines", surface.c_str(), "--json", "--csv"}).code, 1);
+    QCOMPARE(amesh_cli({"compare-engines", surface.c_str(), "--option", "gmsh:algoritm=10"}).code, 1);  // a typo
+    QCOMPARE(
+        amesh_cli({"compare-engines", surface.c_str(), "--engines", "tetgen", "--option", "gmsh:algorithm=10"}).code,
+        1);  // an engine that does not run
+    QCOMPARE(amesh_cli({"compare-engines", surface.c_str(), "--engines", "tetgen,tetgen"}).code, 1);
   }
 
   void remesh_takes_one_region_and_refuses_inputs_with_a_reason() {

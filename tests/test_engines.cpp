@@ -2,6 +2,7 @@
 // determinism, failures as typed errors, cancellation.
 #include <QThread>
 
+#include <algorithm>
 #include <chrono>
 #include <cstring>
 #include <filesystem>
@@ -450,6 +451,17 @@ class TestEngines : public QObject {
       MeshRequest inside_out = r;
       for (PlcFacet& f : inside_out.input.facets) std::swap(f.polygons[0][1], f.polygons[0][2]);
       QCOMPARE(total_measure(run(engine, inside_out).mesh), total_measure(run(engine, r).mesh));
+      // Far from the origin, inside out: still turned back (the volume's sign is taken relative to
+      // a point of the surface); a point no triangle uses does not become a vertex of no cell.
+      MeshRequest far = inside_out;
+      for (std::size_t k = 0; k < far.input.points.size(); ++k) far.input.points[k] += 1e6;
+      far.input.points.insert(far.input.points.end(), {0, 0, 0});
+      const Mesh moved = run(engine, far).mesh;
+      QVERIFY2(std::abs(total_measure(moved) - total_measure(run(engine, r).mesh)) < 1e-5,
+               qPrintable(QString::number(total_measure(moved))));
+      std::vector<char> used(moved.vertex_count(), 0);
+      for (const Index v : moved.cells) used[static_cast<std::size_t>(v)] = 1;
+      QVERIFY(std::all_of(used.begin(), used.end(), [](char u) { return u != 0; }));
       MeshRequest square = r;
       square.input.facets[0].polygons[0].push_back(square.input.facets[0].polygons[0][0]);
       QVERIFY_THROWS_EXCEPTION(InvalidMeshError, run(engine, square));

@@ -46,14 +46,15 @@ struct EnginePluginApi {
 
 inline constexpr int kEnginePluginVersion = 1;
 
-// While it lives, standard output goes to /dev/null: the libraries print their progress there,
-// and in the worker standard output is the reply's pipe. (Their messages to standard error stay.)
+// While it lives, standard output goes to /dev/null: the libraries print pages of progress there
+// (the worker points its standard output at standard error, the caller's terminal or log).
+// Their messages to standard error stay.
 class QuietStdout {
  public:
   QuietStdout() {
     std::cout.flush();
     std::fflush(stdout);
-    saved_ = ::dup(STDOUT_FILENO);
+    saved_ = ::fcntl(STDOUT_FILENO, F_DUPFD_CLOEXEC, 0);
     const int null = ::open("/dev/null", O_WRONLY | O_CLOEXEC);
     if (saved_ >= 0 && null >= 0) ::dup2(null, STDOUT_FILENO);
     if (null >= 0) ::close(null);

@@ -43,7 +43,7 @@ const char* algorithm_name(int a) {
 
 struct Session {
   Session() {
-    gmsh::initialize();
+    gmsh::initialize(0, nullptr, false);  // not the user's gmshrc / gmsh-options: the same mesh for everyone
     gmsh::option::setNumber("General.Terminal", 0);
     gmsh::logger::start();
     gmsh::model::add("amesh");

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <new>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 
 #include "core/engines/engine_plugin.h"
@@ -38,6 +39,11 @@ const char* result_text(nglib::Ng_Result r) {
       return "failure";
   }
 }
+
+// The surface itself is not valid input for Netgen (an input error, not the engine's failure).
+struct InputError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
 
 double signed_volume(const double* a, const double* b, const double* c, const double* d) {
   const double u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]}, v[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]},
@@ -87,6 +93,7 @@ void run(const MeshRequest& request, EngineOutput& out) {
     << ", grading = " << mp.grading << ", optsteps_3d = " << (mp.optvolmeshenable ? mp.optsteps_3d : 0) << ")";
   out.options = o.str();
   const nglib::Ng_Result r = nglib::Ng_GenerateVolumeMesh(s.mesh, &mp);
+  if (r == nglib::NG_SURFACE_INPUT_ERROR) throw InputError(std::string("netgen: ") + result_text(r));
   if (r != nglib::NG_OK) throw std::runtime_error(std::string("netgen: ") + result_text(r));
   const int np = nglib::Ng_GetNP(s.mesh), ne = nglib::Ng_GetNE(s.mesh);
   if (ne <= 0) throw std::runtime_error("netgen: the volume mesh has no tetrahedra (is the surface closed?)");
@@ -117,6 +124,8 @@ void mesh(const MeshRequest& request, EngineOutput& out, EngineFailure& failure)
     run(request, out);
   } catch (const std::bad_alloc&) {
     failure = {EngineErrorKind::OutOfMemory, "netgen: out of memory"};
+  } catch (const InputError& e) {
+    failure = {EngineErrorKind::InvalidInput, e.what()};
   } catch (const std::exception& e) {
     const std::string what = e.what();
     failure = {EngineErrorKind::Engine, what.rfind("netgen: ", 0) == 0 ? what : "netgen: " + what};

@@ -60,11 +60,12 @@ void check_engine_options(const EngineSpec& spec, const MeshRequest& request) {
 }
 
 // The PLC's facets as one closed surface of triangles, every edge shared by exactly two of them in
-// opposite directions, turned outward (a positive enclosed volume). Input errors otherwise.
+// opposite directions, turned outward (a positive enclosed volume), with only the points the
+// triangles use (renumbered in their order). Input errors otherwise. (Several shells of opposite
+// orientations are not told apart: the enclosed volume is their sum.)
 Plc closed_outward_surface(const Plc& plc, const std::string& engine) {
   Plc out;
   out.dimension = 3;
-  out.points = plc.points;
   const std::size_t n = plc.point_count();
   std::unordered_map<std::uint64_t, int> directed;  // edge (a -> b): count
   auto key = [](std::uint64_t a, std::uint64_t b) { return (a << 32) | b; };
@@ -90,14 +91,32 @@ Plc closed_outward_surface(const Plc& plc, const std::string& engine) {
                                "than two triangles (edge " +
                                std::to_string(a) + "-" + std::to_string(b) + ", facet " + std::to_string(f + 1) + ")");
     }
-    const double* p = &plc.points[3 * static_cast<std::size_t>(t[0])];
-    const double* q = &plc.points[3 * static_cast<std::size_t>(t[1])];
-    const double* r = &plc.points[3 * static_cast<std::size_t>(t[2])];
+    // (Relative to the first facet's first point: far from the origin the products of raw
+    // coordinates would swamp the volume's sign.)
+    const double* o = &plc.points[3 * static_cast<std::size_t>(plc.facets[0].polygons[0][0])];
+    double p[3], q[3], r[3];
+    for (std::size_t k = 0; k < 3; ++k) {
+      p[k] = plc.points[3 * static_cast<std::size_t>(t[0]) + k] - o[k];
+      q[k] = plc.points[3 * static_cast<std::size_t>(t[1]) + k] - o[k];
+      r[k] = plc.points[3 * static_cast<std::size_t>(t[2]) + k] - o[k];
+    }
     volume +=
         p[0] * (q[1] * r[2] - q[2] * r[1]) - p[1] * (q[0] * r[2] - q[2] * r[0]) + p[2] * (q[0] * r[1] - q[1] * r[0]);
     out.facets.push_back(facet);
   }
   if (out.facets.empty()) throw InvalidMeshError(engine + ": the input has no facets");
+  // Only the points the triangles use (an unused point would become a vertex of no cell).
+  std::vector<Index> renumber(n, -1);
+  for (PlcFacet& f : out.facets)
+    for (Index& v : f.polygons[0]) {
+      const auto old = static_cast<std::size_t>(v);
+      if (renumber[old] < 0) {
+        renumber[old] = static_cast<Index>(out.points.size() / 3);
+        out.points.insert(out.points.end(), plc.points.begin() + static_cast<std::ptrdiff_t>(3 * old),
+                          plc.points.begin() + static_cast<std::ptrdiff_t>(3 * old + 3));
+      }
+      v = renumber[old];
+    }
   for (const auto& [k, count] : directed) {
     (void)count;
     if (!directed.count(((k & 0xffffffffu) << 32) | (k >> 32)))

@@ -281,6 +281,29 @@ std::array<double, 9> direction_from_axes(const std::array<double, 9>& axes, std
         throw InvalidArgumentError("of axes " + std::to_string(a) + " and " + std::to_string(b) +
                                    " are not orthogonal (a sheared grid is not read)");
     }
+  // Straightened (Gram-Schmidt, the third axis the cross product with its own sign): files store
+  // float32, and the placement inverts by the transpose.
+  auto column = [&d](std::size_t a) { return std::array<double, 3>{d[a], d[3 + a], d[6 + a]}; };
+  auto set_column = [&d](std::size_t a, const std::array<double, 3>& v) {
+    for (std::size_t r = 0; r < 3; ++r) d[3 * r + a] = v[r];
+  };
+  auto unit = [](std::array<double, 3> v) {
+    const double n = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+    for (double& x : v) x /= n;
+    return v;
+  };
+  const std::array<double, 3> ax = unit(column(0));
+  std::array<double, 3> ay = column(1);
+  const double along = ay[0] * ax[0] + ay[1] * ax[1] + ay[2] * ax[2];
+  for (std::size_t k = 0; k < 3; ++k) ay[k] -= along * ax[k];
+  ay = unit(ay);
+  std::array<double, 3> az{ax[1] * ay[2] - ax[2] * ay[1], ax[2] * ay[0] - ax[0] * ay[2], ax[0] * ay[1] - ax[1] * ay[0]};
+  const std::array<double, 3> given = column(2);
+  if (az[0] * given[0] + az[1] * given[1] + az[2] * given[2] < 0)
+    for (double& c : az) c = -c;
+  set_column(0, ax);
+  set_column(1, ay);
+  set_column(2, az);
   // Exact zeros and ones where float noise made them almost so: an axis-aligned file stays
   // axis_aligned().
   for (double& x : d) {
