@@ -14,9 +14,11 @@
 #include <cstdio>
 #include <iostream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "core/engines/mesher.h"
+#include "core/geometry.h"
 
 namespace amesh::engines::plugin {
 
@@ -45,6 +47,19 @@ struct EnginePluginApi {
 };
 
 inline constexpr int kEnginePluginVersion = 1;
+
+// An engine option of the request, or `fallback` (the engine class checked its range).
+inline double engine_option(const MeshRequest& r, const char* name, double fallback) {
+  const auto it = r.engine_options.find(name);
+  return it == r.engine_options.end() ? fallback : it->second;
+}
+
+// Tetrahedra turned positive (the libraries' own orientation conventions differ): two vertices
+// of each cell of negative volume (core's cell_measure) swapped.
+inline void orient_positively(Mesh& m) {
+  for (std::size_t c = 0; c < m.cell_count(); ++c)
+    if (cell_measure(m, c) < 0) std::swap(m.cells[4 * c], m.cells[4 * c + 1]);
+}
 
 // While it lives, standard output goes to /dev/null: the libraries print pages of progress there
 // (the worker points its standard output at standard error, the caller's terminal or log).

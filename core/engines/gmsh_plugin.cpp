@@ -19,17 +19,6 @@ using amesh::Mesh;
 using amesh::engines::MeshRequest;
 using namespace amesh::engines::plugin;
 
-double option(const MeshRequest& r, const char* name, double fallback) {
-  const auto it = r.engine_options.find(name);
-  return it == r.engine_options.end() ? fallback : it->second;
-}
-
-double signed_volume(const double* a, const double* b, const double* c, const double* d) {
-  const double u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]}, v[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]},
-               w[3] = {d[0] - a[0], d[1] - a[1], d[2] - a[2]};
-  return u[0] * (v[1] * w[2] - v[2] * w[1]) - u[1] * (v[0] * w[2] - v[2] * w[0]) + u[2] * (v[0] * w[1] - v[1] * w[0]);
-}
-
 const char* algorithm_name(int a) {
   switch (a) {
     case 1:
@@ -65,14 +54,14 @@ void build_and_mesh(const MeshRequest& request, EngineOutput& out) {
   const int loop = gmsh::model::geo::addSurfaceLoop({surface});
   gmsh::model::geo::addVolume({loop});
   gmsh::model::geo::synchronize();
-  const int algorithm = static_cast<int>(option(request, "algorithm", 1));
+  const int algorithm = static_cast<int>(engine_option(request, "algorithm", 1));
   gmsh::option::setNumber("Mesh.Algorithm3D", algorithm);
-  const int threads = static_cast<int>(option(request, "threads", 0));
+  const int threads = static_cast<int>(engine_option(request, "threads", 0));
   gmsh::option::setNumber("General.NumThreads", threads);
-  double size = option(request, "size_max", 0);
+  double size = engine_option(request, "size_max", 0);
   if (!(size > 0) && request.max_size > 0) size = std::cbrt(6.0 * std::sqrt(2.0) * request.max_size);
   if (size > 0) gmsh::option::setNumber("Mesh.MeshSizeMax", size);
-  const int optimise = static_cast<int>(option(request, "optimise", 1));
+  const int optimise = static_cast<int>(engine_option(request, "optimise", 1));
   gmsh::option::setNumber("Mesh.Optimize", optimise);
   std::ostringstream o;
   o << "gmsh::model::mesh::generate(3), Mesh.Algorithm3D = " << algorithm << " (" << algorithm_name(algorithm)
@@ -112,10 +101,9 @@ void build_and_mesh(const MeshRequest& request, EngineOutput& out) {
         throw std::runtime_error("gmsh: a tetrahedron uses a node that does not exist");
       c[k] = index[tag];
     }
-    const auto at = [&](Index v) { return &m.points[3 * static_cast<std::size_t>(v)]; };
-    if (signed_volume(at(c[0]), at(c[1]), at(c[2]), at(c[3])) < 0) std::swap(c[0], c[1]);
     m.cells.insert(m.cells.end(), c, c + 4);
   }
+  orient_positively(m);
   std::vector<std::string> log;
   gmsh::logger::get(log);
   for (const std::string& line : log)

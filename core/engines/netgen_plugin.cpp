@@ -20,11 +20,6 @@ using amesh::Mesh;
 using amesh::engines::MeshRequest;
 using namespace amesh::engines::plugin;
 
-double option(const MeshRequest& r, const char* name, double fallback) {
-  const auto it = r.engine_options.find(name);
-  return it == r.engine_options.end() ? fallback : it->second;
-}
-
 const char* result_text(nglib::Ng_Result r) {
   switch (r) {
     case nglib::NG_SURFACE_INPUT_ERROR:
@@ -44,12 +39,6 @@ const char* result_text(nglib::Ng_Result r) {
 struct InputError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
-
-double signed_volume(const double* a, const double* b, const double* c, const double* d) {
-  const double u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]}, v[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]},
-               w[3] = {d[0] - a[0], d[1] - a[1], d[2] - a[2]};
-  return u[0] * (v[1] * w[2] - v[2] * w[1]) - u[1] * (v[0] * w[2] - v[2] * w[0]) + u[2] * (v[0] * w[1] - v[1] * w[0]);
-}
 
 // Owns nglib's state for one call.
 struct Session {
@@ -79,14 +68,14 @@ void run(const MeshRequest& request, EngineOutput& out) {
   }
   nglib::Ng_Meshing_Parameters mp;
   // The size: maxh, else the edge of a regular tetrahedron of the volume bound, else Netgen's.
-  double maxh = option(request, "maxh", 0);
+  double maxh = engine_option(request, "maxh", 0);
   if (!(maxh > 0) && request.max_size > 0) maxh = std::cbrt(6.0 * std::sqrt(2.0) * request.max_size);
   if (maxh > 0) mp.maxh = maxh;
-  mp.minh = option(request, "minh", 0);
-  mp.fineness = option(request, "fineness", 0.5);
-  mp.grading = option(request, "grading", 0.3);
-  mp.optsteps_3d = static_cast<int>(option(request, "optsteps", 3));
-  mp.optvolmeshenable = option(request, "optimise", 1) != 0 ? 1 : 0;
+  mp.minh = engine_option(request, "minh", 0);
+  mp.fineness = engine_option(request, "fineness", 0.5);
+  mp.grading = engine_option(request, "grading", 0.3);
+  mp.optsteps_3d = static_cast<int>(engine_option(request, "optsteps", 3));
+  mp.optvolmeshenable = engine_option(request, "optimise", 1) != 0 ? 1 : 0;
   mp.check_overlapping_boundary = 1;
   std::ostringstream o;
   o << "Ng_GenerateVolumeMesh(maxh = " << mp.maxh << ", minh = " << mp.minh << ", fineness = " << mp.fineness
@@ -112,10 +101,9 @@ void run(const MeshRequest& request, EngineOutput& out) {
       if (pi[k] < 1 || pi[k] > np) throw std::runtime_error("netgen: a tetrahedron uses a point that does not exist");
       c[k] = static_cast<Index>(pi[k] - 1);
     }
-    const auto at = [&](Index v) { return &m.points[3 * static_cast<std::size_t>(v)]; };
-    if (signed_volume(at(c[0]), at(c[1]), at(c[2]), at(c[3])) < 0) std::swap(c[0], c[1]);
     m.cells.insert(m.cells.end(), c, c + 4);
   }
+  orient_positively(m);
 }
 
 void mesh(const MeshRequest& request, EngineOutput& out, EngineFailure& failure) {
