@@ -13,6 +13,7 @@
 #include <QTextBrowser>
 #include <QVBoxLayout>
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 
@@ -207,7 +208,10 @@ std::optional<engines::CompareRequest> ask_compare_engines(QWidget* parent, cons
   form->addRow(solid ? "Maximum volume" : "Maximum area", max_size);
   auto* radius_edge = spin(&dialog, "radius_edge", 0, 100, 0, 2, "off");
   auto* min_angle = spin(&dialog, "min_dihedral", 0, solid ? 70 : 60, 0, 2, "off");
-  if (solid) form->addRow("Radius-edge ratio", radius_edge);
+  if (solid)
+    form->addRow("Radius-edge ratio", radius_edge);
+  else
+    radius_edge->hide();  // (no such bound in 2D; unplaced it would sit in the dialog's corner)
   form->addRow(solid ? "Minimum dihedral angle" : "Minimum angle", min_angle);
   if (!run_dialog(dialog, form)) return std::nullopt;
   engines::CompareRequest r;
@@ -232,7 +236,11 @@ QDialog* engine_table_window(QWidget* parent, const QString& title, const std::v
   auto* layout = new QVBoxLayout(window);
   auto* table = new QTableWidget(static_cast<int>(rows.size()), 10, window);
   table->setObjectName("engine_table");
-  table->setHorizontalHeaderLabels({"engine", "cells", "vertices", "min dihedral", "max dihedral", "min shape",
+  // Dihedral angles of tetrahedra, angles of triangles.
+  const bool triangles = std::any_of(rows.begin(), rows.end(),
+                                     [](const engines::EngineRow& r) { return r.mesh && r.mesh->cell_dimension == 2; });
+  const QString angle = triangles ? "angle" : "dihedral";
+  table->setHorizontalHeaderLabels({"engine", "cells", "vertices", "min " + angle, "max " + angle, "min shape",
                                     "bad cells", "seconds", "peak memory", "note"});
   table->setEditTriggers(QAbstractItemView::NoEditTriggers);
   table->setSelectionBehavior(QAbstractItemView::SelectRows);
