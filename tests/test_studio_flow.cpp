@@ -920,8 +920,10 @@ class TestStudioFlow : public QObject {
     // the panel on changed the boundary policy); the wheel goes to the panel's scroll bar.
     auto w = make_window();
     w->show();
-    w->activateWindow();
-    QVERIFY(QTest::qWaitForWindowActive(w.get()));
+    QVERIFY(QTest::qWaitForWindowExposed(w.get()));
+    // Without a window manager the X server may never activate the window (CI failed on
+    // qWaitForWindowActive once); Qt's own notion of the active window is what focus needs.
+    QApplication::setActiveWindow(w.get());
     w->show_panel(app::Panel::Refine);
     QComboBox* combo = nullptr;
     for (QComboBox* c : w->refine_panel()->findChildren<QComboBox*>())
