@@ -360,6 +360,42 @@ class TestRefine : public QObject {
     check_invariants(flat, BoundaryPolicy::Shape, "flat tetrahedron", 30);
   }
 
+  void flat_facets_at_oblique_angles() {
+    // Issue 30's case class: flat facets that are not axis planes meeting at oblique angles (a
+    // house: walls, a gabled roof, a ridge and eaves; a prism with slanted sides), TetGen's mesh
+    // without quality bounds. Under shape boundary edges on the ridge and the eaves are split and
+    // their new vertices slide along them: 38 degrees is reached (the prism reached 34.98 before), and the
+    // domain stays exactly.
+    auto plc = [](std::vector<double> points, std::vector<std::vector<Index>> facets) {
+      Plc p;
+      p.points = std::move(points);
+      for (auto& f : facets) p.facets.push_back(PlcFacet{{std::move(f)}, {}, 0});
+      return p;
+    };
+    const Plc house =
+        plc({0, 0, 0, 2, 0, 0, 2, 1, 0, 0, 1, 0, 0, 0, 1, 2, 0, 1, 2, 1, 1, 0, 1, 1, 0, 0.5, 1.5, 2, 0.5, 1.5},
+            {{0, 1, 2, 3}, {0, 1, 5, 4}, {3, 2, 6, 7}, {0, 3, 7, 8, 4}, {1, 2, 6, 9, 5}, {4, 5, 9, 8}, {7, 6, 9, 8}});
+    const Plc prism = plc({0, 0, 0, 2, 0, 0, 0.7, 1.6, 0, 0.4, 0.3, 1.2, 2.4, 0.3, 1.2, 1.1, 1.9, 1.2},
+                          {{0, 1, 2}, {3, 4, 5}, {0, 1, 4, 3}, {1, 2, 5, 4}, {2, 0, 3, 5}});
+    // (Under the sanitizers coarser meshes: the same case, a tenth of the time.)
+    for (const auto& [name, domain, size] : {std::tuple{"house", house, kSlowdown > 1 ? 0.02 : 0.005},
+                                             std::tuple{"prism", prism, kSlowdown > 1 ? 0.02 : 0.003}}) {
+      engines::MeshRequest request;
+      request.input = domain;
+      request.max_size = size;
+      const Mesh m = engines::make_engine("tetgen")->mesh(request).mesh;
+      QVERIFY2(worst(m, QualityMeasure::MinAngle) < 20, name);
+      RefineParams params;
+      params.boundary = BoundaryPolicy::Shape;
+      params.target.measure = QualityMeasure::MinAngle;
+      params.target.threshold = 38;
+      params.max_iterations = 50;
+      const RefineResult r = check_invariants(m, params, name);
+      QVERIFY2(r.target_met && worst(r.mesh, QualityMeasure::MinAngle) >= 38,
+               qPrintable(QString("%1: %2").arg(name).arg(worst(r.mesh, QualityMeasure::MinAngle))));
+    }
+  }
+
   void class_targets_and_history() {
     const Mesh m = box(6, 0.2, 12);
     RefineParams params;

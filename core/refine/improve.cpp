@@ -93,6 +93,24 @@ Mesh ImproverD<D>::mesh() const {
   return m;
 }
 
+// Boundary shape policy (3D): one of the cell's boundary edges split (split_edge), the longest
+// first.
+template <int D>
+bool ImproverD<D>::split_boundary_edge(const Cell& cell, bool crease_only) {
+  std::vector<std::pair<double, std::pair<Index, Index>>> edges;
+  for (int j = 0; j <= D; ++j)
+    for (int k = j + 1; k <= D; ++k) {
+      const Index a = cell[j], b = cell[k];
+      if (kind_[a] == kInterior || kind_[b] == kInterior) continue;
+      const Pt<D> d = simplex::sub<D>(p_[a], p_[b]);
+      edges.push_back({-simplex::dot<D>(d, d), {a, b}});
+    }
+  std::sort(edges.begin(), edges.end());
+  for (const auto& [length, e] : edges)
+    if (split_edge(e.first, e.second, crease_only)) return true;
+  return false;
+}
+
 template <int D>
 bool ImproverD<D>::improve_cell(Index id, PassStats& stats) {
   // Topological changes first: they are cheap and keep the vertex count.
@@ -112,6 +130,10 @@ bool ImproverD<D>::improve_cell(Index id, PassStats& stats) {
         ++stats.insertions;
         return true;
       }
+    if (D == 3 && split_boundary_edge(cell, true)) {
+      ++stats.insertions;
+      return true;
+    }
   }
   if (smoothed) return true;
   // (In 2D the composite made the Tux logo's mesh worse under shape, 15.5 -> 9.4 degrees, and
@@ -124,6 +146,10 @@ bool ImproverD<D>::improve_cell(Index id, PassStats& stats) {
     if (insertion_ && changed) {
       if (insert_and_repair(id, stats)) return true;
       failed_at_[id] = ++clock_;
+    }
+    if (insertion_ && policy_ == BoundaryPolicy::Shape && split_boundary_edge(cell, false)) {
+      ++stats.insertions;
+      return true;
     }
   }
   // Stuck: the cell's vertices may be held by their other cells. Smooth the vertices around

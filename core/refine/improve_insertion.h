@@ -372,6 +372,73 @@ bool ImproverD<D>::split_face(Index id, int i) {
   return true;
 }
 
+template <int D>
+bool ImproverD<D>::split_edge(Index a, Index b, bool crease_only) {
+  if constexpr (D != 3) {
+    return false;
+  } else {
+    std::vector<Index> ring;
+    for (Index s : star_[a])
+      if (has(c_[s], b)) ring.push_back(s);
+    if (ring.empty() || live_ + ring.size() > max_cells_) return false;
+    // The constrained faces holding the edge (an interface face once from each side) and the
+    // planes they lie in.
+    std::vector<std::array<Index, 3>> faces;
+    std::vector<Pt<3>> normals;
+    for (Index s : ring)
+      for (int i = 0; i <= 3; ++i) {
+        if (c_[s][i] == a || c_[s][i] == b || !constrained(s, i)) continue;
+        std::array<Index, 3> f{};
+        int n = 0;
+        for (int k = 0; k <= 3; ++k)
+          if (k != i) f[n++] = c_[s][k];
+        faces.push_back(f);
+        add_direction(normals, face_direction(f));
+      }
+    if (faces.empty() || normals.size() > 2 || (crease_only && normals.size() != 2)) return false;
+    const Kind kind = normals.size() == 1 ? kPlane : kLine;
+    const Pt<3> direction = kind == kPlane ? normals[0] : normalised(simplex::sub<3>(p_[b], p_[a]));
+    Pt<3> x;
+    for (int k = 0; k < 3; ++k) x[k] = 0.5 * (p_[a][k] + p_[b][k]);
+    const auto v = static_cast<Index>(p_.size());
+    p_.push_back(x);
+    star_.emplace_back();
+    std::vector<Cell> created;
+    double before = HUGE_VAL;
+    for (Index s : ring) {
+      before = std::min(before, q_[s]);
+      for (const Index end : {a, b}) {
+        Cell c = c_[s];
+        *std::find(c.begin(), c.end(), end) = v;
+        created.push_back(c);
+      }
+    }
+    std::vector<std::pair<std::array<Index, 3>, Pt<3>>> pieces;
+    for (const auto& f : faces)
+      for (const Index end : {a, b}) {
+        std::array<Index, 3> piece = f;
+        *std::find(piece.begin(), piece.end(), end) = v;
+        pieces.emplace_back(piece, face_vector(piece));
+      }
+    Pt<3> position = x;
+    const double after = optimise(v, created, position, kind, direction, pieces);
+    if (!(after > before + improvement_margin(before))) {
+      p_.pop_back();
+      star_.pop_back();
+      return false;
+    }
+    p_[v] = position;
+    std::vector<std::pair<Index, Index>> keep;  // (region, parent) per split cell
+    for (Index s : ring) keep.emplace_back(reg_[s], parent_[s]);
+    for (Index s : ring) kill(s);
+    for (std::size_t k = 0; k < created.size(); ++k) add(created[k], keep[k / 2].first, keep[k / 2].second);
+    sources_.push_back({a, b, a, b});
+    kind_.push_back(kind);
+    dir_.push_back(direction);
+    return true;
+  }
+}
+
 // Insertion that the cell's neighbourhood must first make room for (Klingner & Shewchuk's
 // composite operations): the new vertex goes where its worst cell is best even when that is
 // below the cells it replaces; then the worst of the cells made or changed is worked on by

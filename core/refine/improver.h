@@ -325,6 +325,12 @@ class ImproverD final : public Improver {
   // geometry is unchanged: the face is straight (flat) and its pieces stay in it.
   bool split_face(Index id, int i);
 
+  // Boundary shape policy (3D): a new vertex at the midpoint of the boundary edge (a, b) when the
+  // constrained faces at it lie in one plane (it then slides within it) or in two (the edge lies on
+  // their line, and the vertex slides along it), splitting every cell around the edge in two.
+  bool split_edge(Index a, Index b, bool crease_only);
+  bool split_boundary_edge(const Cell& cell, bool crease_only);
+
   // ------------------------------------------------------------------ composite operations
 
   // A record of what the operations change while it is on, so that they can be taken back:
