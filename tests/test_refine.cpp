@@ -12,6 +12,7 @@
 #include "core/errors.h"
 #include "core/io/mesh_io.h"
 #include "core/io/poly_io.h"
+#include "core/refine/refine_detail.h"
 #include "refine_support.h"
 
 using namespace amesh;
@@ -94,6 +95,22 @@ class TestRefine : public QObject {
     QVERIFY(!r.warnings.empty());
     QVERIFY2(r.warnings.front().find("keep forbids") != std::string::npos, r.warnings.front().c_str());
     QVERIFY(worst(r.mesh) > worst(b));
+    // Auto does not run local improvement a second time when the engine's pass is refused (its
+    // second run ends there): improve's result, with the reason.
+    params.strategy = Strategy::Auto;
+    params.target.threshold = 0.9;  // (beyond reach: the second run is tried)
+    params.max_iterations = 10;
+    const RefineResult a = refine::refine(b, params);
+    QVERIFY(!a.target_met);
+    QVERIFY(a.strategy_used == Strategy::Improve);
+    QVERIFY(!a.warnings.empty());
+    QVERIFY2(a.warnings.back().find("was not run on") != std::string::npos &&
+                 a.warnings.back().find("keep forbids") != std::string::npos,
+             a.warnings.back().c_str());
+    params.strategy = Strategy::Improve;
+    const RefineResult i = refine::refine(b, params);
+    QCOMPARE(a.mesh.points, i.mesh.points);
+    QCOMPARE(a.mesh.cells, i.mesh.cells);
   }
 
   void triangles_refined_by_delaunay_refinement() {
@@ -394,6 +411,44 @@ class TestRefine : public QObject {
       QVERIFY2(r.target_met && worst(r.mesh, QualityMeasure::MinAngle) >= 38,
                qPrintable(QString("%1: %2").arg(name).arg(worst(r.mesh, QualityMeasure::MinAngle))));
     }
+  }
+
+  void creeping_runs_end_as_stalled() {
+    // Ten iterations that take the worst cell less than 5 % of the way to the target, and the
+    // count missing it down by less than 5 %, are a stall (runs crept by thousandths of a degree
+    // an iteration until the iteration limit).
+    Target angle;
+    angle.measure = QualityMeasure::MinAngle;
+    angle.threshold = 40;
+    auto row = [](double worst, std::size_t below) {
+      Iteration r;
+      r.worst = worst;
+      r.below = below;
+      return r;
+    };
+    QVERIFY(!detail::progressed(row(38.09, 100), row(38.0, 100), angle));
+    QVERIFY(detail::progressed(row(38.11, 100), row(38.0, 100), angle));
+    QVERIFY(!detail::progressed(row(38.0, 96), row(38.0, 100), angle));
+    QVERIFY(detail::progressed(row(38.0, 95), row(38.0, 100), angle));
+    QVERIFY(detail::progressed(row(38.0, 2), row(38.0, 3), angle));  // (one fewer of few)
+    QVERIFY(!detail::progressed(row(37.0, 100), row(38.0, 100), angle));
+    // Lower-is-better measures the same way; a class target by any gain.
+    Target large;
+    large.measure = QualityMeasure::MaxAngle;
+    large.threshold = 140;
+    QVERIFY(!detail::progressed(row(149.6, 10), row(150.0, 10), large));
+    QVERIFY(detail::progressed(row(149.4, 10), row(150.0, 10), large));
+    Target slivers;
+    slivers.classes = {CellClass::Sliver};
+    QVERIFY(detail::progressed(row(0.101, 10), row(0.1, 10), slivers));
+    QVERIFY(!detail::progressed(row(0.1, 10), row(0.1, 10), slivers));
+    // With further bounds, the lowest relative value (1: all met).
+    Iteration a = row(38.0, 10), b = row(38.0, 10);
+    b.relative = 0.9;
+    a.relative = 0.904;
+    QVERIFY(!detail::progressed(a, b, angle));
+    a.relative = 0.906;
+    QVERIFY(detail::progressed(a, b, angle));
   }
 
   void class_targets_and_history() {

@@ -149,8 +149,12 @@ bool check_input(const Mesh& input, const RefineParams& params, const std::strin
 // a limit or a stall ends it.
 class Run {
  public:
-  Run(const Mesh& input, const RefineParams& params, Progress* progress, bool flipped, Clock::time_point start)
-      : input_(input),
+  // `engine_or_nothing`: auto's second run, after local improvement alone: an engine pass that
+  // cannot be used ends it (what would follow is the first run again).
+  Run(const Mesh& input, const RefineParams& params, Progress* progress, bool flipped, Clock::time_point start,
+      bool engine_or_nothing = false)
+      : engine_or_nothing_(engine_or_nothing),
+        input_(input),
         params_(params),
         target_(params.target),
         progress_(progress),
@@ -265,8 +269,9 @@ class Run {
     } catch (const engines::WorkerError&) {
       throw;  // (the worker could not run or was stopped from outside: not the engine's verdict on the mesh)
     } catch (const engines::EngineError& e) {
-      if (strategy_ == Strategy::Engine) {
+      if (strategy_ == Strategy::Engine || engine_or_nothing_) {
         stop(result_, StopReason::EngineUnusable, std::string("the engine's pass is not usable: ") + e.what());
+        if (engine_or_nothing_) result_.warnings.push_back(result_.reason);
         return false;
       }
       result_.warnings.push_back(std::string("the engine's pass is not usable, local improvement only: ") + e.what());
@@ -378,6 +383,23 @@ class Run {
                " iterations improved neither the worst cell nor the count missing the target");
       return false;
     }
+    // Nor do iterations that creep: better each time, yet by little (on a house-shaped mesh of 1.6k
+    // cells under shape at 40 degrees the worst rose by 0.003 degrees an iteration until the
+    // iteration limit).
+    if (!engine_pass && strategy_ != Strategy::Thesis &&
+        static_cast<std::size_t>(it) >= phase_start_ + kStallIterations) {
+      const Iteration* then = nullptr;
+      for (auto row = result_.history.rbegin(); row != result_.history.rend() && !then; ++row)
+        if (row->iteration == it - static_cast<int>(kStallIterations)) then = &*row;
+      if (then && !progressed(current_.row, *then, target_)) {
+        std::ostringstream s;
+        s << "the last " << kStallIterations << " iterations took the worst cell less than "
+          << static_cast<int>(kStallProgress * 100) << " % of the way to the target and the cells missing it "
+          << "down by less than " << static_cast<int>(kStallProgress * 100) << " %";
+        stop(result_, StopReason::Stalled, s.str());
+        return false;
+      }
+    }
     if (current_.row.cells >= max_cells_) {
       stop(result_, StopReason::GrowthLimit, "the cell growth limit was reached");
       return false;
@@ -412,6 +434,7 @@ class Run {
     result_.seconds = seconds_since(start_);
   }
 
+  bool engine_or_nothing_;
   const Mesh& input_;
   const RefineParams& params_;
   const Target& target_;
@@ -434,10 +457,11 @@ class Run {
 
 }  // namespace
 
-RefineResult refine_one(const Mesh& input, const RefineParams& params, Progress* progress, const std::string& name) {
+static RefineResult refine_one(const Mesh& input, const RefineParams& params, Progress* progress,
+                               const std::string& name, bool engine_or_nothing = false) {
   const auto start = Clock::now();
   const bool flipped = check_input(input, params, name);
-  return Run(input, params, progress, flipped, start).run();
+  return Run(input, params, progress, flipped, start, engine_or_nothing).run();
 }
 
 // Auto's choice between improve alone (a) and the engine then improve (b), with a note.
@@ -495,7 +519,7 @@ RefineResult refine(const Mesh& input, const RefineParams& params, Progress* pro
     if (params.time_limit > 0 && q.time_limit <= 0) return std::nullopt;
     Progress second = progress_part(progress, 0.5, 1.0);
     if (progress) second.stage(stage);
-    return refine_one(input, q, progress ? &second : nullptr, name);
+    return refine_one(input, q, progress ? &second : nullptr, name, strategy == Strategy::Combined);
   };
   // The first run streams; it is the result when it meets the target, otherwise the other is
   // run too and the better returned (pick_better takes improve's result first).
@@ -510,6 +534,14 @@ RefineResult refine(const Mesh& input, const RefineParams& params, Progress* pro
     }
     std::optional<RefineResult> b = second_run(a, other, stage);
     if (!b) return a;
+    if (b->stop == StopReason::EngineUnusable) {
+      // (Going on without the engine's pass would repeat the first run.)
+      a.strategy_used = first_strategy;
+      a.warnings.push_back("auto: " + std::string(engine) + " first then improve was not run on (" +
+                           b->warnings.back() + "): the improve result is returned");
+      a.seconds += b->seconds;
+      return a;
+    }
     return first_strategy == Strategy::Improve ? pick_better(std::move(a), std::move(*b), params.target, engine)
                                                : pick_better(std::move(*b), std::move(a), params.target, engine);
   };

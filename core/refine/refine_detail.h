@@ -41,6 +41,12 @@ Evaluated evaluate(const Mesh& mesh, const Target& target, const std::vector<dou
 // fewer cells missing the target.
 bool better(const Iteration& a, const Iteration& b, QualityMeasure measure);
 std::string describe(const Iteration& row, QualityMeasure measure);
+// Whether `now` made real progress since `then` (kStallIterations before it): its worst value
+// closer to the target by at least kStallProgress of the distance `then` had to it (any gain for a
+// class target), or at least kStallProgress (and one) fewer cells missing the target. Runs that
+// creep by less end as stalled.
+inline constexpr double kStallProgress = 0.05;
+bool progressed(const Iteration& now, const Iteration& then, const Target& target);
 // Refuses parameters the loop cannot use (InvalidArgumentError).
 void check_params(const RefineParams& p);
 

@@ -2,6 +2,7 @@
 #include <algorithm>
 #include <cmath>
 #include <iomanip>
+#include <limits>
 #include <sstream>
 
 #include "core/refine/improve.h"
@@ -83,6 +84,23 @@ bool better(const Iteration& a, const Iteration& b, QualityMeasure measure) {
   const double ob = detail::Improver::to_objective(measure, b.worst);
   if (oa > ob) return true;
   return oa == ob && a.below < b.below;
+}
+
+bool progressed(const Iteration& now, const Iteration& then, const Target& target) {
+  const auto fewer =
+      std::max<std::size_t>(1, static_cast<std::size_t>(kStallProgress * static_cast<double>(then.below)));
+  if (now.below + fewer <= then.below) return true;
+  double a = now.relative, b = then.relative, goal = 1.0;
+  if (std::isnan(a) || std::isnan(b)) {
+    const QualityMeasure m = objective_measure(target);
+    a = detail::Improver::to_objective(m, now.worst);
+    b = detail::Improver::to_objective(m, then.worst);
+    goal = target.classes.empty() ? detail::Improver::to_objective(m, threshold_of(target))
+                                  : std::numeric_limits<double>::quiet_NaN();
+  }
+  if (!(a > b)) return false;
+  if (std::isnan(goal) || !(goal > b)) return true;
+  return a - b >= kStallProgress * (goal - b);
 }
 
 std::string describe(const Iteration& row, QualityMeasure measure) {
