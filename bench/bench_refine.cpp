@@ -5,7 +5,9 @@
 //   alone and after TetGen's pass)
 // on the shared elephant.1, sphere.1 and sphere_cgal meshes and the 1M-tet generated box; in 2D the
 // mesh of the Tux logo (amesh image, fill, 4 %) against CGAL's Delaunay refinement at its 20.7
-// degree bound. Prints a Markdown table: dihedral (angle) range, min shape, cells, seconds.
+// degree bound; issue 30's house and slanted prism (flat facets at oblique angles) under shape and
+// keep. Prints a Markdown table: dihedral (angle) range, min shape, cells, seconds and, for the
+// large box, the peak memory beyond the input per input cell (/proc/self/status' VmHWM, reset first).
 // Usage: bench_refine [SHARED_DATA_DIR] [--no-box]
 #include <unistd.h>
 
@@ -13,12 +15,15 @@
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <iostream>
 #include <optional>
 #include <string>
+#include <tuple>
 #include <vector>
 
+#include "core/engines/mesher.h"
 #include "core/evaluation.h"
 #include "core/image/image_mesher.h"
 #include "core/io/image_io.h"
@@ -35,7 +40,27 @@ struct Row {
   std::string mesh, tool;
   double lo = 0, hi = 0, shape = 0, seconds = 0;
   std::size_t cells = 0;
+  double bytes_per_cell = -1;  // refinement's memory beyond its input, per input cell (< 0: not measured)
 };
+
+// The process's resident set now and its peak since the last reset_peak() (/proc/self/status).
+std::size_t status_bytes(const char* field) {
+  std::FILE* f = std::fopen("/proc/self/status", "r");
+  if (!f) return 0;
+  char line[256];
+  std::size_t kb = 0;
+  const std::size_t n = std::strlen(field);
+  while (std::fgets(line, sizeof line, f))
+    if (std::strncmp(line, field, n) == 0) kb = std::strtoull(line + n, nullptr, 10);
+  std::fclose(f);
+  return kb * 1024;
+}
+void reset_peak() {
+  if (std::FILE* f = std::fopen("/proc/self/clear_refs", "w")) {
+    std::fputs("5", f);
+    std::fclose(f);
+  }
+}
 
 Row measure(const std::string& mesh, const std::string& tool, const Mesh& m, double seconds) {
   const CellEvaluation e = evaluate_cells(m);
@@ -72,9 +97,12 @@ Row run_ours(const std::string& name, const Mesh& m, double threshold, bool angl
   p.target.threshold = threshold;
   p.target.also = also;
   p.boundary = policy;
+  reset_peak();
+  const std::size_t base = status_bytes("VmRSS:");
   const auto t0 = Clock::now();
   const refine::RefineResult r = refine::refine(m, p);
   const double seconds = since(t0);
+  const std::size_t peak = status_bytes("VmHWM:");
   std::string tool = "amesh refine, " + std::string(refine::boundary_policy_name(policy)) + ", ";
   tool += angle ? (m.dimension == 3 ? "min dihedral " : "min angle ") : "shape ";
   char buffer[32];
@@ -87,12 +115,18 @@ Row run_ours(const std::string& name, const Mesh& m, double threshold, bool angl
             buffer;
   }
   tool += " (" + std::string(refine::strategy_name(r.strategy_used)) + ")";
-  return measure(name, tool, r.mesh, seconds);
+  Row row = measure(name, tool, r.mesh, seconds);
+  // (Below 100k cells the allocator's reserves swamp the figure.)
+  if (peak > base && m.cell_count() >= 100000)
+    row.bytes_per_cell = static_cast<double>(peak - base) / static_cast<double>(m.cell_count());
+  return row;
 }
 
 void print(const Row& r, bool angles) {
-  std::printf("| %s | %s | %.2f..%.2f | %.3f | %zu | %.2f s |\n", r.mesh.c_str(), r.tool.c_str(), r.lo, r.hi, r.shape,
-              r.cells, r.seconds);
+  char memory[32] = "";
+  if (r.bytes_per_cell >= 0) std::snprintf(memory, sizeof memory, "%.0f B", r.bytes_per_cell);
+  std::printf("| %s | %s | %.2f..%.2f | %.3f | %zu | %.2f s | %s |\n", r.mesh.c_str(), r.tool.c_str(), r.lo, r.hi,
+              r.shape, r.cells, r.seconds, memory);
   (void)angles;
   std::fflush(stdout);
 }
@@ -126,10 +160,16 @@ void bench_tets(const std::vector<Input>& inputs, const std::filesystem::path& d
     if (auto t = run_tetgen(in.name, in.mesh, dir)) print(*t, true);
     print(run_ours(in.name, in.mesh, 0.3), true);
     print(run_ours(in.name, in.mesh, 0.5), true);
+    if (in.mesh.cell_count() >= 100000)  // (issue 30's goal: 30 degrees under shape in 60 s, 200 B per tetrahedron)
+      print(run_ours(in.name, in.mesh, 30.0, true, refine::BoundaryPolicy::Shape), true);
     if (in.mesh.cell_count() < 100000) {
       print(run_ours(in.name, in.mesh, 30.0, true), true);
       // Issue 10's goal for the elephant, all at once (further bounds).
       print(run_ours(in.name, in.mesh, 30.0, true, refine::BoundaryPolicy::Keep,
+                     {{QualityMeasure::MaxAngle, 140.0}, {QualityMeasure::Shape, 0.3}}),
+            true);
+      // Issue 30's: 35 degrees with the same bounds, in 20 s.
+      print(run_ours(in.name, in.mesh, 35.0, true, refine::BoundaryPolicy::Keep,
                      {{QualityMeasure::MaxAngle, 140.0}, {QualityMeasure::Shape, 0.3}}),
             true);
     }
@@ -153,6 +193,33 @@ void bench_flat_facets(const std::filesystem::path& dir) {
     print(run_ours(name, box12, 38.0, true, refine::BoundaryPolicy::Shape), true);
     if (!two) print(run_ours(name, box12, 40.0, true, refine::BoundaryPolicy::Shape), true);
   }
+  // Issue 30's case class: flat facets that are not axis planes, meeting at oblique angles: a
+  // house (walls, a gabled roof) and a prism with slanted sides, TetGen's meshes without quality
+  // bounds (the same PLCs as tests/test_refine.cpp).
+  auto plc = [](std::vector<double> points, std::vector<std::vector<Index>> facets) {
+    Plc p;
+    p.points = std::move(points);
+    for (auto& f : facets) p.facets.push_back(PlcFacet{{std::move(f)}, {}, 0});
+    return p;
+  };
+  const Plc house =
+      plc({0, 0, 0, 2, 0, 0, 2, 1, 0, 0, 1, 0, 0, 0, 1, 2, 0, 1, 2, 1, 1, 0, 1, 1, 0, 0.5, 1.5, 2, 0.5, 1.5},
+          {{0, 1, 2, 3}, {0, 1, 5, 4}, {3, 2, 6, 7}, {0, 3, 7, 8, 4}, {1, 2, 6, 9, 5}, {4, 5, 9, 8}, {7, 6, 9, 8}});
+  const Plc prism = plc({0, 0, 0, 2, 0, 0, 0.7, 1.6, 0, 0.4, 0.3, 1.2, 2.4, 0.3, 1.2, 1.1, 1.9, 1.2},
+                        {{0, 1, 2}, {3, 4, 5}, {0, 1, 4, 3}, {1, 2, 5, 4}, {2, 0, 3, 5}});
+  for (const auto& [what, domain, size] :
+       {std::tuple{"house", house, 0.005}, std::tuple{"slanted prism", prism, 0.003}}) {
+    engines::MeshRequest request;
+    request.input = domain;
+    request.max_size = size;
+    const Mesh m = engines::make_engine("tetgen")->mesh(request).mesh;
+    char name[96];
+    std::snprintf(name, sizeof name, "%s, TetGen -pa%g (%zu tets)", what, size, m.cell_count());
+    print(measure(name, "input", m, 0.0), true);
+    if (auto t = run_tetgen(name, m, dir)) print(*t, true);
+    for (const double angle : {38.0, 40.0}) print(run_ours(name, m, angle, true, refine::BoundaryPolicy::Shape), true);
+    print(run_ours(name, m, 38.0, true, refine::BoundaryPolicy::Keep), true);
+  }
 }
 
 // 2D: the Tux logo's image mesh, against CGAL's Delaunay refinement and by strategy under shape.
@@ -160,7 +227,8 @@ void bench_tux(const std::string& data) {
   const std::string tux = data + "/images/tux_lewing_logo.png";
   if (!std::filesystem::exists(tux)) return;
   const std::string name = "tux_lewing_logo.png, fill, 4 %";
-  std::printf("\n| mesh | tool | angles (deg) | min shape | triangles | time |\n|---|---|---|---|---|---|\n");
+  std::printf(
+      "\n| mesh | tool | angles (deg) | min shape | triangles | time | memory |\n|---|---|---|---|---|---|---|\n");
   const image::Image picture = io::read_image(tux);
   image::ImageMeshParams params;
   params.threshold_percent = 4;
@@ -215,7 +283,8 @@ int main(int argc, char** argv) {
       std::filesystem::temp_directory_path() / ("amesh-bench-refine-" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   std::printf(
-      "| mesh | tool, boundary kept | dihedral (deg) | min shape | cells | time |\n|---|---|---|---|---|---|\n");
+      "| mesh | tool | dihedral (deg) | min shape | cells | time | memory beyond the input, per input cell |\n"
+      "|---|---|---|---|---|---|---|\n");
   try {
     bench_tets(tet_inputs(data, with_box), dir);
     bench_flat_facets(dir);

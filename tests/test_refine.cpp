@@ -414,8 +414,8 @@ class TestRefine : public QObject {
   }
 
   void creeping_runs_end_as_stalled() {
-    // Ten iterations that take the worst cell less than 5 % of the way to the target, and the
-    // count missing it down by less than 5 %, are a stall (runs crept by thousandths of a degree
+    // Ten iterations that take the worst cell less than 2 % of the way to the target, and the
+    // count missing it down by less than 2 %, are a stall (runs crept by thousandths of a degree
     // an iteration until the iteration limit).
     Target angle;
     angle.measure = QualityMeasure::MinAngle;
@@ -426,18 +426,18 @@ class TestRefine : public QObject {
       r.below = below;
       return r;
     };
-    QVERIFY(!detail::progressed(row(38.09, 100), row(38.0, 100), angle));
-    QVERIFY(detail::progressed(row(38.11, 100), row(38.0, 100), angle));
-    QVERIFY(!detail::progressed(row(38.0, 96), row(38.0, 100), angle));
-    QVERIFY(detail::progressed(row(38.0, 95), row(38.0, 100), angle));
+    QVERIFY(!detail::progressed(row(38.03, 100), row(38.0, 100), angle));
+    QVERIFY(detail::progressed(row(38.05, 100), row(38.0, 100), angle));
+    QVERIFY(!detail::progressed(row(38.0, 99), row(38.0, 100), angle));
+    QVERIFY(detail::progressed(row(38.0, 98), row(38.0, 100), angle));
     QVERIFY(detail::progressed(row(38.0, 2), row(38.0, 3), angle));  // (one fewer of few)
     QVERIFY(!detail::progressed(row(37.0, 100), row(38.0, 100), angle));
     // Lower-is-better measures the same way; a class target by any gain.
     Target large;
     large.measure = QualityMeasure::MaxAngle;
     large.threshold = 140;
-    QVERIFY(!detail::progressed(row(149.6, 10), row(150.0, 10), large));
-    QVERIFY(detail::progressed(row(149.4, 10), row(150.0, 10), large));
+    QVERIFY(!detail::progressed(row(149.85, 10), row(150.0, 10), large));
+    QVERIFY(detail::progressed(row(149.75, 10), row(150.0, 10), large));
     Target slivers;
     slivers.classes = {CellClass::Sliver};
     QVERIFY(detail::progressed(row(0.101, 10), row(0.1, 10), slivers));
@@ -445,9 +445,9 @@ class TestRefine : public QObject {
     // With further bounds, the lowest relative value (1: all met).
     Iteration a = row(38.0, 10), b = row(38.0, 10);
     b.relative = 0.9;
-    a.relative = 0.904;
+    a.relative = 0.9015;
     QVERIFY(!detail::progressed(a, b, angle));
-    a.relative = 0.906;
+    a.relative = 0.9025;
     QVERIFY(detail::progressed(a, b, angle));
   }
 

@@ -45,7 +45,7 @@ std::string describe(const Iteration& row, QualityMeasure measure);
 // closer to the target by at least kStallProgress of the distance `then` had to it (any gain for a
 // class target), or at least kStallProgress (and one) fewer cells missing the target. Runs that
 // creep by less end as stalled.
-inline constexpr double kStallProgress = 0.05;
+inline constexpr double kStallProgress = 0.02;
 bool progressed(const Iteration& now, const Iteration& then, const Target& target);
 // Refuses parameters the loop cannot use (InvalidArgumentError).
 void check_params(const RefineParams& p);
