@@ -372,6 +372,17 @@ void RefinePanel::on_refined(ItemId id, std::shared_ptr<const refine::RefineResu
                   for (Index v : result->angle_bound_at) ids += QStringLiteral(" %1").arg(v);
                   return ids;
                 }());
+  if (angle_target && !std::isnan(result->fan_limit) && input && input->mesh) {
+    QString ids;
+    for (Index v : result->fan_limit_at) ids += QStringLiteral(" %1").arg(v);
+    const bool tets = input->mesh->cell_dimension == 3;
+    text += QStringLiteral(" These cells allow %1° at most: %2 cells share the domain's %3° at %4%5.")
+                .arg(result->fan_limit, 0, 'f', 2)
+                .arg(result->fan_limit_cells)
+                .arg(result->fan_limit_angle, 0, 'f', 1)
+                .arg(tets ? "edge" : "vertex")
+                .arg(ids);
+  }
   progress_->setValue(1000);
   progress_->setFormat(result->target_met ? "target met" : "done");
   if (whole_run_ && session_.best() > 0) add_best();

@@ -221,6 +221,13 @@ void print_text(std::ostream& out, const std::string& path, const std::string& o
     for (Index v : result.angle_bound_at) out << ' ' << v;
     out << ")\n";
   }
+  if (angle_target && !std::isnan(result.fan_limit)) {
+    out << "  these cells allow a minimum " << (tets ? "dihedral " : "") << "angle of at most "
+        << fixed(result.fan_limit, 2) << " deg: " << result.fan_limit_cells << " cells share the domain's "
+        << fixed(result.fan_limit_angle, 2) << " deg at " << (tets ? "edge" : "vertex");
+    for (Index v : result.fan_limit_at) out << ' ' << v;
+    out << " (fewer cells there would be needed)\n";
+  }
   out << "  -> " << output << (result.changed ? "" : " (the input, unchanged)") << '\n';
 }
 

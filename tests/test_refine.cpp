@@ -410,6 +410,20 @@ class TestRefine : public QObject {
       const RefineResult r = check_invariants(m, params, name);
       QVERIFY2(r.target_met && worst(r.mesh, QualityMeasure::MinAngle) >= 38,
                qPrintable(QString("%1: %2").arg(name).arg(worst(r.mesh, QualityMeasure::MinAngle))));
+      QVERIFY(std::isnan(r.fan_limit));  // (only for a missed target)
+      // Under keep 38 is missed: the report names the boundary edge whose domain angle its cells
+      // share (the house's gable edges: 90 degrees, three cells, at most 30), which the result
+      // cannot beat.
+      params.boundary = BoundaryPolicy::Keep;
+      params.max_iterations = 15;
+      const RefineResult k = check_invariants(m, params, name);
+      QVERIFY(!k.target_met);
+      QVERIFY2(!std::isnan(k.fan_limit) && k.fan_limit_cells >= 1 && k.fan_limit_at.size() == 2, name);
+      QVERIFY2(
+          worst(k.mesh, QualityMeasure::MinAngle) <= k.fan_limit + 1e-9,
+          qPrintable(QString("%1: %2 > %3").arg(name).arg(worst(k.mesh, QualityMeasure::MinAngle)).arg(k.fan_limit)));
+      QVERIFY(std::abs(k.fan_limit * k.fan_limit_cells - k.fan_limit_angle) < 1e-9 * k.fan_limit_angle);
+      QVERIFY(k.fan_limit_angle >= k.angle_bound - 1e-9);  // (the smallest domain angle is no larger)
     }
   }
 

@@ -48,6 +48,12 @@ class Improver {
   // vertex between a short and a long boundary edge, when lower. `where`: the edge's (vertex's)
   // ids; `why`: what bounds it, ending with "at edge" or "at vertex" (where's ids follow).
   virtual double angle_bound(std::vector<Index>* where, std::string* why) const = 0;
+  // The smallest share of the domain's angle at a constrained edge (3D) or vertex (2D) per cell of
+  // its region around it, degrees: the current cells allow no larger minimum angle (each cell's
+  // angle there is at most the share of one of them). No bound on refinement: flips and
+  // insertion at the sub-face change the count. `where`: its ids; `cells`: how many share
+  // `total` degrees.
+  virtual double fan_limit(std::vector<Index>* where, int* cells, double* total) const = 0;
   // The current mesh (live cells, in order; new vertices appended; attributes carried over).
   virtual Mesh mesh() const = 0;
 };

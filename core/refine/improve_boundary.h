@@ -46,10 +46,12 @@ double ImproverD<D>::face_bound(std::vector<Index>* face) const {
   return lowest;
 }
 
+// The domain's angle at each constrained sub-face (3D: an edge of a boundary or interface face;
+// 2D: a vertex of one) per region, keyed by its sorted ids and the region: the sum of the cells'
+// angles there and how many cells share it.
 template <int D>
-double ImproverD<D>::angle_bound(std::vector<Index>* where, std::string* why) const {
-  // Constrained sub-faces: edges of constrained faces (3D) or their vertices (2D).
-  std::map<std::vector<Index>, double> angle;
+std::map<std::vector<Index>, std::pair<double, int>> ImproverD<D>::domain_angles() const {
+  std::map<std::vector<Index>, std::pair<double, int>> angle;
   auto key_of = [](std::vector<Index> k, Index region) {
     std::sort(k.begin(), k.end());
     k.push_back(region);
@@ -65,7 +67,7 @@ double ImproverD<D>::angle_bound(std::vector<Index>* where, std::string* why) co
         std::vector<Index> k;
         for (int m = 0; m <= D; ++m)
           if (m != i && m != j) k.push_back(c_[id][m]);
-        angle.emplace(key_of(k, reg_[id]), 0.0);
+        angle.emplace(key_of(k, reg_[id]), std::pair{0.0, 0});
       }
     }
   }
@@ -81,17 +83,42 @@ double ImproverD<D>::angle_bound(std::vector<Index>* where, std::string* why) co
       for (int m = 0; m <= D; ++m)
         if (m != pairs[n][0] && m != pairs[n][1]) k.push_back(c_[id][m]);
       const auto it = angle.find(key_of(k, reg_[id]));
-      if (it != angle.end()) it->second += to_degrees(std::acos(a.angle_cos[n]));
+      if (it != angle.end()) {
+        it->second.first += to_degrees(std::acos(a.angle_cos[n]));
+        ++it->second.second;
+      }
     }
   }
+  return angle;
+}
+
+template <int D>
+double ImproverD<D>::angle_bound(std::vector<Index>* where, std::string* why) const {
+  const auto angle = domain_angles();
   double lowest = HUGE_VAL;
   for (const auto& [k, value] : angle)
-    if (value < lowest) {
-      lowest = value;
+    if (value.first < lowest) {
+      lowest = value.first;
       if (where) where->assign(k.begin(), k.end() - 1);
       if (why) *why = D == 3 ? "the domain's angle at edge" : "the domain's angle at vertex";
     }
   if constexpr (D == 2) grading_bound(angle, lowest, where, why);
+  return lowest;
+}
+
+template <int D>
+double ImproverD<D>::fan_limit(std::vector<Index>* where, int* cells, double* total) const {
+  double lowest = HUGE_VAL;
+  for (const auto& [k, value] : domain_angles()) {
+    if (value.second <= 0) continue;
+    const double share = value.first / value.second;
+    if (share < lowest) {
+      lowest = share;
+      if (where) where->assign(k.begin(), k.end() - 1);
+      if (cells) *cells = value.second;
+      if (total) *total = value.first;
+    }
+  }
   return lowest;
 }
 
@@ -103,7 +130,7 @@ double ImproverD<D>::angle_bound(std::vector<Index>* where, std::string* why) co
 // the largest alpha that allows this bounds the minimum angle (a long boundary edge beside a
 // short one, as image meshing leaves, allows little).
 template <int D>
-void ImproverD<D>::grading_bound(const std::map<std::vector<Index>, double>& angle, double& lowest,
+void ImproverD<D>::grading_bound(const std::map<std::vector<Index>, std::pair<double, int>>& angle, double& lowest,
                                  std::vector<Index>* where, std::string* why) const {
   std::map<std::pair<Index, Index>, std::vector<double>> lengths;  // (vertex, region) -> its constrained edges
   for (std::size_t id = 0; id < c_.size(); ++id) {
@@ -124,7 +151,7 @@ void ImproverD<D>::grading_bound(const std::map<std::vector<Index>, double>& ang
     if (edges.size() != 2) continue;  // (a vertex where the region meets itself: several sectors)
     const auto it = angle.find({key.first, key.second});
     if (it == angle.end()) continue;
-    const double theta = it->second;
+    const double theta = it->second.first;
     const double spread = std::log(std::max(edges[0], edges[1]) / std::min(edges[0], edges[1]));
     if (!(spread > 0)) continue;
     auto allows = [&](double alpha) {

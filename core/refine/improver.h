@@ -124,8 +124,12 @@ class ImproverD final : public Improver {
   // sin(alpha) (1 / sin alpha up to 45 degrees). So b / a <= r(alpha)^floor(theta / alpha):
   // the largest alpha that allows this bounds the minimum angle (a long boundary edge beside a
   // short one, as image meshing leaves, allows little).
-  void grading_bound(const std::map<std::vector<Index>, double>& angle, double& lowest, std::vector<Index>* where,
-                     std::string* why) const;
+  void grading_bound(const std::map<std::vector<Index>, std::pair<double, int>>& angle, double& lowest,
+                     std::vector<Index>* where, std::string* why) const;
+
+  double fan_limit(std::vector<Index>* where, int* cells, double* total) const override;
+
+  std::map<std::vector<Index>, std::pair<double, int>> domain_angles() const;
 
   Mesh mesh() const override;
 

@@ -418,6 +418,14 @@ class Run {
       const double angle = improver_->angle_bound(&result_.angle_bound_at, &result_.angle_bound_reason);
       if (angle < HUGE_VAL) result_.angle_bound = angle;
     }
+    const bool angle_target = measure_ == QualityMeasure::MinAngle ||
+                              std::any_of(bounds_.begin(), bounds_.end(),
+                                          [](const Bound& b) { return b.measure == QualityMeasure::MinAngle; });
+    if (angle_target && best_row_.below > 0 && params_.boundary != BoundaryPolicy::Free) {
+      const auto judge = detail::Improver::make(best_, QualityMeasure::MinAngle, params_.boundary, false, max_cells_);
+      const double share = judge->fan_limit(&result_.fan_limit_at, &result_.fan_limit_cells, &result_.fan_limit_angle);
+      if (share < HUGE_VAL) result_.fan_limit = share;
+    }
     result_.changed = result_.best_iteration > 0;
     result_.target_met = best_row_.below == 0;
     if (result_.changed) {

@@ -157,6 +157,15 @@ struct RefineResult {
   // What sets it: "the domain's angle at vertex" (edge), or in 2D the grading of a short and a
   // long boundary edge at a vertex; angle_bound_at's ids follow it.
   std::string angle_bound_reason;
+  // An angle target that was missed: the minimum (dihedral) angle the result's own cells allow,
+  // the smallest share of the domain's angle at a boundary or interface edge (2D: vertex) per
+  // cell of one region around it, degrees (NaN when not computed). Not a bound on refinement:
+  // what stops there needs the count of cells at that edge changed (a house's gable edge of 90
+  // degrees shared by three cells: 30).
+  double fan_limit = std::numeric_limits<double>::quiet_NaN();
+  std::vector<Index> fan_limit_at;                                    // the edge's (vertex's) ids
+  int fan_limit_cells = 0;                                            // the cells around it
+  double fan_limit_angle = std::numeric_limits<double>::quiet_NaN();  // the domain's angle there
 };
 
 // Orientation: see count_orientations and flip_cells in core/geometry.h.

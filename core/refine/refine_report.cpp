@@ -87,6 +87,12 @@ report::Node report_node(const RefineParams& params, const RefineResult& result,
   n.set("stop", stop_reason_name(result.stop)).set("reason", result.reason);
   n.set("boundary_bound", result.boundary_bound).set("angle_bound", result.angle_bound);
   n.set("angle_bound_reason", result.angle_bound_reason);
+  if (!std::isnan(result.fan_limit)) {
+    Node at = Node::list();
+    for (Index v : result.fan_limit_at) at.push(static_cast<double>(v));
+    n.set("fan_limit", result.fan_limit).set("fan_limit_cells", static_cast<double>(result.fan_limit_cells));
+    n.set("fan_limit_angle", result.fan_limit_angle).set("fan_limit_at", std::move(at));
+  }
   n.set("flipped_input", result.flipped_input).set("seconds", result.seconds);
   n.set("best_iteration", result.best_iteration);
   n.set("before", figures_node(before)).set("after", figures_node(after));
