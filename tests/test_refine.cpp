@@ -104,7 +104,7 @@ class TestRefine : public QObject {
     QVERIFY(!a.target_met);
     QVERIFY(a.strategy_used == Strategy::Improve);
     QVERIFY(!a.warnings.empty());
-    QVERIFY2(a.warnings.back().find("was not run on") != std::string::npos &&
+    QVERIFY2(a.warnings.back().find("ended at once") != std::string::npos &&
                  a.warnings.back().find("keep forbids") != std::string::npos,
              a.warnings.back().c_str());
     params.strategy = Strategy::Improve;

@@ -545,7 +545,7 @@ RefineResult refine(const Mesh& input, const RefineParams& params, Progress* pro
     if (b->stop == StopReason::EngineUnusable) {
       // (Going on without the engine's pass would repeat the first run.)
       a.strategy_used = first_strategy;
-      a.warnings.push_back("auto: " + std::string(engine) + " first then improve was not run on (" +
+      a.warnings.push_back("auto: the run with " + std::string(engine) + "'s pass first ended at once (" +
                            b->warnings.back() + "): the improve result is returned");
       a.seconds += b->seconds;
       return a;
