@@ -380,9 +380,11 @@ class TestRefine : public QObject {
   void flat_facets_at_oblique_angles() {
     // Issue 30's case class: flat facets that are not axis planes meeting at oblique angles (a
     // house: walls, a gabled roof, a ridge and eaves; a prism with slanted sides), TetGen's mesh
-    // without quality bounds. Under shape boundary edges on the ridge and the eaves are split and
-    // their new vertices slide along them: 38 degrees is reached (the prism reached 34.98 before), and the
-    // domain stays exactly.
+    // without quality bounds. Under shape boundary edges are split too, their new vertices sliding
+    // within their facet or along the crease, and the domain stays exactly (a split vertex once
+    // left its facet by 6.6e-8 and the house's volume changed by 1e-9: caught here). The house
+    // reaches 38 degrees; the prism stops at 36.00 where five cells share a flat facet's 180
+    // degrees at a boundary edge (34.81 without edge splits), and the report says so.
     auto plc = [](std::vector<double> points, std::vector<std::vector<Index>> facets) {
       Plc p;
       p.points = std::move(points);
@@ -394,9 +396,11 @@ class TestRefine : public QObject {
             {{0, 1, 2, 3}, {0, 1, 5, 4}, {3, 2, 6, 7}, {0, 3, 7, 8, 4}, {1, 2, 6, 9, 5}, {4, 5, 9, 8}, {7, 6, 9, 8}});
     const Plc prism = plc({0, 0, 0, 2, 0, 0, 0.7, 1.6, 0, 0.4, 0.3, 1.2, 2.4, 0.3, 1.2, 1.1, 1.9, 1.2},
                           {{0, 1, 2}, {3, 4, 5}, {0, 1, 4, 3}, {1, 2, 5, 4}, {2, 0, 3, 5}});
-    // (Under the sanitizers coarser meshes: the same case, a tenth of the time.)
-    for (const auto& [name, domain, size] : {std::tuple{"house", house, kSlowdown > 1 ? 0.02 : 0.005},
-                                             std::tuple{"prism", prism, kSlowdown > 1 ? 0.02 : 0.003}}) {
+    // (Under the sanitizers coarser meshes and fewer iterations: the same paths, a small part of
+    // the time; the figures are checked in the other builds.)
+    const bool light = kSlowdown > 1;
+    for (const auto& [name, domain, size] :
+         {std::tuple{"house", house, light ? 0.02 : 0.005}, std::tuple{"prism", prism, light ? 0.02 : 0.003}}) {
       engines::MeshRequest request;
       request.input = domain;
       request.max_size = size;
@@ -406,16 +410,25 @@ class TestRefine : public QObject {
       params.boundary = BoundaryPolicy::Shape;
       params.target.measure = QualityMeasure::MinAngle;
       params.target.threshold = 38;
-      params.max_iterations = 50;
+      params.max_iterations = light ? 20 : 100;
       const RefineResult r = check_invariants(m, params, name);
-      QVERIFY2(r.target_met && worst(r.mesh, QualityMeasure::MinAngle) >= 38,
-               qPrintable(QString("%1: %2").arg(name).arg(worst(r.mesh, QualityMeasure::MinAngle))));
-      QVERIFY(std::isnan(r.fan_limit));  // (only for a missed target)
+      const double reached = worst(r.mesh, QualityMeasure::MinAngle);
+      const QString figure = QString("%1: %2").arg(name).arg(reached);
+      if (r.target_met) {
+        QVERIFY2(reached >= 38, qPrintable(figure));
+        QVERIFY(std::isnan(r.fan_limit));  // (only for a missed target)
+      } else {
+        QVERIFY2(!std::isnan(r.fan_limit) && reached <= r.fan_limit + 1e-9, qPrintable(figure));
+      }
+      if (!light) {
+        if (std::string(name) == "house") QVERIFY2(r.target_met, qPrintable(figure));
+        QVERIFY2(reached > 35.5, qPrintable(figure));
+      }
       // Under keep 38 is missed: the report names the boundary edge whose domain angle its cells
       // share (the house's gable edges: 90 degrees, three cells, at most 30), which the result
       // cannot beat.
       params.boundary = BoundaryPolicy::Keep;
-      params.max_iterations = 15;
+      params.max_iterations = light ? 3 : 15;
       const RefineResult k = check_invariants(m, params, name);
       QVERIFY(!k.target_met);
       QVERIFY2(!std::isnan(k.fan_limit) && k.fan_limit_cells >= 1 && k.fan_limit_at.size() == 2, name);

@@ -303,9 +303,14 @@ std::vector<std::pair<std::array<Index, D>, Pt<D>>> ImproverD<D>::constrained_fa
 template <int D>
 Pt<D> ImproverD<D>::project(const Pt<D>& g, Kind kind, const Pt<D>& dir) {
   if (kind == kPlane) {
-    const double x = simplex::dot<D>(g, dir);
+    // Twice: when g is nearly normal to the plane, one pass leaves a normal part of round-off
+    // size relative to g, which can be a large part of what is left (a vertex split into a flat
+    // facet moved 6.6e-8 out of it over 0.011, changing the volume by 1e-9).
     Pt<D> r = g;
-    for (int k = 0; k < D; ++k) r[k] -= x * dir[k];
+    for (int pass = 0; pass < 2; ++pass) {
+      const double x = simplex::dot<D>(r, dir);
+      for (int k = 0; k < D; ++k) r[k] -= x * dir[k];
+    }
     return r;
   }
   if (kind == kLine) {
