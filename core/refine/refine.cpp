@@ -383,9 +383,8 @@ class Run {
                " iterations improved neither the worst cell nor the count missing the target");
       return false;
     }
-    // Nor do iterations that creep: better each time, yet by little (on a house-shaped mesh of 1.6k
-    // cells under shape at 40 degrees the worst rose by 0.003 degrees an iteration until the
-    // iteration limit).
+    // Nor do iterations that creep: better each time, yet by little (a house-shaped mesh under keep
+    // crept from 29.9999 to 30.0000 degrees in 25 iterations, 12 s, until the iteration limit).
     if (!engine_pass && strategy_ != Strategy::Thesis &&
         static_cast<std::size_t>(it) >= phase_start_ + kStallIterations) {
       const Iteration* then = nullptr;
