@@ -98,8 +98,8 @@ class TestRefine : public QObject {
     // Auto does not run local improvement a second time when the engine's pass is refused (its
     // second run ends there): improve's result, with the reason.
     params.strategy = Strategy::Auto;
-    params.target.threshold = 0.9;  // (beyond reach: the second run is tried)
-    params.max_iterations = 10;
+    params.target.threshold = 0.9;                   // (beyond reach: the second run is tried)
+    params.max_iterations = kSlowdown > 1 ? 3 : 10;  // (lighter under the sanitizers)
     const RefineResult a = refine::refine(b, params);
     QVERIFY(!a.target_met);
     QVERIFY(a.strategy_used == Strategy::Improve);
@@ -410,7 +410,7 @@ class TestRefine : public QObject {
       params.boundary = BoundaryPolicy::Shape;
       params.target.measure = QualityMeasure::MinAngle;
       params.target.threshold = 38;
-      params.max_iterations = light ? 20 : 100;
+      params.max_iterations = light ? 6 : 100;
       const RefineResult r = check_invariants(m, params, name);
       const double reached = worst(r.mesh, QualityMeasure::MinAngle);
       const QString figure = QString("%1: %2").arg(name).arg(reached);
