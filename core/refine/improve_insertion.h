@@ -308,6 +308,29 @@ bool ImproverD<D>::insert(Index id, bool force) {
 // on both sides of it; the vertex then slides within the face's line (plane). The domain's
 // geometry is unchanged: the face is straight (flat) and its pieces stay in it.
 template <int D>
+bool ImproverD<D>::keep_split(Index v, const std::vector<Index>& split, const std::vector<Cell>& created,
+                              const std::vector<std::size_t>& from, double before, Kind kind, const Pt<D>& direction,
+                              const std::vector<std::pair<std::array<Index, D>, Pt<D>>>& pieces,
+                              std::array<Index, D + 1> source) {
+  Pt<D> position = p_[v];
+  const double after = optimise(v, created, position, kind, direction, pieces);
+  if (!(after > before + improvement_margin(before))) {
+    p_.pop_back();
+    star_.pop_back();
+    return false;
+  }
+  p_[v] = position;
+  std::vector<std::pair<Index, Index>> keep;  // (region, parent) per split cell
+  for (Index s : split) keep.emplace_back(reg_[s], parent_[s]);
+  for (Index s : split) kill(s);
+  for (std::size_t k = 0; k < created.size(); ++k) add(created[k], keep[from[k]].first, keep[from[k]].second);
+  sources_.push_back(source);
+  kind_.push_back(kind);
+  dir_.push_back(direction);
+  return true;
+}
+
+template <int D>
 bool ImproverD<D>::split_face(Index id, int i) {
   const Index other = neighbour(id, i);
   if (live_ + (other >= 0 ? 2 : 1) * (D - 1) > max_cells_) return false;
@@ -342,34 +365,16 @@ bool ImproverD<D>::split_face(Index id, int i) {
     piece[j] = v;
     pieces.emplace_back(piece, face_vector(piece));
   }
-  const Kind kind = D == 3 ? kPlane : kLine;
-  Pt<D> position = x;
-  const double after = optimise(v, created, position, kind, direction, pieces);
-  if (!(after > before + improvement_margin(before))) {
-    p_.pop_back();
-    star_.pop_back();
-    return false;
-  }
-  p_[v] = position;
-  std::vector<std::pair<Index, Index>> keep;  // (region, parent) per split cell
-  for (Index s : split) keep.emplace_back(reg_[s], parent_[s]);
-  const std::array<Index, D + 1> source = c_[id];
-  for (Index s : split) kill(s);
-  for (const Cell& c : created) {
-    // Each created cell came from one split cell: the one holding its other vertices.
-    std::size_t from = 0;
+  // Each created cell came from one split cell: the one holding its other vertices.
+  std::vector<std::size_t> from(created.size(), 0);
+  for (std::size_t c = 0; c < created.size(); ++c)
     for (std::size_t k = 0; k < split.size(); ++k) {
       bool all = true;
-      for (Index w : c)
+      for (Index w : created[c])
         if (w != v && !has(c_[split[k]], w)) all = false;
-      if (all) from = k;
+      if (all) from[c] = k;
     }
-    add(c, keep[from].first, keep[from].second);
-  }
-  sources_.push_back(source);
-  kind_.push_back(kind);
-  dir_.push_back(direction);
-  return true;
+  return keep_split(v, split, created, from, before, D == 3 ? kPlane : kLine, direction, pieces, c_[id]);
 }
 
 template <int D>
@@ -420,22 +425,9 @@ bool ImproverD<D>::split_edge(Index a, Index b, bool crease_only) {
         *std::find(piece.begin(), piece.end(), end) = v;
         pieces.emplace_back(piece, face_vector(piece));
       }
-    Pt<3> position = x;
-    const double after = optimise(v, created, position, kind, direction, pieces);
-    if (!(after > before + improvement_margin(before))) {
-      p_.pop_back();
-      star_.pop_back();
-      return false;
-    }
-    p_[v] = position;
-    std::vector<std::pair<Index, Index>> keep;  // (region, parent) per split cell
-    for (Index s : ring) keep.emplace_back(reg_[s], parent_[s]);
-    for (Index s : ring) kill(s);
-    for (std::size_t k = 0; k < created.size(); ++k) add(created[k], keep[k / 2].first, keep[k / 2].second);
-    sources_.push_back({a, b, a, b});
-    kind_.push_back(kind);
-    dir_.push_back(direction);
-    return true;
+    std::vector<std::size_t> from(created.size());
+    for (std::size_t k = 0; k < created.size(); ++k) from[k] = k / 2;
+    return keep_split(v, ring, created, from, before, kind, direction, pieces, {a, b, a, b});
   }
 }
 

@@ -329,6 +329,16 @@ class ImproverD final : public Improver {
   // geometry is unchanged: the face is straight (flat) and its pieces stay in it.
   bool split_face(Index id, int i);
 
+  // The end of a boundary split: the new vertex v (at p_[v], its cells not yet made) optimised
+  // within its constraint (`kind`, `direction`; `pieces` for the no-fold check) over `created`,
+  // created[k] made from split[from[k]]; kept, the split cells replaced, when the worst new cell
+  // beats `before` (the split cells' worst), otherwise v taken back. `source`: v's vertices for
+  // interpolated vertex attributes.
+  bool keep_split(Index v, const std::vector<Index>& split, const std::vector<Cell>& created,
+                  const std::vector<std::size_t>& from, double before, Kind kind, const Pt<D>& direction,
+                  const std::vector<std::pair<std::array<Index, D>, Pt<D>>>& pieces,
+                  std::array<Index, D + 1> source);  // (a copy: c_ grows while it is used)
+
   // Boundary shape policy (3D): a new vertex at the midpoint of the boundary edge (a, b) when the
   // constrained faces at it lie in one plane (it then slides within it) or in two (the edge lies on
   // their line, and the vertex slides along it), splitting every cell around the edge in two.
