@@ -196,17 +196,8 @@ void bench_flat_facets(const std::filesystem::path& dir) {
   // Issue 30's case class: flat facets that are not axis planes, meeting at oblique angles: a
   // house (walls, a gabled roof) and a prism with slanted sides, TetGen's meshes without quality
   // bounds (the same PLCs as tests/test_refine.cpp).
-  auto plc = [](std::vector<double> points, std::vector<std::vector<Index>> facets) {
-    Plc p;
-    p.points = std::move(points);
-    for (auto& f : facets) p.facets.push_back(PlcFacet{{std::move(f)}, {}, 0});
-    return p;
-  };
-  const Plc house =
-      plc({0, 0, 0, 2, 0, 0, 2, 1, 0, 0, 1, 0, 0, 0, 1, 2, 0, 1, 2, 1, 1, 0, 1, 1, 0, 0.5, 1.5, 2, 0.5, 1.5},
-          {{0, 1, 2, 3}, {0, 1, 5, 4}, {3, 2, 6, 7}, {0, 3, 7, 8, 4}, {1, 2, 6, 9, 5}, {4, 5, 9, 8}, {7, 6, 9, 8}});
-  const Plc prism = plc({0, 0, 0, 2, 0, 0, 0.7, 1.6, 0, 0.4, 0.3, 1.2, 2.4, 0.3, 1.2, 1.1, 1.9, 1.2},
-                        {{0, 1, 2}, {3, 4, 5}, {0, 1, 4, 3}, {1, 2, 5, 4}, {2, 0, 3, 5}});
+  const Plc house = house_plc();
+  const Plc prism = slanted_prism_plc();
   for (const auto& [what, domain, size] :
        {std::tuple{"house", house, 0.005}, std::tuple{"slanted prism", prism, 0.003}}) {
     engines::MeshRequest request;

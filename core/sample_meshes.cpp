@@ -3,6 +3,8 @@
 #include <array>
 #include <cmath>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "core/errors.h"
 #include "core/simplex.h"
@@ -171,6 +173,26 @@ Mesh square_triangles(const SquareSampleParams& params) {
   orient_positive<2>(m);
   perturb<2>(m, n, h, params.jitter, params.bad_fraction, params.seed);
   return m;
+}
+
+namespace {
+Plc plc_of(std::vector<double> points, std::vector<std::vector<Index>> facets) {
+  Plc p;
+  p.points = std::move(points);
+  for (auto& f : facets) p.facets.push_back(PlcFacet{{std::move(f)}, {}, 0});
+  return p;
+}
+}  // namespace
+
+Plc house_plc() {
+  return plc_of(
+      {0, 0, 0, 2, 0, 0, 2, 1, 0, 0, 1, 0, 0, 0, 1, 2, 0, 1, 2, 1, 1, 0, 1, 1, 0, 0.5, 1.5, 2, 0.5, 1.5},
+      {{0, 1, 2, 3}, {0, 1, 5, 4}, {3, 2, 6, 7}, {0, 3, 7, 8, 4}, {1, 2, 6, 9, 5}, {4, 5, 9, 8}, {7, 6, 9, 8}});
+}
+
+Plc slanted_prism_plc() {
+  return plc_of({0, 0, 0, 2, 0, 0, 0.7, 1.6, 0, 0.4, 0.3, 1.2, 2.4, 0.3, 1.2, 1.1, 1.9, 1.2},
+                {{0, 1, 2}, {3, 4, 5}, {0, 1, 4, 3}, {1, 2, 5, 4}, {2, 0, 3, 5}});
 }
 
 }  // namespace amesh

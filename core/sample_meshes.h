@@ -4,6 +4,7 @@
 #include <cstdint>
 
 #include "core/mesh.h"
+#include "core/plc.h"
 
 namespace amesh {
 
@@ -31,5 +32,11 @@ struct SquareSampleParams {
 
 // The 2D counterpart: a triangulated square with jittered and some badly pushed vertices.
 Mesh square_triangles(const SquareSampleParams& params = {});
+
+// Flat facets meeting at oblique angles (issue 30's case class, for tests and benchmarks): a house
+// of [0, 2] x [0, 1] x [0, 1] with a gabled roof whose ridge runs along x at y = 0.5, z = 1.5, and
+// a triangular prism whose top is its base moved by (0.4, 0.3, 1.2), so its sides are slanted.
+Plc house_plc();
+Plc slanted_prism_plc();
 
 }  // namespace amesh

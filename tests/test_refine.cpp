@@ -385,17 +385,8 @@ class TestRefine : public QObject {
     // left its facet by 6.6e-8 and the house's volume changed by 1e-9: caught here). The house
     // reaches 38 degrees; the prism stops at 36.00 where five cells share a flat facet's 180
     // degrees at a boundary edge (34.81 without edge splits), and the report says so.
-    auto plc = [](std::vector<double> points, std::vector<std::vector<Index>> facets) {
-      Plc p;
-      p.points = std::move(points);
-      for (auto& f : facets) p.facets.push_back(PlcFacet{{std::move(f)}, {}, 0});
-      return p;
-    };
-    const Plc house =
-        plc({0, 0, 0, 2, 0, 0, 2, 1, 0, 0, 1, 0, 0, 0, 1, 2, 0, 1, 2, 1, 1, 0, 1, 1, 0, 0.5, 1.5, 2, 0.5, 1.5},
-            {{0, 1, 2, 3}, {0, 1, 5, 4}, {3, 2, 6, 7}, {0, 3, 7, 8, 4}, {1, 2, 6, 9, 5}, {4, 5, 9, 8}, {7, 6, 9, 8}});
-    const Plc prism = plc({0, 0, 0, 2, 0, 0, 0.7, 1.6, 0, 0.4, 0.3, 1.2, 2.4, 0.3, 1.2, 1.1, 1.9, 1.2},
-                          {{0, 1, 2}, {3, 4, 5}, {0, 1, 4, 3}, {1, 2, 5, 4}, {2, 0, 3, 5}});
+    const Plc house = house_plc();
+    const Plc prism = slanted_prism_plc();
     // (Under the sanitizers coarser meshes and fewer iterations: the same paths, a small part of
     // the time; the figures are checked in the other builds.)
     const bool light = kSlowdown > 1;
