@@ -49,7 +49,7 @@ QDoubleSpinBox* spin(QDialog* parent, const char* name, double lo, double hi, do
 
 }  // namespace
 
-std::optional<RemeshChoice> ask_remesh(QWidget* parent, const QString& item_name) {
+std::optional<RemeshChoice> ask_remesh(QWidget* parent, const QString& item_name, int dimension) {
   QDialog dialog(parent);
   dialog.setWindowTitle("Remesh " + item_name);
   auto* form = new QFormLayout(&dialog);
@@ -59,7 +59,7 @@ std::optional<RemeshChoice> ask_remesh(QWidget* parent, const QString& item_name
   for (const std::string& name : engines::engine_names()) {
     const auto e = engines::make_engine(name);
     engines::Capabilities c = e->capabilities();
-    if (c.dimension != 3) continue;
+    if (c.dimension != dimension) continue;
     engine->addItem(q(name));
     engine->setItemData(engine->count() - 1, q(e->description() + ".\n" + c.guarantees), Qt::ToolTipRole);
     capabilities[q(name)] = std::move(c);
@@ -70,12 +70,17 @@ std::optional<RemeshChoice> ask_remesh(QWidget* parent, const QString& item_name
   promise->setWordWrap(true);
   promise->setMinimumWidth(420);
   form->addRow(promise);
-  auto* radius_edge = spin(&dialog, "radius_edge", 0, 100, 2.0, 2, "off");
-  form->addRow("Radius-edge ratio", radius_edge);
+  // In 2D: the maximum area and the minimum angle in the same fields (no radius-edge bound).
+  const bool solid = dimension == 3;
+  auto* radius_edge = spin(&dialog, "radius_edge", 0, 100, solid ? 2.0 : 0.0, 2, "off");
+  if (solid)
+    form->addRow("Radius-edge ratio", radius_edge);
+  else
+    radius_edge->hide();
   auto* max_volume = spin(&dialog, "max_volume", 0, 1e12, 0, 6, "off");
-  form->addRow("Maximum volume", max_volume);
-  auto* min_dihedral = spin(&dialog, "min_dihedral", 0, 70, 0, 2, "off");
-  form->addRow("Minimum dihedral angle", min_dihedral);
+  form->addRow(solid ? "Maximum volume" : "Maximum area", max_volume);
+  auto* min_dihedral = spin(&dialog, "min_dihedral", 0, solid ? 70 : 60, 0, 2, "off");
+  form->addRow(solid ? "Minimum dihedral angle" : "Minimum angle", min_dihedral);
   auto* split = new QCheckBox("Steiner points on the boundary allowed", &dialog);
   split->setObjectName("split_boundary");
   split->setChecked(true);
@@ -95,7 +100,8 @@ std::optional<RemeshChoice> ask_remesh(QWidget* parent, const QString& item_name
   std::vector<OptionField> fields;
   double parked_radius_edge = 0, parked_min_dihedral = 0;
   QSettings settings;
-  auto key = [](const QString& e, const std::string& option) { return "remesh/" + e + "/" + q(option); };
+  const QString group = solid ? "remesh/" : "remesh2d/";
+  auto key = [&group](const QString& e, const std::string& option) { return group + e + "/" + q(option); };
   auto show_engine = [&](const QString& name) {
     const engines::Capabilities& c = capabilities[name];
     promise->setText(c.guarantees.empty() ? QString() : q(c.guarantees));
@@ -113,10 +119,11 @@ std::optional<RemeshChoice> ask_remesh(QWidget* parent, const QString& item_name
         box->setValue(parked);
       }
     };
+    const bool angle = solid ? c.min_dihedral : c.min_angle;
     park(radius_edge, c.radius_edge, parked_radius_edge);
-    park(min_dihedral, c.min_dihedral, parked_min_dihedral);
+    park(min_dihedral, angle, parked_min_dihedral);
     offer(radius_edge, c.radius_edge);
-    offer(min_dihedral, c.min_dihedral);
+    offer(min_dihedral, angle);
     offer(max_volume, c.max_size);
     offer(split, c.keep_boundary);
     if (!c.keep_boundary) split->setChecked(true);
@@ -150,27 +157,27 @@ std::optional<RemeshChoice> ask_remesh(QWidget* parent, const QString& item_name
   };
   QObject::connect(engine, &QComboBox::currentTextChanged, &dialog, show_engine);
   // The last choice is the starting point.
-  radius_edge->setValue(settings.value("remesh/radius_edge", radius_edge->value()).toDouble());
-  max_volume->setValue(settings.value("remesh/max_volume", 0.0).toDouble());
-  min_dihedral->setValue(settings.value("remesh/min_dihedral", 0.0).toDouble());
-  split->setChecked(settings.value("remesh/split_boundary", true).toBool());
-  const QString last = settings.value("remesh/engine", engine->currentText()).toString();
+  if (solid) radius_edge->setValue(settings.value(group + "radius_edge", radius_edge->value()).toDouble());
+  max_volume->setValue(settings.value(group + "max_volume", 0.0).toDouble());
+  min_dihedral->setValue(settings.value(group + "min_dihedral", 0.0).toDouble());
+  split->setChecked(settings.value(group + "split_boundary", true).toBool());
+  const QString last = settings.value(group + "engine", engine->currentText()).toString();
   if (last == engine->currentText() || engine->findText(last) < 0)
     show_engine(engine->currentText());
   else
     engine->setCurrentText(last);
   if (!run_dialog(dialog, form)) return std::nullopt;
   const QString chosen = engine->currentText();
-  settings.setValue("remesh/engine", chosen);
-  settings.setValue("remesh/radius_edge", radius_edge->value());
-  settings.setValue("remesh/max_volume", max_volume->value());
-  settings.setValue("remesh/min_dihedral", min_dihedral->value());
-  settings.setValue("remesh/split_boundary", split->isChecked());
+  settings.setValue(group + "engine", chosen);
+  if (solid) settings.setValue(group + "radius_edge", radius_edge->value());
+  settings.setValue(group + "max_volume", max_volume->value());
+  settings.setValue(group + "min_dihedral", min_dihedral->value());
+  settings.setValue(group + "split_boundary", split->isChecked());
   RemeshChoice c;
   c.engine = chosen.toStdString();
-  c.request.radius_edge = radius_edge->value();
+  c.request.radius_edge = solid ? radius_edge->value() : 0.0;
   c.request.max_size = max_volume->value();
-  c.request.min_dihedral = min_dihedral->value();
+  (solid ? c.request.min_dihedral : c.request.min_angle) = min_dihedral->value();
   c.request.split_boundary = split->isChecked();
   for (const OptionField& f : fields) {
     if (f.use->isChecked()) {

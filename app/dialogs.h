@@ -26,7 +26,7 @@ struct RemeshChoice {
 // cancelled). Each engine's tooltip and the label "guarantees" say what it promises; bounds it
 // does not take are disabled. Object names: engine, guarantees, radius_edge, max_volume,
 // min_dihedral, split_boundary, and per engine option use_<name> (ticked: given) and option_<name>.
-std::optional<RemeshChoice> ask_remesh(QWidget* parent, const QString& item_name);
+std::optional<RemeshChoice> ask_remesh(QWidget* parent, const QString& item_name, int dimension = 3);
 
 // The engines and common bounds for Mesh > Compare Engines (nullopt: cancelled). Object names:
 // engine_<name> (ticked: run), max_volume (the area bound in 2D), radius_edge, min_dihedral (the

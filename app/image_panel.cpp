@@ -200,7 +200,12 @@ void ImagePanel::build_remeshing(QVBoxLayout* layout) {
   rf->addRow("Vertex colours", colours_);
   engine_ = new QComboBox(this);
   for (const std::string& name : engines::engine_names()) {
-    if (engines::make_engine(name)->capabilities().dimension == 2) engine_->addItem(QString::fromStdString(name));
+    const auto e = engines::make_engine(name);
+    if (e->capabilities().dimension != 2) continue;
+    engine_->addItem(QString::fromStdString(name));
+    engine_->setItemData(engine_->count() - 1,
+                         QString::fromStdString(e->description() + ".\n" + e->capabilities().guarantees),
+                         Qt::ToolTipRole);
   }
   rf->addRow("Engine", engine_);
   live_ = new QCheckBox("Live preview of the remeshed result", this);

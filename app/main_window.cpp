@@ -332,7 +332,8 @@ void MainWindow::update_actions() {
   action("worst")->setEnabled(quality_panel_->item() != 0);
   action("hull")->setEnabled(hull_panel_->item() != 0);
   action("refine")->setEnabled(refine_panel_->item() != 0);
-  action("remesh")->setEnabled(mesh && item->mesh->dimension == 3 && item->mesh->cell_dimension >= 2);
+  action("remesh")->setEnabled(mesh && item->mesh->cell_dimension >= 2 &&
+                               (item->mesh->dimension == 3 || item->mesh->cell_dimension == 2));
   for (const char* name : {"rename", "duplicate", "delete"}) action(name)->setEnabled(item != nullptr);
   int meshes = 0;
   for (ItemId id : selected_items())

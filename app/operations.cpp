@@ -253,7 +253,7 @@ bool Operations::extract_hull(ItemId id, HullSelection selection) {
 bool Operations::remesh(ItemId id, const std::string& engine_name, const engines::MeshRequest& request) {
   const Item* item = doc_->find(id);
   if (!item || !item->mesh) {
-    emit error("Remesh", "Select a tetrahedral mesh or a closed surface first.");
+    emit error("Remesh", "Select a tetrahedral mesh, a closed surface or a triangle mesh in the plane first.");
     return false;
   }
   auto mesh = item->mesh;

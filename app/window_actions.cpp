@@ -120,7 +120,8 @@ void MainWindow::remesh_dialog() {
   const Item* item = doc_.find(selected_item());
   if (!item || !item->mesh) return;
   const ItemId id = item->id;
-  if (auto choice = ask_remesh(this, item->name)) ops_->remesh(id, choice->engine, choice->request);
+  const int dimension = item->mesh->dimension == 2 ? 2 : 3;
+  if (auto choice = ask_remesh(this, item->name, dimension)) ops_->remesh(id, choice->engine, choice->request);
 }
 
 void MainWindow::compare_engines_dialog() {

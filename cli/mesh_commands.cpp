@@ -29,9 +29,10 @@ const char* const kMeshHelp =
     "usage: amesh mesh IN.poly -o OUT [--engine E] [--min-angle DEG] [--max-area A] [--radius-edge R]\n"
     "                  [--max-volume V] [--min-dihedral DEG] [--conforming | --delaunay] [--no-boundary-split] "
     "[--time-limit S] [--json]\n"
-    "  Meshes a 2D PSLG or a 3D PLC (.poly). Engines: cgal2d (2D, default), tetgen (3D, default),\n"
-    "  cgal3d, netgen and gmsh (3D, a closed surface of triangles, one region; netgen and gmsh keep\n"
-    "  the triangles as they are).\n"
+    "  Meshes a 2D PSLG or a 3D PLC (.poly). Engines: cgal2d (2D, default), netgen2d and gmsh2d (2D,\n"
+    "  the same domain, holes and regions; no angle bound), tetgen (3D, default), cgal3d, netgen and\n"
+    "  gmsh (3D, a closed surface of triangles, one region; netgen and gmsh keep the triangles as\n"
+    "  they are).\n"
     "  --min-angle     2D minimum angle in degrees (guaranteed up to 20.7)\n"
     "  --max-area      2D maximum triangle area;   --max-volume  3D maximum tetrahedron volume\n"
     "  --radius-edge   3D maximum circumradius / shortest edge (>= 1.0);  --min-dihedral  3D, degrees\n"
@@ -48,13 +49,18 @@ const char* const kRemeshHelp =
     "usage: amesh remesh IN -o OUT [--engine tetgen|cgal3d|netgen|gmsh] [--radius-edge R] [--max-volume V] "
     "[--min-dihedral DEG]\n"
     "                    [--no-boundary-split] [--option NAME=VALUE]... [--max-cells N] [--time-limit S] [--json]\n"
+    "       amesh remesh IN2D -o OUT [--engine cgal2d|netgen2d|gmsh2d] [--min-angle DEG] [--max-area A] ...\n"
     "  Builds a new tetrahedral mesh from the hull of a volume mesh (keeping its regions: the region\n"
-    "  interfaces become internal facets and every region gets a seed) or from a closed surface.\n"
+    "  interfaces become internal facets and every region gets a seed) or from a closed surface; of a\n"
+    "  triangle mesh in the plane, a new triangle mesh of its domain (boundary and region interfaces\n"
+    "  as segments, regions and holes kept; default engine cgal2d).\n"
     "  cgal3d options: facet_angle, facet_size, facet_distance (lengths), lloyd, odt, perturb, exude (0/1).\n"
     "  netgen options: maxh, minh (lengths), fineness, grading (0..1), optsteps (0..100), optimise (0/1).\n"
     "  gmsh options: algorithm (1 Delaunay, 10 HXT), threads (0: Gmsh's choice), size_max (a length),\n"
     "  optimise (0/1). netgen and gmsh take a closed surface or a mesh of one region;\n"
-    "  --max-volume becomes their edge length (that of a regular tetrahedron of that volume).\n";
+    "  netgen2d: as netgen (optsteps: 2D steps); gmsh2d: algorithm (1 MeshAdapt, 2 Automatic, 5 Delaunay,\n"
+    "  6 Frontal-Delaunay), size_max, smoothing (steps). For these four --max-volume (--max-area)\n"
+    "  becomes an edge length: that of a regular tetrahedron (equilateral triangle) of that size.\n";
 
 namespace {
 
@@ -206,7 +212,8 @@ int run_remesh(const std::vector<std::string>& argv, std::ostream& out) {
   const std::string& path = args.positional()[0];
   refuse_overwrites({{"IN", path}}, given_files(args, {"-o"}));
   const Mesh input = io::read_mesh(path, format_option(args, "--format"), progress_line());
-  EngineOptions options = parse_engine_options(args, 3);
+  const bool plane = input.dimension == 2 && input.cell_dimension == 2;
+  EngineOptions options = parse_engine_options(args, plane ? 2 : 3);
   if (options.request.triangulation == engines::Triangulation::Delaunay)
     throw UsageError("remesh builds a constrained mesh; --delaunay does not apply");
   engines::RemeshPlan plan = engines::plan_remesh(input, options.request, path);

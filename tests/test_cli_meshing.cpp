@@ -267,6 +267,17 @@ class TestCliMeshing : public QObject {
     QCOMPARE(j["engine"].toString(), QString("cgal2d"));
     QVERIFY(j["min_angle"].toDouble() >= 20.7);
     QCOMPARE(static_cast<std::size_t>(j["cells"].toInt()), io::read_mesh(a).cell_count());
+    // A plane mesh remeshed by a 2D engine (cgal2d by default), its area kept; 3D bounds refused.
+    const std::string a2 = dir.file("A2.vtu");
+    for (const char* engine : {"cgal2d", "gmsh2d", "netgen2d"}) {
+      const Run re = amesh_cli({"remesh", a.c_str(), "-o", a2.c_str(), "--engine", engine, "--max-area", "0.001"});
+      QVERIFY2(re.code == 0, qPrintable(re.err));
+      QVERIFY(std::abs(total_measure(io::read_mesh(a2)) - total_measure(io::read_mesh(a))) <
+              1e-9 * total_measure(io::read_mesh(a)));
+      QVERIFY(io::read_mesh(a2).cell_count() > io::read_mesh(a).cell_count());
+    }
+    QVERIFY(amesh_cli({"remesh", a.c_str(), "-o", a2.c_str()}).out.contains("cgal2d"));
+    QCOMPARE(amesh_cli({"remesh", a.c_str(), "-o", a2.c_str(), "--max-volume", "1"}).code, 1);
     // A mesh given to mesh: the command that meshes it named, not a parse error on its first line.
     const Run off = amesh_cli({"mesh", test::shared_file("meshes/surface/elephant.off").c_str(), "-o", a.c_str()});
     QCOMPARE(off.code, 1);

@@ -15,6 +15,7 @@
 
 #include "core/engines/compare.h"
 #include "core/engines/mesher.h"
+#include "core/engines/remesh.h"
 #include "core/engines/worker_process.h"
 #include "core/engines/self_intersections.h"
 #include "core/errors.h"
@@ -151,12 +152,15 @@ class TestEngines : public QObject {
   }
 
   void registry_lists_engines() {
-    QCOMPARE(engine_names(), (std::vector<std::string>{"cgal2d", "tetgen", "cgal3d", "netgen", "gmsh"}));
+    QCOMPARE(engine_names(),
+             (std::vector<std::string>{"cgal2d", "tetgen", "cgal3d", "netgen", "gmsh", "netgen2d", "gmsh2d"}));
     QCOMPARE(make_engine("cgal3d")->capabilities().dimension, 3);
     QCOMPARE(make_engine("cgal2d")->capabilities().dimension, 2);
     QCOMPARE(make_engine("tetgen")->capabilities().dimension, 3);
     QCOMPARE(make_engine("netgen")->capabilities().dimension, 3);
     QCOMPARE(make_engine("gmsh")->capabilities().dimension, 3);
+    QCOMPARE(make_engine("netgen2d")->capabilities().dimension, 2);
+    QCOMPARE(make_engine("gmsh2d")->capabilities().dimension, 2);
     QVERIFY_THROWS_EXCEPTION(InvalidArgumentError, make_engine("mmg"));
   }
 
@@ -506,6 +510,186 @@ class TestEngines : public QObject {
     }
   }
 
+  // Issue 31, 2D: netgen2d and gmsh2d mesh the domain cgal2d meshes. A square with a square hole,
+  // split by a segment into two regions, with a crack (a segment inside region 20 ending in it)
+  // and a free point: the same area per region as cgal2d's, every cell positive, every input point
+  // on a segment a vertex, the crack's and the split's midpoints on mesh edges; gmsh2d keeps the
+  // free point and, asked to, the segments whole; a size bound gives more cells.
+  static Plc two_regions_with_a_hole() {
+    Plc plc;
+    plc.dimension = 2;
+    plc.points = {0,   0,  4,   0, 4,   4,   0, 4,    // outer square 0..3
+                  1,   1,  1.6, 1, 1.6, 1.6, 1, 1.6,  // hole 4..7
+                  2.5, 0,  2.5, 4,                    // the split 8, 9
+                  3,   1,  3.5, 2,                    // the crack 10, 11 (inside region 20)
+                  0.5, 3.2};                          // a free point 12
+    plc.segments = {0, 8, 8, 1, 1, 2, 2, 9, 9, 3, 3, 0, 4, 5, 5, 6, 6, 7, 7, 4, 8, 9, 10, 11};
+    plc.holes = {1.3, 1.3};
+    PlcRegion left, right;
+    left.point = {0.5, 0.5, 0};
+    left.attribute = 10;
+    right.point = {3.8, 3.8, 0};
+    right.attribute = 20;
+    plc.regions = {left, right};
+    return plc;
+  }
+
+  static std::map<Index, double> region_areas(const Mesh& m) {
+    std::map<Index, double> out;
+    for (std::size_t c = 0; c < m.cell_count(); ++c) out[m.has_regions() ? m.regions[c] : 0] += cell_measure(m, c);
+    return out;
+  }
+
+  // Whether the point (x, y) lies on an edge of the mesh (within 1e-9).
+  static bool on_an_edge(const Mesh& m, double x, double y) {
+    for (std::size_t c = 0; c < m.cell_count(); ++c)
+      for (std::size_t k = 0; k < 3; ++k) {
+        const double* a = &m.points[2 * static_cast<std::size_t>(m.cells[3 * c + k])];
+        const double* b = &m.points[2 * static_cast<std::size_t>(m.cells[3 * c + (k + 1) % 3])];
+        const double cross = (b[0] - a[0]) * (y - a[1]) - (b[1] - a[1]) * (x - a[0]);
+        const double t = ((x - a[0]) * (b[0] - a[0]) + (y - a[1]) * (b[1] - a[1])) /
+                         ((b[0] - a[0]) * (b[0] - a[0]) + (b[1] - a[1]) * (b[1] - a[1]));
+        if (std::abs(cross) < 1e-9 && t >= -1e-12 && t <= 1 + 1e-12) return true;
+      }
+    return false;
+  }
+
+  static bool has_vertex(const Mesh& m, double x, double y) {
+    for (std::size_t v = 0; v < m.vertex_count(); ++v)
+      if (std::abs(m.points[2 * v] - x) < 1e-12 && std::abs(m.points[2 * v + 1] - y) < 1e-12) return true;
+    return false;
+  }
+
+  void netgen2d_and_gmsh2d_mesh_the_domain() {
+    MeshRequest r;
+    r.input = two_regions_with_a_hole();
+    const std::map<Index, double> expected = region_areas(run("cgal2d", r).mesh);
+    QCOMPARE(expected.size(), std::size_t{2});
+    for (const std::string engine : {"netgen2d", "gmsh2d"}) {
+      const MeshResult result = run(engine, r);
+      const Mesh& m = result.mesh;
+      QCOMPARE(m.dimension, 2);
+      QCOMPARE(m.cell_dimension, 2);
+      QCOMPARE(result.report.engine, engine);
+      for (const double a : cell_measures(m)) QVERIFY2(a > 0, engine.c_str());
+      const std::map<Index, double> areas = region_areas(m);
+      QCOMPARE(areas.size(), expected.size());
+      for (const auto& [region, area] : expected)
+        QVERIFY2(areas.count(region) && std::abs(areas.at(region) - area) < 1e-9 * area,
+                 qPrintable(QString("%1: region %2").arg(engine.c_str()).arg(region)));
+      for (std::size_t p = 0; p < 12; ++p)
+        QVERIFY2(has_vertex(m, r.input.points[2 * p], r.input.points[2 * p + 1]),
+                 qPrintable(QString("%1: point %2").arg(engine.c_str()).arg(p)));
+      QVERIFY2(on_an_edge(m, 2.5, 2.0) && on_an_edge(m, 3.25, 1.5) && on_an_edge(m, 1.3, 1.0), engine.c_str());
+      bool free_point_warned = false;
+      for (const std::string& w : result.report.warnings)
+        free_point_warned |= w.find("no segment") != std::string::npos;
+      QCOMPARE(has_vertex(m, 0.5, 3.2), engine == "gmsh2d");
+      QCOMPARE(free_point_warned, engine == "netgen2d");
+      MeshRequest fine = r;
+      fine.max_size = 0.01;
+      const MeshResult finer = run(engine, fine);
+      QVERIFY2(
+          finer.mesh.cell_count() > 2 * m.cell_count(),
+          qPrintable(
+              QString("%1: %2 cells, %3 before").arg(engine.c_str()).arg(finer.mesh.cell_count()).arg(m.cell_count())));
+      double largest = 0;
+      for (const double a : cell_measures(finer.mesh)) largest = std::max(largest, a);
+      QVERIFY2(largest < 0.02, qPrintable(QString("%1: %2").arg(engine.c_str()).arg(largest)));
+    }
+    // gmsh2d with the segments kept whole: the boundary and interfaces are the input's segments
+    // (and the crack's), no point added on them.
+    MeshRequest keep = r;
+    keep.split_boundary = false;
+    keep.max_size = 0.01;
+    const Mesh kept = run("gmsh2d", keep).mesh;
+    HullOptions h;
+    h.interfaces = true;
+    QCOMPARE(hull(kept, h).cell_count(), std::size_t{11});  // 12 segments, the crack inside one region
+    QVERIFY_THROWS_EXCEPTION(InvalidArgumentError, run("netgen2d", keep));
+    // The shared A: the same area as cgal2d's.
+    if (test::have_shared_data()) {
+      MeshRequest a;
+      a.input = io::read_poly(test::shared_file("meshes/pslg2d/A.poly"));
+      const double area = total_measure(run("cgal2d", a).mesh);
+      for (const std::string engine : {"netgen2d", "gmsh2d"})
+        QVERIFY2(std::abs(total_measure(run(engine, a).mesh) - area) < 1e-9 * area, engine.c_str());
+    }
+  }
+
+  // A triangle mesh in the plane remeshed by each 2D engine (amesh remesh, the studio's Remesh,
+  // compare-engines on a mesh): its domain with the hole and both regions' ids and areas; the
+  // inner vertices are not kept as points (remeshing is not refinement).
+  void plane_meshes_are_remeshed_by_every_2d_engine() {
+    MeshRequest r;
+    r.input = two_regions_with_a_hole();
+    const Mesh input = run("cgal2d", r).mesh;
+    const std::map<Index, double> expected = region_areas(input);
+    MeshRequest bounds;
+    bounds.max_size = 0.05;
+    for (const std::string engine : {"cgal2d", "netgen2d", "gmsh2d"}) {
+      const MeshResult result = remesh(input, bounds, engine, "two.vtu");
+      const std::map<Index, double> areas = region_areas(result.mesh);
+      QCOMPARE(areas.size(), expected.size());
+      for (const auto& [region, area] : expected)
+        QVERIFY2(areas.count(region) && std::abs(areas.at(region) - area) < 1e-9 * area,
+                 qPrintable(QString("%1: region %2").arg(engine.c_str()).arg(region)));
+      QVERIFY2(result.mesh.cell_count() > 2 * input.cell_count(), engine.c_str());
+      for (const std::string& w : result.report.warnings)
+        QVERIFY2(w.find("no segment") == std::string::npos, w.c_str());
+    }
+    // Without regions, none come back; the same rows from compare_engines.
+    Mesh plain = input;
+    plain.regions.clear();
+    QVERIFY(!remesh(plain, bounds, "gmsh2d", "plain.vtu").mesh.has_regions());
+    CompareRequest request;
+    request.bounds = bounds;
+    const std::vector<EngineRow> rows = compare_engines(&input, nullptr, request, "two.vtu");
+    QCOMPARE(rows.size(), std::size_t{3});
+    for (const EngineRow& row : rows) {
+      QVERIFY2(row.outcome == EngineRow::Outcome::Meshed, row.why.c_str());
+      QCOMPARE(region_areas(*row.mesh).size(), expected.size());
+      QVERIFY(region_areas(*row.mesh).count(20));
+    }
+    // A 3D engine on a plane mesh: refused with the 2D engines named.
+    try {
+      (void)remesh(input, {}, "tetgen", "two.vtu");
+      QFAIL("tetgen took a plane mesh");
+    } catch (const InvalidArgumentError& e) {
+      QVERIFY2(std::string(e.what()).find("2D engines: cgal2d, netgen2d, gmsh2d") != std::string::npos, e.what());
+    }
+  }
+
+  // What they refuse, each as its kind.
+  void netgen2d_and_gmsh2d_refuse_what_they_cannot_do() {
+    for (const std::string engine : {"netgen2d", "gmsh2d"}) {
+      MeshRequest line;
+      line.input.dimension = 2;
+      line.input.points = {0, 0, 1, 1, 2, 2};
+      QVERIFY_THROWS_EXCEPTION(InvalidMeshError, run(engine, line));
+      MeshRequest r;
+      r.input = two_regions_with_a_hole();
+      MeshRequest angle = r;
+      angle.min_angle = 20;
+      QVERIFY_THROWS_EXCEPTION(InvalidArgumentError, run(engine, angle));
+      MeshRequest conforming = r;
+      conforming.triangulation = Triangulation::Conforming;
+      QVERIFY_THROWS_EXCEPTION(InvalidArgumentError, run(engine, conforming));
+      MeshRequest options = r;
+      options.engine_options["teapot"] = 1;
+      QVERIFY_THROWS_EXCEPTION(InvalidArgumentError, run(engine, options));
+      // Everything a hole: no domain.
+      MeshRequest empty = r;
+      empty.input.holes = {0.5, 0.5, 3.8, 3.8, 1.3, 1.3};
+      empty.input.regions.clear();
+      QVERIFY_THROWS_EXCEPTION(InvalidMeshError, run(engine, empty));
+    }
+    MeshRequest r;
+    r.input = two_regions_with_a_hole();
+    r.engine_options["algorithm"] = 8;  // quadrangles
+    QVERIFY_THROWS_EXCEPTION(InvalidArgumentError, run("gmsh2d", r));
+  }
+
   // Issue 31's comparison: every 3D engine on one surface, one row each with its measures; a bound
   // an engine does not take refuses that engine only (its row says why); the CLI prints the same.
   void compare_engines_rows() {
@@ -532,12 +716,25 @@ class TestEngines : public QObject {
       QVERIFY(rows[k].outcome == EngineRow::Outcome::Refused);
       QVERIFY2(rows[k].why.find("radius-edge") != std::string::npos, rows[k].why.c_str());
     }
-    // All engines of the dimension by default: the 2D face gets cgal2d only.
+    // All engines of the dimension by default: the 2D face gets the three 2D engines, each with
+    // the same area; netgen2d says that it drops the face's two free points.
     const Plc face = io::read_poly(test::shared_file("meshes/pslg2d/face.poly"));
     rows = compare_engines(nullptr, &face, {}, "face.poly");
-    QCOMPARE(rows.size(), std::size_t{1});
+    QCOMPARE(rows.size(), std::size_t{3});
     QCOMPARE(rows[0].engine, std::string("cgal2d"));
     QCOMPARE(rows[0].peak_bytes, std::size_t{0});  // in process
+    QCOMPARE(rows[1].engine, std::string("netgen2d"));
+    QCOMPARE(rows[2].engine, std::string("gmsh2d"));
+    for (const EngineRow& row : rows) {
+      QVERIFY2(row.outcome == EngineRow::Outcome::Meshed, row.engine.c_str());
+      QVERIFY2(std::abs(total_measure(*row.mesh) - total_measure(*rows[0].mesh)) < 1e-9 * total_measure(*rows[0].mesh),
+               row.engine.c_str());
+    }
+    QVERIFY(rows[1].peak_bytes > 0);  // in the worker
+    bool dropped = false;
+    for (const std::string& w : rows[1].report.warnings)
+      dropped |= w.find("2 input points on no segment") != std::string::npos;
+    QVERIFY(dropped);
     QVERIFY_THROWS_EXCEPTION(InvalidArgumentError, compare_engines(&surface, nullptr, {{}, {}, {"mmg"}}, "x"));
   }
 

@@ -543,6 +543,16 @@ class TestImage : public QObject {
     QCOMPARE(pic.at(20, 50), kRed);
     QCOMPARE(pic.at(180, 50), kBlue);
     QVERIFY_THROWS_EXCEPTION(InvalidArgumentError, render_mesh(test::regular_tetrahedron()));
+    // Regions 10 and 20 in two colours, the studio's (the k-th id present gets colour k); they
+    // were one colour while the palette was indexed by the id itself.
+    Mesh two = r.mesh;
+    two.regions.assign(two.cell_count(), 10);
+    for (std::size_t c = 0; c < two.cell_count(); ++c)
+      if (cell_barycentre(two, c)[0] > 20) two.regions[c] = 20;
+    o.colouring = Colouring::Region;
+    const Image regions = render_mesh(two, o);
+    QCOMPARE(regions.at(20, 50), region_palette(0));
+    QCOMPARE(regions.at(180, 50), region_palette(1));
   }
 
   void real_images_end_to_end() {

@@ -89,12 +89,11 @@ void build_class_lut(vtkLookupTable* lut, int cell_dimension) {
 void build_region_lut(vtkLookupTable* lut, const Mesh& mesh, const std::map<Index, std::string>& names) {
   // Regions: an indexed table over the ids present.
   if (mesh.has_regions()) {
-    const std::set<Index> ids_present(mesh.regions.begin(), mesh.regions.end());
+    const std::map<Index, image::Rgba> colours = image::region_colours(mesh);
     lut->IndexedLookupOn();
-    lut->SetNumberOfTableValues(static_cast<vtkIdType>(ids_present.size()));
+    lut->SetNumberOfTableValues(static_cast<vtkIdType>(colours.size()));
     vtkIdType k = 0;
-    for (const Index r : ids_present) {
-      const image::Rgba c = image::region_palette(static_cast<std::size_t>(k));
+    for (const auto& [r, c] : colours) {
       lut->SetTableValue(k, c[0] / 255.0, c[1] / 255.0, c[2] / 255.0, 1.0);
       const auto name = names.find(r);
       lut->SetAnnotation(vtkVariant(r), name == names.end() ? std::to_string(r) : name->second);

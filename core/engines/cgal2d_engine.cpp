@@ -26,6 +26,7 @@
 
 #include "core/engines/engine_factories.h"
 #include "core/engines/worker_process.h"
+#include "core/engines/planar_domain.h"
 #include "core/engines/remesh.h"
 #include "core/topology.h"
 
@@ -168,37 +169,53 @@ void refuse_tiny_features(const Cdt& cdt, const Plc& plc) {
   }
 }
 
-// One point inside every bounded piece of the plane that the PSLG's segments enclose and no
-// region seed reaches (the holes of a mesh whose every piece has a seed).
-std::vector<double> hole_seeds(const Plc& plc, const CancelFlag* cancel) {
-  using Cdt = Types<false>::Cdt;
-  using Face = Cdt::Face_handle;
-  Cdt cdt;
-  const auto handles = insert_points(cdt, plc.points);
-  for (std::size_t s = 0; s + 1 < plc.segments.size(); s += 2) {
-    const auto a = handles.at(static_cast<std::size_t>(plc.segments[s]));
-    const auto b = handles.at(static_cast<std::size_t>(plc.segments[s + 1]));
-    if (a != b) cdt.insert_constraint(a, b);
-  }
-  check_cancel(cancel);
-  std::vector<double> seeds;
-  if (cdt.dimension() < 2) return seeds;
-  for (auto f = cdt.all_faces_begin(); f != cdt.all_faces_end(); ++f) f->info().mark = 1;
+// The domain's rules, cgal2d's own and those of every 2D engine (planar_domain): faces reachable
+// from the unbounded face or from a hole seed without crossing a segment are outside (mark 0);
+// region r is flood-filled from its seed (mark 2 + r); the rest is inside in no region (mark 1).
+// A plain Delaunay triangulation keeps every finite face. Seeds that remove or fill nothing are
+// named in `warnings`.
+template <class Cdt>
+void mark_domain(const Cdt& cdt, const Plc& plc, const std::vector<Point>& hole_seeds, bool plain,
+                 std::vector<std::string>& warnings) {
+  using Face = typename Cdt::Face_handle;
+  for (auto f = cdt.all_faces_begin(); f != cdt.all_faces_end(); ++f)
+    f->info().mark = plain && cdt.is_infinite(f) ? 0 : 1;
+  if (plain) return;
   flood(cdt, cdt.infinite_face(), 1, 0);
   Face hint;
-  for (const PlcRegion& r : plc.regions) {
-    const Face f = cdt.locate(Point(r.point[0], r.point[1]), hint);
+  // Where each seed lies before any hole is removed: outside the domain, it removes nothing.
+  std::vector<Face> seed_faces;
+  for (std::size_t h = 0; h < hole_seeds.size(); ++h) {
+    const Point& p = hole_seeds[h];
+    const Face f = cdt.locate(p, hint);
     hint = f;
-    if (!cdt.is_infinite(f)) flood(cdt, f, 1, 2);
+    if (cdt.is_infinite(f) || f->info().mark == 0) {
+      std::ostringstream w;
+      w << "hole " << h + 1 << " at (" << p.x() << ", " << p.y() << ") lies outside the domain: it removes nothing";
+      warnings.push_back(w.str());
+      continue;
+    }
+    seed_faces.push_back(f);
   }
-  for (auto f = cdt.finite_faces_begin(); f != cdt.finite_faces_end(); ++f) {
-    if (f->info().mark != 1) continue;
-    const Point c = CGAL::centroid(f->vertex(0)->point(), f->vertex(1)->point(), f->vertex(2)->point());
-    seeds.push_back(c.x());
-    seeds.push_back(c.y());
-    flood(cdt, Face(f), 1, 0);
+  for (const Face& f : seed_faces) flood(cdt, f, 1, 0);
+  for (std::size_t r = 0; r < plc.regions.size(); ++r) {
+    const Face f = cdt.locate(Point(plc.regions[r].point[0], plc.regions[r].point[1]));
+    if (cdt.is_infinite(f) || f->info().mark == 0) {
+      warnings.push_back("region " + std::to_string(r + 1) + " seed lies outside the domain");
+      continue;
+    }
+    flood(cdt, f, 1, 2 + static_cast<int>(r));
   }
-  return seeds;
+}
+
+// No face exists to refine or flood: one point, two, or all on one line.
+template <class Cdt>
+void require_area(const Cdt& cdt, const std::string& engine) {
+  if (cdt.dimension() >= 2) return;
+  const std::size_t n = cdt.number_of_vertices();
+  throw InvalidMeshError(engine + ": the input spans no area (" + std::to_string(n) +
+                         (n == 1 ? " distinct point" : " distinct points") + (n > 2 ? ", all on one line" : "") +
+                         "): a triangulation needs three points that are not collinear");
 }
 
 class Cgal2dEngine : public Mesher {
@@ -237,23 +254,11 @@ class Cgal2dEngine : public Mesher {
       throw InvalidArgumentError("cgal2d: refining a mesh takes no engine options (" +
                                  request.engine_options.begin()->first +
                                  " given; lloyd would move the mesh's vertices)");
-    TrianglePslg pslg = triangle_mesh_pslg(compact_vertices(mesh));
-    MeshRequest r = request;
-    r.triangulation = Triangulation::Constrained;
-    r.extra_points.clear();
-    r.input = std::move(pslg.plc);
-    r.input.holes = hole_seeds(r.input, cancel);
-    MeshResult result = this->mesh(r, cancel);
-    Mesh& m = result.mesh;
-    if (mesh.has_regions()) {
-      for (Index& region : m.regions) {
-        if (region <= 0 || region > static_cast<Index>(pslg.region_of_piece.size()))
-          throw EngineError("cgal2d: a refined triangle lies in no piece of the input");
-        region = pslg.region_of_piece[static_cast<std::size_t>(region - 1)];
-      }
-    } else {
-      m.regions.clear();
-    }
+    RemeshPlan plan = plan_remesh(mesh, request, "cgal2d", true);
+    plan.request.triangulation = Triangulation::Constrained;
+    plan.request.extra_points.clear();
+    MeshResult result = this->mesh(plan.request, cancel);
+    finish_remesh(result, plan);
     // (The pieces' warnings would name seeds the caller never gave.)
     std::erase_if(result.report.warnings, [](const std::string& w) { return w.find("region") != std::string::npos; });
     result.report.options += " on the existing mesh";
@@ -315,7 +320,6 @@ class Cgal2dEngine : public Mesher {
   static void triangulate(const MeshRequest& request, int lloyd_iterations, const CancelFlag* cancel,
                           MeshResult& result) {
     using Cdt = typename Types<Refinable>::Cdt;
-    using Face = typename Cdt::Face_handle;
     using Vertex = typename Cdt::Vertex_handle;
     const Plc& plc = request.input;
     MeshReport& report = result.report;
@@ -333,13 +337,7 @@ class Cgal2dEngine : public Mesher {
     }
     insert_points(cdt, request.extra_points);
     check_cancel(cancel);
-    if (cdt.dimension() < 2) {
-      // No face exists to refine or flood: one point, two, or all on one line.
-      const std::size_t n = cdt.number_of_vertices();
-      throw InvalidMeshError("cgal2d: the input spans no area (" + std::to_string(n) +
-                             (n == 1 ? " distinct point" : " distinct points") + (n > 2 ? ", all on one line" : "") +
-                             "): a triangulation needs three points that are not collinear");
-    }
+    require_area(cdt, "cgal2d");
 
     std::ostringstream options;
     if (request.triangulation == Triangulation::Conforming) {
@@ -396,39 +394,8 @@ class Cgal2dEngine : public Mesher {
     report.options = options.str();
     check_cancel(cancel);
 
-    // Domain and regions: 0 outside, 1 inside; regions get 2 + their index.
-    for (auto f = cdt.all_faces_begin(); f != cdt.all_faces_end(); ++f)
-      f->info().mark = plain && cdt.is_infinite(f) ? 0 : 1;
-    if (!plain) {
-      flood(cdt, cdt.infinite_face(), 1, 0);
-      Face hint;
-      // Where each seed lies before any hole is removed: outside the domain, it removes nothing.
-      std::vector<Face> seed_faces;
-      for (std::size_t h = 0; h < hole_seeds.size(); ++h) {
-        const Point& p = hole_seeds[h];
-        const Face f = cdt.locate(p, hint);
-        hint = f;
-        if (cdt.is_infinite(f) || f->info().mark == 0) {
-          std::ostringstream w;
-          w << "hole " << h + 1 << " at (" << p.x() << ", " << p.y() << ") lies outside the domain: it removes nothing";
-          report.warnings.push_back(w.str());
-          continue;
-        }
-        seed_faces.push_back(f);
-      }
-      for (const Face& f : seed_faces) flood(cdt, f, 1, 0);
-    }
+    mark_domain(cdt, plc, hole_seeds, plain, report.warnings);
     const bool regions = !plain && !plc.regions.empty();
-    if (regions) {
-      for (std::size_t r = 0; r < plc.regions.size(); ++r) {
-        const Face f = cdt.locate(Point(plc.regions[r].point[0], plc.regions[r].point[1]));
-        if (cdt.is_infinite(f) || f->info().mark == 0) {
-          report.warnings.push_back("region " + std::to_string(r + 1) + " seed lies outside the domain");
-          continue;
-        }
-        flood(cdt, f, 1, 2 + static_cast<int>(r));
-      }
-    }
 
     Mesh& m = result.mesh;
     m.dimension = 2;
@@ -474,6 +441,192 @@ class Cgal2dEngine : public Mesher {
 };
 
 }  // namespace
+
+std::vector<double> hole_seeds(const Plc& plc, const CancelFlag* cancel) {
+  using Cdt = Types<false>::Cdt;
+  using Face = Cdt::Face_handle;
+  Cdt cdt;
+  const auto handles = insert_points(cdt, plc.points);
+  for (std::size_t s = 0; s + 1 < plc.segments.size(); s += 2) {
+    const auto a = handles.at(static_cast<std::size_t>(plc.segments[s]));
+    const auto b = handles.at(static_cast<std::size_t>(plc.segments[s + 1]));
+    if (a != b) cdt.insert_constraint(a, b);
+  }
+  check_cancel(cancel);
+  std::vector<double> seeds;
+  if (cdt.dimension() < 2) return seeds;
+  for (auto f = cdt.all_faces_begin(); f != cdt.all_faces_end(); ++f) f->info().mark = 1;
+  flood(cdt, cdt.infinite_face(), 1, 0);
+  Face hint;
+  for (const PlcRegion& r : plc.regions) {
+    const Face f = cdt.locate(Point(r.point[0], r.point[1]), hint);
+    hint = f;
+    if (!cdt.is_infinite(f)) flood(cdt, f, 1, 2);
+  }
+  for (auto f = cdt.finite_faces_begin(); f != cdt.finite_faces_end(); ++f) {
+    if (f->info().mark != 1) continue;
+    const Point c = CGAL::centroid(f->vertex(0)->point(), f->vertex(1)->point(), f->vertex(2)->point());
+    seeds.push_back(c.x());
+    seeds.push_back(c.y());
+    flood(cdt, Face(f), 1, 0);
+  }
+  return seeds;
+}
+
+PlanarDomain planar_domain(const Plc& plc, const std::string& engine, const CancelFlag* cancel) {
+  using Cdt = Types<false>::Cdt;
+  using Face = Cdt::Face_handle;
+  using Vertex = Cdt::Vertex_handle;
+  Cdt cdt;
+  const std::vector<Vertex> handles = insert_points(cdt, plc.points);
+  for (std::size_t s = 0; s + 1 < plc.segments.size(); s += 2) {
+    const Vertex a = handles.at(static_cast<std::size_t>(plc.segments[s]));
+    const Vertex b = handles.at(static_cast<std::size_t>(plc.segments[s + 1]));
+    if (a != b) cdt.insert_constraint(a, b);
+  }
+  check_cancel(cancel);
+  require_area(cdt, engine);
+  PlanarDomain out;
+  out.regions = !plc.regions.empty();
+  std::vector<Point> hole_seeds;
+  for (std::size_t h = 0; h + 1 < plc.holes.size(); h += 2) hole_seeds.emplace_back(plc.holes[h], plc.holes[h + 1]);
+  mark_domain(cdt, plc, hole_seeds, false, out.warnings);
+  for (std::string& w : out.warnings) w = engine + ": " + w;
+
+  // The domain's faces numbered 0.. (their mark becomes the number, -1 outside); their marks kept.
+  std::vector<Face> faces;
+  std::vector<int> marks;
+  for (auto f = cdt.all_faces_begin(); f != cdt.all_faces_end(); ++f) {
+    if (cdt.is_infinite(f) || f->info().mark == 0) {
+      f->info().mark = -1;
+      continue;
+    }
+    marks.push_back(f->info().mark);
+    f->info().mark = static_cast<int>(faces.size());
+    faces.push_back(f);
+  }
+  if (faces.empty())
+    throw InvalidMeshError(engine + ": the domain is empty (are the holes or the outer boundary wrong?)");
+  // Pieces: faces connected across edges that are no segment.
+  std::vector<int> piece(faces.size(), -1);
+  int pieces = 0;
+  for (std::size_t start = 0; start < faces.size(); ++start) {
+    if (piece[start] >= 0) continue;
+    std::vector<std::size_t> stack{start};
+    piece[start] = pieces;
+    while (!stack.empty()) {
+      const Face f = faces[stack.back()];
+      stack.pop_back();
+      for (int i = 0; i < 3; ++i) {
+        if (cdt.is_constrained(std::make_pair(f, i))) continue;
+        const int n = f->neighbor(i)->info().mark;
+        if (n >= 0 && piece[static_cast<std::size_t>(n)] < 0) {
+          piece[static_cast<std::size_t>(n)] = pieces;
+          stack.push_back(static_cast<std::size_t>(n));
+        }
+      }
+    }
+    ++pieces;
+  }
+  out.pieces.resize(static_cast<std::size_t>(pieces));
+  for (std::size_t k = 0; k < faces.size(); ++k) {
+    const int mark = marks[k];
+    out.pieces[static_cast<std::size_t>(piece[k])].region =
+        mark >= 2 ? static_cast<Index>(std::lround(plc.regions[static_cast<std::size_t>(mark - 2)].attribute)) : 0;
+  }
+  if (out.regions) {
+    std::size_t unassigned = 0;
+    for (std::size_t k = 0; k < faces.size(); ++k) unassigned += marks[k] == 1;
+    if (unassigned > 0) out.warnings.push_back(engine + ": part of the domain lies in no region (region 0)");
+  }
+  check_cancel(cancel);
+
+  // Point numbers: the input points the domain uses first, in input order; crossings after them.
+  for (const Face f : faces)
+    for (int i = 0; i < 3; ++i) f->vertex(i)->info().id = -2;
+  for (const Vertex h : handles)
+    if (h->info().id == -2) {
+      h->info().id = static_cast<Index>(out.points.size() / 2);
+      out.points.push_back(h->point().x());
+      out.points.push_back(h->point().y());
+    }
+  auto id = [&out](Vertex v) {
+    if (v->info().id < 0) {
+      v->info().id = static_cast<Index>(out.points.size() / 2);
+      out.points.push_back(v->point().x());
+      out.points.push_back(v->point().y());
+    }
+    return v->info().id;
+  };
+  auto piece_of = [&](Face f) { return f->info().mark < 0 ? -1 : piece[static_cast<std::size_t>(f->info().mark)]; };
+  // A side of a face is on its piece's boundary when it is a segment with another piece or the
+  // outside beyond it.
+  auto on_boundary = [&](Face f, int i) {
+    return cdt.is_constrained(std::make_pair(f, i)) && piece_of(f->neighbor(i)) != piece_of(f);
+  };
+  // The loops: each boundary side (the face on its left) followed to the next at its head, found
+  // by turning about the head through the piece's faces (the next side keeps the piece's corner
+  // there on the left, also where a piece touches itself at a point).
+  std::vector<std::uint8_t> walked(3 * faces.size(), 0);
+  for (std::size_t k = 0; k < faces.size(); ++k) {
+    for (int i0 = 0; i0 < 3; ++i0) {
+      if (walked[3 * k + static_cast<std::size_t>(i0)] || !on_boundary(faces[k], i0)) continue;
+      std::vector<Index> loop;
+      Face f = faces[k];
+      int i = i0;
+      do {
+        walked[3 * static_cast<std::size_t>(f->info().mark) + static_cast<std::size_t>(i)] = 1;
+        loop.push_back(id(f->vertex(cdt.ccw(i))));
+        const Vertex head = f->vertex(cdt.cw(i));
+        int j = cdt.cw(f->index(head));
+        std::size_t turns = 0;
+        while (!on_boundary(f, j)) {
+          f = f->neighbor(j);
+          j = cdt.cw(f->index(head));
+          if (++turns > faces.size()) throw EngineError(engine + ": a boundary loop of the domain does not close");
+        }
+        i = j;
+      } while (!(f == faces[k] && i == i0));
+      // Outer boundary first.
+      double area = 0;
+      for (std::size_t a = 0; a < loop.size(); ++a) {
+        const double* p = &out.points[2 * static_cast<std::size_t>(loop[a])];
+        const double* q = &out.points[2 * static_cast<std::size_t>(loop[(a + 1) % loop.size()])];
+        area += p[0] * q[1] - p[1] * q[0];
+      }
+      auto& loops = out.pieces[static_cast<std::size_t>(piece[k])].loops;
+      if (area > 0)
+        loops.insert(loops.begin(), std::move(loop));
+      else
+        loops.push_back(std::move(loop));
+    }
+    // Segments inside the piece (both sides in it), each once; points on no segment.
+    PlanarPiece& p = out.pieces[static_cast<std::size_t>(piece[k])];
+    const Face f = faces[k];
+    for (int i = 0; i < 3; ++i) {
+      if (!cdt.is_constrained(std::make_pair(f, i)) || on_boundary(f, i)) continue;
+      const Face n = f->neighbor(i);
+      if (n->info().mark < f->info().mark) continue;  // (seen from the other face)
+      p.inner_segments.push_back(id(f->vertex(cdt.ccw(i))));
+      p.inner_segments.push_back(id(f->vertex(cdt.cw(i))));
+    }
+  }
+  // Points on no segment: each once, in the piece of the face that first meets it.
+  std::vector<std::uint8_t> placed(out.points.size() / 2, 0);
+  for (std::size_t k = 0; k < faces.size(); ++k)
+    for (int i = 0; i < 3; ++i) {
+      const Vertex v = faces[k]->vertex(i);
+      if (cdt.are_there_incident_constraints(v)) continue;
+      const Index n = id(v);
+      if (static_cast<std::size_t>(n) >= placed.size()) placed.resize(static_cast<std::size_t>(n) + 1, 0);
+      if (placed[static_cast<std::size_t>(n)]) continue;
+      placed[static_cast<std::size_t>(n)] = 1;
+      out.pieces[static_cast<std::size_t>(piece[k])].inner_points.push_back(n);
+    }
+  return out;
+}
+
+namespace {}  // namespace
 
 std::unique_ptr<Mesher> make_cgal2d_engine() { return std::make_unique<Cgal2dEngine>(); }
 

@@ -44,13 +44,7 @@ EngineRow run_one(const std::string& engine_name, const Mesh* input, const Plc* 
       r.input = *plc;
       check_request(*engine, r);
       result = naming_input(name, [&] { return engine->mesh(r, cancel); });
-    } else if (input->dimension == 2) {
-      // A 2D triangle mesh: its PSLG (boundary and interfaces, a seed per region piece).
-      TrianglePslg pslg = triangle_mesh_pslg(*input);
-      r.input = std::move(pslg.plc);
-      check_request(*engine, r);
-      result = naming_input(name, [&] { return engine->mesh(r, cancel); });
-    } else {
+    } else {  // (a plane triangle mesh too: its domain, holes and regions as amesh remesh keeps them)
       RemeshPlan plan = plan_remesh(*input, r, name);
       fit_plan(plan, *engine);
       check_request(*engine, plan.request);

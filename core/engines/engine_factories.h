@@ -34,5 +34,7 @@ std::unique_ptr<Mesher> make_tetgen_engine();
 std::unique_ptr<Mesher> make_cgal3d_engine();
 std::unique_ptr<Mesher> make_netgen_engine();
 std::unique_ptr<Mesher> make_gmsh_engine();
+std::unique_ptr<Mesher> make_netgen2d_engine();
+std::unique_ptr<Mesher> make_gmsh2d_engine();
 
 }  // namespace amesh::engines

@@ -1,7 +1,10 @@
-// The plugin libamesh_gmsh.so (engine_plugin.h): Gmsh 4.8's 3D meshers through its C++ API. The
+// The plugin libamesh_gmsh.so (engine_plugin.h): Gmsh 4.8's meshers through its C++ API. In 3D the
 // surface is a discrete entity holding the triangles as they are (Gmsh keeps a discrete surface's
 // mesh), bounding one volume; Gmsh's 3D algorithm (Delaunay or HXT; its Frontal needs Netgen,
-// which Debian's Gmsh lacks) fills it, then its optimisers.
+// which Debian's Gmsh lacks) fills it, then its optimisers. In 2D every piece of the domain is a
+// plane surface of Gmsh's built-in kernel bounded by its loops of straight lines (one line per
+// segment, shared by the pieces on its two sides), with the segments and points inside it
+// embedded; Gmsh's 2D algorithm meshes the surfaces.
 #include <gmsh.h>
 
 #include <cmath>
@@ -9,6 +12,8 @@
 #include <sstream>
 #include <string>
 #include <algorithm>
+#include <map>
+#include <utility>
 
 #include "core/engines/engine_plugin.h"
 
@@ -17,6 +22,7 @@ namespace {
 using amesh::Index;
 using amesh::Mesh;
 using amesh::engines::MeshRequest;
+using amesh::engines::PlanarDomain;
 using namespace amesh::engines::plugin;
 
 const char* algorithm_name(int a) {
@@ -39,6 +45,45 @@ struct Session {
   }
   ~Session() { gmsh::finalize(); }
 };
+
+// Every node of the model (the surface's and the volume's), numbered in their order into `m`'s
+// points (m.dimension coordinates each); tags mapped to those numbers.
+struct NodeTable {
+  std::vector<Index> index;  // by node tag (Gmsh numbers them 1, 2, ...)
+  Index at(std::size_t tag, const char* what) const {
+    if (tag >= index.size() || index[tag] < 0)
+      throw std::runtime_error(std::string("gmsh: ") + what + " uses a node that does not exist");
+    return index[tag];
+  }
+};
+
+NodeTable node_table(Mesh& m) {
+  std::vector<std::size_t> node_tags;
+  std::vector<double> coords, parametric;
+  gmsh::model::mesh::getNodes(node_tags, coords, parametric, -1, -1, false, false);
+  std::size_t largest = 0;
+  for (const std::size_t t : node_tags) largest = std::max(largest, t);
+  if (largest > 4 * node_tags.size() + 16) throw std::runtime_error("gmsh: the node numbers are not compact");
+  NodeTable table;
+  table.index.assign(largest + 1, -1);
+  const auto d = static_cast<std::ptrdiff_t>(m.dimension);
+  m.points.reserve(static_cast<std::size_t>(d) * node_tags.size());
+  for (std::size_t k = 0; k < node_tags.size(); ++k) {
+    if (table.index[node_tags[k]] >= 0) continue;
+    table.index[node_tags[k]] = static_cast<Index>(m.points.size() / static_cast<std::size_t>(d));
+    const auto first = coords.begin() + static_cast<std::ptrdiff_t>(3 * k);
+    m.points.insert(m.points.end(), first, first + d);
+  }
+  return table;
+}
+
+// Gmsh's warnings, for the report.
+void collect_warnings(EngineOutput& out) {
+  std::vector<std::string> log;
+  gmsh::logger::get(log);
+  for (const std::string& line : log)
+    if (line.rfind("Warning", 0) == 0) out.warnings.push_back("gmsh: " + line);
+}
 
 void build_and_mesh(const MeshRequest& request, EngineOutput& out) {
   const amesh::Plc& plc = request.input;
@@ -69,26 +114,10 @@ void build_and_mesh(const MeshRequest& request, EngineOutput& out) {
   if (size > 0) o << ", Mesh.MeshSizeMax = " << size;
   out.options = o.str();
   gmsh::model::mesh::generate(3);
-  // Every node (the surface's and the volume's), numbered in their order.
-  std::vector<std::size_t> node_tags;
-  std::vector<double> coords, parametric;
-  gmsh::model::mesh::getNodes(node_tags, coords, parametric, -1, -1, false, false);
-  // Node tags are small positive numbers (Gmsh numbers them 1, 2, ...): a table from tag to index.
-  std::size_t largest = 0;
-  for (const std::size_t t : node_tags) largest = std::max(largest, t);
-  if (largest > 4 * node_tags.size() + 16) throw std::runtime_error("gmsh: the node numbers are not compact");
-  constexpr Index kNone = -1;
-  std::vector<Index> index(largest + 1, kNone);
   Mesh& m = out.mesh;
   m.dimension = 3;
   m.cell_dimension = 3;
-  m.points.reserve(coords.size());
-  for (std::size_t k = 0; k < node_tags.size(); ++k) {
-    if (index[node_tags[k]] != kNone) continue;
-    index[node_tags[k]] = static_cast<Index>(m.points.size() / 3);
-    m.points.insert(m.points.end(), coords.begin() + static_cast<std::ptrdiff_t>(3 * k),
-                    coords.begin() + static_cast<std::ptrdiff_t>(3 * k + 3));
-  }
+  const NodeTable nodes = node_table(m);
   std::vector<std::size_t> element_tags, element_nodes;
   gmsh::model::mesh::getElementsByType(4, element_tags, element_nodes);  // 4: 4-node tetrahedra
   if (element_tags.empty()) throw std::runtime_error("gmsh: the volume mesh has no tetrahedra");
@@ -96,18 +125,97 @@ void build_and_mesh(const MeshRequest& request, EngineOutput& out) {
   for (std::size_t e = 0; e + 4 <= element_nodes.size(); e += 4) {
     Index c[4];
     for (std::size_t k = 0; k < 4; ++k) {
-      const std::size_t tag = element_nodes[e + k];
-      if (tag > largest || index[tag] == kNone)
-        throw std::runtime_error("gmsh: a tetrahedron uses a node that does not exist");
-      c[k] = index[tag];
+      c[k] = nodes.at(element_nodes[e + k], "a tetrahedron");
     }
     m.cells.insert(m.cells.end(), c, c + 4);
   }
   orient_positively(m);
-  std::vector<std::string> log;
-  gmsh::logger::get(log);
-  for (const std::string& line : log)
-    if (line.rfind("Warning", 0) == 0) out.warnings.push_back("gmsh: " + line);
+  collect_warnings(out);
+}
+
+const char* algorithm_2d_name(int a) {
+  switch (a) {
+    case 1:
+      return "MeshAdapt";
+    case 2:
+      return "Automatic";
+    case 5:
+      return "Delaunay";
+    case 6:
+      return "Frontal-Delaunay";
+    default:
+      return "?";
+  }
+}
+
+void build_and_mesh_2d(const PlanarDomain& d, const MeshRequest& request, EngineOutput& out) {
+  namespace geo = gmsh::model::geo;
+  const std::size_t np = d.points.size() / 2;
+  for (std::size_t p = 0; p < np; ++p)
+    geo::addPoint(d.points[2 * p], d.points[2 * p + 1], 0, 0, static_cast<int>(p + 1));
+  // One line per segment, from its lower-numbered point; a loop's side a -> b is it or its reverse.
+  std::map<std::pair<Index, Index>, int> lines;
+  auto line = [&lines](Index a, Index b) {
+    const std::pair<Index, Index> key{std::min(a, b), std::max(a, b)};
+    auto it = lines.find(key);
+    if (it == lines.end()) it = lines.emplace(key, geo::addLine(key.first + 1, key.second + 1)).first;
+    return a == key.first ? it->second : -it->second;
+  };
+  std::vector<int> surfaces;
+  for (const amesh::engines::PlanarPiece& piece : d.pieces) {
+    std::vector<int> loops;
+    for (const std::vector<Index>& loop : piece.loops) {
+      std::vector<int> curves;
+      for (std::size_t k = 0; k < loop.size(); ++k) curves.push_back(line(loop[k], loop[(k + 1) % loop.size()]));
+      loops.push_back(geo::addCurveLoop(curves));
+    }
+    surfaces.push_back(geo::addPlaneSurface(loops));
+  }
+  std::vector<std::vector<int>> inner(d.pieces.size());
+  for (std::size_t s = 0; s < d.pieces.size(); ++s)
+    for (std::size_t k = 0; k + 1 < d.pieces[s].inner_segments.size(); k += 2)
+      inner[s].push_back(std::abs(line(d.pieces[s].inner_segments[k], d.pieces[s].inner_segments[k + 1])));
+  geo::synchronize();
+  for (std::size_t s = 0; s < d.pieces.size(); ++s) {
+    if (!inner[s].empty()) gmsh::model::mesh::embed(1, inner[s], 2, surfaces[s]);
+    std::vector<int> points;
+    for (const Index v : d.pieces[s].inner_points) points.push_back(static_cast<int>(v) + 1);
+    if (!points.empty()) gmsh::model::mesh::embed(0, points, 2, surfaces[s]);
+  }
+  // Segments kept whole: each line one mesh edge.
+  if (!request.split_boundary)
+    for (const auto& [key, tag] : lines) gmsh::model::mesh::setTransfiniteCurve(tag, 2);
+  const int algorithm = static_cast<int>(engine_option(request, "algorithm", 6));
+  gmsh::option::setNumber("Mesh.Algorithm", algorithm);
+  double size = engine_option(request, "size_max", 0);
+  if (!(size > 0) && request.max_size > 0) size = triangle_edge_of_area(request.max_size);
+  if (size > 0) gmsh::option::setNumber("Mesh.MeshSizeMax", size);
+  const int smoothing = static_cast<int>(engine_option(request, "smoothing", 1));
+  gmsh::option::setNumber("Mesh.Smoothing", smoothing);
+  std::ostringstream o;
+  o << "gmsh::model::mesh::generate(2), Mesh.Algorithm = " << algorithm << " (" << algorithm_2d_name(algorithm)
+    << "), Mesh.Smoothing = " << smoothing << ", " << surfaces.size()
+    << (surfaces.size() == 1 ? " plane surface, " : " plane surfaces, ") << lines.size()
+    << (lines.size() == 1 ? " line" : " lines");
+  if (size > 0) o << ", Mesh.MeshSizeMax = " << size;
+  if (!request.split_boundary) o << ", lines transfinite with 2 nodes";
+  out.options = o.str();
+  gmsh::model::mesh::generate(2);
+  Mesh& m = out.mesh;
+  m.dimension = 2;
+  m.cell_dimension = 2;
+  const NodeTable nodes = node_table(m);
+  for (std::size_t s = 0; s < surfaces.size(); ++s) {
+    std::vector<std::size_t> element_tags, element_nodes;
+    gmsh::model::mesh::getElementsByType(2, element_tags, element_nodes, surfaces[s]);  // 2: 3-node triangles
+    for (std::size_t e = 0; e + 3 <= element_nodes.size(); e += 3) {
+      for (std::size_t k = 0; k < 3; ++k) m.cells.push_back(nodes.at(element_nodes[e + k], "a triangle"));
+      if (d.regions) m.regions.push_back(d.pieces[s].region);
+    }
+  }
+  if (m.cells.empty()) throw std::runtime_error("gmsh: the mesh has no triangles");
+  orient_positively(m);
+  collect_warnings(out);
 }
 
 // Gmsh's last error (its logger's), while the session lives.
@@ -120,10 +228,11 @@ std::string last_error() {
   return last.empty() ? std::string("the library failed") : last;
 }
 
-void run(const MeshRequest& request, EngineOutput& out) {
+template <class Build>
+void run(const Build& build) {
   Session session;
   try {
-    build_and_mesh(request, out);
+    build();
   } catch (const std::bad_alloc&) {
     throw;
   } catch (const std::exception& e) {
@@ -134,10 +243,11 @@ void run(const MeshRequest& request, EngineOutput& out) {
   }
 }
 
-void mesh(const MeshRequest& request, EngineOutput& out, EngineFailure& failure) {
+template <class Build>
+void guarded(const Build& build, EngineFailure& failure) {
   const QuietStdout quiet;
   try {
-    run(request, out);
+    run(build);
   } catch (const std::bad_alloc&) {
     failure = {EngineErrorKind::OutOfMemory, "gmsh: out of memory"};
   } catch (const std::exception& e) {
@@ -147,7 +257,22 @@ void mesh(const MeshRequest& request, EngineOutput& out, EngineFailure& failure)
   }
 }
 
-const EnginePluginApi kApi{kEnginePluginVersion, sizeof(Mesh), sizeof(MeshRequest), "gmsh", GMSH_API_VERSION, &mesh};
+void mesh(const MeshRequest& request, EngineOutput& out, EngineFailure& failure) {
+  guarded([&] { build_and_mesh(request, out); }, failure);
+}
+
+void mesh_2d(const PlanarDomain& domain, const MeshRequest& request, EngineOutput& out, EngineFailure& failure) {
+  guarded([&] { build_and_mesh_2d(domain, request, out); }, failure);
+}
+
+const EnginePluginApi kApi{kEnginePluginVersion,
+                           sizeof(Mesh),
+                           sizeof(MeshRequest),
+                           "gmsh",
+                           GMSH_API_VERSION,
+                           sizeof(PlanarDomain),
+                           &mesh,
+                           &mesh_2d};
 
 }  // namespace
 

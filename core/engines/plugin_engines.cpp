@@ -1,7 +1,9 @@
 // Engines netgen and gmsh: Netgen's (nglib) and Gmsh's volume meshers from a closed triangle
-// surface. Their libraries live in plugins (engine_plugin.h) that only the worker opens, so the
-// programs start as fast as before and a crash inside either library ends the worker only. The
-// surface is checked here (triangles, closed, one consistent orientation) and handed over outward.
+// surface, and netgen2d and gmsh2d: their 2D meshers of a PSLG's domain. Their libraries live in
+// plugins (engine_plugin.h) that only the worker opens, so the programs start as fast as before
+// and a crash inside either library ends the worker only. A surface is checked here (triangles,
+// closed, one consistent orientation) and handed over outward; a PSLG goes as its domain's pieces
+// and their boundary loops (planar_domain.h), the domain cgal2d meshes.
 #include <dlfcn.h>
 
 #include <chrono>
@@ -12,6 +14,7 @@
 
 #include "core/engines/engine_factories.h"
 #include "core/engines/engine_plugin.h"
+#include "core/engines/planar_domain.h"
 #include "core/engines/worker_process.h"
 #include "core/io/plugin_loader.h"
 #include "core/numbers.h"
@@ -21,6 +24,8 @@ namespace {
 
 struct EngineSpec {
   const char* name;
+  const char* library;  // the plugin: libamesh_<library>.so
+  int dimension;
   const char* description;
   const char* guarantees;
   std::vector<EngineOption> options;
@@ -28,6 +33,8 @@ struct EngineSpec {
 
 const EngineSpec kNetgen{
     "netgen",
+    "netgen",
+    3,
     "Netgen 6.2 (nglib) advancing-front volume mesher with its volume optimisation",
     "Keeps the surface triangles as they are (no point added on them); fills one region with well-shaped "
     "tetrahedra graded from the surface; no angle bound is guaranteed.",
@@ -40,6 +47,8 @@ const EngineSpec kNetgen{
 
 const EngineSpec kGmsh{
     "gmsh",
+    "gmsh",
+    3,
     "Gmsh 4.8 volume meshers (Delaunay, or HXT in parallel) with its optimiser",
     "Keeps the surface triangles as they are; fills one region by Delaunay refinement (algorithm 1) or HXT "
     "(10, parallel); no angle bound is guaranteed.",
@@ -49,7 +58,39 @@ const EngineSpec kGmsh{
      {"size_max", 0, 1e300, std::nan(""), false, true, "the largest edge length (Mesh.MeshSizeMax)"},
      {"optimise", 0, 1, 1, true, false, "run Gmsh's tetrahedron optimiser (0/1)"}}};
 
+const EngineSpec kNetgen2d{
+    "netgen2d",
+    "netgen",
+    2,
+    "Netgen 6.2 (nglib) 2D advancing-front mesher of a PSLG's domain with its 2D optimisation",
+    "Every input segment is a union of mesh edges (Netgen divides the segments by its size rules); holes and "
+    "regions as in cgal2d; points on no segment are not kept; no angle bound is guaranteed.",
+    {{"maxh", 0, 1e300, 1000, false, true, "the largest edge length (Netgen's maxh; default 1000)"},
+     {"minh", 0, 1e300, 0, false, false, "the smallest edge length Netgen aims at"},
+     {"fineness", 0, 1, 0.5, false, false, "mesh density: 0 coarse .. 1 fine"},
+     {"grading", 0, 1, 0.3, false, false, "how fast sizes change: 0 uniform .. 1 aggressive"},
+     {"optsteps", 0, 100, 3, true, false, "2D optimisation steps"},
+     {"optimise", 0, 1, 1, true, false, "run Netgen's 2D optimisation (0/1)"}}};
+
+const EngineSpec kGmsh2d{
+    "gmsh2d",
+    "gmsh",
+    2,
+    "Gmsh 4.8 2D meshers (Frontal-Delaunay, Delaunay, MeshAdapt) of a PSLG's domain",
+    "Every input segment is a union of mesh edges (kept whole with --keep-boundary), every input point a vertex; "
+    "holes and regions as in cgal2d; no angle bound is guaranteed.",
+    {{"algorithm", 1, 6, 6, true, false, "2D algorithm: 1 MeshAdapt, 2 Automatic, 5 Delaunay, 6 Frontal-Delaunay"},
+     {"size_max", 0, 1e300, std::nan(""), false, true, "the largest edge length (Mesh.MeshSizeMax)"},
+     {"smoothing", 0, 100, 1, true, false, "Laplacian smoothing steps (Mesh.Smoothing)"}}};
+
 void check_engine_options(const EngineSpec& spec, const MeshRequest& request) {
+  if (std::string(spec.name) == "gmsh2d") {
+    const auto a = request.engine_options.find("algorithm");
+    if (a != request.engine_options.end() && a->second != 1 && a->second != 2 && a->second != 5 && a->second != 6)
+      throw InvalidArgumentError("gmsh2d: algorithm " + number_text(a->second) +
+                                 " is not available (1: MeshAdapt, 2: Automatic, 5: Delaunay, 6: Frontal-Delaunay; "
+                                 "Gmsh's quadrangle algorithms make no triangles)");
+  }
   if (std::string(spec.name) == "gmsh") {
     const auto a = request.engine_options.find("algorithm");
     if (a != request.engine_options.end() && a->second != 1 && a->second != 10)
@@ -130,7 +171,7 @@ Plc closed_outward_surface(const Plc& plc, const std::string& engine) {
   return out;
 }
 
-// The plugin of `engine`, opened once (in the worker).
+// The plugin libamesh_<engine>.so, opened once (in the worker).
 const plugin::EnginePluginApi& plugin_api(const std::string& engine) {
   static std::mutex mutex;
   static std::map<std::string, const plugin::EnginePluginApi*> opened;
@@ -140,7 +181,7 @@ const plugin::EnginePluginApi& plugin_api(const std::string& engine) {
   auto accept = [&engine](void* entry) {
     const plugin::EnginePluginApi* a = reinterpret_cast<Entry>(entry)();
     return a && a->version == plugin::kEnginePluginVersion && a->mesh_size == sizeof(Mesh) &&
-           a->request_size == sizeof(MeshRequest) && engine == a->engine;
+           a->request_size == sizeof(MeshRequest) && a->domain_size == sizeof(PlanarDomain) && engine == a->engine;
   };
   std::string why;
 #ifdef AMESH_NGLIB_LIBRARY
@@ -173,13 +214,20 @@ class PluginEngine : public Mesher {
   std::string description() const override { return spec_.description; }
   Capabilities capabilities() const override {
     Capabilities c;
-    c.dimension = 3;
+    c.dimension = spec_.dimension;
     c.delaunay = false;
     c.conforming = false;
-    c.keep_boundary = true;  // both keep the surface triangles
-    c.extra_points = false;
-    c.regions = false;
-    c.holes = false;
+    if (spec_.dimension == 3) {
+      c.keep_boundary = true;  // both keep the surface triangles
+      c.extra_points = false;
+      c.regions = false;
+      c.holes = false;
+    } else {
+      c.keep_boundary = std::string(spec_.library) == "gmsh";  // (transfinite lines of 2 nodes)
+      c.extra_points = false;
+      c.regions = true;
+      c.holes = true;
+    }
     for (const EngineOption& o : spec_.options) c.options.push_back(o.name);
     c.option_info = spec_.options;
     c.guarantees = spec_.guarantees;
@@ -189,18 +237,26 @@ class PluginEngine : public Mesher {
   MeshResult mesh(const MeshRequest& request, const CancelFlag* cancel) const override {
     check_request(*this, request);
     check_engine_options(spec_, request);
-    const Plc surface = closed_outward_surface(request.input, name());
+    const bool plane = spec_.dimension == 2;
+    // (3D: the surface checked before the worker starts; 2D: the domain found in the worker.)
+    const Plc surface = plane ? Plc{} : closed_outward_surface(request.input, name());
     if (!in_worker()) return mesh_in_worker(name(), request, cancel);
     check_cancel(cancel);
     const auto start = std::chrono::steady_clock::now();
     MeshResult result = begin_result(*this, request);
     MeshRequest prepared = request;
-    prepared.input = surface;
+    if (!plane) prepared.input = surface;
     auto work = [&]() -> std::string {
-      const plugin::EnginePluginApi& api = plugin_api(name());
+      const plugin::EnginePluginApi& api = plugin_api(spec_.library);
       plugin::EngineOutput out;
       plugin::EngineFailure failure;
-      api.mesh(prepared, out, failure);
+      if (plane) {
+        const PlanarDomain domain = planar_domain(request.input, name(), cancel);
+        out.warnings = domain.warnings;
+        api.mesh_2d(domain, prepared, out, failure);
+      } else {
+        api.mesh(prepared, out, failure);
+      }
       switch (failure.kind) {
         case plugin::EngineErrorKind::None:
           break;
@@ -238,5 +294,7 @@ class PluginEngine : public Mesher {
 
 std::unique_ptr<Mesher> make_netgen_engine() { return std::make_unique<PluginEngine>(kNetgen); }
 std::unique_ptr<Mesher> make_gmsh_engine() { return std::make_unique<PluginEngine>(kGmsh); }
+std::unique_ptr<Mesher> make_netgen2d_engine() { return std::make_unique<PluginEngine>(kNetgen2d); }
+std::unique_ptr<Mesher> make_gmsh2d_engine() { return std::make_unique<PluginEngine>(kGmsh2d); }
 
 }  // namespace amesh::engines

@@ -10,7 +10,9 @@
 
 namespace amesh::engines {
 
-std::vector<std::string> engine_names() { return {"cgal2d", "tetgen", "cgal3d", "netgen", "gmsh"}; }
+std::vector<std::string> engine_names() {
+  return {"cgal2d", "tetgen", "cgal3d", "netgen", "gmsh", "netgen2d", "gmsh2d"};
+}
 
 std::unique_ptr<Mesher> make_engine(const std::string& name) {
   if (name == "cgal2d") return make_cgal2d_engine();
@@ -18,6 +20,8 @@ std::unique_ptr<Mesher> make_engine(const std::string& name) {
   if (name == "cgal3d") return make_cgal3d_engine();
   if (name == "netgen") return make_netgen_engine();
   if (name == "gmsh") return make_gmsh_engine();
+  if (name == "netgen2d") return make_netgen2d_engine();
+  if (name == "gmsh2d") return make_gmsh2d_engine();
   std::string known;
   for (const auto& n : engine_names()) known += (known.empty() ? "" : ", ") + n;
   throw InvalidArgumentError("unknown engine '" + name + "' (available: " + known + ")");
@@ -97,8 +101,14 @@ std::optional<std::string> input_problem(const Mesher& engine, const MeshRequest
   const Capabilities c = engine.capabilities();
   const std::string who = "engine " + engine.name() + " cannot ";
   if (request.input.dimension != c.dimension) {
+    std::string others;
+    for (const std::string& n : engine_names())
+      if (make_engine(n)->capabilities().dimension == request.input.dimension)
+        others += (others.empty() ? "" : ", ") + n;
     return who + "mesh a " + std::to_string(request.input.dimension) + "D input (it meshes " +
-           std::to_string(c.dimension) + "D input)";
+           std::to_string(c.dimension) + "D input" +
+           (others.empty() ? std::string() : "; " + std::to_string(request.input.dimension) + "D engines: " + others) +
+           ")";
   }
   if (request.input.point_count() == 0) return std::string("the input has no points");
   if (!request.input.regions.empty() && !c.regions)

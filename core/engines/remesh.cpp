@@ -1,5 +1,6 @@
 #include "core/engines/remesh.h"
 
+#include "core/engines/planar_domain.h"
 #include "core/engines/worker_process.h"
 
 #include <map>
@@ -11,7 +12,27 @@
 
 namespace amesh::engines {
 
-RemeshPlan plan_remesh(const Mesh& input, const MeshRequest& options, const std::string& name) {
+namespace {
+
+// The PSLG without the points no segment uses (a mesh's inner vertices), segments renumbered.
+void drop_free_points(Plc& plc) {
+  std::vector<Index> number(plc.point_count(), -1);
+  std::vector<double> points;
+  for (Index& v : plc.segments) {
+    const auto old = static_cast<std::size_t>(v);
+    if (number[old] < 0) {
+      number[old] = static_cast<Index>(points.size() / 2);
+      points.insert(points.end(), {plc.points[2 * old], plc.points[2 * old + 1]});
+    }
+    v = number[old];
+  }
+  plc.points = std::move(points);
+  plc.point_markers.clear();
+}
+
+}  // namespace
+
+RemeshPlan plan_remesh(const Mesh& input, const MeshRequest& options, const std::string& name, bool keep_vertices) {
   RemeshPlan plan;
   plan.request = options;
   Plc plc;
@@ -44,8 +65,20 @@ RemeshPlan plan_remesh(const Mesh& input, const MeshRequest& options, const std:
     if (hull(input).cell_count() != 0)
       throw InvalidMeshError(name + ": the surface is not closed (it has boundary edges)");
     plc = plc_from_surface(input);
+  } else if (input.cell_dimension == 2 && input.dimension == 2) {
+    // The boundary and region interfaces as segments, a seed per connected piece of every region
+    // (mapped back to the region by finish_remesh), a hole seed in every bounded gap.
+    TrianglePslg pslg = triangle_mesh_pslg(compact_vertices(input));
+    plc = std::move(pslg.plc);
+    plc.holes = hole_seeds(plc);
+    if (!keep_vertices) drop_free_points(plc);
+    plan.plane_input = true;
+    plan.region_of_piece = std::move(pslg.region_of_piece);
+    plan.drop_regions = !input.has_regions();
   } else {
-    throw InvalidMeshError(name + ": remesh needs a tetrahedral mesh or a closed triangle surface in R^3");
+    throw InvalidMeshError(name +
+                           ": remesh needs a tetrahedral mesh, a closed triangle surface in R^3 or a triangle mesh "
+                           "in the plane");
   }
   plan.request.input = std::move(plc);
   return plan;
@@ -59,6 +92,20 @@ void fit_plan(RemeshPlan& plan, const Mesher& engine) {
 
 void finish_remesh(MeshResult& result, const RemeshPlan& plan) {
   Mesh& m = result.mesh;
+  if (plan.plane_input) {
+    if (plan.drop_regions) {
+      m.regions.clear();
+      return;
+    }
+    if (m.regions.size() != m.cell_count())
+      throw EngineError(result.report.engine + ": the remeshed triangles carry no pieces of the input");
+    for (Index& region : m.regions) {
+      if (region <= 0 || region > static_cast<Index>(plan.region_of_piece.size()))
+        throw EngineError(result.report.engine + ": a remeshed triangle lies in no piece of the input");
+      region = plan.region_of_piece[static_cast<std::size_t>(region - 1)];
+    }
+    return;
+  }
   if (plan.volume_input && !m.has_regions() && plan.single_region)
     m.regions.assign(m.cell_count(), *plan.single_region);
   if (!plan.volume_input || !m.has_regions()) return;

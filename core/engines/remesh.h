@@ -1,6 +1,7 @@
 // Hull -> volume remeshing (amesh remesh and the studio's Mesh > Remesh): the engine request for a
 // new tetrahedral mesh of a volume mesh (its hull plus region interfaces as facets, one seed per
-// region) or of a closed triangle surface, and the clean-up of the engine's result.
+// region) or of a closed triangle surface, or for a new triangle mesh of a plane mesh's domain
+// (its boundary and region interfaces as segments), and the clean-up of the engine's result.
 #pragma once
 
 #include <functional>
@@ -19,6 +20,8 @@ struct RemeshPlan {
   std::set<Index> keep;                // regions to keep (volume input): cells elsewhere lie in cavities
   bool drop_regions = false;           // the input had no regions: the result gets none either
   std::optional<Index> single_region;  // the input's one region, restored after an engine without regions
+  bool plane_input = false;            // a triangle mesh in the plane: its domain as a PSLG
+  std::vector<Index> region_of_piece;  // (plane input) the region of the piece whose seed has attribute k + 1
 };
 
 // Fits the plan to what the engine can do: one region (or none) is no region to keep, so its
@@ -26,9 +29,11 @@ struct RemeshPlan {
 // finish_remesh.
 void fit_plan(RemeshPlan& plan, const Mesher& engine);
 
-// Throws InvalidMeshError (named after `name`) for anything but a tetrahedral mesh or a closed
-// triangle surface in R^3.
-RemeshPlan plan_remesh(const Mesh& input, const MeshRequest& options, const std::string& name);
+// Throws InvalidMeshError (named after `name`) for anything but a tetrahedral mesh, a closed
+// triangle surface in R^3 or a triangle mesh in the plane (remeshed by a 2D engine; its inner
+// vertices are points of the PSLG only with `keep_vertices`, as refinement keeps them).
+RemeshPlan plan_remesh(const Mesh& input, const MeshRequest& options, const std::string& name,
+                       bool keep_vertices = false);
 
 // Removes the cells outside the kept regions (TetGen fills cavities with a region of its own)
 // and, for input without regions, the region ids; updates the report's counts.

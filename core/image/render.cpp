@@ -17,12 +17,15 @@ Rgba region_palette(std::size_t k) {
   return palette[k % kRegionPaletteSize];
 }
 
-namespace {
-
-Rgba region_colour(Index region) {
-  const auto n = static_cast<Index>(kRegionPaletteSize);
-  return region_palette(static_cast<std::size_t>(((region % n) + n) % n));
+std::map<Index, Rgba> region_colours(const Mesh& mesh) {
+  std::map<Index, Rgba> out;
+  for (const Index r : mesh.regions) out.emplace(r, Rgba{});
+  std::size_t k = 0;
+  for (auto& [region, colour] : out) colour = region_palette(k++);
+  return out;
 }
+
+namespace {
 
 Rgba quality_colour(double q) {
   const double t = std::clamp(std::isfinite(q) ? q : 0.0, 0.0, 1.0);
@@ -165,6 +168,7 @@ Image render_mesh(const Mesh& mesh, const RenderOptions& options) {
   // In the image's colours, triangles over ignored pixels stay background (their edges are drawn).
   const Attribute* ignored = colouring == Colouring::Colour ? mesh.find_cell_attribute(kIgnoredAttribute) : nullptr;
   if (ignored && (ignored->components != 1 || ignored->values.size() != mesh.cell_count())) ignored = nullptr;
+  const std::map<Index, Rgba> regions = colouring == Colouring::Region ? region_colours(mesh) : std::map<Index, Rgba>{};
   for (std::size_t c = 0; c < mesh.cell_count(); ++c) {
     if (ignored && ignored->values[c] != 0) continue;
     const Index* v = mesh.cells.data() + 3 * c;
@@ -175,7 +179,7 @@ Image render_mesh(const Mesh& mesh, const RenderOptions& options) {
         flat[static_cast<std::size_t>(k)] = static_cast<float>(
             ccol->values[static_cast<std::size_t>(ccol->components) * c + static_cast<std::size_t>(k)]);
     } else if (colouring == Colouring::Region) {
-      flat = region_colour(mesh.regions[c]);
+      flat = regions.at(mesh.regions[c]);
     } else if (colouring == Colouring::Quality) {
       flat = quality_colour(quality[c]);
     }

@@ -2,6 +2,7 @@
 // triangles filled by a colouring, optionally with their edges drawn. No OpenGL needed.
 #pragma once
 
+#include <map>
 #include <cstddef>
 #include <string_view>
 
@@ -32,6 +33,9 @@ struct RenderOptions {
 // repeating after kRegionPaletteSize.
 constexpr std::size_t kRegionPaletteSize = 10;
 Rgba region_palette(std::size_t k);
+// The colour of each region id of `mesh`: the k-th smallest id present gets region_palette(k)
+// (regions 10 and 20 differ; the studio's legend and `amesh render` agree).
+std::map<Index, Rgba> region_colours(const Mesh& mesh);
 
 // Renders triangles in R^2 (throws InvalidArgumentError for other meshes or a missing attribute).
 Image render_mesh(const Mesh& mesh, const RenderOptions& options = {});
