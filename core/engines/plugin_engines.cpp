@@ -77,7 +77,8 @@ const EngineSpec kGmsh2d{
     "gmsh",
     2,
     "Gmsh 4.8 2D meshers (Frontal-Delaunay, Delaunay, MeshAdapt) of a PSLG's domain",
-    "Every input segment is a union of mesh edges (kept whole with --keep-boundary), every input point a vertex; "
+    "Every input segment is a union of mesh edges (kept whole when no boundary split is allowed), every input point a "
+    "vertex; "
     "holes and regions as in cgal2d; no angle bound is guaranteed.",
     {{"algorithm", 1, 6, 6, true, false, "2D algorithm: 1 MeshAdapt, 2 Automatic, 5 Delaunay, 6 Frontal-Delaunay"},
      {"size_max", 0, 1e300, std::nan(""), false, true, "the largest edge length (Mesh.MeshSizeMax)"},

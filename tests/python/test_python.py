@@ -276,6 +276,17 @@ class Engines(unittest.TestCase):
         csv = cli("compare-engines", path, "--engines", "tetgen,netgen,gmsh", "--radius-edge", "2",
                   "--option", "tetgen:refinement_passes=2", "--csv")
         self.assertEqual(csv.splitlines()[1].split(",")[2], str(rows[0]["cells"]))
+        # The 2D engines remesh a plane mesh's domain: the same area, the regions' ids.
+        img = np.zeros((30, 40, 3), np.uint8)
+        img[:, 20:] = (255, 128, 0)
+        plane, _ = amesh.mesh_image(img, threshold=4)
+        for engine in ("netgen2d", "gmsh2d"):
+            m, report = amesh.remesh(plane, engine=engine, max_size=2.0)
+            self.assertEqual(report["engine"], engine)
+            self.assertEqual(m.dimension, 2)
+            self.assertAlmostEqual(amesh.total_measure(m), amesh.total_measure(plane), places=6)
+            self.assertGreater(m.cell_count, plane.cell_count)
+        self.assertEqual(amesh.engine_info("netgen2d")["dimension"], 2)
 
 class Images(unittest.TestCase):
     def test_a_two_colour_split_needs_only_its_edge(self):
