@@ -36,6 +36,7 @@
 #include "app/main_window.h"
 #include "core/classify.h"
 #include "core/evaluation.h"
+#include "core/geometry.h"
 #include "core/image/image.h"
 #include "core/image/image_mesher.h"
 #include "core/io/image_io.h"
@@ -468,6 +469,51 @@ class TestStudio : public QObject {
     QCOMPARE(w->document()->size(), std::size_t{1});
     QVERIFY(w->document()->items()[0].visible);
     QSettings().remove("remesh");
+  }
+
+  // A triangle mesh in the plane: Remesh offers the 2D engines with 2D bounds (an area, an angle
+  // only where the engine takes one) and adds the remeshed domain, its area and regions kept.
+  void remesh_dialog_on_a_plane_mesh() {
+    QSettings().remove("remesh2d");
+    test::TempDir dir;
+    const std::string path = dir.file("plane.vtu");
+    Mesh plane;
+    plane.dimension = 2;
+    plane.cell_dimension = 2;
+    plane.points = {0, 0, 2, 0, 2, 1, 0, 1, 1, 0, 1, 1};
+    plane.cells = {0, 4, 5, 0, 5, 3, 4, 1, 2, 4, 2, 5};
+    plane.regions = {3, 3, 7, 7};
+    io::write_mesh(plane, path);
+    auto w = make_window();
+    open_through_menu(*w, "open_mesh", QString::fromStdString(path));
+    QCOMPARE(w->document()->size(), std::size_t{1});
+    w->select_item(w->document()->items()[0].id);
+    QVERIFY(w->action("remesh")->isEnabled());
+    QStringList engines;
+    bool angle_off = false, labelled = false;
+    when_dialog<QDialog>([&](QDialog* d) {
+      auto* engine = d->findChild<QComboBox*>("engine");
+      for (int k = 0; k < engine->count(); ++k) engines << engine->itemText(k);
+      engine->setCurrentText("gmsh2d");
+      angle_off = !d->findChild<QDoubleSpinBox*>("min_dihedral")->isEnabled() &&
+                  !d->findChild<QDoubleSpinBox*>("radius_edge")->isVisible();
+      for (QLabel* label : d->findChildren<QLabel*>()) labelled |= label->text() == "Maximum area";
+      d->findChild<QDoubleSpinBox*>("max_volume")->setValue(0.01);
+      d->accept();
+    });
+    w->action("remesh")->trigger();
+    QVERIFY(wait_idle(*w));
+    QCOMPARE(engines, QStringList({"cgal2d", "netgen2d", "gmsh2d"}));
+    QVERIFY(angle_off);
+    QVERIFY(labelled);
+    QCOMPARE(w->document()->size(), std::size_t{2});
+    const Mesh& made = *w->document()->items()[1].mesh;
+    QVERIFY(made.cell_count() > 100);
+    std::map<Index, double> areas;
+    for (std::size_t c = 0; c < made.cell_count(); ++c) areas[made.regions[c]] += cell_measure(made, c);
+    QCOMPARE(areas.size(), std::size_t{2});
+    QVERIFY(std::abs(areas[3] - 1.0) < 1e-9 && std::abs(areas[7] - 1.0) < 1e-9);
+    QSettings().remove("remesh2d");
   }
 
   void cancelling_a_long_job_keeps_the_document() {
