@@ -97,12 +97,13 @@ void bind_engines(py::module_& m) {
   m.def(
       "remesh",
       [](const Mesh& input, std::optional<std::string> engine, double radius_edge, double min_dihedral, double max_size,
-         std::size_t max_cells, const std::map<std::string, double>& options, double time_limit) {
-        EngineArgs args{engine,   "constrained", 0.0,       radius_edge, min_dihedral,
+         std::size_t max_cells, const std::map<std::string, double>& options, double time_limit, double min_angle) {
+        EngineArgs args{engine,   "constrained", min_angle, radius_edge, min_dihedral,
                         max_size, true,          max_cells, options,     time_limit};
         engines::MeshResult result;
         const engines::MeshRequest request = args.request();
-        const std::string name = engine.value_or(engines::default_engine(3));
+        const bool plane = input.dimension == 2 && input.cell_dimension == 2;
+        const std::string name = engine.value_or(engines::default_engine(plane ? 2 : 3));
         {
           py::gil_scoped_release release;
           result = engines::remesh(input, request, name, "mesh");
@@ -111,8 +112,10 @@ void bind_engines(py::module_& m) {
       },
       py::arg("mesh"), py::arg("engine") = py::none(), py::arg("radius_edge") = 0.0, py::arg("min_dihedral") = 0.0,
       py::arg("max_size") = 0.0, py::arg("max_cells") = engines::MeshRequest::kDefaultMaxCells,
-      py::arg("options") = std::map<std::string, double>{}, py::arg("time_limit") = 0.0,
-      "A new tetrahedral mesh of a volume mesh's hull (regions kept) or of a closed surface. Returns (mesh, report).");
+      py::arg("options") = std::map<std::string, double>{}, py::arg("time_limit") = 0.0, py::arg("min_angle") = 0.0,
+      "A new tetrahedral mesh of a volume mesh's hull (regions kept) or of a closed surface; of a triangle mesh in "
+      "the plane, a new triangle mesh of its domain (regions and holes kept; default engine cgal2d, min_angle and "
+      "max_size as an area). Returns (mesh, report).");
   m.def(
       "engine_info",
       [](const std::string& name) {

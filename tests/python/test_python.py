@@ -287,6 +287,9 @@ class Engines(unittest.TestCase):
             self.assertAlmostEqual(amesh.total_measure(m), amesh.total_measure(plane), places=6)
             self.assertGreater(m.cell_count, plane.cell_count)
         self.assertEqual(amesh.engine_info("netgen2d")["dimension"], 2)
+        m, report = amesh.remesh(plane, min_angle=25, max_size=2.0)  # cgal2d by default in 2D
+        self.assertEqual(report["engine"], "cgal2d")
+        self.assertGreaterEqual(min(amesh.quality(m, "min-angle")), 25 - 1e-9)
 
 class Images(unittest.TestCase):
     def test_a_two_colour_split_needs_only_its_edge(self):
