@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""The netgen and gmsh engines against their own libraries' Python interfaces, in one run.
+"""The netgen and gmsh engines (3D and 2D) against their own libraries' Python interfaces, in one run.
 
 For each case the same closed surface is meshed with the same size by
   - the library itself from Python (python3-netgen: netgen.meshing.Mesh.GenerateVolumeMesh;
@@ -8,6 +8,9 @@ For each case the same closed surface is meshed with the same size by
     surface checked and turned outward, the plugin opened, the mesh packed back and validated).
 Both start from the surface in memory and end with the tetrahedra in memory; the median of
 --repeat runs is printed with the overhead (ours / the library's - 1).
+In 2D the input is a generated disc with three round holes (straight segments): the libraries get
+it as Gmsh's plane surface of lines and Netgen's SplineGeometry of lines; ours as a PSLG through
+amesh.mesh(engine="gmsh2d" / "netgen2d"), which also finds the domain's pieces and loops.
 
   PYTHONPATH=build/release/python bench/bench_engine_peers.py [--repeat 3] [--surface FILE]
 """
@@ -77,6 +80,55 @@ def gmsh_library(points, triangles, size, algorithm, threads):
         gmsh.finalize()
 
 
+def disc_with_holes(n=400):
+    """A unit disc with three round holes: points (counter-clockwise outer circle of n segments,
+    then each hole's circle of n / 4, counter-clockwise too) and the circles as index lists."""
+    import math
+    points, circles = [], []
+    for cx, cy, r, k in ((0, 0, 1, n), (-0.4, 0, 0.2, n // 4), (0.35, 0.3, 0.15, n // 4), (0.3, -0.4, 0.2, n // 4)):
+        first = len(points)
+        points += [(cx + r * math.cos(2 * math.pi * i / k), cy + r * math.sin(2 * math.pi * i / k)) for i in range(k)]
+        circles.append(list(range(first, first + k)))
+    return np.asarray(points), circles
+
+
+def gmsh_plane_library(points, circles, size):
+    import gmsh
+
+    gmsh.initialize()
+    try:
+        gmsh.option.setNumber("General.Terminal", 0)
+        gmsh.model.add("bench2d")
+        for i, (x, y) in enumerate(points):
+            gmsh.model.geo.addPoint(x, y, 0, 0, i + 1)
+        loops = []
+        for c in circles:
+            lines = [gmsh.model.geo.addLine(c[i] + 1, c[(i + 1) % len(c)] + 1) for i in range(len(c))]
+            loops.append(gmsh.model.geo.addCurveLoop(lines))
+        gmsh.model.geo.addPlaneSurface(loops)
+        gmsh.model.geo.synchronize()
+        gmsh.option.setNumber("Mesh.MeshSizeMax", size)
+        gmsh.model.mesh.generate(2)
+        tags, _ = gmsh.model.mesh.getElementsByType(2)
+        return len(tags)
+    finally:
+        gmsh.finalize()
+
+
+def netgen_plane_library(points, circles, maxh):
+    from netgen.geom2d import SplineGeometry
+
+    geo = SplineGeometry()
+    ids = [geo.AppendPoint(float(x), float(y)) for x, y in points]
+    for k, c in enumerate(circles):
+        inside, outside = (1, 0) if k == 0 else (0, 1)  # (the holes' circles run counter-clockwise too)
+        for i in range(len(c)):
+            geo.Append(["line", ids[c[i]], ids[c[(i + 1) % len(c)]]], leftdomain=inside, rightdomain=outside)
+    with QuietStdout():
+        mesh = geo.GenerateMesh(maxh=maxh)
+    return len(mesh.Elements2D())
+
+
 def median_time(run, repeat):
     times, result = [], None
     for _ in range(repeat):
@@ -106,6 +158,23 @@ def main():
              lambda: amesh.remesh(surface, engine="gmsh", options={"size_max": h, "threads": 1})),
             (f"gmsh HXT 2 threads size {h:.4g}", lambda: gmsh_library(points, triangles, h, 10, 2),
              lambda: amesh.remesh(surface, engine="gmsh", options={"size_max": h, "algorithm": 10, "threads": 2})),
+        ]
+        for name, library, ours in cases:
+            t_lib, cells_lib = median_time(library, args.repeat)
+            t_ours, (mesh, _) = median_time(ours, args.repeat)
+            print(f"{name:34} {t_lib:10.3f} {cells_lib:9d} {t_ours:9.3f} {mesh.cell_count:9d} "
+                  f"{100 * (t_ours / t_lib - 1):+8.1f}%")
+            sys.stdout.flush()
+    points2, circles = disc_with_holes()
+    segments = [(c[i], c[(i + 1) % len(c)]) for c in circles for i in range(len(c))]
+    pslg = amesh.Plc(points2, np.asarray(segments), holes=np.asarray([(-0.4, 0), (0.35, 0.3), (0.3, -0.4)]))
+    print(f"disc with three holes: {len(points2)} points, {len(segments)} segments")
+    for h in (0.01, 0.004):
+        cases = [
+            (f"netgen2d maxh {h:g}", lambda: netgen_plane_library(points2, circles, h),
+             lambda: amesh.mesh(pslg, engine="netgen2d", options={"maxh": h})),
+            (f"gmsh2d size {h:g}", lambda: gmsh_plane_library(points2, circles, h),
+             lambda: amesh.mesh(pslg, engine="gmsh2d", options={"size_max": h})),
         ]
         for name, library, ours in cases:
             t_lib, cells_lib = median_time(library, args.repeat)

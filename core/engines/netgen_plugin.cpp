@@ -139,6 +139,9 @@ struct TemporaryFile {
 
 void run_2d(const PlanarDomain& d, const MeshRequest& request, EngineOutput& out) {
   nglib::Ng_Meshing_Parameters mp = parameters(request, triangle_edge_of_area(request.max_size));
+  // Netgen's own default (its Python module, its GUI): a segment may stay one element. (nglib's
+  // default of 2 splits every segment, also where the size asks for none.)
+  mp.elementsperedge = 1.0;
   mp.optsteps_2d = static_cast<int>(engine_option(request, "optsteps", 3));
   if (engine_option(request, "optimise", 1) == 0) mp.optsteps_2d = 0;
   // Every side of a loop once: the pieces on its left and right (numbered from 1; 0 outside).
@@ -165,8 +168,9 @@ void run_2d(const PlanarDomain& d, const MeshRequest& request, EngineOutput& out
   {
     std::FILE* f = std::fopen(file.path.c_str(), "w");
     if (!f) throw std::runtime_error("netgen: cannot write the 2D geometry to " + file.path);
-    // (The refinement factor: how fast sizes grow along a segment from its ends.)
-    std::fprintf(f, "splinecurves2dv2\n%.17g\n\npoints\n", 1.0 / std::max(mp.grading, 0.01));
+    // (The refinement factor, how fast sizes grow along a segment from its ends: 1, as in
+    // Netgen's own SplineGeometry; the grading is the meshing parameter's.)
+    std::fprintf(f, "splinecurves2dv2\n1\n\npoints\n");
     for (std::size_t p = 0; 2 * p + 1 < d.points.size(); ++p)
       std::fprintf(f, "%zu %.17g %.17g\n", p + 1, d.points[2 * p], d.points[2 * p + 1]);
     std::fprintf(f, "\nsegments\n");
