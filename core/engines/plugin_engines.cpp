@@ -64,7 +64,8 @@ const EngineSpec kNetgen2d{
     2,
     "Netgen 6.2 (nglib) 2D advancing-front mesher of a PSLG's domain with its 2D optimisation",
     "Every input segment is a union of mesh edges (Netgen divides the segments by its size rules); holes and "
-    "regions as in cgal2d; points on no segment are not kept; no angle bound is guaranteed.",
+    "regions as in cgal2d; points on no segment are not kept; no angle bound, and the area bound is only a target "
+    "edge length (triangles may be larger).",
     {{"maxh", 0, 1e300, 1000, false, true, "the largest edge length (Netgen's maxh; default 1000)"},
      {"minh", 0, 1e300, 0, false, false, "the smallest edge length Netgen aims at"},
      {"fineness", 0, 1, 0.5, false, false, "mesh density: 0 coarse .. 1 fine"},
@@ -79,7 +80,8 @@ const EngineSpec kGmsh2d{
     "Gmsh 4.8 2D meshers (Frontal-Delaunay, Delaunay, MeshAdapt) of a PSLG's domain",
     "Every input segment is a union of mesh edges (kept whole when no boundary split is allowed), every input point a "
     "vertex; "
-    "holes and regions as in cgal2d; no angle bound is guaranteed.",
+    "holes and regions as in cgal2d; no angle bound, and the area bound is only a target edge length (triangles may "
+    "be larger).",
     {{"algorithm", 1, 6, 6, true, false, "2D algorithm: 1 MeshAdapt, 2 Automatic, 5 Delaunay, 6 Frontal-Delaunay"},
      {"size_max", 0, 1e300, std::nan(""), false, true, "the largest edge length (Mesh.MeshSizeMax)"},
      {"smoothing", 0, 100, 1, true, false, "Laplacian smoothing steps (Mesh.Smoothing)"}}};
