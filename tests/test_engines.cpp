@@ -597,8 +597,8 @@ class TestEngines : public QObject {
       for (const double a : cell_measures(finer.mesh)) largest = std::max(largest, a);
       QVERIFY2(largest < 0.02, qPrintable(QString("%1: %2").arg(engine.c_str()).arg(largest)));
     }
-    // gmsh2d with the segments kept whole: the boundary and interfaces are the input's segments
-    // (and the crack's), no point added on them.
+    // gmsh2d with the segments kept whole: the boundary and the interface are the input's 11
+    // segments there, no point added on them (the crack, inside one region, is not a hull edge).
     MeshRequest keep = r;
     keep.split_boundary = false;
     keep.max_size = 0.01;
@@ -606,6 +606,15 @@ class TestEngines : public QObject {
     HullOptions h;
     h.interfaces = true;
     QCOMPARE(hull(kept, h).cell_count(), std::size_t{11});  // 12 segments, the crack inside one region
+    // The crack whole too: one mesh edge from (3, 1) to (3.5, 2).
+    bool crack_edge = false;
+    for (std::size_t c = 0; c < kept.cell_count(); ++c)
+      for (std::size_t k = 0; k < 3; ++k) {
+        const double* a = &kept.points[2 * static_cast<std::size_t>(kept.cells[3 * c + k])];
+        const double* b = &kept.points[2 * static_cast<std::size_t>(kept.cells[3 * c + (k + 1) % 3])];
+        crack_edge |= a[0] == 3 && a[1] == 1 && b[0] == 3.5 && b[1] == 2;
+      }
+    QVERIFY(crack_edge);
     QVERIFY_THROWS_EXCEPTION(InvalidArgumentError, run("netgen2d", keep));
     // The shared A: the same area as cgal2d's.
     if (test::have_shared_data()) {
@@ -660,6 +669,77 @@ class TestEngines : public QObject {
     }
   }
 
+  // Domains that are harder to walk: a hole touching the outer boundary at a vertex (the piece's
+  // walk passes it twice), crossing segments (CGAL adds their crossing), an island region inside
+  // another region's hole. Every engine gives the exact areas per region.
+  void planar_domains_that_touch_cross_and_nest() {
+    struct Case {
+      const char* name;
+      Plc plc;
+      std::map<Index, double> areas;
+    };
+    std::vector<Case> cases;
+    {
+      Plc p;
+      p.dimension = 2;
+      p.points = {0, 0, 2, 0, 2, 2, 0, 2, 1, 0.5, 0.5, 1};
+      p.segments = {0, 1, 1, 2, 2, 3, 3, 0, 0, 4, 4, 5, 5, 0};
+      p.holes = {0.5, 0.5};
+      cases.push_back({"touching hole", p, {{0, 4.0 - 0.375}}});
+    }
+    {
+      Plc p;
+      p.dimension = 2;
+      p.points = {0, 0, 2, 0, 2, 2, 0, 2};
+      p.segments = {0, 1, 1, 2, 2, 3, 3, 0, 0, 2, 1, 3};
+      cases.push_back({"crossing diagonals", p, {{0, 4.0}}});
+    }
+    {
+      Plc p;
+      p.dimension = 2;
+      p.points = {0, 0, 4, 0, 4, 4, 0, 4, 1, 1, 3, 1, 3, 3, 1, 3, 1.5, 1.5, 2.5, 1.5, 2.5, 2.5, 1.5, 2.5};
+      p.segments = {0, 1, 1, 2, 2, 3, 3, 0, 4, 5, 5, 6, 6, 7, 7, 4, 8, 9, 9, 10, 10, 11, 11, 8};
+      p.holes = {1.2, 1.2};
+      PlcRegion ring, island;
+      ring.point = {0.5, 0.5, 0};
+      ring.attribute = 5;
+      island.point = {2, 2, 0};
+      island.attribute = 7;
+      p.regions = {ring, island};
+      cases.push_back({"island in a hole", p, {{5, 12.0}, {7, 1.0}}});
+    }
+    for (const Case& c : cases)
+      for (const std::string engine : {"cgal2d", "netgen2d", "gmsh2d"}) {
+        MeshRequest r;
+        r.input = c.plc;
+        r.max_size = 0.05;
+        const MeshResult result = run(engine, r);
+        const std::map<Index, double> areas = region_areas(result.mesh);
+        QVERIFY2(areas.size() == c.areas.size(), qPrintable(QString("%1, %2").arg(c.name, engine.c_str())));
+        for (const auto& [region, area] : c.areas)
+          QVERIFY2(areas.count(region) && std::abs(areas.at(region) - area) < 1e-9 * area,
+                   qPrintable(QString("%1, %2: region %3: %4")
+                                  .arg(c.name, engine.c_str())
+                                  .arg(region)
+                                  .arg(areas.count(region) ? areas.at(region) : -1.0)));
+        for (const double a : cell_measures(result.mesh)) QVERIFY2(a > 0, qPrintable(QString(c.name) + engine.c_str()));
+        if (std::string(c.name) == "crossing diagonals") QVERIFY(has_vertex(result.mesh, 1, 1));
+      }
+    // Points far closer than the input's size: refused as input, naming them.
+    MeshRequest tiny;
+    tiny.input = cases[0].plc;
+    tiny.input.points[8] = 1e-14;  // the hole's second corner 1e-14 from its first, (0, 0)
+    tiny.input.points[9] = 0;
+    for (const std::string engine : {"netgen2d", "gmsh2d"}) {
+      try {
+        run(engine, tiny);
+        QFAIL("a tiny feature was accepted");
+      } catch (const InvalidMeshError& e) {
+        QVERIFY2(std::string(e.what()).find("apart") != std::string::npos, e.what());
+      }
+    }
+  }
+
   // What they refuse, each as its kind.
   void netgen2d_and_gmsh2d_refuse_what_they_cannot_do() {
     for (const std::string engine : {"netgen2d", "gmsh2d"}) {
@@ -686,8 +766,15 @@ class TestEngines : public QObject {
     }
     MeshRequest r;
     r.input = two_regions_with_a_hole();
-    r.engine_options["algorithm"] = 8;  // quadrangles
-    QVERIFY_THROWS_EXCEPTION(InvalidArgumentError, run("gmsh2d", r));
+    for (const double quadrangles : {8.0, 9.0, 11.0}) {
+      r.engine_options["algorithm"] = quadrangles;
+      try {
+        run("gmsh2d", r);
+        QFAIL("a quadrangle algorithm was accepted");
+      } catch (const InvalidArgumentError& e) {
+        QVERIFY2(std::string(e.what()).find("not available") != std::string::npos, e.what());
+      }
+    }
   }
 
   // Issue 31's comparison: every 3D engine on one surface, one row each with its measures; a bound

@@ -22,6 +22,7 @@
 #include <cmath>
 #include <sstream>
 #include <type_traits>
+#include <unordered_map>
 #include <utility>
 
 #include "core/engines/engine_factories.h"
@@ -125,8 +126,12 @@ std::string point_name(const Plc& plc, const Point& p) {
   return out.str();
 }
 
+// `consequence`: what such a feature would do to the engine, in words.
 template <class Cdt>
-void refuse_tiny_features(const Cdt& cdt, const Plc& plc) {
+void refuse_tiny_features(const Cdt& cdt, const Plc& plc, const std::string& engine = "cgal2d",
+                          const char* consequence =
+                              "refinement to a minimum angle or a size bound would not end; move or merge them, or "
+                              "mesh without bounds") {
   double lo[2] = {cdt.finite_vertices_begin()->point().x(), cdt.finite_vertices_begin()->point().y()},
          hi[2] = {lo[0], lo[1]};
   for (auto v = cdt.finite_vertices_begin(); v != cdt.finite_vertices_end(); ++v) {
@@ -140,9 +145,8 @@ void refuse_tiny_features(const Cdt& cdt, const Plc& plc) {
   auto refuse = [&](const std::string& what, double distance) {
     std::ostringstream out;
     out.precision(3);
-    out << "cgal2d: " << what << " " << distance << " apart, " << distance / size
-        << " of the input's size: refinement to a minimum angle or a size bound would not end; move or merge them, or "
-           "mesh without bounds";
+    out << engine << ": " << what << " " << distance << " apart, " << distance / size
+        << " of the input's size: " << consequence;
     throw InvalidMeshError(out.str());
   };
   for (auto e = cdt.finite_edges_begin(); e != cdt.finite_edges_end(); ++e) {
@@ -208,6 +212,29 @@ void mark_domain(const Cdt& cdt, const Plc& plc, const std::vector<Point>& hole_
   }
 }
 
+// A closed walk of vertices split into simple cycles at the vertices it passes more than once, each
+// cycle in the walk's direction.
+std::vector<std::vector<Index>> simple_cycles(const std::vector<Index>& walk) {
+  std::vector<std::vector<Index>> cycles;
+  std::vector<Index> path;
+  std::unordered_map<Index, std::size_t> at;  // vertex -> its place on the path
+  for (const Index v : walk) {
+    const auto it = at.find(v);
+    if (it == at.end()) {
+      at.emplace(v, path.size());
+      path.push_back(v);
+      continue;
+    }
+    // The path from v back to v is a cycle; v stays on the path.
+    const std::size_t p = it->second;
+    cycles.emplace_back(path.begin() + static_cast<std::ptrdiff_t>(p), path.end());
+    for (std::size_t q = p + 1; q < path.size(); ++q) at.erase(path[q]);
+    path.resize(p + 1);
+  }
+  if (!path.empty()) cycles.push_back(std::move(path));
+  return cycles;
+}
+
 // No face exists to refine or flood: one point, two, or all on one line.
 template <class Cdt>
 void require_area(const Cdt& cdt, const std::string& engine) {
@@ -254,7 +281,7 @@ class Cgal2dEngine : public Mesher {
       throw InvalidArgumentError("cgal2d: refining a mesh takes no engine options (" +
                                  request.engine_options.begin()->first +
                                  " given; lloyd would move the mesh's vertices)");
-    RemeshPlan plan = plan_remesh(mesh, request, "cgal2d", true);
+    RemeshPlan plan = plan_remesh(mesh, request, "cgal2d", true, cancel);
     plan.request.triangulation = Triangulation::Constrained;
     plan.request.extra_points.clear();
     MeshResult result = this->mesh(plan.request, cancel);
@@ -486,6 +513,7 @@ PlanarDomain planar_domain(const Plc& plc, const std::string& engine, const Canc
   }
   check_cancel(cancel);
   require_area(cdt, engine);
+  refuse_tiny_features(cdt, plc, engine, "its mesher would need cells that small there; move or merge them");
   PlanarDomain out;
   out.regions = !plc.regions.empty();
   std::vector<Point> hole_seeds;
@@ -587,18 +615,21 @@ PlanarDomain planar_domain(const Plc& plc, const std::string& engine, const Canc
         }
         i = j;
       } while (!(f == faces[k] && i == i0));
-      // Outer boundary first.
-      double area = 0;
-      for (std::size_t a = 0; a < loop.size(); ++a) {
-        const double* p = &out.points[2 * static_cast<std::size_t>(loop[a])];
-        const double* q = &out.points[2 * static_cast<std::size_t>(loop[(a + 1) % loop.size()])];
-        area += p[0] * q[1] - p[1] * q[0];
-      }
+      // Where the piece touches itself the walk passes a vertex twice (a hole touching the outer
+      // boundary): split into simple cycles there, each a loop of its own. Outer boundary first.
       auto& loops = out.pieces[static_cast<std::size_t>(piece[k])].loops;
-      if (area > 0)
-        loops.insert(loops.begin(), std::move(loop));
-      else
-        loops.push_back(std::move(loop));
+      for (std::vector<Index>& cycle : simple_cycles(loop)) {
+        double area = 0;
+        for (std::size_t a = 0; a < cycle.size(); ++a) {
+          const double* p = &out.points[2 * static_cast<std::size_t>(cycle[a])];
+          const double* q = &out.points[2 * static_cast<std::size_t>(cycle[(a + 1) % cycle.size()])];
+          area += p[0] * q[1] - p[1] * q[0];
+        }
+        if (area > 0)
+          loops.insert(loops.begin(), std::move(cycle));
+        else
+          loops.push_back(std::move(cycle));
+      }
     }
     // Segments inside the piece (both sides in it), each once; points on no segment.
     PlanarPiece& p = out.pieces[static_cast<std::size_t>(piece[k])];

@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstdio>
 #include <map>
+#include <memory>
 #include <new>
 #include <sstream>
 #include <stdexcept>
@@ -164,10 +165,11 @@ void run_2d(const PlanarDomain& d, const MeshRequest& request, EngineOutput& out
     }
     inner_points += d.pieces[p].inner_points.size();
   }
-  const TemporaryFile file;
+  // (Removed as soon as Netgen has read it: a worker killed while Netgen meshes leaves no file.)
+  auto file = std::make_unique<TemporaryFile>();
   {
-    std::FILE* f = std::fopen(file.path.c_str(), "w");
-    if (!f) throw std::runtime_error("netgen: cannot write the 2D geometry to " + file.path);
+    std::FILE* f = std::fopen(file->path.c_str(), "w");
+    if (!f) throw std::runtime_error("netgen: cannot write the 2D geometry to " + file->path);
     // (The refinement factor, how fast sizes grow along a segment from its ends: 1, as in
     // Netgen's own SplineGeometry; the grading is the meshing parameter's.)
     std::fprintf(f, "splinecurves2dv2\n1\n\npoints\n");
@@ -180,7 +182,7 @@ void run_2d(const PlanarDomain& d, const MeshRequest& request, EngineOutput& out
     std::fprintf(f, "\nmaterials\n");
     for (std::size_t p = 0; p < d.pieces.size(); ++p)
       std::fprintf(f, "%zu piece%zu -maxh=%.17g\n", p + 1, p + 1, mp.maxh);
-    if (std::fclose(f) != 0) throw std::runtime_error("netgen: cannot write the 2D geometry to " + file.path);
+    if (std::fclose(f) != 0) throw std::runtime_error("netgen: cannot write the 2D geometry to " + file->path);
   }
   std::ostringstream o;
   o << "Ng_GenerateMesh_2D(maxh = " << mp.maxh << ", minh = " << mp.minh << ", fineness = " << mp.fineness
@@ -193,17 +195,18 @@ void run_2d(const PlanarDomain& d, const MeshRequest& request, EngineOutput& out
                            " input points on no segment are not vertices of the mesh (Netgen meshes a plane "
                            "domain from its segments)");
   nglib::Ng_Init();
+  // (nglib has no call that frees a 2D geometry; the worker ends after the job.)
   struct Exit {
-    nglib::Ng_Geometry_2D* geometry = nullptr;
     nglib::Ng_Mesh* mesh = nullptr;
     ~Exit() {
       if (mesh) nglib::Ng_DeleteMesh(mesh);
       nglib::Ng_Exit();
     }
   } s;
-  s.geometry = nglib::Ng_LoadGeometry_2D(file.path.c_str());
-  if (!s.geometry) throw std::runtime_error("netgen: the 2D geometry was not read");
-  const nglib::Ng_Result r = nglib::Ng_GenerateMesh_2D(s.geometry, &s.mesh, &mp);
+  nglib::Ng_Geometry_2D* geometry = nglib::Ng_LoadGeometry_2D(file->path.c_str());
+  file.reset();
+  if (!geometry) throw std::runtime_error("netgen: the 2D geometry was not read");
+  const nglib::Ng_Result r = nglib::Ng_GenerateMesh_2D(geometry, &s.mesh, &mp);
   if (r != nglib::NG_OK || !s.mesh) throw std::runtime_error(std::string("netgen: ") + result_text(r));
   const int np = nglib::Ng_GetNP_2D(s.mesh), ne = nglib::Ng_GetNE_2D(s.mesh);
   if (ne <= 0) throw std::runtime_error("netgen: the mesh has no triangles");

@@ -82,7 +82,7 @@ const EngineSpec kGmsh2d{
     "vertex; "
     "holes and regions as in cgal2d; no angle bound, and the area bound is only a target edge length (triangles may "
     "be larger).",
-    {{"algorithm", 1, 6, 6, true, false, "2D algorithm: 1 MeshAdapt, 2 Automatic, 5 Delaunay, 6 Frontal-Delaunay"},
+    {{"algorithm", 1, 11, 6, true, false, "2D algorithm: 1 MeshAdapt, 2 Automatic, 5 Delaunay, 6 Frontal-Delaunay"},
      {"size_max", 0, 1e300, std::nan(""), false, true, "the largest edge length (Mesh.MeshSizeMax)"},
      {"smoothing", 0, 100, 1, true, false, "Laplacian smoothing steps (Mesh.Smoothing)"}}};
 

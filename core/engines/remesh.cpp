@@ -32,7 +32,8 @@ void drop_free_points(Plc& plc) {
 
 }  // namespace
 
-RemeshPlan plan_remesh(const Mesh& input, const MeshRequest& options, const std::string& name, bool keep_vertices) {
+RemeshPlan plan_remesh(const Mesh& input, const MeshRequest& options, const std::string& name, bool keep_vertices,
+                       const CancelFlag* cancel) {
   RemeshPlan plan;
   plan.request = options;
   Plc plc;
@@ -70,8 +71,8 @@ RemeshPlan plan_remesh(const Mesh& input, const MeshRequest& options, const std:
     // (mapped back to the region by finish_remesh), a hole seed in every bounded gap.
     TrianglePslg pslg = triangle_mesh_pslg(compact_vertices(input));
     plc = std::move(pslg.plc);
-    plc.holes = hole_seeds(plc);
-    if (!keep_vertices) drop_free_points(plc);
+    if (!keep_vertices) drop_free_points(plc);  // (before the hole seeds: they depend on the segments only)
+    plc.holes = hole_seeds(plc, cancel);
     plan.plane_input = true;
     plan.region_of_piece = std::move(pslg.region_of_piece);
     plan.drop_regions = !input.has_regions();
@@ -195,7 +196,7 @@ MeshResult remesh(const Mesh& input, const MeshRequest& options, const std::stri
                   const CancelFlag* cancel, Progress* progress) {
   if (!cancel && progress) cancel = progress->cancel_flag();
   progress_stage(progress, "extracting the hull and region interfaces");
-  RemeshPlan plan = plan_remesh(input, options, name);
+  RemeshPlan plan = plan_remesh(input, options, name, false, cancel);
   auto mesher = make_engine(engine);
   fit_plan(plan, *mesher);
   check_cancel(cancel);

@@ -33,7 +33,7 @@ void fit_plan(RemeshPlan& plan, const Mesher& engine);
 // triangle surface in R^3 or a triangle mesh in the plane (remeshed by a 2D engine; its inner
 // vertices are points of the PSLG only with `keep_vertices`, as refinement keeps them).
 RemeshPlan plan_remesh(const Mesh& input, const MeshRequest& options, const std::string& name,
-                       bool keep_vertices = false);
+                       bool keep_vertices = false, const CancelFlag* cancel = nullptr);
 
 // Removes the cells outside the kept regions (TetGen fills cavities with a region of its own)
 // and, for input without regions, the region ids; updates the report's counts.
