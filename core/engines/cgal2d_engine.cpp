@@ -108,6 +108,23 @@ std::vector<Vertex> insert_points(Cdt& cdt, const std::vector<double>& coordinat
   return handles;
 }
 
+// The PSLG's segments as constraints between the points' vertices (`handles`, from insert_points);
+// a segment between two points of one vertex is none.
+template <class Cdt, class Vertex = typename Cdt::Vertex_handle>
+void insert_segments(Cdt& cdt, const std::vector<Vertex>& handles, const Plc& plc) {
+  for (std::size_t s = 0; s + 1 < plc.segments.size(); s += 2) {
+    const Vertex a = handles.at(static_cast<std::size_t>(plc.segments[s]));
+    const Vertex b = handles.at(static_cast<std::size_t>(plc.segments[s + 1]));
+    if (a != b) cdt.insert_constraint(a, b);
+  }
+}
+
+std::vector<Point> hole_points(const Plc& plc) {
+  std::vector<Point> out;
+  for (std::size_t h = 0; h + 1 < plc.holes.size(); h += 2) out.emplace_back(plc.holes[h], plc.holes[h + 1]);
+  return out;
+}
+
 // Refinement splits triangles down to the local feature size: a point (nearly) on a segment or
 // two (nearly) coincident points make it run until it gives up. Features smaller than this
 // fraction of the input's size are refused before refining, naming the points.
@@ -354,11 +371,7 @@ class Cgal2dEngine : public Mesher {
     const std::vector<Vertex> handles = insert_points(cdt, plc.points);
     const bool plain = request.triangulation == Triangulation::Delaunay;
     if (!plain) {
-      for (std::size_t s = 0; s + 1 < plc.segments.size(); s += 2) {
-        const auto a = handles.at(static_cast<std::size_t>(plc.segments[s]));
-        const auto b = handles.at(static_cast<std::size_t>(plc.segments[s + 1]));
-        if (a != b) cdt.insert_constraint(a, b);
-      }
+      insert_segments(cdt, handles, plc);
     } else if (!plc.segments.empty() || !plc.holes.empty()) {
       report.warnings.push_back("plain Delaunay triangulation: segments, holes and regions are ignored");
     }
@@ -371,8 +384,7 @@ class Cgal2dEngine : public Mesher {
       CGAL::make_conforming_Delaunay_2(cdt);
       options << "make_conforming_Delaunay_2; ";
     }
-    std::vector<Point> hole_seeds;
-    for (std::size_t h = 0; h + 1 < plc.holes.size(); h += 2) hole_seeds.emplace_back(plc.holes[h], plc.holes[h + 1]);
+    const std::vector<Point> hole_seeds = hole_points(plc);
     if constexpr (Refinable) {
       refuse_tiny_features(cdt, plc);
       using Criteria = CGAL::Delaunay_mesh_size_criteria_2<Cdt>;
@@ -473,23 +485,13 @@ std::vector<double> hole_seeds(const Plc& plc, const CancelFlag* cancel) {
   using Cdt = Types<false>::Cdt;
   using Face = Cdt::Face_handle;
   Cdt cdt;
-  const auto handles = insert_points(cdt, plc.points);
-  for (std::size_t s = 0; s + 1 < plc.segments.size(); s += 2) {
-    const auto a = handles.at(static_cast<std::size_t>(plc.segments[s]));
-    const auto b = handles.at(static_cast<std::size_t>(plc.segments[s + 1]));
-    if (a != b) cdt.insert_constraint(a, b);
-  }
+  insert_segments(cdt, insert_points(cdt, plc.points), plc);
   check_cancel(cancel);
   std::vector<double> seeds;
   if (cdt.dimension() < 2) return seeds;
-  for (auto f = cdt.all_faces_begin(); f != cdt.all_faces_end(); ++f) f->info().mark = 1;
-  flood(cdt, cdt.infinite_face(), 1, 0);
-  Face hint;
-  for (const PlcRegion& r : plc.regions) {
-    const Face f = cdt.locate(Point(r.point[0], r.point[1]), hint);
-    hint = f;
-    if (!cdt.is_infinite(f)) flood(cdt, f, 1, 2);
-  }
+  // What no region seed reaches (mark 1) is a hole; the seeds' warnings are not the caller's.
+  std::vector<std::string> unused;
+  mark_domain(cdt, plc, {}, false, unused);
   for (auto f = cdt.finite_faces_begin(); f != cdt.finite_faces_end(); ++f) {
     if (f->info().mark != 1) continue;
     const Point c = CGAL::centroid(f->vertex(0)->point(), f->vertex(1)->point(), f->vertex(2)->point());
@@ -506,19 +508,13 @@ PlanarDomain planar_domain(const Plc& plc, const std::string& engine, const Canc
   using Vertex = Cdt::Vertex_handle;
   Cdt cdt;
   const std::vector<Vertex> handles = insert_points(cdt, plc.points);
-  for (std::size_t s = 0; s + 1 < plc.segments.size(); s += 2) {
-    const Vertex a = handles.at(static_cast<std::size_t>(plc.segments[s]));
-    const Vertex b = handles.at(static_cast<std::size_t>(plc.segments[s + 1]));
-    if (a != b) cdt.insert_constraint(a, b);
-  }
+  insert_segments(cdt, handles, plc);
   check_cancel(cancel);
   require_area(cdt, engine);
   refuse_tiny_features(cdt, plc, engine, "its mesher would need cells that small there; move or merge them");
   PlanarDomain out;
   out.regions = !plc.regions.empty();
-  std::vector<Point> hole_seeds;
-  for (std::size_t h = 0; h + 1 < plc.holes.size(); h += 2) hole_seeds.emplace_back(plc.holes[h], plc.holes[h + 1]);
-  mark_domain(cdt, plc, hole_seeds, false, out.warnings);
+  mark_domain(cdt, plc, hole_points(plc), false, out.warnings);
   for (std::string& w : out.warnings) w = engine + ": " + w;
 
   // The domain's faces numbered 0.. (their mark becomes the number, -1 outside); their marks kept.
