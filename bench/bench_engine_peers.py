@@ -4,8 +4,8 @@
 For each case the same closed surface is meshed with the same size by
   - the library itself from Python (python3-netgen: netgen.meshing.Mesh.GenerateVolumeMesh;
     python3-gmsh: a discrete surface, a volume, gmsh.model.mesh.generate(3)), in process, and
-  - amesh.remesh(engine=...) (the engine in a fresh worker process: the request packed, the
-    surface checked and turned outward, the plugin opened, the mesh packed back and validated).
+  - amesh.remesh(engine=...) (the engine in the worker process, kept from the warm-up run: the
+    request packed, the surface checked and turned outward, the mesh packed back and validated).
 Both start from the surface in memory and end with the tetrahedra in memory; the median of
 --repeat runs is printed with the overhead (ours / the library's - 1).
 In 2D the input is a generated disc with three round holes (straight segments): the libraries get
@@ -130,7 +130,10 @@ def netgen_plane_library(points, circles, maxh):
 
 
 def median_time(run, repeat):
-    times, result = [], None
+    """The median of `repeat` timed runs after one untimed run (each side warm: the library's module
+    imported and its first call made; ours with its worker started and the engine's plugin open)."""
+    result = run()
+    times = []
     for _ in range(repeat):
         t = time.perf_counter()
         result = run()

@@ -1,12 +1,9 @@
 // Mesher engines through the common interface: guarantees on shared PSLGs/PLCs, regions, holes,
-// determinism, failures as typed errors, cancellation.
-#include <QThread>
+// determinism, failures as typed errors, cancellation. (The worker process itself: test_worker.cpp.)
 
 #include <algorithm>
 #include <chrono>
 #include <cstring>
-#include <filesystem>
-#include <fstream>
 #include <cmath>
 #include <map>
 #include <numeric>
@@ -24,7 +21,6 @@
 #include "core/io/mesh_io.h"
 #include "core/io/poly_io.h"
 #include "core/quality.h"
-#include "core/refine/refine.h"
 #include "core/sample_meshes.h"
 #include "core/topology.h"
 #include "test_support.h"
@@ -891,31 +887,6 @@ class TestEngines : public QObject {
     QCOMPARE(total_measure(run("cgal2d", square).mesh), 1.0);  // and the process goes on
   }
 
-  // Issue 12: the engines ran in a fork of the caller (in the studio a multi-threaded Qt process,
-  // whose other threads' locks a forked child can wait on for ever); they run in the freshly
-  // started program amesh-worker, and without it they say so. Errors keep their kind across.
-  void engines_run_in_a_fresh_worker_program() {
-    AMESH_REQUIRE_SHARED_DATA();
-    MeshRequest r;
-    r.input = io::read_poly(test::shared_file("meshes/tet/example.poly"));
-    r.max_size = 0.5;
-    const MeshResult ok = run("tetgen", r);
-    QVERIFY(ok.mesh.cell_count() > 0);
-    QVERIFY(!ok.report.options.empty());
-    qputenv("AMESH_WORKER", "/nonexistent/amesh-worker");
-    try {
-      run("tetgen", r);
-      QFAIL("tetgen ran without its worker program");
-    } catch (const EngineError& e) {
-      QVERIFY2(QString(e.what()).contains("/nonexistent/amesh-worker"), e.what());
-    }
-    qunsetenv("AMESH_WORKER");
-    MeshRequest bad = r;
-    bad.max_size = 1e-12;  // the cell budget refuses it up front, in the worker: still the input's fault
-    QVERIFY_THROWS_EXCEPTION(InvalidArgumentError, run("tetgen", bad));
-    QCOMPARE(run("tetgen", r).mesh.cell_count(), ok.mesh.cell_count());  // deterministic across workers
-  }
-
   void self_intersecting_surface_is_an_engine_error() {
     AMESH_REQUIRE_SHARED_DATA();
     MeshRequest r;
@@ -953,84 +924,6 @@ class TestEngines : public QObject {
     } catch (const EngineError& e) {
       QVERIFY2(QString(e.what()).contains("facets 0 and 12 are the same triangle (a duplicated face"), e.what());
     }
-  }
-
-  // Issue 28: a worker that does not answer is stopped at the request's time limit (the engine's
-  // strategy of refine ends at it with the input); a worker killed from outside is not blamed on
-  // the input; an engine's last words (an assertion) come in the message, not raw on the terminal.
-  void workers_that_hang_are_stopped_and_outside_kills_are_named() {
-    test::TempDir dir;
-    auto script = [&](const std::string& name, const std::string& body) {
-      const std::string path = dir.file(name);
-      std::ofstream(path) << "#!/bin/sh\n" << body << "\n";
-      std::filesystem::permissions(path, std::filesystem::perms::owner_all);
-      return path;
-    };
-    BoxSampleParams small;
-    small.nx = small.ny = small.nz = 3;
-    small.bad_fraction = 0.5;
-    const Mesh box = box_tetrahedra(small);
-    MeshRequest request;
-    request.input.dimension = 3;
-    request.time_limit = 1.0;
-    const auto tetgen = make_engine("tetgen");
-    qputenv("AMESH_WORKER", script("hang", "exec sleep 100").c_str());
-    const auto t0 = std::chrono::steady_clock::now();
-    QVERIFY_THROWS_EXCEPTION(TimeLimitError, tetgen->refine_mesh(box, request));
-    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    QVERIFY2(seconds < 2.0, qPrintable(QString("took %1 s").arg(seconds)));
-    refine::RefineParams params;
-    params.strategy = refine::Strategy::Engine;
-    params.time_limit = 1.0;
-    const refine::RefineResult r = refine::refine(box, params);
-    QVERIFY2(r.stop == refine::StopReason::TimeLimit, r.reason.c_str());
-    QCOMPARE(r.mesh.cells, box.cells);
-    qputenv("AMESH_WORKER", script("killed", "kill -9 $$").c_str());
-    try {
-      tetgen->refine_mesh(box, request);
-      QFAIL("a killed worker gave a mesh");
-    } catch (const WorkerError& e) {
-      QVERIFY2(QString(e.what()).contains("stopped from outside"), e.what());
-      QVERIFY2(!QString(e.what()).contains("invalid input"), e.what());
-    }
-    QVERIFY_THROWS_EXCEPTION(WorkerError, refine::refine(box, params));  // not "the input is returned"
-    qputenv("AMESH_WORKER", script("abort", "echo 'predicates.cxx:634: Assertion failed' >&2; kill -6 $$").c_str());
-    try {
-      tetgen->refine_mesh(box, request);
-      QFAIL("an aborted worker gave a mesh");
-    } catch (const EngineError& e) {
-      QVERIFY2(QString(e.what()).contains("crashed (signal 6") && QString(e.what()).contains("Assertion failed"),
-               e.what());
-    }
-    // Garbage or endless output is not a reply: a short message, a bounded read; stopping a worker
-    // stops what it started (its process group).
-    qputenv("AMESH_WORKER", script("garbage", "head -c 100000 /dev/urandom").c_str());
-    try {
-      tetgen->refine_mesh(box, request);
-      QFAIL("garbage was read as a reply");
-    } catch (const WorkerError& e) {
-      QVERIFY2(QString(e.what()).contains("reply is not valid") && std::strlen(e.what()) < 300, e.what());
-    }
-    qputenv("AMESH_WORKER", script("endless", "printf R; exec yes 1").c_str());
-    MeshRequest bounded = request;
-    bounded.max_cells = 1000;
-    try {
-      tetgen->refine_mesh(box, bounded);
-      QFAIL("an endless reply was read");
-    } catch (const WorkerError& e) {
-      QVERIFY2(QString(e.what()).contains("more than a mesh within the cell budget"), e.what());
-    }
-    const std::string marker = dir.file("child-alive");
-    qputenv("AMESH_WORKER", script("parent", "(sleep 2; touch " + marker + ") & exec sleep 100").c_str());
-    QVERIFY_THROWS_EXCEPTION(TimeLimitError, tetgen->refine_mesh(box, request));
-    QThread::msleep(2500);
-    QVERIFY2(!std::filesystem::exists(marker), "the worker's child outlived it");
-    qunsetenv("AMESH_WORKER");
-    // The real worker again: it works. (With a limit of its own: under ASan on a loaded machine the
-    // 1 s above was once not enough for a real run, which is not what this test is about.)
-    MeshRequest real = request;
-    real.time_limit = 120.0;
-    QVERIFY(tetgen->refine_mesh(box, real).mesh.cell_count() > 0);
   }
 
   void tetgen_is_cancelled_within_a_second() {

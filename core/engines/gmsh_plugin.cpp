@@ -43,7 +43,10 @@ struct Session {
     gmsh::logger::start();
     gmsh::model::add("amesh");
   }
-  ~Session() { gmsh::finalize(); }
+  ~Session() {
+    gmsh::logger::stop();  // (a worker meshes again: the next session starts its own)
+    gmsh::finalize();
+  }
 };
 
 // Every node of the model (the surface's and the volume's), numbered in their order into `m`'s

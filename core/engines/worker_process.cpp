@@ -8,6 +8,7 @@
 #include <signal.h>
 #include <spawn.h>
 #include <sys/mman.h>
+#include <sys/socket.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -18,6 +19,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <mutex>
 #include <sstream>
 #include <string_view>
 
@@ -95,39 +97,103 @@ void forward_error_output(int fd) {
 }
 #endif
 
-// On every way out (also an exception, e.g. no memory for the reply): the worker is killed
-// unless it has ended, the pipe closed and the worker waited for.
-struct Reaper {
-  pid_t pid;
-  int fd;
-  bool done = false;
-  int status = 0;
-  void finish(bool kill_first) {
-    if (done) return;
-    done = true;
-    // (The whole process group: a worker's own children, e.g. of a wrapper script, go with it.)
-    if (kill_first) {
-      ::kill(-pid, SIGKILL);
-      ::kill(pid, SIGKILL);
-    }
-    ::close(fd);
-    while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
-    }
-    ::kill(-pid, SIGKILL);  // (what the worker left running)
-  }
-  ~Reaper() { finish(true); }
+// A started worker: its process, the channel (jobs out, replies in) and the memory file its
+// standard output and error go to.
+struct Worker {
+  pid_t pid = 0;
+  int channel = -1;
+  int error = -1;
+  std::string program;
+  std::string engine;   // (the only engine it runs)
+  bool reused = false;  // (it has served a job before this one)
+  int status = 0;       // (how it ended, once waited for)
 };
 
-// Starts the worker for `engine` with standard input `input`, output `output` and error `error`.
-pid_t spawn_worker(const std::string& engine, int input, int output, int error) {
-  const std::string program = worker_program();
+// Stops `w` unless it has ended (the whole process group: a worker's own children, e.g. of a
+// wrapper script, go with it), closes its channel and waits for it; `status` says how it ended.
+// (Its standard error stays open until close_error, to be read.)
+void retire(Worker& w, bool kill_first) {
+  if (w.pid <= 0) return;
+  if (kill_first) {
+    ::kill(-w.pid, SIGKILL);
+    ::kill(w.pid, SIGKILL);
+  }
+  ::close(w.channel);
+  while (::waitpid(w.pid, &w.status, 0) < 0 && errno == EINTR) {
+  }
+  ::kill(-w.pid, SIGKILL);  // (what the worker left running)
+  w.pid = 0;
+}
+
+void close_error(Worker& w) {
+  if (w.error >= 0) ::close(w.error);
+  w.error = -1;
+}
+
+// Workers between jobs, kept so that the next job need not start one and open the engine's
+// libraries again (about 0.15 s); at most three (the oldest goes first), each for the program it
+// was started from and the engine it ran (one engine's library state never meets another's). A
+// kept worker that ended meanwhile (it leaves after five idle minutes) is dropped when looked at.
+class WorkerPool {
+ public:
+  static constexpr std::size_t kKept = 3;
+  static WorkerPool& instance() {
+    static auto* pool = new WorkerPool();  // (never destroyed: kept workers end when this process does)
+    return *pool;
+  }
+  bool take(const std::string& program, const std::string& engine, Worker& out) {
+    const std::lock_guard lock(mutex_);
+    while (!idle_.empty()) {
+      auto it = std::find_if(idle_.begin(), idle_.end(),
+                             [&](const Worker& w) { return w.program == program && w.engine == engine; });
+      if (it == idle_.end()) return false;
+      Worker w = std::move(*it);
+      idle_.erase(it);
+      if (::waitpid(w.pid, &w.status, WNOHANG) == w.pid) {  // (ended: only its files to close)
+        ::close(w.channel);
+        ::close(w.error);
+        continue;
+      }
+      w.reused = true;
+      out = std::move(w);
+      return true;
+    }
+    return false;
+  }
+  std::vector<int> pids() {
+    const std::lock_guard lock(mutex_);
+    std::vector<int> out;
+    for (const Worker& w : idle_) out.push_back(static_cast<int>(w.pid));
+    return out;
+  }
+  void give(Worker w) {
+    Worker oldest;
+    {
+      const std::lock_guard lock(mutex_);
+      idle_.push_back(std::move(w));
+      if (idle_.size() <= kKept) return;
+      oldest = std::move(idle_.front());
+      idle_.erase(idle_.begin());
+    }
+    retire(oldest, true);
+    close_error(oldest);
+  }
+
+ private:
+  std::mutex mutex_;
+  std::vector<Worker> idle_;
+};
+
+// Starts the worker `program` for `engine` on `channel` (its standard input and output), its
+// standard error going to `error`.
+pid_t spawn_worker(const std::string& engine, const std::string& program, int channel, int error) {
   posix_spawn_file_actions_t actions;
   posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_adddup2(&actions, input, 0);
-  posix_spawn_file_actions_adddup2(&actions, output, 1);
+  // (The channel is its standard output too; the worker sends that to its standard error.)
+  posix_spawn_file_actions_adddup2(&actions, channel, 0);
+  posix_spawn_file_actions_adddup2(&actions, channel, 1);
   posix_spawn_file_actions_adddup2(&actions, error, 2);
-  char* argv[] = {const_cast<char*>(program.c_str()), const_cast<char*>(engine.c_str()),
-                  nullptr};  // (the engine for ps)
+  char* argv[] = {const_cast<char*>(program.c_str()), nullptr};
   // In a process group of its own, so that stopping it stops whatever it started.
   posix_spawnattr_t attributes;
   posix_spawnattr_init(&attributes);
@@ -141,15 +207,65 @@ pid_t spawn_worker(const std::string& engine, int input, int output, int error) 
   return pid;
 }
 
-// How reading the reply ended.
-enum class Ending { Complete, Cancelled, TimeUp, Broken, TooLong };
+// A new worker of `program`.
+Worker start_worker(const std::string& engine, const std::string& program) {
+  Worker w;
+  w.program = program;
+  w.engine = engine;
+  w.error = memory_file(engine, "standard error");
+  int ends[2];
+  if (::socketpair(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0, ends) != 0) {
+    ::close(w.error);
+    throw WorkerError(engine + ": cannot create the worker's channel: " + std::strerror(errno));
+  }
+  try {
+    w.pid = spawn_worker(engine, program, ends[1], w.error);
+  } catch (...) {
+    ::close(ends[0]);
+    ::close(ends[1]);
+    ::close(w.error);
+    throw;
+  }
+  ::close(ends[1]);
+  w.channel = ends[0];
+  return w;
+}
 
-// Reads the worker's reply until it closes its output; polls the cancel flag and the time limit
-// every 50 ms.
+// Sends the job file `job` to the worker (the file itself, not its bytes: nothing to block on);
+// false when the worker is gone.
+bool send_job(const Worker& w, int job) {
+  char byte = 'J';
+  iovec io{&byte, 1};
+  alignas(cmsghdr) char control[CMSG_SPACE(sizeof(int))] = {};
+  msghdr message{};
+  message.msg_iov = &io;
+  message.msg_iovlen = 1;
+  message.msg_control = control;
+  message.msg_controllen = sizeof control;
+  cmsghdr* c = CMSG_FIRSTHDR(&message);
+  c->cmsg_level = SOL_SOCKET;
+  c->cmsg_type = SCM_RIGHTS;
+  c->cmsg_len = CMSG_LEN(sizeof(int));
+  std::memcpy(CMSG_DATA(c), &job, sizeof job);
+  ssize_t r;
+  while ((r = ::sendmsg(w.channel, &message, MSG_NOSIGNAL)) < 0 && errno == EINTR) {
+  }
+  return r == 1;
+}
+
+// How reading the reply ended: all of it read, the worker's channel closed before, cancelled, at
+// the time limit, a read error, or a reply declaring more than a result can be.
+enum class Ending { Complete, Closed, Cancelled, TimeUp, Broken, TooLong };
+
+// Reads the worker's reply (its length, then as many bytes); polls the cancel flag and the time
+// limit every 50 ms.
 Ending read_reply(int fd, const CancelFlag* cancel, double time_limit, std::size_t limit, std::string& received,
                   int& broken_errno) {
   const auto start = std::chrono::steady_clock::now();
   char buffer[1 << 16];
+  std::uint64_t length = 0;
+  bool have_length = false;
+  std::string head;
   while (true) {
     pollfd p{fd, POLLIN, 0};
     const int ready = ::poll(&p, 1, 50);
@@ -162,15 +278,33 @@ Ending read_reply(int fd, const CancelFlag* cancel, double time_limit, std::size
       return Ending::Broken;
     }
     if (ready == 0) continue;
-    const ssize_t r = ::read(fd, buffer, sizeof buffer);
+    const std::size_t want =
+        have_length ? std::min<std::uint64_t>(sizeof buffer, length - received.size()) : sizeof length - head.size();
+    ssize_t r = ::read(fd, buffer, want);
     if (r < 0 && errno == EINTR) continue;
+    if (r < 0 && errno == ECONNRESET) r = 0;  // (it ended with the job unread)
     if (r < 0) {
       broken_errno = errno;
       return Ending::Broken;
     }
-    if (r == 0) return Ending::Complete;  // end of data: the worker closed its output or died
-    received.append(buffer, static_cast<std::size_t>(r));
-    if (received.size() > limit) return Ending::TooLong;
+    if (r == 0) {  // the worker closed its channel or died
+      if (!have_length) received = head;
+      return Ending::Closed;
+    }
+    if (!have_length) {
+      head.append(buffer, static_cast<std::size_t>(r));
+      if (head.size() < sizeof length) continue;
+      std::memcpy(&length, head.data(), sizeof length);
+      have_length = true;
+      if (length > limit) {
+        received = head;
+        return Ending::TooLong;
+      }
+      received.reserve(length);
+    } else {
+      received.append(buffer, static_cast<std::size_t>(r));
+    }
+    if (received.size() == length) return Ending::Complete;
   }
 }
 
@@ -200,7 +334,7 @@ std::string hex_excerpt(const std::string& bytes, std::size_t n) {
 
 // The worker's reply: a result, or an error of its kind with its remedy (one digit) and message.
 MeshResult decode_reply(const std::string& engine, const std::string& received) {
-  if (received[0] == 'R') {
+  if (!received.empty() && received[0] == 'R') {
     Reader r(received, 1);
     MeshResult result = get_result(r);
     if (!r.at_end()) throw EngineError(engine + ": malformed reply from the worker (trailing bytes)");
@@ -239,48 +373,45 @@ std::size_t reply_limit_for(const MeshRequest& request) {
   return static_cast<std::size_t>(std::min(bytes, 16.0 * (1ull << 30))) + (std::size_t{64} << 20);
 }
 
-MeshResult run_job(const std::string& engine, const std::string& job, const CancelFlag* cancel, double time_limit,
-                   std::size_t reply_limit) {
-  check_cancel(cancel);
-  // The job in a memory file: the worker's standard input (no pipe to fill, nothing to block on);
-  // its standard error in another, read when it has ended.
-  const int input = memory_file(engine, "input", job);
-  int error = -1;
-  try {
-    error = memory_file(engine, "standard error");
-  } catch (...) {
-    ::close(input);
-    throw;
-  }
-  struct Closer {
-    int fd;
-    ~Closer() { ::close(fd); }
-  } close_error{error};
-  int fds[2];
-  if (::pipe2(fds, O_CLOEXEC) != 0) {
-    ::close(input);
-    throw WorkerError(engine + ": cannot create a pipe: " + std::strerror(errno));
-  }
-  pid_t pid = 0;
-  try {
-    pid = spawn_worker(engine, input, fds[1], error);
-  } catch (...) {
-    ::close(input);
-    ::close(fds[0]);
-    ::close(fds[1]);
-    throw;
-  }
-  ::close(input);
-  ::close(fds[1]);
-  Reaper reaper{pid, fds[0]};
+// The job on one worker: a kept one when there is one, else a new one. On success the worker is
+// kept for the next job; on every other way out (also an exception, e.g. no memory for the
+// reply) it is stopped and waited for. `stale` is set when a kept worker had ended before it
+// could take the job (the job is then the caller's to send to a new one).
+MeshResult run_on_worker(const std::string& engine, const std::string& program, int job, const CancelFlag* cancel,
+                         double time_limit, std::size_t reply_limit, bool& stale) {
+  stale = false;
+  Worker w;
+  if (!WorkerPool::instance().take(program, engine, w)) w = start_worker(engine, program);
+  struct Lease {
+    Worker& w;
+    ~Lease() {
+      retire(w, true);
+      close_error(w);
+    }
+  } lease{w};
+  // (This job's standard error from the start: the last words below are its own.)
+  if (::ftruncate(w.error, 0) == 0) ::lseek(w.error, 0, SEEK_SET);
   std::string received;
   int broken_errno = 0;
-  const Ending ending = read_reply(fds[0], cancel, time_limit, reply_limit, received, broken_errno);
-  reaper.finish(ending != Ending::Complete);
+  const Ending ending = send_job(w, job)
+                            ? read_reply(w.channel, cancel, time_limit, reply_limit, received, broken_errno)
+                            : Ending::Closed;
+  if (ending == Ending::Complete && !received.empty()) {
 #if defined(__SANITIZE_ADDRESS__)
-  forward_error_output(error);  // (a sanitizer's report in the worker stays visible)
+    forward_error_output(w.error);  // (a sanitizer's report in the worker stays visible)
 #endif
-  const int status = reaper.status;
+    if (received[0] != 'R') return decode_reply(engine, received);  // (throws; the worker is stopped)
+    MeshResult result = decode_reply(engine, received);
+    WorkerPool::instance().give(std::move(w));
+    w.pid = 0;
+    w.error = -1;
+    return result;
+  }
+  retire(w, ending != Ending::Closed);
+#if defined(__SANITIZE_ADDRESS__)
+  forward_error_output(w.error);
+#endif
+  const int status = w.status;
   if (ending == Ending::Cancelled) throw Cancelled();
   if (ending == Ending::TimeUp) {
     std::ostringstream limit;
@@ -290,19 +421,43 @@ MeshResult run_job(const std::string& engine, const std::string& job, const Canc
   if (ending == Ending::Broken)
     throw WorkerError(engine + ": the worker's reply could not be read: " + std::strerror(broken_errno));
   if (ending == Ending::TooLong)
-    throw WorkerError(engine + ": the worker's reply passed " + std::to_string(reply_limit >> 20) +
-                      " MiB, more than a mesh within the cell budget: not a valid reply (the worker was stopped)");
-  if (WIFSIGNALED(status)) throw_signalled(engine, WTERMSIG(status), last_words(error));
+    throw WorkerError(engine + ": the worker's reply is not valid: it declares more than " +
+                      std::to_string(reply_limit >> 20) +
+                      " MiB, more than a mesh within the cell budget can be (the worker was stopped)");
+  if (WIFSIGNALED(status)) throw_signalled(engine, WTERMSIG(status), last_words(w.error));
   if (received.empty()) {
-    const std::string said = last_words(error);
+    if (w.reused && WIFEXITED(status) && WEXITSTATUS(status) == 0) {
+      stale = true;  // (a kept worker that left before it read the job: no fault of the job)
+      return {};
+    }
+    const std::string said = last_words(w.error);
     throw EngineError(engine + " ended without a result (exit status " +
                       std::to_string(WIFEXITED(status) ? WEXITSTATUS(status) : -1) + ")" +
                       (said.empty() ? std::string() : ": \"" + said + "\""));
   }
-  return decode_reply(engine, received);
+  throw WorkerError(engine + ": the worker's reply is not valid (" + std::to_string(received.size()) +
+                    " bytes, cut short, starting with " + hex_excerpt(received, 12) + ")");
+}
+
+MeshResult run_job(const std::string& engine, const std::string& job, const CancelFlag* cancel, double time_limit,
+                   std::size_t reply_limit) {
+  check_cancel(cancel);
+  const std::string program = worker_program();
+  // The job in a memory file, which the worker receives on its channel.
+  struct Closer {
+    int fd;
+    ~Closer() { ::close(fd); }
+  } input{memory_file(engine, "input", job)};
+  bool stale = true;
+  while (true) {
+    MeshResult result = run_on_worker(engine, program, input.fd, cancel, time_limit, reply_limit, stale);
+    if (!stale) return result;
+  }
 }
 
 }  // namespace
+
+std::vector<int> kept_workers() { return WorkerPool::instance().pids(); }
 
 MeshResult mesh_in_worker(const std::string& engine, const MeshRequest& request, const CancelFlag* cancel) {
   Writer w;

@@ -1,11 +1,14 @@
 // Engines that can neither be interrupted nor trusted not to crash or exit on bad input (TetGen,
-// CGAL's Mesh_3, cgal2d's Lloyd steps) run in a worker process: a freshly started `amesh-worker`
-// program (lib/amesh/amesh-worker next to the programs' folder), never a fork of the caller,
-// whose other threads (Qt's, a thread pool's) may hold locks a forked child would wait on for ever.
-// The whole engine call goes to the worker: the request is written to a memory file that becomes
-// the worker's standard input, the result comes back through a pipe; the caller polls the cancel
-// flag every 50 ms and kills the worker when it is set. A crash of the worker becomes an
-// EngineError, never the end of the caller's process; errors keep their kind. (POSIX only.)
+// CGAL's Mesh_3, cgal2d's Lloyd steps, Netgen, Gmsh) run in a worker process: a started
+// `amesh-worker` program (lib/amesh/amesh-worker next to the programs' folder), never a fork of the
+// caller, whose other threads (Qt's, a thread pool's) may hold locks a forked child would wait on
+// for ever. The whole engine call goes to the worker: the request is written to a memory file that
+// is sent on the worker's channel (a socket), the result comes back on the channel; the caller
+// polls the cancel flag every 50 ms and kills the worker when it is set. A worker that returned a
+// result is kept for the next job of its engine (up to three, each ends after five idle minutes or
+// with the caller); after an error, a crash, a cancel or a time limit the next job gets a new one. A crash
+// of the worker becomes an EngineError, never the end of the caller's process; errors keep their
+// kind. (POSIX only.)
 #pragma once
 
 #include <functional>
@@ -36,9 +39,13 @@ MeshResult refine_in_worker(const std::string& engine, const Mesh& mesh, const M
 MeshResult volume_in_worker(const std::string& engine, const volume::Volume& image, const MeshRequest& request,
                             const CancelFlag* cancel);
 
-// The worker's side: reads a job (as mesh_in_worker writes it) from `in`, runs it and writes the
-// reply to `out`. The program amesh-worker is this call.
-int worker_main(int in, int out);
+// The process ids of the workers kept between jobs (for tests and diagnostics).
+std::vector<int> kept_workers();
+
+// The worker's side: receives jobs (as mesh_in_worker sends them) on `channel`, runs each and
+// writes its reply back, until the channel closes, a job fails or none comes for five minutes.
+// The program amesh-worker is this call.
+int worker_main(int channel);
 
 // Inside the worker, the part of an engine call that may crash or run out of memory: runs `work`
 // and returns its bytes; failures become EngineErrors with the engine's name (`what`), running

@@ -1,7 +1,7 @@
 // The worker's message format, shared by the caller (worker_process.cpp) and the worker
 // (worker_side.cpp): a job is the magic, the engine, the operation, the memory budget, the
-// request and for a refinement the mesh; a reply is 'R' and a result, or an error's kind, its
-// remedy digit and its message. Internal to core/engines.
+// request and for a refinement the mesh; a reply is its length (8 bytes) followed by 'R' and a
+// result, or by an error's kind, its remedy digit and its message. Internal to core/engines.
 #pragma once
 
 #include <cstdint>
@@ -96,7 +96,7 @@ MeshResult get_result(Reader& r);
 void put_volume(Writer& w, const volume::Volume& v);
 volume::Volume get_volume(Reader& r);
 
-constexpr char kJobMagic[] = "amesh-worker-job-2";  // (2: error replies carry a remedy digit)
+constexpr char kJobMagic[] = "amesh-worker-job-3";  // (3: replies carry their length; 2: a remedy digit)
 enum class Operation : std::uint64_t { Mesh = 1, Refine = 2, Volume = 3 };
 
 }  // namespace amesh::engines::protocol
