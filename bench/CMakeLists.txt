@@ -9,6 +9,17 @@ amesh_needs_worker(bench_engines)
 target_link_libraries(bench_engines PRIVATE amesh_engines amesh_io benchmark::benchmark CGAL::CGAL ${AMESH_TETGEN})
 amesh_warnings(bench_engines)
 
+# The netgen engine against nglib itself (linked here directly; the engine's plugin opens it in
+# the worker).
+add_executable(bench_netgen bench_netgen.cpp)
+amesh_needs_worker(bench_netgen)
+target_include_directories(bench_netgen PRIVATE ${AMESH_NGLIB_INCLUDE})
+target_link_libraries(bench_netgen PRIVATE amesh_engines amesh_io benchmark::benchmark ${AMESH_NGLIB})
+target_compile_definitions(bench_netgen PRIVATE AMESH_SHARED_DATA="${AMESH_SHARED_DATA}")
+get_filename_component(AMESH_NGLIB_DIR ${AMESH_NGLIB} DIRECTORY)
+set_target_properties(bench_netgen PROPERTIES BUILD_RPATH ${AMESH_NGLIB_DIR})
+amesh_warnings(bench_netgen)
+
 add_executable(bench_image bench_image.cpp)
 amesh_needs_worker(bench_image)
 target_link_libraries(bench_image PRIVATE amesh_image amesh_io benchmark::benchmark CGAL::CGAL)

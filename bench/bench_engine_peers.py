@@ -6,13 +6,14 @@ For each case the same closed surface is meshed with the same size by
     python3-gmsh: a discrete surface, a volume, gmsh.model.mesh.generate(3)), in process, and
   - amesh.remesh(engine=...) (the engine in the worker process, kept from the warm-up run: the
     request packed, the surface checked and turned outward, the mesh packed back and validated).
-Both start from the surface in memory and end with the tetrahedra in memory; the median of
+Both start from the surface in memory (its points in the order the triangles use them, which is how
+amesh hands it on) and end with the tetrahedra in memory; the median of
 --repeat runs is printed with the overhead (ours / the library's - 1).
 In 2D the input is a generated disc with three round holes (straight segments): the libraries get
 it as Gmsh's plane surface of lines and Netgen's SplineGeometry of lines; ours as a PSLG through
 amesh.mesh(engine="gmsh2d" / "netgen2d"), which also finds the domain's pieces and loops.
 
-  PYTHONPATH=build/release/python bench/bench_engine_peers.py [--repeat 3] [--surface FILE]
+  PYTHONPATH=build/release/python bench/bench_engine_peers.py [--repeat 5] [--surface FILE]
 """
 import argparse
 import os
@@ -129,26 +130,45 @@ def netgen_plane_library(points, circles, maxh):
     return len(mesh.Elements2D())
 
 
-def median_time(run, repeat):
-    """The median of `repeat` timed runs after one untimed run (each side warm: the library's module
+def in_facet_order(points, triangles):
+    """The surface with its points numbered in the order the triangles first use them, as the
+    engines get it (amesh hands a library only the points its triangles use, in that order): the
+    same input on both sides, hence the same mesh from Gmsh."""
+    order, seen = [], {}
+    for v in triangles.ravel():
+        if v not in seen:
+            seen[v] = len(order)
+            order.append(v)
+    renumber = np.full(len(points), -1, dtype=np.int64)
+    renumber[order] = np.arange(len(order))
+    return points[order], renumber[triangles]
+
+
+def median_times(library, ours, repeat):
+    """The median times of `repeat` runs of each side, interleaved (library, ours, library, ...) so
+    that both see the same machine, after one untimed run of each (both warm: the library's module
     imported and its first call made; ours with its worker started and the engine's plugin open)."""
-    result = run()
-    times = []
+    library()
+    ours()
+    t_lib, t_ours, lib_result, our_result = [], [], None, None
     for _ in range(repeat):
         t = time.perf_counter()
-        result = run()
-        times.append(time.perf_counter() - t)
-    return statistics.median(times), result
+        lib_result = library()
+        t_lib.append(time.perf_counter() - t)
+        t = time.perf_counter()
+        our_result = ours()
+        t_ours.append(time.perf_counter() - t)
+    return statistics.median(t_lib), lib_result, statistics.median(t_ours), our_result
 
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--repeat", type=int, default=3)
+    ap.add_argument("--repeat", type=int, default=5)
     ap.add_argument("--surface", default=os.path.join(SHARED, "meshes", "surface", "elephant.off"))
     args = ap.parse_args()
     surface = amesh.read(args.surface)
-    points = np.asarray(surface.points, dtype=float)
-    triangles = np.asarray(surface.cells, dtype=np.int64)
+    points, triangles = in_facet_order(np.asarray(surface.points, dtype=float),
+                                       np.asarray(surface.cells, dtype=np.int64))
     print(f"{os.path.basename(args.surface)}: {len(triangles)} triangles; median of {args.repeat} runs")
     print(f"{'case':34} {'library s':>10} {'cells':>9} {'amesh s':>9} {'cells':>9} {'overhead':>9}")
     # Sizes: edge lengths of regular tetrahedra of these volumes (what --max-volume becomes).
@@ -163,8 +183,7 @@ def main():
              lambda: amesh.remesh(surface, engine="gmsh", options={"size_max": h, "algorithm": 10, "threads": 2})),
         ]
         for name, library, ours in cases:
-            t_lib, cells_lib = median_time(library, args.repeat)
-            t_ours, (mesh, _) = median_time(ours, args.repeat)
+            t_lib, cells_lib, t_ours, (mesh, _) = median_times(library, ours, args.repeat)
             print(f"{name:34} {t_lib:10.3f} {cells_lib:9d} {t_ours:9.3f} {mesh.cell_count:9d} "
                   f"{100 * (t_ours / t_lib - 1):+8.1f}%")
             sys.stdout.flush()
@@ -180,8 +199,7 @@ def main():
              lambda: amesh.mesh(pslg, engine="gmsh2d", options={"size_max": h})),
         ]
         for name, library, ours in cases:
-            t_lib, cells_lib = median_time(library, args.repeat)
-            t_ours, (mesh, _) = median_time(ours, args.repeat)
+            t_lib, cells_lib, t_ours, (mesh, _) = median_times(library, ours, args.repeat)
             print(f"{name:34} {t_lib:10.3f} {cells_lib:9d} {t_ours:9.3f} {mesh.cell_count:9d} "
                   f"{100 * (t_ours / t_lib - 1):+8.1f}%")
             sys.stdout.flush()

@@ -582,6 +582,12 @@ class TestEngines : public QObject {
         free_point_warned |= w.find("no segment") != std::string::npos;
       QCOMPARE(has_vertex(m, 0.5, 3.2), engine == "gmsh2d");
       QCOMPARE(free_point_warned, engine == "netgen2d");
+      // The Steiner points are the vertices at no input point (netgen2d left one out: the count of
+      // vertices beyond the input's was one short).
+      std::size_t at_input = 0;
+      for (std::size_t p = 0; p < r.input.point_count(); ++p)
+        at_input += has_vertex(m, r.input.points[2 * p], r.input.points[2 * p + 1]);
+      QCOMPARE(result.report.steiner_points, m.vertex_count() - at_input);
       MeshRequest fine = r;
       fine.max_size = 0.01;
       const MeshResult finer = run(engine, fine);

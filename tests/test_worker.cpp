@@ -241,14 +241,17 @@ class TestWorker : public QObject {
   // small job's, and a memory limit of one job does not stay for the next.
   void a_kept_workers_peak_and_memory_limit_are_per_job() {
     MeshRequest large = unit_cube();
-    large.max_size = 2e-6;  // about 400k tetrahedra
+    large.max_size = 2e-5;  // about 100k tetrahedra (a peak below the 256 MB up to which workers are kept)
     large.max_cells = 5'000'000;
     const MeshResult big = run("tetgen", large);
+    const std::vector<int> after_big = kept_workers();
     MeshRequest small = unit_cube();
     small.max_cells = 0;  // (no budget: no memory limit)
     const MeshResult little = run("tetgen", small);
+    QCOMPARE(kept_workers(), after_big);  // (the same worker ran both)
     QVERIFY(big.report.worker_peak_bytes > 0 && little.report.worker_peak_bytes > 0);
-    QVERIFY2(little.report.worker_peak_bytes + (50u << 20) < big.report.worker_peak_bytes,
+    qInfo("peaks %zu and %zu MB", big.report.worker_peak_bytes >> 20, little.report.worker_peak_bytes >> 20);
+    QVERIFY2(little.report.worker_peak_bytes + (20u << 20) < big.report.worker_peak_bytes,
              qPrintable(QString("peaks %1 and %2 MB")
                             .arg(big.report.worker_peak_bytes >> 20)
                             .arg(little.report.worker_peak_bytes >> 20)));

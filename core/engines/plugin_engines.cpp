@@ -8,9 +8,11 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstring>
 #include <map>
 #include <mutex>
 #include <unordered_map>
+#include <unordered_set>
 
 #include "core/engines/engine_factories.h"
 #include "core/engines/engine_plugin.h"
@@ -29,6 +31,7 @@ struct EngineSpec {
   const char* description;
   const char* guarantees;
   std::vector<EngineOption> options;
+  bool keeps_points = true;  // (false: input points on no segment are not vertices of the mesh)
 };
 
 const EngineSpec kNetgen{
@@ -71,7 +74,8 @@ const EngineSpec kNetgen2d{
      {"fineness", 0, 1, 0.5, false, false, "mesh density: 0 coarse .. 1 fine"},
      {"grading", 0, 1, 0.3, false, false, "how fast sizes change: 0 uniform .. 1 aggressive"},
      {"optsteps", 0, 100, 3, true, false, "2D optimisation steps"},
-     {"optimise", 0, 1, 1, true, false, "run Netgen's 2D optimisation (0/1)"}}};
+     {"optimise", 0, 1, 1, true, false, "run Netgen's 2D optimisation (0/1)"}},
+    false};
 
 const EngineSpec kGmsh2d{
     "gmsh2d",
@@ -172,6 +176,23 @@ Plc closed_outward_surface(const Plc& plc, const std::string& engine) {
     for (PlcFacet& f : out.facets) std::swap(f.polygons[0][1], f.polygons[0][2]);
   }
   return out;
+}
+
+// The vertices of `mesh` at no point of `input` (its Steiner points, where the engine may have
+// left input points out: the count of vertices beyond the input's would miss the added ones).
+std::size_t new_vertices(const Plc& input, const Mesh& mesh) {
+  const auto d = static_cast<std::size_t>(input.dimension);
+  auto key = [d](const double* p) {
+    std::string k(d * sizeof(double), '\0');
+    std::memcpy(k.data(), p, k.size());
+    return k;
+  };
+  std::unordered_set<std::string> given;
+  for (std::size_t i = 0; i < input.point_count(); ++i) given.insert(key(&input.points[d * i]));
+  std::size_t added = 0;
+  for (std::size_t v = 0; v < mesh.vertex_count() && mesh.dimension == input.dimension; ++v)
+    added += given.count(key(&mesh.points[d * v])) == 0;
+  return added;
 }
 
 // The plugin libamesh_<engine>.so, opened once (in the worker).
@@ -286,6 +307,7 @@ class PluginEngine : public Mesher {
       result.report.warnings.assign(reply.lines.begin() + 1, reply.lines.end());
     }
     finish_report(result, request, start);
+    if (!spec_.keeps_points) result.report.steiner_points = new_vertices(request.input, result.mesh);
     return result;
   }
 

@@ -6,7 +6,8 @@
 // is sent on the worker's channel (a socket), the result comes back on the channel; the caller
 // polls the cancel flag every 50 ms and kills the worker when it is set. A worker that returned a
 // result is kept for the next job of its engine (up to three, each ends after five idle minutes or
-// with the caller); after an error, a crash, a cancel or a time limit the next job gets a new one. A crash
+// with the caller; not one whose job's peak memory passed 256 MB); after an error, a crash, a
+// cancel or a time limit the next job gets a new one. A crash
 // of the worker becomes an EngineError, never the end of the caller's process; errors keep their
 // kind. (POSIX only.)
 #pragma once

@@ -3,7 +3,6 @@
 // next job after a result, ends after an error reply, when the caller closes the channel or goes,
 // and after a few minutes without a job.
 #include <fcntl.h>
-#include <malloc.h>
 #include <poll.h>
 #include <signal.h>
 #include <sys/resource.h>
@@ -235,8 +234,8 @@ int worker_main(int channel) {
     // After a failure the heap is not trusted with another job (an engine may have thrown out of
     // the middle of its work).
     if (reply.status != 'R') return 0;
-    reply = Reply();
-    ::malloc_trim(0);  // (an idle worker gives back what the job used)
+    // (The heap stays as the job left it: giving it back would cost the next job as much again in
+    // page faults, a third of a small Gmsh job. The caller keeps no worker whose job grew large.)
   }
 }
 
