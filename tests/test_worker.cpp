@@ -194,25 +194,28 @@ class TestWorker : public QObject {
   // engine library opened again), also when the thread that started it has ended; a job that
   // failed leaves no worker behind for the next one.
   void a_worker_is_kept_between_jobs_and_serves_other_threads() {
-    std::set<int> before, first;
-    for (const int pid : kept_workers()) before.insert(pid);
+    std::vector<int> first;
     std::thread([&] {
       QVERIFY(run("tetgen", unit_cube()).mesh.cell_count() > 0);
-      for (const int pid : kept_workers()) first.insert(pid);
+      first = kept_workers("tetgen");
     }).join();
-    int worker = 0;
-    for (const int pid : first)
-      if (!before.count(pid)) worker = pid;
-    if (worker == 0) worker = *first.begin();  // (a tetgen worker kept by the tests before)
-    QThread::msleep(200);                      // (a worker tied to its starting thread would be gone by now)
+    QCOMPARE(first.size(), std::size_t{1});
+    const int worker = first.front();
+    QThread::msleep(200);  // (a worker tied to its starting thread would be gone by now)
     QVERIFY2(process_alive(worker), "the kept worker ended with the thread that started it");
+    // Four engines in turn (as an engine comparison runs them): each keeps its own worker.
     const MeshRequest square = unit_square();
+    std::vector<int> round_one;
     for (int i = 0; i < 3; ++i) {
       QVERIFY(run("tetgen", unit_cube()).mesh.cell_count() > 0);
       QVERIFY(run("cgal2d", square).mesh.cell_count() > 0);  // (another engine: another worker)
+      QVERIFY(run("netgen", unit_cube()).mesh.cell_count() > 0);
+      QVERIFY(run("gmsh", unit_cube()).mesh.cell_count() > 0);
+      if (i == 0) round_one = kept_workers();
     }
     std::vector<int> kept = kept_workers();
     QVERIFY2(std::count(kept.begin(), kept.end(), worker) == 1, "the tetgen worker was not kept");
+    QCOMPARE(std::set<int>(kept.begin(), kept.end()), std::set<int>(round_one.begin(), round_one.end()));
     // A job stopped at its time limit: its worker is not kept, the next job gets a new one.
     MeshRequest long_job = unit_cube();
     long_job.max_size = 1e-6;  // (seconds of TetGen)
@@ -221,12 +224,11 @@ class TestWorker : public QObject {
     kept = kept_workers();
     QVERIFY(std::count(kept.begin(), kept.end(), worker) == 0);
     QVERIFY(!process_alive(worker));
-    const std::vector<int> before_new = kept_workers();
+    QVERIFY(kept_workers("tetgen").empty());
     QVERIFY(run("tetgen", unit_cube()).mesh.cell_count() > 0);
-    int second = 0;
-    for (const int pid : kept_workers())
-      if (std::count(before_new.begin(), before_new.end(), pid) == 0) second = pid;
-    QVERIFY2(second > 0 && second != worker, "no new worker after the time limit");
+    QCOMPARE(kept_workers("tetgen").size(), std::size_t{1});
+    const int second = kept_workers("tetgen").front();
+    QVERIFY2(second != worker, "no new worker after the time limit");
     // An error reply (TetGen fails on the cow's intersecting facets): the same.
     if (!test::have_shared_data()) return;
     MeshRequest cow;
@@ -244,18 +246,19 @@ class TestWorker : public QObject {
     large.max_size = 2e-5;  // about 100k tetrahedra (a peak below the 256 MB up to which workers are kept)
     large.max_cells = 5'000'000;
     const MeshResult big = run("tetgen", large);
-    const std::vector<int> after_big = kept_workers();
+    const std::vector<int> after_big = kept_workers("tetgen");
     MeshRequest small = unit_cube();
     small.max_cells = 0;  // (no budget: no memory limit)
     const MeshResult little = run("tetgen", small);
-    QCOMPARE(kept_workers(), after_big);  // (the same worker ran both)
+    QCOMPARE(kept_workers("tetgen"), after_big);  // (the same worker ran both)
+    QCOMPARE(after_big.size(), std::size_t{1});
     QVERIFY(big.report.worker_peak_bytes > 0 && little.report.worker_peak_bytes > 0);
     qInfo("peaks %zu and %zu MB", big.report.worker_peak_bytes >> 20, little.report.worker_peak_bytes >> 20);
     QVERIFY2(little.report.worker_peak_bytes + (20u << 20) < big.report.worker_peak_bytes,
              qPrintable(QString("peaks %1 and %2 MB")
                             .arg(big.report.worker_peak_bytes >> 20)
                             .arg(little.report.worker_peak_bytes >> 20)));
-    for (const int pid : kept_workers()) {
+    for (const int pid : after_big) {
       std::ifstream limits("/proc/" + std::to_string(pid) + "/limits");
       std::string line;
       while (std::getline(limits, line))

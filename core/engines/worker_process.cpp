@@ -131,12 +131,13 @@ void close_error(Worker& w) {
 }
 
 // Workers between jobs, kept so that the next job need not start one and open the engine's
-// libraries again (about 0.15 s); at most three (the oldest goes first), each for the program it
-// was started from and the engine it ran (one engine's library state never meets another's). A
-// kept worker that ended meanwhile (it leaves after five idle minutes) is dropped when looked at.
+// libraries again (about 0.15 s); one for each engine it ran (one engine's library state never
+// meets another's: an engine comparison keeps all seven) and the program it was started from, at
+// most eight (the oldest goes first). A kept worker that ended meanwhile (it leaves after five
+// idle minutes) is dropped when looked at.
 class WorkerPool {
  public:
-  static constexpr std::size_t kKept = 3;
+  static constexpr std::size_t kKept = 8;
   static WorkerPool& instance() {
     static auto* pool = new WorkerPool();  // (never destroyed: kept workers end when this process does)
     return *pool;
@@ -160,23 +161,30 @@ class WorkerPool {
     }
     return false;
   }
-  std::vector<int> pids() {
+  std::vector<int> pids(const std::string& engine) {
     const std::lock_guard lock(mutex_);
     std::vector<int> out;
-    for (const Worker& w : idle_) out.push_back(static_cast<int>(w.pid));
+    for (const Worker& w : idle_)
+      if (engine.empty() || w.engine == engine) out.push_back(static_cast<int>(w.pid));
     return out;
   }
   void give(Worker w) {
-    Worker oldest;
+    Worker dropped;
     {
       const std::lock_guard lock(mutex_);
+      // One per engine (two jobs of one engine at once leave the older worker), the oldest first
+      // beyond kKept.
+      auto same = std::find_if(idle_.begin(), idle_.end(),
+                               [&](const Worker& k) { return k.program == w.program && k.engine == w.engine; });
+      if (same == idle_.end() && idle_.size() >= kKept) same = idle_.begin();
+      if (same != idle_.end()) {
+        dropped = std::move(*same);
+        idle_.erase(same);
+      }
       idle_.push_back(std::move(w));
-      if (idle_.size() <= kKept) return;
-      oldest = std::move(idle_.front());
-      idle_.erase(idle_.begin());
     }
-    retire(oldest, true);
-    close_error(oldest);
+    retire(dropped, true);
+    close_error(dropped);
   }
 
  private:
@@ -487,7 +495,7 @@ MeshResult run_job(const std::string& engine, const std::string& job, const Canc
 
 }  // namespace
 
-std::vector<int> kept_workers() { return WorkerPool::instance().pids(); }
+std::vector<int> kept_workers(const std::string& engine) { return WorkerPool::instance().pids(engine); }
 
 MeshResult mesh_in_worker(const std::string& engine, const MeshRequest& request, const CancelFlag* cancel) {
   Writer w;

@@ -5,8 +5,8 @@
 // for ever. The whole engine call goes to the worker: the request is written to a memory file that
 // is sent on the worker's channel (a socket), the result comes back on the channel; the caller
 // polls the cancel flag every 50 ms and kills the worker when it is set. A worker that returned a
-// result is kept for the next job of its engine (up to three, each ends after five idle minutes or
-// with the caller; not one whose job's peak memory passed 256 MB); after an error, a crash, a
+// result is kept for the next job of its engine (one per engine, each ends after five idle minutes
+// or with the caller; not one whose job's peak memory passed 256 MB); after an error, a crash, a
 // cancel or a time limit the next job gets a new one. A crash
 // of the worker becomes an EngineError, never the end of the caller's process; errors keep their
 // kind. (POSIX only.)
@@ -40,8 +40,8 @@ MeshResult refine_in_worker(const std::string& engine, const Mesh& mesh, const M
 MeshResult volume_in_worker(const std::string& engine, const volume::Volume& image, const MeshRequest& request,
                             const CancelFlag* cancel);
 
-// The process ids of the workers kept between jobs (for tests and diagnostics).
-std::vector<int> kept_workers();
+// The process ids of the workers kept between jobs, of `engine` or all (for tests and diagnostics).
+std::vector<int> kept_workers(const std::string& engine = {});
 
 // The worker's side: receives jobs (as mesh_in_worker sends them) on `channel`, runs each and
 // writes its reply back, until the channel closes, a job fails or none comes for five minutes.
