@@ -239,8 +239,8 @@ class TestWorker : public QObject {
     QVERIFY(!process_alive(second));
   }
 
-  // A kept worker's report is its job's: the peak memory of a small job after a large one is the
-  // small job's, and a memory limit of one job does not stay for the next.
+  // A kept worker's report is its job's: the peak memory of a small job after a large one is
+  // measured from the small job's start, and a memory limit of one job does not stay for the next.
   void a_kept_workers_peak_and_memory_limit_are_per_job() {
     MeshRequest large = unit_cube();
     large.max_size = 2e-5;  // about 100k tetrahedra (a peak below the 256 MB up to which workers are kept)
@@ -254,10 +254,16 @@ class TestWorker : public QObject {
     QCOMPARE(after_big.size(), std::size_t{1});
     QVERIFY(big.report.worker_peak_bytes > 0 && little.report.worker_peak_bytes > 0);
     qInfo("peaks %zu and %zu MB", big.report.worker_peak_bytes >> 20, little.report.worker_peak_bytes >> 20);
-    QVERIFY2(little.report.worker_peak_bytes + (20u << 20) < big.report.worker_peak_bytes,
+    // Without the reset the small job's peak would be the large one's (VmHWM only grows). With
+    // it, the small job starts from what the worker still holds of the large one's heap (kept,
+    // not trimmed: 10-21 MB of 39 here), below the large one's peak. (Not under AddressSanitizer,
+    // whose quarantine holds freed memory resident.)
+#if !defined(__SANITIZE_ADDRESS__)
+    QVERIFY2(little.report.worker_peak_bytes + (2u << 20) < big.report.worker_peak_bytes,
              qPrintable(QString("peaks %1 and %2 MB")
                             .arg(big.report.worker_peak_bytes >> 20)
                             .arg(little.report.worker_peak_bytes >> 20)));
+#endif
     for (const int pid : after_big) {
       std::ifstream limits("/proc/" + std::to_string(pid) + "/limits");
       std::string line;
