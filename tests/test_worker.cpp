@@ -87,6 +87,9 @@ class TestWorker : public QObject {
   Q_OBJECT
 
  private slots:
+  // (A test that failed half-way must not leave the next one with a wrapper script as its worker.)
+  void init() { qunsetenv("AMESH_WORKER"); }
+
   // Issue 12: the engines ran in a fork of the caller (in the studio a multi-threaded Qt process,
   // whose other threads' locks a forked child can wait on for ever); they run in the freshly
   // started program amesh-worker, and without it they say so. Errors keep their kind across.

@@ -425,8 +425,9 @@ MeshResult run_on_worker(const std::string& engine, const std::string& program, 
       close_error(w);
     }
   } lease{w};
-  // (This job's standard error from the start: the last words below are its own.)
-  if (::ftruncate(w.error, 0) == 0) ::lseek(w.error, 0, SEEK_SET);
+  // (This job's standard error from the start: the last words below are its own. A new
+  // worker's file is empty, and what it writes before it reads the job is this job's too.)
+  if (w.reused && ::ftruncate(w.error, 0) == 0) ::lseek(w.error, 0, SEEK_SET);
   std::string received;
   int broken_errno = 0;
   const Ending ending = send_job(w, job)
