@@ -495,6 +495,102 @@ class TestEngines : public QObject {
 #endif
   }
 
+  // Issue 31: regions, holes, interfaces and polygon facets for netgen and gmsh. Each piece of
+  // space the facets bound is filled on its own and the pieces are joined at their common
+  // triangles: the same volume per region as the input's (the remeshed two-region box) or as
+  // tetgen's (example.poly: polygon facets, two regions, a hole), a conforming mesh (its hull is
+  // the input's, interfaces counted once), every cell positive; a cavity stays empty with a hole
+  // seed and is a piece of its own without one; a triangle inside one piece is reported.
+  static std::map<Index, double> region_volumes(const Mesh& m) { return region_areas(m); }
+  static void same_volumes(const std::map<Index, double>& got, const std::map<Index, double>& want,
+                           const std::string& what) {
+    QVERIFY2(got.size() == want.size(), what.c_str());
+    for (const auto& [region, volume] : want)
+      QVERIFY2(got.count(region) && std::abs(got.at(region) - volume) < 1e-9 * volume,
+               qPrintable(QString("%1: region %2: %3 against %4")
+                              .arg(what.c_str())
+                              .arg(region)
+                              .arg(got.count(region) ? got.at(region) : 0.0)
+                              .arg(volume)));
+  }
+  void netgen_and_gmsh_fill_regions_and_holes() {
+    BoxSampleParams bp;
+    bp.nx = bp.ny = bp.nz = 4;
+    const Mesh box = box_tetrahedra(bp);
+    HullOptions both;
+    both.interfaces = true;
+    // A cube inside a cube: the outer cube's faces and the inner's (scaled about the centre).
+    bp.two_regions = false;
+    bp.nx = bp.ny = bp.nz = 2;
+    const Mesh cube = hull(box_tetrahedra(bp));
+    Plc nested = plc_from_surface(cube);
+    const auto outer_points = static_cast<Index>(nested.point_count());
+    for (std::size_t k = 0; k < cube.points.size(); ++k) nested.points.push_back(0.5 + 0.4 * (cube.points[k] - 0.5));
+    for (std::size_t f = 0, n = nested.facets.size(); f < n; ++f) {
+      PlcFacet inner = nested.facets[f];
+      for (Index& v : inner.polygons[0]) v += outer_points;
+      nested.facets.push_back(inner);
+    }
+    const double inner_volume = 0.4 * 0.4 * 0.4;
+    for (const std::string engine : {"netgen", "gmsh"}) {
+      const MeshResult remeshed = remesh(box, {}, engine, "box.vtu");
+      const Mesh& m = remeshed.mesh;
+      QVERIFY(remeshed.report.options.find("2 pieces") != std::string::npos);
+      for (const double v : cell_measures(m)) QVERIFY(v > 0);
+      same_volumes(region_volumes(m), region_volumes(box), engine + " box");
+      QCOMPARE(hull(m).cell_count(), hull(box).cell_count());
+      QCOMPARE(hull(m, both).cell_count(), hull(box, both).cell_count());  // the interface as it was
+      MeshRequest r;
+      r.input = nested;
+      const Mesh filled = run(engine, r).mesh;  // both pieces, no regions
+      QVERIFY(!filled.has_regions());
+      QVERIFY(std::abs(total_measure(filled) - 1) < 1e-12);
+      QCOMPARE(hull(filled).cell_count(), cube.cell_count());
+      r.input.holes = {0.5, 0.5, 0.5};
+      const Mesh hollow = run(engine, r).mesh;
+      QVERIFY2(std::abs(total_measure(hollow) - (1 - inner_volume)) < 1e-12,
+               qPrintable(QString("%1: %2").arg(engine.c_str()).arg(total_measure(hollow))));
+      QCOMPARE(hull(hollow).cell_count(), 2 * cube.cell_count());
+      // A triangle inside the shell's region: not a face of the mesh, and said so.
+      r.input.points.insert(r.input.points.end(), {0.05, 0.05, 0.5, 0.2, 0.05, 0.5, 0.05, 0.2, 0.5});
+      PlcFacet loose;
+      loose.polygons = {{outer_points * 2, outer_points * 2 + 1, outer_points * 2 + 2}};
+      r.input.facets.push_back(loose);
+      PlcRegion shell;
+      shell.point = {0.9, 0.9, 0.9};
+      shell.attribute = 7;
+      r.input.regions = {shell};
+      const MeshResult seeded = run(engine, r);
+      same_volumes(region_volumes(seeded.mesh), {{7, 1 - inner_volume}}, engine + " seeded");
+      bool told = false;
+      for (const std::string& w : seeded.report.warnings)
+        told = told || w.find("same piece of space") != std::string::npos;
+      QVERIFY(told);
+      // An open surface with a seed encloses nothing.
+      MeshRequest open;
+      open.input = plc_from_surface(cube);
+      open.input.facets.pop_back();
+      open.input.regions = {shell};
+      QVERIFY_THROWS_EXCEPTION(InvalidMeshError, run(engine, open));
+    }
+    AMESH_REQUIRE_SHARED_DATA();
+    MeshRequest e;
+    e.input = io::read_poly(test::shared_file("meshes/tet/example.poly"));
+    const std::map<Index, double> expected = region_volumes(run("tetgen", e).mesh);
+    for (const std::string engine : {"netgen", "gmsh"}) {
+      const Mesh m = run(engine, e).mesh;
+      for (const double v : cell_measures(m)) QVERIFY(v > 0);
+      same_volumes(region_volumes(m), expected, engine + " example.poly");
+      for (std::size_t h = 0; h + 2 < e.input.holes.size(); h += 3)
+        for (std::size_t c = 0; c < m.cell_count(); ++c)
+          QVERIFY(point_in_cell(m, c, &e.input.holes[h]) == Containment::Outside);
+    }
+#if !defined(__SANITIZE_ADDRESS__)  // (HXT: see netgen_and_gmsh_refuse_what_they_cannot_do)
+    e.engine_options = {{"algorithm", 10}, {"threads", 2}};
+    same_volumes(region_volumes(run("gmsh", e).mesh), expected, "HXT example.poly");
+#endif
+  }
+
   void netgen_and_gmsh_are_cancelled_within_a_second() {
     AMESH_REQUIRE_SHARED_DATA();
     for (const char* engine : {"netgen", "gmsh"}) {

@@ -5,6 +5,7 @@
 #include <functional>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "core/engines/mesher.h"
 
@@ -28,6 +29,22 @@ MeshResult run_guarded(const MeshRequest& request, const std::string& engine, co
 // cgal3d's Mesher::mesh_volume (cgal_image_engine.cpp): Mesh_3 on a labelled or grey image.
 MeshResult cgal3d_mesh_volume(const Mesher& engine, const volume::Volume& image, const MeshRequest& request,
                               const CancelFlag* cancel);
+
+// The closed pieces of space a PLC's facets bound, as TetGen reads them (every enclosed space a
+// piece; a hole seed removes its piece, a region seed names it), each with the triangles around it
+// turned outward from it: TetGen's triangulation of the facets without points added on them (-Y),
+// so an input of triangles keeps its triangles. Runs TetGen in this process (in the worker: the
+// engines that fill one closed surface at a time, netgen and gmsh, use it). Input errors name
+// `engine`.
+struct SurfacePiece {
+  Plc surface;           // the piece's boundary, outward, with only the points it uses
+  double attribute = 0;  // its region attribute (0 without region seeds)
+};
+struct SurfacePieces {
+  std::vector<SurfacePiece> pieces;
+  std::size_t inner_faces = 0;  // facet triangles with the same piece on both sides (not part of any boundary)
+};
+SurfacePieces surface_pieces(const Plc& plc, const std::string& engine, const CancelFlag* cancel = nullptr);
 
 std::unique_ptr<Mesher> make_cgal2d_engine();
 std::unique_ptr<Mesher> make_tetgen_engine();

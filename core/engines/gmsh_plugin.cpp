@@ -88,19 +88,68 @@ void collect_warnings(EngineOutput& out) {
     if (line.rfind("Warning", 0) == 0) out.warnings.push_back("gmsh: " + line);
 }
 
+// The surface's shells (triangles joined by their points), the one enclosing the most volume
+// first: Gmsh's volume is bounded by a loop per shell, the first outside, the others around
+// cavities (a single discrete surface of several shells fills the cavities too).
+std::vector<std::vector<std::size_t>> shells(const amesh::Plc& plc) {
+  std::vector<std::size_t> parent(plc.point_count());
+  for (std::size_t v = 0; v < parent.size(); ++v) parent[v] = v;
+  auto root = [&](std::size_t v) {
+    while (parent[v] != v) v = parent[v] = parent[parent[v]];
+    return v;
+  };
+  for (const amesh::PlcFacet& f : plc.facets)
+    for (std::size_t k = 1; k < 3; ++k)
+      parent[root(static_cast<std::size_t>(f.polygons[0][k]))] = root(static_cast<std::size_t>(f.polygons[0][0]));
+  std::map<std::size_t, std::size_t> number;
+  std::vector<std::vector<std::size_t>> out;
+  std::vector<double> volume;
+  for (std::size_t t = 0; t < plc.facets.size(); ++t) {
+    const auto& v = plc.facets[t].polygons[0];
+    const auto [it, added] = number.emplace(root(static_cast<std::size_t>(v[0])), out.size());
+    if (added) {
+      out.emplace_back();
+      volume.push_back(0);
+    }
+    out[it->second].push_back(t);
+    const double* p = &plc.points[3 * static_cast<std::size_t>(v[0])];
+    const double* q = &plc.points[3 * static_cast<std::size_t>(v[1])];
+    const double* r = &plc.points[3 * static_cast<std::size_t>(v[2])];
+    volume[it->second] +=
+        p[0] * (q[1] * r[2] - q[2] * r[1]) - p[1] * (q[0] * r[2] - q[2] * r[0]) + p[2] * (q[0] * r[1] - q[1] * r[0]);
+  }
+  std::vector<std::size_t> order(out.size());
+  for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t x, std::size_t y) { return volume[x] > volume[y]; });
+  std::vector<std::vector<std::size_t>> sorted;
+  for (const std::size_t k : order) sorted.push_back(std::move(out[k]));
+  return sorted;
+}
+
 void build_and_mesh(const MeshRequest& request, EngineOutput& out) {
   const amesh::Plc& plc = request.input;
-  const int surface = gmsh::model::addDiscreteEntity(2);
-  std::vector<std::size_t> tags(plc.point_count());
-  for (std::size_t p = 0; p < tags.size(); ++p) tags[p] = p + 1;
-  gmsh::model::mesh::addNodes(2, surface, tags, plc.points);
-  std::vector<std::size_t> triangles;
-  triangles.reserve(3 * plc.facets.size());
-  for (const amesh::PlcFacet& f : plc.facets)
-    for (const Index v : f.polygons[0]) triangles.push_back(static_cast<std::size_t>(v) + 1);
-  gmsh::model::mesh::addElementsByType(surface, 2, {}, triangles);
-  const int loop = gmsh::model::geo::addSurfaceLoop({surface});
-  gmsh::model::geo::addVolume({loop});
+  std::vector<int> loops;
+  for (const std::vector<std::size_t>& shell : shells(plc)) {
+    const int surface = gmsh::model::addDiscreteEntity(2);
+    std::vector<std::size_t> tags, triangles;
+    std::vector<double> coords;
+    std::vector<char> added(plc.point_count(), 0);
+    triangles.reserve(3 * shell.size());
+    for (const std::size_t t : shell)
+      for (const Index v : plc.facets[t].polygons[0]) {
+        const auto p = static_cast<std::size_t>(v);
+        triangles.push_back(p + 1);
+        if (added[p]) continue;
+        added[p] = 1;
+        tags.push_back(p + 1);
+        coords.insert(coords.end(), plc.points.begin() + static_cast<std::ptrdiff_t>(3 * p),
+                      plc.points.begin() + static_cast<std::ptrdiff_t>(3 * p + 3));
+      }
+    gmsh::model::mesh::addNodes(2, surface, tags, coords);
+    gmsh::model::mesh::addElementsByType(surface, 2, {}, triangles);
+    loops.push_back(gmsh::model::geo::addSurfaceLoop({surface}));
+  }
+  gmsh::model::geo::addVolume(loops);
   gmsh::model::geo::synchronize();
   const int algorithm = static_cast<int>(engine_option(request, "algorithm", 1));
   gmsh::option::setNumber("Mesh.Algorithm3D", algorithm);

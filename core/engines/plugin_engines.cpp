@@ -11,6 +11,7 @@
 #include <cstring>
 #include <map>
 #include <mutex>
+#include <set>
 #include <unordered_map>
 #include <unordered_set>
 
@@ -39,8 +40,9 @@ const EngineSpec kNetgen{
     "netgen",
     3,
     "Netgen 6.2 (nglib) advancing-front volume mesher with its volume optimisation",
-    "Keeps the surface triangles as they are (no point added on them); fills one region with well-shaped "
-    "tetrahedra graded from the surface; no angle bound is guaranteed.",
+    "Keeps the surface triangles as they are (no point added on them); fills every region with well-shaped "
+    "tetrahedra graded from its boundary (regions, holes and polygon facets as TetGen reads them); no angle bound is "
+    "guaranteed.",
     {{"maxh", 0, 1e300, 1000, false, true, "the largest edge length inside (Netgen's maxh; default 1000)"},
      {"minh", 0, 1e300, 0, false, false, "the smallest edge length Netgen aims at"},
      {"fineness", 0, 1, 0.5, false, false, "mesh density: 0 coarse .. 1 fine"},
@@ -53,8 +55,8 @@ const EngineSpec kGmsh{
     "gmsh",
     3,
     "Gmsh 4.8 volume meshers (Delaunay, or HXT in parallel) with its optimiser",
-    "Keeps the surface triangles as they are; fills one region by Delaunay refinement (algorithm 1) or HXT "
-    "(10, parallel); no angle bound is guaranteed.",
+    "Keeps the surface triangles as they are; fills every region (regions, holes and polygon facets as TetGen "
+    "reads them) by Delaunay refinement (algorithm 1) or HXT (10, parallel); no angle bound is guaranteed.",
     {{"algorithm", 1, 10, 1, true, false,
       "3D algorithm: 1 Delaunay, 10 HXT (Frontal and MMG3D are not in Debian's Gmsh)"},
      {"threads", 0, 64, 0, true, false, "threads for HXT (0: Gmsh's choice)"},
@@ -178,6 +180,46 @@ Plc closed_outward_surface(const Plc& plc, const std::string& engine) {
   return out;
 }
 
+// Whether a 3D input goes to a library piece by piece (surface_pieces) rather than as one closed
+// surface: it has region or hole seeds, facets that are not plain triangles, edges of more than
+// two triangles (interfaces) or several shells. A plain triangle surface with an edge of one
+// triangle is not closed: an input error naming the edge (with seeds such a facet may lie inside
+// a region, which TetGen's reading allows).
+bool needs_pieces(const Plc& plc, const std::string& engine) {
+  if (!plc.regions.empty() || !plc.holes.empty()) return true;
+  const std::size_t n = plc.point_count();
+  for (const PlcFacet& f : plc.facets)
+    if (f.polygons.size() != 1 || f.polygons[0].size() != 3 || !f.holes.empty()) return true;
+  std::unordered_map<std::uint64_t, int> uses;  // undirected edge (low << 32 | high): triangles
+  std::vector<std::size_t> parent(n);
+  for (std::size_t v = 0; v < n; ++v) parent[v] = v;
+  auto root = [&](std::size_t v) {
+    while (parent[v] != v) v = parent[v] = parent[parent[v]];
+    return v;
+  };
+  bool interfaces = false;
+  for (const PlcFacet& f : plc.facets) {
+    const auto& t = f.polygons[0];
+    for (const Index v : t)
+      if (v < 0 || static_cast<std::size_t>(v) >= n) return false;  // (named by closed_outward_surface)
+    for (int k = 0; k < 3; ++k) {
+      const auto a = static_cast<std::uint64_t>(t[static_cast<std::size_t>(k)]),
+                 b = static_cast<std::uint64_t>(t[static_cast<std::size_t>((k + 1) % 3)]);
+      interfaces = ++uses[(std::min(a, b) << 32) | std::max(a, b)] > 2 || interfaces;
+      parent[root(static_cast<std::size_t>(a))] = root(static_cast<std::size_t>(b));
+    }
+  }
+  for (const auto& [edge, count] : uses)
+    if (count == 1)
+      throw InvalidMeshError(engine + ": the surface is not closed (edge " + std::to_string(edge >> 32) + "-" +
+                             std::to_string(edge & 0xffffffffu) + " has one triangle)");
+  if (interfaces || plc.facets.empty()) return interfaces;
+  const std::size_t first = root(static_cast<std::size_t>(plc.facets[0].polygons[0][0]));
+  for (const PlcFacet& f : plc.facets)
+    if (root(static_cast<std::size_t>(f.polygons[0][0])) != first) return true;  // several shells
+  return false;
+}
+
 // The vertices of `mesh` at no point of `input` (its Steiner points, where the engine may have
 // left input points out: the count of vertices beyond the input's would miss the added ones).
 std::size_t new_vertices(const Plc& input, const Mesh& mesh) {
@@ -244,8 +286,8 @@ class PluginEngine : public Mesher {
     if (spec_.dimension == 3) {
       c.keep_boundary = true;  // both keep the surface triangles
       c.extra_points = false;
-      c.regions = false;
-      c.holes = false;
+      c.regions = true;  // piece by piece (mesh_by_pieces)
+      c.holes = true;
     } else {
       c.keep_boundary = std::string(spec_.library) == "gmsh";  // (transfinite lines of 2 nodes)
       c.extra_points = false;
@@ -262,36 +304,32 @@ class PluginEngine : public Mesher {
     check_request(*this, request);
     check_engine_options(spec_, request);
     const bool plane = spec_.dimension == 2;
-    // (3D: the surface checked before the worker starts; 2D: the domain found in the worker.)
-    const Plc surface = plane ? Plc{} : closed_outward_surface(request.input, name());
+    // 3D: one closed surface goes to the library as it is (checked here, before the worker
+    // starts); regions, holes, several shells, interfaces and polygons go piece by piece (below).
+    // 2D: the domain is found in the worker.
+    const bool by_pieces = !plane && needs_pieces(request.input, name());
+    const Plc surface = plane || by_pieces ? Plc{} : closed_outward_surface(request.input, name());
     if (!in_worker()) return mesh_in_worker(name(), request, cancel);
     check_cancel(cancel);
     const auto start = std::chrono::steady_clock::now();
     MeshResult result = begin_result(*this, request);
-    MeshRequest prepared = request;
-    if (!plane) prepared.input = surface;
     auto work = [&]() -> std::string {
       const plugin::EnginePluginApi& api = plugin_api(spec_.library);
       plugin::EngineOutput out;
-      plugin::EngineFailure failure;
       if (plane) {
         const PlanarDomain domain = planar_domain(request.input, name(), cancel);
         out.warnings = domain.warnings;
-        api.mesh_2d(domain, prepared, out, failure);
+        plugin::EngineFailure failure;
+        api.mesh_2d(domain, request, out, failure);
+        raise(failure);
+      } else if (by_pieces) {
+        out = mesh_by_pieces(api, request, cancel);
       } else {
+        MeshRequest prepared = without_input(request);
+        prepared.input = surface;
+        plugin::EngineFailure failure;
         api.mesh(prepared, out, failure);
-      }
-      switch (failure.kind) {
-        case plugin::EngineErrorKind::None:
-          break;
-        case plugin::EngineErrorKind::InvalidArgument:
-          throw InvalidArgumentError(failure.message);
-        case plugin::EngineErrorKind::InvalidInput:
-          throw InvalidMeshError(failure.message);
-        case plugin::EngineErrorKind::OutOfMemory:
-          throw std::bad_alloc();
-        case plugin::EngineErrorKind::Engine:
-          throw EngineError(failure.message);
+        raise(failure);
       }
       std::vector<std::string> lines{out.options};
       lines.insert(lines.end(), out.warnings.begin(), out.warnings.end());
@@ -309,6 +347,88 @@ class PluginEngine : public Mesher {
     finish_report(result, request, start);
     if (!spec_.keeps_points) result.report.steiner_points = new_vertices(request.input, result.mesh);
     return result;
+  }
+
+ private:
+  static void raise(const plugin::EngineFailure& failure) {
+    switch (failure.kind) {
+      case plugin::EngineErrorKind::None:
+        return;
+      case plugin::EngineErrorKind::InvalidArgument:
+        throw InvalidArgumentError(failure.message);
+      case plugin::EngineErrorKind::InvalidInput:
+        throw InvalidMeshError(failure.message);
+      case plugin::EngineErrorKind::OutOfMemory:
+        throw std::bad_alloc();
+      case plugin::EngineErrorKind::Engine:
+        throw EngineError(failure.message);
+    }
+  }
+
+  // The request's settings without its input (which may be large).
+  static MeshRequest without_input(const MeshRequest& request) {
+    MeshRequest r;
+    r.triangulation = request.triangulation;
+    r.min_angle = request.min_angle;
+    r.radius_edge = request.radius_edge;
+    r.min_dihedral = request.min_dihedral;
+    r.max_size = request.max_size;
+    r.max_cells = request.max_cells;
+    r.split_boundary = request.split_boundary;
+    r.engine_options = request.engine_options;
+    r.time_limit = request.time_limit;
+    r.guard_time_limit = request.guard_time_limit;
+    return r;
+  }
+
+  // In the worker: every piece of space the facets bound (surface_pieces: TetGen tells them apart,
+  // drops the holes' and names the regions') filled by the library on its own, the pieces' meshes
+  // joined at their common triangles (the libraries keep them, so their vertices are the same
+  // points), each piece's cells in its region, its size bound the region's.
+  plugin::EngineOutput mesh_by_pieces(const plugin::EnginePluginApi& api, const MeshRequest& request,
+                                      const CancelFlag* cancel) const {
+    const SurfacePieces found = surface_pieces(request.input, name(), cancel);
+    plugin::EngineOutput joined;
+    Mesh& m = joined.mesh;
+    m.dimension = 3;
+    m.cell_dimension = 3;
+    std::unordered_map<std::string, Index> vertex_at;
+    auto key = [](const double* p) { return std::string(reinterpret_cast<const char*>(p), 3 * sizeof(double)); };
+    const bool regions = !request.input.regions.empty();
+    std::set<std::string> warnings;
+    for (const SurfacePiece& piece : found.pieces) {
+      check_cancel(cancel);
+      MeshRequest one = without_input(request);
+      one.input = closed_outward_surface(piece.surface, name());
+      for (const PlcRegion& r : request.input.regions)
+        if (r.attribute == piece.attribute && r.max_size > 0)
+          one.max_size = one.max_size > 0 ? std::min(one.max_size, r.max_size) : r.max_size;
+      plugin::EngineOutput out;
+      plugin::EngineFailure failure;
+      api.mesh(one, out, failure);
+      raise(failure);
+      if (joined.options.empty()) joined.options = out.options;
+      for (const std::string& w : out.warnings)
+        if (warnings.insert(w).second) joined.warnings.push_back(w);
+      std::vector<Index> global(out.mesh.vertex_count());
+      for (std::size_t v = 0; v < global.size(); ++v) {
+        const double* p = &out.mesh.points[3 * v];
+        const auto [at, added] = vertex_at.emplace(key(p), static_cast<Index>(m.vertex_count()));
+        if (added) m.points.insert(m.points.end(), p, p + 3);
+        global[v] = at->second;
+      }
+      for (const Index v : out.mesh.cells) m.cells.push_back(global[static_cast<std::size_t>(v)]);
+      if (regions)
+        m.regions.insert(m.regions.end(), out.mesh.cell_count(), static_cast<Index>(std::lround(piece.attribute)));
+    }
+    joined.options += "; " + std::to_string(found.pieces.size()) + " piece" + (found.pieces.size() == 1 ? "" : "s") +
+                      " of space filled one by one (told apart by TetGen's tetrahedralize(\"pYzQ" +
+                      (regions ? "A" : "") + "\"))";
+    if (found.inner_faces > 0)
+      joined.warnings.push_back(name() + ": " + std::to_string(found.inner_faces) +
+                                " facet triangles have the same piece of space on both sides; " + name() +
+                                " fills a piece from its boundary only, so they are not faces of the mesh");
+    return joined;
   }
 
  private:
