@@ -434,9 +434,10 @@ class TestEngines : public QObject {
     QCOMPARE(hull(finer.mesh).cell_count(), surface.cell_count());
   }
 
-  // What netgen and gmsh refuse, each as its kind: open or non-triangle surfaces, inconsistent
+  // What netgen and gmsh refuse, each as its kind: open surfaces, inconsistent
   // orientation (input errors), unknown or out-of-range options, Gmsh's algorithms Debian lacks,
-  // bounds the engines do not take (argument errors). A surface turned inside out is turned back.
+  // bounds the engines do not take (argument errors). A surface turned inside out is turned back;
+  // polygon facets are taken.
   void netgen_and_gmsh_refuse_what_they_cannot_do() {
     const Mesh cube = hull(box_tetrahedra());  // a closed, outward triangle surface
     for (const std::string engine : {"netgen", "gmsh"}) {
@@ -462,9 +463,18 @@ class TestEngines : public QObject {
       std::vector<char> used(moved.vertex_count(), 0);
       for (const Index v : moved.cells) used[static_cast<std::size_t>(v)] = 1;
       QVERIFY(std::all_of(used.begin(), used.end(), [](char u) { return u != 0; }));
-      MeshRequest square = r;
-      square.input.facets[0].polygons[0].push_back(square.input.facets[0].polygons[0][0]);
-      QVERIFY_THROWS_EXCEPTION(InvalidMeshError, run(engine, square));
+      // Polygon facets are triangulated as TetGen does (without points added on them).
+      MeshRequest squares;
+      squares.input.points = {0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0, 0, 0, 1, 1, 0, 1, 1, 1, 1, 0, 1, 1};
+      for (const std::vector<Index>& q : std::vector<std::vector<Index>>{
+               {0, 3, 2, 1}, {4, 5, 6, 7}, {0, 1, 5, 4}, {1, 2, 6, 5}, {2, 3, 7, 6}, {3, 0, 4, 7}}) {
+        PlcFacet f;
+        f.polygons = {q};
+        squares.input.facets.push_back(f);
+      }
+      const Mesh cube_mesh = run(engine, squares).mesh;
+      QVERIFY(std::abs(total_measure(cube_mesh) - 1) < 1e-12);
+      QCOMPARE(hull(cube_mesh).cell_count(), std::size_t{12});
       MeshRequest options = r;
       options.engine_options["teapot"] = 1;
       QVERIFY_THROWS_EXCEPTION(InvalidArgumentError, run(engine, options));
@@ -589,6 +599,43 @@ class TestEngines : public QObject {
     e.engine_options = {{"algorithm", 10}, {"threads", 2}};
     same_volumes(region_volumes(run("gmsh", e).mesh), expected, "HXT example.poly");
 #endif
+  }
+
+  // Issue 31: Netgen's STL surface remeshing (remesh_surface=1): a new surface of better
+  // triangles (the CAD part's smallest dihedral angle from under 1 degree to over 10), the
+  // enclosed volume within 1 %, every cell positive; refused with the boundary kept and with region
+  // seeds; the worker is not kept after it (nglib cannot free an STL geometry).
+  void netgen_remeshes_an_stl_surface() {
+    AMESH_REQUIRE_SHARED_DATA();
+    const Mesh part = io::read_mesh(test::shared_file("meshes/surface/part1_netgen.stl"));
+    MeshRequest r;
+    r.input = plc_from_surface(part);
+    const MeshResult kept = run("netgen", r);  // (a kept worker for the next job)
+    QCOMPARE(kept_workers("netgen").size(), std::size_t{1});
+    r.engine_options["remesh_surface"] = 1;
+    const MeshResult anew = run("netgen", r);
+    QVERIFY(kept_workers("netgen").empty());
+    QVERIFY(anew.report.options.find("Ng_STL_GenerateSurfaceMesh") != std::string::npos);
+    for (const double v : cell_measures(anew.mesh)) QVERIFY(v > 0);
+    const double inside = enclosed_volume(part);
+    QVERIFY2(std::abs(total_measure(anew.mesh) - inside) < 0.01 * inside,
+             qPrintable(QString("%1 vs %2").arg(total_measure(anew.mesh)).arg(inside)));
+    QVERIFY(hull(anew.mesh).cell_count() != part.cell_count());
+    QVERIFY(anew.report.steiner_points > 0);
+    auto smallest_dihedral = [](const Mesh& m) {
+      const std::vector<double> d = cell_quality(m, QualityMeasure::MinAngle);
+      return *std::min_element(d.begin(), d.end());
+    };
+    QVERIFY2(smallest_dihedral(kept.mesh) < 1 && smallest_dihedral(anew.mesh) > 10,
+             qPrintable(QString("%1, %2").arg(smallest_dihedral(kept.mesh)).arg(smallest_dihedral(anew.mesh))));
+    MeshRequest whole = r;
+    whole.split_boundary = false;
+    QVERIFY_THROWS_EXCEPTION(InvalidArgumentError, check_request(*make_engine("netgen"), whole));
+    MeshRequest seeded = r;
+    PlcRegion inside_seed;
+    inside_seed.point = {part.points[0], part.points[1], part.points[2]};
+    seeded.input.regions = {inside_seed};
+    QVERIFY_THROWS_EXCEPTION(InvalidArgumentError, run("netgen", seeded));
   }
 
   void netgen_and_gmsh_are_cancelled_within_a_second() {

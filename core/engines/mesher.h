@@ -144,6 +144,9 @@ class Mesher {
   // Capabilities::meshes_images throw InvalidArgumentError.
   virtual MeshResult mesh_volume(const volume::Volume& image, const MeshRequest& request,
                                  const CancelFlag* cancel = nullptr) const;
+  // The engine's rules on its options beyond their ranges (check_options calls it last): throws
+  // InvalidArgumentError, e.g. for a value inside the range that the library lacks.
+  virtual void check_settings(const MeshRequest& request) const { (void)request; }
 };
 
 // The registry: every engine built into this program.

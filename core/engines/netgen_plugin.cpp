@@ -79,21 +79,42 @@ nglib::Ng_Meshing_Parameters parameters(const MeshRequest& request, double bound
 void run(const MeshRequest& request, EngineOutput& out) {
   const amesh::Plc& plc = request.input;
   Session s;
-  for (std::size_t p = 0; p < plc.point_count(); ++p) {
-    double x[3] = {plc.points[3 * p], plc.points[3 * p + 1], plc.points[3 * p + 2]};
-    nglib::Ng_AddPoint(s.mesh, x);
-  }
-  // The surface as it comes: outward (Netgen's front meshes the side its normals leave).
-  for (const amesh::PlcFacet& f : plc.facets) {
-    const auto& t = f.polygons[0];
-    int pi[3] = {static_cast<int>(t[0]) + 1, static_cast<int>(t[1]) + 1, static_cast<int>(t[2]) + 1};
-    nglib::Ng_AddSurfaceElement(s.mesh, nglib::NG_TRIG, pi);
-  }
   nglib::Ng_Meshing_Parameters mp = parameters(request, std::cbrt(6.0 * std::sqrt(2.0) * request.max_size));
   mp.optsteps_3d = static_cast<int>(engine_option(request, "optsteps", 3));
   mp.optvolmeshenable = engine_option(request, "optimise", 1) != 0 ? 1 : 0;
   mp.check_overlapping_boundary = 1;
   std::ostringstream o;
+  if (engine_option(request, "remesh_surface", 0) != 0) {
+    // Netgen's STL meshing: the triangles as an STL geometry (outward), its feature edges found by
+    // angle, the surface meshed anew to the sizes, then filled. (nglib has no call that frees an
+    // STL geometry: the caller does not keep this worker for another job.)
+    nglib::Ng_STL_Geometry* geometry = nglib::Ng_STL_NewGeometry();
+    for (const amesh::PlcFacet& f : plc.facets) {
+      double corner[3][3];
+      for (std::size_t k = 0; k < 3; ++k)
+        for (std::size_t c = 0; c < 3; ++c)
+          corner[k][c] = plc.points[3 * static_cast<std::size_t>(f.polygons[0][k]) + c];
+      nglib::Ng_STL_AddTriangle(geometry, corner[0], corner[1], corner[2]);
+    }
+    if (nglib::Ng_STL_InitSTLGeometry(geometry) != nglib::NG_OK)
+      throw InputError("netgen: Netgen does not take the triangles as an STL geometry");
+    if (nglib::Ng_STL_MakeEdges(geometry, s.mesh, &mp) != nglib::NG_OK)
+      throw std::runtime_error("netgen: Netgen found no feature edges on the STL geometry");
+    const nglib::Ng_Result r = nglib::Ng_STL_GenerateSurfaceMesh(geometry, s.mesh, &mp);
+    if (r != nglib::NG_OK) throw std::runtime_error(std::string("netgen: STL surface meshing: ") + result_text(r));
+    o << "Ng_STL_GenerateSurfaceMesh + ";
+  } else {
+    for (std::size_t p = 0; p < plc.point_count(); ++p) {
+      double x[3] = {plc.points[3 * p], plc.points[3 * p + 1], plc.points[3 * p + 2]};
+      nglib::Ng_AddPoint(s.mesh, x);
+    }
+    // The surface as it comes: outward (Netgen's front meshes the side its normals leave).
+    for (const amesh::PlcFacet& f : plc.facets) {
+      const auto& t = f.polygons[0];
+      int pi[3] = {static_cast<int>(t[0]) + 1, static_cast<int>(t[1]) + 1, static_cast<int>(t[2]) + 1};
+      nglib::Ng_AddSurfaceElement(s.mesh, nglib::NG_TRIG, pi);
+    }
+  }
   o << "Ng_GenerateVolumeMesh(maxh = " << mp.maxh << ", minh = " << mp.minh << ", fineness = " << mp.fineness
     << ", grading = " << mp.grading << ", optsteps_3d = " << (mp.optvolmeshenable ? mp.optsteps_3d : 0) << ")";
   out.options = o.str();

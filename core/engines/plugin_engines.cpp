@@ -48,7 +48,10 @@ const EngineSpec kNetgen{
      {"fineness", 0, 1, 0.5, false, false, "mesh density: 0 coarse .. 1 fine"},
      {"grading", 0, 1, 0.3, false, false, "how fast sizes change: 0 uniform .. 1 aggressive"},
      {"optsteps", 0, 100, 3, true, false, "volume optimisation steps"},
-     {"optimise", 0, 1, 1, true, false, "run Netgen's volume optimisation (0/1)"}}};
+     {"optimise", 0, 1, 1, true, false, "run Netgen's volume optimisation (0/1)"},
+     {"remesh_surface", 0, 1, 0, true, false,
+      "mesh the surface anew first with Netgen's STL mesher (its feature edges found by angle, sizes from "
+      "maxh and curvature); 0 keeps the triangles"}}};
 
 const EngineSpec kGmsh{
     "gmsh",
@@ -92,7 +95,15 @@ const EngineSpec kGmsh2d{
      {"size_max", 0, 1e300, std::nan(""), false, true, "the largest edge length (Mesh.MeshSizeMax)"},
      {"smoothing", 0, 100, 1, true, false, "Laplacian smoothing steps (Mesh.Smoothing)"}}};
 
+// Whether the request asks netgen to mesh the surface anew (Netgen's STL meshing).
+bool remeshes_surface(const EngineSpec& spec, const MeshRequest& request) {
+  const auto it = request.engine_options.find("remesh_surface");
+  return std::string(spec.name) == "netgen" && it != request.engine_options.end() && it->second != 0;
+}
+
 void check_engine_options(const EngineSpec& spec, const MeshRequest& request) {
+  if (remeshes_surface(spec, request) && !request.split_boundary)
+    throw InvalidArgumentError("netgen: remesh_surface=1 meshes the boundary anew, which keeping it forbids");
   if (std::string(spec.name) == "gmsh2d") {
     const auto a = request.engine_options.find("algorithm");
     if (a != request.engine_options.end() && a->second != 1 && a->second != 2 && a->second != 5 && a->second != 6)
@@ -302,14 +313,18 @@ class PluginEngine : public Mesher {
 
   MeshResult mesh(const MeshRequest& request, const CancelFlag* cancel) const override {
     check_request(*this, request);
-    check_engine_options(spec_, request);
     const bool plane = spec_.dimension == 2;
     // 3D: one closed surface goes to the library as it is (checked here, before the worker
     // starts); regions, holes, several shells, interfaces and polygons go piece by piece (below).
     // 2D: the domain is found in the worker.
     const bool by_pieces = !plane && needs_pieces(request.input, name());
+    const bool remeshed = remeshes_surface(spec_, request);
+    if (remeshed && by_pieces)
+      throw InvalidArgumentError(
+          "netgen: remesh_surface=1 takes one closed surface (without region or hole seeds, interfaces or "
+          "polygons): pieces meshed anew one by one would not share their common triangles");
     const Plc surface = plane || by_pieces ? Plc{} : closed_outward_surface(request.input, name());
-    if (!in_worker()) return mesh_in_worker(name(), request, cancel);
+    if (!in_worker()) return mesh_in_worker(name(), request, cancel, !remeshed);
     check_cancel(cancel);
     const auto start = std::chrono::steady_clock::now();
     MeshResult result = begin_result(*this, request);
@@ -345,9 +360,11 @@ class PluginEngine : public Mesher {
       result.report.warnings.assign(reply.lines.begin() + 1, reply.lines.end());
     }
     finish_report(result, request, start);
-    if (!spec_.keeps_points) result.report.steiner_points = new_vertices(request.input, result.mesh);
+    if (!spec_.keeps_points || remeshed) result.report.steiner_points = new_vertices(request.input, result.mesh);
     return result;
   }
+
+  void check_settings(const MeshRequest& request) const override { check_engine_options(spec_, request); }
 
  private:
   static void raise(const plugin::EngineFailure& failure) {

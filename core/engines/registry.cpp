@@ -195,6 +195,7 @@ void check_options(const Mesher& engine, const MeshRequest& request) {
       throw InvalidArgumentError(why.str(), Remedy::RaiseCellBudget);
     }
   }
+  engine.check_settings(request);
 }
 
 MeshResult run_guarded(const MeshRequest& request, const std::string& engine, const std::string& risk,

@@ -414,7 +414,7 @@ constexpr std::size_t kKeptPeakBytes = std::size_t{256} << 20;
 // reply) it is stopped and waited for. `stale` is set when a kept worker had ended before it
 // could take the job (the job is then the caller's to send to a new one).
 MeshResult run_on_worker(const std::string& engine, const std::string& program, int job, const CancelFlag* cancel,
-                         double time_limit, std::size_t reply_limit, bool& stale) {
+                         double time_limit, std::size_t reply_limit, bool keep, bool& stale) {
   stale = false;
   Worker w;
   if (!WorkerPool::instance().take(program, engine, w)) w = start_worker(engine, program);
@@ -440,7 +440,7 @@ MeshResult run_on_worker(const std::string& engine, const std::string& program, 
     if (received[0] != 'R') return decode_reply(engine, received);  // (throws; the worker is stopped)
     MeshResult result = decode_reply(engine, received);
     // (A worker whose job grew large is not kept: its memory goes back to the system at once.)
-    if (result.report.worker_peak_bytes > kKeptPeakBytes) return result;
+    if (result.report.worker_peak_bytes > kKeptPeakBytes || !keep) return result;
     WorkerPool::instance().give(std::move(w));
     w.pid = 0;
     w.error = -1;
@@ -479,7 +479,7 @@ MeshResult run_on_worker(const std::string& engine, const std::string& program, 
 }
 
 MeshResult run_job(const std::string& engine, const std::string& job, const CancelFlag* cancel, double time_limit,
-                   std::size_t reply_limit) {
+                   std::size_t reply_limit, bool keep = true) {
   check_cancel(cancel);
   const std::string program = worker_program();
   // The job in a memory file, which the worker receives on its channel.
@@ -489,7 +489,7 @@ MeshResult run_job(const std::string& engine, const std::string& job, const Canc
   } input{memory_file(engine, "input", job)};
   bool stale = true;
   while (true) {
-    MeshResult result = run_on_worker(engine, program, input.fd, cancel, time_limit, reply_limit, stale);
+    MeshResult result = run_on_worker(engine, program, input.fd, cancel, time_limit, reply_limit, keep, stale);
     if (!stale) return result;
   }
 }
@@ -498,14 +498,15 @@ MeshResult run_job(const std::string& engine, const std::string& job, const Canc
 
 std::vector<int> kept_workers(const std::string& engine) { return WorkerPool::instance().pids(engine); }
 
-MeshResult mesh_in_worker(const std::string& engine, const MeshRequest& request, const CancelFlag* cancel) {
+MeshResult mesh_in_worker(const std::string& engine, const MeshRequest& request, const CancelFlag* cancel,
+                          bool keep_worker) {
   Writer w;
   w.str(kJobMagic);
   w.str(engine);
   w.u64(static_cast<std::uint64_t>(Operation::Mesh));
   w.u64(memory_budget_for(request));
   put_request(w, request);
-  return run_job(engine, w.take(), cancel, request.time_limit, reply_limit_for(request));
+  return run_job(engine, w.take(), cancel, request.time_limit, reply_limit_for(request), keep_worker);
 }
 
 MeshResult volume_in_worker(const std::string& engine, const volume::Volume& image, const MeshRequest& request,

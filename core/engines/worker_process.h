@@ -30,8 +30,11 @@ class WorkerError : public EngineError {
 bool in_worker();
 void set_in_worker();
 
-// `engine`'s mesh(request) in a worker process; the result as engine->mesh would return it.
-MeshResult mesh_in_worker(const std::string& engine, const MeshRequest& request, const CancelFlag* cancel);
+// `engine`'s mesh(request) in a worker process; the result as engine->mesh would return it. A
+// worker that gave a result is kept for the next job unless `keep_worker` is false (a library call
+// that leaves memory no call frees).
+MeshResult mesh_in_worker(const std::string& engine, const MeshRequest& request, const CancelFlag* cancel,
+                          bool keep_worker = true);
 // `engine`'s refine_mesh(mesh, request) in a worker process.
 MeshResult refine_in_worker(const std::string& engine, const Mesh& mesh, const MeshRequest& request,
                             const CancelFlag* cancel);
