@@ -404,7 +404,9 @@ class PluginEngine : public Mesher {
   // points), each piece's cells in its region, its size bound the region's.
   plugin::EngineOutput mesh_by_pieces(const plugin::EnginePluginApi& api, const MeshRequest& request,
                                       const CancelFlag* cancel) const {
+    const auto start = std::chrono::steady_clock::now();
     const SurfacePieces found = surface_pieces(request.input, name(), cancel);
+    const double reading = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     plugin::EngineOutput joined;
     Mesh& m = joined.mesh;
     m.dimension = 3;
@@ -440,7 +442,7 @@ class PluginEngine : public Mesher {
     }
     joined.options += "; " + std::to_string(found.pieces.size()) + " piece" + (found.pieces.size() == 1 ? "" : "s") +
                       " of space filled one by one (told apart by TetGen's tetrahedralize(\"pYzQ" +
-                      (regions ? "A" : "") + "\"))";
+                      (regions ? "A" : "") + "\") in " + number_text(std::round(reading * 1000) / 1000) + " s)";
     if (found.inner_faces > 0)
       joined.warnings.push_back(name() + ": " + std::to_string(found.inner_faces) +
                                 " facet triangles have the same piece of space on both sides; " + name() +
