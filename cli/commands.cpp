@@ -391,7 +391,7 @@ int run_convert(const std::vector<std::string>& argv, std::ostream& out) {
 int run_generate(const std::vector<std::string>& argv, std::ostream& out) {
   const Args args(argv, {"--one-region"},
                   {"-o", "--output", "--n", "--jitter", "--bad-fraction", "--seed", "--to", "--width", "--height"});
-  args.require_positional(1, "KIND (box, square or picture)");
+  args.require_positional(1, "KIND (box, square, picture, house or prism)");
   auto output = args.value("-o");
   if (!output) output = args.value("--output");
   if (!output) throw UsageError("missing -o OUT");
@@ -401,6 +401,13 @@ int run_generate(const std::vector<std::string>& argv, std::ostream& out) {
         image::sample_picture(args.integer("--width", 320, 16, 8192), args.integer("--height", 240, 16, 8192));
     io::write_image(*output, picture);
     out << "generated picture: " << picture.width << " x " << picture.height << " pixels -> " << *output << '\n';
+    return 0;
+  }
+  if (kind == "house" || kind == "prism") {
+    const Plc plc = kind == "house" ? house_plc() : slanted_prism_plc();
+    io::write_poly(plc, *output);
+    out << "generated " << kind << ": a PLC of " << plc.facets.size() << " facets, " << plc.point_count()
+        << " points -> " << *output << '\n';
     return 0;
   }
   // (At most the default cell budget of 50 M cells: box 6 n^3 tetrahedra, square 2 n^2 triangles.)
@@ -425,7 +432,7 @@ int run_generate(const std::vector<std::string>& argv, std::ostream& out) {
     p.seed = static_cast<std::uint64_t>(seed);
     m = square_triangles(p);
   } else {
-    throw UsageError("unknown sample kind '" + kind + "' (box, square or picture)");
+    throw UsageError("unknown sample kind '" + kind + "' (box, square, picture, house or prism)");
   }
   io::write_mesh(m, *output, format_option(args, "--to"));
   out << "generated " << kind << ": " << m.cell_count() << ' ' << plural_cells(m) << ", " << m.vertex_count()
@@ -493,7 +500,10 @@ const std::vector<Command>& commands() {
        "  a triangle, a thin line), antialiased: a sample for image meshing.\n"
        "  box: N^3 cubes of 6 tetrahedra each in [0,1]^3, two regions; square: N^2 squares of 2\n"
        "  triangles. Interior vertices are jittered by J (fraction of a cell, default 0.15) and a\n"
-       "  fraction F of them pushed hard, making slivers, caps, needles and daggers.\n",
+       "  fraction F of them pushed hard, making slivers, caps, needles and daggers.\n"
+       "       amesh generate house|prism -o OUT.poly\n"
+       "  house: walls and a gabled roof; prism: a triangular prism with slanted sides. PLCs of flat\n"
+       "  facets meeting at oblique angles, for amesh mesh and then amesh refine --boundary shape.\n",
        run_generate},
       {"mesh", "meshes a 2D PSLG or 3D PLC (.poly) with a mesher engine", kMeshHelp, run_mesh},
       {"remesh", "a new tetrahedral mesh from the hull of a mesh or a closed surface", kRemeshHelp, run_remesh},

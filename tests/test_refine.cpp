@@ -383,8 +383,9 @@ class TestRefine : public QObject {
     // without quality bounds. Under shape boundary edges are split too, their new vertices sliding
     // within their facet or along the crease, and the domain stays exactly (a split vertex once
     // left its facet by 6.6e-8 and the house's volume changed by 1e-9: caught here). The house
-    // reaches 38 degrees; the prism stops at 36.00 where five cells share a flat facet's 180
-    // degrees at a boundary edge (34.81 without edge splits), and the report says so.
+    // reaches 38 degrees; the prism 37.98 (36.00 before edge contraction, where five cells shared
+    // a flat facet's 180 degrees at a boundary edge; 34.81 without edge splits), and the report
+    // names what stops it.
     const Plc house = house_plc();
     const Plc prism = slanted_prism_plc();
     // (Under the sanitizers coarser meshes and fewer iterations: the same paths, a small part of
@@ -413,13 +414,12 @@ class TestRefine : public QObject {
       }
       if (!light) {
         if (std::string(name) == "house") QVERIFY2(r.target_met, qPrintable(figure));
-        QVERIFY2(reached > 35.5, qPrintable(figure));
+        QVERIFY2(reached > 37.5, qPrintable(figure));
       }
       // Under keep 38 is missed: the report names the boundary edge whose domain angle its cells
-      // share (the house's gable edges: 90 degrees, three cells, at most 30), which the result
-      // cannot beat.
+      // share, which the result cannot beat.
       params.boundary = BoundaryPolicy::Keep;
-      params.max_iterations = light ? 3 : 15;
+      params.max_iterations = light ? 3 : std::string(name) == "house" ? 100 : 15;
       const RefineResult k = check_invariants(m, params, name);
       QVERIFY(!k.target_met);
       QVERIFY2(!std::isnan(k.fan_limit) && k.fan_limit_cells >= 1 && k.fan_limit_at.size() == 2, name);
@@ -428,6 +428,15 @@ class TestRefine : public QObject {
           qPrintable(QString("%1: %2 > %3").arg(name).arg(worst(k.mesh, QualityMeasure::MinAngle)).arg(k.fan_limit)));
       QVERIFY(std::abs(k.fan_limit * k.fan_limit_cells - k.fan_limit_angle) < 1e-9 * k.fan_limit_angle);
       QVERIFY(k.fan_limit_angle >= k.angle_bound - 1e-9);  // (the smallest domain angle is no larger)
+      // Edge contraction takes a cell away where three shared a gable edge's 90 degrees: the
+      // house gets past that old stop at 30.00 (36.20 in bench_refine's 100 iterations, where a
+      // boundary face allows at most 36.54). Vertices it removes are not in the result.
+      if (!light && std::string(name) == "house")
+        QVERIFY2(worst(k.mesh, QualityMeasure::MinAngle) > 30.5,
+                 qPrintable(QString::number(worst(k.mesh, QualityMeasure::MinAngle))));
+      std::vector<char> used(k.mesh.vertex_count(), 0);
+      for (const Index v : k.mesh.cells) used[static_cast<std::size_t>(v)] = 1;
+      QVERIFY(std::all_of(used.begin(), used.end(), [](char u) { return u != 0; }));
     }
   }
 

@@ -16,8 +16,8 @@ namespace amesh::refine::detail {
 
 // What one pass did.
 struct PassStats {
-  std::size_t smoothed = 0, flips = 0, removals = 0, insertions = 0, attempts = 0;
-  std::size_t operations() const { return smoothed + flips + removals + insertions; }
+  std::size_t smoothed = 0, flips = 0, removals = 0, insertions = 0, contractions = 0, attempts = 0;
+  std::size_t operations() const { return smoothed + flips + removals + insertions + contractions; }
   std::string note() const;
 };
 

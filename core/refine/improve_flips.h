@@ -142,6 +142,104 @@ bool ImproverD<D>::remove_edge(Index a, Index b) {
   }
 }
 
+template <int D>
+double ImproverD<D>::contraction(Index a, Index b, bool better, std::vector<std::pair<Cell, Index>>* created) const {
+  if (kind_[a] != kInterior) return kInvalid;
+  double before = HUGE_VAL, old_volume = 0, new_volume = 0, after = HUGE_VAL;
+  bool joined = false;
+  for (Index s : star_[a]) {
+    before = std::min(before, q_[s]);
+    old_volume += volume(c_[s]);
+    joined = joined || has(c_[s], b);
+  }
+  if (!joined) return kInvalid;  // (not an edge)
+  for (Index s : star_[a]) {
+    if (has(c_[s], b)) continue;
+    Cell c = c_[s];
+    for (Index& v : c)
+      if (v == a) v = b;
+    after = std::min(after, evaluate(c));
+    if (!(after > (better ? before + improvement_margin(before) : kInvalid))) return kInvalid;
+    new_volume += volume(c);
+    if (created) created->push_back({c, s});
+  }
+  if (!(std::abs(new_volume - old_volume) <= 1e-9 * old_volume)) return kInvalid;
+  return after;
+}
+
+template <int D>
+void ImproverD<D>::contract(Index a, const std::vector<std::pair<Cell, Index>>& created) {
+  std::vector<std::pair<Index, Index>> origin;  // region, parent of each new cell
+  for (const auto& [c, s] : created) origin.push_back({reg_[s], parent_[s]});
+  const std::vector<Index> old = star_[a];
+  for (Index s : old) kill(s);
+  for (std::size_t k = 0; k < created.size(); ++k) add(created[k].first, origin[k].first, origin[k].second);
+  if (removed_.size() < p_.size()) removed_.resize(p_.size(), 0);
+  removed_[static_cast<std::size_t>(a)] = 1;
+}
+
+template <int D>
+bool ImproverD<D>::contract_cell_edge(const Cell& cell, PassStats& stats, bool composite) {
+  if (!contracts_) return false;
+  // The cell's edges either way, by the worst cell each contraction makes.
+  std::vector<std::pair<double, std::pair<Index, Index>>> options;
+  for (int i = 0; i <= D; ++i)
+    for (int j = 0; j <= D; ++j)
+      if (i != j)
+        if (const double value = contraction(cell[i], cell[j], false, nullptr); value > kInvalid)
+          options.push_back({value, {cell[i], cell[j]}});
+  std::sort(options.begin(), options.end(), std::greater<>());
+  constexpr std::size_t kTried = 3;
+  constexpr int kRepairRounds = 8;
+  for (std::size_t k = 0; k < options.size() && k < kTried; ++k) {
+    const auto [a, b] = options[k].second;
+    std::vector<std::pair<Cell, Index>> created;
+    if (contraction(a, b, true, &created) > kInvalid) {  // better at once
+      contract(a, created);
+      ++stats.contractions;
+      return true;
+    }
+    if (!composite) continue;
+    // Else as a composite (see insert_and_repair): the contraction, then the worst of the cells
+    // it made repaired by edge removal, flips and smoothing; kept only if all of it beats the
+    // cells it replaced.
+    created.clear();
+    begin_journal();
+    contraction(a, b, false, &created);
+    contract(a, created);
+    PassStats local;
+    for (int round = 0; round < kRepairRounds; ++round) {
+      if (journal_after() > journal_.before + improvement_margin(journal_.before)) break;
+      Index worst = -1;
+      double lowest = HUGE_VAL;
+      for (std::size_t s = journal_.cells; s < c_.size(); ++s)
+        if (alive_[s] && q_[s] < lowest) {
+          lowest = q_[s];
+          worst = static_cast<Index>(s);
+        }
+      for (const auto& [v, old] : journal_.moved)
+        for (Index s : star_[v])
+          if (q_[s] < lowest) {
+            lowest = q_[s];
+            worst = s;
+          }
+      if (worst < 0 || !improve_topology_or_smooth(worst, local)) break;
+    }
+    if (!(journal_after() > journal_.before + improvement_margin(journal_.before))) {
+      rollback();
+      removed_[static_cast<std::size_t>(a)] = 0;
+      continue;
+    }
+    journal_.on = false;
+    stats.flips += local.flips;
+    stats.removals += local.removals;
+    stats.smoothed += local.smoothed;
+    ++stats.contractions;
+    return true;
+  }
+  return false;
+}
+
 // Edge removal, flips, then smoothing of the cell's vertices: true when one of them did something.
 template <int D>
 bool ImproverD<D>::improve_topology_or_smooth(Index id, PassStats& stats) {

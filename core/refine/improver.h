@@ -108,6 +108,8 @@ class ImproverD final : public Improver {
     }
     added_.clear();
     classify_vertices();
+    contracts_ = measure_ == QualityMeasure::MinAngle;
+    for (const Bound& b : bounds_) contracts_ = contracts_ || b.measure == QualityMeasure::MinAngle;
   }
 
   PassStats pass(const std::vector<std::uint8_t>& missing, double requeue_below,
@@ -275,6 +277,21 @@ class ImproverD final : public Improver {
   // of their other vertices, a closed cycle oriented about a -> b; none for a boundary edge.
   bool edge_ring(Index a, Index b, std::vector<Index>& ring_cells, std::vector<Index>& u) const;
 
+  // ------------------------------------------------------------------ contraction
+
+  // Edge contraction: the interior vertex a removed, each of its cells made with b in its place
+  // (the cells that hold both vanish). The worst new cell, or kInvalid when one is not positive,
+  // the star's volume would change (b must see every face of a's link) or, with `better`, the
+  // worst new cell is not above the worst of a's star; the new cells with the cells they come
+  // from in `created`.
+  double contraction(Index a, Index b, bool better, std::vector<std::pair<Cell, Index>>* created) const;
+  void contract(Index a, const std::vector<std::pair<Cell, Index>>& created);
+  // A contraction of one of the cell's edges (either way): one that is better at once, or as a
+  // composite with repair (see insert_and_repair), rolled back unless it beats the cells it
+  // replaces. (Fewer cells around an edge, where too many share the domain's angle there, is what
+  // insertion and flips cannot give.)
+  bool contract_cell_edge(const Cell& cell, PassStats& stats, bool composite);
+
   // ------------------------------------------------------------------ insertion
 
   std::optional<Pt<D>> circumcentre(Index id) const;
@@ -407,6 +424,11 @@ class ImproverD final : public Improver {
   std::vector<Pt<D>> dir_;
   std::vector<std::array<Index, D + 1>> sources_;
   std::vector<Index> added_;
+  std::vector<std::uint8_t> removed_;  // vertices removed by edge contraction (in no cell)
+  // Whether edge contraction is tried: for an angle objective, where too many cells around an
+  // edge hold the domain's angle there. (For shape it made the elephant's improvement stall at
+  // 0.293 where it reached 0.300 without.)
+  bool contracts_ = false;
   Journal journal_;
   // When something last changed at each vertex (a cell made or removed, a vertex of its star
   // moved), and when the composite insertion last failed on each cell, by one clock.
