@@ -19,6 +19,7 @@
 #include "core/collision/collision.h"
 #include "core/io/image_io.h"
 #include "core/io/mesh_io.h"
+#include "core/io/poly_io.h"
 #include "core/numbers.h"
 #include "core/quality.h"
 #include "core/refine/refine.h"
@@ -226,6 +227,22 @@ class TestCli : public QObject {
     QVERIFY(line.rfind("cell,region,min-angle,shape", 0) == 0);
     while (std::getline(f, line)) ++rows;
     QCOMPARE(rows, 72);
+  }
+
+  // The sample PLCs of flat facets at oblique angles (issue 30's case class): written as .poly,
+  // they are the library's house and prism, which amesh mesh then meshes.
+  void generate_writes_the_sample_plcs() {
+    test::TempDir dir;
+    for (const auto& [kind, plc] : {std::pair{"house", house_plc()}, std::pair{"prism", slanted_prism_plc()}}) {
+      const std::string path = dir.file(std::string(kind) + ".poly"), out = dir.file(std::string(kind) + ".vtu");
+      QCOMPARE(amesh_cli({"generate", kind, "-o", path.c_str()}).code, 0);
+      const Plc read = io::read_poly(path);
+      QCOMPARE(read.points, plc.points);
+      QCOMPARE(read.facets.size(), plc.facets.size());
+      QCOMPARE(amesh_cli({"mesh", path.c_str(), "-o", out.c_str(), "--max-volume", "0.01"}).code, 0);
+      QVERIFY(io::read_mesh(out).cell_count() > 50);
+    }
+    QCOMPARE(amesh_cli({"generate", "teapot", "-o", dir.file("t.poly").c_str()}).code, 1);
   }
 
   void classify_filters() {

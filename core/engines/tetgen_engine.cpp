@@ -394,52 +394,57 @@ SurfacePieces surface_pieces(const Plc& plc, const std::string& engine, const Ca
   }
   SurfacePieces result;
   result.pieces.resize(static_cast<std::size_t>(pieces));
-  std::vector<std::vector<Index>> local(static_cast<std::size_t>(pieces));  // TetGen's point -> the piece's
   for (std::size_t t = 0; t < tets; ++t) {
     SurfacePiece& p = result.pieces[static_cast<std::size_t>(piece[t])];
     if (out.numberoftetrahedronattributes > 0)
       p.attribute = out.tetrahedronattributelist[t * static_cast<std::size_t>(out.numberoftetrahedronattributes)];
   }
-  // Every face between two pieces (or a piece and the outside) bounds each, turned outward from it.
+  // Every face between two pieces (or a piece and the outside) bounds each: the faces by piece,
+  // each with the tetrahedron on the piece's side.
+  std::vector<std::vector<std::pair<std::size_t, int>>> bounding(static_cast<std::size_t>(pieces));
   for (std::size_t f = 0; f < faces; ++f) {
-    const int* tri = out.trifacelist + 3 * f;
     const int pa = sides[f][0] >= 0 ? piece[static_cast<std::size_t>(sides[f][0])] : -1;
     const int pb = sides[f][1] >= 0 ? piece[static_cast<std::size_t>(sides[f][1])] : -1;
     if (pa == pb) {
       result.inner_faces += pa >= 0;
       continue;
     }
-    for (const int t : sides[f]) {
-      if (t < 0) continue;
-      const auto tt = static_cast<std::size_t>(t);
-      // The tetrahedron's corner off the face: the face is outward when it lies below.
-      int off = -1;
-      for (std::size_t k = 0; k < 4; ++k) {
-        const int c = out.tetrahedronlist[corners * tt + k];
-        if (c != tri[0] && c != tri[1] && c != tri[2]) off = c;
-      }
+    for (const int t : sides[f])
+      if (t >= 0) bounding[static_cast<std::size_t>(piece[static_cast<std::size_t>(t)])].push_back({f, t});
+  }
+  // Each piece's faces turned outward from it, with its own numbering of the points they use (one
+  // table for all pieces, cleared after each).
+  std::vector<Index> local(static_cast<std::size_t>(out.numberofpoints), -1);
+  for (std::size_t p = 0; p < bounding.size(); ++p) {
+    Plc& surface = result.pieces[p].surface;
+    std::vector<int> used;
+    for (const auto& [f, t] : bounding[p]) {
+      const int* tri = out.trifacelist + 3 * f;
+      const int* c = out.tetrahedronlist + corners * static_cast<std::size_t>(t);
+      int off = -1;  // the tetrahedron's corner off the face: the face is outward when it lies below
+      for (std::size_t k = 0; k < 4; ++k)
+        if (c[k] != tri[0] && c[k] != tri[1] && c[k] != tri[2]) off = c[k];
+      if (off < 0) throw EngineError(engine + ": TetGen's faces and tetrahedra do not match");
       double coords[12];
       const int order[4] = {tri[0], tri[1], tri[2], off};
       for (std::size_t k = 0; k < 4; ++k)
         std::copy(out.pointlist + 3 * order[k], out.pointlist + 3 * order[k] + 3, coords + 3 * k);
       std::array<int, 3> turned = {tri[0], tri[1], tri[2]};
       if (orientation(coords, 3) > 0) std::swap(turned[1], turned[2]);
-      const auto p = static_cast<std::size_t>(piece[tt]);
-      SurfacePiece& target = result.pieces[p];
-      std::vector<Index>& map = local[p];
-      if (map.empty()) map.assign(static_cast<std::size_t>(out.numberofpoints), -1);
       PlcFacet facet;
       facet.polygons.assign(1, {});
       for (const int v : turned) {
-        Index& id = map[static_cast<std::size_t>(v)];
+        Index& id = local[static_cast<std::size_t>(v)];
         if (id < 0) {
-          id = static_cast<Index>(target.surface.point_count());
-          target.surface.points.insert(target.surface.points.end(), out.pointlist + 3 * v, out.pointlist + 3 * v + 3);
+          id = static_cast<Index>(surface.point_count());
+          used.push_back(v);
+          surface.points.insert(surface.points.end(), out.pointlist + 3 * v, out.pointlist + 3 * v + 3);
         }
         facet.polygons[0].push_back(id);
       }
-      target.surface.facets.push_back(std::move(facet));
+      surface.facets.push_back(std::move(facet));
     }
+    for (const int v : used) local[static_cast<std::size_t>(v)] = -1;
   }
   return result;
 }
