@@ -382,19 +382,10 @@ class PluginEngine : public Mesher {
     }
   }
 
-  // The request's settings without its input (which may be large).
+  // The request's settings without its input.
   static MeshRequest without_input(const MeshRequest& request) {
-    MeshRequest r;
-    r.triangulation = request.triangulation;
-    r.min_angle = request.min_angle;
-    r.radius_edge = request.radius_edge;
-    r.min_dihedral = request.min_dihedral;
-    r.max_size = request.max_size;
-    r.max_cells = request.max_cells;
-    r.split_boundary = request.split_boundary;
-    r.engine_options = request.engine_options;
-    r.time_limit = request.time_limit;
-    r.guard_time_limit = request.guard_time_limit;
+    MeshRequest r = request;  // (one copy of the input, dropped: the pieces copy the rest)
+    r.input = Plc{};
     return r;
   }
 
@@ -415,9 +406,10 @@ class PluginEngine : public Mesher {
     auto key = [](const double* p) { return std::string(reinterpret_cast<const char*>(p), 3 * sizeof(double)); };
     const bool regions = !request.input.regions.empty();
     std::set<std::string> warnings;
+    const MeshRequest settings = without_input(request);
     for (const SurfacePiece& piece : found.pieces) {
       check_cancel(cancel);
-      MeshRequest one = without_input(request);
+      MeshRequest one = settings;
       one.input = closed_outward_surface(piece.surface, name());
       for (const PlcRegion& r : request.input.regions)
         if (r.attribute == piece.attribute && r.max_size > 0)
