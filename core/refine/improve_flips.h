@@ -204,8 +204,8 @@ bool ImproverD<D>::contract_cell_edge(const Cell& cell, PassStats& stats, bool c
     // it made repaired by edge removal, flips and smoothing; kept only if all of it beats the
     // cells it replaced.
     created.clear();
+    if (!(contraction(a, b, false, &created) > kInvalid)) continue;
     begin_journal();
-    contraction(a, b, false, &created);
     contract(a, created);
     PassStats local;
     for (int round = 0; round < kRepairRounds; ++round) {
