@@ -208,24 +208,7 @@ bool ImproverD<D>::contract_cell_edge(const Cell& cell, PassStats& stats, bool c
     begin_journal();
     contract(a, created);
     PassStats local;
-    for (int round = 0; round < kRepairRounds; ++round) {
-      if (journal_after() > journal_.before + improvement_margin(journal_.before)) break;
-      Index worst = -1;
-      double lowest = HUGE_VAL;
-      for (std::size_t s = journal_.cells; s < c_.size(); ++s)
-        if (alive_[s] && q_[s] < lowest) {
-          lowest = q_[s];
-          worst = static_cast<Index>(s);
-        }
-      for (const auto& [v, old] : journal_.moved)
-        for (Index s : star_[v])
-          if (q_[s] < lowest) {
-            lowest = q_[s];
-            worst = s;
-          }
-      if (worst < 0 || !improve_topology_or_smooth(worst, local)) break;
-    }
-    if (!(journal_after() > journal_.before + improvement_margin(journal_.before))) {
+    if (!repair_composite(kRepairRounds, local)) {
       rollback();
       removed_[static_cast<std::size_t>(a)] = 0;
       continue;

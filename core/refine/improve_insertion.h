@@ -438,15 +438,8 @@ bool ImproverD<D>::split_edge(Index a, Index b, bool crease_only) {
 // value of those cells ends above the lowest of the cells they replace; otherwise it is taken
 // back, so the mesh's worst cell is never made worse.
 template <int D>
-bool ImproverD<D>::insert_and_repair(Index id, PassStats& stats) {
-  constexpr int kRepairRounds = 12;
-  begin_journal();
-  if (!insert(id, true)) {
-    rollback();
-    return false;
-  }
-  PassStats local;
-  for (int round = 0; round < kRepairRounds; ++round) {
+bool ImproverD<D>::repair_composite(int rounds, PassStats& local) {
+  for (int round = 0; round < rounds; ++round) {
     if (journal_after() > journal_.before + improvement_margin(journal_.before)) break;
     Index worst = -1;
     double lowest = HUGE_VAL;
@@ -463,7 +456,19 @@ bool ImproverD<D>::insert_and_repair(Index id, PassStats& stats) {
         }
     if (worst < 0 || !improve_topology_or_smooth(worst, local)) break;
   }
-  if (!(journal_after() > journal_.before + improvement_margin(journal_.before))) {
+  return journal_after() > journal_.before + improvement_margin(journal_.before);
+}
+
+template <int D>
+bool ImproverD<D>::insert_and_repair(Index id, PassStats& stats) {
+  constexpr int kRepairRounds = 12;
+  begin_journal();
+  if (!insert(id, true)) {
+    rollback();
+    return false;
+  }
+  PassStats local;
+  if (!repair_composite(kRepairRounds, local)) {
     rollback();
     return false;
   }

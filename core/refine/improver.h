@@ -392,6 +392,11 @@ class ImproverD final : public Improver {
   // back, so the mesh's worst cell is never made worse.
   bool insert_and_repair(Index id, PassStats& stats);
 
+  // The repair of a composite operation (journal on): the worst of the cells made or changed since
+  // begin_journal() worked on by edge removal, flips and smoothing, up to `rounds` times, until
+  // they beat the cells they replace; whether they do.
+  bool repair_composite(int rounds, PassStats& local);
+
   // Edge removal, flips, then smoothing of the cell's vertices: true when one of them did something.
   bool improve_topology_or_smooth(Index id, PassStats& stats);
 
