@@ -1,7 +1,7 @@
 # core/engines: mesher engines behind one interface (mesher.h). CGAL and TetGen types stay in the
 # engine files.
 find_library(AMESH_TETGEN NAMES tet REQUIRED)
-add_library(amesh_engines STATIC registry.cpp worker_process.cpp worker_protocol.cpp worker_side.cpp cgal2d_engine.cpp tetgen_engine.cpp cgal3d_engine.cpp cgal_image_engine.cpp remesh.cpp versions.cpp self_intersections.cpp plugin_engines.cpp compare.cpp)
+add_library(amesh_engines STATIC registry.cpp worker_process.cpp worker_protocol.cpp worker_side.cpp cgal2d_engine.cpp tetgen_engine.cpp cgal3d_engine.cpp cgal_image_engine.cpp remesh.cpp versions.cpp self_intersections.cpp plugin_engines.cpp surface_pieces.cpp compare.cpp)
 target_link_libraries(amesh_engines PUBLIC amesh_core PRIVATE amesh_io CGAL::CGAL CGAL::CGAL_ImageIO ${AMESH_TETGEN})
 amesh_warnings(amesh_engines)
 target_compile_definitions(amesh_engines PRIVATE AMESH_VERSION="${PROJECT_VERSION}")
