@@ -2,6 +2,7 @@
 // kill, a signal), an output never overwrites an input or another output, interrupted writes leave
 // nothing behind, and a .node/.ele pair from two writes is not read as one mesh (issue 28).
 #include <QDir>
+#include <QElapsedTimer>
 #include <QProcess>
 #include <QThread>
 
@@ -184,13 +185,19 @@ class TestOutputs : public QObject {
       QProcess p;
       p.start(AMESH_BINARY, {"generate", "box", "--n", "60", "-o", q(target)});
       QVERIFY(p.waitForStarted());
+      // Watched closely (a signal right after the folder appears found the window in which it
+      // was not yet known to the handler), and patiently: under ASan on a loaded machine the
+      // mesh takes more than 10 s before its write starts.
       bool writing = false;
-      for (int i = 0; i < 400 && !writing; ++i) {
+      QElapsedTimer waited;
+      for (waited.start(); !writing && !p.waitForFinished(0) && waited.elapsed() < 180000;) {
         writing = staging_folders(dir.file("")) > 0;
-        if (!writing) QThread::msleep(25);
+        if (!writing) QThread::usleep(500);
       }
       QVERIFY2(writing, "the write never started");
-      ::kill(static_cast<pid_t>(p.processId()), signal);
+      const auto pid = static_cast<pid_t>(p.processId());
+      QVERIFY(pid > 0);
+      ::kill(pid, signal);
       QVERIFY(p.waitForFinished(30000));
       QCOMPARE(p.exitStatus(), QProcess::CrashExit);  // ended by the signal
       QCOMPARE(staging_folders(dir.file("")), 0);

@@ -15,6 +15,7 @@
 #include <cstring>
 #include <filesystem>
 #include <optional>
+#include <random>
 
 #include "core/errors.h"
 #include "core/io/text_reader.h"
@@ -52,8 +53,8 @@ void release_slot(int i) {
   g_slots[i].claimed.store(false);
 }
 
-// Removes a folder and the files in it with system calls only (safe in a signal handler).
-void remove_folder_raw(const char* path) {
+// Removes the files in a folder with system calls only (safe in a signal handler).
+void remove_files_raw(const char* path) {
   const int dir = ::open(path, O_RDONLY | O_DIRECTORY | O_CLOEXEC);
   if (dir >= 0) {
     alignas(8) char buffer[4096];
@@ -74,7 +75,16 @@ void remove_folder_raw(const char* path) {
     }
     ::close(dir);
   }
-  ::rmdir(path);
+}
+
+// Removes a folder and the files in it with system calls only (safe in a signal handler). Another
+// thread may still make a file in it while the handler runs, so the folder is emptied again until
+// it goes.
+void remove_folder_raw(const char* path) {
+  for (int round = 0; round < 50; ++round) {
+    remove_files_raw(path);
+    if (::rmdir(path) == 0 || errno != ENOTEMPTY) return;
+  }
 }
 
 void on_signal(int signal) {
@@ -120,17 +130,29 @@ void sync_path(const fs::path& path, int flags) {
 // The hidden folder of one write: registered for the signal handler, removed on every way out.
 class Staging {
  public:
+  // The name is known to the signal handler before the folder exists, and the folder is removed
+  // before the name is forgotten: a signal at any moment finds every folder of this write (with
+  // mkdtemp, one between its mkdir and the registration was left behind).
   Staging(const std::string& path, const fs::path& dir) {
-    std::string pattern = (dir / (std::string(kPrefix) + std::to_string(::getpid()) + "-XXXXXX")).string();
-    if (!::mkdtemp(pattern.data()))
-      throw FileError(path + ": cannot write into " + dir.string() + ": " + write_failure(errno));
-    folder_ = pattern;
-    slot_ = claim_slot(folder_.string());
+    static constexpr char kLetters[] = "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789";
+    std::random_device random;
+    for (int attempt = 0;; ++attempt) {
+      std::string suffix(6, 'a');
+      for (char& c : suffix) c = kLetters[random() % (sizeof kLetters - 1)];
+      folder_ = dir / (std::string(kPrefix) + std::to_string(::getpid()) + "-" + suffix);
+      slot_ = claim_slot(folder_.string());
+      if (::mkdir(folder_.c_str(), 0700) == 0) return;
+      const int error = errno;
+      release_slot(slot_);
+      slot_ = -1;
+      if (error != EEXIST || attempt >= 100)
+        throw FileError(path + ": cannot write into " + dir.string() + ": " + write_failure(error));
+    }
   }
   ~Staging() {
-    release_slot(slot_);
     std::error_code ec;
     fs::remove_all(folder_, ec);
+    release_slot(slot_);
   }
   Staging(const Staging&) = delete;
   Staging& operator=(const Staging&) = delete;
