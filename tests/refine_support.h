@@ -4,6 +4,7 @@
 
 #include <QtTest>
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <random>
@@ -116,6 +117,15 @@ inline RefineResult check_invariants(const Mesh& input, const RefineParams& para
   if (o.negative != 0 || o.degenerate > count_orientations(input).degenerate)
     qFatal("%s: %zu inverted and %zu degenerate cells", label.c_str(), o.negative, o.degenerate);
   validate(r.mesh, label);
+  // Every vertex is in a cell, as in the input (a vertex an operation removed, by an edge
+  // contraction or inside an insertion's cavity, is left out).
+  const auto unused = [](const Mesh& m) {
+    std::vector<char> used(m.vertex_count(), 0);
+    for (const Index v : m.cells) used[static_cast<std::size_t>(v)] = 1;
+    return static_cast<std::size_t>(std::count(used.begin(), used.end(), 0));
+  };
+  if (unused(r.mesh) > unused(input))
+    qFatal("%s: %zu vertices in no cell (the input has %zu)", label.c_str(), unused(r.mesh), unused(input));
   if (policy != BoundaryPolicy::Free) {
     const auto vb = region_volumes(input), va = region_volumes(r.mesh);
     if (vb.size() != va.size()) qFatal("%s: regions changed", label.c_str());

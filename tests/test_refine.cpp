@@ -430,13 +430,11 @@ class TestRefine : public QObject {
       QVERIFY(k.fan_limit_angle >= k.angle_bound - 1e-9);  // (the smallest domain angle is no larger)
       // Edge contraction takes a cell away where three shared a gable edge's 90 degrees: the
       // house gets past that old stop at 30.00 (36.20 in bench_refine's 100 iterations, where a
-      // boundary face allows at most 36.54). Vertices it removes are not in the result.
+      // boundary face allows at most 36.54). Vertices it removes are not in the result
+      // (check_invariants; a vertex enclosed by an insertion's cavity was left in none here).
       if (!light && std::string(name) == "house")
         QVERIFY2(worst(k.mesh, QualityMeasure::MinAngle) > 30.5,
                  qPrintable(QString::number(worst(k.mesh, QualityMeasure::MinAngle))));
-      std::vector<char> used(k.mesh.vertex_count(), 0);
-      for (const Index v : k.mesh.cells) used[static_cast<std::size_t>(v)] = 1;
-      QVERIFY(std::all_of(used.begin(), used.end(), [](char u) { return u != 0; }));
     }
   }
 

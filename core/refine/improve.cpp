@@ -58,11 +58,13 @@ Mesh ImproverD<D>::mesh() const {
   Mesh m;
   m.dimension = meta_.dimension;
   m.cell_dimension = meta_.cell_dimension;
-  // Vertices removed by edge contraction are left out (the others keep their order).
+  // Vertices the operations left in no cell are left out (the others keep their order).
   std::vector<Index> number(p_.size());
   std::size_t kept = 0;
-  for (std::size_t v = 0; v < p_.size(); ++v)
-    number[v] = v < removed_.size() && removed_[v] ? -1 : static_cast<Index>(kept++);
+  for (std::size_t v = 0; v < p_.size(); ++v) {
+    const bool orphan_of_input = v < input_orphans_.size() && input_orphans_[v];
+    number[v] = star_[v].empty() && !orphan_of_input ? -1 : static_cast<Index>(kept++);
+  }
   m.points.resize(kept * D);
   for (std::size_t v = 0; v < p_.size(); ++v)
     if (number[v] >= 0)

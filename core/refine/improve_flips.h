@@ -174,8 +174,6 @@ void ImproverD<D>::contract(Index a, const std::vector<std::pair<Cell, Index>>& 
   const std::vector<Index> old = star_[a];
   for (Index s : old) kill(s);
   for (std::size_t k = 0; k < created.size(); ++k) add(created[k].first, origin[k].first, origin[k].second);
-  if (removed_.size() < p_.size()) removed_.resize(p_.size(), 0);
-  removed_[static_cast<std::size_t>(a)] = 1;
 }
 
 template <int D>
@@ -210,7 +208,6 @@ bool ImproverD<D>::contract_cell_edge(const Cell& cell, PassStats& stats, bool c
     PassStats local;
     if (!repair_composite(kRepairRounds, local)) {
       rollback();
-      removed_[static_cast<std::size_t>(a)] = 0;
       continue;
     }
     journal_.on = false;

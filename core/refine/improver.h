@@ -67,10 +67,27 @@ double objective_of(QualityMeasure measure, const simplex::Vertices<D, D>& v) {
 template <int D>
 double objective_of(const std::vector<Bound>& bounds, const simplex::Vertices<D, D>& v) {
   if (!positive<D>(v)) return kInvalid;
-  const auto a = simplex::analyse<D, D>(v);
+  // The full analysis only for the measures that need it: shape never does, nor do a
+  // tetrahedron's angles (its dihedral cosines, computed once for both angle bounds).
+  std::optional<simplex::Analysis<D>> a;
+  std::optional<std::array<double, 6>> cosines;
   double lowest = HUGE_VAL;
   for (const Bound& b : bounds) {
-    double value = measure_value<D, D>(b.measure, v, a);
+    const bool angle = b.measure == QualityMeasure::MinAngle || b.measure == QualityMeasure::MaxAngle;
+    double value = std::numeric_limits<double>::quiet_NaN();
+    if (b.measure == QualityMeasure::Shape) value = simplex::shape_quality<D, D>(v);
+    if constexpr (D == 3) {
+      if (angle) {
+        if (!cosines) cosines = simplex::dihedral_cosines(v);
+        const double c = b.measure == QualityMeasure::MinAngle ? *std::max_element(cosines->begin(), cosines->end())
+                                                               : *std::min_element(cosines->begin(), cosines->end());
+        value = to_degrees(std::acos(c));
+      }
+    }
+    if (b.measure != QualityMeasure::Shape && (D != 3 || !angle)) {
+      if (!a) a = simplex::analyse<D, D>(v);
+      value = measure_value<D, D>(b.measure, v, *a);
+    }
     if (b.measure == QualityMeasure::RadiusRatio) value = std::abs(value);
     if (!(value < HUGE_VAL)) return kInvalid;  // (a degenerate radius-edge, as the measure alone judges it)
     lowest = std::min(lowest, relative_to_bound(b.measure, value, b.threshold));
@@ -107,6 +124,11 @@ class ImproverD final : public Improver {
       add(cell, has_regions_ ? mesh.regions[c] : 0, static_cast<Index>(c));
     }
     added_.clear();
+    for (std::size_t v = 0; v < nv; ++v)
+      if (star_[v].empty()) {
+        input_orphans_.resize(nv, 0);
+        input_orphans_[v] = 1;
+      }
     classify_vertices();
     contracts_ = measure_ == QualityMeasure::MinAngle;
     for (const Bound& b : bounds_) contracts_ = contracts_ || b.measure == QualityMeasure::MinAngle;
@@ -429,7 +451,10 @@ class ImproverD final : public Improver {
   std::vector<Pt<D>> dir_;
   std::vector<std::array<Index, D + 1>> sources_;
   std::vector<Index> added_;
-  std::vector<std::uint8_t> removed_;  // vertices removed by edge contraction (in no cell)
+  // The input's vertices in no cell (kept as they were). Any other vertex that ends in no cell
+  // was removed by an operation (an edge contraction, or an insertion's cavity that enclosed it)
+  // and is left out of the result.
+  std::vector<std::uint8_t> input_orphans_;
   // Whether edge contraction is tried: for an angle objective, where too many cells around an
   // edge hold the domain's angle there. (For shape it made the elephant's improvement stall at
   // 0.293 where it reached 0.300 without.)
