@@ -104,14 +104,6 @@ double measure_value(QualityMeasure measure, const simplex::Vertices<P, D>& v, c
 template <int P, int D>
 double measure_value(QualityMeasure measure, const simplex::Vertices<P, D>& v) {
   if (measure == QualityMeasure::Shape) return simplex::shape_quality<P, D>(v);
-  if constexpr (P == 3 && D == 3) {
-    // Tetrahedra's angles from the faces' normals alone (no analysis).
-    if (measure == QualityMeasure::MinAngle || measure == QualityMeasure::MaxAngle) {
-      const auto cs = simplex::dihedral_cosines(v);
-      return to_degrees(std::acos(measure == QualityMeasure::MinAngle ? *std::max_element(cs.begin(), cs.end())
-                                                                      : *std::min_element(cs.begin(), cs.end())));
-    }
-  }
   return measure_value<P, D>(measure, v, simplex::analyse<P, D>(v));
 }
 

@@ -234,37 +234,6 @@ template <int P, int D>
   return a;
 }
 
-// A tetrahedron's dihedral cosines alone, the same values as analyse's angle_cos (up to
-// rounding) at a fraction of its work: the faces' normals are the cross products of the edge
-// vectors, c_k = e_i x e_j = det * grad(lambda_k), and c_0 = -(c_1 + c_2 + c_3); the interior
-// angle between faces i and j has the cosine -c_i.c_j / (|c_i| |c_j|) (1 for a degenerate face).
-// Refinement's angle objectives evaluate it millions of times.
-inline std::array<double, 6> dihedral_cosines(const Vertices<3, 3>& v) {
-  const Vec<3> e1 = sub<3>(v[1], v[0]), e2 = sub<3>(v[2], v[0]), e3 = sub<3>(v[3], v[0]);
-  const auto cross = [](const Vec<3>& a, const Vec<3>& b) {
-    return Vec<3>{a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
-  };
-  std::array<Vec<3>, 4> c{};
-  c[1] = cross(e2, e3);
-  c[2] = cross(e3, e1);
-  c[3] = cross(e1, e2);
-  for (int k = 0; k < 3; ++k) c[0][k] = -(c[1][k] + c[2][k] + c[3][k]);
-  std::array<double, 4> inverse_norm{};
-  for (int i = 0; i < 4; ++i) {
-    const double n = std::sqrt(dot<3>(c[i], c[i]));
-    inverse_norm[i] = n > 0.0 ? 1.0 / n : 0.0;
-  }
-  std::array<double, 6> out{};
-  constexpr auto pairs = vertex_pairs<3>();
-  for (std::size_t n = 0; n < pairs.size(); ++n) {
-    const int i = pairs[n][0];
-    const int j = pairs[n][1];
-    const double s = inverse_norm[i] * inverse_norm[j];
-    out[n] = s > 0.0 ? std::clamp(-dot<3>(c[i], c[j]) * s, -1.0, 1.0) : 1.0;
-  }
-  return out;
-}
-
 // Circumradius (+inf for a degenerate simplex).
 template <int P>
 inline double circumradius(const Analysis<P>& a) {

@@ -67,27 +67,10 @@ double objective_of(QualityMeasure measure, const simplex::Vertices<D, D>& v) {
 template <int D>
 double objective_of(const std::vector<Bound>& bounds, const simplex::Vertices<D, D>& v) {
   if (!positive<D>(v)) return kInvalid;
-  // The full analysis only for the measures that need it: shape never does, nor do a
-  // tetrahedron's angles (its dihedral cosines, computed once for both angle bounds).
-  std::optional<simplex::Analysis<D>> a;
-  std::optional<std::array<double, 6>> cosines;
+  const auto a = simplex::analyse<D, D>(v);
   double lowest = HUGE_VAL;
   for (const Bound& b : bounds) {
-    const bool angle = b.measure == QualityMeasure::MinAngle || b.measure == QualityMeasure::MaxAngle;
-    double value = std::numeric_limits<double>::quiet_NaN();
-    if (b.measure == QualityMeasure::Shape) value = simplex::shape_quality<D, D>(v);
-    if constexpr (D == 3) {
-      if (angle) {
-        if (!cosines) cosines = simplex::dihedral_cosines(v);
-        const double c = b.measure == QualityMeasure::MinAngle ? *std::max_element(cosines->begin(), cosines->end())
-                                                               : *std::min_element(cosines->begin(), cosines->end());
-        value = to_degrees(std::acos(c));
-      }
-    }
-    if (b.measure != QualityMeasure::Shape && (D != 3 || !angle)) {
-      if (!a) a = simplex::analyse<D, D>(v);
-      value = measure_value<D, D>(b.measure, v, *a);
-    }
+    double value = measure_value<D, D>(b.measure, v, a);
     if (b.measure == QualityMeasure::RadiusRatio) value = std::abs(value);
     if (!(value < HUGE_VAL)) return kInvalid;  // (a degenerate radius-edge, as the measure alone judges it)
     lowest = std::min(lowest, relative_to_bound(b.measure, value, b.threshold));
