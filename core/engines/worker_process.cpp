@@ -412,7 +412,7 @@ constexpr std::size_t kKeptPeakBytes = std::size_t{256} << 20;
 // The job on one worker: a kept one when there is one, else a new one. On success the worker is
 // kept for the next job; on every other way out (also an exception, e.g. no memory for the
 // reply) it is stopped and waited for. `stale` is set when a kept worker had ended before it
-// could take the job (the job is then the caller's to send to a new one).
+// could take the job or crashed on it (the job is then the caller's to send to a new one).
 MeshResult run_on_worker(const std::string& engine, const std::string& program, int job, const CancelFlag* cancel,
                          double time_limit, std::size_t reply_limit, bool keep, bool& stale) {
   stale = false;
@@ -463,7 +463,20 @@ MeshResult run_on_worker(const std::string& engine, const std::string& program, 
     throw WorkerError(engine + ": the worker's reply is not valid: it declares more than " +
                       std::to_string(reply_limit >> 20) +
                       " MiB, more than a mesh within the cell budget can be (the worker was stopped)");
-  if (WIFSIGNALED(status)) throw_signalled(engine, WTERMSIG(status), last_words(w.error));
+  if (WIFSIGNALED(status)) {
+    // A kept worker that crashed may have been brought down by what earlier jobs left in its
+    // library (Gmsh's finalize and initialize again in one process): the job goes once more to a
+    // new worker, whose crash is then the engine's verdict. (Seen once in CI: gmsh crashed with
+    // SIGSEGV on example.poly in a kept worker, and in none of 20 runs since.)
+    const int signal = WTERMSIG(status);
+    const bool from_outside =
+        signal == SIGKILL || signal == SIGTERM || signal == SIGINT || signal == SIGHUP || signal == SIGQUIT;
+    if (w.reused && !from_outside) {
+      stale = true;
+      return {};
+    }
+    throw_signalled(engine, signal, last_words(w.error));
+  }
   if (received.empty()) {
     if (w.reused && WIFEXITED(status) && WEXITSTATUS(status) == 0) {
       stale = true;  // (a kept worker that left before it read the job: no fault of the job)
