@@ -467,7 +467,8 @@ MeshResult run_on_worker(const std::string& engine, const std::string& program, 
     // A kept worker that crashed may have been brought down by what earlier jobs left in its
     // library (Gmsh's finalize and initialize again in one process): the job goes once more to a
     // new worker, whose crash is then the engine's verdict. (Seen once in CI: gmsh crashed with
-    // SIGSEGV on example.poly in a kept worker, and in none of 20 runs since.)
+    // SIGSEGV in test_engines' regions-and-holes case, whose gmsh jobs run on the worker earlier
+    // cases kept; not in 20 runs since.)
     const int signal = WTERMSIG(status);
     const bool from_outside =
         signal == SIGKILL || signal == SIGTERM || signal == SIGINT || signal == SIGHUP || signal == SIGQUIT;
