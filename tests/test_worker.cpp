@@ -242,35 +242,6 @@ class TestWorker : public QObject {
     QVERIFY(!process_alive(second));
   }
 
-  // A kept worker that crashes on a job (SIGSEGV, as Gmsh once did in CI in a worker that had
-  // meshed before) is not the engine's verdict: the job goes once more to a new worker. A new
-  // worker's crash is reported (the abort above).
-  void a_kept_workers_crash_sends_the_job_to_a_new_worker() {
-    QVERIFY(run("tetgen", unit_cube()).mesh.cell_count() > 0);
-    QCOMPARE(kept_workers("tetgen").size(), std::size_t{1});
-    const int kept = kept_workers("tetgen").front();
-    MeshRequest job = unit_cube();
-    job.max_size = 2e-5;  // (about a second of TetGen: the crash comes while it works)
-    job.max_cells = 5'000'000;
-    std::thread crash([kept] {
-      QThread::msleep(100);
-      ::kill(kept, SIGSEGV);
-    });
-    MeshResult r;
-    std::string error;
-    try {
-      r = run("tetgen", job);
-    } catch (const std::exception& e) {
-      error = e.what();
-    }
-    crash.join();
-    QVERIFY2(error.empty(), error.c_str());
-    QVERIFY(r.mesh.cell_count() > 10000);
-    QVERIFY(!process_alive(kept));
-    const std::vector<int> now = kept_workers("tetgen");
-    QVERIFY(std::count(now.begin(), now.end(), kept) == 0);
-  }
-
   // A kept worker's report is its job's: the peak memory of a small job after a large one is
   // measured from the small job's start, and a memory limit of one job does not stay for the next.
   void a_kept_workers_peak_and_memory_limit_are_per_job() {
@@ -329,6 +300,36 @@ class TestWorker : public QObject {
       gone = !process_alive(worker);
     }
     QVERIFY2(gone, "the worker outlived its caller by a second");
+  }
+
+  // A kept worker that crashes on a job (SIGSEGV, as Gmsh once did in CI in a worker that had
+  // meshed before) is not the engine's verdict: the job goes once more to a new worker. A new
+  // worker's crash is reported (the abort above). (Last: the new worker it leaves has held a
+  // large job, which under AddressSanitizer keeps the next large job's worker from being kept.)
+  void a_kept_workers_crash_sends_the_job_to_a_new_worker() {
+    QVERIFY(run("tetgen", unit_cube()).mesh.cell_count() > 0);
+    QCOMPARE(kept_workers("tetgen").size(), std::size_t{1});
+    const int kept = kept_workers("tetgen").front();
+    MeshRequest job = unit_cube();
+    job.max_size = 2e-5;  // (about a second of TetGen: the crash comes while it works)
+    job.max_cells = 5'000'000;
+    std::thread crash([kept] {
+      QThread::msleep(100);
+      ::kill(kept, SIGSEGV);
+    });
+    MeshResult r;
+    std::string error;
+    try {
+      r = run("tetgen", job);
+    } catch (const std::exception& e) {
+      error = e.what();
+    }
+    crash.join();
+    QVERIFY2(error.empty(), error.c_str());
+    QVERIFY(r.mesh.cell_count() > 10000);
+    QVERIFY(!process_alive(kept));
+    const std::vector<int> now = kept_workers("tetgen");
+    QVERIFY(std::count(now.begin(), now.end(), kept) == 0);
   }
 };
 
