@@ -341,11 +341,17 @@ Ending read_reply(int fd, const CancelFlag* cancel, double time_limit, std::size
   }
 }
 
+// Whether a worker's ending signal came from outside (another program, the system), not from a
+// crash of the engine.
+bool from_outside(int signal) {
+  return signal == SIGKILL || signal == SIGTERM || signal == SIGINT || signal == SIGHUP || signal == SIGQUIT;
+}
+
 // A worker that ended by a signal: a crash of the engine (on its input), or stopped from outside.
 [[noreturn]] void throw_signalled(const std::string& engine, int signal, const std::string& said) {
   const std::string what = "signal " + std::to_string(signal) + ": " + strsignal(signal);
   const std::string words = said.empty() ? std::string() : " (it said: \"" + said + "\")";
-  if (signal == SIGKILL || signal == SIGTERM || signal == SIGINT || signal == SIGHUP || signal == SIGQUIT)
+  if (from_outside(signal))
     throw WorkerError(engine + ": the engine's worker was stopped from outside (" + what +
                       "): by another program or by the system, e.g. when memory ran out" + words);
   throw EngineError(engine + " crashed (" + what + ")" + words +
@@ -470,9 +476,7 @@ MeshResult run_on_worker(const std::string& engine, const std::string& program, 
     // SIGSEGV in test_engines' regions-and-holes case, whose gmsh jobs run on the worker earlier
     // cases kept; not in 20 runs since.)
     const int signal = WTERMSIG(status);
-    const bool from_outside =
-        signal == SIGKILL || signal == SIGTERM || signal == SIGINT || signal == SIGHUP || signal == SIGQUIT;
-    if (w.reused && !from_outside) {
+    if (w.reused && !from_outside(signal)) {
       stale = true;
       return {};
     }
