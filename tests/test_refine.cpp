@@ -419,7 +419,7 @@ class TestRefine : public QObject {
       // Under keep 38 is missed: the report names the boundary edge whose domain angle its cells
       // share, which the result cannot beat.
       params.boundary = BoundaryPolicy::Keep;
-      params.max_iterations = light ? 3 : std::string(name) == "house" ? 100 : 15;
+      params.max_iterations = light ? 3 : std::string(name) == "house" ? 100 : 30;
       const RefineResult k = check_invariants(m, params, name);
       QVERIFY(!k.target_met);
       QVERIFY2(!std::isnan(k.fan_limit) && k.fan_limit_cells >= 1 && k.fan_limit_at.size() == 2, name);
@@ -434,6 +434,12 @@ class TestRefine : public QObject {
       // (check_invariants; a vertex enclosed by an insertion's cavity was left in none here).
       if (!light && std::string(name) == "house")
         QVERIFY2(worst(k.mesh, QualityMeasure::MinAngle) > 30.5,
+                 qPrintable(QString::number(worst(k.mesh, QualityMeasure::MinAngle))));
+      // The prism's shape phase (the first phase of an angle target) ends by the creep rule at
+      // 13.82 degrees; the run goes on with the angle itself (22.49), where that stall used to end
+      // it.
+      if (!light && std::string(name) == "prism")
+        QVERIFY2(worst(k.mesh, QualityMeasure::MinAngle) > 20,
                  qPrintable(QString::number(worst(k.mesh, QualityMeasure::MinAngle))));
     }
   }

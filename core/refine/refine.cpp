@@ -356,19 +356,12 @@ class Run {
 
   // After an iteration of local improvement (or the thesis' or engine's): the next phase, or an end.
   bool decide(int it, std::size_t operations, bool engine_pass) {
-    // The shape phase ends when it stalls (nothing to do, or three iterations without a better
-    // mesh): the target's own measure goes on from the best mesh.
+    // The shape phase ends when it stalls (nothing to do, three iterations without a better mesh,
+    // or a stall by the rules below): the target's own measure goes on from the best mesh.
     // (Going back to shape when the angle stalls, up to five times, gained nothing there.)
     if (objective_ != measure_ && improver_ &&
-        (operations == 0 || static_cast<std::size_t>(it) >= result_.best_iteration + 3)) {
-      objective_ = measure_;
-      requeue_ = requeue_for(objective_);
-      phase_start_ = static_cast<std::size_t>(it);
-      work_ = best_;
-      improver_ = make_improver(work_);
-      current_ = evaluate(work_, target_);
+        (operations == 0 || static_cast<std::size_t>(it) >= result_.best_iteration + 3) && next_phase(it))
       return true;
-    }
     if (operations == 0) {
       stop(result_, StopReason::NoOperation, "no operation improves the cells that miss the target");
       return false;
@@ -378,6 +371,7 @@ class Run {
     // its best). Not for the engine's passes, each of which is judged on its own.
     if (!engine_pass && strategy_ != Strategy::Thesis &&
         static_cast<std::size_t>(it) >= std::max(result_.best_iteration, phase_start_) + kStallIterations) {
+      if (next_phase(it)) return true;
       stop(result_, StopReason::Stalled,
            "the last " + std::to_string(kStallIterations) +
                " iterations improved neither the worst cell nor the count missing the target");
@@ -391,6 +385,7 @@ class Run {
       for (auto row = result_.history.rbegin(); row != result_.history.rend() && !then; ++row)
         if (row->iteration == it - static_cast<int>(kStallIterations)) then = &*row;
       if (then && !progressed(current_.row, *then, target_)) {
+        if (next_phase(it)) return true;
         std::ostringstream s;
         s << "the last " << kStallIterations << " iterations took the worst cell less than "
           << static_cast<int>(kStallProgress * 100) << " % of the way to the target and the cells missing it "
@@ -403,6 +398,21 @@ class Run {
       stop(result_, StopReason::GrowthLimit, "the cell growth limit was reached");
       return false;
     }
+    return true;
+  }
+
+  // Local improvement has stalled (or ended) in the shape phase: the target's own measure goes on
+  // from the best mesh (true), or there is no next phase (false). (A stall there used to end the
+  // run without trying the target's measure: the slanted prism under keep stopped at 13.82
+  // degrees, 22.49 with it.)
+  bool next_phase(int it) {
+    if (!improver_ || objective_ == measure_ || time_up()) return false;
+    objective_ = measure_;
+    requeue_ = requeue_for(objective_);
+    phase_start_ = static_cast<std::size_t>(it);
+    work_ = best_;
+    improver_ = make_improver(work_);
+    current_ = evaluate(work_, target_);
     return true;
   }
 
