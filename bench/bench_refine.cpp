@@ -265,10 +265,26 @@ int main(int argc, char** argv) {
   bool with_box = true;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
-    if (a == "--no-box")
+    if (a == "--help" || a == "-h") {
+      std::printf(
+          "usage: bench_refine [SHARED_DATA_DIR] [--no-box]\n"
+          "  Quality refinement beside TetGen's -r pass (and 2D beside CGAL) on the shared meshes,\n"
+          "  the generated boxes, the house and the slanted prism; a Markdown table on stdout.\n"
+          "  SHARED_DATA_DIR  default ../shared/data\n"
+          "  --no-box         without the 1M-tetrahedron box (about a minute of the run)\n");
+      return 0;
+    }
+    if (a == "--no-box") {
       with_box = false;
-    else
+    } else if (a.starts_with("-")) {
+      std::fprintf(stderr, "bench_refine: unknown option %s (see --help)\n", a.c_str());
+      return 2;
+    } else if (!std::filesystem::is_directory(a)) {
+      std::fprintf(stderr, "bench_refine: %s is not a directory (the shared data; see --help)\n", a.c_str());
+      return 2;
+    } else {
       data = a;
+    }
   }
   const std::filesystem::path dir =
       std::filesystem::temp_directory_path() / ("amesh-bench-refine-" + std::to_string(::getpid()));
