@@ -2,7 +2,8 @@
 # conversion); every other format has its own reader here. Images go through OpenImageIO, in a plugin.
 add_library(amesh_io STATIC
   text_reader.cpp output_file.cpp mesh_io.cpp format_vtk_legacy.cpp format_msh.cpp format_msh_write.cpp format_tetgen.cpp format_medit.cpp
-  format_surface.cpp format_ply.cpp image_io.cpp vtu_client.cpp plugin_loader.cpp volume_io.cpp)
+  format_surface.cpp format_ply.cpp image_io.cpp vtu_client.cpp plugin_loader.cpp volume_io.cpp volume_common.cpp
+  volume_inr.cpp volume_nifti.cpp volume_metaimage.cpp volume_nrrd.cpp volume_slices.cpp)
 # zlib: gzip-compressed 3D images (.inr.gz, .nii.gz) and compressed MetaImage / NRRD data.
 find_package(ZLIB REQUIRED)
 target_link_libraries(amesh_io PUBLIC amesh_core PRIVATE ${CMAKE_DL_LIBS} ZLIB::ZLIB)
