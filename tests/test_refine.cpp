@@ -428,6 +428,19 @@ class TestRefine : public QObject {
           qPrintable(QString("%1: %2 > %3").arg(name).arg(worst(k.mesh, QualityMeasure::MinAngle)).arg(k.fan_limit)));
       QVERIFY(std::abs(k.fan_limit * k.fan_limit_cells - k.fan_limit_angle) < 1e-9 * k.fan_limit_angle);
       QVERIFY(k.fan_limit_angle >= k.angle_bound - 1e-9);  // (the smallest domain angle is no larger)
+      // The boundary faces are the same after one iteration as after all: so is their bound (the
+      // best apex of a cell on a face, from the apex it has and from fixed starts; from the apex
+      // alone the house's bound was 37.25 after one iteration and 41.73 after a hundred, 60.85 in
+      // truth).
+      RefineParams one = params;
+      one.max_iterations = 1;
+      const RefineResult first = refine::refine(m, one);
+      QVERIFY2(std::abs(first.boundary_bound - k.boundary_bound) <= 1e-3 * k.boundary_bound,
+               qPrintable(QString("%1: %2 after one iteration, %3 after all")
+                              .arg(name)
+                              .arg(first.boundary_bound)
+                              .arg(k.boundary_bound)));
+      QVERIFY(k.boundary_bound >= worst(k.mesh, QualityMeasure::MinAngle));
       // Edge contraction takes a cell away where three shared a gable edge's 90 degrees: the
       // house gets past that old stop at 30.00 (36.20 in bench_refine's 100 iterations, where a
       // boundary face allows at most 36.54). Vertices it removes are not in the result

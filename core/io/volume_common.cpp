@@ -35,11 +35,6 @@ void swap_bytes(Volume& v) {
 
 }  // namespace
 
-std::string lower(std::string s) {
-  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return s;
-}
-
 std::string trim(const std::string& s) {
   const auto b = s.find_first_not_of(" \t\r\n");
   if (b == std::string::npos) return {};
@@ -153,7 +148,7 @@ void read_voxels(Input& in, Volume& v, bool big_endian) {
   if (big_endian != (std::endian::native == std::endian::big)) swap_bytes(v);
 }
 
-// ---- MetaImage and NRRD share: a type name table and the (optionally compressed) data ----
+// ---- MetaImage and NRRD share: the (optionally compressed) data and the header's numbers ----
 
 void inflate_voxels(const std::string& path, const std::string& compressed, Volume& v, bool big_endian) {
   const std::uint64_t want = static_cast<std::uint64_t>(v.voxel_count()) * volume::voxel_bytes(v.type);

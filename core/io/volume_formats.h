@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "core/io/text_reader.h"
 #include "core/io/volume_io.h"
 
 namespace amesh::io::detail {
@@ -19,7 +20,7 @@ namespace amesh::io::detail {
 using volume::Volume;
 using volume::VoxelType;
 
-std::string lower(std::string s);
+// (lower: text_reader.h's.)
 std::string trim(const std::string& s);
 bool ends_with(const std::string& s, const std::string& tail);
 // A ParseError naming the file (and the line or byte offset when known).

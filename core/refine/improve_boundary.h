@@ -21,16 +21,52 @@ double ImproverD<D>::face_bound(std::vector<Index>* face) const {
       Cell c = c_[id];
       const Index apex = c[i];
       c[i] = v;
-      Pt<D> position = p_[apex];
-      self->p_[v] = position;
-      double best = kInvalid;
-      for (int round = 0; round < 20; ++round) {
-        const double next = optimise(v, {c}, position, kInterior, Pt<D>{}, {});
-        if (!(next > best + 1e-9)) {
-          best = std::max(best, next);
-          break;
+      // The best apex of a single cell on the face is not found from one start: from the current
+      // apex alone the house's faces allowed 37.25 degrees after one iteration and 41.73 after a
+      // hundred (the same faces; 60.85 in truth). So also from fixed starts above the face's
+      // centroid at several heights on the apex's side, and the best of all.
+      std::vector<Pt<D>> starts{p_[apex]};
+      Pt<D> centroid{}, normal{};
+      double length = 0.0;
+      std::array<Pt<D>, D> corner{};
+      for (int k = 0, m = 0; k <= D; ++k)
+        if (k != i) corner[m++] = p_[c_[id][k]];
+      for (int m = 0; m < D; ++m)
+        for (int k = 0; k < D; ++k) centroid[k] += corner[m][k] / D;
+      for (int m = 0; m < D; ++m)
+        for (int n = m + 1; n < D; ++n) {
+          const auto e = simplex::sub<D>(corner[m], corner[n]);
+          length = std::max(length, std::sqrt(simplex::dot<D>(e, e)));
         }
-        best = next;
+      if constexpr (D == 3) {
+        normal = cross(simplex::sub<3>(corner[1], corner[0]), simplex::sub<3>(corner[2], corner[0]));
+      } else {
+        normal = {corner[0][1] - corner[1][1], corner[1][0] - corner[0][0]};
+      }
+      const double nn = std::sqrt(simplex::dot<D>(normal, normal));
+      const double side = simplex::dot<D>(normal, simplex::sub<D>(p_[apex], centroid)) > 0.0 ? 1.0 : -1.0;
+      if (nn > 0.0 && length > 0.0)
+        for (const double height : {0.25, 0.5, 0.82, 1.2}) {
+          Pt<D> start{};
+          for (int k = 0; k < D; ++k) start[k] = centroid[k] + side * height * length * normal[k] / nn;
+          starts.push_back(start);
+        }
+      double best = kInvalid;
+      for (const Pt<D>& start : starts) {
+        // (A face whose apex already reaches the lowest bound so far cannot lower it.)
+        if (best >= lowest) break;
+        Pt<D> position = start;
+        self->p_[v] = position;
+        double reached = kInvalid;
+        for (int round = 0; round < 20; ++round) {
+          const double next = optimise(v, {c}, position, kInterior, Pt<D>{}, {});
+          if (!(next > reached + 1e-9)) {
+            reached = std::max(reached, next);
+            break;
+          }
+          reached = next;
+        }
+        best = std::max(best, reached);
       }
       if (best < lowest) {
         lowest = best;
