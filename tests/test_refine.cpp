@@ -430,8 +430,8 @@ class TestRefine : public QObject {
       QVERIFY(k.fan_limit_angle >= k.angle_bound - 1e-9);  // (the smallest domain angle is no larger)
       // The boundary faces are the same after one iteration as after all: so is their bound (the
       // best apex of a cell on a face, from the apex it has and from fixed starts; from the apex
-      // alone the house's bound was 37.25 after one iteration and 41.73 after a hundred, 60.85 in
-      // truth).
+      // alone the house's bound was 37.25 after one iteration and 41.73 after a hundred; 60.85 with
+      // the fixed starts).
       RefineParams one = params;
       one.max_iterations = 1;
       const RefineResult first = refine::refine(m, one);

@@ -23,7 +23,7 @@ double ImproverD<D>::face_bound(std::vector<Index>* face) const {
       c[i] = v;
       // The best apex of a single cell on the face is not found from one start: from the current
       // apex alone the house's faces allowed 37.25 degrees after one iteration and 41.73 after a
-      // hundred (the same faces; 60.85 in truth). So also from fixed starts above the face's
+      // hundred (the same faces; 60.85 from these starts). So also from fixed starts above the face's
       // centroid at several heights on the apex's side, and the best of all.
       std::vector<Pt<D>> starts{p_[apex]};
       Pt<D> centroid{}, normal{};
