@@ -2,6 +2,7 @@
 // image.
 #include <cmath>
 #include <filesystem>
+#include <initializer_list>
 #include <map>
 
 #include "core/errors.h"
@@ -65,28 +66,23 @@ Volume read_metaimage(Input& in, const VolumeReadOptions& options) {
   v.type = type->second;
   if (keys.count("ElementNumberOfChannels") && trim(keys["ElementNumberOfChannels"]) != "1")
     fail(path, "ElementNumberOfChannels = " + keys["ElementNumberOfChannels"] + ": one value per voxel is read");
-  for (const char* key : {"ElementSpacing", "ElementSize"})
-    if (keys.count(key)) {
-      if (ndims == 2) {
-        const auto s = numbers<2>(path, key, keys[key]);
-        v.spacing = {s[0], s[1], 1.0};
-      } else {
-        v.spacing = numbers<3>(path, key, keys[key]);
+  // The first of `names` the header has, as a vector of ndims numbers (a 2D image's z: `z`).
+  auto vector_of = [&](std::initializer_list<const char*> names, std::array<double, 3>& out, double z) {
+    for (const char* key : names)
+      if (keys.count(key)) {
+        if (ndims == 2) {
+          const auto a = numbers<2>(path, key, keys[key]);
+          out = {a[0], a[1], z};
+        } else {
+          out = numbers<3>(path, key, keys[key]);
+        }
+        return;
       }
-      break;
-    }
+  };
+  vector_of({"ElementSpacing", "ElementSize"}, v.spacing, 1.0);
   if (options.spacing) v.spacing = *options.spacing;
   check_spacing(path, v.spacing);
-  for (const char* key : {"Offset", "Origin", "Position"})
-    if (keys.count(key)) {
-      if (ndims == 2) {
-        const auto o = numbers<2>(path, key, keys[key]);
-        v.origin = {o[0], o[1], 0.0};
-      } else {
-        v.origin = numbers<3>(path, key, keys[key]);
-      }
-      break;
-    }
+  vector_of({"Offset", "Origin", "Position"}, v.origin, 0.0);
   for (const double o : v.origin)
     if (!std::isfinite(o)) fail(path, "the origin (Offset) is not finite");
   for (const char* key : {"TransformMatrix", "Rotation", "Orientation"})
