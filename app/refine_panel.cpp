@@ -363,6 +363,17 @@ void RefinePanel::on_refined(ItemId id, std::shared_ptr<const refine::RefineResu
   const bool angle_target = target.measure == QualityMeasure::MinAngle ||
                             std::any_of(target.also.begin(), target.also.end(),
                                         [](const refine::Bound& b) { return b.measure == QualityMeasure::MinAngle; });
+  if (!std::isnan(result->boundary_bound)) {
+    // (In the run's measure: the target's, shape for a class target.)
+    const QualityMeasure measure = target.classes.empty() ? target.measure : QualityMeasure::Shape;
+    QString ids;
+    for (Index v : result->bound_face) ids += QStringLiteral(" %1").arg(v);
+    text += QStringLiteral(
+                " No cell on a boundary face can be better than %1 %2 (face%3: no apex gives a better cell on it).")
+                .arg(q(measure_name(measure)))
+                .arg(result->boundary_bound, 0, 'f', measure_info(measure).angle ? 2 : 3)
+                .arg(ids);
+  }
   if (angle_target && !std::isnan(result->angle_bound) && input && input->mesh)
     text += QStringLiteral(" The boundary allows a minimum %1angle of %2° at most (%3).")
                 .arg(input->mesh->cell_dimension == 3 ? "dihedral " : "")
