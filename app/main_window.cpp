@@ -10,9 +10,11 @@
 #include <QSettings>
 #include <QStatusBar>
 #include <QTabWidget>
+#include <QTimer>
 #include <QTreeView>
 
 #include "app/widget_helpers.h"
+#include "core/engines/worker_process.h"
 #include "core/io/image_io.h"
 
 namespace amesh::app {
@@ -65,6 +67,11 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   collision_panel_ = new CollisionPanel(&doc_, ops_, scene_, viewport_, this);
   refine_panel_ = new RefinePanel(&doc_, ops_, jobs_, scene_, this);
   volume_panel_ = new VolumePanel(&doc_, ops_, scene_, this);
+  // Engine workers kept between jobs leave after five idle minutes: waited for here, so that a
+  // studio that runs no engine for a while keeps no zombie processes.
+  auto* reaper = new QTimer(this);
+  connect(reaper, &QTimer::timeout, this, [] { engines::reap_kept_workers(); });
+  reaper->start(60'000);
 
   tree_ = document_tree(&doc_, this);
   panels_ = new QTabWidget(this);

@@ -302,6 +302,30 @@ class TestWorker : public QObject {
     QVERIFY2(gone, "the worker outlived its caller by a second");
   }
 
+  // A kept worker that has ended between jobs (it leaves after five idle minutes; here it is told
+  // to) is waited for at the pool's next look, whatever the engine, or by reap_kept_workers: it
+  // used to stay a zombie until a job of its own engine came.
+  void an_ended_kept_worker_is_not_left_a_zombie() {
+    for (const bool by_reap : {false, true}) {
+      QVERIFY(run("tetgen", unit_cube()).mesh.cell_count() > 0);
+      const std::vector<int> kept = kept_workers("tetgen");
+      QCOMPARE(kept.size(), std::size_t{1});
+      const int pid = kept.front();
+      ::kill(pid, SIGTERM);
+      // (Ended and not waited for: a zombie, which process_alive does not count.)
+      for (int i = 0; i < 2000 && process_alive(pid); ++i) QThread::msleep(5);
+      QVERIFY(!process_alive(pid));
+      QVERIFY(std::filesystem::exists("/proc/" + std::to_string(pid)));
+      if (by_reap) {
+        reap_kept_workers();
+      } else {
+        (void)kept_workers("netgen");  // (a look at another engine's workers)
+      }
+      QVERIFY2(!std::filesystem::exists("/proc/" + std::to_string(pid)), "the ended worker is still a zombie");
+      QVERIFY(kept_workers("tetgen").empty());
+    }
+  }
+
   // A kept worker that crashes on a job (SIGSEGV, as Gmsh once did in CI in a worker that had
   // meshed before) is not the engine's verdict: the job goes once more to a new worker. A new
   // worker's crash is reported (the abort above). (Last: the new worker it leaves has held a

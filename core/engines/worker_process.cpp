@@ -134,7 +134,8 @@ void close_error(Worker& w) {
 // libraries again (about 0.15 s); one for each engine it ran (one engine's library state never
 // meets another's: an engine comparison keeps all seven) and the program it was started from, at
 // most eight (the oldest goes first). A kept worker that ended meanwhile (it leaves after five
-// idle minutes) is dropped when looked at.
+// idle minutes) is waited for and dropped at the pool's next look at any engine (or reap()), so
+// that it does not stay a zombie until its own engine runs again.
 class WorkerPool {
  public:
   static constexpr std::size_t kKept = 8;
@@ -144,25 +145,22 @@ class WorkerPool {
   }
   bool take(const std::string& program, const std::string& engine, Worker& out) {
     const std::lock_guard lock(mutex_);
-    while (!idle_.empty()) {
-      auto it = std::find_if(idle_.begin(), idle_.end(),
-                             [&](const Worker& w) { return w.program == program && w.engine == engine; });
-      if (it == idle_.end()) return false;
-      Worker w = std::move(*it);
-      idle_.erase(it);
-      if (::waitpid(w.pid, &w.status, WNOHANG) == w.pid) {  // (ended: only its files to close)
-        ::close(w.channel);
-        ::close(w.error);
-        continue;
-      }
-      w.reused = true;
-      out = std::move(w);
-      return true;
-    }
-    return false;
+    reap_locked();
+    auto it = std::find_if(idle_.begin(), idle_.end(),
+                           [&](const Worker& w) { return w.program == program && w.engine == engine; });
+    if (it == idle_.end()) return false;
+    out = std::move(*it);
+    idle_.erase(it);
+    out.reused = true;
+    return true;
+  }
+  void reap() {
+    const std::lock_guard lock(mutex_);
+    reap_locked();
   }
   std::vector<int> pids(const std::string& engine) {
     const std::lock_guard lock(mutex_);
+    reap_locked();
     std::vector<int> out;
     for (const Worker& w : idle_)
       if (engine.empty() || w.engine == engine) out.push_back(static_cast<int>(w.pid));
@@ -172,6 +170,7 @@ class WorkerPool {
     Worker dropped;
     {
       const std::lock_guard lock(mutex_);
+      reap_locked();
       // One per engine (two jobs of one engine at once leave the older worker), the oldest first
       // beyond kKept.
       auto same = std::find_if(idle_.begin(), idle_.end(),
@@ -188,6 +187,18 @@ class WorkerPool {
   }
 
  private:
+  // Kept workers that have ended: waited for (no zombie), their files closed, dropped.
+  void reap_locked() {
+    idle_.erase(std::remove_if(idle_.begin(), idle_.end(),
+                               [](Worker& w) {
+                                 if (::waitpid(w.pid, &w.status, WNOHANG) != w.pid) return false;
+                                 ::close(w.channel);
+                                 ::close(w.error);
+                                 return true;
+                               }),
+                idle_.end());
+  }
+
   std::mutex mutex_;
   std::vector<Worker> idle_;
 };
@@ -515,6 +526,8 @@ MeshResult run_job(const std::string& engine, const std::string& job, const Canc
 }  // namespace
 
 std::vector<int> kept_workers(const std::string& engine) { return WorkerPool::instance().pids(engine); }
+
+void reap_kept_workers() { WorkerPool::instance().reap(); }
 
 MeshResult mesh_in_worker(const std::string& engine, const MeshRequest& request, const CancelFlag* cancel,
                           bool keep_worker) {

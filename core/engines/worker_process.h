@@ -46,6 +46,11 @@ MeshResult volume_in_worker(const std::string& engine, const volume::Volume& ima
 // The process ids of the workers kept between jobs, of `engine` or all (for tests and diagnostics).
 std::vector<int> kept_workers(const std::string& engine = {});
 
+// Waits for the kept workers that have ended (a kept worker leaves after five idle minutes) so
+// that none stays a zombie; every use of the pool does it too. For a long-lived program that may
+// run no engine for a while (the studio calls it every minute).
+void reap_kept_workers();
+
 // The worker's side: receives jobs (as mesh_in_worker sends them) on `channel`, runs each and
 // writes its reply back, until the channel closes, a job fails or none comes for five minutes.
 // The program amesh-worker is this call.
