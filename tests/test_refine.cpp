@@ -3,6 +3,7 @@
 // the volume of the whole and of every region and the regions kept), perturbed good meshes
 // brought back, the thesis' method, orientation, unchanged input with its reason, cancel,
 // class targets, attributes, the boundary's bounds and errors.
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -383,9 +384,9 @@ class TestRefine : public QObject {
     // without quality bounds. Under shape boundary edges are split too, their new vertices sliding
     // within their facet or along the crease, and the domain stays exactly (a split vertex once
     // left its facet by 6.6e-8 and the house's volume changed by 1e-9: caught here). The house
-    // reaches 38 degrees; the prism 37.98 (36.00 before edge contraction, where five cells shared
-    // a flat facet's 180 degrees at a boundary edge; 34.81 without edge splits), and the report
-    // names what stops it.
+    // reaches 38 degrees; so does the prism (36.00 before edge contraction, where five cells
+    // shared a flat facet's 180 degrees at a boundary edge; 34.81 without edge splits; 37.98
+    // before restarts).
     const Plc house = house_plc();
     const Plc prism = slanted_prism_plc();
     // (Under the sanitizers coarser meshes and fewer iterations: the same paths, a small part of
@@ -412,9 +413,15 @@ class TestRefine : public QObject {
       } else {
         QVERIFY2(!std::isnan(r.fan_limit) && reached <= r.fan_limit + 1e-9, qPrintable(figure));
       }
+      // Both meet it: the prism stalled at 37.98 with two cells sharing a slanted edge's 75.96
+      // degrees at two edges, until a stalled run went on from its best mesh with a vertex of its
+      // worst cells contracted though worse at once (the restart's note is in the history).
       if (!light) {
-        if (std::string(name) == "house") QVERIFY2(r.target_met, qPrintable(figure));
-        QVERIFY2(reached > 37.5, qPrintable(figure));
+        QVERIFY2(r.target_met, qPrintable(figure));
+        if (std::string(name) == "prism")
+          QVERIFY(std::any_of(r.history.begin(), r.history.end(), [](const Iteration& row) {
+            return row.note.find("restart from iteration") != std::string::npos;
+          }));
       }
       // Under keep 38 is missed: the report names the boundary edge whose domain angle its cells
       // share, which the result cannot beat.
@@ -442,8 +449,8 @@ class TestRefine : public QObject {
                               .arg(k.boundary_bound)));
       QVERIFY(k.boundary_bound >= worst(k.mesh, QualityMeasure::MinAngle));
       // Edge contraction takes a cell away where three shared a gable edge's 90 degrees: the
-      // house gets past that old stop at 30.00 (36.20 in bench_refine's 100 iterations, where a
-      // boundary face allows at most 36.54). Vertices it removes are not in the result
+      // house gets past that old stop at 30.00 (37.22 in bench_refine's 100 iterations, 36.20
+      // before restarts). Vertices it removes are not in the result
       // (check_invariants; a vertex enclosed by an insertion's cavity was left in none here).
       if (!light && std::string(name) == "house")
         QVERIFY2(worst(k.mesh, QualityMeasure::MinAngle) > 30.5,
@@ -639,6 +646,18 @@ class TestRefine : public QObject {
     QVERIFY2(worst(three.mesh) >= 0.3, qPrintable(QString::number(worst(three.mesh))));
     QVERIFY(worst_relative(three.mesh, all.target) >= 1.0);
     QVERIFY(!std::isnan(three.history.back().relative));
+    // Issue 30's goal: 35 degrees with the same bounds (about 15 s here; not under the
+    // sanitizers). Local improvement stalls at 33.16, then 34.94, each time at a boundary edge
+    // whose fan of cells one interior vertex splits badly; restarts with that vertex contracted
+    // (worse at once) get past both.
+    if (kSlowdown > 1) return;
+    all.target.threshold = 35.0;
+    all.max_iterations = 100;
+    const RefineResult higher = check_invariants(m, all, "elephant, 35 degrees and two bounds");
+    QVERIFY2(higher.target_met, qPrintable(QString::number(worst(higher.mesh, QualityMeasure::MinAngle))));
+    QVERIFY(worst(higher.mesh, QualityMeasure::MinAngle) >= 35.0);
+    QVERIFY(worst(higher.mesh, QualityMeasure::MaxAngle) <= 140.0);
+    QVERIFY(worst(higher.mesh) >= 0.3);
   }
 
   void errors() {

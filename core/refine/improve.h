@@ -54,6 +54,14 @@ class Improver {
   // insertion at the sub-face change the count. `where`: its ids; `cells`: how many share
   // `total` degrees.
   virtual double fan_limit(std::vector<Index>* where, int* cells, double* total) const = 0;
+  // A way out of a stall (tetrahedra, angle objectives): at the worst cells, a face flipped or
+  // an interior vertex contracted into a neighbour although the cells it makes are worse, the
+  // `skip`-th best such operation by the worst cell it makes. Local improvement, which takes
+  // only what is better, cannot leave a configuration when every single step out is worse, as
+  // where a vertex holds one cell too many around a boundary edge (the shared elephant under
+  // keep at 35 degrees, the slanted prism under shape at 38). False when there is none; `what`
+  // names it.
+  virtual bool force_operation(std::size_t skip, std::string* what) = 0;
   // The current mesh (live cells, in order; new vertices appended; attributes carried over).
   virtual Mesh mesh() const = 0;
 };

@@ -7,20 +7,16 @@
 
 namespace amesh::refine::detail {
 
-// Replaces the two cells of the face opposite vertex i of `id` by D cells around the segment
-// joining the two apexes (2D: edge flip; 3D: 2-3 flip), if that improves their worst.
 template <int D>
-bool ImproverD<D>::flip_face(Index id, int i) {
+double ImproverD<D>::flip_cells(Index id, int i, double floor, std::array<Cell, D>& created, Index* other) const {
   const Index n = neighbour(id, i);
-  if (n < 0 || reg_[n] != reg_[id]) return false;
-  const Cell t = c_[id];
+  if (n < 0 || reg_[n] != reg_[id]) return kInvalid;
+  const Cell& t = c_[id];
   Index apex = -1;
   for (Index w : c_[n])
     if (!has(t, w)) apex = w;
-  if (apex < 0 || edge_exists(t[i], apex)) return false;
-  if (live_ + D - 2 > max_cells_) return false;
-  const double before = std::min(q_[id], q_[n]);
-  std::array<Cell, D> created{};
+  if (apex < 0 || edge_exists(t[i], apex)) return kInvalid;
+  if (live_ + D - 2 > max_cells_) return kInvalid;
   double after = HUGE_VAL;
   int m = 0;
   for (int j = 0; j <= D; ++j) {
@@ -28,14 +24,30 @@ bool ImproverD<D>::flip_face(Index id, int i) {
     Cell c = t;
     c[j] = apex;
     after = std::min(after, evaluate(c));
-    if (!(after > before)) return false;
+    if (!(after > floor)) return kInvalid;
     created[m++] = c;
   }
-  if (!(after > before + improvement_margin(before))) return false;
+  if (other) *other = n;
+  return after;
+}
+
+template <int D>
+void ImproverD<D>::replace_pair(Index id, Index n, const std::array<Cell, D>& created) {
   const Index region = reg_[id], parent = parent_[id];
   kill(id);
   kill(n);
   for (const Cell& c : created) add(c, region, parent);
+}
+
+template <int D>
+bool ImproverD<D>::flip_face(Index id, int i) {
+  const Index n = neighbour(id, i);
+  if (n < 0) return false;
+  const double before = std::min(q_[id], q_[n]);
+  std::array<Cell, D> created{};
+  const double after = flip_cells(id, i, before, created, nullptr);
+  if (!(after > before + improvement_margin(before))) return false;
+  replace_pair(id, n, created);
   return true;
 }
 
@@ -218,6 +230,62 @@ bool ImproverD<D>::contract_cell_edge(const Cell& cell, PassStats& stats, bool c
     return true;
   }
   return false;
+}
+
+template <int D>
+bool ImproverD<D>::force_operation(std::size_t skip, std::string* what) {
+  if (D != 3 || !contracts_) return false;
+  double worst = HUGE_VAL;
+  for (std::size_t id = 0; id < c_.size(); ++id)
+    if (alive_[id]) worst = std::min(worst, q_[id]);
+  if (!(worst < HUGE_VAL)) return false;
+  // At the worst cells (ties count: the optimiser leaves several cells at one value): every
+  // contraction of an interior vertex into a vertex of its star, and every flip of a face, best
+  // first by the worst cell each makes. (Contraction: {a, b}; flip: {cell, -1 - face}.)
+  std::vector<std::pair<double, std::pair<Index, Index>>> options;
+  std::vector<Index> seen;
+  for (std::size_t id = 0; id < c_.size(); ++id) {
+    if (!alive_[id] || q_[id] > worst + 1e-6 * (1.0 + std::abs(worst))) continue;
+    std::array<Cell, D> created{};
+    for (int i = 0; i <= D; ++i)
+      if (const double value = flip_cells(static_cast<Index>(id), i, kInvalid, created, nullptr); value > kInvalid)
+        options.push_back({value, {static_cast<Index>(id), -1 - i}});
+    for (Index a : c_[id]) {
+      if (kind_[a] != kInterior || std::find(seen.begin(), seen.end(), a) != seen.end()) continue;
+      seen.push_back(a);
+      std::vector<Index> around;
+      for (Index s : star_[a])
+        for (Index b : c_[s])
+          if (b != a && std::find(around.begin(), around.end(), b) == around.end()) around.push_back(b);
+      for (Index b : around)
+        if (const double value = contraction(a, b, false, nullptr); value > kInvalid)
+          options.push_back({value, {a, b}});
+    }
+  }
+  if (skip >= options.size()) return false;
+  std::stable_sort(options.begin(), options.end(), [](const auto& x, const auto& y) { return x.first > y.first; });
+  const auto [a, b] = options[skip].second;
+  if (b < 0) {
+    std::array<Cell, D> created{};
+    Index n = -1;
+    if (!(flip_cells(a, -1 - b, kInvalid, created, &n) > kInvalid)) return false;
+    const Cell t = c_[a];
+    replace_pair(a, n, created);
+    if (what) {
+      std::ostringstream s;
+      s << "face";
+      for (int k = 0; k <= D; ++k)
+        if (k != -1 - b) s << ' ' << t[k];
+      s << " flipped";
+      *what = s.str();
+    }
+    return true;
+  }
+  std::vector<std::pair<Cell, Index>> created;
+  if (!(contraction(a, b, false, &created) > kInvalid)) return false;
+  contract(a, created);
+  if (what) *what = "vertex " + std::to_string(a) + " contracted into " + std::to_string(b);
+  return true;
 }
 
 // Edge removal, flips, then smoothing of the cell's vertices: true when one of them did something.

@@ -138,6 +138,8 @@ class ImproverD final : public Improver {
 
   std::map<std::vector<Index>, std::pair<double, int>> domain_angles() const;
 
+  bool force_operation(std::size_t skip, std::string* what) override;
+
   Mesh mesh() const override;
 
  private:
@@ -274,6 +276,12 @@ class ImproverD final : public Improver {
   // Replaces the two cells of the face opposite vertex i of `id` by D cells around the segment
   // joining the two apexes (2D: edge flip; 3D: 2-3 flip), if that improves their worst.
   bool flip_face(Index id, int i);
+  // That flip's new cells and the worst of them; kInvalid when there is no such flip (a
+  // constrained face, an existing edge, the cell budget) or a new cell is no better than
+  // `floor`. `other`: the cell across the face.
+  double flip_cells(Index id, int i, double floor, std::array<Cell, D>& created, Index* other) const;
+  // The cells id and n replaced by `created` (of id's region and parent).
+  void replace_pair(Index id, Index n, const std::array<Cell, D>& created);
 
   // Edge removal (3D): the ring of cells around the interior edge (a, b) is retriangulated by the
   // triangulation of its ring polygon that maximises the worst new cell (3-2, 4-4, ... flips).

@@ -6,6 +6,7 @@
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <iomanip>
 #include <map>
@@ -307,7 +308,8 @@ class Run {
         improver_->pass(current_.missing, requeue_, [&] { return (cancel_ && cancel_->load()) || time_up(); });
     progress_check(progress_);
     made.operations = stats.operations();
-    made.note = stats.note();
+    made.note = restart_note_.empty() ? stats.note() : restart_note_ + "; " + stats.note();
+    restart_note_.clear();
     made.next = improver_->mesh();
   }
 
@@ -363,6 +365,7 @@ class Run {
         (operations == 0 || static_cast<std::size_t>(it) >= result_.best_iteration + 3) && next_phase(it))
       return true;
     if (operations == 0) {
+      if (restart(it)) return true;
       stop(result_, StopReason::NoOperation, "no operation improves the cells that miss the target");
       return false;
     }
@@ -371,7 +374,7 @@ class Run {
     // its best). Not for the engine's passes, each of which is judged on its own.
     if (!engine_pass && strategy_ != Strategy::Thesis &&
         static_cast<std::size_t>(it) >= std::max(result_.best_iteration, phase_start_) + kStallIterations) {
-      if (next_phase(it)) return true;
+      if (next_phase(it) || restart(it)) return true;
       stop(result_, StopReason::Stalled,
            "the last " + std::to_string(kStallIterations) +
                " iterations improved neither the worst cell nor the count missing the target");
@@ -385,7 +388,7 @@ class Run {
       for (auto row = result_.history.rbegin(); row != result_.history.rend() && !then; ++row)
         if (row->iteration == it - static_cast<int>(kStallIterations)) then = &*row;
       if (then && !progressed(current_.row, *then, target_)) {
-        if (next_phase(it)) return true;
+        if (next_phase(it) || restart(it)) return true;
         std::ostringstream s;
         s << "the last " << kStallIterations << " iterations took the worst cell less than "
           << static_cast<int>(kStallProgress * 100) << " % of the way to the target and the cells missing it "
@@ -416,6 +419,46 @@ class Run {
     return true;
   }
 
+  // Local improvement has stalled in the target's own measure (an angle, on tetrahedra): it goes
+  // on from the best mesh with one of its worst cells' interior vertices contracted, worse at
+  // once (Improver::force_operation), and only a better mesh than the best counts. A restart
+  // that gains nothing is followed by the next contraction from the same best mesh, up to
+  // kTriesPerBest of them; a run restarts at most kRestarts times, and only while at most
+  // kFewMissing cells miss the target: one vertex is what holds a few cells back, not hundreds
+  // (the slanted prism under keep stalls with 818 missing; three restarts there cost 12 s and
+  // gained nothing). (Measured: the shared
+  // elephant under keep at 35 degrees with max 140 and shape 0.3 stalled at 33.16, one
+  // contraction of the vertex in the fan at its worst boundary edge took it to 35 in 0.6 s; the
+  // slanted prism under shape at 38 stalled at 37.98, two cells too many at two edges.)
+  bool restart(int it) {
+    constexpr int kRestarts = 20, kTriesPerBest = 6;
+    constexpr std::size_t kFewMissing = 50;
+    if (!improver_ || objective_ != measure_ || strategy_ == Strategy::Thesis || time_up() || restarts_ >= kRestarts ||
+        !angle_target() || best_row_.below > kFewMissing)
+      return false;
+    if (result_.best_iteration != restarted_from_) {
+      restarted_from_ = result_.best_iteration;
+      tries_ = 0;
+    } else if (++tries_ >= kTriesPerBest) {
+      return false;
+    }
+    auto fresh = make_improver(best_);
+    std::string what;
+    if (!fresh->force_operation(static_cast<std::size_t>(tries_), &what)) return false;
+    ++restarts_;
+    improver_ = std::move(fresh);
+    phase_start_ = static_cast<std::size_t>(it);
+    current_ = evaluate(improver_->mesh(), target_);
+    restart_note_ = "restart from iteration " + std::to_string(result_.best_iteration) + ": " + what;
+    return true;
+  }
+
+  bool angle_target() const {
+    return measure_ == QualityMeasure::MinAngle || std::any_of(bounds_.begin(), bounds_.end(), [](const Bound& b) {
+             return b.measure == QualityMeasure::MinAngle;
+           });
+  }
+
   // The bounds the kept boundary sets, the result's mesh and its reason.
   void finish() {
     if (improver_ && params_.boundary == BoundaryPolicy::Keep) {
@@ -427,10 +470,7 @@ class Run {
       const double angle = improver_->angle_bound(&result_.angle_bound_at, &result_.angle_bound_reason);
       if (angle < HUGE_VAL) result_.angle_bound = angle;
     }
-    const bool angle_target = measure_ == QualityMeasure::MinAngle ||
-                              std::any_of(bounds_.begin(), bounds_.end(),
-                                          [](const Bound& b) { return b.measure == QualityMeasure::MinAngle; });
-    if (angle_target && best_row_.below > 0 && params_.boundary != BoundaryPolicy::Free) {
+    if (angle_target() && best_row_.below > 0 && params_.boundary != BoundaryPolicy::Free) {
       const auto judge = detail::Improver::make(best_, QualityMeasure::MinAngle, params_.boundary, false, max_cells_);
       const double share = judge->fan_limit(&result_.fan_limit_at, &result_.fan_limit_cells, &result_.fan_limit_angle);
       if (share < HUGE_VAL) result_.fan_limit = share;
@@ -464,7 +504,10 @@ class Run {
   std::vector<Bound> bounds_;
   QualityMeasure objective_ = QualityMeasure::Shape;
   double requeue_ = 0.0;
-  std::size_t phase_start_ = 0;  // (the angle phase after the shape phase counts its stall anew)
+  std::size_t phase_start_ = 0;            // (the angle phase after the shape phase counts its stall anew)
+  int restarts_ = 0, tries_ = 0;           // (see restart)
+  std::size_t restarted_from_ = SIZE_MAX;  // the best iteration the last restart went on from
+  std::string restart_note_;               // for the next iteration's row
   std::unique_ptr<detail::Improver> improver_;
   Mesh work_, best_;
   Evaluated current_;
