@@ -371,13 +371,17 @@ class Run {
     }
     // Operations that lift neither the worst cell nor the count missing the target for this
     // many iterations end the run (the two-region cylinder at shape 0.6 ran 49 iterations past
-    // its best). Not for the engine's passes, each of which is judged on its own.
+    // its best). Not for the engine's passes, each of which is judged on its own. A restart (see
+    // restart) that has not yet gained gets fewer: its gains came within 1 to 8 iterations.
+    const std::size_t window =
+        restarts_ > 0 && result_.best_iteration < phase_start_ ? kRestartIterations : kStallIterations;
     if (!engine_pass && strategy_ != Strategy::Thesis &&
-        static_cast<std::size_t>(it) >= std::max(result_.best_iteration, phase_start_) + kStallIterations) {
+        static_cast<std::size_t>(it) >= std::max(result_.best_iteration, phase_start_) + window) {
       if (next_phase(it) || restart(it)) return true;
-      stop(result_, StopReason::Stalled,
-           "the last " + std::to_string(kStallIterations) +
-               " iterations improved neither the worst cell nor the count missing the target");
+      std::string why = "the last " + std::to_string(window) +
+                        " iterations improved neither the worst cell nor the count missing the target";
+      if (restarts_ > 0) why += " (after " + std::to_string(restarts_) + " restarts from the best mesh)";
+      stop(result_, StopReason::Stalled, why);
       return false;
     }
     // Nor do iterations that creep: better each time, yet by little (a house-shaped mesh under keep
@@ -393,6 +397,7 @@ class Run {
         s << "the last " << kStallIterations << " iterations took the worst cell less than "
           << static_cast<int>(kStallProgress * 100) << " % of the way to the target and the cells missing it "
           << "down by less than " << static_cast<int>(kStallProgress * 100) << " %";
+        if (restarts_ > 0) s << " (after " << restarts_ << " restarts from the best mesh)";
         stop(result_, StopReason::Stalled, s.str());
         return false;
       }
@@ -430,6 +435,7 @@ class Run {
   // elephant under keep at 35 degrees with max 140 and shape 0.3 stalled at 33.16, one
   // contraction of the vertex in the fan at its worst boundary edge took it to 35 in 0.6 s; the
   // slanted prism under shape at 38 stalled at 37.98, two cells too many at two edges.)
+  static constexpr std::size_t kRestartIterations = 8;
   bool restart(int it) {
     constexpr int kRestarts = 20, kTriesPerBest = 6;
     constexpr std::size_t kFewMissing = 50;
