@@ -477,11 +477,15 @@ void RefinePanel::show_iteration(int k) {
   }
   scene_->set_stand_in(item_, mesh, evaluation(k), {worst_cell(k)});
   const refine::Iteration& r = session_.row(k);
+  // (What the iteration did, as the history's note has it: a restart from the best mesh is seen
+  // here, not only in the saved history.)
+  const QString did = r.note.empty() ? QString() : QStringLiteral(" It did: %1.").arg(q(r.note));
   status_->setText(QStringLiteral("Showing iteration %1 in place of the input: worst %2 %3 (marked), %4 cells missing "
-                                  "the target. Click iteration 0 for the input.")
+                                  "the target.%5 Click iteration 0 for the input.")
                        .arg(k)
                        .arg(measure_label(), number(r.worst))
-                       .arg(count(r.below)));
+                       .arg(count(r.below))
+                       .arg(did));
 }
 
 QString RefinePanel::measure_label() const {

@@ -143,6 +143,15 @@ inline RefineResult check_invariants(const Mesh& input, const RefineParams& para
   }
   if (!r.changed && r.mesh.points != input.points) qFatal("%s: unchanged, yet the mesh differs", label.c_str());
   if (r.history.empty() || r.history.front().iteration != 0) qFatal("%s: no history", label.c_str());
+  // The result is the best row of the history, and says whether that meets the target.
+  if (r.best_iteration >= r.history.size())
+    qFatal("%s: best iteration %zu of %zu", label.c_str(), r.best_iteration, r.history.size());
+  const Iteration& best = r.history[r.best_iteration];
+  if (r.changed && params.target.classes.empty() && !(std::abs(best.worst - after) <= 1e-9 * (1.0 + std::abs(after))))
+    qFatal("%s: the result's worst %.17g is not its best row's %.17g", label.c_str(), after, best.worst);
+  if (r.target_met != (best.below == 0) || (r.stop == refine::StopReason::TargetMet && !r.target_met))
+    qFatal("%s: target met %d, the best row misses it in %zu cells, stop %s", label.c_str(), int(r.target_met),
+           best.below, std::string(refine::stop_reason_name(r.stop)).c_str());
   return r;
 }
 

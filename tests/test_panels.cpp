@@ -259,6 +259,10 @@ class TestPanels : public QObject {
     QTest::mouseClick(panel->history_chart()->viewport(), Qt::LeftButton, {},
                       panel->history_chart()->mapFromScene(QPointF(x, plot.center().y())));
     QCOMPARE(panel->shown_iteration(), 1);
+    // The status says what that iteration did (its history note).
+    QVERIFY(!panel->history()[1].note.empty());
+    QVERIFY2(panel->status()->text().contains(QString::fromStdString(panel->history()[1].note)),
+             qPrintable(panel->status()->text()));
     QVERIFY(w->scene()->stand_in_layer());
     QCOMPARE(&w->scene()->stand_in_layer()->mesh(), panel->iteration_mesh(1).get());
     QVERIFY(w->scene()->stand_in_layer()->visible());

@@ -13,6 +13,7 @@
 #include "core/errors.h"
 #include "core/io/mesh_io.h"
 #include "core/io/poly_io.h"
+#include "core/refine/improve.h"
 #include "core/refine/refine_detail.h"
 #include "refine_support.h"
 
@@ -453,7 +454,7 @@ class TestRefine : public QObject {
       // before restarts). Vertices it removes are not in the result
       // (check_invariants; a vertex enclosed by an insertion's cavity was left in none here).
       if (!light && std::string(name) == "house")
-        QVERIFY2(worst(k.mesh, QualityMeasure::MinAngle) > 30.5,
+        QVERIFY2(worst(k.mesh, QualityMeasure::MinAngle) > 37.0,
                  qPrintable(QString::number(worst(k.mesh, QualityMeasure::MinAngle))));
       // The prism's shape phase (the first phase of an angle target) ends by the creep rule at
       // 13.82 degrees; the run goes on with the angle itself (22.49), where that stall used to end
@@ -462,6 +463,46 @@ class TestRefine : public QObject {
         QVERIFY2(worst(k.mesh, QualityMeasure::MinAngle) > 20,
                  qPrintable(QString::number(worst(k.mesh, QualityMeasure::MinAngle))));
     }
+  }
+
+  void forced_operations_keep_the_domain() {
+    // A restart's forced operation (Improver::force_operation), each of the options in turn from
+    // the same mesh, as the restarts take them: every cell stays positive, the boundary and the
+    // volume stay, a contraction takes one vertex away and a flip adds one cell. (Here directly,
+    // so that it runs under the sanitizers too, on a coarse mesh.)
+    engines::MeshRequest request;
+    request.input = house_plc();
+    request.max_size = 0.02;
+    const Mesh m = engines::make_engine("tetgen")->mesh(request).mesh;
+    const double volume = region_volumes(m).at(0);
+    std::size_t done = 0, contractions = 0;
+    for (std::size_t skip = 0; skip < 8; ++skip) {
+      const auto improver =
+          detail::Improver::make(m, QualityMeasure::MinAngle, BoundaryPolicy::Keep, true, 3 * m.cell_count(), {});
+      std::string what;
+      if (!improver->force_operation(skip, &what)) break;
+      ++done;
+      const Mesh out = improver->mesh();
+      const std::string label = "option " + std::to_string(skip) + ": " + what;
+      QVERIFY2(!what.empty(), label.c_str());
+      const OrientationCount o = count_orientations(out);
+      QVERIFY2(o.negative == 0 && o.degenerate == 0, label.c_str());
+      validate(out, label);
+      QVERIFY2(boundary_key(out) == boundary_key(m), label.c_str());
+      QVERIFY2(std::abs(region_volumes(out).at(0) - volume) <= 1e-11 * volume, label.c_str());
+      if (what.find("contracted") != std::string::npos) {
+        ++contractions;
+        QVERIFY2(out.vertex_count() + 1 == m.vertex_count() && out.cell_count() < m.cell_count(), label.c_str());
+      } else {
+        QVERIFY2(what.find("flipped") != std::string::npos, label.c_str());
+        QVERIFY2(out.vertex_count() == m.vertex_count() && out.cell_count() == m.cell_count() + 1, label.c_str());
+      }
+    }
+    QVERIFY2(done >= 2 && contractions >= 1, qPrintable(QString::number(done)));
+    // Triangles: none (restarts are for tetrahedra).
+    const Mesh s = square(6, 0.2);
+    QVERIFY(!detail::Improver::make(s, QualityMeasure::MinAngle, BoundaryPolicy::Keep, true, 3 * s.cell_count(), {})
+                 ->force_operation(0, nullptr));
   }
 
   void creeping_runs_end_as_stalled() {
@@ -655,6 +696,9 @@ class TestRefine : public QObject {
     all.max_iterations = 100;
     const RefineResult higher = check_invariants(m, all, "elephant, 35 degrees and two bounds");
     QVERIFY2(higher.target_met, qPrintable(QString::number(worst(higher.mesh, QualityMeasure::MinAngle))));
+    QVERIFY(std::any_of(higher.history.begin(), higher.history.end(), [](const Iteration& row) {
+      return row.note.find("restart from iteration") != std::string::npos;
+    }));
     QVERIFY(worst(higher.mesh, QualityMeasure::MinAngle) >= 35.0);
     QVERIFY(worst(higher.mesh, QualityMeasure::MaxAngle) <= 140.0);
     QVERIFY(worst(higher.mesh) >= 0.3);

@@ -244,12 +244,20 @@ bool ImproverD<D>::force_operation(std::size_t skip, std::string* what) {
   // first by the worst cell each makes. (Contraction: {a, b}; flip: {cell, -1 - face}.)
   std::vector<std::pair<double, std::pair<Index, Index>>> options;
   std::vector<Index> seen;
+  std::vector<std::array<Index, D>> faces;  // (a face two of the worst cells share is one option)
   for (std::size_t id = 0; id < c_.size(); ++id) {
     if (!alive_[id] || q_[id] > worst + 1e-6 * (1.0 + std::abs(worst))) continue;
     std::array<Cell, D> created{};
-    for (int i = 0; i <= D; ++i)
+    for (int i = 0; i <= D; ++i) {
+      std::array<Index, D> face{};
+      for (int k = 0, m = 0; k <= D; ++k)
+        if (k != i) face[m++] = c_[id][k];
+      std::sort(face.begin(), face.end());
+      if (std::find(faces.begin(), faces.end(), face) != faces.end()) continue;
+      faces.push_back(face);
       if (const double value = flip_cells(static_cast<Index>(id), i, kInvalid, created, nullptr); value > kInvalid)
         options.push_back({value, {static_cast<Index>(id), -1 - i}});
+    }
     for (Index a : c_[id]) {
       if (kind_[a] != kInterior || std::find(seen.begin(), seen.end(), a) != seen.end()) continue;
       seen.push_back(a);

@@ -228,7 +228,9 @@ class Run {
 
   // Iteration `it`; false when the loop ends (result_'s reason set).
   bool iteration(int it) {
-    if (current_.row.below == 0) {
+    // (A restart's forced operation may meet the target by itself: its mesh is judged first, as
+    // this iteration's.)
+    if (current_.row.below == 0 && restart_note_.empty()) {
       stop(result_, StopReason::TargetMet, "the target is met");
       return false;
     }
@@ -307,7 +309,7 @@ class Run {
     const auto stats =
         improver_->pass(current_.missing, requeue_, [&] { return (cancel_ && cancel_->load()) || time_up(); });
     progress_check(progress_);
-    made.operations = stats.operations();
+    made.operations = stats.operations() + (restart_note_.empty() ? 0 : 1);
     made.note = restart_note_.empty() ? stats.note() : restart_note_ + "; " + stats.note();
     restart_note_.clear();
     made.next = improver_->mesh();
@@ -374,7 +376,7 @@ class Run {
     // its best). Not for the engine's passes, each of which is judged on its own. A restart (see
     // restart) that has not yet gained gets fewer: its gains came within 1 to 8 iterations.
     const std::size_t window =
-        restarts_ > 0 && result_.best_iteration < phase_start_ ? kRestartIterations : kStallIterations;
+        restarts_ > 0 && result_.best_iteration <= phase_start_ ? kRestartIterations : kStallIterations;
     if (!engine_pass && strategy_ != Strategy::Thesis &&
         static_cast<std::size_t>(it) >= std::max(result_.best_iteration, phase_start_) + window) {
       if (next_phase(it) || restart(it)) return true;
@@ -440,7 +442,8 @@ class Run {
     constexpr int kRestarts = 20, kTriesPerBest = 6;
     constexpr std::size_t kFewMissing = 50;
     if (!improver_ || objective_ != measure_ || strategy_ == Strategy::Thesis || time_up() || restarts_ >= kRestarts ||
-        !angle_target() || best_row_.below > kFewMissing)
+        !angle_target() || best_row_.below > kFewMissing || best_row_.below == 0 || it >= params_.max_iterations ||
+        best_.dimension != 3 || best_.cell_dimension != 3)
       return false;
     if (result_.best_iteration != restarted_from_) {
       restarted_from_ = result_.best_iteration;
