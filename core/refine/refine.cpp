@@ -427,16 +427,16 @@ class Run {
   }
 
   // Local improvement has stalled in the target's own measure (an angle, on tetrahedra): it goes
-  // on from the best mesh with one of its worst cells' interior vertices contracted, worse at
-  // once (Improver::force_operation), and only a better mesh than the best counts. A restart
-  // that gains nothing is followed by the next contraction from the same best mesh, up to
-  // kTriesPerBest of them; a run restarts at most kRestarts times, and only while at most
-  // kFewMissing cells miss the target: one vertex is what holds a few cells back, not hundreds
-  // (the slanted prism under keep stalls with 818 missing; three restarts there cost 12 s and
-  // gained nothing). (Measured: the shared
-  // elephant under keep at 35 degrees with max 140 and shape 0.3 stalled at 33.16, one
-  // contraction of the vertex in the fan at its worst boundary edge took it to 35 in 0.6 s; the
-  // slanted prism under shape at 38 stalled at 37.98, two cells too many at two edges.)
+  // on from the best mesh with one operation at its worst cells forced, worse at once (an
+  // interior vertex contracted or a face flipped: Improver::force_operation), and only a mesh
+  // better than the best counts. A restart that gains nothing is followed by the next option from
+  // the same best mesh, up to kTriesPerBest of them; a run restarts at most kRestarts times, and
+  // only while at most kFewMissing cells miss the target: one vertex is what holds a few cells
+  // back, not hundreds (the slanted prism under keep stalls with 818 missing; three restarts
+  // there cost 12 s and gained nothing). Measured: the shared elephant under keep at 35 degrees
+  // with max 140 and shape 0.3 stalled at 33.16, and one contraction of the vertex in the fan at
+  // its worst boundary edge took it to 34.94 at once, a later one to 35; the slanted prism under
+  // shape at 38 stalled at 37.98, two cells too many at two edges, and met it.
   static constexpr std::size_t kRestartIterations = 8;
   bool restart(int it) {
     constexpr int kRestarts = 20, kTriesPerBest = 6;
