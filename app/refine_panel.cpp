@@ -360,12 +360,10 @@ void RefinePanel::on_refined(ItemId id, std::shared_ptr<const refine::RefineResu
   const Item* input = doc_->find(item_);  // (the item may have gone during the job)
   // (The angle bound speaks of angles: only for an angle target or bound, not under a shape target.)
   const refine::Target& target = session_.job_params().target;
-  const bool angle_target = target.measure == QualityMeasure::MinAngle ||
-                            std::any_of(target.also.begin(), target.also.end(),
-                                        [](const refine::Bound& b) { return b.measure == QualityMeasure::MinAngle; });
+  const bool angle_target = refine::bounds_min_angle(target);
   if (!std::isnan(result->boundary_bound)) {
     // (In the run's measure: the target's, shape for a class target.)
-    const QualityMeasure measure = target.classes.empty() ? target.measure : QualityMeasure::Shape;
+    const QualityMeasure measure = refine::target_measure(target);
     QString ids;
     for (Index v : result->bound_face) ids += QStringLiteral(" %1").arg(v);
     text += QStringLiteral(

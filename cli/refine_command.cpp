@@ -212,9 +212,7 @@ void print_text(std::ostream& out, const std::string& path, const std::string& o
     out << ": no apex gives a better cell on it)\n";
   }
   // (The angle bound speaks of angles: only for an angle target or bound.)
-  const bool angle_target = params.target.measure == QualityMeasure::MinAngle ||
-                            std::any_of(params.target.also.begin(), params.target.also.end(),
-                                        [](const refine::Bound& b) { return b.measure == QualityMeasure::MinAngle; });
+  const bool angle_target = refine::bounds_min_angle(params.target);
   if (angle_target && !std::isnan(result.angle_bound)) {
     out << "  the boundary allows a minimum " << (tets ? "dihedral " : "") << "angle of at most "
         << fixed(result.angle_bound, 2) << " deg (" << result.angle_bound_reason;

@@ -61,7 +61,7 @@ Mesh engine_step_2d(const Mesh& mesh, const engines::Mesher& engine, const Refin
   const Target& t = params.target;
   std::vector<double> angles(std::begin(kEngineAngles2d), std::end(kEngineAngles2d));
   if (t.classes.empty() && t.measure == QualityMeasure::MinAngle) {
-    const double wanted = std::min(threshold_of(t) + 0.5, 33.0);
+    const double wanted = std::min(target_threshold(t) + 0.5, 33.0);
     std::erase_if(angles, [&](double a) { return a >= wanted; });
     angles.insert(angles.begin(), wanted);
   }
@@ -106,11 +106,11 @@ Mesh engine_step_3d(const Mesh& mesh, const engines::Mesher& engine, const Refin
   // gave 15,336 tetrahedra, /20 31,526, /22 did not end in 100 s and /30 ran out of memory after
   // 22 s; local improvement takes it on from there.
   if (t.classes.empty() && t.measure == QualityMeasure::MinAngle)
-    request.min_dihedral = std::min(threshold_of(t), 18.0);
+    request.min_dihedral = std::min(target_threshold(t), 18.0);
   if (t.classes.empty() && t.measure == QualityMeasure::MaxAngle)
-    request.engine_options["max_dihedral"] = std::clamp(threshold_of(t), 91.0, 179.0);
+    request.engine_options["max_dihedral"] = std::clamp(target_threshold(t), 91.0, 179.0);
   if (t.classes.empty() && t.measure == QualityMeasure::RadiusEdgeRatio)
-    request.radius_edge = std::max(1.0, threshold_of(t));
+    request.radius_edge = std::max(1.0, target_threshold(t));
   request.max_cells = limit;  // (the growth limit over the refinement's input, not this pass's)
   Mesh out = engine.refine_mesh(mesh, request, cancel).mesh;
   // TetGen's -Y keeps the boundary's geometry, yet its optimisation may flip faces within flat

@@ -106,7 +106,7 @@ Iteration evaluate_target(const Mesh& mesh, const Target& target, const std::vec
   return evaluate(mesh, target, values).row;
 }
 bool better_iteration(const Iteration& a, const Iteration& b, const Target& target) {
-  return better(a, b, objective_measure(target));
+  return better(a, b, target_measure(target));
 }
 
 namespace {
@@ -160,7 +160,7 @@ class Run {
         target_(params.target),
         progress_(progress),
         start_(start),
-        measure_(objective_measure(params.target)),
+        measure_(target_measure(params.target)),
         max_cells_(static_cast<std::size_t>(std::ceil(params.max_growth * static_cast<double>(input.cell_count())))),
         cancel_(progress ? progress->cancel_flag() : nullptr),
         strategy_(params.strategy),
@@ -223,7 +223,7 @@ class Run {
 
   double requeue_for(QualityMeasure o) const {
     if (!target_.classes.empty() || o != measure_) return -HUGE_VAL;
-    return bounds_.empty() ? detail::Improver::to_objective(measure_, threshold_of(target_)) : 1.0;
+    return bounds_.empty() ? detail::Improver::to_objective(measure_, target_threshold(target_)) : 1.0;
   }
 
   // Iteration `it`; false when the loop ends (result_'s reason set).
@@ -442,8 +442,8 @@ class Run {
     constexpr int kRestarts = 20, kTriesPerBest = 6;
     constexpr std::size_t kFewMissing = 50;
     if (!improver_ || objective_ != measure_ || strategy_ == Strategy::Thesis || time_up() || restarts_ >= kRestarts ||
-        !angle_target() || best_row_.below > kFewMissing || best_row_.below == 0 || it >= params_.max_iterations ||
-        best_.dimension != 3 || best_.cell_dimension != 3)
+        !bounds_min_angle(target_) || best_row_.below > kFewMissing || best_row_.below == 0 ||
+        it >= params_.max_iterations || best_.dimension != 3 || best_.cell_dimension != 3)
       return false;
     if (result_.best_iteration != restarted_from_) {
       restarted_from_ = result_.best_iteration;
@@ -462,12 +462,6 @@ class Run {
     return true;
   }
 
-  bool angle_target() const {
-    return measure_ == QualityMeasure::MinAngle || std::any_of(bounds_.begin(), bounds_.end(), [](const Bound& b) {
-             return b.measure == QualityMeasure::MinAngle;
-           });
-  }
-
   // The bounds the kept boundary sets, the result's mesh and its reason.
   void finish() {
     if (improver_ && params_.boundary == BoundaryPolicy::Keep) {
@@ -479,7 +473,7 @@ class Run {
       const double angle = improver_->angle_bound(&result_.angle_bound_at, &result_.angle_bound_reason);
       if (angle < HUGE_VAL) result_.angle_bound = angle;
     }
-    if (angle_target() && best_row_.below > 0 && params_.boundary != BoundaryPolicy::Free) {
+    if (bounds_min_angle(target_) && best_row_.below > 0 && params_.boundary != BoundaryPolicy::Free) {
       const auto judge = detail::Improver::make(best_, QualityMeasure::MinAngle, params_.boundary, false, max_cells_);
       const double share = judge->fan_limit(&result_.fan_limit_at, &result_.fan_limit_cells, &result_.fan_limit_angle);
       if (share < HUGE_VAL) result_.fan_limit = share;
@@ -535,7 +529,7 @@ static RefineResult refine_one(const Mesh& input, const RefineParams& params, Pr
 
 // Auto's choice between improve alone (a) and the engine then improve (b), with a note.
 static RefineResult pick_better(RefineResult a, RefineResult b, const Target& target, const std::string& engine) {
-  const QualityMeasure measure = objective_measure(target);
+  const QualityMeasure measure = target_measure(target);
   const Iteration& ra = a.history[a.best_iteration];
   const Iteration& rb = b.history[b.best_iteration];
   std::ostringstream note;

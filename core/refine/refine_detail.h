@@ -10,6 +10,7 @@
 
 #include "core/engines/mesher.h"
 #include "core/refine/refine.h"
+#include "core/refine/refine_report.h"
 
 namespace amesh::refine::detail {
 
@@ -21,9 +22,6 @@ inline constexpr std::size_t kStallIterations = 10;
 // Ends the loop's account: why (for front ends) and in words.
 void stop(RefineResult& result, StopReason why, std::string text);
 double seconds_since(Clock::time_point t);
-// The measure the target judges by (shape for a class target) and its threshold.
-QualityMeasure objective_measure(const Target& t);
-double threshold_of(const Target& t);
 // Whether a value misses a bound (NaN always does).
 bool misses(double value, QualityMeasure measure, double threshold);
 // The target's measure and its further bounds, each with its threshold (empty without bounds).

@@ -17,6 +17,12 @@ double target_threshold(const Target& target) {
   return target.threshold >= 0 ? target.threshold : default_threshold(target.measure);
 }
 
+bool bounds_min_angle(const Target& target) {
+  return target_measure(target) == QualityMeasure::MinAngle ||
+         std::any_of(target.also.begin(), target.also.end(),
+                     [](const Bound& b) { return b.measure == QualityMeasure::MinAngle; });
+}
+
 MeshFigures mesh_figures(const Mesh& mesh, const Target& target) {
   MeshFigures s;
   const QualityMeasure measure = target_measure(target);

@@ -24,6 +24,9 @@ MeshFigures mesh_figures(const Mesh& mesh, const Target& target);
 // default when the target gives none).
 QualityMeasure target_measure(const Target& target);
 double target_threshold(const Target& target);
+// Whether the target bounds the minimum angle (dihedral for tetrahedra), as its measure or as a
+// further bound: what the angle bounds and fan limits of a result speak of.
+bool bounds_min_angle(const Target& target);
 
 // One history row: iteration, worst, relative (NaN without bounds), also_worst, below, cells,
 // vertices, classes, seconds, operations, note.

@@ -17,10 +17,6 @@ void stop(RefineResult& result, StopReason why, std::string text) {
 
 double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
-QualityMeasure objective_measure(const Target& t) { return t.classes.empty() ? t.measure : QualityMeasure::Shape; }
-
-double threshold_of(const Target& t) { return t.threshold >= 0.0 ? t.threshold : default_threshold(t.measure); }
-
 bool misses(double value, QualityMeasure measure, double threshold) {
   if (std::isnan(value)) return true;
   return lower_is_worse(measure) ? value < threshold : value > threshold;
@@ -29,7 +25,7 @@ bool misses(double value, QualityMeasure measure, double threshold) {
 // The target's measure and its further bounds, each with its threshold (empty without bounds).
 std::vector<Bound> bounds_of(const Target& t) {
   if (t.also.empty() || !t.classes.empty()) return {};
-  std::vector<Bound> all{{t.measure, threshold_of(t)}};
+  std::vector<Bound> all{{t.measure, target_threshold(t)}};
   all.insert(all.end(), t.also.begin(), t.also.end());
   return all;
 }
@@ -38,7 +34,7 @@ std::vector<Bound> bounds_of(const Target& t) {
 // counts unless the target needs the classification).
 Evaluated evaluate(const Mesh& mesh, const Target& target, const std::vector<double>* known) {
   Evaluated e;
-  const QualityMeasure measure = objective_measure(target);
+  const QualityMeasure measure = target_measure(target);
   const bool reuse = known && known->size() == mesh.cell_count();
   const std::vector<double> computed = reuse ? std::vector<double>{} : cell_quality(mesh, measure);
   const std::vector<double>& values = reuse ? *known : computed;
@@ -51,7 +47,7 @@ Evaluated evaluate(const Mesh& mesh, const Target& target, const std::vector<dou
   if (classify) e.row.classes = class_counts(classification);
   e.missing.assign(mesh.cell_count(), 0);
   if (target.classes.empty()) {
-    const double threshold = threshold_of(target);
+    const double threshold = target_threshold(target);
     for (std::size_t c = 0; c < values.size(); ++c) e.missing[c] = misses(values[c], measure, threshold) ? 1 : 0;
     if (!target.also.empty()) {
       std::vector<double> relative(values.size());
@@ -92,10 +88,10 @@ bool progressed(const Iteration& now, const Iteration& then, const Target& targe
   if (now.below + fewer <= then.below) return true;
   double a = now.relative, b = then.relative, goal = 1.0;
   if (std::isnan(a) || std::isnan(b)) {
-    const QualityMeasure m = objective_measure(target);
+    const QualityMeasure m = target_measure(target);
     a = detail::Improver::to_objective(m, now.worst);
     b = detail::Improver::to_objective(m, then.worst);
-    goal = target.classes.empty() ? detail::Improver::to_objective(m, threshold_of(target))
+    goal = target.classes.empty() ? detail::Improver::to_objective(m, target_threshold(target))
                                   : std::numeric_limits<double>::quiet_NaN();
   }
   if (!(a > b)) return false;
@@ -131,7 +127,7 @@ void check_params(const RefineParams& p) {
   if (!p.target.also.empty()) {
     if (!p.target.classes.empty())
       throw InvalidArgumentError("refine: further bounds (also) go with a measure target, not with a class filter");
-    check_bound(p.target.measure, threshold_of(p.target), "the target's threshold with further bounds");
+    check_bound(p.target.measure, target_threshold(p.target), "the target's threshold with further bounds");
     for (std::size_t k = 0; k < p.target.also.size(); ++k) {
       const Bound& b = p.target.also[k];
       check_bound(b.measure, b.threshold, "a further bound");
